@@ -1,0 +1,38 @@
+# Two entry points for a fresh machine (plain Python >= 3.11 with venv and pip; no conda):
+#   make reproduce   set up .venv and run the full paper reproduction (snakemake -c2)
+#   make test        set up .venv and run the test suite
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+CORES  ?= 2
+
+.PHONY: setup reproduce studies test test-fast bench lint clean
+
+$(BIN)/ikbench: pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install --quiet --upgrade pip
+	$(BIN)/pip install --quiet -e '.[test,slurm]'
+	touch $@
+
+setup: $(BIN)/ikbench
+
+reproduce: setup
+	$(BIN)/snakemake -c$(CORES)
+
+studies: setup
+	$(BIN)/snakemake -c$(CORES) studies
+
+test: setup
+	$(BIN)/pytest -q
+
+test-fast: setup
+	$(BIN)/pytest -q -m "not workflow and not slurm"
+
+bench: setup
+	$(BIN)/python benchmarks/bench.py
+
+lint: setup
+	$(BIN)/ruff check .
+
+clean:
+	rm -rf results/* .snakemake report/report.*
