@@ -1,0 +1,34 @@
+"""Shared fixtures: the project's own config (never ../shared) and the UR3 built from it."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from ikbench.poses import poses_from_config
+from ikbench.robot import DHRobot
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="session")
+def repo_root() -> Path:
+    return REPO
+
+
+@pytest.fixture(scope="session")
+def config() -> dict:
+    with open(REPO / "config" / "config.yaml") as fh:
+        return yaml.safe_load(fh)
+
+
+@pytest.fixture(scope="session")
+def ur3(config) -> DHRobot:
+    return DHRobot.from_config(config["robot"])
+
+
+@pytest.fixture(scope="session")
+def paper_poses(config):
+    return poses_from_config(config["poses"])
