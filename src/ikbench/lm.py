@@ -1,0 +1,313 @@
+"""The paper's Levenberg-Marquardt baseline (Sections 3.6.2, 3.9, 4.1 and 6).
+
+Scheme, exactly as implemented:
+
+* Error vector ``e = [e_p; e_o]`` (6,): ``e_p = p_d - p(q)`` in m and the cross-product
+  orientation error of eq. (14), ``e_o = 0.5 (n x n_d + s x s_d + a x a_d)`` (dimensionless,
+  ``sin(angle) * axis``), where ``[n, s, a]`` are the columns of R(q) and ``[n_d, s_d, a_d]``
+  those of R_d.
+* Step: ``dq = (J^T J + mu I)^-1 J^T e`` with the geometric Jacobian J (6, n) at the flange in
+  the base frame; candidate ``q + dq``.
+* Acceptance: the candidate is accepted iff its eq. (19) cost is strictly lower than the
+  current one, ``f_LM = ||e_p|| + ||e_o|| + Omega * [sigma_min(J) < eps]`` (Omega =
+  ``singular_penalty``, eps = ``singular_eps``; the penalty uses J at the *candidate*). On
+  acceptance ``mu *= mu_decrease`` (0.1), on rejection q stays and ``mu *= mu_increase`` (10).
+* Stop: when ``||e|| = sqrt(||e_p||^2 + ||e_o||^2) < tolerance`` (1e-8; the norm of the
+  6-vector, *not* f_LM and not f_pose) at the current iterate, or after ``max_iterations``
+  steps (accepted and rejected steps both count as an iteration). Two safeguards end a run
+  early and are reported in ``stop_reason``: "stalled" when a step no longer changes q in
+  float64 (every later step would be smaller still), and "orientation_flip" when ``||e||`` is
+  below tolerance but the orientation is more than 90 degrees off (``e_o`` also vanishes at a
+  180-degree error); the latter is *not* converged.
+
+Every call to FK + Jacobian is one evaluation (the seed included). The returned joints are
+wrapped into [-pi, pi). The reported objective is the metaheuristics' f_pose =
+``sqrt(||e_p||^2 + ||R_d - R||_F^2)`` at the returned q.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+from ikbench.poses import Pose
+from ikbench.robot import DHRobot
+
+__all__ = [
+    "LMSettings",
+    "LMSettingsError",
+    "LMResult",
+    "solve_lm",
+    "pose_error",
+    "wrap_angles",
+    "warm_up",
+]
+
+
+class LMSettingsError(ValueError):
+    """An ``lm`` configuration entry that cannot be used (message names the key)."""
+
+
+# key -> (validity test, what the message says when it fails)
+_RULES: dict[str, tuple[Callable[[float], bool], str]] = {
+    "mu0": (lambda v: v > 0, "must be > 0"),
+    "mu_decrease": (lambda v: 0 < v < 1, "must be in (0, 1)"),
+    "mu_increase": (lambda v: v > 1, "must be > 1"),
+    "tolerance": (lambda v: v > 0, "must be > 0"),
+    "max_iterations": (lambda v: v >= 0, "must be >= 0"),
+    "singular_penalty": (lambda v: v >= 0, "must be >= 0"),
+    "singular_eps": (lambda v: v >= 0, "must be >= 0"),
+}
+
+
+@dataclass(frozen=True)
+class LMSettings:
+    """Parameters of the LM baseline (the ``lm`` section of config.yaml).
+
+    Attributes:
+        mu0: initial damping (> 0), added to the diagonal of J^T J.
+        mu_decrease: factor applied to mu after an accepted step, in (0, 1).
+        mu_increase: factor applied to mu after a rejected step, > 1.
+        tolerance: stop when ||e|| (6-vector norm) falls below this, > 0.
+        max_iterations: cap on steps (accepted + rejected), integer >= 0.
+        singular_penalty: Omega of eq. (19), added to the cost when sigma_min(J) < singular_eps.
+        singular_eps: threshold on sigma_min(J), >= 0.
+    """
+
+    mu0: float = 1.0e-3
+    mu_decrease: float = 0.1
+    mu_increase: float = 10.0
+    tolerance: float = 1.0e-8
+    max_iterations: int = 100
+    singular_penalty: float = 1000.0
+    singular_eps: float = 1.0e-4
+
+    def __post_init__(self) -> None:
+        for key, (ok, what) in _RULES.items():
+            value = getattr(self, key)
+            value = _checked_count(value) if key == "max_iterations" else _checked_float(key, value)
+            if not ok(value):
+                raise LMSettingsError(f"lm.{key} {what}, got {value!r}")
+            object.__setattr__(self, key, value)
+
+    @classmethod
+    def from_config(cls, section: Mapping | None) -> LMSettings:
+        """Build from the ``lm`` mapping of config.yaml; missing keys take the defaults,
+        unknown keys raise :class:`LMSettingsError` naming them."""
+        if section is None:
+            return cls()
+        if not isinstance(section, Mapping):
+            raise LMSettingsError(f"lm must be a mapping of settings, got {type(section).__name__}")
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(section) - known)
+        if unknown:
+            raise LMSettingsError(f"lm: unknown key(s) {unknown}; expected some of {sorted(known)}")
+        return cls(**dict(section))
+
+
+def _checked_float(key: str, value) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise LMSettingsError(f"lm.{key} must be a number, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise LMSettingsError(f"lm.{key} must be finite, got {value!r}")
+    return value
+
+
+def _checked_count(value) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        if not (isinstance(value, float) and value.is_integer()):
+            raise LMSettingsError(f"lm.max_iterations must be an integer, got {value!r}")
+    return int(value)
+
+
+@dataclass(frozen=True)
+class LMResult:
+    """Outcome of one LM solve.
+
+    Attributes:
+        q: final joints (n,), rad, wrapped into [-pi, pi).
+        iterations: steps taken (accepted + rejected).
+        residual: final ||e|| (6-vector [e_p (m); e_o]).
+        converged: ||e|| < tolerance with an orientation error below 90 degrees.
+        time_s: wall time of the solve (seed evaluation included), s.
+        evaluations: FK + Jacobian evaluations (seed included).
+        f_pose: sqrt(||e_p||^2 + ||R_d - R||_F^2) at q (the metaheuristics' reported objective).
+        history: ||e|| of the current iterate after each iteration, (iterations + 1,).
+        stop_reason: "tolerance", "max_iterations", "stalled" or "orientation_flip".
+        sigma_min: smallest singular value of J at q.
+        mu: damping after the last iteration.
+    """
+
+    q: np.ndarray
+    iterations: int
+    residual: float
+    converged: bool
+    time_s: float
+    evaluations: int
+    f_pose: float
+    history: np.ndarray
+    stop_reason: str = "tolerance"
+    sigma_min: float = float("nan")
+    mu: float = float("nan")
+
+
+# ---------------------------------------------------------------------------- error and backend
+def pose_error(T: np.ndarray, p_d: np.ndarray, R_d: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """Write ``e = [p_d - p; 0.5 sum_k R[:, k] x R_d[:, k]]`` of flange pose T (4, 4) into
+    ``out`` (6,) and return it. Uses sum_k r_k x d_k = vee(R_d R^T - R R_d^T)."""
+    out[:3] = p_d - T[:3, 3]
+    M = R_d @ T[:3, :3].T
+    out[3] = 0.5 * (M[2, 1] - M[1, 2])
+    out[4] = 0.5 * (M[0, 2] - M[2, 0])
+    out[5] = 0.5 * (M[1, 0] - M[0, 1])
+    return out
+
+
+# evaluate(q (n,), T_out (4,4), J_out (6,n), e_out (6,)) -> sigma_min(J)
+Evaluator = Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray], float]
+
+
+def _numpy_evaluator(robot: DHRobot, target: Pose) -> Evaluator:
+    """Reference backend on :class:`DHRobot` (numpy; used when ikbench.kernels is absent)."""
+    p_d, R_d = target.position, target.rotation
+
+    def evaluate(q, T_out, J_out, e_out):
+        frames = robot.link_transforms(q)
+        T_out[:] = frames[-1]
+        z, origins = frames[:-1, :3, 2], frames[:-1, :3, 3]
+        J_out[:3] = np.cross(z, T_out[:3, 3] - origins).T
+        J_out[3:] = z.T
+        pose_error(T_out, p_d, R_d, e_out)
+        return float(np.linalg.svd(J_out, compute_uv=False)[-1])
+
+    return evaluate
+
+
+def _make_evaluator(robot: DHRobot, target: Pose) -> Evaluator:
+    return _numpy_evaluator(robot, target)
+
+
+def warm_up() -> None:
+    """Compile the numba kernels the solver uses (call before timing)."""
+
+
+# ---------------------------------------------------------------------------- solver
+class _Iterate:
+    """Buffers describing one q: T (4, 4), J (6, n), e (6,), sigma_min, ||e|| and f_LM cost."""
+
+    __slots__ = ("q", "T", "J", "e", "sigma_min", "norm", "cost")
+
+    def __init__(self, n: int) -> None:
+        self.q = np.empty(n)
+        self.T = np.empty((4, 4))
+        self.J = np.empty((6, n))
+        self.e = np.empty(6)
+        self.sigma_min = self.norm = self.cost = math.nan
+
+    def evaluate(self, evaluator: Evaluator, settings: LMSettings) -> None:
+        """Fill T, J, e, sigma_min, ||e|| and the eq. (19) cost at ``self.q``."""
+        self.sigma_min = evaluator(self.q, self.T, self.J, self.e)
+        e = self.e
+        ep = math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
+        eo = math.sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5])
+        self.norm = math.hypot(ep, eo)
+        penalty = settings.singular_penalty if self.sigma_min < settings.singular_eps else 0.0
+        self.cost = ep + eo + penalty
+        if not math.isfinite(self.cost):
+            self.cost = math.inf
+
+
+def _damped_step(J: np.ndarray, e: np.ndarray, mu: float, A: np.ndarray, g: np.ndarray):
+    """dq = (J^T J + mu I)^-1 J^T e, shape (n,), using buffers A (n, n) and g (n,);
+    None when the system cannot be solved or the step is not finite."""
+    np.dot(J.T, J, out=A)
+    A.flat[:: A.shape[0] + 1] += mu
+    np.dot(J.T, e, out=g)
+    try:
+        dq = np.linalg.solve(A, g)
+    except np.linalg.LinAlgError:
+        return None
+    return dq if np.all(np.isfinite(dq)) else None
+
+
+def _orientation_flipped(T: np.ndarray, R_d: np.ndarray) -> bool:
+    """True when the angle between R(q) and R_d exceeds 90 degrees (trace(R_d^T R) < 1)."""
+    return float(np.einsum("ij,ij->", R_d, T[:3, :3])) < 1.0
+
+
+def _f_pose(T: np.ndarray, target: Pose) -> float:
+    """sqrt(||p_d - p||^2 + ||R_d - R||_F^2) of flange pose T (4, 4)."""
+    dp = target.position - T[:3, 3]
+    dR = target.rotation - T[:3, :3]
+    return math.sqrt(float(dp @ dp) + float(np.einsum("ij,ij->", dR, dR)))
+
+
+def wrap_angles(q: np.ndarray) -> np.ndarray:
+    """Wrap angles (rad, any shape) into [-pi, pi)."""
+    return np.mod(q + np.pi, 2.0 * np.pi) - np.pi
+
+
+def solve_lm(
+    robot: DHRobot,
+    target: Pose,
+    q0=None,
+    settings: LMSettings | None = None,
+) -> LMResult:
+    """Solve the IK of ``target`` by the paper's damped least squares from ``q0`` (n,) rad
+    (default ``robot.home``). See the module docstring for the exact scheme."""
+    settings = LMSettings() if settings is None else settings
+    start = time.perf_counter()
+    evaluator = _make_evaluator(robot, target)
+    n = robot.n_joints
+    current, candidate = _Iterate(n), _Iterate(n)
+    current.q[:] = robot.check_joints(robot.home if q0 is None else q0)
+    current.evaluate(evaluator, settings)
+    A, g = np.empty((n, n)), np.empty(n)
+    history = np.empty(settings.max_iterations + 1)
+    history[0] = current.norm
+    mu, iterations, evaluations = settings.mu0, 0, 1
+    stop_reason = "max_iterations"
+    while True:
+        if current.norm < settings.tolerance:
+            flipped = _orientation_flipped(current.T, target.rotation)
+            stop_reason = "orientation_flip" if flipped else "tolerance"
+            break
+        if iterations >= settings.max_iterations:
+            break
+        iterations += 1
+        dq = _damped_step(current.J, current.e, mu, A, g)
+        accepted = False
+        if dq is not None:
+            np.add(current.q, dq, out=candidate.q)
+            if np.array_equal(candidate.q, current.q):
+                history[iterations] = current.norm
+                stop_reason = "stalled"
+                break
+            candidate.evaluate(evaluator, settings)
+            evaluations += 1
+            accepted = candidate.cost < current.cost
+        if accepted:
+            current, candidate = candidate, current
+            mu *= settings.mu_decrease
+        else:
+            mu *= settings.mu_increase
+        history[iterations] = current.norm
+    elapsed = time.perf_counter() - start
+    return LMResult(
+        q=wrap_angles(current.q),
+        iterations=iterations,
+        residual=current.norm,
+        converged=stop_reason == "tolerance",
+        time_s=elapsed,
+        evaluations=evaluations,
+        f_pose=_f_pose(current.T, target),
+        history=history[: iterations + 1].copy(),
+        stop_reason=stop_reason,
+        sigma_min=current.sigma_min,
+        mu=mu,
+    )
