@@ -1,0 +1,94 @@
+"""Statistics of the benchmark runs: diagnostics, rank tests, descriptive summaries.
+
+Input: a runs DataFrame, one row per (study, pose, solver, run), with f_pose (objective, lower is
+better), time_s, position_mm, rotation_deg, evaluations. compute_all builds every table the
+report uses; write_all stores them as CSV and Parquet.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Callable
+from functools import partial
+from pathlib import Path
+
+import pandas as pd
+
+from ikbench.stats.diagnostics import levene, normality, normality_verdict, p_verdict
+from ikbench.stats.ranks import (
+    complete_blocks,
+    friedman,
+    friedman_statistic,
+    holm,
+    mean_ranks,
+    nemenyi_cd,
+    p_matrix,
+    significant_pair_counts,
+    wilcoxon_holm,
+)
+from ikbench.stats.summary import ecdf_to_target, summary
+
+__all__ = [
+    "complete_blocks", "compute_all", "ecdf_to_target", "friedman", "friedman_statistic", "holm",
+    "levene", "mean_ranks", "nemenyi_cd", "normality", "normality_verdict", "p_matrix",
+    "p_verdict", "significant_pair_counts", "summary", "wilcoxon_holm", "write_all",
+]  # fmt: skip
+
+OBJECTIVE = "f_pose"
+TIME = "time_s"
+
+
+def compute_all(
+    runs: pd.DataFrame, alpha: float = 0.05, zero_method: str = "wilcox"
+) -> dict[str, pd.DataFrame]:
+    """Every statistics table of the report, keyed by name; each has a 'pose' column (and
+    'study' if runs has one).
+
+    normality and levene are on f_pose; friedman_*/ranks_*/wilcoxon_* on f_pose (objective) and
+    time_s (time); summary uses success thresholds of 1 mm and 1 deg.
+    """
+    return {
+        "normality": normality(runs, OBJECTIVE, alpha),
+        "levene": levene(runs, OBJECTIVE, alpha),
+        "friedman_objective": friedman(runs, OBJECTIVE, alpha),
+        "friedman_time": friedman(runs, TIME, alpha),
+        "ranks_objective": mean_ranks(runs, OBJECTIVE),
+        "ranks_time": mean_ranks(runs, TIME),
+        "wilcoxon_objective": wilcoxon_holm(runs, OBJECTIVE, alpha, zero_method),
+        "wilcoxon_time": wilcoxon_holm(runs, TIME, alpha, zero_method),
+        "summary": summary(runs),
+    }
+
+
+def write_all(results: dict[str, pd.DataFrame], outdir: str | os.PathLike) -> list[Path]:
+    """Write each table as outdir/<name>.csv and outdir/<name>.parquet (no index), atomically:
+    each file is written to a temporary file in outdir, then os.replace'd. Creates outdir.
+    Returns the paths written."""
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name, table in results.items():
+        if not name or Path(name).name != name:
+            raise ValueError(f"table name must be a plain file stem, got {name!r}")
+        for suffix, write in ((".csv", table.to_csv), (".parquet", table.to_parquet)):
+            target = outdir / f"{name}{suffix}"
+            _write_atomically(target, partial(write, index=False))
+            written.append(target)
+    return written
+
+
+def _write_atomically(target: Path, write: Callable[[str], None]) -> None:
+    """Call write(temp_path) on a temporary file beside target, then rename it onto target
+    (mode 0644; mkstemp would leave 0600)."""
+    descriptor, temp_path = tempfile.mkstemp(
+        dir=target.parent, prefix=f".{target.name}.", suffix=".tmp"
+    )
+    os.close(descriptor)
+    try:
+        write(temp_path)
+        os.chmod(temp_path, 0o644)
+        os.replace(temp_path, target)
+    except BaseException:
+        Path(temp_path).unlink(missing_ok=True)
+        raise
