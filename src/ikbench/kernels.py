@@ -1,0 +1,363 @@
+"""Compiled (numba) kinematics and fitness kernels: the hot path of every solver.
+
+All kernels are ``@njit(cache=True)``, without fastmath (bitwise-reproducible IEEE arithmetic)
+and without ``parallel`` (the workflow runs one job per core). Arrays are float64 and
+C-contiguous; lengths in m, angles in rad. The DH table is passed as four (n,) arrays
+``a, cos_alpha, sin_alpha, d`` (standard DH, A_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i)); see
+:func:`dh_arrays`. The numpy references are :class:`ikbench.robot.DHRobot` and
+:mod:`ikbench.errors`.
+
+Compilation cache. numba stores compiled kernels next to this file (``__pycache__``) or under
+``$NUMBA_CACHE_DIR`` when that variable is set before numba is imported (use it when the package
+directory is read-only or shared between machines). Several processes may start at once: numba
+writes every index (.nbi) and data (.nbc) file to a unique temporary name and then
+``os.replace``-s it, which is atomic on POSIX file systems, so a reader sees either no file or a
+complete one, and a data file missing behind an index is treated as a cache miss. What we rely
+on beyond that: every kernel is only ever compiled for ONE type signature (the Python entry
+points normalise their inputs), so racing processes write identical entries under identical
+names. Call :func:`warm_up` once before starting parallel jobs to populate the cache.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+__all__ = [
+    "PENALTY_BARRIER",
+    "PENALTY_NONE",
+    "PENALTY_SMOOTH",
+    "RESIDUAL_MATRIX",
+    "RESIDUAL_PHYSICAL",
+    "dh_arrays",
+    "evaluate_population",
+    "fk_jacobian",
+    "pose_error_jacobian",
+    "sigma_min",
+    "sigma_min_rows_inplace",
+    "warm_up",
+    "workspace_size",
+]
+
+PENALTY_NONE = 0
+PENALTY_BARRIER = 1
+PENALTY_SMOOTH = 2
+RESIDUAL_MATRIX = 0
+RESIDUAL_PHYSICAL = 1
+
+_MAX_SWEEPS = 40
+_DBL_EPS = 2.220446049250313e-16
+
+
+def dh_arrays(robot) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Contiguous float64 ``(a, cos_alpha, sin_alpha, d)``, each (n,), from a DHRobot."""
+    alpha = np.asarray(robot.alpha, dtype=np.float64)
+    return tuple(
+        np.ascontiguousarray(x, dtype=np.float64)
+        for x in (robot.a, np.cos(alpha), np.sin(alpha), robot.d)
+    )
+
+
+def workspace_size(n: int) -> int:
+    """Length of the flat float64 ``work`` buffer :func:`evaluate_population` needs for n joints."""
+    return 16 + 6 * n + 6 * max(n, 6)
+
+
+# --------------------------------------------------------------------------- forward kinematics
+@njit(cache=True)
+def _chain(q, a, ca, sa, d, T, Jt, want_jacobian):
+    """Flange transform T (4, 4) of q (n,); if want_jacobian, also Jt (n, 6) = J^T.
+
+    Row k of Jt is [z_{k-1} x (o_n - o_{k-1}), z_{k-1}] (geometric Jacobian, base frame). Frame
+    k is R_k = R_{k-1} Rz(q_k) Rx(alpha_k), o_k = o_{k-1} + a_k x_k + d_k z_{k-1}.
+    """
+    x0, x1, x2 = 1.0, 0.0, 0.0
+    y0, y1, y2 = 0.0, 1.0, 0.0
+    z0, z1, z2 = 0.0, 0.0, 1.0
+    p0, p1, p2 = 0.0, 0.0, 0.0
+    for k in range(q.shape[0]):
+        if want_jacobian:
+            Jt[k, 0] = p0
+            Jt[k, 1] = p1
+            Jt[k, 2] = p2
+            Jt[k, 3] = z0
+            Jt[k, 4] = z1
+            Jt[k, 5] = z2
+        c = math.cos(q[k])
+        s = math.sin(q[k])
+        # R_{k-1} Rz(q): x' = c x + s y, y' = c y - s x.
+        u0, u1, u2 = c * x0 + s * y0, c * x1 + s * y1, c * x2 + s * y2
+        v0, v1, v2 = c * y0 - s * x0, c * y1 - s * x1, c * y2 - s * x2
+        # origin: p += a x' + d z  (z unchanged by Rz)
+        p0 += a[k] * u0 + d[k] * z0
+        p1 += a[k] * u1 + d[k] * z1
+        p2 += a[k] * u2 + d[k] * z2
+        # ... Rx(alpha): y'' = ca y' + sa z, z'' = ca z - sa y'.
+        cak, sak = ca[k], sa[k]
+        x0, x1, x2 = u0, u1, u2
+        y0, y1, y2, z0, z1, z2 = (
+            cak * v0 + sak * z0,
+            cak * v1 + sak * z1,
+            cak * v2 + sak * z2,
+            cak * z0 - sak * v0,
+            cak * z1 - sak * v1,
+            cak * z2 - sak * v2,
+        )
+    T[0, 0], T[1, 0], T[2, 0], T[3, 0] = x0, x1, x2, 0.0
+    T[0, 1], T[1, 1], T[2, 1], T[3, 1] = y0, y1, y2, 0.0
+    T[0, 2], T[1, 2], T[2, 2], T[3, 2] = z0, z1, z2, 0.0
+    T[0, 3], T[1, 3], T[2, 3], T[3, 3] = p0, p1, p2, 1.0
+    if want_jacobian:
+        for k in range(q.shape[0]):
+            r0, r1, r2 = p0 - Jt[k, 0], p1 - Jt[k, 1], p2 - Jt[k, 2]
+            w0, w1, w2 = Jt[k, 3], Jt[k, 4], Jt[k, 5]
+            Jt[k, 0] = w1 * r2 - w2 * r1
+            Jt[k, 1] = w2 * r0 - w0 * r2
+            Jt[k, 2] = w0 * r1 - w1 * r0
+
+
+@njit(cache=True)
+def fk_jacobian(q, a, ca, sa, d, T, J):
+    """Flange pose and geometric Jacobian of one configuration, into preallocated buffers.
+
+    Args:
+        q: (n,) joint angles, rad.
+        a, ca, sa, d: (n,) DH arrays (a, d in m; cos/sin of alpha).
+        T: (4, 4) output, homogeneous flange transform (m).
+        J: (6, n) output; rows 0-2 linear (m/rad), rows 3-5 angular (rad/rad), base frame.
+    """
+    _chain(q, a, ca, sa, d, T, J.T, True)
+
+
+# --------------------------------------------------------------------------- singular values
+@njit(cache=True)
+def _jacobi_rotation(zeta):
+    """Smaller root t = tan(theta) of t^2 + 2 zeta t - 1 = 0 (overflow-safe for large zeta)."""
+    if abs(zeta) > 1e150:
+        return 0.5 / zeta
+    return math.copysign(1.0, zeta) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
+
+
+@njit(cache=True)
+def sigma_min_rows_inplace(V):
+    """Smallest singular value of V (m, L), m <= L, by one-sided (Hestenes) Jacobi on its rows.
+
+    V is overwritten by V with mutually orthogonal rows (their norms are the singular values).
+    Pairs are rotated until every |<v_i, v_j>| <= L eps ||v_i|| ||v_j||; the singular values
+    then carry an absolute error of a few eps * ||V||.
+    """
+    m, L = V.shape
+    tol = L * _DBL_EPS
+    for _ in range(_MAX_SWEEPS):
+        rotated = False
+        for i in range(m - 1):
+            for j in range(i + 1, m):
+                alpha = 0.0
+                beta = 0.0
+                gamma = 0.0
+                for k in range(L):
+                    vi = V[i, k]
+                    vj = V[j, k]
+                    alpha += vi * vi
+                    beta += vj * vj
+                    gamma += vi * vj
+                if abs(gamma) <= tol * math.sqrt(alpha * beta):
+                    continue
+                rotated = True
+                t = _jacobi_rotation((beta - alpha) / (2.0 * gamma))
+                c = 1.0 / math.sqrt(1.0 + t * t)
+                s = c * t
+                for k in range(L):
+                    vi = V[i, k]
+                    vj = V[j, k]
+                    V[i, k] = c * vi - s * vj
+                    V[j, k] = s * vi + c * vj
+        if not rotated:
+            break
+    smallest = np.inf
+    for i in range(m):
+        norm2 = 0.0
+        for k in range(L):
+            norm2 += V[i, k] * V[i, k]
+        smallest = min(smallest, norm2)
+    return math.sqrt(smallest)
+
+
+@njit(cache=True)
+def _sigma_min_of_transpose(Jt, W):
+    """sigma_min of J given Jt = J^T (n, 6), destroying Jt; W is (6, n) scratch for n > 6."""
+    n = Jt.shape[0]
+    if n <= 6:
+        return sigma_min_rows_inplace(Jt)
+    for i in range(6):
+        for k in range(n):
+            W[i, k] = Jt[k, i]
+    return sigma_min_rows_inplace(W)
+
+
+@njit(cache=True)
+def _sigma_min_copy(J):
+    rows, cols = J.shape
+    if cols <= rows:
+        V = np.ascontiguousarray(J.T)
+    else:
+        V = np.ascontiguousarray(J)
+    return sigma_min_rows_inplace(V)
+
+
+def sigma_min(J) -> float:
+    """Smallest singular value of a (6, n) Jacobian (any n; copies J, not for the hot path)."""
+    J = np.ascontiguousarray(J, dtype=np.float64)
+    if J.ndim != 2:
+        raise ValueError(f"sigma_min expects a 2-D matrix, got shape {J.shape}")
+    return float(_sigma_min_copy(J))
+
+
+# --------------------------------------------------------------------------- residuals
+@njit(cache=True)
+def _pose_residuals(T, p_target, R_target):
+    """(||e_p||^2, ||e_R||^2, geodesic angle in rad) of flange T (4, 4) vs the target.
+
+    The angle of M = R_d^T R is atan2(||vee(M - M^T)|| / 2, (tr M - 1) / 2).
+    """
+    ep2 = 0.0
+    for i in range(3):
+        e = p_target[i] - T[i, 3]
+        ep2 += e * e
+    eR2 = 0.0
+    trace = 0.0
+    for i in range(3):
+        for j in range(3):
+            rd = R_target[3 * i + j]
+            e = rd - T[i, j]
+            eR2 += e * e
+            trace += rd * T[i, j]
+    m21 = m12 = m02 = m20 = m10 = m01 = 0.0
+    for k in range(3):
+        m21 += R_target[3 * k + 2] * T[k, 1]
+        m12 += R_target[3 * k + 1] * T[k, 2]
+        m02 += R_target[3 * k + 0] * T[k, 2]
+        m20 += R_target[3 * k + 2] * T[k, 0]
+        m10 += R_target[3 * k + 1] * T[k, 0]
+        m01 += R_target[3 * k + 0] * T[k, 1]
+    sin_part = 0.5 * math.sqrt((m21 - m12) ** 2 + (m02 - m20) ** 2 + (m10 - m01) ** 2)
+    angle = math.atan2(sin_part, 0.5 * (trace - 1.0))
+    return ep2, eR2, angle
+
+
+@njit(cache=True)
+def _check_population(pop, a, fitness_out, f_pose_out, work):
+    n = a.shape[0]
+    if pop.ndim != 2 or pop.shape[1] != n:
+        raise ValueError("population must have shape (N, n_joints)")
+    if fitness_out.shape[0] != pop.shape[0] or f_pose_out.shape[0] != pop.shape[0]:
+        raise ValueError("fitness_out and f_pose_out must have shape (N,)")
+    if work.shape[0] < 16 + 6 * n + 6 * max(n, 6):
+        raise ValueError("work buffer too small: use kernels.workspace_size(n)")
+    for r in range(pop.shape[0]):
+        for k in range(n):
+            if not math.isfinite(pop[r, k]):
+                raise ValueError("population contains NaN or inf joint values")
+
+
+@njit(cache=True)
+def evaluate_population(
+    pop,
+    a,
+    ca,
+    sa,
+    d,
+    p_target,
+    R_target,
+    penalty_code,
+    eta,
+    eps,
+    residual_code,
+    length_scale,
+    fitness_out,
+    f_pose_out,
+    work,
+):
+    """Search fitness and reported objective of every row of a population; no allocation.
+
+    Args:
+        pop: (N, n) joint vectors, rad.
+        a, ca, sa, d: (n,) DH arrays.
+        p_target: (3,) target position, m. R_target: (9,) target rotation, row-major.
+        penalty_code: PENALTY_NONE, PENALTY_BARRIER (+eta if sigma_min < eps, eq. 15) or
+            PENALTY_SMOOTH (+eta / (sigma_min + eps), eq. 16-17). sigma_min (of the 6 x n
+            geometric Jacobian) is only computed when the penalty needs it.
+        eta, eps: penalty weight and singularity threshold.
+        residual_code: RESIDUAL_MATRIX (||e_p||^2 + ||e_R||^2, m^2 + 1) or RESIDUAL_PHYSICAL
+            (||e_p||^2 + (length_scale * geodesic angle)^2, m^2).
+        length_scale: m per rad for the physical residual.
+        fitness_out: (N,) output, residual + penalty (squared form, the paper's F_search).
+        f_pose_out: (N,) output, sqrt(||e_p||^2 + ||e_R||^2) (the paper's reported objective).
+        work: (>= workspace_size(n),) float64 scratch.
+    """
+    _check_population(pop, a, fitness_out, f_pose_out, work)
+    n = a.shape[0]
+    T = work[:16].reshape((4, 4))
+    Jt = work[16 : 16 + 6 * n].reshape((n, 6))
+    W = work[16 + 6 * n : 16 + 6 * n + 6 * max(n, 6)].reshape((6, max(n, 6)))
+    need_sigma = penalty_code != PENALTY_NONE
+    for r in range(pop.shape[0]):
+        _chain(pop[r], a, ca, sa, d, T, Jt, need_sigma)
+        ep2, eR2, angle = _pose_residuals(T, p_target, R_target)
+        if residual_code == RESIDUAL_PHYSICAL:
+            fitness = ep2 + (length_scale * angle) ** 2
+        else:
+            fitness = ep2 + eR2
+        if need_sigma:
+            smin = _sigma_min_of_transpose(Jt, W)
+            if penalty_code == PENALTY_BARRIER:
+                if smin < eps:
+                    fitness += eta
+            else:
+                fitness += eta / (smin + eps)
+        fitness_out[r] = fitness
+        f_pose_out[r] = math.sqrt(ep2 + eR2)
+
+
+@njit(cache=True)
+def pose_error_jacobian(q, a, ca, sa, d, p_target, R_target, T, J, e):
+    """LM step data for one q (n,): T (4, 4), J (6, n) and e (6,) = [e_p; e_o] (eq. 14).
+
+    e_p = p_d - p(q) in m; e_o = 0.5 (n x n_d + s x s_d + a x a_d), rad-like; all in-place.
+    """
+    _chain(q, a, ca, sa, d, T, J.T, True)
+    for i in range(3):
+        e[i] = p_target[i] - T[i, 3]
+        e[3 + i] = 0.0
+    for j in range(3):  # column j of R(q) crossed with column j of R_d
+        c0, c1, c2 = T[0, j], T[1, j], T[2, j]
+        d0, d1, d2 = R_target[j], R_target[3 + j], R_target[6 + j]
+        e[3] += 0.5 * (c1 * d2 - c2 * d1)
+        e[4] += 0.5 * (c2 * d0 - c0 * d2)
+        e[5] += 0.5 * (c0 * d1 - c1 * d0)
+
+
+# --------------------------------------------------------------------------- warm-up
+def warm_up() -> None:
+    """Compile (or load from the cache) every kernel on tiny inputs, outside timed regions."""
+    n = 6
+    rng = np.random.default_rng(0)
+    a = rng.uniform(-0.3, 0.3, n)
+    alpha = rng.uniform(-np.pi, np.pi, n)
+    ca, sa, d = np.cos(alpha), np.sin(alpha), rng.uniform(-0.2, 0.2, n)
+    q = rng.uniform(-np.pi, np.pi, n)
+    T, J, e = np.empty((4, 4)), np.empty((6, n)), np.empty(6)
+    p_target, R_target = np.zeros(3), np.eye(3).ravel()
+    fk_jacobian(q, a, ca, sa, d, T, J)
+    pose_error_jacobian(q, a, ca, sa, d, p_target, R_target, T, J, e)
+    sigma_min(J)
+    pop = rng.uniform(-np.pi, np.pi, (2, n))
+    fitness, f_pose, work = np.empty(2), np.empty(2), np.empty(workspace_size(n))
+    for penalty in (PENALTY_NONE, PENALTY_BARRIER, PENALTY_SMOOTH):
+        for residual in (RESIDUAL_MATRIX, RESIDUAL_PHYSICAL):
+            evaluate_population(
+                pop, a, ca, sa, d, p_target, R_target, penalty, 1000.0, 1e-4, residual, 0.25,
+                fitness, f_pose, work,
+            )
