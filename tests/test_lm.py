@@ -8,7 +8,7 @@ import time
 import numpy as np
 import pytest
 
-from ikbench.lm import LMSettings, LMSettingsError, pose_error, solve_lm, warm_up
+from ikbench.lm import LMSettings, LMSettingsError, solve_lm, warm_up
 from ikbench.poses import Pose
 
 # Paper Section 6 / Table 7 (transcribed in shared/paper/reference.yaml, signs restored).
@@ -116,21 +116,22 @@ def test_solve_time_is_milliseconds(ur3, paper_poses, settings):
 
 
 # ---------------------------------------------------------------------------- error vector
-def test_pose_error_is_the_cross_product_formula():
-    from scipy.spatial.transform import Rotation
-
-    R, R_d = Rotation.random(2, random_state=7).as_matrix()
-    T = np.eye(4)
-    T[:3, :3], T[:3, 3] = R, [0.1, 0.2, 0.3]
-    p_d = np.array([0.4, -0.1, 0.25])
-    e = pose_error(T, p_d, R_d, np.empty(6))
-    expected = 0.5 * sum(np.cross(R[:, k], R_d[:, k]) for k in range(3))
-    np.testing.assert_allclose(e[:3], p_d - T[:3, 3], atol=1e-15)
-    np.testing.assert_allclose(e[3:], expected, atol=1e-15)
-    # e_o = sin(angle) * axis of the rotation R -> R_d expressed in the base frame
-    rotvec = Rotation.from_matrix(R_d @ R.T).as_rotvec()
-    angle = np.linalg.norm(rotvec)
-    np.testing.assert_allclose(e[3:], np.sin(angle) * rotvec / angle, atol=1e-12)
+@pytest.mark.parametrize("name", POSES)
+def test_seed_residual_is_the_eq14_error_norm(name, ur3, paper_poses):
+    """history[0] = ||[p_d - p; 0.5 sum_k R[:, k] x R_d[:, k]]|| at the seed (numpy check of
+    the compiled path, including the row-major target rotation)."""
+    target = paper_poses[name]
+    q0 = np.radians([20.0, -70.0, -100.0, -80.0, 60.0, 15.0])
+    T = ur3.fk(q0)
+    R, R_d = T[:3, :3], target.rotation
+    e_o = 0.5 * sum(np.cross(R[:, k], R_d[:, k]) for k in range(3))
+    e = np.concatenate([target.position - T[:3, 3], e_o])
+    res = solve_lm(ur3, target, q0, LMSettings(max_iterations=0))
+    assert res.history[0] == pytest.approx(np.linalg.norm(e), rel=1e-12)
+    assert res.f_pose == pytest.approx(
+        np.sqrt(np.sum((target.position - T[:3, 3]) ** 2) + np.sum((R_d - R) ** 2)), rel=1e-12
+    )
+    assert res.sigma_min == pytest.approx(ur3.sigma_min(q0), rel=1e-9)
 
 
 # ---------------------------------------------------------------------------- damping schedule

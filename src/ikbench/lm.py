@@ -33,7 +33,9 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, fields
 
 import numpy as np
+from numba import njit
 
+from ikbench import errors, kernels
 from ikbench.poses import Pose
 from ikbench.robot import DHRobot
 
@@ -42,7 +44,6 @@ __all__ = [
     "LMSettingsError",
     "LMResult",
     "solve_lm",
-    "pose_error",
     "wrap_angles",
     "warm_up",
 ]
@@ -156,44 +157,23 @@ class LMResult:
     mu: float = float("nan")
 
 
-# ---------------------------------------------------------------------------- error and backend
-def pose_error(T: np.ndarray, p_d: np.ndarray, R_d: np.ndarray, out: np.ndarray) -> np.ndarray:
-    """Write ``e = [p_d - p; 0.5 sum_k R[:, k] x R_d[:, k]]`` of flange pose T (4, 4) into
-    ``out`` (6,) and return it. Uses sum_k r_k x d_k = vee(R_d R^T - R R_d^T)."""
-    out[:3] = p_d - T[:3, 3]
-    M = R_d @ T[:3, :3].T
-    out[3] = 0.5 * (M[2, 1] - M[1, 2])
-    out[4] = 0.5 * (M[0, 2] - M[2, 0])
-    out[5] = 0.5 * (M[1, 0] - M[0, 1])
-    return out
+# ---------------------------------------------------------------------------- compiled backend
+class _Kinematics:
+    """Compiled FK + Jacobian + eq. (14) error of one target (:mod:`ikbench.kernels`).
 
+    Calling it with q (n,) rad fills T (4, 4), J (6, n) and e (6,) in place and returns
+    sigma_min(J) (one-sided Jacobi, :func:`ikbench.kernels.sigma_min`).
+    """
 
-# evaluate(q (n,), T_out (4,4), J_out (6,n), e_out (6,)) -> sigma_min(J)
-Evaluator = Callable[[np.ndarray, np.ndarray, np.ndarray, np.ndarray], float]
+    def __init__(self, robot: DHRobot, target: Pose) -> None:
+        # Writable copies: numba types read-only arrays (DHRobot's, Pose's) as a different
+        # signature, which would mean a second compilation next to the warmed-up one.
+        arrays = (*kernels.dh_arrays(robot), target.position, target.rotation.reshape(9))
+        self.args = tuple(np.array(x, dtype=np.float64, order="C") for x in arrays)
 
-
-def _numpy_evaluator(robot: DHRobot, target: Pose) -> Evaluator:
-    """Reference backend on :class:`DHRobot` (numpy; used when ikbench.kernels is absent)."""
-    p_d, R_d = target.position, target.rotation
-
-    def evaluate(q, T_out, J_out, e_out):
-        frames = robot.link_transforms(q)
-        T_out[:] = frames[-1]
-        z, origins = frames[:-1, :3, 2], frames[:-1, :3, 3]
-        J_out[:3] = np.cross(z, T_out[:3, 3] - origins).T
-        J_out[3:] = z.T
-        pose_error(T_out, p_d, R_d, e_out)
-        return float(np.linalg.svd(J_out, compute_uv=False)[-1])
-
-    return evaluate
-
-
-def _make_evaluator(robot: DHRobot, target: Pose) -> Evaluator:
-    return _numpy_evaluator(robot, target)
-
-
-def warm_up() -> None:
-    """Compile the numba kernels the solver uses (call before timing)."""
+    def __call__(self, q: np.ndarray, T: np.ndarray, J: np.ndarray, e: np.ndarray) -> float:
+        kernels.pose_error_jacobian(q, *self.args, T, J, e)
+        return kernels.sigma_min(J)
 
 
 # ---------------------------------------------------------------------------- solver
@@ -209,9 +189,9 @@ class _Iterate:
         self.e = np.empty(6)
         self.sigma_min = self.norm = self.cost = math.nan
 
-    def evaluate(self, evaluator: Evaluator, settings: LMSettings) -> None:
+    def evaluate(self, kinematics: _Kinematics, settings: LMSettings) -> None:
         """Fill T, J, e, sigma_min, ||e|| and the eq. (19) cost at ``self.q``."""
-        self.sigma_min = evaluator(self.q, self.T, self.J, self.e)
+        self.sigma_min = kinematics(self.q, self.T, self.J, self.e)
         e = self.e
         ep = math.sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2])
         eo = math.sqrt(e[3] * e[3] + e[4] * e[4] + e[5] * e[5])
@@ -222,29 +202,50 @@ class _Iterate:
             self.cost = math.inf
 
 
-def _damped_step(J: np.ndarray, e: np.ndarray, mu: float, A: np.ndarray, g: np.ndarray):
-    """dq = (J^T J + mu I)^-1 J^T e, shape (n,), using buffers A (n, n) and g (n,);
-    None when the system cannot be solved or the step is not finite."""
-    np.dot(J.T, J, out=A)
-    A.flat[:: A.shape[0] + 1] += mu
-    np.dot(J.T, e, out=g)
-    try:
-        dq = np.linalg.solve(A, g)
-    except np.linalg.LinAlgError:
-        return None
-    return dq if np.all(np.isfinite(dq)) else None
+STEP_TAKEN, STEP_FAILED, STEP_NULL = 0, 1, 2
 
 
-def _orientation_flipped(T: np.ndarray, R_d: np.ndarray) -> bool:
-    """True when the angle between R(q) and R_d exceeds 90 degrees (trace(R_d^T R) < 1)."""
-    return float(np.einsum("ij,ij->", R_d, T[:3, :3])) < 1.0
+@njit(cache=True)
+def _damped_step(q, J, e, mu, L, g, q_out):
+    """Candidate q_out = q + (J^T J + mu I)^-1 J^T e, all (n,), by Cholesky, in place.
 
-
-def _f_pose(T: np.ndarray, target: Pose) -> float:
-    """sqrt(||p_d - p||^2 + ||R_d - R||_F^2) of flange pose T (4, 4)."""
-    dp = target.position - T[:3, 3]
-    dR = target.rotation - T[:3, :3]
-    return math.sqrt(float(dp @ dp) + float(np.einsum("ij,ij->", dR, dR)))
+    J (6, n), e (6,); L (n, n) and g (n,) are scratch. Returns STEP_TAKEN, STEP_FAILED (the
+    factorisation broke down or the step is not finite) or STEP_NULL (q_out == q in float64).
+    """
+    n = q.shape[0]
+    for i in range(n):
+        g[i] = 0.0
+        for r in range(6):
+            g[i] += J[r, i] * e[r]
+        for j in range(i + 1):
+            s = 0.0
+            for r in range(6):
+                s += J[r, i] * J[r, j]
+            if i == j:
+                s += mu
+            for k in range(j):  # Cholesky (row by row): L[i, j] of A = L L^T
+                s -= L[i, k] * L[j, k]
+            if i == j:
+                if not s > 0.0:
+                    return STEP_FAILED
+                L[i, i] = math.sqrt(s)
+            else:
+                L[i, j] = s / L[j, j]
+    for i in range(n):  # L y = g
+        for k in range(i):
+            g[i] -= L[i, k] * g[k]
+        g[i] /= L[i, i]
+    for i in range(n - 1, -1, -1):  # L^T dq = y
+        for k in range(i + 1, n):
+            g[i] -= L[k, i] * g[k]
+        g[i] /= L[i, i]
+    moved = False
+    for i in range(n):
+        if not math.isfinite(g[i]):
+            return STEP_FAILED
+        q_out[i] = q[i] + g[i]
+        moved = moved or q_out[i] != q[i]
+    return STEP_TAKEN if moved else STEP_NULL
 
 
 def wrap_angles(q: np.ndarray) -> np.ndarray:
@@ -262,33 +263,32 @@ def solve_lm(
     (default ``robot.home``). See the module docstring for the exact scheme."""
     settings = LMSettings() if settings is None else settings
     start = time.perf_counter()
-    evaluator = _make_evaluator(robot, target)
+    kinematics = _Kinematics(robot, target)
     n = robot.n_joints
     current, candidate = _Iterate(n), _Iterate(n)
     current.q[:] = robot.check_joints(robot.home if q0 is None else q0)
-    current.evaluate(evaluator, settings)
-    A, g = np.empty((n, n)), np.empty(n)
+    current.evaluate(kinematics, settings)
+    L, g = np.empty((n, n)), np.empty(n)
     history = np.empty(settings.max_iterations + 1)
     history[0] = current.norm
     mu, iterations, evaluations = settings.mu0, 0, 1
     stop_reason = "max_iterations"
     while True:
         if current.norm < settings.tolerance:
-            flipped = _orientation_flipped(current.T, target.rotation)
+            flipped = errors.geodesic_angle(target.rotation, current.T[:3, :3]) > 0.5 * np.pi
             stop_reason = "orientation_flip" if flipped else "tolerance"
             break
         if iterations >= settings.max_iterations:
             break
         iterations += 1
-        dq = _damped_step(current.J, current.e, mu, A, g)
+        status = _damped_step(current.q, current.J, current.e, mu, L, g, candidate.q)
+        if status == STEP_NULL:
+            history[iterations] = current.norm
+            stop_reason = "stalled"
+            break
         accepted = False
-        if dq is not None:
-            np.add(current.q, dq, out=candidate.q)
-            if np.array_equal(candidate.q, current.q):
-                history[iterations] = current.norm
-                stop_reason = "stalled"
-                break
-            candidate.evaluate(evaluator, settings)
+        if status == STEP_TAKEN:
+            candidate.evaluate(kinematics, settings)
             evaluations += 1
             accepted = candidate.cost < current.cost
         if accepted:
@@ -305,9 +305,25 @@ def solve_lm(
         converged=stop_reason == "tolerance",
         time_s=elapsed,
         evaluations=evaluations,
-        f_pose=_f_pose(current.T, target),
+        f_pose=float(errors.f_pose(target.matrix, current.T)),
         history=history[: iterations + 1].copy(),
         stop_reason=stop_reason,
         sigma_min=current.sigma_min,
         mu=mu,
     )
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) everything a solve runs, by one solve of a small
+    3-joint arm; call it before timing."""
+    kernels.warm_up()
+    arm = DHRobot(
+        a=[0.3, 0.2, 0.0],
+        alpha=[0.5 * np.pi, 0.0, 0.0],
+        d=[0.1, 0.0, 0.05],
+        lower=[-np.pi] * 3,
+        upper=[np.pi] * 3,
+        home=[0.1, 0.2, 0.3],
+        name="warm_up",
+    )
+    solve_lm(arm, Pose.from_transform("warm_up", arm.fk([0.2, 0.3, 0.1])))
