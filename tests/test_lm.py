@@ -164,6 +164,16 @@ def test_non_convergence_respects_the_iteration_cap(ur3):
     assert res.f_pose > 1.0
 
 
+def test_a_step_too_small_to_move_q_stops_the_run(ur3):
+    """All steps rejected: mu grows tenfold per step until q + dq == q in float64."""
+    q0 = ur3.home + 0.1  # no joint at 0, so a tiny step cannot move q
+    target = flange_rotated(ur3, q0, np.radians(170.0))
+    res = solve_lm(ur3, target, q0, LMSettings(max_iterations=1000))
+    assert res.stop_reason == "stalled" and not res.converged
+    assert 10 < res.iterations < 1000 and res.evaluations == res.iterations
+    np.testing.assert_allclose(res.q, q0, atol=1e-15)
+
+
 def test_iteration_cap_cuts_a_converging_run(ur3, paper_poses):
     res = solve_lm(ur3, paper_poses["near_singular"], settings=LMSettings(max_iterations=3))
     assert not res.converged and res.iterations == 3 and res.residual > 1e-8
