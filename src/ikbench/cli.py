@@ -1,0 +1,370 @@
+"""Command line: ``ikbench solve`` (also ``python -m ikbench solve``).
+
+Examples::
+
+    ikbench solve --pose home --solver LM
+    ikbench solve --pose-vector 0.2954 -0.1104 0.3131 2.2214 -2.2214 0 --solver LM --json
+    ikbench solve --pose near_singular --solver PSO --runs 5 --seed 1
+
+A pose is either a configured one (``--pose NAME``, from the config's ``poses``) or any
+``--pose-vector x y z rx ry rz`` (m and rotation vector in rad, UR's p[...] convention; its name
+for seeding is "custom"). Run i of a pose draws from
+``seeding.run_generator(master_seed, pose_name, i)``, the stream the workflow uses. Timings
+exclude numba compilation (kernels are warmed up first).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import statistics
+import sys
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+from ikbench import analytic, kernels, lm, seeding
+from ikbench.objective import Penalty, PoseProblem, Residual
+from ikbench.poses import Pose, PoseError, poses_from_config
+from ikbench.robot import DHRobot, RobotConfigError
+
+__all__ = ["build_parser", "main"]
+
+DEFAULT_CONFIG = "config/config.yaml"
+CUSTOM_POSE = "custom"
+
+
+class CliError(Exception):
+    """A user error, reported through ``parser.error`` (exit status 2)."""
+
+
+# ---------------------------------------------------------------------------- arguments
+def _non_negative_int(text: str) -> int:
+    value = int(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {value}")
+    return value
+
+
+def _positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
+    return value
+
+
+def _finite_float(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+    return value
+
+
+def _shield_negative_numbers(argv: Sequence[str]) -> list[str]:
+    """Prefix a space to every token that is a negative number (" -1e-3", " -inf").
+
+    argparse only recognises plain negative decimals ("-0.5") as values, so "-1e-3" or "-inf"
+    after ``--pose-vector`` would be taken for an option; float() and int() ignore the space.
+    """
+    return [" " + arg if arg.startswith("-") and _is_float(arg) else arg for arg in argv]
+
+
+def _is_float(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+# argparse reports a type error as "invalid <__name__> value"
+_non_negative_int.__name__ = "non-negative integer"
+_positive_int.__name__ = "positive integer"
+_finite_float.__name__ = "finite number"
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``ikbench`` argument parser (subcommand ``solve``)."""
+    parser = argparse.ArgumentParser(
+        prog="ikbench", description="Inverse-kinematics benchmark of the UR3 paper reproduction."
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    solve = sub.add_parser(
+        "solve",
+        help="solve the IK of one pose with one solver",
+        description="Solve the inverse kinematics of one pose and report the solution.",
+    )
+    solve.set_defaults(subparser=solve)
+    target = solve.add_mutually_exclusive_group(required=True)
+    target.add_argument("--pose", metavar="NAME", help="a pose of the config's 'poses' section")
+    target.add_argument(
+        "--pose-vector",
+        nargs=6,
+        type=_finite_float,
+        metavar=("X", "Y", "Z", "RX", "RY", "RZ"),
+        help="position (m) and rotation vector (rad), UR's p[x, y, z, rx, ry, rz]",
+    )
+    solve.add_argument("--solver", required=True, help="solver name, e.g. LM, PSO, GWO+LM")
+    solve.add_argument("--config", default=DEFAULT_CONFIG, help="config file (YAML)")
+    solve.add_argument("--json", action="store_true", help="one JSON object per run")
+    solve.add_argument(
+        "--seed",
+        type=_non_negative_int,
+        help="master seed (default: the config's protocol.master_seed, else 0)",
+    )
+    solve.add_argument("--runs", type=_positive_int, default=1, help="runs 0..N-1 (default 1)")
+    solve.add_argument("--population", type=_positive_int, help="population size override")
+    solve.add_argument("--iterations", type=_positive_int, help="iteration budget override")
+    solve.add_argument(
+        "--stagnation",
+        type=_non_negative_int,
+        help="iterations without improvement before stopping (0: never stop early)",
+    )
+    solve.add_argument(
+        "--penalty",
+        choices=Penalty.KINDS,
+        help="singularity penalty of the search fitness (metaheuristics; LM always uses the "
+        "eq. 19 guard of the config's lm section)",
+    )
+    return parser
+
+
+# ---------------------------------------------------------------------------- configuration
+def load_config(path: str | Path) -> dict:
+    """The YAML mapping at ``path``; :class:`CliError` if it is missing or malformed."""
+    path = Path(path)
+    if not path.is_file():
+        raise CliError(f"config file not found: {path}")
+    try:
+        with path.open() as fh:
+            config = yaml.safe_load(fh)
+    except yaml.YAMLError as exc:
+        raise CliError(f"config file {path} is not valid YAML: {exc}") from None
+    if not isinstance(config, Mapping):
+        raise CliError(f"config file {path} must hold a mapping of sections")
+    for section in ("robot", "poses"):
+        if section not in config:
+            raise CliError(f"config file {path} has no '{section}' section")
+    return dict(config)
+
+
+def resolve_target(args: argparse.Namespace, config: Mapping) -> tuple[str, Pose]:
+    """(pose name used for seeding, target Pose) from --pose or --pose-vector."""
+    if args.pose_vector is not None:
+        x, y, z, rx, ry, rz = args.pose_vector
+        return CUSTOM_POSE, Pose.from_rotvec(CUSTOM_POSE, [x, y, z], [rx, ry, rz])
+    poses = config["poses"]
+    if args.pose not in poses:
+        raise CliError(f"unknown pose {args.pose!r}; configured poses: {', '.join(poses)}")
+    return args.pose, poses_from_config({args.pose: poses[args.pose]})[args.pose]
+
+
+# ---------------------------------------------------------------------------- solvers
+@dataclass
+class Outcome:
+    """One run's result in solver-independent form (q (n,) rad; time in s)."""
+
+    q: np.ndarray
+    evaluations: int
+    iterations: int
+    time_s: float
+    stop_reason: str
+    extra: dict = field(default_factory=dict)
+
+
+# run(problem, rng) -> Outcome
+Runner = Callable[[PoseProblem, np.random.Generator], Outcome]
+
+
+def _lm_runner(config: Mapping) -> Runner:
+    """The paper's LM from the robot's home (deterministic: rng unused)."""
+    settings = lm.LMSettings.from_config(config.get("lm"))
+
+    def run(problem: PoseProblem, rng: np.random.Generator) -> Outcome:
+        res = lm.solve_lm(problem.robot, problem.target, settings=settings)
+        extra = {"residual": res.residual, "converged": res.converged}
+        return Outcome(res.q, res.evaluations, res.iterations, res.time_s, res.stop_reason, extra)
+
+    return run
+
+
+def solver_catalog(config: Mapping, args: argparse.Namespace) -> dict[str, Runner]:
+    """{canonical solver name: runner} of every solver the CLI can run."""
+    return {"LM": _lm_runner(config)}
+
+
+def pick_solver(name: str, catalog: Mapping[str, Runner]) -> str:
+    """Canonical name of ``name`` (case-insensitive); :class:`CliError` listing the known ones."""
+    by_lower = {known.lower(): known for known in catalog}
+    if name.lower() not in by_lower:
+        raise CliError(f"unknown solver {name!r}; registered solvers: {', '.join(catalog)}")
+    return by_lower[name.lower()]
+
+
+def warm_up() -> None:
+    """Compile every numba kernel the runs use, outside the timed regions."""
+    kernels.warm_up()
+    lm.warm_up()
+
+
+# ---------------------------------------------------------------------------- reporting
+def _branch(robot: DHRobot, target: Pose, q: np.ndarray) -> tuple[str | None, float | None]:
+    """(branch label, joint distance in deg) of the exact solution nearest to q, or
+    (None, None) when the arm has no closed form or the pose is unreachable."""
+    try:
+        label, distance = analytic.nearest_branch(robot, target.matrix, q)
+    except analytic.NotAnalyticError:
+        return None, None
+    return label, (math.degrees(distance) if label is not None else None)
+
+
+def run_record(
+    solver: str, pose: str, run: int, seed: int, problem: PoseProblem, outcome: Outcome
+) -> dict:
+    """The JSON-ready description of one run (angles in deg, lengths in mm, time in s)."""
+    measures = problem.measures(outcome.q)
+    branch, distance = _branch(problem.robot, problem.target, outcome.q)
+    record = {
+        "solver": solver,
+        "pose": pose,
+        "run": run,
+        "seed": seed,
+        "q_deg": np.degrees(outcome.q).tolist(),
+        **measures.as_dict(),
+        "branch": branch,
+        "branch_distance_deg": distance,
+        "evaluations": outcome.evaluations,
+        "iterations": outcome.iterations,
+        "stop_reason": outcome.stop_reason,
+        "time_s": outcome.time_s,
+        **outcome.extra,
+    }
+    return {key: _jsonable(value) for key, value in record.items()}
+
+
+def _jsonable(value):
+    """Plain Python values; NaN and inf become None (JSON has no such numbers)."""
+    if isinstance(value, list):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, (int, np.integer)):
+        return int(value)
+    if isinstance(value, (float, np.floating)):
+        return float(value) if math.isfinite(value) else None
+    return value
+
+
+def _fmt(value, spec: str) -> str:
+    return "n/a" if value is None else format(value, spec)
+
+
+def format_record(record: Mapping) -> str:
+    """Human-readable block for one run."""
+    q = ", ".join(f"{v:.4f}" for v in record["q_deg"])
+    branch = record["branch"] or "n/a"
+    if record["branch_distance_deg"] is not None:
+        branch += f" (joint distance {record['branch_distance_deg']:.3g} deg)"
+    lines = [
+        f"{record['solver']} on pose {record['pose']}, run {record['run']} (seed {record['seed']})",
+        f"  q_deg        [{q}]",
+        f"  f_pose       {_fmt(record['f_pose'], '.3e')}",
+        f"  position     {_fmt(record['position_mm'], '.3e')} mm",
+        f"  rotation     {_fmt(record['rotation_deg'], '.3e')} deg",
+        f"  sigma_min    {_fmt(record['sigma_min'], '.4g')}",
+        f"  branch       {branch}",
+        f"  evaluations  {record['evaluations']}",
+        f"  iterations   {record['iterations']} ({record['stop_reason']})",
+        f"  time         {1e3 * record['time_s']:.3f} ms",
+    ]
+    return "\n".join(lines)
+
+
+def format_summary(records: Sequence[Mapping]) -> str:
+    """One line over runs: median / min f_pose and median time."""
+    f_pose = [r["f_pose"] for r in records if r["f_pose"] is not None]
+    times = [r["time_s"] for r in records]
+    return (
+        f"{records[0]['solver']} on {records[0]['pose']}: {len(records)} runs, "
+        f"median f_pose {statistics.median(f_pose):.3e}, min f_pose {min(f_pose):.3e}, "
+        f"median time {1e3 * statistics.median(times):.3f} ms"
+    )
+
+
+def format_run_line(record: Mapping) -> str:
+    """One line per run when several runs are printed."""
+    return (
+        f"run {record['run']:>4}  f_pose {_fmt(record['f_pose'], '.3e')}  "
+        f"branch {record['branch'] or 'n/a'}  evals {record['evaluations']}  "
+        f"iters {record['iterations']} ({record['stop_reason']})  "
+        f"{1e3 * record['time_s']:.3f} ms"
+    )
+
+
+# ---------------------------------------------------------------------------- solve command
+def _problem(config: Mapping, args: argparse.Namespace, target: Pose) -> PoseProblem:
+    robot = DHRobot.from_config(config["robot"])
+    objective = dict(config.get("objective") or {})
+    if args.penalty is not None:
+        objective["penalty"] = args.penalty
+    return PoseProblem(
+        robot, target, Penalty.from_config(objective), Residual.from_config(objective)
+    )
+
+
+def _master_seed(config: Mapping, args: argparse.Namespace) -> int:
+    if args.seed is not None:
+        return args.seed
+    return int((config.get("protocol") or {}).get("master_seed", 0))
+
+
+def solve_command(args: argparse.Namespace) -> list[dict]:
+    """Run ``args.runs`` runs and return their records (raises CliError on user errors)."""
+    config = load_config(args.config)
+    try:
+        pose_name, target = resolve_target(args, config)
+        problem = _problem(config, args, target)
+        catalog = solver_catalog(config, args)
+    except (PoseError, RobotConfigError, ValueError) as exc:
+        raise CliError(str(exc)) from None
+    solver = pick_solver(args.solver, catalog)
+    master_seed = _master_seed(config, args)
+    warm_up()
+    records = []
+    for run in range(args.runs):
+        rng = seeding.run_generator(master_seed, pose_name, run)
+        outcome = catalog[solver](problem, rng)
+        seed = seeding.run_seed(master_seed, pose_name, run)
+        records.append(run_record(solver, pose_name, run, seed, problem, outcome))
+    return records
+
+
+def print_records(records: Sequence[Mapping], as_json: bool, out=None) -> None:
+    """JSON lines, a detailed block (one run) or run lines plus a summary line."""
+    out = sys.stdout if out is None else out
+    if as_json:
+        for record in records:
+            print(json.dumps(record), file=out)
+    elif len(records) == 1:
+        print(format_record(records[0]), file=out)
+    else:
+        for record in records:
+            print(format_run_line(record), file=out)
+        print(format_summary(records), file=out)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``ikbench``; returns the exit status (2 on usage errors, via SystemExit)."""
+    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else argv
+    args = parser.parse_args(_shield_negative_numbers(argv))
+    try:
+        records = solve_command(args)
+    except CliError as exc:
+        args.subparser.error(str(exc))
+    print_records(records, args.json)
+    return 0

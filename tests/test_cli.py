@@ -1,0 +1,288 @@
+"""``ikbench solve``: JSON and text output, custom poses, runs and seeds, argument errors."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from ikbench import seeding
+from ikbench.cli import main
+
+REQUIRED_KEYS = {
+    "q_deg",
+    "f_pose",
+    "position_mm",
+    "rotation_deg",
+    "sigma_min",
+    "branch",
+    "evaluations",
+    "iterations",
+    "time_s",
+}
+
+
+@pytest.fixture(scope="module")
+def config_path(repo_root):
+    return str(repo_root / "config" / "config.yaml")
+
+
+@pytest.fixture
+def solve(config_path, capsys):
+    """Run ``ikbench solve ARGS --config <repo config>`` in-process; return (stdout, stderr)."""
+
+    def run(*args):
+        status = main(["solve", *args, "--config", config_path])
+        assert status == 0
+        return capsys.readouterr()
+
+    return run
+
+
+@pytest.fixture
+def solve_fails(config_path, capsys):
+    """Run an erroneous command; assert exit status 2 and no traceback; return stderr."""
+
+    def run(*args, config=config_path):
+        with pytest.raises(SystemExit) as exc:
+            main(["solve", *args, "--config", config])
+        assert exc.value.code == 2
+        err = capsys.readouterr().err
+        assert "Traceback" not in err and "usage:" in err
+        return err
+
+    return run
+
+
+def json_lines(text: str) -> list[dict]:
+    return [json.loads(line) for line in text.splitlines() if line.strip()]
+
+
+def registered_solvers() -> list[str]:
+    try:
+        from ikbench.solvers import solver_names
+    except ImportError:
+        return []
+    return list(solver_names())
+
+
+needs_registry = pytest.mark.skipif(
+    "PSO" not in registered_solvers(), reason="ikbench.solvers registry not available yet"
+)
+
+
+# ---------------------------------------------------------------------------- LM output
+def test_json_lm_on_home(solve):
+    (record,) = json_lines(solve("--pose", "home", "--solver", "LM", "--json").out)
+    assert REQUIRED_KEYS <= set(record)
+    assert record["solver"] == "LM" and record["pose"] == "home" and record["run"] == 0
+    assert record["seed"] == seeding.run_seed(0, "home", 0)  # no protocol.master_seed: 0
+    assert record["f_pose"] < 1e-8
+    assert record["position_mm"] < 1e-5 and record["rotation_deg"] < 1e-6
+    assert record["sigma_min"] > 1e-4
+    np.testing.assert_allclose(
+        record["q_deg"], [0.3788, -89.0745, -91.0512, -89.8745, 89.9998, 0.3788], atol=0.02
+    )
+    assert record["branch"] == "shoulder=left,elbow=up,wrist=noflip"
+    assert record["branch_distance_deg"] < 1e-5
+    assert record["evaluations"] == record["iterations"] + 1 and record["iterations"] <= 20
+    assert record["stop_reason"] == "tolerance" and record["converged"] is True
+    assert 0 < record["time_s"] < 0.05
+
+
+def test_text_output_names_every_quantity(solve):
+    out = solve("--pose", "near_singular", "--solver", "lm").out
+    for word in (
+        "LM on pose near_singular",
+        "q_deg",
+        "f_pose",
+        "position",
+        "mm",
+        "rotation",
+        "sigma_min",
+        "branch",
+        "joint distance",
+        "evaluations",
+        "iterations",
+        "ms",
+    ):
+        assert word in out
+    assert "-111.48" in out  # q2 of Table 7
+
+
+def test_pose_vector_reaches_the_fk_of_a_known_q(solve, ur3):
+    q = np.radians([20.0, -75.0, -100.0, -80.0, 70.0, 15.0])
+    T = ur3.fk(q)
+    vector = [*T[:3, 3], *Rotation.from_matrix(T[:3, :3]).as_rotvec()]
+    out = solve("--pose-vector", *[repr(float(v)) for v in vector], "--solver", "LM", "--json")
+    (record,) = json_lines(out.out)
+    assert record["pose"] == "custom" and record["seed"] == seeding.run_seed(0, "custom", 0)
+    assert record["f_pose"] < 1e-8
+    np.testing.assert_allclose(ur3.fk(np.radians(record["q_deg"])), T, atol=1e-8)
+
+
+def test_runs_and_seed(solve):
+    records = json_lines(
+        solve("--pose", "home", "--solver", "LM", "--runs", "3", "--seed", "7", "--json").out
+    )
+    assert [r["run"] for r in records] == [0, 1, 2]
+    assert [r["seed"] for r in records] == [seeding.run_seed(7, "home", i) for i in range(3)]
+    assert len({tuple(r["q_deg"]) for r in records}) == 1  # LM is deterministic
+
+
+def test_several_runs_print_a_summary_line(solve):
+    lines = solve("--pose", "home", "--solver", "LM", "--runs", "2").out.splitlines()
+    assert len(lines) == 3
+    assert lines[0].startswith("run    0") and lines[1].startswith("run    1")
+    assert "2 runs" in lines[2] and "median f_pose" in lines[2] and "min f_pose" in lines[2]
+    assert "median time" in lines[2]
+
+
+def test_master_seed_comes_from_the_config(tmp_path, repo_root, capsys):
+    text = (repo_root / "config" / "config.yaml").read_text()
+    path = tmp_path / "config.yaml"
+    path.write_text(text + "\nprotocol:\n  master_seed: 12345\n")
+    main(["solve", "--pose", "home", "--solver", "LM", "--json", "--config", str(path)])
+    (record,) = json_lines(capsys.readouterr().out)
+    assert record["seed"] == seeding.run_seed(12345, "home", 0)
+
+
+# ---------------------------------------------------------------------------- errors
+def test_unknown_pose_lists_the_configured_ones(solve_fails):
+    err = solve_fails("--pose", "kitchen", "--solver", "LM")
+    assert "kitchen" in err
+    for name in ("home", "industrial_painting", "near_singular"):
+        assert name in err
+
+
+def test_unknown_solver_lists_the_registered_ones(solve_fails):
+    err = solve_fails("--pose", "home", "--solver", "SA")
+    assert "unknown solver 'SA'" in err and "LM" in err
+
+
+@pytest.mark.parametrize(
+    "vector",
+    [["0.3", "-0.1", "0.3"], ["0.3", "-0.1", "0.3", "0", "0", "0", "1"], ["a"] * 6],
+)
+def test_bad_pose_vector(solve_fails, vector):
+    solve_fails("--pose-vector", *vector, "--solver", "LM")
+
+
+@pytest.mark.parametrize("bad", ["nan", "inf", "-inf"])
+def test_non_finite_pose_vector(solve_fails, bad):
+    err = solve_fails("--pose-vector", "0.3", "-0.1", bad, "0", "0", "0", "--solver", "LM")
+    assert "finite" in err
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["--solver", "LM"],  # no pose
+        ["--pose", "home"],  # no solver
+        ["--pose", "home", "--pose-vector", "0", "0", "0", "0", "0", "0", "--solver", "LM"],
+        ["--pose", "home", "--solver", "LM", "--runs", "0"],
+        ["--pose", "home", "--solver", "LM", "--seed", "-1"],
+        ["--pose", "home", "--solver", "LM", "--population", "two"],
+        ["--pose", "home", "--solver", "LM", "--penalty", "huge"],
+    ],
+)
+def test_bad_arguments_exit_2(solve_fails, args):
+    solve_fails(*args)
+
+
+def test_missing_config_file(solve_fails, tmp_path):
+    err = solve_fails("--pose", "home", "--solver", "LM", config=str(tmp_path / "none.yaml"))
+    assert "not found" in err
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("robot: [unclosed", "not valid YAML"),
+        ("- 1\n- 2\n", "mapping"),
+        ("poses: {}\n", "'robot'"),
+    ],
+)
+def test_malformed_config_file(solve_fails, tmp_path, text, message):
+    path = tmp_path / "config.yaml"
+    path.write_text(text)
+    assert message in solve_fails("--pose", "home", "--solver", "LM", config=str(path))
+
+
+def test_bad_lm_section_names_the_key(solve_fails, tmp_path, repo_root):
+    text = (repo_root / "config" / "config.yaml").read_text().replace("mu0: 1.0e-3", "mu0: -1")
+    path = tmp_path / "config.yaml"
+    path.write_text(text)
+    assert "lm.mu0" in solve_fails("--pose", "home", "--solver", "LM", config=str(path))
+
+
+def test_python_dash_m_entry_point(repo_root, config_path):
+    env = {**os.environ, "PYTHONPATH": str(repo_root / "src")}
+    cmd = [sys.executable, "-m", "ikbench", "solve", "--config", config_path, "--solver", "LM"]
+    ok = subprocess.run(
+        [*cmd, "--pose", "home", "--json"],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=repo_root,
+        timeout=300,
+    )
+    assert ok.returncode == 0, ok.stderr
+    assert json.loads(ok.stdout)["f_pose"] < 1e-8
+    bad = subprocess.run(
+        [*cmd, "--pose", "nowhere"],
+        capture_output=True,
+        text=True,
+        env=env,
+        cwd=repo_root,
+        timeout=300,
+    )
+    assert bad.returncode == 2 and "Traceback" not in bad.stderr
+    assert "configured poses: home, industrial_painting, near_singular" in bad.stderr
+
+
+# ---------------------------------------------------------------------------- metaheuristics
+@needs_registry
+def test_every_registered_solver_is_accepted(solve_fails):
+    err = solve_fails("--pose", "home", "--solver", "nonsense")
+    for name in registered_solvers():
+        assert name in err
+
+
+@needs_registry
+def test_pso_runs_are_deterministic(solve):
+    args = (
+        "--pose",
+        "home",
+        "--solver",
+        "PSO",
+        "--runs",
+        "3",
+        "--json",
+        "--population",
+        "10",
+        "--iterations",
+        "20",
+    )
+    first, second = json_lines(solve(*args).out), json_lines(solve(*args).out)
+    assert [r["run"] for r in first] == [0, 1, 2]
+    assert all(r["solver"] == "PSO" for r in first)
+    strip = [{k: v for k, v in r.items() if k != "time_s"} for r in first]
+    assert strip == [{k: v for k, v in r.items() if k != "time_s"} for r in second]
+    assert len({tuple(r["q_deg"]) for r in first}) == 3  # different streams per run
+    assert all(r["iterations"] <= 20 for r in first)
+
+
+def test_negative_numbers_in_any_notation(solve, ur3):
+    q = np.radians([-20.0, -95.0, -80.0, -100.0, 95.0, -15.0])
+    T = ur3.fk(q)
+    vector = [*T[:3, 3], *Rotation.from_matrix(T[:3, :3]).as_rotvec()]
+    tokens = [f"{v:.17e}" for v in vector]
+    assert any(t.startswith("-") for t in tokens)
+    (record,) = json_lines(solve("--pose-vector", *tokens, "--solver", "LM", "--json").out)
+    assert record["f_pose"] < 1e-8
