@@ -286,3 +286,11 @@ def test_negative_numbers_in_any_notation(solve, ur3):
     assert any(t.startswith("-") for t in tokens)
     (record,) = json_lines(solve("--pose-vector", *tokens, "--solver", "LM", "--json").out)
     assert record["f_pose"] < 1e-8
+
+
+def test_iterations_override_caps_lm(solve):
+    (record,) = json_lines(
+        solve("--pose", "home", "--solver", "LM", "--iterations", "1", "--json").out
+    )
+    assert record["iterations"] == 1 and record["stop_reason"] == "max_iterations"
+    assert record["converged"] is False and record["f_pose"] > 1e-8

@@ -21,7 +21,7 @@ import math
 import statistics
 import sys
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -60,7 +60,7 @@ def _positive_int(text: str) -> int:
 def _finite_float(text: str) -> float:
     value = float(text)
     if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text.strip()!r}")
     return value
 
 
@@ -180,9 +180,12 @@ class Outcome:
 Runner = Callable[[PoseProblem, np.random.Generator], Outcome]
 
 
-def _lm_runner(config: Mapping) -> Runner:
-    """The paper's LM from the robot's home (deterministic: rng unused)."""
+def _lm_runner(config: Mapping, args: argparse.Namespace) -> Runner:
+    """The paper's LM from the robot's home (deterministic: rng unused); ``--iterations``
+    replaces lm.max_iterations."""
     settings = lm.LMSettings.from_config(config.get("lm"))
+    if args.iterations is not None:
+        settings = replace(settings, max_iterations=args.iterations)
 
     def run(problem: PoseProblem, rng: np.random.Generator) -> Outcome:
         res = lm.solve_lm(problem.robot, problem.target, settings=settings)
@@ -194,7 +197,7 @@ def _lm_runner(config: Mapping) -> Runner:
 
 def solver_catalog(config: Mapping, args: argparse.Namespace) -> dict[str, Runner]:
     """{canonical solver name: runner} of every solver the CLI can run."""
-    return {"LM": _lm_runner(config)}
+    return {"LM": _lm_runner(config, args)}
 
 
 def pick_solver(name: str, catalog: Mapping[str, Runner]) -> str:
@@ -279,6 +282,7 @@ def format_record(record: Mapping) -> str:
         f"  branch       {branch}",
         f"  evaluations  {record['evaluations']}",
         f"  iterations   {record['iterations']} ({record['stop_reason']})",
+        *([f"  converged    {record['converged']}"] if "converged" in record else []),
         f"  time         {1e3 * record['time_s']:.3f} ms",
     ]
     return "\n".join(lines)
