@@ -206,6 +206,7 @@ def test_missing_config_file(solve_fails, tmp_path):
         ("robot: [unclosed", "not valid YAML"),
         ("- 1\n- 2\n", "mapping"),
         ("poses: {}\n", "'robot'"),
+        ("robot: {}\nposes: [home]\n", "'poses' section"),
     ],
 )
 def test_malformed_config_file(solve_fails, tmp_path, text, message):

@@ -147,8 +147,8 @@ def load_config(path: str | Path) -> dict:
     if not isinstance(config, Mapping):
         raise CliError(f"config file {path} must hold a mapping of sections")
     for section in ("robot", "poses"):
-        if section not in config:
-            raise CliError(f"config file {path} has no '{section}' section")
+        if not isinstance(config.get(section), Mapping):
+            raise CliError(f"config file {path} needs a '{section}' section (a mapping)")
     return dict(config)
 
 
