@@ -34,6 +34,7 @@ __all__ = [
     "dh_arrays",
     "evaluate_population",
     "fk_jacobian",
+    "jacobi_scratch_size",
     "pose_error_jacobian",
     "sigma_min",
     "sigma_min_rows_inplace",
@@ -49,6 +50,7 @@ RESIDUAL_PHYSICAL = 1
 
 _MAX_SWEEPS = 40
 _DBL_EPS = 2.220446049250313e-16
+_SCRATCH = 15  # jacobi_scratch_size(6): at most 6 Jacobi vectors in the population kernel
 
 
 def dh_arrays(robot) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -62,7 +64,24 @@ def dh_arrays(robot) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
 
 def workspace_size(n: int) -> int:
     """Length of the flat float64 ``work`` buffer :func:`evaluate_population` needs for n joints."""
-    return 16 + 6 * n + 6 * max(n, 6)
+    return 16 + 6 * n + 6 * max(n, 6) + _SCRATCH + 36
+
+
+@njit(cache=True)
+def _split_work(work, n):
+    """Views T (4, 4), Jt (n, 6), W (6, max(n, 6)), scratch (15,), G (6, 6) into ``work``."""
+    if work.shape[0] < 16 + 6 * n + 6 * max(n, 6) + _SCRATCH + 36:
+        raise ValueError("work buffer too small: use kernels.workspace_size(n)")
+    wide = max(n, 6)
+    T = work[:16].reshape((4, 4))
+    start = 16
+    Jt = work[start : start + 6 * n].reshape((n, 6))
+    start += 6 * n
+    W = work[start : start + 6 * wide].reshape((6, wide))
+    start += 6 * wide
+    scratch = work[start : start + _SCRATCH]
+    G = work[start + _SCRATCH : start + _SCRATCH + 36].reshape((6, 6))
+    return T, Jt, W, scratch, G
 
 
 # --------------------------------------------------------------------------- forward kinematics
@@ -132,79 +151,176 @@ def fk_jacobian(q, a, ca, sa, d, T, J):
 
 
 # --------------------------------------------------------------------------- singular values
-@njit(cache=True)
-def _jacobi_rotation(zeta):
-    """Smaller root t = tan(theta) of t^2 + 2 zeta t - 1 = 0 (overflow-safe for large zeta)."""
+def jacobi_scratch_size(m: int) -> int:
+    """Length of the float64 scratch :func:`sigma_min_rows_inplace` needs for m rows."""
+    return m + 3 * ((m + 1) // 2)
+
+
+@njit(cache=True, inline="always")
+def _rotation(alpha, beta, gamma):
+    """(t, c, s) of the Hestenes rotation that orthogonalises rows with squared norms alpha,
+    beta and inner product gamma != 0: t = tan(theta) is the smaller root of
+    t^2 + 2 zeta t - 1 = 0, zeta = (beta - alpha) / (2 gamma) (overflow-safe)."""
+    zeta = (beta - alpha) / (2.0 * gamma)
     if abs(zeta) > 1e150:
-        return 0.5 / zeta
-    return math.copysign(1.0, zeta) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
+        t = 0.5 / zeta
+    else:
+        t = math.copysign(1.0, zeta) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
+    c = 1.0 / math.sqrt(1.0 + t * t)
+    return t, c, c * t
+
+
+@njit(cache=True, inline="always")
+def _pair(r, k, players):
+    """Pair k of round r of the circle-method round robin over ``players`` (even): (i < j)."""
+    if k == 0:
+        return r, players - 1
+    i = r + k
+    j = r - k
+    if i >= players - 1:
+        i -= players - 1
+    if j < 0:
+        j += players - 1
+    return min(i, j), max(i, j)
 
 
 @njit(cache=True)
-def sigma_min_rows_inplace(V):
-    """Smallest singular value of V (m, L), m <= L, by one-sided (Hestenes) Jacobi on its rows.
+def _row_norms2(V, norms2):
+    """norms2[i] = ||V[i]||^2 for every row of V."""
+    for i in range(V.shape[0]):
+        acc = 0.0
+        for k in range(V.shape[1]):
+            acc += V[i, k] * V[i, k]
+        norms2[i] = acc
 
-    V is overwritten by V with mutually orthogonal rows (their norms are the singular values).
-    Pairs are rotated until every |<v_i, v_j>| <= L eps ||v_i|| ||v_j||; the singular values
-    then carry an absolute error of a few eps * ||V||.
+
+@njit(cache=True, inline="always")
+def _jacobi_round(V, r, players, norms2, pairs, tol2):
+    """Rotate the disjoint pairs of round r; pairs (players // 2, 3) holds (gamma, c, s).
+
+    The three phases (all inner products, all angles, all updates) are independent across
+    pairs, which lets the CPU overlap the long sqrt/div latencies. Returns True if any pair
+    was rotated.
     """
     m, L = V.shape
-    tol = L * _DBL_EPS
+    half = players // 2
+    for k in range(half):
+        i, j = _pair(r, k, players)
+        gamma = 0.0
+        if j < m:  # j == m is the dummy player when m is odd
+            for col in range(L):
+                gamma += V[i, col] * V[j, col]
+        pairs[k, 0] = gamma
+    rotated = False
+    for k in range(half):
+        i, j = _pair(r, k, players)
+        gamma = pairs[k, 0]
+        pairs[k, 1] = 0.0  # c == 0 marks "no rotation" (a real rotation has c > 0)
+        if j >= m or gamma * gamma <= tol2 * norms2[i] * norms2[j]:
+            continue
+        t, c, s = _rotation(norms2[i], norms2[j], gamma)
+        pairs[k, 1] = c
+        pairs[k, 2] = s
+        norms2[i] -= t * gamma
+        norms2[j] += t * gamma
+        rotated = True
+    for k in range(half):
+        c = pairs[k, 1]
+        if c == 0.0:
+            continue
+        s = pairs[k, 2]
+        i, j = _pair(r, k, players)
+        for col in range(L):
+            vi = V[i, col]
+            vj = V[j, col]
+            V[i, col] = c * vi - s * vj
+            V[j, col] = s * vi + c * vj
+    return rotated
+
+
+@njit(cache=True)
+def sigma_min_rows_inplace(V, scratch):
+    """Smallest singular value of V (m, L), m <= L, by one-sided (Hestenes) Jacobi on its rows.
+
+    V is overwritten by V with mutually orthogonal rows (their norms are the singular values);
+    scratch is float64 of length >= jacobi_scratch_size(m). Sweeps follow a round-robin
+    ("parallel") ordering and stop after a sweep in which every pair already satisfies
+    |<v_i, v_j>| <= L eps ||v_i|| ||v_j||. Absolute error: a few eps * ||V||.
+    """
+    m, L = V.shape
+    players = m + (m % 2)
+    norms2 = scratch[:m]
+    pairs = scratch[m : m + 3 * (players // 2)].reshape((players // 2, 3))
+    tol2 = (L * _DBL_EPS) ** 2
     for _ in range(_MAX_SWEEPS):
+        _row_norms2(V, norms2)  # exact norms each sweep; the running updates only steer angles
         rotated = False
-        for i in range(m - 1):
-            for j in range(i + 1, m):
-                alpha = 0.0
-                beta = 0.0
-                gamma = 0.0
-                for k in range(L):
-                    vi = V[i, k]
-                    vj = V[j, k]
-                    alpha += vi * vi
-                    beta += vj * vj
-                    gamma += vi * vj
-                if abs(gamma) <= tol * math.sqrt(alpha * beta):
-                    continue
+        for r in range(players - 1):
+            if _jacobi_round(V, r, players, norms2, pairs, tol2):
                 rotated = True
-                t = _jacobi_rotation((beta - alpha) / (2.0 * gamma))
-                c = 1.0 / math.sqrt(1.0 + t * t)
-                s = c * t
-                for k in range(L):
-                    vi = V[i, k]
-                    vj = V[j, k]
-                    V[i, k] = c * vi - s * vj
-                    V[j, k] = s * vi + c * vj
         if not rotated:
             break
+    _row_norms2(V, norms2)
     smallest = np.inf
     for i in range(m):
-        norm2 = 0.0
-        for k in range(L):
-            norm2 += V[i, k] * V[i, k]
-        smallest = min(smallest, norm2)
+        smallest = min(smallest, norms2[i])
     return math.sqrt(smallest)
 
 
 @njit(cache=True)
-def _sigma_min_of_transpose(Jt, W):
-    """sigma_min of J given Jt = J^T (n, 6), destroying Jt; W is (6, n) scratch for n > 6."""
+def _jacobi_vectors(Jt, W):
+    """The min(n, 6) vectors whose Gram matrix is the smaller of J^T J and J J^T.
+
+    Jt = J^T (n, 6): for n <= 6 its rows (n vectors of length 6) are used in place; for n > 6
+    the rows of J are copied into W (6, n).
+    """
     n = Jt.shape[0]
     if n <= 6:
-        return sigma_min_rows_inplace(Jt)
+        return Jt
     for i in range(6):
         for k in range(n):
             W[i, k] = Jt[k, i]
-    return sigma_min_rows_inplace(W)
+    return W
+
+
+@njit(cache=True)
+def _sigma_min_exceeds(V, G, threshold):
+    """True only if sigma_min(V) > threshold is certain (V (m, L), m <= L; G (>= m, >= m) scratch).
+
+    Cholesky of V V^T - (threshold^2 + margin) I; margin = 4 (m + 1)(m + L) eps tr(V V^T) bounds
+    the rounding errors of forming V V^T and of the factorisation, so success proves
+    lambda_min(V V^T) > threshold^2. False means "not proven": compute sigma_min instead.
+    """
+    m, L = V.shape
+    trace = 0.0
+    for i in range(m):
+        for j in range(i + 1):
+            acc = 0.0
+            for k in range(L):
+                acc += V[i, k] * V[j, k]
+            G[i, j] = acc
+        trace += G[i, i]
+    shift = threshold * threshold + 4.0 * (m + 1) * (m + L) * _DBL_EPS * trace
+    for j in range(m):
+        pivot = G[j, j] - shift
+        for k in range(j):
+            pivot -= G[j, k] * G[j, k]
+        if not pivot > 0.0:
+            return False
+        root = math.sqrt(pivot)
+        for i in range(j + 1, m):
+            acc = G[i, j]
+            for k in range(j):
+                acc -= G[i, k] * G[j, k]
+            G[i, j] = acc / root
+    return True
 
 
 @njit(cache=True)
 def _sigma_min_copy(J):
     rows, cols = J.shape
-    if cols <= rows:
-        V = np.ascontiguousarray(J.T)
-    else:
-        V = np.ascontiguousarray(J)
-    return sigma_min_rows_inplace(V)
+    V = np.ascontiguousarray(J.T) if cols <= rows else np.ascontiguousarray(J)
+    return sigma_min_rows_inplace(V, np.empty(V.shape[0] + 3 * ((V.shape[0] + 1) // 2)))
 
 
 def sigma_min(J) -> float:
@@ -248,18 +364,32 @@ def _pose_residuals(T, p_target, R_target):
 
 
 @njit(cache=True)
-def _check_population(pop, a, fitness_out, f_pose_out, work):
+def _check_population(pop, a, fitness_out, f_pose_out):
     n = a.shape[0]
-    if pop.ndim != 2 or pop.shape[1] != n:
+    if pop.shape[1] != n:
         raise ValueError("population must have shape (N, n_joints)")
     if fitness_out.shape[0] != pop.shape[0] or f_pose_out.shape[0] != pop.shape[0]:
         raise ValueError("fitness_out and f_pose_out must have shape (N,)")
-    if work.shape[0] < 16 + 6 * n + 6 * max(n, 6):
-        raise ValueError("work buffer too small: use kernels.workspace_size(n)")
     for r in range(pop.shape[0]):
         for k in range(n):
             if not math.isfinite(pop[r, k]):
                 raise ValueError("population contains NaN or inf joint values")
+
+
+@njit(cache=True)
+def _penalty(V, scratch, G, penalty_code, eta, eps):
+    """Penalty of the Jacobian vectors V (see _jacobi_vectors); V may be destroyed.
+
+    Barrier: a Cholesky certificate proves sigma_min > eps cheaply in the common case; only
+    when it cannot, sigma_min is computed (Jacobi) and compared with eps.
+    """
+    if penalty_code == PENALTY_BARRIER:
+        if _sigma_min_exceeds(V, G, eps):
+            return 0.0
+        return eta if sigma_min_rows_inplace(V, scratch) < eps else 0.0
+    if penalty_code == PENALTY_SMOOTH:
+        return eta / (sigma_min_rows_inplace(V, scratch) + eps)
+    return 0.0
 
 
 @njit(cache=True)
@@ -287,8 +417,8 @@ def evaluate_population(
         a, ca, sa, d: (n,) DH arrays.
         p_target: (3,) target position, m. R_target: (9,) target rotation, row-major.
         penalty_code: PENALTY_NONE, PENALTY_BARRIER (+eta if sigma_min < eps, eq. 15) or
-            PENALTY_SMOOTH (+eta / (sigma_min + eps), eq. 16-17). sigma_min (of the 6 x n
-            geometric Jacobian) is only computed when the penalty needs it.
+            PENALTY_SMOOTH (+eta / (sigma_min + eps), eq. 16-17). The Jacobian and its
+            sigma_min (6 x n geometric Jacobian) are only computed when the penalty needs them.
         eta, eps: penalty weight and singularity threshold.
         residual_code: RESIDUAL_MATRIX (||e_p||^2 + ||e_R||^2, m^2 + 1) or RESIDUAL_PHYSICAL
             (||e_p||^2 + (length_scale * geodesic angle)^2, m^2).
@@ -297,26 +427,19 @@ def evaluate_population(
         f_pose_out: (N,) output, sqrt(||e_p||^2 + ||e_R||^2) (the paper's reported objective).
         work: (>= workspace_size(n),) float64 scratch.
     """
-    _check_population(pop, a, fitness_out, f_pose_out, work)
-    n = a.shape[0]
-    T = work[:16].reshape((4, 4))
-    Jt = work[16 : 16 + 6 * n].reshape((n, 6))
-    W = work[16 + 6 * n : 16 + 6 * n + 6 * max(n, 6)].reshape((6, max(n, 6)))
-    need_sigma = penalty_code != PENALTY_NONE
+    _check_population(pop, a, fitness_out, f_pose_out)
+    T, Jt, W, scratch, G = _split_work(work, a.shape[0])
+    need_jacobian = penalty_code != PENALTY_NONE
     for r in range(pop.shape[0]):
-        _chain(pop[r], a, ca, sa, d, T, Jt, need_sigma)
+        _chain(pop[r], a, ca, sa, d, T, Jt, need_jacobian)
         ep2, eR2, angle = _pose_residuals(T, p_target, R_target)
         if residual_code == RESIDUAL_PHYSICAL:
             fitness = ep2 + (length_scale * angle) ** 2
         else:
             fitness = ep2 + eR2
-        if need_sigma:
-            smin = _sigma_min_of_transpose(Jt, W)
-            if penalty_code == PENALTY_BARRIER:
-                if smin < eps:
-                    fitness += eta
-            else:
-                fitness += eta / (smin + eps)
+        if need_jacobian:
+            V = _jacobi_vectors(Jt, W)
+            fitness += _penalty(V, scratch, G, penalty_code, eta, eps)
         fitness_out[r] = fitness
         f_pose_out[r] = math.sqrt(ep2 + eR2)
 

@@ -1,0 +1,203 @@
+"""Compiled kinematics (ikbench.kernels) against the paper and the numpy reference (robot.py)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ikbench import errors, kernels
+from ikbench.robot import DHRobot
+
+# UR3 standard DH table (paper Table 2; reference.yaml `robot`).
+UR3_DH = {
+    "a": [0.0, -0.24365, -0.21325, 0.0, 0.0, 0.0],
+    "alpha": [np.pi / 2, 0.0, 0.0, np.pi / 2, -np.pi / 2, 0.0],
+    "d": [0.1519, 0.0, 0.0, 0.11235, 0.08535, 0.0819],
+}
+# Table 4 targets (position m, rotation row by row) and Table 7 LM joint vectors (deg).
+TABLE4 = {
+    "home": ([0.2954, -0.1104, 0.3131], [[0, -1, 0], [-1, 0, 0], [0, 0, -1]]),
+    "industrial_painting": ([0.2954, -0.1104, 0.4789], [[0, 0, 1], [-1, 0, 0], [0, -1, 0]]),
+    "near_singular": ([0.2954, -0.1104, 0.6380], [[0, 0, 1], [-1, 0, 0], [0, -1, 0]]),
+}
+TABLE7_Q_DEG = {
+    "home": [0.3788, -89.0745, -91.0512, -89.8745, 89.9998, 0.3788],
+    "industrial_painting": [0.5246, -89.8211, -90.7025, 0.5236, 89.4754, 0.0000],
+    "near_singular": [0.5245, -111.4839, -13.8220, -54.6941, 89.4755, 0.0000],
+}
+
+
+def make_arm(a, alpha, d, name) -> DHRobot:
+    n = len(a)
+    return DHRobot(a, alpha, d, [-np.pi] * n, [np.pi] * n, [0.0] * n, name=name)
+
+
+def random_arm(n: int, seed: int) -> DHRobot:
+    rng = np.random.default_rng(seed)
+    return make_arm(
+        rng.uniform(-0.4, 0.4, n), rng.uniform(-np.pi, np.pi, n), rng.uniform(-0.3, 0.3, n),
+        name=f"random{n}",
+    )
+
+
+UR3 = make_arm(**UR3_DH, name="UR3")
+ARMS = {"UR3": UR3, "arm7": random_arm(7, 7), "arm3": random_arm(3, 3)}
+
+
+@pytest.fixture(params=sorted(ARMS))
+def arm(request) -> DHRobot:
+    return ARMS[request.param]
+
+
+def kernel_fk_jacobian(robot: DHRobot, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    T, J = np.empty((4, 4)), np.empty((6, robot.n_joints))
+    kernels.fk_jacobian(q, *kernels.dh_arrays(robot), T, J)
+    return T, J
+
+
+def random_q(n: int, count: int, seed: int) -> np.ndarray:
+    return np.random.default_rng(seed).uniform(-np.pi, np.pi, (count, n))
+
+
+# ----------------------------------------------------------------------------- the paper
+@pytest.mark.parametrize("pose", sorted(TABLE4))
+def test_table7_lm_joints_reach_table4_poses(pose):
+    p_d, R_d = (np.array(x, dtype=float) for x in TABLE4[pose])
+    T, _ = kernel_fk_jacobian(UR3, np.radians(TABLE7_Q_DEG[pose]))
+    assert np.linalg.norm(T[:3, 3] - p_d) < 1e-3
+    assert errors.rotation_deg(R_d, T[:3, :3]) < 0.1
+
+
+# ----------------------------------------------------------------------------- vs numpy
+def test_fk_and_jacobian_match_numpy_reference(arm):
+    for q in random_q(arm.n_joints, 200, seed=1):
+        T, J = kernel_fk_jacobian(arm, q)
+        np.testing.assert_allclose(T, arm.fk(q), rtol=0, atol=1e-12)
+        np.testing.assert_allclose(J, arm.jacobian(q), rtol=0, atol=1e-12)
+
+
+def test_jacobian_matches_central_differences(arm):
+    """Linear rows = dp/dq_k; angular rows = vee(dR/dq_k R^T), both by central differences."""
+    h = 1e-6
+    for q in random_q(arm.n_joints, 20, seed=2):
+        _, J = kernel_fk_jacobian(arm, q)
+        R = arm.fk(q)[:3, :3]
+        for k in range(arm.n_joints):
+            step = np.zeros(arm.n_joints)
+            step[k] = h
+            T_plus, T_minus = arm.fk(q + step), arm.fk(q - step)
+            dp = (T_plus[:3, 3] - T_minus[:3, 3]) / (2 * h)
+            W = (T_plus[:3, :3] - T_minus[:3, :3]) / (2 * h) @ R.T
+            omega = np.array([W[2, 1], W[0, 2], W[1, 0]])
+            np.testing.assert_allclose(J[:3, k], dp, atol=1e-8)
+            np.testing.assert_allclose(J[3:, k], omega, atol=1e-8)
+
+
+def near_singular_q(n: int, seed: int) -> np.ndarray:
+    """Random q with the UR3 wrist (q5) or elbow (q3) exactly or nearly at a singularity."""
+    q = random_q(n, 120, seed)
+    offsets = np.array([0.0, 1e-12, 1e-8, 1e-5, 1e-3, -1e-3])
+    if n == 6:
+        q[:60, 4] = np.tile(offsets, 10)
+        q[60:, 2] = np.tile(offsets, 10)
+    return q
+
+
+def test_sigma_min_matches_numpy_svd(arm):
+    """|error| <= 1e-10 relative, plus 1e-14 sigma_max for (near-)exactly singular J, where
+    even LAPACK's value is only defined to about eps * sigma_max."""
+    Q = np.concatenate([random_q(arm.n_joints, 300, seed=3), near_singular_q(arm.n_joints, 4)])
+    J = arm.jacobian(Q)
+    reference = np.linalg.svd(J, compute_uv=False)
+    ours = np.array([kernels.sigma_min(j) for j in J])
+    tolerance = 1e-10 * reference[:, -1] + 1e-14 * reference[:, 0]
+    assert np.all(np.abs(ours - reference[:, -1]) <= tolerance)
+
+
+def test_ur3_singular_configurations_are_singular():
+    """q5 = 0 (wrist) and q3 = 0 (elbow) make J rank-deficient; q = home is well conditioned."""
+    home = np.radians([0.0, -90.0, -90.0, -90.0, 90.0, 0.0])
+    for joint in (2, 4):
+        q = home.copy()
+        q[joint] = 0.0
+        assert kernels.sigma_min(UR3.jacobian(q)) < 1e-14
+    assert kernels.sigma_min(UR3.jacobian(home)) > 0.05
+
+
+def test_jacobi_rows_become_orthogonal_with_all_singular_values():
+    for J in UR3.jacobian(random_q(6, 20, seed=5)):
+        V = np.ascontiguousarray(J.T)
+        scratch = np.empty(kernels.jacobi_scratch_size(6))
+        smin = kernels.sigma_min_rows_inplace(V, scratch)
+        gram = V @ V.T
+        norms = np.sqrt(np.diag(gram))
+        off = gram / np.outer(norms, norms) - np.eye(6)
+        assert np.abs(off).max() < 1e-13
+        np.testing.assert_allclose(
+            np.sort(norms), np.sort(np.linalg.svd(J, compute_uv=False)), rtol=1e-12
+        )
+        assert smin == norms.min()
+
+
+def test_pose_error_jacobian_matches_errors_module(arm):
+    rng = np.random.default_rng(6)
+    target = arm.fk(random_q(arm.n_joints, 1, seed=7)[0])
+    p_d, R_d = target[:3, 3].copy(), np.ascontiguousarray(target[:3, :3])
+    for q in rng.uniform(-np.pi, np.pi, (50, arm.n_joints)):
+        T, J, e = np.empty((4, 4)), np.empty((6, arm.n_joints)), np.empty(6)
+        kernels.pose_error_jacobian(q, *kernels.dh_arrays(arm), p_d, R_d.reshape(9), T, J, e)
+        T_ref = arm.fk(q)
+        np.testing.assert_allclose(T, T_ref, atol=1e-12)
+        np.testing.assert_allclose(J, arm.jacobian(q), atol=1e-12)
+        np.testing.assert_allclose(e[:3], errors.position_error(p_d, T_ref[:3, 3]), atol=1e-12)
+        np.testing.assert_allclose(
+            e[3:], errors.orientation_error(R_d, T_ref[:3, :3]), atol=1e-12
+        )
+
+
+# ----------------------------------------------------------------------------- bad input
+def population_args(robot: DHRobot, pop, fitness=None, f_pose=None, work=None):
+    N = pop.shape[0]
+    return (
+        pop,
+        *kernels.dh_arrays(robot),
+        np.zeros(3),
+        np.eye(3).ravel(),
+        kernels.PENALTY_BARRIER,
+        1000.0,
+        1e-4,
+        kernels.RESIDUAL_MATRIX,
+        0.25,
+        np.empty(N) if fitness is None else fitness,
+        np.empty(N) if f_pose is None else f_pose,
+        np.empty(kernels.workspace_size(robot.n_joints)) if work is None else work,
+    )
+
+
+def test_evaluate_population_rejects_bad_input():
+    pop = random_q(6, 4, seed=8)
+    bad = pop.copy()
+    bad[2, 3] = np.nan
+    with pytest.raises(ValueError, match="NaN or inf"):
+        kernels.evaluate_population(*population_args(UR3, bad))
+    with pytest.raises(ValueError, match="shape"):
+        kernels.evaluate_population(*population_args(UR3, random_q(5, 4, seed=8)))
+    with pytest.raises(ValueError, match="shape"):
+        kernels.evaluate_population(*population_args(UR3, pop, fitness=np.empty(3)))
+    with pytest.raises(ValueError, match="work buffer"):
+        kernels.evaluate_population(*population_args(UR3, pop, work=np.empty(10)))
+    with pytest.raises(ValueError, match="2-D"):
+        kernels.sigma_min(np.ones(6))
+
+
+def test_workspace_covers_wide_arms():
+    """A 9-joint arm uses the J J^T side (6 Jacobi vectors of length 9)."""
+    arm9 = random_arm(9, 9)
+    pop = random_q(9, 5, seed=10)
+    fitness, f_pose = np.empty(5), np.empty(5)
+    args = list(population_args(arm9, pop, fitness, f_pose))
+    args[7] = kernels.PENALTY_SMOOTH
+    kernels.evaluate_population(*args)
+    smin = arm9.sigma_min(pop)
+    residual = (f_pose**2).copy()
+    np.testing.assert_allclose(fitness - residual, 1000.0 / (smin + 1e-4), rtol=1e-10)
