@@ -1,0 +1,63 @@
+"""Table 7: the Levenberg-Marquardt baseline per pose (joints, iterations, residual, time)."""
+
+from __future__ import annotations
+
+import pandas as pd
+
+from ikbench.poses import poses_from_config
+from ikbench.tables.compare import Key, Metric, compare
+from ikbench.tables.inputs import Inputs
+from ikbench.tables.joints import (
+    branch_of_paper_q,
+    expand_q_deg,
+    joint_metrics,
+    robot_of,
+    short_branch,
+)
+from ikbench.tables.model import Table
+from ikbench.tables.paper import caption, load_paper
+
+__all__ = ["lm_table"]
+
+
+def lm_table(inputs: Inputs) -> Table:
+    """Table 7 (stacked: ours, paper, Δ per pose)."""
+    lm = inputs.lm
+    if lm.empty:
+        lm = pd.DataFrame(columns=["pose", "q", "iterations", "residual", "time_s", "branch"])
+    ours = expand_q_deg(lm)
+    ours["branch"] = [short_branch(b) for b in ours.get("branch", pd.Series([""] * len(ours)))]
+    robot = robot_of(inputs.config)
+    targets = poses_from_config(inputs.config.get("poses") or {})
+    records = []
+    for pose, result in load_paper()["lm"]["results"].items():
+        record = {"pose": pose, "iterations": result["iterations"],
+                  "residual": result["residual"], "time_s": result["time_s"]}  # fmt: skip
+        record.update({f"q{i + 1}": v for i, v in enumerate(result["q_deg"])})
+        if pose in targets:
+            record["branch"] = branch_of_paper_q(robot, targets[pose].matrix, result["q_deg"])
+        records.append(record)
+    paper = pd.DataFrame(records)
+    metrics = joint_metrics() + [
+        Metric("iterations", "iterations", "d"),
+        Metric("residual", "residual", "e2", diff=None),
+        Metric("time_s", "time (s)", "f4"),
+        Metric("branch", "branch", "s", diff="same"),
+    ]
+    frame, columns = compare(
+        ours, paper, [Key("pose", "Pose")], metrics, {"pose": inputs.pose_rows()}
+    )
+    return Table(
+        "7",
+        "Levenberg-Marquardt solution per pose: joint vector (deg), iterations, final residual "
+        "and time, with the analytic branch nearest to the solution.",
+        frame,
+        columns,
+        notes=[
+            "Δ of a joint: ours minus the paper's, the shorter way round (deg). The paper's branch "
+            "is that of the exact solution nearest to its printed joint vector. Times come from "
+            f"different machines (the paper: {load_paper()['protocol']['hardware']})."
+        ],
+        paper_caption=caption("table", 7),
+        layout="stacked",
+    )

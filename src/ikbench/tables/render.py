@@ -1,0 +1,183 @@
+"""Render a :class:`~ikbench.tables.model.Table` as CSV, an HTML table and a booktabs LaTeX table.
+
+CSV holds the raw values (one row per frame row; ours, paper and difference columns side by
+side). HTML and LaTeX show the display columns with a two-row header (metric group over
+ours / paper / Δ) and the notes as a footnote.
+"""
+
+from __future__ import annotations
+
+import json
+from html import escape
+from pathlib import Path
+
+import numpy as np
+
+from ikbench.tables.fmt import format_value, latex_escape
+from ikbench.tables.model import DIFF, OURS, PAPER, ROLE_LABELS, Table
+
+__all__ = ["to_csv", "to_html", "to_latex", "write_table_files", "LONG_TABLE_ROWS"]
+
+LONG_TABLE_ROWS = 32  # longer LaTeX tables become a longtable that can break across pages
+RESIZE_COLUMNS = 7  # wider tabulars are scaled to the text width
+
+
+def to_csv(table: Table) -> str:
+    """The raw frame as CSV (vectors as JSON lists)."""
+    frame = table.frame.copy()
+    for column in frame.columns:
+        if frame[column].map(lambda v: isinstance(v, list | tuple | np.ndarray)).any():
+            frame[column] = frame[column].map(_json_cell)
+    return frame.to_csv(index=False, lineterminator="\n")
+
+
+def _json_cell(value):
+    if isinstance(value, list | tuple | np.ndarray):
+        return json.dumps([float(v) for v in np.asarray(value, dtype=float).ravel()])
+    return value
+
+
+def _display_rows(table: Table, target: str) -> tuple[list[list[str]], list[str]]:
+    """Formatted body cells and the per-row source label ('' for wide tables)."""
+    rows, sources = [], []
+    if table.layout == "stacked":
+        roles = [r for r in (OURS, PAPER, DIFF) if any(c.role == r for c in table.columns)]
+        groups = table.metric_groups()
+        for _, record in table.frame.iterrows():
+            for i, role in enumerate(roles):
+                keys = [
+                    format_value(record.get(c.key), c.fmt, target) if i == 0 else ""
+                    for c in table.key_columns()
+                ]
+                values = []
+                for _, columns in groups:
+                    match = [c for c in columns if c.role == role]
+                    values.append(
+                        format_value(record.get(match[0].key), match[0].fmt, target)
+                        if match
+                        else ""
+                    )
+                rows.append(keys + [ROLE_LABELS[role]] + values)
+                sources.append(role)
+        return rows, sources
+    for _, record in table.frame.iterrows():
+        rows.append([format_value(record.get(c.key), c.fmt, target) for c in table.columns])
+        sources.append("")
+    return rows, sources
+
+
+def _header_cells(table: Table) -> tuple[list[tuple[str, int]], list[str], bool]:
+    """(top row [(text, colspan)], bottom row, two_rows) for the display columns."""
+    keys = table.key_columns()
+    groups = table.metric_groups()
+    if table.layout == "stacked":
+        top = [(c.header, 1) for c in keys] + [("", 1)] + [(h, 1) for h, _ in groups]
+        return top, [], False
+    two_rows = any(len(cols) > 1 or cols[0].role != OURS for _, cols in groups)
+    top = [(c.header, 1) for c in keys] + [(h, len(cols)) for h, cols in groups]
+    bottom = [""] * len(keys) + [c.sub_header for _, cols in groups for c in cols]
+    return top, bottom, two_rows
+
+
+def to_html(table: Table) -> str:
+    """An HTML <table id="table-N"> with caption, two-row header, body and notes."""
+    top, bottom, two_rows = _header_cells(table)
+    n_keys = len(table.key_columns())
+    lines = [f'<table id="{table.id}" class="report-table">']
+    lines.append(
+        f'<caption><span class="table-number">Table {escape(table.number)}.</span> '
+        f"{escape(table.title)}</caption>"
+    )
+    lines.append("<thead>")
+    cells = []
+    for i, (text, span) in enumerate(top):
+        attrs = f' colspan="{span}"' if span > 1 else ""
+        if two_rows and i < n_keys:
+            attrs += ' rowspan="2"'
+        cells.append(f"<th{attrs}>{escape(text)}</th>")
+    lines.append("<tr>" + "".join(cells) + "</tr>")
+    if two_rows:
+        lines.append("<tr>" + "".join(f"<th>{escape(t)}</th>" for t in bottom[n_keys:]) + "</tr>")
+    lines.append("</thead>")
+    lines.append("<tbody>")
+    rows, sources = _display_rows(table, "html")
+    roles = [c.role for c in table.columns]
+    for row, source in zip(rows, sources, strict=True):
+        css = f' class="row-{source}"' if source else ""
+        tds = []
+        for j, cell in enumerate(row):
+            role = roles[j] if not source and j < len(roles) else ""
+            klass = f' class="{role}"' if role in (PAPER, DIFF) else ""
+            tds.append(f"<td{klass}>{cell}</td>")
+        lines.append(f"<tr{css}>" + "".join(tds) + "</tr>")
+    lines.append("</tbody>")
+    notes = table.all_notes()
+    if notes:
+        width = len(rows[0]) if rows else len(top)
+        body = "<br>".join(escape(note) for note in notes)
+        lines.append(f'<tfoot><tr><td colspan="{width}" class="notes">{body}</td></tr></tfoot>')
+    lines.append("</table>")
+    return "\n".join(lines) + "\n"
+
+
+def to_latex(table: Table) -> str:
+    """A booktabs table (a longtable when long), caption and label = table.id."""
+    top, bottom, two_rows = _header_cells(table)
+    rows, _ = _display_rows(table, "latex")
+    n_cols = sum(span for _, span in top)
+    n_keys = len(table.key_columns()) + (1 if table.layout == "stacked" else 0)
+    spec = "l" * n_keys + "r" * (n_cols - n_keys)
+    header = []
+    if two_rows:
+        cells, rules, start = [], [], 1
+        for text, span in top:
+            if span > 1:
+                cells.append(f"\\multicolumn{{{span}}}{{c}}{{{latex_escape(text)}}}")
+                rules.append(f"\\cmidrule(lr){{{start}-{start + span - 1}}}")
+            elif text and start > len(table.key_columns()):
+                cells.append(latex_escape(text))
+            else:
+                cells.append("")
+            start += span
+        header.append(" & ".join(cells) + r" \\")
+        header.append(" ".join(rules))
+        labels = [latex_escape(c.header) for c in table.key_columns()]
+        header.append(
+            " & ".join(labels + [latex_escape(t) for t in bottom[len(labels) :]]) + r" \\"
+        )
+    else:
+        header.append(" & ".join(latex_escape(text) for text, _ in top) + r" \\")
+    body = [" & ".join(row) + r" \\" for row in rows]
+    caption = f"\\caption{{{latex_escape(table.title)}}}\\label{{{table.id}}}"
+    notes = table.all_notes()
+    note_text = " ".join(latex_escape(n) for n in notes)
+    if len(rows) > LONG_TABLE_ROWS:
+        lines = [r"{\footnotesize", f"\\begin{{longtable}}{{{spec}}}", caption + r" \\"]
+        lines += [r"\toprule", *header, r"\midrule", r"\endfirsthead"]
+        lines += [r"\toprule", *header, r"\midrule", r"\endhead"]
+        lines += [r"\bottomrule", r"\endlastfoot", *body, r"\end{longtable}"]
+        if notes:
+            lines.append(f"\\par\\noindent {note_text}\\par")
+        lines.append("}")
+        return "\n".join(lines) + "\n"
+    tabular = [f"\\begin{{tabular}}{{{spec}}}", r"\toprule", *header, r"\midrule", *body]
+    tabular += [r"\bottomrule", r"\end{tabular}"]
+    if n_cols > RESIZE_COLUMNS:
+        tabular = [r"\resizebox{\textwidth}{!}{%", *tabular, "}"]
+    lines = [r"\begin{table}[htbp]", r"\centering", r"\small", caption, *tabular]
+    if notes:
+        lines.append(f"\\par\\smallskip\\parbox{{\\textwidth}}{{\\footnotesize {note_text}}}")
+    lines.append(r"\end{table}")
+    return "\n".join(lines) + "\n"
+
+
+def write_table_files(table: Table, outdir: str | Path) -> list[Path]:
+    """Write outdir/<stem>.csv, .tex and .html; return the paths."""
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for suffix, render in ((".csv", to_csv), (".tex", to_latex), (".html", to_html)):
+        path = outdir / f"{table.stem}{suffix}"
+        path.write_text(render(table), encoding="utf-8")
+        paths.append(path)
+    return paths

@@ -1,0 +1,147 @@
+"""Tables 18-20: the sequential trajectory task (waypoints, MSE per waypoint, joint vectors).
+
+The paper runs its trajectory once with GWO. Ours has several runs per solver; the
+"representative" run is the paper solver's run with the lowest summed f_pose over the
+waypoints, and the MSE table adds the median over all runs of every solver.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from ikbench.poses import poses_from_config
+from ikbench.tables.compare import Key, Metric, compare
+from ikbench.tables.inputs import Inputs
+from ikbench.tables.joints import expand_q_deg, joint_metrics
+from ikbench.tables.model import Table
+from ikbench.tables.paper import caption, load_paper
+from ikbench.tables.setup import matrix_text
+
+__all__ = ["waypoints_table", "trajectory_mse_table", "trajectory_joints_table",
+           "representative_run", "waypoint_names"]  # fmt: skip
+
+
+def waypoint_names(inputs: Inputs) -> list[str]:
+    """Configured waypoint names in order."""
+    return [w["name"] for w in (inputs.config.get("trajectory") or {}).get("waypoints", [])]
+
+
+def _with_index(inputs: Inputs) -> pd.DataFrame:
+    """The trajectory rows with a 1-based waypoint number 'index' (from the configured order)."""
+    traj = inputs.trajectory
+    if traj.empty:
+        return pd.DataFrame(columns=["solver", "run", "index", "q", "mse", "f_pose"])
+    traj = traj.copy()
+    if "waypoint_index" in traj:
+        traj["index"] = traj["waypoint_index"].astype(int) + 1
+    else:
+        order = {name: i + 1 for i, name in enumerate(waypoint_names(inputs))}
+        traj["index"] = traj["waypoint"].map(order)
+    return traj
+
+
+def representative_run(inputs: Inputs, solver: str | None = None) -> pd.DataFrame:
+    """The waypoint rows of `solver`'s run with the lowest summed f_pose (empty if none)."""
+    solver = solver or load_paper()["report"]["trajectory_solver"]
+    traj = _with_index(inputs)
+    rows = traj[traj["solver"] == solver]
+    if rows.empty:
+        return rows
+    totals = rows.groupby("run")["f_pose"].sum()
+    return rows[rows["run"] == totals.idxmin()].sort_values("index").reset_index(drop=True)
+
+
+def _paper_waypoints() -> list[dict]:
+    return list(load_paper()["trajectory"]["waypoints"])
+
+
+def waypoints_table(inputs: Inputs) -> Table:
+    """Table 18: waypoint positions and rotations, config beside the paper."""
+    trajectory = inputs.config.get("trajectory") or {}
+    mapping = {w["name"]: {"position": w["position"], "rotation": w["rotation"]}
+               for w in trajectory.get("waypoints", [])}  # fmt: skip
+    poses = (
+        poses_from_config(mapping, trajectory.get("rotation_tolerance", 1e-6)) if mapping else {}
+    )
+    ours = pd.DataFrame(
+        [{"index": i + 1, "name": name, "position": pose.position.tolist(),
+          "R": matrix_text(pose.rotation)} for i, (name, pose) in enumerate(poses.items())],
+        columns=["index", "name", "position", "R"],
+    )  # fmt: skip
+    paper = pd.DataFrame(
+        [{"index": i + 1, "position": w["p"], "R": matrix_text(w["R"])}
+         for i, w in enumerate(_paper_waypoints())]
+    )  # fmt: skip
+    metrics = [
+        Metric("name", "Description", "s", paper=False),
+        Metric("position", "p_d (m)", "vec4", diff="norm", scale=1000.0, diff_fmt="f3"),
+        Metric("R", "R_d (rows; ours projected onto SO(3))", "s", diff="same"),
+    ]
+    frame, columns = compare(ours, paper, [Key("index", "Pose", "d")], metrics)
+    return Table(
+        "18",
+        "Waypoints of the sequential trajectory task.",
+        frame,
+        columns,
+        notes=[
+            "Δ of p_d in mm. Our rotations are the printed matrices projected onto the nearest "
+            "rotation, so 'same' compares them at the printed precision. "
+            + load_paper()["trajectory"].get("note_R3", "")
+        ],
+        paper_caption=caption("table", 18),
+    )
+
+
+def trajectory_mse_table(inputs: Inputs) -> Table:
+    """Table 19: MSE per waypoint: the representative run, the paper solver's median over runs,
+    and the median of every other solver."""
+    solver = load_paper()["report"]["trajectory_solver"]
+    rep = representative_run(inputs, solver)
+    traj = _with_index(inputs)
+    ours = pd.DataFrame({"index": np.arange(1, len(waypoint_names(inputs)) + 1)})
+    ours["name"] = waypoint_names(inputs)
+    ours["mse"] = ours["index"].map(dict(zip(rep["index"], rep["mse"], strict=True)))
+    medians = traj.groupby(["solver", "index"])["mse"].median() if not traj.empty else pd.Series()
+    solvers = [solver] + [s for s in inputs.solvers() if s != solver]
+    for name in solvers:
+        ours[f"median_{name}"] = [medians.get((name, i), np.nan) for i in ours["index"]]
+    paper = pd.DataFrame({"index": np.arange(1, len(load_paper()["trajectory"]["mse"]) + 1),
+                          "mse": load_paper()["trajectory"]["mse"]})  # fmt: skip
+    metrics = [
+        Metric("name", "Description", "s", paper=False),
+        Metric("mse", f"MSE, {solver} representative run", "e2"),
+    ] + [Metric(f"median_{name}", f"median MSE, {name}", "e2", paper=False) for name in solvers]
+    frame, columns = compare(ours, paper, [Key("index", "Pose", "d")], metrics)
+    runs = traj[traj["solver"] == solver]["run"].nunique() if not traj.empty else 0
+    return Table(
+        "19",
+        f"MSE per waypoint of the trajectory task: {solver}'s representative run (lowest summed "
+        f"f_pose of its {runs} runs) beside the paper's single run, and each solver's median.",
+        frame,
+        columns,
+        notes=[load_paper()["trajectory"].get("note_mse_pose1", "").strip()],
+        paper_caption=caption("table", 19),
+    )
+
+
+def trajectory_joints_table(inputs: Inputs) -> Table:
+    """Table 20: joint vectors (deg) of the representative run per waypoint (stacked)."""
+    solver = load_paper()["report"]["trajectory_solver"]
+    ours = expand_q_deg(representative_run(inputs, solver))
+    if ours.empty:
+        ours = pd.DataFrame(columns=["index"] + [f"q{i}" for i in range(1, 7)])
+    paper = pd.DataFrame(
+        [{"index": i + 1, **{f"q{j + 1}": v for j, v in enumerate(q)}}
+         for i, q in enumerate(load_paper()["trajectory"]["q_deg"])]
+    )  # fmt: skip
+    frame, columns = compare(ours, paper, [Key("index", "Pose", "d")], joint_metrics())
+    return Table(
+        "20",
+        f"Joint vectors of {solver}'s representative trajectory run per waypoint (deg).",
+        frame,
+        columns,
+        notes=["Δ: ours minus the paper's, the shorter way round (deg)."],
+        paper_caption=caption("table", 20),
+        layout="stacked",
+    )
