@@ -1,0 +1,184 @@
+"""ikbench micro-benchmarks: median timings after warm-up (time.perf_counter, many repeats).
+
+    python benchmarks/bench.py                      # every section
+    python benchmarks/bench.py --only fitness lm    # some sections
+    python benchmarks/bench.py --json bench.json    # also write the rows as JSON
+
+The machine may be shared and noisy: compare rows of ONE run (ratios), not runs.
+
+Adding a section: write ``def bench_<name>(ctx: Context) -> list[Row]`` and decorate it with
+``@section("<name>")``; it then appears in ``--only`` and in the table.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import statistics
+import sys
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO / "src"))
+
+from ikbench import kernels  # noqa: E402
+from ikbench.objective import Penalty, PoseProblem  # noqa: E402
+from ikbench.poses import Pose, poses_from_config  # noqa: E402
+from ikbench.robot import DHRobot  # noqa: E402
+
+
+@dataclass(frozen=True)
+class Row:
+    """One timing: ``median_us`` per ``unit`` (e.g. per candidate), over ``repeats`` samples."""
+
+    section: str
+    name: str
+    median_us: float
+    unit: str
+    repeats: int
+    note: str = ""
+
+
+@dataclass(frozen=True)
+class Context:
+    """What every section gets: the robot, the configured poses and the repeat count."""
+
+    robot: DHRobot
+    poses: dict[str, Pose]
+    config: dict
+    repeats: int
+    seed: int
+
+
+SECTIONS: dict[str, Callable[[Context], list[Row]]] = {}
+
+
+def section(name: str):
+    """Register ``func(ctx) -> list[Row]`` as benchmark section ``name``."""
+
+    def register(func):
+        SECTIONS[name] = func
+        return func
+
+    return register
+
+
+def median_seconds(call: Callable[[], object], repeats: int, warm: int = 20) -> float:
+    """Median wall time (s) of ``call()`` over ``repeats`` timed calls after ``warm`` untimed."""
+    for _ in range(warm):
+        call()
+    samples = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        call()
+        samples.append(time.perf_counter() - start)
+    return statistics.median(samples)
+
+
+# ----------------------------------------------------------------------------- fitness
+POPULATION = 30
+
+
+def _kernel_call(problem: PoseProblem, pop: np.ndarray, fitness, f_pose) -> Callable[[], None]:
+    """The raw kernel call PoseProblem.evaluate makes, without its Python checks."""
+    args = (pop, *problem._args, *problem._params, fitness, f_pose, problem._work)
+    return lambda: kernels.evaluate_population(*args)
+
+
+@section("fitness")
+def bench_fitness(ctx: Context) -> list[Row]:
+    """evaluate_population on a 30-candidate population: cost per candidate by penalty."""
+    rng = np.random.default_rng(ctx.seed)
+    target = ctx.poses["near_singular"]
+    pop = rng.uniform(ctx.robot.lower, ctx.robot.upper, (POPULATION, ctx.robot.n_joints))
+    fitness, f_pose = np.empty(POPULATION), np.empty(POPULATION)
+    cases = [
+        ("barrier", "sigma_min certified > eps by Cholesky, else Jacobi SVD"),
+        ("smooth", "full Jacobi sigma_min of every candidate"),
+        ("none", "FK + residual only"),
+    ]
+    rows = []
+    for kind, note in cases:
+        problem = PoseProblem(ctx.robot, target, Penalty(kind))
+        wrapped = median_seconds(lambda p=problem: p.evaluate(pop, fitness, f_pose), ctx.repeats)
+        raw = median_seconds(_kernel_call(problem, pop, fitness, f_pose), ctx.repeats)
+        per = 1e6 / POPULATION
+        rows.append(Row("fitness", f"PoseProblem.evaluate {kind}", wrapped * per, "candidate",
+                        ctx.repeats, note))
+        rows.append(Row("fitness", f"evaluate_population {kind}", raw * per, "candidate",
+                        ctx.repeats, "kernel only"))
+    J = ctx.robot.jacobian(pop)
+    reference = median_seconds(lambda: np.linalg.svd(J, compute_uv=False), ctx.repeats // 4)
+    rows.append(Row("fitness", "numpy svd of 30 Jacobians", reference * 1e6 / POPULATION,
+                    "candidate", ctx.repeats // 4, "reference scale only"))
+    return rows
+
+
+# ----------------------------------------------------------------------------- lm
+@section("lm")
+def bench_lm(ctx: Context) -> list[Row]:
+    """ikbench.lm.solve_lm from home on each configured pose (skipped if lm.py is absent)."""
+    try:
+        from ikbench import lm
+    except ImportError as exc:
+        return [Row("lm", "solve_lm", float("nan"), "solve", 0, f"skipped: {exc}")]
+    if hasattr(lm, "warm_up"):
+        lm.warm_up()
+    rows = []
+    for name, pose in ctx.poses.items():
+        result = lm.solve_lm(ctx.robot, pose)
+        seconds = median_seconds(lambda p=pose: lm.solve_lm(ctx.robot, p), ctx.repeats // 10, 3)
+        note = f"{result.iterations} iterations, residual {result.residual:.2e}"
+        rows.append(Row("lm", f"solve_lm {name}", seconds * 1e6, "solve", ctx.repeats // 10,
+                        note))
+    return rows
+
+
+# ----------------------------------------------------------------------------- driver
+def print_table(rows: list[Row]) -> None:
+    width = max(len(r.name) for r in rows)
+    print(f"{'section':8}  {'benchmark':{width}}  {'median':>10}  {'per':10}  note")
+    for r in rows:
+        print(f"{r.section:8}  {r.name:{width}}  {r.median_us:8.3f}us  {r.unit:10}  {r.note}")
+
+
+def parse_args(argv=None) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--only", nargs="+", choices=sorted(SECTIONS), default=sorted(SECTIONS),
+                        help="sections to run (default: all)")
+    parser.add_argument("--repeats", type=int, default=2000, help="timed calls per benchmark")
+    parser.add_argument("--config", type=Path, default=REPO / "config" / "config.yaml")
+    parser.add_argument("--seed", type=int, default=12345)
+    parser.add_argument("--json", type=Path, help="write the rows and machine info here")
+    args = parser.parse_args(argv)
+    if args.repeats < 40:
+        parser.error("--repeats must be at least 40")
+    return args
+
+
+def main(argv=None) -> int:
+    args = parse_args(argv)
+    config = yaml.safe_load(args.config.read_text())
+    robot = DHRobot.from_config(config["robot"])
+    poses = poses_from_config(config["poses"])
+    kernels.warm_up()
+    ctx = Context(robot, poses, config, args.repeats, args.seed)
+    rows = [row for name in args.only for row in SECTIONS[name](ctx)]
+    print_table(rows)
+    if args.json:
+        info = {"python": platform.python_version(), "machine": platform.processor(),
+                "numpy": np.__version__}
+        payload = {"info": info, "rows": [asdict(r) for r in rows]}
+        args.json.write_text(json.dumps(payload, indent=2))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
