@@ -1,0 +1,61 @@
+"""Shared figure conventions: the Agg backend, one colour per solver, PNG + PDF output."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+
+from ikbench.tables.paper import paper_solvers  # noqa: E402
+
+__all__ = ["FigureSpec", "solver_color", "save_figure", "plt", "empty_panel", "PNG_DPI"]
+
+PNG_DPI = 110
+_PALETTE = plt.get_cmap("tab10").colors
+_EXTRA: dict[str, int] = {}
+
+
+@dataclass(frozen=True)
+class FigureSpec:
+    """A report figure: stem of its files, the paper's number ('' if the paper has none), title."""
+
+    stem: str
+    number: str
+    title: str
+
+    @property
+    def id(self) -> str:
+        """HTML id and LaTeX label: 'figure-3', or 'figure-cd' for one the paper lacks."""
+        return f"figure-{self.number or self.stem.removeprefix('fig-')}"
+
+
+def solver_color(solver: str):
+    """A stable colour per solver: the paper's five first, others after them."""
+    order = paper_solvers()
+    if solver in order:
+        return _PALETTE[order.index(solver)]
+    index = _EXTRA.setdefault(solver, len(order) + len(_EXTRA))
+    return _PALETTE[index % len(_PALETTE)]
+
+
+def save_figure(fig, outdir: str | Path, stem: str) -> list[Path]:
+    """Write outdir/<stem>.png and .pdf, close the figure, return the paths."""
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    paths = [outdir / f"{stem}.png", outdir / f"{stem}.pdf"]
+    fig.savefig(paths[0], dpi=PNG_DPI, bbox_inches="tight")
+    fig.savefig(paths[1], bbox_inches="tight")
+    plt.close(fig)
+    return paths
+
+
+def empty_panel(ax, text: str = "no data") -> None:
+    """Mark a panel that has nothing to show (a missing solver, pose or input)."""
+    ax.text(0.5, 0.5, text, ha="center", va="center", transform=ax.transAxes, color="0.5")
+    ax.set_xticks([])
+    ax.set_yticks([])
