@@ -1,0 +1,363 @@
+"""The solver protocol: problems, budgets, results and the one search loop every metaheuristic runs.
+
+A *problem* is any object with ``lower`` (n,), ``upper`` (n,) and
+``evaluate(population (m, n), fitness_out (m,), f_pose_out (m,)) -> None``;
+:class:`ikbench.objective.PoseProblem` is one, :class:`FunctionProblem` wraps a plain function.
+If it also has ``measures(q)``, the result carries the measures of the best q.
+
+Iterations, evaluations and the stop rule (shared by PSO, GWO, GA, JADE and ALO)
+--------------------------------------------------------------------------------
+* The run's generator ``rng`` is used first for ``seeding.initial_population(rng, N, lower,
+  upper)`` (the same N x n population for every solver: common random numbers), then once to seed
+  the kernels' random stream (:mod:`ikbench.solvers._random`).
+* **Iteration 0** evaluates the initial population: N evaluations. The best-so-far starts there.
+* **Iteration t = 1, 2, ..., T_max** is one update step: the solver proposes m candidates
+  (m = N for PSO, GWO, JADE and ALO; m = N - elites for GA, whose elites keep their known
+  fitness), the problem evaluates them (m evaluations), and the solver applies its selection.
+  After iteration t the run has used ``N + t * m`` evaluations (``evaluations_curve[t]``); a full
+  run uses N + T_max * m (15,030 for N = 30, T_max = 500, m = 30).
+* The best-so-far is the candidate of lowest search fitness among everything evaluated so far;
+  it changes only on a *strict* improvement (ties keep the older point). ``best_fitness[t]`` and
+  ``best_f_pose[t]`` are its fitness and f_pose after iteration t, so both curves have
+  ``iterations + 1`` entries and ``best_fitness`` is non-increasing.
+* **Stop rule.** With stagnation window S, the run stops at the end of the first iteration t at
+  which the best-so-far has not strictly improved during the last S iterations (t - S + 1 .. t);
+  stop_reason "stagnation". Otherwise it ends after iteration T_max, stop_reason "max_iterations"
+  (when both happen at t = T_max, "stagnation" is reported). ``Budget.stagnation = None`` turns
+  the early stop off. A constant function improves only at iteration 0, so it stops at iteration
+  t = S with ``N + S * m`` evaluations: for the paper's protocol (N 30, S 300) iteration 300 and
+  9,030 evaluations (GA with 2 elites: 30 + 300 * 28 = 8,430). Counting the initial population as
+  iteration 1, as the MATLAB originals do, this is "iteration 301".
+* **Schedules** (PSO's w, GWO's a, ALO's ratio I and walk index) are functions of t and T_max
+  only, never of the iteration at which a run happens to stop. Each solver maps t to the loop
+  counter of its original code: the step that produces iteration t's population follows the
+  original's evaluation of its (t - 1)-th population (see each solver's docstring).
+* ``time_s`` is ``time.perf_counter`` around the search alone: the evaluation of the initial
+  population, the solver's set-up and the iteration loop. The draw of the initial population,
+  hyperparameter checks, result assembly and ``measures`` are outside it. Each solver's numba
+  kernels are compiled (or loaded from the cache) by a tiny warm-up run the first time the solver
+  is used in a process, outside any timing; the problem's own kernels are warmed by
+  :func:`ikbench.solvers.warm_up`.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from typing import Any, ClassVar
+
+import numpy as np
+from numba import njit
+
+from ikbench.seeding import initial_population
+from ikbench.solvers._random import new_stream
+
+__all__ = [
+    "Budget",
+    "SolverResult",
+    "FunctionProblem",
+    "Solver",
+    "Metaheuristic",
+    "problem_bounds",
+    "as_generator",
+    "STOP_REASONS",
+]
+
+STOP_REASONS = ("max_iterations", "stagnation", "tolerance")
+
+
+@dataclass(frozen=True)
+class Budget:
+    """Population size N, iteration limit T_max and stagnation window S (None = no early stop)."""
+
+    population: int = 30
+    max_iterations: int = 500
+    stagnation: int | None = 300
+
+    def __post_init__(self) -> None:
+        if int(self.population) != self.population or self.population < 4:
+            raise ValueError(f"Budget.population must be an integer >= 4, got {self.population}")
+        if int(self.max_iterations) != self.max_iterations or self.max_iterations < 0:
+            raise ValueError(
+                f"Budget.max_iterations must be an integer >= 0, got {self.max_iterations}"
+            )
+        if self.stagnation is not None and (
+            int(self.stagnation) != self.stagnation or self.stagnation < 1
+        ):
+            raise ValueError(
+                f"Budget.stagnation must be None or an integer >= 1, got {self.stagnation}"
+            )
+
+
+@dataclass(frozen=True)
+class SolverResult:
+    """The outcome of one run.
+
+    Attributes:
+        q: best point found, shape (n,).
+        fitness: its search fitness; f_pose: its reported objective (f_pose_out of evaluate).
+        measures: ``problem.measures(q)`` when the problem has it (PoseMeasures), else None.
+        best_fitness, best_f_pose: best-so-far after each iteration, shape (iterations + 1,).
+        evaluations_curve: objective evaluations used after each iteration, (iterations + 1,).
+        evaluations: total objective evaluations (initial population included).
+        iterations: update iterations run (iteration 0, the initial population, not counted).
+        stop_reason: "max_iterations", "stagnation" or "tolerance".
+        time_s: wall time of the search alone (see the module docstring).
+        solver: the registry name; info: solver-specific diagnostics (plain floats and ints).
+    """
+
+    q: np.ndarray
+    fitness: float
+    f_pose: float
+    measures: Any
+    best_fitness: np.ndarray
+    best_f_pose: np.ndarray
+    evaluations_curve: np.ndarray
+    evaluations: int
+    iterations: int
+    stop_reason: str
+    time_s: float
+    solver: str = ""
+    info: dict = field(default_factory=dict)
+
+
+class FunctionProblem:
+    """A box-constrained test problem from a vectorised function.
+
+    ``func(population (m, n)) -> (m,)`` gives the search fitness; ``f_pose(population)`` the
+    reported objective (default: the fitness itself).
+    """
+
+    def __init__(
+        self,
+        func: Callable[[np.ndarray], np.ndarray],
+        lower,
+        upper,
+        f_pose: Callable[[np.ndarray], np.ndarray] | None = None,
+    ) -> None:
+        self.func = func
+        self.f_pose = f_pose
+        self.lower = np.asarray(lower, dtype=np.float64).copy()
+        self.upper = np.asarray(upper, dtype=np.float64).copy()
+        self.n_dims = int(self.lower.shape[0])
+
+    def evaluate(self, population: np.ndarray, fitness_out: np.ndarray, f_pose_out: np.ndarray):
+        fitness_out[:] = self.func(population)
+        f_pose_out[:] = fitness_out if self.f_pose is None else self.f_pose(population)
+
+
+def problem_bounds(problem) -> tuple[np.ndarray, np.ndarray]:
+    """(lower, upper) of a problem as contiguous float64 (n,), checked lower < upper, finite."""
+    lower = np.ascontiguousarray(problem.lower, dtype=np.float64)
+    upper = np.ascontiguousarray(problem.upper, dtype=np.float64)
+    if lower.ndim != 1 or lower.shape != upper.shape or lower.shape[0] == 0:
+        raise ValueError(f"problem bounds must be two (n,) arrays, got {lower.shape} {upper.shape}")
+    if not (np.all(np.isfinite(lower)) and np.all(np.isfinite(upper)) and np.all(lower < upper)):
+        raise ValueError("problem bounds must be finite with lower < upper on every dimension")
+    return lower, upper
+
+
+def as_generator(rng) -> np.random.Generator:
+    """The run's Generator; an int or SeedSequence is accepted for convenience (tests, REPL)."""
+    if isinstance(rng, np.random.Generator):
+        return rng
+    if rng is None:
+        raise ValueError("solve() needs the run's numpy Generator (seeding.run_generator)")
+    return np.random.default_rng(rng)
+
+
+def _coerce(solver: str, key: str, value, default, choices):
+    """Check one hyperparameter value against the type of its default (and its choices)."""
+    where = f"{solver} hyperparameter {key!r}"
+    if choices is not None:
+        if value not in choices:
+            raise ValueError(f"{where} must be one of {list(choices)}, got {value!r}")
+        return value
+    if isinstance(default, bool):
+        if not isinstance(value, bool | np.bool_):
+            raise ValueError(f"{where} must be true or false, got {value!r}")
+        return bool(value)
+    if isinstance(default, int):
+        if isinstance(value, bool) or not isinstance(value, int | float | np.number):
+            raise ValueError(f"{where} must be an integer, got {value!r}")
+        if float(value) != int(value):
+            raise ValueError(f"{where} must be an integer, got {value!r}")
+        return int(value)
+    if isinstance(default, float):
+        if isinstance(value, bool) or not isinstance(value, int | float | np.number):
+            raise ValueError(f"{where} must be a number, got {value!r}")
+        if not math.isfinite(float(value)):
+            raise ValueError(f"{where} must be finite, got {value!r}")
+        return float(value)
+    return value
+
+
+class Solver:
+    """A named solver with paper-default hyperparameters.
+
+    Subclasses set ``name``, ``defaults`` (hyperparameter -> paper value) and, for string-valued
+    options, ``choices``; they override :meth:`check` for range checks and implement
+    :meth:`solve`.
+    """
+
+    name: ClassVar[str] = ""
+    defaults: ClassVar[Mapping[str, Any]] = {}
+    choices: ClassVar[Mapping[str, tuple]] = {}
+
+    def resolve(self, hyperparameters: Mapping | None = None) -> dict:
+        """Defaults overridden by ``hyperparameters``; unknown keys or bad values -> ValueError."""
+        given = dict(hyperparameters or {})
+        unknown = sorted(set(given) - set(self.defaults))
+        if unknown:
+            raise ValueError(
+                f"{self.name}: unknown hyperparameter(s) {unknown}; "
+                f"allowed: {sorted(self.defaults)}"
+            )
+        hp = dict(self.defaults)
+        for key, value in given.items():
+            hp[key] = _coerce(self.name, key, value, self.defaults[key], self.choices.get(key))
+        self.check(hp)
+        return hp
+
+    def check(self, hp: dict) -> None:
+        """Range checks of resolved hyperparameters (raise ValueError naming the key)."""
+
+    def require(self, condition: bool, key: str, text: str, hp: dict) -> None:
+        """Raise ValueError "<solver> hyperparameter <key> <text>" unless ``condition``."""
+        if not condition:
+            raise ValueError(f"{self.name} hyperparameter {key!r} {text}, got {hp[key]!r}")
+
+    def solve(
+        self, problem, hyperparameters: Mapping | None, budget: Budget, rng
+    ) -> SolverResult:  # pragma: no cover - interface
+        raise NotImplementedError
+
+    def __repr__(self) -> str:
+        return f"<solver {self.name}>"
+
+
+@njit(cache=True)
+def _track_best(candidates, fitness, f_pose, best_q, best, curve_fitness, curve_f_pose, t):
+    """Fold one evaluated batch into the best-so-far; record the curves at index t.
+
+    best = [fitness, f_pose] of the best-so-far (float64 (2,)), best_q (n,) its point.
+    Returns True on a strict improvement (NaN never improves).
+    """
+    k = -1
+    f_min = best[0]
+    for i in range(fitness.shape[0]):
+        if fitness[i] < f_min:
+            f_min = fitness[i]
+            k = i
+    if k >= 0:
+        best[0] = fitness[k]
+        best[1] = f_pose[k]
+        best_q[:] = candidates[k]
+    curve_fitness[t] = best[0]
+    curve_f_pose[t] = best[1]
+    return k >= 0
+
+
+class Metaheuristic(Solver):
+    """A population method run by the shared loop :meth:`solve`.
+
+    Subclasses implement three hooks (all arrays float64, C-contiguous):
+      ``start(hp, budget, lower, upper, population (N, n), fitness (N,), f_pose (N,), stream)``
+          -> state, any object with an attribute ``candidates`` (m, n): the buffer ``propose``
+          fills. ``population`` and its evaluation may be kept (they are the solver's to own).
+      ``propose(state, t) -> candidates`` (m, n), inside the bounds, for iteration t >= 1.
+      ``accept(state, t, fitness (m,), f_pose (m,))`` applies selection after the evaluation.
+    They may add checks that involve the budget (``check_budget``) and diagnostics
+    (``info(state) -> dict``).
+    """
+
+    _warmed: ClassVar[bool] = False
+
+    def start(self, hp, budget, lower, upper, population, fitness, f_pose, stream):
+        raise NotImplementedError
+
+    def propose(self, state, t: int) -> np.ndarray:
+        raise NotImplementedError
+
+    def accept(self, state, t: int, fitness: np.ndarray, f_pose: np.ndarray) -> None:
+        raise NotImplementedError
+
+    def info(self, state) -> dict:
+        return {}
+
+    def check_budget(self, hp: dict, budget: Budget) -> None:
+        """Checks that need the budget too (e.g. GA's elites < N); raise ValueError."""
+
+    def warm_up(self) -> None:
+        """Compile (or load from numba's cache) this solver's kernels with a tiny run."""
+        if type(self)._warmed:
+            return
+        type(self)._warmed = True
+        problem = FunctionProblem(lambda x: np.sum(x * x, axis=1), [-1.0] * 2, [1.0] * 2)
+        self.solve(problem, None, Budget(population=6, max_iterations=3, stagnation=2), 0)
+
+    def solve(
+        self,
+        problem,
+        hyperparameters: Mapping | None = None,
+        budget: Budget | None = None,
+        rng=None,
+    ) -> SolverResult:
+        """Run the search (see the module docstring for iterations, evaluations and stopping)."""
+        hp = self.resolve(hyperparameters)
+        budget = Budget() if budget is None else budget
+        self.check_budget(hp, budget)
+        rng = as_generator(rng)
+        self.warm_up()
+        lower, upper = problem_bounds(problem)
+        population = initial_population(rng, budget.population, lower, upper)
+        stream = new_stream(rng)
+        n_pop, n_dims, t_max = budget.population, lower.shape[0], budget.max_iterations
+        window = t_max + 1 if budget.stagnation is None else budget.stagnation
+        fitness, f_pose = np.empty(n_pop), np.empty(n_pop)
+        best_q, best = np.empty(n_dims), np.array([np.inf, np.inf])
+        curve_fitness, curve_f_pose = np.empty(t_max + 1), np.empty(t_max + 1)
+        curve_evals = np.empty(t_max + 1, dtype=np.int64)
+
+        started = time.perf_counter()
+        problem.evaluate(population, fitness, f_pose)
+        _track_best(population, fitness, f_pose, best_q, best, curve_fitness, curve_f_pose, 0)
+        evaluations = n_pop
+        curve_evals[0] = n_pop
+        state = self.start(hp, budget, lower, upper, population, fitness, f_pose, stream)
+        n_cand = state.candidates.shape[0]
+        cand_fitness, cand_f_pose = np.empty(n_cand), np.empty(n_cand)
+        stop_reason, stalled, t = "max_iterations", 0, 0
+        for t in range(1, t_max + 1):
+            candidates = self.propose(state, t)
+            problem.evaluate(candidates, cand_fitness, cand_f_pose)
+            self.accept(state, t, cand_fitness, cand_f_pose)
+            improved = _track_best(
+                candidates, cand_fitness, cand_f_pose, best_q, best, curve_fitness, curve_f_pose, t
+            )
+            evaluations += n_cand
+            curve_evals[t] = evaluations
+            stalled = 0 if improved else stalled + 1
+            if stalled >= window:
+                stop_reason = "stagnation"
+                break
+        elapsed = time.perf_counter() - started
+
+        measures = problem.measures(best_q.copy()) if hasattr(problem, "measures") else None
+        return SolverResult(
+            q=best_q,
+            fitness=float(best[0]),
+            f_pose=float(best[1]),
+            measures=measures,
+            best_fitness=curve_fitness[: t + 1].copy(),
+            best_f_pose=curve_f_pose[: t + 1].copy(),
+            evaluations_curve=curve_evals[: t + 1].copy(),
+            evaluations=int(evaluations),
+            iterations=int(t),
+            stop_reason=stop_reason,
+            time_s=elapsed,
+            solver=self.name,
+            info=self.info(state),
+        )
