@@ -1,0 +1,183 @@
+"""Real-coded genetic algorithm: tournament selection, BLX-alpha crossover, Gaussian mutation,
+generational replacement with elitism.
+
+The paper gives only pc = 0.85 and pm = 0.05 ("mutation applied to a randomly selected subset of
+genes"); every other operator is a choice, made here as follows. Generation t >= 1:
+
+1. Elites: the ``elites`` best individuals (stable sort: ties keep the earlier one) pass
+   unchanged, with their known fitness; they are not re-evaluated.
+2. Offspring: m = N - elites children, made in pairs. Each parent is the best of
+   ``tournament_size`` individuals drawn uniformly with replacement (ties: first drawn).
+   With probability pc the pair is crossed by BLX-alpha: every gene of each child is drawn
+   independently from U[min - alpha I, max + alpha I], I = |p1_j - p2_j| (Eshelman and Schaffer
+   1993); otherwise the children are copies of the parents. For odd m the last pair's second
+   child is dropped.
+3. Mutation, per gene: each gene of each child mutates independently with probability pm (the
+   "randomly selected subset of genes"), by adding N(0, (mutation_scale (upper_j - lower_j))^2).
+4. Boundary: children are moved into the box by ``boundary`` (default "clip").
+5. The m children are evaluated (m evaluations per generation) and the next population is the
+   elites followed by the children (generational replacement).
+
+Hyperparameters: pc 0.85, pm 0.05 (Table 3); elites 2 (MATLAB ga's default ceil(0.05 N) for
+N = 30); tournament_size 2 (binary tournament); blx_alpha 0.5; mutation_scale 0.1;
+boundary "clip" (or "wrap", "redraw").
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from ikbench.solvers._bounds import BOUNDARY_MODES, apply_bound, boundary_code
+from ikbench.solvers._random import below, normal, uniform
+from ikbench.solvers.base import Metaheuristic
+
+__all__ = ["GA"]
+
+
+@njit(cache=True)
+def _tournament(fitness, size, s):
+    best = below(s, fitness.shape[0])
+    for _ in range(size - 1):
+        k = below(s, fitness.shape[0])
+        if fitness[k] < fitness[best]:
+            best = k
+    return best
+
+
+@njit(cache=True)
+def _breed(pop, fitness, children, pc, pm, size, alpha, sigma, lower, upper, mode, s):
+    """Fill children (m, n) from pop (N, n) with fitness (N,); sigma (n,) mutation std."""
+    n_child, n_dims = children.shape
+    for c in range(0, n_child, 2):
+        a = _tournament(fitness, size, s)
+        b = _tournament(fitness, size, s)
+        cross = uniform(s) < pc
+        for k in range(2):
+            if c + k >= n_child:
+                break
+            parent = a if k == 0 else b
+            for j in range(n_dims):
+                if cross:
+                    lo = min(pop[a, j], pop[b, j])
+                    span = abs(pop[a, j] - pop[b, j])
+                    gene = lo - alpha * span + (1.0 + 2.0 * alpha) * span * uniform(s)
+                else:
+                    gene = pop[parent, j]
+                children[c + k, j] = gene
+    for c in range(n_child):
+        for j in range(n_dims):
+            gene = children[c, j]
+            if uniform(s) < pm:
+                gene += sigma[j] * normal(s)
+            children[c, j] = apply_bound(gene, lower[j], upper[j], mode, s)
+
+
+@njit(cache=True)
+def _replace(pop, fitness, f_pose, children, child_fitness, child_f_pose, n_elites):
+    """Next generation in place: the n_elites best of pop, then the children."""
+    order = np.argsort(fitness, kind="mergesort")[:n_elites]
+    elite_x = pop[order].copy()
+    elite_f = fitness[order].copy()
+    elite_p = f_pose[order].copy()
+    pop[:n_elites] = elite_x
+    fitness[:n_elites] = elite_f
+    f_pose[:n_elites] = elite_p
+    pop[n_elites:] = children
+    fitness[n_elites:] = child_fitness
+    f_pose[n_elites:] = child_f_pose
+
+
+@dataclass
+class _State:
+    candidates: np.ndarray  # children (N - elites, n)
+    population: np.ndarray  # (N, n)
+    fitness: np.ndarray
+    f_pose: np.ndarray
+    sigma: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    stream: np.ndarray
+    pc: float
+    pm: float
+    elites: int
+    tournament_size: int
+    blx_alpha: float
+    mode: int
+
+
+class GA(Metaheuristic):
+    name = "GA"
+    defaults = {
+        "pc": 0.85,
+        "pm": 0.05,
+        "elites": 2,
+        "tournament_size": 2,
+        "blx_alpha": 0.5,
+        "mutation_scale": 0.1,
+        "boundary": "clip",
+    }
+    choices = {"boundary": BOUNDARY_MODES}
+
+    def check(self, hp):
+        self.require(0.0 <= hp["pc"] <= 1.0, "pc", "must be in [0, 1]", hp)
+        self.require(0.0 <= hp["pm"] <= 1.0, "pm", "must be in [0, 1]", hp)
+        self.require(hp["elites"] >= 0, "elites", "must be >= 0", hp)
+        self.require(hp["tournament_size"] >= 1, "tournament_size", "must be >= 1", hp)
+        self.require(hp["blx_alpha"] >= 0.0, "blx_alpha", "must be >= 0", hp)
+        self.require(hp["mutation_scale"] >= 0.0, "mutation_scale", "must be >= 0", hp)
+
+    def check_budget(self, hp, budget):
+        if hp["elites"] > budget.population - 2:
+            raise ValueError(
+                f"GA hyperparameter 'elites' must be <= population - 2 ({budget.population - 2}),"
+                f" got {hp['elites']}"
+            )
+
+    def start(self, hp, budget, lower, upper, population, fitness, f_pose, stream):
+        return _State(
+            candidates=np.empty((budget.population - hp["elites"], lower.shape[0])),
+            population=population,
+            fitness=fitness.copy(),
+            f_pose=f_pose.copy(),
+            sigma=hp["mutation_scale"] * (upper - lower),
+            lower=lower,
+            upper=upper,
+            stream=stream,
+            pc=hp["pc"],
+            pm=hp["pm"],
+            elites=hp["elites"],
+            tournament_size=hp["tournament_size"],
+            blx_alpha=hp["blx_alpha"],
+            mode=boundary_code(hp["boundary"]),
+        )
+
+    def propose(self, state, t):
+        _breed(
+            state.population,
+            state.fitness,
+            state.candidates,
+            state.pc,
+            state.pm,
+            state.tournament_size,
+            state.blx_alpha,
+            state.sigma,
+            state.lower,
+            state.upper,
+            state.mode,
+            state.stream,
+        )
+        return state.candidates
+
+    def accept(self, state, t, fitness, f_pose):
+        _replace(
+            state.population,
+            state.fitness,
+            state.f_pose,
+            state.candidates,
+            fitness,
+            f_pose,
+            state.elites,
+        )
