@@ -1,0 +1,194 @@
+"""Levenberg-Marquardt as a registered solver, and "X+LM" hybrids (metaheuristic, then LM polish).
+
+Both wrap :func:`ikbench.lm.solve_lm` and need a problem with ``robot`` and ``target``
+(:class:`ikbench.objective.PoseProblem`).
+
+LM ("LM"):
+    One solve from ``q0``: None = ``robot.home`` (the paper's non-singular seed), "random" = the
+    first row of the common initial population (``seeding.initial_population(rng, 1, ...)``, the
+    run's first draw), or n joint values (rad). The other hyperparameters are the fields of
+    :class:`ikbench.lm.LMSettings` with its defaults (= config.yaml's ``lm`` section). The budget
+    is not used (LM has its own ``max_iterations``). iterations, evaluations (FK + Jacobian) and
+    time_s are LM's own. LM exposes only its seed and final iterate: ``best_fitness`` and
+    ``best_f_pose`` hold the seed's values up to the last entry, which is the final iterate's
+    (LM's answer, even in the rare case that its search fitness is above the seed's). The fitness
+    of both is computed after the solve for the report (not timed, not counted).
+    stop_reason: LM's "tolerance" and "max_iterations" map to themselves, "stalled" (the step no
+    longer changes q) and "orientation_flip" (||e|| ~ 0 at a 180 deg flip) to "stagnation";
+    ``info["lm_stop_reason"]`` keeps LM's word.
+
+Hybrid ("X+LM", any registered metaheuristic X):
+    X runs with its hyperparameters and the budget; LM then starts from X's best q with
+    ``tolerance = polish_tolerance`` (default 1e-12, tighter than the baseline's 1e-8) and
+    ``max_iterations = polish_max_iterations`` (100), the other LMSettings at their defaults.
+    The polished q is evaluated once by the problem (search fitness) and kept if its fitness is
+    not worse than X's best (else X's best stays). Curves: X's, plus one entry for the polish
+    (so ``iterations = X's iterations + 1``). ``evaluations`` = X's + LM's + 1; ``time_s`` = X's
+    search + the polish (LM and the final evaluation). stop_reason is the polish's (mapped as
+    above); ``info`` has both stages' counts and stop reasons.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+
+import numpy as np
+
+from ikbench import lm
+from ikbench.seeding import initial_population
+from ikbench.solvers.base import Budget, Metaheuristic, Solver, SolverResult, as_generator
+
+__all__ = ["LMSolver", "Hybrid", "map_lm_stop"]
+
+_LM_DEFAULTS = {f.name: f.default for f in dataclasses.fields(lm.LMSettings)}
+
+
+def map_lm_stop(reason: str) -> str:
+    """LM's stop reason in the run table's vocabulary (max_iterations | stagnation | tolerance)."""
+    return reason if reason in ("tolerance", "max_iterations") else "stagnation"
+
+
+def _pose_parts(problem, who: str):
+    if not (hasattr(problem, "robot") and hasattr(problem, "target")):
+        raise TypeError(f"{who} needs a PoseProblem (with robot and target), got {problem!r}")
+    return problem.robot, problem.target
+
+
+def _settings(name: str, values: dict) -> lm.LMSettings:
+    try:
+        return lm.LMSettings(**values)
+    except ValueError as exc:
+        raise ValueError(f"{name}: {exc}") from None
+
+
+def _fitness(problem, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Search fitness and f_pose of points (m, n) by the problem (one evaluation per row)."""
+    points = np.ascontiguousarray(points, dtype=np.float64)
+    fitness, f_pose = np.empty(points.shape[0]), np.empty(points.shape[0])
+    problem.evaluate(points, fitness, f_pose)
+    return fitness, f_pose
+
+
+def _measures(problem, q):
+    return problem.measures(q.copy()) if hasattr(problem, "measures") else None
+
+
+class LMSolver(Solver):
+    name = "LM"
+    defaults = {"q0": None, **_LM_DEFAULTS}
+
+    def check(self, hp):
+        q0 = hp["q0"]
+        if not (q0 is None or q0 == "random" or np.ndim(q0) == 1):
+            raise ValueError(f"LM hyperparameter 'q0' must be None, 'random' or a list, got {q0!r}")
+        _settings(self.name, {k: v for k, v in hp.items() if k != "q0"})
+
+    def _seed(self, q0, problem, rng) -> np.ndarray:
+        robot = problem.robot
+        if q0 is None:
+            return np.array(robot.home, dtype=np.float64)
+        if isinstance(q0, str):
+            return initial_population(as_generator(rng), 1, problem.lower, problem.upper)[0]
+        q = np.asarray(q0, dtype=np.float64)
+        if q.shape != (robot.n_joints,):
+            raise ValueError(f"LM hyperparameter 'q0' needs {robot.n_joints} values, got {q0!r}")
+        return q
+
+    def solve(self, problem, hyperparameters=None, budget: Budget | None = None, rng=None):
+        hp = self.resolve(hyperparameters)
+        robot, target = _pose_parts(problem, self.name)
+        q0 = self._seed(hp["q0"], problem, rng)
+        settings = _settings(self.name, {k: v for k, v in hp.items() if k != "q0"})
+        res = lm.solve_lm(robot, target, q0=q0, settings=settings)
+        fitness, f_pose = _fitness(problem, np.stack([q0, res.q]))
+        n = res.iterations + 1
+        curve_f, curve_p = np.full(n, fitness[0]), np.full(n, f_pose[0])
+        curve_f[-1], curve_p[-1] = fitness[1], f_pose[1]
+        curve_e = np.minimum(np.arange(1, n + 1), res.evaluations).astype(np.int64)
+        curve_e[-1] = res.evaluations
+        return SolverResult(
+            q=res.q.copy(),
+            fitness=float(fitness[1]),
+            f_pose=float(f_pose[1]),
+            measures=_measures(problem, res.q),
+            best_fitness=curve_f,
+            best_f_pose=curve_p,
+            evaluations_curve=curve_e,
+            evaluations=int(res.evaluations),
+            iterations=int(res.iterations),
+            stop_reason=map_lm_stop(res.stop_reason),
+            time_s=float(res.time_s),
+            solver=self.name,
+            info={
+                "lm_stop_reason": res.stop_reason,
+                "converged": bool(res.converged),
+                "residual": float(res.residual),
+            },
+        )
+
+
+class Hybrid(Solver):
+    """A metaheuristic followed by the LM polish; ``Hybrid(PSO())`` is registered as "PSO+LM"."""
+
+    polish_defaults = {"polish_tolerance": 1e-12, "polish_max_iterations": 100}
+
+    def __init__(self, base: Metaheuristic) -> None:
+        self.base = base
+        self.name = f"{base.name}+LM"
+        self.defaults = {**base.defaults, **self.polish_defaults}
+        self.choices = dict(base.choices)
+
+    def check(self, hp):
+        base_hp = {k: hp[k] for k in self.base.defaults}
+        self.base.check(base_hp)
+        self._polish_settings(hp)
+
+    def _polish_settings(self, hp) -> lm.LMSettings:
+        return _settings(
+            self.name,
+            {
+                **_LM_DEFAULTS,
+                "tolerance": hp["polish_tolerance"],
+                "max_iterations": hp["polish_max_iterations"],
+            },
+        )
+
+    def solve(self, problem, hyperparameters=None, budget: Budget | None = None, rng=None):
+        hp = self.resolve(hyperparameters)
+        robot, target = _pose_parts(problem, self.name)
+        settings = self._polish_settings(hp)
+        first = self.base.solve(problem, {k: hp[k] for k in self.base.defaults}, budget, rng)
+        started = time.perf_counter()
+        res = lm.solve_lm(robot, target, q0=first.q, settings=settings)
+        fitness, f_pose = _fitness(problem, res.q[None, :])
+        elapsed = time.perf_counter() - started
+        improved = bool(fitness[0] <= first.fitness)
+        q = res.q.copy() if improved else first.q.copy()
+        best = (float(fitness[0]), float(f_pose[0])) if improved else (first.fitness, first.f_pose)
+        evaluations = first.evaluations + res.evaluations + 1
+        return SolverResult(
+            q=q,
+            fitness=best[0],
+            f_pose=best[1],
+            measures=_measures(problem, q),
+            best_fitness=np.append(first.best_fitness, best[0]),
+            best_f_pose=np.append(first.best_f_pose, best[1]),
+            evaluations_curve=np.append(first.evaluations_curve, evaluations),
+            evaluations=int(evaluations),
+            iterations=first.iterations + 1,
+            stop_reason=map_lm_stop(res.stop_reason),
+            time_s=first.time_s + elapsed,
+            solver=self.name,
+            info={
+                **first.info,
+                "search_iterations": first.iterations,
+                "search_evaluations": first.evaluations,
+                "search_stop_reason": first.stop_reason,
+                "search_f_pose": first.f_pose,
+                "lm_iterations": int(res.iterations),
+                "lm_evaluations": int(res.evaluations),
+                "lm_stop_reason": res.stop_reason,
+                "polish_kept": improved,
+            },
+        )

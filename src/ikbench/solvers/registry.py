@@ -1,0 +1,77 @@
+"""Solver look-up by name: PSO, GWO, GA, JADE, ALO, LM and hybrids "X+LM".
+
+``get_solver(name)`` is exact (case-sensitive) and returns a fresh solver; a name ending in
+"+LM" is parsed generically: "X+LM" is :class:`~ikbench.solvers.hybrid.Hybrid` of the registered
+metaheuristic X (so a metaheuristic added with :func:`register` gets its hybrid for free).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ikbench.solvers.alo import ALO
+from ikbench.solvers.base import Metaheuristic, Solver
+from ikbench.solvers.ga import GA
+from ikbench.solvers.gwo import GWO
+from ikbench.solvers.hybrid import Hybrid, LMSolver
+from ikbench.solvers.jade import JADE
+from ikbench.solvers.pso import PSO
+
+__all__ = ["get_solver", "solver_names", "register", "warm_up", "POLISH_SUFFIX"]
+
+POLISH_SUFFIX = "+LM"
+_METAHEURISTICS: dict[str, type[Metaheuristic]] = {}
+
+
+def register(cls: type[Metaheuristic]) -> type[Metaheuristic]:
+    """Register a metaheuristic class under ``cls.name`` (usable as a decorator)."""
+    if not cls.name or POLISH_SUFFIX in cls.name or cls.name == LMSolver.name:
+        raise ValueError(f"cannot register a metaheuristic named {cls.name!r}")
+    _METAHEURISTICS[cls.name] = cls
+    return cls
+
+
+for _cls in (PSO, GWO, GA, JADE, ALO):
+    register(_cls)
+
+
+def solver_names(hybrids: bool = True) -> list[str]:
+    """Registered names: the metaheuristics, LM, then (if ``hybrids``) every "X+LM"."""
+    names = [*_METAHEURISTICS, LMSolver.name]
+    if hybrids:
+        names += [f"{name}{POLISH_SUFFIX}" for name in _METAHEURISTICS]
+    return names
+
+
+def get_solver(name: str) -> Solver:
+    """A fresh solver for ``name``; ValueError listing the known names otherwise."""
+    if name == LMSolver.name:
+        return LMSolver()
+    if name in _METAHEURISTICS:
+        return _METAHEURISTICS[name]()
+    if isinstance(name, str) and name.endswith(POLISH_SUFFIX):
+        base = name[: -len(POLISH_SUFFIX)]
+        if base in _METAHEURISTICS:
+            return Hybrid(_METAHEURISTICS[base]())
+    raise ValueError(
+        f"unknown solver {name!r}; known: {', '.join(solver_names(hybrids=False))}, "
+        f"or a metaheuristic followed by {POLISH_SUFFIX!r} (e.g. JADE+LM); names are exact"
+    )
+
+
+def warm_up(problem=None) -> None:
+    """Compile (or load from numba's cache) every solver kernel, LM's and the objective's.
+
+    With ``problem``, also evaluate it once on a small population (its own kernels). Call it
+    before timing anything; runs never time compilation of the solvers' own kernels anyway.
+    """
+    from ikbench import kernels, lm
+
+    for cls in _METAHEURISTICS.values():
+        cls().warm_up()
+    kernels.warm_up()
+    lm.warm_up()
+    if problem is not None:
+        lower, upper = np.asarray(problem.lower), np.asarray(problem.upper)
+        pop = np.ascontiguousarray(np.linspace(lower, upper, 4))
+        problem.evaluate(pop, np.empty(4), np.empty(4))
