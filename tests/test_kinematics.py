@@ -124,19 +124,39 @@ def test_ur3_singular_configurations_are_singular():
     assert kernels.sigma_min(UR3.jacobian(home)) > 0.05
 
 
-def test_jacobi_rows_become_orthogonal_with_all_singular_values():
+def test_jacobi_leaves_orthogonal_rows_with_every_singular_value():
+    """After sigma_min_rows_inplace the triangular factor R in the scratch has orthogonal rows
+    whose norms are all singular values of J (not just the smallest)."""
     for J in UR3.jacobian(random_q(6, 20, seed=5)):
-        V = np.ascontiguousarray(J.T)
-        scratch = np.empty(kernels.jacobi_scratch_size(6))
-        smin = kernels.sigma_min_rows_inplace(V, scratch)
-        gram = V @ V.T
+        reference = np.linalg.svd(J, compute_uv=False)
+        scratch = np.full(kernels.jacobi_scratch_size(6), np.nan)
+        smin = kernels.sigma_min_rows_inplace(J.T.copy(), scratch)
+        R = scratch[:36].reshape(6, 6)
+        gram = R @ R.T
         norms = np.sqrt(np.diag(gram))
         off = gram / np.outer(norms, norms) - np.eye(6)
         assert np.abs(off).max() < 1e-13
         np.testing.assert_allclose(
-            np.sort(norms), np.sort(np.linalg.svd(J, compute_uv=False)), rtol=1e-12
+            np.sort(norms), np.sort(reference), rtol=1e-12
         )
-        assert smin == norms.min()
+        assert smin == pytest.approx(norms.min(), rel=1e-15)
+
+
+def test_sigma_min_is_scale_invariant_far_from_one():
+    J = UR3.jacobian(random_q(6, 1, seed=11)[0])
+    reference = np.linalg.svd(J, compute_uv=False)[-1]
+    for scale in (1e-200, 1e-70, 1e70, 1e200):
+        assert kernels.sigma_min(J * scale) == pytest.approx(reference * scale, rel=1e-12)
+    assert kernels.sigma_min(np.zeros((6, 6))) == 0.0
+
+
+@pytest.mark.parametrize("shape", [(6, 6), (6, 3), (6, 9)])
+def test_sigma_min_leaves_its_input_alone(shape):
+    for J in (np.random.default_rng(12).normal(size=shape), np.eye(6)[:, : shape[1]]):
+        for view in (J, np.asfortranarray(J), J.T.copy().T):
+            before = view.copy()
+            kernels.sigma_min(view)
+            np.testing.assert_array_equal(view, before)
 
 
 def test_pose_error_jacobian_matches_errors_module(arm):

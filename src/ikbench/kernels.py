@@ -50,7 +50,7 @@ RESIDUAL_PHYSICAL = 1
 
 _MAX_SWEEPS = 40
 _DBL_EPS = 2.220446049250313e-16
-_SCRATCH = 15  # jacobi_scratch_size(6): at most 6 Jacobi vectors in the population kernel
+_SCRATCH = 51  # jacobi_scratch_size(6): at most 6 Jacobi vectors in the population kernel
 
 
 def dh_arrays(robot) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -69,7 +69,7 @@ def workspace_size(n: int) -> int:
 
 @njit(cache=True)
 def _split_work(work, n):
-    """Views T (4, 4), Jt (n, 6), W (6, max(n, 6)), scratch (15,), G (6, 6) into ``work``."""
+    """Views T (4, 4), Jt (n, 6), W (6, max(n, 6)), scratch (51,), G (6, 6) into ``work``."""
     if work.shape[0] < 16 + 6 * n + 6 * max(n, 6) + _SCRATCH + 36:
         raise ValueError("work buffer too small: use kernels.workspace_size(n)")
     wide = max(n, 6)
@@ -153,21 +153,7 @@ def fk_jacobian(q, a, ca, sa, d, T, J):
 # --------------------------------------------------------------------------- singular values
 def jacobi_scratch_size(m: int) -> int:
     """Length of the float64 scratch :func:`sigma_min_rows_inplace` needs for m rows."""
-    return m + 3 * ((m + 1) // 2)
-
-
-@njit(cache=True, inline="always")
-def _rotation(alpha, beta, gamma):
-    """(t, c, s) of the Hestenes rotation that orthogonalises rows with squared norms alpha,
-    beta and inner product gamma != 0: t = tan(theta) is the smaller root of
-    t^2 + 2 zeta t - 1 = 0, zeta = (beta - alpha) / (2 gamma) (overflow-safe)."""
-    zeta = (beta - alpha) / (2.0 * gamma)
-    if abs(zeta) > 1e150:
-        t = 0.5 / zeta
-    else:
-        t = math.copysign(1.0, zeta) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
-    c = 1.0 / math.sqrt(1.0 + t * t)
-    return t, c, c * t
+    return m * m + m + 3 * ((m + 1) // 2)
 
 
 @njit(cache=True, inline="always")
@@ -194,77 +180,160 @@ def _row_norms2(V, norms2):
         norms2[i] = acc
 
 
-@njit(cache=True, inline="always")
-def _jacobi_round(V, r, players, norms2, pairs, tol2):
-    """Rotate the disjoint pairs of round r; pairs (players // 2, 3) holds (gamma, c, s).
+@njit(cache=True)
+def _triangularise_rows(V, R, norms2):
+    """Pivoted modified Gram-Schmidt: V (m, L) = R^T Q with R (m, m) upper triangular.
 
-    The three phases (all inner products, all angles, all updates) are independent across
-    pairs, which lets the CPU overlap the long sqrt/div latencies. Returns True if any pair
-    was rotated.
+    Row k of R holds the coefficients of the k-th orthonormal direction (rows picked by largest
+    remaining norm), so sigma(V) = sigma(R). This is QR with column pivoting of J = V^T, the
+    preconditioner that makes one-sided Jacobi on the rows of R converge in fewer sweeps; the R
+    of MGS is backward stable (Bjorck). V is overwritten by Q; norms2 (m,) is scratch.
     """
     m, L = V.shape
+    _row_norms2(V, norms2)
+    for i in range(m):
+        for j in range(m):
+            R[i, j] = 0.0
+    for k in range(m):
+        p = k
+        for i in range(k + 1, m):
+            if norms2[i] > norms2[p]:
+                p = i
+        if p != k:  # swapping vectors = permuting columns of J: singular values unchanged
+            for c in range(L):
+                V[k, c], V[p, c] = V[p, c], V[k, c]
+            for i in range(k):
+                R[i, k], R[i, p] = R[i, p], R[i, k]
+            norms2[k], norms2[p] = norms2[p], norms2[k]
+        acc = 0.0
+        for c in range(L):
+            acc += V[k, c] * V[k, c]
+        rkk = math.sqrt(acc)
+        R[k, k] = rkk
+        if rkk == 0.0:
+            continue
+        inverse = 1.0 / rkk
+        for c in range(L):
+            V[k, c] *= inverse
+        for i in range(k + 1, m):
+            r = 0.0
+            for c in range(L):
+                r += V[k, c] * V[i, c]
+            R[k, i] = r
+            for c in range(L):
+                V[i, c] -= r * V[k, c]
+            norms2[i] -= r * r
+
+
+@njit(cache=True, inline="always")
+def _rotation(alpha, beta, gamma):
+    """(c, s) of the Hestenes rotation v_i <- c v_i - s v_j, v_j <- s v_i + c v_j that makes
+    rows with squared norms alpha, beta and inner product gamma != 0 orthogonal.
+
+    t = s / c is the smaller root of t^2 + 2 zeta t - 1 = 0, zeta = (beta - alpha) / (2 gamma),
+    written without zeta as t = sign(tau) g / u, u = |tau| + hypot(tau, g), tau = beta - alpha,
+    g = 2 gamma; then c = u / hypot(u, g): two square roots and one division.
+    """
+    tau = beta - alpha
+    g = 2.0 * gamma
+    u = abs(tau) + math.sqrt(tau * tau + g * g)
+    inverse = 1.0 / math.sqrt(u * u + g * g)
+    return u * inverse, (g if tau >= 0.0 else -g) * inverse
+
+
+@njit(cache=True)
+def _jacobi_rows(V, norms2, pairs):
+    """One-sided Jacobi on the rows of V (m, L) until every |<v_i, v_j>| <= L eps ||v_i|| ||v_j||.
+
+    Round-robin ("parallel") ordering: each round rotates disjoint pairs in three phases (all
+    inner products, all angles, all updates), so the CPU overlaps their sqrt/div latencies;
+    pairs (>= players // 2, 3) holds (gamma, c, s), c == 0 meaning "not rotated". Exact squared
+    norms are recomputed every sweep (the running updates only steer the angles) and are left
+    in norms2 (m,).
+    """
+    m, L = V.shape
+    players = m + (m % 2)
     half = players // 2
-    for k in range(half):
-        i, j = _pair(r, k, players)
-        gamma = 0.0
-        if j < m:  # j == m is the dummy player when m is odd
-            for col in range(L):
-                gamma += V[i, col] * V[j, col]
-        pairs[k, 0] = gamma
-    rotated = False
-    for k in range(half):
-        i, j = _pair(r, k, players)
-        gamma = pairs[k, 0]
-        pairs[k, 1] = 0.0  # c == 0 marks "no rotation" (a real rotation has c > 0)
-        if j >= m or gamma * gamma <= tol2 * norms2[i] * norms2[j]:
-            continue
-        t, c, s = _rotation(norms2[i], norms2[j], gamma)
-        pairs[k, 1] = c
-        pairs[k, 2] = s
-        norms2[i] -= t * gamma
-        norms2[j] += t * gamma
-        rotated = True
-    for k in range(half):
-        c = pairs[k, 1]
-        if c == 0.0:
-            continue
-        s = pairs[k, 2]
-        i, j = _pair(r, k, players)
-        for col in range(L):
-            vi = V[i, col]
-            vj = V[j, col]
-            V[i, col] = c * vi - s * vj
-            V[j, col] = s * vi + c * vj
-    return rotated
+    tol2 = (L * _DBL_EPS) ** 2
+    for _ in range(_MAX_SWEEPS):
+        _row_norms2(V, norms2)
+        rotated = False
+        for r in range(players - 1):
+            for k in range(half):
+                i, j = _pair(r, k, players)
+                gamma = 0.0
+                if j < m:  # j == m is the dummy player when m is odd
+                    for col in range(L):
+                        gamma += V[i, col] * V[j, col]
+                pairs[k, 0] = gamma
+            for k in range(half):
+                i, j = _pair(r, k, players)
+                pairs[k, 1] = 0.0
+                if j >= m:
+                    continue
+                gamma = pairs[k, 0]
+                alpha = norms2[i]
+                beta = norms2[j]
+                if gamma * gamma <= tol2 * alpha * beta:
+                    continue
+                c, s = _rotation(alpha, beta, gamma)
+                pairs[k, 1] = c
+                pairs[k, 2] = s
+                cross = 2.0 * c * s * gamma
+                norms2[i] = c * c * alpha - cross + s * s * beta
+                norms2[j] = s * s * alpha + cross + c * c * beta
+                rotated = True
+            for k in range(half):
+                c = pairs[k, 1]
+                if c == 0.0:
+                    continue
+                s = pairs[k, 2]
+                i, j = _pair(r, k, players)
+                for col in range(L):
+                    vi = V[i, col]
+                    vj = V[j, col]
+                    V[i, col] = c * vi - s * vj
+                    V[j, col] = s * vi + c * vj
+        if not rotated:
+            break
+    _row_norms2(V, norms2)
+
+
+@njit(cache=True)
+def _max_abs(V):
+    largest = 0.0
+    for i in range(V.shape[0]):
+        for k in range(V.shape[1]):
+            largest = max(largest, abs(V[i, k]))
+    return largest
 
 
 @njit(cache=True)
 def sigma_min_rows_inplace(V, scratch):
-    """Smallest singular value of V (m, L), m <= L, by one-sided (Hestenes) Jacobi on its rows.
+    """Smallest singular value of V (m, L), m <= L: pivoted MGS to a triangular R, then
+    one-sided (Hestenes) Jacobi on the rows of R (their final norms are the singular values).
 
-    V is overwritten by V with mutually orthogonal rows (their norms are the singular values);
-    scratch is float64 of length >= jacobi_scratch_size(m). Sweeps follow a round-robin
-    ("parallel") ordering and stop after a sweep in which every pair already satisfies
-    |<v_i, v_j>| <= L eps ||v_i|| ||v_j||. Absolute error: a few eps * ||V||.
+    V is overwritten; scratch is float64 of length >= jacobi_scratch_size(m). Absolute error:
+    a few eps * ||V|| (like LAPACK). Entries far from 1 are rescaled first (no over/underflow).
     """
-    m, L = V.shape
-    players = m + (m % 2)
-    norms2 = scratch[:m]
-    pairs = scratch[m : m + 3 * (players // 2)].reshape((players // 2, 3))
-    tol2 = (L * _DBL_EPS) ** 2
-    for _ in range(_MAX_SWEEPS):
-        _row_norms2(V, norms2)  # exact norms each sweep; the running updates only steer angles
-        rotated = False
-        for r in range(players - 1):
-            if _jacobi_round(V, r, players, norms2, pairs, tol2):
-                rotated = True
-        if not rotated:
-            break
-    _row_norms2(V, norms2)
+    m = V.shape[0]
+    R = scratch[: m * m].reshape((m, m))
+    norms2 = scratch[m * m : m * m + m]
+    pairs = scratch[m * m + m : m * m + m + 3 * ((m + 1) // 2)].reshape(((m + 1) // 2, 3))
+    largest = _max_abs(V)
+    if largest == 0.0:
+        return 0.0
+    scale = 1.0 if 1e-60 < largest < 1e60 else largest
+    if scale != 1.0:
+        for i in range(m):
+            for k in range(V.shape[1]):
+                V[i, k] /= scale
+    _triangularise_rows(V, R, norms2)
+    _jacobi_rows(R, norms2, pairs)
     smallest = np.inf
     for i in range(m):
         smallest = min(smallest, norms2[i])
-    return math.sqrt(smallest)
+    return scale * math.sqrt(smallest)
 
 
 @njit(cache=True)
@@ -319,8 +388,9 @@ def _sigma_min_exceeds(V, G, threshold):
 @njit(cache=True)
 def _sigma_min_copy(J):
     rows, cols = J.shape
-    V = np.ascontiguousarray(J.T) if cols <= rows else np.ascontiguousarray(J)
-    return sigma_min_rows_inplace(V, np.empty(V.shape[0] + 3 * ((V.shape[0] + 1) // 2)))
+    V = J.T.copy() if cols <= rows else J.copy()  # always a private C-contiguous copy
+    m = V.shape[0]
+    return sigma_min_rows_inplace(V, np.empty(m * m + m + 3 * ((m + 1) // 2)))
 
 
 def sigma_min(J) -> float:
