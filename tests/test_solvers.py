@@ -1,0 +1,416 @@
+"""Solvers: registry, hyperparameters, the shared loop's accounting and stop rule, determinism,
+common random numbers, the ALO walks, and search quality on test functions and the UR3 poses."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from numba import njit
+
+from ikbench.objective import PoseProblem
+from ikbench.seeding import initial_population, run_generator
+from ikbench.solvers import Budget, FunctionProblem, get_solver, solver_names
+from ikbench.solvers._random import below, new_stream, next_u64, uniform
+from ikbench.solvers._walks import WALK_TABLES, walk_summary
+from ikbench.solvers.alo import _walk_coordinate, elite_pool_size, shrink_ratio
+from ikbench.solvers.jade import pbest_count
+
+METAHEURISTICS = ["PSO", "GWO", "GA", "JADE", "ALO"]
+MASTER = 2026
+D = 6
+BOX = ([-np.pi] * D, [np.pi] * D)
+
+
+def candidates_per_iteration(name: str, budget: Budget) -> int:
+    """m of the base docstring: N, or N - elites for GA (2 by default)."""
+    return budget.population - (2 if name == "GA" else 0)
+
+
+class Recorder:
+    """Wrap a problem and keep a copy of every evaluated batch and its fitness."""
+
+    def __init__(self, inner):
+        self.inner = inner
+        self.lower, self.upper = inner.lower, inner.upper
+        self.batches: list[np.ndarray] = []
+        self.fitness: list[np.ndarray] = []
+
+    def evaluate(self, population, fitness_out, f_pose_out):
+        self.inner.evaluate(population, fitness_out, f_pose_out)
+        self.batches.append(population.copy())
+        self.fitness.append(fitness_out.copy())
+
+
+def sphere(x):
+    return np.sum(x * x, axis=1)
+
+
+SHIFT = np.array([0.5, -1.0, 1.5, -0.3, 0.8, -1.2])
+WEIGHTS = 10.0 ** (2.0 * np.arange(D) / (D - 1))  # condition number 100
+
+
+def shifted_ellipsoid(x):
+    return np.sum(WEIGHTS * (x - SHIFT) ** 2, axis=1)
+
+
+def rastrigin(x):
+    return 10.0 * x.shape[1] + np.sum(x * x - 10.0 * np.cos(2.0 * np.pi * x), axis=1)
+
+
+@pytest.fixture(scope="module")
+def pose_problems(ur3, paper_poses):
+    return {name: PoseProblem(ur3, pose) for name, pose in paper_poses.items()}
+
+
+# ---------------------------------------------------------------------------- registry
+def test_registry_names_are_exact():
+    names = solver_names()
+    assert names[:6] == ["PSO", "GWO", "GA", "JADE", "ALO", "LM"]
+    assert set(names[6:]) == {f"{m}+LM" for m in METAHEURISTICS}
+    for name in names:
+        assert get_solver(name).name == name
+    assert solver_names(hybrids=False) == names[:6]
+
+
+@pytest.mark.parametrize("bad", ["pso", "Jade", "LM+LM", "FOO+LM", "+LM", "JADE+lm", "DE"])
+def test_unknown_solver_is_a_clear_error(bad):
+    with pytest.raises(ValueError, match="unknown solver") as err:
+        get_solver(bad)
+    assert "JADE+LM" in str(err.value) and "PSO" in str(err.value)
+
+
+def test_paper_defaults_and_config_names():
+    expected = {
+        "PSO": {"w_max": 0.9, "w_min": 0.4, "c1": 1.8, "c2": 2.0},
+        "GWO": {"a_initial": 2.0, "a_final": 0.0},
+        "GA": {"pc": 0.85, "pm": 0.05},
+        "JADE": {"mu_F0": 0.5, "mu_CR0": 0.9, "p": 0.05, "c": 0.1, "archive": True},
+        "ALO": {"elite_ratio": 0.1, "fix_sign_quirk": False},
+    }
+    config_keys = {
+        "PSO": {"w_max", "w_min", "c1", "c2", "v_max_fraction", "boundary"},
+        "GWO": {"a_initial", "a_final"},
+        "GA": {"pc", "pm", "elites", "tournament_size", "blx_alpha", "mutation_scale"},
+        "JADE": {"mu_F0", "mu_CR0", "p", "c", "archive"},
+        "ALO": {"elite_ratio", "fix_sign_quirk"},
+    }
+    for name, values in expected.items():
+        defaults = get_solver(name).defaults
+        assert {k: defaults[k] for k in values} == values
+        assert config_keys[name] <= set(defaults)
+        assert get_solver(f"{name}+LM").defaults["polish_tolerance"] == 1e-12
+
+
+def test_unknown_hyperparameter_names_key_and_allowed():
+    problem = FunctionProblem(sphere, *BOX)
+    with pytest.raises(ValueError) as err:
+        get_solver("PSO").solve(problem, {"inertia": 0.7}, Budget(), 0)
+    message = str(err.value)
+    assert "'inertia'" in message and "w_max" in message and "boundary" in message
+    with pytest.raises(ValueError, match="'polish_tolerance'"):
+        get_solver("JADE").resolve({"polish_tolerance": 1e-9})
+    assert get_solver("JADE+LM").resolve({"polish_tolerance": 1e-9, "p": 0.1})["p"] == 0.1
+
+
+@pytest.mark.parametrize(
+    "name, hp, match",
+    [
+        ("PSO", {"boundary": "bounce"}, "boundary"),
+        ("PSO", {"c1": "fast"}, "c1"),
+        ("PSO", {"w_max": 0.3}, "w_max"),
+        ("GA", {"pc": 1.5}, "pc"),
+        ("GA", {"elites": 1.5}, "elites"),
+        ("JADE", {"archive": 1}, "archive"),
+        ("JADE", {"p": 0.0}, "'p'"),
+        ("ALO", {"elite_ratio": -0.1}, "elite_ratio"),
+        ("LM", {"tolerance": -1.0}, "tolerance"),
+    ],
+)
+def test_bad_hyperparameter_values(name, hp, match):
+    with pytest.raises(ValueError, match=match):
+        get_solver(name).resolve(hp)
+
+
+def test_budget_checks():
+    with pytest.raises(ValueError, match="population"):
+        Budget(population=2)
+    with pytest.raises(ValueError, match="stagnation"):
+        Budget(stagnation=0)
+    with pytest.raises(ValueError, match="elites"):
+        get_solver("GA").solve(FunctionProblem(sphere, *BOX), {"elites": 9}, Budget(10), 0)
+
+
+# ---------------------------------------------------------------------------- the loop
+@pytest.mark.parametrize("name", METAHEURISTICS)
+def test_constant_function_stops_exactly(name):
+    """Only iteration 0 improves (from +inf): the stop comes at the end of iteration S."""
+    problem = Recorder(FunctionProblem(lambda x: np.zeros(len(x)), *BOX))
+    budget = Budget(population=30, max_iterations=500, stagnation=300)
+    res = get_solver(name).solve(problem, None, budget, run_generator(MASTER, "flat", 0))
+    m = candidates_per_iteration(name, budget)
+    assert res.stop_reason == "stagnation"
+    assert res.iterations == 300
+    assert res.evaluations == 30 + 300 * m  # 9,030 (GA: 8,430)
+    assert len(problem.batches) == 301
+    assert res.best_fitness.shape == res.evaluations_curve.shape == (301,)
+    assert res.evaluations_curve[0] == 30 and res.evaluations_curve[-1] == res.evaluations
+    np.testing.assert_array_equal(res.q, problem.batches[0][0])  # ties keep the oldest
+
+
+@pytest.mark.parametrize("name", METAHEURISTICS)
+def test_full_budget_without_early_stop(name):
+    problem = Recorder(FunctionProblem(lambda x: np.zeros(len(x)), *BOX))
+    budget = Budget(population=12, max_iterations=40, stagnation=None)
+    res = get_solver(name).solve(problem, None, budget, 1)
+    m = candidates_per_iteration(name, budget)
+    assert (res.stop_reason, res.iterations, res.evaluations) == ("max_iterations", 40, 12 + 40 * m)
+    assert sum(len(b) for b in problem.batches) == res.evaluations
+
+
+@pytest.mark.parametrize("name", METAHEURISTICS)
+def test_accounting_bounds_and_best_so_far(name):
+    """Every evaluation counted; nothing evaluated outside the box; the best-so-far is the
+    running minimum of everything evaluated, non-increasing, with its own f_pose."""
+    lower, upper = np.array([-1.0, 0.0, -2.0, 0.5]), np.array([1.0, 3.0, -1.0, 0.6])
+    inner = FunctionProblem(
+        lambda x: rastrigin(x - 0.9), lower, upper, f_pose=lambda x: np.sqrt(sphere(x))
+    )
+    problem = Recorder(inner)
+    res = get_solver(name).solve(problem, None, Budget(20, 120, 60), run_generator(MASTER, "r", 3))
+    pops = np.concatenate(problem.batches)
+    assert np.all(pops >= lower) and np.all(pops <= upper)
+    sizes = np.array([len(b) for b in problem.batches])
+    assert res.evaluations == sizes.sum() == res.evaluations_curve[-1]
+    np.testing.assert_array_equal(res.evaluations_curve, np.cumsum(sizes))
+    running = np.minimum.accumulate([f.min() for f in problem.fitness])
+    np.testing.assert_array_equal(res.best_fitness, running)
+    assert np.all(np.diff(res.best_fitness) <= 0)
+    assert res.fitness == running[-1] == rastrigin(res.q[None] - 0.9)[0]
+    assert res.f_pose == np.sqrt(sphere(res.q[None]))[0] == res.best_f_pose[-1]
+    assert res.measures is None and res.time_s > 0
+
+
+@pytest.mark.parametrize("name, boundary", [("PSO", "wrap"), ("PSO", "redraw"), ("GA", "wrap")])
+def test_boundary_modes_stay_in_the_box(name, boundary):
+    lower, upper = np.full(3, -1.0), np.full(3, 2.0)
+    problem = Recorder(FunctionProblem(lambda x: sphere(x - 5.0), lower, upper))
+    get_solver(name).solve(problem, {"boundary": boundary}, Budget(10, 50, None), 4)
+    pops = np.concatenate(problem.batches)
+    assert np.all(pops >= lower) and np.all(pops <= upper)
+
+
+@pytest.mark.parametrize("name", METAHEURISTICS)
+def test_reproducible_and_runs_differ(name):
+    problem = FunctionProblem(rastrigin, *BOX)
+    budget = Budget(30, 80, 30)
+    a, b, c = (
+        get_solver(name).solve(problem, None, budget, run_generator(MASTER, "home", run))
+        for run in (5, 5, 6)
+    )
+    for field in ("q", "best_fitness", "best_f_pose", "evaluations_curve"):
+        np.testing.assert_array_equal(getattr(a, field), getattr(b, field))
+    assert (a.fitness, a.iterations, a.evaluations) == (b.fitness, b.iterations, b.evaluations)
+    assert not np.array_equal(a.q, c.q)
+
+
+def test_common_random_numbers():
+    """Run i of every solver evaluates the same initial population first."""
+    problem = FunctionProblem(sphere, *BOX)
+    expected = initial_population(run_generator(MASTER, "home", 7), 30, *problem_box(problem))
+    for name in METAHEURISTICS:
+        rec = Recorder(problem)
+        get_solver(name).solve(rec, None, Budget(30, 3, None), run_generator(MASTER, "home", 7))
+        np.testing.assert_array_equal(rec.batches[0], expected)
+
+
+def problem_box(problem):
+    return np.asarray(problem.lower), np.asarray(problem.upper)
+
+
+@pytest.mark.parametrize("name", METAHEURISTICS)
+def test_schedules_follow_t_max_not_the_stop(name):
+    """An early stop only truncates the run (schedules depend on t and T_max alone)."""
+    plateau = FunctionProblem(lambda x: np.floor(4.0 * sphere(x)), *BOX)
+    stopped, full = Recorder(plateau), Recorder(plateau)
+    solver = get_solver(name)
+    res = solver.solve(stopped, None, Budget(30, 200, 5), run_generator(MASTER, "p", 0))
+    solver.solve(full, None, Budget(30, 200, None), run_generator(MASTER, "p", 0))
+    assert res.stop_reason == "stagnation" and res.iterations < 200
+    for got, want in zip(stopped.batches, full.batches, strict=False):
+        np.testing.assert_array_equal(got, want)
+    if name in ("PSO", "GWO", "ALO"):  # these have schedules: another T_max changes the path
+        other = Recorder(plateau)
+        solver.solve(other, None, Budget(30, 150, None), run_generator(MASTER, "p", 0))
+        assert not np.array_equal(other.batches[3], full.batches[3])
+
+
+# ---------------------------------------------------------------------------- test functions
+# Median final fitness of 5 runs (N 30, T_max 500, stagnation 300), optimum 0. GWO's and ALO's
+# bounds on the shifted ellipsoid are loose on purpose: GWO contracts towards the centre of the
+# box (where it hits the sphere's optimum to 1e-80) and ALO's traps shrink by I up to 1e6 late,
+# so both stall ~1e-4 away from an off-centre optimum.
+QUALITY = {
+    "PSO": (1e-15, 1e-15),
+    "GWO": (1e-15, 1e-2),
+    "GA": (1e-8, 1e-6),
+    "JADE": (1e-15, 1e-15),
+    "ALO": (1e-9, 1e-2),
+}
+
+
+@pytest.mark.parametrize("name", METAHEURISTICS)
+def test_near_the_optimum_on_sphere_and_shifted_ellipsoid(name):
+    solver = get_solver(name)
+    for func, bound in zip((sphere, shifted_ellipsoid), QUALITY[name], strict=True):
+        problem = FunctionProblem(func, *BOX)
+        finals = [
+            solver.solve(problem, None, Budget(), run_generator(MASTER, func.__name__, r)).fitness
+            for r in range(5)
+        ]
+        assert np.median(finals) <= bound, (func.__name__, finals)
+
+
+# ---------------------------------------------------------------------------- UR3 poses
+# Scale: the best of 15,030 uniform random configurations has median f_pose 0.32-0.37 on these
+# poses (a random configuration ~2.6); the paper's means are 0.23-0.65. Each of PSO, GWO, GA and
+# ALO must beat random search with the same budget clearly (median <= 0.30; measured 0.04-0.22);
+# JADE converges to an exact solution in most runs (median ~1e-16 for these seeds), so its
+# median must be below 1e-2 (a bound that tolerates ~45% of runs in local minima).
+POSE_BOUND = {"PSO": 0.30, "GWO": 0.30, "GA": 0.30, "ALO": 0.30, "JADE": 1e-2}
+
+
+@pytest.mark.parametrize("name", METAHEURISTICS)
+def test_median_f_pose_on_the_paper_poses(name, pose_problems):
+    solver = get_solver(name)
+    for pose, problem in pose_problems.items():
+        results = [
+            solver.solve(problem, None, Budget(), run_generator(MASTER, pose, r)) for r in range(30)
+        ]
+        f_pose = np.array([r.f_pose for r in results])
+        assert np.median(f_pose) <= POSE_BOUND[name], (pose, np.median(f_pose))
+        for r in results[:3]:
+            assert r.measures is not None and abs(r.measures.f_pose - r.f_pose) < 1e-9
+
+
+def test_jade_lm_reaches_exact_solutions(pose_problems):
+    """JADE+LM: <= 1e-9 whenever JADE ended in the basin of an exact, non-singular solution.
+
+    JADE stalls in a local minimum in roughly a third of the runs on the painting and
+    near-singular poses (an unreachable branch at full stretch, or the sigma_min barrier);
+    LM cannot leave such a minimum and then stops without converging ("stalled").
+    """
+    solver = get_solver("JADE+LM")
+    for pose, problem in pose_problems.items():
+        results = [
+            solver.solve(problem, None, Budget(), run_generator(MASTER, pose, r)) for r in range(12)
+        ]
+        f_pose = np.array([r.f_pose for r in results])
+        assert np.median(f_pose) <= 1e-9, (pose, f_pose)
+        for r in results:
+            search = r.info
+            assert r.evaluations == search["search_evaluations"] + search["lm_evaluations"] + 1
+            assert r.iterations == search["search_iterations"] + 1 == len(r.best_fitness) - 1
+            assert r.fitness <= r.best_fitness[-2] and r.stop_reason in ("tolerance", "stagnation")
+            if search["lm_stop_reason"] == "tolerance":
+                assert r.f_pose <= 1e-9
+            else:
+                assert r.f_pose > 1e-3  # a genuine local minimum, not a near miss
+
+
+def test_lm_solver(pose_problems, ur3):
+    lm_solver = get_solver("LM")
+    for pose, problem in pose_problems.items():
+        res = lm_solver.solve(problem, None, Budget(), run_generator(MASTER, pose, 0))
+        assert res.stop_reason == "tolerance" and res.info["converged"]
+        assert res.f_pose < 1e-8 and res.iterations <= 10
+        assert len(res.best_fitness) == res.iterations + 1
+    problem = pose_problems["home"]
+    rng_a, rng_b = run_generator(MASTER, "home", 3), run_generator(MASTER, "home", 3)
+    random_seed = lm_solver.solve(problem, {"q0": "random"}, None, rng_a)
+    q0 = initial_population(rng_b, 1, ur3.lower, ur3.upper)[0]
+    explicit = lm_solver.solve(problem, {"q0": list(q0)}, None, None)
+    np.testing.assert_array_equal(random_seed.q, explicit.q)
+    with pytest.raises(TypeError, match="PoseProblem"):
+        lm_solver.solve(FunctionProblem(sphere, *BOX), None, None, 0)
+    with pytest.raises(ValueError, match="q0"):
+        lm_solver.solve(problem, {"q0": [0.0, 1.0]}, None, 0)
+
+
+# ---------------------------------------------------------------------------- pieces
+@njit
+def _words(state, n):
+    out = np.empty(n, dtype=np.uint64)
+    for i in range(n):
+        out[i] = next_u64(state)
+    return out
+
+
+def test_walk_summary_is_exact():
+    """Byte tables give the min, max and X_t of the step-by-step walk on the same bits."""
+    rng = np.random.default_rng(1)
+    for _ in range(300):
+        n_steps = int(rng.integers(1, 600))
+        t = int(rng.integers(0, n_steps + 1))
+        state = new_stream(rng)
+        words = _words(state.copy(), (n_steps + 63) // 64)
+        bits = np.unpackbits(words.view(np.uint8), bitorder="little")[:n_steps]
+        walk = np.concatenate([[0], np.cumsum(2 * bits.astype(np.int64) - 1)])
+        got = walk_summary(state, n_steps, t, *WALK_TABLES)
+        assert got == (walk.min(), walk.max(), walk[t])
+
+
+def test_alo_shrink_ratio_sequential_ifs():
+    assert shrink_ratio(50, 500) == 1.0
+    assert shrink_ratio(51, 500) == 1.0 + 100 * 51 / 500
+    assert shrink_ratio(251, 500) == 1.0 + 1e3 * 251 / 500
+    assert shrink_ratio(376, 500) == 1.0 + 1e4 * 376 / 500
+    assert shrink_ratio(451, 500) == 1.0 + 1e5 * 451 / 500
+    assert shrink_ratio(500, 500) == 1.0 + 1e6
+    assert elite_pool_size(0.1, 30) == 3 and elite_pool_size(0.0, 30) == 1
+
+
+def test_alo_sign_quirk_collapses_the_trap():
+    """With symmetric bounds, coins (keep c, flip d) give c = d: the walk is the point A - u/I."""
+    state = new_stream(np.random.default_rng(0))
+    collapsed = {
+        _walk_coordinate(0.3, -np.pi, np.pi, 2.0, False, True, 100, 40, WALK_TABLES, state)
+        for _ in range(20)
+    }
+    assert collapsed == {0.3 - np.pi / 2.0}
+    spread = {
+        _walk_coordinate(0.3, -np.pi, np.pi, 2.0, False, False, 100, 40, WALK_TABLES, state)
+        for _ in range(20)
+    }
+    assert len(spread) > 5 and all(0.3 - np.pi / 2 <= v <= 0.3 + np.pi / 2 for v in spread)
+
+
+def test_fixing_the_sign_quirk_changes_alo():
+    problem = Recorder(FunctionProblem(sphere, *BOX))
+    fixed = Recorder(FunctionProblem(sphere, *BOX))
+    get_solver("ALO").solve(problem, None, Budget(10, 5, None), 0)
+    get_solver("ALO").solve(fixed, {"fix_sign_quirk": True}, Budget(10, 5, None), 0)
+    np.testing.assert_array_equal(problem.batches[0], fixed.batches[0])
+    assert not np.array_equal(problem.batches[1], fixed.batches[1])
+
+
+def test_jade_pbest_count_rounds_half_up():
+    assert pbest_count(0.05, 30) == 2  # 1.5 -> 2
+    assert pbest_count(0.05, 50) == 3  # 2.5 -> 3 (MATLAB; Python's round gives 2)
+    assert pbest_count(0.01, 30) == 2 and pbest_count(1.0, 30) == 30
+
+
+@njit
+def _draws(state, n, k):
+    counts = np.zeros(k, dtype=np.int64)
+    low, high = 1.0, 0.0
+    for _ in range(n):
+        counts[below(state, k)] += 1
+        u = uniform(state)
+        low, high = min(low, u), max(high, u)
+    return counts, low, high
+
+
+def test_stream_draws():
+    counts, low, high = _draws(new_stream(np.random.default_rng(5)), 70_000, 7)
+    assert counts.sum() == 70_000 and np.all(np.abs(counts - 10_000) < 500)  # ~5 sigma
+    assert 0.0 <= low < 1e-3 and 1 - 1e-3 < high < 1.0
