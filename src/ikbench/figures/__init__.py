@@ -32,11 +32,11 @@ FIGURES = [
     FigureSpec("fig-06-boxplots", "6", "f_pose per solver and pose: box = IQR, line = median, "
                "red triangle = mean, whiskers = minimum and maximum."),
     FigureSpec("fig-convergence", "", "Convergence: median (line) and interquartile range (band) "
-               "of the best-so-far f_pose against iteration and against evaluations."),
+               "of the best-so-far f_pose against iteration and against evaluations.", "S1"),
     FigureSpec("fig-ecdf", "", "Runtime to target (COCO style): fraction of runs whose "
-               "best-so-far f_pose reached each target, against evaluations."),
+               "best-so-far f_pose reached each target, against evaluations.", "S2"),
     FigureSpec("fig-cd", "", "Critical-difference diagrams (Nemenyi) of the mean Friedman ranks; "
-               "bars join solvers whose mean ranks differ by less than CD."),
+               "bars join solvers whose mean ranks differ by less than CD.", "S3"),
     FigureSpec("fig-07-arm-best", "7", "The arm at each solver's best solution (kinematic render; "
                "dashed triad: target frame)."),
     FigureSpec("fig-08-trajectory", "8", "The arm along the trajectory task: the paper solver's "

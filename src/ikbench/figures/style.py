@@ -27,6 +27,12 @@ class FigureSpec:
     stem: str
     number: str
     title: str
+    label: str = ""  # the displayed number of a figure the paper lacks ("S1", ...)
+
+    @property
+    def display_number(self) -> str:
+        """'3' for a paper figure, the label ('S1') for a supplementary one."""
+        return self.number or self.label
 
     @property
     def id(self) -> str:

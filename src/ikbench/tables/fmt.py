@@ -3,12 +3,15 @@
 Format codes: "s" (string), "d" (integer), "f<k>" (k decimals), "e<k>" (scientific, k decimals),
 "g<k>" (k significant digits), "p" (p-value: scientific with 2 decimals, "< 1e-300" for an
 underflowed 0), "pct" (fraction as a percentage with 1 decimal), "vec<k>" (a sequence of numbers
-with k decimals), "bool" (yes/no). A missing value (None, NaN, empty) is an em dash.
+with k decimals), "bool" (yes/no). A missing value (None, NaN, empty) is an em dash. The
+"text" target writes powers of ten with Unicode superscripts (2.19×10⁻⁷), which
+:mod:`ikbench.report.markup` turns into HTML or LaTeX.
 """
 
 from __future__ import annotations
 
 import math
+import unicodedata
 from collections.abc import Sequence
 from html import escape as html_escape
 
@@ -20,6 +23,7 @@ __all__ = ["DASH", "format_value", "latex_escape", "is_missing"]
 DASH = "—"
 MINUS = "−"  # U+2212 for HTML and text; LaTeX math mode gets '-'
 UNDERFLOW = 1e-300
+_TO_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
 
 _LATEX_SPECIAL = {
     "\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#", "_": r"\_",
@@ -29,12 +33,19 @@ _LATEX_SPECIAL = {
     "±": r"$\pm$", "η": r"$\eta$", "ε": r"$\varepsilon$", "μ": r"$\mu$", "α": r"$\alpha$",
     "‖": r"$\|$", "·": r"$\cdot$", "<": r"$<$", ">": r"$>$", "’": "'", "≈": r"$\approx$",
     "√": r"$\surd$", "π": r"$\pi$", "θ": r"$\theta$", "→": r"$\to$", "|": r"\textbar{}",
+    "∈": r"$\in$", "₀": r"$_0$", "τ": r"$\tau$", "∞": r"$\infty$", "“": "``", "”": "''",
 }  # fmt: skip
 
 
 def latex_escape(text: str) -> str:
-    """Escape LaTeX specials and map the few non-ASCII symbols the report uses to LaTeX."""
-    return "".join(_LATEX_SPECIAL.get(ch, ch) for ch in str(text))
+    """Escape LaTeX specials and map the few non-ASCII symbols the report uses to LaTeX; any
+    other non-ASCII character is folded to ASCII (pdflatex without extra fonts cannot set it)."""
+    return "".join(_LATEX_SPECIAL.get(ch, ch if ord(ch) < 128 else _fold(ch)) for ch in str(text))
+
+
+def _fold(ch: str) -> str:
+    folded = unicodedata.normalize("NFKD", ch).encode("ascii", "ignore").decode("ascii")
+    return folded or "?"
 
 
 def is_missing(value) -> bool:
@@ -73,7 +84,7 @@ def format_value(value, fmt: str = "s", target: str = "text") -> str:
     if fmt == "p":
         if number == 0.0:
             return {"latex": r"$<10^{-300}$", "html": "&lt; 10<sup>−300</sup>"}.get(
-                target, "< 1e-300"
+                target, "< 10⁻³⁰⁰"
             )
         return _scientific(number, 2, target)
     kind, digits = fmt[0], int(fmt[1:] or 3)
@@ -122,7 +133,7 @@ def _scientific(number: float, digits: int, target: str) -> str:
         return f"{_signed(m, target)}×10<sup>{_signed(str(exponent), target)}</sup>"
     if target == "latex":
         return f"${m}\\times10^{{{exponent}}}$"
-    return f"{m}e{exponent:+03d}"
+    return f"{_signed(m, target)}×10{str(exponent).translate(_TO_SUPERSCRIPT)}"
 
 
 def _format_vector(value, digits: int, target: str) -> str:

@@ -57,7 +57,7 @@ def _display_rows(table: Table, target: str) -> tuple[list[list[str]], list[str]
                         if match
                         else ""
                     )
-                rows.append(keys + [ROLE_LABELS[role]] + values)
+                rows.append(keys + [format_value(ROLE_LABELS[role], "s", target)] + values)
                 sources.append(role)
         return rows, sources
     for _, record in table.frame.iterrows():
@@ -148,11 +148,12 @@ def to_latex(table: Table) -> str:
     else:
         header.append(" & ".join(latex_escape(text) for text, _ in top) + r" \\")
     body = [" & ".join(row) + r" \\" for row in rows]
+    number = f"\\renewcommand{{\\thetable}}{{{latex_escape(table.number)}}}"
     caption = f"\\caption{{{latex_escape(table.title)}}}\\label{{{table.id}}}"
     notes = table.all_notes()
     note_text = " ".join(latex_escape(n) for n in notes)
     if len(rows) > LONG_TABLE_ROWS:
-        lines = [r"{\footnotesize", f"\\begin{{longtable}}{{{spec}}}", caption + r" \\"]
+        lines = [r"{\footnotesize", number, f"\\begin{{longtable}}{{{spec}}}", caption + r" \\"]
         lines += [r"\toprule", *header, r"\midrule", r"\endfirsthead"]
         lines += [r"\toprule", *header, r"\midrule", r"\endhead"]
         lines += [r"\bottomrule", r"\endlastfoot", *body, r"\end{longtable}"]
@@ -164,7 +165,7 @@ def to_latex(table: Table) -> str:
     tabular += [r"\bottomrule", r"\end{tabular}"]
     if n_cols > RESIZE_COLUMNS:
         tabular = [r"\resizebox{\textwidth}{!}{%", *tabular, "}"]
-    lines = [r"\begin{table}[htbp]", r"\centering", r"\small", caption, *tabular]
+    lines = [r"\begin{table}[htbp]", number, r"\centering", r"\small", caption, *tabular]
     if notes:
         lines.append(f"\\par\\smallskip\\parbox{{\\textwidth}}{{\\footnotesize {note_text}}}")
     lines.append(r"\end{table}")

@@ -1,0 +1,211 @@
+"""Render the paper report: report.html (self-contained) and report.tex (+ report.pdf).
+
+The document follows the paper's order (outline below). Tables are the HTML and LaTeX
+fragments written by :mod:`ikbench.tables`; figures are the PNG (embedded as base64 in the HTML)
+and PDF (included by the LaTeX) files written by :mod:`ikbench.figures`. Every sentence with a
+number is rendered by a jinja2 template from the data (methods from the config, the comparison
+from the statistics and the paper's values).
+"""
+
+from __future__ import annotations
+
+import base64
+import logging
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import jinja2
+
+from ikbench.figures import FIGURES
+from ikbench.report.comparison import comparison_context
+from ikbench.report.markup import to_html, to_latex
+from ikbench.report.methods import methods_context
+from ikbench.report.provenance import provenance
+from ikbench.tables import table_stems
+from ikbench.tables.fmt import format_value, latex_escape
+from ikbench.tables.inputs import Inputs, load_inputs
+from ikbench.tables.paper import caption, load_paper
+
+__all__ = ["OUTLINE", "render_report", "write_report", "compile_pdf", "text_env", "latex_env"]
+
+log = logging.getLogger("ikbench.report")
+
+# (section title, items): "t:<number>" a table, "f:<stem>" a figure; the paper's order.
+OUTLINE = [
+    ("Set-up", ["t:2", "t:3", "t:4"]),
+    ("Distribution diagnostics", ["t:5", "t:6", "f:fig-03-histograms", "f:fig-04-qq"]),
+    ("Levenberg–Marquardt baseline", ["t:7", "f:fig-05-arm-lm"]),
+    ("Metaheuristic results", ["f:fig-06-boxplots", "t:8", "t:9", "t:10", "t:11", "t:12",
+                               "t:13", "f:fig-convergence", "f:fig-ecdf"]),
+    ("Pose error", ["t:14"]),
+    ("Rank-based comparison", ["t:15", "t:15b", "t:15c", "f:fig-cd"]),
+    ("Execution error and forward-kinematics check", ["t:16", "t:17", "f:fig-07-arm-best"]),
+    ("Trajectory task", ["t:18", "t:19", "t:20", "f:fig-08-trajectory"]),
+]  # fmt: skip
+
+TEMPLATES = jinja2.PackageLoader("ikbench.report", "templates")
+
+
+def _num(value, fmt: str = "g4") -> str:
+    return format_value(value, fmt, "text")
+
+
+def _p_equals(value) -> str:
+    """'= 0.0123' or '< 10⁻³⁰⁰' (an underflowed p) for 'p {{ x | peq }}' in a sentence."""
+    text = format_value(value, "p", "text")
+    return text if text.startswith("<") else f"= {text}"
+
+
+def text_env() -> jinja2.Environment:
+    """Environment of the markup templates (*.txt.j2): plain text, `num` filter."""
+    env = jinja2.Environment(loader=TEMPLATES, autoescape=False, undefined=jinja2.StrictUndefined,
+                             keep_trailing_newline=True)  # fmt: skip
+    env.filters["num"] = _num
+    env.filters["peq"] = _p_equals
+    return env
+
+
+def html_env() -> jinja2.Environment:
+    env = jinja2.Environment(loader=TEMPLATES, autoescape=True, undefined=jinja2.StrictUndefined,
+                             trim_blocks=True, lstrip_blocks=True)  # fmt: skip
+    env.filters["num"] = lambda v, fmt="g4": jinja2.filters.Markup(format_value(v, fmt, "html"))
+    return env
+
+
+def latex_env() -> jinja2.Environment:
+    """LaTeX-friendly delimiters: ((* block *)), ((( variable ))), ((= comment =))."""
+    env = jinja2.Environment(
+        loader=TEMPLATES, autoescape=False, undefined=jinja2.StrictUndefined,
+        block_start_string="((*", block_end_string="*))", variable_start_string="(((",
+        variable_end_string=")))", comment_start_string="((=", comment_end_string="=))",
+        trim_blocks=True, lstrip_blocks=True,
+    )  # fmt: skip
+    env.filters["num"] = lambda v, fmt="g4": format_value(v, fmt, "latex")
+    env.filters["tex"] = latex_escape
+    return env
+
+
+def _stem_of_table(number: str) -> str:
+    stems = {s.removeprefix("table-").lstrip("0"): s for s in table_stems()}
+    return stems[number]
+
+
+def _items(tables_dir: Path, figures_dir: Path, tex_dir: Path) -> list[dict]:
+    """The outline with each item's HTML and LaTeX content."""
+    specs = {spec.stem: spec for spec in FIGURES}
+    sections = []
+    for title, entries in OUTLINE:
+        items = []
+        for entry in entries:
+            kind, key = entry.split(":", 1)
+            if kind == "t":
+                stem = _stem_of_table(key)
+                items.append({
+                    "kind": "table", "id": f"table-{key}", "number": key,
+                    "html": _read(tables_dir / f"{stem}.html"),
+                    "latex": _read(tables_dir / f"{stem}.tex"),
+                    "paper_caption": caption("table", key) if key.isdigit() else "",
+                })  # fmt: skip
+            else:
+                spec = specs[key]
+                png, pdf = figures_dir / f"{key}.png", figures_dir / f"{key}.pdf"
+                items.append({
+                    "kind": "figure", "id": spec.id, "number": spec.number, "title": spec.title,
+                    "display_number": spec.display_number,
+                    "paper_caption": caption("figure", spec.number) if spec.number else "",
+                    "png": _base64(png),
+                    "pdf": os.path.relpath(pdf, tex_dir) if pdf.exists() else "",
+                })  # fmt: skip
+        sections.append({"title": title, "items": items})
+    return sections
+
+
+def _read(path: Path) -> str:
+    return path.read_text(encoding="utf-8") if path.exists() else ""
+
+
+def _base64(path: Path) -> str:
+    return base64.b64encode(path.read_bytes()).decode("ascii") if path.exists() else ""
+
+
+def _context(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks, benchmark_root):
+    config = inputs.config
+    text = text_env()
+    methods = text.get_template("methods.txt.j2").render(m=methods_context(config, inputs.study))
+    comparison = text.get_template("comparison.txt.j2").render(c=comparison_context(inputs))
+    return {
+        "title": (config.get("report") or {}).get("title", "Inverse-kinematics benchmark report"),
+        "paper": load_paper(),
+        "methods": methods,
+        "comparison": comparison,
+        "sections": _items(Path(tables_dir), Path(figures_dir), Path(tex_dir)),
+        "provenance": provenance(config, benchmarks, benchmark_root),
+    }
+
+
+def render_report(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks=(),
+                  benchmark_root="results/benchmarks") -> tuple[str, str]:  # fmt: skip
+    """(html, latex) of the paper report."""
+    context = _context(inputs, tables_dir, figures_dir, tex_dir, benchmarks, benchmark_root)
+    html = html_env().get_template("report.html.j2").render(
+        **context, methods_html=to_html(context["methods"]),
+        comparison_html=to_html(context["comparison"]),
+    )  # fmt: skip
+    latex = latex_env().get_template("report.tex.j2").render(
+        **context, methods_latex=to_latex(context["methods"]),
+        comparison_latex=to_latex(context["comparison"]),
+    )  # fmt: skip
+    return html, latex
+
+
+def compile_pdf(tex_path: str | os.PathLike, runs: int = 2) -> Path | None:
+    """pdflatex tex_path (twice, for the cross-references) in its directory; None when pdflatex
+    is not installed. Raises RuntimeError with the log's tail when pdflatex fails."""
+    tex_path = Path(tex_path)
+    if shutil.which("pdflatex") is None:
+        log.warning("pdflatex not found: %s not compiled (install texlive-latex-base and "
+                    "texlive-latex-recommended)", tex_path)  # fmt: skip
+        return None
+    for _ in range(runs):
+        done = subprocess.run(
+            ["pdflatex", "-interaction=nonstopmode", "-halt-on-error", tex_path.name],
+            cwd=tex_path.parent, capture_output=True, text=True, timeout=300,
+        )  # fmt: skip
+        if done.returncode != 0:
+            tail = "\n".join(done.stdout.splitlines()[-30:])
+            raise RuntimeError(f"pdflatex failed on {tex_path}:\n{tail}")
+    return tex_path.with_suffix(".pdf")
+
+
+def write_report(
+    config: dict,
+    html_path: str | os.PathLike,
+    tex_path: str | os.PathLike,
+    tables_dir: str | os.PathLike,
+    figures_dir: str | os.PathLike,
+    runs: str | os.PathLike | None,
+    lm: str | os.PathLike | None = None,
+    trajectory: str | os.PathLike | None = None,
+    stats=(),
+    benchmarks=(),
+    benchmark_root: str | os.PathLike = "results/benchmarks",
+    study: str = "paper",
+    pdf: bool = True,
+) -> list[Path]:
+    """Write report.html and report.tex (and report.pdf when pdflatex exists and pdf=True)."""
+    inputs = load_inputs(config, runs, lm=lm, trajectory=trajectory, stats=stats, study=study)
+    html_path, tex_path = Path(html_path), Path(tex_path)
+    tex_path.parent.mkdir(parents=True, exist_ok=True)
+    html_path.parent.mkdir(parents=True, exist_ok=True)
+    html, latex = render_report(inputs, tables_dir, figures_dir, tex_path.parent, benchmarks,
+                                benchmark_root)  # fmt: skip
+    html_path.write_text(html, encoding="utf-8")
+    tex_path.write_text(latex, encoding="utf-8")
+    written = [html_path, tex_path]
+    if pdf:
+        compiled = compile_pdf(tex_path)
+        if compiled is not None:
+            written.append(compiled)
+    return written
