@@ -247,7 +247,10 @@ def test_evaluate_accepts_non_contiguous_populations():
     problem = PoseProblem(UR3, TARGETS["near_singular"])
     pop = np.random.default_rng(9).uniform(-np.pi, np.pi, (12, 6))
     expected = evaluate(problem, pop)
-    for variant in (np.asfortranarray(pop), np.repeat(pop, 2, axis=0)[::2], pop.tolist()):
+    frozen = pop.copy()
+    frozen.setflags(write=False)
+    variants = (np.asfortranarray(pop), np.repeat(pop, 2, axis=0)[::2], pop.tolist(), frozen)
+    for variant in variants:
         for got, want in zip(evaluate(problem, variant), expected, strict=True):
             np.testing.assert_array_equal(got, want)
 
@@ -292,6 +295,10 @@ def test_evaluate_rejects_bad_populations():
         evaluate(problem, np.zeros(6))
     with pytest.raises(ValueError, match="shape"):
         problem.evaluate(np.zeros((3, 6)), np.empty(2), np.empty(3))
+    with pytest.raises(TypeError, match="float64"):
+        problem.evaluate(np.zeros((3, 6)), np.empty(3, dtype=np.float32), np.empty(3))
+    with pytest.raises(TypeError, match="C-contiguous"):
+        problem.evaluate(np.zeros((3, 6)), np.empty(3), np.empty(6)[::2])
     with pytest.raises(ValueError, match="NaN"):
         problem.measures([0, 0, np.nan, 0, 0, 0])
     with pytest.raises(ValueError, match="shape"):

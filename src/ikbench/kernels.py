@@ -9,13 +9,19 @@ C-contiguous; lengths in m, angles in rad. The DH table is passed as four (n,) a
 
 Compilation cache. numba stores compiled kernels next to this file (``__pycache__``) or under
 ``$NUMBA_CACHE_DIR`` when that variable is set before numba is imported (use it when the package
-directory is read-only or shared between machines). Several processes may start at once: numba
-writes every index (.nbi) and data (.nbc) file to a unique temporary name and then
-``os.replace``-s it, which is atomic on POSIX file systems, so a reader sees either no file or a
-complete one, and a data file missing behind an index is treated as a cache miss. What we rely
-on beyond that: every kernel is only ever compiled for ONE type signature (the Python entry
-points normalise their inputs), so racing processes write identical entries under identical
-names. Call :func:`warm_up` once before starting parallel jobs to populate the cache.
+directory is read-only, or to give each machine its own cache). Several processes may start at
+once. What this relies on: (1) numba writes every index (.nbi) and data (.nbc) file to a
+uuid-named temporary file and then ``os.replace``-s it, which is atomic on a POSIX file system,
+so a reader sees either the old or the new complete file, and a data file missing behind an
+index entry is a cache miss (recompile), not an error; (2) two processes that compile the same
+signature write identical entries under the same name. The one unsafe interleaving, two
+processes on a cold cache compiling DIFFERENT signatures of one function at the same moment
+(both may pick data file number 1), is avoided by keeping every kernel at a single signature:
+inputs go through :func:`kernel_array` (writable, C-contiguous float64; read-only arrays are a
+distinct numba type) and internal calls never pass literals. The exception is
+``pose_error_jacobian``, which also gets a Pose's read-only target arrays; :func:`warm_up`
+compiles both variants in a fixed order. Call ``warm_up()`` once (e.g. in the workflow's first
+rule) before starting parallel jobs on a fresh cache.
 """
 
 from __future__ import annotations
@@ -35,6 +41,7 @@ __all__ = [
     "evaluate_population",
     "fk_jacobian",
     "jacobi_scratch_size",
+    "kernel_array",
     "pose_error_jacobian",
     "sigma_min",
     "sigma_min_rows_inplace",
@@ -53,57 +60,64 @@ _DBL_EPS = 2.220446049250313e-16
 _SCRATCH = 51  # jacobi_scratch_size(6): at most 6 Jacobi vectors in the population kernel
 
 
+def kernel_array(values, shape: tuple[int, ...] | None = None) -> np.ndarray:
+    """A private, writable, C-contiguous float64 copy of ``values`` (optionally reshaped).
+
+    numba compiles one signature per array type and read-only arrays (such as DHRobot's and
+    Pose's) are a different type, so kernel inputs go through this to keep one signature.
+    """
+    arr = np.array(values, dtype=np.float64, order="C", copy=True)
+    return arr if shape is None else arr.reshape(shape)
+
+
 def dh_arrays(robot) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Contiguous float64 ``(a, cos_alpha, sin_alpha, d)``, each (n,), from a DHRobot."""
+    """Writable C-contiguous float64 ``(a, cos_alpha, sin_alpha, d)``, each (n,), of a DHRobot."""
     alpha = np.asarray(robot.alpha, dtype=np.float64)
-    return tuple(
-        np.ascontiguousarray(x, dtype=np.float64)
-        for x in (robot.a, np.cos(alpha), np.sin(alpha), robot.d)
-    )
+    return tuple(kernel_array(x) for x in (robot.a, np.cos(alpha), np.sin(alpha), robot.d))
 
 
 def workspace_size(n: int) -> int:
     """Length of the flat float64 ``work`` buffer :func:`evaluate_population` needs for n joints."""
-    return 16 + 6 * n + 6 * max(n, 6) + _SCRATCH + 36
+    return 16 + 6 * n + 36 + _SCRATCH + 36
 
 
 @njit(cache=True)
 def _split_work(work, n):
-    """Views T (4, 4), Jt (n, 6), W (6, max(n, 6)), scratch (51,), G (6, 6) into ``work``."""
-    if work.shape[0] < 16 + 6 * n + 6 * max(n, 6) + _SCRATCH + 36:
+    """Views T (4, 4), J (6, n), W (36,), scratch (51,), G (6, 6) into ``work``."""
+    if work.shape[0] < 16 + 6 * n + 36 + _SCRATCH + 36:
         raise ValueError("work buffer too small: use kernels.workspace_size(n)")
-    wide = max(n, 6)
     T = work[:16].reshape((4, 4))
     start = 16
-    Jt = work[start : start + 6 * n].reshape((n, 6))
+    J = work[start : start + 6 * n].reshape((6, n))
     start += 6 * n
-    W = work[start : start + 6 * wide].reshape((6, wide))
-    start += 6 * wide
+    W = work[start : start + 36]
+    start += 36
     scratch = work[start : start + _SCRATCH]
     G = work[start + _SCRATCH : start + _SCRATCH + 36].reshape((6, 6))
-    return T, Jt, W, scratch, G
+    return T, J, W, scratch, G
 
 
 # --------------------------------------------------------------------------- forward kinematics
 @njit(cache=True)
-def _chain(q, a, ca, sa, d, T, Jt, want_jacobian):
-    """Flange transform T (4, 4) of q (n,); if want_jacobian, also Jt (n, 6) = J^T.
+def _chain(q, a, ca, sa, d, T, J, want_jacobian):
+    """Flange transform T (4, 4) of q (n,); if want_jacobian, also the Jacobian J (6, n).
 
-    Row k of Jt is [z_{k-1} x (o_n - o_{k-1}), z_{k-1}] (geometric Jacobian, base frame). Frame
-    k is R_k = R_{k-1} Rz(q_k) Rx(alpha_k), o_k = o_{k-1} + a_k x_k + d_k z_{k-1}.
+    Column k of J is [z_{k-1} x (o_n - o_{k-1}); z_{k-1}] (geometric Jacobian, base frame).
+    Frame k is R_k = R_{k-1} Rz(q_k) Rx(alpha_k), o_k = o_{k-1} + a_k x_k + d_k z_{k-1}.
+    Only ever called with C-contiguous float64 arrays (one compiled signature).
     """
     x0, x1, x2 = 1.0, 0.0, 0.0
     y0, y1, y2 = 0.0, 1.0, 0.0
     z0, z1, z2 = 0.0, 0.0, 1.0
     p0, p1, p2 = 0.0, 0.0, 0.0
     for k in range(q.shape[0]):
-        if want_jacobian:
-            Jt[k, 0] = p0
-            Jt[k, 1] = p1
-            Jt[k, 2] = p2
-            Jt[k, 3] = z0
-            Jt[k, 4] = z1
-            Jt[k, 5] = z2
+        if want_jacobian:  # o_{k-1} now, replaced by the cross product below
+            J[0, k] = p0
+            J[1, k] = p1
+            J[2, k] = p2
+            J[3, k] = z0
+            J[4, k] = z1
+            J[5, k] = z2
         c = math.cos(q[k])
         s = math.sin(q[k])
         # R_{k-1} Rz(q): x' = c x + s y, y' = c y - s x.
@@ -130,11 +144,23 @@ def _chain(q, a, ca, sa, d, T, Jt, want_jacobian):
     T[0, 3], T[1, 3], T[2, 3], T[3, 3] = p0, p1, p2, 1.0
     if want_jacobian:
         for k in range(q.shape[0]):
-            r0, r1, r2 = p0 - Jt[k, 0], p1 - Jt[k, 1], p2 - Jt[k, 2]
-            w0, w1, w2 = Jt[k, 3], Jt[k, 4], Jt[k, 5]
-            Jt[k, 0] = w1 * r2 - w2 * r1
-            Jt[k, 1] = w2 * r0 - w0 * r2
-            Jt[k, 2] = w0 * r1 - w1 * r0
+            r0, r1, r2 = p0 - J[0, k], p1 - J[1, k], p2 - J[2, k]
+            w0, w1, w2 = J[3, k], J[4, k], J[5, k]
+            J[0, k] = w1 * r2 - w2 * r1
+            J[1, k] = w2 * r0 - w0 * r2
+            J[2, k] = w0 * r1 - w1 * r0
+
+
+@njit(cache=True)
+def _check_single(q, a, ca, sa, d, T, J):
+    """Validate one-configuration buffers; returns True (a runtime value, so that _chain keeps
+    a single compiled signature instead of one for a literal True)."""
+    n = a.shape[0]
+    if q.shape[0] != n or ca.shape[0] != n or sa.shape[0] != n or d.shape[0] != n:
+        raise ValueError("q and the DH arrays must all have shape (n,)")
+    if T.shape[0] != 4 or T.shape[1] != 4 or J.shape[0] != 6 or J.shape[1] != n:
+        raise ValueError("T must have shape (4, 4) and J shape (6, n)")
+    return n >= 0
 
 
 @njit(cache=True)
@@ -146,8 +172,10 @@ def fk_jacobian(q, a, ca, sa, d, T, J):
         a, ca, sa, d: (n,) DH arrays (a, d in m; cos/sin of alpha).
         T: (4, 4) output, homogeneous flange transform (m).
         J: (6, n) output; rows 0-2 linear (m/rad), rows 3-5 angular (rad/rad), base frame.
+
+    Raises ValueError on mismatched shapes (the kernels do not bounds-check).
     """
-    _chain(q, a, ca, sa, d, T, J.T, True)
+    _chain(q, a, ca, sa, d, T, J, _check_single(q, a, ca, sa, d, T, J))
 
 
 # --------------------------------------------------------------------------- singular values
@@ -337,19 +365,20 @@ def sigma_min_rows_inplace(V, scratch):
 
 
 @njit(cache=True)
-def _jacobi_vectors(Jt, W):
-    """The min(n, 6) vectors whose Gram matrix is the smaller of J^T J and J J^T.
+def _jacobi_vectors(J, W):
+    """The min(n, 6) vectors (rows) whose Gram matrix is the smaller of J^T J and J J^T.
 
-    Jt = J^T (n, 6): for n <= 6 its rows (n vectors of length 6) are used in place; for n > 6
-    the rows of J are copied into W (6, n).
+    J (6, n): for n > 6 its rows are used in place; for n <= 6 its columns are copied into the
+    rows of W (>= 6 n,) viewed as (n, 6).
     """
-    n = Jt.shape[0]
-    if n <= 6:
-        return Jt
-    for i in range(6):
-        for k in range(n):
-            W[i, k] = Jt[k, i]
-    return W
+    n = J.shape[1]
+    if n > 6:
+        return J
+    V = W[: 6 * n].reshape((n, 6))
+    for k in range(n):
+        for i in range(6):
+            V[k, i] = J[i, k]
+    return V
 
 
 @njit(cache=True)
@@ -434,10 +463,14 @@ def _pose_residuals(T, p_target, R_target):
 
 
 @njit(cache=True)
-def _check_population(pop, a, fitness_out, f_pose_out):
+def _check_population(pop, a, ca, sa, d, p_target, R_target, fitness_out, f_pose_out):
     n = a.shape[0]
     if pop.shape[1] != n:
         raise ValueError("population must have shape (N, n_joints)")
+    if ca.shape[0] != n or sa.shape[0] != n or d.shape[0] != n:
+        raise ValueError("the DH arrays must all have shape (n,)")
+    if p_target.shape[0] != 3 or R_target.shape[0] != 9:
+        raise ValueError("p_target must have shape (3,) and R_target (9,)")
     if fitness_out.shape[0] != pop.shape[0] or f_pose_out.shape[0] != pop.shape[0]:
         raise ValueError("fitness_out and f_pose_out must have shape (N,)")
     for r in range(pop.shape[0]):
@@ -497,18 +530,18 @@ def evaluate_population(
         f_pose_out: (N,) output, sqrt(||e_p||^2 + ||e_R||^2) (the paper's reported objective).
         work: (>= workspace_size(n),) float64 scratch.
     """
-    _check_population(pop, a, fitness_out, f_pose_out)
-    T, Jt, W, scratch, G = _split_work(work, a.shape[0])
+    _check_population(pop, a, ca, sa, d, p_target, R_target, fitness_out, f_pose_out)
+    T, J, W, scratch, G = _split_work(work, a.shape[0])
     need_jacobian = penalty_code != PENALTY_NONE
     for r in range(pop.shape[0]):
-        _chain(pop[r], a, ca, sa, d, T, Jt, need_jacobian)
+        _chain(pop[r], a, ca, sa, d, T, J, need_jacobian)
         ep2, eR2, angle = _pose_residuals(T, p_target, R_target)
         if residual_code == RESIDUAL_PHYSICAL:
             fitness = ep2 + (length_scale * angle) ** 2
         else:
             fitness = ep2 + eR2
         if need_jacobian:
-            V = _jacobi_vectors(Jt, W)
+            V = _jacobi_vectors(J, W)
             fitness += _penalty(V, scratch, G, penalty_code, eta, eps)
         fitness_out[r] = fitness
         f_pose_out[r] = math.sqrt(ep2 + eR2)
@@ -519,8 +552,11 @@ def pose_error_jacobian(q, a, ca, sa, d, p_target, R_target, T, J, e):
     """LM step data for one q (n,): T (4, 4), J (6, n) and e (6,) = [e_p; e_o] (eq. 14).
 
     e_p = p_d - p(q) in m; e_o = 0.5 (n x n_d + s x s_d + a x a_d), rad-like; all in-place.
+    p_target (3,) m and R_target (9,) row-major; ValueError on mismatched shapes.
     """
-    _chain(q, a, ca, sa, d, T, J.T, True)
+    if p_target.shape[0] != 3 or R_target.shape[0] != 9 or e.shape[0] != 6:
+        raise ValueError("pose_error_jacobian needs p_target (3,), R_target (9,) and e (6,)")
+    _chain(q, a, ca, sa, d, T, J, _check_single(q, a, ca, sa, d, T, J))
     for i in range(3):
         e[i] = p_target[i] - T[i, 3]
         e[3 + i] = 0.0
@@ -545,6 +581,10 @@ def warm_up() -> None:
     p_target, R_target = np.zeros(3), np.eye(3).ravel()
     fk_jacobian(q, a, ca, sa, d, T, J)
     pose_error_jacobian(q, a, ca, sa, d, p_target, R_target, T, J, e)
+    for target in (p_target, R_target):  # ... and with a Pose's read-only target arrays
+        target.setflags(write=False)
+    pose_error_jacobian(q, a, ca, sa, d, p_target, R_target, T, J, e)
+    p_target, R_target = np.zeros(3), np.eye(3).ravel()
     sigma_min(J)
     pop = rng.uniform(-np.pi, np.pi, (2, n))
     fitness, f_pose, work = np.empty(2), np.empty(2), np.empty(workspace_size(n))

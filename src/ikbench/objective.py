@@ -36,6 +36,16 @@ def _positive(key: str, value) -> float:
     return number
 
 
+def _is_kernel_array(arr) -> bool:
+    """True for what the kernels are compiled for: a writable C-contiguous float64 ndarray."""
+    return (
+        type(arr) is np.ndarray
+        and arr.dtype == np.float64
+        and arr.flags.c_contiguous
+        and arr.flags.writeable
+    )
+
+
 def _kind(key: str, value, allowed: tuple[str, ...]) -> str:
     if value not in allowed:
         raise ValueError(f"{key} must be one of {', '.join(allowed)}; got {value!r}")
@@ -193,8 +203,8 @@ class PoseProblem:
         set_(self, "lower", np.array(self.robot.lower, dtype=np.float64))
         set_(self, "upper", np.array(self.robot.upper, dtype=np.float64))
         set_(self, "n_dims", n)
-        p_target = np.ascontiguousarray(self.target.position, dtype=np.float64)
-        R_target = np.ascontiguousarray(self.target.rotation, dtype=np.float64).reshape(9)
+        p_target = kernels.kernel_array(self.target.position, (3,))
+        R_target = kernels.kernel_array(self.target.rotation, (9,))
         set_(self, "_args", (*kernels.dh_arrays(self.robot), p_target, R_target))
         set_(
             self,
@@ -217,17 +227,19 @@ class PoseProblem:
     def evaluate(self, population, fitness_out, f_pose_out) -> None:
         """Write fitness (N,) and f_pose (N,) of population (N, n) rad into the given buffers.
 
-        Raises ValueError for a wrong shape or a NaN/inf joint value.
+        ``population`` that is not a writable C-contiguous float64 array is copied first; the
+        outputs must be writable C-contiguous float64 arrays (TypeError otherwise). Raises
+        ValueError for a wrong shape or a NaN/inf joint value.
         """
-        if not (
-            type(population) is np.ndarray
-            and population.dtype == np.float64
-            and population.flags.c_contiguous
-        ):
-            population = np.ascontiguousarray(population, dtype=np.float64)
+        if not _is_kernel_array(population):
+            population = kernels.kernel_array(population)
         if population.ndim != 2:
             raise ValueError(
                 f"population must have shape (N, {self.n_dims}), got {population.shape}"
+            )
+        if not (_is_kernel_array(fitness_out) and _is_kernel_array(f_pose_out)):
+            raise TypeError(
+                "fitness_out and f_pose_out must be writable C-contiguous float64 arrays"
             )
         kernels.evaluate_population(
             population, *self._args, *self._params, fitness_out, f_pose_out, self._work
