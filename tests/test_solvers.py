@@ -334,6 +334,10 @@ def test_lm_solver(pose_problems, ur3):
         lm_solver.solve(FunctionProblem(sphere, *BOX), None, None, 0)
     with pytest.raises(ValueError, match="q0"):
         lm_solver.solve(problem, {"q0": [0.0, 1.0]}, None, 0)
+    with pytest.raises(ValueError, match="q0"):
+        lm_solver.resolve({"q0": "home"})
+    as_array = lm_solver.solve(problem, {"q0": np.array(q0)}, None, None)
+    np.testing.assert_array_equal(as_array.q, explicit.q)
 
 
 # ---------------------------------------------------------------------------- pieces

@@ -80,7 +80,8 @@ class LMSolver(Solver):
 
     def check(self, hp):
         q0 = hp["q0"]
-        if not (q0 is None or q0 == "random" or np.ndim(q0) == 1):
+        named = isinstance(q0, str)
+        if not (q0 is None or (named and q0 == "random") or (not named and np.ndim(q0) == 1)):
             raise ValueError(f"LM hyperparameter 'q0' must be None, 'random' or a list, got {q0!r}")
         _settings(self.name, {k: v for k, v in hp.items() if k != "q0"})
 
