@@ -210,6 +210,19 @@ def test_evaluate_population_rejects_bad_input():
         kernels.sigma_min(np.ones(6))
 
 
+def test_single_configuration_kernels_check_buffer_shapes():
+    dh = kernels.dh_arrays(UR3)
+    q = np.zeros(6)
+    with pytest.raises(ValueError, match="J shape"):
+        kernels.fk_jacobian(q, *dh, np.empty((4, 4)), np.empty((6, 5)))
+    with pytest.raises(ValueError, match="shape"):
+        kernels.fk_jacobian(np.zeros(5), *dh, np.empty((4, 4)), np.empty((6, 6)))
+    with pytest.raises(ValueError, match="e \\(6,\\)"):
+        kernels.pose_error_jacobian(
+            q, *dh, np.zeros(3), np.eye(3).ravel(), np.empty((4, 4)), np.empty((6, 6)), np.empty(3)
+        )
+
+
 def test_workspace_covers_wide_arms():
     """A 9-joint arm uses the J J^T side (6 Jacobi vectors of length 9)."""
     arm9 = random_arm(9, 9)

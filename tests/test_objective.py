@@ -339,3 +339,10 @@ def test_from_config():
     assert Residual.from_config({}) == Residual()
     with pytest.raises(ValueError, match="objective.penalty"):
         Penalty.from_config({"penalty": "Barrier"})
+
+
+def test_the_repository_config_gives_the_paper_objective(config):
+    """config/config.yaml `objective` = eq. 15 barrier, eta 1000, eps 1e-4, matrix residual."""
+    problem = PoseProblem.from_config(UR3, TARGETS["home"], config["objective"])
+    assert problem.penalty == Penalty("barrier", 1000.0, 1e-4)
+    assert problem.residual.kind == "matrix"
