@@ -5,6 +5,8 @@ PYTHON ?= python3
 VENV   ?= .venv
 BIN    := $(VENV)/bin
 CORES  ?= 2
+# Jobs started by Snakemake (locally or through SLURM) find the venv's python first.
+export PATH := $(CURDIR)/$(BIN):$(PATH)
 
 .PHONY: setup reproduce studies test test-fast bench lint clean
 
