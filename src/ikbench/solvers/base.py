@@ -149,9 +149,10 @@ class FunctionProblem:
 
 
 def problem_bounds(problem) -> tuple[np.ndarray, np.ndarray]:
-    """(lower, upper) of a problem as contiguous float64 (n,), checked lower < upper, finite."""
-    lower = np.ascontiguousarray(problem.lower, dtype=np.float64)
-    upper = np.ascontiguousarray(problem.upper, dtype=np.float64)
+    """(lower, upper) of a problem as fresh writable float64 (n,) copies (one numba signature
+    whatever the problem holds), checked finite with lower < upper."""
+    lower = np.array(problem.lower, dtype=np.float64, order="C")
+    upper = np.array(problem.upper, dtype=np.float64, order="C")
     if lower.ndim != 1 or lower.shape != upper.shape or lower.shape[0] == 0:
         raise ValueError(f"problem bounds must be two (n,) arrays, got {lower.shape} {upper.shape}")
     if not (np.all(np.isfinite(lower)) and np.all(np.isfinite(upper)) and np.all(lower < upper)):
