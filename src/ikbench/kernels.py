@@ -382,22 +382,43 @@ def _jacobi_vectors(J, W):
 
 
 @njit(cache=True)
-def _sigma_min_exceeds(V, G, threshold):
-    """True only if sigma_min(V) > threshold is certain (V (m, L), m <= L; G (>= m, >= m) scratch).
+def _gram_lower(J, G):
+    """Lower triangle of the smaller Gram matrix of J (6, n) into G: J^T J (n <= 6) or J J^T.
 
-    Cholesky of V V^T - (threshold^2 + margin) I; margin = 4 (m + 1)(m + L) eps tr(V V^T) bounds
-    the rounding errors of forming V V^T and of the factorisation, so success proves
-    lambda_min(V V^T) > threshold^2. False means "not proven": compute sigma_min instead.
+    Returns (m, L, trace): the Gram order m = min(n, 6), the vector length L = max(n, 6) and
+    the trace (= ||J||_F^2).
     """
-    m, L = V.shape
+    rows, cols = J.shape
     trace = 0.0
-    for i in range(m):
+    if cols <= rows:
+        for i in range(cols):
+            for j in range(i + 1):
+                acc = 0.0
+                for k in range(rows):
+                    acc += J[k, i] * J[k, j]
+                G[i, j] = acc
+            trace += G[i, i]
+        return cols, rows, trace
+    for i in range(rows):
         for j in range(i + 1):
             acc = 0.0
-            for k in range(L):
-                acc += V[i, k] * V[j, k]
+            for k in range(cols):
+                acc += J[i, k] * J[j, k]
             G[i, j] = acc
         trace += G[i, i]
+    return rows, cols, trace
+
+
+@njit(cache=True)
+def _sigma_min_exceeds(J, G, threshold):
+    """True only if sigma_min(J) > threshold is certain (J (6, n); G (6, 6) scratch).
+
+    Cholesky of the Gram matrix minus (threshold^2 + margin) I, margin = 4 (m + 1)(m + L) eps
+    tr(Gram), which bounds the rounding errors of forming the Gram matrix and of factorising it
+    (so success proves lambda_min > threshold^2, i.e. sigma_min > threshold). False means "not
+    proven" (sigma_min <= threshold within about 1e-12 relative): compute sigma_min instead.
+    """
+    m, L, trace = _gram_lower(J, G)
     shift = threshold * threshold + 4.0 * (m + 1) * (m + L) * _DBL_EPS * trace
     for j in range(m):
         pivot = G[j, j] - shift
@@ -405,12 +426,12 @@ def _sigma_min_exceeds(V, G, threshold):
             pivot -= G[j, k] * G[j, k]
         if not pivot > 0.0:
             return False
-        root = math.sqrt(pivot)
+        inverse_root = 1.0 / math.sqrt(pivot)
         for i in range(j + 1, m):
             acc = G[i, j]
             for k in range(j):
                 acc -= G[i, k] * G[j, k]
-            G[i, j] = acc / root
+            G[i, j] = acc * inverse_root
     return True
 
 
@@ -480,18 +501,18 @@ def _check_population(pop, a, ca, sa, d, p_target, R_target, fitness_out, f_pose
 
 
 @njit(cache=True)
-def _penalty(V, scratch, G, penalty_code, eta, eps):
-    """Penalty of the Jacobian vectors V (see _jacobi_vectors); V may be destroyed.
+def _penalty(J, W, scratch, G, penalty_code, eta, eps):
+    """Penalty of the Jacobian J (6, n) (W, scratch, G: work views).
 
     Barrier: a Cholesky certificate proves sigma_min > eps cheaply in the common case; only
     when it cannot, sigma_min is computed (Jacobi) and compared with eps.
     """
     if penalty_code == PENALTY_BARRIER:
-        if _sigma_min_exceeds(V, G, eps):
+        if _sigma_min_exceeds(J, G, eps):
             return 0.0
-        return eta if sigma_min_rows_inplace(V, scratch) < eps else 0.0
+        return eta if sigma_min_rows_inplace(_jacobi_vectors(J, W), scratch) < eps else 0.0
     if penalty_code == PENALTY_SMOOTH:
-        return eta / (sigma_min_rows_inplace(V, scratch) + eps)
+        return eta / (sigma_min_rows_inplace(_jacobi_vectors(J, W), scratch) + eps)
     return 0.0
 
 
@@ -541,8 +562,7 @@ def evaluate_population(
         else:
             fitness = ep2 + eR2
         if need_jacobian:
-            V = _jacobi_vectors(J, W)
-            fitness += _penalty(V, scratch, G, penalty_code, eta, eps)
+            fitness += _penalty(J, W, scratch, G, penalty_code, eta, eps)
         fitness_out[r] = fitness
         f_pose_out[r] = math.sqrt(ep2 + eR2)
 
