@@ -234,3 +234,13 @@ report:   # how the report lines the paper up with the reproduction
   trajectory_solver: GWO    # Tables 19, 20
   wilcoxon_pairs_significant: 10   # "10/10 significant pairs" for both metrics in every pose
   summary_columns: [best, mean, std, time_mean, time_std]   # order of the `summary` lists
+  # Table 3 in our parameter names (config solvers.<name>.hyperparameters), for the paper column
+  # of our Table 3. GWO's "a: linear 2 -> 0" is a_initial 2 decreasing linearly to a_final 0;
+  # JADE's F and Cr are the initial means mu_F0 and mu_CR0 of JADE's adaptive F and CR; ALO's
+  # random-walk length 500 equals T_max (one walk step per iteration), not a parameter of ours.
+  hyperparameters_as_ours:
+    PSO: {w_max: 0.9, w_min: 0.4, c1: 1.8, c2: 2.0}
+    GWO: {a_initial: 2.0, a_final: 0.0}
+    GA: {pc: 0.85, pm: 0.05}
+    JADE: {mu_F0: 0.5, mu_CR0: 0.9, p: 0.05}
+    ALO: {elite_ratio: 0.1}

@@ -149,3 +149,46 @@ def _write_trajectory(path, robot, config, solvers, n_runs, rng, study) -> None:
                      "waypoint_index": index, "q": q.tolist(), **measures}
                 )  # fmt: skip
     pd.DataFrame(rows).to_parquet(path, index=False)
+
+
+def build_bundle(root: str | Path, config: dict, n_runs: int = 8, figures: bool = True,
+                 pdf: bool = False, runs_frame: pd.DataFrame | None = None) -> dict:  # fmt: skip
+    """Synthetic results plus everything the report side makes from them, under root:
+    results/{runs,curves,lm,trajectory}.parquet, results/stats, results/tables,
+    results/figures (if figures), report/report.{html,tex} (and .pdf if pdf and pdflatex).
+
+    runs_frame replaces the synthetic run table (to test degenerate data). Returns the paths.
+    """
+    from ikbench.stats import compute_all, write_all
+
+    root = Path(root)
+    results = root / "results"
+    paths = write_synthetic_results(results, config, n_runs=n_runs)
+    if runs_frame is not None:
+        write_table(runs_frame, paths["runs"], RUNS_SCHEMA)
+    runs = pd.read_parquet(paths["runs"])
+    stats_paths = write_all(compute_all(runs), results / "stats")
+    stats_parquet = [p for p in stats_paths if p.suffix == ".parquet"]
+    tuning = sorted((results / "tuning").glob("*.yaml"))
+    from ikbench.tables import write_tables
+
+    write_tables(config, results / "tables", paths["runs"], paths["lm"], paths["trajectory"],
+                 stats_parquet, tuning)  # fmt: skip
+    if figures:
+        from ikbench.figures import write_figures
+
+        write_figures(config, results / "figures", paths["runs"], paths["curves"], paths["lm"],
+                      paths["trajectory"], stats_parquet)  # fmt: skip
+    from ikbench.report.render import write_report
+
+    bench = results / "benchmarks"
+    report = write_report(
+        config, root / "report" / "report.html", root / "report" / "report.tex",
+        results / "tables", results / "figures", paths["runs"], paths["lm"],
+        paths["trajectory"], stats_parquet, benchmarks=sorted(bench.glob("**/*.tsv")),
+        benchmark_root=bench, pdf=pdf,
+    )  # fmt: skip
+    out = {k: Path(v) for k, v in paths.items()}
+    out.update(stats=stats_parquet, root=root, tables=results / "tables",
+               figures=results / "figures", report=report)  # fmt: skip
+    return out

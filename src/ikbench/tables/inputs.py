@@ -69,7 +69,7 @@ def read_frame(path: str | os.PathLike | None, study: str | None = None) -> pd.D
         return pd.DataFrame()
     path = Path(path)
     frame = pd.read_csv(path) if path.suffix == ".csv" else pd.read_parquet(path)
-    if study is not None and "study" in frame.columns:
+    if study is not None and "study" in frame.columns and frame["study"].nunique() > 1:
         frame = frame[frame["study"] == study]
     for column in frame.columns:
         if (
@@ -85,6 +85,8 @@ def read_stats(paths: Iterable[str | os.PathLike]) -> dict[str, pd.DataFrame]:
     """Statistics tables keyed by file stem (results/stats/<name>.parquet or .csv)."""
     frames: dict[str, pd.DataFrame] = {}
     for path in paths:
+        if not path:
+            continue
         path = Path(path)
         if path.suffix in (".parquet", ".csv") and path.stem not in frames:
             frames[path.stem] = read_frame(path)
@@ -96,6 +98,8 @@ def read_tuning(paths: Iterable[str | os.PathLike]) -> dict[str, dict]:
     'hyperparameters' mapping gives that mapping; otherwise its scalar top-level entries."""
     tuned: dict[str, dict] = {}
     for path in paths:
+        if not path:
+            continue
         path = Path(path)
         with open(path, encoding="utf-8") as fh:
             document = yaml.safe_load(fh) or {}

@@ -34,6 +34,11 @@ SUMMARY_NUMBERS = {pose: str(8 + 2 * i) for i, pose in enumerate(paper_poses())}
 JOINT_NUMBERS = {pose: str(9 + 2 * i) for i, pose in enumerate(paper_poses())}
 
 
+def _success(inputs: Inputs, key: str, default: float) -> float:
+    """A success threshold from config `statistics` (the stats defaults where absent)."""
+    return float((inputs.config.get("statistics") or {}).get(key, default))
+
+
 def best_runs(runs: pd.DataFrame) -> pd.DataFrame:
     """The run of lowest f_pose per (pose, solver) (first on ties); empty-safe."""
     if runs.empty:
@@ -76,7 +81,8 @@ def summary_table(inputs: Inputs, pose: str) -> Table:
         frame,
         columns,
         notes=[
-            f"Success: position error ≤ {SUCCESS_MM:g} mm and rotation error ≤ {SUCCESS_DEG:g} "
+            f"Success: position error ≤ {_success(inputs, 'success_position_mm', SUCCESS_MM):g} mm "
+            f"and rotation error ≤ {_success(inputs, 'success_rotation_deg', SUCCESS_DEG):g} "
             "deg. Times are wall times of the search alone on this machine; the paper's: "
             f"{load_paper()['protocol']['hardware']}."
         ],

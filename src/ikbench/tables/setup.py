@@ -85,13 +85,19 @@ def _scalar(value):
 
 def hyperparameter_table(inputs: Inputs) -> Table:
     """Table 3: hyperparameters per solver: the paper's, our tuned values, those the runs used."""
-    paper = load_paper()["hyperparameters"]
+    paper = load_paper()["report"]["hyperparameters_as_ours"]
+    wording = load_paper()["hyperparameters"]
     used = _used_hyperparameters(inputs.runs)
-    notes = []
+    notes = [
+        "Paper column: the paper's Table 3 in our parameter names ("
+        + "; ".join(f"{s}: " + ", ".join(f"{k} {v}" for k, v in p.items() if k != "note")
+                    for s, p in wording.items())
+        + " as printed)."
+    ]  # fmt: skip
     records, paper_records = [], []
     for solver in inputs.solver_rows():
         names = list(dict.fromkeys(
-            [k for k in paper.get(solver, {}) if k != "note"]
+            list(paper.get(solver, {}))
             + list(inputs.tuning.get(solver, {})) + list(used.get(solver, {}))
         ))  # fmt: skip
         for name in names:
@@ -104,8 +110,8 @@ def hyperparameter_table(inputs: Inputs) -> Table:
                 paper_records.append(
                     {"solver": solver, "parameter": name, "used": paper[solver][name]}
                 )
-        if "note" in paper.get(solver, {}):
-            notes.append(f"Paper, {solver}: {paper[solver]['note']}.")
+        if "note" in wording.get(solver, {}):
+            notes.append(f"Paper, {solver}: {wording[solver]['note']}.")
     ours = pd.DataFrame(records, columns=["solver", "parameter", "tuned", "used"])
     theirs = pd.DataFrame(paper_records, columns=["solver", "parameter", "used"])
     metrics = [

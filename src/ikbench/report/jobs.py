@@ -1,0 +1,123 @@
+"""The report side's workflow jobs: one function per rule, and their command line.
+
+    python -m ikbench.report.jobs stats   --runs R --outdir D --alpha A --zero-method Z ...
+    python -m ikbench.report.jobs tables  --config C --outdir D --runs R --lm L ...
+    python -m ikbench.report.jobs figures --config C --outdir D --runs R --curves K ...
+    python -m ikbench.report.jobs report  --config C --html H --tex T ...
+    python -m ikbench.report.jobs studies --config C --html H --tex T --roots ...
+
+Each rule of workflow/rules/{stats,tables,figures,report}.smk runs one of these in its own
+process (matplotlib's pyplot is not thread-safe, so figures never run inside Snakemake's
+process); the config comes in as the JSON the rule records in its params.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+__all__ = ["stats_job", "main"]
+
+log = logging.getLogger("ikbench.report.jobs")
+
+
+def stats_job(runs: str, outdir: str, alpha: float, zero_method: str, success_mm: float,
+              success_deg: float) -> list[Path]:  # fmt: skip
+    """results/stats/<name>.{csv,parquet} from one study's run table (compute_all, with the
+    summary's success thresholds from the config)."""
+    import pandas as pd
+
+    from ikbench.stats import compute_all, summary, write_all
+
+    table = pd.read_parquet(runs)
+    results = compute_all(table, alpha=alpha, zero_method=zero_method)
+    results["summary"] = summary(table, success_mm=success_mm, success_deg=success_deg)
+    paths = write_all(results, outdir)
+    log.info("stats of %d runs -> %d files in %s", len(table), len(paths), outdir)
+    return paths
+
+
+def _optional(path: str | None) -> str | None:
+    return path if path else None
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m ikbench.report.jobs")
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("stats")
+    p.add_argument("--runs", required=True)
+    p.add_argument("--outdir", required=True)
+    p.add_argument("--alpha", type=float, default=0.05)
+    p.add_argument("--zero-method", default="wilcox")
+    p.add_argument("--success-mm", type=float, default=1.0)
+    p.add_argument("--success-deg", type=float, default=1.0)
+    for name in ("tables", "figures", "report", "studies"):
+        p = sub.add_parser(name)
+        p.add_argument("--config", required=True, help="the config as JSON text")
+        p.add_argument("--study", default="paper")
+        p.add_argument("--runs", default="")
+        p.add_argument("--curves", default="")
+        p.add_argument("--lm", default="")
+        p.add_argument("--trajectory", default="")
+        p.add_argument("--stats", nargs="*", default=[])
+        p.add_argument("--tuning", nargs="*", default=[])
+        p.add_argument("--outdir", default="")
+        p.add_argument("--targets", default="", help="ECDF targets as a JSON list")
+        p.add_argument("--html", default="")
+        p.add_argument("--tex", default="")
+        p.add_argument("--tables-dir", default="")
+        p.add_argument("--figures-dir", default="")
+        p.add_argument("--benchmark-root", default="results/benchmarks")
+        p.add_argument("--roots", nargs="*", default=[], help="study=root pairs")
+        p.add_argument("--no-pdf", action="store_true")
+    return parser
+
+
+def _benchmarks(root: str) -> list[Path]:
+    return sorted(Path(root).glob("**/*.tsv")) if root and Path(root).exists() else []
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s %(levelname)s %(message)s")
+    args = _parser().parse_args(argv)
+    if args.command == "stats":
+        stats_job(args.runs, args.outdir, args.alpha, args.zero_method, args.success_mm,
+                  args.success_deg)  # fmt: skip
+        return 0
+    config = json.loads(args.config)
+    if args.command == "tables":
+        from ikbench.tables import write_tables
+
+        paths = write_tables(config, args.outdir, _optional(args.runs), _optional(args.lm),
+                             _optional(args.trajectory), args.stats, args.tuning,
+                             study=args.study)  # fmt: skip
+    elif args.command == "figures":
+        from ikbench.figures import DEFAULT_TARGETS, write_figures
+
+        targets = json.loads(args.targets) if args.targets else list(DEFAULT_TARGETS)
+        paths = write_figures(config, args.outdir, _optional(args.runs), _optional(args.curves),
+                              _optional(args.lm), _optional(args.trajectory), args.stats,
+                              targets, study=args.study)  # fmt: skip
+    elif args.command == "report":
+        from ikbench.report.render import write_report
+
+        paths = write_report(config, args.html, args.tex, args.tables_dir, args.figures_dir,
+                             _optional(args.runs), _optional(args.lm), _optional(args.trajectory),
+                             args.stats, _benchmarks(args.benchmark_root), args.benchmark_root,
+                             study=args.study, pdf=not args.no_pdf)  # fmt: skip
+    else:
+        from ikbench.report.studies import write_studies_report
+
+        roots = dict(pair.split("=", 1) for pair in args.roots)
+        paths = write_studies_report(config, args.html, args.tex, roots, pdf=not args.no_pdf)
+    for path in paths:
+        log.info("wrote %s", path)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

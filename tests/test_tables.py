@@ -1,0 +1,256 @@
+"""Tables 2-20: files, rows and columns, paper columns, differences, degenerate data.
+
+Built from a synthetic results set (ikbench.report.synthetic) in the pipeline's formats.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from ikbench.report.synthetic import write_synthetic_results
+from ikbench.stats import compute_all, write_all
+from ikbench.tables import build_tables, table_stems, write_tables
+from ikbench.tables.compare import Key, Metric, compare, wrap_deg
+from ikbench.tables.fk_check import poe_fk
+from ikbench.tables.fmt import format_value, latex_escape
+from ikbench.tables.inputs import load_inputs
+from ikbench.tables.paper import load_paper, paper_poses, paper_solvers
+from ikbench.tables.render import to_html, to_latex
+
+SOLVERS = ("GWO", "GA", "JADE", "ALO", "PSO")
+N_RUNS = 6
+
+
+def _build(root, config, runs: pd.DataFrame | None = None):
+    """Results, statistics and tables under root; returns (tables dir, inputs)."""
+    paths = write_synthetic_results(root / "results", config, n_runs=N_RUNS)
+    if runs is not None:
+        runs.to_parquet(paths["runs"], index=False)
+    frame = pd.read_parquet(paths["runs"])
+    stats = [p for p in write_all(compute_all(frame), root / "stats") if p.suffix == ".parquet"]
+    tuning = sorted((root / "results" / "tuning").glob("*.yaml"))
+    write_tables(config, root / "tables", paths["runs"], paths["lm"], paths["trajectory"], stats,
+                 tuning)  # fmt: skip
+    inputs = load_inputs(config, paths["runs"], lm=paths["lm"], trajectory=paths["trajectory"],
+                         stats=stats, tuning=tuning)  # fmt: skip
+    return root / "tables", inputs
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory, config):
+    return _build(tmp_path_factory.mktemp("tables"), config)
+
+
+@pytest.fixture(scope="module")
+def tables_dir(built):
+    return built[0]
+
+
+def _csv(tables_dir, stem) -> pd.DataFrame:
+    return pd.read_csv(tables_dir / f"{stem}.csv")
+
+
+EXPECTED_ROWS = {
+    "table-02": 6, "table-04": 3, "table-05": 15, "table-06": 3, "table-07": 3, "table-08": 5,
+    "table-09": 5, "table-14": 5, "table-15": 6, "table-15b": 30, "table-15c": 60,
+    "table-16": 15, "table-17": 3, "table-18": 4, "table-19": 4, "table-20": 4,
+}  # fmt: skip
+EXPECTED_COLUMNS = {
+    "table-02": ["joint", "a", "a_paper", "a_diff", "alpha", "alpha_paper", "d", "d_diff"],
+    "table-05": ["pose", "solver", "shapiro_p", "shapiro_p_paper", "ad_p", "ad_p_paper",
+                 "verdict", "verdict_paper", "verdict_diff"],
+    "table-06": ["pose", "statistic", "statistic_paper", "statistic_diff", "p", "p_paper"],
+    "table-07": ["pose"] + [f"q{i}{s}" for i in range(1, 7) for s in ("", "_paper", "_diff")]
+                + ["iterations", "iterations_paper", "residual", "time_s", "branch"],
+    "table-08": ["solver", "best", "best_paper", "best_diff", "mean", "mean_paper", "mean_diff",
+                 "std", "std_paper", "time_mean", "time_mean_paper", "time_std_paper", "median",
+                 "evaluations_mean", "success_rate"],
+    "table-09": ["solver", "q1", "q1_paper", "q1_diff", "branch", "branch_paper", "f_pose"],
+    "table-14": ["solver", "home", "home_paper", "home_diff", "near_singular_paper"],
+    "table-15": ["pose", "metric", "chi2", "chi2_paper", "chi2_diff", "df", "p", "p_paper",
+                 "kendall_w", "nemenyi_cd", "best", "best_paper", "significant_pairs"],
+    "table-15b": ["pose", "metric", "solver", "mean_rank", "mean_rank_paper", "mean_rank_diff"],
+    "table-15c": ["pose", "metric", "pair", "p_raw", "p_holm", "significant"],
+    "table-16": ["pose", "solver", "position_mm", "position_mm_paper", "rotation_deg_diff"],
+    "table-17": ["pose", "p_first", "p_first_paper", "p_second", "gap_mm", "gap_mm_paper"],
+    "table-19": ["index", "mse", "mse_paper", "mse_diff"],
+    "table-20": ["index", "q1", "q1_paper", "q6_diff"],
+}  # fmt: skip
+
+
+def test_every_table_has_its_three_files(tables_dir):
+    assert len(table_stems()) == 21  # Tables 2-20 and the companions 15b, 15c
+    for stem in table_stems():
+        for suffix in (".csv", ".tex", ".html"):
+            path = tables_dir / f"{stem}{suffix}"
+            assert path.exists() and path.stat().st_size > 0, path
+
+
+@pytest.mark.parametrize("stem", sorted(EXPECTED_ROWS))
+def test_rows_and_columns(tables_dir, stem):
+    frame = _csv(tables_dir, stem)
+    assert len(frame) == EXPECTED_ROWS[stem]
+    assert set(EXPECTED_COLUMNS.get(stem, [])) <= set(frame.columns)
+
+
+def test_summary_paper_columns_and_differences(tables_dir):
+    paper = load_paper()
+    keys = paper["report"]["summary_columns"]
+    for pose, number in zip(paper_poses(), ("08", "10", "12"), strict=True):
+        frame = _csv(tables_dir, f"table-{number}").set_index("solver")
+        assert list(frame.index) == paper_solvers()
+        for solver, values in paper["summary"][pose].items():
+            for key, value in zip(keys, values, strict=True):
+                assert frame.loc[solver, f"{key}_paper"] == pytest.approx(value)
+                ours = frame.loc[solver, key]
+                assert frame.loc[solver, f"{key}_diff"] == pytest.approx(ours - value)
+
+
+def test_normality_and_levene_paper_values(tables_dir):
+    paper = load_paper()
+    frame = _csv(tables_dir, "table-05")
+    for row in frame.itertuples():
+        sw, ad, verdict = paper["normality"][row.pose][row.solver]
+        assert row.shapiro_p_paper == pytest.approx(float(sw))
+        assert row.ad_p_paper == pytest.approx(0.0 if str(ad).startswith("<") else float(ad))
+        assert row.verdict_paper == verdict
+        assert row.verdict_diff == ("yes" if row.verdict == verdict else "no")
+    levene = _csv(tables_dir, "table-06").set_index("pose")
+    for pose, (statistic, _) in paper["levene_median"].items():
+        assert levene.loc[pose, "statistic_paper"] == pytest.approx(statistic)
+
+
+def test_joint_tables_wrap_differences(tables_dir):
+    paper = load_paper()
+    lm = _csv(tables_dir, "table-07").set_index("pose")
+    for pose, result in paper["lm"]["results"].items():
+        for i, value in enumerate(result["q_deg"], start=1):
+            assert lm.loc[pose, f"q{i}_paper"] == pytest.approx(value)
+            expected = wrap_deg(lm.loc[pose, f"q{i}"] - value)
+            assert lm.loc[pose, f"q{i}_diff"] == pytest.approx(expected)
+            assert -180.0 < lm.loc[pose, f"q{i}_diff"] <= 180.0
+        assert lm.loc[pose, "iterations_paper"] == result["iterations"]
+    joints = _csv(tables_dir, "table-09").set_index("solver")
+    for solver, q in paper["best_q_deg"]["home"].items():
+        assert [joints.loc[solver, f"q{i}_paper"] for i in range(1, 7)] == pytest.approx(q)
+    # the paper's Table 7 home solution is on the branch the analytic IK labels for it
+    assert lm.loc["home", "branch_paper"] == "left/up/noflip"
+
+
+def test_ranking_table_matches_the_paper_and_our_stats(built):
+    tables_dir, inputs = built
+    frame = _csv(tables_dir, "table-15").set_index(["pose", "metric"])
+    friedman = inputs.stat("friedman_objective").set_index("pose")
+    for pose, metrics in load_paper()["friedman"].items():
+        if pose == "smallest_posthoc":
+            continue
+        for metric, values in metrics.items():
+            assert frame.loc[(pose, metric), "chi2_paper"] == pytest.approx(values["chi2"])
+            best = min(values["ranks"], key=values["ranks"].get)
+            assert frame.loc[(pose, metric), "best_paper"] == best
+        chi2 = frame.loc[(pose, "objective"), "chi2"]
+        assert chi2 == pytest.approx(friedman.loc[pose, "chi2"])
+        assert frame.loc[(pose, "objective"), "chi2_diff"] == pytest.approx(
+            chi2 - metrics["objective"]["chi2"]
+        )
+    ranks = _csv(tables_dir, "table-15b")
+    row = ranks[(ranks.pose == "home") & (ranks.metric == "time") & (ranks.solver == "JADE")]
+    assert row["mean_rank_paper"].item() == pytest.approx(1.0)
+
+
+def test_mse_and_execution_error(built):
+    tables_dir, inputs = built
+    mse = _csv(tables_dir, "table-14").set_index("solver")
+    runs = inputs.runs
+    for pose, values in load_paper()["mse"].items():
+        for solver, value in values.items():
+            assert mse.loc[solver, f"{pose}_paper"] == pytest.approx(value)
+            rows = runs[(runs.pose == pose) & (runs.solver == solver)]
+            ours = rows.loc[rows.f_pose.idxmin(), "mse"]
+            assert mse.loc[solver, pose] == pytest.approx(ours)
+    execution = _csv(tables_dir, "table-16")
+    gwo = execution[(execution.pose == "home") & (execution.solver == "GWO")].iloc[0]
+    assert gwo.position_mm_paper == pytest.approx(41.17)
+    assert math.isnan(execution[execution.solver == "GA"].position_mm_paper.iloc[0])
+
+
+def test_setup_tables(tables_dir):
+    dh = _csv(tables_dir, "table-02")
+    assert np.allclose(dh["a_diff"], 0.0) and np.allclose(dh["d_diff"], 0.0)
+    poses = _csv(tables_dir, "table-04").set_index("pose")
+    assert poses["position_diff"].max() == pytest.approx(0.0, abs=1e-9)  # mm
+    assert (poses["rotvec_diff"] < 0.01).all()  # deg: same rotations (half-turn sign aside)
+    assert (poses["R_diff"] == "yes").all()
+    hyper = _csv(tables_dir, "table-03")
+    pso = hyper[(hyper.solver == "PSO") & (hyper.parameter == "c1")].iloc[0]
+    assert pso.used_paper == pytest.approx(1.8) and pso.used_diff == pytest.approx(0.0)
+
+
+def test_second_forward_kinematics_is_independent_and_agrees(ur3, config):
+    rng = np.random.default_rng(3)
+    for q in rng.uniform(-np.pi, np.pi, (20, 6)):
+        assert np.abs(poe_fk(config["robot"]["dh"], q) - ur3.fk(q)).max() < 1e-12
+
+
+def test_html_and_latex_fragments(tables_dir):
+    for stem in table_stems():
+        number = stem.removeprefix("table-").lstrip("0")
+        html = (tables_dir / f"{stem}.html").read_text()
+        tex = (tables_dir / f"{stem}.tex").read_text()
+        assert f'id="table-{number}"' in html
+        assert all(rule in tex for rule in (r"\toprule", r"\midrule", r"\bottomrule"))
+        assert f"\\label{{table-{number}}}" in tex
+        assert not any(ord(ch) > 127 for ch in tex), stem  # pdflatex-safe
+
+
+def test_missing_solver_two_runs_and_zero_variance_render(tmp_path, config):
+    paths = write_synthetic_results(tmp_path / "seed", config, n_runs=2)
+    runs = pd.read_parquet(paths["runs"])
+    runs = runs[runs.solver != "ALO"].copy()  # a solver missing
+    runs.loc[runs.solver == "GA", "f_pose"] = 0.25  # zero variance
+    runs.loc[runs.solver == "GA", "time_s"] = 1.0
+    tables_dir, inputs = _build(tmp_path, config, runs)
+    summary = _csv(tables_dir, "table-08").set_index("solver")
+    assert "ALO" in summary.index and math.isnan(summary.loc["ALO", "mean"])
+    assert summary.loc["ALO", "mean_paper"] == pytest.approx(0.652)
+    html = (tables_dir / "table-08.html").read_text()
+    assert "—" in html and "no value" in html  # the dash and its footnote
+    normality = _csv(tables_dir, "table-05")
+    assert normality[normality.solver == "GA"]["flag"].isin(["too_few", "constant"]).all()
+    for table in build_tables(inputs):
+        to_html(table)
+        to_latex(table)
+
+
+def test_empty_inputs_still_render(config):
+    inputs = load_inputs(config, None)
+    tables = build_tables(inputs)
+    assert [t.stem for t in tables] == table_stems()
+    for table in tables:
+        assert table.id in to_html(table)
+
+
+def test_compare_keeps_one_sided_rows():
+    ours = pd.DataFrame({"solver": ["A", "B"], "x": [1.0, 2.0]})
+    paper = pd.DataFrame({"solver": ["B", "C"], "x": [1.5, 3.0]})
+    frame, columns = compare(ours, paper, [Key("solver", "S")], [Metric("x", "x")],
+                             {"solver": ["C", "B", "A"]})  # fmt: skip
+    assert list(frame.solver) == ["C", "B", "A"]
+    assert frame.set_index("solver").loc["B", "x_diff"] == pytest.approx(0.5)
+    assert math.isnan(frame.set_index("solver").loc["A", "x_paper"])
+    assert [c.role for c in columns] == ["key", "ours", "paper", "diff"]
+
+
+def test_number_formats():
+    assert format_value(float("nan"), "f3") == "—"
+    assert format_value(None, "f3", "latex") == "---"
+    assert format_value(0.0, "p") == "< 10⁻³⁰⁰"
+    assert format_value(2.19e-7, "e2") == "2.19×10⁻⁷"
+    assert format_value(2.19e-7, "e2", "latex") == r"$2.19\times10^{-7}$"
+    assert format_value(-0.25, "f2") == "−0.25"
+    assert format_value(0.125, "pct") == "12.5%"
+    assert latex_escape("f_pose ≤ 1 & 50%") == r"f\_pose $\le$ 1 \& 50\%"

@@ -1,0 +1,41 @@
+# Every report figure of the paper study as PNG (HTML report) and PDF (LaTeX report):
+# paper figures 3-8, convergence, runtime-to-target ECDFs, CD diagram -> results/figures/.
+
+from ikbench.figures import DEFAULT_TARGETS, FIGURES
+
+FIGURE_STEMS = [spec.stem for spec in FIGURES]
+FIGURES_SRC = ikc.python_sources(["ikbench.report.jobs", "ikbench.figures"]) + PACKAGE_DATA
+
+
+rule figures:
+    """Figures of the paper study (Agg backend, in a process of its own)."""
+    input:
+        runs=f"{PAPER_ROOT}/runs.parquet",
+        curves=f"{PAPER_ROOT}/curves.parquet",
+        lm=f"{PAPER_ROOT}/lm.parquet",
+        trajectory=paper_trajectory,
+        stats=stats_files(PAPER_ROOT),
+        src=FIGURES_SRC,
+    output:
+        png=[
+            report(f"{PAPER_ROOT}/figures/{s}.png", caption=f"../report/{s}.rst",
+                   category="Figures", labels={"figure": s})
+            for s in FIGURE_STEMS
+        ],  # fmt: skip
+        pdf=[f"{PAPER_ROOT}/figures/{s}.pdf" for s in FIGURE_STEMS],
+    params:
+        config=report_config,
+        outdir=f"{PAPER_ROOT}/figures",
+        targets=ikc.to_json(list(config["report"].get("ecdf_targets", DEFAULT_TARGETS))),
+    log:
+        f"{PAPER_ROOT}/logs/figures.log",
+    benchmark:
+        f"{PAPER_ROOT}/benchmarks/figures.tsv"
+    shell:
+        "MPLBACKEND=Agg {PYTHON:q} -m ikbench.report.jobs figures --config {params.config:q}"
+        " --outdir {params.outdir:q} --runs {input.runs:q} --curves {input.curves:q}"
+        " --lm {input.lm:q} --trajectory '{input.trajectory}' --stats {input.stats:q}"
+        " --targets {params.targets:q} > {log:q} 2>&1"
+
+
+PAPER_TARGETS.extend(f"{PAPER_ROOT}/figures/{s}.{ext}" for s in FIGURE_STEMS for ext in ("png", "pdf"))

@@ -1,0 +1,42 @@
+# The paper report (issue 5): report/report.html (self-contained) and report/report.tex, which
+# the job compiles into report/report.pdf when pdflatex is installed (the log says when not).
+# Outputs are marked with report() so that `snakemake --report report.html` shows them too.
+
+REPORT_SRC = (
+    ikc.python_sources(["ikbench.report.jobs", "ikbench.report.render"])
+    + PACKAGE_DATA
+    + sorted(str(p) for p in (ikc.package_dir() / "report" / "templates").glob("*.j2"))
+)
+
+
+rule report:
+    """report/report.html and report/report.tex (+ report.pdf when pdflatex exists)."""
+    input:
+        tables=rules.tables.output,
+        figures=rules.figures.output,
+        runs=f"{PAPER_ROOT}/runs.parquet",
+        lm=f"{PAPER_ROOT}/lm.parquet",
+        trajectory=paper_trajectory,
+        stats=stats_files(PAPER_ROOT),
+        src=REPORT_SRC,
+    output:
+        html=report("report/report.html", caption="../report/report.rst", category="Report"),
+        tex="report/report.tex",
+    params:
+        config=report_config,
+        tables=f"{PAPER_ROOT}/tables",
+        figures=f"{PAPER_ROOT}/figures",
+        benchmarks=f"{PAPER_ROOT}/benchmarks",
+    log:
+        f"{PAPER_ROOT}/logs/report.log",
+    benchmark:
+        f"{PAPER_ROOT}/benchmarks/report.tsv"
+    shell:
+        "{PYTHON:q} -m ikbench.report.jobs report --config {params.config:q}"
+        " --html {output.html:q} --tex {output.tex:q} --tables-dir {params.tables:q}"
+        " --figures-dir {params.figures:q} --runs {input.runs:q} --lm {input.lm:q}"
+        " --trajectory '{input.trajectory}' --stats {input.stats:q}"
+        " --benchmark-root {params.benchmarks:q} > {log:q} 2>&1"
+
+
+PAPER_TARGETS.extend(["report/report.html", "report/report.tex"])

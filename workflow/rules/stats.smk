@@ -1,0 +1,41 @@
+# Statistics of every study's run table (issue 5): normality, Levene, Friedman, mean ranks,
+# Wilcoxon-Holm, summaries -> {root}/stats/<name>.csv and .parquet (ikbench.stats).
+
+STATS_TABLES = [
+    "normality", "levene", "friedman_objective", "friedman_time", "ranks_objective",
+    "ranks_time", "wilcoxon_objective", "wilcoxon_time", "summary",
+]  # fmt: skip
+STATS_SRC = ikc.python_sources(["ikbench.report.jobs", "ikbench.stats"])
+
+
+def stats_files(root, suffix=".parquet"):
+    """The statistics files of the study at root."""
+    return [f"{root}/stats/{name}{suffix}" for name in STATS_TABLES]
+
+
+rule stats:
+    """compute_all(runs, alpha, zero_method) plus the summary with the configured success
+    thresholds."""
+    input:
+        runs="{root}/runs.parquet",
+        src=STATS_SRC,
+    output:
+        parquet=[f"{{root}}/stats/{name}.parquet" for name in STATS_TABLES],
+        csv=[f"{{root}}/stats/{name}.csv" for name in STATS_TABLES],
+    params:
+        alpha=config["statistics"]["alpha"],
+        zero_method=config["statistics"]["zero_method"],
+        success_mm=config["statistics"]["success_position_mm"],
+        success_deg=config["statistics"]["success_rotation_deg"],
+    log:
+        "{root}/logs/stats.log",
+    benchmark:
+        "{root}/benchmarks/stats.tsv"
+    shell:
+        "{PYTHON:q} -m ikbench.report.jobs stats --runs {input.runs:q} --outdir {wildcards.root}/stats"
+        " --alpha {params.alpha} --zero-method {params.zero_method}"
+        " --success-mm {params.success_mm} --success-deg {params.success_deg} > {log:q} 2>&1"
+
+
+PAPER_TARGETS.extend(stats_files(PAPER_ROOT))
+STUDY_TARGETS.extend(f for name in EXTRA_STUDIES for f in stats_files(ikc.study_root(name)))
