@@ -50,12 +50,20 @@ trajectory:
   # rotation) when their error is below this tolerance, and rejected above it.
   rotation_tolerance: 1.0e-3
   runs: 20
+  # Every solver runs the task; each waypoint is warm-started from the previous waypoint's
+  # solution (the first from robot.home_deg), as the paper did. LM is the baseline.
+  solvers: [PSO, GWO, GA, JADE, ALO, LM]
 
 # Sections 3.7-3.8. The search fitness is ||e_p||^2 + ||e_R||^2 + penalty(sigma_min(J)).
 objective:
   penalty: barrier        # none | barrier (eq. 15: + eta if sigma_min < eps) | smooth (eq. 16-17: + eta / (sigma_min + eps))
   eta: 1000.0
   eps: 1.0e-4
+  # The pose residual of the search fitness: matrix = ||e_p||^2 + ||R_d - R||_F^2 (the paper);
+  # physical = ||e_p||^2 + (length_scale * geodesic angle)^2 (length_scale in m/rad).
+  residual:
+    kind: matrix
+    length_scale: 0.25
 
 # Section 4.1 / 6: the Levenberg-Marquardt baseline.
 lm:
@@ -66,3 +74,127 @@ lm:
   max_iterations: 100
   singular_penalty: 1000.0
   singular_eps: 1.0e-4
+  # Seconds of LM timing are tiny (~0.1 ms): the reported time is the median of this many
+  # identical solves (the first solve's result is the one reported).
+  timing_repeats: 25
+
+# Table 3 and every choice the paper leaves open (see each solver's docstring in
+# src/ikbench/solvers/). `hyperparameters` are the values the Monte Carlo uses when
+# protocol.hyperparameters is "paper"; `tuning` is the box [lo, hi] the wrapper PSO searches for
+# each numeric key (the other keys stay at their configured values). A hybrid "X+LM" runs X with
+# X's hyperparameters, then polishes with LM; its own section holds the polish settings.
+solvers:
+  PSO:
+    hyperparameters: {w_max: 0.9, w_min: 0.4, c1: 1.8, c2: 2.0, v_max_fraction: 0.5, boundary: clip, v_init: zero}
+    tuning: {w_max: [0.6, 1.0], w_min: [0.1, 0.6], c1: [0.5, 2.5], c2: [0.5, 2.5]}
+  GWO:
+    hyperparameters: {a_initial: 2.0, a_final: 0.0, cascade: false}
+    tuning: {a_initial: [1.0, 3.0]}
+  GA:
+    hyperparameters: {pc: 0.85, pm: 0.05, elites: 2, tournament_size: 2, blx_alpha: 0.5, mutation_scale: 0.1, boundary: clip}
+    tuning: {pc: [0.5, 1.0], pm: [0.01, 0.3]}
+  JADE:
+    hyperparameters: {mu_F0: 0.5, mu_CR0: 0.9, p: 0.05, c: 0.1, archive: true}
+    tuning: {mu_F0: [0.1, 1.0], mu_CR0: [0.0, 1.0], p: [0.05, 0.3]}
+  ALO:
+    hyperparameters: {elite_ratio: 0.1, fix_sign_quirk: false, roulette_eps: 1.0e-12}
+    tuning: {elite_ratio: [0.0, 0.5]}
+  # The hybrid of issue 3 (studies): JADE, then the LM polish from JADE's best q.
+  JADE+LM:
+    hyperparameters: {polish_tolerance: 1.0e-12, polish_max_iterations: 100}
+
+# Sections 4.2 and 5: the paper's Monte Carlo protocol (the study "paper", written under
+# results/). Every study in `studies` starts from these values.
+protocol:
+  master_seed: 20260140
+  poses: [home, industrial_painting, near_singular]
+  solvers: [PSO, GWO, GA, JADE, ALO]
+  population: 30
+  max_iterations: 500
+  stagnation: 300
+  runs: 1000
+  # One Snakemake job computes runs [k * runs_per_shard, (k + 1) * runs_per_shard) of
+  # poses_per_shard poses for one solver; runs must be a multiple of runs_per_shard. Shard sizes
+  # never change a number (seeds depend on master seed, pose and run index only).
+  runs_per_shard: 250
+  poses_per_shard: 1
+  # paper: the Monte Carlo uses solvers.<name>.hyperparameters; tuned: the wrapper-PSO result
+  # results/tuning/<name>.yaml (the Monte Carlo then waits for the tuning).
+  hyperparameters: paper
+  # A job logs a progress line every this many runs.
+  progress_every: 50
+
+# The paper's "wrapper PSO" (Table 3): our PSO searches each solver's box (solvers.<name>.tuning)
+# to minimise its mean f_pose over validation poses that are not the test poses, with common
+# random numbers across candidates. Results: results/tuning/<solver>.yaml and .trace.csv.
+tuning:
+  solvers: [PSO, GWO, GA, JADE, ALO]
+  particles: 8
+  iterations: 6
+  # Validation poses: random reachable poses drawn from the master seed (names val0, val1, ...).
+  validation:
+    count: 3
+    ill_conditioned_fraction: 0.0
+    sigma_threshold: 0.01
+  runs_per_pose: 4
+  # Budget of each inner run (defaults: the protocol's).
+  population: 30
+  max_iterations: 500
+  stagnation: 300
+
+# Section 5: statistical tests and the success criterion of the summaries.
+statistics:
+  alpha: 0.05
+  zero_method: wilcox
+  success_position_mm: 1.0
+  success_rotation_deg: 1.0
+
+report:
+  title: "UR3 inverse kinematics by metaheuristics: a reproduction"
+
+# Studies beyond the paper (issue 6), run by `snakemake -c2 studies`, each written under
+# results/<name>/ with the same layout as the paper's results/. A study changes any of: poses (names of
+# configured poses, or `generate` a workspace set), solvers, objective, runs, budget,
+# hyperparameters; everything else comes from `protocol` and `objective`. `group` puts studies
+# into one report section. Adding a study is a config edit.
+studies:
+  # Penalty ablation: the paper's poses, every solver and JADE+LM, 100 runs per variant.
+  penalty_none:
+    group: penalty_ablation
+    title: "No singularity penalty"
+    objective: {penalty: none}
+    solvers: &ablation_solvers [PSO, GWO, GA, JADE, ALO, JADE+LM]
+    runs: 100
+    runs_per_shard: 100
+  penalty_barrier:
+    group: penalty_ablation
+    title: "Barrier penalty (eq. 15, the paper's default)"
+    objective: {penalty: barrier}
+    solvers: *ablation_solvers
+    runs: 100
+    runs_per_shard: 100
+  penalty_smooth:
+    group: penalty_ablation
+    title: "Smooth penalty as printed (eq. 16-17)"
+    objective: {penalty: smooth}
+    solvers: *ablation_solvers
+    runs: 100
+    runs_per_shard: 100
+  residual_physical:
+    group: penalty_ablation
+    title: "Physical residual: ||e_p||^2 + (0.25 m x angle)^2, barrier penalty"
+    objective: {penalty: barrier, residual: {kind: physical, length_scale: 0.25}}
+    solvers: *ablation_solvers
+    runs: 100
+    runs_per_shard: 100
+  # Workspace-wide: 100 poses drawn from the master seed, certified reachable by the analytic IK,
+  # 20 % of them ill-conditioned (sigma_min of the best-conditioned exact solution < 0.01).
+  workspace:
+    group: workspace
+    title: "Workspace-wide benchmark (100 random reachable poses)"
+    poses:
+      generate: {count: 100, ill_conditioned_fraction: 0.2, sigma_threshold: 0.01, prefix: ws}
+    solvers: *ablation_solvers
+    runs: 20
+    runs_per_shard: 20
+    poses_per_shard: 10

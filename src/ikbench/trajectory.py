@@ -1,0 +1,172 @@
+"""The sequential trajectory task (paper Section 7, Tables 18-20) for any solver.
+
+Run r of solver S visits the configured waypoints in order. Waypoint k is warm-started from the
+solution of waypoint k - 1, the first from ``robot.home_deg`` (as the paper did):
+
+* LM starts its iteration there (``q0``).
+* A metaheuristic (or hybrid) starts from the run's common random initial population
+  (``seeding.run_generator(master_seed, "trajectory:<waypoint>", r)``, first draw) in which
+  member 0 is replaced by the previous solution (:class:`SeededProblem` writes it into the
+  initial population when the solver evaluates that population, so the solver keeps it as its
+  own member). The other N - 1 members stay random: the warm start is one particle, not a
+  narrowed search box.
+
+One row per (solver, run, waypoint) with the run-table measures plus the joint motion from the
+previous configuration (``joint_step_rad``: Euclidean norm of the wrapped per-joint difference;
+``max_joint_step_deg``: its largest joint).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+
+import numpy as np
+import pandas as pd
+
+from ikbench import seeding
+
+__all__ = ["SeededProblem", "run_trajectory", "TRAJECTORY_COLUMNS", "waypoint_poses"]
+
+TRAJECTORY_COLUMNS = [
+    "study", "solver", "run", "waypoint_index", "waypoint", "seed", "q_start", "q", "f_pose",
+    "fitness", "position_mm", "rotation_deg", "mse", "sigma_min", "evaluations", "iterations",
+    "stop_reason", "time_s", "branch", "ik_distance_rad", "joint_step_rad", "max_joint_step_deg",
+]  # fmt: skip
+
+
+class SeededProblem:
+    """A PoseProblem whose first evaluated population gets ``q_start`` as member 0."""
+
+    def __init__(self, problem, q_start) -> None:
+        self.problem = problem
+        self.q_start = np.asarray(q_start, dtype=np.float64).copy()
+        self.robot, self.target = problem.robot, problem.target
+        self.lower, self.upper, self.n_dims = problem.lower, problem.upper, problem.n_dims
+        self._seeded = False
+
+    def evaluate(self, population, fitness_out, f_pose_out) -> None:
+        if not self._seeded:
+            self._seeded = True
+            population[0, :] = np.clip(self.q_start, self.lower, self.upper)
+        self.problem.evaluate(population, fitness_out, f_pose_out)
+
+    def measures(self, q):
+        return self.problem.measures(q)
+
+
+def waypoint_poses(spec: Mapping):
+    from ikbench.poses import poses_from_config
+
+    entries = {w["name"]: {k: v for k, v in w.items() if k != "name"} for w in spec["waypoints"]}
+    poses = poses_from_config(entries, tolerance=float(spec.get("rotation_tolerance", 1e-3)))
+    return [poses[w["name"]] for w in spec["waypoints"]]
+
+
+def _wrapped(dq: np.ndarray) -> np.ndarray:
+    return np.mod(dq + np.pi, 2.0 * np.pi) - np.pi
+
+
+def run_trajectory(
+    spec: Mapping, tuned=None, progress: Callable[[str], None] | None = None
+) -> pd.DataFrame:
+    """All runs of the trajectory task for spec["solver"] (ikbench.config.trajectory_spec)."""
+    from ikbench.objective import PoseProblem
+    from ikbench.robot import DHRobot
+    from ikbench.runner import _budget, _nearest, resolve_hyperparameters, warm_up_solver
+    from ikbench.solvers import get_solver
+
+    say = progress or (lambda text: None)
+    name = spec["solver"]
+    robot = DHRobot.from_config(spec["robot"])
+    solver = get_solver(name)
+    waypoints = waypoint_poses(spec)
+    master_seed = int(spec["master_seed"])
+    is_lm = name == "LM"
+    hp = dict(spec.get("lm") or {}) if is_lm else resolve_hyperparameters(spec, tuned)
+    budget = _budget(spec)
+    problems = [PoseProblem.from_config(robot, p, spec["objective"]) for p in waypoints]
+    warm_up_solver(solver, problems[0])
+    rows = []
+    for run in range(int(spec["runs"])):
+        q_prev = np.array(robot.home, dtype=np.float64)
+        for k, (pose, problem) in enumerate(zip(waypoints, problems, strict=True)):
+            key = f"trajectory:{pose.name}"
+            rng = seeding.run_generator(master_seed, key, run)
+            if is_lm:
+                result = solver.solve(problem, {**hp, "q0": q_prev.tolist()}, budget, rng)
+            else:
+                result = solver.solve(SeededProblem(problem, q_prev), hp, budget, rng)
+            m = result.measures
+            branch, distance = _nearest(robot, pose, result.q)
+            step = _wrapped(np.asarray(result.q) - q_prev)
+            rows.append(
+                {
+                    "study": "paper",
+                    "solver": name,
+                    "run": run,
+                    "waypoint_index": k,
+                    "waypoint": pose.name,
+                    "seed": seeding.run_seed(master_seed, key, run),
+                    "q_start": q_prev.tolist(),
+                    "q": [float(x) for x in result.q],
+                    "f_pose": float(result.f_pose),
+                    "fitness": float(result.fitness),
+                    "position_mm": float(m.position_mm),
+                    "rotation_deg": float(m.rotation_deg),
+                    "mse": float(m.mse),
+                    "sigma_min": float(m.sigma_min),
+                    "evaluations": int(result.evaluations),
+                    "iterations": int(result.iterations),
+                    "stop_reason": str(result.stop_reason),
+                    "time_s": float(result.time_s),
+                    "branch": branch,
+                    "ik_distance_rad": distance,
+                    "joint_step_rad": float(np.linalg.norm(step)),
+                    "max_joint_step_deg": float(np.degrees(np.max(np.abs(step)))),
+                }
+            )
+            q_prev = np.array(result.q, dtype=np.float64)
+        if (run + 1) % 5 == 0 or run == int(spec["runs"]) - 1:
+            last = rows[-len(waypoints) :]
+            say(f"{name}: trajectory run {run} done; f_pose " +
+                ", ".join(f"{r['f_pose']:.3g}" for r in last))  # fmt: skip
+    frame = pd.DataFrame(rows, columns=TRAJECTORY_COLUMNS)
+    frame["seed"] = frame["seed"].astype(np.uint64)
+    return frame
+
+
+def main(argv=None) -> int:
+    """``python -m ikbench.trajectory run --spec JSON [--tuned FILE] --out FILE`` (one solver)
+    or ``python -m ikbench.trajectory gather --out FILE INPUT...`` (concatenate solvers)."""
+    import argparse
+    import logging
+    import time
+
+    from ikbench.runner import setup_logging, spec_argument, write_frame
+
+    parser = argparse.ArgumentParser(prog="python -m ikbench.trajectory", description=main.__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("run", help="the task for one solver")
+    p.add_argument("--spec", required=True, type=spec_argument, help="config.trajectory_spec")
+    p.add_argument("--tuned", default=None, help="tuning result (hyperparameters 'tuned')")
+    p.add_argument("--out", required=True)
+    p = sub.add_parser("gather", help="concatenate per-solver tables")
+    p.add_argument("inputs", nargs="+")
+    p.add_argument("--out", required=True)
+    args = parser.parse_args(argv)
+    setup_logging()
+    log = logging.getLogger("ikbench.trajectory")
+    started = time.perf_counter()
+    if args.command == "run":
+        frame = run_trajectory(args.spec, args.tuned, progress=log.info)
+    else:
+        frame = pd.concat([pd.read_parquet(p) for p in args.inputs], ignore_index=True)
+        frame = frame.sort_values(["solver", "run", "waypoint_index"], kind="stable")
+    write_frame(frame.reset_index(drop=True), args.out)
+    log.info("%s: %d rows -> %s in %.1f s", args.command, len(frame), args.out,
+             time.perf_counter() - started)  # fmt: skip
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

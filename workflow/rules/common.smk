@@ -1,0 +1,173 @@
+# Helpers shared by every rule file: paths, wildcard constraints, targets, params and source
+# inputs. All logic lives in the package (ikbench.config builds every job spec); the functions
+# here only look things up for a job's wildcards. No rule is defined in this file.
+#
+# Layout (root = "results" for the paper reproduction, "results/<study>" for a study):
+#   {root}/poses.yaml                                   pose set of the study (rule poses)
+#   {root}/shards/{solver}/{block}/{shard}.parquet      one Monte Carlo job's run table
+#   {root}/shards/{solver}/{block}/{shard}.curves.parquet   ... and its best-so-far curves
+#   {root}/runs.parquet, {root}/curves.parquet          all shards (rule gather)
+#   {root}/lm.parquet                                   LM baseline on the study's poses
+#   results/tuning/{solver}.yaml, .trace.csv            wrapper-PSO tuning (rule tune)
+#   results/trajectory/{solver}.parquet -> results/trajectory.parquet
+#   {root}/logs/..., {root}/benchmarks/...              one log / benchmark file per job
+#
+# Extension points for the rule files included after this one (statistics, tables, figures,
+# report): append final outputs of the paper reproduction to PAPER_TARGETS and those of the
+# studies to STUDY_TARGETS; rule all and rule studies read them when the DAG is built.
+
+import os
+import sys
+from pathlib import Path
+
+try:
+    import ikbench
+except ImportError:  # not installed: use the repository's src/ (jobs inherit PYTHONPATH)
+    _src = str(Path(workflow.basedir) / "src")
+    sys.path.insert(0, _src)
+    os.environ["PYTHONPATH"] = os.pathsep.join(
+        [_src] + ([os.environ["PYTHONPATH"]] if os.environ.get("PYTHONPATH") else [])
+    )
+    import ikbench
+
+from ikbench import config as ikc
+
+# The interpreter that runs Snakemake runs every job (python -m ikbench.<module> ...).
+PYTHON = sys.executable
+
+STUDIES = ikc.studies(config)
+ROOTS = {s.root: name for name, s in STUDIES.items()}
+EXTRA_STUDIES = [name for name in STUDIES if name != ikc.PAPER]
+PAPER_ROOT = ikc.study_root(ikc.PAPER)
+TUNING_SOLVERS = list(config["tuning"]["solvers"])
+TRAJECTORY_SOLVERS = (
+    list(config["trajectory"]["solvers"]) if config["trajectory"]["waypoints"] else []
+)
+COMPILED = f"{PAPER_ROOT}/compile/numba.txt"
+
+ALL_SOLVERS = sorted(
+    {s for st in STUDIES.values() for s in st.solvers} | set(TUNING_SOLVERS)
+    | set(TRAJECTORY_SOLVERS)
+)
+ALL_BLOCKS = sorted({b for st in STUDIES.values() for b in st.blocks()})
+
+
+wildcard_constraints:
+    root=ikc.name_regex(ROOTS),
+    solver=ikc.name_regex(ALL_SOLVERS),
+    block=ikc.name_regex(ALL_BLOCKS),
+    shard=r"\d{" + str(ikc.SHARD_WIDTH) + "}",
+
+
+# ------------------------------------------------------------------------------ lookups
+def study_of(wildcards):
+    """The study name of a job's {root}."""
+    return ROOTS[wildcards.root]
+
+
+def shard_files(root, suffix=".parquet"):
+    """Every shard output of the study at root, in (solver, block, shard) order."""
+    st = STUDIES[ROOTS[root]]
+    return [
+        f"{root}/shards/{solver}/{block}/{shard}{suffix}"
+        for solver in st.solvers
+        for block in st.blocks()
+        for shard in st.shards()
+    ]
+
+
+def study_outputs(name):
+    root = ikc.study_root(name)
+    return [f"{root}/poses.yaml", f"{root}/runs.parquet", f"{root}/curves.parquet",
+            f"{root}/lm.parquet"]  # fmt: skip
+
+
+def tuning_file(solver):
+    return f"{PAPER_ROOT}/tuning/{ikc.base_solver(solver)}.yaml"
+
+
+PAPER_TARGETS = study_outputs(ikc.PAPER) + [tuning_file(s) for s in TUNING_SOLVERS]
+if TRAJECTORY_SOLVERS:
+    PAPER_TARGETS.append(f"{PAPER_ROOT}/trajectory.parquet")
+STUDY_TARGETS = [f for name in EXTRA_STUDIES for f in study_outputs(name)]
+
+
+def paper_targets(wildcards):
+    return PAPER_TARGETS
+
+
+def study_targets(wildcards):
+    return STUDY_TARGETS
+
+
+# ------------------------------------------------------------------------------ inputs
+def montecarlo_sources(wildcards):
+    return ikc.rule_sources("montecarlo", wildcards.solver)
+
+
+def tune_sources(wildcards):
+    return ikc.rule_sources("tune", wildcards.solver)
+
+
+def trajectory_sources(wildcards):
+    return ikc.rule_sources("trajectory", wildcards.solver)
+
+
+def montecarlo_tuned(wildcards):
+    """The tuning result a shard waits for (hyperparameters: tuned), else nothing."""
+    if STUDIES[study_of(wildcards)].hyperparameters == "tuned":
+        return tuning_file(wildcards.solver)
+    return []
+
+
+def trajectory_tuned(wildcards):
+    if config["protocol"]["hyperparameters"] == "tuned" and wildcards.solver != "LM":
+        return tuning_file(wildcards.solver)
+    return []
+
+
+def gather_runs(wildcards):
+    return shard_files(wildcards.root, ".parquet")
+
+
+def gather_curves(wildcards):
+    return shard_files(wildcards.root, ".curves.parquet")
+
+
+def trajectory_parts(wildcards):
+    return [f"{PAPER_ROOT}/trajectory/{solver}.parquet" for solver in TRAJECTORY_SOLVERS]
+
+
+# ------------------------------------------------------------------------------ params
+# Each job gets its whole description as one canonical JSON string (sorted keys): Snakemake
+# records it, so changing any value a job uses reruns that job (and only the jobs using it).
+def poses_params(wildcards):
+    return ikc.to_json(ikc.poses_spec(config, study_of(wildcards)))
+
+
+def montecarlo_params(wildcards):
+    return ikc.to_json(
+        ikc.montecarlo_spec(
+            config, study_of(wildcards), wildcards.solver, wildcards.block, wildcards.shard
+        )
+    )
+
+
+def tuned_option(wildcards, input):
+    return f"--tuned {input.tuned}" if input.tuned else ""
+
+
+def gather_params(wildcards):
+    return ikc.to_json(ikc.gather_spec(config, study_of(wildcards)))
+
+
+def lm_params(wildcards):
+    return ikc.to_json(ikc.lm_spec(config, study_of(wildcards)))
+
+
+def tune_params(wildcards):
+    return ikc.to_json(ikc.tune_spec(config, wildcards.solver))
+
+
+def trajectory_params(wildcards):
+    return ikc.to_json(ikc.trajectory_spec(config, wildcards.solver))

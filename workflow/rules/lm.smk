@@ -1,0 +1,20 @@
+# The Levenberg-Marquardt baseline (Table 7, Section 6) on every pose of a study.
+
+
+rule lm:
+    """LM from robot.home_deg on each pose; time_s is the median of lm.timing_repeats solves."""
+    input:
+        poses="{root}/poses.yaml",
+        compiled=ancient(COMPILED),
+        src=ikc.rule_sources("lm"),
+    output:
+        "{root}/lm.parquet",
+    params:
+        spec=lm_params,
+    log:
+        "{root}/logs/lm.log",
+    benchmark:
+        "{root}/benchmarks/lm.tsv"
+    shell:
+        "{PYTHON:q} -m ikbench.runner lm --spec {params.spec:q} --poses {input.poses:q}"
+        " --out {output:q} > {log:q} 2>&1"

@@ -1,0 +1,34 @@
+# The sequential trajectory task (Table 18) for every configured solver, LM included.
+
+
+rule trajectory:
+    """All runs of the task for one solver, each waypoint warm-started from the previous one."""
+    input:
+        compiled=ancient(COMPILED),
+        tuned=trajectory_tuned,
+        src=trajectory_sources,
+    output:
+        f"{PAPER_ROOT}/trajectory/{{solver}}.parquet",
+    params:
+        spec=trajectory_params,
+        tuned=tuned_option,
+    log:
+        f"{PAPER_ROOT}/logs/trajectory/{{solver}}.log",
+    benchmark:
+        f"{PAPER_ROOT}/benchmarks/trajectory/{{solver}}.tsv"
+    shell:
+        "{PYTHON:q} -m ikbench.trajectory run --spec {params.spec:q} {params.tuned}"
+        " --out {output:q} > {log:q} 2>&1"
+
+
+rule trajectory_gather:
+    """results/trajectory.parquet: one row per solver x run x waypoint."""
+    input:
+        parts=trajectory_parts,
+        src=ikc.rule_sources("trajectory_gather"),
+    output:
+        f"{PAPER_ROOT}/trajectory.parquet",
+    log:
+        f"{PAPER_ROOT}/logs/trajectory_gather.log",
+    shell:
+        "{PYTHON:q} -m ikbench.trajectory gather {input.parts:q} --out {output:q} > {log:q} 2>&1"
