@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import json
 import os
 import subprocess
@@ -9,10 +10,12 @@ import sys
 
 import numpy as np
 import pytest
+import yaml
 from scipy.spatial.transform import Rotation
 
 from ikbench import seeding
 from ikbench.cli import main
+from ikbench.solvers import solver_names
 
 REQUIRED_KEYS = {
     "q_deg",
@@ -63,25 +66,16 @@ def json_lines(text: str) -> list[dict]:
     return [json.loads(line) for line in text.splitlines() if line.strip()]
 
 
-def registered_solvers() -> list[str]:
-    try:
-        from ikbench.solvers import solver_names
-    except ImportError:
-        return []
-    return list(solver_names())
-
-
-needs_registry = pytest.mark.skipif(
-    "PSO" not in registered_solvers(), reason="ikbench.solvers registry not available yet"
-)
-
-
 # ---------------------------------------------------------------------------- LM output
-def test_json_lm_on_home(solve):
+def master_seed(config) -> int:
+    return (config.get("protocol") or {}).get("master_seed", 0)
+
+
+def test_json_lm_on_home(solve, config):
     (record,) = json_lines(solve("--pose", "home", "--solver", "LM", "--json").out)
     assert REQUIRED_KEYS <= set(record)
     assert record["solver"] == "LM" and record["pose"] == "home" and record["run"] == 0
-    assert record["seed"] == seeding.run_seed(0, "home", 0)  # no protocol.master_seed: 0
+    assert record["seed"] == seeding.run_seed(master_seed(config), "home", 0)
     assert record["f_pose"] < 1e-8
     assert record["position_mm"] < 1e-5 and record["rotation_deg"] < 1e-6
     assert record["sigma_min"] > 1e-4
@@ -91,7 +85,7 @@ def test_json_lm_on_home(solve):
     assert record["branch"] == "shoulder=left,elbow=up,wrist=noflip"
     assert record["branch_distance_deg"] < 1e-5
     assert record["evaluations"] == record["iterations"] + 1 and record["iterations"] <= 20
-    assert record["stop_reason"] == "tolerance" and record["converged"] is True
+    assert record["stop_reason"] == "tolerance" and record["info"]["converged"] is True
     assert 0 < record["time_s"] < 0.05
 
 
@@ -115,13 +109,15 @@ def test_text_output_names_every_quantity(solve):
     assert "-111.48" in out  # q2 of Table 7
 
 
-def test_pose_vector_reaches_the_fk_of_a_known_q(solve, ur3):
+def test_pose_vector_reaches_the_fk_of_a_known_q(solve, ur3, config):
     q = np.radians([20.0, -75.0, -100.0, -80.0, 70.0, 15.0])
     T = ur3.fk(q)
     vector = [*T[:3, 3], *Rotation.from_matrix(T[:3, :3]).as_rotvec()]
     out = solve("--pose-vector", *[repr(float(v)) for v in vector], "--solver", "LM", "--json")
     (record,) = json_lines(out.out)
-    assert record["pose"] == "custom" and record["seed"] == seeding.run_seed(0, "custom", 0)
+    assert record["pose"] == "custom" and record["seed"] == seeding.run_seed(
+        master_seed(config), "custom", 0
+    )
     assert record["f_pose"] < 1e-8
     np.testing.assert_allclose(ur3.fk(np.radians(record["q_deg"])), T, atol=1e-8)
 
@@ -143,11 +139,17 @@ def test_several_runs_print_a_summary_line(solve):
     assert "median time" in lines[2]
 
 
-def test_master_seed_comes_from_the_config(tmp_path, repo_root, capsys):
-    text = (repo_root / "config" / "config.yaml").read_text()
+def write_config(tmp_path, config, **sections) -> str:
+    """A copy of the repo config with some sections replaced; returns its path."""
     path = tmp_path / "config.yaml"
-    path.write_text(text + "\nprotocol:\n  master_seed: 12345\n")
-    main(["solve", "--pose", "home", "--solver", "LM", "--json", "--config", str(path)])
+    path.write_text(yaml.safe_dump({**copy.deepcopy(config), **sections}))
+    return str(path)
+
+
+def test_master_seed_comes_from_the_config(tmp_path, config, capsys):
+    protocol = {**(config.get("protocol") or {}), "master_seed": 12345}
+    path = write_config(tmp_path, config, protocol=protocol)
+    main(["solve", "--pose", "home", "--solver", "LM", "--json", "--config", path])
     (record,) = json_lines(capsys.readouterr().out)
     assert record["seed"] == seeding.run_seed(12345, "home", 0)
 
@@ -215,11 +217,9 @@ def test_malformed_config_file(solve_fails, tmp_path, text, message):
     assert message in solve_fails("--pose", "home", "--solver", "LM", config=str(path))
 
 
-def test_bad_lm_section_names_the_key(solve_fails, tmp_path, repo_root):
-    text = (repo_root / "config" / "config.yaml").read_text().replace("mu0: 1.0e-3", "mu0: -1")
-    path = tmp_path / "config.yaml"
-    path.write_text(text)
-    assert "lm.mu0" in solve_fails("--pose", "home", "--solver", "LM", config=str(path))
+def test_bad_lm_section_names_the_key(solve_fails, tmp_path, config):
+    path = write_config(tmp_path, config, lm={**config["lm"], "mu0": -1.0})
+    assert "lm.mu0" in solve_fails("--pose", "home", "--solver", "LM", config=path)
 
 
 def test_python_dash_m_entry_point(repo_root, config_path):
@@ -248,14 +248,12 @@ def test_python_dash_m_entry_point(repo_root, config_path):
 
 
 # ---------------------------------------------------------------------------- metaheuristics
-@needs_registry
 def test_every_registered_solver_is_accepted(solve_fails):
     err = solve_fails("--pose", "home", "--solver", "nonsense")
-    for name in registered_solvers():
+    for name in solver_names():
         assert name in err
 
 
-@needs_registry
 def test_pso_runs_are_deterministic(solve):
     args = (
         "--pose",
@@ -294,4 +292,42 @@ def test_iterations_override_caps_lm(solve):
         solve("--pose", "home", "--solver", "LM", "--iterations", "1", "--json").out
     )
     assert record["iterations"] == 1 and record["stop_reason"] == "max_iterations"
-    assert record["converged"] is False and record["f_pose"] > 1e-8
+    assert record["info"]["converged"] is False and record["f_pose"] > 1e-8
+
+
+def test_budget_overrides(solve):
+    args = ("--pose", "industrial_painting", "--solver", "PSO", "--json")
+    budget = ("--population", "10", "--iterations", "20", "--stagnation", "0")
+    (record,) = json_lines(solve(*args, *budget).out)
+    assert record["iterations"] == 20 and record["stop_reason"] == "max_iterations"
+    assert record["evaluations"] == 10 * 21  # initial population + one per iteration
+
+
+def test_hybrid_names_match_case_insensitively(solve):
+    out = solve(
+        "--pose", "home", "--solver", "gwo+lm", "--population", "10", "--iterations", "30", "--json"
+    ).out
+    (record,) = json_lines(out)
+    assert record["solver"] == "GWO+LM"
+    assert record["info"]["search_iterations"] <= 30 and "lm_stop_reason" in record["info"]
+
+
+def test_penalty_override_changes_the_search_fitness(solve):
+    base = (
+        "--pose",
+        "near_singular",
+        "--solver",
+        "GA",
+        "--population",
+        "10",
+        "--iterations",
+        "5",
+        "--json",
+    )
+    (smooth,) = json_lines(solve(*base, "--penalty", "smooth").out)
+    (none,) = json_lines(solve(*base, "--penalty", "none").out)
+    assert smooth["fitness"] > none["fitness"] > 0  # smooth adds eta / (sigma_min + eps)
+
+
+def test_too_small_population_is_a_usage_error(solve_fails):
+    assert "population" in solve_fails("--pose", "home", "--solver", "PSO", "--population", "2")

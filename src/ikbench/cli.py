@@ -16,21 +16,23 @@ exclude numba compilation (kernels are warmed up first).
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import statistics
 import sys
-from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field, replace
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
 import yaml
 
-from ikbench import analytic, kernels, lm, seeding
+from ikbench import analytic, lm, seeding, solvers
+from ikbench.config import LM, config_hyperparameters
 from ikbench.objective import Penalty, PoseProblem, Residual
 from ikbench.poses import Pose, PoseError, poses_from_config
 from ikbench.robot import DHRobot, RobotConfigError
+from ikbench.solvers import SolverResult
 
 __all__ = ["build_parser", "main"]
 
@@ -164,54 +166,40 @@ def resolve_target(args: argparse.Namespace, config: Mapping) -> tuple[str, Pose
 
 
 # ---------------------------------------------------------------------------- solvers
-@dataclass
-class Outcome:
-    """One run's result in solver-independent form (q (n,) rad; time in s)."""
-
-    q: np.ndarray
-    evaluations: int
-    iterations: int
-    time_s: float
-    stop_reason: str
-    extra: dict = field(default_factory=dict)
-
-
-# run(problem, rng) -> Outcome
-Runner = Callable[[PoseProblem, np.random.Generator], Outcome]
-
-
-def _lm_runner(config: Mapping, args: argparse.Namespace) -> Runner:
-    """The paper's LM from the robot's home (deterministic: rng unused); ``--iterations``
-    replaces lm.max_iterations."""
-    settings = lm.LMSettings.from_config(config.get("lm"))
-    if args.iterations is not None:
-        settings = replace(settings, max_iterations=args.iterations)
-
-    def run(problem: PoseProblem, rng: np.random.Generator) -> Outcome:
-        res = lm.solve_lm(problem.robot, problem.target, settings=settings)
-        extra = {"residual": res.residual, "converged": res.converged}
-        return Outcome(res.q, res.evaluations, res.iterations, res.time_s, res.stop_reason, extra)
-
-    return run
-
-
-def solver_catalog(config: Mapping, args: argparse.Namespace) -> dict[str, Runner]:
-    """{canonical solver name: runner} of every solver the CLI can run."""
-    return {"LM": _lm_runner(config, args)}
-
-
-def pick_solver(name: str, catalog: Mapping[str, Runner]) -> str:
-    """Canonical name of ``name`` (case-insensitive); :class:`CliError` listing the known ones."""
-    by_lower = {known.lower(): known for known in catalog}
+def pick_solver(name: str) -> str:
+    """Registry name of ``name`` (matched case-insensitively); CliError listing the names."""
+    names = solvers.solver_names()
+    by_lower = {known.lower(): known for known in names}
     if name.lower() not in by_lower:
-        raise CliError(f"unknown solver {name!r}; registered solvers: {', '.join(catalog)}")
+        raise CliError(f"unknown solver {name!r}; registered solvers: {', '.join(names)}")
     return by_lower[name.lower()]
 
 
-def warm_up() -> None:
-    """Compile every numba kernel the runs use, outside the timed regions."""
-    kernels.warm_up()
-    lm.warm_up()
+def hyperparameters(config: Mapping, solver: str, args: argparse.Namespace) -> dict:
+    """The configured hyperparameters of ``solver``; LM takes the config's ``lm`` section
+    (``--iterations`` replaces its max_iterations)."""
+    if solver != LM:
+        return config_hyperparameters(config, solver)
+    section = dict(config.get("lm") or {})
+    section.pop("timing_repeats", None)  # a workflow setting, not a solver one
+    if args.iterations is not None:
+        section["max_iterations"] = args.iterations
+    return dataclasses.asdict(lm.LMSettings.from_config(section))
+
+
+def budget(config: Mapping, args: argparse.Namespace) -> solvers.Budget:
+    """protocol's population / max_iterations / stagnation with the command-line overrides
+    (``--stagnation 0``: no early stop)."""
+    protocol = config.get("protocol") or {}
+    default = solvers.Budget()
+    stagnation = protocol.get("stagnation", default.stagnation)
+    if args.stagnation is not None:
+        stagnation = args.stagnation or None
+    return solvers.Budget(
+        population=args.population or protocol.get("population", default.population),
+        max_iterations=args.iterations or protocol.get("max_iterations", default.max_iterations),
+        stagnation=stagnation,
+    )
 
 
 # ---------------------------------------------------------------------------- reporting
@@ -226,32 +214,34 @@ def _branch(robot: DHRobot, target: Pose, q: np.ndarray) -> tuple[str | None, fl
 
 
 def run_record(
-    solver: str, pose: str, run: int, seed: int, problem: PoseProblem, outcome: Outcome
+    solver: str, pose: str, run: int, seed: int, problem: PoseProblem, result: SolverResult
 ) -> dict:
     """The JSON-ready description of one run (angles in deg, lengths in mm, time in s)."""
-    measures = problem.measures(outcome.q)
-    branch, distance = _branch(problem.robot, problem.target, outcome.q)
+    measures = problem.measures(result.q)
+    branch, distance = _branch(problem.robot, problem.target, result.q)
     record = {
         "solver": solver,
         "pose": pose,
         "run": run,
         "seed": seed,
-        "q_deg": np.degrees(outcome.q).tolist(),
+        "q_deg": np.degrees(result.q).tolist(),
         **measures.as_dict(),
         "branch": branch,
         "branch_distance_deg": distance,
-        "evaluations": outcome.evaluations,
-        "iterations": outcome.iterations,
-        "stop_reason": outcome.stop_reason,
-        "time_s": outcome.time_s,
-        **outcome.extra,
+        "evaluations": result.evaluations,
+        "iterations": result.iterations,
+        "stop_reason": result.stop_reason,
+        "time_s": result.time_s,
+        "info": result.info,
     }
-    return {key: _jsonable(value) for key, value in record.items()}
+    return _jsonable(record)
 
 
 def _jsonable(value):
-    """Plain Python values; NaN and inf become None (JSON has no such numbers)."""
-    if isinstance(value, list):
+    """Plain Python values (dicts and lists recursively); NaN and inf become None."""
+    if isinstance(value, Mapping):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple, np.ndarray)):
         return [_jsonable(v) for v in value]
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
@@ -264,6 +254,10 @@ def _jsonable(value):
 
 def _fmt(value, spec: str) -> str:
     return "n/a" if value is None else format(value, spec)
+
+
+def _fmt_info(value) -> str:
+    return format(value, ".6g") if isinstance(value, float) else str(value)
 
 
 def format_record(record: Mapping) -> str:
@@ -282,7 +276,7 @@ def format_record(record: Mapping) -> str:
         f"  branch       {branch}",
         f"  evaluations  {record['evaluations']}",
         f"  iterations   {record['iterations']} ({record['stop_reason']})",
-        *([f"  converged    {record['converged']}"] if "converged" in record else []),
+        *(f"  {key:<12} {_fmt_info(value)}" for key, value in record["info"].items()),
         f"  time         {1e3 * record['time_s']:.3f} ms",
     ]
     return "\n".join(lines)
@@ -329,21 +323,26 @@ def _master_seed(config: Mapping, args: argparse.Namespace) -> int:
 def solve_command(args: argparse.Namespace) -> list[dict]:
     """Run ``args.runs`` runs and return their records (raises CliError on user errors)."""
     config = load_config(args.config)
+    name = pick_solver(args.solver)
     try:
         pose_name, target = resolve_target(args, config)
         problem = _problem(config, args, target)
-        catalog = solver_catalog(config, args)
+        solver = solvers.get_solver(name)
+        hp = solver.resolve(hyperparameters(config, name, args))
+        run_budget = budget(config, args)
+        master_seed = _master_seed(config, args)
     except (PoseError, RobotConfigError, ValueError) as exc:
         raise CliError(str(exc)) from None
-    solver = pick_solver(args.solver, catalog)
-    master_seed = _master_seed(config, args)
-    warm_up()
+    solvers.warm_up(problem)
     records = []
     for run in range(args.runs):
         rng = seeding.run_generator(master_seed, pose_name, run)
-        outcome = catalog[solver](problem, rng)
+        try:
+            result = solver.solve(problem, hp, run_budget, rng)
+        except ValueError as exc:  # a check that needs the budget too (e.g. GA's elites < N)
+            raise CliError(str(exc)) from None
         seed = seeding.run_seed(master_seed, pose_name, run)
-        records.append(run_record(solver, pose_name, run, seed, problem, outcome))
+        records.append(run_record(name, pose_name, run, seed, problem, result))
     return records
 
 
