@@ -247,6 +247,10 @@ def test_unknown_settings_key_is_named():
         LMSettings.from_config([1e-3])
 
 
+def test_workflow_keys_of_the_lm_section_are_skipped():
+    assert LMSettings.from_config({"timing_repeats": 25, "mu0": 1e-2}) == LMSettings(mu0=1e-2)
+
+
 def test_settings_accept_integral_numbers():
     s = LMSettings.from_config({"max_iterations": 50.0, "mu_increase": 10})
     assert s.max_iterations == 50 and isinstance(s.max_iterations, int)

@@ -180,11 +180,10 @@ def hyperparameters(config: Mapping, solver: str, args: argparse.Namespace) -> d
     (``--iterations`` replaces its max_iterations)."""
     if solver != LM:
         return config_hyperparameters(config, solver)
-    section = dict(config.get("lm") or {})
-    section.pop("timing_repeats", None)  # a workflow setting, not a solver one
+    settings = lm.LMSettings.from_config(config.get("lm"))
     if args.iterations is not None:
-        section["max_iterations"] = args.iterations
-    return dataclasses.asdict(lm.LMSettings.from_config(section))
+        settings = dataclasses.replace(settings, max_iterations=args.iterations)
+    return dataclasses.asdict(settings)
 
 
 def budget(config: Mapping, args: argparse.Namespace) -> solvers.Budget:

@@ -53,6 +53,9 @@ class LMSettingsError(ValueError):
     """An ``lm`` configuration entry that cannot be used (message names the key)."""
 
 
+# Keys of the config's lm section that configure the workflow, not the solver.
+WORKFLOW_KEYS = ("timing_repeats",)
+
 # key -> (validity test, what the message says when it fails)
 _RULES: dict[str, tuple[Callable[[float], bool], str]] = {
     "mu0": (lambda v: v > 0, "must be > 0"),
@@ -97,17 +100,18 @@ class LMSettings:
 
     @classmethod
     def from_config(cls, section: Mapping | None) -> LMSettings:
-        """Build from the ``lm`` mapping of config.yaml; missing keys take the defaults,
-        unknown keys raise :class:`LMSettingsError` naming them."""
+        """Build from the ``lm`` mapping of config.yaml; missing keys take the defaults, keys
+        of the workflow (:data:`WORKFLOW_KEYS`) are skipped, other unknown keys raise
+        :class:`LMSettingsError` naming them."""
         if section is None:
             return cls()
         if not isinstance(section, Mapping):
             raise LMSettingsError(f"lm must be a mapping of settings, got {type(section).__name__}")
         known = {f.name for f in fields(cls)}
-        unknown = sorted(set(section) - known)
+        unknown = sorted(set(section) - known - set(WORKFLOW_KEYS))
         if unknown:
             raise LMSettingsError(f"lm: unknown key(s) {unknown}; expected some of {sorted(known)}")
-        return cls(**dict(section))
+        return cls(**{key: value for key, value in section.items() if key in known})
 
 
 def _checked_float(key: str, value) -> float:
