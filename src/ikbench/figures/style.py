@@ -62,6 +62,7 @@ def save_figure(fig, outdir: str | Path, stem: str) -> list[Path]:
 
 def empty_panel(ax, text: str = "no data") -> None:
     """Mark a panel that has nothing to show (a missing solver, pose or input)."""
-    ax.text(0.5, 0.5, text, ha="center", va="center", transform=ax.transAxes, color="0.5")
+    write = getattr(ax, "text2D", ax.text)  # 3D axes take (x, y, z, s) in text()
+    write(0.5, 0.5, text, ha="center", va="center", transform=ax.transAxes, color="0.5")
     ax.set_xticks([])
     ax.set_yticks([])

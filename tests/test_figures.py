@@ -1,0 +1,82 @@
+"""Figures: every PNG and PDF exists; the CD diagram's groups, the box statistics and the
+runtime-to-target ECDF on hand-worked cases; degenerate data renders."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from ikbench.figures import FIGURES, build_figures, figure_stems, write_figures
+from ikbench.figures.cd_diagram import cliques
+from ikbench.figures.convergence import evaluations_to_target, padded_traces
+from ikbench.figures.distributions import box_stats
+from ikbench.figures.style import plt
+from ikbench.report.synthetic import write_synthetic_results
+from ikbench.stats import compute_all, write_all
+from ikbench.tables.inputs import load_inputs
+
+
+@pytest.fixture(scope="module")
+def figures_dir(tmp_path_factory, config):
+    root = tmp_path_factory.mktemp("figures")
+    paths = write_synthetic_results(root / "results", config, n_runs=5)
+    runs = pd.read_parquet(paths["runs"])
+    stats = [p for p in write_all(compute_all(runs), root / "stats") if p.suffix == ".parquet"]
+    write_figures(config, root / "figures", paths["runs"], paths["curves"], paths["lm"],
+                  paths["trajectory"], stats)  # fmt: skip
+    return root / "figures"
+
+
+def test_every_figure_as_png_and_pdf(figures_dir):
+    assert {s.number for s in FIGURES if s.number} == {"3", "4", "5", "6", "7", "8"}
+    for stem in figure_stems():
+        png, pdf = figures_dir / f"{stem}.png", figures_dir / f"{stem}.pdf"
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", stem
+        assert pdf.read_bytes()[:5] == b"%PDF-", stem
+
+
+def test_cd_groups_join_solvers_within_the_critical_difference():
+    ranks = {"A": 1.0, "B": 1.5, "C": 3.0, "D": 3.2, "E": 5.0}
+    assert cliques(ranks, cd=1.0) == [["A", "B"], ["C", "D"]]
+    assert cliques(ranks, cd=2.1) == [["A", "B", "C"], ["B", "C", "D"], ["C", "D", "E"]]
+    assert cliques(ranks, cd=0.1) == []  # every pair significantly different
+    assert cliques(ranks, cd=10.0) == [["A", "B", "C", "D", "E"]]
+
+
+def test_box_whiskers_are_min_and_max_and_mean_is_marked():
+    stats = box_stats(np.array([1.0, 2.0, 3.0, 4.0, 100.0]), "X")
+    assert (stats["whislo"], stats["whishi"]) == (1.0, 100.0)
+    assert stats["mean"] == pytest.approx(22.0) and stats["med"] == 3.0
+    assert stats["fliers"] == []
+
+
+def test_runtime_to_target_and_padding():
+    rows = pd.DataFrame({
+        "best_f_pose": [[1.0, 0.5, 0.05], [1.0, 0.8], [0.01, 0.01, 0.01]],
+        "evaluations": [[10, 20, 30], [10, 20], [10, 20, 30]],
+    })  # fmt: skip
+    assert evaluations_to_target(rows, 0.1).tolist() == [30.0, np.inf, 10.0]
+    assert evaluations_to_target(rows, 0.9).tolist() == [20.0, 20.0, 10.0]
+    padded = padded_traces(rows)
+    assert padded.shape == (3, 3) and padded[1].tolist() == [1.0, 0.8, 0.8]
+
+
+def test_degenerate_inputs_draw_without_error(tmp_path, config):
+    paths = write_synthetic_results(tmp_path, config, n_runs=2)
+    runs = pd.read_parquet(paths["runs"])
+    runs = runs[runs.solver != "GA"].copy()
+    runs.loc[runs.solver == "PSO", "f_pose"] = 0.3  # zero variance
+    stats = compute_all(runs)
+    stats_paths = [p for p in write_all(stats, tmp_path / "stats") if p.suffix == ".parquet"]
+    runs.to_parquet(paths["runs"], index=False)
+    inputs = load_inputs(config, paths["runs"], curves=None, lm=None, trajectory=None,
+                         stats=stats_paths)  # fmt: skip
+    figures = build_figures(inputs)
+    assert set(figures) == set(figure_stems())
+    for fig in figures.values():
+        plt.close(fig)
+    empty = build_figures(load_inputs(config, None))
+    assert set(empty) == set(figure_stems())
+    for fig in empty.values():
+        plt.close(fig)

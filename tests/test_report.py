@@ -1,0 +1,151 @@
+"""The report: every table and figure in a self-contained HTML, sentences that match the
+statistics they state, methods from the config, provenance, and a LaTeX file that compiles."""
+
+from __future__ import annotations
+
+import re
+import shutil
+from importlib import resources
+
+import pandas as pd
+import pytest
+
+from ikbench.figures import FIGURES
+from ikbench.report.comparison import comparison_context, kendall_tau
+from ikbench.report.markup import to_html, to_latex
+from ikbench.report.provenance import config_hash, rule_times
+from ikbench.report.render import compile_pdf, text_env
+from ikbench.report.synthetic import build_bundle
+from ikbench.tables import table_stems
+from ikbench.tables.fmt import format_value
+from ikbench.tables.inputs import load_inputs
+
+
+@pytest.fixture(scope="module")
+def bundle(tmp_path_factory, config):
+    root = tmp_path_factory.mktemp("report")
+    bench = root / "results" / "benchmarks"
+    (bench / "montecarlo" / "PSO").mkdir(parents=True)
+    header = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
+    (bench / "lm.tsv").write_text(header + "1.5\t0:00:01\t100.0\t1\t1\t1\t0\t0\t0\t1\n")
+    for shard, seconds in (("0000", 2.0), ("0001", 3.0)):
+        (bench / "montecarlo" / "PSO" / f"{shard}.tsv").write_text(
+            header + f"{seconds}\t0:00:02\t50.0\t1\t1\t1\t0\t0\t0\t1\n"
+        )
+    return build_bundle(root, config, n_runs=6)
+
+
+@pytest.fixture(scope="module")
+def html(bundle):
+    return (bundle["root"] / "report" / "report.html").read_text(encoding="utf-8")
+
+
+@pytest.fixture(scope="module")
+def inputs(bundle, config):
+    return load_inputs(config, bundle["runs"], lm=bundle["lm"], trajectory=bundle["trajectory"],
+                       stats=bundle["stats"])  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def comparison_text(inputs):
+    return text_env().get_template("comparison.txt.j2").render(c=comparison_context(inputs))
+
+
+def test_html_holds_every_table_and_figure(html):
+    for stem in table_stems():
+        number = stem.removeprefix("table-").lstrip("0")
+        assert f'id="table-{number}"' in html, stem
+    for spec in FIGURES:
+        assert f'<figure id="{spec.id}">' in html
+    assert html.count('src="data:image/png;base64,') == len(FIGURES)
+
+
+def test_html_is_self_contained(html):
+    assert not re.search(r"""(src|href)\s*=\s*["']?(https?:)?//""", html, re.I)
+    assert "<link" not in html and "<script" not in html
+    assert not re.search(r"url\(\s*['\"]?https?:", html)
+    assert all(ref.startswith("#") for ref in re.findall(r'href="([^"]*)"', html))
+
+
+def test_comparison_sentences_match_the_statistics(inputs, comparison_text):
+    friedman = inputs.stat("friedman_objective").set_index("pose")
+    ranks = inputs.stat("ranks_objective")
+    for pose, label in (("home", "Home configuration"), ("near_singular", "Near-singularity")):
+        line = next(
+            s for s in comparison_text.splitlines() if s.startswith(f"- {label}, objective")
+        )
+        order = ranks[ranks.pose == pose].sort_values(["mean_rank", "solver"])["solver"]
+        assert f"ours {' < '.join(order)};" in line
+        chi2 = format_value(friedman.loc[pose, "chi2"], "f2", "text")
+        assert (
+            f"Friedman χ² = {chi2} over {int(friedman.loc[pose, 'n_blocks'])} paired runs" in line
+        )
+        assert "the paper's χ² = 1807.44" in line or pose != "home"
+    summary = inputs.stat("summary")
+    home = summary[summary.pose == "home"].sort_values("mean").iloc[0]
+    mean = format_value(home["mean"], "f4", "text")
+    assert f"the lowest mean f_pose is {home['solver']}'s ({mean})" in comparison_text
+    normality = inputs.stat("normality")
+    rejected = int((normality.verdict == "rejected").sum())
+    assert (
+        f"rejected (α = 0.05) for {rejected} of our {len(normality)} solver–pose" in comparison_text
+    )
+    lm = inputs.lm.set_index("pose")
+    iterations = int(lm.loc["industrial_painting", "iterations"])
+    assert f"LM, Industrial painting: converged in {iterations} iterations" in comparison_text
+
+
+def test_no_number_is_typed_into_the_comparison_template():
+    source = resources.files("ikbench.report").joinpath("templates/comparison.txt.j2").read_text()
+    literal = re.sub(r"\{\{.*?\}\}|\{%.*?%\}|\{#.*?#\}", "", source, flags=re.S)
+    assert not re.findall(r"\d", literal)
+
+
+def test_comparison_renders_into_the_html(html, comparison_text):
+    assert to_html(comparison_text) in html
+
+
+def test_methods_come_from_the_config(html, config):
+    for solver in config["protocol"]["solvers"]:
+        assert f"<h4>{solver}</h4>" in html
+        for key, value in config["solvers"][solver]["hyperparameters"].items():
+            assert f"{key} = {value}" in html
+    assert f"ran {config['protocol']['runs']} independent runs per pose" in html
+    assert f"singularity penalty &quot;{config['objective']['penalty']}&quot;" in html
+
+
+def test_provenance(bundle, html, config):
+    assert config_hash(config) in html  # the bundle's report was built from this config
+    times = rule_times(sorted((bundle["root"] / "results" / "benchmarks").glob("**/*.tsv")),
+                       bundle["root"] / "results" / "benchmarks")  # fmt: skip
+    row = times.set_index("rule").loc["montecarlo"]
+    assert (row.jobs, row.wall_s, row.max_s) == (2, 5.0, 3.0)
+    assert "<td>montecarlo</td><td>2</td><td>5.00</td><td>3.00</td>" in html
+
+
+def test_markup_and_kendall_tau():
+    text = "## Head\n\nA p of 2.19×10⁻⁷.\n\n- one\n- two"
+    assert (
+        to_html(text)
+        == "<h3>Head</h3>\n<p>A p of 2.19×10<sup>−7</sup>.</p>\n<ul><li>one</li><li>two</li></ul>"
+    )
+    assert r"$^{-7}$" in to_latex(text) and r"\begin{itemize}" in to_latex(text)
+    assert kendall_tau(["A", "B", "C"], ["A", "B", "C"]) == pytest.approx(1.0)
+    assert kendall_tau(["A", "B", "C"], ["C", "B", "A"]) == pytest.approx(-1.0)
+
+
+def test_degenerate_runs_render_with_dashes(tmp_path, config, bundle):
+    runs = pd.read_parquet(bundle["runs"])
+    runs = runs[(runs.solver != "JADE") & (runs.run < 2)].copy()
+    out = build_bundle(tmp_path, config, n_runs=2, figures=False, runs_frame=runs)
+    text = (tmp_path / "report" / "report.html").read_text(encoding="utf-8")
+    assert "Missing from our runs: JADE" in text
+    assert "—" in text and 'id="table-15c"' in text
+    assert out["report"][0].exists()
+
+
+@pytest.mark.skipif(shutil.which("pdflatex") is None, reason="pdflatex not installed "
+                    "(apt-get install texlive-latex-base texlive-latex-recommended)")  # fmt: skip
+def test_latex_compiles(bundle):
+    pdf = compile_pdf(bundle["root"] / "report" / "report.tex", runs=1)
+    assert pdf is not None and pdf.read_bytes()[:5] == b"%PDF-"
