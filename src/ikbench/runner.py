@@ -254,6 +254,8 @@ def run_shard(
                     f"{statistics.median(f_values):.4g}"
                 )
     runs = pd.DataFrame(rows, columns=runtable.RUNS_SCHEMA.names)
+    # 64-bit seeds: build the column as uint64 (pandas would infer int64, or float64 for a mix)
+    runs["seed"] = np.array([row["seed"] for row in rows], dtype=np.uint64)
     curves_frame = pd.DataFrame(curves, columns=runtable.CURVES_SCHEMA.names)
     return runs, curves_frame
 

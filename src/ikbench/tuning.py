@@ -153,6 +153,9 @@ def tune(spec: Mapping, progress: Callable[[str], None] | None = None) -> tuple[
         best_x = np.clip(result.q, lower, np.array([box[k][1] for k in keys], dtype=np.float64))
         tuned = candidate_hyperparameters(keys, best_x, base_hp, solver.defaults)
         objective_best = float(result.fitness)
+        if not math.isfinite(objective_best):  # no feasible candidate: keep the paper values
+            say(f"{name}: no feasible candidate in the box; keeping the configured values")
+            tuned, objective_best = dict(base_hp), objective_paper
     else:
         tuned, objective_best = dict(base_hp), objective_paper
     resolved = solver.resolve(tuned)

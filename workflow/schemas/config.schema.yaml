@@ -278,11 +278,13 @@ properties:
     propertyNames: {$ref: "#/$defs/solver_name"}
     properties:
       PSO:
+        description: Particle swarm with linearly decreasing inertia.
         type: object
         additionalProperties: false
         default: {}
         properties:
           hyperparameters:
+            description: Paper values (Table 3) and the conventions the paper leaves open.
             type: object
             additionalProperties: false
             default: {}
@@ -296,11 +298,13 @@ properties:
               v_init: {type: string, enum: [zero, uniform], description: "Initial velocities."}
           tuning: {$ref: "#/$defs/tuning_box"}
       GWO:
+        description: Grey wolf optimiser.
         type: object
         additionalProperties: false
         default: {}
         properties:
           hyperparameters:
+            description: Paper values (Table 3) and the conventions the paper leaves open.
             type: object
             additionalProperties: false
             default: {}
@@ -310,11 +314,13 @@ properties:
               cascade: {type: boolean, description: "Demote alpha -> beta -> delta on a new leader (EvoloPy) instead of the original's no-cascade update."}
           tuning: {$ref: "#/$defs/tuning_box"}
       GA:
+        description: Real-coded genetic algorithm.
         type: object
         additionalProperties: false
         default: {}
         properties:
           hyperparameters:
+            description: Paper values (Table 3) and the conventions the paper leaves open.
             type: object
             additionalProperties: false
             default: {}
@@ -328,11 +334,13 @@ properties:
               boundary: {$ref: "#/$defs/boundary"}
           tuning: {$ref: "#/$defs/tuning_box"}
       JADE:
+        description: JADE (adaptive differential evolution with archive).
         type: object
         additionalProperties: false
         default: {}
         properties:
           hyperparameters:
+            description: Paper values (Table 3) and the conventions the paper leaves open.
             type: object
             additionalProperties: false
             default: {}
@@ -344,11 +352,13 @@ properties:
               archive: {type: boolean, description: "Use the external archive of replaced parents."}
           tuning: {$ref: "#/$defs/tuning_box"}
       ALO:
+        description: Ant lion optimiser.
         type: object
         additionalProperties: false
         default: {}
         properties:
           hyperparameters:
+            description: Paper values (Table 3) and the conventions the paper leaves open.
             type: object
             additionalProperties: false
             default: {}
@@ -365,6 +375,7 @@ properties:
         default: {}
         properties:
           hyperparameters:
+            description: The LM polish settings (X's hyperparameters come from solvers.X).
             type: object
             additionalProperties: false
             default: {}
@@ -376,7 +387,7 @@ properties:
       type: object
       additionalProperties: false
       properties:
-        hyperparameters: {type: object, default: {}}
+        hyperparameters: {type: object, default: {}, description: "Hyperparameters of the solver."}
         tuning: {$ref: "#/$defs/tuning_box"}
 
   protocol:
