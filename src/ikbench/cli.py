@@ -28,6 +28,7 @@ import numpy as np
 import yaml
 
 from ikbench import analytic, lm, seeding, solvers
+from ikbench import config as config_module
 from ikbench.config import LM, config_hyperparameters
 from ikbench.objective import Penalty, PoseProblem, Residual
 from ikbench.poses import Pose, PoseError, poses_from_config
@@ -137,21 +138,22 @@ def build_parser() -> argparse.ArgumentParser:
 
 # ---------------------------------------------------------------------------- configuration
 def load_config(path: str | Path) -> dict:
-    """The YAML mapping at ``path``; :class:`CliError` if it is missing or malformed."""
+    """The YAML mapping at ``path`` (:func:`ikbench.config.load_config` without the schema
+    validation, which needs the repository's workflow schema); :class:`CliError` if it is
+    missing or malformed or lacks the robot and poses sections."""
     path = Path(path)
     if not path.is_file():
         raise CliError(f"config file not found: {path}")
     try:
-        with path.open() as fh:
-            config = yaml.safe_load(fh)
+        config = config_module.load_config(path, validate=False)
     except yaml.YAMLError as exc:
         raise CliError(f"config file {path} is not valid YAML: {exc}") from None
-    if not isinstance(config, Mapping):
-        raise CliError(f"config file {path} must hold a mapping of sections")
+    except config_module.ConfigError as exc:
+        raise CliError(str(exc)) from None
     for section in ("robot", "poses"):
         if not isinstance(config.get(section), Mapping):
             raise CliError(f"config file {path} needs a '{section}' section (a mapping)")
-    return dict(config)
+    return config
 
 
 def resolve_target(args: argparse.Namespace, config: Mapping) -> tuple[str, Pose]:
