@@ -12,6 +12,8 @@ Scheme, exactly as implemented:
   current one, ``f_LM = ||e_p|| + ||e_o|| + Omega * [sigma_min(J) < eps]`` (Omega =
   ``singular_penalty``, eps = ``singular_eps``; the penalty uses J at the *candidate*). On
   acceptance ``mu *= mu_decrease`` (0.1), on rejection q stays and ``mu *= mu_increase`` (10).
+  A step whose linear system cannot be solved (Cholesky breakdown, non-finite step) counts
+  as a rejected step.
 * Stop: when ``||e|| = sqrt(||e_p||^2 + ||e_o||^2) < tolerance`` (1e-8; the norm of the
   6-vector, *not* f_LM and not f_pose) at the current iterate, or after ``max_iterations``
   steps (accepted and rejected steps both count as an iteration). Two safeguards end a run
@@ -206,15 +208,15 @@ class _Iterate:
             self.cost = math.inf
 
 
-STEP_TAKEN, STEP_FAILED, STEP_NULL = 0, 1, 2
+_STEP_TAKEN, _STEP_FAILED, _STEP_NULL = 0, 1, 2
 
 
 @njit(cache=True)
 def _damped_step(q, J, e, mu, L, g, q_out):
     """Candidate q_out = q + (J^T J + mu I)^-1 J^T e, all (n,), by Cholesky, in place.
 
-    J (6, n), e (6,); L (n, n) and g (n,) are scratch. Returns STEP_TAKEN, STEP_FAILED (the
-    factorisation broke down or the step is not finite) or STEP_NULL (q_out == q in float64).
+    J (6, n), e (6,); L (n, n) and g (n,) are scratch. Returns _STEP_TAKEN, _STEP_FAILED (the
+    factorisation broke down or the step is not finite) or _STEP_NULL (q_out == q in float64).
     """
     n = q.shape[0]
     for i in range(n):
@@ -231,7 +233,7 @@ def _damped_step(q, J, e, mu, L, g, q_out):
                 s -= L[i, k] * L[j, k]
             if i == j:
                 if not s > 0.0:
-                    return STEP_FAILED
+                    return _STEP_FAILED
                 L[i, i] = math.sqrt(s)
             else:
                 L[i, j] = s / L[j, j]
@@ -246,10 +248,10 @@ def _damped_step(q, J, e, mu, L, g, q_out):
     moved = False
     for i in range(n):
         if not math.isfinite(g[i]):
-            return STEP_FAILED
+            return _STEP_FAILED
         q_out[i] = q[i] + g[i]
         moved = moved or q_out[i] != q[i]
-    return STEP_TAKEN if moved else STEP_NULL
+    return _STEP_TAKEN if moved else _STEP_NULL
 
 
 def wrap_angles(q: np.ndarray) -> np.ndarray:
@@ -286,12 +288,12 @@ def solve_lm(
             break
         iterations += 1
         status = _damped_step(current.q, current.J, current.e, mu, L, g, candidate.q)
-        if status == STEP_NULL:
+        if status == _STEP_NULL:
             history[iterations] = current.norm
             stop_reason = "stalled"
             break
         accepted = False
-        if status == STEP_TAKEN:
+        if status == _STEP_TAKEN:
             candidate.evaluate(kinematics, settings)
             evaluations += 1
             accepted = candidate.cost < current.cost
