@@ -121,7 +121,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     solve.add_argument("--runs", type=_positive_int, default=1, help="runs 0..N-1 (default 1)")
     solve.add_argument("--population", type=_positive_int, help="population size override")
-    solve.add_argument("--iterations", type=_positive_int, help="iteration budget override")
+    solve.add_argument(
+        "--iterations", type=_positive_int, help="iteration budget override (LM: its iteration cap)"
+    )
     solve.add_argument(
         "--stagnation",
         type=_non_negative_int,
