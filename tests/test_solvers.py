@@ -1,5 +1,6 @@
 """Solvers: registry, hyperparameters, the shared loop's accounting and stop rule, determinism,
-common random numbers, the ALO walks, and search quality on test functions and the UR3 poses."""
+common random numbers, warm starts, the ALO walks, and search quality on test functions and the
+UR3 poses."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ import pytest
 from numba import njit
 
 from ikbench.objective import PoseProblem
+from ikbench.poses import Pose
 from ikbench.seeding import initial_population, run_generator
 from ikbench.solvers import Budget, FunctionProblem, get_solver, solver_names
 from ikbench.solvers._random import below, new_stream, next_u64, uniform
@@ -242,6 +244,95 @@ def test_schedules_follow_t_max_not_the_stop(name):
         other = Recorder(plateau)
         solver.solve(other, None, Budget(30, 150, None), run_generator(MASTER, "p", 0))
         assert not np.array_equal(other.batches[3], full.batches[3])
+
+
+# ---------------------------------------------------------------------------- warm start
+Q_KNOWN = np.array([0.4, -1.2, 1.1, -0.7, 1.3, 0.2])  # rad, away from singularities
+
+
+@pytest.fixture(scope="module")
+def known_problem(ur3):
+    """A pose whose exact solution Q_KNOWN is known (its FK), and f_pose at Q_KNOWN."""
+    problem = PoseProblem(ur3, Pose.from_transform("known", ur3.fk(Q_KNOWN)))
+    fitness, f_pose = np.empty(1), np.empty(1)
+    problem.evaluate(Q_KNOWN[None].copy(), fitness, f_pose)
+    return problem, float(f_pose[0])
+
+
+def assert_same_run(a, b):
+    """Bit-identical results (all fields but the wall time)."""
+    for name in ("q", "best_fitness", "best_f_pose", "evaluations_curve"):
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
+    for name in ("fitness", "f_pose", "evaluations", "iterations", "stop_reason", "info"):
+        assert getattr(a, name) == getattr(b, name), name
+
+
+@pytest.mark.parametrize("name", METAHEURISTICS)
+def test_warm_start_from_an_exact_solution(name, known_problem):
+    """The given point is row 0 of iteration 0 (the other rows are the cold run's draw), so the
+    best-so-far can only be at least as good as it, elitist or not (PSO, GWO)."""
+    problem, f_known = known_problem
+    warm, cold = Recorder(problem), Recorder(problem)
+    budget = Budget(30, 60, None)
+    res = get_solver(name).solve(
+        warm, None, budget, run_generator(MASTER, "known", 0), initial_points=Q_KNOWN[None]
+    )
+    get_solver(name).solve(cold, None, budget, run_generator(MASTER, "known", 0))
+    np.testing.assert_array_equal(warm.batches[0][0], Q_KNOWN)
+    np.testing.assert_array_equal(warm.batches[0][1:], cold.batches[0][1:])
+    assert res.f_pose <= f_known < 1e-12 and res.best_f_pose[0] <= f_known
+
+
+@pytest.mark.parametrize("name", solver_names())
+def test_no_initial_points_is_the_cold_run(name, known_problem):
+    """initial_points=None (and, for the metaheuristics, k = 0) changes nothing."""
+    problem, _ = known_problem
+    solver, budget = get_solver(name), Budget(20, 40, 20)
+    cold = solver.solve(problem, None, budget, run_generator(MASTER, "known", 1))
+    for points in (None, np.empty((0, D))):
+        rng = run_generator(MASTER, "known", 1)
+        assert_same_run(solver.solve(problem, None, budget, rng, initial_points=points), cold)
+
+
+def test_warm_start_fills_k_rows_clipped_and_keeps_the_streams():
+    problem = FunctionProblem(sphere, *BOX)
+    points = np.array([[4.0, -4.0, 0.1, 0.2, 0.3, 0.4], [0.5] * D, [-0.5] * D])
+    for name in METAHEURISTICS:
+        warm, cold = Recorder(problem), Recorder(problem)
+        budget = Budget(10, 3, None)
+        rng = run_generator(MASTER, "k", 2)
+        get_solver(name).solve(warm, None, budget, rng, initial_points=points)
+        get_solver(name).solve(cold, None, budget, run_generator(MASTER, "k", 2))
+        np.testing.assert_array_equal(warm.batches[0][:3], np.clip(points, -np.pi, np.pi))
+        np.testing.assert_array_equal(warm.batches[0][3:], cold.batches[0][3:])
+        full = Recorder(problem)
+        everything = initial_population(np.random.default_rng(3), 10, *BOX)
+        get_solver(name).solve(full, None, budget, 0, initial_points=everything)
+        np.testing.assert_array_equal(full.batches[0], everything)
+
+
+def test_lm_and_hybrids_use_initial_points(known_problem):
+    problem, f_known = known_problem
+    start = Q_KNOWN + 0.05
+    warm = get_solver("LM").solve(problem, None, None, None, initial_points=start[None])
+    explicit = get_solver("LM").solve(problem, {"q0": list(start)}, None, None)
+    assert_same_run(warm, explicit)
+    hybrid = get_solver("JADE+LM").solve(
+        problem, None, Budget(30, 40, None), 0, initial_points=Q_KNOWN[None]
+    )
+    assert hybrid.info["search_f_pose"] <= f_known and hybrid.f_pose <= f_known
+
+
+@pytest.mark.parametrize("name", ["PSO", "ALO", "LM", "GA+LM"])
+@pytest.mark.parametrize(
+    "points",
+    [np.zeros((11, D)), np.zeros((1, D + 1)), np.zeros(D), [[np.nan] * D], "home"],
+    ids=["k>N", "n+1", "1-D", "nan", "text"],
+)
+def test_bad_initial_points_name_the_argument(name, points, known_problem):
+    problem, _ = known_problem
+    with pytest.raises(ValueError, match="initial_points"):
+        get_solver(name).solve(problem, None, Budget(10, 5, None), 0, initial_points=points)
 
 
 # ---------------------------------------------------------------------------- test functions

@@ -38,6 +38,18 @@ Iterations, evaluations and the stop rule (shared by PSO, GWO, GA, JADE and ALO)
   kernels are compiled (or loaded from the cache) by a tiny warm-up run the first time the solver
   is used in a process, outside any timing; the problem's own kernels are warmed by
   :func:`ikbench.solvers.warm_up`.
+
+Warm start
+----------
+Every solver's ``solve(problem, hyperparameters, budget, rng, *, initial_points=None)`` takes
+optional start points, an array (k, n) with 0 <= k <= N (N = ``budget.population``); anything
+else (another shape, k > N, NaN or inf) is a ValueError naming ``initial_points``. The points are
+clipped into [lower, upper]. The metaheuristics still draw the initial population from ``rng``
+first, exactly as without a warm start, and then replace its first k rows by the points (so the
+rest of the population and every later draw are those of the cold run: common random numbers are
+kept); iteration 0 evaluates them with the rest, so the best-so-far is never worse than the best
+given point. ``initial_points=None`` (or k = 0) is the cold run, bit for bit. LM starts from
+``initial_points[0]`` instead of its ``q0``; a hybrid "X+LM" passes the points to X.
 """
 
 from __future__ import annotations
@@ -61,6 +73,7 @@ __all__ = [
     "Solver",
     "Metaheuristic",
     "problem_bounds",
+    "check_initial_points",
     "as_generator",
     "STOP_REASONS",
 ]
@@ -160,6 +173,29 @@ def problem_bounds(problem) -> tuple[np.ndarray, np.ndarray]:
     return lower, upper
 
 
+def check_initial_points(initial_points, population: int, lower, upper) -> np.ndarray | None:
+    """Warm-start points (module docstring) as a fresh (k, n) float64 array clipped into the box.
+
+    None stays None; a k = 0 array gives an empty (0, n) array. ValueError naming
+    ``initial_points`` for another shape, k > ``population`` or a non-finite value.
+    """
+    if initial_points is None:
+        return None
+    n_dims = lower.shape[0]
+    try:
+        points = np.array(initial_points, dtype=np.float64, order="C")
+    except (TypeError, ValueError):
+        raise ValueError(f"initial_points must be a numeric (k, {n_dims}) array") from None
+    if points.ndim != 2 or points.shape[1] != n_dims or points.shape[0] > population:
+        raise ValueError(
+            f"initial_points must have shape (k, {n_dims}) with k <= population = {population},"
+            f" got {points.shape}"
+        )
+    if not np.all(np.isfinite(points)):
+        raise ValueError("initial_points contains NaN or inf")
+    return np.clip(points, lower, upper, out=points)
+
+
 def as_generator(rng) -> np.random.Generator:
     """The run's Generator; an int or SeedSequence is accepted for convenience (tests, REPL)."""
     if isinstance(rng, np.random.Generator):
@@ -231,8 +267,15 @@ class Solver:
             raise ValueError(f"{self.name} hyperparameter {key!r} {text}, got {hp[key]!r}")
 
     def solve(
-        self, problem, hyperparameters: Mapping | None, budget: Budget, rng
+        self,
+        problem,
+        hyperparameters: Mapping | None,
+        budget: Budget,
+        rng,
+        *,
+        initial_points=None,
     ) -> SolverResult:  # pragma: no cover - interface
+        """One run; ``initial_points`` (k, n) warm-starts it (see the module docstring)."""
         raise NotImplementedError
 
     def __repr__(self) -> str:
@@ -305,15 +348,21 @@ class Metaheuristic(Solver):
         hyperparameters: Mapping | None = None,
         budget: Budget | None = None,
         rng=None,
+        *,
+        initial_points=None,
     ) -> SolverResult:
-        """Run the search (see the module docstring for iterations, evaluations and stopping)."""
+        """Run the search (see the module docstring for iterations, evaluations, stopping and
+        the warm start by ``initial_points``)."""
         hp = self.resolve(hyperparameters)
         budget = Budget() if budget is None else budget
         self.check_budget(hp, budget)
+        lower, upper = problem_bounds(problem)
+        start_points = check_initial_points(initial_points, budget.population, lower, upper)
         rng = as_generator(rng)
         self.warm_up()
-        lower, upper = problem_bounds(problem)
         population = initial_population(rng, budget.population, lower, upper)
+        if start_points is not None:
+            population[: start_points.shape[0]] = start_points
         stream = new_stream(rng)
         n_pop, n_dims, t_max = budget.population, lower.shape[0], budget.max_iterations
         window = t_max + 1 if budget.stagnation is None else budget.stagnation

@@ -6,13 +6,15 @@ Both wrap :func:`ikbench.lm.solve_lm` and need a problem with ``robot`` and ``ta
 LM ("LM"):
     One solve from ``q0``: None = ``robot.home`` (the paper's non-singular seed), "random" = the
     first row of the common initial population (``seeding.initial_population(rng, 1, ...)``, the
-    run's first draw), or n joint values (rad). The other hyperparameters are the fields of
-    :class:`ikbench.lm.LMSettings` with its defaults (= config.yaml's ``lm`` section). The budget
-    is not used (LM has its own ``max_iterations``). iterations, evaluations (FK + Jacobian) and
-    time_s are LM's own. LM exposes only its seed and final iterate: ``best_fitness`` and
-    ``best_f_pose`` hold the seed's values up to the last entry, which is the final iterate's
-    (LM's answer, even in the rare case that its search fitness is above the seed's). The fitness
-    of both is computed after the solve for the report (not timed, not counted).
+    run's first draw), or n joint values (rad); ``initial_points[0]`` (clipped into the bounds),
+    when given, replaces q0 (the warm start of :mod:`ikbench.solvers.base`). The other
+    hyperparameters are the fields of :class:`ikbench.lm.LMSettings` with its defaults (those of
+    config.yaml's ``lm`` section). The budget is not used (LM has its own ``max_iterations``;
+    ``budget.population`` only bounds k of ``initial_points``). iterations, evaluations (FK +
+    Jacobian) and time_s are LM's own. LM exposes only its seed and final iterate: ``best_fitness``
+    and ``best_f_pose`` hold the seed's values up to the last entry, which is the final iterate's
+    (LM's answer, even in the rare case that its search fitness is above the seed's). The fitness of
+    both is computed after the solve for the report (not timed, not counted).
     stop_reason: LM's "tolerance" and "max_iterations" map to themselves, "stalled" (the step no
     longer changes q) and "orientation_flip" (||e|| ~ 0 at a 180 deg flip) to "stagnation";
     ``info["lm_stop_reason"]`` keeps LM's word.
@@ -37,7 +39,15 @@ import numpy as np
 
 from ikbench import lm
 from ikbench.seeding import initial_population
-from ikbench.solvers.base import Budget, Metaheuristic, Solver, SolverResult, as_generator
+from ikbench.solvers.base import (
+    Budget,
+    Metaheuristic,
+    Solver,
+    SolverResult,
+    as_generator,
+    check_initial_points,
+    problem_bounds,
+)
 
 __all__ = ["LMSolver", "Hybrid", "map_lm_stop"]
 
@@ -85,8 +95,12 @@ class LMSolver(Solver):
             raise ValueError(f"LM hyperparameter 'q0' must be None, 'random' or a list, got {q0!r}")
         _settings(self.name, {k: v for k, v in hp.items() if k != "q0"})
 
-    def _seed(self, q0, problem, rng) -> np.ndarray:
+    def _seed(self, q0, problem, rng, initial_points, budget) -> np.ndarray:
         robot = problem.robot
+        population = (Budget() if budget is None else budget).population
+        points = check_initial_points(initial_points, population, *problem_bounds(problem))
+        if points is not None and points.shape[0] > 0:
+            return points[0]
         if q0 is None:
             return np.array(robot.home, dtype=np.float64)
         if isinstance(q0, str):
@@ -96,10 +110,18 @@ class LMSolver(Solver):
             raise ValueError(f"LM hyperparameter 'q0' needs {robot.n_joints} values, got {q0!r}")
         return q
 
-    def solve(self, problem, hyperparameters=None, budget: Budget | None = None, rng=None):
+    def solve(
+        self,
+        problem,
+        hyperparameters=None,
+        budget: Budget | None = None,
+        rng=None,
+        *,
+        initial_points=None,
+    ):
         hp = self.resolve(hyperparameters)
         robot, target = _pose_parts(problem, self.name)
-        q0 = self._seed(hp["q0"], problem, rng)
+        q0 = self._seed(hp["q0"], problem, rng, initial_points, budget)
         settings = _settings(self.name, {k: v for k, v in hp.items() if k != "q0"})
         res = lm.solve_lm(robot, target, q0=q0, settings=settings)
         fitness, f_pose = _fitness(problem, np.stack([q0, res.q]))
@@ -155,11 +177,20 @@ class Hybrid(Solver):
             },
         )
 
-    def solve(self, problem, hyperparameters=None, budget: Budget | None = None, rng=None):
+    def solve(
+        self,
+        problem,
+        hyperparameters=None,
+        budget: Budget | None = None,
+        rng=None,
+        *,
+        initial_points=None,
+    ):
         hp = self.resolve(hyperparameters)
         robot, target = _pose_parts(problem, self.name)
         settings = self._polish_settings(hp)
-        first = self.base.solve(problem, {k: hp[k] for k in self.base.defaults}, budget, rng)
+        base_hp = {k: hp[k] for k in self.base.defaults}
+        first = self.base.solve(problem, base_hp, budget, rng, initial_points=initial_points)
         started = time.perf_counter()
         res = lm.solve_lm(robot, target, q0=first.q, settings=settings)
         fitness, f_pose = _fitness(problem, res.q[None, :])
