@@ -223,3 +223,6 @@ class ALO(Metaheuristic):
 
     def accept(self, state, t, fitness, f_pose):
         _merge(state.antlions, state.fitness, state.f_pose, state.candidates, fitness, f_pose)
+
+    def members(self, state):
+        return state.antlions, state.fitness

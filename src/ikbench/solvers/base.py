@@ -313,8 +313,9 @@ class Metaheuristic(Solver):
           fills. ``population`` and its evaluation may be kept (they are the solver's to own).
       ``propose(state, t) -> candidates`` (m, n), inside the bounds, for iteration t >= 1.
       ``accept(state, t, fitness (m,), f_pose (m,))`` applies selection after the evaluation.
-    They may add checks that involve the budget (``check_budget``) and diagnostics
-    (``info(state) -> dict``).
+    They may add checks that involve the budget (``check_budget``), diagnostics
+    (``info(state) -> dict``) and ``members(state) -> (points (M, n), fitness (M,))``, the final
+    population with its search fitness (:meth:`search` returns it; the hybrids polish from it).
     """
 
     _warmed: ClassVar[bool] = False
@@ -330,6 +331,10 @@ class Metaheuristic(Solver):
 
     def info(self, state) -> dict:
         return {}
+
+    def members(self, state) -> tuple[np.ndarray, np.ndarray]:
+        """The final population and its search fitness; by default none (shape (0, n), (0,))."""
+        return state.candidates[:0], np.empty(0)
 
     def check_budget(self, hp: dict, budget: Budget) -> None:
         """Checks that need the budget too (e.g. GA's elites < N); raise ValueError."""
@@ -353,6 +358,19 @@ class Metaheuristic(Solver):
     ) -> SolverResult:
         """Run the search (see the module docstring for iterations, evaluations, stopping and
         the warm start by ``initial_points``)."""
+        return self.search(problem, hyperparameters, budget, rng, initial_points=initial_points)[0]
+
+    def search(
+        self,
+        problem,
+        hyperparameters: Mapping | None = None,
+        budget: Budget | None = None,
+        rng=None,
+        *,
+        initial_points=None,
+    ) -> tuple[SolverResult, np.ndarray, np.ndarray]:
+        """:meth:`solve`, also returning copies of the final population (points (M, n)) and its
+        search fitness (M,) from :meth:`members`."""
         hp = self.resolve(hyperparameters)
         budget = Budget() if budget is None else budget
         self.check_budget(hp, budget)
@@ -396,7 +414,8 @@ class Metaheuristic(Solver):
         elapsed = time.perf_counter() - started
 
         measures = problem.measures(best_q.copy()) if hasattr(problem, "measures") else None
-        return SolverResult(
+        points, points_fitness = self.members(state)
+        result = SolverResult(
             q=best_q,
             fitness=float(best[0]),
             f_pose=float(best[1]),
@@ -411,3 +430,4 @@ class Metaheuristic(Solver):
             solver=self.name,
             info=self.info(state),
         )
+        return result, points.copy(), points_fitness.copy()

@@ -181,3 +181,6 @@ class GA(Metaheuristic):
             f_pose,
             state.elites,
         )
+
+    def members(self, state):
+        return state.population, state.fitness

@@ -81,6 +81,7 @@ def _hunt(x, leaders, a, lower, upper, s):
 @dataclass
 class _State:
     candidates: np.ndarray  # wolves (N, n)
+    fitness: np.ndarray  # their last evaluation (N,), for members()
     leaders: np.ndarray  # (3, n)
     scores: np.ndarray  # (3,)
     lower: np.ndarray
@@ -104,6 +105,7 @@ class GWO(Metaheuristic):
         leaders = np.tile(0.5 * (lower + upper), (3, 1))
         state = _State(
             candidates=population.copy(),
+            fitness=fitness.copy(),
             leaders=leaders,
             scores=np.full(3, np.inf),
             lower=lower,
@@ -124,3 +126,7 @@ class GWO(Metaheuristic):
 
     def accept(self, state, t, fitness, f_pose):
         _update_leaders(state.candidates, fitness, state.leaders, state.scores, state.cascade)
+        state.fitness = fitness  # the loop's buffer: it keeps the wolves' last evaluation
+
+    def members(self, state):
+        return state.candidates, state.fitness

@@ -191,6 +191,9 @@ class JADE(Metaheuristic):
             state.stream,
         )
 
+    def members(self, state):
+        return state.population, state.fitness
+
     def info(self, state):
         return {
             "mu_CR": float(state.mu[0]),

@@ -172,3 +172,6 @@ class PSO(Metaheuristic):
             state.gbest,
             state.gbest_value,
         )
+
+    def members(self, state):
+        return state.pbest, state.pbest_fitness
