@@ -1,12 +1,19 @@
-"""Wall time of full-budget solver runs on the UR3 home pose (early stop off).
+"""Wall time of full-budget solver runs on the UR3 home pose (early stop off), and how often a
+hybrid reaches an exact solution on the paper poses.
 
     python benchmarks/solver_timing.py [--repeats 21]
+    python benchmarks/solver_timing.py --reach 60 [--solver JADE+LM]
 
 ``run(repeats)`` returns one row per solver, ``(solver, median_ms, evaluations_per_s)``: the
 median of ``SolverResult.time_s`` (the search alone, after warm-up) over ``repeats`` runs with
 different run indices (N 30, T_max 500, stagnation None: 15,030 evaluations; GA 14,030) and the
 objective evaluations per second of the median run. ``benchmarks/bench.py`` shows it as its
 "solvers" section.
+
+``reach(runs, solver)`` returns one row per paper pose, ``(pose, reached, median_ms,
+max_polishes)``: the share of runs 0 .. runs - 1 (``seeding.run_generator(2026, pose, i)``, the
+paper's budget with early stop) whose f_pose is <= 1e-9, the median ``time_s`` and the most LM
+polishes a run used (hybrids; 1 for others).
 """
 
 from __future__ import annotations
@@ -31,6 +38,8 @@ from ikbench.solvers import Budget, get_solver, warm_up  # noqa: E402
 SOLVERS = ("PSO", "GWO", "GA", "JADE", "ALO", "JADE+LM")
 POSE = "home"
 MASTER_SEED = 12345
+REACH_MASTER_SEED = 2026
+EXACT = 1e-9
 
 
 class TimingRow(NamedTuple):
@@ -39,10 +48,24 @@ class TimingRow(NamedTuple):
     evaluations_per_s: float
 
 
-def home_problem(config_path: Path = REPO / "config" / "config.yaml") -> PoseProblem:
+class ReachRow(NamedTuple):
+    pose: str
+    reached: float
+    median_ms: float
+    max_polishes: int
+
+
+def paper_problems(config_path: Path = REPO / "config" / "config.yaml") -> dict[str, PoseProblem]:
+    """The paper's poses as PoseProblems of the configured robot (paper objective)."""
     config = yaml.safe_load(config_path.read_text())
     robot = DHRobot.from_config(config["robot"])
-    return PoseProblem(robot, poses_from_config(config["poses"])[POSE])
+    return {
+        name: PoseProblem(robot, pose) for name, pose in poses_from_config(config["poses"]).items()
+    }
+
+
+def home_problem() -> PoseProblem:
+    return paper_problems()[POSE]
 
 
 def run(repeats: int = 21, solvers=SOLVERS) -> list[TimingRow]:
@@ -63,10 +86,38 @@ def run(repeats: int = 21, solvers=SOLVERS) -> list[TimingRow]:
     return rows
 
 
+def reach(runs: int = 60, solver: str = "JADE+LM") -> list[ReachRow]:
+    """Share of runs reaching f_pose <= 1e-9, median time and most polishes, per paper pose."""
+    rows = []
+    for pose, problem in paper_problems().items():
+        warm_up(problem)
+        results = [
+            get_solver(solver).solve(
+                problem, None, Budget(), run_generator(REACH_MASTER_SEED, pose, i)
+            )
+            for i in range(runs)
+        ]
+        reached = sum(r.f_pose <= EXACT for r in results) / runs
+        seconds = statistics.median(r.time_s for r in results)
+        polishes = max(r.info.get("polishes", 1) for r in results)
+        rows.append(ReachRow(pose, reached, 1e3 * seconds, polishes))
+    return rows
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=21)
+    parser.add_argument("--reach", type=int, metavar="RUNS", help="measure reach rates instead")
+    parser.add_argument("--solver", default="JADE+LM", help="the solver of --reach")
     args = parser.parse_args(argv)
+    if args.reach:
+        print(f"{args.solver}: f_pose <= {EXACT:g} over {args.reach} runs per pose")
+        for row in reach(args.reach, args.solver):
+            print(
+                f"{row.pose:20}  {100 * row.reached:5.1f}%  {row.median_ms:7.2f}ms"
+                f"  max polishes {row.max_polishes}"
+            )
+        return 0
     print(f"{'solver':8}  {'median':>9}  {'evaluations/s':>13}")
     for row in run(args.repeats):
         print(f"{row.solver:8}  {row.median_ms:7.2f}ms  {row.evaluations_per_s:13,.0f}")

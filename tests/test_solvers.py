@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 from numba import njit
 
+from ikbench import lm
 from ikbench.objective import PoseProblem
 from ikbench.poses import Pose
 from ikbench.seeding import initial_population, run_generator
@@ -126,6 +127,10 @@ def test_unknown_hyperparameter_names_key_and_allowed():
         ("JADE", {"p": 0.0}, "'p'"),
         ("ALO", {"elite_ratio": -0.1}, "elite_ratio"),
         ("LM", {"tolerance": -1.0}, "tolerance"),
+        ("JADE+LM", {"polish_candidates": 0}, "polish_candidates"),
+        ("JADE+LM", {"polish_restarts": -1}, "polish_restarts"),
+        ("JADE+LM", {"polish_separation": -0.1}, "polish_separation"),
+        ("PSO+LM", {"polish_tolerance": 0.0}, "tolerance"),
     ],
 )
 def test_bad_hyperparameter_values(name, hp, match):
@@ -384,28 +389,67 @@ def test_median_f_pose_on_the_paper_poses(name, pose_problems):
 
 
 def test_jade_lm_reaches_exact_solutions(pose_problems):
-    """JADE+LM: <= 1e-9 whenever JADE ended in the basin of an exact, non-singular solution.
-
-    JADE stalls in a local minimum in roughly a third of the runs on the painting and
-    near-singular poses (an unreachable branch at full stretch, or the sigma_min barrier);
-    LM cannot leave such a minimum and then stops without converging ("stalled").
-    """
+    """JADE+LM reaches f_pose <= 1e-9 in every run on the paper poses, with every evaluation
+    counted. In about a third of the runs on the painting and near-singular poses JADE ends in
+    a stretched, near-barrier local minimum from which LM stalls; the restarts rescue them."""
     solver = get_solver("JADE+LM")
+    restarted = 0
     for pose, problem in pose_problems.items():
-        results = [
-            solver.solve(problem, None, Budget(), run_generator(MASTER, pose, r)) for r in range(12)
-        ]
-        f_pose = np.array([r.f_pose for r in results])
-        assert np.median(f_pose) <= 1e-9, (pose, f_pose)
-        for r in results:
-            search = r.info
-            assert r.evaluations == search["search_evaluations"] + search["lm_evaluations"] + 1
-            assert r.iterations == search["search_iterations"] + 1 == len(r.best_fitness) - 1
-            assert r.fitness <= r.best_fitness[-2] and r.stop_reason in ("tolerance", "stagnation")
-            if search["lm_stop_reason"] == "tolerance":
-                assert r.f_pose <= 1e-9
-            else:
-                assert r.f_pose > 1e-3  # a genuine local minimum, not a near miss
+        for run in range(20):
+            res = solver.solve(problem, None, Budget(), run_generator(MASTER, pose, run))
+            info = res.info
+            assert res.f_pose <= 1e-9, (pose, run, res.f_pose, info)
+            assert res.stop_reason == "tolerance" and info["polish_converged"]
+            polishes, t_search = info["polishes"], info["search_iterations"]
+            assert res.evaluations == info["search_evaluations"] + info["lm_evaluations"] + polishes
+            assert res.iterations == t_search + polishes == len(res.best_fitness) - 1
+            assert res.evaluations_curve[t_search] == info["search_evaluations"]
+            assert res.evaluations_curve[-1] == res.evaluations
+            assert np.all(np.diff(res.best_fitness) <= 0) and res.fitness == res.best_fitness[-1]
+            restarted += info["polish_restarts_run"] > 0
+    assert restarted >= 5  # these seeds do exercise the restarts
+
+
+def test_polish_restarts_come_from_the_run_generator(pose_problems, ur3):
+    """A run whose first polish fails: the single polish (polish_candidates 1, polish_restarts 0)
+    stays in the local minimum; by default the answer is LM's from the last restart point, the
+    next uniform draw of the run's generator after JADE's own."""
+    problem, budget = pose_problems["industrial_painting"], Budget()
+    single = get_solver("JADE+LM").solve(
+        problem,
+        {"polish_candidates": 1, "polish_restarts": 0},
+        budget,
+        run_generator(MASTER, "industrial_painting", 0),
+    )
+    assert single.info["polishes"] == 1 and not single.info["polish_converged"]
+    assert single.f_pose > 1e-3 and single.stop_reason == "stagnation"
+    res = get_solver("JADE+LM").solve(
+        problem, None, budget, run_generator(MASTER, "industrial_painting", 0)
+    )
+    assert res.f_pose <= 1e-9 and res.info["polish_restarts_run"] >= 1
+    assert res.info["search_f_pose"] == single.info["search_f_pose"]
+    rng = run_generator(MASTER, "industrial_painting", 0)
+    get_solver("JADE").solve(problem, None, budget, rng)
+    draws = [initial_population(rng, 1, ur3.lower, ur3.upper)[0] for _ in range(50)]
+    last = draws[res.info["polish_restarts_run"] - 1]
+    settings = lm.LMSettings(tolerance=1e-12, max_iterations=100)
+    np.testing.assert_array_equal(res.q, lm.solve_lm(ur3, problem.target, last, settings).q)
+
+
+@pytest.mark.parametrize("name", METAHEURISTICS)
+def test_members_are_the_final_population(name):
+    """search() also returns the final population and its fitness (the hybrids' polish starts);
+    all but GWO keep the best-so-far among them."""
+    problem = FunctionProblem(rastrigin, *BOX)
+    res, points, fitness = get_solver(name).search(
+        problem, None, Budget(20, 30, None), run_generator(MASTER, "m", 0)
+    )
+    assert points.shape == (20, D) and fitness.shape == (20,)
+    np.testing.assert_array_equal(fitness, rastrigin(points))
+    if name == "GWO":
+        assert fitness.min() >= res.fitness
+    else:
+        assert fitness.min() == res.fitness
 
 
 def test_lm_solver(pose_problems, ur3):

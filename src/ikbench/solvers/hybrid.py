@@ -20,14 +20,42 @@ LM ("LM"):
     ``info["lm_stop_reason"]`` keeps LM's word.
 
 Hybrid ("X+LM", any registered metaheuristic X):
-    X runs with its hyperparameters and the budget; LM then starts from X's best q with
-    ``tolerance = polish_tolerance`` (default 1e-12, tighter than the baseline's 1e-8) and
-    ``max_iterations = polish_max_iterations`` (100), the other LMSettings at their defaults.
-    The polished q is evaluated once by the problem (search fitness) and kept if its fitness is
-    not worse than X's best (else X's best stays). Curves: X's, plus one entry for the polish
-    (so ``iterations = X's iterations + 1``). ``evaluations`` = X's + LM's + 1; ``time_s`` = X's
-    search + the polish (LM and the final evaluation). stop_reason is the polish's (mapped as
-    above); ``info`` has both stages' counts and stop reasons.
+    X runs with its hyperparameters, the budget and ``initial_points``; then LM polishes, every
+    solve with ``tolerance = polish_tolerance`` (default 1e-12, tighter than the baseline's 1e-8;
+    converged then means f_pose <= ~1.5e-12) and ``max_iterations = polish_max_iterations``
+    (100), the other LMSettings at their defaults. The polishes start from, in this order, until
+    one converges (LM stop "tolerance"):
+
+    1. X's best q;
+    2. the next-best members of X's final population (:meth:`Metaheuristic.members`, by search
+       fitness) whose wrapped joint distance to every earlier start exceeds
+       ``polish_separation`` (0.1 rad), up to ``polish_candidates`` (3) starts from X in all;
+    3. up to ``polish_restarts`` (50) fresh points, each drawn uniformly in the bounds from the
+       run's generator after X's draws (``seeding.initial_population(rng, 1, ...)``), only when
+       reached.
+
+    Each polished q is evaluated once by the problem and replaces the best point so far if its
+    search fitness is not worse (X's best is the first "best so far"). Analytic IK is never used.
+    Curves: X's, plus one entry per polish (best so far after it), so ``iterations`` = X's
+    iterations + polishes; ``evaluations`` = X's + every polish's LM evaluations + one per
+    polish; ``time_s`` = X's search + all polishes (LM, evaluations, draws). stop_reason is the
+    last polish's (mapped as above). ``info``: X's info, ``search_iterations``,
+    ``search_evaluations``, ``search_stop_reason``, ``search_f_pose``, ``polishes`` (LM solves
+    run), ``polish_restarts_run`` (of them from fresh points), ``polish_converged``,
+    ``polish_kept`` (the answer is a polished point), ``lm_iterations`` and ``lm_evaluations``
+    (sums over the polishes), ``lm_stop_reason`` (the last polish's). ``polish_candidates = 1``
+    with ``polish_restarts = 0`` is the single polish from X's best.
+
+    Measured (JADE+LM, paper budget, master seed 2026, runs 0-299 per pose): the polish from JADE's
+    best converges in 100% / 67% / 72% of the runs on home / industrial_painting / near_singular
+    (JADE's population has collapsed onto a stretched, near-barrier local minimum in the others, so
+    step 2 adds nothing there); with the restarts 100% of the runs on every pose reach f_pose <=
+    1e-9, the worst needing 23 restarts (LM converges from ~20-30% of uniform starts on these poses,
+    so a run that needs restarts misses all 50 with probability about 0.8^50 ~ 1e-5). PSO+LM,
+    GWO+LM, GA+LM and ALO+LM reach 100% as well (runs 0-59), the population steps saving PSO and GA
+    a few restarts. Runs whose first polish converges are unchanged by steps 2 and 3, so the median
+    run is too (10.1 ms before and after, 15,032 evaluations); the worst rescued run used 818 more
+    evaluations. An unreachable pose pays every restart (~1,400 evaluations, ~10 ms more per run).
 """
 
 from __future__ import annotations
@@ -151,10 +179,52 @@ class LMSolver(Solver):
         )
 
 
+class _Polish:
+    """The polish stage's bookkeeping: every LM solve from a start point, counted and folded into
+    the best point so far (search fitness), one curve entry per solve."""
+
+    def __init__(self, problem, settings: lm.LMSettings, first: SolverResult) -> None:
+        self.problem, self.settings = problem, settings
+        self.q, self.fitness, self.f_pose = first.q.copy(), first.fitness, first.f_pose
+        self.evaluations = first.evaluations
+        self.curve_fitness, self.curve_f_pose, self.curve_evaluations = [], [], []
+        self.runs = self.lm_iterations = self.lm_evaluations = 0
+        self.kept = False
+        self.last: lm.LMResult | None = None
+
+    def run(self, q0: np.ndarray) -> bool:
+        """One LM solve from q0 and one problem evaluation of its answer; True if LM converged."""
+        res = lm.solve_lm(self.problem.robot, self.problem.target, q0=q0, settings=self.settings)
+        fitness, f_pose = _fitness(self.problem, res.q[None, :])
+        self.runs += 1
+        self.lm_iterations += res.iterations
+        self.lm_evaluations += res.evaluations
+        self.evaluations += res.evaluations + 1
+        if fitness[0] <= self.fitness:  # ties prefer the polished point
+            self.q, self.fitness, self.f_pose = res.q.copy(), float(fitness[0]), float(f_pose[0])
+            self.kept = True
+        self.curve_fitness.append(self.fitness)
+        self.curve_f_pose.append(self.f_pose)
+        self.curve_evaluations.append(self.evaluations)
+        self.last = res
+        return bool(res.converged)
+
+
+def _joint_distance(points: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Euclidean norm (rad) of the per-joint differences wrapped into [-pi, pi), (m, n) -> (m,)."""
+    return np.linalg.norm(lm.wrap_angles(points - q), axis=-1)
+
+
 class Hybrid(Solver):
     """A metaheuristic followed by the LM polish; ``Hybrid(PSO())`` is registered as "PSO+LM"."""
 
-    polish_defaults = {"polish_tolerance": 1e-12, "polish_max_iterations": 100}
+    polish_defaults = {
+        "polish_tolerance": 1e-12,
+        "polish_max_iterations": 100,
+        "polish_candidates": 3,
+        "polish_separation": 0.1,
+        "polish_restarts": 50,
+    }
 
     def __init__(self, base: Metaheuristic) -> None:
         self.base = base
@@ -166,6 +236,9 @@ class Hybrid(Solver):
         base_hp = {k: hp[k] for k in self.base.defaults}
         self.base.check(base_hp)
         self._polish_settings(hp)
+        self.require(hp["polish_candidates"] >= 1, "polish_candidates", "must be >= 1", hp)
+        self.require(hp["polish_separation"] >= 0.0, "polish_separation", "must be >= 0", hp)
+        self.require(hp["polish_restarts"] >= 0, "polish_restarts", "must be >= 0", hp)
 
     def _polish_settings(self, hp) -> lm.LMSettings:
         return _settings(
@@ -177,6 +250,23 @@ class Hybrid(Solver):
             },
         )
 
+    @staticmethod
+    def _starts(hp, first: SolverResult, points, fitness, problem, rng):
+        """(is_restart, q0) of the polishes in order, lazily (restarts are drawn only when
+        reached): X's best, the next-best members farther than polish_separation from every
+        earlier start (up to polish_candidates starts from X in all), then polish_restarts
+        uniform draws from ``rng``."""
+        starts = [first.q]
+        yield False, first.q
+        for k in np.argsort(fitness, kind="stable"):
+            if len(starts) >= hp["polish_candidates"]:
+                break
+            if np.all(_joint_distance(np.array(starts), points[k]) > hp["polish_separation"]):
+                starts.append(points[k])
+                yield False, points[k]
+        for _ in range(hp["polish_restarts"]):
+            yield True, initial_population(rng, 1, problem.lower, problem.upper)[0]
+
     def solve(
         self,
         problem,
@@ -187,29 +277,33 @@ class Hybrid(Solver):
         initial_points=None,
     ):
         hp = self.resolve(hyperparameters)
-        robot, target = _pose_parts(problem, self.name)
+        _pose_parts(problem, self.name)
         settings = self._polish_settings(hp)
+        rng = as_generator(rng)
         base_hp = {k: hp[k] for k in self.base.defaults}
-        first = self.base.solve(problem, base_hp, budget, rng, initial_points=initial_points)
+        first, points, fitness = self.base.search(
+            problem, base_hp, budget, rng, initial_points=initial_points
+        )
         started = time.perf_counter()
-        res = lm.solve_lm(robot, target, q0=first.q, settings=settings)
-        fitness, f_pose = _fitness(problem, res.q[None, :])
+        polish = _Polish(problem, settings, first)
+        restarts = 0
+        for is_restart, q0 in self._starts(hp, first, points, fitness, problem, rng):
+            restarts += is_restart
+            if polish.run(q0):
+                break
         elapsed = time.perf_counter() - started
-        improved = bool(fitness[0] <= first.fitness)
-        q = res.q.copy() if improved else first.q.copy()
-        best = (float(fitness[0]), float(f_pose[0])) if improved else (first.fitness, first.f_pose)
-        evaluations = first.evaluations + res.evaluations + 1
+        last = polish.last
         return SolverResult(
-            q=q,
-            fitness=best[0],
-            f_pose=best[1],
-            measures=_measures(problem, q),
-            best_fitness=np.append(first.best_fitness, best[0]),
-            best_f_pose=np.append(first.best_f_pose, best[1]),
-            evaluations_curve=np.append(first.evaluations_curve, evaluations),
-            evaluations=int(evaluations),
-            iterations=first.iterations + 1,
-            stop_reason=map_lm_stop(res.stop_reason),
+            q=polish.q,
+            fitness=polish.fitness,
+            f_pose=polish.f_pose,
+            measures=_measures(problem, polish.q),
+            best_fitness=np.append(first.best_fitness, polish.curve_fitness),
+            best_f_pose=np.append(first.best_f_pose, polish.curve_f_pose),
+            evaluations_curve=np.append(first.evaluations_curve, polish.curve_evaluations),
+            evaluations=int(polish.evaluations),
+            iterations=first.iterations + polish.runs,
+            stop_reason=map_lm_stop(last.stop_reason),
             time_s=first.time_s + elapsed,
             solver=self.name,
             info={
@@ -218,9 +312,12 @@ class Hybrid(Solver):
                 "search_evaluations": first.evaluations,
                 "search_stop_reason": first.stop_reason,
                 "search_f_pose": first.f_pose,
-                "lm_iterations": int(res.iterations),
-                "lm_evaluations": int(res.evaluations),
-                "lm_stop_reason": res.stop_reason,
-                "polish_kept": improved,
+                "polishes": polish.runs,
+                "polish_restarts_run": restarts,
+                "polish_converged": bool(last.converged),
+                "polish_kept": polish.kept,
+                "lm_iterations": polish.lm_iterations,
+                "lm_evaluations": polish.lm_evaluations,
+                "lm_stop_reason": last.stop_reason,
             },
         )
