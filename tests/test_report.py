@@ -3,22 +3,28 @@ statistics they state, methods from the config, provenance, and a LaTeX file tha
 
 from __future__ import annotations
 
+import copy
+import math
 import re
 import shutil
 from importlib import resources
 
+import numpy as np
 import pandas as pd
 import pytest
+import yaml
 
 from ikbench.figures import FIGURES
 from ikbench.report.comparison import comparison_context, kendall_tau
 from ikbench.report.markup import to_html, to_latex
 from ikbench.report.provenance import config_hash, rule_times
 from ikbench.report.render import compile_pdf, text_env
-from ikbench.report.synthetic import build_bundle
+from ikbench.report.studies import write_studies_report
+from ikbench.report.synthetic import build_bundle, write_synthetic_results
 from ikbench.tables import table_stems
 from ikbench.tables.fmt import format_value
 from ikbench.tables.inputs import load_inputs
+from ikbench.tables.paper import load_paper
 
 
 @pytest.fixture(scope="module")
@@ -149,3 +155,49 @@ def test_degenerate_runs_render_with_dashes(tmp_path, config, bundle):
 def test_latex_compiles(bundle):
     pdf = compile_pdf(bundle["root"] / "report" / "report.tex", runs=1)
     assert pdf is not None and pdf.read_bytes()[:5] == b"%PDF-"
+
+
+def _studies_config(config) -> dict:
+    cfg = copy.deepcopy(config)
+    variant = {"group": "penalty_ablation", "runs": 4, "runs_per_shard": 4}
+    cfg["studies"] = {
+        "penalty_none": {**variant, "title": "No penalty", "objective": {"penalty": "none"}},
+        "penalty_barrier": {**variant, "title": "Barrier", "objective": {"penalty": "barrier"}},
+        "ws": {"group": "workspace", "title": "Workspace", "runs": 4, "runs_per_shard": 4,
+               "poses": {"generate": {"count": 3, "sigma_threshold": 0.01}}},
+    }  # fmt: skip
+    return cfg
+
+
+def test_studies_report_has_a_section_per_group(tmp_path, config):
+    cfg = _studies_config(config)
+    roots = {}
+    for seed, name in enumerate(cfg["studies"]):
+        write_synthetic_results(tmp_path / name, config, n_runs=4, study=name, seed=seed)
+        roots[name] = str(tmp_path / name)
+    poses = {name: {**entry, "sigma_min_best": sigma, "ill_conditioned": sigma < 0.01}
+             for (name, entry), sigma in zip(config["poses"].items(), (0.12, 0.11, 0.004),
+                                             strict=True)}  # fmt: skip
+    (tmp_path / "ws" / "poses.yaml").write_text(yaml.safe_dump({"study": "ws", "poses": poses}))
+    html_path, tex_path = tmp_path / "report" / "studies.html", tmp_path / "report" / "studies.tex"
+    written = write_studies_report(cfg, html_path, tex_path, roots, pdf=False)
+    text = html_path.read_text(encoding="utf-8")
+    assert 'id="study-penalty_ablation"' in text and 'id="study-workspace"' in text
+    assert text.count('src="data:image/png;base64,') == 4
+    assert not re.search(r"""(src|href)\s*=\s*["']?https?:""", text)
+    # the variant the paper's numbers resemble, recomputed here from the runs
+    summary = load_paper()["summary"]
+    distances = {}
+    for name in ("penalty_none", "penalty_barrier"):
+        runs = pd.read_parquet(tmp_path / name / "runs.parquet")
+        means = runs.groupby(["pose", "solver"])["f_pose"].mean()
+        logs = [abs(math.log10(means[(p, s)] / v[1])) for p, rows in summary.items()
+                for s, v in rows.items()]  # fmt: skip
+        distances[name] = float(np.median(logs))
+    closest = min(distances, key=distances.get)
+    title = cfg["studies"][closest]["title"]
+    assert f"resemble &quot;{title}&quot; most" in text
+    assert format_value(distances[closest], "f3", "text") in text
+    assert "3 poses (1 ill-conditioned" in text
+    if shutil.which("pdflatex"):
+        assert compile_pdf(written[1], runs=1) is not None

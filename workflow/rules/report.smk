@@ -40,3 +40,56 @@ rule report:
 
 
 PAPER_TARGETS.extend(["report/report.html", "report/report.tex"])
+
+
+# ------------------------------------------------------------------------------ studies report
+STUDIES_SRC = (
+    ikc.python_sources(["ikbench.report.jobs", "ikbench.report.studies"])
+    + PACKAGE_DATA
+    + sorted(str(p) for p in (ikc.package_dir() / "report" / "templates").glob("*.j2"))
+)
+
+
+def studies_report_inputs(wildcards):
+    """Run, curve, statistics and pose-set files of every extra study."""
+    files = []
+    for name in EXTRA_STUDIES:
+        root = ikc.study_root(name)
+        files += [f"{root}/runs.parquet", f"{root}/curves.parquet", f"{root}/poses.yaml"]
+        files += stats_files(root)
+    return files
+
+
+def studies_roots(wildcards):
+    return " ".join(f"{name}={ikc.study_root(name)}" for name in EXTRA_STUDIES)
+
+
+def studies_config(wildcards):
+    """The report's config sections plus `studies` (the studies report reads both)."""
+    keys = REPORT_CONFIG_KEYS + ("studies",)
+    return ikc.to_json({k: config[k] for k in keys if k in config})
+
+
+rule studies_report:
+    """report/studies.html and .tex (+ .pdf when pdflatex exists): one section per study group."""
+    input:
+        results=studies_report_inputs,
+        src=STUDIES_SRC,
+    output:
+        html=report("report/studies.html", caption="../report/studies.rst", category="Studies"),
+        tex="report/studies.tex",
+        figures=directory("report/studies-figures"),
+    params:
+        config=studies_config,
+        roots=studies_roots,
+    log:
+        f"{PAPER_ROOT}/logs/studies_report.log",
+    benchmark:
+        f"{PAPER_ROOT}/benchmarks/studies_report.tsv"
+    shell:
+        "{PYTHON:q} -m ikbench.report.jobs studies --config {params.config:q}"
+        " --html {output.html:q} --tex {output.tex:q} --roots {params.roots} > {log:q} 2>&1"
+
+
+if EXTRA_STUDIES:
+    STUDY_TARGETS.extend(["report/studies.html", "report/studies.tex"])

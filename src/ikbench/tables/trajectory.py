@@ -103,7 +103,11 @@ def trajectory_mse_table(inputs: Inputs) -> Table:
     ours["name"] = waypoint_names(inputs)
     ours["mse"] = ours["index"].map(dict(zip(rep["index"], rep["mse"], strict=True)))
     medians = traj.groupby(["solver", "index"])["mse"].median() if not traj.empty else pd.Series()
-    solvers = [solver] + [s for s in inputs.solvers() if s != solver]
+    present = list(dict.fromkeys(traj["solver"])) if not traj.empty else []
+    ordered = [s for s in inputs.solver_rows() if s in present] + sorted(
+        set(present) - set(inputs.solver_rows())
+    )
+    solvers = [solver] + [s for s in ordered if s != solver]
     for name in solvers:
         ours[f"median_{name}"] = [medians.get((name, i), np.nan) for i in ours["index"]]
     paper = pd.DataFrame({"index": np.arange(1, len(load_paper()["trajectory"]["mse"]) + 1),

@@ -1,0 +1,180 @@
+"""The studies report (issue 6): report/studies.html (self-contained) and report/studies.tex,
+one section per study group of config `studies`.
+
+A group of several studies over the same poses is a *variants* section (the penalty ablation);
+a study over a generated pose set is a *workspace* section. Figures go to
+<tex dir>/studies-figures/ as PNG (embedded in the HTML) and PDF (included by the LaTeX).
+"""
+
+from __future__ import annotations
+
+import base64
+import os
+from pathlib import Path
+
+import pandas as pd
+
+from ikbench.figures import DEFAULT_TARGETS
+from ikbench.figures.cd_diagram import cd_figure
+from ikbench.figures.convergence import ecdf_figure
+from ikbench.figures.studies import success_vs_conditioning, variant_boxes
+from ikbench.figures.style import save_figure
+from ikbench.report.markup import to_html, to_latex
+from ikbench.report.provenance import provenance
+from ikbench.report.render import compile_pdf, html_env, latex_env, text_env
+from ikbench.report.study_facts import NEAR_SINGULAR, variant_facts, workspace_facts
+from ikbench.tables.compare import Key, Metric, compare
+from ikbench.tables.inputs import read_frame
+from ikbench.tables.model import Table
+from ikbench.tables.paper import paper_solvers
+from ikbench.tables.render import to_html as table_html
+from ikbench.tables.render import to_latex as table_latex
+
+__all__ = ["write_studies_report", "group_studies", "FIGURE_DIR"]
+
+FIGURE_DIR = "studies-figures"
+
+
+def group_studies(config: dict) -> dict[str, dict]:
+    """group -> {study name: Study} for the extra studies, in config order."""
+    from ikbench.config import studies
+
+    groups: dict[str, dict] = {}
+    for name, study in studies(config, include_paper=False).items():
+        groups.setdefault(study.group, {})[name] = study
+    return groups
+
+
+def _solvers(frames) -> list[str]:
+    present = {s for f in frames if not f.empty for s in f["solver"]}
+    return [s for s in paper_solvers() if s in present] + sorted(present - set(paper_solvers()))
+
+
+def _figure(fig, outdir: Path, stem: str, tex_dir: Path) -> dict:
+    png, pdf = save_figure(fig, outdir, stem)
+    return {"png": base64.b64encode(png.read_bytes()).decode("ascii"),
+            "pdf": os.path.relpath(pdf, tex_dir), "id": f"figure-{stem}"}  # fmt: skip
+
+
+def _table(number: str, title: str, rows: list[dict], keys: list[Key], metrics: list[Metric]):
+    """A studies table (ours only) as {'html', 'latex'}."""
+    frame = pd.DataFrame(rows, columns=[k.key for k in keys] + [m.key for m in metrics])
+    frame, columns = compare(frame, None, keys, [Metric(m.key, m.header, m.fmt, paper=False)
+                                                 for m in metrics])  # fmt: skip
+    table = Table(number, title, frame, columns)
+    return {"html": table_html(table), "latex": table_latex(table)}
+
+
+def _threshold(groups: dict) -> float:
+    for members in groups.values():
+        for study in members.values():
+            if study.generate:
+                return float(study.generate.get("sigma_threshold", NEAR_SINGULAR))
+    return NEAR_SINGULAR
+
+
+def _variants_section(group, members, roots, config, figdir, tex_dir, threshold) -> dict:
+    runs = {name: read_frame(Path(roots[name]) / "runs.parquet") for name in members}
+    facts = variant_facts(members, runs, config, threshold)
+    solvers = _solvers(runs.values())
+    titles = {name: study.title for name, study in members.items()}
+    figure = _figure(variant_boxes(runs, titles, solvers), figdir, f"{group}-distributions",
+                     tex_dir)  # fmt: skip
+    figure["title"] = ("Per variant (columns): f_pose, position and rotation error and σ_min of "
+                       "the final solutions, one box per solver (IQR, median, mean triangle, "
+                       "min-max whiskers).")  # fmt: skip
+    table = _table(
+        f"{group}-1", "Per variant and solver: medians of the final solutions and shares of runs.",
+        facts["per_solver"], [Key("variant", "Variant"), Key("solver", "Solver")],
+        [Metric("runs", "runs", "d"), Metric("f_pose", "median f_pose", "g3"),
+         Metric("position_mm", "median position error (mm)", "g3"),
+         Metric("rotation_deg", "median rotation error (deg)", "g3"),
+         Metric("sigma_min", "median σ_min", "g3"),
+         Metric("near", f"share σ_min < {threshold:g}", "pct"),
+         Metric("success", "success rate", "pct")],
+    )  # fmt: skip
+    return {"kind": "variants", "group": group, "facts": facts, "figures": [figure],
+            "tables": [table],
+            "text": text_env().get_template("studies_variants.txt.j2").render(f=facts)}  # fmt: skip
+
+
+def _workspace_section(group, name, study, roots, config, figdir, tex_dir) -> dict:
+    root = Path(roots[name])
+    runs, curves = read_frame(root / "runs.parquet"), read_frame(root / "curves.parquet")
+    poses = {}
+    if (root / "poses.yaml").exists():
+        from ikbench.posesets import read_pose_records
+
+        poses = read_pose_records(root / "poses.yaml")
+    alpha = float((config.get("statistics") or {}).get("alpha", 0.05))
+    facts = workspace_facts(study, runs, poses, config, alpha)
+    figures = []
+    if not facts["empty"]:
+        solvers = facts["solvers"]
+        fig = success_vs_conditioning(facts["per_pose"], solvers, facts["sigma_threshold"])
+        title = ("Success rate per pose against the pose's conditioning; lines: means in "
+                 "quantile bins; dotted: the ill-conditioning threshold.")  # fmt: skip
+        figures.append({**_figure(fig, figdir, f"{name}-success", tex_dir), "title": title})
+        pooled = curves.assign(pose="all poses") if not curves.empty else curves
+        targets = list((config.get("report") or {}).get("ecdf_targets", DEFAULT_TARGETS))
+        fig = ecdf_figure(pooled, solvers, ["all poses"], targets)
+        title = "Runtime-to-target ECDFs pooled over all poses (COCO style)."
+        figures.append({**_figure(fig, figdir, f"{name}-ecdf", tex_dir), "title": title})
+        panel = [("all poses (poses as blocks)", facts["ranks"], facts["cd"])]
+        figures.append({**_figure(cd_figure(panel, 1), figdir, f"{name}-cd", tex_dir),
+                        "title": "Critical-difference diagram over poses: mean rank of each "
+                                 "solver's per-pose median f_pose."})  # fmt: skip
+    text = text_env().get_template("studies_workspace.txt.j2").render(w=facts)
+    tables = [] if facts["empty"] else [_table(
+        f"{name}-1", "Per solver over the workspace poses.", facts["table"],
+        [Key("solver", "Solver")],
+        [Metric("success", "success rate", "pct"),
+         Metric("success_well", "success, well-conditioned poses", "pct"),
+         Metric("success_ill", "success, ill-conditioned poses", "pct"),
+         Metric("median_f_pose", "median f_pose", "g3"),
+         Metric("mean_rank", "mean rank over poses", "f2")],
+    )]  # fmt: skip
+    return {
+        "kind": "workspace",
+        "group": group,
+        "facts": facts,
+        "figures": figures,
+        "text": text,
+        "tables": tables,
+    }
+
+
+def write_studies_report(config: dict, html_path, tex_path, roots: dict[str, str],
+                         pdf: bool = True) -> list[Path]:  # fmt: skip
+    """Write the studies report; roots maps study name -> its results directory."""
+    html_path, tex_path = Path(html_path), Path(tex_path)
+    tex_dir = tex_path.parent
+    figdir = tex_dir / FIGURE_DIR
+    groups = group_studies(config)
+    threshold = _threshold(groups)
+    sections = []
+    for group, members in groups.items():
+        members = {n: s for n, s in members.items() if n in roots}
+        if not members:
+            continue
+        single = len(members) == 1 and next(iter(members.values())).generate is not None
+        if single:
+            name, study = next(iter(members.items()))
+            sections.append(_workspace_section(group, name, study, roots, config, figdir, tex_dir))
+        else:
+            sections.append(_variants_section(group, members, roots, config, figdir, tex_dir,
+                                              threshold))  # fmt: skip
+    for section in sections:
+        section["html"], section["latex"] = to_html(section["text"]), to_latex(section["text"])
+        members = groups[section["group"]]
+        section["title"] = (next(iter(members.values())).title if len(members) == 1
+                            else section["group"].replace("_", " ").capitalize())  # fmt: skip
+    context = {"title": (config.get("report") or {}).get("title", "ikbench") + ": studies",
+               "sections": sections, "provenance": provenance(config)}  # fmt: skip
+    html_path.parent.mkdir(parents=True, exist_ok=True)
+    html_path.write_text(html_env().get_template("studies.html.j2").render(**context))
+    tex_path.write_text(latex_env().get_template("studies.tex.j2").render(**context))
+    written = [html_path, tex_path]
+    if pdf and (compiled := compile_pdf(tex_path)) is not None:
+        written.append(compiled)
+    return written
