@@ -2,8 +2,10 @@
 
     from ikbench.solvers import Budget, get_solver
     result = get_solver("JADE").solve(problem, {"p": 0.05}, Budget(), rng)
+    warm = get_solver("JADE+LM").solve(problem, None, Budget(), rng, initial_points=q_prev[None])
 
-See :mod:`ikbench.solvers.base` for iterations, evaluation counts and the stop rule.
+See :mod:`ikbench.solvers.base` for iterations, evaluation counts, the stop rule and the warm
+start (``initial_points``), and :mod:`ikbench.solvers.hybrid` for LM and the polish.
 """
 
 from ikbench.solvers.base import Budget, FunctionProblem, Metaheuristic, Solver, SolverResult

@@ -118,7 +118,8 @@ class SolverResult:
         iterations: update iterations run (iteration 0, the initial population, not counted).
         stop_reason: "max_iterations", "stagnation" or "tolerance".
         time_s: wall time of the search alone (see the module docstring).
-        solver: the registry name; info: solver-specific diagnostics (plain floats and ints).
+        solver: the registry name; info: solver-specific diagnostics (plain floats, ints, bools
+            and strings).
     """
 
     q: np.ndarray
