@@ -36,7 +36,8 @@ FIGURES = [
     FigureSpec("fig-ecdf", "", "Runtime to target (COCO style): fraction of runs whose "
                "best-so-far f_pose reached each target, against evaluations.", "S2"),
     FigureSpec("fig-cd", "", "Critical-difference diagrams (Nemenyi) of the mean Friedman ranks; "
-               "bars join solvers whose mean ranks differ by less than CD.", "S3"),
+               "bars join solvers whose mean ranks differ by less than CD (drawn by ikbench: no "
+               "dependency of the project draws one).", "S3"),
     FigureSpec("fig-07-arm-best", "7", "The arm at each solver's best solution (kinematic render; "
                "dashed triad: target frame)."),
     FigureSpec("fig-08-trajectory", "8", "The arm along the trajectory task: the paper solver's "
