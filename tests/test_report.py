@@ -101,10 +101,11 @@ def test_comparison_sentences_match_the_statistics(inputs, comparison_text):
     assert f"LM, Industrial painting: converged in {iterations} iterations" in comparison_text
 
 
-def test_no_number_is_typed_into_the_comparison_template():
-    source = resources.files("ikbench.report").joinpath("templates/comparison.txt.j2").read_text()
+@pytest.mark.parametrize("name", ["comparison", "methods", "studies_variants", "studies_workspace"])
+def test_no_number_is_typed_into_a_sentence_template(name):
+    source = resources.files("ikbench.report").joinpath(f"templates/{name}.txt.j2").read_text()
     literal = re.sub(r"\{\{.*?\}\}|\{%.*?%\}|\{#.*?#\}", "", source, flags=re.S)
-    assert not re.findall(r"\d", literal)
+    assert not re.findall(r"[0-9]", literal)
 
 
 def test_comparison_renders_into_the_html(html, comparison_text):

@@ -227,6 +227,12 @@ captions:   # the paper's captions, verbatim (minus signs restored where the ext
     8: Sequential trajectory validation of the GWO solver on the physical UR3 robot. The images (a-d) show the progressive poses during the continuous task execution, confirming kinematic stability and tracking accuracy.
 
 report:   # how the report lines the paper up with the reproduction
+  citation: "Caballero-Mora et al., Appl. Syst. Innov. 2026, 9(7), 140"
+  references:   # the paper's own numbering, cited by the report's sentences
+    barrier_equation: "15"
+    smooth_equation: "16–17"
+    hyperparameter_table: "3"
+    summary_tables: ["8", "10", "12"]
   solvers: [GWO, GA, JADE, ALO, PSO]            # the paper's row order in Tables 5, 8-14
   poses: [home, industrial_painting, near_singular]
   pose_labels: {home: Home configuration, industrial_painting: Industrial painting, near_singular: Near-singularity}

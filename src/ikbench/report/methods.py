@@ -11,6 +11,8 @@ from __future__ import annotations
 import inspect
 import textwrap
 
+from ikbench.tables.paper import load_paper
+
 __all__ = ["methods_context", "solver_documentation"]
 
 
@@ -96,4 +98,5 @@ def methods_context(config: dict, study_name: str = "paper") -> dict:
         "tuning": dict(config.get("tuning") or {}),
         "solvers": solvers,
         "robot": (config.get("robot") or {}).get("name", "robot"),
+        "references": load_paper()["report"]["references"],
     }

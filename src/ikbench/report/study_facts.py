@@ -95,7 +95,8 @@ def variant_facts(studies: dict, runs: dict[str, pd.DataFrame], config: dict,
     changes = _ranking_changes(rankings, base)
     return {"variants": variants, "per_solver": per_solver, "rankings": rankings,
             "closest": closest, "threshold": threshold, "base": base, "changes": changes,
-            "paper_poses": paper_poses()}  # fmt: skip
+            "paper_poses": paper_poses(),
+            "summary_tables": load_paper()["report"]["references"]["summary_tables"]}  # fmt: skip
 
 
 def _ranking_changes(rankings: list[dict], base: str) -> list[dict]:
