@@ -5,6 +5,7 @@ from __future__ import annotations
 import pandas as pd
 
 from ikbench.tables.compare import Key, Metric, compare
+from ikbench.tables.fmt import format_value
 from ikbench.tables.inputs import Inputs
 from ikbench.tables.model import Table
 from ikbench.tables.paper import caption, load_paper, paper_number
@@ -41,9 +42,9 @@ def normality_table(inputs: Inputs) -> Table:
     frame, cols = compare(ours, paper, keys, metrics, orders)
     notes = [
         ALPHA_NOTE.format(alpha=_alpha(ours)),
-        "Δ of the verdict: 'yes' if ours equals the paper's. An underflowed p-value shows as "
-        "< 10^-300 (the paper's '< 1e-300'). flag: 'ok', or why a test could not run "
-        "(too_few, constant).",
+        "Δ of the verdict: 'yes' if ours equals the paper's. A p-value that underflows to zero "
+        f"shows as {format_value(0.0, 'p', 'text')}, as the paper prints its own. flag: 'ok', "
+        "or why a test could not run (too_few, constant).",
     ]
     return Table(
         "5",

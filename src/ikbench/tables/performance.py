@@ -64,8 +64,8 @@ def summary_table(inputs: Inputs, pose: str) -> Table:
         Metric("mean", "Mean f_pose", "f3"),
         Metric("std", "Std f_pose", "f3"),
         Metric("median", "Median f_pose", "f3", paper=False),
-        Metric("time_mean", "Mean time (s)", "f3"),
-        Metric("time_std", "Std time (s)", "f3"),
+        Metric("time_mean", "Mean time (s)", "g3"),
+        Metric("time_std", "Std time (s)", "g3"),
         Metric("evaluations_mean", "Mean evaluations", "f0", paper=False),
         Metric("success_rate", "Success rate", "pct", paper=False),
     ]
@@ -152,8 +152,8 @@ def mse_table(inputs: Inputs) -> Table:
     )
     return Table(
         "14",
-        "Mean squared error (eq. 27, mean of the 16 squared entries of T_d − T(q)) of each "
-        "solver's best solution.",
+        "Mean squared error of each solver's best solution (the paper's MSE: the mean of the "
+        "squared entries of the matrix T_d − T(q)).",
         frame,
         columns,
         paper_caption=caption("table", 14),
