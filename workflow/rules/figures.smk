@@ -26,7 +26,7 @@ rule figures:
     params:
         config=report_config,
         outdir=f"{PAPER_ROOT}/figures",
-        targets=ikc.to_json(list(config["report"].get("ecdf_targets", DEFAULT_TARGETS))),
+        targets=ikc.to_json(config["report"].get("ecdf_targets", DEFAULT_TARGETS)),
     log:
         f"{PAPER_ROOT}/logs/figures.log",
     benchmark:

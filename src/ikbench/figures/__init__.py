@@ -21,7 +21,8 @@ from ikbench.tables.paper import load_paper, pose_label
 from ikbench.tables.performance import best_runs
 from ikbench.tables.trajectory import representative_run
 
-__all__ = ["FIGURES", "DEFAULT_TARGETS", "build_figures", "write_figures", "figure_stems"]
+__all__ = ["FIGURES", "DEFAULT_TARGETS", "auto_targets", "build_figures", "write_figures",
+           "figure_stems"]  # fmt: skip
 
 FIGURES = [
     FigureSpec("fig-03-histograms", "3", "Histograms of f_pose per solver (rows) and pose "
@@ -34,7 +35,8 @@ FIGURES = [
     FigureSpec("fig-convergence", "", "Convergence: median (line) and interquartile range (band) "
                "of the best-so-far f_pose against iteration and against evaluations.", "S1"),
     FigureSpec("fig-ecdf", "", "Runtime to target (COCO style): fraction of runs whose "
-               "best-so-far f_pose reached each target, against evaluations.", "S2"),
+               "best-so-far f_pose reached each target, against evaluations (targets: config "
+               "report.ecdf_targets, else quantiles of the final f_pose of all runs).", "S2"),
     FigureSpec("fig-cd", "", "Critical-difference diagrams (Nemenyi) of the mean Friedman ranks; "
                "bars join solvers whose mean ranks differ by less than CD (drawn by ikbench: no "
                "dependency of the project draws one).", "S3"),
@@ -43,7 +45,22 @@ FIGURES = [
     FigureSpec("fig-08-trajectory", "8", "The arm along the trajectory task: the paper solver's "
                "representative run at each waypoint, with the flange path so far."),
 ]  # fmt: skip
-DEFAULT_TARGETS = (0.3, 0.1, 0.03, 0.01, 0.001)
+DEFAULT_TARGETS = None  # None: targets from the data (auto_targets)
+TARGET_QUANTILES = (0.9, 0.5, 0.25, 0.1, 0.02)
+
+
+def auto_targets(runs, quantiles=TARGET_QUANTILES) -> list[float]:
+    """ECDF targets from the data: quantiles of the final f_pose over every run (pooled over
+    solvers and poses), rounded to one significant digit, distinct, decreasing. So the easiest
+    target is reached by most runs and the hardest by few, whatever the budget."""
+    import numpy as np
+
+    values = runs["f_pose"].to_numpy(dtype=float) if len(runs) else np.empty(0)
+    values = values[np.isfinite(values) & (values > 0)]
+    if values.size == 0:
+        return [1.0]
+    targets = {float(f"{q:.0e}") for q in np.quantile(values, quantiles)}
+    return sorted(targets, reverse=True)
 
 
 def figure_stems() -> list[str]:
@@ -65,7 +82,8 @@ def _cd_panels(inputs: Inputs, poses: list[str]):
 
 
 def build_figures(inputs: Inputs, targets=DEFAULT_TARGETS) -> dict[str, object]:
-    """{stem: matplotlib Figure} for every figure."""
+    """{stem: matplotlib Figure} for every figure (targets None: auto_targets of the runs)."""
+    targets = auto_targets(inputs.runs) if targets is None else list(targets)
     robot = robot_of(inputs.config)
     poses, solvers = inputs.poses(), inputs.solvers() or list(load_paper()["report"]["solvers"])
     targets_by_pose = poses_from_config(inputs.config.get("poses") or {})
@@ -82,7 +100,7 @@ def build_figures(inputs: Inputs, targets=DEFAULT_TARGETS) -> dict[str, object]:
         "fig-05-arm-lm": lm_arms(robot, inputs.lm, targets_by_pose, poses),
         "fig-06-boxplots": box_plots(inputs.runs, solvers, poses),
         "fig-convergence": convergence_curves(inputs.curves, solvers, poses),
-        "fig-ecdf": ecdf_figure(inputs.curves, solvers, poses, list(targets)),
+        "fig-ecdf": ecdf_figure(inputs.curves, solvers, poses, targets),
         "fig-cd": cd_figure(_cd_panels(inputs, poses), len(poses)),
         "fig-07-arm-best": best_arms(
             robot, best_runs(inputs.runs), targets_by_pose, solvers, poses

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from ikbench.figures import DEFAULT_TARGETS
+from ikbench.figures import DEFAULT_TARGETS, auto_targets
 from ikbench.figures.cd_diagram import cd_figure
 from ikbench.figures.convergence import ecdf_figure
 from ikbench.figures.studies import success_vs_conditioning, variant_boxes
@@ -116,7 +116,8 @@ def _workspace_section(group, name, study, roots, config, figdir, tex_dir) -> di
                  "quantile bins; dotted: the ill-conditioning threshold.")  # fmt: skip
         figures.append({**_figure(fig, figdir, f"{name}-success", tex_dir), "title": title})
         pooled = curves.assign(pose="all poses") if not curves.empty else curves
-        targets = list((config.get("report") or {}).get("ecdf_targets", DEFAULT_TARGETS))
+        targets = (config.get("report") or {}).get("ecdf_targets", DEFAULT_TARGETS)
+        targets = auto_targets(runs) if targets is None else list(targets)
         fig = ecdf_figure(pooled, solvers, ["all poses"], targets)
         title = "Runtime-to-target ECDFs pooled over all poses (COCO style)."
         figures.append({**_figure(fig, figdir, f"{name}-ecdf", tex_dir), "title": title})
