@@ -382,6 +382,9 @@ properties:
             properties:
               polish_tolerance: {type: number, exclusiveMinimum: 0, description: "LM polish tolerance on ||e|| (tighter than the baseline's 1e-8)."}
               polish_max_iterations: {type: integer, minimum: 0, description: "Cap on LM polish steps."}
+              polish_candidates: {type: integer, minimum: 1, description: "Distinct members of X's final population polished before any restart (the best first)."}
+              polish_separation: {type: number, minimum: 0, description: "Joint distance (rad) that makes two members distinct polish starts."}
+              polish_restarts: {type: integer, minimum: 0, description: "Fresh uniform starts from the run's generator tried if no member's polish converges."}
     additionalProperties:
       description: Another registered metaheuristic (its keys are checked by the solver when a job starts).
       type: object
