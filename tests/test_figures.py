@@ -7,25 +7,19 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from ikbench.figures import FIGURES, build_figures, figure_stems, write_figures
+from ikbench.figures import FIGURES, build_figures, figure_stems
 from ikbench.figures.cd_diagram import cliques
 from ikbench.figures.convergence import evaluations_to_target, padded_traces
 from ikbench.figures.distributions import box_stats
 from ikbench.figures.style import plt
-from ikbench.report.synthetic import write_synthetic_results
+from ikbench.report.synthetic import shared_bundle, write_synthetic_results
 from ikbench.stats import compute_all, write_all
 from ikbench.tables.inputs import load_inputs
 
 
 @pytest.fixture(scope="module")
-def figures_dir(tmp_path_factory, config):
-    root = tmp_path_factory.mktemp("figures")
-    paths = write_synthetic_results(root / "results", config, n_runs=5)
-    runs = pd.read_parquet(paths["runs"])
-    stats = [p for p in write_all(compute_all(runs), root / "stats") if p.suffix == ".parquet"]
-    write_figures(config, root / "figures", paths["runs"], paths["curves"], paths["lm"],
-                  paths["trajectory"], stats)  # fmt: skip
-    return root / "figures"
+def figures_dir(repo_root):
+    return shared_bundle(str(repo_root / "config" / "config.yaml"))["figures"]
 
 
 def test_every_figure_as_png_and_pdf(figures_dir):

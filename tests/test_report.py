@@ -18,9 +18,9 @@ from ikbench.figures import FIGURES
 from ikbench.report.comparison import comparison_context, kendall_tau
 from ikbench.report.markup import to_html, to_latex
 from ikbench.report.provenance import config_hash, rule_times
-from ikbench.report.render import compile_pdf, text_env
+from ikbench.report.render import compile_pdf, text_env, write_report
 from ikbench.report.studies import write_studies_report
-from ikbench.report.synthetic import build_bundle, write_synthetic_results
+from ikbench.report.synthetic import build_bundle, shared_bundle, write_synthetic_results
 from ikbench.tables import table_stems
 from ikbench.tables.fmt import format_value
 from ikbench.tables.inputs import load_inputs
@@ -28,17 +28,25 @@ from ikbench.tables.paper import load_paper
 
 
 @pytest.fixture(scope="module")
-def bundle(tmp_path_factory, config):
-    root = tmp_path_factory.mktemp("report")
-    bench = root / "results" / "benchmarks"
-    (bench / "montecarlo" / "PSO").mkdir(parents=True)
+def bundle(repo_root):
+    """The shared synthetic bundle, its report rebuilt with benchmark files to read."""
+    built = shared_bundle(str(repo_root / "config" / "config.yaml"))
+    results = built["root"] / "results"
+    bench = results / "benchmarks"
+    (bench / "montecarlo" / "PSO").mkdir(parents=True, exist_ok=True)
     header = "s\th:m:s\tmax_rss\tmax_vms\tmax_uss\tmax_pss\tio_in\tio_out\tmean_load\tcpu_time\n"
     (bench / "lm.tsv").write_text(header + "1.5\t0:00:01\t100.0\t1\t1\t1\t0\t0\t0\t1\n")
     for shard, seconds in (("0000", 2.0), ("0001", 3.0)):
         (bench / "montecarlo" / "PSO" / f"{shard}.tsv").write_text(
             header + f"{seconds}\t0:00:02\t50.0\t1\t1\t1\t0\t0\t0\t1\n"
         )
-    return build_bundle(root, config, n_runs=6)
+    with open(repo_root / "config" / "config.yaml", encoding="utf-8") as fh:
+        config = yaml.safe_load(fh)
+    write_report(config, built["root"] / "report" / "report.html",
+                 built["root"] / "report" / "report.tex", built["tables"], built["figures"],
+                 built["runs"], built["lm"], built["trajectory"], built["stats"],
+                 sorted(bench.glob("**/*.tsv")), bench, pdf=False)  # fmt: skip
+    return built
 
 
 @pytest.fixture(scope="module")

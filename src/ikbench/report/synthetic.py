@@ -10,7 +10,11 @@ result: it only exercises the report.
 
 from __future__ import annotations
 
+import atexit
 import json
+import shutil
+import tempfile
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
@@ -22,7 +26,7 @@ from ikbench.poses import poses_from_config
 from ikbench.robot import DHRobot
 from ikbench.runtable import CURVES_SCHEMA, RUNS_SCHEMA, write_table
 
-__all__ = ["write_synthetic_results", "SPREAD_DEG"]
+__all__ = ["write_synthetic_results", "build_bundle", "shared_bundle", "SPREAD_DEG"]
 
 SPREAD_DEG = {"GWO": 1.5, "GA": 1.0, "JADE": 2.5, "ALO": 3.0, "PSO": 2.0}
 TIME_S = {"GWO": 0.8, "GA": 30.0, "JADE": 0.08, "ALO": 28.0, "PSO": 0.6}
@@ -192,3 +196,14 @@ def build_bundle(root: str | Path, config: dict, n_runs: int = 8, figures: bool 
     out.update(stats=stats_parquet, root=root, tables=results / "tables",
                figures=results / "figures", report=report)  # fmt: skip
     return out
+
+
+@lru_cache(maxsize=4)
+def shared_bundle(config_path: str, n_runs: int = 6) -> dict:
+    """build_bundle of the config at config_path in a temporary directory, once per process
+    (test modules share it; the directory is removed at exit)."""
+    with open(config_path, encoding="utf-8") as fh:
+        config = yaml.safe_load(fh)
+    root = Path(tempfile.mkdtemp(prefix="ikbench-synthetic-"))
+    atexit.register(shutil.rmtree, root, True)
+    return build_bundle(root, config, n_runs=n_runs)
