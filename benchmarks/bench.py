@@ -141,6 +141,40 @@ def bench_lm(ctx: Context) -> list[Row]:
     return rows
 
 
+# ----------------------------------------------------------------------------- solvers
+@section("solvers")
+def bench_solvers(ctx: Context) -> list[Row]:
+    """Full-budget runs (N 30, T_max 500, early stop off) per solver, via solver_timing.run."""
+    sys.path.insert(0, str(REPO / "benchmarks"))
+    import solver_timing
+
+    repeats = max(11, ctx.repeats // 100)
+    return [
+        Row("solvers", f"{row.solver} run", row.median_ms * 1e3, "run", repeats,
+            f"{row.evaluations_per_s / 1e6:.2f} M evaluations/s")
+        for row in solver_timing.run(repeats)
+    ]
+
+
+# ----------------------------------------------------------------------------- analytic
+@section("analytic")
+def bench_analytic(ctx: Context) -> list[Row]:
+    """analytic.nearest_solution (the per-run branch label of the workflow) on random poses."""
+    from ikbench import analytic
+
+    rng = np.random.default_rng(ctx.seed)
+    qs = rng.uniform(ctx.robot.lower, ctx.robot.upper, size=(64, ctx.robot.n_joints))
+    targets = ctx.robot.fk(qs)
+    calls = iter(range(10**9))
+
+    def one() -> None:
+        i = next(calls) % len(qs)
+        analytic.nearest_solution(ctx.robot, targets[i], qs[i])
+
+    seconds = median_seconds(one, ctx.repeats // 4, 3)
+    return [Row("analytic", "nearest_solution", seconds * 1e6, "call", ctx.repeats // 4)]
+
+
 # ----------------------------------------------------------------------------- driver
 def print_table(rows: list[Row]) -> None:
     width = max(len(r.name) for r in rows)
