@@ -1,11 +1,6 @@
 # Every report figure of the paper study as PNG (HTML report) and PDF (LaTeX report):
 # paper figures 3-8, convergence, runtime-to-target ECDFs, CD diagram -> results/figures/.
 
-from ikbench.figures import DEFAULT_TARGETS, FIGURES
-
-FIGURE_STEMS = [spec.stem for spec in FIGURES]
-FIGURES_SRC = ikc.python_sources(["ikbench.report.jobs", "ikbench.figures"]) + PACKAGE_DATA
-
 
 rule figures:
     """Figures of the paper study (Agg backend, in a process of its own)."""
@@ -25,8 +20,8 @@ rule figures:
         pdf=[f"{PAPER_ROOT}/figures/{s}.pdf" for s in FIGURE_STEMS],
     params:
         config=report_config,
-        outdir=f"{PAPER_ROOT}/figures",
-        targets=ikc.to_json(config["report"].get("ecdf_targets", DEFAULT_TARGETS)),
+        outdir=figures_folder,
+        targets=ECDF_TARGETS,
     log:
         f"{PAPER_ROOT}/logs/figures.log",
     benchmark:
@@ -38,4 +33,6 @@ rule figures:
         " --targets {params.targets:q} > {log:q} 2>&1"
 
 
-PAPER_TARGETS.extend(f"{PAPER_ROOT}/figures/{s}.{ext}" for s in FIGURE_STEMS for ext in ("png", "pdf"))
+PAPER_TARGETS.extend(
+    f"{PAPER_ROOT}/figures/{s}.{ext}" for s in FIGURE_STEMS for ext in ("png", "pdf")
+)

@@ -2,12 +2,6 @@
 # the job compiles into report/report.pdf when pdflatex is installed (the log says when not).
 # Outputs are marked with report() so that `snakemake --report report.html` shows them too.
 
-REPORT_SRC = (
-    ikc.python_sources(["ikbench.report.jobs", "ikbench.report.render"])
-    + PACKAGE_DATA
-    + sorted(str(p) for p in (ikc.package_dir() / "report" / "templates").glob("*.j2"))
-)
-
 
 rule report:
     """report/report.html and report/report.tex (+ report.pdf when pdflatex exists)."""
@@ -24,8 +18,8 @@ rule report:
         tex="report/report.tex",
     params:
         config=report_config,
-        tables=f"{PAPER_ROOT}/tables",
-        figures=f"{PAPER_ROOT}/figures",
+        tables=input_tables_folder,
+        figures=input_figures_folder,
         benchmarks=f"{PAPER_ROOT}/benchmarks",
     log:
         f"{PAPER_ROOT}/logs/report.log",
@@ -43,33 +37,6 @@ PAPER_TARGETS.extend(["report/report.html", "report/report.tex"])
 
 
 # ------------------------------------------------------------------------------ studies report
-STUDIES_SRC = (
-    ikc.python_sources(["ikbench.report.jobs", "ikbench.report.studies"])
-    + PACKAGE_DATA
-    + sorted(str(p) for p in (ikc.package_dir() / "report" / "templates").glob("*.j2"))
-)
-
-
-def studies_report_inputs(wildcards):
-    """Run, curve, statistics and pose-set files of every extra study."""
-    files = []
-    for name in EXTRA_STUDIES:
-        root = ikc.study_root(name)
-        files += [f"{root}/runs.parquet", f"{root}/curves.parquet", f"{root}/poses.yaml"]
-        files += stats_files(root)
-    return files
-
-
-def studies_roots(wildcards):
-    return " ".join(f"{name}={ikc.study_root(name)}" for name in EXTRA_STUDIES)
-
-
-def studies_config(wildcards):
-    """The report's config sections plus `studies` (the studies report reads both)."""
-    keys = REPORT_CONFIG_KEYS + ("studies",)
-    return ikc.to_json({k: config[k] for k in keys if k in config})
-
-
 rule studies_report:
     """report/studies.html and .tex (+ .pdf when pdflatex exists): one section per study group."""
     input:

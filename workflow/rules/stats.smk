@@ -1,16 +1,8 @@
 # Statistics of every study's run table (issue 5): normality, Levene, Friedman, mean ranks,
 # Wilcoxon-Holm, summaries -> {root}/stats/<name>.csv and .parquet (ikbench.stats).
 
-STATS_TABLES = [
-    "normality", "levene", "friedman_objective", "friedman_time", "ranks_objective",
-    "ranks_time", "wilcoxon_objective", "wilcoxon_time", "summary",
-]  # fmt: skip
-STATS_SRC = ikc.python_sources(["ikbench.report.jobs", "ikbench.stats"])
 
-
-def stats_files(root, suffix=".parquet"):
-    """The statistics files of the study at root."""
-    return [f"{root}/stats/{name}{suffix}" for name in STATS_TABLES]
+include: "report_common.smk"
 
 
 rule stats:

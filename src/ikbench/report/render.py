@@ -46,6 +46,7 @@ OUTLINE = [
 ]  # fmt: skip
 
 TEMPLATES = jinja2.PackageLoader("ikbench.report", "templates")
+AUXILIARY = (".aux", ".log", ".out", ".toc")
 
 
 def _num(value, fmt: str = "g4") -> str:
@@ -176,6 +177,8 @@ def compile_pdf(tex_path: str | os.PathLike, runs: int = 2) -> Path | None:
         if done.returncode != 0:
             tail = "\n".join(done.stdout.splitlines()[-30:])
             raise RuntimeError(f"pdflatex failed on {tex_path}:\n{tail}")
+    for suffix in AUXILIARY:  # kept only when pdflatex fails (for the error)
+        tex_path.with_suffix(suffix).unlink(missing_ok=True)
     return tex_path.with_suffix(".pdf")
 
 
