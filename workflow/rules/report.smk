@@ -37,6 +37,7 @@ PAPER_TARGETS.extend(["report/report.html", "report/report.tex"])
 
 
 # ------------------------------------------------------------------------------ studies report
+# Its log and benchmark live under report/, so `studies` writes nothing in the paper's results/.
 rule studies_report:
     """report/studies.html and .tex (+ .pdf when pdflatex exists): one section per study group."""
     input:
@@ -50,9 +51,9 @@ rule studies_report:
         config=studies_config,
         roots=studies_roots,
     log:
-        f"{PAPER_ROOT}/logs/studies_report.log",
+        "report/logs/studies.log",
     benchmark:
-        f"{PAPER_ROOT}/benchmarks/studies_report.tsv"
+        "report/benchmarks/studies.tsv"
     shell:
         "{PYTHON:q} -m ikbench.report.jobs studies --config {params.config:q}"
         " --html {output.html:q} --tex {output.tex:q} --roots {params.roots} > {log:q} 2>&1"
