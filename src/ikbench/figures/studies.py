@@ -45,7 +45,7 @@ def variant_boxes(runs: dict[str, pd.DataFrame], titles: dict[str, str], solvers
                     patch.set_alpha(0.6)
                 ax.set_yscale("log")
                 ax.tick_params(axis="x", labelsize=7, rotation=45)
-                ax.tick_params(axis="y", labelsize=7)
+                ax.tick_params(axis="y", which="both", labelsize=7)
             if i == 0:
                 ax.set_title(titles.get(name, name), fontsize=8)
             if j == 0:

@@ -91,12 +91,26 @@ def variant_facts(studies: dict, runs: dict[str, pd.DataFrame], config: dict,
         })  # fmt: skip
     scored = [v for v in variants if np.isfinite(v["distance"])]
     closest = min(scored, key=lambda v: v["distance"]) if scored else None
-    base = rankings[0]["variant"] if rankings else ""
+    base = _base_variant(studies, config, [r["variant"] for r in rankings])
     changes = _ranking_changes(rankings, base)
     return {"variants": variants, "per_solver": per_solver, "rankings": rankings,
             "closest": closest, "threshold": threshold, "base": base, "changes": changes,
             "paper_poses": paper_poses(),
             "summary_tables": load_paper()["report"]["references"]["summary_tables"]}  # fmt: skip
+
+
+def _base_variant(studies: dict, config: dict, ranked: list[str]) -> str:
+    """The variant rankings are compared with: the one whose penalty and residual are the
+    config's top-level objective (the paper study's), else the first ranked variant."""
+    objective = config.get("objective") or {}
+    residual = objective.get("residual") or {}
+    kind = residual.get("kind", "matrix") if isinstance(residual, dict) else residual
+    for name, study in studies.items():
+        own = study.objective.get("residual") or {}
+        if (name in ranked and study.objective.get("penalty") == objective.get("penalty", "barrier")
+                and own.get("kind", "matrix") == kind):  # fmt: skip
+            return name
+    return ranked[0] if ranked else ""
 
 
 def _ranking_changes(rankings: list[dict], base: str) -> list[dict]:
