@@ -22,6 +22,8 @@ Outputs are written atomically (temp file + rename): a killed job leaves no outp
 from __future__ import annotations
 
 import argparse
+import contextlib
+import hashlib
 import json
 import logging
 import math
@@ -141,21 +143,47 @@ def _nearest(robot, pose: Pose, q) -> tuple[str, float]:
     return (branch or ""), (float(distance) if branch is not None else math.nan)
 
 
+@contextlib.contextmanager
+def warm_up_lock():
+    """Hold an exclusive lock while compiling or loading numba kernels.
+
+    Jobs that start at once after a code change would otherwise compile the same kernels in
+    parallel and write the same numba cache files (index and data written separately, so a
+    concurrent writer can pair an index entry with another signature's data). With the lock one
+    process compiles and the others then load its cache. The lock file lives in the temporary
+    directory, keyed by the package path (processes on one machine share it).
+    """
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - not POSIX
+        yield
+        return
+    key = hashlib.sha256(str(Path(__file__).resolve().parent).encode()).hexdigest()[:16]
+    path = Path(tempfile.gettempdir()) / f"ikbench-numba-{key}.lock"
+    with open(path, "a+") as handle:
+        fcntl.flock(handle.fileno(), fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle.fileno(), fcntl.LOCK_UN)
+
+
 def warm_up_solver(solver, problem) -> None:
     """Compile or load (numba cache) what one solver and the problem run, outside any timing:
     the objective's kernels, the solver's own (the base metaheuristic's for a hybrid) and LM's
-    for LM and hybrids. Other solvers' kernels are not loaded."""
+    for LM and hybrids, under :func:`warm_up_lock`. Other solvers' kernels are not loaded."""
     from ikbench import kernels, lm
 
-    kernels.warm_up()
-    base = getattr(solver, "base", solver)
-    if hasattr(base, "warm_up"):
-        base.warm_up()
-    if base is not solver or solver.name == "LM":
-        lm.warm_up()
-    lower, upper = np.asarray(problem.lower), np.asarray(problem.upper)
-    population = np.ascontiguousarray(np.linspace(lower, upper, 4))
-    problem.evaluate(population, np.empty(4), np.empty(4))
+    with warm_up_lock():
+        kernels.warm_up()
+        base = getattr(solver, "base", solver)
+        if hasattr(base, "warm_up"):
+            base.warm_up()
+        if base is not solver or solver.name == "LM":
+            lm.warm_up()
+        lower, upper = np.asarray(problem.lower), np.asarray(problem.upper)
+        population = np.ascontiguousarray(np.linspace(lower, upper, 4))
+        problem.evaluate(population, np.empty(4), np.empty(4))
 
 
 def _problem(robot, pose: Pose, objective: Mapping):
@@ -396,9 +424,10 @@ def compile_kernels(flag: str | os.PathLike | None = None) -> None:
     from ikbench.solvers import warm_up
 
     started = time.perf_counter()
-    kernels.warm_up()
-    lm.warm_up()
-    warm_up()
+    with warm_up_lock():
+        kernels.warm_up()
+        lm.warm_up()
+        warm_up()
     text = f"numba {numba.__version__}; warm-up {time.perf_counter() - started:.2f} s\n"
     log.info(text.strip())
     if flag is not None:

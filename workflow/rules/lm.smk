@@ -5,7 +5,7 @@ rule lm:
     """LM from robot.home_deg on each pose; time_s is the median of lm.timing_repeats solves."""
     input:
         poses="{root}/poses.yaml",
-        compiled=ancient(COMPILED),
+        compiled=COMPILED,
         src=ikc.rule_sources("lm"),
     output:
         "{root}/lm.parquet",

@@ -2,11 +2,13 @@
 
 
 rule compile:
-    """Compile (or load from numba's cache) every kernel once, before jobs start in parallel.
-    Consumers take it as ancient(): recompiling after a code change reruns only the jobs whose
-    own sources changed."""
-    input:
-        src=ikc.rule_sources("compile"),
+    """Compile every numba kernel into the on-disk cache once, before the first jobs start in
+    parallel. It has no code inputs on purpose: each consumer lists its own sources (so a code
+    change reruns exactly the jobs that import the changed module), and a job whose kernels are
+    stale recompiles them under a file lock (ikbench.runner.warm_up_lock), one process at a time.
+    (A compile rule with code inputs would rerun on every code change and rerun every consumer;
+    ancient() avoids that but makes Snakemake 9.27 skip consumers whose outputs are missing
+    whenever compile itself must run.)"""
     output:
         COMPILED,
     log:
@@ -34,7 +36,7 @@ rule montecarlo:
     """Runs of one shard: one row per (pose, run), seeds from (master seed, pose, run)."""
     input:
         poses="{root}/poses.yaml",
-        compiled=ancient(COMPILED),
+        compiled=COMPILED,
         tuned=montecarlo_tuned,
         src=montecarlo_sources,
     output:

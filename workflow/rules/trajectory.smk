@@ -4,7 +4,7 @@
 rule trajectory:
     """All runs of the task for one solver, each waypoint warm-started from the previous one."""
     input:
-        compiled=ancient(COMPILED),
+        compiled=COMPILED,
         tuned=trajectory_tuned,
         src=trajectory_sources,
     output:

@@ -4,7 +4,7 @@
 rule tune:
     """Tuned hyperparameters of one solver and the trace of every candidate evaluated."""
     input:
-        compiled=ancient(COMPILED),
+        compiled=COMPILED,
         src=tune_sources,
     output:
         yaml=f"{PAPER_ROOT}/tuning/{{solver}}.yaml",

@@ -1,0 +1,260 @@
+"""End to end: the Snakemake workflow on config/test.yaml, run as a subprocess in temporary
+copies of the workflow (Snakefile, workflow/, config/; the jobs import the installed package).
+
+One complete run (the paper DAG, then the extra study) is shared by the module; the other
+checks use dry runs or partial runs (target results/runs.parquet) in their own directories.
+The jobs import a snapshot of the package (src/ikbench copied once per session, numba cache
+included, first on PYTHONPATH), so that edits to the working tree during the session do not
+make Snakemake rerun jobs for code changes.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pandas as pd
+import pytest
+import yaml
+
+pytestmark = pytest.mark.workflow
+
+REPO = Path(__file__).resolve().parents[1]
+TEST_CONFIG = "config/test.yaml"
+SOLVERS = ["PSO", "GWO", "GA", "JADE", "ALO"]
+POSES = ["home", "industrial_painting", "near_singular"]
+WALL = ["time_s"]
+
+
+ENV: dict[str, str] = {}
+
+
+@pytest.fixture(scope="module", autouse=True)
+def package_snapshot(tmp_path_factory):
+    """Copy src/ikbench (with its __pycache__: numba's cache stays valid, mtimes are kept) and
+    put the copy first on PYTHONPATH of every snakemake subprocess."""
+    src = tmp_path_factory.mktemp("package") / "src"
+    shutil.copytree(REPO / "src" / "ikbench", src / "ikbench", copy_function=shutil.copy2,
+                    ignore=shutil.ignore_patterns("*.tmp"))  # fmt: skip
+    ENV.clear()
+    ENV.update(os.environ)
+    ENV["PYTHONPATH"] = os.pathsep.join([str(src), *filter(None, [os.environ.get("PYTHONPATH")])])
+    yield src
+    ENV.clear()
+
+
+def make_workdir(path: Path, edit=None) -> Path:
+    """A copy of the workflow in ``path``; ``edit(config_dict)`` changes config/test.yaml."""
+    path.mkdir(parents=True, exist_ok=True)
+    shutil.copy(REPO / "Snakefile", path / "Snakefile")
+    for folder in ("workflow", "config"):
+        shutil.copytree(REPO / folder, path / folder, dirs_exist_ok=True)
+    if edit is not None:
+        cfg_path = path / TEST_CONFIG
+        cfg = yaml.safe_load(cfg_path.read_text())
+        edit(cfg)
+        cfg_path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    return path
+
+
+def snakemake(workdir: Path, *args: str, check: bool = True, timeout: float = 900):
+    cmd = [sys.executable, "-m", "snakemake", "--configfile", TEST_CONFIG, "--scheduler",
+           "greedy", *args]  # fmt: skip
+    proc = subprocess.run(
+        cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout, env=ENV
+    )
+    if check and proc.returncode != 0:
+        raise AssertionError(
+            f"snakemake {' '.join(args)} failed ({proc.returncode}):\n{proc.stdout[-4000:]}\n"
+            f"{proc.stderr[-6000:]}"
+        )
+    return proc
+
+
+def dry_run_jobs(workdir: Path, *targets: str, config: str = TEST_CONFIG) -> list[tuple]:
+    """(rule, wildcards) of every job a dry run would execute."""
+    cmd = [sys.executable, "-m", "snakemake", "-n", "--configfile", config, *targets]
+    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=300, env=ENV)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    jobs, rule, wildcards = [], None, ""
+    for line in (proc.stdout + proc.stderr).splitlines():
+        match = re.match(r"^(?:local)?rule (\w+):$", line.strip())
+        if match:
+            if rule is not None:
+                jobs.append((rule, wildcards))
+            rule, wildcards = match.group(1), ""
+        elif rule is not None and line.strip().startswith("wildcards:"):
+            wildcards = line.split(":", 1)[1].strip()
+    if rule is not None:
+        jobs.append((rule, wildcards))
+    return jobs
+
+
+def read_runs(path: Path) -> pd.DataFrame:
+    return pd.read_parquet(path).drop(columns=WALL)
+
+
+def digest_tree(root: Path, skip: str) -> dict[str, tuple]:
+    """path -> (mtime_ns, sha256) of every file under root except the subtree ``skip``."""
+    out = {}
+    for path in sorted(root.rglob("*")):
+        if path.is_file() and skip not in path.relative_to(root).parts:
+            out[str(path.relative_to(root))] = (
+                path.stat().st_mtime_ns,
+                hashlib.sha256(path.read_bytes()).hexdigest(),
+            )
+    return out
+
+
+@pytest.fixture(scope="module")
+def complete(tmp_path_factory) -> Path:
+    """The whole default DAG of config/test.yaml from scratch (-c2)."""
+    workdir = make_workdir(tmp_path_factory.mktemp("complete"))
+    started = time.perf_counter()
+    snakemake(workdir, "-c2")
+    (workdir / "wall_s.txt").write_text(f"{time.perf_counter() - started:.1f}\n")
+    return workdir
+
+
+# ---------------------------------------------------------------------------- complete run
+def test_whole_dag_from_scratch(complete):
+    results = complete / "results"
+    runs = pd.read_parquet(results / "runs.parquet")
+    assert len(runs) == len(SOLVERS) * len(POSES) * 8
+    assert set(runs["solver"]) == set(SOLVERS) and set(runs["pose"]) == set(POSES)
+    for _, group in runs.groupby(["solver", "pose"]):
+        assert sorted(group["run"]) == list(range(8))
+    assert (runs["study"] == "paper").all()
+    assert len(pd.read_parquet(results / "curves.parquet")) == len(runs)
+    lm = pd.read_parquet(results / "lm.parquet")
+    assert lm["pose"].tolist() == POSES and lm["converged"].all()
+    trajectory = pd.read_parquet(results / "trajectory.parquet")
+    assert len(trajectory) == 6 * 2 * 4  # solvers (LM included) x runs x waypoints
+    for solver in SOLVERS:
+        tuned = yaml.safe_load((results / "tuning" / f"{solver}.yaml").read_text())
+        assert tuned["solver"] == solver and tuned["validation_poses"] == ["val000", "val001"]
+        assert (results / "tuning" / f"{solver}.trace.csv").is_file()
+    # two shards per solver and pose, each with its log (progress lines) and benchmark
+    shards = sorted((results / "shards").rglob("*.curves.parquet"))
+    assert len(shards) == len(SOLVERS) * 2
+    log = (results / "logs" / "montecarlo" / "GA" / "home-near_singular" / "0001.log").read_text()
+    assert "run 7 done" in log
+    assert (
+        results / "benchmarks" / "montecarlo" / "GA" / "home-near_singular" / "0001.tsv"
+    ).is_file()
+    assert (results / "compile" / "numba.txt").is_file()
+    assert "numba" in (results / "logs" / "compile.log").read_text()
+
+
+def test_jobs_depend_on_the_package_they_import(complete, package_snapshot):
+    """The shards list the snapshot's solver sources as inputs (the common_src pattern)."""
+    (log,) = (complete / ".snakemake" / "log").glob("*.log")
+    text = log.read_text()
+    assert str(package_snapshot / "ikbench" / "solvers" / "alo.py") in text
+    assert str(REPO / "src") not in text
+
+
+def test_second_invocation_has_nothing_to_do(complete):
+    proc = snakemake(complete, "-n")
+    assert "Nothing to be done" in proc.stdout + proc.stderr
+
+
+def test_hyperparameter_change_reruns_only_its_jobs(complete):
+    cfg = yaml.safe_load((complete / TEST_CONFIG).read_text())
+    cfg["solvers"]["GA"]["hyperparameters"]["pm"] = 0.07
+    (complete / "config" / "test_ga.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+    jobs = dry_run_jobs(complete, config="config/test_ga.yaml")
+    by_rule: dict[str, list[str]] = {}
+    for rule, wildcards in jobs:
+        by_rule.setdefault(rule, []).append(wildcards)
+    assert sorted(by_rule["montecarlo"]) == [
+        f"root=results, solver=GA, block=home-near_singular, shard={k}" for k in ("0000", "0001")
+    ]
+    assert by_rule["tune"] == ["solver=GA"] and by_rule["trajectory"] == ["solver=GA"]
+    assert {"gather", "trajectory_gather", "all"} <= set(by_rule)
+    assert not {"compile", "poses", "lm"} & set(by_rule)
+    # every other job is downstream of the GA jobs (statistics, tables, figures, report)
+    assert set(by_rule) <= {"montecarlo", "tune", "trajectory", "gather", "trajectory_gather",
+                            "stats", "tables", "figures", "report", "all"}  # fmt: skip
+
+
+def test_bad_config_key_fails_fast(tmp_path):
+    workdir = make_workdir(tmp_path, edit=lambda cfg: cfg["protocol"].update(runz=3))
+    started = time.perf_counter()
+    proc = snakemake(workdir, "-n", check=False, timeout=120)
+    assert proc.returncode != 0
+    assert "runz" in proc.stdout + proc.stderr
+    assert time.perf_counter() - started < 60
+    assert not (workdir / "results").exists()
+
+
+def test_extra_study_runs_and_leaves_the_paper_untouched(complete):
+    before = digest_tree(complete / "results", skip="tiny")
+    snakemake(complete, "-c2", "studies")
+    study = complete / "results" / "tiny"
+    runs = pd.read_parquet(study / "runs.parquet")
+    assert set(runs["solver"]) == {"GWO", "JADE+LM"} and (runs["study"] == "tiny").all()
+    assert sorted(set(runs["pose"])) == ["tw000", "tw001", "tw002", "tw003"]
+    assert len(runs) == 2 * 4 * 2
+    poses = yaml.safe_load((study / "poses.yaml").read_text())["poses"]
+    assert [p["ill_conditioned"] for p in poses.values()] == [False, False, False, True]
+    # under the smooth penalty (as printed) the polish is refused: the penalty dominates
+    assert runs["f_pose"].notna().all() and (runs["evaluations"] > 0).all()
+    assert (study / "lm.parquet").is_file()
+    again = snakemake(complete, "-n", "studies")
+    assert "Nothing to be done" in again.stdout + again.stderr
+    after = digest_tree(complete / "results", skip="tiny")
+    changed = sorted(k for k in before if before[k] != after.get(k))
+    assert not changed, changed
+    paper = snakemake(complete, "-n")
+    assert "Nothing to be done" in paper.stdout + paper.stderr
+
+
+# ---------------------------------------------------------------------------- invariance
+def test_cores_and_shard_size_do_not_change_numbers(complete, tmp_path):
+    """-c1 with 2 runs per shard (4 shards per solver and pose) equals -c2 with 4."""
+    workdir = make_workdir(tmp_path, edit=lambda cfg: cfg["protocol"].update(runs_per_shard=2))
+    snakemake(workdir, "-c1", "results/runs.parquet")
+    assert len(list((workdir / "results" / "shards" / "GA").rglob("*.curves.parquet"))) == 4
+    pd.testing.assert_frame_equal(
+        read_runs(workdir / "results" / "runs.parquet"),
+        read_runs(complete / "results" / "runs.parquet"),
+    )
+
+
+def test_killed_run_resumes_to_the_same_table(complete, tmp_path):
+    workdir = make_workdir(tmp_path)
+    cmd = [sys.executable, "-m", "snakemake", "--configfile", TEST_CONFIG, "--scheduler",
+           "greedy", "-c2", "results/runs.parquet"]  # fmt: skip
+    proc = subprocess.Popen(cmd, cwd=workdir, stdout=subprocess.DEVNULL, env=ENV,
+                            stderr=subprocess.DEVNULL, start_new_session=True)  # fmt: skip
+    shards = workdir / "results" / "shards"
+    deadline = time.monotonic() + 300
+    try:
+        while time.monotonic() < deadline and proc.poll() is None:
+            if len(list(shards.rglob("*.curves.parquet"))) >= 3:
+                break
+            time.sleep(0.2)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=60)
+    done = len(list(shards.rglob("*.curves.parquet")))
+    assert 3 <= done < 2 * len(SOLVERS), f"kill came too late or too early ({done} shards)"
+    assert not (workdir / "results" / "runs.parquet").exists()
+    # every shard that exists is complete (atomic writes): it reads back with all its rows
+    for path in shards.rglob("*.curves.parquet"):
+        assert len(pd.read_parquet(path)) == 4 * len(POSES)
+    snakemake(workdir, "--unlock")
+    snakemake(workdir, "-c2", "--rerun-incomplete", "results/runs.parquet")
+    pd.testing.assert_frame_equal(
+        read_runs(workdir / "results" / "runs.parquet"),
+        read_runs(complete / "results" / "runs.parquet"),
+    )
