@@ -255,19 +255,19 @@ def test_tuning_infeasible_candidates_and_integers(cfg):
 
 
 # ---------------------------------------------------------------------------- trajectory
-def test_seeded_problem_puts_the_start_in_the_population(cfg, robot):
+def test_trajectory_warm_start_is_never_worse_than_the_start(cfg, robot):
     from ikbench.objective import PoseProblem
-    from ikbench.solvers import Budget, get_solver
 
-    pose = trajectory.waypoint_poses(ikc.trajectory_spec(cfg, "GWO"))[0]
-    problem = PoseProblem.from_config(robot, pose, cfg["objective"])
-    start = np.array(robot.home)
-    result = get_solver("GWO").solve(
-        trajectory.SeededProblem(problem, start), None, Budget(10, 0, None), 0
-    )
-    fitness, f_pose = np.empty(1), np.empty(1)
-    problem.evaluate(start[None, :], fitness, f_pose)
-    assert result.fitness <= fitness[0]
+    spec = ikc.trajectory_spec(cfg, "GWO")
+    spec["runs"] = 1
+    spec["budget"] = {"population": 10, "max_iterations": 0, "stagnation": None}
+    frame = trajectory.run_trajectory(spec)
+    poses = trajectory.waypoint_poses(spec)
+    for (_, row), pose in zip(frame.iterrows(), poses, strict=True):
+        problem = PoseProblem.from_config(robot, pose, cfg["objective"])
+        fitness, f_pose = np.empty(1), np.empty(1)
+        problem.evaluate(np.asarray(row["q_start"])[None, :], fitness, f_pose)
+        assert row["fitness"] <= fitness[0]
 
 
 def test_trajectory_rows(cfg):

@@ -80,20 +80,24 @@ def snakemake(workdir: Path, *args: str, check: bool = True, timeout: float = 90
 
 def dry_run_jobs(workdir: Path, *targets: str, config: str = TEST_CONFIG) -> list[tuple]:
     """(rule, wildcards) of every job a dry run would execute."""
+    return [
+        (job["rule"], job.get("wildcards", "")) for job in dry_run(workdir, *targets, config=config)
+    ]
+
+
+def dry_run(workdir: Path, *targets: str, config: str = TEST_CONFIG) -> list[dict]:
+    """Every job a dry run would execute: {rule, wildcards, input, ...} as printed."""
     cmd = [sys.executable, "-m", "snakemake", "-n", "--configfile", config, *targets]
     proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=300, env=ENV)
     assert proc.returncode == 0, proc.stdout + proc.stderr
-    jobs, rule, wildcards = [], None, ""
+    jobs: list[dict] = []
     for line in (proc.stdout + proc.stderr).splitlines():
         match = re.match(r"^(?:local)?rule (\w+):$", line.strip())
         if match:
-            if rule is not None:
-                jobs.append((rule, wildcards))
-            rule, wildcards = match.group(1), ""
-        elif rule is not None and line.strip().startswith("wildcards:"):
-            wildcards = line.split(":", 1)[1].strip()
-    if rule is not None:
-        jobs.append((rule, wildcards))
+            jobs.append({"rule": match.group(1)})
+        elif jobs and re.match(r"^    (\w+): ", line):
+            key, value = line.strip().split(":", 1)
+            jobs[-1].setdefault(key, value.strip())
     return jobs
 
 
@@ -183,6 +187,21 @@ def test_hyperparameter_change_reruns_only_its_jobs(complete):
     # every other job is downstream of the GA jobs (statistics, tables, figures, report)
     assert set(by_rule) <= {"montecarlo", "tune", "trajectory", "gather", "trajectory_gather",
                             "stats", "tables", "figures", "report", "all"}  # fmt: skip
+
+
+def test_tuned_hyperparameters_make_the_monte_carlo_wait_for_tuning(complete):
+    cfg = yaml.safe_load((complete / TEST_CONFIG).read_text())
+    cfg["protocol"]["hyperparameters"] = "tuned"
+    (complete / "config" / "test_tuned.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+    jobs = dry_run(complete, config="config/test_tuned.yaml")
+    shards = [j for j in jobs if j["rule"] == "montecarlo"]
+    assert len(shards) == len(SOLVERS) * 2  # the hyperparameter source changed: all rerun
+    for job in shards:
+        solver = re.search(r"solver=(\w+)", job["wildcards"]).group(1)
+        assert f"results/tuning/{solver}.yaml" in job["input"]
+    tuned_paths = [j for j in jobs if j["rule"] == "trajectory" and "tuning/" in j["input"]]
+    assert len(tuned_paths) == len(SOLVERS)  # LM's trajectory has no tuning input
+    assert not [j for j in jobs if j["rule"] in ("tune", "compile", "poses", "lm")]
 
 
 def test_bad_config_key_fails_fast(tmp_path):

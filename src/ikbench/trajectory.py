@@ -1,15 +1,11 @@
 """The sequential trajectory task (paper Section 7, Tables 18-20) for any solver.
 
 Run r of solver S visits the configured waypoints in order. Waypoint k is warm-started from the
-solution of waypoint k - 1, the first from ``robot.home_deg`` (as the paper did):
-
-* LM starts its iteration there (``q0``).
-* A metaheuristic (or hybrid) starts from the run's common random initial population
-  (``seeding.run_generator(master_seed, "trajectory:<waypoint>", r)``, first draw) in which
-  member 0 is replaced by the previous solution (:class:`SeededProblem` writes it into the
-  initial population when the solver evaluates that population, so the solver keeps it as its
-  own member). The other N - 1 members stay random: the warm start is one particle, not a
-  narrowed search box.
+solution of waypoint k - 1, the first from ``robot.home_deg`` (as the paper did), through the
+solvers' ``initial_points`` (docs/CONTRACTS.md, Solvers): LM starts its iteration there; a
+metaheuristic (or hybrid) draws the run's common random initial population
+(``seeding.run_generator(master_seed, "trajectory:<waypoint>", r)``) and replaces member 0 by the
+previous solution, so the warm start is one member of the population, not a narrowed box.
 
 One row per (solver, run, waypoint) with the run-table measures plus the joint motion from the
 previous configuration (``joint_step_rad``: Euclidean norm of the wrapped per-joint difference;
@@ -25,33 +21,13 @@ import pandas as pd
 
 from ikbench import seeding
 
-__all__ = ["SeededProblem", "run_trajectory", "TRAJECTORY_COLUMNS", "waypoint_poses"]
+__all__ = ["run_trajectory", "TRAJECTORY_COLUMNS", "waypoint_poses"]
 
 TRAJECTORY_COLUMNS = [
     "study", "solver", "run", "waypoint_index", "waypoint", "seed", "q_start", "q", "f_pose",
     "fitness", "position_mm", "rotation_deg", "mse", "sigma_min", "evaluations", "iterations",
     "stop_reason", "time_s", "branch", "ik_distance_rad", "joint_step_rad", "max_joint_step_deg",
 ]  # fmt: skip
-
-
-class SeededProblem:
-    """A PoseProblem whose first evaluated population gets ``q_start`` as member 0."""
-
-    def __init__(self, problem, q_start) -> None:
-        self.problem = problem
-        self.q_start = np.asarray(q_start, dtype=np.float64).copy()
-        self.robot, self.target = problem.robot, problem.target
-        self.lower, self.upper, self.n_dims = problem.lower, problem.upper, problem.n_dims
-        self._seeded = False
-
-    def evaluate(self, population, fitness_out, f_pose_out) -> None:
-        if not self._seeded:
-            self._seeded = True
-            population[0, :] = np.clip(self.q_start, self.lower, self.upper)
-        self.problem.evaluate(population, fitness_out, f_pose_out)
-
-    def measures(self, q):
-        return self.problem.measures(q)
 
 
 def waypoint_poses(spec: Mapping):
@@ -92,10 +68,7 @@ def run_trajectory(
         for k, (pose, problem) in enumerate(zip(waypoints, problems, strict=True)):
             key = f"trajectory:{pose.name}"
             rng = seeding.run_generator(master_seed, key, run)
-            if is_lm:
-                result = solver.solve(problem, {**hp, "q0": q_prev.tolist()}, budget, rng)
-            else:
-                result = solver.solve(SeededProblem(problem, q_prev), hp, budget, rng)
+            result = solver.solve(problem, hp, budget, rng, initial_points=q_prev[None, :])
             m = result.measures
             branch, distance = _nearest(robot, pose, result.q)
             step = _wrapped(np.asarray(result.q) - q_prev)
