@@ -15,11 +15,6 @@ validate(config, "workflow/schemas/config.schema.yaml")
 
 
 include: "workflow/rules/common.smk"
-
-
-ikc.check_config(config)
-
-
 include: "workflow/rules/tune.smk"
 include: "workflow/rules/montecarlo.smk"
 include: "workflow/rules/gather.smk"

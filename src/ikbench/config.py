@@ -468,7 +468,6 @@ def montecarlo_spec(cfg: Mapping, name: str, solver: str, block: str, shard: str
         "budget": s.budget(),
         "hyperparameter_source": s.hyperparameters,
         "hyperparameters": config_hyperparameters(cfg, solver),
-        "progress_every": int(_protocol(cfg)["progress_every"]),
     }
 
 

@@ -237,6 +237,7 @@ def run_shard(
     poses: Mapping[str, Pose],
     hyperparameters: Mapping | None = None,
     progress: Callable[[str], None] | None = None,
+    every: int = 50,
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """Runs spec["runs"] = [start, stop) of spec["solver"] on every pose of spec["poses"].
 
@@ -256,7 +257,7 @@ def run_shard(
     hp_json = _hp_json(solver, hp)
     start, stop = (int(x) for x in spec["runs"])
     master_seed = int(spec["master_seed"])
-    every = int(spec.get("progress_every", 50))
+    every = max(1, int(every))
     say = progress or (lambda text: None)
     rows, curves = [], []
     total = (stop - start) * len(spec["poses"])
@@ -294,8 +295,10 @@ def montecarlo(
     out_runs: str | os.PathLike,
     out_curves: str | os.PathLike,
     tuned: str | os.PathLike | None = None,
+    progress_every: int = 50,
 ) -> None:
-    """One Monte Carlo job: read the pose set, run the shard, write both tables atomically."""
+    """One Monte Carlo job: read the pose set, run the shard, write both tables atomically;
+    a progress line is logged every ``progress_every`` runs."""
     from ikbench.posesets import read_pose_set
 
     poses = read_pose_set(poses_file, spec["poses"])
@@ -303,7 +306,7 @@ def montecarlo(
     log.info("shard %s %s runs %s..%s poses %s", spec["study"], spec["solver"], spec["runs"][0],
              spec["runs"][1] - 1, ", ".join(spec["poses"]))  # fmt: skip
     log.info("hyperparameters %s", json.dumps(hp, sort_keys=True))
-    runs, curves = run_shard(spec, poses, hp, progress=log.info)
+    runs, curves = run_shard(spec, poses, hp, progress=log.info, every=progress_every)
     # curves first: the run table is the shard's "done" marker for a reader
     runtable.write_table(curves, out_curves, runtable.CURVES_SCHEMA)
     runtable.write_table(runs, out_runs, runtable.RUNS_SCHEMA)
@@ -470,6 +473,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--spec", type=_spec, required=True)
     p.add_argument("--poses", required=True, help="pose-set file ({root}/poses.yaml)")
     p.add_argument("--tuned", default=None, help="tuning result (hyperparameters 'tuned')")
+    p.add_argument("--progress-every", type=int, default=50, help="log a line every N runs")
     p.add_argument("--out", required=True, help="run table of the shard")
     p.add_argument("--curves", required=True, help="curve table of the shard")
 
@@ -495,7 +499,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.command == "compile":
         compile_kernels(args.out)
     elif args.command == "montecarlo":
-        montecarlo(args.spec, args.poses, args.out, args.curves, args.tuned)
+        montecarlo(args.spec, args.poses, args.out, args.curves, args.tuned, args.progress_every)
     elif args.command == "gather":
         gather(args.spec, args.runs, args.curves, args.out, args.curves_out)
     elif args.command == "lm":

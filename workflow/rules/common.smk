@@ -32,6 +32,9 @@ except ImportError:  # not installed: use the repository's src/ (jobs inherit PY
 
 from ikbench import config as ikc
 
+# What a JSON schema cannot check (names that refer to other sections, whole shards, ...).
+ikc.check_config(config)
+
 # The interpreter that runs Snakemake runs every job (python -m ikbench.<module> ...).
 PYTHON = sys.executable
 
@@ -44,6 +47,8 @@ TRAJECTORY_SOLVERS = (
     list(config["trajectory"]["solvers"]) if config["trajectory"]["waypoints"] else []
 )
 COMPILED = f"{PAPER_ROOT}/compile/numba.txt"
+# Progress lines in the logs: not a param (changing it changes no number, so it reruns nothing).
+PROGRESS_EVERY = int(config["protocol"]["progress_every"])
 
 ALL_SOLVERS = sorted(
     {s for st in STUDIES.values() for s in st.solvers} | set(TUNING_SOLVERS)

@@ -51,4 +51,5 @@ rule montecarlo:
         "{root}/benchmarks/montecarlo/{solver}/{block}/{shard}.tsv"
     shell:
         "{PYTHON:q} -m ikbench.runner montecarlo --spec {params.spec:q} --poses {input.poses:q}"
-        " {params.tuned} --out {output.runs:q} --curves {output.curves:q} > {log:q} 2>&1"
+        " {params.tuned} --progress-every {PROGRESS_EVERY} --out {output.runs:q}"
+        " --curves {output.curves:q} > {log:q} 2>&1"

@@ -70,7 +70,7 @@ $defs:
     type: [integer, "null"]
     minimum: 1
   hyperparameter_source:
-    description: "paper: the Monte Carlo uses solvers.<name>.hyperparameters; tuned: the wrapper-PSO result results/tuning/<name>.yaml."
+    description: "paper: the Monte Carlo uses solvers.<name>.hyperparameters; tuned: the wrapper-PSO result results/tuning/<name>.yaml (tuned once, with the top-level objective; a hybrid X+LM uses X's)."
     type: string
     enum: [paper, tuned]
   penalty_kind:
@@ -421,7 +421,7 @@ properties:
       runs_per_shard: {type: integer, minimum: 1, default: 250, description: "Runs per job; runs must be a multiple of it."}
       poses_per_shard: {type: integer, minimum: 1, default: 1, description: "Poses per job (consecutive poses of the set)."}
       hyperparameters: {$ref: "#/$defs/hyperparameter_source", default: paper}
-      progress_every: {type: integer, minimum: 1, default: 50, description: "A job logs a progress line every this many runs."}
+      progress_every: {type: integer, minimum: 1, default: 50, description: "A Monte Carlo job logs a progress line every this many runs (not a param: changing it reruns nothing)."}
 
   tuning:
     description: The wrapper PSO that tunes each solver's hyperparameters (Table 3).
