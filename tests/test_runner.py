@@ -160,6 +160,19 @@ def test_lm_baseline(cfg, paper_poses):
     assert frame["branch"].str.startswith("shoulder=").all()
 
 
+def test_warm_up_lock_is_exclusive_across_processes_and_reentrant(tmp_path):
+    import subprocess
+    import sys
+
+    with runner.warm_up_lock(), runner.warm_up_lock():  # nesting does not deadlock
+        code = "from ikbench import runner\nwith runner.warm_up_lock(): print('got it')"
+        child = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+        with pytest.raises(subprocess.TimeoutExpired):
+            child.wait(timeout=2)  # blocked while this process holds the lock
+    out, _ = child.communicate(timeout=60)
+    assert out.strip() == "got it"
+
+
 # ---------------------------------------------------------------------------- pose sets
 def test_generated_poses_are_reachable_with_the_ill_share(robot):
     records = posesets.generate_poses(robot, 20, 0.25, 0.01, master_seed=7, key="t", prefix="t")

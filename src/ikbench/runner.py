@@ -143,6 +143,9 @@ def _nearest(robot, pose: Pose, q) -> tuple[str, float]:
     return (branch or ""), (float(distance) if branch is not None else math.nan)
 
 
+_LOCK_DEPTH = [0]
+
+
 @contextlib.contextmanager
 def warm_up_lock():
     """Hold an exclusive lock while compiling or loading numba kernels.
@@ -150,21 +153,44 @@ def warm_up_lock():
     Jobs that start at once after a code change would otherwise compile the same kernels in
     parallel and write the same numba cache files (index and data written separately, so a
     concurrent writer can pair an index entry with another signature's data). With the lock one
-    process compiles and the others then load its cache. The lock file lives in the temporary
-    directory, keyed by the package path (processes on one machine share it).
+    process compiles and the others then load its cache. The lock file sits beside numba's cache
+    (NUMBA_CACHE_DIR, else the package's __pycache__), or in the temporary directory (keyed by
+    the package path) if that is not writable.
     """
     try:
         import fcntl
     except ImportError:  # pragma: no cover - not POSIX
         yield
         return
-    key = hashlib.sha256(str(Path(__file__).resolve().parent).encode()).hexdigest()[:16]
-    path = Path(tempfile.gettempdir()) / f"ikbench-numba-{key}.lock"
-    with open(path, "a+") as handle:
-        fcntl.flock(handle.fileno(), fcntl.LOCK_EX)
+    if _LOCK_DEPTH[0]:  # re-entrant within one process
+        _LOCK_DEPTH[0] += 1
         try:
             yield
         finally:
+            _LOCK_DEPTH[0] -= 1
+        return
+    package = Path(__file__).resolve().parent
+    key = hashlib.sha256(str(package).encode()).hexdigest()[:16]
+    candidates = [Path(os.environ.get("NUMBA_CACHE_DIR") or package / "__pycache__"),
+                  Path(tempfile.gettempdir())]  # fmt: skip
+    handle = None
+    for folder in candidates:
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+            handle = open(folder / f".ikbench-numba-{key}.lock", "a+")  # noqa: SIM115
+            break
+        except OSError:
+            continue
+    if handle is None:  # pragma: no cover - nowhere to lock
+        yield
+        return
+    with handle:
+        fcntl.flock(handle.fileno(), fcntl.LOCK_EX)
+        _LOCK_DEPTH[0] = 1
+        try:
+            yield
+        finally:
+            _LOCK_DEPTH[0] = 0
             fcntl.flock(handle.fileno(), fcntl.LOCK_UN)
 
 
