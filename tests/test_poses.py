@@ -1,4 +1,4 @@
-"""Target poses: rotation validation, rotation-vector input, the paper's Table 4 rotation vectors."""
+"""Target poses: rotation validation, rotation-vector input, the Table 4 rotation vectors."""
 
 from __future__ import annotations
 
@@ -17,8 +17,9 @@ TABLE4_ROTVEC_DEG = {
 
 @pytest.mark.parametrize("name", sorted(TABLE4_ROTVEC_DEG))
 def test_table4_rotation_vectors(paper_poses, name):
-    np.testing.assert_allclose(np.degrees(paper_poses[name].rotvec), TABLE4_ROTVEC_DEG[name],
-                               atol=0.01)
+    np.testing.assert_allclose(
+        np.degrees(paper_poses[name].rotvec), TABLE4_ROTVEC_DEG[name], atol=0.01
+    )
 
 
 def test_rotvec_and_matrix_agree(paper_poses):

@@ -9,8 +9,15 @@ from ikbench.robot import DHRobot, RobotConfigError
 
 
 def planar_2r(l1=0.3, l2=0.2) -> DHRobot:
-    return DHRobot(a=[l1, l2], alpha=[0, 0], d=[0, 0], lower=[-np.pi] * 2, upper=[np.pi] * 2,
-                   home=[0.3, 0.4], name="2R")
+    return DHRobot(
+        a=[l1, l2],
+        alpha=[0, 0],
+        d=[0, 0],
+        lower=[-np.pi] * 2,
+        upper=[np.pi] * 2,
+        home=[0.3, 0.4],
+        name="2R",
+    )
 
 
 def test_planar_2r_matches_closed_form():
@@ -20,8 +27,11 @@ def test_planar_2r_matches_closed_form():
     x = 0.3 * np.cos(0.7) + 0.2 * np.cos(0.7 - 1.1)
     y = 0.3 * np.sin(0.7) + 0.2 * np.sin(0.7 - 1.1)
     np.testing.assert_allclose(T[:3, 3], [x, y, 0.0], atol=1e-15)
-    np.testing.assert_allclose(T[:3, :3], [[np.cos(-0.4), -np.sin(-0.4), 0],
-                                           [np.sin(-0.4), np.cos(-0.4), 0], [0, 0, 1]], atol=1e-15)
+    np.testing.assert_allclose(
+        T[:3, :3],
+        [[np.cos(-0.4), -np.sin(-0.4), 0], [np.sin(-0.4), np.cos(-0.4), 0], [0, 0, 1]],
+        atol=1e-15,
+    )
     # planar 2R: |det J_xy| = l1 l2 |sin q2|
     J = robot.jacobian(q)
     assert J.shape == (6, 2)
@@ -39,16 +49,18 @@ def test_batch_shapes_are_preserved(ur3):
 def test_fk_rotation_is_orthonormal(ur3):
     q = np.random.default_rng(2).uniform(-np.pi, np.pi, size=(100, 6))
     R = ur3.fk(q)[:, :3, :3]
-    np.testing.assert_allclose(R @ R.transpose(0, 2, 1), np.broadcast_to(np.eye(3), R.shape),
-                               atol=1e-13)
+    np.testing.assert_allclose(
+        R @ R.transpose(0, 2, 1), np.broadcast_to(np.eye(3), R.shape), atol=1e-13
+    )
     np.testing.assert_allclose(np.linalg.det(R), 1.0, atol=1e-13)
 
 
 def test_ur3_zero_configuration_is_the_published_stretched_pose(ur3):
     # All joints at zero: the arm lies along -x: x = a2 + a3, y = -(d4 + d6)... from the DH table.
     T = ur3.fk(np.zeros(6))
-    np.testing.assert_allclose(T[:3, 3], [-0.24365 - 0.21325, -(0.11235 + 0.0819), 0.1519 - 0.08535],
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        T[:3, 3], [-0.24365 - 0.21325, -(0.11235 + 0.0819), 0.1519 - 0.08535], atol=1e-12
+    )
 
 
 def test_home_is_well_conditioned(ur3):
@@ -86,8 +98,14 @@ def test_nan_and_wrong_width_joints_are_rejected(ur3):
 
 
 def test_seven_joint_arm_works():
-    robot = DHRobot(a=[0.1] * 7, alpha=[np.pi / 2, -np.pi / 2] * 3 + [0], d=[0.2] * 7,
-                    lower=[-np.pi] * 7, upper=[np.pi] * 7, home=[0.1] * 7)
+    robot = DHRobot(
+        a=[0.1] * 7,
+        alpha=[np.pi / 2, -np.pi / 2] * 3 + [0],
+        d=[0.2] * 7,
+        lower=[-np.pi] * 7,
+        upper=[np.pi] * 7,
+        home=[0.1] * 7,
+    )
     q = np.random.default_rng(3).uniform(-1, 1, size=(5, 7))
     assert robot.jacobian(q).shape == (5, 6, 7)
     # a redundant arm has 6 non-zero singular values at a generic q

@@ -44,9 +44,17 @@ def test_write_table_is_atomic_and_checks_columns(tmp_path):
     with pytest.raises(KeyError, match="best_f_pose"):
         write_table(pd.DataFrame({"study": ["s"]}), path, CURVES_SCHEMA)
     assert list(tmp_path.iterdir()) == []  # nothing half written
-    frame = pd.DataFrame(dict(study=["s"], solver=["PSO"], pose=["home"], run=[0],
-                              best_fitness=[[2.0, 1.0]], best_f_pose=[[1.5, 1.0]],
-                              evaluations=[[30, 60]]))
+    frame = pd.DataFrame(
+        dict(
+            study=["s"],
+            solver=["PSO"],
+            pose=["home"],
+            run=[0],
+            best_fitness=[[2.0, 1.0]],
+            best_f_pose=[[1.5, 1.0]],
+            evaluations=[[30, 60]],
+        )
+    )
     write_table(frame, path, CURVES_SCHEMA)
     assert [p.name for p in tmp_path.iterdir()] == ["c.parquet"]
     import pyarrow.parquet as pq

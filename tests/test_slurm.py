@@ -33,8 +33,9 @@ def cluster_is_up() -> bool:
 
 
 if not cluster_is_up():
-    pytest.skip("no SLURM cluster (run .ci/slurm-up and set IKBENCH_SLURM=1)",
-                allow_module_level=True)
+    pytest.skip(
+        "no SLURM cluster (run .ci/slurm-up and set IKBENCH_SLURM=1)", allow_module_level=True
+    )
 
 
 def workflow_copy(path: Path) -> Path:
@@ -50,8 +51,13 @@ def snakemake(workdir: Path, *args: str, timeout: float) -> None:
     # SLURM jobs inherit PATH (sbatch --export=ALL): the venv's python must come first
     env["PATH"] = os.pathsep.join([str(Path(sys.executable).parent), env.get("PATH", "")])
     cmd = [sys.executable, "-m", "snakemake", "--configfile", "config/test.yaml", *args, TARGET]
-    proc = subprocess.run(["timeout", "-k", "10", str(int(timeout)), *cmd], cwd=workdir,
-                          capture_output=True, text=True, env=env)
+    proc = subprocess.run(
+        ["timeout", "-k", "10", str(int(timeout)), *cmd],
+        cwd=workdir,
+        capture_output=True,
+        text=True,
+        env=env,
+    )
     assert proc.returncode == 0, f"{' '.join(args)}:\n{proc.stdout[-3000:]}\n{proc.stderr[-5000:]}"
 
 
@@ -61,8 +67,9 @@ def test_slurm_run_table_equals_the_local_one(tmp_path):
     snakemake(local, "-c2", "--scheduler", "greedy", timeout=600)
     snakemake(cluster, "--profile", str(REPO / "profiles" / "slurm"), timeout=900)
     (log,) = (cluster / ".snakemake" / "log").glob("*.snakemake.log")
-    submitted = re.findall(r"has been submitted with SLURM jobid \d+ \(log: \S+/rule_(\w+)/",
-                           log.read_text())
+    submitted = re.findall(
+        r"has been submitted with SLURM jobid \d+ \(log: \S+/rule_(\w+)/", log.read_text()
+    )
     assert submitted.count("montecarlo") == 5 * 2, submitted  # every shard ran as a SLURM job
     local_runs = pd.read_parquet(local / TARGET).drop(columns=WALL_TIME_COLUMNS)
     slurm_runs = pd.read_parquet(cluster / TARGET).drop(columns=WALL_TIME_COLUMNS)

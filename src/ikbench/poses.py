@@ -43,7 +43,9 @@ class Pose:
         if p.shape != (3,) or not np.all(np.isfinite(p)):
             raise PoseError(f"pose {name!r}: position must be 3 finite numbers, got {p.tolist()}")
         if R.shape != (3, 3) or not np.all(np.isfinite(R)):
-            raise PoseError(f"pose {name!r}: rotation must be a finite 3x3 matrix, got {R.tolist()}")
+            raise PoseError(
+                f"pose {name!r}: rotation must be a finite 3x3 matrix, got {R.tolist()}"
+            )
         orthonormality = np.abs(R.T @ R - np.eye(3)).max()
         det = np.linalg.det(R)
         if orthonormality > tolerance or abs(det - 1.0) > tolerance:

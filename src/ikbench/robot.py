@@ -23,7 +23,9 @@ class RobotConfigError(ValueError):
 def _as_vector(name: str, values, n: int | None = None) -> np.ndarray:
     arr = np.asarray(values, dtype=np.float64)
     if arr.ndim != 1:
-        raise RobotConfigError(f"robot.{name} must be a flat list of numbers, got shape {arr.shape}")
+        raise RobotConfigError(
+            f"robot.{name} must be a flat list of numbers, got shape {arr.shape}"
+        )
     if n is not None and arr.shape[0] != n:
         raise RobotConfigError(
             f"robot.{name} has {arr.shape[0]} entries but the DH table has {n} joints"
@@ -161,4 +163,3 @@ class DHRobot:
     def sigma_min(self, q) -> np.ndarray:
         """Smallest singular value of J(q): q (..., n) -> (...,) (numpy SVD; reference path)."""
         return np.linalg.svd(self.jacobian(q), compute_uv=False)[..., -1]
-

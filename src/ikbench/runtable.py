@@ -8,12 +8,12 @@ field metadata (key b"unit") so that a Parquet reader sees them without this pac
 from __future__ import annotations
 
 import os
-import tempfile
-from pathlib import Path
 
 import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
+
+from ikbench.atomic import atomic_output
 
 __all__ = ["RUNS_SCHEMA", "CURVES_SCHEMA", "KEY_COLUMNS", "write_table", "read_table"]
 
@@ -21,7 +21,9 @@ KEY_COLUMNS = ("study", "solver", "pose", "run")
 
 
 def _field(name: str, type_: pa.DataType, unit: str, doc: str) -> pa.Field:
-    return pa.field(name, type_, nullable=False, metadata={b"unit": unit.encode(), b"doc": doc.encode()})
+    return pa.field(
+        name, type_, nullable=False, metadata={b"unit": unit.encode(), b"doc": doc.encode()}
+    )
 
 
 _KEYS = [
@@ -34,36 +36,59 @@ _KEYS = [
 RUNS_SCHEMA = pa.schema(
     _KEYS
     + [
-        _field("seed", pa.uint64(), "", "64-bit id of the run's SeedSequence (master seed, pose, run)"),
+        _field(
+            "seed", pa.uint64(), "", "64-bit id of the run's SeedSequence (master seed, pose, run)"
+        ),
         _field("hyperparameters", pa.string(), "", "JSON object of the hyperparameters used"),
-        _field("f_pose", pa.float64(), "1", "sqrt(||e_p||^2 + ||R_d - R||_F^2) of the best q (e_p in m)"),
+        _field(
+            "f_pose",
+            pa.float64(),
+            "1",
+            "sqrt(||e_p||^2 + ||R_d - R||_F^2) of the best q (e_p in m)",
+        ),
         _field("fitness", pa.float64(), "1", "search fitness of the best q (penalty included)"),
         _field("position_mm", pa.float64(), "mm", "||p_d - p(q)||"),
         _field("rotation_deg", pa.float64(), "deg", "geodesic angle between R_d and R(q)"),
         _field("mse", pa.float64(), "1", "mean of the 16 squared entries of T_d - T(q) (eq. 27)"),
         _field("sigma_min", pa.float64(), "m/rad", "smallest singular value of J(q)"),
         _field("q", pa.list_(pa.float64()), "rad", "best joint vector"),
-        _field("evaluations", pa.int64(), "1", "objective evaluations used, initial population included"),
+        _field(
+            "evaluations",
+            pa.int64(),
+            "1",
+            "objective evaluations used, initial population included",
+        ),
         _field("iterations", pa.int32(), "1", "iterations run"),
         _field("stop_reason", pa.string(), "", "max_iterations | stagnation | tolerance"),
         _field("time_s", pa.float64(), "s", "wall time of the search alone"),
         _field("branch", pa.string(), "", "analytic-IK branch nearest to q ('' if none)"),
-        _field("ik_distance_rad", pa.float64(), "rad", "joint distance to the nearest exact solution"),
+        _field(
+            "ik_distance_rad", pa.float64(), "rad", "joint distance to the nearest exact solution"
+        ),
     ]
 )
 
 CURVES_SCHEMA = pa.schema(
     _KEYS
     + [
-        _field("best_fitness", pa.list_(pa.float64()), "1", "best-so-far fitness after each iteration"),
-        _field("best_f_pose", pa.list_(pa.float64()), "1", "f_pose of the best-so-far after each iteration"),
-        _field("evaluations", pa.list_(pa.int64()), "1", "cumulative evaluations after each iteration"),
+        _field(
+            "best_fitness", pa.list_(pa.float64()), "1", "best-so-far fitness after each iteration"
+        ),
+        _field(
+            "best_f_pose",
+            pa.list_(pa.float64()),
+            "1",
+            "f_pose of the best-so-far after each iteration",
+        ),
+        _field(
+            "evaluations", pa.list_(pa.int64()), "1", "cumulative evaluations after each iteration"
+        ),
     ]
 )
 
 
 def write_table(frame: pd.DataFrame, path: str | os.PathLike, schema: pa.Schema) -> None:
-    """Write ``frame`` to Parquet with ``schema`` atomically (temp file + os.replace).
+    """Write ``frame`` to Parquet with ``schema`` atomically (ikbench.atomic).
 
     Raises KeyError naming any missing column; a killed writer leaves no file at ``path``.
     """
@@ -71,16 +96,8 @@ def write_table(frame: pd.DataFrame, path: str | os.PathLike, schema: pa.Schema)
     if missing:
         raise KeyError(f"table is missing column(s) {missing} required by the schema")
     table = pa.Table.from_pandas(frame[schema.names], schema=schema, preserve_index=False)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
-    try:
+    with atomic_output(path) as tmp:
         pq.write_table(table, tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def read_table(paths, schema: pa.Schema | None = None) -> pd.DataFrame:

@@ -11,6 +11,7 @@ matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt  # noqa: E402
 
+from ikbench.atomic import atomic_output  # noqa: E402
 from ikbench.tables.paper import paper_solvers  # noqa: E402
 
 __all__ = ["FigureSpec", "solver_color", "save_figure", "plt", "empty_panel", "PNG_DPI"]
@@ -54,8 +55,9 @@ def save_figure(fig, outdir: str | Path, stem: str) -> list[Path]:
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     paths = [outdir / f"{stem}.png", outdir / f"{stem}.pdf"]
-    fig.savefig(paths[0], dpi=PNG_DPI, bbox_inches="tight")
-    fig.savefig(paths[1], bbox_inches="tight")
+    for path, options in zip(paths, ({"dpi": PNG_DPI}, {}), strict=True):
+        with atomic_output(path) as tmp:
+            fig.savefig(tmp, bbox_inches="tight", **options)
     plt.close(fig)
     return paths
 

@@ -18,6 +18,7 @@ from pathlib import Path
 
 import jinja2
 
+from ikbench.atomic import write_text_atomic
 from ikbench.figures import FIGURES
 from ikbench.report.comparison import comparison_context
 from ikbench.report.markup import to_html, to_latex
@@ -204,8 +205,8 @@ def write_report(
     html_path.parent.mkdir(parents=True, exist_ok=True)
     html, latex = render_report(inputs, tables_dir, figures_dir, tex_path.parent, benchmarks,
                                 benchmark_root)  # fmt: skip
-    html_path.write_text(html, encoding="utf-8")
-    tex_path.write_text(latex, encoding="utf-8")
+    write_text_atomic(html, html_path)
+    write_text_atomic(latex, tex_path)
     written = [html_path, tex_path]
     if pdf:
         compiled = compile_pdf(tex_path)

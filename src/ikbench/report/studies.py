@@ -14,6 +14,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from ikbench.atomic import write_text_atomic
 from ikbench.figures import DEFAULT_TARGETS, auto_targets
 from ikbench.figures.cd_diagram import cd_figure
 from ikbench.figures.convergence import ecdf_figure
@@ -173,8 +174,8 @@ def write_studies_report(config: dict, html_path, tex_path, roots: dict[str, str
     context = {"title": (config.get("report") or {}).get("title", "ikbench") + ": studies",
                "sections": sections, "provenance": provenance(config)}  # fmt: skip
     html_path.parent.mkdir(parents=True, exist_ok=True)
-    html_path.write_text(html_env().get_template("studies.html.j2").render(**context))
-    tex_path.write_text(latex_env().get_template("studies.tex.j2").render(**context))
+    write_text_atomic(html_env().get_template("studies.html.j2").render(**context), html_path)
+    write_text_atomic(latex_env().get_template("studies.tex.j2").render(**context), tex_path)
     written = [html_path, tex_path]
     if pdf and (compiled := compile_pdf(tex_path)) is not None:
         written.append(compiled)

@@ -8,13 +8,11 @@ report uses; write_all stores them as CSV and Parquet.
 from __future__ import annotations
 
 import os
-import tempfile
-from collections.abc import Callable
-from functools import partial
 from pathlib import Path
 
 import pandas as pd
 
+from ikbench.atomic import atomic_output
 from ikbench.stats.diagnostics import levene, normality, normality_verdict, p_verdict
 from ikbench.stats.ranks import (
     complete_blocks,
@@ -62,8 +60,8 @@ def compute_all(
 
 
 def write_all(results: dict[str, pd.DataFrame], outdir: str | os.PathLike) -> list[Path]:
-    """Write each table as outdir/<name>.csv and outdir/<name>.parquet (no index), atomically:
-    each file is written to a temporary file in outdir, then os.replace'd. Creates outdir.
+    """Write each table as outdir/<name>.csv and outdir/<name>.parquet (no index), atomically
+    (ikbench.atomic). Creates outdir.
     Returns the paths written."""
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
@@ -73,22 +71,8 @@ def write_all(results: dict[str, pd.DataFrame], outdir: str | os.PathLike) -> li
             raise ValueError(f"table name must be a plain file stem, got {name!r}")
         for suffix, write in ((".csv", table.to_csv), (".parquet", table.to_parquet)):
             target = outdir / f"{name}{suffix}"
-            _write_atomically(target, partial(write, index=False))
+            with atomic_output(target) as tmp:
+                write(tmp, index=False)
             written.append(target)
     return written
 
-
-def _write_atomically(target: Path, write: Callable[[str], None]) -> None:
-    """Call write(temp_path) on a temporary file beside target, then rename it onto target
-    (mode 0644; mkstemp would leave 0600)."""
-    descriptor, temp_path = tempfile.mkstemp(
-        dir=target.parent, prefix=f".{target.name}.", suffix=".tmp"
-    )
-    os.close(descriptor)
-    try:
-        write(temp_path)
-        os.chmod(temp_path, 0o644)
-        os.replace(temp_path, target)
-    except BaseException:
-        Path(temp_path).unlink(missing_ok=True)
-        raise

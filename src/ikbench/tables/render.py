@@ -13,6 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ikbench.atomic import write_text_atomic
 from ikbench.tables.fmt import format_value, latex_escape
 from ikbench.tables.model import DIFF, OURS, PAPER, ROLE_LABELS, Table
 
@@ -179,6 +180,6 @@ def write_table_files(table: Table, outdir: str | Path) -> list[Path]:
     paths = []
     for suffix, render in ((".csv", to_csv), (".tex", to_latex), (".html", to_html)):
         path = outdir / f"{table.stem}{suffix}"
-        path.write_text(render(table), encoding="utf-8")
+        write_text_atomic(render(table), path)
         paths.append(path)
     return paths
