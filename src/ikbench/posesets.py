@@ -26,11 +26,9 @@ from __future__ import annotations
 
 import math
 import os
-import tempfile
 import zlib
 from collections.abc import Mapping
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import yaml
@@ -187,17 +185,11 @@ def build_pose_set(spec: Mapping) -> list[PoseRecord]:
 
 def write_pose_set(records: list[PoseRecord], path: str | os.PathLike, study: str = "") -> None:
     """Write ``{study, poses: {name: entry}}`` as YAML atomically (exact float round trip)."""
+    from ikbench.atomic import write_text_atomic
+
     document = {"study": study, "poses": {r.name: r.as_entry() for r in records}}
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            yaml.safe_dump(document, fh, sort_keys=False, default_flow_style=None, width=120)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    text = yaml.safe_dump(document, sort_keys=False, default_flow_style=None, width=120)
+    write_text_atomic(text, path)
 
 
 def read_pose_records(path: str | os.PathLike) -> dict[str, dict]:

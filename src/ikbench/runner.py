@@ -39,6 +39,7 @@ import numpy as np
 import pandas as pd
 
 from ikbench import runtable, seeding
+from ikbench.atomic import atomic_output, write_text_atomic
 from ikbench.poses import Pose
 
 __all__ = [
@@ -57,33 +58,16 @@ log = logging.getLogger("ikbench.runner")
 
 # ---------------------------------------------------------------------------- helpers
 def write_arrow(table, path: str | os.PathLike) -> None:
-    """Write a pyarrow Table to Parquet atomically (temp file in the same directory + rename)."""
+    """Write a pyarrow Table to Parquet atomically (ikbench.atomic)."""
     import pyarrow.parquet as pq
 
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
-    try:
+    with atomic_output(path) as tmp:
         pq.write_table(table, tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def write_text(text: str, path: str | os.PathLike) -> None:
-    """Write a text file atomically."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    """Write a text file atomically (ikbench.atomic)."""
+    write_text_atomic(text, path)
 
 
 def _robot(spec: Mapping):
