@@ -7,24 +7,7 @@ import pytest
 
 from ikbench import errors, kernels
 from ikbench.robot import DHRobot
-
-# UR3 standard DH table (paper Table 2; reference.yaml `robot`).
-UR3_DH = {
-    "a": [0.0, -0.24365, -0.21325, 0.0, 0.0, 0.0],
-    "alpha": [np.pi / 2, 0.0, 0.0, np.pi / 2, -np.pi / 2, 0.0],
-    "d": [0.1519, 0.0, 0.0, 0.11235, 0.08535, 0.0819],
-}
-# Table 4 targets (position m, rotation row by row) and Table 7 LM joint vectors (deg).
-TABLE4 = {
-    "home": ([0.2954, -0.1104, 0.3131], [[0, -1, 0], [-1, 0, 0], [0, 0, -1]]),
-    "industrial_painting": ([0.2954, -0.1104, 0.4789], [[0, 0, 1], [-1, 0, 0], [0, -1, 0]]),
-    "near_singular": ([0.2954, -0.1104, 0.6380], [[0, 0, 1], [-1, 0, 0], [0, -1, 0]]),
-}
-TABLE7_Q_DEG = {
-    "home": [0.3788, -89.0745, -91.0512, -89.8745, 89.9998, 0.3788],
-    "industrial_painting": [0.5246, -89.8211, -90.7025, 0.5236, 89.4754, 0.0000],
-    "near_singular": [0.5245, -111.4839, -13.8220, -54.6941, 89.4755, 0.0000],
-}
+from paper_data import TABLE4, TABLE7_Q_DEG, UR3_DH
 
 
 def make_arm(a, alpha, d, name) -> DHRobot:

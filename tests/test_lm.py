@@ -10,24 +10,12 @@ import pytest
 
 from ikbench.lm import LMSettings, LMSettingsError, solve_lm, warm_up
 from ikbench.poses import Pose
+from paper_data import TABLE7_ITERATIONS, TABLE7_Q_DEG, TABLE7_RESIDUAL
 
-# Paper Section 6 / Table 7 (transcribed in shared/paper/reference.yaml, signs restored).
+# Paper Section 6 / Table 7 (tests/paper_data.py).
 PAPER_LM = {
-    "home": {
-        "iterations": 8,
-        "residual": 2.73e-13,
-        "q_deg": [0.3788, -89.0745, -91.0512, -89.8745, 89.9998, 0.3788],
-    },
-    "industrial_painting": {
-        "iterations": 6,
-        "residual": 9.02e-13,
-        "q_deg": [0.5246, -89.8211, -90.7025, 0.5236, 89.4754, 0.0000],
-    },
-    "near_singular": {
-        "iterations": 7,
-        "residual": 1.90e-11,
-        "q_deg": [0.5245, -111.4839, -13.8220, -54.6941, 89.4755, 0.0000],
-    },
+    pose: {"iterations": TABLE7_ITERATIONS[pose], "residual": TABLE7_RESIDUAL[pose], "q_deg": q}
+    for pose, q in TABLE7_Q_DEG.items()
 }
 POSES = sorted(PAPER_LM)
 

@@ -11,21 +11,12 @@ from ikbench import errors
 from ikbench.objective import Penalty, PoseMeasures, PoseProblem, Residual
 from ikbench.poses import Pose
 from ikbench.robot import DHRobot
+from paper_data import TABLE4, UR3_DH
 
 # ----------------------------------------------------------------------------- paper data
-# Copied from the paper (reference.yaml): UR3 DH (Table 2), targets (Table 4), best joint
+# Copied from the paper (reference.yaml; DH and targets in paper_data.py): best joint
 # vectors (Tables 9, 11, 13, deg), best objectives (Tables 8, 10, 12), MSEs (Table 14) and the
 # GWO execution errors measured on the physical UR3 (Table 16: mm, deg).
-UR3_DH = {
-    "a": [0.0, -0.24365, -0.21325, 0.0, 0.0, 0.0],
-    "alpha": [np.pi / 2, 0.0, 0.0, np.pi / 2, -np.pi / 2, 0.0],
-    "d": [0.1519, 0.0, 0.0, 0.11235, 0.08535, 0.0819],
-}
-TABLE4 = {
-    "home": ([0.2954, -0.1104, 0.3131], [[0, -1, 0], [-1, 0, 0], [0, 0, -1]]),
-    "industrial_painting": ([0.2954, -0.1104, 0.4789], [[0, 0, 1], [-1, 0, 0], [0, -1, 0]]),
-    "near_singular": ([0.2954, -0.1104, 0.6380], [[0, 0, 1], [-1, 0, 0], [0, -1, 0]]),
-}
 BEST_Q_DEG = {
     "home": {
         "GWO": [-0.4515, -180.0000, 91.0766, 177.4445, 88.7948, -0.3674],

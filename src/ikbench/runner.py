@@ -204,8 +204,6 @@ def _problem(robot, pose: Pose, objective: Mapping):
 
 def result_row(study, solver_name, pose: Pose, run, seed, hp_json, result, robot) -> dict:
     """One run-table row (runtable.RUNS_SCHEMA) of a SolverResult."""
-    m = result.measures
-    branch, distance = _nearest(robot, pose, result.q)
     return {
         "study": study,
         "solver": solver_name,
@@ -213,6 +211,16 @@ def result_row(study, solver_name, pose: Pose, run, seed, hp_json, result, robot
         "run": int(run),
         "seed": int(seed),
         "hyperparameters": hp_json,
+        **result_columns(result, robot, pose),
+    }
+
+
+def result_columns(result, robot, pose: Pose) -> dict:
+    """The measured columns of a SolverResult: errors of the best q (runtable units), budget
+    used, stop reason, search wall time and the analytic branch nearest to q."""
+    m = result.measures
+    branch, distance = _nearest(robot, pose, result.q)
+    return {
         "f_pose": float(result.f_pose),
         "fitness": float(result.fitness),
         "position_mm": float(m.position_mm),

@@ -48,7 +48,7 @@ def run_trajectory(
     """All runs of the trajectory task for spec["solver"] (ikbench.config.trajectory_spec)."""
     from ikbench.objective import PoseProblem
     from ikbench.robot import DHRobot
-    from ikbench.runner import _budget, _nearest, resolve_hyperparameters, warm_up_solver
+    from ikbench.runner import _budget, resolve_hyperparameters, result_columns, warm_up_solver
     from ikbench.solvers import get_solver
 
     say = progress or (lambda text: None)
@@ -69,8 +69,6 @@ def run_trajectory(
             key = f"trajectory:{pose.name}"
             rng = seeding.run_generator(master_seed, key, run)
             result = solver.solve(problem, hp, budget, rng, initial_points=q_prev[None, :])
-            m = result.measures
-            branch, distance = _nearest(robot, pose, result.q)
             step = _wrapped(np.asarray(result.q) - q_prev)
             rows.append(
                 {
@@ -81,19 +79,7 @@ def run_trajectory(
                     "waypoint": pose.name,
                     "seed": seeding.run_seed(master_seed, key, run),
                     "q_start": q_prev.tolist(),
-                    "q": [float(x) for x in result.q],
-                    "f_pose": float(result.f_pose),
-                    "fitness": float(result.fitness),
-                    "position_mm": float(m.position_mm),
-                    "rotation_deg": float(m.rotation_deg),
-                    "mse": float(m.mse),
-                    "sigma_min": float(m.sigma_min),
-                    "evaluations": int(result.evaluations),
-                    "iterations": int(result.iterations),
-                    "stop_reason": str(result.stop_reason),
-                    "time_s": float(result.time_s),
-                    "branch": branch,
-                    "ik_distance_rad": distance,
+                    **result_columns(result, robot, pose),
                     "joint_step_rad": float(np.linalg.norm(step)),
                     "max_joint_step_deg": float(np.degrees(np.max(np.abs(step)))),
                 }
