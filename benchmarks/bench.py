@@ -175,6 +175,64 @@ def bench_analytic(ctx: Context) -> list[Row]:
     return [Row("analytic", "nearest_solution", seconds * 1e6, "call", ctx.repeats // 4)]
 
 
+# ----------------------------------------------------------------------------- mealpy
+MEALPY = (("PSO", "PSO", "LDW_PSO"), ("GWO", "GWO", "OriginalGWO"), ("GA", "GA", "BaseGA"),
+          ("JADE", "DE", "JADE"), ("ALO", "ALO", "OriginalALO"))  # (ours, module, class)
+MEALPY_RUNS = 3
+
+
+def _one_candidate(problem: PoseProblem) -> Callable[[np.ndarray], float]:
+    """The obj_func mealpy calls: one joint vector (n,) -> fitness, via PoseProblem.evaluate."""
+    pop, fitness, f_pose = np.empty((1, problem.n_dims)), np.empty(1), np.empty(1)
+
+    def fitness_of(q: np.ndarray) -> float:
+        pop[0] = q
+        problem.evaluate(pop, fitness, f_pose)
+        return float(fitness[0])
+
+    return fitness_of
+
+
+@section("mealpy")
+def bench_mealpy(ctx: Context) -> list[Row]:
+    """mealpy 3 vs our solvers: same UR3 home problem and budget (N 30, T_max 500, no early stop).
+
+    Optional: mealpy is not a dependency; the section is skipped unless it is importable.
+    """
+    try:
+        import mealpy
+    except ImportError:
+        return [Row("mealpy", "mealpy runs", float("nan"), "run", 0,
+                    "skipped: mealpy not importable (pip install mealpy into the venv)")]
+    sys.path.insert(0, str(REPO / "benchmarks"))
+    import solver_timing
+
+    problem = solver_timing.home_problem()  # paper fitness: barrier penalty
+    fitness_of = _one_candidate(problem)
+    q = np.random.default_rng(ctx.seed).uniform(-np.pi, np.pi, problem.n_dims)
+    per_call = median_seconds(lambda: fitness_of(q), ctx.repeats)
+    rows = [Row("mealpy", "one-candidate fitness", per_call * 1e6, "call", ctx.repeats,
+                "the obj_func given to mealpy")]
+    repeats = max(11, ctx.repeats // 100)
+    ours = {r.solver: r.median_ms for r in solver_timing.run(repeats, [m[0] for m in MEALPY])}
+    bounds = mealpy.FloatVar(lb=(-np.pi,) * problem.n_dims, ub=(np.pi,) * problem.n_dims)
+    for name, module, cls in MEALPY:
+        samples = []
+        for seed in range(MEALPY_RUNS):
+            model = getattr(getattr(mealpy, module), cls)(epoch=500, pop_size=30)
+            task = {"bounds": bounds, "obj_func": fitness_of, "minmax": "min", "log_to": None}
+            start = time.perf_counter()
+            model.solve(task, seed=seed)
+            samples.append(time.perf_counter() - start)
+        seconds = statistics.median(samples)
+        objective = model.nfe_counter * per_call / seconds
+        rows.append(Row("mealpy", f"{module}.{cls} run", seconds * 1e6, "run", MEALPY_RUNS,
+                        f"{seconds:.2f} s vs ours {ours[name]:.1f} ms ({name}):"
+                        f" {seconds * 1e3 / ours[name]:.0f}x; {model.nfe_counter} evaluations,"
+                        f" objective ~{objective:.0%} of the time"))
+    return rows
+
+
 # ----------------------------------------------------------------------------- driver
 def print_table(rows: list[Row]) -> None:
     width = max(len(r.name) for r in rows)
