@@ -469,6 +469,12 @@ properties:
     default: {}
     properties:
       title: {type: string, default: "UR3 inverse kinematics by metaheuristics: a reproduction", description: "Report title."}
+      ecdf_targets:
+        description: "f_pose targets of the runtime-to-target ECDFs (figure S2 and the studies' pooled ECDFs); null takes quantiles of the final f_pose of all runs."
+        type: ["array", "null"]
+        items: {type: number, exclusiveMinimum: 0}
+        minItems: 1
+        default: null
 
   studies:
     description: Extra studies (issue 6), run by the target `studies`. Names become directories under results/.
