@@ -193,7 +193,9 @@ studies:
     group: workspace
     title: "Workspace-wide benchmark (100 random reachable poses)"
     poses:
-      generate: {count: 100, ill_conditioned_fraction: 0.2, sigma_threshold: 0.01, prefix: ws}
+      # sigma_floor 1e-3 = 10 x objective.eps: every pose has an exact solution outside the
+      # barrier's penalised region (the search can reach it under the study's own objective).
+      generate: {count: 100, ill_conditioned_fraction: 0.2, sigma_threshold: 0.01, sigma_floor: 0.001, prefix: ws}
     solvers: *ablation_solvers
     runs: 20
     runs_per_shard: 20

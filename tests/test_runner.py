@@ -191,6 +191,19 @@ def test_generated_poses_are_reachable_with_the_ill_share(robot):
         assert (best < 0.01) == r.ill_conditioned
 
 
+def test_sigma_floor_keeps_every_pose_reachable_outside_the_barrier(robot):
+    plain = posesets.generate_poses(robot, 40, 1.0, 0.01, master_seed=11, key="f")
+    floored = posesets.generate_poses(robot, 40, 1.0, 0.01, master_seed=11, key="f",
+                                      sigma_floor=1e-3)  # fmt: skip
+    assert min(r.sigma_min_best for r in plain) < 1e-3  # the floor has something to reject
+    assert all(1e-3 <= r.sigma_min_best < 0.01 for r in floored)
+    kept = [a.name for a, b in zip(plain, floored, strict=True) if a.sigma_min_best >= 1e-3]
+    assert kept and all(  # a pose the floor accepts is drawn unchanged
+        np.array_equal(a.pose.matrix, b.pose.matrix)
+        for a, b in zip(plain, floored, strict=True) if a.name in kept
+    )
+
+
 def test_generated_poses_are_deterministic_and_stable(robot):
     a = posesets.generate_poses(robot, 6, 0.5, 0.01, master_seed=3, key="k")
     b = posesets.generate_poses(robot, 6, 0.5, 0.01, master_seed=3, key="k")

@@ -303,8 +303,8 @@ def study(cfg: Mapping, name: str) -> Study:
     poses = entry.get("poses", protocol["poses"])
     generate = None
     if isinstance(poses, Mapping):
-        generate = {"ill_conditioned_fraction": 0.0, "sigma_threshold": 0.01, "prefix": "ws",
-                    **poses["generate"]}  # fmt: skip
+        generate = {"ill_conditioned_fraction": 0.0, "sigma_threshold": 0.01, "sigma_floor": 0.0,
+                    "prefix": "ws", **poses["generate"]}  # fmt: skip
         pose_names = generated_pose_names(generate)
     else:
         pose_names = list(poses)

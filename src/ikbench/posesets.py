@@ -15,7 +15,9 @@ floor((i + 1) f) > floor(i f), f = ill_conditioned_fraction (for f = 0.2: ws004,
 floor(count * f) poses in all. Well-conditioned poses come from uniform joint vectors (rejected
 while their best sigma_min is below the threshold); ill-conditioned ones from joint vectors with
 a nearly stretched elbow, q3 ~ N(0, 0.05 rad) (about 30 % of these have every exact solution
-below 0.01), rejected until the criterion holds.
+below 0.01), rejected until the criterion holds. ``sigma_floor`` (default 0) also rejects poses
+whose best sigma_min is below it: set it above the objective's barrier eps so that every pose
+has an exact solution outside the penalised region (else the penalised search cannot reach it).
 
 Pose-set files (``{root}/poses.yaml``) map each name to ``position``, ``rotation`` (so that
 :func:`ikbench.poses.poses_from_config` reads them) plus ``n_solutions``, ``sigma_min_best``,
@@ -111,7 +113,9 @@ def _pose_generator(master_seed: int, key: str, index: int) -> np.random.Generat
     return np.random.Generator(np.random.PCG64(seq))
 
 
-def _draw(robot: DHRobot, rng: np.random.Generator, ill: bool, threshold: float, name: str):
+def _draw(
+    robot: DHRobot, rng: np.random.Generator, ill: bool, threshold: float, floor: float, name: str
+):
     lower, upper = np.asarray(robot.lower), np.asarray(robot.upper)
     for _ in range(MAX_ATTEMPTS):
         q = lower + (upper - lower) * rng.random(robot.n_joints)
@@ -121,7 +125,7 @@ def _draw(robot: DHRobot, rng: np.random.Generator, ill: bool, threshold: float,
         n, sigma = certify(robot, T)
         if n == 0:
             continue
-        if (sigma < threshold) == ill:
+        if (sigma < threshold) == ill and sigma >= floor:
             return Pose.from_transform(name, T), n, sigma
     kind = "ill-conditioned" if ill else "well-conditioned"
     raise RuntimeError(f"pose {name}: no {kind} reachable pose in {MAX_ATTEMPTS} draws")
@@ -133,6 +137,7 @@ def generate_poses(
     ill_conditioned_fraction: float = 0.0,
     sigma_threshold: float = 0.01,
     master_seed: int = 0,
+    sigma_floor: float = 0.0,
     key: str = "workspace",
     prefix: str = "ws",
     names: list[str] | None = None,
@@ -146,7 +151,7 @@ def generate_poses(
     records = []
     for i, (name, ill) in enumerate(zip(names, flags, strict=True)):
         rng = _pose_generator(master_seed, key, i)
-        pose, n, sigma = _draw(robot, rng, bool(ill), sigma_threshold, name)
+        pose, n, sigma = _draw(robot, rng, bool(ill), sigma_threshold, sigma_floor, name)
         records.append(PoseRecord(pose, n, sigma, bool(ill), "generated"))
     return records
 
@@ -177,6 +182,7 @@ def build_pose_set(spec: Mapping) -> list[PoseRecord]:
         count=int(g["count"]),
         ill_conditioned_fraction=float(g.get("ill_conditioned_fraction", 0.0)),
         sigma_threshold=float(g.get("sigma_threshold", 0.01)),
+        sigma_floor=float(g.get("sigma_floor", 0.0)),
         master_seed=int(spec["master_seed"]),
         key=str(spec["key"]),
         prefix=str(g.get("prefix", "ws")),

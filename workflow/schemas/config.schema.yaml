@@ -106,6 +106,14 @@ $defs:
         exclusiveMinimum: 0
         default: 0.01
         description: sigma_min (m/rad) of the best exact solution below which a pose is ill-conditioned.
+      sigma_floor:
+        type: number
+        minimum: 0
+        default: 0.0
+        description: >
+          Poses whose best exact solution has sigma_min (m/rad) below this are redrawn. Keep it
+          above objective.eps so that every pose is reachable outside the barrier's penalised
+          region (a pose reachable only there is unreachable for the penalised search).
       prefix:
         $ref: "#/$defs/name"
         default: ws
