@@ -30,45 +30,48 @@ def _grid(solvers: list[str], poses: list[str], size=(2.6, 1.9)):
     return fig, axes
 
 
-def histograms(runs: pd.DataFrame, solvers: list[str], poses: list[str]):
-    """Figure 3: one histogram of f_pose per (solver, pose)."""
+def _panel_grid(runs, solvers, poses, draw, ylabel: str, xlabel: str):
+    """A solver x pose grid; ``draw(ax, values, solver)`` fills a panel and returns None, or a
+    reason string to show an empty panel instead."""
     fig, axes = _grid(solvers, poses)
     for i, solver in enumerate(solvers):
         for j, pose in enumerate(poses):
             ax, values = axes[i, j], _values(runs, pose, solver)
-            if values.size == 0:
-                empty_panel(ax)
+            reason = draw(ax, values, solver) if values.size else "no data"
+            if reason is not None:
+                empty_panel(ax, reason)
             else:
-                bins = int(np.clip(np.sqrt(values.size), 5, 40))
-                ax.hist(values, bins=bins, color=solver_color(solver), alpha=0.85)
                 ax.tick_params(labelsize=7)
             if j == 0:
-                ax.set_ylabel(f"{solver}\ncount", fontsize=8)
+                ax.set_ylabel(f"{solver}\n{ylabel}", fontsize=8)
             if i == len(solvers) - 1:
-                ax.set_xlabel("f_pose", fontsize=8)
+                ax.set_xlabel(xlabel, fontsize=8)
     fig.tight_layout()
     return fig
+
+
+def _histogram(ax, values: np.ndarray, solver: str) -> None:
+    bins = int(np.clip(np.sqrt(values.size), 5, 40))
+    ax.hist(values, bins=bins, color=solver_color(solver), alpha=0.85)
+
+
+def _qq(ax, values: np.ndarray, solver: str) -> str | None:
+    if values.size < 3 or np.ptp(values) == 0:
+        return "too few distinct values"
+    (theoretical, ordered), (slope, intercept, _) = stats.probplot(values)
+    ax.plot(theoretical, ordered, "o", ms=2.5, color=solver_color(solver))
+    ax.plot(theoretical, slope * theoretical + intercept, "-", color="0.3", lw=0.8)
+    return None
+
+
+def histograms(runs: pd.DataFrame, solvers: list[str], poses: list[str]):
+    """Figure 3: one histogram of f_pose per (solver, pose)."""
+    return _panel_grid(runs, solvers, poses, _histogram, "count", "f_pose")
 
 
 def qq_plots(runs: pd.DataFrame, solvers: list[str], poses: list[str]):
     """Figure 4: normal Q-Q plot of f_pose per (solver, pose), with the least-squares line."""
-    fig, axes = _grid(solvers, poses)
-    for i, solver in enumerate(solvers):
-        for j, pose in enumerate(poses):
-            ax, values = axes[i, j], _values(runs, pose, solver)
-            if values.size < 3 or np.ptp(values) == 0:
-                empty_panel(ax, "too few distinct values" if values.size else "no data")
-            else:
-                (theoretical, ordered), (slope, intercept, _) = stats.probplot(values)
-                ax.plot(theoretical, ordered, "o", ms=2.5, color=solver_color(solver))
-                ax.plot(theoretical, slope * theoretical + intercept, "-", color="0.3", lw=0.8)
-                ax.tick_params(labelsize=7)
-            if j == 0:
-                ax.set_ylabel(f"{solver}\nordered f_pose", fontsize=8)
-            if i == len(solvers) - 1:
-                ax.set_xlabel("normal quantile", fontsize=8)
-    fig.tight_layout()
-    return fig
+    return _panel_grid(runs, solvers, poses, _qq, "ordered f_pose", "normal quantile")
 
 
 def box_stats(values: np.ndarray, label: str) -> dict:
