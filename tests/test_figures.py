@@ -12,9 +12,9 @@ from ikbench.figures.cd_diagram import cliques
 from ikbench.figures.convergence import evaluations_to_target, padded_traces
 from ikbench.figures.distributions import box_stats
 from ikbench.figures.style import plt
-from ikbench.report.synthetic import shared_bundle, write_synthetic_results
 from ikbench.stats import compute_all, write_all
 from ikbench.tables.inputs import load_inputs
+from synthetic_results import shared_bundle, write_synthetic_results
 
 
 @pytest.fixture(scope="module")

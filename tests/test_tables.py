@@ -1,6 +1,6 @@
 """Tables 2-20: files, rows and columns, paper columns, differences, degenerate data.
 
-Built from a synthetic results set (ikbench.report.synthetic) in the pipeline's formats.
+Built from a synthetic results set (tests/synthetic_results.py) in the pipeline's formats.
 """
 
 from __future__ import annotations
@@ -11,7 +11,6 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from ikbench.report.synthetic import write_synthetic_results
 from ikbench.stats import compute_all, write_all
 from ikbench.tables import build_tables, table_stems, write_tables
 from ikbench.tables.compare import Key, Metric, compare, wrap_deg
@@ -20,6 +19,7 @@ from ikbench.tables.fmt import format_value, latex_escape
 from ikbench.tables.inputs import load_inputs
 from ikbench.tables.paper import load_paper, paper_poses, paper_solvers
 from ikbench.tables.render import to_html, to_latex
+from synthetic_results import write_synthetic_results
 
 SOLVERS = ("GWO", "GA", "JADE", "ALO", "PSO")
 N_RUNS = 6
