@@ -37,4 +37,5 @@ lint: setup
 	$(BIN)/ruff check .
 
 clean:
-	rm -rf results/* .snakemake report/report.*
+	find results report -mindepth 1 -maxdepth 1 ! -name README.md -exec rm -rf {} +
+	rm -rf .snakemake
