@@ -12,7 +12,7 @@ import pandas as pd
 from scipy import stats
 
 from ikbench.tables.inputs import Inputs
-from ikbench.tables.paper import load_paper, paper_number, paper_poses, pose_label
+from ikbench.tables.paper import load_paper, paper_number, paper_poses, paper_summary, pose_label
 from ikbench.tables.performance import best_runs
 from ikbench.tables.ranking import METRICS
 
@@ -77,26 +77,21 @@ def _ranking(inputs: Inputs) -> list[dict]:
     return out
 
 
-def _paper_summary(pose: str) -> pd.DataFrame:
-    keys = load_paper()["report"]["summary_columns"]
-    rows = load_paper()["summary"].get(pose, {})
-    return pd.DataFrame([{"solver": s, **dict(zip(keys, v, strict=True))} for s, v in rows.items()])
+def _extreme(frame: pd.DataFrame, column: str, largest: bool = False) -> tuple[str, float]:
+    """(solver, value) of the row with the smallest (or largest) finite ``column``."""
+    finite = frame.dropna(subset=[column]) if not frame.empty else frame
+    if finite.empty:
+        return "", float("nan")
+    row = finite.loc[finite[column].idxmax() if largest else finite[column].idxmin()]
+    return str(row["solver"]), float(row[column])
 
 
 def _argmin(frame: pd.DataFrame, column: str) -> tuple[str, float]:
-    finite = frame.dropna(subset=[column]) if not frame.empty else frame
-    if finite.empty:
-        return "", float("nan")
-    row = finite.loc[finite[column].idxmin()]
-    return str(row["solver"]), float(row[column])
+    return _extreme(frame, column)
 
 
 def _argmax(frame: pd.DataFrame, column: str) -> tuple[str, float]:
-    finite = frame.dropna(subset=[column]) if not frame.empty else frame
-    if finite.empty:
-        return "", float("nan")
-    row = finite.loc[finite[column].idxmax()]
-    return str(row["solver"]), float(row[column])
+    return _extreme(frame, column, largest=True)
 
 
 def _accuracy_and_time(inputs: Inputs) -> tuple[list[dict], list[dict]]:
@@ -104,7 +99,7 @@ def _accuracy_and_time(inputs: Inputs) -> tuple[list[dict], list[dict]]:
     accuracy, times = [], []
     for pose in paper_poses():
         ours = summary[summary["pose"] == pose] if not summary.empty else pd.DataFrame()
-        theirs = _paper_summary(pose)
+        theirs = paper_summary(pose)
         if ours.empty:
             ours = pd.DataFrame(columns=["solver", "mean", "best", "time_mean", "success_rate"])
         joined = ours.merge(theirs, on="solver", how="inner", suffixes=("", "_paper"))

@@ -19,7 +19,7 @@ import pandas as pd
 
 from ikbench.report.comparison import kendall_tau
 from ikbench.stats import friedman, mean_ranks
-from ikbench.tables.paper import load_paper, paper_poses
+from ikbench.tables.paper import load_paper, paper_poses, paper_summary
 
 __all__ = ["NEAR_SINGULAR", "variant_facts", "workspace_facts", "over_poses_runs", "success"]
 
@@ -40,14 +40,12 @@ def _order(ranks: pd.DataFrame) -> list[str]:
 
 def _paper_distance(runs: pd.DataFrame) -> tuple[float, int]:
     """Median |log10(our mean f_pose / the paper's)| over the paper's (pose, solver) pairs."""
-    keys = load_paper()["report"]["summary_columns"]
-    index = keys.index("mean")
     logs = []
-    for pose, rows in load_paper()["summary"].items():
-        for solver, values in rows.items():
+    for pose in load_paper()["summary"]:
+        for solver, paper_mean in paper_summary(pose)[["solver", "mean"]].itertuples(index=False):
             ours = runs[(runs.pose == pose) & (runs.solver == solver)]["f_pose"]
             if len(ours) and ours.mean() > 0:
-                logs.append(abs(np.log10(ours.mean() / values[index])))
+                logs.append(abs(np.log10(ours.mean() / paper_mean)))
     return (float(np.median(logs)) if logs else float("nan")), len(logs)
 
 

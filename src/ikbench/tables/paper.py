@@ -9,6 +9,7 @@ from __future__ import annotations
 from functools import lru_cache
 from importlib import resources
 
+import pandas as pd
 import yaml
 
 __all__ = ["load_paper", "paper_number", "paper_solvers", "paper_poses", "pose_label", "caption"]
@@ -31,6 +32,16 @@ def paper_number(value) -> float:
             return 0.0
         return float(text)
     return float(value)
+
+
+def paper_summary(pose: str) -> pd.DataFrame:
+    """Tables 8/10/12 for one pose: a row per solver with the named columns of
+    report.summary_columns (best, mean, std of f_pose; mean, std of time in s)."""
+    paper = load_paper()
+    keys = list(paper["report"]["summary_columns"])
+    rows = paper["summary"].get(pose, {})
+    records = [{"solver": s, **dict(zip(keys, v, strict=True))} for s, v in rows.items()]
+    return pd.DataFrame(records, columns=["solver", *keys])
 
 
 def paper_solvers() -> list[str]:

@@ -20,7 +20,7 @@ from ikbench.tables.joints import (
     short_branch,
 )
 from ikbench.tables.model import Table
-from ikbench.tables.paper import caption, load_paper, paper_poses, pose_label
+from ikbench.tables.paper import caption, load_paper, paper_poses, paper_summary, pose_label
 
 __all__ = [
     "summary_table", "best_joints_table", "mse_table", "execution_error_table", "best_runs",
@@ -53,11 +53,7 @@ def summary_table(inputs: Inputs, pose: str) -> Table:
     median, mean evaluations and success rate (1 mm / 1 deg) that the paper does not give."""
     summary = inputs.stat("summary")
     ours = summary[summary["pose"] == pose] if not summary.empty else pd.DataFrame()
-    keys = list(load_paper()["report"]["summary_columns"])
-    paper = pd.DataFrame(
-        [{"solver": solver, **dict(zip(keys, values, strict=True))}
-         for solver, values in load_paper()["summary"].get(pose, {}).items()]
-    )  # fmt: skip
+    paper = paper_summary(pose)
     metrics = [
         Metric("n", "runs", "d", paper=False),
         Metric("best", "Best f_pose", "f3"),

@@ -112,18 +112,19 @@ def friedman_table(inputs: Inputs) -> Table:
     )
 
 
+def _by_metric(inputs: Inputs, prefix: str) -> pd.DataFrame | None:
+    """The statistics tables <prefix>_<metric> of every metric stacked, with a metric column
+    (None when there are none)."""
+    frames = [inputs.stat(f"{prefix}_{m}").assign(metric=m) for m in METRICS]
+    frames = [f for f in frames if not f.empty]
+    return pd.concat(frames, ignore_index=True) if frames else None
+
+
 def mean_rank_table(inputs: Inputs) -> Table:
     """Table 15b: the mean rank of every solver, ours beside the paper's."""
-    frames = []
-    for metric in METRICS:
-        ranks = inputs.stat(f"ranks_{metric}")
-        if not ranks.empty:
-            frames.append(ranks.assign(metric=metric)[["pose", "metric", "solver", "mean_rank"]])
-    ours = (
-        pd.concat(frames)
-        if frames
-        else pd.DataFrame(columns=["pose", "metric", "solver", "mean_rank"])
-    )
+    columns = ["pose", "metric", "solver", "mean_rank"]
+    ranks = _by_metric(inputs, "ranks")
+    ours = ranks[columns] if ranks is not None else pd.DataFrame(columns=columns)
     paper = pd.DataFrame(
         [{"pose": pose, "metric": metric, "solver": solver, "mean_rank": rank}
          for pose, metrics in load_paper()["friedman"].items() if pose != "smallest_posthoc"
@@ -143,14 +144,9 @@ def mean_rank_table(inputs: Inputs) -> Table:
 
 def wilcoxon_table(inputs: Inputs) -> Table:
     """Table 15c: every pairwise Wilcoxon signed-rank test, Holm-adjusted p and verdict."""
-    frames = []
-    for metric in METRICS:
-        pairs = inputs.stat(f"wilcoxon_{metric}")
-        if not pairs.empty:
-            frames.append(pairs.assign(metric=metric))
     columns = ["pose", "metric", "pair", "median_diff", "p_raw", "p_holm", "significant", "flag"]
-    if frames:
-        ours = pd.concat(frames, ignore_index=True)
+    ours = _by_metric(inputs, "wilcoxon")
+    if ours is not None:
         ours["pair"] = ours["solver_a"] + " vs " + ours["solver_b"]
         ours["significant"] = ours["significant"].map({True: "yes", False: "no"})
         ours = ours[columns]
