@@ -109,6 +109,24 @@ def test_comparison_sentences_match_the_statistics(inputs, comparison_text):
     assert f"LM, Industrial painting: converged in {iterations} iterations" in comparison_text
 
 
+def test_wilcoxon_pair_counts_keep_their_own_denominators(inputs):
+    """A solver missing from our runs shrinks our pair count (4 solvers: 6 pairs), never the
+    paper's (5 solvers: 10 pairs, all significant)."""
+    from dataclasses import replace
+
+    from ikbench.stats import compute_all
+
+    runs = inputs.runs[inputs.runs["solver"] != "ALO"]
+    four = replace(inputs, runs=runs, stats=compute_all(runs))
+    text = text_env().get_template("comparison.txt.j2").render(c=comparison_context(four))
+    lines = [s for s in text.splitlines() if "Holm-significant Wilcoxon pairs" in s]
+    assert len(lines) == 6  # 3 poses x 2 metrics
+    for line in lines:
+        assert re.search(r"Wilcoxon pairs: \d of 6 \(the paper: 10 of 10\)\.", line), line
+    full = text_env().get_template("comparison.txt.j2").render(c=comparison_context(inputs))
+    assert full.count("of 10 (the paper: 10 of 10).") == 6
+
+
 @pytest.mark.parametrize("name", ["comparison", "methods", "studies_variants", "studies_workspace"])
 def test_no_number_is_typed_into_a_sentence_template(name):
     source = resources.files("ikbench.report").joinpath(f"templates/{name}.txt.j2").read_text()

@@ -7,12 +7,21 @@ sentences with the statistics they came from.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pandas as pd
 from scipy import stats
 
 from ikbench.tables.inputs import Inputs
-from ikbench.tables.paper import load_paper, paper_number, paper_poses, paper_summary, pose_label
+from ikbench.tables.paper import (
+    load_paper,
+    paper_number,
+    paper_poses,
+    paper_solvers,
+    paper_summary,
+    pose_label,
+)
 from ikbench.tables.performance import best_runs
 from ikbench.tables.ranking import METRICS
 
@@ -44,6 +53,7 @@ def _first(frame: pd.DataFrame, pose: str, column: str, default=np.nan):
 def _ranking(inputs: Inputs) -> list[dict]:
     paper = load_paper()["friedman"]
     pairs_paper = load_paper()["report"]["wilcoxon_pairs_significant"]
+    pairs_paper_total = math.comb(len(paper_solvers()), 2)  # every pair of the paper's solvers
     out = []
     for pose in paper_poses():
         for metric in METRICS:
@@ -73,6 +83,7 @@ def _ranking(inputs: Inputs) -> list[dict]:
                 "ours_sig_pairs": int(pose_pairs["significant"].sum()) if len(pose_pairs) else 0,
                 "ours_pairs": len(pose_pairs),
                 "paper_sig_pairs": pairs_paper,
+                "paper_pairs": pairs_paper_total,
             })  # fmt: skip
     return out
 
