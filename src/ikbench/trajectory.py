@@ -30,12 +30,24 @@ TRAJECTORY_COLUMNS = [
 ]  # fmt: skip
 
 
-def waypoint_poses(spec: Mapping):
-    from ikbench.poses import poses_from_config
+def waypoint_poses(spec: Mapping | None) -> list:
+    """The waypoints of a ``trajectory`` config section as Poses, in order (the one parser the
+    task, its tables and its figure share).
 
-    entries = {w["name"]: {k: v for k, v in w.items() if k != "name"} for w in spec["waypoints"]}
+    Each waypoint is ``{name, position (m), rotation (3x3)}`` or ``{name, position, rotvec
+    (rad)}`` (:func:`ikbench.poses.poses_from_config`; a printed matrix within
+    ``rotation_tolerance`` of SO(3) is projected onto it). No section or no waypoints: [].
+    """
+    from ikbench.poses import PoseError, poses_from_config
+
+    spec = spec or {}
+    waypoints = list(spec.get("waypoints") or [])
+    for i, w in enumerate(waypoints):
+        if "name" not in w:
+            raise PoseError(f"trajectory.waypoints[{i}]: missing key 'name'")
+    entries = {w["name"]: {k: v for k, v in w.items() if k != "name"} for w in waypoints}
     poses = poses_from_config(entries, tolerance=float(spec.get("rotation_tolerance", 1e-3)))
-    return [poses[w["name"]] for w in spec["waypoints"]]
+    return [poses[w["name"]] for w in waypoints]
 
 
 def _wrapped(dq: np.ndarray) -> np.ndarray:

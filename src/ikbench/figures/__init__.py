@@ -20,6 +20,7 @@ from ikbench.tables.joints import robot_of
 from ikbench.tables.paper import load_paper, pose_label
 from ikbench.tables.performance import best_runs
 from ikbench.tables.trajectory import representative_run
+from ikbench.trajectory import waypoint_poses
 
 __all__ = ["FIGURES", "DEFAULT_TARGETS", "auto_targets", "build_figures", "write_figures",
            "figure_stems"]  # fmt: skip
@@ -87,12 +88,7 @@ def build_figures(inputs: Inputs, targets=DEFAULT_TARGETS) -> dict[str, object]:
     robot = robot_of(inputs.config)
     poses, solvers = inputs.poses(), inputs.solvers() or list(load_paper()["report"]["solvers"])
     targets_by_pose = poses_from_config(inputs.config.get("poses") or {})
-    trajectory = inputs.config.get("trajectory") or {}
-    waypoints = list(poses_from_config(
-        {w["name"]: {"position": w["position"], "rotation": w["rotation"]}
-         for w in trajectory.get("waypoints", [])},
-        trajectory.get("rotation_tolerance", 1e-6),
-    ).values())  # fmt: skip
+    waypoints = waypoint_poses(inputs.config.get("trajectory"))
     traj_solver = load_paper()["report"]["trajectory_solver"]
     return {
         "fig-03-histograms": histograms(inputs.runs, solvers, poses),

@@ -10,13 +10,13 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ikbench.poses import poses_from_config
 from ikbench.tables.compare import Key, Metric, compare
 from ikbench.tables.inputs import Inputs
 from ikbench.tables.joints import expand_q_deg, joint_metrics
 from ikbench.tables.model import Table
 from ikbench.tables.paper import caption, load_paper
 from ikbench.tables.setup import matrix_text
+from ikbench.trajectory import waypoint_poses
 
 __all__ = ["waypoints_table", "trajectory_mse_table", "trajectory_joints_table",
            "representative_run", "waypoint_names"]  # fmt: skip
@@ -58,15 +58,10 @@ def _paper_waypoints() -> list[dict]:
 
 def waypoints_table(inputs: Inputs) -> Table:
     """Table 18: waypoint positions and rotations, config beside the paper."""
-    trajectory = inputs.config.get("trajectory") or {}
-    mapping = {w["name"]: {"position": w["position"], "rotation": w["rotation"]}
-               for w in trajectory.get("waypoints", [])}  # fmt: skip
-    poses = (
-        poses_from_config(mapping, trajectory.get("rotation_tolerance", 1e-6)) if mapping else {}
-    )
+    poses = waypoint_poses(inputs.config.get("trajectory"))
     ours = pd.DataFrame(
-        [{"index": i + 1, "name": name, "position": pose.position.tolist(),
-          "R": matrix_text(pose.rotation)} for i, (name, pose) in enumerate(poses.items())],
+        [{"index": i + 1, "name": pose.name, "position": pose.position.tolist(),
+          "R": matrix_text(pose.rotation)} for i, pose in enumerate(poses)],
         columns=["index", "name", "position", "R"],
     )  # fmt: skip
     paper = pd.DataFrame(
