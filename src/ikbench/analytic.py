@@ -70,6 +70,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ikbench.angles import wrap_angles
 from ikbench.robot import DHRobot
 
 __all__ = [
@@ -196,11 +197,6 @@ def _acos_branches(c: float) -> tuple[float, ...]:
     return (t, -t)
 
 
-def _wrap(x: float) -> float:
-    """Angle (rad) into [-pi, pi)."""
-    return (x + _PI) % _TAU - _PI
-
-
 def _wrap_closed_top(x: float) -> float:
     """Angle (rad) into (-pi, pi] (used by the labels, so that q = -pi counts as +pi)."""
     return _PI - (_PI - x) % _TAU
@@ -209,7 +205,7 @@ def _wrap_closed_top(x: float) -> float:
 def _into_limits(q: list[float], g: URGeometry) -> list[float] | None:
     """Wrap q (6 floats, rad) into [-pi, pi), then shift by 2 pi into [lower, upper] if needed;
     None if some joint has no representative inside its limits."""
-    out = [_wrap(x) for x in q]
+    out = [wrap_angles(x) for x in q]
     if g.standard_limits:
         return out
     for i, x in enumerate(out):
@@ -309,7 +305,7 @@ def _solve(g: URGeometry, M: list[list[float]]) -> list[list[float]]:
 
 def _wrapped_distance(qa: list[float], qb: list[float]) -> float:
     """Euclidean norm (rad) of the difference qa - qb wrapped per joint into [-pi, pi)."""
-    return math.sqrt(sum(((x - y + _PI) % _TAU - _PI) ** 2 for x, y in zip(qa, qb, strict=True)))
+    return math.sqrt(sum(wrap_angles(x - y) ** 2 for x, y in zip(qa, qb, strict=True)))
 
 
 def _candidates(robot: DHRobot, T) -> tuple[URGeometry, list[list[float]], np.ndarray]:

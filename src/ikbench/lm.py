@@ -38,6 +38,7 @@ import numpy as np
 from numba import njit
 
 from ikbench import errors, kernels
+from ikbench.angles import wrap_angles
 from ikbench.poses import Pose
 from ikbench.robot import DHRobot
 
@@ -252,11 +253,6 @@ def _damped_step(q, J, e, mu, L, g, q_out):
         q_out[i] = q[i] + g[i]
         moved = moved or q_out[i] != q[i]
     return _STEP_TAKEN if moved else _STEP_NULL
-
-
-def wrap_angles(q: np.ndarray) -> np.ndarray:
-    """Wrap angles (rad, any shape) into [-pi, pi)."""
-    return np.mod(q + np.pi, 2.0 * np.pi) - np.pi
 
 
 def solve_lm(

@@ -20,6 +20,7 @@ import numpy as np
 import pandas as pd
 
 from ikbench import seeding
+from ikbench.angles import wrap_angles
 
 __all__ = ["run_trajectory", "TRAJECTORY_COLUMNS", "waypoint_poses"]
 
@@ -50,10 +51,6 @@ def waypoint_poses(spec: Mapping | None) -> list:
     return [poses[w["name"]] for w in waypoints]
 
 
-def _wrapped(dq: np.ndarray) -> np.ndarray:
-    return np.mod(dq + np.pi, 2.0 * np.pi) - np.pi
-
-
 def run_trajectory(
     spec: Mapping, tuned=None, progress: Callable[[str], None] | None = None
 ) -> pd.DataFrame:
@@ -81,7 +78,7 @@ def run_trajectory(
             key = f"trajectory:{pose.name}"
             rng = seeding.run_generator(master_seed, key, run)
             result = solver.solve(problem, hp, budget, rng, initial_points=q_prev[None, :])
-            step = _wrapped(np.asarray(result.q) - q_prev)
+            step = wrap_angles(np.asarray(result.q) - q_prev)
             rows.append(
                 {
                     "study": "paper",

@@ -66,6 +66,7 @@ import time
 import numpy as np
 
 from ikbench import lm
+from ikbench.angles import wrap_angles
 from ikbench.seeding import initial_population
 from ikbench.solvers.base import (
     Budget,
@@ -212,7 +213,7 @@ class _Polish:
 
 def _joint_distance(points: np.ndarray, q: np.ndarray) -> np.ndarray:
     """Euclidean norm (rad) of the per-joint differences wrapped into [-pi, pi), (m, n) -> (m,)."""
-    return np.linalg.norm(lm.wrap_angles(points - q), axis=-1)
+    return np.linalg.norm(wrap_angles(points - q), axis=-1)
 
 
 class Hybrid(Solver):
