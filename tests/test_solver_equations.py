@@ -198,16 +198,17 @@ def test_gwo_a_schedule_follows_its_hyperparameters():
 
 
 @pytest.mark.parametrize(
-    "cascade, expected",
+    "cascade, fitness, expected",
     [
         # no cascade (GWO.m): 5 -> a; 3 -> a; 4 -> b; 1 -> a; 2 -> b; 3.5 -> d
-        (False, {"alpha": (3, 1.0), "beta": (4, 2.0), "delta": (5, 3.5)}),
+        (False, [5, 3, 4, 1, 2, 3.5], {"alpha": (3, 1.0), "beta": (4, 2.0), "delta": (5, 3.5)}),
         # cascade (EvoloPy): a new alpha pushes alpha -> beta -> delta; 3.5 > delta = 3 is dropped
-        (True, {"alpha": (3, 1.0), "beta": (4, 2.0), "delta": (1, 3.0)}),
+        (True, [5, 3, 4, 1, 2, 3.5], {"alpha": (3, 1.0), "beta": (4, 2.0), "delta": (1, 3.0)}),
+        # strict comparisons: a tie with alpha or beta replaces nothing
+        (False, [5, 3, 3, 4, 4, 6], {"alpha": (1, 3.0), "beta": (3, 4.0), "delta": (5, 6.0)}),
     ],
 )
-def test_gwo_alpha_beta_delta_update(cascade, expected):
-    fitness = [5.0, 3.0, 4.0, 1.0, 2.0, 3.5]
+def test_gwo_alpha_beta_delta_update(cascade, fitness, expected):
     state, _, _ = started(GWO(), {"cascade": cascade}, n_pop=6, fitness=fitness)
     for row, (name, (wolf, score)) in enumerate(expected.items()):
         assert state.scores[row] == score, name
@@ -383,16 +384,27 @@ def jade_state(hp=None, n_pop=12, n_dims=5, archive_rows=4, seed=5):
     return state, lower, upper
 
 
-@pytest.mark.parametrize("hp, archive_rows", [({}, 4), ({"p": 0.25}, 0), ({"p": 0.5}, 12)])
-def test_jade_trial_vectors_are_current_to_pbest_1_bin(hp, archive_rows):
+@pytest.mark.parametrize(
+    "hp, archive_rows, mu",
+    [
+        ({}, 4, (0.6, 0.7)),
+        ({"p": 0.25}, 0, (0.6, 0.7)),
+        ({"p": 0.5}, 12, (0.6, 0.7)),
+        ({}, 4, (0.5, 0.05)),  # F <= 0 redrawn (P ~ 0.35 per draw)
+        ({}, 4, (0.95, 0.95)),  # F > 1 cut to 1, CR > 1 cut to 1
+    ],
+)
+def test_jade_trial_vectors_are_current_to_pbest_1_bin(hp, archive_rows, mu):
     solver = JADE()
     state, lower, upper = jade_state(hp, archive_rows=archive_rows)
+    state.mu[:] = mu
     n_best = max(math.floor(solver.resolve(hp)["p"] * 12 + 0.5), 2)
     trial, cr, f = jade_reference(
         state.population.copy(), state.fitness.copy(), state.archive[:archive_rows].copy(),
-        0.6, 0.7, n_best, lower, upper, Draws(state.stream),
+        *mu, n_best, lower, upper, Draws(state.stream),
     )  # fmt: skip
     solver.propose(state, 1)
+    assert np.all(f > 0.0) and np.all(f <= 1.0) and np.all((cr >= 0.0) & (cr <= 1.0))
     np.testing.assert_allclose(state.cr, cr, rtol=RTOL)
     np.testing.assert_allclose(state.f, f, rtol=RTOL)
     np.testing.assert_allclose(state.candidates, trial, rtol=RTOL, atol=1e-15)
@@ -501,10 +513,10 @@ def alo_walk(draws, n_steps, t):
     return x.min(), x.max(), x[t]
 
 
-def alo_reference(antlions, fitness, t, t_max, n_elite, lower, upper, draws, eps=1e-12):
+def alo_reference(antlions, fitness, t, t_max, n_elite, lower, upper, draws, fix=False):
     """One ALO iteration: each ant is the mean of a walk around a roulette-chosen antlion and
     one around an elite (uniform among the n_elite best), clipped."""
-    weights = 1.0 / (fitness - min(fitness[0], 0.0) + eps)
+    weights = 1.0 / (fitness - min(fitness[0], 0.0) + 1e-12)
     cumulative = np.cumsum(weights)
     ratio = alo_ratio(t + 1, t_max)
     ants = np.empty_like(antlions)
@@ -515,7 +527,8 @@ def alo_reference(antlions, fitness, t, t_max, n_elite, lower, upper, draws, eps
         walks = []
         for centre in (antlions[j], antlions[e]):
             flip_c = not draws.u() < 0.5  # ALO.m: c = c + A if U < 0.5 else -c + A
-            flip_d = draws.u() < 0.5  # ALO.m: d = d + A if U >= 0.5 else -d + A
+            # ALO.m: d = d + A if U >= 0.5 else -d + A; fix_sign_quirk: one coin for both
+            flip_d = flip_c if fix else draws.u() < 0.5
             value = np.empty(antlions.shape[1])
             for k in range(antlions.shape[1]):
                 c = (-1.0 if flip_c else 1.0) * lower[k] / ratio + centre[k]
@@ -540,14 +553,29 @@ def test_alo_ants_walk_around_a_roulette_antlion_and_an_elite(t):
     np.testing.assert_allclose(state.candidates, expected, rtol=RTOL, atol=1e-14)
 
 
-def test_alo_elite_pool_of_elite_ratio_n():
+@pytest.mark.parametrize("fix", [False, True])
+def test_alo_elite_pool_of_elite_ratio_n_and_the_sign_coins(fix):
     solver, t_max = ALO(), 30
-    state, lower, upper = started(solver, {"elite_ratio": 0.3}, n_pop=10, t_max=t_max, seed=7)
+    hp = {"elite_ratio": 0.3, "fix_sign_quirk": fix}
+    state, lower, upper = started(solver, hp, n_pop=10, t_max=t_max, seed=7)
     expected = alo_reference(
-        state.antlions.copy(), state.fitness.copy(), 5, t_max, 3, lower, upper, Draws(state.stream)
-    )
+        state.antlions.copy(), state.fitness.copy(), 5, t_max, 3, lower, upper,
+        Draws(state.stream), fix,
+    )  # fmt: skip
     solver.propose(state, 5)
     np.testing.assert_allclose(state.candidates, expected, rtol=RTOL, atol=1e-14)
+
+
+def test_alo_antlions_become_the_best_n_of_antlions_and_ants():
+    solver = ALO()
+    state, _, _ = started(solver, n_pop=5, fitness=[1.0, 2.0, 3.0, 4.0, 5.0])
+    antlions = state.antlions.copy()
+    ants = solver.propose(state, 1).copy()
+    ant_fitness = np.array([2.0, 6.0, 0.5, 4.0, 9.0])  # ties (2.0, 4.0): the antlion first
+    solver.accept(state, 1, ant_fitness, ant_fitness)
+    np.testing.assert_array_equal(state.fitness, [0.5, 1.0, 2.0, 2.0, 3.0])
+    expected = np.vstack([ants[2], antlions[0], antlions[1], ants[0], antlions[2]])
+    np.testing.assert_array_equal(state.antlions, expected)
 
 
 def test_alo_late_ants_are_midpoints_of_a_roulette_antlion_and_the_elite():
