@@ -3,15 +3,43 @@
 # Another config: `snakemake -c2 --configfile config/test.yaml` (the file replaces
 # config/config.yaml entirely). Rules only wire files to the package: see workflow/rules/.
 
-from snakemake.utils import validate
+import os
+import sys
+from pathlib import Path
+
+from snakemake.exceptions import WorkflowError
+
+try:
+    import ikbench
+except ImportError:  # not installed: use the repository's src/ (jobs inherit PYTHONPATH)
+    _src = str(Path(workflow.basedir) / "src")
+    sys.path.insert(0, _src)
+    os.environ["PYTHONPATH"] = os.pathsep.join(
+        [_src] + ([os.environ["PYTHONPATH"]] if os.environ.get("PYTHONPATH") else [])
+    )
+from ikbench import configcheck
+
+DEFAULT_CONFIG = "config/config.yaml"
+
+# Before Snakemake reads them: YAML syntax errors (file:line) of the default config file and
+# duplicate keys of every config file. (A --configfile is parsed by Snakemake itself before
+# this file runs, so its syntax errors get Snakemake's own message.)
+try:
+    configcheck.check_files(workflow.overwrite_configfiles or [DEFAULT_CONFIG])
+except configcheck.ConfigError as exc:
+    raise WorkflowError(str(exc)) from None
 
 if not workflow.overwrite_configfiles:
 
-    configfile: "config/config.yaml"
+    configfile: DEFAULT_CONFIG
 
 
-# Every key described, typed and defaulted; an unknown key stops here, naming it.
-validate(config, "workflow/schemas/config.schema.yaml")
+# The schema (every key described, typed and defaulted; defaults filled here), then every
+# check the config alone allows: one short message naming the key, before any job runs.
+try:
+    configcheck.check_workflow_config(config)
+except configcheck.ConfigError as exc:
+    raise WorkflowError(str(exc)) from None
 
 
 include: "workflow/rules/common.smk"

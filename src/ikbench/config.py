@@ -125,19 +125,40 @@ def validate_config(cfg: dict, schema: dict | None = None, set_defaults: bool = 
         base = validators.extend(base, {"properties": set_default})
     errors = sorted(base(schema).iter_errors(cfg), key=lambda e: list(e.absolute_path))
     if errors:
-        error = jsonschema.exceptions.best_match(errors)
-        raise ConfigError(f"config key {_key_path(error)}: {error.message}")
+        raise ConfigError(_schema_message(jsonschema.exceptions.best_match(errors)))
     check_config(cfg)
     return cfg
 
 
+MESSAGE_LIMIT = 240
+
+
+def _schema_message(error) -> str:
+    """One short line for a schema error: an unknown key is named with the keys allowed
+    there; other messages are cut to MESSAGE_LIMIT characters (they may quote a whole value)."""
+    where = _key_path(error)
+    allowed = error.schema.get("properties") if isinstance(error.schema, dict) else None
+    if error.validator == "additionalProperties" and isinstance(error.instance, dict) and allowed:
+        unknown = sorted(set(error.instance) - set(allowed))
+        if unknown:
+            prefix = "" if where == "<top level>" else f"{where}."
+            return (
+                f"config key {prefix}{unknown[0]}: unknown key; allowed here: "
+                f"{', '.join(sorted(allowed))}"
+            )
+    message = error.message
+    if len(message) > MESSAGE_LIMIT:
+        message = message[: MESSAGE_LIMIT - 3] + "..."
+    return f"config key {where}: {message}"
+
+
 def load_config(path: str | Path, validate: bool = True) -> dict:
-    """Read a YAML config file and (by default) validate it and fill its defaults."""
-    with open(path, encoding="utf-8") as fh:
-        cfg = yaml.safe_load(fh) or {}
-    if not isinstance(cfg, dict):
-        raise ConfigError(f"{path}: the config must be a mapping, got {type(cfg).__name__}")
-    return validate_config(cfg) if validate else cfg
+    """Read a YAML config file and (by default) validate it, fill its defaults and run every
+    check of :func:`ikbench.configcheck.check_workflow_config`."""
+    from ikbench.configcheck import check_workflow_config, load_yaml
+
+    cfg = load_yaml(path)  # syntax errors and duplicate keys named by file:line
+    return check_workflow_config(cfg) if validate else cfg
 
 
 # ---------------------------------------------------------------------------- solver names
@@ -361,13 +382,15 @@ def check_config(cfg: Mapping) -> None:
     if len(set(waypoints)) != len(waypoints):
         raise ConfigError("config key trajectory.waypoints: waypoint names must be unique")
 
+    for name in cfg.get("studies") or {}:
+        if name.lower() in RESERVED_NAMES:
+            raise ConfigError(
+                f"config key studies.{name}: the name is reserved ({sorted(RESERVED_NAMES)}); "
+                "the paper study is the protocol section"
+            )
     seen_generated: dict[str, str] = {}
     for name in study_names(cfg):
         where = "protocol" if name == PAPER else f"studies.{name}"
-        if name != PAPER and name.lower() in RESERVED_NAMES:
-            raise ConfigError(
-                f"config key studies.{name}: the name is reserved ({sorted(RESERVED_NAMES)})"
-            )
         s = study(cfg, name)
         if s.generate is None:
             for pose in s.poses:

@@ -16,24 +16,10 @@
 # report): append final outputs of the paper reproduction to PAPER_TARGETS and those of the
 # studies to STUDY_TARGETS; rule all and rule studies read them when the DAG is built.
 
-import os
 import sys
 from pathlib import Path
 
-try:
-    import ikbench
-except ImportError:  # not installed: use the repository's src/ (jobs inherit PYTHONPATH)
-    _src = str(Path(workflow.basedir) / "src")
-    sys.path.insert(0, _src)
-    os.environ["PYTHONPATH"] = os.pathsep.join(
-        [_src] + ([os.environ["PYTHONPATH"]] if os.environ.get("PYTHONPATH") else [])
-    )
-    import ikbench
-
 from ikbench import config as ikc
-
-# What a JSON schema cannot check (names that refer to other sections, whole shards, ...).
-ikc.check_config(config)
 
 # The interpreter that runs Snakemake runs every job (python -m ikbench.<module> ...).
 PYTHON = sys.executable

@@ -1,0 +1,308 @@
+"""Checks of a configuration that need more than its schema, run when the workflow's DAG is
+built (before any job) and by :func:`ikbench.config.load_config`.
+
+Every check raises :class:`ikbench.config.ConfigError` with one short message naming the key
+and the value:
+
+- :func:`load_yaml` / :func:`check_files`: YAML syntax errors and duplicate keys, as
+  ``file:line:column``; the plain YAML loaders keep the last of two equal keys silently.
+- :func:`check_robot`: the DH table (``a``, ``alpha``, ``d`` of equal length; the odd one out
+  is named), ``home_deg`` and joint-limit lengths, finite values, lower < upper.
+- :func:`check_poses`: every configured pose and trajectory waypoint is a finite position and
+  a proper rotation (orthonormal, det +1), and lies within the arm's reach: the distance from
+  the shoulder against the sum of the link lengths (any arm), and the analytic IK within the
+  joint limits where the arm has the UR structure.
+- :func:`check_hyperparameters`: every configured solver's hyperparameters, and both ends of
+  every tuning box, through the solver's own ``resolve`` (its range checks);
+  :func:`check_budgets`: the checks that involve the budget (``check_budget``).
+
+:func:`check_workflow_config` runs the schema (defaults filled), the cross checks of
+:func:`ikbench.config.check_config` and all of the above.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable, Mapping
+
+import numpy as np
+import yaml
+
+from ikbench.config import (
+    LM,
+    ConfigError,
+    base_solver,
+    config_hyperparameters,
+    is_hybrid,
+    study,
+    study_names,
+    validate_config,
+)
+
+__all__ = [
+    "load_yaml",
+    "check_files",
+    "check_robot",
+    "reach_m",
+    "shoulder_distance_m",
+    "check_poses",
+    "check_hyperparameters",
+    "check_budgets",
+    "check_workflow_config",
+]
+
+
+# ---------------------------------------------------------------------------- YAML files
+class _StrictLoader(yaml.SafeLoader):
+    """SafeLoader that refuses a key given twice in one mapping."""
+
+
+def _construct_mapping(loader: _StrictLoader, node: yaml.MappingNode, deep: bool = False):
+    loader.flatten_mapping(node)
+    seen: dict = {}
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        if key in seen:
+            raise ConfigError(
+                f"{loader.name}:{key_node.start_mark.line + 1}: duplicate key {key!r} "
+                f"(first given on line {seen[key] + 1}); a YAML mapping keeps only one"
+            )
+        seen[key] = key_node.start_mark.line
+    return loader.construct_mapping(node, deep=deep)
+
+
+_StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
+
+
+def _display(path: str | os.PathLike) -> str:
+    """A path as the user would type it: relative to the working directory when below it."""
+    path = os.fspath(path)
+    relative = os.path.relpath(path) if os.path.isabs(path) else path
+    return path if relative.startswith("..") else relative
+
+
+def load_yaml(path: str | os.PathLike) -> dict:
+    """The mapping of a YAML (or JSON) config file; ConfigError on a syntax error or a
+    duplicate key (``file:line``), or when the document is not a mapping."""
+    shown = _display(path)
+    with open(path, encoding="utf-8") as fh:
+        text = fh.read()
+    loader = _StrictLoader(text)
+    loader.name = shown
+    try:
+        document = loader.get_single_data()
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        where = f"{shown}:{mark.line + 1}:{mark.column + 1}" if mark else shown
+        problem = exc.problem or exc.context or "not valid YAML"
+        raise ConfigError(f"{where}: YAML syntax error: {problem}") from None
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{shown}: not valid YAML ({exc})") from None
+    finally:
+        loader.dispose()
+    document = {} if document is None else document
+    if not isinstance(document, dict):
+        raise ConfigError(f"{shown}: the config must be a mapping, got {type(document).__name__}")
+    return document
+
+
+def check_files(paths: Iterable[str | os.PathLike]) -> None:
+    """:func:`load_yaml` on every existing file of ``paths`` (a missing one is left to the
+    caller, which names it)."""
+    for path in paths:
+        if os.path.isfile(path):
+            load_yaml(path)
+
+
+# ---------------------------------------------------------------------------- robot
+def _length(value) -> int | None:
+    return len(value) if isinstance(value, (list, tuple)) else None
+
+
+def check_robot(robot: Mapping):
+    """The DHRobot of the ``robot`` section; ConfigError naming the key that is wrong."""
+    from ikbench.robot import DHRobot, RobotConfigError
+
+    dh = robot.get("dh") or {}
+    lengths = {key: _length(dh.get(key)) for key in ("a", "alpha", "d")}
+    if len(set(lengths.values())) > 1:
+        counts = [n for n in lengths.values() if n is not None]
+        joints = max(set(counts), key=counts.count)  # the length most entries agree on
+        odd = [k for k, n in lengths.items() if n != joints]
+        raise ConfigError(
+            f"config key robot.dh.{odd[0]} has {lengths[odd[0]]} entries; the other DH columns "
+            f"have {joints} (one per joint)"
+        )
+    limits = robot.get("joint_limits") or {}
+    lower, upper = limits.get("lower"), limits.get("upper")
+    if _length(lower) is not None and _length(lower) == _length(upper):
+        for i, (lo, hi) in enumerate(zip(lower, upper, strict=True)):
+            if lo >= hi:
+                raise ConfigError(
+                    f"config key robot.joint_limits: joint {i + 1} has lower {lo} >= upper {hi}"
+                )
+    try:
+        return DHRobot.from_config(robot)
+    except RobotConfigError as exc:
+        raise ConfigError(f"config key {exc}") from None
+
+
+# ---------------------------------------------------------------------------- poses
+def shoulder_distance_m(robot, position) -> float:
+    """Distance (m) of ``position`` (3,) from the shoulder, the point d1 above the base."""
+    shoulder = np.array([0.0, 0.0, float(robot.d[0])])
+    return float(np.linalg.norm(np.asarray(position, dtype=np.float64) - shoulder))
+
+
+def reach_m(robot) -> float:
+    """An upper bound (m) of the flange's distance from the shoulder over all q: |a1| plus
+    the length sqrt(a_i^2 + d_i^2) of every later link."""
+    a, d = np.abs(robot.a), np.abs(robot.d)
+    return float(a[0] + np.sum(np.hypot(a[1:], d[1:])))
+
+
+def unreachable_reason(robot, pose) -> str | None:
+    """Why the flange cannot reach ``pose`` (a :class:`~ikbench.poses.Pose`), or None if it
+    may: outside the reach bound, or (UR-type arm) no exact IK solution within the limits."""
+    from ikbench.analytic import NotAnalyticError, analytic_solutions
+
+    distance, reach = shoulder_distance_m(robot, pose.position), reach_m(robot)
+    if distance > reach:
+        return f"is {distance:.4g} m from the shoulder; the arm reaches at most {reach:.4g} m"
+    try:
+        solutions = analytic_solutions(robot, pose.matrix)
+    except NotAnalyticError:
+        return None
+    if not solutions:
+        return (
+            f"has no exact IK solution within the joint limits (analytic IK; {distance:.4g} m "
+            f"from the shoulder, reach {reach:.4g} m)"
+        )
+    return None
+
+
+def _pose(where: str, name: str, entry: Mapping, tolerance: float):
+    from ikbench.poses import PoseError, poses_from_config
+
+    try:
+        return poses_from_config({name: entry}, tolerance)[name]
+    except PoseError as exc:
+        raise ConfigError(f"config key {where}: {exc}") from None
+
+
+def _used_pose_names(cfg: Mapping) -> list[str]:
+    names: list[str] = []
+    for name in study_names(cfg):
+        s = study(cfg, name)
+        if s.generate is None:
+            names += [p for p in s.poses if p not in names]
+    return names
+
+
+def check_poses(cfg: Mapping, robot) -> None:
+    """Every configured pose (``poses``) and trajectory waypoint is a valid pose that the arm
+    can reach (a configured pose that no study uses is checked for validity only)."""
+    from ikbench.poses import ROTATION_TOLERANCE
+
+    used = set(_used_pose_names(cfg))
+    for name, entry in (cfg.get("poses") or {}).items():
+        pose = _pose(f"poses.{name}", name, entry, ROTATION_TOLERANCE)
+        reason = unreachable_reason(robot, pose) if name in used else None
+        if reason:
+            raise ConfigError(
+                f"config key poses.{name}: position {pose.position.tolist()} {reason}"
+            )
+    trajectory = cfg.get("trajectory") or {}
+    tolerance = float(trajectory.get("rotation_tolerance", 1e-3))
+    for i, entry in enumerate(trajectory.get("waypoints") or []):
+        where = f"trajectory.waypoints[{i}] ({entry.get('name')})"
+        pose = _pose(where, str(entry.get("name")), entry, tolerance)
+        reason = unreachable_reason(robot, pose)
+        if reason:
+            raise ConfigError(f"config key {where}: position {pose.position.tolist()} {reason}")
+
+
+# ---------------------------------------------------------------------------- hyperparameters
+def _configured_solvers(cfg: Mapping) -> list[str]:
+    names = list(cfg.get("solvers") or {})
+    for name in study_names(cfg):
+        names += list(study(cfg, name).solvers)
+    names += list((cfg.get("tuning") or {}).get("solvers", []))
+    names += list((cfg.get("trajectory") or {}).get("solvers", []))
+    return [n for n in dict.fromkeys(names) if n != LM]
+
+
+def _resolve(where: str, solver, values: Mapping) -> None:
+    try:
+        solver.resolve(values)
+    except ValueError as exc:
+        raise ConfigError(f"config key {where}: {exc}") from None
+
+
+def check_hyperparameters(cfg: Mapping) -> None:
+    """Each configured solver's hyperparameters, and each end of each of its tuning boxes,
+    through the solver's ``resolve`` (its own range checks)."""
+    from ikbench.solvers import get_solver
+
+    for name in _configured_solvers(cfg):
+        solver = get_solver(name)
+        values = config_hyperparameters(cfg, name)
+        section = name if not is_hybrid(name) or name in (cfg.get("solvers") or {}) else None
+        where = f"solvers.{section or base_solver(name)}.hyperparameters"
+        _resolve(where, solver, values)
+        if is_hybrid(name):
+            continue
+        box = ((cfg.get("solvers") or {}).get(name) or {}).get("tuning") or {}
+        for key, (lo, hi) in box.items():
+            for end in (lo, hi):
+                _resolve(f"solvers.{name}.tuning.{key}", solver, {**values, key: end})
+
+
+def _budgets(cfg: Mapping) -> list[tuple[str, tuple[str, ...], dict]]:
+    """(config key of the budget, solvers, budget) of every study, the tuning and the
+    trajectory task."""
+    from ikbench.config import PAPER, tune_spec
+
+    out = []
+    for name in study_names(cfg):
+        s = study(cfg, name)
+        out.append(("protocol" if name == PAPER else f"studies.{name}", s.solvers, s.budget()))
+    for name in (cfg.get("tuning") or {}).get("solvers", []):
+        out.append(("tuning", (name,), tune_spec(cfg, name)["budget"]))
+    trajectory = [n for n in (cfg.get("trajectory") or {}).get("solvers", []) if n != LM]
+    out.append(("protocol", tuple(trajectory), study(cfg, PAPER).budget()))
+    return out
+
+
+def check_budgets(cfg: Mapping) -> None:
+    """Hyperparameters that depend on the budget (GA's elites <= population - 2), for every
+    budget a solver runs under."""
+    from ikbench.solvers import get_solver
+    from ikbench.solvers.base import Budget
+
+    for where, solvers, budget in _budgets(cfg):
+        for name in solvers:
+            base = get_solver(base_solver(name))
+            check = getattr(base, "check_budget", None)
+            if check is None:
+                continue
+            values = config_hyperparameters(cfg, base_solver(name))
+            try:
+                check(base.resolve(values), Budget(**budget))
+            except ValueError as exc:
+                raise ConfigError(
+                    f"config key solvers.{base_solver(name)}.hyperparameters: {exc} "
+                    f"(the population of {where} is {budget['population']})"
+                ) from None
+
+
+# ---------------------------------------------------------------------------- all
+def check_workflow_config(cfg: dict) -> dict:
+    """Schema (defaults filled in place), cross checks, robot, poses and hyperparameters.
+    Returns ``cfg``; the first problem found raises ConfigError."""
+    validate_config(cfg)
+    robot = check_robot(cfg["robot"])
+    check_poses(cfg, robot)
+    check_hyperparameters(cfg)
+    check_budgets(cfg)
+    return cfg
