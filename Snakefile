@@ -20,6 +20,7 @@ except ImportError:  # not installed: use the repository's src/ (jobs inherit PY
 from ikbench import configcheck
 
 DEFAULT_CONFIG = "config/config.yaml"
+SCHEMA = Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"
 
 # Before Snakemake reads them: YAML syntax errors (file:line) of the default config file and
 # duplicate keys of every config file. (A --configfile is parsed by Snakemake itself before
@@ -37,7 +38,7 @@ if not workflow.overwrite_configfiles:
 # The schema (every key described, typed and defaulted; defaults filled here), then every
 # check the config alone allows: one short message naming the key, before any job runs.
 try:
-    configcheck.check_workflow_config(config)
+    configcheck.check_workflow_config(config, configcheck.load_yaml(SCHEMA))
 except configcheck.ConfigError as exc:
     raise WorkflowError(str(exc)) from None
 

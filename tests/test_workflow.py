@@ -214,6 +214,73 @@ def test_bad_config_key_fails_fast(tmp_path):
     assert not (workdir / "results").exists()
 
 
+def _set(path: str, value):
+    def edit(cfg):
+        *parents, last = path.split(".")
+        node = cfg
+        for key in parents:
+            node = node[int(key)] if isinstance(node, list) else node[key]
+        node[int(last) if isinstance(node, list) else last] = value
+
+    return edit
+
+
+BAD_CONFIGS = {
+    "short_dh": (_set("robot.dh.a", [0.0, -0.24365, -0.21325, 0.0, 0.0]),
+                 "config key robot.dh.a has 5 entries"),
+    "inverted_limit": (_set("robot.joint_limits.lower.2", 4.0),
+                       "config key robot.joint_limits: joint 3 has lower 4.0"),
+    "reflection": (_set("poses.home.rotation", [[1, 0, 0], [0, 1, 0], [0, 0, -1]]),
+                   "config key poses.home: pose 'home': rotation is not a rotation"),
+    "pso_c1": (_set("solvers.PSO.hyperparameters.c1", -5),
+               "config key solvers.PSO.hyperparameters: PSO hyperparameter 'c1'"),
+    "ga_elites": (_set("solvers.GA.hyperparameters.elites", 50),
+                  "'elites' must be <= population - 2 (8), got 50"),
+    "unreachable": (_set("poses.home.position", [2.0, 0.0, 0.3]),
+                    "config key poses.home: position [2.0, 0.0, 0.3] is 2.005 m from the"),
+    "study_paper": (_set("studies.paper", {"runs": 2, "runs_per_shard": 2}),
+                    "config key studies.paper: the name is reserved"),
+    "unknown_key": (_set("protocol.runz", 3), "config key protocol.runz: unknown key"),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("case", sorted(BAD_CONFIGS))
+def test_bad_config_stops_before_any_job(tmp_path, case):
+    edit, message = BAD_CONFIGS[case]
+    workdir = make_workdir(tmp_path, edit=edit)
+    proc = snakemake(workdir, "-c1", check=False, timeout=120)
+    output = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    assert message in output, output
+    assert len(output.splitlines()) <= 4, output  # the message, not the schema or a traceback
+    assert "rule " not in output and not (workdir / "results").exists()
+
+
+def test_duplicate_key_in_a_configfile_names_file_and_line(tmp_path):
+    workdir = make_workdir(tmp_path)
+    with open(workdir / TEST_CONFIG, "a", encoding="utf-8") as fh:
+        fh.write("\nreport:\n  title: twice\n")
+    lines = (workdir / TEST_CONFIG).read_text().splitlines()
+    proc = snakemake(workdir, "-c1", check=False, timeout=120)
+    first = next(i for i, line in enumerate(lines) if line.startswith("report:")) + 1
+    assert proc.returncode != 0
+    assert (
+        f"{TEST_CONFIG}:{len(lines) - 1}: duplicate key 'report' (first given on line {first})"
+        in proc.stdout + proc.stderr
+    ), proc.stdout + proc.stderr
+    assert not (workdir / "results").exists()
+
+
+def test_syntax_error_in_the_default_config_names_file_and_line(tmp_path):
+    workdir = make_workdir(tmp_path)
+    (workdir / "config" / "config.yaml").write_text("robot:\n  name: [UR3\nposes: {}\n")
+    cmd = [sys.executable, "-m", "snakemake", "-n"]
+    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=120, env=ENV)
+    assert proc.returncode != 0
+    output = proc.stdout + proc.stderr
+    assert "config/config.yaml:3:6: YAML syntax error" in output, output
+
+
 def test_extra_study_runs_and_leaves_the_paper_untouched(complete):
     before = digest_tree(complete / "results", skip="tiny")
     snakemake(complete, "-c2", "studies")

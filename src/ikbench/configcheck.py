@@ -297,10 +297,10 @@ def check_budgets(cfg: Mapping) -> None:
 
 
 # ---------------------------------------------------------------------------- all
-def check_workflow_config(cfg: dict) -> dict:
-    """Schema (defaults filled in place), cross checks, robot, poses and hyperparameters.
-    Returns ``cfg``; the first problem found raises ConfigError."""
-    validate_config(cfg)
+def check_workflow_config(cfg: dict, schema: dict | None = None) -> dict:
+    """Schema (``schema``, default the repository's; defaults filled in place), cross checks,
+    robot, poses and hyperparameters. Returns ``cfg``; the first problem raises ConfigError."""
+    validate_config(cfg, schema)
     robot = check_robot(cfg["robot"])
     check_poses(cfg, robot)
     check_hyperparameters(cfg)

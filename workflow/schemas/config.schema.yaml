@@ -3,8 +3,9 @@ title: ikbench configuration
 description: >
   The whole protocol of an ikbench study: robot, poses, trajectory, objective, LM baseline,
   solvers (hyperparameters and tuning boxes), Monte Carlo protocol, tuning, statistics, report
-  and extra studies. Validated at workflow start (snakemake.utils.validate, which also fills the
-  defaults below) and by ikbench.config.load_config. Every object rejects unknown keys, so a
+  and extra studies. Validated at workflow start, before the DAG is built, and by
+  ikbench.config.load_config (ikbench.configcheck: this schema, filling the defaults below as
+  snakemake.utils.validate does, then the checks a schema cannot make). Every object rejects unknown keys, so a
   misspelt key stops the workflow with a message naming it. Lengths in m, angles in rad unless
   a key ends in _deg.
 type: object
