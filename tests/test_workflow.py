@@ -39,8 +39,9 @@ ENV: dict[str, str] = {}
 @pytest.fixture(scope="module", autouse=True)
 def package_snapshot(tmp_path_factory):
     """Copy src/ikbench (with its __pycache__: numba's cache stays valid, mtimes are kept) and
-    put the copy first on PYTHONPATH of every snakemake subprocess."""
-    src = tmp_path_factory.mktemp("package") / "src"
+    put the copy first on PYTHONPATH of every snakemake subprocess. The copy lies in the
+    complete run's directory, as src/ does in a checkout (its jobs record relative paths)."""
+    src = tmp_path_factory.mktemp("complete") / "src"
     shutil.copytree(REPO / "src" / "ikbench", src / "ikbench", copy_function=shutil.copy2,
                     ignore=shutil.ignore_patterns("*.tmp"))  # fmt: skip
     ENV.clear()
@@ -118,9 +119,10 @@ def digest_tree(root: Path, skip: str) -> dict[str, tuple]:
 
 
 @pytest.fixture(scope="module")
-def complete(tmp_path_factory) -> Path:
-    """The whole default DAG of config/test.yaml from scratch (-c2)."""
-    workdir = make_workdir(tmp_path_factory.mktemp("complete"))
+def complete(package_snapshot) -> Path:
+    """The whole default DAG of config/test.yaml from scratch (-c2), in the directory that
+    holds the package snapshot (src/)."""
+    workdir = make_workdir(package_snapshot.parent)
     started = time.perf_counter()
     snakemake(workdir, "-c2")
     (workdir / "wall_s.txt").write_text(f"{time.perf_counter() - started:.1f}\n")
@@ -158,11 +160,24 @@ def test_whole_dag_from_scratch(complete):
 
 
 def test_jobs_depend_on_the_package_they_import(complete, package_snapshot):
-    """The shards list the snapshot's solver sources as inputs (the common_src pattern)."""
+    """The shards list the snapshot's solver sources as inputs (the common_src pattern), by
+    paths relative to the workflow directory."""
     (log,) = (complete / ".snakemake" / "log").glob("*.log")
     text = log.read_text()
-    assert str(package_snapshot / "ikbench" / "solvers" / "alo.py") in text
-    assert str(REPO / "src") not in text
+    assert "src/ikbench/solvers/alo.py" in text
+    assert str(package_snapshot) not in text and str(REPO / "src") not in text
+
+
+def test_moved_checkout_has_nothing_to_do(complete, tmp_path):
+    """A finished checkout copied elsewhere (mtimes kept, as cp -a or rsync -a do) with its
+    results and .snakemake records is up to date there: no recorded path is absolute."""
+    moved = tmp_path / "elsewhere" / "ikbench"
+    shutil.copytree(complete, moved, symlinks=True)
+    env = {**ENV, "PYTHONPATH": str(moved / "src")}
+    cmd = [sys.executable, "-m", "snakemake", "-n", "--configfile", TEST_CONFIG]
+    proc = subprocess.run(cmd, cwd=moved, capture_output=True, text=True, timeout=300, env=env)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "Nothing to be done" in proc.stdout + proc.stderr, proc.stdout + proc.stderr
 
 
 def test_second_invocation_has_nothing_to_do(complete):

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import copy
 import json
+import os
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -31,6 +32,9 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+
+# The pose names of a generated set are the pose-set module's (jobs import it, not this one).
+from ikbench.posesets import generated_pose_names
 
 __all__ = [
     "ConfigError",
@@ -40,6 +44,7 @@ __all__ = [
     "Study",
     "schema_path",
     "load_schema",
+    "load_yaml",
     "load_config",
     "validate_config",
     "check_config",
@@ -60,6 +65,7 @@ __all__ = [
     "tune_spec",
     "trajectory_spec",
     "to_json",
+    "workdir_path",
 ]
 
 PAPER = "paper"
@@ -152,13 +158,65 @@ def _schema_message(error) -> str:
     return f"config key {where}: {message}"
 
 
-def load_config(path: str | Path, validate: bool = True) -> dict:
-    """Read a YAML config file and (by default) validate it, fill its defaults and run every
-    check of :func:`ikbench.configcheck.check_workflow_config`."""
-    from ikbench.configcheck import check_workflow_config, load_yaml
+class _StrictLoader(yaml.SafeLoader):
+    """SafeLoader that refuses a key given twice in one mapping."""
 
-    cfg = load_yaml(path)  # syntax errors and duplicate keys named by file:line
-    return check_workflow_config(cfg) if validate else cfg
+
+def _construct_mapping(loader: _StrictLoader, node: yaml.MappingNode, deep: bool = False):
+    loader.flatten_mapping(node)
+    seen: dict = {}
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        if key in seen:
+            raise ConfigError(
+                f"{loader.name}:{key_node.start_mark.line + 1}: duplicate key {key!r} "
+                f"(first given on line {seen[key] + 1}); a YAML mapping keeps only one"
+            )
+        seen[key] = key_node.start_mark.line
+    return loader.construct_mapping(node, deep=deep)
+
+
+_StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
+
+
+def _display(path: str | os.PathLike) -> str:
+    """A path as the user would type it: relative to the working directory when below it."""
+    path = os.fspath(path)
+    relative = os.path.relpath(path) if os.path.isabs(path) else path
+    return path if relative.startswith("..") else relative
+
+
+def load_yaml(path: str | os.PathLike) -> dict:
+    """The mapping of a YAML (or JSON) config file; ConfigError on a syntax error or a
+    duplicate key (``file:line``; plain YAML loaders keep the last of two equal keys), or
+    when the document is not a mapping."""
+    shown = _display(path)
+    with open(path, encoding="utf-8") as fh:
+        text = fh.read()
+    loader = _StrictLoader(text)
+    loader.name = shown
+    try:
+        document = loader.get_single_data()
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        where = f"{shown}:{mark.line + 1}:{mark.column + 1}" if mark else shown
+        problem = exc.problem or exc.context or "not valid YAML"
+        raise ConfigError(f"{where}: YAML syntax error: {problem}") from None
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{shown}: not valid YAML ({exc})") from None
+    finally:
+        loader.dispose()
+    document = {} if document is None else document
+    if not isinstance(document, dict):
+        raise ConfigError(f"{shown}: the config must be a mapping, got {type(document).__name__}")
+    return document
+
+
+def load_config(path: str | Path, validate: bool = True) -> dict:
+    """Read a YAML config file (:func:`load_yaml`) and (by default) validate it and fill its
+    defaults (:func:`validate_config`; the deeper checks: ikbench.configcheck)."""
+    cfg = load_yaml(path)
+    return validate_config(cfg) if validate else cfg
 
 
 # ---------------------------------------------------------------------------- solver names
@@ -262,14 +320,6 @@ def study_names(cfg: Mapping, include_paper: bool = True) -> list[str]:
 def study_root(name: str) -> str:
     """results for the paper, results/<name> for any other study."""
     return RESULTS if name == PAPER else f"{RESULTS}/{name}"
-
-
-def generated_pose_names(generate: Mapping) -> list[str]:
-    """<prefix>000 ... for a generated set (at least 3 digits)."""
-    count = int(generate["count"])
-    width = max(3, len(str(count - 1)))
-    prefix = generate.get("prefix", "ws")
-    return [f"{prefix}{i:0{width}d}" for i in range(count)]
 
 
 def _merge(base: Mapping, override: Mapping) -> dict:
@@ -616,7 +666,16 @@ def python_sources(roots, skip=(), opaque=OPAQUE_MODULES, root: Path | None = No
         stack.extend(".".join(parents[:i]) for i in range(1, len(parents)))
         if module not in opaque:
             stack.extend(_imports(module, path, root))
-    return sorted(str(p) for p in set(seen.values()))
+    return sorted(workdir_path(p) for p in set(seen.values()))
+
+
+def workdir_path(path: str | os.PathLike) -> str:
+    """``path`` relative to the working directory (the workflow's) when it lies below it,
+    else absolute. Snakemake records a job's input paths: relative ones survive a moved or
+    copied checkout, so its results stay up to date there."""
+    path = os.path.abspath(path)
+    relative = os.path.relpath(path)
+    return path if relative == ".." or relative.startswith(".." + os.sep) else relative
 
 
 def solver_roots(solver: str) -> list[str]:

@@ -1,11 +1,11 @@
 """Checks of a configuration that need more than its schema, run when the workflow's DAG is
-built (before any job) and by :func:`ikbench.config.load_config`.
+built (before any job).
 
 Every check raises :class:`ikbench.config.ConfigError` with one short message naming the key
 and the value:
 
-- :func:`load_yaml` / :func:`check_files`: YAML syntax errors and duplicate keys, as
-  ``file:line:column``; the plain YAML loaders keep the last of two equal keys silently.
+- :func:`check_files` (:func:`ikbench.config.load_yaml` on each file): YAML syntax errors and
+  duplicate keys, as ``file:line:column``; plain YAML loaders keep the last of two equal keys.
 - :func:`check_robot`: the DH table (``a``, ``alpha``, ``d`` of equal length; the odd one out
   is named), ``home_deg`` and joint-limit lengths, finite values, lower < upper.
 - :func:`check_poses`: every configured pose and trajectory waypoint is a finite position and
@@ -26,7 +26,6 @@ import os
 from collections.abc import Iterable, Mapping
 
 import numpy as np
-import yaml
 
 from ikbench.config import (
     LM,
@@ -34,6 +33,7 @@ from ikbench.config import (
     base_solver,
     config_hyperparameters,
     is_hybrid,
+    load_yaml,
     study,
     study_names,
     validate_config,
@@ -53,59 +53,6 @@ __all__ = [
 
 
 # ---------------------------------------------------------------------------- YAML files
-class _StrictLoader(yaml.SafeLoader):
-    """SafeLoader that refuses a key given twice in one mapping."""
-
-
-def _construct_mapping(loader: _StrictLoader, node: yaml.MappingNode, deep: bool = False):
-    loader.flatten_mapping(node)
-    seen: dict = {}
-    for key_node, _ in node.value:
-        key = loader.construct_object(key_node, deep=deep)
-        if key in seen:
-            raise ConfigError(
-                f"{loader.name}:{key_node.start_mark.line + 1}: duplicate key {key!r} "
-                f"(first given on line {seen[key] + 1}); a YAML mapping keeps only one"
-            )
-        seen[key] = key_node.start_mark.line
-    return loader.construct_mapping(node, deep=deep)
-
-
-_StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
-
-
-def _display(path: str | os.PathLike) -> str:
-    """A path as the user would type it: relative to the working directory when below it."""
-    path = os.fspath(path)
-    relative = os.path.relpath(path) if os.path.isabs(path) else path
-    return path if relative.startswith("..") else relative
-
-
-def load_yaml(path: str | os.PathLike) -> dict:
-    """The mapping of a YAML (or JSON) config file; ConfigError on a syntax error or a
-    duplicate key (``file:line``), or when the document is not a mapping."""
-    shown = _display(path)
-    with open(path, encoding="utf-8") as fh:
-        text = fh.read()
-    loader = _StrictLoader(text)
-    loader.name = shown
-    try:
-        document = loader.get_single_data()
-    except yaml.MarkedYAMLError as exc:
-        mark = exc.problem_mark or exc.context_mark
-        where = f"{shown}:{mark.line + 1}:{mark.column + 1}" if mark else shown
-        problem = exc.problem or exc.context or "not valid YAML"
-        raise ConfigError(f"{where}: YAML syntax error: {problem}") from None
-    except yaml.YAMLError as exc:
-        raise ConfigError(f"{shown}: not valid YAML ({exc})") from None
-    finally:
-        loader.dispose()
-    document = {} if document is None else document
-    if not isinstance(document, dict):
-        raise ConfigError(f"{shown}: the config must be a mapping, got {type(document).__name__}")
-    return document
-
-
 def check_files(paths: Iterable[str | os.PathLike]) -> None:
     """:func:`load_yaml` on every existing file of ``paths`` (a missing one is left to the
     caller, which names it)."""

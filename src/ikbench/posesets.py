@@ -43,6 +43,7 @@ __all__ = [
     "PoseRecord",
     "certify",
     "ill_conditioned_flags",
+    "generated_pose_names",
     "generate_poses",
     "configured_poses",
     "build_pose_set",
@@ -131,6 +132,14 @@ def _draw(
     raise RuntimeError(f"pose {name}: no {kind} reachable pose in {MAX_ATTEMPTS} draws")
 
 
+def generated_pose_names(generate: Mapping) -> list[str]:
+    """<prefix>000 ... for a generated set of ``generate["count"]`` poses (at least 3 digits)."""
+    count = int(generate["count"])
+    width = max(3, len(str(count - 1)))
+    prefix = generate.get("prefix", "ws")
+    return [f"{prefix}{i:0{width}d}" for i in range(count)]
+
+
 def generate_poses(
     robot: DHRobot,
     count: int,
@@ -143,8 +152,6 @@ def generate_poses(
     names: list[str] | None = None,
 ) -> list[PoseRecord]:
     """Draw ``count`` certified-reachable poses (see the module docstring)."""
-    from ikbench.config import generated_pose_names
-
     if names is None:
         names = generated_pose_names({"count": count, "prefix": prefix})
     flags = ill_conditioned_flags(count, ill_conditioned_fraction)

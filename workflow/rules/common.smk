@@ -19,7 +19,10 @@
 import sys
 from pathlib import Path
 
+from snakemake.logging import logger
+
 from ikbench import config as ikc
+from ikbench import shards as ikshards
 
 # The interpreter that runs Snakemake runs every job (python -m ikbench.<module> ...).
 PYTHON = sys.executable
@@ -58,13 +61,8 @@ def study_of(wildcards):
 
 def shard_files(root, suffix=".parquet"):
     """Every shard output of the study at root, in (solver, block, shard) order."""
-    st = STUDIES[ROOTS[root]]
-    return [
-        f"{root}/shards/{solver}/{block}/{shard}{suffix}"
-        for solver in st.solvers
-        for block in st.blocks()
-        for shard in st.shards()
-    ]
+    shards = ikshards.shards_of(STUDIES[ROOTS[root]])
+    return [s.curves if suffix == ".curves.parquet" else s.runs for s in shards]
 
 
 def study_outputs(name):
@@ -81,6 +79,15 @@ PAPER_TARGETS = study_outputs(ikc.PAPER) + [tuning_file(s) for s in TUNING_SOLVE
 if TRAJECTORY_SOLVERS:
     PAPER_TARGETS.append(f"{PAPER_ROOT}/trajectory.parquet")
 STUDY_TARGETS = [f for name in EXTRA_STUDIES for f in study_outputs(name)]
+
+# Shards are checked (footer: schema and row count) when the DAG is built: a damaged one is set
+# aside and, like a missing one of a study already gathered, becomes a target, so that only
+# those jobs and the study's gather rerun (ikbench.shards).
+for _name, _study in STUDIES.items():
+    _plan = ikshards.plan_rebuild(ikshards.shards_of(_study), f"{_study.root}/runs.parquet")
+    for _line in _plan.messages:
+        logger.warning(_line)
+    (PAPER_TARGETS if _name == ikc.PAPER else STUDY_TARGETS).extend(_plan.targets)
 
 
 def paper_targets(wildcards):

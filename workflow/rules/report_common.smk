@@ -10,8 +10,10 @@ STATS_TABLES = [
 ]  # fmt: skip
 TABLE_STEMS = table_stems()
 FIGURE_STEMS = [spec.stem for spec in FIGURES]
-PACKAGE_DATA = [str(ikc.package_dir() / "data" / "paper.yaml")]
-TEMPLATES = sorted(str(p) for p in (ikc.package_dir() / "report" / "templates").glob("*.j2"))
+PACKAGE_DATA = [ikc.workdir_path(ikc.package_dir() / "data" / "paper.yaml")]
+TEMPLATES = sorted(
+    ikc.workdir_path(p) for p in (ikc.package_dir() / "report" / "templates").glob("*.j2")
+)
 STATS_SRC = ikc.python_sources(["ikbench.report.jobs", "ikbench.stats"])
 TABLES_SRC = ikc.python_sources(["ikbench.report.jobs", "ikbench.tables"]) + PACKAGE_DATA
 FIGURES_SRC = ikc.python_sources(["ikbench.report.jobs", "ikbench.figures"]) + PACKAGE_DATA
