@@ -331,3 +331,72 @@ def test_penalty_override_changes_the_search_fitness(solve):
 
 def test_too_small_population_is_a_usage_error(solve_fails):
     assert "population" in solve_fails("--pose", "home", "--solver", "PSO", "--population", "2")
+
+
+# ---------------------------------------------------------------------------- faults
+def test_far_pose_is_unreachable_up_front(solve_fails):
+    err = solve_fails("--pose-vector", "2.0", "0", "0.3", "0", "0", "0", "--solver", "LM")
+    distance = float(np.hypot(2.0, 0.3 - 0.1519))
+    assert f"pose 'custom' is unreachable: position [2, 0, 0.3] is {distance:.4g} m" in err
+    assert "reaches at most 0.7365 m" in err
+
+
+def test_absurd_position_is_a_clear_error_without_numpy_warnings(solve_fails, recwarn):
+    err = solve_fails("--pose-vector", "1e308", "0", "0", "0", "0", "0", "--solver", "PSO")
+    assert "position [1e+308, 0, 0] is 1e+308 m from the shoulder" in err
+    assert not [w for w in recwarn if issubclass(w.category, RuntimeWarning)]
+
+
+def test_absurd_rotation_vector_is_a_clear_error(solve_fails, recwarn):
+    err = solve_fails("--pose-vector", "0.3", "0", "0.3", "1e308", "0", "0", "--solver", "LM")
+    assert "rotation must be a finite 3x3 matrix" in err
+    assert not [w for w in recwarn if issubclass(w.category, RuntimeWarning)]
+
+
+def test_stream_prints_each_record_as_it_arrives_and_stops_on_ctrl_c():
+    import io
+
+    from ikbench.cli import Interrupted, stream_records
+
+    out = io.StringIO()
+    seen = []
+
+    def records():
+        for run in range(5):
+            if run == 3:
+                raise KeyboardInterrupt
+            seen.append(out.getvalue().count("\n"))  # lines printed before this run
+            yield {"run": run, "f_pose": 0.5, "time_s": 0.001, "solver": "X", "pose": "p"}
+
+    with pytest.raises(Interrupted) as info:
+        stream_records(records(), as_json=True, single=False, out=out)
+    assert info.value.done == 3
+    assert seen == [0, 1, 2]  # run k starts after the k earlier lines were printed
+    assert [r["run"] for r in json_lines(out.getvalue())] == [0, 1, 2]
+
+
+def test_json_streams_and_ctrl_c_exits_130_keeping_the_lines(repo_root, config_path):
+    """100 million LM runs: the first lines arrive at once, SIGINT stops with one line."""
+    import signal
+    import time
+
+    env = {**os.environ, "PYTHONPATH": str(repo_root / "src")}
+    cmd = [sys.executable, "-m", "ikbench", "solve", "--config", config_path, "--solver", "LM",
+           "--pose", "home", "--runs", "100000000", "--json"]  # fmt: skip
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            env=env, cwd=repo_root)  # fmt: skip
+    try:
+        first = [proc.stdout.readline() for _ in range(3)]
+        time.sleep(0.2)
+        proc.send_signal(signal.SIGINT)
+        rest, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 130
+    records = json_lines("".join(first) + rest)
+    assert [r["run"] for r in records] == list(range(len(records))) and len(records) >= 3
+    assert all(r["f_pose"] < 1e-8 for r in records)
+    assert err.strip().splitlines() == [
+        f"ikbench solve: interrupted after {len(records)} of 100000000 runs"
+    ]

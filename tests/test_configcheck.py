@@ -67,7 +67,7 @@ def test_syntax_error_names_file_line_and_column(tmp_path):
     path.write_text("robot:\n  name: [UR3\nposes: {}\n")
     with pytest.raises(ikc.ConfigError) as info:
         cc.load_yaml(path)
-    assert str(info.value).startswith(f"{path}:3:6: YAML syntax error: expected ','")
+    assert str(info.value).startswith(f"{path}:3:6: not valid YAML: expected ','")
 
 
 def test_not_a_mapping_and_empty_file(tmp_path):

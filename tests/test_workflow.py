@@ -86,10 +86,11 @@ def dry_run_jobs(workdir: Path, *targets: str, config: str = TEST_CONFIG) -> lis
     ]
 
 
-def dry_run(workdir: Path, *targets: str, config: str = TEST_CONFIG) -> list[dict]:
+def dry_run(workdir: Path, *targets: str, config: str = TEST_CONFIG, env=None) -> list[dict]:
     """Every job a dry run would execute: {rule, wildcards, input, ...} as printed."""
     cmd = [sys.executable, "-m", "snakemake", "-n", "--configfile", config, *targets]
-    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=300, env=ENV)
+    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=300,
+                          env=env or ENV)  # fmt: skip
     assert proc.returncode == 0, proc.stdout + proc.stderr
     jobs: list[dict] = []
     for line in (proc.stdout + proc.stderr).splitlines():
@@ -168,16 +169,62 @@ def test_jobs_depend_on_the_package_they_import(complete, package_snapshot):
     assert str(package_snapshot) not in text and str(REPO / "src") not in text
 
 
+def copy_checkout(workdir: Path, dest: Path) -> tuple[Path, dict]:
+    """A copy of a finished checkout (mtimes kept, as cp -a or rsync -a do: results, src/ and
+    the .snakemake records) and the environment whose jobs import the copy's src/."""
+    shutil.copytree(workdir, dest, symlinks=True)
+    return dest, {**ENV, "PYTHONPATH": str(dest / "src")}
+
+
 def test_moved_checkout_has_nothing_to_do(complete, tmp_path):
-    """A finished checkout copied elsewhere (mtimes kept, as cp -a or rsync -a do) with its
-    results and .snakemake records is up to date there: no recorded path is absolute."""
-    moved = tmp_path / "elsewhere" / "ikbench"
-    shutil.copytree(complete, moved, symlinks=True)
-    env = {**ENV, "PYTHONPATH": str(moved / "src")}
+    """A finished checkout copied elsewhere is up to date there: no recorded path is absolute."""
+    moved, env = copy_checkout(complete, tmp_path / "elsewhere" / "ikbench")
     cmd = [sys.executable, "-m", "snakemake", "-n", "--configfile", TEST_CONFIG]
     proc = subprocess.run(cmd, cwd=moved, capture_output=True, text=True, timeout=300, env=env)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "Nothing to be done" in proc.stdout + proc.stderr, proc.stdout + proc.stderr
+
+
+# ---------------------------------------------------------------------------- minimal reruns
+def _rerun_rules(workdir: Path, env=None, config: str = TEST_CONFIG) -> set[str]:
+    return {job["rule"] for job in dry_run(workdir, config=config, env=env)}
+
+
+RERUNS_BY_KEY = {
+    "report.title": ("a new title", {"report", "all"}),
+    "protocol.progress_every": (1, set()),
+    "statistics.alpha": (0.01, {"stats", "tables", "figures", "report", "all"}),
+    "lm.timing_repeats": (2, {"lm", "tables", "figures", "report", "all"}),
+}
+
+
+@pytest.mark.parametrize("key", sorted(RERUNS_BY_KEY))
+def test_config_key_reruns_exactly_its_jobs(complete, key):
+    value, expected = RERUNS_BY_KEY[key]
+    cfg = yaml.safe_load((complete / TEST_CONFIG).read_text())
+    _set(key, value)(cfg)
+    name = f"config/test_{key.replace('.', '_')}.yaml"
+    (complete / name).write_text(yaml.safe_dump(cfg, sort_keys=False))
+    assert _rerun_rules(complete, config=name) == expected
+
+
+RERUNS_BY_FILE = {
+    "src/ikbench/report/templates/studies.html.j2": set(),  # the studies report only
+    "src/ikbench/report/templates/report.html.j2": {"report", "all"},
+    "src/ikbench/figures/arm.py": {"figures", "report", "all"},
+    "src/ikbench/tables/fmt.py": {"tables", "figures", "report", "all"},
+    "src/ikbench/stats/ranks.py": {"stats", "tables", "figures", "report", "all"},
+}
+
+
+def test_source_edit_reruns_exactly_its_jobs(complete, tmp_path):
+    """Each edit in its own copy of the finished checkout: the jobs whose code inputs hold
+    the file (directly, or through a template that a module names), and their consumers."""
+    for k, (path, expected) in enumerate(sorted(RERUNS_BY_FILE.items())):
+        workdir, env = copy_checkout(complete, tmp_path / f"edit{k}")
+        with open(workdir / path, "a", encoding="utf-8") as fh:
+            fh.write("\n{# edited #}\n" if path.endswith(".j2") else "\n# edited\n")
+        assert _rerun_rules(workdir, env) == expected, path
 
 
 def test_second_invocation_has_nothing_to_do(complete):
@@ -293,7 +340,7 @@ def test_syntax_error_in_the_default_config_names_file_and_line(tmp_path):
     proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=120, env=ENV)
     assert proc.returncode != 0
     output = proc.stdout + proc.stderr
-    assert "config/config.yaml:3:6: YAML syntax error" in output, output
+    assert "config/config.yaml:3:6: not valid YAML" in output, output
 
 
 def test_extra_study_runs_and_leaves_the_paper_untouched(complete):

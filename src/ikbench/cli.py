@@ -21,7 +21,8 @@ import json
 import math
 import statistics
 import sys
-from collections.abc import Mapping, Sequence
+from array import array
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -287,10 +288,19 @@ def format_record(record: Mapping) -> str:
 
 def format_summary(records: Sequence[Mapping]) -> str:
     """One line over runs: median / min f_pose and median time."""
-    f_pose = [r["f_pose"] for r in records if r["f_pose"] is not None]
-    times = [r["time_s"] for r in records]
+    return summary_line(
+        records[0]["solver"], records[0]["pose"], len(records),
+        [r["f_pose"] for r in records if r["f_pose"] is not None], [r["time_s"] for r in records],
+    )  # fmt: skip
+
+
+def summary_line(solver: str, pose: str, runs: int, f_pose: Sequence[float],
+                 times: Sequence[float]) -> str:  # fmt: skip
+    """The summary of ``runs`` runs from their finite f_pose values and times (s)."""
+    if not f_pose:
+        return f"{solver} on {pose}: {runs} runs, no finite f_pose"
     return (
-        f"{records[0]['solver']} on {records[0]['pose']}: {len(records)} runs, "
+        f"{solver} on {pose}: {runs} runs, "
         f"median f_pose {statistics.median(f_pose):.3e}, min f_pose {min(f_pose):.3e}, "
         f"median time {1e3 * statistics.median(times):.3f} ms"
     )
@@ -323,8 +333,20 @@ def _master_seed(config: Mapping, args: argparse.Namespace) -> int:
     return int((config.get("protocol") or {}).get("master_seed", 0))
 
 
-def solve_command(args: argparse.Namespace) -> list[dict]:
-    """Run ``args.runs`` runs and return their records (raises CliError on user errors)."""
+def check_reachable(robot: DHRobot, target: Pose) -> None:
+    """CliError, with the distance, when the flange cannot reach ``target``: farther from the
+    shoulder than the links reach, or (UR-type arm) no exact IK solution within the limits."""
+    from ikbench.configcheck import unreachable_reason
+
+    reason = unreachable_reason(robot, target)
+    if reason:
+        position = ", ".join(f"{v:.6g}" for v in target.position)
+        raise CliError(f"pose {target.name!r} is unreachable: position [{position}] {reason}")
+
+
+def solve_records(args: argparse.Namespace) -> Iterator[dict]:
+    """The records of runs 0..args.runs-1, one at a time as each run finishes (nothing kept);
+    CliError on user errors, raised before the first run."""
     config = load_config(args.config)
     name = pick_solver(args.solver)
     try:
@@ -336,8 +358,8 @@ def solve_command(args: argparse.Namespace) -> list[dict]:
         master_seed = _master_seed(config, args)
     except (PoseError, RobotConfigError, ValueError) as exc:
         raise CliError(str(exc)) from None
+    check_reachable(problem.robot, target)
     solvers.warm_up(problem)
-    records = []
     for run in range(args.runs):
         rng = seeding.run_generator(master_seed, pose_name, run)
         try:
@@ -345,32 +367,65 @@ def solve_command(args: argparse.Namespace) -> list[dict]:
         except ValueError as exc:  # a check that needs the budget too (e.g. GA's elites < N)
             raise CliError(str(exc)) from None
         seed = seeding.run_seed(master_seed, pose_name, run)
-        records.append(run_record(name, pose_name, run, seed, problem, result))
-    return records
+        yield run_record(name, pose_name, run, seed, problem, result)
+
+
+def solve_command(args: argparse.Namespace) -> list[dict]:
+    """Every record of :func:`solve_records` as a list."""
+    return list(solve_records(args))
+
+
+class Interrupted(Exception):
+    """Ctrl-C while runs were being printed; ``done`` runs were printed in full."""
+
+    def __init__(self, done: int):
+        super().__init__(done)
+        self.done = done
+
+
+def stream_records(records: Iterable[Mapping], as_json: bool, single: bool, out=None) -> int:
+    """Print each record as it arrives (flushed): a JSON line, the detailed block (``single``)
+    or a run line, then a summary line over the runs; only f_pose and time are kept for it.
+    Returns the number of runs printed; Ctrl-C raises :class:`Interrupted`."""
+    out = sys.stdout if out is None else out
+    f_pose, times = array("d"), array("d")
+    done, first = 0, None
+    try:
+        for record in records:
+            if as_json:
+                text = json.dumps(record)
+            else:
+                text = format_record(record) if single else format_run_line(record)
+            print(text, file=out, flush=True)
+            done += 1
+            first = first or (record["solver"], record["pose"])
+            if record["f_pose"] is not None:
+                f_pose.append(record["f_pose"])
+            times.append(record["time_s"])
+    except KeyboardInterrupt:
+        raise Interrupted(done) from None
+    if done and not as_json and not single:
+        print(summary_line(*first, done, f_pose, times), file=out, flush=True)
+    return done
 
 
 def print_records(records: Sequence[Mapping], as_json: bool, out=None) -> None:
     """JSON lines, a detailed block (one run) or run lines plus a summary line."""
-    out = sys.stdout if out is None else out
-    if as_json:
-        for record in records:
-            print(json.dumps(record), file=out)
-    elif len(records) == 1:
-        print(format_record(records[0]), file=out)
-    else:
-        for record in records:
-            print(format_run_line(record), file=out)
-        print(format_summary(records), file=out)
+    stream_records(records, as_json, len(records) == 1, out)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of ``ikbench``; returns the exit status (2 on usage errors, via SystemExit)."""
+    """Entry point of ``ikbench``; returns the exit status (2 on usage errors, via SystemExit;
+    130 after Ctrl-C, with every run printed so far kept)."""
     parser = build_parser()
     argv = sys.argv[1:] if argv is None else argv
     args = parser.parse_args(_shield_negative_numbers(argv))
     try:
-        records = solve_command(args)
+        stream_records(solve_records(args), args.json, args.runs == 1)
     except CliError as exc:
         args.subparser.error(str(exc))
-    print_records(records, args.json)
+    except Interrupted as stop:
+        print(f"ikbench solve: interrupted after {stop.done} of {args.runs} runs",
+              file=sys.stderr)  # fmt: skip
+        return 130
     return 0

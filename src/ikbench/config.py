@@ -201,7 +201,7 @@ def load_yaml(path: str | os.PathLike) -> dict:
         mark = exc.problem_mark or exc.context_mark
         where = f"{shown}:{mark.line + 1}:{mark.column + 1}" if mark else shown
         problem = exc.problem or exc.context or "not valid YAML"
-        raise ConfigError(f"{where}: YAML syntax error: {problem}") from None
+        raise ConfigError(f"{where}: not valid YAML: {problem}") from None
     except yaml.YAMLError as exc:
         raise ConfigError(f"{shown}: not valid YAML ({exc})") from None
     finally:
@@ -736,3 +736,51 @@ def rule_sources(rule: str, solver: str | None = None) -> list[str]:
         return python_sources(["ikbench.trajectory", *solver_roots(solver)],
                               skip=("ikbench.tuning", "ikbench.config", *lm_skip))  # fmt: skip
     raise ValueError(f"no sources known for rule {rule!r}")
+
+
+# ---------------------------------------------------------------------------- report side
+REPORT_JOBS = "ikbench.report.jobs"
+_TEMPLATE_NAME = re.compile(r"""["']([A-Za-z0-9_.-]+\.j2)["']""")
+_TEMPLATE_REFERENCE = re.compile(
+    r"""(?:\{%|\(\(\*)-?\s*(?:include|import|extends|from)\s+["']([^"']+\.j2)["']"""
+)
+
+
+def template_sources(python_files, folder: Path | None = None) -> list[str]:
+    """The Jinja templates (under ``folder``, default the package's report/templates) that
+    ``python_files`` name as string literals ("report.html.j2"), plus every template those
+    include, import or extend, transitively."""
+    folder = folder or package_dir() / "report" / "templates"
+    names = {n for f in python_files for n in _TEMPLATE_NAME.findall(Path(f).read_text("utf-8"))}
+    stack, seen = sorted(names), set()
+    while stack:
+        name = stack.pop()
+        path = folder / name
+        if name in seen or not path.is_file():
+            continue
+        seen.add(name)
+        stack.extend(_TEMPLATE_REFERENCE.findall(path.read_text(encoding="utf-8")))
+    return sorted(workdir_path(folder / name) for name in seen)
+
+
+def report_job_sources(module: str) -> list[str]:
+    """Code inputs of a report-side job (``python -m ikbench.report.jobs <command>``): the
+    entry point itself (not followed: it imports every command's module inside its branch),
+    ``module`` with all it imports, and the templates those render."""
+    python = python_sources([REPORT_JOBS, module], opaque=OPAQUE_MODULES | {REPORT_JOBS})
+    return python + template_sources(python)
+
+
+# Keys that change no number, table or figure (they only shape the logs): left out of the
+# config views passed to jobs, so that changing them reruns nothing.
+LOG_ONLY_KEYS = {"protocol": ("progress_every",)}
+
+
+def config_view(cfg: Mapping, sections) -> dict:
+    """The ``sections`` of ``cfg`` a job reads, without LOG_ONLY_KEYS (a rule param)."""
+    view = {k: copy.deepcopy(cfg[k]) for k in sections if k in cfg}
+    for section, keys in LOG_ONLY_KEYS.items():
+        if isinstance(view.get(section), dict):
+            for key in keys:
+                view[section].pop(key, None)
+    return view

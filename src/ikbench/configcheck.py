@@ -22,6 +22,7 @@ and the value:
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Iterable, Mapping
 
@@ -97,8 +98,8 @@ def check_robot(robot: Mapping):
 # ---------------------------------------------------------------------------- poses
 def shoulder_distance_m(robot, position) -> float:
     """Distance (m) of ``position`` (3,) from the shoulder, the point d1 above the base."""
-    shoulder = np.array([0.0, 0.0, float(robot.d[0])])
-    return float(np.linalg.norm(np.asarray(position, dtype=np.float64) - shoulder))
+    x, y, z = (float(v) for v in position)
+    return math.hypot(x, y, z - float(robot.d[0]))  # no overflow for huge coordinates
 
 
 def reach_m(robot) -> float:

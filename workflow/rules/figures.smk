@@ -19,7 +19,7 @@ rule figures:
         ],  # fmt: skip
         pdf=[f"{PAPER_ROOT}/figures/{s}.pdf" for s in FIGURE_STEMS],
     params:
-        config=report_config,
+        config=figures_config,
         outdir=figures_folder,
         targets=ECDF_TARGETS,
     log:

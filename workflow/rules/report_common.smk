@@ -11,20 +11,17 @@ STATS_TABLES = [
 TABLE_STEMS = table_stems()
 FIGURE_STEMS = [spec.stem for spec in FIGURES]
 PACKAGE_DATA = [ikc.workdir_path(ikc.package_dir() / "data" / "paper.yaml")]
-TEMPLATES = sorted(
-    ikc.workdir_path(p) for p in (ikc.package_dir() / "report" / "templates").glob("*.j2")
-)
-STATS_SRC = ikc.python_sources(["ikbench.report.jobs", "ikbench.stats"])
-TABLES_SRC = ikc.python_sources(["ikbench.report.jobs", "ikbench.tables"]) + PACKAGE_DATA
-FIGURES_SRC = ikc.python_sources(["ikbench.report.jobs", "ikbench.figures"]) + PACKAGE_DATA
-REPORT_SRC = (
-    ikc.python_sources(["ikbench.report.jobs", "ikbench.report.render"]) + PACKAGE_DATA + TEMPLATES
-)
-STUDIES_SRC = (
-    ikc.python_sources(["ikbench.report.jobs", "ikbench.report.studies"]) + PACKAGE_DATA + TEMPLATES
-)
-# The config sections the report side reads (the studies section is left out, so adding a
-# study does not rerun the paper's tables, figures or report).
+# Code inputs: the job's own module and what it imports, plus the templates it renders.
+STATS_SRC = ikc.report_job_sources("ikbench.stats")
+TABLES_SRC = ikc.report_job_sources("ikbench.tables") + PACKAGE_DATA
+FIGURES_SRC = ikc.report_job_sources("ikbench.figures") + PACKAGE_DATA
+REPORT_SRC = ikc.report_job_sources("ikbench.report.render") + PACKAGE_DATA
+STUDIES_SRC = ikc.report_job_sources("ikbench.report.studies") + PACKAGE_DATA
+# The config sections each report-side job reads (ikc.config_view also drops the keys that
+# only shape logs). The studies section is left out of the paper's, so adding a study does
+# not rerun the paper's tables, figures or report; report (the title) only reaches the report.
+TABLES_CONFIG_KEYS = ("robot", "poses", "trajectory", "statistics")
+FIGURES_CONFIG_KEYS = ("robot", "poses", "trajectory")
 REPORT_CONFIG_KEYS = ("robot", "poses", "trajectory", "objective", "lm", "solvers", "protocol",
                       "tuning", "statistics", "report")  # fmt: skip
 ECDF_TARGETS = ikc.to_json(config["report"].get("ecdf_targets", DEFAULT_TARGETS))
@@ -35,15 +32,22 @@ def stats_files(root, suffix=".parquet"):
     return [f"{root}/stats/{name}{suffix}" for name in STATS_TABLES]
 
 
+def tables_config(wildcards):
+    """The config sections the tables read, as canonical JSON (a rule param)."""
+    return ikc.to_json(ikc.config_view(config, TABLES_CONFIG_KEYS))
+
+
+def figures_config(wildcards):
+    return ikc.to_json(ikc.config_view(config, FIGURES_CONFIG_KEYS))
+
+
 def report_config(wildcards):
-    """The config sections of REPORT_CONFIG_KEYS as canonical JSON (a rule param)."""
-    return ikc.to_json({k: config[k] for k in REPORT_CONFIG_KEYS if k in config})
+    return ikc.to_json(ikc.config_view(config, REPORT_CONFIG_KEYS))
 
 
 def studies_config(wildcards):
     """The report's config sections plus `studies` (the studies report reads both)."""
-    keys = REPORT_CONFIG_KEYS + ("studies",)
-    return ikc.to_json({k: config[k] for k in keys if k in config})
+    return ikc.to_json(ikc.config_view(config, REPORT_CONFIG_KEYS + ("studies",)))
 
 
 def paper_trajectory(wildcards):

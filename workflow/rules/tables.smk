@@ -20,7 +20,7 @@ rule tables:
             for s in TABLE_STEMS
         ],  # fmt: skip
     params:
-        config=report_config,
+        config=tables_config,
         outdir=tables_folder,
     log:
         f"{PAPER_ROOT}/logs/tables.log",
