@@ -65,11 +65,11 @@ def make_workdir(path: Path, edit=None) -> Path:
     return path
 
 
-def snakemake(workdir: Path, *args: str, check: bool = True, timeout: float = 900):
+def snakemake(workdir: Path, *args: str, check: bool = True, timeout: float = 900, env=None):
     cmd = [sys.executable, "-m", "snakemake", "--configfile", TEST_CONFIG, "--scheduler",
            "greedy", *args]  # fmt: skip
     proc = subprocess.run(
-        cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout, env=ENV
+        cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout, env=env or ENV
     )
     if check and proc.returncode != 0:
         raise AssertionError(
@@ -183,6 +183,40 @@ def test_moved_checkout_has_nothing_to_do(complete, tmp_path):
     proc = subprocess.run(cmd, cwd=moved, capture_output=True, text=True, timeout=300, env=env)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "Nothing to be done" in proc.stdout + proc.stderr, proc.stdout + proc.stderr
+
+
+def test_damaged_and_missing_shards_are_recomputed_alone(complete, tmp_path):
+    """A truncated shard and one with too few rows (both with their old mtime) and a deleted
+    one, while runs.parquet exists: each is named, only those three jobs and the gather rerun,
+    and the tables come out as before."""
+    import pyarrow.parquet as pq
+
+    workdir, env = copy_checkout(complete, tmp_path / "checkout")
+    block = workdir / "results" / "shards" / "{}" / "home-near_singular"
+    truncated = Path(str(block).format("GA")) / "0001.parquet"
+    short = Path(str(block).format("JADE")) / "0000.curves.parquet"
+    deleted = Path(str(block).format("PSO")) / "0000.parquet"
+    stamp = truncated.stat().st_mtime_ns
+    truncated.write_bytes(truncated.read_bytes()[:-200])
+    pq.write_table(pq.read_table(short).slice(0, 5), short)
+    for path in (truncated, short):
+        os.utime(path, ns=(stamp, stamp))
+    deleted.unlink()
+    jobs = dry_run(workdir, env=env)
+    shards = sorted(job["wildcards"] for job in jobs if job["rule"] == "montecarlo")
+    assert shards == [f"root=results, solver={s}, block=home-near_singular, shard={k}"
+                      for s, k in (("GA", "0001"), ("JADE", "0000"), ("PSO", "0000"))]
+    assert {"gather", "all"} <= {job["rule"] for job in jobs}
+    assert not {"poses", "lm", "tune", "trajectory", "compile"} & {job["rule"] for job in jobs}
+    assert (workdir / "results" / "runs.parquet").is_file()  # the good tables are kept
+    assert Path(f"{truncated}.damaged").is_file() and Path(f"{short}.damaged").is_file()
+    proc = snakemake(workdir, "-c2", "results/runs.parquet", "results/curves.parquet", env=env)
+    output = proc.stdout + proc.stderr
+    assert f"shard {deleted.relative_to(workdir)} is missing" in output
+    pd.testing.assert_frame_equal(read_runs(workdir / "results" / "runs.parquet"),
+                                  read_runs(complete / "results" / "runs.parquet"))  # fmt: skip
+    pd.testing.assert_frame_equal(pd.read_parquet(workdir / "results" / "curves.parquet"),
+                                  pd.read_parquet(complete / "results" / "curves.parquet"))
 
 
 # ---------------------------------------------------------------------------- minimal reruns
