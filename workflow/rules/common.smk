@@ -82,8 +82,9 @@ STUDY_TARGETS = [f for name in EXTRA_STUDIES for f in study_outputs(name)]
 
 # Shards are checked (footer: schema and row count) when the DAG is built: a damaged one is set
 # aside and, like a missing one of a study already gathered, becomes a target, so that only
-# those jobs and the study's gather rerun (ikbench.shards).
-for _name, _study in STUDIES.items():
+# those jobs and the study's gather rerun (ikbench.shards). Only the main Snakemake process
+# checks (a job process, e.g. on SLURM, parses this file again while other jobs write shards).
+for _name, _study in STUDIES.items() if workflow.is_main_process else ():
     _plan = ikshards.plan_rebuild(ikshards.shards_of(_study), f"{_study.root}/runs.parquet")
     for _line in _plan.messages:
         logger.warning(_line)
