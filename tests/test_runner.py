@@ -313,3 +313,24 @@ def test_trajectory_rows(cfg):
             np.testing.assert_array_equal(a, b)
         if solver == "LM":  # deterministic: both runs equal
             np.testing.assert_array_equal(np.stack(frame["q"][:4]), np.stack(frame["q"][4:]))
+
+
+def test_shard_of_an_arm_without_closed_form_writes(cfg, tmp_path):
+    """No analytic IK (a1 != 0 breaks the UR structure): branch "" and a null ik distance,
+    written and read back (the column is nullable; no write-time crash)."""
+    from ikbench.analytic import NotAnalyticError, ur_geometry
+    from ikbench.poses import Pose
+
+    other = copy.deepcopy(cfg)
+    other["robot"]["dh"]["a"][0] = 0.02
+    robot = DHRobot.from_config(other["robot"])
+    with pytest.raises(NotAnalyticError):
+        ur_geometry(robot)
+    target = Pose.from_transform("reachable", robot.fk(robot.home))
+    spec = _spec(other, solver="PSO", block="home", runs=(0, 2))
+    spec["poses"] = ["reachable"]
+    runs, _ = runner.run_shard(spec, {"reachable": target})
+    assert runs["branch"].tolist() == ["", ""] and runs["ik_distance_rad"].isna().all()
+    runtable.write_table(runs, tmp_path / "runs.parquet", runtable.RUNS_SCHEMA)
+    back = pq.read_table(tmp_path / "runs.parquet").to_pandas()
+    assert back["ik_distance_rad"].isna().all() and len(back) == 2

@@ -20,9 +20,9 @@ __all__ = ["RUNS_SCHEMA", "CURVES_SCHEMA", "KEY_COLUMNS", "write_table", "read_t
 KEY_COLUMNS = ("study", "solver", "pose", "run")
 
 
-def _field(name: str, type_: pa.DataType, unit: str, doc: str) -> pa.Field:
+def _field(name: str, type_: pa.DataType, unit: str, doc: str, nullable: bool = False):
     return pa.field(
-        name, type_, nullable=False, metadata={b"unit": unit.encode(), b"doc": doc.encode()}
+        name, type_, nullable=nullable, metadata={b"unit": unit.encode(), b"doc": doc.encode()}
     )
 
 
@@ -63,8 +63,10 @@ RUNS_SCHEMA = pa.schema(
         _field("time_s", pa.float64(), "s", "wall time of the search alone"),
         _field("branch", pa.string(), "", "analytic-IK branch nearest to q ('' if none)"),
         _field(
-            "ik_distance_rad", pa.float64(), "rad", "joint distance to the nearest exact solution"
-        ),
+            "ik_distance_rad", pa.float64(), "rad",
+            "joint distance to the nearest exact solution; null when there is none (the pose "
+            "is unreachable, or the arm has no UR closed form)", nullable=True,
+        ),  # fmt: skip
     ]
 )
 
