@@ -39,8 +39,9 @@ ENV: dict[str, str] = {}
 @pytest.fixture(scope="module", autouse=True)
 def package_snapshot(tmp_path_factory):
     """Copy src/ikbench (with its __pycache__: numba's cache stays valid, mtimes are kept) and
-    put the copy first on PYTHONPATH of every snakemake subprocess."""
-    src = tmp_path_factory.mktemp("package") / "src"
+    put the copy first on PYTHONPATH of every snakemake subprocess. The copy lies in the
+    complete run's directory, as src/ does in a checkout (its jobs record relative paths)."""
+    src = tmp_path_factory.mktemp("complete") / "src"
     shutil.copytree(REPO / "src" / "ikbench", src / "ikbench", copy_function=shutil.copy2,
                     ignore=shutil.ignore_patterns("*.tmp"))  # fmt: skip
     ENV.clear()
@@ -64,11 +65,11 @@ def make_workdir(path: Path, edit=None) -> Path:
     return path
 
 
-def snakemake(workdir: Path, *args: str, check: bool = True, timeout: float = 900):
+def snakemake(workdir: Path, *args: str, check: bool = True, timeout: float = 900, env=None):
     cmd = [sys.executable, "-m", "snakemake", "--configfile", TEST_CONFIG, "--scheduler",
            "greedy", *args]  # fmt: skip
     proc = subprocess.run(
-        cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout, env=ENV
+        cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout, env=env or ENV
     )
     if check and proc.returncode != 0:
         raise AssertionError(
@@ -85,10 +86,11 @@ def dry_run_jobs(workdir: Path, *targets: str, config: str = TEST_CONFIG) -> lis
     ]
 
 
-def dry_run(workdir: Path, *targets: str, config: str = TEST_CONFIG) -> list[dict]:
+def dry_run(workdir: Path, *targets: str, config: str = TEST_CONFIG, env=None) -> list[dict]:
     """Every job a dry run would execute: {rule, wildcards, input, ...} as printed."""
     cmd = [sys.executable, "-m", "snakemake", "-n", "--configfile", config, *targets]
-    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=300, env=ENV)
+    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=300,
+                          env=env or ENV)  # fmt: skip
     assert proc.returncode == 0, proc.stdout + proc.stderr
     jobs: list[dict] = []
     for line in (proc.stdout + proc.stderr).splitlines():
@@ -118,9 +120,10 @@ def digest_tree(root: Path, skip: str) -> dict[str, tuple]:
 
 
 @pytest.fixture(scope="module")
-def complete(tmp_path_factory) -> Path:
-    """The whole default DAG of config/test.yaml from scratch (-c2)."""
-    workdir = make_workdir(tmp_path_factory.mktemp("complete"))
+def complete(package_snapshot) -> Path:
+    """The whole default DAG of config/test.yaml from scratch (-c2), in the directory that
+    holds the package snapshot (src/)."""
+    workdir = make_workdir(package_snapshot.parent)
     started = time.perf_counter()
     snakemake(workdir, "-c2")
     (workdir / "wall_s.txt").write_text(f"{time.perf_counter() - started:.1f}\n")
@@ -158,11 +161,104 @@ def test_whole_dag_from_scratch(complete):
 
 
 def test_jobs_depend_on_the_package_they_import(complete, package_snapshot):
-    """The shards list the snapshot's solver sources as inputs (the common_src pattern)."""
+    """The shards list the snapshot's solver sources as inputs (the common_src pattern), by
+    paths relative to the workflow directory."""
     (log,) = (complete / ".snakemake" / "log").glob("*.log")
     text = log.read_text()
-    assert str(package_snapshot / "ikbench" / "solvers" / "alo.py") in text
-    assert str(REPO / "src") not in text
+    assert "src/ikbench/solvers/alo.py" in text
+    assert str(package_snapshot) not in text and str(REPO / "src") not in text
+
+
+def copy_checkout(workdir: Path, dest: Path) -> tuple[Path, dict]:
+    """A copy of a finished checkout (mtimes kept, as cp -a or rsync -a do: results, src/ and
+    the .snakemake records) and the environment whose jobs import the copy's src/."""
+    shutil.copytree(workdir, dest, symlinks=True)
+    return dest, {**ENV, "PYTHONPATH": str(dest / "src")}
+
+
+def test_moved_checkout_has_nothing_to_do(complete, tmp_path):
+    """A finished checkout copied elsewhere is up to date there: no recorded path is absolute."""
+    moved, env = copy_checkout(complete, tmp_path / "elsewhere" / "ikbench")
+    cmd = [sys.executable, "-m", "snakemake", "-n", "--configfile", TEST_CONFIG]
+    proc = subprocess.run(cmd, cwd=moved, capture_output=True, text=True, timeout=300, env=env)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "Nothing to be done" in proc.stdout + proc.stderr, proc.stdout + proc.stderr
+
+
+def test_damaged_and_missing_shards_are_recomputed_alone(complete, tmp_path):
+    """A truncated shard and one with too few rows (both with their old mtime) and a deleted
+    one, while runs.parquet exists: each is named, only those three jobs and the gather rerun,
+    and the tables come out as before."""
+    import pyarrow.parquet as pq
+
+    workdir, env = copy_checkout(complete, tmp_path / "checkout")
+    block = workdir / "results" / "shards" / "{}" / "home-near_singular"
+    truncated = Path(str(block).format("GA")) / "0001.parquet"
+    short = Path(str(block).format("JADE")) / "0000.curves.parquet"
+    deleted = Path(str(block).format("PSO")) / "0000.parquet"
+    stamp = truncated.stat().st_mtime_ns
+    truncated.write_bytes(truncated.read_bytes()[:-200])
+    pq.write_table(pq.read_table(short).slice(0, 5), short)
+    for path in (truncated, short):
+        os.utime(path, ns=(stamp, stamp))
+    deleted.unlink()
+    jobs = dry_run(workdir, env=env)
+    shards = sorted(job["wildcards"] for job in jobs if job["rule"] == "montecarlo")
+    assert shards == [f"root=results, solver={s}, block=home-near_singular, shard={k}"
+                      for s, k in (("GA", "0001"), ("JADE", "0000"), ("PSO", "0000"))]
+    assert {"gather", "all"} <= {job["rule"] for job in jobs}
+    assert not {"poses", "lm", "tune", "trajectory", "compile"} & {job["rule"] for job in jobs}
+    assert (workdir / "results" / "runs.parquet").is_file()  # the good tables are kept
+    assert Path(f"{truncated}.damaged").is_file() and Path(f"{short}.damaged").is_file()
+    proc = snakemake(workdir, "-c2", "results/runs.parquet", "results/curves.parquet", env=env)
+    output = proc.stdout + proc.stderr
+    assert f"shard {deleted.relative_to(workdir)} is missing" in output
+    pd.testing.assert_frame_equal(read_runs(workdir / "results" / "runs.parquet"),
+                                  read_runs(complete / "results" / "runs.parquet"))  # fmt: skip
+    pd.testing.assert_frame_equal(pd.read_parquet(workdir / "results" / "curves.parquet"),
+                                  pd.read_parquet(complete / "results" / "curves.parquet"))
+
+
+# ---------------------------------------------------------------------------- minimal reruns
+def _rerun_rules(workdir: Path, env=None, config: str = TEST_CONFIG) -> set[str]:
+    return {job["rule"] for job in dry_run(workdir, config=config, env=env)}
+
+
+RERUNS_BY_KEY = {
+    "report.title": ("a new title", {"report", "all"}),
+    "protocol.progress_every": (1, set()),
+    "statistics.alpha": (0.01, {"stats", "tables", "figures", "report", "all"}),
+    "lm.timing_repeats": (2, {"lm", "tables", "figures", "report", "all"}),
+}
+
+
+@pytest.mark.parametrize("key", sorted(RERUNS_BY_KEY))
+def test_config_key_reruns_exactly_its_jobs(complete, key):
+    value, expected = RERUNS_BY_KEY[key]
+    cfg = yaml.safe_load((complete / TEST_CONFIG).read_text())
+    _set(key, value)(cfg)
+    name = f"config/test_{key.replace('.', '_')}.yaml"
+    (complete / name).write_text(yaml.safe_dump(cfg, sort_keys=False))
+    assert _rerun_rules(complete, config=name) == expected
+
+
+RERUNS_BY_FILE = {
+    "src/ikbench/report/templates/studies.html.j2": set(),  # the studies report only
+    "src/ikbench/report/templates/report.html.j2": {"report", "all"},
+    "src/ikbench/figures/arm.py": {"figures", "report", "all"},
+    "src/ikbench/tables/fmt.py": {"tables", "figures", "report", "all"},
+    "src/ikbench/stats/ranks.py": {"stats", "tables", "figures", "report", "all"},
+}
+
+
+def test_source_edit_reruns_exactly_its_jobs(complete, tmp_path):
+    """Each edit in its own copy of the finished checkout: the jobs whose code inputs hold
+    the file (directly, or through a template that a module names), and their consumers."""
+    for k, (path, expected) in enumerate(sorted(RERUNS_BY_FILE.items())):
+        workdir, env = copy_checkout(complete, tmp_path / f"edit{k}")
+        with open(workdir / path, "a", encoding="utf-8") as fh:
+            fh.write("\n{# edited #}\n" if path.endswith(".j2") else "\n# edited\n")
+        assert _rerun_rules(workdir, env) == expected, path
 
 
 def test_second_invocation_has_nothing_to_do(complete):
@@ -212,6 +308,73 @@ def test_bad_config_key_fails_fast(tmp_path):
     assert "runz" in proc.stdout + proc.stderr
     assert time.perf_counter() - started < 60
     assert not (workdir / "results").exists()
+
+
+def _set(path: str, value):
+    def edit(cfg):
+        *parents, last = path.split(".")
+        node = cfg
+        for key in parents:
+            node = node[int(key)] if isinstance(node, list) else node[key]
+        node[int(last) if isinstance(node, list) else last] = value
+
+    return edit
+
+
+BAD_CONFIGS = {
+    "short_dh": (_set("robot.dh.a", [0.0, -0.24365, -0.21325, 0.0, 0.0]),
+                 "config key robot.dh.a has 5 entries"),
+    "inverted_limit": (_set("robot.joint_limits.lower.2", 4.0),
+                       "config key robot.joint_limits: joint 3 has lower 4.0"),
+    "reflection": (_set("poses.home.rotation", [[1, 0, 0], [0, 1, 0], [0, 0, -1]]),
+                   "config key poses.home: pose 'home': rotation is not a rotation"),
+    "pso_c1": (_set("solvers.PSO.hyperparameters.c1", -5),
+               "config key solvers.PSO.hyperparameters: PSO hyperparameter 'c1'"),
+    "ga_elites": (_set("solvers.GA.hyperparameters.elites", 50),
+                  "'elites' must be <= population - 2 (8), got 50"),
+    "unreachable": (_set("poses.home.position", [2.0, 0.0, 0.3]),
+                    "config key poses.home: position [2.0, 0.0, 0.3] is 2.005 m from the"),
+    "study_paper": (_set("studies.paper", {"runs": 2, "runs_per_shard": 2}),
+                    "config key studies.paper: the name is reserved"),
+    "unknown_key": (_set("protocol.runz", 3), "config key protocol.runz: unknown key"),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("case", sorted(BAD_CONFIGS))
+def test_bad_config_stops_before_any_job(tmp_path, case):
+    edit, message = BAD_CONFIGS[case]
+    workdir = make_workdir(tmp_path, edit=edit)
+    proc = snakemake(workdir, "-c1", check=False, timeout=120)
+    output = proc.stdout + proc.stderr
+    assert proc.returncode != 0
+    assert message in output, output
+    assert len(output.splitlines()) <= 4, output  # the message, not the schema or a traceback
+    assert "rule " not in output and not (workdir / "results").exists()
+
+
+def test_duplicate_key_in_a_configfile_names_file_and_line(tmp_path):
+    workdir = make_workdir(tmp_path)
+    with open(workdir / TEST_CONFIG, "a", encoding="utf-8") as fh:
+        fh.write("\nreport:\n  title: twice\n")
+    lines = (workdir / TEST_CONFIG).read_text().splitlines()
+    proc = snakemake(workdir, "-c1", check=False, timeout=120)
+    first = next(i for i, line in enumerate(lines) if line.startswith("report:")) + 1
+    assert proc.returncode != 0
+    assert (
+        f"{TEST_CONFIG}:{len(lines) - 1}: duplicate key 'report' (first given on line {first})"
+        in proc.stdout + proc.stderr
+    ), proc.stdout + proc.stderr
+    assert not (workdir / "results").exists()
+
+
+def test_syntax_error_in_the_default_config_names_file_and_line(tmp_path):
+    workdir = make_workdir(tmp_path)
+    (workdir / "config" / "config.yaml").write_text("robot:\n  name: [UR3\nposes: {}\n")
+    cmd = [sys.executable, "-m", "snakemake", "-n"]
+    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=120, env=ENV)
+    assert proc.returncode != 0
+    output = proc.stdout + proc.stderr
+    assert "config/config.yaml:3:6: not valid YAML" in output, output
 
 
 def test_extra_study_runs_and_leaves_the_paper_untouched(complete):

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import copy
 import json
+import os
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -31,6 +32,9 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+
+# The pose names of a generated set are the pose-set module's (jobs import it, not this one).
+from ikbench.posesets import generated_pose_names
 
 __all__ = [
     "ConfigError",
@@ -40,6 +44,7 @@ __all__ = [
     "Study",
     "schema_path",
     "load_schema",
+    "load_yaml",
     "load_config",
     "validate_config",
     "check_config",
@@ -60,6 +65,7 @@ __all__ = [
     "tune_spec",
     "trajectory_spec",
     "to_json",
+    "workdir_path",
 ]
 
 PAPER = "paper"
@@ -125,18 +131,91 @@ def validate_config(cfg: dict, schema: dict | None = None, set_defaults: bool = 
         base = validators.extend(base, {"properties": set_default})
     errors = sorted(base(schema).iter_errors(cfg), key=lambda e: list(e.absolute_path))
     if errors:
-        error = jsonschema.exceptions.best_match(errors)
-        raise ConfigError(f"config key {_key_path(error)}: {error.message}")
+        raise ConfigError(_schema_message(jsonschema.exceptions.best_match(errors)))
     check_config(cfg)
     return cfg
 
 
-def load_config(path: str | Path, validate: bool = True) -> dict:
-    """Read a YAML config file and (by default) validate it and fill its defaults."""
+MESSAGE_LIMIT = 240
+
+
+def _schema_message(error) -> str:
+    """One short line for a schema error: an unknown key is named with the keys allowed
+    there; other messages are cut to MESSAGE_LIMIT characters (they may quote a whole value)."""
+    where = _key_path(error)
+    allowed = error.schema.get("properties") if isinstance(error.schema, dict) else None
+    if error.validator == "additionalProperties" and isinstance(error.instance, dict) and allowed:
+        unknown = sorted(set(error.instance) - set(allowed))
+        if unknown:
+            prefix = "" if where == "<top level>" else f"{where}."
+            return (
+                f"config key {prefix}{unknown[0]}: unknown key; allowed here: "
+                f"{', '.join(sorted(allowed))}"
+            )
+    message = error.message
+    if len(message) > MESSAGE_LIMIT:
+        message = message[: MESSAGE_LIMIT - 3] + "..."
+    return f"config key {where}: {message}"
+
+
+class _StrictLoader(yaml.SafeLoader):
+    """SafeLoader that refuses a key given twice in one mapping."""
+
+
+def _construct_mapping(loader: _StrictLoader, node: yaml.MappingNode, deep: bool = False):
+    loader.flatten_mapping(node)
+    seen: dict = {}
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        if key in seen:
+            raise ConfigError(
+                f"{loader.name}:{key_node.start_mark.line + 1}: duplicate key {key!r} "
+                f"(first given on line {seen[key] + 1}); a YAML mapping keeps only one"
+            )
+        seen[key] = key_node.start_mark.line
+    return loader.construct_mapping(node, deep=deep)
+
+
+_StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
+
+
+def _display(path: str | os.PathLike) -> str:
+    """A path as the user would type it: relative to the working directory when below it."""
+    path = os.fspath(path)
+    relative = os.path.relpath(path) if os.path.isabs(path) else path
+    return path if relative.startswith("..") else relative
+
+
+def load_yaml(path: str | os.PathLike) -> dict:
+    """The mapping of a YAML (or JSON) config file; ConfigError on a syntax error or a
+    duplicate key (``file:line``; plain YAML loaders keep the last of two equal keys), or
+    when the document is not a mapping."""
+    shown = _display(path)
     with open(path, encoding="utf-8") as fh:
-        cfg = yaml.safe_load(fh) or {}
-    if not isinstance(cfg, dict):
-        raise ConfigError(f"{path}: the config must be a mapping, got {type(cfg).__name__}")
+        text = fh.read()
+    loader = _StrictLoader(text)
+    loader.name = shown
+    try:
+        document = loader.get_single_data()
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        where = f"{shown}:{mark.line + 1}:{mark.column + 1}" if mark else shown
+        problem = exc.problem or exc.context or "not valid YAML"
+        raise ConfigError(f"{where}: not valid YAML: {problem}") from None
+    except yaml.YAMLError as exc:
+        raise ConfigError(f"{shown}: not valid YAML ({exc})") from None
+    finally:
+        loader.dispose()
+    document = {} if document is None else document
+    if not isinstance(document, dict):
+        raise ConfigError(f"{shown}: the config must be a mapping, got {type(document).__name__}")
+    return document
+
+
+def load_config(path: str | Path, validate: bool = True) -> dict:
+    """Read a YAML config file (:func:`load_yaml`) and (by default) validate it and fill its
+    defaults (:func:`validate_config`; the deeper checks: ikbench.configcheck)."""
+    cfg = load_yaml(path)
     return validate_config(cfg) if validate else cfg
 
 
@@ -241,14 +320,6 @@ def study_names(cfg: Mapping, include_paper: bool = True) -> list[str]:
 def study_root(name: str) -> str:
     """results for the paper, results/<name> for any other study."""
     return RESULTS if name == PAPER else f"{RESULTS}/{name}"
-
-
-def generated_pose_names(generate: Mapping) -> list[str]:
-    """<prefix>000 ... for a generated set (at least 3 digits)."""
-    count = int(generate["count"])
-    width = max(3, len(str(count - 1)))
-    prefix = generate.get("prefix", "ws")
-    return [f"{prefix}{i:0{width}d}" for i in range(count)]
 
 
 def _merge(base: Mapping, override: Mapping) -> dict:
@@ -361,13 +432,15 @@ def check_config(cfg: Mapping) -> None:
     if len(set(waypoints)) != len(waypoints):
         raise ConfigError("config key trajectory.waypoints: waypoint names must be unique")
 
+    for name in cfg.get("studies") or {}:
+        if name.lower() in RESERVED_NAMES:
+            raise ConfigError(
+                f"config key studies.{name}: the name is reserved ({sorted(RESERVED_NAMES)}); "
+                "the paper study is the protocol section"
+            )
     seen_generated: dict[str, str] = {}
     for name in study_names(cfg):
         where = "protocol" if name == PAPER else f"studies.{name}"
-        if name != PAPER and name.lower() in RESERVED_NAMES:
-            raise ConfigError(
-                f"config key studies.{name}: the name is reserved ({sorted(RESERVED_NAMES)})"
-            )
         s = study(cfg, name)
         if s.generate is None:
             for pose in s.poses:
@@ -593,7 +666,16 @@ def python_sources(roots, skip=(), opaque=OPAQUE_MODULES, root: Path | None = No
         stack.extend(".".join(parents[:i]) for i in range(1, len(parents)))
         if module not in opaque:
             stack.extend(_imports(module, path, root))
-    return sorted(str(p) for p in set(seen.values()))
+    return sorted(workdir_path(p) for p in set(seen.values()))
+
+
+def workdir_path(path: str | os.PathLike) -> str:
+    """``path`` relative to the working directory (the workflow's) when it lies below it,
+    else absolute. Snakemake records a job's input paths: relative ones survive a moved or
+    copied checkout, so its results stay up to date there."""
+    path = os.path.abspath(path)
+    relative = os.path.relpath(path)
+    return path if relative == ".." or relative.startswith(".." + os.sep) else relative
 
 
 def solver_roots(solver: str) -> list[str]:
@@ -654,3 +736,51 @@ def rule_sources(rule: str, solver: str | None = None) -> list[str]:
         return python_sources(["ikbench.trajectory", *solver_roots(solver)],
                               skip=("ikbench.tuning", "ikbench.config", *lm_skip))  # fmt: skip
     raise ValueError(f"no sources known for rule {rule!r}")
+
+
+# ---------------------------------------------------------------------------- report side
+REPORT_JOBS = "ikbench.report.jobs"
+_TEMPLATE_NAME = re.compile(r"""["']([A-Za-z0-9_.-]+\.j2)["']""")
+_TEMPLATE_REFERENCE = re.compile(
+    r"""(?:\{%|\(\(\*)-?\s*(?:include|import|extends|from)\s+["']([^"']+\.j2)["']"""
+)
+
+
+def template_sources(python_files, folder: Path | None = None) -> list[str]:
+    """The Jinja templates (under ``folder``, default the package's report/templates) that
+    ``python_files`` name as string literals ("report.html.j2"), plus every template those
+    include, import or extend, transitively."""
+    folder = folder or package_dir() / "report" / "templates"
+    names = {n for f in python_files for n in _TEMPLATE_NAME.findall(Path(f).read_text("utf-8"))}
+    stack, seen = sorted(names), set()
+    while stack:
+        name = stack.pop()
+        path = folder / name
+        if name in seen or not path.is_file():
+            continue
+        seen.add(name)
+        stack.extend(_TEMPLATE_REFERENCE.findall(path.read_text(encoding="utf-8")))
+    return sorted(workdir_path(folder / name) for name in seen)
+
+
+def report_job_sources(module: str) -> list[str]:
+    """Code inputs of a report-side job (``python -m ikbench.report.jobs <command>``): the
+    entry point itself (not followed: it imports every command's module inside its branch),
+    ``module`` with all it imports, and the templates those render."""
+    python = python_sources([REPORT_JOBS, module], opaque=OPAQUE_MODULES | {REPORT_JOBS})
+    return python + template_sources(python)
+
+
+# Keys that change no number, table or figure (they only shape the logs): left out of the
+# config views passed to jobs, so that changing them reruns nothing.
+LOG_ONLY_KEYS = {"protocol": ("progress_every",)}
+
+
+def config_view(cfg: Mapping, sections) -> dict:
+    """The ``sections`` of ``cfg`` a job reads, without LOG_ONLY_KEYS (a rule param)."""
+    view = {k: copy.deepcopy(cfg[k]) for k in sections if k in cfg}
+    for section, keys in LOG_ONLY_KEYS.items():
+        if isinstance(view.get(section), dict):
+            for key in keys:
+                view[section].pop(key, None)
+    return view
