@@ -16,9 +16,11 @@ exclude numba compilation (kernels are warmed up first).
 from __future__ import annotations
 
 import argparse
+import contextlib
 import dataclasses
 import json
 import math
+import signal
 import statistics
 import sys
 from array import array
@@ -375,6 +377,24 @@ def solve_command(args: argparse.Namespace) -> list[dict]:
     return list(solve_records(args))
 
 
+@contextlib.contextmanager
+def _sigint_deferred() -> Iterator[None]:
+    """Hold Ctrl-C while a line is printed and counted, so the count in the interruption
+    message is always the number of lines printed in full; a held Ctrl-C is raised on exit."""
+    pending: list[object] = []
+    try:
+        previous = signal.signal(signal.SIGINT, lambda *sig: pending.append(sig))
+    except ValueError:  # not the main thread: signals cannot be held there
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    if pending:
+        raise KeyboardInterrupt
+
+
 class Interrupted(Exception):
     """Ctrl-C while runs were being printed; ``done`` runs were printed in full."""
 
@@ -396,8 +416,9 @@ def stream_records(records: Iterable[Mapping], as_json: bool, single: bool, out=
                 text = json.dumps(record)
             else:
                 text = format_record(record) if single else format_run_line(record)
-            print(text, file=out, flush=True)
-            done += 1
+            with _sigint_deferred():
+                print(text, file=out, flush=True)
+                done += 1
             first = first or (record["solver"], record["pose"])
             if record["f_pose"] is not None:
                 f_pose.append(record["f_pose"])
