@@ -90,14 +90,14 @@ def test_comparison_sentences_match_the_statistics(inputs, comparison_text):
         )
         order = ranks[ranks.pose == pose].sort_values(["mean_rank", "solver"])["solver"]
         assert f"ours {' < '.join(order)};" in line
-        chi2 = format_value(friedman.loc[pose, "chi2"], "f2", "text")
+        chi2 = format_value(friedman.loc[pose, "chi2"], "n3", "text")
         assert (
             f"Friedman χ² = {chi2} over {int(friedman.loc[pose, 'n_blocks'])} paired runs" in line
         )
-        assert "the paper's χ² = 1807.44" in line or pose != "home"
+        assert "the paper's χ² = 1807," in line or pose != "home"
     summary = inputs.stat("summary")
     home = summary[summary.pose == "home"].sort_values("mean").iloc[0]
-    mean = format_value(home["mean"], "f4", "text")
+    mean = format_value(home["mean"], "n3", "text")
     assert f"the lowest mean f_pose is {home['solver']}'s ({mean})" in comparison_text
     normality = inputs.stat("normality")
     rejected = int((normality.verdict == "rejected").sum())
@@ -206,7 +206,7 @@ def test_studies_report_has_a_section_per_group(tmp_path, config):
     closest = min(distances, key=distances.get)
     title = cfg["studies"][closest]["title"]
     assert f"resemble &quot;{title}&quot; most" in text
-    assert format_value(distances[closest], "f3", "text") in text
+    assert format_value(distances[closest], "n3", "text") in text
     assert "3 poses (1 ill-conditioned" in text
     if shutil.which("pdflatex"):
         assert compile_pdf(written[1], runs=1) is not None

@@ -15,8 +15,9 @@ from ikbench.stats import compute_all, write_all
 from ikbench.tables import build_tables, table_stems, write_tables
 from ikbench.tables.compare import Key, Metric, compare, wrap_deg
 from ikbench.tables.fk_check import poe_fk
-from ikbench.tables.fmt import format_value, latex_escape
+from ikbench.tables.fmt import format_number, format_value, is_scientific, latex_escape
 from ikbench.tables.inputs import load_inputs
+from ikbench.tables.model import Column, Table
 from ikbench.tables.paper import load_paper, paper_poses, paper_solvers
 from ikbench.tables.render import to_html, to_latex
 from synthetic_results import write_synthetic_results
@@ -246,11 +247,70 @@ def test_compare_keeps_one_sided_rows():
 
 
 def test_number_formats():
-    assert format_value(float("nan"), "f3") == "—"
-    assert format_value(None, "f3", "latex") == "---"
+    assert format_value(float("nan"), "n3") == "—"
+    assert format_value(None, "n3", "latex") == "---"
     assert format_value(0.0, "p") == "< 10⁻³⁰⁰"
     assert format_value(2.19e-7, "e2") == "2.19×10⁻⁷"
-    assert format_value(2.19e-7, "e2", "latex") == r"$2.19\times10^{-7}$"
-    assert format_value(-0.25, "f2") == "−0.25"
+    assert format_value(2.19e-7, "n3", "latex") == r"2.19$\times10^{-7}$"
+    assert format_value(-0.25, "n3") == "−0.250"
     assert format_value(0.125, "pct") == "12.5%"
+    assert format_value(1.0, "pct") == "100%"
+    assert format_value(0.05, "g3") == "0.05"
+    assert format_value(3.0, "d", "latex") == "3"
+
+
+@pytest.mark.parametrize(
+    ("value", "text"),
+    [
+        (1.2e-16, "1.20×10⁻¹⁶"),  # an f_pose at the floating-point floor is not 0.000
+        (-3.456e-33, "−3.46×10⁻³³"),
+        (9.9949e-4, "9.99×10⁻⁴"),  # below 1e-3: scientific
+        (9.9996e-4, "0.00100"),  # rounds up to 1e-3: fixed
+        (0.0234567, "0.0235"),
+        (0.5, "0.500"),
+        (1234.56, "1235"),  # no digits dropped left of the point
+        (15000.3, "15000"),
+        (999999.7, "1.00×10⁶"),
+        (0.0, "0"),
+        (float("inf"), "∞"),
+    ],
+)
+def test_format_number_significant_digits_by_magnitude(value, text):
+    assert format_number(value, 3) == text
+
+
+def test_format_number_targets_and_exponent_slot():
+    assert format_number(1.2e-16, 2, "html") == "1.2×10<sup>−16</sup>"
+    assert format_number(1.2e-16, 2, "mpl") == r"$1.2\times10^{-16}$"
+    assert format_number(-1.2e-16, 2, "latex") == r"$-$1.2$\times10^{-16}$"
+    # a column aligned on the exponent: every cell carries a power-of-ten box of one width
+    assert format_number(1.2e-16, 2, "html", exp_slot=True) == (
+        '1.2<span class="x10">×10<sup>−16</sup></span>'
+    )
+    assert format_number(0.25, 2, "html", exp_slot=True) == '0.25<span class="x10"></span>'
+    assert format_number(0.25, 2, "latex", exp_slot=True) == r"0.25\makebox[2.6em][l]{}"
+    assert format_number(1e-4, 1, strip=True) == "1×10⁻⁴"
+    with pytest.raises(ValueError, match="unknown format target 'rtf'"):
+        format_number(1.0, 3, "rtf")
+    with pytest.raises(ValueError, match="unknown format code 'x3'"):
+        format_value(1.0, "x3")
+
+
+def test_vector_and_scientific_detection():
+    vector = format_value([0.2954, -1e-17, -0.11, 0.0], "vec4")
+    assert vector == "(0.2954, −1.00×10⁻¹⁷, −0.1100, 0.0000)"
+    assert is_scientific(1e-16) and is_scientific(2e6)
+    assert not is_scientific(0.0) and not is_scientific(0.5) and not is_scientific("1e-16")
+    assert not is_scientific(float("nan"))
+
+
+def test_exponent_aligned_column_in_html_and_latex():
+    table = Table("99", "t", pd.DataFrame({"s": ["A", "B"], "x": [1e-16, 0.25], "y": [1.0, 2.0]}),
+                  [Column("s", "S", "key"), Column("x", "x", "ours", "n2"),
+                   Column("y", "y", "ours", "n2")])  # fmt: skip
+    html = to_html(table)
+    assert '<td>1.0<span class="x10">×10<sup>−16</sup></span></td>' in html
+    assert '<td>0.25<span class="x10"></span></td>' in html
+    assert "<td>1.0</td>" in html  # a column without powers of ten has no slot
+    assert r"0.25\makebox[2.6em][l]{}" in to_latex(table)
     assert latex_escape("f_pose ≤ 1 & 50%") == r"f\_pose $\le$ 1 \& 50\%"

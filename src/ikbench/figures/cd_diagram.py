@@ -15,6 +15,7 @@ import math
 import numpy as np
 
 from ikbench.figures.style import empty_panel, plt
+from ikbench.tables.fmt import format_value
 
 __all__ = ["cliques", "draw_cd", "cd_figure"]
 
@@ -52,7 +53,8 @@ def draw_cd(ax, ranks: dict[str, float], cd: float, title: str = "") -> None:
     ax.plot([lo, lo + cd], [0.55, 0.55], color="black", lw=1.5)
     for end in (lo, lo + cd):
         ax.plot([end, end], [0.5, 0.6], color="black", lw=1)
-    ax.text(lo + cd / 2, 0.62, f"CD = {cd:.3f}", ha="center", va="bottom", fontsize=7)
+    cd_text = f"CD = {format_value(cd, 'n3', 'mpl')}"
+    ax.text(lo + cd / 2, 0.62, cd_text, ha="center", va="bottom", fontsize=7)
     bar_gap = 0.18
     first_label = -(0.35 + bar_gap * len(groups))
     half = math.ceil(k / 2)
@@ -62,7 +64,8 @@ def draw_cd(ax, ranks: dict[str, float], cd: float, title: str = "") -> None:
         y = first_label - 0.3 * row
         x_text = lo - 0.25 if left else hi + 0.25
         ax.plot([rank, rank, x_text], [0, y, y], color="0.25", lw=0.8)
-        ax.text(x_text - 0.05 if left else x_text + 0.05, y, f"{name} ({rank:.2f})",
+        label = f"{name} ({format_value(rank, 'n3', 'mpl')})"
+        ax.text(x_text - 0.05 if left else x_text + 0.05, y, label,
                 ha="right" if left else "left", va="center", fontsize=7)  # fmt: skip
     for g, members in enumerate(groups):
         y = -0.2 - bar_gap * g

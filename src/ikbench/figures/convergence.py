@@ -15,6 +15,7 @@ import pandas as pd
 
 from ikbench.figures.style import empty_panel, plt, solver_color
 from ikbench.stats import ecdf_to_target
+from ikbench.tables.fmt import format_value
 from ikbench.tables.paper import pose_label
 
 __all__ = ["convergence_curves", "ecdf_figure", "evaluations_to_target", "padded_traces"]
@@ -136,7 +137,7 @@ def ecdf_figure(curves: pd.DataFrame, solvers: list[str], poses: list[str], targ
             ax.set_ylim(-0.02, 1.02)
             ax.tick_params(labelsize=7)
             label = (
-                f"f_pose ≤ {targets[i]:g}"
+                f"f_pose ≤ {format_value(targets[i], 'g3', 'mpl')}"
                 if i < len(targets)
                 else "all targets pooled (run, target pairs)"
             )

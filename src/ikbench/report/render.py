@@ -50,7 +50,7 @@ TEMPLATES = jinja2.PackageLoader("ikbench.report", "templates")
 AUXILIARY = (".aux", ".log", ".out", ".toc")
 
 
-def _num(value, fmt: str = "g4") -> str:
+def _num(value, fmt: str = "g3") -> str:
     return format_value(value, fmt, "text")
 
 
@@ -72,7 +72,7 @@ def text_env() -> jinja2.Environment:
 def html_env() -> jinja2.Environment:
     env = jinja2.Environment(loader=TEMPLATES, autoescape=True, undefined=jinja2.StrictUndefined,
                              trim_blocks=True, lstrip_blocks=True)  # fmt: skip
-    env.filters["num"] = lambda v, fmt="g4": jinja2.filters.Markup(format_value(v, fmt, "html"))
+    env.filters["num"] = lambda v, fmt="g3": jinja2.filters.Markup(format_value(v, fmt, "html"))
     return env
 
 
@@ -84,7 +84,7 @@ def latex_env() -> jinja2.Environment:
         variable_end_string=")))", comment_start_string="((=", comment_end_string="=))",
         trim_blocks=True, lstrip_blocks=True,
     )  # fmt: skip
-    env.filters["num"] = lambda v, fmt="g4": format_value(v, fmt, "latex")
+    env.filters["num"] = lambda v, fmt="g3": format_value(v, fmt, "latex")
     env.filters["tex"] = latex_escape
     return env
 

@@ -25,6 +25,7 @@ from ikbench.report.provenance import provenance
 from ikbench.report.render import compile_pdf, html_env, latex_env, text_env
 from ikbench.report.study_facts import NEAR_SINGULAR, variant_facts, workspace_facts
 from ikbench.tables.compare import Key, Metric, compare
+from ikbench.tables.fmt import format_value
 from ikbench.tables.inputs import read_frame
 from ikbench.tables.model import Table
 from ikbench.tables.paper import paper_solvers
@@ -87,11 +88,11 @@ def _variants_section(group, members, roots, config, figdir, tex_dir, threshold)
     table = _table(
         f"{group}-1", "Per variant and solver: medians of the final solutions and shares of runs.",
         facts["per_solver"], [Key("variant", "Variant"), Key("solver", "Solver")],
-        [Metric("runs", "runs", "d"), Metric("f_pose", "median f_pose", "g3"),
-         Metric("position_mm", "median position error (mm)", "g3"),
-         Metric("rotation_deg", "median rotation error (deg)", "g3"),
-         Metric("sigma_min", "median σ_min", "g3"),
-         Metric("near", f"share σ_min < {threshold:g}", "pct"),
+        [Metric("runs", "runs", "d"), Metric("f_pose", "median f_pose", "n3"),
+         Metric("position_mm", "median position error (mm)", "n3"),
+         Metric("rotation_deg", "median rotation error (deg)", "n3"),
+         Metric("sigma_min", "median σ_min", "n3"),
+         Metric("near", f"share σ_min < {format_value(threshold, 'g3')}", "pct"),
          Metric("success", "success rate", "pct")],
     )  # fmt: skip
     return {"kind": "variants", "group": group, "facts": facts, "figures": [figure],
@@ -133,8 +134,8 @@ def _workspace_section(group, name, study, roots, config, figdir, tex_dir) -> di
         [Metric("success", "success rate", "pct"),
          Metric("success_well", "success, well-conditioned poses", "pct"),
          Metric("success_ill", "success, ill-conditioned poses", "pct"),
-         Metric("median_f_pose", "median f_pose", "g3"),
-         Metric("mean_rank", "mean rank over poses", "f2")],
+         Metric("median_f_pose", "median f_pose", "n3"),
+         Metric("mean_rank", "mean rank over poses", "n3")],
     )]  # fmt: skip
     return {
         "kind": "workspace",

@@ -39,7 +39,7 @@ class Metric:
 
     key: str
     header: str
-    fmt: str = "f3"
+    fmt: str = "n3"
     paper: bool = True
     diff: str | Callable | None = "sub"
     diff_fmt: str | None = None

@@ -12,7 +12,7 @@ from ikbench.tables.paper import caption, load_paper, paper_number
 
 __all__ = ["normality_table", "levene_table"]
 
-ALPHA_NOTE = "Verdicts at α = {alpha:g}: normality is rejected if either p-value is below α."
+ALPHA_NOTE = "Verdicts at α = {alpha}: normality is rejected if either p-value is below α."
 
 
 def _alpha(frame: pd.DataFrame, default: float = 0.05) -> float:
@@ -41,7 +41,7 @@ def normality_table(inputs: Inputs) -> Table:
     orders = {"pose": inputs.pose_rows(), "solver": inputs.solver_rows()}
     frame, cols = compare(ours, paper, keys, metrics, orders)
     notes = [
-        ALPHA_NOTE.format(alpha=_alpha(ours)),
+        ALPHA_NOTE.format(alpha=format_value(_alpha(ours), "g3")),
         "Δ of the verdict: 'yes' if ours equals the paper's. A p-value that underflows to zero "
         f"shows as {format_value(0.0, 'p', 'text')}, as the paper prints its own. flag: 'ok', "
         "or why a test could not run (too_few, constant).",
@@ -79,7 +79,7 @@ def levene_table(inputs: Inputs) -> Table:
     )  # fmt: skip
     metrics = [
         Metric("k", "solvers", "d", paper=False),
-        Metric("statistic", "Levene statistic", "f2"),
+        Metric("statistic", "Levene statistic", "n3"),
         Metric("p", "p", "p", diff=None),
         Metric("verdict", "Equal variances", "s", diff="same"),
         Metric("flag", "flag", "s", paper=False),
@@ -91,6 +91,7 @@ def levene_table(inputs: Inputs) -> Table:
         "solvers, per pose.",
         frame,
         cols,
-        notes=[f"Verdict at α = {alpha:g} (the paper's verdict is read off its p-value)."],
+        notes=[f"Verdict at α = {format_value(alpha, 'g3')} (the paper's verdict is read off "
+               "its p-value)."],  # fmt: skip
         paper_caption=caption("table", 6),
     )

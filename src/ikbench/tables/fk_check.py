@@ -109,9 +109,9 @@ def fk_check_table(inputs: Inputs) -> Table:
         Metric("r_first", "axis-angle, DH chain | RoboDK (deg)", "vec3", diff=None),
         Metric("p_second", "p, second FK | paper: physical p2 (m)", "vec5", diff=None),
         Metric("r_second", "axis-angle, second FK | physical (deg)", "vec3", diff=None),
-        Metric("gap_mm", "gap (mm)", "e2", diff=None),
-        Metric("gap_deg", "gap (deg)", "e2", diff=None),
-        Metric("paper_q_mm", "second FK of the paper's q vs its p1 (mm)", "f3", paper=False),
+        Metric("gap_mm", "gap (mm)", "n3", diff=None),
+        Metric("gap_deg", "gap (deg)", "n3", diff=None),
+        Metric("paper_q_mm", "second FK of the paper's q vs its p1 (mm)", "n3", paper=False),
     ]
     frame, columns = compare(
         ours, paper, [Key("pose", "Pose")], metrics, {"pose": inputs.pose_rows()}

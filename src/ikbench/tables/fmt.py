@@ -1,28 +1,43 @@
-"""Number formatting for tables and report sentences, one function for text, HTML and LaTeX.
+"""Number formatting for tables, figure labels and report sentences: one rule, three targets.
 
-Format codes: "s" (string), "d" (integer), "f<k>" (k decimals), "e<k>" (scientific, k decimals),
-"g<k>" (k significant digits), "p" (p-value: scientific with 2 decimals, "< 1e-300" for an
-underflowed 0), "pct" (fraction as a percentage with 1 decimal), "vec<k>" (a sequence of numbers
-with k decimals), "bool" (yes/no). A missing value (None, NaN, empty) is an em dash. The
-"text" target writes powers of ten with Unicode superscripts (2.19×10⁻⁷), which
-:mod:`ikbench.report.markup` turns into HTML or LaTeX.
+Every real number goes through :func:`format_number`: ``digits`` significant digits whatever the
+magnitude, scientific notation (m × 10^e) below 1e-3 and from 1e6 up, and never a zero for a
+non-zero value (1.2e-16 prints as 1.20×10⁻¹⁶, not 0.000). Targets: "text" (Unicode superscripts,
+2.19×10⁻⁷, which :mod:`ikbench.report.markup` turns into HTML or LaTeX), "html", "latex" and
+"mpl" (matplotlib mathtext, for figure labels). With ``exp_slot`` the power of ten sits in a box
+of fixed width (an empty box for a number without one), so that right-aligned numbers of one
+table column line up on the exponent.
+
+Format codes of :func:`format_value`: "s" (string), "d" (integer), "n<k>" (k significant digits,
+default 3), "g<k>" (the same with trailing zeros dropped, for constants such as α = 0.05), "p"
+(p-value: n3, "< 10⁻³⁰⁰" for an underflowed 0), "pct" (fraction as a percentage, n3),
+"vec<k>" (a sequence, each element with k decimals; an element that would print as zero
+without being zero prints in scientific notation), "bool" (yes/no). "f<k>" and "e<k>" are
+accepted as n<k+1>. A missing value (None, NaN, empty) is an em dash.
 """
 
 from __future__ import annotations
 
 import math
 import unicodedata
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from html import escape as html_escape
 
 import numpy as np
 import pandas as pd
 
-__all__ = ["DASH", "format_value", "latex_escape", "is_missing"]
+__all__ = [
+    "DASH", "format_number", "format_value", "is_scientific", "latex_escape", "is_missing",
+    "EXP_SLOT_EM", "aligned",
+]  # fmt: skip
 
 DASH = "—"
 MINUS = "−"  # U+2212 for HTML and text; LaTeX math mode gets '-'
 UNDERFLOW = 1e-300
+SCIENTIFIC_BELOW = 1e-3
+SCIENTIFIC_FROM = 1e6
+EXP_SLOT_EM = 2.6  # width of the power-of-ten box (em) that aligns a column on the exponent
+TARGETS = ("text", "html", "latex", "mpl")
 _TO_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
 
 _LATEX_SPECIAL = {
@@ -59,8 +74,89 @@ def is_missing(value) -> bool:
     return False
 
 
-def format_value(value, fmt: str = "s", target: str = "text") -> str:
-    """Format one cell for target "text", "html" or "latex" (already escaped for that target)."""
+def _parts(number: float, digits: int, strip: bool) -> tuple[str, int | None]:
+    """(unsigned mantissa or fixed-point text, exponent or None) of |number| != 0, finite."""
+    digits = max(int(digits), 1)
+    mantissa, exp_text = f"{abs(number):.{digits - 1}e}".split("e")
+    exponent = int(exp_text)  # of the rounded value, so 9.9996e-4 -> 1.00e-3 counts as 1e-3
+    if 10.0**exponent < SCIENTIFIC_BELOW or 10.0**exponent >= SCIENTIFIC_FROM:
+        return (_strip(mantissa) if strip else mantissa), exponent
+    text = f"{abs(number):.{max(digits - 1 - exponent, 0)}f}"
+    return (_strip(text) if strip else text), None
+
+
+def _strip(text: str) -> str:
+    return text.rstrip("0").rstrip(".") if "." in text else text
+
+
+def is_scientific(value, fmt: str = "n3") -> bool:
+    """Whether format_value(value, fmt) writes a power of ten (for aligning a column)."""
+    kind, digits, strip = _numeric_code(fmt)
+    if kind is None or isinstance(value, str) or is_missing(value):
+        return False
+    try:
+        number = float(value) * (100.0 if kind == "pct" else 1.0)
+    except (TypeError, ValueError):
+        return False
+    if number == 0.0 or not math.isfinite(number):
+        return False
+    return _parts(number, digits, strip)[1] is not None
+
+
+def format_number(number: float, digits: int = 3, target: str = "text", strip: bool = False,
+                  exp_slot: bool = False) -> str:  # fmt: skip
+    """One real number with `digits` significant digits for `target` (see the module doc)."""
+    if target not in TARGETS:
+        raise ValueError(f"unknown format target {target!r} (one of {', '.join(TARGETS)})")
+    number = float(number)
+    if math.isnan(number):
+        return "---" if target == "latex" else DASH
+    if math.isinf(number):
+        if target in ("latex", "mpl"):
+            return r"$-\infty$" if number < 0 else r"$\infty$"
+        return (MINUS if number < 0 else "") + "∞"
+    if number == 0.0:
+        return "0" + _slot("", target, exp_slot)
+    body, exponent = _parts(number, digits, strip)
+    negative = number < 0
+    if exponent is None:
+        sign = {"latex": "$-$"}.get(target, MINUS) if negative else ""
+        return sign + body + _slot("", target, exp_slot)
+    if target == "latex":
+        power = f"$\\times10^{{{exponent}}}$"
+        return ("$-$" if negative else "") + body + _slot(power, target, exp_slot)
+    if target == "mpl":
+        return f"${'-' if negative else ''}{body}\\times10^{{{exponent}}}$"
+    sign = MINUS if negative else ""
+    exp_text = (MINUS if exponent < 0 else "") + str(abs(exponent))
+    if target == "html":
+        return sign + body + _slot(f"×10<sup>{exp_text}</sup>", target, exp_slot)
+    return f"{sign}{body}×10{str(exponent).translate(_TO_SUPERSCRIPT)}"
+
+
+def _slot(power: str, target: str, exp_slot: bool) -> str:
+    """The power of ten, boxed to a fixed width when aligning a column on the exponent."""
+    if not exp_slot or target not in ("html", "latex"):
+        return power
+    if target == "html":
+        return f'<span class="x10">{power}</span>'
+    return f"\\makebox[{EXP_SLOT_EM:g}em][l]{{{power}}}"
+
+
+def _numeric_code(fmt: str) -> tuple[str | None, int, bool]:
+    """(kind, significant digits, strip) of a numeric format code; kind None otherwise."""
+    if fmt in ("p", "pct"):
+        return fmt, 3, False
+    if fmt[:1] in ("n", "f", "e", "g") and (fmt[1:].isdigit() or fmt[1:] == ""):
+        digits = int(fmt[1:] or 3)
+        if fmt[0] in "fe":  # accepted as n<k+1>
+            digits += 1
+        return "n", digits, fmt[0] == "g"
+    return None, 0, False
+
+
+def format_value(value, fmt: str = "s", target: str = "text", exp_slot: bool = False) -> str:
+    """Format one cell for target "text", "html", "latex" or "mpl" (escaped for that target)."""
     if is_missing(value):
         return {"latex": "---"}.get(target, DASH)
     if fmt.startswith("vec"):
@@ -68,36 +164,23 @@ def format_value(value, fmt: str = "s", target: str = "text") -> str:
     if fmt == "bool":
         return "yes" if bool(value) else "no"
     if fmt == "s" or isinstance(value, str):
-        text = str(value)
-        return _escape(text, target)
+        return _escape(str(value), target)
     number = float(value)
-    if math.isinf(number):
-        return (
-            _escape(("−" if number < 0 else "") + "∞", target)
-            if target != "latex"
-            else (r"$-\infty$" if number < 0 else r"$\infty$")
-        )
     if fmt == "d":
-        return _signed(f"{int(round(number)):d}", target)
-    if fmt == "pct":
-        return _signed(f"{100.0 * number:.1f}", target) + (r"\%" if target == "latex" else "%")
-    if fmt == "p":
-        if number == 0.0:
-            return {"latex": r"$<10^{-300}$", "html": "&lt; 10<sup>−300</sup>"}.get(
-                target, "< 10⁻³⁰⁰"
-            )
-        return _scientific(number, 2, target)
-    kind, digits = fmt[0], int(fmt[1:] or 3)
-    if kind == "f":
-        return _signed(f"{number:.{digits}f}", target)
-    if kind == "e":
-        return _scientific(number, digits, target)
-    if kind == "g":
-        text = f"{number:.{digits}g}"
-        if "e" in text:
-            return _scientific(number, max(digits - 1, 0), target)
-        return _signed(text, target)
-    raise ValueError(f"unknown format code {fmt!r}")
+        if math.isinf(number):
+            return format_number(number, 1, target)
+        text = f"{int(round(number)):d}"
+        return text.replace("-", {"latex": "$-$"}.get(target, MINUS))
+    kind, digits, strip = _numeric_code(fmt)
+    if kind is None:
+        raise ValueError(f"unknown format code {fmt!r}")
+    if kind == "pct":
+        percent = r"\%" if target in ("latex", "mpl") else "%"
+        return format_number(100.0 * number, digits, target, strip=True) + percent
+    if kind == "p" and number == 0.0:
+        return {"latex": r"$<10^{-300}$", "html": "&lt; 10<sup>−300</sup>",
+                "mpl": r"$<10^{-300}$"}.get(target, "< 10⁻³⁰⁰")  # fmt: skip
+    return format_number(number, digits, target, strip=strip, exp_slot=exp_slot)
 
 
 def _escape(text: str, target: str) -> str:
@@ -108,35 +191,23 @@ def _escape(text: str, target: str) -> str:
     return text
 
 
-def _signed(text: str, target: str) -> str:
-    """Replace an ASCII leading minus with a typographic one ('-0.000' stays a plain zero)."""
-    if text.startswith("-"):
-        body = text[1:]
-        if set(body) <= set("0.") and target != "latex":
-            return body
-        return ("$-$" if target == "latex" else MINUS) + body
+def _format_vector(value, decimals: int, target: str) -> str:
+    values: Sequence = list(np.asarray(value, dtype=float).ravel())
+    return "(" + ", ".join(_vector_element(v, decimals, target) for v in values) + ")"
+
+
+def _vector_element(v: float, decimals: int, target: str) -> str:
+    """k decimals, or scientific (3 digits) for a non-zero value that would print as zero."""
+    if not math.isfinite(v):
+        return format_number(v, 3, target)
+    text = f"{abs(v):.{decimals}f}"
+    if v != 0.0 and float(text) == 0.0:
+        return format_number(v, 3, target)
+    if v < 0 and float(text) != 0.0:
+        return {"latex": "$-$"}.get(target, MINUS) + text
     return text
 
 
-def _scientific(number: float, digits: int, target: str) -> str:
-    """m × 10^e, or the plain mantissa when the exponent is 0."""
-    if number == 0.0:
-        return "0"
-    exponent = int(math.floor(math.log10(abs(number))))
-    mantissa = number / 10.0**exponent
-    if round(abs(mantissa), digits) >= 10.0:
-        mantissa, exponent = mantissa / 10.0, exponent + 1
-    m = f"{mantissa:.{digits}f}"
-    if exponent == 0:
-        return _signed(m, target)
-    if target == "html":
-        return f"{_signed(m, target)}×10<sup>{_signed(str(exponent), target)}</sup>"
-    if target == "latex":
-        return f"${m}\\times10^{{{exponent}}}$"
-    return f"{_signed(m, target)}×10{str(exponent).translate(_TO_SUPERSCRIPT)}"
-
-
-def _format_vector(value, digits: int, target: str) -> str:
-    values: Sequence = list(np.asarray(value, dtype=float).ravel())
-    inner = ", ".join(format_value(v, f"f{digits}", target) for v in values)
-    return f"({inner})"
+def aligned(values: Iterable, fmt: str) -> bool:
+    """Whether a column of `values` needs the exponent slot (any of them is scientific)."""
+    return any(is_scientific(v, fmt) for v in values)

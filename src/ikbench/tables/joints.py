@@ -17,9 +17,10 @@ def robot_of(config: dict) -> DHRobot:
 
 
 def joint_metrics(n: int = 6, paper: bool = True) -> list[Metric]:
-    """q1..qn in degrees (4 decimals), differences wrapped to (-180, 180]."""
+    """q1..qn in degrees (6 significant digits), differences (3) wrapped to (-180, 180]."""
     return [
-        Metric(f"q{i}", f"q{i} (deg)", "f4", paper=paper, diff="angle") for i in range(1, n + 1)
+        Metric(f"q{i}", f"q{i} (deg)", "n6", paper=paper, diff="angle", diff_fmt="n3")
+        for i in range(1, n + 1)
     ]
 
 

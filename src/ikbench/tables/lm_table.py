@@ -40,8 +40,8 @@ def lm_table(inputs: Inputs) -> Table:
     paper = pd.DataFrame(records)
     metrics = joint_metrics() + [
         Metric("iterations", "iterations", "d"),
-        Metric("residual", "residual", "e2", diff=None),
-        Metric("time_s", "time (s)", "f4"),
+        Metric("residual", "residual", "n3", diff=None),
+        Metric("time_s", "time (s)", "n3"),
         Metric("branch", "branch", "s", diff="same"),
     ]
     frame, columns = compare(

@@ -11,6 +11,7 @@ import pandas as pd
 from ikbench.poses import poses_from_config
 from ikbench.stats.summary import summary as stats_summary
 from ikbench.tables.compare import Key, Metric, compare
+from ikbench.tables.fmt import format_value
 from ikbench.tables.inputs import Inputs
 from ikbench.tables.joints import (
     branch_of_paper_q,
@@ -56,13 +57,13 @@ def summary_table(inputs: Inputs, pose: str) -> Table:
     paper = paper_summary(pose)
     metrics = [
         Metric("n", "runs", "d", paper=False),
-        Metric("best", "Best f_pose", "f3"),
-        Metric("mean", "Mean f_pose", "f3"),
-        Metric("std", "Std f_pose", "f3"),
-        Metric("median", "Median f_pose", "f3", paper=False),
-        Metric("time_mean", "Mean time (s)", "g3"),
-        Metric("time_std", "Std time (s)", "g3"),
-        Metric("evaluations_mean", "Mean evaluations", "f0", paper=False),
+        Metric("best", "Best f_pose", "n3"),
+        Metric("mean", "Mean f_pose", "n3"),
+        Metric("std", "Std f_pose", "n3"),
+        Metric("median", "Median f_pose", "n3", paper=False),
+        Metric("time_mean", "Mean time (s)", "n3"),
+        Metric("time_std", "Std time (s)", "n3"),
+        Metric("evaluations_mean", "Mean evaluations", "n3", paper=False),
         Metric("success_rate", "Success rate", "pct", paper=False),
     ]
     if ours.empty:
@@ -71,14 +72,16 @@ def summary_table(inputs: Inputs, pose: str) -> Table:
         ours, paper, [Key("solver", "Solver")], metrics, {"solver": inputs.solver_rows()}
     )
     number = SUMMARY_NUMBERS.get(pose, pose)
+    mm = _success(inputs, "success_position_mm", SUCCESS_MM)
+    deg = _success(inputs, "success_rotation_deg", SUCCESS_DEG)
     return Table(
         number,
         f"Performance summary, {pose_label(pose)} (f_pose and wall time per run).",
         frame,
         columns,
         notes=[
-            f"Success: position error ≤ {_success(inputs, 'success_position_mm', SUCCESS_MM):g} mm "
-            f"and rotation error ≤ {_success(inputs, 'success_rotation_deg', SUCCESS_DEG):g} "
+            f"Success: position error ≤ {format_value(mm, 'g3')} mm "
+            f"and rotation error ≤ {format_value(deg, 'g3')} "
             "deg. Times are wall times of the search alone on this machine; the paper's: "
             f"{load_paper()['protocol']['hardware']}."
         ],
@@ -105,7 +108,7 @@ def best_joints_table(inputs: Inputs, pose: str) -> Table:
         records.append(record)
     metrics = joint_metrics() + [
         Metric("branch", "branch", "s", diff="same"),
-        Metric("f_pose", "f_pose", "f4"),
+        Metric("f_pose", "f_pose", "n3"),
     ]
     frame, columns = compare(
         ours, pd.DataFrame(records), [Key("solver", "Solver")], metrics,
@@ -142,7 +145,7 @@ def mse_table(inputs: Inputs) -> Table:
             dict(zip(rows["solver"], rows.get("mse", []), strict=False))
         )
         paper[pose] = paper["solver"].map(load_paper()["mse"].get(pose, {}))
-    metrics = [Metric(pose, pose_label(pose), "e3") for pose in poses]
+    metrics = [Metric(pose, pose_label(pose), "n3") for pose in poses]
     frame, columns = compare(
         ours, paper, [Key("solver", "Solver")], metrics, {"solver": inputs.solver_rows()}
     )
@@ -169,8 +172,8 @@ def execution_error_table(inputs: Inputs) -> Table:
          for pose, v in load_paper()["execution_error_gwo"].items()]
     )  # fmt: skip
     metrics = [
-        Metric("position_mm", "Translation error (mm)", "f2"),
-        Metric("rotation_deg", "Rotation error (deg)", "f2"),
+        Metric("position_mm", "Translation error (mm)", "n3"),
+        Metric("rotation_deg", "Rotation error (deg)", "n3"),
     ]
     keys = [Key("pose", "Pose"), Key("solver", "Solver")]
     orders = {"pose": inputs.pose_rows(), "solver": inputs.solver_rows()}

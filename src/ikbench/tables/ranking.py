@@ -6,6 +6,7 @@ import numpy as np
 import pandas as pd
 
 from ikbench.tables.compare import Key, Metric, compare
+from ikbench.tables.fmt import format_value
 from ikbench.tables.inputs import Inputs
 from ikbench.tables.model import Table
 from ikbench.tables.paper import caption, load_paper
@@ -23,9 +24,8 @@ def rank_order(ranks: pd.DataFrame) -> list[str]:
 
 def _order_text(ranks: pd.DataFrame) -> str:
     ordered = ranks.dropna(subset=["mean_rank"]).sort_values(["mean_rank", "solver"])
-    return ", ".join(
-        f"{s} ({r:.3f})" for s, r in zip(ordered["solver"], ordered["mean_rank"], strict=True)
-    )
+    pairs = zip(ordered["solver"], ordered["mean_rank"], strict=True)
+    return ", ".join(f"{s} ({format_value(r, 'n3')})" for s, r in pairs)
 
 
 def _our_friedman(inputs: Inputs) -> pd.DataFrame:
@@ -78,11 +78,11 @@ def friedman_table(inputs: Inputs) -> Table:
         ours = pd.DataFrame(columns=["pose", "metric"])
     metrics = [
         Metric("n_blocks", "paired runs", "d", paper=False),
-        Metric("chi2", "χ²", "f2"),
+        Metric("chi2", "χ²", "n3"),
         Metric("df", "df", "d", diff=None),
         Metric("p", "p", "p", diff=None),
-        Metric("kendall_w", "Kendall W", "f3", paper=False),
-        Metric("nemenyi_cd", "Nemenyi CD", "f3", paper=False),
+        Metric("kendall_w", "Kendall W", "n3", paper=False),
+        Metric("nemenyi_cd", "Nemenyi CD", "n3", paper=False),
         Metric("best", "best rank", "s", diff="same"),
         Metric("order_names", "same order", "s", paper=True, diff="same"),
         Metric("significant_pairs", "significant pairs", "d"),
@@ -104,7 +104,8 @@ def friedman_table(inputs: Inputs) -> Table:
         frame,
         columns,
         notes=[
-            f"Significance at α = {alpha:g}. 'same order': whether our full mean-rank order "
+            f"Significance at α = {format_value(alpha, 'g3')}. 'same order': whether our full "
+            "mean-rank order "
             "equals the paper's (Table 15b lists both). 'significant pairs': pairwise Wilcoxon "
             "signed-rank tests with Holm correction within the pose and metric."
         ],
@@ -132,7 +133,7 @@ def mean_rank_table(inputs: Inputs) -> Table:
     )  # fmt: skip
     keys = [Key("pose", "Pose"), Key("metric", "Metric"), Key("solver", "Solver")]
     orders = {"pose": inputs.pose_rows(), "metric": list(METRICS), "solver": inputs.solver_rows()}
-    frame, columns = compare(ours, paper, keys, [Metric("mean_rank", "Mean rank", "f3")], orders)
+    frame, columns = compare(ours, paper, keys, [Metric("mean_rank", "Mean rank", "n3")], orders)
     return Table(
         "15b",
         "Mean Friedman rank of each solver (rank 1 = lowest value = best), per pose and metric.",
@@ -154,7 +155,7 @@ def wilcoxon_table(inputs: Inputs) -> Table:
         ours = pd.DataFrame(columns=columns)
     smallest = load_paper()["friedman"].get("smallest_posthoc", "")
     metrics = [
-        Metric("median_diff", "median difference", "g3", paper=False),
+        Metric("median_diff", "median difference", "n3", paper=False),
         Metric("p_raw", "p", "p", paper=False),
         Metric("p_holm", "Holm p", "p", paper=False),
         Metric("significant", "significant", "s", paper=False),

@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from ikbench.atomic import write_text_atomic
-from ikbench.tables.fmt import format_value, latex_escape
+from ikbench.tables.fmt import aligned, format_value, latex_escape
 from ikbench.tables.model import DIFF, OURS, PAPER, ROLE_LABELS, Table
 
 __all__ = ["to_csv", "to_html", "to_latex", "write_table_files", "LONG_TABLE_ROWS"]
@@ -44,6 +44,7 @@ def _display_rows(table: Table, target: str) -> tuple[list[list[str]], list[str]
     if table.layout == "stacked":
         roles = [r for r in (OURS, PAPER, DIFF) if any(c.role == r for c in table.columns)]
         groups = table.metric_groups()
+        slots = {id(cols): _group_aligned(table, cols) for _, cols in groups}
         for _, record in table.frame.iterrows():
             for i, role in enumerate(roles):
                 keys = [
@@ -54,17 +55,27 @@ def _display_rows(table: Table, target: str) -> tuple[list[list[str]], list[str]
                 for _, columns in groups:
                     match = [c for c in columns if c.role == role]
                     values.append(
-                        format_value(record.get(match[0].key), match[0].fmt, target)
+                        format_value(record.get(match[0].key), match[0].fmt, target,
+                                     exp_slot=slots[id(columns)])  # fmt: skip
                         if match
                         else ""
                     )
                 rows.append(keys + [format_value(ROLE_LABELS[role], "s", target)] + values)
                 sources.append(role)
         return rows, sources
+    slots = [_group_aligned(table, [c]) for c in table.columns]
     for _, record in table.frame.iterrows():
-        rows.append([format_value(record.get(c.key), c.fmt, target) for c in table.columns])
+        rows.append([format_value(record.get(c.key), c.fmt, target, exp_slot=slot)
+                     for c, slot in zip(table.columns, slots, strict=True)])  # fmt: skip
         sources.append("")
     return rows, sources
+
+
+def _group_aligned(table: Table, columns) -> bool:
+    """Whether the cells of these columns need the exponent slot (any cell is scientific)."""
+    return any(
+        aligned(table.frame[c.key], c.fmt) for c in columns if c.key in table.frame.columns
+    )
 
 
 def _header_cells(table: Table) -> tuple[list[tuple[str, int]], list[str], bool]:

@@ -10,6 +10,7 @@ from scipy.spatial.transform import Rotation
 
 from ikbench.poses import poses_from_config
 from ikbench.tables.compare import Key, Metric, compare
+from ikbench.tables.fmt import format_value
 from ikbench.tables.inputs import Inputs
 from ikbench.tables.model import Table
 from ikbench.tables.paper import caption, load_paper, pose_label
@@ -20,7 +21,7 @@ __all__ = ["dh_table", "hyperparameter_table", "poses_table", "matrix_text", "ro
 def matrix_text(R, digits: int = 4) -> str:
     """A 3x3 matrix as 'r11 r12 r13; r21 ...' (rounded; -0 shown as 0)."""
     rows = np.round(np.asarray(R, dtype=float), digits) + 0.0
-    return "; ".join(" ".join(f"{v:g}" for v in row) for row in rows)
+    return "; ".join(" ".join(format_value(v, "g4") for v in row) for row in rows)
 
 
 def rotvec_angle_deg(ours, paper) -> float:
@@ -44,9 +45,9 @@ def dh_table(inputs: Inputs) -> Table:
          "alpha": paper["alpha_rad"], "d": paper["d_m"]}
     )  # fmt: skip
     metrics = [
-        Metric("a", "a_i (m)", "f5"),
-        Metric("alpha", "α_i (rad)", "f4"),
-        Metric("d", "d_i (m)", "f5"),
+        Metric("a", "a_i (m)", "g5"),
+        Metric("alpha", "α_i (rad)", "g4"),
+        Metric("d", "d_i (m)", "g5"),
     ]
     frame, columns = compare(ours, theirs, [Key("joint", "i", "d")], metrics)
     frame["theta"] = [f"q{int(i)}" for i in frame["joint"]]
@@ -152,9 +153,9 @@ def poses_table(inputs: Inputs) -> Table:
           "rotvec": v["axis_angle_deg"]} for name, v in paper.items()]
     )  # fmt: skip
     metrics = [
-        Metric("position", "p_d (m)", "vec4", diff="norm", scale=1000.0, diff_fmt="f3"),
+        Metric("position", "p_d (m)", "vec4", diff="norm", scale=1000.0, diff_fmt="n3"),
         Metric("R", "R_d (rows)", "s", diff="same"),
-        Metric("rotvec", "axis-angle (deg)", "vec2", diff=rotvec_angle_deg, diff_fmt="f3"),
+        Metric("rotvec", "axis-angle (deg)", "vec2", diff=rotvec_angle_deg, diff_fmt="n3"),
     ]
     frame, columns = compare(
         ours, theirs, [Key("pose", "Pose")], metrics, {"pose": inputs.pose_rows()}

@@ -75,7 +75,7 @@ def waypoints_table(inputs: Inputs) -> Table:
     )  # fmt: skip
     metrics = [
         Metric("name", "Description", "s", paper=False),
-        Metric("position", "p_d (m)", "vec4", diff="norm", scale=1000.0, diff_fmt="f3"),
+        Metric("position", "p_d (m)", "vec4", diff="norm", scale=1000.0, diff_fmt="n3"),
         Metric("R", "R_d (rows; ours projected onto SO(3))", "s", diff="same"),
     ]
     frame, columns = compare(ours, paper, [Key("index", "Pose", "d")], metrics)
@@ -114,8 +114,8 @@ def trajectory_mse_table(inputs: Inputs) -> Table:
                           "mse": load_paper()["trajectory"]["mse"]})  # fmt: skip
     metrics = [
         Metric("name", "Description", "s", paper=False),
-        Metric("mse", f"MSE, {solver} representative run", "e2"),
-    ] + [Metric(f"median_{name}", f"median MSE, {name}", "e2", paper=False) for name in solvers]
+        Metric("mse", f"MSE, {solver} representative run", "n3"),
+    ] + [Metric(f"median_{name}", f"median MSE, {name}", "n3", paper=False) for name in solvers]
     frame, columns = compare(ours, paper, [Key("index", "Pose", "d")], metrics)
     runs = traj[traj["solver"] == solver]["run"].nunique() if not traj.empty else 0
     return Table(

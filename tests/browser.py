@@ -1,0 +1,57 @@
+"""Measure rendered HTML in headless Chromium (Debian's `chromium`): the width of every table
+against the width of the column it sits in, at a given window width.
+
+A copy of the page gets a script that writes the measurements into the DOM as JSON; Chromium's
+--dump-dom prints the DOM after the load event, so no remote-debugging protocol is needed.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
+         "--disable-background-networking", "--disable-component-update", "--disable-sync",
+         "--hide-scrollbars"]  # fmt: skip
+
+_SCRIPT = """<script>
+window.addEventListener("load", () => {
+  const rows = [...document.querySelectorAll("table")].map((t) => ({
+    id: t.id || (t.caption ? t.caption.textContent.slice(0, 40) : t.className),
+    scroll: t.scrollWidth, width: Math.ceil(t.getBoundingClientRect().width),
+    container: (() => { const p = t.parentElement, s = getComputedStyle(p);
+      return p.clientWidth - parseFloat(s.paddingLeft) - parseFloat(s.paddingRight); })(),
+    font_px: parseFloat(getComputedStyle(t.querySelector("td") || t).fontSize),
+  }));
+  const out = document.createElement("pre");
+  out.id = "ikbench-measure";
+  out.textContent = JSON.stringify({page: document.documentElement.scrollWidth,
+                                    window: window.innerWidth, tables: rows});
+  document.body.appendChild(out);
+});
+</script>"""
+
+
+def table_widths(html: str | Path, window_px: int = 1280) -> dict:
+    """{"page", "window", "tables": [{id, scroll, width, container, font_px}]} of an HTML file
+    rendered at window_px wide (CSS px)."""
+    if CHROMIUM is None:
+        raise RuntimeError("chromium is not installed (apt-get install chromium)")
+    text = Path(html).read_text(encoding="utf-8")
+    with tempfile.TemporaryDirectory() as tmp:
+        page = Path(tmp) / "page.html"
+        page.write_text(text.replace("</body>", _SCRIPT + "</body>"), encoding="utf-8")
+        done = subprocess.run(
+            [CHROMIUM, *FLAGS, f"--user-data-dir={tmp}/profile", f"--window-size={window_px},900",
+             "--dump-dom", page.as_uri()],
+            capture_output=True, text=True, timeout=180,
+        )  # fmt: skip
+    match = re.search(r'<pre id="ikbench-measure">(.*?)</pre>', done.stdout, re.S)
+    if match is None:
+        raise RuntimeError(f"chromium printed no measurements: {done.stderr[-2000:]}")
+    return json.loads(match.group(1).replace("&quot;", '"').replace("&amp;", "&"))
