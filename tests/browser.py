@@ -21,9 +21,17 @@ FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-
 
 _SCRIPT = """<script>
 window.addEventListener("load", () => {
+  const natural = (t) => {  // the table's own width, whatever its display
+    const display = t.style.display;
+    t.style.display = "table";
+    const width = Math.ceil(t.getBoundingClientRect().width);
+    t.style.display = display;
+    return width;
+  };
   const rows = [...document.querySelectorAll("table")].map((t) => ({
     id: t.id || (t.caption ? t.caption.textContent.slice(0, 40) : t.className),
     scroll: t.scrollWidth, width: Math.ceil(t.getBoundingClientRect().width),
+    natural: natural(t),
     container: (() => { const p = t.parentElement, s = getComputedStyle(p);
       return p.clientWidth - parseFloat(s.paddingLeft) - parseFloat(s.paddingRight); })(),
     font_px: parseFloat(getComputedStyle(t.querySelector("td") || t).fontSize),
@@ -38,8 +46,9 @@ window.addEventListener("load", () => {
 
 
 def table_widths(html: str | Path, window_px: int = 1280) -> dict:
-    """{"page", "window", "tables": [{id, scroll, width, container, font_px}]} of an HTML file
-    rendered at window_px wide (CSS px)."""
+    """{"page", "window", "tables": [{id, scroll, width, natural, container, font_px}]} of an
+    HTML file rendered at window_px wide (CSS px): scroll is the table's scrollWidth, natural
+    its width laid out as a plain table, container the content width of its parent."""
     if CHROMIUM is None:
         raise RuntimeError("chromium is not installed (apt-get install chromium)")
     text = Path(html).read_text(encoding="utf-8")

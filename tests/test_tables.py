@@ -273,6 +273,7 @@ def test_number_formats():
         (999999.7, "1.00×10⁶"),
         (0.0, "0"),
         (float("inf"), "∞"),
+        (-12.34567e-13, "−1.23×10⁻¹²"),
     ],
 )
 def test_format_number_significant_digits_by_magnitude(value, text):
@@ -290,6 +291,8 @@ def test_format_number_targets_and_exponent_slot():
     assert format_number(0.25, 2, "html", exp_slot=True) == '0.25<span class="x10"></span>'
     assert format_number(0.25, 2, "latex", exp_slot=True) == r"0.25\makebox[2.6em][l]{}"
     assert format_number(1e-4, 1, strip=True) == "1×10⁻⁴"
+    assert format_number(1.29767e-12, 6) == "1.30×10⁻¹²"  # a power of ten keeps 3 digits
+    assert format_number(-89.07451, 6) == "−89.0745"
     with pytest.raises(ValueError, match="unknown format target 'rtf'"):
         format_number(1.0, 3, "rtf")
     with pytest.raises(ValueError, match="unknown format code 'x3'"):

@@ -132,4 +132,8 @@ def fk_check_table(inputs: Inputs) -> Table:
         ],
         paper_caption=caption("table", 17),
         layout="stacked",
+        parts=[
+            ("The two poses.", [m.header for m in metrics[:4]]),
+            ("Their gap.", [m.header for m in metrics[4:]]),
+        ],
     )

@@ -1,8 +1,9 @@
-"""Number formatting for tables, figure labels and report sentences: one rule, three targets.
+"""Number formatting for tables, figure labels and report sentences: one rule, four targets.
 
 Every real number goes through :func:`format_number`: ``digits`` significant digits whatever the
 magnitude, scientific notation (m × 10^e) below 1e-3 and from 1e6 up, and never a zero for a
-non-zero value (1.2e-16 prints as 1.20×10⁻¹⁶, not 0.000). Targets: "text" (Unicode superscripts,
+non-zero value (1.2e-16 prints as 1.20×10⁻¹⁶, not 0.000); a power of ten keeps at most three
+significant digits. Targets: "text" (Unicode superscripts,
 2.19×10⁻⁷, which :mod:`ikbench.report.markup` turns into HTML or LaTeX), "html", "latex" and
 "mpl" (matplotlib mathtext, for figure labels). With ``exp_slot`` the power of ten sits in a box
 of fixed width (an empty box for a number without one), so that right-aligned numbers of one
@@ -36,6 +37,7 @@ MINUS = "−"  # U+2212 for HTML and text; LaTeX math mode gets '-'
 UNDERFLOW = 1e-300
 SCIENTIFIC_BELOW = 1e-3
 SCIENTIFIC_FROM = 1e6
+SCIENTIFIC_DIGITS = 3  # at most this many significant digits in scientific notation
 EXP_SLOT_EM = 2.6  # width of the power-of-ten box (em) that aligns a column on the exponent
 TARGETS = ("text", "html", "latex", "mpl")
 _TO_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
@@ -80,6 +82,9 @@ def _parts(number: float, digits: int, strip: bool) -> tuple[str, int | None]:
     mantissa, exp_text = f"{abs(number):.{digits - 1}e}".split("e")
     exponent = int(exp_text)  # of the rounded value, so 9.9996e-4 -> 1.00e-3 counts as 1e-3
     if 10.0**exponent < SCIENTIFIC_BELOW or 10.0**exponent >= SCIENTIFIC_FROM:
+        if digits > SCIENTIFIC_DIGITS:  # more digits of a power of ten say nothing more
+            mantissa, exp_text = f"{abs(number):.{SCIENTIFIC_DIGITS - 1}e}".split("e")
+            exponent = int(exp_text)
         return (_strip(mantissa) if strip else mantissa), exponent
     text = f"{abs(number):.{max(digits - 1 - exponent, 0)}f}"
     return (_strip(text) if strip else text), None

@@ -60,4 +60,8 @@ def lm_table(inputs: Inputs) -> Table:
         ],
         paper_caption=caption("table", 7),
         layout="stacked",
+        parts=[
+            ("The joint vector.", [m.header for m in metrics[:6]]),
+            ("Its cost and branch.", [m.header for m in metrics[6:]]),
+        ],
     )

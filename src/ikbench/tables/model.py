@@ -48,7 +48,9 @@ class Table:
 
     layout "wide" shows one row per frame row with grouped metric columns; "stacked" shows each
     frame row as up to three rows (ours, paper, Δ) under the same metric headers, for joint
-    vectors where a wide table would not fit.
+    vectors where a wide table would not fit. parts [(label, [group header, ...]), ...] splits
+    the metric groups into several printed tables under one number (each repeats the key
+    columns), for tables too wide for a page; every metric group goes into exactly one part.
     """
 
     number: str
@@ -58,6 +60,10 @@ class Table:
     notes: list[str] = field(default_factory=list)
     paper_caption: str = ""
     layout: str = "wide"
+    parts: list[tuple[str, list[str]]] = field(default_factory=list)
+    part_label: str = ""  # the fields below are set on the tables split_parts returns
+    part_index: int = 0
+    missing_note: bool | None = None  # None: whether this table's own cells miss a value
 
     @property
     def id(self) -> str:
@@ -69,6 +75,36 @@ class Table:
         """File stem with a zero-padded number so files sort in paper order: 'table-08'."""
         digits = "".join(ch for ch in self.number if ch.isdigit())
         return f"table-{int(digits):02d}{self.number[len(digits) :]}"
+
+    def split_parts(self) -> list[Table]:
+        """One Table per part (the table itself when it has none); the first keeps the id,
+        the others get '<id>-2', ...; the notes go with the last part."""
+        if not self.parts:
+            return [self]
+        groups = dict(self.metric_groups())
+        named = [h for _, headers in self.parts for h in headers]
+        missing = [h for h in groups if h not in named]
+        unknown = [h for h in named if h not in groups]
+        if missing or unknown or len(named) != len(set(named)):
+            raise ValueError(
+                f"table {self.number}: parts must name every metric group once "
+                f"(missing {missing}, unknown {unknown}, named {named})"
+            )
+        tables = []
+        for i, (label, headers) in enumerate(self.parts):
+            last = i == len(self.parts) - 1
+            tables.append(Table(
+                self.number, self.title, self.frame,
+                self.key_columns() + [c for h in headers for c in groups[h]],
+                self.notes if last else [], self.paper_caption, self.layout,
+                part_label=label, part_index=i, missing_note=last and self.has_missing(),
+            ))  # fmt: skip
+        return tables
+
+    @property
+    def part_id(self) -> str:
+        """The id of this part: the table's id for the first, '<id>-<k>' for the k-th."""
+        return self.id if self.part_index == 0 else f"{self.id}-{self.part_index + 1}"
 
     def key_columns(self) -> list[Column]:
         return [c for c in self.columns if c.role == KEY]
@@ -87,8 +123,10 @@ class Table:
         return bool(self.frame[shown].map(_is_missing).to_numpy().any()) if shown else False
 
     def all_notes(self) -> list[str]:
-        """The table's notes plus the missing-value note when a cell is missing."""
-        return self.notes + ([MISSING_NOTE] if self.has_missing() else [])
+        """The table's notes plus the missing-value note when a cell is missing (of the whole
+        table, on the last part of a split one)."""
+        missing = self.has_missing() if self.missing_note is None else self.missing_note
+        return self.notes + ([MISSING_NOTE] if missing else [])
 
 
 def _is_missing(value) -> bool:

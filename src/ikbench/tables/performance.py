@@ -86,6 +86,12 @@ def summary_table(inputs: Inputs, pose: str) -> Table:
             f"{load_paper()['protocol']['hardware']}."
         ],
         paper_caption=caption("table", number) if number.isdigit() else "",
+        parts=[
+            ("Accuracy: the objective f_pose.",
+             ["Best f_pose", "Mean f_pose", "Std f_pose", "Median f_pose"]),
+            ("Effort: wall time, evaluations and success.",
+             ["runs", "Mean time (s)", "Std time (s)", "Mean evaluations", "Success rate"]),
+        ],  # fmt: skip
     )
 
 

@@ -110,6 +110,10 @@ def friedman_table(inputs: Inputs) -> Table:
             "signed-rank tests with Holm correction within the pose and metric."
         ],
         paper_caption=caption("table", 15),
+        parts=[
+            ("The Friedman test.", ["paired runs", "χ²", "df", "p", "Kendall W", "Nemenyi CD"]),
+            ("Its verdicts.", ["best rank", "same order", "significant pairs"]),
+        ],
     )
 
 

@@ -8,19 +8,22 @@ ours / paper / Δ) and the notes as a footnote.
 from __future__ import annotations
 
 import json
+import re
 from html import escape
 from pathlib import Path
 
 import numpy as np
 
 from ikbench.atomic import write_text_atomic
-from ikbench.tables.fmt import aligned, format_value, latex_escape
+from ikbench.tables.fmt import EXP_SLOT_EM, aligned, format_value, latex_escape
 from ikbench.tables.model import DIFF, OURS, PAPER, ROLE_LABELS, Table
 
-__all__ = ["to_csv", "to_html", "to_latex", "write_table_files", "LONG_TABLE_ROWS"]
+__all__ = ["to_csv", "to_html", "to_latex", "write_table_files", "estimated_width_em",
+           "LONG_TABLE_ROWS", "TEXT_WIDTH_EM"]  # fmt: skip
 
 LONG_TABLE_ROWS = 32  # longer LaTeX tables become a longtable that can break across pages
-RESIZE_COLUMNS = 7  # wider tabulars are scaled to the text width
+TEXT_WIDTH_EM = 53.0  # A4, 2 cm margins: 17 cm of text = 53 em at \small (9 pt)
+TABCOLSEP_EM = 0.67  # LaTeX's default \tabcolsep, 6 pt, at 9 pt
 
 
 def to_csv(table: Table) -> str:
@@ -92,13 +95,34 @@ def _header_cells(table: Table) -> tuple[list[tuple[str, int]], list[str], bool]
 
 
 def to_html(table: Table) -> str:
-    """An HTML <table id="table-N"> with caption, two-row header, body and notes."""
+    """HTML <table id="table-N"> (one per part: "table-N-2", ... for the later ones) with
+    caption, two-row header, body and notes, then the paper's caption of the table."""
+    html = "".join(_html_part(part) for part in table.split_parts())
+    if table.paper_caption and table.number.isdigit():
+        html += (
+            f'<p class="paper-caption">Paper, Table {escape(table.number)}: '
+            f"{escape(table.paper_caption)}</p>\n"
+        )
+    return html
+
+
+def _part_caption(table: Table, target: str) -> str:
+    """'Table 8. <title> <part label>' for the first part, 'Table 8 (continued). <label>'."""
+    esc = escape if target == "html" else latex_escape
+    label = esc(table.part_label)
+    if table.part_index:
+        return label
+    return esc(table.title) + (f" {label}" if label else "")
+
+
+def _html_part(table: Table) -> str:
     top, bottom, two_rows = _header_cells(table)
     n_keys = len(table.key_columns())
-    lines = [f'<table id="{table.id}" class="report-table">']
+    lines = [f'<table id="{table.part_id}" class="report-table">']
+    number = escape(table.number) + (" (continued)" if table.part_index else "")
     lines.append(
-        f'<caption><span class="table-number">Table {escape(table.number)}.</span> '
-        f"{escape(table.title)}</caption>"
+        f'<caption><span class="table-number">Table {number}.</span> '
+        f"{_part_caption(table, 'html')}</caption>"
     )
     lines.append("<thead>")
     cells = []
@@ -114,12 +138,14 @@ def to_html(table: Table) -> str:
     lines.append("<tbody>")
     rows, sources = _display_rows(table, "html")
     roles = [c.role for c in table.columns]
+    n_left = n_keys + (1 if table.layout == "stacked" else 0)
     for row, source in zip(rows, sources, strict=True):
         css = f' class="row-{source}"' if source else ""
         tds = []
         for j, cell in enumerate(row):
             role = roles[j] if not source and j < len(roles) else ""
-            klass = f' class="{role}"' if role in (PAPER, DIFF) else ""
+            role = "key" if j < n_left else role
+            klass = f' class="{role}"' if role in (PAPER, DIFF, "key") else ""
             tds.append(f"<td{klass}>{cell}</td>")
         lines.append(f"<tr{css}>" + "".join(tds) + "</tr>")
     lines.append("</tbody>")
@@ -127,13 +153,15 @@ def to_html(table: Table) -> str:
     if notes:
         width = len(rows[0]) if rows else len(top)
         body = "<br>".join(escape(note) for note in notes)
-        lines.append(f'<tfoot><tr><td colspan="{width}" class="notes">{body}</td></tr></tfoot>')
+        lines.append(
+            f'<tfoot><tr><td colspan="{width}" class="notes"><div>{body}</div></td></tr></tfoot>'
+        )
     lines.append("</table>")
     return "\n".join(lines) + "\n"
 
 
-def to_latex(table: Table) -> str:
-    """A booktabs table (a longtable when long), caption and label = table.id."""
+def _latex_tabular(table: Table) -> tuple[str, list[str], list[str], list[str]]:
+    """(column spec, header lines, body lines, plain cell texts for the width estimate)."""
     top, bottom, two_rows = _header_cells(table)
     rows, _ = _display_rows(table, "latex")
     n_cols = sum(span for _, span in top)
@@ -160,27 +188,66 @@ def to_latex(table: Table) -> str:
     else:
         header.append(" & ".join(latex_escape(text) for text, _ in top) + r" \\")
     body = [" & ".join(row) + r" \\" for row in rows]
+    return spec, header, body, [r for row in rows for r in row]
+
+
+def estimated_width_em(table: Table) -> float:
+    """A rough printed width (em of the table's font) of the LaTeX tabular: per column the
+    longest cell or sub-header at 0.5 em a character (a power-of-ten box counts its width),
+    plus the column gaps. It decides whether a table goes on a landscape page."""
+    top, bottom, two_rows = _header_cells(table)
+    rows, _ = _display_rows(table, "latex")
+    n_cols = sum(span for _, span in top)
+    widths = [0.0] * n_cols
+    heads = bottom if two_rows else [t for t, _ in top]
+    for row in [heads, *rows]:
+        for j, cell in enumerate(row[:n_cols]):
+            widths[j] = max(widths[j], _visible_em(cell))
+    return sum(widths) + n_cols * 2 * TABCOLSEP_EM
+
+
+def _visible_em(cell: str) -> float:
+    boxes = cell.count(r"\makebox")
+    text = re.sub(r"\\makebox\[[^]]*\]\[l\]\{(.*?)\}$", "", cell)
+    text = re.sub(r"\\[a-zA-Z]+", "x", text)
+    text = re.sub(r"[{}$^_]", "", text)
+    return 0.5 * len(text) + boxes * EXP_SLOT_EM
+
+
+def to_latex(table: Table) -> str:
+    """A booktabs table at \\small, caption, label = table.id, parts one under the other and
+    the paper's caption in the same float ([H]: where the source has it, so the PDF reads in
+    the HTML's order); a landscape page when wider than the text; a longtable when long."""
+    parts = table.split_parts()
+    landscape = max(estimated_width_em(p) for p in parts) > TEXT_WIDTH_EM
     number = f"\\renewcommand{{\\thetable}}{{{latex_escape(table.number)}}}"
     caption = f"\\caption{{{latex_escape(table.title)}}}\\label{{{table.id}}}"
-    notes = table.all_notes()
-    note_text = " ".join(latex_escape(n) for n in notes)
-    if len(rows) > LONG_TABLE_ROWS:
-        lines = [r"{\footnotesize", number, f"\\begin{{longtable}}{{{spec}}}", caption + r" \\"]
+    paper = (
+        f"\\par\\smallskip{{\\footnotesize\\itshape Paper, Table {latex_escape(table.number)}: "
+        f"{latex_escape(table.paper_caption)}\\par}}"
+        if table.paper_caption and table.number.isdigit()
+        else ""
+    )
+    notes = " ".join(latex_escape(n) for n in parts[-1].all_notes())
+    note_par = f"\\par\\smallskip{{\\footnotesize {notes}\\par}}" if notes else ""
+    if len(parts) == 1 and len(_display_rows(table, "latex")[0]) > LONG_TABLE_ROWS:
+        spec, header, body, _ = _latex_tabular(table)
+        lines = [r"{\small", number, f"\\begin{{longtable}}{{{spec}}}", caption + r" \\"]
         lines += [r"\toprule", *header, r"\midrule", r"\endfirsthead"]
         lines += [r"\toprule", *header, r"\midrule", r"\endhead"]
         lines += [r"\bottomrule", r"\endlastfoot", *body, r"\end{longtable}"]
-        if notes:
-            lines.append(f"\\par\\noindent {note_text}\\par")
-        lines.append("}")
-        return "\n".join(lines) + "\n"
-    tabular = [f"\\begin{{tabular}}{{{spec}}}", r"\toprule", *header, r"\midrule", *body]
-    tabular += [r"\bottomrule", r"\end{tabular}"]
-    if n_cols > RESIZE_COLUMNS:
-        tabular = [r"\resizebox{\textwidth}{!}{%", *tabular, "}"]
-    lines = [r"\begin{table}[htbp]", number, r"\centering", r"\small", caption, *tabular]
-    if notes:
-        lines.append(f"\\par\\smallskip\\parbox{{\\textwidth}}{{\\footnotesize {note_text}}}")
-    lines.append(r"\end{table}")
+        lines += [x for x in (note_par, paper) if x] + ["}"]
+    else:
+        lines = [r"\begin{table}[H]", number, r"\centering", r"\small", caption]
+        for part in parts:
+            spec, header, body, _ = _latex_tabular(part)
+            if part.part_label:
+                lines.append(f"\\par\\smallskip{{\\itshape {latex_escape(part.part_label)}}}\\par")
+            lines += [f"\\begin{{tabular}}{{{spec}}}", r"\toprule", *header, r"\midrule", *body]
+            lines += [r"\bottomrule", r"\end{tabular}"]
+        lines += [x for x in (note_par, paper) if x] + [r"\end{table}"]
+    if landscape:
+        lines = [r"\begin{landscape}", *lines, r"\end{landscape}"]
     return "\n".join(lines) + "\n"
 
 

@@ -170,4 +170,5 @@ def poses_table(inputs: Inputs) -> Table:
             "rotations in degrees (a half-turn has two opposite vectors)."
         ],
         paper_caption=caption("table", 4),
+        layout="stacked",
     )

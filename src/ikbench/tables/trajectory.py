@@ -90,6 +90,7 @@ def waypoints_table(inputs: Inputs) -> Table:
             + load_paper()["trajectory"].get("note_R3", "")
         ],
         paper_caption=caption("table", 18),
+        layout="stacked",
     )
 
 
@@ -126,6 +127,11 @@ def trajectory_mse_table(inputs: Inputs) -> Table:
         columns,
         notes=[load_paper()["trajectory"].get("note_mse_pose1", "").strip()],
         paper_caption=caption("table", 19),
+        parts=[
+            (f"{solver}'s representative run, beside the paper's.",
+             [m.header for m in metrics[:2]]),
+            ("Median over the runs of each solver.", [m.header for m in metrics[2:]]),
+        ],
     )
 
 
