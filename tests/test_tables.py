@@ -15,7 +15,13 @@ from ikbench.stats import compute_all, write_all
 from ikbench.tables import build_tables, table_stems, write_tables
 from ikbench.tables.compare import Key, Metric, compare, wrap_deg
 from ikbench.tables.fk_check import poe_fk
-from ikbench.tables.fmt import format_number, format_value, is_scientific, latex_escape
+from ikbench.tables.fmt import (
+    exponent_slot_em,
+    format_number,
+    format_value,
+    is_scientific,
+    latex_escape,
+)
 from ikbench.tables.inputs import load_inputs
 from ikbench.tables.model import Column, Table
 from ikbench.tables.paper import load_paper, paper_poses, paper_solvers
@@ -285,11 +291,16 @@ def test_format_number_targets_and_exponent_slot():
     assert format_number(1.2e-16, 2, "mpl") == r"$1.2\times10^{-16}$"
     assert format_number(-1.2e-16, 2, "latex") == r"$-$1.2$\times10^{-16}$"
     # a column aligned on the exponent: every cell carries a power-of-ten box of one width
-    assert format_number(1.2e-16, 2, "html", exp_slot=True) == (
-        '1.2<span class="x10">×10<sup>−16</sup></span>'
+    assert format_number(1.2e-16, 2, "html", exp_slot=3.0) == (
+        '1.2<span class="x10" style="min-width:3.00em">×10<sup>−16</sup></span>'
     )
-    assert format_number(0.25, 2, "html", exp_slot=True) == '0.25<span class="x10"></span>'
-    assert format_number(0.25, 2, "latex", exp_slot=True) == r"0.25\makebox[2.6em][l]{}"
+    assert format_number(0.25, 2, "html", exp_slot=3.0) == (
+        '0.25<span class="x10" style="min-width:3.00em"></span>'
+    )
+    assert format_number(0.25, 2, "latex", exp_slot=3.0) == r"0.25\makebox[3.00em][l]{}"
+    # room for '×10' and the longest exponent of the column
+    assert exponent_slot_em([1e-16, 0.5, 2e-300]) == pytest.approx(1.8 + 4 * 0.42)
+    assert exponent_slot_em([0.5, float("nan"), "x"]) == 0.0
     assert format_number(1e-4, 1, strip=True) == "1×10⁻⁴"
     assert format_number(1.29767e-12, 6) == "1.30×10⁻¹²"  # a power of ten keeps 3 digits
     assert format_number(-89.07451, 6) == "−89.0745"
@@ -312,8 +323,10 @@ def test_exponent_aligned_column_in_html_and_latex():
                   [Column("s", "S", "key"), Column("x", "x", "ours", "n2"),
                    Column("y", "y", "ours", "n2")])  # fmt: skip
     html = to_html(table)
-    assert '<td>1.0<span class="x10">×10<sup>−16</sup></span></td>' in html
-    assert '<td>0.25<span class="x10"></span></td>' in html
+    slot = 1.8 + 3 * 0.42  # '−16'
+    box = f'<span class="x10" style="min-width:{slot:.2f}em">'
+    assert f"<td>1.0{box}×10<sup>−16</sup></span></td>" in html
+    assert f"<td>0.25{box}</span></td>" in html
     assert "<td>1.0</td>" in html  # a column without powers of ten has no slot
-    assert r"0.25\makebox[2.6em][l]{}" in to_latex(table)
+    assert f"0.25\\makebox[{slot:.2f}em][l]{{}}" in to_latex(table)
     assert latex_escape("f_pose ≤ 1 & 50%") == r"f\_pose $\le$ 1 \& 50\%"

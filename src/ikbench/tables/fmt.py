@@ -6,8 +6,8 @@ non-zero value (1.2e-16 prints as 1.20×10⁻¹⁶, not 0.000); a power of ten k
 significant digits. Targets: "text" (Unicode superscripts,
 2.19×10⁻⁷, which :mod:`ikbench.report.markup` turns into HTML or LaTeX), "html", "latex" and
 "mpl" (matplotlib mathtext, for figure labels). With ``exp_slot`` the power of ten sits in a box
-of fixed width (an empty box for a number without one), so that right-aligned numbers of one
-table column line up on the exponent.
+of a given width in em (an empty box for a number without one; :func:`exponent_slot_em` gives
+the width a column needs), so that right-aligned numbers of one column line up on the exponent.
 
 Format codes of :func:`format_value`: "s" (string), "d" (integer), "n<k>" (k significant digits,
 default 3), "g<k>" (the same with trailing zeros dropped, for constants such as α = 0.05), "p"
@@ -29,7 +29,7 @@ import pandas as pd
 
 __all__ = [
     "DASH", "format_number", "format_value", "is_scientific", "latex_escape", "is_missing",
-    "EXP_SLOT_EM", "aligned",
+    "exponent_slot_em",
 ]  # fmt: skip
 
 DASH = "—"
@@ -38,7 +38,7 @@ UNDERFLOW = 1e-300
 SCIENTIFIC_BELOW = 1e-3
 SCIENTIFIC_FROM = 1e6
 SCIENTIFIC_DIGITS = 3  # at most this many significant digits in scientific notation
-EXP_SLOT_EM = 2.6  # width of the power-of-ten box (em) that aligns a column on the exponent
+EXP_BASE_EM, EXP_CHAR_EM = 1.8, 0.42  # printed width of '×10' and of an exponent character
 TARGETS = ("text", "html", "latex", "mpl")
 _TO_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
 
@@ -94,22 +94,36 @@ def _strip(text: str) -> str:
     return text.rstrip("0").rstrip(".") if "." in text else text
 
 
-def is_scientific(value, fmt: str = "n3") -> bool:
-    """Whether format_value(value, fmt) writes a power of ten (for aligning a column)."""
+def _exponent(value, fmt: str) -> int | None:
+    """The power of ten format_value(value, fmt) writes, None when it writes none."""
     kind, digits, strip = _numeric_code(fmt)
     if kind is None or isinstance(value, str) or is_missing(value):
-        return False
+        return None
     try:
         number = float(value) * (100.0 if kind == "pct" else 1.0)
     except (TypeError, ValueError):
-        return False
+        return None
     if number == 0.0 or not math.isfinite(number):
-        return False
-    return _parts(number, digits, strip)[1] is not None
+        return None
+    return _parts(number, digits, strip)[1]
+
+
+def is_scientific(value, fmt: str = "n3") -> bool:
+    """Whether format_value(value, fmt) writes a power of ten."""
+    return _exponent(value, fmt) is not None
+
+
+def exponent_slot_em(values: Iterable, fmt: str = "n3") -> float:
+    """Width (em) of the power-of-ten box that aligns a column of values on the exponent:
+    room for '×10' and the longest exponent; 0 when no value is written with one."""
+    exponents = [e for e in (_exponent(v, fmt) for v in values) if e is not None]
+    if not exponents:
+        return 0.0
+    return EXP_BASE_EM + EXP_CHAR_EM * max(len(str(e)) for e in exponents)
 
 
 def format_number(number: float, digits: int = 3, target: str = "text", strip: bool = False,
-                  exp_slot: bool = False) -> str:  # fmt: skip
+                  exp_slot: float = 0.0) -> str:  # fmt: skip
     """One real number with `digits` significant digits for `target` (see the module doc)."""
     if target not in TARGETS:
         raise ValueError(f"unknown format target {target!r} (one of {', '.join(TARGETS)})")
@@ -139,13 +153,13 @@ def format_number(number: float, digits: int = 3, target: str = "text", strip: b
     return f"{sign}{body}×10{str(exponent).translate(_TO_SUPERSCRIPT)}"
 
 
-def _slot(power: str, target: str, exp_slot: bool) -> str:
-    """The power of ten, boxed to a fixed width when aligning a column on the exponent."""
+def _slot(power: str, target: str, exp_slot: float) -> str:
+    """The power of ten, in a box exp_slot em wide when aligning a column on the exponent."""
     if not exp_slot or target not in ("html", "latex"):
         return power
     if target == "html":
-        return f'<span class="x10">{power}</span>'
-    return f"\\makebox[{EXP_SLOT_EM:g}em][l]{{{power}}}"
+        return f'<span class="x10" style="min-width:{exp_slot:.2f}em">{power}</span>'
+    return f"\\makebox[{exp_slot:.2f}em][l]{{{power}}}"
 
 
 def _numeric_code(fmt: str) -> tuple[str | None, int, bool]:
@@ -160,7 +174,7 @@ def _numeric_code(fmt: str) -> tuple[str | None, int, bool]:
     return None, 0, False
 
 
-def format_value(value, fmt: str = "s", target: str = "text", exp_slot: bool = False) -> str:
+def format_value(value, fmt: str = "s", target: str = "text", exp_slot: float = 0.0) -> str:
     """Format one cell for target "text", "html", "latex" or "mpl" (escaped for that target)."""
     if is_missing(value):
         return {"latex": "---"}.get(target, DASH)
@@ -211,8 +225,3 @@ def _vector_element(v: float, decimals: int, target: str) -> str:
     if v < 0 and float(text) != 0.0:
         return {"latex": "$-$"}.get(target, MINUS) + text
     return text
-
-
-def aligned(values: Iterable, fmt: str) -> bool:
-    """Whether a column of `values` needs the exponent slot (any of them is scientific)."""
-    return any(is_scientific(v, fmt) for v in values)

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ikbench.atomic import write_text_atomic
-from ikbench.tables.fmt import EXP_SLOT_EM, aligned, format_value, latex_escape
+from ikbench.tables.fmt import exponent_slot_em, format_value, latex_escape
 from ikbench.tables.model import DIFF, OURS, PAPER, ROLE_LABELS, Table
 
 __all__ = ["to_csv", "to_html", "to_latex", "write_table_files", "estimated_width_em",
@@ -23,7 +23,10 @@ __all__ = ["to_csv", "to_html", "to_latex", "write_table_files", "estimated_widt
 
 LONG_TABLE_ROWS = 32  # longer LaTeX tables become a longtable that can break across pages
 TEXT_WIDTH_EM = 53.0  # A4, 2 cm margins: 17 cm of text = 53 em at \small (9 pt)
-TABCOLSEP_EM = 0.67  # LaTeX's default \tabcolsep, 6 pt, at 9 pt
+TABCOLSEP_PT = 4.0  # \tabcolsep of the report's tables (LaTeX's default: 6 pt)
+TABCOLSEP_EM = TABCOLSEP_PT / 9.0
+TABCOLSEP = f"\\setlength{{\\tabcolsep}}{{{TABCOLSEP_PT:g}pt}}"
+HEAD_CHARS = 14  # longer LaTeX headers are stacked on several lines
 
 
 def to_csv(table: Table) -> str:
@@ -74,11 +77,12 @@ def _display_rows(table: Table, target: str) -> tuple[list[list[str]], list[str]
     return rows, sources
 
 
-def _group_aligned(table: Table, columns) -> bool:
-    """Whether the cells of these columns need the exponent slot (any cell is scientific)."""
-    return any(
-        aligned(table.frame[c.key], c.fmt) for c in columns if c.key in table.frame.columns
-    )
+def _group_aligned(table: Table, columns) -> float:
+    """Width (em) of the exponent slot these columns' cells share (0: none is scientific)."""
+    return max(
+        [exponent_slot_em(table.frame[c.key], c.fmt) for c in columns
+         if c.key in table.frame.columns] + [0.0]
+    )  # fmt: skip
 
 
 def _header_cells(table: Table) -> tuple[list[tuple[str, int]], list[str], bool]:
@@ -172,23 +176,44 @@ def _latex_tabular(table: Table) -> tuple[str, list[str], list[str], list[str]]:
         cells, rules, start = [], [], 1
         for text, span in top:
             if span > 1:
-                cells.append(f"\\multicolumn{{{span}}}{{c}}{{{latex_escape(text)}}}")
+                cells.append(f"\\multicolumn{{{span}}}{{c}}{{{_latex_head(text)}}}")
                 rules.append(f"\\cmidrule(lr){{{start}-{start + span - 1}}}")
             elif text and start > len(table.key_columns()):
-                cells.append(latex_escape(text))
+                cells.append(_latex_head(text))
             else:
                 cells.append("")
             start += span
         header.append(" & ".join(cells) + r" \\")
         header.append(" ".join(rules))
-        labels = [latex_escape(c.header) for c in table.key_columns()]
+        labels = [_latex_head(c.header) for c in table.key_columns()]
         header.append(
-            " & ".join(labels + [latex_escape(t) for t in bottom[len(labels) :]]) + r" \\"
+            " & ".join(labels + [_latex_head(t) for t in bottom[len(labels) :]]) + r" \\"
         )
     else:
-        header.append(" & ".join(latex_escape(text) for text, _ in top) + r" \\")
+        header.append(" & ".join(_latex_head(text) for text, _ in top) + r" \\")
     body = [" & ".join(row) + r" \\" for row in rows]
     return spec, header, body, [r for row in rows for r in row]
+
+
+def _head_lines(text: str) -> list[str]:
+    """A header broken at spaces into lines of at most HEAD_CHARS characters (a longer word
+    keeps its own line)."""
+    lines: list[str] = []
+    for word in text.split():
+        if lines and len(lines[-1]) + 1 + len(word) <= HEAD_CHARS:
+            lines[-1] += " " + word
+        else:
+            lines.append(word)
+    return lines or [""]
+
+
+def _latex_head(text: str) -> str:
+    """A header cell, stacked on several lines when long (so it does not widen its column)."""
+    lines = _head_lines(text)
+    if len(lines) == 1:
+        return latex_escape(lines[0])
+    body = r" \\ ".join(latex_escape(line) for line in lines)
+    return f"\\begin{{tabular}}[b]{{@{{}}c@{{}}}}{body}\\end{{tabular}}"
 
 
 def estimated_width_em(table: Table) -> float:
@@ -200,18 +225,22 @@ def estimated_width_em(table: Table) -> float:
     n_cols = sum(span for _, span in top)
     widths = [0.0] * n_cols
     heads = bottom if two_rows else [t for t, _ in top]
-    for row in [heads, *rows]:
+    if two_rows:
+        heads = [c.header for c in table.key_columns()] + heads[len(table.key_columns()) :]
+    for j, head in enumerate(heads[:n_cols]):
+        widths[j] = 0.5 * max(len(line) for line in _head_lines(head))
+    for row in rows:
         for j, cell in enumerate(row[:n_cols]):
             widths[j] = max(widths[j], _visible_em(cell))
     return sum(widths) + n_cols * 2 * TABCOLSEP_EM
 
 
 def _visible_em(cell: str) -> float:
-    boxes = cell.count(r"\makebox")
-    text = re.sub(r"\\makebox\[[^]]*\]\[l\]\{(.*?)\}$", "", cell)
-    text = re.sub(r"\\[a-zA-Z]+", "x", text)
-    text = re.sub(r"[{}$^_]", "", text)
-    return 0.5 * len(text) + boxes * EXP_SLOT_EM
+    box = re.search(r"\\makebox\[([0-9.]+)em\]\[l\]\{.*?\}$", cell)
+    text = cell[: box.start()] if box else cell
+    text = re.sub(r"\\[a-zA-Z]+|\\(?=_)", "", text)
+    text = re.sub(r"[{}$^]", "", text)
+    return 0.5 * len(text) + (float(box.group(1)) if box else 0.0)
 
 
 def to_latex(table: Table) -> str:
@@ -232,13 +261,13 @@ def to_latex(table: Table) -> str:
     note_par = f"\\par\\smallskip{{\\footnotesize {notes}\\par}}" if notes else ""
     if len(parts) == 1 and len(_display_rows(table, "latex")[0]) > LONG_TABLE_ROWS:
         spec, header, body, _ = _latex_tabular(table)
-        lines = [r"{\small", number, f"\\begin{{longtable}}{{{spec}}}", caption + r" \\"]
+        lines = [r"{\small", TABCOLSEP, number, f"\\begin{{longtable}}{{{spec}}}", caption + r" \\"]
         lines += [r"\toprule", *header, r"\midrule", r"\endfirsthead"]
         lines += [r"\toprule", *header, r"\midrule", r"\endhead"]
         lines += [r"\bottomrule", r"\endlastfoot", *body, r"\end{longtable}"]
         lines += [x for x in (note_par, paper) if x] + ["}"]
     else:
-        lines = [r"\begin{table}[H]", number, r"\centering", r"\small", caption]
+        lines = [r"\begin{table}[H]", number, r"\centering", r"\small", TABCOLSEP, caption]
         for part in parts:
             spec, header, body, _ = _latex_tabular(part)
             if part.part_label:
