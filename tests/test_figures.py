@@ -74,3 +74,42 @@ def test_degenerate_inputs_draw_without_error(tmp_path, config):
     assert set(empty) == set(figure_stems())
     for fig in empty.values():
         plt.close(fig)
+
+
+@pytest.mark.parametrize(("mm", "deg"), [(10.0, 1.0), (1.0, 0.1), (0.001, 1e-4), (3.0, 170.0)])
+def test_ecdf_target_is_the_f_pose_of_that_pose_error(ur3, mm, deg):
+    """f_pose_of_error equals f_pose of a pose displaced by mm and rotated by deg about an
+    arbitrary axis (computed independently: scipy rotation, ikbench.errors.f_pose)."""
+    from scipy.spatial.transform import Rotation
+
+    from ikbench.errors import f_pose
+    from ikbench.figures.targets import f_pose_of_error
+
+    T_d = ur3.fk(np.radians([10.0, -80.0, -95.0, -60.0, 85.0, 20.0]))
+    rng = np.random.default_rng(7)
+    axis, direction = rng.normal(size=3), rng.normal(size=3)
+    T = T_d.copy()
+    T[:3, :3] = Rotation.from_rotvec(np.radians(deg) * axis / np.linalg.norm(axis)).as_matrix() @ (
+        T_d[:3, :3]
+    )
+    T[:3, 3] += mm / 1000.0 * direction / np.linalg.norm(direction)
+    assert f_pose_of_error(mm, deg) == pytest.approx(float(f_pose(T_d, T)), rel=1e-9)
+
+
+def test_ecdf_targets_from_the_config_and_the_schema_default():
+    from ikbench.figures.targets import ecdf_targets
+
+    targets = ecdf_targets(None)  # the schema's default
+    assert [(t.position_mm, t.rotation_deg) for t in targets] == [
+        (10.0, 1.0), (1.0, 0.1), (0.001, 1e-4)
+    ]  # fmt: skip
+    # 10 mm & 1 deg: sqrt(0.01^2 + 8 sin^2(0.5 deg)) by hand
+    assert targets[0].f_pose == pytest.approx(0.0266312, abs=1e-7)
+    assert targets[0].label == "10 mm & 1°"
+    assert [t.f_pose for t in targets] == sorted((t.f_pose for t in targets), reverse=True)
+    with pytest.raises(ValueError, match=r"report.ecdf_targets\[1\].rotation_deg must be"):
+        ecdf_targets([{"position_mm": 1, "rotation_deg": 1}, {"position_mm": 1, "rotation_deg": 0}])
+    with pytest.raises(ValueError, match=r"report.ecdf_targets\[0\] must be a mapping"):
+        ecdf_targets([1e-3])
+    with pytest.raises(ValueError, match="at least one target"):
+        ecdf_targets([])

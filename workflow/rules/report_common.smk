@@ -1,7 +1,7 @@
 # Helpers of the report side's rule files (stats, tables, figures, report): file lists, source
 # inputs and params. Included by stats.smk; no rule is defined here.
 
-from ikbench.figures import DEFAULT_TARGETS, FIGURES
+from ikbench.figures import FIGURES
 from ikbench.tables import table_stems
 
 STATS_TABLES = [
@@ -25,7 +25,7 @@ STUDIES_SRC = (
 # study does not rerun the paper's tables, figures or report).
 REPORT_CONFIG_KEYS = ("robot", "poses", "trajectory", "objective", "lm", "solvers", "protocol",
                       "tuning", "statistics", "report")  # fmt: skip
-ECDF_TARGETS = ikc.to_json(config["report"].get("ecdf_targets", DEFAULT_TARGETS))
+ECDF_TARGETS = ikc.to_json(config["report"]["ecdf_targets"])
 
 
 def stats_files(root, suffix=".parquet"):

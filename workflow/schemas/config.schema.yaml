@@ -478,11 +478,20 @@ properties:
     properties:
       title: {type: string, default: "UR3 inverse kinematics by metaheuristics: a reproduction", description: "Report title."}
       ecdf_targets:
-        description: "f_pose targets of the runtime-to-target ECDFs (figure S2 and the studies' pooled ECDFs); null takes quantiles of the final f_pose of all runs."
-        type: ["array", "null"]
-        items: {type: number, exclusiveMinimum: 0}
+        description: "Targets of the runtime-to-target ECDFs (figure S2 and the studies' pooled ECDFs), the same for every solver and pose: a run reaches a target when its f_pose falls to the f_pose of a pose off by position_mm (mm) and a rotation by rotation_deg (deg), sqrt((mm/1000)^2 + 8 sin^2(deg/2)) (ikbench.figures.targets)."
+        type: array
         minItems: 1
-        default: null
+        items:
+          type: object
+          additionalProperties: false
+          required: [position_mm, rotation_deg]
+          properties:
+            position_mm: {type: number, exclusiveMinimum: 0, description: "Position tolerance (mm)."}
+            rotation_deg: {type: number, exclusiveMinimum: 0, description: "Rotation tolerance (deg)."}
+        default:
+          - {position_mm: 10.0, rotation_deg: 1.0}
+          - {position_mm: 1.0, rotation_deg: 0.1}
+          - {position_mm: 0.001, rotation_deg: 0.0001}
 
   studies:
     description: Extra studies (issue 6), run by the target `studies`. Names become directories under results/.

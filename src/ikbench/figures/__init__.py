@@ -14,6 +14,7 @@ from ikbench.figures.cd_diagram import cd_figure
 from ikbench.figures.convergence import convergence_curves, ecdf_figure
 from ikbench.figures.distributions import box_plots, histograms, qq_plots
 from ikbench.figures.style import FigureSpec, save_figure
+from ikbench.figures.targets import ecdf_targets
 from ikbench.poses import poses_from_config
 from ikbench.tables.inputs import Inputs, load_inputs
 from ikbench.tables.joints import robot_of
@@ -21,7 +22,7 @@ from ikbench.tables.paper import load_paper, pose_label
 from ikbench.tables.performance import best_runs
 from ikbench.tables.trajectory import representative_run
 
-__all__ = ["FIGURES", "DEFAULT_TARGETS", "auto_targets", "build_figures", "write_figures",
+__all__ = ["FIGURES", "DEFAULT_TARGETS", "build_figures", "write_figures",
            "figure_stems"]  # fmt: skip
 
 FIGURES = [
@@ -36,7 +37,8 @@ FIGURES = [
                "of the best-so-far f_pose against iteration and against evaluations.", "S1"),
     FigureSpec("fig-ecdf", "", "Runtime to target (COCO style): fraction of runs whose "
                "best-so-far f_pose reached each target, against evaluations (targets: config "
-               "report.ecdf_targets, else quantiles of the final f_pose of all runs).", "S2"),
+               "report.ecdf_targets: position and rotation tolerances, as the f_pose they "
+               "imply).", "S2"),
     FigureSpec("fig-cd", "", "Critical-difference diagrams (Nemenyi) of the mean Friedman ranks; "
                "bars join solvers whose mean ranks differ by less than CD (drawn by ikbench: no "
                "dependency of the project draws one).", "S3"),
@@ -45,22 +47,7 @@ FIGURES = [
     FigureSpec("fig-08-trajectory", "8", "The arm along the trajectory task: the paper solver's "
                "representative run at each waypoint, with the flange path so far."),
 ]  # fmt: skip
-DEFAULT_TARGETS = None  # None: targets from the data (auto_targets)
-TARGET_QUANTILES = (0.9, 0.5, 0.25, 0.1, 0.02)
-
-
-def auto_targets(runs, quantiles=TARGET_QUANTILES) -> list[float]:
-    """ECDF targets from the data: quantiles of the final f_pose over every run (pooled over
-    solvers and poses), rounded to one significant digit, distinct, decreasing. So the easiest
-    target is reached by most runs and the hardest by few, whatever the budget."""
-    import numpy as np
-
-    values = runs["f_pose"].to_numpy(dtype=float) if len(runs) else np.empty(0)
-    values = values[np.isfinite(values) & (values > 0)]
-    if values.size == 0:
-        return [1.0]
-    targets = {float(f"{q:.0e}") for q in np.quantile(values, quantiles)}
-    return sorted(targets, reverse=True)
+DEFAULT_TARGETS = None  # None: config report.ecdf_targets, else the schema's default
 
 
 def figure_stems() -> list[str]:
@@ -82,8 +69,11 @@ def _cd_panels(inputs: Inputs, poses: list[str]):
 
 
 def build_figures(inputs: Inputs, targets=DEFAULT_TARGETS) -> dict[str, object]:
-    """{stem: matplotlib Figure} for every figure (targets None: auto_targets of the runs)."""
-    targets = auto_targets(inputs.runs) if targets is None else list(targets)
+    """{stem: matplotlib Figure} for every figure. targets: report.ecdf_targets entries
+    ([{position_mm, rotation_deg}, ...]; None: the config's, else the schema's default)."""
+    if targets is None:
+        targets = (inputs.config.get("report") or {}).get("ecdf_targets")
+    targets = ecdf_targets(targets)
     robot = robot_of(inputs.config)
     poses, solvers = inputs.poses(), inputs.solvers() or list(load_paper()["report"]["solvers"])
     targets_by_pose = poses_from_config(inputs.config.get("poses") or {})

@@ -14,6 +14,7 @@ import numpy as np
 import pandas as pd
 
 from ikbench.figures.style import empty_panel, plt, solver_color
+from ikbench.figures.targets import Target
 from ikbench.stats import ecdf_to_target
 from ikbench.tables.fmt import format_value
 from ikbench.tables.paper import pose_label
@@ -112,8 +113,9 @@ def _step(ax, values: np.ndarray, color, label, x_max: float) -> None:
             where="post", color=color, lw=1.3, label=label)  # fmt: skip
 
 
-def ecdf_figure(curves: pd.DataFrame, solvers: list[str], poses: list[str], targets: list[float]):
-    """Rows: one ECDF per target, then all targets pooled (COCO's aggregate); columns: poses."""
+def ecdf_figure(curves: pd.DataFrame, solvers: list[str], poses: list[str], targets: list[Target]):
+    """Rows: one ECDF per target (:class:`~ikbench.figures.targets.Target`, the same for every
+    solver and pose), then all targets pooled (COCO's aggregate); columns: poses."""
     n_rows, n_cols = len(targets) + 1, max(len(poses), 1)
     fig, axes = plt.subplots(
         n_rows, n_cols, figsize=(3.4 * n_cols, 2.2 * n_rows), squeeze=False, sharey=True
@@ -126,7 +128,7 @@ def ecdf_figure(curves: pd.DataFrame, solvers: list[str], poses: list[str], targ
             rows = _runs(curves, pose, solver)
             if rows.empty:
                 continue
-            hits = [evaluations_to_target(rows, t) for t in targets]
+            hits = [evaluations_to_target(rows, t.f_pose) for t in targets]
             for i, values in enumerate(hits):
                 _step(axes[i, j], values, solver_color(solver), solver, x_max)
             _step(axes[-1, j], np.concatenate(hits), solver_color(solver), solver, x_max)
@@ -137,7 +139,8 @@ def ecdf_figure(curves: pd.DataFrame, solvers: list[str], poses: list[str], targ
             ax.set_ylim(-0.02, 1.02)
             ax.tick_params(labelsize=7)
             label = (
-                f"f_pose ≤ {format_value(targets[i], 'g3', 'mpl')}"
+                f"within {targets[i].label} "
+                f"(f_pose ≤ {format_value(targets[i].f_pose, 'n3', 'mpl')})"
                 if i < len(targets)
                 else "all targets pooled (run, target pairs)"
             )

@@ -66,7 +66,7 @@ def _parser() -> argparse.ArgumentParser:
         p.add_argument("--stats", nargs="*", default=[])
         p.add_argument("--tuning", nargs="*", default=[])
         p.add_argument("--outdir", default="")
-        p.add_argument("--targets", default="", help="ECDF targets as a JSON list (null: auto)")
+        p.add_argument("--targets", default="", help="report.ecdf_targets as JSON")
         p.add_argument("--html", default="")
         p.add_argument("--tex", default="")
         p.add_argument("--tables-dir", default="")
@@ -96,9 +96,9 @@ def main(argv: Sequence[str] | None = None) -> int:
                              _optional(args.trajectory), args.stats, args.tuning,
                              study=args.study)  # fmt: skip
     elif args.command == "figures":
-        from ikbench.figures import DEFAULT_TARGETS, write_figures
+        from ikbench.figures import write_figures
 
-        targets = json.loads(args.targets) if args.targets else DEFAULT_TARGETS
+        targets = json.loads(args.targets) if args.targets else None
         paths = write_figures(config, args.outdir, _optional(args.runs), _optional(args.curves),
                               _optional(args.lm), _optional(args.trajectory), args.stats,
                               targets, study=args.study)  # fmt: skip

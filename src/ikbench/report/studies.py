@@ -15,11 +15,11 @@ from pathlib import Path
 import pandas as pd
 
 from ikbench.atomic import write_text_atomic
-from ikbench.figures import DEFAULT_TARGETS, auto_targets
 from ikbench.figures.cd_diagram import cd_figure
 from ikbench.figures.convergence import ecdf_figure
 from ikbench.figures.studies import success_vs_conditioning, variant_boxes
 from ikbench.figures.style import save_figure
+from ikbench.figures.targets import ecdf_targets
 from ikbench.report.markup import to_html, to_latex
 from ikbench.report.provenance import provenance
 from ikbench.report.render import compile_pdf, html_env, latex_env, text_env
@@ -118,8 +118,7 @@ def _workspace_section(group, name, study, roots, config, figdir, tex_dir) -> di
                  "quantile bins; dotted: the ill-conditioning threshold.")  # fmt: skip
         figures.append({**_figure(fig, figdir, f"{name}-success", tex_dir), "title": title})
         pooled = curves.assign(pose="all poses") if not curves.empty else curves
-        targets = (config.get("report") or {}).get("ecdf_targets", DEFAULT_TARGETS)
-        targets = auto_targets(runs) if targets is None else list(targets)
+        targets = ecdf_targets((config.get("report") or {}).get("ecdf_targets"))
         fig = ecdf_figure(pooled, solvers, ["all poses"], targets)
         title = "Runtime-to-target ECDFs pooled over all poses (COCO style)."
         figures.append({**_figure(fig, figdir, f"{name}-ecdf", tex_dir), "title": title})
