@@ -113,3 +113,30 @@ def test_ecdf_targets_from_the_config_and_the_schema_default():
         ecdf_targets([1e-3])
     with pytest.raises(ValueError, match="at least one target"):
         ecdf_targets([])
+
+
+def test_figures_print_at_the_column_width_with_readable_fonts(figures_dir, config):
+    """Every figure is made at the text-column width (so it prints at scale 1) and no text
+    in it is smaller than MIN_FONT_PT."""
+    from ikbench.figures.style import MIN_FONT_PT, TEXT_WIDTH_IN
+
+    inputs = load_inputs(config, None)
+    for stem, fig in build_figures(inputs).items():
+        assert fig.get_size_inches()[0] == pytest.approx(TEXT_WIDTH_IN), stem
+        sizes = [t.get_fontsize() for t in fig.findobj(plt.Text) if t.get_text().strip()]
+        assert min(sizes) >= MIN_FONT_PT, (stem, min(sizes))
+        plt.close(fig)
+
+
+def test_log_axis_when_f_pose_spans_decades():
+    from ikbench.figures.distributions import spans_decades
+
+    assert spans_decades(np.array([1e-16, 2e-16, 0.3, 0.5]))
+    assert not spans_decades(np.array([0.01, 0.2, 0.5]))
+    assert not spans_decades(np.array([0.0, 1e-16, 0.5]))  # a zero cannot go on a log axis
+    runs = pd.DataFrame({"pose": "home", "solver": "JADE", "f_pose": [1e-16] * 9 + [0.4] * 3})
+    from ikbench.figures.distributions import histograms
+
+    fig = histograms(runs, ["JADE"], ["home"])
+    assert fig.axes[0].get_xscale() == "log"
+    plt.close(fig)

@@ -7,23 +7,25 @@ paper shows RoboDK and photographs of the robot; these are kinematic renders of 
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pandas as pd
 
-from ikbench.figures.style import empty_panel, plt, solver_color
+from ikbench.figures.style import empty_panel, plt, print_size, solver_color
 from ikbench.robot import DHRobot
 from ikbench.tables.paper import pose_label
 
 __all__ = ["draw_arm", "lm_arms", "best_arms", "trajectory_arms"]
 
-TRIAD = 0.06  # m, length of the frame axes drawn
+TRIAD = 0.08  # m, length of the frame axes drawn
 
 
 def _triad(ax, T: np.ndarray, dashed: bool = False) -> None:
     style = "--" if dashed else "-"
     for axis, color in zip(range(3), ("tab:red", "tab:green", "tab:blue"), strict=True):
         start, end = T[:3, 3], T[:3, 3] + TRIAD * T[:3, axis]
-        ax.plot(*np.stack([start, end]).T, style, color=color, lw=1.2)
+        ax.plot(*np.stack([start, end]).T, style, color=color, lw=1.4 if dashed else 2.0)
 
 
 def _frame_axes(ax, robot: DHRobot) -> None:
@@ -32,12 +34,13 @@ def _frame_axes(ax, robot: DHRobot) -> None:
     ax.set_xlim(-half, half)
     ax.set_ylim(-half, half)
     ax.set_zlim(0.0, 0.5 * reach + abs(float(robot.d[0])))
-    ax.set_box_aspect((1.0, 1.0, (0.5 * reach + abs(float(robot.d[0]))) / (2 * half)))
+    ax.set_box_aspect((1.0, 1.0, (0.5 * reach + abs(float(robot.d[0]))) / (2 * half)),
+                      zoom=1.3)  # fmt: skip
     for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
         axis.set_major_locator(plt.MaxNLocator(3))
-    ax.tick_params(labelsize=6, pad=0)
-    ax.set_xlabel("x (m)", fontsize=7, labelpad=-4)
-    ax.set_ylabel("y (m)", fontsize=7, labelpad=-4)
+    ax.tick_params(labelsize=8, pad=-2)
+    ax.set_xlabel("x (m)", fontsize=8, labelpad=-6)
+    ax.set_ylabel("y (m)", fontsize=8, labelpad=-6)
     ax.view_init(elev=22, azim=-60)
 
 
@@ -45,17 +48,17 @@ def draw_arm(ax, robot: DHRobot, q, color="tab:blue", target: np.ndarray | None 
     """Draw the skeleton of `robot` at joint vector q (rad) on a 3D axis."""
     frames = robot.link_transforms(np.asarray(q, dtype=float))
     origins = frames[:, :3, 3]
-    ax.plot(*origins.T, "-", color=color, lw=3.0, solid_capstyle="round")
-    ax.plot(*origins[:-1].T, "o", color="0.2", ms=3.5)
-    ax.plot([0.0], [0.0], [0.0], "s", color="0.2", ms=6)
+    ax.plot(*origins.T, "-", color=color, lw=3.5, solid_capstyle="round")
+    ax.plot(*origins[:-1].T, "o", color="0.15", mfc="white", mew=1.5, ms=5.5)
+    ax.plot([0.0], [0.0], [0.0], "s", color="0.2", ms=8)
     _triad(ax, frames[-1])
     if target is not None:
         _triad(ax, target, dashed=True)
     _frame_axes(ax, robot)
 
 
-def _new_axes(n_rows: int, n_cols: int, size: float = 2.8):
-    fig = plt.figure(figsize=(size * n_cols, size * n_rows))
+def _new_axes(n_rows: int, n_cols: int, aspect: float = 1.0):
+    fig = plt.figure(figsize=print_size(n_cols, n_rows, aspect))
     axes = [
         [
             fig.add_subplot(n_rows, n_cols, i * n_cols + j + 1, projection="3d")
@@ -64,6 +67,11 @@ def _new_axes(n_rows: int, n_cols: int, size: float = 2.8):
         for i in range(n_rows)
     ]
     return fig, axes
+
+
+def _fill(fig) -> None:
+    """Let the 3D panels fill the figure (tight_layout leaves 3D axes small)."""
+    fig.subplots_adjust(left=0.03, right=0.97, bottom=0.03, top=0.94, wspace=0.08, hspace=0.12)
 
 
 def lm_arms(robot: DHRobot, lm: pd.DataFrame, targets: dict, poses: list[str]):
@@ -78,7 +86,7 @@ def lm_arms(robot: DHRobot, lm: pd.DataFrame, targets: dict, poses: list[str]):
             target = targets[pose].matrix if pose in targets else None
             draw_arm(ax, robot, rows.iloc[0]["q"], "tab:gray", target)
         ax.set_title(f"({chr(97 + j)}) {pose_label(pose)}", fontsize=9)
-    fig.tight_layout()
+    _fill(fig)
     return fig
 
 
@@ -86,7 +94,7 @@ def best_arms(
     robot: DHRobot, best: pd.DataFrame, targets: dict, solvers: list[str], poses: list[str]
 ):
     """Figure 7: the arm at each solver's best solution (rows solvers, columns poses)."""
-    fig, axes = _new_axes(max(len(solvers), 1), max(len(poses), 1), size=2.4)
+    fig, axes = _new_axes(max(len(solvers), 1), max(len(poses), 1), aspect=0.8)
     for i, solver in enumerate(solvers):
         for j, pose in enumerate(poses):
             ax = axes[i][j]
@@ -100,15 +108,21 @@ def best_arms(
             else:
                 target = targets[pose].matrix if pose in targets else None
                 draw_arm(ax, robot, rows.iloc[0]["q"], solver_color(solver), target)
-            ax.set_title(f"{solver}, {pose_label(pose)}", fontsize=8)
-    fig.tight_layout()
+            if i == 0:
+                ax.set_title(pose_label(pose), fontsize=9)
+            if j == 0:
+                ax.text2D(0.0, 0.5, solver, transform=ax.transAxes, rotation=90, ha="right",
+                          va="center", fontsize=9)  # fmt: skip
+    _fill(fig)
     return fig
 
 
 def trajectory_arms(robot: DHRobot, run: pd.DataFrame, waypoints: list, solver: str):
     """Figure 8: the arm at each waypoint of one trajectory run, with the flange path so far."""
     n = max(len(waypoints), 1)
-    fig, axes = _new_axes(1, n)
+    n_cols = min(n, 2)
+    fig, grid = _new_axes(math.ceil(n / n_cols), n_cols, aspect=0.8)
+    axes = [[ax for row in grid for ax in row]]
     flange = (
         [robot.fk(np.asarray(q, dtype=float))[:3, 3] for q in run["q"]] if not run.empty else []
     )
@@ -123,5 +137,5 @@ def trajectory_arms(robot: DHRobot, run: pd.DataFrame, waypoints: list, solver: 
             ax.plot(*path.T, ":", color="0.4", lw=1.0)
         name = waypoints[j].name.replace("_", " ") if j < len(waypoints) else ""
         ax.set_title(f"({chr(97 + j)}) {name}", fontsize=9)
-    fig.tight_layout()
+    _fill(fig)
     return fig

@@ -14,7 +14,7 @@ import math
 
 import numpy as np
 
-from ikbench.figures.style import empty_panel, plt
+from ikbench.figures.style import empty_panel, plt, print_size
 from ikbench.tables.fmt import format_value
 
 __all__ = ["cliques", "draw_cd", "cd_figure"]
@@ -49,12 +49,12 @@ def draw_cd(ax, ranks: dict[str, float], cd: float, title: str = "") -> None:
     ax.plot([lo, hi], [0, 0], color="black", lw=1)
     for tick in range(int(lo), int(hi) + 1):
         ax.plot([tick, tick], [0, 0.08], color="black", lw=1)
-        ax.text(tick, 0.14, str(tick), ha="center", va="bottom", fontsize=7)
+        ax.text(tick, 0.14, str(tick), ha="center", va="bottom", fontsize=8)
     ax.plot([lo, lo + cd], [0.55, 0.55], color="black", lw=1.5)
     for end in (lo, lo + cd):
         ax.plot([end, end], [0.5, 0.6], color="black", lw=1)
     cd_text = f"CD = {format_value(cd, 'n3', 'mpl')}"
-    ax.text(lo + cd / 2, 0.62, cd_text, ha="center", va="bottom", fontsize=7)
+    ax.text(lo + cd / 2, 0.62, cd_text, ha="center", va="bottom", fontsize=8)
     bar_gap = 0.18
     first_label = -(0.35 + bar_gap * len(groups))
     half = math.ceil(k / 2)
@@ -66,7 +66,7 @@ def draw_cd(ax, ranks: dict[str, float], cd: float, title: str = "") -> None:
         ax.plot([rank, rank, x_text], [0, y, y], color="0.25", lw=0.8)
         label = f"{name} ({format_value(rank, 'n3', 'mpl')})"
         ax.text(x_text - 0.05 if left else x_text + 0.05, y, label,
-                ha="right" if left else "left", va="center", fontsize=7)  # fmt: skip
+                ha="right" if left else "left", va="center", fontsize=8)  # fmt: skip
     for g, members in enumerate(groups):
         y = -0.2 - bar_gap * g
         xs = [ranks[name] for name in members]
@@ -80,7 +80,8 @@ def cd_figure(panels: list[tuple[str, dict[str, float], float]], n_cols: int):
     """Grid of CD diagrams; panels are (title, mean ranks, cd) in row-major order."""
     n_cols = max(n_cols, 1)
     n_rows = max(math.ceil(len(panels) / n_cols), 1)
-    fig, axes = plt.subplots(n_rows, n_cols, figsize=(3.8 * n_cols, 2.0 * n_rows), squeeze=False)
+    size = print_size(n_cols, n_rows, 0.62)
+    fig, axes = plt.subplots(n_rows, n_cols, figsize=size, squeeze=False)
     for index, ax in enumerate(axes.flat):
         if index < len(panels):
             title, ranks, cd = panels[index]

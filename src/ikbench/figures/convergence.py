@@ -13,7 +13,7 @@ import warnings
 import numpy as np
 import pandas as pd
 
-from ikbench.figures.style import empty_panel, plt, solver_color
+from ikbench.figures.style import empty_panel, plt, print_size, solver_color
 from ikbench.figures.targets import Target
 from ikbench.stats import ecdf_to_target
 from ikbench.tables.fmt import format_value
@@ -61,7 +61,7 @@ def _band(ax, x, traces, color, label) -> None:
 def convergence_curves(curves: pd.DataFrame, solvers: list[str], poses: list[str]):
     """Median and IQR of best-so-far f_pose against iteration (top) and evaluations (bottom)."""
     n = max(len(poses), 1)
-    fig, axes = plt.subplots(2, n, figsize=(3.6 * n, 5.6), squeeze=False)
+    fig, axes = plt.subplots(2, n, figsize=print_size(n, 2, 0.85), squeeze=False)
     for j, pose in enumerate(poses):
         drawn = False
         for solver in solvers:
@@ -81,7 +81,7 @@ def convergence_curves(curves: pd.DataFrame, solvers: list[str], poses: list[str
                 continue
             ax.set_yscale("log")
             ax.set_xlabel(xlabel, fontsize=8)
-            ax.tick_params(labelsize=7)
+            ax.tick_params(labelsize=8)
             if i == 1:
                 ax.set_xscale("log")
         axes[0, j].set_title(pose_label(pose), fontsize=9)
@@ -118,11 +118,13 @@ def ecdf_figure(curves: pd.DataFrame, solvers: list[str], poses: list[str], targ
     solver and pose), then all targets pooled (COCO's aggregate); columns: poses."""
     n_rows, n_cols = len(targets) + 1, max(len(poses), 1)
     fig, axes = plt.subplots(
-        n_rows, n_cols, figsize=(3.4 * n_cols, 2.2 * n_rows), squeeze=False, sharey=True
+        n_rows, n_cols, figsize=print_size(n_cols, n_rows, 0.55), squeeze=False, sharey=True
     )
-    x_max = 1.0
+    x_min, x_max = 1.0, 1.0
     if not curves.empty:
-        x_max = max(float(np.max(np.asarray(e))) for e in curves["evaluations"] if np.size(e))
+        sizes = [np.asarray(e) for e in curves["evaluations"] if np.size(e)]
+        x_max = max(float(np.max(e)) for e in sizes)
+        x_min = max(min(float(np.min(e)) for e in sizes), 1.0)
     for j, pose in enumerate(poses):
         for solver in solvers:
             rows = _runs(curves, pose, solver)
@@ -135,19 +137,19 @@ def ecdf_figure(curves: pd.DataFrame, solvers: list[str], poses: list[str], targ
         for i in range(n_rows):
             ax = axes[i, j]
             ax.set_xscale("log")
-            ax.set_xlim(1.0, max(x_max, 10.0) * 1.1)
+            ax.set_xlim(x_min, max(x_max, 10.0 * x_min) * 1.1)
             ax.set_ylim(-0.02, 1.02)
-            ax.tick_params(labelsize=7)
-            label = (
-                f"within {targets[i].label} "
-                f"(f_pose ≤ {format_value(targets[i].f_pose, 'n3', 'mpl')})"
-                if i < len(targets)
-                else "all targets pooled (run, target pairs)"
-            )
-            ax.set_title(f"{pose_label(pose)}: {label}", fontsize=8)
-        axes[-1, j].set_xlabel("evaluations", fontsize=8)
+        axes[0, j].set_title(pose_label(pose))
+        axes[-1, j].set_xlabel("evaluations")
     for i in range(n_rows):
-        axes[i, 0].set_ylabel("fraction of runs", fontsize=8)
+        label = (
+            f"within {targets[i].label}\n"
+            f"f_pose ≤ {format_value(targets[i].f_pose, 'n3', 'mpl')}"
+            if i < len(targets)
+            else "all targets pooled"
+        )
+        axes[i, 0].text(0.03, 0.93, label, transform=axes[i, 0].transAxes, va="top", fontsize=8)
+        axes[i, 0].set_ylabel("fraction of runs")
     handles, labels = axes[-1, 0].get_legend_handles_labels()
     if handles:
         fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8)

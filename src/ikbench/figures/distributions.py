@@ -6,10 +6,10 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from ikbench.figures.style import empty_panel, plt, solver_color
+from ikbench.figures.style import empty_panel, plt, print_size, solver_color
 from ikbench.tables.paper import pose_label
 
-__all__ = ["histograms", "qq_plots", "box_plots", "box_stats"]
+__all__ = ["histograms", "qq_plots", "box_plots", "box_stats", "spans_decades"]
 
 
 def _values(runs: pd.DataFrame, pose: str, solver: str, metric: str = "f_pose") -> np.ndarray:
@@ -20,10 +20,10 @@ def _values(runs: pd.DataFrame, pose: str, solver: str, metric: str = "f_pose") 
     return values[np.isfinite(values)]
 
 
-def _grid(solvers: list[str], poses: list[str], size=(2.6, 1.9)):
+def _grid(solvers: list[str], poses: list[str], aspect: float = 0.62):
     n_rows, n_cols = max(len(solvers), 1), max(len(poses), 1)
     fig, axes = plt.subplots(
-        n_rows, n_cols, figsize=(size[0] * n_cols, size[1] * n_rows), squeeze=False
+        n_rows, n_cols, figsize=print_size(n_cols, n_rows, aspect), squeeze=False
     )
     for j, pose in enumerate(poses):
         axes[0, j].set_title(pose_label(pose), fontsize=9)
@@ -41,7 +41,7 @@ def _panel_grid(runs, solvers, poses, draw, ylabel: str, xlabel: str):
             if reason is not None:
                 empty_panel(ax, reason)
             else:
-                ax.tick_params(labelsize=7)
+                ax.tick_params(labelsize=8)
             if j == 0:
                 ax.set_ylabel(f"{solver}\n{ylabel}", fontsize=8)
             if i == len(solvers) - 1:
@@ -50,8 +50,21 @@ def _panel_grid(runs, solvers, poses, draw, ylabel: str, xlabel: str):
     return fig
 
 
+def spans_decades(values: np.ndarray, decades: float = 3.0) -> bool:
+    """True when positive values span more than `decades` orders of magnitude (then a log
+    axis shows the distribution; a linear one puts nearly every value in the first bin)."""
+    values = np.asarray(values, dtype=float)
+    values = values[np.isfinite(values)]
+    return bool(values.size and values.min() > 0 and values.max() / values.min() > 10**decades)
+
+
 def _histogram(ax, values: np.ndarray, solver: str) -> None:
-    bins = int(np.clip(np.sqrt(values.size), 5, 40))
+    n_bins = int(np.clip(np.sqrt(values.size), 5, 40))
+    if spans_decades(values):
+        bins = np.geomspace(values.min(), values.max(), n_bins + 1)
+        ax.set_xscale("log")
+    else:
+        bins = n_bins
     ax.hist(values, bins=bins, color=solver_color(solver), alpha=0.85)
 
 
@@ -87,7 +100,7 @@ def box_stats(values: np.ndarray, label: str) -> dict:
 def box_plots(runs: pd.DataFrame, solvers: list[str], poses: list[str]):
     """Figure 6: per pose, one box per solver (IQR, median line, mean triangle, min-max)."""
     n = max(len(poses), 1)
-    fig, axes = plt.subplots(1, n, figsize=(3.4 * n, 3.2), squeeze=False)
+    fig, axes = plt.subplots(1, n, figsize=print_size(n, 1, 1.1), squeeze=False)
     for j, pose in enumerate(poses):
         ax = axes[0, j]
         boxes = [box_stats(v, s) for s in solvers if (v := _values(runs, pose, s)).size]
@@ -103,6 +116,8 @@ def box_plots(runs: pd.DataFrame, solvers: list[str], poses: list[str]):
                 patch.set_facecolor(solver_color(box["label"]))
                 patch.set_alpha(0.6)
             ax.tick_params(axis="x", labelsize=8, rotation=30)
+        if boxes and spans_decades([b[k] for b in boxes for k in ("whislo", "whishi")]):
+            ax.set_yscale("log")
         ax.set_title(pose_label(pose), fontsize=9)
         if j == 0:
             ax.set_ylabel("f_pose")

@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 
 from ikbench.figures.distributions import box_stats
-from ikbench.figures.style import empty_panel, plt, solver_color
+from ikbench.figures.style import TEXT_WIDTH_IN, empty_panel, plt, print_size, solver_color
 
 __all__ = ["variant_boxes", "success_vs_conditioning", "VARIANT_METRICS"]
 
@@ -19,8 +19,8 @@ VARIANT_METRICS = [
 def variant_boxes(runs: dict[str, pd.DataFrame], titles: dict[str, str], solvers: list[str]):
     """Rows: metrics; columns: variants; one box per solver (IQR, median, mean, min-max)."""
     names = list(runs) or [""]
-    fig, axes = plt.subplots(len(VARIANT_METRICS), len(names), squeeze=False,
-                             figsize=(3.2 * len(names), 2.4 * len(VARIANT_METRICS)))  # fmt: skip
+    size = print_size(len(names), len(VARIANT_METRICS), 0.75)
+    fig, axes = plt.subplots(len(VARIANT_METRICS), len(names), squeeze=False, figsize=size)
     for j, name in enumerate(names):
         frame = runs.get(name, pd.DataFrame())
         for i, (metric, label) in enumerate(VARIANT_METRICS):
@@ -44,8 +44,8 @@ def variant_boxes(runs: dict[str, pd.DataFrame], titles: dict[str, str], solvers
                     patch.set_facecolor(solver_color(box["label"]))
                     patch.set_alpha(0.6)
                 ax.set_yscale("log")
-                ax.tick_params(axis="x", labelsize=7, rotation=45)
-                ax.tick_params(axis="y", which="both", labelsize=7)
+                ax.tick_params(axis="x", labelsize=8, rotation=45)
+                ax.tick_params(axis="y", which="both", labelsize=8)
             if i == 0:
                 ax.set_title(titles.get(name, name), fontsize=8)
             if j == 0:
@@ -57,7 +57,7 @@ def variant_boxes(runs: dict[str, pd.DataFrame], titles: dict[str, str], solvers
 def success_vs_conditioning(per_pose: pd.DataFrame, solvers: list[str], threshold: float):
     """Success rate per pose against the pose's best sigma_min (log x), one colour per solver,
     with each solver's mean in quantile bins of sigma_min as a line."""
-    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    fig, ax = plt.subplots(figsize=(TEXT_WIDTH_IN, 3.6))
     if per_pose.empty:
         empty_panel(ax)
         return fig
@@ -78,6 +78,6 @@ def success_vs_conditioning(per_pose: pd.DataFrame, solvers: list[str], threshol
     ax.set_ylim(-0.03, 1.03)
     ax.set_xlabel("σ_min of the best-conditioned exact solution of the pose")
     ax.set_ylabel("success rate")
-    ax.legend(fontsize=7, ncol=2)
+    ax.legend(fontsize=8, ncol=2)
     fig.tight_layout()
     return fig

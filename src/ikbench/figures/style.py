@@ -14,9 +14,25 @@ import matplotlib.pyplot as plt  # noqa: E402
 from ikbench.atomic import atomic_output  # noqa: E402
 from ikbench.tables.paper import paper_solvers  # noqa: E402
 
-__all__ = ["FigureSpec", "solver_color", "save_figure", "plt", "empty_panel", "PNG_DPI"]
+__all__ = ["FigureSpec", "solver_color", "save_figure", "plt", "empty_panel", "PNG_DPI",
+           "TEXT_WIDTH_IN", "MIN_FONT_PT", "print_size"]  # fmt: skip
 
-PNG_DPI = 110
+PNG_DPI = 150
+TEXT_WIDTH_IN = 6.69  # the report's text column: A4 less 2 cm margins (17 cm)
+MIN_FONT_PT = 8.0  # every figure text at least this large when printed at the column width
+plt.rcParams.update({
+    "font.size": 9.0, "axes.titlesize": 9.0, "axes.labelsize": 9.0, "xtick.labelsize": 8.0,
+    "ytick.labelsize": 8.0, "legend.fontsize": 8.0, "figure.titlesize": 9.0,
+})  # fmt: skip
+
+
+def print_size(n_cols: int, n_rows: int, aspect: float = 0.75,
+               max_height: float = 8.4) -> tuple[float, float]:  # fmt: skip
+    """(width, height) in inches of a grid of n_cols x n_rows panels at the text-column width
+    (panel height = aspect x panel width, the whole at most max_height), so that the figure
+    prints at scale 1 and its font sizes are the printed ones."""
+    panel = TEXT_WIDTH_IN / max(n_cols, 1)
+    return TEXT_WIDTH_IN, min(aspect * panel * max(n_rows, 1), max_height)
 _PALETTE = plt.get_cmap("tab10").colors
 _EXTRA: dict[str, int] = {}
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 import base64
 import logging
 import os
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -47,6 +48,7 @@ OUTLINE = [
 ]  # fmt: skip
 
 TEMPLATES = jinja2.PackageLoader("ikbench.report", "templates")
+TEXT_WIDTH_BP = 481.9  # report.tex: A4 less 2 cm margins = 17 cm
 AUXILIARY = (".aux", ".log", ".out", ".toc")
 
 
@@ -119,9 +121,23 @@ def _items(tables_dir: Path, figures_dir: Path, tex_dir: Path) -> list[dict]:
                     "paper_caption": caption("figure", spec.number) if spec.number else "",
                     "png": _base64(png),
                     "pdf": os.path.relpath(pdf, tex_dir) if pdf.exists() else "",
+                    "width": latex_figure_width(pdf),
                 })  # fmt: skip
         sections.append({"title": title, "items": items})
     return sections
+
+
+def latex_figure_width(pdf: Path) -> str:
+    """\\includegraphics width of a figure: its own (print) size from the PDF's MediaBox, at
+    most the text width, so a figure made at the column width prints at scale 1."""
+    match = re.search(rb"/MediaBox\s*\[\s*[-0-9.]+\s+[-0-9.]+\s+([0-9.]+)", _bytes(pdf))
+    if match is None:
+        return r"\textwidth"
+    return f"{min(float(match.group(1)), TEXT_WIDTH_BP):.1f}bp"
+
+
+def _bytes(path: Path) -> bytes:
+    return path.read_bytes() if path.exists() else b""
 
 
 def _read(path: Path) -> str:
