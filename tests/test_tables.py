@@ -261,6 +261,7 @@ def test_number_formats():
     assert format_value(-0.25, "n3") == "−0.250"
     assert format_value(0.125, "pct") == "12.5%"
     assert format_value(1.0, "pct") == "100%"
+    assert format_value(0.51, "pct") == "51.0%"
     assert format_value(0.05, "g3") == "0.05"
     assert format_value(3.0, "d", "latex") == "3"
 

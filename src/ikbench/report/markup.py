@@ -3,7 +3,8 @@
 Text templates (``*.txt.j2``) render to this markup; :func:`to_html` and :func:`to_latex` turn it
 into either format. Blocks are separated by blank lines: ``## Heading``, ``### Subheading``,
 bullet lists (lines starting ``- ``), preformatted blocks fenced by ``` lines, and paragraphs.
-Unicode superscripts (10⁻³) become <sup> in HTML and ^{...} in LaTeX.
+Unicode superscripts (10⁻³) become <sup> in HTML and ^{...} in LaTeX; a link to an anchor of
+the document, ``[Table 8](#table-8)``, becomes <a href> in HTML and \\hyperref in LaTeX.
 """
 
 from __future__ import annotations
@@ -18,6 +19,18 @@ __all__ = ["to_html", "to_latex", "blocks", "SUPERSCRIPTS"]
 
 SUPERSCRIPTS = str.maketrans("⁻⁰¹²³⁴⁵⁶⁷⁸⁹", "-0123456789")
 _SUP_RUN = re.compile("[⁻⁰¹²³⁴⁵⁶⁷⁸⁹]+")
+_LINK = re.compile(r"\[([^\]]+)\]\(#([A-Za-z0-9_-]+)\)")
+
+
+def _with_links(text: str, plain, link) -> str:
+    """text with every [label](#anchor) as link(label, anchor), the rest through plain()."""
+    pieces, last = [], 0
+    for match in _LINK.finditer(text):
+        pieces.append(plain(text[last : match.start()]))
+        pieces.append(link(plain(match.group(1)), match.group(2)))
+        last = match.end()
+    pieces.append(plain(text[last:]))
+    return "".join(pieces)
 
 
 def blocks(text: str) -> list[tuple[str, object]]:
@@ -64,6 +77,10 @@ def blocks(text: str) -> list[tuple[str, object]]:
 
 
 def _html_inline(text: str) -> str:
+    return _with_links(text, _html_plain, lambda label, anchor: f'<a href="#{anchor}">{label}</a>')
+
+
+def _html_plain(text: str) -> str:
     escaped = escape(text)
     return _SUP_RUN.sub(
         lambda m: f"<sup>{m.group(0).translate(SUPERSCRIPTS).replace('-', '−')}</sup>", escaped
@@ -89,6 +106,10 @@ def to_html(text: str) -> str:
 
 
 def _latex_inline(text: str) -> str:
+    return _with_links(text, _latex_plain, lambda label, anchor: f"\\hyperref[{anchor}]{{{label}}}")
+
+
+def _latex_plain(text: str) -> str:
     pieces, last = [], 0
     for match in _SUP_RUN.finditer(text):
         pieces.append(latex_escape(text[last : match.start()]))

@@ -22,6 +22,7 @@ import jinja2
 from ikbench.atomic import write_text_atomic
 from ikbench.figures import FIGURES
 from ikbench.report.comparison import comparison_context
+from ikbench.report.findings import findings_context
 from ikbench.report.markup import to_html, to_latex
 from ikbench.report.methods import methods_context
 from ikbench.report.provenance import provenance
@@ -152,8 +153,12 @@ def _context(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks, bench
     config = inputs.config
     text = text_env()
     methods = text.get_template("methods.txt.j2").render(m=methods_context(config, inputs.study))
-    comparison = text.get_template("comparison.txt.j2").render(c=comparison_context(inputs))
+    facts = comparison_context(inputs)
+    comparison = text.get_template("comparison.txt.j2").render(c=facts)
     return {
+        "findings": lambda why_differ: text.get_template("findings.txt.j2").render(
+            f=findings_context(inputs, facts, why_differ)
+        ),
         "title": (config.get("report") or {}).get("title", "Inverse-kinematics benchmark report"),
         "paper": load_paper(),
         "methods": methods,
@@ -167,15 +172,28 @@ def render_report(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks=(
                   benchmark_root="results/benchmarks") -> tuple[str, str]:  # fmt: skip
     """(html, latex) of the paper report."""
     context = _context(inputs, tables_dir, figures_dir, tex_dir, benchmarks, benchmark_root)
-    html = html_env().get_template("report.html.j2").render(
-        **context, methods_html=to_html(context["methods"]),
-        comparison_html=to_html(context["comparison"]),
-    )  # fmt: skip
-    latex = latex_env().get_template("report.tex.j2").render(
-        **context, methods_latex=to_latex(context["methods"]),
-        comparison_latex=to_latex(context["comparison"]),
-    )  # fmt: skip
-    return html, latex
+    findings = context.pop("findings")
+
+    def html(why_differ: bool) -> str:
+        return html_env().get_template("report.html.j2").render(
+            **context, methods_html=to_html(context["methods"]),
+            comparison_html=to_html(context["comparison"]),
+            findings_html=to_html(findings(why_differ)),
+        )  # fmt: skip
+
+    def latex(why_differ: bool) -> str:
+        return latex_env().get_template("report.tex.j2").render(
+            **context, methods_latex=to_latex(context["methods"]),
+            comparison_latex=to_latex(context["comparison"]),
+            findings_latex=to_latex(findings(why_differ)),
+        )  # fmt: skip
+
+    # the findings link to "Why the numbers differ" only where the document has that section
+    first_html, first_latex = html(False), latex(False)
+    return (
+        html(True) if 'id="why-differ"' in first_html else first_html,
+        latex(True) if r"\label{why-differ}" in first_latex else first_latex,
+    )
 
 
 def compile_pdf(tex_path: str | os.PathLike, runs: int = 2) -> Path | None:

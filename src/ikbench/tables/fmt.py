@@ -195,7 +195,7 @@ def format_value(value, fmt: str = "s", target: str = "text", exp_slot: float = 
         raise ValueError(f"unknown format code {fmt!r}")
     if kind == "pct":
         percent = r"\%" if target in ("latex", "mpl") else "%"
-        return format_number(100.0 * number, digits, target, strip=True) + percent
+        return format_number(100.0 * number, digits, target) + percent
     if kind == "p" and number == 0.0:
         return {"latex": r"$<10^{-300}$", "html": "&lt; 10<sup>−300</sup>",
                 "mpl": r"$<10^{-300}$"}.get(target, "< 10⁻³⁰⁰")  # fmt: skip

@@ -1,0 +1,156 @@
+"""The report reads on screen and in print: no table wider than its column in a 1280 px
+browser window (headless Chromium), LaTeX tables unscaled at body size or one step below with
+the paper's caption in the same float, a sensible page count, and the Key findings block
+worded from the statistics with links to the tables behind each sentence."""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+
+import pytest
+import yaml
+
+from browser import CHROMIUM, table_widths
+from ikbench.report.markup import to_html, to_latex
+from ikbench.report.render import compile_pdf, write_report
+from ikbench.tables.fmt import format_value
+from ikbench.tables.inputs import load_inputs
+from synthetic_results import shared_bundle
+
+WINDOW_PX = 1280
+MAX_PAGES = 45  # the synthetic bundle's PDF has ~30 pages; a float pile-up or a table per
+# page would exceed this
+
+
+@pytest.fixture(scope="module")
+def report(repo_root):
+    """report.html and report.tex of the shared synthetic bundle, with the full config."""
+    built = shared_bundle(str(repo_root / "config" / "config.yaml"))
+    with open(repo_root / "config" / "config.yaml", encoding="utf-8") as fh:
+        config = yaml.safe_load(fh)
+    out = built["root"] / "layout"
+    write_report(config, out / "report.html", out / "report.tex", built["tables"],
+                 built["figures"], built["runs"], built["lm"], built["trajectory"],
+                 built["stats"], pdf=False)  # fmt: skip
+    return {"html": out / "report.html", "tex": out / "report.tex", "bundle": built,
+            "config": config}  # fmt: skip
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="chromium not installed (apt-get install chromium)")
+def test_no_table_is_wider_than_its_column_at_1280px(report):
+    measured = table_widths(report["html"], WINDOW_PX)
+    assert measured["window"] == WINDOW_PX
+    assert measured["page"] <= WINDOW_PX  # nothing widens the page either
+    tables = [t for t in measured["tables"] if t["id"].startswith("table-")]
+    assert len(tables) >= 21  # every paper table (and the later parts of split ones)
+    too_wide = [(t["id"], t["scroll"], t["container"]) for t in tables
+                if t["scroll"] > t["container"]]  # fmt: skip
+    assert not too_wide
+
+
+def _floats(tex: str) -> list[str]:
+    """Each table float or longtable group of the report body."""
+    return re.findall(r"\\begin\{table\}\[H\].*?\\end\{table\}|\{\\small\n.*?\\end\{longtable\}"
+                      r".*?\n\}", tex, re.S)  # fmt: skip
+
+
+def test_latex_tables_unscaled_with_their_paper_caption(report):
+    tex = report["tex"].read_text(encoding="utf-8")
+    assert not re.search(r"\\(resizebox|scalebox|adjustbox)", tex)
+    floats = _floats(tex)
+    labels = [re.search(r"\\label\{(table-[0-9a-z]+)\}", f).group(1) for f in floats]
+    assert {"table-8", "table-15", "table-15c", "table-17", "table-20"} <= set(labels)
+    for body in floats:
+        tabulars = re.findall(r"\\begin\{(?:tabular|longtable)\}.*?\\end\{(?:tabular|longtable)\}",
+                              body, re.S)  # fmt: skip
+        assert tabulars
+        head = body[: body.index(tabulars[0])]
+        assert "\\small" in head  # body size 10 pt, tables one step below
+        for tabular in tabulars:  # nothing smaller inside the table
+            assert not re.search(r"\\(footnotesize|scriptsize|tiny)", tabular)
+    # every "Paper, Table N" caption sits in the float of table N
+    captions = re.findall(r"Paper, Table (\d+):", tex)
+    assert len(captions) >= 19
+    for number in captions:
+        owner = [f for f in floats if f"Paper, Table {number}:" in f]
+        assert len(owner) == 1 and f"\\label{{table-{number}}}" in owner[0], number
+    # placed where the source has them, so the PDF reads in the HTML's order
+    assert "[htbp]" not in tex
+
+
+@pytest.mark.skipif(shutil.which("pdflatex") is None, reason="pdflatex not installed")
+def test_pdf_page_count_is_sensible(report, tmp_path):
+    tex = tmp_path / "report.tex"
+    source = report["tex"].read_text(encoding="utf-8")
+    figures = report["bundle"]["figures"]
+    source = re.sub(r"\{([^{}]*figures/)(fig-[^{}]+\.pdf)\}",
+                    lambda m: "{" + str(figures / m.group(2)) + "}", source)  # fmt: skip
+    tex.write_text(source, encoding="utf-8")
+    pdf = compile_pdf(tex, runs=1)
+    assert pdf is not None
+    info = subprocess.run(["pdfinfo", str(pdf)], capture_output=True, text=True)
+    pages = int(re.search(r"Pages:\s+(\d+)", info.stdout).group(1)) if info.returncode == 0 else (
+        len(re.findall(rb"/Type\s*/Page[^s]", pdf.read_bytes()))
+    )
+    assert 10 <= pages <= MAX_PAGES
+
+
+def test_key_findings_come_first_and_link_their_tables(report):
+    html = report["html"].read_text(encoding="utf-8")
+    assert html.index('id="key-findings"') < html.index('id="methods"')
+    block = re.search(r'<section class="findings">(.*?)</section>', html, re.S).group(1)
+    links = re.findall(r'href="#([^"]+)"', block)
+    assert links and all(f'id="{anchor}"' in html for anchor in links)
+    assert "#why-differ" not in block  # no such section in this report: no link to it
+    built, config = report["bundle"], report["config"]
+    inputs = load_inputs(config, built["runs"], lm=built["lm"], trajectory=built["trajectory"],
+                         stats=built["stats"])  # fmt: skip
+    summary = inputs.stat("summary")
+    home = summary[summary.pose == "home"].sort_values(["success_rate", "solver"],
+                                                       ascending=[False, True])  # fmt: skip
+    best = home.iloc[0]
+    rate = format_value(best["success_rate"], "pct", "html")
+    assert f"Home configuration: {best['solver']} succeeds in {rate} of its runs" in block
+    tex = report["tex"].read_text(encoding="utf-8")
+    assert tex.index("Key findings") < tex.index("\\tableofcontents")
+    assert "\\hyperref[table-8]" in tex
+
+
+def test_findings_link_why_differ_only_when_that_section_exists(report, monkeypatch):
+    import ikbench.report.render as render
+
+    built, config = report["bundle"], report["config"]
+    inputs = load_inputs(config, built["runs"], lm=built["lm"], trajectory=built["trajectory"],
+                         stats=built["stats"])  # fmt: skip
+    args = (inputs, built["tables"], built["figures"], report["tex"].parent)
+    html, _ = render.render_report(*args)
+    assert "#why-differ" not in html
+    original = render.html_env
+
+    def with_section():
+        env = original()
+        template = env.get_template("report.html.j2")
+        env.get_template = lambda name: _Appending(template, '<h2 id="why-differ">Why</h2>')
+        return env
+
+    monkeypatch.setattr(render, "html_env", with_section)
+    html, _ = render.render_report(*args)
+    assert '<a href="#why-differ">' in html
+
+
+class _Appending:
+    """A template whose output gets extra HTML before </body> (a stand-in section)."""
+
+    def __init__(self, template, extra: str):
+        self.template, self.extra = template, extra
+
+    def render(self, **context) -> str:
+        return self.template.render(**context).replace("</body>", self.extra + "</body>")
+
+
+def test_markup_links():
+    assert to_html("See [Table 8](#table-8).") == '<p>See <a href="#table-8">Table 8</a>.</p>'
+    assert to_latex("See [Table 8](#table-8).") == r"See \hyperref[table-8]{Table 8}."
+    assert to_html("[a & b](#x-1)") == '<p><a href="#x-1">a &amp; b</a></p>'
