@@ -154,3 +154,44 @@ def test_markup_links():
     assert to_html("See [Table 8](#table-8).") == '<p>See <a href="#table-8">Table 8</a>.</p>'
     assert to_latex("See [Table 8](#table-8).") == r"See \hyperref[table-8]{Table 8}."
     assert to_html("[a & b](#x-1)") == '<p><a href="#x-1">a &amp; b</a></p>'
+
+
+@pytest.fixture(scope="module")
+def studies_html(tmp_path_factory, config):
+    from ikbench.report.studies import write_studies_report
+    from synthetic_results import write_synthetic_results
+    from test_report import _studies_config
+
+    tmp = tmp_path_factory.mktemp("studies")
+    cfg = _studies_config(config)
+    roots = {}
+    for seed, name in enumerate(cfg["studies"]):
+        write_synthetic_results(tmp / name, config, n_runs=4, study=name, seed=seed)
+        roots[name] = str(tmp / name)
+    poses = {name: {**entry, "sigma_min_best": sigma, "ill_conditioned": sigma < 0.01}
+             for (name, entry), sigma in zip(config["poses"].items(), (0.12, 0.11, 0.004),
+                                             strict=True)}  # fmt: skip
+    (tmp / "ws" / "poses.yaml").write_text(yaml.safe_dump({"study": "ws", "poses": poses}))
+    html = tmp / "report" / "studies.html"
+    write_studies_report(cfg, html, tmp / "report" / "studies.tex", roots, pdf=False)
+    return html
+
+
+def test_studies_report_findings_first_with_links(studies_html):
+    html = studies_html.read_text(encoding="utf-8")
+    block = re.search(r'<section class="findings">(.*?)</section>', html, re.S).group(1)
+    links = re.findall(r'href="#([^"]+)"', block)
+    assert set(links) == {"study-penalty_ablation", "study-workspace"}
+    assert all(f'id="{anchor}"' in html for anchor in links)
+    assert "the paper&#x27;s numbers resemble" in block or "no variant has results" in block
+    tex = (studies_html.parent / "studies.tex").read_text(encoding="utf-8")
+    assert "\\label{study-workspace}" in tex and "\\hyperref[study-workspace]" in tex
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="chromium not installed (apt-get install chromium)")
+def test_studies_tables_fit_at_1280px(studies_html):
+    measured = table_widths(studies_html, WINDOW_PX)
+    assert measured["page"] <= WINDOW_PX
+    tables = [t for t in measured["tables"] if t["id"].startswith("table-")]
+    assert len(tables) == 2
+    assert all(t["scroll"] <= t["container"] for t in tables), tables

@@ -22,7 +22,7 @@ from ikbench.figures.style import save_figure
 from ikbench.figures.targets import ecdf_targets
 from ikbench.report.markup import to_html, to_latex
 from ikbench.report.provenance import provenance
-from ikbench.report.render import compile_pdf, html_env, latex_env, text_env
+from ikbench.report.render import compile_pdf, html_env, latex_env, latex_figure_width, text_env
 from ikbench.report.study_facts import NEAR_SINGULAR, variant_facts, workspace_facts
 from ikbench.tables.compare import Key, Metric, compare
 from ikbench.tables.fmt import format_value
@@ -55,7 +55,8 @@ def _solvers(frames) -> list[str]:
 def _figure(fig, outdir: Path, stem: str, tex_dir: Path) -> dict:
     png, pdf = save_figure(fig, outdir, stem)
     return {"png": base64.b64encode(png.read_bytes()).decode("ascii"),
-            "pdf": os.path.relpath(pdf, tex_dir), "id": f"figure-{stem}"}  # fmt: skip
+            "pdf": os.path.relpath(pdf, tex_dir), "id": f"figure-{stem}",
+            "width": latex_figure_width(pdf)}  # fmt: skip
 
 
 def _table(number: str, title: str, rows: list[dict], keys: list[Key], metrics: list[Metric]):
@@ -171,8 +172,12 @@ def write_studies_report(config: dict, html_path, tex_path, roots: dict[str, str
         members = groups[section["group"]]
         section["title"] = (next(iter(members.values())).title if len(members) == 1
                             else section["group"].replace("_", " ").capitalize())  # fmt: skip
-    context = {"title": (config.get("report") or {}).get("title", "ikbench") + ": studies",
-               "sections": sections, "provenance": provenance(config)}  # fmt: skip
+    findings = text_env().get_template("studies_findings.txt.j2").render(sections=sections)
+    context = {
+        "title": (config.get("report") or {}).get("title", "ikbench") + ": studies",
+        "sections": sections, "provenance": provenance(config),
+        "findings_html": to_html(findings), "findings_latex": to_latex(findings),
+    }  # fmt: skip
     html_path.parent.mkdir(parents=True, exist_ok=True)
     write_text_atomic(html_env().get_template("studies.html.j2").render(**context), html_path)
     write_text_atomic(latex_env().get_template("studies.tex.j2").render(**context), tex_path)
