@@ -131,8 +131,15 @@ def test_findings_link_why_differ_only_when_that_section_exists(report, monkeypa
 
     def with_section():
         env = original()
-        template = env.get_template("report.html.j2")
-        env.get_template = lambda name: _Appending(template, '<h2 id="why-differ">Why</h2>')
+        get = env.get_template
+
+        def get_template(name, *args, **kwargs):
+            template = get(name, *args, **kwargs)
+            if name != "report.html.j2":
+                return template
+            return _Appending(template, '<h2 id="why-differ">Why</h2>')
+
+        env.get_template = get_template
         return env
 
     monkeypatch.setattr(render, "html_env", with_section)

@@ -16,7 +16,7 @@ from ikbench.tables import build_tables, table_stems, write_tables
 from ikbench.tables.compare import Key, Metric, compare, wrap_deg
 from ikbench.tables.fk_check import poe_fk
 from ikbench.tables.fmt import (
-    exponent_slot_em,
+    exponent_chars,
     format_number,
     format_value,
     is_scientific,
@@ -291,17 +291,18 @@ def test_format_number_targets_and_exponent_slot():
     assert format_number(1.2e-16, 2, "html") == "1.2×10<sup>−16</sup>"
     assert format_number(1.2e-16, 2, "mpl") == r"$1.2\times10^{-16}$"
     assert format_number(-1.2e-16, 2, "latex") == r"$-$1.2$\times10^{-16}$"
-    # a column aligned on the exponent: every cell carries a power-of-ten box of one width
-    assert format_number(1.2e-16, 2, "html", exp_slot=3.0) == (
-        '1.2<span class="x10" style="min-width:3.00em">×10<sup>−16</sup></span>'
+    # a column aligned on the exponent: every cell carries a power-of-ten box of one width,
+    # room for '×10' and an exponent of 3 characters
+    html_em, latex_em = 2.2 + 3 * 0.5, 1.8 + 3 * 0.42
+    assert format_number(1.2e-16, 2, "html", exp_slot=3) == (
+        f'1.2<span class="x10" style="min-width:{html_em:.2f}em">×10<sup>−16</sup></span>'
     )
-    assert format_number(0.25, 2, "html", exp_slot=3.0) == (
-        '0.25<span class="x10" style="min-width:3.00em"></span>'
+    assert format_number(0.25, 2, "html", exp_slot=3) == (
+        f'0.25<span class="x10" style="min-width:{html_em:.2f}em"></span>'
     )
-    assert format_number(0.25, 2, "latex", exp_slot=3.0) == r"0.25\makebox[3.00em][l]{}"
-    # room for '×10' and the longest exponent of the column
-    assert exponent_slot_em([1e-16, 0.5, 2e-300]) == pytest.approx(1.8 + 4 * 0.42)
-    assert exponent_slot_em([0.5, float("nan"), "x"]) == 0.0
+    assert format_number(0.25, 2, "latex", exp_slot=3) == f"0.25\\makebox[{latex_em:.2f}em][l]{{}}"
+    assert exponent_chars([1e-16, 0.5, 2e-300]) == 4  # '-300'
+    assert exponent_chars([0.5, float("nan"), "x"]) == 0
     assert format_number(1e-4, 1, strip=True) == "1×10⁻⁴"
     assert format_number(1.29767e-12, 6) == "1.30×10⁻¹²"  # a power of ten keeps 3 digits
     assert format_number(-89.07451, 6) == "−89.0745"
@@ -324,10 +325,9 @@ def test_exponent_aligned_column_in_html_and_latex():
                   [Column("s", "S", "key"), Column("x", "x", "ours", "n2"),
                    Column("y", "y", "ours", "n2")])  # fmt: skip
     html = to_html(table)
-    slot = 1.8 + 3 * 0.42  # '−16'
-    box = f'<span class="x10" style="min-width:{slot:.2f}em">'
+    box = f'<span class="x10" style="min-width:{2.2 + 3 * 0.5:.2f}em">'
     assert f"<td>1.0{box}×10<sup>−16</sup></span></td>" in html
     assert f"<td>0.25{box}</span></td>" in html
     assert "<td>1.0</td>" in html  # a column without powers of ten has no slot
-    assert f"0.25\\makebox[{slot:.2f}em][l]{{}}" in to_latex(table)
+    assert f"0.25\\makebox[{1.8 + 3 * 0.42:.2f}em][l]{{}}" in to_latex(table)  # '−16'
     assert latex_escape("f_pose ≤ 1 & 50%") == r"f\_pose $\le$ 1 \& 50\%"

@@ -6,8 +6,9 @@ non-zero value (1.2e-16 prints as 1.20×10⁻¹⁶, not 0.000); a power of ten k
 significant digits. Targets: "text" (Unicode superscripts,
 2.19×10⁻⁷, which :mod:`ikbench.report.markup` turns into HTML or LaTeX), "html", "latex" and
 "mpl" (matplotlib mathtext, for figure labels). With ``exp_slot`` the power of ten sits in a box
-of a given width in em (an empty box for a number without one; :func:`exponent_slot_em` gives
-the width a column needs), so that right-aligned numbers of one column line up on the exponent.
+wide enough for an exponent of ``exp_slot`` characters (an empty box for a number without one;
+:func:`exponent_chars` gives what a column needs), so that right-aligned numbers of one column
+line up on the exponent.
 
 Format codes of :func:`format_value`: "s" (string), "d" (integer), "n<k>" (k significant digits,
 default 3), "g<k>" (the same with trailing zeros dropped, for constants such as α = 0.05), "p"
@@ -29,7 +30,7 @@ import pandas as pd
 
 __all__ = [
     "DASH", "format_number", "format_value", "is_scientific", "latex_escape", "is_missing",
-    "exponent_slot_em",
+    "exponent_chars", "exponent_slot_em",
 ]  # fmt: skip
 
 DASH = "—"
@@ -38,7 +39,8 @@ UNDERFLOW = 1e-300
 SCIENTIFIC_BELOW = 1e-3
 SCIENTIFIC_FROM = 1e6
 SCIENTIFIC_DIGITS = 3  # at most this many significant digits in scientific notation
-EXP_BASE_EM, EXP_CHAR_EM = 1.8, 0.42  # printed width of '×10' and of an exponent character
+# width (em) of '×10' and of one exponent character: LaTeX (Computer Modern), HTML (sans-serif)
+EXP_EM = {"latex": (1.8, 0.42), "html": (2.2, 0.5)}
 TARGETS = ("text", "html", "latex", "mpl")
 _TO_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
 
@@ -113,17 +115,21 @@ def is_scientific(value, fmt: str = "n3") -> bool:
     return _exponent(value, fmt) is not None
 
 
-def exponent_slot_em(values: Iterable, fmt: str = "n3") -> float:
-    """Width (em) of the power-of-ten box that aligns a column of values on the exponent:
-    room for '×10' and the longest exponent; 0 when no value is written with one."""
+def exponent_chars(values: Iterable, fmt: str = "n3") -> int:
+    """Characters of the longest exponent format_value writes for these values (with its
+    minus sign; 0 when none is written with a power of ten): the exponent slot of a column."""
     exponents = [e for e in (_exponent(v, fmt) for v in values) if e is not None]
-    if not exponents:
-        return 0.0
-    return EXP_BASE_EM + EXP_CHAR_EM * max(len(str(e)) for e in exponents)
+    return max((len(str(e)) for e in exponents), default=0)
+
+
+def exponent_slot_em(chars: int, target: str) -> float:
+    """Width (em) of the power-of-ten box for an exponent of `chars` characters."""
+    base, per_char = EXP_EM[target]
+    return base + per_char * chars
 
 
 def format_number(number: float, digits: int = 3, target: str = "text", strip: bool = False,
-                  exp_slot: float = 0.0) -> str:  # fmt: skip
+                  exp_slot: int = 0) -> str:  # fmt: skip
     """One real number with `digits` significant digits for `target` (see the module doc)."""
     if target not in TARGETS:
         raise ValueError(f"unknown format target {target!r} (one of {', '.join(TARGETS)})")
@@ -153,13 +159,14 @@ def format_number(number: float, digits: int = 3, target: str = "text", strip: b
     return f"{sign}{body}×10{str(exponent).translate(_TO_SUPERSCRIPT)}"
 
 
-def _slot(power: str, target: str, exp_slot: float) -> str:
-    """The power of ten, in a box exp_slot em wide when aligning a column on the exponent."""
-    if not exp_slot or target not in ("html", "latex"):
+def _slot(power: str, target: str, exp_slot: int) -> str:
+    """The power of ten in a box for an exponent of exp_slot characters (aligning a column)."""
+    if not exp_slot or target not in EXP_EM:
         return power
+    width = exponent_slot_em(exp_slot, target)
     if target == "html":
-        return f'<span class="x10" style="min-width:{exp_slot:.2f}em">{power}</span>'
-    return f"\\makebox[{exp_slot:.2f}em][l]{{{power}}}"
+        return f'<span class="x10" style="min-width:{width:.2f}em">{power}</span>'
+    return f"\\makebox[{width:.2f}em][l]{{{power}}}"
 
 
 def _numeric_code(fmt: str) -> tuple[str | None, int, bool]:
@@ -174,7 +181,7 @@ def _numeric_code(fmt: str) -> tuple[str | None, int, bool]:
     return None, 0, False
 
 
-def format_value(value, fmt: str = "s", target: str = "text", exp_slot: float = 0.0) -> str:
+def format_value(value, fmt: str = "s", target: str = "text", exp_slot: int = 0) -> str:
     """Format one cell for target "text", "html", "latex" or "mpl" (escaped for that target)."""
     if is_missing(value):
         return {"latex": "---"}.get(target, DASH)

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ikbench.atomic import write_text_atomic
-from ikbench.tables.fmt import exponent_slot_em, format_value, latex_escape
+from ikbench.tables.fmt import exponent_chars, format_value, latex_escape
 from ikbench.tables.model import DIFF, OURS, PAPER, ROLE_LABELS, Table
 
 __all__ = ["to_csv", "to_html", "to_latex", "write_table_files", "estimated_width_em",
@@ -77,11 +77,11 @@ def _display_rows(table: Table, target: str) -> tuple[list[list[str]], list[str]
     return rows, sources
 
 
-def _group_aligned(table: Table, columns) -> float:
-    """Width (em) of the exponent slot these columns' cells share (0: none is scientific)."""
+def _group_aligned(table: Table, columns) -> int:
+    """The exponent slot (characters) these columns' cells share (0: none is scientific)."""
     return max(
-        [exponent_slot_em(table.frame[c.key], c.fmt) for c in columns
-         if c.key in table.frame.columns] + [0.0]
+        [exponent_chars(table.frame[c.key], c.fmt) for c in columns
+         if c.key in table.frame.columns] + [0]
     )  # fmt: skip
 
 
