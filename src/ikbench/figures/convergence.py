@@ -13,8 +13,10 @@ import warnings
 import numpy as np
 import pandas as pd
 
-from ikbench.figures.style import empty_panel, plt, solver_color
+from ikbench.figures.style import empty_panel, plt, print_size, solver_color
+from ikbench.figures.targets import Target
 from ikbench.stats import ecdf_to_target
+from ikbench.tables.fmt import format_value
 from ikbench.tables.paper import pose_label
 
 __all__ = ["convergence_curves", "ecdf_figure", "evaluations_to_target", "padded_traces"]
@@ -59,7 +61,7 @@ def _band(ax, x, traces, color, label) -> None:
 def convergence_curves(curves: pd.DataFrame, solvers: list[str], poses: list[str]):
     """Median and IQR of best-so-far f_pose against iteration (top) and evaluations (bottom)."""
     n = max(len(poses), 1)
-    fig, axes = plt.subplots(2, n, figsize=(3.6 * n, 5.6), squeeze=False)
+    fig, axes = plt.subplots(2, n, figsize=print_size(n, 2, 0.85), squeeze=False)
     for j, pose in enumerate(poses):
         drawn = False
         for solver in solvers:
@@ -79,7 +81,7 @@ def convergence_curves(curves: pd.DataFrame, solvers: list[str], poses: list[str
                 continue
             ax.set_yscale("log")
             ax.set_xlabel(xlabel, fontsize=8)
-            ax.tick_params(labelsize=7)
+            ax.tick_params(labelsize=8)
             if i == 1:
                 ax.set_xscale("log")
         axes[0, j].set_title(pose_label(pose), fontsize=9)
@@ -111,39 +113,43 @@ def _step(ax, values: np.ndarray, color, label, x_max: float) -> None:
             where="post", color=color, lw=1.3, label=label)  # fmt: skip
 
 
-def ecdf_figure(curves: pd.DataFrame, solvers: list[str], poses: list[str], targets: list[float]):
-    """Rows: one ECDF per target, then all targets pooled (COCO's aggregate); columns: poses."""
+def ecdf_figure(curves: pd.DataFrame, solvers: list[str], poses: list[str], targets: list[Target]):
+    """Rows: one ECDF per target (:class:`~ikbench.figures.targets.Target`, the same for every
+    solver and pose), then all targets pooled (COCO's aggregate); columns: poses."""
     n_rows, n_cols = len(targets) + 1, max(len(poses), 1)
     fig, axes = plt.subplots(
-        n_rows, n_cols, figsize=(3.4 * n_cols, 2.2 * n_rows), squeeze=False, sharey=True
+        n_rows, n_cols, figsize=print_size(n_cols, n_rows, 0.55), squeeze=False, sharey=True
     )
-    x_max = 1.0
+    x_min, x_max = 1.0, 1.0
     if not curves.empty:
-        x_max = max(float(np.max(np.asarray(e))) for e in curves["evaluations"] if np.size(e))
+        sizes = [np.asarray(e) for e in curves["evaluations"] if np.size(e)]
+        x_max = max(float(np.max(e)) for e in sizes)
+        x_min = max(min(float(np.min(e)) for e in sizes), 1.0)
     for j, pose in enumerate(poses):
         for solver in solvers:
             rows = _runs(curves, pose, solver)
             if rows.empty:
                 continue
-            hits = [evaluations_to_target(rows, t) for t in targets]
+            hits = [evaluations_to_target(rows, t.f_pose) for t in targets]
             for i, values in enumerate(hits):
                 _step(axes[i, j], values, solver_color(solver), solver, x_max)
             _step(axes[-1, j], np.concatenate(hits), solver_color(solver), solver, x_max)
         for i in range(n_rows):
             ax = axes[i, j]
             ax.set_xscale("log")
-            ax.set_xlim(1.0, max(x_max, 10.0) * 1.1)
+            ax.set_xlim(x_min, max(x_max, 10.0 * x_min) * 1.1)
             ax.set_ylim(-0.02, 1.02)
-            ax.tick_params(labelsize=7)
-            label = (
-                f"f_pose ≤ {targets[i]:g}"
-                if i < len(targets)
-                else "all targets pooled (run, target pairs)"
-            )
-            ax.set_title(f"{pose_label(pose)}: {label}", fontsize=8)
-        axes[-1, j].set_xlabel("evaluations", fontsize=8)
+        axes[0, j].set_title(pose_label(pose))
+        axes[-1, j].set_xlabel("evaluations")
     for i in range(n_rows):
-        axes[i, 0].set_ylabel("fraction of runs", fontsize=8)
+        label = (
+            f"within {targets[i].label}\n"
+            f"f_pose ≤ {format_value(targets[i].f_pose, 'n3', 'mpl')}"
+            if i < len(targets)
+            else "all targets pooled"
+        )
+        axes[i, 0].text(0.03, 0.93, label, transform=axes[i, 0].transAxes, va="top", fontsize=8)
+        axes[i, 0].set_ylabel("fraction of runs")
     handles, labels = axes[-1, 0].get_legend_handles_labels()
     if handles:
         fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8)

@@ -12,6 +12,7 @@ from __future__ import annotations
 import base64
 import logging
 import os
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -21,6 +22,7 @@ import jinja2
 from ikbench.atomic import write_text_atomic
 from ikbench.figures import FIGURES
 from ikbench.report.comparison import comparison_context
+from ikbench.report.findings import findings_context
 from ikbench.report.markup import to_html, to_latex
 from ikbench.report.methods import methods_context
 from ikbench.report.provenance import provenance
@@ -47,10 +49,11 @@ OUTLINE = [
 ]  # fmt: skip
 
 TEMPLATES = jinja2.PackageLoader("ikbench.report", "templates")
+TEXT_WIDTH_BP = 481.9  # report.tex: A4 less 2 cm margins = 17 cm
 AUXILIARY = (".aux", ".log", ".out", ".toc")
 
 
-def _num(value, fmt: str = "g4") -> str:
+def _num(value, fmt: str = "g3") -> str:
     return format_value(value, fmt, "text")
 
 
@@ -72,7 +75,7 @@ def text_env() -> jinja2.Environment:
 def html_env() -> jinja2.Environment:
     env = jinja2.Environment(loader=TEMPLATES, autoescape=True, undefined=jinja2.StrictUndefined,
                              trim_blocks=True, lstrip_blocks=True)  # fmt: skip
-    env.filters["num"] = lambda v, fmt="g4": jinja2.filters.Markup(format_value(v, fmt, "html"))
+    env.filters["num"] = lambda v, fmt="g3": jinja2.filters.Markup(format_value(v, fmt, "html"))
     return env
 
 
@@ -84,7 +87,7 @@ def latex_env() -> jinja2.Environment:
         variable_end_string=")))", comment_start_string="((=", comment_end_string="=))",
         trim_blocks=True, lstrip_blocks=True,
     )  # fmt: skip
-    env.filters["num"] = lambda v, fmt="g4": format_value(v, fmt, "latex")
+    env.filters["num"] = lambda v, fmt="g3": format_value(v, fmt, "latex")
     env.filters["tex"] = latex_escape
     return env
 
@@ -119,9 +122,23 @@ def _items(tables_dir: Path, figures_dir: Path, tex_dir: Path) -> list[dict]:
                     "paper_caption": caption("figure", spec.number) if spec.number else "",
                     "png": _base64(png),
                     "pdf": os.path.relpath(pdf, tex_dir) if pdf.exists() else "",
+                    "width": latex_figure_width(pdf),
                 })  # fmt: skip
         sections.append({"title": title, "items": items})
     return sections
+
+
+def latex_figure_width(pdf: Path) -> str:
+    """\\includegraphics width of a figure: its own (print) size from the PDF's MediaBox, at
+    most the text width, so a figure made at the column width prints at scale 1."""
+    match = re.search(rb"/MediaBox\s*\[\s*[-0-9.]+\s+[-0-9.]+\s+([0-9.]+)", _bytes(pdf))
+    if match is None:
+        return r"\textwidth"
+    return f"{min(float(match.group(1)), TEXT_WIDTH_BP):.1f}bp"
+
+
+def _bytes(path: Path) -> bytes:
+    return path.read_bytes() if path.exists() else b""
 
 
 def _read(path: Path) -> str:
@@ -136,8 +153,12 @@ def _context(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks, bench
     config = inputs.config
     text = text_env()
     methods = text.get_template("methods.txt.j2").render(m=methods_context(config, inputs.study))
-    comparison = text.get_template("comparison.txt.j2").render(c=comparison_context(inputs))
+    facts = comparison_context(inputs)
+    comparison = text.get_template("comparison.txt.j2").render(c=facts)
     return {
+        "findings": lambda why_differ: text.get_template("findings.txt.j2").render(
+            f=findings_context(inputs, facts, why_differ)
+        ),
         "title": (config.get("report") or {}).get("title", "Inverse-kinematics benchmark report"),
         "paper": load_paper(),
         "methods": methods,
@@ -151,15 +172,28 @@ def render_report(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks=(
                   benchmark_root="results/benchmarks") -> tuple[str, str]:  # fmt: skip
     """(html, latex) of the paper report."""
     context = _context(inputs, tables_dir, figures_dir, tex_dir, benchmarks, benchmark_root)
-    html = html_env().get_template("report.html.j2").render(
-        **context, methods_html=to_html(context["methods"]),
-        comparison_html=to_html(context["comparison"]),
-    )  # fmt: skip
-    latex = latex_env().get_template("report.tex.j2").render(
-        **context, methods_latex=to_latex(context["methods"]),
-        comparison_latex=to_latex(context["comparison"]),
-    )  # fmt: skip
-    return html, latex
+    findings = context.pop("findings")
+
+    def html(why_differ: bool) -> str:
+        return html_env().get_template("report.html.j2").render(
+            **context, methods_html=to_html(context["methods"]),
+            comparison_html=to_html(context["comparison"]),
+            findings_html=to_html(findings(why_differ)),
+        )  # fmt: skip
+
+    def latex(why_differ: bool) -> str:
+        return latex_env().get_template("report.tex.j2").render(
+            **context, methods_latex=to_latex(context["methods"]),
+            comparison_latex=to_latex(context["comparison"]),
+            findings_latex=to_latex(findings(why_differ)),
+        )  # fmt: skip
+
+    # the findings link to "Why the numbers differ" only where the document has that section
+    first_html, first_latex = html(False), latex(False)
+    return (
+        html(True) if 'id="why-differ"' in first_html else first_html,
+        latex(True) if r"\label{why-differ}" in first_latex else first_latex,
+    )
 
 
 def compile_pdf(tex_path: str | os.PathLike, runs: int = 2) -> Path | None:

@@ -15,16 +15,17 @@ from pathlib import Path
 import pandas as pd
 
 from ikbench.atomic import write_text_atomic
-from ikbench.figures import DEFAULT_TARGETS, auto_targets
 from ikbench.figures.cd_diagram import cd_figure
 from ikbench.figures.convergence import ecdf_figure
 from ikbench.figures.studies import success_vs_conditioning, variant_boxes
 from ikbench.figures.style import save_figure
+from ikbench.figures.targets import ecdf_targets
 from ikbench.report.markup import to_html, to_latex
 from ikbench.report.provenance import provenance
-from ikbench.report.render import compile_pdf, html_env, latex_env, text_env
+from ikbench.report.render import compile_pdf, html_env, latex_env, latex_figure_width, text_env
 from ikbench.report.study_facts import NEAR_SINGULAR, variant_facts, workspace_facts
 from ikbench.tables.compare import Key, Metric, compare
+from ikbench.tables.fmt import format_value
 from ikbench.tables.inputs import read_frame
 from ikbench.tables.model import Table
 from ikbench.tables.paper import paper_solvers
@@ -54,7 +55,8 @@ def _solvers(frames) -> list[str]:
 def _figure(fig, outdir: Path, stem: str, tex_dir: Path) -> dict:
     png, pdf = save_figure(fig, outdir, stem)
     return {"png": base64.b64encode(png.read_bytes()).decode("ascii"),
-            "pdf": os.path.relpath(pdf, tex_dir), "id": f"figure-{stem}"}  # fmt: skip
+            "pdf": os.path.relpath(pdf, tex_dir), "id": f"figure-{stem}",
+            "width": latex_figure_width(pdf)}  # fmt: skip
 
 
 def _table(number: str, title: str, rows: list[dict], keys: list[Key], metrics: list[Metric]):
@@ -87,11 +89,11 @@ def _variants_section(group, members, roots, config, figdir, tex_dir, threshold)
     table = _table(
         f"{group}-1", "Per variant and solver: medians of the final solutions and shares of runs.",
         facts["per_solver"], [Key("variant", "Variant"), Key("solver", "Solver")],
-        [Metric("runs", "runs", "d"), Metric("f_pose", "median f_pose", "g3"),
-         Metric("position_mm", "median position error (mm)", "g3"),
-         Metric("rotation_deg", "median rotation error (deg)", "g3"),
-         Metric("sigma_min", "median σ_min", "g3"),
-         Metric("near", f"share σ_min < {threshold:g}", "pct"),
+        [Metric("runs", "runs", "d"), Metric("f_pose", "median f_pose", "n3"),
+         Metric("position_mm", "median position error (mm)", "n3"),
+         Metric("rotation_deg", "median rotation error (deg)", "n3"),
+         Metric("sigma_min", "median σ_min", "n3"),
+         Metric("near", f"share σ_min < {format_value(threshold, 'g3')}", "pct"),
          Metric("success", "success rate", "pct")],
     )  # fmt: skip
     return {"kind": "variants", "group": group, "facts": facts, "figures": [figure],
@@ -117,8 +119,7 @@ def _workspace_section(group, name, study, roots, config, figdir, tex_dir) -> di
                  "quantile bins; dotted: the ill-conditioning threshold.")  # fmt: skip
         figures.append({**_figure(fig, figdir, f"{name}-success", tex_dir), "title": title})
         pooled = curves.assign(pose="all poses") if not curves.empty else curves
-        targets = (config.get("report") or {}).get("ecdf_targets", DEFAULT_TARGETS)
-        targets = auto_targets(runs) if targets is None else list(targets)
+        targets = ecdf_targets((config.get("report") or {}).get("ecdf_targets"))
         fig = ecdf_figure(pooled, solvers, ["all poses"], targets)
         title = "Runtime-to-target ECDFs pooled over all poses (COCO style)."
         figures.append({**_figure(fig, figdir, f"{name}-ecdf", tex_dir), "title": title})
@@ -133,8 +134,8 @@ def _workspace_section(group, name, study, roots, config, figdir, tex_dir) -> di
         [Metric("success", "success rate", "pct"),
          Metric("success_well", "success, well-conditioned poses", "pct"),
          Metric("success_ill", "success, ill-conditioned poses", "pct"),
-         Metric("median_f_pose", "median f_pose", "g3"),
-         Metric("mean_rank", "mean rank over poses", "f2")],
+         Metric("median_f_pose", "median f_pose", "n3"),
+         Metric("mean_rank", "mean rank over poses", "n3")],
     )]  # fmt: skip
     return {
         "kind": "workspace",
@@ -171,8 +172,12 @@ def write_studies_report(config: dict, html_path, tex_path, roots: dict[str, str
         members = groups[section["group"]]
         section["title"] = (next(iter(members.values())).title if len(members) == 1
                             else section["group"].replace("_", " ").capitalize())  # fmt: skip
-    context = {"title": (config.get("report") or {}).get("title", "ikbench") + ": studies",
-               "sections": sections, "provenance": provenance(config)}  # fmt: skip
+    findings = text_env().get_template("studies_findings.txt.j2").render(sections=sections)
+    context = {
+        "title": (config.get("report") or {}).get("title", "ikbench") + ": studies",
+        "sections": sections, "provenance": provenance(config),
+        "findings_html": to_html(findings), "findings_latex": to_latex(findings),
+    }  # fmt: skip
     html_path.parent.mkdir(parents=True, exist_ok=True)
     write_text_atomic(html_env().get_template("studies.html.j2").render(**context), html_path)
     write_text_atomic(latex_env().get_template("studies.tex.j2").render(**context), tex_path)
