@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 __all__ = [
+    "axis_errors",
     "f_pose",
     "geodesic_angle",
     "lm_cost",
@@ -109,3 +110,17 @@ def lm_cost(T_d, T, sigma_min, omega: float = 1000.0, eps: float = 1e-4) -> np.n
         orientation_error(R_d, R), axis=-1
     )
     return cost + np.where(np.asarray(sigma_min) < eps, omega, 0.0)
+
+
+def axis_errors(T_d, T) -> np.ndarray:
+    """Largest per-axis Cartesian errors (..., 2): [max_i |p_d - p|_i (m), max_i |r|_i (rad)]
+    with r the rotation vector of R_d R^T (base frame; the twist TRAC-IK bounds per axis)."""
+    from scipy.spatial.transform import Rotation
+
+    p_d, R_d = _split(T_d)
+    p, R = _split(T)
+    R_err = np.einsum("...ij,...kj->...ik", R_d, R)
+    shape = R_err.shape[:-2]
+    r = Rotation.from_matrix(R_err.reshape(-1, 3, 3)).as_rotvec().reshape(*shape, 3)
+    e_p = np.abs(p_d - p).max(axis=-1)
+    return np.stack(np.broadcast_arrays(e_p, np.abs(r).max(axis=-1)), axis=-1)

@@ -24,7 +24,10 @@ Iterations, evaluations and the stop rule (shared by PSO, GWO, GA, JADE and ALO)
   which the best-so-far has not strictly improved during the last S iterations (t - S + 1 .. t);
   stop_reason "stagnation". Otherwise it ends after iteration T_max, stop_reason "max_iterations"
   (when both happen at t = T_max, "stagnation" is reported). ``Budget.stagnation = None`` turns
-  the early stop off. A constant function improves only at iteration 0, so it stops at iteration
+  the early stop off. With ``Budget.time_limit`` (s) the run also stops at the end of the first
+  iteration at which that much wall time has passed since the search started (stop_reason
+  "time_limit"; checked after the stagnation test). A constant function improves only at
+  iteration 0, so it stops at iteration
   t = S with ``N + S * m`` evaluations: for the paper's protocol (N 30, S 300) iteration 300 and
   9,030 evaluations (GA with 2 elites: 30 + 300 * 28 = 8,430). Counting the initial population as
   iteration 1, as the MATLAB originals do, this is "iteration 301".
@@ -78,16 +81,19 @@ __all__ = [
     "STOP_REASONS",
 ]
 
-STOP_REASONS = ("max_iterations", "stagnation", "tolerance")
+STOP_REASONS = ("max_iterations", "stagnation", "tolerance", "time_limit")
 
 
 @dataclass(frozen=True)
 class Budget:
-    """Population size N, iteration limit T_max and stagnation window S (None = no early stop)."""
+    """Population size N, iteration limit T_max, stagnation window S (None = no early stop) and
+    an optional wall-time limit of the search in s (None = none; results then depend on the
+    machine's speed)."""
 
     population: int = 30
     max_iterations: int = 500
     stagnation: int | None = 300
+    time_limit: float | None = None
 
     def __post_init__(self) -> None:
         if int(self.population) != self.population or self.population < 4:
@@ -102,6 +108,10 @@ class Budget:
             raise ValueError(
                 f"Budget.stagnation must be None or an integer >= 1, got {self.stagnation}"
             )
+        if self.time_limit is not None and not (
+            isinstance(self.time_limit, int | float) and 0 < self.time_limit < math.inf
+        ):
+            raise ValueError(f"Budget.time_limit must be None or > 0 s, got {self.time_limit}")
 
 
 @dataclass(frozen=True)
@@ -391,6 +401,7 @@ class Metaheuristic(Solver):
         curve_evals = np.empty(t_max + 1, dtype=np.int64)
 
         started = time.perf_counter()
+        deadline = math.inf if budget.time_limit is None else started + budget.time_limit
         problem.evaluate(population, fitness, f_pose)
         _track_best(population, fitness, f_pose, best_q, best, curve_fitness, curve_f_pose, 0)
         evaluations = n_pop
@@ -411,6 +422,9 @@ class Metaheuristic(Solver):
             stalled = 0 if improved else stalled + 1
             if stalled >= window:
                 stop_reason = "stagnation"
+                break
+            if time.perf_counter() >= deadline:
+                stop_reason = "time_limit"
                 break
         elapsed = time.perf_counter() - started
 

@@ -34,6 +34,10 @@ Hybrid ("X+LM", any registered metaheuristic X):
        run's generator after X's draws (``seeding.initial_population(rng, 1, ...)``), only when
        reached.
 
+    With ``budget.time_limit`` (s), X runs under ``search_time_share`` (0.5) of it and the
+    polishes stop once X's time plus theirs reaches the limit (stop_reason "time_limit" unless
+    the last polish converged); without a limit ``search_time_share`` is unused.
+
     Each polished q is evaluated once by the problem and replaces the best point so far if its
     search fitness is not worse (X's best is the first "best so far"). Analytic IK is never used.
     Curves: X's, plus one entry per polish (best so far after it), so ``iterations`` = X's
@@ -224,6 +228,7 @@ class Hybrid(Solver):
         "polish_candidates": 3,
         "polish_separation": 0.1,
         "polish_restarts": 50,
+        "search_time_share": 0.5,
     }
 
     def __init__(self, base: Metaheuristic) -> None:
@@ -239,6 +244,8 @@ class Hybrid(Solver):
         self.require(hp["polish_candidates"] >= 1, "polish_candidates", "must be >= 1", hp)
         self.require(hp["polish_separation"] >= 0.0, "polish_separation", "must be >= 0", hp)
         self.require(hp["polish_restarts"] >= 0, "polish_restarts", "must be >= 0", hp)
+        share = hp["search_time_share"]
+        self.require(0 < share <= 1, "search_time_share", "must be in (0, 1]", hp)
 
     def _polish_settings(self, hp) -> lm.LMSettings:
         return _settings(
@@ -281,15 +288,22 @@ class Hybrid(Solver):
         settings = self._polish_settings(hp)
         rng = as_generator(rng)
         base_hp = {k: hp[k] for k in self.base.defaults}
+        limit = None if budget is None else budget.time_limit
+        search_budget = budget
+        if limit is not None:
+            search_budget = dataclasses.replace(budget, time_limit=hp["search_time_share"] * limit)
         first, points, fitness = self.base.search(
-            problem, base_hp, budget, rng, initial_points=initial_points
+            problem, base_hp, search_budget, rng, initial_points=initial_points
         )
         started = time.perf_counter()
         polish = _Polish(problem, settings, first)
-        restarts = 0
+        restarts, timed_out = 0, False
         for is_restart, q0 in self._starts(hp, first, points, fitness, problem, rng):
             restarts += is_restart
             if polish.run(q0):
+                break
+            if limit is not None and first.time_s + time.perf_counter() - started >= limit:
+                timed_out = True
                 break
         elapsed = time.perf_counter() - started
         last = polish.last
@@ -303,7 +317,7 @@ class Hybrid(Solver):
             evaluations_curve=np.append(first.evaluations_curve, polish.curve_evaluations),
             evaluations=int(polish.evaluations),
             iterations=first.iterations + polish.runs,
-            stop_reason=map_lm_stop(last.stop_reason),
+            stop_reason="time_limit" if timed_out else map_lm_stop(last.stop_reason),
             time_s=first.time_s + elapsed,
             solver=self.name,
             info={

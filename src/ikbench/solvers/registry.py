@@ -1,4 +1,8 @@
-"""Solver look-up by name: PSO, GWO, GA, JADE, ALO, LM and hybrids "X+LM".
+"""Solver look-up by name: PSO, GWO, GA, JADE, ALO, LM, hybrids "X+LM" and the league's peers.
+
+The peers (:data:`PEERS`: TRAC-IK, LSQ-LM, LSQ-LM-jit, LM-restarts, Analytic) are local or
+closed-form methods with the same Solver interface; they have no hybrid. TRAC-IK needs the
+optional package pytracik only when it solves.
 
 ``get_solver(name)`` is exact (case-sensitive) and returns a fresh solver; a name ending in
 "+LM" is parsed generically: "X+LM" is :class:`~ikbench.solvers.hybrid.Hybrid` of the registered
@@ -9,23 +13,32 @@ from __future__ import annotations
 
 import numpy as np
 
+from ikbench.solvers import _restarts
 from ikbench.solvers.alo import ALO
+from ikbench.solvers.analytic_floor import AnalyticFloor
 from ikbench.solvers.base import Metaheuristic, Solver
 from ikbench.solvers.ga import GA
 from ikbench.solvers.gwo import GWO
 from ikbench.solvers.hybrid import Hybrid, LMSolver
 from ikbench.solvers.jade import JADE
+from ikbench.solvers.least_squares import CompiledLeastSquaresLM, LeastSquaresLM
+from ikbench.solvers.lm_restarts import LMRestarts
 from ikbench.solvers.pso import PSO
+from ikbench.solvers.tracik import TracIK
 
 __all__ = ["get_solver", "solver_names", "register", "warm_up", "POLISH_SUFFIX"]
 
 POLISH_SUFFIX = "+LM"
 _METAHEURISTICS: dict[str, type[Metaheuristic]] = {}
+PEERS: dict[str, type[Solver]] = {
+    cls.name: cls
+    for cls in (TracIK, LeastSquaresLM, CompiledLeastSquaresLM, LMRestarts, AnalyticFloor)
+}
 
 
 def register(cls: type[Metaheuristic]) -> type[Metaheuristic]:
     """Register a metaheuristic class under ``cls.name`` (usable as a decorator)."""
-    if not cls.name or POLISH_SUFFIX in cls.name or cls.name == LMSolver.name:
+    if not cls.name or POLISH_SUFFIX in cls.name or cls.name in (LMSolver.name, *PEERS):
         raise ValueError(f"cannot register a metaheuristic named {cls.name!r}")
     _METAHEURISTICS[cls.name] = cls
     return cls
@@ -35,12 +48,13 @@ for _cls in (PSO, GWO, GA, JADE, ALO):
     register(_cls)
 
 
-def solver_names(hybrids: bool = True) -> list[str]:
-    """Registered names: the metaheuristics, LM, then (if ``hybrids``) every "X+LM"."""
+def solver_names(hybrids: bool = True, peers: bool = True) -> list[str]:
+    """Registered names: the metaheuristics, LM, (if ``hybrids``) every "X+LM", then (if
+    ``peers``) the peers."""
     names = [*_METAHEURISTICS, LMSolver.name]
     if hybrids:
         names += [f"{name}{POLISH_SUFFIX}" for name in _METAHEURISTICS]
-    return names
+    return names + (list(PEERS) if peers else [])
 
 
 def get_solver(name: str) -> Solver:
@@ -49,6 +63,8 @@ def get_solver(name: str) -> Solver:
         return LMSolver()
     if name in _METAHEURISTICS:
         return _METAHEURISTICS[name]()
+    if name in PEERS:
+        return PEERS[name]()
     if isinstance(name, str) and name.endswith(POLISH_SUFFIX):
         base = name[: -len(POLISH_SUFFIX)]
         if base in _METAHEURISTICS:
@@ -71,6 +87,8 @@ def warm_up(problem=None) -> None:
         cls().warm_up()
     kernels.warm_up()
     lm.warm_up()
+    CompiledLeastSquaresLM.warm_up()
+    _restarts.warm_up()
     if problem is not None:
         lower, upper = np.asarray(problem.lower), np.asarray(problem.upper)
         pop = np.ascontiguousarray(np.linspace(lower, upper, 4))

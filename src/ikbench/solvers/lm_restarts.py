@@ -1,0 +1,47 @@
+"""The paper's LM with random restarts ("LM-restarts").
+
+Each attempt is one :func:`ikbench.lm.solve_lm` (the paper's scheme, unchanged) from a start
+point with the LM defaults of :class:`ikbench.lm.LMSettings` and ``max_iterations`` per attempt;
+evaluations are LM's. The restarts, the success test (per-axis error <= ``epsilon``) and the
+time limit are those of :mod:`ikbench.solvers._restarts`.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+from ikbench import lm
+from ikbench.solvers._restarts import RESTART_DEFAULTS, SEEDS, restart_search
+from ikbench.solvers.base import Solver
+
+__all__ = ["LMRestarts"]
+
+_LM_DEFAULTS = {f.name: f.default for f in dataclasses.fields(lm.LMSettings)}
+
+
+class LMRestarts(Solver):
+    name = "LM-restarts"
+    defaults = {**RESTART_DEFAULTS, **_LM_DEFAULTS}
+    choices = {"q0": SEEDS}
+
+    def check(self, hp):
+        self.require(hp["epsilon"] > 0, "epsilon", "must be > 0", hp)
+        self.require(hp["max_attempts"] >= 1, "max_attempts", "must be >= 1", hp)
+        try:
+            lm.LMSettings(**{k: hp[k] for k in _LM_DEFAULTS})
+        except ValueError as exc:
+            raise ValueError(f"{self.name}: {exc}") from None
+
+    def solve(self, problem, hyperparameters=None, budget=None, rng=None, *, initial_points=None):
+        hp = self.resolve(hyperparameters)
+        settings = lm.LMSettings(**{k: hp[k] for k in _LM_DEFAULTS})
+
+        def attempt(q0):
+            res = lm.solve_lm(problem.robot, problem.target, q0=q0, settings=settings)
+            return res.q, res.evaluations
+
+        return restart_search(self.name, problem, hp, budget, rng, initial_points, attempt)
+
+    @staticmethod
+    def warm_up() -> None:
+        lm.warm_up()
