@@ -133,7 +133,7 @@ def test_runs_and_seed(solve):
 
 def test_several_runs_print_a_summary_line(solve):
     lines = solve("--pose", "home", "--solver", "LM", "--runs", "2").out.splitlines()
-    assert len(lines) == 3
+    assert len(lines) == 4 and lines[3].startswith("config: ")
     assert lines[0].startswith("run    0") and lines[1].startswith("run    1")
     assert "2 runs" in lines[2] and "median f_pose" in lines[2] and "min f_pose" in lines[2]
     assert "median time" in lines[2]

@@ -11,6 +11,12 @@ A pose is either a configured one (``--pose NAME``, from the config's ``poses``)
 for seeding is "custom"). Run i of a pose draws from
 ``seeding.run_generator(master_seed, pose_name, i)``, the stream the workflow uses. Timings
 exclude numba compilation (kernels are warmed up first).
+
+Config: ``--config PATH``, else ./config/config.yaml where it exists, else the paper's UR3
+config shipped with the package (ikbench/data/config.yaml, the repository's config/config.yaml);
+the output names the one used. ``--time-limit S`` bounds each run's wall time (every solver; the
+result then depends on the machine's speed). A run whose pose error exceeds the config's success
+criterion (statistics.success_position_mm / success_rotation_deg) says so on its first line.
 """
 
 from __future__ import annotations
@@ -22,6 +28,7 @@ import math
 import statistics
 import sys
 from collections.abc import Mapping, Sequence
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -38,6 +45,7 @@ from ikbench.solvers import SolverResult
 __all__ = ["build_parser", "main"]
 
 DEFAULT_CONFIG = "config/config.yaml"
+PACKAGED_CONFIG = "data/config.yaml"
 CUSTOM_POSE = "custom"
 
 
@@ -76,6 +84,13 @@ def _shield_negative_numbers(argv: Sequence[str]) -> list[str]:
     return [" " + arg if arg.startswith("-") and _is_float(arg) else arg for arg in argv]
 
 
+def _positive_float(text: str) -> float:
+    value = _finite_float(text)
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"must be > 0, got {value}")
+    return value
+
+
 def _is_float(text: str) -> bool:
     try:
         float(text)
@@ -88,6 +103,7 @@ def _is_float(text: str) -> bool:
 _non_negative_int.__name__ = "non-negative integer"
 _positive_int.__name__ = "positive integer"
 _finite_float.__name__ = "finite number"
+_positive_float.__name__ = "positive number"
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -112,7 +128,17 @@ def build_parser() -> argparse.ArgumentParser:
         help="position (m) and rotation vector (rad), UR's p[x, y, z, rx, ry, rz]",
     )
     solve.add_argument("--solver", required=True, help="solver name, e.g. LM, PSO, GWO+LM")
-    solve.add_argument("--config", default=DEFAULT_CONFIG, help="config file (YAML)")
+    solve.add_argument(
+        "--config",
+        help=f"config file (YAML; default: {DEFAULT_CONFIG} if it exists, else the packaged "
+        "paper config)",
+    )
+    solve.add_argument(
+        "--time-limit",
+        type=_positive_float,
+        metavar="SECONDS",
+        help="wall-time limit of each run (s; results then depend on the machine's speed)",
+    )
     solve.add_argument("--json", action="store_true", help="one JSON object per run")
     solve.add_argument(
         "--seed",
@@ -139,6 +165,17 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 # ---------------------------------------------------------------------------- configuration
+def config_source(given: str | None) -> tuple[Path, str]:
+    """(path, description) of the config to use: ``given``, else ./config/config.yaml, else the
+    packaged paper config."""
+    if given is not None:
+        return Path(given), str(given)
+    if Path(DEFAULT_CONFIG).is_file():
+        return Path(DEFAULT_CONFIG), DEFAULT_CONFIG
+    packaged = resources.files("ikbench").joinpath(PACKAGED_CONFIG)
+    return Path(str(packaged)), f"packaged paper config ({packaged})"
+
+
 def load_config(path: str | Path) -> dict:
     """The YAML mapping at ``path`` (:func:`ikbench.config.load_config` without the schema
     validation, which needs the repository's workflow schema); :class:`CliError` if it is
@@ -202,6 +239,7 @@ def budget(config: Mapping, args: argparse.Namespace) -> solvers.Budget:
         population=args.population or protocol.get("population", default.population),
         max_iterations=args.iterations or protocol.get("max_iterations", default.max_iterations),
         stagnation=stagnation,
+        time_limit=args.time_limit,
     )
 
 
@@ -261,6 +299,46 @@ def _fmt(value, spec: str) -> str:
 
 def _fmt_info(value) -> str:
     return format(value, ".6g") if isinstance(value, float) else str(value)
+
+
+def success_limits(config: Mapping) -> tuple[float, float]:
+    """(position mm, rotation deg) of the config's success criterion (statistics section)."""
+    section = config.get("statistics") or {}
+    return (
+        float(section.get("success_position_mm", 1.0)),
+        float(section.get("success_rotation_deg", 1.0)),
+    )
+
+
+def mark_convergence(record: dict, limits: tuple[float, float], config_used: str) -> dict:
+    """The record with ``converged`` (pose error within ``limits``), the limits and ``config``
+    (what was used) added."""
+    position, rotation = record["position_mm"], record["rotation_deg"]
+    converged = (
+        position is not None
+        and rotation is not None
+        and position <= limits[0]
+        and rotation <= limits[1]
+    )
+    return {
+        **record,
+        "converged": converged,
+        "success_position_mm": limits[0],
+        "success_rotation_deg": limits[1],
+        "config": config_used,
+    }
+
+
+def convergence_line(record: Mapping, limits: tuple[float, float]) -> str | None:
+    """The first output line of a run that did not converge, else None."""
+    if record.get("converged", True):
+        return None
+    return (
+        f"NOT CONVERGED: {record['solver']} on {record['pose']}, run {record['run']}: position "
+        f"error {_fmt(record['position_mm'], '.3g')} mm, rotation error "
+        f"{_fmt(record['rotation_deg'], '.3g')} deg (success: <= {limits[0]:g} mm and "
+        f"<= {limits[1]:g} deg; stop: {record['stop_reason']})"
+    )
 
 
 def format_record(record: Mapping) -> str:
@@ -325,7 +403,9 @@ def _master_seed(config: Mapping, args: argparse.Namespace) -> int:
 
 def solve_command(args: argparse.Namespace) -> list[dict]:
     """Run ``args.runs`` runs and return their records (raises CliError on user errors)."""
-    config = load_config(args.config)
+    path, used = config_source(args.config)
+    config = load_config(path)
+    limits = success_limits(config)
     name = pick_solver(args.solver)
     try:
         pose_name, target = resolve_target(args, config)
@@ -342,10 +422,11 @@ def solve_command(args: argparse.Namespace) -> list[dict]:
         rng = seeding.run_generator(master_seed, pose_name, run)
         try:
             result = solver.solve(problem, hp, run_budget, rng)
-        except ValueError as exc:  # a check that needs the budget too (e.g. GA's elites < N)
+        except (ValueError, ImportError) as exc:  # budget checks (GA's elites < N), pytracik
             raise CliError(str(exc)) from None
         seed = seeding.run_seed(master_seed, pose_name, run)
-        records.append(run_record(name, pose_name, run, seed, problem, result))
+        record = run_record(name, pose_name, run, seed, problem, result)
+        records.append(mark_convergence(record, limits, used))
     return records
 
 
@@ -355,12 +436,24 @@ def print_records(records: Sequence[Mapping], as_json: bool, out=None) -> None:
     if as_json:
         for record in records:
             print(json.dumps(record), file=out)
-    elif len(records) == 1:
+        return
+    print_convergence(records, out)
+    if len(records) == 1:
         print(format_record(records[0]), file=out)
     else:
         for record in records:
             print(format_run_line(record), file=out)
         print(format_summary(records), file=out)
+    print(f"config: {records[0]['config']}", file=out)
+
+
+def print_convergence(records: Sequence[Mapping], out) -> None:
+    """One NOT CONVERGED line per run that missed the success criterion (before anything)."""
+    limits = (records[0]["success_position_mm"], records[0]["success_rotation_deg"])
+    for record in records:
+        line = convergence_line(record, limits)
+        if line is not None:
+            print(line, file=out)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
