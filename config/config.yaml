@@ -200,3 +200,40 @@ studies:
     runs: 20
     runs_per_shard: 20
     poses_per_shard: 10
+
+# The IK-solver league (issue 10), run by `snakemake -c2 league` -> report/league.html: every
+# solver below on TRAC-IK's protocol (random reachable configurations uniform within the joint
+# limits, target FK(q), start = the nominal configuration midway between the limits, success =
+# per-axis position and orientation error <= epsilon, a wall-time limit per query), plus the
+# paper's poses and the workspace study's pose set. Queries and seeds come from the master seed
+# and are the same for every solver (paired); success rates and times depend on the machine.
+league:
+  title: "IK-solver league: ikbench's solvers against TRAC-IK, least squares and the closed form"
+  time_limit_s: 0.005
+  epsilon: 1.0e-5
+  start: nominal
+  poses: [home, industrial_painting, near_singular]
+  workspace_study: workspace
+  pose_runs: 2
+  random_queries: 10000
+  queries_per_shard: 5000
+  # Per solver: `queries` random queries (default random_queries) and hyperparameter overrides.
+  # The 5 ms-bound metaheuristics and hybrids get 1,000 random queries so that the whole league
+  # stays within ~5 min on 2 cores; the paired tests use the queries common to the solvers.
+  solvers:
+    TRAC-IK: {}
+    LSQ-LM-jit: {}
+    LSQ-LM: {}
+    LM-restarts: {}
+    LM: {}
+    Analytic: {}
+    PSO: {queries: 1000}
+    GWO: {queries: 1000}
+    GA: {queries: 1000}
+    JADE: {queries: 1000}
+    ALO: {queries: 1000}
+    PSO+LM: {queries: 1000}
+    GWO+LM: {queries: 1000}
+    GA+LM: {queries: 1000}
+    JADE+LM: {queries: 1000}
+    ALO+LM: {queries: 1000}

@@ -68,7 +68,7 @@ RESULTS = "results"
 RESERVED_NAMES = frozenset(
     {
         PAPER, "shards", "tuning", "logs", "benchmarks", "trajectory", "stats", "tables",
-        "figures", "report", "compile", "studies", "all",
+        "figures", "report", "compile", "studies", "all", "league",
     }
 )  # fmt: skip
 BASE_SOLVERS = ("PSO", "GWO", "GA", "JADE", "ALO")

@@ -484,6 +484,45 @@ properties:
         minItems: 1
         default: null
 
+  league:
+    description: "The IK-solver league (target `league`, report/league.html): every listed solver on TRAC-IK's protocol (random reachable configurations, target FK(q), start at the nominal configuration, per-axis success tolerance, a wall-time limit per query) plus configured poses and a study's generated pose set; queries and seeds from protocol.master_seed, the same for every solver. Times and success rates depend on the machine."
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      title: {type: string, default: "IK-solver league", description: "Title of report/league.html."}
+      time_limit_s: {type: number, exclusiveMinimum: 0, default: 0.005, description: "Wall-time limit of each query (s), for every solver (TRAC-IK's timeout)."}
+      epsilon: {type: number, exclusiveMinimum: 0, default: 1.0e-5, description: "Success: position (m) and orientation (rad, rotation vector of R_d R^T) error within this on every Cartesian axis; also the stop tolerance of solvers with an epsilon hyperparameter."}
+      start:
+        description: "Start configuration of every solver: nominal = midway between the joint limits (TRAC-IK's protocol), home = robot.home_deg."
+        type: string
+        enum: [nominal, home]
+        default: nominal
+      poses:
+        description: Configured poses (names in `poses`) added as queries.
+        type: array
+        items: {type: string}
+        uniqueItems: true
+        default: []
+      workspace_study:
+        description: "A study with a generated pose set (studies.<name>.poses.generate) whose poses are added as queries; null for none."
+        type: ["string", "null"]
+        default: null
+      pose_runs: {type: integer, minimum: 1, default: 1, description: "Runs (seeds) per configured and workspace pose."}
+      random_queries: {type: integer, minimum: 0, default: 10000, description: "Random configurations solved by each solver unless its entry sets `queries`."}
+      queries_per_shard: {type: integer, minimum: 1, default: 5000, description: "Queries of one job (a shard never changes a number; only the timing)."}
+      solvers:
+        description: "Solver name (any registered solver, a hybrid X+LM or a peer: TRAC-IK, LSQ-LM, LSQ-LM-jit, LM-restarts, Analytic) -> its league settings."
+        type: object
+        default: {}
+        propertyNames: {type: string, pattern: "^[A-Za-z][A-Za-z0-9_-]*(\\+LM)?$"}
+        additionalProperties:
+          type: ["object", "null"]
+          additionalProperties: false
+          properties:
+            queries: {type: integer, minimum: 0, description: "Random queries of this solver (default random_queries); the first ones of the common random set."}
+            hyperparameters: {type: object, default: {}, description: "Overrides of the solver's hyperparameters (metaheuristics and hybrids start from solvers.<name>, LM from the lm section)."}
+
   studies:
     description: Extra studies (issue 6), run by the target `studies`. Names become directories under results/.
     type: object

@@ -28,6 +28,7 @@ from numba import njit
 from scipy.optimize import least_squares
 
 from ikbench import kernels
+from ikbench.solvers import _restarts
 from ikbench.solvers._restarts import RESTART_DEFAULTS, SEEDS, restart_search
 from ikbench.solvers.base import Solver, problem_bounds
 
@@ -223,7 +224,8 @@ class LeastSquaresLM(Solver):
 
     @staticmethod
     def warm_up() -> None:
-        """Compile (or load) the residual kernel outside any timing."""
+        """Compile (or load) the residual and error kernels outside any timing."""
+        _restarts.warm_up()
         n = 2
         args = [np.zeros(n), np.ones(n), np.zeros(n), np.zeros(n), np.zeros(3), np.eye(3).ravel()]
         _residual_jacobian(np.zeros(n), *args, np.empty((4, 4)), np.empty((6, n)),

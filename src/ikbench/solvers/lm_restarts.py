@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 
 from ikbench import lm
+from ikbench.solvers import _restarts
 from ikbench.solvers._restarts import RESTART_DEFAULTS, SEEDS, restart_search
 from ikbench.solvers.base import Solver
 
@@ -45,3 +46,4 @@ class LMRestarts(Solver):
     @staticmethod
     def warm_up() -> None:
         lm.warm_up()
+        _restarts.warm_up()

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from ikbench.solvers import _restarts
 from ikbench.solvers.alo import ALO
 from ikbench.solvers.analytic_floor import AnalyticFloor
 from ikbench.solvers.base import Metaheuristic, Solver
@@ -88,7 +87,6 @@ def warm_up(problem=None) -> None:
     kernels.warm_up()
     lm.warm_up()
     CompiledLeastSquaresLM.warm_up()
-    _restarts.warm_up()
     if problem is not None:
         lower, upper = np.asarray(problem.lower), np.asarray(problem.upper)
         pop = np.ascontiguousarray(np.linspace(lower, upper, 4))

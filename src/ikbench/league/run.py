@@ -1,0 +1,171 @@
+"""League jobs: solve one shard of queries with one solver; gather the shards.
+
+Every query is solved from the league's start configuration (``start``: "nominal" = midway
+between the joint limits, TRAC-IK's protocol, or "home"), passed as ``initial_points`` (the
+warm start of :mod:`ikbench.solvers.base`), under ``Budget(time_limit=time_limit_s)``, with the
+generator ``seeding.run_generator(master_seed, "league:" + pose, run)`` (the same for every
+solver: paired queries, common random numbers). A solver with an ``epsilon`` hyperparameter
+(TRAC-IK, LSQ-LM, LSQ-LM-jit, LM-restarts) stops at the league's ``epsilon`` unless its entry
+sets another. Python's garbage collector is paused during each solve (it runs between
+queries), so that a collection of the process's heap is never charged to a solver. Success is
+judged here, the same way for every solver: both per-axis errors
+(:func:`ikbench.errors.axis_errors`) of the answer <= ``epsilon``.
+
+Row columns (:data:`RUN_COLUMNS`): solver, set, pose, run, query (index in the solver's list),
+success, time_s, evaluations (NaN where the solver does not count them), iterations,
+stop_reason, position_error_m, orientation_error_rad (per-axis maxima), f_pose, load_1min (the
+machine's 1-minute load average when the shard started: times depend on it).
+
+    python -m ikbench.league.run queries --spec JSON --out queries.parquet
+    python -m ikbench.league.run shard --spec JSON --queries queries.parquet --out shard.parquet
+    python -m ikbench.league.run gather --spec JSON --shards a.parquet ... --out runs.parquet
+"""
+
+from __future__ import annotations
+
+import argparse
+import gc
+import json
+import logging
+import math
+import os
+import sys
+import time
+from collections.abc import Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+
+from ikbench import errors, seeding
+
+__all__ = ["RUN_COLUMNS", "solve_queries", "gather", "main"]
+
+log = logging.getLogger("ikbench.league")
+
+RUN_COLUMNS = [
+    "solver", "set", "pose", "run", "query", "success", "time_s", "evaluations", "iterations",
+    "stop_reason", "position_error_m", "orientation_error_rad", "f_pose", "load_1min",
+]  # fmt: skip
+
+
+def solver_queries(queries: pd.DataFrame, random_queries: int) -> pd.DataFrame:
+    """The solver's query list: every non-random query, then its first random ones."""
+    random = queries["set"] == "random"
+    chosen = queries[~random.to_numpy()]
+    return pd.concat([chosen, queries[random.to_numpy()].iloc[:random_queries]], ignore_index=True)
+
+
+def _start(spec: Mapping, robot) -> np.ndarray:
+    if spec["start"] == "home":
+        return np.array(robot.home, dtype=np.float64)
+    return 0.5 * (np.asarray(robot.lower) + np.asarray(robot.upper))
+
+
+def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0) -> pd.DataFrame:
+    """Rows of the shard spec's queries [start, stop) (module docstring)."""
+    from ikbench.league.queries import query_poses
+    from ikbench.objective import PoseProblem
+    from ikbench.robot import DHRobot
+    from ikbench.runner import warm_up_lock
+    from ikbench.solvers import Budget, get_solver, warm_up
+
+    robot = DHRobot.from_config(spec["robot"])
+    start, stop = spec["queries"]
+    chosen = solver_queries(queries, int(spec["random_queries"])).iloc[start:stop]
+    solver = get_solver(spec["solver"])
+    hp = dict(spec["hyperparameters"])
+    if "epsilon" in solver.defaults:
+        hp.setdefault("epsilon", float(spec["epsilon"]))
+    hp = solver.resolve(hp)
+    budget = Budget(**spec["budget"])
+    q_start = _start(spec, robot)[None, :]
+    epsilon = float(spec["epsilon"])
+    poses = query_poses(chosen)
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else math.nan
+    rows = []
+    for k, (row, pose) in enumerate(zip(chosen.itertuples(index=False), poses, strict=True)):
+        problem = PoseProblem.from_config(robot, pose, spec["objective"])
+        if k == 0:  # kernels, caches (TRAC-IK's chain) and first calls: outside any timing
+            with warm_up_lock():
+                warm_up(problem)
+            solver.solve(problem, hp, budget, seeding.run_generator(0, "warm-up", 0),
+                         initial_points=q_start)  # fmt: skip
+            gc.collect()
+            gc.freeze()  # the modules' objects: never scanned again
+        rng = seeding.run_generator(int(spec["master_seed"]), f"league:{row.pose}", int(row.run))
+        gc.disable()
+        try:
+            result = solver.solve(problem, hp, budget, rng, initial_points=q_start)
+        finally:
+            gc.enable()
+        position, orientation = errors.axis_errors(pose.matrix, robot.fk(result.q))
+        counted = result.info.get("evaluations_counted", True)
+        rows.append({
+            "solver": solver.name, "set": row.set, "pose": row.pose, "run": int(row.run),
+            "query": start + k,
+            "success": bool(position <= epsilon and orientation <= epsilon),
+            "time_s": float(result.time_s),
+            "evaluations": float(result.evaluations) if counted else math.nan,
+            "iterations": int(result.iterations), "stop_reason": result.stop_reason,
+            "position_error_m": float(position), "orientation_error_rad": float(orientation),
+            "f_pose": float(result.f_pose), "load_1min": load,
+        })  # fmt: skip
+        if progress_every and (k + 1) % progress_every == 0:
+            log.info("%s: %d / %d queries", solver.name, k + 1, len(chosen))
+    return pd.DataFrame.from_records(rows, columns=RUN_COLUMNS)
+
+
+def gather(spec: Mapping, shards: Sequence[str]) -> pd.DataFrame:
+    """All shards in one table, checked: each solver has queries 0..n-1 exactly once
+    (``spec["query_counts"]``: solver -> n)."""
+    runs = pd.concat([pd.read_parquet(path) for path in shards], ignore_index=True)
+    for solver, n in spec["query_counts"].items():
+        got = np.sort(runs.loc[runs["solver"] == solver, "query"].to_numpy())
+        if not np.array_equal(got, np.arange(n)):
+            raise ValueError(f"league runs of {solver}: expected queries 0..{n - 1}, "
+                             f"got {len(got)} rows")  # fmt: skip
+    return runs.sort_values(["solver", "query"], kind="stable").reset_index(drop=True)
+
+
+def _write(frame: pd.DataFrame, path: str) -> None:
+    from ikbench.runner import write_frame
+
+    write_frame(frame, path)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="python -m ikbench.league.run")
+    sub = parser.add_subparsers(dest="command", required=True)
+    for name in ("queries", "shard", "gather"):
+        cmd = sub.add_parser(name)
+        cmd.add_argument("--spec", required=True, type=json.loads)
+        cmd.add_argument("--out", required=True)
+        if name == "shard":
+            cmd.add_argument("--queries", required=True)
+            cmd.add_argument("--progress-every", type=int, default=0)
+        if name == "gather":
+            cmd.add_argument("--shards", nargs="+", required=True)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    from ikbench.runner import setup_logging
+
+    args = build_parser().parse_args(argv)
+    setup_logging()
+    started = time.perf_counter()
+    if args.command == "queries":
+        from ikbench.league.queries import build_queries
+
+        _write(build_queries(args.spec), args.out)
+    elif args.command == "shard":
+        frame = solve_queries(args.spec, pd.read_parquet(args.queries), args.progress_every)
+        _write(frame, args.out)
+    else:
+        _write(gather(args.spec, args.shards), args.out)
+    log.info("league %s done in %.1f s", args.command, time.perf_counter() - started)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

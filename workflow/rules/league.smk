@@ -1,0 +1,110 @@
+# The IK-solver league (config key `league`): `snakemake -c2 league` -> report/league.html.
+# Rules only wire files to ikbench.league; every spec comes from ikbench.league.spec.
+#   results/league/queries.parquet                 the paired queries (rule league_queries)
+#   results/league/shards/{solver}/{shard}.parquet one job: a solver on a range of queries
+#   results/league/runs.parquet                    all shards (rule league_gather)
+#   results/league/*.csv, league_ecdf.png          tables and figure; report/league.html
+
+from ikbench.league import spec as league_spec
+
+league_spec.check_league(config)
+LEAGUE = league_spec.ROOT
+LEAGUE_SOLVERS = league_spec.league_solvers(config)
+# TRAC-IK runs two threads per query (KDL and SQP): its jobs get both cores, so that its
+# time limit is not shared with another job.
+LEAGUE_THREADS = {"TRAC-IK": 2}
+
+
+def league_shards(wildcards):
+    return [
+        f"{LEAGUE}/shards/{solver}/{shard}.parquet"
+        for solver in LEAGUE_SOLVERS
+        for shard in league_spec.shard_names(config, solver)
+    ]
+
+
+def league_sources(wildcards):
+    roots = ["ikbench.league.run", "ikbench.league.queries", "ikbench.runner"]
+    return ikc.python_sources([*roots, *ikc.solver_roots(wildcards.league_solver)])
+
+
+def league_shard_params(wildcards):
+    return ikc.to_json(league_spec.shard_spec(config, wildcards.league_solver, wildcards.shard))
+
+
+rule league_queries:
+    """The paired queries: paper poses, the workspace set and the random configurations."""
+    input:
+        src=ikc.python_sources(["ikbench.league.run", "ikbench.league.queries"]),
+    output:
+        f"{LEAGUE}/queries.parquet",
+    params:
+        spec=ikc.to_json(league_spec.queries_spec(config)),
+    log:
+        f"{LEAGUE}/logs/queries.log",
+    shell:
+        "{PYTHON:q} -m ikbench.league.run queries --spec {params.spec:q} --out {output:q}"
+        " > {log:q} 2>&1"
+
+
+rule league_shard:
+    """One solver on queries [k * queries_per_shard, (k + 1) * queries_per_shard) of its list."""
+    input:
+        queries=f"{LEAGUE}/queries.parquet",
+        compiled=COMPILED,
+        src=league_sources,
+    output:
+        f"{LEAGUE}/shards/{{league_solver}}/{{shard}}.parquet",
+    wildcard_constraints:
+        league_solver=ikc.name_regex(LEAGUE_SOLVERS),
+    params:
+        spec=league_shard_params,
+    threads: lambda wildcards: LEAGUE_THREADS.get(wildcards.league_solver, 1)
+    log:
+        f"{LEAGUE}/logs/shards/{{league_solver}}/{{shard}}.log",
+    benchmark:
+        f"{LEAGUE}/benchmarks/shards/{{league_solver}}/{{shard}}.tsv"
+    shell:
+        "{PYTHON:q} -m ikbench.league.run shard --spec {params.spec:q} --queries {input.queries:q}"
+        " --progress-every 1000 --out {output:q} > {log:q} 2>&1"
+
+
+rule league_gather:
+    """results/league/runs.parquet: every shard, checked complete."""
+    input:
+        shards=league_shards,
+        src=ikc.python_sources(["ikbench.league.run"]),
+    output:
+        f"{LEAGUE}/runs.parquet",
+    params:
+        spec=ikc.to_json(league_spec.gather_spec(config)),
+    log:
+        f"{LEAGUE}/logs/gather.log",
+    shell:
+        "{PYTHON:q} -m ikbench.league.run gather --spec {params.spec:q} --shards {input.shards:q}"
+        " --out {output:q} > {log:q} 2>&1"
+
+
+rule league_page:
+    """League table, goal check, paired tests, ECDF figure and report/league.html."""
+    input:
+        runs=f"{LEAGUE}/runs.parquet",
+        src=ikc.python_sources(["ikbench.league.page"]),
+    output:
+        html="report/league.html",
+        table=f"{LEAGUE}/league_table.csv",
+        figure=f"{LEAGUE}/league_ecdf.png",
+    params:
+        spec=ikc.to_json(league_spec.summary_spec(config)),
+    log:
+        f"{LEAGUE}/logs/page.log",
+    shell:
+        "{PYTHON:q} -m ikbench.league.page --spec {params.spec:q} --runs {input.runs:q}"
+        " --out-dir {LEAGUE:q} --html {output.html:q} > {log:q} 2>&1"
+
+
+rule league:
+    """The league: `snakemake -c2 league`."""
+    default_target: False
+    input:
+        "report/league.html",
