@@ -8,12 +8,12 @@ CORES  ?= 2
 # Jobs started by Snakemake (locally or through SLURM) find the venv's python first.
 export PATH := $(CURDIR)/$(BIN):$(PATH)
 
-.PHONY: setup reproduce studies test test-fast bench lint clean
+.PHONY: setup reproduce studies league test test-fast bench lint clean
 
 $(BIN)/ikbench: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -e '.[test,slurm]'
+	$(BIN)/pip install --quiet -e '.[test,slurm,peers]'
 	touch $@
 
 setup: $(BIN)/ikbench
@@ -23,6 +23,9 @@ reproduce: setup
 
 studies: setup
 	$(BIN)/snakemake -c$(CORES) studies
+
+league: setup
+	$(BIN)/snakemake -c$(CORES) league
 
 test: setup
 	$(BIN)/pytest -q

@@ -1,0 +1,283 @@
+"""The league's peer solvers: URDF round trip, TRAC-IK, the least-squares LMs, LM with restarts,
+the analytic floor, the time limit and the missing optional package."""
+
+from __future__ import annotations
+
+import importlib
+import math
+import sys
+import time
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+from ikbench import errors
+from ikbench.analytic import analytic_solutions
+from ikbench.objective import PoseProblem
+from ikbench.poses import Pose
+from ikbench.solvers import Budget, _restarts, get_solver, solver_names, tracik, warm_up
+from ikbench.solvers.least_squares import residual_jacobian
+from ikbench.urdf import BASE_LINK, TIP_LINK, robot_urdf
+
+PEERS = ["TRAC-IK", "LSQ-LM", "LSQ-LM-jit", "LM-restarts", "Analytic"]
+EPS = 1e-5
+
+
+@pytest.fixture(scope="module", autouse=True)
+def warmed(ur3, paper_poses):
+    warm_up(PoseProblem(ur3, paper_poses["home"]))
+
+
+def random_joints(robot, count, seed=0):
+    rng = np.random.default_rng(seed)
+    return rng.uniform(robot.lower, robot.upper, (count, robot.n_joints))
+
+
+def solved(robot, pose, q) -> bool:
+    return bool(np.all(errors.axis_errors(pose.matrix, robot.fk(q)) <= EPS))
+
+
+# ---------------------------------------------------------------------------- URDF
+def urdf_fk(text: str, q: np.ndarray) -> np.ndarray:
+    """FK of a URDF chain composed here from its XML: origin (xyz, rpy) then Rz(q) per joint."""
+    T = np.eye(4)
+    joints = ET.fromstring(text).findall("joint")
+    k = 0
+    for joint in joints:
+        origin = joint.find("origin")
+        A = np.eye(4)
+        A[:3, :3] = Rotation.from_euler("xyz", [float(v) for v in origin.get("rpy").split()]
+                                        ).as_matrix()  # fmt: skip
+        A[:3, 3] = [float(v) for v in origin.get("xyz").split()]
+        T = T @ A
+        if joint.get("type") == "revolute":
+            R = np.eye(4)
+            R[:3, :3] = Rotation.from_rotvec([0.0, 0.0, q[k]]).as_matrix()
+            T = T @ R
+            k += 1
+    assert k == len(q)
+    return T
+
+
+def test_urdf_chain_is_the_dh_chain(ur3):
+    text = robot_urdf(ur3)
+    root = ET.fromstring(text)
+    assert [j.find("child").get("link") for j in root.findall("joint")][-1] == TIP_LINK
+    assert root.findall("joint")[0].find("parent").get("link") == BASE_LINK
+    limits = [float(j.find("limit").get("lower")) for j in root.findall("joint")[:6]]
+    np.testing.assert_array_equal(limits, ur3.lower)
+    for q in random_joints(ur3, 50):
+        np.testing.assert_allclose(urdf_fk(text, q), ur3.fk(q), rtol=0, atol=1e-12)
+
+
+def test_tracik_chain_fk_equals_ours(ur3):
+    module = pytest.importorskip("pytracik")
+    chain = module.TRAC_IK(BASE_LINK, TIP_LINK, robot_urdf(ur3), 0.005, EPS, module.Speed)
+    assert module.get_num_joints(chain) == 6
+    for q in random_joints(ur3, 200, seed=1):
+        np.testing.assert_allclose(module.fk(chain, q), ur3.fk(q), rtol=0, atol=1e-12)
+
+
+# ---------------------------------------------------------------------------- the paper's poses
+@pytest.mark.parametrize("pose", ["home", "industrial_painting", "near_singular"])
+@pytest.mark.parametrize("solver", PEERS)
+def test_peers_solve_the_paper_poses(ur3, paper_poses, pose, solver):
+    if solver == "TRAC-IK":
+        pytest.importorskip("pytracik")
+    target = paper_poses[pose]
+    hp = {"timeout": 0.1} if solver == "TRAC-IK" else None  # generous: the machine is shared
+    result = get_solver(solver).solve(PoseProblem(ur3, target), hp, None, 3)
+    assert result.stop_reason == "tolerance"
+    assert solved(ur3, target, result.q)
+    assert np.all(result.q >= ur3.lower) and np.all(result.q <= ur3.upper)
+    exact = min(np.abs(np.mod(s.q - result.q + np.pi, 2 * np.pi) - np.pi).max()
+                for s in analytic_solutions(ur3, target.matrix))  # fmt: skip
+    assert exact < 1e-3  # one of the closed-form solutions (near_singular: ill-conditioned)
+
+
+def test_peers_are_registered_after_the_paper_solvers():
+    names = solver_names()
+    assert names[-len(PEERS):] == PEERS
+    assert solver_names(peers=False) == names[: -len(PEERS)]
+    for name in PEERS:
+        assert get_solver(name).name == name
+
+
+# ---------------------------------------------------------------------------- least squares
+def test_twelve_residual_jacobian_is_exact(ur3, paper_poses):
+    target = paper_poses["industrial_painting"]
+    for q in random_joints(ur3, 5, seed=2):
+        r, J = residual_jacobian(ur3, target, q)
+        T = ur3.fk(q)
+        np.testing.assert_allclose(r[:3], T[:3, 3] - target.position, atol=1e-15)
+        np.testing.assert_allclose(r[3:], (T[:3, :3] - target.rotation).ravel(), atol=1e-15)
+        h = 1e-6
+        numeric = np.column_stack([
+            (residual_jacobian(ur3, target, q + h * e)[0]
+             - residual_jacobian(ur3, target, q - h * e)[0]) / (2 * h)
+            for e in np.eye(6)
+        ])  # fmt: skip
+        np.testing.assert_allclose(J, numeric, rtol=0, atol=1e-9)
+
+
+def test_compiled_lm_takes_gauss_newton_like_steps(ur3, paper_poses):
+    """Near a solution the damped step converges in a handful of iterations (quadratic rate):
+    a broken gain ratio or damping update fails this."""
+    target = paper_poses["near_singular"]
+    q_star = analytic_solutions(ur3, target.matrix)[0].q
+    result = get_solver("LSQ-LM-jit").solve(
+        PoseProblem(ur3, target), None, None, 0, initial_points=(q_star + 0.05)[None]
+    )
+    assert result.iterations == 0 and result.evaluations <= 12  # one attempt, few FK calls
+    assert solved(ur3, target, result.q)
+
+
+def test_lm_restarts_rescue_the_paper_lm(ur3):
+    """The paper's LM from home does not move on this reachable pose; its restarts solve it."""
+    q_far = np.radians([23.0, -71.0, 64.0, -100.0, -80.0, 40.0])
+    target = Pose.from_transform("far", ur3.fk(q_far))
+    problem = PoseProblem(ur3, target)
+    single = get_solver("LM").solve(problem, None, None, 0)
+    assert single.info["converged"] is False
+    rescued = get_solver("LM-restarts").solve(problem, None, Budget(time_limit=1.0), 0)
+    assert rescued.stop_reason == "tolerance" and rescued.iterations >= 1
+    assert solved(ur3, target, rescued.q)
+    assert rescued.evaluations == rescued.evaluations_curve[-1]
+
+
+def test_restart_search_counts_attempts_and_draws_from_the_generator(ur3, paper_poses):
+    """An attempt that never succeeds: max_attempts attempts, the first from the seed, the
+    others the run generator's uniform draws, one extra evaluation each."""
+    problem = PoseProblem(ur3, paper_poses["home"])
+    starts = []
+
+    def attempt(q0):
+        starts.append(q0.copy())
+        return q0, 3
+
+    rng = np.random.default_rng(5)
+    hp = {"q0": "nominal", "epsilon": EPS, "max_attempts": 4}
+    result = _restarts.restart_search("x", problem, hp, None, rng, None, attempt)
+    assert result.stop_reason == "max_iterations" and result.iterations == 3
+    assert result.evaluations == 4 * 4
+    np.testing.assert_array_equal(starts[0], np.zeros(6))
+    expected = np.random.default_rng(5)
+    for start in starts[1:]:
+        np.testing.assert_array_equal(start, ur3.lower + (ur3.upper - ur3.lower)
+                                      * expected.random((1, 6))[0])  # fmt: skip
+
+
+def test_compiled_axis_errors_match_the_reference(ur3):
+    q_all = random_joints(ur3, 40, seed=4)
+    rng = np.random.default_rng(4)
+    for q in q_all:
+        for scale in (1e-7, 1e-3, 1.0):
+            T_d = ur3.fk(q + rng.normal(0.0, scale, 6))
+            checker = _restarts._Checker(PoseProblem(ur3, Pose.from_transform("t", T_d)))
+            np.testing.assert_allclose(checker(q), errors.axis_errors(T_d, ur3.fk(q)).max(),
+                                       rtol=1e-7, atol=1e-15)  # fmt: skip
+
+
+def test_axis_errors_reference():
+    T_d, T = np.eye(4), np.eye(4)
+    T[:3, :3] = Rotation.from_rotvec([0.0, 2e-5, -3e-5]).as_matrix()
+    T[:3, 3] = [1e-6, -4e-6, 0.0]
+    np.testing.assert_allclose(errors.axis_errors(T_d, T), [4e-6, 3e-5], rtol=1e-9)
+
+
+def test_into_limits_moves_by_whole_turns():
+    lower, upper = np.array([-np.pi, 0.0]), np.array([np.pi, 1.0])
+    out = _restarts.into_limits(np.array([3 * np.pi / 2, 2 * np.pi + 0.5]), lower, upper)
+    np.testing.assert_allclose(out, [-np.pi / 2, 0.5])
+    np.testing.assert_allclose(_restarts.into_limits(np.array([0.0, 3.0]), lower, upper),
+                               [0.0, 1.0])  # fmt: skip
+
+
+# ---------------------------------------------------------------------------- analytic floor
+def test_analytic_floor_answers_the_solution_nearest_the_seed(ur3, paper_poses):
+    target = paper_poses["industrial_painting"]
+    seed = np.radians([10.0, -80.0, 70.0, -60.0, -80.0, 10.0])
+    result = get_solver("Analytic").solve(PoseProblem(ur3, target), None, None, 0,
+                                          initial_points=seed[None])  # fmt: skip
+    solutions = analytic_solutions(ur3, target.matrix)
+    distance = [np.linalg.norm(np.mod(s.q - seed + np.pi, 2 * np.pi) - np.pi) for s in solutions]
+    np.testing.assert_array_equal(result.q, solutions[int(np.argmin(distance))].q)
+    assert result.evaluations == len(solutions) == result.info["solutions"]
+    far = Pose.from_matrix("far", [2.0, 0.0, 0.0], np.eye(3))
+    missed = get_solver("Analytic").solve(PoseProblem(ur3, far), None, None, 0)
+    assert missed.stop_reason == "max_iterations" and missed.evaluations == 0
+
+
+# ---------------------------------------------------------------------------- time limit
+UNREACHABLE = Pose.from_matrix("unreachable", [2.0, 0.0, 0.0], np.eye(3))
+SLACK = 0.05  # s: one iteration or attempt plus the scheduler on a shared machine
+
+
+@pytest.mark.parametrize("solver", ["PSO", "JADE+LM", "LSQ-LM", "LSQ-LM-jit", "LM-restarts"])
+def test_time_limit_is_respected(ur3, solver):
+    limit = 0.01
+    budget = Budget(population=30, max_iterations=10**6, stagnation=None, time_limit=limit)
+    started = time.perf_counter()
+    result = get_solver(solver).solve(PoseProblem(ur3, UNREACHABLE), None, budget, 0)
+    wall = time.perf_counter() - started
+    assert result.stop_reason == "time_limit"
+    assert limit <= result.time_s < limit + SLACK and wall < limit + 2 * SLACK
+    if solver == "JADE+LM":
+        assert result.info["search_stop_reason"] == "time_limit"
+
+
+def test_tracik_timeout_is_the_time_limit(ur3):
+    pytest.importorskip("pytracik")
+    limit = 0.01
+    result = get_solver("TRAC-IK").solve(PoseProblem(ur3, UNREACHABLE), None,
+                                         Budget(time_limit=limit), 0)  # fmt: skip
+    assert result.stop_reason == "time_limit" and result.info["timeout_s"] == limit
+    assert result.time_s < limit + SLACK
+
+
+def test_time_limit_must_be_positive():
+    for bad in (0, -1.0, math.inf, "5"):
+        with pytest.raises(ValueError, match="Budget.time_limit"):
+            Budget(time_limit=bad)
+
+
+def test_without_a_time_limit_the_shared_loop_is_unchanged(ur3, paper_poses):
+    problem = PoseProblem(ur3, paper_poses["home"])
+    plain = get_solver("GWO").solve(problem, None, Budget(20, 30, 10), 7)
+    limited = get_solver("GWO").solve(problem, None, Budget(20, 30, 10, time_limit=100.0), 7)
+    np.testing.assert_array_equal(plain.q, limited.q)
+    np.testing.assert_array_equal(plain.best_fitness, limited.best_fitness)
+
+
+# ---------------------------------------------------------------------------- optional package
+def test_missing_pytracik_is_a_clear_error_and_breaks_nothing(ur3, paper_poses, monkeypatch):
+    monkeypatch.setitem(sys.modules, "pytracik", None)  # import pytracik -> ImportError
+    with pytest.raises(ImportError):
+        importlib.import_module("pytracik")
+    solver = get_solver("TRAC-IK")  # still registered and resolvable
+    assert solver.resolve({"solve_type": "Distance"})["solve_type"] == "Distance"
+    with pytest.raises(tracik.OptionalDependencyError) as err:
+        solver.solve(PoseProblem(ur3, paper_poses["home"]), None, None, 0)
+    assert "pip install 'ikbench[peers]'" in str(err.value) and "pytracik" in str(err.value)
+    other = get_solver("LSQ-LM-jit").solve(PoseProblem(ur3, paper_poses["home"]), None, None, 0)
+    assert other.stop_reason == "tolerance"
+
+
+def test_missing_pytracik_on_the_command_line(monkeypatch, capsys, repo_root):
+    from ikbench.cli import main
+
+    monkeypatch.setitem(sys.modules, "pytracik", None)
+    with pytest.raises(SystemExit) as exc:
+        main(["solve", "--pose", "home", "--solver", "TRAC-IK",
+              "--config", str(repo_root / "config" / "config.yaml")])  # fmt: skip
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "needs the optional package pytracik" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("bad", [{"solve_type": "Fast"}, {"epsilon": 0.0}, {"timeout": -1.0}])
+def test_tracik_hyperparameters_are_checked(bad):
+    with pytest.raises(ValueError, match=next(iter(bad))):
+        get_solver("TRAC-IK").resolve(bad)
