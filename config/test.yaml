@@ -148,3 +148,22 @@ studies:
     runs: 2
     runs_per_shard: 2
     poses_per_shard: 2
+
+# The league made tiny (target `league`): 12 random queries for the peers, 4 for the others.
+league:
+  title: "Tiny IK-solver league"
+  time_limit_s: 0.005
+  epsilon: 1.0e-5
+  start: nominal
+  poses: [home]
+  workspace_study: tiny
+  pose_runs: 1
+  random_queries: 12
+  queries_per_shard: 10
+  solvers:
+    TRAC-IK: {}
+    LSQ-LM-jit: {}
+    LM-restarts: {}
+    Analytic: {}
+    GWO: {queries: 4}
+    JADE+LM: {queries: 4}
