@@ -67,12 +67,12 @@ def pose_problems(ur3, paper_poses):
 
 # ---------------------------------------------------------------------------- registry
 def test_registry_names_are_exact():
-    names = solver_names()
+    names = solver_names(peers=False)
     assert names[:6] == ["PSO", "GWO", "GA", "JADE", "ALO", "LM"]
     assert set(names[6:]) == {f"{m}+LM" for m in METAHEURISTICS}
     for name in names:
         assert get_solver(name).name == name
-    assert solver_names(hybrids=False) == names[:6]
+    assert solver_names(hybrids=False, peers=False) == names[:6]
 
 
 @pytest.mark.parametrize("bad", ["pso", "Jade", "LM+LM", "FOO+LM", "+LM", "JADE+lm", "DE"])
@@ -288,7 +288,8 @@ def test_warm_start_from_an_exact_solution(name, known_problem):
     assert res.f_pose <= f_known < 1e-12 and res.best_f_pose[0] <= f_known
 
 
-@pytest.mark.parametrize("name", solver_names())
+# TRAC-IK's own restarts are not reproducible (its solvers race two threads against a clock).
+@pytest.mark.parametrize("name", [n for n in solver_names() if n != "TRAC-IK"])
 def test_no_initial_points_is_the_cold_run(name, known_problem):
     """initial_points=None (and, for the metaheuristics, k = 0) changes nothing."""
     problem, _ = known_problem

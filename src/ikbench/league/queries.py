@@ -17,11 +17,15 @@ import numpy as np
 import pandas as pd
 
 from ikbench import seeding
-from ikbench.league.spec import PAPER_SET, RANDOM, WORKSPACE_SET
 from ikbench.poses import Pose, poses_from_config
 from ikbench.robot import DHRobot
 
-__all__ = ["QUERY_COLUMNS", "random_configuration", "build_queries", "query_poses"]
+__all__ = [
+    "RANDOM", "PAPER_SET", "WORKSPACE_SET", "QUERY_COLUMNS", "random_configuration",
+    "build_queries", "query_poses",
+]  # fmt: skip
+
+RANDOM, PAPER_SET, WORKSPACE_SET = "random", "paper", "workspace"
 
 QUERY_COLUMNS = ["set", "pose", "run", "position", "rotation", "q_true"]
 RANDOM_KEY = "league/random"

@@ -50,7 +50,9 @@ RUN_COLUMNS = [
 
 def solver_queries(queries: pd.DataFrame, random_queries: int) -> pd.DataFrame:
     """The solver's query list: every non-random query, then its first random ones."""
-    random = queries["set"] == "random"
+    from ikbench.league.queries import RANDOM
+
+    random = queries["set"] == RANDOM
     chosen = queries[~random.to_numpy()]
     return pd.concat([chosen, queries[random.to_numpy()].iloc[:random_queries]], ignore_index=True)
 

@@ -16,9 +16,6 @@ from ikbench import config as ikc
 
 __all__ = [
     "ROOT",
-    "RANDOM",
-    "PAPER_SET",
-    "WORKSPACE_SET",
     "league_solvers",
     "random_counts",
     "query_counts",
@@ -31,7 +28,10 @@ __all__ = [
 ]
 
 ROOT = "results/league"
-RANDOM, PAPER_SET, WORKSPACE_SET = "random", "paper", "workspace"
+
+
+def _master_seed(cfg: Mapping) -> int:
+    return int(cfg["protocol"]["master_seed"])
 
 
 def _section(cfg: Mapping) -> dict:
@@ -80,7 +80,7 @@ def queries_spec(cfg: Mapping) -> dict:
     study = section.get("workspace_study")
     return {
         "robot": copy.deepcopy(dict(cfg["robot"])),
-        "master_seed": int(ikc._protocol(cfg)["master_seed"]),
+        "master_seed": _master_seed(cfg),
         "poses": {p: copy.deepcopy(cfg["poses"][p]) for p in section.get("poses") or []},
         "workspace": None if study is None else ikc.poses_spec(cfg, study),
         "pose_runs": int(section.get("pose_runs", 1)),
@@ -106,20 +106,15 @@ def shard_spec(cfg: Mapping, solver: str, shard: str) -> dict:
     section = _section(cfg)
     size = int(section.get("queries_per_shard", 5000))
     start = int(shard) * size
-    protocol = ikc._protocol(cfg)
+    paper = ikc.study(cfg, ikc.PAPER)
     return {
         "solver": solver,
         "queries": [start, min(start + size, query_counts(cfg)[solver])],
         "random_queries": random_counts(cfg)[solver],
-        "master_seed": int(protocol["master_seed"]),
+        "master_seed": _master_seed(cfg),
         "robot": copy.deepcopy(dict(cfg["robot"])),
-        "objective": ikc._objective(cfg),
-        "budget": {
-            "population": int(protocol["population"]),
-            "max_iterations": int(protocol["max_iterations"]),
-            "stagnation": protocol["stagnation"],
-            "time_limit": float(section.get("time_limit_s", 0.005)),
-        },
+        "objective": paper.objective,
+        "budget": {**paper.budget(), "time_limit": float(section.get("time_limit_s", 0.005))},
         "start": str(section.get("start", "nominal")),
         "epsilon": float(section.get("epsilon", 1e-5)),
         "hyperparameters": _hyperparameters(cfg, solver),

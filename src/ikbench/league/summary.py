@@ -21,7 +21,7 @@ import numpy as np
 import pandas as pd
 
 from ikbench import stats
-from ikbench.league.spec import RANDOM
+from ikbench.league.queries import RANDOM
 
 __all__ = ["FAILED_TIME", "league_table", "success_ecdf", "paired_frame", "paired_tests", "goal"]
 
