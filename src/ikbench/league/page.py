@@ -29,8 +29,10 @@ from ikbench.tables.fmt import format_value
 __all__ = ["REFERENCE", "GOAL_RATE", "ecdf_figure", "write_league", "main"]
 
 REFERENCE = "TRAC-IK"
+FLOOR = "Analytic"  # the closed form: the floor, not a contender for the goal
 GOAL_RATE = 0.999
 
+_METAHEURISTICS = ("PSO", "GWO", "GA", "JADE", "ALO")
 _TABLE_FORMATS = {
     "queries": "d", "success_rate": "pct", "time_mean_ms": "g3", "time_median_ms": "g3",
     "time_p99_ms": "g3", "evaluations_mean": "g4", "position_error_median_m": "e2",
@@ -52,13 +54,13 @@ def ecdf_figure(runs: pd.DataFrame, solvers: list[str], time_limit: float, path:
 
     times = np.geomspace(1e-5, 4.0 * time_limit, 400)
     fig, ax = plt.subplots(figsize=(9.0, 5.2))
-    styles = ["-", "--", ":", "-."]
-    for k, solver in enumerate(solvers):
+    for solver in solvers:
         fraction = summary.success_ecdf(runs, solver, times)
         if np.all(np.isnan(fraction)):
             continue
+        style = "--" if solver.endswith("+LM") else ":" if solver in _METAHEURISTICS else "-"
         ax.step(times * 1e3, fraction, where="post", color=solver_color(solver),
-                linestyle=styles[k // 8 % len(styles)], label=solver, linewidth=1.4)  # fmt: skip
+                linestyle=style, label=solver, linewidth=1.6)  # fmt: skip
     ax.axvline(time_limit * 1e3, color="0.4", linewidth=0.8)
     ax.text(time_limit * 1e3, 0.02, " time limit", color="0.3", fontsize=8)
     ax.set_xscale("log")
@@ -72,12 +74,20 @@ def ecdf_figure(runs: pd.DataFrame, solvers: list[str], time_limit: float, path:
     plt.close(fig)
 
 
+def _format(column: str, value) -> str:
+    if column in _TABLE_FORMATS:
+        return _TABLE_FORMATS[column]
+    if column.startswith("success"):
+        return "pct"
+    return "g4" if isinstance(value, float | np.floating) else "s"
+
+
 def _html_table(frame: pd.DataFrame, caption: str, labels: Mapping[str, str]) -> str:
     """An HTML table of ``frame`` with the project's cell formats."""
     head = "".join(f"<th>{labels.get(c, c)}</th>" for c in frame.columns)
     body = []
     for row in frame.itertuples(index=False):
-        cells = [format_value(v, _TABLE_FORMATS.get(c, "s"), "html")
+        cells = [format_value(v, _format(c, v), "html")
                  for c, v in zip(frame.columns, row, strict=True)]  # fmt: skip
         body.append("<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
     return (f'<table class="report-table"><caption>{caption}</caption><thead><tr>{head}</tr>'
@@ -117,13 +127,15 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str) -> 
     solvers = [s for s in spec["solvers"] if s in set(runs["solver"])]
     table = summary.league_table(runs, solvers)
     goal = summary.goal(runs, REFERENCE, GOAL_RATE)
+    goal = goal.set_index("solver").reindex([s for s in solvers if s in set(goal["solver"])])
+    goal = goal.reset_index()
     tests = summary.paired_tests(runs, spec["alpha"], spec["zero_method"])
     for name, frame in {"league_table": table, "goal": goal, **tests}.items():
         _write_csv(frame, out / f"{name}.csv")
     figure = out / "league_ecdf.png"
     ecdf_figure(runs, solvers, spec["time_limit_s"], figure)
-    ranks = tests["ranks"].pivot(index="pose", columns="solver", values="mean_rank")
-    ranks = ranks.reindex(columns=[s for s in solvers if s in ranks.columns]).reset_index()
+    ranks = tests["ranks"].pivot(index="solver", columns="pose", values="mean_rank")
+    ranks = ranks.reindex([s for s in solvers if s in ranks.index]).reset_index()
     wilcoxon = tests["wilcoxon"]
     versus = wilcoxon[(wilcoxon["solver_a"] == REFERENCE) | (wilcoxon["solver_b"] == REFERENCE)]
     columns = ["pose", "solver_a", "solver_b", "n_blocks", "median_diff", "p_holm", "significant"]
@@ -133,11 +145,14 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str) -> 
         "machine": _machine(runs),
         "reference": REFERENCE,
         "goal_rate": GOAL_RATE,
-        "met": [r.solver for r in goal.itertuples() if r.meets_goal and r.solver != REFERENCE],
+        "met": [r.solver for r in goal.itertuples()
+                if r.meets_goal and r.solver not in (REFERENCE, FLOOR)],  # fmt: skip
+        "floor": FLOOR,
         "counts": spec["random_counts"],
         "tables": [
-            _html_table(table, "League table: every query of each solver (times in ms; a "
-                        "miss counts with the time it used).", LABELS),
+            _html_table(table.drop(columns="stops"), "League table: every query of each solver "
+                        "(times in ms; a miss counts with the time it used; the stop reasons "
+                        "are in league_table.csv).", LABELS),
             _html_table(goal, f"The goal on the random queries: success >= "
                         f"{100 * GOAL_RATE:g} % and median time <= {REFERENCE}'s median.",
                         LABELS),
@@ -146,8 +161,8 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str) -> 
         "stats": [
             _html_table(tests["friedman"][friedman_columns], "Friedman test of the time to "
                         "success, blocked by query (a miss ranks below every success).", LABELS),
-            _html_table(ranks, "Mean rank of the time to success (1 = fastest solved).",
-                        LABELS),
+            _html_table(ranks, "Mean rank of the time to success per query family (1 = "
+                        "fastest solved; a dash: the solver is not in that family).", LABELS),
             _html_table(versus[columns], f"Wilcoxon signed-rank tests against {REFERENCE}, "
                         "Holm-corrected within each family (median_diff = a - b, s).", LABELS),
         ],  # fmt: skip
