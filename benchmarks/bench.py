@@ -175,6 +175,34 @@ def bench_analytic(ctx: Context) -> list[Row]:
     return [Row("analytic", "nearest_solution", seconds * 1e6, "call", ctx.repeats // 4)]
 
 
+# ----------------------------------------------------------------------------- peers
+@section("peers")
+def bench_peers(ctx: Context) -> list[Row]:
+    """The league's peers from the nominal start on random reachable targets (one solve each,
+    no time limit; TRAC-IK with its 5 ms timeout, skipped without pytracik)."""
+    from ikbench.solvers import get_solver, warm_up
+
+    rng = np.random.default_rng(ctx.seed)
+    qs = rng.uniform(ctx.robot.lower, ctx.robot.upper, size=(64, ctx.robot.n_joints))
+    problems = [PoseProblem(ctx.robot, Pose.from_transform(f"q{i}", ctx.robot.fk(q)))
+                for i, q in enumerate(qs)]  # fmt: skip
+    warm_up(problems[0])
+    start = (0.5 * (ctx.robot.lower + ctx.robot.upper))[None]
+    rows = []
+    for name in ("LSQ-LM-jit", "LSQ-LM", "LM-restarts", "Analytic", "TRAC-IK"):
+        solver = get_solver(name)
+        try:
+            solver.solve(problems[0], None, None, 0, initial_points=start)
+        except ImportError as exc:
+            rows.append(Row("peers", name, float("nan"), "solve", 0, f"skipped: {exc}"))
+            continue
+        times = [solver.solve(p, None, None, i, initial_points=start).time_s
+                 for i, p in enumerate(problems * max(1, ctx.repeats // 640))]  # fmt: skip
+        rows.append(Row("peers", name, float(np.median(times)) * 1e6, "solve", len(times),
+                        "random reachable targets, nominal start"))
+    return rows
+
+
 # ----------------------------------------------------------------------------- mealpy
 MEALPY = (("PSO", "PSO", "LDW_PSO"), ("GWO", "GWO", "OriginalGWO"), ("GA", "GA", "BaseGA"),
           ("JADE", "DE", "JADE"), ("ALO", "ALO", "OriginalALO"))  # (ours, module, class)
