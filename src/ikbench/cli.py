@@ -14,9 +14,11 @@ exclude numba compilation (kernels are warmed up first).
 
 Config: ``--config PATH``, else ./config/config.yaml where it exists, else the paper's UR3
 config shipped with the package (ikbench/data/config.yaml, the repository's config/config.yaml);
-the output names the one used. ``--time-limit S`` bounds each run's wall time (every solver; the
-result then depends on the machine's speed). A run whose pose error exceeds the config's success
-criterion (statistics.success_position_mm / success_rotation_deg) says so on its first line.
+the output names the one used. ``--time-limit S`` bounds each run's wall time (metaheuristics,
+hybrids, the restart peers and TRAC-IK's timeout; LM and Analytic are single solves without
+one); the result then depends on the machine's speed. A run whose pose error exceeds the
+config's success criterion (statistics.success_position_mm / success_rotation_deg) says so on its
+first line.
 """
 
 from __future__ import annotations
@@ -137,7 +139,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--time-limit",
         type=_positive_float,
         metavar="SECONDS",
-        help="wall-time limit of each run (s; results then depend on the machine's speed)",
+        help="wall-time limit of each run (s; not LM or Analytic, single solves; results then "
+        "depend on the machine's speed)",
     )
     solve.add_argument("--json", action="store_true", help="one JSON object per run")
     solve.add_argument(
