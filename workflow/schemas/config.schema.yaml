@@ -393,6 +393,7 @@ properties:
               polish_candidates: {type: integer, minimum: 1, description: "Distinct members of X's final population polished before any restart (the best first)."}
               polish_separation: {type: number, minimum: 0, description: "Joint distance (rad) that makes two members distinct polish starts."}
               polish_restarts: {type: integer, minimum: 0, description: "Fresh uniform starts from the run's generator tried if no member's polish converges."}
+              search_time_share: {type: number, exclusiveMinimum: 0, maximum: 1, description: "Share of a run's time limit (Budget.time_limit, the league) given to X; the polishes get the rest. Unused without a time limit."}
     additionalProperties:
       description: Another registered metaheuristic (its keys are checked by the solver when a job starts).
       type: object
