@@ -11,6 +11,14 @@ A pose is either a configured one (``--pose NAME``, from the config's ``poses``)
 for seeding is "custom"). Run i of a pose draws from
 ``seeding.run_generator(master_seed, pose_name, i)``, the stream the workflow uses. Timings
 exclude numba compilation (kernels are warmed up first).
+
+Config: ``--config PATH``, else ./config/config.yaml where it exists, else the paper's UR3
+config shipped with the package (ikbench/data/config.yaml, the repository's config/config.yaml);
+the output names the one used. ``--time-limit S`` bounds each run's wall time (metaheuristics,
+hybrids, the restart peers and TRAC-IK's timeout; LM and Analytic are single solves without
+one); the result then depends on the machine's speed. A run whose pose error exceeds the
+config's success criterion (statistics.success_position_mm / success_rotation_deg) says so on its
+first line.
 """
 
 from __future__ import annotations
@@ -25,6 +33,7 @@ import statistics
 import sys
 from array import array
 from collections.abc import Iterable, Iterator, Mapping, Sequence
+from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -41,6 +50,7 @@ from ikbench.solvers import SolverResult
 __all__ = ["build_parser", "main"]
 
 DEFAULT_CONFIG = "config/config.yaml"
+PACKAGED_CONFIG = "data/config.yaml"
 CUSTOM_POSE = "custom"
 
 
@@ -79,6 +89,13 @@ def _shield_negative_numbers(argv: Sequence[str]) -> list[str]:
     return [" " + arg if arg.startswith("-") and _is_float(arg) else arg for arg in argv]
 
 
+def _positive_float(text: str) -> float:
+    value = _finite_float(text)
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"must be > 0, got {value}")
+    return value
+
+
 def _is_float(text: str) -> bool:
     try:
         float(text)
@@ -91,6 +108,7 @@ def _is_float(text: str) -> bool:
 _non_negative_int.__name__ = "non-negative integer"
 _positive_int.__name__ = "positive integer"
 _finite_float.__name__ = "finite number"
+_positive_float.__name__ = "positive number"
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -115,7 +133,18 @@ def build_parser() -> argparse.ArgumentParser:
         help="position (m) and rotation vector (rad), UR's p[x, y, z, rx, ry, rz]",
     )
     solve.add_argument("--solver", required=True, help="solver name, e.g. LM, PSO, GWO+LM")
-    solve.add_argument("--config", default=DEFAULT_CONFIG, help="config file (YAML)")
+    solve.add_argument(
+        "--config",
+        help=f"config file (YAML; default: {DEFAULT_CONFIG} if it exists, else the packaged "
+        "paper config)",
+    )
+    solve.add_argument(
+        "--time-limit",
+        type=_positive_float,
+        metavar="SECONDS",
+        help="wall-time limit of each run (s; not LM or Analytic, single solves; results then "
+        "depend on the machine's speed)",
+    )
     solve.add_argument("--json", action="store_true", help="one JSON object per run")
     solve.add_argument(
         "--seed",
@@ -142,6 +171,17 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 # ---------------------------------------------------------------------------- configuration
+def config_source(given: str | None) -> tuple[Path, str]:
+    """(path, description) of the config to use: ``given``, else ./config/config.yaml, else the
+    packaged paper config."""
+    if given is not None:
+        return Path(given), str(given)
+    if Path(DEFAULT_CONFIG).is_file():
+        return Path(DEFAULT_CONFIG), DEFAULT_CONFIG
+    packaged = resources.files("ikbench").joinpath(PACKAGED_CONFIG)
+    return Path(str(packaged)), f"packaged paper config ({packaged})"
+
+
 def load_config(path: str | Path) -> dict:
     """The YAML mapping at ``path`` (:func:`ikbench.config.load_config` without the schema
     validation, which needs the repository's workflow schema); :class:`CliError` if it is
@@ -205,6 +245,7 @@ def budget(config: Mapping, args: argparse.Namespace) -> solvers.Budget:
         population=args.population or protocol.get("population", default.population),
         max_iterations=args.iterations or protocol.get("max_iterations", default.max_iterations),
         stagnation=stagnation,
+        time_limit=args.time_limit,
     )
 
 
@@ -266,6 +307,46 @@ def _fmt_info(value) -> str:
     return format(value, ".6g") if isinstance(value, float) else str(value)
 
 
+def success_limits(config: Mapping) -> tuple[float, float]:
+    """(position mm, rotation deg) of the config's success criterion (statistics section)."""
+    section = config.get("statistics") or {}
+    return (
+        float(section.get("success_position_mm", 1.0)),
+        float(section.get("success_rotation_deg", 1.0)),
+    )
+
+
+def mark_convergence(record: dict, limits: tuple[float, float], config_used: str) -> dict:
+    """The record with ``converged`` (pose error within ``limits``), the limits and ``config``
+    (what was used) added."""
+    position, rotation = record["position_mm"], record["rotation_deg"]
+    converged = (
+        position is not None
+        and rotation is not None
+        and position <= limits[0]
+        and rotation <= limits[1]
+    )
+    return {
+        **record,
+        "converged": converged,
+        "success_position_mm": limits[0],
+        "success_rotation_deg": limits[1],
+        "config": config_used,
+    }
+
+
+def convergence_line(record: Mapping, limits: tuple[float, float]) -> str | None:
+    """The first output line of a run that did not converge, else None."""
+    if record.get("converged", True):
+        return None
+    return (
+        f"NOT CONVERGED: {record['solver']} on {record['pose']}, run {record['run']}: position "
+        f"error {_fmt(record['position_mm'], '.3g')} mm, rotation error "
+        f"{_fmt(record['rotation_deg'], '.3g')} deg (success: <= {limits[0]:g} mm and "
+        f"<= {limits[1]:g} deg; stop: {record['stop_reason']})"
+    )
+
+
 def format_record(record: Mapping) -> str:
     """Human-readable block for one run."""
     q = ", ".join(f"{v:.4f}" for v in record["q_deg"])
@@ -286,14 +367,6 @@ def format_record(record: Mapping) -> str:
         f"  time         {1e3 * record['time_s']:.3f} ms",
     ]
     return "\n".join(lines)
-
-
-def format_summary(records: Sequence[Mapping]) -> str:
-    """One line over runs: median / min f_pose and median time."""
-    return summary_line(
-        records[0]["solver"], records[0]["pose"], len(records),
-        [r["f_pose"] for r in records if r["f_pose"] is not None], [r["time_s"] for r in records],
-    )  # fmt: skip
 
 
 def summary_line(solver: str, pose: str, runs: int, f_pose: Sequence[float],
@@ -347,9 +420,12 @@ def check_reachable(robot: DHRobot, target: Pose) -> None:
 
 
 def solve_records(args: argparse.Namespace) -> Iterator[dict]:
-    """The records of runs 0..args.runs-1, one at a time as each run finishes (nothing kept);
-    CliError on user errors, raised before the first run."""
-    config = load_config(args.config)
+    """The records of runs 0..args.runs-1, one at a time as each run finishes (nothing kept),
+    each marked with its convergence and the config used; CliError on user errors, raised
+    before the first run."""
+    path, used = config_source(args.config)
+    config = load_config(path)
+    limits = success_limits(config)
     name = pick_solver(args.solver)
     try:
         pose_name, target = resolve_target(args, config)
@@ -366,10 +442,11 @@ def solve_records(args: argparse.Namespace) -> Iterator[dict]:
         rng = seeding.run_generator(master_seed, pose_name, run)
         try:
             result = solver.solve(problem, hp, run_budget, rng)
-        except ValueError as exc:  # a check that needs the budget too (e.g. GA's elites < N)
+        except (ValueError, ImportError) as exc:  # budget checks (GA's elites < N), pytracik
             raise CliError(str(exc)) from None
         seed = seeding.run_seed(master_seed, pose_name, run)
-        yield run_record(name, pose_name, run, seed, problem, result)
+        record = run_record(name, pose_name, run, seed, problem, result)
+        yield mark_convergence(record, limits, used)
 
 
 def solve_command(args: argparse.Namespace) -> list[dict]:
@@ -403,30 +480,46 @@ class Interrupted(Exception):
         self.done = done
 
 
+def record_text(record: Mapping, as_json: bool, single: bool) -> str:
+    """A record as printed: a JSON line; else, first, a NOT CONVERGED line if it missed the
+    success criterion, then the detailed block (``single``) or a run line."""
+    if as_json:
+        return json.dumps(record)
+    text = format_record(record) if single else format_run_line(record)
+    if "success_position_mm" in record:
+        limits = (record["success_position_mm"], record["success_rotation_deg"])
+        line = convergence_line(record, limits)
+        if line is not None:
+            text = f"{line}\n{text}"
+    return text
+
+
 def stream_records(records: Iterable[Mapping], as_json: bool, single: bool, out=None) -> int:
-    """Print each record as it arrives (flushed): a JSON line, the detailed block (``single``)
-    or a run line, then a summary line over the runs; only f_pose and time are kept for it.
-    Returns the number of runs printed; Ctrl-C raises :class:`Interrupted`."""
+    """Print each record as it arrives (flushed, see :func:`record_text`), then, in the
+    human-readable form, a summary line over the runs and the config used; only f_pose and
+    time are kept for the summary. Returns the number of runs printed; Ctrl-C raises
+    :class:`Interrupted`."""
     out = sys.stdout if out is None else out
     f_pose, times = array("d"), array("d")
     done, first = 0, None
     try:
         for record in records:
-            if as_json:
-                text = json.dumps(record)
-            else:
-                text = format_record(record) if single else format_run_line(record)
+            text = record_text(record, as_json, single)
             with _sigint_deferred():
                 print(text, file=out, flush=True)
                 done += 1
-            first = first or (record["solver"], record["pose"])
+            first = first or record
             if record["f_pose"] is not None:
                 f_pose.append(record["f_pose"])
             times.append(record["time_s"])
     except KeyboardInterrupt:
         raise Interrupted(done) from None
-    if done and not as_json and not single:
-        print(summary_line(*first, done, f_pose, times), file=out, flush=True)
+    if done and not as_json:
+        if not single:
+            summary = summary_line(first["solver"], first["pose"], done, f_pose, times)
+            print(summary, file=out, flush=True)
+        if "config" in first:
+            print(f"config: {first['config']}", file=out, flush=True)
     return done
 
 
