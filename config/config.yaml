@@ -200,3 +200,45 @@ studies:
     runs: 20
     runs_per_shard: 20
     poses_per_shard: 10
+
+# Why our numbers differ from the paper's (report section "Why the numbers differ"): the
+# effective budget read off the curves above, and hypotheses about how the paper's runs differed
+# from its text. Each hypothesis is a variant of the protocol run as the study
+# discrepancy/<name> (results/discrepancy/<name>/, `runs` runs per solver and pose, paired with
+# the paper study's runs 0 .. runs-1) and scored against the paper's Tables 5, 8/10/12 and 15.
+discrepancy:
+  runs: 200
+  runs_per_shard: 200
+  poses_per_shard: 3
+  best_of: 1000           # the paper's best is a minimum of 1000 runs
+  best_floor: 1.0e-3      # our best below this is an exact solution: not compared
+  explained_factor: 1.5   # a cell is explained when mean and std are within this factor
+  hypotheses:
+    stagnation_evaluations:
+      title: "Stagnation window of 300 evaluations (10 iterations at N = 30)"
+      where: "Section 4.2: T_no-improv = 300 'consecutive iterations without improvement'"
+      stagnation_unit: evaluations
+    relative_tolerance:
+      title: "Improvement counted only above 1 % of the best (relative tolerance 0.01)"
+      where: "Sections 4.2 and 5.1: 'the solution failed to improve within the predefined stagnation window'"
+      tolerance: 0.01
+    smooth_rescaled:
+      title: "Smooth penalty of eq. 16-17 with eta = 1e-3 (1e-6 x the printed 1000)"
+      where: "Abstract and Section 3.8: 'a smooth Jacobian-conditioning penalty'; eq. 16-17"
+      objective: {penalty: smooth, eta: 1.0e-3}
+    root_fitness:
+      title: "Fitness = f_pose (the root of eq. 18, as Tables 8/10/12 report) instead of its square"
+      where: "Eq. 18 prints the squared norm; Tables 8, 10, 12 tabulate its root"
+      objective: {residual: {form: root}}
+      # The other four select by rank (PSO, GWO, GA tournaments, JADE greedy), which a monotone
+      # change of the fitness leaves unchanged bit for bit: only ALO's roulette sees it.
+      solvers: [ALO]
+    wrap_bounds:
+      title: "Joint bounds by wrapping (periodic) instead of clipping"
+      where: "Eq. 20 and Tables 9, 11, 13: PSO's and GWO's best joints sit exactly at +-180 deg"
+      solvers: [PSO, GA]
+      hyperparameters: {PSO: {boundary: wrap}, GA: {boundary: wrap}}
+    physical_residual:
+      title: "Physically scaled residual: ||e_p||^2 + (0.25 m x angle)^2"
+      where: "Abstract: 'a physically scaled residual combining Cartesian position and orientation errors'"
+      objective: {residual: {kind: physical, length_scale: 0.25}}

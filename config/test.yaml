@@ -148,3 +148,22 @@ studies:
     runs: 2
     runs_per_shard: 2
     poses_per_shard: 2
+
+# The discrepancy stage made tiny: two hypotheses, 4 runs in one job per solver.
+discrepancy:
+  runs: 4
+  runs_per_shard: 4
+  poses_per_shard: 3
+  best_of: 1000
+  best_floor: 1.0e-3
+  explained_factor: 1.5
+  hypotheses:
+    stagnation_evaluations:
+      title: "Stagnation window of 30 evaluations"
+      where: "Section 4.2"
+      stagnation_unit: evaluations
+    wrap_bounds:
+      title: "Joint bounds by wrapping"
+      where: "Eq. 20"
+      solvers: [PSO]
+      hyperparameters: {PSO: {boundary: wrap}}

@@ -68,7 +68,7 @@ RESULTS = "results"
 RESERVED_NAMES = frozenset(
     {
         PAPER, "shards", "tuning", "logs", "benchmarks", "trajectory", "stats", "tables",
-        "figures", "report", "compile", "studies", "all",
+        "figures", "report", "compile", "studies", "all", "discrepancy",
     }
 )  # fmt: skip
 BASE_SOLVERS = ("PSO", "GWO", "GA", "JADE", "ALO")
@@ -198,6 +198,9 @@ class Study:
     stagnation: int | None
     hyperparameters: str
     objective: dict = field(default_factory=dict)
+    stagnation_unit: str = "iterations"
+    tolerance: float = 0.0
+    hyperparameter_overrides: dict = field(default_factory=dict)
 
     @property
     def n_shards(self) -> int:
@@ -222,11 +225,17 @@ class Study:
         return out
 
     def budget(self) -> dict:
-        return {
+        """Budget keys of the runs; stagnation_unit and tolerance only when not the default."""
+        out = {
             "population": self.population,
             "max_iterations": self.max_iterations,
             "stagnation": self.stagnation,
         }
+        if self.stagnation_unit != "iterations":
+            out["stagnation_unit"] = self.stagnation_unit
+        if self.tolerance:
+            out["tolerance"] = self.tolerance
+        return out
 
 
 def shard_name(k: int) -> str:
@@ -263,11 +272,11 @@ def _merge(base: Mapping, override: Mapping) -> dict:
 
 def _objective(cfg: Mapping, override: Mapping | None = None) -> dict:
     defaults = {"penalty": "barrier", "eta": 1000.0, "eps": 1e-4,
-                "residual": {"kind": "matrix", "length_scale": 0.25}}  # fmt: skip
+                "residual": {"kind": "matrix", "length_scale": 0.25, "form": "squared"}}  # fmt: skip
     merged = _merge(_merge(defaults, cfg.get("objective") or {}), override or {})
     residual = merged.get("residual")
     if isinstance(residual, str):
-        merged["residual"] = {"kind": residual, "length_scale": 0.25}
+        merged["residual"] = {"kind": residual, "length_scale": 0.25, "form": "squared"}
     return merged
 
 
@@ -292,6 +301,10 @@ def _protocol(cfg: Mapping) -> dict:
 
 def study(cfg: Mapping, name: str) -> Study:
     """The resolved settings of study ``name`` ("paper" or a key of ``studies``)."""
+    if name.startswith("discrepancy/"):  # a hypothesis of the discrepancy stage
+        from ikbench.discrepancy.hypotheses import hypothesis_study
+
+        return hypothesis_study(cfg, name)
     protocol = _protocol(cfg)
     if name == PAPER:
         entry: Mapping = {}
@@ -408,6 +421,9 @@ def check_config(cfg: Mapping) -> None:
                         f"config key {where}.hyperparameters: 'tuned' needs "
                         f"{base_solver(solver)!r} in tuning.solvers"
                     )
+    from ikbench.discrepancy.hypotheses import check_hypotheses
+
+    check_hypotheses(cfg)
 
 
 # ---------------------------------------------------------------------------- job specs
@@ -467,7 +483,9 @@ def montecarlo_spec(cfg: Mapping, name: str, solver: str, block: str, shard: str
         "objective": s.objective,
         "budget": s.budget(),
         "hyperparameter_source": s.hyperparameters,
-        "hyperparameters": config_hyperparameters(cfg, solver),
+        "hyperparameters": {
+            **config_hyperparameters(cfg, solver), **s.hyperparameter_overrides.get(solver, {})
+        },
     }
 
 

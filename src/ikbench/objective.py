@@ -110,11 +110,15 @@ class Residual:
 
     kind "matrix": ||e_p||^2 + ||R_d - R||_F^2 (the paper; m^2 plus unitless);
     kind "physical": ||e_p||^2 + (length_scale * geodesic angle)^2 (m^2; length_scale m/rad > 0).
+    form "squared": the residual as above (eq. 18 as printed); "root": its square root, i.e.
+    f_pose itself for kind "matrix" (what Tables 8/10/12 tabulate), the penalty added unchanged.
     """
 
     kind: str = "matrix"
     length_scale: float = 0.25
+    form: str = "squared"
     KINDS: ClassVar[tuple[str, ...]] = ("matrix", "physical")
+    FORMS: ClassVar[tuple[str, ...]] = ("squared", "root")
     _CODES: ClassVar[dict[str, int]] = {
         "matrix": kernels.RESIDUAL_MATRIX,
         "physical": kernels.RESIDUAL_PHYSICAL,
@@ -124,6 +128,9 @@ class Residual:
         _kind("objective.residual.kind", self.kind, self.KINDS)
         scale = _positive("objective.residual.length_scale", self.length_scale)
         object.__setattr__(self, "length_scale", scale)
+        _kind("objective.residual.form", self.form, self.FORMS)
+        if self.form == "root" and self.kind != "matrix":
+            raise ValueError("objective.residual.form 'root' needs objective.residual.kind matrix")
 
     @classmethod
     def from_config(cls, objective: Mapping) -> Residual:
@@ -137,6 +144,7 @@ class Residual:
         return cls(
             kind=entry.get("kind", default.kind),
             length_scale=entry.get("length_scale", default.length_scale),
+            form=entry.get("form", default.form),
         )
 
     @property
@@ -152,7 +160,8 @@ class Residual:
             angle = errors.geodesic_angle(T_d[..., :3, :3], T[..., :3, :3])
             return ep2 + (self.length_scale * angle) ** 2
         eR = errors.rotation_error_matrix(T_d[..., :3, :3], T[..., :3, :3])
-        return ep2 + np.sum(eR**2, axis=-1)
+        squared = ep2 + np.sum(eR**2, axis=-1)
+        return np.sqrt(squared) if self.form == "root" else squared
 
 
 @dataclass(frozen=True)
@@ -244,6 +253,8 @@ class PoseProblem:
         kernels.evaluate_population(
             population, *self._args, *self._params, fitness_out, f_pose_out, self._work
         )
+        if self.residual.form == "root":  # matrix residual = f_pose^2: swap it for f_pose
+            fitness_out += f_pose_out - f_pose_out * f_pose_out
 
     def measures(self, q) -> PoseMeasures:
         """Report joint vector q (n,) rad with the numpy references."""

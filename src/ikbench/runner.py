@@ -85,6 +85,8 @@ def _budget(spec: Mapping):
         population=int(b["population"]),
         max_iterations=int(b["max_iterations"]),
         stagnation=None if stagnation is None else int(stagnation),
+        stagnation_unit=str(b.get("stagnation_unit", "iterations")),
+        tolerance=float(b.get("tolerance", 0.0)),
     )
 
 

@@ -133,6 +133,45 @@ $defs:
         properties:
           kind: {$ref: "#/$defs/residual_kind"}
           length_scale: {$ref: "#/$defs/positive", description: "m/rad, weighs the geodesic angle (physical only)."}
+          form: {$ref: "#/$defs/residual_form"}
+  residual_form:
+    description: "squared: the residual itself (eq. 18 as printed); root: its square root, i.e. f_pose (matrix kind only), plus the penalty."
+    type: string
+    enum: [squared, root]
+  hypothesis:
+    description: >
+      One hypothesis of the discrepancy stage: a variant of the protocol run as the study
+      discrepancy/<name> under results/discrepancy/<name>/ (runs, shard size and pose block from
+      the discrepancy section). Keys not given take the protocol's or the top-level objective's
+      value; an entry that changes no run is an error.
+    type: object
+    additionalProperties: false
+    properties:
+      title: {type: string, description: "Row label of the hypothesis in the report. Default: its name."}
+      where: {type: string, description: "Where in the paper the hypothesis comes from (section, equation, table)."}
+      objective: {$ref: "#/$defs/objective_override"}
+      solvers:
+        description: Solvers it runs (default protocol.solvers); the paper study's runs stand in for the others.
+        type: array
+        items: {$ref: "#/$defs/solver_name"}
+        minItems: 1
+        uniqueItems: true
+      population: {$ref: "#/$defs/budget_population"}
+      max_iterations: {$ref: "#/$defs/budget_iterations"}
+      stagnation: {$ref: "#/$defs/budget_stagnation"}
+      stagnation_unit:
+        description: "Unit of the stagnation window: iterations (the protocol) or evaluations (window = ceil(S / candidates per iteration) iterations)."
+        type: string
+        enum: [iterations, evaluations]
+      tolerance:
+        description: "Relative stop tolerance tau >= 0: also stop when the best fitness improved by at most tau times its value over the last stagnation window (0 = the strict rule)."
+        type: number
+        minimum: 0
+      hyperparameters:
+        description: "Per-solver overrides of solvers.<name>.hyperparameters, e.g. {PSO: {boundary: wrap}}."
+        type: object
+        propertyNames: {$ref: "#/$defs/solver_name"}
+        additionalProperties: {type: object}
   study:
     description: >
       One study beside the paper reproduction, written under results/<name>/. Keys not given
@@ -260,6 +299,7 @@ properties:
         properties:
           kind: {$ref: "#/$defs/residual_kind", default: matrix}
           length_scale: {$ref: "#/$defs/positive", default: 0.25, description: "m/rad, weighs the geodesic angle (physical only)."}
+          form: {$ref: "#/$defs/residual_form", default: squared}
 
   lm:
     description: The Levenberg-Marquardt baseline (Sections 4.1 and 6).
@@ -490,3 +530,26 @@ properties:
     default: {}
     propertyNames: {$ref: "#/$defs/name"}
     additionalProperties: {$ref: "#/$defs/study"}
+
+  discrepancy:
+    description: >
+      The discrepancy stage (section "Why the numbers differ" of the report): the effective
+      budget read off the paper study's curves, and hypotheses about how the paper's runs
+      differed from its text, each run as a variant and scored against the paper's Tables 5,
+      8/10/12 and 15.
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      runs: {type: integer, minimum: 2, default: 200, description: "Runs per solver and pose of every hypothesis (runs 0 .. runs-1, paired with the paper study's)."}
+      runs_per_shard: {type: integer, minimum: 1, default: 200, description: "Runs per Monte Carlo job of a hypothesis (runs must be a multiple)."}
+      poses_per_shard: {type: integer, minimum: 1, default: 3, description: "Poses per Monte Carlo job of a hypothesis."}
+      best_of: {type: integer, minimum: 1, default: 1000, description: "The paper's runs per cell: its best is compared with the expected minimum of this many draws from our runs."}
+      best_floor: {type: number, exclusiveMinimum: 0, default: 1.0e-3, description: "Our best f_pose below which the best is not compared (an exact solution has no meaningful ratio to the paper's)."}
+      explained_factor: {type: number, exclusiveMinimum: 1, default: 1.5, description: "A cell is explained when our mean and std are both within this factor of the paper's."}
+      hypotheses:
+        description: Hypothesis name -> variant of the protocol (see $defs/hypothesis).
+        type: object
+        default: {}
+        propertyNames: {$ref: "#/$defs/name"}
+        additionalProperties: {$ref: "#/$defs/hypothesis"}

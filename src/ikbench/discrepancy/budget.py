@@ -32,6 +32,7 @@ __all__ = [
     "budget_table",
     "common_budget",
     "solver_budgets",
+    "shared_budgets",
 ]
 
 
@@ -194,3 +195,25 @@ def solver_budgets(
         k = int(np.argmin(mean))
         records.append({"solver": solver, "evaluations": int(grid[k]), "mismatch": float(mean[k])})
     return pd.DataFrame.from_records(records)
+
+
+def shared_budgets(
+    cells: Mapping, paper: pd.DataFrame, best_of: int, best_floor: float
+) -> pd.DataFrame:
+    """The common budget (scope "common") and the per-solver budgets in one table, with the
+    paper's mean time per run of each solver (mean over its poses, s) and both as ratios to the
+    paper's fastest solver: if the paper's runs stopped at these budgets, evaluation_ratio
+    should follow time_ratio (up to each solver's cost per evaluation).
+
+    ``paper`` needs columns solver, pose, mean, std, best, time_mean. Columns: scope,
+    evaluations, mismatch, paper_time_s, evaluation_ratio, time_ratio (NaN for "common").
+    """
+    per_solver = solver_budgets(cells, paper, best_of, best_floor)
+    times = paper.groupby("solver")["time_mean"].mean()
+    per_solver["paper_time_s"] = per_solver["solver"].map(times)
+    fastest = per_solver.loc[per_solver["paper_time_s"].idxmin()]
+    per_solver["evaluation_ratio"] = per_solver["evaluations"] / fastest["evaluations"]
+    per_solver["time_ratio"] = per_solver["paper_time_s"] / fastest["paper_time_s"]
+    common = {"solver": "common", **common_budget(cells, paper, best_of, best_floor)}
+    table = pd.concat([pd.DataFrame([common]), per_solver], ignore_index=True)
+    return table.rename(columns={"solver": "scope"})

@@ -28,6 +28,12 @@ Iterations, evaluations and the stop rule (shared by PSO, GWO, GA, JADE and ALO)
   t = S with ``N + S * m`` evaluations: for the paper's protocol (N 30, S 300) iteration 300 and
   9,030 evaluations (GA with 2 elites: 30 + 300 * 28 = 8,430). Counting the initial population as
   iteration 1, as the MATLAB originals do, this is "iteration 301".
+* **Stop rule options** (``Budget``; the defaults are the rule above). ``stagnation_unit =
+  "evaluations"`` reads S as evaluations: the window is ceil(S / m) iterations (S 300, m 30: 10
+  iterations). ``tolerance = tau > 0`` also stops, with stop_reason "tolerance", at the first
+  iteration t >= S (the window in iterations) at which the best-so-far fitness improved over
+  the last S iterations by at most tau times its value S iterations earlier:
+  ``best[t - S] - best[t] <= tau * |best[t - S]|`` (tau = 0 is the strict rule above).
 * **Schedules** (PSO's w, GWO's a, ALO's ratio I and walk index) are functions of t and T_max
   only, never of the iteration at which a run happens to stop. Each solver maps t to the loop
   counter of its original code: the step that produces iteration t's population follows the
@@ -76,20 +82,34 @@ __all__ = [
     "check_initial_points",
     "as_generator",
     "STOP_REASONS",
+    "STAGNATION_UNITS",
 ]
 
 STOP_REASONS = ("max_iterations", "stagnation", "tolerance")
+STAGNATION_UNITS = ("iterations", "evaluations")
 
 
 @dataclass(frozen=True)
 class Budget:
-    """Population size N, iteration limit T_max and stagnation window S (None = no early stop)."""
+    """Population size N, iteration limit T_max, stagnation window S (None = no early stop) in
+    iterations or evaluations, and the relative tolerance of the stop rule (module docstring)."""
 
     population: int = 30
     max_iterations: int = 500
     stagnation: int | None = 300
+    stagnation_unit: str = "iterations"
+    tolerance: float = 0.0
 
     def __post_init__(self) -> None:
+        if self.stagnation_unit not in STAGNATION_UNITS:
+            raise ValueError(
+                f"Budget.stagnation_unit must be one of {list(STAGNATION_UNITS)}, "
+                f"got {self.stagnation_unit!r}"
+            )
+        if not (math.isfinite(self.tolerance) and self.tolerance >= 0.0):
+            raise ValueError(f"Budget.tolerance must be a finite number >= 0, got {self.tolerance}")
+        if self.tolerance > 0.0 and self.stagnation is None:
+            raise ValueError("Budget.tolerance needs a stagnation window (stagnation not None)")
         if int(self.population) != self.population or self.population < 4:
             raise ValueError(f"Budget.population must be an integer >= 4, got {self.population}")
         if int(self.max_iterations) != self.max_iterations or self.max_iterations < 0:
@@ -283,6 +303,15 @@ class Solver:
         return f"<solver {self.name}>"
 
 
+def _stall_window(budget: Budget, per_iteration: int) -> int:
+    """The stagnation window in iterations (T_max + 1 = never when stagnation is None)."""
+    if budget.stagnation is None:
+        return budget.max_iterations + 1
+    if budget.stagnation_unit == "evaluations":
+        return max(1, math.ceil(budget.stagnation / per_iteration))
+    return budget.stagnation
+
+
 @njit(cache=True)
 def _track_best(candidates, fitness, f_pose, best_q, best, curve_fitness, curve_f_pose, t):
     """Fold one evaluated batch into the best-so-far; record the curves at index t.
@@ -384,7 +413,6 @@ class Metaheuristic(Solver):
             population[: start_points.shape[0]] = start_points
         stream = new_stream(rng)
         n_pop, n_dims, t_max = budget.population, lower.shape[0], budget.max_iterations
-        window = t_max + 1 if budget.stagnation is None else budget.stagnation
         fitness, f_pose = np.empty(n_pop), np.empty(n_pop)
         best_q, best = np.empty(n_dims), np.array([np.inf, np.inf])
         curve_fitness, curve_f_pose = np.empty(t_max + 1), np.empty(t_max + 1)
@@ -397,6 +425,7 @@ class Metaheuristic(Solver):
         curve_evals[0] = n_pop
         state = self.start(hp, budget, lower, upper, population, fitness, f_pose, stream)
         n_cand = state.candidates.shape[0]
+        window = _stall_window(budget, n_cand)
         cand_fitness, cand_f_pose = np.empty(n_cand), np.empty(n_cand)
         stop_reason, stalled, t = "max_iterations", 0, 0
         for t in range(1, t_max + 1):
@@ -412,6 +441,11 @@ class Metaheuristic(Solver):
             if stalled >= window:
                 stop_reason = "stagnation"
                 break
+            if budget.tolerance > 0.0 and t >= window:
+                before = curve_fitness[t - window]
+                if before - curve_fitness[t] <= budget.tolerance * abs(before):
+                    stop_reason = "tolerance"
+                    break
         elapsed = time.perf_counter() - started
 
         measures = problem.measures(best_q.copy()) if hasattr(problem, "measures") else None
