@@ -31,6 +31,7 @@ except ImportError:  # not installed: use the repository's src/ (jobs inherit PY
     import ikbench
 
 from ikbench import config as ikc
+from ikbench.discrepancy.hypotheses import hypothesis_studies
 
 # What a JSON schema cannot check (names that refer to other sections, whole shards, ...).
 ikc.check_config(config)
@@ -38,9 +39,10 @@ ikc.check_config(config)
 # The interpreter that runs Snakemake runs every job (python -m ikbench.<module> ...).
 PYTHON = sys.executable
 
-STUDIES = ikc.studies(config)
+# The paper, the extra studies and the discrepancy stage's hypotheses (results/discrepancy/<h>).
+STUDIES = {**ikc.studies(config), **hypothesis_studies(config)}
 ROOTS = {s.root: name for name, s in STUDIES.items()}
-EXTRA_STUDIES = [name for name in STUDIES if name != ikc.PAPER]
+EXTRA_STUDIES = ikc.study_names(config, include_paper=False)
 PAPER_ROOT = ikc.study_root(ikc.PAPER)
 TUNING_SOLVERS = list(config["tuning"]["solvers"])
 TRAJECTORY_SOLVERS = (

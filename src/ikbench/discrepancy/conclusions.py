@@ -35,7 +35,7 @@ def _per_pose(runs, pose, metric, column, alpha, zero_method) -> dict:
     return {
         "order": order,
         "paper_order": paper_order,
-        "chi2": float(friedman.loc[pose, "statistic"]),
+        "chi2": float(friedman.loc[pose, "chi2"]),
         "paper_chi2": float(paper["chi2"]),
         "wilcoxon_significant": int(counts.loc[pose, "n_significant"]),
         "wilcoxon_pairs": int(counts.loc[pose, "n_pairs"]),

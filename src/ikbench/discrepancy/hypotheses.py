@@ -34,6 +34,8 @@ __all__ = [
     "hypothesis_study",
     "hypothesis_studies",
     "check_hypotheses",
+    "budget_spec",
+    "stage_spec",
 ]
 
 PREFIX = "discrepancy/"
@@ -137,3 +139,26 @@ def check_hypotheses(cfg: Mapping) -> None:
                 f"{where}: changes nothing (objective, budget and hyperparameters of every "
                 "solver it runs equal the protocol's)"
             )
+
+
+def budget_spec(cfg: Mapping) -> dict:
+    """What the effective-budget job reads: best_of and best_floor."""
+    section = cfg.get("discrepancy") or {}
+    return {"best_of": int(section.get("best_of", 1000)),
+            "best_floor": float(section.get("best_floor", 1e-3))}  # fmt: skip
+
+
+def stage_spec(cfg: Mapping) -> dict:
+    """What the score job reads: budget_spec, explained_factor, the statistics' alpha and
+    zero_method, and each hypothesis' title and where (keyed by the name without the prefix)."""
+    section = cfg.get("discrepancy") or {}
+    statistics = cfg.get("statistics") or {}
+    entries = _entries(cfg)
+    return {
+        **budget_spec(cfg),
+        "explained_factor": float(section.get("explained_factor", 1.5)),
+        "alpha": float(statistics.get("alpha", 0.05)),
+        "zero_method": str(statistics.get("zero_method", "wilcox")),
+        "titles": {h: str((e or {}).get("title", h)) for h, e in entries.items()},
+        "where": {h: str((e or {}).get("where", "")) for h, e in entries.items()},
+    }

@@ -1,0 +1,103 @@
+# The discrepancy stage (report section "Why the numbers differ"): the effective budget read off
+# the paper study's curves, the hypotheses of config key discrepancy.hypotheses (each a study
+# discrepancy/<h> run by the Monte Carlo and gather rules under results/discrepancy/<h>/), their
+# score table, the paper's statistics under the best one, and the budget figure.
+
+from ikbench.discrepancy.hypotheses import PREFIX, budget_spec, hypothesis_names, stage_spec
+
+DISCREPANCY = f"{PAPER_ROOT}/discrepancy"
+HYPOTHESES = hypothesis_names(config)
+DISCREPANCY_SRC = ikc.python_sources(["ikbench.discrepancy.jobs"]) + PACKAGE_DATA
+DISCREPANCY_OUT = {
+    "cells": f"{DISCREPANCY}/budget_cells.csv",
+    "shared": f"{DISCREPANCY}/budget_shared.csv",
+    "scores": f"{DISCREPANCY}/scores.csv",
+    "score_cells": f"{DISCREPANCY}/cells.csv",
+    "conclusions": f"{DISCREPANCY}/conclusions.json",
+    "png": f"{DISCREPANCY}/budget.png",
+    "pdf": f"{DISCREPANCY}/budget.pdf",
+}
+
+
+def hypothesis_runs(wildcards):
+    return [f"{ikc.study_root(name)}/runs.parquet" for name in HYPOTHESES]
+
+
+def hypothesis_pairs(wildcards, input):
+    return " ".join(
+        f"{name.removeprefix(PREFIX)}={path}"
+        for name, path in zip(HYPOTHESES, input.hypotheses, strict=True)
+    )
+
+
+rule discrepancy_budget:
+    """Per solver x pose, the truncation of our curves that best matches the paper's summary;
+    one common and one per-solver evaluation budget, beside the paper's times per run."""
+    input:
+        curves=f"{PAPER_ROOT}/curves.parquet",
+        src=DISCREPANCY_SRC,
+    output:
+        cells=DISCREPANCY_OUT["cells"],
+        shared=DISCREPANCY_OUT["shared"],
+    params:
+        spec=ikc.to_json(budget_spec(config)),
+    log:
+        f"{DISCREPANCY}/logs/budget.log",
+    benchmark:
+        f"{DISCREPANCY}/benchmarks/budget.tsv"
+    shell:
+        "{PYTHON:q} -m ikbench.discrepancy.jobs budget --spec {params.spec:q}"
+        " --curves {input.curves:q} --cells-out {output.cells:q}"
+        " --shared-out {output.shared:q} > {log:q} 2>&1"
+
+
+rule discrepancy_score:
+    """The hypothesis x score table, its per-cell table, and Tables 5, 6, 8/10/12 and 15 under
+    the best-scoring hypothesis."""
+    input:
+        runs=f"{PAPER_ROOT}/runs.parquet",
+        curves=f"{PAPER_ROOT}/curves.parquet",
+        shared=DISCREPANCY_OUT["shared"],
+        hypotheses=hypothesis_runs,
+        src=DISCREPANCY_SRC,
+    output:
+        scores=DISCREPANCY_OUT["scores"],
+        cells=DISCREPANCY_OUT["score_cells"],
+        conclusions=DISCREPANCY_OUT["conclusions"],
+    params:
+        spec=ikc.to_json(stage_spec(config)),
+        pairs=hypothesis_pairs,
+    log:
+        f"{DISCREPANCY}/logs/score.log",
+    benchmark:
+        f"{DISCREPANCY}/benchmarks/score.tsv"
+    shell:
+        "{PYTHON:q} -m ikbench.discrepancy.jobs score --spec {params.spec:q}"
+        " --runs {input.runs:q} --curves {input.curves:q} --shared {input.shared:q}"
+        " --hypothesis {params.pairs} --scores-out {output.scores:q}"
+        " --cells-out {output.cells:q} --conclusions-out {output.conclusions:q} > {log:q} 2>&1"
+
+
+rule discrepancy_figure:
+    """Mean best-so-far f_pose against evaluations with the paper's mean and best and the
+    matched budget."""
+    input:
+        curves=f"{PAPER_ROOT}/curves.parquet",
+        cells=DISCREPANCY_OUT["cells"],
+        src=DISCREPANCY_SRC,
+    output:
+        png=DISCREPANCY_OUT["png"],
+        pdf=DISCREPANCY_OUT["pdf"],
+    params:
+        outdir=DISCREPANCY,
+    log:
+        f"{DISCREPANCY}/logs/figure.log",
+    benchmark:
+        f"{DISCREPANCY}/benchmarks/figure.tsv"
+    shell:
+        "MPLBACKEND=Agg {PYTHON:q} -m ikbench.discrepancy.jobs figure --spec '{{}}'"
+        " --curves {input.curves:q} --cells {input.cells:q} --outdir {params.outdir:q}"
+        " > {log:q} 2>&1"
+
+
+PAPER_TARGETS.extend(DISCREPANCY_OUT.values())
