@@ -54,7 +54,7 @@ def test_defaults_fill_missing_sections(raw):
     assert cfg["protocol"]["hyperparameters"] == "paper"
     assert cfg["objective"] == {
         "penalty": "barrier", "eta": 1000.0, "eps": 1e-4,
-        "residual": {"kind": "matrix", "length_scale": 0.25},
+        "residual": {"kind": "matrix", "length_scale": 0.25, "form": "squared"},
     }  # fmt: skip
     assert cfg["lm"]["mu0"] == 1e-3 and cfg["lm"]["timing_repeats"] == 25
     assert cfg["statistics"]["alpha"] == 0.05
@@ -212,7 +212,7 @@ def test_extra_studies_inherit_the_protocol(cfg):
         assert s.solvers[-1] == "JADE+LM" and s.budget() == studies["paper"].budget()
     assert studies["penalty_smooth"].objective["penalty"] == "smooth"
     physical = studies["residual_physical"].objective
-    assert physical["residual"] == {"kind": "physical", "length_scale": 0.25}
+    assert physical["residual"] == {"kind": "physical", "length_scale": 0.25, "form": "squared"}
     assert physical["penalty"] == "barrier"
     ws = studies["workspace"]
     assert ws.poses[0] == "ws000" and ws.poses[-1] == "ws099" and len(ws.poses) == 100

@@ -2,14 +2,23 @@
 
 from __future__ import annotations
 
+import copy
 import math
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+import yaml
 
+from ikbench import config as ikc
 from ikbench.discrepancy import budget as db
+from ikbench.discrepancy import hypotheses as dh
 from ikbench.discrepancy import score as ds
+from ikbench.discrepancy import variants as dv
+from ikbench.solvers import Budget, FunctionProblem, get_solver
+
+REPO = Path(__file__).resolve().parents[1]
 
 
 # ---------------------------------------------------------------------------- match statistic
@@ -140,3 +149,184 @@ def test_solver_and_common_budgets_recover_shared_budgets():
     cells, paper = _cells(truth_same, {"A": 30, "B": 30})
     common = db.common_budget(cells, paper, 1000, 1e-3)
     assert common == {"evaluations": 30 + 30 * 12, "mismatch": pytest.approx(0.0, abs=1e-12)}
+
+
+# ---------------------------------------------------------------------------- stop-rule options
+
+
+def _constant(x):
+    return np.ones(x.shape[0])
+
+
+@pytest.mark.parametrize(("solver", "per_iteration"), [("PSO", 30), ("GA", 28)])
+def test_stagnation_in_evaluations_is_ceil_of_s_over_m(solver, per_iteration):
+    # A constant function improves only at iteration 0: the window of 300 evaluations is
+    # ceil(300 / m) iterations (10 for m = 30; 11 for GA's m = 28 with 2 elites).
+    problem = FunctionProblem(_constant, [-1.0] * 3, [1.0] * 3)
+    budget = Budget(population=30, max_iterations=500, stagnation=300,
+                    stagnation_unit="evaluations")  # fmt: skip
+    result = get_solver(solver).solve(problem, None, budget, 1)
+    window = math.ceil(300 / per_iteration)
+    assert result.stop_reason == "stagnation"
+    assert result.iterations == window
+    assert result.evaluations == 30 + window * per_iteration
+
+
+def test_relative_tolerance_stops_at_the_first_small_relative_improvement():
+    # f in [1, 1.003] on the box: relative improvements are all below 1 %.
+    problem = FunctionProblem(lambda x: 1.0 + 1e-3 * np.sum(x * x, axis=1), [-1.0] * 3, [1.0] * 3)
+    s, tau = 5, 0.01
+    result = get_solver("GWO").solve(problem, None, Budget(30, 200, s, tolerance=tau), 4)
+    curve = result.best_fitness
+    assert result.iterations == s
+    assert result.stop_reason == ("tolerance" if curve[0] > curve[s] else "stagnation")
+    # tau = 0 is the strict rule: with an improvement in the window it does not stop at S.
+    strict = get_solver("GWO").solve(problem, None, Budget(30, 200, s), 4)
+    if curve[0] > curve[s]:
+        assert strict.iterations > s
+    # a function with large improvements: the rule holds at the stop and at no earlier t >= S
+    sphere = FunctionProblem(lambda x: np.sum(x * x, axis=1), [-1.0] * 3, [1.0] * 3)
+    result = get_solver("GWO").solve(sphere, None, Budget(30, 300, s, tolerance=0.5), 4)
+    best = result.best_fitness
+    t = result.iterations
+    assert result.stop_reason == "tolerance" and s <= t < 300
+    assert best[t - s] - best[t] <= 0.5 * best[t - s]
+    assert all(best[u - s] - best[u] > 0.5 * best[u - s] for u in range(s, t))
+
+
+def test_budget_option_errors():
+    with pytest.raises(ValueError, match="stagnation_unit"):
+        Budget(stagnation_unit="seconds")
+    with pytest.raises(ValueError, match="tolerance"):
+        Budget(tolerance=-0.1)
+    with pytest.raises(ValueError, match="tolerance needs a stagnation window"):
+        Budget(stagnation=None, tolerance=0.1)
+
+
+# ---------------------------------------------------------------------------- root fitness
+@pytest.fixture(scope="module")
+def home_problem():
+    from ikbench import config as ikc
+    from ikbench.poses import poses_from_config
+    from ikbench.robot import DHRobot
+
+    cfg = ikc.load_config(REPO / "config" / "config.yaml")
+    robot = DHRobot.from_config(cfg["robot"])
+    return robot, poses_from_config(cfg["poses"])["home"]
+
+
+def test_root_fitness_is_f_pose_plus_the_penalty(home_problem):
+    from ikbench.objective import Penalty, PoseProblem, Residual
+
+    robot, pose = home_problem
+    population = np.random.default_rng(0).uniform(-3, 3, (8, 6))
+    squared = PoseProblem(robot, pose, Penalty("smooth", eta=1e-3), Residual())
+    root = PoseProblem(robot, pose, Penalty("smooth", eta=1e-3), Residual(form="root"))
+    f2, p2, f1, p1 = (np.empty(8) for _ in range(4))
+    squared.evaluate(population, f2, p2)
+    root.evaluate(population, f1, p1)
+    np.testing.assert_allclose(p1, p2)
+    np.testing.assert_allclose(f1 - p1, f2 - p2**2, rtol=1e-10)  # the same penalty
+    assert root.measures(population[0]).fitness == pytest.approx(f1[0])
+    with pytest.raises(ValueError, match="form 'root' needs"):
+        Residual(kind="physical", form="root")
+
+
+@pytest.mark.parametrize("solver", ["PSO", "GWO", "GA", "JADE"])
+def test_rank_based_solvers_ignore_the_root_form(home_problem, solver):
+    # The reason the root_fitness hypothesis runs ALO only: a monotone change of the fitness
+    # leaves every comparison of these four solvers, hence every run, unchanged.
+    from ikbench.objective import Penalty, PoseProblem, Residual
+
+    robot, pose = home_problem
+    budget = Budget(population=12, max_iterations=30, stagnation=None)
+    runs = [get_solver(solver).solve(PoseProblem(robot, pose, Penalty(), Residual(form=form)),
+                                     None, budget, 5) for form in ("squared", "root")]  # fmt: skip
+    np.testing.assert_array_equal(runs[0].q, runs[1].q)
+    np.testing.assert_array_equal(runs[0].best_f_pose, runs[1].best_f_pose)
+
+
+# ---------------------------------------------------------------------------- hypotheses
+
+
+@pytest.fixture()
+def raw():
+    with open(REPO / "config" / "config.yaml", encoding="utf-8") as fh:
+        return yaml.safe_load(fh)
+
+
+def _hypothesis_fails(raw, entry, *fragments):
+    cfg = copy.deepcopy(raw)
+    cfg["discrepancy"]["hypotheses"] = {"bad": entry}
+    with pytest.raises(ikc.ConfigError) as info:
+        ikc.validate_config(cfg)
+    for fragment in fragments:
+        assert fragment in str(info.value), str(info.value)
+
+
+def test_hypotheses_resolve_as_studies(raw):
+    cfg = ikc.validate_config(copy.deepcopy(raw))
+    s = ikc.study(cfg, "discrepancy/stagnation_evaluations")
+    assert s.root == "results/discrepancy/stagnation_evaluations"
+    assert s.runs == 200 and s.blocks() == {"home-near_singular": tuple(cfg["protocol"]["poses"])}
+    assert s.budget() == {"population": 30, "max_iterations": 500, "stagnation": 300,
+                          "stagnation_unit": "evaluations"}  # fmt: skip
+    spec = ikc.montecarlo_spec(cfg, "discrepancy/wrap_bounds", "PSO", "home-near_singular", "0000")
+    assert spec["hyperparameters"]["boundary"] == "wrap"
+    assert spec["study"] == "discrepancy/wrap_bounds"
+    # the paper study's spec keeps its keys (its jobs are not rerun by the stage's options)
+    paper = ikc.montecarlo_spec(cfg, "paper", "PSO", "home", "0000")
+    assert paper["budget"] == {"population": 30, "max_iterations": 500, "stagnation": 300}
+    assert paper["hyperparameters"]["boundary"] == "clip"
+    # hypotheses are not extra studies (`snakemake studies` does not run them)
+    assert not any(dh.is_hypothesis(n) for n in ikc.study_names(cfg))
+
+
+def test_hypothesis_with_an_unknown_key_names_it(raw):
+    _hypothesis_fails(raw, {"stagnation_unit": "evaluations", "budget": 3},
+                      "discrepancy.hypotheses.bad", "budget")  # fmt: skip
+
+
+def test_hypothesis_that_changes_nothing_names_it(raw):
+    _hypothesis_fails(raw, {"title": "nothing"}, "discrepancy.hypotheses.bad", "changes nothing")
+    _hypothesis_fails(raw, {"stagnation": 300, "objective": {"penalty": "barrier"}},
+                      "discrepancy.hypotheses.bad", "changes nothing")  # fmt: skip
+    _hypothesis_fails(raw, {"solvers": ["PSO"], "hyperparameters": {"PSO": {"boundary": "clip"}}},
+                      "discrepancy.hypotheses.bad", "changes nothing")  # fmt: skip
+
+
+def test_hypothesis_solver_errors(raw):
+    _hypothesis_fails(raw, {"solvers": ["JADE+LM"], "tolerance": 0.1},
+                      "discrepancy.hypotheses.bad.solvers", "JADE+LM")  # fmt: skip
+    _hypothesis_fails(raw, {"solvers": ["GA"], "hyperparameters": {"PSO": {"boundary": "wrap"}}},
+                      "discrepancy.hypotheses.bad.hyperparameters", "PSO")  # fmt: skip
+
+
+def test_hypothesis_stage_checks_the_unknown_key_without_the_schema(raw):
+    cfg = copy.deepcopy(raw)
+    cfg["discrepancy"]["hypotheses"]["x"] = {"tolerance": 0.1, "speed": 2}
+    message = r"discrepancy.hypotheses.x: unknown key\(s\) \['speed'\]"
+    with pytest.raises(ikc.ConfigError, match=message):
+        dh.hypothesis_study(cfg, "discrepancy/x")
+
+
+def test_hypothesis_runs_take_the_other_solvers_from_the_paper_study():
+    paper = pd.DataFrame({"solver": ["PSO"] * 3 + ["GA"] * 3, "pose": "p", "run": [0, 1, 2] * 2,
+                          "f_pose": [1.0, 2, 3, 4, 5, 6], "time_s": 0.1,
+                          "evaluations": 10})  # fmt: skip
+    own = pd.DataFrame({"solver": ["PSO"] * 2, "pose": "p", "run": [0, 1], "f_pose": [7.0, 8],
+                        "time_s": 0.2, "evaluations": 20})  # fmt: skip
+    runs = dv.hypothesis_runs(own, paper, "h")
+    assert runs[["solver", "run", "f_pose"]].values.tolist() == [
+        ["GA", 0, 4.0], ["GA", 1, 5.0], ["PSO", 0, 7.0], ["PSO", 1, 8.0]]  # fmt: skip
+    assert set(runs["study"]) == {"h"}
+
+
+def test_truncated_runs_cut_at_the_budget():
+    curves = pd.DataFrame({"solver": ["A", "A"], "pose": "p", "run": [0, 1],
+                           "best_f_pose": [[3.0, 2.0, 1.0], [5.0, 4.0]],
+                           "evaluations": [[10, 20, 30], [10, 20]]})  # fmt: skip
+    cut = dv.truncated_runs(curves, {"A": 25}, "b")
+    assert cut["f_pose"].tolist() == [2.0, 4.0] and cut["evaluations"].tolist() == [20, 20]
+    cut = dv.truncated_runs(curves, {"A": 5}, "b")  # below N: the initial population
+    assert cut["f_pose"].tolist() == [3.0, 5.0]
