@@ -42,9 +42,9 @@ rule discrepancy_budget:
     params:
         spec=ikc.to_json(budget_spec(config)),
     log:
-        f"{DISCREPANCY}/logs/budget.log",
+        f"{PAPER_ROOT}/logs/discrepancy/budget.log",
     benchmark:
-        f"{DISCREPANCY}/benchmarks/budget.tsv"
+        f"{PAPER_ROOT}/benchmarks/discrepancy/budget.tsv"
     shell:
         "{PYTHON:q} -m ikbench.discrepancy.jobs budget --spec {params.spec:q}"
         " --curves {input.curves:q} --cells-out {output.cells:q}"
@@ -68,9 +68,9 @@ rule discrepancy_score:
         spec=ikc.to_json(stage_spec(config)),
         pairs=hypothesis_pairs,
     log:
-        f"{DISCREPANCY}/logs/score.log",
+        f"{PAPER_ROOT}/logs/discrepancy/score.log",
     benchmark:
-        f"{DISCREPANCY}/benchmarks/score.tsv"
+        f"{PAPER_ROOT}/benchmarks/discrepancy/score.tsv"
     shell:
         "{PYTHON:q} -m ikbench.discrepancy.jobs score --spec {params.spec:q}"
         " --runs {input.runs:q} --curves {input.curves:q} --shared {input.shared:q}"
@@ -91,9 +91,9 @@ rule discrepancy_figure:
     params:
         outdir=DISCREPANCY,
     log:
-        f"{DISCREPANCY}/logs/figure.log",
+        f"{PAPER_ROOT}/logs/discrepancy/figure.log",
     benchmark:
-        f"{DISCREPANCY}/benchmarks/figure.tsv"
+        f"{PAPER_ROOT}/benchmarks/discrepancy/figure.tsv"
     shell:
         "MPLBACKEND=Agg {PYTHON:q} -m ikbench.discrepancy.jobs figure --spec '{{}}'"
         " --curves {input.curves:q} --cells {input.cells:q} --outdir {params.outdir:q}"

@@ -12,6 +12,7 @@ rule report:
         lm=f"{PAPER_ROOT}/lm.parquet",
         trajectory=paper_trajectory,
         stats=stats_files(PAPER_ROOT),
+        discrepancy=list(DISCREPANCY_OUT.values()),
         src=REPORT_SRC,
     output:
         html=report("report/report.html", caption="../report/report.rst", category="Report"),
@@ -21,6 +22,7 @@ rule report:
         tables=input_tables_folder,
         figures=input_figures_folder,
         benchmarks=f"{PAPER_ROOT}/benchmarks",
+        discrepancy=DISCREPANCY,
     log:
         f"{PAPER_ROOT}/logs/report.log",
     benchmark:
@@ -30,7 +32,8 @@ rule report:
         " --html {output.html:q} --tex {output.tex:q} --tables-dir {params.tables:q}"
         " --figures-dir {params.figures:q} --runs {input.runs:q} --lm {input.lm:q}"
         " --trajectory '{input.trajectory}' --stats {input.stats:q}"
-        " --benchmark-root {params.benchmarks:q} > {log:q} 2>&1"
+        " --benchmark-root {params.benchmarks:q} --discrepancy-dir {params.discrepancy:q}"
+        " > {log:q} 2>&1"
 
 
 PAPER_TARGETS.extend(["report/report.html", "report/report.tex"])

@@ -74,6 +74,7 @@ def _parser() -> argparse.ArgumentParser:
         p.add_argument("--benchmark-root", default="results/benchmarks")
         p.add_argument("--roots", nargs="*", default=[], help="study=root pairs")
         p.add_argument("--no-pdf", action="store_true")
+        p.add_argument("--discrepancy-dir", default="", help="the discrepancy stage's outputs")
     return parser
 
 
@@ -108,7 +109,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         paths = write_report(config, args.html, args.tex, args.tables_dir, args.figures_dir,
                              _optional(args.runs), _optional(args.lm), _optional(args.trajectory),
                              args.stats, _benchmarks(args.benchmark_root), args.benchmark_root,
-                             study=args.study, pdf=not args.no_pdf)  # fmt: skip
+                             study=args.study, pdf=not args.no_pdf,
+                             discrepancy_dir=_optional(args.discrepancy_dir))  # fmt: skip
     else:
         from ikbench.report.studies import write_studies_report
 

@@ -21,6 +21,7 @@ import jinja2
 from ikbench.atomic import write_text_atomic
 from ikbench.figures import FIGURES
 from ikbench.report.comparison import comparison_context
+from ikbench.report.discrepancy import discrepancy_context
 from ikbench.report.markup import to_html, to_latex
 from ikbench.report.methods import methods_context
 from ikbench.report.provenance import provenance
@@ -132,12 +133,17 @@ def _base64(path: Path) -> str:
     return base64.b64encode(path.read_bytes()).decode("ascii") if path.exists() else ""
 
 
-def _context(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks, benchmark_root):
+def _context(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks, benchmark_root,
+             discrepancy_dir=None):  # fmt: skip
     config = inputs.config
     text = text_env()
     methods = text.get_template("methods.txt.j2").render(m=methods_context(config, inputs.study))
     comparison = text.get_template("comparison.txt.j2").render(c=comparison_context(inputs))
+    discrepancy = discrepancy_context(discrepancy_dir, tex_dir)
     return {
+        "discrepancy": discrepancy,
+        "discrepancy_text": (text.get_template("discrepancy.txt.j2").render(d=discrepancy)
+                             if discrepancy else ""),  # fmt: skip
         "title": (config.get("report") or {}).get("title", "Inverse-kinematics benchmark report"),
         "paper": load_paper(),
         "methods": methods,
@@ -147,17 +153,30 @@ def _context(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks, bench
     }
 
 
+def _link(env: jinja2.Environment, name: str, context: dict) -> str:
+    """The sentence linking the comparison to "Why the numbers differ" ('' without it)."""
+    return "\n" + env.get_template(name).render() if context["discrepancy"] else ""
+
+
 def render_report(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks=(),
-                  benchmark_root="results/benchmarks") -> tuple[str, str]:  # fmt: skip
-    """(html, latex) of the paper report."""
-    context = _context(inputs, tables_dir, figures_dir, tex_dir, benchmarks, benchmark_root)
-    html = html_env().get_template("report.html.j2").render(
+                  benchmark_root="results/benchmarks",
+                  discrepancy_dir=None) -> tuple[str, str]:  # fmt: skip
+    """(html, latex) of the paper report; the section "Why the numbers differ" when
+    ``discrepancy_dir`` holds the discrepancy stage's outputs."""
+    context = _context(inputs, tables_dir, figures_dir, tex_dir, benchmarks, benchmark_root,
+                       discrepancy_dir)  # fmt: skip
+    html_, latex_ = html_env(), latex_env()
+    html = html_.get_template("report.html.j2").render(
         **context, methods_html=to_html(context["methods"]),
-        comparison_html=to_html(context["comparison"]),
+        comparison_html=to_html(context["comparison"])
+        + _link(html_, "discrepancy_link.html.j2", context),
+        discrepancy_html=to_html(context["discrepancy_text"]),
     )  # fmt: skip
-    latex = latex_env().get_template("report.tex.j2").render(
+    latex = latex_.get_template("report.tex.j2").render(
         **context, methods_latex=to_latex(context["methods"]),
-        comparison_latex=to_latex(context["comparison"]),
+        comparison_latex=to_latex(context["comparison"])
+        + _link(latex_, "discrepancy_link.tex.j2", context),
+        discrepancy_latex=to_latex(context["discrepancy_text"]),
     )  # fmt: skip
     return html, latex
 
@@ -197,6 +216,7 @@ def write_report(
     benchmark_root: str | os.PathLike = "results/benchmarks",
     study: str = "paper",
     pdf: bool = True,
+    discrepancy_dir: str | os.PathLike | None = None,
 ) -> list[Path]:
     """Write report.html and report.tex (and report.pdf when pdflatex exists and pdf=True)."""
     inputs = load_inputs(config, runs, lm=lm, trajectory=trajectory, stats=stats, study=study)
@@ -204,7 +224,7 @@ def write_report(
     tex_path.parent.mkdir(parents=True, exist_ok=True)
     html_path.parent.mkdir(parents=True, exist_ok=True)
     html, latex = render_report(inputs, tables_dir, figures_dir, tex_path.parent, benchmarks,
-                                benchmark_root)  # fmt: skip
+                                benchmark_root, discrepancy_dir)  # fmt: skip
     write_text_atomic(html, html_path)
     write_text_atomic(latex, tex_path)
     written = [html_path, tex_path]
