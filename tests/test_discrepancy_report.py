@@ -16,6 +16,7 @@ from ikbench.report.render import write_report
 from synthetic_results import shared_bundle
 
 SPEC = {"best_of": 1000, "best_floor": 1e-3, "explained_factor": 1.5, "alpha": 0.05,
+        "max_iterations": 500, "stagnation": 300,
         "zero_method": "wilcox", "titles": {"wrapped": "Wrapped bounds"},
         "where": {"wrapped": "Eq. 20"}}  # fmt: skip
 

@@ -271,8 +271,8 @@ def _merge(base: Mapping, override: Mapping) -> dict:
 
 
 def _objective(cfg: Mapping, override: Mapping | None = None) -> dict:
-    defaults = {"penalty": "barrier", "eta": 1000.0, "eps": 1e-4,
-                "residual": {"kind": "matrix", "length_scale": 0.25, "form": "squared"}}  # fmt: skip
+    residual = {"kind": "matrix", "length_scale": 0.25, "form": "squared"}
+    defaults = {"penalty": "barrier", "eta": 1000.0, "eps": 1e-4, "residual": residual}
     merged = _merge(_merge(defaults, cfg.get("objective") or {}), override or {})
     residual = merged.get("residual")
     if isinstance(residual, str):

@@ -149,13 +149,17 @@ def budget_spec(cfg: Mapping) -> dict:
 
 
 def stage_spec(cfg: Mapping) -> dict:
-    """What the score job reads: budget_spec, explained_factor, the statistics' alpha and
-    zero_method, and each hypothesis' title and where (keyed by the name without the prefix)."""
+    """What the score job reads: budget_spec, the protocol's max_iterations and stagnation (for
+    the report's sentences), explained_factor, the statistics' alpha and zero_method, and each
+    hypothesis' title and where (keyed by the name without the prefix)."""
     section = cfg.get("discrepancy") or {}
     statistics = cfg.get("statistics") or {}
     entries = _entries(cfg)
+    paper = ikc.study(cfg, ikc.PAPER)
     return {
         **budget_spec(cfg),
+        "max_iterations": paper.max_iterations,
+        "stagnation": paper.stagnation,
         "explained_factor": float(section.get("explained_factor", 1.5)),
         "alpha": float(statistics.get("alpha", 0.05)),
         "zero_method": str(statistics.get("zero_method", "wilcox")),

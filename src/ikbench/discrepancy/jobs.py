@@ -96,7 +96,8 @@ def score_job(spec: Mapping, runs_path: str, curves_path: str, shared_path: str,
     best = str(scores.loc[scores["hypothesis"] != "protocol", "hypothesis"].iloc[0])
     result = conclusions(variants[best], best, spec["best_of"], spec["alpha"],
                          spec["zero_method"])  # fmt: skip
-    result["settings"] = {k: spec[k] for k in ("best_of", "best_floor", "explained_factor")}
+    result["settings"] = {k: spec.get(k) for k in ("best_of", "best_floor", "explained_factor",
+                                                   "max_iterations", "stagnation")}
     _write_csv(scores, scores_out)
     _write_csv(cells, cells_out)
     with atomic_output(conclusions_out) as tmp:

@@ -53,15 +53,32 @@ def _unexplained(cells: pd.DataFrame, titles: dict) -> list[dict]:
     return rows
 
 
-def _explained_by(cells: pd.DataFrame) -> list[dict]:
-    """Per hypothesis (protocol excluded): the cells it explains, as 'SOLVER pose' labels."""
+def _explained_by(cells: pd.DataFrame, titles: dict) -> list[dict]:
+    """Per hypothesis (protocol excluded): the cells it explains, as 'SOLVER (pose)' labels."""
     out = []
     for name, group in cells[cells["hypothesis"] != BASELINE].groupby("hypothesis", sort=False):
         hits = group[group["explained"]]
         labels = [f"{s} ({pose_label(p)})" for s, p in zip(hits["solver"], hits["pose"],
                                                             strict=True)]  # fmt: skip
-        out.append({"hypothesis": name, "cells": labels})
+        out.append({"hypothesis": name, "title": titles[name], "cells": labels})
     return out
+
+
+def _by_solver(cells: pd.DataFrame, budget_cells: pd.DataFrame, best: str) -> dict:
+    """Solvers every cell of which the best hypothesis explains (with the range of their matched
+    budgets), and solvers with a cell no hypothesis explains."""
+    tested = cells[cells["hypothesis"] != BASELINE]
+    any_explained = tested.groupby(["solver", "pose"])["explained"].any()
+    by_best = tested[tested["hypothesis"] == best].groupby("solver")["explained"].all()
+    matched = sorted(s for s, ok in by_best.items() if ok)
+    unexplained = sorted({s for (s, _), ok in any_explained.items() if not ok})
+    rows = budget_cells[budget_cells["solver"].isin(matched)]
+    return {
+        "matched": matched, "unexplained": unexplained,
+        "iterations": [int(rows["iteration"].min()), int(rows["iteration"].max())] if matched
+        else [], "evaluations": [int(rows["evaluations"].min()), int(rows["evaluations"].max())]
+        if matched else [],
+    }  # fmt: skip
 
 
 def _budget(shared: pd.DataFrame) -> dict:
@@ -91,6 +108,7 @@ def discrepancy_context(folder: str | os.PathLike | None, tex_dir: str | os.Path
         return {}
     scores = pd.read_csv(paths["scores"], keep_default_na=False, na_values=[""])
     cells = pd.read_csv(paths["cells"])
+    budget_cells = pd.read_csv(paths["budget_cells"])
     titles = dict(zip(scores["hypothesis"], scores["title"], strict=True))
     conclusions = json.loads(paths["conclusions"].read_text(encoding="utf-8"))
     tested = scores[scores["hypothesis"] != BASELINE]
@@ -114,10 +132,11 @@ def discrepancy_context(folder: str | os.PathLike | None, tex_dir: str | os.Path
         "rejected": [t for t, r in zip(tested["title"], tested["rejected"], strict=True) if r],
         "kept": [t for t, r in zip(tested["title"], tested["rejected"], strict=True) if not r],
         "cells_total": int(baseline["cells"]),
-        "explained_by": _explained_by(cells),
+        "explained_by": _explained_by(cells, titles),
         "unexplained": _unexplained(cells, titles),
-        "budget_cells": _records(pd.read_csv(paths["budget_cells"]).assign(
-            label=lambda f: f["pose"].map(pose_label))),  # fmt: skip
+        "solvers": _by_solver(cells, budget_cells, str(best["hypothesis"])),
+        "min_runs": int(scores["runs_per_cell"].min()),
+        "budget_cells": _records(budget_cells.assign(label=budget_cells["pose"].map(pose_label))),
         "budget": _budget(pd.read_csv(paths["shared"])),
         "conclusions": {**conclusions, "poses": poses,
                         "title": titles.get(conclusions["hypothesis"], conclusions["hypothesis"])},
