@@ -11,6 +11,7 @@ make Snakemake rerun jobs for code changes.
 from __future__ import annotations
 
 import hashlib
+import math
 import os
 import re
 import shutil
@@ -178,15 +179,19 @@ def test_hyperparameter_change_reruns_only_its_jobs(complete):
     by_rule: dict[str, list[str]] = {}
     for rule, wildcards in jobs:
         by_rule.setdefault(rule, []).append(wildcards)
+    # the paper's GA shards, and the GA shard of the hypothesis that runs GA with the
+    # configured hyperparameters (wrap_bounds runs PSO only)
     assert sorted(by_rule["montecarlo"]) == [
         f"root=results, solver=GA, block=home-near_singular, shard={k}" for k in ("0000", "0001")
-    ]
+    ] + ["root=results/discrepancy/stagnation_evaluations, solver=GA, block=home-near_singular,"
+         " shard=0000"]  # fmt: skip
     assert by_rule["tune"] == ["solver=GA"] and by_rule["trajectory"] == ["solver=GA"]
     assert {"gather", "trajectory_gather", "all"} <= set(by_rule)
     assert not {"compile", "poses", "lm"} & set(by_rule)
     # every other job is downstream of the GA jobs (statistics, tables, figures, report)
     assert set(by_rule) <= {"montecarlo", "tune", "trajectory", "gather", "trajectory_gather",
-                            "stats", "tables", "figures", "report", "all"}  # fmt: skip
+                            "stats", "tables", "figures", "report", "all", "discrepancy_budget",
+                            "discrepancy_score", "discrepancy_figure"}  # fmt: skip
 
 
 def test_tuned_hyperparameters_make_the_monte_carlo_wait_for_tuning(complete):
@@ -202,6 +207,31 @@ def test_tuned_hyperparameters_make_the_monte_carlo_wait_for_tuning(complete):
     tuned_paths = [j for j in jobs if j["rule"] == "trajectory" and "tuning/" in j["input"]]
     assert len(tuned_paths) == len(SOLVERS)  # LM's trajectory has no tuning input
     assert not [j for j in jobs if j["rule"] in ("tune", "compile", "poses", "lm")]
+
+
+def test_discrepancy_stage_runs_its_hypotheses(complete):
+    results = complete / "results" / "discrepancy"
+    scores = pd.read_csv(results / "scores.csv")
+    assert set(scores["hypothesis"]) == {"protocol", "budget_common", "budget_per_solver",
+                                         "stagnation_evaluations", "wrap_bounds"}  # fmt: skip
+    wrapped = pd.read_parquet(results / "wrap_bounds" / "runs.parquet")
+    assert set(wrapped["solver"]) == {"PSO"} and len(wrapped) == 3 * 4
+    assert (wrapped["study"] == "discrepancy/wrap_bounds").all()
+    assert '"boundary": "wrap"' in wrapped["hyperparameters"].iloc[0]
+    # a window of 30 evaluations is ceil(30 / m) iterations (m candidates per iteration): a run
+    # that stops before T_max = 40 has not improved during exactly that many last iterations
+    curves = pd.read_parquet(results / "stagnation_evaluations" / "curves.parquet")
+    early = 0
+    for best, evaluations in zip(curves["best_fitness"], curves["evaluations"], strict=True):
+        window = math.ceil(30 / (evaluations[1] - evaluations[0]))
+        if len(best) - 1 < 40:
+            early += 1
+            assert len(set(best[-window - 1 :])) == 1
+            assert len(best) == window + 1 or best[-window - 2] > best[-window - 1]
+    assert early > 0
+    assert (results / "budget.png").is_file() and (results / "conclusions.json").is_file()
+    html = (complete / "report" / "report.html").read_text(encoding="utf-8")
+    assert 'id="why-differ"' in html and 'href="#why-differ"' in html
 
 
 def test_bad_config_key_fails_fast(tmp_path):
