@@ -200,7 +200,10 @@ def test_tuned_hyperparameters_make_the_monte_carlo_wait_for_tuning(complete):
     (complete / "config" / "test_tuned.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
     jobs = dry_run(complete, config="config/test_tuned.yaml")
     shards = [j for j in jobs if j["rule"] == "montecarlo"]
-    assert len(shards) == len(SOLVERS) * 2  # the hyperparameter source changed: all rerun
+    paper = [j for j in shards if "root=results," in j["wildcards"]]
+    assert len(paper) == len(SOLVERS) * 2  # the hyperparameter source changed: all rerun
+    # the hypotheses inherit the protocol's source: their shards (5 + 1 PSO) rerun and wait too
+    assert len(shards) - len(paper) == len(SOLVERS) + 1
     for job in shards:
         solver = re.search(r"solver=(\w+)", job["wildcards"]).group(1)
         assert f"results/tuning/{solver}.yaml" in job["input"]
