@@ -389,7 +389,10 @@ def test_json_streams_and_ctrl_c_exits_130_keeping_the_lines(repo_root, config_p
         first = [proc.stdout.readline() for _ in range(3)]
         time.sleep(0.2)
         proc.send_signal(signal.SIGINT)
-        rest, err = proc.communicate(timeout=60)
+        # read through the same buffered file objects: communicate() reads the raw pipes and
+        # would drop what readline() already buffered (stderr holds one line, no deadlock)
+        rest, err = proc.stdout.read(), proc.stderr.read()
+        proc.wait(timeout=60)
     finally:
         if proc.poll() is None:
             proc.kill()
