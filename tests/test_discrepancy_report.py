@@ -78,6 +78,8 @@ def test_report_section_why_differ(stage):
     assert html.count('id="why-differ"') == 1
     comparison = html[html.index('id="comparison"'):html.index('id="why-differ"')]
     assert 'href="#why-differ"' in comparison
+    findings = html[html.index('id="key-findings"'):html.index('id="comparison"')]
+    assert 'href="#why-differ"' in findings  # the Key findings link to the section too
     assert "\\label{why-differ}" in tex and "\\ref{why-differ}" in tex
     scores = pd.read_csv(stage["out"] / "scores.csv")
     table = html[html.index('id="table-why-differ"'):]

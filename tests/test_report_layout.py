@@ -118,43 +118,17 @@ def test_key_findings_come_first_and_link_their_tables(report):
     assert "\\hyperref[table-8]" in tex
 
 
-def test_findings_link_why_differ_only_when_that_section_exists(report, monkeypatch):
+def test_findings_do_not_link_why_differ_without_that_section(report):
+    """Without the discrepancy stage's outputs no sentence points at #why-differ (the linked
+    case is tested with the stage's outputs in test_discrepancy_report.py)."""
     import ikbench.report.render as render
 
     built, config = report["bundle"], report["config"]
     inputs = load_inputs(config, built["runs"], lm=built["lm"], trajectory=built["trajectory"],
                          stats=built["stats"])  # fmt: skip
     args = (inputs, built["tables"], built["figures"], report["tex"].parent)
-    html, _ = render.render_report(*args)
-    assert "#why-differ" not in html
-    original = render.html_env
-
-    def with_section():
-        env = original()
-        get = env.get_template
-
-        def get_template(name, *args, **kwargs):
-            template = get(name, *args, **kwargs)
-            if name != "report.html.j2":
-                return template
-            return _Appending(template, '<h2 id="why-differ">Why</h2>')
-
-        env.get_template = get_template
-        return env
-
-    monkeypatch.setattr(render, "html_env", with_section)
-    html, _ = render.render_report(*args)
-    assert '<a href="#why-differ">' in html
-
-
-class _Appending:
-    """A template whose output gets extra HTML before </body> (a stand-in section)."""
-
-    def __init__(self, template, extra: str):
-        self.template, self.extra = template, extra
-
-    def render(self, **context) -> str:
-        return self.template.render(**context).replace("</body>", self.extra + "</body>")
+    html, latex = render.render_report(*args)
+    assert "#why-differ" not in html and "why-differ" not in latex
 
 
 def test_markup_links():
