@@ -53,7 +53,7 @@ def test_arrays_keep_shape_and_angle():
 
 def test_every_module_uses_the_one_helper():
     from ikbench import analytic, lm, trajectory
-    from ikbench.solvers import hybrid
+    from ikbench.solvers import analytic_floor, hybrid
 
-    for module in (analytic, lm, trajectory, hybrid):
+    for module in (analytic, lm, trajectory, hybrid, analytic_floor):
         assert module.wrap_angles is wrap_angles, module.__name__

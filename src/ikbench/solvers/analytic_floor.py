@@ -17,6 +17,7 @@ import time
 import numpy as np
 
 from ikbench import analytic
+from ikbench.angles import wrap_angles
 from ikbench.solvers._restarts import SEEDS, point_result, start_point
 from ikbench.solvers.base import Solver, as_generator
 
@@ -35,7 +36,7 @@ class AnalyticFloor(Solver):
         solutions = analytic.analytic_solutions(problem.robot, problem.target.matrix)
         if solutions:
             qs = np.array([s.q for s in solutions])
-            distance = np.linalg.norm(np.mod(qs - q0 + np.pi, 2 * np.pi) - np.pi, axis=1)
+            distance = np.linalg.norm(wrap_angles(qs - q0), axis=1)
             q = qs[int(np.argmin(distance))].copy()
         else:
             q = q0.copy()
