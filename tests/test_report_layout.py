@@ -118,43 +118,35 @@ def test_key_findings_come_first_and_link_their_tables(report):
     assert "\\hyperref[table-8]" in tex
 
 
-def test_findings_link_why_differ_only_when_that_section_exists(report, monkeypatch):
-    import ikbench.report.render as render
+def test_findings_link_why_differ_only_when_that_section_exists(report, tmp_path):
+    """Without the discrepancy stage's outputs no link to #why-differ; with them the Key
+    findings link to that section, in the HTML and the LaTeX."""
+    import pandas as pd
+
+    from ikbench.discrepancy import jobs
+    from ikbench.report.render import render_report
+    from test_discrepancy_report import SPEC
 
     built, config = report["bundle"], report["config"]
     inputs = load_inputs(config, built["runs"], lm=built["lm"], trajectory=built["trajectory"],
                          stats=built["stats"])  # fmt: skip
-    args = (inputs, built["tables"], built["figures"], report["tex"].parent)
-    html, _ = render.render_report(*args)
-    assert "#why-differ" not in html
-    original = render.html_env
-
-    def with_section():
-        env = original()
-        get = env.get_template
-
-        def get_template(name, *args, **kwargs):
-            template = get(name, *args, **kwargs)
-            if name != "report.html.j2":
-                return template
-            return _Appending(template, '<h2 id="why-differ">Why</h2>')
-
-        env.get_template = get_template
-        return env
-
-    monkeypatch.setattr(render, "html_env", with_section)
-    html, _ = render.render_report(*args)
-    assert '<a href="#why-differ">' in html
-
-
-class _Appending:
-    """A template whose output gets extra HTML before </body> (a stand-in section)."""
-
-    def __init__(self, template, extra: str):
-        self.template, self.extra = template, extra
-
-    def render(self, **context) -> str:
-        return self.template.render(**context).replace("</body>", self.extra + "</body>")
+    args = (inputs, built["tables"], built["figures"], tmp_path)
+    html, latex = render_report(*args, discrepancy_dir=tmp_path / "missing")
+    assert "#why-differ" not in html and "why-differ" not in latex
+    out = tmp_path / "discrepancy"
+    out.mkdir()
+    jobs.budget_job(SPEC, str(built["curves"]), str(out / "budget_cells.csv"),
+                    str(out / "budget_shared.csv"))  # fmt: skip
+    runs = pd.read_parquet(built["runs"])
+    runs[runs["solver"] == "PSO"].to_parquet(out / "wrapped.parquet")
+    jobs.score_job(SPEC, str(built["runs"]), str(built["curves"]), str(out / "budget_shared.csv"),
+                   {"wrapped": str(out / "wrapped.parquet")}, str(out / "scores.csv"),
+                   str(out / "cells.csv"), str(out / "conclusions.json"))  # fmt: skip
+    jobs.figure_job(SPEC, str(built["curves"]), str(out / "budget_cells.csv"), str(out))
+    html, latex = render_report(*args, discrepancy_dir=out)
+    block = re.search(r'<section class="findings">(.*?)</section>', html, re.S).group(1)
+    assert '<a href="#why-differ">' in block and 'id="why-differ"' in html
+    assert "\\hyperref[why-differ]" in latex and "\\label{why-differ}" in latex
 
 
 def test_markup_links():

@@ -116,7 +116,8 @@ def _machine(runs: pd.DataFrame) -> str:
     text = f"{os.cpu_count()} logical CPUs"
     if load.size and np.isfinite(load).any():
         low, high = np.nanmin(load), np.nanmax(load)
-        text += f"; 1-min load average {low:.1f}-{high:.1f} when the shards started"
+        text += (f"; 1-min load average {format_value(low, 'n2')}-{format_value(high, 'n2')} "
+                 "when the shards started")  # fmt: skip
     return text
 
 
@@ -154,7 +155,8 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str) -> 
                         "(times in ms; a miss counts with the time it used; the stop reasons "
                         "are in league_table.csv).", LABELS),
             _html_table(goal, f"The goal on the random queries: success >= "
-                        f"{100 * GOAL_RATE:g} % and median time <= {REFERENCE}'s median.",
+                        f"{format_value(GOAL_RATE, 'pct')} and median time <= {REFERENCE}'s "
+                        "median.",
                         LABELS),
         ],  # fmt: skip
         "figure": base64.b64encode(figure.read_bytes()).decode("ascii"),
