@@ -69,7 +69,8 @@ def test_rotvec_waypoints_through_table_18_and_figure_8(inputs):
     table, reference = waypoints_table(rotvec_inputs), waypoints_table(inputs)
     assert len(table.frame) == len(names)
     pd.testing.assert_frame_equal(table.frame, reference.frame)
-    figure = build_figures(rotvec_inputs, targets=[{"position_mm": 10.0, "rotation_deg": 1.0}])["fig-08-trajectory"]
+    targets = [{"position_mm": 10.0, "rotation_deg": 1.0}]
+    figure = build_figures(rotvec_inputs, targets=targets)["fig-08-trajectory"]
     titles = [ax.get_title() for ax in figure.axes if ax.get_title()]
     assert titles == [
         f"({chr(97 + j)}) {w['name'].replace('_', ' ')}"
