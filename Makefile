@@ -8,12 +8,12 @@ CORES  ?= 2
 # Jobs started by Snakemake (locally or through SLURM) find the venv's python first.
 export PATH := $(CURDIR)/$(BIN):$(PATH)
 
-.PHONY: setup reproduce studies league test test-fast bench lint clean
+.PHONY: setup reproduce studies league test test-fast bench lint constraints clean
 
-$(BIN)/ikbench: pyproject.toml
+$(BIN)/ikbench: pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/pip install --quiet --upgrade pip
-	$(BIN)/pip install --quiet -e '.[test,slurm,peers]'
+	$(BIN)/pip install --quiet --upgrade 'pip>=24'
+	$(BIN)/pip install --quiet -c constraints.txt -e '.[test,slurm,peers]'
 	touch $@
 
 setup: $(BIN)/ikbench
@@ -36,8 +36,18 @@ test-fast: setup
 bench: setup
 	$(BIN)/python benchmarks/bench.py
 
+# Style and workflow lint (run by CI before the tests); the only accepted snakemake --lint
+# findings are listed, each with its reason, in workflow/lint-exceptions.yaml.
 lint: setup
 	$(BIN)/ruff check .
+	$(BIN)/ruff format --check .
+	$(BIN)/snakefmt --check Snakefile workflow/rules
+	$(BIN)/python .ci/snakemake-lint workflow/lint-exceptions.yaml
+
+# Re-pin constraints.txt to what the current venv holds (after a deliberate upgrade).
+constraints: setup
+	{ sed -n '1,2p' constraints.txt; $(BIN)/pip freeze --exclude-editable | grep -v '^ikbench'; } > constraints.txt.new
+	mv constraints.txt.new constraints.txt
 
 clean:
 	find results report -mindepth 1 -maxdepth 1 ! -name README.md -exec rm -rf {} +

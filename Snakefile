@@ -3,21 +3,18 @@
 # Another config: `snakemake -c2 --configfile config/test.yaml` (the file replaces
 # config/config.yaml entirely). Rules only wire files to the package: see workflow/rules/.
 
-import os
 import sys
 from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
 
 try:
-    import ikbench
-except ImportError:  # not installed: use the repository's src/ (jobs inherit PYTHONPATH)
-    _src = str(Path(workflow.basedir) / "src")
-    sys.path.insert(0, _src)
-    os.environ["PYTHONPATH"] = os.pathsep.join(
-        [_src] + ([os.environ["PYTHONPATH"]] if os.environ.get("PYTHONPATH") else [])
-    )
-from ikbench import configcheck
+    from ikbench import configcheck
+except ImportError as exc:  # jobs run `python -m ikbench...`: the package must be installed
+    raise WorkflowError(
+        f"ikbench cannot be imported by {sys.executable} ({exc}); run `make setup` and use "
+        ".venv/bin/snakemake (README)"
+    ) from None
 
 DEFAULT_CONFIG = "config/config.yaml"
 SCHEMA = Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"
@@ -44,6 +41,7 @@ except configcheck.ConfigError as exc:
 
 
 include: "workflow/rules/common.smk"
+include: "workflow/rules/report_common.smk"
 include: "workflow/rules/tune.smk"
 include: "workflow/rules/montecarlo.smk"
 include: "workflow/rules/gather.smk"

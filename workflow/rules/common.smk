@@ -1,4 +1,4 @@
-# Helpers shared by every rule file: paths, wildcard constraints, targets, params and source
+# Helpers shared by all stages: paths, wildcard constraints, targets, params and source
 # inputs. All logic lives in the package (ikbench.config builds every job spec); the functions
 # here only look things up for a job's wildcards. No rule is defined in this file.
 #
@@ -52,7 +52,7 @@ wildcard_constraints:
     root=ikc.name_regex(ROOTS),
     solver=ikc.name_regex(ALL_SOLVERS),
     block=ikc.name_regex(ALL_BLOCKS),
-    shard=r"\d{" + str(ikc.SHARD_WIDTH) + "}",
+    shard=rf"\d{{{ikc.SHARD_WIDTH}}}",
 
 
 # ------------------------------------------------------------------------------ lookups

@@ -3,33 +3,6 @@
 # discrepancy/<h> run by the Monte Carlo and gather rules under results/discrepancy/<h>/), their
 # score table, the paper's statistics under the best one, and the budget figure.
 
-from ikbench.discrepancy.hypotheses import PREFIX, budget_spec, hypothesis_names, stage_spec
-
-DISCREPANCY = f"{PAPER_ROOT}/discrepancy"
-HYPOTHESES = hypothesis_names(config)
-DISCREPANCY_SRC = ikc.python_sources(["ikbench.discrepancy.jobs"]) + PACKAGE_DATA
-DISCREPANCY_OUT = {
-    "cells": f"{DISCREPANCY}/budget_cells.csv",
-    "shared": f"{DISCREPANCY}/budget_shared.csv",
-    "scores": f"{DISCREPANCY}/scores.csv",
-    "score_cells": f"{DISCREPANCY}/cells.csv",
-    "conclusions": f"{DISCREPANCY}/conclusions.json",
-    "png": f"{DISCREPANCY}/budget.png",
-    "pdf": f"{DISCREPANCY}/budget.pdf",
-}
-
-
-def hypothesis_runs(wildcards):
-    return [f"{ikc.study_root(name)}/runs.parquet" for name in HYPOTHESES]
-
-
-def hypothesis_pairs(wildcards, input):
-    return " ".join(
-        f"{name.removeprefix(PREFIX)}={path}"
-        for name, path in zip(HYPOTHESES, input.hypotheses, strict=True)
-    )
-
-
 rule discrepancy_budget:
     """Per solver x pose, the truncation of our curves that best matches the paper's summary;
     one common and one per-solver evaluation budget, beside the paper's times per run."""
@@ -89,7 +62,7 @@ rule discrepancy_figure:
         png=DISCREPANCY_OUT["png"],
         pdf=DISCREPANCY_OUT["pdf"],
     params:
-        outdir=DISCREPANCY,
+        outdir=figures_folder,
     log:
         f"{PAPER_ROOT}/logs/discrepancy/figure.log",
     benchmark:

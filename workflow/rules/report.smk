@@ -22,7 +22,7 @@ rule report:
         tables=input_tables_folder,
         figures=input_figures_folder,
         benchmarks=f"{PAPER_ROOT}/benchmarks",
-        discrepancy=DISCREPANCY,
+        discrepancy=input_discrepancy_folder,
     log:
         f"{PAPER_ROOT}/logs/report.log",
     benchmark:

@@ -1,6 +1,8 @@
-# Helpers of the report side's rule files (stats, tables, figures, report): file lists, source
-# inputs and params. Included by stats.smk; no rule is defined here.
+# Helpers of the analysis and report stages (stats, tables, figures, discrepancy, report):
+# file lists, source inputs and params. Included from the Snakefile after common.smk; no rule is
+# defined here.
 
+from ikbench.discrepancy.hypotheses import PREFIX, budget_spec, hypothesis_names, stage_spec
 from ikbench.figures import FIGURES
 from ikbench.tables import table_stems
 
@@ -79,6 +81,10 @@ def input_figures_folder(wildcards, input):
     return folder_of(input.figures)
 
 
+def input_discrepancy_folder(wildcards, input):
+    return folder_of(input.discrepancy)
+
+
 def studies_report_inputs(wildcards):
     """Run, curve, statistics and pose-set files of every extra study."""
     files = []
@@ -92,3 +98,29 @@ def studies_report_inputs(wildcards):
 def studies_roots(wildcards):
     """study=root pairs of every extra study for the studies job."""
     return " ".join(f"{name}={ikc.study_root(name)}" for name in EXTRA_STUDIES)
+
+
+# ------------------------------------------------------------------------------ discrepancy
+DISCREPANCY = f"{PAPER_ROOT}/discrepancy"
+HYPOTHESES = hypothesis_names(config)
+DISCREPANCY_SRC = ikc.python_sources(["ikbench.discrepancy.jobs"]) + PACKAGE_DATA
+DISCREPANCY_OUT = {
+    "cells": f"{DISCREPANCY}/budget_cells.csv",
+    "shared": f"{DISCREPANCY}/budget_shared.csv",
+    "scores": f"{DISCREPANCY}/scores.csv",
+    "score_cells": f"{DISCREPANCY}/cells.csv",
+    "conclusions": f"{DISCREPANCY}/conclusions.json",
+    "png": f"{DISCREPANCY}/budget.png",
+    "pdf": f"{DISCREPANCY}/budget.pdf",
+}
+
+
+def hypothesis_runs(wildcards):
+    return [f"{ikc.study_root(name)}/runs.parquet" for name in HYPOTHESES]
+
+
+def hypothesis_pairs(wildcards, input):
+    return " ".join(
+        f"{name.removeprefix(PREFIX)}={path}"
+        for name, path in zip(HYPOTHESES, input.hypotheses, strict=True)
+    )

@@ -2,9 +2,6 @@
 # Wilcoxon-Holm, summaries -> {root}/stats/<name>.csv and .parquet (ikbench.stats).
 
 
-include: "report_common.smk"
-
-
 rule stats:
     """compute_all(runs, alpha, zero_method) plus the summary with the configured success
     thresholds."""
