@@ -99,7 +99,7 @@ solvers:
   ALO:
     hyperparameters: {elite_ratio: 0.1, fix_sign_quirk: false, roulette_eps: 1.0e-12}
     tuning: {elite_ratio: [0.0, 0.5]}
-  # The hybrid of issue 3 (studies): JADE, then the LM polish from JADE's best q.
+  # The hybrid (studies): JADE, then the LM polish from JADE's best q.
   JADE+LM:
     hyperparameters: {polish_tolerance: 1.0e-12, polish_max_iterations: 100}
 
@@ -152,7 +152,7 @@ statistics:
 report:
   title: "UR3 inverse kinematics by metaheuristics: a reproduction"
 
-# Studies beyond the paper (issue 6), run by `snakemake -c2 studies`, each written under
+# Studies beyond the paper, run by `snakemake -c2 studies`, each written under
 # results/<name>/ with the same layout as the paper's results/. A study changes any of: poses (names of
 # configured poses, or `generate` a workspace set), solvers, objective, runs, budget,
 # hyperparameters; everything else comes from `protocol` and `objective`. `group` puts studies
@@ -201,7 +201,7 @@ studies:
     runs_per_shard: 20
     poses_per_shard: 10
 
-# The IK-solver league (issue 10), run by `snakemake -c2 league` -> report/league.html: every
+# The IK-solver league, run by `snakemake -c2 league` -> report/league.html: every
 # solver below on TRAC-IK's protocol (random reachable configurations uniform within the joint
 # limits, target FK(q), start = the nominal configuration midway between the limits, success =
 # per-axis position and orientation error <= epsilon, a wall-time limit per query), plus the

@@ -135,7 +135,7 @@ statistics:
 report:
   title: "ikbench test run"
 
-# One tiny extra study (issue 6 test): a generated workspace set of 4 poses (1 ill-conditioned),
+# One tiny extra study: a generated workspace set of 4 poses (1 ill-conditioned),
 # two solvers including the hybrid, the smooth penalty, 2 runs, 2 poses per job.
 studies:
   tiny:

@@ -1,4 +1,4 @@
-# The paper report (issue 5): report/report.html (self-contained) and report/report.tex, which
+# The paper report: report/report.html (self-contained) and report/report.tex, which
 # the job compiles into report/report.pdf when pdflatex is installed (the log says when not).
 # Outputs are marked with report() so that `snakemake --report report.html` shows them too.
 

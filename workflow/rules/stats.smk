@@ -1,4 +1,4 @@
-# Statistics of every study's run table (issue 5): normality, Levene, Friedman, mean ranks,
+# Statistics of every study's run table: normality, Levene, Friedman, mean ranks,
 # Wilcoxon-Holm, summaries -> {root}/stats/<name>.csv and .parquet (ikbench.stats).
 
 

@@ -575,7 +575,7 @@ properties:
             hyperparameters: {type: object, default: {}, description: "Overrides of the solver's hyperparameters (metaheuristics and hybrids start from solvers.<name>, LM from the lm section)."}
 
   studies:
-    description: Extra studies (issue 6), run by the target `studies`. Names become directories under results/.
+    description: Extra studies, run by the target `studies`. Names become directories under results/.
     type: object
     default: {}
     propertyNames: {$ref: "#/$defs/name"}

@@ -1,4 +1,4 @@
-"""The studies report (issue 6): report/studies.html (self-contained) and report/studies.tex,
+"""The studies report: report/studies.html (self-contained) and report/studies.tex,
 one section per study group of config `studies`.
 
 A group of several studies over the same poses is a *variants* section (the penalty ablation);

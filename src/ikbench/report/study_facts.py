@@ -1,4 +1,4 @@
-"""The facts of the studies report (issue 6), computed from each study's run table.
+"""The facts of the studies report, computed from each study's run table.
 
 Two kinds of section:
 
