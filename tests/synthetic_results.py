@@ -44,7 +44,7 @@ def _exact_solutions(robot: DHRobot, T: np.ndarray) -> list[np.ndarray]:
         from ikbench.analytic import analytic_solutions
 
         return [np.asarray(s.q, dtype=float) for s in analytic_solutions(robot, T)]
-    except Exception:  # noqa: BLE001 - a preview must not depend on the analytic module
+    except ValueError:  # no UR closed form for this arm: start from home
         return [np.asarray(robot.home, dtype=float)]
 
 

@@ -163,7 +163,7 @@ def warm_up_lock():
     for folder in candidates:
         try:
             folder.mkdir(parents=True, exist_ok=True)
-            handle = open(folder / f".ikbench-numba-{key}.lock", "a+")  # noqa: SIM115
+            handle = open(folder / f".ikbench-numba-{key}.lock", "a+")
             break
         except OSError:
             continue

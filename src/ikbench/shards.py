@@ -71,7 +71,7 @@ def file_problem(path: str | os.PathLike, schema, rows: int) -> str | None:
     try:
         metadata = pq.read_metadata(path)
         columns = _columns(metadata.schema.to_arrow_schema())
-    except Exception as exc:  # noqa: BLE001 - any reader error means a damaged file
+    except Exception as exc:  # pyarrow raises many types: any reader error means a damaged file
         return f"unreadable ({type(exc).__name__}: {exc})"
     expected = _columns(schema)
     if columns != expected:

@@ -37,7 +37,7 @@ def solver_documentation(name: str) -> dict:
         from ikbench.solvers import get_solver
 
         solver = get_solver(name)
-    except Exception:  # noqa: BLE001 - the report must render even without the solver
+    except ValueError:  # a name the registry does not know: the section says nothing of it
         return {"defaults": {}, "choices": "", "summary": ""}
     module = inspect.getmodule(type(solver))
     module_doc = inspect.getdoc(module) or ""
@@ -53,7 +53,7 @@ def _study(config: dict, name: str):
         from ikbench.config import study
 
         return study(config, name)
-    except Exception:  # noqa: BLE001 - a partial config still gets a methods section
+    except (ValueError, KeyError):  # a partial config still gets a methods section
         return None
 
 

@@ -53,6 +53,6 @@ def branch_of_paper_q(robot: DHRobot, T_target: np.ndarray, q_deg) -> str:
         from ikbench.analytic import nearest_branch
 
         label, _ = nearest_branch(robot, T_target, np.radians(np.asarray(q_deg, dtype=float)))
-    except Exception:  # noqa: BLE001 - a non-UR arm or a missing module leaves the cell empty
+    except ValueError:  # NotAnalyticError (no UR closed form) or a malformed q: empty cell
         return ""
     return short_branch(label or "")
