@@ -10,9 +10,10 @@ from ikbench.league import spec as league_spec
 league_spec.check_league(config)
 LEAGUE = league_spec.ROOT
 LEAGUE_SOLVERS = league_spec.league_solvers(config)
-# TRAC-IK runs two threads per query (KDL and SQP): its jobs get both cores, so that its
-# time limit is not shared with another job.
-LEAGUE_THREADS = {"TRAC-IK": 2}
+# Every league job claims two cores (capped by -c): the timed solvers never share the machine
+# with another league job (TRAC-IK runs two threads per query, KDL and SQP, itself), and the
+# idle core absorbs other load. The jobs then run one after another.
+LEAGUE_THREADS = 2
 
 
 def league_shards(wildcards):
@@ -59,7 +60,7 @@ rule league_shard:
         league_solver=ikc.name_regex(LEAGUE_SOLVERS),
     params:
         spec=league_shard_params,
-    threads: lambda wildcards: LEAGUE_THREADS.get(wildcards.league_solver, 1)
+    threads: LEAGUE_THREADS
     log:
         f"{LEAGUE}/logs/shards/{{league_solver}}/{{shard}}.log",
     benchmark:
