@@ -37,8 +37,8 @@ _TABLE_FORMATS = {
     "queries": "d", "success_rate": "pct", "time_mean_ms": "g3", "time_median_ms": "g3",
     "time_p99_ms": "g3", "evaluations_mean": "g4", "position_error_median_m": "e2",
     "orientation_error_median_rad": "e2", "success_rate_random": "pct", "median_ms": "g3",
-    "reference_median_ms": "g3", "meets_goal": "bool", "chi2": "g4", "p": "p", "p_raw": "p",
-    "p_holm": "p", "kendall_w": "f3", "mean_rank": "f2", "significant": "bool",
+    "reference_median_ms": "g3", "meets_goal": "bool", "misses": "d", "chi2": "g4", "p": "p",
+    "p_raw": "p", "p_holm": "p", "kendall_w": "f3", "mean_rank": "f2", "significant": "bool",
     "median_diff": "e2", "n_blocks": "d", "k": "d", "statistic": "g4",
 }  # fmt: skip
 
@@ -102,6 +102,7 @@ LABELS = {
     "success_paper": "success paper poses", "success_workspace": "success workspace",
     "success_random": "success random", "median_ms": "median ms",
     "reference_median_ms": f"{REFERENCE} median ms", "meets_goal": "meets the goal",
+    "misses": "misses",
     "pose": "query family", "solver_a": "solver", "solver_b": "against",
 }  # fmt: skip
 
@@ -148,7 +149,7 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str) -> 
         "met": [r.solver for r in goal.itertuples()
                 if r.meets_goal and r.solver not in (REFERENCE, FLOOR)],  # fmt: skip
         "floor": FLOOR,
-        "counts": spec["random_counts"],
+        "counts": {s: spec["random_counts"][s] for s in spec["solvers"]},
         "tables": [
             _html_table(table.drop(columns="stops"), "League table: every query of each solver "
                         "(times in ms; a miss counts with the time it used; the stop reasons "

@@ -108,14 +108,15 @@ def paired_tests(runs: pd.DataFrame, alpha: float, zero_method: str) -> dict[str
 
 
 def goal(runs: pd.DataFrame, reference: str, rate: float) -> pd.DataFrame:
-    """Per solver on the random set: queries, success rate, median time (ms), the reference
-    solver's median in the same run, and ``meets_goal`` (success >= rate and median <= the
-    reference's). Empty when the reference did not run."""
+    """Per solver on the random set: queries, success rate, misses, median time (ms), the
+    reference solver's median in the same run, and ``meets_goal`` (success >= rate and median
+    <= the reference's). Empty when the reference did not run."""
     rows = runs[runs["set"] == RANDOM]
     grouped = rows.groupby("solver", sort=False)
     frame = pd.DataFrame({
         "queries": grouped.size(),
         "success_rate": grouped["success"].mean(),
+        "misses": grouped["success"].apply(lambda ok: int((~ok).sum())),
         "median_ms": 1e3 * grouped["time_s"].median(),
     }).reset_index()  # fmt: skip
     if reference not in set(frame["solver"]):
