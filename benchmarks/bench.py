@@ -28,10 +28,10 @@ import yaml
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
-from ikbench import kernels
-from ikbench.objective import Penalty, PoseProblem
-from ikbench.poses import Pose, poses_from_config
-from ikbench.robot import DHRobot
+from ikbench import kernels  # noqa: E402
+from ikbench.objective import Penalty, PoseProblem  # noqa: E402
+from ikbench.poses import Pose, poses_from_config  # noqa: E402
+from ikbench.robot import DHRobot  # noqa: E402
 
 
 @dataclass(frozen=True)

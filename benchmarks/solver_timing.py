@@ -29,11 +29,11 @@ import yaml
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
-from ikbench.objective import PoseProblem
-from ikbench.poses import poses_from_config
-from ikbench.robot import DHRobot
-from ikbench.seeding import run_generator
-from ikbench.solvers import Budget, get_solver, warm_up
+from ikbench.objective import PoseProblem  # noqa: E402
+from ikbench.poses import poses_from_config  # noqa: E402
+from ikbench.robot import DHRobot  # noqa: E402
+from ikbench.seeding import run_generator  # noqa: E402
+from ikbench.solvers import Budget, get_solver, warm_up  # noqa: E402
 
 SOLVERS = ("PSO", "GWO", "GA", "JADE", "ALO", "JADE+LM")
 POSE = "home"
