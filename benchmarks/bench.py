@@ -110,14 +110,38 @@ def bench_fitness(ctx: Context) -> list[Row]:
         wrapped = median_seconds(lambda p=problem: p.evaluate(pop, fitness, f_pose), ctx.repeats)
         raw = median_seconds(_kernel_call(problem, pop, fitness, f_pose), ctx.repeats)
         per = 1e6 / POPULATION
-        rows.append(Row("fitness", f"PoseProblem.evaluate {kind}", wrapped * per, "candidate",
-                        ctx.repeats, note))
-        rows.append(Row("fitness", f"evaluate_population {kind}", raw * per, "candidate",
-                        ctx.repeats, "kernel only"))
+        rows.append(
+            Row(
+                "fitness",
+                f"PoseProblem.evaluate {kind}",
+                wrapped * per,
+                "candidate",
+                ctx.repeats,
+                note,
+            )
+        )
+        rows.append(
+            Row(
+                "fitness",
+                f"evaluate_population {kind}",
+                raw * per,
+                "candidate",
+                ctx.repeats,
+                "kernel only",
+            )
+        )
     J = ctx.robot.jacobian(pop)
     reference = median_seconds(lambda: np.linalg.svd(J, compute_uv=False), ctx.repeats // 4)
-    rows.append(Row("fitness", "numpy svd of 30 Jacobians", reference * 1e6 / POPULATION,
-                    "candidate", ctx.repeats // 4, "reference scale only"))
+    rows.append(
+        Row(
+            "fitness",
+            "numpy svd of 30 Jacobians",
+            reference * 1e6 / POPULATION,
+            "candidate",
+            ctx.repeats // 4,
+            "reference scale only",
+        )
+    )
     return rows
 
 
@@ -136,8 +160,7 @@ def bench_lm(ctx: Context) -> list[Row]:
         result = lm.solve_lm(ctx.robot, pose)
         seconds = median_seconds(lambda p=pose: lm.solve_lm(ctx.robot, p), ctx.repeats // 10, 3)
         note = f"{result.iterations} iterations, residual {result.residual:.2e}"
-        rows.append(Row("lm", f"solve_lm {name}", seconds * 1e6, "solve", ctx.repeats // 10,
-                        note))
+        rows.append(Row("lm", f"solve_lm {name}", seconds * 1e6, "solve", ctx.repeats // 10, note))
     return rows
 
 
@@ -150,8 +173,14 @@ def bench_solvers(ctx: Context) -> list[Row]:
 
     repeats = max(11, ctx.repeats // 100)
     return [
-        Row("solvers", f"{row.solver} run", row.median_ms * 1e3, "run", repeats,
-            f"{row.evaluations_per_s / 1e6:.2f} M evaluations/s")
+        Row(
+            "solvers",
+            f"{row.solver} run",
+            row.median_ms * 1e3,
+            "run",
+            repeats,
+            f"{row.evaluations_per_s / 1e6:.2f} M evaluations/s",
+        )
         for row in solver_timing.run(repeats)
     ]
 
@@ -198,14 +227,27 @@ def bench_peers(ctx: Context) -> list[Row]:
             continue
         times = [solver.solve(p, None, None, i, initial_points=start).time_s
                  for i, p in enumerate(problems * max(1, ctx.repeats // 640))]  # fmt: skip
-        rows.append(Row("peers", name, float(np.median(times)) * 1e6, "solve", len(times),
-                        "random reachable targets, nominal start"))
+        rows.append(
+            Row(
+                "peers",
+                name,
+                float(np.median(times)) * 1e6,
+                "solve",
+                len(times),
+                "random reachable targets, nominal start",
+            )
+        )
     return rows
 
 
 # ----------------------------------------------------------------------------- mealpy
-MEALPY = (("PSO", "PSO", "LDW_PSO"), ("GWO", "GWO", "OriginalGWO"), ("GA", "GA", "BaseGA"),
-          ("JADE", "DE", "JADE"), ("ALO", "ALO", "OriginalALO"))  # (ours, module, class)
+MEALPY = (
+    ("PSO", "PSO", "LDW_PSO"),
+    ("GWO", "GWO", "OriginalGWO"),
+    ("GA", "GA", "BaseGA"),
+    ("JADE", "DE", "JADE"),
+    ("ALO", "ALO", "OriginalALO"),
+)  # (ours, module, class)
 MEALPY_RUNS = 3
 
 
@@ -230,8 +272,16 @@ def bench_mealpy(ctx: Context) -> list[Row]:
     try:
         import mealpy
     except ImportError:
-        return [Row("mealpy", "mealpy runs", float("nan"), "run", 0,
-                    "skipped: mealpy not importable (pip install mealpy into the venv)")]
+        return [
+            Row(
+                "mealpy",
+                "mealpy runs",
+                float("nan"),
+                "run",
+                0,
+                "skipped: mealpy not importable (pip install mealpy into the venv)",
+            )
+        ]
     sys.path.insert(0, str(REPO / "benchmarks"))
     import solver_timing
 
@@ -239,8 +289,16 @@ def bench_mealpy(ctx: Context) -> list[Row]:
     fitness_of = _one_candidate(problem)
     q = np.random.default_rng(ctx.seed).uniform(-np.pi, np.pi, problem.n_dims)
     per_call = median_seconds(lambda: fitness_of(q), ctx.repeats)
-    rows = [Row("mealpy", "one-candidate fitness", per_call * 1e6, "call", ctx.repeats,
-                "the obj_func given to mealpy")]
+    rows = [
+        Row(
+            "mealpy",
+            "one-candidate fitness",
+            per_call * 1e6,
+            "call",
+            ctx.repeats,
+            "the obj_func given to mealpy",
+        )
+    ]
     repeats = max(11, ctx.repeats // 100)
     ours = {r.solver: r.median_ms for r in solver_timing.run(repeats, [m[0] for m in MEALPY])}
     bounds = mealpy.FloatVar(lb=(-np.pi,) * problem.n_dims, ub=(np.pi,) * problem.n_dims)
@@ -254,10 +312,18 @@ def bench_mealpy(ctx: Context) -> list[Row]:
             samples.append(time.perf_counter() - start)
         seconds = statistics.median(samples)
         objective = model.nfe_counter * per_call / seconds
-        rows.append(Row("mealpy", f"{module}.{cls} run", seconds * 1e6, "run", MEALPY_RUNS,
-                        f"{seconds:.2f} s vs ours {ours[name]:.1f} ms ({name}):"
-                        f" {seconds * 1e3 / ours[name]:.0f}x; {model.nfe_counter} evaluations,"
-                        f" objective ~{objective:.0%} of the time"))
+        rows.append(
+            Row(
+                "mealpy",
+                f"{module}.{cls} run",
+                seconds * 1e6,
+                "run",
+                MEALPY_RUNS,
+                f"{seconds:.2f} s vs ours {ours[name]:.1f} ms ({name}):"
+                f" {seconds * 1e3 / ours[name]:.0f}x; {model.nfe_counter} evaluations,"
+                f" objective ~{objective:.0%} of the time",
+            )
+        )
     return rows
 
 
@@ -271,8 +337,13 @@ def print_table(rows: list[Row]) -> None:
 
 def parse_args(argv=None) -> argparse.Namespace:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--only", nargs="+", choices=sorted(SECTIONS), default=sorted(SECTIONS),
-                        help="sections to run (default: all)")
+    parser.add_argument(
+        "--only",
+        nargs="+",
+        choices=sorted(SECTIONS),
+        default=sorted(SECTIONS),
+        help="sections to run (default: all)",
+    )
     parser.add_argument("--repeats", type=int, default=2000, help="timed calls per benchmark")
     parser.add_argument("--config", type=Path, default=REPO / "config" / "config.yaml")
     parser.add_argument("--seed", type=int, default=12345)
@@ -293,8 +364,11 @@ def main(argv=None) -> int:
     rows = [row for name in args.only for row in SECTIONS[name](ctx)]
     print_table(rows)
     if args.json:
-        info = {"python": platform.python_version(), "machine": platform.processor(),
-                "numpy": np.__version__}
+        info = {
+            "python": platform.python_version(),
+            "machine": platform.processor(),
+            "numpy": np.__version__,
+        }
         payload = {"info": info, "rows": [asdict(r) for r in rows]}
         args.json.write_text(json.dumps(payload, indent=2))
     return 0

@@ -72,8 +72,9 @@ def test_rank_agreement_and_verdicts_by_hand():
     # one swap of neighbours among 5: (9 concordant - 1 discordant) / 10
     swapped = dict(paper, GA=2.4)
     assert ds.rank_agreement(swapped, paper) == pytest.approx(0.8)
-    assert ds.verdict_agreement({"a": "rejected", "b": "rejected"},
-                                {"a": "rejected", "b": "not rejected", "c": "x"}) == (1, 2)
+    assert ds.verdict_agreement(
+        {"a": "rejected", "b": "rejected"}, {"a": "rejected", "b": "not rejected", "c": "x"}
+    ) == (1, 2)
 
 
 # ---------------------------------------------------------------------------- effective budget
@@ -122,8 +123,9 @@ def test_padded_curves_extends_stopped_runs():
 def _cells(true_ts, per_iteration):
     rows, paper = [], []
     for i, ((solver, pose), t) in enumerate(true_ts.items()):
-        frame = _synthetic_cell(np.random.default_rng(100 + i),
-                                per_iteration=per_iteration[solver], stop_some=False)
+        frame = _synthetic_cell(
+            np.random.default_rng(100 + i), per_iteration=per_iteration[solver], stop_some=False
+        )
         frame["solver"], frame["pose"] = solver, pose
         rows.append(frame)
         paper.append({"solver": solver, "pose": pose, **_paper_at(frame, t, 1000)})

@@ -76,13 +76,13 @@ def test_conclusions_are_of_the_best_variant(stage):
 def test_report_section_why_differ(stage):
     html, tex = stage["html"], stage["tex"]
     assert html.count('id="why-differ"') == 1
-    comparison = html[html.index('id="comparison"'):html.index('id="why-differ"')]
+    comparison = html[html.index('id="comparison"') : html.index('id="why-differ"')]
     assert 'href="#why-differ"' in comparison
-    findings = html[html.index('id="key-findings"'):html.index('id="comparison"')]
+    findings = html[html.index('id="key-findings"') : html.index('id="comparison"')]
     assert 'href="#why-differ"' in findings  # the Key findings link to the section too
     assert "\\label{why-differ}" in tex and "\\ref{why-differ}" in tex
     scores = pd.read_csv(stage["out"] / "scores.csv")
-    table = html[html.index('id="table-why-differ"'):]
+    table = html[html.index('id="table-why-differ"') :]
     table = table[: table.index("</table>")]
     assert table.count("<tr") == len(scores) + 1
     assert table.count("<strong>rejected</strong>") == int(scores["rejected"].sum())

@@ -89,8 +89,9 @@ def test_ecdf_target_is_the_f_pose_of_that_pose_error(ur3, mm, deg):
     rng = np.random.default_rng(7)
     axis, direction = rng.normal(size=3), rng.normal(size=3)
     T = T_d.copy()
-    T[:3, :3] = Rotation.from_rotvec(np.radians(deg) * axis / np.linalg.norm(axis)).as_matrix() @ (
-        T_d[:3, :3]
+    T[:3, :3] = (
+        Rotation.from_rotvec(np.radians(deg) * axis / np.linalg.norm(axis)).as_matrix()
+        @ (T_d[:3, :3])
     )
     T[:3, 3] += mm / 1000.0 * direction / np.linalg.norm(direction)
     assert f_pose_of_error(mm, deg) == pytest.approx(float(f_pose(T_d, T)), rel=1e-9)

@@ -18,7 +18,9 @@ def make_arm(a, alpha, d, name) -> DHRobot:
 def random_arm(n: int, seed: int) -> DHRobot:
     rng = np.random.default_rng(seed)
     return make_arm(
-        rng.uniform(-0.4, 0.4, n), rng.uniform(-np.pi, np.pi, n), rng.uniform(-0.3, 0.3, n),
+        rng.uniform(-0.4, 0.4, n),
+        rng.uniform(-np.pi, np.pi, n),
+        rng.uniform(-0.3, 0.3, n),
         name=f"random{n}",
     )
 
@@ -119,9 +121,7 @@ def test_jacobi_leaves_orthogonal_rows_with_every_singular_value():
         norms = np.sqrt(np.diag(gram))
         off = gram / np.outer(norms, norms) - np.eye(6)
         assert np.abs(off).max() < 1e-13
-        np.testing.assert_allclose(
-            np.sort(norms), np.sort(reference), rtol=1e-12
-        )
+        np.testing.assert_allclose(np.sort(norms), np.sort(reference), rtol=1e-12)
         assert smin == pytest.approx(norms.min(), rel=1e-15)
 
 
@@ -153,9 +153,7 @@ def test_pose_error_jacobian_matches_errors_module(arm):
         np.testing.assert_allclose(T, T_ref, atol=1e-12)
         np.testing.assert_allclose(J, arm.jacobian(q), atol=1e-12)
         np.testing.assert_allclose(e[:3], errors.position_error(p_d, T_ref[:3, 3]), atol=1e-12)
-        np.testing.assert_allclose(
-            e[3:], errors.orientation_error(R_d, T_ref[:3, :3]), atol=1e-12
-        )
+        np.testing.assert_allclose(e[3:], errors.orientation_error(R_d, T_ref[:3, :3]), atol=1e-12)
 
 
 # ----------------------------------------------------------------------------- bad input

@@ -139,14 +139,36 @@ def _write(frame, i):
 def synthetic_runs() -> pd.DataFrame:
     """Two solvers on 4 random queries (B also on 2 more) and 1 paper query."""
     rows = []
-    plan = {"A": ([1.0, 2.0, 3.0, 10.0], [True, True, True, False]),
-            "B": ([0.5, 0.5, 4.0, 5.0, 6.0, 7.0], [True, False, True, True, True, True])}
+    plan = {
+        "A": ([1.0, 2.0, 3.0, 10.0], [True, True, True, False]),
+        "B": ([0.5, 0.5, 4.0, 5.0, 6.0, 7.0], [True, False, True, True, True, True]),
+    }
     for solver, (ms, ok) in plan.items():
-        rows.append({"solver": solver, "set": "paper", "pose": "home", "run": 0, "query": 0,
-                     "success": True, "time_s": 1e-3, "evaluations": 10.0})
+        rows.append(
+            {
+                "solver": solver,
+                "set": "paper",
+                "pose": "home",
+                "run": 0,
+                "query": 0,
+                "success": True,
+                "time_s": 1e-3,
+                "evaluations": 10.0,
+            }
+        )
         for i, (t, s) in enumerate(zip(ms, ok, strict=True)):
-            rows.append({"solver": solver, "set": "random", "pose": f"r{i:05d}", "run": 0,
-                         "query": i + 1, "success": s, "time_s": t * 1e-3, "evaluations": 5.0})
+            rows.append(
+                {
+                    "solver": solver,
+                    "set": "random",
+                    "pose": f"r{i:05d}",
+                    "run": 0,
+                    "query": i + 1,
+                    "success": s,
+                    "time_s": t * 1e-3,
+                    "evaluations": 5.0,
+                }
+            )
     frame = pd.DataFrame(rows)
     frame["stop_reason"] = np.where(frame["success"], "tolerance", "time_limit")
     frame["position_error_m"] = np.where(frame["success"], 1e-9, 1e-2)
@@ -213,5 +235,3 @@ def test_page_is_written(tmp_path):
     for name in ("league_table", "goal", "friedman", "ranks", "wilcoxon"):
         assert (tmp_path / f"{name}.csv").is_file()
     assert (tmp_path / "league_ecdf.png").stat().st_size > 10_000
-
-

@@ -48,10 +48,18 @@ BEST_OBJECTIVE = {
 TABLE14_MSE = {
     "home": {"GWO": 2.494e-4, "ALO": 3.835e-4, "GA": 7.580e-4, "PSO": 8.216e-4, "JADE": 8.356e-4},
     "industrial_painting": {
-        "GWO": 4.134e-4, "ALO": 3.449e-4, "GA": 3.990e-4, "PSO": 7.799e-4, "JADE": 5.394e-4,
+        "GWO": 4.134e-4,
+        "ALO": 3.449e-4,
+        "GA": 3.990e-4,
+        "PSO": 7.799e-4,
+        "JADE": 5.394e-4,
     },
     "near_singular": {
-        "GWO": 5.288e-4, "ALO": 4.307e-5, "GA": 8.330e-4, "PSO": 9.666e-4, "JADE": 8.306e-4,
+        "GWO": 5.288e-4,
+        "ALO": 4.307e-5,
+        "GA": 8.330e-4,
+        "PSO": 9.666e-4,
+        "JADE": 8.306e-4,
     },
 }
 TABLE16_GWO = {
@@ -192,9 +200,9 @@ def test_physical_residual_uses_the_geodesic_angle():
     pop = np.random.default_rng(6).uniform(-np.pi, np.pi, (30, 6))
     fitness, _ = evaluate(problem, pop)
     T = UR3.fk(pop)
-    angle = (Rotation.from_matrix(TARGETS["home"].rotation).inv() * Rotation.from_matrix(
-        T[:, :3, :3]
-    )).magnitude()
+    angle = (
+        Rotation.from_matrix(TARGETS["home"].rotation).inv() * Rotation.from_matrix(T[:, :3, :3])
+    ).magnitude()
     ep2 = np.sum((T[:, :3, 3] - TARGETS["home"].position) ** 2, axis=-1)
     np.testing.assert_allclose(fitness, ep2 + (0.5 * angle) ** 2, rtol=1e-10)
 
@@ -253,7 +261,12 @@ def test_measures_reports_every_field():
     fitness, f_pose = evaluate(problem, q[None, :])
     assert isinstance(m, PoseMeasures)
     assert set(m.as_dict()) == {
-        "f_pose", "fitness", "position_mm", "rotation_deg", "mse", "sigma_min"
+        "f_pose",
+        "fitness",
+        "position_mm",
+        "rotation_deg",
+        "mse",
+        "sigma_min",
     }
     assert m.fitness == pytest.approx(fitness[0], rel=1e-12)
     assert m.f_pose == pytest.approx(f_pose[0], rel=1e-12)
@@ -269,7 +282,9 @@ def test_problem_attributes():
     np.testing.assert_array_equal(problem.upper, arm.upper)
     assert problem.penalty == Penalty() and problem.residual == Residual()
     assert (problem.penalty.kind, problem.penalty.eta, problem.penalty.eps) == (
-        "barrier", 1000.0, 1e-4,
+        "barrier",
+        1000.0,
+        1e-4,
     )
 
 

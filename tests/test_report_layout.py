@@ -91,8 +91,10 @@ def test_pdf_page_count_is_sensible(report, tmp_path):
     pdf = compile_pdf(tex, runs=1)
     assert pdf is not None
     info = subprocess.run(["pdfinfo", str(pdf)], capture_output=True, text=True)
-    pages = int(re.search(r"Pages:\s+(\d+)", info.stdout).group(1)) if info.returncode == 0 else (
-        len(re.findall(rb"/Type\s*/Page[^s]", pdf.read_bytes()))
+    pages = (
+        int(re.search(r"Pages:\s+(\d+)", info.stdout).group(1))
+        if info.returncode == 0
+        else (len(re.findall(rb"/Type\s*/Page[^s]", pdf.read_bytes())))
     )
     assert 10 <= pages <= MAX_PAGES
 

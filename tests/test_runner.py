@@ -200,7 +200,8 @@ def test_sigma_floor_keeps_every_pose_reachable_outside_the_barrier(robot):
     kept = [a.name for a, b in zip(plain, floored, strict=True) if a.sigma_min_best >= 1e-3]
     assert kept and all(  # a pose the floor accepts is drawn unchanged
         np.array_equal(a.pose.matrix, b.pose.matrix)
-        for a, b in zip(plain, floored, strict=True) if a.name in kept
+        for a, b in zip(plain, floored, strict=True)
+        if a.name in kept
     )
 
 

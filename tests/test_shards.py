@@ -65,8 +65,10 @@ def test_shards_of_the_test_study(test_cfg):
                                     12)  # fmt: skip
     tiny = shards.shards_of(ikc.study(test_cfg, "tiny"))
     # 2 solvers x 2 blocks of 2 poses x 1 shard of 2 runs: 4 rows each
-    assert [s.runs for s in tiny][:2] == ["results/tiny/shards/GWO/tw000-tw001/0000.parquet",
-                                          "results/tiny/shards/GWO/tw002-tw003/0000.parquet"]
+    assert [s.runs for s in tiny][:2] == [
+        "results/tiny/shards/GWO/tw000-tw001/0000.parquet",
+        "results/tiny/shards/GWO/tw002-tw003/0000.parquet",
+    ]
     assert len(tiny) == 4 and {s.rows for s in tiny} == {4}
 
 

@@ -205,8 +205,10 @@ def test_damaged_and_missing_shards_are_recomputed_alone(complete, tmp_path):
     deleted.unlink()
     jobs = dry_run(workdir, env=env)
     shards = sorted(job["wildcards"] for job in jobs if job["rule"] == "montecarlo")
-    assert shards == [f"root=results, solver={s}, block=home-near_singular, shard={k}"
-                      for s, k in (("GA", "0001"), ("JADE", "0000"), ("PSO", "0000"))]
+    assert shards == [
+        f"root=results, solver={s}, block=home-near_singular, shard={k}"
+        for s, k in (("GA", "0001"), ("JADE", "0000"), ("PSO", "0000"))
+    ]
     assert {"gather", "all"} <= {job["rule"] for job in jobs}
     assert not {"poses", "lm", "tune", "trajectory", "compile"} & {job["rule"] for job in jobs}
     assert (workdir / "results" / "runs.parquet").is_file()  # the good tables are kept
@@ -216,8 +218,10 @@ def test_damaged_and_missing_shards_are_recomputed_alone(complete, tmp_path):
     assert f"shard {deleted.relative_to(workdir)} is missing" in output
     pd.testing.assert_frame_equal(read_runs(workdir / "results" / "runs.parquet"),
                                   read_runs(complete / "results" / "runs.parquet"))  # fmt: skip
-    pd.testing.assert_frame_equal(pd.read_parquet(workdir / "results" / "curves.parquet"),
-                                  pd.read_parquet(complete / "results" / "curves.parquet"))
+    pd.testing.assert_frame_equal(
+        pd.read_parquet(workdir / "results" / "curves.parquet"),
+        pd.read_parquet(complete / "results" / "curves.parquet"),
+    )
 
 
 # ---------------------------------------------------------------------------- minimal reruns

@@ -557,7 +557,8 @@ def montecarlo_spec(cfg: Mapping, name: str, solver: str, block: str, shard: str
         "budget": s.budget(),
         "hyperparameter_source": s.hyperparameters,
         "hyperparameters": {
-            **config_hyperparameters(cfg, solver), **s.hyperparameter_overrides.get(solver, {})
+            **config_hyperparameters(cfg, solver),
+            **s.hyperparameter_overrides.get(solver, {}),
         },
     }
 

@@ -611,6 +611,19 @@ def warm_up() -> None:
     for penalty in (PENALTY_NONE, PENALTY_BARRIER, PENALTY_SMOOTH):
         for residual in (RESIDUAL_MATRIX, RESIDUAL_PHYSICAL):
             evaluate_population(
-                pop, a, ca, sa, d, p_target, R_target, penalty, 1000.0, 1e-4, residual, 0.25,
-                fitness, f_pose, work,
+                pop,
+                a,
+                ca,
+                sa,
+                d,
+                p_target,
+                R_target,
+                penalty,
+                1000.0,
+                1e-4,
+                residual,
+                0.25,
+                fitness,
+                f_pose,
+                work,
             )

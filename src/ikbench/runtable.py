@@ -63,9 +63,12 @@ RUNS_SCHEMA = pa.schema(
         _field("time_s", pa.float64(), "s", "wall time of the search alone"),
         _field("branch", pa.string(), "", "analytic-IK branch nearest to q ('' if none)"),
         _field(
-            "ik_distance_rad", pa.float64(), "rad",
+            "ik_distance_rad",
+            pa.float64(),
+            "rad",
             "joint distance to the nearest exact solution; null when there is none (the pose "
-            "is unreachable, or the arm has no UR closed form)", nullable=True,
+            "is unreachable, or the arm has no UR closed form)",
+            nullable=True,
         ),  # fmt: skip
     ]
 )

@@ -23,6 +23,7 @@ from snakemake.logging import logger
 
 from ikbench import config as ikc
 from ikbench import shards as ikshards
+from ikbench.league import spec as league_spec
 from ikbench.discrepancy.hypotheses import hypothesis_studies
 
 # The interpreter that runs Snakemake runs every job (python -m ikbench.<module> ...).
@@ -42,7 +43,8 @@ COMPILED = f"{PAPER_ROOT}/compile/numba.txt"
 PROGRESS_EVERY = int(config["protocol"]["progress_every"])
 
 ALL_SOLVERS = sorted(
-    {s for st in STUDIES.values() for s in st.solvers} | set(TUNING_SOLVERS)
+    {s for st in STUDIES.values() for s in st.solvers}
+    | set(TUNING_SOLVERS)
     | set(TRAJECTORY_SOLVERS)
 )
 ALL_BLOCKS = sorted({b for st in STUDIES.values() for b in st.blocks()})
@@ -149,7 +151,11 @@ def poses_params(wildcards):
 def montecarlo_params(wildcards):
     return ikc.to_json(
         ikc.montecarlo_spec(
-            config, study_of(wildcards), wildcards.solver, wildcards.block, wildcards.shard
+            config,
+            study_of(wildcards),
+            wildcards.solver,
+            wildcards.block,
+            wildcards.shard,
         )
     )
 
@@ -172,3 +178,35 @@ def tune_params(wildcards):
 
 def trajectory_params(wildcards):
     return ikc.to_json(ikc.trajectory_spec(config, wildcards.solver))
+
+
+# ------------------------------------------------------------------------------ league
+league_spec.check_league(config)
+LEAGUE = league_spec.ROOT
+LEAGUE_SOLVERS = league_spec.league_solvers(config)
+# Every league job claims two cores (capped by -c): the timed solvers never share the machine
+# with another league job (TRAC-IK runs two threads per query, KDL and SQP, itself), and the
+# idle core absorbs other load. The jobs then run one after another.
+LEAGUE_THREADS = 2
+
+
+def league_shards(wildcards):
+    return [
+        f"{LEAGUE}/shards/{solver}/{shard}.parquet"
+        for solver in LEAGUE_SOLVERS
+        for shard in league_spec.shard_names(config, solver)
+    ]
+
+
+def league_sources(wildcards):
+    roots = ["ikbench.league.run", "ikbench.league.queries", "ikbench.runner"]
+    return ikc.python_sources([*roots, *ikc.solver_roots(wildcards.league_solver)])
+
+
+def league_shard_params(wildcards):
+    return ikc.to_json(league_spec.shard_spec(config, wildcards.league_solver, wildcards.shard))
+
+
+def league_table_folder(wildcards, output):
+    """The league's results folder (the page job writes its CSVs and figure there)."""
+    return str(Path(output.table).parent)

@@ -3,21 +3,23 @@
 # discrepancy/<h> run by the Monte Carlo and gather rules under results/discrepancy/<h>/), their
 # score table, the paper's statistics under the best one, and the budget figure.
 
+
 rule discrepancy_budget:
     """Per solver x pose, the truncation of our curves that best matches the paper's summary;
-    one common and one per-solver evaluation budget, beside the paper's times per run."""
+    one common and one per-solver evaluation budget, beside the paper's times per run.
+    """
     input:
         curves=f"{PAPER_ROOT}/curves.parquet",
         src=DISCREPANCY_SRC,
     output:
         cells=DISCREPANCY_OUT["cells"],
         shared=DISCREPANCY_OUT["shared"],
-    params:
-        spec=ikc.to_json(budget_spec(config)),
     log:
         f"{PAPER_ROOT}/logs/discrepancy/budget.log",
     benchmark:
         f"{PAPER_ROOT}/benchmarks/discrepancy/budget.tsv"
+    params:
+        spec=ikc.to_json(budget_spec(config)),
     shell:
         "{PYTHON:q} -m ikbench.discrepancy.jobs budget --spec {params.spec:q}"
         " --curves {input.curves:q} --cells-out {output.cells:q}"
@@ -37,13 +39,13 @@ rule discrepancy_score:
         scores=DISCREPANCY_OUT["scores"],
         cells=DISCREPANCY_OUT["score_cells"],
         conclusions=DISCREPANCY_OUT["conclusions"],
-    params:
-        spec=ikc.to_json(stage_spec(config)),
-        pairs=hypothesis_pairs,
     log:
         f"{PAPER_ROOT}/logs/discrepancy/score.log",
     benchmark:
         f"{PAPER_ROOT}/benchmarks/discrepancy/score.tsv"
+    params:
+        spec=ikc.to_json(stage_spec(config)),
+        pairs=hypothesis_pairs,
     shell:
         "{PYTHON:q} -m ikbench.discrepancy.jobs score --spec {params.spec:q}"
         " --runs {input.runs:q} --curves {input.curves:q} --shared {input.shared:q}"
@@ -61,12 +63,12 @@ rule discrepancy_figure:
     output:
         png=DISCREPANCY_OUT["png"],
         pdf=DISCREPANCY_OUT["pdf"],
-    params:
-        outdir=figures_folder,
     log:
         f"{PAPER_ROOT}/logs/discrepancy/figure.log",
     benchmark:
         f"{PAPER_ROOT}/benchmarks/discrepancy/figure.tsv"
+    params:
+        outdir=figures_folder,
     shell:
         "MPLBACKEND=Agg {PYTHON:q} -m ikbench.discrepancy.jobs figure --spec '{{}}'"
         " --curves {input.curves:q} --cells {input.cells:q} --outdir {params.outdir:q}"

@@ -13,19 +13,24 @@ rule figures:
         src=FIGURES_SRC,
     output:
         png=[
-            report(f"{PAPER_ROOT}/figures/{s}.png", caption=f"../report/{s}.rst",
-                   category="Figures", labels={"figure": s})
+            report(
+                f"{PAPER_ROOT}/figures/{s}.png",
+                caption=f"../report/{s}.rst",
+                category="Figures",
+                labels={"figure": s},
+            )
             for s in FIGURE_STEMS
-        ],  # fmt: skip
+        ],
+        # fmt: skip
         pdf=[f"{PAPER_ROOT}/figures/{s}.pdf" for s in FIGURE_STEMS],
-    params:
-        config=figures_config,
-        outdir=figures_folder,
-        targets=ECDF_TARGETS,
     log:
         f"{PAPER_ROOT}/logs/figures.log",
     benchmark:
         f"{PAPER_ROOT}/benchmarks/figures.tsv"
+    params:
+        config=figures_config,
+        outdir=figures_folder,
+        targets=ECDF_TARGETS,
     shell:
         "MPLBACKEND=Agg {PYTHON:q} -m ikbench.report.jobs figures --config {params.config:q}"
         " --outdir {params.outdir:q} --runs {input.runs:q} --curves {input.curves:q}"

@@ -11,12 +11,12 @@ rule gather:
     output:
         runs="{root}/runs.parquet",
         curves="{root}/curves.parquet",
-    params:
-        spec=gather_params,
     log:
         "{root}/logs/gather.log",
     benchmark:
         "{root}/benchmarks/gather.tsv"
+    params:
+        spec=gather_params,
     shell:
         "{PYTHON:q} -m ikbench.runner gather --spec {params.spec:q} --runs {input.runs:q}"
         " --curves {input.curves:q} --out {output.runs:q} --curves-out {output.curves:q}"

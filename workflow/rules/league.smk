@@ -5,33 +5,6 @@
 #   results/league/runs.parquet                    all shards (rule league_gather)
 #   results/league/*.csv, league_ecdf.png          tables and figure; report/league.html
 
-from ikbench.league import spec as league_spec
-
-league_spec.check_league(config)
-LEAGUE = league_spec.ROOT
-LEAGUE_SOLVERS = league_spec.league_solvers(config)
-# Every league job claims two cores (capped by -c): the timed solvers never share the machine
-# with another league job (TRAC-IK runs two threads per query, KDL and SQP, itself), and the
-# idle core absorbs other load. The jobs then run one after another.
-LEAGUE_THREADS = 2
-
-
-def league_shards(wildcards):
-    return [
-        f"{LEAGUE}/shards/{solver}/{shard}.parquet"
-        for solver in LEAGUE_SOLVERS
-        for shard in league_spec.shard_names(config, solver)
-    ]
-
-
-def league_sources(wildcards):
-    roots = ["ikbench.league.run", "ikbench.league.queries", "ikbench.runner"]
-    return ikc.python_sources([*roots, *ikc.solver_roots(wildcards.league_solver)])
-
-
-def league_shard_params(wildcards):
-    return ikc.to_json(league_spec.shard_spec(config, wildcards.league_solver, wildcards.shard))
-
 
 rule league_queries:
     """The paired queries: paper poses, the workspace set and the random configurations."""
@@ -39,10 +12,10 @@ rule league_queries:
         src=ikc.python_sources(["ikbench.league.run", "ikbench.league.queries"]),
     output:
         f"{LEAGUE}/queries.parquet",
-    params:
-        spec=ikc.to_json(league_spec.queries_spec(config)),
     log:
         f"{LEAGUE}/logs/queries.log",
+    params:
+        spec=ikc.to_json(league_spec.queries_spec(config)),
     shell:
         "{PYTHON:q} -m ikbench.league.run queries --spec {params.spec:q} --out {output:q}"
         " > {log:q} 2>&1"
@@ -56,15 +29,15 @@ rule league_shard:
         src=league_sources,
     output:
         f"{LEAGUE}/shards/{{league_solver}}/{{shard}}.parquet",
-    wildcard_constraints:
-        league_solver=ikc.name_regex(LEAGUE_SOLVERS),
-    params:
-        spec=league_shard_params,
-    threads: LEAGUE_THREADS
     log:
         f"{LEAGUE}/logs/shards/{{league_solver}}/{{shard}}.log",
     benchmark:
         f"{LEAGUE}/benchmarks/shards/{{league_solver}}/{{shard}}.tsv"
+    wildcard_constraints:
+        league_solver=ikc.name_regex(LEAGUE_SOLVERS),
+    threads: LEAGUE_THREADS
+    params:
+        spec=league_shard_params,
     shell:
         "{PYTHON:q} -m ikbench.league.run shard --spec {params.spec:q} --queries {input.queries:q}"
         " --progress-every 1000 --out {output:q} > {log:q} 2>&1"
@@ -77,10 +50,10 @@ rule league_gather:
         src=ikc.python_sources(["ikbench.league.run"]),
     output:
         f"{LEAGUE}/runs.parquet",
-    params:
-        spec=ikc.to_json(league_spec.gather_spec(config)),
     log:
         f"{LEAGUE}/logs/gather.log",
+    params:
+        spec=ikc.to_json(league_spec.gather_spec(config)),
     shell:
         "{PYTHON:q} -m ikbench.league.run gather --spec {params.spec:q} --shards {input.shards:q}"
         " --out {output:q} > {log:q} 2>&1"
@@ -95,13 +68,14 @@ rule league_page:
         html="report/league.html",
         table=f"{LEAGUE}/league_table.csv",
         figure=f"{LEAGUE}/league_ecdf.png",
-    params:
-        spec=ikc.to_json(league_spec.summary_spec(config)),
     log:
         f"{LEAGUE}/logs/page.log",
+    params:
+        spec=ikc.to_json(league_spec.summary_spec(config)),
+        outdir=league_table_folder,
     shell:
         "{PYTHON:q} -m ikbench.league.page --spec {params.spec:q} --runs {input.runs:q}"
-        " --out-dir {LEAGUE:q} --html {output.html:q} > {log:q} 2>&1"
+        " --out-dir {params.outdir:q} --html {output.html:q} > {log:q} 2>&1"
 
 
 rule league:

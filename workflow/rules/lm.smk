@@ -9,12 +9,12 @@ rule lm:
         src=ikc.rule_sources("lm"),
     output:
         "{root}/lm.parquet",
-    params:
-        spec=lm_params,
     log:
         "{root}/logs/lm.log",
     benchmark:
         "{root}/benchmarks/lm.tsv"
+    params:
+        spec=lm_params,
     shell:
         "{PYTHON:q} -m ikbench.runner lm --spec {params.spec:q} --poses {input.poses:q}"
         " --out {output:q} > {log:q} 2>&1"

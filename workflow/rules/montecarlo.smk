@@ -24,10 +24,10 @@ rule poses:
         src=ikc.rule_sources("poses"),
     output:
         "{root}/poses.yaml",
-    params:
-        spec=poses_params,
     log:
         "{root}/logs/poses.log",
+    params:
+        spec=poses_params,
     shell:
         "{PYTHON:q} -m ikbench.posesets --spec {params.spec:q} --out {output:q} > {log:q} 2>&1"
 
@@ -42,13 +42,13 @@ rule montecarlo:
     output:
         runs="{root}/shards/{solver}/{block}/{shard}.parquet",
         curves="{root}/shards/{solver}/{block}/{shard}.curves.parquet",
-    params:
-        spec=montecarlo_params,
-        tuned=tuned_option,
     log:
         "{root}/logs/montecarlo/{solver}/{block}/{shard}.log",
     benchmark:
         "{root}/benchmarks/montecarlo/{solver}/{block}/{shard}.tsv"
+    params:
+        spec=montecarlo_params,
+        tuned=tuned_option,
     shell:
         "{PYTHON:q} -m ikbench.runner montecarlo --spec {params.spec:q} --poses {input.poses:q}"
         " {params.tuned} --progress-every {PROGRESS_EVERY} --out {output.runs:q}"

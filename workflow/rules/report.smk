@@ -17,16 +17,16 @@ rule report:
     output:
         html=report("report/report.html", caption="../report/report.rst", category="Report"),
         tex="report/report.tex",
+    log:
+        f"{PAPER_ROOT}/logs/report.log",
+    benchmark:
+        f"{PAPER_ROOT}/benchmarks/report.tsv"
     params:
         config=report_config,
         tables=input_tables_folder,
         figures=input_figures_folder,
         benchmarks=f"{PAPER_ROOT}/benchmarks",
         discrepancy=input_discrepancy_folder,
-    log:
-        f"{PAPER_ROOT}/logs/report.log",
-    benchmark:
-        f"{PAPER_ROOT}/benchmarks/report.tsv"
     shell:
         "{PYTHON:q} -m ikbench.report.jobs report --config {params.config:q}"
         " --html {output.html:q} --tex {output.tex:q} --tables-dir {params.tables:q}"
@@ -50,13 +50,13 @@ rule studies_report:
         html=report("report/studies.html", caption="../report/studies.rst", category="Studies"),
         tex="report/studies.tex",
         figures=directory("report/studies-figures"),
-    params:
-        config=studies_config,
-        roots=studies_roots,
     log:
         "report/logs/studies.log",
     benchmark:
         "report/benchmarks/studies.tsv"
+    params:
+        config=studies_config,
+        roots=studies_roots,
     shell:
         "{PYTHON:q} -m ikbench.report.jobs studies --config {params.config:q}"
         " --html {output.html:q} --tex {output.tex:q} --roots {params.roots} > {log:q} 2>&1"

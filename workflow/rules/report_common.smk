@@ -2,7 +2,12 @@
 # file lists, source inputs and params. Included from the Snakefile after common.smk; no rule is
 # defined here.
 
-from ikbench.discrepancy.hypotheses import PREFIX, budget_spec, hypothesis_names, stage_spec
+from ikbench.discrepancy.hypotheses import (
+    PREFIX,
+    budget_spec,
+    hypothesis_names,
+    stage_spec,
+)
 from ikbench.figures import FIGURES
 from ikbench.tables import table_stems
 
@@ -90,7 +95,11 @@ def studies_report_inputs(wildcards):
     files = []
     for name in EXTRA_STUDIES:
         root = ikc.study_root(name)
-        files += [f"{root}/runs.parquet", f"{root}/curves.parquet", f"{root}/poses.yaml"]
+        files += [
+            f"{root}/runs.parquet",
+            f"{root}/curves.parquet",
+            f"{root}/poses.yaml",
+        ]
         files += stats_files(root)
     return files
 

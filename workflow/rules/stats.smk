@@ -11,15 +11,15 @@ rule stats:
     output:
         parquet=[f"{{root}}/stats/{name}.parquet" for name in STATS_TABLES],
         csv=[f"{{root}}/stats/{name}.csv" for name in STATS_TABLES],
+    log:
+        "{root}/logs/stats.log",
+    benchmark:
+        "{root}/benchmarks/stats.tsv"
     params:
         alpha=config["statistics"]["alpha"],
         zero_method=config["statistics"]["zero_method"],
         success_mm=config["statistics"]["success_position_mm"],
         success_deg=config["statistics"]["success_rotation_deg"],
-    log:
-        "{root}/logs/stats.log",
-    benchmark:
-        "{root}/benchmarks/stats.tsv"
     shell:
         "{PYTHON:q} -m ikbench.report.jobs stats --runs {input.runs:q} --outdir {wildcards.root}/stats"
         " --alpha {params.alpha} --zero-method {params.zero_method}"

@@ -15,17 +15,22 @@ rule tables:
         csv=[f"{PAPER_ROOT}/tables/{s}.csv" for s in TABLE_STEMS],
         tex=[f"{PAPER_ROOT}/tables/{s}.tex" for s in TABLE_STEMS],
         html=[
-            report(f"{PAPER_ROOT}/tables/{s}.html", caption="../report/table.rst",
-                   category="Tables", labels={"table": s})
+            report(
+                f"{PAPER_ROOT}/tables/{s}.html",
+                caption="../report/table.rst",
+                category="Tables",
+                labels={"table": s},
+            )
             for s in TABLE_STEMS
-        ],  # fmt: skip
-    params:
-        config=tables_config,
-        outdir=tables_folder,
+        ],
+        # fmt: skip
     log:
         f"{PAPER_ROOT}/logs/tables.log",
     benchmark:
         f"{PAPER_ROOT}/benchmarks/tables.tsv"
+    params:
+        config=tables_config,
+        outdir=tables_folder,
     shell:
         "{PYTHON:q} -m ikbench.report.jobs tables --config {params.config:q}"
         " --outdir {params.outdir:q} --runs {input.runs:q} --lm {input.lm:q}"

@@ -9,13 +9,13 @@ rule trajectory:
         src=trajectory_sources,
     output:
         f"{PAPER_ROOT}/trajectory/{{solver}}.parquet",
-    params:
-        spec=trajectory_params,
-        tuned=tuned_option,
     log:
         f"{PAPER_ROOT}/logs/trajectory/{{solver}}.log",
     benchmark:
         f"{PAPER_ROOT}/benchmarks/trajectory/{{solver}}.tsv"
+    params:
+        spec=trajectory_params,
+        tuned=tuned_option,
     shell:
         "{PYTHON:q} -m ikbench.trajectory run --spec {params.spec:q} {params.tuned}"
         " --out {output:q} > {log:q} 2>&1"

@@ -9,12 +9,12 @@ rule tune:
     output:
         yaml=f"{PAPER_ROOT}/tuning/{{solver}}.yaml",
         trace=f"{PAPER_ROOT}/tuning/{{solver}}.trace.csv",
-    params:
-        spec=tune_params,
     log:
         f"{PAPER_ROOT}/logs/tune/{{solver}}.log",
     benchmark:
         f"{PAPER_ROOT}/benchmarks/tune/{{solver}}.tsv"
+    params:
+        spec=tune_params,
     shell:
         "{PYTHON:q} -m ikbench.tuning --spec {params.spec:q} --out {output.yaml:q}"
         " --trace {output.trace:q} > {log:q} 2>&1"

@@ -136,11 +136,19 @@ def budget_table(
         match = cell_budget(values, evaluations, row, best_of, best_floor)
         final, summaries = cell_mismatch(values, row, best_of, best_floor)
         records.append(
-            {"solver": solver, "pose": pose, **match,
-             "paper_mean": row["mean"], "paper_std": row["std"], "paper_best": row["best"],
-             "final_mean": float(summaries["mean"][-1]), "final_std": float(summaries["std"][-1]),
-             "final_best": float(summaries["best"][-1]), "final_mismatch": float(final[-1]),
-             "final_evaluations": int(evaluations[-1])}  # fmt: skip
+            {
+                "solver": solver,
+                "pose": pose,
+                **match,
+                "paper_mean": row["mean"],
+                "paper_std": row["std"],
+                "paper_best": row["best"],
+                "final_mean": float(summaries["mean"][-1]),
+                "final_std": float(summaries["std"][-1]),
+                "final_best": float(summaries["best"][-1]),
+                "final_mismatch": float(final[-1]),
+                "final_evaluations": int(evaluations[-1]),
+            }  # fmt: skip
         )
     return pd.DataFrame.from_records(records)
 

@@ -39,9 +39,14 @@ def _per_pose(runs, pose, metric, column, alpha, zero_method) -> dict:
         "paper_chi2": float(paper["chi2"]),
         "wilcoxon_significant": int(counts.loc[pose, "n_significant"]),
         "wilcoxon_pairs": int(counts.loc[pose, "n_pairs"]),
-        "mean_ranks": {s: float(r) for s, r in zip(
-            ranks.loc[ranks["pose"] == pose, "solver"],
-            ranks.loc[ranks["pose"] == pose, "mean_rank"], strict=True)},  # fmt: skip
+        "mean_ranks": {
+            s: float(r)
+            for s, r in zip(
+                ranks.loc[ranks["pose"] == pose, "solver"],
+                ranks.loc[ranks["pose"] == pose, "mean_rank"],
+                strict=True,
+            )
+        },  # fmt: skip
         "paper_mean_ranks": {s: float(r) for s, r in paper_ranks(pose, metric).items()},
     }
 
@@ -65,17 +70,22 @@ def conclusions(runs: pd.DataFrame, name: str, best_of: int, alpha: float = 0.05
             reference[reference["pose"] == pose], on=["solver", "pose"],
             suffixes=("", "_paper"))  # fmt: skip
         poses[pose] = {
-            "normality": {r.solver: r.verdict for r in normality[normality["pose"] == pose]
-                          .itertuples()},  # fmt: skip
+            "normality": {
+                r.solver: r.verdict for r in normality[normality["pose"] == pose].itertuples()
+            },  # fmt: skip
             "paper_normality": {s: v[2] for s, v in paper["normality"][pose].items()},
             "levene": float(levene.loc[pose, "statistic"]),
             "levene_p": float(levene.loc[pose, "p"]),
             "paper_levene": paper_number(paper["levene_median"][pose][0]),
-            "summary": cells[["solver", "mean", "std", "best", "mean_paper", "std_paper",
-                              "best_paper"]].to_dict(orient="records"),  # fmt: skip
+            "summary": cells[
+                ["solver", "mean", "std", "best", "mean_paper", "std_paper", "best_paper"]
+            ].to_dict(orient="records"),  # fmt: skip
             "objective": _per_pose(runs, pose, "objective", "f_pose", alpha, zero_method),
-            "time": (_per_pose(runs, pose, "time", "time_s", alpha, zero_method)
-                     if np.isfinite(runs["time_s"]).any() else {}),  # fmt: skip
+            "time": (
+                _per_pose(runs, pose, "time", "time_s", alpha, zero_method)
+                if np.isfinite(runs["time_s"]).any()
+                else {}
+            ),  # fmt: skip
         }
     objective = [p["objective"] for p in poses.values()]
     claims = {

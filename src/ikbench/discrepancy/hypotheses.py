@@ -117,7 +117,7 @@ def check_hypotheses(cfg: Mapping) -> None:
     paper = ikc.study(cfg, ikc.PAPER)
     for name in hypothesis_names(cfg):
         s = hypothesis_study(cfg, name)
-        where = f"config key discrepancy.hypotheses.{name[len(PREFIX):]}"
+        where = f"config key discrepancy.hypotheses.{name[len(PREFIX) :]}"
         for solver in s.solvers:
             if solver not in paper.solvers:
                 raise ikc.ConfigError(

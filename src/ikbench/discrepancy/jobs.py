@@ -68,8 +68,9 @@ def _variants(runs_path, curves_path, shared_path, hypotheses: Mapping[str, str]
     common = int(shared.loc["common", "evaluations"])
     out = {
         "protocol": variants.baseline_runs(paper_runs),
-        "budget_common": variants.truncated_runs(curves, dict.fromkeys(solvers, common),
-                                                 "budget_common"),  # fmt: skip
+        "budget_common": variants.truncated_runs(
+            curves, dict.fromkeys(solvers, common), "budget_common"
+        ),  # fmt: skip
         "budget_per_solver": variants.truncated_runs(
             curves, {s: int(shared.loc[s, "evaluations"]) for s in solvers}, "budget_per_solver"
         ),
@@ -96,8 +97,10 @@ def score_job(spec: Mapping, runs_path: str, curves_path: str, shared_path: str,
     best = str(scores.loc[scores["hypothesis"] != "protocol", "hypothesis"].iloc[0])
     result = conclusions(variants[best], best, spec["best_of"], spec["alpha"],
                          spec["zero_method"])  # fmt: skip
-    result["settings"] = {k: spec.get(k) for k in ("best_of", "best_floor", "explained_factor",
-                                                   "max_iterations", "stagnation")}
+    result["settings"] = {
+        k: spec.get(k)
+        for k in ("best_of", "best_floor", "explained_factor", "max_iterations", "stagnation")
+    }
     _write_csv(scores, scores_out)
     _write_csv(cells, cells_out)
     with atomic_output(conclusions_out) as tmp:

@@ -72,7 +72,10 @@ def _taus(runs: pd.DataFrame, column: str, metric: str) -> dict[str, float]:
 
 
 def score_runs(
-    runs: pd.DataFrame, best_of: int, best_floor: float, explained_factor: float,
+    runs: pd.DataFrame,
+    best_of: int,
+    best_floor: float,
+    explained_factor: float,
     alpha: float = 0.05,
 ) -> tuple[dict, pd.DataFrame]:
     """(score row, per-cell table) of one hypothesis' run table (variants.RUN_COLUMNS)."""
@@ -107,8 +110,12 @@ def score_runs(
 
 
 def score_table(
-    variants: Mapping[str, pd.DataFrame], titles: Mapping[str, str], best_of: int,
-    best_floor: float, explained_factor: float, alpha: float = 0.05,
+    variants: Mapping[str, pd.DataFrame],
+    titles: Mapping[str, str],
+    best_of: int,
+    best_floor: float,
+    explained_factor: float,
+    alpha: float = 0.05,
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
     """(scores, cells) of every variant; ``variants`` must hold the BASELINE ("protocol").
 

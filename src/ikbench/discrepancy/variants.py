@@ -45,7 +45,14 @@ def truncated_runs(curves: pd.DataFrame, budgets: Mapping[str, int], name: str) 
         evaluations = np.asarray(row.evaluations, dtype=np.int64)
         k = max(0, int(np.searchsorted(evaluations, budgets[row.solver], side="right")) - 1)
         records.append(
-            (name, row.solver, row.pose, int(row.run), float(row.best_f_pose[k]), np.nan,
-             int(evaluations[k]))  # fmt: skip
+            (
+                name,
+                row.solver,
+                row.pose,
+                int(row.run),
+                float(row.best_f_pose[k]),
+                np.nan,
+                int(evaluations[k]),
+            )  # fmt: skip
         )
     return pd.DataFrame.from_records(records, columns=RUN_COLUMNS)

@@ -143,8 +143,7 @@ def ecdf_figure(curves: pd.DataFrame, solvers: list[str], poses: list[str], targ
         axes[-1, j].set_xlabel("evaluations")
     for i in range(n_rows):
         label = (
-            f"within {targets[i].label}\n"
-            f"f_pose ≤ {format_value(targets[i].f_pose, 'n3', 'mpl')}"
+            f"within {targets[i].label}\nf_pose ≤ {format_value(targets[i].f_pose, 'n3', 'mpl')}"
             if i < len(targets)
             else "all targets pooled"
         )

@@ -33,6 +33,8 @@ def print_size(n_cols: int, n_rows: int, aspect: float = 0.75,
     prints at scale 1 and its font sizes are the printed ones."""
     panel = TEXT_WIDTH_IN / max(n_cols, 1)
     return TEXT_WIDTH_IN, min(aspect * panel * max(n_rows, 1), max_height)
+
+
 _PALETTE = plt.get_cmap("tab10").colors
 _EXTRA: dict[str, int] = {}
 

@@ -147,27 +147,49 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str) -> 
         "machine": _machine(runs),
         "reference": REFERENCE,
         "goal_rate": GOAL_RATE,
-        "met": [r.solver for r in goal.itertuples()
-                if r.meets_goal and r.solver not in (REFERENCE, FLOOR)],  # fmt: skip
+        "met": [
+            r.solver
+            for r in goal.itertuples()
+            if r.meets_goal and r.solver not in (REFERENCE, FLOOR)
+        ],  # fmt: skip
         "floor": FLOOR,
         "counts": {s: spec["random_counts"][s] for s in spec["solvers"]},
         "tables": [
-            _html_table(table.drop(columns="stops"), "League table: every query of each solver "
-                        "(times in ms; a miss counts with the time it used; the stop reasons "
-                        "are in league_table.csv).", LABELS),
-            _html_table(goal, f"The goal on the random queries: success >= "
-                        f"{format_value(GOAL_RATE, 'pct')} and median time <= {REFERENCE}'s "
-                        "median.",
-                        LABELS),
+            _html_table(
+                table.drop(columns="stops"),
+                "League table: every query of each solver "
+                "(times in ms; a miss counts with the time it used; the stop reasons "
+                "are in league_table.csv).",
+                LABELS,
+            ),
+            _html_table(
+                goal,
+                f"The goal on the random queries: success >= "
+                f"{format_value(GOAL_RATE, 'pct')} and median time <= {REFERENCE}'s "
+                "median.",
+                LABELS,
+            ),
         ],  # fmt: skip
         "figure": base64.b64encode(figure.read_bytes()).decode("ascii"),
         "stats": [
-            _html_table(tests["friedman"][friedman_columns], "Friedman test of the time to "
-                        "success, blocked by query (a miss ranks below every success).", LABELS),
-            _html_table(ranks, "Mean rank of the time to success per query family (1 = "
-                        "fastest solved; a dash: the solver is not in that family).", LABELS),
-            _html_table(versus[columns], f"Wilcoxon signed-rank tests against {REFERENCE}, "
-                        "Holm-corrected within each family (median_diff = a - b, s).", LABELS),
+            _html_table(
+                tests["friedman"][friedman_columns],
+                "Friedman test of the time to "
+                "success, blocked by query (a miss ranks below every success).",
+                LABELS,
+            ),
+            _html_table(
+                ranks,
+                "Mean rank of the time to success per query family (1 = "
+                "fastest solved; a dash: the solver is not in that family).",
+                LABELS,
+            ),
+            _html_table(
+                versus[columns],
+                f"Wilcoxon signed-rank tests against {REFERENCE}, "
+                "Holm-corrected within each family (median_diff = a - b, s).",
+                LABELS,
+            ),
         ],  # fmt: skip
     }
     env = jinja2.Environment(loader=jinja2.PackageLoader("ikbench.report", "templates"),

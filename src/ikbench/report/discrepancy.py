@@ -138,8 +138,11 @@ def discrepancy_context(folder: str | os.PathLike | None, tex_dir: str | os.Path
         "min_runs": int(scores["runs_per_cell"].min()),
         "budget_cells": _records(budget_cells.assign(label=budget_cells["pose"].map(pose_label))),
         "budget": _budget(pd.read_csv(paths["shared"])),
-        "conclusions": {**conclusions, "poses": poses,
-                        "title": titles.get(conclusions["hypothesis"], conclusions["hypothesis"])},
+        "conclusions": {
+            **conclusions,
+            "poses": poses,
+            "title": titles.get(conclusions["hypothesis"], conclusions["hypothesis"]),
+        },
         "png": base64.b64encode(paths["png"].read_bytes()).decode("ascii"),
         "pdf": os.path.relpath(paths["pdf"], tex_dir),
     }

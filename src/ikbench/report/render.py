@@ -164,8 +164,9 @@ def _context(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks, bench
     return {
         "findings": findings,
         "discrepancy": discrepancy,
-        "discrepancy_text": (text.get_template("discrepancy.txt.j2").render(d=discrepancy)
-                             if discrepancy else ""),  # fmt: skip
+        "discrepancy_text": (
+            text.get_template("discrepancy.txt.j2").render(d=discrepancy) if discrepancy else ""
+        ),  # fmt: skip
         "title": (config.get("report") or {}).get("title", "Inverse-kinematics benchmark report"),
         "paper": load_paper(),
         "methods": methods,

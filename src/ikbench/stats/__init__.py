@@ -75,4 +75,3 @@ def write_all(results: dict[str, pd.DataFrame], outdir: str | os.PathLike) -> li
                 write(tmp, index=False)
             written.append(target)
     return written
-

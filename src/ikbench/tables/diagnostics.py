@@ -91,7 +91,9 @@ def levene_table(inputs: Inputs) -> Table:
         "solvers, per pose.",
         frame,
         cols,
-        notes=[f"Verdict at α = {format_value(alpha, 'g3')} (the paper's verdict is read off "
-               "its p-value)."],  # fmt: skip
+        notes=[
+            f"Verdict at α = {format_value(alpha, 'g3')} (the paper's verdict is read off "
+            "its p-value)."
+        ],  # fmt: skip
         paper_caption=caption("table", 6),
     )

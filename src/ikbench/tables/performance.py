@@ -87,10 +87,14 @@ def summary_table(inputs: Inputs, pose: str) -> Table:
         ],
         paper_caption=caption("table", number) if number.isdigit() else "",
         parts=[
-            ("Accuracy: the objective f_pose.",
-             ["Best f_pose", "Mean f_pose", "Std f_pose", "Median f_pose"]),
-            ("Effort: wall time, evaluations and success.",
-             ["runs", "Mean time (s)", "Std time (s)", "Mean evaluations", "Success rate"]),
+            (
+                "Accuracy: the objective f_pose.",
+                ["Best f_pose", "Mean f_pose", "Std f_pose", "Median f_pose"],
+            ),
+            (
+                "Effort: wall time, evaluations and success.",
+                ["runs", "Mean time (s)", "Std time (s)", "Mean evaluations", "Success rate"],
+            ),
         ],  # fmt: skip
     )
 

@@ -61,8 +61,12 @@ def _display_rows(table: Table, target: str) -> tuple[list[list[str]], list[str]
                 for _, columns in groups:
                     match = [c for c in columns if c.role == role]
                     values.append(
-                        format_value(record.get(match[0].key), match[0].fmt, target,
-                                     exp_slot=slots[id(columns)])  # fmt: skip
+                        format_value(
+                            record.get(match[0].key),
+                            match[0].fmt,
+                            target,
+                            exp_slot=slots[id(columns)],
+                        )  # fmt: skip
                         if match
                         else ""
                     )
@@ -186,9 +190,7 @@ def _latex_tabular(table: Table) -> tuple[str, list[str], list[str], list[str]]:
         header.append(" & ".join(cells) + r" \\")
         header.append(" ".join(rules))
         labels = [_latex_head(c.header) for c in table.key_columns()]
-        header.append(
-            " & ".join(labels + [_latex_head(t) for t in bottom[len(labels) :]]) + r" \\"
-        )
+        header.append(" & ".join(labels + [_latex_head(t) for t in bottom[len(labels) :]]) + r" \\")
     else:
         header.append(" & ".join(_latex_head(text) for text, _ in top) + r" \\")
     body = [" & ".join(row) + r" \\" for row in rows]

@@ -123,8 +123,10 @@ def trajectory_mse_table(inputs: Inputs) -> Table:
         notes=[load_paper()["trajectory"].get("note_mse_pose1", "").strip()],
         paper_caption=caption("table", 19),
         parts=[
-            (f"{solver}'s representative run, beside the paper's.",
-             [m.header for m in metrics[:2]]),
+            (
+                f"{solver}'s representative run, beside the paper's.",
+                [m.header for m in metrics[:2]],
+            ),
             ("Median over the runs of each solver.", [m.header for m in metrics[2:]]),
         ],
     )
