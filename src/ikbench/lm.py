@@ -213,28 +213,30 @@ _STEP_TAKEN, _STEP_FAILED, _STEP_NULL = 0, 1, 2
 
 
 @njit(cache=True)
-def _damped_step(q, J, e, mu, L, g, q_out):
-    """Candidate q_out = q + (J^T J + mu I)^-1 J^T e, all (n,), by Cholesky, in place.
+def solve_damped(J, e, mu, L, g):
+    """g <- (J^T J + mu I)^-1 J^T e by a row-by-row Cholesky factorisation, in place.
 
-    J (6, n), e (6,); L (n, n) and g (n,) are scratch. Returns _STEP_TAKEN, _STEP_FAILED (the
-    factorisation broke down or the step is not finite) or _STEP_NULL (q_out == q in float64).
+    J (m, n), e (m,), mu > 0; L (n, n) is scratch, g (n,) the output. Returns False when the
+    factorisation breaks down (a non-positive pivot). Shared by the paper's LM (m = 6) and the
+    least-squares peer (m = 12); numpy.linalg would allocate per call in the hot loop.
     """
-    n = q.shape[0]
+    m, n = J.shape
     for i in range(n):
-        g[i] = 0.0
-        for r in range(6):
-            g[i] += J[r, i] * e[r]
+        s = 0.0
+        for r in range(m):
+            s += J[r, i] * e[r]
+        g[i] = s
         for j in range(i + 1):
             s = 0.0
-            for r in range(6):
+            for r in range(m):
                 s += J[r, i] * J[r, j]
             if i == j:
                 s += mu
-            for k in range(j):  # Cholesky (row by row): L[i, j] of A = L L^T
+            for k in range(j):  # L[i, j] of A = L L^T
                 s -= L[i, k] * L[j, k]
             if i == j:
                 if not s > 0.0:
-                    return _STEP_FAILED
+                    return False
                 L[i, i] = math.sqrt(s)
             else:
                 L[i, j] = s / L[j, j]
@@ -246,6 +248,19 @@ def _damped_step(q, J, e, mu, L, g, q_out):
         for k in range(i + 1, n):
             g[i] -= L[k, i] * g[k]
         g[i] /= L[i, i]
+    return True
+
+
+@njit(cache=True)
+def _damped_step(q, J, e, mu, L, g, q_out):
+    """Candidate q_out = q + (J^T J + mu I)^-1 J^T e, all (n,), in place (:func:`solve_damped`).
+
+    J (6, n), e (6,); L (n, n) and g (n,) are scratch. Returns _STEP_TAKEN, _STEP_FAILED (the
+    factorisation broke down or the step is not finite) or _STEP_NULL (q_out == q in float64).
+    """
+    if not solve_damped(J, e, mu, L, g):
+        return _STEP_FAILED
+    n = q.shape[0]
     moved = False
     for i in range(n):
         if not math.isfinite(g[i]):

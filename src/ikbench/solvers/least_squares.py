@@ -28,6 +28,7 @@ from numba import njit
 from scipy.optimize import least_squares
 
 from ikbench import kernels
+from ikbench.lm import solve_damped
 from ikbench.solvers import _restarts
 from ikbench.solvers._restarts import RESTART_DEFAULTS, SEEDS, restart_search
 from ikbench.solvers.base import Solver, problem_bounds
@@ -56,43 +57,6 @@ def _residual_jacobian(q, a, ca, sa, d, p_target, R_target, T, J, r, Jr):
 
 
 @njit(cache=True)
-def _normal_equations(Jr, r, mu, A, g, L):
-    """Solve (Jr^T Jr + mu I) h = -Jr^T r into g (n,) by Cholesky (A, L (n, n) scratch);
-    False if the factorisation breaks down."""
-    n = Jr.shape[1]
-    for i in range(n):
-        s = 0.0
-        for k in range(12):
-            s += Jr[k, i] * r[k]
-        g[i] = -s
-        for j in range(i + 1):
-            s = 0.0
-            for k in range(12):
-                s += Jr[k, i] * Jr[k, j]
-            A[i, j] = s + (mu if i == j else 0.0)
-    for i in range(n):
-        for j in range(i + 1):
-            s = A[i, j]
-            for k in range(j):
-                s -= L[i, k] * L[j, k]
-            if i == j:
-                if not s > 0.0:
-                    return False
-                L[i, i] = math.sqrt(s)
-            else:
-                L[i, j] = s / L[j, j]
-    for i in range(n):
-        for k in range(i):
-            g[i] -= L[i, k] * g[k]
-        g[i] /= L[i, i]
-    for i in range(n - 1, -1, -1):
-        for k in range(i + 1, n):
-            g[i] -= L[k, i] * g[k]
-        g[i] /= L[i, i]
-    return True
-
-
-@njit(cache=True)
 def _max_abs(r):
     m = 0.0
     for v in r:
@@ -108,7 +72,7 @@ def compiled_lm(q, a, ca, sa, d, p_target, R_target, tolerance, max_iterations):
     T, J = np.empty((4, 4)), np.empty((6, n))
     r, Jr = np.empty(12), np.empty((12, n))
     r_new, Jr_new = np.empty(12), np.empty((12, n))
-    A, L, h, q_new = np.empty((n, n)), np.empty((n, n)), np.empty(n), np.empty(n)
+    L, h, q_new = np.empty((n, n)), np.empty(n), np.empty(n)
     _residual_jacobian(q, a, ca, sa, d, p_target, R_target, T, J, r, Jr)
     evaluations = 1
     cost = 0.5 * np.dot(r, r)
@@ -123,13 +87,13 @@ def compiled_lm(q, a, ca, sa, d, p_target, R_target, tolerance, max_iterations):
     for _ in range(max_iterations):
         if _max_abs(r) <= tolerance:
             break
-        if not _normal_equations(Jr, r, mu, A, h, L):
+        if not solve_damped(Jr, r, mu, L, h):  # h = (Jr^T Jr + mu I)^-1 Jr^T r: step -h
             mu *= nu
             nu *= 2.0
             continue
         moved = False
         for i in range(n):
-            q_new[i] = q[i] + h[i]
+            q_new[i] = q[i] - h[i]
             moved = moved or q_new[i] != q[i]
         if not moved:
             break
@@ -137,11 +101,11 @@ def compiled_lm(q, a, ca, sa, d, p_target, R_target, tolerance, max_iterations):
         evaluations += 1
         cost_new = 0.5 * np.dot(r_new, r_new)
         predicted = 0.0
-        for i in range(n):  # 0.5 h^T (mu h - g), g = J^T r
+        for i in range(n):  # 0.5 s^T (mu s - g) of the step s = -h, g = J^T r
             g_i = 0.0
             for k in range(12):
                 g_i += Jr[k, i] * r[k]
-            predicted += 0.5 * h[i] * (mu * h[i] - g_i)
+            predicted += 0.5 * h[i] * (mu * h[i] + g_i)
         rho = (cost - cost_new) / predicted if predicted > 0.0 else -1.0
         if rho > 0.0 and math.isfinite(cost_new):
             q[:] = q_new
