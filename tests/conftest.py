@@ -32,3 +32,15 @@ def ur3(config) -> DHRobot:
 @pytest.fixture(scope="session")
 def paper_poses(config):
     return poses_from_config(config["poses"])
+
+
+def config_error(check, cfg: dict, *fragments: str) -> str:
+    """The ConfigError message of ``check(cfg)``; each fragment must be in it."""
+    from ikbench.config import ConfigError
+
+    with pytest.raises(ConfigError) as info:
+        check(cfg)
+    message = str(info.value)
+    for fragment in fragments:
+        assert fragment in message, message
+    return message

@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 import yaml
 
+from conftest import config_error
 from ikbench import config as ikc
 
 REPO = Path(__file__).resolve().parents[1]
@@ -29,12 +30,7 @@ def cfg(raw) -> dict:
 
 
 def _fails(cfg: dict, *fragments: str) -> str:
-    with pytest.raises(ikc.ConfigError) as info:
-        ikc.validate_config(cfg)
-    message = str(info.value)
-    for fragment in fragments:
-        assert fragment in message, message
-    return message
+    return config_error(ikc.validate_config, cfg, *fragments)
 
 
 # ---------------------------------------------------------------------------- defaults

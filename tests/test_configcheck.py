@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 import yaml
 
+from conftest import config_error
 from ikbench import config as ikc
 from ikbench import configcheck as cc
 from ikbench.robot import DHRobot
@@ -30,11 +31,8 @@ def cfg(raw) -> dict:
 
 
 def _fails(cfg: dict, *fragments: str) -> str:
-    with pytest.raises(ikc.ConfigError) as info:
-        cc.check_workflow_config(cfg)
-    message = str(info.value)
-    for fragment in fragments:
-        assert fragment in message, message
+    """The one-line message (< 300 characters) of the workflow's config check."""
+    message = config_error(cc.check_workflow_config, cfg, *fragments)
     assert "\n" not in message and len(message) < 300, message
     return message
 

@@ -196,16 +196,24 @@ def _studies_config(config) -> dict:
     return cfg
 
 
-def test_studies_report_has_a_section_per_group(tmp_path, config):
+def write_studies_inputs(folder, config) -> tuple[dict, dict]:
+    """(config with the studies, {study: root}): synthetic runs of every study of
+    :func:`_studies_config` under ``folder`` (4 runs each) and the workspace study's pose set,
+    its third pose ill-conditioned."""
     cfg = _studies_config(config)
     roots = {}
     for seed, name in enumerate(cfg["studies"]):
-        write_synthetic_results(tmp_path / name, config, n_runs=4, study=name, seed=seed)
-        roots[name] = str(tmp_path / name)
+        write_synthetic_results(folder / name, config, n_runs=4, study=name, seed=seed)
+        roots[name] = str(folder / name)
     poses = {name: {**entry, "sigma_min_best": sigma, "ill_conditioned": sigma < 0.01}
              for (name, entry), sigma in zip(config["poses"].items(), (0.12, 0.11, 0.004),
                                              strict=True)}  # fmt: skip
-    (tmp_path / "ws" / "poses.yaml").write_text(yaml.safe_dump({"study": "ws", "poses": poses}))
+    (folder / "ws" / "poses.yaml").write_text(yaml.safe_dump({"study": "ws", "poses": poses}))
+    return cfg, roots
+
+
+def test_studies_report_has_a_section_per_group(tmp_path, config):
+    cfg, roots = write_studies_inputs(tmp_path, config)
     html_path, tex_path = tmp_path / "report" / "studies.html", tmp_path / "report" / "studies.tex"
     written = write_studies_report(cfg, html_path, tex_path, roots, pdf=False)
     text = html_path.read_text(encoding="utf-8")

@@ -160,19 +160,10 @@ def test_markup_links():
 @pytest.fixture(scope="module")
 def studies_html(tmp_path_factory, config):
     from ikbench.report.studies import write_studies_report
-    from synthetic_results import write_synthetic_results
-    from test_report import _studies_config
+    from test_report import write_studies_inputs
 
     tmp = tmp_path_factory.mktemp("studies")
-    cfg = _studies_config(config)
-    roots = {}
-    for seed, name in enumerate(cfg["studies"]):
-        write_synthetic_results(tmp / name, config, n_runs=4, study=name, seed=seed)
-        roots[name] = str(tmp / name)
-    poses = {name: {**entry, "sigma_min_best": sigma, "ill_conditioned": sigma < 0.01}
-             for (name, entry), sigma in zip(config["poses"].items(), (0.12, 0.11, 0.004),
-                                             strict=True)}  # fmt: skip
-    (tmp / "ws" / "poses.yaml").write_text(yaml.safe_dump({"study": "ws", "poses": poses}))
+    cfg, roots = write_studies_inputs(tmp, config)
     html = tmp / "report" / "studies.html"
     write_studies_report(cfg, html, tmp / "report" / "studies.tex", roots, pdf=False)
     return html
