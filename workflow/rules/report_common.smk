@@ -66,8 +66,8 @@ def paper_tuning(wildcards):
 
 
 def folder_of(files):
-    """The directory of the first file of a list of inputs or outputs."""
-    return str(Path(files[0]).parent)
+    """The directory of a file, or of the first file of a list of inputs or outputs."""
+    return str(Path(files if isinstance(files, str) else files[0]).parent)
 
 
 def tables_folder(wildcards, output):
