@@ -232,7 +232,11 @@ def _rerun_rules(workdir: Path, env=None, config: str = TEST_CONFIG) -> set[str]
 RERUNS_BY_KEY = {
     "report.title": ("a new title", {"report", "all"}),
     "protocol.progress_every": (1, set()),
-    "statistics.alpha": (0.01, {"stats", "tables", "figures", "report", "all"}),
+    # the discrepancy stage recomputes the paper's tests under its best hypothesis at that alpha
+    "statistics.alpha": (
+        0.01,
+        {"stats", "tables", "figures", "discrepancy_score", "report", "all"},
+    ),
     "lm.timing_repeats": (2, {"lm", "tables", "figures", "report", "all"}),
 }
 
@@ -247,12 +251,18 @@ def test_config_key_reruns_exactly_its_jobs(complete, key):
     assert _rerun_rules(complete, config=name) == expected
 
 
+# The discrepancy jobs read the paper's numbers through ikbench.tables.paper, and importing it
+# runs tables/__init__.py, which imports every table builder (and so fmt.py and the stats): all
+# of those are their code inputs. The budget figure draws with ikbench.figures.style, whose
+# package imports arm.py.
+DISCREPANCY_JOBS = {"discrepancy_budget", "discrepancy_score", "discrepancy_figure"}
 RERUNS_BY_FILE = {
     "src/ikbench/report/templates/studies.html.j2": set(),  # the studies report only
     "src/ikbench/report/templates/report.html.j2": {"report", "all"},
-    "src/ikbench/figures/arm.py": {"figures", "report", "all"},
-    "src/ikbench/tables/fmt.py": {"tables", "figures", "report", "all"},
-    "src/ikbench/stats/ranks.py": {"stats", "tables", "figures", "report", "all"},
+    "src/ikbench/figures/arm.py": {"figures", "discrepancy_figure", "report", "all"},
+    "src/ikbench/tables/fmt.py": {"tables", "figures", "report", "all"} | DISCREPANCY_JOBS,
+    "src/ikbench/stats/ranks.py": {"stats", "tables", "figures", "report", "all"}
+    | DISCREPANCY_JOBS,
 }
 
 

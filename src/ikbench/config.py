@@ -767,8 +767,8 @@ _TEMPLATE_REFERENCE = re.compile(
 
 def template_sources(python_files, folder: Path | None = None) -> list[str]:
     """The Jinja templates (under ``folder``, default the package's report/templates) that
-    ``python_files`` name as string literals ("report.html.j2"), plus every template those
-    include, import or extend, transitively."""
+    ``python_files`` name as string literals (a quoted name ending in .j2), plus every
+    template those include, import or extend, transitively."""
     folder = folder or package_dir() / "report" / "templates"
     names = {n for f in python_files for n in _TEMPLATE_NAME.findall(Path(f).read_text("utf-8"))}
     stack, seen = sorted(names), set()
@@ -782,12 +782,18 @@ def template_sources(python_files, folder: Path | None = None) -> list[str]:
     return sorted(workdir_path(folder / name) for name in seen)
 
 
-def report_job_sources(module: str) -> list[str]:
-    """Code inputs of a report-side job (``python -m ikbench.report.jobs <command>``): the
-    entry point itself (not followed: it imports every command's module inside its branch),
-    ``module`` with all it imports, and the templates those render."""
-    python = python_sources([REPORT_JOBS, module], opaque=OPAQUE_MODULES | {REPORT_JOBS})
+def job_sources(entry: str, *modules: str) -> list[str]:
+    """Code inputs of one command of a multi-command entry point (``python -m <entry> <cmd>``):
+    the entry module itself (not followed: it imports each command's modules inside that
+    command's function), ``modules`` (what the command uses) with all they import, and the
+    templates those render."""
+    python = python_sources([entry, *modules], opaque=OPAQUE_MODULES | {entry})
     return python + template_sources(python)
+
+
+def report_job_sources(module: str) -> list[str]:
+    """Code inputs of a report-side job (``python -m ikbench.report.jobs <command>``)."""
+    return job_sources(REPORT_JOBS, module)
 
 
 # Keys that change no number, table or figure (they only shape the logs): left out of the

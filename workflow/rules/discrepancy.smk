@@ -10,7 +10,7 @@ rule discrepancy_budget:
     """
     input:
         curves=f"{PAPER_ROOT}/curves.parquet",
-        src=DISCREPANCY_SRC,
+        src=DISCREPANCY_SRC["budget"],
     output:
         cells=DISCREPANCY_OUT["cells"],
         shared=DISCREPANCY_OUT["shared"],
@@ -34,7 +34,7 @@ rule discrepancy_score:
         curves=f"{PAPER_ROOT}/curves.parquet",
         shared=DISCREPANCY_OUT["shared"],
         hypotheses=hypothesis_runs,
-        src=DISCREPANCY_SRC,
+        src=DISCREPANCY_SRC["score"],
     output:
         scores=DISCREPANCY_OUT["scores"],
         cells=DISCREPANCY_OUT["score_cells"],
@@ -59,7 +59,7 @@ rule discrepancy_figure:
     input:
         curves=f"{PAPER_ROOT}/curves.parquet",
         cells=DISCREPANCY_OUT["cells"],
-        src=DISCREPANCY_SRC,
+        src=DISCREPANCY_SRC["figure"],
     output:
         png=DISCREPANCY_OUT["png"],
         pdf=DISCREPANCY_OUT["pdf"],

@@ -112,7 +112,17 @@ def studies_roots(wildcards):
 # ------------------------------------------------------------------------------ discrepancy
 DISCREPANCY = f"{PAPER_ROOT}/discrepancy"
 HYPOTHESES = hypothesis_names(config)
-DISCREPANCY_SRC = ikc.python_sources(["ikbench.discrepancy.jobs"]) + PACKAGE_DATA
+# per command of ikbench.discrepancy.jobs: the modules that command imports
+DISCREPANCY_JOBS = "ikbench.discrepancy.jobs"
+DISCREPANCY_SRC = {
+    "budget": ikc.job_sources(DISCREPANCY_JOBS, "ikbench.discrepancy.budget",
+                              "ikbench.discrepancy.scoring") + PACKAGE_DATA,
+    "score": ikc.job_sources(DISCREPANCY_JOBS, "ikbench.discrepancy.variants",
+                             "ikbench.discrepancy.scoring", "ikbench.discrepancy.conclusions")
+    + PACKAGE_DATA,
+    "figure": ikc.job_sources(DISCREPANCY_JOBS, "ikbench.discrepancy.figure",
+                              "ikbench.figures.style") + PACKAGE_DATA,
+}  # fmt: skip
 DISCREPANCY_OUT = {
     "cells": f"{DISCREPANCY}/budget_cells.csv",
     "shared": f"{DISCREPANCY}/budget_shared.csv",
