@@ -79,9 +79,12 @@ def _threshold(inputs: Inputs, key: str, default: float) -> float:
     return float((inputs.config.get("statistics") or {}).get(key, default))
 
 
-def findings_context(inputs: Inputs, comparison: dict, why_differ: bool = False) -> dict:
+def findings_context(
+    inputs: Inputs, comparison: dict, why_differ: bool | dict | None = None
+) -> dict:
     """Every fact of the Key findings block; `comparison` is comparison_context(inputs);
-    why_differ: whether the report has a "Why the numbers differ" section to link to."""
+    why_differ: falsy when the report has no "Why the numbers differ" section, else the facts of
+    its finding ({best: hypothesis title, score, baseline: the protocol's score}) or True."""
     summary = inputs.stat("summary")
     per_pose = _per_pose(summary)
     overall = _overall(per_pose)

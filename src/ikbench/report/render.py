@@ -150,6 +150,14 @@ def _base64(path: Path) -> str:
     return base64.b64encode(path.read_bytes()).decode("ascii") if path.exists() else ""
 
 
+def _why_differ_finding(discrepancy: dict | None) -> dict | None:
+    """The facts of the Key findings' sentence on the discrepancy stage (None without it)."""
+    if not discrepancy:
+        return None
+    return {"best": discrepancy["best"]["title"], "score": discrepancy["best"]["score"],
+            "baseline": discrepancy["baseline"]["score"]}  # fmt: skip
+
+
 def _context(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks, benchmark_root,
              discrepancy_dir=None):  # fmt: skip
     config = inputs.config
@@ -159,7 +167,7 @@ def _context(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks, bench
     comparison = text.get_template("comparison.txt.j2").render(c=facts)
     discrepancy = discrepancy_context(discrepancy_dir, tex_dir)
     findings = text.get_template("findings.txt.j2").render(
-        f=findings_context(inputs, facts, why_differ=bool(discrepancy))
+        f=findings_context(inputs, facts, why_differ=_why_differ_finding(discrepancy))
     )
     return {
         "findings": findings,
