@@ -11,6 +11,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+from ikbench.report.render import OUTLINE, check_outline
 from ikbench.stats import compute_all, write_all
 from ikbench.tables import build_tables, table_stems, write_tables
 from ikbench.tables.compare import Key, Metric, compare, wrap_deg
@@ -25,6 +26,7 @@ from ikbench.tables.fmt import (
 from ikbench.tables.inputs import load_inputs
 from ikbench.tables.model import Column, Table
 from ikbench.tables.paper import load_paper, paper_poses, paper_solvers
+from ikbench.tables.registry import TABLES, summary_numbers, table_spec
 from ikbench.tables.render import to_html, to_latex
 from synthetic_results import write_synthetic_results
 
@@ -231,6 +233,32 @@ def test_missing_solver_two_runs_and_zero_variance_render(tmp_path, config):
     for table in build_tables(inputs):
         to_html(table)
         to_latex(table)
+
+
+def test_registry_numbers_stems_and_summary_tables():
+    numbers = [spec.number for spec in TABLES]
+    assert numbers == [str(n) for n in range(2, 15)] + ["15", "15b", "15c", "16", "17", "18",
+                                                        "19", "20"]  # fmt: skip
+    assert table_spec("8").stem == "table-08" and table_spec("15b").stem == "table-15b"
+    assert summary_numbers() == {"home": "8", "industrial_painting": "10", "near_singular": "12"}
+    assert [table_spec(n).pose for n in ("8", "9", "12", "13", "14")] == [
+        "home",
+        "home",
+        "near_singular",
+        "near_singular",
+        None,
+    ]
+    with pytest.raises(KeyError, match="'21'"):
+        table_spec("21")
+
+
+def test_report_outline_shows_every_table_and_figure_once():
+    check_outline(OUTLINE)
+    broken = [(title, [e for e in entries if e != "t:15b"]) for title, entries in OUTLINE]
+    broken.append(("Extra", ["t:99", "f:fig-cd"]))
+    match = r"missing \['t:15b'\], unknown \['t:99'\], twice \['f:fig-cd'\]"
+    with pytest.raises(ValueError, match=match):
+        check_outline(broken)
 
 
 def test_empty_inputs_still_render(config):

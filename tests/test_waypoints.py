@@ -14,7 +14,7 @@ import yaml
 from ikbench.figures import build_figures
 from ikbench.poses import Pose, PoseError
 from ikbench.tables.inputs import load_inputs
-from ikbench.tables.trajectory import waypoints_table
+from ikbench.tables.registry import table_spec
 from ikbench.trajectory import waypoint_poses
 from synthetic_results import shared_bundle
 
@@ -66,7 +66,8 @@ def test_rotvec_waypoints_through_table_18_and_figure_8(inputs):
     config = copy.deepcopy(inputs.config)
     config["trajectory"] = as_rotvec(config["trajectory"], names)
     rotvec_inputs = replace(inputs, config=config)
-    table, reference = waypoints_table(rotvec_inputs), waypoints_table(inputs)
+    table18 = table_spec("18")
+    table, reference = table18.build(rotvec_inputs), table18.build(inputs)
     assert len(table.frame) == len(names)
     pd.testing.assert_frame_equal(table.frame, reference.frame)
     targets = [{"position_mm": 10.0, "rotation_deg": 1.0}]

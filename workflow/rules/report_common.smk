@@ -8,7 +8,7 @@ from ikbench.discrepancy.hypotheses import (
     hypothesis_names,
     stage_spec,
 )
-from ikbench.figures import FIGURES
+from ikbench.figures import figure_stems
 from ikbench.tables import table_stems
 
 STATS_TABLES = [
@@ -16,7 +16,7 @@ STATS_TABLES = [
     "ranks_time", "wilcoxon_objective", "wilcoxon_time", "summary",
 ]  # fmt: skip
 TABLE_STEMS = table_stems()
-FIGURE_STEMS = [spec.stem for spec in FIGURES]
+FIGURE_STEMS = figure_stems()
 PACKAGE_DATA = [ikc.workdir_path(ikc.package_dir() / "data" / "paper.yaml")]
 # Code inputs: the job's own module and what it imports, plus the templates it renders.
 STATS_SRC = ikc.report_job_sources("ikbench.stats")

@@ -13,7 +13,8 @@ import pandas as pd
 
 from ikbench.tables.inputs import Inputs
 from ikbench.tables.paper import paper_poses, pose_label
-from ikbench.tables.performance import SUCCESS_DEG, SUCCESS_MM, SUMMARY_NUMBERS
+from ikbench.tables.performance import SUCCESS_DEG, SUCCESS_MM
+from ikbench.tables.registry import summary_numbers
 
 __all__ = ["findings_context"]
 
@@ -25,7 +26,7 @@ def _ranked(rows: pd.DataFrame, column: str, ascending: bool) -> list[tuple[str,
 
 
 def _per_pose(summary: pd.DataFrame) -> list[dict]:
-    out = []
+    out, numbers = [], summary_numbers()
     for pose in paper_poses():
         rows = summary[summary["pose"] == pose] if not summary.empty else summary
         if rows.empty:
@@ -33,7 +34,7 @@ def _per_pose(summary: pd.DataFrame) -> list[dict]:
         success = _ranked(rows, "success_rate", ascending=False)
         median = _ranked(rows, "median", ascending=True)
         out.append({
-            "pose": pose, "label": pose_label(pose), "table": SUMMARY_NUMBERS[pose],
+            "pose": pose, "label": pose_label(pose), "table": numbers[pose],
             "best_success": success[0], "next_success": success[1] if len(success) > 1 else None,
             "best_median": median[0], "next_median": median[1] if len(median) > 1 else None,
             "medians": median,

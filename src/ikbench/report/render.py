@@ -27,12 +27,20 @@ from ikbench.report.findings import findings_context
 from ikbench.report.markup import to_html, to_latex
 from ikbench.report.methods import methods_context
 from ikbench.report.provenance import provenance
-from ikbench.tables import table_stems
 from ikbench.tables.fmt import format_value, latex_escape
 from ikbench.tables.inputs import Inputs, load_inputs
 from ikbench.tables.paper import caption, load_paper
+from ikbench.tables.registry import TABLES, table_spec
 
-__all__ = ["OUTLINE", "render_report", "write_report", "compile_pdf", "text_env", "latex_env"]
+__all__ = [
+    "OUTLINE",
+    "check_outline",
+    "render_report",
+    "write_report",
+    "compile_pdf",
+    "text_env",
+    "latex_env",
+]
 
 log = logging.getLogger("ikbench.report")
 
@@ -48,6 +56,20 @@ OUTLINE = [
     ("Execution error and forward-kinematics check", ["t:16", "t:17", "f:fig-07-arm-best"]),
     ("Trajectory task", ["t:18", "t:19", "t:20", "f:fig-08-trajectory"]),
 ]  # fmt: skip
+
+
+def check_outline(outline: list[tuple[str, list[str]]]) -> None:
+    """ValueError unless the outline shows every registered table and figure exactly once."""
+    shown = [entry for _, entries in outline for entry in entries]
+    wanted = [f"t:{s.number}" for s in TABLES] + [f"f:{s.stem}" for s in FIGURES]
+    missing = [e for e in wanted if e not in shown]
+    unknown = [e for e in shown if e not in wanted]
+    twice = sorted({e for e in shown if shown.count(e) > 1})
+    if missing or unknown or twice:
+        raise ValueError(f"report outline: missing {missing}, unknown {unknown}, twice {twice}")
+
+
+check_outline(OUTLINE)
 
 TEMPLATES = jinja2.PackageLoader("ikbench.report", "templates")
 TEXT_WIDTH_BP = 481.9  # report.tex: A4 less 2 cm margins = 17 cm
@@ -93,11 +115,6 @@ def latex_env() -> jinja2.Environment:
     return env
 
 
-def _stem_of_table(number: str) -> str:
-    stems = {s.removeprefix("table-").lstrip("0"): s for s in table_stems()}
-    return stems[number]
-
-
 def _items(tables_dir: Path, figures_dir: Path, tex_dir: Path) -> list[dict]:
     """The outline with each item's HTML and LaTeX content."""
     specs = {spec.stem: spec for spec in FIGURES}
@@ -107,7 +124,7 @@ def _items(tables_dir: Path, figures_dir: Path, tex_dir: Path) -> list[dict]:
         for entry in entries:
             kind, key = entry.split(":", 1)
             if kind == "t":
-                stem = _stem_of_table(key)
+                stem = table_spec(key).stem
                 items.append({
                     "kind": "table", "id": f"table-{key}", "number": key,
                     "html": _read(tables_dir / f"{stem}.html"),

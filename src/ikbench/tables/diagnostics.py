@@ -20,7 +20,7 @@ def _alpha(frame: pd.DataFrame, default: float = 0.05) -> float:
     return float(values[0]) if len(values) else default
 
 
-def normality_table(inputs: Inputs) -> Table:
+def normality_table(inputs: Inputs, number: str) -> Table:
     """Table 5: Shapiro-Wilk and Anderson-Darling p-values of f_pose, and the verdict."""
     ours = inputs.stat("normality")
     columns = ["pose", "solver", "n", "shapiro_p", "ad_p", "verdict", "flag"]
@@ -47,13 +47,13 @@ def normality_table(inputs: Inputs) -> Table:
         "or why a test could not run (too_few, constant).",
     ]
     return Table(
-        "5",
+        number,
         "Normality of the objective f_pose per solver and pose (Shapiro-Wilk, Anderson-Darling "
         f"with Stephens' p-value) over {_runs_text(inputs)}.",
         frame,
         cols,
         notes=notes,
-        paper_caption=caption("table", 5),
+        paper_caption=caption("table", number),
     )
 
 
@@ -66,7 +66,7 @@ def _runs_text(inputs: Inputs) -> str:
     return f"{low} runs per solver and pose" if low == high else f"{low}-{high} runs per solver"
 
 
-def levene_table(inputs: Inputs) -> Table:
+def levene_table(inputs: Inputs, number: str) -> Table:
     """Table 6: Levene's test (median centre) of equal variances across solvers, per pose."""
     ours = inputs.stat("levene")
     columns = ["pose", "k", "statistic", "p", "verdict", "flag"]
@@ -86,7 +86,7 @@ def levene_table(inputs: Inputs) -> Table:
     ]
     frame, cols = compare(ours, paper, [Key("pose", "Pose")], metrics, {"pose": inputs.pose_rows()})
     return Table(
-        "6",
+        number,
         "Levene's test (median centre, Brown-Forsythe) of equal variances of f_pose across "
         "solvers, per pose.",
         frame,
@@ -95,5 +95,5 @@ def levene_table(inputs: Inputs) -> Table:
             f"Verdict at α = {format_value(alpha, 'g3')} (the paper's verdict is read off "
             "its p-value)."
         ],  # fmt: skip
-        paper_caption=caption("table", 6),
+        paper_caption=caption("table", number),
     )

@@ -64,7 +64,7 @@ def _gap_deg(Ra, Rb) -> float:
     return float(np.degrees(Rotation.from_matrix(np.asarray(Ra).T @ np.asarray(Rb)).magnitude()))
 
 
-def fk_check_table(inputs: Inputs) -> Table:
+def fk_check_table(inputs: Inputs, number: str) -> Table:
     """Table 17 for the paper's physical-check solver's best solution per pose."""
     solver = load_paper()["report"]["physical_solver"]
     robot = robot_of(inputs.config)
@@ -117,7 +117,7 @@ def fk_check_table(inputs: Inputs) -> Table:
         ours, paper, [Key("pose", "Pose")], metrics, {"pose": inputs.pose_rows()}
     )
     return Table(
-        "17",
+        number,
         f"{solver}'s best solution per pose: our DH-chain pose against an independent second "
         "forward kinematics (product of exponentials), our stand-in for the paper's RoboDK vs "
         "physical-robot check.",
@@ -130,7 +130,7 @@ def fk_check_table(inputs: Inputs) -> Table:
             "column applies our second FK to the paper's printed joint vector and compares it "
             "with the paper's RoboDK pose."
         ],
-        paper_caption=caption("table", 17),
+        paper_caption=caption("table", number),
         layout="stacked",
         parts=[
             ("The two poses.", [m.header for m in metrics[:4]]),

@@ -20,7 +20,7 @@ from ikbench.tables.paper import caption, load_paper
 __all__ = ["lm_table"]
 
 
-def lm_table(inputs: Inputs) -> Table:
+def lm_table(inputs: Inputs, number: str) -> Table:
     """Table 7 (stacked: ours, paper, Δ per pose)."""
     lm = inputs.lm
     if lm.empty:
@@ -48,7 +48,7 @@ def lm_table(inputs: Inputs) -> Table:
         ours, paper, [Key("pose", "Pose")], metrics, {"pose": inputs.pose_rows()}
     )
     return Table(
-        "7",
+        number,
         "Levenberg-Marquardt solution per pose: joint vector (deg), iterations, final residual "
         "and time, with the analytic branch nearest to the solution.",
         frame,
@@ -58,7 +58,7 @@ def lm_table(inputs: Inputs) -> Table:
             "is that of the exact solution nearest to its printed joint vector. Times come from "
             f"different machines (the paper: {load_paper()['protocol']['hardware']})."
         ],
-        paper_caption=caption("table", 7),
+        paper_caption=caption("table", number),
         layout="stacked",
         parts=[
             ("The joint vector.", [m.header for m in metrics[:6]]),

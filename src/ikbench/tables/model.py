@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 import pandas as pd
 
-__all__ = ["Column", "Table", "KEY", "OURS", "PAPER", "DIFF", "MISSING_NOTE"]
+__all__ = ["Column", "Table", "table_stem", "KEY", "OURS", "PAPER", "DIFF", "MISSING_NOTE"]
 
 KEY, OURS, PAPER, DIFF = "key", "ours", "paper", "diff"
 ROLE_LABELS = {OURS: "ours", PAPER: "paper", DIFF: "Δ"}
@@ -20,6 +20,13 @@ MISSING_NOTE = (
     "— : no value (the paper has none, the statistic is undefined for these data, e.g. too few "
     "runs, zero variance or all ties, or the solver or pose is missing from the runs)."
 )
+
+
+def table_stem(number: str) -> str:
+    """File stem with a zero-padded number so files sort in paper order: '8' -> 'table-08',
+    '15b' -> 'table-15b'."""
+    digits = "".join(ch for ch in number if ch.isdigit())
+    return f"table-{int(digits):02d}{number[len(digits) :]}"
 
 
 @dataclass(frozen=True)
@@ -72,9 +79,8 @@ class Table:
 
     @property
     def stem(self) -> str:
-        """File stem with a zero-padded number so files sort in paper order: 'table-08'."""
-        digits = "".join(ch for ch in self.number if ch.isdigit())
-        return f"table-{int(digits):02d}{self.number[len(digits) :]}"
+        """File stem of this table (see :func:`table_stem`)."""
+        return table_stem(self.number)
 
     def split_parts(self) -> list[Table]:
         """One Table per part (the table itself when it has none); the first keeps the id,

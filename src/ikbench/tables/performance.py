@@ -21,18 +21,15 @@ from ikbench.tables.joints import (
     short_branch,
 )
 from ikbench.tables.model import Table
-from ikbench.tables.paper import caption, load_paper, paper_poses, paper_summary, pose_label
+from ikbench.tables.paper import caption, load_paper, paper_summary, pose_label
 
 __all__ = [
     "summary_table", "best_joints_table", "mse_table", "execution_error_table", "best_runs",
-    "SUMMARY_NUMBERS", "JOINT_NUMBERS",
 ]  # fmt: skip
 
 _SUMMARY_DEFAULTS = inspect.signature(stats_summary).parameters
 SUCCESS_MM = float(_SUMMARY_DEFAULTS["success_mm"].default)
 SUCCESS_DEG = float(_SUMMARY_DEFAULTS["success_deg"].default)
-SUMMARY_NUMBERS = {pose: str(8 + 2 * i) for i, pose in enumerate(paper_poses())}
-JOINT_NUMBERS = {pose: str(9 + 2 * i) for i, pose in enumerate(paper_poses())}
 
 
 def _success(inputs: Inputs, key: str, default: float) -> float:
@@ -49,7 +46,7 @@ def best_runs(runs: pd.DataFrame) -> pd.DataFrame:
     return finite.loc[index.to_numpy()].reset_index(drop=True)
 
 
-def summary_table(inputs: Inputs, pose: str) -> Table:
+def summary_table(inputs: Inputs, number: str, pose: str) -> Table:
     """Tables 8, 10, 12: best, mean, std of f_pose and mean, std of time for one pose, plus
     median, mean evaluations and success rate (1 mm / 1 deg) that the paper does not give."""
     summary = inputs.stat("summary")
@@ -71,7 +68,6 @@ def summary_table(inputs: Inputs, pose: str) -> Table:
     frame, columns = compare(
         ours, paper, [Key("solver", "Solver")], metrics, {"solver": inputs.solver_rows()}
     )
-    number = SUMMARY_NUMBERS.get(pose, pose)
     mm = _success(inputs, "success_position_mm", SUCCESS_MM)
     deg = _success(inputs, "success_rotation_deg", SUCCESS_DEG)
     return Table(
@@ -99,7 +95,7 @@ def summary_table(inputs: Inputs, pose: str) -> Table:
     )
 
 
-def best_joints_table(inputs: Inputs, pose: str) -> Table:
+def best_joints_table(inputs: Inputs, number: str, pose: str) -> Table:
     """Tables 9, 11, 13: joint vector (deg) of each solver's best run, with its analytic branch
     and f_pose (stacked: ours, paper, Δ)."""
     best = best_runs(inputs.runs)
@@ -124,7 +120,6 @@ def best_joints_table(inputs: Inputs, pose: str) -> Table:
         ours, pd.DataFrame(records), [Key("solver", "Solver")], metrics,
         {"solver": inputs.solver_rows()},
     )  # fmt: skip
-    number = JOINT_NUMBERS.get(pose, pose)
     return Table(
         number,
         f"Joint vector of each solver's best run, {pose_label(pose)}, with its analytic branch "
@@ -141,7 +136,7 @@ def best_joints_table(inputs: Inputs, pose: str) -> Table:
     )
 
 
-def mse_table(inputs: Inputs) -> Table:
+def mse_table(inputs: Inputs, number: str) -> Table:
     """Table 14: MSE (eq. 27) of each solver's best solution, poses side by side."""
     best = best_runs(inputs.runs)
     poses = [p for p in inputs.pose_rows()]
@@ -160,16 +155,16 @@ def mse_table(inputs: Inputs) -> Table:
         ours, paper, [Key("solver", "Solver")], metrics, {"solver": inputs.solver_rows()}
     )
     return Table(
-        "14",
+        number,
         "Mean squared error of each solver's best solution (the paper's MSE: the mean of the "
         "squared entries of the matrix T_d − T(q)).",
         frame,
         columns,
-        paper_caption=caption("table", 14),
+        paper_caption=caption("table", number),
     )
 
 
-def execution_error_table(inputs: Inputs) -> Table:
+def execution_error_table(inputs: Inputs, number: str) -> Table:
     """Table 16: position and rotation error of each solver's best solution, by forward
     kinematics (simulated); the paper's row is GWO's error measured on the physical UR3."""
     best = best_runs(inputs.runs)
@@ -189,7 +184,7 @@ def execution_error_table(inputs: Inputs) -> Table:
     orders = {"pose": inputs.pose_rows(), "solver": inputs.solver_rows()}
     frame, cols = compare(ours, paper, keys, metrics, orders)
     return Table(
-        "16",
+        number,
         "Execution error of each solver's best solution: SIMULATED (forward kinematics of the "
         "solution, no robot), beside the paper's error measured on the physical UR3.",
         frame,
@@ -199,5 +194,5 @@ def execution_error_table(inputs: Inputs) -> Table:
             "kinematic error of the solution itself, which the paper's physical error "
             "contains (its solution's own error dominates it)."
         ],
-        paper_caption=caption("table", 16),
+        paper_caption=caption("table", number),
     )

@@ -70,7 +70,7 @@ def _paper_friedman() -> pd.DataFrame:
     return pd.DataFrame(records)
 
 
-def friedman_table(inputs: Inputs) -> Table:
+def friedman_table(inputs: Inputs, number: str) -> Table:
     """Table 15: Friedman chi2, df, p, Kendall's W, Nemenyi CD, the mean-rank order and the
     number of Holm-significant Wilcoxon pairs, for the objective and for time, per pose."""
     ours = _our_friedman(inputs)
@@ -98,7 +98,7 @@ def friedman_table(inputs: Inputs) -> Table:
         else np.nan
     )
     return Table(
-        "15",
+        number,
         "Friedman tests per pose for the objective f_pose and for time (runs as blocks), with "
         "Kendall's W, the Nemenyi critical difference and the Holm-significant Wilcoxon pairs.",
         frame,
@@ -109,7 +109,7 @@ def friedman_table(inputs: Inputs) -> Table:
             "equals the paper's (Table 15b lists both). 'significant pairs': pairwise Wilcoxon "
             "signed-rank tests with Holm correction within the pose and metric."
         ],
-        paper_caption=caption("table", 15),
+        paper_caption=caption("table", number),
         parts=[
             ("The Friedman test.", ["paired runs", "χ²", "df", "p", "Kendall W", "Nemenyi CD"]),
             ("Its verdicts.", ["best rank", "same order", "significant pairs"]),
@@ -125,7 +125,7 @@ def _by_metric(inputs: Inputs, prefix: str) -> pd.DataFrame | None:
     return pd.concat(frames, ignore_index=True) if frames else None
 
 
-def mean_rank_table(inputs: Inputs) -> Table:
+def mean_rank_table(inputs: Inputs, number: str) -> Table:
     """Table 15b: the mean rank of every solver, ours beside the paper's."""
     columns = ["pose", "metric", "solver", "mean_rank"]
     ranks = _by_metric(inputs, "ranks")
@@ -139,7 +139,7 @@ def mean_rank_table(inputs: Inputs) -> Table:
     orders = {"pose": inputs.pose_rows(), "metric": list(METRICS), "solver": inputs.solver_rows()}
     frame, columns = compare(ours, paper, keys, [Metric("mean_rank", "Mean rank", "n3")], orders)
     return Table(
-        "15b",
+        number,
         "Mean Friedman rank of each solver (rank 1 = lowest value = best), per pose and metric.",
         frame,
         columns,
@@ -147,7 +147,7 @@ def mean_rank_table(inputs: Inputs) -> Table:
     )
 
 
-def wilcoxon_table(inputs: Inputs) -> Table:
+def wilcoxon_table(inputs: Inputs, number: str) -> Table:
     """Table 15c: every pairwise Wilcoxon signed-rank test, Holm-adjusted p and verdict."""
     columns = ["pose", "metric", "pair", "median_diff", "p_raw", "p_holm", "significant", "flag"]
     ours = _by_metric(inputs, "wilcoxon")
@@ -171,7 +171,7 @@ def wilcoxon_table(inputs: Inputs) -> Table:
     zero = inputs.stat("wilcoxon_objective")
     zero_method = zero["zero_method"].iloc[0] if len(zero) and "zero_method" in zero else ""
     return Table(
-        "15c",
+        number,
         "Pairwise Wilcoxon signed-rank tests (paired by run), Holm-corrected within each pose "
         "and metric.",
         frame,

@@ -32,7 +32,7 @@ def rotvec_angle_deg(ours, paper) -> float:
     return float(np.degrees((a.inv() * b).magnitude()))
 
 
-def dh_table(inputs: Inputs) -> Table:
+def dh_table(inputs: Inputs, number: str) -> Table:
     """Table 2: our DH parameters (config) beside the paper's."""
     dh = inputs.config["robot"]["dh"]
     paper = load_paper()["robot"]
@@ -52,12 +52,12 @@ def dh_table(inputs: Inputs) -> Table:
     frame, columns = compare(ours, theirs, [Key("joint", "i", "d")], metrics)
     frame["theta"] = [f"q{int(i)}" for i in frame["joint"]]
     return Table(
-        "2",
+        number,
         f"{inputs.config['robot'].get('name', 'Robot')} standard Denavit-Hartenberg parameters "
         "(θ_i = q_i, every joint revolute): config beside the paper.",
         frame,
         columns,
-        paper_caption=caption("table", 2),
+        paper_caption=caption("table", number),
     )
 
 
@@ -84,7 +84,7 @@ def _scalar(value):
     return value
 
 
-def hyperparameter_table(inputs: Inputs) -> Table:
+def hyperparameter_table(inputs: Inputs, number: str) -> Table:
     """Table 3: hyperparameters per solver: the paper's, our tuned values, those the runs used."""
     paper = load_paper()["report"]["hyperparameters_as_ours"]
     wording = load_paper()["hyperparameters"]
@@ -128,17 +128,17 @@ def hyperparameter_table(inputs: Inputs) -> Table:
     )
     notes.append("— under 'tuned': no tuning result for this solver (results/tuning/).")
     return Table(
-        "3",
+        number,
         "Hyperparameters of the metaheuristics: the paper's, our tuned values and the values the "
         "runs used (from the run table).",
         frame,
         columns,
         notes=notes,
-        paper_caption=caption("table", 3),
+        paper_caption=caption("table", number),
     )
 
 
-def poses_table(inputs: Inputs) -> Table:
+def poses_table(inputs: Inputs, number: str) -> Table:
     """Table 4: target poses: position, rotation matrix and rotation vector (deg)."""
     poses = poses_from_config(inputs.config.get("poses") or {})
     paper = load_paper()["poses"]
@@ -161,7 +161,7 @@ def poses_table(inputs: Inputs) -> Table:
         ours, theirs, [Key("pose", "Pose")], metrics, {"pose": inputs.pose_rows()}
     )
     return Table(
-        "4",
+        number,
         "Target end-effector poses: position, rotation matrix and axis-angle vector.",
         frame,
         columns,
@@ -169,6 +169,6 @@ def poses_table(inputs: Inputs) -> Table:
             "Δ of p_d: distance in mm; Δ of the axis-angle vector: angle between the two "
             "rotations in degrees (a half-turn has two opposite vectors)."
         ],
-        paper_caption=caption("table", 4),
+        paper_caption=caption("table", number),
         layout="stacked",
     )

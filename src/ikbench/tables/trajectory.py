@@ -56,7 +56,7 @@ def _paper_waypoints() -> list[dict]:
     return list(load_paper()["trajectory"]["waypoints"])
 
 
-def waypoints_table(inputs: Inputs) -> Table:
+def waypoints_table(inputs: Inputs, number: str) -> Table:
     """Table 18: waypoint positions and rotations, config beside the paper."""
     poses = waypoint_poses(inputs.config.get("trajectory"))
     ours = pd.DataFrame(
@@ -75,7 +75,7 @@ def waypoints_table(inputs: Inputs) -> Table:
     ]
     frame, columns = compare(ours, paper, [Key("index", "Pose", "d")], metrics)
     return Table(
-        "18",
+        number,
         "Waypoints of the sequential trajectory task.",
         frame,
         columns,
@@ -84,12 +84,12 @@ def waypoints_table(inputs: Inputs) -> Table:
             "rotation, so 'same' compares them at the printed precision. "
             + load_paper()["trajectory"].get("note_R3", "")
         ],
-        paper_caption=caption("table", 18),
+        paper_caption=caption("table", number),
         layout="stacked",
     )
 
 
-def trajectory_mse_table(inputs: Inputs) -> Table:
+def trajectory_mse_table(inputs: Inputs, number: str) -> Table:
     """Table 19: MSE per waypoint: the representative run, the paper solver's median over runs,
     and the median of every other solver."""
     solver = load_paper()["report"]["trajectory_solver"]
@@ -115,13 +115,13 @@ def trajectory_mse_table(inputs: Inputs) -> Table:
     frame, columns = compare(ours, paper, [Key("index", "Pose", "d")], metrics)
     runs = traj[traj["solver"] == solver]["run"].nunique() if not traj.empty else 0
     return Table(
-        "19",
+        number,
         f"MSE per waypoint of the trajectory task: {solver}'s representative run (lowest summed "
         f"f_pose of its {runs} runs) beside the paper's single run, and each solver's median.",
         frame,
         columns,
         notes=[load_paper()["trajectory"].get("note_mse_pose1", "").strip()],
-        paper_caption=caption("table", 19),
+        paper_caption=caption("table", number),
         parts=[
             (
                 f"{solver}'s representative run, beside the paper's.",
@@ -132,7 +132,7 @@ def trajectory_mse_table(inputs: Inputs) -> Table:
     )
 
 
-def trajectory_joints_table(inputs: Inputs) -> Table:
+def trajectory_joints_table(inputs: Inputs, number: str) -> Table:
     """Table 20: joint vectors (deg) of the representative run per waypoint (stacked)."""
     solver = load_paper()["report"]["trajectory_solver"]
     ours = expand_q_deg(representative_run(inputs, solver))
@@ -144,11 +144,11 @@ def trajectory_joints_table(inputs: Inputs) -> Table:
     )  # fmt: skip
     frame, columns = compare(ours, paper, [Key("index", "Pose", "d")], joint_metrics())
     return Table(
-        "20",
+        number,
         f"Joint vectors of {solver}'s representative trajectory run per waypoint (deg).",
         frame,
         columns,
         notes=["Δ: ours minus the paper's, the shorter way round (deg)."],
-        paper_caption=caption("table", 20),
+        paper_caption=caption("table", number),
         layout="stacked",
     )
