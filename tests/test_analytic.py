@@ -15,6 +15,7 @@ from ikbench.analytic import (
     NotAnalyticError,
     _acos_branches,
     analytic_solutions,
+    branch_if_any,
     branch_of,
     is_reachable,
     nearest_branch,
@@ -149,6 +150,7 @@ def test_unreachable_pose(ur3):
     assert analytic_solutions(ur3, T) == []
     assert not is_reachable(ur3, T)
     assert nearest_solution(ur3, T, ur3.home) == (None, np.inf, None)
+    assert branch_if_any(ur3, T, ur3.home) == (None, None)
     assert is_reachable(ur3, ur3.fk(ur3.home))
     # inside the |d4| cylinder about the base axis: no shoulder solution
     T = np.eye(4)
@@ -237,6 +239,7 @@ def test_wrong_structure_raises_naming_the_mismatch(ur3):
         nearest_solution(offset, np.eye(4), ur3.home)
     with pytest.raises(NotAnalyticError):
         branch_of(offset, ur3.home)
+    assert branch_if_any(offset, np.eye(4), ur3.home) == (None, None)
     # within 1e-9 is still the UR structure
     alpha = np.array(UR_ALPHA) + 5e-10
     ur_geometry(
@@ -299,6 +302,7 @@ def test_nearest_solution_distance_and_speed(ur3):
         ref = min(analytic_solutions(ur3, T), key=lambda s: wrapped_distance(s.q, q0))
         assert branch == ref.branch and dist == pytest.approx(wrapped_distance(ref.q, q0))
         np.testing.assert_array_equal(sol.q, ref.q)
+        assert branch_if_any(ur3, T, q0) == (branch, dist)
     start = time.perf_counter()
     for q, T in zip(qs, Ts, strict=True):
         nearest_solution(ur3, T, q)

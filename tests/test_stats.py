@@ -12,6 +12,7 @@ from statsmodels.stats.diagnostic import normal_ad
 from statsmodels.stats.multitest import multipletests
 
 from ikbench.stats import (
+    STATS_TABLES,
     compute_all,
     ecdf_to_target,
     friedman,
@@ -535,7 +536,7 @@ EXPECTED_TABLES = {
 def test_compute_all_tables_and_metrics():
     runs = random_runs(n_runs=25)
     results = compute_all(runs, alpha=0.01, zero_method="pratt")
-    assert set(results) == EXPECTED_TABLES
+    assert set(results) == EXPECTED_TABLES and tuple(results) == STATS_TABLES
     for table in results.values():
         assert {"study", "pose"} <= set(table.columns) and len(table) > 0
     assert (results["friedman_time"]["metric"] == "time_s").all()

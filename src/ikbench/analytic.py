@@ -78,6 +78,7 @@ __all__ = [
     "NotAnalyticError",
     "URGeometry",
     "analytic_solutions",
+    "branch_if_any",
     "branch_of",
     "is_reachable",
     "nearest_branch",
@@ -378,3 +379,13 @@ def nearest_branch(robot: DHRobot, T, q) -> tuple[str | None, float]:
     """(branch, distance_rad) of :func:`nearest_solution` (the docs/CONTRACTS.md signature)."""
     label, dist, _ = nearest_solution(robot, T, q)
     return label, dist
+
+
+def branch_if_any(robot: DHRobot, T, q) -> tuple[str | None, float | None]:
+    """(branch, distance_rad) of :func:`nearest_branch`, or (None, None) when the arm has no
+    closed form (NotAnalyticError) or T (4, 4) is unreachable. q: (6,) rad."""
+    try:
+        label, dist = nearest_branch(robot, T, q)
+    except NotAnalyticError:
+        return None, None
+    return (label, dist) if label is not None else (None, None)

@@ -41,7 +41,7 @@ import yaml
 
 from ikbench import analytic, lm, seeding, solvers
 from ikbench import config as config_module
-from ikbench.config import LM, config_hyperparameters
+from ikbench.config import LM, config_hyperparameters, success_limits
 from ikbench.objective import Penalty, PoseProblem, Residual
 from ikbench.poses import Pose, PoseError, poses_from_config
 from ikbench.robot import DHRobot, RobotConfigError
@@ -253,10 +253,7 @@ def budget(config: Mapping, args: argparse.Namespace) -> solvers.Budget:
 def _branch(robot: DHRobot, target: Pose, q: np.ndarray) -> tuple[str | None, float | None]:
     """(branch label, joint distance in deg) of the exact solution nearest to q, or
     (None, None) when the arm has no closed form or the pose is unreachable."""
-    try:
-        label, distance = analytic.nearest_branch(robot, target.matrix, q)
-    except analytic.NotAnalyticError:
-        return None, None
+    label, distance = analytic.branch_if_any(robot, target.matrix, q)
     return label, (math.degrees(distance) if label is not None else None)
 
 
@@ -305,15 +302,6 @@ def _fmt(value, spec: str) -> str:
 
 def _fmt_info(value) -> str:
     return format(value, ".6g") if isinstance(value, float) else str(value)
-
-
-def success_limits(config: Mapping) -> tuple[float, float]:
-    """(position mm, rotation deg) of the config's success criterion (statistics section)."""
-    section = config.get("statistics") or {}
-    return (
-        float(section.get("success_position_mm", 1.0)),
-        float(section.get("success_rotation_deg", 1.0)),
-    )
 
 
 def mark_convergence(record: dict, limits: tuple[float, float], config_used: str) -> dict:

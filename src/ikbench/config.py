@@ -23,6 +23,7 @@ one-pose blocks and ``<first>-<last>`` otherwise.
 from __future__ import annotations
 
 import copy
+import functools
 import json
 import os
 import re
@@ -38,6 +39,7 @@ from ikbench.posesets import generated_pose_names
 
 __all__ = [
     "ConfigError",
+    "success_limits",
     "PAPER",
     "RESULTS",
     "RESERVED_NAMES",
@@ -103,6 +105,20 @@ def schema_path() -> Path:
 def load_schema(path: str | Path | None = None) -> dict:
     with open(path or schema_path(), encoding="utf-8") as fh:
         return yaml.safe_load(fh)
+
+
+@functools.cache
+def _schema_default(section: str, key: str):
+    return load_schema()["properties"][section]["properties"][key]["default"]
+
+
+def success_limits(config: Mapping) -> tuple[float, float]:
+    """(position mm, rotation deg) of the success criterion: config `statistics`
+    success_position_mm / success_rotation_deg, the schema's defaults where absent."""
+    section = config.get("statistics") or {}
+    keys = ("success_position_mm", "success_rotation_deg")
+    mm, deg = (float(section.get(key, _schema_default("statistics", key))) for key in keys)
+    return mm, deg
 
 
 def _key_path(error) -> str:

@@ -228,14 +228,14 @@ def main(argv=None) -> int:
     import argparse
     import json
     import logging
-    import sys
+
+    from ikbench.joblog import setup_logging
 
     parser = argparse.ArgumentParser(prog="python -m ikbench.posesets", description=main.__doc__)
     parser.add_argument("--spec", required=True, type=json.loads, help="ikbench.config.poses_spec")
     parser.add_argument("--out", required=True)
     args = parser.parse_args(argv)
-    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(levelname)s %(message)s",
-                        stream=sys.stdout, force=True)  # fmt: skip
+    setup_logging()
     records = build_pose_set(args.spec)
     write_pose_set(records, args.out, study=args.spec.get("study", ""))
     ill = sum(r.ill_conditioned for r in records)

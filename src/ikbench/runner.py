@@ -40,6 +40,7 @@ import pandas as pd
 
 from ikbench import runtable, seeding
 from ikbench.atomic import atomic_output, write_text_atomic
+from ikbench.joblog import setup_logging
 from ikbench.poses import Pose
 
 __all__ = [
@@ -120,12 +121,9 @@ def _hp_json(solver, hyperparameters: Mapping) -> str:
 
 
 def _nearest(robot, pose: Pose, q) -> tuple[str, float]:
-    from ikbench.analytic import NotAnalyticError, nearest_solution
+    from ikbench.analytic import branch_if_any
 
-    try:
-        branch, distance, _ = nearest_solution(robot, pose.matrix, q)
-    except NotAnalyticError:
-        return "", math.nan
+    branch, distance = branch_if_any(robot, pose.matrix, q)
     return (branch or ""), (float(distance) if branch is not None else math.nan)
 
 
@@ -458,26 +456,12 @@ def compile_kernels(flag: str | os.PathLike | None = None) -> None:
 
 
 # ---------------------------------------------------------------------------- command line
-def _spec(text: str) -> dict:
+def spec_argument(text: str) -> dict:
+    """argparse type of --spec: a JSON object."""
     spec = json.loads(text)
     if not isinstance(spec, dict):
         raise argparse.ArgumentTypeError("--spec must be a JSON object")
     return spec
-
-
-def setup_logging() -> None:
-    """Log lines with a timestamp to stdout (the rules redirect it into the job's log file)."""
-    logging.basicConfig(
-        level=logging.INFO,
-        format="%(asctime)s %(levelname)s %(message)s",
-        stream=sys.stdout,
-        force=True,
-    )
-
-
-def spec_argument(text: str) -> dict:
-    """argparse type of --spec: a JSON object."""
-    return _spec(text)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -490,7 +474,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True)
 
     p = sub.add_parser("montecarlo", help="one Monte Carlo shard")
-    p.add_argument("--spec", type=_spec, required=True)
+    p.add_argument("--spec", type=spec_argument, required=True)
     p.add_argument("--poses", required=True, help="pose-set file ({root}/poses.yaml)")
     p.add_argument("--tuned", default=None, help="tuning result (hyperparameters 'tuned')")
     p.add_argument("--progress-every", type=int, default=50, help="log a line every N runs")
@@ -498,14 +482,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--curves", required=True, help="curve table of the shard")
 
     p = sub.add_parser("gather", help="all shards of a study into one run and curve table")
-    p.add_argument("--spec", type=_spec, required=True)
+    p.add_argument("--spec", type=spec_argument, required=True)
     p.add_argument("--runs", nargs="*", default=[], help="shard run tables")
     p.add_argument("--curves", nargs="*", default=[], help="shard curve tables")
     p.add_argument("--out", required=True)
     p.add_argument("--curves-out", required=True)
 
     p = sub.add_parser("lm", help="LM baseline on a study's poses")
-    p.add_argument("--spec", type=_spec, required=True)
+    p.add_argument("--spec", type=spec_argument, required=True)
     p.add_argument("--poses", required=True)
     p.add_argument("--out", required=True)
 

@@ -110,7 +110,8 @@ def main(argv=None) -> int:
     import logging
     import time
 
-    from ikbench.runner import setup_logging, spec_argument, write_frame
+    from ikbench.joblog import setup_logging
+    from ikbench.runner import spec_argument, write_frame
 
     parser = argparse.ArgumentParser(prog="python -m ikbench.trajectory", description=main.__doc__)
     sub = parser.add_subparsers(dest="command", required=True)

@@ -195,7 +195,8 @@ def main(argv=None) -> int:
     import logging
     import time
 
-    from ikbench.runner import setup_logging, spec_argument
+    from ikbench.joblog import setup_logging
+    from ikbench.runner import spec_argument
 
     parser = argparse.ArgumentParser(prog="python -m ikbench.tuning", description=main.__doc__)
     parser.add_argument(

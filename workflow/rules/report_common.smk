@@ -9,12 +9,9 @@ from ikbench.discrepancy.hypotheses import (
     stage_spec,
 )
 from ikbench.figures import figure_stems
+from ikbench.stats import STATS_TABLES
 from ikbench.tables import table_stems
 
-STATS_TABLES = [
-    "normality", "levene", "friedman_objective", "friedman_time", "ranks_objective",
-    "ranks_time", "wilcoxon_objective", "wilcoxon_time", "summary",
-]  # fmt: skip
 TABLE_STEMS = table_stems()
 FIGURE_STEMS = figure_stems()
 PACKAGE_DATA = [ikc.workdir_path(ikc.package_dir() / "data" / "paper.yaml")]

@@ -20,6 +20,7 @@ from collections.abc import Mapping, Sequence
 import pandas as pd
 
 from ikbench.atomic import atomic_output
+from ikbench.joblog import setup_logging
 
 __all__ = ["budget_job", "score_job", "figure_job", "main", "BUDGET_VARIANTS"]
 
@@ -145,7 +146,7 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s %(levelname)s %(message)s")
+    setup_logging()
     args = _parser().parse_args(argv)
     spec = json.loads(args.spec)
     if args.command == "budget":

@@ -151,7 +151,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    from ikbench.runner import setup_logging
+    from ikbench.joblog import setup_logging
 
     args = build_parser().parse_args(argv)
     setup_logging()

@@ -11,9 +11,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from ikbench.config import success_limits
 from ikbench.tables.inputs import Inputs
 from ikbench.tables.paper import paper_poses, pose_label
-from ikbench.tables.performance import SUCCESS_DEG, SUCCESS_MM
 from ikbench.tables.registry import summary_numbers
 
 __all__ = ["findings_context"]
@@ -76,10 +76,6 @@ def _lm(inputs: Inputs, overall: dict, summary: pd.DataFrame) -> dict:
     }  # fmt: skip
 
 
-def _threshold(inputs: Inputs, key: str, default: float) -> float:
-    return float((inputs.config.get("statistics") or {}).get(key, default))
-
-
 def findings_context(inputs: Inputs, comparison: dict, why_differ: bool = False) -> dict:
     """Every fact of the Key findings block; `comparison` is comparison_context(inputs);
     why_differ: whether the report has a "Why the numbers differ" section to link to."""
@@ -97,8 +93,8 @@ def findings_context(inputs: Inputs, comparison: dict, why_differ: bool = False)
         "objective_total": len(objective),
         "paper_best": sorted({r["paper_best"] for r in objective if r["paper_best"]}),
         "ours_best": sorted({r["ours_best"] for r in objective if r["ours_best"]}),
-        "success_mm": _threshold(inputs, "success_position_mm", SUCCESS_MM),
-        "success_deg": _threshold(inputs, "success_rotation_deg", SUCCESS_DEG),
+        "success_mm": success_limits(inputs.config)[0],
+        "success_deg": success_limits(inputs.config)[1],
         "same_order": comparison["ranking_same_order"],
         "ranking_total": comparison["ranking_total"],
         "lower_mean": sum(a["lower_mean_count"] for a in accuracy),

@@ -20,6 +20,8 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from ikbench.joblog import setup_logging
+
 __all__ = ["stats_job", "main"]
 
 log = logging.getLogger("ikbench.report.jobs")
@@ -83,7 +85,7 @@ def _benchmarks(root: str) -> list[Path]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s %(levelname)s %(message)s")
+    setup_logging()
     args = _parser().parse_args(argv)
     if args.command == "stats":
         stats_job(args.runs, args.outdir, args.alpha, args.zero_method, args.success_mm,

@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from ikbench.config import success_limits
 from ikbench.report.comparison import kendall_tau
 from ikbench.stats import friedman, mean_ranks
 from ikbench.tables.paper import load_paper, paper_poses, paper_summary
@@ -28,8 +29,7 @@ NEAR_SINGULAR = 0.01  # sigma_min threshold of "ends near a singularity" (the wo
 
 def success(runs: pd.DataFrame, config: dict) -> pd.Series:
     """Per-run success: position and rotation errors within the configured thresholds."""
-    stats = config.get("statistics") or {}
-    mm, deg = stats.get("success_position_mm", 1.0), stats.get("success_rotation_deg", 1.0)
+    mm, deg = success_limits(config)
     return (runs["position_mm"] <= mm) & (runs["rotation_deg"] <= deg)
 
 

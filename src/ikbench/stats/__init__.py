@@ -28,13 +28,29 @@ from ikbench.stats.ranks import (
 from ikbench.stats.summary import ecdf_to_target, summary
 
 __all__ = [
-    "complete_blocks", "compute_all", "ecdf_to_target", "friedman", "friedman_statistic", "holm",
-    "levene", "mean_ranks", "nemenyi_cd", "normality", "normality_verdict", "p_matrix",
-    "p_verdict", "significant_pair_counts", "summary", "wilcoxon_holm", "write_all",
+    "STATS_TABLES", "complete_blocks", "compute_all", "ecdf_to_target", "friedman",
+    "friedman_statistic", "holm", "levene", "mean_ranks", "nemenyi_cd", "normality",
+    "normality_verdict", "p_matrix", "p_verdict", "significant_pair_counts", "summary",
+    "wilcoxon_holm", "write_all",
 ]  # fmt: skip
 
 OBJECTIVE = "f_pose"
 TIME = "time_s"
+
+
+# name -> builder(runs, alpha, zero_method) of every statistics table, in file order.
+_BUILDERS = {
+    "normality": lambda runs, alpha, zm: normality(runs, OBJECTIVE, alpha),
+    "levene": lambda runs, alpha, zm: levene(runs, OBJECTIVE, alpha),
+    "friedman_objective": lambda runs, alpha, zm: friedman(runs, OBJECTIVE, alpha),
+    "friedman_time": lambda runs, alpha, zm: friedman(runs, TIME, alpha),
+    "ranks_objective": lambda runs, alpha, zm: mean_ranks(runs, OBJECTIVE),
+    "ranks_time": lambda runs, alpha, zm: mean_ranks(runs, TIME),
+    "wilcoxon_objective": lambda runs, alpha, zm: wilcoxon_holm(runs, OBJECTIVE, alpha, zm),
+    "wilcoxon_time": lambda runs, alpha, zm: wilcoxon_holm(runs, TIME, alpha, zm),
+    "summary": lambda runs, alpha, zm: summary(runs),
+}
+STATS_TABLES = tuple(_BUILDERS)  # the file stems of results/stats/
 
 
 def compute_all(
@@ -46,17 +62,7 @@ def compute_all(
     normality and levene are on f_pose; friedman_*/ranks_*/wilcoxon_* on f_pose (objective) and
     time_s (time); summary uses success thresholds of 1 mm and 1 deg.
     """
-    return {
-        "normality": normality(runs, OBJECTIVE, alpha),
-        "levene": levene(runs, OBJECTIVE, alpha),
-        "friedman_objective": friedman(runs, OBJECTIVE, alpha),
-        "friedman_time": friedman(runs, TIME, alpha),
-        "ranks_objective": mean_ranks(runs, OBJECTIVE),
-        "ranks_time": mean_ranks(runs, TIME),
-        "wilcoxon_objective": wilcoxon_holm(runs, OBJECTIVE, alpha, zero_method),
-        "wilcoxon_time": wilcoxon_holm(runs, TIME, alpha, zero_method),
-        "summary": summary(runs),
-    }
+    return {name: build(runs, alpha, zero_method) for name, build in _BUILDERS.items()}
 
 
 def write_all(results: dict[str, pd.DataFrame], outdir: str | os.PathLike) -> list[Path]:

@@ -49,10 +49,10 @@ def short_branch(label) -> str:
 
 def branch_of_paper_q(robot: DHRobot, T_target: np.ndarray, q_deg) -> str:
     """The analytic branch nearest to a paper joint vector (deg) for target T ('' if none)."""
-    try:
-        from ikbench.analytic import nearest_branch
+    from ikbench.analytic import branch_if_any
 
-        label, _ = nearest_branch(robot, T_target, np.radians(np.asarray(q_deg, dtype=float)))
-    except ValueError:  # NotAnalyticError (no UR closed form) or a malformed q: empty cell
+    try:
+        label, _ = branch_if_any(robot, T_target, np.radians(np.asarray(q_deg, dtype=float)))
+    except ValueError:  # a malformed q: empty cell
         return ""
     return short_branch(label or "")

@@ -3,13 +3,11 @@ solutions and the (simulated) execution error of each solver's best."""
 
 from __future__ import annotations
 
-import inspect
-
 import numpy as np
 import pandas as pd
 
+from ikbench.config import success_limits
 from ikbench.poses import poses_from_config
-from ikbench.stats.summary import summary as stats_summary
 from ikbench.tables.compare import Key, Metric, compare
 from ikbench.tables.fmt import format_value
 from ikbench.tables.inputs import Inputs
@@ -26,15 +24,6 @@ from ikbench.tables.paper import caption, load_paper, paper_summary, pose_label
 __all__ = [
     "summary_table", "best_joints_table", "mse_table", "execution_error_table", "best_runs",
 ]  # fmt: skip
-
-_SUMMARY_DEFAULTS = inspect.signature(stats_summary).parameters
-SUCCESS_MM = float(_SUMMARY_DEFAULTS["success_mm"].default)
-SUCCESS_DEG = float(_SUMMARY_DEFAULTS["success_deg"].default)
-
-
-def _success(inputs: Inputs, key: str, default: float) -> float:
-    """A success threshold from config `statistics` (the stats defaults where absent)."""
-    return float((inputs.config.get("statistics") or {}).get(key, default))
 
 
 def best_runs(runs: pd.DataFrame) -> pd.DataFrame:
@@ -68,8 +57,7 @@ def summary_table(inputs: Inputs, number: str, pose: str) -> Table:
     frame, columns = compare(
         ours, paper, [Key("solver", "Solver")], metrics, {"solver": inputs.solver_rows()}
     )
-    mm = _success(inputs, "success_position_mm", SUCCESS_MM)
-    deg = _success(inputs, "success_rotation_deg", SUCCESS_DEG)
+    mm, deg = success_limits(inputs.config)
     return Table(
         number,
         f"Performance summary, {pose_label(pose)} (f_pose and wall time per run).",
