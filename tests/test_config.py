@@ -290,3 +290,12 @@ def test_test_config_has_two_shards_per_solver_and_pose():
     assert paper.n_shards == 2
     assert set(paper.solvers) == set(ikc.BASE_SOLVERS)
     assert [n for n in ikc.study_names(cfg) if n != "paper"] == ["tiny"]
+
+
+def test_success_limits_from_the_config_else_the_schema_default():
+    schema = ikc.load_schema()["properties"]["statistics"]["properties"]
+    defaults = (schema["success_position_mm"]["default"], schema["success_rotation_deg"]["default"])
+    assert ikc.success_limits({}) == defaults == (1.0, 1.0)
+    assert ikc.success_limits({"statistics": {"success_rotation_deg": 0.25}}) == (1.0, 0.25)
+    section = {"success_position_mm": 2, "success_rotation_deg": 3}
+    assert ikc.success_limits({"statistics": section}) == (2.0, 3.0)
