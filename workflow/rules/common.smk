@@ -12,9 +12,8 @@
 #   results/trajectory/{solver}.parquet -> results/trajectory.parquet
 #   {root}/logs/..., {root}/benchmarks/...              one log / benchmark file per job
 #
-# Extension points for the rule files included after this one (statistics, tables, figures,
-# report): append final outputs of the paper reproduction to PAPER_TARGETS and those of the
-# studies to STUDY_TARGETS; rule all and rule studies read them when the DAG is built.
+# The final outputs are listed in one place, paper_targets (rule all) and study_targets (rule
+# studies) at the end of this file: a new stage adds its outputs there, no rule file appends.
 
 import sys
 from pathlib import Path
@@ -79,11 +78,7 @@ def tuning_file(solver):
     return f"{PAPER_ROOT}/tuning/{ikc.base_solver(solver)}.yaml"
 
 
-PAPER_TARGETS = study_outputs(ikc.PAPER) + [tuning_file(s) for s in TUNING_SOLVERS]
-if TRAJECTORY_SOLVERS:
-    PAPER_TARGETS.append(f"{PAPER_ROOT}/trajectory.parquet")
-STUDY_TARGETS = [f for name in EXTRA_STUDIES for f in study_outputs(name)]
-
+REBUILD_TARGETS = {name: [] for name in STUDIES}
 # Shards are checked (footer: schema and row count) when the DAG is built: a damaged one is set
 # aside and, like a missing one of a study already gathered, becomes a target, so that only
 # those jobs and the study's gather rerun (ikbench.shards). Only the main Snakemake process
@@ -92,15 +87,7 @@ for _name, _study in STUDIES.items() if workflow.is_main_process else ():
     _plan = ikshards.plan_rebuild(ikshards.shards_of(_study), f"{_study.root}/runs.parquet")
     for _line in _plan.messages:
         logger.warning(_line)
-    (PAPER_TARGETS if _name == ikc.PAPER else STUDY_TARGETS).extend(_plan.targets)
-
-
-def paper_targets(wildcards):
-    return PAPER_TARGETS
-
-
-def study_targets(wildcards):
-    return STUDY_TARGETS
+    REBUILD_TARGETS[_name] = list(_plan.targets)
 
 
 # ------------------------------------------------------------------------------ inputs
@@ -210,3 +197,33 @@ def league_shard_params(wildcards):
 def league_table_folder(wildcards, output):
     """The league's results folder (the page job writes its CSVs and figure there)."""
     return str(Path(output.table).parent)
+
+
+# ------------------------------------------------------------------------------ targets
+# Input functions, so they may name what the rule files included after this one define.
+def paper_targets(wildcards):
+    """Every final output of the paper reproduction (rule all): runs, curves, LM, tuning,
+    trajectory, statistics, tables, figures, the discrepancy stage and the report."""
+    targets = study_outputs(ikc.PAPER) + [tuning_file(s) for s in TUNING_SOLVERS]
+    if TRAJECTORY_SOLVERS:
+        targets.append(f"{PAPER_ROOT}/trajectory.parquet")
+    targets += stats_files(PAPER_ROOT)
+    targets += [
+        f"{PAPER_ROOT}/tables/{s}.{ext}" for s in TABLE_STEMS for ext in ("csv", "tex", "html")
+    ]
+    targets += [f"{PAPER_ROOT}/figures/{s}.{ext}" for s in FIGURE_STEMS for ext in ("png", "pdf")]
+    targets += list(DISCREPANCY_OUT.values())
+    targets += ["report/report.html", "report/report.tex"]
+    return targets + REBUILD_TARGETS[ikc.PAPER]
+
+
+def study_targets(wildcards):
+    """Every final output of the extra studies (rule studies): pose set, runs, curves, LM,
+    statistics of each, and the studies report."""
+    targets = [f for name in EXTRA_STUDIES for f in study_outputs(name)]
+    targets += [f for name in EXTRA_STUDIES for f in stats_files(ikc.study_root(name))]
+    if EXTRA_STUDIES:
+        targets += ["report/studies.html", "report/studies.tex"]
+    return targets + [
+        f for name, files in REBUILD_TARGETS.items() if name != ikc.PAPER for f in files
+    ]

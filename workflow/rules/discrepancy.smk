@@ -74,5 +74,3 @@ rule discrepancy_figure:
         " --curves {input.curves:q} --cells {input.cells:q} --outdir {params.outdir:q}"
         " > {log:q} 2>&1"
 
-
-PAPER_TARGETS.extend(DISCREPANCY_OUT.values())

@@ -36,8 +36,3 @@ rule figures:
         " --outdir {params.outdir:q} --runs {input.runs:q} --curves {input.curves:q}"
         " --lm {input.lm:q} --trajectory '{input.trajectory}' --stats {input.stats:q}"
         " --targets {params.targets:q} > {log:q} 2>&1"
-
-
-PAPER_TARGETS.extend(
-    f"{PAPER_ROOT}/figures/{s}.{ext}" for s in FIGURE_STEMS for ext in ("png", "pdf")
-)

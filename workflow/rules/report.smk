@@ -36,8 +36,6 @@ rule report:
         " > {log:q} 2>&1"
 
 
-PAPER_TARGETS.extend(["report/report.html", "report/report.tex"])
-
 
 # ------------------------------------------------------------------------------ studies report
 # Its log and benchmark live under report/, so `studies` writes nothing in the paper's results/.
@@ -61,6 +59,3 @@ rule studies_report:
         "{PYTHON:q} -m ikbench.report.jobs studies --config {params.config:q}"
         " --html {output.html:q} --tex {output.tex:q} --roots {params.roots} > {log:q} 2>&1"
 
-
-if EXTRA_STUDIES:
-    STUDY_TARGETS.extend(["report/studies.html", "report/studies.tex"])

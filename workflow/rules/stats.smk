@@ -25,6 +25,3 @@ rule stats:
         " --alpha {params.alpha} --zero-method {params.zero_method}"
         " --success-mm {params.success_mm} --success-deg {params.success_deg} > {log:q} 2>&1"
 
-
-PAPER_TARGETS.extend(stats_files(PAPER_ROOT))
-STUDY_TARGETS.extend(f for name in EXTRA_STUDIES for f in stats_files(ikc.study_root(name)))

@@ -3,8 +3,8 @@
 
 
 rule studies:
-    """Every extra study: its pose set, runs, curves, LM baseline (and whatever the report
-    rules add to STUDY_TARGETS). Run with `snakemake -c2 studies`."""
+    """Every extra study: its pose set, runs, curves, LM baseline, statistics and the studies
+    report (common.smk: study_targets). Run with `snakemake -c2 studies`."""
     default_target: False
     input:
         study_targets,

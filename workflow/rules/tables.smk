@@ -36,8 +36,3 @@ rule tables:
         " --outdir {params.outdir:q} --runs {input.runs:q} --lm {input.lm:q}"
         " --trajectory '{input.trajectory}' --stats {input.stats:q} --tuning {input.tuning:q}"
         " > {log:q} 2>&1"
-
-
-PAPER_TARGETS.extend(
-    f"{PAPER_ROOT}/tables/{s}.{ext}" for s in TABLE_STEMS for ext in ("csv", "tex", "html")
-)
