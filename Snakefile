@@ -42,6 +42,7 @@ except configcheck.ConfigError as exc:
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/report_common.smk"
+include: "workflow/rules/targets.smk"
 include: "workflow/rules/tune.smk"
 include: "workflow/rules/montecarlo.smk"
 include: "workflow/rules/gather.smk"

@@ -12,8 +12,8 @@
 #   results/trajectory/{solver}.parquet -> results/trajectory.parquet
 #   {root}/logs/..., {root}/benchmarks/...              one log / benchmark file per job
 #
-# The final outputs are listed in one place, paper_targets (rule all) and study_targets (rule
-# studies) at the end of this file: a new stage adds its outputs there, no rule file appends.
+# The final outputs are listed in one place, targets.smk (paper_targets for rule all,
+# study_targets for rule studies); a new stage adds its outputs there.
 
 import sys
 from pathlib import Path
@@ -197,33 +197,3 @@ def league_shard_params(wildcards):
 def league_table_folder(wildcards, output):
     """The league's results folder (the page job writes its CSVs and figure there)."""
     return str(Path(output.table).parent)
-
-
-# ------------------------------------------------------------------------------ targets
-# Input functions, so they may name what the rule files included after this one define.
-def paper_targets(wildcards):
-    """Every final output of the paper reproduction (rule all): runs, curves, LM, tuning,
-    trajectory, statistics, tables, figures, the discrepancy stage and the report."""
-    targets = study_outputs(ikc.PAPER) + [tuning_file(s) for s in TUNING_SOLVERS]
-    if TRAJECTORY_SOLVERS:
-        targets.append(f"{PAPER_ROOT}/trajectory.parquet")
-    targets += stats_files(PAPER_ROOT)
-    targets += [
-        f"{PAPER_ROOT}/tables/{s}.{ext}" for s in TABLE_STEMS for ext in ("csv", "tex", "html")
-    ]
-    targets += [f"{PAPER_ROOT}/figures/{s}.{ext}" for s in FIGURE_STEMS for ext in ("png", "pdf")]
-    targets += list(DISCREPANCY_OUT.values())
-    targets += ["report/report.html", "report/report.tex"]
-    return targets + REBUILD_TARGETS[ikc.PAPER]
-
-
-def study_targets(wildcards):
-    """Every final output of the extra studies (rule studies): pose set, runs, curves, LM,
-    statistics of each, and the studies report."""
-    targets = [f for name in EXTRA_STUDIES for f in study_outputs(name)]
-    targets += [f for name in EXTRA_STUDIES for f in stats_files(ikc.study_root(name))]
-    if EXTRA_STUDIES:
-        targets += ["report/studies.html", "report/studies.tex"]
-    return targets + [
-        f for name, files in REBUILD_TARGETS.items() if name != ikc.PAPER for f in files
-    ]

@@ -73,4 +73,3 @@ rule discrepancy_figure:
         "MPLBACKEND=Agg {PYTHON:q} -m ikbench.discrepancy.jobs figure --spec '{{}}'"
         " --curves {input.curves:q} --cells {input.cells:q} --outdir {params.outdir:q}"
         " > {log:q} 2>&1"
-

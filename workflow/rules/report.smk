@@ -36,7 +36,6 @@ rule report:
         " > {log:q} 2>&1"
 
 
-
 # ------------------------------------------------------------------------------ studies report
 # Its log and benchmark live under report/, so `studies` writes nothing in the paper's results/.
 rule studies_report:
@@ -58,4 +57,3 @@ rule studies_report:
     shell:
         "{PYTHON:q} -m ikbench.report.jobs studies --config {params.config:q}"
         " --html {output.html:q} --tex {output.tex:q} --roots {params.roots} > {log:q} 2>&1"
-

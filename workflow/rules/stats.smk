@@ -24,4 +24,3 @@ rule stats:
         "{PYTHON:q} -m ikbench.report.jobs stats --runs {input.runs:q} --outdir {wildcards.root}/stats"
         " --alpha {params.alpha} --zero-method {params.zero_method}"
         " --success-mm {params.success_mm} --success-deg {params.success_deg} > {log:q} 2>&1"
-
