@@ -236,3 +236,14 @@ def test_studies_report_has_a_section_per_group(tmp_path, config):
     assert "3 poses (1 ill-conditioned" in text
     if shutil.which("pdflatex"):
         assert compile_pdf(written[1], runs=1) is not None
+
+
+def test_pdf_job_fails_naming_the_tex_without_pdflatex(tmp_path, monkeypatch):
+    from ikbench.report import jobs, render
+
+    tex = tmp_path / "report.tex"
+    tex.write_text("\\documentclass{article}\\begin{document}x\\end{document}\n")
+    monkeypatch.setattr(render.shutil, "which", lambda name: None)
+    with pytest.raises(SystemExit, match=r"pdflatex not found: .*report\.tex not compiled"):
+        jobs.main(["pdf", "--tex", str(tex)])
+    assert not tex.with_suffix(".pdf").exists()

@@ -1,10 +1,10 @@
-# The paper report: report/report.html (self-contained) and report/report.tex, which
-# the job compiles into report/report.pdf when pdflatex is installed (the log says when not).
+# The paper report: report/report.html (self-contained) and report/report.tex, and
+# report/report.pdf compiled from it (a target only where pdflatex is installed: targets.smk).
 # Outputs are marked with report() so that `snakemake --report report.html` shows them too.
 
 
 rule report:
-    """report/report.html and report/report.tex (+ report.pdf when pdflatex exists)."""
+    """report/report.html and report/report.tex."""
     input:
         tables=rules.tables.output,
         figures=rules.figures.output,
@@ -13,6 +13,7 @@ rule report:
         trajectory=paper_trajectory,
         stats=stats_files(PAPER_ROOT),
         discrepancy=list(DISCREPANCY_OUT.values()),
+        benchmarks=paper_benchmarks,
         src=REPORT_SRC,
     output:
         html=report("report/report.html", caption="../report/report.rst", category="Report"),
@@ -32,8 +33,21 @@ rule report:
         " --html {output.html:q} --tex {output.tex:q} --tables-dir {params.tables:q}"
         " --figures-dir {params.figures:q} --runs {input.runs:q} --lm {input.lm:q}"
         " --trajectory '{input.trajectory}' --stats {input.stats:q}"
-        " --benchmark-root {params.benchmarks:q} --discrepancy-dir {params.discrepancy:q}"
-        " > {log:q} 2>&1"
+        " --benchmarks {input.benchmarks:q} --benchmark-root {params.benchmarks:q}"
+        " --discrepancy-dir {params.discrepancy:q} --no-pdf > {log:q} 2>&1"
+
+
+rule report_pdf:
+    """report/report.pdf: pdflatex on report/report.tex (which includes the figure PDFs)."""
+    input:
+        tex=rules.report.output.tex,
+        figures=rules.figures.output.pdf,
+    output:
+        "report/report.pdf",
+    log:
+        f"{PAPER_ROOT}/logs/report_pdf.log",
+    shell:
+        "{PYTHON:q} -m ikbench.report.jobs pdf --tex {input.tex:q} > {log:q} 2>&1"
 
 
 # ------------------------------------------------------------------------------ studies report

@@ -36,6 +36,20 @@ def stats_files(root, suffix=".parquet"):
     return [f"{root}/stats/{name}{suffix}" for name in STATS_TABLES]
 
 
+def paper_benchmarks(wildcards):
+    """The benchmark files of the paper study's jobs (the report lists their wall times)."""
+    bench = f"{PAPER_ROOT}/benchmarks"
+    shards = ikshards.shards_of(STUDIES[ikc.PAPER])
+    files = [
+        f"{bench}/montecarlo/{Path(s.runs).relative_to(f'{PAPER_ROOT}/shards').with_suffix('.tsv')}"
+        for s in shards
+    ]
+    files += [f"{bench}/{name}.tsv" for name in ("gather", "lm", "stats", "tables", "figures")]
+    files += [f"{bench}/tune/{ikc.base_solver(s)}.tsv" for s in TUNING_SOLVERS]
+    files += [f"{bench}/trajectory/{s}.tsv" for s in TRAJECTORY_SOLVERS]
+    return files + [f"{bench}/discrepancy/{name}.tsv" for name in ("budget", "score", "figure")]
+
+
 def tables_config(wildcards):
     """The config sections the tables read, as canonical JSON (a rule param)."""
     return ikc.to_json(ikc.config_view(config, TABLES_CONFIG_KEYS))

@@ -2,6 +2,8 @@
 # Input functions, so they may name what any included rule file defines; a new stage adds its
 # outputs here. No rule is defined in this file.
 
+import shutil
+
 
 def paper_targets(wildcards):
     """Every final output of the paper reproduction, the inputs of `all`. Runs, curves, LM,
@@ -16,6 +18,8 @@ def paper_targets(wildcards):
     targets += [f"{PAPER_ROOT}/figures/{s}.{ext}" for s in FIGURE_STEMS for ext in ("png", "pdf")]
     targets += list(DISCREPANCY_OUT.values())
     targets += ["report/report.html", "report/report.tex"]
+    if shutil.which("pdflatex"):  # else the report job's HTML and LaTeX are the report
+        targets.append("report/report.pdf")
     return targets + REBUILD_TARGETS[ikc.PAPER]
 
 

@@ -57,6 +57,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--zero-method", default="wilcox")
     p.add_argument("--success-mm", type=float, default=1.0)
     p.add_argument("--success-deg", type=float, default=1.0)
+    p = sub.add_parser("pdf", help="compile a report's .tex into its .pdf with pdflatex")
+    p.add_argument("--tex", required=True)
     for name in ("tables", "figures", "report", "studies"):
         p = sub.add_parser(name)
         p.add_argument("--config", required=True, help="the config as JSON text")
@@ -73,15 +75,12 @@ def _parser() -> argparse.ArgumentParser:
         p.add_argument("--tex", default="")
         p.add_argument("--tables-dir", default="")
         p.add_argument("--figures-dir", default="")
+        p.add_argument("--benchmarks", nargs="*", default=[], help="benchmark files to list")
         p.add_argument("--benchmark-root", default="results/benchmarks")
         p.add_argument("--roots", nargs="*", default=[], help="study=root pairs")
         p.add_argument("--no-pdf", action="store_true")
         p.add_argument("--discrepancy-dir", default="", help="the discrepancy stage's outputs")
     return parser
-
-
-def _benchmarks(root: str) -> list[Path]:
-    return sorted(Path(root).glob("**/*.tsv")) if root and Path(root).exists() else []
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -90,6 +89,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.command == "stats":
         stats_job(args.runs, args.outdir, args.alpha, args.zero_method, args.success_mm,
                   args.success_deg)  # fmt: skip
+        return 0
+    if args.command == "pdf":
+        from ikbench.report.render import compile_pdf
+
+        if compile_pdf(args.tex) is None:
+            raise SystemExit(f"pdflatex not found: {args.tex} not compiled")
+        log.info("wrote %s", Path(args.tex).with_suffix(".pdf"))
         return 0
     config = json.loads(args.config)
     if args.command == "tables":
@@ -110,7 +116,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
         paths = write_report(config, args.html, args.tex, args.tables_dir, args.figures_dir,
                              _optional(args.runs), _optional(args.lm), _optional(args.trajectory),
-                             args.stats, _benchmarks(args.benchmark_root), args.benchmark_root,
+                             args.stats, args.benchmarks, args.benchmark_root,
                              study=args.study, pdf=not args.no_pdf,
                              discrepancy_dir=_optional(args.discrepancy_dir))  # fmt: skip
     else:
