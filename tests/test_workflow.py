@@ -229,11 +229,13 @@ def _rerun_rules(workdir: Path, env=None, config: str = TEST_CONFIG) -> set[str]
     return {job["rule"] for job in dry_run(workdir, config=config, env=env)}
 
 
+# The report's jobs: report/report.pdf is a target (rule report_pdf) only where pdflatex exists.
+REPORT = {"report", "report_pdf"} if shutil.which("pdflatex") else {"report"}
 RERUNS_BY_KEY = {
-    "report.title": ("a new title", {"report", "all"}),
+    "report.title": ("a new title", {*REPORT, "all"}),
     "protocol.progress_every": (1, set()),
-    "statistics.alpha": (0.01, {"stats", "tables", "figures", "report", "all"}),
-    "lm.timing_repeats": (2, {"lm", "tables", "figures", "report", "all"}),
+    "statistics.alpha": (0.01, {"stats", "tables", "figures", *REPORT, "all"}),
+    "lm.timing_repeats": (2, {"lm", "tables", "figures", *REPORT, "all"}),
 }
 
 
@@ -249,10 +251,10 @@ def test_config_key_reruns_exactly_its_jobs(complete, key):
 
 RERUNS_BY_FILE = {
     "src/ikbench/report/templates/studies.html.j2": set(),  # the studies report only
-    "src/ikbench/report/templates/report.html.j2": {"report", "all"},
-    "src/ikbench/figures/arm.py": {"figures", "report", "all"},
-    "src/ikbench/tables/fmt.py": {"tables", "figures", "report", "all"},
-    "src/ikbench/stats/ranks.py": {"stats", "tables", "figures", "report", "all"},
+    "src/ikbench/report/templates/report.html.j2": {*REPORT, "all"},
+    "src/ikbench/figures/arm.py": {"figures", *REPORT, "all"},
+    "src/ikbench/tables/fmt.py": {"tables", "figures", *REPORT, "all"},
+    "src/ikbench/stats/ranks.py": {"stats", "tables", "figures", *REPORT, "all"},
 }
 
 
@@ -290,8 +292,9 @@ def test_hyperparameter_change_reruns_only_its_jobs(complete):
     assert not {"compile", "poses", "lm"} & set(by_rule)
     # every other job is downstream of the GA jobs (statistics, tables, figures, report)
     assert set(by_rule) <= {"montecarlo", "tune", "trajectory", "gather", "trajectory_gather",
-                            "stats", "tables", "figures", "report", "all", "discrepancy_budget",
-                            "discrepancy_score", "discrepancy_figure"}  # fmt: skip
+                            "stats", "tables", "figures", "report", "report_pdf", "all",
+                            "discrepancy_budget", "discrepancy_score",
+                            "discrepancy_figure"}  # fmt: skip
 
 
 def test_tuned_hyperparameters_make_the_monte_carlo_wait_for_tuning(complete):
