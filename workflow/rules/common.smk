@@ -12,9 +12,8 @@
 #   results/trajectory/{solver}.parquet -> results/trajectory.parquet
 #   {root}/logs/..., {root}/benchmarks/...              one log / benchmark file per job
 #
-# Extension points for the rule files included after this one (statistics, tables, figures,
-# report): append final outputs of the paper reproduction to PAPER_TARGETS and those of the
-# studies to STUDY_TARGETS; rule all and rule studies read them when the DAG is built.
+# The final outputs are listed in one place, targets.smk (paper_targets for rule all,
+# study_targets for rule studies); a new stage adds its outputs there.
 
 import sys
 from pathlib import Path
@@ -79,11 +78,7 @@ def tuning_file(solver):
     return f"{PAPER_ROOT}/tuning/{ikc.base_solver(solver)}.yaml"
 
 
-PAPER_TARGETS = study_outputs(ikc.PAPER) + [tuning_file(s) for s in TUNING_SOLVERS]
-if TRAJECTORY_SOLVERS:
-    PAPER_TARGETS.append(f"{PAPER_ROOT}/trajectory.parquet")
-STUDY_TARGETS = [f for name in EXTRA_STUDIES for f in study_outputs(name)]
-
+REBUILD_TARGETS = {name: [] for name in STUDIES}
 # Shards are checked (footer: schema and row count) when the DAG is built: a damaged one is set
 # aside and, like a missing one of a study already gathered, becomes a target, so that only
 # those jobs and the study's gather rerun (ikbench.shards). Only the main Snakemake process
@@ -92,15 +87,7 @@ for _name, _study in STUDIES.items() if workflow.is_main_process else ():
     _plan = ikshards.plan_rebuild(ikshards.shards_of(_study), f"{_study.root}/runs.parquet")
     for _line in _plan.messages:
         logger.warning(_line)
-    (PAPER_TARGETS if _name == ikc.PAPER else STUDY_TARGETS).extend(_plan.targets)
-
-
-def paper_targets(wildcards):
-    return PAPER_TARGETS
-
-
-def study_targets(wildcards):
-    return STUDY_TARGETS
+    REBUILD_TARGETS[_name] = list(_plan.targets)
 
 
 # ------------------------------------------------------------------------------ inputs

@@ -8,15 +8,12 @@ from ikbench.discrepancy.hypotheses import (
     hypothesis_names,
     stage_spec,
 )
-from ikbench.figures import FIGURES
+from ikbench.figures import figure_stems
+from ikbench.stats import STATS_TABLES
 from ikbench.tables import table_stems
 
-STATS_TABLES = [
-    "normality", "levene", "friedman_objective", "friedman_time", "ranks_objective",
-    "ranks_time", "wilcoxon_objective", "wilcoxon_time", "summary",
-]  # fmt: skip
 TABLE_STEMS = table_stems()
-FIGURE_STEMS = [spec.stem for spec in FIGURES]
+FIGURE_STEMS = figure_stems()
 PACKAGE_DATA = [ikc.workdir_path(ikc.package_dir() / "data" / "paper.yaml")]
 # Code inputs: the job's own module and what it imports, plus the templates it renders.
 STATS_SRC = ikc.report_job_sources("ikbench.stats")
@@ -37,6 +34,20 @@ ECDF_TARGETS = ikc.to_json(config["report"]["ecdf_targets"])
 def stats_files(root, suffix=".parquet"):
     """The statistics files of the study at root."""
     return [f"{root}/stats/{name}{suffix}" for name in STATS_TABLES]
+
+
+def paper_benchmarks(wildcards):
+    """The benchmark files of the paper study's jobs (the report lists their wall times)."""
+    bench = f"{PAPER_ROOT}/benchmarks"
+    shards = ikshards.shards_of(STUDIES[ikc.PAPER])
+    files = [
+        f"{bench}/montecarlo/{Path(s.runs).relative_to(f'{PAPER_ROOT}/shards').with_suffix('.tsv')}"
+        for s in shards
+    ]
+    files += [f"{bench}/{name}.tsv" for name in ("gather", "lm", "stats", "tables", "figures")]
+    files += [f"{bench}/tune/{ikc.base_solver(s)}.tsv" for s in TUNING_SOLVERS]
+    files += [f"{bench}/trajectory/{s}.tsv" for s in TRAJECTORY_SOLVERS]
+    return files + [f"{bench}/discrepancy/{name}.tsv" for name in ("budget", "score", "figure")]
 
 
 def tables_config(wildcards):

@@ -11,9 +11,10 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from ikbench.config import success_limits
 from ikbench.tables.inputs import Inputs
 from ikbench.tables.paper import paper_poses, pose_label
-from ikbench.tables.performance import SUCCESS_DEG, SUCCESS_MM, SUMMARY_NUMBERS
+from ikbench.tables.registry import summary_numbers
 
 __all__ = ["findings_context"]
 
@@ -25,7 +26,7 @@ def _ranked(rows: pd.DataFrame, column: str, ascending: bool) -> list[tuple[str,
 
 
 def _per_pose(summary: pd.DataFrame) -> list[dict]:
-    out = []
+    out, numbers = [], summary_numbers()
     for pose in paper_poses():
         rows = summary[summary["pose"] == pose] if not summary.empty else summary
         if rows.empty:
@@ -33,7 +34,7 @@ def _per_pose(summary: pd.DataFrame) -> list[dict]:
         success = _ranked(rows, "success_rate", ascending=False)
         median = _ranked(rows, "median", ascending=True)
         out.append({
-            "pose": pose, "label": pose_label(pose), "table": SUMMARY_NUMBERS[pose],
+            "pose": pose, "label": pose_label(pose), "table": numbers[pose],
             "best_success": success[0], "next_success": success[1] if len(success) > 1 else None,
             "best_median": median[0], "next_median": median[1] if len(median) > 1 else None,
             "medians": median,
@@ -75,10 +76,6 @@ def _lm(inputs: Inputs, overall: dict, summary: pd.DataFrame) -> dict:
     }  # fmt: skip
 
 
-def _threshold(inputs: Inputs, key: str, default: float) -> float:
-    return float((inputs.config.get("statistics") or {}).get(key, default))
-
-
 def findings_context(
     inputs: Inputs, comparison: dict, why_differ: bool | dict | None = None
 ) -> dict:
@@ -99,8 +96,8 @@ def findings_context(
         "objective_total": len(objective),
         "paper_best": sorted({r["paper_best"] for r in objective if r["paper_best"]}),
         "ours_best": sorted({r["ours_best"] for r in objective if r["ours_best"]}),
-        "success_mm": _threshold(inputs, "success_position_mm", SUCCESS_MM),
-        "success_deg": _threshold(inputs, "success_rotation_deg", SUCCESS_DEG),
+        "success_mm": success_limits(inputs.config)[0],
+        "success_deg": success_limits(inputs.config)[1],
         "same_order": comparison["ranking_same_order"],
         "ranking_total": comparison["ranking_total"],
         "lower_mean": sum(a["lower_mean_count"] for a in accuracy),
