@@ -102,3 +102,24 @@ def test_report_without_the_stage_has_no_section(repo_root, tmp_path):
                  discrepancy_dir=tmp_path / "missing")  # fmt: skip
     html = (tmp_path / "r.html").read_text(encoding="utf-8")
     assert "why-differ" not in html
+
+
+def test_budget_figure_prints_at_the_column_width_with_readable_fonts(repo_root, stage):
+    """Like every report figure: made at the text-column width (printed at scale 1), no text
+    below MIN_FONT_PT."""
+    import matplotlib.pyplot as plt
+
+    from ikbench.discrepancy.budget import budget_table, curve_cells
+    from ikbench.discrepancy.figure import budget_figure
+    from ikbench.discrepancy.scoring import paper_cells
+    from ikbench.figures.style import MIN_FONT_PT, TEXT_WIDTH_IN
+
+    built = shared_bundle(str(repo_root / "config" / "config.yaml"))
+    curves = pd.read_parquet(built["curves"])
+    paper = paper_cells(sorted(curves["pose"].unique()))
+    matched = budget_table(curve_cells(curves), paper, SPEC["best_of"], SPEC["best_floor"])
+    fig = budget_figure(curves, matched, paper)
+    assert fig.get_size_inches()[0] == pytest.approx(TEXT_WIDTH_IN)
+    sizes = [t.get_fontsize() for t in fig.findobj(plt.Text) if t.get_text().strip()]
+    assert min(sizes) >= MIN_FONT_PT
+    plt.close(fig)

@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 
 from ikbench.discrepancy.budget import curve_cells
-from ikbench.figures.style import plt, solver_color
+from ikbench.figures.style import MIN_FONT_PT, plt, print_size, solver_color
 from ikbench.tables.paper import paper_solvers, pose_label
 
 __all__ = ["budget_figure"]
@@ -24,9 +24,10 @@ def budget_figure(curves: pd.DataFrame, matched: pd.DataFrame, paper: pd.DataFra
     cells = curve_cells(curves)
     solvers = _order({s for s, _ in cells}, paper_solvers())
     poses = _order({p for _, p in cells}, ["home", "industrial_painting", "near_singular"])
-    size = (2.6 * len(solvers) + 1, 2.3 * len(poses) + 0.8)
-    fig, axes = plt.subplots(len(poses), len(solvers), figsize=size, sharex=True, sharey=True,
-                             squeeze=False)  # fmt: skip
+    # at the text-column width, so that it prints at scale 1 with the style's >= 8 pt fonts
+    width, height = print_size(len(solvers), len(poses), aspect=0.95)
+    fig, axes = plt.subplots(len(poses), len(solvers), figsize=(width, height + 0.5),
+                             sharex=True, sharey=True, squeeze=False)  # fmt: skip
     for i, pose in enumerate(poses):
         for j, solver in enumerate(solvers):
             ax = axes[i][j]
@@ -45,11 +46,11 @@ def budget_figure(curves: pd.DataFrame, matched: pd.DataFrame, paper: pd.DataFra
             if i == 0:
                 ax.set_title(solver)
             if j == 0:
-                ax.set_ylabel(f"{pose_label(pose)}\nmean f_pose")
+                ax.set_ylabel(f"{pose_label(pose)}\nmean f_pose", fontsize=MIN_FONT_PT)
             if i == len(poses) - 1:
                 ax.set_xlabel("evaluations")
             ax.grid(True, which="major", lw=0.3, alpha=0.5)
     handles, labels = axes[0][0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=4, frameon=False)
-    fig.tight_layout(rect=(0, 0.05, 1, 1))
+    fig.legend(handles, labels, loc="lower center", ncol=2, frameon=False)
+    fig.tight_layout(rect=(0, 0.09, 1, 1), pad=0.3, w_pad=0.2, h_pad=0.4)
     return fig
