@@ -30,7 +30,7 @@ sys.path.insert(0, str(REPO / "src"))
 
 from ikbench import kernels  # noqa: E402
 from ikbench.objective import Penalty, PoseProblem  # noqa: E402
-from ikbench.poses import Pose, poses_from_config  # noqa: E402
+from ikbench.pose import Pose, poses_from_config  # noqa: E402
 from ikbench.robot import DHRobot  # noqa: E402
 
 

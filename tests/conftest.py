@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from ikbench.poses import poses_from_config
+from ikbench.pose import poses_from_config
 from ikbench.robot import DHRobot
 
 REPO = Path(__file__).resolve().parents[1]

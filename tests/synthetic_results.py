@@ -21,10 +21,10 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from ikbench import errors
-from ikbench.poses import poses_from_config
+from ikbench import pose_error
+from ikbench.pose import poses_from_config
+from ikbench.records import CURVES_SCHEMA, RUNS_SCHEMA, write_table
 from ikbench.robot import DHRobot
-from ikbench.runtable import CURVES_SCHEMA, RUNS_SCHEMA, write_table
 
 __all__ = ["write_synthetic_results", "build_bundle", "shared_bundle", "SPREAD_DEG"]
 
@@ -51,10 +51,10 @@ def _exact_solutions(robot: DHRobot, T: np.ndarray) -> list[np.ndarray]:
 def _measures(robot: DHRobot, T_d: np.ndarray, q: np.ndarray) -> dict:
     T = robot.fk(q)
     return {
-        "f_pose": float(errors.f_pose(T_d, T)),
-        "position_mm": float(errors.translation_mm(T_d[:3, 3], T[:3, 3])),
-        "rotation_deg": float(errors.rotation_deg(T_d[:3, :3], T[:3, :3])),
-        "mse": float(errors.mse(T_d, T)),
+        "f_pose": float(pose_error.f_pose(T_d, T)),
+        "position_mm": float(pose_error.translation_mm(T_d[:3, 3], T[:3, 3])),
+        "rotation_deg": float(pose_error.rotation_deg(T_d[:3, :3], T[:3, :3])),
+        "mse": float(pose_error.mse(T_d, T)),
         "sigma_min": float(robot.sigma_min(q)),
     }
 

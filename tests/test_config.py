@@ -264,10 +264,12 @@ def _rel(paths):
 def test_montecarlo_sources_are_per_solver():
     pso = _rel(ikc.rule_sources("montecarlo", "PSO"))
     assert {"solvers/pso.py", "solvers/base.py", "objective.py", "kernels.py", "runner.py",
-            "seeding.py", "runtable.py", "analytic.py"} <= pso  # fmt: skip
-    assert not {"solvers/alo.py", "solvers/ga.py", "solvers/hybrid.py", "lm.py", "tuning.py"} & pso
+            "seeding.py", "records.py", "analytic.py"} <= pso  # fmt: skip
+    assert not {"solvers/alo.py", "solvers/ga.py", "solvers/hybrid.py", "solvers/lm.py", "lm.py",
+                "tuning.py"} & pso  # fmt: skip
     hybrid = _rel(ikc.rule_sources("montecarlo", "JADE+LM"))
-    assert {"solvers/jade.py", "solvers/hybrid.py", "lm.py"} <= hybrid
+    assert {"solvers/jade.py", "solvers/hybrid.py", "solvers/lm.py", "lm.py"} <= hybrid
+    assert {"solvers/lm.py", "lm.py"} <= _rel(ikc.rule_sources("montecarlo", "LM"))
     assert "solvers/pso.py" not in hybrid
     alo = _rel(ikc.rule_sources("montecarlo", "ALO"))
     assert {"solvers/alo.py", "solvers/_walks.py"} <= alo
@@ -281,7 +283,7 @@ def test_sources_exist():
         assert files and all(Path(f).is_file() for f in files)
     assert "tuning.py" in _rel(ikc.rule_sources("tune", "GWO"))
     assert "solvers/pso.py" in _rel(ikc.rule_sources("tune", "GWO"))  # the wrapper
-    assert "posesets.py" in _rel(ikc.rule_sources("poses"))
+    assert "study_poses.py" in _rel(ikc.rule_sources("poses"))
 
 
 def test_test_config_has_two_shards_per_solver_and_pose():

@@ -209,7 +209,7 @@ def test_budget_option_errors():
 @pytest.fixture(scope="module")
 def home_problem():
     from ikbench import config as ikc
-    from ikbench.poses import poses_from_config
+    from ikbench.pose import poses_from_config
     from ikbench.robot import DHRobot
 
     cfg = ikc.load_config(REPO / "config" / "config.yaml")

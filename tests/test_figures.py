@@ -13,7 +13,7 @@ from ikbench.figures.convergence import evaluations_to_target, padded_traces
 from ikbench.figures.distributions import box_stats
 from ikbench.figures.style import plt
 from ikbench.stats import compute_all, write_all
-from ikbench.tables.inputs import load_inputs
+from ikbench.study_results import load_inputs
 from synthetic_results import shared_bundle, write_synthetic_results
 
 
@@ -79,11 +79,11 @@ def test_degenerate_inputs_draw_without_error(tmp_path, config):
 @pytest.mark.parametrize(("mm", "deg"), [(10.0, 1.0), (1.0, 0.1), (0.001, 1e-4), (3.0, 170.0)])
 def test_ecdf_target_is_the_f_pose_of_that_pose_error(ur3, mm, deg):
     """f_pose_of_error equals f_pose of a pose displaced by mm and rotated by deg about an
-    arbitrary axis (computed independently: scipy rotation, ikbench.errors.f_pose)."""
+    arbitrary axis (computed independently: scipy rotation, ikbench.pose_error.f_pose)."""
     from scipy.spatial.transform import Rotation
 
-    from ikbench.errors import f_pose
     from ikbench.figures.targets import f_pose_of_error
+    from ikbench.pose_error import f_pose
 
     T_d = ur3.fk(np.radians([10.0, -80.0, -95.0, -60.0, 85.0, 20.0]))
     rng = np.random.default_rng(7)

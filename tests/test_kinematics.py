@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ikbench import errors, kernels
+from ikbench import kernels, pose_error
 from ikbench.robot import DHRobot
 from paper_data import TABLE4, TABLE7_Q_DEG, UR3_DH
 
@@ -50,7 +50,7 @@ def test_table7_lm_joints_reach_table4_poses(pose):
     p_d, R_d = (np.array(x, dtype=float) for x in TABLE4[pose])
     T, _ = kernel_fk_jacobian(UR3, np.radians(TABLE7_Q_DEG[pose]))
     assert np.linalg.norm(T[:3, 3] - p_d) < 1e-3
-    assert errors.rotation_deg(R_d, T[:3, :3]) < 0.1
+    assert pose_error.rotation_deg(R_d, T[:3, :3]) < 0.1
 
 
 # ----------------------------------------------------------------------------- vs numpy
@@ -152,8 +152,10 @@ def test_pose_error_jacobian_matches_errors_module(arm):
         T_ref = arm.fk(q)
         np.testing.assert_allclose(T, T_ref, atol=1e-12)
         np.testing.assert_allclose(J, arm.jacobian(q), atol=1e-12)
-        np.testing.assert_allclose(e[:3], errors.position_error(p_d, T_ref[:3, 3]), atol=1e-12)
-        np.testing.assert_allclose(e[3:], errors.orientation_error(R_d, T_ref[:3, :3]), atol=1e-12)
+        np.testing.assert_allclose(e[:3], pose_error.position_error(p_d, T_ref[:3, 3]), atol=1e-12)
+        np.testing.assert_allclose(
+            e[3:], pose_error.orientation_error(R_d, T_ref[:3, :3]), atol=1e-12
+        )
 
 
 # ----------------------------------------------------------------------------- bad input

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from ikbench.lm import LMSettings, LMSettingsError, solve_lm, warm_up
-from ikbench.poses import Pose
+from ikbench.pose import Pose
 from paper_data import TABLE7_ITERATIONS, TABLE7_Q_DEG, TABLE7_RESIDUAL
 
 # Paper Section 6 / Table 7 (tests/paper_data.py).

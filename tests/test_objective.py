@@ -1,4 +1,4 @@
-"""The IK objective (ikbench.objective, ikbench.errors) against the paper's tables and numpy."""
+"""The IK objective (ikbench.objective, ikbench.pose_error) against the paper's tables and numpy."""
 
 from __future__ import annotations
 
@@ -7,9 +7,9 @@ import pytest
 from scipy.optimize import brentq
 from scipy.spatial.transform import Rotation
 
-from ikbench import errors
+from ikbench import pose_error
 from ikbench.objective import Penalty, PoseMeasures, PoseProblem, Residual
-from ikbench.poses import Pose
+from ikbench.pose import Pose
 from ikbench.robot import DHRobot
 from paper_data import TABLE4, UR3_DH
 
@@ -121,15 +121,15 @@ def test_gwo_home_matches_reference_checks():
     assert round(m.rotation_deg, 2) == 1.91
 
 
-# ----------------------------------------------------------------------------- errors.py
+# ----------------------------------------------------------------------------- pose_error.py
 def test_orientation_error_is_the_small_rotation_vector():
     rng = np.random.default_rng(1)
     R_d = Rotation.random(random_state=2).as_matrix()
     for _ in range(20):
         small = rng.normal(size=3) * 1e-4
         R = Rotation.from_rotvec(-small).as_matrix() @ R_d  # R_d = exp(small) R
-        np.testing.assert_allclose(errors.orientation_error(R_d, R), small, atol=1e-10)
-    assert np.all(errors.orientation_error(R_d, R_d) == 0.0)
+        np.testing.assert_allclose(pose_error.orientation_error(R_d, R), small, atol=1e-10)
+    assert np.all(pose_error.orientation_error(R_d, R_d) == 0.0)
 
 
 def test_rotation_deg_is_accurate_for_tiny_and_large_angles():
@@ -137,38 +137,40 @@ def test_rotation_deg_is_accurate_for_tiny_and_large_angles():
     for angle in (1e-9, 1e-6, 0.3, 2.0, np.pi - 1e-7):
         rotvec = angle * np.array([0.6, -0.8, 0.0])
         R = R_d @ Rotation.from_rotvec(rotvec).as_matrix()
-        assert errors.rotation_deg(R_d, R) == pytest.approx(np.degrees(angle), rel=1e-6)
+        assert pose_error.rotation_deg(R_d, R) == pytest.approx(np.degrees(angle), rel=1e-6)
 
 
 def test_errors_broadcast_over_a_batch():
     T = UR3.fk(np.random.default_rng(4).uniform(-np.pi, np.pi, (5, 3, 6)))
     T_d = TARGETS["home"].matrix
-    assert errors.f_pose(T_d, T).shape == (5, 3)
-    np.testing.assert_allclose(errors.mse(T_d, T), errors.f_pose(T_d, T) ** 2 / 16, rtol=1e-12)
+    assert pose_error.f_pose(T_d, T).shape == (5, 3)
+    np.testing.assert_allclose(
+        pose_error.mse(T_d, T), pose_error.f_pose(T_d, T) ** 2 / 16, rtol=1e-12
+    )
     expected = np.linalg.norm(T[..., :3, 3] - T_d[:3, 3], axis=-1) * 1000
-    np.testing.assert_allclose(errors.translation_mm(T_d[:3, 3], T[..., :3, 3]), expected)
-    assert errors.rotation_error_matrix(T_d[:3, :3], T[..., :3, :3]).shape == (5, 3, 9)
+    np.testing.assert_allclose(pose_error.translation_mm(T_d[:3, 3], T[..., :3, 3]), expected)
+    assert pose_error.rotation_error_matrix(T_d[:3, :3], T[..., :3, :3]).shape == (5, 3, 9)
 
 
 def test_lm_cost_adds_omega_below_eps():
     T_d = TARGETS["home"].matrix
     T = UR3.fk(np.radians(BEST_Q_DEG["home"]["GWO"]))
     base = np.linalg.norm(T_d[:3, 3] - T[:3, 3]) + np.linalg.norm(
-        errors.orientation_error(T_d[:3, :3], T[:3, :3])
+        pose_error.orientation_error(T_d[:3, :3], T[:3, :3])
     )
-    assert errors.lm_cost(T_d, T, sigma_min=0.1) == pytest.approx(base, rel=1e-14)
-    assert errors.lm_cost(T_d, T, sigma_min=5e-5) == pytest.approx(base + 1000.0, rel=1e-14)
-    assert errors.lm_cost(T_d, T, 5e-5, omega=7.0, eps=1e-5) == pytest.approx(base, rel=1e-14)
+    assert pose_error.lm_cost(T_d, T, sigma_min=0.1) == pytest.approx(base, rel=1e-14)
+    assert pose_error.lm_cost(T_d, T, sigma_min=5e-5) == pytest.approx(base + 1000.0, rel=1e-14)
+    assert pose_error.lm_cost(T_d, T, 5e-5, omega=7.0, eps=1e-5) == pytest.approx(base, rel=1e-14)
 
 
 # ----------------------------------------------------------------------------- evaluate
 def reference_fitness(problem: PoseProblem, pop: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Residual + penalty and f_pose from errors.py and numpy's SVD."""
+    """Residual + penalty and f_pose from pose_error.py and numpy's SVD."""
     T = problem.robot.fk(pop)
     T_d = problem.target.matrix
     smin = problem.robot.sigma_min(pop)
     fitness = problem.residual.value(T_d, T) + problem.penalty.value(smin)
-    return fitness, errors.f_pose(T_d, T)
+    return fitness, pose_error.f_pose(T_d, T)
 
 
 def population_with_singular_rows(n: int, seed: int) -> np.ndarray:

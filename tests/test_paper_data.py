@@ -15,7 +15,7 @@ import pytest
 import yaml
 
 import paper_data
-from ikbench.tables.paper import load_paper
+from ikbench.paper import load_paper
 
 REFERENCE = Path(__file__).parent / "data" / "paper_reference.yaml"
 

@@ -13,10 +13,10 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from ikbench import errors
+from ikbench import pose_error
 from ikbench.analytic import analytic_solutions
 from ikbench.objective import PoseProblem
-from ikbench.poses import Pose
+from ikbench.pose import Pose
 from ikbench.solvers import Budget, _restarts, get_solver, solver_names, tracik, warm_up
 from ikbench.solvers.least_squares import residual_jacobian
 from ikbench.urdf import BASE_LINK, TIP_LINK, robot_urdf
@@ -36,7 +36,7 @@ def random_joints(robot, count, seed=0):
 
 
 def solved(robot, pose, q) -> bool:
-    return bool(np.all(errors.axis_errors(pose.matrix, robot.fk(q)) <= EPS))
+    return bool(np.all(pose_error.axis_errors(pose.matrix, robot.fk(q)) <= EPS))
 
 
 # ---------------------------------------------------------------------------- URDF
@@ -176,7 +176,7 @@ def test_compiled_axis_errors_match_the_reference(ur3):
         for scale in (1e-7, 1e-3, 1.0):
             T_d = ur3.fk(q + rng.normal(0.0, scale, 6))
             checker = _restarts._Checker(PoseProblem(ur3, Pose.from_transform("t", T_d)))
-            np.testing.assert_allclose(checker(q), errors.axis_errors(T_d, ur3.fk(q)).max(),
+            np.testing.assert_allclose(checker(q), pose_error.axis_errors(T_d, ur3.fk(q)).max(),
                                        rtol=1e-7, atol=1e-15)  # fmt: skip
 
 
@@ -184,7 +184,7 @@ def test_axis_errors_reference():
     T_d, T = np.eye(4), np.eye(4)
     T[:3, :3] = Rotation.from_rotvec([0.0, 2e-5, -3e-5]).as_matrix()
     T[:3, 3] = [1e-6, -4e-6, 0.0]
-    np.testing.assert_allclose(errors.axis_errors(T_d, T), [4e-6, 3e-5], rtol=1e-9)
+    np.testing.assert_allclose(pose_error.axis_errors(T_d, T), [4e-6, 3e-5], rtol=1e-9)
 
 
 def test_into_limits_moves_by_whole_turns():

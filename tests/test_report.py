@@ -15,15 +15,15 @@ import pytest
 import yaml
 
 from ikbench.figures import FIGURES
+from ikbench.formatting import format_value
+from ikbench.paper import load_paper
 from ikbench.report.comparison import comparison_context, kendall_tau
 from ikbench.report.markup import to_html, to_latex
 from ikbench.report.provenance import config_hash, rule_times
 from ikbench.report.render import compile_pdf, text_env, write_report
 from ikbench.report.studies import write_studies_report
+from ikbench.study_results import load_inputs
 from ikbench.tables import table_stems
-from ikbench.tables.fmt import format_value
-from ikbench.tables.inputs import load_inputs
-from ikbench.tables.paper import load_paper
 from synthetic_results import build_bundle, shared_bundle, write_synthetic_results
 
 

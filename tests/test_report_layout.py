@@ -13,10 +13,10 @@ import pytest
 import yaml
 
 from browser import CHROMIUM, table_widths
+from ikbench.formatting import format_value
 from ikbench.report.markup import to_html, to_latex
 from ikbench.report.render import compile_pdf, write_report
-from ikbench.tables.fmt import format_value
-from ikbench.tables.inputs import load_inputs
+from ikbench.study_results import load_inputs
 from synthetic_results import shared_bundle
 
 WINDOW_PX = 1280

@@ -13,7 +13,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from ikbench import config as ikc
-from ikbench import posesets, runner, runtable, seeding, trajectory, tuning
+from ikbench import records, runner, seeding, study_poses, trajectory, tuning
 from ikbench.robot import DHRobot
 
 REPO = Path(__file__).resolve().parents[1]
@@ -35,7 +35,9 @@ def robot(cfg) -> DHRobot:
 @pytest.fixture(scope="module")
 def paper_poses(cfg, tmp_path_factory):
     path = tmp_path_factory.mktemp("poses") / "poses.yaml"
-    posesets.write_pose_set(posesets.build_pose_set(ikc.poses_spec(cfg, "paper")), path, "paper")
+    study_poses.write_pose_set(
+        study_poses.build_pose_set(ikc.poses_spec(cfg, "paper")), path, "paper"
+    )
     return path
 
 
@@ -47,14 +49,14 @@ def _spec(cfg, solver="GWO", block="near_singular", runs=(0, 4)):
 
 def _shard(cfg, paper_poses, **kw):
     spec = _spec(cfg, **kw)
-    return runner.run_shard(spec, posesets.read_pose_set(paper_poses, spec["poses"]))
+    return runner.run_shard(spec, study_poses.read_pose_set(paper_poses, spec["poses"]))
 
 
 # ---------------------------------------------------------------------------- Monte Carlo
 def test_shard_rows(cfg, paper_poses):
     runs, curves = _shard(cfg, paper_poses, runs=(3, 6))
-    assert list(runs.columns) == runtable.RUNS_SCHEMA.names
-    assert list(curves.columns) == runtable.CURVES_SCHEMA.names
+    assert list(runs.columns) == records.RUNS_SCHEMA.names
+    assert list(curves.columns) == records.CURVES_SCHEMA.names
     assert len(runs) == 3 and runs["run"].tolist() == [3, 4, 5]
     assert (runs["solver"] == "GWO").all() and (runs["pose"] == "near_singular").all()
     assert (runs["study"] == "paper").all()
@@ -91,7 +93,7 @@ def test_block_of_poses(cfg, paper_poses):
     block = "home-near_singular"
     spec = ikc.montecarlo_spec(grouped, "paper", "GA", block, "0000")
     spec["runs"] = [0, 2]
-    runs, _ = runner.run_shard(spec, posesets.read_pose_set(paper_poses, spec["poses"]))
+    runs, _ = runner.run_shard(spec, study_poses.read_pose_set(paper_poses, spec["poses"]))
     assert (
         runs["pose"].tolist() == ["home"] * 2 + ["industrial_painting"] * 2 + ["near_singular"] * 2
     )
@@ -124,7 +126,7 @@ def test_montecarlo_and_gather_files(cfg, paper_poses, tmp_path):
     runner.gather(gspec, [p[0] for p in paths], [p[1] for p in paths], out, curves_out)
     table = pq.read_table(out)
     assert table.schema.field("position_mm").metadata[b"unit"] == b"mm"
-    frame = runtable.read_table(out)
+    frame = records.read_table(out)
     assert len(frame) == 8 and frame[["solver", "run"]].value_counts().max() == 1
     assert pq.read_table(curves_out).num_rows == 8
     # an incomplete or duplicated set of shards is refused
@@ -153,7 +155,7 @@ def test_tuned_hyperparameters(cfg, tmp_path):
 def test_lm_baseline(cfg, paper_poses):
     spec = ikc.lm_spec(cfg, "paper")
     spec["timing_repeats"] = 2
-    frame = runner.lm_baseline(spec, posesets.read_pose_set(paper_poses))
+    frame = runner.lm_baseline(spec, study_poses.read_pose_set(paper_poses))
     assert frame["pose"].tolist() == ["home", "industrial_painting", "near_singular"]
     assert frame["converged"].all() and (frame["iterations"] <= 20).all()
     assert (frame["residual"] < 1e-8).all() and (frame["f_pose"] < 1e-7).all()
@@ -175,7 +177,7 @@ def test_warm_up_lock_is_exclusive_across_processes_and_reentrant(tmp_path):
 
 # ---------------------------------------------------------------------------- pose sets
 def test_generated_poses_are_reachable_with_the_ill_share(robot):
-    records = posesets.generate_poses(robot, 20, 0.25, 0.01, master_seed=7, key="t", prefix="t")
+    records = study_poses.generate_poses(robot, 20, 0.25, 0.01, master_seed=7, key="t", prefix="t")
     assert [r.name for r in records] == [f"t{i:03d}" for i in range(20)]
     ill = [r.ill_conditioned for r in records]
     assert sum(ill) == 5 and ill[3] and ill[7] and not ill[0]
@@ -192,8 +194,8 @@ def test_generated_poses_are_reachable_with_the_ill_share(robot):
 
 
 def test_sigma_floor_keeps_every_pose_reachable_outside_the_barrier(robot):
-    plain = posesets.generate_poses(robot, 40, 1.0, 0.01, master_seed=11, key="f")
-    floored = posesets.generate_poses(robot, 40, 1.0, 0.01, master_seed=11, key="f",
+    plain = study_poses.generate_poses(robot, 40, 1.0, 0.01, master_seed=11, key="f")
+    floored = study_poses.generate_poses(robot, 40, 1.0, 0.01, master_seed=11, key="f",
                                       sigma_floor=1e-3)  # fmt: skip
     assert min(r.sigma_min_best for r in plain) < 1e-3  # the floor has something to reject
     assert all(1e-3 <= r.sigma_min_best < 0.01 for r in floored)
@@ -206,10 +208,10 @@ def test_sigma_floor_keeps_every_pose_reachable_outside_the_barrier(robot):
 
 
 def test_generated_poses_are_deterministic_and_stable(robot):
-    a = posesets.generate_poses(robot, 6, 0.5, 0.01, master_seed=3, key="k")
-    b = posesets.generate_poses(robot, 6, 0.5, 0.01, master_seed=3, key="k")
-    c = posesets.generate_poses(robot, 10, 0.5, 0.01, master_seed=3, key="k")
-    d = posesets.generate_poses(robot, 6, 0.5, 0.01, master_seed=4, key="k")
+    a = study_poses.generate_poses(robot, 6, 0.5, 0.01, master_seed=3, key="k")
+    b = study_poses.generate_poses(robot, 6, 0.5, 0.01, master_seed=3, key="k")
+    c = study_poses.generate_poses(robot, 10, 0.5, 0.01, master_seed=3, key="k")
+    d = study_poses.generate_poses(robot, 6, 0.5, 0.01, master_seed=4, key="k")
     for x, y, z in zip(a, b, c, strict=False):
         np.testing.assert_array_equal(x.pose.matrix, y.pose.matrix)
         np.testing.assert_array_equal(x.pose.matrix, z.pose.matrix)
@@ -217,18 +219,18 @@ def test_generated_poses_are_deterministic_and_stable(robot):
 
 
 def test_pose_set_file_round_trip(cfg, tmp_path):
-    records = posesets.build_pose_set(ikc.validation_spec(cfg))
+    records = study_poses.build_pose_set(ikc.validation_spec(cfg))
     path = tmp_path / "p.yaml"
-    posesets.write_pose_set(records, path, "x")
-    back = posesets.read_pose_set(path)
+    study_poses.write_pose_set(records, path, "x")
+    back = study_poses.read_pose_set(path)
     assert list(back) == ["val000", "val001", "val002"]
     for r in records:
         np.testing.assert_array_equal(back[r.name].matrix, r.pose.matrix)
-    entries = posesets.read_pose_records(path)
+    entries = study_poses.read_pose_records(path)
     assert entries["val000"]["source"] == "generated" and entries["val000"]["n_solutions"] >= 1
     with pytest.raises(KeyError, match="nowhere"):
-        posesets.read_pose_set(path, ["nowhere"])
-    paper = posesets.build_pose_set(ikc.poses_spec(cfg, "paper"))
+        study_poses.read_pose_set(path, ["nowhere"])
+    paper = study_poses.build_pose_set(ikc.poses_spec(cfg, "paper"))
     assert [r.n_solutions for r in paper] == [8, 4, 4]
     assert all(r.source == "configured" for r in paper)
 
@@ -237,8 +239,8 @@ def test_pose_set_cli(cfg, tmp_path):
     spec = ikc.poses_spec(cfg, "workspace")
     spec["generate"]["count"] = 5
     out = tmp_path / "ws.yaml"
-    assert posesets.main(["--spec", json.dumps(spec), "--out", str(out)]) == 0
-    assert list(posesets.read_pose_records(out)) == [f"ws00{i}" for i in range(5)]
+    assert study_poses.main(["--spec", json.dumps(spec), "--out", str(out)]) == 0
+    assert list(study_poses.read_pose_records(out)) == [f"ws00{i}" for i in range(5)]
 
 
 # ---------------------------------------------------------------------------- tuning
@@ -320,7 +322,7 @@ def test_shard_of_an_arm_without_closed_form_writes(cfg, tmp_path):
     """No analytic IK (a1 != 0 breaks the UR structure): branch "" and a null ik distance,
     written and read back (the column is nullable; no write-time crash)."""
     from ikbench.analytic import NotAnalyticError, ur_geometry
-    from ikbench.poses import Pose
+    from ikbench.pose import Pose
 
     other = copy.deepcopy(cfg)
     other["robot"]["dh"]["a"][0] = 0.02
@@ -332,6 +334,6 @@ def test_shard_of_an_arm_without_closed_form_writes(cfg, tmp_path):
     spec["poses"] = ["reachable"]
     runs, _ = runner.run_shard(spec, {"reachable": target})
     assert runs["branch"].tolist() == ["", ""] and runs["ik_distance_rad"].isna().all()
-    runtable.write_table(runs, tmp_path / "runs.parquet", runtable.RUNS_SCHEMA)
+    records.write_table(runs, tmp_path / "runs.parquet", records.RUNS_SCHEMA)
     back = pq.read_table(tmp_path / "runs.parquet").to_pandas()
     assert back["ik_distance_rad"].isna().all() and len(back) == 2

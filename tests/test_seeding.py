@@ -6,7 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from ikbench.runtable import CURVES_SCHEMA, write_table
+from ikbench.records import CURVES_SCHEMA, write_table
 from ikbench.seeding import initial_population, pose_key, run_generator, run_seed
 
 

@@ -15,7 +15,7 @@ import pytest
 import yaml
 
 from ikbench import config as ikc
-from ikbench import runtable, shards
+from ikbench import records, shards
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -51,8 +51,8 @@ def _curves_frame(rows: int) -> pd.DataFrame:
 def _write_shard(shard: shards.Shard, rows: int | None = None) -> None:
     rows = shard.rows if rows is None else rows
     os.makedirs(os.path.dirname(shard.runs), exist_ok=True)
-    runtable.write_table(_runs_frame(rows), shard.runs, runtable.RUNS_SCHEMA)
-    runtable.write_table(_curves_frame(rows), shard.curves, runtable.CURVES_SCHEMA)
+    records.write_table(_runs_frame(rows), shard.runs, records.RUNS_SCHEMA)
+    records.write_table(_curves_frame(rows), shard.curves, records.CURVES_SCHEMA)
 
 
 # ---------------------------------------------------------------------------- layout
@@ -84,8 +84,8 @@ def test_shards_of_raised_runs_keep_the_old_names(test_cfg):
 def test_good_shard_passes(tmp_path):
     shard = shards.Shard(str(tmp_path / "a.parquet"), str(tmp_path / "a.curves.parquet"), 6)
     _write_shard(shard)
-    assert shards.file_problem(shard.runs, runtable.RUNS_SCHEMA, 6) is None
-    assert shards.file_problem(shard.curves, runtable.CURVES_SCHEMA, 6) is None
+    assert shards.file_problem(shard.runs, records.RUNS_SCHEMA, 6) is None
+    assert shards.file_problem(shard.curves, records.CURVES_SCHEMA, 6) is None
 
 
 def test_truncated_shard_is_unreadable(tmp_path):
@@ -93,21 +93,21 @@ def test_truncated_shard_is_unreadable(tmp_path):
     _write_shard(shard)
     data = Path(shard.runs).read_bytes()
     Path(shard.runs).write_bytes(data[: len(data) // 2])
-    problem = shards.file_problem(shard.runs, runtable.RUNS_SCHEMA, 6)
+    problem = shards.file_problem(shard.runs, records.RUNS_SCHEMA, 6)
     assert problem.startswith("unreadable (ArrowInvalid")
 
 
 def test_wrong_row_count_and_schema(tmp_path):
     shard = shards.Shard(str(tmp_path / "a.parquet"), str(tmp_path / "a.curves.parquet"), 6)
     _write_shard(shard, rows=5)
-    assert shards.file_problem(shard.runs, runtable.RUNS_SCHEMA, 6) == "5 rows, 6 expected"
+    assert shards.file_problem(shard.runs, records.RUNS_SCHEMA, 6) == "5 rows, 6 expected"
     # the curves file where the runs file should be
-    problem = shards.file_problem(shard.curves, runtable.RUNS_SCHEMA, 5)
+    problem = shards.file_problem(shard.curves, records.RUNS_SCHEMA, 5)
     assert problem.startswith("wrong schema (missing [('branch', 'string')")
     # a column of another type
     table = pq.read_table(shard.runs).set_column(3, "run", pa.array(range(5), pa.int64()))
     pq.write_table(table, shard.runs)
-    assert "('run', 'int32')" in shards.file_problem(shard.runs, runtable.RUNS_SCHEMA, 5)
+    assert "('run', 'int32')" in shards.file_problem(shard.runs, records.RUNS_SCHEMA, 5)
 
 
 # ---------------------------------------------------------------------------- plan

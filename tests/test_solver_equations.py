@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 
 from ikbench.lm import LMSettings, _damped_step, solve_lm
-from ikbench.poses import Pose
+from ikbench.pose import Pose
 from ikbench.solvers import _random
 from ikbench.solvers.alo import ALO
 from ikbench.solvers.base import Budget

@@ -10,7 +10,7 @@ from numba import njit
 
 from ikbench import lm
 from ikbench.objective import PoseProblem
-from ikbench.poses import Pose
+from ikbench.pose import Pose
 from ikbench.seeding import initial_population, run_generator
 from ikbench.solvers import Budget, FunctionProblem, get_solver, solver_names
 from ikbench.solvers._random import below, new_stream, next_u64, uniform

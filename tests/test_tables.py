@@ -11,21 +11,21 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from ikbench.report.render import OUTLINE, check_outline
-from ikbench.stats import compute_all, write_all
-from ikbench.tables import build_tables, table_stems, write_tables
-from ikbench.tables.compare import Key, Metric, compare, wrap_deg
-from ikbench.tables.fk_check import poe_fk
-from ikbench.tables.fmt import (
+from ikbench.formatting import (
     exponent_chars,
     format_number,
     format_value,
     is_scientific,
     latex_escape,
 )
-from ikbench.tables.inputs import load_inputs
+from ikbench.paper import load_paper, paper_poses, paper_solvers
+from ikbench.report.render import OUTLINE, check_outline
+from ikbench.stats import compute_all, write_all
+from ikbench.study_results import load_inputs
+from ikbench.tables import build_tables, table_stems, write_tables
+from ikbench.tables.compare import Key, Metric, compare, wrap_deg
+from ikbench.tables.fk_check import poe_fk
 from ikbench.tables.model import Column, Table
-from ikbench.tables.paper import load_paper, paper_poses, paper_solvers
 from ikbench.tables.registry import TABLES, summary_numbers, table_spec
 from ikbench.tables.render import to_html, to_latex
 from synthetic_results import write_synthetic_results

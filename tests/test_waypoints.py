@@ -12,8 +12,8 @@ import pytest
 import yaml
 
 from ikbench.figures import build_figures
-from ikbench.poses import Pose, PoseError
-from ikbench.tables.inputs import load_inputs
+from ikbench.pose import Pose, PoseError
+from ikbench.study_results import load_inputs
 from ikbench.tables.registry import table_spec
 from ikbench.trajectory import waypoint_poses
 from synthetic_results import shared_bundle

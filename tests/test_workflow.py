@@ -250,7 +250,7 @@ def test_config_key_reruns_exactly_its_jobs(complete, key):
     assert _rerun_rules(complete, config=name) == expected
 
 
-# The discrepancy jobs read the paper's numbers through ikbench.tables.paper, and importing it
+# The discrepancy jobs read the paper's numbers through ikbench.paper, and importing it
 # runs tables/__init__.py, which imports every table builder (and so fmt.py and the stats): all
 # of those are their code inputs. The budget figure draws with ikbench.figures.style, whose
 # package imports arm.py.
@@ -259,7 +259,7 @@ RERUNS_BY_FILE = {
     "src/ikbench/report/templates/studies.html.j2": set(),  # the studies report only
     "src/ikbench/report/templates/report.html.j2": {*REPORT, "all"},
     "src/ikbench/figures/arm.py": {"figures", "discrepancy_figure", *REPORT, "all"},
-    "src/ikbench/tables/fmt.py": {"tables", "figures", *REPORT, "all"} | DISCREPANCY_JOBS,
+    "src/ikbench/formatting.py": {"tables", "figures", *REPORT, "all"} | DISCREPANCY_JOBS,
     "src/ikbench/stats/ranks.py": {"stats", "tables", "figures", *REPORT, "all"} | DISCREPANCY_JOBS,
 }
 

@@ -43,7 +43,7 @@ from ikbench import analytic, lm, seeding, solvers
 from ikbench import config as config_module
 from ikbench.config import LM, config_hyperparameters, success_limits
 from ikbench.objective import Penalty, PoseProblem, Residual
-from ikbench.poses import Pose, PoseError, poses_from_config
+from ikbench.pose import Pose, PoseError, poses_from_config
 from ikbench.robot import DHRobot, RobotConfigError
 from ikbench.solvers import SolverResult
 

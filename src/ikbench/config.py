@@ -35,7 +35,7 @@ from typing import Any
 import yaml
 
 # The pose names of a generated set are the pose-set module's (jobs import it, not this one).
-from ikbench.posesets import generated_pose_names
+from ikbench.study_poses import generated_pose_names
 
 __all__ = [
     "ConfigError",
@@ -715,10 +715,8 @@ def workdir_path(path: str | os.PathLike) -> str:
 
 def solver_roots(solver: str) -> list[str]:
     """The modules of one solver: ikbench.solvers.<x> for X (by convention the lower-case
-    name), plus the hybrid/LM wrapper for "X+LM" and "LM"."""
+    name, ikbench.solvers.lm for "LM"), plus the hybrid wrapper for "X+LM"."""
     roots = ["ikbench.solvers", "ikbench.solvers.registry", "ikbench.solvers.base"]
-    if solver == LM:
-        return roots + ["ikbench.solvers.hybrid"]
     module = f"ikbench.solvers.{base_solver(solver).lower()}"
     if _module_file(module, package_dir()) is None:  # unknown layout: depend on every solver
         return roots + [m for m in _solver_modules()]
@@ -748,7 +746,7 @@ def rule_sources(rule: str, solver: str | None = None) -> list[str]:
             skip=_NOT_MONTECARLO, opaque=(),
         )  # fmt: skip
     if rule == "poses":
-        return python_sources(["ikbench.posesets"])
+        return python_sources(["ikbench.study_poses"])
     if rule == "gather":
         return python_sources(["ikbench.runner"], skip=(*_NOT_MONTECARLO, "ikbench.solvers",
                               "ikbench.lm", "ikbench.objective", "ikbench.analytic"))  # fmt: skip

@@ -110,7 +110,7 @@ def reach_m(robot) -> float:
 
 
 def unreachable_reason(robot, pose) -> str | None:
-    """Why the flange cannot reach ``pose`` (a :class:`~ikbench.poses.Pose`), or None if it
+    """Why the flange cannot reach ``pose`` (a :class:`~ikbench.pose.Pose`), or None if it
     may: outside the reach bound, or (UR-type arm) no exact IK solution within the limits."""
     from ikbench.analytic import NotAnalyticError, analytic_solutions
 
@@ -130,7 +130,7 @@ def unreachable_reason(robot, pose) -> str | None:
 
 
 def _pose(where: str, name: str, entry: Mapping, tolerance: float):
-    from ikbench.poses import PoseError, poses_from_config
+    from ikbench.pose import PoseError, poses_from_config
 
     try:
         return poses_from_config({name: entry}, tolerance)[name]
@@ -150,7 +150,7 @@ def _used_pose_names(cfg: Mapping) -> list[str]:
 def check_poses(cfg: Mapping, robot) -> None:
     """Every configured pose (``poses``) and trajectory waypoint is a valid pose that the arm
     can reach (a configured pose that no study uses is checked for validity only)."""
-    from ikbench.poses import ROTATION_TOLERANCE
+    from ikbench.pose import ROTATION_TOLERANCE
 
     used = set(_used_pose_names(cfg))
     for name, entry in (cfg.get("poses") or {}).items():

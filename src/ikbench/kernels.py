@@ -5,7 +5,7 @@ and without ``parallel`` (the workflow runs one job per core). Arrays are float6
 C-contiguous; lengths in m, angles in rad. The DH table is passed as four (n,) arrays
 ``a, cos_alpha, sin_alpha, d`` (standard DH, A_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i)); see
 :func:`dh_arrays`. The numpy references are :class:`ikbench.robot.DHRobot` and
-:mod:`ikbench.errors`.
+:mod:`ikbench.pose_error`.
 
 Compilation cache. numba stores compiled kernels next to this file (``__pycache__``) or under
 ``$NUMBA_CACHE_DIR`` when that variable is set before numba is imported (use it when the package

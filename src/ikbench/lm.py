@@ -37,9 +37,9 @@ from dataclasses import dataclass, fields
 import numpy as np
 from numba import njit
 
-from ikbench import errors, kernels
+from ikbench import kernels, pose_error
 from ikbench.angles import wrap_angles
-from ikbench.poses import Pose
+from ikbench.pose import Pose
 from ikbench.robot import DHRobot
 
 __all__ = [
@@ -292,7 +292,7 @@ def solve_lm(
     stop_reason = "max_iterations"
     while True:
         if current.norm < settings.tolerance:
-            flipped = errors.geodesic_angle(target.rotation, current.T[:3, :3]) > 0.5 * np.pi
+            flipped = pose_error.geodesic_angle(target.rotation, current.T[:3, :3]) > 0.5 * np.pi
             stop_reason = "orientation_flip" if flipped else "tolerance"
             break
         if iterations >= settings.max_iterations:
@@ -322,7 +322,7 @@ def solve_lm(
         converged=stop_reason == "tolerance",
         time_s=elapsed,
         evaluations=evaluations,
-        f_pose=float(errors.f_pose(target.matrix, current.T)),
+        f_pose=float(pose_error.f_pose(target.matrix, current.T)),
         history=history[: iterations + 1].copy(),
         stop_reason=stop_reason,
         sigma_min=current.sigma_min,

@@ -2,7 +2,7 @@
 
 ``PoseProblem.evaluate`` is the solvers' hot path (compiled, :mod:`ikbench.kernels`);
 ``PoseProblem.measures`` reports one solution with the numpy references of
-:mod:`ikbench.errors` and :meth:`DHRobot.sigma_min`.
+:mod:`ikbench.pose_error` and :meth:`DHRobot.sigma_min`.
 
 Units: positions m, angles rad (reported rotation errors deg, translations mm). The search
 fitness is residual + penalty in squared form (the paper's F_search); the reported objective is
@@ -18,8 +18,8 @@ from typing import ClassVar
 
 import numpy as np
 
-from ikbench import errors, kernels
-from ikbench.poses import Pose
+from ikbench import kernels, pose_error
+from ikbench.pose import Pose
 from ikbench.robot import DHRobot
 
 __all__ = ["Penalty", "PoseMeasures", "PoseProblem", "Residual"]
@@ -155,11 +155,11 @@ class Residual:
     def value(self, T_d, T) -> np.ndarray:
         """Residual of transforms T (..., 4, 4) against T_d (numpy reference)."""
         T_d, T = np.asarray(T_d, dtype=np.float64), np.asarray(T, dtype=np.float64)
-        ep2 = np.sum(errors.position_error(T_d[..., :3, 3], T[..., :3, 3]) ** 2, axis=-1)
+        ep2 = np.sum(pose_error.position_error(T_d[..., :3, 3], T[..., :3, 3]) ** 2, axis=-1)
         if self.kind == "physical":
-            angle = errors.geodesic_angle(T_d[..., :3, :3], T[..., :3, :3])
+            angle = pose_error.geodesic_angle(T_d[..., :3, :3], T[..., :3, :3])
             return ep2 + (self.length_scale * angle) ** 2
-        eR = errors.rotation_error_matrix(T_d[..., :3, :3], T[..., :3, :3])
+        eR = pose_error.rotation_error_matrix(T_d[..., :3, :3], T[..., :3, :3])
         squared = ep2 + np.sum(eR**2, axis=-1)
         return np.sqrt(squared) if self.form == "root" else squared
 
@@ -266,10 +266,10 @@ class PoseProblem:
         smin = float(self.robot.sigma_min(q))
         fitness = self.residual.value(T_d, T) + self.penalty.value(smin)
         return PoseMeasures(
-            f_pose=float(errors.f_pose(T_d, T)),
+            f_pose=float(pose_error.f_pose(T_d, T)),
             fitness=float(fitness),
-            position_mm=float(errors.translation_mm(T_d[:3, 3], T[:3, 3])),
-            rotation_deg=float(errors.rotation_deg(T_d[:3, :3], T[:3, :3])),
-            mse=float(errors.mse(T_d, T)),
+            position_mm=float(pose_error.translation_mm(T_d[:3, 3], T[:3, 3])),
+            rotation_deg=float(pose_error.rotation_deg(T_d[:3, :3], T[:3, :3])),
+            mse=float(pose_error.mse(T_d, T)),
             sigma_min=smin,
         )

@@ -11,7 +11,7 @@ the rule's ``params`` (so a changed value reruns exactly the jobs that use it). 
 
 The other jobs have their own entry points in the modules that hold their logic, so that a
 rule's source inputs (ikbench.config.rule_sources) are only the modules it imports:
-``python -m ikbench.posesets`` (a study's pose set), ``python -m ikbench.tuning`` (the wrapper
+``python -m ikbench.study_poses`` (a study's pose set), ``python -m ikbench.tuning`` (the wrapper
 PSO of one solver), ``python -m ikbench.trajectory`` (the Table 18 task of one solver).
 
 Seeds. Run i on pose p draws from ``seeding.run_generator(master_seed, p, i)`` only, so shard
@@ -38,10 +38,10 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from ikbench import runtable, seeding
+from ikbench import records, seeding
 from ikbench.atomic import atomic_output, write_text_atomic
 from ikbench.joblog import setup_logging
-from ikbench.poses import Pose
+from ikbench.pose import Pose
 
 __all__ = [
     "resolve_hyperparameters",
@@ -203,7 +203,7 @@ def _problem(robot, pose: Pose, objective: Mapping):
 
 
 def result_row(study, solver_name, pose: Pose, run, seed, hp_json, result, robot) -> dict:
-    """One run-table row (runtable.RUNS_SCHEMA) of a SolverResult."""
+    """One run-table row (records.RUNS_SCHEMA) of a SolverResult."""
     return {
         "study": study,
         "solver": solver_name,
@@ -216,7 +216,7 @@ def result_row(study, solver_name, pose: Pose, run, seed, hp_json, result, robot
 
 
 def result_columns(result, robot, pose: Pose) -> dict:
-    """The measured columns of a SolverResult: errors of the best q (runtable units), budget
+    """The measured columns of a SolverResult: errors of the best q (records units), budget
     used, stop reason, search wall time and the analytic branch nearest to q."""
     m = result.measures
     branch, distance = _nearest(robot, pose, result.q)
@@ -300,10 +300,10 @@ def run_shard(
                     f"{time.perf_counter() - started:.1f} s); median f_pose so far "
                     f"{statistics.median(f_values):.4g}"
                 )
-    runs = pd.DataFrame(rows, columns=runtable.RUNS_SCHEMA.names)
+    runs = pd.DataFrame(rows, columns=records.RUNS_SCHEMA.names)
     # 64-bit seeds: build the column as uint64 (pandas would infer int64, or float64 for a mix)
     runs["seed"] = np.array([row["seed"] for row in rows], dtype=np.uint64)
-    curves_frame = pd.DataFrame(curves, columns=runtable.CURVES_SCHEMA.names)
+    curves_frame = pd.DataFrame(curves, columns=records.CURVES_SCHEMA.names)
     return runs, curves_frame
 
 
@@ -317,7 +317,7 @@ def montecarlo(
 ) -> None:
     """One Monte Carlo job: read the pose set, run the shard, write both tables atomically;
     a progress line is logged every ``progress_every`` runs."""
-    from ikbench.posesets import read_pose_set
+    from ikbench.study_poses import read_pose_set
 
     poses = read_pose_set(poses_file, spec["poses"])
     hp = resolve_hyperparameters(spec, tuned)
@@ -326,8 +326,8 @@ def montecarlo(
     log.info("hyperparameters %s", json.dumps(hp, sort_keys=True))
     runs, curves = run_shard(spec, poses, hp, progress=log.info, every=progress_every)
     # curves first: the run table is the shard's "done" marker for a reader
-    runtable.write_table(curves, out_curves, runtable.CURVES_SCHEMA)
-    runtable.write_table(runs, out_runs, runtable.RUNS_SCHEMA)
+    records.write_table(curves, out_curves, records.CURVES_SCHEMA)
+    records.write_table(runs, out_runs, records.RUNS_SCHEMA)
     log.info("wrote %d rows to %s", len(runs), out_runs)
 
 
@@ -362,10 +362,10 @@ def gather(
     import pyarrow as pa
     import pyarrow.parquet as pq
 
-    order = [(k, "ascending") for k in runtable.KEY_COLUMNS]
+    order = [(k, "ascending") for k in records.KEY_COLUMNS]
     for paths, out, schema, what in (
-        (shard_curves, out_curves, runtable.CURVES_SCHEMA, "curves"),
-        (shard_runs, out_runs, runtable.RUNS_SCHEMA, "runs"),
+        (shard_curves, out_curves, records.CURVES_SCHEMA, "curves"),
+        (shard_runs, out_runs, records.RUNS_SCHEMA, "runs"),
     ):
         tables = [pq.read_table(p, schema=schema) for p in paths]
         table = pa.concat_tables(tables) if tables else schema.empty_table()
@@ -385,7 +385,7 @@ LM_COLUMNS = [
 def lm_baseline(spec: Mapping, poses: Mapping[str, Pose]) -> pd.DataFrame:
     """The LM baseline from robot.home on every pose (Table 7): one row per pose; time_s is the
     median of ``timing_repeats`` identical solves (the first solve's time is time_first_s)."""
-    from ikbench import errors, lm
+    from ikbench import lm, pose_error
 
     robot = _robot(spec)
     settings = lm.LMSettings.from_config(spec.get("lm") or {})
@@ -413,9 +413,9 @@ def lm_baseline(spec: Mapping, poses: Mapping[str, Pose]) -> pd.DataFrame:
                 "time_first_s": float(times[0]),
                 "evaluations": int(result.evaluations),
                 "f_pose": float(result.f_pose),
-                "position_mm": float(errors.translation_mm(T_d[:3, 3], T[:3, 3])),
-                "rotation_deg": float(errors.rotation_deg(T_d[:3, :3], T[:3, :3])),
-                "mse": float(errors.mse(T_d, T)),
+                "position_mm": float(pose_error.translation_mm(T_d[:3, 3], T[:3, 3])),
+                "rotation_deg": float(pose_error.rotation_deg(T_d[:3, :3], T[:3, :3])),
+                "mse": float(pose_error.mse(T_d, T)),
                 "sigma_min": float(robot.sigma_min(result.q)),
                 "branch": branch,
                 "ik_distance_rad": distance,
@@ -507,7 +507,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     elif args.command == "gather":
         gather(args.spec, args.runs, args.curves, args.out, args.curves_out)
     elif args.command == "lm":
-        from ikbench.posesets import read_pose_set
+        from ikbench.study_poses import read_pose_set
 
         poses = read_pose_set(args.poses, args.spec["poses"])
         write_frame(lm_baseline(args.spec, poses), args.out)

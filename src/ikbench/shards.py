@@ -5,7 +5,7 @@ Layout: ``{root}/shards/{solver}/{block}/{shard}.parquet`` (the run table of one
 of the study (:class:`ikbench.config.Study`).
 
 Content check. A shard file is good when its Parquet footer reads, its columns and types are
-those of the schema (:data:`ikbench.runtable.RUNS_SCHEMA` / ``CURVES_SCHEMA``) and it holds one
+those of the schema (:data:`ikbench.records.RUNS_SCHEMA` / ``CURVES_SCHEMA``) and it holds one
 row per (pose of the block, run of the shard). The footer is all that is read (a few kB), so
 the check of every shard of the full study costs milliseconds; a truncated file loses its
 footer and fails, whatever its mtime. The workflow runs :func:`plan_rebuild` when it builds
@@ -96,7 +96,7 @@ def plan_rebuild(shards: Iterable[Shard], gathered: str | os.PathLike) -> Rebuil
     ``<name>.damaged``). Targets: every file set aside, plus, while the study's gathered table
     ``gathered`` exists, every missing shard file (Snakemake would otherwise not rebuild a
     missing intermediate file whose consumer is up to date)."""
-    from ikbench.runtable import CURVES_SCHEMA, RUNS_SCHEMA
+    from ikbench.records import CURVES_SCHEMA, RUNS_SCHEMA
 
     gathered_exists = os.path.exists(gathered)
     targets: list[str] = []

@@ -36,10 +36,10 @@ def waypoint_poses(spec: Mapping | None) -> list:
     task, its tables and its figure share).
 
     Each waypoint is ``{name, position (m), rotation (3x3)}`` or ``{name, position, rotvec
-    (rad)}`` (:func:`ikbench.poses.poses_from_config`; a printed matrix within
+    (rad)}`` (:func:`ikbench.pose.poses_from_config`; a printed matrix within
     ``rotation_tolerance`` of SO(3) is projected onto it). No section or no waypoints: [].
     """
-    from ikbench.poses import PoseError, poses_from_config
+    from ikbench.pose import PoseError, poses_from_config
 
     spec = spec or {}
     waypoints = list(spec.get("waypoints") or [])

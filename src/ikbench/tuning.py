@@ -7,8 +7,8 @@ registered PSO (with its built-in defaults, the paper's Table 3 values) minimise
 
 over the box, where the other hyperparameters of S keep their configured values. Integer
 hyperparameters are rounded. The validation poses are a generated pose set (names val000,
-val001, ...; :mod:`ikbench.posesets`, drawn from the master seed with the key "tuning"), never the
-test poses. Inner run j on pose v uses ``seeding.run_generator(master_seed, v, j)`` for every
+val001, ...; :mod:`ikbench.study_poses`, drawn from the master seed with the key "tuning"), never
+the test poses. Inner run j on pose v uses ``seeding.run_generator(master_seed, v, j)`` for every
 candidate: common random numbers, so candidates differ by their hyperparameters only and J is a
 deterministic function of h. The wrapper's own generator derives from (master seed, "tuning",
 S). The wrapper runs ``particles`` x ``iterations`` (no early stop); every candidate it evaluates
@@ -63,10 +63,10 @@ def tune(spec: Mapping, progress: Callable[[str], None] | None = None) -> tuple[
     objectives, the validation poses and the budget; trace has one row per candidate evaluated.
     """
     from ikbench.objective import PoseProblem
-    from ikbench.posesets import build_pose_set
     from ikbench.robot import DHRobot
     from ikbench.runner import warm_up_solver
     from ikbench.solvers import Budget, FunctionProblem, get_solver
+    from ikbench.study_poses import build_pose_set
 
     say = progress or (lambda text: None)
     name = spec["solver"]

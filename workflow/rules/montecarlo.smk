@@ -29,7 +29,7 @@ rule poses:
     params:
         spec=poses_params,
     shell:
-        "{PYTHON:q} -m ikbench.posesets --spec {params.spec:q} --out {output:q} > {log:q} 2>&1"
+        "{PYTHON:q} -m ikbench.study_poses --spec {params.spec:q} --out {output:q} > {log:q} 2>&1"
 
 
 rule montecarlo:

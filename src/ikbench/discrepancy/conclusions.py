@@ -12,7 +12,7 @@ import pandas as pd
 
 from ikbench import stats
 from ikbench.discrepancy.scoring import paper_cells, paper_ranks
-from ikbench.tables.paper import load_paper, paper_number
+from ikbench.paper import load_paper, paper_number
 
 __all__ = ["conclusions"]
 

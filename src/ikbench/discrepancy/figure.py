@@ -10,7 +10,7 @@ import pandas as pd
 
 from ikbench.discrepancy.budget import curve_cells
 from ikbench.figures.style import MIN_FONT_PT, plt, print_size, solver_color
-from ikbench.tables.paper import paper_solvers, pose_label
+from ikbench.paper import paper_solvers, pose_label
 
 __all__ = ["budget_figure"]
 

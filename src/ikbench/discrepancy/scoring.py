@@ -23,7 +23,7 @@ from ikbench.discrepancy.score import (
     rank_agreement,
     verdict_agreement,
 )
-from ikbench.tables.paper import load_paper, paper_summary
+from ikbench.paper import load_paper, paper_summary
 
 __all__ = ["paper_cells", "paper_ranks", "paper_verdicts", "summarise", "score_runs",
            "score_table"]  # fmt: skip

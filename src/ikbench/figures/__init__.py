@@ -15,10 +15,10 @@ from ikbench.figures.convergence import convergence_curves, ecdf_figure
 from ikbench.figures.distributions import box_plots, histograms, qq_plots
 from ikbench.figures.style import FigureSpec, save_figure
 from ikbench.figures.targets import ecdf_targets
-from ikbench.poses import poses_from_config
-from ikbench.tables.inputs import Inputs, load_inputs
-from ikbench.tables.joints import robot_of
-from ikbench.tables.paper import load_paper, pose_label
+from ikbench.paper import load_paper, pose_label
+from ikbench.pose import poses_from_config
+from ikbench.robot import DHRobot
+from ikbench.study_results import Inputs, load_inputs
 from ikbench.tables.performance import best_runs
 from ikbench.tables.trajectory import representative_run
 from ikbench.trajectory import waypoint_poses
@@ -75,7 +75,7 @@ def build_figures(inputs: Inputs, targets=DEFAULT_TARGETS) -> dict[str, object]:
     if targets is None:
         targets = (inputs.config.get("report") or {}).get("ecdf_targets")
     targets = ecdf_targets(targets)
-    robot = robot_of(inputs.config)
+    robot = DHRobot.from_config(inputs.config["robot"])
     poses, solvers = inputs.poses(), inputs.solvers() or list(load_paper()["report"]["solvers"])
     targets_by_pose = poses_from_config(inputs.config.get("poses") or {})
     waypoints = waypoint_poses(inputs.config.get("trajectory"))

@@ -13,8 +13,8 @@ import numpy as np
 import pandas as pd
 
 from ikbench.figures.style import empty_panel, plt, print_size, solver_color
+from ikbench.paper import pose_label
 from ikbench.robot import DHRobot
-from ikbench.tables.paper import pose_label
 
 __all__ = ["draw_arm", "lm_arms", "best_arms", "trajectory_arms"]
 

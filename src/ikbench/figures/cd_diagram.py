@@ -15,7 +15,7 @@ import math
 import numpy as np
 
 from ikbench.figures.style import empty_panel, plt, print_size
-from ikbench.tables.fmt import format_value
+from ikbench.formatting import format_value
 
 __all__ = ["cliques", "draw_cd", "cd_figure"]
 

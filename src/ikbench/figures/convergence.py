@@ -15,9 +15,9 @@ import pandas as pd
 
 from ikbench.figures.style import empty_panel, plt, print_size, solver_color
 from ikbench.figures.targets import Target
+from ikbench.formatting import format_value
+from ikbench.paper import pose_label
 from ikbench.stats import ecdf_to_target
-from ikbench.tables.fmt import format_value
-from ikbench.tables.paper import pose_label
 
 __all__ = ["convergence_curves", "ecdf_figure", "evaluations_to_target", "padded_traces"]
 

@@ -7,7 +7,7 @@ import pandas as pd
 from scipy import stats
 
 from ikbench.figures.style import empty_panel, plt, print_size, solver_color
-from ikbench.tables.paper import pose_label
+from ikbench.paper import pose_label
 
 __all__ = ["histograms", "qq_plots", "box_plots", "box_stats", "spans_decades"]
 

@@ -12,7 +12,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
 from ikbench.atomic import atomic_output
-from ikbench.tables.paper import paper_solvers
+from ikbench.paper import paper_solvers
 
 __all__ = ["FigureSpec", "solver_color", "save_figure", "plt", "empty_panel", "PNG_DPI",
            "TEXT_WIDTH_IN", "MIN_FONT_PT", "print_size"]  # fmt: skip

@@ -1,6 +1,6 @@
 """ECDF targets in physical terms: a position and a rotation tolerance, and the f_pose they imply.
 
-f_pose = sqrt(||e_p||^2 + ||R_d - R||_F^2) (:func:`ikbench.errors.f_pose`). A pose off by a
+f_pose = sqrt(||e_p||^2 + ||R_d - R||_F^2) (:func:`ikbench.pose_error.f_pose`). A pose off by a
 translation of d (m) and a rotation by an angle θ has ||e_p|| = d and ||R_d - R||_F =
 ||I - R_rel||_F = 2 sqrt(2) sin(θ/2), whatever the axes, so the target "within d and θ" is
 f_pose <= sqrt(d^2 + 8 sin^2(θ/2)). The same targets hold for every solver and pose.
@@ -12,7 +12,7 @@ import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
-from ikbench.tables.fmt import format_value
+from ikbench.formatting import format_value
 
 __all__ = ["Target", "f_pose_of_error", "ecdf_targets", "default_target_entries"]
 

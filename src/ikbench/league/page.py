@@ -23,8 +23,8 @@ import numpy as np
 import pandas as pd
 
 from ikbench.atomic import atomic_output, write_text_atomic
+from ikbench.formatting import format_value
 from ikbench.league import summary
-from ikbench.tables.fmt import format_value
 
 __all__ = ["REFERENCE", "GOAL_RATE", "ecdf_figure", "write_league", "main"]
 

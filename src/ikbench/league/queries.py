@@ -1,7 +1,7 @@
 """The league's query table: every target pose, in the order of :mod:`ikbench.league.spec`.
 
 Sets: "paper" (configured poses, ``pose_runs`` runs each), "workspace" (a generated study's pose
-set, :func:`ikbench.posesets.build_pose_set`, ``pose_runs`` runs each) and "random": query i is
+set, :func:`ikbench.study_poses.build_pose_set`, ``pose_runs`` runs each) and "random": query i is
 ``q_i ~ U(lower, upper)`` drawn from ``seeding.run_generator(master_seed, "league/random", i)``
 and the target FK(q_i) (reachable by construction; pose name r00000, ...). A query's own draw
 depends on i only, so a longer random set extends a shorter one. Columns: ``set``, ``pose``,
@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 
 from ikbench import seeding
-from ikbench.poses import Pose, poses_from_config
+from ikbench.pose import Pose, poses_from_config
 from ikbench.robot import DHRobot
 
 __all__ = [
@@ -49,7 +49,7 @@ def _rows(set_name: str, poses: Mapping[str, Pose], runs: int) -> list[dict]:
 
 def build_queries(spec: Mapping) -> pd.DataFrame:
     """The query table of :func:`ikbench.league.spec.queries_spec` (module docstring)."""
-    from ikbench.posesets import build_pose_set
+    from ikbench.study_poses import build_pose_set
 
     robot = DHRobot.from_config(spec["robot"])
     runs = int(spec["pose_runs"])

@@ -9,7 +9,7 @@ solver: paired queries, common random numbers). A solver with an ``epsilon`` hyp
 sets another. Python's garbage collector is paused during each solve (it runs between
 queries), so that a collection of the process's heap is never charged to a solver. Success is
 judged here, the same way for every solver: both per-axis errors
-(:func:`ikbench.errors.axis_errors`) of the answer <= ``epsilon``.
+(:func:`ikbench.pose_error.axis_errors`) of the answer <= ``epsilon``.
 
 Row columns (:data:`RUN_COLUMNS`): solver, set, pose, run, query (index in the solver's list),
 success, time_s, evaluations (NaN where the solver does not count them), iterations,
@@ -36,7 +36,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from ikbench import errors, seeding
+from ikbench import pose_error, seeding
 
 __all__ = ["RUN_COLUMNS", "solve_queries", "gather", "main"]
 
@@ -100,7 +100,7 @@ def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0)
             result = solver.solve(problem, hp, budget, rng, initial_points=q_start)
         finally:
             gc.enable()
-        position, orientation = errors.axis_errors(pose.matrix, robot.fk(result.q))
+        position, orientation = pose_error.axis_errors(pose.matrix, robot.fk(result.q))
         counted = result.info.get("evaluations_counted", True)
         rows.append({
             "solver": solver.name, "set": row.set, "pose": row.pose, "run": int(row.run),

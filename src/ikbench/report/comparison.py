@@ -13,8 +13,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats
 
-from ikbench.tables.inputs import Inputs
-from ikbench.tables.paper import (
+from ikbench.paper import (
     load_paper,
     paper_number,
     paper_poses,
@@ -22,6 +21,7 @@ from ikbench.tables.paper import (
     paper_summary,
     pose_label,
 )
+from ikbench.study_results import Inputs
 from ikbench.tables.performance import best_runs
 from ikbench.tables.ranking import METRICS
 

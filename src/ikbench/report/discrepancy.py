@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from ikbench.tables.paper import pose_label
+from ikbench.paper import pose_label
 
 __all__ = ["FILES", "discrepancy_context"]
 

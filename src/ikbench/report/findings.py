@@ -12,8 +12,8 @@ import numpy as np
 import pandas as pd
 
 from ikbench.config import success_limits
-from ikbench.tables.inputs import Inputs
-from ikbench.tables.paper import paper_poses, pose_label
+from ikbench.paper import paper_poses, pose_label
+from ikbench.study_results import Inputs
 from ikbench.tables.registry import summary_numbers
 
 __all__ = ["findings_context"]

@@ -13,7 +13,7 @@ import re
 import unicodedata
 from html import escape
 
-from ikbench.tables.fmt import latex_escape
+from ikbench.formatting import latex_escape
 
 __all__ = ["to_html", "to_latex", "blocks", "SUPERSCRIPTS"]
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import inspect
 import textwrap
 
-from ikbench.tables.paper import load_paper
+from ikbench.paper import load_paper
 
 __all__ = ["methods_context", "solver_documentation"]
 

@@ -21,15 +21,15 @@ import jinja2
 
 from ikbench.atomic import write_text_atomic
 from ikbench.figures import FIGURES
+from ikbench.formatting import format_value, latex_escape
+from ikbench.paper import caption, load_paper
 from ikbench.report.comparison import comparison_context
 from ikbench.report.discrepancy import discrepancy_context
 from ikbench.report.findings import findings_context
 from ikbench.report.markup import to_html, to_latex
 from ikbench.report.methods import methods_context
 from ikbench.report.provenance import provenance
-from ikbench.tables.fmt import format_value, latex_escape
-from ikbench.tables.inputs import Inputs, load_inputs
-from ikbench.tables.paper import caption, load_paper
+from ikbench.study_results import Inputs, load_inputs
 from ikbench.tables.registry import TABLES, table_spec
 
 __all__ = [

@@ -20,15 +20,15 @@ from ikbench.figures.convergence import ecdf_figure
 from ikbench.figures.studies import success_vs_conditioning, variant_boxes
 from ikbench.figures.style import save_figure
 from ikbench.figures.targets import ecdf_targets
+from ikbench.formatting import format_value
+from ikbench.paper import paper_solvers
 from ikbench.report.markup import to_html, to_latex
 from ikbench.report.provenance import provenance
 from ikbench.report.render import compile_pdf, html_env, latex_env, latex_figure_width, text_env
 from ikbench.report.study_facts import NEAR_SINGULAR, variant_facts, workspace_facts
+from ikbench.study_results import read_frame
 from ikbench.tables.compare import Key, Metric, compare
-from ikbench.tables.fmt import format_value
-from ikbench.tables.inputs import read_frame
 from ikbench.tables.model import Table
-from ikbench.tables.paper import paper_solvers
 from ikbench.tables.render import to_html as table_html
 from ikbench.tables.render import to_latex as table_latex
 
@@ -106,7 +106,7 @@ def _workspace_section(group, name, study, roots, config, figdir, tex_dir) -> di
     runs, curves = read_frame(root / "runs.parquet"), read_frame(root / "curves.parquet")
     poses = {}
     if (root / "poses.yaml").exists():
-        from ikbench.posesets import read_pose_records
+        from ikbench.study_poses import read_pose_records
 
         poses = read_pose_records(root / "poses.yaml")
     alpha = float((config.get("statistics") or {}).get("alpha", 0.05))

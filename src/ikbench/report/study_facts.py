@@ -18,9 +18,9 @@ import numpy as np
 import pandas as pd
 
 from ikbench.config import success_limits
+from ikbench.paper import load_paper, paper_poses, paper_summary
 from ikbench.report.comparison import kendall_tau
 from ikbench.stats import friedman, mean_ranks
-from ikbench.tables.paper import load_paper, paper_poses, paper_summary
 
 __all__ = ["NEAR_SINGULAR", "variant_facts", "workspace_facts", "over_poses_runs", "success"]
 

@@ -5,7 +5,8 @@
     warm = get_solver("JADE+LM").solve(problem, None, Budget(), rng, initial_points=q_prev[None])
 
 See :mod:`ikbench.solvers.base` for iterations, evaluation counts, the stop rule and the warm
-start (``initial_points``), and :mod:`ikbench.solvers.hybrid` for LM and the polish.
+start (``initial_points``),
+:mod:`ikbench.solvers.lm` for LM and :mod:`ikbench.solvers.hybrid` for the polish.
 """
 
 from ikbench.solvers.base import Budget, FunctionProblem, Metaheuristic, Solver, SolverResult

@@ -7,8 +7,8 @@ hyperparameter ``q0``: "home" = ``robot.home``, "nominal" = the midpoint of the 
 run's generator (``seeding.initial_population(rng, 1, ...)``). After each attempt its answer is
 moved into the joint limits (by whole turns where possible, else clipped), evaluated once by the
 problem (counted) and checked: **success** = both per-axis Cartesian errors
-(:func:`ikbench.errors.axis_errors`, compiled) <= ``epsilon``. The loop stops at the first success
-(stop_reason "tolerance"), when ``budget.time_limit`` (s) has elapsed since the start
+(:func:`ikbench.pose_error.axis_errors`, compiled) <= ``epsilon``. The loop stops at the first
+success (stop_reason "tolerance"), when ``budget.time_limit`` (s) has elapsed since the start
 ("time_limit"; an attempt is never cut short, so the overshoot is below one attempt's time), or
 after ``max_attempts`` attempts ("max_iterations"). The answer is the attempt with the smallest
 largest per-axis error. Curves: one entry per attempt (best so far), so ``iterations`` = the
@@ -103,7 +103,7 @@ def point_result(
 @njit(cache=True)
 def _axis_errors(q, a, ca, sa, d, T_d, T, J):
     """Largest per-axis position (m) and rotation-vector (rad) error of FK(q) against T_d
-    (the compiled :func:`ikbench.errors.axis_errors`); T (4, 4), J (6, n) are scratch. Within
+    (the compiled :func:`ikbench.pose_error.axis_errors`); T (4, 4), J (6, n) are scratch. Within
     1e-9 of a half turn the rotation angle stands for the per-axis error (a miss either way)."""
     kernels.fk_jacobian(q, a, ca, sa, d, T, J)
     position = 0.0

@@ -1,23 +1,5 @@
-"""Levenberg-Marquardt as a registered solver, and "X+LM" hybrids (metaheuristic, then LM polish).
-
-Both wrap :func:`ikbench.lm.solve_lm` and need a problem with ``robot`` and ``target``
-(:class:`ikbench.objective.PoseProblem`).
-
-LM ("LM"):
-    One solve from ``q0``: None = ``robot.home`` (the paper's non-singular seed), "random" = the
-    first row of the common initial population (``seeding.initial_population(rng, 1, ...)``, the
-    run's first draw), or n joint values (rad); ``initial_points[0]`` (clipped into the bounds),
-    when given, replaces q0 (the warm start of :mod:`ikbench.solvers.base`). The other
-    hyperparameters are the fields of :class:`ikbench.lm.LMSettings` with its defaults (those of
-    config.yaml's ``lm`` section). The budget is not used (LM has its own ``max_iterations``;
-    ``budget.population`` only bounds k of ``initial_points``). iterations, evaluations (FK +
-    Jacobian) and time_s are LM's own. LM exposes only its seed and final iterate: ``best_fitness``
-    and ``best_f_pose`` hold the seed's values up to the last entry, which is the final iterate's
-    (LM's answer, even in the rare case that its search fitness is above the seed's). The fitness of
-    both is computed after the solve for the report (not timed, not counted).
-    stop_reason: LM's "tolerance" and "max_iterations" map to themselves, "stalled" (the step no
-    longer changes q) and "orientation_flip" (||e|| ~ 0 at a 180 deg flip) to "stagnation";
-    ``info["lm_stop_reason"]`` keeps LM's word.
+"""The "X+LM" hybrids: a registered metaheuristic X, then the Levenberg-Marquardt polish
+(:func:`ikbench.lm.solve_lm`, as in :mod:`ikbench.solvers.lm`).
 
 Hybrid ("X+LM", any registered metaheuristic X):
     X runs with its hyperparameters, the budget and ``initial_points``; then LM polishes, every
@@ -49,17 +31,6 @@ Hybrid ("X+LM", any registered metaheuristic X):
     ``polish_kept`` (the answer is a polished point), ``lm_iterations`` and ``lm_evaluations``
     (sums over the polishes), ``lm_stop_reason`` (the last polish's). ``polish_candidates = 1``
     with ``polish_restarts = 0`` is the single polish from X's best.
-
-    Measured (JADE+LM, paper budget, master seed 2026, runs 0-299 per pose): the polish from JADE's
-    best converges in 100% / 67% / 72% of the runs on home / industrial_painting / near_singular
-    (JADE's population has collapsed onto a stretched, near-barrier local minimum in the others, so
-    step 2 adds nothing there); with the restarts 100% of the runs on every pose reach f_pose <=
-    1e-9, the worst needing 23 restarts (LM converges from ~20-30% of uniform starts on these poses,
-    so a run that needs restarts misses all 50 with probability about 0.8^50 ~ 1e-5). PSO+LM,
-    GWO+LM, GA+LM and ALO+LM reach 100% as well (runs 0-59), the population steps saving PSO and GA
-    a few restarts. Runs whose first polish converges are unchanged by steps 2 and 3, so the median
-    run is too (10.1 ms before and after, 15,032 evaluations); the worst rescued run used 818 more
-    evaluations. An unreachable pose pays every restart (~1,400 evaluations, ~10 ms more per run).
 """
 
 from __future__ import annotations
@@ -78,110 +49,17 @@ from ikbench.solvers.base import (
     Solver,
     SolverResult,
     as_generator,
-    check_initial_points,
-    problem_bounds,
+)
+from ikbench.solvers.lm import (
+    LM_DEFAULTS,
+    evaluate_points,
+    lm_settings,
+    map_lm_stop,
+    pose_parts,
+    problem_measures,
 )
 
-__all__ = ["LMSolver", "Hybrid", "map_lm_stop"]
-
-_LM_DEFAULTS = {f.name: f.default for f in dataclasses.fields(lm.LMSettings)}
-
-
-def map_lm_stop(reason: str) -> str:
-    """LM's stop reason in the run table's vocabulary (max_iterations | stagnation | tolerance)."""
-    return reason if reason in ("tolerance", "max_iterations") else "stagnation"
-
-
-def _pose_parts(problem, who: str):
-    if not (hasattr(problem, "robot") and hasattr(problem, "target")):
-        raise TypeError(f"{who} needs a PoseProblem (with robot and target), got {problem!r}")
-    return problem.robot, problem.target
-
-
-def _settings(name: str, values: dict) -> lm.LMSettings:
-    try:
-        return lm.LMSettings(**values)
-    except ValueError as exc:
-        raise ValueError(f"{name}: {exc}") from None
-
-
-def _fitness(problem, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Search fitness and f_pose of points (m, n) by the problem (one evaluation per row)."""
-    points = np.ascontiguousarray(points, dtype=np.float64)
-    fitness, f_pose = np.empty(points.shape[0]), np.empty(points.shape[0])
-    problem.evaluate(points, fitness, f_pose)
-    return fitness, f_pose
-
-
-def _measures(problem, q):
-    return problem.measures(q.copy()) if hasattr(problem, "measures") else None
-
-
-class LMSolver(Solver):
-    name = "LM"
-    defaults = {"q0": None, **_LM_DEFAULTS}
-
-    def check(self, hp):
-        q0 = hp["q0"]
-        named = isinstance(q0, str)
-        if not (q0 is None or (named and q0 == "random") or (not named and np.ndim(q0) == 1)):
-            raise ValueError(f"LM hyperparameter 'q0' must be None, 'random' or a list, got {q0!r}")
-        _settings(self.name, {k: v for k, v in hp.items() if k != "q0"})
-
-    def _seed(self, q0, problem, rng, initial_points, budget) -> np.ndarray:
-        robot = problem.robot
-        population = (Budget() if budget is None else budget).population
-        points = check_initial_points(initial_points, population, *problem_bounds(problem))
-        if points is not None and points.shape[0] > 0:
-            return points[0]
-        if q0 is None:
-            return np.array(robot.home, dtype=np.float64)
-        if isinstance(q0, str):
-            return initial_population(as_generator(rng), 1, problem.lower, problem.upper)[0]
-        q = np.asarray(q0, dtype=np.float64)
-        if q.shape != (robot.n_joints,):
-            raise ValueError(f"LM hyperparameter 'q0' needs {robot.n_joints} values, got {q0!r}")
-        return q
-
-    def solve(
-        self,
-        problem,
-        hyperparameters=None,
-        budget: Budget | None = None,
-        rng=None,
-        *,
-        initial_points=None,
-    ):
-        hp = self.resolve(hyperparameters)
-        robot, target = _pose_parts(problem, self.name)
-        q0 = self._seed(hp["q0"], problem, rng, initial_points, budget)
-        settings = _settings(self.name, {k: v for k, v in hp.items() if k != "q0"})
-        res = lm.solve_lm(robot, target, q0=q0, settings=settings)
-        fitness, f_pose = _fitness(problem, np.stack([q0, res.q]))
-        n = res.iterations + 1
-        curve_f, curve_p = np.full(n, fitness[0]), np.full(n, f_pose[0])
-        curve_f[-1], curve_p[-1] = fitness[1], f_pose[1]
-        curve_e = np.minimum(np.arange(1, n + 1), res.evaluations).astype(np.int64)
-        curve_e[-1] = res.evaluations
-        return SolverResult(
-            q=res.q.copy(),
-            fitness=float(fitness[1]),
-            f_pose=float(f_pose[1]),
-            measures=_measures(problem, res.q),
-            best_fitness=curve_f,
-            best_f_pose=curve_p,
-            evaluations_curve=curve_e,
-            evaluations=int(res.evaluations),
-            iterations=int(res.iterations),
-            stop_reason=map_lm_stop(res.stop_reason),
-            time_s=float(res.time_s),
-            solver=self.name,
-            info={
-                "lm_stop_reason": res.stop_reason,
-                "converged": bool(res.converged),
-                "residual": float(res.residual),
-            },
-        )
+__all__ = ["Hybrid"]
 
 
 class _Polish:
@@ -200,7 +78,7 @@ class _Polish:
     def run(self, q0: np.ndarray) -> bool:
         """One LM solve from q0 and one problem evaluation of its answer; True if LM converged."""
         res = lm.solve_lm(self.problem.robot, self.problem.target, q0=q0, settings=self.settings)
-        fitness, f_pose = _fitness(self.problem, res.q[None, :])
+        fitness, f_pose = evaluate_points(self.problem, res.q[None, :])
         self.runs += 1
         self.lm_iterations += res.iterations
         self.lm_evaluations += res.evaluations
@@ -249,10 +127,10 @@ class Hybrid(Solver):
         self.require(0 < share <= 1, "search_time_share", "must be in (0, 1]", hp)
 
     def _polish_settings(self, hp) -> lm.LMSettings:
-        return _settings(
+        return lm_settings(
             self.name,
             {
-                **_LM_DEFAULTS,
+                **LM_DEFAULTS,
                 "tolerance": hp["polish_tolerance"],
                 "max_iterations": hp["polish_max_iterations"],
             },
@@ -285,7 +163,7 @@ class Hybrid(Solver):
         initial_points=None,
     ):
         hp = self.resolve(hyperparameters)
-        _pose_parts(problem, self.name)
+        pose_parts(problem, self.name)
         settings = self._polish_settings(hp)
         rng = as_generator(rng)
         base_hp = {k: hp[k] for k in self.base.defaults}
@@ -312,7 +190,7 @@ class Hybrid(Solver):
             q=polish.q,
             fitness=polish.fitness,
             f_pose=polish.f_pose,
-            measures=_measures(problem, polish.q),
+            measures=problem_measures(problem, polish.q),
             best_fitness=np.append(first.best_fitness, polish.curve_fitness),
             best_f_pose=np.append(first.best_f_pose, polish.curve_f_pose),
             evaluations_curve=np.append(first.evaluations_curve, polish.curve_evaluations),

@@ -18,9 +18,10 @@ from ikbench.solvers.analytic_floor import AnalyticFloor
 from ikbench.solvers.base import Metaheuristic, Solver
 from ikbench.solvers.ga import GA
 from ikbench.solvers.gwo import GWO
-from ikbench.solvers.hybrid import Hybrid, LMSolver
+from ikbench.solvers.hybrid import Hybrid
 from ikbench.solvers.jade import JADE
 from ikbench.solvers.least_squares import CompiledLeastSquaresLM, LeastSquaresLM
+from ikbench.solvers.lm import LMSolver
 from ikbench.solvers.lm_restarts import LMRestarts
 from ikbench.solvers.pso import PSO
 from ikbench.solvers.tracik import TracIK

@@ -9,7 +9,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from ikbench.tables.inputs import Inputs, load_inputs
+from ikbench.study_results import Inputs, load_inputs
 from ikbench.tables.model import Table
 from ikbench.tables.registry import TABLES
 from ikbench.tables.render import write_table_files

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import pandas as pd
 
+from ikbench.formatting import format_value
+from ikbench.paper import caption, load_paper, paper_number
+from ikbench.study_results import Inputs
 from ikbench.tables.compare import Key, Metric, compare
-from ikbench.tables.fmt import format_value
-from ikbench.tables.inputs import Inputs
 from ikbench.tables.model import Table
-from ikbench.tables.paper import caption, load_paper, paper_number
 
 __all__ = ["normality_table", "levene_table"]
 

@@ -15,12 +15,12 @@ import numpy as np
 import pandas as pd
 from scipy.spatial.transform import Rotation
 
-from ikbench.poses import poses_from_config
+from ikbench.paper import caption, load_paper
+from ikbench.pose import poses_from_config
+from ikbench.robot import DHRobot
+from ikbench.study_results import Inputs
 from ikbench.tables.compare import Key, Metric, compare
-from ikbench.tables.inputs import Inputs
-from ikbench.tables.joints import robot_of
 from ikbench.tables.model import Table
-from ikbench.tables.paper import caption, load_paper
 from ikbench.tables.performance import best_runs
 
 __all__ = ["poe_fk", "ur_screws", "fk_check_table"]
@@ -67,7 +67,7 @@ def _gap_deg(Ra, Rb) -> float:
 def fk_check_table(inputs: Inputs, number: str) -> Table:
     """Table 17 for the paper's physical-check solver's best solution per pose."""
     solver = load_paper()["report"]["physical_solver"]
-    robot = robot_of(inputs.config)
+    robot = DHRobot.from_config(inputs.config["robot"])
     dh = inputs.config["robot"]["dh"]
     best = best_runs(inputs.runs)
     records = []

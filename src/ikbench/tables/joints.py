@@ -8,12 +8,7 @@ import pandas as pd
 from ikbench.robot import DHRobot
 from ikbench.tables.compare import Metric
 
-__all__ = ["joint_metrics", "expand_q_deg", "short_branch", "branch_of_paper_q", "robot_of"]
-
-
-def robot_of(config: dict) -> DHRobot:
-    """The configured robot."""
-    return DHRobot.from_config(config["robot"])
+__all__ = ["joint_metrics", "expand_q_deg", "short_branch", "branch_of_paper_q"]
 
 
 def joint_metrics(n: int = 6, paper: bool = True) -> list[Metric]:

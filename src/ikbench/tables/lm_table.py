@@ -4,18 +4,18 @@ from __future__ import annotations
 
 import pandas as pd
 
-from ikbench.poses import poses_from_config
+from ikbench.paper import caption, load_paper
+from ikbench.pose import poses_from_config
+from ikbench.robot import DHRobot
+from ikbench.study_results import Inputs
 from ikbench.tables.compare import Key, Metric, compare
-from ikbench.tables.inputs import Inputs
 from ikbench.tables.joints import (
     branch_of_paper_q,
     expand_q_deg,
     joint_metrics,
-    robot_of,
     short_branch,
 )
 from ikbench.tables.model import Table
-from ikbench.tables.paper import caption, load_paper
 
 __all__ = ["lm_table"]
 
@@ -27,7 +27,7 @@ def lm_table(inputs: Inputs, number: str) -> Table:
         lm = pd.DataFrame(columns=["pose", "q", "iterations", "residual", "time_s", "branch"])
     ours = expand_q_deg(lm)
     ours["branch"] = [short_branch(b) for b in ours.get("branch", pd.Series([""] * len(ours)))]
-    robot = robot_of(inputs.config)
+    robot = DHRobot.from_config(inputs.config["robot"])
     targets = poses_from_config(inputs.config.get("poses") or {})
     records = []
     for pose, result in load_paper()["lm"]["results"].items():

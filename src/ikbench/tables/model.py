@@ -35,7 +35,7 @@ class Column:
 
     key: column name in Table.frame. header: the group header (a metric name, or the key's
     name). role: KEY, OURS, PAPER or DIFF. fmt: number format understood by
-    :func:`ikbench.tables.fmt.format_value` ("n3", "g4", "p", "d", "pct", "vec4", "s", ...).
+    :func:`ikbench.formatting.format_value` ("n3", "g4", "p", "d", "pct", "vec4", "s", ...).
     """
 
     key: str

@@ -7,19 +7,19 @@ import numpy as np
 import pandas as pd
 
 from ikbench.config import success_limits
-from ikbench.poses import poses_from_config
+from ikbench.formatting import format_value
+from ikbench.paper import caption, load_paper, paper_summary, pose_label
+from ikbench.pose import poses_from_config
+from ikbench.robot import DHRobot
+from ikbench.study_results import Inputs
 from ikbench.tables.compare import Key, Metric, compare
-from ikbench.tables.fmt import format_value
-from ikbench.tables.inputs import Inputs
 from ikbench.tables.joints import (
     branch_of_paper_q,
     expand_q_deg,
     joint_metrics,
-    robot_of,
     short_branch,
 )
 from ikbench.tables.model import Table
-from ikbench.tables.paper import caption, load_paper, paper_summary, pose_label
 
 __all__ = [
     "summary_table", "best_joints_table", "mse_table", "execution_error_table", "best_runs",
@@ -90,7 +90,7 @@ def best_joints_table(inputs: Inputs, number: str, pose: str) -> Table:
     ours = best[best["pose"] == pose] if not best.empty else pd.DataFrame(columns=["solver", "q"])
     ours = expand_q_deg(ours)
     ours["branch"] = [short_branch(b) for b in ours.get("branch", pd.Series([""] * len(ours)))]
-    robot = robot_of(inputs.config)
+    robot = DHRobot.from_config(inputs.config["robot"])
     targets = poses_from_config(inputs.config.get("poses") or {})
     summary = load_paper()["summary"].get(pose, {})
     records = []

@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from ikbench.formatting import format_value
+from ikbench.paper import caption, load_paper
+from ikbench.study_results import Inputs
 from ikbench.tables.compare import Key, Metric, compare
-from ikbench.tables.fmt import format_value
-from ikbench.tables.inputs import Inputs
 from ikbench.tables.model import Table
-from ikbench.tables.paper import caption, load_paper
 
 __all__ = ["friedman_table", "mean_rank_table", "wilcoxon_table", "rank_order", "METRICS"]
 

@@ -9,12 +9,12 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from ikbench.paper import paper_poses
+from ikbench.study_results import Inputs
 from ikbench.tables.diagnostics import levene_table, normality_table
 from ikbench.tables.fk_check import fk_check_table
-from ikbench.tables.inputs import Inputs
 from ikbench.tables.lm_table import lm_table
 from ikbench.tables.model import Table, table_stem
-from ikbench.tables.paper import paper_poses
 from ikbench.tables.performance import (
     best_joints_table,
     execution_error_table,

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ikbench.atomic import write_text_atomic
-from ikbench.tables.fmt import exponent_chars, format_value, latex_escape
+from ikbench.formatting import exponent_chars, format_value, latex_escape
 from ikbench.tables.model import DIFF, OURS, PAPER, ROLE_LABELS, Table
 
 __all__ = ["to_csv", "to_html", "to_latex", "write_table_files", "estimated_width_em",

@@ -8,12 +8,12 @@ import numpy as np
 import pandas as pd
 from scipy.spatial.transform import Rotation
 
-from ikbench.poses import poses_from_config
+from ikbench.formatting import format_value
+from ikbench.paper import caption, load_paper, pose_label
+from ikbench.pose import poses_from_config
+from ikbench.study_results import Inputs
 from ikbench.tables.compare import Key, Metric, compare
-from ikbench.tables.fmt import format_value
-from ikbench.tables.inputs import Inputs
 from ikbench.tables.model import Table
-from ikbench.tables.paper import caption, load_paper, pose_label
 
 __all__ = ["dh_table", "hyperparameter_table", "poses_table", "matrix_text", "rotvec_angle_deg"]
 

@@ -10,11 +10,11 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from ikbench.paper import caption, load_paper
+from ikbench.study_results import Inputs
 from ikbench.tables.compare import Key, Metric, compare
-from ikbench.tables.inputs import Inputs
 from ikbench.tables.joints import expand_q_deg, joint_metrics
 from ikbench.tables.model import Table
-from ikbench.tables.paper import caption, load_paper
 from ikbench.tables.setup import matrix_text
 from ikbench.trajectory import waypoint_poses
 

@@ -20,7 +20,7 @@ whose best sigma_min is below it: set it above the objective's barrier eps so th
 has an exact solution outside the penalised region (else the penalised search cannot reach it).
 
 Pose-set files (``{root}/poses.yaml``) map each name to ``position``, ``rotation`` (so that
-:func:`ikbench.poses.poses_from_config` reads them) plus ``n_solutions``, ``sigma_min_best``,
+:func:`ikbench.pose.poses_from_config` reads them) plus ``n_solutions``, ``sigma_min_best``,
 ``ill_conditioned`` and ``source`` ("configured" or "generated").
 """
 
@@ -36,7 +36,7 @@ import numpy as np
 import yaml
 
 from ikbench.analytic import NotAnalyticError, analytic_solutions
-from ikbench.poses import Pose, poses_from_config
+from ikbench.pose import Pose, poses_from_config
 from ikbench.robot import DHRobot
 
 __all__ = [
@@ -224,14 +224,14 @@ def read_pose_set(path: str | os.PathLike, names=None) -> dict[str, Pose]:
 
 
 def main(argv=None) -> int:
-    """``python -m ikbench.posesets --spec JSON --out FILE``: write a study's pose set."""
+    """``python -m ikbench.study_poses --spec JSON --out FILE``: write a study's pose set."""
     import argparse
     import json
     import logging
 
     from ikbench.joblog import setup_logging
 
-    parser = argparse.ArgumentParser(prog="python -m ikbench.posesets", description=main.__doc__)
+    parser = argparse.ArgumentParser(prog="python -m ikbench.study_poses", description=main.__doc__)
     parser.add_argument("--spec", required=True, type=json.loads, help="ikbench.config.poses_spec")
     parser.add_argument("--out", required=True)
     args = parser.parse_args(argv)
@@ -239,7 +239,7 @@ def main(argv=None) -> int:
     records = build_pose_set(args.spec)
     write_pose_set(records, args.out, study=args.spec.get("study", ""))
     ill = sum(r.ill_conditioned for r in records)
-    logging.getLogger("ikbench.posesets").info(
+    logging.getLogger("ikbench.study_poses").info(
         "%d poses (%d ill-conditioned) -> %s", len(records), ill, args.out
     )
     return 0

@@ -16,7 +16,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from ikbench.tables.paper import paper_poses, paper_solvers
+from ikbench.paper import paper_poses, paper_solvers
 
 __all__ = ["Inputs", "load_inputs", "read_frame", "read_stats", "read_tuning"]
 
