@@ -12,6 +12,7 @@ import yaml
 
 from conftest import config_error
 from ikbench import config as ikc
+from ikbench import sources as iksrc
 
 REPO = Path(__file__).resolve().parents[1]
 CONFIG = REPO / "config" / "config.yaml"
@@ -258,20 +259,20 @@ def test_name_regex():
 
 # ---------------------------------------------------------------------------- sources
 def _rel(paths):
-    return {os.path.relpath(p, ikc.package_dir()) for p in paths}
+    return {os.path.relpath(p, iksrc.package_dir()) for p in paths}
 
 
 def test_montecarlo_sources_are_per_solver():
-    pso = _rel(ikc.rule_sources("montecarlo", "PSO"))
+    pso = _rel(iksrc.rule_sources("montecarlo", "PSO"))
     assert {"solvers/pso.py", "solvers/base.py", "objective.py", "kernels.py", "runner.py",
             "seeding.py", "records.py", "analytic.py"} <= pso  # fmt: skip
     assert not {"solvers/alo.py", "solvers/ga.py", "solvers/hybrid.py", "solvers/lm.py", "lm.py",
                 "tuning.py"} & pso  # fmt: skip
-    hybrid = _rel(ikc.rule_sources("montecarlo", "JADE+LM"))
+    hybrid = _rel(iksrc.rule_sources("montecarlo", "JADE+LM"))
     assert {"solvers/jade.py", "solvers/hybrid.py", "solvers/lm.py", "lm.py"} <= hybrid
-    assert {"solvers/lm.py", "lm.py"} <= _rel(ikc.rule_sources("montecarlo", "LM"))
+    assert {"solvers/lm.py", "lm.py"} <= _rel(iksrc.rule_sources("montecarlo", "LM"))
     assert "solvers/pso.py" not in hybrid
-    alo = _rel(ikc.rule_sources("montecarlo", "ALO"))
+    alo = _rel(iksrc.rule_sources("montecarlo", "ALO"))
     assert {"solvers/alo.py", "solvers/_walks.py"} <= alo
 
 
@@ -279,11 +280,11 @@ def test_sources_exist():
     cases = [("compile", None), ("poses", None), ("gather", None), ("lm", None),
              ("trajectory_gather", None), ("tune", "GWO"), ("trajectory", "LM")]  # fmt: skip
     for rule, solver in cases:
-        files = ikc.rule_sources(rule, solver)
+        files = iksrc.rule_sources(rule, solver)
         assert files and all(Path(f).is_file() for f in files)
-    assert "tuning.py" in _rel(ikc.rule_sources("tune", "GWO"))
-    assert "solvers/pso.py" in _rel(ikc.rule_sources("tune", "GWO"))  # the wrapper
-    assert "study_poses.py" in _rel(ikc.rule_sources("poses"))
+    assert "tuning.py" in _rel(iksrc.rule_sources("tune", "GWO"))
+    assert "solvers/pso.py" in _rel(iksrc.rule_sources("tune", "GWO"))  # the wrapper
+    assert "study_poses.py" in _rel(iksrc.rule_sources("poses"))
 
 
 def test_test_config_has_two_shards_per_solver_and_pose():

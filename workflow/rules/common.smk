@@ -21,6 +21,7 @@ from pathlib import Path
 from snakemake.logging import logger
 
 from ikbench import config as ikc
+from ikbench import sources as iksrc
 from ikbench import shards as ikshards
 from ikbench.league import spec as league_spec
 from ikbench.discrepancy.hypotheses import hypothesis_studies
@@ -92,15 +93,15 @@ for _name, _study in STUDIES.items() if workflow.is_main_process else ():
 
 # ------------------------------------------------------------------------------ inputs
 def montecarlo_sources(wildcards):
-    return ikc.rule_sources("montecarlo", wildcards.solver)
+    return iksrc.rule_sources("montecarlo", wildcards.solver)
 
 
 def tune_sources(wildcards):
-    return ikc.rule_sources("tune", wildcards.solver)
+    return iksrc.rule_sources("tune", wildcards.solver)
 
 
 def trajectory_sources(wildcards):
-    return ikc.rule_sources("trajectory", wildcards.solver)
+    return iksrc.rule_sources("trajectory", wildcards.solver)
 
 
 def montecarlo_tuned(wildcards):
@@ -187,7 +188,7 @@ def league_shards(wildcards):
 
 def league_sources(wildcards):
     roots = ["ikbench.league.run", "ikbench.league.queries", "ikbench.runner"]
-    return ikc.python_sources([*roots, *ikc.solver_roots(wildcards.league_solver)])
+    return iksrc.python_sources([*roots, *iksrc.solver_roots(wildcards.league_solver)])
 
 
 def league_shard_params(wildcards):

@@ -7,7 +7,7 @@ rule gather:
     input:
         runs=gather_runs,
         curves=gather_curves,
-        src=ikc.rule_sources("gather"),
+        src=iksrc.rule_sources("gather"),
     output:
         runs="{root}/runs.parquet",
         curves="{root}/curves.parquet",

@@ -9,7 +9,7 @@
 rule league_queries:
     """The paired queries: paper poses, the workspace set and the random configurations."""
     input:
-        src=ikc.python_sources(["ikbench.league.run", "ikbench.league.queries"]),
+        src=iksrc.python_sources(["ikbench.league.run", "ikbench.league.queries"]),
     output:
         f"{LEAGUE}/queries.parquet",
     log:
@@ -47,7 +47,7 @@ rule league_gather:
     """results/league/runs.parquet: every shard, checked complete."""
     input:
         shards=league_shards,
-        src=ikc.python_sources(["ikbench.league.run"]),
+        src=iksrc.python_sources(["ikbench.league.run"]),
     output:
         f"{LEAGUE}/runs.parquet",
     log:
@@ -63,7 +63,7 @@ rule league_page:
     """League table, goal check, paired tests, ECDF figure and report/league.html."""
     input:
         runs=f"{LEAGUE}/runs.parquet",
-        src=ikc.python_sources(["ikbench.league.page"]),
+        src=iksrc.python_sources(["ikbench.league.page"]),
     output:
         html="report/league.html",
         table=f"{LEAGUE}/league_table.csv",

@@ -6,7 +6,7 @@ rule lm:
     input:
         poses="{root}/poses.yaml",
         compiled=COMPILED,
-        src=ikc.rule_sources("lm"),
+        src=iksrc.rule_sources("lm"),
     output:
         "{root}/lm.parquet",
     log:

@@ -21,7 +21,7 @@ rule poses:
     """The study's pose set: configured poses with their analytic-IK certificate, or a
     generated workspace set (names known from the config)."""
     input:
-        src=ikc.rule_sources("poses"),
+        src=iksrc.rule_sources("poses"),
     output:
         "{root}/poses.yaml",
     log:

@@ -14,13 +14,13 @@ from ikbench.tables import table_stems
 
 TABLE_STEMS = table_stems()
 FIGURE_STEMS = figure_stems()
-PACKAGE_DATA = [ikc.workdir_path(ikc.package_dir() / "data" / "paper.yaml")]
+PACKAGE_DATA = [iksrc.workdir_path(iksrc.package_dir() / "data" / "paper.yaml")]
 # Code inputs: the job's own module and what it imports, plus the templates it renders.
-STATS_SRC = ikc.report_job_sources("ikbench.stats")
-TABLES_SRC = ikc.report_job_sources("ikbench.tables") + PACKAGE_DATA
-FIGURES_SRC = ikc.report_job_sources("ikbench.figures") + PACKAGE_DATA
-REPORT_SRC = ikc.report_job_sources("ikbench.report.render") + PACKAGE_DATA
-STUDIES_SRC = ikc.report_job_sources("ikbench.report.studies") + PACKAGE_DATA
+STATS_SRC = iksrc.report_job_sources("ikbench.stats")
+TABLES_SRC = iksrc.report_job_sources("ikbench.tables") + PACKAGE_DATA
+FIGURES_SRC = iksrc.report_job_sources("ikbench.figures") + PACKAGE_DATA
+REPORT_SRC = iksrc.report_job_sources("ikbench.report.render") + PACKAGE_DATA
+STUDIES_SRC = iksrc.report_job_sources("ikbench.report.studies") + PACKAGE_DATA
 # The config sections each report-side job reads (ikc.config_view also drops the keys that
 # only shape logs). The studies section is left out of the paper's, so adding a study does
 # not rerun the paper's tables, figures or report; report (the title) only reaches the report.
@@ -126,12 +126,12 @@ HYPOTHESES = hypothesis_names(config)
 # per command of ikbench.discrepancy.jobs: the modules that command imports
 DISCREPANCY_JOBS = "ikbench.discrepancy.jobs"
 DISCREPANCY_SRC = {
-    "budget": ikc.job_sources(DISCREPANCY_JOBS, "ikbench.discrepancy.budget",
+    "budget": iksrc.job_sources(DISCREPANCY_JOBS, "ikbench.discrepancy.budget",
                               "ikbench.discrepancy.scoring") + PACKAGE_DATA,
-    "score": ikc.job_sources(DISCREPANCY_JOBS, "ikbench.discrepancy.variants",
+    "score": iksrc.job_sources(DISCREPANCY_JOBS, "ikbench.discrepancy.variants",
                              "ikbench.discrepancy.scoring", "ikbench.discrepancy.conclusions")
     + PACKAGE_DATA,
-    "figure": ikc.job_sources(DISCREPANCY_JOBS, "ikbench.discrepancy.figure",
+    "figure": iksrc.job_sources(DISCREPANCY_JOBS, "ikbench.discrepancy.figure",
                               "ikbench.figures.style") + PACKAGE_DATA,
 }  # fmt: skip
 DISCREPANCY_OUT = {

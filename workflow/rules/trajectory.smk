@@ -25,7 +25,7 @@ rule trajectory_gather:
     """results/trajectory.parquet: one row per solver x run x waypoint."""
     input:
         parts=trajectory_parts,
-        src=ikc.rule_sources("trajectory_gather"),
+        src=iksrc.rule_sources("trajectory_gather"),
     output:
         f"{PAPER_ROOT}/trajectory.parquet",
     log:
