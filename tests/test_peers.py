@@ -17,9 +17,10 @@ from ikbench import pose_error
 from ikbench.analytic import analytic_solutions
 from ikbench.objective import PoseProblem
 from ikbench.pose import Pose
-from ikbench.solvers import Budget, _restarts, get_solver, solver_names, tracik, warm_up
+from ikbench.solvers import Budget, _restarts, get_solver, solver_names, tracik
 from ikbench.solvers.least_squares import residual_jacobian
 from ikbench.urdf import BASE_LINK, TIP_LINK, robot_urdf
+from ikbench.warmup import warm_up_all
 
 PEERS = ["TRAC-IK", "LSQ-LM", "LSQ-LM-jit", "LM-restarts", "Analytic"]
 EPS = 1e-5
@@ -27,7 +28,7 @@ EPS = 1e-5
 
 @pytest.fixture(scope="module", autouse=True)
 def warmed(ur3, paper_poses):
-    warm_up(PoseProblem(ur3, paper_poses["home"]))
+    warm_up_all(PoseProblem(ur3, paper_poses["home"]))
 
 
 def random_joints(robot, count, seed=0):

@@ -46,6 +46,7 @@ from ikbench.objective import Penalty, PoseProblem, Residual
 from ikbench.pose import Pose, PoseError, poses_from_config
 from ikbench.robot import DHRobot, RobotConfigError
 from ikbench.solvers import SolverResult
+from ikbench.warmup import warm_up_all
 
 __all__ = ["build_parser", "main"]
 
@@ -425,7 +426,7 @@ def solve_records(args: argparse.Namespace) -> Iterator[dict]:
     except (PoseError, RobotConfigError, ValueError) as exc:
         raise CliError(str(exc)) from None
     check_reachable(problem.robot, target)
-    solvers.warm_up(problem)
+    warm_up_all(problem)
     for run in range(args.runs):
         rng = seeding.run_generator(master_seed, pose_name, run)
         try:

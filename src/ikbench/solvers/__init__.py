@@ -10,7 +10,7 @@ start (``initial_points``),
 """
 
 from ikbench.solvers.base import Budget, FunctionProblem, Metaheuristic, Solver, SolverResult
-from ikbench.solvers.registry import get_solver, register, solver_names, warm_up
+from ikbench.solvers.registry import get_solver, register, solver_names
 
 __all__ = [
     "Budget",
@@ -21,5 +21,4 @@ __all__ = [
     "get_solver",
     "register",
     "solver_names",
-    "warm_up",
 ]

@@ -46,7 +46,7 @@ Iterations, evaluations and the stop rule (shared by PSO, GWO, GA, JADE and ALO)
   hyperparameter checks, result assembly and ``measures`` are outside it. Each solver's numba
   kernels are compiled (or loaded from the cache) by a tiny warm-up run the first time the solver
   is used in a process, outside any timing; the problem's own kernels are warmed by
-  :func:`ikbench.solvers.warm_up`.
+  :func:`ikbench.warmup.warm_up_solver`.
 
 Warm start
 ----------

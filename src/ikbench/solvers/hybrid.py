@@ -116,6 +116,11 @@ class Hybrid(Solver):
         self.defaults = {**base.defaults, **self.polish_defaults}
         self.choices = dict(base.choices)
 
+    def warm_up(self) -> None:
+        """Compile (or load) the metaheuristic's kernels, then LM's (the polish)."""
+        self.base.warm_up()
+        lm.warm_up()
+
     def check(self, hp):
         base_hp = {k: hp[k] for k in self.base.defaults}
         self.base.check(base_hp)

@@ -85,6 +85,11 @@ class LMSolver(Solver):
     name = "LM"
     defaults = {"q0": None, **LM_DEFAULTS}
 
+    @staticmethod
+    def warm_up() -> None:
+        """Compile (or load from numba's cache) LM's kernels outside any timing."""
+        lm.warm_up()
+
     def check(self, hp):
         q0 = hp["q0"]
         named = isinstance(q0, str)

@@ -1,94 +1,108 @@
 """Solver look-up by name: PSO, GWO, GA, JADE, ALO, LM, hybrids "X+LM" and the league's peers.
 
-The peers (:data:`PEERS`: TRAC-IK, LSQ-LM, LSQ-LM-jit, LM-restarts, Analytic) are local or
-closed-form methods with the same Solver interface; they have no hybrid. TRAC-IK needs the
-optional package pytracik only when it solves.
+The peers (TRAC-IK, LSQ-LM, LSQ-LM-jit, LM-restarts, Analytic) are local or closed-form methods
+with the same Solver interface; they have no hybrid. TRAC-IK needs the optional package pytracik
+only when it solves.
 
 ``get_solver(name)`` is exact (case-sensitive) and returns a fresh solver; a name ending in
 "+LM" is parsed generically: "X+LM" is :class:`~ikbench.solvers.hybrid.Hybrid` of the registered
 metaheuristic X (so a metaheuristic added with :func:`register` gets its hybrid for free).
+
+Each built-in solver lives in one module of this package, named in :data:`METAHEURISTICS`,
+:data:`LOCAL` and :data:`PEERS` (name -> "module:Class"); its module is imported only when the
+solver is asked for, so a program that runs one solver imports (and its workflow job depends on)
+that solver's module alone (:func:`solver_modules`); so is the hybrid wrapper's, for "X+LM".
 """
 
 from __future__ import annotations
 
-import numpy as np
+import importlib
+from typing import TYPE_CHECKING
 
-from ikbench.solvers.alo import ALO
-from ikbench.solvers.analytic_floor import AnalyticFloor
-from ikbench.solvers.base import Metaheuristic, Solver
-from ikbench.solvers.ga import GA
-from ikbench.solvers.gwo import GWO
-from ikbench.solvers.hybrid import Hybrid
-from ikbench.solvers.jade import JADE
-from ikbench.solvers.least_squares import CompiledLeastSquaresLM, LeastSquaresLM
-from ikbench.solvers.lm import LMSolver
-from ikbench.solvers.lm_restarts import LMRestarts
-from ikbench.solvers.pso import PSO
-from ikbench.solvers.tracik import TracIK
+if TYPE_CHECKING:
+    from ikbench.solvers.base import Solver
 
-__all__ = ["get_solver", "solver_names", "register", "warm_up", "POLISH_SUFFIX"]
+__all__ = ["get_solver", "solver_names", "solver_modules", "register", "POLISH_SUFFIX"]
 
 POLISH_SUFFIX = "+LM"
-_METAHEURISTICS: dict[str, type[Metaheuristic]] = {}
-PEERS: dict[str, type[Solver]] = {
-    cls.name: cls
-    for cls in (TracIK, LeastSquaresLM, CompiledLeastSquaresLM, LMRestarts, AnalyticFloor)
+LM = "LM"
+HYBRID_MODULE = "ikbench.solvers.hybrid"
+# name -> "module:Class" of ikbench.solvers, in the order solver_names lists them
+METAHEURISTICS = {"PSO": "pso:PSO", "GWO": "gwo:GWO", "GA": "ga:GA", "JADE": "jade:JADE",
+                  "ALO": "alo:ALO"}  # fmt: skip
+LOCAL = {LM: "lm:LMSolver"}
+PEERS = {
+    "TRAC-IK": "tracik:TracIK",
+    "LSQ-LM": "least_squares:LeastSquaresLM",
+    "LSQ-LM-jit": "least_squares:CompiledLeastSquaresLM",
+    "LM-restarts": "lm_restarts:LMRestarts",
+    "Analytic": "analytic_floor:AnalyticFloor",
 }
+_BUILTIN = {**METAHEURISTICS, **LOCAL, **PEERS}
+_REGISTERED: dict[str, type] = {}  # metaheuristics added with register()
 
 
-def register(cls: type[Metaheuristic]) -> type[Metaheuristic]:
+def _class(name: str) -> type:
+    if name in _REGISTERED:
+        return _REGISTERED[name]
+    module, attribute = _BUILTIN[name].split(":")
+    return getattr(importlib.import_module(f"ikbench.solvers.{module}"), attribute)
+
+
+def _metaheuristics() -> list[str]:
+    return [*METAHEURISTICS, *(n for n in _REGISTERED if n not in METAHEURISTICS)]
+
+
+def register(cls: type) -> type:
     """Register a metaheuristic class under ``cls.name`` (usable as a decorator)."""
-    if not cls.name or POLISH_SUFFIX in cls.name or cls.name in (LMSolver.name, *PEERS):
-        raise ValueError(f"cannot register a metaheuristic named {cls.name!r}")
-    _METAHEURISTICS[cls.name] = cls
+    name = getattr(cls, "name", "")
+    if not name or POLISH_SUFFIX in name or name in LOCAL or name in PEERS:
+        raise ValueError(f"cannot register a metaheuristic named {name!r}")
+    _REGISTERED[name] = cls
     return cls
-
-
-for _cls in (PSO, GWO, GA, JADE, ALO):
-    register(_cls)
 
 
 def solver_names(hybrids: bool = True, peers: bool = True) -> list[str]:
     """Registered names: the metaheuristics, LM, (if ``hybrids``) every "X+LM", then (if
     ``peers``) the peers."""
-    names = [*_METAHEURISTICS, LMSolver.name]
+    names = [*_metaheuristics(), LM]
     if hybrids:
-        names += [f"{name}{POLISH_SUFFIX}" for name in _METAHEURISTICS]
+        names += [f"{name}{POLISH_SUFFIX}" for name in _metaheuristics()]
     return names + (list(PEERS) if peers else [])
 
 
-def get_solver(name: str) -> Solver:
-    """A fresh solver for ``name``; ValueError listing the known names otherwise."""
-    if name == LMSolver.name:
-        return LMSolver()
-    if name in _METAHEURISTICS:
-        return _METAHEURISTICS[name]()
-    if name in PEERS:
-        return PEERS[name]()
+def _base_name(name: str) -> str | None:
+    """X for "X+LM" of a registered metaheuristic X, else None."""
     if isinstance(name, str) and name.endswith(POLISH_SUFFIX):
         base = name[: -len(POLISH_SUFFIX)]
-        if base in _METAHEURISTICS:
-            return Hybrid(_METAHEURISTICS[base]())
-    raise ValueError(
+        if base in _metaheuristics():
+            return base
+    return None
+
+
+def _unknown(name) -> ValueError:
+    return ValueError(
         f"unknown solver {name!r}; known: {', '.join(solver_names(hybrids=False))}, "
         f"or a metaheuristic followed by {POLISH_SUFFIX!r} (e.g. JADE+LM); names are exact"
     )
 
 
-def warm_up(problem=None) -> None:
-    """Compile (or load from numba's cache) every solver kernel, LM's and the objective's.
+def get_solver(name: str) -> Solver:
+    """A fresh solver for ``name``; ValueError listing the known names otherwise."""
+    if isinstance(name, str) and (name in _BUILTIN or name in _REGISTERED):
+        return _class(name)()
+    base = _base_name(name)
+    if base is None:
+        raise _unknown(name)
+    return importlib.import_module(HYBRID_MODULE).Hybrid(_class(base)())
 
-    With ``problem``, also evaluate it once on a small population (its own kernels). Call it
-    before timing anything; runs never time compilation of the solvers' own kernels anyway.
-    """
-    from ikbench import kernels, lm
 
-    for cls in _METAHEURISTICS.values():
-        cls().warm_up()
-    kernels.warm_up()
-    lm.warm_up()
-    CompiledLeastSquaresLM.warm_up()
-    if problem is not None:
-        lower, upper = np.asarray(problem.lower), np.asarray(problem.upper)
-        pop = np.ascontiguousarray(np.linspace(lower, upper, 4))
-        problem.evaluate(pop, np.empty(4), np.empty(4))
+def solver_modules(name: str) -> list[str]:
+    """The modules a built-in solver runs from: ikbench.solvers.<module> of ``name``, plus the
+    hybrid wrapper's for "X+LM". ValueError for a name that is not built in."""
+    base = _base_name(name)
+    key = base if base is not None else name
+    if key not in _BUILTIN:
+        raise _unknown(name)
+    modules = [f"ikbench.solvers.{_BUILTIN[key].split(':')[0]}"]
+    return modules + ([HYBRID_MODULE] if base is not None else [])
