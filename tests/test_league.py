@@ -10,7 +10,7 @@ import pytest
 
 from ikbench import seeding
 from ikbench.config import ConfigError
-from ikbench.league import page, queries, run, spec, summary
+from ikbench.league import gather, page, queries, run, spec, summary
 from ikbench.solvers.analytic_floor import AnalyticFloor
 
 
@@ -86,10 +86,8 @@ class Spy:
 def test_queries_are_paired_across_solvers(league_config, monkeypatch):
     """Every solver gets the same targets, the same start and the same random stream per
     query: the rows of two solvers line up query by query."""
-    import ikbench.solvers as solvers_package
-
     table = queries.build_queries(spec.queries_spec(league_config))
-    monkeypatch.setattr(solvers_package, "get_solver", lambda name: Spy())
+    monkeypatch.setattr(run, "get_solver", lambda name: Spy())
     seen = {}
     for solver in ("LSQ-LM-jit", "GWO"):
         Spy.seen = []
@@ -114,11 +112,11 @@ def test_shards_solve_and_gather(league_config):
     assert analytic["success"].all() and (analytic["position_error_m"] < 1e-9).all()
     assert list(analytic["stop_reason"]) == ["tolerance"] * 4
     assert frames[0]["evaluations"].notna().all()
-    gathered = run.gather({"query_counts": {"LSQ-LM-jit": 8, "Analytic": 8}},
+    gathered = gather.gather({"query_counts": {"LSQ-LM-jit": 8, "Analytic": 8}},
                           [_write(f, i) for i, f in enumerate(frames)])  # fmt: skip
     assert len(gathered) == 16
     with pytest.raises(ValueError, match="expected queries 0..7"):
-        run.gather({"query_counts": {"Analytic": 8}}, [_write(frames[2], 9)])
+        gather.gather({"query_counts": {"Analytic": 8}}, [_write(frames[2], 9)])
 
 
 _TMP: list = []

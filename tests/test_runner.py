@@ -14,7 +14,13 @@ import pytest
 
 from ikbench import config as ikc
 from ikbench import records, runner, seeding, study_poses, trajectory, tuning
+from ikbench.gather import gather
+from ikbench.jobs import montecarlo as montecarlo_job
+from ikbench.jobs import poses as poses_job
+from ikbench.lm_baseline import lm_baseline
+from ikbench.pose import waypoint_poses
 from ikbench.robot import DHRobot
+from ikbench.warmup import warm_up_lock
 
 REPO = Path(__file__).resolve().parents[1]
 WALL = ["time_s"]
@@ -117,13 +123,13 @@ def test_montecarlo_and_gather_files(cfg, paper_poses, tmp_path):
             spec = _spec(cfg, solver=solver, block="home", runs=runs)
             out = tmp_path / f"{solver}-{k}.parquet"
             curves = tmp_path / f"{solver}-{k}.curves.parquet"
-            argv = ["montecarlo", "--spec", json.dumps(spec), "--poses", str(paper_poses),
+            argv = ["--spec", json.dumps(spec), "--poses", str(paper_poses),
                     "--out", str(out), "--curves", str(curves)]  # fmt: skip
-            assert runner.main(argv) == 0
+            assert montecarlo_job.main(argv) == 0
             paths.append((out, curves))
     gspec = {"study": "paper", "solvers": ["PSO", "GWO"], "poses": ["home"], "runs": 4}
     out, curves_out = tmp_path / "runs.parquet", tmp_path / "curves.parquet"
-    runner.gather(gspec, [p[0] for p in paths], [p[1] for p in paths], out, curves_out)
+    gather(gspec, [p[0] for p in paths], [p[1] for p in paths], out, curves_out)
     table = pq.read_table(out)
     assert table.schema.field("position_mm").metadata[b"unit"] == b"mm"
     frame = records.read_table(out)
@@ -131,10 +137,10 @@ def test_montecarlo_and_gather_files(cfg, paper_poses, tmp_path):
     assert pq.read_table(curves_out).num_rows == 8
     # an incomplete or duplicated set of shards is refused
     with pytest.raises(ValueError, match="missing"):
-        runner.gather(gspec, [p[0] for p in paths[:-1]], [p[1] for p in paths[:-1]],
+        gather(gspec, [p[0] for p in paths[:-1]], [p[1] for p in paths[:-1]],
                       tmp_path / "x.parquet", tmp_path / "y.parquet")  # fmt: skip
     with pytest.raises(ValueError, match="duplicate"):
-        runner.gather(gspec, [p[0] for p in paths] + [paths[0][0]],
+        gather(gspec, [p[0] for p in paths] + [paths[0][0]],
                       [p[1] for p in paths] + [paths[0][1]], tmp_path / "x.parquet",
                       tmp_path / "y.parquet")  # fmt: skip
     assert not (tmp_path / "x.parquet").exists()
@@ -155,7 +161,7 @@ def test_tuned_hyperparameters(cfg, tmp_path):
 def test_lm_baseline(cfg, paper_poses):
     spec = ikc.lm_spec(cfg, "paper")
     spec["timing_repeats"] = 2
-    frame = runner.lm_baseline(spec, study_poses.read_pose_set(paper_poses))
+    frame = lm_baseline(spec, study_poses.read_pose_set(paper_poses))
     assert frame["pose"].tolist() == ["home", "industrial_painting", "near_singular"]
     assert frame["converged"].all() and (frame["iterations"] <= 20).all()
     assert (frame["residual"] < 1e-8).all() and (frame["f_pose"] < 1e-7).all()
@@ -166,8 +172,8 @@ def test_warm_up_lock_is_exclusive_across_processes_and_reentrant(tmp_path):
     import subprocess
     import sys
 
-    with runner.warm_up_lock(), runner.warm_up_lock():  # nesting does not deadlock
-        code = "from ikbench import runner\nwith runner.warm_up_lock(): print('got it')"
+    with warm_up_lock(), warm_up_lock():  # nesting does not deadlock
+        code = "from ikbench.warmup import warm_up_lock\nwith warm_up_lock(): print('got it')"
         child = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
         with pytest.raises(subprocess.TimeoutExpired):
             child.wait(timeout=2)  # blocked while this process holds the lock
@@ -239,7 +245,7 @@ def test_pose_set_cli(cfg, tmp_path):
     spec = ikc.poses_spec(cfg, "workspace")
     spec["generate"]["count"] = 5
     out = tmp_path / "ws.yaml"
-    assert study_poses.main(["--spec", json.dumps(spec), "--out", str(out)]) == 0
+    assert poses_job.main(["--spec", json.dumps(spec), "--out", str(out)]) == 0
     assert list(study_poses.read_pose_records(out)) == [f"ws00{i}" for i in range(5)]
 
 
@@ -291,7 +297,7 @@ def test_trajectory_warm_start_is_never_worse_than_the_start(cfg, robot):
     spec["runs"] = 1
     spec["budget"] = {"population": 10, "max_iterations": 0, "stagnation": None}
     frame = trajectory.run_trajectory(spec)
-    poses = trajectory.waypoint_poses(spec)
+    poses = waypoint_poses(spec)
     for (_, row), pose in zip(frame.iterrows(), poses, strict=True):
         problem = PoseProblem.from_config(robot, pose, cfg["objective"])
         fitness, f_pose = np.empty(1), np.empty(1)

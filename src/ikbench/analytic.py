@@ -78,6 +78,7 @@ __all__ = [
     "NotAnalyticError",
     "URGeometry",
     "analytic_solutions",
+    "branch_columns",
     "branch_if_any",
     "branch_of",
     "is_reachable",
@@ -389,3 +390,10 @@ def branch_if_any(robot: DHRobot, T, q) -> tuple[str | None, float | None]:
     except NotAnalyticError:
         return None, None
     return (label, dist) if label is not None else (None, None)
+
+
+def branch_columns(robot: DHRobot, T, q) -> tuple[str, float]:
+    """The run tables' (branch, ik_distance_rad) columns of q: :func:`branch_if_any` with ""
+    and NaN where there is no branch."""
+    branch, distance = branch_if_any(robot, T, q)
+    return (branch or ""), (float(distance) if branch is not None else math.nan)

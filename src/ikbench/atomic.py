@@ -13,7 +13,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-__all__ = ["atomic_output", "write_text_atomic"]
+__all__ = ["atomic_output", "write_text_atomic", "write_arrow", "write_frame", "write_csv"]
 
 
 @contextmanager
@@ -39,3 +39,24 @@ def write_text_atomic(text: str, path: str | os.PathLike) -> None:
     """Write ``text`` (UTF-8) to ``path`` atomically."""
     with atomic_output(path) as tmp:
         tmp.write_text(text, encoding="utf-8")
+
+
+def write_arrow(table, path: str | os.PathLike) -> None:
+    """Write a pyarrow Table to Parquet atomically."""
+    import pyarrow.parquet as pq
+
+    with atomic_output(path) as tmp:
+        pq.write_table(table, tmp)
+
+
+def write_frame(frame, path: str | os.PathLike) -> None:
+    """Write a pandas DataFrame (index dropped) to Parquet atomically."""
+    import pyarrow as pa
+
+    write_arrow(pa.Table.from_pandas(frame, preserve_index=False), path)
+
+
+def write_csv(frame, path: str | os.PathLike) -> None:
+    """Write a pandas DataFrame (index dropped) to CSV atomically."""
+    with atomic_output(path) as tmp:
+        frame.to_csv(tmp, index=False)

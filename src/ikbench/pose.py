@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-__all__ = ["Pose", "PoseError", "poses_from_config"]
+__all__ = ["Pose", "PoseError", "poses_from_config", "waypoint_poses"]
 
 ROTATION_TOLERANCE = 1e-6
 
@@ -109,3 +109,21 @@ def poses_from_config(
         else:
             raise PoseError(f"pose {name!r}: needs 'rotation' (3x3) or 'rotvec' (rad)")
     return built
+
+
+def waypoint_poses(spec: Mapping | None) -> list[Pose]:
+    """The waypoints of a ``trajectory`` config section as Poses, in order (the one parser the
+    task, its tables and its figure share).
+
+    Each waypoint is ``{name, position (m), rotation (3x3)}`` or ``{name, position, rotvec
+    (rad)}`` (:func:`poses_from_config`; a printed matrix within
+    ``rotation_tolerance`` of SO(3) is projected onto it). No section or no waypoints: [].
+    """
+    spec = spec or {}
+    waypoints = list(spec.get("waypoints") or [])
+    for i, w in enumerate(waypoints):
+        if "name" not in w:
+            raise PoseError(f"trajectory.waypoints[{i}]: missing key 'name'")
+    entries = {w["name"]: {k: v for k, v in w.items() if k != "name"} for w in waypoints}
+    poses = poses_from_config(entries, tolerance=float(spec.get("rotation_tolerance", 1e-3)))
+    return [poses[w["name"]] for w in waypoints]

@@ -26,8 +26,16 @@ from collections.abc import Callable, Mapping
 
 import numpy as np
 import pandas as pd
+import yaml
 
 from ikbench import seeding
+from ikbench.atomic import write_text_atomic
+from ikbench.objective import PoseProblem
+from ikbench.robot import DHRobot
+from ikbench.solvers import Budget, FunctionProblem, get_solver
+from ikbench.solvers.pso import PSO
+from ikbench.study_poses import build_pose_set
+from ikbench.warmup import warm_up_solver
 
 __all__ = ["tune", "write_tuning", "candidate_hyperparameters", "wrapper_generator"]
 
@@ -62,12 +70,6 @@ def tune(spec: Mapping, progress: Callable[[str], None] | None = None) -> tuple[
     hyperparameters (tuned values in), the tuned values alone, the box, the best and the paper
     objectives, the validation poses and the budget; trace has one row per candidate evaluated.
     """
-    from ikbench.objective import PoseProblem
-    from ikbench.robot import DHRobot
-    from ikbench.runner import warm_up_solver
-    from ikbench.solvers import Budget, FunctionProblem, get_solver
-    from ikbench.study_poses import build_pose_set
-
     say = progress or (lambda text: None)
     name = spec["solver"]
     solver = get_solver(name)
@@ -88,7 +90,7 @@ def tune(spec: Mapping, progress: Callable[[str], None] | None = None) -> tuple[
         (r.name, PoseProblem.from_config(robot, r.pose, spec["objective"])) for r in records
     ]
     warm_up_solver(solver, problems[0][1])
-    warm_up_solver(get_solver("PSO"), problems[0][1])
+    warm_up_solver(PSO(), problems[0][1])
 
     memo: dict[str, float] = {}
 
@@ -140,7 +142,7 @@ def tune(spec: Mapping, progress: Callable[[str], None] | None = None) -> tuple[
         upper = np.array([box[k][1] for k in keys], dtype=np.float64)
         # a degenerate box [v, v] is widened by a hair so the problem is valid; x is clipped
         upper = np.where(upper > lower, upper, lower + 1e-12)
-        wrapper = get_solver("PSO")
+        wrapper = PSO()
         budget = Budget(
             population=int(spec["particles"]),
             max_iterations=int(spec["iterations"]),
@@ -181,40 +183,5 @@ def tune(spec: Mapping, progress: Callable[[str], None] | None = None) -> tuple[
 
 def write_tuning(document: dict, trace: pd.DataFrame, out_yaml, out_trace) -> None:
     """Write the tuning result (YAML) and trace (CSV) atomically."""
-    import yaml
-
-    from ikbench.runner import write_text
-
-    write_text(trace.to_csv(index=False), out_trace)
-    write_text(yaml.safe_dump(document, sort_keys=False), out_yaml)
-
-
-def main(argv=None) -> int:
-    """``python -m ikbench.tuning --spec JSON --out FILE.yaml --trace FILE.csv``."""
-    import argparse
-    import logging
-    import time
-
-    from ikbench.joblog import setup_logging
-    from ikbench.runner import spec_argument
-
-    parser = argparse.ArgumentParser(prog="python -m ikbench.tuning", description=main.__doc__)
-    parser.add_argument(
-        "--spec", required=True, type=spec_argument, help="ikbench.config.tune_spec"
-    )
-    parser.add_argument("--out", required=True, help="tuned hyperparameters (YAML)")
-    parser.add_argument("--trace", required=True, help="every candidate evaluated (CSV)")
-    args = parser.parse_args(argv)
-    setup_logging()
-    log = logging.getLogger("ikbench.tuning")
-    started = time.perf_counter()
-    document, trace = tune(args.spec, progress=log.info)
-    write_tuning(document, trace, args.out, args.trace)
-    log.info("tuned %s: %s (mean f_pose %.6g, paper values %.6g) in %.1f s", document["solver"],
-             document["tuned"], document["objective_tuned"], document["objective_paper"],
-             time.perf_counter() - started)  # fmt: skip
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
+    write_text_atomic(trace.to_csv(index=False), out_trace)
+    write_text_atomic(yaml.safe_dump(document, sort_keys=False), out_yaml)

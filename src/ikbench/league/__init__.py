@@ -2,9 +2,10 @@
 
 Config section ``league`` (workflow/schemas/config.schema.yaml); target ``snakemake -c2 league``.
 :mod:`ikbench.league.spec` turns the config into job specs, :mod:`~ikbench.league.queries`
-draws the queries, :mod:`~ikbench.league.run` solves a shard of them and gathers the shards,
-:mod:`~ikbench.league.summary` computes the league table, success-versus-time ECDFs and the
-paired rank tests, and :mod:`~ikbench.league.page` writes report/league.html.
+draws the queries, :mod:`~ikbench.league.run` solves a shard of them,
+:mod:`~ikbench.league.gather` gathers the shards, :mod:`~ikbench.league.summary` computes the
+league table, success-versus-time ECDFs and the paired rank tests, and
+:mod:`~ikbench.league.page` writes report/league.html.
 
 A time limit makes the results depend on the machine's speed (and load): the queries, seeds and
 start configurations are the config's, the success rates and times are the machine's.

@@ -1,4 +1,4 @@
-"""League jobs: solve one shard of queries with one solver; gather the shards.
+"""One league shard: a solver on a range of the paired queries.
 
 Every query is solved from the league's start configuration (``start``: "nominal" = midway
 between the joint limits, TRAC-IK's protocol, or "home"), passed as ``initial_points`` (the
@@ -16,29 +16,29 @@ success, time_s, evaluations (NaN where the solver does not count them), iterati
 stop_reason, position_error_m, orientation_error_rad (per-axis maxima), f_pose, load_1min (the
 machine's 1-minute load average when the shard started: times depend on it).
 
-    python -m ikbench.league.run queries --spec JSON --out queries.parquet
-    python -m ikbench.league.run shard --spec JSON --queries queries.parquet --out shard.parquet
-    python -m ikbench.league.run gather --spec JSON --shards a.parquet ... --out runs.parquet
+The jobs: :mod:`ikbench.jobs.league_queries`, :mod:`ikbench.jobs.league_shard` and
+:mod:`ikbench.jobs.league_gather`.
 """
 
 from __future__ import annotations
 
-import argparse
 import gc
-import json
 import logging
 import math
 import os
-import sys
-import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 
 import numpy as np
 import pandas as pd
 
 from ikbench import pose_error, seeding
+from ikbench.league.queries import RANDOM, query_poses
+from ikbench.objective import PoseProblem
+from ikbench.robot import DHRobot
+from ikbench.solvers import Budget, get_solver
+from ikbench.warmup import warm_up_all
 
-__all__ = ["RUN_COLUMNS", "solve_queries", "gather", "main"]
+__all__ = ["RUN_COLUMNS", "solver_queries", "solve_queries"]
 
 log = logging.getLogger("ikbench.league")
 
@@ -50,8 +50,6 @@ RUN_COLUMNS = [
 
 def solver_queries(queries: pd.DataFrame, random_queries: int) -> pd.DataFrame:
     """The solver's query list: every non-random query, then its first random ones."""
-    from ikbench.league.queries import RANDOM
-
     random = queries["set"] == RANDOM
     chosen = queries[~random.to_numpy()]
     return pd.concat([chosen, queries[random.to_numpy()].iloc[:random_queries]], ignore_index=True)
@@ -65,12 +63,6 @@ def _start(spec: Mapping, robot) -> np.ndarray:
 
 def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0) -> pd.DataFrame:
     """Rows of the shard spec's queries [start, stop) (module docstring)."""
-    from ikbench.league.queries import query_poses
-    from ikbench.objective import PoseProblem
-    from ikbench.robot import DHRobot
-    from ikbench.runner import warm_up_lock
-    from ikbench.solvers import Budget, get_solver, warm_up
-
     robot = DHRobot.from_config(spec["robot"])
     start, stop = spec["queries"]
     chosen = solver_queries(queries, int(spec["random_queries"])).iloc[start:stop]
@@ -88,8 +80,7 @@ def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0)
     for k, (row, pose) in enumerate(zip(chosen.itertuples(index=False), poses, strict=True)):
         problem = PoseProblem.from_config(robot, pose, spec["objective"])
         if k == 0:  # kernels, caches (TRAC-IK's chain) and first calls: outside any timing
-            with warm_up_lock():
-                warm_up(problem)
+            warm_up_all(problem)
             solver.solve(problem, hp, budget, seeding.run_generator(0, "warm-up", 0),
                          initial_points=q_start)  # fmt: skip
             gc.collect()
@@ -115,59 +106,3 @@ def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0)
         if progress_every and (k + 1) % progress_every == 0:
             log.info("%s: %d / %d queries", solver.name, k + 1, len(chosen))
     return pd.DataFrame.from_records(rows, columns=RUN_COLUMNS)
-
-
-def gather(spec: Mapping, shards: Sequence[str]) -> pd.DataFrame:
-    """All shards in one table, checked: each solver has queries 0..n-1 exactly once
-    (``spec["query_counts"]``: solver -> n)."""
-    runs = pd.concat([pd.read_parquet(path) for path in shards], ignore_index=True)
-    for solver, n in spec["query_counts"].items():
-        got = np.sort(runs.loc[runs["solver"] == solver, "query"].to_numpy())
-        if not np.array_equal(got, np.arange(n)):
-            raise ValueError(f"league runs of {solver}: expected queries 0..{n - 1}, "
-                             f"got {len(got)} rows")  # fmt: skip
-    return runs.sort_values(["solver", "query"], kind="stable").reset_index(drop=True)
-
-
-def _write(frame: pd.DataFrame, path: str) -> None:
-    from ikbench.runner import write_frame
-
-    write_frame(frame, path)
-
-
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="python -m ikbench.league.run")
-    sub = parser.add_subparsers(dest="command", required=True)
-    for name in ("queries", "shard", "gather"):
-        cmd = sub.add_parser(name)
-        cmd.add_argument("--spec", required=True, type=json.loads)
-        cmd.add_argument("--out", required=True)
-        if name == "shard":
-            cmd.add_argument("--queries", required=True)
-            cmd.add_argument("--progress-every", type=int, default=0)
-        if name == "gather":
-            cmd.add_argument("--shards", nargs="+", required=True)
-    return parser
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    from ikbench.joblog import setup_logging
-
-    args = build_parser().parse_args(argv)
-    setup_logging()
-    started = time.perf_counter()
-    if args.command == "queries":
-        from ikbench.league.queries import build_queries
-
-        _write(build_queries(args.spec), args.out)
-    elif args.command == "shard":
-        frame = solve_queries(args.spec, pd.read_parquet(args.queries), args.progress_every)
-        _write(frame, args.out)
-    else:
-        _write(gather(args.spec, args.shards), args.out)
-    log.info("league %s done in %.1f s", args.command, time.perf_counter() - started)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -11,12 +11,12 @@ import numpy as np
 import pandas as pd
 
 from ikbench.paper import caption, load_paper
+from ikbench.pose import waypoint_poses
 from ikbench.study_results import Inputs
 from ikbench.tables.compare import Key, Metric, compare
 from ikbench.tables.joints import expand_q_deg, joint_metrics
 from ikbench.tables.model import Table
 from ikbench.tables.setup import matrix_text
-from ikbench.trajectory import waypoint_poses
 
 __all__ = ["waypoints_table", "trajectory_mse_table", "trajectory_joints_table",
            "representative_run", "waypoint_names"]  # fmt: skip
