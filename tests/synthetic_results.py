@@ -174,12 +174,12 @@ def build_bundle(root: str | Path, config: dict, n_runs: int = 8, figures: bool 
     stats_paths = write_all(compute_all(runs), results / "stats")
     stats_parquet = [p for p in stats_paths if p.suffix == ".parquet"]
     tuning = sorted((results / "tuning").glob("*.yaml"))
-    from ikbench.tables import write_tables
+    from ikbench.tables.build import write_tables
 
     write_tables(config, results / "tables", paths["runs"], paths["lm"], paths["trajectory"],
                  stats_parquet, tuning)  # fmt: skip
     if figures:
-        from ikbench.figures import write_figures
+        from ikbench.figures.build import write_figures
 
         write_figures(config, results / "figures", paths["runs"], paths["curves"], paths["lm"],
                       paths["trajectory"], stats_parquet)  # fmt: skip

@@ -7,10 +7,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from ikbench.figures import FIGURES, build_figures, figure_stems
+from ikbench.figures.build import build_figures
 from ikbench.figures.cd_diagram import cliques
 from ikbench.figures.convergence import evaluations_to_target, padded_traces
 from ikbench.figures.distributions import box_stats
+from ikbench.figures.registry import FIGURES, figure_stems
 from ikbench.figures.style import plt
 from ikbench.stats import compute_all, write_all
 from ikbench.study_results import load_inputs

@@ -14,16 +14,17 @@ import pandas as pd
 import pytest
 import yaml
 
-from ikbench.figures import FIGURES
+from ikbench.figures.registry import FIGURES
 from ikbench.formatting import format_value
 from ikbench.paper import load_paper
 from ikbench.report.comparison import comparison_context, kendall_tau
+from ikbench.report.latex import compile_pdf
 from ikbench.report.markup import to_html, to_latex
 from ikbench.report.provenance import config_hash, rule_times
-from ikbench.report.render import compile_pdf, text_env, write_report
+from ikbench.report.render import text_env, write_report
 from ikbench.report.studies import write_studies_report
 from ikbench.study_results import load_inputs
-from ikbench.tables import table_stems
+from ikbench.tables.registry import table_stems
 from synthetic_results import build_bundle, shared_bundle, write_synthetic_results
 
 
@@ -239,11 +240,12 @@ def test_studies_report_has_a_section_per_group(tmp_path, config):
 
 
 def test_pdf_job_fails_naming_the_tex_without_pdflatex(tmp_path, monkeypatch):
-    from ikbench.report import jobs, render
+    from ikbench.jobs import pdf
+    from ikbench.report import latex
 
     tex = tmp_path / "report.tex"
     tex.write_text("\\documentclass{article}\\begin{document}x\\end{document}\n")
-    monkeypatch.setattr(render.shutil, "which", lambda name: None)
+    monkeypatch.setattr(latex.shutil, "which", lambda name: None)
     with pytest.raises(SystemExit, match=r"pdflatex not found: .*report\.tex not compiled"):
-        jobs.main(["pdf", "--tex", str(tex)])
+        pdf.main(["--tex", str(tex)])
     assert not tex.with_suffix(".pdf").exists()

@@ -22,11 +22,11 @@ from ikbench.paper import load_paper, paper_poses, paper_solvers
 from ikbench.report.render import OUTLINE, check_outline
 from ikbench.stats import compute_all, write_all
 from ikbench.study_results import load_inputs
-from ikbench.tables import build_tables, table_stems, write_tables
+from ikbench.tables.build import build_tables, write_tables
 from ikbench.tables.compare import Key, Metric, compare, wrap_deg
 from ikbench.tables.fk_check import poe_fk
 from ikbench.tables.model import Column, Table
-from ikbench.tables.registry import TABLES, summary_numbers, table_spec
+from ikbench.tables.registry import TABLES, summary_numbers, table_spec, table_stems
 from ikbench.tables.render import to_html, to_latex
 from synthetic_results import write_synthetic_results
 

@@ -13,19 +13,18 @@ import base64
 import logging
 import os
 import re
-import shutil
-import subprocess
 from pathlib import Path
 
 import jinja2
 
 from ikbench.atomic import write_text_atomic
-from ikbench.figures import FIGURES
+from ikbench.figures.registry import FIGURES
 from ikbench.formatting import format_value, latex_escape
 from ikbench.paper import caption, load_paper
 from ikbench.report.comparison import comparison_context
 from ikbench.report.discrepancy import discrepancy_context
 from ikbench.report.findings import findings_context
+from ikbench.report.latex import compile_pdf
 from ikbench.report.markup import to_html, to_latex
 from ikbench.report.methods import methods_context
 from ikbench.report.provenance import provenance
@@ -37,7 +36,6 @@ __all__ = [
     "check_outline",
     "render_report",
     "write_report",
-    "compile_pdf",
     "text_env",
     "latex_env",
 ]
@@ -73,7 +71,6 @@ check_outline(OUTLINE)
 
 TEMPLATES = jinja2.PackageLoader("ikbench.report", "templates")
 TEXT_WIDTH_BP = 481.9  # report.tex: A4 less 2 cm margins = 17 cm
-AUXILIARY = (".aux", ".log", ".out", ".toc")
 
 
 def _num(value, fmt: str = "g3") -> str:
@@ -230,27 +227,6 @@ def render_report(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks=(
         discrepancy_latex=to_latex(context["discrepancy_text"]),
     )  # fmt: skip
     return html, latex
-
-
-def compile_pdf(tex_path: str | os.PathLike, runs: int = 2) -> Path | None:
-    """pdflatex tex_path (twice, for the cross-references) in its directory; None when pdflatex
-    is not installed. Raises RuntimeError with the log's tail when pdflatex fails."""
-    tex_path = Path(tex_path)
-    if shutil.which("pdflatex") is None:
-        log.warning("pdflatex not found: %s not compiled (install texlive-latex-base and "
-                    "texlive-latex-recommended)", tex_path)  # fmt: skip
-        return None
-    for _ in range(runs):
-        done = subprocess.run(
-            ["pdflatex", "-interaction=nonstopmode", "-halt-on-error", tex_path.name],
-            cwd=tex_path.parent, capture_output=True, text=True, timeout=300,
-        )  # fmt: skip
-        if done.returncode != 0:
-            tail = "\n".join(done.stdout.splitlines()[-30:])
-            raise RuntimeError(f"pdflatex failed on {tex_path}:\n{tail}")
-    for suffix in AUXILIARY:  # kept only when pdflatex fails (for the error)
-        tex_path.with_suffix(suffix).unlink(missing_ok=True)
-    return tex_path.with_suffix(".pdf")
 
 
 def write_report(

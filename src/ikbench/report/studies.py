@@ -22,9 +22,10 @@ from ikbench.figures.style import save_figure
 from ikbench.figures.targets import ecdf_targets
 from ikbench.formatting import format_value
 from ikbench.paper import paper_solvers
+from ikbench.report.latex import compile_pdf
 from ikbench.report.markup import to_html, to_latex
 from ikbench.report.provenance import provenance
-from ikbench.report.render import compile_pdf, html_env, latex_env, latex_figure_width, text_env
+from ikbench.report.render import html_env, latex_env, latex_figure_width, text_env
 from ikbench.report.study_facts import NEAR_SINGULAR, variant_facts, workspace_facts
 from ikbench.study_results import read_frame
 from ikbench.tables.compare import Key, Metric, compare

@@ -1,47 +1,7 @@
 """Every paper table (2-20, plus companions 15b and 15c), ours beside the paper's.
 
-`build_tables(inputs)` returns the tables in the paper's order; `write_tables` writes each as
-CSV, booktabs LaTeX and an HTML fragment (results/tables/table-NN.{csv,tex,html}).
+:mod:`ikbench.tables.registry` lists them (`TABLES`: number, stem, builder);
+:mod:`ikbench.tables.build` builds them all (`build_tables`) and writes each as CSV, booktabs
+LaTeX and an HTML fragment (`write_tables`: results/tables/table-NN.{csv,tex,html}). This file
+imports nothing, so a module that uses one table module does not depend on every builder.
 """
-
-from __future__ import annotations
-
-import os
-from pathlib import Path
-
-from ikbench.study_results import Inputs, load_inputs
-from ikbench.tables.model import Table
-from ikbench.tables.registry import TABLES
-from ikbench.tables.render import write_table_files
-
-__all__ = ["Table", "Inputs", "TABLES", "build_tables", "write_tables", "table_stems",
-           "load_inputs"]  # fmt: skip
-
-
-def build_tables(inputs: Inputs) -> list[Table]:
-    """All tables in the paper's order (ikbench.tables.registry.TABLES)."""
-    return [spec.build(inputs) for spec in TABLES]
-
-
-def table_stems() -> list[str]:
-    """File stems of every table build_tables makes (for the workflow's outputs)."""
-    return [spec.stem for spec in TABLES]
-
-
-def write_tables(
-    config: dict,
-    outdir: str | os.PathLike,
-    runs: str | os.PathLike | None,
-    lm: str | os.PathLike | None = None,
-    trajectory: str | os.PathLike | None = None,
-    stats=(),
-    tuning=(),
-    study: str = "paper",
-) -> list[Path]:
-    """Load one study's results and write every table's CSV, LaTeX and HTML into outdir."""
-    inputs = load_inputs(config, runs, lm=lm, trajectory=trajectory, stats=stats, tuning=tuning,
-                         study=study)  # fmt: skip
-    paths: list[Path] = []
-    for table in build_tables(inputs):
-        paths += write_table_files(table, outdir)
-    return paths

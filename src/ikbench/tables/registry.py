@@ -25,7 +25,7 @@ from ikbench.tables.ranking import friedman_table, mean_rank_table, wilcoxon_tab
 from ikbench.tables.setup import dh_table, hyperparameter_table, poses_table
 from ikbench.tables.trajectory import trajectory_joints_table, trajectory_mse_table, waypoints_table
 
-__all__ = ["TableSpec", "TABLES", "table_spec", "summary_numbers"]
+__all__ = ["TableSpec", "TABLES", "table_spec", "table_stems", "summary_numbers"]
 
 
 @dataclass(frozen=True)
@@ -71,6 +71,11 @@ def table_spec(number: str) -> TableSpec:
         if spec.number == number:
             return spec
     raise KeyError(f"no table {number!r} (tables: {[s.number for s in TABLES]})")
+
+
+def table_stems() -> list[str]:
+    """File stems of every table, in the paper's order (the workflow's outputs)."""
+    return [spec.stem for spec in TABLES]
 
 
 def summary_numbers() -> dict[str, str]:
