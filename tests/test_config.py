@@ -1,10 +1,9 @@
 """ikbench.config: schema defaults, validation errors naming the key, resolved studies, job
-specs (what Snakemake records as params) and the per-rule source inputs."""
+specs (what Snakemake records as params)."""
 
 from __future__ import annotations
 
 import copy
-import os
 from pathlib import Path
 
 import pytest
@@ -12,7 +11,6 @@ import yaml
 
 from conftest import config_error
 from ikbench import config as ikc
-from ikbench import sources as iksrc
 
 REPO = Path(__file__).resolve().parents[1]
 CONFIG = REPO / "config" / "config.yaml"
@@ -255,36 +253,6 @@ def test_name_regex():
     pattern = re.compile(f"(?:{ikc.name_regex(['JADE', 'JADE+LM', 'results/x'])})")
     assert pattern.fullmatch("JADE+LM") and pattern.fullmatch("JADE")
     assert not pattern.fullmatch("JADExLM") and pattern.fullmatch("results/x")
-
-
-# ---------------------------------------------------------------------------- sources
-def _rel(paths):
-    return {os.path.relpath(p, iksrc.package_dir()) for p in paths}
-
-
-def test_montecarlo_sources_are_per_solver():
-    pso = _rel(iksrc.rule_sources("montecarlo", "PSO"))
-    assert {"solvers/pso.py", "solvers/base.py", "objective.py", "kernels.py", "runner.py",
-            "seeding.py", "records.py", "analytic.py"} <= pso  # fmt: skip
-    assert not {"solvers/alo.py", "solvers/ga.py", "solvers/hybrid.py", "solvers/lm.py", "lm.py",
-                "tuning.py"} & pso  # fmt: skip
-    hybrid = _rel(iksrc.rule_sources("montecarlo", "JADE+LM"))
-    assert {"solvers/jade.py", "solvers/hybrid.py", "solvers/lm.py", "lm.py"} <= hybrid
-    assert {"solvers/lm.py", "lm.py"} <= _rel(iksrc.rule_sources("montecarlo", "LM"))
-    assert "solvers/pso.py" not in hybrid
-    alo = _rel(iksrc.rule_sources("montecarlo", "ALO"))
-    assert {"solvers/alo.py", "solvers/_walks.py"} <= alo
-
-
-def test_sources_exist():
-    cases = [("compile", None), ("poses", None), ("gather", None), ("lm", None),
-             ("trajectory_gather", None), ("tune", "GWO"), ("trajectory", "LM")]  # fmt: skip
-    for rule, solver in cases:
-        files = iksrc.rule_sources(rule, solver)
-        assert files and all(Path(f).is_file() for f in files)
-    assert "tuning.py" in _rel(iksrc.rule_sources("tune", "GWO"))
-    assert "solvers/pso.py" in _rel(iksrc.rule_sources("tune", "GWO"))  # the wrapper
-    assert "study_poses.py" in _rel(iksrc.rule_sources("poses"))
 
 
 def test_test_config_has_two_shards_per_solver_and_pose():

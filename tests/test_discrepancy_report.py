@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from ikbench.discrepancy import jobs
+from ikbench.jobs import discrepancy_budget, discrepancy_figure, discrepancy_score
 from ikbench.report.render import write_report
 from synthetic_results import shared_bundle
 
@@ -25,16 +25,17 @@ SPEC = {"best_of": 1000, "best_floor": 1e-3, "explained_factor": 1.5, "alpha": 0
 def stage(repo_root, tmp_path_factory):
     built = shared_bundle(str(repo_root / "config" / "config.yaml"))
     out = tmp_path_factory.mktemp("discrepancy")
-    jobs.budget_job(SPEC, str(built["curves"]), str(out / "budget_cells.csv"),
-                    str(out / "budget_shared.csv"))  # fmt: skip
+    discrepancy_budget.run(SPEC, str(built["curves"]), str(out / "budget_cells.csv"),
+                           str(out / "budget_shared.csv"))  # fmt: skip
     # A "hypothesis" that reruns PSO with every f_pose doubled (the other solvers stand in).
     runs = pd.read_parquet(built["runs"])
     wrapped = runs[runs["solver"] == "PSO"].assign(f_pose=lambda f: 2 * f["f_pose"])
     wrapped.to_parquet(out / "wrapped.parquet")
-    jobs.score_job(SPEC, str(built["runs"]), str(built["curves"]), str(out / "budget_shared.csv"),
-                   {"wrapped": str(out / "wrapped.parquet")}, str(out / "scores.csv"),
-                   str(out / "cells.csv"), str(out / "conclusions.json"))  # fmt: skip
-    jobs.figure_job(SPEC, str(built["curves"]), str(out / "budget_cells.csv"), str(out))
+    discrepancy_score.run(SPEC, str(built["runs"]), str(built["curves"]),
+                          str(out / "budget_shared.csv"), {"wrapped": str(out / "wrapped.parquet")},
+                          str(out / "scores.csv"), str(out / "cells.csv"),
+                          str(out / "conclusions.json"))  # fmt: skip
+    discrepancy_figure.run(str(built["curves"]), str(out / "budget_cells.csv"), str(out))
     with open(repo_root / "config" / "config.yaml", encoding="utf-8") as fh:
         config = yaml.safe_load(fh)
     report = out / "report"

@@ -14,8 +14,9 @@ import yaml
 
 from browser import CHROMIUM, table_widths
 from ikbench.formatting import format_value
+from ikbench.report.latex import compile_pdf
 from ikbench.report.markup import to_html, to_latex
-from ikbench.report.render import compile_pdf, write_report
+from ikbench.report.render import write_report
 from ikbench.study_results import load_inputs
 from synthetic_results import shared_bundle
 
@@ -125,7 +126,7 @@ def test_findings_link_why_differ_only_when_that_section_exists(report, tmp_path
     findings link to that section, in the HTML and the LaTeX."""
     import pandas as pd
 
-    from ikbench.discrepancy import jobs
+    from ikbench.jobs import discrepancy_budget, discrepancy_figure, discrepancy_score
     from ikbench.report.render import render_report
     from test_discrepancy_report import SPEC
 
@@ -137,14 +138,15 @@ def test_findings_link_why_differ_only_when_that_section_exists(report, tmp_path
     assert "#why-differ" not in html and "why-differ" not in latex
     out = tmp_path / "discrepancy"
     out.mkdir()
-    jobs.budget_job(SPEC, str(built["curves"]), str(out / "budget_cells.csv"),
-                    str(out / "budget_shared.csv"))  # fmt: skip
+    discrepancy_budget.run(SPEC, str(built["curves"]), str(out / "budget_cells.csv"),
+                           str(out / "budget_shared.csv"))  # fmt: skip
     runs = pd.read_parquet(built["runs"])
     runs[runs["solver"] == "PSO"].to_parquet(out / "wrapped.parquet")
-    jobs.score_job(SPEC, str(built["runs"]), str(built["curves"]), str(out / "budget_shared.csv"),
-                   {"wrapped": str(out / "wrapped.parquet")}, str(out / "scores.csv"),
-                   str(out / "cells.csv"), str(out / "conclusions.json"))  # fmt: skip
-    jobs.figure_job(SPEC, str(built["curves"]), str(out / "budget_cells.csv"), str(out))
+    discrepancy_score.run(SPEC, str(built["runs"]), str(built["curves"]),
+                          str(out / "budget_shared.csv"), {"wrapped": str(out / "wrapped.parquet")},
+                          str(out / "scores.csv"), str(out / "cells.csv"),
+                          str(out / "conclusions.json"))  # fmt: skip
+    discrepancy_figure.run(str(built["curves"]), str(out / "budget_cells.csv"), str(out))
     html, latex = render_report(*args, discrepancy_dir=out)
     block = re.search(r'<section class="findings">(.*?)</section>', html, re.S).group(1)
     assert '<a href="#why-differ">' in block and 'id="why-differ"' in html

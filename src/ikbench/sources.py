@@ -1,21 +1,41 @@
-"""Code inputs of the workflow's jobs: the package files (and report templates) each job runs.
+"""Code inputs of the workflow's jobs: the package files (templates and data included) each job
+runs.
 
-Snakemake does not track imported modules, so every rule lists the package source files its
-job imports as inputs: editing one reruns exactly the jobs that run it.
+Snakemake does not track imported modules, so every rule lists the files its job runs as
+inputs: editing one reruns exactly the jobs that run it. A job's files are
+
+* the static import closure of its entry module ``ikbench.jobs.<job>`` and of
+  ``ikbench.jobs.entry`` (which every job's ``main`` or ``script:`` logs through): every
+  ``import`` statement, function-level ones included, and the parent packages' ``__init__``;
+* the modules of each solver the job looks up by name (``ikbench.solvers.registry`` imports
+  a solver's module only when it is asked for; :func:`ikbench.solvers.registry.solver_modules`);
+* the Jinja templates its modules name (a quoted name ending in .j2, under report/templates,
+  with what those include) and the package data files they name (a quoted "data/<file>").
+
+Each module is parsed once per process and each closure computed once (functools.cache): the
+Snakefile asks for the same jobs' files many times while it builds the DAG.
 """
 
 from __future__ import annotations
 
+import ast
+import functools
 import os
 import re
+from collections.abc import Iterable
 from pathlib import Path
 
-from ikbench.config import LM, base_solver, is_hybrid
+from ikbench.solvers.registry import solver_modules
 
-# Modules whose imports are not followed when collecting a rule's sources: the solver package
-# and its registry import every solver, but a job uses only the solver it names (its modules
-# are added explicitly by solver_roots).
-OPAQUE_MODULES = frozenset({"ikbench.solvers", "ikbench.solvers.registry"})
+__all__ = ["package_dir", "python_sources", "named_files", "job_sources", "workdir_path"]
+
+JOBS = "ikbench.jobs"
+ENTRY = "ikbench.jobs.entry"  # logging of every job: main() of a shell job, a script's log
+_TEMPLATE_NAME = re.compile(r"""["']([A-Za-z0-9_.-]+\.j2)["']""")
+_TEMPLATE_REFERENCE = re.compile(
+    r"""(?:\{%|\(\(\*)-?\s*(?:include|import|extends|from)\s+["']([^"']+\.j2)["']"""
+)
+_DATA_NAME = re.compile(r"""["']data/([A-Za-z0-9_.-]+)["']""")
 
 
 def package_dir() -> Path:
@@ -35,12 +55,16 @@ def _module_file(module: str, root: Path) -> Path | None:
     return None
 
 
-def _imports(module: str, path: Path, root: Path) -> set[str]:
-    import ast
+@functools.cache
+def _read(path: Path) -> str:
+    return path.read_text(encoding="utf-8")
 
-    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
-    is_package = path.name == "__init__.py"
-    package = module if is_package else module.rpartition(".")[0]
+
+@functools.cache
+def _imports(module: str, path: Path, root: Path) -> frozenset[str]:
+    """The ikbench modules named by the import statements of ``module`` (file ``path``)."""
+    tree = ast.parse(_read(path), filename=str(path))
+    package = module if path.name == "__init__.py" else module.rpartition(".")[0]
     found: set[str] = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
@@ -56,29 +80,77 @@ def _imports(module: str, path: Path, root: Path) -> set[str]:
             for alias in node.names:  # "from ikbench import kernels" imports a module
                 if _module_file(f"{base}.{alias.name}", root) is not None:
                     found.add(f"{base}.{alias.name}")
-    return {m for m in found if m == "ikbench" or m.startswith("ikbench.")}
+    return frozenset(m for m in found if m == "ikbench" or m.startswith("ikbench."))
 
 
-def python_sources(roots, skip=(), opaque=OPAQUE_MODULES, root: Path | None = None) -> list[str]:
-    """Files of the ikbench modules ``roots`` import, transitively (static: every import
-    statement, function-level ones included, plus the parent packages' __init__ files).
-    Modules in ``skip`` are left out; modules in ``opaque`` are included but not followed."""
-    root = root or package_dir()
+@functools.cache
+def _closure(roots: tuple[str, ...], root: Path) -> tuple[Path, ...]:
     seen: dict[str, Path] = {}
     stack = list(roots)
     while stack:
         module = stack.pop()
-        if module in seen or module in skip:
+        if module in seen:
             continue
         path = _module_file(module, root)
         if path is None:
             continue
         seen[module] = path
-        parents = module.split(".")
-        stack.extend(".".join(parents[:i]) for i in range(1, len(parents)))
-        if module not in opaque:
-            stack.extend(_imports(module, path, root))
-    return sorted(workdir_path(p) for p in set(seen.values()))
+        parts = module.split(".")
+        stack.extend(".".join(parts[:i]) for i in range(1, len(parts)))
+        stack.extend(_imports(module, path, root))
+    return tuple(sorted(set(seen.values())))
+
+
+def python_sources(roots: Iterable[str], root: Path | None = None) -> list[str]:
+    """Files of the ikbench modules ``roots`` import, transitively (static: every import
+    statement, function-level ones included, plus the parent packages' __init__ files).
+    ``root``: the package directory (default the installed package's)."""
+    files = _closure(tuple(sorted(set(roots))), (root or package_dir()).resolve())
+    return [workdir_path(p) for p in files]
+
+
+@functools.cache
+def _named(python_files: tuple[Path, ...], root: Path) -> tuple[Path, ...]:
+    templates = root / "report" / "templates"
+    texts = [_read(f) for f in python_files]
+    stack = sorted({n for text in texts for n in _TEMPLATE_NAME.findall(text)})
+    seen: set[str] = set()
+    while stack:
+        name = stack.pop()
+        if name in seen or not (templates / name).is_file():
+            continue
+        seen.add(name)
+        stack.extend(_TEMPLATE_REFERENCE.findall(_read(templates / name)))
+    data = {n for text in texts for n in _DATA_NAME.findall(text)}
+    files = [templates / n for n in seen] + [root / "data" / n for n in data]
+    return tuple(sorted(f for f in files if f.is_file()))
+
+
+def named_files(python_files: Iterable[str | os.PathLike], root: Path | None = None) -> list[str]:
+    """The templates (report/templates/*.j2, with every template those include, import or
+    extend) and package data files (data/<file>) that ``python_files`` name as quoted
+    strings."""
+    files = tuple(sorted(Path(f).resolve() for f in python_files))
+    return [workdir_path(p) for p in _named(files, (root or package_dir()).resolve())]
+
+
+@functools.cache
+def _job_files(job: str, solvers: tuple[str, ...], root: Path) -> tuple[Path, ...]:
+    roots = [f"{JOBS}.{job}", ENTRY, *(m for s in solvers for m in solver_modules(s))]
+    if _module_file(roots[0], root) is None:
+        raise ValueError(f"no entry module {roots[0]} for job {job!r}")
+    python = _closure(tuple(sorted(set(roots))), root)
+    return python + _named(python, root)
+
+
+def job_sources(job: str, solvers: Iterable[str] = (), root: Path | None = None) -> list[str]:
+    """Code inputs of one job: the files of ``ikbench.jobs.<job>`` (and jobs.entry) and all
+    they import, of the modules of each solver in ``solvers`` (the solvers the job looks up by
+    name), and the templates and data files those name. ValueError for an unknown job or
+    solver."""
+    names = tuple(sorted(set(solvers)))
+    files = _job_files(job, names, (root or package_dir()).resolve())
+    return [workdir_path(p) for p in files]
 
 
 def workdir_path(path: str | os.PathLike) -> str:
@@ -88,102 +160,3 @@ def workdir_path(path: str | os.PathLike) -> str:
     path = os.path.abspath(path)
     relative = os.path.relpath(path)
     return path if relative == ".." or relative.startswith(".." + os.sep) else relative
-
-
-def solver_roots(solver: str) -> list[str]:
-    """The modules of one solver: ikbench.solvers.<x> for X (by convention the lower-case
-    name, ikbench.solvers.lm for "LM"), plus the hybrid wrapper for "X+LM"."""
-    roots = ["ikbench.solvers", "ikbench.solvers.registry", "ikbench.solvers.base"]
-    module = f"ikbench.solvers.{base_solver(solver).lower()}"
-    if _module_file(module, package_dir()) is None:  # unknown layout: depend on every solver
-        return roots + [m for m in _solver_modules()]
-    roots.append(module)
-    if is_hybrid(solver):
-        roots.append("ikbench.solvers.hybrid")
-    return roots
-
-
-def _solver_modules() -> list[str]:
-    folder = package_dir() / "solvers"
-    return [
-        f"ikbench.solvers.{p.stem}" for p in sorted(folder.glob("*.py")) if p.stem != "__init__"
-    ]
-
-
-_NOT_MONTECARLO = ("ikbench.tuning", "ikbench.trajectory", "ikbench.config")
-
-
-def rule_sources(rule: str, solver: str | None = None) -> list[str]:
-    """The package source files a rule's job imports (its code inputs), by rule name:
-    compile, poses, montecarlo (per solver), gather, lm, tune (per solver), trajectory (per
-    solver), trajectory_gather."""
-    if rule == "compile":
-        return python_sources(
-            ["ikbench.runner", "ikbench.kernels", "ikbench.lm", *_solver_modules()],
-            skip=_NOT_MONTECARLO, opaque=(),
-        )  # fmt: skip
-    if rule == "poses":
-        return python_sources(["ikbench.study_poses"])
-    if rule == "gather":
-        return python_sources(["ikbench.runner"], skip=(*_NOT_MONTECARLO, "ikbench.solvers",
-                              "ikbench.lm", "ikbench.objective", "ikbench.analytic"))  # fmt: skip
-    if rule == "lm":
-        return python_sources(["ikbench.runner"], skip=(*_NOT_MONTECARLO, "ikbench.solvers"))
-    if rule == "trajectory_gather":
-        return python_sources(["ikbench.trajectory"], skip=("ikbench.solvers",
-                              "ikbench.objective", "ikbench.lm"))  # fmt: skip
-    if solver is None:
-        raise ValueError(f"rule {rule!r} needs a solver")
-    uses_lm = solver == LM or is_hybrid(solver)
-    lm_skip = () if uses_lm else ("ikbench.lm",)
-    if rule == "montecarlo":
-        return python_sources(["ikbench.runner", *solver_roots(solver)],
-                              skip=(*_NOT_MONTECARLO, *lm_skip))  # fmt: skip
-    if rule == "tune":
-        return python_sources(["ikbench.tuning", *solver_roots(solver), *solver_roots("PSO")],
-                              skip=("ikbench.trajectory", "ikbench.config", *lm_skip))  # fmt: skip
-    if rule == "trajectory":
-        return python_sources(["ikbench.trajectory", *solver_roots(solver)],
-                              skip=("ikbench.tuning", "ikbench.config", *lm_skip))  # fmt: skip
-    raise ValueError(f"no sources known for rule {rule!r}")
-
-
-# ---------------------------------------------------------------------------- report side
-REPORT_JOBS = "ikbench.report.jobs"
-_TEMPLATE_NAME = re.compile(r"""["']([A-Za-z0-9_.-]+\.j2)["']""")
-_TEMPLATE_REFERENCE = re.compile(
-    r"""(?:\{%|\(\(\*)-?\s*(?:include|import|extends|from)\s+["']([^"']+\.j2)["']"""
-)
-
-
-def template_sources(python_files, folder: Path | None = None) -> list[str]:
-    """The Jinja templates (under ``folder``, default the package's report/templates) that
-    ``python_files`` name as string literals (a quoted name ending in .j2), plus every
-    template those include, import or extend, transitively."""
-    folder = folder or package_dir() / "report" / "templates"
-    names = {n for f in python_files for n in _TEMPLATE_NAME.findall(Path(f).read_text("utf-8"))}
-    stack, seen = sorted(names), set()
-    while stack:
-        name = stack.pop()
-        path = folder / name
-        if name in seen or not path.is_file():
-            continue
-        seen.add(name)
-        stack.extend(_TEMPLATE_REFERENCE.findall(path.read_text(encoding="utf-8")))
-    return sorted(workdir_path(folder / name) for name in seen)
-
-
-def job_sources(entry: str, *modules: str) -> list[str]:
-    """Code inputs of one command of a multi-command entry point (``python -m <entry> <cmd>``):
-    the entry module itself (not followed: it imports each command's modules inside that
-    command's function), ``modules`` (what the command uses) with all they import, and the
-    templates those render."""
-    python = python_sources([entry, *modules], opaque=OPAQUE_MODULES | {entry})
-    return python + template_sources(python)
-
-
-def report_job_sources(module: str) -> list[str]:
-    """Code inputs of a report-side job (``python -m ikbench.report.jobs <command>``)."""
-    return job_sources(REPORT_JOBS, module)
-
-

@@ -221,29 +221,3 @@ def read_pose_set(path: str | os.PathLike, names=None) -> dict[str, Pose]:
         entries = {n: entries[n] for n in names}
     plain = {n: {"position": e["position"], "rotation": e["rotation"]} for n, e in entries.items()}
     return poses_from_config(plain)
-
-
-def main(argv=None) -> int:
-    """``python -m ikbench.study_poses --spec JSON --out FILE``: write a study's pose set."""
-    import argparse
-    import json
-    import logging
-
-    from ikbench.joblog import setup_logging
-
-    parser = argparse.ArgumentParser(prog="python -m ikbench.study_poses", description=main.__doc__)
-    parser.add_argument("--spec", required=True, type=json.loads, help="ikbench.config.poses_spec")
-    parser.add_argument("--out", required=True)
-    args = parser.parse_args(argv)
-    setup_logging()
-    records = build_pose_set(args.spec)
-    write_pose_set(records, args.out, study=args.spec.get("study", ""))
-    ill = sum(r.ill_conditioned for r in records)
-    logging.getLogger("ikbench.study_poses").info(
-        "%d poses (%d ill-conditioned) -> %s", len(records), ill, args.out
-    )
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -3,19 +3,15 @@
 Writes, into ``out_dir``: league_table.csv, goal.csv, friedman.csv, ranks.csv, wilcoxon.csv and
 league_ecdf.png (success-versus-time ECDFs of the random queries, log time axis, the time limit
 marked); then the HTML page (jinja2 template ``league.html.j2``) with the protocol, the caveat
-that times depend on the machine, the goal check against TRAC-IK, the tables and the figure.
-
-    python -m ikbench.league.page --spec JSON --runs runs.parquet --out-dir DIR --html PAGE
+that times depend on the machine, the goal check against TRAC-IK, the tables and the figure (rule league_page:
+:mod:`ikbench.jobs.league_page`).
 """
 
 from __future__ import annotations
 
-import argparse
 import base64
-import json
 import os
-import sys
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from pathlib import Path
 
 import jinja2
@@ -26,7 +22,7 @@ from ikbench.atomic import atomic_output, write_text_atomic
 from ikbench.formatting import format_value
 from ikbench.league import summary
 
-__all__ = ["REFERENCE", "GOAL_RATE", "ecdf_figure", "write_league", "main"]
+__all__ = ["REFERENCE", "GOAL_RATE", "ecdf_figure", "write_league"]
 
 REFERENCE = "TRAC-IK"
 FLOOR = "Analytic"  # the closed form: the floor, not a contender for the goal
@@ -195,18 +191,3 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str) -> 
     env = jinja2.Environment(loader=jinja2.PackageLoader("ikbench.report", "templates"),
                              autoescape=jinja2.select_autoescape(["html"]))  # fmt: skip
     write_text_atomic(env.get_template("league.html.j2").render(**context), html)
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m ikbench.league.page")
-    parser.add_argument("--spec", required=True, type=json.loads)
-    parser.add_argument("--runs", required=True)
-    parser.add_argument("--out-dir", required=True)
-    parser.add_argument("--html", required=True)
-    args = parser.parse_args(argv)
-    write_league(args.spec, pd.read_parquet(args.runs), args.out_dir, args.html)
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -1,0 +1,17 @@
+"""Rule league_page (script: workflow/scripts/league_page.py): the league table, goal check,
+paired tests, ECDF figure and report/league.html."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import pandas as pd
+
+from ikbench.league.page import write_league
+
+__all__ = ["run"]
+
+
+def run(spec: Mapping, runs: str, out_dir: str, html: str) -> None:
+    """spec: league.spec.summary_spec; runs: the gathered runs (results/league/runs.parquet)."""
+    write_league(spec, pd.read_parquet(runs), out_dir, html)

@@ -1,0 +1,186 @@
+"""ikbench.sources: a job's code inputs are the import closure of its entry module (plus the
+modules of the solvers it names, and the templates and data its modules name), without skip
+lists, memoised."""
+
+from __future__ import annotations
+
+import ast
+import inspect
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from ikbench import sources as iksrc
+
+PACKAGE = iksrc.package_dir()
+PAPER_SOLVERS = ["PSO", "GWO", "GA", "JADE", "ALO"]
+
+
+def _rel(paths, root: Path = PACKAGE) -> set[str]:
+    return {Path(p).resolve().relative_to(root.resolve()).as_posix() for p in paths}
+
+
+# ---------------------------------------------------------------------------- real jobs
+JOB_ENTRY = {"__init__.py", "joblog.py", "jobs/__init__.py", "jobs/entry.py"}
+EXPECTED = {
+    ("gather", ()): JOB_ENTRY | {"atomic.py", "gather.py", "jobs/gather.py", "records.py"},
+    ("pdf", ()): JOB_ENTRY | {"jobs/pdf.py", "report/__init__.py", "report/latex.py"},
+    ("montecarlo", ("PSO",)): JOB_ENTRY
+    | {
+        "jobs/montecarlo.py",
+        "runner.py",
+        "analytic.py",
+        "angles.py",
+        "atomic.py",
+        "kernels.py",
+        "objective.py",
+        "pose.py",
+        "pose_error.py",
+        "records.py",
+        "robot.py",
+        "seeding.py",
+        "study_poses.py",
+        "warmup.py",
+        "solvers/__init__.py",
+        "solvers/base.py",
+        "solvers/registry.py",
+        "solvers/_random.py",
+        "solvers/_bounds.py",
+        "solvers/pso.py",
+    },  # fmt: skip
+}
+
+
+@pytest.mark.parametrize("job, solvers", sorted(EXPECTED))
+def test_job_sources_are_exactly_the_files_it_runs(job, solvers):
+    assert _rel(iksrc.job_sources(job, solvers)) == EXPECTED[(job, solvers)]
+
+
+def test_a_solver_job_depends_on_its_solver_alone():
+    ga = _rel(iksrc.job_sources("montecarlo", ["GA"]))
+    pso = _rel(iksrc.job_sources("montecarlo", ["PSO"]))
+    assert ga ^ pso == {"solvers/ga.py", "solvers/pso.py"}
+    hybrid = _rel(iksrc.job_sources("montecarlo", ["PSO+LM"]))
+    assert hybrid - pso == {"solvers/hybrid.py", "solvers/lm.py", "lm.py"}
+    assert {"solvers/lm.py", "lm.py"} <= _rel(iksrc.job_sources("montecarlo", ["LM"]))
+    assert {"solvers/alo.py", "solvers/_walks.py"} <= _rel(iksrc.job_sources("montecarlo", ["ALO"]))
+    tune = _rel(iksrc.job_sources("tune", ["GA"]))  # the wrapper PSO is imported statically
+    assert {"tuning.py", "solvers/ga.py", "solvers/pso.py"} <= tune
+    assert not {"solvers/gwo.py", "solvers/hybrid.py", "lm.py", "runner.py"} & tune
+
+
+def test_report_depends_on_every_solver_it_documents_and_its_templates():
+    report = _rel(iksrc.job_sources("report", PAPER_SOLVERS))
+    assert {f"solvers/{s.lower()}.py" for s in PAPER_SOLVERS} <= report
+    assert {"report/methods.py", "report/templates/report.html.j2", "data/paper.yaml"} <= report
+    assert "report/templates/studies.html.j2" not in report
+    tables = _rel(iksrc.job_sources("tables"))
+    assert {"tables/registry.py", "tables/ranking.py", "formatting.py", "data/paper.yaml"} <= tables
+    assert not {p for p in tables if p.startswith("solvers/") or p.startswith("report/")}
+
+
+def test_discrepancy_jobs_do_not_depend_on_the_table_builders():
+    for job in ("discrepancy_budget", "discrepancy_score", "discrepancy_figure"):
+        files = _rel(iksrc.job_sources(job))
+        assert "data/paper.yaml" in files and not {p for p in files if p.startswith("tables/")}
+
+
+JOBS = sorted(p.stem for p in (PACKAGE / "jobs").glob("*.py") if p.stem not in ("__init__",))
+SOLVER_OF = {"montecarlo": "JADE+LM", "tune": "GA", "trajectory": "LM", "league_shard": "TRAC-IK"}
+
+
+def test_every_module_a_job_loads_is_in_its_sources():
+    """Independently of the static analysis: the ikbench modules a fresh interpreter holds after
+    importing each entry module (and looking up its solver) are among the job's sources."""
+    code = (
+        "import importlib, json, sys\n"
+        "job, solver = sys.argv[1], sys.argv[2]\n"
+        "importlib.import_module('ikbench.jobs.' + job)\n"
+        "if solver:\n"
+        "    from ikbench.solvers.registry import get_solver\n"
+        "    get_solver(solver)\n"
+        "print(json.dumps(sorted(getattr(m, '__file__', None) or '' for n, m in\n"
+        "      list(sys.modules.items()) if n == 'ikbench' or n.startswith('ikbench.'))))\n"
+    )
+    for job in JOBS:
+        if job == "entry":
+            continue
+        solver = SOLVER_OF.get(job, "")
+        out = subprocess.run([sys.executable, "-c", code, job, solver], capture_output=True,
+                             text=True, check=True, timeout=300).stdout  # fmt: skip
+        loaded = _rel(f for f in json.loads(out) if f)
+        sources = _rel(iksrc.job_sources(job, [solver] if solver else []))
+        assert loaded <= sources, (job, loaded - sources)
+
+
+def test_no_skip_lists():
+    assert list(inspect.signature(iksrc.job_sources).parameters) == ["job", "solvers", "root"]
+    assert list(inspect.signature(iksrc.python_sources).parameters) == ["roots", "root"]
+    assert not [name for name in vars(iksrc) if "SKIP" in name.upper() or "OPAQUE" in name.upper()]
+
+
+def test_unknown_job_or_solver_is_a_clear_error():
+    with pytest.raises(ValueError, match=r"no entry module ikbench\.jobs\.nope for job 'nope'"):
+        iksrc.job_sources("nope")
+    with pytest.raises(ValueError, match="unknown solver 'DE'"):
+        iksrc.job_sources("montecarlo", ["DE"])
+
+
+# ---------------------------------------------------------------------------- synthetic package
+def _package(root: Path, files: dict[str, str]) -> Path:
+    for name, text in files.items():
+        path = root / "ikbench" / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text, encoding="utf-8")
+    return root / "ikbench"
+
+
+SYNTHETIC = {
+    "__init__.py": "",
+    "jobs/__init__.py": "",
+    "jobs/entry.py": "import logging\n",
+    "jobs/a.py": "from ikbench import b\n",
+    "jobs/other.py": "from ikbench.c import helper\n",
+    "b.py": "def f():\n    from ikbench.c import helper  # lazy: inside a function\n",
+    "c.py": "from . import b  # a cycle b -> c -> b\nTEMPLATE = 'page.html.j2'\n"
+    "DATA = 'data/values.yaml'\ndef helper():\n    pass\n",
+    "d.py": "import ikbench.b\n",  # imported by nobody
+    "e.py": "import importlib\nimportlib.import_module('ikbench.d')  # not an import statement\n",
+    "report/templates/page.html.j2": "{% include 'part.html.j2' %}\n",
+    "report/templates/part.html.j2": "part\n",
+    "report/templates/unused.html.j2": "\n",
+    "data/values.yaml": "x: 1\n",
+    "data/other.yaml": "y: 2\n",
+}
+
+
+def test_closure_follows_cycles_and_lazy_imports_of_a_synthetic_package(tmp_path):
+    root = _package(tmp_path, SYNTHETIC)
+    files = _rel(iksrc.job_sources("a", root=root), root)
+    assert files == {"__init__.py", "jobs/__init__.py", "jobs/entry.py", "jobs/a.py", "b.py",
+                     "c.py", "report/templates/page.html.j2", "report/templates/part.html.j2",
+                     "data/values.yaml"}  # fmt: skip
+    assert _rel(iksrc.python_sources(["ikbench.e"], root), root) == {"__init__.py", "e.py"}
+
+
+def test_each_module_is_parsed_once_and_each_job_computed_once(tmp_path, monkeypatch):
+    root = _package(tmp_path, SYNTHETIC)
+    parsed: list[str] = []
+    real_parse = ast.parse
+
+    def counting_parse(source, filename="<unknown>", *args, **kwargs):
+        parsed.append(Path(filename).name)
+        return real_parse(source, filename, *args, **kwargs)
+
+    monkeypatch.setattr(ast, "parse", counting_parse)
+    first = iksrc.job_sources("a", root=root)
+    assert sorted(parsed) == ["__init__.py", "__init__.py", "a.py", "b.py", "c.py", "entry.py"]
+    with monkeypatch.context() as no_reads:
+        no_reads.setattr(Path, "read_text", lambda *a, **k: pytest.fail("a file was read again"))
+        assert iksrc.job_sources("a", root=root) == first
+    parsed.clear()
+    iksrc.job_sources("other", root=root)  # shares b, c and the package files with "a"
+    assert parsed == ["other.py"]
