@@ -250,16 +250,15 @@ def test_config_key_reruns_exactly_its_jobs(complete, key):
     assert _rerun_rules(complete, config=name) == expected
 
 
-# The discrepancy jobs read the paper's numbers through ikbench.paper, and importing it
-# runs tables/__init__.py, which imports every table builder (and so fmt.py and the stats): all
-# of those are their code inputs. The budget figure draws with ikbench.figures.style, whose
-# package imports arm.py.
+# The discrepancy jobs read the paper's numbers through ikbench.paper and test with
+# ikbench.stats (not through the table builders); the budget figure draws with
+# ikbench.figures.style alone. Downstream jobs rerun too (their inputs change).
 DISCREPANCY_JOBS = {"discrepancy_budget", "discrepancy_score", "discrepancy_figure"}
 RERUNS_BY_FILE = {
     "src/ikbench/report/templates/studies.html.j2": set(),  # the studies report only
     "src/ikbench/report/templates/report.html.j2": {*REPORT, "all"},
-    "src/ikbench/figures/arm.py": {"figures", "discrepancy_figure", *REPORT, "all"},
-    "src/ikbench/formatting.py": {"tables", "figures", *REPORT, "all"} | DISCREPANCY_JOBS,
+    "src/ikbench/figures/arm.py": {"figures", *REPORT, "all"},
+    "src/ikbench/formatting.py": {"tables", "figures", *REPORT, "all"},
     "src/ikbench/stats/ranks.py": {"stats", "tables", "figures", *REPORT, "all"} | DISCREPANCY_JOBS,
 }
 
@@ -272,6 +271,44 @@ def test_source_edit_reruns_exactly_its_jobs(complete, tmp_path):
         with open(workdir / path, "a", encoding="utf-8") as fh:
             fh.write("\n{# edited #}\n" if path.endswith(".j2") else "\n# edited\n")
         assert _rerun_rules(workdir, env) == expected, path
+
+
+def _edit_docstring(path: Path) -> None:
+    text = path.read_text(encoding="utf-8")
+    path.write_text(text.replace('"""', '"""Edited. ', 1), encoding="utf-8")
+
+
+def _append_comment(path: Path) -> None:
+    with open(path, "a", encoding="utf-8") as fh:
+        fh.write("\n# edited\n")
+
+
+# solver module edited, how, and per rule the solvers of the jobs that rerun for it (the wrapper
+# PSO tunes every solver, so editing PSO reruns every tuning job)
+SOLVER_EDITS = {
+    "src/ikbench/solvers/pso.py": (_append_comment, {"montecarlo": {"PSO"}, "trajectory": {"PSO"},
+                                                     "tune": set(SOLVERS)}),
+    "src/ikbench/solvers/gwo.py": (_edit_docstring, {"montecarlo": {"GWO"}, "trajectory": {"GWO"},
+                                                     "tune": {"GWO"}}),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("path", sorted(SOLVER_EDITS))
+def test_solver_edit_reruns_that_solvers_jobs_and_the_report(complete, tmp_path, path):
+    """A solver's module is a code input of its own shards, trajectory and tuning jobs (not of
+    another solver's) and of the report, which documents its defaults and docstring."""
+    edit, expected = SOLVER_EDITS[path]
+    workdir, env = copy_checkout(complete, tmp_path / "checkout")
+    edit(workdir / path)
+    jobs = dry_run(workdir, env=env)
+    for rule, solvers in expected.items():
+        found = {re.search(r"solver=([^,]+)", j["wildcards"]).group(1)
+                 for j in jobs if j["rule"] == rule}  # fmt: skip
+        assert found == solvers, rule
+        for job in (j for j in jobs if j["rule"] == rule):
+            assert f"Updated input files: {path}" in job["reason"], job
+    (report,) = [job for job in jobs if job["rule"] == "report"]
+    assert path in report["reason"].split(";")[0], report["reason"]
 
 
 def test_second_invocation_has_nothing_to_do(complete):

@@ -26,7 +26,8 @@ from ikbench import shards as ikshards
 from ikbench.league import spec as league_spec
 from ikbench.discrepancy.hypotheses import hypothesis_studies
 
-# The interpreter that runs Snakemake runs every job (python -m ikbench.<module> ...).
+# The interpreter that runs Snakemake runs every job (python -m ikbench.jobs.<job> ..., and the
+# script: rules' workflow/scripts/<job>.py).
 PYTHON = sys.executable
 
 # The paper, the extra studies and the discrepancy stage's hypotheses (results/discrepancy/<h>).
@@ -92,16 +93,19 @@ for _name, _study in STUDIES.items() if workflow.is_main_process else ():
 
 
 # ------------------------------------------------------------------------------ inputs
+# Code inputs (ikbench.sources): iksrc.job_sources(<job>) for a job that names no solver; a job
+# of one solver adds that solver's modules (the registry imports a solver's module only when a
+# job asks for that solver).
 def montecarlo_sources(wildcards):
-    return iksrc.rule_sources("montecarlo", wildcards.solver)
+    return iksrc.job_sources("montecarlo", [wildcards.solver])
 
 
 def tune_sources(wildcards):
-    return iksrc.rule_sources("tune", wildcards.solver)
+    return iksrc.job_sources("tune", [wildcards.solver])
 
 
 def trajectory_sources(wildcards):
-    return iksrc.rule_sources("trajectory", wildcards.solver)
+    return iksrc.job_sources("trajectory", [wildcards.solver])
 
 
 def montecarlo_tuned(wildcards):
@@ -187,8 +191,7 @@ def league_shards(wildcards):
 
 
 def league_sources(wildcards):
-    roots = ["ikbench.league.run", "ikbench.league.queries", "ikbench.runner"]
-    return iksrc.python_sources([*roots, *iksrc.solver_roots(wildcards.league_solver)])
+    return iksrc.job_sources("league_shard", [wildcards.league_solver])
 
 
 def league_shard_params(wildcards):

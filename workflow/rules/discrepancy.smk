@@ -10,7 +10,7 @@ rule discrepancy_budget:
     """
     input:
         curves=f"{PAPER_ROOT}/curves.parquet",
-        src=DISCREPANCY_SRC["budget"],
+        src=iksrc.job_sources("discrepancy_budget"),
     output:
         cells=DISCREPANCY_OUT["cells"],
         shared=DISCREPANCY_OUT["shared"],
@@ -20,10 +20,8 @@ rule discrepancy_budget:
         f"{PAPER_ROOT}/benchmarks/discrepancy/budget.tsv"
     params:
         spec=ikc.to_json(budget_spec(config)),
-    shell:
-        "{PYTHON:q} -m ikbench.discrepancy.jobs budget --spec {params.spec:q}"
-        " --curves {input.curves:q} --cells-out {output.cells:q}"
-        " --shared-out {output.shared:q} > {log:q} 2>&1"
+    script:
+        "../scripts/discrepancy_budget.py"
 
 
 rule discrepancy_score:
@@ -34,7 +32,7 @@ rule discrepancy_score:
         curves=f"{PAPER_ROOT}/curves.parquet",
         shared=DISCREPANCY_OUT["shared"],
         hypotheses=hypothesis_runs,
-        src=DISCREPANCY_SRC["score"],
+        src=iksrc.job_sources("discrepancy_score"),
     output:
         scores=DISCREPANCY_OUT["scores"],
         cells=DISCREPANCY_OUT["score_cells"],
@@ -46,11 +44,8 @@ rule discrepancy_score:
     params:
         spec=ikc.to_json(stage_spec(config)),
         pairs=hypothesis_pairs,
-    shell:
-        "{PYTHON:q} -m ikbench.discrepancy.jobs score --spec {params.spec:q}"
-        " --runs {input.runs:q} --curves {input.curves:q} --shared {input.shared:q}"
-        " --hypothesis {params.pairs} --scores-out {output.scores:q}"
-        " --cells-out {output.cells:q} --conclusions-out {output.conclusions:q} > {log:q} 2>&1"
+    script:
+        "../scripts/discrepancy_score.py"
 
 
 rule discrepancy_figure:
@@ -59,7 +54,7 @@ rule discrepancy_figure:
     input:
         curves=f"{PAPER_ROOT}/curves.parquet",
         cells=DISCREPANCY_OUT["cells"],
-        src=DISCREPANCY_SRC["figure"],
+        src=iksrc.job_sources("discrepancy_figure"),
     output:
         png=DISCREPANCY_OUT["png"],
         pdf=DISCREPANCY_OUT["pdf"],
@@ -69,7 +64,5 @@ rule discrepancy_figure:
         f"{PAPER_ROOT}/benchmarks/discrepancy/figure.tsv"
     params:
         outdir=figures_folder,
-    shell:
-        "MPLBACKEND=Agg {PYTHON:q} -m ikbench.discrepancy.jobs figure --spec '{{}}'"
-        " --curves {input.curves:q} --cells {input.cells:q} --outdir {params.outdir:q}"
-        " > {log:q} 2>&1"
+    script:
+        "../scripts/discrepancy_figure.py"

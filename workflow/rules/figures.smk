@@ -10,7 +10,7 @@ rule figures:
         lm=f"{PAPER_ROOT}/lm.parquet",
         trajectory=paper_trajectory,
         stats=stats_files(PAPER_ROOT),
-        src=FIGURES_SRC,
+        src=iksrc.job_sources("figures"),
     output:
         png=[
             report(
@@ -31,8 +31,5 @@ rule figures:
         config=figures_config,
         outdir=figures_folder,
         targets=ECDF_TARGETS,
-    shell:
-        "MPLBACKEND=Agg {PYTHON:q} -m ikbench.report.jobs figures --config {params.config:q}"
-        " --outdir {params.outdir:q} --runs {input.runs:q} --curves {input.curves:q}"
-        " --lm {input.lm:q} --trajectory '{input.trajectory}' --stats {input.stats:q}"
-        " --targets {params.targets:q} > {log:q} 2>&1"
+    script:
+        "../scripts/figures.py"

@@ -7,7 +7,7 @@ rule gather:
     input:
         runs=gather_runs,
         curves=gather_curves,
-        src=iksrc.rule_sources("gather"),
+        src=iksrc.job_sources("gather"),
     output:
         runs="{root}/runs.parquet",
         curves="{root}/curves.parquet",
@@ -18,6 +18,6 @@ rule gather:
     params:
         spec=gather_params,
     shell:
-        "{PYTHON:q} -m ikbench.runner gather --spec {params.spec:q} --runs {input.runs:q}"
+        "{PYTHON:q} -m ikbench.jobs.gather --spec {params.spec:q} --runs {input.runs:q}"
         " --curves {input.curves:q} --out {output.runs:q} --curves-out {output.curves:q}"
         " > {log:q} 2>&1"

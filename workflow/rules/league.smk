@@ -9,7 +9,7 @@
 rule league_queries:
     """The paired queries: paper poses, the workspace set and the random configurations."""
     input:
-        src=iksrc.python_sources(["ikbench.league.run", "ikbench.league.queries"]),
+        src=iksrc.job_sources("league_queries"),
     output:
         f"{LEAGUE}/queries.parquet",
     log:
@@ -17,7 +17,7 @@ rule league_queries:
     params:
         spec=ikc.to_json(league_spec.queries_spec(config)),
     shell:
-        "{PYTHON:q} -m ikbench.league.run queries --spec {params.spec:q} --out {output:q}"
+        "{PYTHON:q} -m ikbench.jobs.league_queries --spec {params.spec:q} --out {output:q}"
         " > {log:q} 2>&1"
 
 
@@ -39,7 +39,7 @@ rule league_shard:
     params:
         spec=league_shard_params,
     shell:
-        "{PYTHON:q} -m ikbench.league.run shard --spec {params.spec:q} --queries {input.queries:q}"
+        "{PYTHON:q} -m ikbench.jobs.league_shard --spec {params.spec:q} --queries {input.queries:q}"
         " --progress-every 1000 --out {output:q} > {log:q} 2>&1"
 
 
@@ -47,7 +47,7 @@ rule league_gather:
     """results/league/runs.parquet: every shard, checked complete."""
     input:
         shards=league_shards,
-        src=iksrc.python_sources(["ikbench.league.run"]),
+        src=iksrc.job_sources("league_gather"),
     output:
         f"{LEAGUE}/runs.parquet",
     log:
@@ -55,7 +55,7 @@ rule league_gather:
     params:
         spec=ikc.to_json(league_spec.gather_spec(config)),
     shell:
-        "{PYTHON:q} -m ikbench.league.run gather --spec {params.spec:q} --shards {input.shards:q}"
+        "{PYTHON:q} -m ikbench.jobs.league_gather --spec {params.spec:q} --shards {input.shards:q}"
         " --out {output:q} > {log:q} 2>&1"
 
 
@@ -63,7 +63,7 @@ rule league_page:
     """League table, goal check, paired tests, ECDF figure and report/league.html."""
     input:
         runs=f"{LEAGUE}/runs.parquet",
-        src=iksrc.python_sources(["ikbench.league.page"]),
+        src=iksrc.job_sources("league_page"),
     output:
         html="report/league.html",
         table=f"{LEAGUE}/league_table.csv",
@@ -73,9 +73,8 @@ rule league_page:
     params:
         spec=ikc.to_json(league_spec.summary_spec(config)),
         outdir=league_table_folder,
-    shell:
-        "{PYTHON:q} -m ikbench.league.page --spec {params.spec:q} --runs {input.runs:q}"
-        " --out-dir {params.outdir:q} --html {output.html:q} > {log:q} 2>&1"
+    script:
+        "../scripts/league_page.py"
 
 
 rule league:

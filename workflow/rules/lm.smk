@@ -6,7 +6,7 @@ rule lm:
     input:
         poses="{root}/poses.yaml",
         compiled=COMPILED,
-        src=iksrc.rule_sources("lm"),
+        src=iksrc.job_sources("lm"),
     output:
         "{root}/lm.parquet",
     log:
@@ -16,5 +16,5 @@ rule lm:
     params:
         spec=lm_params,
     shell:
-        "{PYTHON:q} -m ikbench.runner lm --spec {params.spec:q} --poses {input.poses:q}"
+        "{PYTHON:q} -m ikbench.jobs.lm --spec {params.spec:q} --poses {input.poses:q}"
         " --out {output:q} > {log:q} 2>&1"

@@ -5,7 +5,7 @@ rule compile:
     """Compile every numba kernel into the on-disk cache once, before the first jobs start in
     parallel. It has no code inputs on purpose: each consumer lists its own sources (so a code
     change reruns exactly the jobs that import the changed module), and a job whose kernels are
-    stale recompiles them under a file lock (ikbench.runner.warm_up_lock), one process at a time.
+    stale recompiles them under a file lock (ikbench.warmup.warm_up_lock), one process at a time.
     (A compile rule with code inputs would rerun on every code change and rerun every consumer;
     ancient() avoids that but makes Snakemake 9.27 skip consumers whose outputs are missing
     whenever compile itself must run.)"""
@@ -14,14 +14,14 @@ rule compile:
     log:
         f"{PAPER_ROOT}/logs/compile.log",
     shell:
-        "{PYTHON:q} -m ikbench.runner compile --out {output:q} > {log:q} 2>&1"
+        "{PYTHON:q} -m ikbench.jobs.compile --out {output:q} > {log:q} 2>&1"
 
 
 rule poses:
     """The study's pose set: configured poses with their analytic-IK certificate, or a
     generated workspace set (names known from the config)."""
     input:
-        src=iksrc.rule_sources("poses"),
+        src=iksrc.job_sources("poses"),
     output:
         "{root}/poses.yaml",
     log:
@@ -29,7 +29,7 @@ rule poses:
     params:
         spec=poses_params,
     shell:
-        "{PYTHON:q} -m ikbench.study_poses --spec {params.spec:q} --out {output:q} > {log:q} 2>&1"
+        "{PYTHON:q} -m ikbench.jobs.poses --spec {params.spec:q} --out {output:q} > {log:q} 2>&1"
 
 
 rule montecarlo:
@@ -50,6 +50,6 @@ rule montecarlo:
         spec=montecarlo_params,
         tuned=tuned_option,
     shell:
-        "{PYTHON:q} -m ikbench.runner montecarlo --spec {params.spec:q} --poses {input.poses:q}"
+        "{PYTHON:q} -m ikbench.jobs.montecarlo --spec {params.spec:q} --poses {input.poses:q}"
         " {params.tuned} --progress-every {PROGRESS_EVERY} --out {output.runs:q}"
         " --curves {output.curves:q} > {log:q} 2>&1"

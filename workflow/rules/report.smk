@@ -28,13 +28,8 @@ rule report:
         figures=input_figures_folder,
         benchmarks=f"{PAPER_ROOT}/benchmarks",
         discrepancy=input_discrepancy_folder,
-    shell:
-        "{PYTHON:q} -m ikbench.report.jobs report --config {params.config:q}"
-        " --html {output.html:q} --tex {output.tex:q} --tables-dir {params.tables:q}"
-        " --figures-dir {params.figures:q} --runs {input.runs:q} --lm {input.lm:q}"
-        " --trajectory '{input.trajectory}' --stats {input.stats:q}"
-        " --benchmarks {input.benchmarks:q} --benchmark-root {params.benchmarks:q}"
-        " --discrepancy-dir {params.discrepancy:q} --no-pdf > {log:q} 2>&1"
+    script:
+        "../scripts/report.py"
 
 
 rule report_pdf:
@@ -42,21 +37,24 @@ rule report_pdf:
     input:
         tex=rules.report.output.tex,
         figures=rules.figures.output.pdf,
+        src=iksrc.job_sources("pdf"),
     output:
         "report/report.pdf",
     log:
         f"{PAPER_ROOT}/logs/report_pdf.log",
     shell:
-        "{PYTHON:q} -m ikbench.report.jobs pdf --tex {input.tex:q} > {log:q} 2>&1"
+        "{PYTHON:q} -m ikbench.jobs.pdf --tex {input.tex:q} > {log:q} 2>&1"
 
 
 # ------------------------------------------------------------------------------ studies report
-# Its log and benchmark live under report/, so `studies` writes nothing in the paper's results/.
+# report/studies.html and .tex, and report/studies.pdf compiled from them (a target only where
+# pdflatex is installed: targets.smk). Their logs and benchmark live under report/, so `studies`
+# writes nothing in the paper's results/.
 rule studies_report:
-    """report/studies.html and .tex (+ .pdf when pdflatex exists): one section per study group."""
+    """report/studies.html and .tex: one section per study group."""
     input:
         results=studies_report_inputs,
-        src=STUDIES_SRC,
+        src=iksrc.job_sources("studies_report"),
     output:
         html=report("report/studies.html", caption="../report/studies.rst", category="Studies"),
         tex="report/studies.tex",
@@ -68,6 +66,19 @@ rule studies_report:
     params:
         config=studies_config,
         roots=studies_roots,
+    script:
+        "../scripts/studies_report.py"
+
+
+rule studies_pdf:
+    """report/studies.pdf: pdflatex on report/studies.tex (which includes its figure PDFs)."""
+    input:
+        tex=rules.studies_report.output.tex,
+        figures=rules.studies_report.output.figures,
+        src=iksrc.job_sources("pdf"),
+    output:
+        "report/studies.pdf",
+    log:
+        "report/logs/studies_pdf.log",
     shell:
-        "{PYTHON:q} -m ikbench.report.jobs studies --config {params.config:q}"
-        " --html {output.html:q} --tex {output.tex:q} --roots {params.roots} > {log:q} 2>&1"
+        "{PYTHON:q} -m ikbench.jobs.pdf --tex {input.tex:q} > {log:q} 2>&1"

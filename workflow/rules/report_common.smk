@@ -8,19 +8,15 @@ from ikbench.discrepancy.hypotheses import (
     hypothesis_names,
     stage_spec,
 )
-from ikbench.figures import figure_stems
+from ikbench.figures.registry import figure_stems
 from ikbench.stats import STATS_TABLES
-from ikbench.tables import table_stems
+from ikbench.tables.registry import table_stems
 
 TABLE_STEMS = table_stems()
 FIGURE_STEMS = figure_stems()
-PACKAGE_DATA = [iksrc.workdir_path(iksrc.package_dir() / "data" / "paper.yaml")]
-# Code inputs: the job's own module and what it imports, plus the templates it renders.
-STATS_SRC = iksrc.report_job_sources("ikbench.stats")
-TABLES_SRC = iksrc.report_job_sources("ikbench.tables") + PACKAGE_DATA
-FIGURES_SRC = iksrc.report_job_sources("ikbench.figures") + PACKAGE_DATA
-REPORT_SRC = iksrc.report_job_sources("ikbench.report.render") + PACKAGE_DATA
-STUDIES_SRC = iksrc.report_job_sources("ikbench.report.studies") + PACKAGE_DATA
+# The report documents each solver the paper study runs (its defaults and the "Choices" of its
+# module docstring): its code inputs hold those solvers' modules.
+REPORT_SRC = iksrc.job_sources("report", STUDIES[ikc.PAPER].solvers)
 # The config sections each report-side job reads (ikc.config_view also drops the keys that
 # only shape logs). The studies section is left out of the paper's, so adding a study does
 # not rerun the paper's tables, figures or report; report (the title) only reaches the report.
@@ -116,24 +112,13 @@ def studies_report_inputs(wildcards):
 
 
 def studies_roots(wildcards):
-    """study=root pairs of every extra study for the studies job."""
-    return " ".join(f"{name}={ikc.study_root(name)}" for name in EXTRA_STUDIES)
+    """{study: results folder} of every extra study for the studies job."""
+    return {name: ikc.study_root(name) for name in EXTRA_STUDIES}
 
 
 # ------------------------------------------------------------------------------ discrepancy
 DISCREPANCY = f"{PAPER_ROOT}/discrepancy"
 HYPOTHESES = hypothesis_names(config)
-# per command of ikbench.discrepancy.jobs: the modules that command imports
-DISCREPANCY_JOBS = "ikbench.discrepancy.jobs"
-DISCREPANCY_SRC = {
-    "budget": iksrc.job_sources(DISCREPANCY_JOBS, "ikbench.discrepancy.budget",
-                              "ikbench.discrepancy.scoring") + PACKAGE_DATA,
-    "score": iksrc.job_sources(DISCREPANCY_JOBS, "ikbench.discrepancy.variants",
-                             "ikbench.discrepancy.scoring", "ikbench.discrepancy.conclusions")
-    + PACKAGE_DATA,
-    "figure": iksrc.job_sources(DISCREPANCY_JOBS, "ikbench.discrepancy.figure",
-                              "ikbench.figures.style") + PACKAGE_DATA,
-}  # fmt: skip
 DISCREPANCY_OUT = {
     "cells": f"{DISCREPANCY}/budget_cells.csv",
     "shared": f"{DISCREPANCY}/budget_shared.csv",
@@ -150,7 +135,8 @@ def hypothesis_runs(wildcards):
 
 
 def hypothesis_pairs(wildcards, input):
-    return " ".join(
-        f"{name.removeprefix(PREFIX)}={path}"
+    """{hypothesis name: its runs.parquet} for the score job."""
+    return {
+        name.removeprefix(PREFIX): path
         for name, path in zip(HYPOTHESES, input.hypotheses, strict=True)
-    )
+    }

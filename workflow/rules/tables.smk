@@ -10,7 +10,7 @@ rule tables:
         trajectory=paper_trajectory,
         tuning=paper_tuning,
         stats=stats_files(PAPER_ROOT),
-        src=TABLES_SRC,
+        src=iksrc.job_sources("tables"),
     output:
         csv=[f"{PAPER_ROOT}/tables/{s}.csv" for s in TABLE_STEMS],
         tex=[f"{PAPER_ROOT}/tables/{s}.tex" for s in TABLE_STEMS],
@@ -31,8 +31,5 @@ rule tables:
     params:
         config=tables_config,
         outdir=tables_folder,
-    shell:
-        "{PYTHON:q} -m ikbench.report.jobs tables --config {params.config:q}"
-        " --outdir {params.outdir:q} --runs {input.runs:q} --lm {input.lm:q}"
-        " --trajectory '{input.trajectory}' --stats {input.stats:q} --tuning {input.tuning:q}"
-        " > {log:q} 2>&1"
+    script:
+        "../scripts/tables.py"

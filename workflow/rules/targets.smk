@@ -30,6 +30,8 @@ def study_targets(wildcards):
     targets += [f for name in EXTRA_STUDIES for f in stats_files(ikc.study_root(name))]
     if EXTRA_STUDIES:
         targets += ["report/studies.html", "report/studies.tex"]
+        if shutil.which("pdflatex"):  # else the studies job's HTML and LaTeX are the report
+            targets.append("report/studies.pdf")
     return targets + [
         f for name, files in REBUILD_TARGETS.items() if name != ikc.PAPER for f in files
     ]

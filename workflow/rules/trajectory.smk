@@ -17,7 +17,7 @@ rule trajectory:
         spec=trajectory_params,
         tuned=tuned_option,
     shell:
-        "{PYTHON:q} -m ikbench.trajectory run --spec {params.spec:q} {params.tuned}"
+        "{PYTHON:q} -m ikbench.jobs.trajectory --spec {params.spec:q} {params.tuned}"
         " --out {output:q} > {log:q} 2>&1"
 
 
@@ -25,10 +25,10 @@ rule trajectory_gather:
     """results/trajectory.parquet: one row per solver x run x waypoint."""
     input:
         parts=trajectory_parts,
-        src=iksrc.rule_sources("trajectory_gather"),
+        src=iksrc.job_sources("trajectory_gather"),
     output:
         f"{PAPER_ROOT}/trajectory.parquet",
     log:
         f"{PAPER_ROOT}/logs/trajectory_gather.log",
     shell:
-        "{PYTHON:q} -m ikbench.trajectory gather {input.parts:q} --out {output:q} > {log:q} 2>&1"
+        "{PYTHON:q} -m ikbench.jobs.trajectory_gather {input.parts:q} --out {output:q} > {log:q} 2>&1"

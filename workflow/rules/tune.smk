@@ -16,5 +16,5 @@ rule tune:
     params:
         spec=tune_params,
     shell:
-        "{PYTHON:q} -m ikbench.tuning --spec {params.spec:q} --out {output.yaml:q}"
+        "{PYTHON:q} -m ikbench.jobs.tune --spec {params.spec:q} --out {output.yaml:q}"
         " --trace {output.trace:q} > {log:q} 2>&1"
