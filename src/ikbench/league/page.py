@@ -3,8 +3,8 @@
 Writes, into ``out_dir``: league_table.csv, goal.csv, friedman.csv, ranks.csv, wilcoxon.csv and
 league_ecdf.png (success-versus-time ECDFs of the random queries, log time axis, the time limit
 marked); then the HTML page (jinja2 template ``league.html.j2``) with the protocol, the caveat
-that times depend on the machine, the goal check against TRAC-IK, the tables and the figure (rule league_page:
-:mod:`ikbench.jobs.league_page`).
+that times depend on the machine, the goal check against TRAC-IK, the tables and the figure
+(rule league_page: :mod:`ikbench.jobs.league_page`).
 """
 
 from __future__ import annotations
