@@ -308,7 +308,8 @@ def test_solver_edit_reruns_that_solvers_jobs_and_the_report(complete, tmp_path,
         for job in (j for j in jobs if j["rule"] == rule):
             assert f"Updated input files: {path}" in job["reason"], job
     (report,) = [job for job in jobs if job["rule"] == "report"]
-    assert path in report["reason"].split(";")[0], report["reason"]
+    inputs = report["input"].split(", ")
+    assert path in inputs and "src/ikbench/solvers/tracik.py" not in inputs
 
 
 def test_second_invocation_has_nothing_to_do(complete):
