@@ -1,5 +1,5 @@
 # ikbench: the paper reproduction (Caballero-Mora et al., Appl. Syst. Innov. 2026, 9(7), 140).
-# Every key is described, typed and defaulted in workflow/schemas/config.schema.yaml.
+# Every key is described, typed and defaulted in src/ikbench/data/config.schema.yaml.
 # Lengths in metres, angles in radians unless a key ends in _deg.
 
 robot:

@@ -208,13 +208,25 @@ def test_missing_config_file(solve_fails, tmp_path):
         ("robot: [unclosed", "not valid YAML"),
         ("- 1\n- 2\n", "mapping"),
         ("poses: {}\n", "'robot'"),
-        ("robot: {}\nposes: [home]\n", "'poses' section"),
+        ("robot: {}\nposes: [home]\n", "config key robot: 'dh' is a required property"),
     ],
 )
 def test_malformed_config_file(solve_fails, tmp_path, text, message):
     path = tmp_path / "config.yaml"
     path.write_text(text)
     assert message in solve_fails("--pose", "home", "--solver", "LM", config=str(path))
+
+
+def test_unknown_config_key_fails_with_one_line(solve_fails, tmp_path, config):
+    """The config is validated against the packaged schema: a misspelt key is named."""
+    path = write_config(tmp_path, config, protocol={**config["protocol"], "runz": 10})
+    err = solve_fails("--pose", "home", "--solver", "LM", config=path)
+    errors = [line for line in err.splitlines() if "error:" in line]
+    assert errors == [
+        "ikbench solve: error: config key protocol.runz: unknown key; allowed here: "
+        "hyperparameters, master_seed, max_iterations, population, poses, poses_per_shard, "
+        "progress_every, runs, runs_per_shard, solvers, stagnation"
+    ]
 
 
 def test_bad_lm_section_names_the_key(solve_fails, tmp_path, config):

@@ -1,5 +1,6 @@
-"""ikbench.config: schema defaults, validation errors naming the key, resolved studies, job
-specs (what Snakemake records as params) and the per-rule source inputs."""
+"""ikbench.config (the packaged schema, its defaults, validation errors naming the key),
+ikbench.studies (resolved studies), ikbench.jobspecs (what Snakemake records as params), the
+cross checks of ikbench.configcheck and the per-rule source inputs."""
 
 from __future__ import annotations
 
@@ -12,7 +13,12 @@ import yaml
 
 from conftest import config_error
 from ikbench import config as ikc
+from ikbench import jobspecs as ikspec
 from ikbench import sources as iksrc
+from ikbench import studies as ikstudy
+from ikbench.configcheck import check_config
+from ikbench.solvers import metaheuristic_names
+from ikbench.study_poses import generated_pose_names
 
 REPO = Path(__file__).resolve().parents[1]
 CONFIG = REPO / "config" / "config.yaml"
@@ -30,8 +36,12 @@ def cfg(raw) -> dict:
     return ikc.validate_config(copy.deepcopy(raw))
 
 
+def _validate_and_check(cfg: dict) -> None:
+    check_config(ikc.validate_config(cfg))
+
+
 def _fails(cfg: dict, *fragments: str) -> str:
-    return config_error(ikc.validate_config, cfg, *fragments)
+    return config_error(_validate_and_check, cfg, *fragments)
 
 
 # ---------------------------------------------------------------------------- defaults
@@ -57,7 +67,7 @@ def test_defaults_fill_missing_sections(raw):
     assert cfg["statistics"]["alpha"] == 0.05
     assert cfg["tuning"]["validation"]["count"] == 3
     assert cfg["studies"] == {}
-    assert ikc.study_names(cfg) == ["paper"]
+    assert ikstudy.study_names(cfg) == ["paper"]
 
 
 def test_defaults_match_snakemake_validate(raw, tmp_path):
@@ -86,7 +96,7 @@ def test_every_key_is_described():
         if not isinstance(node, dict):
             return
         for name, sub in (node.get("properties") or {}).items():
-            if isinstance(sub, dict) and not described(sub) and name not in ikc.BASE_SOLVERS:
+            if isinstance(sub, dict) and not described(sub) and name not in metaheuristic_names():
                 missing.append(f"{where}.{name}")
             walk(sub, f"{where}.{name}")
         for key in ("additionalProperties", "items"):
@@ -108,7 +118,7 @@ def test_schema_hyperparameters_match_the_solvers():
     from ikbench.solvers import get_solver
 
     props = ikc.load_schema()["properties"]["solvers"]
-    for name in ikc.BASE_SOLVERS:
+    for name in metaheuristic_names():
         keys = set(props["properties"][name]["properties"]["hyperparameters"]["properties"])
         assert keys == set(get_solver(name).defaults), name
     hybrid = next(iter(props["patternProperties"].values()))
@@ -120,9 +130,9 @@ def test_config_hyperparameters_are_the_solver_defaults(cfg):
     """config.yaml states every paper value; they equal the solvers' built-in defaults."""
     from ikbench.solvers import get_solver
 
-    for name in (*ikc.BASE_SOLVERS, "JADE+LM"):
+    for name in (*metaheuristic_names(), "JADE+LM"):
         solver = get_solver(name)
-        assert solver.resolve(ikc.config_hyperparameters(cfg, name)) == dict(solver.defaults)
+        assert solver.resolve(ikstudy.config_hyperparameters(cfg, name)) == dict(solver.defaults)
 
 
 # ---------------------------------------------------------------------------- errors
@@ -187,7 +197,7 @@ def test_tuning_box_order(cfg):
 
 # ---------------------------------------------------------------------------- studies
 def test_paper_study(cfg):
-    s = ikc.study(cfg, "paper")
+    s = ikstudy.study(cfg, "paper")
     assert s.root == "results"
     assert s.poses == ("home", "industrial_painting", "near_singular")
     assert s.solvers == ("PSO", "GWO", "GA", "JADE", "ALO")
@@ -197,7 +207,7 @@ def test_paper_study(cfg):
 
 
 def test_extra_studies_inherit_the_protocol(cfg):
-    studies = ikc.studies(cfg)
+    studies = ikstudy.studies(cfg)
     assert list(studies) == [
         "paper", "penalty_none", "penalty_barrier", "penalty_smooth", "residual_physical",
         "workspace",
@@ -219,40 +229,41 @@ def test_extra_studies_inherit_the_protocol(cfg):
 
 
 def test_generated_names():
-    assert ikc.generated_pose_names({"count": 3, "prefix": "p"}) == ["p000", "p001", "p002"]
-    assert ikc.generated_pose_names({"count": 1001})[-1] == "ws1000"
+    assert generated_pose_names({"count": 3, "prefix": "p"}) == ["p000", "p001", "p002"]
+    assert generated_pose_names({"count": 1001})[-1] == "ws1000"
 
 
 # ---------------------------------------------------------------------------- specs
 def test_montecarlo_spec_depends_on_its_solver_only(cfg):
-    before = ikc.to_json(ikc.montecarlo_spec(cfg, "paper", "GA", "home", "0000"))
+    before = ikspec.to_json(ikspec.montecarlo_spec(cfg, "paper", "GA", "home", "0000"))
     other = copy.deepcopy(cfg)
     other["solvers"]["PSO"]["hyperparameters"]["c1"] = 1.5
-    assert ikc.to_json(ikc.montecarlo_spec(other, "paper", "GA", "home", "0000")) == before
-    assert ikc.to_json(ikc.montecarlo_spec(other, "paper", "PSO", "home", "0000")) != ikc.to_json(
-        ikc.montecarlo_spec(cfg, "paper", "PSO", "home", "0000")
+    assert ikspec.to_json(ikspec.montecarlo_spec(other, "paper", "GA", "home", "0000")) == before
+    changed = ikspec.montecarlo_spec(other, "paper", "PSO", "home", "0000")
+    assert ikspec.to_json(changed) != ikspec.to_json(
+        ikspec.montecarlo_spec(cfg, "paper", "PSO", "home", "0000")
     )
-    assert ikc.tune_spec(other, "GA") == ikc.tune_spec(cfg, "GA")
+    assert ikspec.tune_spec(other, "GA") == ikspec.tune_spec(cfg, "GA")
 
 
 def test_raising_runs_keeps_existing_shards(cfg):
-    spec = ikc.montecarlo_spec(cfg, "paper", "JADE", "near_singular", "0002")
+    spec = ikspec.montecarlo_spec(cfg, "paper", "JADE", "near_singular", "0002")
     more = copy.deepcopy(cfg)
     more["protocol"]["runs"] = 2000
-    assert ikc.montecarlo_spec(more, "paper", "JADE", "near_singular", "0002") == spec
-    assert ikc.study(more, "paper").n_shards == 2 * ikc.study(cfg, "paper").n_shards
+    assert ikspec.montecarlo_spec(more, "paper", "JADE", "near_singular", "0002") == spec
+    assert ikstudy.study(more, "paper").n_shards == 2 * ikstudy.study(cfg, "paper").n_shards
 
 
 def test_hybrid_hyperparameters(cfg):
-    hp = ikc.config_hyperparameters(cfg, "JADE+LM")
+    hp = ikstudy.config_hyperparameters(cfg, "JADE+LM")
     assert hp["p"] == 0.05 and hp["polish_tolerance"] == 1e-12
-    assert ikc.base_solver("JADE+LM") == "JADE" and ikc.base_solver("PSO") == "PSO"
+    assert ikstudy.base_solver("JADE+LM") == "JADE" and ikstudy.base_solver("PSO") == "PSO"
 
 
 def test_name_regex():
     import re
 
-    pattern = re.compile(f"(?:{ikc.name_regex(['JADE', 'JADE+LM', 'results/x'])})")
+    pattern = re.compile(f"(?:{ikspec.name_regex(['JADE', 'JADE+LM', 'results/x'])})")
     assert pattern.fullmatch("JADE+LM") and pattern.fullmatch("JADE")
     assert not pattern.fullmatch("JADExLM") and pattern.fullmatch("results/x")
 
@@ -289,16 +300,113 @@ def test_sources_exist():
 
 def test_test_config_has_two_shards_per_solver_and_pose():
     cfg = ikc.load_config(TEST_CONFIG)
-    paper = ikc.study(cfg, "paper")
+    paper = ikstudy.study(cfg, "paper")
     assert paper.n_shards == 2
-    assert set(paper.solvers) == set(ikc.BASE_SOLVERS)
-    assert [n for n in ikc.study_names(cfg) if n != "paper"] == ["tiny"]
+    assert set(paper.solvers) == set(metaheuristic_names())
+    assert [n for n in ikstudy.study_names(cfg) if n != "paper"] == ["tiny"]
 
 
-def test_success_limits_from_the_config_else_the_schema_default():
-    schema = ikc.load_schema()["properties"]["statistics"]["properties"]
-    defaults = (schema["success_position_mm"]["default"], schema["success_rotation_deg"]["default"])
-    assert ikc.success_limits({}) == defaults == (1.0, 1.0)
-    assert ikc.success_limits({"statistics": {"success_rotation_deg": 0.25}}) == (1.0, 0.25)
-    section = {"success_position_mm": 2, "success_rotation_deg": 3}
-    assert ikc.success_limits({"statistics": section}) == (2.0, 3.0)
+def test_success_limits_from_the_config_else_the_schema_default(raw):
+    minimal = {"robot": copy.deepcopy(raw["robot"]), "poses": copy.deepcopy(raw["poses"])}
+    assert ikc.success_limits(ikc.validate_config(minimal)) == (1.0, 1.0)
+    assert ikc.schema_default("statistics", "success_position_mm") == 1.0
+    minimal["statistics"] = {"success_rotation_deg": 0.25}
+    assert ikc.success_limits(ikc.validate_config(minimal)) == (1.0, 0.25)
+    minimal["statistics"] = {"success_position_mm": 2, "success_rotation_deg": 3}
+    assert ikc.success_limits(ikc.validate_config(minimal)) == (2.0, 3.0)
+
+
+# ---------------------------------------------------------------------------- package data
+def test_schema_is_package_data():
+    """The schema ships inside the package (a non-editable install can validate); the
+    workflow's conventional path links to the same file."""
+    import tomllib
+    from fnmatch import fnmatch
+    from importlib import resources
+
+    packaged = Path(str(resources.files("ikbench").joinpath("data/config.schema.yaml")))
+    assert packaged.is_file() and not packaged.is_symlink()
+    assert ikc.schema_path() == packaged
+    assert ikc.load_schema() == yaml.safe_load(packaged.read_text(encoding="utf-8"))
+    link = REPO / "workflow" / "schemas" / "config.schema.yaml"
+    assert link.is_symlink() and link.resolve() == packaged.resolve()
+    pyproject = tomllib.loads((REPO / "pyproject.toml").read_text(encoding="utf-8"))
+    patterns = pyproject["tool"]["setuptools"]["package-data"]["ikbench"]
+    assert any(fnmatch("data/config.schema.yaml", pattern) for pattern in patterns)
+
+
+# ---------------------------------------------------------------------------- defaults
+# The values the code wrote beside the schema before the schema became their only home.
+FORMER_CODE_DEFAULTS = {
+    "protocol": {"master_seed": 20260140, "poses": ["home", "industrial_painting", "near_singular"],
+                 "solvers": ["PSO", "GWO", "GA", "JADE", "ALO"], "population": 30,
+                 "max_iterations": 500, "stagnation": 300, "runs": 1000, "runs_per_shard": 250,
+                 "poses_per_shard": 1, "hyperparameters": "paper", "progress_every": 50},
+    "objective": {"penalty": "barrier", "eta": 1000.0, "eps": 1e-4,
+                  "residual": {"kind": "matrix", "length_scale": 0.25, "form": "squared"}},
+    "generate": {"ill_conditioned_fraction": 0.0, "sigma_threshold": 0.01, "sigma_floor": 0.0,
+                 "prefix": "ws"},
+}  # fmt: skip
+
+
+def _stripped_test_config() -> dict:
+    """config/test.yaml without every section and key the code used to default."""
+    cfg = yaml.safe_load(TEST_CONFIG.read_text(encoding="utf-8"))
+    for section in ("protocol", "objective", "lm", "tuning", "statistics", "league", "discrepancy"):
+        cfg.pop(section)
+    for key in ("rotation_tolerance", "runs"):
+        cfg["trajectory"].pop(key)
+    cfg["studies"] = {"gen": {"poses": {"generate": {"count": 2}}, "runs": 250}}
+    cfg["discrepancy"] = {"hypotheses": {"wrap": {"hyperparameters": {"PSO": {"boundary": "wrap"}},
+                                                  "solvers": ["PSO"]}}}  # fmt: skip
+    return ikc.validate_config(cfg)
+
+
+def test_every_former_code_default_is_the_schemas():
+    from ikbench.discrepancy.hypotheses import budget_spec, hypothesis_study, stage_spec
+    from ikbench.league import spec as league
+    from ikbench.report.study_facts import near_singular_threshold
+
+    cfg = _stripped_test_config()
+    check_config(cfg)
+    assert cfg["protocol"] == FORMER_CODE_DEFAULTS["protocol"]
+    paper = ikstudy.study(cfg, "paper")
+    assert paper.objective == FORMER_CODE_DEFAULTS["objective"]
+    assert ikstudy.study(cfg, "gen").generate == {"count": 2, **FORMER_CODE_DEFAULTS["generate"]}
+    assert ikspec.poses_spec(cfg, "paper")["sigma_threshold"] == 0.01
+    assert near_singular_threshold() == 0.01
+    assert ikspec.validation_spec(cfg)["generate"] == {
+        "count": 3,
+        "ill_conditioned_fraction": 0.0,
+        "sigma_threshold": 0.01,
+        "prefix": "val",
+    }
+    tune = ikspec.tune_spec(cfg, "PSO")
+    assert (tune["particles"], tune["iterations"], tune["runs_per_pose"]) == (8, 6, 4)
+    assert tune["budget"] == {"population": 30, "max_iterations": 500, "stagnation": 300}
+    assert ikspec.lm_spec(cfg, "paper")["timing_repeats"] == 25
+    trajectory = ikspec.trajectory_spec(cfg, "GWO")
+    assert (trajectory["rotation_tolerance"], trajectory["runs"]) == (1e-3, 20)
+    assert trajectory["lm"] == {"mu0": 1e-3, "mu_decrease": 0.1, "mu_increase": 10.0,
+                                "tolerance": 1e-8, "max_iterations": 100,
+                                "singular_penalty": 1000.0, "singular_eps": 1e-4}  # fmt: skip
+    hypothesis = hypothesis_study(cfg, "discrepancy/wrap")
+    assert (hypothesis.runs, hypothesis.runs_per_shard, hypothesis.poses_per_shard) == (200, 200, 3)
+    assert budget_spec(cfg) == {"best_of": 1000, "best_floor": 1e-3}
+    stage = stage_spec(cfg)
+    assert [stage[k] for k in ("explained_factor", "alpha", "zero_method")] == [1.5, 0.05, "wilcox"]
+    cfg["league"]["solvers"] = {"PSO": None}
+    shard = league.shard_spec(cfg, "PSO", "0000")
+    assert shard["queries"] == [0, 5000] and shard["random_queries"] == 10000
+    assert shard["budget"]["time_limit"] == 0.005
+    assert (shard["start"], shard["epsilon"]) == ("nominal", 1e-5)
+    summary = league.summary_spec(cfg)
+    assert summary["title"] == "IK-solver league" and summary["alpha"] == 0.05
+
+
+def test_stats_job_takes_every_setting_from_the_rule():
+    """The stats command has no defaults of its own: each value comes from the config."""
+    from ikbench.report.jobs import _parser
+
+    with pytest.raises(SystemExit):
+        _parser().parse_args(["stats", "--runs", "r.parquet", "--outdir", "out"])

@@ -12,6 +12,9 @@ import pytest
 import yaml
 
 from ikbench import config as ikc
+from ikbench import jobspecs as ikspec
+from ikbench import studies as ikstudy
+from ikbench.configcheck import check_config
 from ikbench.discrepancy import budget as db
 from ikbench.discrepancy import hypotheses as dh
 from ikbench.discrepancy import score as ds
@@ -261,27 +264,28 @@ def _hypothesis_fails(raw, entry, *fragments):
     cfg = copy.deepcopy(raw)
     cfg["discrepancy"]["hypotheses"] = {"bad": entry}
     with pytest.raises(ikc.ConfigError) as info:
-        ikc.validate_config(cfg)
+        check_config(ikc.validate_config(cfg))
     for fragment in fragments:
         assert fragment in str(info.value), str(info.value)
 
 
 def test_hypotheses_resolve_as_studies(raw):
     cfg = ikc.validate_config(copy.deepcopy(raw))
-    s = ikc.study(cfg, "discrepancy/stagnation_evaluations")
+    s = ikspec.any_study(cfg, "discrepancy/stagnation_evaluations")
     assert s.root == "results/discrepancy/stagnation_evaluations"
     assert s.runs == 200 and s.blocks() == {"home-near_singular": tuple(cfg["protocol"]["poses"])}
     assert s.budget() == {"population": 30, "max_iterations": 500, "stagnation": 300,
                           "stagnation_unit": "evaluations"}  # fmt: skip
-    spec = ikc.montecarlo_spec(cfg, "discrepancy/wrap_bounds", "PSO", "home-near_singular", "0000")
+    block = "home-near_singular"
+    spec = ikspec.montecarlo_spec(cfg, "discrepancy/wrap_bounds", "PSO", block, "0000")
     assert spec["hyperparameters"]["boundary"] == "wrap"
     assert spec["study"] == "discrepancy/wrap_bounds"
     # the paper study's spec keeps its keys (its jobs are not rerun by the stage's options)
-    paper = ikc.montecarlo_spec(cfg, "paper", "PSO", "home", "0000")
+    paper = ikspec.montecarlo_spec(cfg, "paper", "PSO", "home", "0000")
     assert paper["budget"] == {"population": 30, "max_iterations": 500, "stagnation": 300}
     assert paper["hyperparameters"]["boundary"] == "clip"
     # hypotheses are not extra studies (`snakemake studies` does not run them)
-    assert not any(dh.is_hypothesis(n) for n in ikc.study_names(cfg))
+    assert not any(dh.is_hypothesis(n) for n in ikstudy.study_names(cfg))
 
 
 def test_hypothesis_with_an_unknown_key_names_it(raw):

@@ -13,6 +13,7 @@ import pyarrow.parquet as pq
 import pytest
 
 from ikbench import config as ikc
+from ikbench import jobspecs as ikspec
 from ikbench import records, runner, seeding, study_poses, trajectory, tuning
 from ikbench.robot import DHRobot
 
@@ -36,13 +37,13 @@ def robot(cfg) -> DHRobot:
 def paper_poses(cfg, tmp_path_factory):
     path = tmp_path_factory.mktemp("poses") / "poses.yaml"
     study_poses.write_pose_set(
-        study_poses.build_pose_set(ikc.poses_spec(cfg, "paper")), path, "paper"
+        study_poses.build_pose_set(ikspec.poses_spec(cfg, "paper")), path, "paper"
     )
     return path
 
 
 def _spec(cfg, solver="GWO", block="near_singular", runs=(0, 4)):
-    spec = ikc.montecarlo_spec(cfg, "paper", solver, block, "0000")
+    spec = ikspec.montecarlo_spec(cfg, "paper", solver, block, "0000")
     spec["runs"] = list(runs)
     return spec
 
@@ -91,7 +92,7 @@ def test_block_of_poses(cfg, paper_poses):
     grouped = copy.deepcopy(cfg)
     grouped["protocol"]["poses_per_shard"] = 3
     block = "home-near_singular"
-    spec = ikc.montecarlo_spec(grouped, "paper", "GA", block, "0000")
+    spec = ikspec.montecarlo_spec(grouped, "paper", "GA", block, "0000")
     spec["runs"] = [0, 2]
     runs, _ = runner.run_shard(spec, study_poses.read_pose_set(paper_poses, spec["poses"]))
     assert (
@@ -153,7 +154,7 @@ def test_tuned_hyperparameters(cfg, tmp_path):
 
 
 def test_lm_baseline(cfg, paper_poses):
-    spec = ikc.lm_spec(cfg, "paper")
+    spec = ikspec.lm_spec(cfg, "paper")
     spec["timing_repeats"] = 2
     frame = runner.lm_baseline(spec, study_poses.read_pose_set(paper_poses))
     assert frame["pose"].tolist() == ["home", "industrial_painting", "near_singular"]
@@ -219,7 +220,7 @@ def test_generated_poses_are_deterministic_and_stable(robot):
 
 
 def test_pose_set_file_round_trip(cfg, tmp_path):
-    records = study_poses.build_pose_set(ikc.validation_spec(cfg))
+    records = study_poses.build_pose_set(ikspec.validation_spec(cfg))
     path = tmp_path / "p.yaml"
     study_poses.write_pose_set(records, path, "x")
     back = study_poses.read_pose_set(path)
@@ -230,13 +231,13 @@ def test_pose_set_file_round_trip(cfg, tmp_path):
     assert entries["val000"]["source"] == "generated" and entries["val000"]["n_solutions"] >= 1
     with pytest.raises(KeyError, match="nowhere"):
         study_poses.read_pose_set(path, ["nowhere"])
-    paper = study_poses.build_pose_set(ikc.poses_spec(cfg, "paper"))
+    paper = study_poses.build_pose_set(ikspec.poses_spec(cfg, "paper"))
     assert [r.n_solutions for r in paper] == [8, 4, 4]
     assert all(r.source == "configured" for r in paper)
 
 
 def test_pose_set_cli(cfg, tmp_path):
-    spec = ikc.poses_spec(cfg, "workspace")
+    spec = ikspec.poses_spec(cfg, "workspace")
     spec["generate"]["count"] = 5
     out = tmp_path / "ws.yaml"
     assert study_poses.main(["--spec", json.dumps(spec), "--out", str(out)]) == 0
@@ -245,7 +246,7 @@ def test_pose_set_cli(cfg, tmp_path):
 
 # ---------------------------------------------------------------------------- tuning
 def _tune_spec(cfg, solver="GA"):
-    spec = ikc.tune_spec(cfg, solver)
+    spec = ikspec.tune_spec(cfg, solver)
     spec.update(particles=4, iterations=1, runs_per_pose=1)
     spec["budget"] = {"population": 8, "max_iterations": 15, "stagnation": 10}
     spec["validation"]["generate"]["count"] = 2
@@ -287,7 +288,7 @@ def test_tuning_infeasible_candidates_and_integers(cfg):
 def test_trajectory_warm_start_is_never_worse_than_the_start(cfg, robot):
     from ikbench.objective import PoseProblem
 
-    spec = ikc.trajectory_spec(cfg, "GWO")
+    spec = ikspec.trajectory_spec(cfg, "GWO")
     spec["runs"] = 1
     spec["budget"] = {"population": 10, "max_iterations": 0, "stagnation": None}
     frame = trajectory.run_trajectory(spec)
@@ -301,7 +302,7 @@ def test_trajectory_warm_start_is_never_worse_than_the_start(cfg, robot):
 
 def test_trajectory_rows(cfg):
     for solver in ("LM", "PSO"):
-        spec = ikc.trajectory_spec(cfg, solver)
+        spec = ikspec.trajectory_spec(cfg, solver)
         spec["runs"] = 2
         frame = trajectory.run_trajectory(spec)
         assert list(frame.columns) == trajectory.TRAJECTORY_COLUMNS

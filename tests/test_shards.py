@@ -16,6 +16,7 @@ import yaml
 
 from ikbench import config as ikc
 from ikbench import records, shards
+from ikbench import studies as ikstudy
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -57,13 +58,13 @@ def _write_shard(shard: shards.Shard, rows: int | None = None) -> None:
 
 # ---------------------------------------------------------------------------- layout
 def test_shards_of_the_test_study(test_cfg):
-    found = shards.shards_of(ikc.study(test_cfg, "paper"))
+    found = shards.shards_of(ikstudy.study(test_cfg, "paper"))
     # 5 solvers x 1 block of 3 poses x 2 shards of 4 runs: 12 rows each
     assert len(found) == 10 and {s.rows for s in found} == {12}
     assert found[0] == shards.Shard("results/shards/PSO/home-near_singular/0000.parquet",
                                     "results/shards/PSO/home-near_singular/0000.curves.parquet",
                                     12)  # fmt: skip
-    tiny = shards.shards_of(ikc.study(test_cfg, "tiny"))
+    tiny = shards.shards_of(ikstudy.study(test_cfg, "tiny"))
     # 2 solvers x 2 blocks of 2 poses x 1 shard of 2 runs: 4 rows each
     assert [s.runs for s in tiny][:2] == [
         "results/tiny/shards/GWO/tw000-tw001/0000.parquet",
@@ -75,8 +76,8 @@ def test_shards_of_the_test_study(test_cfg):
 def test_shards_of_raised_runs_keep_the_old_names(test_cfg):
     cfg = copy.deepcopy(test_cfg)
     cfg["protocol"]["runs"] = 12
-    old = shards.shards_of(ikc.study(test_cfg, "paper"))
-    new = shards.shards_of(ikc.study(cfg, "paper"))
+    old = shards.shards_of(ikstudy.study(test_cfg, "paper"))
+    new = shards.shards_of(ikstudy.study(cfg, "paper"))
     assert set(old) < set(new) and len(new) == 15
 
 

@@ -37,15 +37,15 @@ from importlib import resources
 from pathlib import Path
 
 import numpy as np
-import yaml
 
 from ikbench import analytic, lm, seeding, solvers
 from ikbench import config as config_module
-from ikbench.config import LM, config_hyperparameters, success_limits
+from ikbench.config import success_limits
 from ikbench.objective import Penalty, PoseProblem, Residual
 from ikbench.pose import Pose, PoseError, poses_from_config
 from ikbench.robot import DHRobot, RobotConfigError
 from ikbench.solvers import SolverResult
+from ikbench.studies import LM, config_hyperparameters
 
 __all__ = ["build_parser", "main"]
 
@@ -149,7 +149,7 @@ def build_parser() -> argparse.ArgumentParser:
     solve.add_argument(
         "--seed",
         type=_non_negative_int,
-        help="master seed (default: the config's protocol.master_seed, else 0)",
+        help="master seed (default: the config's protocol.master_seed)",
     )
     solve.add_argument("--runs", type=_positive_int, default=1, help="runs 0..N-1 (default 1)")
     solve.add_argument("--population", type=_positive_int, help="population size override")
@@ -183,22 +183,16 @@ def config_source(given: str | None) -> tuple[Path, str]:
 
 
 def load_config(path: str | Path) -> dict:
-    """The YAML mapping at ``path`` (:func:`ikbench.config.load_config` without the schema
-    validation, which needs the repository's workflow schema); :class:`CliError` if it is
-    missing or malformed or lacks the robot and poses sections."""
+    """The config at ``path``, validated against the schema with its defaults filled
+    (:func:`ikbench.config.load_config`); :class:`CliError` with the one-line message if it is
+    missing, malformed or invalid."""
     path = Path(path)
     if not path.is_file():
         raise CliError(f"config file not found: {path}")
     try:
-        config = config_module.load_config(path, validate=False)
-    except yaml.YAMLError as exc:
-        raise CliError(f"config file {path} is not valid YAML: {exc}") from None
+        return config_module.load_config(path)
     except config_module.ConfigError as exc:
         raise CliError(str(exc)) from None
-    for section in ("robot", "poses"):
-        if not isinstance(config.get(section), Mapping):
-            raise CliError(f"config file {path} needs a '{section}' section (a mapping)")
-    return config
 
 
 def resolve_target(args: argparse.Namespace, config: Mapping) -> tuple[str, Pose]:
@@ -227,7 +221,7 @@ def hyperparameters(config: Mapping, solver: str, args: argparse.Namespace) -> d
     (``--iterations`` replaces its max_iterations)."""
     if solver != LM:
         return config_hyperparameters(config, solver)
-    settings = lm.LMSettings.from_config(config.get("lm"))
+    settings = lm.LMSettings.from_config(config["lm"])
     if args.iterations is not None:
         settings = dataclasses.replace(settings, max_iterations=args.iterations)
     return dataclasses.asdict(settings)
@@ -236,14 +230,13 @@ def hyperparameters(config: Mapping, solver: str, args: argparse.Namespace) -> d
 def budget(config: Mapping, args: argparse.Namespace) -> solvers.Budget:
     """protocol's population / max_iterations / stagnation with the command-line overrides
     (``--stagnation 0``: no early stop)."""
-    protocol = config.get("protocol") or {}
-    default = solvers.Budget()
-    stagnation = protocol.get("stagnation", default.stagnation)
+    protocol = config["protocol"]
+    stagnation = protocol["stagnation"]
     if args.stagnation is not None:
         stagnation = args.stagnation or None
     return solvers.Budget(
-        population=args.population or protocol.get("population", default.population),
-        max_iterations=args.iterations or protocol.get("max_iterations", default.max_iterations),
+        population=args.population or protocol["population"],
+        max_iterations=args.iterations or protocol["max_iterations"],
         stagnation=stagnation,
         time_limit=args.time_limit,
     )
@@ -382,7 +375,7 @@ def format_run_line(record: Mapping) -> str:
 # ---------------------------------------------------------------------------- solve command
 def _problem(config: Mapping, args: argparse.Namespace, target: Pose) -> PoseProblem:
     robot = DHRobot.from_config(config["robot"])
-    objective = dict(config.get("objective") or {})
+    objective = dict(config["objective"])
     if args.penalty is not None:
         objective["penalty"] = args.penalty
     return PoseProblem(
@@ -393,7 +386,7 @@ def _problem(config: Mapping, args: argparse.Namespace, target: Pose) -> PosePro
 def _master_seed(config: Mapping, args: argparse.Namespace) -> int:
     if args.seed is not None:
         return args.seed
-    return int((config.get("protocol") or {}).get("master_seed", 0))
+    return int(config["protocol"]["master_seed"])
 
 
 def check_reachable(robot: DHRobot, target: Pose) -> None:

@@ -6,6 +6,8 @@ and the value:
 
 - :func:`check_files` (:func:`ikbench.config.load_yaml` on each file): YAML syntax errors and
   duplicate keys, as ``file:line:column``; plain YAML loaders keep the last of two equal keys.
+- :func:`check_config`: names that refer to other sections (poses, solvers, tuning), runs that
+  are a multiple of the shard size, reserved study names, the discrepancy hypotheses.
 - :func:`check_robot`: the DH table (``a``, ``alpha``, ``d`` of equal length; the odd one out
   is named), ``home_deg`` and joint-limit lengths, finite values, lower < upper.
 - :func:`check_poses`: every configured pose and trajectory waypoint is a finite position and
@@ -16,8 +18,8 @@ and the value:
   every tuning box, through the solver's own ``resolve`` (its range checks);
   :func:`check_budgets`: the checks that involve the budget (``check_budget``).
 
-:func:`check_workflow_config` runs the schema (defaults filled), the cross checks of
-:func:`ikbench.config.check_config` and all of the above.
+:func:`check_workflow_config` runs the schema (:func:`ikbench.config.validate_config`, defaults
+filled) and all of the above but :func:`check_files`.
 """
 
 from __future__ import annotations
@@ -28,21 +30,23 @@ from collections.abc import Iterable, Mapping
 
 import numpy as np
 
-from ikbench.config import (
+from ikbench.config import ConfigError, load_yaml, validate_config
+from ikbench.discrepancy.hypotheses import check_hypotheses
+from ikbench.jobspecs import tune_spec
+from ikbench.studies import (
     LM,
-    ConfigError,
+    PAPER,
+    RESERVED_NAMES,
     base_solver,
     config_hyperparameters,
     is_hybrid,
-    load_yaml,
     study,
     study_names,
-    validate_config,
 )
 
 __all__ = [
-    "load_yaml",
     "check_files",
+    "check_config",
     "check_robot",
     "reach_m",
     "shoulder_distance_m",
@@ -60,6 +64,101 @@ def check_files(paths: Iterable[str | os.PathLike]) -> None:
     for path in paths:
         if os.path.isfile(path):
             load_yaml(path)
+
+
+# ---------------------------------------------------------------------------- cross checks
+def _known_solver(name: str) -> bool:
+    """A registered metaheuristic or its hybrid X+LM (LM itself runs in the lm rule)."""
+    from ikbench.solvers import metaheuristic_names
+
+    return base_solver(name) in metaheuristic_names()
+
+
+def _check_solver_sections(cfg: Mapping) -> None:
+    for name, section in cfg["solvers"].items():
+        if name == LM or (is_hybrid(name) and base_solver(name) == LM):
+            raise ConfigError(f"config key solvers.{name}: LM is configured in the lm section")
+        for hp, box in ((section or {}).get("tuning") or {}).items():
+            if box[0] > box[1]:
+                raise ConfigError(f"config key solvers.{name}.tuning.{hp}: lo > hi in {box}")
+    for where, names in (
+        ("protocol.solvers", cfg["protocol"]["solvers"]),
+        ("tuning.solvers", cfg["tuning"]["solvers"]),
+        ("trajectory.solvers", cfg["trajectory"]["solvers"]),
+    ):
+        for name in names:
+            if name != LM and not _known_solver(name):
+                raise ConfigError(f"config key {where}: unknown solver {name!r}")
+    for name in cfg["tuning"]["solvers"]:
+        if name == LM or is_hybrid(name):
+            raise ConfigError(
+                f"config key tuning.solvers: {name!r} has no tuning box (tune {base_solver(name)})"
+            )
+    waypoints = [w["name"] for w in cfg["trajectory"]["waypoints"]]
+    if len(set(waypoints)) != len(waypoints):
+        raise ConfigError("config key trajectory.waypoints: waypoint names must be unique")
+
+
+def _check_studies(cfg: Mapping) -> None:
+    poses = cfg["poses"]
+    for name in cfg["studies"]:
+        if name.lower() in RESERVED_NAMES:
+            raise ConfigError(
+                f"config key studies.{name}: the name is reserved ({sorted(RESERVED_NAMES)}); "
+                "the paper study is the protocol section"
+            )
+    seen_generated: dict[str, str] = {}
+    for name in study_names(cfg):
+        where = "protocol" if name == PAPER else f"studies.{name}"
+        s = study(cfg, name)
+        if s.generate is None:
+            for pose in s.poses:
+                if pose not in poses:
+                    raise ConfigError(
+                        f"config key {where}.poses: unknown pose {pose!r}; "
+                        f"configured: {sorted(poses)}"
+                    )
+        else:
+            for pose in s.poses:
+                if pose in poses:
+                    raise ConfigError(
+                        f"config key {where}.poses.generate.prefix: generated name {pose!r} "
+                        "is also a configured pose"
+                    )
+                if pose in seen_generated:
+                    raise ConfigError(
+                        f"config key {where}.poses.generate.prefix: generated name {pose!r} is "
+                        f"also generated by study {seen_generated[pose]!r}; choose another prefix"
+                    )
+                seen_generated[pose] = name
+        for solver in s.solvers:
+            if not _known_solver(solver):
+                raise ConfigError(
+                    f"config key {where}.solvers: unknown solver {solver!r} "
+                    "(LM runs in the lm rule)"
+                )
+        if s.runs % s.runs_per_shard:
+            raise ConfigError(
+                f"config key {where}.runs: {s.runs} is not a multiple of runs_per_shard "
+                f"({s.runs_per_shard}); shards must be whole so that raising runs adds shards"
+            )
+        if s.hyperparameters == "tuned":
+            tuned = set(cfg["tuning"]["solvers"])
+            for solver in s.solvers:
+                if base_solver(solver) not in tuned:
+                    raise ConfigError(
+                        f"config key {where}.hyperparameters: 'tuned' needs "
+                        f"{base_solver(solver)!r} in tuning.solvers"
+                    )
+
+
+def check_config(cfg: Mapping) -> None:
+    """Cross checks of a validated config beyond the schema: the solver sections and the
+    solver names used, the studies, the hypotheses. Raises :class:`ConfigError` naming the
+    key."""
+    _check_solver_sections(cfg)
+    _check_studies(cfg)
+    check_hypotheses(cfg)
 
 
 # ---------------------------------------------------------------------------- robot
@@ -160,9 +259,9 @@ def check_poses(cfg: Mapping, robot) -> None:
             raise ConfigError(
                 f"config key poses.{name}: position {pose.position.tolist()} {reason}"
             )
-    trajectory = cfg.get("trajectory") or {}
-    tolerance = float(trajectory.get("rotation_tolerance", 1e-3))
-    for i, entry in enumerate(trajectory.get("waypoints") or []):
+    trajectory = cfg["trajectory"]
+    tolerance = float(trajectory["rotation_tolerance"])
+    for i, entry in enumerate(trajectory["waypoints"]):
         where = f"trajectory.waypoints[{i}] ({entry.get('name')})"
         pose = _pose(where, str(entry.get("name")), entry, tolerance)
         reason = unreachable_reason(robot, pose)
@@ -209,8 +308,6 @@ def check_hyperparameters(cfg: Mapping) -> None:
 def _budgets(cfg: Mapping) -> list[tuple[str, tuple[str, ...], dict]]:
     """(config key of the budget, solvers, budget) of every study, the tuning and the
     trajectory task."""
-    from ikbench.config import PAPER, tune_spec
-
     out = []
     for name in study_names(cfg):
         s = study(cfg, name)
@@ -246,9 +343,10 @@ def check_budgets(cfg: Mapping) -> None:
 
 # ---------------------------------------------------------------------------- all
 def check_workflow_config(cfg: dict, schema: dict | None = None) -> dict:
-    """Schema (``schema``, default the repository's; defaults filled in place), cross checks,
+    """Schema (``schema``, default the packaged one; defaults filled in place), cross checks,
     robot, poses and hyperparameters. Returns ``cfg``; the first problem raises ConfigError."""
     validate_config(cfg, schema)
+    check_config(cfg)
     robot = check_robot(cfg["robot"])
     check_poses(cfg, robot)
     check_hyperparameters(cfg)

@@ -1,7 +1,7 @@
 """Workflow jobs: the functions every Snakemake rule calls, and their command line.
 
 Each rule of workflow/rules/*.smk runs ``python -m ikbench.runner <command> --spec JSON ...``
-where the spec is built by :mod:`ikbench.config` from the config and recorded by Snakemake as
+where the spec is built by :mod:`ikbench.jobspecs` from the config and recorded by Snakemake as
 the rule's ``params`` (so a changed value reruns exactly the jobs that use it). Commands:
 
     compile      warm up (compile or load) every numba kernel once, before the parallel jobs
@@ -390,7 +390,7 @@ def lm_baseline(spec: Mapping, poses: Mapping[str, Pose]) -> pd.DataFrame:
     robot = _robot(spec)
     settings = lm.LMSettings.from_config(spec.get("lm") or {})
     lm.warm_up()
-    repeats = int(spec.get("timing_repeats", 25))
+    repeats = int(spec["timing_repeats"])
     rows = []
     for name in spec["poses"]:
         pose = poses[name]

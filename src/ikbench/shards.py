@@ -2,7 +2,7 @@
 
 Layout: ``{root}/shards/{solver}/{block}/{shard}.parquet`` (the run table of one job) and
 ``... {shard}.curves.parquet`` (its best-so-far curves), for every solver x pose block x shard
-of the study (:class:`ikbench.config.Study`).
+of the study (:class:`ikbench.studies.Study`).
 
 Content check. A shard file is good when its Parquet footer reads, its columns and types are
 those of the schema (:data:`ikbench.records.RUNS_SCHEMA` / ``CURVES_SCHEMA``) and it holds one
@@ -36,7 +36,7 @@ class Shard:
 
 
 def shards_of(study) -> list[Shard]:
-    """Every shard of ``study`` (a :class:`ikbench.config.Study`) in (solver, block, shard)
+    """Every shard of ``study`` (a :class:`ikbench.studies.Study`) in (solver, block, shard)
     order."""
     out = []
     for solver in study.solvers:

@@ -10,7 +10,7 @@ import os
 import re
 from pathlib import Path
 
-from ikbench.config import LM, base_solver, is_hybrid
+from ikbench.studies import LM, base_solver, is_hybrid
 
 # Modules whose imports are not followed when collecting a rule's sources: the solver package
 # and its registry import every solver, but a job uses only the solver it names (its modules
@@ -185,5 +185,3 @@ def job_sources(entry: str, *modules: str) -> list[str]:
 def report_job_sources(module: str) -> list[str]:
     """Code inputs of a report-side job (``python -m ikbench.report.jobs <command>``)."""
     return job_sources(REPORT_JOBS, module)
-
-

@@ -179,7 +179,7 @@ def configured_poses(
 
 
 def build_pose_set(spec: Mapping) -> list[PoseRecord]:
-    """The pose set of a job spec (ikbench.config.poses_spec / validation_spec)."""
+    """The pose set of a job spec (ikbench.jobspecs.poses_spec / validation_spec)."""
     robot = DHRobot.from_config(spec["robot"])
     if "configured" in spec:
         return configured_poses(robot, spec["configured"], spec.get("sigma_threshold", 0.01))

@@ -54,7 +54,7 @@ def waypoint_poses(spec: Mapping | None) -> list:
 def run_trajectory(
     spec: Mapping, tuned=None, progress: Callable[[str], None] | None = None
 ) -> pd.DataFrame:
-    """All runs of the trajectory task for spec["solver"] (ikbench.config.trajectory_spec)."""
+    """All runs of the trajectory task for spec["solver"] (ikbench.jobspecs.trajectory_spec)."""
     from ikbench.objective import PoseProblem
     from ikbench.robot import DHRobot
     from ikbench.runner import _budget, resolve_hyperparameters, result_columns, warm_up_solver

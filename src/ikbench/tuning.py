@@ -56,7 +56,7 @@ def candidate_hyperparameters(
 
 
 def tune(spec: Mapping, progress: Callable[[str], None] | None = None) -> tuple[dict, pd.DataFrame]:
-    """Run the wrapper PSO of spec["solver"] (a spec from ikbench.config.tune_spec).
+    """Run the wrapper PSO of spec["solver"] (a spec from ikbench.jobspecs.tune_spec).
 
     Returns (result, trace): result is a JSON-able dict with the solver, the full
     hyperparameters (tuned values in), the tuned values alone, the box, the best and the paper

@@ -1,5 +1,5 @@
 # Helpers shared by all stages: paths, wildcard constraints, targets, params and source
-# inputs. All logic lives in the package (ikbench.config builds every job spec); the functions
+# inputs. All logic lives in the package (ikbench.jobspecs builds every job spec); the functions
 # here only look things up for a job's wildcards. No rule is defined in this file.
 #
 # Layout (root = "results" for the paper reproduction, "results/<study>" for a study):
@@ -21,6 +21,8 @@ from pathlib import Path
 from snakemake.logging import logger
 
 from ikbench import config as ikc
+from ikbench import jobspecs as ikspec
+from ikbench import studies as ikstudy
 from ikbench import sources as iksrc
 from ikbench import shards as ikshards
 from ikbench.league import spec as league_spec
@@ -30,10 +32,10 @@ from ikbench.discrepancy.hypotheses import hypothesis_studies
 PYTHON = sys.executable
 
 # The paper, the extra studies and the discrepancy stage's hypotheses (results/discrepancy/<h>).
-STUDIES = {**ikc.studies(config), **hypothesis_studies(config)}
+STUDIES = {**ikstudy.studies(config), **hypothesis_studies(config)}
 ROOTS = {s.root: name for name, s in STUDIES.items()}
-EXTRA_STUDIES = ikc.study_names(config, include_paper=False)
-PAPER_ROOT = ikc.study_root(ikc.PAPER)
+EXTRA_STUDIES = ikstudy.study_names(config, include_paper=False)
+PAPER_ROOT = ikstudy.study_root(ikstudy.PAPER)
 TUNING_SOLVERS = list(config["tuning"]["solvers"])
 TRAJECTORY_SOLVERS = (
     list(config["trajectory"]["solvers"]) if config["trajectory"]["waypoints"] else []
@@ -51,10 +53,10 @@ ALL_BLOCKS = sorted({b for st in STUDIES.values() for b in st.blocks()})
 
 
 wildcard_constraints:
-    root=ikc.name_regex(ROOTS),
-    solver=ikc.name_regex(ALL_SOLVERS),
-    block=ikc.name_regex(ALL_BLOCKS),
-    shard=rf"\d{{{ikc.SHARD_WIDTH}}}",
+    root=ikspec.name_regex(ROOTS),
+    solver=ikspec.name_regex(ALL_SOLVERS),
+    block=ikspec.name_regex(ALL_BLOCKS),
+    shard=rf"\d{{{ikstudy.SHARD_WIDTH}}}",
 
 
 # ------------------------------------------------------------------------------ lookups
@@ -70,13 +72,13 @@ def shard_files(root, suffix=".parquet"):
 
 
 def study_outputs(name):
-    root = ikc.study_root(name)
+    root = ikstudy.study_root(name)
     return [f"{root}/poses.yaml", f"{root}/runs.parquet", f"{root}/curves.parquet",
             f"{root}/lm.parquet"]  # fmt: skip
 
 
 def tuning_file(solver):
-    return f"{PAPER_ROOT}/tuning/{ikc.base_solver(solver)}.yaml"
+    return f"{PAPER_ROOT}/tuning/{ikstudy.base_solver(solver)}.yaml"
 
 
 REBUILD_TARGETS = {name: [] for name in STUDIES}
@@ -133,12 +135,12 @@ def trajectory_parts(wildcards):
 # Each job gets its whole description as one canonical JSON string (sorted keys): Snakemake
 # records it, so changing any value a job uses reruns that job (and only the jobs using it).
 def poses_params(wildcards):
-    return ikc.to_json(ikc.poses_spec(config, study_of(wildcards)))
+    return ikspec.to_json(ikspec.poses_spec(config, study_of(wildcards)))
 
 
 def montecarlo_params(wildcards):
-    return ikc.to_json(
-        ikc.montecarlo_spec(
+    return ikspec.to_json(
+        ikspec.montecarlo_spec(
             config,
             study_of(wildcards),
             wildcards.solver,
@@ -153,19 +155,19 @@ def tuned_option(wildcards, input):
 
 
 def gather_params(wildcards):
-    return ikc.to_json(ikc.gather_spec(config, study_of(wildcards)))
+    return ikspec.to_json(ikspec.gather_spec(config, study_of(wildcards)))
 
 
 def lm_params(wildcards):
-    return ikc.to_json(ikc.lm_spec(config, study_of(wildcards)))
+    return ikspec.to_json(ikspec.lm_spec(config, study_of(wildcards)))
 
 
 def tune_params(wildcards):
-    return ikc.to_json(ikc.tune_spec(config, wildcards.solver))
+    return ikspec.to_json(ikspec.tune_spec(config, wildcards.solver))
 
 
 def trajectory_params(wildcards):
-    return ikc.to_json(ikc.trajectory_spec(config, wildcards.solver))
+    return ikspec.to_json(ikspec.trajectory_spec(config, wildcards.solver))
 
 
 # ------------------------------------------------------------------------------ league
@@ -192,7 +194,7 @@ def league_sources(wildcards):
 
 
 def league_shard_params(wildcards):
-    return ikc.to_json(league_spec.shard_spec(config, wildcards.league_solver, wildcards.shard))
+    return ikspec.to_json(league_spec.shard_spec(config, wildcards.league_solver, wildcards.shard))
 
 
 def league_table_folder(wildcards, output):

@@ -19,7 +19,7 @@ rule discrepancy_budget:
     benchmark:
         f"{PAPER_ROOT}/benchmarks/discrepancy/budget.tsv"
     params:
-        spec=ikc.to_json(budget_spec(config)),
+        spec=ikspec.to_json(budget_spec(config)),
     shell:
         "{PYTHON:q} -m ikbench.discrepancy.jobs budget --spec {params.spec:q}"
         " --curves {input.curves:q} --cells-out {output.cells:q}"
@@ -44,7 +44,7 @@ rule discrepancy_score:
     benchmark:
         f"{PAPER_ROOT}/benchmarks/discrepancy/score.tsv"
     params:
-        spec=ikc.to_json(stage_spec(config)),
+        spec=ikspec.to_json(stage_spec(config)),
         pairs=hypothesis_pairs,
     shell:
         "{PYTHON:q} -m ikbench.discrepancy.jobs score --spec {params.spec:q}"

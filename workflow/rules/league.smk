@@ -15,7 +15,7 @@ rule league_queries:
     log:
         f"{LEAGUE}/logs/queries.log",
     params:
-        spec=ikc.to_json(league_spec.queries_spec(config)),
+        spec=ikspec.to_json(league_spec.queries_spec(config)),
     shell:
         "{PYTHON:q} -m ikbench.league.run queries --spec {params.spec:q} --out {output:q}"
         " > {log:q} 2>&1"
@@ -34,7 +34,7 @@ rule league_shard:
     benchmark:
         f"{LEAGUE}/benchmarks/shards/{{league_solver}}/{{shard}}.tsv"
     wildcard_constraints:
-        league_solver=ikc.name_regex(LEAGUE_SOLVERS),
+        league_solver=ikspec.name_regex(LEAGUE_SOLVERS),
     threads: LEAGUE_THREADS
     params:
         spec=league_shard_params,
@@ -53,7 +53,7 @@ rule league_gather:
     log:
         f"{LEAGUE}/logs/gather.log",
     params:
-        spec=ikc.to_json(league_spec.gather_spec(config)),
+        spec=ikspec.to_json(league_spec.gather_spec(config)),
     shell:
         "{PYTHON:q} -m ikbench.league.run gather --spec {params.spec:q} --shards {input.shards:q}"
         " --out {output:q} > {log:q} 2>&1"
@@ -71,7 +71,7 @@ rule league_page:
     log:
         f"{LEAGUE}/logs/page.log",
     params:
-        spec=ikc.to_json(league_spec.summary_spec(config)),
+        spec=ikspec.to_json(league_spec.summary_spec(config)),
         outdir=league_table_folder,
     shell:
         "{PYTHON:q} -m ikbench.league.page --spec {params.spec:q} --runs {input.runs:q}"

@@ -28,7 +28,7 @@ TABLES_CONFIG_KEYS = ("robot", "poses", "trajectory", "statistics")
 FIGURES_CONFIG_KEYS = ("robot", "poses", "trajectory")
 REPORT_CONFIG_KEYS = ("robot", "poses", "trajectory", "objective", "lm", "solvers", "protocol",
                       "tuning", "statistics", "report")  # fmt: skip
-ECDF_TARGETS = ikc.to_json(config["report"]["ecdf_targets"])
+ECDF_TARGETS = ikspec.to_json(config["report"]["ecdf_targets"])
 
 
 def stats_files(root, suffix=".parquet"):
@@ -39,33 +39,33 @@ def stats_files(root, suffix=".parquet"):
 def paper_benchmarks(wildcards):
     """The benchmark files of the paper study's jobs (the report lists their wall times)."""
     bench = f"{PAPER_ROOT}/benchmarks"
-    shards = ikshards.shards_of(STUDIES[ikc.PAPER])
+    shards = ikshards.shards_of(STUDIES[ikstudy.PAPER])
     files = [
         f"{bench}/montecarlo/{Path(s.runs).relative_to(f'{PAPER_ROOT}/shards').with_suffix('.tsv')}"
         for s in shards
     ]
     files += [f"{bench}/{name}.tsv" for name in ("gather", "lm", "stats", "tables", "figures")]
-    files += [f"{bench}/tune/{ikc.base_solver(s)}.tsv" for s in TUNING_SOLVERS]
+    files += [f"{bench}/tune/{ikstudy.base_solver(s)}.tsv" for s in TUNING_SOLVERS]
     files += [f"{bench}/trajectory/{s}.tsv" for s in TRAJECTORY_SOLVERS]
     return files + [f"{bench}/discrepancy/{name}.tsv" for name in ("budget", "score", "figure")]
 
 
 def tables_config(wildcards):
     """The config sections the tables read, as canonical JSON (a rule param)."""
-    return ikc.to_json(ikc.config_view(config, TABLES_CONFIG_KEYS))
+    return ikspec.to_json(ikc.config_view(config, TABLES_CONFIG_KEYS))
 
 
 def figures_config(wildcards):
-    return ikc.to_json(ikc.config_view(config, FIGURES_CONFIG_KEYS))
+    return ikspec.to_json(ikc.config_view(config, FIGURES_CONFIG_KEYS))
 
 
 def report_config(wildcards):
-    return ikc.to_json(ikc.config_view(config, REPORT_CONFIG_KEYS))
+    return ikspec.to_json(ikc.config_view(config, REPORT_CONFIG_KEYS))
 
 
 def studies_config(wildcards):
     """The report's config sections plus `studies` (the studies report reads both)."""
-    return ikc.to_json(ikc.config_view(config, REPORT_CONFIG_KEYS + ("studies",)))
+    return ikspec.to_json(ikc.config_view(config, REPORT_CONFIG_KEYS + ("studies",)))
 
 
 def paper_trajectory(wildcards):
@@ -105,7 +105,7 @@ def studies_report_inputs(wildcards):
     """Run, curve, statistics and pose-set files of every extra study."""
     files = []
     for name in EXTRA_STUDIES:
-        root = ikc.study_root(name)
+        root = ikstudy.study_root(name)
         files += [
             f"{root}/runs.parquet",
             f"{root}/curves.parquet",
@@ -117,7 +117,7 @@ def studies_report_inputs(wildcards):
 
 def studies_roots(wildcards):
     """study=root pairs of every extra study for the studies job."""
-    return " ".join(f"{name}={ikc.study_root(name)}" for name in EXTRA_STUDIES)
+    return " ".join(f"{name}={ikstudy.study_root(name)}" for name in EXTRA_STUDIES)
 
 
 # ------------------------------------------------------------------------------ discrepancy
@@ -146,7 +146,7 @@ DISCREPANCY_OUT = {
 
 
 def hypothesis_runs(wildcards):
-    return [f"{ikc.study_root(name)}/runs.parquet" for name in HYPOTHESES]
+    return [f"{ikstudy.study_root(name)}/runs.parquet" for name in HYPOTHESES]
 
 
 def hypothesis_pairs(wildcards, input):

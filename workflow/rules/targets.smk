@@ -8,7 +8,7 @@ import shutil
 def paper_targets(wildcards):
     """Every final output of the paper reproduction, the inputs of `all`. Runs, curves, LM,
     tuning, trajectory, statistics, tables, figures, the discrepancy stage and the report."""
-    targets = study_outputs(ikc.PAPER) + [tuning_file(s) for s in TUNING_SOLVERS]
+    targets = study_outputs(ikstudy.PAPER) + [tuning_file(s) for s in TUNING_SOLVERS]
     if TRAJECTORY_SOLVERS:
         targets.append(f"{PAPER_ROOT}/trajectory.parquet")
     targets += stats_files(PAPER_ROOT)
@@ -20,16 +20,16 @@ def paper_targets(wildcards):
     targets += ["report/report.html", "report/report.tex"]
     if shutil.which("pdflatex"):  # else the report job's HTML and LaTeX are the report
         targets.append("report/report.pdf")
-    return targets + REBUILD_TARGETS[ikc.PAPER]
+    return targets + REBUILD_TARGETS[ikstudy.PAPER]
 
 
 def study_targets(wildcards):
     """Every final output of the extra studies, the inputs of `studies`. Each study's pose set,
     runs, curves, LM and statistics, and the studies report."""
     targets = [f for name in EXTRA_STUDIES for f in study_outputs(name)]
-    targets += [f for name in EXTRA_STUDIES for f in stats_files(ikc.study_root(name))]
+    targets += [f for name in EXTRA_STUDIES for f in stats_files(ikstudy.study_root(name))]
     if EXTRA_STUDIES:
         targets += ["report/studies.html", "report/studies.tex"]
     return targets + [
-        f for name, files in REBUILD_TARGETS.items() if name != ikc.PAPER for f in files
+        f for name, files in REBUILD_TARGETS.items() if name != ikstudy.PAPER for f in files
     ]

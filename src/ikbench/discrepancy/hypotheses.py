@@ -16,7 +16,8 @@ protocol and the top-level objective, like a study, and may change:
 ``title`` and ``where`` (the place in the paper the hypothesis comes from) are text for the
 report. Runs, shard size and pose block come from ``discrepancy`` (``runs``, ``runs_per_shard``,
 ``poses_per_shard``). An entry with another key, or one whose runs would equal the protocol's,
-is a :class:`~ikbench.config.ConfigError` naming it.
+is a :class:`~ikbench.config.ConfigError` naming it. The config must be validated (the
+schema's defaults of ``discrepancy`` and ``statistics`` are read, never repeated here).
 """
 
 from __future__ import annotations
@@ -24,7 +25,8 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Mapping
 
-from ikbench import config as ikc
+from ikbench.config import ConfigError
+from ikbench.studies import PAPER, Study, config_hyperparameters, study, study_objective, study_root
 
 __all__ = [
     "PREFIX",
@@ -43,16 +45,10 @@ TEXT_KEYS = frozenset({"title", "where"})
 RUN_KEYS = frozenset({"objective", "population", "max_iterations", "stagnation",
                       "stagnation_unit", "tolerance", "solvers", "hyperparameters"})  # fmt: skip
 HYPOTHESIS_KEYS = TEXT_KEYS | RUN_KEYS
-_SECTION_DEFAULTS = {"runs": 200, "runs_per_shard": 200, "poses_per_shard": 3}
-
-
-def _section(cfg: Mapping) -> dict:
-    section = {**_SECTION_DEFAULTS, **(cfg.get("discrepancy") or {})}
-    return section
 
 
 def _entries(cfg: Mapping) -> dict:
-    return dict(_section(cfg).get("hypotheses") or {})
+    return dict(cfg["discrepancy"]["hypotheses"])
 
 
 def hypothesis_names(cfg: Mapping) -> list[str]:
@@ -64,25 +60,25 @@ def is_hypothesis(name: str) -> bool:
     return name.startswith(PREFIX)
 
 
-def hypothesis_study(cfg: Mapping, name: str) -> ikc.Study:
+def hypothesis_study(cfg: Mapping, name: str) -> Study:
     """The resolved study of hypothesis ``discrepancy/<h>`` (module docstring)."""
     key = name[len(PREFIX) :] if is_hypothesis(name) else name
     entries = _entries(cfg)
     if key not in entries:
-        raise ikc.ConfigError(f"unknown hypothesis {key!r}; configured: {sorted(entries)}")
+        raise ConfigError(f"unknown hypothesis {key!r}; configured: {sorted(entries)}")
     entry = entries[key] or {}
     where = f"discrepancy.hypotheses.{key}"
     unknown = sorted(set(entry) - HYPOTHESIS_KEYS)
     if unknown:
-        raise ikc.ConfigError(
+        raise ConfigError(
             f"config key {where}: unknown key(s) {unknown}; allowed: {sorted(HYPOTHESIS_KEYS)}"
         )
-    section = _section(cfg)
-    paper = ikc.study(cfg, ikc.PAPER)
+    section = cfg["discrepancy"]
+    paper = study(cfg, PAPER)
     return dataclasses.replace(
         paper,
         name=PREFIX + key,
-        root=ikc.study_root(PREFIX + key),
+        root=study_root(PREFIX + key),
         group="discrepancy",
         title=str(entry.get("title", key)),
         description=str(entry.get("where", "")),
@@ -98,44 +94,44 @@ def hypothesis_study(cfg: Mapping, name: str) -> ikc.Study:
         hyperparameter_overrides={
             s: dict(v or {}) for s, v in (entry.get("hyperparameters") or {}).items()
         },
-        objective=ikc._objective(cfg, entry.get("objective")),
+        objective=study_objective(cfg, entry.get("objective")),
     )
 
 
-def hypothesis_studies(cfg: Mapping) -> dict[str, ikc.Study]:
+def hypothesis_studies(cfg: Mapping) -> dict[str, Study]:
     return {name: hypothesis_study(cfg, name) for name in hypothesis_names(cfg)}
 
 
-def _run_settings(cfg: Mapping, s: ikc.Study, solver: str) -> tuple:
+def _run_settings(cfg: Mapping, s: Study, solver: str) -> tuple:
     """Everything a run of ``solver`` in study ``s`` depends on (seeds aside)."""
-    hp = {**ikc.config_hyperparameters(cfg, solver), **s.hyperparameter_overrides.get(solver, {})}
-    return (ikc.to_json(s.objective), ikc.to_json(s.budget()), ikc.to_json(hp))
+    hp = {**config_hyperparameters(cfg, solver), **s.hyperparameter_overrides.get(solver, {})}
+    return (s.objective, s.budget(), hp)
 
 
 def check_hypotheses(cfg: Mapping) -> None:
     """Every hypothesis resolves, names solvers it runs, and changes at least one run."""
-    paper = ikc.study(cfg, ikc.PAPER)
+    paper = study(cfg, PAPER)
     for name in hypothesis_names(cfg):
         s = hypothesis_study(cfg, name)
         where = f"config key discrepancy.hypotheses.{name[len(PREFIX) :]}"
         for solver in s.solvers:
             if solver not in paper.solvers:
-                raise ikc.ConfigError(
+                raise ConfigError(
                     f"{where}.solvers: {solver!r} is not a protocol solver {list(paper.solvers)}"
                 )
         for solver in s.hyperparameter_overrides:
             if solver not in s.solvers:
-                raise ikc.ConfigError(
+                raise ConfigError(
                     f"{where}.hyperparameters: {solver!r} is not among its solvers "
                     f"{list(s.solvers)}"
                 )
         if s.runs % s.runs_per_shard:
-            raise ikc.ConfigError(
+            raise ConfigError(
                 f"config key discrepancy.runs: {s.runs} is not a multiple of runs_per_shard "
                 f"({s.runs_per_shard})"
             )
         if all(_run_settings(cfg, s, x) == _run_settings(cfg, paper, x) for x in s.solvers):
-            raise ikc.ConfigError(
+            raise ConfigError(
                 f"{where}: changes nothing (objective, budget and hyperparameters of every "
                 "solver it runs equal the protocol's)"
             )
@@ -143,26 +139,24 @@ def check_hypotheses(cfg: Mapping) -> None:
 
 def budget_spec(cfg: Mapping) -> dict:
     """What the effective-budget job reads: best_of and best_floor."""
-    section = cfg.get("discrepancy") or {}
-    return {"best_of": int(section.get("best_of", 1000)),
-            "best_floor": float(section.get("best_floor", 1e-3))}  # fmt: skip
+    section = cfg["discrepancy"]
+    return {"best_of": int(section["best_of"]), "best_floor": float(section["best_floor"])}
 
 
 def stage_spec(cfg: Mapping) -> dict:
     """What the score job reads: budget_spec, the protocol's max_iterations and stagnation (for
     the report's sentences), explained_factor, the statistics' alpha and zero_method, and each
     hypothesis' title and where (keyed by the name without the prefix)."""
-    section = cfg.get("discrepancy") or {}
-    statistics = cfg.get("statistics") or {}
+    section, statistics = cfg["discrepancy"], cfg["statistics"]
     entries = _entries(cfg)
-    paper = ikc.study(cfg, ikc.PAPER)
+    paper = study(cfg, PAPER)
     return {
         **budget_spec(cfg),
         "max_iterations": paper.max_iterations,
         "stagnation": paper.stagnation,
-        "explained_factor": float(section.get("explained_factor", 1.5)),
-        "alpha": float(statistics.get("alpha", 0.05)),
-        "zero_method": str(statistics.get("zero_method", "wilcox")),
+        "explained_factor": float(section["explained_factor"]),
+        "alpha": float(statistics["alpha"]),
+        "zero_method": str(statistics["zero_method"]),
         "titles": {h: str((e or {}).get("title", h)) for h, e in entries.items()},
         "where": {h: str((e or {}).get("where", "")) for h, e in entries.items()},
     }

@@ -42,9 +42,9 @@ class Target:
 
 def default_target_entries() -> list[dict]:
     """The schema's default of report.ecdf_targets (the one place it is written)."""
-    from ikbench.config import load_schema
+    from ikbench.config import schema_default
 
-    return load_schema()["properties"]["report"]["properties"]["ecdf_targets"]["default"]
+    return schema_default("report", "ecdf_targets")
 
 
 def ecdf_targets(entries: Sequence[Mapping] | None = None) -> list[Target]:

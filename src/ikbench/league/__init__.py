@@ -1,6 +1,6 @@
 """The IK-solver league: every registered solver on TRAC-IK's protocol, paired queries.
 
-Config section ``league`` (workflow/schemas/config.schema.yaml); target ``snakemake -c2 league``.
+Config section ``league`` (ikbench/data/config.schema.yaml); target ``snakemake -c2 league``.
 :mod:`ikbench.league.spec` turns the config into job specs, :mod:`~ikbench.league.queries`
 draws the queries, :mod:`~ikbench.league.run` solves a shard of them and gathers the shards,
 :mod:`~ikbench.league.summary` computes the league table, success-versus-time ECDFs and the

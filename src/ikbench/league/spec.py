@@ -4,7 +4,8 @@ Queries, in this order for every solver (so shard k of two solvers holds the sam
 the shorter list): the configured ``poses`` x ``pose_runs`` runs, the pose set of the study
 named by ``workspace_study`` x ``pose_runs`` runs (none if null), then the first ``queries`` of
 the random set (per solver; default ``random_queries``). Shard k holds queries
-[k * queries_per_shard, (k + 1) * queries_per_shard) of that list.
+[k * queries_per_shard, (k + 1) * queries_per_shard) of that list. The config must be validated
+(the schema's defaults of ``league`` are read, never repeated here).
 """
 
 from __future__ import annotations
@@ -12,7 +13,9 @@ from __future__ import annotations
 import copy
 from collections.abc import Mapping
 
-from ikbench import config as ikc
+from ikbench.config import ConfigError
+from ikbench.jobspecs import poses_spec
+from ikbench.studies import LM, PAPER, config_hyperparameters, shard_name, study, study_names
 
 __all__ = [
     "ROOT",
@@ -35,31 +38,31 @@ def _master_seed(cfg: Mapping) -> int:
 
 
 def _section(cfg: Mapping) -> dict:
-    return dict(cfg.get("league") or {})
+    return dict(cfg["league"])
 
 
 def league_solvers(cfg: Mapping) -> list[str]:
     """Solver names in config order."""
-    return list(_section(cfg).get("solvers") or {})
+    return list(_section(cfg)["solvers"])
 
 
 def random_counts(cfg: Mapping) -> dict[str, int]:
     """Solver -> number of random queries it solves."""
     section = _section(cfg)
-    default = int(section.get("random_queries", 10000))
+    default = int(section["random_queries"])
     return {
         name: int((entry or {}).get("queries", default))
-        for name, entry in (section.get("solvers") or {}).items()
+        for name, entry in section["solvers"].items()
     }
 
 
 def _pose_queries(cfg: Mapping) -> int:
     section = _section(cfg)
-    count = len(section.get("poses") or [])
-    study = section.get("workspace_study")
-    if study is not None:
-        count += len(ikc.study(cfg, study).poses)
-    return count * int(section.get("pose_runs", 1))
+    count = len(section["poses"])
+    workspace = section["workspace_study"]
+    if workspace is not None:
+        count += len(study(cfg, workspace).poses)
+    return count * int(section["pose_runs"])
 
 
 def query_counts(cfg: Mapping) -> dict[str, int]:
@@ -69,44 +72,42 @@ def query_counts(cfg: Mapping) -> dict[str, int]:
 
 
 def shard_names(cfg: Mapping, solver: str) -> list[str]:
-    size = int(_section(cfg).get("queries_per_shard", 5000))
+    size = int(_section(cfg)["queries_per_shard"])
     n = query_counts(cfg)[solver]
-    return [ikc.shard_name(k) for k in range(-(-n // size))]
+    return [shard_name(k) for k in range(-(-n // size))]
 
 
 def queries_spec(cfg: Mapping) -> dict:
     """What the query table depends on: robot, poses, workspace set, random count, seed."""
     section = _section(cfg)
-    study = section.get("workspace_study")
+    workspace = section["workspace_study"]
     return {
         "robot": copy.deepcopy(dict(cfg["robot"])),
         "master_seed": _master_seed(cfg),
-        "poses": {p: copy.deepcopy(cfg["poses"][p]) for p in section.get("poses") or []},
-        "workspace": None if study is None else ikc.poses_spec(cfg, study),
-        "pose_runs": int(section.get("pose_runs", 1)),
+        "poses": {p: copy.deepcopy(cfg["poses"][p]) for p in section["poses"]},
+        "workspace": None if workspace is None else poses_spec(cfg, workspace),
+        "pose_runs": int(section["pose_runs"]),
         "random_queries": max(random_counts(cfg).values(), default=0),
     }
 
 
 def _hyperparameters(cfg: Mapping, solver: str) -> dict:
-    """The paper's hyperparameters of a metaheuristic or hybrid (the lm section for LM), then
-    the league's own overrides."""
-    if solver == ikc.LM:
-        base = {k: v for k, v in (cfg.get("lm") or {}).items() if k != "timing_repeats"}
-    elif solver in ikc.BASE_SOLVERS or ikc.is_hybrid(solver):
-        base = ikc.config_hyperparameters(cfg, solver)
+    """The paper's hyperparameters of a metaheuristic or hybrid (the lm section for LM; a peer
+    has no solvers section, so none), then the league's own overrides."""
+    if solver == LM:
+        base = {k: v for k, v in cfg["lm"].items() if k != "timing_repeats"}
     else:
-        base = {}
-    entry = (_section(cfg).get("solvers") or {}).get(solver) or {}
+        base = config_hyperparameters(cfg, solver)
+    entry = _section(cfg)["solvers"].get(solver) or {}
     return {**base, **(entry.get("hyperparameters") or {})}
 
 
 def shard_spec(cfg: Mapping, solver: str, shard: str) -> dict:
     """One league job: solver, its hyperparameters, the budget and the query range."""
     section = _section(cfg)
-    size = int(section.get("queries_per_shard", 5000))
+    size = int(section["queries_per_shard"])
     start = int(shard) * size
-    paper = ikc.study(cfg, ikc.PAPER)
+    paper = study(cfg, PAPER)
     return {
         "solver": solver,
         "queries": [start, min(start + size, query_counts(cfg)[solver])],
@@ -114,9 +115,9 @@ def shard_spec(cfg: Mapping, solver: str, shard: str) -> dict:
         "master_seed": _master_seed(cfg),
         "robot": copy.deepcopy(dict(cfg["robot"])),
         "objective": paper.objective,
-        "budget": {**paper.budget(), "time_limit": float(section.get("time_limit_s", 0.005))},
-        "start": str(section.get("start", "nominal")),
-        "epsilon": float(section.get("epsilon", 1e-5)),
+        "budget": {**paper.budget(), "time_limit": float(section["time_limit_s"])},
+        "start": str(section["start"]),
+        "epsilon": float(section["epsilon"]),
         "hyperparameters": _hyperparameters(cfg, solver),
     }
 
@@ -128,16 +129,16 @@ def gather_spec(cfg: Mapping) -> dict:
 def summary_spec(cfg: Mapping) -> dict:
     """What the league table, figure and tests depend on."""
     section = _section(cfg)
-    statistics = cfg.get("statistics") or {}
+    statistics = cfg["statistics"]
     return {
-        "title": str(section.get("title", "IK-solver league")),
+        "title": str(section["title"]),
         "solvers": league_solvers(cfg),
         "random_counts": random_counts(cfg),
-        "time_limit_s": float(section.get("time_limit_s", 0.005)),
-        "epsilon": float(section.get("epsilon", 1e-5)),
-        "start": str(section.get("start", "nominal")),
-        "alpha": float(statistics.get("alpha", 0.05)),
-        "zero_method": str(statistics.get("zero_method", "wilcox")),
+        "time_limit_s": float(section["time_limit_s"]),
+        "epsilon": float(section["epsilon"]),
+        "start": str(section["start"]),
+        "alpha": float(statistics["alpha"]),
+        "zero_method": str(statistics["zero_method"]),
     }
 
 
@@ -146,20 +147,18 @@ def check_league(cfg: Mapping) -> None:
     from ikbench.solvers import get_solver
 
     section = _section(cfg)
-    if not section:
-        return
-    for pose in section.get("poses") or []:
-        if pose not in (cfg.get("poses") or {}):
-            raise ikc.ConfigError(f"config key league.poses: unknown pose {pose!r}")
-    study = section.get("workspace_study")
-    if study is not None and study not in ikc.study_names(cfg, include_paper=False):
-        raise ikc.ConfigError(f"config key league.workspace_study: unknown study {study!r}")
-    if study is not None and ikc.study(cfg, study).generate is None:
-        raise ikc.ConfigError(
-            f"config key league.workspace_study: study {study!r} has no generated pose set"
+    for pose in section["poses"]:
+        if pose not in cfg["poses"]:
+            raise ConfigError(f"config key league.poses: unknown pose {pose!r}")
+    workspace = section["workspace_study"]
+    if workspace is not None and workspace not in study_names(cfg, include_paper=False):
+        raise ConfigError(f"config key league.workspace_study: unknown study {workspace!r}")
+    if workspace is not None and study(cfg, workspace).generate is None:
+        raise ConfigError(
+            f"config key league.workspace_study: study {workspace!r} has no generated pose set"
         )
     for solver in league_solvers(cfg):
         try:
             get_solver(solver).resolve(_hyperparameters(cfg, solver))
         except ValueError as exc:
-            raise ikc.ConfigError(f"config key league.solvers.{solver}: {exc}") from None
+            raise ConfigError(f"config key league.solvers.{solver}: {exc}") from None

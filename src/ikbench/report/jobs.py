@@ -53,10 +53,12 @@ def _parser() -> argparse.ArgumentParser:
     p = sub.add_parser("stats")
     p.add_argument("--runs", required=True)
     p.add_argument("--outdir", required=True)
-    p.add_argument("--alpha", type=float, default=0.05)
-    p.add_argument("--zero-method", default="wilcox")
-    p.add_argument("--success-mm", type=float, default=1.0)
-    p.add_argument("--success-deg", type=float, default=1.0)
+    p.add_argument("--alpha", type=float, required=True, help="statistics.alpha")
+    p.add_argument("--zero-method", required=True, help="statistics.zero_method")
+    p.add_argument("--success-mm", type=float, required=True,
+                   help="statistics.success_position_mm")  # fmt: skip
+    p.add_argument("--success-deg", type=float, required=True,
+                   help="statistics.success_rotation_deg")  # fmt: skip
     p = sub.add_parser("pdf", help="compile a report's .tex into its .pdf with pdflatex")
     p.add_argument("--tex", required=True)
     for name in ("tables", "figures", "report", "studies"):

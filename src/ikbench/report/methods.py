@@ -50,7 +50,7 @@ def solver_documentation(name: str) -> dict:
 
 def _study(config: dict, name: str):
     try:
-        from ikbench.config import study
+        from ikbench.studies import study
 
         return study(config, name)
     except (ValueError, KeyError):  # a partial config still gets a methods section

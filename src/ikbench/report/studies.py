@@ -25,7 +25,7 @@ from ikbench.paper import paper_solvers
 from ikbench.report.markup import to_html, to_latex
 from ikbench.report.provenance import provenance
 from ikbench.report.render import compile_pdf, html_env, latex_env, latex_figure_width, text_env
-from ikbench.report.study_facts import NEAR_SINGULAR, variant_facts, workspace_facts
+from ikbench.report.study_facts import near_singular_threshold, variant_facts, workspace_facts
 from ikbench.study_results import read_frame
 from ikbench.tables.compare import Key, Metric, compare
 from ikbench.tables.model import Table
@@ -39,7 +39,7 @@ FIGURE_DIR = "studies-figures"
 
 def group_studies(config: dict) -> dict[str, dict]:
     """group -> {study name: Study} for the extra studies, in config order."""
-    from ikbench.config import studies
+    from ikbench.studies import studies
 
     groups: dict[str, dict] = {}
     for name, study in studies(config, include_paper=False).items():
@@ -72,8 +72,8 @@ def _threshold(groups: dict) -> float:
     for members in groups.values():
         for study in members.values():
             if study.generate:
-                return float(study.generate.get("sigma_threshold", NEAR_SINGULAR))
-    return NEAR_SINGULAR
+                return float(study.generate["sigma_threshold"])
+    return near_singular_threshold()
 
 
 def _variants_section(group, members, roots, config, figdir, tex_dir, threshold) -> dict:
@@ -109,7 +109,7 @@ def _workspace_section(group, name, study, roots, config, figdir, tex_dir) -> di
         from ikbench.study_poses import read_pose_records
 
         poses = read_pose_records(root / "poses.yaml")
-    alpha = float((config.get("statistics") or {}).get("alpha", 0.05))
+    alpha = float(config["statistics"]["alpha"])
     facts = workspace_facts(study, runs, poses, config, alpha)
     figures = []
     if not facts["empty"]:

@@ -4,9 +4,10 @@ Two kinds of section:
 
 * variants: a group of studies over the same poses that differ in the objective (the penalty
   ablation). Per variant and solver: median f_pose, position and rotation error, sigma_min of
-  the final solutions, the share of runs ending near a singularity (sigma_min below
-  NEAR_SINGULAR), the objective ranking per pose, and how close the variant's mean f_pose lies
-  to the paper's Tables 8/10/12 (median |log10(ours / paper)| over solver x pose).
+  the final solutions, the share of runs ending near a singularity (sigma_min below a
+  threshold: :func:`near_singular_threshold` unless a generated study sets one), the objective
+  ranking per pose, and how close the variant's mean f_pose lies to the paper's Tables 8/10/12
+  (median |log10(ours / paper)| over solver x pose).
 * workspace: a study over many (generated) poses: success rate per solver against the pose's
   conditioning (sigma_min of its best-conditioned exact solution, from poses.yaml), and a
   ranking over poses (poses as Friedman blocks, the per-pose median f_pose as the value).
@@ -17,14 +18,24 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ikbench.config import success_limits
+from ikbench.config import schema_default, success_limits
 from ikbench.paper import load_paper, paper_poses, paper_summary
 from ikbench.report.comparison import kendall_tau
 from ikbench.stats import friedman, mean_ranks
 
-__all__ = ["NEAR_SINGULAR", "variant_facts", "workspace_facts", "over_poses_runs", "success"]
+__all__ = [
+    "near_singular_threshold",
+    "variant_facts",
+    "workspace_facts",
+    "over_poses_runs",
+    "success",
+]
 
-NEAR_SINGULAR = 0.01  # sigma_min threshold of "ends near a singularity" (the workspace default)
+
+def near_singular_threshold() -> float:
+    """sigma_min (m/rad) below which a run ends near a singularity: the schema's default
+    ill-conditioning threshold of a generated pose set."""
+    return float(schema_default("$defs", "generated_poses", "sigma_threshold"))
 
 
 def success(runs: pd.DataFrame, config: dict) -> pd.Series:
@@ -50,8 +61,9 @@ def _paper_distance(runs: pd.DataFrame) -> tuple[float, int]:
 
 
 def variant_facts(studies: dict, runs: dict[str, pd.DataFrame], config: dict,
-                  threshold: float = NEAR_SINGULAR) -> dict:  # fmt: skip
-    """Facts of a variants section; studies maps name -> ikbench.config.Study."""
+                  threshold: float) -> dict:  # fmt: skip
+    """Facts of a variants section; studies maps name -> ikbench.studies.Study; threshold:
+    sigma_min (m/rad) of "ends near a singularity"."""
     per_solver, rankings, variants = [], [], []
     paper_ranks = load_paper()["friedman"]
     for name, study in studies.items():
@@ -134,9 +146,10 @@ def over_poses_runs(runs: pd.DataFrame, label: str = "all poses") -> pd.DataFram
     )  # fmt: skip
 
 
-def workspace_facts(study, runs: pd.DataFrame, poses: dict, config: dict, alpha: float = 0.05,
+def workspace_facts(study, runs: pd.DataFrame, poses: dict, config: dict, alpha: float,
                     bins: int = 4) -> dict:  # fmt: skip
-    """Facts of a workspace section; poses is the study's pose-set records (poses.yaml)."""
+    """Facts of a workspace section; poses is the study's pose-set records (poses.yaml);
+    alpha: significance level of the Friedman test (config statistics.alpha)."""
     if runs.empty:
         return {"title": study.title, "name": study.name, "empty": True}
     sigma = {name: float(entry.get("sigma_min_best", np.nan)) for name, entry in poses.items()}
@@ -174,5 +187,5 @@ def workspace_facts(study, runs: pd.DataFrame, poses: dict, config: dict, alpha:
         "chi2": float(row.get("chi2", np.nan)), "p": float(row.get("p", np.nan)),
         "cd": float(row.get("nemenyi_cd", np.nan)), "blocks": int(row.get("n_blocks", 0)),
         "ranks": rank_of, "best_success": best_success, "bins": bins,
-        "sigma_threshold": (study.generate or {}).get("sigma_threshold", NEAR_SINGULAR),
+        "sigma_threshold": study.generate["sigma_threshold"],
     }  # fmt: skip

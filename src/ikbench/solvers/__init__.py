@@ -10,7 +10,13 @@ start (``initial_points``),
 """
 
 from ikbench.solvers.base import Budget, FunctionProblem, Metaheuristic, Solver, SolverResult
-from ikbench.solvers.registry import get_solver, register, solver_names, warm_up
+from ikbench.solvers.registry import (
+    get_solver,
+    metaheuristic_names,
+    register,
+    solver_names,
+    warm_up,
+)
 
 __all__ = [
     "Budget",
@@ -19,6 +25,7 @@ __all__ = [
     "Solver",
     "SolverResult",
     "get_solver",
+    "metaheuristic_names",
     "register",
     "solver_names",
     "warm_up",

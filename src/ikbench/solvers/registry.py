@@ -26,7 +26,14 @@ from ikbench.solvers.lm_restarts import LMRestarts
 from ikbench.solvers.pso import PSO
 from ikbench.solvers.tracik import TracIK
 
-__all__ = ["get_solver", "solver_names", "register", "warm_up", "POLISH_SUFFIX"]
+__all__ = [
+    "get_solver",
+    "solver_names",
+    "metaheuristic_names",
+    "register",
+    "warm_up",
+    "POLISH_SUFFIX",
+]
 
 POLISH_SUFFIX = "+LM"
 _METAHEURISTICS: dict[str, type[Metaheuristic]] = {}
@@ -48,10 +55,15 @@ for _cls in (PSO, GWO, GA, JADE, ALO):
     register(_cls)
 
 
+def metaheuristic_names() -> list[str]:
+    """The registered metaheuristics, in registration order (each also runs as "X+LM")."""
+    return list(_METAHEURISTICS)
+
+
 def solver_names(hybrids: bool = True, peers: bool = True) -> list[str]:
     """Registered names: the metaheuristics, LM, (if ``hybrids``) every "X+LM", then (if
     ``peers``) the peers."""
-    names = [*_METAHEURISTICS, LMSolver.name]
+    names = [*metaheuristic_names(), LMSolver.name]
     if hybrids:
         names += [f"{name}{POLISH_SUFFIX}" for name in _METAHEURISTICS]
     return names + (list(PEERS) if peers else [])
