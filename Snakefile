@@ -1,10 +1,13 @@
 # ikbench: `snakemake -c2` reproduces the paper's study (results/ and the report);
 # `snakemake -c2 studies` runs the extra studies of config key `studies` (results/<study>/).
-# Another config: `snakemake -c2 --configfile config/test.yaml` (the file replaces
-# config/config.yaml entirely). Rules only wire files to the package: see workflow/rules/.
+# Another config: `snakemake -c2 --configfile config/test.yaml`. The file replaces
+# config/config.yaml entirely (not merged into it): profiles/default/config.yaml, which
+# Snakemake reads automatically from the repository root, sets `replace-workflow-config: true`
+# (the same as --replace-workflow-config); so does `--config KEY=VALUE` on its own. The config is
+# validated against the package's schema (ikbench/data/config.schema.yaml, linked from
+# workflow/schemas/). Rules only wire files to the package: see workflow/rules/.
 
 import sys
-from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
 
@@ -17,25 +20,31 @@ except ImportError as exc:  # jobs run `python -m ikbench...`: the package must 
     ) from None
 
 DEFAULT_CONFIG = "config/config.yaml"
-SCHEMA = Path(workflow.basedir) / "workflow" / "schemas" / "config.schema.yaml"
+# The --configfile files (ConfigSettings of Snakemake's API, as given on the command line).
+GIVEN_CONFIGS = list(workflow.config_settings.configfiles)
+if GIVEN_CONFIGS and not workflow.config_settings.replace_workflow_config:
+    raise WorkflowError(
+        "--configfile is merged into config/config.yaml without --replace-workflow-config "
+        "(set in profiles/default/config.yaml; was the profile skipped?); pass "
+        "--replace-workflow-config so that the file replaces it"
+    )
 
 # Before Snakemake reads them: YAML syntax errors (file:line) of the default config file and
 # duplicate keys of every config file. (A --configfile is parsed by Snakemake itself before
 # this file runs, so its syntax errors get Snakemake's own message.)
 try:
-    configcheck.check_files(workflow.overwrite_configfiles or [DEFAULT_CONFIG])
+    configcheck.check_files([DEFAULT_CONFIG, *GIVEN_CONFIGS])
 except configcheck.ConfigError as exc:
     raise WorkflowError(str(exc)) from None
 
-if not workflow.overwrite_configfiles:
 
-    configfile: DEFAULT_CONFIG
+configfile: DEFAULT_CONFIG
 
 
 # The schema (every key described, typed and defaulted; defaults filled here), then every
 # check the config alone allows: one short message naming the key, before any job runs.
 try:
-    configcheck.check_workflow_config(config, configcheck.load_yaml(SCHEMA))
+    configcheck.check_workflow_config(config)
 except configcheck.ConfigError as exc:
     raise WorkflowError(str(exc)) from None
 

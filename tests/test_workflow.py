@@ -53,10 +53,11 @@ def package_snapshot(tmp_path_factory):
 
 
 def make_workdir(path: Path, edit=None) -> Path:
-    """A copy of the workflow in ``path``; ``edit(config_dict)`` changes config/test.yaml."""
+    """A copy of the workflow in ``path`` (with the workflow profile, which makes a --configfile
+    replace config/config.yaml); ``edit(config_dict)`` changes config/test.yaml."""
     path.mkdir(parents=True, exist_ok=True)
     shutil.copy(REPO / "Snakefile", path / "Snakefile")
-    for folder in ("workflow", "config"):
+    for folder in ("workflow", "config", "profiles"):
         shutil.copytree(REPO / folder, path / folder, dirs_exist_ok=True)
     if edit is not None:
         cfg_path = path / TEST_CONFIG
@@ -411,6 +412,21 @@ def test_duplicate_key_in_a_configfile_names_file_and_line(tmp_path):
         in proc.stdout + proc.stderr
     ), proc.stdout + proc.stderr
     assert not (workdir / "results").exists()
+
+
+def test_a_configfile_replaces_the_default_config(tmp_path):
+    """The profile's replace-workflow-config: config/config.yaml's studies are not merged into
+    config/test.yaml's; without the profile the Snakefile refuses a --configfile."""
+    workdir = make_workdir(tmp_path)
+    cmd = [sys.executable, "-m", "snakemake", "-n", "studies", "--configfile", TEST_CONFIG]
+    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=300, env=ENV)
+    output = proc.stdout + proc.stderr
+    assert proc.returncode == 0, output
+    assert "results/tiny/runs.parquet" in output and "penalty_none" not in output, output
+    cmd[3:3] = ["--workflow-profile", "none"]
+    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=300, env=ENV)
+    assert proc.returncode != 0
+    assert "pass --replace-workflow-config" in proc.stdout + proc.stderr
 
 
 def test_syntax_error_in_the_default_config_names_file_and_line(tmp_path):
