@@ -1,11 +1,11 @@
-"""Shared fixtures: the project's own config (never ../shared) and the UR3 built from it."""
+"""Shared fixtures: the project's own config (never ../shared), validated with its defaults
+filled as every entry point does, and the UR3 built from it."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 import pytest
-import yaml
 
 from ikbench.pose import poses_from_config
 from ikbench.robot import DHRobot
@@ -20,8 +20,9 @@ def repo_root() -> Path:
 
 @pytest.fixture(scope="session")
 def config() -> dict:
-    with open(REPO / "config" / "config.yaml") as fh:
-        return yaml.safe_load(fh)
+    from ikbench.config import load_config
+
+    return load_config(REPO / "config" / "config.yaml")
 
 
 @pytest.fixture(scope="session")

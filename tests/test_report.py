@@ -14,6 +14,7 @@ import pandas as pd
 import pytest
 import yaml
 
+from ikbench.config import load_config, validate_config
 from ikbench.figures import FIGURES
 from ikbench.formatting import format_value
 from ikbench.paper import load_paper
@@ -40,8 +41,7 @@ def bundle(repo_root):
         (bench / "montecarlo" / "PSO" / f"{shard}.tsv").write_text(
             header + f"{seconds}\t0:00:02\t50.0\t1\t1\t1\t0\t0\t0\t1\n"
         )
-    with open(repo_root / "config" / "config.yaml", encoding="utf-8") as fh:
-        config = yaml.safe_load(fh)
+    config = load_config(repo_root / "config" / "config.yaml")
     write_report(config, built["root"] / "report" / "report.html",
                  built["root"] / "report" / "report.tex", built["tables"], built["figures"],
                  built["runs"], built["lm"], built["trajectory"], built["stats"],
@@ -193,7 +193,7 @@ def _studies_config(config) -> dict:
         "ws": {"group": "workspace", "title": "Workspace", "runs": 4, "runs_per_shard": 4,
                "poses": {"generate": {"count": 3, "sigma_threshold": 0.01}}},
     }  # fmt: skip
-    return cfg
+    return validate_config(cfg)
 
 
 def write_studies_inputs(folder, config) -> tuple[dict, dict]:

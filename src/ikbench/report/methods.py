@@ -97,6 +97,6 @@ def methods_context(config: dict, study_name: str = "paper") -> dict:
         "n_waypoints": len((config.get("trajectory") or {}).get("waypoints", [])),
         "tuning": dict(config.get("tuning") or {}),
         "solvers": solvers,
-        "robot": (config.get("robot") or {}).get("name", "robot"),
+        "robot": config["robot"]["name"],
         "references": load_paper()["report"]["references"],
     }

@@ -192,7 +192,7 @@ def _context(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks, bench
         "discrepancy_text": (
             text.get_template("discrepancy.txt.j2").render(d=discrepancy) if discrepancy else ""
         ),  # fmt: skip
-        "title": (config.get("report") or {}).get("title", "Inverse-kinematics benchmark report"),
+        "title": config["report"]["title"],
         "paper": load_paper(),
         "methods": methods,
         "comparison": comparison,

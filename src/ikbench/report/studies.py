@@ -174,7 +174,7 @@ def write_studies_report(config: dict, html_path, tex_path, roots: dict[str, str
                             else section["group"].replace("_", " ").capitalize())  # fmt: skip
     findings = text_env().get_template("studies_findings.txt.j2").render(sections=sections)
     context = {
-        "title": (config.get("report") or {}).get("title", "ikbench") + ": studies",
+        "title": config["report"]["title"] + ": studies",
         "sections": sections, "provenance": provenance(config),
         "findings_html": to_html(findings), "findings_latex": to_latex(findings),
     }  # fmt: skip

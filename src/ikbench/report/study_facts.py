@@ -112,13 +112,11 @@ def variant_facts(studies: dict, runs: dict[str, pd.DataFrame], config: dict,
 def _base_variant(studies: dict, config: dict, ranked: list[str]) -> str:
     """The variant rankings are compared with: the one whose penalty and residual are the
     config's top-level objective (the paper study's), else the first ranked variant."""
-    objective = config.get("objective") or {}
-    residual = objective.get("residual") or {}
-    kind = residual.get("kind", "matrix") if isinstance(residual, dict) else residual
+    top = config["objective"]
     for name, study in studies.items():
-        own = study.objective.get("residual") or {}
-        if (name in ranked and study.objective.get("penalty") == objective.get("penalty", "barrier")
-                and own.get("kind", "matrix") == kind):  # fmt: skip
+        own = study.objective
+        same_residual = own["residual"]["kind"] == top["residual"]["kind"]
+        if name in ranked and own["penalty"] == top["penalty"] and same_residual:
             return name
     return ranked[0] if ranked else ""
 
