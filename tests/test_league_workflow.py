@@ -26,7 +26,7 @@ def snakemake(workdir: Path, *args: str, env: dict) -> subprocess.CompletedProce
 def test_league_target(tmp_path):
     pytest.importorskip("pytracik")
     shutil.copy(REPO / "Snakefile", tmp_path / "Snakefile")
-    for folder in ("workflow", "config"):
+    for folder in ("workflow", "config", "profiles"):
         shutil.copytree(REPO / folder, tmp_path / folder)
     src = tmp_path / "package"
     shutil.copytree(REPO / "src" / "ikbench", src / "ikbench", copy_function=shutil.copy2)

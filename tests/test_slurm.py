@@ -75,7 +75,7 @@ def test_requested_cluster_that_does_not_answer_is_a_failure(tmp_path, monkeypat
 def workflow_copy(path: Path) -> Path:
     path.mkdir(parents=True)
     shutil.copy(REPO / "Snakefile", path / "Snakefile")
-    for folder in ("workflow", "config"):
+    for folder in ("workflow", "config", "profiles"):
         shutil.copytree(REPO / folder, path / folder)
     return path
 

@@ -387,6 +387,11 @@ BAD_CONFIGS = {
 }  # fmt: skip
 
 
+# Snakemake's own lines before the Snakefile's message: the workflow profile it reads and the
+# config file that --configfile replaces.
+SNAKEMAKE_INFO = ("Using workflow specific profile", "Config file config/config.yaml is replaced")
+
+
 @pytest.mark.parametrize("case", sorted(BAD_CONFIGS))
 def test_bad_config_stops_before_any_job(tmp_path, case):
     edit, message = BAD_CONFIGS[case]
@@ -395,7 +400,8 @@ def test_bad_config_stops_before_any_job(tmp_path, case):
     output = proc.stdout + proc.stderr
     assert proc.returncode != 0
     assert message in output, output
-    assert len(output.splitlines()) <= 4, output  # the message, not the schema or a traceback
+    lines = [line for line in output.splitlines() if not line.startswith(SNAKEMAKE_INFO)]
+    assert len(lines) <= 4, output  # the message, not the schema or a traceback
     assert "rule " not in output and not (workdir / "results").exists()
 
 
