@@ -1,11 +1,12 @@
 # ikbench: `snakemake -c2` reproduces the paper's study (results/ and the report);
 # `snakemake -c2 studies` runs the extra studies of config key `studies` (results/<study>/).
 # Another config: `snakemake -c2 --configfile config/test.yaml`. The file replaces
-# config/config.yaml entirely (not merged into it): profiles/default/config.yaml, which
-# Snakemake reads automatically from the repository root, sets `replace-workflow-config: true`
-# (the same as --replace-workflow-config); so does `--config KEY=VALUE` on its own. The config is
-# validated against the package's schema (ikbench/data/config.schema.yaml, linked from
-# workflow/schemas/). Rules only wire files to the package: see workflow/rules/.
+# config/config.yaml entirely, it is not merged into it: profiles/default/config.yaml (read by
+# Snakemake automatically from the repository root, in job processes too) sets
+# `replace-workflow-config: true`. A `--config KEY=VALUE` alone replaces it as well, so give it
+# with a --configfile. The config is validated against the package's schema
+# (ikbench/data/config.schema.yaml, linked from workflow/schemas/). Rules only wire files to the
+# package: see workflow/rules/.
 
 import sys
 

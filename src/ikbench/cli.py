@@ -14,11 +14,12 @@ exclude numba compilation (kernels are warmed up first).
 
 Config: ``--config PATH``, else ./config/config.yaml where it exists, else the paper's UR3
 config shipped with the package (ikbench/data/config.yaml, the repository's config/config.yaml);
-the output names the one used. ``--time-limit S`` bounds each run's wall time (metaheuristics,
-hybrids, the restart peers and TRAC-IK's timeout; LM and Analytic are single solves without
-one); the result then depends on the machine's speed. A run whose pose error exceeds the
-config's success criterion (statistics.success_position_mm / success_rotation_deg) says so on its
-first line.
+the output names the one used. It is validated against the packaged schema (defaults filled); a
+wrong key stops with one line naming it. ``--time-limit S`` bounds each run's wall time
+(metaheuristics, hybrids, the restart peers and TRAC-IK's timeout; LM and Analytic are single
+solves without one); the result then depends on the machine's speed. A run whose pose error
+exceeds the config's success criterion (statistics.success_position_mm / success_rotation_deg)
+says so on its first line.
 """
 
 from __future__ import annotations
