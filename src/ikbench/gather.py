@@ -1,7 +1,7 @@
 """All shards of a study into one run table and one curve table, checked complete.
 
 :func:`gather` concatenates the shards' Parquet tables (records.RUNS_SCHEMA and CURVES_SCHEMA),
-checks that every (solver, pose, run) of the gather spec (ikbench.config.gather_spec) appears
+checks that every (solver, pose, run) of the gather spec (ikbench.jobspecs.gather_spec) appears
 exactly once, sorts by the key columns and writes both tables atomically.
 """
 

@@ -30,7 +30,7 @@ def lm_baseline(spec: Mapping, poses: Mapping[str, Pose]) -> pd.DataFrame:
     robot = DHRobot.from_config(spec["robot"])
     settings = lm.LMSettings.from_config(spec.get("lm") or {})
     lm.warm_up()
-    repeats = int(spec.get("timing_repeats", 25))
+    repeats = int(spec["timing_repeats"])
     rows = []
     for name in spec["poses"]:
         pose = poses[name]

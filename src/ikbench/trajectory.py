@@ -40,7 +40,7 @@ TRAJECTORY_COLUMNS = [
 def run_trajectory(
     spec: Mapping, tuned=None, progress: Callable[[str], None] | None = None
 ) -> pd.DataFrame:
-    """All runs of the trajectory task for spec["solver"] (ikbench.config.trajectory_spec)."""
+    """All runs of the trajectory task for spec["solver"] (ikbench.jobspecs.trajectory_spec)."""
     say = progress or (lambda text: None)
     name = spec["solver"]
     robot = DHRobot.from_config(spec["robot"])

@@ -19,7 +19,7 @@ rule discrepancy_budget:
     benchmark:
         f"{PAPER_ROOT}/benchmarks/discrepancy/budget.tsv"
     params:
-        spec=ikc.to_json(budget_spec(config)),
+        spec=ikspec.to_json(budget_spec(config)),
     script:
         "../scripts/discrepancy_budget.py"
 
@@ -42,7 +42,7 @@ rule discrepancy_score:
     benchmark:
         f"{PAPER_ROOT}/benchmarks/discrepancy/score.tsv"
     params:
-        spec=ikc.to_json(stage_spec(config)),
+        spec=ikspec.to_json(stage_spec(config)),
         pairs=hypothesis_pairs,
     script:
         "../scripts/discrepancy_score.py"

@@ -50,7 +50,7 @@ def solver_documentation(name: str) -> dict:
 
 def _study(config: dict, name: str):
     try:
-        from ikbench.config import study
+        from ikbench.studies import study
 
         return study(config, name)
     except (ValueError, KeyError):  # a partial config still gets a methods section
@@ -97,6 +97,6 @@ def methods_context(config: dict, study_name: str = "paper") -> dict:
         "n_waypoints": len((config.get("trajectory") or {}).get("waypoints", [])),
         "tuning": dict(config.get("tuning") or {}),
         "solvers": solvers,
-        "robot": (config.get("robot") or {}).get("name", "robot"),
+        "robot": config["robot"]["name"],
         "references": load_paper()["report"]["references"],
     }

@@ -22,7 +22,14 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     from ikbench.solvers.base import Solver
 
-__all__ = ["get_solver", "solver_names", "solver_modules", "register", "POLISH_SUFFIX"]
+__all__ = [
+    "get_solver",
+    "solver_names",
+    "metaheuristic_names",
+    "solver_modules",
+    "register",
+    "POLISH_SUFFIX",
+]
 
 POLISH_SUFFIX = "+LM"
 LM = "LM"
@@ -49,7 +56,9 @@ def _class(name: str) -> type:
     return getattr(importlib.import_module(f"ikbench.solvers.{module}"), attribute)
 
 
-def _metaheuristics() -> list[str]:
+def metaheuristic_names() -> list[str]:
+    """The registered metaheuristics: the built-in ones, then those added with register()
+    (each also runs as "X+LM")."""
     return [*METAHEURISTICS, *(n for n in _REGISTERED if n not in METAHEURISTICS)]
 
 
@@ -65,9 +74,9 @@ def register(cls: type) -> type:
 def solver_names(hybrids: bool = True, peers: bool = True) -> list[str]:
     """Registered names: the metaheuristics, LM, (if ``hybrids``) every "X+LM", then (if
     ``peers``) the peers."""
-    names = [*_metaheuristics(), LM]
+    names = [*metaheuristic_names(), LM]
     if hybrids:
-        names += [f"{name}{POLISH_SUFFIX}" for name in _metaheuristics()]
+        names += [f"{name}{POLISH_SUFFIX}" for name in metaheuristic_names()]
     return names + (list(PEERS) if peers else [])
 
 
@@ -75,7 +84,7 @@ def _base_name(name: str) -> str | None:
     """X for "X+LM" of a registered metaheuristic X, else None."""
     if isinstance(name, str) and name.endswith(POLISH_SUFFIX):
         base = name[: -len(POLISH_SUFFIX)]
-        if base in _metaheuristics():
+        if base in metaheuristic_names():
             return base
     return None
 
