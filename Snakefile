@@ -3,8 +3,8 @@
 # Another config: `snakemake -c2 --configfile config/test.yaml`. The file replaces
 # config/config.yaml entirely, it is not merged into it: profiles/default/config.yaml (read by
 # Snakemake automatically from the repository root, in job processes too) sets
-# `replace-workflow-config: true`. A `--config KEY=VALUE` alone replaces it as well, so give it
-# with a --configfile. The config is validated against the package's schema
+# `replace-workflow-config: true`. A `--config KEY=VALUE` changes only its keys, of
+# config/config.yaml or of the --configfile given with it. The config is validated against the package's schema
 # (ikbench/data/config.schema.yaml, linked from workflow/schemas/). Rules only wire files to the
 # package: see workflow/rules/.
 
@@ -13,6 +13,7 @@ import sys
 from snakemake.exceptions import WorkflowError
 
 try:
+    from ikbench import config as ikconfig
     from ikbench import configcheck
 except ImportError as exc:  # jobs run `python -m ikbench...`: the package must be installed
     raise WorkflowError(
@@ -41,6 +42,11 @@ except configcheck.ConfigError as exc:
 
 configfile: DEFAULT_CONFIG
 
+
+# `--config KEY=VALUE` without a --configfile: Snakemake's replace mode has just dropped the
+# default file's keys; lay the values over config/config.yaml instead.
+if workflow.config_settings.config and not GIVEN_CONFIGS:
+    ikconfig.with_overrides(config, DEFAULT_CONFIG, workflow.config_settings.config)
 
 # The schema (every key described, typed and defaulted; defaults filled here), then every
 # check the config alone allows: one short message naming the key, before any job runs.

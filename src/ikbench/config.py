@@ -28,6 +28,8 @@ __all__ = [
     "validate_config",
     "load_yaml",
     "load_config",
+    "merged",
+    "with_overrides",
     "success_limits",
     "LOG_ONLY_KEYS",
     "config_view",
@@ -206,3 +208,26 @@ def config_view(cfg: Mapping, sections) -> dict:
             for key in keys:
                 view[section].pop(key, None)
     return view
+
+
+def merged(base: Mapping, override: Mapping) -> dict:
+    """A deep copy of ``base`` with ``override`` merged in: mappings key by key, recursively;
+    any other value replaces the base's (the semantics of Snakemake's ``--config``)."""
+    out = copy.deepcopy(dict(base))
+    for key, value in (override or {}).items():
+        if isinstance(value, Mapping) and isinstance(out.get(key), Mapping):
+            out[key] = merged(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def with_overrides(config: dict, default_path: str | os.PathLike, overrides: Mapping) -> None:
+    """Replace ``config`` in place by the default config file with ``overrides`` merged in.
+
+    The workflow profile sets ``replace-workflow-config`` so that a ``--configfile`` replaces
+    the default config; Snakemake then also lets a ``--config KEY=VALUE`` given alone replace
+    it. The Snakefile calls this in that case, so that ``--config`` changes only its keys."""
+    layered = merged(load_yaml(default_path), overrides)
+    config.clear()
+    config.update(layered)

@@ -16,11 +16,10 @@ one-pose blocks and ``<first>-<last>`` otherwise.
 
 from __future__ import annotations
 
-import copy
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
-from ikbench.config import ConfigError
+from ikbench.config import ConfigError, merged
 
 # The pose names of a generated set are the pose-set module's (jobs import it, not this one).
 from ikbench.study_poses import generated_pose_names
@@ -74,9 +73,9 @@ def config_hyperparameters(cfg: Mapping, solver: str) -> dict:
     values under their own names plus the hybrid's own section (its polish settings)."""
     sections = cfg.get("solvers", {})
     if is_hybrid(solver):
-        merged = dict((sections.get(base_solver(solver)) or {}).get("hyperparameters") or {})
-        merged.update((sections.get(solver) or {}).get("hyperparameters") or {})
-        return merged
+        values = dict((sections.get(base_solver(solver)) or {}).get("hyperparameters") or {})
+        values.update((sections.get(solver) or {}).get("hyperparameters") or {})
+        return values
     return dict((sections.get(solver) or {}).get("hyperparameters") or {})
 
 
@@ -165,19 +164,9 @@ def study_root(name: str) -> str:
     return RESULTS if name == PAPER else f"{RESULTS}/{name}"
 
 
-def _merge(base: Mapping, override: Mapping) -> dict:
-    out = copy.deepcopy(dict(base))
-    for key, value in (override or {}).items():
-        if isinstance(value, Mapping) and isinstance(out.get(key), Mapping):
-            out[key] = _merge(out[key], value)
-        else:
-            out[key] = copy.deepcopy(value)
-    return out
-
-
 def study_objective(cfg: Mapping, override: Mapping | None = None) -> dict:
     """The top-level objective with a study's (or hypothesis') ``override`` merged in."""
-    return _merge(cfg["objective"], override or {})
+    return merged(cfg["objective"], override or {})
 
 
 def study(cfg: Mapping, name: str) -> Study:
