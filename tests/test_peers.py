@@ -11,14 +11,15 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
+from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
-from ikbench import pose_error
+from ikbench import kernels, pose_error
 from ikbench.analytic import analytic_solutions
 from ikbench.objective import PoseProblem
 from ikbench.pose import Pose
 from ikbench.solvers import Budget, _restarts, get_solver, solver_names, tracik, warm_up
-from ikbench.solvers.least_squares import residual_jacobian
+from ikbench.solvers.least_squares import compiled_lm, residual_jacobian
 from ikbench.urdf import BASE_LINK, TIP_LINK, robot_urdf
 
 PEERS = ["TRAC-IK", "LSQ-LM", "LSQ-LM-jit", "LM-restarts", "Analytic"]
@@ -120,6 +121,43 @@ def test_twelve_residual_jacobian_is_exact(ur3, paper_poses):
             for e in np.eye(6)
         ])  # fmt: skip
         np.testing.assert_allclose(J, numeric, rtol=0, atol=1e-9)
+
+
+def direct_attempt(solver, robot, target, q0):
+    """One attempt of a least-squares peer at its defaults, called without the solver class."""
+    if solver == "LSQ-LM":
+        return least_squares(
+            lambda q: residual_jacobian(robot, target, q)[0], q0,
+            jac=lambda q: residual_jacobian(robot, target, q)[1], method="lm",
+            xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=100,
+        ).x  # fmt: skip
+    q = np.array(q0, dtype=np.float64)
+    args = (*kernels.dh_arrays(robot), kernels.kernel_array(target.position),
+            kernels.kernel_array(target.rotation, (9,)))  # fmt: skip
+    compiled_lm(q, *args, 1e-10, 100)
+    return q
+
+
+@pytest.mark.parametrize("solver", ["LSQ-LM", "LSQ-LM-jit"])
+def test_least_squares_solve_is_its_attempt_bit_for_bit(ur3, paper_poses, solver):
+    """One attempt from home through the solver's solve path is the direct call of its method
+    (scipy's LM, the compiled LM) moved into the joint limits, to the last bit, on every paper
+    pose: a fold of the two solve paths that changed a setting or an argument fails this."""
+    for target in paper_poses.values():
+        result = get_solver(solver).solve(PoseProblem(ur3, target), {"max_attempts": 1}, None, 0)
+        direct = direct_attempt(solver, ur3, target, np.array(ur3.home, dtype=np.float64))
+        expected = _restarts.into_limits(direct, np.asarray(ur3.lower), np.asarray(ur3.upper))
+        assert result.q.tobytes() == expected.tobytes(), target.name
+
+
+@pytest.mark.parametrize(
+    ("solver", "key"),
+    [("LSQ-LM", "max_nfev"), ("LSQ-LM-jit", "max_iterations"), ("LSQ-LM", "solver_tolerance"),
+     ("LSQ-LM-jit", "epsilon"), ("LM-restarts", "max_attempts")],
+)  # fmt: skip
+def test_restart_peers_name_a_bad_hyperparameter(solver, key):
+    with pytest.raises(ValueError, match=f"^{solver} hyperparameter '{key}' must be"):
+        get_solver(solver).resolve({key: 0})
 
 
 def test_compiled_lm_takes_gauss_newton_like_steps(ur3, paper_poses):

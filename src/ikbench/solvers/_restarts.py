@@ -13,6 +13,9 @@ success (stop_reason "tolerance"), when ``budget.time_limit`` (s) has elapsed si
 after ``max_attempts`` attempts ("max_iterations"). The answer is the attempt with the smallest
 largest per-axis error. Curves: one entry per attempt (best so far), so ``iterations`` = the
 restarts run (attempts - 1); ``time_s`` covers the attempts, the draws and the checks.
+
+A peer is a :class:`RestartSolver`: it names its attempt (:meth:`RestartSolver.attempt`) and
+inherits the checks of ``epsilon`` and ``max_attempts`` and the solve path above.
 """
 
 from __future__ import annotations
@@ -28,6 +31,7 @@ from ikbench import kernels
 from ikbench.seeding import initial_population
 from ikbench.solvers.base import (
     Budget,
+    Solver,
     SolverResult,
     as_generator,
     check_initial_points,
@@ -41,6 +45,7 @@ __all__ = [
     "start_point",
     "point_result",
     "restart_search",
+    "RestartSolver",
 ]
 
 SEEDS = ("home", "nominal", "random")
@@ -186,3 +191,20 @@ def restart_search(
         solver=name,
         info={"attempts": len(curve_f)},
     )
+
+
+class RestartSolver(Solver):
+    """A local IK method under :func:`restart_search`; subclasses define :meth:`attempt`."""
+
+    def check(self, hp):
+        self.require(hp["epsilon"] > 0, "epsilon", "must be > 0", hp)
+        self.require(hp["max_attempts"] >= 1, "max_attempts", "must be >= 1", hp)
+
+    def attempt(self, problem, hp: dict) -> Attempt:
+        """The attempt function ``q0 (n,) -> (q (n,), evaluations)`` for this problem."""
+        raise NotImplementedError
+
+    def solve(self, problem, hyperparameters=None, budget=None, rng=None, *, initial_points=None):
+        hp = self.resolve(hyperparameters)
+        attempt = self.attempt(problem, hp)
+        return restart_search(self.name, problem, hp, budget, rng, initial_points, attempt)

@@ -30,8 +30,8 @@ from scipy.optimize import least_squares
 from ikbench import kernels
 from ikbench.lm import solve_damped
 from ikbench.solvers import _restarts
-from ikbench.solvers._restarts import RESTART_DEFAULTS, SEEDS, restart_search
-from ikbench.solvers.base import Solver, problem_bounds
+from ikbench.solvers._restarts import RESTART_DEFAULTS, SEEDS, RestartSolver
+from ikbench.solvers.base import problem_bounds
 
 __all__ = ["LeastSquaresLM", "CompiledLeastSquaresLM", "residual_jacobian", "compiled_lm"]
 
@@ -120,13 +120,24 @@ def compiled_lm(q, a, ca, sa, d, p_target, R_target, tolerance, max_iterations):
     return evaluations
 
 
+def _target_args(robot, target) -> tuple:
+    """The kernels' arguments after q: the DH arrays a, cos alpha, sin alpha, d (n,) of
+    ``robot``, then the target's position p_d (3,) m and row-major rotation R_d (9,)."""
+    return (*kernels.dh_arrays(robot), kernels.kernel_array(target.position),
+            kernels.kernel_array(target.rotation, (9,)))  # fmt: skip
+
+
+def _tiny_args(n: int = 2) -> list:
+    """Kernel arguments of an n-joint toy arm and target, to compile the kernels."""
+    return [np.zeros(n), np.ones(n), np.zeros(n), np.zeros(n), np.zeros(3), np.eye(3).ravel()]
+
+
 class _Model:
     """Residual and Jacobian of one target, computed once per q (scipy asks for them apart)."""
 
     def __init__(self, robot, target) -> None:
         n = robot.n_joints
-        self.args = (*kernels.dh_arrays(robot), kernels.kernel_array(target.position),
-                     kernels.kernel_array(target.rotation, (9,)))  # fmt: skip
+        self.args = _target_args(robot, target)
         self.T, self.J = np.empty((4, 4)), np.empty((6, n))
         self.r, self.Jr = np.empty(12), np.empty((12, n))
         self.q = np.full(n, np.nan)
@@ -153,7 +164,19 @@ def residual_jacobian(robot, target, q) -> tuple[np.ndarray, np.ndarray]:
     return model.residual(np.asarray(q, dtype=np.float64)), model.jacobian(q)
 
 
-class LeastSquaresLM(Solver):
+class _LeastSquaresPeer(RestartSolver):
+    """The two peers' common checks; ``iteration_key`` names the cap of one attempt."""
+
+    iteration_key = ""
+
+    def check(self, hp):
+        super().check(hp)
+        self.require(hp["solver_tolerance"] > 0, "solver_tolerance", "must be > 0", hp)
+        key = self.iteration_key
+        self.require(hp[key] >= 1, key, "must be >= 1", hp)
+
+
+class LeastSquaresLM(_LeastSquaresPeer):
     name = "LSQ-LM"
     defaults = {
         **RESTART_DEFAULTS,
@@ -162,15 +185,9 @@ class LeastSquaresLM(Solver):
         "max_nfev": 100,
     }
     choices = {"q0": SEEDS, "method": ("lm", "trf")}
+    iteration_key = "max_nfev"
 
-    def check(self, hp):
-        self.require(hp["epsilon"] > 0, "epsilon", "must be > 0", hp)
-        self.require(hp["max_attempts"] >= 1, "max_attempts", "must be >= 1", hp)
-        self.require(hp["solver_tolerance"] > 0, "solver_tolerance", "must be > 0", hp)
-        self.require(hp["max_nfev"] >= 1, "max_nfev", "must be >= 1", hp)
-
-    def solve(self, problem, hyperparameters=None, budget=None, rng=None, *, initial_points=None):
-        hp = self.resolve(hyperparameters)
+    def attempt(self, problem, hp):
         model = _Model(problem.robot, problem.target)
         lower, upper = problem_bounds(problem)
         tol = hp["solver_tolerance"]
@@ -184,45 +201,34 @@ class LeastSquaresLM(Solver):
             )  # fmt: skip
             return res.x, model.calls - calls
 
-        return restart_search(self.name, problem, hp, budget, rng, initial_points, attempt)
+        return attempt
 
     @staticmethod
     def warm_up() -> None:
         """Compile (or load) the residual and error kernels outside any timing."""
         _restarts.warm_up()
         n = 2
-        args = [np.zeros(n), np.ones(n), np.zeros(n), np.zeros(n), np.zeros(3), np.eye(3).ravel()]
-        _residual_jacobian(np.zeros(n), *args, np.empty((4, 4)), np.empty((6, n)),
+        _residual_jacobian(np.zeros(n), *_tiny_args(n), np.empty((4, 4)), np.empty((6, n)),
                            np.empty(12), np.empty((12, n)))  # fmt: skip
 
 
-class CompiledLeastSquaresLM(Solver):
+class CompiledLeastSquaresLM(_LeastSquaresPeer):
     name = "LSQ-LM-jit"
     defaults = {**RESTART_DEFAULTS, "solver_tolerance": 1e-10, "max_iterations": 100}
     choices = {"q0": SEEDS}
+    iteration_key = "max_iterations"
 
-    def check(self, hp):
-        self.require(hp["epsilon"] > 0, "epsilon", "must be > 0", hp)
-        self.require(hp["max_attempts"] >= 1, "max_attempts", "must be >= 1", hp)
-        self.require(hp["solver_tolerance"] > 0, "solver_tolerance", "must be > 0", hp)
-        self.require(hp["max_iterations"] >= 1, "max_iterations", "must be >= 1", hp)
-
-    def solve(self, problem, hyperparameters=None, budget=None, rng=None, *, initial_points=None):
-        hp = self.resolve(hyperparameters)
-        target = problem.target
-        args = (*kernels.dh_arrays(problem.robot), kernels.kernel_array(target.position),
-                kernels.kernel_array(target.rotation, (9,)))  # fmt: skip
+    def attempt(self, problem, hp):
+        args = _target_args(problem.robot, problem.target)
         tol, cap = float(hp["solver_tolerance"]), int(hp["max_iterations"])
 
         def attempt(q0):
             q = np.array(q0, dtype=np.float64, order="C")
             return q, compiled_lm(q, *args, tol, cap)
 
-        return restart_search(self.name, problem, hp, budget, rng, initial_points, attempt)
+        return attempt
 
     @staticmethod
     def warm_up() -> None:
         LeastSquaresLM.warm_up()
-        n = 2
-        args = [np.ones(n), np.ones(n), np.zeros(n), np.zeros(n), np.zeros(3), np.eye(3).ravel()]
-        compiled_lm(np.zeros(n), *args, 1e-10, 3)
+        compiled_lm(np.zeros(2), *_tiny_args(2), 1e-10, 3)

@@ -12,36 +12,33 @@ import dataclasses
 
 from ikbench import lm
 from ikbench.solvers import _restarts
-from ikbench.solvers._restarts import RESTART_DEFAULTS, SEEDS, restart_search
-from ikbench.solvers.base import Solver
+from ikbench.solvers._restarts import RESTART_DEFAULTS, SEEDS, RestartSolver
 
 __all__ = ["LMRestarts"]
 
 _LM_DEFAULTS = {f.name: f.default for f in dataclasses.fields(lm.LMSettings)}
 
 
-class LMRestarts(Solver):
+class LMRestarts(RestartSolver):
     name = "LM-restarts"
     defaults = {**RESTART_DEFAULTS, **_LM_DEFAULTS}
     choices = {"q0": SEEDS}
 
     def check(self, hp):
-        self.require(hp["epsilon"] > 0, "epsilon", "must be > 0", hp)
-        self.require(hp["max_attempts"] >= 1, "max_attempts", "must be >= 1", hp)
+        super().check(hp)
         try:
             lm.LMSettings(**{k: hp[k] for k in _LM_DEFAULTS})
         except ValueError as exc:
             raise ValueError(f"{self.name}: {exc}") from None
 
-    def solve(self, problem, hyperparameters=None, budget=None, rng=None, *, initial_points=None):
-        hp = self.resolve(hyperparameters)
+    def attempt(self, problem, hp):
         settings = lm.LMSettings(**{k: hp[k] for k in _LM_DEFAULTS})
 
         def attempt(q0):
             res = lm.solve_lm(problem.robot, problem.target, q0=q0, settings=settings)
             return res.q, res.evaluations
 
-        return restart_search(self.name, problem, hp, budget, rng, initial_points, attempt)
+        return attempt
 
     @staticmethod
     def warm_up() -> None:
