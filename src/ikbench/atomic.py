@@ -13,7 +13,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-__all__ = ["atomic_output", "write_text_atomic"]
+__all__ = ["atomic_output", "write_text_atomic", "write_csv_atomic", "write_parquet_atomic"]
 
 
 @contextmanager
@@ -39,3 +39,20 @@ def write_text_atomic(text: str, path: str | os.PathLike) -> None:
     """Write ``text`` (UTF-8) to ``path`` atomically."""
     with atomic_output(path) as tmp:
         tmp.write_text(text, encoding="utf-8")
+
+
+def write_csv_atomic(frame, path: str | os.PathLike) -> None:
+    """Write a pandas DataFrame to CSV (no index column) atomically."""
+    with atomic_output(path) as tmp:
+        frame.to_csv(tmp, index=False)
+
+
+def write_parquet_atomic(table, path: str | os.PathLike) -> None:
+    """Write a pyarrow Table, or a pandas DataFrame without its index, to Parquet atomically."""
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    if not isinstance(table, pa.Table):
+        table = pa.Table.from_pandas(table, preserve_index=False)
+    with atomic_output(path) as tmp:
+        pq.write_table(table, tmp)

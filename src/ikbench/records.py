@@ -13,7 +13,7 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
-from ikbench.atomic import atomic_output
+from ikbench.atomic import write_parquet_atomic
 
 __all__ = ["RUNS_SCHEMA", "CURVES_SCHEMA", "KEY_COLUMNS", "write_table", "read_table"]
 
@@ -101,8 +101,7 @@ def write_table(frame: pd.DataFrame, path: str | os.PathLike, schema: pa.Schema)
     if missing:
         raise KeyError(f"table is missing column(s) {missing} required by the schema")
     table = pa.Table.from_pandas(frame[schema.names], schema=schema, preserve_index=False)
-    with atomic_output(path) as tmp:
-        pq.write_table(table, tmp)
+    write_parquet_atomic(table, path)
 
 
 def read_table(paths, schema: pa.Schema | None = None) -> pd.DataFrame:

@@ -39,7 +39,7 @@ import numpy as np
 import pandas as pd
 
 from ikbench import records, seeding
-from ikbench.atomic import atomic_output, write_text_atomic
+from ikbench.atomic import write_parquet_atomic, write_text_atomic
 from ikbench.joblog import setup_logging
 from ikbench.pose import Pose
 
@@ -50,7 +50,6 @@ __all__ = [
     "gather",
     "lm_baseline",
     "compile_kernels",
-    "write_arrow",
     "main",
 ]
 
@@ -58,19 +57,6 @@ log = logging.getLogger("ikbench.runner")
 
 
 # ---------------------------------------------------------------------------- helpers
-def write_arrow(table, path: str | os.PathLike) -> None:
-    """Write a pyarrow Table to Parquet atomically (ikbench.atomic)."""
-    import pyarrow.parquet as pq
-
-    with atomic_output(path) as tmp:
-        pq.write_table(table, tmp)
-
-
-def write_text(text: str, path: str | os.PathLike) -> None:
-    """Write a text file atomically (ikbench.atomic)."""
-    write_text_atomic(text, path)
-
-
 def _robot(spec: Mapping):
     from ikbench.robot import DHRobot
 
@@ -370,7 +356,7 @@ def gather(
         tables = [pq.read_table(p, schema=schema) for p in paths]
         table = pa.concat_tables(tables) if tables else schema.empty_table()
         _check_complete(table, spec, f"{spec['study']} {what}")
-        write_arrow(table.sort_by(order), out)
+        write_parquet_atomic(table.sort_by(order), out)
         log.info("%s: %d rows from %d shards -> %s", what, table.num_rows, len(tables), out)
 
 
@@ -427,13 +413,6 @@ def lm_baseline(spec: Mapping, poses: Mapping[str, Pose]) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=LM_COLUMNS)
 
 
-def write_frame(frame: pd.DataFrame, path: str | os.PathLike) -> None:
-    """A plain DataFrame to Parquet atomically."""
-    import pyarrow as pa
-
-    write_arrow(pa.Table.from_pandas(frame, preserve_index=False), path)
-
-
 # ---------------------------------------------------------------------------- compile
 def compile_kernels(flag: str | os.PathLike | None = None) -> None:
     """Compile (or load from numba's on-disk cache) every kernel of the objective, LM and the
@@ -452,7 +431,7 @@ def compile_kernels(flag: str | os.PathLike | None = None) -> None:
     text = f"numba {numba.__version__}; warm-up {time.perf_counter() - started:.2f} s\n"
     log.info(text.strip())
     if flag is not None:
-        write_text(text, flag)
+        write_text_atomic(text, flag)
 
 
 # ---------------------------------------------------------------------------- command line
@@ -510,7 +489,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         from ikbench.study_poses import read_pose_set
 
         poses = read_pose_set(args.poses, args.spec["poses"])
-        write_frame(lm_baseline(args.spec, poses), args.out)
+        write_parquet_atomic(lm_baseline(args.spec, poses), args.out)
     log.info("%s done in %.1f s", args.command, time.perf_counter() - started)
     return 0
 

@@ -110,8 +110,9 @@ def main(argv=None) -> int:
     import logging
     import time
 
+    from ikbench.atomic import write_parquet_atomic
     from ikbench.joblog import setup_logging
-    from ikbench.runner import spec_argument, write_frame
+    from ikbench.runner import spec_argument
 
     parser = argparse.ArgumentParser(prog="python -m ikbench.trajectory", description=main.__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
@@ -131,7 +132,7 @@ def main(argv=None) -> int:
     else:
         frame = pd.concat([pd.read_parquet(p) for p in args.inputs], ignore_index=True)
         frame = frame.sort_values(["solver", "run", "waypoint_index"], kind="stable")
-    write_frame(frame.reset_index(drop=True), args.out)
+    write_parquet_atomic(frame.reset_index(drop=True), args.out)
     log.info("%s: %d rows -> %s in %.1f s", args.command, len(frame), args.out,
              time.perf_counter() - started)  # fmt: skip
     return 0

@@ -183,10 +183,10 @@ def write_tuning(document: dict, trace: pd.DataFrame, out_yaml, out_trace) -> No
     """Write the tuning result (YAML) and trace (CSV) atomically."""
     import yaml
 
-    from ikbench.runner import write_text
+    from ikbench.atomic import write_csv_atomic, write_text_atomic
 
-    write_text(trace.to_csv(index=False), out_trace)
-    write_text(yaml.safe_dump(document, sort_keys=False), out_yaml)
+    write_csv_atomic(trace, out_trace)
+    write_text_atomic(yaml.safe_dump(document, sort_keys=False), out_yaml)
 
 
 def main(argv=None) -> int:

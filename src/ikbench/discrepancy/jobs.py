@@ -19,7 +19,7 @@ from collections.abc import Mapping, Sequence
 
 import pandas as pd
 
-from ikbench.atomic import atomic_output
+from ikbench.atomic import atomic_output, write_csv_atomic
 from ikbench.joblog import setup_logging
 
 __all__ = ["budget_job", "score_job", "figure_job", "main", "BUDGET_VARIANTS"]
@@ -31,11 +31,6 @@ BUDGET_VARIANTS = {
     "budget_common": "Effective budget, one for all solvers (curves cut at the best common budget)",
     "budget_per_solver": "Effective budget per solver (curves cut at each solver's best budget)",
 }
-
-
-def _write_csv(frame: pd.DataFrame, path: str) -> None:
-    with atomic_output(path) as tmp:
-        frame.to_csv(tmp, index=False)
 
 
 def _paper(curves: pd.DataFrame) -> pd.DataFrame:
@@ -53,8 +48,8 @@ def budget_job(spec: Mapping, curves_path: str, cells_out: str, shared_out: str)
     paper = _paper(curves)
     table = budget.budget_table(cells, paper, spec["best_of"], spec["best_floor"])
     shared = budget.shared_budgets(cells, paper, spec["best_of"], spec["best_floor"])
-    _write_csv(table, cells_out)
-    _write_csv(shared, shared_out)
+    write_csv_atomic(table, cells_out)
+    write_csv_atomic(shared, shared_out)
     log.info("matched budgets of %d cells; common %s", len(table), shared.iloc[0].to_dict())
 
 
@@ -102,8 +97,8 @@ def score_job(spec: Mapping, runs_path: str, curves_path: str, shared_path: str,
         k: spec.get(k)
         for k in ("best_of", "best_floor", "explained_factor", "max_iterations", "stagnation")
     }
-    _write_csv(scores, scores_out)
-    _write_csv(cells, cells_out)
+    write_csv_atomic(scores, scores_out)
+    write_csv_atomic(cells, cells_out)
     with atomic_output(conclusions_out) as tmp:
         with open(tmp, "w", encoding="utf-8") as fh:
             json.dump(result, fh, indent=1, sort_keys=True)

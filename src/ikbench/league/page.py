@@ -22,7 +22,7 @@ import jinja2
 import numpy as np
 import pandas as pd
 
-from ikbench.atomic import atomic_output, write_text_atomic
+from ikbench.atomic import atomic_output, write_csv_atomic, write_text_atomic
 from ikbench.formatting import format_value
 from ikbench.league import summary
 
@@ -107,11 +107,6 @@ LABELS = {
 }  # fmt: skip
 
 
-def _write_csv(frame: pd.DataFrame, path: Path) -> None:
-    with atomic_output(path) as tmp:
-        frame.to_csv(tmp, index=False)
-
-
 def _machine(runs: pd.DataFrame) -> str:
     load = runs["load_1min"].to_numpy(dtype=float) if "load_1min" in runs else np.array([])
     text = f"{os.cpu_count()} logical CPUs"
@@ -133,7 +128,7 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str) -> 
     goal = goal.reset_index()
     tests = summary.paired_tests(runs, spec["alpha"], spec["zero_method"])
     for name, frame in {"league_table": table, "goal": goal, **tests}.items():
-        _write_csv(frame, out / f"{name}.csv")
+        write_csv_atomic(frame, out / f"{name}.csv")
     figure = out / "league_ecdf.png"
     ecdf_figure(runs, solvers, spec["time_limit_s"], figure)
     ranks = tests["ranks"].pivot(index="solver", columns="pose", values="mean_rank")

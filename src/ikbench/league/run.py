@@ -129,12 +129,6 @@ def gather(spec: Mapping, shards: Sequence[str]) -> pd.DataFrame:
     return runs.sort_values(["solver", "query"], kind="stable").reset_index(drop=True)
 
 
-def _write(frame: pd.DataFrame, path: str) -> None:
-    from ikbench.runner import write_frame
-
-    write_frame(frame, path)
-
-
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="python -m ikbench.league.run")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -151,6 +145,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    from ikbench.atomic import write_parquet_atomic as write
     from ikbench.joblog import setup_logging
 
     args = build_parser().parse_args(argv)
@@ -159,12 +154,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.command == "queries":
         from ikbench.league.queries import build_queries
 
-        _write(build_queries(args.spec), args.out)
+        write(build_queries(args.spec), args.out)
     elif args.command == "shard":
         frame = solve_queries(args.spec, pd.read_parquet(args.queries), args.progress_every)
-        _write(frame, args.out)
+        write(frame, args.out)
     else:
-        _write(gather(args.spec, args.shards), args.out)
+        write(gather(args.spec, args.shards), args.out)
     log.info("league %s done in %.1f s", args.command, time.perf_counter() - started)
     return 0
 
