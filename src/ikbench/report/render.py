@@ -201,9 +201,17 @@ def _context(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks, bench
     }
 
 
-def _link(env: jinja2.Environment, name: str, context: dict) -> str:
-    """The sentence linking the comparison to "Why the numbers differ" ('' without it)."""
-    return "\n" + env.get_template(name).render() if context["discrepancy"] else ""
+def _render(env: jinja2.Environment, markup: str, ext: str, convert, context: dict) -> str:
+    """report.<ext>.j2 rendered with the prose blocks converted by ``convert`` (to_html or
+    to_latex) as ``<block>_<markup>``; with a discrepancy stage the comparison ends in the
+    sentence linking it to "Why the numbers differ"."""
+    prose = {f"{key}_{markup}": convert(context[key]) for key in ("methods", "findings")}
+    comparison = convert(context["comparison"])
+    if context["discrepancy"]:
+        comparison += "\n" + env.get_template(f"discrepancy_link.{ext}.j2").render()
+    prose[f"comparison_{markup}"] = comparison
+    prose[f"discrepancy_{markup}"] = convert(context["discrepancy_text"])
+    return env.get_template(f"report.{ext}.j2").render(**context, **prose)
 
 
 def render_report(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks=(),
@@ -214,21 +222,8 @@ def render_report(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks=(
     discrepancy stage's outputs."""
     context = _context(inputs, tables_dir, figures_dir, tex_dir, benchmarks, benchmark_root,
                        discrepancy_dir)  # fmt: skip
-    html_, latex_ = html_env(), latex_env()
-    html = html_.get_template("report.html.j2").render(
-        **context, methods_html=to_html(context["methods"]),
-        findings_html=to_html(context["findings"]),
-        comparison_html=to_html(context["comparison"])
-        + _link(html_, "discrepancy_link.html.j2", context),
-        discrepancy_html=to_html(context["discrepancy_text"]),
-    )  # fmt: skip
-    latex = latex_.get_template("report.tex.j2").render(
-        **context, methods_latex=to_latex(context["methods"]),
-        findings_latex=to_latex(context["findings"]),
-        comparison_latex=to_latex(context["comparison"])
-        + _link(latex_, "discrepancy_link.tex.j2", context),
-        discrepancy_latex=to_latex(context["discrepancy_text"]),
-    )  # fmt: skip
+    html = _render(html_env(), "html", "html", to_html, context)
+    latex = _render(latex_env(), "latex", "tex", to_latex, context)
     return html, latex
 
 
