@@ -142,6 +142,19 @@ def test_sigma_min_leaves_its_input_alone(shape):
             np.testing.assert_array_equal(view, before)
 
 
+@pytest.mark.parametrize("n", [3, 6, 7])
+def test_gram_kernel_is_the_smaller_gram_matrix(n):
+    """The barrier's certificate factorises J^T J for n <= 6 joints and J J^T for more."""
+    J = np.random.default_rng(n).normal(size=(6, n))
+    G = np.zeros((6, 6))
+    m, L, trace = kernels._gram_lower(J, G)
+    gram = J.T @ J if n <= 6 else J @ J.T
+    assert (m, L) == (min(n, 6), max(n, 6))
+    np.testing.assert_allclose(G[:m, :m], np.tril(gram), rtol=0, atol=1e-13)
+    assert np.all(G[m:] == 0) and np.all(np.triu(G[:m, :m], 1) == 0)
+    assert trace == pytest.approx(np.sum(J * J), rel=1e-14)
+
+
 def test_pose_error_jacobian_matches_errors_module(arm):
     rng = np.random.default_rng(6)
     target = arm.fk(random_q(arm.n_joints, 1, seed=7)[0])

@@ -389,24 +389,24 @@ def _gram_lower(J, G):
     the trace (= ||J||_F^2).
     """
     rows, cols = J.shape
-    trace = 0.0
     if cols <= rows:
-        for i in range(cols):
-            for j in range(i + 1):
-                acc = 0.0
-                for k in range(rows):
-                    acc += J[k, i] * J[k, j]
-                G[i, j] = acc
-            trace += G[i, i]
-        return cols, rows, trace
-    for i in range(rows):
+        return cols, rows, _lower_gram(J, G)
+    return rows, cols, _lower_gram(J.T, G)
+
+
+@njit(cache=True)
+def _lower_gram(A, G):
+    """Lower triangle of A^T A (A (L, m)) into G[:m, :m]; returns its trace."""
+    rows, cols = A.shape
+    trace = 0.0
+    for i in range(cols):
         for j in range(i + 1):
             acc = 0.0
-            for k in range(cols):
-                acc += J[i, k] * J[j, k]
+            for k in range(rows):
+                acc += A[k, i] * A[k, j]
             G[i, j] = acc
         trace += G[i, i]
-    return rows, cols, trace
+    return trace
 
 
 @njit(cache=True)
