@@ -164,6 +164,30 @@ def bench_lm(ctx: Context) -> list[Row]:
     return rows
 
 
+# ----------------------------------------------------------------------------- random
+@section("random")
+def bench_random(ctx: Context) -> list[Row]:
+    """One uniform draw inside a numba call: from a numpy Generator passed in (unboxed on every
+    call) against the solvers' xoshiro256** stream (ikbench.solvers._random)."""
+    from numba import njit
+
+    from ikbench.solvers import _random
+
+    generator = np.random.default_rng(ctx.seed)
+    stream = _random.new_stream(generator)
+    with_generator = njit(lambda g: g.random())
+    with_stream = njit(lambda s: _random.uniform(s))
+    cases = (
+        ("Generator argument", lambda: with_generator(generator), "what the stream avoids"),
+        ("xoshiro stream", lambda: with_stream(stream), "what the solvers' kernels use"),
+    )
+    rows = []
+    for label, call, note in cases:
+        seconds = median_seconds(call, ctx.repeats)
+        rows.append(Row("random", f"numba call, {label}", 1e6 * seconds, "call", ctx.repeats, note))
+    return rows
+
+
 # ----------------------------------------------------------------------------- solvers
 @section("solvers")
 def bench_solvers(ctx: Context) -> list[Row]:

@@ -10,10 +10,12 @@ different run indices (N 30, T_max 500, stagnation None: 15,030 evaluations; GA 
 objective evaluations per second of the median run. ``benchmarks/bench.py`` shows it as its
 "solvers" section.
 
-``reach(runs, solver)`` returns one row per paper pose, ``(pose, reached, median_ms,
-max_polishes)``: the share of runs 0 .. runs - 1 (``seeding.run_generator(2026, pose, i)``, the
-paper's budget with early stop) whose f_pose is <= 1e-9, the median ``time_s`` and the most LM
-polishes a run used (hybrids; 1 for others).
+``reach(runs, solver)`` returns one row per paper pose, ``(pose, reached, first_polish,
+median_ms, median_evaluations, max_polishes, max_restarts)``: the share of runs 0 .. runs - 1
+(``seeding.run_generator(2026, pose, i)``, the paper's budget with early stop) whose f_pose is
+<= 1e-9, the share whose first LM polish (from X's best) converged (hybrids; NaN for others),
+the median ``time_s`` and evaluations, and the most LM polishes and polish restarts (fresh
+uniform starts) a run used (hybrids; 1 and 0 for others).
 """
 
 from __future__ import annotations
@@ -51,8 +53,11 @@ class TimingRow(NamedTuple):
 class ReachRow(NamedTuple):
     pose: str
     reached: float
+    first_polish: float
     median_ms: float
+    median_evaluations: float
     max_polishes: int
+    max_restarts: int
 
 
 def paper_problems(config_path: Path = REPO / "config" / "config.yaml") -> dict[str, PoseProblem]:
@@ -87,7 +92,7 @@ def run(repeats: int = 21, solvers=SOLVERS) -> list[TimingRow]:
 
 
 def reach(runs: int = 60, solver: str = "JADE+LM") -> list[ReachRow]:
-    """Share of runs reaching f_pose <= 1e-9, median time and most polishes, per paper pose."""
+    """Share of runs reaching f_pose <= 1e-9 (module docstring), per paper pose."""
     rows = []
     for pose, problem in paper_problems().items():
         warm_up(problem)
@@ -98,9 +103,16 @@ def reach(runs: int = 60, solver: str = "JADE+LM") -> list[ReachRow]:
             for i in range(runs)
         ]
         reached = sum(r.f_pose <= EXACT for r in results) / runs
+        first = [r.info["polishes"] == 1 and r.info["polish_converged"] for r in results
+                 if "polishes" in r.info]  # fmt: skip
         seconds = statistics.median(r.time_s for r in results)
+        evaluations = statistics.median(r.evaluations for r in results)
         polishes = max(r.info.get("polishes", 1) for r in results)
-        rows.append(ReachRow(pose, reached, 1e3 * seconds, polishes))
+        restarts = max(r.info.get("polish_restarts_run", 0) for r in results)
+        first_share = sum(first) / runs if first else float("nan")
+        rows.append(
+            ReachRow(pose, reached, first_share, 1e3 * seconds, evaluations, polishes, restarts)
+        )
     return rows
 
 
@@ -114,8 +126,10 @@ def main(argv=None) -> int:
         print(f"{args.solver}: f_pose <= {EXACT:g} over {args.reach} runs per pose")
         for row in reach(args.reach, args.solver):
             print(
-                f"{row.pose:20}  {100 * row.reached:5.1f}%  {row.median_ms:7.2f}ms"
-                f"  max polishes {row.max_polishes}"
+                f"{row.pose:20}  {100 * row.reached:5.1f}%  first polish"
+                f" {100 * row.first_polish:5.1f}%  median {row.median_ms:7.2f}ms"
+                f" {row.median_evaluations:,.0f} evaluations  max polishes {row.max_polishes}"
+                f" (restarts {row.max_restarts})"
             )
         return 0
     print(f"{'solver':8}  {'median':>9}  {'evaluations/s':>13}")
