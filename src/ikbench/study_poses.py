@@ -14,10 +14,11 @@ The ill-conditioned share is exact and spread evenly: pose i is ill-conditioned 
 floor((i + 1) f) > floor(i f), f = ill_conditioned_fraction (for f = 0.2: ws004, ws009, ...),
 floor(count * f) poses in all. Well-conditioned poses come from uniform joint vectors (rejected
 while their best sigma_min is below the threshold); ill-conditioned ones from joint vectors with
-a nearly stretched elbow, q3 ~ N(0, 0.05 rad) (about 30 % of these have every exact solution
-below 0.01), rejected until the criterion holds. ``sigma_floor`` (default 0) also rejects poses
-whose best sigma_min is below it: set it above the objective's barrier eps so that every pose
-has an exact solution outside the penalised region (else the penalised search cannot reach it).
+a nearly stretched elbow, q3 ~ N(0, 0.05 rad), rejected until the criterion holds (often enough
+met for rejection to be cheap: docs/measurements.md). ``sigma_floor`` (default 0) also rejects
+poses whose best sigma_min is below it: set it above the objective's barrier eps so that every
+pose has an exact solution outside the penalised region (else the penalised search cannot reach
+it).
 
 Pose-set files (``{root}/poses.yaml``) map each name to ``position``, ``rotation`` (so that
 :func:`ikbench.pose.poses_from_config` reads them) plus ``n_solutions``, ``sigma_min_best``,

@@ -1,11 +1,12 @@
 """A small random stream that numba kernels draw from without Python overhead.
 
-Passing a ``numpy.random.Generator`` into a numba function costs about 7 us per call (unboxing),
-which is more than a whole iteration's budget. Each run therefore seeds one xoshiro256** stream
-(Blackman and Vigna 2018; 256-bit state, period 2^256 - 1, passes BigCrush) from the run's numpy
-Generator, right after the initial population has been drawn, and every update kernel draws from
-it. The state is a ``uint64`` array of shape (4,) that the kernels advance in place, so a run is a
-deterministic function of (master seed, pose, run): the same seed gives bit-identical results.
+A ``numpy.random.Generator`` passed into a numba function is unboxed on every call, which costs
+more than the update it feeds (docs/measurements.md). Each run therefore seeds one xoshiro256**
+stream (Blackman and Vigna 2018; 256-bit state, period 2^256 - 1, passes BigCrush) from the
+run's numpy Generator, right after the initial population has been drawn, and every update
+kernel draws from it. The state is a ``uint64`` array of shape (4,) that the kernels advance in
+place, so a run is a deterministic function of (master seed, pose, run): the same seed gives
+bit-identical results.
 
 Draws:
     next_u64(s)          64 raw bits.
