@@ -10,7 +10,7 @@ the rule's ``params`` (so a changed value reruns exactly the jobs that use it). 
     lm           the LM baseline on every pose of a study -> {root}/lm.parquet
 
 The other jobs have their own entry points in the modules that hold their logic, so that a
-rule's source inputs (ikbench.config.rule_sources) are only the modules it imports:
+rule's source inputs (ikbench.sources.rule_sources) are only the modules it imports:
 ``python -m ikbench.study_poses`` (a study's pose set), ``python -m ikbench.tuning`` (the wrapper
 PSO of one solver), ``python -m ikbench.trajectory`` (the Table 18 task of one solver).
 
