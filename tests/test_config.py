@@ -287,6 +287,13 @@ def test_sources_exist():
     assert "study_poses.py" in _rel(iksrc.rule_sources("poses"))
 
 
+def test_report_sources_hold_every_template_the_report_renders():
+    """Editing a template the report renders reruns the report: each is a code input."""
+    names = {Path(f).name for f in iksrc.report_job_sources("ikbench.report.render")}
+    assert {"report.html.j2", "report.tex.j2", "discrepancy_link.html.j2",
+            "discrepancy_link.tex.j2", "methods.txt.j2", "findings.txt.j2"} <= names  # fmt: skip
+
+
 def test_test_config_has_two_shards_per_solver_and_pose():
     cfg = ikc.load_config(TEST_CONFIG)
     paper = ikc.study(cfg, "paper")

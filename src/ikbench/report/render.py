@@ -201,17 +201,26 @@ def _context(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks, bench
     }
 
 
-def _render(env: jinja2.Environment, markup: str, ext: str, convert, context: dict) -> str:
-    """report.<ext>.j2 rendered with the prose blocks converted by ``convert`` (to_html or
-    to_latex) as ``<block>_<markup>``; with a discrepancy stage the comparison ends in the
-    sentence linking it to "Why the numbers differ"."""
+# markup -> (converter, report template, discrepancy-link template); the template names stay
+# literal so that ikbench.sources finds them as the report job's code inputs.
+_FORMATS = {
+    "html": (to_html, "report.html.j2", "discrepancy_link.html.j2"),
+    "latex": (to_latex, "report.tex.j2", "discrepancy_link.tex.j2"),
+}
+
+
+def _render(env: jinja2.Environment, markup: str, context: dict) -> str:
+    """The report in one markup of :data:`_FORMATS`: the prose blocks converted and passed as
+    ``<block>_<markup>``; with a discrepancy stage the comparison ends in the sentence linking
+    it to "Why the numbers differ"."""
+    convert, report_template, link_template = _FORMATS[markup]
     prose = {f"{key}_{markup}": convert(context[key]) for key in ("methods", "findings")}
     comparison = convert(context["comparison"])
     if context["discrepancy"]:
-        comparison += "\n" + env.get_template(f"discrepancy_link.{ext}.j2").render()
+        comparison += "\n" + env.get_template(link_template).render()
     prose[f"comparison_{markup}"] = comparison
     prose[f"discrepancy_{markup}"] = convert(context["discrepancy_text"])
-    return env.get_template(f"report.{ext}.j2").render(**context, **prose)
+    return env.get_template(report_template).render(**context, **prose)
 
 
 def render_report(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks=(),
@@ -222,8 +231,8 @@ def render_report(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks=(
     discrepancy stage's outputs."""
     context = _context(inputs, tables_dir, figures_dir, tex_dir, benchmarks, benchmark_root,
                        discrepancy_dir)  # fmt: skip
-    html = _render(html_env(), "html", "html", to_html, context)
-    latex = _render(latex_env(), "latex", "tex", to_latex, context)
+    html = _render(html_env(), "html", context)
+    latex = _render(latex_env(), "latex", context)
     return html, latex
 
 
