@@ -250,16 +250,15 @@ def test_config_key_reruns_exactly_its_jobs(complete, key):
     assert _rerun_rules(complete, config=name) == expected
 
 
-# The discrepancy jobs read the paper's numbers through ikbench.paper, and importing it
-# runs tables/__init__.py, which imports every table builder (and so fmt.py and the stats): all
-# of those are their code inputs. The budget figure draws with ikbench.figures.style, whose
-# package imports arm.py.
+# The discrepancy jobs score with ikbench.stats and read the paper's numbers from ikbench.paper:
+# those are their code inputs. The budget figure draws with ikbench.figures.style, whose
+# package imports every figure module (arm.py) and the number format (formatting.py).
 DISCREPANCY_JOBS = {"discrepancy_budget", "discrepancy_score", "discrepancy_figure"}
 RERUNS_BY_FILE = {
     "src/ikbench/report/templates/studies.html.j2": set(),  # the studies report only
     "src/ikbench/report/templates/report.html.j2": {*REPORT, "all"},
     "src/ikbench/figures/arm.py": {"figures", "discrepancy_figure", *REPORT, "all"},
-    "src/ikbench/formatting.py": {"tables", "figures", *REPORT, "all"} | DISCREPANCY_JOBS,
+    "src/ikbench/formatting.py": {"tables", "figures", "discrepancy_figure", *REPORT, "all"},
     "src/ikbench/stats/ranks.py": {"stats", "tables", "figures", *REPORT, "all"} | DISCREPANCY_JOBS,
 }
 
