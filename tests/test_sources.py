@@ -77,6 +77,9 @@ def test_report_depends_on_every_solver_it_documents_and_its_templates():
     assert {f"solvers/{s.lower()}.py" for s in PAPER_SOLVERS} <= report
     assert {"report/methods.py", "report/templates/report.html.j2", "data/paper.yaml"} <= report
     assert "report/templates/studies.html.j2" not in report
+    templates = {"report.html.j2", "report.tex.j2", "discrepancy_link.html.j2",
+                 "discrepancy_link.tex.j2", "methods.txt.j2", "findings.txt.j2"}  # fmt: skip
+    assert {f"report/templates/{t}" for t in templates} <= report
     tables = _rel(iksrc.job_sources("tables"))
     assert {"tables/registry.py", "tables/ranking.py", "formatting.py", "data/paper.yaml"} <= tables
     assert not {p for p in tables if p.startswith("solvers/") or p.startswith("report/")}

@@ -198,9 +198,26 @@ def _context(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks, bench
     }
 
 
-def _link(env: jinja2.Environment, name: str, context: dict) -> str:
-    """The sentence linking the comparison to "Why the numbers differ" ('' without it)."""
-    return "\n" + env.get_template(name).render() if context["discrepancy"] else ""
+# markup -> (converter, report template, discrepancy-link template); the template names stay
+# literal so that ikbench.sources finds them as the report job's code inputs.
+_FORMATS = {
+    "html": (to_html, "report.html.j2", "discrepancy_link.html.j2"),
+    "latex": (to_latex, "report.tex.j2", "discrepancy_link.tex.j2"),
+}
+
+
+def _render(env: jinja2.Environment, markup: str, context: dict) -> str:
+    """The report in one markup of :data:`_FORMATS`: the prose blocks converted and passed as
+    ``<block>_<markup>``; with a discrepancy stage the comparison ends in the sentence linking
+    it to "Why the numbers differ"."""
+    convert, report_template, link_template = _FORMATS[markup]
+    prose = {f"{key}_{markup}": convert(context[key]) for key in ("methods", "findings")}
+    comparison = convert(context["comparison"])
+    if context["discrepancy"]:
+        comparison += "\n" + env.get_template(link_template).render()
+    prose[f"comparison_{markup}"] = comparison
+    prose[f"discrepancy_{markup}"] = convert(context["discrepancy_text"])
+    return env.get_template(report_template).render(**context, **prose)
 
 
 def render_report(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks=(),
@@ -211,21 +228,8 @@ def render_report(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks=(
     discrepancy stage's outputs."""
     context = _context(inputs, tables_dir, figures_dir, tex_dir, benchmarks, benchmark_root,
                        discrepancy_dir)  # fmt: skip
-    html_, latex_ = html_env(), latex_env()
-    html = html_.get_template("report.html.j2").render(
-        **context, methods_html=to_html(context["methods"]),
-        findings_html=to_html(context["findings"]),
-        comparison_html=to_html(context["comparison"])
-        + _link(html_, "discrepancy_link.html.j2", context),
-        discrepancy_html=to_html(context["discrepancy_text"]),
-    )  # fmt: skip
-    latex = latex_.get_template("report.tex.j2").render(
-        **context, methods_latex=to_latex(context["methods"]),
-        findings_latex=to_latex(context["findings"]),
-        comparison_latex=to_latex(context["comparison"])
-        + _link(latex_, "discrepancy_link.tex.j2", context),
-        discrepancy_latex=to_latex(context["discrepancy_text"]),
-    )  # fmt: skip
+    html = _render(html_env(), "html", context)
+    latex = _render(latex_env(), "latex", context)
     return html, latex
 
 
