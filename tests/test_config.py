@@ -228,7 +228,7 @@ def test_extra_studies_inherit_the_protocol(cfg):
 
 def test_generated_names():
     assert generated_pose_names({"count": 3, "prefix": "p"}) == ["p000", "p001", "p002"]
-    assert generated_pose_names({"count": 1001})[-1] == "ws1000"
+    assert generated_pose_names({"count": 1001, "prefix": "ws"})[-1] == "ws1000"
 
 
 # ---------------------------------------------------------------------------- specs
@@ -347,6 +347,7 @@ def test_every_former_code_default_is_the_schemas():
         "count": 3,
         "ill_conditioned_fraction": 0.0,
         "sigma_threshold": 0.01,
+        "sigma_floor": 0.0,  # the former code default of the pose generator
         "prefix": "val",
     }
     tune = ikspec.tune_spec(cfg, "PSO")

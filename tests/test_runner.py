@@ -183,8 +183,13 @@ def test_warm_up_lock_is_exclusive_across_processes_and_reentrant(tmp_path):
 
 
 # ---------------------------------------------------------------------------- pose sets
+GEN = {"sigma_floor": 0.0, "prefix": "ws"}  # the schema's generator defaults
+
+
 def test_generated_poses_are_reachable_with_the_ill_share(robot):
-    records = study_poses.generate_poses(robot, 20, 0.25, 0.01, master_seed=7, key="t", prefix="t")
+    records = study_poses.generate_poses(
+        robot, 20, 0.25, 0.01, sigma_floor=0.0, master_seed=7, key="t", prefix="t"
+    )
     assert [r.name for r in records] == [f"t{i:03d}" for i in range(20)]
     ill = [r.ill_conditioned for r in records]
     assert sum(ill) == 5 and ill[3] and ill[7] and not ill[0]
@@ -201,9 +206,9 @@ def test_generated_poses_are_reachable_with_the_ill_share(robot):
 
 
 def test_sigma_floor_keeps_every_pose_reachable_outside_the_barrier(robot):
-    plain = study_poses.generate_poses(robot, 40, 1.0, 0.01, master_seed=11, key="f")
+    plain = study_poses.generate_poses(robot, 40, 1.0, 0.01, **GEN, master_seed=11, key="f")
     floored = study_poses.generate_poses(robot, 40, 1.0, 0.01, master_seed=11, key="f",
-                                      sigma_floor=1e-3)  # fmt: skip
+                                         prefix="ws", sigma_floor=1e-3)  # fmt: skip
     assert min(r.sigma_min_best for r in plain) < 1e-3  # the floor has something to reject
     assert all(1e-3 <= r.sigma_min_best < 0.01 for r in floored)
     kept = [a.name for a, b in zip(plain, floored, strict=True) if a.sigma_min_best >= 1e-3]
@@ -215,10 +220,10 @@ def test_sigma_floor_keeps_every_pose_reachable_outside_the_barrier(robot):
 
 
 def test_generated_poses_are_deterministic_and_stable(robot):
-    a = study_poses.generate_poses(robot, 6, 0.5, 0.01, master_seed=3, key="k")
-    b = study_poses.generate_poses(robot, 6, 0.5, 0.01, master_seed=3, key="k")
-    c = study_poses.generate_poses(robot, 10, 0.5, 0.01, master_seed=3, key="k")
-    d = study_poses.generate_poses(robot, 6, 0.5, 0.01, master_seed=4, key="k")
+    a = study_poses.generate_poses(robot, 6, 0.5, 0.01, **GEN, master_seed=3, key="k")
+    b = study_poses.generate_poses(robot, 6, 0.5, 0.01, **GEN, master_seed=3, key="k")
+    c = study_poses.generate_poses(robot, 10, 0.5, 0.01, **GEN, master_seed=3, key="k")
+    d = study_poses.generate_poses(robot, 6, 0.5, 0.01, **GEN, master_seed=4, key="k")
     for x, y, z in zip(a, b, c, strict=False):
         np.testing.assert_array_equal(x.pose.matrix, y.pose.matrix)
         np.testing.assert_array_equal(x.pose.matrix, z.pose.matrix)

@@ -137,22 +137,24 @@ def generated_pose_names(generate: Mapping) -> list[str]:
     """<prefix>000 ... for a generated set of ``generate["count"]`` poses (at least 3 digits)."""
     count = int(generate["count"])
     width = max(3, len(str(count - 1)))
-    prefix = generate.get("prefix", "ws")
+    prefix = generate["prefix"]
     return [f"{prefix}{i:0{width}d}" for i in range(count)]
 
 
 def generate_poses(
     robot: DHRobot,
     count: int,
-    ill_conditioned_fraction: float = 0.0,
-    sigma_threshold: float = 0.01,
-    master_seed: int = 0,
-    sigma_floor: float = 0.0,
-    key: str = "workspace",
-    prefix: str = "ws",
+    ill_conditioned_fraction: float,
+    sigma_threshold: float,
+    *,
+    master_seed: int,
+    sigma_floor: float,
+    key: str,
+    prefix: str,
     names: list[str] | None = None,
 ) -> list[PoseRecord]:
-    """Draw ``count`` certified-reachable poses (see the module docstring)."""
+    """Draw ``count`` certified-reachable poses (see the module docstring; the settings are
+    those of a generated pose set in the config schema, sigma in m/rad)."""
     if names is None:
         names = generated_pose_names({"count": count, "prefix": prefix})
     flags = ill_conditioned_flags(count, ill_conditioned_fraction)
@@ -165,7 +167,7 @@ def generate_poses(
 
 
 def configured_poses(
-    robot: DHRobot, entries: Mapping[str, Mapping], sigma_threshold: float = 0.01
+    robot: DHRobot, entries: Mapping[str, Mapping], sigma_threshold: float
 ) -> list[PoseRecord]:
     """Records of configured poses (certified where the arm has the UR structure)."""
     records = []
@@ -183,17 +185,17 @@ def build_pose_set(spec: Mapping) -> list[PoseRecord]:
     """The pose set of a job spec (ikbench.jobspecs.poses_spec / validation_spec)."""
     robot = DHRobot.from_config(spec["robot"])
     if "configured" in spec:
-        return configured_poses(robot, spec["configured"], spec.get("sigma_threshold", 0.01))
+        return configured_poses(robot, spec["configured"], float(spec["sigma_threshold"]))
     g = spec["generate"]
     return generate_poses(
         robot,
         count=int(g["count"]),
-        ill_conditioned_fraction=float(g.get("ill_conditioned_fraction", 0.0)),
-        sigma_threshold=float(g.get("sigma_threshold", 0.01)),
-        sigma_floor=float(g.get("sigma_floor", 0.0)),
+        ill_conditioned_fraction=float(g["ill_conditioned_fraction"]),
+        sigma_threshold=float(g["sigma_threshold"]),
+        sigma_floor=float(g["sigma_floor"]),
         master_seed=int(spec["master_seed"]),
         key=str(spec["key"]),
-        prefix=str(g.get("prefix", "ws")),
+        prefix=str(g["prefix"]),
     )
 
 

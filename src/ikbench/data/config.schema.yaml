@@ -496,6 +496,7 @@ properties:
           count: {type: integer, minimum: 1, default: 3, description: "Number of validation poses."}
           ill_conditioned_fraction: {type: number, minimum: 0, maximum: 1, default: 0.0, description: "Share of ill-conditioned validation poses."}
           sigma_threshold: {type: number, exclusiveMinimum: 0, default: 0.01, description: "Ill-conditioning threshold on sigma_min (m/rad)."}
+          sigma_floor: {type: number, minimum: 0, default: 0.0, description: "Redraw a validation pose whose best sigma_min is below this (m/rad); 0 keeps every draw."}
       runs_per_pose: {type: integer, minimum: 1, default: 4, description: "Inner runs per validation pose and candidate (common random numbers)."}
       population: {$ref: "#/$defs/budget_population", default: 30}
       max_iterations: {$ref: "#/$defs/budget_iterations", default: 500}
