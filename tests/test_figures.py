@@ -142,3 +142,20 @@ def test_log_axis_when_f_pose_spans_decades():
     fig = histograms(runs, ["JADE"], ["home"])
     assert fig.axes[0].get_xscale() == "log"
     plt.close(fig)
+
+
+def test_saving_a_figure_twice_gives_the_same_bytes(tmp_path):
+    """No creation date in the PDF: figures regenerated from the same runs are identical."""
+    import time
+
+    from ikbench.figures.style import save_figure
+
+    def draw():
+        fig, ax = plt.subplots()
+        ax.plot([0, 1, 2], [1, 0, 2])
+        return fig
+
+    first = [p.read_bytes() for p in save_figure(draw(), tmp_path / "a", "f")]
+    time.sleep(1.1)  # a date in the file would now differ by a second
+    second = [p.read_bytes() for p in save_figure(draw(), tmp_path / "b", "f")]
+    assert first == second and b"CreationDate" not in first[1]

@@ -69,13 +69,15 @@ def solver_color(solver: str):
 
 
 def save_figure(fig, outdir: str | Path, stem: str) -> list[Path]:
-    """Write outdir/<stem>.png and .pdf, close the figure, return the paths."""
+    """Write outdir/<stem>.png and .pdf, close the figure, return the paths. The PDF carries no
+    creation date, so the same figure gives the same bytes on every run."""
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     paths = [outdir / f"{stem}.png", outdir / f"{stem}.pdf"]
-    for path, options in zip(paths, ({"dpi": PNG_DPI}, {}), strict=True):
+    options = ({"dpi": PNG_DPI}, {"metadata": {"CreationDate": None}})
+    for path, option in zip(paths, options, strict=True):
         with atomic_output(path) as tmp:
-            fig.savefig(tmp, bbox_inches="tight", **options)
+            fig.savefig(tmp, bbox_inches="tight", **option)
     plt.close(fig)
     return paths
 
