@@ -352,6 +352,56 @@ def bench_mealpy(ctx: Context) -> list[Row]:
 
 
 # ----------------------------------------------------------------------------- driver
+# ----------------------------------------------------------------------------- sources
+def _paper_job_lookups(config: dict) -> list[tuple[str, tuple[str, ...]]]:
+    """(job, solvers) of every code-input lookup the paper DAG makes: one per Monte Carlo
+    shard, tune and trajectory job, and one per single job (as common.smk asks)."""
+    import copy
+
+    from ikbench import studies
+    from ikbench.config import validate_config
+
+    cfg = validate_config(copy.deepcopy(config))  # specs need the schema's defaults
+    paper = studies.study(cfg, studies.PAPER)
+    shards = [("montecarlo", (s,)) for s in paper.solvers for _ in paper.blocks() for _ in
+              paper.shards()]  # fmt: skip
+    tune = [("tune", (s,)) for s in cfg["tuning"]["solvers"]]
+    trajectory = [("trajectory", (s,)) for s in cfg["trajectory"]["solvers"]]
+    single = [(job, ()) for job in ("compile", "poses", "gather", "lm", "stats", "tables",
+                                    "figures", "trajectory_gather")]  # fmt: skip
+    return [*shards, *tune, *trajectory, *single, ("report", tuple(paper.solvers))]
+
+
+@section("sources")
+def bench_sources(ctx: Context) -> list[Row]:
+    """sources.job_sources for every lookup of the paper DAG: cold (a fresh process: each
+    module parsed once) and warm (memoised), per lookup."""
+    from ikbench import sources
+
+    lookups = _paper_job_lookups(ctx.config)
+    caches = [getattr(sources, n) for n in ("_read", "_imports", "_closure", "_named",
+                                            "_job_files")]  # fmt: skip
+
+    def cold() -> None:
+        for cache in caches:
+            cache.cache_clear()
+        for job, solvers in lookups:
+            sources.job_sources(job, solvers)
+
+    def warm() -> None:
+        for job, solvers in lookups:
+            sources.job_sources(job, solvers)
+
+    repeats = max(3, ctx.repeats // 50)
+    n = len(lookups)
+    return [
+        Row("sources", "cold (all lookups)", median_seconds(cold, repeats, 1) * 1e6 / n,
+            "lookup", repeats, f"{n} lookups of the paper DAG"),
+        Row("sources", "warm (memoised)", median_seconds(warm, repeats, 1) * 1e6 / n,
+            "lookup", repeats, f"{n} lookups"),
+    ]  # fmt: skip
+
+
 def print_table(rows: list[Row]) -> None:
     width = max(len(r.name) for r in rows)
     print(f"{'section':8}  {'benchmark':{width}}  {'median':>10}  {'per':10}  note")
