@@ -15,9 +15,9 @@ __all__ = ["normality_table", "levene_table"]
 ALPHA_NOTE = "Verdicts at α = {alpha}: normality is rejected if either p-value is below α."
 
 
-def _alpha(frame: pd.DataFrame, default: float = 0.05) -> float:
-    values = frame["alpha"].dropna().unique() if "alpha" in frame else []
-    return float(values[0]) if len(values) else default
+def _alpha(inputs: Inputs) -> float:
+    """The significance level of the verdicts: config statistics.alpha (the stats job's)."""
+    return float(inputs.config["statistics"]["alpha"])
 
 
 def normality_table(inputs: Inputs, number: str) -> Table:
@@ -41,7 +41,7 @@ def normality_table(inputs: Inputs, number: str) -> Table:
     orders = {"pose": inputs.pose_rows(), "solver": inputs.solver_rows()}
     frame, cols = compare(ours, paper, keys, metrics, orders)
     notes = [
-        ALPHA_NOTE.format(alpha=format_value(_alpha(ours), "g3")),
+        ALPHA_NOTE.format(alpha=format_value(_alpha(inputs), "g3")),
         "Δ of the verdict: 'yes' if ours equals the paper's. A p-value that underflows to zero "
         f"shows as {format_value(0.0, 'p', 'text')}, as the paper prints its own. flag: 'ok', "
         "or why a test could not run (too_few, constant).",
@@ -71,7 +71,7 @@ def levene_table(inputs: Inputs, number: str) -> Table:
     ours = inputs.stat("levene")
     columns = ["pose", "k", "statistic", "p", "verdict", "flag"]
     ours = ours[columns] if not ours.empty else pd.DataFrame(columns=columns)
-    alpha = _alpha(inputs.stat("levene"))
+    alpha = _alpha(inputs)
     paper = pd.DataFrame(
         [{"pose": pose, "statistic": paper_number(v[0]), "p": paper_number(v[1]),
           "verdict": "rejected" if paper_number(v[1]) < alpha else "not rejected"}
