@@ -1,10 +1,9 @@
 # ikbench: `snakemake -c2` reproduces the paper's study (results/ and the report);
 # `snakemake -c2 studies` runs the extra studies of config key `studies` (results/<study>/).
 # Another config: `snakemake -c2 --configfile config/test.yaml`. The file replaces
-# config/config.yaml entirely, it is not merged into it: profiles/default/config.yaml (read by
-# Snakemake automatically from the repository root, in job processes too) sets
-# `replace-workflow-config: true`. A `--config KEY=VALUE` changes only its keys, of
-# config/config.yaml or of the --configfile given with it. The config is validated against the package's schema
+# config/config.yaml entirely, it is not merged into it (config/config.yaml is read only when no
+# --configfile is given); a `--config KEY=VALUE` changes only its keys, of config/config.yaml or
+# of the --configfile. The config is validated against the package's schema
 # (ikbench/data/config.schema.yaml, linked from workflow/schemas/). Rules only wire files to the
 # package: see workflow/rules/.
 
@@ -13,7 +12,6 @@ import sys
 from snakemake.exceptions import WorkflowError
 
 try:
-    from ikbench import config as ikconfig
     from ikbench import configcheck
 except ImportError as exc:  # jobs run `python -m ikbench...`: the package must be installed
     raise WorkflowError(
@@ -22,31 +20,24 @@ except ImportError as exc:  # jobs run `python -m ikbench...`: the package must 
     ) from None
 
 DEFAULT_CONFIG = "config/config.yaml"
-# The --configfile files (ConfigSettings of Snakemake's API, as given on the command line).
+# The --configfile files, from Snakemake's ConfigSettings. They replace the default file rather
+# than being merged into it. (Snakemake's --replace-workflow-config would do the same for the
+# main process, but the job processes it spawns, e.g. on SLURM, are not passed that flag and
+# would rebuild a merged config; they are passed the --configfile files.)
 GIVEN_CONFIGS = list(workflow.config_settings.configfiles)
-if GIVEN_CONFIGS and not workflow.config_settings.replace_workflow_config:
-    raise WorkflowError(
-        "--configfile is merged into config/config.yaml without --replace-workflow-config "
-        "(set in profiles/default/config.yaml; was the profile skipped?); pass "
-        "--replace-workflow-config so that the file replaces it"
-    )
 
 # Before Snakemake reads them: YAML syntax errors (file:line) of the default config file and
 # duplicate keys of every config file. (A --configfile is parsed by Snakemake itself before
 # this file runs, so its syntax errors get Snakemake's own message.)
 try:
-    configcheck.check_files([DEFAULT_CONFIG, *GIVEN_CONFIGS])
+    configcheck.check_files(GIVEN_CONFIGS or [DEFAULT_CONFIG])
 except configcheck.ConfigError as exc:
     raise WorkflowError(str(exc)) from None
 
+if not GIVEN_CONFIGS:
 
-configfile: DEFAULT_CONFIG
+    configfile: DEFAULT_CONFIG
 
-
-# `--config KEY=VALUE` without a --configfile: Snakemake's replace mode has just dropped the
-# default file's keys; lay the values over config/config.yaml instead.
-if workflow.config_settings.config and not GIVEN_CONFIGS:
-    ikconfig.with_overrides(config, DEFAULT_CONFIG, workflow.config_settings.config)
 
 # The schema (every key described, typed and defaulted; defaults filled here), then every
 # check the config alone allows: one short message naming the key, before any job runs.

@@ -3,8 +3,8 @@
 #   snakemake -c2 --configfile config/test.yaml            # the paper DAG, small
 #   snakemake -c2 studies --configfile config/test.yaml    # the tiny study (target first:
 #                                                          # --configfile takes every word after it)
-# The file replaces config/config.yaml entirely (replace-workflow-config: true in
-# profiles/default/config.yaml). Same robot, poses, waypoints, objective and LM settings;
+# The file replaces config/config.yaml entirely (the Snakefile reads config/config.yaml only
+# when no --configfile is given). Same robot, poses, waypoints, objective and LM settings;
 # smaller budget (N 10, T_max 40), 8 runs in 2 shards per solver and pose, short tuning.
 
 robot:

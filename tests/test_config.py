@@ -381,16 +381,6 @@ def test_stats_job_takes_every_setting_from_the_rule():
         stats.main(["--runs", "r.parquet", "--outdir", "out"])
 
 
-def test_with_overrides_lays_config_values_over_the_default_file(tmp_path):
-    """`--config KEY=VALUE` alone: its values replace only their keys of the default file."""
-    default = tmp_path / "config.yaml"
-    default.write_text("protocol:\n  runs: 1000\n  master_seed: 7\nreport:\n  title: T\n")
-    config = {"protocol": {"runs": 250}}  # what Snakemake's replace mode left
-    ikc.with_overrides(config, default, {"protocol": {"runs": 250}, "extra": [1, 2]})
-    assert config == {"protocol": {"runs": 250, "master_seed": 7}, "report": {"title": "T"},
-                      "extra": [1, 2]}  # fmt: skip
-
-
 def test_merged_replaces_non_mappings_and_copies():
     base = {"a": {"b": [1, 2], "c": 1}, "d": 1}
     out = ikc.merged(base, {"a": {"b": [3]}, "d": {"e": 2}})

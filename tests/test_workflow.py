@@ -459,8 +459,8 @@ def test_duplicate_key_in_a_configfile_names_file_and_line(tmp_path):
 
 
 def test_a_configfile_replaces_the_default_config(tmp_path):
-    """The profile's replace-workflow-config: config/config.yaml's studies are not merged into
-    config/test.yaml's; without the profile the Snakefile refuses a --configfile."""
+    """config/config.yaml's studies are not merged into config/test.yaml's, with or without
+    the workflow profile; a --config value changes only its key."""
     workdir = make_workdir(tmp_path)
     cmd = [sys.executable, "-m", "snakemake", "-n", "studies", "--configfile", TEST_CONFIG]
     proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=300, env=ENV)
@@ -469,8 +469,13 @@ def test_a_configfile_replaces_the_default_config(tmp_path):
     assert "results/tiny/runs.parquet" in output and "penalty_none" not in output, output
     cmd[3:3] = ["--workflow-profile", "none"]
     proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=300, env=ENV)
-    assert proc.returncode != 0
-    assert "pass --replace-workflow-config" in proc.stdout + proc.stderr
+    output = proc.stdout + proc.stderr
+    assert proc.returncode == 0, output
+    assert "results/tiny/runs.parquet" in output and "penalty_none" not in output, output
+    alone = [sys.executable, "-m", "snakemake", "-n", "--config", "report={title: Changed}"]
+    proc = subprocess.run(alone, cwd=workdir, capture_output=True, text=True, timeout=300, env=ENV)
+    output = proc.stdout + proc.stderr
+    assert proc.returncode == 0 and "results/shards/PSO/home/0003.parquet" in output, output
 
 
 def test_syntax_error_in_the_default_config_names_file_and_line(tmp_path):

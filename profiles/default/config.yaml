@@ -4,9 +4,6 @@
 # --profile. So only settings that suit both belong here: no cores, jobs,
 # executor or resources (give -c on the command line, e.g. make reproduce).
 printshellcmds: true
-# A --configfile (or --config) replaces config/config.yaml, the Snakefile's configfile,
-# instead of being merged into it: `--configfile config/test.yaml` runs the test config alone.
-replace-workflow-config: true
 rerun-incomplete: true
 keep-going: false
 # Greedy scheduling: the ILP scheduler needs an extra solver package and gains

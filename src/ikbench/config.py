@@ -29,7 +29,6 @@ __all__ = [
     "load_yaml",
     "load_config",
     "merged",
-    "with_overrides",
     "success_limits",
     "LOG_ONLY_KEYS",
     "config_view",
@@ -220,14 +219,3 @@ def merged(base: Mapping, override: Mapping) -> dict:
         else:
             out[key] = copy.deepcopy(value)
     return out
-
-
-def with_overrides(config: dict, default_path: str | os.PathLike, overrides: Mapping) -> None:
-    """Replace ``config`` in place by the default config file with ``overrides`` merged in.
-
-    The workflow profile sets ``replace-workflow-config`` so that a ``--configfile`` replaces
-    the default config; Snakemake then also lets a ``--config KEY=VALUE`` given alone replace
-    it. The Snakefile calls this in that case, so that ``--config`` changes only its keys."""
-    layered = merged(load_yaml(default_path), overrides)
-    config.clear()
-    config.update(layered)
