@@ -33,14 +33,21 @@ def parser(job: str, description: str | None, spec: bool = True) -> argparse.Arg
     return result
 
 
+@contextlib.contextmanager
+def _timed(job: str) -> Iterator[None]:
+    """Set up the log lines (INFO, to the current stdout) and log the job's wall time at its end."""
+    setup_logging()
+    started = time.perf_counter()
+    yield
+    logging.getLogger(f"ikbench.jobs.{job}").info("done in %.1f s", time.perf_counter() - started)
+
+
 def run_main(job: str, parse: argparse.ArgumentParser, work: Callable[[argparse.Namespace], None],
              argv: Sequence[str] | None = None) -> int:  # fmt: skip
     """Parse ``argv``, log INFO lines to stdout, run ``work(args)`` and log its wall time."""
     args = parse.parse_args(argv)
-    setup_logging()
-    started = time.perf_counter()
-    work(args)
-    logging.getLogger(f"ikbench.jobs.{job}").info("done in %.1f s", time.perf_counter() - started)
+    with _timed(job):
+        work(args)
     return 0
 
 
@@ -52,12 +59,8 @@ def logged_to(path: str, job: str) -> Iterator[None]:
         saved = sys.stdout, sys.stderr
         sys.stdout = sys.stderr = fh
         try:
-            setup_logging()
-            started = time.perf_counter()
-            yield
-            logging.getLogger(f"ikbench.jobs.{job}").info(
-                "done in %.1f s", time.perf_counter() - started
-            )
+            with _timed(job):
+                yield
         except BaseException:
             traceback.print_exc(file=fh)
             raise
