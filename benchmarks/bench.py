@@ -28,10 +28,10 @@ import yaml
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
-from ikbench import kernels  # noqa: E402
-from ikbench.objective import Penalty, PoseProblem  # noqa: E402
-from ikbench.pose import Pose, poses_from_config  # noqa: E402
-from ikbench.robot import DHRobot  # noqa: E402
+from ikbench.kinematics import kernels  # noqa: E402
+from ikbench.kinematics.objective import Penalty, PoseProblem  # noqa: E402
+from ikbench.kinematics.pose import Pose, poses_from_config  # noqa: E402
+from ikbench.kinematics.robot import DHRobot  # noqa: E402
 
 
 @dataclass(frozen=True)
@@ -148,9 +148,10 @@ def bench_fitness(ctx: Context) -> list[Row]:
 # ----------------------------------------------------------------------------- lm
 @section("lm")
 def bench_lm(ctx: Context) -> list[Row]:
-    """ikbench.lm.solve_lm from home on each configured pose (skipped if lm.py is absent)."""
+    """ikbench.solvers.levenberg_marquardt.solve_lm from home on each configured pose (skipped if
+    lm.py is absent)."""
     try:
-        from ikbench import lm
+        from ikbench.solvers import levenberg_marquardt as lm
     except ImportError as exc:
         return [Row("lm", "solve_lm", float("nan"), "solve", 0, f"skipped: {exc}")]
     if hasattr(lm, "warm_up"):
@@ -213,7 +214,7 @@ def bench_solvers(ctx: Context) -> list[Row]:
 @section("analytic")
 def bench_analytic(ctx: Context) -> list[Row]:
     """analytic.nearest_solution (the per-run branch label of the workflow) on random poses."""
-    from ikbench import analytic
+    from ikbench.kinematics import analytic
 
     rng = np.random.default_rng(ctx.seed)
     qs = rng.uniform(ctx.robot.lower, ctx.robot.upper, size=(64, ctx.robot.n_joints))
@@ -358,8 +359,8 @@ def _paper_job_lookups(config: dict) -> list[tuple[str, tuple[str, ...]]]:
     shard, tune and trajectory job, and one per single job (as common.smk asks)."""
     import copy
 
-    from ikbench import studies
-    from ikbench.config import validate_config
+    from ikbench.setup import studies
+    from ikbench.setup.config import validate_config
 
     cfg = validate_config(copy.deepcopy(config))  # specs need the schema's defaults
     paper = studies.study(cfg, studies.PAPER)
@@ -376,7 +377,7 @@ def _paper_job_lookups(config: dict) -> list[tuple[str, tuple[str, ...]]]:
 def bench_sources(ctx: Context) -> list[Row]:
     """sources.job_sources for every lookup of the paper DAG: cold (a fresh process: each
     module parsed once) and warm (memoised), per lookup."""
-    from ikbench import sources
+    from ikbench.setup import code_inputs as sources
 
     lookups = _paper_job_lookups(ctx.config)
     caches = [getattr(sources, n) for n in ("_read", "_imports", "_closure", "_named",

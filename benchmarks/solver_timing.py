@@ -31,10 +31,10 @@ import yaml
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
-from ikbench.objective import PoseProblem  # noqa: E402
-from ikbench.pose import poses_from_config  # noqa: E402
-from ikbench.robot import DHRobot  # noqa: E402
-from ikbench.seeding import run_generator  # noqa: E402
+from ikbench.kinematics.objective import PoseProblem  # noqa: E402
+from ikbench.kinematics.pose import poses_from_config  # noqa: E402
+from ikbench.kinematics.robot import DHRobot  # noqa: E402
+from ikbench.runs.seeding import run_generator  # noqa: E402
 from ikbench.solvers import Budget, get_solver, warm_up  # noqa: E402
 
 SOLVERS = ("PSO", "GWO", "GA", "JADE", "ALO", "JADE+LM")

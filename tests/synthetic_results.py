@@ -21,10 +21,10 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from ikbench import pose_error
-from ikbench.pose import poses_from_config
-from ikbench.records import CURVES_SCHEMA, RUNS_SCHEMA, write_table
-from ikbench.robot import DHRobot
+from ikbench.kinematics import pose_error
+from ikbench.kinematics.pose import poses_from_config
+from ikbench.kinematics.robot import DHRobot
+from ikbench.runs.records import CURVES_SCHEMA, RUNS_SCHEMA, write_table
 
 __all__ = ["write_synthetic_results", "build_bundle", "shared_bundle", "SPREAD_DEG"]
 
@@ -41,7 +41,7 @@ HYPERPARAMETERS = {
 
 def _exact_solutions(robot: DHRobot, T: np.ndarray) -> list[np.ndarray]:
     try:
-        from ikbench.analytic import analytic_solutions
+        from ikbench.kinematics.analytic import analytic_solutions
 
         return [np.asarray(s.q, dtype=float) for s in analytic_solutions(robot, T)]
     except ValueError:  # no UR closed form for this arm: start from home
@@ -163,7 +163,7 @@ def build_bundle(root: str | Path, config: dict, n_runs: int = 8, figures: bool 
 
     runs_frame replaces the synthetic run table (to test degenerate data). Returns the paths.
     """
-    from ikbench.stats import compute_all, write_all
+    from ikbench.analysis.stats import compute_all, write_all
 
     root = Path(root)
     results = root / "results"
@@ -174,16 +174,16 @@ def build_bundle(root: str | Path, config: dict, n_runs: int = 8, figures: bool 
     stats_paths = write_all(compute_all(runs), results / "stats")
     stats_parquet = [p for p in stats_paths if p.suffix == ".parquet"]
     tuning = sorted((results / "tuning").glob("*.yaml"))
-    from ikbench.tables.build import write_tables
+    from ikbench.analysis.tables.build import write_tables
 
     write_tables(config, results / "tables", paths["runs"], paths["lm"], paths["trajectory"],
                  stats_parquet, tuning)  # fmt: skip
     if figures:
-        from ikbench.figures.build import write_figures
+        from ikbench.analysis.figures.build import write_figures
 
         write_figures(config, results / "figures", paths["runs"], paths["curves"], paths["lm"],
                       paths["trajectory"], stats_parquet)  # fmt: skip
-    from ikbench.report.render import write_report
+    from ikbench.analysis.report.render import write_report
 
     bench = results / "benchmarks"
     report = write_report(

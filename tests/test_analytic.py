@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from scipy.optimize import least_squares
 
-from ikbench.analytic import (
+from ikbench.kinematics.analytic import (
     CLIP_TOL,
     WRIST_TOL,
     NotAnalyticError,
@@ -22,7 +22,7 @@ from ikbench.analytic import (
     nearest_solution,
     ur_geometry,
 )
-from ikbench.robot import DHRobot
+from ikbench.kinematics.robot import DHRobot
 
 PI = np.pi
 UR_ALPHA = [PI / 2, 0.0, 0.0, PI / 2, -PI / 2, 0.0]

@@ -1,5 +1,5 @@
-"""ikbench.angles.wrap_angles: [-pi, pi), the same angle, floats stay floats, and the one copy
-every module uses."""
+"""ikbench.kinematics.angles.wrap_angles: [-pi, pi), the same angle, floats stay floats, and the one
+copy every module uses."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from ikbench.angles import wrap_angles
+from ikbench.kinematics.angles import wrap_angles
 
 EDGES = [
     (0.0, 0.0),
@@ -52,8 +52,11 @@ def test_arrays_keep_shape_and_angle():
 
 
 def test_every_module_uses_the_one_helper():
-    from ikbench import analytic, lm, trajectory
-    from ikbench.solvers import analytic_floor, hybrid
+    from ikbench.kinematics import analytic
+    from ikbench.runs import trajectory
+    from ikbench.solvers import hybrid
+    from ikbench.solvers import levenberg_marquardt as lm
+    from ikbench.solvers.peers import analytic_floor
 
     for module in (analytic, lm, trajectory, hybrid, analytic_floor):
         assert module.wrap_angles is wrap_angles, module.__name__

@@ -13,8 +13,8 @@ import pytest
 import yaml
 from scipy.spatial.transform import Rotation
 
-from ikbench import seeding
 from ikbench.cli import main
+from ikbench.runs import seeding
 from ikbench.solvers import solver_names
 
 REQUIRED_KEYS = {

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 import yaml
 
-from ikbench.robot import DHRobot
+from ikbench.kinematics.robot import DHRobot
 
 
 def run_cli(cwd, *args):

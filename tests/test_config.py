@@ -1,6 +1,6 @@
-"""ikbench.config (the packaged schema, its defaults, validation errors naming the key),
-ikbench.studies (resolved studies), ikbench.jobspecs (what Snakemake records as params), the
-cross checks of ikbench.configcheck."""
+"""ikbench.setup.config (the packaged schema, its defaults, validation errors naming the key),
+ikbench.setup.studies (resolved studies), ikbench.setup.jobspecs (what Snakemake records as params),
+the cross checks of ikbench.setup.checks."""
 
 from __future__ import annotations
 
@@ -11,12 +11,12 @@ import pytest
 import yaml
 
 from conftest import config_error
-from ikbench import config as ikc
-from ikbench import jobspecs as ikspec
-from ikbench import studies as ikstudy
-from ikbench.configcheck import check_config
+from ikbench.runs.pose_sets import generated_pose_names
+from ikbench.setup import config as ikc
+from ikbench.setup import jobspecs as ikspec
+from ikbench.setup import studies as ikstudy
+from ikbench.setup.checks import check_config
 from ikbench.solvers import metaheuristic_names
-from ikbench.study_poses import generated_pose_names
 
 REPO = Path(__file__).resolve().parents[1]
 CONFIG = REPO / "config" / "config.yaml"
@@ -69,7 +69,8 @@ def test_defaults_fill_missing_sections(raw):
 
 
 def test_defaults_match_snakemake_validate(raw, tmp_path):
-    """ikbench.config fills the same defaults as snakemake.utils.validate (the Snakefile's)."""
+    """ikbench.setup.config fills the same defaults as snakemake.utils.validate (the
+    Snakefile's)."""
     from snakemake.utils import validate
 
     ours = ikc.validate_config(copy.deepcopy(raw))
@@ -331,9 +332,9 @@ def _stripped_test_config() -> dict:
 
 
 def test_every_former_code_default_is_the_schemas():
-    from ikbench.discrepancy.hypotheses import budget_spec, hypothesis_study, stage_spec
-    from ikbench.league import spec as league
-    from ikbench.report.study_facts import near_singular_threshold
+    from ikbench.analysis.report.study_facts import near_singular_threshold
+    from ikbench.setup import league_spec as league
+    from ikbench.setup.hypotheses import budget_spec, hypothesis_study, stage_spec
 
     cfg = _stripped_test_config()
     check_config(cfg)

@@ -11,14 +11,14 @@ import pandas as pd
 import pytest
 import yaml
 
-from ikbench import config as ikc
-from ikbench import jobspecs as ikspec
-from ikbench import studies as ikstudy
-from ikbench.configcheck import check_config
-from ikbench.discrepancy import budget as db
-from ikbench.discrepancy import hypotheses as dh
-from ikbench.discrepancy import score as ds
-from ikbench.discrepancy import variants as dv
+from ikbench.analysis.discrepancy import budget as db
+from ikbench.analysis.discrepancy import mismatch as ds
+from ikbench.analysis.discrepancy import variants as dv
+from ikbench.setup import config as ikc
+from ikbench.setup import hypotheses as dh
+from ikbench.setup import jobspecs as ikspec
+from ikbench.setup import studies as ikstudy
+from ikbench.setup.checks import check_config
 from ikbench.solvers import Budget, FunctionProblem, get_solver
 
 REPO = Path(__file__).resolve().parents[1]
@@ -211,9 +211,9 @@ def test_budget_option_errors():
 # ---------------------------------------------------------------------------- root fitness
 @pytest.fixture(scope="module")
 def home_problem():
-    from ikbench import config as ikc
-    from ikbench.pose import poses_from_config
-    from ikbench.robot import DHRobot
+    from ikbench.kinematics.pose import poses_from_config
+    from ikbench.kinematics.robot import DHRobot
+    from ikbench.setup import config as ikc
 
     cfg = ikc.load_config(REPO / "config" / "config.yaml")
     robot = DHRobot.from_config(cfg["robot"])
@@ -221,7 +221,7 @@ def home_problem():
 
 
 def test_root_fitness_is_f_pose_plus_the_penalty(home_problem):
-    from ikbench.objective import Penalty, PoseProblem, Residual
+    from ikbench.kinematics.objective import Penalty, PoseProblem, Residual
 
     robot, pose = home_problem
     population = np.random.default_rng(0).uniform(-3, 3, (8, 6))
@@ -241,7 +241,7 @@ def test_root_fitness_is_f_pose_plus_the_penalty(home_problem):
 def test_rank_based_solvers_ignore_the_root_form(home_problem, solver):
     # The reason the root_fitness hypothesis runs ALO only: a monotone change of the fitness
     # leaves every comparison of these four solvers, hence every run, unchanged.
-    from ikbench.objective import Penalty, PoseProblem, Residual
+    from ikbench.kinematics.objective import Penalty, PoseProblem, Residual
 
     robot, pose = home_problem
     budget = Budget(population=12, max_iterations=30, stagnation=None)

@@ -11,8 +11,8 @@ import pandas as pd
 import pytest
 import yaml
 
+from ikbench.analysis.report.render import write_report
 from ikbench.jobs import discrepancy_budget, discrepancy_figure, discrepancy_score
-from ikbench.report.render import write_report
 from synthetic_results import shared_bundle
 
 SPEC = {"best_of": 1000, "best_floor": 1e-3, "explained_factor": 1.5, "alpha": 0.05,
@@ -110,10 +110,10 @@ def test_budget_figure_prints_at_the_column_width_with_readable_fonts(repo_root,
     below MIN_FONT_PT."""
     import matplotlib.pyplot as plt
 
-    from ikbench.discrepancy.budget import budget_table, curve_cells
-    from ikbench.discrepancy.figure import budget_figure
-    from ikbench.discrepancy.scoring import paper_cells
-    from ikbench.figures.style import MIN_FONT_PT, TEXT_WIDTH_IN
+    from ikbench.analysis.discrepancy.budget import budget_table, curve_cells
+    from ikbench.analysis.discrepancy.figure import budget_figure
+    from ikbench.analysis.discrepancy.score_table import paper_cells
+    from ikbench.analysis.figures.style import MIN_FONT_PT, TEXT_WIDTH_IN
 
     built = shared_bundle(str(repo_root / "config" / "config.yaml"))
     curves = pd.read_parquet(built["curves"])

@@ -7,14 +7,14 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from ikbench.figures.build import build_figures
-from ikbench.figures.cd_diagram import cliques
-from ikbench.figures.convergence import evaluations_to_target, padded_traces
-from ikbench.figures.distributions import box_stats
-from ikbench.figures.registry import FIGURES, figure_stems
-from ikbench.figures.style import plt
-from ikbench.stats import compute_all, write_all
-from ikbench.study_results import load_inputs
+from ikbench.analysis.figures.build import build_figures
+from ikbench.analysis.figures.cd_diagram import cliques
+from ikbench.analysis.figures.convergence import evaluations_to_target, padded_traces
+from ikbench.analysis.figures.distributions import box_stats
+from ikbench.analysis.figures.registry import FIGURES, figure_stems
+from ikbench.analysis.figures.style import plt
+from ikbench.analysis.stats import compute_all, write_all
+from ikbench.analysis.study_results import load_inputs
 from synthetic_results import shared_bundle, write_synthetic_results
 
 
@@ -80,11 +80,12 @@ def test_degenerate_inputs_draw_without_error(tmp_path, config):
 @pytest.mark.parametrize(("mm", "deg"), [(10.0, 1.0), (1.0, 0.1), (0.001, 1e-4), (3.0, 170.0)])
 def test_ecdf_target_is_the_f_pose_of_that_pose_error(ur3, mm, deg):
     """f_pose_of_error equals f_pose of a pose displaced by mm and rotated by deg about an
-    arbitrary axis (computed independently: scipy rotation, ikbench.pose_error.f_pose)."""
+    arbitrary axis (computed independently: scipy rotation,
+    ikbench.kinematics.pose_error.f_pose)."""
     from scipy.spatial.transform import Rotation
 
-    from ikbench.figures.targets import f_pose_of_error
-    from ikbench.pose_error import f_pose
+    from ikbench.analysis.figures.targets import f_pose_of_error
+    from ikbench.kinematics.pose_error import f_pose
 
     T_d = ur3.fk(np.radians([10.0, -80.0, -95.0, -60.0, 85.0, 20.0]))
     rng = np.random.default_rng(7)
@@ -99,7 +100,7 @@ def test_ecdf_target_is_the_f_pose_of_that_pose_error(ur3, mm, deg):
 
 
 def test_ecdf_targets_from_the_config_and_the_schema_default():
-    from ikbench.figures.targets import ecdf_targets
+    from ikbench.analysis.figures.targets import ecdf_targets
 
     targets = ecdf_targets(None)  # the schema's default
     assert [(t.position_mm, t.rotation_deg) for t in targets] == [
@@ -120,7 +121,7 @@ def test_ecdf_targets_from_the_config_and_the_schema_default():
 def test_figures_print_at_the_column_width_with_readable_fonts(figures_dir, config):
     """Every figure is made at the text-column width (so it prints at scale 1) and no text
     in it is smaller than MIN_FONT_PT."""
-    from ikbench.figures.style import MIN_FONT_PT, TEXT_WIDTH_IN
+    from ikbench.analysis.figures.style import MIN_FONT_PT, TEXT_WIDTH_IN
 
     inputs = load_inputs(config, None)
     for stem, fig in build_figures(inputs).items():
@@ -131,13 +132,13 @@ def test_figures_print_at_the_column_width_with_readable_fonts(figures_dir, conf
 
 
 def test_log_axis_when_f_pose_spans_decades():
-    from ikbench.figures.distributions import spans_decades
+    from ikbench.analysis.figures.distributions import spans_decades
 
     assert spans_decades(np.array([1e-16, 2e-16, 0.3, 0.5]))
     assert not spans_decades(np.array([0.01, 0.2, 0.5]))
     assert not spans_decades(np.array([0.0, 1e-16, 0.5]))  # a zero cannot go on a log axis
     runs = pd.DataFrame({"pose": "home", "solver": "JADE", "f_pose": [1e-16] * 9 + [0.4] * 3})
-    from ikbench.figures.distributions import histograms
+    from ikbench.analysis.figures.distributions import histograms
 
     fig = histograms(runs, ["JADE"], ["home"])
     assert fig.axes[0].get_xscale() == "log"
@@ -148,7 +149,7 @@ def test_saving_a_figure_twice_gives_the_same_bytes(tmp_path):
     """No creation date in the PDF: figures regenerated from the same runs are identical."""
     import time
 
-    from ikbench.figures.style import save_figure
+    from ikbench.analysis.figures.style import save_figure
 
     def draw():
         fig, ax = plt.subplots()

@@ -1,12 +1,13 @@
-"""Compiled kinematics (ikbench.kernels) against the paper and the numpy reference (robot.py)."""
+"""Compiled kinematics (ikbench.kinematics.kernels) against the paper and the numpy reference
+(robot.py)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from ikbench import kernels, pose_error
-from ikbench.robot import DHRobot
+from ikbench.kinematics import kernels, pose_error
+from ikbench.kinematics.robot import DHRobot
 from paper_data import TABLE4, TABLE7_Q_DEG, UR3_DH
 
 

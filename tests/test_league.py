@@ -8,10 +8,14 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from ikbench import seeding
-from ikbench.config import ConfigError
-from ikbench.league import gather, page, queries, run, spec, summary
-from ikbench.solvers.analytic_floor import AnalyticFloor
+from ikbench.analysis.league import page, summary
+from ikbench.runs import league_gather as gather
+from ikbench.runs import league_queries as queries
+from ikbench.runs import league_shard as run
+from ikbench.runs import seeding
+from ikbench.setup import league_spec as spec
+from ikbench.setup.config import ConfigError
+from ikbench.solvers.peers.analytic_floor import AnalyticFloor
 
 
 @pytest.fixture

@@ -8,8 +8,8 @@ import time
 import numpy as np
 import pytest
 
-from ikbench.lm import LMSettings, LMSettingsError, solve_lm, warm_up
-from ikbench.pose import Pose
+from ikbench.kinematics.pose import Pose
+from ikbench.solvers.levenberg_marquardt import LMSettings, LMSettingsError, solve_lm, warm_up
 from paper_data import TABLE7_ITERATIONS, TABLE7_Q_DEG, TABLE7_RESIDUAL
 
 # Paper Section 6 / Table 7 (tests/paper_data.py).

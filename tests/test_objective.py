@@ -1,4 +1,5 @@
-"""The IK objective (ikbench.objective, ikbench.pose_error) against the paper's tables and numpy."""
+"""The IK objective (ikbench.kinematics.objective, ikbench.kinematics.pose_error) against the
+paper's tables and numpy."""
 
 from __future__ import annotations
 
@@ -7,10 +8,10 @@ import pytest
 from scipy.optimize import brentq
 from scipy.spatial.transform import Rotation
 
-from ikbench import pose_error
-from ikbench.objective import Penalty, PoseMeasures, PoseProblem, Residual
-from ikbench.pose import Pose
-from ikbench.robot import DHRobot
+from ikbench.kinematics import pose_error
+from ikbench.kinematics.objective import Penalty, PoseMeasures, PoseProblem, Residual
+from ikbench.kinematics.pose import Pose
+from ikbench.kinematics.robot import DHRobot
 from paper_data import TABLE4, UR3_DH
 
 # ----------------------------------------------------------------------------- paper data

@@ -14,14 +14,15 @@ import pytest
 from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
-from ikbench import kernels, pose_error
-from ikbench.analytic import analytic_solutions
-from ikbench.objective import PoseProblem
-from ikbench.pose import Pose
-from ikbench.solvers import Budget, _restarts, get_solver, solver_names, tracik
-from ikbench.solvers.least_squares import compiled_lm, residual_jacobian
-from ikbench.urdf import BASE_LINK, TIP_LINK, robot_urdf
-from ikbench.warmup import warm_up_all
+from ikbench.kinematics import kernels, pose_error
+from ikbench.kinematics.analytic import analytic_solutions
+from ikbench.kinematics.objective import PoseProblem
+from ikbench.kinematics.pose import Pose
+from ikbench.kinematics.urdf import BASE_LINK, TIP_LINK, robot_urdf
+from ikbench.runs.warmup import warm_up_all
+from ikbench.solvers import Budget, get_solver, solver_names
+from ikbench.solvers.peers import _restarts, tracik
+from ikbench.solvers.peers.least_squares import compiled_lm, residual_jacobian
 
 PEERS = ["TRAC-IK", "LSQ-LM", "LSQ-LM-jit", "LM-restarts", "Analytic"]
 EPS = 1e-5

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ikbench.pose import Pose, PoseError, poses_from_config
+from ikbench.kinematics.pose import Pose, PoseError, poses_from_config
 
 # Table 4's axis-angle vectors (degrees), signs restored.
 TABLE4_ROTVEC_DEG = {

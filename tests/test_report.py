@@ -14,18 +14,18 @@ import pandas as pd
 import pytest
 import yaml
 
-from ikbench.config import load_config, validate_config
-from ikbench.figures.registry import FIGURES
-from ikbench.formatting import format_value
-from ikbench.paper import load_paper
-from ikbench.report.comparison import comparison_context, kendall_tau
-from ikbench.report.latex import compile_pdf
-from ikbench.report.markup import to_html, to_latex
-from ikbench.report.provenance import config_hash, rule_times
-from ikbench.report.render import text_env, write_report
-from ikbench.report.studies import write_studies_report
-from ikbench.study_results import load_inputs
-from ikbench.tables.registry import table_stems
+from ikbench.analysis.figures.registry import FIGURES
+from ikbench.analysis.formatting import format_value
+from ikbench.analysis.paper import load_paper
+from ikbench.analysis.report.comparison import comparison_context, kendall_tau
+from ikbench.analysis.report.latex import compile_pdf
+from ikbench.analysis.report.markup import to_html, to_latex
+from ikbench.analysis.report.provenance import config_hash, rule_times
+from ikbench.analysis.report.render import text_env, write_report
+from ikbench.analysis.report.studies import write_studies_report
+from ikbench.analysis.study_results import load_inputs
+from ikbench.analysis.tables.registry import table_stems
+from ikbench.setup.config import load_config, validate_config
 from synthetic_results import build_bundle, shared_bundle, write_synthetic_results
 
 
@@ -115,7 +115,7 @@ def test_wilcoxon_pair_counts_keep_their_own_denominators(inputs):
     paper's (5 solvers: 10 pairs, all significant)."""
     from dataclasses import replace
 
-    from ikbench.stats import compute_all
+    from ikbench.analysis.stats import compute_all
 
     runs = inputs.runs[inputs.runs["solver"] != "ALO"]
     four = replace(inputs, runs=runs, stats=compute_all(runs))
@@ -130,7 +130,9 @@ def test_wilcoxon_pair_counts_keep_their_own_denominators(inputs):
 
 @pytest.mark.parametrize("name", ["comparison", "methods", "studies_variants", "studies_workspace"])
 def test_no_number_is_typed_into_a_sentence_template(name):
-    source = resources.files("ikbench.report").joinpath(f"templates/{name}.txt.j2").read_text()
+    source = (
+        resources.files("ikbench.analysis.report").joinpath(f"templates/{name}.txt.j2").read_text()
+    )
     literal = re.sub(r"\{\{.*?\}\}|\{%.*?%\}|\{#.*?#\}", "", source, flags=re.S)
     assert not re.findall(r"[0-9]", literal)
 
@@ -240,8 +242,8 @@ def test_studies_report_has_a_section_per_group(tmp_path, config):
 
 
 def test_pdf_job_fails_naming_the_tex_without_pdflatex(tmp_path, monkeypatch):
+    from ikbench.analysis.report import latex
     from ikbench.jobs import pdf
-    from ikbench.report import latex
 
     tex = tmp_path / "report.tex"
     tex.write_text("\\documentclass{article}\\begin{document}x\\end{document}\n")

@@ -13,11 +13,11 @@ import pytest
 import yaml
 
 from browser import CHROMIUM, table_widths
-from ikbench.formatting import format_value
-from ikbench.report.latex import compile_pdf
-from ikbench.report.markup import to_html, to_latex
-from ikbench.report.render import write_report
-from ikbench.study_results import load_inputs
+from ikbench.analysis.formatting import format_value
+from ikbench.analysis.report.latex import compile_pdf
+from ikbench.analysis.report.markup import to_html, to_latex
+from ikbench.analysis.report.render import write_report
+from ikbench.analysis.study_results import load_inputs
 from synthetic_results import shared_bundle
 
 WINDOW_PX = 1280
@@ -126,8 +126,8 @@ def test_findings_link_why_differ_only_when_that_section_exists(report, tmp_path
     findings link to that section, in the HTML and the LaTeX."""
     import pandas as pd
 
+    from ikbench.analysis.report.render import render_report
     from ikbench.jobs import discrepancy_budget, discrepancy_figure, discrepancy_score
-    from ikbench.report.render import render_report
     from test_discrepancy_report import SPEC
 
     built, config = report["bundle"], report["config"]
@@ -161,7 +161,7 @@ def test_markup_links():
 
 @pytest.fixture(scope="module")
 def studies_html(tmp_path_factory, config):
-    from ikbench.report.studies import write_studies_report
+    from ikbench.analysis.report.studies import write_studies_report
     from test_report import write_studies_inputs
 
     tmp = tmp_path_factory.mktemp("studies")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ikbench.robot import DHRobot, RobotConfigError
+from ikbench.kinematics.robot import DHRobot, RobotConfigError
 
 
 def planar_2r(l1=0.3, l2=0.2) -> DHRobot:

@@ -12,16 +12,18 @@ import pandas as pd
 import pyarrow.parquet as pq
 import pytest
 
-from ikbench import config as ikc
-from ikbench import jobspecs as ikspec
-from ikbench import records, runner, seeding, study_poses, trajectory, tuning
-from ikbench.gather import gather
 from ikbench.jobs import montecarlo as montecarlo_job
 from ikbench.jobs import poses as poses_job
-from ikbench.lm_baseline import lm_baseline
-from ikbench.pose import waypoint_poses
-from ikbench.robot import DHRobot
-from ikbench.warmup import warm_up_lock
+from ikbench.kinematics.pose import waypoint_poses
+from ikbench.kinematics.robot import DHRobot
+from ikbench.runs import montecarlo as runner
+from ikbench.runs import pose_sets as study_poses
+from ikbench.runs import records, seeding, trajectory, tuning
+from ikbench.runs.gather import gather
+from ikbench.runs.lm_baseline import lm_baseline
+from ikbench.runs.warmup import warm_up_lock
+from ikbench.setup import config as ikc
+from ikbench.setup import jobspecs as ikspec
 
 REPO = Path(__file__).resolve().parents[1]
 WALL = ["time_s"]
@@ -174,7 +176,7 @@ def test_warm_up_lock_is_exclusive_across_processes_and_reentrant(tmp_path):
     import sys
 
     with warm_up_lock(), warm_up_lock():  # nesting does not deadlock
-        code = "from ikbench.warmup import warm_up_lock\nwith warm_up_lock(): print('got it')"
+        code = "from ikbench.runs.warmup import warm_up_lock\nwith warm_up_lock(): print('got it')"
         child = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
         with pytest.raises(subprocess.TimeoutExpired):
             child.wait(timeout=2)  # blocked while this process holds the lock
@@ -193,7 +195,7 @@ def test_generated_poses_are_reachable_with_the_ill_share(robot):
     assert [r.name for r in records] == [f"t{i:03d}" for i in range(20)]
     ill = [r.ill_conditioned for r in records]
     assert sum(ill) == 5 and ill[3] and ill[7] and not ill[0]
-    from ikbench.analytic import analytic_solutions
+    from ikbench.kinematics.analytic import analytic_solutions
 
     for r in records:
         solutions = analytic_solutions(robot, r.pose.matrix)
@@ -297,7 +299,7 @@ def test_tuning_infeasible_candidates_and_integers(cfg):
 
 # ---------------------------------------------------------------------------- trajectory
 def test_trajectory_warm_start_is_never_worse_than_the_start(cfg, robot):
-    from ikbench.objective import PoseProblem
+    from ikbench.kinematics.objective import PoseProblem
 
     spec = ikspec.trajectory_spec(cfg, "GWO")
     spec["runs"] = 1
@@ -333,8 +335,8 @@ def test_trajectory_rows(cfg):
 def test_shard_of_an_arm_without_closed_form_writes(cfg, tmp_path):
     """No analytic IK (a1 != 0 breaks the UR structure): branch "" and a null ik distance,
     written and read back (the column is nullable; no write-time crash)."""
-    from ikbench.analytic import NotAnalyticError, ur_geometry
-    from ikbench.pose import Pose
+    from ikbench.kinematics.analytic import NotAnalyticError, ur_geometry
+    from ikbench.kinematics.pose import Pose
 
     other = copy.deepcopy(cfg)
     other["robot"]["dh"]["a"][0] = 0.02

@@ -6,8 +6,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from ikbench.records import CURVES_SCHEMA, write_table
-from ikbench.seeding import initial_population, pose_key, run_generator, run_seed
+from ikbench.runs.records import CURVES_SCHEMA, write_table
+from ikbench.runs.seeding import initial_population, pose_key, run_generator, run_seed
 
 
 def test_same_key_same_stream_and_distinct_keys_differ():

@@ -18,14 +18,14 @@ import math
 import numpy as np
 import pytest
 
-from ikbench.lm import LMSettings, _damped_step, solve_lm
-from ikbench.pose import Pose
+from ikbench.kinematics.pose import Pose
 from ikbench.solvers import _random
 from ikbench.solvers.alo import ALO
 from ikbench.solvers.base import Budget
 from ikbench.solvers.ga import GA
 from ikbench.solvers.gwo import GWO
 from ikbench.solvers.jade import JADE
+from ikbench.solvers.levenberg_marquardt import LMSettings, _damped_step, solve_lm
 from ikbench.solvers.pso import PSO
 
 RTOL = 1e-12  # the references reorder a few float operations; any real change is far larger

@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 from numba import njit
 
-from ikbench import lm
-from ikbench.objective import PoseProblem
-from ikbench.pose import Pose
-from ikbench.seeding import initial_population, run_generator
+from ikbench.kinematics.objective import PoseProblem
+from ikbench.kinematics.pose import Pose
+from ikbench.runs.seeding import initial_population, run_generator
 from ikbench.solvers import Budget, FunctionProblem, get_solver, solver_names
+from ikbench.solvers import levenberg_marquardt as lm
 from ikbench.solvers._random import below, new_stream, next_u64, uniform
 from ikbench.solvers._walks import WALK_TABLES, walk_summary
 from ikbench.solvers.alo import _walk_coordinate, elite_pool_size, shrink_ratio

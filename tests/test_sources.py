@@ -1,5 +1,5 @@
-"""ikbench.sources: a job's code inputs are the import closure of its entry module (plus the
-modules of the solvers it names, and the templates and data its modules name), without skip
+"""ikbench.setup.code_inputs: a job's code inputs are the import closure of its entry module (plus
+the modules of the solvers it names, and the templates and data its modules name), without skip
 lists, memoised."""
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from ikbench import sources as iksrc
+from ikbench.setup import code_inputs as iksrc
 
 PACKAGE = iksrc.package_dir()
 PAPER_SOLVERS = ["PSO", "GWO", "GA", "JADE", "ALO"]

@@ -1,4 +1,4 @@
-"""Tests of ikbench.stats: hand-worked cases and direct scipy/statsmodels cross-checks."""
+"""Tests of ikbench.analysis.stats: hand-worked cases and direct scipy/statsmodels cross-checks."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from scipy import stats
 from statsmodels.stats.diagnostic import normal_ad
 from statsmodels.stats.multitest import multipletests
 
-from ikbench.stats import (
+from ikbench.analysis.stats import (
     STATS_TABLES,
     compute_all,
     ecdf_to_target,

@@ -11,23 +11,23 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from ikbench.formatting import (
+from ikbench.analysis.formatting import (
     exponent_chars,
     format_number,
     format_value,
     is_scientific,
     latex_escape,
 )
-from ikbench.paper import load_paper, paper_poses, paper_solvers
-from ikbench.report.render import OUTLINE, check_outline
-from ikbench.stats import compute_all, write_all
-from ikbench.study_results import load_inputs
-from ikbench.tables.build import build_tables, write_tables
-from ikbench.tables.compare import Key, Metric, compare, wrap_deg
-from ikbench.tables.fk_check import poe_fk
-from ikbench.tables.model import Column, Table
-from ikbench.tables.registry import TABLES, summary_numbers, table_spec, table_stems
-from ikbench.tables.render import to_html, to_latex
+from ikbench.analysis.paper import load_paper, paper_poses, paper_solvers
+from ikbench.analysis.report.render import OUTLINE, check_outline
+from ikbench.analysis.stats import compute_all, write_all
+from ikbench.analysis.study_results import load_inputs
+from ikbench.analysis.tables.build import build_tables, write_tables
+from ikbench.analysis.tables.compare import Key, Metric, compare, wrap_deg
+from ikbench.analysis.tables.fk_check import poe_fk
+from ikbench.analysis.tables.model import Column, Table
+from ikbench.analysis.tables.registry import TABLES, summary_numbers, table_spec, table_stems
+from ikbench.analysis.tables.render import to_html, to_latex
 from synthetic_results import write_synthetic_results
 
 SOLVERS = ("GWO", "GA", "JADE", "ALO", "PSO")

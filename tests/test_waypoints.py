@@ -1,4 +1,4 @@
-"""Trajectory waypoints: one parser (ikbench.pose.waypoint_poses) for the task, Table 18
+"""Trajectory waypoints: one parser (ikbench.kinematics.pose.waypoint_poses) for the task, Table 18
 and Figure 8, in both config forms (rotation matrix or rotation vector)."""
 
 from __future__ import annotations
@@ -11,10 +11,10 @@ import pandas as pd
 import pytest
 import yaml
 
-from ikbench.figures.build import build_figures
-from ikbench.pose import Pose, PoseError, waypoint_poses
-from ikbench.study_results import load_inputs
-from ikbench.tables.registry import table_spec
+from ikbench.analysis.figures.build import build_figures
+from ikbench.analysis.study_results import load_inputs
+from ikbench.analysis.tables.registry import table_spec
+from ikbench.kinematics.pose import Pose, PoseError, waypoint_poses
 from synthetic_results import shared_bundle
 
 

@@ -251,16 +251,17 @@ def test_config_key_reruns_exactly_its_jobs(complete, key):
     assert _rerun_rules(complete, config=name) == expected
 
 
-# The discrepancy jobs read the paper's numbers through ikbench.paper and test with
-# ikbench.stats (not through the table builders); the budget figure draws with
-# ikbench.figures.style alone. Downstream jobs rerun too (their inputs change).
+# The discrepancy jobs read the paper's numbers through ikbench.analysis.paper and test with
+# ikbench.analysis.stats (not through the table builders); the budget figure draws with
+# ikbench.analysis.figures.style alone. Downstream jobs rerun too (their inputs change).
 DISCREPANCY_JOBS = {"discrepancy_budget", "discrepancy_score", "discrepancy_figure"}
 RERUNS_BY_FILE = {
-    "src/ikbench/report/templates/studies.html.j2": set(),  # the studies report only
-    "src/ikbench/report/templates/report.html.j2": {*REPORT, "all"},
-    "src/ikbench/figures/arm.py": {"figures", *REPORT, "all"},
-    "src/ikbench/formatting.py": {"tables", "figures", *REPORT, "all"},
-    "src/ikbench/stats/ranks.py": {"stats", "tables", "figures", *REPORT, "all"} | DISCREPANCY_JOBS,
+    "src/ikbench/analysis/report/templates/studies.html.j2": set(),  # the studies report only
+    "src/ikbench/analysis/report/templates/report.html.j2": {*REPORT, "all"},
+    "src/ikbench/analysis/figures/arm.py": {"figures", *REPORT, "all"},
+    "src/ikbench/analysis/formatting.py": {"tables", "figures", *REPORT, "all"},
+    "src/ikbench/analysis/stats/ranks.py": {"stats", "tables", "figures", *REPORT, "all"}
+    | DISCREPANCY_JOBS,
 }
 
 
@@ -310,7 +311,7 @@ def test_solver_edit_reruns_that_solvers_jobs_and_the_report(complete, tmp_path,
             assert f"Updated input files: {path}" in job["reason"], job
     (report,) = [job for job in jobs if job["rule"] == "report"]
     inputs = report["input"].split(", ")
-    assert path in inputs and "src/ikbench/solvers/tracik.py" not in inputs
+    assert path in inputs and "src/ikbench/solvers/peers/tracik.py" not in inputs
 
 
 def test_second_invocation_has_nothing_to_do(complete):

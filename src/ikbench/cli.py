@@ -39,15 +39,18 @@ from pathlib import Path
 
 import numpy as np
 
-from ikbench import analytic, lm, seeding, solvers
-from ikbench import config as config_module
-from ikbench.config import success_limits
-from ikbench.objective import Penalty, PoseProblem, Residual
-from ikbench.pose import Pose, PoseError, poses_from_config
-from ikbench.robot import DHRobot, RobotConfigError
+from ikbench import solvers
+from ikbench.kinematics import analytic
+from ikbench.kinematics.objective import Penalty, PoseProblem, Residual
+from ikbench.kinematics.pose import Pose, PoseError, poses_from_config
+from ikbench.kinematics.robot import DHRobot, RobotConfigError
+from ikbench.runs import seeding
+from ikbench.runs.warmup import warm_up_all
+from ikbench.setup import config as config_module
+from ikbench.setup.config import success_limits
+from ikbench.setup.studies import LM, config_hyperparameters
 from ikbench.solvers import SolverResult
-from ikbench.studies import LM, config_hyperparameters
-from ikbench.warmup import warm_up_all
+from ikbench.solvers import levenberg_marquardt as lm
 
 __all__ = ["build_parser", "main"]
 
@@ -186,7 +189,7 @@ def config_source(given: str | None) -> tuple[Path, str]:
 
 def load_config(path: str | Path) -> dict:
     """The config at ``path``, validated against the schema with its defaults filled
-    (:func:`ikbench.config.load_config`); :class:`CliError` with the one-line message if it is
+    (:func:`ikbench.setup.config.load_config`); :class:`CliError` with the one-line message if it is
     missing, malformed or invalid."""
     path = Path(path)
     if not path.is_file():
@@ -394,7 +397,7 @@ def _master_seed(config: Mapping, args: argparse.Namespace) -> int:
 def check_reachable(robot: DHRobot, target: Pose) -> None:
     """CliError, with the distance, when the flange cannot reach ``target``: farther from the
     shoulder than the links reach, or (UR-type arm) no exact IK solution within the limits."""
-    from ikbench.configcheck import unreachable_reason
+    from ikbench.setup.checks import unreachable_reason
 
     reason = unreachable_reason(robot, target)
     if reason:

@@ -1,5 +1,5 @@
 # Helpers shared by all stages: paths, wildcard constraints, targets, params and source
-# inputs. All logic lives in the package (ikbench.jobspecs builds every job spec); the functions
+# inputs. All logic lives in the package (ikbench.setup.jobspecs builds every job spec); the functions
 # here only look things up for a job's wildcards. No rule is defined in this file.
 #
 # Layout (root = "results" for the paper reproduction, "results/<study>" for a study):
@@ -20,13 +20,13 @@ from pathlib import Path
 
 from snakemake.logging import logger
 
-from ikbench import config as ikc
-from ikbench import jobspecs as ikspec
-from ikbench import studies as ikstudy
-from ikbench import sources as iksrc
-from ikbench import shards as ikshards
-from ikbench.league import spec as league_spec
-from ikbench.discrepancy.hypotheses import hypothesis_studies
+from ikbench.setup import config as ikc
+from ikbench.setup import jobspecs as ikspec
+from ikbench.setup import studies as ikstudy
+from ikbench.setup import code_inputs as iksrc
+from ikbench.runs import shards as ikshards
+from ikbench.setup import league_spec as league_spec
+from ikbench.setup.hypotheses import hypothesis_studies
 
 # The interpreter that runs Snakemake runs every job (python -m ikbench.jobs.<job> ..., and the
 # script: rules' workflow/scripts/<job>.py).
@@ -85,7 +85,7 @@ def tuning_file(solver):
 REBUILD_TARGETS = {name: [] for name in STUDIES}
 # Shards are checked (footer: schema and row count) when the DAG is built: a damaged one is set
 # aside and, like a missing one of a study already gathered, becomes a target, so that only
-# those jobs and the study's gather rerun (ikbench.shards). Only the main Snakemake process
+# those jobs and the study's gather rerun (ikbench.runs.shards). Only the main Snakemake process
 # checks (a job process, e.g. on SLURM, parses this file again while other jobs write shards).
 for _name, _study in STUDIES.items() if workflow.is_main_process else ():
     _plan = ikshards.plan_rebuild(ikshards.shards_of(_study), f"{_study.root}/runs.parquet")
@@ -95,7 +95,7 @@ for _name, _study in STUDIES.items() if workflow.is_main_process else ():
 
 
 # ------------------------------------------------------------------------------ inputs
-# Code inputs (ikbench.sources): iksrc.job_sources(<job>) for a job that names no solver; a job
+# Code inputs (ikbench.setup.code_inputs): iksrc.job_sources(<job>) for a job that names no solver; a job
 # of one solver adds that solver's modules (the registry imports a solver's module only when a
 # job asks for that solver).
 def montecarlo_sources(wildcards):

@@ -1,5 +1,5 @@
 # The IK-solver league (config key `league`): `snakemake -c2 league` -> report/league.html.
-# Rules only wire files to ikbench.league; every spec comes from ikbench.league.spec.
+# Rules only wire files to ikbench.analysis.league; every spec comes from ikbench.setup.league_spec.
 #   results/league/queries.parquet                 the paired queries (rule league_queries)
 #   results/league/shards/{solver}/{shard}.parquet one job: a solver on a range of queries
 #   results/league/runs.parquet                    all shards (rule league_gather)

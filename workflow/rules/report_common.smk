@@ -2,15 +2,10 @@
 # file lists, source inputs and params. Included from the Snakefile after common.smk; no rule is
 # defined here.
 
-from ikbench.discrepancy.hypotheses import (
-    PREFIX,
-    budget_spec,
-    hypothesis_names,
-    stage_spec,
-)
-from ikbench.figures.registry import figure_stems
-from ikbench.stats import STATS_TABLES
-from ikbench.tables.registry import table_stems
+from ikbench.setup.hypotheses import PREFIX, budget_spec, hypothesis_names, stage_spec
+from ikbench.analysis.figures.registry import figure_stems
+from ikbench.analysis.stats import STATS_TABLES
+from ikbench.analysis.tables.registry import table_stems
 
 TABLE_STEMS = table_stems()
 FIGURE_STEMS = figure_stems()

@@ -1,5 +1,5 @@
 """The workflow's jobs: one module per rule, each importing at top level exactly what its job
-runs (so the static import closure of the module is the job's code, ikbench.sources).
+runs (so the static import closure of the module is the job's code, ikbench.setup.code_inputs).
 
 Shell rules run ``python -m ikbench.jobs.<module> ...`` (each module's ``main``); the report-side
 rules run ``workflow/scripts/<module>.py`` (Snakemake's ``script:``), which calls the module's

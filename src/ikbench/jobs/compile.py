@@ -11,9 +11,9 @@ import time
 
 import numba
 
-from ikbench.atomic import write_text_atomic
 from ikbench.jobs.entry import parser, run_main
-from ikbench.warmup import warm_up_all
+from ikbench.runs.atomic import write_text_atomic
+from ikbench.runs.warmup import warm_up_all
 
 __all__ = ["compile_kernels", "main"]
 

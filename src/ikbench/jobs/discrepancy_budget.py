@@ -8,9 +8,9 @@ from collections.abc import Mapping
 
 import pandas as pd
 
-from ikbench.atomic import write_csv
-from ikbench.discrepancy import budget
-from ikbench.discrepancy.scoring import paper_cells
+from ikbench.analysis.discrepancy import budget
+from ikbench.analysis.discrepancy.score_table import paper_cells
+from ikbench.runs.atomic import write_csv
 
 __all__ = ["run"]
 

@@ -7,9 +7,9 @@ import logging
 
 import pandas as pd
 
-from ikbench.discrepancy.figure import budget_figure
-from ikbench.discrepancy.scoring import paper_cells
-from ikbench.figures.style import save_figure
+from ikbench.analysis.discrepancy.figure import budget_figure
+from ikbench.analysis.discrepancy.score_table import paper_cells
+from ikbench.analysis.figures.style import save_figure
 
 __all__ = ["run"]
 

@@ -9,10 +9,10 @@ from collections.abc import Mapping
 
 import pandas as pd
 
-from ikbench.atomic import atomic_output, write_csv
-from ikbench.discrepancy import variants
-from ikbench.discrepancy.conclusions import conclusions
-from ikbench.discrepancy.scoring import score_table
+from ikbench.analysis.discrepancy import variants
+from ikbench.analysis.discrepancy.conclusions import conclusions
+from ikbench.analysis.discrepancy.score_table import score_table
+from ikbench.runs.atomic import atomic_output, write_csv
 
 __all__ = ["run", "BUDGET_VARIANTS"]
 

@@ -12,7 +12,7 @@ import time
 import traceback
 from collections.abc import Callable, Iterator, Sequence
 
-from ikbench.joblog import setup_logging
+from ikbench.jobs.joblog import setup_logging
 
 __all__ = ["spec_argument", "parser", "run_main", "logged_to", "optional_file"]
 

@@ -7,7 +7,7 @@ from __future__ import annotations
 import logging
 from collections.abc import Mapping, Sequence
 
-from ikbench.figures.build import write_figures
+from ikbench.analysis.figures.build import write_figures
 
 __all__ = ["run"]
 

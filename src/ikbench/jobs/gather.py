@@ -6,8 +6,8 @@ python -m ikbench.jobs.gather --spec JSON --runs SHARD... --curves SHARD... --ou
 
 from __future__ import annotations
 
-from ikbench.gather import gather
 from ikbench.jobs.entry import parser, run_main
+from ikbench.runs.gather import gather
 
 __all__ = ["main"]
 

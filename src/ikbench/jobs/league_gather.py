@@ -5,9 +5,9 @@ python -m ikbench.jobs.league_gather --spec JSON --shards SHARD... --out runs.pa
 
 from __future__ import annotations
 
-from ikbench.atomic import write_frame
 from ikbench.jobs.entry import parser, run_main
-from ikbench.league.gather import gather
+from ikbench.runs.atomic import write_frame
+from ikbench.runs.league_gather import gather
 
 __all__ = ["main"]
 

@@ -7,7 +7,7 @@ from collections.abc import Mapping
 
 import pandas as pd
 
-from ikbench.league.page import write_league
+from ikbench.analysis.league.page import write_league
 
 __all__ = ["run"]
 

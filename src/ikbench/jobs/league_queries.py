@@ -5,9 +5,9 @@ python -m ikbench.jobs.league_queries --spec JSON --out queries.parquet
 
 from __future__ import annotations
 
-from ikbench.atomic import write_frame
 from ikbench.jobs.entry import parser, run_main
-from ikbench.league.queries import build_queries
+from ikbench.runs.atomic import write_frame
+from ikbench.runs.league_queries import build_queries
 
 __all__ = ["main"]
 

@@ -8,9 +8,9 @@ from __future__ import annotations
 
 import pandas as pd
 
-from ikbench.atomic import write_frame
 from ikbench.jobs.entry import parser, run_main
-from ikbench.league.run import solve_queries
+from ikbench.runs.atomic import write_frame
+from ikbench.runs.league_shard import solve_queries
 
 __all__ = ["main"]
 

@@ -5,10 +5,10 @@ python -m ikbench.jobs.lm --spec JSON --poses {root}/poses.yaml --out {root}/lm.
 
 from __future__ import annotations
 
-from ikbench.atomic import write_frame
 from ikbench.jobs.entry import parser, run_main
-from ikbench.lm_baseline import lm_baseline
-from ikbench.study_poses import read_pose_set
+from ikbench.runs.atomic import write_frame
+from ikbench.runs.lm_baseline import lm_baseline
+from ikbench.runs.pose_sets import read_pose_set
 
 __all__ = ["main"]
 

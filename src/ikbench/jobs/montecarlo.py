@@ -7,7 +7,7 @@ python -m ikbench.jobs.montecarlo --spec JSON --poses {root}/poses.yaml [--tuned
 from __future__ import annotations
 
 from ikbench.jobs.entry import parser, run_main
-from ikbench.runner import montecarlo
+from ikbench.runs.montecarlo import montecarlo
 
 __all__ = ["main"]
 

@@ -8,8 +8,8 @@ from __future__ import annotations
 import logging
 from pathlib import Path
 
+from ikbench.analysis.report.latex import compile_pdf
 from ikbench.jobs.entry import parser, run_main
-from ikbench.report.latex import compile_pdf
 
 __all__ = ["main"]
 

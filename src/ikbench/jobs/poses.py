@@ -9,7 +9,7 @@ from __future__ import annotations
 import logging
 
 from ikbench.jobs.entry import parser, run_main
-from ikbench.study_poses import build_pose_set, write_pose_set
+from ikbench.runs.pose_sets import build_pose_set, write_pose_set
 
 __all__ = ["main"]
 

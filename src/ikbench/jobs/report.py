@@ -2,7 +2,7 @@
 of the paper study.
 
 The report documents every solver the study runs (defaults and the "Choices" of each solver's
-docstring, ikbench.report.methods), so its code inputs hold those solvers' modules too.
+docstring, ikbench.analysis.report.methods), so its code inputs hold those solvers' modules too.
 """
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ from __future__ import annotations
 import logging
 from collections.abc import Mapping, Sequence
 
-from ikbench.report.render import write_report
+from ikbench.analysis.report.render import write_report
 
 __all__ = ["run"]
 

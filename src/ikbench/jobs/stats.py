@@ -12,8 +12,8 @@ from pathlib import Path
 
 import pandas as pd
 
+from ikbench.analysis.stats import compute_all, summary, write_all
 from ikbench.jobs.entry import parser, run_main
-from ikbench.stats import compute_all, summary, write_all
 
 __all__ = ["stats_job", "main"]
 

@@ -7,9 +7,9 @@ from __future__ import annotations
 
 import logging
 
-from ikbench.atomic import write_frame
 from ikbench.jobs.entry import parser, run_main
-from ikbench.trajectory import run_trajectory
+from ikbench.runs.atomic import write_frame
+from ikbench.runs.trajectory import run_trajectory
 
 __all__ = ["main"]
 

@@ -10,8 +10,8 @@ from collections.abc import Sequence
 
 import pandas as pd
 
-from ikbench.atomic import write_frame
 from ikbench.jobs.entry import parser, run_main
+from ikbench.runs.atomic import write_frame
 
 __all__ = ["gather_trajectories", "main"]
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 import logging
 
 from ikbench.jobs.entry import parser, run_main
-from ikbench.tuning import tune, write_tuning
+from ikbench.runs.tuning import tune, write_tuning
 
 __all__ = ["main"]
 

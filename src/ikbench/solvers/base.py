@@ -2,8 +2,8 @@
 
 A *problem* is any object with ``lower`` (n,), ``upper`` (n,) and
 ``evaluate(population (m, n), fitness_out (m,), f_pose_out (m,)) -> None``;
-:class:`ikbench.objective.PoseProblem` is one, :class:`FunctionProblem` wraps a plain function.
-If it also has ``measures(q)``, the result carries the measures of the best q.
+:class:`ikbench.kinematics.objective.PoseProblem` is one, :class:`FunctionProblem` wraps a plain
+function. If it also has ``measures(q)``, the result carries the measures of the best q.
 
 Iterations, evaluations and the stop rule (shared by PSO, GWO, GA, JADE and ALO)
 --------------------------------------------------------------------------------
@@ -46,7 +46,7 @@ Iterations, evaluations and the stop rule (shared by PSO, GWO, GA, JADE and ALO)
   hyperparameter checks, result assembly and ``measures`` are outside it. Each solver's numba
   kernels are compiled (or loaded from the cache) by a tiny warm-up run the first time the solver
   is used in a process, outside any timing; the problem's own kernels are warmed by
-  :func:`ikbench.warmup.warm_up_solver`.
+  :func:`ikbench.runs.warmup.warm_up_solver`.
 
 Warm start
 ----------
@@ -72,7 +72,7 @@ from typing import Any, ClassVar
 import numpy as np
 from numba import njit
 
-from ikbench.seeding import initial_population
+from ikbench.runs.seeding import initial_population
 from ikbench.solvers._random import new_stream
 
 __all__ = [

@@ -1,5 +1,5 @@
 """The "X+LM" hybrids: a registered metaheuristic X, then the Levenberg-Marquardt polish
-(:func:`ikbench.lm.solve_lm`, as in :mod:`ikbench.solvers.lm`).
+(:func:`ikbench.solvers.levenberg_marquardt.solve_lm`, as in :mod:`ikbench.solvers.lm`).
 
 Hybrid ("X+LM", any registered metaheuristic X):
     X runs with its hyperparameters, the budget and ``initial_points``; then LM polishes, every
@@ -40,9 +40,9 @@ import time
 
 import numpy as np
 
-from ikbench import lm
-from ikbench.angles import wrap_angles
-from ikbench.seeding import initial_population
+from ikbench.kinematics.angles import wrap_angles
+from ikbench.runs.seeding import initial_population
+from ikbench.solvers import levenberg_marquardt as lm
 from ikbench.solvers.base import (
     Budget,
     Metaheuristic,

@@ -1,18 +1,18 @@
-"""Levenberg-Marquardt as a registered solver ("LM"): :func:`ikbench.lm.solve_lm` behind the
-Solver interface. It needs a problem with ``robot`` and ``target``
-(:class:`ikbench.objective.PoseProblem`).
+"""Levenberg-Marquardt as a registered solver ("LM"):
+:func:`ikbench.solvers.levenberg_marquardt.solve_lm` behind the Solver interface. It needs a problem
+with ``robot`` and ``target`` (:class:`ikbench.kinematics.objective.PoseProblem`).
 
 One solve from ``q0``: None = ``robot.home`` (the paper's non-singular seed), "random" = the
 first row of the common initial population (``seeding.initial_population(rng, 1, ...)``, the
 run's first draw), or n joint values (rad); ``initial_points[0]`` (clipped into the bounds),
 when given, replaces q0 (the warm start of :mod:`ikbench.solvers.base`). The other
-hyperparameters are the fields of :class:`ikbench.lm.LMSettings` with its defaults (those of
-config.yaml's ``lm`` section). The budget is not used (LM has its own ``max_iterations``;
-``budget.population`` only bounds k of ``initial_points``). iterations, evaluations (FK +
-Jacobian) and time_s are LM's own. LM exposes only its seed and final iterate: ``best_fitness``
-and ``best_f_pose`` hold the seed's values up to the last entry, which is the final iterate's
-(LM's answer, even in the rare case that its search fitness is above the seed's). The fitness of
-both is computed after the solve for the report (not timed, not counted).
+hyperparameters are the fields of :class:`ikbench.solvers.levenberg_marquardt.LMSettings` with its
+defaults (those of config.yaml's ``lm`` section). The budget is not used (LM has its own
+``max_iterations``; ``budget.population`` only bounds k of ``initial_points``). iterations,
+evaluations (FK + Jacobian) and time_s are LM's own. LM exposes only its seed and final iterate:
+``best_fitness`` and ``best_f_pose`` hold the seed's values up to the last entry, which is the final
+iterate's (LM's answer, even in the rare case that its search fitness is above the seed's). The
+fitness of both is computed after the solve for the report (not timed, not counted).
 stop_reason: LM's "tolerance" and "max_iterations" map to themselves, "stalled" (the step no
 longer changes q) and "orientation_flip" (||e|| ~ 0 at a 180 deg flip) to "stagnation";
 ``info["lm_stop_reason"]`` keeps LM's word.
@@ -24,8 +24,8 @@ import dataclasses
 
 import numpy as np
 
-from ikbench import lm
-from ikbench.seeding import initial_population
+from ikbench.runs.seeding import initial_population
+from ikbench.solvers import levenberg_marquardt as lm
 from ikbench.solvers.base import (
     Budget,
     Solver,

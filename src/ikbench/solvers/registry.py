@@ -39,11 +39,11 @@ METAHEURISTICS = {"PSO": "pso:PSO", "GWO": "gwo:GWO", "GA": "ga:GA", "JADE": "ja
                   "ALO": "alo:ALO"}  # fmt: skip
 LOCAL = {LM: "lm:LMSolver"}
 PEERS = {
-    "TRAC-IK": "tracik:TracIK",
-    "LSQ-LM": "least_squares:LeastSquaresLM",
-    "LSQ-LM-jit": "least_squares:CompiledLeastSquaresLM",
-    "LM-restarts": "lm_restarts:LMRestarts",
-    "Analytic": "analytic_floor:AnalyticFloor",
+    "TRAC-IK": "peers.tracik:TracIK",
+    "LSQ-LM": "peers.least_squares:LeastSquaresLM",
+    "LSQ-LM-jit": "peers.least_squares:CompiledLeastSquaresLM",
+    "LM-restarts": "peers.lm_restarts:LMRestarts",
+    "Analytic": "peers.analytic_floor:AnalyticFloor",
 }
 _BUILTIN = {**METAHEURISTICS, **LOCAL, **PEERS}
 _REGISTERED: dict[str, type] = {}  # metaheuristics added with register()

@@ -1,0 +1,141 @@
+"""Figures 5, 7 and 8: 3D renders of the arm (matplotlib 3D, from DHRobot.link_transforms).
+
+The arm is drawn as its DH skeleton: the polyline through the frame origins o_0..o_n, a marker
+at each joint, the flange frame as an RGB triad and the target frame as a dashed triad. The
+paper shows RoboDK and photographs of the robot; these are kinematic renders of our solutions.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from ikbench.analysis.figures.style import empty_panel, plt, print_size, solver_color
+from ikbench.analysis.paper import pose_label
+from ikbench.kinematics.robot import DHRobot
+
+__all__ = ["draw_arm", "lm_arms", "best_arms", "trajectory_arms"]
+
+TRIAD = 0.08  # m, length of the frame axes drawn
+
+
+def _triad(ax, T: np.ndarray, dashed: bool = False) -> None:
+    style = "--" if dashed else "-"
+    for axis, color in zip(range(3), ("tab:red", "tab:green", "tab:blue"), strict=True):
+        start, end = T[:3, 3], T[:3, 3] + TRIAD * T[:3, axis]
+        ax.plot(*np.stack([start, end]).T, style, color=color, lw=1.4 if dashed else 2.0)
+
+
+def _frame_axes(ax, robot: DHRobot) -> None:
+    reach = float(np.sum(np.abs(robot.a)) + np.sum(np.abs(robot.d[1:])))
+    half = 0.5 * reach
+    ax.set_xlim(-half, half)
+    ax.set_ylim(-half, half)
+    ax.set_zlim(0.0, 0.5 * reach + abs(float(robot.d[0])))
+    ax.set_box_aspect((1.0, 1.0, (0.5 * reach + abs(float(robot.d[0]))) / (2 * half)),
+                      zoom=1.3)  # fmt: skip
+    for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        axis.set_major_locator(plt.MaxNLocator(3))
+    ax.tick_params(labelsize=8, pad=-2)
+    ax.set_xlabel("x (m)", fontsize=8, labelpad=-6)
+    ax.set_ylabel("y (m)", fontsize=8, labelpad=-6)
+    ax.view_init(elev=22, azim=-60)
+
+
+def draw_arm(ax, robot: DHRobot, q, color="tab:blue", target: np.ndarray | None = None) -> None:
+    """Draw the skeleton of `robot` at joint vector q (rad) on a 3D axis."""
+    frames = robot.link_transforms(np.asarray(q, dtype=float))
+    origins = frames[:, :3, 3]
+    ax.plot(*origins.T, "-", color=color, lw=3.5, solid_capstyle="round")
+    ax.plot(*origins[:-1].T, "o", color="0.15", mfc="white", mew=1.5, ms=5.5)
+    ax.plot([0.0], [0.0], [0.0], "s", color="0.2", ms=8)
+    _triad(ax, frames[-1])
+    if target is not None:
+        _triad(ax, target, dashed=True)
+    _frame_axes(ax, robot)
+
+
+def _new_axes(n_rows: int, n_cols: int, aspect: float = 1.0):
+    fig = plt.figure(figsize=print_size(n_cols, n_rows, aspect))
+    axes = [
+        [
+            fig.add_subplot(n_rows, n_cols, i * n_cols + j + 1, projection="3d")
+            for j in range(n_cols)
+        ]
+        for i in range(n_rows)
+    ]
+    return fig, axes
+
+
+def _fill(fig) -> None:
+    """Let the 3D panels fill the figure (tight_layout leaves 3D axes small)."""
+    fig.subplots_adjust(left=0.03, right=0.97, bottom=0.03, top=0.94, wspace=0.08, hspace=0.12)
+
+
+def lm_arms(robot: DHRobot, lm: pd.DataFrame, targets: dict, poses: list[str]):
+    """Figure 5: the arm at the LM solution of each pose."""
+    fig, axes = _new_axes(1, max(len(poses), 1))
+    for j, pose in enumerate(poses):
+        ax = axes[0][j]
+        rows = lm[lm["pose"] == pose] if not lm.empty else lm
+        if rows.empty:
+            empty_panel(ax)
+        else:
+            target = targets[pose].matrix if pose in targets else None
+            draw_arm(ax, robot, rows.iloc[0]["q"], "tab:gray", target)
+        ax.set_title(f"({chr(97 + j)}) {pose_label(pose)}", fontsize=9)
+    _fill(fig)
+    return fig
+
+
+def best_arms(
+    robot: DHRobot, best: pd.DataFrame, targets: dict, solvers: list[str], poses: list[str]
+):
+    """Figure 7: the arm at each solver's best solution (rows solvers, columns poses)."""
+    fig, axes = _new_axes(max(len(solvers), 1), max(len(poses), 1), aspect=0.8)
+    for i, solver in enumerate(solvers):
+        for j, pose in enumerate(poses):
+            ax = axes[i][j]
+            rows = (
+                best[(best["pose"] == pose) & (best["solver"] == solver)]
+                if not best.empty
+                else best
+            )
+            if rows.empty:
+                empty_panel(ax)
+            else:
+                target = targets[pose].matrix if pose in targets else None
+                draw_arm(ax, robot, rows.iloc[0]["q"], solver_color(solver), target)
+            if i == 0:
+                ax.set_title(pose_label(pose), fontsize=9)
+            if j == 0:
+                ax.text2D(0.0, 0.5, solver, transform=ax.transAxes, rotation=90, ha="right",
+                          va="center", fontsize=9)  # fmt: skip
+    _fill(fig)
+    return fig
+
+
+def trajectory_arms(robot: DHRobot, run: pd.DataFrame, waypoints: list, solver: str):
+    """Figure 8: the arm at each waypoint of one trajectory run, with the flange path so far."""
+    n = max(len(waypoints), 1)
+    n_cols = min(n, 2)
+    fig, grid = _new_axes(math.ceil(n / n_cols), n_cols, aspect=0.8)
+    axes = [[ax for row in grid for ax in row]]
+    flange = (
+        [robot.fk(np.asarray(q, dtype=float))[:3, 3] for q in run["q"]] if not run.empty else []
+    )
+    for j in range(n):
+        ax = axes[0][j]
+        if j >= len(run):
+            empty_panel(ax)
+        else:
+            target = waypoints[j].matrix if j < len(waypoints) else None
+            draw_arm(ax, robot, run.iloc[j]["q"], solver_color(solver), target)
+            path = np.array(flange[: j + 1])
+            ax.plot(*path.T, ":", color="0.4", lw=1.0)
+        name = waypoints[j].name.replace("_", " ") if j < len(waypoints) else ""
+        ax.set_title(f"({chr(97 + j)}) {name}", fontsize=9)
+    _fill(fig)
+    return fig

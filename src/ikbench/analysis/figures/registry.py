@@ -1,0 +1,150 @@
+"""The one list of report figures: each figure's stem, the paper's number, title and builder, in
+the report's order.
+
+Everything that names figures (build_figures, the workflow's outputs, the report's figure
+list) derives from :data:`FIGURES`. A builder takes the study's results and the
+:class:`FigureContext` shared by all figures and returns a matplotlib Figure.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from ikbench.analysis.figures.arm import best_arms, lm_arms, trajectory_arms
+from ikbench.analysis.figures.cd_diagram import cd_figure
+from ikbench.analysis.figures.convergence import convergence_curves, ecdf_figure
+from ikbench.analysis.figures.distributions import box_plots, histograms, qq_plots
+from ikbench.analysis.figures.style import FigureSpec
+from ikbench.analysis.figures.targets import Target, ecdf_targets
+from ikbench.analysis.paper import load_paper, pose_label
+from ikbench.analysis.study_results import Inputs
+from ikbench.analysis.tables.performance import best_runs
+from ikbench.analysis.tables.trajectory import representative_run
+from ikbench.kinematics.pose import Pose, poses_from_config, waypoint_poses
+from ikbench.kinematics.robot import DHRobot
+
+__all__ = ["FigureContext", "Figure", "FIGURES", "figure_context", "figure_stems"]
+
+
+@dataclass(frozen=True)
+class FigureContext:
+    """What several figures share: the robot, the study's poses and solvers (report order), the
+    configured target poses, the trajectory's waypoints and solver, and the ECDF targets."""
+
+    robot: DHRobot
+    poses: list[str]
+    solvers: list[str]
+    targets_by_pose: dict[str, Pose]
+    waypoints: list[Pose]
+    trajectory_solver: str
+    ecdf_targets: list[Target]
+
+
+@dataclass(frozen=True)
+class Figure(FigureSpec):
+    """A report figure (stem, number, title, label) and its builder(inputs, context)."""
+
+    builder: Callable[[Inputs, FigureContext], object] | None = None
+
+    def build(self, inputs: Inputs, context: FigureContext):
+        return self.builder(inputs, context)
+
+
+def figure_context(inputs: Inputs, targets=None) -> FigureContext:
+    """The shared context of one study's figures. targets: report.ecdf_targets entries
+    ([{position_mm, rotation_deg}, ...]; None: the config's, else the schema's default)."""
+    if targets is None:
+        targets = (inputs.config.get("report") or {}).get("ecdf_targets")
+    paper = load_paper()["report"]
+    return FigureContext(
+        robot=DHRobot.from_config(inputs.config["robot"]),
+        poses=inputs.poses(),
+        solvers=inputs.solvers() or list(paper["solvers"]),
+        targets_by_pose=poses_from_config(inputs.config.get("poses") or {}),
+        waypoints=waypoint_poses(inputs.config.get("trajectory")),
+        trajectory_solver=paper["trajectory_solver"],
+        ecdf_targets=ecdf_targets(targets),
+    )
+
+
+def _cd_panels(inputs: Inputs, poses: list[str]):
+    panels = []
+    for metric in ("objective", "time"):
+        ranks, friedman = inputs.stat(f"ranks_{metric}"), inputs.stat(f"friedman_{metric}")
+        for pose in poses:
+            rows = ranks[ranks["pose"] == pose] if not ranks.empty else ranks
+            stats = friedman[friedman["pose"] == pose] if not friedman.empty else friedman
+            mean_ranks = dict(zip(rows.get("solver", []), rows.get("mean_rank", []), strict=True))
+            cd = float(stats["nemenyi_cd"].iloc[0]) if len(stats) else float("nan")
+            panels.append((f"{pose_label(pose)}, {metric}", mean_ranks, cd))
+    return panels
+
+
+def _histograms(inputs: Inputs, c: FigureContext):
+    return histograms(inputs.runs, c.solvers, c.poses)
+
+
+def _qq_plots(inputs: Inputs, c: FigureContext):
+    return qq_plots(inputs.runs, c.solvers, c.poses)
+
+
+def _lm_arms(inputs: Inputs, c: FigureContext):
+    return lm_arms(c.robot, inputs.lm, c.targets_by_pose, c.poses)
+
+
+def _box_plots(inputs: Inputs, c: FigureContext):
+    return box_plots(inputs.runs, c.solvers, c.poses)
+
+
+def _convergence(inputs: Inputs, c: FigureContext):
+    return convergence_curves(inputs.curves, c.solvers, c.poses)
+
+
+def _ecdf(inputs: Inputs, c: FigureContext):
+    return ecdf_figure(inputs.curves, c.solvers, c.poses, c.ecdf_targets)
+
+
+def _cd(inputs: Inputs, c: FigureContext):
+    return cd_figure(_cd_panels(inputs, c.poses), len(c.poses))
+
+
+def _best_arms(inputs: Inputs, c: FigureContext):
+    return best_arms(c.robot, best_runs(inputs.runs), c.targets_by_pose, c.solvers, c.poses)
+
+
+def _trajectory_arms(inputs: Inputs, c: FigureContext):
+    run = representative_run(inputs, c.trajectory_solver)
+    return trajectory_arms(c.robot, run, c.waypoints, c.trajectory_solver)
+
+
+FIGURES = [
+    Figure("fig-03-histograms", "3", "Histograms of f_pose per solver (rows) and pose "
+           "(columns).", builder=_histograms),
+    Figure("fig-04-qq", "4", "Normal Q-Q plots of f_pose per solver and pose.",
+           builder=_qq_plots),
+    Figure("fig-05-arm-lm", "5", "The arm at the Levenberg-Marquardt solution of each pose "
+           "(kinematic render; dashed triad: target frame).", builder=_lm_arms),
+    Figure("fig-06-boxplots", "6", "f_pose per solver and pose: box = IQR, line = median, "
+           "red triangle = mean, whiskers = minimum and maximum.", builder=_box_plots),
+    Figure("fig-convergence", "", "Convergence: median (line) and interquartile range (band) "
+           "of the best-so-far f_pose against iteration and against evaluations.", "S1",
+           builder=_convergence),
+    Figure("fig-ecdf", "", "Runtime to target (COCO style): fraction of runs whose "
+           "best-so-far f_pose reached each target, against evaluations (targets: config "
+           "report.ecdf_targets: position and rotation tolerances, as the f_pose they "
+           "imply).", "S2", builder=_ecdf),
+    Figure("fig-cd", "", "Critical-difference diagrams (Nemenyi) of the mean Friedman ranks; "
+           "bars join solvers whose mean ranks differ by less than CD (drawn by ikbench: no "
+           "dependency of the project draws one).", "S3", builder=_cd),
+    Figure("fig-07-arm-best", "7", "The arm at each solver's best solution (kinematic render; "
+           "dashed triad: target frame).", builder=_best_arms),
+    Figure("fig-08-trajectory", "8", "The arm along the trajectory task: the paper solver's "
+           "representative run at each waypoint, with the flange path so far.",
+           builder=_trajectory_arms),
+]  # fmt: skip
+
+
+def figure_stems() -> list[str]:
+    """File stems of every figure (each has .png and .pdf), in the report's order."""
+    return [figure.stem for figure in FIGURES]

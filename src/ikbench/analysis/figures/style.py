@@ -1,0 +1,90 @@
+"""Shared figure conventions: the Agg backend, one colour per solver, PNG + PDF output."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt
+
+from ikbench.analysis.paper import paper_solvers
+from ikbench.runs.atomic import atomic_output
+
+__all__ = ["FigureSpec", "solver_color", "save_figure", "plt", "empty_panel", "PNG_DPI",
+           "TEXT_WIDTH_IN", "MIN_FONT_PT", "print_size"]  # fmt: skip
+
+PNG_DPI = 150
+TEXT_WIDTH_IN = 6.69  # the report's text column: A4 less 2 cm margins (17 cm)
+MIN_FONT_PT = 8.0  # every figure text at least this large when printed at the column width
+plt.rcParams.update({
+    "font.size": 9.0, "axes.titlesize": 9.0, "axes.labelsize": 9.0, "xtick.labelsize": 8.0,
+    "ytick.labelsize": 8.0, "legend.fontsize": 8.0, "figure.titlesize": 9.0,
+})  # fmt: skip
+
+
+def print_size(n_cols: int, n_rows: int, aspect: float = 0.75,
+               max_height: float = 8.4) -> tuple[float, float]:  # fmt: skip
+    """(width, height) in inches of a grid of n_cols x n_rows panels at the text-column width
+    (panel height = aspect x panel width, the whole at most max_height), so that the figure
+    prints at scale 1 and its font sizes are the printed ones."""
+    panel = TEXT_WIDTH_IN / max(n_cols, 1)
+    return TEXT_WIDTH_IN, min(aspect * panel * max(n_rows, 1), max_height)
+
+
+_PALETTE = plt.get_cmap("tab10").colors
+_EXTRA: dict[str, int] = {}
+
+
+@dataclass(frozen=True)
+class FigureSpec:
+    """A report figure: stem of its files, the paper's number ('' if the paper has none), title."""
+
+    stem: str
+    number: str
+    title: str
+    label: str = ""  # the displayed number of a figure the paper lacks ("S1", ...)
+
+    @property
+    def display_number(self) -> str:
+        """'3' for a paper figure, the label ('S1') for a supplementary one."""
+        return self.number or self.label
+
+    @property
+    def id(self) -> str:
+        """HTML id and LaTeX label: 'figure-3', or 'figure-cd' for one the paper lacks."""
+        return f"figure-{self.number or self.stem.removeprefix('fig-')}"
+
+
+def solver_color(solver: str):
+    """A stable colour per solver: the paper's five first, others after them."""
+    order = paper_solvers()
+    if solver in order:
+        return _PALETTE[order.index(solver)]
+    index = _EXTRA.setdefault(solver, len(order) + len(_EXTRA))
+    return _PALETTE[index % len(_PALETTE)]
+
+
+def save_figure(fig, outdir: str | Path, stem: str) -> list[Path]:
+    """Write outdir/<stem>.png and .pdf, close the figure, return the paths. The PDF carries no
+    creation date, so the same figure gives the same bytes on every run."""
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    paths = [outdir / f"{stem}.png", outdir / f"{stem}.pdf"]
+    options = ({"dpi": PNG_DPI}, {"metadata": {"CreationDate": None}})
+    for path, option in zip(paths, options, strict=True):
+        with atomic_output(path) as tmp:
+            fig.savefig(tmp, bbox_inches="tight", **option)
+    plt.close(fig)
+    return paths
+
+
+def empty_panel(ax, text: str = "no data") -> None:
+    """Mark a panel that has nothing to show (a missing solver, pose or input)."""
+    write = getattr(ax, "text2D", ax.text)  # 3D axes take (x, y, z, s) in text()
+    write(0.5, 0.5, text, ha="center", va="center", transform=ax.transAxes, color="0.5")
+    ax.set_xticks([])
+    ax.set_yticks([])

@@ -1,0 +1,192 @@
+"""The studies report: report/studies.html (self-contained) and report/studies.tex,
+one section per study group of config `studies`.
+
+A group of several studies over the same poses is a *variants* section (the penalty ablation);
+a study over a generated pose set is a *workspace* section. Figures go to
+<tex dir>/studies-figures/ as PNG (embedded in the HTML) and PDF (included by the LaTeX).
+"""
+
+from __future__ import annotations
+
+import base64
+import os
+from pathlib import Path
+
+import pandas as pd
+
+from ikbench.analysis.figures.cd_diagram import cd_figure
+from ikbench.analysis.figures.convergence import ecdf_figure
+from ikbench.analysis.figures.studies import success_vs_conditioning, variant_boxes
+from ikbench.analysis.figures.style import save_figure
+from ikbench.analysis.figures.targets import ecdf_targets
+from ikbench.analysis.formatting import format_value
+from ikbench.analysis.paper import paper_solvers
+from ikbench.analysis.report.latex import compile_pdf
+from ikbench.analysis.report.markup import to_html, to_latex
+from ikbench.analysis.report.provenance import provenance
+from ikbench.analysis.report.render import html_env, latex_env, latex_figure_width, text_env
+from ikbench.analysis.report.study_facts import (
+    near_singular_threshold,
+    variant_facts,
+    workspace_facts,
+)
+from ikbench.analysis.study_results import read_frame
+from ikbench.analysis.tables.compare import Key, Metric, compare
+from ikbench.analysis.tables.model import Table
+from ikbench.analysis.tables.render import to_html as table_html
+from ikbench.analysis.tables.render import to_latex as table_latex
+from ikbench.runs.atomic import write_text_atomic
+
+__all__ = ["write_studies_report", "group_studies", "FIGURE_DIR"]
+
+FIGURE_DIR = "studies-figures"
+
+
+def group_studies(config: dict) -> dict[str, dict]:
+    """group -> {study name: Study} for the extra studies, in config order."""
+    from ikbench.setup.studies import studies
+
+    groups: dict[str, dict] = {}
+    for name, study in studies(config, include_paper=False).items():
+        groups.setdefault(study.group, {})[name] = study
+    return groups
+
+
+def _solvers(frames) -> list[str]:
+    present = {s for f in frames if not f.empty for s in f["solver"]}
+    return [s for s in paper_solvers() if s in present] + sorted(present - set(paper_solvers()))
+
+
+def _figure(fig, outdir: Path, stem: str, tex_dir: Path) -> dict:
+    png, pdf = save_figure(fig, outdir, stem)
+    return {"png": base64.b64encode(png.read_bytes()).decode("ascii"),
+            "pdf": os.path.relpath(pdf, tex_dir), "id": f"figure-{stem}",
+            "width": latex_figure_width(pdf)}  # fmt: skip
+
+
+def _table(number: str, title: str, rows: list[dict], keys: list[Key], metrics: list[Metric]):
+    """A studies table (ours only) as {'html', 'latex'}."""
+    frame = pd.DataFrame(rows, columns=[k.key for k in keys] + [m.key for m in metrics])
+    frame, columns = compare(frame, None, keys, [Metric(m.key, m.header, m.fmt, paper=False)
+                                                 for m in metrics])  # fmt: skip
+    table = Table(number, title, frame, columns)
+    return {"html": table_html(table), "latex": table_latex(table)}
+
+
+def _threshold(groups: dict) -> float:
+    for members in groups.values():
+        for study in members.values():
+            if study.generate:
+                return float(study.generate["sigma_threshold"])
+    return near_singular_threshold()
+
+
+def _variants_section(group, members, roots, config, figdir, tex_dir, threshold) -> dict:
+    runs = {name: read_frame(Path(roots[name]) / "runs.parquet") for name in members}
+    facts = variant_facts(members, runs, config, threshold)
+    solvers = _solvers(runs.values())
+    titles = {name: study.title for name, study in members.items()}
+    figure = _figure(variant_boxes(runs, titles, solvers), figdir, f"{group}-distributions",
+                     tex_dir)  # fmt: skip
+    figure["title"] = ("Per variant (columns): f_pose, position and rotation error and σ_min of "
+                       "the final solutions, one box per solver (IQR, median, mean triangle, "
+                       "min-max whiskers).")  # fmt: skip
+    table = _table(
+        f"{group}-1", "Per variant and solver: medians of the final solutions and shares of runs.",
+        facts["per_solver"], [Key("variant", "Variant"), Key("solver", "Solver")],
+        [Metric("runs", "runs", "d"), Metric("f_pose", "median f_pose", "n3"),
+         Metric("position_mm", "median position error (mm)", "n3"),
+         Metric("rotation_deg", "median rotation error (deg)", "n3"),
+         Metric("sigma_min", "median σ_min", "n3"),
+         Metric("near", f"share σ_min < {format_value(threshold, 'g3')}", "pct"),
+         Metric("success", "success rate", "pct")],
+    )  # fmt: skip
+    return {"kind": "variants", "group": group, "facts": facts, "figures": [figure],
+            "tables": [table],
+            "text": text_env().get_template("studies_variants.txt.j2").render(f=facts)}  # fmt: skip
+
+
+def _workspace_section(group, name, study, roots, config, figdir, tex_dir) -> dict:
+    root = Path(roots[name])
+    runs, curves = read_frame(root / "runs.parquet"), read_frame(root / "curves.parquet")
+    poses = {}
+    if (root / "poses.yaml").exists():
+        from ikbench.runs.pose_sets import read_pose_records
+
+        poses = read_pose_records(root / "poses.yaml")
+    alpha = float(config["statistics"]["alpha"])
+    facts = workspace_facts(study, runs, poses, config, alpha)
+    figures = []
+    if not facts["empty"]:
+        solvers = facts["solvers"]
+        fig = success_vs_conditioning(facts["per_pose"], solvers, facts["sigma_threshold"])
+        title = ("Success rate per pose against the pose's conditioning; lines: means in "
+                 "quantile bins; dotted: the ill-conditioning threshold.")  # fmt: skip
+        figures.append({**_figure(fig, figdir, f"{name}-success", tex_dir), "title": title})
+        pooled = curves.assign(pose="all poses") if not curves.empty else curves
+        targets = ecdf_targets((config.get("report") or {}).get("ecdf_targets"))
+        fig = ecdf_figure(pooled, solvers, ["all poses"], targets)
+        title = "Runtime-to-target ECDFs pooled over all poses (COCO style)."
+        figures.append({**_figure(fig, figdir, f"{name}-ecdf", tex_dir), "title": title})
+        panel = [("all poses (poses as blocks)", facts["ranks"], facts["cd"])]
+        figures.append({**_figure(cd_figure(panel, 1), figdir, f"{name}-cd", tex_dir),
+                        "title": "Critical-difference diagram over poses: mean rank of each "
+                                 "solver's per-pose median f_pose."})  # fmt: skip
+    text = text_env().get_template("studies_workspace.txt.j2").render(w=facts)
+    tables = [] if facts["empty"] else [_table(
+        f"{name}-1", "Per solver over the workspace poses.", facts["table"],
+        [Key("solver", "Solver")],
+        [Metric("success", "success rate", "pct"),
+         Metric("success_well", "success, well-conditioned poses", "pct"),
+         Metric("success_ill", "success, ill-conditioned poses", "pct"),
+         Metric("median_f_pose", "median f_pose", "n3"),
+         Metric("mean_rank", "mean rank over poses", "n3")],
+    )]  # fmt: skip
+    return {
+        "kind": "workspace",
+        "group": group,
+        "facts": facts,
+        "figures": figures,
+        "text": text,
+        "tables": tables,
+    }
+
+
+def write_studies_report(config: dict, html_path, tex_path, roots: dict[str, str],
+                         pdf: bool = True) -> list[Path]:  # fmt: skip
+    """Write the studies report; roots maps study name -> its results directory."""
+    html_path, tex_path = Path(html_path), Path(tex_path)
+    tex_dir = tex_path.parent
+    figdir = tex_dir / FIGURE_DIR
+    groups = group_studies(config)
+    threshold = _threshold(groups)
+    sections = []
+    for group, members in groups.items():
+        members = {n: s for n, s in members.items() if n in roots}
+        if not members:
+            continue
+        single = len(members) == 1 and next(iter(members.values())).generate is not None
+        if single:
+            name, study = next(iter(members.items()))
+            sections.append(_workspace_section(group, name, study, roots, config, figdir, tex_dir))
+        else:
+            sections.append(_variants_section(group, members, roots, config, figdir, tex_dir,
+                                              threshold))  # fmt: skip
+    for section in sections:
+        section["html"], section["latex"] = to_html(section["text"]), to_latex(section["text"])
+        members = groups[section["group"]]
+        section["title"] = (next(iter(members.values())).title if len(members) == 1
+                            else section["group"].replace("_", " ").capitalize())  # fmt: skip
+    findings = text_env().get_template("studies_findings.txt.j2").render(sections=sections)
+    context = {
+        "title": config["report"]["title"] + ": studies",
+        "sections": sections, "provenance": provenance(config),
+        "findings_html": to_html(findings), "findings_latex": to_latex(findings),
+    }  # fmt: skip
+    html_path.parent.mkdir(parents=True, exist_ok=True)
+    write_text_atomic(html_env().get_template("studies.html.j2").render(**context), html_path)
+    write_text_atomic(latex_env().get_template("studies.tex.j2").render(**context), tex_path)
+    written = [html_path, tex_path]
+    if pdf and (compiled := compile_pdf(tex_path)) is not None:
+        written.append(compiled)
+    return written

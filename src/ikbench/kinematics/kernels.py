@@ -1,0 +1,629 @@
+"""Compiled (numba) kinematics and fitness kernels: the hot path of every solver.
+
+All kernels are ``@njit(cache=True)``, without fastmath (bitwise-reproducible IEEE arithmetic)
+and without ``parallel`` (the workflow runs one job per core). Arrays are float64 and
+C-contiguous; lengths in m, angles in rad. The DH table is passed as four (n,) arrays
+``a, cos_alpha, sin_alpha, d`` (standard DH, A_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i)); see
+:func:`dh_arrays`. The numpy references are :class:`ikbench.kinematics.robot.DHRobot` and
+:mod:`ikbench.kinematics.pose_error`.
+
+Compilation cache. numba stores compiled kernels next to this file (``__pycache__``) or under
+``$NUMBA_CACHE_DIR`` when that variable is set before numba is imported (use it when the package
+directory is read-only, or to give each machine its own cache). Several processes may start at
+once. What this relies on: (1) numba writes every index (.nbi) and data (.nbc) file to a
+uuid-named temporary file and then ``os.replace``-s it, which is atomic on a POSIX file system,
+so a reader sees either the old or the new complete file, and a data file missing behind an
+index entry is a cache miss (recompile), not an error; (2) two processes that compile the same
+signature write identical entries under the same name. The one unsafe interleaving, two
+processes on a cold cache compiling DIFFERENT signatures of one function at the same moment
+(both may pick data file number 1), is avoided by keeping every kernel at a single signature:
+inputs go through :func:`kernel_array` (writable, C-contiguous float64; read-only arrays are a
+distinct numba type) and internal calls never pass literals. The exception is
+``pose_error_jacobian``, which also gets a Pose's read-only target arrays; :func:`warm_up`
+compiles both variants in a fixed order. Call ``warm_up()`` once (e.g. in the workflow's first
+rule) before starting parallel jobs on a fresh cache.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+__all__ = [
+    "PENALTY_BARRIER",
+    "PENALTY_NONE",
+    "PENALTY_SMOOTH",
+    "RESIDUAL_MATRIX",
+    "RESIDUAL_PHYSICAL",
+    "dh_arrays",
+    "evaluate_population",
+    "fk_jacobian",
+    "jacobi_scratch_size",
+    "kernel_array",
+    "pose_error_jacobian",
+    "sigma_min",
+    "sigma_min_rows_inplace",
+    "warm_up",
+    "workspace_size",
+]
+
+PENALTY_NONE = 0
+PENALTY_BARRIER = 1
+PENALTY_SMOOTH = 2
+RESIDUAL_MATRIX = 0
+RESIDUAL_PHYSICAL = 1
+
+_MAX_SWEEPS = 40
+_DBL_EPS = 2.220446049250313e-16
+_SCRATCH = 51  # jacobi_scratch_size(6): at most 6 Jacobi vectors in the population kernel
+
+
+def kernel_array(values, shape: tuple[int, ...] | None = None) -> np.ndarray:
+    """A private, writable, C-contiguous float64 copy of ``values`` (optionally reshaped).
+
+    numba compiles one signature per array type and read-only arrays (such as DHRobot's and
+    Pose's) are a different type, so kernel inputs go through this to keep one signature.
+    """
+    arr = np.array(values, dtype=np.float64, order="C", copy=True)
+    return arr if shape is None else arr.reshape(shape)
+
+
+def dh_arrays(robot) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Writable C-contiguous float64 ``(a, cos_alpha, sin_alpha, d)``, each (n,), of a DHRobot."""
+    alpha = np.asarray(robot.alpha, dtype=np.float64)
+    return tuple(kernel_array(x) for x in (robot.a, np.cos(alpha), np.sin(alpha), robot.d))
+
+
+def workspace_size(n: int) -> int:
+    """Length of the flat float64 ``work`` buffer :func:`evaluate_population` needs for n joints."""
+    return 16 + 6 * n + 36 + _SCRATCH + 36
+
+
+@njit(cache=True)
+def _split_work(work, n):
+    """Views T (4, 4), J (6, n), W (36,), scratch (51,), G (6, 6) into ``work``."""
+    if work.shape[0] < 16 + 6 * n + 36 + _SCRATCH + 36:
+        raise ValueError("work buffer too small: use kernels.workspace_size(n)")
+    T = work[:16].reshape((4, 4))
+    start = 16
+    J = work[start : start + 6 * n].reshape((6, n))
+    start += 6 * n
+    W = work[start : start + 36]
+    start += 36
+    scratch = work[start : start + _SCRATCH]
+    G = work[start + _SCRATCH : start + _SCRATCH + 36].reshape((6, 6))
+    return T, J, W, scratch, G
+
+
+# --------------------------------------------------------------------------- forward kinematics
+@njit(cache=True)
+def _chain(q, a, ca, sa, d, T, J, want_jacobian):
+    """Flange transform T (4, 4) of q (n,); if want_jacobian, also the Jacobian J (6, n).
+
+    Column k of J is [z_{k-1} x (o_n - o_{k-1}); z_{k-1}] (geometric Jacobian, base frame).
+    Frame k is R_k = R_{k-1} Rz(q_k) Rx(alpha_k), o_k = o_{k-1} + a_k x_k + d_k z_{k-1}.
+    Only ever called with C-contiguous float64 arrays (one compiled signature).
+    """
+    x0, x1, x2 = 1.0, 0.0, 0.0
+    y0, y1, y2 = 0.0, 1.0, 0.0
+    z0, z1, z2 = 0.0, 0.0, 1.0
+    p0, p1, p2 = 0.0, 0.0, 0.0
+    for k in range(q.shape[0]):
+        if want_jacobian:  # o_{k-1} now, replaced by the cross product below
+            J[0, k] = p0
+            J[1, k] = p1
+            J[2, k] = p2
+            J[3, k] = z0
+            J[4, k] = z1
+            J[5, k] = z2
+        c = math.cos(q[k])
+        s = math.sin(q[k])
+        # R_{k-1} Rz(q): x' = c x + s y, y' = c y - s x.
+        u0, u1, u2 = c * x0 + s * y0, c * x1 + s * y1, c * x2 + s * y2
+        v0, v1, v2 = c * y0 - s * x0, c * y1 - s * x1, c * y2 - s * x2
+        # origin: p += a x' + d z  (z unchanged by Rz)
+        p0 += a[k] * u0 + d[k] * z0
+        p1 += a[k] * u1 + d[k] * z1
+        p2 += a[k] * u2 + d[k] * z2
+        # ... Rx(alpha): y'' = ca y' + sa z, z'' = ca z - sa y'.
+        cak, sak = ca[k], sa[k]
+        x0, x1, x2 = u0, u1, u2
+        y0, y1, y2, z0, z1, z2 = (
+            cak * v0 + sak * z0,
+            cak * v1 + sak * z1,
+            cak * v2 + sak * z2,
+            cak * z0 - sak * v0,
+            cak * z1 - sak * v1,
+            cak * z2 - sak * v2,
+        )
+    T[0, 0], T[1, 0], T[2, 0], T[3, 0] = x0, x1, x2, 0.0
+    T[0, 1], T[1, 1], T[2, 1], T[3, 1] = y0, y1, y2, 0.0
+    T[0, 2], T[1, 2], T[2, 2], T[3, 2] = z0, z1, z2, 0.0
+    T[0, 3], T[1, 3], T[2, 3], T[3, 3] = p0, p1, p2, 1.0
+    if want_jacobian:
+        for k in range(q.shape[0]):
+            r0, r1, r2 = p0 - J[0, k], p1 - J[1, k], p2 - J[2, k]
+            w0, w1, w2 = J[3, k], J[4, k], J[5, k]
+            J[0, k] = w1 * r2 - w2 * r1
+            J[1, k] = w2 * r0 - w0 * r2
+            J[2, k] = w0 * r1 - w1 * r0
+
+
+@njit(cache=True)
+def _check_single(q, a, ca, sa, d, T, J):
+    """Validate one-configuration buffers; returns True (a runtime value, so that _chain keeps
+    a single compiled signature instead of one for a literal True)."""
+    n = a.shape[0]
+    if q.shape[0] != n or ca.shape[0] != n or sa.shape[0] != n or d.shape[0] != n:
+        raise ValueError("q and the DH arrays must all have shape (n,)")
+    if T.shape[0] != 4 or T.shape[1] != 4 or J.shape[0] != 6 or J.shape[1] != n:
+        raise ValueError("T must have shape (4, 4) and J shape (6, n)")
+    return n >= 0
+
+
+@njit(cache=True)
+def fk_jacobian(q, a, ca, sa, d, T, J):
+    """Flange pose and geometric Jacobian of one configuration, into preallocated buffers.
+
+    Args:
+        q: (n,) joint angles, rad.
+        a, ca, sa, d: (n,) DH arrays (a, d in m; cos/sin of alpha).
+        T: (4, 4) output, homogeneous flange transform (m).
+        J: (6, n) output; rows 0-2 linear (m/rad), rows 3-5 angular (rad/rad), base frame.
+
+    Raises ValueError on mismatched shapes (the kernels do not bounds-check).
+    """
+    _chain(q, a, ca, sa, d, T, J, _check_single(q, a, ca, sa, d, T, J))
+
+
+# --------------------------------------------------------------------------- singular values
+def jacobi_scratch_size(m: int) -> int:
+    """Length of the float64 scratch :func:`sigma_min_rows_inplace` needs for m rows."""
+    return m * m + m + 3 * ((m + 1) // 2)
+
+
+@njit(cache=True, inline="always")
+def _pair(r, k, players):
+    """Pair k of round r of the circle-method round robin over ``players`` (even): (i < j)."""
+    if k == 0:
+        return r, players - 1
+    i = r + k
+    j = r - k
+    if i >= players - 1:
+        i -= players - 1
+    if j < 0:
+        j += players - 1
+    return min(i, j), max(i, j)
+
+
+@njit(cache=True)
+def _row_norms2(V, norms2):
+    """norms2[i] = ||V[i]||^2 for every row of V."""
+    for i in range(V.shape[0]):
+        acc = 0.0
+        for k in range(V.shape[1]):
+            acc += V[i, k] * V[i, k]
+        norms2[i] = acc
+
+
+@njit(cache=True)
+def _triangularise_rows(V, R, norms2):
+    """Pivoted modified Gram-Schmidt: V (m, L) = R^T Q with R (m, m) upper triangular.
+
+    Row k of R holds the coefficients of the k-th orthonormal direction (rows picked by largest
+    remaining norm), so sigma(V) = sigma(R). This is QR with column pivoting of J = V^T, the
+    preconditioner that makes one-sided Jacobi on the rows of R converge in fewer sweeps; the R
+    of MGS is backward stable (Bjorck). V is overwritten by Q; norms2 (m,) is scratch.
+    """
+    m, L = V.shape
+    _row_norms2(V, norms2)
+    for i in range(m):
+        for j in range(m):
+            R[i, j] = 0.0
+    for k in range(m):
+        p = k
+        for i in range(k + 1, m):
+            if norms2[i] > norms2[p]:
+                p = i
+        if p != k:  # swapping vectors = permuting columns of J: singular values unchanged
+            for c in range(L):
+                V[k, c], V[p, c] = V[p, c], V[k, c]
+            for i in range(k):
+                R[i, k], R[i, p] = R[i, p], R[i, k]
+            norms2[k], norms2[p] = norms2[p], norms2[k]
+        acc = 0.0
+        for c in range(L):
+            acc += V[k, c] * V[k, c]
+        rkk = math.sqrt(acc)
+        R[k, k] = rkk
+        if rkk == 0.0:
+            continue
+        inverse = 1.0 / rkk
+        for c in range(L):
+            V[k, c] *= inverse
+        for i in range(k + 1, m):
+            r = 0.0
+            for c in range(L):
+                r += V[k, c] * V[i, c]
+            R[k, i] = r
+            for c in range(L):
+                V[i, c] -= r * V[k, c]
+            norms2[i] -= r * r
+
+
+@njit(cache=True, inline="always")
+def _rotation(alpha, beta, gamma):
+    """(c, s) of the Hestenes rotation v_i <- c v_i - s v_j, v_j <- s v_i + c v_j that makes
+    rows with squared norms alpha, beta and inner product gamma != 0 orthogonal.
+
+    t = s / c is the smaller root of t^2 + 2 zeta t - 1 = 0, zeta = (beta - alpha) / (2 gamma),
+    written without zeta as t = sign(tau) g / u, u = |tau| + hypot(tau, g), tau = beta - alpha,
+    g = 2 gamma; then c = u / hypot(u, g): two square roots and one division.
+    """
+    tau = beta - alpha
+    g = 2.0 * gamma
+    u = abs(tau) + math.sqrt(tau * tau + g * g)
+    inverse = 1.0 / math.sqrt(u * u + g * g)
+    return u * inverse, (g if tau >= 0.0 else -g) * inverse
+
+
+@njit(cache=True)
+def _jacobi_rows(V, norms2, pairs):
+    """One-sided Jacobi on the rows of V (m, L) until every |<v_i, v_j>| <= L eps ||v_i|| ||v_j||.
+
+    Round-robin ("parallel") ordering: each round rotates disjoint pairs in three phases (all
+    inner products, all angles, all updates), so the CPU overlaps their sqrt/div latencies;
+    pairs (>= players // 2, 3) holds (gamma, c, s), c == 0 meaning "not rotated". Exact squared
+    norms are recomputed every sweep (the running updates only steer the angles) and are left
+    in norms2 (m,).
+    """
+    m, L = V.shape
+    players = m + (m % 2)
+    half = players // 2
+    tol2 = (L * _DBL_EPS) ** 2
+    for _ in range(_MAX_SWEEPS):
+        _row_norms2(V, norms2)
+        rotated = False
+        for r in range(players - 1):
+            for k in range(half):
+                i, j = _pair(r, k, players)
+                gamma = 0.0
+                if j < m:  # j == m is the dummy player when m is odd
+                    for col in range(L):
+                        gamma += V[i, col] * V[j, col]
+                pairs[k, 0] = gamma
+            for k in range(half):
+                i, j = _pair(r, k, players)
+                pairs[k, 1] = 0.0
+                if j >= m:
+                    continue
+                gamma = pairs[k, 0]
+                alpha = norms2[i]
+                beta = norms2[j]
+                if gamma * gamma <= tol2 * alpha * beta:
+                    continue
+                c, s = _rotation(alpha, beta, gamma)
+                pairs[k, 1] = c
+                pairs[k, 2] = s
+                cross = 2.0 * c * s * gamma
+                norms2[i] = c * c * alpha - cross + s * s * beta
+                norms2[j] = s * s * alpha + cross + c * c * beta
+                rotated = True
+            for k in range(half):
+                c = pairs[k, 1]
+                if c == 0.0:
+                    continue
+                s = pairs[k, 2]
+                i, j = _pair(r, k, players)
+                for col in range(L):
+                    vi = V[i, col]
+                    vj = V[j, col]
+                    V[i, col] = c * vi - s * vj
+                    V[j, col] = s * vi + c * vj
+        if not rotated:
+            break
+    _row_norms2(V, norms2)
+
+
+@njit(cache=True)
+def _max_abs(V):
+    largest = 0.0
+    for i in range(V.shape[0]):
+        for k in range(V.shape[1]):
+            largest = max(largest, abs(V[i, k]))
+    return largest
+
+
+@njit(cache=True)
+def sigma_min_rows_inplace(V, scratch):
+    """Smallest singular value of V (m, L), m <= L: pivoted MGS to a triangular R, then
+    one-sided (Hestenes) Jacobi on the rows of R (their final norms are the singular values).
+
+    V is overwritten; scratch is float64 of length >= jacobi_scratch_size(m). Absolute error:
+    a few eps * ||V|| (like LAPACK). Entries far from 1 are rescaled first (no over/underflow).
+    """
+    m = V.shape[0]
+    R = scratch[: m * m].reshape((m, m))
+    norms2 = scratch[m * m : m * m + m]
+    pairs = scratch[m * m + m : m * m + m + 3 * ((m + 1) // 2)].reshape(((m + 1) // 2, 3))
+    largest = _max_abs(V)
+    if largest == 0.0:
+        return 0.0
+    scale = 1.0 if 1e-60 < largest < 1e60 else largest
+    if scale != 1.0:
+        for i in range(m):
+            for k in range(V.shape[1]):
+                V[i, k] /= scale
+    _triangularise_rows(V, R, norms2)
+    _jacobi_rows(R, norms2, pairs)
+    smallest = np.inf
+    for i in range(m):
+        smallest = min(smallest, norms2[i])
+    return scale * math.sqrt(smallest)
+
+
+@njit(cache=True)
+def _jacobi_vectors(J, W):
+    """The min(n, 6) vectors (rows) whose Gram matrix is the smaller of J^T J and J J^T.
+
+    J (6, n): for n > 6 its rows are used in place; for n <= 6 its columns are copied into the
+    rows of W (>= 6 n,) viewed as (n, 6).
+    """
+    n = J.shape[1]
+    if n > 6:
+        return J
+    V = W[: 6 * n].reshape((n, 6))
+    for k in range(n):
+        for i in range(6):
+            V[k, i] = J[i, k]
+    return V
+
+
+@njit(cache=True)
+def _gram_lower(J, G):
+    """Lower triangle of the smaller Gram matrix of J (6, n) into G: J^T J (n <= 6) or J J^T.
+
+    Returns (m, L, trace): the Gram order m = min(n, 6), the vector length L = max(n, 6) and
+    the trace (= ||J||_F^2).
+    """
+    rows, cols = J.shape
+    if cols <= rows:
+        return cols, rows, _lower_gram(J, G)
+    return rows, cols, _lower_gram(J.T, G)
+
+
+@njit(cache=True)
+def _lower_gram(A, G):
+    """Lower triangle of A^T A (A (L, m)) into G[:m, :m]; returns its trace."""
+    rows, cols = A.shape
+    trace = 0.0
+    for i in range(cols):
+        for j in range(i + 1):
+            acc = 0.0
+            for k in range(rows):
+                acc += A[k, i] * A[k, j]
+            G[i, j] = acc
+        trace += G[i, i]
+    return trace
+
+
+@njit(cache=True)
+def _sigma_min_exceeds(J, G, threshold):
+    """True only if sigma_min(J) > threshold is certain (J (6, n); G (6, 6) scratch).
+
+    Cholesky of the Gram matrix minus (threshold^2 + margin) I, margin = 4 (m + 1)(m + L) eps
+    tr(Gram), which bounds the rounding errors of forming the Gram matrix and of factorising it
+    (so success proves lambda_min > threshold^2, i.e. sigma_min > threshold). False means "not
+    proven" (sigma_min <= threshold within about 1e-12 relative): compute sigma_min instead.
+    """
+    m, L, trace = _gram_lower(J, G)
+    shift = threshold * threshold + 4.0 * (m + 1) * (m + L) * _DBL_EPS * trace
+    for j in range(m):
+        pivot = G[j, j] - shift
+        for k in range(j):
+            pivot -= G[j, k] * G[j, k]
+        if not pivot > 0.0:
+            return False
+        inverse_root = 1.0 / math.sqrt(pivot)
+        for i in range(j + 1, m):
+            acc = G[i, j]
+            for k in range(j):
+                acc -= G[i, k] * G[j, k]
+            G[i, j] = acc * inverse_root
+    return True
+
+
+@njit(cache=True)
+def _sigma_min_copy(J):
+    rows, cols = J.shape
+    V = J.T.copy() if cols <= rows else J.copy()  # always a private C-contiguous copy
+    m = V.shape[0]
+    return sigma_min_rows_inplace(V, np.empty(m * m + m + 3 * ((m + 1) // 2)))
+
+
+def sigma_min(J) -> float:
+    """Smallest singular value of a (6, n) Jacobian (any n; copies J, not for the hot path)."""
+    J = np.ascontiguousarray(J, dtype=np.float64)
+    if J.ndim != 2:
+        raise ValueError(f"sigma_min expects a 2-D matrix, got shape {J.shape}")
+    return float(_sigma_min_copy(J))
+
+
+# --------------------------------------------------------------------------- residuals
+@njit(cache=True)
+def _pose_residuals(T, p_target, R_target):
+    """(||e_p||^2, ||e_R||^2, geodesic angle in rad) of flange T (4, 4) vs the target.
+
+    The angle of M = R_d^T R is atan2(||vee(M - M^T)|| / 2, (tr M - 1) / 2).
+    """
+    ep2 = 0.0
+    for i in range(3):
+        e = p_target[i] - T[i, 3]
+        ep2 += e * e
+    eR2 = 0.0
+    trace = 0.0
+    for i in range(3):
+        for j in range(3):
+            rd = R_target[3 * i + j]
+            e = rd - T[i, j]
+            eR2 += e * e
+            trace += rd * T[i, j]
+    m21 = m12 = m02 = m20 = m10 = m01 = 0.0
+    for k in range(3):
+        m21 += R_target[3 * k + 2] * T[k, 1]
+        m12 += R_target[3 * k + 1] * T[k, 2]
+        m02 += R_target[3 * k + 0] * T[k, 2]
+        m20 += R_target[3 * k + 2] * T[k, 0]
+        m10 += R_target[3 * k + 1] * T[k, 0]
+        m01 += R_target[3 * k + 0] * T[k, 1]
+    sin_part = 0.5 * math.sqrt((m21 - m12) ** 2 + (m02 - m20) ** 2 + (m10 - m01) ** 2)
+    angle = math.atan2(sin_part, 0.5 * (trace - 1.0))
+    return ep2, eR2, angle
+
+
+@njit(cache=True)
+def _check_population(pop, a, ca, sa, d, p_target, R_target, fitness_out, f_pose_out):
+    n = a.shape[0]
+    if pop.shape[1] != n:
+        raise ValueError("population must have shape (N, n_joints)")
+    if ca.shape[0] != n or sa.shape[0] != n or d.shape[0] != n:
+        raise ValueError("the DH arrays must all have shape (n,)")
+    if p_target.shape[0] != 3 or R_target.shape[0] != 9:
+        raise ValueError("p_target must have shape (3,) and R_target (9,)")
+    if fitness_out.shape[0] != pop.shape[0] or f_pose_out.shape[0] != pop.shape[0]:
+        raise ValueError("fitness_out and f_pose_out must have shape (N,)")
+    for r in range(pop.shape[0]):
+        for k in range(n):
+            if not math.isfinite(pop[r, k]):
+                raise ValueError("population contains NaN or inf joint values")
+
+
+@njit(cache=True)
+def _penalty(J, W, scratch, G, penalty_code, eta, eps):
+    """Penalty of the Jacobian J (6, n) (W, scratch, G: work views).
+
+    Barrier: a Cholesky certificate proves sigma_min > eps cheaply in the common case; only
+    when it cannot, sigma_min is computed (Jacobi) and compared with eps.
+    """
+    if penalty_code == PENALTY_BARRIER:
+        if _sigma_min_exceeds(J, G, eps):
+            return 0.0
+        return eta if sigma_min_rows_inplace(_jacobi_vectors(J, W), scratch) < eps else 0.0
+    if penalty_code == PENALTY_SMOOTH:
+        return eta / (sigma_min_rows_inplace(_jacobi_vectors(J, W), scratch) + eps)
+    return 0.0
+
+
+@njit(cache=True)
+def evaluate_population(
+    pop,
+    a,
+    ca,
+    sa,
+    d,
+    p_target,
+    R_target,
+    penalty_code,
+    eta,
+    eps,
+    residual_code,
+    length_scale,
+    fitness_out,
+    f_pose_out,
+    work,
+):
+    """Search fitness and reported objective of every row of a population; no allocation.
+
+    Args:
+        pop: (N, n) joint vectors, rad.
+        a, ca, sa, d: (n,) DH arrays.
+        p_target: (3,) target position, m. R_target: (9,) target rotation, row-major.
+        penalty_code: PENALTY_NONE, PENALTY_BARRIER (+eta if sigma_min < eps, eq. 15) or
+            PENALTY_SMOOTH (+eta / (sigma_min + eps), eq. 16-17). The Jacobian and its
+            sigma_min (6 x n geometric Jacobian) are only computed when the penalty needs them.
+        eta, eps: penalty weight and singularity threshold.
+        residual_code: RESIDUAL_MATRIX (||e_p||^2 + ||e_R||^2, m^2 + 1) or RESIDUAL_PHYSICAL
+            (||e_p||^2 + (length_scale * geodesic angle)^2, m^2).
+        length_scale: m per rad for the physical residual.
+        fitness_out: (N,) output, residual + penalty (squared form, the paper's F_search).
+        f_pose_out: (N,) output, sqrt(||e_p||^2 + ||e_R||^2) (the paper's reported objective).
+        work: (>= workspace_size(n),) float64 scratch.
+    """
+    _check_population(pop, a, ca, sa, d, p_target, R_target, fitness_out, f_pose_out)
+    T, J, W, scratch, G = _split_work(work, a.shape[0])
+    need_jacobian = penalty_code != PENALTY_NONE
+    for r in range(pop.shape[0]):
+        _chain(pop[r], a, ca, sa, d, T, J, need_jacobian)
+        ep2, eR2, angle = _pose_residuals(T, p_target, R_target)
+        if residual_code == RESIDUAL_PHYSICAL:
+            fitness = ep2 + (length_scale * angle) ** 2
+        else:
+            fitness = ep2 + eR2
+        if need_jacobian:
+            fitness += _penalty(J, W, scratch, G, penalty_code, eta, eps)
+        fitness_out[r] = fitness
+        f_pose_out[r] = math.sqrt(ep2 + eR2)
+
+
+@njit(cache=True)
+def pose_error_jacobian(q, a, ca, sa, d, p_target, R_target, T, J, e):
+    """LM step data for one q (n,): T (4, 4), J (6, n) and e (6,) = [e_p; e_o] (eq. 14).
+
+    e_p = p_d - p(q) in m; e_o = 0.5 (n x n_d + s x s_d + a x a_d), rad-like; all in-place.
+    p_target (3,) m and R_target (9,) row-major; ValueError on mismatched shapes.
+    """
+    if p_target.shape[0] != 3 or R_target.shape[0] != 9 or e.shape[0] != 6:
+        raise ValueError("pose_error_jacobian needs p_target (3,), R_target (9,) and e (6,)")
+    _chain(q, a, ca, sa, d, T, J, _check_single(q, a, ca, sa, d, T, J))
+    for i in range(3):
+        e[i] = p_target[i] - T[i, 3]
+        e[3 + i] = 0.0
+    for j in range(3):  # column j of R(q) crossed with column j of R_d
+        c0, c1, c2 = T[0, j], T[1, j], T[2, j]
+        d0, d1, d2 = R_target[j], R_target[3 + j], R_target[6 + j]
+        e[3] += 0.5 * (c1 * d2 - c2 * d1)
+        e[4] += 0.5 * (c2 * d0 - c0 * d2)
+        e[5] += 0.5 * (c0 * d1 - c1 * d0)
+
+
+# --------------------------------------------------------------------------- warm-up
+def warm_up() -> None:
+    """Compile (or load from the cache) every kernel on tiny inputs, outside timed regions."""
+    n = 6
+    rng = np.random.default_rng(0)
+    a = rng.uniform(-0.3, 0.3, n)
+    alpha = rng.uniform(-np.pi, np.pi, n)
+    ca, sa, d = np.cos(alpha), np.sin(alpha), rng.uniform(-0.2, 0.2, n)
+    q = rng.uniform(-np.pi, np.pi, n)
+    T, J, e = np.empty((4, 4)), np.empty((6, n)), np.empty(6)
+    p_target, R_target = np.zeros(3), np.eye(3).ravel()
+    fk_jacobian(q, a, ca, sa, d, T, J)
+    pose_error_jacobian(q, a, ca, sa, d, p_target, R_target, T, J, e)
+    for target in (p_target, R_target):  # ... and with a Pose's read-only target arrays
+        target.setflags(write=False)
+    pose_error_jacobian(q, a, ca, sa, d, p_target, R_target, T, J, e)
+    p_target, R_target = np.zeros(3), np.eye(3).ravel()
+    sigma_min(J)
+    pop = rng.uniform(-np.pi, np.pi, (2, n))
+    fitness, f_pose, work = np.empty(2), np.empty(2), np.empty(workspace_size(n))
+    for penalty in (PENALTY_NONE, PENALTY_BARRIER, PENALTY_SMOOTH):
+        for residual in (RESIDUAL_MATRIX, RESIDUAL_PHYSICAL):
+            evaluate_population(
+                pop,
+                a,
+                ca,
+                sa,
+                d,
+                p_target,
+                R_target,
+                penalty,
+                1000.0,
+                1e-4,
+                residual,
+                0.25,
+                fitness,
+                f_pose,
+                work,
+            )

@@ -1,0 +1,275 @@
+"""The IK search objective: a target pose, a residual and a singularity penalty (Sections 3.5-3.9).
+
+``PoseProblem.evaluate`` is the solvers' hot path (compiled, :mod:`ikbench.kinematics.kernels`);
+``PoseProblem.measures`` reports one solution with the numpy references of
+:mod:`ikbench.kinematics.pose_error` and :meth:`DHRobot.sigma_min`.
+
+Units: positions m, angles rad (reported rotation errors deg, translations mm). The search
+fitness is residual + penalty in squared form (the paper's F_search); the reported objective is
+f_pose = sqrt(||e_p||^2 + ||e_R||^2) (what Tables 8, 10 and 12 tabulate).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass, field
+from typing import ClassVar
+
+import numpy as np
+
+from ikbench.kinematics import kernels, pose_error
+from ikbench.kinematics.pose import Pose
+from ikbench.kinematics.robot import DHRobot
+
+__all__ = ["Penalty", "PoseMeasures", "PoseProblem", "Residual"]
+
+
+def _positive(key: str, value) -> float:
+    """``value`` as a finite float > 0, else ValueError naming the config key."""
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{key} must be a positive number, got {value!r}") from None
+    if not math.isfinite(number) or number <= 0.0:
+        raise ValueError(f"{key} must be a finite number > 0, got {value!r}")
+    return number
+
+
+def _is_kernel_array(arr) -> bool:
+    """True for what the kernels are compiled for: a writable C-contiguous float64 ndarray."""
+    return (
+        type(arr) is np.ndarray
+        and arr.dtype == np.float64
+        and arr.flags.c_contiguous
+        and arr.flags.writeable
+    )
+
+
+def _kind(key: str, value, allowed: tuple[str, ...]) -> str:
+    if value not in allowed:
+        raise ValueError(f"{key} must be one of {', '.join(allowed)}; got {value!r}")
+    return value
+
+
+@dataclass(frozen=True)
+class Penalty:
+    """Singularity penalty on sigma_min = smallest singular value of J(q).
+
+    kind: "none"; "barrier" (eq. 15: + eta if sigma_min < eps); "smooth" (eq. 16-17 as printed:
+    + eta / (sigma_min + eps)). eta (fitness units) and eps (sigma units) must be > 0.
+    """
+
+    kind: str = "barrier"
+    eta: float = 1000.0
+    eps: float = 1e-4
+    KINDS: ClassVar[tuple[str, ...]] = ("none", "barrier", "smooth")
+    _CODES: ClassVar[dict[str, int]] = {
+        "none": kernels.PENALTY_NONE,
+        "barrier": kernels.PENALTY_BARRIER,
+        "smooth": kernels.PENALTY_SMOOTH,
+    }
+
+    def __post_init__(self) -> None:
+        _kind("objective.penalty", self.kind, self.KINDS)
+        object.__setattr__(self, "eta", _positive("objective.eta", self.eta))
+        object.__setattr__(self, "eps", _positive("objective.eps", self.eps))
+
+    @classmethod
+    def from_config(cls, objective: Mapping) -> Penalty:
+        """From the config's ``objective`` mapping (keys penalty, eta, eps; defaults above)."""
+        default = cls()
+        return cls(
+            kind=objective.get("penalty", default.kind),
+            eta=objective.get("eta", default.eta),
+            eps=objective.get("eps", default.eps),
+        )
+
+    @property
+    def code(self) -> int:
+        """Kernel penalty code (kernels.PENALTY_*)."""
+        return self._CODES[self.kind]
+
+    @property
+    def needs_sigma_min(self) -> bool:
+        return self.kind != "none"
+
+    def value(self, sigma_min) -> np.ndarray:
+        """Penalty of sigma_min (...,) (numpy reference of the kernel's branch)."""
+        s = np.asarray(sigma_min, dtype=np.float64)
+        if self.kind == "barrier":
+            return np.where(s < self.eps, self.eta, 0.0)
+        if self.kind == "smooth":
+            return self.eta / (s + self.eps)
+        return np.zeros_like(s)
+
+
+@dataclass(frozen=True)
+class Residual:
+    """Pose residual of the search fitness.
+
+    kind "matrix": ||e_p||^2 + ||R_d - R||_F^2 (the paper; m^2 plus unitless);
+    kind "physical": ||e_p||^2 + (length_scale * geodesic angle)^2 (m^2; length_scale m/rad > 0).
+    form "squared": the residual as above (eq. 18 as printed); "root": its square root, i.e.
+    f_pose itself for kind "matrix" (what Tables 8/10/12 tabulate), the penalty added unchanged.
+    """
+
+    kind: str = "matrix"
+    length_scale: float = 0.25
+    form: str = "squared"
+    KINDS: ClassVar[tuple[str, ...]] = ("matrix", "physical")
+    FORMS: ClassVar[tuple[str, ...]] = ("squared", "root")
+    _CODES: ClassVar[dict[str, int]] = {
+        "matrix": kernels.RESIDUAL_MATRIX,
+        "physical": kernels.RESIDUAL_PHYSICAL,
+    }
+
+    def __post_init__(self) -> None:
+        _kind("objective.residual.kind", self.kind, self.KINDS)
+        scale = _positive("objective.residual.length_scale", self.length_scale)
+        object.__setattr__(self, "length_scale", scale)
+        _kind("objective.residual.form", self.form, self.FORMS)
+        if self.form == "root" and self.kind != "matrix":
+            raise ValueError("objective.residual.form 'root' needs objective.residual.kind matrix")
+
+    @classmethod
+    def from_config(cls, objective: Mapping) -> Residual:
+        """From ``objective.residual`` (a mapping with kind, length_scale, or just the kind)."""
+        entry = objective.get("residual", {})
+        if isinstance(entry, str):
+            entry = {"kind": entry}
+        if not isinstance(entry, Mapping):
+            raise ValueError(f"objective.residual must be a mapping or a kind, got {entry!r}")
+        default = cls()
+        return cls(
+            kind=entry.get("kind", default.kind),
+            length_scale=entry.get("length_scale", default.length_scale),
+            form=entry.get("form", default.form),
+        )
+
+    @property
+    def code(self) -> int:
+        """Kernel residual code (kernels.RESIDUAL_*)."""
+        return self._CODES[self.kind]
+
+    def value(self, T_d, T) -> np.ndarray:
+        """Residual of transforms T (..., 4, 4) against T_d (numpy reference)."""
+        T_d, T = np.asarray(T_d, dtype=np.float64), np.asarray(T, dtype=np.float64)
+        ep2 = np.sum(pose_error.position_error(T_d[..., :3, 3], T[..., :3, 3]) ** 2, axis=-1)
+        if self.kind == "physical":
+            angle = pose_error.geodesic_angle(T_d[..., :3, :3], T[..., :3, :3])
+            return ep2 + (self.length_scale * angle) ** 2
+        eR = pose_error.rotation_error_matrix(T_d[..., :3, :3], T[..., :3, :3])
+        squared = ep2 + np.sum(eR**2, axis=-1)
+        return np.sqrt(squared) if self.form == "root" else squared
+
+
+@dataclass(frozen=True)
+class PoseMeasures:
+    """How good one joint vector is for its target.
+
+    f_pose: sqrt(||e_p||^2 + ||e_R||^2); fitness: residual + penalty (search objective);
+    position_mm: ||e_p|| in mm; rotation_deg: geodesic angle in deg; mse: eq. (27);
+    sigma_min: smallest singular value of J(q).
+    """
+
+    f_pose: float
+    fitness: float
+    position_mm: float
+    rotation_deg: float
+    mse: float
+    sigma_min: float
+
+    def as_dict(self) -> dict[str, float]:
+        return asdict(self)
+
+
+@dataclass(frozen=True, eq=False)
+class PoseProblem:
+    """Reach ``target`` with ``robot``: a Problem for the solvers (box ``lower``/``upper``, rad).
+
+    The DH table, target and penalty/residual parameters are converted once to contiguous
+    float64 arrays and kernel codes; ``evaluate`` then calls the compiled kernel directly.
+    Not thread-safe (one scratch buffer per problem).
+    """
+
+    robot: DHRobot
+    target: Pose
+    penalty: Penalty = field(default_factory=Penalty)
+    residual: Residual = field(default_factory=Residual)
+    lower: np.ndarray = field(init=False, repr=False)
+    upper: np.ndarray = field(init=False, repr=False)
+    n_dims: int = field(init=False)
+    _args: tuple = field(init=False, repr=False)
+    _params: tuple = field(init=False, repr=False)
+    _work: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.penalty, Penalty) or not isinstance(self.residual, Residual):
+            raise TypeError("penalty must be a Penalty and residual a Residual")
+        n = self.robot.n_joints
+        set_ = object.__setattr__
+        set_(self, "lower", np.array(self.robot.lower, dtype=np.float64))
+        set_(self, "upper", np.array(self.robot.upper, dtype=np.float64))
+        set_(self, "n_dims", n)
+        p_target = kernels.kernel_array(self.target.position, (3,))
+        R_target = kernels.kernel_array(self.target.rotation, (9,))
+        set_(self, "_args", (*kernels.dh_arrays(self.robot), p_target, R_target))
+        set_(
+            self,
+            "_params",
+            (
+                int(self.penalty.code),
+                float(self.penalty.eta),
+                float(self.penalty.eps),
+                int(self.residual.code),
+                float(self.residual.length_scale),
+            ),
+        )
+        set_(self, "_work", np.empty(kernels.workspace_size(n)))
+
+    @classmethod
+    def from_config(cls, robot: DHRobot, target: Pose, objective: Mapping) -> PoseProblem:
+        """Problem with Penalty and Residual read from the config's ``objective`` mapping."""
+        return cls(robot, target, Penalty.from_config(objective), Residual.from_config(objective))
+
+    def evaluate(self, population, fitness_out, f_pose_out) -> None:
+        """Write fitness (N,) and f_pose (N,) of population (N, n) rad into the given buffers.
+
+        ``population`` that is not a writable C-contiguous float64 array is copied first; the
+        outputs must be writable C-contiguous float64 arrays (TypeError otherwise). Raises
+        ValueError for a wrong shape or a NaN/inf joint value.
+        """
+        if not _is_kernel_array(population):
+            population = kernels.kernel_array(population)
+        if population.ndim != 2:
+            raise ValueError(
+                f"population must have shape (N, {self.n_dims}), got {population.shape}"
+            )
+        if not (_is_kernel_array(fitness_out) and _is_kernel_array(f_pose_out)):
+            raise TypeError(
+                "fitness_out and f_pose_out must be writable C-contiguous float64 arrays"
+            )
+        kernels.evaluate_population(
+            population, *self._args, *self._params, fitness_out, f_pose_out, self._work
+        )
+        if self.residual.form == "root":  # matrix residual = f_pose^2: swap it for f_pose
+            fitness_out += f_pose_out - f_pose_out * f_pose_out
+
+    def measures(self, q) -> PoseMeasures:
+        """Report joint vector q (n,) rad with the numpy references."""
+        q = self.robot.check_joints(q)
+        if q.ndim != 1:
+            raise ValueError(f"measures expects one joint vector (n,), got shape {q.shape}")
+        T = self.robot.fk(q)
+        T_d = self.target.matrix
+        smin = float(self.robot.sigma_min(q))
+        fitness = self.residual.value(T_d, T) + self.penalty.value(smin)
+        return PoseMeasures(
+            f_pose=float(pose_error.f_pose(T_d, T)),
+            fitness=float(fitness),
+            position_mm=float(pose_error.translation_mm(T_d[:3, 3], T[:3, 3])),
+            rotation_deg=float(pose_error.rotation_deg(T_d[:3, :3], T[:3, :3])),
+            mse=float(pose_error.mse(T_d, T)),
+            sigma_min=smin,
+        )

@@ -1,0 +1,165 @@
+"""Serial revolute arms described by a standard Denavit-Hartenberg table.
+
+Convention (standard DH): A_i(q_i) = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i), T_0n = A_1 ... A_n.
+Lengths in metres, angles in radians. Every function here is vectorised over any leading batch
+shape and works in float64; the population hot path lives in :mod:`ikbench.kinematics.kernels`,
+which is tested against these reference implementations.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = ["DHRobot", "RobotConfigError"]
+
+
+class RobotConfigError(ValueError):
+    """A robot description (DH table, limits, home) that cannot be used."""
+
+
+def _as_vector(name: str, values, n: int | None = None) -> np.ndarray:
+    arr = np.asarray(values, dtype=np.float64)
+    if arr.ndim != 1:
+        raise RobotConfigError(
+            f"robot.{name} must be a flat list of numbers, got shape {arr.shape}"
+        )
+    if n is not None and arr.shape[0] != n:
+        raise RobotConfigError(
+            f"robot.{name} has {arr.shape[0]} entries but the DH table has {n} joints"
+        )
+    if not np.all(np.isfinite(arr)):
+        raise RobotConfigError(f"robot.{name} contains a non-finite value: {arr.tolist()}")
+    return arr
+
+
+@dataclass(frozen=True)
+class DHRobot:
+    """A serial arm of ``n`` revolute joints.
+
+    Attributes:
+        a, alpha, d: DH parameters, each shape (n,); a, d in m, alpha in rad.
+        lower, upper: joint limits, shape (n,), rad.
+        home: a well-conditioned configuration, shape (n,), rad.
+        name: label used in reports.
+    """
+
+    a: np.ndarray
+    alpha: np.ndarray
+    d: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    home: np.ndarray
+    name: str = "robot"
+    _cos_alpha: np.ndarray = field(init=False, repr=False, compare=False)
+    _sin_alpha: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        a = _as_vector("dh.a", self.a)
+        n = a.shape[0]
+        if n == 0:
+            raise RobotConfigError("robot.dh.a is empty: a robot needs at least one joint")
+        values = {
+            "a": a,
+            "alpha": _as_vector("dh.alpha", self.alpha, n),
+            "d": _as_vector("dh.d", self.d, n),
+            "lower": _as_vector("joint_limits.lower", self.lower, n),
+            "upper": _as_vector("joint_limits.upper", self.upper, n),
+            "home": _as_vector("home", self.home, n),
+        }
+        if np.any(values["lower"] >= values["upper"]):
+            bad = np.flatnonzero(values["lower"] >= values["upper"]).tolist()
+            raise RobotConfigError(f"robot.joint_limits: lower >= upper for joint(s) {bad}")
+        for key, arr in values.items():
+            arr.setflags(write=False)
+            object.__setattr__(self, key, arr)
+        object.__setattr__(self, "_cos_alpha", np.cos(values["alpha"]))
+        object.__setattr__(self, "_sin_alpha", np.sin(values["alpha"]))
+
+    # ------------------------------------------------------------------ construction
+    @classmethod
+    def from_config(cls, robot: Mapping) -> DHRobot:
+        """Build from the ``robot`` mapping of config.yaml (keys dh.a/alpha/d, joint_limits,
+        home_deg, name). Missing keys raise :class:`RobotConfigError` naming them."""
+        try:
+            dh = robot["dh"]
+            a, alpha, d = dh["a"], dh["alpha"], dh["d"]
+        except (KeyError, TypeError) as exc:
+            raise RobotConfigError(f"robot.dh needs keys a, alpha and d (missing {exc})") from None
+        n = len(a)
+        limits = robot.get("joint_limits", {})
+        lower = limits.get("lower", [-np.pi] * n)
+        upper = limits.get("upper", [np.pi] * n)
+        home_deg = robot.get("home_deg", [0.0] * n)
+        return cls(
+            a=a,
+            alpha=alpha,
+            d=d,
+            lower=lower,
+            upper=upper,
+            home=np.radians(_as_vector("home_deg", home_deg, n)),
+            name=str(robot.get("name", "robot")),
+        )
+
+    @property
+    def n_joints(self) -> int:
+        return int(self.a.shape[0])
+
+    # ------------------------------------------------------------------ kinematics
+    def check_joints(self, q) -> np.ndarray:
+        """Return q as float64 of shape (..., n); raise ValueError on a wrong last axis or NaN."""
+        q = np.asarray(q, dtype=np.float64)
+        if q.ndim == 0 or q.shape[-1] != self.n_joints:
+            raise ValueError(
+                f"joint array must have shape (..., {self.n_joints}) for {self.name}, got {q.shape}"
+            )
+        if not np.all(np.isfinite(q)):
+            raise ValueError(f"joint array contains NaN or inf: {q.tolist()}")
+        return q
+
+    def link_transforms(self, q) -> np.ndarray:
+        """Cumulative frames T_0k for k = 0..n: shape (..., n + 1, 4, 4); T_00 = identity."""
+        q = self.check_joints(q)
+        batch = q.shape[:-1]
+        ct, st = np.cos(q), np.sin(q)
+        ca, sa = self._cos_alpha, self._sin_alpha
+        A = np.zeros(batch + (self.n_joints, 4, 4))
+        A[..., 0, 0] = ct
+        A[..., 0, 1] = -st * ca
+        A[..., 0, 2] = st * sa
+        A[..., 0, 3] = self.a * ct
+        A[..., 1, 0] = st
+        A[..., 1, 1] = ct * ca
+        A[..., 1, 2] = -ct * sa
+        A[..., 1, 3] = self.a * st
+        A[..., 2, 1] = sa
+        A[..., 2, 2] = ca
+        A[..., 2, 3] = self.d
+        A[..., 3, 3] = 1.0
+        frames = np.empty(batch + (self.n_joints + 1, 4, 4))
+        frames[..., 0, :, :] = np.eye(4)
+        for k in range(self.n_joints):
+            frames[..., k + 1, :, :] = frames[..., k, :, :] @ A[..., k, :, :]
+        return frames
+
+    def fk(self, q) -> np.ndarray:
+        """Flange pose T_0n(q): q (..., n) rad -> (..., 4, 4), translation in m."""
+        return self.link_transforms(q)[..., -1, :, :]
+
+    def jacobian(self, q) -> np.ndarray:
+        """Geometric Jacobian at the flange in the base frame: q (..., n) -> J (..., 6, n).
+
+        Column k = [z_{k-1} x (o_n - o_{k-1}); z_{k-1}]; rows 0-2 in m/rad, rows 3-5 in rad/rad.
+        """
+        frames = self.link_transforms(q)
+        z = frames[..., :-1, :3, 2]  # (..., n, 3)
+        origins = frames[..., :-1, :3, 3]  # (..., n, 3)
+        tip = frames[..., -1:, :3, 3]  # (..., 1, 3)
+        linear = np.cross(z, tip - origins)
+        return np.concatenate([linear, z], axis=-1).swapaxes(-1, -2)
+
+    def sigma_min(self, q) -> np.ndarray:
+        """Smallest singular value of J(q): q (..., n) -> (...,) (numpy SVD; reference path)."""
+        return np.linalg.svd(self.jacobian(q), compute_uv=False)[..., -1]

@@ -1,0 +1,354 @@
+"""Checks of a configuration that need more than its schema, run when the workflow's DAG is
+built (before any job).
+
+Every check raises :class:`ikbench.setup.config.ConfigError` with one short message naming the key
+and the value:
+
+- :func:`check_files` (:func:`ikbench.setup.config.load_yaml` on each file): YAML syntax errors and
+  duplicate keys, as ``file:line:column``; plain YAML loaders keep the last of two equal keys.
+- :func:`check_config`: names that refer to other sections (poses, solvers, tuning), runs that
+  are a multiple of the shard size, reserved study names, the discrepancy hypotheses.
+- :func:`check_robot`: the DH table (``a``, ``alpha``, ``d`` of equal length; the odd one out
+  is named), ``home_deg`` and joint-limit lengths, finite values, lower < upper.
+- :func:`check_poses`: every configured pose and trajectory waypoint is a finite position and
+  a proper rotation (orthonormal, det +1), and lies within the arm's reach: the distance from
+  the shoulder against the sum of the link lengths (any arm), and the analytic IK within the
+  joint limits where the arm has the UR structure.
+- :func:`check_hyperparameters`: every configured solver's hyperparameters, and both ends of
+  every tuning box, through the solver's own ``resolve`` (its range checks);
+  :func:`check_budgets`: the checks that involve the budget (``check_budget``).
+
+:func:`check_workflow_config` runs the schema (:func:`ikbench.setup.config.validate_config`,
+defaults filled) and all of the above but :func:`check_files`.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Iterable, Mapping
+
+import numpy as np
+
+from ikbench.setup.config import ConfigError, load_yaml, validate_config
+from ikbench.setup.hypotheses import check_hypotheses
+from ikbench.setup.jobspecs import tune_spec
+from ikbench.setup.studies import (
+    LM,
+    PAPER,
+    RESERVED_NAMES,
+    base_solver,
+    config_hyperparameters,
+    is_hybrid,
+    study,
+    study_names,
+)
+
+__all__ = [
+    "check_files",
+    "check_config",
+    "check_robot",
+    "reach_m",
+    "shoulder_distance_m",
+    "check_poses",
+    "check_hyperparameters",
+    "check_budgets",
+    "check_workflow_config",
+]
+
+
+# ---------------------------------------------------------------------------- YAML files
+def check_files(paths: Iterable[str | os.PathLike]) -> None:
+    """:func:`load_yaml` on every existing file of ``paths`` (a missing one is left to the
+    caller, which names it)."""
+    for path in paths:
+        if os.path.isfile(path):
+            load_yaml(path)
+
+
+# ---------------------------------------------------------------------------- cross checks
+def _known_solver(name: str) -> bool:
+    """A registered metaheuristic or its hybrid X+LM (LM itself runs in the lm rule)."""
+    from ikbench.solvers import metaheuristic_names
+
+    return base_solver(name) in metaheuristic_names()
+
+
+def _check_solver_sections(cfg: Mapping) -> None:
+    for name, section in cfg["solvers"].items():
+        if name == LM or (is_hybrid(name) and base_solver(name) == LM):
+            raise ConfigError(f"config key solvers.{name}: LM is configured in the lm section")
+        for hp, box in ((section or {}).get("tuning") or {}).items():
+            if box[0] > box[1]:
+                raise ConfigError(f"config key solvers.{name}.tuning.{hp}: lo > hi in {box}")
+    for where, names in (
+        ("protocol.solvers", cfg["protocol"]["solvers"]),
+        ("tuning.solvers", cfg["tuning"]["solvers"]),
+        ("trajectory.solvers", cfg["trajectory"]["solvers"]),
+    ):
+        for name in names:
+            if name != LM and not _known_solver(name):
+                raise ConfigError(f"config key {where}: unknown solver {name!r}")
+    for name in cfg["tuning"]["solvers"]:
+        if name == LM or is_hybrid(name):
+            raise ConfigError(
+                f"config key tuning.solvers: {name!r} has no tuning box (tune {base_solver(name)})"
+            )
+    waypoints = [w["name"] for w in cfg["trajectory"]["waypoints"]]
+    if len(set(waypoints)) != len(waypoints):
+        raise ConfigError("config key trajectory.waypoints: waypoint names must be unique")
+
+
+def _check_studies(cfg: Mapping) -> None:
+    poses = cfg["poses"]
+    for name in cfg["studies"]:
+        if name.lower() in RESERVED_NAMES:
+            raise ConfigError(
+                f"config key studies.{name}: the name is reserved ({sorted(RESERVED_NAMES)}); "
+                "the paper study is the protocol section"
+            )
+    seen_generated: dict[str, str] = {}
+    for name in study_names(cfg):
+        where = "protocol" if name == PAPER else f"studies.{name}"
+        s = study(cfg, name)
+        if s.generate is None:
+            for pose in s.poses:
+                if pose not in poses:
+                    raise ConfigError(
+                        f"config key {where}.poses: unknown pose {pose!r}; "
+                        f"configured: {sorted(poses)}"
+                    )
+        else:
+            for pose in s.poses:
+                if pose in poses:
+                    raise ConfigError(
+                        f"config key {where}.poses.generate.prefix: generated name {pose!r} "
+                        "is also a configured pose"
+                    )
+                if pose in seen_generated:
+                    raise ConfigError(
+                        f"config key {where}.poses.generate.prefix: generated name {pose!r} is "
+                        f"also generated by study {seen_generated[pose]!r}; choose another prefix"
+                    )
+                seen_generated[pose] = name
+        for solver in s.solvers:
+            if not _known_solver(solver):
+                raise ConfigError(
+                    f"config key {where}.solvers: unknown solver {solver!r} "
+                    "(LM runs in the lm rule)"
+                )
+        if s.runs % s.runs_per_shard:
+            raise ConfigError(
+                f"config key {where}.runs: {s.runs} is not a multiple of runs_per_shard "
+                f"({s.runs_per_shard}); shards must be whole so that raising runs adds shards"
+            )
+        if s.hyperparameters == "tuned":
+            tuned = set(cfg["tuning"]["solvers"])
+            for solver in s.solvers:
+                if base_solver(solver) not in tuned:
+                    raise ConfigError(
+                        f"config key {where}.hyperparameters: 'tuned' needs "
+                        f"{base_solver(solver)!r} in tuning.solvers"
+                    )
+
+
+def check_config(cfg: Mapping) -> None:
+    """Cross checks of a validated config beyond the schema: the solver sections and the
+    solver names used, the studies, the hypotheses. Raises :class:`ConfigError` naming the
+    key."""
+    _check_solver_sections(cfg)
+    _check_studies(cfg)
+    check_hypotheses(cfg)
+
+
+# ---------------------------------------------------------------------------- robot
+def _length(value) -> int | None:
+    return len(value) if isinstance(value, (list, tuple)) else None
+
+
+def check_robot(robot: Mapping):
+    """The DHRobot of the ``robot`` section; ConfigError naming the key that is wrong."""
+    from ikbench.kinematics.robot import DHRobot, RobotConfigError
+
+    dh = robot.get("dh") or {}
+    lengths = {key: _length(dh.get(key)) for key in ("a", "alpha", "d")}
+    if len(set(lengths.values())) > 1:
+        counts = [n for n in lengths.values() if n is not None]
+        joints = max(set(counts), key=counts.count)  # the length most entries agree on
+        odd = [k for k, n in lengths.items() if n != joints]
+        raise ConfigError(
+            f"config key robot.dh.{odd[0]} has {lengths[odd[0]]} entries; the other DH columns "
+            f"have {joints} (one per joint)"
+        )
+    limits = robot.get("joint_limits") or {}
+    lower, upper = limits.get("lower"), limits.get("upper")
+    if _length(lower) is not None and _length(lower) == _length(upper):
+        for i, (lo, hi) in enumerate(zip(lower, upper, strict=True)):
+            if lo >= hi:
+                raise ConfigError(
+                    f"config key robot.joint_limits: joint {i + 1} has lower {lo} >= upper {hi}"
+                )
+    try:
+        return DHRobot.from_config(robot)
+    except RobotConfigError as exc:
+        raise ConfigError(f"config key {exc}") from None
+
+
+# ---------------------------------------------------------------------------- poses
+def shoulder_distance_m(robot, position) -> float:
+    """Distance (m) of ``position`` (3,) from the shoulder, the point d1 above the base."""
+    x, y, z = (float(v) for v in position)
+    return math.hypot(x, y, z - float(robot.d[0]))  # no overflow for huge coordinates
+
+
+def reach_m(robot) -> float:
+    """An upper bound (m) of the flange's distance from the shoulder over all q: |a1| plus
+    the length sqrt(a_i^2 + d_i^2) of every later link."""
+    a, d = np.abs(robot.a), np.abs(robot.d)
+    return float(a[0] + np.sum(np.hypot(a[1:], d[1:])))
+
+
+def unreachable_reason(robot, pose) -> str | None:
+    """Why the flange cannot reach ``pose`` (a :class:`~ikbench.kinematics.pose.Pose`), or None if
+    it may: outside the reach bound, or (UR-type arm) no exact IK solution within the limits."""
+    from ikbench.kinematics.analytic import NotAnalyticError, analytic_solutions
+
+    distance, reach = shoulder_distance_m(robot, pose.position), reach_m(robot)
+    if distance > reach:
+        return f"is {distance:.4g} m from the shoulder; the arm reaches at most {reach:.4g} m"
+    try:
+        solutions = analytic_solutions(robot, pose.matrix)
+    except NotAnalyticError:
+        return None
+    if not solutions:
+        return (
+            f"has no exact IK solution within the joint limits (analytic IK; {distance:.4g} m "
+            f"from the shoulder, reach {reach:.4g} m)"
+        )
+    return None
+
+
+def _pose(where: str, name: str, entry: Mapping, tolerance: float):
+    from ikbench.kinematics.pose import PoseError, poses_from_config
+
+    try:
+        return poses_from_config({name: entry}, tolerance)[name]
+    except PoseError as exc:
+        raise ConfigError(f"config key {where}: {exc}") from None
+
+
+def _used_pose_names(cfg: Mapping) -> list[str]:
+    names: list[str] = []
+    for name in study_names(cfg):
+        s = study(cfg, name)
+        if s.generate is None:
+            names += [p for p in s.poses if p not in names]
+    return names
+
+
+def check_poses(cfg: Mapping, robot) -> None:
+    """Every configured pose (``poses``) and trajectory waypoint is a valid pose that the arm
+    can reach (a configured pose that no study uses is checked for validity only)."""
+    from ikbench.kinematics.pose import ROTATION_TOLERANCE
+
+    used = set(_used_pose_names(cfg))
+    for name, entry in (cfg.get("poses") or {}).items():
+        pose = _pose(f"poses.{name}", name, entry, ROTATION_TOLERANCE)
+        reason = unreachable_reason(robot, pose) if name in used else None
+        if reason:
+            raise ConfigError(
+                f"config key poses.{name}: position {pose.position.tolist()} {reason}"
+            )
+    trajectory = cfg["trajectory"]
+    tolerance = float(trajectory["rotation_tolerance"])
+    for i, entry in enumerate(trajectory["waypoints"]):
+        where = f"trajectory.waypoints[{i}] ({entry.get('name')})"
+        pose = _pose(where, str(entry.get("name")), entry, tolerance)
+        reason = unreachable_reason(robot, pose)
+        if reason:
+            raise ConfigError(f"config key {where}: position {pose.position.tolist()} {reason}")
+
+
+# ---------------------------------------------------------------------------- hyperparameters
+def _configured_solvers(cfg: Mapping) -> list[str]:
+    names = list(cfg.get("solvers") or {})
+    for name in study_names(cfg):
+        names += list(study(cfg, name).solvers)
+    names += list((cfg.get("tuning") or {}).get("solvers", []))
+    names += list((cfg.get("trajectory") or {}).get("solvers", []))
+    return [n for n in dict.fromkeys(names) if n != LM]
+
+
+def _resolve(where: str, solver, values: Mapping) -> None:
+    try:
+        solver.resolve(values)
+    except ValueError as exc:
+        raise ConfigError(f"config key {where}: {exc}") from None
+
+
+def check_hyperparameters(cfg: Mapping) -> None:
+    """Each configured solver's hyperparameters, and each end of each of its tuning boxes,
+    through the solver's ``resolve`` (its own range checks)."""
+    from ikbench.solvers import get_solver
+
+    for name in _configured_solvers(cfg):
+        solver = get_solver(name)
+        values = config_hyperparameters(cfg, name)
+        section = name if not is_hybrid(name) or name in (cfg.get("solvers") or {}) else None
+        where = f"solvers.{section or base_solver(name)}.hyperparameters"
+        _resolve(where, solver, values)
+        if is_hybrid(name):
+            continue
+        box = ((cfg.get("solvers") or {}).get(name) or {}).get("tuning") or {}
+        for key, (lo, hi) in box.items():
+            for end in (lo, hi):
+                _resolve(f"solvers.{name}.tuning.{key}", solver, {**values, key: end})
+
+
+def _budgets(cfg: Mapping) -> list[tuple[str, tuple[str, ...], dict]]:
+    """(config key of the budget, solvers, budget) of every study, the tuning and the
+    trajectory task."""
+    out = []
+    for name in study_names(cfg):
+        s = study(cfg, name)
+        out.append(("protocol" if name == PAPER else f"studies.{name}", s.solvers, s.budget()))
+    for name in (cfg.get("tuning") or {}).get("solvers", []):
+        out.append(("tuning", (name,), tune_spec(cfg, name)["budget"]))
+    trajectory = [n for n in (cfg.get("trajectory") or {}).get("solvers", []) if n != LM]
+    out.append(("protocol", tuple(trajectory), study(cfg, PAPER).budget()))
+    return out
+
+
+def check_budgets(cfg: Mapping) -> None:
+    """Hyperparameters that depend on the budget (GA's elites <= population - 2), for every
+    budget a solver runs under."""
+    from ikbench.solvers import get_solver
+    from ikbench.solvers.base import Budget
+
+    for where, solvers, budget in _budgets(cfg):
+        for name in solvers:
+            base = get_solver(base_solver(name))
+            check = getattr(base, "check_budget", None)
+            if check is None:
+                continue
+            values = config_hyperparameters(cfg, base_solver(name))
+            try:
+                check(base.resolve(values), Budget(**budget))
+            except ValueError as exc:
+                raise ConfigError(
+                    f"config key solvers.{base_solver(name)}.hyperparameters: {exc} "
+                    f"(the population of {where} is {budget['population']})"
+                ) from None
+
+
+# ---------------------------------------------------------------------------- all
+def check_workflow_config(cfg: dict, schema: dict | None = None) -> dict:
+    """Schema (``schema``, default the packaged one; defaults filled in place), cross checks,
+    robot, poses and hyperparameters. Returns ``cfg``; the first problem raises ConfigError."""
+    validate_config(cfg, schema)
+    check_config(cfg)
+    robot = check_robot(cfg["robot"])
+    check_poses(cfg, robot)
+    check_hyperparameters(cfg)
+    check_budgets(cfg)
+    return cfg

@@ -1,0 +1,169 @@
+"""Hypotheses as config-declared variants of the paper's protocol (config key
+``discrepancy.hypotheses``), resolved into Monte Carlo studies the existing rules run.
+
+A hypothesis ``h`` is the study ``discrepancy/h``, written under ``results/discrepancy/h/`` with
+the layout of every study (poses.yaml, shards, runs.parquet, curves.parquet). It starts from the
+protocol and the top-level objective, like a study, and may change:
+
+* ``objective``: merged into the top-level objective (penalty, eta, eps, residual.kind,
+  residual.length_scale, residual.form);
+* ``population``, ``max_iterations``, ``stagnation``; ``stagnation_unit`` ("iterations" or
+  "evaluations") and ``tolerance`` (relative stop tolerance), see :mod:`ikbench.solvers.base`;
+* ``solvers``: the solvers it runs (default: the protocol's); the paper study's runs stand in
+  for the others, which the variant does not change;
+* ``hyperparameters``: per-solver overrides ``{PSO: {boundary: wrap}}`` of the configured values.
+
+``title`` and ``where`` (the place in the paper the hypothesis comes from) are text for the
+report. Runs, shard size and pose block come from ``discrepancy`` (``runs``, ``runs_per_shard``,
+``poses_per_shard``). An entry with another key, or one whose runs would equal the protocol's,
+is a :class:`~ikbench.setup.config.ConfigError` naming it. The config must be validated (the
+schema's defaults of ``discrepancy`` and ``statistics`` are read, never repeated here).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping
+
+from ikbench.setup.config import ConfigError
+from ikbench.setup.studies import (
+    PAPER,
+    Study,
+    config_hyperparameters,
+    study,
+    study_objective,
+    study_root,
+)
+
+__all__ = [
+    "PREFIX",
+    "HYPOTHESIS_KEYS",
+    "hypothesis_names",
+    "is_hypothesis",
+    "hypothesis_study",
+    "hypothesis_studies",
+    "check_hypotheses",
+    "budget_spec",
+    "stage_spec",
+]
+
+PREFIX = "discrepancy/"
+TEXT_KEYS = frozenset({"title", "where"})
+RUN_KEYS = frozenset({"objective", "population", "max_iterations", "stagnation",
+                      "stagnation_unit", "tolerance", "solvers", "hyperparameters"})  # fmt: skip
+HYPOTHESIS_KEYS = TEXT_KEYS | RUN_KEYS
+
+
+def _entries(cfg: Mapping) -> dict:
+    return dict(cfg["discrepancy"]["hypotheses"])
+
+
+def hypothesis_names(cfg: Mapping) -> list[str]:
+    """Study names ``discrepancy/<h>`` of every configured hypothesis, in config order."""
+    return [PREFIX + h for h in _entries(cfg)]
+
+
+def is_hypothesis(name: str) -> bool:
+    return name.startswith(PREFIX)
+
+
+def hypothesis_study(cfg: Mapping, name: str) -> Study:
+    """The resolved study of hypothesis ``discrepancy/<h>`` (module docstring)."""
+    key = name[len(PREFIX) :] if is_hypothesis(name) else name
+    entries = _entries(cfg)
+    if key not in entries:
+        raise ConfigError(f"unknown hypothesis {key!r}; configured: {sorted(entries)}")
+    entry = entries[key] or {}
+    where = f"discrepancy.hypotheses.{key}"
+    unknown = sorted(set(entry) - HYPOTHESIS_KEYS)
+    if unknown:
+        raise ConfigError(
+            f"config key {where}: unknown key(s) {unknown}; allowed: {sorted(HYPOTHESIS_KEYS)}"
+        )
+    section = cfg["discrepancy"]
+    paper = study(cfg, PAPER)
+    return dataclasses.replace(
+        paper,
+        name=PREFIX + key,
+        root=study_root(PREFIX + key),
+        group="discrepancy",
+        title=str(entry.get("title", key)),
+        description=str(entry.get("where", "")),
+        solvers=tuple(entry.get("solvers", paper.solvers)),
+        runs=int(section["runs"]),
+        runs_per_shard=int(section["runs_per_shard"]),
+        poses_per_shard=int(section["poses_per_shard"]),
+        population=int(entry.get("population", paper.population)),
+        max_iterations=int(entry.get("max_iterations", paper.max_iterations)),
+        stagnation=entry.get("stagnation", paper.stagnation),
+        stagnation_unit=str(entry.get("stagnation_unit", paper.stagnation_unit)),
+        tolerance=float(entry.get("tolerance", paper.tolerance)),
+        hyperparameter_overrides={
+            s: dict(v or {}) for s, v in (entry.get("hyperparameters") or {}).items()
+        },
+        objective=study_objective(cfg, entry.get("objective")),
+    )
+
+
+def hypothesis_studies(cfg: Mapping) -> dict[str, Study]:
+    return {name: hypothesis_study(cfg, name) for name in hypothesis_names(cfg)}
+
+
+def _run_settings(cfg: Mapping, s: Study, solver: str) -> tuple:
+    """Everything a run of ``solver`` in study ``s`` depends on (seeds aside)."""
+    hp = {**config_hyperparameters(cfg, solver), **s.hyperparameter_overrides.get(solver, {})}
+    return (s.objective, s.budget(), hp)
+
+
+def check_hypotheses(cfg: Mapping) -> None:
+    """Every hypothesis resolves, names solvers it runs, and changes at least one run."""
+    paper = study(cfg, PAPER)
+    for name in hypothesis_names(cfg):
+        s = hypothesis_study(cfg, name)
+        where = f"config key discrepancy.hypotheses.{name[len(PREFIX) :]}"
+        for solver in s.solvers:
+            if solver not in paper.solvers:
+                raise ConfigError(
+                    f"{where}.solvers: {solver!r} is not a protocol solver {list(paper.solvers)}"
+                )
+        for solver in s.hyperparameter_overrides:
+            if solver not in s.solvers:
+                raise ConfigError(
+                    f"{where}.hyperparameters: {solver!r} is not among its solvers "
+                    f"{list(s.solvers)}"
+                )
+        if s.runs % s.runs_per_shard:
+            raise ConfigError(
+                f"config key discrepancy.runs: {s.runs} is not a multiple of runs_per_shard "
+                f"({s.runs_per_shard})"
+            )
+        if all(_run_settings(cfg, s, x) == _run_settings(cfg, paper, x) for x in s.solvers):
+            raise ConfigError(
+                f"{where}: changes nothing (objective, budget and hyperparameters of every "
+                "solver it runs equal the protocol's)"
+            )
+
+
+def budget_spec(cfg: Mapping) -> dict:
+    """What the effective-budget job reads: best_of and best_floor."""
+    section = cfg["discrepancy"]
+    return {"best_of": int(section["best_of"]), "best_floor": float(section["best_floor"])}
+
+
+def stage_spec(cfg: Mapping) -> dict:
+    """What the score job reads: budget_spec, the protocol's max_iterations and stagnation (for
+    the report's sentences), explained_factor, the statistics' alpha and zero_method, and each
+    hypothesis' title and where (keyed by the name without the prefix)."""
+    section, statistics = cfg["discrepancy"], cfg["statistics"]
+    entries = _entries(cfg)
+    paper = study(cfg, PAPER)
+    return {
+        **budget_spec(cfg),
+        "max_iterations": paper.max_iterations,
+        "stagnation": paper.stagnation,
+        "explained_factor": float(section["explained_factor"]),
+        "alpha": float(statistics["alpha"]),
+        "zero_method": str(statistics["zero_method"]),
+        "titles": {h: str((e or {}).get("title", h)) for h, e in entries.items()},
+        "where": {h: str((e or {}).get("where", "")) for h, e in entries.items()},
+    }

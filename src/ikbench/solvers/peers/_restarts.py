@@ -1,0 +1,211 @@
+"""Random restarts of a local IK method inside a time or attempt limit (the peers' shared loop).
+
+An *attempt* is one local solve from a start point, ``attempt(q0 (n,)) -> (q (n,),
+evaluations)``. The first start is the seed (``initial_points[0]`` if given, else the
+hyperparameter ``q0``: "home" = ``robot.home``, "nominal" = the midpoint of the joint limits,
+"random" = a uniform draw); every later start is a fresh uniform draw in the bounds from the
+run's generator (``seeding.initial_population(rng, 1, ...)``). After each attempt its answer is
+moved into the joint limits (by whole turns where possible, else clipped), evaluated once by the
+problem (counted) and checked: **success** = both per-axis Cartesian errors
+(:func:`ikbench.kinematics.pose_error.axis_errors`, compiled) <= ``epsilon``. The loop stops at the
+first success (stop_reason "tolerance"), when ``budget.time_limit`` (s) has elapsed since the start
+("time_limit"; an attempt is never cut short, so the overshoot is below one attempt's time), or
+after ``max_attempts`` attempts ("max_iterations"). The answer is the attempt with the smallest
+largest per-axis error. Curves: one entry per attempt (best so far), so ``iterations`` = the
+restarts run (attempts - 1); ``time_s`` covers the attempts, the draws and the checks.
+
+A peer is a :class:`RestartSolver`: it names its attempt (:meth:`RestartSolver.attempt`) and
+inherits the checks of ``epsilon`` and ``max_attempts`` and the solve path above.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+
+import numpy as np
+from numba import njit
+
+from ikbench.kinematics import kernels
+from ikbench.runs.seeding import initial_population
+from ikbench.solvers.base import (
+    Budget,
+    Solver,
+    SolverResult,
+    as_generator,
+    check_initial_points,
+    problem_bounds,
+)
+
+__all__ = [
+    "SEEDS",
+    "RESTART_DEFAULTS",
+    "into_limits",
+    "start_point",
+    "point_result",
+    "restart_search",
+    "RestartSolver",
+]
+
+SEEDS = ("home", "nominal", "random")
+RESTART_DEFAULTS = {"q0": "home", "epsilon": 1e-5, "max_attempts": 1000}
+
+Attempt = Callable[[np.ndarray], tuple[np.ndarray, int]]
+
+
+def into_limits(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
+    """q (n,) rad shifted by whole turns into [lower, upper] where that is possible, else
+    clipped (joint ranges shorter than a turn)."""
+    shifted = lower + np.mod(q - lower, 2.0 * math.pi)
+    return np.clip(np.where(shifted <= upper, shifted, q), lower, upper)
+
+
+def warm_up() -> None:
+    """Compile (or load) the error kernel outside any timing."""
+    T = np.eye(4)
+    _axis_errors(np.zeros(1), *(np.zeros(1),) * 4, T, np.empty((4, 4)), np.empty((6, 1)))
+
+
+def start_point(seed: str, problem, rng, initial_points, budget: Budget | None) -> np.ndarray:
+    """The first start (module docstring): ``initial_points[0]`` or the named seed."""
+    lower, upper = problem_bounds(problem)
+    population = (Budget() if budget is None else budget).population
+    points = check_initial_points(initial_points, population, lower, upper)
+    if points is not None and points.shape[0] > 0:
+        return points[0]
+    if seed == "home":
+        return np.array(problem.robot.home, dtype=np.float64)
+    if seed == "nominal":
+        return 0.5 * (lower + upper)
+    return initial_population(rng, 1, lower, upper)[0]
+
+
+def point_result(
+    name: str, problem, q, stop_reason: str, time_s: float, evaluations: int, info: dict
+) -> SolverResult:
+    """The SolverResult of a one-shot solver answering q (n,): one curve entry, the problem's
+    fitness and f_pose of q (evaluated here, outside ``time_s``)."""
+    fitness, f_pose = np.empty(1), np.empty(1)
+    problem.evaluate(np.ascontiguousarray(q[None, :]), fitness, f_pose)
+    return SolverResult(
+        q=q,
+        fitness=float(fitness[0]),
+        f_pose=float(f_pose[0]),
+        measures=problem.measures(q.copy()) if hasattr(problem, "measures") else None,
+        best_fitness=fitness,
+        best_f_pose=f_pose,
+        evaluations_curve=np.array([evaluations], dtype=np.int64),
+        evaluations=int(evaluations),
+        iterations=0,
+        stop_reason=stop_reason,
+        time_s=float(time_s),
+        solver=name,
+        info=info,
+    )
+
+
+@njit(cache=True)
+def _axis_errors(q, a, ca, sa, d, T_d, T, J):
+    """Largest per-axis position (m) and rotation-vector (rad) error of FK(q) against T_d
+    (the compiled :func:`ikbench.kinematics.pose_error.axis_errors`); T (4, 4), J (6, n) are
+    scratch. Within 1e-9 of a half turn the rotation angle stands for the per-axis error (a miss
+    either way)."""
+    kernels.fk_jacobian(q, a, ca, sa, d, T, J)
+    position = 0.0
+    for i in range(3):
+        position = max(position, abs(T_d[i, 3] - T[i, 3]))
+    E = np.zeros((3, 3))  # R_d R^T
+    for i in range(3):
+        for j in range(3):
+            for k in range(3):
+                E[i, j] += T_d[i, k] * T[j, k]
+    c = min(1.0, max(-1.0, 0.5 * (E[0, 0] + E[1, 1] + E[2, 2] - 1.0)))
+    angle = math.acos(c)
+    sine = math.sin(angle)
+    if sine < 1e-9 and angle > 1.0:
+        return position, angle
+    scale = angle / sine if angle > 1e-4 else 1.0 + angle * angle / 6.0
+    v0, v1, v2 = E[2, 1] - E[1, 2], E[0, 2] - E[2, 0], E[1, 0] - E[0, 1]
+    return position, 0.5 * scale * max(abs(v0), abs(v1), abs(v2))
+
+
+class _Checker:
+    """The per-axis errors of q against one problem's target (compiled)."""
+
+    def __init__(self, problem) -> None:
+        n = problem.robot.n_joints
+        self.args = (*kernels.dh_arrays(problem.robot), kernels.kernel_array(problem.target.matrix))
+        self.T, self.J, self.q = np.empty((4, 4)), np.empty((6, n)), np.empty(n)
+
+    def __call__(self, q: np.ndarray) -> float:
+        self.q[:] = q
+        return max(_axis_errors(self.q, *self.args, self.T, self.J))
+
+
+def restart_search(
+    name: str, problem, hp: dict, budget: Budget | None, rng, initial_points, attempt: Attempt
+) -> SolverResult:
+    """Run ``attempt`` from the seed, then from random restarts (module docstring)."""
+    rng = as_generator(rng)
+    lower, upper = problem_bounds(problem)
+    time_limit = None if budget is None else budget.time_limit
+    q0 = start_point(hp["q0"], problem, rng, initial_points, budget)
+    check = _Checker(problem)
+    one_f, one_p = np.empty(1), np.empty(1)
+    best_q, best_error, best = q0.copy(), math.inf, (math.inf, math.inf)
+    curve_f, curve_p, curve_e = [], [], []
+    evaluations, stop_reason = 0, "max_iterations"
+    started = time.perf_counter()
+    for k in range(hp["max_attempts"]):
+        if k > 0:
+            q0 = initial_population(rng, 1, lower, upper)[0]
+        q, used = attempt(q0)
+        q = into_limits(q, lower, upper)
+        problem.evaluate(np.ascontiguousarray(q[None, :]), one_f, one_p)
+        evaluations += used + 1
+        error = check(q)
+        if error < best_error:
+            best_q, best_error, best = q, error, (float(one_f[0]), float(one_p[0]))
+        curve_f.append(best[0])
+        curve_p.append(best[1])
+        curve_e.append(evaluations)
+        if error <= hp["epsilon"]:
+            stop_reason = "tolerance"
+            break
+        if time_limit is not None and time.perf_counter() - started >= time_limit:
+            stop_reason = "time_limit"
+            break
+    elapsed = time.perf_counter() - started
+    return SolverResult(
+        q=best_q,
+        fitness=best[0],
+        f_pose=best[1],
+        measures=problem.measures(best_q.copy()) if hasattr(problem, "measures") else None,
+        best_fitness=np.array(curve_f),
+        best_f_pose=np.array(curve_p),
+        evaluations_curve=np.array(curve_e, dtype=np.int64),
+        evaluations=int(evaluations),
+        iterations=len(curve_f) - 1,
+        stop_reason=stop_reason,
+        time_s=elapsed,
+        solver=name,
+        info={"attempts": len(curve_f)},
+    )
+
+
+class RestartSolver(Solver):
+    """A local IK method under :func:`restart_search`; subclasses define :meth:`attempt`."""
+
+    def check(self, hp):
+        self.require(hp["epsilon"] > 0, "epsilon", "must be > 0", hp)
+        self.require(hp["max_attempts"] >= 1, "max_attempts", "must be >= 1", hp)
+
+    def attempt(self, problem, hp: dict) -> Attempt:
+        """The attempt function ``q0 (n,) -> (q (n,), evaluations)`` for this problem."""
+        raise NotImplementedError
+
+    def solve(self, problem, hyperparameters=None, budget=None, rng=None, *, initial_points=None):
+        hp = self.resolve(hyperparameters)
+        attempt = self.attempt(problem, hp)
+        return restart_search(self.name, problem, hp, budget, rng, initial_points, attempt)

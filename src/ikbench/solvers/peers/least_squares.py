@@ -1,0 +1,234 @@
+"""Least-squares Levenberg-Marquardt peers on an exact Jacobian, with random restarts: "LSQ-LM"
+(scipy.optimize.least_squares) and "LSQ-LM-jit" (the same residual, a compiled LM loop).
+
+Residual (12,): ``r(q) = [p(q) - p_d; vec(R(q) - R_d)]`` (m and dimensionless, R row-major), a
+smooth function whose Jacobian is exact: the position rows are the geometric Jacobian's linear
+rows, and ``d R / d q_k = [w_k]x R`` with w_k the k-th angular column (joint k's axis in the base
+frame). Each attempt is one ``least_squares(method=method, jac=...)`` solve from a start point
+with ``xtol = ftol = gtol = solver_tolerance`` and ``max_nfev``; ``method`` "lm" is MINPACK's LM
+(unbounded, the answer is then wrapped into the joint limits), "trf" the bounded trust-region
+reflective method. Evaluations = FK + Jacobian calls (residual and Jacobian at one q share one).
+"LSQ-LM-jit" runs the textbook LM of Madsen, Nielsen & Tingleff (2004, Alg. 3.16) on the same
+r and Jacobian, compiled: ``(J^T J + mu I) h = -J^T r`` by Cholesky, gain ratio
+``rho = (F(q) - F(q + h)) / (0.5 h^T (mu h - J^T r))`` with F = 0.5 ||r||^2, accept iff rho > 0,
+then ``mu *= max(1/3, 1 - (2 rho - 1)^3)``, ``nu = 2``, else ``mu *= nu``, ``nu *= 2``; ``mu0 =
+tau * max diag(J^T J)`` (tau 1e-3). An attempt stops when ``max |r_i| <= solver_tolerance``,
+when a step no longer changes q, or after ``max_iterations`` steps; evaluations = the FK +
+Jacobian calls. Python's per-call cost is what separates it from "LSQ-LM": same model, same
+restarts. The restarts, the success test (per-axis error <= ``epsilon``) and the time limit of
+both are those of :mod:`ikbench.solvers.peers._restarts`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+from scipy.optimize import least_squares
+
+from ikbench.kinematics import kernels
+from ikbench.solvers.base import problem_bounds
+from ikbench.solvers.levenberg_marquardt import solve_damped
+from ikbench.solvers.peers import _restarts
+from ikbench.solvers.peers._restarts import RESTART_DEFAULTS, SEEDS, RestartSolver
+
+__all__ = ["LeastSquaresLM", "CompiledLeastSquaresLM", "residual_jacobian", "compiled_lm"]
+
+
+@njit(cache=True)
+def _residual_jacobian(q, a, ca, sa, d, p_target, R_target, T, J, r, Jr):
+    """r (12,) and its Jacobian Jr (12, n) at q (n,) (module docstring); T, J are scratch."""
+    kernels.fk_jacobian(q, a, ca, sa, d, T, J)
+    n = q.shape[0]
+    for i in range(3):
+        r[i] = T[i, 3] - p_target[i]
+        for j in range(3):
+            r[3 + 3 * i + j] = T[i, j] - R_target[3 * i + j]
+    for k in range(n):
+        w0, w1, w2 = J[3, k], J[4, k], J[5, k]
+        for i in range(3):
+            Jr[i, k] = J[i, k]
+        for j in range(3):  # column j of [w]x R is w x R[:, j]
+            c0, c1, c2 = T[0, j], T[1, j], T[2, j]
+            Jr[3 + j, k] = w1 * c2 - w2 * c1
+            Jr[6 + j, k] = w2 * c0 - w0 * c2
+            Jr[9 + j, k] = w0 * c1 - w1 * c0
+
+
+@njit(cache=True)
+def _max_abs(r):
+    m = 0.0
+    for v in r:
+        m = max(m, abs(v))
+    return m
+
+
+@njit(cache=True)
+def compiled_lm(q, a, ca, sa, d, p_target, R_target, tolerance, max_iterations):
+    """One LSQ-LM-jit attempt from q (n,), in place (module docstring); returns the number of
+    FK + Jacobian evaluations."""
+    n = q.shape[0]
+    T, J = np.empty((4, 4)), np.empty((6, n))
+    r, Jr = np.empty(12), np.empty((12, n))
+    r_new, Jr_new = np.empty(12), np.empty((12, n))
+    L, h, q_new = np.empty((n, n)), np.empty(n), np.empty(n)
+    _residual_jacobian(q, a, ca, sa, d, p_target, R_target, T, J, r, Jr)
+    evaluations = 1
+    cost = 0.5 * np.dot(r, r)
+    mu = 0.0
+    for i in range(n):
+        s = 0.0
+        for k in range(12):
+            s += Jr[k, i] * Jr[k, i]
+        mu = max(mu, s)
+    mu = 1e-3 * max(mu, 1e-12)
+    nu = 2.0
+    for _ in range(max_iterations):
+        if _max_abs(r) <= tolerance:
+            break
+        if not solve_damped(Jr, r, mu, L, h):  # h = (Jr^T Jr + mu I)^-1 Jr^T r: step -h
+            mu *= nu
+            nu *= 2.0
+            continue
+        moved = False
+        for i in range(n):
+            q_new[i] = q[i] - h[i]
+            moved = moved or q_new[i] != q[i]
+        if not moved:
+            break
+        _residual_jacobian(q_new, a, ca, sa, d, p_target, R_target, T, J, r_new, Jr_new)
+        evaluations += 1
+        cost_new = 0.5 * np.dot(r_new, r_new)
+        predicted = 0.0
+        for i in range(n):  # 0.5 s^T (mu s - g) of the step s = -h, g = J^T r
+            g_i = 0.0
+            for k in range(12):
+                g_i += Jr[k, i] * r[k]
+            predicted += 0.5 * h[i] * (mu * h[i] + g_i)
+        rho = (cost - cost_new) / predicted if predicted > 0.0 else -1.0
+        if rho > 0.0 and math.isfinite(cost_new):
+            q[:] = q_new
+            r[:] = r_new
+            Jr[:, :] = Jr_new
+            cost = cost_new
+            mu *= max(1.0 / 3.0, 1.0 - (2.0 * rho - 1.0) ** 3)
+            nu = 2.0
+        else:
+            mu *= nu
+            nu *= 2.0
+    return evaluations
+
+
+def _target_args(robot, target) -> tuple:
+    """The kernels' arguments after q: the DH arrays a, cos alpha, sin alpha, d (n,) of
+    ``robot``, then the target's position p_d (3,) m and row-major rotation R_d (9,)."""
+    return (*kernels.dh_arrays(robot), kernels.kernel_array(target.position),
+            kernels.kernel_array(target.rotation, (9,)))  # fmt: skip
+
+
+def _tiny_args(n: int = 2) -> list:
+    """Kernel arguments of an n-joint toy arm and target, to compile the kernels."""
+    return [np.zeros(n), np.ones(n), np.zeros(n), np.zeros(n), np.zeros(3), np.eye(3).ravel()]
+
+
+class _Model:
+    """Residual and Jacobian of one target, computed once per q (scipy asks for them apart)."""
+
+    def __init__(self, robot, target) -> None:
+        n = robot.n_joints
+        self.args = _target_args(robot, target)
+        self.T, self.J = np.empty((4, 4)), np.empty((6, n))
+        self.r, self.Jr = np.empty(12), np.empty((12, n))
+        self.q = np.full(n, np.nan)
+        self.calls = 0
+
+    def _at(self, q) -> None:
+        if not np.array_equal(q, self.q):
+            self.q = np.array(q, dtype=np.float64, order="C")
+            _residual_jacobian(self.q, *self.args, self.T, self.J, self.r, self.Jr)
+            self.calls += 1
+
+    def residual(self, q) -> np.ndarray:
+        self._at(q)
+        return self.r.copy()
+
+    def jacobian(self, q) -> np.ndarray:
+        self._at(q)
+        return self.Jr.copy()
+
+
+def residual_jacobian(robot, target, q) -> tuple[np.ndarray, np.ndarray]:
+    """(r (12,), dr/dq (12, n)) of ``target`` at q (n,) rad (module docstring)."""
+    model = _Model(robot, target)
+    return model.residual(np.asarray(q, dtype=np.float64)), model.jacobian(q)
+
+
+class _LeastSquaresPeer(RestartSolver):
+    """The two peers' common checks; ``iteration_key`` names the cap of one attempt."""
+
+    iteration_key = ""
+
+    def check(self, hp):
+        super().check(hp)
+        self.require(hp["solver_tolerance"] > 0, "solver_tolerance", "must be > 0", hp)
+        key = self.iteration_key
+        self.require(hp[key] >= 1, key, "must be >= 1", hp)
+
+
+class LeastSquaresLM(_LeastSquaresPeer):
+    name = "LSQ-LM"
+    defaults = {
+        **RESTART_DEFAULTS,
+        "method": "lm",
+        "solver_tolerance": 1e-12,
+        "max_nfev": 100,
+    }
+    choices = {"q0": SEEDS, "method": ("lm", "trf")}
+    iteration_key = "max_nfev"
+
+    def attempt(self, problem, hp):
+        model = _Model(problem.robot, problem.target)
+        lower, upper = problem_bounds(problem)
+        tol = hp["solver_tolerance"]
+        bounds = (lower, upper) if hp["method"] == "trf" else (-np.inf, np.inf)
+
+        def attempt(q0):
+            calls = model.calls
+            res = least_squares(
+                model.residual, q0, jac=model.jacobian, method=hp["method"], bounds=bounds,
+                xtol=tol, ftol=tol, gtol=tol, max_nfev=hp["max_nfev"],
+            )  # fmt: skip
+            return res.x, model.calls - calls
+
+        return attempt
+
+    @staticmethod
+    def warm_up() -> None:
+        """Compile (or load) the residual and error kernels outside any timing."""
+        _restarts.warm_up()
+        n = 2
+        _residual_jacobian(np.zeros(n), *_tiny_args(n), np.empty((4, 4)), np.empty((6, n)),
+                           np.empty(12), np.empty((12, n)))  # fmt: skip
+
+
+class CompiledLeastSquaresLM(_LeastSquaresPeer):
+    name = "LSQ-LM-jit"
+    defaults = {**RESTART_DEFAULTS, "solver_tolerance": 1e-10, "max_iterations": 100}
+    choices = {"q0": SEEDS}
+    iteration_key = "max_iterations"
+
+    def attempt(self, problem, hp):
+        args = _target_args(problem.robot, problem.target)
+        tol, cap = float(hp["solver_tolerance"]), int(hp["max_iterations"])
+
+        def attempt(q0):
+            q = np.array(q0, dtype=np.float64, order="C")
+            return q, compiled_lm(q, *args, tol, cap)
+
+        return attempt
+
+    @staticmethod
+    def warm_up() -> None:
+        LeastSquaresLM.warm_up()
+        compiled_lm(np.zeros(2), *_tiny_args(2), 1e-10, 3)

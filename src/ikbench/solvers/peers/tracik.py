@@ -1,0 +1,89 @@
+"""TRAC-IK (Beeson & Ames 2015) as a peer solver ("TRAC-IK"), through the optional package
+``pytracik`` (``pip install 'ikbench[peers]'``).
+
+The chain is the URDF :func:`ikbench.kinematics.urdf.robot_urdf` writes from the problem's DH robot
+and joint limits, so any configured arm works. One call of TRAC-IK's ``CartToJnt`` per run, from the
+seed (``initial_points[0]`` if given, else ``q0``: "home", "nominal" = midpoint of the limits,
+"random"; see :mod:`ikbench.solvers.peers._restarts`), with its own random restarts (KDL's Newton
+and an SQP run concurrently) until the per-axis twist error is <= ``epsilon`` or the timeout passes:
+``budget.time_limit`` if set, else ``timeout`` (s). ``solve_type`` is TRAC-IK's Speed | Distance
+| Manip1 | Manip2. stop_reason "tolerance" when TRAC-IK reports a solution, else "time_limit".
+TRAC-IK does not report its FK/Jacobian calls: ``evaluations`` is 0 and
+``info["evaluations_counted"]`` False. ``time_s`` is the call alone (the target quaternion is
+computed before it). Without pytracik, :func:`tracik_module` raises
+:class:`OptionalDependencyError` saying how to install it; nothing else needs the package.
+"""
+
+from __future__ import annotations
+
+import importlib
+import time
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from ikbench.kinematics.urdf import BASE_LINK, TIP_LINK, robot_urdf
+from ikbench.solvers.base import Solver, as_generator
+from ikbench.solvers.peers._restarts import SEEDS, point_result, start_point
+
+__all__ = ["TracIK", "OptionalDependencyError", "tracik_module", "INSTALL_HINT"]
+
+INSTALL_HINT = "pip install 'ikbench[peers]' (or: pip install pytracik)"
+SOLVE_TYPES = ("Speed", "Distance", "Manip1", "Manip2")
+
+
+class OptionalDependencyError(ImportError):
+    """A peer solver's optional package is not installed (the message says how to install it)."""
+
+
+def tracik_module():
+    """The imported ``pytracik`` extension; OptionalDependencyError when it is missing."""
+    try:
+        return importlib.import_module("pytracik")
+    except ImportError as exc:
+        raise OptionalDependencyError(
+            f"solver TRAC-IK needs the optional package pytracik, which is not installed "
+            f"({exc}); install it with: {INSTALL_HINT}"
+        ) from None
+
+
+_CHAINS: dict[tuple, object] = {}
+
+
+def _chain(robot, timeout: float, epsilon: float, solve_type: str):
+    """A cached pytracik.TRAC_IK for (robot's URDF, timeout, epsilon, solve type)."""
+    module = tracik_module()
+    urdf = robot_urdf(robot)
+    key = (urdf, float(timeout), float(epsilon), solve_type)
+    if key not in _CHAINS:
+        kind = getattr(module.SolveType, solve_type)
+        _CHAINS[key] = module.TRAC_IK(BASE_LINK, TIP_LINK, urdf, timeout, epsilon, kind)
+    return _CHAINS[key]
+
+
+class TracIK(Solver):
+    name = "TRAC-IK"
+    defaults = {"q0": "home", "solve_type": "Speed", "epsilon": 1e-5, "timeout": 0.005}
+    choices = {"q0": SEEDS, "solve_type": SOLVE_TYPES}
+
+    def check(self, hp):
+        self.require(hp["epsilon"] > 0, "epsilon", "must be > 0", hp)
+        self.require(hp["timeout"] > 0, "timeout", "must be > 0 s", hp)
+
+    def solve(self, problem, hyperparameters=None, budget=None, rng=None, *, initial_points=None):
+        hp = self.resolve(hyperparameters)
+        limit = None if budget is None else budget.time_limit
+        timeout = hp["timeout"] if limit is None else limit
+        chain = _chain(problem.robot, timeout, hp["epsilon"], hp["solve_type"])
+        module = tracik_module()
+        q0 = start_point(hp["q0"], problem, as_generator(rng), initial_points, budget)
+        x, y, z, w = Rotation.from_matrix(problem.target.rotation).as_quat()
+        px, py, pz = (float(v) for v in problem.target.position)
+        started = time.perf_counter()
+        answer = module.ik(chain, q0, px, py, pz, x, y, z, w)
+        elapsed = time.perf_counter() - started
+        found = bool(answer[0] >= 0)
+        q = np.array(answer[1:], dtype=np.float64) if found else q0.copy()
+        stop_reason = "tolerance" if found else "time_limit"
+        info = {"found": found, "evaluations_counted": False, "timeout_s": float(timeout)}
+        return point_result(self.name, problem, q, stop_reason, elapsed, 0, info)
