@@ -24,26 +24,35 @@ def _rel(paths, root: Path = PACKAGE) -> set[str]:
 
 
 # ---------------------------------------------------------------------------- real jobs
-JOB_ENTRY = {"__init__.py", "joblog.py", "jobs/__init__.py", "jobs/entry.py"}
+JOB_ENTRY = {"__init__.py", "jobs/joblog.py", "jobs/__init__.py", "jobs/entry.py"}
 EXPECTED = {
-    ("gather", ()): JOB_ENTRY | {"atomic.py", "gather.py", "jobs/gather.py", "records.py"},
-    ("pdf", ()): JOB_ENTRY | {"jobs/pdf.py", "report/__init__.py", "report/latex.py"},
+    ("gather", ()): JOB_ENTRY
+    | {"runs/__init__.py", "runs/atomic.py", "runs/gather.py", "jobs/gather.py", "runs/records.py"},
+    ("pdf", ()): JOB_ENTRY
+    | {
+        "jobs/pdf.py",
+        "analysis/__init__.py",
+        "analysis/report/__init__.py",
+        "analysis/report/latex.py",
+    },
     ("montecarlo", ("PSO",)): JOB_ENTRY
     | {
         "jobs/montecarlo.py",
-        "runner.py",
-        "analytic.py",
-        "angles.py",
-        "atomic.py",
-        "kernels.py",
-        "objective.py",
-        "pose.py",
-        "pose_error.py",
-        "records.py",
-        "robot.py",
-        "seeding.py",
-        "study_poses.py",
-        "warmup.py",
+        "kinematics/__init__.py",
+        "runs/__init__.py",
+        "runs/montecarlo.py",
+        "kinematics/analytic.py",
+        "kinematics/angles.py",
+        "runs/atomic.py",
+        "kinematics/kernels.py",
+        "kinematics/objective.py",
+        "kinematics/pose.py",
+        "kinematics/pose_error.py",
+        "runs/records.py",
+        "kinematics/robot.py",
+        "runs/seeding.py",
+        "runs/pose_sets.py",
+        "runs/warmup.py",
         "solvers/__init__.py",
         "solvers/base.py",
         "solvers/registry.py",
@@ -64,24 +73,43 @@ def test_a_solver_job_depends_on_its_solver_alone():
     pso = _rel(iksrc.job_sources("montecarlo", ["PSO"]))
     assert ga ^ pso == {"solvers/ga.py", "solvers/pso.py"}
     hybrid = _rel(iksrc.job_sources("montecarlo", ["PSO+LM"]))
-    assert hybrid - pso == {"solvers/hybrid.py", "solvers/lm.py", "lm.py"}
-    assert {"solvers/lm.py", "lm.py"} <= _rel(iksrc.job_sources("montecarlo", ["LM"]))
+    assert hybrid - pso == {"solvers/hybrid.py", "solvers/lm.py", "solvers/levenberg_marquardt.py"}
+    assert {"solvers/lm.py", "solvers/levenberg_marquardt.py"} <= _rel(
+        iksrc.job_sources("montecarlo", ["LM"])
+    )
     assert {"solvers/alo.py", "solvers/_walks.py"} <= _rel(iksrc.job_sources("montecarlo", ["ALO"]))
     tune = _rel(iksrc.job_sources("tune", ["GA"]))  # the wrapper PSO is imported statically
-    assert {"tuning.py", "solvers/ga.py", "solvers/pso.py"} <= tune
-    assert not {"solvers/gwo.py", "solvers/hybrid.py", "lm.py", "runner.py"} & tune
+    assert {"runs/tuning.py", "solvers/ga.py", "solvers/pso.py"} <= tune
+    assert (
+        not {
+            "solvers/gwo.py",
+            "solvers/hybrid.py",
+            "solvers/levenberg_marquardt.py",
+            "runs/montecarlo.py",
+        }
+        & tune
+    )
 
 
 def test_report_depends_on_every_solver_it_documents_and_its_templates():
     report = _rel(iksrc.job_sources("report", PAPER_SOLVERS))
     assert {f"solvers/{s.lower()}.py" for s in PAPER_SOLVERS} <= report
-    assert {"report/methods.py", "report/templates/report.html.j2", "data/paper.yaml"} <= report
-    assert "report/templates/studies.html.j2" not in report
+    assert {
+        "analysis/report/methods.py",
+        "analysis/report/templates/report.html.j2",
+        "data/paper.yaml",
+    } <= report
+    assert "analysis/report/templates/studies.html.j2" not in report
     templates = {"report.html.j2", "report.tex.j2", "discrepancy_link.html.j2",
                  "discrepancy_link.tex.j2", "methods.txt.j2", "findings.txt.j2"}  # fmt: skip
-    assert {f"report/templates/{t}" for t in templates} <= report
+    assert {f"analysis/report/templates/{t}" for t in templates} <= report
     tables = _rel(iksrc.job_sources("tables"))
-    assert {"tables/registry.py", "tables/ranking.py", "formatting.py", "data/paper.yaml"} <= tables
+    assert {
+        "analysis/tables/registry.py",
+        "analysis/tables/ranking.py",
+        "analysis/formatting.py",
+        "data/paper.yaml",
+    } <= tables
     assert not {p for p in tables if p.startswith("solvers/") or p.startswith("report/")}
 
 
@@ -152,9 +180,9 @@ SYNTHETIC = {
     "DATA = 'data/values.yaml'\ndef helper():\n    pass\n",
     "d.py": "import ikbench.b\n",  # imported by nobody
     "e.py": "import importlib\nimportlib.import_module('ikbench.d')  # not an import statement\n",
-    "report/templates/page.html.j2": "{% include 'part.html.j2' %}\n",
-    "report/templates/part.html.j2": "part\n",
-    "report/templates/unused.html.j2": "\n",
+    "analysis/report/templates/page.html.j2": "{% include 'part.html.j2' %}\n",
+    "analysis/report/templates/part.html.j2": "part\n",
+    "analysis/report/templates/unused.html.j2": "\n",
     "data/values.yaml": "x: 1\n",
     "data/other.yaml": "y: 2\n",
 }
@@ -164,8 +192,8 @@ def test_closure_follows_cycles_and_lazy_imports_of_a_synthetic_package(tmp_path
     root = _package(tmp_path, SYNTHETIC)
     files = _rel(iksrc.job_sources("a", root=root), root)
     assert files == {"__init__.py", "jobs/__init__.py", "jobs/entry.py", "jobs/a.py", "b.py",
-                     "c.py", "report/templates/page.html.j2", "report/templates/part.html.j2",
-                     "data/values.yaml"}  # fmt: skip
+                     "c.py", "analysis/report/templates/page.html.j2",
+                     "analysis/report/templates/part.html.j2", "data/values.yaml"}  # fmt: skip
     assert _rel(iksrc.python_sources(["ikbench.e"], root), root) == {"__init__.py", "e.py"}
 
 
