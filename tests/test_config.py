@@ -374,12 +374,17 @@ def test_every_former_code_default_is_the_schemas():
     assert summary["title"] == "IK-solver league" and summary["alpha"] == 0.05
 
 
-def test_stats_job_takes_every_setting_from_the_rule():
-    """The stats command has no defaults of its own: each value comes from the config."""
+def test_stats_job_takes_every_setting_from_its_spec():
+    """The stats job has no defaults of its own: each value comes from the config, through
+    the rule's spec (a spec without them is a KeyError naming the key)."""
     from ikbench.jobs import stats
+    from ikbench.setup.rule_spec import job_spec
 
-    with pytest.raises(SystemExit):
-        stats.main(["--runs", "r.parquet", "--outdir", "out"])
+    cfg = ikc.load_config(REPO / "config" / "config.yaml")
+    assert job_spec(cfg, "stats") == {"alpha": 0.05, "zero_method": "wilcox",
+                                      "success_mm": 1.0, "success_deg": 1.0}  # fmt: skip
+    with pytest.raises(KeyError, match="alpha"):
+        stats.run({}, {"runs": "r.parquet"}, {"parquet": ["out/a.parquet"]})
 
 
 def test_merged_replaces_non_mappings_and_copies():

@@ -18,24 +18,36 @@ from synthetic_results import shared_bundle
 SPEC = {"best_of": 1000, "best_floor": 1e-3, "explained_factor": 1.5, "alpha": 0.05,
         "max_iterations": 500, "stagnation": 300,
         "zero_method": "wilcox", "titles": {"wrapped": "Wrapped bounds"},
-        "where": {"wrapped": "Eq. 20"}}  # fmt: skip
+        "where": {"wrapped": "Eq. 20"}, "hypotheses": ["wrapped"]}  # fmt: skip
+
+
+def run_stage(built, out, hypothesis_runs):
+    """The stage's three jobs on a results bundle into ``out``, as the workflow runs them
+    (``hypothesis_runs``: the run table of the one hypothesis of SPEC)."""
+    discrepancy_budget.run(SPEC, {"curves": str(built["curves"])},
+                           {"cells": str(out / "budget_cells.csv"),
+                            "shared": str(out / "budget_shared.csv")})  # fmt: skip
+    discrepancy_score.run(SPEC, {"runs": str(built["runs"]), "curves": str(built["curves"]),
+                                 "shared": str(out / "budget_shared.csv"),
+                                 "hypotheses": [str(hypothesis_runs)]},
+                          {"scores": str(out / "scores.csv"), "cells": str(out / "cells.csv"),
+                           "conclusions": str(out / "conclusions.json")})  # fmt: skip
+    discrepancy_figure.run(
+        {},
+        {"curves": str(built["curves"]), "cells": str(out / "budget_cells.csv")},
+        {"png": str(out / "budget.png"), "pdf": str(out / "budget.pdf")},
+    )
 
 
 @pytest.fixture(scope="module")
 def stage(repo_root, tmp_path_factory):
     built = shared_bundle(str(repo_root / "config" / "config.yaml"))
     out = tmp_path_factory.mktemp("discrepancy")
-    discrepancy_budget.run(SPEC, str(built["curves"]), str(out / "budget_cells.csv"),
-                           str(out / "budget_shared.csv"))  # fmt: skip
     # A "hypothesis" that reruns PSO with every f_pose doubled (the other solvers stand in).
     runs = pd.read_parquet(built["runs"])
     wrapped = runs[runs["solver"] == "PSO"].assign(f_pose=lambda f: 2 * f["f_pose"])
     wrapped.to_parquet(out / "wrapped.parquet")
-    discrepancy_score.run(SPEC, str(built["runs"]), str(built["curves"]),
-                          str(out / "budget_shared.csv"), {"wrapped": str(out / "wrapped.parquet")},
-                          str(out / "scores.csv"), str(out / "cells.csv"),
-                          str(out / "conclusions.json"))  # fmt: skip
-    discrepancy_figure.run(str(built["curves"]), str(out / "budget_cells.csv"), str(out))
+    run_stage(built, out, out / "wrapped.parquet")
     with open(repo_root / "config" / "config.yaml", encoding="utf-8") as fh:
         config = yaml.safe_load(fh)
     report = out / "report"
@@ -100,9 +112,14 @@ def test_report_without_the_stage_has_no_section(repo_root, tmp_path):
         config = yaml.safe_load(fh)
     write_report(config, tmp_path / "r.html", tmp_path / "r.tex", built["tables"],
                  built["figures"], built["runs"], pdf=False,
-                 discrepancy_dir=tmp_path / "missing")  # fmt: skip
+                 discrepancy_dir=None)  # fmt: skip
     html = (tmp_path / "r.html").read_text(encoding="utf-8")
     assert "why-differ" not in html
+    with pytest.raises(FileNotFoundError, match=r"discrepancy stage output missing: .*scores\.csv"):
+        write_report(config, tmp_path / "s.html", tmp_path / "s.tex", built["tables"],
+                     built["figures"], built["runs"], pdf=False,
+                     discrepancy_dir=tmp_path / "missing")  # fmt: skip
+    assert not (tmp_path / "s.html").exists()
 
 
 def test_budget_figure_prints_at_the_column_width_with_readable_fonts(repo_root, stage):

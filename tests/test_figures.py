@@ -8,10 +8,11 @@ import pandas as pd
 import pytest
 
 from ikbench.analysis.figures.build import build_figures
+from ikbench.analysis.figures.catalog import figure_stems
 from ikbench.analysis.figures.cd_diagram import cliques
 from ikbench.analysis.figures.convergence import evaluations_to_target, padded_traces
 from ikbench.analysis.figures.distributions import box_stats
-from ikbench.analysis.figures.registry import FIGURES, figure_stems
+from ikbench.analysis.figures.registry import FIGURES
 from ikbench.analysis.figures.style import plt
 from ikbench.analysis.stats import compute_all, write_all
 from ikbench.analysis.study_results import load_inputs

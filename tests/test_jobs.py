@@ -1,17 +1,24 @@
-"""ikbench.jobs: the entry points' shared parts (spec argument, a script job's log file)."""
+"""ikbench.jobs: the one calling convention (run_rule / run_job -> jobs.<rule>.run(spec,
+inputs, outputs)), a job's log file, the rules' specs."""
 
 from __future__ import annotations
 
 import logging
 import re
 import sys
+from types import SimpleNamespace
 
 import pytest
 
 from ikbench.jobs import entry
+from ikbench.setup import rule_spec
 
 
-def test_a_script_job_logs_into_its_log_file_with_the_traceback(tmp_path):
+class _Named(dict):
+    """The part of Snakemake's Namedlist that run_rule reads (items())."""
+
+
+def test_a_job_logs_into_its_log_file_with_the_traceback(tmp_path):
     log = tmp_path / "job.log"
     stdout = sys.stdout
     with pytest.raises(ValueError, match="broken input"):
@@ -29,11 +36,54 @@ def test_a_script_job_logs_into_its_log_file_with_the_traceback(tmp_path):
     assert re.search(r"ikbench\.jobs\.demo INFO done in \d+\.\d s$", line)
 
 
-def test_spec_must_be_a_json_object():
-    parse = entry.parser("demo", None)
-    assert parse.parse_args(["--spec", '{"a": 1}']).spec == {"a": 1}
-    with pytest.raises(SystemExit):
-        parse.parse_args(["--spec", "[1, 2]"])
+def test_run_rule_passes_spec_named_files_and_progress_to_the_rule_module(tmp_path, monkeypatch):
+    """run_rule decodes params.spec, drops the code inputs, keeps single paths as str and
+    lists as lists, and hands protocol.progress_every only to a run() that takes it."""
+    seen = {}
+
+    def fake_run(spec, inputs, outputs, progress_every=0):
+        seen.update(spec=spec, inputs=inputs, outputs=outputs, every=progress_every)
+
+    module = SimpleNamespace(run=fake_run)
+    monkeypatch.setattr(entry.importlib, "import_module",
+                        lambda name: seen.setdefault("module", name) and module)  # fmt: skip
+    smk = SimpleNamespace(
+        rule="montecarlo",
+        params=_Named(spec='{"a":1}'),
+        input=_Named(poses="p.yaml", tuned=[], src=["x.py", "y.py"]),
+        output=_Named(runs="r.parquet", curves="c.parquet"),
+        log=[str(tmp_path / "job.log")],
+        config={"protocol": {"progress_every": 7}},
+    )
+    entry.run_rule(smk)
+    assert seen == {"module": "ikbench.jobs.montecarlo", "spec": {"a": 1},
+                    "inputs": {"poses": "p.yaml", "tuned": []},
+                    "outputs": {"runs": "r.parquet", "curves": "c.parquet"},
+                    "every": 7}  # fmt: skip
+    # a shared job (params.job) and no spec: an empty spec, no progress keyword
+    calls = []
+    module.run = lambda spec, inputs, outputs: calls.append((spec, inputs, outputs))
+    smk.rule, smk.params = "report_pdf", _Named(job="pdf")
+    smk.input, smk.output = _Named(tex="r.tex", src=[]), _Named(pdf="r.pdf")
+    entry.run_rule(smk)
+    assert seen["module"] == "ikbench.jobs.montecarlo" and calls == [
+        ({}, {"tex": "r.tex"}, {"pdf": "r.pdf"})
+    ]
+
+
+def test_every_rule_with_a_spec_has_a_job_module_with_run():
+    import importlib
+    import inspect
+
+    for rule in rule_spec.rules_with_spec():
+        params = list(inspect.signature(importlib.import_module(f"ikbench.jobs.{rule}").run)
+                      .parameters)  # fmt: skip
+        assert params[:3] == ["spec", "inputs", "outputs"], rule
+
+
+def test_job_spec_names_an_unknown_rule():
+    with pytest.raises(ValueError, match="rule 'nope' has no job spec"):
+        rule_spec.job_spec({}, "nope")
 
 
 def test_optional_file():

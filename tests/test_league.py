@@ -13,6 +13,7 @@ from ikbench.runs import league_gather as gather
 from ikbench.runs import league_queries as queries
 from ikbench.runs import league_shard as run
 from ikbench.runs import seeding
+from ikbench.setup import checks
 from ikbench.setup import league_spec as spec
 from ikbench.setup.config import ConfigError
 from ikbench.solvers.peers.analytic_floor import AnalyticFloor
@@ -50,7 +51,7 @@ def test_query_lists_and_shards(league_config):
 def test_bad_league_entries_name_the_key(league_config, change, key):
     league_config["league"].update(change)
     with pytest.raises(ConfigError, match=key):
-        spec.check_league(league_config)
+        checks.check_league(league_config)
 
 
 def test_random_queries_are_reachable_targets_and_extend_a_shorter_set(league_config, ur3):

@@ -173,11 +173,23 @@ def test_markup_and_kendall_tau():
 def test_degenerate_runs_render_with_dashes(tmp_path, config, bundle):
     runs = pd.read_parquet(bundle["runs"])
     runs = runs[(runs.solver != "JADE") & (runs.run < 2)].copy()
-    out = build_bundle(tmp_path, config, n_runs=2, figures=False, runs_frame=runs)
+    out = build_bundle(tmp_path, config, n_runs=2, runs_frame=runs)
     text = (tmp_path / "report" / "report.html").read_text(encoding="utf-8")
     assert "Missing from our runs: JADE" in text
     assert "—" in text and 'id="table-15c"' in text
     assert out["report"][0].exists()
+
+
+def test_a_declared_figure_that_is_absent_stops_the_report_naming_it(tmp_path, config, bundle):
+    """Inside the DAG every figure is a declared input: a missing one is broken wiring, an
+    error naming the file (not an empty image), and no report file is written."""
+    figures = tmp_path / "figures"
+    shutil.copytree(bundle["figures"], figures)
+    (figures / "fig-04-qq.png").unlink()
+    with pytest.raises(FileNotFoundError, match=r"report input missing: .*fig-04-qq\.png"):
+        write_report(config, tmp_path / "r.html", tmp_path / "r.tex", bundle["tables"], figures,
+                     bundle["runs"], pdf=False)  # fmt: skip
+    assert not (tmp_path / "r.html").exists() and not (tmp_path / "r.tex").exists()
 
 
 @pytest.mark.skipif(shutil.which("pdflatex") is None, reason="pdflatex not installed "
@@ -249,5 +261,5 @@ def test_pdf_job_fails_naming_the_tex_without_pdflatex(tmp_path, monkeypatch):
     tex.write_text("\\documentclass{article}\\begin{document}x\\end{document}\n")
     monkeypatch.setattr(latex.shutil, "which", lambda name: None)
     with pytest.raises(SystemExit, match=r"pdflatex not found: .*report\.tex not compiled"):
-        pdf.main(["--tex", str(tex)])
+        pdf.run({}, {"tex": str(tex)}, {"pdf": str(tex.with_suffix(".pdf"))})
     assert not tex.with_suffix(".pdf").exists()

@@ -127,26 +127,19 @@ def test_findings_link_why_differ_only_when_that_section_exists(report, tmp_path
     import pandas as pd
 
     from ikbench.analysis.report.render import render_report
-    from ikbench.jobs import discrepancy_budget, discrepancy_figure, discrepancy_score
-    from test_discrepancy_report import SPEC
+    from test_discrepancy_report import run_stage
 
     built, config = report["bundle"], report["config"]
     inputs = load_inputs(config, built["runs"], lm=built["lm"], trajectory=built["trajectory"],
                          stats=built["stats"])  # fmt: skip
     args = (inputs, built["tables"], built["figures"], tmp_path)
-    html, latex = render_report(*args, discrepancy_dir=tmp_path / "missing")
+    html, latex = render_report(*args, discrepancy_dir=None)
     assert "#why-differ" not in html and "why-differ" not in latex
     out = tmp_path / "discrepancy"
     out.mkdir()
-    discrepancy_budget.run(SPEC, str(built["curves"]), str(out / "budget_cells.csv"),
-                           str(out / "budget_shared.csv"))  # fmt: skip
     runs = pd.read_parquet(built["runs"])
     runs[runs["solver"] == "PSO"].to_parquet(out / "wrapped.parquet")
-    discrepancy_score.run(SPEC, str(built["runs"]), str(built["curves"]),
-                          str(out / "budget_shared.csv"), {"wrapped": str(out / "wrapped.parquet")},
-                          str(out / "scores.csv"), str(out / "cells.csv"),
-                          str(out / "conclusions.json"))  # fmt: skip
-    discrepancy_figure.run(str(built["curves"]), str(out / "budget_cells.csv"), str(out))
+    run_stage(built, out, out / "wrapped.parquet")
     html, latex = render_report(*args, discrepancy_dir=out)
     block = re.search(r'<section class="findings">(.*?)</section>', html, re.S).group(1)
     assert '<a href="#why-differ">' in block and 'id="why-differ"' in html

@@ -126,9 +126,8 @@ def test_montecarlo_and_gather_files(cfg, paper_poses, tmp_path):
             spec = _spec(cfg, solver=solver, block="home", runs=runs)
             out = tmp_path / f"{solver}-{k}.parquet"
             curves = tmp_path / f"{solver}-{k}.curves.parquet"
-            argv = ["--spec", json.dumps(spec), "--poses", str(paper_poses),
-                    "--out", str(out), "--curves", str(curves)]  # fmt: skip
-            assert montecarlo_job.main(argv) == 0
+            montecarlo_job.run(spec, {"poses": str(paper_poses), "tuned": []},
+                               {"runs": str(out), "curves": str(curves)})  # fmt: skip
             paths.append((out, curves))
     gspec = {"study": "paper", "solvers": ["PSO", "GWO"], "poses": ["home"], "runs": 4}
     out, curves_out = tmp_path / "runs.parquet", tmp_path / "curves.parquet"
@@ -253,7 +252,7 @@ def test_pose_set_cli(cfg, tmp_path):
     spec = ikspec.poses_spec(cfg, "workspace")
     spec["generate"]["count"] = 5
     out = tmp_path / "ws.yaml"
-    assert poses_job.main(["--spec", json.dumps(spec), "--out", str(out)]) == 0
+    poses_job.run(spec, {}, {"poses": str(out)})
     assert list(study_poses.read_pose_records(out)) == [f"ws00{i}" for i in range(5)]
 
 

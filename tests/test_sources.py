@@ -110,13 +110,14 @@ def test_report_depends_on_every_solver_it_documents_and_its_templates():
         "analysis/formatting.py",
         "data/paper.yaml",
     } <= tables
-    assert not {p for p in tables if p.startswith("solvers/") or p.startswith("report/")}
+    assert not {p for p in tables if p.startswith(("solvers/", "analysis/report/"))}
 
 
 def test_discrepancy_jobs_do_not_depend_on_the_table_builders():
     for job in ("discrepancy_budget", "discrepancy_score", "discrepancy_figure"):
         files = _rel(iksrc.job_sources(job))
-        assert "data/paper.yaml" in files and not {p for p in files if p.startswith("tables/")}
+        assert "data/paper.yaml" in files
+        assert not {p for p in files if p.startswith("analysis/tables/")}
 
 
 JOBS = sorted(p.stem for p in (PACKAGE / "jobs").glob("*.py") if p.stem not in ("__init__",))
@@ -176,8 +177,8 @@ SYNTHETIC = {
     "jobs/a.py": "from ikbench import b\n",
     "jobs/other.py": "from ikbench.c import helper\n",
     "b.py": "def f():\n    from ikbench.c import helper  # lazy: inside a function\n",
-    "c.py": "from . import b  # a cycle b -> c -> b\nTEMPLATE = 'page.html.j2'\n"
-    "DATA = 'data/values.yaml'\ndef helper():\n    pass\n",
+    "c.py": "from . import b  # a cycle b -> c -> b\nTEMPLATES = ('page.html.j2',)\n"
+    "DATA_FILES = ('values.yaml',)\nNOT_DECLARED = 'unused.html.j2'\ndef helper():\n    pass\n",
     "d.py": "import ikbench.b\n",  # imported by nobody
     "e.py": "import importlib\nimportlib.import_module('ikbench.d')  # not an import statement\n",
     "analysis/report/templates/page.html.j2": "{% include 'part.html.j2' %}\n",
@@ -195,6 +196,31 @@ def test_closure_follows_cycles_and_lazy_imports_of_a_synthetic_package(tmp_path
                      "c.py", "analysis/report/templates/page.html.j2",
                      "analysis/report/templates/part.html.j2", "data/values.yaml"}  # fmt: skip
     assert _rel(iksrc.python_sources(["ikbench.e"], root), root) == {"__init__.py", "e.py"}
+
+
+def test_a_declaration_must_be_a_literal_tuple_of_existing_files(tmp_path):
+    broken = {**SYNTHETIC, "c.py": "NAME = 'page.html.j2'\nTEMPLATES = (NAME,)\n"}
+    root = _package(tmp_path / "literal", broken)
+    with pytest.raises(ValueError, match=r"c\.py: TEMPLATES must be a literal tuple"):
+        iksrc.job_sources("other", root=root)
+    missing = {**SYNTHETIC, "c.py": "DATA_FILES = ('gone.yaml',)\n"}
+    root = _package(tmp_path / "missing", missing)
+    with pytest.raises(ValueError, match=r"DATA_FILES names files that do not exist: \['gone"):
+        iksrc.job_sources("other", root=root)
+
+
+def test_every_template_a_module_names_is_declared_by_that_module():
+    """A .j2 name written anywhere in a module's code (get_template arguments, format tables)
+    is in that module's TEMPLATES, so no template reaches a job without being its input."""
+    for path in sorted(PACKAGE.rglob("*.py")):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        docstrings = {id(n.body[0].value) for n in ast.walk(tree)
+                      if isinstance(n, ast.Module | ast.FunctionDef | ast.ClassDef) and n.body
+                      and isinstance(n.body[0], ast.Expr)}  # fmt: skip
+        named = {node.value for node in ast.walk(tree)
+                 if isinstance(node, ast.Constant) and isinstance(node.value, str)
+                 and node.value.endswith(".j2") and id(node) not in docstrings}  # fmt: skip
+        assert named <= set(iksrc.declared_files(path)["TEMPLATES"]), path
 
 
 def test_each_module_is_parsed_once_and_each_job_computed_once(tmp_path, monkeypatch):

@@ -48,9 +48,10 @@ from ikbench.runs import seeding
 from ikbench.runs.warmup import warm_up_all
 from ikbench.setup import config as config_module
 from ikbench.setup.config import success_limits
-from ikbench.setup.studies import LM, config_hyperparameters
+from ikbench.setup.studies import config_hyperparameters
 from ikbench.solvers import SolverResult
 from ikbench.solvers import levenberg_marquardt as lm
+from ikbench.solvers.registry import LM
 
 __all__ = ["build_parser", "main"]
 

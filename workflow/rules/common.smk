@@ -1,6 +1,8 @@
 # Helpers shared by all stages: paths, wildcard constraints, targets, params and source
 # inputs. All logic lives in the package (ikbench.setup.jobspecs builds every job spec); the functions
-# here only look things up for a job's wildcards. No rule is defined in this file.
+# here only look things up for a job's wildcards. No rule is defined in this file. Every rule
+# runs its job the same way: script workflow/scripts/job.py -> ikbench.jobs.<rule>.run(spec,
+# inputs, outputs), with params.spec = job_spec(<rule>) where the job reads a spec.
 #
 # Layout (root = "results" for the paper reproduction, "results/<study>" for a study):
 #   {root}/poses.yaml                                   pose set of the study (rule poses)
@@ -15,22 +17,17 @@
 # The final outputs are listed in one place, targets.smk (paper_targets for rule all,
 # study_targets for rule studies); a new stage adds its outputs there.
 
-import sys
-from pathlib import Path
-
 from snakemake.logging import logger
 
 from ikbench.setup import config as ikc
 from ikbench.setup import jobspecs as ikspec
+from ikbench.setup import rule_spec as ikrule
 from ikbench.setup import studies as ikstudy
 from ikbench.setup import code_inputs as iksrc
 from ikbench.runs import shards as ikshards
+from ikbench.solvers.registry import base_solver
 from ikbench.setup import league_spec as league_spec
 from ikbench.setup.hypotheses import hypothesis_studies
-
-# The interpreter that runs Snakemake runs every job (python -m ikbench.jobs.<job> ..., and the
-# script: rules' workflow/scripts/<job>.py).
-PYTHON = sys.executable
 
 # The paper, the extra studies and the discrepancy stage's hypotheses (results/discrepancy/<h>).
 STUDIES = {**ikstudy.studies(config), **hypothesis_studies(config)}
@@ -42,8 +39,6 @@ TRAJECTORY_SOLVERS = (
     list(config["trajectory"]["solvers"]) if config["trajectory"]["waypoints"] else []
 )
 COMPILED = f"{PAPER_ROOT}/compile/numba.txt"
-# Progress lines in the logs: not a param (changing it changes no number, so it reruns nothing).
-PROGRESS_EVERY = int(config["protocol"]["progress_every"])
 
 ALL_SOLVERS = sorted(
     {s for st in STUDIES.values() for s in st.solvers}
@@ -79,7 +74,7 @@ def study_outputs(name):
 
 
 def tuning_file(solver):
-    return f"{PAPER_ROOT}/tuning/{ikstudy.base_solver(solver)}.yaml"
+    return f"{PAPER_ROOT}/tuning/{base_solver(solver)}.yaml"
 
 
 REBUILD_TARGETS = {name: [] for name in STUDIES}
@@ -95,19 +90,20 @@ for _name, _study in STUDIES.items() if workflow.is_main_process else ():
 
 
 # ------------------------------------------------------------------------------ inputs
-# Code inputs (ikbench.setup.code_inputs): iksrc.job_sources(<job>) for a job that names no solver; a job
-# of one solver adds that solver's modules (the registry imports a solver's module only when a
-# job asks for that solver).
-def montecarlo_sources(wildcards):
-    return iksrc.job_sources("montecarlo", [wildcards.solver])
+def code_inputs(job, solver_wildcard=None):
+    """The code inputs of a rule's jobs (ikbench.setup.code_inputs): the import closure of
+    ikbench.jobs.<job>, plus the modules of the solver named by the wildcard ``solver_wildcard``
+    (the registry imports a solver's module only when a job asks for that solver)."""
+    if solver_wildcard is None:
+        return iksrc.job_sources(job)
+    return lambda wildcards: iksrc.job_sources(job, [wildcards[solver_wildcard]])
 
 
-def tune_sources(wildcards):
-    return iksrc.job_sources("tune", [wildcards.solver])
-
-
-def trajectory_sources(wildcards):
-    return iksrc.job_sources("trajectory", [wildcards.solver])
+def job_spec(rule):
+    """params.spec of a rule's jobs: the canonical JSON of ikbench.setup.rule_spec.job_spec
+    (sorted keys). Snakemake records it, so changing any value a job uses reruns that job, and
+    only the jobs using it."""
+    return lambda wildcards: ikspec.to_json(ikrule.job_spec(config, rule, dict(wildcards.items())))
 
 
 def montecarlo_tuned(wildcards):
@@ -135,47 +131,7 @@ def trajectory_parts(wildcards):
     return [f"{PAPER_ROOT}/trajectory/{solver}.parquet" for solver in TRAJECTORY_SOLVERS]
 
 
-# ------------------------------------------------------------------------------ params
-# Each job gets its whole description as one canonical JSON string (sorted keys): Snakemake
-# records it, so changing any value a job uses reruns that job (and only the jobs using it).
-def poses_params(wildcards):
-    return ikspec.to_json(ikspec.poses_spec(config, study_of(wildcards)))
-
-
-def montecarlo_params(wildcards):
-    return ikspec.to_json(
-        ikspec.montecarlo_spec(
-            config,
-            study_of(wildcards),
-            wildcards.solver,
-            wildcards.block,
-            wildcards.shard,
-        )
-    )
-
-
-def tuned_option(wildcards, input):
-    return f"--tuned {input.tuned}" if input.tuned else ""
-
-
-def gather_params(wildcards):
-    return ikspec.to_json(ikspec.gather_spec(config, study_of(wildcards)))
-
-
-def lm_params(wildcards):
-    return ikspec.to_json(ikspec.lm_spec(config, study_of(wildcards)))
-
-
-def tune_params(wildcards):
-    return ikspec.to_json(ikspec.tune_spec(config, wildcards.solver))
-
-
-def trajectory_params(wildcards):
-    return ikspec.to_json(ikspec.trajectory_spec(config, wildcards.solver))
-
-
 # ------------------------------------------------------------------------------ league
-league_spec.check_league(config)
 LEAGUE = league_spec.ROOT
 LEAGUE_SOLVERS = league_spec.league_solvers(config)
 # Every league job claims two cores (capped by -c): the timed solvers never share the machine
@@ -190,16 +146,3 @@ def league_shards(wildcards):
         for solver in LEAGUE_SOLVERS
         for shard in league_spec.shard_names(config, solver)
     ]
-
-
-def league_sources(wildcards):
-    return iksrc.job_sources("league_shard", [wildcards.league_solver])
-
-
-def league_shard_params(wildcards):
-    return ikspec.to_json(league_spec.shard_spec(config, wildcards.league_solver, wildcards.shard))
-
-
-def league_table_folder(wildcards, output):
-    """The league's results folder (the page job writes its CSVs and figure there)."""
-    return str(Path(output.table).parent)

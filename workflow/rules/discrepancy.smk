@@ -10,7 +10,7 @@ rule discrepancy_budget:
     """
     input:
         curves=f"{PAPER_ROOT}/curves.parquet",
-        src=iksrc.job_sources("discrepancy_budget"),
+        src=code_inputs("discrepancy_budget"),
     output:
         cells=DISCREPANCY_OUT["cells"],
         shared=DISCREPANCY_OUT["shared"],
@@ -19,9 +19,9 @@ rule discrepancy_budget:
     benchmark:
         f"{PAPER_ROOT}/benchmarks/discrepancy/budget.tsv"
     params:
-        spec=ikspec.to_json(budget_spec(config)),
+        spec=job_spec("discrepancy_budget"),
     script:
-        "../scripts/discrepancy_budget.py"
+        "../scripts/job.py"
 
 
 rule discrepancy_score:
@@ -32,7 +32,7 @@ rule discrepancy_score:
         curves=f"{PAPER_ROOT}/curves.parquet",
         shared=DISCREPANCY_OUT["shared"],
         hypotheses=hypothesis_runs,
-        src=iksrc.job_sources("discrepancy_score"),
+        src=code_inputs("discrepancy_score"),
     output:
         scores=DISCREPANCY_OUT["scores"],
         cells=DISCREPANCY_OUT["score_cells"],
@@ -42,10 +42,9 @@ rule discrepancy_score:
     benchmark:
         f"{PAPER_ROOT}/benchmarks/discrepancy/score.tsv"
     params:
-        spec=ikspec.to_json(stage_spec(config)),
-        pairs=hypothesis_pairs,
+        spec=job_spec("discrepancy_score"),
     script:
-        "../scripts/discrepancy_score.py"
+        "../scripts/job.py"
 
 
 rule discrepancy_figure:
@@ -54,7 +53,7 @@ rule discrepancy_figure:
     input:
         curves=f"{PAPER_ROOT}/curves.parquet",
         cells=DISCREPANCY_OUT["cells"],
-        src=iksrc.job_sources("discrepancy_figure"),
+        src=code_inputs("discrepancy_figure"),
     output:
         png=DISCREPANCY_OUT["png"],
         pdf=DISCREPANCY_OUT["pdf"],
@@ -62,7 +61,5 @@ rule discrepancy_figure:
         f"{PAPER_ROOT}/logs/discrepancy/figure.log",
     benchmark:
         f"{PAPER_ROOT}/benchmarks/discrepancy/figure.tsv"
-    params:
-        outdir=figures_folder,
     script:
-        "../scripts/discrepancy_figure.py"
+        "../scripts/job.py"

@@ -10,7 +10,7 @@ rule figures:
         lm=f"{PAPER_ROOT}/lm.parquet",
         trajectory=paper_trajectory,
         stats=stats_files(PAPER_ROOT),
-        src=iksrc.job_sources("figures"),
+        src=code_inputs("figures"),
     output:
         png=[
             report(
@@ -28,8 +28,6 @@ rule figures:
     benchmark:
         f"{PAPER_ROOT}/benchmarks/figures.tsv"
     params:
-        config=figures_config,
-        outdir=figures_folder,
-        targets=ECDF_TARGETS,
+        spec=job_spec("figures"),
     script:
-        "../scripts/figures.py"
+        "../scripts/job.py"

@@ -7,7 +7,7 @@ rule gather:
     input:
         runs=gather_runs,
         curves=gather_curves,
-        src=iksrc.job_sources("gather"),
+        src=code_inputs("gather"),
     output:
         runs="{root}/runs.parquet",
         curves="{root}/curves.parquet",
@@ -16,8 +16,6 @@ rule gather:
     benchmark:
         "{root}/benchmarks/gather.tsv"
     params:
-        spec=gather_params,
-    shell:
-        "{PYTHON:q} -m ikbench.jobs.gather --spec {params.spec:q} --runs {input.runs:q}"
-        " --curves {input.curves:q} --out {output.runs:q} --curves-out {output.curves:q}"
-        " > {log:q} 2>&1"
+        spec=job_spec("gather"),
+    script:
+        "../scripts/job.py"

@@ -1,5 +1,5 @@
 # The IK-solver league (config key `league`): `snakemake -c2 league` -> report/league.html.
-# Rules only wire files to ikbench.analysis.league; every spec comes from ikbench.setup.league_spec.
+# Rules only wire files to the league's jobs; every spec comes from ikbench.setup.league_spec.
 #   results/league/queries.parquet                 the paired queries (rule league_queries)
 #   results/league/shards/{solver}/{shard}.parquet one job: a solver on a range of queries
 #   results/league/runs.parquet                    all shards (rule league_gather)
@@ -9,16 +9,15 @@
 rule league_queries:
     """The paired queries: paper poses, the workspace set and the random configurations."""
     input:
-        src=iksrc.job_sources("league_queries"),
+        src=code_inputs("league_queries"),
     output:
-        f"{LEAGUE}/queries.parquet",
+        queries=f"{LEAGUE}/queries.parquet",
     log:
         f"{LEAGUE}/logs/queries.log",
     params:
-        spec=ikspec.to_json(league_spec.queries_spec(config)),
-    shell:
-        "{PYTHON:q} -m ikbench.jobs.league_queries --spec {params.spec:q} --out {output:q}"
-        " > {log:q} 2>&1"
+        spec=job_spec("league_queries"),
+    script:
+        "../scripts/job.py"
 
 
 rule league_shard:
@@ -26,9 +25,9 @@ rule league_shard:
     input:
         queries=f"{LEAGUE}/queries.parquet",
         compiled=COMPILED,
-        src=league_sources,
+        src=code_inputs("league_shard", "league_solver"),
     output:
-        f"{LEAGUE}/shards/{{league_solver}}/{{shard}}.parquet",
+        shard=f"{LEAGUE}/shards/{{league_solver}}/{{shard}}.parquet",
     log:
         f"{LEAGUE}/logs/shards/{{league_solver}}/{{shard}}.log",
     benchmark:
@@ -37,33 +36,31 @@ rule league_shard:
         league_solver=ikspec.name_regex(LEAGUE_SOLVERS),
     threads: LEAGUE_THREADS
     params:
-        spec=league_shard_params,
-    shell:
-        "{PYTHON:q} -m ikbench.jobs.league_shard --spec {params.spec:q} --queries {input.queries:q}"
-        " --progress-every 1000 --out {output:q} > {log:q} 2>&1"
+        spec=job_spec("league_shard"),
+    script:
+        "../scripts/job.py"
 
 
 rule league_gather:
     """results/league/runs.parquet: every shard, checked complete."""
     input:
         shards=league_shards,
-        src=iksrc.job_sources("league_gather"),
+        src=code_inputs("league_gather"),
     output:
-        f"{LEAGUE}/runs.parquet",
+        runs=f"{LEAGUE}/runs.parquet",
     log:
         f"{LEAGUE}/logs/gather.log",
     params:
-        spec=ikspec.to_json(league_spec.gather_spec(config)),
-    shell:
-        "{PYTHON:q} -m ikbench.jobs.league_gather --spec {params.spec:q} --shards {input.shards:q}"
-        " --out {output:q} > {log:q} 2>&1"
+        spec=job_spec("league_gather"),
+    script:
+        "../scripts/job.py"
 
 
 rule league_page:
     """League table, goal check, paired tests, ECDF figure and report/league.html."""
     input:
         runs=f"{LEAGUE}/runs.parquet",
-        src=iksrc.job_sources("league_page"),
+        src=code_inputs("league_page"),
     output:
         html="report/league.html",
         table=f"{LEAGUE}/league_table.csv",
@@ -71,10 +68,9 @@ rule league_page:
     log:
         f"{LEAGUE}/logs/page.log",
     params:
-        spec=ikspec.to_json(league_spec.summary_spec(config)),
-        outdir=league_table_folder,
+        spec=job_spec("league_page"),
     script:
-        "../scripts/league_page.py"
+        "../scripts/job.py"
 
 
 rule league:

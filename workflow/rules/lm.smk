@@ -6,15 +6,14 @@ rule lm:
     input:
         poses="{root}/poses.yaml",
         compiled=COMPILED,
-        src=iksrc.job_sources("lm"),
+        src=code_inputs("lm"),
     output:
-        "{root}/lm.parquet",
+        lm="{root}/lm.parquet",
     log:
         "{root}/logs/lm.log",
     benchmark:
         "{root}/benchmarks/lm.tsv"
     params:
-        spec=lm_params,
-    shell:
-        "{PYTHON:q} -m ikbench.jobs.lm --spec {params.spec:q} --poses {input.poses:q}"
-        " --out {output:q} > {log:q} 2>&1"
+        spec=job_spec("lm"),
+    script:
+        "../scripts/job.py"

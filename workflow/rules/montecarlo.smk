@@ -5,31 +5,31 @@ rule compile:
     """Compile every numba kernel into the on-disk cache once, before the first jobs start in
     parallel. It has no code inputs on purpose: each consumer lists its own sources (so a code
     change reruns exactly the jobs that import the changed module), and a job whose kernels are
-    stale recompiles them under a file lock (ikbench.runs.warmup.warm_up_lock), one process at a time.
-    (A compile rule with code inputs would rerun on every code change and rerun every consumer;
-    ancient() avoids that but makes Snakemake 9.27 skip consumers whose outputs are missing
-    whenever compile itself must run.)"""
+    stale recompiles them under a file lock (ikbench.runs.warmup.warm_up_lock), one process at
+    a time. (A compile rule with code inputs would rerun on every code change and rerun every
+    consumer; ancient() avoids that but makes Snakemake 9.27 skip consumers whose outputs are
+    missing whenever compile itself must run.)"""
     output:
-        COMPILED,
+        flag=COMPILED,
     log:
         f"{PAPER_ROOT}/logs/compile.log",
-    shell:
-        "{PYTHON:q} -m ikbench.jobs.compile --out {output:q} > {log:q} 2>&1"
+    script:
+        "../scripts/job.py"
 
 
 rule poses:
     """The study's pose set: configured poses with their analytic-IK certificate, or a
     generated workspace set (names known from the config)."""
     input:
-        src=iksrc.job_sources("poses"),
+        src=code_inputs("poses"),
     output:
-        "{root}/poses.yaml",
+        poses="{root}/poses.yaml",
     log:
         "{root}/logs/poses.log",
     params:
-        spec=poses_params,
-    shell:
-        "{PYTHON:q} -m ikbench.jobs.poses --spec {params.spec:q} --out {output:q} > {log:q} 2>&1"
+        spec=job_spec("poses"),
+    script:
+        "../scripts/job.py"
 
 
 rule montecarlo:
@@ -38,7 +38,7 @@ rule montecarlo:
         poses="{root}/poses.yaml",
         compiled=COMPILED,
         tuned=montecarlo_tuned,
-        src=montecarlo_sources,
+        src=code_inputs("montecarlo", "solver"),
     output:
         runs="{root}/shards/{solver}/{block}/{shard}.parquet",
         curves="{root}/shards/{solver}/{block}/{shard}.curves.parquet",
@@ -47,9 +47,6 @@ rule montecarlo:
     benchmark:
         "{root}/benchmarks/montecarlo/{solver}/{block}/{shard}.tsv"
     params:
-        spec=montecarlo_params,
-        tuned=tuned_option,
-    shell:
-        "{PYTHON:q} -m ikbench.jobs.montecarlo --spec {params.spec:q} --poses {input.poses:q}"
-        " {params.tuned} --progress-every {PROGRESS_EVERY} --out {output.runs:q}"
-        " --curves {output.curves:q} > {log:q} 2>&1"
+        spec=job_spec("montecarlo"),
+    script:
+        "../scripts/job.py"

@@ -23,13 +23,9 @@ rule report:
     benchmark:
         f"{PAPER_ROOT}/benchmarks/report.tsv"
     params:
-        config=report_config,
-        tables=input_tables_folder,
-        figures=input_figures_folder,
-        benchmarks=f"{PAPER_ROOT}/benchmarks",
-        discrepancy=input_discrepancy_folder,
+        spec=job_spec("report"),
     script:
-        "../scripts/report.py"
+        "../scripts/job.py"
 
 
 rule report_pdf:
@@ -37,13 +33,15 @@ rule report_pdf:
     input:
         tex=rules.report.output.tex,
         figures=rules.figures.output.pdf,
-        src=iksrc.job_sources("pdf"),
+        src=code_inputs("pdf"),
     output:
-        "report/report.pdf",
+        pdf="report/report.pdf",
     log:
         f"{PAPER_ROOT}/logs/report_pdf.log",
-    shell:
-        "{PYTHON:q} -m ikbench.jobs.pdf --tex {input.tex:q} > {log:q} 2>&1"
+    params:
+        job="pdf",
+    script:
+        "../scripts/job.py"
 
 
 # ------------------------------------------------------------------------------ studies report
@@ -54,7 +52,7 @@ rule studies_report:
     """report/studies.html and .tex: one section per study group."""
     input:
         results=studies_report_inputs,
-        src=iksrc.job_sources("studies_report"),
+        src=code_inputs("studies_report"),
     output:
         html=report("report/studies.html", caption="../report/studies.rst", category="Studies"),
         tex="report/studies.tex",
@@ -64,10 +62,9 @@ rule studies_report:
     benchmark:
         "report/benchmarks/studies.tsv"
     params:
-        config=studies_config,
-        roots=studies_roots,
+        spec=job_spec("studies_report"),
     script:
-        "../scripts/studies_report.py"
+        "../scripts/job.py"
 
 
 rule studies_pdf:
@@ -75,10 +72,12 @@ rule studies_pdf:
     input:
         tex=rules.studies_report.output.tex,
         figures=rules.studies_report.output.figures,
-        src=iksrc.job_sources("pdf"),
+        src=code_inputs("pdf"),
     output:
-        "report/studies.pdf",
+        pdf="report/studies.pdf",
     log:
         "report/logs/studies_pdf.log",
-    shell:
-        "{PYTHON:q} -m ikbench.jobs.pdf --tex {input.tex:q} > {log:q} 2>&1"
+    params:
+        job="pdf",
+    script:
+        "../scripts/job.py"

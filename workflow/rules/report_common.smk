@@ -1,25 +1,19 @@
 # Helpers of the analysis and report stages (stats, tables, figures, discrepancy, report):
-# file lists, source inputs and params. Included from the Snakefile after common.smk; no rule is
+# file lists and source inputs. Included from the Snakefile after common.smk; no rule is
 # defined here.
 
-from ikbench.setup.hypotheses import PREFIX, budget_spec, hypothesis_names, stage_spec
-from ikbench.analysis.figures.registry import figure_stems
+from pathlib import Path
+
+from ikbench.setup.hypotheses import hypothesis_names
+from ikbench.analysis.figures.catalog import figure_stems
 from ikbench.analysis.stats import STATS_TABLES
 from ikbench.analysis.tables.registry import table_stems
 
 TABLE_STEMS = table_stems()
 FIGURE_STEMS = figure_stems()
-# The report documents each solver the paper study runs (its defaults and the "Choices" of its
-# module docstring): its code inputs hold those solvers' modules.
+# The report documents each solver the paper study runs (its defaults and choices): its code
+# inputs hold those solvers' modules.
 REPORT_SRC = iksrc.job_sources("report", STUDIES[ikstudy.PAPER].solvers)
-# The config sections each report-side job reads (ikc.config_view also drops the keys that
-# only shape logs). The studies section is left out of the paper's, so adding a study does
-# not rerun the paper's tables, figures or report; report (the title) only reaches the report.
-TABLES_CONFIG_KEYS = ("robot", "poses", "trajectory", "statistics")
-FIGURES_CONFIG_KEYS = ("robot", "poses", "trajectory")
-REPORT_CONFIG_KEYS = ("robot", "poses", "trajectory", "objective", "lm", "solvers", "protocol",
-                      "tuning", "statistics", "report")  # fmt: skip
-ECDF_TARGETS = ikspec.to_json(config["report"]["ecdf_targets"])
 
 
 def stats_files(root, suffix=".parquet"):
@@ -36,27 +30,9 @@ def paper_benchmarks(wildcards):
         for s in shards
     ]
     files += [f"{bench}/{name}.tsv" for name in ("gather", "lm", "stats", "tables", "figures")]
-    files += [f"{bench}/tune/{ikstudy.base_solver(s)}.tsv" for s in TUNING_SOLVERS]
+    files += [f"{bench}/tune/{base_solver(s)}.tsv" for s in TUNING_SOLVERS]
     files += [f"{bench}/trajectory/{s}.tsv" for s in TRAJECTORY_SOLVERS]
     return files + [f"{bench}/discrepancy/{name}.tsv" for name in ("budget", "score", "figure")]
-
-
-def tables_config(wildcards):
-    """The config sections the tables read, as canonical JSON (a rule param)."""
-    return ikspec.to_json(ikc.config_view(config, TABLES_CONFIG_KEYS))
-
-
-def figures_config(wildcards):
-    return ikspec.to_json(ikc.config_view(config, FIGURES_CONFIG_KEYS))
-
-
-def report_config(wildcards):
-    return ikspec.to_json(ikc.config_view(config, REPORT_CONFIG_KEYS))
-
-
-def studies_config(wildcards):
-    """The report's config sections plus `studies` (the studies report reads both)."""
-    return ikspec.to_json(ikc.config_view(config, REPORT_CONFIG_KEYS + ("studies",)))
 
 
 def paper_trajectory(wildcards):
@@ -65,31 +41,6 @@ def paper_trajectory(wildcards):
 
 def paper_tuning(wildcards):
     return [tuning_file(s) for s in TUNING_SOLVERS]
-
-
-def folder_of(files):
-    """The directory of a file, or of the first file of a list of inputs or outputs."""
-    return str(Path(files if isinstance(files, str) else files[0]).parent)
-
-
-def tables_folder(wildcards, output):
-    return folder_of(output.csv)
-
-
-def figures_folder(wildcards, output):
-    return folder_of(output.png)
-
-
-def input_tables_folder(wildcards, input):
-    return folder_of(input.tables)
-
-
-def input_figures_folder(wildcards, input):
-    return folder_of(input.figures)
-
-
-def input_discrepancy_folder(wildcards, input):
-    return folder_of(input.discrepancy)
 
 
 def studies_report_inputs(wildcards):
@@ -104,11 +55,6 @@ def studies_report_inputs(wildcards):
         ]
         files += stats_files(root)
     return files
-
-
-def studies_roots(wildcards):
-    """{study: results folder} of every extra study for the studies job."""
-    return {name: ikstudy.study_root(name) for name in EXTRA_STUDIES}
 
 
 # ------------------------------------------------------------------------------ discrepancy
@@ -127,11 +73,3 @@ DISCREPANCY_OUT = {
 
 def hypothesis_runs(wildcards):
     return [f"{ikstudy.study_root(name)}/runs.parquet" for name in HYPOTHESES]
-
-
-def hypothesis_pairs(wildcards, input):
-    """{hypothesis name: its runs.parquet} for the score job."""
-    return {
-        name.removeprefix(PREFIX): path
-        for name, path in zip(HYPOTHESES, input.hypotheses, strict=True)
-    }

@@ -7,7 +7,7 @@ rule stats:
     thresholds."""
     input:
         runs="{root}/runs.parquet",
-        src=iksrc.job_sources("stats"),
+        src=code_inputs("stats"),
     output:
         parquet=[f"{{root}}/stats/{name}.parquet" for name in STATS_TABLES],
         csv=[f"{{root}}/stats/{name}.csv" for name in STATS_TABLES],
@@ -16,11 +16,6 @@ rule stats:
     benchmark:
         "{root}/benchmarks/stats.tsv"
     params:
-        alpha=config["statistics"]["alpha"],
-        zero_method=config["statistics"]["zero_method"],
-        success_mm=config["statistics"]["success_position_mm"],
-        success_deg=config["statistics"]["success_rotation_deg"],
-    shell:
-        "{PYTHON:q} -m ikbench.jobs.stats --runs {input.runs:q} --outdir {wildcards.root}/stats"
-        " --alpha {params.alpha} --zero-method {params.zero_method}"
-        " --success-mm {params.success_mm} --success-deg {params.success_deg} > {log:q} 2>&1"
+        spec=job_spec("stats"),
+    script:
+        "../scripts/job.py"

@@ -10,7 +10,7 @@ rule tables:
         trajectory=paper_trajectory,
         tuning=paper_tuning,
         stats=stats_files(PAPER_ROOT),
-        src=iksrc.job_sources("tables"),
+        src=code_inputs("tables"),
     output:
         csv=[f"{PAPER_ROOT}/tables/{s}.csv" for s in TABLE_STEMS],
         tex=[f"{PAPER_ROOT}/tables/{s}.tex" for s in TABLE_STEMS],
@@ -29,7 +29,6 @@ rule tables:
     benchmark:
         f"{PAPER_ROOT}/benchmarks/tables.tsv"
     params:
-        config=tables_config,
-        outdir=tables_folder,
+        spec=job_spec("tables"),
     script:
-        "../scripts/tables.py"
+        "../scripts/job.py"

@@ -6,29 +6,27 @@ rule trajectory:
     input:
         compiled=COMPILED,
         tuned=trajectory_tuned,
-        src=trajectory_sources,
+        src=code_inputs("trajectory", "solver"),
     output:
-        f"{PAPER_ROOT}/trajectory/{{solver}}.parquet",
+        trajectory=f"{PAPER_ROOT}/trajectory/{{solver}}.parquet",
     log:
         f"{PAPER_ROOT}/logs/trajectory/{{solver}}.log",
     benchmark:
         f"{PAPER_ROOT}/benchmarks/trajectory/{{solver}}.tsv"
     params:
-        spec=trajectory_params,
-        tuned=tuned_option,
-    shell:
-        "{PYTHON:q} -m ikbench.jobs.trajectory --spec {params.spec:q} {params.tuned}"
-        " --out {output:q} > {log:q} 2>&1"
+        spec=job_spec("trajectory"),
+    script:
+        "../scripts/job.py"
 
 
 rule trajectory_gather:
     """results/trajectory.parquet: one row per solver x run x waypoint."""
     input:
         parts=trajectory_parts,
-        src=iksrc.job_sources("trajectory_gather"),
+        src=code_inputs("trajectory_gather"),
     output:
-        f"{PAPER_ROOT}/trajectory.parquet",
+        trajectory=f"{PAPER_ROOT}/trajectory.parquet",
     log:
         f"{PAPER_ROOT}/logs/trajectory_gather.log",
-    shell:
-        "{PYTHON:q} -m ikbench.jobs.trajectory_gather {input.parts:q} --out {output:q} > {log:q} 2>&1"
+    script:
+        "../scripts/job.py"

@@ -5,7 +5,7 @@ rule tune:
     """Tuned hyperparameters of one solver and the trace of every candidate evaluated."""
     input:
         compiled=COMPILED,
-        src=tune_sources,
+        src=code_inputs("tune", "solver"),
     output:
         yaml=f"{PAPER_ROOT}/tuning/{{solver}}.yaml",
         trace=f"{PAPER_ROOT}/tuning/{{solver}}.trace.csv",
@@ -14,7 +14,6 @@ rule tune:
     benchmark:
         f"{PAPER_ROOT}/benchmarks/tune/{{solver}}.tsv"
     params:
-        spec=tune_params,
-    shell:
-        "{PYTHON:q} -m ikbench.jobs.tune --spec {params.spec:q} --out {output.yaml:q}"
-        " --trace {output.trace:q} > {log:q} 2>&1"
+        spec=job_spec("tune"),
+    script:
+        "../scripts/job.py"

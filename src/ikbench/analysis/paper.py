@@ -12,13 +12,16 @@ from importlib import resources
 import pandas as pd
 import yaml
 
+# Package data this module reads (a code input of every job that imports it).
+DATA_FILES = ("paper.yaml",)
+
 __all__ = ["load_paper", "paper_number", "paper_solvers", "paper_poses", "pose_label", "caption"]
 
 
 @lru_cache(maxsize=1)
 def load_paper() -> dict:
     """The parsed paper.yaml (cached; do not mutate)."""
-    text = resources.files("ikbench").joinpath("data/paper.yaml").read_text(encoding="utf-8")
+    text = resources.files("ikbench").joinpath("data", DATA_FILES[0]).read_text(encoding="utf-8")
     return yaml.safe_load(text)
 
 

@@ -1,8 +1,9 @@
 """Everything a table or figure builder reads, loaded once: config, runs, curves, LM, trajectory,
 statistics and tuning results of one study.
 
-Any input may be absent (None or an empty frame): builders then render the paper's values with
-em dashes for ours instead of failing.
+An input the study does not have is passed as None (an empty frame: e.g. no trajectory task);
+builders then render the paper's values with em dashes for ours. A path that is given but
+absent is an error naming it: inside the workflow every given path is a declared input.
 """
 
 from __future__ import annotations
@@ -63,11 +64,14 @@ class Inputs:
 
 
 def read_frame(path: str | os.PathLike | None, study: str | None = None) -> pd.DataFrame:
-    """A Parquet (or CSV) file as a DataFrame; empty if path is None or missing. Rows of other
-    studies are dropped when the frame has a study column."""
-    if path is None or not Path(path).exists():
+    """A Parquet (or CSV) file as a DataFrame; empty if path is None (an input the study does
+    not have, e.g. no trajectory task); FileNotFoundError naming a given path that is absent.
+    Rows of other studies are dropped when the frame has a study column."""
+    if path is None:
         return pd.DataFrame()
     path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"input missing: {path}")
     frame = pd.read_csv(path) if path.suffix == ".csv" else pd.read_parquet(path)
     if study is not None and "study" in frame.columns and frame["study"].nunique() > 1:
         frame = frame[frame["study"] == study]
@@ -124,7 +128,7 @@ def load_inputs(
     tuning: Iterable[str | os.PathLike] = (),
     study: str = "paper",
 ) -> Inputs:
-    """Load the files of one study (missing files give empty frames)."""
+    """Load the files of one study (None gives an empty frame; a missing file is an error)."""
     return Inputs(
         config=config,
         runs=read_frame(runs, study),

@@ -1,5 +1,5 @@
-"""Rule discrepancy_budget (script: workflow/scripts/discrepancy_budget.py): the per-cell
-matched budgets of the paper study's curves and the common / per-solver budgets."""
+"""Rule discrepancy_budget: the per-cell matched budgets of the paper study's curves and the
+common / per-solver budgets."""
 
 from __future__ import annotations
 
@@ -17,13 +17,14 @@ __all__ = ["run"]
 log = logging.getLogger("ikbench.jobs.discrepancy_budget")
 
 
-def run(spec: Mapping, curves_path: str, cells_out: str, shared_out: str) -> None:
-    """Per-cell matched budgets and the common / per-solver budgets with the paper's times."""
-    curves = pd.read_parquet(curves_path)
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """Per-cell matched budgets and the common / per-solver budgets with the paper's times.
+    spec: setup.hypotheses.budget_spec; inputs["curves"]; outputs: cells, shared."""
+    curves = pd.read_parquet(inputs["curves"])
     cells = budget.curve_cells(curves)
     paper = paper_cells(sorted(curves["pose"].unique()))
     table = budget.budget_table(cells, paper, spec["best_of"], spec["best_floor"])
     shared = budget.shared_budgets(cells, paper, spec["best_of"], spec["best_floor"])
-    write_csv(table, cells_out)
-    write_csv(shared, shared_out)
+    write_csv(table, outputs["cells"])
+    write_csv(shared, outputs["shared"])
     log.info("matched budgets of %d cells; common %s", len(table), shared.iloc[0].to_dict())

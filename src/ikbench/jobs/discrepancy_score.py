@@ -1,4 +1,4 @@
-"""Rule discrepancy_score (script: workflow/scripts/discrepancy_score.py): the hypothesis x score
+"""Rule discrepancy_score: the hypothesis x score
 table, its per-cell table, and the paper's statistics under the best-scoring hypothesis."""
 
 from __future__ import annotations
@@ -46,12 +46,13 @@ def _variants(runs_path, curves_path, shared_path, hypotheses: Mapping[str, str]
     return out
 
 
-def run(spec: Mapping, runs_path: str, curves_path: str, shared_path: str,
-              hypotheses: Mapping[str, str], scores_out: str, cells_out: str,
-              conclusions_out: str) -> None:  # fmt: skip
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
     """The score table of every variant, its per-cell table, and the paper's statistics under
-    the best-scoring variant (conclusions)."""
-    by_variant = _variants(runs_path, curves_path, shared_path, hypotheses)
+    the best-scoring variant. spec: setup.hypotheses.stage_spec (``hypotheses``: their names,
+    in the order of inputs["hypotheses"]); inputs: runs, curves, shared, hypotheses (their run
+    tables); outputs: scores, cells, conclusions."""
+    hypotheses = dict(zip(spec["hypotheses"], inputs["hypotheses"], strict=True))
+    by_variant = _variants(inputs["runs"], inputs["curves"], inputs["shared"], hypotheses)
     titles = {"protocol": "The protocol as printed (our full run)", **BUDGET_VARIANTS,
               **spec.get("titles", {})}  # fmt: skip
     scores, cells = score_table(by_variant, titles, spec["best_of"], spec["best_floor"],
@@ -64,9 +65,9 @@ def run(spec: Mapping, runs_path: str, curves_path: str, shared_path: str,
         k: spec.get(k)
         for k in ("best_of", "best_floor", "explained_factor", "max_iterations", "stagnation")
     }
-    write_csv(scores, scores_out)
-    write_csv(cells, cells_out)
-    with atomic_output(conclusions_out) as tmp:
+    write_csv(scores, outputs["scores"])
+    write_csv(cells, outputs["cells"])
+    with atomic_output(outputs["conclusions"]) as tmp:
         with open(tmp, "w", encoding="utf-8") as fh:
             json.dump(result, fh, indent=1, sort_keys=True)
     log.info("scores:\n%s", scores[["hypothesis", "score", "cells_explained", "rejected"]])

@@ -1,66 +1,61 @@
-"""What every job entry point shares: the --spec argument, logging and timing of ``main``, and
-the log file of a ``script:`` job."""
+"""The one way a rule reaches its code: :func:`run_rule`, called by the workflow's single
+script (workflow/scripts/job.py), runs ``ikbench.jobs.<rule>.run(spec, inputs, outputs)``.
+
+* ``spec``: the rule's ``params.spec``, the job's canonical JSON spec
+  (:func:`ikbench.setup.jobspecs.job_spec`), decoded; ``{}`` for a rule without one.
+* ``inputs`` / ``outputs``: the rule's *named* input and output files as a plain dict, a name
+  -> a path (str) or a list of paths; the code inputs (``src``) are left out.
+* the job's log file is the rule's first ``log:`` file (stdout, stderr, log lines and the
+  traceback of an error go there), ended by the job's wall time.
+
+Settings that only shape a log (``protocol.progress_every``) reach a job whose ``run`` takes a
+``progress_every`` keyword from the workflow config, not from its spec: changing them reruns
+nothing.
+"""
 
 from __future__ import annotations
 
-import argparse
 import contextlib
+import importlib
+import inspect
 import json
 import logging
 import sys
 import time
 import traceback
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Iterator, Mapping
 
 from ikbench.jobs.joblog import setup_logging
 
-__all__ = ["spec_argument", "parser", "run_main", "logged_to", "optional_file"]
+__all__ = ["run_rule", "named_files", "logged_to", "optional_file"]
+
+CODE_INPUT = "src"  # the name of every rule's code inputs (ikbench.setup.code_inputs)
 
 
-def spec_argument(text: str) -> dict:
-    """argparse type of --spec: a JSON object."""
-    spec = json.loads(text)
-    if not isinstance(spec, dict):
-        raise argparse.ArgumentTypeError("--spec must be a JSON object")
-    return spec
-
-
-def parser(job: str, description: str | None, spec: bool = True) -> argparse.ArgumentParser:
-    """The parser of ``python -m ikbench.jobs.<job>``, with --spec (a JSON object) if ``spec``."""
-    result = argparse.ArgumentParser(prog=f"python -m ikbench.jobs.{job}", description=description)
-    if spec:
-        result.add_argument("--spec", type=spec_argument, required=True, help="the job's spec")
-    return result
-
-
-@contextlib.contextmanager
-def _timed(job: str) -> Iterator[None]:
-    """Set up the log lines (INFO, to the current stdout) and log the job's wall time at its end."""
-    setup_logging()
-    started = time.perf_counter()
-    yield
-    logging.getLogger(f"ikbench.jobs.{job}").info("done in %.1f s", time.perf_counter() - started)
-
-
-def run_main(job: str, parse: argparse.ArgumentParser, work: Callable[[argparse.Namespace], None],
-             argv: Sequence[str] | None = None) -> int:  # fmt: skip
-    """Parse ``argv``, log INFO lines to stdout, run ``work(args)`` and log its wall time."""
-    args = parse.parse_args(argv)
-    with _timed(job):
-        work(args)
-    return 0
+def named_files(files, drop: tuple[str, ...] = ()) -> dict[str, str | list[str]]:
+    """The named entries of a Snakemake input/output list as a dict: a name -> its path, or
+    its list of paths where the entry holds a list (an input function, a list of outputs)."""
+    named: dict[str, str | list[str]] = {}
+    for name, value in files.items():
+        if name in drop:
+            continue
+        named[name] = str(value) if isinstance(value, str) else [str(v) for v in value]
+    return named
 
 
 @contextlib.contextmanager
 def logged_to(path: str, job: str) -> Iterator[None]:
-    """Send stdout, stderr and the log lines of a ``script:`` job to its log file ``path``
-    (truncated), with the traceback of an error, and log the job's wall time."""
+    """Send stdout, stderr and the log lines of a job to its log file ``path`` (truncated),
+    with the traceback of an error, and log the job's wall time at its end."""
     with open(path, "w", encoding="utf-8") as fh:
         saved = sys.stdout, sys.stderr
         sys.stdout = sys.stderr = fh
         try:
-            with _timed(job):
-                yield
+            setup_logging()
+            started = time.perf_counter()
+            yield
+            elapsed = time.perf_counter() - started
+            logging.getLogger(f"ikbench.jobs.{job}").info("done in %.1f s", elapsed)
         except BaseException:
             traceback.print_exc(file=fh)
             raise
@@ -68,6 +63,33 @@ def logged_to(path: str, job: str) -> Iterator[None]:
             fh.flush()
             sys.stdout, sys.stderr = saved
             setup_logging()
+
+
+def run_job(job: str, spec: Mapping, inputs: Mapping, outputs: Mapping, log: str,
+            progress_every: int = 0) -> None:  # fmt: skip
+    """``ikbench.jobs.<job>.run(spec, inputs, outputs)`` inside :func:`logged_to` ``log`` (an
+    error importing the job's module is in the log too)."""
+    with logged_to(log, job):
+        module = importlib.import_module(f"ikbench.jobs.{job}")
+        options = {}
+        if "progress_every" in inspect.signature(module.run).parameters:
+            options["progress_every"] = int(progress_every)
+        module.run(dict(spec), dict(inputs), dict(outputs), **options)
+
+
+def run_rule(smk) -> None:
+    """Run the job of the Snakemake ``script:`` object ``smk``: the job module is named after
+    ``params.job`` where a rule sets it (two rules sharing one job), else after the rule."""
+    params = dict(smk.params.items())
+    spec = json.loads(params["spec"]) if "spec" in params else {}
+    run_job(
+        str(params.get("job", smk.rule)),
+        spec,
+        named_files(smk.input, drop=(CODE_INPUT,)),
+        named_files(smk.output),
+        smk.log[0],
+        progress_every=smk.config.get("protocol", {}).get("progress_every", 0),
+    )
 
 
 def optional_file(files) -> str | None:

@@ -1,23 +1,26 @@
-"""Rule figures (script: workflow/scripts/figures.py): every report figure of the paper study as
-PNG and PDF -> results/figures/ (Agg backend, in a process of its own: pyplot is not
-thread-safe)."""
+"""Rule figures: every report figure of the paper study as PNG and PDF -> results/figures/
+(Agg backend, in a process of its own: pyplot is not thread-safe)."""
 
 from __future__ import annotations
 
 import logging
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
+from pathlib import Path
 
 from ikbench.analysis.figures.build import write_figures
+from ikbench.jobs.entry import optional_file
 
 __all__ = ["run"]
 
 log = logging.getLogger("ikbench.jobs.figures")
 
 
-def run(config: Mapping, outdir: str, runs: str, curves: str, lm: str | None,
-        trajectory: str | None, stats: Sequence[str],
-        targets: Sequence[Mapping]) -> None:  # fmt: skip
-    """config: the sections the figures read; targets: report.ecdf_targets; the rest: files."""
-    for path in write_figures(dict(config), outdir, runs, curves, lm, trajectory, list(stats),
-                              list(targets)):  # fmt: skip
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """spec: the config sections the figures read plus ``ecdf_targets``; inputs: runs, curves,
+    lm, trajectory (or none), stats; outputs: png, pdf (written into their folder)."""
+    config = {k: v for k, v in spec.items() if k != "ecdf_targets"}
+    outdir = Path(outputs["png"][0]).parent
+    for path in write_figures(config, outdir, inputs["runs"], inputs["curves"], inputs["lm"],
+                              optional_file(inputs["trajectory"]), list(inputs["stats"]),
+                              list(spec["ecdf_targets"])):  # fmt: skip
         log.info("wrote %s", path)

@@ -1,29 +1,15 @@
-"""Rule gather: all shards of a study -> {root}/runs.parquet and {root}/curves.parquet.
-
-python -m ikbench.jobs.gather --spec JSON --runs SHARD... --curves SHARD... --out RUNS
-    --curves-out CURVES
-"""
+"""Rule gather: all shards of a study -> {root}/runs.parquet and {root}/curves.parquet."""
 
 from __future__ import annotations
 
-from ikbench.jobs.entry import parser, run_main
+from collections.abc import Mapping
+
 from ikbench.runs.gather import gather
 
-__all__ = ["main"]
+__all__ = ["run"]
 
 
-def main(argv=None) -> int:
-    parse = parser("gather", __doc__)
-    parse.add_argument("--runs", nargs="*", default=[], help="shard run tables")
-    parse.add_argument("--curves", nargs="*", default=[], help="shard curve tables")
-    parse.add_argument("--out", required=True)
-    parse.add_argument("--curves-out", required=True)
-
-    def work(args) -> None:
-        gather(args.spec, args.runs, args.curves, args.out, args.curves_out)
-
-    return run_main("gather", parse, work, argv)
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """spec: setup.jobspecs.gather_spec; inputs: runs, curves (the shard files); outputs: runs,
+    curves."""
+    gather(spec, inputs["runs"], inputs["curves"], outputs["runs"], outputs["curves"])

@@ -1,9 +1,10 @@
-"""Rule league_page (script: workflow/scripts/league_page.py): the league table, goal check,
-paired tests, ECDF figure and report/league.html."""
+"""Rule league_page: the league table, goal check, paired tests, ECDF figure and
+report/league.html."""
 
 from __future__ import annotations
 
 from collections.abc import Mapping
+from pathlib import Path
 
 import pandas as pd
 
@@ -12,6 +13,8 @@ from ikbench.analysis.league.page import write_league
 __all__ = ["run"]
 
 
-def run(spec: Mapping, runs: str, out_dir: str, html: str) -> None:
-    """spec: league.spec.summary_spec; runs: the gathered runs (results/league/runs.parquet)."""
-    write_league(spec, pd.read_parquet(runs), out_dir, html)
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """spec: setup.league_spec.summary_spec; inputs["runs"]: results/league/runs.parquet;
+    outputs: html, table (its folder receives every table and the figure), figure."""
+    out_dir = str(Path(outputs["table"]).parent)
+    write_league(spec, pd.read_parquet(inputs["runs"]), out_dir, outputs["html"])

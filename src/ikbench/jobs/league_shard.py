@@ -1,32 +1,20 @@
-"""Rule league_shard: one solver on one range of the league's queries.
-
-python -m ikbench.jobs.league_shard --spec JSON --queries queries.parquet
-    [--progress-every N] --out shard.parquet
-"""
+"""Rule league_shard: one solver on one range of the league's queries."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import pandas as pd
 
-from ikbench.jobs.entry import parser, run_main
 from ikbench.runs.atomic import write_frame
 from ikbench.runs.league_shard import solve_queries
 
-__all__ = ["main"]
+__all__ = ["run"]
+
+PROGRESS_EVERY = 1000  # queries between progress lines (a league shard is long and fast)
 
 
-def main(argv=None) -> int:
-    parse = parser("league_shard", __doc__)
-    parse.add_argument("--queries", required=True)
-    parse.add_argument("--progress-every", type=int, default=0)
-    parse.add_argument("--out", required=True)
-
-    def work(args) -> None:
-        queries = pd.read_parquet(args.queries)
-        write_frame(solve_queries(args.spec, queries, args.progress_every), args.out)
-
-    return run_main("league_shard", parse, work, argv)
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """spec: setup.league_spec.shard_spec; inputs["queries"]; outputs["shard"]."""
+    queries = pd.read_parquet(inputs["queries"])
+    write_frame(solve_queries(spec, queries, PROGRESS_EVERY), outputs["shard"])

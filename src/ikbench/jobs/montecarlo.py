@@ -1,30 +1,33 @@
-"""Rule montecarlo: one shard, runs [start, stop) of one solver on a block of poses.
-
-python -m ikbench.jobs.montecarlo --spec JSON --poses {root}/poses.yaml [--tuned FILE]
-    [--progress-every N] --out SHARD.parquet --curves SHARD.curves.parquet
-"""
+"""Rule montecarlo: one shard, runs [start, stop) of one solver on a block of poses ->
+the shard's run and curve tables (runs.records.RUNS_SCHEMA, CURVES_SCHEMA)."""
 
 from __future__ import annotations
 
-from ikbench.jobs.entry import parser, run_main
-from ikbench.runs.montecarlo import montecarlo
+import json
+import logging
+from collections.abc import Mapping
 
-__all__ = ["main"]
+from ikbench.jobs.entry import optional_file
+from ikbench.runs import records
+from ikbench.runs.montecarlo import resolve_hyperparameters, run_shard
+from ikbench.runs.pose_sets import read_pose_set
 
+__all__ = ["run"]
 
-def main(argv=None) -> int:
-    parse = parser("montecarlo", __doc__)
-    parse.add_argument("--poses", required=True, help="pose-set file ({root}/poses.yaml)")
-    parse.add_argument("--tuned", default=None, help="tuning result (hyperparameters 'tuned')")
-    parse.add_argument("--progress-every", type=int, default=50, help="log a line every N runs")
-    parse.add_argument("--out", required=True, help="run table of the shard")
-    parse.add_argument("--curves", required=True, help="curve table of the shard")
-
-    def work(args) -> None:
-        montecarlo(args.spec, args.poses, args.out, args.curves, args.tuned, args.progress_every)
-
-    return run_main("montecarlo", parse, work, argv)
+log = logging.getLogger("ikbench.jobs.montecarlo")
 
 
-if __name__ == "__main__":
-    raise SystemExit(main())
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping, progress_every: int = 50) -> None:
+    """spec: setup.jobspecs.montecarlo_spec; inputs: poses (the study's pose set), tuned (the
+    tuning result, or none); outputs: runs, curves. A progress line every ``progress_every``
+    runs."""
+    poses = read_pose_set(inputs["poses"], spec["poses"])
+    hp = resolve_hyperparameters(spec, optional_file(inputs.get("tuned", [])))
+    log.info("shard %s %s runs %s..%s poses %s", spec["study"], spec["solver"], spec["runs"][0],
+             spec["runs"][1] - 1, ", ".join(spec["poses"]))  # fmt: skip
+    log.info("hyperparameters %s", json.dumps(hp, sort_keys=True))
+    runs, curves = run_shard(spec, poses, hp, progress=log.info, every=progress_every)
+    # curves first: the run table is the shard's "done" marker for a reader
+    records.write_table(curves, outputs["curves"], records.CURVES_SCHEMA)
+    records.write_table(runs, outputs["runs"], records.RUNS_SCHEMA)
+    log.info("wrote %d rows to %s", len(runs), outputs["runs"])

@@ -1,29 +1,37 @@
-"""Rule report (script: workflow/scripts/report.py): report/report.html and report/report.tex
-of the paper study.
+"""Rule report: report/report.html and report/report.tex of the paper study (rule report_pdf
+compiles the PDF).
 
-The report documents every solver the study runs (defaults and the "Choices" of each solver's
-docstring, ikbench.analysis.report.methods), so its code inputs hold those solvers' modules too.
+The report documents every solver the study runs (defaults and choices of each solver,
+ikbench.analysis.report.methods), so its code inputs hold those solvers' modules too.
 """
 
 from __future__ import annotations
 
 import logging
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
+from pathlib import Path
 
 from ikbench.analysis.report.render import write_report
+from ikbench.jobs.entry import optional_file
 
 __all__ = ["run"]
 
 log = logging.getLogger("ikbench.jobs.report")
 
 
-def run(config: Mapping, html: str, tex: str, tables_dir: str, figures_dir: str, runs: str,
-        lm: str | None, trajectory: str | None, stats: Sequence[str], benchmarks: Sequence[str],
-        benchmark_root: str, discrepancy_dir: str) -> None:  # fmt: skip
-    """config: the sections the report reads; the rest: files and folders (no PDF: rule
-    report_pdf compiles it)."""
-    paths = write_report(dict(config), html, tex, tables_dir, figures_dir, runs, lm, trajectory,
-                         list(stats), list(benchmarks), benchmark_root, pdf=False,
-                         discrepancy_dir=discrepancy_dir)  # fmt: skip
+def _folder(files) -> str:
+    return str(Path(files if isinstance(files, str) else files[0]).parent)
+
+
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """spec: the config sections the report reads; inputs: tables, figures (their files, read
+    from their folders), runs, lm, trajectory (or none), stats, discrepancy, benchmarks (the
+    paper study's benchmark files, under <runs folder>/benchmarks); outputs: html, tex."""
+    benchmark_root = str(Path(inputs["runs"]).parent / "benchmarks")
+    paths = write_report(dict(spec), outputs["html"], outputs["tex"], _folder(inputs["tables"]),
+                         _folder(inputs["figures"]), inputs["runs"], inputs["lm"],
+                         optional_file(inputs["trajectory"]), list(inputs["stats"]),
+                         list(inputs["benchmarks"]), benchmark_root, pdf=False,
+                         discrepancy_dir=_folder(inputs["discrepancy"]))  # fmt: skip
     for path in paths:
         log.info("wrote %s", path)

@@ -1,52 +1,29 @@
-"""Rule stats: a study's statistics -> {root}/stats/<name>.{csv,parquet}.
-
-python -m ikbench.jobs.stats --runs RUNS --outdir DIR --alpha A --zero-method Z
-    --success-mm MM --success-deg DEG
-"""
+"""Rule stats: a study's statistics -> {root}/stats/<name>.{csv,parquet}."""
 
 from __future__ import annotations
 
 import logging
-import os
+from collections.abc import Mapping
 from pathlib import Path
 
 import pandas as pd
 
 from ikbench.analysis.stats import compute_all, summary, write_all
-from ikbench.jobs.entry import parser, run_main
 
-__all__ = ["stats_job", "main"]
+__all__ = ["run"]
 
 log = logging.getLogger("ikbench.jobs.stats")
 
 
-def stats_job(runs: str | os.PathLike, outdir: str | os.PathLike, alpha: float, zero_method: str,
-              success_mm: float, success_deg: float) -> list[Path]:  # fmt: skip
-    """<outdir>/<name>.{csv,parquet} from one study's run table: compute_all (alpha,
-    zero_method) plus the summary with the success thresholds (mm, deg)."""
-    table = pd.read_parquet(runs)
-    results = compute_all(table, alpha=alpha, zero_method=zero_method)
-    results["summary"] = summary(table, success_mm=success_mm, success_deg=success_deg)
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """spec: setup.jobspecs.stats_spec (alpha, zero_method, success_mm, success_deg);
+    inputs["runs"]: the study's run table; outputs: parquet, csv (the files of
+    ikbench.analysis.stats.STATS_TABLES, written into their folder)."""
+    tests = {"alpha": spec["alpha"], "zero_method": spec["zero_method"]}
+    success = {"success_mm": spec["success_mm"], "success_deg": spec["success_deg"]}
+    table = pd.read_parquet(inputs["runs"])
+    results = compute_all(table, **tests)
+    results["summary"] = summary(table, **success)
+    outdir = Path(outputs["parquet"][0]).parent
     paths = write_all(results, outdir)
     log.info("stats of %d runs -> %d files in %s", len(table), len(paths), outdir)
-    return paths
-
-
-def main(argv=None) -> int:
-    parse = parser("stats", __doc__, spec=False)
-    parse.add_argument("--runs", required=True)
-    parse.add_argument("--outdir", required=True)
-    parse.add_argument("--alpha", type=float, required=True)
-    parse.add_argument("--zero-method", required=True)
-    parse.add_argument("--success-mm", type=float, required=True)
-    parse.add_argument("--success-deg", type=float, required=True)
-
-    def work(args) -> None:
-        stats_job(args.runs, args.outdir, args.alpha, args.zero_method, args.success_mm,
-                  args.success_deg)  # fmt: skip
-
-    return run_main("stats", parse, work, argv)
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

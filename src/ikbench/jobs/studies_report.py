@@ -1,5 +1,5 @@
-"""Rule studies_report (script: workflow/scripts/studies_report.py): report/studies.html and
-report/studies.tex, one section per study group (rule studies_pdf compiles the PDF)."""
+"""Rule studies_report: report/studies.html and report/studies.tex, one section per study
+group (rule studies_pdf compiles the PDF)."""
 
 from __future__ import annotations
 
@@ -13,7 +13,10 @@ __all__ = ["run"]
 log = logging.getLogger("ikbench.jobs.studies_report")
 
 
-def run(config: Mapping, html: str, tex: str, roots: Mapping[str, str]) -> None:
-    """config: the report's sections plus ``studies``; roots: study name -> results folder."""
-    for path in write_studies_report(dict(config), html, tex, dict(roots), pdf=False):
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """spec: the report's config sections plus ``studies`` and ``roots`` (study name ->
+    results folder); inputs: every study's files (read from the roots); outputs: html, tex."""
+    config = {k: v for k, v in spec.items() if k != "roots"}
+    for path in write_studies_report(config, outputs["html"], outputs["tex"],
+                                     dict(spec["roots"]), pdf=False):  # fmt: skip
         log.info("wrote %s", path)

@@ -1,21 +1,25 @@
-"""Rule tables (script: workflow/scripts/tables.py): every paper table of the paper study as CSV,
-booktabs LaTeX and an HTML fragment -> results/tables/."""
+"""Rule tables: every paper table of the paper study as CSV, booktabs LaTeX and an HTML
+fragment -> results/tables/."""
 
 from __future__ import annotations
 
 import logging
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
+from pathlib import Path
 
 from ikbench.analysis.tables.build import write_tables
+from ikbench.jobs.entry import optional_file
 
 __all__ = ["run"]
 
 log = logging.getLogger("ikbench.jobs.tables")
 
 
-def run(config: Mapping, outdir: str, runs: str, lm: str | None, trajectory: str | None,
-        stats: Sequence[str], tuning: Sequence[str]) -> None:  # fmt: skip
-    """config: the sections the tables read (ikbench.setup.config.config_view); the rest: files."""
-    for path in write_tables(dict(config), outdir, runs, lm, trajectory, list(stats),
-                             list(tuning)):  # fmt: skip
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """spec: the config sections the tables read (setup.config.config_view); inputs: runs, lm,
+    trajectory (or none), stats, tuning; outputs: csv, tex, html (written into their folder)."""
+    outdir = Path(outputs["csv"][0]).parent
+    for path in write_tables(dict(spec), outdir, inputs["runs"], inputs["lm"],
+                             optional_file(inputs["trajectory"]), list(inputs["stats"]),
+                             list(inputs["tuning"])):  # fmt: skip
         log.info("wrote %s", path)

@@ -1,19 +1,15 @@
-"""Rule trajectory_gather: the per-solver trajectory tables -> results/trajectory.parquet.
-
-python -m ikbench.jobs.trajectory_gather --out results/trajectory.parquet PART...
-"""
+"""Rule trajectory_gather: the per-solver trajectory tables -> results/trajectory.parquet."""
 
 from __future__ import annotations
 
 import logging
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 import pandas as pd
 
-from ikbench.jobs.entry import parser, run_main
 from ikbench.runs.atomic import write_frame
 
-__all__ = ["gather_trajectories", "main"]
+__all__ = ["gather_trajectories", "run"]
 
 log = logging.getLogger("ikbench.jobs.trajectory_gather")
 
@@ -25,18 +21,8 @@ def gather_trajectories(parts: Sequence[str]) -> pd.DataFrame:
     return frame.reset_index(drop=True)
 
 
-def _work(args) -> None:
-    frame = gather_trajectories(args.parts)
-    write_frame(frame, args.out)
-    log.info("%d rows -> %s", len(frame), args.out)
-
-
-def main(argv=None) -> int:
-    parse = parser("trajectory_gather", __doc__, spec=False)
-    parse.add_argument("parts", nargs="+")
-    parse.add_argument("--out", required=True)
-    return run_main("trajectory_gather", parse, _work, argv)
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """inputs["parts"]: the per-solver tables; outputs["trajectory"]."""
+    frame = gather_trajectories(inputs["parts"])
+    write_frame(frame, outputs["trajectory"])
+    log.info("%d rows -> %s", len(frame), outputs["trajectory"])

@@ -377,7 +377,8 @@ def nearest_solution(robot: DHRobot, T, q) -> tuple[str | None, float, AnalyticS
 
 
 def nearest_branch(robot: DHRobot, T, q) -> tuple[str | None, float]:
-    """(branch, distance_rad) of :func:`nearest_solution` (the docs/CONTRACTS.md signature)."""
+    """(branch, distance_rad) of :func:`nearest_solution` (what the run table's branch columns
+    hold)."""
     label, dist, _ = nearest_solution(robot, T, q)
     return label, dist
 

@@ -2,7 +2,7 @@
 
 Run r of solver S visits the configured waypoints in order. Waypoint k is warm-started from the
 solution of waypoint k - 1, the first from ``robot.home_deg`` (as the paper did), through the
-solvers' ``initial_points`` (docs/CONTRACTS.md, Solvers): LM starts its iteration there; a
+solvers' ``initial_points`` (ikbench.solvers.base, warm start): LM starts its iteration there; a
 metaheuristic (or hybrid) draws the run's common random initial population
 (``seeding.run_generator(master_seed, "trajectory:<waypoint>", r)``) and replaces member 0 by the
 previous solution, so the warm start is one member of the population, not a narrowed box.

@@ -31,18 +31,18 @@ from collections.abc import Iterable, Mapping
 import numpy as np
 
 from ikbench.setup.config import ConfigError, load_yaml, validate_config
-from ikbench.setup.hypotheses import check_hypotheses
+from ikbench.setup.hypotheses import PREFIX, hypothesis_names, hypothesis_study
 from ikbench.setup.jobspecs import tune_spec
+from ikbench.setup.league_spec import league_hyperparameters, league_section, league_solvers
 from ikbench.setup.studies import (
-    LM,
     PAPER,
     RESERVED_NAMES,
-    base_solver,
+    Study,
     config_hyperparameters,
-    is_hybrid,
     study,
     study_names,
 )
+from ikbench.solvers.registry import LM, base_solver, is_hybrid
 
 __all__ = [
     "check_files",
@@ -341,6 +341,65 @@ def check_budgets(cfg: Mapping) -> None:
                 ) from None
 
 
+# ---------------------------------------------------------------------------- hypotheses
+def _run_settings(cfg: Mapping, s: Study, solver: str) -> tuple:
+    """Everything a run of ``solver`` in study ``s`` depends on (seeds aside)."""
+    hp = {**config_hyperparameters(cfg, solver), **s.hyperparameter_overrides.get(solver, {})}
+    return (s.objective, s.budget(), hp)
+
+
+def check_hypotheses(cfg: Mapping) -> None:
+    """Every hypothesis resolves, names solvers it runs, and changes at least one run."""
+    paper = study(cfg, PAPER)
+    for name in hypothesis_names(cfg):
+        s = hypothesis_study(cfg, name)
+        where = f"config key discrepancy.hypotheses.{name[len(PREFIX) :]}"
+        for solver in s.solvers:
+            if solver not in paper.solvers:
+                raise ConfigError(
+                    f"{where}.solvers: {solver!r} is not a protocol solver {list(paper.solvers)}"
+                )
+        for solver in s.hyperparameter_overrides:
+            if solver not in s.solvers:
+                raise ConfigError(
+                    f"{where}.hyperparameters: {solver!r} is not among its solvers "
+                    f"{list(s.solvers)}"
+                )
+        if s.runs % s.runs_per_shard:
+            raise ConfigError(
+                f"config key discrepancy.runs: {s.runs} is not a multiple of runs_per_shard "
+                f"({s.runs_per_shard})"
+            )
+        if all(_run_settings(cfg, s, x) == _run_settings(cfg, paper, x) for x in s.solvers):
+            raise ConfigError(
+                f"{where}: changes nothing (objective, budget and hyperparameters of every "
+                "solver it runs equal the protocol's)"
+            )
+
+
+# ---------------------------------------------------------------------------- league
+def check_league(cfg: Mapping) -> None:
+    """Cross checks of the league section (ConfigError naming the key)."""
+    from ikbench.solvers import get_solver
+
+    section = league_section(cfg)
+    for pose in section["poses"]:
+        if pose not in cfg["poses"]:
+            raise ConfigError(f"config key league.poses: unknown pose {pose!r}")
+    workspace = section["workspace_study"]
+    if workspace is not None and workspace not in study_names(cfg, include_paper=False):
+        raise ConfigError(f"config key league.workspace_study: unknown study {workspace!r}")
+    if workspace is not None and study(cfg, workspace).generate is None:
+        raise ConfigError(
+            f"config key league.workspace_study: study {workspace!r} has no generated pose set"
+        )
+    for solver in league_solvers(cfg):
+        try:
+            get_solver(solver).resolve(league_hyperparameters(cfg, solver))
+        except ValueError as exc:
+            raise ConfigError(f"config key league.solvers.{solver}: {exc}") from None
+
+
 # ---------------------------------------------------------------------------- all
 def check_workflow_config(cfg: dict, schema: dict | None = None) -> dict:
     """Schema (``schema``, default the packaged one; defaults filled in place), cross checks,
@@ -351,4 +410,5 @@ def check_workflow_config(cfg: dict, schema: dict | None = None) -> dict:
     check_poses(cfg, robot)
     check_hyperparameters(cfg)
     check_budgets(cfg)
+    check_league(cfg)
     return cfg

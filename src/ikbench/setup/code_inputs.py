@@ -9,9 +9,12 @@ inputs: editing one reruns exactly the jobs that run it. A job's files are
   ``import`` statement, function-level ones included, and the parent packages' ``__init__``;
 * the modules of each solver the job looks up by name (``ikbench.solvers.registry`` imports
   a solver's module only when it is asked for; :func:`ikbench.solvers.registry.solver_modules`);
-* the Jinja templates its modules name (a quoted name ending in .j2, under
-analysis/report/templates,
-  with what those include) and the package data files they name (a quoted "data/<file>").
+* the Jinja templates and package data files its modules *declare*: a module that renders a
+  template or reads a data file lists it in a module-level constant, ``TEMPLATES = ("a.j2",
+  ...)`` (under analysis/report/templates; what those include, import or extend follows) or
+  ``DATA_FILES = ("paper.yaml",)`` (under data/). The constants are read from the source, so a
+  template name built at run time cannot drop out of a job's inputs unseen; a declared file
+  that does not exist is an error.
 
 Each module is parsed once per process and each closure computed once (functools.cache): the
 Snakefile asks for the same jobs' files many times while it builds the DAG.
@@ -28,15 +31,22 @@ from pathlib import Path
 
 from ikbench.solvers.registry import solver_modules
 
-__all__ = ["package_dir", "python_sources", "named_files", "job_sources", "workdir_path"]
+__all__ = [
+    "package_dir",
+    "python_sources",
+    "named_files",
+    "declared_files",
+    "job_sources",
+    "workdir_path",
+]
 
 JOBS = "ikbench.jobs"
 ENTRY = "ikbench.jobs.entry"  # logging of every job: main() of a shell job, a script's log
-_TEMPLATE_NAME = re.compile(r"""["']([A-Za-z0-9_.-]+\.j2)["']""")
+TEMPLATE_DIR = ("analysis", "report", "templates")  # below the package directory
+DECLARATIONS = {"TEMPLATES": TEMPLATE_DIR, "DATA_FILES": ("data",)}
 _TEMPLATE_REFERENCE = re.compile(
     r"""(?:\{%|\(\(\*)-?\s*(?:include|import|extends|from)\s+["']([^"']+\.j2)["']"""
 )
-_DATA_NAME = re.compile(r"""["']data/([A-Za-z0-9_.-]+)["']""")
 
 
 def package_dir() -> Path:
@@ -62,9 +72,14 @@ def _read(path: Path) -> str:
 
 
 @functools.cache
+def _tree(path: Path) -> ast.Module:
+    return ast.parse(_read(path), filename=str(path))
+
+
+@functools.cache
 def _imports(module: str, path: Path, root: Path) -> frozenset[str]:
     """The ikbench modules named by the import statements of ``module`` (file ``path``)."""
-    tree = ast.parse(_read(path), filename=str(path))
+    tree = _tree(path)
     package = module if path.name == "__init__.py" else module.rpartition(".")[0]
     found: set[str] = set()
     for node in ast.walk(tree):
@@ -111,10 +126,36 @@ def python_sources(roots: Iterable[str], root: Path | None = None) -> list[str]:
 
 
 @functools.cache
+def declared_files(path: Path) -> dict[str, tuple[str, ...]]:
+    """The module-level declarations of a module file: {"TEMPLATES": names, "DATA_FILES":
+    names} (empty tuples where absent). ValueError naming the file for a declaration that is
+    not a literal tuple of strings."""
+    found = dict.fromkeys(DECLARATIONS, ())
+    for node in _tree(path).body:
+        targets = node.targets if isinstance(node, ast.Assign) else []
+        for target in targets:
+            if isinstance(target, ast.Name) and target.id in DECLARATIONS:
+                try:
+                    names = ast.literal_eval(node.value)
+                except ValueError:
+                    names = None
+                if not isinstance(names, tuple) or not all(isinstance(n, str) for n in names):
+                    raise ValueError(f"{path}: {target.id} must be a literal tuple of file names")
+                found[target.id] = names
+    return found
+
+
+@functools.cache
 def _named(python_files: tuple[Path, ...], root: Path) -> tuple[Path, ...]:
-    templates = root / "analysis" / "report" / "templates"
-    texts = [_read(f) for f in python_files]
-    stack = sorted({n for text in texts for n in _TEMPLATE_NAME.findall(text)})
+    templates = root.joinpath(*TEMPLATE_DIR)
+    declared = {kind: set() for kind in DECLARATIONS}
+    for path in python_files:
+        for kind, names in declared_files(path).items():
+            missing = [n for n in names if not root.joinpath(*DECLARATIONS[kind], n).is_file()]
+            if missing:
+                raise ValueError(f"{path}: {kind} names files that do not exist: {missing}")
+            declared[kind].update(names)
+    stack = sorted(declared["TEMPLATES"])
     seen: set[str] = set()
     while stack:
         name = stack.pop()
@@ -122,15 +163,14 @@ def _named(python_files: tuple[Path, ...], root: Path) -> tuple[Path, ...]:
             continue
         seen.add(name)
         stack.extend(_TEMPLATE_REFERENCE.findall(_read(templates / name)))
-    data = {n for text in texts for n in _DATA_NAME.findall(text)}
-    files = [templates / n for n in seen] + [root / "data" / n for n in data]
-    return tuple(sorted(f for f in files if f.is_file()))
+    files = [templates / n for n in seen] + [root / "data" / n for n in declared["DATA_FILES"]]
+    return tuple(sorted(files))
 
 
 def named_files(python_files: Iterable[str | os.PathLike], root: Path | None = None) -> list[str]:
-    """The templates (analysis/report/templates/*.j2, with every template those include, import or
-    extend) and package data files (data/<file>) that ``python_files`` name as quoted
-    strings."""
+    """The templates (analysis/report/templates/*.j2, with every template those include,
+    import or extend) and package data files (data/<file>) that ``python_files`` declare
+    (TEMPLATES, DATA_FILES)."""
     files = tuple(sorted(Path(f).resolve() for f in python_files))
     return [workdir_path(p) for p in _named(files, (root or package_dir()).resolve())]
 

@@ -35,7 +35,9 @@ __all__ = [
     "config_view",
 ]
 
-SCHEMA_RESOURCE = "data/config.schema.yaml"
+# Package data this module reads (a code input of every job that imports it).
+DATA_FILES = ("config.schema.yaml",)
+SCHEMA_RESOURCE = f"data/{DATA_FILES[0]}"
 MESSAGE_LIMIT = 240
 
 

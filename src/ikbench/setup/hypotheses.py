@@ -29,7 +29,6 @@ from ikbench.setup.config import ConfigError
 from ikbench.setup.studies import (
     PAPER,
     Study,
-    config_hyperparameters,
     study,
     study_objective,
     study_root,
@@ -42,7 +41,6 @@ __all__ = [
     "is_hypothesis",
     "hypothesis_study",
     "hypothesis_studies",
-    "check_hypotheses",
     "budget_spec",
     "stage_spec",
 ]
@@ -109,41 +107,6 @@ def hypothesis_studies(cfg: Mapping) -> dict[str, Study]:
     return {name: hypothesis_study(cfg, name) for name in hypothesis_names(cfg)}
 
 
-def _run_settings(cfg: Mapping, s: Study, solver: str) -> tuple:
-    """Everything a run of ``solver`` in study ``s`` depends on (seeds aside)."""
-    hp = {**config_hyperparameters(cfg, solver), **s.hyperparameter_overrides.get(solver, {})}
-    return (s.objective, s.budget(), hp)
-
-
-def check_hypotheses(cfg: Mapping) -> None:
-    """Every hypothesis resolves, names solvers it runs, and changes at least one run."""
-    paper = study(cfg, PAPER)
-    for name in hypothesis_names(cfg):
-        s = hypothesis_study(cfg, name)
-        where = f"config key discrepancy.hypotheses.{name[len(PREFIX) :]}"
-        for solver in s.solvers:
-            if solver not in paper.solvers:
-                raise ConfigError(
-                    f"{where}.solvers: {solver!r} is not a protocol solver {list(paper.solvers)}"
-                )
-        for solver in s.hyperparameter_overrides:
-            if solver not in s.solvers:
-                raise ConfigError(
-                    f"{where}.hyperparameters: {solver!r} is not among its solvers "
-                    f"{list(s.solvers)}"
-                )
-        if s.runs % s.runs_per_shard:
-            raise ConfigError(
-                f"config key discrepancy.runs: {s.runs} is not a multiple of runs_per_shard "
-                f"({s.runs_per_shard})"
-            )
-        if all(_run_settings(cfg, s, x) == _run_settings(cfg, paper, x) for x in s.solvers):
-            raise ConfigError(
-                f"{where}: changes nothing (objective, budget and hyperparameters of every "
-                "solver it runs equal the protocol's)"
-            )
-
-
 def budget_spec(cfg: Mapping) -> dict:
     """What the effective-budget job reads: best_of and best_floor."""
     section = cfg["discrepancy"]
@@ -153,7 +116,8 @@ def budget_spec(cfg: Mapping) -> dict:
 def stage_spec(cfg: Mapping) -> dict:
     """What the score job reads: budget_spec, the protocol's max_iterations and stagnation (for
     the report's sentences), explained_factor, the statistics' alpha and zero_method, and each
-    hypothesis' title and where (keyed by the name without the prefix)."""
+    hypothesis' title and where (keyed by the name without the prefix), and the hypotheses'
+    names (without the prefix) in the order of the job's hypothesis inputs."""
     section, statistics = cfg["discrepancy"], cfg["statistics"]
     entries = _entries(cfg)
     paper = study(cfg, PAPER)
@@ -166,4 +130,5 @@ def stage_spec(cfg: Mapping) -> dict:
         "zero_method": str(statistics["zero_method"]),
         "titles": {h: str((e or {}).get("title", h)) for h, e in entries.items()},
         "where": {h: str((e or {}).get("where", "")) for h, e in entries.items()},
+        "hypotheses": [name.removeprefix(PREFIX) for name in hypothesis_names(cfg)],
     }

@@ -1,10 +1,10 @@
 """Job specs: the JSON-able description of each job, built from a validated config.
 
-The workflow passes a spec to the package's command-line entry points (``python -m
-ikbench.runs.montecarlo ...``) as a Snakemake ``param`` (:func:`to_json`), so that a changed setting
-reruns exactly the jobs that use it. A study name is ``"paper"``, a key of ``studies``
-(:mod:`ikbench.setup.studies`) or a hypothesis ``discrepancy/<h>``
-(:mod:`ikbench.setup.hypotheses`).
+The workflow passes a spec to each job (``ikbench.jobs.<rule>.run``) as the rule's
+``params.spec`` (:func:`to_json`; :func:`ikbench.setup.rule_spec.job_spec` picks the builder
+of a rule), so that a changed setting reruns exactly the jobs that use it. A study name is
+``"paper"``, a key of ``studies`` (:mod:`ikbench.setup.studies`) or a hypothesis
+``discrepancy/<h>`` (:mod:`ikbench.setup.hypotheses`).
 """
 
 from __future__ import annotations
@@ -18,13 +18,13 @@ from typing import Any
 from ikbench.setup.config import ConfigError, schema_default
 from ikbench.setup.hypotheses import hypothesis_study, is_hypothesis
 from ikbench.setup.studies import (
-    LM,
     Study,
     config_hyperparameters,
     study,
     study_objective,
     tuning_box,
 )
+from ikbench.solvers.registry import LM
 
 __all__ = [
     "to_json",

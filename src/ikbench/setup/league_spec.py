@@ -13,13 +13,15 @@ from __future__ import annotations
 import copy
 from collections.abc import Mapping
 
-from ikbench.setup.config import ConfigError
 from ikbench.setup.jobspecs import poses_spec
-from ikbench.setup.studies import LM, PAPER, config_hyperparameters, shard_name, study, study_names
+from ikbench.setup.studies import PAPER, config_hyperparameters, shard_name, study
+from ikbench.solvers.registry import LM
 
 __all__ = [
     "ROOT",
+    "league_section",
     "league_solvers",
+    "league_hyperparameters",
     "random_counts",
     "query_counts",
     "shard_names",
@@ -27,7 +29,6 @@ __all__ = [
     "shard_spec",
     "gather_spec",
     "summary_spec",
-    "check_league",
 ]
 
 ROOT = "results/league"
@@ -37,18 +38,19 @@ def _master_seed(cfg: Mapping) -> int:
     return int(cfg["protocol"]["master_seed"])
 
 
-def _section(cfg: Mapping) -> dict:
+def league_section(cfg: Mapping) -> dict:
+    """The config's league section (a copy of its top level)."""
     return dict(cfg["league"])
 
 
 def league_solvers(cfg: Mapping) -> list[str]:
     """Solver names in config order."""
-    return list(_section(cfg)["solvers"])
+    return list(league_section(cfg)["solvers"])
 
 
 def random_counts(cfg: Mapping) -> dict[str, int]:
     """Solver -> number of random queries it solves."""
-    section = _section(cfg)
+    section = league_section(cfg)
     default = int(section["random_queries"])
     return {
         name: int((entry or {}).get("queries", default))
@@ -57,7 +59,7 @@ def random_counts(cfg: Mapping) -> dict[str, int]:
 
 
 def _pose_queries(cfg: Mapping) -> int:
-    section = _section(cfg)
+    section = league_section(cfg)
     count = len(section["poses"])
     workspace = section["workspace_study"]
     if workspace is not None:
@@ -72,14 +74,14 @@ def query_counts(cfg: Mapping) -> dict[str, int]:
 
 
 def shard_names(cfg: Mapping, solver: str) -> list[str]:
-    size = int(_section(cfg)["queries_per_shard"])
+    size = int(league_section(cfg)["queries_per_shard"])
     n = query_counts(cfg)[solver]
     return [shard_name(k) for k in range(-(-n // size))]
 
 
 def queries_spec(cfg: Mapping) -> dict:
     """What the query table depends on: robot, poses, workspace set, random count, seed."""
-    section = _section(cfg)
+    section = league_section(cfg)
     workspace = section["workspace_study"]
     return {
         "robot": copy.deepcopy(dict(cfg["robot"])),
@@ -91,20 +93,20 @@ def queries_spec(cfg: Mapping) -> dict:
     }
 
 
-def _hyperparameters(cfg: Mapping, solver: str) -> dict:
+def league_hyperparameters(cfg: Mapping, solver: str) -> dict:
     """The paper's hyperparameters of a metaheuristic or hybrid (the lm section for LM; a peer
     has no solvers section, so none), then the league's own overrides."""
     if solver == LM:
         base = {k: v for k, v in cfg["lm"].items() if k != "timing_repeats"}
     else:
         base = config_hyperparameters(cfg, solver)
-    entry = _section(cfg)["solvers"].get(solver) or {}
+    entry = league_section(cfg)["solvers"].get(solver) or {}
     return {**base, **(entry.get("hyperparameters") or {})}
 
 
 def shard_spec(cfg: Mapping, solver: str, shard: str) -> dict:
     """One league job: solver, its hyperparameters, the budget and the query range."""
-    section = _section(cfg)
+    section = league_section(cfg)
     size = int(section["queries_per_shard"])
     start = int(shard) * size
     paper = study(cfg, PAPER)
@@ -118,7 +120,7 @@ def shard_spec(cfg: Mapping, solver: str, shard: str) -> dict:
         "budget": {**paper.budget(), "time_limit": float(section["time_limit_s"])},
         "start": str(section["start"]),
         "epsilon": float(section["epsilon"]),
-        "hyperparameters": _hyperparameters(cfg, solver),
+        "hyperparameters": league_hyperparameters(cfg, solver),
     }
 
 
@@ -128,7 +130,7 @@ def gather_spec(cfg: Mapping) -> dict:
 
 def summary_spec(cfg: Mapping) -> dict:
     """What the league table, figure and tests depend on."""
-    section = _section(cfg)
+    section = league_section(cfg)
     statistics = cfg["statistics"]
     return {
         "title": str(section["title"]),
@@ -140,25 +142,3 @@ def summary_spec(cfg: Mapping) -> dict:
         "alpha": float(statistics["alpha"]),
         "zero_method": str(statistics["zero_method"]),
     }
-
-
-def check_league(cfg: Mapping) -> None:
-    """Cross checks of the league section (ConfigError naming the key)."""
-    from ikbench.solvers import get_solver
-
-    section = _section(cfg)
-    for pose in section["poses"]:
-        if pose not in cfg["poses"]:
-            raise ConfigError(f"config key league.poses: unknown pose {pose!r}")
-    workspace = section["workspace_study"]
-    if workspace is not None and workspace not in study_names(cfg, include_paper=False):
-        raise ConfigError(f"config key league.workspace_study: unknown study {workspace!r}")
-    if workspace is not None and study(cfg, workspace).generate is None:
-        raise ConfigError(
-            f"config key league.workspace_study: study {workspace!r} has no generated pose set"
-        )
-    for solver in league_solvers(cfg):
-        try:
-            get_solver(solver).resolve(_hyperparameters(cfg, solver))
-        except ValueError as exc:
-            raise ConfigError(f"config key league.solvers.{solver}: {exc}") from None

@@ -22,13 +22,13 @@ from dataclasses import dataclass, field
 # The pose names of a generated set are the pose-set module's (jobs import it, not this one).
 from ikbench.runs.pose_sets import generated_pose_names
 from ikbench.setup.config import ConfigError, merged
+from ikbench.solvers.registry import base_solver, is_hybrid
 
 __all__ = [
+    "study_of_root",
     "PAPER",
     "RESULTS",
     "RESERVED_NAMES",
-    "LM",
-    "HYBRID_SUFFIX",
     "SHARD_WIDTH",
     "Study",
     "shard_name",
@@ -37,8 +37,6 @@ __all__ = [
     "study_objective",
     "study",
     "studies",
-    "is_hybrid",
-    "base_solver",
     "config_hyperparameters",
     "tuning_box",
 ]
@@ -52,19 +50,7 @@ RESERVED_NAMES = frozenset(
         "figures", "report", "compile", "studies", "all", "league", "discrepancy",
     }
 )  # fmt: skip
-LM = "LM"
-HYBRID_SUFFIX = "+LM"
 SHARD_WIDTH = 4
-
-
-# ---------------------------------------------------------------------------- solver names
-def is_hybrid(name: str) -> bool:
-    return name.endswith(HYBRID_SUFFIX) and len(name) > len(HYBRID_SUFFIX)
-
-
-def base_solver(name: str) -> str:
-    """The metaheuristic of a hybrid ("JADE+LM" -> "JADE"), else the name itself."""
-    return name[: -len(HYBRID_SUFFIX)] if is_hybrid(name) else name
 
 
 def config_hyperparameters(cfg: Mapping, solver: str) -> dict:
@@ -161,6 +147,16 @@ def study_names(cfg: Mapping, include_paper: bool = True) -> list[str]:
 def study_root(name: str) -> str:
     """results for the paper, results/<name> for any other study."""
     return RESULTS if name == PAPER else f"{RESULTS}/{name}"
+
+
+def study_of_root(root: str) -> str:
+    """The study whose results folder is ``root`` (the inverse of :func:`study_root`)."""
+    if root == RESULTS:
+        return PAPER
+    name = root.removeprefix(f"{RESULTS}/")
+    if name == root or not name:
+        raise ValueError(f"{root!r} is not a study's results folder ({RESULTS}/<study>)")
+    return name
 
 
 def study_objective(cfg: Mapping, override: Mapping | None = None) -> dict:

@@ -146,7 +146,8 @@ class SolverResult:
         evaluations_curve: objective evaluations used after each iteration, (iterations + 1,).
         evaluations: total objective evaluations (initial population included).
         iterations: update iterations run (iteration 0, the initial population, not counted).
-        stop_reason: "max_iterations", "stagnation" or "tolerance".
+        stop_reason: one of STOP_REASONS ("max_iterations", "stagnation", "tolerance",
+            "time_limit").
         time_s: wall time of the search alone (see the module docstring).
         solver: the registry name; info: solver-specific diagnostics (plain floats, ints, bools
             and strings).

@@ -29,6 +29,9 @@ __all__ = [
     "solver_modules",
     "register",
     "POLISH_SUFFIX",
+    "LM",
+    "is_hybrid",
+    "base_solver",
 ]
 
 POLISH_SUFFIX = "+LM"
@@ -80,12 +83,20 @@ def solver_names(hybrids: bool = True, peers: bool = True) -> list[str]:
     return names + (list(PEERS) if peers else [])
 
 
+def is_hybrid(name: str) -> bool:
+    """Whether ``name`` is written as a hybrid "X+LM" (any X; the grammar of solver names)."""
+    return isinstance(name, str) and name.endswith(POLISH_SUFFIX) and len(name) > len(POLISH_SUFFIX)
+
+
+def base_solver(name: str) -> str:
+    """The metaheuristic of a hybrid ("JADE+LM" -> "JADE"), else the name itself."""
+    return name[: -len(POLISH_SUFFIX)] if is_hybrid(name) else name
+
+
 def _base_name(name: str) -> str | None:
     """X for "X+LM" of a registered metaheuristic X, else None."""
-    if isinstance(name, str) and name.endswith(POLISH_SUFFIX):
-        base = name[: -len(POLISH_SUFFIX)]
-        if base in metaheuristic_names():
-            return base
+    if is_hybrid(name) and base_solver(name) in metaheuristic_names():
+        return base_solver(name)
     return None
 
 

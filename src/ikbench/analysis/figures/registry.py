@@ -1,21 +1,20 @@
-"""The one list of report figures: each figure's stem, the paper's number, title and builder, in
-the report's order.
-
-Everything that names figures (build_figures, the workflow's outputs, the report's figure
-list) derives from :data:`FIGURES`. A builder takes the study's results and the
+"""The report figures with their builders: :data:`FIGURES` is the catalog
+(:mod:`ikbench.analysis.figures.catalog`: stem, number, title, in the report's order) with each
+figure's builder from :data:`BUILDERS` (keyed by stem). A builder takes the study's results and the
 :class:`FigureContext` shared by all figures and returns a matplotlib Figure.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Callable
 from dataclasses import dataclass
 
 from ikbench.analysis.figures.arm import best_arms, lm_arms, trajectory_arms
+from ikbench.analysis.figures.catalog import CATALOG, FigureSpec
 from ikbench.analysis.figures.cd_diagram import cd_figure
 from ikbench.analysis.figures.convergence import convergence_curves, ecdf_figure
 from ikbench.analysis.figures.distributions import box_plots, histograms, qq_plots
-from ikbench.analysis.figures.style import FigureSpec
 from ikbench.analysis.figures.targets import Target, ecdf_targets
 from ikbench.analysis.paper import load_paper, pose_label
 from ikbench.analysis.study_results import Inputs
@@ -24,7 +23,7 @@ from ikbench.analysis.tables.trajectory import representative_run
 from ikbench.kinematics.pose import Pose, poses_from_config, waypoint_poses
 from ikbench.kinematics.robot import DHRobot
 
-__all__ = ["FigureContext", "Figure", "FIGURES", "figure_context", "figure_stems"]
+__all__ = ["FigureContext", "Figure", "FIGURES", "BUILDERS", "figure_context"]
 
 
 @dataclass(frozen=True)
@@ -118,33 +117,16 @@ def _trajectory_arms(inputs: Inputs, c: FigureContext):
     return trajectory_arms(c.robot, run, c.waypoints, c.trajectory_solver)
 
 
-FIGURES = [
-    Figure("fig-03-histograms", "3", "Histograms of f_pose per solver (rows) and pose "
-           "(columns).", builder=_histograms),
-    Figure("fig-04-qq", "4", "Normal Q-Q plots of f_pose per solver and pose.",
-           builder=_qq_plots),
-    Figure("fig-05-arm-lm", "5", "The arm at the Levenberg-Marquardt solution of each pose "
-           "(kinematic render; dashed triad: target frame).", builder=_lm_arms),
-    Figure("fig-06-boxplots", "6", "f_pose per solver and pose: box = IQR, line = median, "
-           "red triangle = mean, whiskers = minimum and maximum.", builder=_box_plots),
-    Figure("fig-convergence", "", "Convergence: median (line) and interquartile range (band) "
-           "of the best-so-far f_pose against iteration and against evaluations.", "S1",
-           builder=_convergence),
-    Figure("fig-ecdf", "", "Runtime to target (COCO style): fraction of runs whose "
-           "best-so-far f_pose reached each target, against evaluations (targets: config "
-           "report.ecdf_targets: position and rotation tolerances, as the f_pose they "
-           "imply).", "S2", builder=_ecdf),
-    Figure("fig-cd", "", "Critical-difference diagrams (Nemenyi) of the mean Friedman ranks; "
-           "bars join solvers whose mean ranks differ by less than CD (drawn by ikbench: no "
-           "dependency of the project draws one).", "S3", builder=_cd),
-    Figure("fig-07-arm-best", "7", "The arm at each solver's best solution (kinematic render; "
-           "dashed triad: target frame).", builder=_best_arms),
-    Figure("fig-08-trajectory", "8", "The arm along the trajectory task: the paper solver's "
-           "representative run at each waypoint, with the flange path so far.",
-           builder=_trajectory_arms),
-]  # fmt: skip
+BUILDERS = {
+    "fig-03-histograms": _histograms,
+    "fig-04-qq": _qq_plots,
+    "fig-05-arm-lm": _lm_arms,
+    "fig-06-boxplots": _box_plots,
+    "fig-convergence": _convergence,
+    "fig-ecdf": _ecdf,
+    "fig-cd": _cd,
+    "fig-07-arm-best": _best_arms,
+    "fig-08-trajectory": _trajectory_arms,
+}
 
-
-def figure_stems() -> list[str]:
-    """File stems of every figure (each has .png and .pdf), in the report's order."""
-    return [figure.stem for figure in FIGURES]
+FIGURES = [Figure(**dataclasses.asdict(spec), builder=BUILDERS[spec.stem]) for spec in CATALOG]

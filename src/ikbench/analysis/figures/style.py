@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 
 import matplotlib
@@ -14,7 +13,7 @@ import matplotlib.pyplot as plt
 from ikbench.analysis.paper import paper_solvers
 from ikbench.runs.atomic import atomic_output
 
-__all__ = ["FigureSpec", "solver_color", "save_figure", "plt", "empty_panel", "PNG_DPI",
+__all__ = ["solver_color", "save_figure", "plt", "empty_panel", "PNG_DPI",
            "TEXT_WIDTH_IN", "MIN_FONT_PT", "print_size"]  # fmt: skip
 
 PNG_DPI = 150
@@ -37,26 +36,6 @@ def print_size(n_cols: int, n_rows: int, aspect: float = 0.75,
 
 _PALETTE = plt.get_cmap("tab10").colors
 _EXTRA: dict[str, int] = {}
-
-
-@dataclass(frozen=True)
-class FigureSpec:
-    """A report figure: stem of its files, the paper's number ('' if the paper has none), title."""
-
-    stem: str
-    number: str
-    title: str
-    label: str = ""  # the displayed number of a figure the paper lacks ("S1", ...)
-
-    @property
-    def display_number(self) -> str:
-        """'3' for a paper figure, the label ('S1') for a supplementary one."""
-        return self.number or self.label
-
-    @property
-    def id(self) -> str:
-        """HTML id and LaTeX label: 'figure-3', or 'figure-cd' for one the paper lacks."""
-        return f"figure-{self.number or self.stem.removeprefix('fig-')}"
 
 
 def solver_color(solver: str):

@@ -22,6 +22,9 @@ from ikbench.analysis.formatting import format_value
 from ikbench.analysis.league import summary
 from ikbench.runs.atomic import atomic_output, write_csv, write_text_atomic
 
+# The template this module renders (its includes follow; ikbench.setup.code_inputs).
+TEMPLATES = ("league.html.j2",)
+
 __all__ = ["REFERENCE", "GOAL_RATE", "ecdf_figure", "write_league"]
 
 REFERENCE = "TRAC-IK"

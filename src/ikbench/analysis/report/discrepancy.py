@@ -99,13 +99,15 @@ def _budget(shared: pd.DataFrame) -> dict:
 
 
 def discrepancy_context(folder: str | os.PathLike | None, tex_dir: str | os.PathLike) -> dict:
-    """The section's context, or {} when the stage's files are absent (no section then)."""
+    """The section's context, or {} without the stage (``folder`` None: no section then);
+    FileNotFoundError naming the stage's files that are missing from a given folder."""
     if not folder:
         return {}
     folder = Path(folder)
     paths = {k: folder / v for k, v in FILES.items()}
-    if not all(p.exists() for p in paths.values()):
-        return {}
+    missing = [str(p) for p in paths.values() if not p.is_file()]
+    if missing:
+        raise FileNotFoundError(f"discrepancy stage output missing: {', '.join(missing)}")
     scores = pd.read_csv(paths["scores"], keep_default_na=False, na_values=[""])
     cells = pd.read_csv(paths["cells"])
     budget_cells = pd.read_csv(paths["budget_cells"])

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import jinja2
 
-from ikbench.analysis.figures.registry import FIGURES
+from ikbench.analysis.figures.catalog import CATALOG
 from ikbench.analysis.formatting import format_value, latex_escape
 from ikbench.analysis.paper import caption, load_paper
 from ikbench.analysis.report.comparison import comparison_context
@@ -30,6 +30,12 @@ from ikbench.analysis.report.provenance import provenance
 from ikbench.analysis.study_results import Inputs, load_inputs
 from ikbench.analysis.tables.registry import TABLES, table_spec
 from ikbench.runs.atomic import write_text_atomic
+
+# The templates this module renders (their includes follow; ikbench.setup.code_inputs).
+TEMPLATES = (
+    "methods.txt.j2", "comparison.txt.j2", "findings.txt.j2", "discrepancy.txt.j2",
+    "report.html.j2", "discrepancy_link.html.j2", "report.tex.j2", "discrepancy_link.tex.j2",
+)  # fmt: skip
 
 __all__ = [
     "OUTLINE",
@@ -59,7 +65,7 @@ OUTLINE = [
 def check_outline(outline: list[tuple[str, list[str]]]) -> None:
     """ValueError unless the outline shows every registered table and figure exactly once."""
     shown = [entry for _, entries in outline for entry in entries]
-    wanted = [f"t:{s.number}" for s in TABLES] + [f"f:{s.stem}" for s in FIGURES]
+    wanted = [f"t:{s.number}" for s in TABLES] + [f"f:{s.stem}" for s in CATALOG]
     missing = [e for e in wanted if e not in shown]
     unknown = [e for e in shown if e not in wanted]
     twice = sorted({e for e in shown if shown.count(e) > 1})
@@ -69,7 +75,7 @@ def check_outline(outline: list[tuple[str, list[str]]]) -> None:
 
 check_outline(OUTLINE)
 
-TEMPLATES = jinja2.PackageLoader("ikbench.analysis.report", "templates")
+TEMPLATE_LOADER = jinja2.PackageLoader("ikbench.analysis.report", "templates")
 TEXT_WIDTH_BP = 481.9  # report.tex: A4 less 2 cm margins = 17 cm
 
 
@@ -83,28 +89,31 @@ def _p_equals(value) -> str:
     return text if text.startswith("<") else f"= {text}"
 
 
+def _environment(**options) -> jinja2.Environment:
+    """A Jinja environment of the package's templates; a missing variable is an error."""
+    return jinja2.Environment(loader=TEMPLATE_LOADER, undefined=jinja2.StrictUndefined, **options)
+
+
 def text_env() -> jinja2.Environment:
     """Environment of the markup templates (*.txt.j2): plain text, `num` filter."""
-    env = jinja2.Environment(loader=TEMPLATES, autoescape=False, undefined=jinja2.StrictUndefined,
-                             keep_trailing_newline=True)  # fmt: skip
+    env = _environment(autoescape=False, keep_trailing_newline=True)
     env.filters["num"] = _num
     env.filters["peq"] = _p_equals
     return env
 
 
 def html_env() -> jinja2.Environment:
-    env = jinja2.Environment(loader=TEMPLATES, autoescape=True, undefined=jinja2.StrictUndefined,
-                             trim_blocks=True, lstrip_blocks=True)  # fmt: skip
+    env = _environment(autoescape=True, trim_blocks=True, lstrip_blocks=True)
     env.filters["num"] = lambda v, fmt="g3": jinja2.filters.Markup(format_value(v, fmt, "html"))
     return env
 
 
 def latex_env() -> jinja2.Environment:
     """LaTeX-friendly delimiters: ((* block *)), ((( variable ))), ((= comment =))."""
-    env = jinja2.Environment(
-        loader=TEMPLATES, autoescape=False, undefined=jinja2.StrictUndefined,
-        block_start_string="((*", block_end_string="*))", variable_start_string="(((",
-        variable_end_string=")))", comment_start_string="((=", comment_end_string="=))",
+    env = _environment(
+        autoescape=False, block_start_string="((*", block_end_string="*))",
+        variable_start_string="(((", variable_end_string=")))",
+        comment_start_string="((=", comment_end_string="=))",
         trim_blocks=True, lstrip_blocks=True,
     )  # fmt: skip
     env.filters["num"] = lambda v, fmt="g3": format_value(v, fmt, "latex")
@@ -114,7 +123,7 @@ def latex_env() -> jinja2.Environment:
 
 def _items(tables_dir: Path, figures_dir: Path, tex_dir: Path) -> list[dict]:
     """The outline with each item's HTML and LaTeX content."""
-    specs = {spec.stem: spec for spec in FIGURES}
+    specs = {spec.stem: spec for spec in CATALOG}
     sections = []
     for title, entries in OUTLINE:
         items = []
@@ -136,7 +145,7 @@ def _items(tables_dir: Path, figures_dir: Path, tex_dir: Path) -> list[dict]:
                     "display_number": spec.display_number,
                     "paper_caption": caption("figure", spec.number) if spec.number else "",
                     "png": _base64(png),
-                    "pdf": os.path.relpath(pdf, tex_dir) if pdf.exists() else "",
+                    "pdf": os.path.relpath(_existing(pdf), tex_dir),
                     "width": latex_figure_width(pdf),
                 })  # fmt: skip
         sections.append({"title": title, "items": items})
@@ -152,16 +161,24 @@ def latex_figure_width(pdf: Path) -> str:
     return f"{min(float(match.group(1)), TEXT_WIDTH_BP):.1f}bp"
 
 
+def _existing(path: Path) -> Path:
+    """``path``; FileNotFoundError naming it when it is absent (every table and figure the
+    outline names is a declared input of the report: a missing one is broken wiring)."""
+    if not path.is_file():
+        raise FileNotFoundError(f"report input missing: {path}")
+    return path
+
+
 def _bytes(path: Path) -> bytes:
-    return path.read_bytes() if path.exists() else b""
+    return _existing(path).read_bytes()
 
 
 def _read(path: Path) -> str:
-    return path.read_text(encoding="utf-8") if path.exists() else ""
+    return _existing(path).read_text(encoding="utf-8")
 
 
 def _base64(path: Path) -> str:
-    return base64.b64encode(path.read_bytes()).decode("ascii") if path.exists() else ""
+    return base64.b64encode(_bytes(path)).decode("ascii")
 
 
 def _why_differ_finding(discrepancy: dict | None) -> dict | None:

@@ -37,6 +37,10 @@ from ikbench.analysis.tables.render import to_html as table_html
 from ikbench.analysis.tables.render import to_latex as table_latex
 from ikbench.runs.atomic import write_text_atomic
 
+# The templates this module renders (their includes follow; ikbench.setup.code_inputs).
+TEMPLATES = ("studies_variants.txt.j2", "studies_workspace.txt.j2", "studies_findings.txt.j2",
+             "studies.html.j2", "studies.tex.j2")  # fmt: skip
+
 __all__ = ["write_studies_report", "group_studies", "FIGURE_DIR"]
 
 FIGURE_DIR = "studies-figures"
