@@ -1,0 +1,244 @@
+"""Held-out discrepancy statistics: the best-of-m probability, bootstrap intervals, budget fits
+judged on held-out statistics, the power check and the paired same-n variant table."""
+
+from __future__ import annotations
+
+import math
+from itertools import combinations
+
+import numpy as np
+import pandas as pd
+import pytest
+from scipy.special import comb
+
+from ikbench.analysis.discrepancy import heldout as dh
+from ikbench.analysis.discrepancy import order_stats as dos
+from ikbench.analysis.discrepancy import resampling as dr
+from ikbench.analysis.discrepancy.paired import paired_table
+from ikbench.analysis.discrepancy.power import power_check, power_rates
+
+
+# ------------------------------------------------------------------------ order statistics
+def test_unbiased_min_survival_by_hand():
+    x = np.array([0.5, 0.1, 0.3, 0.2, 0.4])
+    # P(min of 2 distinct runs >= 0.25): pairs among {0.3, 0.4, 0.5} = 3 of C(5, 2) = 10.
+    assert dos.min_survival_unbiased(x, 0.25, 2) == pytest.approx(0.3)
+    # enumerate every 3-subset: the U-statistic is the share whose minimum is >= b
+    for b in (0.1, 0.15, 0.35, 0.6):
+        share = np.mean([min(s) >= b for s in combinations(x, 3)])
+        assert dos.min_survival_unbiased(x, b, 3) == pytest.approx(share)
+    assert dos.min_survival_unbiased(x, 0.45, 2) == 0.0  # one run >= b: no pair
+    with pytest.raises(ValueError, match="at least m = 6 runs"):
+        dos.min_survival_unbiased(x, 0.2, 6)
+
+
+def test_unbiased_min_survival_is_unbiased_for_s_to_the_m():
+    # Uniform(0, 1): S(b) = 1 - b; the mean over many samples of n = 12 approaches (1 - b)^4.
+    rng = np.random.default_rng(0)
+    samples = rng.uniform(size=(12, 40_000))
+    estimate = dos.min_survival_unbiased(samples, 0.2, 4).mean()
+    assert estimate == pytest.approx(0.8**4, abs=0.004)
+
+
+def test_posterior_min_survival_exact_and_by_simulation():
+    # k = n = 0 successes of 0: E[S^m] under Beta(1/2, 1/2) = prod_{i<m} (1/2 + i) / (1 + i)
+    assert dos.min_survival_posterior(0, None, 3, n=0) == pytest.approx(0.5 * 1.5 * 2.5 / 6)
+    # one success of one (a = 3/2, c = 1/2), m = 1: E[S] = a / (a + c) = 3/4
+    assert dos.min_survival_posterior(1, None, 1, n=1) == pytest.approx(0.75)
+    # direct simulation: S ~ Beta(k + 1/2, n - k + 1/2), then m fresh runs all >= b
+    rng = np.random.default_rng(1)
+    values = rng.exponential(size=200)
+    b, m = 0.01, 60
+    k = int((values >= b).sum())
+    s = rng.beta(k + 0.5, len(values) - k + 0.5, size=400_000)
+    simulated = np.mean(rng.uniform(size=(400_000, 1)) < s[:, None] ** m)
+    assert dos.min_survival_posterior(values, b, m) == pytest.approx(simulated, abs=0.004)
+
+
+def test_posterior_is_smooth_where_the_unbiased_estimate_is_zero_or_one():
+    x = np.linspace(1.0, 2.0, 1000)
+    assert dos.min_survival_unbiased(x, 0.5, 1000) == 1.0
+    assert dos.min_survival_unbiased(x, 1.0005, 1000) == 0.0
+    p = dos.min_survival_posterior(x, np.array([0.5, 1.0005]), 1000)
+    assert 0.4 < p[0] < 0.8 and 0.1 < p[1] < p[0]
+    assert dos.best_consistent(p[1], p[0], 0.05)
+    assert not dos.best_consistent(0.995, 0.999, 0.05)
+
+
+def test_min_survival_vectorised_over_columns():
+    values = np.array([[1.0, 5.0], [2.0, 6.0], [3.0, 7.0]])
+    np.testing.assert_allclose(dos.min_survival_unbiased(values, [1.5, 6.5], 2),
+                               [comb(2, 2) / comb(3, 2), 0.0])  # fmt: skip
+
+
+# ------------------------------------------------------------------------------ resampling
+def test_replicate_moments_equal_numpy_on_each_resample():
+    rng = np.random.default_rng(2)
+    values = rng.normal(size=(30, 4))
+    counts = dr.bootstrap_counts(rng, 5, 30)
+    mean, std = dr.replicate_moments(counts, values)
+    for b in range(5):
+        drawn = np.repeat(values, counts[b].astype(int), axis=0)
+        np.testing.assert_allclose(mean[b], drawn.mean(axis=0))
+        np.testing.assert_allclose(std[b] ** 2, drawn.var(axis=0, ddof=0) * 30 / 29)
+    np.testing.assert_allclose(mean[0], values.mean(axis=0))  # replicate 0 = the sample
+    np.testing.assert_allclose(std[0], values.std(axis=0, ddof=1))
+
+
+def test_widened_interval_and_overlap():
+    low, high = dr.widened_interval(0.0, -0.3, 0.4, paper_se=0.2, z=2.0)
+    assert (low, high) == (pytest.approx(-0.5), pytest.approx(math.sqrt(0.16 + 0.16)))
+    assert dr.inside((0.0, 1.0), (1.0, 2.0)) and not dr.inside((0.0, 1.0), (1.1, 2.0))
+    low, high = dr.paper_interval(0.100, 5e-4)
+    assert (low, high) == (pytest.approx(math.log(0.0995)), pytest.approx(math.log(0.1005)))
+
+
+# ------------------------------------------------------------------------------ budget fits
+PER_ITERATION, POPULATION, T = 30, 30, 60
+
+
+def _curves(rng, runs, spread, rates):
+    """Best-so-far curves (runs, T + 1): scale x exp(-rate t) + a floor; ``spread`` is the
+    lognormal sigma of the scale (the solver's run-to-run spread)."""
+    scale = rng.lognormal(mean=0.0, sigma=spread, size=runs)
+    rate = rng.uniform(*rates, size=runs)
+    floor = 0.02 * rng.lognormal(sigma=0.3, size=runs)
+    t = np.arange(T + 1)
+    return scale[:, None] * np.exp(-rate[:, None] * t[None, :]) + floor[:, None]
+
+
+SOLVERS = {"A": (0.6, (0.04, 0.12)), "B": (0.15, (0.08, 0.10))}
+EVALUATIONS = POPULATION + PER_ITERATION * np.arange(T + 1)
+
+
+def _table(values, t):
+    column = values[:, t]
+    return {"mean": round(column.mean(), 3), "std": round(column.std(ddof=1), 3),
+            "best": round(column.min(), 3)}  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def synthetic():
+    """Our cells (1000 runs) and 'paper tables' from fresh runs (seeds 1000+) at known t."""
+    truth = {("A", "p"): 20, ("A", "q"): 20, ("B", "p"): 12, ("B", "q"): 12}
+    cells, paper, other = {}, {}, {}
+    for i, ((solver, pose), t) in enumerate(sorted(truth.items())):
+        spread, rates = SOLVERS[solver]
+        cells[(solver, pose)] = (_curves(np.random.default_rng(i), 1000, spread, rates),
+                                 EVALUATIONS)  # fmt: skip
+        fresh = _curves(np.random.default_rng(1000 + i), 1000, spread, rates)
+        paper[(solver, pose)] = _table(fresh, t)
+        wrong = "B" if solver == "A" else "A"  # the other solver's runs at the same budget
+        foreign = _curves(np.random.default_rng(2000 + i), 1000, *SOLVERS[wrong])
+        other[(solver, pose)] = _table(foreign, truth[(wrong, pose)])
+    prepared = dh.prepare(cells, replicates=200, seed=7)
+    grid = dh.budget_grid(cells, 48)
+    return {"truth": truth, "cells": cells, "paper": paper, "other": other,
+            "prepared": prepared, "grid": grid}  # fmt: skip
+
+
+def _family(synthetic, name):
+    return next(f for f in dh.budget_families(synthetic["cells"], synthetic["grid"])
+                if f.name == name)  # fmt: skip
+
+
+@pytest.mark.parametrize("name", ["per_solver", "per_cell"])
+def test_recovery_of_a_known_budget_explained_held_out(synthetic, name):
+    fitted = fit = dh.fit_family(_family(synthetic, name), synthetic["prepared"],
+                                 synthetic["paper"], 1000, 0.05)  # fmt: skip
+    step = synthetic["grid"][1] / synthetic["grid"][0]
+    for row in fit.itertuples():
+        true = EVALUATIONS[synthetic["truth"][(row.solver, row.pose)]]
+        assert abs(math.log(row.evaluations / true)) <= math.log(step) + 1e-9
+    assert fitted["explained"].all()  # std and best, neither used in the fit
+    assert fitted.attrs["k"] == (2 if name == "per_solver" else 4)
+    if name == "per_solver":  # leave one pose out: the other pose predicts the mean
+        assert fitted["lopo_log_mean"].abs().max() < 0.1
+
+
+def test_power_a_different_solvers_table_is_not_explained(synthetic):
+    fitted = dh.fit_family(_family(synthetic, "per_cell"), synthetic["prepared"],
+                           synthetic["other"], 1000, 0.05)  # fmt: skip
+    # the mean is matched (it is what is fitted) but the held-out std gives the solver away
+    assert fitted["log_mean"].abs().max() < 0.1
+    assert not fitted["std_explained"].any() and not fitted["explained"].any()
+
+
+def test_power_check_rates(synthetic):
+    targets = {**synthetic["paper"]}
+    check = power_check(_family(synthetic, "per_cell"), synthetic["prepared"], targets, 1000, 0.05)
+    assert len(check) == 4 * 4
+    rates = power_rates(check).set_index("kind")
+    assert rates.loc["right", "rate"] == 1.0
+    assert rates.loc["wrong solver", "rate"] == 0.0
+    assert rates.loc["wrong solver and pose", "rate"] == 0.0
+    # the two poses of one solver are the same distribution: a wrong pose is explained
+    assert rates.loc["wrong pose", "rate"] == 1.0
+
+
+def test_free_parameters_pay_by_the_information_criterion(synthetic):
+    rows = {}
+    for family in dh.budget_families(synthetic["cells"], synthetic["grid"]):
+        fitted = dh.fit_family(family, synthetic["prepared"], synthetic["paper"], 1000, 0.05)
+        rows[family.name] = dh.family_row(fitted, None, 0.05)
+    assert [rows[n]["k"] for n in ("protocol", "common", "per_solver", "per_cell")] == [0, 1, 2, 4]
+    # the in-sample chi2 can only fall as parameters are added (nested models) ...
+    chi2 = [rows[n]["chi2"] for n in ("protocol", "common", "per_solver", "per_cell")]
+    assert chi2 == sorted(chi2, reverse=True)
+    # ... but the truth has one budget per solver: AIC picks it over one per cell
+    aic = {n: r["aic"] for n, r in rows.items()}
+    assert min(aic, key=aic.get) == "per_solver"
+    assert rows["per_solver"]["explained"] == 4 and rows["protocol"]["explained"] == 0
+
+
+def test_refitting_inside_the_bootstrap_widens_nothing_for_the_protocol(synthetic):
+    protocol = _family(synthetic, "protocol")
+    fitted = dh.fit_family(protocol, synthetic["prepared"], synthetic["paper"], 1000, 0.05)
+    assert (fitted["iteration"] == T).all() and fitted.attrs["k"] == 0
+    # protocol: the held-out LOPO "prediction" is the protocol itself
+    np.testing.assert_allclose(fitted["lopo_log_mean"], fitted["log_mean"])
+    row = dh.family_row(fitted, fitted, 0.05)
+    assert row["delta_std"] == row["delta_std_low"] == row["delta_std_high"] == 0.0
+
+
+def test_paper_times_family_has_one_shared_factor(synthetic):
+    times = {("A", "p"): 0.6, ("A", "q"): 0.6, ("B", "p"): 0.3, ("B", "q"): 0.3}
+    family = next(
+        f
+        for f in dh.budget_families(
+            synthetic["cells"], synthetic["grid"], times, {"A": 1e-3, "B": 1e-3}
+        )
+        if f.name == "paper_times"
+    )
+    fitted = dh.fit_family(family, synthetic["prepared"], synthetic["paper"], 1000, 0.05)
+    assert fitted.attrs["k"] == 1
+    budgets = fitted.set_index(["solver", "pose"])["evaluations"]
+    # one phi: A's budget is twice B's (up to the iteration it falls in)
+    assert abs(budgets[("A", "p")] / budgets[("B", "p")] - 2.0) < 0.15
+
+
+# ------------------------------------------------------------------------- paired, same n
+def _runs(values, solver, pose, runs):
+    return pd.DataFrame({"solver": solver, "pose": pose, "run": np.arange(runs),
+                         "f_pose": values[:runs]})  # fmt: skip
+
+
+def test_same_n_identical_variant_scores_the_protocol_with_zero_width(synthetic):
+    protocol, same, doubled = [], [], []
+    for (solver, pose), (values, _) in synthetic["cells"].items():
+        final = values[:, -1]
+        protocol.append(_runs(final, solver, pose, 1000))
+        same.append(_runs(final, solver, pose, 200))  # changes no run; only runs 0 .. 199
+        doubled.append(_runs(2 * final, solver, pose, 200))
+    variants = {"protocol": pd.concat(protocol), "same": pd.concat(same),
+                "doubled": pd.concat(doubled)}  # fmt: skip
+    rows, cells = paired_table(variants, synthetic["paper"], 300, 3, 1000, 0.05)
+    rows = rows.set_index("variant")
+    assert (rows["n"] == 200).all()  # the protocol is scored on the variants' 200 runs
+    assert rows.loc["same", "score"] == rows.loc["protocol", "score"]
+    assert rows.loc["same", "delta_low"] == rows.loc["same", "delta_high"] == 0.0
+    assert not rows.loc["same", "supported"]
+    assert rows.loc["doubled", "delta_low"] != rows.loc["doubled", "delta_high"]
+    by = cells.set_index(["variant", "solver", "pose"])
+    assert by.loc[("doubled", "A", "p"), "mean"] == pytest.approx(2 * by.loc[("same", "A", "p"),
+                                                                              "mean"])  # fmt: skip
