@@ -248,8 +248,8 @@ discrepancy:
   runs_per_shard: 200
   poses_per_shard: 3
   best_of: 1000           # the paper's best is a minimum of 1000 runs
-  best_floor: 1.0e-3      # our best below this is an exact solution: not compared
-  explained_factor: 1.5   # a cell is explained when mean and std are within this factor
+  replicates: 200         # bootstrap replicates behind every interval (budgets refitted in each)
+  grid_points: 48         # log-spaced evaluation budgets the cut-point families choose among
   hypotheses:
     stagnation_evaluations:
       title: "Stagnation window of 300 evaluations (10 iterations at N = 30)"

@@ -174,8 +174,8 @@ discrepancy:
   runs_per_shard: 4
   poses_per_shard: 3
   best_of: 1000
-  best_floor: 1.0e-3
-  explained_factor: 1.5
+  replicates: 50
+  grid_points: 24
   hypotheses:
     stagnation_evaluations:
       title: "Stagnation window of 30 evaluations"

@@ -334,7 +334,7 @@ def _stripped_test_config() -> dict:
 def test_every_former_code_default_is_the_schemas():
     from ikbench.analysis.report.study_facts import near_singular_threshold
     from ikbench.setup import league_spec as league
-    from ikbench.setup.hypotheses import budget_spec, hypothesis_study, stage_spec
+    from ikbench.setup.hypotheses import heldout_spec, hypothesis_study, stage_spec
 
     cfg = _stripped_test_config()
     check_config(cfg)
@@ -362,9 +362,11 @@ def test_every_former_code_default_is_the_schemas():
                                 "singular_penalty": 1000.0, "singular_eps": 1e-4}  # fmt: skip
     hypothesis = hypothesis_study(cfg, "discrepancy/wrap")
     assert (hypothesis.runs, hypothesis.runs_per_shard, hypothesis.poses_per_shard) == (200, 200, 3)
-    assert budget_spec(cfg) == {"best_of": 1000, "best_floor": 1e-3}
+    spec = heldout_spec(cfg)
+    assert [spec[k] for k in ("best_of", "replicates", "grid_points")] == [1000, 200, 48]
+    assert spec["seed"] == cfg["protocol"]["master_seed"]
     stage = stage_spec(cfg)
-    assert [stage[k] for k in ("explained_factor", "alpha", "zero_method")] == [1.5, 0.05, "wilcox"]
+    assert [stage[k] for k in ("alpha", "zero_method")] == [0.05, "wilcox"]
     cfg["league"]["solvers"] = {"PSO": None}
     shard = league.shard_spec(cfg, "PSO", "0000")
     assert shard["queries"] == [0, 5000] and shard["random_queries"] == 10000

@@ -3,8 +3,6 @@
 
 from __future__ import annotations
 
-import html as htmllib
-import json
 import re
 
 import pandas as pd
@@ -12,30 +10,34 @@ import pytest
 import yaml
 
 from ikbench.analysis.report.render import write_report
-from ikbench.jobs import discrepancy_budget, discrepancy_figure, discrepancy_score
+from ikbench.jobs import discrepancy_figure, discrepancy_heldout, discrepancy_score
 from synthetic_results import shared_bundle
 
-SPEC = {"best_of": 1000, "best_floor": 1e-3, "explained_factor": 1.5, "alpha": 0.05,
-        "max_iterations": 500, "stagnation": 300,
-        "zero_method": "wilcox", "titles": {"wrapped": "Wrapped bounds"},
+SPEC = {"best_of": 1000, "alpha": 0.05, "zero_method": "wilcox", "replicates": 40, "seed": 5,
+        "grid_points": 16, "titles": {"wrapped": "Wrapped bounds", "same": "Changes no run"},
         "where": {"wrapped": "Eq. 20"}}  # fmt: skip
+OUTPUTS = ("heldout", "cells", "power", "bands")
 
 
 @pytest.fixture(scope="module")
 def stage(repo_root, tmp_path_factory):
     built = shared_bundle(str(repo_root / "config" / "config.yaml"))
     out = tmp_path_factory.mktemp("discrepancy")
-    discrepancy_budget.run(SPEC, str(built["curves"]), str(out / "budget_cells.csv"),
-                           str(out / "budget_shared.csv"))  # fmt: skip
-    # A "hypothesis" that reruns PSO with every f_pose doubled (the other solvers stand in).
+    names = {"heldout": "heldout.csv", "cells": "heldout_cells.csv", "power": "power.csv",
+             "bands": "bands.csv"}  # fmt: skip
+    discrepancy_heldout.run(SPEC, str(built["curves"]), str(built["runs"]),
+                            {k: str(out / v) for k, v in names.items()})  # fmt: skip
+    # Two "hypotheses" on the first half of the runs: PSO with every f_pose doubled, and PSO
+    # rerun unchanged (the other solvers stand in from the paper study).
     runs = pd.read_parquet(built["runs"])
-    wrapped = runs[runs["solver"] == "PSO"].assign(f_pose=lambda f: 2 * f["f_pose"])
-    wrapped.to_parquet(out / "wrapped.parquet")
-    discrepancy_score.run(SPEC, str(built["runs"]), str(built["curves"]),
-                          str(out / "budget_shared.csv"), {"wrapped": str(out / "wrapped.parquet")},
-                          str(out / "scores.csv"), str(out / "cells.csv"),
-                          str(out / "conclusions.json"))  # fmt: skip
-    discrepancy_figure.run(str(built["curves"]), str(out / "budget_cells.csv"), str(out))
+    half = runs[(runs["solver"] == "PSO") & (runs["run"] < runs["run"].max() // 2 + 1)]
+    half.assign(f_pose=lambda f: 2 * f["f_pose"]).to_parquet(out / "wrapped.parquet")
+    half.to_parquet(out / "same.parquet")
+    discrepancy_score.run(SPEC, str(built["runs"]),
+                          {"wrapped": str(out / "wrapped.parquet"),
+                           "same": str(out / "same.parquet")},
+                          str(out / "paired.csv"), str(out / "paired_cells.csv"))  # fmt: skip
+    discrepancy_figure.run(str(out / "bands.csv"), str(out / "heldout_cells.csv"), str(out))
     with open(repo_root / "config" / "config.yaml", encoding="utf-8") as fh:
         config = yaml.safe_load(fh)
     report = out / "report"
@@ -43,35 +45,44 @@ def stage(repo_root, tmp_path_factory):
                  built["figures"], built["runs"], built["lm"], built["trajectory"],
                  built["stats"], pdf=False, discrepancy_dir=out)  # fmt: skip
     return {"out": out, "html": (report / "report.html").read_text(encoding="utf-8"),
-            "tex": (report / "report.tex").read_text(encoding="utf-8"), "runs": runs}  # fmt: skip
+            "tex": (report / "report.tex").read_text(encoding="utf-8"), "runs": runs,
+            "half": int(half["run"].nunique())}  # fmt: skip
 
 
-def test_score_table_rows_and_rejection(stage):
-    scores = pd.read_csv(stage["out"] / "scores.csv")
-    assert set(scores["hypothesis"]) == {"protocol", "budget_common", "budget_per_solver",
-                                         "wrapped"}  # fmt: skip
-    assert list(scores["score"]) == sorted(scores["score"])
-    baseline = scores.set_index("hypothesis").loc["protocol"]
-    assert not baseline["rejected"] and baseline["cells"] == 15
-    for row in scores.itertuples():
-        if row.hypothesis != "protocol":
-            assert row.rejected == (row.score >= baseline["score"] or row.cells_explained == 0)
-    cells = pd.read_csv(stage["out"] / "cells.csv")
-    # the "wrapped" variant's PSO means are exactly twice the protocol's (same runs, doubled)
-    pso = cells[cells["solver"] == "PSO"].pivot(index="pose", columns="hypothesis",
-                                                values="mean")  # fmt: skip
+def test_heldout_table_rows(stage):
+    table = pd.read_csv(stage["out"] / "heldout.csv").set_index("family")
+    assert list(table.index) == ["protocol", "common", "per_solver", "per_cell", "paper_times"]
+    assert table["k"].tolist() == [0, 1, 5, 15, 1]
+    assert (table["aic"] == table["chi2"] + 2 * table["k"]).all()
+    protocol = table.loc["protocol"]
+    assert protocol["delta_std"] == protocol["delta_std_low"] == protocol["delta_std_high"] == 0
+    # kept only on held-out outcomes: the paired interval of the std score below 0
+    for _, row in table.iterrows():
+        assert row["kept"] == (row["k"] > 0 and row["delta_std_high"] < 0
+                               and row["explained"] >= protocol["explained"])  # fmt: skip
+    cells = pd.read_csv(stage["out"] / "heldout_cells.csv")
+    assert len(cells) == 5 * 15
+    # the per-solver budget is one budget per solver, shared by its poses
+    per_solver = cells[cells["family"] == "per_solver"]
+    assert (per_solver.groupby("solver")["evaluations"].nunique() == 1).all()
+
+
+def test_power_check_covers_every_target(stage):
+    power = pd.read_csv(stage["out"] / "power.csv")
+    assert len(power) == 15 * 15
+    counts = power["kind"].value_counts()
+    assert counts["right"] == 15 and counts["wrong solver"] == 60 and counts["wrong pose"] == 30
+
+
+def test_paired_table_same_runs(stage):
+    paired = pd.read_csv(stage["out"] / "paired.csv").set_index("variant")
+    assert (paired["n"] == stage["half"]).all()  # the protocol on the variants' runs only
+    same = paired.loc["same"]
+    assert same["score"] == paired.loc["protocol", "score"]
+    assert same["delta_low"] == same["delta_high"] == 0.0 and not same["supported"]
+    cells = pd.read_csv(stage["out"] / "paired_cells.csv")
+    pso = cells[cells["solver"] == "PSO"].pivot(index="pose", columns="variant", values="mean")
     assert (pso["wrapped"] / pso["protocol"]).tolist() == pytest.approx([2.0] * len(pso))
-    gwo = cells[cells["solver"] == "GWO"].pivot(index="pose", columns="hypothesis", values="mean")
-    assert gwo["wrapped"].tolist() == pytest.approx(gwo["protocol"].tolist())
-
-
-def test_conclusions_are_of_the_best_variant(stage):
-    scores = pd.read_csv(stage["out"] / "scores.csv")
-    result = json.loads((stage["out"] / "conclusions.json").read_text())
-    assert result["hypothesis"] == scores[scores["hypothesis"] != "protocol"].iloc[0]["hypothesis"]
-    assert set(result["claims"]) == {"ga_best", "alo_worst", "all_pairs_significant"}
-    for pose in result["poses"].values():
-        assert sorted(pose["objective"]["order"]) == sorted(pose["objective"]["paper_order"])
 
 
 def test_report_section_why_differ(stage):
@@ -80,18 +91,20 @@ def test_report_section_why_differ(stage):
     comparison = html[html.index('id="comparison"') : html.index('id="why-differ"')]
     assert 'href="#why-differ"' in comparison
     findings = html[html.index('id="key-findings"') : html.index('id="comparison"')]
-    assert 'href="#why-differ"' in findings  # the Key findings link to the section too
+    assert 'href="#why-differ"' in findings and "held out" in findings
     assert "\\label{why-differ}" in tex and "\\ref{why-differ}" in tex
-    scores = pd.read_csv(stage["out"] / "scores.csv")
     table = html[html.index('id="table-why-differ"') :]
     table = table[: table.index("</table>")]
-    assert table.count("<tr") == len(scores) + 1
-    assert table.count("<strong>rejected</strong>") == int(scores["rejected"].sum())
-    best = scores[scores["hypothesis"] != "protocol"].iloc[0]
-    verdict = re.search(r"The best match is “([^”]+)”: score ([0-9.]+)", html)
-    assert htmllib.unescape(verdict.group(1)) == best["title"]
-    assert float(verdict.group(2)) == pytest.approx(best["score"], abs=5e-4)
-    assert 'id="figure-why-differ"' in html and "data:image/png;base64," in html
+    assert table.count("<tr") == 5 + 1 and table.count("<small>(fitted)</small>") == 4
+    power = pd.read_csv(stage["out"] / "power.csv")
+    wrong = power[power["kind"] == "wrong solver"]["explained"].mean()
+    printed = re.search(r"cell comes out explained in ([0-9.]+) % of 60 cases", html)
+    assert float(printed.group(1)) == pytest.approx(100 * wrong, rel=1e-2)
+    for n in range(1, 5):
+        assert html.count(f"Table D{n}.") == 1
+    assert 'id="figure-why-differ"' in html and "Figure D1." in html
+    assert "\\renewcommand{\\thetable}{D\\arabic{table}}" in tex
+    assert "rejected" not in html[html.index('id="why-differ"') :].split("Table 5")[0]
 
 
 def test_report_without_the_stage_has_no_section(repo_root, tmp_path):
@@ -105,21 +118,19 @@ def test_report_without_the_stage_has_no_section(repo_root, tmp_path):
     assert "why-differ" not in html
 
 
-def test_budget_figure_prints_at_the_column_width_with_readable_fonts(repo_root, stage):
+def test_band_figure_prints_at_the_column_width_with_readable_fonts(stage):
     """Like every report figure: made at the text-column width (printed at scale 1), no text
     below MIN_FONT_PT."""
     import matplotlib.pyplot as plt
 
-    from ikbench.analysis.discrepancy.budget import budget_table, curve_cells
-    from ikbench.analysis.discrepancy.figure import budget_figure
-    from ikbench.analysis.discrepancy.score_table import paper_cells
+    from ikbench.analysis.discrepancy.figure import band_figure
+    from ikbench.analysis.discrepancy.verdict_tables import paper_frame
     from ikbench.analysis.figures.style import MIN_FONT_PT, TEXT_WIDTH_IN
 
-    built = shared_bundle(str(repo_root / "config" / "config.yaml"))
-    curves = pd.read_parquet(built["curves"])
-    paper = paper_cells(sorted(curves["pose"].unique()))
-    matched = budget_table(curve_cells(curves), paper, SPEC["best_of"], SPEC["best_floor"])
-    fig = budget_figure(curves, matched, paper)
+    bands = pd.read_csv(stage["out"] / "bands.csv")
+    cells = pd.read_csv(stage["out"] / "heldout_cells.csv")
+    paper = paper_frame(sorted(bands["pose"].unique()))
+    fig = band_figure(bands, cells[cells["family"] == "per_solver"], paper)
     assert fig.get_size_inches()[0] == pytest.approx(TEXT_WIDTH_IN)
     sizes = [t.get_fontsize() for t in fig.findobj(plt.Text) if t.get_text().strip()]
     assert min(sizes) >= MIN_FONT_PT

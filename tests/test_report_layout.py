@@ -127,7 +127,7 @@ def test_findings_link_why_differ_only_when_that_section_exists(report, tmp_path
     import pandas as pd
 
     from ikbench.analysis.report.render import render_report
-    from ikbench.jobs import discrepancy_budget, discrepancy_figure, discrepancy_score
+    from ikbench.jobs import discrepancy_figure, discrepancy_heldout, discrepancy_score
     from test_discrepancy_report import SPEC
 
     built, config = report["bundle"], report["config"]
@@ -138,15 +138,15 @@ def test_findings_link_why_differ_only_when_that_section_exists(report, tmp_path
     assert "#why-differ" not in html and "why-differ" not in latex
     out = tmp_path / "discrepancy"
     out.mkdir()
-    discrepancy_budget.run(SPEC, str(built["curves"]), str(out / "budget_cells.csv"),
-                           str(out / "budget_shared.csv"))  # fmt: skip
+    names = {"heldout": "heldout.csv", "cells": "heldout_cells.csv", "power": "power.csv",
+             "bands": "bands.csv"}  # fmt: skip
+    discrepancy_heldout.run(SPEC, str(built["curves"]), str(built["runs"]),
+                            {k: str(out / v) for k, v in names.items()})  # fmt: skip
     runs = pd.read_parquet(built["runs"])
     runs[runs["solver"] == "PSO"].to_parquet(out / "wrapped.parquet")
-    discrepancy_score.run(SPEC, str(built["runs"]), str(built["curves"]),
-                          str(out / "budget_shared.csv"), {"wrapped": str(out / "wrapped.parquet")},
-                          str(out / "scores.csv"), str(out / "cells.csv"),
-                          str(out / "conclusions.json"))  # fmt: skip
-    discrepancy_figure.run(str(built["curves"]), str(out / "budget_cells.csv"), str(out))
+    discrepancy_score.run(SPEC, str(built["runs"]), {"wrapped": str(out / "wrapped.parquet")},
+                          str(out / "paired.csv"), str(out / "paired_cells.csv"))  # fmt: skip
+    discrepancy_figure.run(str(out / "bands.csv"), str(out / "heldout_cells.csv"), str(out))
     html, latex = render_report(*args, discrepancy_dir=out)
     block = re.search(r'<section class="findings">(.*?)</section>', html, re.S).group(1)
     assert '<a href="#why-differ">' in block and 'id="why-differ"' in html

@@ -235,8 +235,20 @@ REPORT = {"report", "report_pdf"} if shutil.which("pdflatex") else {"report"}
 RERUNS_BY_KEY = {
     "report.title": ("a new title", {*REPORT, "all"}),
     "protocol.progress_every": (1, set()),
-    # the discrepancy stage recomputes the paper's tests under its best hypothesis at that alpha
-    "statistics.alpha": (0.01, {"stats", "tables", "figures", "discrepancy_score", *REPORT, "all"}),
+    # the discrepancy stage's intervals and rank checks are at that alpha
+    "statistics.alpha": (
+        0.01,
+        {
+            "stats",
+            "tables",
+            "figures",
+            "discrepancy_heldout",
+            "discrepancy_score",
+            "discrepancy_figure",
+            *REPORT,
+            "all",
+        },
+    ),  # fmt: skip
     "lm.timing_repeats": (2, {"lm", "tables", "figures", *REPORT, "all"}),
 }
 
@@ -254,7 +266,7 @@ def test_config_key_reruns_exactly_its_jobs(complete, key):
 # The discrepancy jobs read the paper's numbers through ikbench.analysis.paper and test with
 # ikbench.analysis.stats (not through the table builders); the budget figure draws with
 # ikbench.analysis.figures.style alone. Downstream jobs rerun too (their inputs change).
-DISCREPANCY_JOBS = {"discrepancy_budget", "discrepancy_score", "discrepancy_figure"}
+DISCREPANCY_JOBS = {"discrepancy_heldout", "discrepancy_score", "discrepancy_figure"}
 RERUNS_BY_FILE = {
     "src/ikbench/analysis/report/templates/studies.html.j2": set(),  # the studies report only
     "src/ikbench/analysis/report/templates/report.html.j2": {*REPORT, "all"},
@@ -339,7 +351,7 @@ def test_hyperparameter_change_reruns_only_its_jobs(complete):
     # every other job is downstream of the GA jobs (statistics, tables, figures, report)
     assert set(by_rule) <= {"montecarlo", "tune", "trajectory", "gather", "trajectory_gather",
                             "stats", "tables", "figures", "report", "report_pdf", "all",
-                            "discrepancy_budget", "discrepancy_score",
+                            "discrepancy_heldout", "discrepancy_score",
                             "discrepancy_figure"}  # fmt: skip
 
 
@@ -363,9 +375,11 @@ def test_tuned_hyperparameters_make_the_monte_carlo_wait_for_tuning(complete):
 
 def test_discrepancy_stage_runs_its_hypotheses(complete):
     results = complete / "results" / "discrepancy"
-    scores = pd.read_csv(results / "scores.csv")
-    assert set(scores["hypothesis"]) == {"protocol", "budget_common", "budget_per_solver",
-                                         "stagnation_evaluations", "wrap_bounds"}  # fmt: skip
+    scores = pd.read_csv(results / "paired.csv")
+    assert set(scores["variant"]) == {"protocol", "stagnation_evaluations", "wrap_bounds"}
+    assert (scores["n"] == 4).all()  # the protocol on the hypotheses' 4 runs per cell
+    heldout = pd.read_csv(results / "heldout.csv")
+    assert heldout["k"].tolist()[:4] == [0, 1, 5, 15]
     wrapped = pd.read_parquet(results / "wrap_bounds" / "runs.parquet")
     assert set(wrapped["solver"]) == {"PSO"} and len(wrapped) == 3 * 4
     assert (wrapped["study"] == "discrepancy/wrap_bounds").all()
@@ -381,7 +395,7 @@ def test_discrepancy_stage_runs_its_hypotheses(complete):
             assert len(set(best[-window - 1 :])) == 1
             assert len(best) == window + 1 or best[-window - 2] > best[-window - 1]
     assert early > 0
-    assert (results / "budget.png").is_file() and (results / "conclusions.json").is_file()
+    assert (results / "budget.png").is_file() and (results / "power.csv").is_file()
     html = (complete / "report" / "report.html").read_text(encoding="utf-8")
     assert 'id="why-differ"' in html and 'href="#why-differ"' in html
 

@@ -1,42 +1,41 @@
-# The discrepancy stage (report section "Why the numbers differ"): the effective budget read off
-# the paper study's curves, the hypotheses of config key discrepancy.hypotheses (each a study
-# discrepancy/<h> run by the Monte Carlo and gather rules under results/discrepancy/<h>/), their
-# score table, the paper's statistics under the best one, and the budget figure.
+# The discrepancy stage (report section "Why the numbers differ"): budget families cut on the
+# paper study's curves, fitted on the means and judged on held-out statistics, with a power
+# check; the hypotheses of config key discrepancy.hypotheses (each a study discrepancy/<h> run by
+# the Monte Carlo and gather rules under results/discrepancy/<h>/) scored paired beside the
+# protocol on the same runs; and the budget-band figure.
 
 
-rule discrepancy_budget:
-    """Per solver x pose, the truncation of our curves that best matches the paper's summary;
-    one common and one per-solver evaluation budget, beside the paper's times per run.
-    """
+rule discrepancy_heldout:
+    """Budget families (k = 0, 1, 5, 15 and the paper's times) fitted on the means, judged on
+    std, best and the rank statistics, with bootstrap intervals and the power check."""
     input:
         curves=f"{PAPER_ROOT}/curves.parquet",
-        src=iksrc.job_sources("discrepancy_budget"),
+        runs=f"{PAPER_ROOT}/runs.parquet",
+        src=iksrc.job_sources("discrepancy_heldout"),
     output:
-        cells=DISCREPANCY_OUT["cells"],
-        shared=DISCREPANCY_OUT["shared"],
+        heldout=DISCREPANCY_OUT["heldout"],
+        cells=DISCREPANCY_OUT["heldout_cells"],
+        power=DISCREPANCY_OUT["power"],
+        bands=DISCREPANCY_OUT["bands"],
     log:
-        f"{PAPER_ROOT}/logs/discrepancy/budget.log",
+        f"{PAPER_ROOT}/logs/discrepancy/heldout.log",
     benchmark:
-        f"{PAPER_ROOT}/benchmarks/discrepancy/budget.tsv"
+        f"{PAPER_ROOT}/benchmarks/discrepancy/heldout.tsv"
     params:
-        spec=ikspec.to_json(budget_spec(config)),
+        spec=ikspec.to_json(heldout_spec(config)),
     script:
-        "../scripts/discrepancy_budget.py"
+        "../scripts/discrepancy_heldout.py"
 
 
 rule discrepancy_score:
-    """The hypothesis x score table, its per-cell table, and Tables 5, 6, 8/10/12 and 15 under
-    the best-scoring hypothesis."""
+    """The hypotheses beside the protocol on the same run indices, paired, with intervals."""
     input:
         runs=f"{PAPER_ROOT}/runs.parquet",
-        curves=f"{PAPER_ROOT}/curves.parquet",
-        shared=DISCREPANCY_OUT["shared"],
         hypotheses=hypothesis_runs,
         src=iksrc.job_sources("discrepancy_score"),
     output:
         scores=DISCREPANCY_OUT["scores"],
         cells=DISCREPANCY_OUT["score_cells"],
-        conclusions=DISCREPANCY_OUT["conclusions"],
     log:
         f"{PAPER_ROOT}/logs/discrepancy/score.log",
     benchmark:
@@ -49,11 +48,11 @@ rule discrepancy_score:
 
 
 rule discrepancy_figure:
-    """Mean best-so-far f_pose against evaluations with the paper's mean and best and the
-    matched budget."""
+    """Our mean and std with bootstrap bands along the budget axis against the paper's values,
+    and the budgets fitted per solver."""
     input:
-        curves=f"{PAPER_ROOT}/curves.parquet",
-        cells=DISCREPANCY_OUT["cells"],
+        bands=DISCREPANCY_OUT["bands"],
+        cells=DISCREPANCY_OUT["heldout_cells"],
         src=iksrc.job_sources("discrepancy_figure"),
     output:
         png=DISCREPANCY_OUT["png"],

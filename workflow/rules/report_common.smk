@@ -2,7 +2,7 @@
 # file lists, source inputs and params. Included from the Snakefile after common.smk; no rule is
 # defined here.
 
-from ikbench.setup.hypotheses import PREFIX, budget_spec, hypothesis_names, stage_spec
+from ikbench.setup.hypotheses import PREFIX, heldout_spec, hypothesis_names, stage_spec
 from ikbench.analysis.figures.registry import figure_stems
 from ikbench.analysis.stats import STATS_TABLES
 from ikbench.analysis.tables.registry import table_stems
@@ -115,11 +115,12 @@ def studies_roots(wildcards):
 DISCREPANCY = f"{PAPER_ROOT}/discrepancy"
 HYPOTHESES = hypothesis_names(config)
 DISCREPANCY_OUT = {
-    "cells": f"{DISCREPANCY}/budget_cells.csv",
-    "shared": f"{DISCREPANCY}/budget_shared.csv",
-    "scores": f"{DISCREPANCY}/scores.csv",
-    "score_cells": f"{DISCREPANCY}/cells.csv",
-    "conclusions": f"{DISCREPANCY}/conclusions.json",
+    "heldout": f"{DISCREPANCY}/heldout.csv",
+    "heldout_cells": f"{DISCREPANCY}/heldout_cells.csv",
+    "power": f"{DISCREPANCY}/power.csv",
+    "bands": f"{DISCREPANCY}/bands.csv",
+    "scores": f"{DISCREPANCY}/paired.csv",
+    "score_cells": f"{DISCREPANCY}/paired_cells.csv",
     "png": f"{DISCREPANCY}/budget.png",
     "pdf": f"{DISCREPANCY}/budget.pdf",
 }

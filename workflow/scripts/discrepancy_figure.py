@@ -6,7 +6,7 @@ from ikbench.jobs.entry import logged_to
 
 with logged_to(snakemake.log[0], "discrepancy_figure"):
     discrepancy_figure.run(
-        snakemake.input.curves,
+        snakemake.input.bands,
         snakemake.input.cells,
         snakemake.params.outdir,
     )

@@ -10,10 +10,7 @@ with logged_to(snakemake.log[0], "discrepancy_score"):
     discrepancy_score.run(
         json.loads(snakemake.params.spec),
         snakemake.input.runs,
-        snakemake.input.curves,
-        snakemake.input.shared,
         snakemake.params.pairs,
         snakemake.output.scores,
         snakemake.output.cells,
-        snakemake.output.conclusions,
     )

@@ -595,9 +595,9 @@ properties:
       runs: {type: integer, minimum: 2, default: 200, description: "Runs per solver and pose of every hypothesis (runs 0 .. runs-1, paired with the paper study's)."}
       runs_per_shard: {type: integer, minimum: 1, default: 200, description: "Runs per Monte Carlo job of a hypothesis (runs must be a multiple)."}
       poses_per_shard: {type: integer, minimum: 1, default: 3, description: "Poses per Monte Carlo job of a hypothesis."}
-      best_of: {type: integer, minimum: 1, default: 1000, description: "The paper's runs per cell: its best is compared with the expected minimum of this many draws from our runs."}
-      best_floor: {type: number, exclusiveMinimum: 0, default: 1.0e-3, description: "Our best f_pose below which the best is not compared (an exact solution has no meaningful ratio to the paper's)."}
-      explained_factor: {type: number, exclusiveMinimum: 1, default: 1.5, description: "A cell is explained when our mean and std are both within this factor of the paper's."}
+      best_of: {type: integer, minimum: 1, default: 1000, description: "The paper's runs per cell: its best is judged by the probability that the minimum of this many of our runs is at least the paper's best; its sampling error widens our intervals."}
+      replicates: {type: integer, minimum: 2, default: 200, description: "Bootstrap replicates (runs resampled within each cell, budgets refitted in each) behind every interval of the stage."}
+      grid_points: {type: integer, minimum: 2, default: 48, description: "Log-spaced evaluation budgets the cut-point families choose among."}
       hypotheses:
         description: Hypothesis name -> variant of the protocol (see $defs/hypothesis).
         type: object

@@ -43,7 +43,7 @@ __all__ = [
     "hypothesis_study",
     "hypothesis_studies",
     "check_hypotheses",
-    "budget_spec",
+    "heldout_spec",
     "stage_spec",
 ]
 
@@ -144,26 +144,27 @@ def check_hypotheses(cfg: Mapping) -> None:
             )
 
 
-def budget_spec(cfg: Mapping) -> dict:
-    """What the effective-budget job reads: best_of and best_floor."""
-    section = cfg["discrepancy"]
-    return {"best_of": int(section["best_of"]), "best_floor": float(section["best_floor"])}
+def heldout_spec(cfg: Mapping) -> dict:
+    """What the held-out job reads: best_of (the paper's runs per cell), the bootstrap's
+    replicates and seed (the protocol's master seed), the budget grid's points, and the
+    statistics' alpha and zero_method."""
+    section, statistics = cfg["discrepancy"], cfg["statistics"]
+    return {
+        "best_of": int(section["best_of"]),
+        "replicates": int(section["replicates"]),
+        "grid_points": int(section["grid_points"]),
+        "seed": int(cfg["protocol"]["master_seed"]),
+        "alpha": float(statistics["alpha"]),
+        "zero_method": str(statistics["zero_method"]),
+    }
 
 
 def stage_spec(cfg: Mapping) -> dict:
-    """What the score job reads: budget_spec, the protocol's max_iterations and stagnation (for
-    the report's sentences), explained_factor, the statistics' alpha and zero_method, and each
-    hypothesis' title and where (keyed by the name without the prefix)."""
-    section, statistics = cfg["discrepancy"], cfg["statistics"]
+    """What the score job reads: heldout_spec and each hypothesis' title and where (keyed by the
+    name without the prefix)."""
     entries = _entries(cfg)
-    paper = study(cfg, PAPER)
     return {
-        **budget_spec(cfg),
-        "max_iterations": paper.max_iterations,
-        "stagnation": paper.stagnation,
-        "explained_factor": float(section["explained_factor"]),
-        "alpha": float(statistics["alpha"]),
-        "zero_method": str(statistics["zero_method"]),
+        **heldout_spec(cfg),
         "titles": {h: str((e or {}).get("title", h)) for h, e in entries.items()},
         "where": {h: str((e or {}).get("where", "")) for h, e in entries.items()},
     }

@@ -1,8 +1,14 @@
 """Why our numbers differ from the paper's: hypotheses about how its runs differed from its text,
-each tested against the paper's own Tables 5, 8/10/12 and 15.
+each tested against the paper's own Tables 5, 6, 8/10/12 and 15 on statistics it was not fitted
+to.
 
-Modules: :mod:`~ikbench.analysis.discrepancy.mismatch` (the match statistic), :mod:`~.budget` (the
-effective budget read off our best-so-far curves), :mod:`~.hypotheses` (config-declared variants
-resolved into Monte Carlo studies), :mod:`~.verdict` (score table, conclusions under the best
-variant and the per-cell verdict), :mod:`~.figure` and :mod:`~.jobs` (the stage's command line).
+Modules: :mod:`~.budget` (our best-so-far curves as arrays), :mod:`~.heldout` (cut-point
+families fitted on the means, judged held out), :mod:`~.cell_stats` (one cell against the
+paper's row with both sides' sampling noise), :mod:`~.order_stats` (the best-of-m probability),
+:mod:`~.resampling` (bootstrap counts and intervals), :mod:`~.rank_checks` (Tables 5, 6, 15 and
+the Wilcoxon pattern), :mod:`~.power` (wrong targets), :mod:`~.paired` (run variants on the same
+runs), :mod:`~.variants` (their run tables), :mod:`~.verdict_tables` (the stage's tables) and
+:mod:`~.figure`. Config-declared variants become studies in :mod:`ikbench.setup.hypotheses`;
+the jobs are :mod:`ikbench.jobs.discrepancy_heldout`, ``discrepancy_score`` and
+``discrepancy_figure``.
 """

@@ -1,29 +1,32 @@
 """The report section "Why the numbers differ" (anchor ``why-differ``): the discrepancy stage's
 outputs (results/discrepancy/) as the render context of templates/discrepancy.*.j2.
 
-:func:`discrepancy_context` reads the score table, the per-cell table, the matched budgets and
-the conclusions under the best hypothesis, and derives what the verdict sentences need: the
-best hypothesis, the cells each hypothesis explains, the cells none explains (with the closest
-hypothesis), and whether the matched evaluation budgets follow the paper's times per run.
+:func:`discrepancy_context` reads the held-out table of the budget families (fitted on the
+means, judged on std, best and the rank statistics), its per-cell table, the power check and
+the paired table of the run variants, and derives what the verdict sentences need. Every claim
+the sentences make comes from held-out outcomes; a fitted family is labelled "fitted" wherever
+it appears. The section numbers its own tables and figure (Table D1 ..., Figure D1).
 """
 
 from __future__ import annotations
 
 import base64
-import json
 import math
 import os
 from pathlib import Path
 
 import pandas as pd
+from scipy import stats as sps
 
+from ikbench.analysis.discrepancy.power import power_rates
+from ikbench.analysis.discrepancy.verdict_tables import paper_times
 from ikbench.analysis.paper import pose_label
 
-__all__ = ["FILES", "discrepancy_context"]
+__all__ = ["FILES", "discrepancy_context", "power_verdict"]
 
 FILES = {
-    "scores": "scores.csv", "cells": "cells.csv", "budget_cells": "budget_cells.csv",
-    "shared": "budget_shared.csv", "conclusions": "conclusions.json", "png": "budget.png",
+    "heldout": "heldout.csv", "cells": "heldout_cells.csv", "power": "power.csv",
+    "paired": "paired.csv", "paired_cells": "paired_cells.csv", "png": "budget.png",
     "pdf": "budget.pdf",
 }  # fmt: skip
 BASELINE = "protocol"
@@ -34,71 +37,39 @@ def _records(frame: pd.DataFrame) -> list[dict]:
             for r in frame.to_dict(orient="records")]  # fmt: skip
 
 
-def _unexplained(cells: pd.DataFrame, titles: dict) -> list[dict]:
-    """Cells no hypothesis (the protocol excluded) explains, with the closest hypothesis."""
+def power_verdict(check: pd.DataFrame, alpha: float) -> dict:
+    """Rates of explained right and wrong-solver targets and Fisher's exact test (one-sided:
+    right targets explained more often). informative = p < alpha."""
+    rates = power_rates(check).set_index("kind")
+    right = rates.loc["right"] if "right" in rates.index else None
+    wrong = rates.loc["wrong solver"] if "wrong solver" in rates.index else None
+    if right is None or wrong is None:
+        return {"rates": _records(rates.reset_index()), "informative": False, "p": None}
+    table = [[int(right["explained"]), int(right["targets"] - right["explained"])],
+             [int(wrong["explained"]), int(wrong["targets"] - wrong["explained"])]]  # fmt: skip
+    p = float(sps.fisher_exact(table, alternative="greater").pvalue)
+    return {"rates": _records(rates.reset_index()), "right_rate": float(right["rate"]),
+            "wrong_rate": float(wrong["rate"]), "right_targets": int(right["targets"]),
+            "wrong_targets": int(wrong["targets"]), "p": p, "informative": p < alpha}  # fmt: skip
+
+
+def _solver_budgets(cells: pd.DataFrame) -> list[dict]:
+    """Per solver: the budget fitted per solver (means only) beside the paper's mean time per
+    run and the budget of the one-factor time family."""
+    per_solver = cells[cells["family"] == "per_solver"].groupby("solver")["evaluations"].first()
+    times = paper_times(sorted(cells["pose"].unique()))
+    timed = cells[cells["family"] == "paper_times"].groupby("solver")["evaluations"].median()
     rows = []
-    tested = cells[cells["hypothesis"] != BASELINE]
-    for (solver, pose), group in tested.groupby(["solver", "pose"], sort=True):
-        if group["explained"].any():
-            continue
-        closest = group.sort_values("mismatch", kind="stable").iloc[0]
-        rows.append({
-            "solver": solver, "pose": pose, "label": pose_label(pose),
-            "closest": str(closest["hypothesis"]), "closest_title": titles[closest["hypothesis"]],
-            "mean": float(closest["mean"]), "std": float(closest["std"]),
-            "paper_mean": float(math.exp(-closest["log_mean"]) * closest["mean"]),
-            "paper_std": float(math.exp(-closest["log_std"]) * closest["std"]),
-            "mismatch": float(closest["mismatch"]),
-        })  # fmt: skip
+    for solver, evaluations in per_solver.items():
+        seconds = [t for (s, _), t in times.items() if s == solver]
+        rows.append({"solver": solver, "evaluations": int(evaluations),
+                     "paper_time_s": float(sum(seconds) / len(seconds)) if seconds else None,
+                     "time_family": int(timed[solver]) if solver in timed else None})  # fmt: skip
     return rows
 
 
-def _explained_by(cells: pd.DataFrame, titles: dict) -> list[dict]:
-    """Per hypothesis (protocol excluded): the cells it explains, as 'SOLVER (pose)' labels."""
-    out = []
-    for name, group in cells[cells["hypothesis"] != BASELINE].groupby("hypothesis", sort=False):
-        hits = group[group["explained"]]
-        labels = [f"{s} ({pose_label(p)})" for s, p in zip(hits["solver"], hits["pose"],
-                                                            strict=True)]  # fmt: skip
-        out.append({"hypothesis": name, "title": titles[name], "cells": labels})
-    return out
-
-
-def _by_solver(cells: pd.DataFrame, budget_cells: pd.DataFrame, best: str) -> dict:
-    """Solvers every cell of which the best hypothesis explains (with the range of their matched
-    budgets), and solvers with a cell no hypothesis explains."""
-    tested = cells[cells["hypothesis"] != BASELINE]
-    any_explained = tested.groupby(["solver", "pose"])["explained"].any()
-    by_best = tested[tested["hypothesis"] == best].groupby("solver")["explained"].all()
-    matched = sorted(s for s, ok in by_best.items() if ok)
-    unexplained = sorted({s for (s, _), ok in any_explained.items() if not ok})
-    rows = budget_cells[budget_cells["solver"].isin(matched)]
-    return {
-        "matched": matched, "unexplained": unexplained,
-        "iterations": [int(rows["iteration"].min()), int(rows["iteration"].max())] if matched
-        else [], "evaluations": [int(rows["evaluations"].min()), int(rows["evaluations"].max())]
-        if matched else [],
-    }  # fmt: skip
-
-
-def _budget(shared: pd.DataFrame) -> dict:
-    common = shared[shared["scope"] == "common"].iloc[0]
-    solvers = shared[shared["scope"] != "common"]
-    rows = _records(solvers)
-    time_order = list(solvers.sort_values("time_ratio", kind="stable")["scope"])
-    eval_order = list(solvers.sort_values("evaluation_ratio", kind="stable")["scope"])
-    spread_time = float(solvers["time_ratio"].max())
-    spread_eval = float(solvers["evaluation_ratio"].max() / solvers["evaluation_ratio"].min())
-    return {"common": {"evaluations": int(common["evaluations"]),
-                       "mismatch": float(common["mismatch"])},
-            "solvers": rows, "fastest": str(solvers.loc[solvers["time_ratio"].idxmin(), "scope"]),
-            "time_order": time_order, "evaluation_order": eval_order,
-            "same_order": time_order == eval_order, "time_spread": spread_time,
-            "evaluation_spread": spread_eval,
-            "per_solver_mismatch": float(solvers["mismatch"].mean())}  # fmt: skip
-
-
-def discrepancy_context(folder: str | os.PathLike | None, tex_dir: str | os.PathLike) -> dict:
+def discrepancy_context(folder: str | os.PathLike | None, tex_dir: str | os.PathLike,
+                        alpha: float = 0.05) -> dict:  # fmt: skip
     """The section's context, or {} when the stage's files are absent (no section then)."""
     if not folder:
         return {}
@@ -106,43 +77,33 @@ def discrepancy_context(folder: str | os.PathLike | None, tex_dir: str | os.Path
     paths = {k: folder / v for k, v in FILES.items()}
     if not all(p.exists() for p in paths.values()):
         return {}
-    scores = pd.read_csv(paths["scores"], keep_default_na=False, na_values=[""])
+    heldout = pd.read_csv(paths["heldout"])
     cells = pd.read_csv(paths["cells"])
-    budget_cells = pd.read_csv(paths["budget_cells"])
-    titles = dict(zip(scores["hypothesis"], scores["title"], strict=True))
-    conclusions = json.loads(paths["conclusions"].read_text(encoding="utf-8"))
-    tested = scores[scores["hypothesis"] != BASELINE]
-    baseline = scores[scores["hypothesis"] == BASELINE].iloc[0]
-    best = tested.iloc[0]
-    poses = []
-    for pose, entry in conclusions["poses"].items():
-        objective = entry["objective"]
-        normality_equal = sum(entry["normality"].get(s) == v
-                              for s, v in entry["paper_normality"].items())  # fmt: skip
-        poses.append({"pose": pose, "label": pose_label(pose), **entry,
-                      "normality_equal": normality_equal,
-                      "normality_total": len(entry["paper_normality"]),
-                      "order": objective.get("order", []),
-                      "paper_order": objective.get("paper_order", [])})  # fmt: skip
+    paired = pd.read_csv(paths["paired"], keep_default_na=False, na_values=[""])
+    heldout["fitted"] = heldout["k"] > 0
+    protocol = heldout[heldout["family"] == BASELINE].iloc[0]
+    fitted = heldout[heldout["fitted"]]
+    aic_best = heldout.loc[heldout["aic"].idxmin()]
+    variants = paired[paired["variant"] != BASELINE]
+    unexplained = cells[(cells["family"] == BASELINE) & ~cells["explained"]]
     return {
-        "scores": _records(scores),
-        "baseline": _records(scores[scores["hypothesis"] == BASELINE])[0],
-        "best": _records(best.to_frame().T)[0],
-        "improvement": float(baseline["score"] / best["score"]) if best["score"] > 0 else math.inf,
-        "rejected": [t for t, r in zip(tested["title"], tested["rejected"], strict=True) if r],
-        "kept": [t for t, r in zip(tested["title"], tested["rejected"], strict=True) if not r],
-        "cells_total": int(baseline["cells"]),
-        "explained_by": _explained_by(cells, titles),
-        "unexplained": _unexplained(cells, titles),
-        "solvers": _by_solver(cells, budget_cells, str(best["hypothesis"])),
-        "min_runs": int(scores["runs_per_cell"].min()),
-        "budget_cells": _records(budget_cells.assign(label=budget_cells["pose"].map(pose_label))),
-        "budget": _budget(pd.read_csv(paths["shared"])),
-        "conclusions": {
-            **conclusions,
-            "poses": poses,
-            "title": titles.get(conclusions["hypothesis"], conclusions["hypothesis"]),
-        },
+        "families": _records(heldout),
+        "protocol": _records(protocol.to_frame().T)[0],
+        "kept": _records(fitted[fitted["kept"]]),
+        "not_kept": _records(fitted[~fitted["kept"]]),
+        "aic_best": _records(aic_best.to_frame().T)[0],
+        "power": power_verdict(pd.read_csv(paths["power"]), alpha),
+        "paired": _records(paired),
+        "paired_protocol": _records(paired[paired["variant"] == BASELINE])[0],
+        "supported": _records(variants[variants["supported"]]),
+        "not_supported": _records(variants[~variants["supported"]]),
+        "unexplained": [
+            f"{s} ({pose_label(p)})"
+            for s, p in zip(unexplained["solver"], unexplained["pose"], strict=True)
+        ],  # fmt: skip
+        "solver_budgets": _solver_budgets(cells),
+        "cells_total": int(protocol["cells"]),
+        "alpha": alpha,
         "png": base64.b64encode(paths["png"].read_bytes()).decode("ascii"),
         "pdf": os.path.relpath(paths["pdf"], tex_dir),
     }

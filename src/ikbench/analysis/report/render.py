@@ -168,8 +168,11 @@ def _why_differ_finding(discrepancy: dict | None) -> dict | None:
     """The facts of the Key findings' sentence on the discrepancy stage (None without it)."""
     if not discrepancy:
         return None
-    return {"best": discrepancy["best"]["title"], "score": discrepancy["best"]["score"],
-            "baseline": discrepancy["baseline"]["score"]}  # fmt: skip
+    kept = discrepancy["kept"]
+    return {"kept": [r["title"] for r in kept],
+            "explained": discrepancy["protocol"]["explained"],
+            "cells": discrepancy["cells_total"],
+            "informative": discrepancy["power"]["informative"]}  # fmt: skip
 
 
 def _context(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks, benchmark_root,

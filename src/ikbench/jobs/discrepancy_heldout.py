@@ -1,0 +1,33 @@
+"""Rule discrepancy_heldout (script: workflow/scripts/discrepancy_heldout.py): the budget
+families fitted on the paper study's curves (means only) and judged held out, their per-cell
+table, the power check, and the bootstrap bands of the figure."""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Mapping
+
+import pandas as pd
+
+from ikbench.analysis.discrepancy.power import power_rates
+from ikbench.analysis.discrepancy.verdict_tables import band_table, heldout_tables
+from ikbench.runs.atomic import write_csv
+
+__all__ = ["run"]
+
+log = logging.getLogger("ikbench.jobs.discrepancy_heldout")
+
+
+def run(spec: Mapping, curves_path: str, runs_path: str, outputs: Mapping[str, str]) -> None:
+    """outputs: heldout, cells, power, bands (csv paths)."""
+    curves = pd.read_parquet(curves_path, columns=["solver", "pose", "run", "best_f_pose",
+                                                   "evaluations"])  # fmt: skip
+    runs = pd.read_parquet(runs_path, columns=["solver", "pose", "run", "time_s", "evaluations"])
+    summary, cells, power, prepared = heldout_tables(curves, runs, spec)
+    write_csv(summary, outputs["heldout"])
+    write_csv(cells, outputs["cells"])
+    write_csv(power, outputs["power"])
+    write_csv(band_table(prepared, float(spec["alpha"])), outputs["bands"])
+    log.info("held-out table:\n%s", summary[["family", "k", "in_sample", "heldout_std",
+                                             "explained", "kept"]])  # fmt: skip
+    log.info("power check:\n%s", power_rates(power))
