@@ -251,14 +251,31 @@ discrepancy:
   replicates: 200         # bootstrap replicates behind every interval (budgets refitted in each)
   grid_points: 48         # log-spaced evaluation budgets the cut-point families choose among
   hypotheses:
+    # The stagnation window swept: 300 evaluations (about 10 iterations), 30 iterations, and the
+    # protocol's 300 iterations.
     stagnation_evaluations:
       title: "Stagnation window of 300 evaluations (10 iterations at N = 30)"
       where: "Section 4.2: T_no-improv = 300 'consecutive iterations without improvement'"
+      sweep: stagnation window
       stagnation_unit: evaluations
+    stagnation_30:
+      title: "Stagnation window of 30 iterations"
+      where: "Section 4.2: T_no-improv = 300"
+      sweep: stagnation window
+      stagnation: 30
+    # A relative tolerance whose window is counted in iterations (300) or evaluations (300, so
+    # that it can act early).
     relative_tolerance:
       title: "Improvement counted only above 1 % of the best (relative tolerance 0.01)"
       where: "Sections 4.2 and 5.1: 'the solution failed to improve within the predefined stagnation window'"
+      sweep: relative tolerance window
       tolerance: 0.01
+    relative_tolerance_evaluations:
+      title: "Relative tolerance 0.01 over a window of 300 evaluations"
+      where: "Sections 4.2 and 5.1"
+      sweep: relative tolerance window
+      tolerance: 0.01
+      stagnation_unit: evaluations
     smooth_rescaled:
       title: "Smooth penalty of eq. 16-17 with eta = 1e-3 (1e-6 x the printed 1000)"
       where: "Abstract and Section 3.8: 'a smooth Jacobian-conditioning penalty'; eq. 16-17"

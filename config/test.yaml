@@ -180,6 +180,7 @@ discrepancy:
     stagnation_evaluations:
       title: "Stagnation window of 30 evaluations"
       where: "Section 4.2"
+      sweep: stagnation window
       stagnation_unit: evaluations
     wrap_bounds:
       title: "Joint bounds by wrapping"

@@ -135,3 +135,15 @@ def test_band_figure_prints_at_the_column_width_with_readable_fonts(stage):
     sizes = [t.get_fontsize() for t in fig.findobj(plt.Text) if t.get_text().strip()]
     assert min(sizes) >= MIN_FONT_PT
     plt.close(fig)
+
+
+def test_a_sweep_with_no_supported_setting_is_rejected_over_its_range():
+    from ikbench.analysis.report.discrepancy import _sweeps
+
+    rows = pd.DataFrame({"variant": ["a", "b", "c", "d"], "title": ["A", "B", "C", "D"],
+                         "sweep": ["window", "window", "tol", ""],
+                         "supported": [False, False, True, False]})  # fmt: skip
+    # "tol" has one setting only: no range is covered, so it is no sweep of its own
+    assert _sweeps(rows) == [{"name": "window", "titles": ["A", "B"], "rejected": True}]
+    rows.loc[1, "supported"] = True
+    assert _sweeps(rows)[0]["rejected"] is False

@@ -21,7 +21,7 @@ log = logging.getLogger("ikbench.jobs.discrepancy_score")
 def run(spec: Mapping, runs_path: str, hypotheses: Mapping[str, str], scores_out: str,
         cells_out: str) -> None:  # fmt: skip
     """The paired table of the protocol and every hypothesis, and its per-cell table; spec as
-    for discrepancy_heldout plus titles and where (keyed by hypothesis name)."""
+    for discrepancy_heldout plus titles, where and sweeps (keyed by hypothesis name)."""
     paper_runs = pd.read_parquet(runs_path)
     by_variant = {"protocol": variants.baseline_runs(paper_runs)}
     for name, path in hypotheses.items():
@@ -30,6 +30,7 @@ def run(spec: Mapping, runs_path: str, hypotheses: Mapping[str, str], scores_out
     titles = {"protocol": "The protocol as printed", **spec.get("titles", {})}
     rows.insert(1, "title", rows["variant"].map(titles).fillna(rows["variant"]))
     rows["where"] = rows["variant"].map(spec.get("where", {})).fillna("")
+    rows["sweep"] = rows["variant"].map(spec.get("sweeps", {})).fillna("")
     write_csv(rows, scores_out)
     write_csv(cells, cells_out)
     log.info("paired table:\n%s", rows[["variant", "n", "score", "delta", "delta_low",

@@ -13,10 +13,11 @@ protocol and the top-level objective, like a study, and may change:
   for the others, which the variant does not change;
 * ``hyperparameters``: per-solver overrides ``{PSO: {boundary: wrap}}`` of the configured values.
 
-``title`` and ``where`` (the place in the paper the hypothesis comes from) are text for the
-report. Runs, shard size and pose block come from ``discrepancy`` (``runs``, ``runs_per_shard``,
-``poses_per_shard``). An entry with another key, or one whose runs would equal the protocol's,
-is a :class:`~ikbench.setup.config.ConfigError` naming it. The config must be validated (the
+``title``, ``where`` (the place in the paper the hypothesis comes from) and ``sweep`` (the
+name of a sweep the hypothesis is one setting of) are text for the report. Runs, shard size
+and pose block come from ``discrepancy`` (``runs``, ``runs_per_shard``, ``poses_per_shard``).
+An entry with another key, or one whose runs would equal the protocol's, is a
+:class:`~ikbench.setup.config.ConfigError` naming it. The config must be validated (the
 schema's defaults of ``discrepancy`` and ``statistics`` are read, never repeated here).
 """
 
@@ -48,7 +49,7 @@ __all__ = [
 ]
 
 PREFIX = "discrepancy/"
-TEXT_KEYS = frozenset({"title", "where"})
+TEXT_KEYS = frozenset({"title", "where", "sweep"})
 RUN_KEYS = frozenset({"objective", "population", "max_iterations", "stagnation",
                       "stagnation_unit", "tolerance", "solvers", "hyperparameters"})  # fmt: skip
 HYPOTHESIS_KEYS = TEXT_KEYS | RUN_KEYS
@@ -160,11 +161,12 @@ def heldout_spec(cfg: Mapping) -> dict:
 
 
 def stage_spec(cfg: Mapping) -> dict:
-    """What the score job reads: heldout_spec and each hypothesis' title and where (keyed by the
-    name without the prefix)."""
+    """What the score job reads: heldout_spec and each hypothesis' title, where and sweep (keyed
+    by the name without the prefix; sweeps only for hypotheses that name one)."""
     entries = _entries(cfg)
     return {
         **heldout_spec(cfg),
         "titles": {h: str((e or {}).get("title", h)) for h, e in entries.items()},
         "where": {h: str((e or {}).get("where", "")) for h, e in entries.items()},
+        "sweeps": {h: str(e["sweep"]) for h, e in entries.items() if (e or {}).get("sweep")},
     }

@@ -68,6 +68,19 @@ def _solver_budgets(cells: pd.DataFrame) -> list[dict]:
     return rows
 
 
+def _sweeps(variants: pd.DataFrame) -> list[dict]:
+    """Per sweep of at least two settings: its name, the titles of its settings and whether any
+    is supported (rejected = none is; the protocol is a further setting of every sweep)."""
+    out = []
+    swept = variants[variants["sweep"].fillna("") != ""] if "sweep" in variants else variants[:0]
+    for name, rows in swept.groupby("sweep", sort=True):
+        if len(rows) < 2:
+            continue
+        out.append({"name": name, "titles": list(rows["title"]),
+                    "rejected": not rows["supported"].any()})  # fmt: skip
+    return out
+
+
 def discrepancy_context(folder: str | os.PathLike | None, tex_dir: str | os.PathLike,
                         alpha: float = 0.05) -> dict:  # fmt: skip
     """The section's context, or {} when the stage's files are absent (no section then)."""
@@ -97,6 +110,7 @@ def discrepancy_context(folder: str | os.PathLike | None, tex_dir: str | os.Path
         "paired_protocol": _records(paired[paired["variant"] == BASELINE])[0],
         "supported": _records(variants[variants["supported"]]),
         "not_supported": _records(variants[~variants["supported"]]),
+        "sweeps": _sweeps(variants),
         "unexplained": [
             f"{s} ({pose_label(p)})"
             for s, p in zip(unexplained["solver"], unexplained["pose"], strict=True)
