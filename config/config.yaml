@@ -287,6 +287,11 @@ discrepancy:
       # The other four select by rank (PSO, GWO, GA tournaments, JADE greedy), which a monotone
       # change of the fitness leaves unchanged bit for bit: only ALO's roulette sees it.
       solvers: [ALO]
+    ga_matlab:
+      title: "GA with MATLAB ga's default operators (crossover fraction = the paper's pc 0.85)"
+      where: "Section 4.2 (MATLAB R2024b); Table 3: GA pc = 0.85, pm = 0.05; the paper's GA std is a third of ours"
+      solvers: [GA]
+      hyperparameters: {GA: {scheme: matlab}}
     wrap_bounds:
       title: "Joint bounds by wrapping (periodic) instead of clipping"
       where: "Eq. 20 and Tables 9, 11, 13: PSO's and GWO's best joints sit exactly at +-180 deg"

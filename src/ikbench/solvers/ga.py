@@ -20,7 +20,9 @@ genes"); every other operator is a choice, made here as follows. Generation t >=
 
 Hyperparameters: pc 0.85, pm 0.05 (Table 3); elites 2 (MATLAB ga's default ceil(0.05 N) for
 N = 30); tournament_size 2 (binary tournament); blx_alpha 0.5; mutation_scale 0.1;
-boundary "clip" (or "wrap", "redraw").
+boundary "clip" (or "wrap", "redraw"); scheme "blx" (the steps above) or "matlab": step 2-3
+replaced by MATLAB ga's default operators with pc as the crossover fraction
+(:mod:`ikbench.solvers._ga_matlab`; tournament_size, blx_alpha, mutation_scale and pm unused).
 """
 
 from __future__ import annotations
@@ -31,10 +33,13 @@ import numpy as np
 from numba import njit
 
 from ikbench.solvers._bounds import BOUNDARY_MODES, apply_bound, boundary_code
+from ikbench.solvers._ga_matlab import breed_matlab
 from ikbench.solvers._random import below, normal, uniform
 from ikbench.solvers.base import Metaheuristic
 
-__all__ = ["GA"]
+__all__ = ["GA", "SCHEMES"]
+
+SCHEMES = ("blx", "matlab")
 
 
 @njit(cache=True)
@@ -106,6 +111,10 @@ class _State:
     tournament_size: int
     blx_alpha: float
     mode: int
+    scheme: str
+    n_crossover: int  # matlab scheme: round(pc m) crossover children
+    max_iterations: int
+    span: np.ndarray  # upper - lower
 
 
 class GA(Metaheuristic):
@@ -118,8 +127,9 @@ class GA(Metaheuristic):
         "blx_alpha": 0.5,
         "mutation_scale": 0.1,
         "boundary": "clip",
+        "scheme": "blx",
     }
-    choices = {"boundary": BOUNDARY_MODES}
+    choices = {"boundary": BOUNDARY_MODES, "scheme": SCHEMES}
 
     def check(self, hp):
         self.require(0.0 <= hp["pc"] <= 1.0, "pc", "must be in [0, 1]", hp)
@@ -137,8 +147,9 @@ class GA(Metaheuristic):
             )
 
     def start(self, hp, budget, lower, upper, population, fitness, f_pose, stream):
+        m = budget.population - hp["elites"]
         return _State(
-            candidates=np.empty((budget.population - hp["elites"], lower.shape[0])),
+            candidates=np.empty((m, lower.shape[0])),
             population=population,
             fitness=fitness.copy(),
             f_pose=f_pose.copy(),
@@ -152,9 +163,18 @@ class GA(Metaheuristic):
             tournament_size=hp["tournament_size"],
             blx_alpha=hp["blx_alpha"],
             mode=boundary_code(hp["boundary"]),
+            scheme=hp["scheme"],
+            n_crossover=int(np.floor(hp["pc"] * m + 0.5)),  # MATLAB round: half away
+            max_iterations=max(int(budget.max_iterations), 1),
+            span=upper - lower,
         )
 
     def propose(self, state, t):
+        if state.scheme == "matlab":
+            sigma = max(0.0, 1.0 - t / state.max_iterations) * state.span
+            breed_matlab(state.population, state.fitness, state.candidates, state.n_crossover,
+                         sigma, state.lower, state.upper, state.mode, state.stream)  # fmt: skip
+            return state.candidates
         _breed(
             state.population,
             state.fitness,
