@@ -38,7 +38,7 @@ def paper_benchmarks(wildcards):
     files += [f"{bench}/{name}.tsv" for name in ("gather", "lm", "stats", "tables", "figures")]
     files += [f"{bench}/tune/{ikstudy.base_solver(s)}.tsv" for s in TUNING_SOLVERS]
     files += [f"{bench}/trajectory/{s}.tsv" for s in TRAJECTORY_SOLVERS]
-    return files + [f"{bench}/discrepancy/{name}.tsv" for name in ("budget", "score", "figure")]
+    return files + [f"{bench}/discrepancy/{name}.tsv" for name in ("heldout", "score", "figure")]
 
 
 def tables_config(wildcards):
