@@ -238,11 +238,11 @@ league:
     JADE+LM: {queries: 1000}
     ALO+LM: {queries: 1000}
 
-# Why our numbers differ from the paper's (report section "Why the numbers differ"): the
-# effective budget read off the curves above, and hypotheses about how the paper's runs differed
-# from its text. Each hypothesis is a variant of the protocol run as the study
-# discrepancy/<name> (results/discrepancy/<name>/, `runs` runs per solver and pose, paired with
-# the paper study's runs 0 .. runs-1) and scored against the paper's Tables 5, 8/10/12 and 15.
+# Why our numbers differ from the paper's (report section "Why the numbers differ"): budgets cut
+# on the curves above, fitted on the means and judged on held-out statistics, and hypotheses about
+# how the paper's runs differed from its text. Each hypothesis is a variant of the protocol run as
+# the study discrepancy/<name> (results/discrepancy/<name>/, `runs` runs per solver and pose,
+# paired with the paper study's runs 0 .. runs-1) and scored beside the protocol on those runs.
 discrepancy:
   runs: 200
   runs_per_shard: 200

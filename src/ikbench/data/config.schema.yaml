@@ -382,6 +382,7 @@ properties:
               blx_alpha: {type: number, description: "BLX-alpha crossover extent."}
               mutation_scale: {type: number, description: "Gaussian mutation sigma as a fraction of the joint range."}
               boundary: {$ref: "#/$defs/boundary"}
+              scheme: {type: string, enum: [blx, matlab], description: "blx: tournament, BLX-alpha, per-gene mutation (the steps of solvers/ga.py); matlab: MATLAB ga's default operators with pc as the crossover fraction (solvers/_ga_matlab.py)."}
           tuning: {$ref: "#/$defs/tuning_box"}
       JADE:
         description: JADE (adaptive differential evolution with archive).
@@ -585,10 +586,11 @@ properties:
 
   discrepancy:
     description: >
-      The discrepancy stage (section "Why the numbers differ" of the report): the effective
-      budget read off the paper study's curves, and hypotheses about how the paper's runs
-      differed from its text, each run as a variant and scored against the paper's Tables 5,
-      8/10/12 and 15.
+      The discrepancy stage (section "Why the numbers differ" of the report): cut-point
+      families on the paper study's curves, fitted on the means and judged on held-out
+      statistics (std, best, Tables 5, 6, 15, Wilcoxon), and hypotheses about how the paper's
+      runs differed from its text, each run as a variant and scored beside the protocol on the
+      same runs, paired.
     type: object
     additionalProperties: false
     default: {}
