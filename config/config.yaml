@@ -238,27 +238,44 @@ league:
     JADE+LM: {queries: 1000}
     ALO+LM: {queries: 1000}
 
-# Why our numbers differ from the paper's (report section "Why the numbers differ"): the
-# effective budget read off the curves above, and hypotheses about how the paper's runs differed
-# from its text. Each hypothesis is a variant of the protocol run as the study
-# discrepancy/<name> (results/discrepancy/<name>/, `runs` runs per solver and pose, paired with
-# the paper study's runs 0 .. runs-1) and scored against the paper's Tables 5, 8/10/12 and 15.
+# Why our numbers differ from the paper's (report section "Why the numbers differ"): budgets cut
+# on the curves above, fitted on the means and judged on held-out statistics, and hypotheses about
+# how the paper's runs differed from its text. Each hypothesis is a variant of the protocol run as
+# the study discrepancy/<name> (results/discrepancy/<name>/, `runs` runs per solver and pose,
+# paired with the paper study's runs 0 .. runs-1) and scored beside the protocol on those runs.
 discrepancy:
   runs: 200
   runs_per_shard: 200
   poses_per_shard: 3
   best_of: 1000           # the paper's best is a minimum of 1000 runs
-  best_floor: 1.0e-3      # our best below this is an exact solution: not compared
-  explained_factor: 1.5   # a cell is explained when mean and std are within this factor
+  replicates: 200         # bootstrap replicates behind every interval (budgets refitted in each)
+  grid_points: 48         # log-spaced evaluation budgets the cut-point families choose among
   hypotheses:
+    # The stagnation window swept: 300 evaluations (about 10 iterations), 30 iterations, and the
+    # protocol's 300 iterations.
     stagnation_evaluations:
       title: "Stagnation window of 300 evaluations (10 iterations at N = 30)"
       where: "Section 4.2: T_no-improv = 300 'consecutive iterations without improvement'"
+      sweep: stagnation window
       stagnation_unit: evaluations
+    stagnation_30:
+      title: "Stagnation window of 30 iterations"
+      where: "Section 4.2: T_no-improv = 300"
+      sweep: stagnation window
+      stagnation: 30
+    # A relative tolerance whose window is counted in iterations (300) or evaluations (300, so
+    # that it can act early).
     relative_tolerance:
       title: "Improvement counted only above 1 % of the best (relative tolerance 0.01)"
       where: "Sections 4.2 and 5.1: 'the solution failed to improve within the predefined stagnation window'"
+      sweep: relative tolerance window
       tolerance: 0.01
+    relative_tolerance_evaluations:
+      title: "Relative tolerance 0.01 over a window of 300 evaluations"
+      where: "Sections 4.2 and 5.1"
+      sweep: relative tolerance window
+      tolerance: 0.01
+      stagnation_unit: evaluations
     smooth_rescaled:
       title: "Smooth penalty of eq. 16-17 with eta = 1e-3 (1e-6 x the printed 1000)"
       where: "Abstract and Section 3.8: 'a smooth Jacobian-conditioning penalty'; eq. 16-17"
@@ -270,6 +287,11 @@ discrepancy:
       # The other four select by rank (PSO, GWO, GA tournaments, JADE greedy), which a monotone
       # change of the fitness leaves unchanged bit for bit: only ALO's roulette sees it.
       solvers: [ALO]
+    ga_matlab:
+      title: "GA with MATLAB ga's default operators (crossover fraction = the paper's pc 0.85)"
+      where: "Section 4.2 (MATLAB R2024b); Table 3: GA pc = 0.85, pm = 0.05; the paper's GA std is a third of ours"
+      solvers: [GA]
+      hyperparameters: {GA: {scheme: matlab}}
     wrap_bounds:
       title: "Joint bounds by wrapping (periodic) instead of clipping"
       where: "Eq. 20 and Tables 9, 11, 13: PSO's and GWO's best joints sit exactly at +-180 deg"

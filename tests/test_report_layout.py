@@ -139,7 +139,7 @@ def test_findings_link_why_differ_only_when_that_section_exists(report, tmp_path
     out.mkdir()
     runs = pd.read_parquet(built["runs"])
     runs[runs["solver"] == "PSO"].to_parquet(out / "wrapped.parquet")
-    run_stage(built, out, out / "wrapped.parquet")
+    run_stage(built, out, [out / "wrapped.parquet", out / "wrapped.parquet"])
     html, latex = render_report(*args, discrepancy_dir=out)
     block = re.search(r'<section class="findings">(.*?)</section>', html, re.S).group(1)
     assert '<a href="#why-differ">' in block and 'id="why-differ"' in html

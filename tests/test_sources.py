@@ -71,7 +71,7 @@ def test_job_sources_are_exactly_the_files_it_runs(job, solvers):
 def test_a_solver_job_depends_on_its_solver_alone():
     ga = _rel(iksrc.job_sources("montecarlo", ["GA"]))
     pso = _rel(iksrc.job_sources("montecarlo", ["PSO"]))
-    assert ga ^ pso == {"solvers/ga.py", "solvers/pso.py"}
+    assert ga ^ pso == {"solvers/ga.py", "solvers/_ga_matlab.py", "solvers/pso.py"}
     hybrid = _rel(iksrc.job_sources("montecarlo", ["PSO+LM"]))
     assert hybrid - pso == {"solvers/hybrid.py", "solvers/lm.py", "solvers/levenberg_marquardt.py"}
     assert {"solvers/lm.py", "solvers/levenberg_marquardt.py"} <= _rel(
@@ -114,7 +114,7 @@ def test_report_depends_on_every_solver_it_documents_and_its_templates():
 
 
 def test_discrepancy_jobs_do_not_depend_on_the_table_builders():
-    for job in ("discrepancy_budget", "discrepancy_score", "discrepancy_figure"):
+    for job in ("discrepancy_heldout", "discrepancy_score", "discrepancy_figure"):
         files = _rel(iksrc.job_sources(job))
         assert "data/paper.yaml" in files
         assert not {p for p in files if p.startswith("analysis/tables/")}

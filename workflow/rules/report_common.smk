@@ -32,7 +32,7 @@ def paper_benchmarks(wildcards):
     files += [f"{bench}/{name}.tsv" for name in ("gather", "lm", "stats", "tables", "figures")]
     files += [f"{bench}/tune/{base_solver(s)}.tsv" for s in TUNING_SOLVERS]
     files += [f"{bench}/trajectory/{s}.tsv" for s in TRAJECTORY_SOLVERS]
-    return files + [f"{bench}/discrepancy/{name}.tsv" for name in ("budget", "score", "figure")]
+    return files + [f"{bench}/discrepancy/{name}.tsv" for name in ("heldout", "score", "figure")]
 
 
 def paper_trajectory(wildcards):
@@ -61,11 +61,12 @@ def studies_report_inputs(wildcards):
 DISCREPANCY = f"{PAPER_ROOT}/discrepancy"
 HYPOTHESES = hypothesis_names(config)
 DISCREPANCY_OUT = {
-    "cells": f"{DISCREPANCY}/budget_cells.csv",
-    "shared": f"{DISCREPANCY}/budget_shared.csv",
-    "scores": f"{DISCREPANCY}/scores.csv",
-    "score_cells": f"{DISCREPANCY}/cells.csv",
-    "conclusions": f"{DISCREPANCY}/conclusions.json",
+    "heldout": f"{DISCREPANCY}/heldout.csv",
+    "heldout_cells": f"{DISCREPANCY}/heldout_cells.csv",
+    "power": f"{DISCREPANCY}/power.csv",
+    "bands": f"{DISCREPANCY}/bands.csv",
+    "scores": f"{DISCREPANCY}/paired.csv",
+    "score_cells": f"{DISCREPANCY}/paired_cells.csv",
     "png": f"{DISCREPANCY}/budget.png",
     "pdf": f"{DISCREPANCY}/budget.pdf",
 }

@@ -150,6 +150,7 @@ $defs:
     properties:
       title: {type: string, description: "Row label of the hypothesis in the report. Default: its name."}
       where: {type: string, description: "Where in the paper the hypothesis comes from (section, equation, table)."}
+      sweep: {type: string, description: "Name of a sweep the hypothesis is one setting of (the protocol is another): when no setting of a sweep is supported, the report rejects the mechanism over the swept range instead of saying 'not supported at this setting'."}
       objective: {$ref: "#/$defs/objective_override"}
       solvers:
         description: Solvers it runs (default protocol.solvers); the paper study's runs stand in for the others.
@@ -381,6 +382,7 @@ properties:
               blx_alpha: {type: number, description: "BLX-alpha crossover extent."}
               mutation_scale: {type: number, description: "Gaussian mutation sigma as a fraction of the joint range."}
               boundary: {$ref: "#/$defs/boundary"}
+              scheme: {type: string, enum: [blx, matlab], description: "blx: tournament, BLX-alpha, per-gene mutation (the steps of solvers/ga.py); matlab: MATLAB ga's default operators with pc as the crossover fraction (solvers/_ga_matlab.py)."}
           tuning: {$ref: "#/$defs/tuning_box"}
       JADE:
         description: JADE (adaptive differential evolution with archive).
@@ -584,10 +586,11 @@ properties:
 
   discrepancy:
     description: >
-      The discrepancy stage (section "Why the numbers differ" of the report): the effective
-      budget read off the paper study's curves, and hypotheses about how the paper's runs
-      differed from its text, each run as a variant and scored against the paper's Tables 5,
-      8/10/12 and 15.
+      The discrepancy stage (section "Why the numbers differ" of the report): cut-point
+      families on the paper study's curves, fitted on the means and judged on held-out
+      statistics (std, best, Tables 5, 6, 15, Wilcoxon), and hypotheses about how the paper's
+      runs differed from its text, each run as a variant and scored beside the protocol on the
+      same runs, paired.
     type: object
     additionalProperties: false
     default: {}
@@ -595,9 +598,9 @@ properties:
       runs: {type: integer, minimum: 2, default: 200, description: "Runs per solver and pose of every hypothesis (runs 0 .. runs-1, paired with the paper study's)."}
       runs_per_shard: {type: integer, minimum: 1, default: 200, description: "Runs per Monte Carlo job of a hypothesis (runs must be a multiple)."}
       poses_per_shard: {type: integer, minimum: 1, default: 3, description: "Poses per Monte Carlo job of a hypothesis."}
-      best_of: {type: integer, minimum: 1, default: 1000, description: "The paper's runs per cell: its best is compared with the expected minimum of this many draws from our runs."}
-      best_floor: {type: number, exclusiveMinimum: 0, default: 1.0e-3, description: "Our best f_pose below which the best is not compared (an exact solution has no meaningful ratio to the paper's)."}
-      explained_factor: {type: number, exclusiveMinimum: 1, default: 1.5, description: "A cell is explained when our mean and std are both within this factor of the paper's."}
+      best_of: {type: integer, minimum: 1, default: 1000, description: "The paper's runs per cell: its best is judged by the probability that the minimum of this many of our runs is at least the paper's best; its sampling error widens our intervals."}
+      replicates: {type: integer, minimum: 2, default: 200, description: "Bootstrap replicates (runs resampled within each cell, budgets refitted in each) behind every interval of the stage."}
+      grid_points: {type: integer, minimum: 2, default: 48, description: "Log-spaced evaluation budgets the cut-point families choose among."}
       hypotheses:
         description: Hypothesis name -> variant of the protocol (see $defs/hypothesis).
         type: object

@@ -1,5 +1,5 @@
-"""Rule discrepancy_figure: mean best-so-far f_pose against evaluations with the paper's mean
-and best and the matched budget."""
+"""Rule discrepancy_figure: our mean and std of f_pose with bootstrap bands along the budget
+axis against the paper's values, and the budgets fitted per solver."""
 
 from __future__ import annotations
 
@@ -9,8 +9,8 @@ from pathlib import Path
 
 import pandas as pd
 
-from ikbench.analysis.discrepancy.figure import budget_figure
-from ikbench.analysis.discrepancy.score_table import paper_cells
+from ikbench.analysis.discrepancy.figure import band_figure
+from ikbench.analysis.discrepancy.verdict_tables import paper_frame
 from ikbench.analysis.figures.style import save_figure
 
 __all__ = ["run"]
@@ -19,10 +19,11 @@ log = logging.getLogger("ikbench.jobs.discrepancy_figure")
 
 
 def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
-    """outputs: png, pdf (budget.png and .pdf): mean best-so-far f_pose against evaluations per
-    solver and pose (analysis.discrepancy.figure); inputs: curves, cells."""
-    curves = pd.read_parquet(inputs["curves"])
-    paper = paper_cells(sorted(curves["pose"].unique()))
-    fig = budget_figure(curves, pd.read_csv(inputs["cells"]), paper)
-    for path in save_figure(fig, Path(outputs["png"]).parent, Path(outputs["png"]).stem):
+    """inputs: bands, cells (of discrepancy_heldout); outputs: png, pdf (band_figure)."""
+    bands = pd.read_csv(inputs["bands"])
+    cells = pd.read_csv(inputs["cells"])
+    paper = paper_frame(sorted(bands["pose"].unique()))
+    fig = band_figure(bands, cells[cells["family"] == "per_solver"], paper)
+    png = Path(outputs["png"])
+    for path in save_figure(fig, png.parent, png.stem):
         log.info("wrote %s", path)

@@ -13,10 +13,11 @@ protocol and the top-level objective, like a study, and may change:
   for the others, which the variant does not change;
 * ``hyperparameters``: per-solver overrides ``{PSO: {boundary: wrap}}`` of the configured values.
 
-``title`` and ``where`` (the place in the paper the hypothesis comes from) are text for the
-report. Runs, shard size and pose block come from ``discrepancy`` (``runs``, ``runs_per_shard``,
-``poses_per_shard``). An entry with another key, or one whose runs would equal the protocol's,
-is a :class:`~ikbench.setup.config.ConfigError` naming it. The config must be validated (the
+``title``, ``where`` (the place in the paper the hypothesis comes from) and ``sweep`` (the
+name of a sweep the hypothesis is one setting of) are text for the report. Runs, shard size
+and pose block come from ``discrepancy`` (``runs``, ``runs_per_shard``, ``poses_per_shard``).
+An entry with another key, or one whose runs would equal the protocol's, is a
+:class:`~ikbench.setup.config.ConfigError` naming it. The config must be validated (the
 schema's defaults of ``discrepancy`` and ``statistics`` are read, never repeated here).
 """
 
@@ -41,12 +42,12 @@ __all__ = [
     "is_hypothesis",
     "hypothesis_study",
     "hypothesis_studies",
-    "budget_spec",
+    "heldout_spec",
     "stage_spec",
 ]
 
 PREFIX = "discrepancy/"
-TEXT_KEYS = frozenset({"title", "where"})
+TEXT_KEYS = frozenset({"title", "where", "sweep"})
 RUN_KEYS = frozenset({"objective", "population", "max_iterations", "stagnation",
                       "stagnation_unit", "tolerance", "solvers", "hyperparameters"})  # fmt: skip
 HYPOTHESIS_KEYS = TEXT_KEYS | RUN_KEYS
@@ -107,28 +108,30 @@ def hypothesis_studies(cfg: Mapping) -> dict[str, Study]:
     return {name: hypothesis_study(cfg, name) for name in hypothesis_names(cfg)}
 
 
-def budget_spec(cfg: Mapping) -> dict:
-    """What the effective-budget job reads: best_of and best_floor."""
-    section = cfg["discrepancy"]
-    return {"best_of": int(section["best_of"]), "best_floor": float(section["best_floor"])}
+def heldout_spec(cfg: Mapping) -> dict:
+    """What the held-out job reads: best_of (the paper's runs per cell), the bootstrap's
+    replicates and seed (the protocol's master seed), the budget grid's points, and the
+    statistics' alpha and zero_method."""
+    section, statistics = cfg["discrepancy"], cfg["statistics"]
+    return {
+        "best_of": int(section["best_of"]),
+        "replicates": int(section["replicates"]),
+        "grid_points": int(section["grid_points"]),
+        "seed": int(cfg["protocol"]["master_seed"]),
+        "alpha": float(statistics["alpha"]),
+        "zero_method": str(statistics["zero_method"]),
+    }
 
 
 def stage_spec(cfg: Mapping) -> dict:
-    """What the score job reads: budget_spec, the protocol's max_iterations and stagnation (for
-    the report's sentences), explained_factor, the statistics' alpha and zero_method, and each
-    hypothesis' title and where (keyed by the name without the prefix), and the hypotheses'
-    names (without the prefix) in the order of the job's hypothesis inputs."""
-    section, statistics = cfg["discrepancy"], cfg["statistics"]
+    """What the score job reads: heldout_spec and each hypothesis' title, where and sweep (keyed
+    by the name without the prefix; sweeps only for hypotheses that name one), and the
+    hypotheses' names (without the prefix) in the order of the job's hypothesis inputs."""
     entries = _entries(cfg)
-    paper = study(cfg, PAPER)
     return {
-        **budget_spec(cfg),
-        "max_iterations": paper.max_iterations,
-        "stagnation": paper.stagnation,
-        "explained_factor": float(section["explained_factor"]),
-        "alpha": float(statistics["alpha"]),
-        "zero_method": str(statistics["zero_method"]),
+        **heldout_spec(cfg),
         "titles": {h: str((e or {}).get("title", h)) for h, e in entries.items()},
         "where": {h: str((e or {}).get("where", "")) for h, e in entries.items()},
+        "sweeps": {h: str(e["sweep"]) for h, e in entries.items() if (e or {}).get("sweep")},
         "hypotheses": [name.removeprefix(PREFIX) for name in hypothesis_names(cfg)],
     }

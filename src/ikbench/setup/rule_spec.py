@@ -13,7 +13,7 @@ from collections.abc import Callable, Mapping
 
 from ikbench.setup import jobspecs, league_spec
 from ikbench.setup.config import config_view
-from ikbench.setup.hypotheses import budget_spec, stage_spec
+from ikbench.setup.hypotheses import heldout_spec, stage_spec
 from ikbench.setup.studies import study_names, study_of_root, study_root
 
 __all__ = ["job_spec", "rules_with_spec", "REPORT_SECTIONS"]
@@ -58,7 +58,7 @@ _SPECS: dict[str, Callable[[Mapping, Mapping], dict]] = {
                                "ecdf_targets": list(cfg["report"]["ecdf_targets"])},
     "report": lambda cfg, w: config_view(cfg, REPORT_SECTIONS),
     "studies_report": lambda cfg, w: _studies_report(cfg),
-    "discrepancy_budget": lambda cfg, w: budget_spec(cfg),
+    "discrepancy_heldout": lambda cfg, w: heldout_spec(cfg),
     "discrepancy_score": lambda cfg, w: stage_spec(cfg),
     "league_queries": lambda cfg, w: league_spec.queries_spec(cfg),
     "league_shard": lambda cfg, w: league_spec.shard_spec(cfg, w["league_solver"], w["shard"]),
