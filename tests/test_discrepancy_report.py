@@ -126,7 +126,7 @@ def test_report_without_the_stage_has_no_section(repo_root, tmp_path):
                  discrepancy_dir=None)  # fmt: skip
     html = (tmp_path / "r.html").read_text(encoding="utf-8")
     assert "why-differ" not in html
-    with pytest.raises(FileNotFoundError, match=r"discrepancy stage output missing: .*heldout\.csv"):
+    with pytest.raises(FileNotFoundError, match=r"stage output missing: .*heldout\.csv"):
         write_report(config, tmp_path / "s.html", tmp_path / "s.tex", built["tables"],
                      built["figures"], built["runs"], pdf=False,
                      discrepancy_dir=tmp_path / "missing")  # fmt: skip
