@@ -1,7 +1,9 @@
-"""The atomic writers: the bytes of the plain pandas / pyarrow writers, and no file on failure."""
+"""The atomic writers: the bytes of the plain pandas / pyarrow writers (Parquet with page
+checksums, its SHA-256 beside it), and no file on failure."""
 
 from __future__ import annotations
 
+import hashlib
 from pathlib import Path
 
 import pandas as pd
@@ -16,12 +18,20 @@ FRAME = pd.DataFrame({"solver": ["PSO", "GWO"], "time_s": [0.25, 1.5]}, index=[7
 
 def test_parquet_of_a_frame_and_of_a_table_are_the_plain_writers_bytes(tmp_path):
     reference = tmp_path / "reference.parquet"
-    pq.write_table(pa.Table.from_pandas(FRAME, preserve_index=False), reference)
+    table = pa.Table.from_pandas(FRAME, preserve_index=False)
+    pq.write_table(table, reference, write_page_checksum=True)
     write_frame(FRAME, tmp_path / "frame.parquet")
-    write_arrow(pa.Table.from_pandas(FRAME, preserve_index=False), tmp_path / "t.parquet")
+    write_arrow(table, tmp_path / "t.parquet")
     assert (tmp_path / "frame.parquet").read_bytes() == reference.read_bytes()
     assert (tmp_path / "t.parquet").read_bytes() == reference.read_bytes()
     assert pq.read_table(tmp_path / "frame.parquet").column_names == ["solver", "time_s"]
+    # the digest record is sha256sum's line for the file
+    digest = hashlib.sha256(reference.read_bytes()).hexdigest()
+    assert (tmp_path / "t.parquet.sha256").read_text() == f"{digest}  t.parquet\n"
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "frame.parquet", "frame.parquet.sha256", "reference.parquet", "t.parquet",
+        "t.parquet.sha256",
+    ]  # fmt: skip
 
 
 def test_csv_has_no_index_column(tmp_path):

@@ -15,6 +15,7 @@ from ikbench.analysis.figures.registry import FIGURES, figure_stems
 from ikbench.analysis.figures.style import plt
 from ikbench.analysis.stats import compute_all, write_all
 from ikbench.analysis.study_results import load_inputs
+from ikbench.runs.atomic import write_frame
 from synthetic_results import shared_bundle, write_synthetic_results
 
 
@@ -64,7 +65,7 @@ def test_degenerate_inputs_draw_without_error(tmp_path, config):
     runs.loc[runs.solver == "PSO", "f_pose"] = 0.3  # zero variance
     stats = compute_all(runs)
     stats_paths = [p for p in write_all(stats, tmp_path / "stats") if p.suffix == ".parquet"]
-    runs.to_parquet(paths["runs"], index=False)
+    write_frame(runs, paths["runs"])
     inputs = load_inputs(config, paths["runs"], curves=None, lm=None, trajectory=None,
                          stats=stats_paths)  # fmt: skip
     figures = build_figures(inputs)

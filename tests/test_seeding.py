@@ -56,7 +56,7 @@ def test_write_table_is_atomic_and_checks_columns(tmp_path):
         )
     )
     write_table(frame, path, CURVES_SCHEMA)
-    assert [p.name for p in tmp_path.iterdir()] == ["c.parquet"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["c.parquet", "c.parquet.sha256"]
     import pyarrow.parquet as pq
 
     schema = pq.read_schema(path)

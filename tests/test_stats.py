@@ -561,7 +561,8 @@ def test_write_all_round_trips_and_leaves_no_temp_files(tmp_path):
     (outdir / "summary.csv").write_text("stale\n")
     written = write_all(results, outdir)
     assert len(written) == 2 * len(EXPECTED_TABLES)
-    assert sorted(p.name for p in outdir.iterdir()) == sorted(p.name for p in written)
+    digests = [f"{p.name}.sha256" for p in written if p.suffix == ".parquet"]  # their records
+    assert sorted(p.name for p in outdir.iterdir()) == sorted([p.name for p in written] + digests)
     for name, table in results.items():
         from_parquet = pd.read_parquet(outdir / f"{name}.parquet")
         pd.testing.assert_frame_equal(from_parquet, table, check_dtype=False)

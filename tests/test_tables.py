@@ -28,6 +28,7 @@ from ikbench.analysis.tables.fk_check import poe_fk
 from ikbench.analysis.tables.model import Column, Table
 from ikbench.analysis.tables.registry import TABLES, summary_numbers, table_spec, table_stems
 from ikbench.analysis.tables.render import to_html, to_latex
+from ikbench.runs.atomic import write_frame
 from synthetic_results import write_synthetic_results
 
 SOLVERS = ("GWO", "GA", "JADE", "ALO", "PSO")
@@ -38,7 +39,7 @@ def _build(root, config, runs: pd.DataFrame | None = None):
     """Results, statistics and tables under root; returns (tables dir, inputs)."""
     paths = write_synthetic_results(root / "results", config, n_runs=N_RUNS)
     if runs is not None:
-        runs.to_parquet(paths["runs"], index=False)
+        write_frame(runs, paths["runs"])
     frame = pd.read_parquet(paths["runs"])
     stats = [p for p in write_all(compute_all(frame), root / "stats") if p.suffix == ".parquet"]
     tuning = sorted((root / "results" / "tuning").glob("*.yaml"))

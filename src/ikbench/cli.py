@@ -1,10 +1,15 @@
-"""Command line: ``ikbench solve`` (also ``python -m ikbench solve``).
+"""Command line: ``ikbench solve`` and ``ikbench verify`` (also ``python -m ikbench ...``).
 
 Examples::
 
     ikbench solve --pose home --solver LM
     ikbench solve --pose-vector 0.2954 -0.1104 0.3131 2.2214 -2.2214 0 --solver LM --json
     ikbench solve --pose near_singular --solver PSO --runs 5 --seed 1
+    ikbench verify results/
+
+``verify`` checks every recorded digest and Parquet page checksum of a results folder
+(:mod:`ikbench.runs.verify`), prints one line per damaged or missing file and exits 1 if there
+is any (0 when all is good, 2 when the folder does not exist).
 
 A pose is either a configured one (``--pose NAME``, from the config's ``poses``) or any
 ``--pose-vector x y z rx ry rz`` (m and rotation vector in rad, UR's p[...] convention; its name
@@ -45,6 +50,7 @@ from ikbench.kinematics.objective import Penalty, PoseProblem, Residual
 from ikbench.kinematics.pose import Pose, PoseError, poses_from_config
 from ikbench.kinematics.robot import DHRobot, RobotConfigError
 from ikbench.runs import seeding
+from ikbench.runs import verify as verify_module
 from ikbench.runs.warmup import warm_up_all
 from ikbench.setup import config as config_module
 from ikbench.setup.config import success_limits
@@ -117,7 +123,7 @@ _positive_float.__name__ = "positive number"
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The ``ikbench`` argument parser (subcommand ``solve``)."""
+    """The ``ikbench`` argument parser (subcommands ``solve`` and ``verify``)."""
     parser = argparse.ArgumentParser(
         prog="ikbench", description="Inverse-kinematics benchmark of the UR3 paper reproduction."
     )
@@ -172,7 +178,29 @@ def build_parser() -> argparse.ArgumentParser:
         help="singularity penalty of the search fitness (metaheuristics; LM always uses the "
         "eq. 19 guard of the config's lm section)",
     )
+    check = sub.add_parser(
+        "verify",
+        help="check the recorded digests and Parquet checksums of a results folder",
+        description="Check every recorded SHA-256 digest and Parquet page checksum under a "
+        "results folder; list damaged and missing files; exit 1 if there are any.",
+    )
+    check.set_defaults(subparser=check)
+    check.add_argument(
+        "folder", nargs="?", default="results", help="results folder (default: results)"
+    )
     return parser
+
+
+def verify_command(args: argparse.Namespace, out=None) -> int:
+    """Print the verification of ``args.folder``; 0 when all is good, 1 otherwise."""
+    out = sys.stdout if out is None else out
+    try:
+        report = verify_module.verify_folder(args.folder)
+    except FileNotFoundError as exc:
+        raise CliError(str(exc)) from None
+    for line in verify_module.report_lines(args.folder, report):
+        print(line, file=out)
+    return 0 if report.ok else 1
 
 
 # ---------------------------------------------------------------------------- configuration
@@ -520,6 +548,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     argv = sys.argv[1:] if argv is None else argv
     args = parser.parse_args(_shield_negative_numbers(argv))
+    if args.command == "verify":
+        try:
+            return verify_command(args)
+        except CliError as exc:
+            args.subparser.error(str(exc))
     try:
         stream_records(solve_records(args), args.json, args.runs == 1)
     except CliError as exc:

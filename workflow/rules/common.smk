@@ -27,6 +27,7 @@ from ikbench.setup import code_inputs as iksrc
 from ikbench.runs import shards as ikshards
 from ikbench.setup import league_spec as league_spec
 from ikbench.setup.hypotheses import hypothesis_studies
+from ikbench.analysis.stats import STATS_TABLES
 
 # The interpreter that runs Snakemake runs every job (python -m ikbench.jobs.<job> ..., and the
 # script: rules' workflow/scripts/<job>.py).
@@ -80,18 +81,6 @@ def study_outputs(name):
 
 def tuning_file(solver):
     return f"{PAPER_ROOT}/tuning/{ikstudy.base_solver(solver)}.yaml"
-
-
-REBUILD_TARGETS = {name: [] for name in STUDIES}
-# Shards are checked (footer: schema and row count) when the DAG is built: a damaged one is set
-# aside and, like a missing one of a study already gathered, becomes a target, so that only
-# those jobs and the study's gather rerun (ikbench.runs.shards). Only the main Snakemake process
-# checks (a job process, e.g. on SLURM, parses this file again while other jobs write shards).
-for _name, _study in STUDIES.items() if workflow.is_main_process else ():
-    _plan = ikshards.plan_rebuild(ikshards.shards_of(_study), f"{_study.root}/runs.parquet")
-    for _line in _plan.messages:
-        logger.warning(_line)
-    REBUILD_TARGETS[_name] = list(_plan.targets)
 
 
 # ------------------------------------------------------------------------------ inputs
@@ -203,3 +192,43 @@ def league_shard_params(wildcards):
 def league_table_folder(wildcards, output):
     """The league's results folder (the page job writes its CSVs and figure there)."""
     return str(Path(output.table).parent)
+
+
+# ------------------------------------------------------------------------------ integrity
+# Every existing Parquet file the workflow wrote is checked when the DAG is built
+# (ikbench.runs.shards): its SHA-256 against the digest recorded when it was written
+# (<file>.sha256), its footer, and for a shard its schema and row count. A damaged file is named,
+# set aside as <file>.damaged and, like a missing shard of a study already gathered, becomes a
+# target of `all`, `studies` or `league`, so that only it and what reads it are rebuilt. Only the
+# main Snakemake process checks (a job process, e.g. on SLURM, parses this file again while
+# other jobs write files).
+def gathered_files(root):
+    """The Parquet files of the study at root that some rule gathers or computes from its
+    shards: runs, curves, LM and statistics."""
+    names = ["runs", "curves", "lm"] + [f"stats/{name}" for name in STATS_TABLES]
+    return [f"{root}/{name}.parquet" for name in names]
+
+
+def rebuild_group(name):
+    """The aggregate rule whose targets rebuild the files of study name."""
+    return "studies" if name in EXTRA_STUDIES else "paper"
+
+
+REBUILD_TARGETS = {"paper": [], "studies": [], "league": []}
+if workflow.is_main_process:
+    _plans = []
+    for _name, _study in STUDIES.items():
+        _shards = ikshards.shards_of(_study)
+        _plans.append((rebuild_group(_name),
+                       ikshards.plan_rebuild(_shards, f"{_study.root}/runs.parquet")))  # fmt: skip
+        _plans.append((rebuild_group(_name),
+                       ikshards.plan_rebuild_files(gathered_files(_study.root))))  # fmt: skip
+    _trajectory = [f"{PAPER_ROOT}/trajectory/{s}.parquet" for s in TRAJECTORY_SOLVERS]
+    _plans.append(("paper", ikshards.plan_rebuild_files(
+        _trajectory + [f"{PAPER_ROOT}/trajectory.parquet"])))  # fmt: skip
+    _league = [f"{LEAGUE}/queries.parquet", *league_shards(None), f"{LEAGUE}/runs.parquet"]
+    _plans.append(("league", ikshards.plan_rebuild_files(_league)))
+    for _group, _plan in _plans:
+        for _line in _plan.messages:
+            logger.warning(_line)
+        REBUILD_TARGETS[_group] += _plan.targets

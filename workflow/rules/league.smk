@@ -82,3 +82,4 @@ rule league:
     default_target: False
     input:
         "report/league.html",
+        REBUILD_TARGETS["league"],

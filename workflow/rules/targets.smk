@@ -20,7 +20,7 @@ def paper_targets(wildcards):
     targets += ["report/report.html", "report/report.tex"]
     if shutil.which("pdflatex"):  # else the report job's HTML and LaTeX are the report
         targets.append("report/report.pdf")
-    return targets + REBUILD_TARGETS[ikstudy.PAPER]
+    return targets + REBUILD_TARGETS["paper"]
 
 
 def study_targets(wildcards):
@@ -32,6 +32,4 @@ def study_targets(wildcards):
         targets += ["report/studies.html", "report/studies.tex"]
         if shutil.which("pdflatex"):  # else the studies job's HTML and LaTeX are the report
             targets.append("report/studies.pdf")
-    return targets + [
-        f for name, files in REBUILD_TARGETS.items() if name != ikstudy.PAPER for f in files
-    ]
+    return targets + REBUILD_TARGETS["studies"]

@@ -17,6 +17,7 @@ import pandas as pd
 import yaml
 
 from ikbench.analysis.paper import paper_poses, paper_solvers
+from ikbench.runs.parquet_read import read_parquet
 
 __all__ = ["Inputs", "load_inputs", "read_frame", "read_stats", "read_tuning"]
 
@@ -68,7 +69,7 @@ def read_frame(path: str | os.PathLike | None, study: str | None = None) -> pd.D
     if path is None or not Path(path).exists():
         return pd.DataFrame()
     path = Path(path)
-    frame = pd.read_csv(path) if path.suffix == ".csv" else pd.read_parquet(path)
+    frame = pd.read_csv(path) if path.suffix == ".csv" else read_parquet(path)
     if study is not None and "study" in frame.columns and frame["study"].nunique() > 1:
         frame = frame[frame["study"] == study]
     for column in frame.columns:

@@ -6,11 +6,10 @@ from __future__ import annotations
 import logging
 from collections.abc import Mapping
 
-import pandas as pd
-
 from ikbench.analysis.discrepancy import budget
 from ikbench.analysis.discrepancy.score_table import paper_cells
 from ikbench.runs.atomic import write_csv
+from ikbench.runs.parquet_read import read_parquet
 
 __all__ = ["run"]
 
@@ -19,7 +18,7 @@ log = logging.getLogger("ikbench.jobs.discrepancy_budget")
 
 def run(spec: Mapping, curves_path: str, cells_out: str, shared_out: str) -> None:
     """Per-cell matched budgets and the common / per-solver budgets with the paper's times."""
-    curves = pd.read_parquet(curves_path)
+    curves = read_parquet(curves_path)
     cells = budget.curve_cells(curves)
     paper = paper_cells(sorted(curves["pose"].unique()))
     table = budget.budget_table(cells, paper, spec["best_of"], spec["best_floor"])

@@ -10,6 +10,7 @@ import pandas as pd
 from ikbench.analysis.discrepancy.figure import budget_figure
 from ikbench.analysis.discrepancy.score_table import paper_cells
 from ikbench.analysis.figures.style import save_figure
+from ikbench.runs.parquet_read import read_parquet
 
 __all__ = ["run"]
 
@@ -19,7 +20,7 @@ log = logging.getLogger("ikbench.jobs.discrepancy_figure")
 def run(curves_path: str, cells_path: str, outdir: str) -> None:
     """outdir/budget.png and .pdf: mean best-so-far f_pose against evaluations per solver and
     pose (discrepancy.figure)."""
-    curves = pd.read_parquet(curves_path)
+    curves = read_parquet(curves_path)
     paper = paper_cells(sorted(curves["pose"].unique()))
     fig = budget_figure(curves, pd.read_csv(cells_path), paper)
     for path in save_figure(fig, outdir, "budget"):

@@ -13,6 +13,7 @@ from ikbench.analysis.discrepancy import variants
 from ikbench.analysis.discrepancy.conclusions import conclusions
 from ikbench.analysis.discrepancy.score_table import score_table
 from ikbench.runs.atomic import atomic_output, write_csv
+from ikbench.runs.parquet_read import read_parquet
 
 __all__ = ["run", "BUDGET_VARIANTS"]
 
@@ -26,9 +27,9 @@ BUDGET_VARIANTS = {
 
 
 def _variants(runs_path, curves_path, shared_path, hypotheses: Mapping[str, str]) -> dict:
-    paper_runs = pd.read_parquet(runs_path)
-    curves = pd.read_parquet(curves_path, columns=["solver", "pose", "run", "best_f_pose",
-                                                   "evaluations"])  # fmt: skip
+    paper_runs = read_parquet(runs_path)
+    curves = read_parquet(curves_path, columns=["solver", "pose", "run", "best_f_pose",
+                                                "evaluations"])  # fmt: skip
     shared = pd.read_csv(shared_path).set_index("scope")
     solvers = sorted(paper_runs["solver"].unique())
     common = int(shared.loc["common", "evaluations"])
@@ -42,7 +43,7 @@ def _variants(runs_path, curves_path, shared_path, hypotheses: Mapping[str, str]
         ),
     }
     for name, path in hypotheses.items():
-        out[name] = variants.hypothesis_runs(pd.read_parquet(path), paper_runs, name)
+        out[name] = variants.hypothesis_runs(read_parquet(path), paper_runs, name)
     return out
 
 

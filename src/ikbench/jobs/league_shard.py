@@ -6,11 +6,10 @@ python -m ikbench.jobs.league_shard --spec JSON --queries queries.parquet
 
 from __future__ import annotations
 
-import pandas as pd
-
 from ikbench.jobs.entry import parser, run_main
 from ikbench.runs.atomic import write_frame
 from ikbench.runs.league_shard import solve_queries
+from ikbench.runs.parquet_read import read_parquet
 
 __all__ = ["main"]
 
@@ -22,7 +21,7 @@ def main(argv=None) -> int:
     parse.add_argument("--out", required=True)
 
     def work(args) -> None:
-        queries = pd.read_parquet(args.queries)
+        queries = read_parquet(args.queries)
         write_frame(solve_queries(args.spec, queries, args.progress_every), args.out)
 
     return run_main("league_shard", parse, work, argv)

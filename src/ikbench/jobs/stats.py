@@ -10,10 +10,9 @@ import logging
 import os
 from pathlib import Path
 
-import pandas as pd
-
 from ikbench.analysis.stats import compute_all, summary, write_all
 from ikbench.jobs.entry import parser, run_main
+from ikbench.runs.parquet_read import read_parquet
 
 __all__ = ["stats_job", "main"]
 
@@ -24,7 +23,7 @@ def stats_job(runs: str | os.PathLike, outdir: str | os.PathLike, alpha: float, 
               success_mm: float, success_deg: float) -> list[Path]:  # fmt: skip
     """<outdir>/<name>.{csv,parquet} from one study's run table: compute_all (alpha,
     zero_method) plus the summary with the success thresholds (mm, deg)."""
-    table = pd.read_parquet(runs)
+    table = read_parquet(runs)
     results = compute_all(table, alpha=alpha, zero_method=zero_method)
     results["summary"] = summary(table, success_mm=success_mm, success_deg=success_deg)
     paths = write_all(results, outdir)

@@ -12,6 +12,7 @@ import pandas as pd
 
 from ikbench.jobs.entry import parser, run_main
 from ikbench.runs.atomic import write_frame
+from ikbench.runs.parquet_read import read_parquet
 
 __all__ = ["gather_trajectories", "main"]
 
@@ -20,7 +21,7 @@ log = logging.getLogger("ikbench.jobs.trajectory_gather")
 
 def gather_trajectories(parts: Sequence[str]) -> pd.DataFrame:
     """The per-solver trajectory tables in one, sorted by (solver, run, waypoint_index)."""
-    frame = pd.concat([pd.read_parquet(p) for p in parts], ignore_index=True)
+    frame = pd.concat([read_parquet(p) for p in parts], ignore_index=True)
     frame = frame.sort_values(["solver", "run", "waypoint_index"], kind="stable")
     return frame.reset_index(drop=True)
 

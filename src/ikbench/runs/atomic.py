@@ -3,6 +3,11 @@
 Every writer in the package goes through :func:`atomic_output`: it writes a temporary file in
 the target's directory (same file system, so the final rename is atomic on POSIX) and renames
 it into place only when the write finished without error.
+
+Parquet (:func:`write_arrow`, :func:`write_frame`) is written with Parquet's page checksums (a
+CRC-32 of every data page, which readers check with ``page_checksum_verification``: see
+:mod:`ikbench.runs.parquet_read`) and its SHA-256 recorded beside it (``<file>.sha256``,
+:mod:`ikbench.runs.digests`) before the rename: a complete file always has its digest.
 """
 
 from __future__ import annotations
@@ -12,6 +17,8 @@ import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
+
+from ikbench.runs import digests
 
 __all__ = ["atomic_output", "write_text_atomic", "write_arrow", "write_frame", "write_csv"]
 
@@ -42,15 +49,21 @@ def write_text_atomic(text: str, path: str | os.PathLike) -> None:
 
 
 def write_arrow(table, path: str | os.PathLike) -> None:
-    """Write a pyarrow Table to Parquet atomically."""
+    """Write a pyarrow Table to Parquet atomically, with page checksums, and record its SHA-256
+    in ``<path>.sha256`` (written before the file is renamed into place; a writer killed in
+    between leaves a new digest beside an old or no file, which reads as damaged or missing,
+    never as good)."""
     import pyarrow.parquet as pq
 
     with atomic_output(path) as tmp:
-        pq.write_table(table, tmp)
+        pq.write_table(table, tmp, write_page_checksum=True)
+        write_text_atomic(
+            digests.digest_line(path, digests.file_sha256(tmp)), digests.digest_path(path)
+        )
 
 
 def write_frame(frame, path: str | os.PathLike) -> None:
-    """Write a pandas DataFrame (index dropped) to Parquet atomically."""
+    """Write a pandas DataFrame (index dropped) to Parquet atomically (:func:`write_arrow`)."""
     import pyarrow as pa
 
     write_arrow(pa.Table.from_pandas(frame, preserve_index=False), path)

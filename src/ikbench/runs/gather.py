@@ -15,6 +15,7 @@ import pandas as pd
 
 from ikbench.runs import records
 from ikbench.runs.atomic import write_arrow
+from ikbench.runs.parquet_read import read_arrow
 
 __all__ = ["gather"]
 
@@ -49,14 +50,13 @@ def gather(
     """Concatenate a study's shards (pyarrow, no pandas round trip), check that every
     (solver, pose, run) appears exactly once, sort by the key columns, write atomically."""
     import pyarrow as pa
-    import pyarrow.parquet as pq
 
     order = [(k, "ascending") for k in records.KEY_COLUMNS]
     for paths, out, schema, what in (
         (shard_curves, out_curves, records.CURVES_SCHEMA, "curves"),
         (shard_runs, out_runs, records.RUNS_SCHEMA, "runs"),
-    ):
-        tables = [pq.read_table(p, schema=schema) for p in paths]
+    ):  # each shard checked (digest, page checksums) as it is read
+        tables = [read_arrow(p, schema=schema) for p in paths]
         table = pa.concat_tables(tables) if tables else schema.empty_table()
         _check_complete(table, spec, f"{spec['study']} {what}")
         write_arrow(table.sort_by(order), out)

@@ -11,9 +11,9 @@ import os
 
 import pandas as pd
 import pyarrow as pa
-import pyarrow.parquet as pq
 
 from ikbench.runs.atomic import write_arrow
+from ikbench.runs.parquet_read import read_arrow
 
 __all__ = ["RUNS_SCHEMA", "CURVES_SCHEMA", "KEY_COLUMNS", "write_table", "read_table"]
 
@@ -105,9 +105,10 @@ def write_table(frame: pd.DataFrame, path: str | os.PathLike, schema: pa.Schema)
 
 
 def read_table(paths, schema: pa.Schema | None = None) -> pd.DataFrame:
-    """Read and concatenate Parquet files into one DataFrame (keys sorted, index reset)."""
+    """Read (checked: ikbench.runs.parquet_read) and concatenate Parquet files into one
+    DataFrame (keys sorted, index reset)."""
     paths = [paths] if isinstance(paths, (str, os.PathLike)) else list(paths)
-    tables = [pq.read_table(p, schema=schema) for p in paths]
+    tables = [read_arrow(p, schema=schema) for p in paths]
     frame = pa.concat_tables(tables).to_pandas() if tables else pd.DataFrame()
     keys = [k for k in KEY_COLUMNS if k in frame.columns]
     return frame.sort_values(keys, kind="stable").reset_index(drop=True) if keys else frame

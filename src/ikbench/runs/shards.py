@@ -1,27 +1,44 @@
-"""The Monte Carlo shards of a study on disk: where they live, and which must be rebuilt.
+"""The Monte Carlo shards of a study on disk: where they live, and which files must be rebuilt.
 
 Layout: ``{root}/shards/{solver}/{block}/{shard}.parquet`` (the run table of one job) and
 ``... {shard}.curves.parquet`` (its best-so-far curves), for every solver x pose block x shard
 of the study (:class:`ikbench.setup.studies.Study`).
 
-Content check. A shard file is good when its Parquet footer reads, its columns and types are
-those of the schema (:data:`ikbench.runs.records.RUNS_SCHEMA` / ``CURVES_SCHEMA``) and it holds one
-row per (pose of the block, run of the shard). The footer is all that is read (a few kB), so
-the check of every shard of the full study costs milliseconds; a truncated file loses its
-footer and fails, whatever its mtime. The workflow runs :func:`plan_rebuild` when it builds
-its DAG: a damaged file is set aside as ``<name>.damaged`` (so Snakemake sees it missing) and,
-like a missing shard of a study whose ``runs.parquet`` already exists, becomes a target, so that
-exactly those jobs and the study's gather rerun; the good shards and tables are reused.
+Content check. A shard file is good when its SHA-256 is the one recorded when it was written
+(``<file>.sha256``, :mod:`ikbench.runs.digests`), its Parquet footer reads, its columns and types
+are those of the schema (:data:`ikbench.runs.records.RUNS_SCHEMA` / ``CURVES_SCHEMA``) and it
+holds one row per (pose of the block, run of the shard). The digest finds any changed byte (a
+flipped bit in a data page or in the footer, a truncation, a partial copy); the footer check
+says what is wrong when the file no longer parses. Each file is read once (the paper study's
+83 shards, ~110 MB, in ~0.2 s: benchmarks/bench.py section 'integrity'). The workflow runs
+:func:`plan_rebuild` when it builds its DAG: a damaged file is set aside as ``<name>.damaged``
+(so Snakemake sees it missing) and, like a missing shard of a study whose ``runs.parquet``
+already exists, becomes a target, so that exactly those jobs and the study's gather rerun; the
+good shards and tables are reused. :func:`plan_rebuild_files` does the same for the gathered
+files (run and curve tables, LM, trajectory, statistics, league): digest and footer.
 """
 
 from __future__ import annotations
 
+import functools
 import os
 from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
-__all__ = ["Shard", "shards_of", "file_problem", "Rebuild", "plan_rebuild", "DAMAGED_SUFFIX"]
+from ikbench.runs import digests
+
+__all__ = [
+    "Shard",
+    "shards_of",
+    "file_problem",
+    "content_problem",
+    "set_aside",
+    "Rebuild",
+    "plan_rebuild",
+    "plan_rebuild_files",
+    "DAMAGED_SUFFIX",
+]
 
 DAMAGED_SUFFIX = ".damaged"
 
@@ -63,24 +80,63 @@ def _columns(schema) -> list[tuple[str, str]]:
     return [(field.name, _type_name(field.type)) for field in schema]
 
 
-def file_problem(path: str | os.PathLike, schema, rows: int) -> str | None:
-    """Why the Parquet file at ``path`` is not a complete shard (unreadable, other columns or
-    types than ``schema``, not ``rows`` rows), or None when it is one. The file must exist."""
+@functools.lru_cache(maxsize=8)
+def _parquet_schema(schema):
+    """The Parquet schema a file written with the Arrow ``schema`` has (compared in well under
+    a microsecond; converting a file's schema to Arrow costs ~0.1 ms)."""
+    import io
+
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    buffer = io.BytesIO()
+    pq.write_table(schema.empty_table(), buffer)
+    return pq.read_metadata(pa.BufferReader(buffer.getvalue())).schema
+
+
+def file_problem(path: str | os.PathLike, schema=None, rows: int | None = None) -> str | None:
+    """Why the Parquet file at ``path`` is not the complete file written (unreadable footer,
+    other columns or types than ``schema``, not ``rows`` rows, a SHA-256 other than the one
+    recorded or none recorded), or None when it is. ``schema`` and ``rows`` None: not checked.
+    The file must exist; it is read once."""
+    data = Path(path).read_bytes()
+    return content_problem(path, data, schema, rows)
+
+
+def content_problem(path: str | os.PathLike, data: bytes, schema=None, rows=None) -> str | None:
+    """:func:`file_problem` of the bytes ``data`` of the file at ``path`` (its digest record is
+    read from ``<path>.sha256``)."""
+    import pyarrow as pa
     import pyarrow.parquet as pq
 
     try:
-        metadata = pq.read_metadata(path)
-        columns = _columns(metadata.schema.to_arrow_schema())
+        metadata = pq.read_metadata(pa.BufferReader(data))
+        same = schema is None or metadata.schema.equals(_parquet_schema(schema))
+        columns = None if same else _columns(metadata.schema.to_arrow_schema())
     except Exception as exc:  # pyarrow raises many types: any reader error means a damaged file
         return f"unreadable ({type(exc).__name__}: {exc})"
-    expected = _columns(schema)
-    if columns != expected:
-        missing = sorted(set(expected) - set(columns))
-        extra = sorted(set(columns) - set(expected))
-        return f"wrong schema (missing {missing}, unexpected {extra})"
-    if metadata.num_rows != rows:
+    if not same:
+        expected = _columns(schema)
+        if columns != expected:
+            missing = sorted(set(expected) - set(columns))
+            extra = sorted(set(columns) - set(expected))
+            return f"wrong schema (missing {missing}, unexpected {extra})"
+    if rows is not None and metadata.num_rows != rows:
         return f"{metadata.num_rows} rows, {rows} expected"
-    return None
+    return digests.digest_problem(path, data)
+
+
+def set_aside(path: str | os.PathLike) -> Path:
+    """Rename ``path`` to ``<path>.damaged`` (replacing an older one); returns the new path.
+    Its digest record stays: the rebuild rewrites it."""
+    aside = Path(f"{os.fspath(path)}{DAMAGED_SUFFIX}")
+    os.replace(path, aside)
+    return aside
+
+
+def _damaged(path: str, problem: str) -> str:
+    aside = set_aside(path)
+    return f"{path} is damaged ({problem}): set aside as {aside.name}, it will be recomputed"
 
 
 @dataclass(frozen=True)
@@ -110,11 +166,22 @@ def plan_rebuild(shards: Iterable[Shard], gathered: str | os.PathLike) -> Rebuil
                 continue
             problem = file_problem(path, schema, shard.rows)
             if problem:
-                aside = Path(f"{path}{DAMAGED_SUFFIX}")
-                os.replace(path, aside)
+                messages.append(f"shard {_damaged(path, problem)}")
                 targets.append(path)
-                messages.append(
-                    f"shard {path} is damaged ({problem}): set aside as {aside.name}, it will "
-                    "be recomputed"
-                )
+    return Rebuild(targets, messages)
+
+
+def plan_rebuild_files(paths: Iterable[str | os.PathLike]) -> Rebuild:
+    """Check every existing file of ``paths`` (Parquet files some rule writes: gathered tables,
+    statistics, league files) against its digest record and footer; set damaged ones aside.
+    Targets: the files set aside (Snakemake would not rebuild a missing file whose consumers
+    are up to date). Missing files are left to Snakemake."""
+    targets: list[str] = []
+    messages: list[str] = []
+    for path in map(os.fspath, paths):
+        if os.path.exists(path):
+            problem = file_problem(path)
+            if problem:
+                messages.append(_damaged(path, problem))
+                targets.append(path)
     return Rebuild(targets, messages)

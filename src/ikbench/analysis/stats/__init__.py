@@ -25,7 +25,7 @@ from ikbench.analysis.stats.ranks import (
     wilcoxon_holm,
 )
 from ikbench.analysis.stats.summary import ecdf_to_target, summary
-from ikbench.runs.atomic import atomic_output
+from ikbench.runs.atomic import write_csv, write_frame
 
 __all__ = [
     "STATS_TABLES", "complete_blocks", "compute_all", "ecdf_to_target", "friedman",
@@ -75,9 +75,8 @@ def write_all(results: dict[str, pd.DataFrame], outdir: str | os.PathLike) -> li
     for name, table in results.items():
         if not name or Path(name).name != name:
             raise ValueError(f"table name must be a plain file stem, got {name!r}")
-        for suffix, write in ((".csv", table.to_csv), (".parquet", table.to_parquet)):
+        for suffix, write in ((".csv", write_csv), (".parquet", write_frame)):
             target = outdir / f"{name}{suffix}"
-            with atomic_output(target) as tmp:
-                write(tmp, index=False)
+            write(table, target)
             written.append(target)
     return written
