@@ -403,6 +403,99 @@ def bench_sources(ctx: Context) -> list[Row]:
     ]  # fmt: skip
 
 
+# ----------------------------------------------------------------------------- integrity
+def _synthetic_shard(shard, rng: np.random.Generator, iterations: int, distinct: int) -> None:
+    """Write one shard of ``shard.rows`` runs as the Monte Carlo job does (records.write_table:
+    page checksums, SHA-256 record) with paper-sized content: curves of ``iterations`` + 1
+    entries holding ``distinct`` best-so-far levels each (a measured paper PSO shard: 501
+    entries, 142 distinct levels, 0.93 MB for 250 runs), random measures and joint vectors."""
+    import pandas as pd
+
+    from ikbench.runs import records
+
+    n = shard.rows
+    length = iterations + 1
+
+    def curve() -> np.ndarray:
+        changes = np.sort(rng.choice(np.arange(1, length), distinct - 1, replace=False))
+        levels = np.sort(rng.random(distinct))[::-1]
+        return levels[np.searchsorted(changes, np.arange(length), side="right")]
+
+    keys = {"study": ["paper"] * n, "solver": ["PSO"] * n, "pose": ["home"] * n,
+            "run": np.arange(n, dtype=np.int32)}  # fmt: skip
+    curves = pd.DataFrame({**keys, "best_fitness": [curve() for _ in range(n)],
+                           "best_f_pose": [curve() for _ in range(n)],
+                           "evaluations": [30 * np.arange(1, length + 1)] * n})  # fmt: skip
+    floats = {c: rng.random(n) for c in ("f_pose", "fitness", "position_mm", "rotation_deg", "mse",
+                                         "sigma_min", "time_s", "ik_distance_rad")}  # fmt: skip
+    runs = pd.DataFrame({**keys, "seed": rng.integers(0, 2**63, n, dtype=np.uint64),
+                         "hyperparameters": ['{"c1": 1.8, "c2": 2.0}'] * n, **floats,
+                         "q": list(rng.uniform(-np.pi, np.pi, (n, 6))),
+                         "evaluations": np.full(n, 30 * length),
+                         "iterations": np.full(n, iterations, dtype=np.int32),
+                         "stop_reason": ["max_iterations"] * n,
+                         "branch": ["shoulder=left,elbow=up,wrist=down"] * n})  # fmt: skip
+    records.write_table(curves, shard.curves, records.CURVES_SCHEMA)
+    records.write_table(runs, shard.runs, records.RUNS_SCHEMA)
+
+
+@section("integrity")
+def bench_integrity(ctx: Context) -> list[Row]:
+    """The DAG-build check (shards.plan_rebuild: footer, schema, rows and SHA-256 of each file)
+    of the paper's 60 shards and the discrepancy stage's 23 (83 shards, 166 files), synthetic
+    at paper size (see _synthetic_shard), in a temporary folder (page cache warm: the files
+    were just written); then the same files' SHA-256 alone and their footers alone. Budget
+    (issue 21): 0.5 s."""
+    import copy
+    import tempfile
+
+    import pyarrow.parquet as pq
+
+    from ikbench.runs import digests, shards
+    from ikbench.setup import studies
+    from ikbench.setup.config import validate_config
+    from ikbench.setup.hypotheses import hypothesis_studies
+
+    cfg = validate_config(copy.deepcopy(ctx.config))
+    chosen = {"paper": studies.study(cfg, studies.PAPER), **hypothesis_studies(cfg)}
+    rng = np.random.default_rng(ctx.seed)
+    iterations = int(cfg["protocol"]["max_iterations"])
+    repeats = max(5, ctx.repeats // 400)
+    with tempfile.TemporaryDirectory() as tmp:
+        found = [
+            shards.Shard(f"{tmp}/{s.runs}", f"{tmp}/{s.curves}", s.rows)
+            for study in chosen.values()
+            for s in shards.shards_of(study)
+        ]
+        for shard in found:
+            Path(shard.runs).parent.mkdir(parents=True, exist_ok=True)
+            _synthetic_shard(shard, rng, iterations, distinct=142)
+        files = [p for s in found for p in (s.runs, s.curves)]
+        megabytes = sum(Path(p).stat().st_size for p in files) / 1e6
+
+        def check() -> None:
+            plan = shards.plan_rebuild(found, f"{tmp}/results/runs.parquet")
+            assert not plan.targets, plan.messages
+
+        def digest() -> None:
+            for path in files:
+                digests.file_sha256(path)
+
+        def footer() -> None:
+            for path in files:
+                pq.read_metadata(path)
+
+        note = f"{len(found)} shards, {len(files)} files, {megabytes:.0f} MB"
+        return [
+            Row("integrity", "DAG-build check", median_seconds(check, repeats, 1) * 1e6,
+                "83 shards", repeats, note),
+            Row("integrity", "SHA-256 alone", median_seconds(digest, repeats, 1) * 1e6,
+                "83 shards", repeats, f"{megabytes / len(files):.2f} MB per file"),
+            Row("integrity", "footer alone", median_seconds(footer, repeats, 1) * 1e6,
+                "83 shards", repeats, "pq.read_metadata of each file (the check before)"),
+        ]  # fmt: skip
+
+
 def print_table(rows: list[Row]) -> None:
     width = max(len(r.name) for r in rows)
     print(f"{'section':8}  {'benchmark':{width}}  {'median':>10}  {'per':10}  note")

@@ -155,20 +155,39 @@ def plan_rebuild(shards: Iterable[Shard], gathered: str | os.PathLike) -> Rebuil
     from ikbench.runs.records import CURVES_SCHEMA, RUNS_SCHEMA
 
     gathered_exists = os.path.exists(gathered)
+    files = [
+        (path, schema, shard.rows)
+        for shard in shards
+        for path, schema in ((shard.runs, RUNS_SCHEMA), (shard.curves, CURVES_SCHEMA))
+    ]
     targets: list[str] = []
     messages: list[str] = []
-    for shard in shards:
-        for path, schema in ((shard.runs, RUNS_SCHEMA), (shard.curves, CURVES_SCHEMA)):
-            if not os.path.exists(path):
-                if gathered_exists:
-                    targets.append(path)
-                    messages.append(f"shard {path} is missing: it will be recomputed")
-                continue
-            problem = file_problem(path, schema, shard.rows)
-            if problem:
-                messages.append(f"shard {_damaged(path, problem)}")
+    for (path, _, _), problem in zip(files, _problems(files), strict=True):
+        if problem is _MISSING:
+            if gathered_exists:
                 targets.append(path)
+                messages.append(f"shard {path} is missing: it will be recomputed")
+        elif problem:
+            messages.append(f"shard {_damaged(path, problem)}")
+            targets.append(path)
     return Rebuild(targets, messages)
+
+
+_MISSING = object()
+
+
+def _problems(files: list[tuple[str, object, int | None]]) -> list:
+    """:func:`file_problem` of each (path, schema, rows), or _MISSING, in order. Hashing is most
+    of the cost and hashlib releases the GIL, so a few threads share it (on 2 idle cores the
+    check takes about half the time)."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    def problem(item):
+        path, schema, rows = item
+        return file_problem(path, schema, rows) if os.path.exists(path) else _MISSING
+
+    with ThreadPoolExecutor(max_workers=min(4, os.cpu_count() or 1)) as pool:
+        return list(pool.map(problem, files))
 
 
 def plan_rebuild_files(paths: Iterable[str | os.PathLike]) -> Rebuild:
@@ -176,12 +195,11 @@ def plan_rebuild_files(paths: Iterable[str | os.PathLike]) -> Rebuild:
     statistics, league files) against its digest record and footer; set damaged ones aside.
     Targets: the files set aside (Snakemake would not rebuild a missing file whose consumers
     are up to date). Missing files are left to Snakemake."""
+    files = [(os.fspath(path), None, None) for path in paths]
     targets: list[str] = []
     messages: list[str] = []
-    for path in map(os.fspath, paths):
-        if os.path.exists(path):
-            problem = file_problem(path)
-            if problem:
-                messages.append(_damaged(path, problem))
-                targets.append(path)
+    for (path, _, _), problem in zip(files, _problems(files), strict=True):
+        if problem and problem is not _MISSING:
+            messages.append(_damaged(path, problem))
+            targets.append(path)
     return Rebuild(targets, messages)
