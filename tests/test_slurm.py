@@ -1,11 +1,14 @@
 """The workflow on a real SLURM cluster (the loopback cluster of .ci/slurm-up) gives the same run
-table as a local run: seeds depend on (master seed, pose, run) only, never on the executor.
+table as a local run: seeds depend on (master seed, pose, run) only, never on the executor; and
+it still does when a running Monte Carlo job is cancelled (scancel) and the node daemon (slurmd)
+is killed mid-run, once the workflow is rerun as the README says (docs/slurm.md).
 
-Without IKBENCH_SLURM=1 the cluster test is skipped. With IKBENCH_SLURM=1 (CI sets it after
+Without IKBENCH_SLURM=1 the cluster tests are skipped. With IKBENCH_SLURM=1 (CI sets it after
 starting the cluster) a cluster must answer: no ``sinfo``, a failing probe or no idle node is a
 test failure naming the cause, never a skip. Each SLURM job costs ~15 s of submission and
-polling, so the test builds results/runs.parquet of config/test.yaml only (compile, 10 Monte
-Carlo shards, gather).
+polling, so the tests build results/runs.parquet of config/test.yaml only (compile, 10 Monte
+Carlo shards, gather); the local run they compare with is made once per module. The fault test
+needs root (it kills and restarts slurmd, through .ci/slurm-up).
 """
 
 from __future__ import annotations
@@ -13,12 +16,15 @@ from __future__ import annotations
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import pandas as pd
 import pytest
+import yaml
 
 REPO = Path(__file__).resolve().parents[1]
 TARGET = "results/runs.parquet"
@@ -72,11 +78,17 @@ def test_requested_cluster_that_does_not_answer_is_a_failure(tmp_path, monkeypat
     assert cluster_problem() is None
 
 
-def workflow_copy(path: Path) -> Path:
+def workflow_copy(path: Path, runs: int | None = None) -> Path:
+    """A copy of the workflow in path; ``runs``: config/test.yaml's protocol.runs changed."""
     path.mkdir(parents=True)
     shutil.copy(REPO / "Snakefile", path / "Snakefile")
     for folder in ("workflow", "config", "profiles"):
         shutil.copytree(REPO / folder, path / folder)
+    if runs is not None:
+        config = path / "config" / "test.yaml"
+        cfg = yaml.safe_load(config.read_text())
+        cfg["protocol"]["runs"] = runs
+        config.write_text(yaml.safe_dump(cfg, sort_keys=False))
     return path
 
 
@@ -95,20 +107,109 @@ def snakemake(workdir: Path, *args: str, timeout: float) -> None:
     assert proc.returncode == 0, f"{' '.join(args)}:\n{proc.stdout[-3000:]}\n{proc.stderr[-5000:]}"
 
 
+@pytest.fixture(scope="module")
+def local_runs(tmp_path_factory):
+    """A function of protocol.runs (None: config/test.yaml's) returning the run table of a local
+    run (time aside), made on first call: the tests call it after require_cluster(), so no
+    local run is made without a cluster."""
+    made: dict[int | None, pd.DataFrame] = {}
+
+    def table(runs: int | None = None) -> pd.DataFrame:
+        if runs not in made:
+            local = workflow_copy(tmp_path_factory.mktemp("slurm") / "local", runs)
+            snakemake(local, "-c2", "--scheduler", "greedy", timeout=600)
+            made[runs] = pd.read_parquet(local / TARGET).drop(columns=WALL_TIME_COLUMNS)
+        return made[runs]
+
+    return table
+
+
+def submitted_rules(workdir: Path) -> list[list[str]]:
+    """The rule of every SLURM submission, one list per Snakemake run (log) in time order."""
+    logs = sorted((workdir / ".snakemake" / "log").glob("*.snakemake.log"))
+    pattern = r"has been submitted with SLURM jobid \d+ \(log: \S+/rule_(\w+)/"
+    return [re.findall(pattern, log.read_text()) for log in logs]
+
+
 @pytest.mark.slurm
 @pytest.mark.workflow
-def test_slurm_run_table_equals_the_local_one(tmp_path):
+def test_slurm_run_table_equals_the_local_one(tmp_path, local_runs):
     require_cluster()
-    local = workflow_copy(tmp_path / "local")
     cluster = workflow_copy(tmp_path / "slurm")
-    snakemake(local, "-c2", "--scheduler", "greedy", timeout=600)
     snakemake(cluster, "--profile", str(REPO / "profiles" / "slurm"), timeout=900)
-    (log,) = (cluster / ".snakemake" / "log").glob("*.snakemake.log")
-    submitted = re.findall(
-        r"has been submitted with SLURM jobid \d+ \(log: \S+/rule_(\w+)/", log.read_text()
-    )
+    (submitted,) = submitted_rules(cluster)  # one Snakemake run
     assert submitted.count("montecarlo") == 5 * 2, submitted  # every shard ran as a SLURM job
-    local_runs = pd.read_parquet(local / TARGET).drop(columns=WALL_TIME_COLUMNS)
     slurm_runs = pd.read_parquet(cluster / TARGET).drop(columns=WALL_TIME_COLUMNS)
     assert len(slurm_runs) == 5 * 3 * 8
-    pd.testing.assert_frame_equal(slurm_runs, local_runs)
+    pd.testing.assert_frame_equal(slurm_runs, local_runs())
+
+
+# ---------------------------------------------------------------------------- faults
+SLURMD_PID = Path("/run/slurm/slurmd.pid")
+
+
+def running_jobs(rule: str) -> list[str]:
+    """SLURM ids of the RUNNING jobs of ``rule`` (the plugin's comment is rule_<rule>_...)."""
+    out = subprocess.run(["squeue", "-h", "-t", "RUNNING", "-o", "%i %k"], capture_output=True,
+                         text=True, timeout=30).stdout  # fmt: skip
+    return [job for job, comment in (line.split(maxsplit=1) for line in out.splitlines())
+            if comment.startswith(f"rule_{rule}_")]  # fmt: skip
+
+
+def wait_for_running(rule: str, skip: set[str], proc: subprocess.Popen, timeout: float) -> str:
+    """The id of a RUNNING job of ``rule`` not in ``skip``, waiting up to ``timeout`` s."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        fresh = [job for job in running_jobs(rule) if job not in skip]
+        if fresh:
+            return fresh[0]
+        assert proc.poll() is None, "snakemake ended before a job could be interrupted"
+        time.sleep(0.5)
+    raise AssertionError(f"no running {rule} job within {timeout:g} s")
+
+
+def restart_slurmd() -> None:
+    """Start slurmd again and wait for the node to serve (.ci/slurm-up: idempotent, resumes a
+    node that went DOWN)."""
+    up = subprocess.run(["bash", str(REPO / ".ci" / "slurm-up")], capture_output=True, text=True,
+                        timeout=120)  # fmt: skip
+    assert up.returncode == 0, up.stderr
+
+
+@pytest.mark.slurm
+@pytest.mark.workflow
+def test_cancelled_job_and_killed_node_daemon_leave_the_tables_unchanged(tmp_path, local_runs):
+    """A running Monte Carlo job is cancelled (scancel: the profile's retries submit it again)
+    and slurmd is killed (SIGKILL) while another runs, then started again; the workflow is then
+    rerun with the same command, as the README says after a crash. It finishes, every shard
+    exists once and the run table equals the local one. One shard per solver (protocol.runs
+    4: 8 SLURM jobs, 9 with the retry) keeps it short."""
+    require_cluster()
+    if os.geteuid() != 0:
+        pytest.fail("the fault test kills and restarts slurmd: run it as root", pytrace=False)
+    cluster = workflow_copy(tmp_path / "slurm", runs=4)
+    env = dict(os.environ)
+    env["PATH"] = os.pathsep.join([str(Path(sys.executable).parent), env.get("PATH", "")])
+    cmd = ["timeout", "-k", "10", "900", sys.executable, "-m", "snakemake", "--configfile",
+           "config/test.yaml", "--profile", str(REPO / "profiles" / "slurm"), TARGET]  # fmt: skip
+    with open(tmp_path / "first.log", "w") as log:
+        first = subprocess.Popen(cmd, cwd=cluster, stdout=log, stderr=subprocess.STDOUT, env=env)
+    try:
+        cancelled = wait_for_running("montecarlo", set(), first, timeout=300)
+        subprocess.run(["scancel", cancelled], check=True, timeout=30)
+        wait_for_running("montecarlo", {cancelled}, first, timeout=300)
+        os.kill(int(SLURMD_PID.read_text().strip()), signal.SIGKILL)
+        time.sleep(5)
+    finally:
+        restart_slurmd()
+    first.wait(timeout=960)
+    output = (tmp_path / "first.log").read_text()
+    assert f"SLURM-job '{cancelled}' failed, SLURM status is: 'CANCELLED'" in output, output[-3000:]
+    # the rerun as the README says: the same command (rerun-incomplete is in the profile)
+    snakemake(cluster, "--profile", str(REPO / "profiles" / "slurm"), timeout=900)
+    runs = submitted_rules(cluster)
+    shards = sum(run.count("montecarlo") for run in runs)
+    assert shards >= 5 + 1, runs  # every shard, and the cancelled one again
+    slurm_runs = pd.read_parquet(cluster / TARGET).drop(columns=WALL_TIME_COLUMNS)
+    assert len(slurm_runs) == 5 * 3 * 4
+    pd.testing.assert_frame_equal(slurm_runs, local_runs(4))

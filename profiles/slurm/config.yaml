@@ -10,6 +10,10 @@ executor: slurm
 # two run at a time; the rest wait in the queue. Raise this on a real cluster.
 jobs: 4
 printshellcmds: true
+# A job that fails (cancelled, preempted, its node lost) is submitted again up to
+# this many times before Snakemake gives up on it; every job's numbers depend on
+# its seeds only, so a retried job gives the same table (docs/slurm.md).
+retries: 2
 # Seconds to wait for outputs to appear on a shared file system.
 latency-wait: 30
 # Without slurmdbd, sacct fails and the plugin hangs: ask squeue instead.
