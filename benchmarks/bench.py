@@ -485,10 +485,19 @@ def bench_integrity(ctx: Context) -> list[Row]:
             for path in files:
                 pq.read_metadata(path)
 
+        def cpu_seconds() -> float:
+            """CPU time of one check (all threads): what the machine's load does not change."""
+            start = time.process_time()
+            check()
+            return time.process_time() - start
+
         note = f"{len(found)} shards, {len(files)} files, {megabytes:.0f} MB"
+        cpu = statistics.median(cpu_seconds() for _ in range(repeats))
         return [
             Row("integrity", "DAG-build check", median_seconds(check, repeats, 1) * 1e6,
                 "83 shards", repeats, note),
+            Row("integrity", "DAG-build check, CPU time", cpu * 1e6, "83 shards", repeats,
+                "process CPU time, all threads"),
             Row("integrity", "SHA-256 alone", median_seconds(digest, repeats, 1) * 1e6,
                 "83 shards", repeats, f"{megabytes / len(files):.2f} MB per file"),
             Row("integrity", "footer alone", median_seconds(footer, repeats, 1) * 1e6,

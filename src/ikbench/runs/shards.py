@@ -9,8 +9,8 @@ Content check. A shard file is good when its SHA-256 is the one recorded when it
 are those of the schema (:data:`ikbench.runs.records.RUNS_SCHEMA` / ``CURVES_SCHEMA``) and it
 holds one row per (pose of the block, run of the shard). The digest finds any changed byte (a
 flipped bit in a data page or in the footer, a truncation, a partial copy); the footer check
-says what is wrong when the file no longer parses. Each file is read once (the paper study's
-83 shards, ~110 MB, in ~0.2 s: benchmarks/bench.py section 'integrity'). The workflow runs
+says what is wrong when the file no longer parses. The 83 shards of the paper and discrepancy
+studies (~110 MB) cost ~0.2 s of CPU (benchmarks/bench.py section 'integrity'). The workflow runs
 :func:`plan_rebuild` when it builds its DAG: a damaged file is set aside as ``<name>.damaged``
 (so Snakemake sees it missing) and, like a missing shard of a study whose ``runs.parquet``
 already exists, becomes a target, so that exactly those jobs and the study's gather rerun; the
@@ -98,19 +98,26 @@ def file_problem(path: str | os.PathLike, schema=None, rows: int | None = None) 
     """Why the Parquet file at ``path`` is not the complete file written (unreadable footer,
     other columns or types than ``schema``, not ``rows`` rows, a SHA-256 other than the one
     recorded or none recorded), or None when it is. ``schema`` and ``rows`` None: not checked.
-    The file must exist; it is read once."""
-    data = Path(path).read_bytes()
-    return content_problem(path, data, schema, rows)
+    The file must exist; its footer is read, then the whole file is hashed in chunks."""
+    return _footer_problem(path, schema, rows) or digests.digest_problem(path)
 
 
 def content_problem(path: str | os.PathLike, data: bytes, schema=None, rows=None) -> str | None:
     """:func:`file_problem` of the bytes ``data`` of the file at ``path`` (its digest record is
     read from ``<path>.sha256``)."""
     import pyarrow as pa
+
+    return _footer_problem(pa.BufferReader(data), schema, rows) or digests.digest_problem(
+        path, data
+    )
+
+
+def _footer_problem(source, schema, rows) -> str | None:
+    """The footer part of :func:`file_problem`; ``source`` a path or a pyarrow buffer."""
     import pyarrow.parquet as pq
 
     try:
-        metadata = pq.read_metadata(pa.BufferReader(data))
+        metadata = pq.read_metadata(source)
         same = schema is None or metadata.schema.equals(_parquet_schema(schema))
         columns = None if same else _columns(metadata.schema.to_arrow_schema())
     except Exception as exc:  # pyarrow raises many types: any reader error means a damaged file
@@ -123,7 +130,7 @@ def content_problem(path: str | os.PathLike, data: bytes, schema=None, rows=None
             return f"wrong schema (missing {missing}, unexpected {extra})"
     if rows is not None and metadata.num_rows != rows:
         return f"{metadata.num_rows} rows, {rows} expected"
-    return digests.digest_problem(path, data)
+    return None
 
 
 def set_aside(path: str | os.PathLike) -> Path:
