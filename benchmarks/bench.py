@@ -449,9 +449,11 @@ def bench_integrity(ctx: Context) -> list[Row]:
     import copy
     import tempfile
 
+    import pyarrow as pa
     import pyarrow.parquet as pq
 
     from ikbench.runs import digests, shards
+    from ikbench.runs.atomic import write_arrow
     from ikbench.setup import studies
     from ikbench.setup.config import validate_config
     from ikbench.setup.hypotheses import hypothesis_studies
@@ -485,6 +487,18 @@ def bench_integrity(ctx: Context) -> list[Row]:
             for path in files:
                 pq.read_metadata(path)
 
+        # each study's gathered tables (rule gather): checked at DAG build as well
+        gathered = []
+        for study in chosen.values():
+            mine = [s for s in found if s.runs.startswith(f"{tmp}/{study.root}/shards/")]
+            for name in ("runs", "curves"):
+                table = pa.concat_tables([pq.read_table(getattr(s, name)) for s in mine])
+                gathered.append(f"{tmp}/{study.root}/{name}.parquet")
+                write_arrow(table, gathered[-1])
+
+        def check_gathered() -> None:
+            assert not shards.plan_rebuild_files(gathered).targets
+
         def cpu_seconds() -> float:
             """CPU time of one check (all threads): what the machine's load does not change."""
             start = time.process_time()
@@ -498,6 +512,8 @@ def bench_integrity(ctx: Context) -> list[Row]:
                 "83 shards", repeats, note),
             Row("integrity", "DAG-build check, CPU time", cpu * 1e6, "83 shards", repeats,
                 "process CPU time, all threads"),
+            Row("integrity", "gathered tables", median_seconds(check_gathered, repeats, 1) * 1e6,
+                "7 studies", repeats, f"{len(gathered)} files: runs and curves of each study"),
             Row("integrity", "SHA-256 alone", median_seconds(digest, repeats, 1) * 1e6,
                 "83 shards", repeats, f"{megabytes / len(files):.2f} MB per file"),
             Row("integrity", "footer alone", median_seconds(footer, repeats, 1) * 1e6,
