@@ -27,7 +27,15 @@ def _rel(paths, root: Path = PACKAGE) -> set[str]:
 JOB_ENTRY = {"__init__.py", "jobs/joblog.py", "jobs/__init__.py", "jobs/entry.py"}
 EXPECTED = {
     ("gather", ()): JOB_ENTRY
-    | {"runs/__init__.py", "runs/atomic.py", "runs/gather.py", "jobs/gather.py", "runs/records.py"},
+    | {
+        "runs/__init__.py",
+        "runs/atomic.py",
+        "runs/gather.py",
+        "jobs/gather.py",
+        "runs/records.py",
+        "runs/digests.py",
+        "runs/parquet_read.py",
+    },
     ("pdf", ()): JOB_ENTRY
     | {
         "jobs/pdf.py",
@@ -44,6 +52,8 @@ EXPECTED = {
         "kinematics/analytic.py",
         "kinematics/angles.py",
         "runs/atomic.py",
+        "runs/digests.py",
+        "runs/parquet_read.py",
         "kinematics/kernels.py",
         "kinematics/objective.py",
         "kinematics/pose.py",

@@ -17,6 +17,8 @@
 # The final outputs are listed in one place, targets.smk (paper_targets for rule all,
 # study_targets for rule studies); a new stage adds its outputs there.
 
+from pathlib import Path
+
 from snakemake.logging import logger
 
 from ikbench.setup import config as ikc
@@ -28,6 +30,7 @@ from ikbench.runs import shards as ikshards
 from ikbench.solvers.registry import base_solver
 from ikbench.setup import league_spec as league_spec
 from ikbench.setup.hypotheses import hypothesis_studies
+from ikbench.analysis.stats import STATS_TABLES
 
 # The paper, the extra studies and the discrepancy stage's hypotheses (results/discrepancy/<h>).
 STUDIES = {**ikstudy.studies(config), **hypothesis_studies(config)}
@@ -75,18 +78,6 @@ def study_outputs(name):
 
 def tuning_file(solver):
     return f"{PAPER_ROOT}/tuning/{base_solver(solver)}.yaml"
-
-
-REBUILD_TARGETS = {name: [] for name in STUDIES}
-# Shards are checked (footer: schema and row count) when the DAG is built: a damaged one is set
-# aside and, like a missing one of a study already gathered, becomes a target, so that only
-# those jobs and the study's gather rerun (ikbench.runs.shards). Only the main Snakemake process
-# checks (a job process, e.g. on SLURM, parses this file again while other jobs write shards).
-for _name, _study in STUDIES.items() if workflow.is_main_process else ():
-    _plan = ikshards.plan_rebuild(ikshards.shards_of(_study), f"{_study.root}/runs.parquet")
-    for _line in _plan.messages:
-        logger.warning(_line)
-    REBUILD_TARGETS[_name] = list(_plan.targets)
 
 
 # ------------------------------------------------------------------------------ inputs
@@ -146,3 +137,52 @@ def league_shards(wildcards):
         for solver in LEAGUE_SOLVERS
         for shard in league_spec.shard_names(config, solver)
     ]
+
+
+# ------------------------------------------------------------------------------ integrity
+# Every existing Parquet file the workflow wrote is checked when the DAG is built
+# (ikbench.runs.shards): its SHA-256 against the digest recorded when it was written
+# (<file>.sha256), its footer, and for a shard its schema and row count. A damaged file is named,
+# set aside as <file>.damaged and, like a missing shard of a study already gathered, becomes a
+# target of `all`, `studies` or `league`, so that only it and what reads it are rebuilt. Only the
+# main Snakemake process checks (a job process, e.g. on SLURM, parses this file again while
+# other jobs write files), and only when no other Snakemake holds this directory's lock: a dry
+# run or a lint beside a running workflow must not set aside the files it is writing.
+ANOTHER_RUN = any(Path(".snakemake/locks").glob("*.lock"))
+if ANOTHER_RUN and workflow.is_main_process:
+    logger.warning(
+        "another Snakemake holds this directory's lock: the check of existing results is "
+        "skipped (run `snakemake --unlock` if none is running)"
+    )
+
+
+def gathered_files(root):
+    """The Parquet files of the study at root that some rule gathers or computes from its
+    shards: runs, curves, LM and statistics."""
+    names = ["runs", "curves", "lm"] + [f"stats/{name}" for name in STATS_TABLES]
+    return [f"{root}/{name}.parquet" for name in names]
+
+
+def rebuild_group(name):
+    """The aggregate rule whose targets rebuild the files of study name."""
+    return "studies" if name in EXTRA_STUDIES else "paper"
+
+
+REBUILD_TARGETS = {"paper": [], "studies": [], "league": []}
+if workflow.is_main_process and not ANOTHER_RUN:
+    _plans = []
+    for _name, _study in STUDIES.items():
+        _shards = ikshards.shards_of(_study)
+        _plans.append((rebuild_group(_name),
+                       ikshards.plan_rebuild(_shards, f"{_study.root}/runs.parquet")))  # fmt: skip
+        _plans.append((rebuild_group(_name),
+                       ikshards.plan_rebuild_files(gathered_files(_study.root))))  # fmt: skip
+    _trajectory = [f"{PAPER_ROOT}/trajectory/{s}.parquet" for s in TRAJECTORY_SOLVERS]
+    _plans.append(("paper", ikshards.plan_rebuild_files(
+        _trajectory + [f"{PAPER_ROOT}/trajectory.parquet"])))  # fmt: skip
+    _league = [f"{LEAGUE}/queries.parquet", *league_shards(None), f"{LEAGUE}/runs.parquet"]
+    _plans.append(("league", ikshards.plan_rebuild_files(_league)))
+    for _group, _plan in _plans:
+        for _line in _plan.messages:
+            logger.warning(_line)
+        REBUILD_TARGETS[_group] += _plan.targets

@@ -7,11 +7,10 @@ from __future__ import annotations
 import logging
 from collections.abc import Mapping
 
-import pandas as pd
-
 from ikbench.analysis.discrepancy.power import power_rates
 from ikbench.analysis.discrepancy.verdict_tables import band_table, heldout_tables
 from ikbench.runs.atomic import write_csv
+from ikbench.runs.parquet_read import read_parquet
 
 __all__ = ["run"]
 
@@ -21,9 +20,9 @@ log = logging.getLogger("ikbench.jobs.discrepancy_heldout")
 def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
     """spec: setup.hypotheses.heldout_spec; inputs: curves, runs (the paper study's); outputs:
     heldout, cells, power, bands (CSV)."""
-    curves = pd.read_parquet(inputs["curves"], columns=["solver", "pose", "run", "best_f_pose",
+    curves = read_parquet(inputs["curves"], columns=["solver", "pose", "run", "best_f_pose",
                                                         "evaluations"])  # fmt: skip
-    runs = pd.read_parquet(inputs["runs"], columns=["solver", "pose", "run", "time_s",
+    runs = read_parquet(inputs["runs"], columns=["solver", "pose", "run", "time_s",
                                                     "evaluations"])  # fmt: skip
     summary, cells, power, prepared = heldout_tables(curves, runs, spec)
     write_csv(summary, outputs["heldout"])

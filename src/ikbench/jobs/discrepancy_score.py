@@ -6,11 +6,10 @@ from __future__ import annotations
 import logging
 from collections.abc import Mapping
 
-import pandas as pd
-
 from ikbench.analysis.discrepancy import variants
 from ikbench.analysis.discrepancy.verdict_tables import variant_tables
 from ikbench.runs.atomic import write_csv
+from ikbench.runs.parquet_read import read_parquet
 
 __all__ = ["run"]
 
@@ -23,10 +22,10 @@ def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
     inputs["hypotheses"], plus titles, where and sweeps keyed by name); inputs: runs (the
     paper study's), hypotheses (their run tables); outputs: scores, cells."""
     hypotheses = dict(zip(spec["hypotheses"], inputs["hypotheses"], strict=True))
-    paper_runs = pd.read_parquet(inputs["runs"])
+    paper_runs = read_parquet(inputs["runs"])
     by_variant = {"protocol": variants.baseline_runs(paper_runs)}
     for name, path in hypotheses.items():
-        by_variant[name] = variants.hypothesis_runs(pd.read_parquet(path), paper_runs, name)
+        by_variant[name] = variants.hypothesis_runs(read_parquet(path), paper_runs, name)
     rows, cells = variant_tables(by_variant, spec)
     titles = {"protocol": "The protocol as printed", **spec.get("titles", {})}
     rows.insert(1, "title", rows["variant"].map(titles).fillna(rows["variant"]))

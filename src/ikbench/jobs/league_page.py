@@ -6,9 +6,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from pathlib import Path
 
-import pandas as pd
-
 from ikbench.analysis.league.page import write_league
+from ikbench.runs.parquet_read import read_parquet
 
 __all__ = ["run"]
 
@@ -17,4 +16,4 @@ def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
     """spec: setup.league_spec.summary_spec; inputs["runs"]: results/league/runs.parquet;
     outputs: html, table (its folder receives every table and the figure), figure."""
     out_dir = str(Path(outputs["table"]).parent)
-    write_league(spec, pd.read_parquet(inputs["runs"]), out_dir, outputs["html"])
+    write_league(spec, read_parquet(inputs["runs"]), out_dir, outputs["html"])

@@ -4,10 +4,9 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-import pandas as pd
-
 from ikbench.runs.atomic import write_frame
 from ikbench.runs.league_shard import solve_queries
+from ikbench.runs.parquet_read import read_parquet
 
 __all__ = ["run"]
 
@@ -16,5 +15,5 @@ PROGRESS_EVERY = 1000  # queries between progress lines (a league shard is long 
 
 def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
     """spec: setup.league_spec.shard_spec; inputs["queries"]; outputs["shard"]."""
-    queries = pd.read_parquet(inputs["queries"])
+    queries = read_parquet(inputs["queries"])
     write_frame(solve_queries(spec, queries, PROGRESS_EVERY), outputs["shard"])

@@ -6,9 +6,8 @@ import logging
 from collections.abc import Mapping
 from pathlib import Path
 
-import pandas as pd
-
 from ikbench.analysis.stats import compute_all, summary, write_all
+from ikbench.runs.parquet_read import read_parquet
 
 __all__ = ["run"]
 
@@ -21,7 +20,7 @@ def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
     ikbench.analysis.stats.STATS_TABLES, written into their folder)."""
     tests = {"alpha": spec["alpha"], "zero_method": spec["zero_method"]}
     success = {"success_mm": spec["success_mm"], "success_deg": spec["success_deg"]}
-    table = pd.read_parquet(inputs["runs"])
+    table = read_parquet(inputs["runs"])
     results = compute_all(table, **tests)
     results["summary"] = summary(table, **success)
     outdir = Path(outputs["parquet"][0]).parent
