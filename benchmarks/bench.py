@@ -265,6 +265,78 @@ def bench_peers(ctx: Context) -> list[Row]:
     return rows
 
 
+# ----------------------------------------------------------------------------- league
+LEAGUE_QUERIES = {"fast": 400, "slow": 40}  # random queries per solver: peers / metaheuristics
+
+
+def league_problems(ctx: Context, count: int) -> tuple[list[PoseProblem], list[str]]:
+    """The league's first ``count`` random queries (TRAC-IK's protocol: FK of uniform
+    configurations) as problems with the config's objective, and their pose names."""
+    from ikbench.runs.league_queries import random_configuration
+
+    seed = int(ctx.config["protocol"]["master_seed"])
+    objective = ctx.config["objective"]
+    problems, names = [], []
+    for i in range(count):
+        name = f"r{i:05d}"
+        pose = Pose.from_transform(name, ctx.robot.fk(random_configuration(ctx.robot, seed, i)))
+        problems.append(PoseProblem.from_config(ctx.robot, pose, objective))
+        names.append(name)
+    return problems, names
+
+
+@section("league")
+def bench_league(ctx: Context) -> list[Row]:
+    """Every league solver on the league's protocol (random queries, nominal start, epsilon and
+    time limit of the config's league section), as runs.league_shard calls it: per solver the
+    median wall time of the solve call measured here (a clock around it), the reported
+    ``time_s`` (the call) and ``search_s`` (the search), the overhead (call - search) as a share
+    of the call, and the one-at-a-time throughput (queries / s of call time, one core)."""
+    import gc
+
+    from ikbench.runs import seeding
+    from ikbench.runs.warmup import warm_up_all
+    from ikbench.solvers import Budget, get_solver
+
+    spec = ctx.config["league"]
+    seed = int(ctx.config["protocol"]["master_seed"])
+    budget = Budget(time_limit=float(spec["time_limit_s"]))
+    start = (0.5 * (ctx.robot.lower + ctx.robot.upper))[None, :]
+    problems, names = league_problems(ctx, LEAGUE_QUERIES["fast"])
+    warm_up_all(problems[0])
+    rows = []
+    for name, entry in spec["solvers"].items():
+        solver = get_solver(name)
+        hp = {k: v for k, v in (entry or {}).items() if k != "queries"}
+        if "epsilon" in solver.defaults:
+            hp.setdefault("epsilon", float(spec["epsilon"]))
+        hp = solver.resolve(hp)
+        count = LEAGUE_QUERIES["fast" if "queries" not in (entry or {}) else "slow"]
+        try:
+            solver.solve(problems[0], hp, budget, 0, initial_points=start)
+        except ImportError as exc:
+            rows.append(Row("league", name, float("nan"), "query", 0, f"skipped: {exc}"))
+            continue
+        wall, call, search, solved = [], [], [], 0
+        gc.collect()
+        for problem, pose in zip(problems[:count], names, strict=False):
+            rng = seeding.run_generator(seed, f"league:{pose}", 0)
+            gc.disable()
+            started = time.perf_counter()
+            result = solver.solve(problem, hp, budget, rng, initial_points=start)
+            wall.append(time.perf_counter() - started)
+            gc.enable()
+            call.append(result.time_s)
+            search.append(result.search_s)
+            solved += result.stop_reason == "tolerance"
+        w, c, s = (float(np.median(x)) for x in (wall, call, search))
+        note = (f"reported call {c * 1e6:.1f} us, search {s * 1e6:.1f} us, overhead "
+                f"{100 * (c - s) / c:.0f} % of the call; {1 / np.mean(wall):,.0f} queries/s "
+                f"one at a time; {solved}/{count} stop 'tolerance'")  # fmt: skip
+        rows.append(Row("league", name, w * 1e6, "query", count, note))
+    return rows
+
+
 # ----------------------------------------------------------------------------- mealpy
 MEALPY = (
     ("PSO", "PSO", "LDW_PSO"),

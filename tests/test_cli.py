@@ -27,6 +27,7 @@ REQUIRED_KEYS = {
     "evaluations",
     "iterations",
     "time_s",
+    "search_s",
 }
 
 
@@ -283,8 +284,9 @@ def test_pso_runs_are_deterministic(solve):
     first, second = json_lines(solve(*args).out), json_lines(solve(*args).out)
     assert [r["run"] for r in first] == [0, 1, 2]
     assert all(r["solver"] == "PSO" for r in first)
-    strip = [{k: v for k, v in r.items() if k != "time_s"} for r in first]
-    assert strip == [{k: v for k, v in r.items() if k != "time_s"} for r in second]
+    clocks = ("time_s", "search_s")
+    strip = [{k: v for k, v in r.items() if k not in clocks} for r in first]
+    assert strip == [{k: v for k, v in r.items() if k not in clocks} for r in second]
     assert len({tuple(r["q_deg"]) for r in first}) == 3  # different streams per run
     assert all(r["iterations"] <= 20 for r in first)
 

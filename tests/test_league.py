@@ -176,6 +176,7 @@ def synthetic_runs() -> pd.DataFrame:
     frame["position_error_m"] = np.where(frame["success"], 1e-9, 1e-2)
     frame["orientation_error_rad"] = 1e-8
     frame["f_pose"] = 0.0
+    frame["search_s"] = 0.25 * frame["time_s"]
     return frame  # fmt: skip
 
 
@@ -186,6 +187,7 @@ def test_league_table_values():
     assert table.loc["A", "time_median_ms"] == pytest.approx(2.0)
     assert table.loc["A", "time_mean_ms"] == pytest.approx((1 + 1 + 2 + 3 + 10) / 5)
     assert table.loc["A", "time_p99_ms"] == pytest.approx(np.quantile([1, 1, 2, 3, 10], 0.99))
+    assert table.loc["A", "search_median_ms"] == pytest.approx(0.25 * 2.0)
     assert table.loc["A", "success_random"] == pytest.approx(0.75)
     assert table.loc["B", "success_paper"] == 1.0
     assert table.loc["A", "stops"] == "tolerance 4, time_limit 1"

@@ -355,3 +355,30 @@ def test_the_repository_config_gives_the_paper_objective(config):
     problem = PoseProblem.from_config(UR3, TARGETS["home"], config["objective"])
     assert problem.penalty == Penalty("barrier", 1000.0, 1e-4)
     assert problem.residual.kind == "matrix"
+
+
+@pytest.mark.parametrize("arm_name", sorted(ARMS))
+@pytest.mark.parametrize(
+    "penalty, residual",
+    [
+        (Penalty("barrier", eps=0.05), Residual()),
+        (Penalty("smooth", eta=2.0, eps=1e-3), Residual("physical", 0.3)),
+        (Penalty("none"), Residual(form="root")),
+    ],
+)
+def test_compiled_measures_equal_the_numpy_references(arm_name, penalty, residual):
+    arm = ARMS[arm_name]
+    problem = PoseProblem(arm, TARGETS["industrial_painting"], penalty, residual)
+    T_d = problem.target.matrix
+    for q in np.random.default_rng(21).uniform(-np.pi, np.pi, (25, arm.n_joints)):
+        m, T, smin = problem.measures(q), arm.fk(q), float(arm.sigma_min(q))
+        want = {
+            "f_pose": pose_error.f_pose(T_d, T),
+            "fitness": residual.value(T_d, T) + penalty.value(smin),
+            "position_mm": pose_error.translation_mm(T_d[:3, 3], T[:3, 3]),
+            "rotation_deg": pose_error.rotation_deg(T_d[:3, :3], T[:3, :3]),
+            "mse": pose_error.mse(T_d, T),
+            "sigma_min": smin,
+        }
+        for key, value in want.items():
+            assert getattr(m, key) == pytest.approx(float(value), rel=1e-11, abs=1e-13), key

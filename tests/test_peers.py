@@ -16,7 +16,7 @@ from scipy.spatial.transform import Rotation
 
 from ikbench.kinematics import kernels, pose_error
 from ikbench.kinematics.analytic import analytic_solutions
-from ikbench.kinematics.objective import PoseProblem
+from ikbench.kinematics.objective import PoseProblem, Residual
 from ikbench.kinematics.pose import Pose
 from ikbench.kinematics.urdf import BASE_LINK, TIP_LINK, robot_urdf
 from ikbench.runs.warmup import warm_up_all
@@ -199,7 +199,8 @@ def test_restart_search_counts_attempts_and_draws_from_the_generator(ur3, paper_
 
     rng = np.random.default_rng(5)
     hp = {"q0": "nominal", "epsilon": EPS, "max_attempts": 4}
-    result = _restarts.restart_search("x", problem, hp, None, rng, None, attempt)
+    step = _restarts.checked(problem, attempt)
+    result = _restarts.restart_search("x", problem, hp, None, rng, None, step)
     assert result.stop_reason == "max_iterations" and result.iterations == 3
     assert result.evaluations == 4 * 4
     np.testing.assert_array_equal(starts[0], np.zeros(6))
@@ -321,3 +322,39 @@ def test_missing_pytracik_on_the_command_line(monkeypatch, capsys, repo_root):
 def test_tracik_hyperparameters_are_checked(bad):
     with pytest.raises(ValueError, match=next(iter(bad))):
         get_solver("TRAC-IK").resolve(bad)
+
+
+@pytest.mark.parametrize("residual", [Residual(), Residual(form="root"), Residual("physical")])
+def test_compiled_lsq_lm_step_equals_the_python_composition(ur3, residual):
+    """LSQ-LM-jit's compiled checked attempt returns, bit for bit, what the Python path
+    (_restarts.checked of its attempt: LM, into_limits, PoseProblem.evaluate, _Checker) does."""
+    solver = get_solver("LSQ-LM-jit")
+    solver.warm_up()
+    hp = solver.resolve({"epsilon": EPS})
+    rng = np.random.default_rng(11)
+    for q_true in random_joints(ur3, 12, seed=12):
+        problem = PoseProblem(ur3, Pose.from_transform("t", ur3.fk(q_true)), residual=residual)
+        compiled, python = (
+            solver.step(problem, hp),
+            _restarts.checked(problem, solver.attempt(problem, hp)),
+        )
+        for q0 in rng.uniform(ur3.lower, ur3.upper, (4, 6)):
+            got, want = compiled(q0), python(q0)
+            np.testing.assert_array_equal(got[0], want[0])
+            assert got[1:] == want[1:]
+
+
+def test_tracik_quaternion_equals_scipys():
+    """The target quaternion TRAC-IK gets: scipy's (x, y, z, w) with w >= 0, to rounding, on
+    random rotations and on half turns (w = 0, the other branches of Shepperd's method)."""
+    rotations = Rotation.random(200, random_state=3)
+    half_turns = Rotation.from_rotvec(np.pi * Rotation.random(20, random_state=4).as_rotvec()
+                                      / np.linalg.norm(Rotation.random(20, random_state=4)
+                                                       .as_rotvec(), axis=1)[:, None])  # fmt: skip
+    for R in np.concatenate([rotations.as_matrix(), half_turns.as_matrix(), [np.eye(3)]]):
+        want = Rotation.from_matrix(R).as_quat()
+        want = -want if want[3] < 0 else want
+        got = np.array(tracik.quaternion_xyzw(kernels.kernel_array(R)))
+        if abs(want[3]) < 1e-12:  # a half turn: q and -q are the same rotation
+            got = got if np.dot(got, want) >= 0 else -got
+        np.testing.assert_allclose(got, want, atol=1e-12)

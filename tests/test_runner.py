@@ -26,7 +26,7 @@ from ikbench.setup import config as ikc
 from ikbench.setup import jobspecs as ikspec
 
 REPO = Path(__file__).resolve().parents[1]
-WALL = ["time_s"]
+WALL = ["time_s", "search_s"]
 
 
 @pytest.fixture(scope="module")

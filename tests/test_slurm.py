@@ -22,7 +22,7 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 TARGET = "results/runs.parquet"
-WALL_TIME_COLUMNS = ["time_s"]
+WALL_TIME_COLUMNS = ["time_s", "search_s"]
 HOW = "start one with .ci/slurm-up, or unset IKBENCH_SLURM to skip the SLURM test"
 
 

@@ -31,7 +31,7 @@ REPO = Path(__file__).resolve().parents[1]
 TEST_CONFIG = "config/test.yaml"
 SOLVERS = ["PSO", "GWO", "GA", "JADE", "ALO"]
 POSES = ["home", "industrial_painting", "near_singular"]
-WALL = ["time_s"]
+WALL = ["time_s", "search_s"]
 
 
 ENV: dict[str, str] = {}

@@ -258,7 +258,8 @@ def _branch(robot: DHRobot, target: Pose, q: np.ndarray) -> tuple[str | None, fl
 def run_record(
     solver: str, pose: str, run: int, seed: int, problem: PoseProblem, result: SolverResult
 ) -> dict:
-    """The JSON-ready description of one run (angles in deg, lengths in mm, time in s)."""
+    """The JSON-ready description of one run (angles in deg, lengths in mm, time in s: time_s
+    the whole solve call, search_s the search alone)."""
     measures = problem.measures(result.q)
     branch, distance = _branch(problem.robot, problem.target, result.q)
     record = {
@@ -274,6 +275,7 @@ def run_record(
         "iterations": result.iterations,
         "stop_reason": result.stop_reason,
         "time_s": result.time_s,
+        "search_s": result.search_s,
         "info": result.info,
     }
     return _jsonable(record)
@@ -350,7 +352,8 @@ def format_record(record: Mapping) -> str:
         f"  evaluations  {record['evaluations']}",
         f"  iterations   {record['iterations']} ({record['stop_reason']})",
         *(f"  {key:<12} {_fmt_info(value)}" for key, value in record["info"].items()),
-        f"  time         {1e3 * record['time_s']:.3f} ms",
+        f"  time         {1e3 * record['time_s']:.3f} ms (the call; search "
+        f"{1e3 * record['search_s']:.3f} ms)",
     ]
     return "\n".join(lines)
 

@@ -1,8 +1,9 @@
 """The IK search objective: a target pose, a residual and a singularity penalty (Sections 3.5-3.9).
 
 ``PoseProblem.evaluate`` is the solvers' hot path (compiled, :mod:`ikbench.kinematics.kernels`);
-``PoseProblem.measures`` reports one solution with the numpy references of
-:mod:`ikbench.kinematics.pose_error` and :meth:`DHRobot.sigma_min`.
+``PoseProblem.measures`` reports one solution in one compiled call
+(:func:`ikbench.kinematics.measure_kernels.pose_measures`, equal to the numpy references of
+:mod:`ikbench.kinematics.pose_error` and :meth:`DHRobot.sigma_min` to rounding).
 
 Units: positions m, angles rad (reported rotation errors deg, translations mm). The search
 fitness is residual + penalty in squared form (the paper's F_search); the reported objective is
@@ -18,7 +19,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from ikbench.kinematics import kernels, pose_error
+from ikbench.kinematics import kernels, measure_kernels, pose_error
 from ikbench.kinematics.pose import Pose
 from ikbench.kinematics.robot import DHRobot
 
@@ -256,20 +257,28 @@ class PoseProblem:
         if self.residual.form == "root":  # matrix residual = f_pose^2: swap it for f_pose
             fitness_out += f_pose_out - f_pose_out * f_pose_out
 
+    @property
+    def kernel_args(self) -> tuple:
+        """The kernels' arguments after q: ``(a, cos_alpha, sin_alpha, d, p_target (3,),
+        R_target (9,))`` (converted once; do not modify)."""
+        return self._args
+
+    @property
+    def kernel_params(self) -> tuple:
+        """The objective's kernel parameters ``(penalty_code, eta, eps, residual_code,
+        length_scale)`` (:func:`ikbench.kinematics.kernels.evaluate_population`)."""
+        return self._params
+
     def measures(self, q) -> PoseMeasures:
-        """Report joint vector q (n,) rad with the numpy references."""
-        q = self.robot.check_joints(q)
-        if q.ndim != 1:
+        """Report joint vector q (n,) rad (one compiled call, module docstring); ValueError for
+        another shape or a NaN/inf value."""
+        q = np.array(q, dtype=np.float64)
+        if q.shape != (self.n_dims,):
+            self.robot.check_joints(q)
             raise ValueError(f"measures expects one joint vector (n,), got shape {q.shape}")
-        T = self.robot.fk(q)
-        T_d = self.target.matrix
-        smin = float(self.robot.sigma_min(q))
-        fitness = self.residual.value(T_d, T) + self.penalty.value(smin)
-        return PoseMeasures(
-            f_pose=float(pose_error.f_pose(T_d, T)),
-            fitness=float(fitness),
-            position_mm=float(pose_error.translation_mm(T_d[:3, 3], T[:3, 3])),
-            rotation_deg=float(pose_error.rotation_deg(T_d[:3, :3], T[:3, :3])),
-            mse=float(pose_error.mse(T_d, T)),
-            sigma_min=smin,
-        )
+        out = np.empty(6)
+        root = self.residual.form == "root"
+        if not measure_kernels.pose_measures(q, *self._args, *self._params, root, out):
+            self.robot.check_joints(q)
+        f_pose, fitness, position_mm, rotation_deg, mse, sigma_min = out.tolist()
+        return PoseMeasures(f_pose, fitness, position_mm, rotation_deg, mse, sigma_min)

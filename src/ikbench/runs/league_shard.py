@@ -12,7 +12,8 @@ judged here, the same way for every solver: both per-axis errors
 (:func:`ikbench.kinematics.pose_error.axis_errors`) of the answer <= ``epsilon``.
 
 Row columns (:data:`RUN_COLUMNS`): solver, set, pose, run, query (index in the solver's list),
-success, time_s, evaluations (NaN where the solver does not count them), iterations,
+success, time_s (wall time of the whole ``solver.solve`` call), search_s (the search alone, as
+the solver reports it), evaluations (NaN where the solver does not count them), iterations,
 stop_reason, position_error_m, orientation_error_rad (per-axis maxima), f_pose, load_1min (the
 machine's 1-minute load average when the shard started: times depend on it).
 
@@ -44,8 +45,8 @@ __all__ = ["RUN_COLUMNS", "solver_queries", "solve_queries"]
 log = logging.getLogger("ikbench.analysis.league")
 
 RUN_COLUMNS = [
-    "solver", "set", "pose", "run", "query", "success", "time_s", "evaluations", "iterations",
-    "stop_reason", "position_error_m", "orientation_error_rad", "f_pose", "load_1min",
+    "solver", "set", "pose", "run", "query", "success", "time_s", "search_s", "evaluations",
+    "iterations", "stop_reason", "position_error_m", "orientation_error_rad", "f_pose", "load_1min",
 ]  # fmt: skip
 
 
@@ -98,7 +99,7 @@ def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0)
             "solver": solver.name, "set": row.set, "pose": row.pose, "run": int(row.run),
             "query": start + k,
             "success": bool(position <= epsilon and orientation <= epsilon),
-            "time_s": float(result.time_s),
+            "time_s": float(result.time_s), "search_s": float(result.search_s),
             "evaluations": float(result.evaluations) if counted else math.nan,
             "iterations": int(result.iterations), "stop_reason": result.stop_reason,
             "position_error_m": float(position), "orientation_error_rad": float(orientation),

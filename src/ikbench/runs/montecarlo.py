@@ -6,7 +6,7 @@
 (records.RUNS_SCHEMA, CURVES_SCHEMA). The trajectory task reuses its row builders.
 
 Seeds. Run i on pose p draws from ``seeding.run_generator(master_seed, p, i)`` only, so shard
-sizes, job order, -c and the executor never change a number (only the time_s column).
+sizes, job order, -c and the executor never change a number (only the time_s and search_s columns).
 Outputs are written atomically (temp file + rename): a killed job leaves no output file.
 """
 
@@ -104,7 +104,8 @@ def result_row(study, solver_name, pose: Pose, run, seed, hp_json, result, robot
 
 def result_columns(result, robot, pose: Pose) -> dict:
     """The measured columns of a SolverResult: errors of the best q (records units), budget
-    used, stop reason, search wall time and the analytic branch nearest to q."""
+    used, stop reason, wall times (the call's and the search's) and the analytic branch nearest
+    to q."""
     m = result.measures
     branch, distance = branch_columns(robot, pose.matrix, result.q)
     return {
@@ -119,6 +120,7 @@ def result_columns(result, robot, pose: Pose) -> dict:
         "iterations": int(result.iterations),
         "stop_reason": str(result.stop_reason),
         "time_s": float(result.time_s),
+        "search_s": float(result.search_s),
         "branch": branch,
         "ik_distance_rad": distance,
     }

@@ -60,7 +60,8 @@ RUNS_SCHEMA = pa.schema(
         ),
         _field("iterations", pa.int32(), "1", "iterations run"),
         _field("stop_reason", pa.string(), "", "max_iterations | stagnation | tolerance"),
-        _field("time_s", pa.float64(), "s", "wall time of the search alone"),
+        _field("time_s", pa.float64(), "s", "wall time of the whole solve call"),
+        _field("search_s", pa.float64(), "s", "wall time of the search alone (within time_s)"),
         _field("branch", pa.string(), "", "analytic-IK branch nearest to q ('' if none)"),
         _field(
             "ik_distance_rad",

@@ -33,7 +33,8 @@ __all__ = ["run_trajectory", "TRAJECTORY_COLUMNS"]
 TRAJECTORY_COLUMNS = [
     "study", "solver", "run", "waypoint_index", "waypoint", "seed", "q_start", "q", "f_pose",
     "fitness", "position_mm", "rotation_deg", "mse", "sigma_min", "evaluations", "iterations",
-    "stop_reason", "time_s", "branch", "ik_distance_rad", "joint_step_rad", "max_joint_step_deg",
+    "stop_reason", "time_s", "search_s", "branch", "ik_distance_rad", "joint_step_rad",
+    "max_joint_step_deg",
 ]  # fmt: skip
 
 

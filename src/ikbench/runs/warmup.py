@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ikbench.kinematics import kernels
+from ikbench.kinematics import kernels, measure_kernels
 
 __all__ = ["warm_up_lock", "warm_up_solver", "warm_up_all", "evaluate_once"]
 
@@ -84,6 +84,7 @@ def warm_up_solver(solver, problem) -> None:
     LM's), under :func:`warm_up_lock`. Other solvers' kernels are not loaded."""
     with warm_up_lock():
         kernels.warm_up()
+        measure_kernels.warm_up()
         if hasattr(solver, "warm_up"):
             solver.warm_up()
         evaluate_once(problem)
@@ -96,6 +97,7 @@ def warm_up_all(problem=None) -> None:
 
     with warm_up_lock():
         kernels.warm_up()
+        measure_kernels.warm_up()
         for name in solver_names(hybrids=False):
             solver = get_solver(name)
             if hasattr(solver, "warm_up"):

@@ -41,9 +41,13 @@ Iterations, evaluations and the stop rule (shared by PSO, GWO, GA, JADE and ALO)
   only, never of the iteration at which a run happens to stop. Each solver maps t to the loop
   counter of its original code: the step that produces iteration t's population follows the
   original's evaluation of its (t - 1)-th population (see each solver's docstring).
-* ``time_s`` is ``time.perf_counter`` around the search alone: the evaluation of the initial
-  population, the solver's set-up and the iteration loop. The draw of the initial population,
-  hyperparameter checks, result assembly and ``measures`` are outside it. Each solver's numba
+* Two clocks (``time.perf_counter``). ``time_s`` is the wall time of the whole ``solve`` call,
+  what a caller waits for: hyperparameter checks, the draw of the initial population, the
+  search, ``measures`` and the result's assembly (every solver's ``solve``, peers included, is
+  timed by :class:`Solver` itself, see :meth:`Solver.__init_subclass__`). ``search_s`` is the
+  search alone: for the metaheuristics the evaluation of the initial population, the solver's
+  set-up and the iteration loop; each solver's docstring says what its search covers. So
+  ``search_s <= time_s``, and ``time_s - search_s`` is the call's overhead. Each solver's numba
   kernels are compiled (or loaded from the cache) by a tiny warm-up run the first time the solver
   is used in a process, outside any timing; the problem's own kernels are warmed by
   :func:`ikbench.runs.warmup.warm_up_solver`.
@@ -63,6 +67,7 @@ given point. ``initial_points=None`` (or k = 0) is the cold run, bit for bit. LM
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from collections.abc import Callable, Mapping
@@ -147,7 +152,9 @@ class SolverResult:
         evaluations: total objective evaluations (initial population included).
         iterations: update iterations run (iteration 0, the initial population, not counted).
         stop_reason: "max_iterations", "stagnation" or "tolerance".
-        time_s: wall time of the search alone (see the module docstring).
+        time_s: wall time of the whole ``solve`` call, s (set by :class:`Solver` when the call
+            returns; NaN on a result that did not come out of ``solve``).
+        search_s: wall time of the search alone, s (see the module docstring).
         solver: the registry name; info: solver-specific diagnostics (plain floats, ints, bools
             and strings).
     """
@@ -162,7 +169,8 @@ class SolverResult:
     evaluations: int
     iterations: int
     stop_reason: str
-    time_s: float
+    time_s: float = math.nan
+    search_s: float = math.nan
     solver: str = ""
     info: dict = field(default_factory=dict)
 
@@ -192,6 +200,28 @@ class FunctionProblem:
         f_pose_out[:] = fitness_out if self.f_pose is None else self.f_pose(population)
 
 
+@njit(cache=True)
+def _valid_box(lower, upper):
+    """True when every bound is finite and lower < upper (lower, upper (n,) float64)."""
+    for i in range(lower.shape[0]):
+        if not (math.isfinite(lower[i]) and math.isfinite(upper[i]) and lower[i] < upper[i]):
+            return False
+    return True
+
+
+@njit(cache=True)
+def _clip_finite(points, lower, upper):
+    """Clip points (k, n) into [lower, upper] in place; False (points untouched from the first
+    bad row on) when a value is NaN or inf."""
+    for r in range(points.shape[0]):
+        for i in range(points.shape[1]):
+            x = points[r, i]
+            if not math.isfinite(x):
+                return False
+            points[r, i] = min(max(x, lower[i]), upper[i])
+    return True
+
+
 def problem_bounds(problem) -> tuple[np.ndarray, np.ndarray]:
     """(lower, upper) of a problem as fresh writable float64 (n,) copies (one numba signature
     whatever the problem holds), checked finite with lower < upper."""
@@ -199,7 +229,7 @@ def problem_bounds(problem) -> tuple[np.ndarray, np.ndarray]:
     upper = np.array(problem.upper, dtype=np.float64, order="C")
     if lower.ndim != 1 or lower.shape != upper.shape or lower.shape[0] == 0:
         raise ValueError(f"problem bounds must be two (n,) arrays, got {lower.shape} {upper.shape}")
-    if not (np.all(np.isfinite(lower)) and np.all(np.isfinite(upper)) and np.all(lower < upper)):
+    if not _valid_box(lower, upper):
         raise ValueError("problem bounds must be finite with lower < upper on every dimension")
     return lower, upper
 
@@ -222,9 +252,9 @@ def check_initial_points(initial_points, population: int, lower, upper) -> np.nd
             f"initial_points must have shape (k, {n_dims}) with k <= population = {population},"
             f" got {points.shape}"
         )
-    if not np.all(np.isfinite(points)):
+    if not _clip_finite(points, lower, upper):
         raise ValueError("initial_points contains NaN or inf")
-    return np.clip(points, lower, upper, out=points)
+    return points
 
 
 def as_generator(rng) -> np.random.Generator:
@@ -262,20 +292,72 @@ def _coerce(solver: str, key: str, value, default, choices):
     return value
 
 
+def _timed_call(solve: Callable) -> Callable:
+    """``solve`` with its result's ``time_s`` set to the wall time of the call (s).
+
+    An outer timed call (a subclass's solve calling ``super().solve``) sets it last, so the
+    outermost call is what ``time_s`` reports."""
+
+    @functools.wraps(solve)
+    def timed_solve(self, *args, **kwargs):
+        started = time.perf_counter()
+        result = solve(self, *args, **kwargs)
+        object.__setattr__(result, "time_s", time.perf_counter() - started)
+        return result
+
+    timed_solve.__wrapped_solve__ = solve
+    return timed_solve
+
+
+def _hashable(value) -> bool:
+    try:
+        hash(value)
+    except TypeError:
+        return False
+    return True
+
+
 class Solver:
     """A named solver with paper-default hyperparameters.
 
     Subclasses set ``name``, ``defaults`` (hyperparameter -> paper value) and, for string-valued
     options, ``choices``; they override :meth:`check` for range checks and implement
-    :meth:`solve`.
+    :meth:`solve`. Every ``solve`` a subclass defines is timed as a whole (``time_s`` of its
+    result, the module docstring), so no solver can leave its own overhead out.
     """
 
     name: ClassVar[str] = ""
     defaults: ClassVar[Mapping[str, Any]] = {}
     choices: ClassVar[Mapping[str, tuple]] = {}
 
+    def __init_subclass__(cls, **kwargs) -> None:
+        super().__init_subclass__(**kwargs)
+        if "solve" in cls.__dict__:
+            cls.solve = _timed_call(cls.__dict__["solve"])
+
     def resolve(self, hyperparameters: Mapping | None = None) -> dict:
-        """Defaults overridden by ``hyperparameters``; unknown keys or bad values -> ValueError."""
+        """Defaults overridden by ``hyperparameters``; unknown keys or bad values -> ValueError.
+
+        Returns a fresh dict. A call with hashable values is memoised per solver instance (the
+        same keys, value types and values always resolve to the same dict), so that repeated
+        solves do not repeat the checks."""
+        if not hyperparameters:
+            key = ()
+        elif type(hyperparameters) is dict:
+            values = tuple(hyperparameters.values())
+            key = (tuple(hyperparameters), values, tuple(map(type, values)))
+            key = key if _hashable(key) else None
+        else:
+            key = None
+        cache = self.__dict__.setdefault("_resolved", {})
+        if key is not None and key in cache:
+            return dict(cache[key])
+        hp = self._resolve(hyperparameters)
+        if key is not None:
+            cache[key] = dict(hp)
+        return hp
+
+    def _resolve(self, hyperparameters: Mapping | None) -> dict:
         given = dict(hyperparameters or {})
         unknown = sorted(set(given) - set(self.defaults))
         if unknown:
@@ -410,7 +492,9 @@ class Metaheuristic(Solver):
         initial_points=None,
     ) -> tuple[SolverResult, np.ndarray, np.ndarray]:
         """:meth:`solve`, also returning copies of the final population (points (M, n)) and its
-        search fitness (M,) from :meth:`members`."""
+        search fitness (M,) from :meth:`members`. Its result's ``time_s`` is the wall time of
+        this call (``solve`` then reports its own)."""
+        called = time.perf_counter()
         hp = self.resolve(hyperparameters)
         budget = Budget() if budget is None else budget
         self.check_budget(hp, budget)
@@ -475,8 +559,10 @@ class Metaheuristic(Solver):
             evaluations=int(evaluations),
             iterations=int(t),
             stop_reason=stop_reason,
-            time_s=elapsed,
+            search_s=elapsed,
             solver=self.name,
             info=self.info(state),
         )
-        return result, points.copy(), points_fitness.copy()
+        points, points_fitness = points.copy(), points_fitness.copy()
+        object.__setattr__(result, "time_s", time.perf_counter() - called)
+        return result, points, points_fitness

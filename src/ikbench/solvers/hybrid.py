@@ -24,7 +24,7 @@ Hybrid ("X+LM", any registered metaheuristic X):
     search fitness is not worse (X's best is the first "best so far"). Analytic IK is never used.
     Curves: X's, plus one entry per polish (best so far after it), so ``iterations`` = X's
     iterations + polishes; ``evaluations`` = X's + every polish's LM evaluations + one per
-    polish; ``time_s`` = X's search + all polishes (LM, evaluations, draws). stop_reason is the
+    polish; ``search_s`` = X's search + all polishes (LM, evaluations, draws). stop_reason is the
     last polish's (mapped as above). ``info``: X's info, ``search_iterations``,
     ``search_evaluations``, ``search_stop_reason``, ``search_f_pose``, ``polishes`` (LM solves
     run), ``polish_restarts_run`` (of them from fresh points), ``polish_converged``,
@@ -186,7 +186,7 @@ class Hybrid(Solver):
             restarts += is_restart
             if polish.run(q0):
                 break
-            if limit is not None and first.time_s + time.perf_counter() - started >= limit:
+            if limit is not None and first.search_s + time.perf_counter() - started >= limit:
                 timed_out = True
                 break
         elapsed = time.perf_counter() - started
@@ -202,7 +202,7 @@ class Hybrid(Solver):
             evaluations=int(polish.evaluations),
             iterations=first.iterations + polish.runs,
             stop_reason="time_limit" if timed_out else map_lm_stop(last.stop_reason),
-            time_s=first.time_s + elapsed,
+            search_s=first.search_s + elapsed,
             solver=self.name,
             info={
                 **first.info,

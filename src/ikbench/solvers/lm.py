@@ -9,10 +9,11 @@ when given, replaces q0 (the warm start of :mod:`ikbench.solvers.base`). The oth
 hyperparameters are the fields of :class:`ikbench.solvers.levenberg_marquardt.LMSettings` with its
 defaults (those of config.yaml's ``lm`` section). The budget is not used (LM has its own
 ``max_iterations``; ``budget.population`` only bounds k of ``initial_points``). iterations,
-evaluations (FK + Jacobian) and time_s are LM's own. LM exposes only its seed and final iterate:
-``best_fitness`` and ``best_f_pose`` hold the seed's values up to the last entry, which is the final
-iterate's (LM's answer, even in the rare case that its search fitness is above the seed's). The
-fitness of both is computed after the solve for the report (not timed, not counted).
+evaluations (FK + Jacobian) and search_s (LM's own time_s) are LM's own. LM exposes only its seed
+and final iterate: ``best_fitness`` and ``best_f_pose`` hold the seed's values up to the last
+entry, which is the final iterate's (LM's answer, even in the rare case that its search fitness
+is above the seed's). The fitness of both is computed after the solve for the report (inside
+time_s, not search_s; not counted).
 stop_reason: LM's "tolerance" and "max_iterations" map to themselves, "stalled" (the step no
 longer changes q) and "orientation_flip" (||e|| ~ 0 at a 180 deg flip) to "stagnation";
 ``info["lm_stop_reason"]`` keeps LM's word.
@@ -143,7 +144,7 @@ class LMSolver(Solver):
             evaluations=int(res.evaluations),
             iterations=int(res.iterations),
             stop_reason=map_lm_stop(res.stop_reason),
-            time_s=float(res.time_s),
+            search_s=float(res.time_s),
             solver=self.name,
             info={
                 "lm_stop_reason": res.stop_reason,

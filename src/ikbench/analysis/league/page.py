@@ -92,12 +92,13 @@ def _html_table(frame: pd.DataFrame, caption: str, labels: Mapping[str, str]) ->
 
 LABELS = {
     "solver": "solver", "queries": "queries", "success_rate": "success",
-    "time_mean_ms": "mean ms", "time_median_ms": "median ms", "time_p99_ms": "p99 ms",
+    "time_mean_ms": "mean call ms", "time_median_ms": "median call ms",
+    "time_p99_ms": "p99 call ms", "search_median_ms": "median search ms",
     "evaluations_mean": "mean evaluations", "position_error_median_m": "median pos. error (m)",
     "orientation_error_median_rad": "median orient. error (rad)", "stops": "stop reasons",
     "success_paper": "success paper poses", "success_workspace": "success workspace",
-    "success_random": "success random", "median_ms": "median ms",
-    "reference_median_ms": f"{REFERENCE} median ms", "meets_goal": "meets the goal",
+    "success_random": "success random", "median_ms": "median call ms",
+    "reference_median_ms": f"{REFERENCE} median call ms", "meets_goal": "meets the goal",
     "misses": "misses",
     "pose": "query family", "solver_a": "solver", "solver_b": "against",
 }  # fmt: skip
@@ -149,15 +150,16 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str) -> 
             _html_table(
                 table.drop(columns="stops"),
                 "League table: every query of each solver "
-                "(times in ms; a miss counts with the time it used; the stop reasons "
-                "are in league_table.csv).",
+                "(call = wall time of the whole solve call, what a caller waits for; "
+                "search = the search alone; ms; a miss counts with the time it used; the stop "
+                "reasons are in league_table.csv).",
                 LABELS,
             ),
             _html_table(
                 goal,
                 f"The goal on the random queries: success >= "
-                f"{format_value(GOAL_RATE, 'pct')} and median time <= {REFERENCE}'s "
-                "median.",
+                f"{format_value(GOAL_RATE, 'pct')} and median call time <= {REFERENCE}'s "
+                "median call time (both the whole solve call).",
                 LABELS,
             ),
         ],  # fmt: skip

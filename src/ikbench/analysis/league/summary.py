@@ -1,7 +1,11 @@
 """League statistics from the gathered runs (:data:`ikbench.runs.league_shard.RUN_COLUMNS`).
 
+Times: ``time_s`` is the wall time of the whole solve call (what a caller waits for; every
+table, test and the goal use it), ``search_s`` the search alone (shown beside it, median only).
+
 * :func:`league_table`: per solver over all its queries: queries, success rate, mean / median /
-  p99 time (ms, failures at the time they used), mean evaluations (NaN where not counted), the
+  p99 call time (ms, failures at the time they used), the median search time (ms), mean
+  evaluations (NaN where not counted), the
   reached accuracy (median per-axis position error in m and orientation error in rad), the stop
   reasons; and the success rate of each query set.
 * :func:`success_ecdf`: fraction of a solver's random queries solved within t (s).
@@ -11,8 +15,8 @@
   below every success), blocked by query. Families: each query set, and the random set restricted
   to the queries every solver with at least that many solved (one family per distinct count:
   the 1,000 common to all, the 10,000 of the fast peers, ...).
-* :func:`goal`: which solvers reach a success rate on the random set with a median time at or
-  below a reference solver's (TRAC-IK's) median in the same run.
+* :func:`goal`: which solvers reach a success rate on the random set with a median call time at
+  or below a reference solver's (TRAC-IK's) median call time in the same run.
 """
 
 from __future__ import annotations
@@ -28,7 +32,8 @@ __all__ = ["FAILED_TIME", "league_table", "success_ecdf", "paired_frame", "paire
 FAILED_TIME = 1.0e3  # s: far above any time limit, so every miss ranks below every success
 TABLE_COLUMNS = [
     "solver", "queries", "success_rate", "time_mean_ms", "time_median_ms", "time_p99_ms",
-    "evaluations_mean", "position_error_median_m", "orientation_error_median_rad", "stops",
+    "search_median_ms", "evaluations_mean", "position_error_median_m",
+    "orientation_error_median_rad", "stops",
 ]  # fmt: skip
 
 
@@ -52,6 +57,7 @@ def league_table(runs: pd.DataFrame, order: list[str] | None = None) -> pd.DataF
             "time_mean_ms": float(ms.mean()),
             "time_median_ms": float(np.median(ms)),
             "time_p99_ms": float(np.quantile(ms, 0.99)),
+            "search_median_ms": float(1e3 * rows["search_s"].median()),
             "evaluations_mean": float(rows["evaluations"].mean()),
             "position_error_median_m": float(rows["position_error_m"].median()),
             "orientation_error_median_rad": float(rows["orientation_error_rad"].median()),
@@ -108,9 +114,9 @@ def paired_tests(runs: pd.DataFrame, alpha: float, zero_method: str) -> dict[str
 
 
 def goal(runs: pd.DataFrame, reference: str, rate: float) -> pd.DataFrame:
-    """Per solver on the random set: queries, success rate, misses, median time (ms), the
-    reference solver's median in the same run, and ``meets_goal`` (success >= rate and median
-    <= the reference's). Empty when the reference did not run."""
+    """Per solver on the random set: queries, success rate, misses, median call time (ms,
+    ``time_s``), the reference solver's median in the same run, and ``meets_goal`` (success >=
+    rate and median <= the reference's). Empty when the reference did not run."""
     rows = runs[runs["set"] == RANDOM]
     grouped = rows.groupby("solver", sort=False)
     frame = pd.DataFrame({

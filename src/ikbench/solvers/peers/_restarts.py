@@ -12,7 +12,8 @@ first success (stop_reason "tolerance"), when ``budget.time_limit`` (s) has elap
 ("time_limit"; an attempt is never cut short, so the overshoot is below one attempt's time), or
 after ``max_attempts`` attempts ("max_iterations"). The answer is the attempt with the smallest
 largest per-axis error. Curves: one entry per attempt (best so far), so ``iterations`` = the
-restarts run (attempts - 1); ``time_s`` covers the attempts, the draws and the checks.
+restarts run (attempts - 1); ``search_s`` covers the attempts, the draws and the checks
+(``time_s``, as for every solver, the whole call).
 
 A peer is a :class:`RestartSolver`: it names its attempt (:meth:`RestartSolver.attempt`) and
 inherits the checks of ``epsilon`` and ``max_attempts`` and the solve path above.
@@ -44,6 +45,7 @@ __all__ = [
     "into_limits",
     "start_point",
     "point_result",
+    "checked",
     "restart_search",
     "RestartSolver",
 ]
@@ -52,6 +54,7 @@ SEEDS = ("home", "nominal", "random")
 RESTART_DEFAULTS = {"q0": "home", "epsilon": 1e-5, "max_attempts": 1000}
 
 Attempt = Callable[[np.ndarray], tuple[np.ndarray, int]]
+Step = Callable[[np.ndarray], tuple[np.ndarray, int, float, float, float]]
 
 
 def into_limits(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
@@ -67,9 +70,12 @@ def warm_up() -> None:
     _axis_errors(np.zeros(1), *(np.zeros(1),) * 4, T, np.empty((4, 4)), np.empty((6, 1)))
 
 
-def start_point(seed: str, problem, rng, initial_points, budget: Budget | None) -> np.ndarray:
-    """The first start (module docstring): ``initial_points[0]`` or the named seed."""
-    lower, upper = problem_bounds(problem)
+def start_point(
+    seed: str, problem, rng, initial_points, budget: Budget | None, bounds=None
+) -> np.ndarray:
+    """The first start (module docstring): ``initial_points[0]`` or the named seed; ``bounds``
+    = (lower, upper) of :func:`problem_bounds` when the caller has them."""
+    lower, upper = problem_bounds(problem) if bounds is None else bounds
     population = (Budget() if budget is None else budget).population
     points = check_initial_points(initial_points, population, lower, upper)
     if points is not None and points.shape[0] > 0:
@@ -82,10 +88,10 @@ def start_point(seed: str, problem, rng, initial_points, budget: Budget | None) 
 
 
 def point_result(
-    name: str, problem, q, stop_reason: str, time_s: float, evaluations: int, info: dict
+    name: str, problem, q, stop_reason: str, search_s: float, evaluations: int, info: dict
 ) -> SolverResult:
     """The SolverResult of a one-shot solver answering q (n,): one curve entry, the problem's
-    fitness and f_pose of q (evaluated here, outside ``time_s``)."""
+    fitness and f_pose of q (evaluated here, outside ``search_s``)."""
     fitness, f_pose = np.empty(1), np.empty(1)
     problem.evaluate(np.ascontiguousarray(q[None, :]), fitness, f_pose)
     return SolverResult(
@@ -99,7 +105,7 @@ def point_result(
         evaluations=int(evaluations),
         iterations=0,
         stop_reason=stop_reason,
-        time_s=float(time_s),
+        search_s=float(search_s),
         solver=name,
         info=info,
     )
@@ -135,7 +141,9 @@ class _Checker:
 
     def __init__(self, problem) -> None:
         n = problem.robot.n_joints
-        self.args = (*kernels.dh_arrays(problem.robot), kernels.kernel_array(problem.target.matrix))
+        dh = problem.kernel_args[:4] if hasattr(problem, "kernel_args") else None
+        dh = kernels.dh_arrays(problem.robot) if dh is None else dh
+        self.args = (*dh, kernels.kernel_array(problem.target.matrix))
         self.T, self.J, self.q = np.empty((4, 4)), np.empty((6, n)), np.empty(n)
 
     def __call__(self, q: np.ndarray) -> float:
@@ -143,34 +151,48 @@ class _Checker:
         return max(_axis_errors(self.q, *self.args, self.T, self.J))
 
 
-def restart_search(
-    name: str, problem, hp: dict, budget: Budget | None, rng, initial_points, attempt: Attempt
-) -> SolverResult:
-    """Run ``attempt`` from the seed, then from random restarts (module docstring)."""
-    rng = as_generator(rng)
-    lower, upper = problem_bounds(problem)
-    time_limit = None if budget is None else budget.time_limit
-    q0 = start_point(hp["q0"], problem, rng, initial_points, budget)
+def checked(problem, attempt: Attempt, bounds=None) -> Step:
+    """The step of ``attempt`` (module docstring): its answer moved into the limits, evaluated
+    once by the problem (counted) and checked: ``q0 -> (q, evaluations, error, fitness,
+    f_pose)``; ``bounds`` = (lower, upper) of :func:`problem_bounds` when known."""
+    lower, upper = problem_bounds(problem) if bounds is None else bounds
     check = _Checker(problem)
     one_f, one_p = np.empty(1), np.empty(1)
-    best_q, best_error, best = q0.copy(), math.inf, (math.inf, math.inf)
-    curve_f, curve_p, curve_e = [], [], []
-    evaluations, stop_reason = 0, "max_iterations"
-    started = time.perf_counter()
-    for k in range(hp["max_attempts"]):
-        if k > 0:
-            q0 = initial_population(rng, 1, lower, upper)[0]
+
+    def step(q0):
         q, used = attempt(q0)
         q = into_limits(q, lower, upper)
         problem.evaluate(np.ascontiguousarray(q[None, :]), one_f, one_p)
-        evaluations += used + 1
-        error = check(q)
+        return q, used + 1, check(q), float(one_f[0]), float(one_p[0])
+
+    return step
+
+
+def restart_search(
+    name: str, problem, hp: dict, budget: Budget | None, rng, initial_points, step, bounds=None
+) -> SolverResult:
+    """Run ``step`` (a :data:`Step`) from the seed, then from random restarts (module
+    docstring); ``bounds`` = (lower, upper) of :func:`problem_bounds` when known."""
+    rng = as_generator(rng)
+    lower, upper = problem_bounds(problem) if bounds is None else bounds
+    time_limit = None if budget is None else budget.time_limit
+    q0 = start_point(hp["q0"], problem, rng, initial_points, budget, (lower, upper))
+    best_q, best_error, best = q0.copy(), math.inf, (math.inf, math.inf)
+    curve_f, curve_p, curve_e = [], [], []
+    evaluations, stop_reason = 0, "max_iterations"
+    epsilon, attempts = hp["epsilon"], hp["max_attempts"]
+    started = time.perf_counter()
+    for k in range(attempts):
+        if k > 0:
+            q0 = initial_population(rng, 1, lower, upper)[0]
+        q, used, error, fitness, f_pose = step(q0)
+        evaluations += used
         if error < best_error:
-            best_q, best_error, best = q, error, (float(one_f[0]), float(one_p[0]))
+            best_q, best_error, best = q, error, (fitness, f_pose)
         curve_f.append(best[0])
         curve_p.append(best[1])
         curve_e.append(evaluations)
-        if error <= hp["epsilon"]:
+        if error <= epsilon:
             stop_reason = "tolerance"
             break
         if time_limit is not None and time.perf_counter() - started >= time_limit:
@@ -181,21 +203,22 @@ def restart_search(
         q=best_q,
         fitness=best[0],
         f_pose=best[1],
-        measures=problem.measures(best_q.copy()) if hasattr(problem, "measures") else None,
+        measures=problem.measures(best_q) if hasattr(problem, "measures") else None,
         best_fitness=np.array(curve_f),
         best_f_pose=np.array(curve_p),
         evaluations_curve=np.array(curve_e, dtype=np.int64),
         evaluations=int(evaluations),
         iterations=len(curve_f) - 1,
         stop_reason=stop_reason,
-        time_s=elapsed,
+        search_s=elapsed,
         solver=name,
         info={"attempts": len(curve_f)},
     )
 
 
 class RestartSolver(Solver):
-    """A local IK method under :func:`restart_search`; subclasses define :meth:`attempt`."""
+    """A local IK method under :func:`restart_search`; subclasses define :meth:`attempt` (or,
+    for a compiled path, the whole :meth:`step`)."""
 
     def check(self, hp):
         self.require(hp["epsilon"] > 0, "epsilon", "must be > 0", hp)
@@ -205,7 +228,13 @@ class RestartSolver(Solver):
         """The attempt function ``q0 (n,) -> (q (n,), evaluations)`` for this problem."""
         raise NotImplementedError
 
+    def step(self, problem, hp: dict, bounds=None) -> Step:
+        """The checked step ``q0 -> (q, evaluations, error, fitness, f_pose)``; by default
+        :func:`checked` of :meth:`attempt`."""
+        return checked(problem, self.attempt(problem, hp), bounds)
+
     def solve(self, problem, hyperparameters=None, budget=None, rng=None, *, initial_points=None):
         hp = self.resolve(hyperparameters)
-        attempt = self.attempt(problem, hp)
-        return restart_search(self.name, problem, hp, budget, rng, initial_points, attempt)
+        bounds = problem_bounds(problem)
+        step = self.step(problem, hp, bounds)
+        return restart_search(self.name, problem, hp, budget, rng, initial_points, step, bounds)

@@ -3,7 +3,7 @@
 One run computes every exact solution within the joint limits
 (:func:`ikbench.kinematics.analytic.analytic_solutions`) and answers the one nearest to the seed
 (``initial_points[0]`` if given, else ``q0`` as in :mod:`ikbench.solvers.peers._restarts`) in
-wrapped joint distance; ``time_s`` is the time to all solutions plus that choice. stop_reason
+wrapped joint distance; ``search_s`` is the time to all solutions plus that choice. stop_reason
 "tolerance" when a solution exists, "max_iterations" when the pose is unreachable (q is then
 the seed). ``evaluations`` is the number of candidate configurations checked by FK (the
 solutions found); ``info["solutions"]``. An arm without the UR structure raises ValueError

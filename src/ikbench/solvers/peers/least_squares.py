@@ -120,6 +120,49 @@ def compiled_lm(q, a, ca, sa, d, p_target, R_target, tolerance, max_iterations):
     return evaluations
 
 
+@njit(cache=True)
+def into_limits_inplace(q, lower, upper):
+    """q (n,) rad shifted by whole turns into [lower, upper] where possible, else clipped, in
+    place: the compiled :func:`ikbench.solvers.peers._restarts.into_limits` (same arithmetic:
+    Python's float modulo is numpy's, clip = min(max(x, lower), upper))."""
+    for i in range(q.shape[0]):
+        shifted = lower[i] + (q[i] - lower[i]) % (2.0 * math.pi)
+        x = shifted if shifted <= upper[i] else q[i]
+        q[i] = min(max(x, lower[i]), upper[i])
+
+
+@njit(cache=True)
+def checked_lm(
+    q0, lower, upper, a, ca, sa, d, p_target, R_target, penalty_code, eta, eps, residual_code,
+    length_scale, root_form, tolerance, max_iterations, work, q, values,
+):  # fmt: skip
+    """One checked LSQ-LM-jit attempt in one call: q (n,) = LM from q0, moved into the limits;
+    values (3,) = [per-axis error, fitness, f_pose] of q (the problem's evaluation, the root form
+    included); returns the FK + Jacobian evaluations, the problem's evaluation counted. The same
+    numbers as :func:`ikbench.solvers.peers._restarts.checked` of the Python attempt."""
+    n = q.shape[0]
+    q[:] = q0
+    evaluations = compiled_lm(q, a, ca, sa, d, p_target, R_target, tolerance, max_iterations)
+    into_limits_inplace(q, lower, upper)
+    fitness, f_pose = np.empty(1), np.empty(1)
+    kernels.evaluate_population(q.reshape((1, n)), a, ca, sa, d, p_target, R_target,
+                                penalty_code, eta, eps, residual_code, length_scale, fitness,
+                                f_pose, work)  # fmt: skip
+    if root_form:  # as PoseProblem.evaluate: the matrix residual f_pose^2 swapped for f_pose
+        fitness[0] += f_pose[0] - f_pose[0] * f_pose[0]
+    T_d, T, J = np.zeros((4, 4)), np.empty((4, 4)), np.empty((6, n))
+    for i in range(3):
+        T_d[i, 3] = p_target[i]
+        for j in range(3):
+            T_d[i, j] = R_target[3 * i + j]
+    T_d[3, 3] = 1.0
+    position, orientation = _restarts._axis_errors(q, a, ca, sa, d, T_d, T, J)
+    values[0] = max(position, orientation)
+    values[1] = fitness[0]
+    values[2] = f_pose[0]
+    return evaluations + 1
+
+
 def _target_args(robot, target) -> tuple:
     """The kernels' arguments after q: the DH arrays a, cos alpha, sin alpha, d (n,) of
     ``robot``, then the target's position p_d (3,) m and row-major rotation R_d (9,)."""
@@ -228,7 +271,32 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
 
         return attempt
 
+    def step(self, problem, hp, bounds=None):
+        """The whole checked attempt compiled (:func:`checked_lm`) for a PoseProblem; any other
+        problem gets the Python composition of :meth:`attempt`."""
+        if not hasattr(problem, "kernel_args"):
+            return super().step(problem, hp, bounds)
+        lower, upper = problem_bounds(problem) if bounds is None else bounds
+        root = problem.residual.form == "root"
+        work = np.empty(kernels.workspace_size(lower.shape[0]))
+        args = (lower, upper, *problem.kernel_args, *problem.kernel_params, root,
+                float(hp["solver_tolerance"]), int(hp["max_iterations"]), work)  # fmt: skip
+        values = np.empty(3)
+
+        def step(q0):
+            q = np.empty_like(q0)
+            evaluations = checked_lm(q0, *args, q, values)
+            error, fitness, f_pose = values.tolist()
+            return q, evaluations, error, fitness, f_pose
+
+        return step
+
     @staticmethod
     def warm_up() -> None:
         LeastSquaresLM.warm_up()
         compiled_lm(np.zeros(2), *_tiny_args(2), 1e-10, 3)
+        n = 2
+        tiny = _tiny_args(n)
+        checked_lm(np.zeros(n), -np.ones(n), np.ones(n), *tiny, 1, 1000.0, 1e-4, 0, 0.25, False,
+                   1e-10, 3, np.empty(kernels.workspace_size(n)), np.empty(n),
+                   np.empty(3))  # fmt: skip

@@ -9,19 +9,21 @@ and an SQP run concurrently) until the per-axis twist error is <= ``epsilon`` or
 ``budget.time_limit`` if set, else ``timeout`` (s). ``solve_type`` is TRAC-IK's Speed | Distance
 | Manip1 | Manip2. stop_reason "tolerance" when TRAC-IK reports a solution, else "time_limit".
 TRAC-IK does not report its FK/Jacobian calls: ``evaluations`` is 0 and
-``info["evaluations_counted"]`` False. ``time_s`` is the call alone (the target quaternion is
-computed before it). Without pytracik, :func:`tracik_module` raises
+``info["evaluations_counted"]`` False. ``search_s`` is the ``ik`` call alone (the target quaternion
+is computed before it). Without pytracik, :func:`tracik_module` raises
 :class:`OptionalDependencyError` saying how to install it; nothing else needs the package.
 """
 
 from __future__ import annotations
 
 import importlib
+import math
 import time
 
 import numpy as np
-from scipy.spatial.transform import Rotation
+from numba import njit
 
+from ikbench.kinematics.kernels import kernel_array
 from ikbench.kinematics.urdf import BASE_LINK, TIP_LINK, robot_urdf
 from ikbench.solvers.base import Solver, as_generator
 from ikbench.solvers.peers._restarts import SEEDS, point_result, start_point
@@ -48,17 +50,57 @@ def tracik_module():
 
 
 _CHAINS: dict[tuple, object] = {}
+_BY_ROBOT: dict[tuple, tuple[object, object]] = {}
 
 
 def _chain(robot, timeout: float, epsilon: float, solve_type: str):
-    """A cached pytracik.TRAC_IK for (robot's URDF, timeout, epsilon, solve type)."""
+    """A cached pytracik.TRAC_IK for (robot, timeout, epsilon, solve type).
+
+    Looked up by the robot object's identity first (no URDF written per call; the entry keeps
+    the robot alive, so its id is never reused), then by its URDF text, so equal robots built
+    apart share one chain."""
+    fast_key = (id(robot), float(timeout), float(epsilon), solve_type)
+    entry = _BY_ROBOT.get(fast_key)
+    if entry is not None and entry[0] is robot:
+        return entry[1]
     module = tracik_module()
     urdf = robot_urdf(robot)
     key = (urdf, float(timeout), float(epsilon), solve_type)
     if key not in _CHAINS:
         kind = getattr(module.SolveType, solve_type)
         _CHAINS[key] = module.TRAC_IK(BASE_LINK, TIP_LINK, urdf, timeout, epsilon, kind)
+    _BY_ROBOT[fast_key] = (robot, _CHAINS[key])
     return _CHAINS[key]
+
+
+@njit(cache=True)
+def quaternion_xyzw(R):
+    """Unit quaternion (x, y, z, w), w >= 0, of a rotation matrix R (3, 3) (Shepperd 1978: the
+    largest of 4 w^2, 4 x^2, 4 y^2, 4 z^2 picks the stable branch).
+
+    Hand-written because ``scipy.spatial.transform.Rotation.from_matrix(R).as_quat()`` (what
+    this replaces; the tests compare them) costs ~100 us per call, more than a quarter of a
+    TRAC-IK solve; R is taken as orthonormal (a target's rotation), not re-orthogonalised."""
+    trace = R[0, 0] + R[1, 1] + R[2, 2]
+    if trace >= R[0, 0] and trace >= R[1, 1] and trace >= R[2, 2]:
+        w = 0.5 * math.sqrt(max(0.0, 1.0 + trace))
+        s = 0.25 / w
+        x, y, z = (R[2, 1] - R[1, 2]) * s, (R[0, 2] - R[2, 0]) * s, (R[1, 0] - R[0, 1]) * s
+    elif R[0, 0] >= R[1, 1] and R[0, 0] >= R[2, 2]:
+        x = 0.5 * math.sqrt(max(0.0, 1.0 + R[0, 0] - R[1, 1] - R[2, 2]))
+        s = 0.25 / x
+        w, y, z = (R[2, 1] - R[1, 2]) * s, (R[0, 1] + R[1, 0]) * s, (R[0, 2] + R[2, 0]) * s
+    elif R[1, 1] >= R[2, 2]:
+        y = 0.5 * math.sqrt(max(0.0, 1.0 - R[0, 0] + R[1, 1] - R[2, 2]))
+        s = 0.25 / y
+        w, x, z = (R[0, 2] - R[2, 0]) * s, (R[0, 1] + R[1, 0]) * s, (R[1, 2] + R[2, 1]) * s
+    else:
+        z = 0.5 * math.sqrt(max(0.0, 1.0 - R[0, 0] - R[1, 1] + R[2, 2]))
+        s = 0.25 / z
+        w, x, y = (R[1, 0] - R[0, 1]) * s, (R[0, 2] + R[2, 0]) * s, (R[1, 2] + R[2, 1]) * s
+    if w < 0.0:
+        x, y, z, w = -x, -y, -z, -w
+    return x, y, z, w
 
 
 class TracIK(Solver):
@@ -70,6 +112,11 @@ class TracIK(Solver):
         self.require(hp["epsilon"] > 0, "epsilon", "must be > 0", hp)
         self.require(hp["timeout"] > 0, "timeout", "must be > 0 s", hp)
 
+    @staticmethod
+    def warm_up() -> None:
+        """Compile (or load) the quaternion kernel outside any timing."""
+        quaternion_xyzw(np.eye(3))
+
     def solve(self, problem, hyperparameters=None, budget=None, rng=None, *, initial_points=None):
         hp = self.resolve(hyperparameters)
         limit = None if budget is None else budget.time_limit
@@ -77,7 +124,7 @@ class TracIK(Solver):
         chain = _chain(problem.robot, timeout, hp["epsilon"], hp["solve_type"])
         module = tracik_module()
         q0 = start_point(hp["q0"], problem, as_generator(rng), initial_points, budget)
-        x, y, z, w = Rotation.from_matrix(problem.target.rotation).as_quat()
+        x, y, z, w = quaternion_xyzw(kernel_array(problem.target.rotation))
         px, py, pz = (float(v) for v in problem.target.position)
         started = time.perf_counter()
         answer = module.ik(chain, q0, px, py, pz, x, y, z, w)
