@@ -337,6 +337,95 @@ def bench_league(ctx: Context) -> list[Row]:
     return rows
 
 
+# ----------------------------------------------------------------------------- batch
+BATCH_QUERIES = 20000
+SERIAL_QUERIES = 2000
+
+
+def _tracik_share(payload) -> float:
+    """Wall time (s) of one process solving its share of targets with TRAC-IK, one call each
+    (the league's protocol); run in a child process (one per core)."""
+    from ikbench.kinematics.objective import PoseProblem as Problem
+    from ikbench.solvers import Budget, get_solver
+
+    robot, transforms, time_limit, epsilon = payload
+    solver = get_solver("TRAC-IK")
+    hp = solver.resolve({"epsilon": epsilon})
+    budget = Budget(time_limit=time_limit)
+    start = (0.5 * (robot.lower + robot.upper))[None, :]
+    problems = [Problem(robot, Pose.from_transform(f"t{k}", T)) for k, T in enumerate(transforms)]
+    solver.solve(problems[0], hp, budget, 0, initial_points=start)
+    started = time.perf_counter()
+    for k, problem in enumerate(problems):
+        solver.solve(problem, hp, budget, k, initial_points=start)
+    return time.perf_counter() - started
+
+
+@section("batch")
+def bench_batch(ctx: Context) -> list[Row]:
+    """Throughput (queries / s) on the league's random queries (TRAC-IK's protocol, the UR3):
+    ikbench.solve_batch on every core and on one, LSQ-LM-jit one call at a time (the league's
+    path, its time limit), and TRAC-IK one call at a time in one process per core, all in this
+    run (the machine is shared: compare the ratios)."""
+    import os
+    from concurrent.futures import ProcessPoolExecutor
+
+    from ikbench.runs import seeding
+    from ikbench.solvers import Budget, batch, get_solver
+
+    spec = ctx.config["league"]
+    epsilon, time_limit = float(spec["epsilon"]), float(spec["time_limit_s"])
+    seed = int(ctx.config["protocol"]["master_seed"])
+    from ikbench.runs.league_queries import random_configuration
+
+    qs = np.array([random_configuration(ctx.robot, seed, i) for i in range(BATCH_QUERIES)])
+    transforms = ctx.robot.fk(qs)
+    batch.warm_up()
+    rows = []
+    for workers in (None, 1):
+        result = batch.solve_batch(transforms, ctx.robot, epsilon=epsilon, seed=seed,
+                                   workers=workers)  # fmt: skip
+        label = f"solve_batch, {result.workers} worker{'s' * (result.workers > 1)}"
+        note = (f"{result.throughput:,.0f} queries/s, success {100 * result.success.mean():.3f} %"
+                f", median query {np.median(result.time_s) * 1e6:.1f} us, "
+                f"{result.attempts.mean():.3f} attempts per query")  # fmt: skip
+        rows.append(Row("batch", label, 1e6 * result.wall_s / len(result), "query",
+                        len(result), note))  # fmt: skip
+    problems, names = league_problems(ctx, SERIAL_QUERIES)
+    solver = get_solver("LSQ-LM-jit")
+    hp = solver.resolve({"epsilon": epsilon})
+    budget = Budget(time_limit=time_limit)
+    start = (0.5 * (ctx.robot.lower + ctx.robot.upper))[None, :]
+    solver.solve(problems[0], hp, budget, 0, initial_points=start)
+    solved, started = 0, time.perf_counter()
+    for problem, name in zip(problems, names, strict=True):
+        rng = seeding.run_generator(seed, f"league:{name}", 0)
+        solved += solver.solve(problem, hp, budget, rng, initial_points=start).stop_reason == (
+            "tolerance"
+        )
+    serial = time.perf_counter() - started
+    ratio = serial / len(problems) / (rows[0].median_us * 1e-6)
+    rows.append(Row("batch", "LSQ-LM-jit one call at a time", 1e6 * serial / len(problems),
+                    "query", len(problems),
+                    f"{len(problems) / serial:,.0f} queries/s on one core, {solved} solved; "
+                    f"solve_batch on every core: {ratio:.1f}x its throughput"))  # fmt: skip
+    cores = os.cpu_count() or 1
+    shares = np.array_split(transforms[:SERIAL_QUERIES], cores)
+    payloads = [(ctx.robot, share, time_limit, epsilon) for share in shares]
+    try:
+        with ProcessPoolExecutor(cores) as pool:
+            walls = list(pool.map(_tracik_share, payloads))
+    except ImportError as exc:
+        rows.append(Row("batch", "TRAC-IK", float("nan"), "query", 0, f"skipped: {exc}"))
+        return rows
+    throughput = SERIAL_QUERIES / max(walls)
+    rows.append(Row("batch", f"TRAC-IK, {cores} processes", 1e6 / throughput, "query",
+                    SERIAL_QUERIES, f"{throughput:,.0f} queries/s (one call at a time per "
+                    f"process; the slowest process's wall); solve_batch: "
+                    f"{1e6 / rows[0].median_us / throughput:.1f}x"))  # fmt: skip
+    return rows
+
+
 # ----------------------------------------------------------------------------- mealpy
 MEALPY = (
     ("PSO", "PSO", "LDW_PSO"),

@@ -5,6 +5,7 @@ Examples::
     ikbench solve --pose home --solver LM
     ikbench solve --pose-vector 0.2954 -0.1104 0.3131 2.2214 -2.2214 0 --solver LM --json
     ikbench solve --pose near_singular --solver PSO --runs 5 --seed 1
+    ikbench solve --targets poses.npy --out answers.parquet    # many targets, every core
 
 A pose is either a configured one (``--pose NAME``, from the config's ``poses``) or any
 ``--pose-vector x y z rx ry rz`` (m and rotation vector in rad, UR's p[...] convention; its name
@@ -137,7 +138,23 @@ def build_parser() -> argparse.ArgumentParser:
         metavar=("X", "Y", "Z", "RX", "RY", "RZ"),
         help="position (m) and rotation vector (rad), UR's p[x, y, z, rx, ry, rz]",
     )
-    solve.add_argument("--solver", required=True, help="solver name, e.g. LM, PSO, GWO+LM")
+    target.add_argument(
+        "--targets",
+        metavar="FILE",
+        help="many targets in one batch call (.npy (M, 4, 4) or (M, 6) array, or Parquet); "
+        "needs --out",
+    )
+    solve.add_argument("--solver", help="solver name, e.g. LM, PSO, GWO+LM (not with --targets)")
+    solve.add_argument("--out", metavar="FILE.parquet", help="--targets: the answers' table")
+    solve.add_argument(
+        "--workers", type=_positive_int, help="--targets: cores to use (default: all)"
+    )
+    solve.add_argument(
+        "--max-attempts",
+        type=_positive_int,
+        default=100,
+        help="--targets: LM attempts per target, restarts included (default 100)",
+    )
     solve.add_argument(
         "--config",
         help=f"config file (YAML; default: {DEFAULT_CONFIG} if it exists, else the packaged "
@@ -438,6 +455,19 @@ def solve_records(args: argparse.Namespace) -> Iterator[dict]:
         yield mark_convergence(record, limits, used)
 
 
+def batch_command(args: argparse.Namespace) -> str:
+    """``--targets``: :func:`ikbench.cli_batch.run_batch` with the config and seed; CliError on
+    bad input."""
+    from ikbench import cli_batch
+
+    path, _ = config_source(args.config)
+    config = load_config(path)
+    try:
+        return cli_batch.run_batch(args, config, _master_seed(config, args))
+    except (ValueError, OSError) as exc:
+        raise CliError(str(exc)) from None
+
+
 def solve_command(args: argparse.Namespace) -> list[dict]:
     """Every record of :func:`solve_records` as a list."""
     return list(solve_records(args))
@@ -524,6 +554,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     args = parser.parse_args(_shield_negative_numbers(argv))
     try:
+        if args.targets is not None:
+            print(batch_command(args))
+            return 0
+        if args.solver is None:
+            raise CliError("--solver is required (except with --targets)")
         stream_records(solve_records(args), args.json, args.runs == 1)
     except CliError as exc:
         args.subparser.error(str(exc))

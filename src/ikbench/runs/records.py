@@ -15,7 +15,8 @@ import pyarrow.parquet as pq
 
 from ikbench.runs.atomic import write_arrow
 
-__all__ = ["RUNS_SCHEMA", "CURVES_SCHEMA", "KEY_COLUMNS", "write_table", "read_table"]
+__all__ = ["RUNS_SCHEMA", "CURVES_SCHEMA", "BATCH_SCHEMA", "KEY_COLUMNS", "write_table",
+           "read_table"]  # fmt: skip
 
 KEY_COLUMNS = ("study", "solver", "pose", "run")
 
@@ -91,6 +92,34 @@ CURVES_SCHEMA = pa.schema(
         ),
     ]
 )
+
+
+BATCH_SCHEMA = pa.schema(
+    [
+        _field("query", pa.int64(), "", "query index (row of the targets; seeds its restarts)"),
+        _field("status", pa.string(), "", "solved | unsolved | invalid"),
+        _field("success", pa.bool_(), "", "both per-axis errors <= epsilon"),
+        _field("q", pa.list_(pa.float64()), "rad", "answer (NaN for an invalid target)"),
+        _field(
+            "position_error_m",
+            pa.float64(),
+            "m",
+            "largest per-axis position error (null for an invalid target)",
+            nullable=True,
+        ),
+        _field(
+            "orientation_error_rad",
+            pa.float64(),
+            "rad",
+            "largest per-axis rotation error (null for an invalid target)",
+            nullable=True,
+        ),
+        _field("attempts", pa.int64(), "1", "LM attempts (1 + restarts)"),
+        _field("evaluations", pa.int64(), "1", "FK + Jacobian evaluations"),
+        _field("time_s", pa.float64(), "s", "the query's solve on its worker"),
+        _field("message", pa.string(), "", "why the target is invalid ('' otherwise)"),
+    ]
+)  # one row per query of ikbench.solve_batch (ikbench solve --targets)
 
 
 def write_table(frame: pd.DataFrame, path: str | os.PathLike, schema: pa.Schema) -> None:

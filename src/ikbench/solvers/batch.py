@@ -1,0 +1,385 @@
+"""Batch IK: M targets in one call, compiled across queries and solved on every core.
+
+    from ikbench import solve_batch
+    result = solve_batch(transforms)          # (M, 4, 4) targets, the packaged UR3
+    result.q[result.success]                  # (k, n) joint vectors, rad
+
+Each query runs LSQ-LM-jit's method (:mod:`ikbench.solvers.peers.least_squares`: the compiled
+Levenberg-Marquardt on the 12-residual, its answer moved into the joint limits by whole turns,
+success = both per-axis errors <= ``epsilon``) with random restarts, entirely in compiled code:
+attempt 0 starts at ``start`` (default: the nominal configuration midway between the joint
+limits, TRAC-IK's protocol), every later attempt at a uniform draw within the limits, until a
+success or ``max_attempts`` attempts (no time limit: a query's answer never depends on the
+machine's speed or load). The answer is the attempt with the smallest largest per-axis error.
+
+Seeds and cores. Query k of a call has index ``first_index + k``; its restarts draw from a
+xoshiro256** stream (:mod:`ikbench.solvers._random`) seeded by splitmix64 from (``seed``,
+index) alone, so a query's answer depends on its target, its index and the settings, never on
+the other queries, the number of workers or the schedule (queries are handed to the workers in
+chunks, numba ``prange``). ``solve_batch(T[k:k + 1], first_index=k)`` gives row k of
+``solve_batch(T)`` exactly. The first attempt is LSQ-LM-jit's own first attempt from the same
+start, so a query solved there has the solver's answer bit for bit.
+
+Bad targets are reported per query, the rest solved: a target with a NaN or inf, a rotation
+part that is not a rotation (max |R^T R - I| > 1e-6 or det R < 0) or a bottom row other than
+[0, 0, 0, 1] gets status "invalid" (q NaN, message saying what is wrong); an unreachable target
+ends "unsolved" after ``max_attempts`` with its best errors.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numba
+import numpy as np
+import pandas as pd
+from numba import njit, prange
+
+from ikbench.kinematics import kernels
+from ikbench.kinematics.pose import ROTATION_TOLERANCE
+from ikbench.kinematics.robot import DHRobot
+from ikbench.solvers import _random
+from ikbench.solvers._clock import monotonic_ns
+from ikbench.solvers.peers import _restarts
+from ikbench.solvers.peers.least_squares import compiled_lm, into_limits_inplace
+
+__all__ = ["BatchResult", "solve_batch", "as_transforms", "target_problems", "warm_up", "STATUS"]
+
+STATUS = ("solved", "unsolved", "invalid")
+CHUNK = 16  # queries handed to a worker at a time
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+
+
+@dataclass(frozen=True)
+class BatchResult:
+    """Per query (M of them, in the order given): ``q`` (M, n) rad (NaN for an invalid target),
+    ``success`` (M,) bool, ``status`` (M,) str (:data:`STATUS`), ``position_error_m`` and
+    ``orientation_error_rad`` (M,) (largest per-axis errors; NaN when invalid), ``attempts`` and
+    ``evaluations`` (M,) int (FK + Jacobian calls), ``time_s`` (M,) (the query's own solve,
+    on its worker), ``message`` (M,) str ("" unless invalid); ``index`` (M,) int, the queries'
+    seed indices; ``wall_s`` the whole call and ``workers`` the cores used."""
+
+    q: np.ndarray
+    success: np.ndarray
+    status: np.ndarray
+    position_error_m: np.ndarray
+    orientation_error_rad: np.ndarray
+    attempts: np.ndarray
+    evaluations: np.ndarray
+    time_s: np.ndarray
+    message: np.ndarray
+    index: np.ndarray
+    wall_s: float
+    workers: int
+
+    def __len__(self) -> int:
+        return int(self.success.shape[0])
+
+    @property
+    def throughput(self) -> float:
+        """Queries per second of the whole call."""
+        return len(self) / self.wall_s if self.wall_s > 0 else math.inf
+
+    def to_frame(self) -> pd.DataFrame:
+        """One row per query (columns of :data:`ikbench.runs.records.BATCH_SCHEMA`)."""
+        return pd.DataFrame({
+            "query": self.index.astype(np.int64), "status": self.status,
+            "success": self.success, "q": list(self.q),
+            "position_error_m": self.position_error_m,
+            "orientation_error_rad": self.orientation_error_rad,
+            "attempts": self.attempts, "evaluations": self.evaluations,
+            "time_s": self.time_s, "message": self.message,
+        })  # fmt: skip
+
+
+# ---------------------------------------------------------------------------- targets
+def as_transforms(targets) -> np.ndarray:
+    """Targets as (M, 4, 4) float64: (M, 4, 4) transforms, or (M, 6) rows [x, y, z, rx, ry, rz]
+    (m, and a rotation vector in rad, UR's p[...]); ValueError naming the shape otherwise."""
+    from scipy.spatial.transform import Rotation
+
+    array = np.asarray(targets, dtype=np.float64)
+    if array.ndim == 3 and array.shape[1:] == (4, 4):
+        return np.array(array, order="C")  # a private, writable copy (one kernel signature)
+    if array.ndim == 2 and array.shape[1] == 6:
+        T = np.zeros((array.shape[0], 4, 4))
+        T[:, 3, 3] = 1.0
+        T[:, :3, 3] = array[:, :3]
+        finite = np.all(np.isfinite(array[:, 3:]), axis=1)
+        T[:, :3, :3] = np.nan
+        if finite.any():
+            T[finite, :3, :3] = Rotation.from_rotvec(array[finite, 3:]).as_matrix()
+        return T
+    raise ValueError(
+        f"targets must have shape (M, 4, 4) (transforms) or (M, 6) (x, y, z, rx, ry, rz), "
+        f"got {array.shape}"
+    )
+
+
+@njit(cache=True)
+def _target_codes(T, tolerance, codes, orthonormality):
+    """Per target of T (M, 4, 4): codes (M,) 0 = valid, 1 = NaN or inf, 2 = bottom row not
+    [0, 0, 0, 1], 3 = det R < 0, 4 = not orthonormal; orthonormality (M,) = max |R^T R - I|."""
+    for m in range(T.shape[0]):
+        finite = True
+        for i in range(4):
+            for j in range(4):
+                finite = finite and math.isfinite(T[m, i, j])
+        if not finite:
+            codes[m] = 1
+            continue
+        worst = 0.0
+        for i in range(3):
+            for j in range(3):
+                dot = T[m, 0, i] * T[m, 0, j] + T[m, 1, i] * T[m, 1, j] + T[m, 2, i] * T[m, 2, j]
+                worst = max(worst, abs(dot - (1.0 if i == j else 0.0)))
+        orthonormality[m] = worst
+        R = T[m]
+        det = (R[0, 0] * (R[1, 1] * R[2, 2] - R[1, 2] * R[2, 1])
+               - R[0, 1] * (R[1, 0] * R[2, 2] - R[1, 2] * R[2, 0])
+               + R[0, 2] * (R[1, 0] * R[2, 1] - R[1, 1] * R[2, 0]))  # fmt: skip
+        if T[m, 3, 0] != 0.0 or T[m, 3, 1] != 0.0 or T[m, 3, 2] != 0.0 or T[m, 3, 3] != 1.0:
+            codes[m] = 2
+        elif worst > tolerance:
+            codes[m] = 4
+        elif det < 0.0:
+            codes[m] = 3
+        else:
+            codes[m] = 0
+
+
+def check_targets(T: np.ndarray) -> np.ndarray:
+    """Per target of T (M, 4, 4) (float64, C order) "" or what makes it invalid (module
+    docstring), an object array (M,)."""
+    codes, orthonormality = np.zeros(T.shape[0], dtype=np.int64), np.zeros(T.shape[0])
+    _target_codes(T, ROTATION_TOLERANCE, codes, orthonormality)
+    messages = np.full(T.shape[0], "", dtype=object)
+    for m in np.flatnonzero(codes):
+        messages[m] = {
+            1: "target contains NaN or inf",
+            2: "bottom row is not [0, 0, 0, 1]",
+            3: "rotation has det < 0 (a reflection)",
+            4: f"not a rotation: max |R^T R - I| = {orthonormality[m]:.3g} > "
+            f"{ROTATION_TOLERANCE:g}",
+        }[int(codes[m])]
+    return messages
+
+
+def target_problems(robot: DHRobot, T: np.ndarray) -> list:
+    """PoseProblems of valid targets (M, 4, 4) (the one-at-a-time path; None where invalid)."""
+    from ikbench.kinematics.objective import PoseProblem
+    from ikbench.kinematics.pose import Pose
+
+    messages = check_targets(T)
+    return [None if messages[k] else PoseProblem(robot, Pose.from_transform(f"t{k}", T[k]))
+            for k in range(T.shape[0])]  # fmt: skip
+
+
+# ---------------------------------------------------------------------------- kernels
+@njit(cache=True, inline="always")
+def _splitmix64(x):
+    """(next state, output) of splitmix64 (Vigna 2015), uint64."""
+    x = x + _GOLDEN
+    z = x
+    z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+    z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+    return x, z ^ (z >> np.uint64(31))
+
+
+@njit(cache=True)
+def seed_stream(seed, index, state):
+    """The xoshiro256** state (4,) of query ``index`` under ``seed`` (uint64 both): four
+    splitmix64 outputs from splitmix64(seed) + index."""
+    x, mixed = _splitmix64(seed)
+    x = mixed + index
+    nonzero = False
+    for k in range(4):
+        x, state[k] = _splitmix64(x)
+        nonzero = nonzero or state[k] != np.uint64(0)
+    if not nonzero:
+        state[0] = np.uint64(1)
+
+
+@njit(cache=True)
+def _solve_query(
+    p_target, R_target, q_start, lower, upper, a, ca, sa, d, tolerance, max_iterations, epsilon,
+    max_attempts, seed, index, q_best,
+):  # fmt: skip
+    """One query (module docstring) into q_best (n,); returns (attempts, evaluations,
+    position error m, orientation error rad) of the answer."""
+    n = q_start.shape[0]
+    state = np.empty(4, dtype=np.uint64)
+    seed_stream(seed, index, state)
+    q, T, J, T_d = np.empty(n), np.empty((4, 4)), np.empty((6, n)), np.zeros((4, 4))
+    for i in range(3):
+        T_d[i, 3] = p_target[i]
+        for j in range(3):
+            T_d[i, j] = R_target[3 * i + j]
+    T_d[3, 3] = 1.0
+    best, best_position, best_orientation = np.inf, np.inf, np.inf
+    evaluations, attempts = 0, 0
+    q_best[:] = q_start
+    for k in range(max_attempts):
+        if k == 0:
+            q[:] = q_start
+        else:
+            for i in range(n):
+                q[i] = lower[i] + (upper[i] - lower[i]) * _random.uniform(state)
+        evaluations += compiled_lm(q, a, ca, sa, d, p_target, R_target, tolerance,
+                                   max_iterations)  # fmt: skip
+        into_limits_inplace(q, lower, upper)
+        position, orientation = _restarts._axis_errors(q, a, ca, sa, d, T_d, T, J)
+        evaluations += 1
+        attempts += 1
+        error = max(position, orientation)
+        if error < best:
+            best, best_position, best_orientation = error, position, orientation
+            q_best[:] = q
+        if position <= epsilon and orientation <= epsilon:
+            break
+    return attempts, evaluations, best_position, best_orientation
+
+
+@njit(cache=True, parallel=True)
+def _solve_all(
+    T, valid, q_start, lower, upper, a, ca, sa, d, tolerance, max_iterations, epsilon,
+    max_attempts, seed, first_index, q_out, errors_out, counts_out, seconds_out,
+):  # fmt: skip
+    """Every valid query i of the targets T (M, 4, 4), in parallel; q_out (M, n), errors_out
+    (M, 2) = [position m, orientation rad], counts_out (M, 2) = [attempts, evaluations],
+    seconds_out (M,)."""
+    for i in prange(T.shape[0]):
+        if not valid[i]:
+            continue
+        started = monotonic_ns()
+        p_target, R_target = np.empty(3), np.empty(9)
+        for r in range(3):
+            p_target[r] = T[i, r, 3]
+            for c in range(3):
+                R_target[3 * r + c] = T[i, r, c]
+        attempts, evaluations, position, orientation = _solve_query(
+            p_target, R_target, q_start, lower, upper, a, ca, sa, d, tolerance,
+            max_iterations, epsilon, max_attempts, seed, np.uint64(first_index + i), q_out[i],
+        )  # fmt: skip
+        errors_out[i, 0] = position
+        errors_out[i, 1] = orientation
+        counts_out[i, 0] = attempts
+        counts_out[i, 1] = evaluations
+        seconds_out[i] = 1e-9 * (monotonic_ns() - started)
+
+
+# ---------------------------------------------------------------------------- the call
+@lru_cache(maxsize=1)
+def packaged_robot() -> DHRobot:
+    """The robot of the packaged paper config (the UR3)."""
+    from importlib import resources
+
+    from ikbench.setup.config import load_config
+
+    path = resources.files("ikbench").joinpath("data/config.yaml")
+    return DHRobot.from_config(load_config(str(path))["robot"])
+
+
+def _start(robot: DHRobot, start) -> np.ndarray:
+    lower, upper = np.asarray(robot.lower, float), np.asarray(robot.upper, float)
+    if start is None or (isinstance(start, str) and start == "nominal"):
+        return kernels.kernel_array(0.5 * (lower + upper))
+    if isinstance(start, str) and start == "home":
+        return kernels.kernel_array(robot.home)
+    q = kernels.kernel_array(start)
+    if q.shape != lower.shape or not np.all(np.isfinite(q)):
+        raise ValueError(f"start must be 'nominal', 'home' or {lower.shape[0]} finite joint "
+                         f"values (rad), got {start!r}")  # fmt: skip
+    return np.clip(q, lower, upper)
+
+
+def _positive_int(name: str, value) -> int:
+    if isinstance(value, bool) or int(value) != value or value < 1:
+        raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
+    return int(value)
+
+
+def solve_batch(
+    targets,
+    robot: DHRobot | None = None,
+    *,
+    epsilon: float = 1e-5,
+    start=None,
+    seed: int = 0,
+    max_attempts: int = 100,
+    solver_tolerance: float = 1e-10,
+    max_iterations: int = 100,
+    workers: int | None = None,
+    first_index: int = 0,
+) -> BatchResult:
+    """Solve every target (module docstring) and report each query.
+
+    Args:
+        targets: (M, 4, 4) transforms or (M, 6) [x, y, z, rx, ry, rz] rows (m, rad).
+        robot: the arm (default: the packaged UR3).
+        epsilon: success when both per-axis errors are <= epsilon (m and rad).
+        start: attempt 0's configuration: None or "nominal" (midway between the limits),
+            "home", or n joint values (rad, clipped into the limits).
+        seed, first_index: the restart streams' seed and the first query's index (uint64).
+        max_attempts: attempts per query (1 = no restarts).
+        solver_tolerance, max_iterations: one LM attempt's stop (LSQ-LM-jit's defaults).
+        workers: cores (numba threads; default all of numba's).
+    """
+    called = time.perf_counter()
+    robot = packaged_robot() if robot is None else robot
+    if not (isinstance(epsilon, int | float) and 0 < epsilon < math.inf):
+        raise ValueError(f"epsilon must be a finite number > 0, got {epsilon!r}")
+    if not (isinstance(solver_tolerance, int | float) and 0 < solver_tolerance < math.inf):
+        raise ValueError(f"solver_tolerance must be a finite number > 0, got {solver_tolerance!r}")
+    max_attempts = _positive_int("max_attempts", max_attempts)
+    max_iterations = _positive_int("max_iterations", max_iterations)
+    workers = numba.config.NUMBA_NUM_THREADS if workers is None else workers
+    workers = min(_positive_int("workers", workers), numba.config.NUMBA_NUM_THREADS)
+    if (
+        int(seed) != seed
+        or not 0 <= seed < 2**64
+        or int(first_index) != first_index
+        or not (0 <= first_index < 2**63)
+    ):
+        raise ValueError(f"seed and first_index must be integers >= 0, got {seed!r}, "
+                         f"{first_index!r}")  # fmt: skip
+    T = as_transforms(targets)
+    messages = check_targets(T)
+    valid = messages == ""
+    M, n = T.shape[0], robot.n_joints
+    lower, upper = (kernels.kernel_array(x) for x in (robot.lower, robot.upper))
+    q_out = np.full((M, n), np.nan)
+    errors, counts = np.full((M, 2), np.nan), np.zeros((M, 2), dtype=np.int64)
+    seconds = np.zeros(M)
+    previous = numba.get_num_threads()
+    numba.set_num_threads(workers)
+    try:
+        with numba.parallel_chunksize(CHUNK):
+            _solve_all(T, valid, _start(robot, start), lower, upper,
+                       *kernels.dh_arrays(robot), float(solver_tolerance), max_iterations,
+                       float(epsilon), max_attempts, np.uint64(seed), np.uint64(first_index),
+                       q_out, errors, counts, seconds)  # fmt: skip
+    finally:
+        numba.set_num_threads(previous)
+    success = valid & (errors[:, 0] <= epsilon) & (errors[:, 1] <= epsilon)
+    status = np.where(success, "solved", np.where(valid, "unsolved", "invalid"))
+    return BatchResult(
+        q=q_out, success=success, status=status.astype(object),
+        position_error_m=errors[:, 0], orientation_error_rad=errors[:, 1],
+        attempts=counts[:, 0], evaluations=counts[:, 1], time_s=seconds,
+        message=messages, index=np.arange(first_index, first_index + M, dtype=np.int64),
+        wall_s=time.perf_counter() - called, workers=int(workers),
+    )  # fmt: skip
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) the batch kernels outside any timing."""
+    robot = DHRobot(a=[0.1, 0.1], alpha=[0.0, 0.0], d=[0.0, 0.0], lower=[-3.0] * 2,
+                    upper=[3.0] * 2, home=[0.1, 0.2], name="warm-up")  # fmt: skip
+    solve_batch(np.eye(4)[None], robot, max_attempts=2, max_iterations=2, workers=1)
+    if os.cpu_count() and os.cpu_count() > 1:
+        solve_batch(np.eye(4)[None], robot, max_attempts=2, max_iterations=2)
