@@ -108,7 +108,8 @@ def write_synthetic_results(
                      "fitness": measures["f_pose"] ** 2, "q": q.tolist(),
                      "evaluations": 30 * (iters + 1), "iterations": iters,
                      "stop_reason": "stagnation" if iters < iterations else "max_iterations",
-                     "time_s": TIME_S.get(solver, 1.0) * (0.7 + 0.6 * rng.random()),
+                     "time_s": (call := TIME_S.get(solver, 1.0) * (0.7 + 0.6 * rng.random())),
+                     "search_s": 0.9 * call,
                      "branch": "", "ik_distance_rad": float(np.linalg.norm(q - base)), **measures}
                 )  # fmt: skip
                 curve = _curve(rng, measures["f_pose"], iters, 30)

@@ -66,7 +66,8 @@ def summary_table(inputs: Inputs, number: str, pose: str) -> Table:
         notes=[
             f"Success: position error ≤ {format_value(mm, 'g3')} mm "
             f"and rotation error ≤ {format_value(deg, 'g3')} "
-            "deg. Times are wall times of the search alone on this machine; the paper's: "
+            "deg. Times are wall times of the whole solve call on this machine (the run table "
+            "also has the search alone, search_s); the paper's: "
             f"{load_paper()['protocol']['hardware']}."
         ],
         paper_caption=caption("table", number) if number.isdigit() else "",
