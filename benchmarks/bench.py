@@ -192,7 +192,8 @@ def bench_random(ctx: Context) -> list[Row]:
 # ----------------------------------------------------------------------------- solvers
 @section("solvers")
 def bench_solvers(ctx: Context) -> list[Row]:
-    """Full-budget runs (N 30, T_max 500, early stop off) per solver, via solver_timing.run."""
+    """Full-budget runs (N 30, T_max 500, early stop off) per solver, via solver_timing.run:
+    the median call time (the row) and the median search time (the note)."""
     sys.path.insert(0, str(REPO / "benchmarks"))
     import solver_timing
 
@@ -204,7 +205,7 @@ def bench_solvers(ctx: Context) -> list[Row]:
             row.median_ms * 1e3,
             "run",
             repeats,
-            f"{row.evaluations_per_s / 1e6:.2f} M evaluations/s",
+            f"{row.evaluations_per_s / 1e6:.2f} M evaluations/s; search {row.search_ms:.2f} ms",
         )
         for row in solver_timing.run(repeats)
     ]
@@ -234,7 +235,8 @@ def bench_analytic(ctx: Context) -> list[Row]:
 def bench_peers(ctx: Context) -> list[Row]:
     """The league's peers from the nominal start on random reachable targets (one solve each,
     no time limit; TRAC-IK with its 5 ms timeout, skipped without pytracik)."""
-    from ikbench.solvers import get_solver, warm_up
+    from ikbench.runs.warmup import warm_up_all as warm_up
+    from ikbench.solvers import get_solver
 
     rng = np.random.default_rng(ctx.seed)
     qs = rng.uniform(ctx.robot.lower, ctx.robot.upper, size=(64, ctx.robot.n_joints))
@@ -327,7 +329,7 @@ def bench_league(ctx: Context) -> list[Row]:
             wall.append(time.perf_counter() - started)
             gc.enable()
             call.append(result.time_s)
-            search.append(result.search_s)
+            search.append(getattr(result, "search_s", result.time_s))  # before: time_s = search
             solved += result.stop_reason == "tolerance"
         w, c, s = (float(np.median(x)) for x in (wall, call, search))
         note = (f"reported call {c * 1e6:.1f} us, search {s * 1e6:.1f} us, overhead "

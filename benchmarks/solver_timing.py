@@ -5,7 +5,8 @@ hybrid reaches an exact solution on the paper poses.
     python benchmarks/solver_timing.py --reach 60 [--solver JADE+LM]
 
 ``run(repeats)`` returns one row per solver, ``(solver, median_ms, evaluations_per_s)``: the
-median of ``SolverResult.time_s`` (the search alone, after warm-up) over ``repeats`` runs with
+median of ``SolverResult.time_s`` (the whole call, after warm-up; ``search_ms`` the median
+``search_s``) over ``repeats`` runs with
 different run indices (N 30, T_max 500, stagnation None: 15,030 evaluations; GA 14,030) and the
 objective evaluations per second of the median run. ``benchmarks/bench.py`` shows it as its
 "solvers" section.
@@ -35,7 +36,8 @@ from ikbench.kinematics.objective import PoseProblem  # noqa: E402
 from ikbench.kinematics.pose import poses_from_config  # noqa: E402
 from ikbench.kinematics.robot import DHRobot  # noqa: E402
 from ikbench.runs.seeding import run_generator  # noqa: E402
-from ikbench.solvers import Budget, get_solver, warm_up  # noqa: E402
+from ikbench.runs.warmup import warm_up_all as warm_up  # noqa: E402
+from ikbench.solvers import Budget, get_solver  # noqa: E402
 
 SOLVERS = ("PSO", "GWO", "GA", "JADE", "ALO", "JADE+LM")
 POSE = "home"
@@ -48,6 +50,7 @@ class TimingRow(NamedTuple):
     solver: str
     median_ms: float
     evaluations_per_s: float
+    search_ms: float
 
 
 class ReachRow(NamedTuple):
@@ -74,7 +77,8 @@ def home_problem() -> PoseProblem:
 
 
 def run(repeats: int = 21, solvers=SOLVERS) -> list[TimingRow]:
-    """Median search time (ms) and evaluations/s of ``repeats`` full-budget runs per solver."""
+    """Median call time (ms), evaluations/s (of the call) and median search time (ms) of
+    ``repeats`` full-budget runs per solver."""
     problem = home_problem()
     warm_up(problem)
     budget = Budget(population=30, max_iterations=500, stagnation=None)
@@ -86,8 +90,9 @@ def run(repeats: int = 21, solvers=SOLVERS) -> list[TimingRow]:
             for r in range(repeats)
         ]
         seconds = statistics.median(r.time_s for r in results)
+        search = statistics.median(getattr(r, "search_s", r.time_s) for r in results)
         evaluations = statistics.median(r.evaluations for r in results)
-        rows.append(TimingRow(name, 1e3 * seconds, evaluations / seconds))
+        rows.append(TimingRow(name, 1e3 * seconds, evaluations / seconds, 1e3 * search))
     return rows
 
 

@@ -188,6 +188,7 @@ def test_league_table_values():
     assert table.loc["A", "time_mean_ms"] == pytest.approx((1 + 1 + 2 + 3 + 10) / 5)
     assert table.loc["A", "time_p99_ms"] == pytest.approx(np.quantile([1, 1, 2, 3, 10], 0.99))
     assert table.loc["A", "search_median_ms"] == pytest.approx(0.25 * 2.0)
+    assert table.loc["A", "queries_per_s"] == pytest.approx(1e3 / ((1 + 1 + 2 + 3 + 10) / 5))
     assert table.loc["A", "success_random"] == pytest.approx(0.75)
     assert table.loc["B", "success_paper"] == 1.0
     assert table.loc["A", "stops"] == "tolerance 4, time_limit 1"

@@ -30,8 +30,9 @@ GOAL_RATE = 0.999
 
 _METAHEURISTICS = ("PSO", "GWO", "GA", "JADE", "ALO")
 _TABLE_FORMATS = {
-    "queries": "d", "success_rate": "pct", "time_mean_ms": "g3", "time_median_ms": "g3",
-    "time_p99_ms": "g3", "evaluations_mean": "g4", "position_error_median_m": "e2",
+    "queries": "d", "success_rate": "pct", "queries_per_s": "g3", "time_mean_ms": "g3",
+    "time_median_ms": "g3", "time_p99_ms": "g3", "search_median_ms": "g3",
+    "evaluations_mean": "g4", "position_error_median_m": "e2",
     "orientation_error_median_rad": "e2", "success_rate_random": "pct", "median_ms": "g3",
     "reference_median_ms": "g3", "meets_goal": "bool", "misses": "d", "chi2": "g4", "p": "p",
     "p_raw": "p", "p_holm": "p", "kendall_w": "f3", "mean_rank": "f2", "significant": "bool",
@@ -94,6 +95,7 @@ LABELS = {
     "solver": "solver", "queries": "queries", "success_rate": "success",
     "time_mean_ms": "mean call ms", "time_median_ms": "median call ms",
     "time_p99_ms": "p99 call ms", "search_median_ms": "median search ms",
+    "queries_per_s": "queries/s (one core)",
     "evaluations_mean": "mean evaluations", "position_error_median_m": "median pos. error (m)",
     "orientation_error_median_rad": "median orient. error (rad)", "stops": "stop reasons",
     "success_paper": "success paper poses", "success_workspace": "success workspace",
@@ -112,6 +114,18 @@ def _machine(runs: pd.DataFrame) -> str:
         text += (f"; 1-min load average {format_value(low, 'n2')}-{format_value(high, 'n2')} "
                  "when the shards started")  # fmt: skip
     return text
+
+
+def _throughput(table: pd.DataFrame) -> dict | None:
+    """The reference solver's throughput in this run: queries / s one call at a time on one
+    core, and with one process per logical CPU (that times the CPU count); None without it."""
+    rows = table[table["solver"] == REFERENCE]
+    if rows.empty:
+        return None
+    per_core = float(rows["queries_per_s"].iloc[0])
+    cores = os.cpu_count() or 1
+    return {"per_core": format_value(per_core, "g3"), "cores": cores,
+            "all_cores": format_value(per_core * cores, "g3")}  # fmt: skip
 
 
 def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str) -> None:
@@ -139,6 +153,7 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str) -> 
         "machine": _machine(runs),
         "reference": REFERENCE,
         "goal_rate": GOAL_RATE,
+        "throughput": _throughput(table),
         "met": [
             r.solver
             for r in goal.itertuples()

@@ -4,7 +4,8 @@ Times: ``time_s`` is the wall time of the whole solve call (what a caller waits 
 table, test and the goal use it), ``search_s`` the search alone (shown beside it, median only).
 
 * :func:`league_table`: per solver over all its queries: queries, success rate, mean / median /
-  p99 call time (ms, failures at the time they used), the median search time (ms), mean
+  p99 call time (ms, failures at the time they used), the median search time (ms), the
+  throughput one call at a time on one core (queries / s = 1 / mean call time), mean
   evaluations (NaN where not counted), the
   reached accuracy (median per-axis position error in m and orientation error in rad), the stop
   reasons; and the success rate of each query set.
@@ -32,7 +33,7 @@ __all__ = ["FAILED_TIME", "league_table", "success_ecdf", "paired_frame", "paire
 FAILED_TIME = 1.0e3  # s: far above any time limit, so every miss ranks below every success
 TABLE_COLUMNS = [
     "solver", "queries", "success_rate", "time_mean_ms", "time_median_ms", "time_p99_ms",
-    "search_median_ms", "evaluations_mean", "position_error_median_m",
+    "search_median_ms", "queries_per_s", "evaluations_mean", "position_error_median_m",
     "orientation_error_median_rad", "stops",
 ]  # fmt: skip
 
@@ -58,6 +59,7 @@ def league_table(runs: pd.DataFrame, order: list[str] | None = None) -> pd.DataF
             "time_median_ms": float(np.median(ms)),
             "time_p99_ms": float(np.quantile(ms, 0.99)),
             "search_median_ms": float(1e3 * rows["search_s"].median()),
+            "queries_per_s": float(1e3 / ms.mean()),
             "evaluations_mean": float(rows["evaluations"].mean()),
             "position_error_median_m": float(rows["position_error_m"].median()),
             "orientation_error_median_rad": float(rows["orientation_error_rad"].median()),
