@@ -369,6 +369,7 @@ def bench_batch(ctx: Context) -> list[Row]:
     ikbench.solve_batch on every core and on one, LSQ-LM-jit one call at a time (the league's
     path, its time limit), and TRAC-IK one call at a time in one process per core, all in this
     run (the machine is shared: compare the ratios)."""
+    import multiprocessing
     import os
     from concurrent.futures import ProcessPoolExecutor
 
@@ -415,7 +416,8 @@ def bench_batch(ctx: Context) -> list[Row]:
     shares = np.array_split(transforms[:SERIAL_QUERIES], cores)
     payloads = [(ctx.robot, share, time_limit, epsilon) for share in shares]
     try:
-        with ProcessPoolExecutor(cores) as pool:
+        spawn = multiprocessing.get_context("spawn")  # no fork after numba's OpenMP threads
+        with ProcessPoolExecutor(cores, mp_context=spawn) as pool:
             walls = list(pool.map(_tracik_share, payloads))
     except ImportError as exc:
         rows.append(Row("batch", "TRAC-IK", float("nan"), "query", 0, f"skipped: {exc}"))
