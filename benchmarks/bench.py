@@ -192,7 +192,8 @@ def bench_random(ctx: Context) -> list[Row]:
 # ----------------------------------------------------------------------------- solvers
 @section("solvers")
 def bench_solvers(ctx: Context) -> list[Row]:
-    """Full-budget runs (N 30, T_max 500, early stop off) per solver, via solver_timing.run."""
+    """Full-budget runs (N 30, T_max 500, early stop off) per solver, via solver_timing.run:
+    the median call time (the row) and the median search time (the note)."""
     sys.path.insert(0, str(REPO / "benchmarks"))
     import solver_timing
 
@@ -204,7 +205,7 @@ def bench_solvers(ctx: Context) -> list[Row]:
             row.median_ms * 1e3,
             "run",
             repeats,
-            f"{row.evaluations_per_s / 1e6:.2f} M evaluations/s",
+            f"{row.evaluations_per_s / 1e6:.2f} M evaluations/s; search {row.search_ms:.2f} ms",
         )
         for row in solver_timing.run(repeats)
     ]
@@ -234,7 +235,8 @@ def bench_analytic(ctx: Context) -> list[Row]:
 def bench_peers(ctx: Context) -> list[Row]:
     """The league's peers from the nominal start on random reachable targets (one solve each,
     no time limit; TRAC-IK with its 5 ms timeout, skipped without pytracik)."""
-    from ikbench.solvers import get_solver, warm_up
+    from ikbench.runs.warmup import warm_up_all as warm_up
+    from ikbench.solvers import get_solver
 
     rng = np.random.default_rng(ctx.seed)
     qs = rng.uniform(ctx.robot.lower, ctx.robot.upper, size=(64, ctx.robot.n_joints))
@@ -262,6 +264,169 @@ def bench_peers(ctx: Context) -> list[Row]:
                 "random reachable targets, nominal start",
             )
         )
+    return rows
+
+
+# ----------------------------------------------------------------------------- league
+LEAGUE_QUERIES = {"fast": 400, "slow": 40}  # random queries per solver: peers / metaheuristics
+
+
+def league_problems(ctx: Context, count: int) -> tuple[list[PoseProblem], list[str]]:
+    """The league's first ``count`` random queries (TRAC-IK's protocol: FK of uniform
+    configurations) as problems with the config's objective, and their pose names."""
+    from ikbench.runs.league_queries import random_configuration
+
+    seed = int(ctx.config["protocol"]["master_seed"])
+    objective = ctx.config["objective"]
+    problems, names = [], []
+    for i in range(count):
+        name = f"r{i:05d}"
+        pose = Pose.from_transform(name, ctx.robot.fk(random_configuration(ctx.robot, seed, i)))
+        problems.append(PoseProblem.from_config(ctx.robot, pose, objective))
+        names.append(name)
+    return problems, names
+
+
+@section("league")
+def bench_league(ctx: Context) -> list[Row]:
+    """Every league solver on the league's protocol (random queries, nominal start, epsilon and
+    time limit of the config's league section), as runs.league_shard calls it: per solver the
+    median wall time of the solve call measured here (a clock around it), the reported
+    ``time_s`` (the call) and ``search_s`` (the search), the overhead (call - search) as a share
+    of the call, and the one-at-a-time throughput (queries / s of call time, one core)."""
+    import gc
+
+    from ikbench.runs import seeding
+    from ikbench.runs.warmup import warm_up_all
+    from ikbench.solvers import Budget, get_solver
+
+    spec = ctx.config["league"]
+    seed = int(ctx.config["protocol"]["master_seed"])
+    budget = Budget(time_limit=float(spec["time_limit_s"]))
+    start = (0.5 * (ctx.robot.lower + ctx.robot.upper))[None, :]
+    problems, names = league_problems(ctx, LEAGUE_QUERIES["fast"])
+    warm_up_all(problems[0])
+    rows = []
+    for name, entry in spec["solvers"].items():
+        solver = get_solver(name)
+        hp = {k: v for k, v in (entry or {}).items() if k != "queries"}
+        if "epsilon" in solver.defaults:
+            hp.setdefault("epsilon", float(spec["epsilon"]))
+        hp = solver.resolve(hp)
+        count = LEAGUE_QUERIES["fast" if "queries" not in (entry or {}) else "slow"]
+        try:
+            solver.solve(problems[0], hp, budget, 0, initial_points=start)
+        except ImportError as exc:
+            rows.append(Row("league", name, float("nan"), "query", 0, f"skipped: {exc}"))
+            continue
+        wall, call, search, solved = [], [], [], 0
+        gc.collect()
+        for problem, pose in zip(problems[:count], names, strict=False):
+            rng = seeding.run_generator(seed, f"league:{pose}", 0)
+            gc.disable()
+            started = time.perf_counter()
+            result = solver.solve(problem, hp, budget, rng, initial_points=start)
+            wall.append(time.perf_counter() - started)
+            gc.enable()
+            call.append(result.time_s)
+            search.append(getattr(result, "search_s", result.time_s))  # before: time_s = search
+            solved += result.stop_reason == "tolerance"
+        w, c, s = (float(np.median(x)) for x in (wall, call, search))
+        note = (f"reported call {c * 1e6:.1f} us, search {s * 1e6:.1f} us, overhead "
+                f"{100 * (c - s) / c:.0f} % of the call; {1 / np.mean(wall):,.0f} queries/s "
+                f"one at a time; {solved}/{count} stop 'tolerance'")  # fmt: skip
+        rows.append(Row("league", name, w * 1e6, "query", count, note))
+    return rows
+
+
+# ----------------------------------------------------------------------------- batch
+BATCH_QUERIES = 20000
+SERIAL_QUERIES = 2000
+
+
+def _tracik_share(payload) -> float:
+    """Wall time (s) of one process solving its share of targets with TRAC-IK, one call each
+    (the league's protocol); run in a child process (one per core)."""
+    from ikbench.kinematics.objective import PoseProblem as Problem
+    from ikbench.solvers import Budget, get_solver
+
+    robot, transforms, time_limit, epsilon = payload
+    solver = get_solver("TRAC-IK")
+    hp = solver.resolve({"epsilon": epsilon})
+    budget = Budget(time_limit=time_limit)
+    start = (0.5 * (robot.lower + robot.upper))[None, :]
+    problems = [Problem(robot, Pose.from_transform(f"t{k}", T)) for k, T in enumerate(transforms)]
+    solver.solve(problems[0], hp, budget, 0, initial_points=start)
+    started = time.perf_counter()
+    for k, problem in enumerate(problems):
+        solver.solve(problem, hp, budget, k, initial_points=start)
+    return time.perf_counter() - started
+
+
+@section("batch")
+def bench_batch(ctx: Context) -> list[Row]:
+    """Throughput (queries / s) on the league's random queries (TRAC-IK's protocol, the UR3):
+    ikbench.solve_batch on every core and on one, LSQ-LM-jit one call at a time (the league's
+    path, its time limit), and TRAC-IK one call at a time in one process per core, all in this
+    run (the machine is shared: compare the ratios)."""
+    import multiprocessing
+    import os
+    from concurrent.futures import ProcessPoolExecutor
+
+    from ikbench.runs import seeding
+    from ikbench.solvers import Budget, batch, get_solver
+
+    spec = ctx.config["league"]
+    epsilon, time_limit = float(spec["epsilon"]), float(spec["time_limit_s"])
+    seed = int(ctx.config["protocol"]["master_seed"])
+    from ikbench.runs.league_queries import random_configuration
+
+    qs = np.array([random_configuration(ctx.robot, seed, i) for i in range(BATCH_QUERIES)])
+    transforms = ctx.robot.fk(qs)
+    batch.warm_up()
+    rows = []
+    for workers in (None, 1):
+        result = batch.solve_batch(transforms, ctx.robot, epsilon=epsilon, seed=seed,
+                                   workers=workers)  # fmt: skip
+        label = f"solve_batch, {result.workers} worker{'s' * (result.workers > 1)}"
+        note = (f"{result.throughput:,.0f} queries/s, success {100 * result.success.mean():.3f} %"
+                f", median query {np.median(result.time_s) * 1e6:.1f} us, "
+                f"{result.attempts.mean():.3f} attempts per query")  # fmt: skip
+        rows.append(Row("batch", label, 1e6 * result.wall_s / len(result), "query",
+                        len(result), note))  # fmt: skip
+    problems, names = league_problems(ctx, SERIAL_QUERIES)
+    solver = get_solver("LSQ-LM-jit")
+    hp = solver.resolve({"epsilon": epsilon})
+    budget = Budget(time_limit=time_limit)
+    start = (0.5 * (ctx.robot.lower + ctx.robot.upper))[None, :]
+    solver.solve(problems[0], hp, budget, 0, initial_points=start)
+    solved, started = 0, time.perf_counter()
+    for problem, name in zip(problems, names, strict=True):
+        rng = seeding.run_generator(seed, f"league:{name}", 0)
+        solved += solver.solve(problem, hp, budget, rng, initial_points=start).stop_reason == (
+            "tolerance"
+        )
+    serial = time.perf_counter() - started
+    ratio = serial / len(problems) / (rows[0].median_us * 1e-6)
+    rows.append(Row("batch", "LSQ-LM-jit one call at a time", 1e6 * serial / len(problems),
+                    "query", len(problems),
+                    f"{len(problems) / serial:,.0f} queries/s on one core, {solved} solved; "
+                    f"solve_batch on every core: {ratio:.1f}x its throughput"))  # fmt: skip
+    cores = os.cpu_count() or 1
+    shares = np.array_split(transforms[:SERIAL_QUERIES], cores)
+    payloads = [(ctx.robot, share, time_limit, epsilon) for share in shares]
+    try:
+        spawn = multiprocessing.get_context("spawn")  # no fork after numba's OpenMP threads
+        with ProcessPoolExecutor(cores, mp_context=spawn) as pool:
+            walls = list(pool.map(_tracik_share, payloads))
+    except ImportError as exc:
+        rows.append(Row("batch", "TRAC-IK", float("nan"), "query", 0, f"skipped: {exc}"))
+        return rows
+    throughput = SERIAL_QUERIES / max(walls)
+    rows.append(Row("batch", f"TRAC-IK, {cores} processes", 1e6 / throughput, "query",
+                    SERIAL_QUERIES, f"{throughput:,.0f} queries/s (one call at a time per "
+                    f"process; the slowest process's wall); solve_batch: "
+                    f"{1e6 / rows[0].median_us / throughput:.1f}x"))  # fmt: skip
     return rows
 
 

@@ -40,7 +40,7 @@ def _runs_frame(rows: int = ROWS) -> pd.DataFrame:
             "hyperparameters": ['{"pc": 0.85}'] * rows,
             **{k: values + i for i, k in enumerate(("f_pose", "fitness", "position_mm",
                                                     "rotation_deg", "mse", "sigma_min", "time_s",
-                                                    "ik_distance_rad"))},
+                                                    "search_s", "ik_distance_rad"))},
             "q": [list(np.linspace(-1, 1, 6) * v) for v in values],
             "evaluations": np.arange(rows) * 10 + 30, "iterations": np.arange(rows, dtype=np.int32),
             "stop_reason": ["max_iterations"] * rows, "branch": ["shoulder=left"] * rows,
@@ -210,7 +210,8 @@ def test_a_rebuilt_shard_equals_the_original(tmp_path):
     montecarlo_job.run(spec, inputs, outputs)
     assert shards.file_problem(shard.runs, records.RUNS_SCHEMA, 12) is None
     pd.testing.assert_frame_equal(
-        read_parquet(shard.runs).drop(columns="time_s"), runs.drop(columns="time_s")
+        read_parquet(shard.runs).drop(columns=["time_s", "search_s"]),
+        runs.drop(columns=["time_s", "search_s"]),
     )
     pd.testing.assert_frame_equal(read_parquet(shard.curves), curves)
 

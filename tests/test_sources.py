@@ -55,6 +55,7 @@ EXPECTED = {
         "runs/digests.py",
         "runs/parquet_read.py",
         "kinematics/kernels.py",
+        "kinematics/measure_kernels.py",
         "kinematics/objective.py",
         "kinematics/pose.py",
         "kinematics/pose_error.py",

@@ -5,6 +5,7 @@ Examples::
     ikbench solve --pose home --solver LM
     ikbench solve --pose-vector 0.2954 -0.1104 0.3131 2.2214 -2.2214 0 --solver LM --json
     ikbench solve --pose near_singular --solver PSO --runs 5 --seed 1
+    ikbench solve --targets poses.npy --out answers.parquet    # many targets, every core
     ikbench verify results/
 
 ``verify`` checks every recorded digest and Parquet page checksum of a results folder
@@ -144,7 +145,23 @@ def build_parser() -> argparse.ArgumentParser:
         metavar=("X", "Y", "Z", "RX", "RY", "RZ"),
         help="position (m) and rotation vector (rad), UR's p[x, y, z, rx, ry, rz]",
     )
-    solve.add_argument("--solver", required=True, help="solver name, e.g. LM, PSO, GWO+LM")
+    target.add_argument(
+        "--targets",
+        metavar="FILE",
+        help="many targets in one batch call (.npy (M, 4, 4) or (M, 6) array, or Parquet); "
+        "needs --out",
+    )
+    solve.add_argument("--solver", help="solver name, e.g. LM, PSO, GWO+LM (not with --targets)")
+    solve.add_argument("--out", metavar="FILE.parquet", help="--targets: the answers' table")
+    solve.add_argument(
+        "--workers", type=_positive_int, help="--targets: cores to use (default: all)"
+    )
+    solve.add_argument(
+        "--max-attempts",
+        type=_positive_int,
+        default=100,
+        help="--targets: LM attempts per target, restarts included (default 100)",
+    )
     solve.add_argument(
         "--config",
         help=f"config file (YAML; default: {DEFAULT_CONFIG} if it exists, else the packaged "
@@ -287,7 +304,8 @@ def _branch(robot: DHRobot, target: Pose, q: np.ndarray) -> tuple[str | None, fl
 def run_record(
     solver: str, pose: str, run: int, seed: int, problem: PoseProblem, result: SolverResult
 ) -> dict:
-    """The JSON-ready description of one run (angles in deg, lengths in mm, time in s)."""
+    """The JSON-ready description of one run (angles in deg, lengths in mm, time in s: time_s
+    the whole solve call, search_s the search alone)."""
     measures = problem.measures(result.q)
     branch, distance = _branch(problem.robot, problem.target, result.q)
     record = {
@@ -303,6 +321,7 @@ def run_record(
         "iterations": result.iterations,
         "stop_reason": result.stop_reason,
         "time_s": result.time_s,
+        "search_s": result.search_s,
         "info": result.info,
     }
     return _jsonable(record)
@@ -379,7 +398,8 @@ def format_record(record: Mapping) -> str:
         f"  evaluations  {record['evaluations']}",
         f"  iterations   {record['iterations']} ({record['stop_reason']})",
         *(f"  {key:<12} {_fmt_info(value)}" for key, value in record["info"].items()),
-        f"  time         {1e3 * record['time_s']:.3f} ms",
+        f"  time         {1e3 * record['time_s']:.3f} ms (the call; search "
+        f"{1e3 * record['search_s']:.3f} ms)",
     ]
     return "\n".join(lines)
 
@@ -462,6 +482,19 @@ def solve_records(args: argparse.Namespace) -> Iterator[dict]:
         seed = seeding.run_seed(master_seed, pose_name, run)
         record = run_record(name, pose_name, run, seed, problem, result)
         yield mark_convergence(record, limits, used)
+
+
+def batch_command(args: argparse.Namespace) -> str:
+    """``--targets``: :func:`ikbench.cli_batch.run_batch` with the config and seed; CliError on
+    bad input."""
+    from ikbench import cli_batch
+
+    path, _ = config_source(args.config)
+    config = load_config(path)
+    try:
+        return cli_batch.run_batch(args, config, _master_seed(config, args))
+    except (ValueError, OSError) as exc:
+        raise CliError(str(exc)) from None
 
 
 def solve_command(args: argparse.Namespace) -> list[dict]:
@@ -555,6 +588,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         except CliError as exc:
             args.subparser.error(str(exc))
     try:
+        if args.targets is not None:
+            print(batch_command(args))
+            return 0
+        if args.solver is None:
+            raise CliError("--solver is required (except with --targets)")
         stream_records(solve_records(args), args.json, args.runs == 1)
     except CliError as exc:
         args.subparser.error(str(exc))
