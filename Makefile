@@ -13,7 +13,7 @@ export PATH := $(CURDIR)/$(BIN):$(PATH)
 $(BIN)/ikbench: pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade 'pip>=24'
-	$(BIN)/pip install --quiet -c constraints.txt -e '.[test,slurm,peers]'
+	$(BIN)/pip install --quiet -c constraints.txt -e '.[test,slurm,peers,robots]'
 	touch $@
 
 setup: $(BIN)/ikbench

@@ -18,6 +18,64 @@ robot:
   # axis. sigma_min(J) = 0.123 here. It seeds the LM baseline and starts the trajectory task.
   home_deg: [0.0, -90.0, -90.0, -90.0, 90.0, 0.0]
 
+# Named robots (either form of `robot`), for the league and for any study that names one. The UR
+# arms from Universal Robots' published DH parameters (UR3 with the paper's limits; UR5 and UR10
+# with the manufacturer's +-2 pi); the others are the URDF/xacro files of the Robotics Toolbox's
+# data package (`pip install 'ikbench[robots]'`, rtb-data; nothing is downloaded at run time).
+robots:
+  UR3:
+    dh:
+      a:     [0.0, -0.24365, -0.21325, 0.0, 0.0, 0.0]
+      alpha: [1.5707963267948966, 0.0, 0.0, 1.5707963267948966, -1.5707963267948966, 0.0]
+      d:     [0.1519, 0.0, 0.0, 0.11235, 0.08535, 0.0819]
+    home_deg: [0.0, -90.0, -90.0, -90.0, 90.0, 0.0]
+  UR5:
+    dh:
+      a:     [0.0, -0.425, -0.39225, 0.0, 0.0, 0.0]
+      alpha: [1.5707963267948966, 0.0, 0.0, 1.5707963267948966, -1.5707963267948966, 0.0]
+      d:     [0.089159, 0.0, 0.0, 0.10915, 0.09465, 0.0823]
+    joint_limits:
+      lower: [-6.283185307179586, -6.283185307179586, -6.283185307179586, -6.283185307179586, -6.283185307179586, -6.283185307179586]
+      upper: [6.283185307179586, 6.283185307179586, 6.283185307179586, 6.283185307179586, 6.283185307179586, 6.283185307179586]
+    home_deg: [0.0, -90.0, -90.0, -90.0, 90.0, 0.0]
+  UR10:
+    dh:
+      a:     [0.0, -0.612, -0.5723, 0.0, 0.0, 0.0]
+      alpha: [1.5707963267948966, 0.0, 0.0, 1.5707963267948966, -1.5707963267948966, 0.0]
+      d:     [0.1273, 0.0, 0.0, 0.163941, 0.1157, 0.0922]
+    joint_limits:
+      lower: [-6.283185307179586, -6.283185307179586, -6.283185307179586, -6.283185307179586, -6.283185307179586, -6.283185307179586]
+      upper: [6.283185307179586, 6.283185307179586, 6.283185307179586, 6.283185307179586, 6.283185307179586, 6.283185307179586]
+    home_deg: [0.0, -90.0, -90.0, -90.0, 90.0, 0.0]
+  iiwa14:  # KUKA LBR iiwa 14 R820, 7 joints
+    urdf: rtbdata:xacro/kuka_description/kuka_lbr_iiwa/urdf/lbr_iiwa_14_r820.urdf
+    base_link: base_link
+    tip_link: tool0
+  panda:  # Franka Emika Panda, 7 joints (xacro)
+    urdf: rtbdata:xacro/qut_frankie_description/robots/panda_arm.urdf.xacro
+    base_link: panda_link0
+    tip_link: panda_link8
+  irb140:  # ABB IRB 140
+    urdf: rtbdata:xacro/abb_irb140_description/urdf/irb140.urdf
+    base_link: base_link
+    tip_link: tool0
+  kr16:  # KUKA KR 16-2
+    urdf: rtbdata:xacro/kuka_description/kuka_kr16/urdf/kr16_2.urdf
+    base_link: base_link
+    tip_link: tool0
+  kr120:  # KUKA KR 120 R2500 pro
+    urdf: rtbdata:xacro/kuka_description/kuka_kr120/urdf/kr120r2500pro.urdf
+    base_link: base_link
+    tip_link: tool0
+  kr210:  # KUKA KR 210 L150
+    urdf: rtbdata:xacro/kuka_description/kuka_kr210/urdf/kr210l150.urdf
+    base_link: base_link
+    tip_link: tool0
+  puma560:  # Unimation Puma 560
+    urdf: rtbdata:xacro/unimation_puma560_description/urdf/puma560_robot.urdf
+    base_link: link1
+    tip_link: link7
+
 # Table 4: the three test poses (position in m, rotation matrix row by row).
 poses:
   home:

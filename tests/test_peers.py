@@ -14,7 +14,7 @@ import pytest
 from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
-from ikbench.kinematics import kernels, pose_error
+from ikbench.kinematics import chain_kernels, kernels, pose_error
 from ikbench.kinematics.analytic import analytic_solutions
 from ikbench.kinematics.objective import PoseProblem
 from ikbench.kinematics.pose import Pose
@@ -134,7 +134,7 @@ def direct_attempt(solver, robot, target, q0):
             xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=100,
         ).x  # fmt: skip
     q = np.array(q0, dtype=np.float64)
-    args = (*kernels.dh_arrays(robot), kernels.kernel_array(target.position),
+    args = (*chain_kernels.chain_arrays(robot), kernels.kernel_array(target.position),
             kernels.kernel_array(target.rotation, (9,)))  # fmt: skip
     compiled_lm(q, *args, 1e-10, 100)
     return q

@@ -44,6 +44,7 @@ from ikbench.kinematics import analytic
 from ikbench.kinematics.objective import Penalty, PoseProblem, Residual
 from ikbench.kinematics.pose import Pose, PoseError, poses_from_config
 from ikbench.kinematics.robot import DHRobot, RobotConfigError
+from ikbench.kinematics.robots import load_robot
 from ikbench.runs import seeding
 from ikbench.runs.warmup import warm_up_all
 from ikbench.setup import config as config_module
@@ -379,7 +380,7 @@ def format_run_line(record: Mapping) -> str:
 
 # ---------------------------------------------------------------------------- solve command
 def _problem(config: Mapping, args: argparse.Namespace, target: Pose) -> PoseProblem:
-    robot = DHRobot.from_config(config["robot"])
+    robot = load_robot(config["robot"])
     objective = dict(config["objective"])
     if args.penalty is not None:
         objective["penalty"] = args.penalty

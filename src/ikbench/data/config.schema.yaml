@@ -13,6 +13,54 @@ additionalProperties: false
 required: [robot, poses]
 
 $defs:
+  robot:
+    description: >
+      The arm: a standard DH table (A_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i)) under dh, or the
+      chain of a URDF (or xacro) file from base_link to tip_link (fixed joints folded in;
+      revolute, continuous and prismatic joints; limits from the file). Both are the same chain
+      model (ikbench.kinematics.chain).
+    type: object
+    additionalProperties: false
+    if: {required: [urdf]}
+    then:
+      required: [urdf, base_link, tip_link]
+      not: {required: [dh], description: "Give dh or urdf, not both."}
+    else: {required: [dh]}
+    properties:
+      name: {type: string, default: robot, description: "Label used in reports."}
+      dh:
+        description: DH table, one entry per joint.
+        type: object
+        additionalProperties: false
+        required: [a, alpha, d]
+        properties:
+          a: {type: array, items: {type: number}, minItems: 1, description: "Link lengths a_i, m."}
+          alpha: {type: array, items: {type: number}, minItems: 1, description: "Link twists alpha_i, rad."}
+          d: {type: array, items: {type: number}, minItems: 1, description: "Link offsets d_i, m."}
+      urdf:
+        description: "A URDF or .xacro file: a path, or MODULE:relative/path inside an installed module (rtbdata:... needs the robots extra)."
+        type: string
+        minLength: 1
+      base_link: {type: string, minLength: 1, description: "The URDF link the chain starts at (the base frame)."}
+      tip_link: {type: string, minLength: 1, description: "The URDF link the chain ends at (the tool frame whose pose is solved for)."}
+      continuous_limits:
+        description: "Range of every continuous (unbounded) URDF joint, rad."
+        type: array
+        items: {type: number}
+        minItems: 2
+        maxItems: 2
+      joint_limits:
+        description: Joint limits, rad (DH default [-pi, pi] on every joint; URDF default the file's).
+        type: object
+        additionalProperties: false
+        properties:
+          lower: {type: array, items: {type: number}, description: "Lower limits, rad."}
+          upper: {type: array, items: {type: number}, description: "Upper limits, rad."}
+      home_deg:
+        description: A well-conditioned configuration (deg); seeds LM and starts the trajectory task. Default all zeros (clipped into a URDF chain's limits).
+        type: array
+        items: {type: number}
+
   vector3:
     type: array
     items: {type: number}
@@ -213,33 +261,13 @@ $defs:
       hyperparameters: {$ref: "#/$defs/hyperparameter_source"}
 
 properties:
-  robot:
-    description: The arm, in standard DH (A_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i)).
+  robot: {$ref: "#/$defs/robot"}
+  robots:
+    description: "Named robots (either form of robot), e.g. for the league; the key is the robot's name."
     type: object
-    additionalProperties: false
-    required: [dh]
-    properties:
-      name: {type: string, default: robot, description: "Label used in reports."}
-      dh:
-        description: DH table, one entry per joint.
-        type: object
-        additionalProperties: false
-        required: [a, alpha, d]
-        properties:
-          a: {type: array, items: {type: number}, minItems: 1, description: "Link lengths a_i, m."}
-          alpha: {type: array, items: {type: number}, minItems: 1, description: "Link twists alpha_i, rad."}
-          d: {type: array, items: {type: number}, minItems: 1, description: "Link offsets d_i, m."}
-      joint_limits:
-        description: Joint limits, rad (default [-pi, pi] on every joint).
-        type: object
-        additionalProperties: false
-        properties:
-          lower: {type: array, items: {type: number}, description: "Lower limits, rad."}
-          upper: {type: array, items: {type: number}, description: "Upper limits, rad."}
-      home_deg:
-        description: A well-conditioned configuration (deg); seeds LM and starts the trajectory task. Default all zeros.
-        type: array
-        items: {type: number}
+    propertyNames: {$ref: "#/$defs/name"}
+    additionalProperties: {$ref: "#/$defs/robot"}
+    default: {}
 
   poses:
     description: Named target poses (the paper's Table 4). protocol.poses picks the test poses.

@@ -158,6 +158,8 @@ def ur_geometry(robot: DHRobot) -> URGeometry:
 
 def _check_structure(robot: DHRobot) -> URGeometry:
     name = getattr(robot, "name", "robot")
+    if not isinstance(robot, DHRobot):
+        raise NotAnalyticError(f"{name}: the UR closed form needs a DH table, not a URDF chain")
     n = robot.n_joints
     if n != 6:
         raise NotAnalyticError(f"{name}: the UR closed form needs 6 joints, the DH table has {n}")

@@ -18,7 +18,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from ikbench.kinematics import kernels, pose_error
+from ikbench.kinematics import chain_kernels, kernels, pose_error
 from ikbench.kinematics.pose import Pose
 from ikbench.kinematics.robot import DHRobot
 
@@ -188,9 +188,9 @@ class PoseMeasures:
 class PoseProblem:
     """Reach ``target`` with ``robot``: a Problem for the solvers (box ``lower``/``upper``, rad).
 
-    The DH table, target and penalty/residual parameters are converted once to contiguous
-    float64 arrays and kernel codes; ``evaluate`` then calls the compiled kernel directly.
-    Not thread-safe (one scratch buffer per problem).
+    The robot's chain (a DH table's or a URDF's), target and penalty/residual parameters are
+    converted once to contiguous float64 arrays and kernel codes; ``evaluate`` then calls the
+    compiled kernel directly. Not thread-safe (one scratch buffer per problem).
     """
 
     robot: DHRobot
@@ -214,7 +214,7 @@ class PoseProblem:
         set_(self, "n_dims", n)
         p_target = kernels.kernel_array(self.target.position, (3,))
         R_target = kernels.kernel_array(self.target.rotation, (9,))
-        set_(self, "_args", (*kernels.dh_arrays(self.robot), p_target, R_target))
+        set_(self, "_args", (*chain_kernels.chain_arrays(self.robot), p_target, R_target))
         set_(
             self,
             "_params",
@@ -250,7 +250,7 @@ class PoseProblem:
             raise TypeError(
                 "fitness_out and f_pose_out must be writable C-contiguous float64 arrays"
             )
-        kernels.evaluate_population(
+        chain_kernels.evaluate_population(
             population, *self._args, *self._params, fitness_out, f_pose_out, self._work
         )
         if self.residual.form == "root":  # matrix residual = f_pose^2: swap it for f_pose

@@ -1,23 +1,29 @@
 """Serial revolute arms described by a standard Denavit-Hartenberg table.
 
 Convention (standard DH): A_i(q_i) = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i), T_0n = A_1 ... A_n.
-Lengths in metres, angles in radians. Every function here is vectorised over any leading batch
-shape and works in float64; the population hot path lives in :mod:`ikbench.kinematics.kernels`,
-which is tested against these reference implementations.
+Lengths in metres, angles in radians. A DH table is one way of writing a general serial chain:
+``DHRobot.chain`` is its :class:`~ikbench.kinematics.chain.Chain`, and ``fk``, ``jacobian``
+and ``sigma_min`` are the chain's (so a DH table and the URDF written from it give bitwise the
+same numbers); ``link_transforms`` (the DH frames T_0k, for drawing) is computed from the
+table. Every function here is vectorised over any leading batch shape and works in float64;
+the population hot path lives in :mod:`ikbench.kinematics.kernels`.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
+
+from ikbench.kinematics.chain import Chain, ChainError, dh_chain
 
 __all__ = ["DHRobot", "RobotConfigError"]
 
 
-class RobotConfigError(ValueError):
-    """A robot description (DH table, limits, home) that cannot be used."""
+RobotConfigError = ChainError  # a robot description (DH table, URDF, limits, home) unusable
 
 
 def _as_vector(name: str, values, n: int | None = None) -> np.ndarray:
@@ -35,7 +41,7 @@ def _as_vector(name: str, values, n: int | None = None) -> np.ndarray:
     return arr
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class DHRobot:
     """A serial arm of ``n`` revolute joints.
 
@@ -107,6 +113,43 @@ class DHRobot:
     def n_joints(self) -> int:
         return int(self.a.shape[0])
 
+    @property
+    def is_redundant(self) -> bool:
+        return self.n_joints > 6
+
+    @cached_property
+    def chain(self) -> Chain:
+        """The general chain of this table (:func:`ikbench.kinematics.chain.dh_chain`)."""
+        from ikbench.kinematics.urdf import robot_urdf
+
+        return dh_chain(
+            self.a, self.alpha, self.d, self.lower, self.upper, self.home, self.name,
+            urdf_text=robot_urdf(self),
+        )  # fmt: skip
+
+    @property
+    def urdf_text(self) -> str:
+        return self.chain.urdf_text
+
+    @property
+    def base_link(self) -> str:
+        return self.chain.base_link
+
+    @property
+    def tip_link(self) -> str:
+        return self.chain.tip_link
+
+    def shoulder_distance(self, position) -> float:
+        """Distance (m) of ``position`` (3,) from the shoulder, the point d1 above the base."""
+        x, y, z = (float(v) for v in position)
+        return math.hypot(x, y, z - float(self.d[0]))  # no overflow for huge coordinates
+
+    def reach(self) -> float:
+        """An upper bound (m) of the flange's distance from the shoulder over all q: |a1| plus
+        the length sqrt(a_i^2 + d_i^2) of every later link."""
+        a, d = np.abs(self.a), np.abs(self.d)
+        return float(a[0] + np.sum(np.hypot(a[1:], d[1:])))
+
     # ------------------------------------------------------------------ kinematics
     def check_joints(self, q) -> np.ndarray:
         """Return q as float64 of shape (..., n); raise ValueError on a wrong last axis or NaN."""
@@ -145,21 +188,16 @@ class DHRobot:
         return frames
 
     def fk(self, q) -> np.ndarray:
-        """Flange pose T_0n(q): q (..., n) rad -> (..., 4, 4), translation in m."""
-        return self.link_transforms(q)[..., -1, :, :]
+        """Flange pose T_0n(q): q (..., n) rad -> (..., 4, 4), translation in m (the chain's)."""
+        return self.chain.fk(self.check_joints(q))
 
     def jacobian(self, q) -> np.ndarray:
         """Geometric Jacobian at the flange in the base frame: q (..., n) -> J (..., 6, n).
 
         Column k = [z_{k-1} x (o_n - o_{k-1}); z_{k-1}]; rows 0-2 in m/rad, rows 3-5 in rad/rad.
         """
-        frames = self.link_transforms(q)
-        z = frames[..., :-1, :3, 2]  # (..., n, 3)
-        origins = frames[..., :-1, :3, 3]  # (..., n, 3)
-        tip = frames[..., -1:, :3, 3]  # (..., 1, 3)
-        linear = np.cross(z, tip - origins)
-        return np.concatenate([linear, z], axis=-1).swapaxes(-1, -2)
+        return self.chain.jacobian(self.check_joints(q))
 
     def sigma_min(self, q) -> np.ndarray:
         """Smallest singular value of J(q): q (..., n) -> (...,) (numpy SVD; reference path)."""
-        return np.linalg.svd(self.jacobian(q), compute_uv=False)[..., -1]
+        return self.chain.sigma_min(self.check_joints(q))

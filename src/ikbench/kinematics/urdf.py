@@ -11,9 +11,11 @@ robot's (rad).
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
 from xml.sax.saxutils import quoteattr
 
-from ikbench.kinematics.robot import DHRobot
+if TYPE_CHECKING:  # robot.py imports this module
+    from ikbench.kinematics.robot import DHRobot
 
 __all__ = ["BASE_LINK", "TIP_LINK", "robot_urdf"]
 

@@ -18,6 +18,7 @@ import pandas as pd
 
 from ikbench.kinematics.pose import Pose, poses_from_config
 from ikbench.kinematics.robot import DHRobot
+from ikbench.kinematics.robots import load_robot
 from ikbench.runs import seeding
 
 __all__ = [
@@ -51,7 +52,7 @@ def build_queries(spec: Mapping) -> pd.DataFrame:
     """The query table of :func:`ikbench.setup.league_spec.queries_spec` (module docstring)."""
     from ikbench.runs.pose_sets import build_pose_set
 
-    robot = DHRobot.from_config(spec["robot"])
+    robot = load_robot(spec["robot"])
     runs = int(spec["pose_runs"])
     rows = _rows(PAPER_SET, poses_from_config(spec["poses"]), runs)
     if spec.get("workspace") is not None:

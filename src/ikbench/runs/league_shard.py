@@ -33,7 +33,7 @@ import pandas as pd
 
 from ikbench.kinematics import pose_error
 from ikbench.kinematics.objective import PoseProblem
-from ikbench.kinematics.robot import DHRobot
+from ikbench.kinematics.robots import load_robot
 from ikbench.runs import seeding
 from ikbench.runs.league_queries import RANDOM, query_poses
 from ikbench.runs.warmup import warm_up_all
@@ -64,7 +64,7 @@ def _start(spec: Mapping, robot) -> np.ndarray:
 
 def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0) -> pd.DataFrame:
     """Rows of the shard spec's queries [start, stop) (module docstring)."""
-    robot = DHRobot.from_config(spec["robot"])
+    robot = load_robot(spec["robot"])
     start, stop = spec["queries"]
     chosen = solver_queries(queries, int(spec["random_queries"])).iloc[start:stop]
     solver = get_solver(spec["solver"])

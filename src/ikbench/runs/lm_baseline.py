@@ -11,7 +11,7 @@ import pandas as pd
 from ikbench.kinematics import pose_error
 from ikbench.kinematics.analytic import branch_columns
 from ikbench.kinematics.pose import Pose
-from ikbench.kinematics.robot import DHRobot
+from ikbench.kinematics.robots import load_robot
 from ikbench.solvers import levenberg_marquardt as lm
 
 __all__ = ["LM_COLUMNS", "lm_baseline"]
@@ -28,7 +28,7 @@ LM_COLUMNS = [
 def lm_baseline(spec: Mapping, poses: Mapping[str, Pose]) -> pd.DataFrame:
     """The LM baseline from robot.home on every pose (Table 7): one row per pose; time_s is the
     median of ``timing_repeats`` identical solves (the first solve's time is time_first_s)."""
-    robot = DHRobot.from_config(spec["robot"])
+    robot = load_robot(spec["robot"])
     settings = lm.LMSettings.from_config(spec.get("lm") or {})
     lm.warm_up()
     repeats = int(spec["timing_repeats"])

@@ -26,7 +26,7 @@ import yaml
 from ikbench.kinematics.analytic import branch_columns
 from ikbench.kinematics.objective import PoseProblem
 from ikbench.kinematics.pose import Pose
-from ikbench.kinematics.robot import DHRobot
+from ikbench.kinematics.robots import load_robot
 from ikbench.runs import records, seeding
 from ikbench.runs.pose_sets import read_pose_set
 from ikbench.runs.warmup import warm_up_solver
@@ -149,7 +149,7 @@ def run_shard(
     Returns (runs, curves) frames with the columns of RUNS_SCHEMA and CURVES_SCHEMA, one row
     per (pose, run), in pose order then run order. ``hyperparameters`` defaults to the spec's.
     """
-    robot = DHRobot.from_config(spec["robot"])
+    robot = load_robot(spec["robot"])
     solver = get_solver(spec["solver"])
     budget = budget_of(spec)
     hp = (

@@ -39,6 +39,7 @@ import yaml
 from ikbench.kinematics.analytic import NotAnalyticError, analytic_solutions
 from ikbench.kinematics.pose import Pose, poses_from_config
 from ikbench.kinematics.robot import DHRobot
+from ikbench.kinematics.robots import load_robot
 
 __all__ = [
     "PoseRecord",
@@ -183,7 +184,7 @@ def configured_poses(
 
 def build_pose_set(spec: Mapping) -> list[PoseRecord]:
     """The pose set of a job spec (ikbench.setup.jobspecs.poses_spec / validation_spec)."""
-    robot = DHRobot.from_config(spec["robot"])
+    robot = load_robot(spec["robot"])
     if "configured" in spec:
         return configured_poses(robot, spec["configured"], float(spec["sigma_threshold"]))
     g = spec["generate"]

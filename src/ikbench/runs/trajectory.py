@@ -22,7 +22,7 @@ import pandas as pd
 from ikbench.kinematics.angles import wrap_angles
 from ikbench.kinematics.objective import PoseProblem
 from ikbench.kinematics.pose import waypoint_poses
-from ikbench.kinematics.robot import DHRobot
+from ikbench.kinematics.robots import load_robot
 from ikbench.runs import seeding
 from ikbench.runs.montecarlo import budget_of, resolve_hyperparameters, result_columns
 from ikbench.runs.warmup import warm_up_solver
@@ -44,7 +44,7 @@ def run_trajectory(
     (ikbench.setup.jobspecs.trajectory_spec)."""
     say = progress or (lambda text: None)
     name = spec["solver"]
-    robot = DHRobot.from_config(spec["robot"])
+    robot = load_robot(spec["robot"])
     solver = get_solver(name)
     waypoints = waypoint_poses(spec)
     master_seed = int(spec["master_seed"])

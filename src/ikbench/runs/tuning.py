@@ -29,7 +29,7 @@ import pandas as pd
 import yaml
 
 from ikbench.kinematics.objective import PoseProblem
-from ikbench.kinematics.robot import DHRobot
+from ikbench.kinematics.robots import load_robot
 from ikbench.runs import seeding
 from ikbench.runs.atomic import write_text_atomic
 from ikbench.runs.pose_sets import build_pose_set
@@ -73,7 +73,7 @@ def tune(spec: Mapping, progress: Callable[[str], None] | None = None) -> tuple[
     say = progress or (lambda text: None)
     name = spec["solver"]
     solver = get_solver(name)
-    robot = DHRobot.from_config(spec["robot"])
+    robot = load_robot(spec["robot"])
     box = dict(spec["box"])
     keys = list(box)
     base_hp = dict(spec.get("hyperparameters") or {})

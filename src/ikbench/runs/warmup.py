@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ikbench.kinematics import kernels
+from ikbench.kinematics import chain_kernels
 
 __all__ = ["warm_up_lock", "warm_up_solver", "warm_up_all", "evaluate_once"]
 
@@ -83,7 +83,7 @@ def warm_up_solver(solver, problem) -> None:
     kernels and the solver's own (``solver.warm_up()``: a hybrid's are its metaheuristic's and
     LM's), under :func:`warm_up_lock`. Other solvers' kernels are not loaded."""
     with warm_up_lock():
-        kernels.warm_up()
+        chain_kernels.warm_up()
         if hasattr(solver, "warm_up"):
             solver.warm_up()
         evaluate_once(problem)
@@ -95,7 +95,7 @@ def warm_up_all(problem=None) -> None:
     from ikbench.solvers.registry import get_solver, solver_names
 
     with warm_up_lock():
-        kernels.warm_up()
+        chain_kernels.warm_up()
         for name in solver_names(hybrids=False):
             solver = get_solver(name)
             if hasattr(solver, "warm_up"):

@@ -9,7 +9,9 @@ and the value:
 - :func:`check_config`: names that refer to other sections (poses, solvers, tuning), runs that
   are a multiple of the shard size, reserved study names, the discrepancy hypotheses.
 - :func:`check_robot`: the DH table (``a``, ``alpha``, ``d`` of equal length; the odd one out
-  is named), ``home_deg`` and joint-limit lengths, finite values, lower < upper.
+  is named), ``home_deg`` and joint-limit lengths, finite values, lower < upper; or the URDF
+  chain (file, links, joint types, limits; :mod:`ikbench.kinematics.urdf_load`).
+  :func:`check_robots`: every entry of the ``robots`` registry the same way.
 - :func:`check_poses`: every configured pose and trajectory waypoint is a finite position and
   a proper rotation (orthonormal, det +1), and lies within the arm's reach: the distance from
   the shoulder against the sum of the link lengths (any arm), and the analytic IK within the
@@ -24,11 +26,8 @@ defaults filled) and all of the above but :func:`check_files`.
 
 from __future__ import annotations
 
-import math
 import os
 from collections.abc import Iterable, Mapping
-
-import numpy as np
 
 from ikbench.setup.config import ConfigError, load_yaml, validate_config
 from ikbench.setup.hypotheses import check_hypotheses
@@ -48,6 +47,7 @@ __all__ = [
     "check_files",
     "check_config",
     "check_robot",
+    "check_robots",
     "reach_m",
     "shoulder_distance_m",
     "check_poses",
@@ -166,9 +166,17 @@ def _length(value) -> int | None:
     return len(value) if isinstance(value, (list, tuple)) else None
 
 
-def check_robot(robot: Mapping):
-    """The DHRobot of the ``robot`` section; ConfigError naming the key that is wrong."""
-    from ikbench.kinematics.robot import DHRobot, RobotConfigError
+def check_robot(robot: Mapping, where: str = "robot"):
+    """The robot (DHRobot or URDF Chain) of the ``robot`` section; ConfigError naming the key,
+    or for a URDF the file, element and problem (:mod:`ikbench.kinematics.urdf_load`)."""
+    from ikbench.kinematics.robot import RobotConfigError
+    from ikbench.kinematics.robots import load_robot
+
+    if "urdf" in robot:
+        try:
+            return load_robot(robot)
+        except RobotConfigError as exc:
+            raise ConfigError(f"config key {where}: {exc}") from None
 
     dh = robot.get("dh") or {}
     lengths = {key: _length(dh.get(key)) for key in ("a", "alpha", "d")}
@@ -189,23 +197,35 @@ def check_robot(robot: Mapping):
                     f"config key robot.joint_limits: joint {i + 1} has lower {lo} >= upper {hi}"
                 )
     try:
-        return DHRobot.from_config(robot)
+        return load_robot(robot)
     except RobotConfigError as exc:
         raise ConfigError(f"config key {exc}") from None
 
 
+def check_robots(cfg: Mapping) -> None:
+    """Every entry of the ``robots`` registry loads (a URDF inside a module that is not
+    installed, e.g. rtbdata without the robots extra, is left to the job that uses it, which
+    names the extra to install)."""
+    import importlib.util
+
+    for name, entry in (cfg.get("robots") or {}).items():
+        module, sep, _ = str(entry.get("urdf", "")).partition(":")
+        if sep and module.isidentifier() and importlib.util.find_spec(module) is None:
+            continue
+        check_robot({**entry, "name": name}, f"robots.{name}")
+
+
 # ---------------------------------------------------------------------------- poses
 def shoulder_distance_m(robot, position) -> float:
-    """Distance (m) of ``position`` (3,) from the shoulder, the point d1 above the base."""
-    x, y, z = (float(v) for v in position)
-    return math.hypot(x, y, z - float(robot.d[0]))  # no overflow for huge coordinates
+    """Distance (m) of ``position`` (3,) from the shoulder (the robot's ``shoulder_distance``:
+    d1 above the base for DH, the first joint's origin for a URDF chain)."""
+    return robot.shoulder_distance(position)
 
 
 def reach_m(robot) -> float:
-    """An upper bound (m) of the flange's distance from the shoulder over all q: |a1| plus
-    the length sqrt(a_i^2 + d_i^2) of every later link."""
-    a, d = np.abs(robot.a), np.abs(robot.d)
-    return float(a[0] + np.sum(np.hypot(a[1:], d[1:])))
+    """An upper bound (m) of the flange's distance from the shoulder over all q (the robot's
+    ``reach``)."""
+    return robot.reach()
 
 
 def unreachable_reason(robot, pose) -> str | None:
@@ -348,6 +368,7 @@ def check_workflow_config(cfg: dict, schema: dict | None = None) -> dict:
     validate_config(cfg, schema)
     check_config(cfg)
     robot = check_robot(cfg["robot"])
+    check_robots(cfg)
     check_poses(cfg, robot)
     check_hyperparameters(cfg)
     check_budgets(cfg)

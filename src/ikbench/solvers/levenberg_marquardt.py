@@ -37,7 +37,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 from numba import njit
 
-from ikbench.kinematics import kernels, pose_error
+from ikbench.kinematics import chain_kernels, kernels, pose_error
 from ikbench.kinematics.angles import wrap_angles
 from ikbench.kinematics.pose import Pose
 from ikbench.kinematics.robot import DHRobot
@@ -175,11 +175,11 @@ class _Kinematics:
     def __init__(self, robot: DHRobot, target: Pose) -> None:
         # Writable copies: numba types read-only arrays (DHRobot's, Pose's) as a different
         # signature, which would mean a second compilation next to the warmed-up one.
-        arrays = (*kernels.dh_arrays(robot), target.position, target.rotation.reshape(9))
+        arrays = (*chain_kernels.chain_arrays(robot), target.position, target.rotation.reshape(9))
         self.args = tuple(np.array(x, dtype=np.float64, order="C") for x in arrays)
 
     def __call__(self, q: np.ndarray, T: np.ndarray, J: np.ndarray, e: np.ndarray) -> float:
-        kernels.pose_error_jacobian(q, *self.args, T, J, e)
+        chain_kernels.pose_error_jacobian(q, *self.args, T, J, e)
         return kernels.sigma_min(J)
 
 
@@ -333,7 +333,7 @@ def solve_lm(
 def warm_up() -> None:
     """Compile (or load from numba's cache) everything a solve runs, by one solve of a small
     3-joint arm; call it before timing."""
-    kernels.warm_up()
+    chain_kernels.warm_up()
     arm = DHRobot(
         a=[0.3, 0.2, 0.0],
         alpha=[0.5 * np.pi, 0.0, 0.0],

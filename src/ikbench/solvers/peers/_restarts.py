@@ -27,7 +27,7 @@ from collections.abc import Callable
 import numpy as np
 from numba import njit
 
-from ikbench.kinematics import kernels
+from ikbench.kinematics import chain_kernels, kernels
 from ikbench.runs.seeding import initial_population
 from ikbench.solvers.base import (
     Budget,
@@ -64,7 +64,7 @@ def into_limits(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarr
 def warm_up() -> None:
     """Compile (or load) the error kernel outside any timing."""
     T = np.eye(4)
-    _axis_errors(np.zeros(1), *(np.zeros(1),) * 4, T, np.empty((4, 4)), np.empty((6, 1)))
+    _axis_errors(np.zeros(1), *chain_kernels.tiny_chain(1), T, np.empty((4, 4)), np.empty((6, 1)))
 
 
 def start_point(seed: str, problem, rng, initial_points, budget: Budget | None) -> np.ndarray:
@@ -106,12 +106,12 @@ def point_result(
 
 
 @njit(cache=True)
-def _axis_errors(q, a, ca, sa, d, T_d, T, J):
+def _axis_errors(q, codes, axes, origins, tip, T_d, T, J):
     """Largest per-axis position (m) and rotation-vector (rad) error of FK(q) against T_d
     (the compiled :func:`ikbench.kinematics.pose_error.axis_errors`); T (4, 4), J (6, n) are
     scratch. Within 1e-9 of a half turn the rotation angle stands for the per-axis error (a miss
     either way)."""
-    kernels.fk_jacobian(q, a, ca, sa, d, T, J)
+    chain_kernels.fk_jacobian(q, codes, axes, origins, tip, T, J)
     position = 0.0
     for i in range(3):
         position = max(position, abs(T_d[i, 3] - T[i, 3]))
@@ -135,7 +135,10 @@ class _Checker:
 
     def __init__(self, problem) -> None:
         n = problem.robot.n_joints
-        self.args = (*kernels.dh_arrays(problem.robot), kernels.kernel_array(problem.target.matrix))
+        self.args = (
+            *chain_kernels.chain_arrays(problem.robot),
+            kernels.kernel_array(problem.target.matrix),
+        )
         self.T, self.J, self.q = np.empty((4, 4)), np.empty((6, n)), np.empty(n)
 
     def __call__(self, q: np.ndarray) -> float:

@@ -27,7 +27,7 @@ import numpy as np
 from numba import njit
 from scipy.optimize import least_squares
 
-from ikbench.kinematics import kernels
+from ikbench.kinematics import chain_kernels, kernels
 from ikbench.solvers.base import problem_bounds
 from ikbench.solvers.levenberg_marquardt import solve_damped
 from ikbench.solvers.peers import _restarts
@@ -37,9 +37,9 @@ __all__ = ["LeastSquaresLM", "CompiledLeastSquaresLM", "residual_jacobian", "com
 
 
 @njit(cache=True)
-def _residual_jacobian(q, a, ca, sa, d, p_target, R_target, T, J, r, Jr):
+def _residual_jacobian(q, codes, axes, origins, tip, p_target, R_target, T, J, r, Jr):
     """r (12,) and its Jacobian Jr (12, n) at q (n,) (module docstring); T, J are scratch."""
-    kernels.fk_jacobian(q, a, ca, sa, d, T, J)
+    chain_kernels.fk_jacobian(q, codes, axes, origins, tip, T, J)
     n = q.shape[0]
     for i in range(3):
         r[i] = T[i, 3] - p_target[i]
@@ -65,7 +65,7 @@ def _max_abs(r):
 
 
 @njit(cache=True)
-def compiled_lm(q, a, ca, sa, d, p_target, R_target, tolerance, max_iterations):
+def compiled_lm(q, codes, axes, origins, tip, p_target, R_target, tolerance, max_iterations):
     """One LSQ-LM-jit attempt from q (n,), in place (module docstring); returns the number of
     FK + Jacobian evaluations."""
     n = q.shape[0]
@@ -73,7 +73,7 @@ def compiled_lm(q, a, ca, sa, d, p_target, R_target, tolerance, max_iterations):
     r, Jr = np.empty(12), np.empty((12, n))
     r_new, Jr_new = np.empty(12), np.empty((12, n))
     L, h, q_new = np.empty((n, n)), np.empty(n), np.empty(n)
-    _residual_jacobian(q, a, ca, sa, d, p_target, R_target, T, J, r, Jr)
+    _residual_jacobian(q, codes, axes, origins, tip, p_target, R_target, T, J, r, Jr)
     evaluations = 1
     cost = 0.5 * np.dot(r, r)
     mu = 0.0
@@ -97,7 +97,9 @@ def compiled_lm(q, a, ca, sa, d, p_target, R_target, tolerance, max_iterations):
             moved = moved or q_new[i] != q[i]
         if not moved:
             break
-        _residual_jacobian(q_new, a, ca, sa, d, p_target, R_target, T, J, r_new, Jr_new)
+        _residual_jacobian(
+            q_new, codes, axes, origins, tip, p_target, R_target, T, J, r_new, Jr_new
+        )
         evaluations += 1
         cost_new = 0.5 * np.dot(r_new, r_new)
         predicted = 0.0
@@ -121,15 +123,15 @@ def compiled_lm(q, a, ca, sa, d, p_target, R_target, tolerance, max_iterations):
 
 
 def _target_args(robot, target) -> tuple:
-    """The kernels' arguments after q: the DH arrays a, cos alpha, sin alpha, d (n,) of
+    """The kernels' arguments after q: the chain arrays (chain_kernels.chain_arrays) of
     ``robot``, then the target's position p_d (3,) m and row-major rotation R_d (9,)."""
-    return (*kernels.dh_arrays(robot), kernels.kernel_array(target.position),
+    return (*chain_kernels.chain_arrays(robot), kernels.kernel_array(target.position),
             kernels.kernel_array(target.rotation, (9,)))  # fmt: skip
 
 
 def _tiny_args(n: int = 2) -> list:
     """Kernel arguments of an n-joint toy arm and target, to compile the kernels."""
-    return [np.zeros(n), np.ones(n), np.zeros(n), np.zeros(n), np.zeros(3), np.eye(3).ravel()]
+    return [*chain_kernels.tiny_chain(n), np.zeros(3), np.eye(3).ravel()]
 
 
 class _Model:

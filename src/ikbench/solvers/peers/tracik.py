@@ -1,13 +1,14 @@
 """TRAC-IK (Beeson & Ames 2015) as a peer solver ("TRAC-IK"), through the optional package
 ``pytracik`` (``pip install 'ikbench[peers]'``).
 
-The chain is the URDF :func:`ikbench.kinematics.urdf.robot_urdf` writes from the problem's DH robot
-and joint limits, so any configured arm works. One call of TRAC-IK's ``CartToJnt`` per run, from the
+The chain is the robot's URDF between its base and tip links: the file of a URDF robot (its limits
+are TRAC-IK's), or what :func:`ikbench.kinematics.urdf.robot_urdf` writes from a DH robot and its
+joint limits, so any configured arm works. One call of TRAC-IK's ``CartToJnt`` per run, from the
 seed (``initial_points[0]`` if given, else ``q0``: "home", "nominal" = midpoint of the limits,
 "random"; see :mod:`ikbench.solvers.peers._restarts`), with its own random restarts (KDL's Newton
 and an SQP run concurrently) until the per-axis twist error is <= ``epsilon`` or the timeout passes:
-``budget.time_limit`` if set, else ``timeout`` (s). ``solve_type`` is TRAC-IK's Speed | Distance
-| Manip1 | Manip2. stop_reason "tolerance" when TRAC-IK reports a solution, else "time_limit".
+``budget.time_limit`` if set, else ``timeout`` (s). ``solve_type`` is TRAC-IK's Speed | Distance |
+Manip1 | Manip2. stop_reason "tolerance" when TRAC-IK reports a solution, else "time_limit".
 TRAC-IK does not report its FK/Jacobian calls: ``evaluations`` is 0 and
 ``info["evaluations_counted"]`` False. ``time_s`` is the call alone (the target quaternion is
 computed before it). Without pytracik, :func:`tracik_module` raises
@@ -22,7 +23,6 @@ import time
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from ikbench.kinematics.urdf import BASE_LINK, TIP_LINK, robot_urdf
 from ikbench.solvers.base import Solver, as_generator
 from ikbench.solvers.peers._restarts import SEEDS, point_result, start_point
 
@@ -53,11 +53,11 @@ _CHAINS: dict[tuple, object] = {}
 def _chain(robot, timeout: float, epsilon: float, solve_type: str):
     """A cached pytracik.TRAC_IK for (robot's URDF, timeout, epsilon, solve type)."""
     module = tracik_module()
-    urdf = robot_urdf(robot)
-    key = (urdf, float(timeout), float(epsilon), solve_type)
+    urdf, base, tip = robot.urdf_text, robot.base_link, robot.tip_link
+    key = (urdf, base, tip, float(timeout), float(epsilon), solve_type)
     if key not in _CHAINS:
         kind = getattr(module.SolveType, solve_type)
-        _CHAINS[key] = module.TRAC_IK(BASE_LINK, TIP_LINK, urdf, timeout, epsilon, kind)
+        _CHAINS[key] = module.TRAC_IK(base, tip, urdf, timeout, epsilon, kind)
     return _CHAINS[key]
 
 

@@ -1,0 +1,331 @@
+"""Compiled (numba) kernels of the general serial chain (:mod:`ikbench.kinematics.chain`).
+
+The same kernels as :mod:`ikbench.kinematics.kernels` (population fitness, FK + Jacobian, the
+LM step data), for any chain of revolute and prismatic joints: the chain is passed as the four
+arrays of :func:`chain_arrays` in place of the DH arrays, ``codes`` (n,) (joint codes of
+:mod:`~ikbench.kinematics.chain`), ``axes`` (n, 3), ``origins`` (n, 12) (the top three rows of
+each O_k, row-major) and ``tip`` (12,) (the same of E). Same conventions: ``@njit(cache=True)``,
+no fastmath, one compiled signature per kernel (inputs through :func:`kernels.kernel_array`),
+no allocation in the population loop.
+
+The step of joint k is the DH kernel's, in the same floating-point order: apply O_k (p += R t,
+R <- R R_O), record the joint's origin and world axis, then the motion (for a +z axis exactly
+R <- R Rz(q)). On the chain of a DH table (O_{k+1} = E_k has rotation [[1,0,0],[0,ca,-sa],
+[0,sa,ca]] and translation (a, 0, d)), every product with an exact 0 or 1 adds nothing, so the
+results equal the DH kernels' bit for bit (tested), and the paper's numbers do not move.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ikbench.kinematics import kernels
+from ikbench.kinematics.kernels import (
+    PENALTY_NONE,
+    RESIDUAL_PHYSICAL,
+    _penalty,
+    _pose_residuals,
+    _split_work,
+    kernel_array,
+    workspace_size,
+)
+
+__all__ = [
+    "chain_arrays",
+    "tiny_chain",
+    "evaluate_population",
+    "fk_batch",
+    "fk_jacobian",
+    "jacobian_batch",
+    "pose_error_jacobian",
+    "warm_up",
+    "workspace_size",
+]
+
+
+def tiny_chain(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The chain arrays of a toy n-joint arm (every axis z, identity transforms): arguments
+    that compile a kernel taking a chain."""
+    identity = np.eye(4)[:3].ravel()
+    return np.zeros(n), np.tile([0.0, 0.0, 1.0], (n, 1)), np.tile(identity, (n, 1)), identity
+
+
+def chain_arrays(robot) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Writable C-contiguous float64 ``(codes (n,), axes (n, 3), origins (n, 12), tip (12,))``
+    of a robot's chain (a :class:`~ikbench.kinematics.chain.Chain` or a DHRobot)."""
+    chain = robot.chain
+    n = chain.n_joints
+    return (
+        kernel_array(chain.codes),
+        kernel_array(chain.axes),
+        kernel_array(chain.origins[:, :3, :], (n, 12)),
+        kernel_array(chain.tip[:3, :], (12,)),
+    )
+
+
+@njit(cache=True)
+def _frames(q, codes, axes, origins, tip, T, J, want_jacobian):
+    """Tip transform T (4, 4) of q (n,); if want_jacobian, also the Jacobian J (6, n).
+
+    Revolute column [w x (o_tip - o_k); w], prismatic [w; 0], w joint k's world axis.
+    """
+    x0, x1, x2 = 1.0, 0.0, 0.0
+    y0, y1, y2 = 0.0, 1.0, 0.0
+    z0, z1, z2 = 0.0, 0.0, 1.0
+    p0, p1, p2 = 0.0, 0.0, 0.0
+    n = q.shape[0]
+    for k in range(n + 1):
+        o = origins[k] if k < n else tip
+        # O: p += R t, then R <- R R_O (column j of R R_O = sum_i R_O[i, j] column_i).
+        p0 += o[3] * x0 + o[7] * y0 + o[11] * z0
+        p1 += o[3] * x1 + o[7] * y1 + o[11] * z1
+        p2 += o[3] * x2 + o[7] * y2 + o[11] * z2
+        x0, x1, x2, y0, y1, y2, z0, z1, z2 = (
+            o[0] * x0 + o[4] * y0 + o[8] * z0,
+            o[0] * x1 + o[4] * y1 + o[8] * z1,
+            o[0] * x2 + o[4] * y2 + o[8] * z2,
+            o[1] * x0 + o[5] * y0 + o[9] * z0,
+            o[1] * x1 + o[5] * y1 + o[9] * z1,
+            o[1] * x2 + o[5] * y2 + o[9] * z2,
+            o[2] * x0 + o[6] * y0 + o[10] * z0,
+            o[2] * x1 + o[6] * y1 + o[10] * z1,
+            o[2] * x2 + o[6] * y2 + o[10] * z2,
+        )
+        if k == n:
+            break
+        code = codes[k]
+        if code == 0.0:
+            w0, w1, w2 = z0, z1, z2
+        elif code == 1.0:
+            w0, w1, w2 = x0, x1, x2
+        elif code == 2.0:
+            w0, w1, w2 = y0, y1, y2
+        else:
+            a0, a1, a2 = axes[k, 0], axes[k, 1], axes[k, 2]
+            w0 = a0 * x0 + a1 * y0 + a2 * z0
+            w1 = a0 * x1 + a1 * y1 + a2 * z1
+            w2 = a0 * x2 + a1 * y2 + a2 * z2
+        if want_jacobian:  # origin and axis now; the cross product once the tip is known
+            J[0, k] = p0
+            J[1, k] = p1
+            J[2, k] = p2
+            J[3, k] = w0
+            J[4, k] = w1
+            J[5, k] = w2
+        if code == 4.0:  # prismatic: p += q w
+            p0 += q[k] * w0
+            p1 += q[k] * w1
+            p2 += q[k] * w2
+            continue
+        c = math.cos(q[k])
+        s = math.sin(q[k])
+        if code == 0.0:  # R Rz(q): x' = c x + s y, y' = c y - s x
+            x0, x1, x2, y0, y1, y2 = (
+                c * x0 + s * y0,
+                c * x1 + s * y1,
+                c * x2 + s * y2,
+                c * y0 - s * x0,
+                c * y1 - s * x1,
+                c * y2 - s * x2,
+            )
+        elif code == 1.0:  # R Rx(q): y' = c y + s z, z' = c z - s y
+            y0, y1, y2, z0, z1, z2 = (
+                c * y0 + s * z0,
+                c * y1 + s * z1,
+                c * y2 + s * z2,
+                c * z0 - s * y0,
+                c * z1 - s * y1,
+                c * z2 - s * y2,
+            )
+        elif code == 2.0:  # R Ry(q): x' = c x - s z, z' = c z + s x
+            x0, x1, x2, z0, z1, z2 = (
+                c * x0 - s * z0,
+                c * x1 - s * z1,
+                c * x2 - s * z2,
+                c * z0 + s * x0,
+                c * z1 + s * x1,
+                c * z2 + s * x2,
+            )
+        else:  # R M, M = c I + s [a]x + (1 - c) a a^T (Rodrigues), a the local unit axis
+            a0, a1, a2 = axes[k, 0], axes[k, 1], axes[k, 2]
+            t = 1.0 - c
+            m00, m01, m02 = c + t * a0 * a0, t * a0 * a1 - s * a2, t * a0 * a2 + s * a1
+            m10, m11, m12 = t * a1 * a0 + s * a2, c + t * a1 * a1, t * a1 * a2 - s * a0
+            m20, m21, m22 = t * a2 * a0 - s * a1, t * a2 * a1 + s * a0, c + t * a2 * a2
+            x0, x1, x2, y0, y1, y2, z0, z1, z2 = (
+                m00 * x0 + m10 * y0 + m20 * z0,
+                m00 * x1 + m10 * y1 + m20 * z1,
+                m00 * x2 + m10 * y2 + m20 * z2,
+                m01 * x0 + m11 * y0 + m21 * z0,
+                m01 * x1 + m11 * y1 + m21 * z1,
+                m01 * x2 + m11 * y2 + m21 * z2,
+                m02 * x0 + m12 * y0 + m22 * z0,
+                m02 * x1 + m12 * y1 + m22 * z1,
+                m02 * x2 + m12 * y2 + m22 * z2,
+            )
+    T[0, 0], T[1, 0], T[2, 0], T[3, 0] = x0, x1, x2, 0.0
+    T[0, 1], T[1, 1], T[2, 1], T[3, 1] = y0, y1, y2, 0.0
+    T[0, 2], T[1, 2], T[2, 2], T[3, 2] = z0, z1, z2, 0.0
+    T[0, 3], T[1, 3], T[2, 3], T[3, 3] = p0, p1, p2, 1.0
+    if want_jacobian:
+        for k in range(n):
+            w0, w1, w2 = J[3, k], J[4, k], J[5, k]
+            if codes[k] == 4.0:
+                J[0, k], J[1, k], J[2, k] = w0, w1, w2
+                J[3, k] = J[4, k] = J[5, k] = 0.0
+                continue
+            r0, r1, r2 = p0 - J[0, k], p1 - J[1, k], p2 - J[2, k]
+            J[0, k] = w1 * r2 - w2 * r1
+            J[1, k] = w2 * r0 - w0 * r2
+            J[2, k] = w0 * r1 - w1 * r0
+
+
+@njit(cache=True)
+def _check_chain(n, codes, axes, origins, tip):
+    if codes.shape[0] != n or axes.shape[0] != n or axes.shape[1] != 3:
+        raise ValueError("codes must have shape (n,) and axes (n, 3)")
+    if origins.shape[0] != n or origins.shape[1] != 12 or tip.shape[0] != 12:
+        raise ValueError("origins must have shape (n, 12) and tip (12,)")
+
+
+@njit(cache=True)
+def _check_single(q, codes, axes, origins, tip, T, J):
+    """Validate one-configuration buffers; returns True (a runtime value: one signature)."""
+    n = q.shape[0]
+    _check_chain(n, codes, axes, origins, tip)
+    if T.shape[0] != 4 or T.shape[1] != 4 or J.shape[0] != 6 or J.shape[1] != n:
+        raise ValueError("T must have shape (4, 4) and J shape (6, n)")
+    return n >= 0
+
+
+@njit(cache=True)
+def fk_jacobian(q, codes, axes, origins, tip, T, J):
+    """Tip pose T (4, 4) and geometric Jacobian J (6, n) (base frame; rows 0-2 m/rad or m/m,
+    rows 3-5 rad/rad) of one configuration q (n,), into preallocated buffers. ValueError on
+    mismatched shapes."""
+    _frames(q, codes, axes, origins, tip, T, J, _check_single(q, codes, axes, origins, tip, T, J))
+
+
+@njit(cache=True)
+def pose_error_jacobian(q, codes, axes, origins, tip, p_target, R_target, T, J, e):
+    """LM step data for one q (n,): T (4, 4), J (6, n) and e (6,) = [e_p; e_o] (eq. 14), as
+    :func:`ikbench.kinematics.kernels.pose_error_jacobian`."""
+    if p_target.shape[0] != 3 or R_target.shape[0] != 9 or e.shape[0] != 6:
+        raise ValueError("pose_error_jacobian needs p_target (3,), R_target (9,) and e (6,)")
+    _frames(q, codes, axes, origins, tip, T, J, _check_single(q, codes, axes, origins, tip, T, J))
+    for i in range(3):
+        e[i] = p_target[i] - T[i, 3]
+        e[3 + i] = 0.0
+    for j in range(3):  # column j of R(q) crossed with column j of R_d
+        c0, c1, c2 = T[0, j], T[1, j], T[2, j]
+        d0, d1, d2 = R_target[j], R_target[3 + j], R_target[6 + j]
+        e[3] += 0.5 * (c1 * d2 - c2 * d1)
+        e[4] += 0.5 * (c2 * d0 - c0 * d2)
+        e[5] += 0.5 * (c0 * d1 - c1 * d0)
+
+
+@njit(cache=True)
+def evaluate_population(
+    pop,
+    codes,
+    axes,
+    origins,
+    tip,
+    p_target,
+    R_target,
+    penalty_code,
+    eta,
+    eps,
+    residual_code,
+    length_scale,
+    fitness_out,
+    f_pose_out,
+    work,
+):
+    """Search fitness and reported objective of every row of ``pop`` (N, n); no allocation.
+
+    The arguments after the chain arrays are those of
+    :func:`ikbench.kinematics.kernels.evaluate_population` (same codes, same outputs).
+    """
+    n = pop.shape[1]
+    _check_chain(n, codes, axes, origins, tip)
+    if p_target.shape[0] != 3 or R_target.shape[0] != 9:
+        raise ValueError("p_target must have shape (3,) and R_target (9,)")
+    if fitness_out.shape[0] != pop.shape[0] or f_pose_out.shape[0] != pop.shape[0]:
+        raise ValueError("fitness_out and f_pose_out must have shape (N,)")
+    for r in range(pop.shape[0]):
+        for k in range(n):
+            if not math.isfinite(pop[r, k]):
+                raise ValueError("population contains NaN or inf joint values")
+    T, J, W, scratch, G = _split_work(work, n)
+    need_jacobian = penalty_code != PENALTY_NONE
+    for r in range(pop.shape[0]):
+        _frames(pop[r], codes, axes, origins, tip, T, J, need_jacobian)
+        ep2, eR2, angle = _pose_residuals(T, p_target, R_target)
+        if residual_code == RESIDUAL_PHYSICAL:
+            fitness = ep2 + (length_scale * angle) ** 2
+        else:
+            fitness = ep2 + eR2
+        if need_jacobian:
+            fitness += _penalty(J, W, scratch, G, penalty_code, eta, eps)
+        fitness_out[r] = fitness
+        f_pose_out[r] = math.sqrt(ep2 + eR2)
+
+
+@njit(cache=True)
+def fk_batch(qs, codes, axes, origins, tip, out):
+    """Tip pose of every row of qs (N, n) into out (N, 4, 4) (the batched :func:`fk_jacobian`,
+    no Jacobian)."""
+    n = qs.shape[1]
+    _check_chain(n, codes, axes, origins, tip)
+    if out.shape[0] != qs.shape[0] or out.shape[1] != 4 or out.shape[2] != 4:
+        raise ValueError("out must have shape (N, 4, 4)")
+    J = np.empty((6, n))
+    for r in range(qs.shape[0]):
+        _frames(qs[r], codes, axes, origins, tip, out[r], J, False)
+
+
+@njit(cache=True)
+def jacobian_batch(qs, codes, axes, origins, tip, out):
+    """Geometric Jacobian of every row of qs (N, n) into out (N, 6, n) (base frame)."""
+    n = qs.shape[1]
+    _check_chain(n, codes, axes, origins, tip)
+    if out.shape[0] != qs.shape[0] or out.shape[1] != 6 or out.shape[2] != n:
+        raise ValueError("out must have shape (N, 6, n)")
+    T = np.empty((4, 4))
+    for r in range(qs.shape[0]):
+        _frames(qs[r], codes, axes, origins, tip, T, out[r], True)
+
+
+def warm_up() -> None:
+    """Compile (or load from the cache) every chain kernel on tiny inputs (every joint code),
+    after :func:`ikbench.kinematics.kernels.warm_up` (which it calls first)."""
+    kernels.warm_up()
+    n = 5
+    rng = np.random.default_rng(0)
+    codes = np.array([0.0, 1.0, 2.0, 3.0, 4.0])
+    axes = np.array([[0, 0, 1], [1, 0, 0], [0, 1, 0], [0.6, 0.0, 0.8], [0, 0, 1]], dtype=float)
+    origins = rng.uniform(-0.2, 0.2, (n, 12))
+    tip = rng.uniform(-0.2, 0.2, 12)
+    q = rng.uniform(-1.0, 1.0, n)
+    T, J, e = np.empty((4, 4)), np.empty((6, n)), np.empty(6)
+    p_target, R_target = np.zeros(3), np.eye(3).ravel()
+    fk_jacobian(q, codes, axes, origins, tip, T, J)
+    fk_batch(q.reshape(1, n), codes, axes, origins, tip, np.empty((1, 4, 4)))
+    jacobian_batch(q.reshape(1, n), codes, axes, origins, tip, np.empty((1, 6, n)))
+    pose_error_jacobian(q, codes, axes, origins, tip, p_target, R_target, T, J, e)
+    for target in (p_target, R_target):  # ... and with a Pose's read-only target arrays
+        target.setflags(write=False)
+    pose_error_jacobian(q, codes, axes, origins, tip, p_target, R_target, T, J, e)
+    p_target, R_target = np.zeros(3), np.eye(3).ravel()
+    pop = rng.uniform(-1.0, 1.0, (2, n))
+    fitness, f_pose, work = np.empty(2), np.empty(2), np.empty(workspace_size(n))
+    for penalty in (kernels.PENALTY_NONE, kernels.PENALTY_BARRIER, kernels.PENALTY_SMOOTH):
+        for residual in (kernels.RESIDUAL_MATRIX, kernels.RESIDUAL_PHYSICAL):
+            evaluate_population(
+                pop, codes, axes, origins, tip, p_target, R_target, penalty, 1000.0, 1e-4,
+                residual, 0.25, fitness, f_pose, work,
+            )  # fmt: skip

@@ -1,0 +1,320 @@
+"""Robots from URDF: the chain model, its compiled kernels against Pinocchio, DH = URDF bit for
+bit, the shipped registry, 7-joint arms solved by every local peer, and bad input."""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import pytest
+
+from conftest import config_error
+from ikbench.kinematics import chain_kernels, kernels
+from ikbench.kinematics.chain import ChainError
+from ikbench.kinematics.objective import PoseProblem
+from ikbench.kinematics.pose import Pose
+from ikbench.kinematics.robots import load_robot, registry_robot
+from ikbench.kinematics.urdf import robot_urdf
+from ikbench.kinematics.urdf_load import INSTALL_HINTS, load_urdf_chain
+from ikbench.setup.checks import check_workflow_config
+from ikbench.solvers.base import Budget
+from ikbench.solvers.peers._restarts import _Checker
+from ikbench.solvers.registry import get_solver
+
+pin = pytest.importorskip("pinocchio")  # the test extra installs it (pyproject: test)
+pytest.importorskip("rtbdata")  # the robots extra (CI installs it)
+
+
+@pytest.fixture(scope="module")
+def robots(config) -> dict:
+    return {name: registry_robot(config, name) for name in config["robots"]}
+
+
+def _pinocchio(robot):
+    """(model, data, frame ids of base and tip) of the robot's URDF read by Pinocchio."""
+    model = pin.buildModelFromXML(robot.urdf_text)
+    return (
+        model,
+        model.createData(),
+        model.getFrameId(robot.base_link),
+        model.getFrameId(robot.tip_link),
+    )
+
+
+def _pinocchio_q(model, robot, q):
+    """Pinocchio's configuration vector with the chain's joints at q (continuous: cos, sin)."""
+    qp = pin.neutral(model)
+    for k, name in enumerate(robot.chain.joint_names):
+        joint = model.joints[model.getJointId(name)]
+        if joint.nq == 2:
+            qp[joint.idx_q : joint.idx_q + 2] = np.cos(q[k]), np.sin(q[k])
+        else:
+            qp[joint.idx_q] = q[k]
+    return qp
+
+
+def _pinocchio_fk_jacobian(robot, q):
+    """Tip pose in the base frame (4, 4) and the base-frame geometric Jacobian (6, n)."""
+    model, data, base, tip = _pinocchio(robot)
+    qp = _pinocchio_q(model, robot, q)
+    pin.computeJointJacobians(model, data, qp)
+    pin.updateFramePlacements(model, data)
+    base_pose = data.oMf[base]
+    T = (base_pose.inverse() * data.oMf[tip]).homogeneous
+    J = pin.getFrameJacobian(model, data, tip, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+    R = base_pose.rotation.T
+    columns = [model.joints[model.getJointId(n)].idx_v for n in robot.chain.joint_names]
+    J = J[:, columns]
+    return T, np.vstack([R @ J[:3], R @ J[3:]])
+
+
+def test_every_shipped_robot_has_the_files_joints_and_limits(robots):
+    """Joint names, count and limits of every registry robot are those Pinocchio reads from the
+    same document along the path from the tip's joint up to the base."""
+    assert sorted(robots) == sorted(
+        ["UR3", "UR5", "UR10", "iiwa14", "panda", "irb140", "kr16", "kr120", "kr210", "puma560"]
+    )
+    for name, robot in robots.items():
+        model, _, base, tip = _pinocchio(robot)
+        path, joint = [], model.frames[tip].parentJoint
+        while joint != model.frames[base].parentJoint:
+            path.append(model.names[joint])
+            joint = model.parents[joint]
+        assert tuple(path[::-1]) == robot.chain.joint_names, name
+        ids = [model.joints[model.getJointId(j)].idx_q for j in robot.chain.joint_names]
+        np.testing.assert_array_equal(model.lowerPositionLimit[ids], robot.lower, err_msg=name)
+        np.testing.assert_array_equal(model.upperPositionLimit[ids], robot.upper, err_msg=name)
+    assert robots["iiwa14"].n_joints == robots["panda"].n_joints == 7
+    assert robots["iiwa14"].upper[6] == pytest.approx(3.0541)  # joint_a7 in the file
+
+
+def test_fk_and_jacobian_match_pinocchio_on_every_shipped_robot(robots):
+    rng = np.random.default_rng(18)
+    for name, robot in robots.items():
+        for q in rng.uniform(robot.lower, robot.upper, (10, robot.n_joints)):
+            T_ref, J_ref = _pinocchio_fk_jacobian(robot, q)
+            chain = robot.chain
+            compiled, reference = (
+                (robot.fk(q), robot.jacobian(q)),
+                (
+                    chain.reference_fk(q),
+                    chain.reference_jacobian(q),
+                ),
+            )
+            for T, J in (compiled, reference):
+                np.testing.assert_allclose(T, T_ref, rtol=0, atol=1e-12, err_msg=name)
+                np.testing.assert_allclose(J, J_ref, rtol=0, atol=1e-12, err_msg=name)
+
+
+SYNTHETIC = """<robot name="synthetic">
+  <link name="world"/><link name="base"/><link name="a"/><link name="a_fixed"/><link name="b"/>
+  <link name="c"/><link name="d"/><link name="e"/><link name="tool"/><link name="side"/>
+  <joint name="mount" type="fixed"><parent link="world"/><child link="base"/>
+    <origin xyz="0.1 -0.2 0.3" rpy="0.3 -0.2 0.1"/></joint>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="a"/>
+    <origin xyz="0 0 0.2" rpy="0 0 0.4"/><axis xyz="0 0 -1"/>
+    <limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="spacer" type="fixed"><parent link="a"/><child link="a_fixed"/>
+    <origin xyz="0.05 0.01 0" rpy="1.2 0 0"/></joint>
+  <joint name="j2" type="prismatic"><parent link="a_fixed"/><child link="b"/>
+    <origin xyz="0.1 0 0" rpy="0 0.5 0"/><axis xyz="0 1 0"/>
+    <limit lower="-0.1" upper="0.4" effort="1" velocity="1"/></joint>
+  <joint name="j3" type="continuous"><parent link="b"/><child link="c"/>
+    <origin xyz="0 0.2 0.1" rpy="-0.7 0.2 1.1"/><axis xyz="0.6 0 0.8"/></joint>
+  <joint name="j4" type="revolute"><parent link="c"/><child link="d"/>
+    <origin xyz="0.3 0 0" rpy="0 0 0"/><axis xyz="1 0 0"/>
+    <limit lower="-1" upper="1.5" effort="1" velocity="1"/></joint>
+  <joint name="j5" type="revolute"><parent link="d"/><child link="e"/>
+    <origin xyz="0 0 0.15" rpy="0.1 0.2 0.3"/><axis xyz="0 1 0"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="flange" type="fixed"><parent link="e"/><child link="tool"/>
+    <origin xyz="0 0 0.08" rpy="0 1.5707963267948966 0"/></joint>
+  <joint name="branch" type="fixed"><parent link="base"/><child link="side"/></joint>
+</robot>
+"""
+
+
+@pytest.fixture
+def synthetic(tmp_path):
+    path = tmp_path / "synthetic.urdf"
+    path.write_text(SYNTHETIC)
+    return path
+
+
+def test_every_joint_kind_folds_and_moves_as_pinocchio_says(synthetic):
+    """Fixed joints before, between and after movable ones; -z, x, y and general axes;
+    prismatic and continuous joints; a side branch off the path."""
+    chain = load_urdf_chain(str(synthetic), "world", "tool", continuous_range=(-3.0, 3.0))
+    assert chain.joint_names == ("j1", "j2", "j3", "j4", "j5")
+    assert chain.prismatic == (False, True, False, False, False)
+    np.testing.assert_array_equal(chain.codes, [3.0, 4.0, 3.0, 1.0, 2.0])
+    np.testing.assert_array_equal(chain.lower, [-2.0, -0.1, -3.0, -1.0, -3.0])
+    np.testing.assert_array_equal(chain.upper, [2.0, 0.4, 3.0, 1.5, 3.0])
+    rng = np.random.default_rng(3)
+    for q in rng.uniform(chain.lower, chain.upper, (20, 5)):
+        T_ref, J_ref = _pinocchio_fk_jacobian(chain, q)
+        np.testing.assert_allclose(chain.fk(q), T_ref, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(chain.jacobian(q), J_ref, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(chain.reference_fk(q), T_ref, rtol=0, atol=1e-12)
+    sub = load_urdf_chain(str(synthetic), "a_fixed", "d")  # a chain from a middle link
+    assert sub.joint_names == ("j2", "j3", "j4")
+
+
+def _ur3_pair(ur3, tmp_path):
+    path = tmp_path / "ur3.urdf"
+    path.write_text(robot_urdf(ur3))
+    urdf = load_robot(
+        {"urdf": str(path), "base_link": "base_link", "tip_link": "flange", "name": "UR3",
+         "home_deg": np.degrees(ur3.home).tolist()}
+    )  # fmt: skip
+    return ur3, urdf
+
+
+def test_dh_chain_kernels_equal_the_dh_kernels_bit_for_bit(ur3):
+    """On a DH table's chain, every product with an exact 0 or 1 adds nothing: the general
+    kernels give the DH kernels' bits, so the paper's numbers do not move."""
+    dh, chain = kernels.dh_arrays(ur3), chain_kernels.chain_arrays(ur3)
+    rng = np.random.default_rng(0)
+    T1, J1, T2, J2, e1, e2 = (np.empty(s) for s in [(4, 4), (6, 6)] * 2 + [6, 6])
+    p, R = rng.uniform(-0.3, 0.3, 3), np.eye(3).ravel().copy()
+    for q in rng.uniform(-np.pi, np.pi, (500, 6)):
+        kernels.pose_error_jacobian(q, *dh, p, R, T1, J1, e1)
+        chain_kernels.pose_error_jacobian(q, *chain, p, R, T2, J2, e2)
+        assert T1.tobytes() == T2.tobytes() and J1.tobytes() == J2.tobytes()
+        assert e1.tobytes() == e2.tobytes()
+    pop = rng.uniform(-np.pi, np.pi, (64, 6))
+    work = np.empty(kernels.workspace_size(6))
+    for penalty in (kernels.PENALTY_NONE, kernels.PENALTY_BARRIER, kernels.PENALTY_SMOOTH):
+        for residual in (kernels.RESIDUAL_MATRIX, kernels.RESIDUAL_PHYSICAL):
+            out = [np.empty(64) for _ in range(4)]
+            args = (p, R, penalty, 1e3, 0.05, residual, 0.25)
+            kernels.evaluate_population(pop, *dh, *args, out[0], out[1], work)
+            chain_kernels.evaluate_population(pop, *chain, *args, out[2], out[3], work)
+            assert out[0].tobytes() == out[2].tobytes() and out[1].tobytes() == out[3].tobytes()
+
+
+@pytest.mark.parametrize("solver", ["PSO", "GWO+LM", "LM", "LSQ-LM-jit", "LM-restarts"])
+def test_ur3_from_dh_and_from_its_urdf_give_the_same_runs_bit_for_bit(
+    ur3, paper_poses, tmp_path, solver
+):
+    dh, urdf = _ur3_pair(ur3, tmp_path)
+    for name in ("chain_arrays",):
+        for a, b in zip(getattr(chain_kernels, name)(dh), getattr(chain_kernels, name)(urdf),
+                        strict=True):  # fmt: skip
+            assert a.tobytes() == b.tobytes()
+    budget = Budget(population=12, max_iterations=30, stagnation=None)
+    for pose in paper_poses.values():
+        results = [
+            get_solver(solver).solve(PoseProblem(robot, pose), None, budget, 7)
+            for robot in (dh, urdf)
+        ]
+        a, b = results
+        assert a.q.tobytes() == b.q.tobytes(), pose.name
+        assert a.best_f_pose.tobytes() == b.best_f_pose.tobytes()
+        assert (a.fitness, a.evaluations, a.stop_reason) == (
+            b.fitness,
+            b.evaluations,
+            b.stop_reason,
+        )
+
+
+def _iiwa_target(robot, seed: int) -> tuple[np.ndarray, Pose]:
+    q_star = np.random.default_rng(seed).uniform(robot.lower, robot.upper)
+    T = robot.fk(q_star)
+    return q_star, Pose(name="q_star", position=T[:3, 3], rotation=T[:3, :3])
+
+
+@pytest.mark.parametrize("solver", ["LM-restarts", "LSQ-LM", "LSQ-LM-jit", "TRAC-IK"])
+def test_each_peer_solves_a_known_pose_on_a_7_joint_arm(robots, solver):
+    """Target FK(q*) of a random q* in the iiwa's limits, nominal start, TRAC-IK's 1e-5 per
+    axis: each peer ends within the limits and within the tolerance (the compiled per-axis
+    check, against an FK independent of the solver's own bookkeeping)."""
+    if solver == "TRAC-IK":
+        pytest.importorskip("pytracik")
+    robot = robots["iiwa14"]
+    for seed in range(3):
+        _, target = _iiwa_target(robot, seed)
+        problem = PoseProblem(robot, target)
+        result = get_solver(solver).solve(problem, None, Budget(time_limit=0.5), seed)
+        assert np.all(result.q >= robot.lower) and np.all(result.q <= robot.upper)
+        assert _Checker(problem)(result.q) <= 1e-5, (solver, seed)
+        T_ref, _ = _pinocchio_fk_jacobian(robot, result.q)
+        np.testing.assert_allclose(T_ref[:3, 3], target.position, atol=2e-5)
+
+
+# ---------------------------------------------------------------------------- bad input
+def _joint(name, kind, parent, child, extra=""):
+    return (f'<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'
+            f"{extra}</joint>")  # fmt: skip
+
+
+LIMIT = '<limit lower="-1" upper="1" effort="1" velocity="1"/>'
+MIMIC = '<mimic joint="j1"/>'
+LINKS = '<link name="base"/><link name="l1"/><link name="tip"/>'
+BAD_URDFS = {
+    "does not parse": ("<robot name='r'><link name='base'></robot>", "does not parse as XML"),
+    "tip not below base": (
+        f"<robot name='r'>{LINKS}{_joint('j1', 'revolute', 'base', 'l1', LIMIT)}"
+        f"{_joint('j2', 'revolute', 'base', 'tip', LIMIT)}</robot>",
+        "tip_link 'tip' is not below base_link 'l1'",
+    ),
+    "unsupported joint": (
+        f"<robot name='r'>{LINKS}{_joint('j1', 'floating', 'base', 'l1')}"
+        f"{_joint('j2', 'revolute', 'l1', 'tip', LIMIT)}</robot>",
+        "<joint name='j1' type='floating'>: unsupported joint type",
+    ),
+    "no movable joint": (
+        f"<robot name='r'>{LINKS}{_joint('j1', 'fixed', 'base', 'l1')}"
+        f"{_joint('j2', 'fixed', 'l1', 'tip')}</robot>",
+        "has no movable joint",
+    ),
+    "missing limits": (
+        f"<robot name='r'>{LINKS}{_joint('j1', 'revolute', 'base', 'l1', LIMIT)}"
+        f"{_joint('j2', 'revolute', 'l1', 'tip')}</robot>",
+        "<joint name='j2' type='revolute'>: <limit> needs lower and upper",
+    ),
+    "mimic": (
+        f"<robot name='r'>{LINKS}{_joint('j1', 'revolute', 'base', 'l1', LIMIT)}"
+        f"{_joint('j2', 'revolute', 'l1', 'tip', LIMIT + MIMIC)}</robot>",
+        "<joint name='j2' type='revolute'>: mimics joint 'j1'",
+    ),
+    "closed chain": (
+        f"<robot name='r'>{LINKS}{_joint('j1', 'revolute', 'base', 'l1', LIMIT)}"
+        f"{_joint('j2', 'revolute', 'l1', 'tip', LIMIT)}"
+        f"{_joint('j3', 'revolute', 'base', 'tip', LIMIT)}</robot>",
+        "is already the child of joint 'j2' (a closed chain",
+    ),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_URDFS))
+def test_a_bad_urdf_stops_the_config_check_in_one_line(config, tmp_path, case):
+    """Before any job: the workflow's config check names the key, the file, the element and
+    the problem, on one line."""
+    text, problem = BAD_URDFS[case]
+    path = tmp_path / "bad.urdf"
+    path.write_text(text)
+    base = "l1" if case == "tip not below base" else "base"
+    cfg = copy.deepcopy(config)
+    cfg["robot"] = {"name": "bad", "urdf": str(path), "base_link": base, "tip_link": "tip"}
+    message = config_error(check_workflow_config, cfg, "config key robot:", str(path), problem)
+    assert "\n" not in message
+
+
+def test_a_bad_registry_robot_is_named_by_its_key(config, synthetic):
+    cfg = copy.deepcopy(config)
+    cfg["robots"]["broken"] = {"urdf": str(synthetic), "base_link": "tool", "tip_link": "world"}
+    config_error(check_workflow_config, cfg, "config key robots.broken:", "is not below")
+
+
+def test_a_missing_robot_package_names_the_extra_to_install(monkeypatch):
+    monkeypatch.setitem(INSTALL_HINTS, "no_such_robots_module", "pip install 'ikbench[robots]'")
+    with pytest.raises(ChainError, match=r"not installed; pip install 'ikbench\[robots\]'"):
+        load_urdf_chain("no_such_robots_module:arm.urdf", "base", "tip")
+
+
+def test_unknown_links_and_files_are_named(synthetic, tmp_path):
+    with pytest.raises(ChainError, match="tip_link 'nope' is not a <link> of robot 'synthetic'"):
+        load_urdf_chain(str(synthetic), "world", "nope")
+    with pytest.raises(ChainError, match="no such file"):
+        load_urdf_chain(str(tmp_path / "absent.urdf"), "a", "b")
