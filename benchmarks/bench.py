@@ -28,7 +28,7 @@ import yaml
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
-from ikbench.kinematics import kernels  # noqa: E402
+from ikbench.kinematics import chain_kernels, kernels  # noqa: E402
 from ikbench.kinematics.objective import Penalty, PoseProblem  # noqa: E402
 from ikbench.kinematics.pose import Pose, poses_from_config  # noqa: E402
 from ikbench.kinematics.robot import DHRobot  # noqa: E402
@@ -89,7 +89,7 @@ POPULATION = 30
 def _kernel_call(problem: PoseProblem, pop: np.ndarray, fitness, f_pose) -> Callable[[], None]:
     """The raw kernel call PoseProblem.evaluate makes, without its Python checks."""
     args = (pop, *problem._args, *problem._params, fitness, f_pose, problem._work)
-    return lambda: kernels.evaluate_population(*args)
+    return lambda: chain_kernels.evaluate_population(*args)
 
 
 @section("fitness")
@@ -142,6 +142,64 @@ def bench_fitness(ctx: Context) -> list[Row]:
             "reference scale only",
         )
     )
+    return rows
+
+
+# ----------------------------------------------------------------------------- chain
+def _chain_robots(ctx: Context, tmp: Path) -> list[tuple[str, object]]:
+    """(label, robot): the UR3 from DH, from the URDF written from it, and every 7-joint arm of
+    the registry (skipped when the robots extra is missing)."""
+    from ikbench.kinematics.robots import load_robot, registry_robot
+    from ikbench.kinematics.urdf import robot_urdf
+
+    path = tmp / "ur3.urdf"
+    path.write_text(robot_urdf(ctx.robot))
+    urdf = load_robot({"urdf": str(path), "base_link": "base_link", "tip_link": "flange"})
+    robots = [("UR3 from DH", ctx.robot), ("UR3 from URDF", urdf)]
+    for name in ctx.config.get("robots") or {}:
+        try:
+            robot = registry_robot(ctx.config, name)
+        except ValueError as exc:  # e.g. rtb-data not installed
+            print(f"chain: skipping {name}: {exc}", file=sys.stderr)
+            continue
+        if robot.n_joints == 7:
+            robots.append((f"{name} (7 joints, URDF)", robot))
+    return robots
+
+
+@section("chain")
+def bench_chain(ctx: Context) -> list[Row]:
+    """Population fitness (barrier penalty, 30 candidates) per candidate: the DH kernel on the
+    UR3's DH arrays, and the general chain kernel on the UR3 from DH, from its URDF and on the
+    7-joint arms. The issue's bar: UR3 from URDF within 1.3x of the DH kernel."""
+    import tempfile
+
+    rng = np.random.default_rng(ctx.seed)
+    fitness, f_pose = np.empty(POPULATION), np.empty(POPULATION)
+    work = np.empty(kernels.workspace_size(7))
+    rows = []
+    target = ctx.poses["near_singular"]
+    dh_problem = PoseProblem(ctx.robot, target, Penalty("barrier"))
+    pop = rng.uniform(ctx.robot.lower, ctx.robot.upper, (POPULATION, 6))
+    dh_args = (pop, *kernels.dh_arrays(ctx.robot), *dh_problem._args[4:], *dh_problem._params)
+    dh = median_seconds(
+        lambda: kernels.evaluate_population(*dh_args, fitness, f_pose, work), ctx.repeats
+    )
+    per = 1e6 / POPULATION
+    rows.append(Row("chain", "DH kernel, UR3", dh * per, "candidate", ctx.repeats, "reference"))
+    with tempfile.TemporaryDirectory() as tmp:
+        robots = _chain_robots(ctx, Path(tmp))
+    for label, robot in robots:
+        if label.startswith("UR3"):  # the DH row's target and candidates
+            problem, candidates = PoseProblem(robot, target, Penalty("barrier")), pop
+        else:
+            T = robot.fk(rng.uniform(robot.lower, robot.upper))
+            problem = PoseProblem(robot, Pose("q*", T[:3, 3], T[:3, :3]), Penalty("barrier"))
+            candidates = rng.uniform(robot.lower, robot.upper, (POPULATION, robot.n_joints))
+        seconds = median_seconds(_kernel_call(problem, candidates, fitness, f_pose), ctx.repeats)
+        note = f"{seconds / dh:.2f}x the DH kernel"
+        rows.append(Row("chain", f"chain kernel, {label}", seconds * per, "candidate",
+                        ctx.repeats, note))  # fmt: skip
     return rows
 
 
@@ -434,7 +492,7 @@ def main(argv=None) -> int:
     config = yaml.safe_load(args.config.read_text())
     robot = DHRobot.from_config(config["robot"])
     poses = poses_from_config(config["poses"])
-    kernels.warm_up()
+    chain_kernels.warm_up()
     ctx = Context(robot, poses, config, args.repeats, args.seed)
     rows = [row for name in args.only for row in SECTIONS[name](ctx)]
     print_table(rows)

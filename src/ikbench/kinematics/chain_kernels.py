@@ -3,8 +3,9 @@
 The same kernels as :mod:`ikbench.kinematics.kernels` (population fitness, FK + Jacobian, the
 LM step data), for any chain of revolute and prismatic joints: the chain is passed as the four
 arrays of :func:`chain_arrays` in place of the DH arrays, ``codes`` (n,) (joint codes of
-:mod:`~ikbench.kinematics.chain`), ``axes`` (n, 3), ``origins`` (n, 12) (the top three rows of
-each O_k, row-major) and ``tip`` (12,) (the same of E). Same conventions: ``@njit(cache=True)``,
+:mod:`~ikbench.kinematics.chain`), ``axes`` (n, 3), ``origins`` (n, 13) (the top three rows of
+each O_k, row-major, and the kind of its rotation, :func:`fixed_row`) and ``tip`` (13,) (the same
+of E). Same conventions: ``@njit(cache=True)``,
 no fastmath, one compiled signature per kernel (inputs through :func:`kernels.kernel_array`),
 no allocation in the population loop.
 
@@ -49,21 +50,76 @@ __all__ = [
 def tiny_chain(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The chain arrays of a toy n-joint arm (every axis z, identity transforms): arguments
     that compile a kernel taking a chain."""
-    identity = np.eye(4)[:3].ravel()
+    identity = fixed_row(np.eye(4))
     return np.zeros(n), np.tile([0.0, 0.0, 1.0], (n, 1)), np.tile(identity, (n, 1)), identity
 
 
+ROTATION_GENERAL = 0.0
+ROTATION_IDENTITY = 1.0
+ROTATION_X = 2.0
+
+
+def fixed_row(T: np.ndarray) -> np.ndarray:
+    """(13,): the top three rows of a fixed transform T (4, 4), row-major, then the kind of its
+    rotation: ROTATION_IDENTITY, ROTATION_X (rows 0 and column 0 those of I, R[2, 2] = R[1, 1]
+    and R[1, 2] = -R[2, 1], as a DH twist) or ROTATION_GENERAL (exact comparisons)."""
+    R = T[:3, :3]
+    if np.array_equal(R, np.eye(3)):
+        kind = ROTATION_IDENTITY
+    elif (
+        R[0, 0] == 1.0 and R[0, 1] == R[0, 2] == R[1, 0] == R[2, 0] == 0.0
+        and R[2, 2] == R[1, 1] and R[1, 2] == -R[2, 1]
+    ):  # fmt: skip
+        kind = ROTATION_X
+    else:
+        kind = ROTATION_GENERAL
+    return np.append(T[:3, :].ravel(), kind)
+
+
 def chain_arrays(robot) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Writable C-contiguous float64 ``(codes (n,), axes (n, 3), origins (n, 12), tip (12,))``
+    """Writable C-contiguous float64 ``(codes (n,), axes (n, 3), origins (n, 13), tip (13,))``
     of a robot's chain (a :class:`~ikbench.kinematics.chain.Chain` or a DHRobot)."""
     chain = robot.chain
-    n = chain.n_joints
     return (
         kernel_array(chain.codes),
         kernel_array(chain.axes),
-        kernel_array(chain.origins[:, :3, :], (n, 12)),
-        kernel_array(chain.tip[:3, :], (12,)),
+        kernel_array([fixed_row(O) for O in chain.origins]),
+        kernel_array(fixed_row(chain.tip)),
     )
+
+
+@njit(cache=True, inline="always")
+def _fixed(o, x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2):
+    """Frame (x, y, z, p) times the fixed transform row ``o`` (13,) (:func:`fixed_row`)."""
+    # O: p += R t, then R <- R R_O (column j of R R_O = sum_i R_O[i, j] column_i);
+    # R_O = I and R_O = Rx (a DH link's twist) skip the products with exact 0 and 1.
+    p0 += o[3] * x0 + o[7] * y0 + o[11] * z0
+    p1 += o[3] * x1 + o[7] * y1 + o[11] * z1
+    p2 += o[3] * x2 + o[7] * y2 + o[11] * z2
+    kind = o[12]
+    if kind == ROTATION_X:  # y' = c y + s z, z' = c z - s y
+        c, s = o[5], o[9]
+        y0, y1, y2, z0, z1, z2 = (
+            c * y0 + s * z0,
+            c * y1 + s * z1,
+            c * y2 + s * z2,
+            c * z0 - s * y0,
+            c * z1 - s * y1,
+            c * z2 - s * y2,
+        )
+    elif kind == ROTATION_GENERAL:
+        x0, x1, x2, y0, y1, y2, z0, z1, z2 = (
+            o[0] * x0 + o[4] * y0 + o[8] * z0,
+            o[0] * x1 + o[4] * y1 + o[8] * z1,
+            o[0] * x2 + o[4] * y2 + o[8] * z2,
+            o[1] * x0 + o[5] * y0 + o[9] * z0,
+            o[1] * x1 + o[5] * y1 + o[9] * z1,
+            o[1] * x2 + o[5] * y2 + o[9] * z2,
+            o[2] * x0 + o[6] * y0 + o[10] * z0,
+            o[2] * x1 + o[6] * y1 + o[10] * z1,
+            o[2] * x2 + o[6] * y2 + o[10] * z2,
+        )
+    return x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2
 
 
 @njit(cache=True)
@@ -77,25 +133,10 @@ def _frames(q, codes, axes, origins, tip, T, J, want_jacobian):
     z0, z1, z2 = 0.0, 0.0, 1.0
     p0, p1, p2 = 0.0, 0.0, 0.0
     n = q.shape[0]
-    for k in range(n + 1):
-        o = origins[k] if k < n else tip
-        # O: p += R t, then R <- R R_O (column j of R R_O = sum_i R_O[i, j] column_i).
-        p0 += o[3] * x0 + o[7] * y0 + o[11] * z0
-        p1 += o[3] * x1 + o[7] * y1 + o[11] * z1
-        p2 += o[3] * x2 + o[7] * y2 + o[11] * z2
-        x0, x1, x2, y0, y1, y2, z0, z1, z2 = (
-            o[0] * x0 + o[4] * y0 + o[8] * z0,
-            o[0] * x1 + o[4] * y1 + o[8] * z1,
-            o[0] * x2 + o[4] * y2 + o[8] * z2,
-            o[1] * x0 + o[5] * y0 + o[9] * z0,
-            o[1] * x1 + o[5] * y1 + o[9] * z1,
-            o[1] * x2 + o[5] * y2 + o[9] * z2,
-            o[2] * x0 + o[6] * y0 + o[10] * z0,
-            o[2] * x1 + o[6] * y1 + o[10] * z1,
-            o[2] * x2 + o[6] * y2 + o[10] * z2,
+    for k in range(n):
+        x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2 = _fixed(
+            origins[k], x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2
         )
-        if k == n:
-            break
         code = codes[k]
         if code == 0.0:
             w0, w1, w2 = z0, z1, z2
@@ -166,6 +207,9 @@ def _frames(q, codes, axes, origins, tip, T, J, want_jacobian):
                 m02 * x1 + m12 * y1 + m22 * z1,
                 m02 * x2 + m12 * y2 + m22 * z2,
             )
+    x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2 = _fixed(
+        tip, x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2
+    )
     T[0, 0], T[1, 0], T[2, 0], T[3, 0] = x0, x1, x2, 0.0
     T[0, 1], T[1, 1], T[2, 1], T[3, 1] = y0, y1, y2, 0.0
     T[0, 2], T[1, 2], T[2, 2], T[3, 2] = z0, z1, z2, 0.0
@@ -187,8 +231,8 @@ def _frames(q, codes, axes, origins, tip, T, J, want_jacobian):
 def _check_chain(n, codes, axes, origins, tip):
     if codes.shape[0] != n or axes.shape[0] != n or axes.shape[1] != 3:
         raise ValueError("codes must have shape (n,) and axes (n, 3)")
-    if origins.shape[0] != n or origins.shape[1] != 12 or tip.shape[0] != 12:
-        raise ValueError("origins must have shape (n, 12) and tip (12,)")
+    if origins.shape[0] != n or origins.shape[1] != 13 or tip.shape[0] != 13:
+        raise ValueError("origins must have shape (n, 13) and tip (13,)")
 
 
 @njit(cache=True)
@@ -308,8 +352,10 @@ def warm_up() -> None:
     rng = np.random.default_rng(0)
     codes = np.array([0.0, 1.0, 2.0, 3.0, 4.0])
     axes = np.array([[0, 0, 1], [1, 0, 0], [0, 1, 0], [0.6, 0.0, 0.8], [0, 0, 1]], dtype=float)
-    origins = rng.uniform(-0.2, 0.2, (n, 12))
-    tip = rng.uniform(-0.2, 0.2, 12)
+    origins = rng.uniform(-0.2, 0.2, (n, 13))
+    origins[:, 12] = [ROTATION_GENERAL, ROTATION_IDENTITY, ROTATION_X, 0.0, 0.0]
+    tip = rng.uniform(-0.2, 0.2, 13)
+    tip[12] = ROTATION_GENERAL
     q = rng.uniform(-1.0, 1.0, n)
     T, J, e = np.empty((4, 4)), np.empty((6, n)), np.empty(6)
     p_target, R_target = np.zeros(3), np.eye(3).ravel()
