@@ -24,7 +24,7 @@ from ikbench.solvers import Budget, get_solver, solver_names
 from ikbench.solvers.peers import _restarts, tracik
 from ikbench.solvers.peers.least_squares import compiled_lm, residual_jacobian
 
-PEERS = ["TRAC-IK", "LSQ-LM", "LSQ-LM-jit", "LM-restarts", "Analytic"]
+PEERS = ["TRAC-IK", "LSQ-LM", "LSQ-LM-jit", "LM-restarts", "ikpy", "Analytic"]
 EPS = 1e-5
 
 

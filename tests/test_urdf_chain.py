@@ -106,6 +106,34 @@ def test_fk_and_jacobian_match_pinocchio_on_every_shipped_robot(robots):
                 np.testing.assert_allclose(J, J_ref, rtol=0, atol=1e-12, err_msg=name)
 
 
+def test_ikpy_reads_every_shipped_robot_to_our_fk(robots):
+    """ikpy parses the same URDF on its own (an independent check of the import): its FK of
+    the chain cut at the tip link equals ours."""
+    pytest.importorskip("ikpy")
+    from ikbench.solvers.peers.ikpy_peer import ikpy_chain
+
+    rng = np.random.default_rng(5)
+    for name, robot in robots.items():
+        chain, mask = ikpy_chain(robot)
+        assert int(mask.sum()) == robot.n_joints, name
+        for q in rng.uniform(robot.lower, robot.upper, (5, robot.n_joints)):
+            full = np.zeros(mask.shape[0])
+            full[mask] = q
+            np.testing.assert_allclose(chain.forward_kinematics(full), robot.fk(q), atol=1e-12)
+
+
+def test_solution_distances_of_the_league_rows():
+    """start_distance is the Euclidean norm from the start; centre_distance the largest
+    |q - c| / h: 0 at the joint-limit centre, 1 on a limit."""
+    from ikbench.runs.league_shard import solution_distances
+
+    lower, upper = np.array([-1.0, 0.0, -2.0]), np.array([1.0, 2.0, 0.0])
+    start, centre = solution_distances([0.5, 2.0, -1.0], [0.5, 1.0, 0.0], lower, upper)
+    assert start == pytest.approx(np.sqrt(2.0)) and centre == 1.0
+    assert solution_distances([0.0, 1.0, -1.0], [0.0, 1.0, -1.0], lower, upper) == (0.0, 0.0)
+    assert solution_distances([0.25, 1.0, -1.0], [0.0, 1.0, -1.0], lower, upper)[1] == 0.25
+
+
 SYNTHETIC = """<robot name="synthetic">
   <link name="world"/><link name="base"/><link name="a"/><link name="a_fixed"/><link name="b"/>
   <link name="c"/><link name="d"/><link name="e"/><link name="tool"/><link name="side"/>
@@ -224,13 +252,12 @@ def _iiwa_target(robot, seed: int) -> tuple[np.ndarray, Pose]:
     return q_star, Pose(name="q_star", position=T[:3, 3], rotation=T[:3, :3])
 
 
-@pytest.mark.parametrize("solver", ["LM-restarts", "LSQ-LM", "LSQ-LM-jit", "TRAC-IK"])
+@pytest.mark.parametrize("solver", ["LM-restarts", "LSQ-LM", "LSQ-LM-jit", "TRAC-IK", "ikpy"])
 def test_each_peer_solves_a_known_pose_on_a_7_joint_arm(robots, solver):
     """Target FK(q*) of a random q* in the iiwa's limits, nominal start, TRAC-IK's 1e-5 per
     axis: each peer ends within the limits and within the tolerance (the compiled per-axis
     check, against an FK independent of the solver's own bookkeeping)."""
-    if solver == "TRAC-IK":
-        pytest.importorskip("pytracik")
+    pytest.importorskip({"TRAC-IK": "pytracik", "ikpy": "ikpy"}.get(solver, "numpy"))
     robot = robots["iiwa14"]
     for seed in range(3):
         _, target = _iiwa_target(robot, seed)

@@ -106,7 +106,8 @@ class Chain:
         lower, upper: (n,) joint limits, rad or m. home: (n,) a configuration inside them.
         name: label used in reports. source: where it was read from (a file or "dh").
         urdf_text: a URDF document of the chain's robot (for peers that read URDF), and
-        base_link / tip_link: the chain's end links in it.
+        base_link / tip_link: the chain's end links in it; path: the URDF elements from the
+        base to the tip, link, joint, link, ..., joint, link (fixed joints included).
     """
 
     joint_names: tuple[str, ...]
@@ -122,6 +123,7 @@ class Chain:
     urdf_text: str | None = field(default=None, repr=False)
     base_link: str = "base_link"
     tip_link: str = "flange"
+    path: tuple[str, ...] = ()
     codes: np.ndarray = field(init=False, repr=False)
     _arrays: tuple = field(init=False, repr=False)
 
@@ -279,4 +281,10 @@ def dh_chain(a, alpha, d, lower, upper, home, name: str = "robot", urdf_text=Non
         name=name,
         source="dh",
         urdf_text=urdf_text,
+        path=(
+            "base_link",
+            *(x for k in range(n) for x in (f"joint_{k + 1}", f"link_{k + 1}")),
+            "flange_fixed",
+            "flange",
+        ),
     )

@@ -212,7 +212,8 @@ def _load(source, mtime_ns, base_link, tip_link, name, continuous_range) -> Chai
     robot, joint_origins = _parse(path, text)
     names, prismatic, axes, origins, lower, upper = [], [], [], [], [], []
     accumulated = None
-    for joint in _path_joints(path, robot, base_link, tip_link):
+    joints = _path_joints(path, robot, base_link, tip_link)
+    for joint in joints:
         where = f"{path}: <joint name={joint.name!r} type={joint.type!r}>"
         origin = joint_origins[joint.name]
         if joint.type == "fixed":
@@ -259,4 +260,5 @@ def _load(source, mtime_ns, base_link, tip_link, name, continuous_range) -> Chai
         urdf_text=text,
         base_link=base_link,
         tip_link=tip_link,
+        path=(base_link, *(x for joint in joints for x in (joint.name, joint.child))),
     )

@@ -14,7 +14,11 @@ judged here, the same way for every solver: both per-axis errors
 Row columns (:data:`RUN_COLUMNS`): solver, set, pose, run, query (index in the solver's list),
 success, time_s, evaluations (NaN where the solver does not count them), iterations,
 stop_reason, position_error_m, orientation_error_rad (per-axis maxima), f_pose, load_1min (the
-machine's 1-minute load average when the shard started: times depend on it).
+machine's 1-minute load average when the shard started: times depend on it), and how usable the
+answer q is on a redundant arm (where a pose has infinitely many solutions): start_distance (the
+Euclidean norm of q - q_start, rad; m for prismatic joints) and centre_distance (the largest
+|q_i - c_i| / h_i over the joints, c the joint-limit centre and h the half range: 0 at the
+centre, 1 on a limit).
 
 The jobs: :mod:`ikbench.jobs.league_queries`, :mod:`ikbench.jobs.league_shard` and
 :mod:`ikbench.jobs.league_gather`.
@@ -46,6 +50,7 @@ log = logging.getLogger("ikbench.analysis.league")
 RUN_COLUMNS = [
     "solver", "set", "pose", "run", "query", "success", "time_s", "evaluations", "iterations",
     "stop_reason", "position_error_m", "orientation_error_rad", "f_pose", "load_1min",
+    "start_distance", "centre_distance",
 ]  # fmt: skip
 
 
@@ -60,6 +65,14 @@ def _start(spec: Mapping, robot) -> np.ndarray:
     if spec["start"] == "home":
         return np.array(robot.home, dtype=np.float64)
     return 0.5 * (np.asarray(robot.lower) + np.asarray(robot.upper))
+
+
+def solution_distances(q, q_start, lower, upper) -> tuple[float, float]:
+    """(start_distance, centre_distance) of an answer q (n,) (module docstring)."""
+    q, lower, upper = (np.asarray(x, dtype=np.float64) for x in (q, lower, upper))
+    centre, half = 0.5 * (lower + upper), 0.5 * (upper - lower)
+    start = float(np.linalg.norm(q - np.asarray(q_start, dtype=np.float64).reshape(q.shape)))
+    return start, float(np.max(np.abs(q - centre) / half))
 
 
 def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0) -> pd.DataFrame:
@@ -94,6 +107,7 @@ def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0)
             gc.enable()
         position, orientation = pose_error.axis_errors(pose.matrix, robot.fk(result.q))
         counted = result.info.get("evaluations_counted", True)
+        from_start, from_centre = solution_distances(result.q, q_start, robot.lower, robot.upper)
         rows.append({
             "solver": solver.name, "set": row.set, "pose": row.pose, "run": int(row.run),
             "query": start + k,
@@ -103,6 +117,7 @@ def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0)
             "iterations": int(result.iterations), "stop_reason": result.stop_reason,
             "position_error_m": float(position), "orientation_error_rad": float(orientation),
             "f_pose": float(result.f_pose), "load_1min": load,
+            "start_distance": from_start, "centre_distance": from_centre,
         })  # fmt: skip
         if progress_every and (k + 1) % progress_every == 0:
             log.info("%s: %d / %d queries", solver.name, k + 1, len(chosen))

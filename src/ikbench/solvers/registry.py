@@ -1,8 +1,8 @@
 """Solver look-up by name: PSO, GWO, GA, JADE, ALO, LM, hybrids "X+LM" and the league's peers.
 
-The peers (TRAC-IK, LSQ-LM, LSQ-LM-jit, LM-restarts, Analytic) are local or closed-form methods
-with the same Solver interface; they have no hybrid. TRAC-IK needs the optional package pytracik
-only when it solves.
+The peers (TRAC-IK, LSQ-LM, LSQ-LM-jit, LM-restarts, ikpy, Analytic) are local or closed-form
+methods with the same Solver interface; they have no hybrid. TRAC-IK and ikpy need their optional
+packages (pytracik, ikpy) only when they solve.
 
 ``get_solver(name)`` is exact (case-sensitive) and returns a fresh solver; a name ending in
 "+LM" is parsed generically: "X+LM" is :class:`~ikbench.solvers.hybrid.Hybrid` of the registered
@@ -43,6 +43,7 @@ PEERS = {
     "LSQ-LM": "peers.least_squares:LeastSquaresLM",
     "LSQ-LM-jit": "peers.least_squares:CompiledLeastSquaresLM",
     "LM-restarts": "peers.lm_restarts:LMRestarts",
+    "ikpy": "peers.ikpy_peer:IKPy",
     "Analytic": "peers.analytic_floor:AnalyticFloor",
 }
 _BUILTIN = {**METAHEURISTICS, **LOCAL, **PEERS}
