@@ -17,6 +17,7 @@ from ikbench.kinematics.robots import load_robot, registry_robot
 from ikbench.kinematics.urdf import robot_urdf
 from ikbench.kinematics.urdf_load import INSTALL_HINTS, load_urdf_chain
 from ikbench.setup.checks import check_workflow_config
+from ikbench.setup.league_spec import check_league
 from ikbench.solvers.base import Budget
 from ikbench.solvers.peers._restarts import _Checker
 from ikbench.solvers.registry import get_solver
@@ -326,6 +327,15 @@ def test_a_bad_urdf_stops_the_config_check_in_one_line(config, tmp_path, case):
     cfg["robot"] = {"name": "bad", "urdf": str(path), "base_link": base, "tip_link": "tip"}
     message = config_error(check_workflow_config, cfg, "config key robot:", str(path), problem)
     assert "\n" not in message
+
+
+def test_the_analytic_floor_is_refused_for_a_robot_without_a_closed_form(config):
+    cfg = copy.deepcopy(config)
+    cfg["robot"] = {"name": "iiwa14", **config["robots"]["iiwa14"]}
+    assert "Analytic" in cfg["league"]["solvers"]
+    config_error(check_league, cfg, "config key league.solvers.Analytic:", "URDF chain")
+    del cfg["league"]["solvers"]["Analytic"]
+    check_league(cfg)  # the rest of the league runs on it
 
 
 def test_a_bad_registry_robot_is_named_by_its_key(config, synthetic):

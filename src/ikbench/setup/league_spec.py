@@ -162,3 +162,19 @@ def check_league(cfg: Mapping) -> None:
             get_solver(solver).resolve(_hyperparameters(cfg, solver))
         except ValueError as exc:
             raise ConfigError(f"config key league.solvers.{solver}: {exc}") from None
+    if "Analytic" in league_solvers(cfg):
+        _check_closed_form(cfg)
+
+
+def _check_closed_form(cfg: Mapping) -> None:
+    """The Analytic floor needs a robot with the UR closed form (a DH table of UR structure)."""
+    from ikbench.kinematics.analytic import NotAnalyticError, ur_geometry
+    from ikbench.kinematics.robots import load_robot
+
+    try:
+        ur_geometry(load_robot(cfg["robot"]))
+    except NotAnalyticError as exc:
+        raise ConfigError(
+            f"config key league.solvers.Analytic: no closed form for this robot ({exc}); "
+            "remove Analytic from the league"
+        ) from None
