@@ -2,13 +2,14 @@
 :class:`ikbench.kinematics.objective.PoseMeasures` in one call.
 
 :func:`pose_measures` computes FK and the Jacobian with
-:func:`ikbench.kinematics.kernels.fk_jacobian`, the residuals with the population kernel's
+:func:`ikbench.kinematics.chain_kernels.fk_jacobian`, the residuals with the population kernel's
 own ``_pose_residuals`` and sigma_min with its Jacobi SVD (``_sigma_min_copy``), so a solver's
 report costs a few microseconds instead of ~150 us on the numpy reference path (FK by 4 x 4
 products, ``np.linalg.svd``). It agrees with the numpy references of
 :mod:`ikbench.kinematics.pose_error` and :meth:`DHRobot.sigma_min` to rounding (a few ulp; the
-summation order differs). Same conventions as :mod:`ikbench.kinematics.kernels`: DH arrays
-``a, cos_alpha, sin_alpha, d`` (n,), target position (3,) m and row-major rotation (9,).
+summation order differs). Same conventions as :mod:`ikbench.kinematics.chain_kernels`: the chain
+arrays ``codes (n,), axes (n, 3), origins (n, 13), tip (13,)``, target position (3,) m and row-major
+rotation (9,).
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ikbench.kinematics import kernels
+from ikbench.kinematics import chain_kernels, kernels
 
 __all__ = ["MEASURES", "pose_measures", "warm_up"]
 
@@ -27,8 +28,8 @@ MEASURES = ("f_pose", "fitness", "position_mm", "rotation_deg", "mse", "sigma_mi
 
 @njit(cache=True)
 def pose_measures(
-    q, a, ca, sa, d, p_target, R_target, penalty_code, eta, eps, residual_code, length_scale,
-    root_form, out,
+    q, codes, axes, origins, tip, p_target, R_target, penalty_code, eta, eps, residual_code,
+    length_scale, root_form, out,
 ):  # fmt: skip
     """Write the :data:`MEASURES` of q (n,) rad into out (6,); False (out untouched) if q holds
     a NaN or inf.
@@ -44,7 +45,7 @@ def pose_measures(
         if not math.isfinite(q[k]):
             return False
     T, J = np.empty((4, 4)), np.empty((6, n))
-    kernels.fk_jacobian(q, a, ca, sa, d, T, J)
+    chain_kernels.fk_jacobian(q, codes, axes, origins, tip, T, J)
     ep2, eR2, angle = kernels._pose_residuals(T, p_target, R_target)
     smin = kernels._sigma_min_copy(J)
     squared = ep2 + eR2
@@ -70,5 +71,5 @@ def pose_measures(
 def warm_up() -> None:
     """Compile (or load from the cache) :func:`pose_measures` outside any timing."""
     n = 2
-    pose_measures(np.zeros(n), np.ones(n), np.ones(n), np.zeros(n), np.zeros(n), np.zeros(3),
-                  np.eye(3).ravel(), 1, 1000.0, 1e-4, 0, 0.25, False, np.empty(6))  # fmt: skip
+    pose_measures(np.zeros(n), *chain_kernels.tiny_chain(n), np.zeros(3), np.eye(3).ravel(), 1,
+                  1000.0, 1e-4, 0, 0.25, False, np.empty(6))  # fmt: skip

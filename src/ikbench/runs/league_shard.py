@@ -15,7 +15,11 @@ Row columns (:data:`RUN_COLUMNS`): solver, set, pose, run, query (index in the s
 success, time_s (wall time of the whole ``solver.solve`` call), search_s (the search alone, as
 the solver reports it), evaluations (NaN where the solver does not count them), iterations,
 stop_reason, position_error_m, orientation_error_rad (per-axis maxima), f_pose, load_1min (the
-machine's 1-minute load average when the shard started: times depend on it).
+machine's 1-minute load average when the shard started: times depend on it), and how usable the
+answer q is on a redundant arm (where a pose has infinitely many solutions): start_distance (the
+Euclidean norm of q - q_start, rad; m for prismatic joints) and centre_distance (the largest
+|q_i - c_i| / h_i over the joints, c the joint-limit centre and h the half range: 0 at the
+centre, 1 on a limit).
 
 The jobs: :mod:`ikbench.jobs.league_queries`, :mod:`ikbench.jobs.league_shard` and
 :mod:`ikbench.jobs.league_gather`.
@@ -34,7 +38,7 @@ import pandas as pd
 
 from ikbench.kinematics import pose_error
 from ikbench.kinematics.objective import PoseProblem
-from ikbench.kinematics.robot import DHRobot
+from ikbench.kinematics.robots import load_robot
 from ikbench.runs import seeding
 from ikbench.runs.league_queries import RANDOM, query_poses
 from ikbench.runs.warmup import warm_up_all
@@ -47,6 +51,7 @@ log = logging.getLogger("ikbench.analysis.league")
 RUN_COLUMNS = [
     "solver", "set", "pose", "run", "query", "success", "time_s", "search_s", "evaluations",
     "iterations", "stop_reason", "position_error_m", "orientation_error_rad", "f_pose", "load_1min",
+    "start_distance", "centre_distance",
 ]  # fmt: skip
 
 
@@ -63,9 +68,17 @@ def _start(spec: Mapping, robot) -> np.ndarray:
     return 0.5 * (np.asarray(robot.lower) + np.asarray(robot.upper))
 
 
+def solution_distances(q, q_start, lower, upper) -> tuple[float, float]:
+    """(start_distance, centre_distance) of an answer q (n,) (module docstring)."""
+    q, lower, upper = (np.asarray(x, dtype=np.float64) for x in (q, lower, upper))
+    centre, half = 0.5 * (lower + upper), 0.5 * (upper - lower)
+    start = float(np.linalg.norm(q - np.asarray(q_start, dtype=np.float64).reshape(q.shape)))
+    return start, float(np.max(np.abs(q - centre) / half))
+
+
 def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0) -> pd.DataFrame:
     """Rows of the shard spec's queries [start, stop) (module docstring)."""
-    robot = DHRobot.from_config(spec["robot"])
+    robot = load_robot(spec["robot"])
     start, stop = spec["queries"]
     chosen = solver_queries(queries, int(spec["random_queries"])).iloc[start:stop]
     solver = get_solver(spec["solver"])
@@ -95,6 +108,7 @@ def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0)
             gc.enable()
         position, orientation = pose_error.axis_errors(pose.matrix, robot.fk(result.q))
         counted = result.info.get("evaluations_counted", True)
+        from_start, from_centre = solution_distances(result.q, q_start, robot.lower, robot.upper)
         rows.append({
             "solver": solver.name, "set": row.set, "pose": row.pose, "run": int(row.run),
             "query": start + k,
@@ -104,6 +118,7 @@ def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0)
             "iterations": int(result.iterations), "stop_reason": result.stop_reason,
             "position_error_m": float(position), "orientation_error_rad": float(orientation),
             "f_pose": float(result.f_pose), "load_1min": load,
+            "start_distance": from_start, "centre_distance": from_centre,
         })  # fmt: skip
         if progress_every and (k + 1) % progress_every == 0:
             log.info("%s: %d / %d queries", solver.name, k + 1, len(chosen))

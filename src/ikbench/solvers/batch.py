@@ -39,7 +39,7 @@ import numpy as np
 import pandas as pd
 from numba import njit, prange
 
-from ikbench.kinematics import kernels
+from ikbench.kinematics import chain_kernels, kernels
 from ikbench.kinematics.pose import ROTATION_TOLERANCE
 from ikbench.kinematics.robot import DHRobot
 from ikbench.solvers import _random
@@ -206,8 +206,8 @@ def seed_stream(seed, index, state):
 
 @njit(cache=True)
 def _solve_query(
-    p_target, R_target, q_start, lower, upper, a, ca, sa, d, tolerance, max_iterations, epsilon,
-    max_attempts, seed, index, q_best,
+    p_target, R_target, q_start, lower, upper, codes, axes, origins, tip, tolerance,
+    max_iterations, epsilon, max_attempts, seed, index, q_best,
 ):  # fmt: skip
     """One query (module docstring) into q_best (n,); returns (attempts, evaluations,
     position error m, orientation error rad) of the answer."""
@@ -229,10 +229,10 @@ def _solve_query(
         else:
             for i in range(n):
                 q[i] = lower[i] + (upper[i] - lower[i]) * _random.uniform(state)
-        evaluations += compiled_lm(q, a, ca, sa, d, p_target, R_target, tolerance,
+        evaluations += compiled_lm(q, codes, axes, origins, tip, p_target, R_target, tolerance,
                                    max_iterations)  # fmt: skip
         into_limits_inplace(q, lower, upper)
-        position, orientation = _restarts._axis_errors(q, a, ca, sa, d, T_d, T, J)
+        position, orientation = _restarts._axis_errors(q, codes, axes, origins, tip, T_d, T, J)
         evaluations += 1
         attempts += 1
         error = max(position, orientation)
@@ -246,7 +246,7 @@ def _solve_query(
 
 @njit(cache=True, parallel=True)
 def _solve_all(
-    T, valid, q_start, lower, upper, a, ca, sa, d, tolerance, max_iterations, epsilon,
+    T, valid, q_start, lower, upper, codes, axes, origins, tip, tolerance, max_iterations, epsilon,
     max_attempts, seed, first_index, q_out, errors_out, counts_out, seconds_out,
 ):  # fmt: skip
     """Every valid query i of the targets T (M, 4, 4), in parallel; q_out (M, n), errors_out
@@ -262,7 +262,7 @@ def _solve_all(
             for c in range(3):
                 R_target[3 * r + c] = T[i, r, c]
         attempts, evaluations, position, orientation = _solve_query(
-            p_target, R_target, q_start, lower, upper, a, ca, sa, d, tolerance,
+            p_target, R_target, q_start, lower, upper, codes, axes, origins, tip, tolerance,
             max_iterations, epsilon, max_attempts, seed, np.uint64(first_index + i), q_out[i],
         )  # fmt: skip
         errors_out[i, 0] = position
@@ -360,7 +360,7 @@ def solve_batch(
     try:
         with numba.parallel_chunksize(CHUNK):
             _solve_all(T, valid, _start(robot, start), lower, upper,
-                       *kernels.dh_arrays(robot), float(solver_tolerance), max_iterations,
+                       *chain_kernels.chain_arrays(robot), float(solver_tolerance), max_iterations,
                        float(epsilon), max_attempts, np.uint64(seed), np.uint64(first_index),
                        q_out, errors, counts, seconds)  # fmt: skip
     finally:

@@ -27,7 +27,7 @@ import numpy as np
 from numba import njit
 from scipy.optimize import least_squares
 
-from ikbench.kinematics import kernels
+from ikbench.kinematics import chain_kernels, kernels
 from ikbench.solvers.base import problem_bounds
 from ikbench.solvers.levenberg_marquardt import solve_damped
 from ikbench.solvers.peers import _restarts
@@ -37,9 +37,9 @@ __all__ = ["LeastSquaresLM", "CompiledLeastSquaresLM", "residual_jacobian", "com
 
 
 @njit(cache=True)
-def _residual_jacobian(q, a, ca, sa, d, p_target, R_target, T, J, r, Jr):
+def _residual_jacobian(q, codes, axes, origins, tip, p_target, R_target, T, J, r, Jr):
     """r (12,) and its Jacobian Jr (12, n) at q (n,) (module docstring); T, J are scratch."""
-    kernels.fk_jacobian(q, a, ca, sa, d, T, J)
+    chain_kernels.fk_jacobian(q, codes, axes, origins, tip, T, J)
     n = q.shape[0]
     for i in range(3):
         r[i] = T[i, 3] - p_target[i]
@@ -65,7 +65,7 @@ def _max_abs(r):
 
 
 @njit(cache=True)
-def compiled_lm(q, a, ca, sa, d, p_target, R_target, tolerance, max_iterations):
+def compiled_lm(q, codes, axes, origins, tip, p_target, R_target, tolerance, max_iterations):
     """One LSQ-LM-jit attempt from q (n,), in place (module docstring); returns the number of
     FK + Jacobian evaluations."""
     n = q.shape[0]
@@ -73,7 +73,7 @@ def compiled_lm(q, a, ca, sa, d, p_target, R_target, tolerance, max_iterations):
     r, Jr = np.empty(12), np.empty((12, n))
     r_new, Jr_new = np.empty(12), np.empty((12, n))
     L, h, q_new = np.empty((n, n)), np.empty(n), np.empty(n)
-    _residual_jacobian(q, a, ca, sa, d, p_target, R_target, T, J, r, Jr)
+    _residual_jacobian(q, codes, axes, origins, tip, p_target, R_target, T, J, r, Jr)
     evaluations = 1
     cost = 0.5 * np.dot(r, r)
     mu = 0.0
@@ -97,7 +97,9 @@ def compiled_lm(q, a, ca, sa, d, p_target, R_target, tolerance, max_iterations):
             moved = moved or q_new[i] != q[i]
         if not moved:
             break
-        _residual_jacobian(q_new, a, ca, sa, d, p_target, R_target, T, J, r_new, Jr_new)
+        _residual_jacobian(
+            q_new, codes, axes, origins, tip, p_target, R_target, T, J, r_new, Jr_new
+        )
         evaluations += 1
         cost_new = 0.5 * np.dot(r_new, r_new)
         predicted = 0.0
@@ -133,8 +135,8 @@ def into_limits_inplace(q, lower, upper):
 
 @njit(cache=True)
 def checked_lm(
-    q0, lower, upper, a, ca, sa, d, p_target, R_target, penalty_code, eta, eps, residual_code,
-    length_scale, root_form, tolerance, max_iterations, work, q, values,
+    q0, lower, upper, codes, axes, origins, tip, p_target, R_target, penalty_code, eta, eps,
+    residual_code, length_scale, root_form, tolerance, max_iterations, work, q, values,
 ):  # fmt: skip
     """One checked LSQ-LM-jit attempt in one call: q (n,) = LM from q0, moved into the limits;
     values (3,) = [per-axis error, fitness, f_pose] of q (the problem's evaluation, the root form
@@ -142,12 +144,13 @@ def checked_lm(
     numbers as :func:`ikbench.solvers.peers._restarts.checked` of the Python attempt."""
     n = q.shape[0]
     q[:] = q0
-    evaluations = compiled_lm(q, a, ca, sa, d, p_target, R_target, tolerance, max_iterations)
+    evaluations = compiled_lm(q, codes, axes, origins, tip, p_target, R_target, tolerance,
+                              max_iterations)  # fmt: skip
     into_limits_inplace(q, lower, upper)
     fitness, f_pose = np.empty(1), np.empty(1)
-    kernels.evaluate_population(q.reshape((1, n)), a, ca, sa, d, p_target, R_target,
-                                penalty_code, eta, eps, residual_code, length_scale, fitness,
-                                f_pose, work)  # fmt: skip
+    chain_kernels.evaluate_population(q.reshape((1, n)), codes, axes, origins, tip, p_target,
+                                      R_target, penalty_code, eta, eps, residual_code,
+                                      length_scale, fitness, f_pose, work)  # fmt: skip
     if root_form:  # as PoseProblem.evaluate: the matrix residual f_pose^2 swapped for f_pose
         fitness[0] += f_pose[0] - f_pose[0] * f_pose[0]
     T_d, T, J = np.zeros((4, 4)), np.empty((4, 4)), np.empty((6, n))
@@ -156,7 +159,7 @@ def checked_lm(
         for j in range(3):
             T_d[i, j] = R_target[3 * i + j]
     T_d[3, 3] = 1.0
-    position, orientation = _restarts._axis_errors(q, a, ca, sa, d, T_d, T, J)
+    position, orientation = _restarts._axis_errors(q, codes, axes, origins, tip, T_d, T, J)
     values[0] = max(position, orientation)
     values[1] = fitness[0]
     values[2] = f_pose[0]
@@ -164,15 +167,15 @@ def checked_lm(
 
 
 def _target_args(robot, target) -> tuple:
-    """The kernels' arguments after q: the DH arrays a, cos alpha, sin alpha, d (n,) of
+    """The kernels' arguments after q: the chain arrays (chain_kernels.chain_arrays) of
     ``robot``, then the target's position p_d (3,) m and row-major rotation R_d (9,)."""
-    return (*kernels.dh_arrays(robot), kernels.kernel_array(target.position),
+    return (*chain_kernels.chain_arrays(robot), kernels.kernel_array(target.position),
             kernels.kernel_array(target.rotation, (9,)))  # fmt: skip
 
 
 def _tiny_args(n: int = 2) -> list:
     """Kernel arguments of an n-joint toy arm and target, to compile the kernels."""
-    return [np.zeros(n), np.ones(n), np.zeros(n), np.zeros(n), np.zeros(3), np.eye(3).ravel()]
+    return [*chain_kernels.tiny_chain(n), np.zeros(3), np.eye(3).ravel()]
 
 
 class _Model:
