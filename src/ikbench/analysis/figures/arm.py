@@ -19,6 +19,7 @@ from ikbench.kinematics.robot import DHRobot
 __all__ = ["draw_arm", "lm_arms", "best_arms", "trajectory_arms"]
 
 TRIAD = 0.08  # m, length of the frame axes drawn
+ZOOM = {True: 1.0, False: 1.35}  # labelled panels leave room for their tick and axis labels
 
 
 def _triad(ax, T: np.ndarray, dashed: bool = False) -> None:
@@ -28,24 +29,32 @@ def _triad(ax, T: np.ndarray, dashed: bool = False) -> None:
         ax.plot(*np.stack([start, end]).T, style, color=color, lw=1.4 if dashed else 2.0)
 
 
-def _frame_axes(ax, robot: DHRobot) -> None:
+def _frame_axes(ax, robot: DHRobot, labelled: bool = True) -> None:
+    """Limits, box and view of an arm panel; tick and axis labels only if labelled (a panel of a
+    dense grid keeps its grid lines, which the caption gives the spacing of)."""
     reach = float(np.sum(np.abs(robot.a)) + np.sum(np.abs(robot.d[1:])))
     half = 0.5 * reach
     ax.set_xlim(-half, half)
     ax.set_ylim(-half, half)
     ax.set_zlim(0.0, 0.5 * reach + abs(float(robot.d[0])))
     ax.set_box_aspect((1.0, 1.0, (0.5 * reach + abs(float(robot.d[0]))) / (2 * half)),
-                      zoom=1.3)  # fmt: skip
+                      zoom=ZOOM[labelled])  # fmt: skip
     for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
         axis.set_major_locator(plt.MaxNLocator(3))
-    ax.tick_params(labelsize=8, pad=-2)
-    ax.set_xlabel("x (m)", fontsize=8, labelpad=-6)
-    ax.set_ylabel("y (m)", fontsize=8, labelpad=-6)
+    if labelled:
+        ax.tick_params(labelsize=8, pad=-2)
+        ax.set_xlabel("x (m)", fontsize=8, labelpad=2)
+        ax.set_ylabel("y (m)", fontsize=8, labelpad=2)
+    else:
+        for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+            axis.set_ticklabels([])
     ax.view_init(elev=22, azim=-60)
 
 
-def draw_arm(ax, robot: DHRobot, q, color="tab:blue", target: np.ndarray | None = None) -> None:
-    """Draw the skeleton of `robot` at joint vector q (rad) on a 3D axis."""
+def draw_arm(ax, robot: DHRobot, q, color="tab:blue", target: np.ndarray | None = None,
+             labelled: bool = True) -> None:  # fmt: skip
+    """Draw the skeleton of `robot` at joint vector q (rad) on a 3D axis (tick and axis labels
+    if labelled)."""
     frames = robot.link_transforms(np.asarray(q, dtype=float))
     origins = frames[:, :3, 3]
     ax.plot(*origins.T, "-", color=color, lw=3.5, solid_capstyle="round")
@@ -54,7 +63,7 @@ def draw_arm(ax, robot: DHRobot, q, color="tab:blue", target: np.ndarray | None 
     _triad(ax, frames[-1])
     if target is not None:
         _triad(ax, target, dashed=True)
-    _frame_axes(ax, robot)
+    _frame_axes(ax, robot, labelled)
 
 
 def _new_axes(n_rows: int, n_cols: int, aspect: float = 1.0):
@@ -69,9 +78,13 @@ def _new_axes(n_rows: int, n_cols: int, aspect: float = 1.0):
     return fig, axes
 
 
-def _fill(fig) -> None:
-    """Let the 3D panels fill the figure (tight_layout leaves 3D axes small)."""
-    fig.subplots_adjust(left=0.03, right=0.97, bottom=0.03, top=0.94, wspace=0.08, hspace=0.12)
+def _fill(fig, labelled: bool = True) -> None:
+    """Let the 3D panels fill the figure (tight_layout leaves 3D axes small), with room for the
+    tick and axis labels of labelled panels."""
+    if labelled:
+        fig.subplots_adjust(left=0.02, right=0.94, bottom=0.1, top=0.92, wspace=0.2, hspace=0.25)
+    else:
+        fig.subplots_adjust(left=0.04, right=0.99, bottom=0.0, top=0.97, wspace=0.0, hspace=0.0)
 
 
 def lm_arms(robot: DHRobot, lm: pd.DataFrame, targets: dict, poses: list[str]):
@@ -93,7 +106,8 @@ def lm_arms(robot: DHRobot, lm: pd.DataFrame, targets: dict, poses: list[str]):
 def best_arms(
     robot: DHRobot, best: pd.DataFrame, targets: dict, solvers: list[str], poses: list[str]
 ):
-    """Figure 7: the arm at each solver's best solution (rows solvers, columns poses)."""
+    """Figure 7: the arm at each solver's best solution (rows solvers, columns poses); the
+    panels are too small for tick labels: the grid is that of Figures 5 and 8."""
     fig, axes = _new_axes(max(len(solvers), 1), max(len(poses), 1), aspect=0.8)
     for i, solver in enumerate(solvers):
         for j, pose in enumerate(poses):
@@ -107,13 +121,14 @@ def best_arms(
                 empty_panel(ax)
             else:
                 target = targets[pose].matrix if pose in targets else None
-                draw_arm(ax, robot, rows.iloc[0]["q"], solver_color(solver), target)
+                draw_arm(ax, robot, rows.iloc[0]["q"], solver_color(solver), target,
+                         labelled=False)  # fmt: skip
             if i == 0:
                 ax.set_title(pose_label(pose), fontsize=9)
             if j == 0:
                 ax.text2D(0.0, 0.5, solver, transform=ax.transAxes, rotation=90, ha="right",
                           va="center", fontsize=9)  # fmt: skip
-    _fill(fig)
+    _fill(fig, labelled=False)
     return fig
 
 

@@ -135,10 +135,11 @@ FIGURES = [
            "report.ecdf_targets: position and rotation tolerances, as the f_pose they "
            "imply).", "S2", builder=_ecdf),
     Figure("fig-cd", "", "Critical-difference diagrams (Nemenyi) of the mean Friedman ranks; "
-           "bars join solvers whose mean ranks differ by less than CD (drawn by ikbench: no "
-           "dependency of the project draws one).", "S3", builder=_cd),
+           "bars join solvers whose mean ranks differ by less than CD (drawn with "
+           "scikit-posthocs).", "S3", builder=_cd),
     Figure("fig-07-arm-best", "7", "The arm at each solver's best solution (kinematic render; "
-           "dashed triad: target frame).", builder=_best_arms),
+           "dashed triad: target frame; grid lines as in Figure 5: every 0.25 m in x and y, "
+           "0.2 m in z).", builder=_best_arms),
     Figure("fig-08-trajectory", "8", "The arm along the trajectory task: the paper solver's "
            "representative run at each waypoint, with the flange path so far.",
            builder=_trajectory_arms),
