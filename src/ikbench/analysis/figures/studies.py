@@ -4,53 +4,87 @@ from __future__ import annotations
 
 import numpy as np
 import pandas as pd
+from matplotlib.patches import Patch
+from matplotlib.ticker import LogLocator, NullFormatter
 
 from ikbench.analysis.figures.distributions import box_stats
-from ikbench.analysis.figures.style import TEXT_WIDTH_IN, empty_panel, plt, print_size, solver_color
+from ikbench.analysis.figures.style import TEXT_WIDTH_IN, empty_panel, plt, solver_color
 
-__all__ = ["variant_boxes", "success_vs_conditioning", "VARIANT_METRICS"]
+__all__ = ["variant_boxes", "success_vs_conditioning", "decade_axis", "VARIANT_METRICS",
+           "VARIANT_COLORS"]  # fmt: skip
 
 VARIANT_METRICS = [
     ("f_pose", "f_pose"), ("position_mm", "position error (mm)"),
     ("rotation_deg", "rotation error (deg)"), ("sigma_min", "σ_min of the solution"),
 ]  # fmt: skip
+PANEL_IN = 1.55  # height of one metric's panel with its axis labels
+LEGEND_ROW_IN = 0.19  # one variant's line in the legend above the panels (8 pt text)
+VARIANT_COLORS = plt.get_cmap("Set2").colors  # variants (solvers keep the tab10 colours)
+
+
+def decade_axis(ax, values) -> None:
+    """A log y axis from the decade at or below min(values) to the one at or above max(values),
+    ticks and labels at decades only (so it has at least two, however narrow the data)."""
+    values = np.asarray(values, dtype=float)
+    values = values[np.isfinite(values) & (values > 0)]
+    ax.set_yscale("log")
+    if values.size:
+        low, high = np.floor(np.log10(values.min())), np.ceil(np.log10(values.max()))
+        ax.set_ylim(10.0**low, 10.0 ** max(high, low + 1))
+    ax.yaxis.set_major_locator(LogLocator(base=10.0, subs=(1.0,), numticks=12))
+    ax.yaxis.set_minor_locator(LogLocator(base=10.0, subs=np.arange(2, 10), numticks=12))
+    ax.yaxis.set_minor_formatter(NullFormatter())
+    if values.size and np.log10(ax.get_ylim()[1] / ax.get_ylim()[0]) > 6:  # every other decade
+        ax.yaxis.set_major_locator(LogLocator(base=100.0, numticks=12))
 
 
 def variant_boxes(runs: dict[str, pd.DataFrame], titles: dict[str, str], solvers: list[str]):
-    """Rows: metrics; columns: variants; one box per solver (IQR, median, mean, min-max)."""
+    """One panel per metric (rows, shared x axis): per solver a group of boxes, one per variant
+    (colour; IQR box, median line, mean marker, min-max whiskers); log y axes with ticks at
+    decades; the variants' legend above the panels."""
     names = list(runs) or [""]
-    size = print_size(len(names), len(VARIANT_METRICS), 0.75)
-    fig, axes = plt.subplots(len(VARIANT_METRICS), len(names), squeeze=False, figsize=size)
-    for j, name in enumerate(names):
-        frame = runs.get(name, pd.DataFrame())
-        for i, (metric, label) in enumerate(VARIANT_METRICS):
-            ax = axes[i, j]
-            boxes = []
-            for solver in solvers:
+    height = PANEL_IN * len(VARIANT_METRICS) + LEGEND_ROW_IN * len(names)
+    fig, axes = plt.subplots(len(VARIANT_METRICS), 1, squeeze=False, sharex=True,
+                             figsize=(TEXT_WIDTH_IN, height))  # fmt: skip
+    n = len(names)
+    step = 0.8 / n  # the group of one solver spans 0.8 of the unit between solvers
+    for i, (metric, label) in enumerate(VARIANT_METRICS):
+        ax = axes[i, 0]
+        boxes, colours, all_values = [], [], []
+        for v, name in enumerate(names):
+            frame = runs.get(name, pd.DataFrame())
+            for s, solver in enumerate(solvers):
                 if frame.empty:
-                    break
+                    continue
                 values = frame.loc[frame.solver == solver, metric].to_numpy(dtype=float)
                 values = values[np.isfinite(values) & (values > 0)]
                 if values.size:
                     boxes.append(box_stats(values, solver))
-            if not boxes:
-                empty_panel(ax)
-            else:
-                artists = ax.bxp(boxes, showmeans=True, patch_artist=True,
-                                 meanprops={"marker": "^", "markerfacecolor": "red",
-                                            "markeredgecolor": "red"},
-                                 medianprops={"color": "black"})  # fmt: skip
-                for patch, box in zip(artists["boxes"], boxes, strict=True):
-                    patch.set_facecolor(solver_color(box["label"]))
-                    patch.set_alpha(0.6)
-                ax.set_yscale("log")
-                ax.tick_params(axis="x", labelsize=8, rotation=45)
-                ax.tick_params(axis="y", which="both", labelsize=8)
-            if i == 0:
-                ax.set_title(titles.get(name, name), fontsize=8)
-            if j == 0:
-                ax.set_ylabel(label, fontsize=8)
-    fig.tight_layout()
+                    boxes[-1]["position"] = s - 0.4 + step * (v + 0.5)
+                    colours.append(VARIANT_COLORS[v % len(VARIANT_COLORS)])
+                    all_values.append(values)
+        if not boxes:
+            empty_panel(ax)
+        else:
+            artists = ax.bxp(boxes, positions=[b.pop("position") for b in boxes],
+                             widths=0.8 * step, showmeans=True, patch_artist=True,
+                             meanprops={"marker": "^", "markerfacecolor": "white",
+                                        "markeredgecolor": "black", "markersize": 3.5},
+                             medianprops={"color": "black"})  # fmt: skip
+            for patch, colour in zip(artists["boxes"], colours, strict=True):
+                patch.set_facecolor(colour)
+            decade_axis(ax, np.concatenate(all_values))
+            for s in range(1, len(solvers)):
+                ax.axvline(s - 0.5, color="0.85", lw=0.6)
+        ax.set_ylabel(label, fontsize=8)
+        ax.tick_params(axis="y", labelsize=8)
+    axes[-1, 0].set_xticks(range(len(solvers)), solvers, fontsize=8)
+    axes[-1, 0].set_xlim(-0.5, len(solvers) - 0.5)
+    handles = [Patch(facecolor=VARIANT_COLORS[v % len(VARIANT_COLORS)], edgecolor="black",
+                     label=titles.get(name, name)) for v, name in enumerate(names)]  # fmt: skip
+    fig.legend(handles=handles, loc="upper center", ncol=1, fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0, 1, 1 - LEGEND_ROW_IN * (n + 0.5) / fig.get_size_inches()[1]))
+    fig.align_ylabels(axes[:, 0])
     return fig
 
 

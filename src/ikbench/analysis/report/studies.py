@@ -88,9 +88,9 @@ def _variants_section(group, members, roots, config, figdir, tex_dir, threshold)
     titles = {name: study.title for name, study in members.items()}
     figure = _figure(variant_boxes(runs, titles, solvers), figdir, f"{group}-distributions",
                      tex_dir)  # fmt: skip
-    figure["title"] = ("Per variant (columns): f_pose, position and rotation error and σ_min of "
-                       "the final solutions, one box per solver (IQR, median, mean triangle, "
-                       "min-max whiskers).")  # fmt: skip
+    figure["title"] = ("f_pose, position and rotation error and σ_min of the final solutions "
+                       "(one panel each, log axes): per solver one box per variant (colour; "
+                       "IQR, median line, mean triangle, min-max whiskers).")  # fmt: skip
     table = _table(
         f"{group}-1", "Per variant and solver: medians of the final solutions and shares of runs.",
         facts["per_solver"], [Key("variant", "Variant"), Key("solver", "Solver")],
