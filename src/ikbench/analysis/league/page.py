@@ -22,7 +22,7 @@ from ikbench.analysis.formatting import format_value
 from ikbench.analysis.league import summary
 from ikbench.runs.atomic import atomic_output, write_csv, write_text_atomic
 
-__all__ = ["REFERENCE", "GOAL_RATE", "ecdf_figure", "write_league"]
+__all__ = ["REFERENCE", "GOAL_RATE", "ecdf_figure", "league_ecdf", "write_league"]
 
 REFERENCE = "TRAC-IK"
 FLOOR = "Analytic"  # the closed form: the floor, not a contender for the goal
@@ -39,14 +39,10 @@ _TABLE_FORMATS = {
 }  # fmt: skip
 
 
-def ecdf_figure(runs: pd.DataFrame, solvers: list[str], time_limit: float, path: Path) -> None:
-    """Fraction of random queries solved within t, one line per solver, to a PNG."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from ikbench.analysis.figures.style import solver_color
+def league_ecdf(runs: pd.DataFrame, solvers: list[str], time_limit: float):
+    """The figure (matplotlib Figure): fraction of random queries solved within t, one line
+    per solver, the time limit marked."""
+    from ikbench.analysis.figures.style import plt, solver_color
 
     times = np.geomspace(1e-5, 4.0 * time_limit, 400)
     fig, ax = plt.subplots(figsize=(9.0, 5.2))
@@ -65,6 +61,15 @@ def ecdf_figure(runs: pd.DataFrame, solvers: list[str], time_limit: float, path:
     ax.set_ylim(-0.02, 1.02)
     ax.grid(True, which="both", alpha=0.25)
     ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=8, frameon=False)
+    fig.tight_layout()  # the legend right of the axes inside the figure, not cut by its edge
+    return fig
+
+
+def ecdf_figure(runs: pd.DataFrame, solvers: list[str], time_limit: float, path: Path) -> None:
+    """:func:`league_ecdf` to a PNG at path."""
+    from ikbench.analysis.figures.style import plt
+
+    fig = league_ecdf(runs, solvers, time_limit)
     with atomic_output(path) as tmp:
         fig.savefig(tmp, dpi=130, bbox_inches="tight", format="png")
     plt.close(fig)
