@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 from ikbench.analysis.figures.build import build_figures
-from ikbench.analysis.figures.cd_diagram import cliques
+from ikbench.analysis.figures.cd_diagram import draw_cd, nemenyi_significance
 from ikbench.analysis.figures.convergence import evaluations_to_target, padded_traces
 from ikbench.analysis.figures.distributions import box_stats
 from ikbench.analysis.figures.registry import FIGURES, figure_stems
@@ -31,12 +31,26 @@ def test_every_figure_as_png_and_pdf(figures_dir):
         assert pdf.read_bytes()[:5] == b"%PDF-", stem
 
 
-def test_cd_groups_join_solvers_within_the_critical_difference():
+@pytest.mark.parametrize(("cd", "groups"), [
+    (1.0, [["A", "B"], ["C", "D"]]),
+    (2.1, [["A", "B", "C"], ["B", "C", "D"], ["C", "D", "E"]]),
+    (0.1, []),  # every pair significantly different
+    (10.0, [["A", "B", "C", "D", "E"]]),
+])  # fmt: skip
+def test_cd_bars_join_solvers_within_the_critical_difference(cd, groups):
+    """The crossbars scikit-posthocs draws from the Nemenyi decision join the maximal runs of
+    solvers whose mean-rank range is below CD (worked by hand)."""
     ranks = {"A": 1.0, "B": 1.5, "C": 3.0, "D": 3.2, "E": 5.0}
-    assert cliques(ranks, cd=1.0) == [["A", "B"], ["C", "D"]]
-    assert cliques(ranks, cd=2.1) == [["A", "B", "C"], ["B", "C", "D"], ["C", "D", "E"]]
-    assert cliques(ranks, cd=0.1) == []  # every pair significantly different
-    assert cliques(ranks, cd=10.0) == [["A", "B", "C", "D", "E"]]
+    by_rank = {v: k for k, v in ranks.items()}
+    significance = nemenyi_significance(ranks, cd)
+    assert significance.loc["A", "B"] == (0.0 if cd <= 0.5 else 1.0)
+    fig, ax = plt.subplots()
+    artists = draw_cd(ax, ranks, cd)
+    drawn = sorted(sorted((by_rank[x] for x in line.get_xdata()), key=ranks.get)
+                   for lines in artists["crossbars"] for line in lines)  # fmt: skip
+    assert drawn == groups
+    assert sorted(t.get_text() for t in artists["labels"])[0] == "(3.20) D"
+    plt.close(fig)
 
 
 def test_box_whiskers_are_min_and_max_and_mean_is_marked():
