@@ -1,0 +1,140 @@
+"""Every figure the workflow makes, built from synthetic results: the paper report's figures
+(ikbench.analysis.figures.registry), the studies report's (captured as the report saves them),
+the league page's ECDF and the discrepancy section's budget figure.
+
+:func:`every_figure` yields (name, matplotlib Figure); the caller closes each. Used by
+tests/test_figure_legibility.py and by benchmarks (python tests/figure_catalog.py prints the
+overlap counts per figure).
+"""
+
+from __future__ import annotations
+
+import copy
+import sys
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import yaml
+
+from ikbench.setup.config import load_config
+from synthetic_results import shared_bundle, write_synthetic_results
+
+REPO = Path(__file__).resolve().parents[1]
+DISCREPANCY = {"best_of": 1000, "best_floor": 1e-3}
+
+
+def paper_figures(config_path: Path) -> Iterator[tuple[str, object]]:
+    from ikbench.analysis.figures.build import build_figures
+    from ikbench.analysis.study_results import load_inputs
+
+    built = shared_bundle(str(config_path))
+    config = load_config(config_path)
+    inputs = load_inputs(config, built["runs"], curves=built["curves"], lm=built["lm"],
+                         trajectory=built["trajectory"], stats=built["stats"])  # fmt: skip
+    yield from build_figures(inputs).items()
+
+
+def studies_figures(config: dict, folder: Path) -> Iterator[tuple[str, object]]:
+    """The studies report of every study in config (synthetic runs, 4 per cell), its figures
+    captured where the report saves them."""
+    from ikbench.analysis.report import studies
+
+    roots = {}
+    for seed, (name, study) in enumerate(config["studies"].items()):
+        solvers = tuple(study.get("solvers") or ("GWO", "GA", "JADE", "ALO", "PSO"))
+        write_synthetic_results(folder / name, config, n_runs=4, study=name, seed=seed,
+                                solvers=solvers)  # fmt: skip
+        roots[name] = str(folder / name)
+        if (study.get("poses") or {}).get("generate"):
+            sigma = dict(zip(config["poses"], (0.12, 0.11, 0.004), strict=True))
+            poses = {p: {**entry, "sigma_min_best": sigma[p], "ill_conditioned": sigma[p] < 0.01}
+                     for p, entry in config["poses"].items()}  # fmt: skip
+            record = {"study": name, "poses": poses}
+            (folder / name / "poses.yaml").write_text(yaml.safe_dump(record))
+    captured: list[tuple[str, object]] = []
+    original = studies.save_figure
+
+    def capture(fig, outdir, stem):
+        captured.append((f"studies:{stem}", fig))
+        return original(fig, outdir, stem)
+
+    studies.save_figure = capture
+    try:
+        report = folder / "report"
+        studies.write_studies_report(config, report / "studies.html", report / "studies.tex",
+                                     roots, pdf=False)  # fmt: skip
+    finally:
+        studies.save_figure = original
+    yield from captured
+
+
+def league_runs(solvers: list[str], queries: int = 40, seed: int = 3) -> pd.DataFrame:
+    """Random queries of every solver: times log-uniform in 0.05-8 ms, 10 % misses."""
+    rng = np.random.default_rng(seed)
+    rows = []
+    for solver in solvers:
+        for q in range(queries):
+            ok = bool(rng.random() > 0.1)
+            rows.append({"solver": solver, "set": "random", "pose": f"r{q:05d}", "run": 0,
+                         "query": q, "success": ok, "time_s": 10 ** rng.uniform(-4.3, -2.1),
+                         "evaluations": 100.0, "stop_reason": "tolerance" if ok else "time_limit",
+                         "position_error_m": 1e-9, "orientation_error_rad": 1e-8,
+                         "f_pose": 0.0})  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def league_figure(config: dict) -> Iterator[tuple[str, object]]:
+    from ikbench.analysis.league.page import league_ecdf
+
+    league = config["league"]
+    solvers = list(league["solvers"])
+    yield "league:league_ecdf", league_ecdf(league_runs(solvers), solvers, league["time_limit_s"])
+
+
+def discrepancy_figure(config_path: Path) -> Iterator[tuple[str, object]]:
+    from ikbench.analysis.discrepancy import budget
+    from ikbench.analysis.discrepancy.figure import budget_figure
+    from ikbench.analysis.discrepancy.score_table import paper_cells
+
+    curves = pd.read_parquet(shared_bundle(str(config_path))["curves"])
+    paper = paper_cells(sorted(curves["pose"].unique()))
+    matched = budget.budget_table(budget.curve_cells(curves), paper, DISCREPANCY["best_of"],
+                                  DISCREPANCY["best_floor"])  # fmt: skip
+    yield "discrepancy:budget", budget_figure(curves, matched, paper)
+
+
+def every_figure(config_path: Path, folder: Path) -> Iterator[tuple[str, object]]:
+    """(name, Figure) of every figure the workflow makes for the config at config_path."""
+    config = load_config(config_path)
+    yield from paper_figures(config_path)
+    yield from studies_figures(copy.deepcopy(config), folder)
+    yield from league_figure(config)
+    yield from discrepancy_figure(config_path)
+
+
+def main(argv: list[str]) -> int:
+    """Print the overlapping and cut texts of every figure (config: argv[0] or config.yaml)."""
+    from ikbench.analysis.figures.legibility import problems
+    from ikbench.analysis.figures.style import plt
+
+    config_path = Path(argv[0]) if argv else REPO / "config" / "config.yaml"
+    total = 0
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, fig in every_figure(config_path, Path(tmp)):
+            found = problems(fig)
+            plt.close(fig)
+            pairs = sum(p.other is not None for p in found)
+            total += len(found)
+            print(f"{name}\t{pairs} overlapping pairs\t{len(found) - pairs} cut by the edge")
+            for problem in found[: 8 if "-v" in sys.argv else 0]:
+                print(f"    {problem}")
+    print(f"total\t{total}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.path.insert(0, str(Path(__file__).parent))
+    raise SystemExit(main([a for a in sys.argv[1:] if a != "-v"]))

@@ -1,0 +1,91 @@
+"""No text printed over text and none cut by the figure edge, in every figure the workflow makes
+(paper report, studies report, league page, discrepancy section), at its print size; and the
+geometry of ikbench.analysis.figures.legibility on hand-placed texts."""
+
+from __future__ import annotations
+
+import pytest
+
+from figure_catalog import REPO, every_figure
+from ikbench.analysis.figures.legibility import drawn_texts, problems
+from ikbench.analysis.figures.registry import figure_stems
+from ikbench.analysis.figures.style import plt
+
+
+@pytest.fixture(scope="module")
+def found(tmp_path_factory) -> dict[str, list[str]]:
+    """{figure name: its problems as sentences} of every figure made for config/config.yaml."""
+    out = {}
+    for name, fig in every_figure(REPO / "config" / "config.yaml", tmp_path_factory.mktemp("f")):
+        out[name] = [str(p) for p in problems(fig)]
+        plt.close(fig)
+    return out
+
+
+def test_every_figure_is_checked(found):
+    assert set(figure_stems()) <= set(found)
+    assert {"studies:penalty_ablation-distributions", "studies:workspace-success",
+            "studies:workspace-ecdf", "studies:workspace-cd", "league:league_ecdf",
+            "discrepancy:budget"} <= set(found)  # fmt: skip
+
+
+def test_no_text_overlaps_another_or_the_figure_edge(found):
+    bad = {name: problems[:5] for name, problems in found.items() if problems}
+    assert not bad, "\n".join(f"{name}: {'; '.join(p)}" for name, p in bad.items())
+
+
+def _figure(width=4.0, height=3.0):
+    fig = plt.figure(figsize=(width, height), dpi=100)
+    return fig
+
+
+def test_two_texts_at_one_place_are_one_overlap_naming_both():
+    fig = _figure()
+    fig.text(0.5, 0.5, "alpha", fontsize=10)
+    fig.text(0.52, 0.5, "beta", fontsize=10)
+    fig.text(0.1, 0.1, "apart", fontsize=10)
+    found = problems(fig)
+    assert [str(p) for p in found] == ["'alpha' (figure) overlaps 'beta' (figure)"]
+    plt.close(fig)
+
+
+def test_rotated_texts_are_their_rotated_rectangles():
+    """Two 45-degree labels side by side: their axis-aligned boxes overlap, the rotated
+    rectangles (what the reader sees) do not; moved closer, they do."""
+    fig = _figure()
+    for x in (0.4, 0.5):
+        fig.text(x, 0.5, "JADE+LM", rotation=45, fontsize=8, ha="center", va="center")
+    texts = drawn_texts(fig)
+    lo = [t.corners.min(axis=0) for t in texts]
+    hi = [t.corners.max(axis=0) for t in texts]
+    assert hi[0][0] > lo[1][0] and hi[0][1] > lo[1][1]  # the axis-aligned boxes intersect
+    assert problems(fig) == []
+    fig.texts[1].set_x(0.43)
+    assert len(problems(fig)) == 1
+    plt.close(fig)
+
+
+def test_a_rotated_rectangle_keeps_the_unrotated_size():
+    fig = _figure()
+    flat = fig.text(0.3, 0.5, "label", fontsize=10)
+    turned = fig.text(0.6, 0.5, "label", fontsize=10, rotation=30)
+    a, b = drawn_texts(fig)
+    assert flat is fig.texts[0] and turned is fig.texts[1]
+    for i in (1, 3):  # the two sides from corner 0: width and height, in points
+        side_a = ((a.corners[i] - a.corners[0]) ** 2).sum() ** 0.5
+        side_b = ((b.corners[i] - b.corners[0]) ** 2).sum() ** 0.5
+        assert side_b == pytest.approx(side_a, rel=1e-6)
+    plt.close(fig)
+
+
+def test_text_past_the_edge_is_cut_and_undrawn_ticks_do_not_count():
+    fig = _figure()
+    fig.text(0.97, 0.5, "outside", fontsize=10)
+    ax = fig.add_axes((0.2, 0.2, 0.5, 0.5))
+    ax.set_xticks([0.0, 0.5, 1.0, 5.0])  # 5.0 lies outside the view: not drawn
+    ax.set_yticks([])
+    ax.set_xlim(0.0, 1.0)
+    found = problems(fig)
+    assert [str(p) for p in found] == ["'outside' (figure) is cut by the figure edge"]
+    assert [t.text for t in drawn_texts(fig) if t.owner == "axes 0"] == ["0.0", "0.5", "1.0"]
+    plt.close(fig)
