@@ -20,7 +20,7 @@ from ikbench.analysis.figures.studies import success_vs_conditioning, variant_bo
 from ikbench.analysis.figures.style import save_figure
 from ikbench.analysis.figures.targets import ecdf_targets
 from ikbench.analysis.formatting import format_value
-from ikbench.analysis.paper import paper_solvers
+from ikbench.analysis.paper import paper_solvers, pose_label
 from ikbench.analysis.report.latex import compile_pdf
 from ikbench.analysis.report.markup import to_html, to_latex
 from ikbench.analysis.report.provenance import provenance
@@ -102,8 +102,27 @@ def _variants_section(group, members, roots, config, figdir, tex_dir, threshold)
          Metric("success", "success rate", "pct")],
     )  # fmt: skip
     return {"kind": "variants", "group": group, "facts": facts, "figures": [figure],
-            "tables": [table],
+            "tables": [table, _ranking_table(group, facts, titles)],
             "text": text_env().get_template("studies_variants.txt.j2").render(f=facts)}  # fmt: skip
+
+
+def _ranking_table(group: str, facts: dict, titles: dict[str, str]) -> dict:
+    """Per variant and pose: the objective order (best first), Kendall τ against the paper's
+    order and against the default variant's (a dash for the default itself)."""
+    base = facts["base"]
+    against_base = {(c["variant"], c["pose"]): c["tau"] for c in facts["changes"]}
+    rows = [{"variant": titles.get(r["variant"], r["variant"]), "pose": pose_label(r["pose"]),
+             "order": " < ".join(r["order"]) if r["order"] else None, "tau_paper": r["tau"],
+             "tau_base": against_base.get((r["variant"], r["pose"]))}
+            for r in facts["rankings"]]  # fmt: skip
+    return _table(
+        f"{group}-2", f"How the ranking changes: each variant's objective order per pose (mean "
+        f"Friedman rank, best first) and Kendall τ of that order against the paper's and "
+        f"against the default variant's ({titles.get(base, base)}).",
+        rows, [Key("variant", "Variant"), Key("pose", "Pose")],
+        [Metric("order", "order (best first)", "s"), Metric("tau_paper", "τ vs paper", "n3"),
+         Metric("tau_base", "τ vs default variant", "n3")],
+    )  # fmt: skip
 
 
 def _workspace_section(group, name, study, roots, config, figdir, tex_dir) -> dict:
