@@ -150,6 +150,53 @@ def test_methods_come_from_the_config(html, config):
     assert f"singularity penalty &quot;{config['objective']['penalty']}&quot;" in html
 
 
+@pytest.mark.parametrize("name", ["PSO", "GWO", "GA", "JADE", "ALO"])
+def test_solver_choices_are_declared_with_their_defaults(name):
+    """Each paper solver declares (choice, value, why) strings; a choice naming one
+    hyperparameter declares that hyperparameter's default."""
+    from ikbench.analysis.report.methods import solver_documentation
+
+    doc = solver_documentation(name)
+    assert doc["summary"] and len(doc["choices"]) >= 3
+    for entry in doc["choices"]:
+        assert len(entry) == 3 and all(isinstance(x, str) and x.strip() for x in entry), entry
+        choice, value, _ = entry
+        if choice in doc["defaults"]:
+            assert value == str(doc["defaults"][choice]), (name, choice)
+
+
+def test_methods_choices_are_a_table_of_the_studys_values(config, monkeypatch):
+    """The methods table shows a configured hyperparameter's value, not the default; the
+    solvers' docstrings are not read (editing one changes nothing)."""
+
+    import ikbench.solvers.pso as pso_module
+    from ikbench.analysis.report.methods import methods_context
+
+    cfg = copy.deepcopy(config)
+    cfg["solvers"]["PSO"]["hyperparameters"]["boundary"] = "wrap"
+    before = methods_context(cfg)
+    monkeypatch.setattr(pso_module, "__doc__", "Choices: edited")
+    monkeypatch.setattr(pso_module.PSO, "__doc__", "Choices: edited")
+    assert methods_context(cfg) == before
+    pso = next(s for s in before["solvers"] if s["name"] == "PSO")
+    assert ("boundary", "wrap") in [(c, v) for c, v, _ in pso["choices"]]
+    text = text_env().get_template("methods.txt.j2").render(m=before)
+    assert "| boundary | wrap | Projection onto the box" in text
+    html, latex = to_html(text), to_latex(text)
+    assert "<tr><td>boundary</td><td>wrap</td><td>Projection onto the box" in html
+    assert ":mod:" not in html and "<pre>" not in html
+    assert "boundary & wrap & Projection onto the box" in latex and "\\toprule" in latex
+
+
+def test_markup_table():
+    text = "| choice | value |\n|---|---|\n| a & b | 10⁻³ |"
+    assert to_html(text) == ('<table class="text-table"><thead><tr><th>choice</th><th>value</th>'
+                             "</tr></thead><tbody><tr><td>a &amp; b</td><td>10<sup>−3</sup></td>"
+                             "</tr></tbody></table>")  # fmt: skip
+    latex = to_latex(text)
+    assert "choice & value \\\\\n\\midrule\na \\& b & 10$^{-3}$ \\\\" in latex
+
+
 def test_provenance(bundle, html, config):
     assert config_hash(config) in html  # the bundle's report was built from this config
     times = rule_times(sorted((bundle["root"] / "results" / "benchmarks").glob("**/*.tsv")),

@@ -26,12 +26,10 @@ Then the ants are evaluated (N evaluations), merged with the antlions (antlions 
 best N by a stable sort become the antlions; the elite is the first of them (ALO.m's elite
 update and "keep the elite" step are exactly this for a stable sort).
 
-Choices (hyperparameters):
-    elite_ratio 0.1      Table 3's "elite_ratio 0.1". ALO.m has a single elite, and its merge
-                         already keeps the best N, so a count of protected elites would change
-                         nothing; the ratio is read as the size of the elite pool RE walks
-                         around: round(0.1 N) = 3 best antlions for N = 30. Any value with
-                         round(elite_ratio N) <= 1 (e.g. 0) gives ALO.m's single elite.
+Choices (hyperparameters; the methods section's table is :attr:`ALO.DESIGN_CHOICES`):
+    elite_ratio 0.1      the size of the elite pool RE walks around, round(elite_ratio N) best
+                         antlions; any value with round(elite_ratio N) <= 1 (e.g. 0) gives ALO.m's
+                         single elite.
     fix_sign_quirk False With the paper's symmetric bounds the two independent coins make c = d
                          in half the walks (lower / I + A = -upper / I + A), collapsing the trap
                          to the point A - upper / I; False keeps this original behaviour. True
@@ -179,6 +177,20 @@ class _State:
 class ALO(Metaheuristic):
     name = "ALO"
     defaults = {"elite_ratio": 0.1, "fix_sign_quirk": False, "roulette_eps": 1e-12}
+    SUMMARY = "Ant lion optimiser (Mirjalili 2015), following the author's ALO.m."
+    DESIGN_CHOICES = (
+        ("elite_ratio", "0.1", "Table 3's “elite_ratio 0.1”, read as the size of the elite "
+         "pool RE walks around: round(0.1 N) = 3 best antlions for N = 30 (ALO.m has a single "
+         "elite and its merge already keeps the best N, so protected elites would change "
+         "nothing)."),
+        ("fix_sign_quirk", "False", "ALO.m's two independent coins make c = d in half the walks "
+         "with symmetric bounds, collapsing the trap to a point; False keeps this original "
+         "behaviour, True uses one coin for both ends."),
+        ("roulette_eps", "1e-12", "The wheel weights 1 / (f - min(f_min, 0) + eps): ALO.m's "
+         "1 / f, finite at f = 0."),
+        ("random walk length", "T_max", "The paper's “random walk length 500” is T_max: walks "
+         "have T_max steps (ALO.m's Max_iter)."),
+    )  # fmt: skip
 
     def check(self, hp):
         self.require(0.0 <= hp["elite_ratio"] <= 1.0, "elite_ratio", "must be in [0, 1]", hp)

@@ -120,6 +120,19 @@ class GA(Metaheuristic):
         "boundary": "clip",
     }
     choices = {"boundary": BOUNDARY_MODES}
+    SUMMARY = ("Real-coded genetic algorithm: tournament selection, BLX-alpha crossover, "
+               "Gaussian mutation, generational replacement with elitism.")  # fmt: skip
+    DESIGN_CHOICES = (
+        ("pc, pm", "0.85, 0.05", "Table 3; pm per gene (the paper's “randomly selected subset "
+         "of genes”)."),
+        ("elites", "2", "MATLAB ga's default ceil(0.05 N) for N = 30."),
+        ("tournament_size", "2", "Binary tournament, parents drawn with replacement."),
+        ("blx_alpha", "0.5", "BLX-alpha crossover (Eshelman and Schaffer 1993)."),
+        ("mutation_scale", "0.1", "Gaussian mutation, standard deviation 0.1 of the joint's "
+         "range."),
+        ("boundary", "clip", "Children moved into the box by projection (“wrap” and "
+         "“redraw” available)."),
+    )  # fmt: skip
 
     def check(self, hp):
         self.require(0.0 <= hp["pc"] <= 1.0, "pc", "must be in [0, 1]", hp)

@@ -129,6 +129,19 @@ class _State:
 class JADE(Metaheuristic):
     name = "JADE"
     defaults = {"mu_F0": 0.5, "mu_CR0": 0.9, "p": 0.05, "c": 0.1, "archive": True}
+    SUMMARY = (
+        "JADE: adaptive differential evolution with an optional archive (Zhang and "
+        "Sanderson 2009), following Zhang's JADE.m (DE/current-to-pbest/1/bin)."
+    )
+    DESIGN_CHOICES = (
+        ("mu_F0, mu_CR0", "0.5, 0.9", "Table 3's “F = 0.5, Cr = 0.9” read as the initial means "
+         "of JADE's adaptation (JADE has no fixed F or CR; Zhang's code starts both at 0.5)."),
+        ("p, c", "0.05, 0.1", "Zhang and Sanderson's values; p-best among the top "
+         "max(round(p N), 2)."),
+        ("archive", "True", "JADE with archive (r2 drawn from population and archive)."),
+        ("boundary", "midpoint", "A coordinate outside the box goes to the midpoint of the parent "
+         "coordinate and the violated bound (JADE.m's boundConstraint)."),
+    )  # fmt: skip
 
     def check(self, hp):
         self.require(0.0 < hp["mu_F0"] <= 1.0, "mu_F0", "must be in (0, 1]", hp)

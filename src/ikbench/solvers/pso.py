@@ -13,16 +13,8 @@ updated synchronously. The inertia schedule is the original's w_k = w_max - (w_m
 with k = t - 1, the index of the population just evaluated, so w runs from w_max (first update) to
 w_max - (w_max - w_min) (T - 1) / T (last), over T_max whatever iteration the run stops at.
 
-Choices (hyperparameters; defaults = paper Table 3 plus the conventions below):
-    w_max 0.9, w_min 0.4, c1 1.8, c2 2.0         Table 3.
-    v_max_fraction 0.5   v_max = half the range, i.e. V_max = X_max for [-X_max, X_max]
-                         (Shi and Eberhart's LDW experiments; mealpy's 0.5 (ub - lb)).
-    boundary "clip"      projection onto the box, velocity kept (the MATLAB-style original; the
-                         paper's best PSO joint vectors sit exactly at +-180 deg, which clipping
-                         produces); "wrap" (periodic, exact for full-turn revolute joints) and
-                         "redraw" (mealpy) are available, see :mod:`ikbench.solvers._bounds`.
-    v_init "zero"        initial velocities 0 (no draw; Engelbrecht's recommendation, avoids the
-                         first-step explosion); "uniform" draws U(-v_max, v_max).
+The choices beyond the paper's Table 3, with their reasons, are :attr:`PSO.DESIGN_CHOICES`
+(the methods section's table); boundary modes: :mod:`ikbench.solvers._bounds`.
 """
 
 from __future__ import annotations
@@ -111,6 +103,19 @@ class PSO(Metaheuristic):
         "v_init": "zero",
     }
     choices = {"boundary": BOUNDARY_MODES, "v_init": ("zero", "uniform")}
+    SUMMARY = (
+        "Particle swarm optimisation with linearly decreasing inertia (Shi and Eberhart 1998)."
+    )
+    DESIGN_CHOICES = (
+        ("w_max, w_min, c1, c2", "0.9, 0.4, 1.8, 2.0", "Table 3 of the paper."),
+        ("v_max_fraction", "0.5", "v_max = half the range, i.e. V_max = X_max for [-X_max, X_max] "
+         "(Shi and Eberhart's experiments; mealpy's 0.5 (ub - lb))."),
+        ("boundary", "clip", "Projection onto the box, velocity kept (the MATLAB-style original; "
+         "the paper's best PSO joint vectors sit exactly at ±180°, which clipping produces); "
+         "“wrap” (periodic) and “redraw” (mealpy) are available."),
+        ("v_init", "zero", "Initial velocities 0 (Engelbrecht's recommendation: no first-step "
+         "explosion); “uniform” draws U(-v_max, v_max)."),
+    )  # fmt: skip
 
     def check(self, hp):
         self.require(hp["w_min"] >= 0.0, "w_min", "must be >= 0", hp)

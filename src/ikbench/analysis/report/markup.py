@@ -2,7 +2,8 @@
 
 Text templates (``*.txt.j2``) render to this markup; :func:`to_html` and :func:`to_latex` turn it
 into either format. Blocks are separated by blank lines: ``## Heading``, ``### Subheading``,
-bullet lists (lines starting ``- ``), preformatted blocks fenced by ``` lines, and paragraphs.
+bullet lists (lines starting ``- ``), preformatted blocks fenced by ``` lines, tables (lines
+``| a | b | c |``, the first the header; a cell holds no ``|``), and paragraphs.
 Unicode superscripts (10⁻³) become <sup> in HTML and ^{...} in LaTeX; a link to an anchor of
 the document, ``[Table 8](#table-8)``, becomes <a href> in HTML and \\hyperref in LaTeX.
 """
@@ -35,7 +36,7 @@ def _with_links(text: str, plain, link) -> str:
 
 def blocks(text: str) -> list[tuple[str, object]]:
     """Parse markup into (kind, content): heading2/heading3 (str), list (list[str]), pre (str),
-    paragraph (str)."""
+    table (list of rows, each a list of cell strings; the first the header), paragraph (str)."""
     out: list[tuple[str, object]] = []
     lines = text.splitlines()
     i = 0
@@ -58,6 +59,15 @@ def blocks(text: str) -> list[tuple[str, object]]:
         if line.startswith("## "):
             out.append(("heading2", line[3:].strip()))
             i += 1
+            continue
+        if line.startswith("|"):
+            rows = []
+            while i < len(lines) and lines[i].startswith("|"):
+                cells = [c.strip() for c in lines[i].strip().strip("|").split("|")]
+                if not all(set(c) <= set("-: ") for c in cells):  # a |---| rule: no row
+                    rows.append(cells)
+                i += 1
+            out.append(("table", rows))
             continue
         chunk = []
         while i < len(lines) and lines[i].strip() and not lines[i].startswith(("```", "## ")):
@@ -100,9 +110,34 @@ def to_html(text: str) -> str:
             parts.append(f"<ul>{items}</ul>")
         elif kind == "pre":
             parts.append(f"<pre>{escape(content)}</pre>")
+        elif kind == "table":
+            parts.append(_html_table(content))
         else:
             parts.append(f"<p>{_html_inline(content)}</p>")
     return "\n".join(parts)
+
+
+def _html_table(rows: list[list[str]]) -> str:
+    head = "".join(f"<th>{_html_inline(c)}</th>" for c in rows[0])
+    body = "".join("<tr>" + "".join(f"<td>{_html_inline(c)}</td>" for c in row) + "</tr>"
+                   for row in rows[1:])  # fmt: skip
+    return (f'<table class="text-table"><thead><tr>{head}</tr></thead>'
+            f"<tbody>{body}</tbody></table>")  # fmt: skip
+
+
+def _latex_table(rows: list[list[str]]) -> str:
+    """A booktabs tabular at the text width: the last column takes 0.55 of it, the others share
+    0.35 (small type, ragged right)."""
+    n = len(rows[0])
+    narrow = 0.35 / max(n - 1, 1)
+    spec = "".join(rf">{{\raggedright\arraybackslash}}p{{{narrow:.3f}\linewidth}}"
+                   for _ in range(n - 1))  # fmt: skip
+    spec += r">{\raggedright\arraybackslash}p{0.55\linewidth}"
+    lines = [" & ".join(_latex_inline(c) for c in row) + r" \\" for row in rows]
+    return (
+        f"{{\\small\n\\begin{{tabular}}{{@{{}}{spec}@{{}}}}\n\\toprule\n{lines[0]}\n"
+        "\\midrule\n" + "\n".join(lines[1:]) + "\n\\bottomrule\n\\end{tabular}\n}"
+    )
 
 
 def _latex_inline(text: str) -> str:
@@ -138,6 +173,8 @@ def to_latex(text: str) -> str:
         elif kind == "list":
             items = "\n".join(f"  \\item {_latex_inline(item)}" for item in content)
             parts.append(f"\\begin{{itemize}}\n{items}\n\\end{{itemize}}")
+        elif kind == "table":
+            parts.append(_latex_table(content))
         elif kind == "pre":
             parts.append(
                 f"{{\\footnotesize\n\\begin{{verbatim}}\n{_ascii(content)}\n\\end{{verbatim}}\n}}"

@@ -1,51 +1,39 @@
-"""The methods section's data, generated from the config and the solvers' own documentation.
+"""The methods section's data, generated from the config and the solvers' own declarations.
 
 Protocol, objective and penalty, LM settings and statistics come from the (validated) config;
 each solver's hyperparameters from config ``solvers.<name>.hyperparameters`` (the solver's
-defaults where the config has none) and its documented implementation choices from the
-"Choices" section of the solver module's docstring (the class docstring if there is none).
+defaults where the config has none), its one-line description from the class attribute
+``SUMMARY`` and its implementation choices from ``DESIGN_CHOICES``, a tuple of (choice, value,
+why) strings. Docstrings are not read: editing one changes nothing in the report.
 """
 
 from __future__ import annotations
 
-import inspect
-import textwrap
-
 from ikbench.analysis.paper import load_paper
 
-__all__ = ["methods_context", "solver_documentation"]
-
-
-def _choices_block(doc: str) -> str:
-    """The 'Choices ...' paragraph of a docstring up to the next unindented line."""
-    lines = doc.splitlines()
-    for start, line in enumerate(lines):
-        if line.strip().lower().startswith("choices"):
-            block = [line]
-            for following in lines[start + 1 :]:
-                if following and not following[0].isspace():
-                    break
-                block.append(following)
-            return textwrap.dedent("\n".join(block)).strip()
-    return ""
+__all__ = ["methods_context", "solver_documentation", "choice_rows"]
 
 
 def solver_documentation(name: str) -> dict:
-    """{'defaults': dict, 'choices': str, 'summary': str} of a registered solver ('' if the
-    solver package does not know it)."""
+    """{'defaults': dict, 'choices': ((choice, value, why), ...), 'summary': str} of a
+    registered solver (empty if the solver package does not know it)."""
     try:
         from ikbench.solvers import get_solver
 
         solver = get_solver(name)
     except ValueError:  # a name the registry does not know: the section says nothing of it
-        return {"defaults": {}, "choices": "", "summary": ""}
-    module = inspect.getmodule(type(solver))
-    module_doc = inspect.getdoc(module) or ""
-    class_doc = inspect.getdoc(type(solver)) or ""
-    choices = _choices_block(module_doc) or _choices_block(class_doc)
-    summary = (module_doc or class_doc).strip().split("\n\n")[0].replace("\n", " ")
+        return {"defaults": {}, "choices": (), "summary": ""}
+    kind = type(solver)
     defaults = dict(getattr(solver, "defaults", {}) or {})
-    return {"defaults": defaults, "choices": choices, "summary": summary}
+    choices = tuple(tuple(entry) for entry in getattr(kind, "DESIGN_CHOICES", ()))
+    return {"defaults": defaults, "choices": choices, "summary": getattr(kind, "SUMMARY", "")}
+
+
+def choice_rows(choices, hyperparameters: dict) -> list[tuple[str, str, str]]:
+    """(choice, value, why) rows for the methods table: a choice that names one hyperparameter
+    shows the study's value of it (configured or default), the others their declared value."""
+    return [(choice, str(hyperparameters.get(choice, value)), why)
+            for choice, value, why in choices]  # fmt: skip
 
 
 def _study(config: dict, name: str):
@@ -75,10 +63,11 @@ def methods_context(config: dict, study_name: str = "paper") -> dict:
     for name in protocol.get("solvers", []):
         doc = solver_documentation(name)
         configured = (solver_cfg.get(name) or {}).get("hyperparameters") or {}
+        hyperparameters = {**doc["defaults"], **configured}
         solvers.append({
-            "name": name, "hyperparameters": {**doc["defaults"], **configured},
+            "name": name, "hyperparameters": hyperparameters,
             "tuning_box": (solver_cfg.get(name) or {}).get("tuning") or {},
-            "choices": doc["choices"], "summary": doc["summary"],
+            "choices": choice_rows(doc["choices"], hyperparameters), "summary": doc["summary"],
         })  # fmt: skip
     residual = objective.get("residual") or {}
     if isinstance(residual, str):
