@@ -72,13 +72,16 @@ def studies_figures(config: dict, folder: Path) -> Iterator[tuple[str, object]]:
 
 
 def league_runs(solvers: list[str], queries: int = 40, seed: int = 3) -> pd.DataFrame:
-    """Random queries of every solver: times log-uniform in 0.05-8 ms, 10 % misses."""
+    """The league's query sets (paper poses, workspace poses, random queries) for every solver:
+    times log-uniform in 0.05-8 ms, 10 % misses."""
     rng = np.random.default_rng(seed)
     rows = []
+    plan = [("paper", "home"), ("workspace", "ws000")] + [("random", f"r{q:05d}")
+                                                           for q in range(queries)]  # fmt: skip
     for solver in solvers:
-        for q in range(queries):
+        for q, (kind, pose) in enumerate(plan):
             ok = bool(rng.random() > 0.1)
-            rows.append({"solver": solver, "set": "random", "pose": f"r{q:05d}", "run": 0,
+            rows.append({"solver": solver, "set": kind, "pose": pose, "run": 0,
                          "query": q, "success": ok, "time_s": 10 ** rng.uniform(-4.3, -2.1),
                          "evaluations": 100.0, "stop_reason": "tolerance" if ok else "time_limit",
                          "position_error_m": 1e-9, "orientation_error_rad": 1e-8,

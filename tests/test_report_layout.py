@@ -189,3 +189,31 @@ def test_studies_tables_fit_at_1280px(studies_html):
     tables = [t for t in measured["tables"] if t["id"].startswith("table-")]
     assert len(tables) == 2
     assert all(t["scroll"] <= t["container"] for t in tables), tables
+
+
+@pytest.fixture(scope="module")
+def league_html(tmp_path_factory, repo_root):
+    """The league page of config/test.yaml's tiny league on synthetic queries of every set."""
+    from figure_catalog import league_runs
+    from ikbench.analysis.league.page import write_league
+    from ikbench.setup.config import load_config
+
+    league = load_config(repo_root / "config" / "test.yaml")["league"]
+    solvers = list(league["solvers"])
+    spec = {"title": league["title"], "solvers": solvers,
+            "random_counts": {s: 40 for s in solvers}, "time_limit_s": league["time_limit_s"],
+            "epsilon": league["epsilon"], "start": league["start"], "alpha": 0.05,
+            "zero_method": "wilcox"}  # fmt: skip
+    out = tmp_path_factory.mktemp("league")
+    write_league(spec, league_runs(solvers), str(out), str(out / "league.html"))
+    return out / "league.html"
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="chromium not installed (apt-get install chromium)")
+def test_league_tables_fit_at_1280px(league_html):
+    measured = table_widths(league_html, WINDOW_PX)
+    assert measured["page"] <= WINDOW_PX
+    tables = {t["id"]: t for t in measured["tables"]}
+    names = ("table", "goal", "friedman", "ranks", "wilcoxon")
+    assert set(tables) == {f"table-league-{name}" for name in names}
+    assert all(t["scroll"] <= t["container"] for t in tables.values()), tables

@@ -83,15 +83,16 @@ def _format(column: str, value) -> str:
     return "g4" if isinstance(value, float | np.floating) else "s"
 
 
-def _html_table(frame: pd.DataFrame, caption: str, labels: Mapping[str, str]) -> str:
-    """An HTML table of ``frame`` with the project's cell formats."""
+def _html_table(frame: pd.DataFrame, caption: str, labels: Mapping[str, str], name: str) -> str:
+    """An HTML table of ``frame`` with the project's cell formats, id ``table-league-<name>``."""
     head = "".join(f"<th>{labels.get(c, c)}</th>" for c in frame.columns)
     body = []
     for row in frame.itertuples(index=False):
         cells = [format_value(v, _format(c, v), "html")
                  for c, v in zip(frame.columns, row, strict=True)]  # fmt: skip
         body.append("<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
-    return (f'<table class="report-table"><caption>{caption}</caption><thead><tr>{head}</tr>'
+    return (f'<table class="report-table" id="table-league-{name}"><caption>{caption}</caption>'
+            f"<thead><tr>{head}</tr>"
             f"</thead><tbody>{''.join(body)}</tbody></table>")  # fmt: skip
 
 
@@ -157,6 +158,7 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str) -> 
                 "(times in ms; a miss counts with the time it used; the stop reasons "
                 "are in league_table.csv).",
                 LABELS,
+                "table",
             ),
             _html_table(
                 goal,
@@ -164,6 +166,7 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str) -> 
                 f"{format_value(GOAL_RATE, 'pct')} and median time <= {REFERENCE}'s "
                 "median.",
                 LABELS,
+                "goal",
             ),
         ],  # fmt: skip
         "figure": base64.b64encode(figure.read_bytes()).decode("ascii"),
@@ -173,18 +176,21 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str) -> 
                 "Friedman test of the time to "
                 "success, blocked by query (a miss ranks below every success).",
                 LABELS,
+                "friedman",
             ),
             _html_table(
                 ranks,
                 "Mean rank of the time to success per query family (1 = "
                 "fastest solved; a dash: the solver is not in that family).",
                 LABELS,
+                "ranks",
             ),
             _html_table(
                 versus[columns],
                 f"Wilcoxon signed-rank tests against {REFERENCE}, "
                 "Holm-corrected within each family (median_diff = a - b, s).",
                 LABELS,
+                "wilcoxon",
             ),
         ],  # fmt: skip
     }
