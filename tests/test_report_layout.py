@@ -187,7 +187,8 @@ def test_studies_tables_fit_at_1280px(studies_html):
     measured = table_widths(studies_html, WINDOW_PX)
     assert measured["page"] <= WINDOW_PX
     tables = [t for t in measured["tables"] if t["id"].startswith("table-")]
-    assert len(tables) == 2
+    assert [t["id"] for t in tables] == ["table-penalty_ablation-1", "table-penalty_ablation-2",
+                                         "table-ws-1"]  # fmt: skip
     assert all(t["scroll"] <= t["container"] for t in tables), tables
 
 
