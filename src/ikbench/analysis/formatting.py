@@ -8,7 +8,11 @@ significant digits. Targets: "text" (Unicode superscripts,
 and "mpl" (matplotlib mathtext, for figure labels). With ``exp_slot`` the power of ten sits in a box
 wide enough for an exponent of ``exp_slot`` characters (an empty box for a number without one;
 :func:`exponent_chars` gives what a column needs), so that right-aligned numbers of one column
-line up on the exponent.
+line up on the exponent. With ``frac_slot`` a number with fewer than ``frac_slot`` digits after
+its decimal point (of the mantissa, for a power of ten) is padded with invisible digits (HTML:
+figure spaces U+2007, and a punctuation space U+2008 for a missing point; LaTeX: a phantom), so
+that with both slots a right-aligned column lines up on the decimal point whether a number is
+printed plain or as m × 10^e (:func:`fraction_chars` gives the column's slot).
 
 Format codes of :func:`format_value`: "s" (string), "d" (integer), "n<k>" (k significant digits,
 default 3), "g<k>" (the same with trailing zeros dropped, for constants such as α = 0.05), "p"
@@ -30,7 +34,7 @@ import pandas as pd
 
 __all__ = [
     "DASH", "format_number", "format_value", "is_scientific", "latex_escape", "is_missing",
-    "exponent_chars", "exponent_slot_em",
+    "exponent_chars", "exponent_slot_em", "fraction_chars",
 ]  # fmt: skip
 
 DASH = "—"
@@ -129,7 +133,7 @@ def exponent_slot_em(chars: int, target: str) -> float:
 
 
 def format_number(number: float, digits: int = 3, target: str = "text", strip: bool = False,
-                  exp_slot: int = 0) -> str:  # fmt: skip
+                  exp_slot: int = 0, frac_slot: int = 0) -> str:  # fmt: skip
     """One real number with `digits` significant digits for `target` (see the module doc)."""
     if target not in TARGETS:
         raise ValueError(f"unknown format target {target!r} (one of {', '.join(TARGETS)})")
@@ -141,8 +145,9 @@ def format_number(number: float, digits: int = 3, target: str = "text", strip: b
             return r"$-\infty$" if number < 0 else r"$\infty$"
         return (MINUS if number < 0 else "") + "∞"
     if number == 0.0:
-        return "0" + _slot("", target, exp_slot)
+        return "0" + _fraction_pad("0", target, frac_slot) + _slot("", target, exp_slot)
     body, exponent = _parts(number, digits, strip)
+    body += _fraction_pad(body, target, frac_slot)
     negative = number < 0
     if exponent is None:
         sign = {"latex": "$-$"}.get(target, MINUS) if negative else ""
@@ -157,6 +162,42 @@ def format_number(number: float, digits: int = 3, target: str = "text", strip: b
     if target == "html":
         return sign + body + _slot(f"×10<sup>{exp_text}</sup>", target, exp_slot)
     return f"{sign}{body}×10{str(exponent).translate(_TO_SUPERSCRIPT)}"
+
+
+def _fraction_digits(body: str) -> int:
+    """Digits after the decimal point of a mantissa or fixed-point text (-1: no point)."""
+    return len(body.split(".", 1)[1]) if "." in body else -1
+
+
+def fraction_chars(values: Iterable, fmt: str = "n3") -> int:
+    """Most digits after the decimal point format_value writes for these values (of the
+    mantissa of a power of ten; 0 when none has a point): the fraction slot of a column."""
+    kind, digits, strip = _numeric_code(fmt)
+    if kind is None:
+        return 0
+    most = 0
+    for value in values:
+        if isinstance(value, str) or is_missing(value) or isinstance(value, bool):
+            continue
+        try:
+            number = float(value) * (100.0 if kind == "pct" else 1.0)
+        except (TypeError, ValueError):
+            continue
+        if number != 0.0 and math.isfinite(number):
+            most = max(most, _fraction_digits(_parts(number, digits, strip)[0]))
+    return most
+
+
+def _fraction_pad(body: str, target: str, frac_slot: int) -> str:
+    """Invisible digits (and point) that bring body's fraction to frac_slot digits."""
+    have = _fraction_digits(body)
+    missing = frac_slot - max(have, 0)
+    if frac_slot <= 0 or missing <= 0 or target not in EXP_EM:
+        return ""
+    point = have < 0
+    if target == "html":
+        return ("\u2008" if point else "") + "\u2007" * missing
+    return f"\\phantom{{{'.' if point else ''}{'0' * missing}}}"
 
 
 def _slot(power: str, target: str, exp_slot: int) -> str:
@@ -181,7 +222,8 @@ def _numeric_code(fmt: str) -> tuple[str | None, int, bool]:
     return None, 0, False
 
 
-def format_value(value, fmt: str = "s", target: str = "text", exp_slot: int = 0) -> str:
+def format_value(value, fmt: str = "s", target: str = "text", exp_slot: int = 0,
+                 frac_slot: int = 0) -> str:  # fmt: skip
     """Format one cell for target "text", "html", "latex" or "mpl" (escaped for that target)."""
     if is_missing(value):
         return {"latex": "---"}.get(target, DASH)
@@ -202,11 +244,12 @@ def format_value(value, fmt: str = "s", target: str = "text", exp_slot: int = 0)
         raise ValueError(f"unknown format code {fmt!r}")
     if kind == "pct":
         percent = r"\%" if target in ("latex", "mpl") else "%"
-        return format_number(100.0 * number, digits, target) + percent
+        return format_number(100.0 * number, digits, target, frac_slot=frac_slot) + percent
     if kind == "p" and number == 0.0:
         return {"latex": r"$<10^{-300}$", "html": "&lt; 10<sup>−300</sup>",
                 "mpl": r"$<10^{-300}$"}.get(target, "< 10⁻³⁰⁰")  # fmt: skip
-    return format_number(number, digits, target, strip=strip, exp_slot=exp_slot)
+    return format_number(number, digits, target, strip=strip, exp_slot=exp_slot,
+                         frac_slot=frac_slot)  # fmt: skip
 
 
 def _escape(text: str, target: str) -> str:

@@ -15,7 +15,12 @@ from pathlib import Path
 
 import numpy as np
 
-from ikbench.analysis.formatting import exponent_chars, format_value, latex_escape
+from ikbench.analysis.formatting import (
+    exponent_chars,
+    format_value,
+    fraction_chars,
+    latex_escape,
+)
 from ikbench.analysis.tables.model import DIFF, OURS, PAPER, ROLE_LABELS, Table
 from ikbench.runs.atomic import write_text_atomic
 
@@ -66,7 +71,8 @@ def _display_rows(table: Table, target: str) -> tuple[list[list[str]], list[str]
                             record.get(match[0].key),
                             match[0].fmt,
                             target,
-                            exp_slot=slots[id(columns)],
+                            exp_slot=slots[id(columns)][0],
+                            frac_slot=slots[id(columns)][1],
                         )  # fmt: skip
                         if match
                         else ""
@@ -76,18 +82,23 @@ def _display_rows(table: Table, target: str) -> tuple[list[list[str]], list[str]
         return rows, sources
     slots = [_group_aligned(table, [c]) for c in table.columns]
     for _, record in table.frame.iterrows():
-        rows.append([format_value(record.get(c.key), c.fmt, target, exp_slot=slot)
+        rows.append([format_value(record.get(c.key), c.fmt, target, exp_slot=slot[0],
+                                  frac_slot=slot[1])
                      for c, slot in zip(table.columns, slots, strict=True)])  # fmt: skip
         sources.append("")
     return rows, sources
 
 
-def _group_aligned(table: Table, columns) -> int:
-    """The exponent slot (characters) these columns' cells share (0: none is scientific)."""
-    return max(
-        [exponent_chars(table.frame[c.key], c.fmt) for c in columns
-         if c.key in table.frame.columns] + [0]
-    )  # fmt: skip
+def _group_aligned(table: Table, columns) -> tuple[int, int]:
+    """(exponent slot, fraction slot) in characters that these columns' cells share: a column
+    holding a power of ten lines up on the decimal point, plain and scientific cells alike
+    ((0, 0) for a column without one: its right-aligned cells keep their significant digits
+    flush; padding those too widened the joint-angle Tables 7, 9 and 13 by ~36 pt, onto a
+    landscape page)."""
+    present = [c for c in columns if c.key in table.frame.columns]
+    exp = max([exponent_chars(table.frame[c.key], c.fmt) for c in present] + [0])
+    frac = max([fraction_chars(table.frame[c.key], c.fmt) for c in present] + [0])
+    return exp, frac if exp else 0
 
 
 def _header_cells(table: Table) -> tuple[list[tuple[str, int]], list[str], bool]:
