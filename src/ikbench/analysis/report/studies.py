@@ -86,7 +86,8 @@ def _variants_section(group, members, roots, config, figdir, tex_dir, threshold)
     facts = variant_facts(members, runs, config, threshold)
     solvers = _solvers(runs.values())
     titles = {name: study.title for name, study in members.items()}
-    figure = _figure(variant_boxes(runs, titles, solvers), figdir, f"{group}-distributions",
+    legend = {name: f"{title} ({name})" for name, title in titles.items()}  # as in the tables
+    figure = _figure(variant_boxes(runs, legend, solvers), figdir, f"{group}-distributions",
                      tex_dir)  # fmt: skip
     figure["title"] = ("f_pose, position and rotation error and σ_min of the final solutions "
                        "(one panel each, log axes): per solver one box per variant (colour; "
@@ -111,17 +112,17 @@ def _ranking_table(group: str, facts: dict, titles: dict[str, str]) -> dict:
     order and against the default variant's (a dash for the default itself)."""
     base = facts["base"]
     against_base = {(c["variant"], c["pose"]): c["tau"] for c in facts["changes"]}
-    rows = [{"variant": titles.get(r["variant"], r["variant"]), "pose": pose_label(r["pose"]),
+    rows = [{"variant": r["variant"], "pose": pose_label(r["pose"]),
              "order": " < ".join(r["order"]) if r["order"] else None, "tau_paper": r["tau"],
              "tau_base": against_base.get((r["variant"], r["pose"]))}
             for r in facts["rankings"]]  # fmt: skip
     return _table(
         f"{group}-2", f"How the ranking changes: each variant's objective order per pose (mean "
         f"Friedman rank, best first) and Kendall τ of that order against the paper's and "
-        f"against the default variant's ({titles.get(base, base)}).",
+        f"against the default variant's ({base}: {titles.get(base, base)}).",
         rows, [Key("variant", "Variant"), Key("pose", "Pose")],
         [Metric("order", "order (best first)", "s"), Metric("tau_paper", "τ vs paper", "n3"),
-         Metric("tau_base", "τ vs default variant", "n3")],
+         Metric("tau_base", "τ vs default", "n3")],
     )  # fmt: skip
 
 
