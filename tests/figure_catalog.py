@@ -109,6 +109,26 @@ def discrepancy_figure(config_path: Path) -> Iterator[tuple[str, object]]:
     yield "discrepancy:budget", budget_figure(curves, matched, paper)
 
 
+def workflow_figures(config_path: Path, results: Path) -> Iterator[tuple[str, object]]:
+    """The paper report's and the discrepancy section's figures rebuilt from a workflow's
+    results directory (what the figures and discrepancy_figure rules drew)."""
+    from ikbench.analysis.discrepancy.figure import budget_figure
+    from ikbench.analysis.discrepancy.score_table import paper_cells
+    from ikbench.analysis.figures.build import build_figures
+    from ikbench.analysis.study_results import load_inputs
+
+    config = load_config(config_path)
+    inputs = load_inputs(config, results / "runs.parquet", curves=results / "curves.parquet",
+                         lm=results / "lm.parquet", trajectory=results / "trajectory.parquet",
+                         stats=sorted((results / "stats").glob("*.parquet")))  # fmt: skip
+    yield from build_figures(inputs).items()
+    cells = results / "discrepancy" / "budget_cells.csv"
+    if cells.exists():
+        curves = pd.read_parquet(results / "curves.parquet")
+        paper = paper_cells(sorted(curves["pose"].unique()))
+        yield "discrepancy:budget", budget_figure(curves, pd.read_csv(cells), paper)
+
+
 def every_figure(config_path: Path, folder: Path) -> Iterator[tuple[str, object]]:
     """(name, Figure) of every figure the workflow makes for the config at config_path."""
     config = load_config(config_path)
@@ -119,14 +139,18 @@ def every_figure(config_path: Path, folder: Path) -> Iterator[tuple[str, object]
 
 
 def main(argv: list[str]) -> int:
-    """Print the overlapping and cut texts of every figure (config: argv[0] or config.yaml)."""
+    """Print the overlapping and cut texts of every figure: argv [config [results]] (default
+    config/config.yaml on synthetic results; with a results directory, the figures rebuilt
+    from that workflow run's results)."""
     from ikbench.analysis.figures.legibility import problems
     from ikbench.analysis.figures.style import plt
 
     config_path = Path(argv[0]) if argv else REPO / "config" / "config.yaml"
     total = 0
     with tempfile.TemporaryDirectory() as tmp:
-        for name, fig in every_figure(config_path, Path(tmp)):
+        figures = (workflow_figures(config_path, Path(argv[1])) if len(argv) > 1
+                   else every_figure(config_path, Path(tmp)))  # fmt: skip
+        for name, fig in figures:
             found = problems(fig)
             plt.close(fig)
             pairs = sum(p.other is not None for p in found)

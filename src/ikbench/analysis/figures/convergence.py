@@ -13,7 +13,13 @@ import warnings
 import numpy as np
 import pandas as pd
 
-from ikbench.analysis.figures.style import empty_panel, plt, print_size, solver_color
+from ikbench.analysis.figures.style import (
+    decade_axis,
+    empty_panel,
+    plt,
+    print_size,
+    solver_color,
+)
 from ikbench.analysis.figures.targets import Target
 from ikbench.analysis.formatting import format_value
 from ikbench.analysis.paper import pose_label
@@ -79,7 +85,7 @@ def convergence_curves(curves: pd.DataFrame, solvers: list[str], poses: list[str
             if not drawn:
                 empty_panel(ax)
                 continue
-            ax.set_yscale("log")
+            decade_axis(ax)
             ax.set_xlabel(xlabel, fontsize=8)
             ax.tick_params(labelsize=8)
             if i == 1:

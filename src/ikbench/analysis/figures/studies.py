@@ -5,13 +5,17 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 from matplotlib.patches import Patch
-from matplotlib.ticker import LogLocator, NullFormatter
 
 from ikbench.analysis.figures.distributions import box_stats
-from ikbench.analysis.figures.style import TEXT_WIDTH_IN, empty_panel, plt, solver_color
+from ikbench.analysis.figures.style import (
+    TEXT_WIDTH_IN,
+    decade_axis,
+    empty_panel,
+    plt,
+    solver_color,
+)
 
-__all__ = ["variant_boxes", "success_vs_conditioning", "decade_axis", "VARIANT_METRICS",
-           "VARIANT_COLORS"]  # fmt: skip
+__all__ = ["variant_boxes", "success_vs_conditioning", "VARIANT_METRICS", "VARIANT_COLORS"]
 
 VARIANT_METRICS = [
     ("f_pose", "f_pose"), ("position_mm", "position error (mm)"),
@@ -20,22 +24,6 @@ VARIANT_METRICS = [
 PANEL_IN = 1.55  # height of one metric's panel with its axis labels
 LEGEND_ROW_IN = 0.19  # one variant's line in the legend above the panels (8 pt text)
 VARIANT_COLORS = plt.get_cmap("Set2").colors  # variants (solvers keep the tab10 colours)
-
-
-def decade_axis(ax, values) -> None:
-    """A log y axis from the decade at or below min(values) to the one at or above max(values),
-    ticks and labels at decades only (so it has at least two, however narrow the data)."""
-    values = np.asarray(values, dtype=float)
-    values = values[np.isfinite(values) & (values > 0)]
-    ax.set_yscale("log")
-    if values.size:
-        low, high = np.floor(np.log10(values.min())), np.ceil(np.log10(values.max()))
-        ax.set_ylim(10.0**low, 10.0 ** max(high, low + 1))
-    ax.yaxis.set_major_locator(LogLocator(base=10.0, subs=(1.0,), numticks=12))
-    ax.yaxis.set_minor_locator(LogLocator(base=10.0, subs=np.arange(2, 10), numticks=12))
-    ax.yaxis.set_minor_formatter(NullFormatter())
-    if values.size and np.log10(ax.get_ylim()[1] / ax.get_ylim()[0]) > 6:  # every other decade
-        ax.yaxis.set_major_locator(LogLocator(base=100.0, numticks=12))
 
 
 def variant_boxes(runs: dict[str, pd.DataFrame], titles: dict[str, str], solvers: list[str]):

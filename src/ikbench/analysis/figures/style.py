@@ -10,12 +10,14 @@ import matplotlib
 matplotlib.use("Agg")
 
 import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.ticker import LogLocator, NullFormatter
 
 from ikbench.analysis.paper import paper_solvers
 from ikbench.runs.atomic import atomic_output
 
 __all__ = ["FigureSpec", "solver_color", "save_figure", "plt", "empty_panel", "PNG_DPI",
-           "TEXT_WIDTH_IN", "MIN_FONT_PT", "print_size"]  # fmt: skip
+           "TEXT_WIDTH_IN", "MIN_FONT_PT", "print_size", "decade_axis"]  # fmt: skip
 
 PNG_DPI = 150
 TEXT_WIDTH_IN = 6.69  # the report's text column: A4 less 2 cm margins (17 cm)
@@ -80,6 +82,23 @@ def save_figure(fig, outdir: str | Path, stem: str) -> list[Path]:
             fig.savefig(tmp, bbox_inches="tight", **option)
     plt.close(fig)
     return paths
+
+
+def decade_axis(ax, values=None) -> None:
+    """A log y axis from the decade at or below min(values) to the one at or above max(values)
+    (values: the y data limits when None), ticks and labels at decades only (so at least two,
+    however narrow the data: minor labels such as 3x10^-1 and 4x10^-1 collide)."""
+    values = np.asarray(ax.dataLim.intervaly if values is None else values, dtype=float)
+    values = values[np.isfinite(values) & (values > 0)]
+    ax.set_yscale("log")
+    if values.size:
+        low, high = np.floor(np.log10(values.min())), np.ceil(np.log10(values.max()))
+        ax.set_ylim(10.0**low, 10.0 ** max(high, low + 1))
+    ax.yaxis.set_major_locator(LogLocator(base=10.0, subs=(1.0,), numticks=12))
+    ax.yaxis.set_minor_locator(LogLocator(base=10.0, subs=np.arange(2, 10), numticks=12))
+    ax.yaxis.set_minor_formatter(NullFormatter())
+    if values.size and np.log10(ax.get_ylim()[1] / ax.get_ylim()[0]) > 6:  # every other decade
+        ax.yaxis.set_major_locator(LogLocator(base=100.0, numticks=12))
 
 
 def empty_panel(ax, text: str = "no data") -> None:
