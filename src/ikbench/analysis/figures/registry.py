@@ -138,8 +138,8 @@ FIGURES = [
            "bars join solvers whose mean ranks differ by less than CD (drawn with "
            "scikit-posthocs).", "S3", builder=_cd),
     Figure("fig-07-arm-best", "7", "The arm at each solver's best solution (kinematic render; "
-           "dashed triad: target frame; grid lines as in Figure 5: every 0.25 m in x and y, "
-           "0.2 m in z).", builder=_best_arms),
+           "dashed triad: target frame; the axes and grid lines of Figure 5, unlabelled).",
+           builder=_best_arms),
     Figure("fig-08-trajectory", "8", "The arm along the trajectory task: the paper solver's "
            "representative run at each waypoint, with the flange path so far.",
            builder=_trajectory_arms),
