@@ -4,4 +4,11 @@ Paper figures 3-8 plus three it does not have: convergence curves, runtime-to-ta
 a critical-difference diagram. :mod:`ikbench.analysis.figures.registry` lists them (`FIGURES`: stem,
 number, title, builder); :mod:`ikbench.analysis.figures.build` builds and writes them all. This file
 imports nothing, so a module that uses one figure module does not depend on every builder.
+
+Every figure the workflow makes (these, the studies report's, the league page's, the
+discrepancy section's) is built at its print size (:func:`~ikbench.analysis.figures.style.
+print_size`: the 17 cm text column) with fonts of at least ``style.MIN_FONT_PT`` and must pass
+:func:`ikbench.analysis.figures.legibility.problems` with no problem: no two drawn texts
+overlapping by more than 0.5 pt, none past the figure's edge (tests/test_figure_legibility.py
+over tests/figure_catalog.py; a new figure joins the catalog).
 """
