@@ -174,3 +174,24 @@ def test_saving_a_figure_twice_gives_the_same_bytes(tmp_path):
     time.sleep(1.1)  # a date in the file would now differ by a second
     second = [p.read_bytes() for p in save_figure(draw(), tmp_path / "b", "f")]
     assert first == second and b"CreationDate" not in first[1]
+
+
+def test_decade_axis_spans_whole_decades_and_labels_only_them():
+    """Data within one decade: the axis runs from the decade below to the one above, labelled
+    at those two only (matplotlib would label 3x10^-1, 4x10^-1 ... on top of each other);
+    more than 6 decades: every other decade."""
+    from ikbench.analysis.figures.legibility import drawn_texts
+    from ikbench.analysis.figures.style import decade_axis
+
+    fig, ax = plt.subplots(figsize=(2.0, 1.2))
+    ax.plot([0, 1], [0.3, 0.45])
+    ax.set_xticks([])
+    decade_axis(ax)
+    assert ax.get_ylim() == pytest.approx((0.1, 1.0))
+    assert [t.text for t in drawn_texts(fig)] == ["$\\mathdefault{10^{-1}}$",
+                                                  "$\\mathdefault{10^{0}}$"]  # fmt: skip
+    decade_axis(ax, [1e-16, 0.2])
+    assert ax.get_ylim() == pytest.approx((1e-16, 1.0))
+    assert [t.text for t in drawn_texts(fig)] == [f"$\\mathdefault{{10^{{{e}}}}}$"
+                                                  for e in range(-16, 1, 2)]  # fmt: skip
+    plt.close(fig)
