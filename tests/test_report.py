@@ -160,9 +160,9 @@ def test_solver_choices_are_declared_with_their_defaults(name):
     assert doc["summary"] and len(doc["choices"]) >= 3
     for entry in doc["choices"]:
         assert len(entry) == 3 and all(isinstance(x, str) and x.strip() for x in entry), entry
-        choice, value, _ = entry
-        if choice in doc["defaults"]:
-            assert value == str(doc["defaults"][choice]), (name, choice)
+        names = [n.strip() for n in entry[0].split(",")]
+        if all(n in doc["defaults"] for n in names):
+            assert entry[1] == ", ".join(str(doc["defaults"][n]) for n in names), (name, entry)
 
 
 def test_methods_choices_are_a_table_of_the_studys_values(config, monkeypatch):
@@ -173,13 +173,14 @@ def test_methods_choices_are_a_table_of_the_studys_values(config, monkeypatch):
     from ikbench.analysis.report.methods import methods_context
 
     cfg = copy.deepcopy(config)
-    cfg["solvers"]["PSO"]["hyperparameters"]["boundary"] = "wrap"
+    cfg["solvers"]["PSO"]["hyperparameters"].update(boundary="wrap", c1=1.5)
     before = methods_context(cfg)
     monkeypatch.setattr(pso_module, "__doc__", "Choices: edited")
     monkeypatch.setattr(pso_module.PSO, "__doc__", "Choices: edited")
     assert methods_context(cfg) == before
     pso = next(s for s in before["solvers"] if s["name"] == "PSO")
-    assert ("boundary", "wrap") in [(c, v) for c, v, _ in pso["choices"]]
+    rows = [(c, v) for c, v, _ in pso["choices"]]
+    assert ("boundary", "wrap") in rows and ("w_max, w_min, c1, c2", "0.9, 0.4, 1.5, 2.0") in rows
     text = text_env().get_template("methods.txt.j2").render(m=before)
     assert "| boundary | wrap | Projection onto the box" in text
     html, latex = to_html(text), to_latex(text)

@@ -134,9 +134,9 @@ def _latex_table(rows: list[list[str]]) -> str:
                    for _ in range(n - 1))  # fmt: skip
     spec += r">{\raggedright\arraybackslash}p{0.55\linewidth}"
     lines = [" & ".join(_latex_inline(c) for c in row) + r" \\" for row in rows]
-    return (
-        f"{{\\small\n\\begin{{tabular}}{{@{{}}{spec}@{{}}}}\n\\toprule\n{lines[0]}\n"
-        "\\midrule\n" + "\n".join(lines[1:]) + "\n\\bottomrule\n\\end{tabular}\n}"
+    return (  # a group, not braces: "{\\small" opens the report's longtables
+        f"\\begingroup\\small\n\\begin{{tabular}}{{@{{}}{spec}@{{}}}}\n\\toprule\n{lines[0]}\n"
+        "\\midrule\n" + "\n".join(lines[1:]) + "\n\\bottomrule\n\\end{tabular}\n\\endgroup"
     )
 
 

@@ -30,10 +30,16 @@ def solver_documentation(name: str) -> dict:
 
 
 def choice_rows(choices, hyperparameters: dict) -> list[tuple[str, str, str]]:
-    """(choice, value, why) rows for the methods table: a choice that names one hyperparameter
-    shows the study's value of it (configured or default), the others their declared value."""
-    return [(choice, str(hyperparameters.get(choice, value)), why)
-            for choice, value, why in choices]  # fmt: skip
+    """(choice, value, why) rows for the methods table: a choice that names hyperparameters
+    ("boundary", or "w_max, w_min") shows the study's values of them (configured or default),
+    the others their declared value."""
+    rows = []
+    for choice, value, why in choices:
+        names = [name.strip() for name in choice.split(",")]
+        if all(name in hyperparameters for name in names):
+            value = ", ".join(str(hyperparameters[name]) for name in names)
+        rows.append((choice, value, why))
+    return rows
 
 
 def _study(config: dict, name: str):
