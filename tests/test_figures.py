@@ -9,7 +9,7 @@ import pytest
 
 from ikbench.analysis.figures.build import build_figures
 from ikbench.analysis.figures.catalog import figure_stems
-from ikbench.analysis.figures.cd_diagram import cliques
+from ikbench.analysis.figures.cd_diagram import draw_cd, nemenyi_significance
 from ikbench.analysis.figures.convergence import evaluations_to_target, padded_traces
 from ikbench.analysis.figures.distributions import box_stats
 from ikbench.analysis.figures.registry import FIGURES
@@ -33,12 +33,26 @@ def test_every_figure_as_png_and_pdf(figures_dir):
         assert pdf.read_bytes()[:5] == b"%PDF-", stem
 
 
-def test_cd_groups_join_solvers_within_the_critical_difference():
+@pytest.mark.parametrize(("cd", "groups"), [
+    (1.0, [["A", "B"], ["C", "D"]]),
+    (2.1, [["A", "B", "C"], ["B", "C", "D"], ["C", "D", "E"]]),
+    (0.1, []),  # every pair significantly different
+    (10.0, [["A", "B", "C", "D", "E"]]),
+])  # fmt: skip
+def test_cd_bars_join_solvers_within_the_critical_difference(cd, groups):
+    """The crossbars scikit-posthocs draws from the Nemenyi decision join the maximal runs of
+    solvers whose mean-rank range is below CD (worked by hand)."""
     ranks = {"A": 1.0, "B": 1.5, "C": 3.0, "D": 3.2, "E": 5.0}
-    assert cliques(ranks, cd=1.0) == [["A", "B"], ["C", "D"]]
-    assert cliques(ranks, cd=2.1) == [["A", "B", "C"], ["B", "C", "D"], ["C", "D", "E"]]
-    assert cliques(ranks, cd=0.1) == []  # every pair significantly different
-    assert cliques(ranks, cd=10.0) == [["A", "B", "C", "D", "E"]]
+    by_rank = {v: k for k, v in ranks.items()}
+    significance = nemenyi_significance(ranks, cd)
+    assert significance.loc["A", "B"] == (0.0 if cd <= 0.5 else 1.0)
+    fig, ax = plt.subplots()
+    artists = draw_cd(ax, ranks, cd)
+    drawn = sorted(sorted((by_rank[x] for x in line.get_xdata()), key=ranks.get)
+                   for lines in artists["crossbars"] for line in lines)  # fmt: skip
+    assert drawn == groups
+    assert sorted(t.get_text() for t in artists["labels"])[0] == "(3.20) D"
+    plt.close(fig)
 
 
 def test_box_whiskers_are_min_and_max_and_mean_is_marked():
@@ -162,3 +176,24 @@ def test_saving_a_figure_twice_gives_the_same_bytes(tmp_path):
     time.sleep(1.1)  # a date in the file would now differ by a second
     second = [p.read_bytes() for p in save_figure(draw(), tmp_path / "b", "f")]
     assert first == second and b"CreationDate" not in first[1]
+
+
+def test_decade_axis_spans_whole_decades_and_labels_only_them():
+    """Data within one decade: the axis runs from the decade below to the one above, labelled
+    at those two only (matplotlib would label 3x10^-1, 4x10^-1 ... on top of each other);
+    more than 6 decades: every other decade."""
+    from ikbench.analysis.figures.legibility import drawn_texts
+    from ikbench.analysis.figures.style import decade_axis
+
+    fig, ax = plt.subplots(figsize=(2.0, 1.2))
+    ax.plot([0, 1], [0.3, 0.45])
+    ax.set_xticks([])
+    decade_axis(ax)
+    assert ax.get_ylim() == pytest.approx((0.1, 1.0))
+    assert [t.text for t in drawn_texts(fig)] == ["$\\mathdefault{10^{-1}}$",
+                                                  "$\\mathdefault{10^{0}}$"]  # fmt: skip
+    decade_axis(ax, [1e-16, 0.2])
+    assert ax.get_ylim() == pytest.approx((1e-16, 1.0))
+    assert [t.text for t in drawn_texts(fig)] == [f"$\\mathdefault{{10^{{{e}}}}}$"
+                                                  for e in range(-16, 1, 2)]  # fmt: skip
+    plt.close(fig)

@@ -49,10 +49,10 @@ CATALOG = [
                "report.ecdf_targets: position and rotation tolerances, as the f_pose they "
                "imply).", "S2"),
     FigureSpec("fig-cd", "", "Critical-difference diagrams (Nemenyi) of the mean Friedman ranks; "
-               "bars join solvers whose mean ranks differ by less than CD (drawn by ikbench: no "
-               "dependency of the project draws one).", "S3"),
+               "bars join solvers whose mean ranks differ by less than CD (drawn with "
+               "scikit-posthocs).", "S3"),
     FigureSpec("fig-07-arm-best", "7", "The arm at each solver's best solution (kinematic render; "
-               "dashed triad: target frame)."),
+               "dashed triad: target frame; the axes and grid lines of Figure 5, unlabelled)."),
     FigureSpec("fig-08-trajectory", "8", "The arm along the trajectory task: the paper solver's "
                "representative run at each waypoint, with the flange path so far."),
 ]  # fmt: skip

@@ -25,7 +25,7 @@ from ikbench.runs.atomic import atomic_output, write_csv, write_text_atomic
 # The template this module renders (its includes follow; ikbench.setup.code_inputs).
 TEMPLATES = ("league.html.j2",)
 
-__all__ = ["REFERENCE", "GOAL_RATE", "ecdf_figure", "write_league"]
+__all__ = ["REFERENCE", "GOAL_RATE", "ecdf_figure", "league_ecdf", "write_league"]
 
 REFERENCE = "TRAC-IK"
 FLOOR = "Analytic"  # the closed form: the floor, not a contender for the goal
@@ -43,14 +43,10 @@ _TABLE_FORMATS = {
 }  # fmt: skip
 
 
-def ecdf_figure(runs: pd.DataFrame, solvers: list[str], time_limit: float, path: Path) -> None:
-    """Fraction of random queries solved within t, one line per solver, to a PNG."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from ikbench.analysis.figures.style import solver_color
+def league_ecdf(runs: pd.DataFrame, solvers: list[str], time_limit: float):
+    """The figure (matplotlib Figure): fraction of random queries solved within t, one line
+    per solver, the time limit marked."""
+    from ikbench.analysis.figures.style import plt, solver_color
 
     times = np.geomspace(1e-5, 4.0 * time_limit, 400)
     fig, ax = plt.subplots(figsize=(9.0, 5.2))
@@ -69,6 +65,15 @@ def ecdf_figure(runs: pd.DataFrame, solvers: list[str], time_limit: float, path:
     ax.set_ylim(-0.02, 1.02)
     ax.grid(True, which="both", alpha=0.25)
     ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=8, frameon=False)
+    fig.tight_layout()  # the legend right of the axes inside the figure, not cut by its edge
+    return fig
+
+
+def ecdf_figure(runs: pd.DataFrame, solvers: list[str], time_limit: float, path: Path) -> None:
+    """:func:`league_ecdf` to a PNG at path."""
+    from ikbench.analysis.figures.style import plt
+
+    fig = league_ecdf(runs, solvers, time_limit)
     with atomic_output(path) as tmp:
         fig.savefig(tmp, dpi=130, bbox_inches="tight", format="png")
     plt.close(fig)
@@ -82,15 +87,16 @@ def _format(column: str, value) -> str:
     return "g4" if isinstance(value, float | np.floating) else "s"
 
 
-def _html_table(frame: pd.DataFrame, caption: str, labels: Mapping[str, str]) -> str:
-    """An HTML table of ``frame`` with the project's cell formats."""
+def _html_table(frame: pd.DataFrame, caption: str, labels: Mapping[str, str], name: str) -> str:
+    """An HTML table of ``frame`` with the project's cell formats, id ``table-league-<name>``."""
     head = "".join(f"<th>{labels.get(c, c)}</th>" for c in frame.columns)
     body = []
     for row in frame.itertuples(index=False):
         cells = [format_value(v, _format(c, v), "html")
                  for c, v in zip(frame.columns, row, strict=True)]  # fmt: skip
         body.append("<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
-    return (f'<table class="report-table"><caption>{caption}</caption><thead><tr>{head}</tr>'
+    return (f'<table class="report-table" id="table-league-{name}"><caption>{caption}</caption>'
+            f"<thead><tr>{head}</tr>"
             f"</thead><tbody>{''.join(body)}</tbody></table>")  # fmt: skip
 
 
@@ -172,6 +178,7 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str) -> 
                 "search = the search alone; ms; a miss counts with the time it used; the stop "
                 "reasons are in league_table.csv).",
                 LABELS,
+                "table",
             ),
             _html_table(
                 goal,
@@ -179,6 +186,7 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str) -> 
                 f"{format_value(GOAL_RATE, 'pct')} and median call time <= {REFERENCE}'s "
                 "median call time (both the whole solve call).",
                 LABELS,
+                "goal",
             ),
         ],  # fmt: skip
         "figure": base64.b64encode(figure.read_bytes()).decode("ascii"),
@@ -188,18 +196,21 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str) -> 
                 "Friedman test of the time to "
                 "success, blocked by query (a miss ranks below every success).",
                 LABELS,
+                "friedman",
             ),
             _html_table(
                 ranks,
                 "Mean rank of the time to success per query family (1 = "
                 "fastest solved; a dash: the solver is not in that family).",
                 LABELS,
+                "ranks",
             ),
             _html_table(
                 versus[columns],
                 f"Wilcoxon signed-rank tests against {REFERENCE}, "
                 "Holm-corrected within each family (median_diff = a - b, s).",
                 LABELS,
+                "wilcoxon",
             ),
         ],  # fmt: skip
     }
