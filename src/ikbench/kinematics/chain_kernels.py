@@ -26,11 +26,9 @@ from numba import njit
 from ikbench.kinematics import kernels
 from ikbench.kinematics.kernels import (
     PENALTY_NONE,
-    RESIDUAL_PHYSICAL,
-    _penalty,
-    _pose_residuals,
     _split_work,
     kernel_array,
+    row_fitness,
     workspace_size,
 )
 
@@ -308,15 +306,9 @@ def evaluate_population(
     need_jacobian = penalty_code != PENALTY_NONE
     for r in range(pop.shape[0]):
         _frames(pop[r], codes, axes, origins, tip, T, J, need_jacobian)
-        ep2, eR2, angle = _pose_residuals(T, p_target, R_target)
-        if residual_code == RESIDUAL_PHYSICAL:
-            fitness = ep2 + (length_scale * angle) ** 2
-        else:
-            fitness = ep2 + eR2
-        if need_jacobian:
-            fitness += _penalty(J, W, scratch, G, penalty_code, eta, eps)
-        fitness_out[r] = fitness
-        f_pose_out[r] = math.sqrt(ep2 + eR2)
+        fitness_out[r], f_pose_out[r] = row_fitness(T, J, W, scratch, G, p_target, R_target,
+                                                    penalty_code, eta, eps, residual_code,
+                                                    length_scale, need_jacobian)  # fmt: skip
 
 
 @njit(cache=True)

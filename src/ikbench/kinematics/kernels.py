@@ -516,6 +516,24 @@ def _penalty(J, W, scratch, G, penalty_code, eta, eps):
     return 0.0
 
 
+@njit(cache=True, inline="always")
+def row_fitness(T, J, W, scratch, G, p_target, R_target, penalty_code, eta, eps, residual_code,
+                length_scale, need_jacobian):  # fmt: skip
+    """(search fitness, f_pose) of one candidate from its flange pose T (4, 4) and Jacobian J
+    (6, n) (read only when ``need_jacobian``; W, scratch, G: the penalty's scratch): the
+    residual (matrix ||e_p||^2 + ||e_R||^2, or physical ||e_p||^2 + (length_scale angle)^2)
+    plus the penalty, and sqrt(||e_p||^2 + ||e_R||^2). The one per-row step of the DH and the
+    chain population kernels."""
+    ep2, eR2, angle = _pose_residuals(T, p_target, R_target)
+    if residual_code == RESIDUAL_PHYSICAL:
+        fitness = ep2 + (length_scale * angle) ** 2
+    else:
+        fitness = ep2 + eR2
+    if need_jacobian:
+        fitness += _penalty(J, W, scratch, G, penalty_code, eta, eps)
+    return fitness, math.sqrt(ep2 + eR2)
+
+
 @njit(cache=True)
 def evaluate_population(
     pop,
@@ -556,15 +574,9 @@ def evaluate_population(
     need_jacobian = penalty_code != PENALTY_NONE
     for r in range(pop.shape[0]):
         _chain(pop[r], a, ca, sa, d, T, J, need_jacobian)
-        ep2, eR2, angle = _pose_residuals(T, p_target, R_target)
-        if residual_code == RESIDUAL_PHYSICAL:
-            fitness = ep2 + (length_scale * angle) ** 2
-        else:
-            fitness = ep2 + eR2
-        if need_jacobian:
-            fitness += _penalty(J, W, scratch, G, penalty_code, eta, eps)
-        fitness_out[r] = fitness
-        f_pose_out[r] = math.sqrt(ep2 + eR2)
+        fitness_out[r], f_pose_out[r] = row_fitness(T, J, W, scratch, G, p_target, R_target,
+                                                    penalty_code, eta, eps, residual_code,
+                                                    length_scale, need_jacobian)  # fmt: skip
 
 
 @njit(cache=True)

@@ -152,15 +152,9 @@ class DHRobot:
 
     # ------------------------------------------------------------------ kinematics
     def check_joints(self, q) -> np.ndarray:
-        """Return q as float64 of shape (..., n); raise ValueError on a wrong last axis or NaN."""
-        q = np.asarray(q, dtype=np.float64)
-        if q.ndim == 0 or q.shape[-1] != self.n_joints:
-            raise ValueError(
-                f"joint array must have shape (..., {self.n_joints}) for {self.name}, got {q.shape}"
-            )
-        if not np.all(np.isfinite(q)):
-            raise ValueError(f"joint array contains NaN or inf: {q.tolist()}")
-        return q
+        """Return q as float64 of shape (..., n); raise ValueError on a wrong last axis or NaN
+        (the chain's check: :meth:`ikbench.kinematics.chain.Chain.check_joints`)."""
+        return self.chain.check_joints(q)
 
     def link_transforms(self, q) -> np.ndarray:
         """Cumulative frames T_0k for k = 0..n: shape (..., n + 1, 4, 4); T_00 = identity."""
