@@ -257,3 +257,54 @@ def test_each_module_is_parsed_once_and_each_job_computed_once(tmp_path, monkeyp
     parsed.clear()
     iksrc.job_sources("other", root=root)  # shares b, c and the package files with "a"
     assert parsed == ["other.py"]
+
+
+# ---------------------------------------------------------------------------- fingerprints
+def test_a_fingerprint_changes_with_code_not_with_docstrings_or_comments(tmp_path, monkeypatch):
+    """A rule's code input for a module is its fingerprint: editing a docstring or a comment
+    leaves the file (content and mtime) alone, a code edit rewrites it; a template's
+    fingerprint follows its bytes."""
+    from ikbench.setup import code_fingerprints as fp
+
+    root = _package(tmp_path / "pkg", {
+        "m.py": '"""Module doc."""\n\ndef f(x):\n    """Doc."""\n    return x + 1  # one\n',
+        "t.html.j2": "<p>{{ x }}</p>\n",
+    })  # fmt: skip
+    work = tmp_path / "work"
+    work.mkdir()
+    module, template = root / "m.py", root / "t.html.j2"
+
+    def stamp(path):
+        fp.fingerprint.cache_clear()
+        relative = fp.fingerprint(str(path), str(work), str(root))
+        target = work / relative
+        return relative, target.read_text(), target.stat().st_mtime_ns
+
+    relative, digest, mtime = stamp(module)
+    assert relative == ".snakemake/ikbench-code/m.py.sha256"
+    assert digest == fp.behaviour_digest(module) + "\n"
+    module.write_text('"""Other words."""\n\ndef f(x):\n    """More."""\n\n    return x + 1\n')
+    assert stamp(module)[1:] == (digest, mtime)
+    module.write_text('"""Other words."""\n\ndef f(x):\n    return x + 2\n')
+    assert stamp(module)[1] != digest
+    first = stamp(template)[1]
+    template.write_text("<p>{{ x }}!</p>\n")
+    assert stamp(template)[1] != first
+    # a string that is not a docstring is code
+    a = tmp_path / "a.py"
+    a.write_text('X = "one"\n')
+    b = tmp_path / "b.py"
+    b.write_text('X = "two"\n')
+    assert fp.behaviour_digest(a) != fp.behaviour_digest(b)
+
+
+def test_job_inputs_are_the_fingerprints_of_the_job_sources(tmp_path, monkeypatch):
+    from ikbench.setup import code_fingerprints as fp
+
+    monkeypatch.chdir(tmp_path)
+    fp.fingerprint.cache_clear()
+    inputs = fp.job_inputs("gather")
+    sources = _rel(iksrc.job_sources("gather"))
+    assert {p.removeprefix(".snakemake/ikbench-code/").removesuffix(".sha256")
+            for p in inputs} == sources  # fmt: skip
+    assert all((tmp_path / p).is_file() for p in inputs)

@@ -163,11 +163,12 @@ def test_whole_dag_from_scratch(complete):
 
 
 def test_jobs_depend_on_the_package_they_import(complete, package_snapshot):
-    """The shards list the snapshot's solver sources as inputs (the common_src pattern), by
-    paths relative to the workflow directory."""
+    """The shards list the fingerprints of the snapshot's solver sources as inputs, by paths
+    relative to the workflow directory (the fingerprints of the imported package's files)."""
     (log,) = (complete / ".snakemake" / "log").glob("*.log")
     text = log.read_text()
-    assert "src/ikbench/solvers/alo.py" in text
+    assert ".snakemake/ikbench-code/solvers/alo.py.sha256" in text
+    assert (complete / ".snakemake" / "ikbench-code" / "solvers" / "alo.py.sha256").is_file()
     assert str(package_snapshot) not in text and str(REPO / "src") not in text
 
 
@@ -336,48 +337,65 @@ def test_source_edit_reruns_exactly_its_jobs(complete, tmp_path):
     the file (directly, or through a template that a module names), and their consumers."""
     for k, (path, expected) in enumerate(sorted(RERUNS_BY_FILE.items())):
         workdir, env = copy_checkout(complete, tmp_path / f"edit{k}")
-        with open(workdir / path, "a", encoding="utf-8") as fh:
-            fh.write("\n{# edited #}\n" if path.endswith(".j2") else "\n# edited\n")
+        (_append_template_comment if path.endswith(".j2") else _append_code)(workdir / path)
         assert _rerun_rules(workdir, env) == expected, path
 
 
-def _edit_docstring(path: Path) -> None:
-    text = path.read_text(encoding="utf-8")
-    path.write_text(text.replace('"""', '"""Edited. ', 1), encoding="utf-8")
-
-
-def _append_comment(path: Path) -> None:
+def _append_template_comment(path: Path) -> None:
     with open(path, "a", encoding="utf-8") as fh:
-        fh.write("\n# edited\n")
+        fh.write("\n{# edited #}\n")
+
+
+def _append_code(path: Path) -> None:
+    with open(path, "a", encoding="utf-8") as fh:
+        fh.write("\n_EDITED = True\n")
+
+
+def _edit_prose(path: Path) -> None:
+    """A docstring and a comment changed, no code: the module behaves as before."""
+    text = path.read_text(encoding="utf-8")
+    path.write_text(text.replace('"""', '"""Edited. ', 1) + "\n# edited\n", encoding="utf-8")
+
+
+def test_docstring_and_comment_edits_rerun_nothing(complete, tmp_path):
+    """Code inputs are fingerprints of the code (ikbench.setup.code_fingerprints): prose edits
+    in a solver module, in a module every job imports and in a report module rerun nothing."""
+    workdir, env = copy_checkout(complete, tmp_path / "prose")
+    for path in ("src/ikbench/solvers/gwo.py", "src/ikbench/jobs/entry.py",
+                 "src/ikbench/analysis/report/methods.py"):  # fmt: skip
+        _edit_prose(workdir / path)
+    assert _rerun_rules(workdir, env) == set()
 
 
 # solver module edited, how, and per rule the solvers of the jobs that rerun for it (the wrapper
 # PSO tunes every solver, so editing PSO reruns every tuning job)
 SOLVER_EDITS = {
-    "src/ikbench/solvers/pso.py": (_append_comment, {"montecarlo": {"PSO"}, "trajectory": {"PSO"},
-                                                     "tune": set(SOLVERS)}),
-    "src/ikbench/solvers/gwo.py": (_edit_docstring, {"montecarlo": {"GWO"}, "trajectory": {"GWO"},
-                                                     "tune": {"GWO"}}),
+    "src/ikbench/solvers/pso.py": {"montecarlo": {"PSO"}, "trajectory": {"PSO"},
+                                   "tune": set(SOLVERS)},
+    "src/ikbench/solvers/gwo.py": {"montecarlo": {"GWO"}, "trajectory": {"GWO"}, "tune": {"GWO"}},
 }  # fmt: skip
 
 
 @pytest.mark.parametrize("path", sorted(SOLVER_EDITS))
 def test_solver_edit_reruns_that_solvers_jobs_and_the_report(complete, tmp_path, path):
-    """A solver's module is a code input of its own shards, trajectory and tuning jobs (not of
-    another solver's) and of the report, which documents its defaults and docstring."""
-    edit, expected = SOLVER_EDITS[path]
+    """A solver's module (its fingerprint) is a code input of its own shards, trajectory and
+    tuning jobs (not of another solver's) and of the report, which documents its defaults and
+    design choices."""
+    expected = SOLVER_EDITS[path]
     workdir, env = copy_checkout(complete, tmp_path / "checkout")
-    edit(workdir / path)
+    _append_code(workdir / path)
+    fingerprint = ".snakemake/ikbench-code/" + path.removeprefix("src/ikbench/") + ".sha256"
     jobs = dry_run(workdir, env=env)
     for rule, solvers in expected.items():
         found = {re.search(r"solver=([^,]+)", j["wildcards"]).group(1)
                  for j in jobs if j["rule"] == rule}  # fmt: skip
         assert found == solvers, rule
         for job in (j for j in jobs if j["rule"] == rule):
-            assert f"Updated input files: {path}" in job["reason"], job
+            assert f"Updated input files: {fingerprint}" in job["reason"], job
     (report,) = [job for job in jobs if job["rule"] == "report"]
     inputs = report["input"].split(", ")
-    assert path in inputs and "src/ikbench/solvers/peers/tracik.py" not in inputs
+    assert fingerprint in inputs
+    assert ".snakemake/ikbench-code/solvers/peers/tracik.py.sha256" not in inputs
 
 
 def test_second_invocation_has_nothing_to_do(complete):

@@ -25,7 +25,7 @@ from ikbench.setup import config as ikc
 from ikbench.setup import jobspecs as ikspec
 from ikbench.setup import rule_spec as ikrule
 from ikbench.setup import studies as ikstudy
-from ikbench.setup import code_inputs as iksrc
+from ikbench.setup import code_fingerprints as ikcode
 from ikbench.runs import shards as ikshards
 from ikbench.solvers.registry import base_solver
 from ikbench.setup import league_spec as league_spec
@@ -82,12 +82,13 @@ def tuning_file(solver):
 
 # ------------------------------------------------------------------------------ inputs
 def code_inputs(job, solver_wildcard=None):
-    """The code inputs of a rule's jobs (ikbench.setup.code_inputs): the import closure of
-    ikbench.jobs.<job>, plus the modules of the solver named by the wildcard ``solver_wildcard``
-    (the registry imports a solver's module only when a job asks for that solver)."""
+    """The code inputs of a rule's jobs: the fingerprints (ikbench.setup.code_fingerprints;
+    changed by code, not by docstrings or comments) of the import closure of ikbench.jobs.<job>
+    (ikbench.setup.code_inputs), plus the modules of the solver named by the wildcard
+    ``solver_wildcard`` (the registry imports a solver's module only when a job asks for it)."""
     if solver_wildcard is None:
-        return iksrc.job_sources(job)
-    return lambda wildcards: iksrc.job_sources(job, [wildcards[solver_wildcard]])
+        return ikcode.job_inputs(job)
+    return lambda wildcards: ikcode.job_inputs(job, [wildcards[solver_wildcard]])
 
 
 def job_spec(rule):

@@ -13,7 +13,7 @@ TABLE_STEMS = table_stems()
 FIGURE_STEMS = figure_stems()
 # The report documents each solver the paper study runs (its defaults and choices): its code
 # inputs hold those solvers' modules.
-REPORT_SRC = iksrc.job_sources("report", STUDIES[ikstudy.PAPER].solvers)
+REPORT_SRC = ikcode.job_inputs("report", STUDIES[ikstudy.PAPER].solvers)
 
 
 def stats_files(root, suffix=".parquet"):
