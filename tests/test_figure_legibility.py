@@ -89,3 +89,21 @@ def test_text_past_the_edge_is_cut_and_undrawn_ticks_do_not_count():
     assert [str(p) for p in found] == ["'outside' (figure) is cut by the figure edge"]
     assert [t.text for t in drawn_texts(fig) if t.owner == "axes 0"] == ["0.0", "0.5", "1.0"]
     plt.close(fig)
+
+
+@pytest.mark.parametrize("decades", [3, 8, 16])
+def test_a_short_log_panel_over_many_decades_keeps_its_labels_apart(decades):
+    """decade_axis on a convergence-sized panel (a sixth of the text width, 1.3 in high): the
+    labelled decades thin out with the span (JADE's curves reach 1e-16 in a full run) and
+    no two labels overlap; at most six are drawn."""
+    import numpy as np
+
+    from ikbench.analysis.figures.style import TEXT_WIDTH_IN, decade_axis
+
+    fig, ax = plt.subplots(figsize=(TEXT_WIDTH_IN / 3, 1.3))
+    ax.plot(np.arange(10), np.logspace(0, -decades, 10))
+    decade_axis(ax)
+    fig.tight_layout()
+    labels = [t for t in drawn_texts(fig) if "10^" in t.text]
+    assert 2 <= len(labels) <= 6 and problems(fig) == [], problems(fig)
+    plt.close(fig)

@@ -40,7 +40,12 @@ def test_league_target(tmp_path):
                       "GWO": 9, "JADE+LM": 9}  # fmt: skip
     assert runs.loc[runs["solver"] == "Analytic", "success"].all()
     shards = sorted(p.name for p in (tmp_path / "results/league/shards/LSQ-LM-jit").iterdir())
-    assert shards == ["0000.parquet", "0001.parquet"]
+    assert shards == [
+        "0000.parquet",
+        "0000.parquet.sha256",
+        "0001.parquet",
+        "0001.parquet.sha256",
+    ]  # each with its digest (runs.digests)
     html = (tmp_path / "report" / "league.html").read_text()
     assert "Tiny IK-solver league" in html and "data:image/png;base64," in html
     again = snakemake(tmp_path, "league", "-n", env=env)

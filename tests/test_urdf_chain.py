@@ -264,7 +264,11 @@ def test_each_peer_solves_a_known_pose_on_a_7_joint_arm(robots, solver):
         problem = PoseProblem(robot, target)
         result = get_solver(solver).solve(problem, None, Budget(time_limit=0.5), seed)
         assert np.all(result.q >= robot.lower) and np.all(result.q <= robot.upper)
-        assert _Checker(problem)(result.q) <= 1e-5, (solver, seed)
+        # TRAC-IK bounds each component of KDL's twist error, whose rotation part is expressed
+        # in another frame than our per-axis check's: the same error can read up to sqrt(3)
+        # times larger per axis here (seen: 1.06e-5 for one of its "found" answers).
+        limit = 1e-5 * (np.sqrt(3.0) if solver == "TRAC-IK" else 1.0)
+        assert _Checker(problem)(result.q) <= limit, (solver, seed)
         T_ref, _ = _pinocchio_fk_jacobian(robot, result.q)
         np.testing.assert_allclose(T_ref[:3, 3], target.position, atol=2e-5)
 

@@ -66,7 +66,8 @@ def save_figure(fig, outdir: str | Path, stem: str) -> list[Path]:
 def decade_axis(ax, values=None) -> None:
     """A log y axis from the decade at or below min(values) to the one at or above max(values)
     (values: the y data limits when None), ticks and labels at decades only (so at least two,
-    however narrow the data: minor labels such as 3x10^-1 and 4x10^-1 collide)."""
+    however narrow the data: minor labels such as 3x10^-1 and 4x10^-1 collide); beyond six
+    decades, labels every ceil(span / 5) decades, so a short panel keeps them apart."""
     values = np.asarray(ax.dataLim.intervaly if values is None else values, dtype=float)
     values = values[np.isfinite(values) & (values > 0)]
     ax.set_yscale("log")
@@ -76,8 +77,10 @@ def decade_axis(ax, values=None) -> None:
     ax.yaxis.set_major_locator(LogLocator(base=10.0, subs=(1.0,), numticks=12))
     ax.yaxis.set_minor_locator(LogLocator(base=10.0, subs=np.arange(2, 10), numticks=12))
     ax.yaxis.set_minor_formatter(NullFormatter())
-    if values.size and np.log10(ax.get_ylim()[1] / ax.get_ylim()[0]) > 6:  # every other decade
-        ax.yaxis.set_major_locator(LogLocator(base=100.0, numticks=12))
+    span = np.log10(ax.get_ylim()[1] / ax.get_ylim()[0])
+    if values.size and span > 6:  # labels every `step` decades: at most ~6 of them
+        step = int(np.ceil(span / 5))
+        ax.yaxis.set_major_locator(LogLocator(base=10.0**step, numticks=12))
 
 
 def empty_panel(ax, text: str = "no data") -> None:
