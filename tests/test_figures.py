@@ -181,7 +181,7 @@ def test_saving_a_figure_twice_gives_the_same_bytes(tmp_path):
 def test_decade_axis_spans_whole_decades_and_labels_only_them():
     """Data within one decade: the axis runs from the decade below to the one above, labelled
     at those two only (matplotlib would label 3x10^-1, 4x10^-1 ... on top of each other);
-    more than 6 decades: every other decade."""
+    more than 6 decades: every ceil(span / 5) decades (16 decades: every fourth)."""
     from ikbench.analysis.figures.legibility import drawn_texts
     from ikbench.analysis.figures.style import decade_axis
 
@@ -195,5 +195,5 @@ def test_decade_axis_spans_whole_decades_and_labels_only_them():
     decade_axis(ax, [1e-16, 0.2])
     assert ax.get_ylim() == pytest.approx((1e-16, 1.0))
     assert [t.text for t in drawn_texts(fig)] == [f"$\\mathdefault{{10^{{{e}}}}}$"
-                                                  for e in range(-16, 1, 2)]  # fmt: skip
+                                                  for e in range(-16, 1, 4)]  # fmt: skip
     plt.close(fig)
