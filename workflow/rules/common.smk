@@ -21,7 +21,6 @@ from pathlib import Path
 
 from snakemake.logging import logger
 
-from ikbench.setup import config as ikc
 from ikbench.setup import jobspecs as ikspec
 from ikbench.setup import rule_spec as ikrule
 from ikbench.setup import studies as ikstudy

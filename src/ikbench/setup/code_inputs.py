@@ -34,7 +34,6 @@ from ikbench.solvers.registry import solver_modules
 __all__ = [
     "package_dir",
     "python_sources",
-    "named_files",
     "declared_files",
     "job_sources",
     "workdir_path",
@@ -165,14 +164,6 @@ def _named(python_files: tuple[Path, ...], root: Path) -> tuple[Path, ...]:
         stack.extend(_TEMPLATE_REFERENCE.findall(_read(templates / name)))
     files = [templates / n for n in seen] + [root / "data" / n for n in declared["DATA_FILES"]]
     return tuple(sorted(files))
-
-
-def named_files(python_files: Iterable[str | os.PathLike], root: Path | None = None) -> list[str]:
-    """The templates (analysis/report/templates/*.j2, with every template those include,
-    import or extend) and package data files (data/<file>) that ``python_files`` declare
-    (TEMPLATES, DATA_FILES)."""
-    files = tuple(sorted(Path(f).resolve() for f in python_files))
-    return [workdir_path(p) for p in _named(files, (root or package_dir()).resolve())]
 
 
 @functools.cache
