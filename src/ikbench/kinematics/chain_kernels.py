@@ -28,6 +28,7 @@ from ikbench.kinematics.kernels import (
     PENALTY_NONE,
     _split_work,
     kernel_array,
+    pose_error_vector,
     row_fitness,
     workspace_size,
 )
@@ -258,15 +259,7 @@ def pose_error_jacobian(q, codes, axes, origins, tip, p_target, R_target, T, J, 
     if p_target.shape[0] != 3 or R_target.shape[0] != 9 or e.shape[0] != 6:
         raise ValueError("pose_error_jacobian needs p_target (3,), R_target (9,) and e (6,)")
     _frames(q, codes, axes, origins, tip, T, J, _check_single(q, codes, axes, origins, tip, T, J))
-    for i in range(3):
-        e[i] = p_target[i] - T[i, 3]
-        e[3 + i] = 0.0
-    for j in range(3):  # column j of R(q) crossed with column j of R_d
-        c0, c1, c2 = T[0, j], T[1, j], T[2, j]
-        d0, d1, d2 = R_target[j], R_target[3 + j], R_target[6 + j]
-        e[3] += 0.5 * (c1 * d2 - c2 * d1)
-        e[4] += 0.5 * (c2 * d0 - c0 * d2)
-        e[5] += 0.5 * (c0 * d1 - c1 * d0)
+    pose_error_vector(T, p_target, R_target, e)
 
 
 @njit(cache=True)

@@ -579,6 +579,22 @@ def evaluate_population(
                                                     length_scale, need_jacobian)  # fmt: skip
 
 
+@njit(cache=True, inline="always")
+def pose_error_vector(T, p_target, R_target, e):
+    """e (6,) = [e_p; e_o] of flange pose T (4, 4) against the target (eq. 14): e_p = p_d - p
+    in m, e_o = 0.5 (n x n_d + s x s_d + a x a_d). The one error step of the DH and the chain
+    LM kernels."""
+    for i in range(3):
+        e[i] = p_target[i] - T[i, 3]
+        e[3 + i] = 0.0
+    for j in range(3):  # column j of R(q) crossed with column j of R_d
+        c0, c1, c2 = T[0, j], T[1, j], T[2, j]
+        d0, d1, d2 = R_target[j], R_target[3 + j], R_target[6 + j]
+        e[3] += 0.5 * (c1 * d2 - c2 * d1)
+        e[4] += 0.5 * (c2 * d0 - c0 * d2)
+        e[5] += 0.5 * (c0 * d1 - c1 * d0)
+
+
 @njit(cache=True)
 def pose_error_jacobian(q, a, ca, sa, d, p_target, R_target, T, J, e):
     """LM step data for one q (n,): T (4, 4), J (6, n) and e (6,) = [e_p; e_o] (eq. 14).
@@ -589,15 +605,7 @@ def pose_error_jacobian(q, a, ca, sa, d, p_target, R_target, T, J, e):
     if p_target.shape[0] != 3 or R_target.shape[0] != 9 or e.shape[0] != 6:
         raise ValueError("pose_error_jacobian needs p_target (3,), R_target (9,) and e (6,)")
     _chain(q, a, ca, sa, d, T, J, _check_single(q, a, ca, sa, d, T, J))
-    for i in range(3):
-        e[i] = p_target[i] - T[i, 3]
-        e[3 + i] = 0.0
-    for j in range(3):  # column j of R(q) crossed with column j of R_d
-        c0, c1, c2 = T[0, j], T[1, j], T[2, j]
-        d0, d1, d2 = R_target[j], R_target[3 + j], R_target[6 + j]
-        e[3] += 0.5 * (c1 * d2 - c2 * d1)
-        e[4] += 0.5 * (c2 * d0 - c0 * d2)
-        e[5] += 0.5 * (c0 * d1 - c1 * d0)
+    pose_error_vector(T, p_target, R_target, e)
 
 
 # --------------------------------------------------------------------------- warm-up
