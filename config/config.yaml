@@ -258,6 +258,8 @@ studies:
     runs: 20
     runs_per_shard: 20
     poses_per_shard: 10
+    # Every pose also solved once by batch IK (ikbench.solve_batch), to TRAC-IK's 1e-5 per axis.
+    batch_ik: {epsilon: 1.0e-5, max_attempts: 100}
 
 # The IK-solver league, run by `snakemake -c2 league` -> report/league.html: every
 # solver below on TRAC-IK's protocol (random reachable configurations uniform within the joint

@@ -136,7 +136,7 @@ report:
   title: "ikbench test run"
 
 # One tiny extra study: a generated workspace set of 4 poses (1 ill-conditioned),
-# two solvers including the hybrid, the smooth penalty, 2 runs, 2 poses per job.
+# two solvers including the hybrid, the smooth penalty, 2 runs, 2 poses per job, batch IK.
 studies:
   tiny:
     group: tiny
@@ -148,6 +148,7 @@ studies:
     runs: 2
     runs_per_shard: 2
     poses_per_shard: 2
+    batch_ik: {max_attempts: 20}
 
 # The league made tiny (target `league`): 12 random queries for the peers, 4 for the others.
 league:

@@ -588,6 +588,11 @@ def test_extra_study_runs_and_leaves_the_paper_untouched(complete):
     # under the smooth penalty (as printed) the polish is refused: the penalty dominates
     assert runs["f_pose"].notna().all() and (runs["evaluations"] > 0).all()
     assert (study / "lm.parquet").is_file()
+    batch = pd.read_parquet(study / "batch_ik.parquet")  # every pose once, in pose-set order
+    assert list(batch["pose"]) == list(poses) and list(batch["index"]) == [0, 1, 2, 3]
+    assert (batch["attempts"] <= 20).all() and batch["success"].all()
+    html = (complete / "report" / "studies.html").read_text()
+    assert "Batch IK (ikbench.solve_batch: LSQ-LM" in html and "4 of 4 poses solved" in html
     again = snakemake(complete, "-n", "studies")
     assert "Nothing to be done" in again.stdout + again.stderr
     after = digest_tree(complete / "results", skip="tiny")

@@ -75,6 +75,13 @@ def study_outputs(name):
             f"{root}/lm.parquet"]  # fmt: skip
 
 
+def batch_ik_outputs(name):
+    """The batch-IK table of study name, if it has a batch_ik section (rule batch_ik)."""
+    if STUDIES[name].batch_ik is None:
+        return []
+    return [f"{ikstudy.study_root(name)}/batch_ik.parquet"]
+
+
 def tuning_file(solver):
     return f"{PAPER_ROOT}/tuning/{base_solver(solver)}.yaml"
 
@@ -175,8 +182,8 @@ if workflow.is_main_process and not ANOTHER_RUN:
         _shards = ikshards.shards_of(_study)
         _plans.append((rebuild_group(_name),
                        ikshards.plan_rebuild(_shards, f"{_study.root}/runs.parquet")))  # fmt: skip
-        _plans.append((rebuild_group(_name),
-                       ikshards.plan_rebuild_files(gathered_files(_study.root))))  # fmt: skip
+        _computed = gathered_files(_study.root) + batch_ik_outputs(_name)
+        _plans.append((rebuild_group(_name), ikshards.plan_rebuild_files(_computed)))
     _trajectory = [f"{PAPER_ROOT}/trajectory/{s}.parquet" for s in TRAJECTORY_SOLVERS]
     _plans.append(("paper", ikshards.plan_rebuild_files(
         _trajectory + [f"{PAPER_ROOT}/trajectory.parquet"])))  # fmt: skip

@@ -44,7 +44,7 @@ def paper_tuning(wildcards):
 
 
 def studies_report_inputs(wildcards):
-    """Run, curve, statistics and pose-set files of every extra study."""
+    """Run, curve, statistics, pose-set and batch-IK files of every extra study."""
     files = []
     for name in EXTRA_STUDIES:
         root = ikstudy.study_root(name)
@@ -53,7 +53,7 @@ def studies_report_inputs(wildcards):
             f"{root}/curves.parquet",
             f"{root}/poses.yaml",
         ]
-        files += stats_files(root)
+        files += stats_files(root) + batch_ik_outputs(name)
     return files
 
 

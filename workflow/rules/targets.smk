@@ -25,9 +25,10 @@ def paper_targets(wildcards):
 
 def study_targets(wildcards):
     """Every final output of the extra studies, the inputs of `studies`. Each study's pose set,
-    runs, curves, LM and statistics, and the studies report."""
+    runs, curves, LM, statistics and batch IK, and the studies report."""
     targets = [f for name in EXTRA_STUDIES for f in study_outputs(name)]
     targets += [f for name in EXTRA_STUDIES for f in stats_files(ikstudy.study_root(name))]
+    targets += [f for name in EXTRA_STUDIES for f in batch_ik_outputs(name)]
     if EXTRA_STUDIES:
         targets += ["report/studies.html", "report/studies.tex"]
         if shutil.which("pdflatex"):  # else the studies job's HTML and LaTeX are the report

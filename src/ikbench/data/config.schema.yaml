@@ -260,6 +260,17 @@ $defs:
       max_iterations: {$ref: "#/$defs/budget_iterations"}
       stagnation: {$ref: "#/$defs/budget_stagnation"}
       hyperparameters: {$ref: "#/$defs/hyperparameter_source"}
+      batch_ik:
+        description: >
+          Also solve every pose of the study once with batch IK (ikbench.solve_batch: LSQ-LM
+          with restarts, all poses in one compiled call on the job's cores, attempt 0 from the
+          nominal start) -> results/<name>/batch_ik.parquet and a row in the report. Absent: no
+          batch IK.
+        type: object
+        additionalProperties: false
+        properties:
+          epsilon: {type: number, exclusiveMinimum: 0, default: 1.0e-5, description: "Success: both per-axis errors <= epsilon (m and rad)."}
+          max_attempts: {type: integer, minimum: 1, default: 100, description: "LM attempts per pose (1 = no restarts)."}
 
 properties:
   robot: {$ref: "#/$defs/robot"}

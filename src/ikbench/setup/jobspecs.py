@@ -35,6 +35,7 @@ __all__ = [
     "validation_spec",
     "montecarlo_spec",
     "gather_spec",
+    "batch_ik_spec",
     "lm_spec",
     "tune_spec",
     "trajectory_spec",
@@ -135,6 +136,15 @@ def lm_spec(cfg: Mapping, name: str) -> dict:
     return {"study": name, "robot": _robot(cfg), "lm": _lm_settings(cfg),
             "timing_repeats": int(cfg["lm"]["timing_repeats"]),
             "poses": list(any_study(cfg, name).poses)}  # fmt: skip
+
+
+def batch_ik_spec(cfg: Mapping, name: str) -> dict:
+    """What the batch IK of a study depends on: robot, poses, its settings, the master seed."""
+    s = any_study(cfg, name)
+    if s.batch_ik is None:
+        raise ConfigError(f"study {name!r} has no batch_ik section")
+    return {"study": name, "robot": _robot(cfg), "poses": list(s.poses),
+            "batch_ik": dict(s.batch_ik), "master_seed": _master_seed(cfg)}  # fmt: skip
 
 
 def tune_spec(cfg: Mapping, solver: str) -> dict:

@@ -49,6 +49,7 @@ _SPECS: dict[str, Callable[[Mapping, Mapping], dict]] = {
     "montecarlo": lambda cfg, w: jobspecs.montecarlo_spec(cfg, _study(w), w["solver"],
                                                           w["block"], w["shard"]),
     "gather": lambda cfg, w: jobspecs.gather_spec(cfg, _study(w)),
+    "batch_ik": lambda cfg, w: jobspecs.batch_ik_spec(cfg, _study(w)),
     "lm": lambda cfg, w: jobspecs.lm_spec(cfg, _study(w)),
     "tune": lambda cfg, w: jobspecs.tune_spec(cfg, w["solver"]),
     "trajectory": lambda cfg, w: jobspecs.trajectory_spec(cfg, w["solver"]),

@@ -76,7 +76,8 @@ class Study:
     """One study, every setting resolved.
 
     poses: pose names in order; generate: the generator settings of a generated set (None for
-    configured poses); objective: {penalty, eta, eps, residual: {kind, length_scale, form}}.
+    configured poses); objective: {penalty, eta, eps, residual: {kind, length_scale, form}};
+    batch_ik: {epsilon, max_attempts} when the study also solves its poses by batch IK, else None.
     """
 
     name: str
@@ -98,6 +99,7 @@ class Study:
     stagnation_unit: str = "iterations"
     tolerance: float = 0.0
     hyperparameter_overrides: dict = field(default_factory=dict)
+    batch_ik: dict | None = None
 
     @property
     def n_shards(self) -> int:
@@ -193,6 +195,7 @@ def study(cfg: Mapping, name: str) -> Study:
         stagnation=entry.get("stagnation", protocol["stagnation"]),
         hyperparameters=str(entry.get("hyperparameters", protocol["hyperparameters"])),
         objective=study_objective(cfg, entry.get("objective")),
+        batch_ik=None if entry.get("batch_ik") is None else dict(entry["batch_ik"]),
     )
 
 

@@ -26,6 +26,7 @@ from ikbench.analysis.report.markup import to_html, to_latex
 from ikbench.analysis.report.provenance import provenance
 from ikbench.analysis.report.render import html_env, latex_env, latex_figure_width, text_env
 from ikbench.analysis.report.study_facts import (
+    batch_ik_facts,
     near_singular_threshold,
     variant_facts,
     workspace_facts,
@@ -140,6 +141,10 @@ def _workspace_section(group, name, study, roots, config, figdir, tex_dir) -> di
         poses = read_pose_records(root / "poses.yaml")
     alpha = float(config["statistics"]["alpha"])
     facts = workspace_facts(study, runs, poses, config, alpha)
+    facts["batch"] = None
+    if study.batch_ik is not None:
+        facts["batch"] = batch_ik_facts(read_frame(root / "batch_ik.parquet"), poses,
+                                        study.batch_ik)  # fmt: skip
     figures = []
     if not facts["empty"]:
         solvers = facts["solvers"]

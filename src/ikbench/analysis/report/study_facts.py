@@ -10,7 +10,9 @@ Two kinds of section:
   (median |log10(ours / paper)| over solver x pose).
 * workspace: a study over many (generated) poses: success rate per solver against the pose's
   conditioning (sigma_min of its best-conditioned exact solution, from poses.yaml), and a
-  ranking over poses (poses as Friedman blocks, the per-pose median f_pose as the value).
+  ranking over poses (poses as Friedman blocks, the per-pose median f_pose as the value);
+  where the study has a ``batch_ik`` section, the batch-IK solve of its poses
+  (:func:`batch_ik_facts`).
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ __all__ = [
     "near_singular_threshold",
     "variant_facts",
     "workspace_facts",
+    "batch_ik_facts",
     "over_poses_runs",
     "success",
 ]
@@ -186,4 +189,28 @@ def workspace_facts(study, runs: pd.DataFrame, poses: dict, config: dict, alpha:
         "cd": float(row.get("nemenyi_cd", np.nan)), "blocks": int(row.get("n_blocks", 0)),
         "ranks": rank_of, "best_success": best_success, "bins": bins,
         "sigma_threshold": study.generate["sigma_threshold"],
+    }  # fmt: skip
+
+
+def batch_ik_facts(batch: pd.DataFrame, poses: dict, settings: dict) -> dict:
+    """Facts of a study's batch-IK table (runs.batch_ik.COLUMNS) for the workspace section:
+    success over all, well- and ill-conditioned poses (ill-conditioning from poses.yaml), the
+    median per-query solve (ms) and attempts, the whole call (s), cores and poses per second;
+    settings: the study's batch_ik section (epsilon, max_attempts)."""
+    ill = batch["pose"].map({n: bool(e.get("ill_conditioned", False)) for n, e in poses.items()})
+    ill = ill.fillna(False).astype(bool)
+    wall = float(batch["wall_s"].iat[0])
+
+    def rate(rows: pd.Series) -> float:
+        return float(rows.mean()) if len(rows) else np.nan
+
+    return {
+        "n": len(batch), "solved": int(batch["success"].sum()),
+        "success": rate(batch["success"]), "success_well": rate(batch["success"][~ill]),
+        "success_ill": rate(batch["success"][ill]),
+        "median_ms": float(batch["time_s"].median() * 1e3),
+        "median_attempts": float(batch["attempts"].median()),
+        "wall_s": wall, "workers": int(batch["workers"].iat[0]),
+        "per_s": len(batch) / wall if wall > 0 else np.nan,
+        "epsilon": float(settings["epsilon"]), "max_attempts": int(settings["max_attempts"]),
     }  # fmt: skip
