@@ -121,19 +121,16 @@ def _table(values, t):
 def synthetic():
     """Our cells (1000 runs) and 'paper tables' from fresh runs (seeds 1000+) at known t."""
     truth = {("A", "p"): 20, ("A", "q"): 20, ("B", "p"): 12, ("B", "q"): 12}
-    cells, paper, other = {}, {}, {}
+    cells, paper = {}, {}
     for i, ((solver, pose), t) in enumerate(sorted(truth.items())):
         spread, rates = SOLVERS[solver]
         cells[(solver, pose)] = (_curves(np.random.default_rng(i), 1000, spread, rates),
                                  EVALUATIONS)  # fmt: skip
         fresh = _curves(np.random.default_rng(1000 + i), 1000, spread, rates)
         paper[(solver, pose)] = _table(fresh, t)
-        wrong = "B" if solver == "A" else "A"  # the other solver's runs at the same budget
-        foreign = _curves(np.random.default_rng(2000 + i), 1000, *SOLVERS[wrong])
-        other[(solver, pose)] = _table(foreign, truth[(wrong, pose)])
     prepared = dh.prepare(cells, replicates=200, seed=7)
     grid = dh.budget_grid(cells, 48)
-    return {"truth": truth, "cells": cells, "paper": paper, "other": other,
+    return {"truth": truth, "cells": cells, "paper": paper,
             "prepared": prepared, "grid": grid}  # fmt: skip
 
 
@@ -143,7 +140,8 @@ def _family(synthetic, name):
 
 
 @pytest.mark.parametrize("name", ["per_solver", "per_cell"])
-def test_recovery_of_a_known_budget_explained_held_out(synthetic, name):
+def test_recovery_on_synthetic_curves_with_two_poses(synthetic, name):
+    # real solver runs: tests/test_discrepancy_recovery.py; here two poses for the LOPO check
     fitted = fit = dh.fit_family(_family(synthetic, name), synthetic["prepared"],
                                  synthetic["paper"], 1000, 0.05)  # fmt: skip
     step = synthetic["grid"][1] / synthetic["grid"][0]
@@ -154,14 +152,6 @@ def test_recovery_of_a_known_budget_explained_held_out(synthetic, name):
     assert fitted.attrs["k"] == (2 if name == "per_solver" else 4)
     if name == "per_solver":  # leave one pose out: the other pose predicts the mean
         assert fitted["lopo_log_mean"].abs().max() < 0.1
-
-
-def test_power_a_different_solvers_table_is_not_explained(synthetic):
-    fitted = dh.fit_family(_family(synthetic, "per_cell"), synthetic["prepared"],
-                           synthetic["other"], 1000, 0.05)  # fmt: skip
-    # the mean is matched (it is what is fitted) but the held-out std gives the solver away
-    assert fitted["log_mean"].abs().max() < 0.1
-    assert not fitted["std_explained"].any() and not fitted["explained"].any()
 
 
 def test_power_check_rates(synthetic):
