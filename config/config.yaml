@@ -309,17 +309,36 @@ discrepancy:
   replicates: 200         # bootstrap replicates behind every interval (budgets refitted in each)
   grid_points: 48         # log-spaced evaluation budgets the cut-point families choose among
   hypotheses:
-    # The stagnation window swept: 300 evaluations (about 10 iterations), 30 iterations, and the
-    # protocol's 300 iterations.
+    # The stagnation window swept in evaluations (100 .. 3000, about 3 .. 100 iterations at
+    # m = 30 candidates per iteration; the protocol's 300 iterations are about 9000) and in
+    # iterations (30 and the protocol's 300), so that "not supported" can be said of a range.
+    stagnation_evaluations_100:
+      title: "Stagnation window of 100 evaluations"
+      where: "Section 4.2: T_no-improv = 300 'consecutive iterations without improvement'"
+      sweep: stagnation window in evaluations
+      stagnation: 100
+      stagnation_unit: evaluations
     stagnation_evaluations:
       title: "Stagnation window of 300 evaluations (10 iterations at N = 30)"
       where: "Section 4.2: T_no-improv = 300 'consecutive iterations without improvement'"
-      sweep: stagnation window
+      sweep: stagnation window in evaluations
+      stagnation_unit: evaluations
+    stagnation_evaluations_1000:
+      title: "Stagnation window of 1000 evaluations"
+      where: "Section 4.2: T_no-improv = 300"
+      sweep: stagnation window in evaluations
+      stagnation: 1000
+      stagnation_unit: evaluations
+    stagnation_evaluations_3000:
+      title: "Stagnation window of 3000 evaluations"
+      where: "Section 4.2: T_no-improv = 300"
+      sweep: stagnation window in evaluations
+      stagnation: 3000
       stagnation_unit: evaluations
     stagnation_30:
       title: "Stagnation window of 30 iterations"
       where: "Section 4.2: T_no-improv = 300"
-      sweep: stagnation window
+      sweep: stagnation window in iterations
       stagnation: 30
     # A relative tolerance whose window is counted in iterations (300) or evaluations (300, so
     # that it can act early).

@@ -180,7 +180,7 @@ discrepancy:
     stagnation_evaluations:
       title: "Stagnation window of 30 evaluations"
       where: "Section 4.2"
-      sweep: stagnation window
+      sweep: stagnation window in evaluations
       stagnation_unit: evaluations
     wrap_bounds:
       title: "Joint bounds by wrapping"
