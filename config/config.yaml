@@ -378,3 +378,12 @@ discrepancy:
       title: "Physically scaled residual: ||e_p||^2 + (0.25 m x angle)^2"
       where: "Abstract: 'a physically scaled residual combining Cartesian position and orientation errors'"
       objective: {residual: {kind: physical, length_scale: 0.25}}
+    # The best single mechanisms combined, chosen by the rule of analysis/discrepancy/
+    # combination.py on the full run's held-out paired differences of the singles (supported
+    # ones, most negative first, one setting per part of the protocol): relative tolerance over
+    # 300 evaluations (stop rule, -0.390), MATLAB's GA (GA.scheme, -0.038), the smooth penalty
+    # (objective.penalty / eta, -0.033). The report checks the choice against this run's singles.
+    combined_best:
+      title: "Combined: relative tolerance over 300 evaluations + MATLAB GA + smooth penalty"
+      where: "Issue 17, item 5: combinations of the best single mechanisms"
+      combines: [relative_tolerance_evaluations, ga_matlab, smooth_rescaled]

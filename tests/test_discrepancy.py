@@ -214,3 +214,77 @@ def test_hypothesis_runs_take_the_other_solvers_from_the_paper_study():
     assert runs[["solver", "run", "f_pose"]].values.tolist() == [
         ["GA", 0, 4.0], ["GA", 1, 5.0], ["PSO", 0, 7.0], ["PSO", 1, 8.0]]  # fmt: skip
     assert set(runs["study"]) == {"h"}
+
+
+# ---------------------------------------------------------------------------- combinations
+def test_combination_merges_the_run_keys_of_its_singles(raw):
+    cfg = ikc.validate_config(copy.deepcopy(raw))
+    combined = ikspec.any_study(cfg, "discrepancy/combined_best")
+    assert combined.solvers == tuple(cfg["protocol"]["solvers"])  # smooth_rescaled runs all
+    assert combined.budget() == {"population": 30, "max_iterations": 500, "stagnation": 300,
+                                 "stagnation_unit": "evaluations", "tolerance": 0.01}  # fmt: skip
+    assert combined.objective["penalty"] == "smooth" and combined.objective["eta"] == 1e-3
+    assert combined.hyperparameter_overrides == {"GA": {"scheme": "matlab"}}
+    spec = ikspec.montecarlo_spec(cfg, "discrepancy/combined_best", "GA", "home-near_singular",
+                                  "0000")  # fmt: skip
+    assert spec["hyperparameters"]["scheme"] == "matlab"
+    assert dh.stage_spec(cfg)["combines"] == {
+        "combined_best": ["relative_tolerance_evaluations", "ga_matlab", "smooth_rescaled"]
+    }
+    # only the singles GA runs in: a combination of two GA-only singles runs GA only
+    entry = {"combines": ["ga_matlab", "wrap_bounds"]}
+    cfg["discrepancy"]["hypotheses"]["ga_both"] = entry
+    both = dh.hypothesis_study(cfg, "discrepancy/ga_both")
+    assert both.solvers == ("GA", "PSO")
+    assert both.hyperparameter_overrides["GA"] == {"scheme": "matlab", "boundary": "wrap"}
+
+
+def _combination_fails(raw, entry, *fragments):
+    cfg = copy.deepcopy(raw)
+    cfg["discrepancy"]["hypotheses"]["bad"] = entry
+    with pytest.raises(ikc.ConfigError) as info:
+        check_config(ikc.validate_config(cfg))
+    for fragment in fragments:
+        assert fragment in str(info.value), str(info.value)
+
+
+def test_combination_errors_name_the_key(raw):
+    where = "discrepancy.hypotheses.bad"
+    _combination_fails(raw, {"combines": ["stagnation_30", "stagnation_evaluations_100"]},
+                       where, "stagnation to 30 and 100")  # fmt: skip
+    _combination_fails(raw, {"combines": ["ga_matlab", "nope"]}, f"{where}.combines", "'nope'")
+    _combination_fails(raw, {"combines": ["ga_matlab", "combined_best"]},
+                       f"{where}.combines", "'combined_best' is not a single")  # fmt: skip
+    _combination_fails(raw, {"combines": ["ga_matlab", "stagnation_30"], "tolerance": 0.1},
+                       where, "run keys ['tolerance'] beside combines")  # fmt: skip
+
+
+def test_mechanism_parts():
+    assert dh.mechanism_parts({"stagnation": 30, "tolerance": 0.1}) == ["stop rule"]
+    assert dh.mechanism_parts({"objective": {"penalty": "smooth", "residual": {"kind": "x"}},
+                               "hyperparameters": {"GA": {"scheme": "matlab"}}}) == [
+        "GA.scheme", "objective.penalty", "objective.residual.kind"]  # fmt: skip
+    assert dh.mechanism_parts({"title": "text only"}) == []
+
+
+def test_the_combination_rule_by_hand():
+    from ikbench.analysis.discrepancy.combination import follows_rule, rule_choice
+
+    rows = pd.DataFrame({
+        "variant": ["protocol", "s300", "s100", "ga", "smooth", "wrap", "combo"],
+        "supported": [False, True, True, True, True, False, True],
+        "delta": [0.0, -0.38, -0.40, -0.04, -0.03, 0.07, -0.5],
+        "delta_low": [0.0, -0.42, -0.43, -0.06, -0.05, 0.05, -0.6]})  # fmt: skip
+    parts = {"s300": ["stop rule"], "s100": ["stop rule"], "ga": ["GA.scheme"],
+             "smooth": ["objective.eta", "objective.penalty"], "wrap": ["PSO.boundary"],
+             "combo": ["GA.scheme", "stop rule"]}  # fmt: skip
+    combines = {"combo": ["s100", "ga"]}
+    # most negative first, one per part: s100 (s300 is the same part), ga, smooth; wrap and
+    # the combination itself are no candidates
+    choice = rule_choice(rows, parts, combines)
+    assert choice == ["s100", "ga", "smooth"]
+    assert not follows_rule(combines["combo"], choice)
+    assert follows_rule(["smooth", "s100", "ga"], choice)
+    # one supported part only: no combination
+    rows["supported"] = [False, True, True, False, False, False, True]
+    assert rule_choice(rows, parts, combines) == [] and not follows_rule(["s100"], [])

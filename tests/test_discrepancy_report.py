@@ -14,8 +14,12 @@ from ikbench.jobs import discrepancy_figure, discrepancy_heldout, discrepancy_sc
 from synthetic_results import shared_bundle
 
 SPEC = {"best_of": 1000, "alpha": 0.05, "zero_method": "wilcox", "replicates": 40, "seed": 5,
-        "grid_points": 16, "titles": {"wrapped": "Wrapped bounds", "same": "Changes no run"},
-        "where": {"wrapped": "Eq. 20"}, "hypotheses": ["wrapped", "same"]}  # fmt: skip
+        "grid_points": 16, "titles": {"wrapped": "Wrapped bounds", "same": "Changes no run",
+                                      "both": "Both"},
+        "where": {"wrapped": "Eq. 20"}, "hypotheses": ["wrapped", "same", "both"],
+        "parts": {"wrapped": ["PSO.boundary"], "same": ["stop rule"],
+                  "both": ["PSO.boundary", "stop rule"]},
+        "combines": {"both": ["wrapped", "same"]}}  # fmt: skip
 OUTPUTS = ("heldout", "cells", "power", "bands")
 
 
@@ -41,13 +45,14 @@ def run_stage(built, out, hypothesis_runs):
 def stage(repo_root, tmp_path_factory):
     built = shared_bundle(str(repo_root / "config" / "config.yaml"))
     out = tmp_path_factory.mktemp("discrepancy")
-    # Two "hypotheses" on the first half of the runs: PSO with every f_pose doubled, and PSO
-    # rerun unchanged (the other solvers stand in from the paper study).
+    # Three "hypotheses" on the first half of the runs: PSO with every f_pose doubled, PSO
+    # rerun unchanged (the other solvers stand in from the paper study), and their
+    # "combination" (doubled again).
     runs = pd.read_parquet(built["runs"])
     half = runs[(runs["solver"] == "PSO") & (runs["run"] < runs["run"].max() // 2 + 1)]
     half.assign(f_pose=lambda f: 2 * f["f_pose"]).to_parquet(out / "wrapped.parquet")
     half.to_parquet(out / "same.parquet")
-    run_stage(built, out, [out / "wrapped.parquet", out / "same.parquet"])
+    run_stage(built, out, [out / "wrapped.parquet", out / "same.parquet", out / "wrapped.parquet"])
     with open(repo_root / "config" / "config.yaml", encoding="utf-8") as fh:
         config = yaml.safe_load(fh)
     report = out / "report"
@@ -115,6 +120,10 @@ def test_report_section_why_differ(stage):
     assert 'id="figure-why-differ"' in html and "Figure D1." in html
     assert "\\renewcommand{\\thetable}{D\\arabic{table}}" in tex
     assert "rejected" not in html[html.index('id="why-differ"') :].split("Table 5")[0]
+    # the combination, named with its singles and checked against the rule (neither single is
+    # supported here, so the rule combines nothing)
+    assert "“Both” (Wrapped bounds + Changes no run:" in html
+    assert "the rule picks no combination: fewer than two parts have a supported setting" in html
 
 
 def test_report_without_the_stage_has_no_section(repo_root, tmp_path):
@@ -155,10 +164,39 @@ def test_band_figure_prints_at_the_column_width_with_readable_fonts(stage):
 def test_a_sweep_with_no_supported_setting_is_rejected_over_its_range():
     from ikbench.analysis.report.discrepancy import _sweeps
 
-    rows = pd.DataFrame({"variant": ["a", "b", "c", "d"], "title": ["A", "B", "C", "D"],
-                         "sweep": ["window", "window", "tol", ""],
-                         "supported": [False, False, True, False]})  # fmt: skip
+    rows = pd.DataFrame(
+        {
+            "variant": ["a", "b", "c", "d"],
+            "title": ["A", "B", "C", "D"],
+            "sweep": ["window", "window", "tol", ""],
+            "supported": [False, False, True, False],
+            "delta": [0.1, 0.2, -0.3, 0],
+            "delta_low": [0.0, 0.1, -0.4, 0],
+            "delta_high": [0.2, 0.3, -0.2, 0],
+        }
+    )
     # "tol" has one setting only: no range is covered, so it is no sweep of its own
-    assert _sweeps(rows) == [{"name": "window", "titles": ["A", "B"], "rejected": True}]
-    rows.loc[1, "supported"] = True
-    assert _sweeps(rows)[0]["rejected"] is False
+    (window,) = _sweeps(rows)
+    assert (window["name"], window["titles"], window["rejected"]) == ("window", ["A", "B"], True)
+    assert window["supported"] == [] and window["best"] == "A"
+    rows.loc[1, ["supported", "delta", "delta_low", "delta_high"]] = [True, -0.5, -0.6, -0.4]
+    (window,) = _sweeps(rows)
+    assert window["rejected"] is False and window["supported"] == ["B"]
+    assert (window["best"], window["best_delta_high"]) == ("B", -0.4)
+
+
+def test_combinations_are_checked_against_the_rule():
+    from ikbench.analysis.report.discrepancy import _combinations
+
+    rows = pd.DataFrame({
+        "variant": ["s", "g", "w", "sg"], "title": ["S", "G", "W", "S+G"],
+        "supported": [True, True, False, True], "delta": [-0.4, -0.1, 0.2, -0.5],
+        "delta_low": [-0.5, -0.2, 0.1, -0.6], "delta_high": [-0.3, -0.05, 0.3, -0.4],
+        "parts": ["stop rule", "GA.scheme", "PSO.boundary", "GA.scheme; stop rule"],
+        "combines": [float("nan")] * 3 + ["s + g"]})  # fmt: skip
+    out = _combinations(rows)
+    assert out["choice"] == ["S", "G"]
+    (row,) = out["rows"]
+    assert row["variant"] == "sg" and row["follows"] and row["of"] == ["S", "G"]
+    rows.loc[3, "combines"] = "s + w"
+    assert not _combinations(rows)["rows"][0]["follows"]

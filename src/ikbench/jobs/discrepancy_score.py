@@ -19,8 +19,8 @@ log = logging.getLogger("ikbench.jobs.discrepancy_score")
 def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
     """The paired table of the protocol and every hypothesis, and its per-cell table. spec:
     setup.hypotheses.stage_spec (``hypotheses``: their names in the order of
-    inputs["hypotheses"], plus titles, where and sweeps keyed by name); inputs: runs (the
-    paper study's), hypotheses (their run tables); outputs: scores, cells."""
+    inputs["hypotheses"], plus titles, where, sweeps, parts and combines keyed by name);
+    inputs: runs (the paper study's), hypotheses (their run tables); outputs: scores, cells."""
     hypotheses = dict(zip(spec["hypotheses"], inputs["hypotheses"], strict=True))
     paper_runs = read_parquet(inputs["runs"])
     by_variant = {"protocol": variants.baseline_runs(paper_runs)}
@@ -29,8 +29,12 @@ def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
     rows, cells = variant_tables(by_variant, spec)
     titles = {"protocol": "The protocol as printed", **spec.get("titles", {})}
     rows.insert(1, "title", rows["variant"].map(titles).fillna(rows["variant"]))
-    rows["where"] = rows["variant"].map(spec.get("where", {})).fillna("")
-    rows["sweep"] = rows["variant"].map(spec.get("sweeps", {})).fillna("")
+    for column, key in (("where", "where"), ("sweep", "sweeps")):
+        rows[column] = rows["variant"].map(lambda v, key=key: spec.get(key, {}).get(v, ""))
+    rows["parts"] = rows["variant"].map(lambda v: "; ".join(spec.get("parts", {}).get(v, [])))
+    rows["combines"] = rows["variant"].map(
+        lambda v: " + ".join(spec.get("combines", {}).get(v, []))
+    )
     write_csv(rows, outputs["scores"])
     write_csv(cells, outputs["cells"])
     log.info("paired table:\n%s", rows[["variant", "n", "score", "delta", "delta_low",

@@ -7,7 +7,8 @@ families fitted on the means, judged held out), :mod:`~.cell_stats` (one cell ag
 paper's row with both sides' sampling noise), :mod:`~.order_stats` (the best-of-m probability),
 :mod:`~.resampling` (bootstrap counts and intervals), :mod:`~.rank_checks` (Tables 5, 6, 15 and
 the Wilcoxon pattern), :mod:`~.power` (wrong targets), :mod:`~.paired` (run variants on the same
-runs), :mod:`~.variants` (their run tables), :mod:`~.verdict_tables` (the stage's tables) and
+runs), :mod:`~.variants` (their run tables), :mod:`~.combination` (the rule choosing which
+single mechanisms to combine), :mod:`~.verdict_tables` (the stage's tables) and
 :mod:`~.figure`. Config-declared variants become studies in :mod:`ikbench.setup.hypotheses`;
 the jobs are :mod:`ikbench.jobs.discrepancy_heldout`, ``discrepancy_score`` and
 ``discrepancy_figure``.

@@ -18,6 +18,7 @@ from pathlib import Path
 import pandas as pd
 from scipy import stats as sps
 
+from ikbench.analysis.discrepancy.combination import follows_rule, rule_choice
 from ikbench.analysis.discrepancy.power import power_rates
 from ikbench.analysis.discrepancy.verdict_tables import paper_times
 from ikbench.analysis.paper import pose_label
@@ -69,16 +70,44 @@ def _solver_budgets(cells: pd.DataFrame) -> list[dict]:
 
 
 def _sweeps(variants: pd.DataFrame) -> list[dict]:
-    """Per sweep of at least two settings: its name, the titles of its settings and whether any
-    is supported (rejected = none is; the protocol is a further setting of every sweep)."""
+    """Per sweep of at least two settings: its name, the titles of its settings, those supported,
+    the setting of the most negative paired difference (best, with its interval) and whether
+    any is supported (rejected = none is; the protocol is a further setting of every sweep)."""
     out = []
-    swept = variants[variants["sweep"].fillna("") != ""] if "sweep" in variants else variants[:0]
+    swept = (variants[variants["sweep"].astype(object).fillna("") != ""] if "sweep" in variants
+             else variants[:0])  # fmt: skip
     for name, rows in swept.groupby("sweep", sort=True):
         if len(rows) < 2:
             continue
+        best = rows.loc[rows["delta"].idxmin()]
         out.append({"name": name, "titles": list(rows["title"]),
+                    "supported": list(rows.loc[rows["supported"].astype(bool), "title"]),
+                    "best": str(best["title"]), "best_delta": float(best["delta"]),
+                    "best_delta_low": float(best["delta_low"]),
+                    "best_delta_high": float(best["delta_high"]),
                     "rejected": not rows["supported"].any()})  # fmt: skip
     return out
+
+
+def _split(text, sep: str) -> list[str]:
+    return [x for x in str(text or "").split(sep) if x] if isinstance(text, str) else []
+
+
+def _combinations(variants: pd.DataFrame) -> dict:
+    """The rule's choice among the single variants (combination.rule_choice, by title) and
+    every configured combination with whether it follows that choice."""
+    if "combines" not in variants:
+        return {"choice": [], "rows": []}
+    parts = {v: _split(p, "; ") for v, p in zip(variants["variant"], variants["parts"],
+                                                  strict=True)}  # fmt: skip
+    combines = {v: _split(c, " + ") for v, c in zip(variants["variant"], variants["combines"],
+                                                     strict=True) if _split(c, " + ")}  # fmt: skip
+    choice = rule_choice(variants, parts, combines)
+    titles = dict(zip(variants["variant"], variants["title"], strict=True))
+    rows = [{**r, "follows": follows_rule(combines[r["variant"]], choice),
+             "of": [titles.get(n, n) for n in combines[r["variant"]]]}
+            for r in _records(variants[variants["variant"].isin(list(combines))])]  # fmt: skip
+    return {"choice": [titles[n] for n in choice], "rows": rows}
 
 
 def discrepancy_context(folder: str | os.PathLike | None, tex_dir: str | os.PathLike,
@@ -113,6 +142,7 @@ def discrepancy_context(folder: str | os.PathLike | None, tex_dir: str | os.Path
         "supported": _records(variants[variants["supported"]]),
         "not_supported": _records(variants[~variants["supported"]]),
         "sweeps": _sweeps(variants),
+        "combinations": _combinations(variants),
         "unexplained": [
             f"{s} ({pose_label(p)})"
             for s, p in zip(unexplained["solver"], unexplained["pose"], strict=True)
