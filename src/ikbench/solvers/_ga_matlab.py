@@ -14,11 +14,35 @@ with elite count E (default ceil(0.05 N)), crossover fraction pc (default 0.8; t
    times); the parents are then shuffled (a uniform permutation);
 5. crossover ``crossoverscattered``: one child per pair, each gene from the first parent where
    a fair coin says so, else from the second;
-6. mutation ``mutationgaussian`` (scale 1, shrink 1): parent + N(0, sigma_t^2) per gene with
-   sigma_t = (1 - t / T) (upper - lower); crossover children are not mutated. With bounds,
-   MATLAB's default is ``mutationadaptfeasible``, whose adaptive direction search is not
-   specified in enough detail to reproduce; the Gaussian operator is its unconstrained
-   default and the children are then moved into the box by the GA's ``boundary`` mode.
+6. mutation: :func:`breed_matlab` uses ``mutationgaussian`` (scale 1, shrink 1): parent +
+   N(0, sigma_t^2) per gene with sigma_t = (1 - t / T) (upper - lower), then the GA's
+   ``boundary`` mode; crossover children are not mutated. :func:`breed_matlab_adaptive` uses
+   MATLAB's default for bounded problems, ``mutationadaptfeasible`` (next paragraph).
+
+``mutationadaptfeasible`` is documented only as: it "randomly generates directions that are
+adaptive with respect to the last successful or unsuccessful generation. The mutation chooses a
+direction and step length that satisfies bounds and linear constraints" (ga options page,
+R2024b). Implemented here (:func:`adapt_step`, :func:`mutate_adaptfeasible`):
+
+* one step size Delta per generation: 1 in the first two generations, then x 4 (at most 1)
+  after a generation in which the population's best fitness improved (successful) and / 4 (at
+  least sqrt(eps)) after one in which it did not;
+* directions: the 2n columns of [B, -B], B a random lower-triangular basis (diagonal +-1, below
+  it uniform in (-1, 1), rows and columns randomly permuted, each column scaled to max-norm 1),
+  a positive spanning set as in mesh-adaptive direct search (LTMADS, Audet and Dennis 2006);
+* the child is the parent + Delta d for the first direction d, in random order, whose full
+  step stays in the box; if none does, the longest feasible step (<= Delta) along the first
+  direction that admits a positive one. Every child is inside the bounds by construction (no
+  ``boundary`` mode is applied to it).
+
+What is assumed (the documentation states neither): the factor 4 and the limits [sqrt(eps), 1]
+of the step, that Delta is in the variables' own units (rad here, not scaled by the range), the
+LTMADS-shaped basis with real instead of integer entries, and the shortened step when no full
+step is feasible (MATLAB forms its directions at active bounds from a QR factorisation of the
+active constraints; for bounds alone those are coordinate directions, which [B, -B] with its
+fallback covers). The step state (Delta, the last best fitness, generations seen) is a float64
+(3,) array the caller keeps for the run (:func:`new_step`); the GA scheme "matlab" of
+:mod:`ikbench.solvers.ga` still calls :func:`breed_matlab` until its state carries one.
 
 The per-gene mutation rate pm has no place in this scheme (no default MATLAB operator takes
 one). Kernels draw from the run's stream (:mod:`ikbench.solvers._random`).
@@ -32,7 +56,18 @@ from numba import njit
 from ikbench.solvers._bounds import apply_bound
 from ikbench.solvers._random import below, normal, uniform
 
-__all__ = ["rank_expectation", "stochastic_uniform", "breed_matlab"]
+__all__ = [
+    "rank_expectation",
+    "stochastic_uniform",
+    "breed_matlab",
+    "new_step",
+    "adapt_step",
+    "mutate_adaptfeasible",
+    "breed_matlab_adaptive",
+]
+
+STEP_FLOOR = float(np.sqrt(np.finfo(np.float64).eps))
+STEP_FACTOR = 4.0
 
 
 @njit(cache=True)
@@ -71,17 +106,28 @@ def _shuffle(values, s):
 
 
 @njit(cache=True)
+def _parents(fitness, n_crossover, n_child, s):
+    n_parents = 2 * n_crossover + (n_child - n_crossover)
+    parents = stochastic_uniform(rank_expectation(fitness, n_parents), n_parents, s)
+    _shuffle(parents, s)
+    return parents
+
+
+@njit(cache=True)
+def _scattered(pop, children, parents, n_crossover, s):
+    for c in range(n_crossover):
+        a, b = parents[2 * c], parents[2 * c + 1]
+        for j in range(children.shape[1]):
+            children[c, j] = pop[a, j] if uniform(s) < 0.5 else pop[b, j]
+
+
+@njit(cache=True)
 def breed_matlab(pop, fitness, children, n_crossover, sigma, lower, upper, mode, s):
     """Fill children (m, n): rows 0 .. n_crossover - 1 by scattered crossover, the rest by
     Gaussian mutation with per-gene std sigma (n,), then into the box (module docstring)."""
     n_child, n_dims = children.shape
-    n_parents = 2 * n_crossover + (n_child - n_crossover)
-    parents = stochastic_uniform(rank_expectation(fitness, n_parents), n_parents, s)
-    _shuffle(parents, s)
-    for c in range(n_crossover):
-        a, b = parents[2 * c], parents[2 * c + 1]
-        for j in range(n_dims):
-            children[c, j] = pop[a, j] if uniform(s) < 0.5 else pop[b, j]
+    parents = _parents(fitness, n_crossover, n_child, s)
+    _scattered(pop, children, parents, n_crossover, s)
     for c in range(n_crossover, n_child):
         p = parents[2 * n_crossover + (c - n_crossover)]
         for j in range(n_dims):
@@ -89,3 +135,94 @@ def breed_matlab(pop, fitness, children, n_crossover, sigma, lower, upper, mode,
     for c in range(n_child):
         for j in range(n_dims):
             children[c, j] = apply_bound(children[c, j], lower[j], upper[j], mode, s)
+
+
+def new_step() -> np.ndarray:
+    """A run's step state before its first generation: [Delta = 1, last best = inf, 0 seen]."""
+    return np.array([1.0, np.inf, 0.0])
+
+
+@njit(cache=True)
+def adapt_step(step, best):
+    """Advance the step state (3,) by one generation whose population's best fitness is
+    ``best``; returns the generation's Delta (module docstring: 1 in the first two, then x 4 or
+    / 4 by whether the best improved since the last generation)."""
+    if step[2] >= 2.0:
+        if best < step[1]:
+            step[0] = min(1.0, step[0] * STEP_FACTOR)
+        else:
+            step[0] = max(STEP_FLOOR, step[0] / STEP_FACTOR)
+    step[1] = min(step[1], best)
+    step[2] += 1.0
+    return step[0]
+
+
+@njit(cache=True)
+def _directions(n, s):
+    """(n, 2n) columns of [B, -B] (module docstring), each of max-norm 1."""
+    basis = np.zeros((n, n))
+    for i in range(n):
+        basis[i, i] = 1.0 if uniform(s) < 0.5 else -1.0
+        for j in range(i):
+            basis[i, j] = 2.0 * uniform(s) - 1.0
+    rows = np.arange(n)
+    cols = np.arange(n)
+    _shuffle(rows, s)
+    _shuffle(cols, s)
+    out = np.empty((n, 2 * n))
+    for j in range(n):
+        for i in range(n):
+            out[i, j] = basis[rows[i], cols[j]]
+            out[i, n + j] = -out[i, j]
+    return out
+
+
+@njit(cache=True)
+def _feasible_length(x, d, lower, upper):
+    """The largest a >= 0 with x + a d inside [lower, upper] (inf for d = 0)."""
+    longest = np.inf
+    for j in range(x.shape[0]):
+        if d[j] > 0.0:
+            longest = min(longest, (upper[j] - x[j]) / d[j])
+        elif d[j] < 0.0:
+            longest = min(longest, (lower[j] - x[j]) / d[j])
+    return max(longest, 0.0)
+
+
+@njit(cache=True)
+def mutate_adaptfeasible(parent, child, delta, lower, upper, s):
+    """Fill child (n,) from parent (n,) at step ``delta`` (module docstring); the parent must
+    be inside [lower, upper]. Returns the length of the step taken (0 when no direction admits
+    one)."""
+    n = parent.shape[0]
+    directions = _directions(n, s)
+    order = np.arange(2 * n)
+    _shuffle(order, s)
+    chosen, length = -1, 0.0
+    for k in order:
+        a = _feasible_length(parent, directions[:, k], lower, upper)
+        if a >= delta:
+            chosen, length = k, delta
+            break
+        if chosen < 0 and a > 0.0:
+            chosen, length = k, a
+    for j in range(n):
+        child[j] = parent[j]
+        if chosen >= 0:
+            child[j] = min(upper[j], max(lower[j], parent[j] + length * directions[j, chosen]))
+    return length
+
+
+@njit(cache=True)
+def breed_matlab_adaptive(pop, fitness, children, n_crossover, step, lower, upper, s):
+    """Fill children (m, n) as :func:`breed_matlab` with ``mutationadaptfeasible`` for the
+    mutation children; ``step`` is the run's step state (new_step), advanced here by one
+    generation from the population's best fitness. The crossover children of parents inside
+    the box are inside it; nothing is moved into the box afterwards."""
+    n_child = children.shape[0]
+    delta = adapt_step(step, fitness.min())
+    parents = _parents(fitness, n_crossover, n_child, s)
+    _scattered(pop, children, parents, n_crossover, s)
+    for c in range(n_crossover, n_child):
+        p = parents[2 * n_crossover + (c - n_crossover)]
+        mutate_adaptfeasible(pop[p], children[c], delta, lower, upper, s)
