@@ -198,5 +198,6 @@ def test_combinations_are_checked_against_the_rule():
     assert out["choice"] == ["S", "G"]
     (row,) = out["rows"]
     assert row["variant"] == "sg" and row["follows"] and row["of"] == ["S", "G"]
+    assert (row["best_single"], row["best_single_delta"]) == ("S", -0.4)
     rows.loc[3, "combines"] = "s + w"
     assert not _combinations(rows)["rows"][0]["follows"]

@@ -95,7 +95,8 @@ def _split(text, sep: str) -> list[str]:
 
 def _combinations(variants: pd.DataFrame) -> dict:
     """The rule's choice among the single variants (combination.rule_choice, by title) and
-    every configured combination with whether it follows that choice."""
+    every configured combination with whether it follows that choice and its best single (the
+    lowest paired difference among those it combines)."""
     if "combines" not in variants:
         return {"choice": [], "rows": []}
     parts = {v: _split(p, "; ") for v, p in zip(variants["variant"], variants["parts"],
@@ -104,9 +105,15 @@ def _combinations(variants: pd.DataFrame) -> dict:
                                                      strict=True) if _split(c, " + ")}  # fmt: skip
     choice = rule_choice(variants, parts, combines)
     titles = dict(zip(variants["variant"], variants["title"], strict=True))
-    rows = [{**r, "follows": follows_rule(combines[r["variant"]], choice),
-             "of": [titles.get(n, n) for n in combines[r["variant"]]]}
-            for r in _records(variants[variants["variant"].isin(list(combines))])]  # fmt: skip
+    delta = dict(zip(variants["variant"], variants["delta"], strict=True))
+    rows = []
+    for r in _records(variants[variants["variant"].isin(list(combines))]):
+        singles = [n for n in combines[r["variant"]] if n in delta]
+        best = min(singles, key=delta.get) if singles else None
+        rows.append({**r, "follows": follows_rule(combines[r["variant"]], choice),
+                     "of": [titles.get(n, n) for n in combines[r["variant"]]],
+                     "best_single": titles.get(best, best) if best else None,
+                     "best_single_delta": delta[best] if best else None})  # fmt: skip
     return {"choice": [titles[n] for n in choice], "rows": rows}
 
 
