@@ -14,23 +14,25 @@ from ikbench.jobs import discrepancy_figure, discrepancy_heldout, discrepancy_sc
 from synthetic_results import shared_bundle
 
 SPEC = {"best_of": 1000, "alpha": 0.05, "zero_method": "wilcox", "replicates": 40, "seed": 5,
-        "grid_points": 16, "titles": {"wrapped": "Wrapped bounds", "same": "Changes no run",
-                                      "both": "Both"},
-        "where": {"wrapped": "Eq. 20"}, "hypotheses": ["wrapped", "same", "both"],
-        "parts": {"wrapped": ["PSO.boundary"], "same": ["stop rule"],
-                  "both": ["PSO.boundary", "stop rule"]},
-        "combines": {"both": ["wrapped", "same"]}}  # fmt: skip
+        "grid_points": 16, "titles": {"wrapped": "Wrapped bounds", "same": "Changes no run"},
+        "where": {"wrapped": "Eq. 20"}, "hypotheses": ["wrapped", "same"]}  # fmt: skip
+# The stage fixture adds a "combination" of the two.
+COMBINED = {**SPEC, "titles": {**SPEC["titles"], "both": "Both"},
+            "hypotheses": ["wrapped", "same", "both"],
+            "parts": {"wrapped": ["PSO.boundary"], "same": ["stop rule"],
+                      "both": ["PSO.boundary", "stop rule"]},
+            "combines": {"both": ["wrapped", "same"]}}  # fmt: skip
 OUTPUTS = ("heldout", "cells", "power", "bands")
 
 
-def run_stage(built, out, hypothesis_runs):
+def run_stage(built, out, hypothesis_runs, spec=SPEC):
     """The stage's three jobs on a results bundle into ``out``, as the workflow runs them
-    (``hypothesis_runs``: the run tables of SPEC's hypotheses, in its order)."""
+    (``hypothesis_runs``: the run tables of the spec's hypotheses, in its order)."""
     names = {"heldout": "heldout.csv", "cells": "heldout_cells.csv", "power": "power.csv",
              "bands": "bands.csv"}  # fmt: skip
-    discrepancy_heldout.run(SPEC, {"curves": str(built["curves"]), "runs": str(built["runs"])},
+    discrepancy_heldout.run(spec, {"curves": str(built["curves"]), "runs": str(built["runs"])},
                             {k: str(out / v) for k, v in names.items()})  # fmt: skip
-    discrepancy_score.run(SPEC, {"runs": str(built["runs"]),
+    discrepancy_score.run(spec, {"runs": str(built["runs"]),
                                  "hypotheses": [str(p) for p in hypothesis_runs]},
                           {"scores": str(out / "paired.csv"),
                            "cells": str(out / "paired_cells.csv")})  # fmt: skip
@@ -52,7 +54,8 @@ def stage(repo_root, tmp_path_factory):
     half = runs[(runs["solver"] == "PSO") & (runs["run"] < runs["run"].max() // 2 + 1)]
     half.assign(f_pose=lambda f: 2 * f["f_pose"]).to_parquet(out / "wrapped.parquet")
     half.to_parquet(out / "same.parquet")
-    run_stage(built, out, [out / "wrapped.parquet", out / "same.parquet", out / "wrapped.parquet"])
+    paths = [out / "wrapped.parquet", out / "same.parquet", out / "wrapped.parquet"]
+    run_stage(built, out, paths, COMBINED)
     with open(repo_root / "config" / "config.yaml", encoding="utf-8") as fh:
         config = yaml.safe_load(fh)
     report = out / "report"
@@ -119,6 +122,11 @@ def test_report_section_why_differ(stage):
         assert html.count(f"Table D{n}.") == 1
     assert 'id="figure-why-differ"' in html and "Figure D1." in html
     assert "\\renewcommand{\\thetable}{D\\arabic{table}}" in tex
+    # Tables D3 and D4 come from the report's table renderer, numbered by the section
+    assert 'id="table-D3"' in html and 'id="table-D4"' in html
+    assert "\\renewcommand{\\thetable}{D3}" in tex and "\\renewcommand{\\thetable}{D4}" in tex
+    d3 = html[html.index('id="table-D3"') :]
+    assert d3[: d3.index("</table>")].count("<tr") == 1 + len(power["kind"].unique())
     assert "rejected" not in html[html.index('id="why-differ"') :].split("Table 5")[0]
     # the combination, named with its singles and checked against the rule (neither single is
     # supported here, so the rule combines nothing)

@@ -5,7 +5,9 @@ outputs (results/discrepancy/) as the render context of templates/discrepancy.*.
 means, judged on std, best and the rank statistics), its per-cell table, the power check and
 the paired table of the run variants, and derives what the verdict sentences need. Every claim
 the sentences make comes from held-out outcomes; a fitted family is labelled "fitted" wherever
-it appears. The section numbers its own tables and figure (Table D1 ..., Figure D1).
+it appears. The section numbers its own tables and figure (Table D1 ..., Figure D1); Tables D3
+and D4 go through the report's table renderer, D1 and D2 are set in the templates (their long
+row labels need wrapped columns and their cells are intervals, which the renderer has not).
 """
 
 from __future__ import annotations
@@ -22,6 +24,9 @@ from ikbench.analysis.discrepancy.combination import follows_rule, rule_choice
 from ikbench.analysis.discrepancy.power import power_rates
 from ikbench.analysis.discrepancy.verdict_tables import paper_times
 from ikbench.analysis.paper import pose_label
+from ikbench.analysis.tables.model import KEY, Column, Table
+from ikbench.analysis.tables.render import to_html as table_html
+from ikbench.analysis.tables.render import to_latex as table_latex
 
 __all__ = ["FILES", "discrepancy_context", "power_verdict"]
 
@@ -93,6 +98,34 @@ def _split(text, sep: str) -> list[str]:
     return [x for x in str(text or "").split(sep) if x] if isinstance(text, str) else []
 
 
+def _rendered(number: str, title: str, records: list[dict], columns: list[Column]) -> dict:
+    """A table of the section through the report's table renderer: {"html", "latex"}."""
+    frame = pd.DataFrame(records, columns=[c.key for c in columns])
+    table = Table(number, title, frame, columns)
+    return {"html": table_html(table), "latex": table_latex(table)}
+
+
+def _power_table(power: dict) -> dict:
+    """Table D3: the power check's rates per kind of target."""
+    return _rendered("D3", "Power check: one budget per cell fitted to each paper row in turn; "
+                     "how often the cell comes out explained held out.", power["rates"],
+                     [Column("kind", "target", KEY), Column("targets", "targets", fmt="d"),
+                      Column("explained", "explained", fmt="d"),
+                      Column("rate", "rate", fmt="n3")])  # fmt: skip
+
+
+def _budget_table(budgets: list[dict]) -> dict:
+    """Table D4: the budgets fitted per solver beside the paper's time per run."""
+    return _rendered("D4", "Budgets (evaluations) fitted per solver on the means (fitted), "
+                     "beside the paper's mean time per run and the budgets of one machine-speed "
+                     "factor on the paper's times (fitted, k = 1).", budgets,
+                     [Column("solver", "solver", KEY),
+                      Column("evaluations", "per solver (fitted)", fmt="d"),
+                      Column("paper_time_s", "paper's time per run (s)", fmt="g3"),
+                      Column("time_family", "from the paper's times (fitted)",
+                             fmt="d")])  # fmt: skip
+
+
 def _combinations(variants: pd.DataFrame) -> dict:
     """The rule's choice among the single variants (combination.rule_choice, by title) and
     every configured combination with whether it follows that choice and its best single (the
@@ -137,13 +170,16 @@ def discrepancy_context(folder: str | os.PathLike | None, tex_dir: str | os.Path
     aic_best = heldout.loc[heldout["aic"].idxmin()]
     variants = paired[paired["variant"] != BASELINE]
     unexplained = cells[(cells["family"] == BASELINE) & ~cells["explained"]]
+    power = power_verdict(pd.read_csv(paths["power"]), alpha)
+    budgets = _solver_budgets(cells)
     return {
         "families": _records(heldout),
         "protocol": _records(protocol.to_frame().T)[0],
         "kept": _records(fitted[fitted["kept"]]),
         "not_kept": _records(fitted[~fitted["kept"]]),
         "aic_best": _records(aic_best.to_frame().T)[0],
-        "power": power_verdict(pd.read_csv(paths["power"]), alpha),
+        "power": power,
+        "power_table": _power_table(power),
         "paired": _records(paired),
         "paired_protocol": _records(paired[paired["variant"] == BASELINE])[0],
         "supported": _records(variants[variants["supported"]]),
@@ -154,7 +190,8 @@ def discrepancy_context(folder: str | os.PathLike | None, tex_dir: str | os.Path
             f"{s} ({pose_label(p)})"
             for s, p in zip(unexplained["solver"], unexplained["pose"], strict=True)
         ],  # fmt: skip
-        "solver_budgets": _solver_budgets(cells),
+        "solver_budgets": budgets,
+        "budget_table": _budget_table(budgets),
         "cells_total": int(protocol["cells"]),
         "alpha": alpha,
         "png": base64.b64encode(paths["png"].read_bytes()).decode("ascii"),
