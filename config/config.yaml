@@ -311,17 +311,36 @@ discrepancy:
   replicates: 200         # bootstrap replicates behind every interval (budgets refitted in each)
   grid_points: 48         # log-spaced evaluation budgets the cut-point families choose among
   hypotheses:
-    # The stagnation window swept: 300 evaluations (about 10 iterations), 30 iterations, and the
-    # protocol's 300 iterations.
+    # The stagnation window swept in evaluations (100 .. 3000, about 3 .. 100 iterations at
+    # m = 30 candidates per iteration; the protocol's 300 iterations are about 9000) and in
+    # iterations (30 and the protocol's 300), so that "not supported" can be said of a range.
+    stagnation_evaluations_100:
+      title: "Stagnation window of 100 evaluations"
+      where: "Section 4.2: T_no-improv = 300 'consecutive iterations without improvement'"
+      sweep: stagnation window in evaluations
+      stagnation: 100
+      stagnation_unit: evaluations
     stagnation_evaluations:
       title: "Stagnation window of 300 evaluations (10 iterations at N = 30)"
       where: "Section 4.2: T_no-improv = 300 'consecutive iterations without improvement'"
-      sweep: stagnation window
+      sweep: stagnation window in evaluations
+      stagnation_unit: evaluations
+    stagnation_evaluations_1000:
+      title: "Stagnation window of 1000 evaluations"
+      where: "Section 4.2: T_no-improv = 300"
+      sweep: stagnation window in evaluations
+      stagnation: 1000
+      stagnation_unit: evaluations
+    stagnation_evaluations_3000:
+      title: "Stagnation window of 3000 evaluations"
+      where: "Section 4.2: T_no-improv = 300"
+      sweep: stagnation window in evaluations
+      stagnation: 3000
       stagnation_unit: evaluations
     stagnation_30:
       title: "Stagnation window of 30 iterations"
       where: "Section 4.2: T_no-improv = 300"
-      sweep: stagnation window
+      sweep: stagnation window in iterations
       stagnation: 30
     # A relative tolerance whose window is counted in iterations (300) or evaluations (300, so
     # that it can act early).
@@ -361,3 +380,12 @@ discrepancy:
       title: "Physically scaled residual: ||e_p||^2 + (0.25 m x angle)^2"
       where: "Abstract: 'a physically scaled residual combining Cartesian position and orientation errors'"
       objective: {residual: {kind: physical, length_scale: 0.25}}
+    # The best single mechanisms combined, chosen by the rule of analysis/discrepancy/
+    # combination.py on the full run's held-out paired differences of the singles (supported
+    # ones, most negative first, one setting per part of the protocol): relative tolerance over
+    # 300 evaluations (stop rule, -0.390), MATLAB's GA (GA.scheme, -0.038), the smooth penalty
+    # (objective.penalty / eta, -0.033). The report checks the choice against this run's singles.
+    combined_best:
+      title: "Combined: relative tolerance over 300 evaluations + MATLAB GA + smooth penalty"
+      where: "Issue 17, item 5: combinations of the best single mechanisms"
+      combines: [relative_tolerance_evaluations, ga_matlab, smooth_rescaled]
