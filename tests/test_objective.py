@@ -257,6 +257,28 @@ def test_evaluate_accepts_non_contiguous_populations():
             np.testing.assert_array_equal(got, want)
 
 
+@pytest.mark.parametrize("residual", [Residual(), Residual(form="root"), Residual("physical")])
+def test_evaluate_buffers_is_evaluate_and_the_chain_kernel_bit_for_bit(residual):
+    """A DH robot's problem evaluates with the DH kernel: the same bits as the general chain
+    kernel on its chain arrays (what a URDF robot's problem runs), unchecked or checked."""
+    from ikbench.kinematics import chain_kernels, kernels
+
+    problem = PoseProblem(UR3, TARGETS["near_singular"], Penalty("barrier"), residual)
+    assert problem._population_kernel[0] is kernels.evaluate_population
+    pop = population_with_singular_rows(6, seed=11)
+    checked = evaluate(problem, pop)
+    unchecked = np.empty(40), np.empty(40)
+    problem.evaluate_buffers(pop, *unchecked)
+    chain = np.empty(40), np.empty(40)
+    chain_kernels.evaluate_population(pop, *problem.kernel_args, *problem.kernel_params, *chain,
+                                      np.empty(kernels.workspace_size(6)))  # fmt: skip
+    if residual.form == "root":
+        chain[0][:] += chain[1] - chain[1] * chain[1]
+    for got in (unchecked, chain):
+        assert got[0].tobytes() == checked[0].tobytes() and got[1].tobytes() == checked[1].tobytes()
+    assert np.all(checked[0][:10] > 1000.0)  # the singular rows are penalised
+
+
 def test_measures_reports_every_field():
     problem = PoseProblem(UR3, TARGETS["home"], Penalty("smooth", eta=2.0, eps=1e-3))
     q = np.radians(BEST_Q_DEG["home"]["GA"])

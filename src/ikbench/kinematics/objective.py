@@ -204,6 +204,7 @@ class PoseProblem:
     _args: tuple = field(init=False, repr=False)
     _params: tuple = field(init=False, repr=False)
     _work: np.ndarray = field(init=False, repr=False)
+    _population_kernel: tuple = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.penalty, Penalty) or not isinstance(self.residual, Residual):
@@ -228,6 +229,18 @@ class PoseProblem:
             ),
         )
         set_(self, "_work", np.empty(kernels.workspace_size(n)))
+        set_(self, "_population_kernel", self._choose_population_kernel())
+
+    def _choose_population_kernel(self) -> tuple:
+        """(kernel, its arguments between the population and the outputs): the DH kernel on a
+        DH table's arrays for a :class:`DHRobot`, else the general chain kernel. On a DH chain
+        the two give the same bits (tests/test_urdf_chain.py); the DH kernel skips the chain
+        kernel's products with the DH link's exact zeros and ones (about 0.8x its time)."""
+        targets_and_params = (*self._args[4:], *self._params)
+        if isinstance(self.robot, DHRobot):
+            return kernels.evaluate_population, (*kernels.dh_arrays(self.robot),
+                                                 *targets_and_params)  # fmt: skip
+        return chain_kernels.evaluate_population, (*self._args[:4], *targets_and_params)
 
     @classmethod
     def from_config(cls, robot: DHRobot, target: Pose, objective: Mapping) -> PoseProblem:
@@ -251,9 +264,14 @@ class PoseProblem:
             raise TypeError(
                 "fitness_out and f_pose_out must be writable C-contiguous float64 arrays"
             )
-        chain_kernels.evaluate_population(
-            population, *self._args, *self._params, fitness_out, f_pose_out, self._work
-        )
+        self.evaluate_buffers(population, fitness_out, f_pose_out)
+
+    def evaluate_buffers(self, population, fitness_out, f_pose_out) -> None:
+        """:meth:`evaluate` without its Python checks, for a caller whose three arrays are
+        writable C-contiguous float64 of shapes (N, n), (N,), (N,) (the solvers' shared loop
+        owns such buffers); the kernel still checks shapes and NaN/inf joint values."""
+        kernel, args = self._population_kernel
+        kernel(population, *args, fitness_out, f_pose_out, self._work)
         if self.residual.form == "root":  # matrix residual = f_pose^2: swap it for f_pose
             fitness_out += f_pose_out - f_pose_out * f_pose_out
 

@@ -3,7 +3,9 @@
 A *problem* is any object with ``lower`` (n,), ``upper`` (n,) and
 ``evaluate(population (m, n), fitness_out (m,), f_pose_out (m,)) -> None``;
 :class:`ikbench.kinematics.objective.PoseProblem` is one, :class:`FunctionProblem` wraps a plain
-function. If it also has ``measures(q)``, the result carries the measures of the best q.
+function. If it also has ``measures(q)``, the result carries the measures of the best q; if it
+has ``evaluate_buffers`` (same arguments, no Python checks), the shared loop calls that on its
+own writable C-contiguous float64 buffers.
 
 Iterations, evaluations and the stop rule (shared by PSO, GWO, GA, JADE and ALO)
 --------------------------------------------------------------------------------
@@ -513,9 +515,11 @@ class Metaheuristic(Solver):
         curve_fitness, curve_f_pose = np.empty(t_max + 1), np.empty(t_max + 1)
         curve_evals = np.empty(t_max + 1, dtype=np.int64)
 
+        # the loop's arrays are all kernel arrays: a problem may take them unchecked
+        evaluate = getattr(problem, "evaluate_buffers", problem.evaluate)
         started = time.perf_counter()
         deadline = math.inf if budget.time_limit is None else started + budget.time_limit
-        problem.evaluate(population, fitness, f_pose)
+        evaluate(population, fitness, f_pose)
         _track_best(population, fitness, f_pose, best_q, best, curve_fitness, curve_f_pose, 0)
         evaluations = n_pop
         curve_evals[0] = n_pop
@@ -526,7 +530,7 @@ class Metaheuristic(Solver):
         stop_reason, stalled, t = "max_iterations", 0, 0
         for t in range(1, t_max + 1):
             candidates = self.propose(state, t)
-            problem.evaluate(candidates, cand_fitness, cand_f_pose)
+            evaluate(candidates, cand_fitness, cand_f_pose)
             self.accept(state, t, cand_fitness, cand_f_pose)
             improved = _track_best(
                 candidates, cand_fitness, cand_f_pose, best_q, best, curve_fitness, curve_f_pose, t
