@@ -341,7 +341,8 @@ def test_compiled_lsq_lm_step_equals_the_python_composition(ur3, residual):
         for q0 in rng.uniform(ur3.lower, ur3.upper, (4, 6)):
             got, want = compiled(q0), python(q0)
             np.testing.assert_array_equal(got[0], want[0])
-            assert got[1:] == want[1:]
+            assert got[1:5] == want[1:5]
+            assert want[5] is None and got[5] == problem.measures(want[0])  # the same kernel
 
 
 def test_tracik_quaternion_equals_scipys():

@@ -497,6 +497,14 @@ def test_walk_summary_is_exact():
         walk = np.concatenate([[0], np.cumsum(2 * bits.astype(np.int64) - 1)])
         got = walk_summary(state, n_steps, t, *WALK_TABLES)
         assert got == (walk.min(), walk.max(), walk[t])
+    for n_steps in (*range(1, 40), 63, 64, 65, 127, 128, 129, 500):  # every chunk boundary
+        state = new_stream(rng)
+        words = _words(state.copy(), (n_steps + 63) // 64)
+        bits = np.unpackbits(words.view(np.uint8), bitorder="little")[:n_steps]
+        walk = np.concatenate([[0], np.cumsum(2 * bits.astype(np.int64) - 1)])
+        for t in range(n_steps + 1):
+            got = walk_summary(state.copy(), n_steps, t, *WALK_TABLES)
+            assert got == (walk.min(), walk.max(), walk[t]), (n_steps, t)
 
 
 def test_alo_shrink_ratio_sequential_ifs():

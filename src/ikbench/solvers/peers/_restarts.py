@@ -11,9 +11,11 @@ problem (counted) and checked: **success** = both per-axis Cartesian errors
 first success (stop_reason "tolerance"), when ``budget.time_limit`` (s) has elapsed since the start
 ("time_limit"; an attempt is never cut short, so the overshoot is below one attempt's time), or
 after ``max_attempts`` attempts ("max_iterations"). The answer is the attempt with the smallest
-largest per-axis error. Curves: one entry per attempt (best so far), so ``iterations`` = the
-restarts run (attempts - 1); ``search_s`` covers the attempts, the draws and the checks
-(``time_s``, as for every solver, the whole call).
+largest per-axis error, with its measures (``problem.measures``, once, after the search; a
+compiled step that reports them itself spares that call). Curves: one entry per attempt (best
+so far), so ``iterations`` = the
+restarts run (attempts - 1); ``search_s`` covers the attempts, the draws and the checks (a
+compiled step's measures included; ``time_s``, as for every solver, the whole call).
 
 A peer is a :class:`RestartSolver`: it names its attempt (:meth:`RestartSolver.attempt`) and
 inherits the checks of ``epsilon`` and ``max_attempts`` and the solve path above.
@@ -54,7 +56,7 @@ SEEDS = ("home", "nominal", "random")
 RESTART_DEFAULTS = {"q0": "home", "epsilon": 1e-5, "max_attempts": 1000}
 
 Attempt = Callable[[np.ndarray], tuple[np.ndarray, int]]
-Step = Callable[[np.ndarray], tuple[np.ndarray, int, float, float, float]]
+Step = Callable[[np.ndarray], tuple[np.ndarray, int, float, float, float, object]]
 
 
 def into_limits(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
@@ -154,7 +156,8 @@ class _Checker:
 def checked(problem, attempt: Attempt, bounds=None) -> Step:
     """The step of ``attempt`` (module docstring): its answer moved into the limits, evaluated
     once by the problem (counted) and checked: ``q0 -> (q, evaluations, error, fitness,
-    f_pose)``; ``bounds`` = (lower, upper) of :func:`problem_bounds` when known."""
+    f_pose, None)`` (None: the measures are left to :func:`restart_search`); ``bounds`` =
+    (lower, upper) of :func:`problem_bounds` when known."""
     lower, upper = problem_bounds(problem) if bounds is None else bounds
     check = _Checker(problem)
     one_f, one_p = np.empty(1), np.empty(1)
@@ -163,7 +166,7 @@ def checked(problem, attempt: Attempt, bounds=None) -> Step:
         q, used = attempt(q0)
         q = into_limits(q, lower, upper)
         problem.evaluate(np.ascontiguousarray(q[None, :]), one_f, one_p)
-        return q, used + 1, check(q), float(one_f[0]), float(one_p[0])
+        return q, used + 1, check(q), float(one_f[0]), float(one_p[0]), None
 
     return step
 
@@ -177,7 +180,7 @@ def restart_search(
     lower, upper = problem_bounds(problem) if bounds is None else bounds
     time_limit = None if budget is None else budget.time_limit
     q0 = start_point(hp["q0"], problem, rng, initial_points, budget, (lower, upper))
-    best_q, best_error, best = q0.copy(), math.inf, (math.inf, math.inf)
+    best_q, best_error, best, best_measures = q0.copy(), math.inf, (math.inf, math.inf), None
     curve_f, curve_p, curve_e = [], [], []
     evaluations, stop_reason = 0, "max_iterations"
     epsilon, attempts = hp["epsilon"], hp["max_attempts"]
@@ -185,10 +188,10 @@ def restart_search(
     for k in range(attempts):
         if k > 0:
             q0 = initial_population(rng, 1, lower, upper)[0]
-        q, used, error, fitness, f_pose = step(q0)
+        q, used, error, fitness, f_pose, measures = step(q0)
         evaluations += used
         if error < best_error:
-            best_q, best_error, best = q, error, (fitness, f_pose)
+            best_q, best_error, best, best_measures = q, error, (fitness, f_pose), measures
         curve_f.append(best[0])
         curve_p.append(best[1])
         curve_e.append(evaluations)
@@ -199,11 +202,13 @@ def restart_search(
             stop_reason = "time_limit"
             break
     elapsed = time.perf_counter() - started
+    if best_measures is None and hasattr(problem, "measures"):
+        best_measures = problem.measures(best_q)
     return SolverResult(
         q=best_q,
         fitness=best[0],
         f_pose=best[1],
-        measures=problem.measures(best_q) if hasattr(problem, "measures") else None,
+        measures=best_measures,
         best_fitness=np.array(curve_f),
         best_f_pose=np.array(curve_p),
         evaluations_curve=np.array(curve_e, dtype=np.int64),
@@ -229,8 +234,9 @@ class RestartSolver(Solver):
         raise NotImplementedError
 
     def step(self, problem, hp: dict, bounds=None) -> Step:
-        """The checked step ``q0 -> (q, evaluations, error, fitness, f_pose)``; by default
-        :func:`checked` of :meth:`attempt`."""
+        """The checked step ``q0 -> (q, evaluations, error, fitness, f_pose, measures or None)``
+        (a compiled step may report q's measures itself); by default :func:`checked` of
+        :meth:`attempt`."""
         return checked(problem, self.attempt(problem, hp), bounds)
 
     def solve(self, problem, hyperparameters=None, budget=None, rng=None, *, initial_points=None):

@@ -27,7 +27,8 @@ import numpy as np
 from numba import njit
 from scipy.optimize import least_squares
 
-from ikbench.kinematics import chain_kernels, kernels
+from ikbench.kinematics import chain_kernels, kernels, measure_kernels
+from ikbench.kinematics.objective import PoseMeasures
 from ikbench.solvers.base import problem_bounds
 from ikbench.solvers.levenberg_marquardt import solve_damped
 from ikbench.solvers.peers import _restarts
@@ -139,9 +140,11 @@ def checked_lm(
     residual_code, length_scale, root_form, tolerance, max_iterations, work, q, values,
 ):  # fmt: skip
     """One checked LSQ-LM-jit attempt in one call: q (n,) = LM from q0, moved into the limits;
-    values (3,) = [per-axis error, fitness, f_pose] of q (the problem's evaluation, the root form
-    included); returns the FK + Jacobian evaluations, the problem's evaluation counted. The same
-    numbers as :func:`ikbench.solvers.peers._restarts.checked` of the Python attempt."""
+    values (9,) = [per-axis error, fitness, f_pose] of q (the problem's evaluation, the root form
+    included), then q's six measures (:func:`ikbench.kinematics.measure_kernels.pose_measures`,
+    what ``PoseProblem.measures(q)`` reports); returns the FK + Jacobian evaluations, the
+    problem's evaluation counted. The same numbers as
+    :func:`ikbench.solvers.peers._restarts.checked` of the Python attempt."""
     n = q.shape[0]
     q[:] = q0
     evaluations = compiled_lm(q, codes, axes, origins, tip, p_target, R_target, tolerance,
@@ -163,6 +166,9 @@ def checked_lm(
     values[0] = max(position, orientation)
     values[1] = fitness[0]
     values[2] = f_pose[0]
+    measure_kernels.pose_measures(q, codes, axes, origins, tip, p_target, R_target, penalty_code,
+                                  eta, eps, residual_code, length_scale, root_form,
+                                  values[3:])  # fmt: skip
     return evaluations + 1
 
 
@@ -284,13 +290,13 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
         work = np.empty(kernels.workspace_size(lower.shape[0]))
         args = (lower, upper, *problem.kernel_args, *problem.kernel_params, root,
                 float(hp["solver_tolerance"]), int(hp["max_iterations"]), work)  # fmt: skip
-        values = np.empty(3)
+        values = np.empty(9)
 
         def step(q0):
             q = np.empty_like(q0)
             evaluations = checked_lm(q0, *args, q, values)
-            error, fitness, f_pose = values.tolist()
-            return q, evaluations, error, fitness, f_pose
+            error, fitness, f_pose, *measures = values.tolist()
+            return q, evaluations, error, fitness, f_pose, PoseMeasures(*measures)
 
         return step
 
@@ -302,4 +308,4 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
         tiny = _tiny_args(n)
         checked_lm(np.zeros(n), -np.ones(n), np.ones(n), *tiny, 1, 1000.0, 1e-4, 0, 0.25, False,
                    1e-10, 3, np.empty(kernels.workspace_size(n)), np.empty(n),
-                   np.empty(3))  # fmt: skip
+                   np.empty(9))  # fmt: skip
