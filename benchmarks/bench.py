@@ -3,6 +3,7 @@
     python benchmarks/bench.py                      # every section
     python benchmarks/bench.py --only fitness lm    # some sections
     python benchmarks/bench.py --json bench.json    # also write the rows as JSON
+    python benchmarks/bench.py --only fullbudget --baseline main   # old vs new, one run
 
 The machine may be shared and noisy: compare rows of ONE run (ratios), not runs.
 
@@ -55,6 +56,7 @@ class Context:
     config: dict
     repeats: int
     seed: int
+    baseline: str | None = None
 
 
 SECTIONS: dict[str, Callable[[Context], list[Row]]] = {}
@@ -267,6 +269,89 @@ def bench_solvers(ctx: Context) -> list[Row]:
         )
         for row in solver_timing.run(repeats)
     ]
+
+
+# ----------------------------------------------------------------------------- fullbudget
+FULL_BUDGET = ("PSO", "GWO", "GA", "JADE", "ALO")
+FULL_BUDGET_GOALS_MS = {"PSO": 8.0, "GWO": 8.0, "GA": 8.0, "JADE": 8.0, "ALO": 25.0}  # issue 20
+FULL_BUDGET_ROUNDS = 5
+
+_TIMING_CHILD = """
+import json, statistics, sys, time
+sys.path[:0] = [sys.argv[1] + "/src", sys.argv[1] + "/benchmarks"]
+import solver_timing
+from ikbench.runs.seeding import run_generator
+from ikbench.runs.warmup import warm_up_all
+from ikbench.solvers import Budget, get_solver
+problem = solver_timing.home_problem()
+warm_up_all(problem)
+budget = Budget(population=30, max_iterations=500, stagnation=None)
+found = {}
+for name in sys.argv[3].split(","):
+    solver, walls, cpus = get_solver(name), [], []
+    for r in range(int(sys.argv[2])):
+        rng = run_generator(solver_timing.MASTER_SEED, solver_timing.POSE, r)
+        wall, cpu = time.perf_counter(), time.process_time()
+        solver.solve(problem, None, budget, rng)
+        cpus.append(time.process_time() - cpu)
+        walls.append(time.perf_counter() - wall)
+    found[name] = [1e3 * statistics.median(walls), 1e3 * statistics.median(cpus)]
+print(json.dumps(found))
+"""
+
+
+def _tree(ref: str, into: Path) -> Path:
+    """The src/, benchmarks/ and config/ of git ref ``ref`` of this repository, under ``into``."""
+    import subprocess
+
+    archive = subprocess.run(["git", "-C", str(REPO), "archive", ref, "src", "benchmarks",
+                              "config"], check=True, capture_output=True).stdout  # fmt: skip
+    subprocess.run(["tar", "-x", "-C", str(into)], input=archive, check=True)
+    return into
+
+
+def _timing_round(tree: Path, repeats: int) -> dict[str, list[float]]:
+    """{solver: [median wall ms, median CPU ms]} of ``repeats`` full-budget runs per solver (a
+    clock around each solve call), run on ``tree``'s code in a fresh process."""
+    import subprocess
+
+    command = [sys.executable, "-c", _TIMING_CHILD, str(tree), str(repeats), ",".join(FULL_BUDGET)]
+    out = subprocess.run(command, check=True, capture_output=True, text=True).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
+@section("fullbudget")
+def bench_fullbudget(ctx: Context) -> list[Row]:
+    """Full-budget runs (N 30, T_max 500, early stop off, the UR3 home pose, solver_timing's
+    seeds) of PSO, GWO, GA, JADE and ALO: the median wall time of the solve call per solver
+    (the row) and its median process CPU time (less sensitive to a loaded machine), against the
+    issue's goal; with ``--baseline REF`` also git ref REF's code, in the same run: rounds of
+    one fresh process per tree, alternating, medians over all runs of a tree, and the ratios
+    new / old (wall and CPU)."""
+    import tempfile
+
+    repeats = max(7, ctx.repeats // 400)
+    with tempfile.TemporaryDirectory() as tmp:
+        trees = {"new": REPO}
+        if ctx.baseline:
+            trees["old"] = _tree(ctx.baseline, Path(tmp))
+        rounds: dict[str, list[dict]] = {label: [] for label in trees}
+        for _ in range(FULL_BUDGET_ROUNDS):
+            for label, tree in trees.items():
+                rounds[label].append(_timing_round(tree, repeats))
+    medians = {label: {s: [statistics.median(r[s][k] for r in found) for k in (0, 1)]
+                       for s in FULL_BUDGET} for label, found in rounds.items()}  # fmt: skip
+    rows = []
+    for solver in FULL_BUDGET:
+        wall, cpu = medians["new"][solver]
+        note = f"CPU {cpu:.2f} ms; goal <= {FULL_BUDGET_GOALS_MS[solver]:g} ms (issue's machine)"
+        if "old" in medians:
+            old_wall, old_cpu = medians["old"][solver]
+            note = (f"{ctx.baseline}: {old_wall:.2f} ms (CPU {old_cpu:.2f}); new / old: wall "
+                    f"{wall / old_wall:.3f}, CPU {cpu / old_cpu:.3f}; {note}")  # fmt: skip
+        rows.append(Row("fullbudget", f"{solver} full-budget run", wall * 1e3, "run",
+                        repeats * FULL_BUDGET_ROUNDS, note))  # fmt: skip
+    return rows
 
 
 # ----------------------------------------------------------------------------- analytic
@@ -764,6 +849,8 @@ def parse_args(argv=None) -> argparse.Namespace:
     parser.add_argument("--config", type=Path, default=REPO / "config" / "config.yaml")
     parser.add_argument("--seed", type=int, default=12345)
     parser.add_argument("--json", type=Path, help="write the rows and machine info here")
+    parser.add_argument("--baseline", metavar="REF", help="git ref the fullbudget section also "
+                        "times, in the same run (old vs new)")  # fmt: skip
     args = parser.parse_args(argv)
     if args.repeats < 40:
         parser.error("--repeats must be at least 40")
@@ -776,7 +863,7 @@ def main(argv=None) -> int:
     robot = DHRobot.from_config(config["robot"])
     poses = poses_from_config(config["poses"])
     chain_kernels.warm_up()
-    ctx = Context(robot, poses, config, args.repeats, args.seed)
+    ctx = Context(robot, poses, config, args.repeats, args.seed, args.baseline)
     rows = [row for name in args.only for row in SECTIONS[name](ctx)]
     print_table(rows)
     if args.json:
