@@ -358,3 +358,21 @@ def test_unknown_links_and_files_are_named(synthetic, tmp_path):
         load_urdf_chain(str(synthetic), "world", "nope")
     with pytest.raises(ChainError, match="no such file"):
         load_urdf_chain(str(tmp_path / "absent.urdf"), "a", "b")
+
+
+def test_chain_arrays_are_fresh_copies_of_the_built_ones(ur3):
+    """chain_arrays hands out copies of the arrays the chain computed when built: the same
+    bits as computing them again from its transforms, and writing into one changes nothing
+    else."""
+    from ikbench.kinematics.chain import Chain
+
+    chain = ur3.chain
+    again = [chain.codes, chain.axes, [chain_kernels.fixed_row(O) for O in chain.origins],
+             chain_kernels.fixed_row(chain.tip)]  # fmt: skip
+    first, second = chain_kernels.chain_arrays(ur3), chain_kernels.chain_arrays(ur3)
+    for a, b, c in zip(first, second, again, strict=True):
+        assert a.tobytes() == b.tobytes() == kernels.kernel_array(c).tobytes()
+        assert a.flags.writeable and a.flags.c_contiguous and a is not b
+    first[2][0, 3] += 1.0
+    assert chain_kernels.chain_arrays(ur3)[2].tobytes() == second[2].tobytes()
+    assert isinstance(chain, Chain)

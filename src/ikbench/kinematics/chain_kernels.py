@@ -77,8 +77,13 @@ def fixed_row(T: np.ndarray) -> np.ndarray:
 
 def chain_arrays(robot) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Writable C-contiguous float64 ``(codes (n,), axes (n, 3), origins (n, 13), tip (13,))``
-    of a robot's chain (a :class:`~ikbench.kinematics.chain.Chain` or a DHRobot)."""
+    of a robot's chain (a :class:`~ikbench.kinematics.chain.Chain` or a DHRobot): fresh copies
+    of the arrays the chain computed once when it was built (about 1 us instead of ~70 us of
+    :func:`fixed_row` calls, which LM, the peers and the batch path would pay per solve)."""
     chain = robot.chain
+    built = getattr(chain, "_arrays", None)
+    if built is not None:
+        return tuple(a.copy() for a in built)
     return (
         kernel_array(chain.codes),
         kernel_array(chain.axes),
