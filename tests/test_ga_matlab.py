@@ -1,7 +1,7 @@
 """GA scheme "matlab": MATLAB ga's default operators (rank scaling, stochastic uniform
-selection, scattered crossover, shrinking Gaussian mutation) with the paper's crossover rate,
-and mutationadaptfeasible (MATLAB's default mutation with bounds): every child feasible, the
-step adapted by the last generation's success."""
+selection, scattered crossover, and mutationadaptfeasible, MATLAB's default mutation with
+bounds) with the paper's crossover rate: every child feasible, the step adapted by the last
+generation's success."""
 
 from __future__ import annotations
 
@@ -9,7 +9,12 @@ import numpy as np
 import pytest
 
 from ikbench.solvers import Budget, FunctionProblem, get_solver
-from ikbench.solvers._ga_matlab import breed_matlab, rank_expectation, stochastic_uniform
+from ikbench.solvers._ga_matlab import (
+    breed_matlab_adaptive,
+    new_step,
+    rank_expectation,
+    stochastic_uniform,
+)
 from ikbench.solvers._random import new_stream
 
 
@@ -36,13 +41,17 @@ def test_breed_matlab_children_by_source():
     fitness = rng.normal(size=30)
     children = np.empty((28, 6))
     lower, upper = np.full(6, -1.0), np.full(6, 1.0)
-    breed_matlab(pop, fitness, children, 24, np.zeros(6), lower, upper, 0, new_stream(rng))
+    breed_matlab_adaptive(pop, fitness, children, 24, new_step(), lower, upper,
+                          new_stream(rng))  # fmt: skip
     # scattered crossover: every gene of a crossover child is that gene of some individual
     for j in range(6):
         assert np.isin(children[:24, j], pop[:, j]).all()
-    # zero mutation std: the 4 mutation children are copies of selected parents
-    for child in children[24:]:
-        assert (np.abs(pop - child).sum(axis=1) == 0).any()
+    # the 4 mutation children: inside the box, each one step (Delta = 1 in the first
+    # generation, a direction of max-norm 1) from some individual, and none a copy
+    mutants = children[24:]
+    assert ((mutants >= lower) & (mutants <= upper)).all()
+    gaps = np.abs(pop[None, :, :] - mutants[:, None, :]).max(axis=2)  # (4, 30) max-norm
+    assert (gaps.min(axis=1) <= 1.0 + 1e-12).all() and (gaps.min(axis=1) > 0).all()
 
 
 def test_matlab_scheme_runs_and_keeps_the_evaluation_count():
@@ -57,7 +66,7 @@ def test_matlab_scheme_runs_and_keeps_the_evaluation_count():
 
 # ------------------------------------------------------------------- mutationadaptfeasible
 def test_step_adapts_by_the_last_generations_success():
-    from ikbench.solvers._ga_matlab import STEP_FLOOR, adapt_step, new_step
+    from ikbench.solvers._ga_matlab import STEP_FLOOR, adapt_step
 
     step = new_step()
     # bests of successive generations: the first two keep Delta = 1; then x 4 (capped at 1)
@@ -108,7 +117,6 @@ def test_an_interior_parent_takes_the_full_step_along_a_random_direction():
 
 
 def test_breed_matlab_adaptive_children_and_step_state():
-    from ikbench.solvers._ga_matlab import breed_matlab_adaptive, new_step
 
     rng = np.random.default_rng(5)
     lower, upper = np.full(6, -1.0), np.full(6, 1.0)

@@ -14,10 +14,8 @@ with elite count E (default ceil(0.05 N)), crossover fraction pc (default 0.8; t
    times); the parents are then shuffled (a uniform permutation);
 5. crossover ``crossoverscattered``: one child per pair, each gene from the first parent where
    a fair coin says so, else from the second;
-6. mutation: :func:`breed_matlab` uses ``mutationgaussian`` (scale 1, shrink 1): parent +
-   N(0, sigma_t^2) per gene with sigma_t = (1 - t / T) (upper - lower), then the GA's
-   ``boundary`` mode; crossover children are not mutated. :func:`breed_matlab_adaptive` uses
-   MATLAB's default for bounded problems, ``mutationadaptfeasible`` (next paragraph).
+6. mutation ``mutationadaptfeasible``, MATLAB's default for bounded problems (next
+   paragraph) on the nM mutation children; crossover children are not mutated.
 
 ``mutationadaptfeasible`` is documented only as: it "randomly generates directions that are
 adaptive with respect to the last successful or unsuccessful generation. The mutation chooses a
@@ -41,8 +39,7 @@ LTMADS-shaped basis with real instead of integer entries, and the shortened step
 step is feasible (MATLAB forms its directions at active bounds from a QR factorisation of the
 active constraints; for bounds alone those are coordinate directions, which [B, -B] with its
 fallback covers). The step state (Delta, the last best fitness, generations seen) is a float64
-(3,) array the caller keeps for the run (:func:`new_step`); the GA scheme "matlab" of
-:mod:`ikbench.solvers.ga` still calls :func:`breed_matlab` until its state carries one.
+(3,) array the caller keeps for the run (:func:`new_step`; the GA's run state holds it).
 
 The per-gene mutation rate pm has no place in this scheme (no default MATLAB operator takes
 one). Kernels draw from the run's stream (:mod:`ikbench.solvers._random`).
@@ -53,13 +50,11 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from ikbench.solvers._bounds import apply_bound
-from ikbench.solvers._random import below, normal, uniform
+from ikbench.solvers._random import below, uniform
 
 __all__ = [
     "rank_expectation",
     "stochastic_uniform",
-    "breed_matlab",
     "new_step",
     "adapt_step",
     "mutate_adaptfeasible",
@@ -119,22 +114,6 @@ def _scattered(pop, children, parents, n_crossover, s):
         a, b = parents[2 * c], parents[2 * c + 1]
         for j in range(children.shape[1]):
             children[c, j] = pop[a, j] if uniform(s) < 0.5 else pop[b, j]
-
-
-@njit(cache=True)
-def breed_matlab(pop, fitness, children, n_crossover, sigma, lower, upper, mode, s):
-    """Fill children (m, n): rows 0 .. n_crossover - 1 by scattered crossover, the rest by
-    Gaussian mutation with per-gene std sigma (n,), then into the box (module docstring)."""
-    n_child, n_dims = children.shape
-    parents = _parents(fitness, n_crossover, n_child, s)
-    _scattered(pop, children, parents, n_crossover, s)
-    for c in range(n_crossover, n_child):
-        p = parents[2 * n_crossover + (c - n_crossover)]
-        for j in range(n_dims):
-            children[c, j] = pop[p, j] + sigma[j] * normal(s)
-    for c in range(n_child):
-        for j in range(n_dims):
-            children[c, j] = apply_bound(children[c, j], lower[j], upper[j], mode, s)
 
 
 def new_step() -> np.ndarray:
@@ -215,9 +194,10 @@ def mutate_adaptfeasible(parent, child, delta, lower, upper, s):
 
 @njit(cache=True)
 def breed_matlab_adaptive(pop, fitness, children, n_crossover, step, lower, upper, s):
-    """Fill children (m, n) as :func:`breed_matlab` with ``mutationadaptfeasible`` for the
-    mutation children; ``step`` is the run's step state (new_step), advanced here by one
-    generation from the population's best fitness. The crossover children of parents inside
+    """Fill children (m, n): rows 0 .. n_crossover - 1 by scattered crossover of the selected
+    parents, the rest by ``mutationadaptfeasible`` of one selected parent each; ``step`` is
+    the run's step state (new_step), advanced here by one generation from the population's
+    best fitness. The crossover children of parents inside
     the box are inside it; nothing is moved into the box afterwards."""
     n_child = children.shape[0]
     delta = adapt_step(step, fitness.min())

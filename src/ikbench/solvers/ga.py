@@ -22,7 +22,8 @@ Hyperparameters: pc 0.85, pm 0.05 (Table 3); elites 2 (MATLAB ga's default ceil(
 N = 30); tournament_size 2 (binary tournament); blx_alpha 0.5; mutation_scale 0.1;
 boundary "clip" (or "wrap", "redraw"); scheme "blx" (the steps above) or "matlab": step 2-3
 replaced by MATLAB ga's default operators with pc as the crossover fraction
-(:mod:`ikbench.solvers._ga_matlab`; tournament_size, blx_alpha, mutation_scale and pm unused).
+(:mod:`ikbench.solvers._ga_matlab`; tournament_size, blx_alpha, mutation_scale, pm and boundary
+unused: its mutation keeps every child inside the box).
 """
 
 from __future__ import annotations
@@ -33,7 +34,7 @@ import numpy as np
 from numba import njit
 
 from ikbench.solvers._bounds import BOUNDARY_MODES, apply_bound, boundary_code
-from ikbench.solvers._ga_matlab import breed_matlab
+from ikbench.solvers._ga_matlab import breed_matlab_adaptive, new_step
 from ikbench.solvers._random import below, normal, uniform
 from ikbench.solvers.base import Metaheuristic
 
@@ -113,8 +114,7 @@ class _State:
     mode: int
     scheme: str
     n_crossover: int  # matlab scheme: round(pc m) crossover children
-    max_iterations: int
-    span: np.ndarray  # upper - lower
+    step: np.ndarray  # matlab scheme: mutationadaptfeasible's step state (_ga_matlab.new_step)
 
 
 class GA(Metaheuristic):
@@ -180,15 +180,14 @@ class GA(Metaheuristic):
             mode=boundary_code(hp["boundary"]),
             scheme=hp["scheme"],
             n_crossover=int(np.floor(hp["pc"] * m + 0.5)),  # MATLAB round: half away
-            max_iterations=max(int(budget.max_iterations), 1),
-            span=upper - lower,
+            step=new_step(),
         )
 
     def propose(self, state, t):
         if state.scheme == "matlab":
-            sigma = max(0.0, 1.0 - t / state.max_iterations) * state.span
-            breed_matlab(state.population, state.fitness, state.candidates, state.n_crossover,
-                         sigma, state.lower, state.upper, state.mode, state.stream)  # fmt: skip
+            breed_matlab_adaptive(state.population, state.fitness, state.candidates,
+                                  state.n_crossover, state.step, state.lower, state.upper,
+                                  state.stream)  # fmt: skip
             return state.candidates
         _breed(
             state.population,
