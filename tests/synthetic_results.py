@@ -25,6 +25,7 @@ from ikbench.kinematics import pose_error
 from ikbench.kinematics.pose import poses_from_config
 from ikbench.kinematics.robot import DHRobot
 from ikbench.runs.records import CURVES_SCHEMA, RUNS_SCHEMA, write_table
+from ikbench.runs.redundancy import solution_distances
 
 __all__ = ["write_synthetic_results", "build_bundle", "shared_bundle", "SPREAD_DEG"]
 
@@ -110,7 +111,10 @@ def write_synthetic_results(
                      "stop_reason": "stagnation" if iters < iterations else "max_iterations",
                      "time_s": (call := TIME_S.get(solver, 1.0) * (0.7 + 0.6 * rng.random())),
                      "search_s": 0.9 * call,
-                     "branch": "", "ik_distance_rad": float(np.linalg.norm(q - base)), **measures}
+                     "branch": "", "ik_distance_rad": float(np.linalg.norm(q - base)),
+                     **dict(zip(("start_distance", "centre_distance"),
+                                solution_distances(q, robot.home, robot.lower, robot.upper),
+                                strict=True)), **measures}
                 )  # fmt: skip
                 curve = _curve(rng, measures["f_pose"], iters, 30)
                 curve_rows.append(

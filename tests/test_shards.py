@@ -33,7 +33,8 @@ def _runs_frame(rows: int) -> pd.DataFrame:
             "run": list(range(rows)), "seed": [1] * rows, "hyperparameters": ["{}"] * rows,
             **{k: [0.5] * rows for k in ("f_pose", "fitness", "position_mm", "rotation_deg",
                                           "mse", "sigma_min", "time_s", "search_s",
-                                          "ik_distance_rad")},
+                                          "ik_distance_rad", "start_distance",
+                                          "centre_distance")},
             "q": [[0.0] * 6] * rows, "evaluations": [10] * rows, "iterations": [2] * rows,
             "stop_reason": ["max_iterations"] * rows, "branch": ["b"] * rows,
         }

@@ -68,6 +68,7 @@ EXPECTED = {
         "kinematics/robot.py",
         "runs/seeding.py",
         "runs/pose_sets.py",
+        "runs/redundancy.py",
         "runs/warmup.py",
         "solvers/__init__.py",
         "solvers/base.py",

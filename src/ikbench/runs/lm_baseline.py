@@ -12,6 +12,7 @@ from ikbench.kinematics import pose_error
 from ikbench.kinematics.analytic import branch_columns
 from ikbench.kinematics.pose import Pose
 from ikbench.kinematics.robots import load_robot
+from ikbench.runs.redundancy import solution_distances
 from ikbench.solvers import levenberg_marquardt as lm
 
 __all__ = ["LM_COLUMNS", "lm_baseline"]
@@ -21,7 +22,7 @@ log = logging.getLogger("ikbench.runs.lm_baseline")
 LM_COLUMNS = [
     "study", "pose", "q", "iterations", "residual", "converged", "stop_reason", "time_s",
     "time_first_s", "evaluations", "f_pose", "position_mm", "rotation_deg", "mse", "sigma_min",
-    "branch", "ik_distance_rad", "q0",
+    "branch", "ik_distance_rad", "q0", "start_distance", "centre_distance",
 ]  # fmt: skip
 
 
@@ -41,6 +42,8 @@ def lm_baseline(spec: Mapping, poses: Mapping[str, Pose]) -> pd.DataFrame:
         ]
         T, T_d = robot.fk(result.q), pose.matrix
         branch, distance = branch_columns(robot, pose.matrix, result.q)
+        from_start, from_centre = solution_distances(result.q, robot.home, robot.lower,
+                                                     robot.upper)  # fmt: skip
         rows.append(
             {
                 "study": spec["study"],
@@ -61,6 +64,8 @@ def lm_baseline(spec: Mapping, poses: Mapping[str, Pose]) -> pd.DataFrame:
                 "branch": branch,
                 "ik_distance_rad": distance,
                 "q0": [float(x) for x in robot.home],
+                "start_distance": from_start,
+                "centre_distance": from_centre,
             }
         )
         log.info("LM %s: %s in %d iterations, residual %.3g", name, result.stop_reason,

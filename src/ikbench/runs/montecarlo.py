@@ -29,6 +29,7 @@ from ikbench.kinematics.pose import Pose
 from ikbench.kinematics.robots import load_robot
 from ikbench.runs import records, seeding
 from ikbench.runs.pose_sets import read_pose_set
+from ikbench.runs.redundancy import solution_distances
 from ikbench.runs.warmup import warm_up_solver
 from ikbench.solvers import Budget, get_solver
 
@@ -102,12 +103,15 @@ def result_row(study, solver_name, pose: Pose, run, seed, hp_json, result, robot
     }
 
 
-def result_columns(result, robot, pose: Pose) -> dict:
+def result_columns(result, robot, pose: Pose, q_start=None) -> dict:
     """The measured columns of a SolverResult: errors of the best q (records units), budget
-    used, stop reason, wall times (the call's and the search's) and the analytic branch nearest
-    to q."""
+    used, stop reason, wall times (the call's and the search's), the analytic branch nearest
+    to q and q's distances from ``q_start`` (default robot.home) and from the joint-limit
+    centre (:mod:`ikbench.runs.redundancy`)."""
     m = result.measures
     branch, distance = branch_columns(robot, pose.matrix, result.q)
+    start = robot.home if q_start is None else q_start
+    from_start, from_centre = solution_distances(result.q, start, robot.lower, robot.upper)
     return {
         "f_pose": float(result.f_pose),
         "fitness": float(result.fitness),
@@ -123,6 +127,8 @@ def result_columns(result, robot, pose: Pose) -> dict:
         "search_s": float(result.search_s),
         "branch": branch,
         "ik_distance_rad": distance,
+        "start_distance": from_start,
+        "centre_distance": from_centre,
     }
 
 

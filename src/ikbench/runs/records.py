@@ -72,6 +72,19 @@ RUNS_SCHEMA = pa.schema(
             "is unreachable, or the arm has no UR closed form)",
             nullable=True,
         ),  # fmt: skip
+        _field(
+            "start_distance",
+            pa.float64(),
+            "rad",
+            "||q - home||, home = robot.home_deg (where LM and the trajectory start; "
+            "ikbench.runs.redundancy)",
+        ),
+        _field(
+            "centre_distance",
+            pa.float64(),
+            "1",
+            "max_i |q_i - c_i| / h_i, c the joint-limit centre, h the half range (1 = on a limit)",
+        ),
     ]
 )
 
