@@ -84,10 +84,20 @@ def code_inputs(job, solver_wildcard=None):
     """The code inputs of a rule's jobs: the fingerprints (ikbench.setup.code_fingerprints;
     changed by code, not by docstrings or comments) of the import closure of ikbench.jobs.<job>
     (ikbench.setup.code_inputs), plus the modules of the solver named by the wildcard
-    ``solver_wildcard`` (the registry imports a solver's module only when a job asks for it)."""
-    if solver_wildcard is None:
-        return ikcode.job_inputs(job)
-    return lambda wildcards: ikcode.job_inputs(job, [wildcards[solver_wildcard]])
+    ``solver_wildcard`` (the registry imports a solver's module only when a job asks for it),
+    plus the robot (URDF, xacro) files the job's spec names."""
+
+    def inputs(wildcards):
+        solvers = [wildcards[solver_wildcard]] if solver_wildcard else []
+        spec = None
+        if job in SPEC_RULES:
+            spec = ikrule.job_spec(config, job, dict(wildcards.items()))
+        return ikcode.job_inputs(job, solvers, spec)
+
+    return inputs
+
+
+SPEC_RULES = set(ikrule.rules_with_spec())
 
 
 def job_spec(rule):

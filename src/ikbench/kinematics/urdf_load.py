@@ -36,7 +36,7 @@ import numpy as np
 
 from ikbench.kinematics.chain import Chain, ChainError, origin_matrix
 
-__all__ = ["INSTALL_HINTS", "load_urdf_chain", "read_urdf_text", "resolve_source"]
+__all__ = ["INSTALL_HINTS", "load_urdf_chain", "read_urdf_text", "resolve_source", "source_files"]
 
 # Modules that ship robot descriptions, and the extra that installs them.
 INSTALL_HINTS = {"rtbdata": "pip install 'ikbench[robots]' (the rtb-data package)"}
@@ -96,6 +96,20 @@ def read_urdf_text(source: str) -> tuple[Path, str]:
     except Exception as exc:  # xacro raises its own XacroException and XML errors
         raise ChainError(f"{path}: xacro could not expand it: {exc}") from None
     return path, document.toprettyxml(indent="  ")
+
+
+def source_files(source: str) -> list[Path]:
+    """The files the robot ``source`` is read from: the file it names and, for a .xacro file,
+    every file the expansion includes (xacro's own record, ``xacro.all_includes``)."""
+    path = resolve_source(source)
+    if not path.name.endswith(".xacro"):
+        return [path]
+    import xacro
+
+    del xacro.all_includes[:]
+    read_urdf_text(source)
+    included = [Path(f).resolve() for f in dict.fromkeys(xacro.all_includes)]
+    return [path, *(f for f in included if f != path.resolve())]
 
 
 def _origin(path: Path, joint) -> np.ndarray:

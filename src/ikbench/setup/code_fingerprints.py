@@ -23,14 +23,15 @@ import ast
 import functools
 import hashlib
 import os
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 
-from ikbench.setup.code_inputs import job_sources, package_dir
+from ikbench.setup.code_inputs import job_sources, package_dir, robot_files
 
-__all__ = ["FINGERPRINT_DIR", "behaviour_digest", "fingerprint", "job_inputs"]
+__all__ = ["FINGERPRINT_DIR", "behaviour_digest", "fingerprint", "robot_fingerprint", "job_inputs"]
 
 FINGERPRINT_DIR = Path(".snakemake") / "ikbench-code"
+ROBOT_DIR = "robots"  # below FINGERPRINT_DIR: the robot (URDF, xacro) files' fingerprints
 _DOCUMENTED = (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)
 
 
@@ -65,8 +66,20 @@ def fingerprint(path: str, workdir: str, root: str) -> str:
     """The fingerprint file of package file ``path`` (below ``root``, the package directory)
     in ``workdir``, (re)written only when its digest changed; its path relative to
     ``workdir``."""
+    return _fingerprint(path, workdir, Path(path).resolve().relative_to(root))
+
+
+@functools.cache
+def robot_fingerprint(path: str, workdir: str, name: str) -> str:
+    """The fingerprint file (its bytes' SHA-256) of robot file ``path``, named ``name``
+    (:func:`ikbench.setup.code_inputs.robot_files`), under ``robots/``; relative to
+    ``workdir``."""
+    return _fingerprint(path, workdir, Path(ROBOT_DIR) / name)
+
+
+def _fingerprint(path: str, workdir: str, name: Path) -> str:
     digest = behaviour_digest(path) + "\n"
-    relative = FINGERPRINT_DIR / Path(path).resolve().relative_to(root)
+    relative = FINGERPRINT_DIR / name
     target = Path(workdir) / relative.with_name(relative.name + ".sha256")
     if not target.is_file() or target.read_text(encoding="utf-8") != digest:
         target.parent.mkdir(parents=True, exist_ok=True)
@@ -76,10 +89,13 @@ def fingerprint(path: str, workdir: str, root: str) -> str:
     return relative.with_name(relative.name + ".sha256").as_posix()
 
 
-def job_inputs(job: str, solvers: Iterable[str] = ()) -> list[str]:
+def job_inputs(job: str, solvers: Iterable[str] = (), spec: Mapping | None = None) -> list[str]:
     """The code inputs a rule lists for ``job`` (running ``solvers``): the fingerprints of the
-    files of :func:`ikbench.setup.code_inputs.job_sources`, relative to the working
+    files of :func:`ikbench.setup.code_inputs.job_sources`, and of the robot files its
+    ``spec`` names (:func:`ikbench.setup.code_inputs.robot_files`), relative to the working
     directory."""
     root, workdir = str(package_dir().resolve()), str(Path.cwd())
     files = job_sources(job, solvers)
-    return [fingerprint(str(Path(f).resolve()), workdir, root) for f in files]
+    inputs = [fingerprint(str(Path(f).resolve()), workdir, root) for f in files]
+    robots = robot_files(spec) if spec is not None else []
+    return inputs + [robot_fingerprint(str(path), workdir, name) for name, path in robots]

@@ -16,6 +16,11 @@ inputs: editing one reruns exactly the jobs that run it. A job's files are
   template name built at run time cannot drop out of a job's inputs unseen; a declared file
   that does not exist is an error.
 
+A job that loads a robot from a URDF or xacro file also runs that file: :func:`robot_files`
+names the files every robot section of its spec is read from (a package resource
+``MODULE:path``, e.g. rtb-data's, by the file it resolves to; a xacro file with the files it
+includes), so editing one reruns exactly the jobs whose spec names it.
+
 Each module is parsed once per process and each closure computed once (functools.cache): the
 Snakefile asks for the same jobs' files many times while it builds the DAG.
 """
@@ -24,9 +29,10 @@ from __future__ import annotations
 
 import ast
 import functools
+import importlib.util
 import os
 import re
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 
 from ikbench.solvers.registry import solver_modules
@@ -36,6 +42,7 @@ __all__ = [
     "python_sources",
     "declared_files",
     "job_sources",
+    "robot_files",
     "workdir_path",
 ]
 
@@ -192,3 +199,48 @@ def workdir_path(path: str | os.PathLike) -> str:
     path = os.path.abspath(path)
     relative = os.path.relpath(path)
     return path if relative == ".." or relative.startswith(".." + os.sep) else relative
+
+
+def _robot_sources(spec) -> list[str]:
+    """The ``urdf`` value of every robot section (a mapping with that key) anywhere in spec."""
+    if isinstance(spec, Mapping):
+        found = [str(spec["urdf"])] if isinstance(spec.get("urdf"), str) else []
+        return found + [s for value in spec.values() for s in _robot_sources(value)]
+    if isinstance(spec, list | tuple):
+        return [s for value in spec for s in _robot_sources(value)]
+    return []
+
+
+def _fingerprint_name(source: str, path: Path) -> str:
+    """A location-independent name of a robot file: its path below the working directory, or
+    below the installed module a ``MODULE:path`` source names ('MODULE/...'), else absolute."""
+    path = path.resolve()
+    roots = [(Path.cwd().resolve(), "")]
+    module, sep, _ = source.partition(":")
+    if sep and module.isidentifier():
+        spec = importlib.util.find_spec(module)
+        if spec is not None and spec.submodule_search_locations:
+            roots.insert(0, (Path(next(iter(spec.submodule_search_locations))).resolve(), module))
+    for root, prefix in roots:
+        if path.is_relative_to(root):
+            return str(Path(prefix) / path.relative_to(root))
+    return str(path).lstrip(os.sep)
+
+
+def robot_files(spec: Mapping) -> list[tuple[str, Path]]:
+    """(name, file) of every file the robots of a job spec are read from
+    (:func:`ikbench.kinematics.urdf_load.source_files`; name: see :func:`_fingerprint_name`).
+    A source that does not resolve (a module not installed) names none: its job fails with
+    the install hint."""
+    from ikbench.kinematics.chain import ChainError
+    from ikbench.kinematics.urdf_load import source_files
+
+    found: dict[str, Path] = {}
+    for source in dict.fromkeys(_robot_sources(spec)):
+        try:
+            files = source_files(source)
+        except ChainError:
+            continue
+        for path in files:
+            found.setdefault(_fingerprint_name(source, path), path)
+    return sorted(found.items())
