@@ -20,6 +20,11 @@ poses whose best sigma_min is below it: set it above the objective's barrier eps
 pose has an exact solution outside the penalised region (else the penalised search cannot reach
 it).
 
+An arm without the UR closed form (e.g. a 7-joint chain) has no such certificate: its pose is
+reachable by construction, the drawn joint vector is its one known solution (n_solutions 1),
+and its conditioning is that solution's sigma_min; ill-conditioned shares need the closed form
+and are refused by :mod:`ikbench.setup.checks`.
+
 Pose-set files (``{root}/poses.yaml``) map each name to ``position``, ``rotation`` (so that
 :func:`ikbench.kinematics.pose.poses_from_config` reads them) plus ``n_solutions``,
 ``sigma_min_best``, ``ill_conditioned`` and ``source`` ("configured" or "generated").
@@ -44,6 +49,7 @@ from ikbench.kinematics.robots import load_robot
 __all__ = [
     "PoseRecord",
     "certify",
+    "certify_draw",
     "ill_conditioned_flags",
     "generated_pose_names",
     "generate_poses",
@@ -116,6 +122,15 @@ def _pose_generator(master_seed: int, key: str, index: int) -> np.random.Generat
     return np.random.Generator(np.random.PCG64(seq))
 
 
+def certify_draw(robot, q, T) -> tuple[int, float]:
+    """:func:`certify` of T = FK(q), or for an arm without a closed form (1, sigma_min(q)): the
+    drawn q is one exact solution within the limits, and the only one known."""
+    try:
+        return certify(robot, T)
+    except NotAnalyticError:
+        return 1, float(robot.sigma_min(q))
+
+
 def _draw(
     robot: DHRobot, rng: np.random.Generator, ill: bool, threshold: float, floor: float, name: str
 ):
@@ -125,7 +140,7 @@ def _draw(
         if ill:
             q[2] = np.clip(rng.normal(0.0, ILL_Q3_SIGMA), lower[2], upper[2])
         T = robot.fk(q)
-        n, sigma = certify(robot, T)
+        n, sigma = certify_draw(robot, q, T)
         if n == 0:
             continue
         if (sigma < threshold) == ill and sigma >= floor:

@@ -289,6 +289,49 @@ def check_poses(cfg: Mapping, robot) -> None:
             raise ConfigError(f"config key {where}: position {pose.position.tolist()} {reason}")
 
 
+def check_robot_specific(cfg: Mapping, robot) -> None:
+    """What only the paper's UR3 (or an arm with the UR closed form) can do: a robot that is not
+    the paper's UR3 needs its own poses and waypoints (the paper's were chosen for the UR3: its
+    near-singular pose is singular for the UR3 only); an arm without the closed form cannot draw
+    ill-conditioned poses (every solution near a singularity is known only from the closed form
+    of all solutions)."""
+    from ikbench.analysis.paper import is_paper_robot, paper_pose_of
+    from ikbench.kinematics.analytic import NotAnalyticError, ur_geometry
+    from ikbench.kinematics.pose import ROTATION_TOLERANCE
+
+    name = getattr(robot, "name", "robot")
+    if not is_paper_robot(robot):
+        used = set(_used_pose_names(cfg))
+        tolerance = float(cfg["trajectory"]["rotation_tolerance"])
+        entries = [(f"poses.{n}", n, e, ROTATION_TOLERANCE)
+                   for n, e in (cfg.get("poses") or {}).items() if n in used]  # fmt: skip
+        entries += [(f"trajectory.waypoints[{i}]", str(e.get("name")), e, tolerance)
+                    for i, e in enumerate(cfg["trajectory"]["waypoints"])]  # fmt: skip
+        for where, pose_name, entry, tol in entries:
+            pose = _pose(where, pose_name, entry, tol)
+            paper = paper_pose_of(pose.position, pose.rotation)
+            if paper is not None:
+                raise ConfigError(
+                    f"config key {where}: is the paper's UR3 pose {paper!r}, but robot {name} is "
+                    "not the paper's UR3; give this robot its own poses (config/iiwa14.yaml)"
+                )
+    try:
+        ur_geometry(robot)
+        return
+    except NotAnalyticError:
+        pass
+    generated = [(f"studies.{n}.poses.generate", study(cfg, n).generate)
+                 for n in study_names(cfg, include_paper=False)]  # fmt: skip
+    generated.append(("tuning.validation", cfg["tuning"]["validation"]))
+    for where, generate in generated:
+        if generate is not None and float(generate.get("ill_conditioned_fraction", 0.0)) > 0:
+            raise ConfigError(
+                f"config key {where}.ill_conditioned_fraction: robot {name} has no closed-form "
+                "IK, so no pose can be certified ill-conditioned (every solution near a "
+                "singularity); set it to 0"
+            )
+
+
 # ---------------------------------------------------------------------------- hyperparameters
 def _configured_solvers(cfg: Mapping) -> list[str]:
     names = list(cfg.get("solvers") or {})
@@ -445,6 +488,7 @@ def check_workflow_config(cfg: dict, schema: dict | None = None) -> dict:
     robot = check_robot(cfg["robot"])
     check_robots(cfg)
     check_poses(cfg, robot)
+    check_robot_specific(cfg, robot)
     check_hyperparameters(cfg)
     check_budgets(cfg)
     check_league(cfg)
