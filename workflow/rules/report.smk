@@ -12,7 +12,7 @@ rule report:
         lm=f"{PAPER_ROOT}/lm.parquet",
         trajectory=paper_trajectory,
         stats=stats_files(PAPER_ROOT),
-        discrepancy=list(DISCREPANCY_OUT.values()),
+        discrepancy=DISCREPANCY_TARGETS,
         benchmarks=paper_benchmarks,
         src=REPORT_SRC,
     output:

@@ -5,6 +5,8 @@
 from pathlib import Path
 
 from ikbench.setup.hypotheses import hypothesis_names
+from ikbench.analysis.paper import is_paper_robot
+from ikbench.kinematics.robots import load_robot
 from ikbench.analysis.figures.catalog import figure_stems
 from ikbench.analysis.stats import STATS_TABLES
 from ikbench.analysis.tables.registry import table_stems
@@ -12,8 +14,10 @@ from ikbench.analysis.tables.registry import table_stems
 TABLE_STEMS = table_stems()
 FIGURE_STEMS = figure_stems()
 # The report documents each solver the paper study runs (its defaults and choices): its code
-# inputs hold those solvers' modules.
-REPORT_SRC = ikcode.job_inputs("report", STUDIES[ikstudy.PAPER].solvers)
+# inputs hold those solvers' modules (and the robot files it reads).
+REPORT_SRC = ikcode.job_inputs(
+    "report", STUDIES[ikstudy.PAPER].solvers, ikrule.job_spec(config, "report")
+)
 
 
 def stats_files(root, suffix=".parquet"):
@@ -32,6 +36,8 @@ def paper_benchmarks(wildcards):
     files += [f"{bench}/{name}.tsv" for name in ("gather", "lm", "stats", "tables", "figures")]
     files += [f"{bench}/tune/{base_solver(s)}.tsv" for s in TUNING_SOLVERS]
     files += [f"{bench}/trajectory/{s}.tsv" for s in TRAJECTORY_SOLVERS]
+    if not PAPER_ROBOT:  # no discrepancy stage (below)
+        return files
     return files + [f"{bench}/discrepancy/{name}.tsv" for name in ("heldout", "score", "figure")]
 
 
@@ -70,6 +76,10 @@ DISCREPANCY_OUT = {
     "png": f"{DISCREPANCY}/budget.png",
     "pdf": f"{DISCREPANCY}/budget.pdf",
 }
+# The stage explains our numbers against the paper's: for the paper's UR3 only (another robot's
+# report says why it has no such section).
+PAPER_ROBOT = is_paper_robot(load_robot(config["robot"]))
+DISCREPANCY_TARGETS = list(DISCREPANCY_OUT.values()) if PAPER_ROBOT else []
 
 
 def hypothesis_runs(wildcards):

@@ -16,7 +16,7 @@ def paper_targets(wildcards):
         f"{PAPER_ROOT}/tables/{s}.{ext}" for s in TABLE_STEMS for ext in ("csv", "tex", "html")
     ]
     targets += [f"{PAPER_ROOT}/figures/{s}.{ext}" for s in FIGURE_STEMS for ext in ("png", "pdf")]
-    targets += list(DISCREPANCY_OUT.values())
+    targets += DISCREPANCY_TARGETS
     targets += ["report/report.html", "report/report.tex"]
     if shutil.which("pdflatex"):  # else the report job's HTML and LaTeX are the report
         targets.append("report/report.pdf")

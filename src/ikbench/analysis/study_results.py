@@ -17,7 +17,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from ikbench.analysis.paper import paper_poses, paper_solvers
+from ikbench.analysis.paper import is_paper_robot, paper_poses, paper_solvers
 from ikbench.runs.parquet_read import read_parquet
 
 __all__ = ["Inputs", "load_inputs", "read_frame", "read_stats", "read_tuning"]
@@ -55,6 +55,16 @@ class Inputs:
     def pose_rows(self) -> list[str]:
         """Row order for pose tables: the paper's poses, then the other configured poses."""
         return list(dict.fromkeys(paper_poses() + self.poses()))
+
+    def robot(self):
+        """The study's robot (a DHRobot or a URDF Chain; a URDF is parsed once per process)."""
+        from ikbench.kinematics.robots import load_robot
+
+        return load_robot(self.config["robot"])
+
+    def paper_robot(self) -> bool:
+        """Whether the study's robot is the paper's UR3 (its numbers and joint vectors apply)."""
+        return is_paper_robot(self.robot())
 
     def stat(self, name: str) -> pd.DataFrame:
         """A statistics table (empty if absent), filtered to this study when it has a column."""

@@ -26,12 +26,14 @@ def _folder(files) -> str:
 def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
     """spec: the config sections the report reads; inputs: tables, figures (their files, read
     from their folders), runs, lm, trajectory (or none), stats, discrepancy, benchmarks (the
-    paper study's benchmark files, under <runs folder>/benchmarks); outputs: html, tex."""
+    paper study's benchmark files, under <runs folder>/benchmarks); outputs: html, tex. No
+    discrepancy files (a robot other than the paper's UR3): the report has no such section."""
     benchmark_root = str(Path(inputs["runs"]).parent / "benchmarks")
     paths = write_report(dict(spec), outputs["html"], outputs["tex"], _folder(inputs["tables"]),
                          _folder(inputs["figures"]), inputs["runs"], inputs["lm"],
                          optional_file(inputs["trajectory"]), list(inputs["stats"]),
                          list(inputs["benchmarks"]), benchmark_root, pdf=False,
-                         discrepancy_dir=_folder(inputs["discrepancy"]))  # fmt: skip
+                         discrepancy_dir=_folder(inputs["discrepancy"]) if inputs["discrepancy"]
+                         else None)  # fmt: skip
     for path in paths:
         log.info("wrote %s", path)

@@ -1,8 +1,10 @@
-"""Figures 5, 7 and 8: 3D renders of the arm (matplotlib 3D, from DHRobot.link_transforms).
+"""Figures 5, 7 and 8: 3D renders of the arm (matplotlib 3D).
 
-The arm is drawn as its DH skeleton: the polyline through the frame origins o_0..o_n, a marker
-at each joint, the flange frame as an RGB triad and the target frame as a dashed triad. The
-paper shows RoboDK and photographs of the robot; these are kinematic renders of our solutions.
+The arm is drawn as its skeleton: the polyline through the frame origins (a DH table's frames
+o_0..o_n, DHRobot.link_transforms; a URDF chain's base, joint frames and tip,
+Chain.joint_frames), a marker at each joint, the flange frame as an RGB triad and the target
+frame as a dashed triad. The paper shows RoboDK and photographs of the robot; these are
+kinematic renders of our solutions.
 """
 
 from __future__ import annotations
@@ -14,12 +16,33 @@ import pandas as pd
 
 from ikbench.analysis.figures.style import empty_panel, plt, print_size, solver_color
 from ikbench.analysis.paper import pose_label
+from ikbench.kinematics.chain import Chain
 from ikbench.kinematics.robot import DHRobot
 
 __all__ = ["draw_arm", "lm_arms", "best_arms", "trajectory_arms"]
 
 TRIAD = 0.08  # m, length of the frame axes drawn
 ZOOM = {True: 1.0, False: 1.35}  # labelled panels leave room for their tick and axis labels
+Robot = DHRobot | Chain
+
+
+def _skeleton(robot: Robot, q) -> np.ndarray:
+    """Frames (k, 4, 4) the skeleton passes through, base first and flange last."""
+    q = np.asarray(q, dtype=float)
+    if isinstance(robot, DHRobot):
+        return robot.link_transforms(q)
+    return np.concatenate([np.eye(4)[None], robot.joint_frames(q)])
+
+
+def _extent(robot: Robot) -> tuple[float, float]:
+    """(half width, height) of an arm panel in m: for a DH table half of sum |a| + sum |d_2..n|
+    and that plus |d_1| (the UR arms' working region); for a chain half its reach bound and
+    the whole bound above its first joint (a 7-joint arm may point straight up)."""
+    if isinstance(robot, DHRobot):
+        half = 0.5 * float(np.sum(np.abs(robot.a)) + np.sum(np.abs(robot.d[1:])))
+        return half, half + abs(float(robot.d[0]))
+    reach = robot.reach()
+    return 0.5 * reach, reach + abs(float(robot.origins[0][2, 3]))
 
 
 def _triad(ax, T: np.ndarray, dashed: bool = False) -> None:
@@ -29,16 +52,14 @@ def _triad(ax, T: np.ndarray, dashed: bool = False) -> None:
         ax.plot(*np.stack([start, end]).T, style, color=color, lw=1.4 if dashed else 2.0)
 
 
-def _frame_axes(ax, robot: DHRobot, labelled: bool = True) -> None:
+def _frame_axes(ax, robot: Robot, labelled: bool = True) -> None:
     """Limits, box and view of an arm panel; tick and axis labels only if labelled (a panel of a
     dense grid keeps its grid lines, which the caption gives the spacing of)."""
-    reach = float(np.sum(np.abs(robot.a)) + np.sum(np.abs(robot.d[1:])))
-    half = 0.5 * reach
+    half, height = _extent(robot)
     ax.set_xlim(-half, half)
     ax.set_ylim(-half, half)
-    ax.set_zlim(0.0, 0.5 * reach + abs(float(robot.d[0])))
-    ax.set_box_aspect((1.0, 1.0, (0.5 * reach + abs(float(robot.d[0]))) / (2 * half)),
-                      zoom=ZOOM[labelled])  # fmt: skip
+    ax.set_zlim(0.0, height)
+    ax.set_box_aspect((1.0, 1.0, height / (2 * half)), zoom=ZOOM[labelled])
     for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
         axis.set_major_locator(plt.MaxNLocator(3))
     if labelled:
@@ -51,11 +72,11 @@ def _frame_axes(ax, robot: DHRobot, labelled: bool = True) -> None:
     ax.view_init(elev=22, azim=-60)
 
 
-def draw_arm(ax, robot: DHRobot, q, color="tab:blue", target: np.ndarray | None = None,
+def draw_arm(ax, robot: Robot, q, color="tab:blue", target: np.ndarray | None = None,
              labelled: bool = True) -> None:  # fmt: skip
     """Draw the skeleton of `robot` at joint vector q (rad) on a 3D axis (tick and axis labels
     if labelled)."""
-    frames = robot.link_transforms(np.asarray(q, dtype=float))
+    frames = _skeleton(robot, q)
     origins = frames[:, :3, 3]
     ax.plot(*origins.T, "-", color=color, lw=3.5, solid_capstyle="round")
     ax.plot(*origins[:-1].T, "o", color="0.15", mfc="white", mew=1.5, ms=5.5)
@@ -87,7 +108,7 @@ def _fill(fig, labelled: bool = True) -> None:
         fig.subplots_adjust(left=0.04, right=0.99, bottom=0.0, top=0.97, wspace=0.0, hspace=0.0)
 
 
-def lm_arms(robot: DHRobot, lm: pd.DataFrame, targets: dict, poses: list[str]):
+def lm_arms(robot: Robot, lm: pd.DataFrame, targets: dict, poses: list[str]):
     """Figure 5: the arm at the LM solution of each pose."""
     fig, axes = _new_axes(1, max(len(poses), 1))
     for j, pose in enumerate(poses):
@@ -104,7 +125,7 @@ def lm_arms(robot: DHRobot, lm: pd.DataFrame, targets: dict, poses: list[str]):
 
 
 def best_arms(
-    robot: DHRobot, best: pd.DataFrame, targets: dict, solvers: list[str], poses: list[str]
+    robot: Robot, best: pd.DataFrame, targets: dict, solvers: list[str], poses: list[str]
 ):
     """Figure 7: the arm at each solver's best solution (rows solvers, columns poses); the
     panels are too small for tick labels: the grid is that of Figures 5 and 8."""
@@ -132,7 +153,7 @@ def best_arms(
     return fig
 
 
-def trajectory_arms(robot: DHRobot, run: pd.DataFrame, waypoints: list, solver: str):
+def trajectory_arms(robot: Robot, run: pd.DataFrame, waypoints: list, solver: str):
     """Figure 8: the arm at each waypoint of one trajectory run, with the flange path so far."""
     n = max(len(waypoints), 1)
     n_cols = min(n, 2)

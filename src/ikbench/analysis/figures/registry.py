@@ -20,8 +20,10 @@ from ikbench.analysis.paper import load_paper, pose_label
 from ikbench.analysis.study_results import Inputs
 from ikbench.analysis.tables.performance import best_runs
 from ikbench.analysis.tables.trajectory import representative_run
+from ikbench.kinematics.chain import Chain
 from ikbench.kinematics.pose import Pose, poses_from_config, waypoint_poses
 from ikbench.kinematics.robot import DHRobot
+from ikbench.kinematics.robots import load_robot
 
 __all__ = ["FigureContext", "Figure", "FIGURES", "BUILDERS", "figure_context"]
 
@@ -31,7 +33,7 @@ class FigureContext:
     """What several figures share: the robot, the study's poses and solvers (report order), the
     configured target poses, the trajectory's waypoints and solver, and the ECDF targets."""
 
-    robot: DHRobot
+    robot: DHRobot | Chain
     poses: list[str]
     solvers: list[str]
     targets_by_pose: dict[str, Pose]
@@ -57,7 +59,7 @@ def figure_context(inputs: Inputs, targets=None) -> FigureContext:
         targets = (inputs.config.get("report") or {}).get("ecdf_targets")
     paper = load_paper()["report"]
     return FigureContext(
-        robot=DHRobot.from_config(inputs.config["robot"]),
+        robot=load_robot(inputs.config["robot"]),
         poses=inputs.poses(),
         solvers=inputs.solvers() or list(paper["solvers"]),
         targets_by_pose=poses_from_config(inputs.config.get("poses") or {}),

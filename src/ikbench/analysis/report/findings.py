@@ -104,4 +104,5 @@ def findings_context(
         "compared": sum(a["compared"] for a in accuracy),
         "runs": comparison["runs_min"], "paper_runs": comparison["paper_runs"],
         "why_differ": why_differ,
+        "paper_robot": inputs.paper_robot(),
     }  # fmt: skip

@@ -19,7 +19,7 @@ import jinja2
 
 from ikbench.analysis.figures.catalog import CATALOG
 from ikbench.analysis.formatting import format_value, latex_escape
-from ikbench.analysis.paper import caption, load_paper
+from ikbench.analysis.paper import caption, load_paper, not_paper_robot_reason
 from ikbench.analysis.report.comparison import comparison_context
 from ikbench.analysis.report.discrepancy import discrepancy_context
 from ikbench.analysis.report.findings import findings_context
@@ -198,8 +198,16 @@ def _context(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks, bench
     text = text_env()
     methods = text.get_template("methods.txt.j2").render(m=methods_context(config, inputs.study))
     facts = comparison_context(inputs)
-    comparison = text.get_template("comparison.txt.j2").render(c=facts)
-    discrepancy = discrepancy_context(discrepancy_dir, tex_dir)
+    if inputs.paper_robot():
+        comparison = text.get_template("comparison.txt.j2").render(c=facts)
+        discrepancy = discrepancy_context(discrepancy_dir, tex_dir)
+    else:  # the paper's numbers are the UR3's: nothing to compare
+        reason = not_paper_robot_reason(inputs.robot())
+        comparison = (
+            f"Not applicable: {reason} The comparison with the paper and its section "
+            f'"Why the numbers differ" are left out; the tables show our values alone.'
+        )
+        discrepancy = None
     findings = text.get_template("findings.txt.j2").render(
         f=findings_context(inputs, facts, why_differ=_why_differ_finding(discrepancy))
     )

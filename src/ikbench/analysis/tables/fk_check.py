@@ -18,10 +18,10 @@ from scipy.spatial.transform import Rotation
 from ikbench.analysis.paper import caption, load_paper
 from ikbench.analysis.study_results import Inputs
 from ikbench.analysis.tables.compare import Key, Metric, compare
-from ikbench.analysis.tables.model import Table
+from ikbench.analysis.tables.joints import no_branch_reason
+from ikbench.analysis.tables.model import Table, not_applicable
 from ikbench.analysis.tables.performance import best_runs
 from ikbench.kinematics.pose import poses_from_config
-from ikbench.kinematics.robot import DHRobot
 
 __all__ = ["poe_fk", "ur_screws", "fk_check_table"]
 
@@ -67,7 +67,14 @@ def _gap_deg(Ra, Rb) -> float:
 def fk_check_table(inputs: Inputs, number: str) -> Table:
     """Table 17 for the paper's physical-check solver's best solution per pose."""
     solver = load_paper()["report"]["physical_solver"]
-    robot = DHRobot.from_config(inputs.config["robot"])
+    robot = inputs.robot()
+    if no_branch_reason(robot) is not None:
+        return not_applicable(
+            number,
+            f"{solver}'s best solution per pose against an independent second forward kinematics.",
+            f"the second forward kinematics (product of exponentials) is written from the UR "
+            f"geometry of a DH table; {robot.name} has no UR structure.",
+        )
     dh = inputs.config["robot"]["dh"]
     best = best_runs(inputs.runs)
     records = []

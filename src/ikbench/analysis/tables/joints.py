@@ -8,7 +8,13 @@ import pandas as pd
 from ikbench.analysis.tables.compare import Metric
 from ikbench.kinematics.robot import DHRobot
 
-__all__ = ["joint_metrics", "expand_q_deg", "short_branch", "branch_of_paper_q"]
+__all__ = [
+    "joint_metrics",
+    "expand_q_deg",
+    "short_branch",
+    "branch_of_paper_q",
+    "no_branch_reason",
+]
 
 
 def joint_metrics(n: int = 6, paper: bool = True) -> list[Metric]:
@@ -40,6 +46,20 @@ def short_branch(label) -> str:
     if not isinstance(label, str) or not label:
         return ""
     return "/".join(part.split("=", 1)[-1] for part in label.split(","))
+
+
+def no_branch_reason(robot) -> str | None:
+    """Why ``robot`` has no analytic branches (no UR closed form), or None when it has them."""
+    from ikbench.kinematics.analytic import NotAnalyticError, ur_geometry
+
+    try:
+        ur_geometry(robot)
+    except NotAnalyticError:
+        return (
+            f"Branch: not applicable: {getattr(robot, 'name', 'this robot')} has no closed-form "
+            "IK (branches are those of the UR arms' eight closed-form solutions)."
+        )
+    return None
 
 
 def branch_of_paper_q(robot: DHRobot, T_target: np.ndarray, q_deg) -> str:

@@ -11,11 +11,11 @@ from ikbench.analysis.tables.joints import (
     branch_of_paper_q,
     expand_q_deg,
     joint_metrics,
+    no_branch_reason,
     short_branch,
 )
 from ikbench.analysis.tables.model import Table
 from ikbench.kinematics.pose import poses_from_config
-from ikbench.kinematics.robot import DHRobot
 
 __all__ = ["lm_table"]
 
@@ -25,20 +25,22 @@ def lm_table(inputs: Inputs, number: str) -> Table:
     lm = inputs.lm
     if lm.empty:
         lm = pd.DataFrame(columns=["pose", "q", "iterations", "residual", "time_s", "branch"])
-    ours = expand_q_deg(lm)
+    robot = inputs.robot()
+    n = robot.n_joints
+    ours = expand_q_deg(lm, n=n)
     ours["branch"] = [short_branch(b) for b in ours.get("branch", pd.Series([""] * len(ours)))]
-    robot = DHRobot.from_config(inputs.config["robot"])
     targets = poses_from_config(inputs.config.get("poses") or {})
     records = []
-    for pose, result in load_paper()["lm"]["results"].items():
+    paper_results = load_paper()["lm"]["results"] if inputs.paper_robot() else {}
+    for pose, result in paper_results.items():
         record = {"pose": pose, "iterations": result["iterations"],
                   "residual": result["residual"], "time_s": result["time_s"]}  # fmt: skip
         record.update({f"q{i + 1}": v for i, v in enumerate(result["q_deg"])})
         if pose in targets:
             record["branch"] = branch_of_paper_q(robot, targets[pose].matrix, result["q_deg"])
         records.append(record)
-    paper = pd.DataFrame(records)
-    metrics = joint_metrics() + [
+    paper = pd.DataFrame(records) if records else None  # None: no paper values (another robot)
+    metrics = joint_metrics(n) + [
         Metric("iterations", "iterations", "d"),
         Metric("residual", "residual", "n3", diff=None),
         Metric("time_s", "time (s)", "n3"),
@@ -57,11 +59,12 @@ def lm_table(inputs: Inputs, number: str) -> Table:
             "Δ of a joint: ours minus the paper's, the shorter way round (deg). The paper's branch "
             "is that of the exact solution nearest to its printed joint vector. Times come from "
             f"different machines (the paper: {load_paper()['protocol']['hardware']})."
-        ],
+        ]
+        + [x for x in [no_branch_reason(robot)] if x],
         paper_caption=caption("table", number),
         layout="stacked",
         parts=[
-            ("The joint vector.", [m.header for m in metrics[:6]]),
-            ("Its cost and branch.", [m.header for m in metrics[6:]]),
+            ("The joint vector.", [m.header for m in metrics[:n]]),
+            ("Its cost and branch.", [m.header for m in metrics[n:]]),
         ],
     )

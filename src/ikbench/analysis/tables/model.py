@@ -8,11 +8,24 @@ Missing values (NaN, None) are shown as an em dash and the table gets a footnote
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import pandas as pd
 
-__all__ = ["Column", "Table", "table_stem", "KEY", "OURS", "PAPER", "DIFF", "MISSING_NOTE"]
+__all__ = [
+    "Column",
+    "Table",
+    "table_stem",
+    "not_applicable",
+    "ours_only",
+    "NOT_APPLICABLE",
+    "KEY",
+    "OURS",
+    "PAPER",
+    "DIFF",
+    "MISSING_NOTE",
+]
 
 KEY, OURS, PAPER, DIFF = "key", "ours", "paper", "diff"
 ROLE_LABELS = {OURS: "ours", PAPER: "paper", DIFF: "Δ"}
@@ -20,6 +33,9 @@ MISSING_NOTE = (
     "— : no value (the paper has none, the statistic is undefined for these data, e.g. too few "
     "runs, zero variance or all ties, or the solver or pose is missing from the runs)."
 )
+
+
+NOT_APPLICABLE = "Not applicable"
 
 
 def table_stem(number: str) -> str:
@@ -147,3 +163,23 @@ def _is_missing(value) -> bool:
         return bool(pd.isna(value))
     except (TypeError, ValueError):
         return False
+
+
+def not_applicable(number: str, title: str, reason: str) -> Table:
+    """A table that has no meaning for this study: one cell "Not applicable: <reason>" under the
+    table's number and title (so the CSV, HTML and LaTeX files and the report still say why)."""
+    return Table(number, title, pd.DataFrame({"reason": [f"{NOT_APPLICABLE}: {reason}"]}),
+                 [Column("reason", NOT_APPLICABLE, OURS, "s")])  # fmt: skip
+
+
+def ours_only(table: Table, reason: str) -> Table:
+    """``table`` without its paper and Δ columns, the notes about them and the paper's caption,
+    with ``reason`` (why the paper's values do not apply) as a note."""
+    columns = [c for c in table.columns if c.role in (KEY, OURS)]
+    kept = {c.header for c in columns if c.role == OURS}
+    parts = [(label, [h for h in headers if h in kept]) for label, headers in table.parts]
+    notes = [n for n in table.notes if "paper" not in n.lower() and "Δ" not in n]
+    return dataclasses.replace(
+        table, columns=columns, notes=[*notes, reason], paper_caption="",
+        parts=[(label, headers) for label, headers in parts if headers],
+    )  # fmt: skip

@@ -14,11 +14,11 @@ from ikbench.analysis.tables.joints import (
     branch_of_paper_q,
     expand_q_deg,
     joint_metrics,
+    no_branch_reason,
     short_branch,
 )
 from ikbench.analysis.tables.model import Table
 from ikbench.kinematics.pose import poses_from_config
-from ikbench.kinematics.robot import DHRobot
 from ikbench.setup.config import success_limits
 
 __all__ = [
@@ -89,24 +89,37 @@ def best_joints_table(inputs: Inputs, number: str, pose: str) -> Table:
     and f_pose (stacked: ours, paper, Δ)."""
     best = best_runs(inputs.runs)
     ours = best[best["pose"] == pose] if not best.empty else pd.DataFrame(columns=["solver", "q"])
-    ours = expand_q_deg(ours)
+    robot = inputs.robot()
+    n = robot.n_joints
+    ours = expand_q_deg(ours, n=n)
     ours["branch"] = [short_branch(b) for b in ours.get("branch", pd.Series([""] * len(ours)))]
-    robot = DHRobot.from_config(inputs.config["robot"])
     targets = poses_from_config(inputs.config.get("poses") or {})
     summary = load_paper()["summary"].get(pose, {})
     records = []
-    for solver, q_deg in load_paper()["best_q_deg"].get(pose, {}).items():
+    paper_q = load_paper()["best_q_deg"].get(pose, {}) if inputs.paper_robot() else {}
+    for solver, q_deg in paper_q.items():
         record = {"solver": solver, **{f"q{i + 1}": v for i, v in enumerate(q_deg)}}
         if pose in targets:
             record["branch"] = branch_of_paper_q(robot, targets[pose].matrix, q_deg)
         record["f_pose"] = summary.get(solver, [np.nan])[0]
         records.append(record)
-    metrics = joint_metrics() + [
+    metrics = joint_metrics(n) + [
         Metric("branch", "branch", "s", diff="same"),
         Metric("f_pose", "f_pose", "n3"),
     ]
+    notes = []
+    if robot.is_redundant:  # a pose has infinitely many solutions: which one was found
+        metrics += [
+            Metric("start_distance", "‖q − home‖ (rad)", "n3", paper=False),
+            Metric("centre_distance", "limit use", "n3", paper=False),
+        ]
+        notes.append(
+            "‖q − home‖: the solution's distance from robot.home_deg; limit use: the largest "
+            "|q_i − c_i| / h_i over the joints, c the centre and h the half range of the joint "
+            "limits (0 at the centre, 1 on a limit)."
+        )
     frame, columns = compare(
-        ours, pd.DataFrame(records), [Key("solver", "Solver")], metrics,
+        ours, pd.DataFrame(records) if records else None, [Key("solver", "Solver")], metrics,
         {"solver": inputs.solver_rows()},
     )  # fmt: skip
     return Table(
@@ -119,7 +132,9 @@ def best_joints_table(inputs: Inputs, number: str, pose: str) -> Table:
             "Δ of a joint: ours minus the paper's, the shorter way round (deg); two vectors on "
             "different branches are different solutions, so their Δ shows the branch, not an "
             "error."
-        ],
+        ]
+        + [x for x in [no_branch_reason(robot)] if x]
+        + notes,
         paper_caption=caption("table", number) if number.isdigit() else "",
         layout="stacked",
     )

@@ -9,12 +9,12 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from ikbench.analysis.paper import paper_poses
+from ikbench.analysis.paper import not_paper_robot_reason, paper_poses
 from ikbench.analysis.study_results import Inputs
 from ikbench.analysis.tables.diagnostics import levene_table, normality_table
 from ikbench.analysis.tables.fk_check import fk_check_table
 from ikbench.analysis.tables.lm_table import lm_table
-from ikbench.analysis.tables.model import Table, table_stem
+from ikbench.analysis.tables.model import NOT_APPLICABLE, Table, ours_only, table_stem
 from ikbench.analysis.tables.performance import (
     best_joints_table,
     execution_error_table,
@@ -46,9 +46,20 @@ class TableSpec:
         return table_stem(self.number)
 
     def build(self, inputs: Inputs) -> Table:
+        """The table; for a robot other than the paper's UR3 without the paper's columns (its
+        numbers are the UR3's)."""
         if self.pose is None:
-            return self.builder(inputs, self.number)
-        return self.builder(inputs, self.number, self.pose)
+            table = self.builder(inputs, self.number)
+        else:
+            table = self.builder(inputs, self.number, self.pose)
+        if inputs.paper_robot() or table.columns[0].header == NOT_APPLICABLE:
+            return table
+        return ours_only(table, paper_not_applicable(inputs))
+
+
+def paper_not_applicable(inputs: Inputs) -> str:
+    """The note of a table whose paper columns are left out."""
+    return f"The paper's columns are left out: {not_paper_robot_reason(inputs.robot())}"
 
 
 def _tables() -> list[TableSpec]:

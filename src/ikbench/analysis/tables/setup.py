@@ -15,7 +15,14 @@ from ikbench.analysis.tables.compare import Key, Metric, compare
 from ikbench.analysis.tables.model import Table
 from ikbench.kinematics.pose import poses_from_config
 
-__all__ = ["dh_table", "hyperparameter_table", "poses_table", "matrix_text", "rotvec_angle_deg"]
+__all__ = [
+    "dh_table",
+    "chain_joint_table",
+    "hyperparameter_table",
+    "poses_table",
+    "matrix_text",
+    "rotvec_angle_deg",
+]
 
 
 def matrix_text(R, digits: int = 4) -> str:
@@ -32,8 +39,52 @@ def rotvec_angle_deg(ours, paper) -> float:
     return float(np.degrees((a.inv() * b).magnitude()))
 
 
+def chain_joint_table(inputs: Inputs, number: str) -> Table:
+    """Table 2 for a URDF robot: each movable joint of the chain, its type, axis, fixed origin
+    before it (position, m; rotation vector, deg) and limits (deg, or m for a prismatic one)."""
+    robot = inputs.robot()
+    records = []
+    for k, name in enumerate(robot.joint_names):
+        prismatic = bool(robot.prismatic[k])
+        scale = 1.0 if prismatic else 180.0 / np.pi
+        origin = robot.origins[k]
+        records.append(
+            {"joint": k + 1, "name": name, "type": "prismatic" if prismatic else "revolute",
+             "axis": robot.axes[k].tolist(), "xyz": origin[:3, 3].tolist(),
+             "rotvec": np.degrees(Rotation.from_matrix(origin[:3, :3]).as_rotvec()).tolist(),
+             "lower": float(robot.lower[k]) * scale, "upper": float(robot.upper[k]) * scale}
+        )  # fmt: skip
+    metrics = [
+        Metric("name", "URDF joint", "s", paper=False),
+        Metric("type", "type", "s", paper=False),
+        Metric("axis", "axis", "vec3", paper=False),
+        Metric("xyz", "origin p (m)", "vec4", paper=False),
+        Metric("rotvec", "origin axis-angle (deg)", "vec3", paper=False),
+        Metric("lower", "lower limit", "g4", paper=False),
+        Metric("upper", "upper limit", "g4", paper=False),
+    ]
+    frame, columns = compare(pd.DataFrame(records), None, [Key("joint", "i", "d")], metrics)
+    tip = robot.tip
+    return Table(
+        number,
+        f"{robot.name}: the joints of its URDF chain from {robot.base_link} to {robot.tip_link} "
+        "(fixed joints folded into the next joint's origin).",
+        frame,
+        columns,
+        notes=[
+            f"Source: {inputs.config['robot']['urdf']}. Origin: the fixed transform before the "
+            "joint (from the previous joint's frame); limits in deg (m for a prismatic joint). "
+            f"Tip transform after the last joint: p = {np.round(tip[:3, 3], 4).tolist()} m.",
+            "Not applicable: a DH table; this chain is read from its URDF.",
+        ],
+    )
+
+
 def dh_table(inputs: Inputs, number: str) -> Table:
-    """Table 2: our DH parameters (config) beside the paper's."""
+    """Table 2: our DH parameters (config) beside the paper's; a URDF robot's chain joints
+    (:func:`chain_joint_table`)."""
+    if "dh" not in inputs.config["robot"]:
+        return chain_joint_table(inputs, number)
     dh = inputs.config["robot"]["dh"]
     paper = load_paper()["robot"]
     n = len(dh["a"])

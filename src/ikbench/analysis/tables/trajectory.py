@@ -135,14 +135,16 @@ def trajectory_mse_table(inputs: Inputs, number: str) -> Table:
 def trajectory_joints_table(inputs: Inputs, number: str) -> Table:
     """Table 20: joint vectors (deg) of the representative run per waypoint (stacked)."""
     solver = load_paper()["report"]["trajectory_solver"]
-    ours = expand_q_deg(representative_run(inputs, solver))
+    n = inputs.robot().n_joints
+    ours = expand_q_deg(representative_run(inputs, solver), n=n)
     if ours.empty:
-        ours = pd.DataFrame(columns=["index"] + [f"q{i}" for i in range(1, 7)])
+        ours = pd.DataFrame(columns=["index"] + [f"q{i}" for i in range(1, n + 1)])
+    paper_q = load_paper()["trajectory"]["q_deg"] if inputs.paper_robot() else []
     paper = pd.DataFrame(
         [{"index": i + 1, **{f"q{j + 1}": v for j, v in enumerate(q)}}
-         for i, q in enumerate(load_paper()["trajectory"]["q_deg"])]
+         for i, q in enumerate(paper_q)], columns=["index"] + [f"q{j}" for j in range(1, n + 1)],
     )  # fmt: skip
-    frame, columns = compare(ours, paper, [Key("index", "Pose", "d")], joint_metrics())
+    frame, columns = compare(ours, paper, [Key("index", "Pose", "d")], joint_metrics(n))
     return Table(
         number,
         f"Joint vectors of {solver}'s representative trajectory run per waypoint (deg).",
