@@ -227,20 +227,27 @@ def _fingerprint_name(source: str, path: Path) -> str:
     return str(path).lstrip(os.sep)
 
 
+@functools.cache
+def _files_of(source: str) -> tuple[tuple[str, Path], ...]:
+    """(name, file) of each file of one robot source, found once per process (a xacro file is
+    expanded to find its includes; the Snakefile asks for every job of the DAG)."""
+    from ikbench.kinematics.chain import ChainError
+    from ikbench.kinematics.urdf_load import source_files
+
+    try:
+        files = source_files(source)
+    except ChainError:
+        return ()
+    return tuple((_fingerprint_name(source, path), path) for path in files)
+
+
 def robot_files(spec: Mapping) -> list[tuple[str, Path]]:
     """(name, file) of every file the robots of a job spec are read from
     (:func:`ikbench.kinematics.urdf_load.source_files`; name: see :func:`_fingerprint_name`).
     A source that does not resolve (a module not installed) names none: its job fails with
     the install hint."""
-    from ikbench.kinematics.chain import ChainError
-    from ikbench.kinematics.urdf_load import source_files
-
     found: dict[str, Path] = {}
     for source in dict.fromkeys(_robot_sources(spec)):
-        try:
-            files = source_files(source)
-        except ChainError:
-            continue
-        for path in files:
-            found.setdefault(_fingerprint_name(source, path), path)
+        for name, path in _files_of(source):
+            found.setdefault(name, path)
     return sorted(found.items())
