@@ -267,6 +267,8 @@ studies:
 # and are the same for every solver (paired); success rates and times depend on the machine.
 league:
   title: "IK-solver league: ikbench's solvers against TRAC-IK, least squares and the closed form"
+  # Every robot of the registry above whose file is at hand (null; or a list of its names).
+  robots: null
   time_limit_s: 0.005
   epsilon: 1.0e-5
   start: nominal
@@ -274,7 +276,7 @@ league:
   workspace_study: workspace
   pose_runs: 2
   random_queries: 10000
-  queries_per_shard: 5000
+  queries_per_shard: 10000
   # Per solver: `queries` random queries (default random_queries) and hyperparameter overrides.
   # The 5 ms-bound metaheuristics and hybrids get 1,000 random queries so that the whole league
   # stays within ~5 min on 2 cores; the paired tests use the queries common to the solvers.
@@ -285,6 +287,7 @@ league:
     LM-restarts: {}
     LM: {}
     Analytic: {}
+    ikpy: {queries: 200}  # ~100 ms per query: a subset
     PSO: {queries: 1000}
     GWO: {queries: 1000}
     GA: {queries: 1000}

@@ -149,9 +149,24 @@ studies:
     runs_per_shard: 2
     poses_per_shard: 2
 
-# The league made tiny (target `league`): 12 random queries for the peers, 4 for the others.
+# Two robots of the league: the study robot from its DH table and a 7-joint arm from its URDF.
+robots:
+  UR3:
+    dh:
+      a:     [0.0, -0.24365, -0.21325, 0.0, 0.0, 0.0]
+      alpha: [1.5707963267948966, 0.0, 0.0, 1.5707963267948966, -1.5707963267948966, 0.0]
+      d:     [0.1519, 0.0, 0.0, 0.11235, 0.08535, 0.0819]
+    home_deg: [0.0, -90.0, -90.0, -90.0, 90.0, 0.0]
+  iiwa14:  # KUKA LBR iiwa 14 R820, 7 joints
+    urdf: rtbdata:xacro/kuka_description/kuka_lbr_iiwa/urdf/lbr_iiwa_14_r820.urdf
+    base_link: base_link
+    tip_link: tool0
+
+# The league made tiny (target `league`): two robots, 12 random queries for the peers, 4 for the
+# others.
 league:
   title: "Tiny IK-solver league"
+  robots: [UR3, iiwa14]
   time_limit_s: 0.005
   epsilon: 1.0e-5
   start: nominal

@@ -9,6 +9,8 @@ import pandas as pd
 import pytest
 
 from ikbench.analysis.league import page, summary
+from ikbench.analysis.league import robots as by_robot
+from ikbench.kinematics.robots import load_robot
 from ikbench.runs import league_gather as gather
 from ikbench.runs import league_queries as queries
 from ikbench.runs import league_shard as run
@@ -25,17 +27,17 @@ def league_config(config):
     cfg["league"] = {
         "time_limit_s": 0.005, "epsilon": 1e-5, "start": "nominal", "poses": ["home"],
         "workspace_study": None, "pose_runs": 2, "random_queries": 6, "queries_per_shard": 4,
-        "solvers": {"LSQ-LM-jit": {}, "Analytic": {}, "GWO": {"queries": 2}},
+        "robots": ["UR3"], "solvers": {"LSQ-LM-jit": {}, "Analytic": {}, "GWO": {"queries": 2}},
     }  # fmt: skip
     return cfg
 
 
 def test_query_lists_and_shards(league_config):
-    assert spec.query_counts(league_config) == {"LSQ-LM-jit": 8, "Analytic": 8, "GWO": 4}
-    assert spec.shard_names(league_config, "LSQ-LM-jit") == ["0000", "0001"]
-    assert spec.shard_names(league_config, "GWO") == ["0000"]
-    assert spec.shard_spec(league_config, "LSQ-LM-jit", "0001")["queries"] == [4, 8]
-    gwo = spec.shard_spec(league_config, "GWO", "0000")
+    assert spec.query_counts(league_config, "UR3") == {"LSQ-LM-jit": 8, "Analytic": 8, "GWO": 4}
+    assert spec.shard_names(league_config, "UR3", "LSQ-LM-jit") == ["0000", "0001"]
+    assert spec.shard_names(league_config, "UR3", "GWO") == ["0000"]
+    assert spec.shard_spec(league_config, "UR3", "LSQ-LM-jit", "0001")["queries"] == [4, 8]
+    gwo = spec.shard_spec(league_config, "UR3", "GWO", "0000")
     assert gwo["budget"]["time_limit"] == 0.005 and gwo["hyperparameters"]["a_initial"] == 2.0
 
 
@@ -46,6 +48,8 @@ def test_query_lists_and_shards(league_config):
         ({"workspace_study": "missing"}, "league.workspace_study"),
         ({"solvers": {"LSQ-LM": {"hyperparameters": {"method": "dogbox"}}}}, "league.solvers"),
         ({"solvers": {"NOPE": {}}}, "league.solvers.NOPE"),
+        ({"robots": ["UR3", "R2D2"]}, "league.robots: unknown robot 'R2D2'"),
+        ({"robots": ["iiwa14"]}, "league.solvers.Analytic: no league robot has a closed form"),
     ],
 )
 def test_bad_league_entries_name_the_key(league_config, change, key):
@@ -55,7 +59,7 @@ def test_bad_league_entries_name_the_key(league_config, change, key):
 
 
 def test_random_queries_are_reachable_targets_and_extend_a_shorter_set(league_config, ur3):
-    table = queries.build_queries(spec.queries_spec(league_config))
+    table = queries.build_queries(spec.queries_spec(league_config, "UR3"))
     assert list(table["set"]) == ["paper"] * 2 + ["random"] * 6
     assert list(table["run"][:2]) == [0, 1] and table["pose"][2] == "r00000"
     seed = league_config["protocol"]["master_seed"]
@@ -68,7 +72,7 @@ def test_random_queries_are_reachable_targets_and_extend_a_shorter_set(league_co
                                       q)  # fmt: skip
     league_config["league"]["random_queries"] = 3
     league_config["league"]["solvers"] = {"Analytic": {}}
-    shorter = queries.build_queries(spec.queries_spec(league_config))
+    shorter = queries.build_queries(spec.queries_spec(league_config, "UR3"))
     pd.testing.assert_frame_equal(shorter, table.iloc[:5])
 
 
@@ -91,12 +95,12 @@ class Spy:
 def test_queries_are_paired_across_solvers(league_config, monkeypatch):
     """Every solver gets the same targets, the same start and the same random stream per
     query: the rows of two solvers line up query by query."""
-    table = queries.build_queries(spec.queries_spec(league_config))
+    table = queries.build_queries(spec.queries_spec(league_config, "UR3"))
     monkeypatch.setattr(run, "get_solver", lambda name: Spy())
     seen = {}
     for solver in ("LSQ-LM-jit", "GWO"):
         Spy.seen = []
-        shard = spec.shard_spec(league_config, solver, "0000")
+        shard = spec.shard_spec(league_config, "UR3", solver, "0000")
         frame = run.solve_queries(shard, table)
         seen[solver] = Spy.seen[1:]  # the first call is the untimed warm-up solve
         assert list(frame["query"]) == list(range(4))
@@ -104,24 +108,28 @@ def test_queries_are_paired_across_solvers(league_config, monkeypatch):
         np.testing.assert_array_equal(a[0], b[0])
         np.testing.assert_array_equal(a[1], np.zeros((1, 6)))  # nominal: midway in +-pi
         assert a[2] == b[2] and a[3] == b[3] == 0.005
-    first = seeding.run_generator(league_config["protocol"]["master_seed"], "league:home", 0)
+    first = seeding.run_generator(league_config["protocol"]["master_seed"], "league:UR3:home", 0)
     assert seen["GWO"][0][2] == first.random()
 
 
 def test_shards_solve_and_gather(league_config):
-    table = queries.build_queries(spec.queries_spec(league_config))
-    frames = [run.solve_queries(spec.shard_spec(league_config, s, k), table)
+    table = queries.build_queries(spec.queries_spec(league_config, "UR3"))
+    frames = [run.solve_queries(spec.shard_spec(league_config, "UR3", s, k), table)
               for s in ("LSQ-LM-jit", "Analytic") for k in ("0000", "0001")]  # fmt: skip
     assert all(list(f.columns) == run.RUN_COLUMNS for f in frames)
     analytic = frames[2]
     assert analytic["success"].all() and (analytic["position_error_m"] < 1e-9).all()
     assert list(analytic["stop_reason"]) == ["tolerance"] * 4
     assert frames[0]["evaluations"].notna().all()
-    gathered = gather.gather({"query_counts": {"LSQ-LM-jit": 8, "Analytic": 8}},
-                          [_write(f, i) for i, f in enumerate(frames)])  # fmt: skip
+    assert (frames[0]["robot"] == "UR3").all()
+    counts = {"UR3": {"LSQ-LM-jit": 8, "Analytic": 8}}
+    gathered = gather.gather({"query_counts": counts},
+                             [_write(f, i) for i, f in enumerate(frames)])  # fmt: skip
     assert len(gathered) == 16
-    with pytest.raises(ValueError, match="expected queries 0..7"):
-        gather.gather({"query_counts": {"Analytic": 8}}, [_write(frames[2], 9)])
+    with pytest.raises(ValueError, match="Analytic on UR3: expected queries 0..7"):
+        gather.gather({"query_counts": {"UR3": {"Analytic": 8}}}, [_write(frames[2], 9)])
+    with pytest.raises(ValueError, match="UR3: unexpected solvers"):
+        gather.gather({"query_counts": {"UR3": {"Analytic": 4}}}, [_write(frames[0], 10)])
 
 
 _TMP: list = []
@@ -178,6 +186,7 @@ def synthetic_runs() -> pd.DataFrame:
     frame["orientation_error_rad"] = 1e-8
     frame["f_pose"] = 0.0
     frame["search_s"] = 0.25 * frame["time_s"]
+    frame["robot"] = "UR3"
     return frame  # fmt: skip
 
 
@@ -229,15 +238,98 @@ def test_goal_compares_with_the_reference_median():
 
 def test_page_is_written(tmp_path):
     runs = synthetic_runs().replace({"solver": {"A": "TRAC-IK"}})
-    league_spec = {"title": "League", "solvers": ["TRAC-IK", "B"], "random_counts":
+    league_spec = {"title": "League", "robots": ["UR3"], "solvers": ["TRAC-IK", "B"],
+                   "random_counts":
                    {"TRAC-IK": 4, "B": 6}, "time_limit_s": 0.005, "epsilon": 1e-5,
                    "start": "nominal", "alpha": 0.05, "zero_method": "wilcox"}  # fmt: skip
     html = tmp_path / "league.html"
     page.write_league(league_spec, runs, str(tmp_path), str(html))
     text = html.read_text()
     assert "<h1>League</h1>" in text and "data:image/png;base64," in text
-    assert "Goal not met in this run" in text and "depend on the machine" in text
-    assert "TRAC-IK 4, B 6" in text
-    for name in ("league_table", "goal", "friedman", "ranks", "wilcoxon"):
+    assert "Goal not met on any robot in this run" in text and "depend on the machine" in text
+    assert "TRAC-IK 4, B 6" in text and "tag v1.5.1" in text  # the published numbers' source
+    published = pd.read_csv(tmp_path / "published.csv")
+    assert list(published["robot"]) == ["UR3"] and published["published_success"][0] == 0.986
+    for name in ("league_table", "robots_table", "goal", "friedman", "ranks", "wilcoxon"):
         assert (tmp_path / f"{name}.csv").is_file()
     assert (tmp_path / "league_ecdf.png").stat().st_size > 10_000
+
+
+# ---------------------------------------------------------------------------- robots
+def test_robots_get_their_own_queries_and_solvers(league_config):
+    """The study robot gets the configured poses, another robot random queries only; the floor
+    runs only where a closed form exists; a robot's random stream depends on its name only."""
+    league_config["league"]["robots"] = ["iiwa14", "UR3"]
+    assert spec.league_robots(league_config) == ["iiwa14", "UR3"]
+    assert spec.query_counts(league_config, "iiwa14") == {"LSQ-LM-jit": 6, "GWO": 2}
+    assert spec.query_counts(league_config, "UR3") == {"LSQ-LM-jit": 8, "Analytic": 8, "GWO": 4}
+    assert spec.gather_spec(league_config)["query_counts"]["iiwa14"] == {"LSQ-LM-jit": 6, "GWO": 2}
+    iiwa = queries.build_queries(spec.queries_spec(league_config, "iiwa14"))
+    assert list(iiwa["set"]) == ["random"] * 6 and len(iiwa["q_true"][0]) == 7
+    robot = load_robot(spec.robot_section(league_config, "iiwa14"))
+    seed = league_config["protocol"]["master_seed"]
+    rng = seeding.run_generator(seed, "league/iiwa14/random", 3)
+    expected = robot.lower + (robot.upper - robot.lower) * rng.random(7)
+    np.testing.assert_array_equal(np.asarray(iiwa["q_true"][3]), expected)
+    np.testing.assert_array_equal(np.asarray(iiwa["position"][3]), robot.fk(expected)[:3, 3])
+    league_config["league"]["robots"] = ["UR3", "iiwa14"]  # the order changes no query
+    again = queries.build_queries(spec.queries_spec(league_config, "iiwa14"))
+    pd.testing.assert_frame_equal(again, iiwa)
+    assert spec.robot_files(league_config, "UR3") == []
+    (path,) = spec.robot_files(league_config, "iiwa14")
+    assert path.endswith("lbr_iiwa_14_r820.urdf")
+
+
+def test_null_robots_are_every_registry_entry_at_hand(league_config, monkeypatch):
+    league_config["league"]["robots"] = None
+    assert spec.league_robots(league_config) == list(league_config["robots"])
+    league_config["robots"]["arm"] = {"urdf": "nosuchmodule:arm.urdf", "base_link": "a",
+                                      "tip_link": "b"}  # fmt: skip
+    assert "arm" not in spec.league_robots(league_config)
+
+
+def _random_rows(robot, solver, ms, ok):
+    return pd.DataFrame({"robot": robot, "solver": solver, "set": "random",
+                         "time_s": np.asarray(ms) * 1e-3, "success": ok})  # fmt: skip
+
+
+def test_random_table_and_pivot_per_robot():
+    runs = pd.concat([
+        _random_rows("UR3", "TRAC-IK", [1.0, 2.0, 9.0], [True, True, False]),
+        _random_rows("UR3", "LSQ-LM-jit", [0.1, 0.2, 0.3], [True, True, True]),
+        _random_rows("iiwa14", "TRAC-IK", [4.0, 6.0], [True, True]),
+        pd.DataFrame({"robot": ["UR3"], "solver": ["TRAC-IK"], "set": ["paper"],
+                      "time_s": [1.0], "success": [False]}),  # not a random query
+    ], ignore_index=True)  # fmt: skip
+    table = by_robot.random_table(runs, ["iiwa14", "UR3"], ["TRAC-IK", "LSQ-LM-jit"])
+    assert list(zip(table["robot"], table["solver"], strict=True)) == [
+        ("iiwa14", "TRAC-IK"), ("UR3", "TRAC-IK"), ("UR3", "LSQ-LM-jit")]  # fmt: skip
+    ur3 = table.iloc[1]
+    assert ur3["queries"] == 3 and ur3["success_rate"] == pytest.approx(2 / 3)
+    assert ur3["time_mean_ms"] == pytest.approx(4.0) and ur3["time_median_ms"] == 2.0
+    assert ur3["time_p99_ms"] == pytest.approx(np.quantile([1.0, 2.0, 9.0], 0.99))
+    wide = by_robot.pivot(table, "time_median_ms", ["UR3", "iiwa14"], ["TRAC-IK", "LSQ-LM-jit"])
+    assert list(wide.columns) == ["robot", "TRAC-IK", "LSQ-LM-jit"]
+    assert wide["TRAC-IK"].tolist() == [2.0, 5.0]
+    assert wide["LSQ-LM-jit"].iloc[0] == pytest.approx(0.2) and np.isnan(wide["LSQ-LM-jit"][1])
+
+
+def test_published_numbers_join_our_robots():
+    table = pd.DataFrame({
+        "robot": ["UR3", "UR3", "UR3", "kr16"],
+        "solver": ["TRAC-IK", "LSQ-LM-jit", "LM", "TRAC-IK"],
+        "queries": 10, "success_rate": [0.99, 1.0, 0.999, 1.0],
+        "time_mean_ms": [0.9, 0.3, 0.2, 1.0], "time_median_ms": [0.5, 0.1, 0.05, 1.0],
+        "time_p99_ms": 5.0,
+    })  # fmt: skip
+    published = by_robot.load_published()
+    assert published["robots"]["iiwa14"] == {"chain": "KUKA LBR iiwa 14 R820", "dofs": 7,
+                                             "success": 0.9992, "mean_ms": 0.28}  # fmt: skip
+    joined = by_robot.published_comparison(table, published["robots"], "TRAC-IK",
+                                           ["LSQ-LM-jit", "LM"], 0.9995)  # fmt: skip
+    assert list(joined["robot"]) == ["UR3"]  # kr16 is not in TRAC-IK's evaluation
+    row = joined.iloc[0]
+    assert row["published_success"] == 0.986 and row["published_mean_ms"] == 0.45
+    assert row["reference_mean_ms"] == 0.9 and row["machine_ratio"] == pytest.approx(2.0)
+    # LM misses 99.95 % success, so the best is LSQ-LM-jit although LM is faster
+    assert row["best"] == "LSQ-LM-jit" and row["best_to_reference"] == pytest.approx(1 / 3)

@@ -124,6 +124,7 @@ def trajectory_parts(wildcards):
 
 # ------------------------------------------------------------------------------ league
 LEAGUE = league_spec.ROOT
+LEAGUE_ROBOTS = league_spec.league_robots(config)
 LEAGUE_SOLVERS = league_spec.league_solvers(config)
 # Every league job claims two cores (capped by -c): the timed solvers never share the machine
 # with another league job (TRAC-IK runs two threads per query, KDL and SQP, itself), and the
@@ -133,10 +134,16 @@ LEAGUE_THREADS = 2
 
 def league_shards(wildcards):
     return [
-        f"{LEAGUE}/shards/{solver}/{shard}.parquet"
-        for solver in LEAGUE_SOLVERS
-        for shard in league_spec.shard_names(config, solver)
+        f"{LEAGUE}/{robot}/shards/{solver}/{shard}.parquet"
+        for robot in LEAGUE_ROBOTS
+        for solver in league_spec.robot_solvers(config, robot)
+        for shard in league_spec.shard_names(config, robot, solver)
     ]
+
+
+def league_robot_file(wildcards):
+    """The robot's URDF or xacro file (none for a DH table): editing it reruns its jobs."""
+    return league_spec.robot_files(config, wildcards.robot)
 
 
 # ------------------------------------------------------------------------------ integrity
@@ -180,7 +187,8 @@ if workflow.is_main_process and not ANOTHER_RUN:
     _trajectory = [f"{PAPER_ROOT}/trajectory/{s}.parquet" for s in TRAJECTORY_SOLVERS]
     _plans.append(("paper", ikshards.plan_rebuild_files(
         _trajectory + [f"{PAPER_ROOT}/trajectory.parquet"])))  # fmt: skip
-    _league = [f"{LEAGUE}/queries.parquet", *league_shards(None), f"{LEAGUE}/runs.parquet"]
+    _league = [f"{LEAGUE}/{robot}/queries.parquet" for robot in LEAGUE_ROBOTS]
+    _league += [*league_shards(None), f"{LEAGUE}/runs.parquet"]
     _plans.append(("league", ikshards.plan_rebuild_files(_league)))
     for _group, _plan in _plans:
         for _line in _plan.messages:

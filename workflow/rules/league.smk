@@ -1,19 +1,22 @@
 # The IK-solver league (config key `league`): `snakemake -c2 league` -> report/league.html.
 # Rules only wire files to the league's jobs; every spec comes from ikbench.setup.league_spec.
-#   results/league/queries.parquet                 the paired queries (rule league_queries)
-#   results/league/shards/{solver}/{shard}.parquet one job: a solver on a range of queries
-#   results/league/runs.parquet                    all shards (rule league_gather)
-#   results/league/*.csv, league_ecdf.png          tables and figure; report/league.html
+#   results/league/{robot}/queries.parquet                 the robot's paired queries
+#   results/league/{robot}/shards/{solver}/{shard}.parquet one job: a solver on a range of them
+#   results/league/runs.parquet                            every robot's shards (robot column)
+#   results/league/*.csv, league_ecdf.png                  tables and figure; report/league.html
 
 
 rule league_queries:
-    """The paired queries: paper poses, the workspace set and the random configurations."""
+    """A robot's paired queries: paper poses, the workspace set (study robot), random ones."""
     input:
+        robot_file=league_robot_file,
         src=code_inputs("league_queries"),
     output:
-        queries=f"{LEAGUE}/queries.parquet",
+        queries=f"{LEAGUE}/{{robot}}/queries.parquet",
     log:
-        f"{LEAGUE}/logs/queries.log",
+        f"{LEAGUE}/logs/{{robot}}/queries.log",
+    wildcard_constraints:
+        robot=ikspec.name_regex(LEAGUE_ROBOTS),
     params:
         spec=job_spec("league_queries"),
     script:
@@ -23,16 +26,18 @@ rule league_queries:
 rule league_shard:
     """One solver on queries [k * queries_per_shard, (k + 1) * queries_per_shard) of its list."""
     input:
-        queries=f"{LEAGUE}/queries.parquet",
+        queries=f"{LEAGUE}/{{robot}}/queries.parquet",
+        robot_file=league_robot_file,
         compiled=COMPILED,
         src=code_inputs("league_shard", "league_solver"),
     output:
-        shard=f"{LEAGUE}/shards/{{league_solver}}/{{shard}}.parquet",
+        shard=f"{LEAGUE}/{{robot}}/shards/{{league_solver}}/{{shard}}.parquet",
     log:
-        f"{LEAGUE}/logs/shards/{{league_solver}}/{{shard}}.log",
+        f"{LEAGUE}/logs/{{robot}}/shards/{{league_solver}}/{{shard}}.log",
     benchmark:
-        f"{LEAGUE}/benchmarks/shards/{{league_solver}}/{{shard}}.tsv"
+        f"{LEAGUE}/benchmarks/{{robot}}/shards/{{league_solver}}/{{shard}}.tsv"
     wildcard_constraints:
+        robot=ikspec.name_regex(LEAGUE_ROBOTS),
         league_solver=ikspec.name_regex(LEAGUE_SOLVERS),
     threads: LEAGUE_THREADS
     params:
@@ -42,7 +47,7 @@ rule league_shard:
 
 
 rule league_gather:
-    """results/league/runs.parquet: every shard, checked complete."""
+    """results/league/runs.parquet: every robot's shards, checked complete."""
     input:
         shards=league_shards,
         src=code_inputs("league_gather"),
@@ -57,7 +62,7 @@ rule league_gather:
 
 
 rule league_page:
-    """League table, goal check, paired tests, ECDF figure and report/league.html."""
+    """League tables per robot, goal check, paired tests, ECDF figure and report/league.html."""
     input:
         runs=f"{LEAGUE}/runs.parquet",
         src=code_inputs("league_page"),

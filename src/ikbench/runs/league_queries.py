@@ -1,10 +1,12 @@
 """The league's query table: every target pose, in the order of :mod:`ikbench.setup.league_spec`.
 
-Sets: "paper" (configured poses, ``pose_runs`` runs each), "workspace" (a generated study's pose
-set, :func:`ikbench.runs.pose_sets.build_pose_set`, ``pose_runs`` runs each) and "random": query i
-is ``q_i ~ U(lower, upper)`` drawn from ``seeding.run_generator(master_seed, "league/random", i)``
-and the target FK(q_i) (reachable by construction; pose name r00000, ...). A query's own draw
-depends on i only, so a longer random set extends a shorter one. Columns: ``set``, ``pose``,
+One table per robot. Sets: "paper" (configured poses, ``pose_runs`` runs each), "workspace" (a
+generated study's pose set, :func:`ikbench.runs.pose_sets.build_pose_set`, ``pose_runs`` runs
+each) and "random": query i is ``q_i ~ U(lower, upper)`` drawn from
+``seeding.run_generator(master_seed, "league/<robot name>/random", i)`` and the target FK(q_i)
+(reachable by construction; pose name r00000, ...). A query's own draw depends on the robot's
+name and i only (not on the order or number of robots), so a longer random set extends a
+shorter one. Columns: ``set``, ``pose``,
 ``run``, ``position`` (3,), ``rotation`` (9,) row-major, ``q_true`` (n,) rad (empty for the
 configured and workspace poses). Solvers never see ``q_true``.
 """
@@ -16,25 +18,31 @@ from collections.abc import Mapping
 import numpy as np
 import pandas as pd
 
+from ikbench.kinematics.chain import Chain
 from ikbench.kinematics.pose import Pose, poses_from_config
 from ikbench.kinematics.robot import DHRobot
 from ikbench.kinematics.robots import load_robot
 from ikbench.runs import seeding
 
 __all__ = [
-    "RANDOM", "PAPER_SET", "WORKSPACE_SET", "QUERY_COLUMNS", "random_configuration",
+    "RANDOM", "PAPER_SET", "WORKSPACE_SET", "QUERY_COLUMNS", "random_key", "random_configuration",
     "build_queries", "query_poses",
 ]  # fmt: skip
 
 RANDOM, PAPER_SET, WORKSPACE_SET = "random", "paper", "workspace"
 
 QUERY_COLUMNS = ["set", "pose", "run", "position", "rotation", "q_true"]
-RANDOM_KEY = "league/random"
 
 
-def random_configuration(robot: DHRobot, master_seed: int, i: int) -> np.ndarray:
-    """q_i (n,) rad, uniform within the joint limits, from its own stream."""
-    rng = seeding.run_generator(master_seed, RANDOM_KEY, i)
+def random_key(robot_name: str) -> str:
+    """The stream name of a robot's random queries."""
+    return f"league/{robot_name}/random"
+
+
+def random_configuration(robot: DHRobot | Chain, master_seed: int, i: int) -> np.ndarray:
+    """q_i (n,) rad, uniform within the joint limits, from its own stream (keyed by the robot's
+    name)."""
+    rng = seeding.run_generator(master_seed, random_key(str(robot.name)), i)
     lower, upper = np.asarray(robot.lower), np.asarray(robot.upper)
     return lower + (upper - lower) * rng.random(robot.n_joints)
 

@@ -3,23 +3,23 @@
 Every query is solved from the league's start configuration (``start``: "nominal" = midway
 between the joint limits, TRAC-IK's protocol, or "home"), passed as ``initial_points`` (the
 warm start of :mod:`ikbench.solvers.base`), under ``Budget(time_limit=time_limit_s)``, with the
-generator ``seeding.run_generator(master_seed, "league:" + pose, run)`` (the same for every
-solver: paired queries, common random numbers). A solver with an ``epsilon`` hyperparameter
-(TRAC-IK, LSQ-LM, LSQ-LM-jit, LM-restarts) stops at the league's ``epsilon`` unless its entry
-sets another. Python's garbage collector is paused during each solve (it runs between
-queries), so that a collection of the process's heap is never charged to a solver. Success is
-judged here, the same way for every solver: both per-axis errors
+generator ``seeding.run_generator(master_seed, "league:<robot>:<pose>", run)`` (the same for
+every solver on that robot: paired queries, common random numbers). A solver with an
+``epsilon`` hyperparameter (TRAC-IK, LSQ-LM, LSQ-LM-jit, LM-restarts) stops at the league's
+``epsilon`` unless its entry sets another. Python's garbage collector is paused during each
+solve (it runs between queries), so that a collection of the process's heap is never charged to
+a solver. Success is judged here, the same way for every solver: both per-axis errors
 (:func:`ikbench.kinematics.pose_error.axis_errors`) of the answer <= ``epsilon``.
 
-Row columns (:data:`RUN_COLUMNS`): solver, set, pose, run, query (index in the solver's list),
-success, time_s (wall time of the whole ``solver.solve`` call), search_s (the search alone, as
-the solver reports it), evaluations (NaN where the solver does not count them), iterations,
-stop_reason, position_error_m, orientation_error_rad (per-axis maxima), f_pose, load_1min (the
-machine's 1-minute load average when the shard started: times depend on it), and how usable the
-answer q is on a redundant arm (where a pose has infinitely many solutions): start_distance (the
-Euclidean norm of q - q_start, rad; m for prismatic joints) and centre_distance (the largest
-|q_i - c_i| / h_i over the joints, c the joint-limit centre and h the half range: 0 at the
-centre, 1 on a limit).
+Row columns (:data:`RUN_COLUMNS`): robot (its registry name), solver, set, pose, run, query
+(index in the solver's list), success, time_s (wall time of the whole ``solver.solve`` call),
+search_s (the search alone, as the solver reports it), evaluations (NaN where the solver does
+not count them), iterations, stop_reason, position_error_m, orientation_error_rad (per-axis
+maxima), f_pose, load_1min (the machine's 1-minute load average when the shard started: times
+depend on it), and how usable the answer q is on a redundant arm (where a pose has infinitely
+many solutions): start_distance (the Euclidean norm of q - q_start, rad; m for prismatic
+joints) and centre_distance (the largest |q_i - c_i| / h_i over the joints, c the joint-limit
+centre and h the half range: 0 at the centre, 1 on a limit).
 
 The jobs: :mod:`ikbench.jobs.league_queries`, :mod:`ikbench.jobs.league_shard` and
 :mod:`ikbench.jobs.league_gather`.
@@ -49,9 +49,9 @@ __all__ = ["RUN_COLUMNS", "solver_queries", "solve_queries"]
 log = logging.getLogger("ikbench.analysis.league")
 
 RUN_COLUMNS = [
-    "solver", "set", "pose", "run", "query", "success", "time_s", "search_s", "evaluations",
-    "iterations", "stop_reason", "position_error_m", "orientation_error_rad", "f_pose", "load_1min",
-    "start_distance", "centre_distance",
+    "robot", "solver", "set", "pose", "run", "query", "success", "time_s", "search_s",
+    "evaluations", "iterations", "stop_reason", "position_error_m", "orientation_error_rad",
+    "f_pose", "load_1min", "start_distance", "centre_distance",
 ]  # fmt: skip
 
 
@@ -100,7 +100,8 @@ def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0)
                          initial_points=q_start)  # fmt: skip
             gc.collect()
             gc.freeze()  # the modules' objects: never scanned again
-        rng = seeding.run_generator(int(spec["master_seed"]), f"league:{row.pose}", int(row.run))
+        key = f"league:{robot.name}:{row.pose}"
+        rng = seeding.run_generator(int(spec["master_seed"]), key, int(row.run))
         gc.disable()
         try:
             result = solver.solve(problem, hp, budget, rng, initial_points=q_start)
@@ -110,8 +111,8 @@ def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0)
         counted = result.info.get("evaluations_counted", True)
         from_start, from_centre = solution_distances(result.q, q_start, robot.lower, robot.upper)
         rows.append({
-            "solver": solver.name, "set": row.set, "pose": row.pose, "run": int(row.run),
-            "query": start + k,
+            "robot": str(robot.name), "solver": solver.name, "set": row.set, "pose": row.pose,
+            "run": int(row.run), "query": start + k,
             "success": bool(position <= epsilon and orientation <= epsilon),
             "time_s": float(result.time_s), "search_s": float(result.search_s),
             "evaluations": float(result.evaluations) if counted else math.nan,

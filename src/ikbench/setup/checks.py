@@ -32,7 +32,14 @@ from collections.abc import Iterable, Mapping
 from ikbench.setup.config import ConfigError, load_yaml, validate_config
 from ikbench.setup.hypotheses import PREFIX, hypothesis_names, hypothesis_study
 from ikbench.setup.jobspecs import tune_spec
-from ikbench.setup.league_spec import league_hyperparameters, league_section, league_solvers
+from ikbench.setup.league_spec import (
+    FLOOR,
+    has_closed_form,
+    league_hyperparameters,
+    league_robots,
+    league_section,
+    league_solvers,
+)
 from ikbench.setup.studies import (
     PAPER,
     RESERVED_NAMES,
@@ -418,22 +425,21 @@ def check_league(cfg: Mapping) -> None:
             get_solver(solver).resolve(league_hyperparameters(cfg, solver))
         except ValueError as exc:
             raise ConfigError(f"config key league.solvers.{solver}: {exc}") from None
-    if "Analytic" in league_solvers(cfg):
-        _check_closed_form(cfg)
-
-
-def _check_closed_form(cfg: Mapping) -> None:
-    """The Analytic floor needs a robot with the UR closed form (a DH table of UR structure)."""
-    from ikbench.kinematics.analytic import NotAnalyticError, ur_geometry
-    from ikbench.kinematics.robots import load_robot
-
-    try:
-        ur_geometry(load_robot(cfg["robot"]))
-    except NotAnalyticError as exc:
+    registry = cfg.get("robots") or {}
+    for robot in section["robots"] or []:
+        if robot not in registry:
+            raise ConfigError(
+                f"config key league.robots: unknown robot {robot!r} (the robots registry has "
+                f"{', '.join(registry) or 'no entries'})"
+            )
+    robots = league_robots(cfg)
+    if not robots:
+        raise ConfigError("config key league.robots: no robot of the robots registry is at hand")
+    if FLOOR in league_solvers(cfg) and not any(has_closed_form(cfg, r) for r in robots):
         raise ConfigError(
-            f"config key league.solvers.Analytic: no closed form for this robot ({exc}); "
-            "remove Analytic from the league"
-        ) from None
+            f"config key league.solvers.{FLOOR}: no league robot has a closed form (a DH table "
+            f"of UR structure); remove {FLOOR} from the league"
+        )
 
 
 # ---------------------------------------------------------------------------- all

@@ -1,16 +1,24 @@
 """The league's settings and job specs from the config's ``league`` section.
 
-Queries, in this order for every solver (so shard k of two solvers holds the same queries up to
-the shorter list): the configured ``poses`` x ``pose_runs`` runs, the pose set of the study
-named by ``workspace_study`` x ``pose_runs`` runs (none if null), then the first ``queries`` of
-the random set (per solver; default ``random_queries``). Shard k holds queries
-[k * queries_per_shard, (k + 1) * queries_per_shard) of that list. The config must be validated
-(the schema's defaults of ``league`` are read, never repeated here).
+Robots: ``league.robots`` names entries of the top-level ``robots:`` registry (null: every
+entry whose file is at hand, i.e. not inside a module that is not installed; registry order).
+Every robot runs every league solver except the closed-form floor (``Analytic``), which runs
+only on a robot written as a DH table of UR structure (:func:`has_closed_form`).
+
+Queries of one robot, in this order for every solver (so shard k of two solvers holds the same
+queries up to the shorter list): on the study robot only (the registry entry named like
+``robot.name``: the configured poses belong to it), the configured ``poses`` x ``pose_runs``
+runs and the pose set of the study named by ``workspace_study`` x ``pose_runs`` runs (none if
+null); then, on every robot, the first ``queries`` of the robot's random set (per solver;
+default ``random_queries``). Shard k holds queries [k * queries_per_shard, (k + 1) *
+queries_per_shard) of that list. The config must be validated (the schema's defaults of
+``league`` are read, never repeated here).
 """
 
 from __future__ import annotations
 
 import copy
+import importlib.util
 from collections.abc import Mapping
 
 from ikbench.setup.jobspecs import poses_spec
@@ -19,12 +27,19 @@ from ikbench.solvers.registry import LM
 
 __all__ = [
     "ROOT",
+    "FLOOR",
     "league_section",
+    "league_robots",
+    "robot_section",
+    "robot_files",
+    "has_closed_form",
     "league_solvers",
+    "robot_solvers",
     "league_hyperparameters",
     "random_counts",
     "query_counts",
     "shard_names",
+    "robot_root",
     "queries_spec",
     "shard_spec",
     "gather_spec",
@@ -32,6 +47,7 @@ __all__ = [
 ]
 
 ROOT = "results/league"
+FLOOR = "Analytic"  # the closed form: runs only where one exists
 
 
 def _master_seed(cfg: Mapping) -> int:
@@ -43,13 +59,68 @@ def league_section(cfg: Mapping) -> dict:
     return dict(cfg["league"])
 
 
+def _available(entry: Mapping) -> bool:
+    """Whether a registry entry's file is at hand (a ``MODULE:path`` URDF needs its module)."""
+    module, sep, _ = str(entry.get("urdf", "")).partition(":")
+    return not (sep and module.isidentifier() and importlib.util.find_spec(module) is None)
+
+
+def league_robots(cfg: Mapping) -> list[str]:
+    """The league's robots: ``league.robots``, or (null) every available registry entry."""
+    named = league_section(cfg)["robots"]
+    registry = cfg.get("robots") or {}
+    if named is not None:
+        return list(named)
+    return [name for name, entry in registry.items() if _available(entry)]
+
+
+def robot_section(cfg: Mapping, robot: str) -> dict:
+    """The registry entry of ``robot`` as a robot section (its name set to the key)."""
+    return {**copy.deepcopy(dict(cfg["robots"][robot])), "name": robot}
+
+
+def robot_files(cfg: Mapping, robot: str) -> list[str]:
+    """The robot's description file as a job input (:func:`ikbench.setup.code_inputs.robot_files`:
+    none for a DH table)."""
+    from ikbench.setup.code_inputs import robot_files as files
+
+    return files(robot_section(cfg, robot))
+
+
+def has_closed_form(cfg: Mapping, robot: str) -> bool:
+    """Whether the robot is a DH table of UR structure (the closed form of kinematics.analytic);
+    a URDF robot never is (its chain is not matched against the UR structure)."""
+    from ikbench.kinematics.analytic import NotAnalyticError, ur_geometry
+    from ikbench.kinematics.robots import load_robot
+
+    section = robot_section(cfg, robot)
+    if "dh" not in section:
+        return False
+    try:
+        ur_geometry(load_robot(section))
+    except NotAnalyticError:
+        return False
+    return True
+
+
 def league_solvers(cfg: Mapping) -> list[str]:
     """Solver names in config order."""
     return list(league_section(cfg)["solvers"])
 
 
+def robot_solvers(cfg: Mapping, robot: str) -> list[str]:
+    """The solvers that run on ``robot``: every league solver, the floor only with a closed
+    form."""
+    closed = has_closed_form(cfg, robot)
+    return [s for s in league_solvers(cfg) if s != FLOOR or closed]
+
+
+def _is_study_robot(cfg: Mapping, robot: str) -> bool:
+    return robot == cfg["robot"].get("name")
+
+
 def random_counts(cfg: Mapping) -> dict[str, int]:
-    """Solver -> number of random queries it solves."""
+    """Solver -> number of random queries it solves (on every robot)."""
     section = league_section(cfg)
     default = int(section["random_queries"])
     return {
@@ -58,7 +129,9 @@ def random_counts(cfg: Mapping) -> dict[str, int]:
     }
 
 
-def _pose_queries(cfg: Mapping) -> int:
+def _pose_queries(cfg: Mapping, robot: str) -> int:
+    if not _is_study_robot(cfg, robot):
+        return 0
     section = league_section(cfg)
     count = len(section["poses"])
     workspace = section["workspace_study"]
@@ -67,26 +140,34 @@ def _pose_queries(cfg: Mapping) -> int:
     return count * int(section["pose_runs"])
 
 
-def query_counts(cfg: Mapping) -> dict[str, int]:
-    """Solver -> total number of queries (pose queries + its random queries)."""
-    fixed = _pose_queries(cfg)
-    return {name: fixed + n for name, n in random_counts(cfg).items()}
+def query_counts(cfg: Mapping, robot: str) -> dict[str, int]:
+    """Solver -> total number of queries on ``robot`` (pose queries + its random queries)."""
+    fixed = _pose_queries(cfg, robot)
+    counts = random_counts(cfg)
+    return {name: fixed + counts[name] for name in robot_solvers(cfg, robot)}
 
 
-def shard_names(cfg: Mapping, solver: str) -> list[str]:
+def shard_names(cfg: Mapping, robot: str, solver: str) -> list[str]:
     size = int(league_section(cfg)["queries_per_shard"])
-    n = query_counts(cfg)[solver]
+    n = query_counts(cfg, robot)[solver]
     return [shard_name(k) for k in range(-(-n // size))]
 
 
-def queries_spec(cfg: Mapping) -> dict:
-    """What the query table depends on: robot, poses, workspace set, random count, seed."""
+def robot_root(robot: str) -> str:
+    """The folder of one robot's queries and shards."""
+    return f"{ROOT}/{robot}"
+
+
+def queries_spec(cfg: Mapping, robot: str) -> dict:
+    """What the robot's query table depends on: robot, poses, workspace set, random count,
+    seed."""
     section = league_section(cfg)
-    workspace = section["workspace_study"]
+    workspace = section["workspace_study"] if _is_study_robot(cfg, robot) else None
+    poses = section["poses"] if _is_study_robot(cfg, robot) else []
     return {
-        "robot": copy.deepcopy(dict(cfg["robot"])),
+        "robot": robot_section(cfg, robot),
         "master_seed": _master_seed(cfg),
-        "poses": {p: copy.deepcopy(cfg["poses"][p]) for p in section["poses"]},
+        "poses": {p: copy.deepcopy(cfg["poses"][p]) for p in poses},
         "workspace": None if workspace is None else poses_spec(cfg, workspace),
         "pose_runs": int(section["pose_runs"]),
         "random_queries": max(random_counts(cfg).values(), default=0),
@@ -104,18 +185,18 @@ def league_hyperparameters(cfg: Mapping, solver: str) -> dict:
     return {**base, **(entry.get("hyperparameters") or {})}
 
 
-def shard_spec(cfg: Mapping, solver: str, shard: str) -> dict:
-    """One league job: solver, its hyperparameters, the budget and the query range."""
+def shard_spec(cfg: Mapping, robot: str, solver: str, shard: str) -> dict:
+    """One league job: robot, solver, its hyperparameters, the budget and the query range."""
     section = league_section(cfg)
     size = int(section["queries_per_shard"])
     start = int(shard) * size
     paper = study(cfg, PAPER)
     return {
         "solver": solver,
-        "queries": [start, min(start + size, query_counts(cfg)[solver])],
+        "queries": [start, min(start + size, query_counts(cfg, robot)[solver])],
         "random_queries": random_counts(cfg)[solver],
         "master_seed": _master_seed(cfg),
-        "robot": copy.deepcopy(dict(cfg["robot"])),
+        "robot": robot_section(cfg, robot),
         "objective": paper.objective,
         "budget": {**paper.budget(), "time_limit": float(section["time_limit_s"])},
         "start": str(section["start"]),
@@ -125,15 +206,17 @@ def shard_spec(cfg: Mapping, solver: str, shard: str) -> dict:
 
 
 def gather_spec(cfg: Mapping) -> dict:
-    return {"query_counts": query_counts(cfg)}
+    """Robot -> solver -> its number of queries (what the gathered table must hold)."""
+    return {"query_counts": {robot: query_counts(cfg, robot) for robot in league_robots(cfg)}}
 
 
 def summary_spec(cfg: Mapping) -> dict:
-    """What the league table, figure and tests depend on."""
+    """What the league tables, figure and tests depend on."""
     section = league_section(cfg)
     statistics = cfg["statistics"]
     return {
         "title": str(section["title"]),
+        "robots": league_robots(cfg),
         "solvers": league_solvers(cfg),
         "random_counts": random_counts(cfg),
         "time_limit_s": float(section["time_limit_s"]),

@@ -60,8 +60,9 @@ _SPECS: dict[str, Callable[[Mapping, Mapping], dict]] = {
     "studies_report": lambda cfg, w: _studies_report(cfg),
     "discrepancy_heldout": lambda cfg, w: heldout_spec(cfg),
     "discrepancy_score": lambda cfg, w: stage_spec(cfg),
-    "league_queries": lambda cfg, w: league_spec.queries_spec(cfg),
-    "league_shard": lambda cfg, w: league_spec.shard_spec(cfg, w["league_solver"], w["shard"]),
+    "league_queries": lambda cfg, w: league_spec.queries_spec(cfg, w["robot"]),
+    "league_shard": lambda cfg, w: league_spec.shard_spec(cfg, w["robot"], w["league_solver"],
+                                                          w["shard"]),
     "league_gather": lambda cfg, w: league_spec.gather_spec(cfg),
     "league_page": lambda cfg, w: league_spec.summary_spec(cfg),
 }  # fmt: skip

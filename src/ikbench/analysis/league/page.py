@@ -1,10 +1,14 @@
 """The league page report/league.html (self-contained) and its tables and figure.
 
-Writes, into ``out_dir``: league_table.csv, goal.csv, friedman.csv, ranks.csv, wilcoxon.csv and
-league_ecdf.png (success-versus-time ECDFs of the random queries, log time axis, the time limit
-marked); then the HTML page (jinja2 template ``league.html.j2``) with the protocol, the caveat
-that times depend on the machine, the goal check against TRAC-IK, the tables and the figure
-(rule league_page: :mod:`ikbench.jobs.league_page`).
+Writes, into ``out_dir``, every table with a ``robot`` column (each robot's numbers computed on
+its own runs): league_table.csv (every query of each solver), robots_table.csv (the random
+queries: success, mean / median / p99 call time), goal.csv, published.csv (TRAC-IK's published
+numbers beside ours, :mod:`ikbench.analysis.league.robots`), friedman.csv, ranks.csv,
+wilcoxon.csv; and league_ecdf.png (one panel per robot: success-versus-time ECDFs of the random
+queries, log time axis, the time limit marked). Then the HTML page (jinja2 template
+``league.html.j2``) with the protocol, the caveat that times depend on the machine, the goal
+check against TRAC-IK per robot, the tables and the figure (rule league_page:
+:mod:`ikbench.jobs.league_page`).
 """
 
 from __future__ import annotations
@@ -19,16 +23,21 @@ import numpy as np
 import pandas as pd
 
 from ikbench.analysis.formatting import format_value
+from ikbench.analysis.league import robots as by_robot
 from ikbench.analysis.league import summary
 from ikbench.runs.atomic import atomic_output, write_csv, write_text_atomic
 
 # The template this module renders (its includes follow; ikbench.setup.code_inputs).
 TEMPLATES = ("league.html.j2",)
 
-__all__ = ["REFERENCE", "GOAL_RATE", "ecdf_figure", "league_ecdf", "write_league"]
+__all__ = [
+    "REFERENCE", "GOAL_RATE", "EXTERNAL", "contenders", "ecdf_figure", "league_ecdf",
+    "league_ecdf_grid", "write_league",
+]  # fmt: skip
 
 REFERENCE = "TRAC-IK"
 FLOOR = "Analytic"  # the closed form: the floor, not a contender for the goal
+EXTERNAL = (REFERENCE, "ikpy")  # other libraries' solvers: not ikbench's contenders
 GOAL_RATE = 0.999
 
 _METAHEURISTICS = ("PSO", "GWO", "GA", "JADE", "ALO")
@@ -39,41 +48,96 @@ _TABLE_FORMATS = {
     "orientation_error_median_rad": "e2", "success_rate_random": "pct", "median_ms": "g3",
     "reference_median_ms": "g3", "meets_goal": "bool", "misses": "d", "chi2": "g4", "p": "p",
     "p_raw": "p", "p_holm": "p", "kendall_w": "f3", "mean_rank": "f2", "significant": "bool",
-    "median_diff": "e2", "n_blocks": "d", "k": "d", "statistic": "g4",
+    "median_diff": "e2", "n_blocks": "d", "k": "d", "statistic": "g4", "chain": "s",
+    "published_success": "pct", "reference_success": "pct", "best_success": "pct",
+    "published_mean_ms": "g3", "reference_mean_ms": "g3", "best_mean_ms": "g3",
+    "machine_ratio": "g3", "best_to_reference": "g3", "best": "s", "goal_met_by": "s",
 }  # fmt: skip
 
 
-def league_ecdf(runs: pd.DataFrame, solvers: list[str], time_limit: float):
-    """The figure (matplotlib Figure): fraction of random queries solved within t, one line
-    per solver, the time limit marked."""
-    from ikbench.analysis.figures.style import plt, solver_color
+def contenders(solvers) -> list[str]:
+    """ikbench's own solvers among ``solvers``: not another library's, not the floor."""
+    return [s for s in solvers if s not in EXTERNAL and s != FLOOR]
+
+
+def _ecdf_axes(ax, runs: pd.DataFrame, solvers: list[str], time_limit: float) -> list:
+    """Draw each solver's ECDF of its random queries on ``ax``; returns the lines drawn."""
+    from ikbench.analysis.figures.style import solver_color
 
     times = np.geomspace(1e-5, 4.0 * time_limit, 400)
-    fig, ax = plt.subplots(figsize=(9.0, 5.2))
+    lines = []
     for solver in solvers:
         fraction = summary.success_ecdf(runs, solver, times)
         if np.all(np.isnan(fraction)):
             continue
         style = "--" if solver.endswith("+LM") else ":" if solver in _METAHEURISTICS else "-"
-        ax.step(times * 1e3, fraction, where="post", color=solver_color(solver),
-                linestyle=style, label=solver, linewidth=1.6)  # fmt: skip
+        (line,) = ax.step(times * 1e3, fraction, where="post", color=solver_color(solver),
+                          linestyle=style, label=solver, linewidth=1.6)  # fmt: skip
+        lines.append(line)
     ax.axvline(time_limit * 1e3, color="0.4", linewidth=0.8)
     ax.text(time_limit * 1e3, 0.02, " time limit", color="0.3", fontsize=8)
     ax.set_xscale("log")
-    ax.set_xlabel("time per query t (ms)")
-    ax.set_ylabel("fraction of random queries solved within t")
     ax.set_ylim(-0.02, 1.02)
     ax.grid(True, which="both", alpha=0.25)
+    return lines
+
+
+def league_ecdf(runs: pd.DataFrame, solvers: list[str], time_limit: float):
+    """The figure of one robot's runs (matplotlib Figure): fraction of random queries solved
+    within t, one line per solver, the time limit marked."""
+    from ikbench.analysis.figures.style import plt
+
+    fig, ax = plt.subplots(figsize=(9.0, 5.2))
+    _ecdf_axes(ax, runs, solvers, time_limit)
+    ax.set_xlabel("time per query t (ms)")
+    ax.set_ylabel("fraction of random queries solved within t")
     ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=8, frameon=False)
     fig.tight_layout()  # the legend right of the axes inside the figure, not cut by its edge
     return fig
 
 
-def ecdf_figure(runs: pd.DataFrame, solvers: list[str], time_limit: float, path: Path) -> None:
-    """:func:`league_ecdf` to a PNG at path."""
+def league_ecdf_grid(runs: pd.DataFrame, robots: list[str], solvers: list[str],
+                     time_limit: float):  # fmt: skip
+    """One panel per robot (two columns, shared axes) of :func:`league_ecdf`, one legend of
+    every solver drawn below the panels."""
     from ikbench.analysis.figures.style import plt
 
-    fig = league_ecdf(runs, solvers, time_limit)
+    columns = 1 if len(robots) == 1 else 2
+    rows = -(-len(robots) // columns)
+    fig, axes = plt.subplots(rows, columns, figsize=(5.2 * columns, 3.1 * rows),
+                             sharex=True, sharey=True, squeeze=False)  # fmt: skip
+    handles = {}
+    for ax, robot in zip(axes.flat, robots, strict=False):
+        for line in _ecdf_axes(ax, runs[runs["robot"] == robot], solvers, time_limit):
+            handles.setdefault(line.get_label(), line)
+        ax.set_title(robot, fontsize=10)
+    for ax in list(axes.flat)[len(robots) :]:
+        ax.set_visible(False)
+    for ax in axes[-1]:
+        ax.set_xlabel("time per query t (ms)")
+        ax.xaxis.set_tick_params(labelbottom=True)
+    for ax in axes[:, 0]:
+        ax.set_ylabel("solved within t")
+    fig.tight_layout()
+    ordered = [handles[s] for s in solvers if s in handles]
+    fig.legend(
+        ordered,
+        [h.get_label() for h in ordered],
+        loc="upper center",
+        bbox_to_anchor=(0.5, 0.0),
+        ncol=min(6, len(ordered)),
+        fontsize=8,
+        frameon=False,
+    )  # fmt: skip  (below the panels; saved with bbox_inches="tight")
+    return fig
+
+
+def ecdf_figure(runs: pd.DataFrame, robots: list[str], solvers: list[str], time_limit: float,
+                path: Path) -> None:  # fmt: skip
+    """:func:`league_ecdf_grid` to a PNG at path."""
+    from ikbench.analysis.figures.style import plt
+
+    fig = league_ecdf_grid(runs, robots, solvers, time_limit)
     with atomic_output(path) as tmp:
         fig.savefig(tmp, dpi=130, bbox_inches="tight", format="png")
     plt.close(fig)
@@ -87,12 +151,14 @@ def _format(column: str, value) -> str:
     return "g4" if isinstance(value, float | np.floating) else "s"
 
 
-def _html_table(frame: pd.DataFrame, caption: str, labels: Mapping[str, str], name: str) -> str:
-    """An HTML table of ``frame`` with the project's cell formats, id ``table-league-<name>``."""
+def _html_table(frame: pd.DataFrame, caption: str, labels: Mapping[str, str], name: str,
+                values: str | None = None) -> str:  # fmt: skip
+    """An HTML table of ``frame`` with the project's cell formats (``values``: one format for
+    every column but ``robot``, e.g. of a robots x solvers pivot), id ``table-league-<name>``."""
     head = "".join(f"<th>{labels.get(c, c)}</th>" for c in frame.columns)
     body = []
     for row in frame.itertuples(index=False):
-        cells = [format_value(v, _format(c, v), "html")
+        cells = [format_value(v, values if values and c != "robot" else _format(c, v), "html")
                  for c, v in zip(frame.columns, row, strict=True)]  # fmt: skip
         body.append("<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
     return (f'<table class="report-table" id="table-league-{name}"><caption>{caption}</caption>'
@@ -110,7 +176,14 @@ LABELS = {
     "success_paper": "success paper poses", "success_workspace": "success workspace",
     "success_random": "success random", "median_ms": "median call ms",
     "reference_median_ms": f"{REFERENCE} median call ms", "meets_goal": "meets the goal",
-    "misses": "misses",
+    "misses": "misses", "robot": "robot", "chain": "published chain",
+    "published_success": f"{REFERENCE} published success",
+    "published_mean_ms": f"{REFERENCE} published mean ms",
+    "reference_success": f"{REFERENCE} success here",
+    "reference_mean_ms": f"{REFERENCE} mean ms here",
+    "machine_ratio": "here / published", "best": "best ikbench solver here",
+    "best_success": "its success", "best_mean_ms": "its mean ms",
+    "best_to_reference": f"its mean / {REFERENCE}'s", "goal_met_by": "goal met by",
     "pose": "query family", "solver_a": "solver", "solver_b": "against",
 }  # fmt: skip
 
@@ -125,90 +198,147 @@ def _machine(runs: pd.DataFrame) -> str:
     return text
 
 
-def _throughput(table: pd.DataFrame) -> dict | None:
-    """The reference solver's throughput in this run: queries / s one call at a time on one
-    core, and with one process per logical CPU (that times the CPU count); None without it."""
-    rows = table[table["solver"] == REFERENCE]
-    if rows.empty:
+def _goal_summary(goal: pd.DataFrame, robots: list[str], solvers: list[str]) -> pd.DataFrame:
+    """Per robot: the reference's success and median call time and ikbench's solvers that meet
+    the goal there (a dash: none)."""
+    records = []
+    ours = contenders(solvers)
+    for robot in robots:
+        rows = goal[goal["robot"] == robot]
+        reference = rows[rows["solver"] == REFERENCE]
+        met = rows[rows["meets_goal"].astype(bool) & rows["solver"].isin(ours)]
+        records.append({
+            "robot": robot,
+            "reference_success": (float(reference["success_rate"].iloc[0])
+                                  if len(reference) else np.nan),
+            "reference_median_ms": (float(reference["median_ms"].iloc[0])
+                                    if len(reference) else np.nan),
+            "goal_met_by": ", ".join(met["solver"]) if len(met) else None,
+        })  # fmt: skip
+    return pd.DataFrame.from_records(records)
+
+
+def _floor_note(spec: Mapping, runs: pd.DataFrame, robots: list[str]) -> str | None:
+    """Which robots have no closed form (their Analytic cells are dashes)."""
+    if FLOOR not in spec["solvers"]:
         return None
-    per_core = float(rows["queries_per_s"].iloc[0])
-    cores = os.cpu_count() or 1
-    return {"per_core": format_value(per_core, "g3"), "cores": cores,
-            "all_cores": format_value(per_core * cores, "g3")}  # fmt: skip
+    without = [r for r in robots if not ((runs["robot"] == r) & (runs["solver"] == FLOOR)).any()]
+    return ", ".join(without) if without else None
 
 
 def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str) -> None:
     """Every table, the figure and the page (module docstring)."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    solvers = [s for s in spec["solvers"] if s in set(runs["solver"])]
-    table = summary.league_table(runs, solvers)
-    goal = summary.goal(runs, REFERENCE, GOAL_RATE)
-    goal = goal.set_index("solver").reindex([s for s in solvers if s in set(goal["solver"])])
-    goal = goal.reset_index()
-    tests = summary.paired_tests(runs, spec["alpha"], spec["zero_method"])
-    for name, frame in {"league_table": table, "goal": goal, **tests}.items():
+    present = set(runs["solver"])
+    solvers = [s for s in spec["solvers"] if s in present]
+    robots = [r for r in spec["robots"] if r in set(runs["robot"])]
+    table = by_robot.per_robot(runs, robots, lambda r: summary.league_table(r, solvers))
+    random = by_robot.random_table(runs, robots, solvers)
+
+    def robot_goal(r):
+        frame = summary.goal(r, REFERENCE, GOAL_RATE).set_index("solver")
+        return frame.reindex([s for s in solvers if s in frame.index]).reset_index()
+
+    goal = by_robot.per_robot(runs, robots, robot_goal)
+    tests = by_robot.per_robot(
+        runs, robots, lambda r: summary.paired_tests(r, spec["alpha"], spec["zero_method"])
+    )
+    published_data = by_robot.load_published()
+    published = by_robot.published_comparison(
+        random, published_data["robots"], REFERENCE, contenders(solvers), GOAL_RATE
+    )
+    frames = {"league_table": table, "robots_table": random, "goal": goal,
+              "published": published, **tests}  # fmt: skip
+    for name, frame in frames.items():
         write_csv(frame, out / f"{name}.csv")
     figure = out / "league_ecdf.png"
-    ecdf_figure(runs, solvers, spec["time_limit_s"], figure)
-    ranks = tests["ranks"].pivot(index="solver", columns="pose", values="mean_rank")
-    ranks = ranks.reindex([s for s in solvers if s in ranks.index]).reset_index()
+    ecdf_figure(runs, robots, solvers, spec["time_limit_s"], figure)
     wilcoxon = tests["wilcoxon"]
     versus = wilcoxon[(wilcoxon["solver_a"] == REFERENCE) | (wilcoxon["solver_b"] == REFERENCE)]
-    columns = ["pose", "solver_a", "solver_b", "n_blocks", "median_diff", "p_holm", "significant"]
-    friedman_columns = ["pose", "k", "n_blocks", "chi2", "p", "kendall_w", "significant"]
+    columns = ["robot", "pose", "solver_a", "solver_b", "n_blocks", "median_diff", "p_holm",
+               "significant"]  # fmt: skip
+    friedman_columns = ["robot", "pose", "k", "n_blocks", "chi2", "p", "kendall_w", "significant"]
+    success = random.assign(success_pct=100.0 * random["success_rate"])
+    goal_summary = _goal_summary(goal, robots, solvers)
     context = {
         "spec": spec,
         "machine": _machine(runs),
         "reference": REFERENCE,
         "goal_rate": GOAL_RATE,
-        "throughput": _throughput(table),
-        "met": [
-            r.solver
-            for r in goal.itertuples()
-            if r.meets_goal and r.solver not in (REFERENCE, FLOOR)
-        ],  # fmt: skip
+        "robots": robots,
+        "met": goal_summary.dropna(subset=["goal_met_by"])["robot"].tolist(),
         "floor": FLOOR,
+        "no_floor": _floor_note(spec, runs, robots),
+        "external": [s for s in EXTERNAL if s in solvers and s != REFERENCE],
         "counts": {s: spec["random_counts"][s] for s in spec["solvers"]},
+        "published_source": published_data["source"],
+        "robot_tables": [
+            _html_table(
+                by_robot.pivot(success, "success_pct", robots, solvers),
+                "Success (%) on the random queries, robots x solvers (a dash: the "
+                "solver does not run on that robot).",
+                LABELS,
+                "success",
+                "f2",
+            ),
+            _html_table(
+                by_robot.pivot(random, "time_median_ms", robots, solvers),
+                "Median call time (ms; time_s, the wall time of the whole solve call, a "
+                "miss at the time it used) on the random queries.",
+                LABELS,
+                "median",
+                "g3",
+            ),
+            _html_table(
+                by_robot.pivot(random, "time_p99_ms", robots, solvers),
+                "99th percentile of the call time (ms) on the random queries.",
+                LABELS,
+                "p99",
+                "g3",
+            ),
+        ],  # fmt: skip
+        "goal": _html_table(
+            goal_summary,
+            f"The goal per robot on the random queries: an ikbench solver with success >= "
+            f"{format_value(GOAL_RATE, 'pct')} and median call time <= {REFERENCE}'s median "
+            "call time in this run (every solver's row: goal.csv).",
+            LABELS,
+            "goal",
+        ),
+        "published": _html_table(
+            published,
+            f"{REFERENCE}'s published success and mean time beside this run, for the robots its "
+            "evaluation covers. Their machine differs: 'here / published' is the machine ratio "
+            f"of {REFERENCE}'s mean time; compare ikbench's best solver through its ratio to "
+            f"{REFERENCE} measured here (mean call times).",
+            LABELS,
+            "published",
+        ),
         "tables": [
             _html_table(
                 table.drop(columns="stops"),
-                "League table: every query of each solver "
+                "League table per robot: every query of each solver "
                 "(call = wall time of the whole solve call, what a caller waits for; "
                 "search = the search alone; ms; a miss counts with the time it used; the stop "
                 "reasons are in league_table.csv).",
                 LABELS,
                 "table",
             ),
-            _html_table(
-                goal,
-                f"The goal on the random queries: success >= "
-                f"{format_value(GOAL_RATE, 'pct')} and median call time <= {REFERENCE}'s "
-                "median call time (both the whole solve call).",
-                LABELS,
-                "goal",
-            ),
         ],  # fmt: skip
         "figure": base64.b64encode(figure.read_bytes()).decode("ascii"),
         "stats": [
             _html_table(
                 tests["friedman"][friedman_columns],
-                "Friedman test of the time to "
-                "success, blocked by query (a miss ranks below every success).",
+                "Friedman test of the time to success per robot, blocked by query (a miss "
+                "ranks below every success).",
                 LABELS,
                 "friedman",
             ),
             _html_table(
-                ranks,
-                "Mean rank of the time to success per query family (1 = "
-                "fastest solved; a dash: the solver is not in that family).",
-                LABELS,
-                "ranks",
-            ),
-            _html_table(
                 versus[columns],
-                f"Wilcoxon signed-rank tests against {REFERENCE}, "
-                "Holm-corrected within each family (median_diff = a - b, s).",
+                f"Wilcoxon signed-rank tests against {REFERENCE} per robot, Holm-corrected "
+                "within each robot and family (median_diff = a - b, s; mean ranks: ranks.csv).",
                 LABELS,
                 "wilcoxon",
             ),
