@@ -73,31 +73,39 @@ def studies_figures(config: dict, folder: Path) -> Iterator[tuple[str, object]]:
     yield from captured
 
 
-def league_runs(solvers: list[str], queries: int = 40, seed: int = 3) -> pd.DataFrame:
-    """The league's query sets (paper poses, workspace poses, random queries) for every solver:
-    call times log-uniform in 0.05-8 ms (the search 80 % of the call), 10 % misses."""
+def league_runs(solvers: list[str], queries: int = 40, seed: int = 3,
+                robots: tuple[str, ...] = ("UR3",)) -> pd.DataFrame:  # fmt: skip
+    """The league's query sets (paper poses, workspace poses, random queries) for every robot
+    and solver: call times log-uniform in 0.05-8 ms (the search 80 % of the call), 10 %
+    misses."""
     rng = np.random.default_rng(seed)
     rows = []
     plan = [("paper", "home"), ("workspace", "ws000")] + [("random", f"r{q:05d}")
                                                            for q in range(queries)]  # fmt: skip
-    for solver in solvers:
-        for q, (kind, pose) in enumerate(plan):
-            ok = bool(rng.random() > 0.1)
-            call_s = 10 ** rng.uniform(-4.3, -2.1)
-            rows.append({"solver": solver, "set": kind, "pose": pose, "run": 0,
-                         "query": q, "success": ok, "time_s": call_s, "search_s": 0.8 * call_s,
-                         "evaluations": 100.0, "stop_reason": "tolerance" if ok else "time_limit",
-                         "position_error_m": 1e-9, "orientation_error_rad": 1e-8,
-                         "f_pose": 0.0})  # fmt: skip
+    for robot in robots:
+        for solver in solvers:
+            for q, (kind, pose) in enumerate(plan):
+                ok = bool(rng.random() > 0.1)
+                call_s = 10 ** rng.uniform(-4.3, -2.1)
+                rows.append({"robot": robot, "solver": solver, "set": kind, "pose": pose,
+                             "run": 0, "query": q, "success": ok, "time_s": call_s,
+                             "search_s": 0.8 * call_s, "evaluations": 100.0,
+                             "stop_reason": "tolerance" if ok else "time_limit",
+                             "position_error_m": 1e-9, "orientation_error_rad": 1e-8,
+                             "f_pose": 0.0})  # fmt: skip
     return pd.DataFrame(rows)
 
 
 def league_figure(config: dict) -> Iterator[tuple[str, object]]:
-    from ikbench.analysis.league.page import league_ecdf
+    """The page's figure: one ECDF panel per robot of the configured registry."""
+    from ikbench.analysis.league.page import league_ecdf_grid
 
     league = config["league"]
     solvers = list(league["solvers"])
-    yield "league:league_ecdf", league_ecdf(league_runs(solvers), solvers, league["time_limit_s"])
+    robots = tuple(league["robots"] or config["robots"])
+    runs = league_runs(solvers, robots=robots)
+    yield "league:league_ecdf", league_ecdf_grid(runs, list(robots), solvers,
+                                                 league["time_limit_s"])  # fmt: skip
 
 
 def _band_figure(curves: pd.DataFrame, runs: pd.DataFrame):

@@ -368,12 +368,13 @@ def test_every_former_code_default_is_the_schemas():
     stage = stage_spec(cfg)
     assert [stage[k] for k in ("alpha", "zero_method")] == [0.05, "wilcox"]
     cfg["league"]["solvers"] = {"PSO": None}
-    shard = league.shard_spec(cfg, "PSO", "0000")
+    shard = league.shard_spec(cfg, "UR3", "PSO", "0000")
     assert shard["queries"] == [0, 5000] and shard["random_queries"] == 10000
     assert shard["budget"]["time_limit"] == 0.005
     assert (shard["start"], shard["epsilon"]) == ("nominal", 1e-5)
     summary = league.summary_spec(cfg)
     assert summary["title"] == "IK-solver league" and summary["alpha"] == 0.05
+    assert summary["robots"] == list(cfg["robots"])  # null: every registry entry at hand
 
 
 def test_stats_job_takes_every_setting_from_its_spec():

@@ -333,3 +333,43 @@ def test_published_numbers_join_our_robots():
     assert row["reference_mean_ms"] == 0.9 and row["machine_ratio"] == pytest.approx(2.0)
     # LM misses 99.95 % success, so the best is LSQ-LM-jit although LM is faster
     assert row["best"] == "LSQ-LM-jit" and row["best_to_reference"] == pytest.approx(1 / 3)
+
+
+# ---------------------------------------------------------------------------- throughput
+def test_throughput_rows_on_the_robots_random_queries(league_config):
+    pytest.importorskip("pytracik")
+    from ikbench.runs import league_throughput
+    from ikbench.solvers.batch import solve_batch
+
+    league_config["league"]["solvers"] = {"TRAC-IK": {}, "LSQ-LM-jit": {}}
+    league_config["league"]["throughput"] = {"queries": 5, "workers": 2, "max_attempts": 3}
+    assert spec.throughput_robots(league_config) == ["UR3"]
+    job = spec.throughput_spec(league_config, "UR3")
+    table = queries.build_queries(spec.queries_spec(league_config, "UR3"))
+    rows = league_throughput.measure(job, table)
+    assert list(rows.columns) == league_throughput.THROUGHPUT_COLUMNS
+    assert list(zip(rows["method"], rows["workers"], strict=True)) == [
+        ("TRAC-IK", 1), ("TRAC-IK", 2), ("solve_batch", 2)]  # fmt: skip
+    assert (rows["queries"] == 5).all() and (rows["robot"] == "UR3").all()
+    np.testing.assert_allclose(rows["queries_per_s"], 5 / rows["wall_s"])
+    random = table[table["set"] == "random"].iloc[:5]
+    T = np.tile(np.eye(4), (5, 1, 1))
+    T[:, :3, 3] = np.stack(random["position"].to_numpy())
+    T[:, :3, :3] = np.stack(random["rotation"].to_numpy()).reshape(5, 3, 3)
+    again = solve_batch(T, load_robot(spec.robot_section(league_config, "UR3")), epsilon=1e-5,
+                        seed=league_config["protocol"]["master_seed"], max_attempts=3)  # fmt: skip
+    assert rows["success_rate"].iloc[2] == again.success.mean()
+    league_config["league"]["throughput"] = None
+    assert spec.throughput_robots(league_config) == []
+
+
+def test_throughput_table_compares_batch_with_tracik_on_all_cores():
+    rows = pd.DataFrame({
+        "robot": "UR3", "method": ["TRAC-IK", "TRAC-IK", "solve_batch"], "workers": [1, 2, 2],
+        "queries": 100, "success_rate": [0.99, 0.98, 1.0], "wall_s": [0.1, 0.05, 0.01],
+        "queries_per_s": [1000.0, 2000.0, 10000.0],
+    })  # fmt: skip
+    table = page.throughput_table(rows, ["iiwa14", "UR3"]).iloc[0]
+    assert table["robot"] == "UR3" and table["tracik_per_s"] == 1000.0
+    assert table["tracik_all_per_s"] == 2000.0 and table["tracik_success"] == 0.98
+    assert table["batch_to_tracik"] == pytest.approx(5.0) and table["workers"] == 2

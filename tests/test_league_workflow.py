@@ -34,12 +34,17 @@ def test_league_target(tmp_path):
     done = snakemake(tmp_path, "league", env=env)
     assert done.returncode == 0, done.stderr[-3000:]
     runs = pd.read_parquet(tmp_path / "results" / "league" / "runs.parquet")
-    # 1 paper pose + 4 workspace poses + 12 (peers) or 4 random queries
-    counts = runs.groupby("solver").size().to_dict()
-    assert counts == {"TRAC-IK": 17, "LSQ-LM-jit": 17, "LM-restarts": 17, "Analytic": 17,
-                      "GWO": 9, "JADE+LM": 9}  # fmt: skip
+    # UR3 (the study robot): 1 paper pose + 4 workspace poses + 12 (peers) or 4 random queries;
+    # iiwa14: random queries only, no closed form (no Analytic)
+    counts = runs.groupby(["robot", "solver"]).size().to_dict()
+    assert counts == {
+        ("UR3", "TRAC-IK"): 17, ("UR3", "LSQ-LM-jit"): 17, ("UR3", "LM-restarts"): 17,
+        ("UR3", "Analytic"): 17, ("UR3", "GWO"): 9, ("UR3", "JADE+LM"): 9,
+        ("iiwa14", "TRAC-IK"): 12, ("iiwa14", "LSQ-LM-jit"): 12, ("iiwa14", "LM-restarts"): 12,
+        ("iiwa14", "GWO"): 4, ("iiwa14", "JADE+LM"): 4,
+    }  # fmt: skip
     assert runs.loc[runs["solver"] == "Analytic", "success"].all()
-    shards = sorted(p.name for p in (tmp_path / "results/league/shards/LSQ-LM-jit").iterdir())
+    shards = sorted(p.name for p in (tmp_path / "results/league/UR3/shards/LSQ-LM-jit").iterdir())
     assert shards == [
         "0000.parquet",
         "0000.parquet.sha256",
@@ -48,5 +53,30 @@ def test_league_target(tmp_path):
     ]  # each with its digest (runs.digests)
     html = (tmp_path / "report" / "league.html").read_text()
     assert "Tiny IK-solver league" in html and "data:image/png;base64," in html
+    table = pd.read_csv(tmp_path / "results" / "league" / "robots_table.csv")
+    assert set(table["robot"]) == {"UR3", "iiwa14"}
+    published = pd.read_csv(tmp_path / "results" / "league" / "published.csv")
+    assert list(published["robot"]) == ["UR3", "iiwa14"]  # both in TRAC-IK's evaluation
     again = snakemake(tmp_path, "league", "-n", env=env)
     assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr
+    # editing the iiwa's URDF reruns its queries and shards, not the UR3's
+    urdf = tmp_path / "iiwa14.urdf"
+    shutil.copy(published_urdf(), urdf)
+    config = (tmp_path / "config" / "test.yaml").read_text()
+    (tmp_path / "config" / "test.yaml").write_text(
+        config.replace(
+            "rtbdata:xacro/kuka_description/kuka_lbr_iiwa/urdf/lbr_iiwa_14_r820.urdf", str(urdf)
+        )
+    )
+    assert snakemake(tmp_path, "league", env=env).returncode == 0
+    urdf.write_text(urdf.read_text() + "\n<!-- edited -->\n")
+    plan = snakemake(tmp_path, "league", "-n", env=env)
+    planned = plan.stdout + plan.stderr
+    assert "results/league/iiwa14/queries.parquet" in planned
+    assert "results/league/UR3/queries.parquet" not in planned
+
+
+def published_urdf() -> Path:
+    from ikbench.kinematics.urdf_load import resolve_source
+
+    return resolve_source("rtbdata:xacro/kuka_description/kuka_lbr_iiwa/urdf/lbr_iiwa_14_r820.urdf")

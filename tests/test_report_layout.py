@@ -194,12 +194,15 @@ def league_html(tmp_path_factory, repo_root):
 
     league = load_config(repo_root / "config" / "test.yaml")["league"]
     solvers = list(league["solvers"])
-    spec = {"title": league["title"], "solvers": solvers,
+    robots = list(league["robots"])
+    spec = {"title": league["title"], "robots": robots, "solvers": solvers,
             "random_counts": {s: 40 for s in solvers}, "time_limit_s": league["time_limit_s"],
             "epsilon": league["epsilon"], "start": league["start"], "alpha": 0.05,
             "zero_method": "wilcox"}  # fmt: skip
     out = tmp_path_factory.mktemp("league")
-    write_league(spec, league_runs(solvers), str(out), str(out / "league.html"))
+    write_league(
+        spec, league_runs(solvers, robots=tuple(robots)), str(out), str(out / "league.html")
+    )
     return out / "league.html"
 
 
@@ -208,6 +211,6 @@ def test_league_tables_fit_at_1280px(league_html):
     measured = table_widths(league_html, WINDOW_PX)
     assert measured["page"] <= WINDOW_PX
     tables = {t["id"]: t for t in measured["tables"]}
-    names = ("table", "goal", "friedman", "ranks", "wilcoxon")
+    names = ("goal", "success", "median", "p99", "published", "table", "friedman", "wilcoxon")
     assert set(tables) == {f"table-league-{name}" for name in names}
     assert all(t["scroll"] <= t["container"] for t in tables.values()), tables

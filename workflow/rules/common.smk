@@ -141,6 +141,15 @@ def league_shards(wildcards):
     ]
 
 
+LEAGUE_THROUGHPUT_ROBOTS = league_spec.throughput_robots(config)
+# one process (TRAC-IK) or numba thread (solve_batch) per core, capped by -c
+LEAGUE_THROUGHPUT_WORKERS = (config["league"]["throughput"] or {}).get("workers", 1)
+
+
+def league_throughputs(wildcards):
+    return [f"{LEAGUE}/{robot}/throughput.parquet" for robot in LEAGUE_THROUGHPUT_ROBOTS]
+
+
 def league_robot_file(wildcards):
     """The robot's URDF or xacro file (none for a DH table): editing it reruns its jobs."""
     return league_spec.robot_files(config, wildcards.robot)

@@ -2,6 +2,7 @@
 # Rules only wire files to the league's jobs; every spec comes from ikbench.setup.league_spec.
 #   results/league/{robot}/queries.parquet                 the robot's paired queries
 #   results/league/{robot}/shards/{solver}/{shard}.parquet one job: a solver on a range of them
+#   results/league/{robot}/throughput.parquet              TRAC-IK and solve_batch, queries/s
 #   results/league/runs.parquet                            every robot's shards (robot column)
 #   results/league/*.csv, league_ecdf.png                  tables and figure; report/league.html
 
@@ -46,6 +47,28 @@ rule league_shard:
         "../scripts/job.py"
 
 
+rule league_throughput:
+    """TRAC-IK one call at a time and one process per core, solve_batch on the same cores."""
+    input:
+        queries=f"{LEAGUE}/{{robot}}/queries.parquet",
+        robot_file=league_robot_file,
+        compiled=COMPILED,
+        src=ikcode.job_inputs("league_throughput", ["TRAC-IK"]),
+    output:
+        throughput=f"{LEAGUE}/{{robot}}/throughput.parquet",
+    log:
+        f"{LEAGUE}/logs/{{robot}}/throughput.log",
+    benchmark:
+        f"{LEAGUE}/benchmarks/{{robot}}/throughput.tsv"
+    wildcard_constraints:
+        robot=ikspec.name_regex(LEAGUE_ROBOTS),
+    threads: LEAGUE_THROUGHPUT_WORKERS
+    params:
+        spec=job_spec("league_throughput"),
+    script:
+        "../scripts/job.py"
+
+
 rule league_gather:
     """results/league/runs.parquet: every robot's shards, checked complete."""
     input:
@@ -65,6 +88,7 @@ rule league_page:
     """League tables per robot, goal check, paired tests, ECDF figure and report/league.html."""
     input:
         runs=f"{LEAGUE}/runs.parquet",
+        throughput=league_throughputs,
         src=code_inputs("league_page"),
     output:
         html="report/league.html",

@@ -600,6 +600,15 @@ properties:
       pose_runs: {type: integer, minimum: 1, default: 1, description: "Runs (seeds) per configured and workspace pose."}
       random_queries: {type: integer, minimum: 0, default: 10000, description: "Random configurations solved by each solver unless its entry sets `queries`."}
       queries_per_shard: {type: integer, minimum: 1, default: 5000, description: "Queries of one job (a shard never changes a number; only the timing)."}
+      throughput:
+        description: "Throughput per robot in the same run (rule league_throughput; needs TRAC-IK among the solvers): TRAC-IK one call at a time and with one process per core, and ikbench.solve_batch on the same cores, on the robot's first `queries` random queries; null: not measured."
+        type: ["object", "null"]
+        additionalProperties: false
+        default: {}
+        properties:
+          queries: {type: integer, minimum: 1, default: 2000, description: "Random queries of each measurement."}
+          workers: {type: integer, minimum: 1, default: 2, description: "Processes (TRAC-IK) and numba threads (solve_batch) of the parallel rows: one per core."}
+          max_attempts: {type: integer, minimum: 1, default: 100, description: "solve_batch's attempts per query (its restarts; it has no time limit)."}
       solvers:
         description: "Solver name (any registered solver, a hybrid X+LM or a peer: TRAC-IK, LSQ-LM, LSQ-LM-jit, LM-restarts, Analytic) -> its league settings."
         type: object

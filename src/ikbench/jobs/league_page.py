@@ -6,6 +6,8 @@ from __future__ import annotations
 from collections.abc import Mapping
 from pathlib import Path
 
+import pandas as pd
+
 from ikbench.analysis.league.page import write_league
 from ikbench.runs.parquet_read import read_parquet
 
@@ -13,7 +15,11 @@ __all__ = ["run"]
 
 
 def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
-    """spec: setup.league_spec.summary_spec; inputs["runs"]: results/league/runs.parquet;
-    outputs: html, table (its folder receives every table and the figure), figure."""
+    """spec: setup.league_spec.summary_spec; inputs["runs"]: results/league/runs.parquet,
+    inputs["throughput"]: each robot's throughput.parquet (none: not measured); outputs: html,
+    table (its folder receives every table and the figure), figure."""
     out_dir = str(Path(outputs["table"]).parent)
-    write_league(spec, read_parquet(inputs["runs"]), out_dir, outputs["html"])
+    paths = inputs.get("throughput") or []
+    paths = [paths] if isinstance(paths, str) else paths
+    throughput = pd.concat([read_parquet(p) for p in paths], ignore_index=True) if paths else None
+    write_league(spec, read_parquet(inputs["runs"]), out_dir, outputs["html"], throughput)

@@ -43,11 +43,14 @@ __all__ = [
     "queries_spec",
     "shard_spec",
     "gather_spec",
+    "throughput_robots",
+    "throughput_spec",
     "summary_spec",
 ]
 
 ROOT = "results/league"
 FLOOR = "Analytic"  # the closed form: runs only where one exists
+REFERENCE = "TRAC-IK"  # the throughput's reference
 
 
 def _master_seed(cfg: Mapping) -> int:
@@ -208,6 +211,27 @@ def shard_spec(cfg: Mapping, robot: str, solver: str, shard: str) -> dict:
 def gather_spec(cfg: Mapping) -> dict:
     """Robot -> solver -> its number of queries (what the gathered table must hold)."""
     return {"query_counts": {robot: query_counts(cfg, robot) for robot in league_robots(cfg)}}
+
+
+def throughput_robots(cfg: Mapping) -> list[str]:
+    """The robots whose throughput is measured: every league robot, none when
+    ``league.throughput`` is null or TRAC-IK is not in the league."""
+    section = league_section(cfg)
+    if section["throughput"] is None or REFERENCE not in section["solvers"]:
+        return []
+    return league_robots(cfg)
+
+
+def throughput_spec(cfg: Mapping, robot: str) -> dict:
+    """One throughput job (:mod:`ikbench.runs.league_throughput`): TRAC-IK's league shard spec,
+    the number of queries, the workers and solve_batch's attempts."""
+    settings = league_section(cfg)["throughput"]
+    return {
+        "tracik": shard_spec(cfg, robot, REFERENCE, shard_name(0)),
+        "queries": int(settings["queries"]),
+        "workers": int(settings["workers"]),
+        "batch": {"max_attempts": int(settings["max_attempts"])},
+    }
 
 
 def summary_spec(cfg: Mapping) -> dict:

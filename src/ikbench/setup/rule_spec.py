@@ -64,6 +64,7 @@ _SPECS: dict[str, Callable[[Mapping, Mapping], dict]] = {
     "league_shard": lambda cfg, w: league_spec.shard_spec(cfg, w["robot"], w["league_solver"],
                                                           w["shard"]),
     "league_gather": lambda cfg, w: league_spec.gather_spec(cfg),
+    "league_throughput": lambda cfg, w: league_spec.throughput_spec(cfg, w["robot"]),
     "league_page": lambda cfg, w: league_spec.summary_spec(cfg),
 }  # fmt: skip
 

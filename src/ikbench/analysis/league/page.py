@@ -26,6 +26,7 @@ from ikbench.analysis.formatting import format_value
 from ikbench.analysis.league import robots as by_robot
 from ikbench.analysis.league import summary
 from ikbench.runs.atomic import atomic_output, write_csv, write_text_atomic
+from ikbench.runs.league_throughput import BATCH
 
 # The template this module renders (its includes follow; ikbench.setup.code_inputs).
 TEMPLATES = ("league.html.j2",)
@@ -52,6 +53,8 @@ _TABLE_FORMATS = {
     "published_success": "pct", "reference_success": "pct", "best_success": "pct",
     "published_mean_ms": "g3", "reference_mean_ms": "g3", "best_mean_ms": "g3",
     "machine_ratio": "g3", "best_to_reference": "g3", "best": "s", "goal_met_by": "s",
+    "tracik_per_s": "g3", "tracik_all_per_s": "g3", "tracik_success": "pct",
+    "batch_per_s": "g3", "batch_success": "pct", "batch_to_tracik": "g3", "workers": "d",
 }  # fmt: skip
 
 
@@ -184,6 +187,11 @@ LABELS = {
     "machine_ratio": "here / published", "best": "best ikbench solver here",
     "best_success": "its success", "best_mean_ms": "its mean ms",
     "best_to_reference": f"its mean / {REFERENCE}'s", "goal_met_by": "goal met by",
+    "tracik_per_s": f"{REFERENCE} queries/s, 1 process",
+    "tracik_all_per_s": f"{REFERENCE} queries/s, 1 process per core",
+    "tracik_success": f"{REFERENCE} success", "batch_per_s": "solve_batch queries/s",
+    "batch_success": "solve_batch success", "batch_to_tracik": f"solve_batch / {REFERENCE}",
+    "workers": "cores",
     "pose": "query family", "solver_a": "solver", "solver_b": "against",
 }  # fmt: skip
 
@@ -226,8 +234,36 @@ def _floor_note(spec: Mapping, runs: pd.DataFrame, robots: list[str]) -> str | N
     return ", ".join(without) if without else None
 
 
-def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str) -> None:
-    """Every table, the figure and the page (module docstring)."""
+def throughput_table(throughput: pd.DataFrame, robots: list[str]) -> pd.DataFrame:
+    """Per robot (rows of :mod:`ikbench.runs.league_throughput`): queries/s of TRAC-IK one call
+    at a time, of TRAC-IK with one process per core and of solve_batch on those cores, their
+    success rates, and solve_batch's queries/s as a multiple of TRAC-IK's on all cores."""
+    records = []
+    for robot in robots:
+        rows = throughput[throughput["robot"] == robot]
+        if rows.empty:
+            continue
+        single = rows[(rows["method"] == REFERENCE) & (rows["workers"] == 1)].iloc[0]
+        parallel = rows[(rows["method"] == REFERENCE) & (rows["workers"] > 1)]
+        parallel = single if parallel.empty else parallel.iloc[0]
+        batch = rows[rows["method"] == BATCH].iloc[0]
+        records.append({
+            "robot": robot, "queries": int(single["queries"]),
+            "tracik_per_s": float(single["queries_per_s"]),
+            "tracik_all_per_s": float(parallel["queries_per_s"]),
+            "tracik_success": float(parallel["success_rate"]),
+            "batch_per_s": float(batch["queries_per_s"]),
+            "batch_success": float(batch["success_rate"]),
+            "batch_to_tracik": float(batch["queries_per_s"]) / float(parallel["queries_per_s"]),
+            "workers": int(batch["workers"]),
+        })  # fmt: skip
+    return pd.DataFrame.from_records(records)
+
+
+def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str,
+                 throughput: pd.DataFrame | None = None) -> None:  # fmt: skip
+    """Every table, the figure and the page (module docstring); ``throughput``: the rows of
+    every robot's throughput job, or None (not measured)."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     present = set(runs["solver"])
@@ -250,6 +286,9 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str) -> 
     )
     frames = {"league_table": table, "robots_table": random, "goal": goal,
               "published": published, **tests}  # fmt: skip
+    rates = None if throughput is None else throughput_table(throughput, robots)
+    if rates is not None:
+        frames["throughput"] = rates
     for name, frame in frames.items():
         write_csv(frame, out / f"{name}.csv")
     figure = out / "league_ecdf.png"
@@ -261,6 +300,17 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str) -> 
     friedman_columns = ["robot", "pose", "k", "n_blocks", "chi2", "p", "kendall_w", "significant"]
     success = random.assign(success_pct=100.0 * random["success_rate"])
     goal_summary = _goal_summary(goal, robots, solvers)
+    throughput_html = None
+    if rates is not None:
+        throughput_html = _html_table(
+            rates,
+            f"Throughput measured in this run on each robot's first random queries: {REFERENCE} "
+            "one call at a time (one process), with one process per core, and "
+            "ikbench.solve_batch (LSQ-LM-jit's method compiled across queries, restarts until "
+            "success, no time limit) on the same cores; queries/s of the whole set's wall time.",
+            LABELS,
+            "throughput",
+        )
     context = {
         "spec": spec,
         "machine": _machine(runs),
@@ -326,6 +376,7 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str) -> 
                 "table",
             ),
         ],  # fmt: skip
+        "throughput": throughput_html,
         "figure": base64.b64encode(figure.read_bytes()).decode("ascii"),
         "stats": [
             _html_table(
