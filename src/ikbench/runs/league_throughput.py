@@ -4,9 +4,10 @@ on the same cores).
 
 The queries are the robot's first ``queries`` random ones (:mod:`ikbench.runs.league_queries`).
 TRAC-IK runs as in a league shard (:func:`ikbench.runs.league_shard.solve_queries`: the same
-start, epsilon, time limit and seeds per query), first in this process, then split into
-``workers`` contiguous chunks solved by ``workers`` processes at once (spawned, each warmed up
-before the clock starts; each process's TRAC-IK runs its two threads, KDL and SQP, itself).
+start, epsilon, time limit and seeds per query), in this process and split into
+``workers`` contiguous chunks solved by ``workers`` processes at once (forked before this
+process solves anything, each warmed up before the clock starts; each process's TRAC-IK runs
+its two threads, KDL and SQP, itself).
 ``solve_batch`` gets the same targets in one call on ``workers`` numba threads (its own
 protocol: restarts until success or ``max_attempts``, no time limit). A row's ``wall_s`` is the
 wall time of the whole set (the parallel rows: from the first chunk handed out to the last
@@ -69,20 +70,20 @@ def measure(spec: Mapping, queries: pd.DataFrame) -> pd.DataFrame:
     n, workers = min(int(spec["queries"]), len(random)), int(spec["workers"])
     tracik = {**spec["tracik"], "random_queries": n}
     random = random.iloc[:n]
-    rows = []
-    _prepare(tracik, random)
-    started = time.perf_counter()
-    frame = solve_queries({**tracik, "queries": [0, n]}, random)
-    rows.append(_row(tracik, "TRAC-IK", 1, n, int(frame["success"].sum()),
-                     time.perf_counter() - started))  # fmt: skip
     edges = np.linspace(0, n, workers + 1).astype(int)
-    context = multiprocessing.get_context("spawn")
-    with context.Pool(workers, initializer=_prepare, initargs=(tracik, random)) as pool:
+    # fork, before this process runs anything: a spawned child would rerun the job's script
+    with multiprocessing.get_context("fork").Pool(
+        workers, initializer=_prepare, initargs=(tracik, random)
+    ) as pool:
         pool.map(_ready, range(workers), chunksize=1)
         started = time.perf_counter()
         solved = pool.map(_chunk, list(zip(edges[:-1], edges[1:], strict=True)), chunksize=1)
-        rows.append(_row(tracik, "TRAC-IK", workers, n, sum(solved),
-                         time.perf_counter() - started))  # fmt: skip
+        parallel = _row(tracik, "TRAC-IK", workers, n, sum(solved), time.perf_counter() - started)
+    _prepare(tracik, random)
+    started = time.perf_counter()
+    frame = solve_queries({**tracik, "queries": [0, n]}, random)
+    rows = [_row(tracik, "TRAC-IK", 1, n, int(frame["success"].sum()),
+                 time.perf_counter() - started), parallel]  # fmt: skip
     robot = load_robot(spec["tracik"]["robot"])
     T = np.zeros((n, 4, 4))
     T[:, :3, 3] = np.stack(random["position"].to_numpy()) if n else 0.0
