@@ -137,7 +137,8 @@ def test_discrepancy_jobs_do_not_depend_on_the_table_builders():
 
 
 JOBS = sorted(p.stem for p in (PACKAGE / "jobs").glob("*.py") if p.stem not in ("__init__",))
-SOLVER_OF = {"montecarlo": "JADE+LM", "tune": "GA", "trajectory": "LM", "league_shard": "TRAC-IK"}
+SOLVER_OF = {"montecarlo": "JADE+LM", "tune": "GA", "trajectory": "LM", "league_shard": "TRAC-IK",
+             "league_throughput": "TRAC-IK"}  # fmt: skip
 
 
 def test_every_module_a_job_loads_is_in_its_sources():
