@@ -40,6 +40,7 @@ REFERENCE = "TRAC-IK"
 FLOOR = "Analytic"  # the closed form: the floor, not a contender for the goal
 EXTERNAL = (REFERENCE, "ikpy")  # other libraries' solvers: not ikbench's contenders
 GOAL_RATE = 0.999
+LEGEND_COLUMNS = 6  # of the ECDF figure's shared legend
 
 _METAHEURISTICS = ("PSO", "GWO", "GA", "JADE", "ALO")
 _TABLE_FORMATS = {
@@ -107,8 +108,11 @@ def league_ecdf_grid(runs: pd.DataFrame, robots: list[str], solvers: list[str],
 
     columns = 1 if len(robots) == 1 else 2
     rows = -(-len(robots) // columns)
-    fig, axes = plt.subplots(rows, columns, figsize=(5.2 * columns, 3.1 * rows),
-                             sharex=True, sharey=True, squeeze=False)  # fmt: skip
+    shown = [s for s in solvers if s in set(runs["solver"])]
+    legend_in = 0.25 * -(-len(shown) // LEGEND_COLUMNS) + 0.15  # the legend's band (inch)
+    height = 3.1 * rows + legend_in
+    fig, axes = plt.subplots(rows, columns, figsize=(5.2 * columns, height), sharex=True,
+                             sharey=True, squeeze=False)  # fmt: skip
     handles = {}
     for ax, robot in zip(axes.flat, robots, strict=False):
         for line in _ecdf_axes(ax, runs[runs["robot"] == robot], solvers, time_limit):
@@ -121,17 +125,10 @@ def league_ecdf_grid(runs: pd.DataFrame, robots: list[str], solvers: list[str],
         ax.xaxis.set_tick_params(labelbottom=True)
     for ax in axes[:, 0]:
         ax.set_ylabel("solved within t")
-    fig.tight_layout()
+    fig.tight_layout(rect=(0.0, legend_in / height, 1.0, 1.0))
     ordered = [handles[s] for s in solvers if s in handles]
-    fig.legend(
-        ordered,
-        [h.get_label() for h in ordered],
-        loc="upper center",
-        bbox_to_anchor=(0.5, 0.0),
-        ncol=min(6, len(ordered)),
-        fontsize=8,
-        frameon=False,
-    )  # fmt: skip  (below the panels; saved with bbox_inches="tight")
+    fig.legend(ordered, [h.get_label() for h in ordered], loc="lower center",
+               ncol=min(LEGEND_COLUMNS, len(ordered)), fontsize=8, frameon=False)  # fmt: skip
     return fig
 
 
