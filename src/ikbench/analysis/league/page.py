@@ -118,9 +118,10 @@ def league_ecdf_grid(runs: pd.DataFrame, robots: list[str], solvers: list[str],
         for line in _ecdf_axes(ax, runs[runs["robot"] == robot], solvers, time_limit):
             handles.setdefault(line.get_label(), line)
         ax.set_title(robot, fontsize=10)
-    for ax in list(axes.flat)[len(robots) :]:
+    flat = list(axes.flat)
+    for ax in flat[len(robots) :]:
         ax.set_visible(False)
-    for ax in axes[-1]:
+    for ax in flat[max(0, len(robots) - columns) : len(robots)]:  # each column's lowest panel
         ax.set_xlabel("time per query t (ms)")
         ax.xaxis.set_tick_params(labelbottom=True)
     for ax in axes[:, 0]:
