@@ -333,12 +333,16 @@ def test_a_bad_urdf_stops_the_config_check_in_one_line(config, tmp_path, case):
 
 
 def test_the_analytic_floor_is_refused_for_a_robot_without_a_closed_form(config):
+    from ikbench.setup.league_spec import robot_solvers
+
     cfg = copy.deepcopy(config)
-    cfg["robot"] = {"name": "iiwa14", **config["robots"]["iiwa14"]}
+    cfg["league"]["robots"] = ["iiwa14"]
     assert "Analytic" in cfg["league"]["solvers"]
-    config_error(check_league, cfg, "config key league.solvers.Analytic:", "URDF chain")
-    del cfg["league"]["solvers"]["Analytic"]
-    check_league(cfg)  # the rest of the league runs on it
+    config_error(check_league, cfg, "config key league.solvers.Analytic:", "no league robot")
+    cfg["league"]["robots"] = ["iiwa14", "UR3"]
+    check_league(cfg)  # the floor runs where a closed form exists, the rest everywhere
+    assert "Analytic" not in robot_solvers(cfg, "iiwa14")
+    assert "Analytic" in robot_solvers(cfg, "UR3")
 
 
 def test_a_bad_registry_robot_is_named_by_its_key(config, synthetic):
