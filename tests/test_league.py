@@ -373,3 +373,15 @@ def test_throughput_table_compares_batch_with_tracik_on_all_cores():
     assert table["robot"] == "UR3" and table["tracik_per_s"] == 1000.0
     assert table["tracik_all_per_s"] == 2000.0 and table["tracik_success"] == 0.98
     assert table["batch_to_tracik"] == pytest.approx(5.0) and table["workers"] == 2
+
+
+def test_tracik_has_the_robots_limits_on_the_panda(config):
+    """pytracik reads the Panda's joints (each with a <safety_controller>) as limited to [0, 0];
+    the peer sets the robot's limits, so TRAC-IK searches the same box as every solver."""
+    pytracik = pytest.importorskip("pytracik")
+    from ikbench.solvers.peers.tracik import _chain
+
+    robot = load_robot(spec.robot_section(config, "panda"))
+    chain = _chain(robot, 0.005, 1e-5, "Speed")
+    np.testing.assert_allclose(pytracik.get_joint_lower_bounds(chain), robot.lower, atol=1e-6)
+    np.testing.assert_allclose(pytracik.get_joint_upper_bounds(chain), robot.upper, atol=1e-6)

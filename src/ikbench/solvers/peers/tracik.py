@@ -1,12 +1,13 @@
 """TRAC-IK (Beeson & Ames 2015) as a peer solver ("TRAC-IK"), through the optional package
 ``pytracik`` (``pip install 'ikbench[peers]'``).
 
-The chain is the robot's URDF between its base and tip links: the file of a URDF robot (its limits
-are TRAC-IK's), or what :func:`ikbench.kinematics.urdf.robot_urdf` writes from a DH robot and its
-joint limits, so any configured arm works. One call of TRAC-IK's ``CartToJnt`` per run, from the
-seed (``initial_points[0]`` if given, else ``q0``: "home", "nominal" = midpoint of the limits,
-"random"; see :mod:`ikbench.solvers.peers._restarts`), with its own random restarts (KDL's Newton
-and an SQP run concurrently) until the per-axis twist error is <= ``epsilon`` or the timeout passes:
+The chain is the robot's URDF between its base and tip links: the file of a URDF robot, or what
+:func:`ikbench.kinematics.urdf.robot_urdf` writes from a DH robot and its joint limits, so any
+configured arm works; its joint limits are set to the robot's (those every solver has). One
+call of TRAC-IK's ``CartToJnt`` per run, from the seed (``initial_points[0]`` if given, else
+``q0``: "home", "nominal" = midpoint of the limits, "random"; see
+:mod:`ikbench.solvers.peers._restarts`), with its own random restarts (KDL's Newton and an SQP
+run concurrently) until the per-axis twist error is <= ``epsilon`` or the timeout passes:
 ``budget.time_limit`` if set, else ``timeout`` (s). ``solve_type`` is TRAC-IK's Speed | Distance |
 Manip1 | Manip2. stop_reason "tolerance" when TRAC-IK reports a solution, else "time_limit".
 TRAC-IK does not report its FK/Jacobian calls: ``evaluations`` is 0 and
@@ -68,7 +69,12 @@ def _chain(robot, timeout: float, epsilon: float, solve_type: str):
     key = (urdf, base, tip, float(timeout), float(epsilon), solve_type)
     if key not in _CHAINS:
         kind = getattr(module.SolveType, solve_type)
-        _CHAINS[key] = module.TRAC_IK(base, tip, urdf, timeout, epsilon, kind)
+        chain = module.TRAC_IK(base, tip, urdf, timeout, epsilon, kind)
+        # the robot's limits, as every other solver has them: pytracik reads a joint with a
+        # <safety_controller> (e.g. the Panda's) as limited to [0, 0]
+        module.set_joint_limits(chain, [float(v) for v in robot.lower],
+                                [float(v) for v in robot.upper])  # fmt: skip
+        _CHAINS[key] = chain
     _BY_ROBOT[fast_key] = (robot, _CHAINS[key])
     return _CHAINS[key]
 
