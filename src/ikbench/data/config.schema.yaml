@@ -592,6 +592,13 @@ properties:
       title: {type: string, default: "IK-solver league", description: "Title of report/league.html."}
       time_limit_s: {type: number, exclusiveMinimum: 0, default: 0.005, description: "Wall-time limit of each query (s), for every solver (TRAC-IK's timeout)."}
       epsilon: {type: number, exclusiveMinimum: 0, default: 1.0e-5, description: "Success: position (m) and orientation (rad, rotation vector of R_d R^T) error within this on every Cartesian axis; also the stop tolerance of solvers with an epsilon hyperparameter."}
+      robots:
+        description: "Robots of the league (names in the top-level robots registry), each run by every solver on its own paired queries; null: every registry entry whose file is at hand (a URDF inside a module that is not installed, e.g. rtbdata without the robots extra, is left out). The configured poses and the workspace set are queries of the study robot (the entry named like robot.name) only."
+        type: ["array", "null"]
+        items: {type: string}
+        uniqueItems: true
+        minItems: 1
+        default: null
       start:
         description: "Start configuration of every solver: nominal = midway between the joint limits (TRAC-IK's protocol), home = robot.home_deg."
         type: string
@@ -610,6 +617,15 @@ properties:
       pose_runs: {type: integer, minimum: 1, default: 1, description: "Runs (seeds) per configured and workspace pose."}
       random_queries: {type: integer, minimum: 0, default: 10000, description: "Random configurations solved by each solver unless its entry sets `queries`."}
       queries_per_shard: {type: integer, minimum: 1, default: 5000, description: "Queries of one job (a shard never changes a number; only the timing)."}
+      throughput:
+        description: "Throughput per robot in the same run (rule league_throughput; needs TRAC-IK among the solvers): TRAC-IK one call at a time and with one process per core, and ikbench.solve_batch on the same cores, on the robot's first `queries` random queries; null: not measured."
+        type: ["object", "null"]
+        additionalProperties: false
+        default: {}
+        properties:
+          queries: {type: integer, minimum: 1, default: 2000, description: "Random queries of each measurement."}
+          workers: {type: integer, minimum: 1, default: 2, description: "Processes (TRAC-IK) and numba threads (solve_batch) of the parallel rows: one per core."}
+          max_attempts: {type: integer, minimum: 1, default: 100, description: "solve_batch's attempts per query (its restarts; it has no time limit)."}
       solvers:
         description: "Solver name (any registered solver, a hybrid X+LM or a peer: TRAC-IK, LSQ-LM, LSQ-LM-jit, LM-restarts, Analytic) -> its league settings."
         type: object
