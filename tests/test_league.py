@@ -17,6 +17,7 @@ from ikbench.runs import league_shard as run
 from ikbench.runs import seeding
 from ikbench.setup import checks
 from ikbench.setup import league_spec as spec
+from ikbench.setup.code_inputs import robot_files
 from ikbench.setup.config import ConfigError
 from ikbench.solvers.peers.analytic_floor import AnalyticFloor
 
@@ -275,9 +276,10 @@ def test_robots_get_their_own_queries_and_solvers(league_config):
     league_config["league"]["robots"] = ["UR3", "iiwa14"]  # the order changes no query
     again = queries.build_queries(spec.queries_spec(league_config, "iiwa14"))
     pd.testing.assert_frame_equal(again, iiwa)
-    assert spec.robot_files(league_config, "UR3") == []
-    (path,) = spec.robot_files(league_config, "iiwa14")
-    assert path.endswith("lbr_iiwa_14_r820.urdf")
+    # the robot's URDF is a code input of its jobs (setup.code_inputs.robot_files)
+    assert robot_files(spec.queries_spec(league_config, "UR3")) == []
+    ((name, path),) = robot_files(spec.queries_spec(league_config, "iiwa14"))
+    assert name.endswith("lbr_iiwa_14_r820.urdf") and path.is_file()
 
 
 def test_null_robots_are_every_registry_entry_at_hand(league_config, monkeypatch):

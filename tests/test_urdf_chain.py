@@ -125,7 +125,7 @@ def test_ikpy_reads_every_shipped_robot_to_our_fk(robots):
 def test_solution_distances_of_the_league_rows():
     """start_distance is the Euclidean norm from the start; centre_distance the largest
     |q - c| / h: 0 at the joint-limit centre, 1 on a limit."""
-    from ikbench.runs.league_shard import solution_distances
+    from ikbench.runs.redundancy import solution_distances
 
     lower, upper = np.array([-1.0, 0.0, -2.0]), np.array([1.0, 2.0, 0.0])
     start, centre = solution_distances([0.5, 2.0, -1.0], [0.5, 1.0, 0.0], lower, upper)

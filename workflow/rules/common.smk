@@ -167,11 +167,6 @@ def league_throughputs(wildcards):
     return [f"{LEAGUE}/{robot}/throughput.parquet" for robot in LEAGUE_THROUGHPUT_ROBOTS]
 
 
-def league_robot_file(wildcards):
-    """The robot's URDF or xacro file (none for a DH table): editing it reruns its jobs."""
-    return league_spec.robot_files(config, wildcards.robot)
-
-
 # ------------------------------------------------------------------------------ integrity
 # Every existing Parquet file the workflow wrote is checked when the DAG is built
 # (ikbench.runs.shards): its SHA-256 against the digest recorded when it was written

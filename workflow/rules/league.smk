@@ -10,7 +10,6 @@
 rule league_queries:
     """A robot's paired queries: paper poses, the workspace set (study robot), random ones."""
     input:
-        robot_file=league_robot_file,
         src=code_inputs("league_queries"),
     output:
         queries=f"{LEAGUE}/{{robot}}/queries.parquet",
@@ -28,7 +27,6 @@ rule league_shard:
     """One solver on queries [k * queries_per_shard, (k + 1) * queries_per_shard) of its list."""
     input:
         queries=f"{LEAGUE}/{{robot}}/queries.parquet",
-        robot_file=league_robot_file,
         compiled=COMPILED,
         src=code_inputs("league_shard", "league_solver"),
     output:
@@ -51,7 +49,6 @@ rule league_throughput:
     """TRAC-IK one call at a time and one process per core, solve_batch on the same cores."""
     input:
         queries=f"{LEAGUE}/{{robot}}/queries.parquet",
-        robot_file=league_robot_file,
         compiled=COMPILED,
         src=ikcode.job_inputs("league_throughput", ["TRAC-IK"]),
     output:

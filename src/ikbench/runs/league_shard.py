@@ -41,6 +41,7 @@ from ikbench.kinematics.objective import PoseProblem
 from ikbench.kinematics.robots import load_robot
 from ikbench.runs import seeding
 from ikbench.runs.league_queries import RANDOM, query_poses
+from ikbench.runs.redundancy import solution_distances
 from ikbench.runs.warmup import warm_up_all
 from ikbench.solvers import Budget, get_solver
 
@@ -66,14 +67,6 @@ def _start(spec: Mapping, robot) -> np.ndarray:
     if spec["start"] == "home":
         return np.array(robot.home, dtype=np.float64)
     return 0.5 * (np.asarray(robot.lower) + np.asarray(robot.upper))
-
-
-def solution_distances(q, q_start, lower, upper) -> tuple[float, float]:
-    """(start_distance, centre_distance) of an answer q (n,) (module docstring)."""
-    q, lower, upper = (np.asarray(x, dtype=np.float64) for x in (q, lower, upper))
-    centre, half = 0.5 * (lower + upper), 0.5 * (upper - lower)
-    start = float(np.linalg.norm(q - np.asarray(q_start, dtype=np.float64).reshape(q.shape)))
-    return start, float(np.max(np.abs(q - centre) / half))
 
 
 def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0) -> pd.DataFrame:

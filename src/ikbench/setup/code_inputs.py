@@ -192,22 +192,6 @@ def job_sources(job: str, solvers: Iterable[str] = (), root: Path | None = None)
     return [workdir_path(p) for p in files]
 
 
-def robot_files(section) -> list[str]:
-    """The description file of a robot section (its URDF or xacro file; none for a DH table) as
-    a job input, so that editing the file reruns the jobs that read it. Files a xacro file
-    includes are not followed. A file that cannot be found gives none: the job that loads the
-    robot names the problem (e.g. the extra to install)."""
-    from ikbench.kinematics.chain import ChainError
-    from ikbench.kinematics.urdf_load import resolve_source
-
-    if "urdf" not in section:
-        return []
-    try:
-        return [workdir_path(resolve_source(str(section["urdf"])))]
-    except ChainError:
-        return []
-
-
 def workdir_path(path: str | os.PathLike) -> str:
     """``path`` relative to the working directory (the workflow's) when it lies below it,
     else absolute. Snakemake records a job's input paths: relative ones survive a moved or

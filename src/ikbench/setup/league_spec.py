@@ -31,7 +31,6 @@ __all__ = [
     "league_section",
     "league_robots",
     "robot_section",
-    "robot_files",
     "has_closed_form",
     "league_solvers",
     "robot_solvers",
@@ -80,14 +79,6 @@ def league_robots(cfg: Mapping) -> list[str]:
 def robot_section(cfg: Mapping, robot: str) -> dict:
     """The registry entry of ``robot`` as a robot section (its name set to the key)."""
     return {**copy.deepcopy(dict(cfg["robots"][robot])), "name": robot}
-
-
-def robot_files(cfg: Mapping, robot: str) -> list[str]:
-    """The robot's description file as a job input (:func:`ikbench.setup.code_inputs.robot_files`:
-    none for a DH table)."""
-    from ikbench.setup.code_inputs import robot_files as files
-
-    return files(robot_section(cfg, robot))
 
 
 def has_closed_form(cfg: Mapping, robot: str) -> bool:
