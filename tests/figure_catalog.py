@@ -56,6 +56,8 @@ def studies_figures(config: dict, folder: Path) -> Iterator[tuple[str, object]]:
                      for p, entry in config["poses"].items()}  # fmt: skip
             record = {"study": name, "poses": poses}
             (folder / name / "poses.yaml").write_text(yaml.safe_dump(record))
+        if study.get("batch_ik"):
+            write_batch_ik(config, name, study["batch_ik"], folder / name / "batch_ik.parquet")
     captured: list[tuple[str, object]] = []
     original = studies.save_figure
 
@@ -71,6 +73,17 @@ def studies_figures(config: dict, folder: Path) -> Iterator[tuple[str, object]]:
     finally:
         studies.save_figure = original
     yield from captured
+
+
+def write_batch_ik(config: dict, name: str, settings: dict, path: Path) -> None:
+    """A study's batch-IK table (runs.batch_ik), solved for real on the configured poses."""
+    from ikbench.kinematics.pose import poses_from_config
+    from ikbench.runs.atomic import write_frame
+    from ikbench.runs.batch_ik import batch_ik_runs
+
+    spec = {"study": name, "robot": config["robot"], "poses": list(config["poses"]),
+            "batch_ik": settings, "master_seed": config["protocol"]["master_seed"]}  # fmt: skip
+    write_frame(batch_ik_runs(spec, poses_from_config(config["poses"])), path)
 
 
 def league_runs(solvers: list[str], queries: int = 40, seed: int = 3,
