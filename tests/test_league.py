@@ -288,6 +288,10 @@ def test_null_robots_are_every_registry_entry_at_hand(league_config, monkeypatch
     league_config["robots"]["arm"] = {"urdf": "nosuchmodule:arm.urdf", "base_link": "a",
                                       "tip_link": "b"}  # fmt: skip
     assert "arm" not in spec.league_robots(league_config)
+    # no registry (e.g. config/iiwa14.yaml): the league runs the config's own robot
+    del league_config["robots"]
+    assert spec.league_robots(league_config) == [league_config["robot"]["name"]] == ["UR3"]
+    assert spec.robot_section(league_config, "UR3") == league_config["robot"]
 
 
 def _random_rows(robot, solver, ms, ok):

@@ -593,7 +593,7 @@ properties:
       time_limit_s: {type: number, exclusiveMinimum: 0, default: 0.005, description: "Wall-time limit of each query (s), for every solver (TRAC-IK's timeout)."}
       epsilon: {type: number, exclusiveMinimum: 0, default: 1.0e-5, description: "Success: position (m) and orientation (rad, rotation vector of R_d R^T) error within this on every Cartesian axis; also the stop tolerance of solvers with an epsilon hyperparameter."}
       robots:
-        description: "Robots of the league (names in the top-level robots registry), each run by every solver on its own paired queries; null: every registry entry whose file is at hand (a URDF inside a module that is not installed, e.g. rtbdata without the robots extra, is left out). The configured poses and the workspace set are queries of the study robot (the entry named like robot.name) only."
+        description: "Robots of the league (names in the top-level robots registry), each run by every solver on its own paired queries; null: every registry entry whose file is at hand (a URDF inside a module that is not installed, e.g. rtbdata without the robots extra, is left out); a config without a robots registry: its own robot. The configured poses and the workspace set are queries of the study robot (the entry named like robot.name) only."
         type: ["array", "null"]
         items: {type: string}
         uniqueItems: true

@@ -68,17 +68,23 @@ def _available(entry: Mapping) -> bool:
 
 
 def league_robots(cfg: Mapping) -> list[str]:
-    """The league's robots: ``league.robots``, or (null) every available registry entry."""
+    """The league's robots: ``league.robots``, or (null) every available registry entry, or,
+    for a config without a ``robots`` registry, the config's own robot (``robot.name``)."""
     named = league_section(cfg)["robots"]
     registry = cfg.get("robots") or {}
     if named is not None:
         return list(named)
+    if not registry:
+        return [str(cfg["robot"]["name"])]
     return [name for name, entry in registry.items() if _available(entry)]
 
 
 def robot_section(cfg: Mapping, robot: str) -> dict:
-    """The registry entry of ``robot`` as a robot section (its name set to the key)."""
-    return {**copy.deepcopy(dict(cfg["robots"][robot])), "name": robot}
+    """The registry entry of ``robot`` as a robot section (its name set to the key); the
+    config's own ``robot`` section when no registry entry has that name."""
+    registry = cfg.get("robots") or {}
+    entry = registry[robot] if robot in registry else cfg["robot"]
+    return {**copy.deepcopy(dict(entry)), "name": robot}
 
 
 def has_closed_form(cfg: Mapping, robot: str) -> bool:
