@@ -21,6 +21,7 @@ from ikbench.kinematics.pose import Pose
 from ikbench.kinematics.urdf import BASE_LINK, TIP_LINK, robot_urdf
 from ikbench.runs.warmup import warm_up_all
 from ikbench.solvers import Budget, get_solver, solver_names
+from ikbench.solvers.batch import solve_batch
 from ikbench.solvers.peers import _restarts, tracik
 from ikbench.solvers.peers.least_squares import compiled_lm, residual_jacobian
 
@@ -172,6 +173,26 @@ def test_compiled_lm_takes_gauss_newton_like_steps(ur3, paper_poses):
     )
     assert result.iterations == 0 and result.evaluations <= 12  # one attempt, few FK calls
     assert solved(ur3, target, result.q)
+
+
+def test_lsq_lm_jit_restarts_after_max_iterations_steps(ur3):
+    """An attempt ends after max_iterations steps (default 50), one FK + Jacobian each plus the
+    start's: on a target 5 m out of reach every step is taken, so the capped LM counts cap + 1
+    evaluations, and three attempts of the solver and of solve_batch 3 x (50 + 1 + the check)."""
+    far = np.eye(4)
+    far[0, 3] = 5.0
+    target = Pose.from_transform("far", far)
+    q = np.array(ur3.home, dtype=np.float64)
+    args = (*chain_kernels.chain_arrays(ur3), kernels.kernel_array(target.position),
+            kernels.kernel_array(target.rotation, (9,)))  # fmt: skip
+    assert [compiled_lm(q.copy(), *args, 1e-10, cap) for cap in (1, 7, 50)] == [2, 8, 51]
+    solver = get_solver("LSQ-LM-jit")
+    assert solver.defaults["max_iterations"] == 50
+    result = solver.solve(PoseProblem(ur3, target), {"max_attempts": 3}, None, 0)
+    assert result.stop_reason == "max_iterations" and result.info["attempts"] == 3
+    assert result.evaluations == 3 * 52
+    batch = solve_batch(target.matrix[None], ur3, max_attempts=3)
+    assert batch.attempts[0] == 3 and batch.evaluations[0] == 3 * 52
 
 
 def test_lm_restarts_rescue_the_paper_lm(ur3):

@@ -312,7 +312,7 @@ def solve_batch(
     seed: int = 0,
     max_attempts: int = 100,
     solver_tolerance: float = 1e-10,
-    max_iterations: int = 100,
+    max_iterations: int = 50,
     workers: int | None = None,
     first_index: int = 0,
 ) -> BatchResult:
