@@ -10,6 +10,7 @@ import pytest
 
 from ikbench.analysis.league import page, summary
 from ikbench.analysis.league import robots as by_robot
+from ikbench.kinematics.pose import Pose
 from ikbench.kinematics.robots import load_robot
 from ikbench.runs import league_gather as gather
 from ikbench.runs import league_queries as queries
@@ -131,6 +132,75 @@ def test_shards_solve_and_gather(league_config):
         gather.gather({"query_counts": {"UR3": {"Analytic": 8}}}, [_write(frames[2], 9)])
     with pytest.raises(ValueError, match="UR3: unexpected solvers"):
         gather.gather({"query_counts": {"UR3": {"Analytic": 4}}}, [_write(frames[0], 10)])
+
+
+def _reference_rows(shard: dict, table: pd.DataFrame) -> pd.DataFrame:
+    """The shard's rows computed one query at a time from the definitions (module docstring of
+    runs.league_shard): a problem per query, the league's seed, the per-axis errors of FK(q)
+    and the two distances, each by its own numpy reference."""
+    from ikbench.kinematics import pose_error
+    from ikbench.kinematics.objective import PoseProblem
+    from ikbench.runs.redundancy import solution_distances
+    from ikbench.solvers import Budget, get_solver
+
+    robot = load_robot(shard["robot"])
+    solver = get_solver(shard["solver"])
+    hp = dict(shard["hyperparameters"])
+    if "epsilon" in solver.defaults:
+        hp.setdefault("epsilon", shard["epsilon"])
+    hp = solver.resolve(hp)
+    q_start = 0.5 * (np.asarray(robot.lower) + np.asarray(robot.upper))
+    start, stop = shard["queries"]
+    chosen = run.solver_queries(table, shard["random_queries"]).iloc[start:stop]
+    rows = []
+    for k, row in enumerate(chosen.itertuples(index=False)):
+        pose = Pose.from_matrix(row.pose, np.asarray(row.position),
+                                np.asarray(row.rotation).reshape(3, 3))  # fmt: skip
+        problem = PoseProblem.from_config(robot, pose, shard["objective"])
+        rng = seeding.run_generator(shard["master_seed"], f"league:{robot.name}:{row.pose}",
+                                    row.run)  # fmt: skip
+        result = solver.solve(problem, hp, Budget(**shard["budget"]), rng,
+                              initial_points=q_start[None, :])  # fmt: skip
+        position, orientation = pose_error.axis_errors(pose.matrix, robot.fk(result.q))
+        counted = result.info.get("evaluations_counted", True)
+        from_start, from_centre = solution_distances(result.q, q_start, robot.lower, robot.upper)
+        rows.append({
+            "robot": robot.name, "solver": solver.name, "set": row.set, "pose": row.pose,
+            "run": row.run, "query": start + k,
+            "success": bool(max(position, orientation) <= shard["epsilon"]),
+            "evaluations": float(result.evaluations) if counted else np.nan,
+            "iterations": result.iterations, "stop_reason": result.stop_reason,
+            "position_error_m": position, "orientation_error_rad": orientation,
+            "f_pose": result.f_pose, "start_distance": from_start,
+            "centre_distance": from_centre,
+        })  # fmt: skip
+    return pd.DataFrame.from_records(rows)
+
+
+@pytest.mark.parametrize(
+    "robot, solvers",
+    [("UR3", ["Analytic", "LSQ-LM-jit", "LSQ-LM", "GWO+LM", "LM"]),
+     ("iiwa14", ["LSQ-LM-jit", "PSO"])],
+)  # fmt: skip
+def test_shard_rows_equal_the_per_query_reference(league_config, robot, solvers):
+    """Every non-time column of a shard equals the one-query-at-a-time reference, bit for bit
+    (a 10 s limit: no answer depends on the machine's speed)."""
+    if robot != "UR3":
+        pytest.importorskip("rtbdata")
+    league_config["league"].update(robots=[robot], queries_per_shard=6,
+                                   solvers=dict.fromkeys(solvers, {"queries": 4}))  # fmt: skip
+    table = queries.build_queries(spec.queries_spec(league_config, robot))
+    timed = ["time_s", "search_s", "load_1min"]
+    for solver in solvers:
+        for shard_name in spec.shard_names(league_config, robot, solver):
+            shard = spec.shard_spec(league_config, robot, solver, shard_name)
+            shard["budget"]["time_limit"] = 10.0
+            frame = run.solve_queries(shard, table)
+            assert list(frame.columns) == run.RUN_COLUMNS
+            assert (frame["time_s"] >= frame["search_s"]).all()
+            expected = _reference_rows(shard, table)
+            pd.testing.assert_frame_equal(frame.drop(columns=timed), expected,
+                                          check_dtype=False, check_exact=True)  # fmt: skip
 
 
 _TMP: list = []
