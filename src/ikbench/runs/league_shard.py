@@ -37,7 +37,7 @@ import numpy as np
 import pandas as pd
 
 from ikbench.kinematics import pose_error
-from ikbench.kinematics.objective import PoseProblem
+from ikbench.kinematics.objective import Penalty, PoseProblem, Residual
 from ikbench.kinematics.robots import load_robot
 from ikbench.runs import seeding
 from ikbench.runs.league_queries import RANDOM, query_poses
@@ -69,8 +69,27 @@ def _start(spec: Mapping, robot) -> np.ndarray:
     return 0.5 * (np.asarray(robot.lower) + np.asarray(robot.upper))
 
 
+def _problems(robot, poses, objective: Mapping):
+    """A :class:`PoseProblem` per pose, the objective's penalty and residual read once."""
+    penalty, residual = Penalty.from_config(objective), Residual.from_config(objective)
+    return (PoseProblem(robot, pose, penalty, residual) for pose in poses)
+
+
+def _targets(poses) -> np.ndarray:
+    """The poses' matrices, shape (m, 4, 4)."""
+    T = np.zeros((len(poses), 4, 4))
+    T[:, 3, 3] = 1.0
+    for k, pose in enumerate(poses):
+        T[k, :3, :3], T[k, :3, 3] = pose.rotation, pose.position
+    return T
+
+
 def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0) -> pd.DataFrame:
-    """Rows of the shard spec's queries [start, stop) (module docstring)."""
+    """Rows of the shard spec's queries [start, stop) (module docstring).
+
+    Only the solve calls run one query at a time; the answers' errors (one batched FK and
+    :func:`pose_error.axis_errors` call) and the frame (built from columns) are computed once
+    for the whole shard, so the harness around a sub-millisecond solve stays small."""
     robot = load_robot(spec["robot"])
     start, stop = spec["queries"]
     chosen = solver_queries(queries, int(spec["random_queries"])).iloc[start:stop]
@@ -82,38 +101,45 @@ def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0)
     budget = Budget(**spec["budget"])
     q_start = _start(spec, robot)[None, :]
     epsilon = float(spec["epsilon"])
+    master_seed = int(spec["master_seed"])
     poses = query_poses(chosen)
+    names, runs = chosen["pose"].tolist(), [int(r) for r in chosen["run"]]
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else math.nan
-    rows = []
-    for k, (row, pose) in enumerate(zip(chosen.itertuples(index=False), poses, strict=True)):
-        problem = PoseProblem.from_config(robot, pose, spec["objective"])
+    m = len(poses)
+    q = np.empty((m, robot.n_joints))
+    columns = {name: np.empty(m) for name in ("time_s", "search_s", "evaluations", "f_pose")}
+    iterations, stop_reasons = np.empty(m, dtype=np.int64), [""] * m
+    for k, problem in enumerate(_problems(robot, poses, spec["objective"])):
         if k == 0:  # kernels, caches (TRAC-IK's chain) and first calls: outside any timing
             warm_up_all(problem)
             solver.solve(problem, hp, budget, seeding.run_generator(0, "warm-up", 0),
                          initial_points=q_start)  # fmt: skip
             gc.collect()
             gc.freeze()  # the modules' objects: never scanned again
-        key = f"league:{robot.name}:{row.pose}"
-        rng = seeding.run_generator(int(spec["master_seed"]), key, int(row.run))
+        rng = seeding.run_generator(master_seed, f"league:{robot.name}:{names[k]}", runs[k])
         gc.disable()
         try:
             result = solver.solve(problem, hp, budget, rng, initial_points=q_start)
         finally:
             gc.enable()
-        position, orientation = pose_error.axis_errors(pose.matrix, robot.fk(result.q))
+        q[k] = result.q
+        columns["time_s"][k], columns["search_s"][k] = result.time_s, result.search_s
         counted = result.info.get("evaluations_counted", True)
-        from_start, from_centre = solution_distances(result.q, q_start, robot.lower, robot.upper)
-        rows.append({
-            "robot": str(robot.name), "solver": solver.name, "set": row.set, "pose": row.pose,
-            "run": int(row.run), "query": start + k,
-            "success": bool(position <= epsilon and orientation <= epsilon),
-            "time_s": float(result.time_s), "search_s": float(result.search_s),
-            "evaluations": float(result.evaluations) if counted else math.nan,
-            "iterations": int(result.iterations), "stop_reason": result.stop_reason,
-            "position_error_m": float(position), "orientation_error_rad": float(orientation),
-            "f_pose": float(result.f_pose), "load_1min": load,
-            "start_distance": from_start, "centre_distance": from_centre,
-        })  # fmt: skip
+        columns["evaluations"][k] = result.evaluations if counted else math.nan
+        columns["f_pose"][k] = result.f_pose
+        iterations[k], stop_reasons[k] = result.iterations, result.stop_reason
         if progress_every and (k + 1) % progress_every == 0:
-            log.info("%s: %d / %d queries", solver.name, k + 1, len(chosen))
-    return pd.DataFrame.from_records(rows, columns=RUN_COLUMNS)
+            log.info("%s: %d / %d queries", solver.name, k + 1, m)
+    errors = pose_error.axis_errors(_targets(poses), robot.fk(q)).reshape(m, 2)
+    distances = [solution_distances(x, q_start, robot.lower, robot.upper) for x in q]
+    frame = pd.DataFrame({
+        "robot": str(robot.name), "solver": solver.name,
+        "set": chosen["set"].to_numpy(dtype=object), "pose": names, "run": runs,
+        "query": np.arange(start, start + m),
+        "success": (errors[:, 0] <= epsilon) & (errors[:, 1] <= epsilon),
+        **columns, "iterations": iterations, "stop_reason": stop_reasons,
+        "position_error_m": errors[:, 0], "orientation_error_rad": errors[:, 1],
+        "load_1min": load,
+        "start_distance": [d[0] for d in distances], "centre_distance": [d[1] for d in distances],
+    })  # fmt: skip
+    return frame[RUN_COLUMNS]
