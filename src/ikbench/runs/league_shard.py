@@ -42,7 +42,7 @@ from ikbench.kinematics.robots import load_robot
 from ikbench.runs import seeding
 from ikbench.runs.league_queries import RANDOM, query_poses
 from ikbench.runs.redundancy import solution_distances
-from ikbench.runs.warmup import warm_up_all
+from ikbench.runs.warmup import warm_up_solver
 from ikbench.solvers import Budget, get_solver
 
 __all__ = ["RUN_COLUMNS", "solver_queries", "solve_queries"]
@@ -111,7 +111,7 @@ def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0)
     iterations, stop_reasons = np.empty(m, dtype=np.int64), [""] * m
     for k, problem in enumerate(_problems(robot, poses, spec["objective"])):
         if k == 0:  # kernels, caches (TRAC-IK's chain) and first calls: outside any timing
-            warm_up_all(problem)
+            warm_up_solver(solver, problem)
             solver.solve(problem, hp, budget, seeding.run_generator(0, "warm-up", 0),
                          initial_points=q_start)  # fmt: skip
             gc.collect()
