@@ -278,7 +278,9 @@ league:
   workspace_study: workspace
   pose_runs: 2
   random_queries: 10000
-  queries_per_shard: 10000
+  # One job per robot and solver: the largest list (the UR3's 10,000 random queries + its 206
+  # paper and workspace queries) fits in one shard, so no job pays the ~5 s start-up twice.
+  queries_per_shard: 10500
   # Per solver: `queries` random queries (default random_queries) and hyperparameter overrides.
   # The 5 ms-bound metaheuristics and hybrids get 1,000 random queries so that the whole league
   # stays within ~5 min on 2 cores; the paired tests use the queries common to the solvers.
