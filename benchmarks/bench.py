@@ -482,6 +482,79 @@ def bench_league(ctx: Context) -> list[Row]:
     return rows
 
 
+# ----------------------------------------------------------------------------- league shard
+SHARD_SOLVERS = ("LSQ-LM-jit", "TRAC-IK", "Analytic")
+SHARD_QUERIES, SHARD_ROUNDS = 1000, 3
+
+_SHARD_CHILD = """
+import copy, json, sys, time
+sys.path[:0] = [sys.argv[1] + "/src"]
+from ikbench.runs import league_queries, league_shard
+from ikbench.setup import league_spec
+from ikbench.setup.config import load_config
+cfg = copy.deepcopy(load_config(sys.argv[1] + "/config/config.yaml"))
+n = int(sys.argv[2])
+cfg["league"].update(random_queries=n, queries_per_shard=n, workspace_study=None, poses=[],
+                     solvers={s: {} for s in sys.argv[3].split(",")})
+table = league_queries.build_queries(league_spec.queries_spec(cfg, "UR3"))
+found = {}
+for name in sys.argv[3].split(","):
+    shard = league_spec.shard_spec(cfg, "UR3", name, "0000")
+    try:
+        league_shard.solve_queries(shard, table.iloc[:3])
+    except ImportError:
+        continue
+    wall = time.perf_counter()
+    frame = league_shard.solve_queries(shard, table)
+    wall = time.perf_counter() - wall
+    found[name] = [1e3 * wall / n, 1e3 * (wall - frame["time_s"].sum()) / n]
+print(json.dumps(found))
+"""
+
+
+def _shard_round(tree: Path) -> dict[str, list[float]]:
+    """{solver: [wall ms per query, harness ms per query]} of one league shard of
+    :data:`SHARD_QUERIES` UR3 queries per solver, run on ``tree``'s code in a fresh process."""
+    import subprocess
+
+    command = [sys.executable, "-c", _SHARD_CHILD, str(tree), str(SHARD_QUERIES),
+               ",".join(SHARD_SOLVERS)]  # fmt: skip
+    out = subprocess.run(command, check=True, capture_output=True, text=True).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
+@section("league_shard")
+def bench_league_shard(ctx: Context) -> list[Row]:
+    """runs.league_shard.solve_queries on the UR3's first random queries: per solver the
+    median wall time per query of the whole shard (row) and its harness (the shard's wall time
+    minus the reported solve calls, per query: problems, seeds, errors, the frame); with
+    ``--baseline REF`` also git ref REF's code, alternating fresh processes, and new / old."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        trees = {"new": REPO}
+        if ctx.baseline:
+            trees["old"] = _tree(ctx.baseline, Path(tmp))
+        rounds: dict[str, list[dict]] = {label: [] for label in trees}
+        for _ in range(SHARD_ROUNDS):
+            for label, tree in trees.items():
+                rounds[label].append(_shard_round(tree))
+    rows = []
+    for solver in rounds["new"][0]:
+        medians = {label: [statistics.median(r[solver][k] for r in found) for k in (0, 1)]
+                   for label, found in rounds.items()}  # fmt: skip
+        wall, harness = medians["new"]
+        note = f"harness {harness * 1e3:.0f} us per query"
+        if "old" in medians:
+            old_wall, old_harness = medians["old"]
+            note += (f"; {ctx.baseline}: wall {old_wall * 1e3:.0f} us, harness "
+                     f"{old_harness * 1e3:.0f} us; new / old: wall {wall / old_wall:.2f}, "
+                     f"harness {harness / old_harness:.2f}")  # fmt: skip
+        rows.append(Row("league_shard", solver, wall * 1e3, "query",
+                        SHARD_QUERIES * SHARD_ROUNDS, note))  # fmt: skip
+    return rows
+
+
 # ----------------------------------------------------------------------------- batch
 BATCH_QUERIES = 20000
 SERIAL_QUERIES = 2000
