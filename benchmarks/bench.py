@@ -300,6 +300,22 @@ print(json.dumps(found))
 """
 
 
+def _alternating_rounds(ctx, n_rounds: int, run_round) -> dict[str, list[dict]]:
+    """{"new": [...], and "old" with --baseline}: ``run_round(tree)`` n_rounds times per tree,
+    the trees alternating (this checkout, and git ref ctx.baseline in a temporary worktree)."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        trees = {"new": REPO}
+        if ctx.baseline:
+            trees["old"] = _tree(ctx.baseline, Path(tmp))
+        rounds: dict[str, list[dict]] = {label: [] for label in trees}
+        for _ in range(n_rounds):
+            for label, tree in trees.items():
+                rounds[label].append(run_round(tree))
+    return rounds
+
+
 def _tree(ref: str, into: Path) -> Path:
     """The src/, benchmarks/ and config/ of git ref ``ref`` of this repository, under ``into``."""
     import subprocess
@@ -328,17 +344,8 @@ def bench_fullbudget(ctx: Context) -> list[Row]:
     issue's goal; with ``--baseline REF`` also git ref REF's code, in the same run: rounds of
     one fresh process per tree, alternating, medians over all runs of a tree, and the ratios
     new / old (wall and CPU)."""
-    import tempfile
-
     repeats = max(7, ctx.repeats // 400)
-    with tempfile.TemporaryDirectory() as tmp:
-        trees = {"new": REPO}
-        if ctx.baseline:
-            trees["old"] = _tree(ctx.baseline, Path(tmp))
-        rounds: dict[str, list[dict]] = {label: [] for label in trees}
-        for _ in range(FULL_BUDGET_ROUNDS):
-            for label, tree in trees.items():
-                rounds[label].append(_timing_round(tree, repeats))
+    rounds = _alternating_rounds(ctx, FULL_BUDGET_ROUNDS, lambda tree: _timing_round(tree, repeats))
     medians = {label: {s: [statistics.median(r[s][k] for r in found) for k in (0, 1)]
                        for s in FULL_BUDGET} for label, found in rounds.items()}  # fmt: skip
     rows = []
@@ -529,16 +536,7 @@ def bench_league_shard(ctx: Context) -> list[Row]:
     median wall time per query of the whole shard (row) and its harness (the shard's wall time
     minus the reported solve calls, per query: problems, seeds, errors, the frame); with
     ``--baseline REF`` also git ref REF's code, alternating fresh processes, and new / old."""
-    import tempfile
-
-    with tempfile.TemporaryDirectory() as tmp:
-        trees = {"new": REPO}
-        if ctx.baseline:
-            trees["old"] = _tree(ctx.baseline, Path(tmp))
-        rounds: dict[str, list[dict]] = {label: [] for label in trees}
-        for _ in range(SHARD_ROUNDS):
-            for label, tree in trees.items():
-                rounds[label].append(_shard_round(tree))
+    rounds = _alternating_rounds(ctx, SHARD_ROUNDS, _shard_round)
     rows = []
     for solver in rounds["new"][0]:
         medians = {label: [statistics.median(r[solver][k] for r in found) for k in (0, 1)]
