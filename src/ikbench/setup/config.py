@@ -52,14 +52,17 @@ def schema_path() -> Path:
 
 
 @functools.cache
-def _schema_text() -> str:
-    return resources.files("ikbench").joinpath(SCHEMA_RESOURCE).read_text(encoding="utf-8")
+def _packaged_schema() -> dict:
+    """The packaged schema parsed once per process (parsing it takes ~0.2 s, and building the
+    DAG asks for it once per job spec); callers get deep copies."""
+    text = resources.files("ikbench").joinpath(SCHEMA_RESOURCE).read_text(encoding="utf-8")
+    return yaml.safe_load(text)
 
 
 def load_schema(path: str | Path | None = None) -> dict:
     """The schema as a fresh mapping (the packaged one unless ``path`` is given)."""
     if path is None:
-        return yaml.safe_load(_schema_text())
+        return copy.deepcopy(_packaged_schema())
     with open(path, encoding="utf-8") as fh:
         return yaml.safe_load(fh)
 
@@ -68,7 +71,7 @@ def schema_default(*path: str):
     """The default the schema gives the key at ``path``, a chain of property names from the
     top level or a ``$defs`` entry: ``schema_default("statistics", "alpha")`` -> 0.05,
     ``schema_default("$defs", "generated_poses", "sigma_threshold")`` -> 0.01."""
-    node = load_schema()
+    node = _packaged_schema()
     if path[0] == "$defs":
         node, path = node["$defs"][path[1]], path[2:]
     else:
