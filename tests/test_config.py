@@ -246,10 +246,10 @@ def test_montecarlo_spec_depends_on_its_solver_only(cfg):
 
 
 def test_raising_runs_keeps_existing_shards(cfg):
-    spec = ikspec.montecarlo_spec(cfg, "paper", "JADE", "near_singular", "0002")
+    spec = ikspec.montecarlo_spec(cfg, "paper", "JADE", "near_singular", "0001")
     more = copy.deepcopy(cfg)
     more["protocol"]["runs"] = 2000
-    assert ikspec.montecarlo_spec(more, "paper", "JADE", "near_singular", "0002") == spec
+    assert ikspec.montecarlo_spec(more, "paper", "JADE", "near_singular", "0001") == spec
     assert ikstudy.study(more, "paper").n_shards == 2 * ikstudy.study(cfg, "paper").n_shards
 
 

@@ -13,6 +13,9 @@ rule tune:
         f"{PAPER_ROOT}/logs/tune/{{solver}}.log",
     benchmark:
         f"{PAPER_ROOT}/benchmarks/tune/{{solver}}.tsv"
+    # The longest single jobs and nothing waits on them but the tables: start them first so
+    # they run beside the Monte Carlo shards, not alone at the end.
+    priority: 10
     params:
         spec=job_spec("tune"),
     script:
