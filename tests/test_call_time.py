@@ -61,3 +61,21 @@ def test_the_outermost_solve_sets_the_call_time(problem):
 
     result = Slow().solve(problem, None, None, 0)
     assert result.time_s >= 0.01 > result.search_s
+
+
+def test_lsq_lm_jit_search_clock_is_its_time_limit_clock(ur3):
+    """LSQ-LM-jit's search starts where its time limit starts and ends after the last
+    attempt's check (compiled, before the answer's measures): on an unreachable target the
+    search alone lasts at least the limit, and the call brackets it."""
+    far = np.eye(4)
+    far[0, 3] = 2.0
+    problem = PoseProblem(ur3, Pose.from_transform("far", far))
+    solver = get_solver("LSQ-LM-jit")
+    solver.solve(problem, None, None, 0, initial_points=None)  # first calls: caches
+    limit = 0.003
+    for run in range(3):
+        before = time.perf_counter()
+        result = solver.solve(problem, None, Budget(time_limit=limit), run)
+        after = time.perf_counter()
+        assert result.stop_reason == "time_limit" and result.info["attempts"] > 1
+        assert limit <= result.search_s <= result.time_s <= after - before

@@ -345,25 +345,42 @@ def test_tracik_hyperparameters_are_checked(bad):
         get_solver("TRAC-IK").resolve(bad)
 
 
+def _python_composition(solver, problem, hp, budget, rng, initial_points):
+    """LSQ-LM-jit's run through the Python path: _restarts.restart_search of
+    _restarts.checked of its attempt (LM, into_limits, PoseProblem.evaluate, _Checker)."""
+    step = _restarts.checked(problem, solver.attempt(problem, hp))
+    return _restarts.restart_search(solver.name, problem, hp, budget, rng, initial_points, step)
+
+
 @pytest.mark.parametrize("residual", [Residual(), Residual(form="root"), Residual("physical")])
-def test_compiled_lsq_lm_step_equals_the_python_composition(ur3, residual):
-    """LSQ-LM-jit's compiled checked attempt returns, bit for bit, what the Python path
-    (_restarts.checked of its attempt: LM, into_limits, PoseProblem.evaluate, _Checker) does."""
+@pytest.mark.parametrize(
+    ("settings", "warm"),
+    [({"epsilon": EPS}, True), ({"q0": "random", "max_iterations": 2, "max_attempts": 5}, False),
+     ({"q0": "home", "max_iterations": 1, "max_attempts": 40}, False)],
+)  # fmt: skip
+def test_compiled_lsq_lm_run_equals_the_python_composition(ur3, residual, settings, warm):
+    """LSQ-LM-jit's compiled run (one compiled call per attempt, restarts drawn from the run's
+    generator) returns, bit for bit, what the Python composition of its attempt does: answer,
+    fitness, f_pose, measures, the three curves, counts, stop reason; with solved first
+    attempts, with restarts (capped LMs fail) and with more attempts than the compiled run's
+    first curve buffers hold (40 > 16)."""
     solver = get_solver("LSQ-LM-jit")
     solver.warm_up()
-    hp = solver.resolve({"epsilon": EPS})
-    rng = np.random.default_rng(11)
-    for q_true in random_joints(ur3, 12, seed=12):
+    hp = solver.resolve(settings)
+    starts = random_joints(ur3, 6, seed=13)
+    for i, q_true in enumerate(random_joints(ur3, 6, seed=12)):
         problem = PoseProblem(ur3, Pose.from_transform("t", ur3.fk(q_true)), residual=residual)
-        compiled, python = (
-            solver.step(problem, hp),
-            _restarts.checked(problem, solver.attempt(problem, hp)),
-        )
-        for q0 in rng.uniform(ur3.lower, ur3.upper, (4, 6)):
-            got, want = compiled(q0), python(q0)
-            np.testing.assert_array_equal(got[0], want[0])
-            assert got[1:5] == want[1:5]
-            assert want[5] is None and got[5] == problem.measures(want[0])  # the same kernel
+        points = starts[i : i + 1] if warm else None
+        got = solver.solve(problem, hp, None, np.random.default_rng(i), initial_points=points)
+        want = _python_composition(solver, problem, hp, None, np.random.default_rng(i), points)
+        assert got.q.tobytes() == want.q.tobytes()
+        for name in ("fitness", "f_pose", "measures", "evaluations", "iterations",
+                     "stop_reason", "info", "solver"):  # fmt: skip
+            assert getattr(got, name) == getattr(want, name), name
+        for name in ("best_fitness", "best_f_pose", "evaluations_curve"):
+            assert getattr(got, name).tobytes() == getattr(want, name).tobytes(), name
+            assert getattr(got, name).dtype == getattr(want, name).dtype, name
+    assert want.info["attempts"] == settings.get("max_attempts", 1)  # restarts did happen
 
 
 def test_tracik_quaternion_equals_scipys():

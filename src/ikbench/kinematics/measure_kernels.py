@@ -21,7 +21,7 @@ from numba import njit
 
 from ikbench.kinematics import chain_kernels, kernels
 
-__all__ = ["MEASURES", "pose_measures", "warm_up"]
+__all__ = ["MEASURES", "pose_measures", "frame_measures", "warm_up"]
 
 MEASURES = ("f_pose", "fitness", "position_mm", "rotation_deg", "mse", "sigma_min")
 
@@ -46,6 +46,17 @@ def pose_measures(
             return False
     T, J = np.empty((4, 4)), np.empty((6, n))
     chain_kernels.fk_jacobian(q, codes, axes, origins, tip, T, J)
+    frame_measures(T, J, p_target, R_target, penalty_code, eta, eps, residual_code, length_scale,
+                   root_form, out)  # fmt: skip
+    return True
+
+
+@njit(cache=True)
+def frame_measures(
+    T, J, p_target, R_target, penalty_code, eta, eps, residual_code, length_scale, root_form, out
+):  # fmt: skip
+    """:func:`pose_measures` from q's flange pose T (4, 4) and Jacobian J (6, n)
+    (``chain_kernels.fk_jacobian`` of q), for a caller that has them already: the same bits."""
     ep2, eR2, angle = kernels._pose_residuals(T, p_target, R_target)
     smin = kernels._sigma_min_copy(J)
     squared = ep2 + eR2
@@ -65,7 +76,6 @@ def pose_measures(
     out[3] = math.degrees(angle)
     out[4] = squared / 16.0
     out[5] = smin
-    return True
 
 
 def warm_up() -> None:

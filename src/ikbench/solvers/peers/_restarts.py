@@ -13,11 +13,11 @@ first success (stop_reason "tolerance"), when ``budget.time_limit`` (s) has elap
 < 0.3 ms for LSQ-LM-jit on the shipped arms; a call well past the limit is the process being
 descheduled by the OS under load, which no clock check inside the attempt would avoid), or
 after ``max_attempts`` attempts ("max_iterations"). The answer is the attempt with the smallest
-largest per-axis error, with its measures (``problem.measures``, once, after the search; a
-compiled step that reports them itself spares that call). Curves: one entry per attempt (best
-so far), so ``iterations`` = the
-restarts run (attempts - 1); ``search_s`` covers the attempts, the draws and the checks (a
-compiled step's measures included; ``time_s``, as for every solver, the whole call).
+largest per-axis error, with its measures (``problem.measures``, once, after the search).
+Curves: one entry per attempt (best so far), so ``iterations`` = the restarts run (attempts -
+1); ``search_s`` covers the attempts, the draws and the checks, not the answer's measures
+(``time_s``, as for every solver, the whole call). LSQ-LM-jit runs this loop with compiled
+attempts (:func:`ikbench.solvers.peers.least_squares.restart_attempt`), the same numbers.
 
 A peer is a :class:`RestartSolver`: it names its attempt (:meth:`RestartSolver.attempt`) and
 inherits the checks of ``epsilon`` and ``max_attempts`` and the solve path above.
@@ -113,6 +113,20 @@ def point_result(
         solver=name,
         info=info,
     )
+
+
+def curve_buffers(capacity: int) -> tuple[np.ndarray, np.ndarray]:
+    """Empty curve buffers of a compiled run for ``capacity`` attempts: (best fitness and
+    f_pose (2, capacity), evaluations (capacity,) int64)."""
+    return np.empty((2, capacity)), np.empty(capacity, dtype=np.int64)
+
+
+def grown(curves: np.ndarray, evaluations: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`curve_buffers` of twice the capacity holding the given buffers' entries."""
+    bigger, more = curve_buffers(2 * evaluations.shape[0])
+    bigger[:, : curves.shape[1]] = curves
+    more[: evaluations.shape[0]] = evaluations
+    return bigger, more
 
 
 @njit(cache=True)

@@ -23,25 +23,42 @@ KDL solver does) lengthened the tail of evaluations on the Panda, iiwa14, IRB 14
 is the cheaper way out.
 Python's per-call cost is what separates it from "LSQ-LM": same model, same restarts. The
 restarts, the success test (per-axis error <= ``epsilon``) and the time limit of both are those
-of :mod:`ikbench.solvers.peers._restarts`.
+of :mod:`ikbench.solvers.peers._restarts`; on a PoseProblem LSQ-LM-jit runs that loop with each
+attempt, its check, the best-so-far, the curves, the clock and the answer's measures in one
+compiled call (:func:`restart_attempt`), only the restarts' draws from the run's generator in
+Python, so that a call is little more than its search (the numbers are the Python loop's, bit
+for bit).
 """
 
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 from numba import njit
 from scipy.optimize import least_squares
 
 from ikbench.kinematics import chain_kernels, kernels, measure_kernels
-from ikbench.kinematics.objective import PoseMeasures
-from ikbench.solvers.base import problem_bounds
+from ikbench.kinematics.objective import PoseMeasures, PoseProblem
+from ikbench.runs.seeding import initial_population
+from ikbench.solvers._clock import monotonic_ns
+from ikbench.solvers.base import SolverResult, as_generator, problem_bounds
 from ikbench.solvers.levenberg_marquardt import solve_damped
 from ikbench.solvers.peers import _restarts
 from ikbench.solvers.peers._restarts import RESTART_DEFAULTS, SEEDS, RestartSolver
 
-__all__ = ["LeastSquaresLM", "CompiledLeastSquaresLM", "residual_jacobian", "compiled_lm"]
+__all__ = [
+    "LeastSquaresLM",
+    "CompiledLeastSquaresLM",
+    "residual_jacobian",
+    "compiled_lm",
+    "restart_attempt",
+]
+
+_NEVER = 2**63 - 1  # ns: the deadline of a run without a time limit
+_CURVE_CAPACITY = 16  # attempts the curve buffers hold before they grow
+_STOP_REASONS = {1: "tolerance", 2: "time_limit", 3: "max_iterations"}  # restart_attempt's state
 
 
 @njit(cache=True)
@@ -142,20 +159,36 @@ def into_limits_inplace(q, lower, upper):
 
 
 @njit(cache=True)
-def checked_lm(
+def restart_attempt(
     q0, lower, upper, codes, axes, origins, tip, p_target, R_target, penalty_code, eta, eps,
-    residual_code, length_scale, root_form, tolerance, max_iterations, work, q, values,
+    residual_code, length_scale, root_form, tolerance, max_iterations, epsilon, max_attempts,
+    deadline_ns, k, work_size, best_q, state, curves, evaluations_curve,
 ):  # fmt: skip
-    """One checked LSQ-LM-jit attempt in one call: q (n,) = LM from q0, moved into the limits;
-    values (9,) = [per-axis error, fitness, f_pose] of q (the problem's evaluation, the root form
-    included), then q's six measures (:func:`ikbench.kinematics.measure_kernels.pose_measures`,
-    what ``PoseProblem.measures(q)`` reports); returns the FK + Jacobian evaluations, the
-    problem's evaluation counted. The same numbers as
-    :func:`ikbench.solvers.peers._restarts.checked` of the Python attempt."""
-    n = q.shape[0]
-    q[:] = q0
-    evaluations = compiled_lm(q, codes, axes, origins, tip, p_target, R_target, tolerance,
-                              max_iterations)  # fmt: skip
+    """Attempt k (0-based) of an LSQ-LM-jit run, folded into the run's state, in one call.
+
+    LM from q0 (n,), the answer q (n,) moved into the limits, evaluated by the problem's kernel
+    (fitness and f_pose, the root form included, as ``PoseProblem.evaluate``) and checked (largest
+    per-axis error): the same numbers as :func:`ikbench.solvers.peers._restarts.checked` of the
+    Python attempt. The best-so-far (smallest error; ties keep the older) is best_q (n,) and
+    state[:4] (state (10,)) = [error, fitness, f_pose, evaluations so far]; ``curves[:, k]``
+    (2, > k) gets its fitness and f_pose, ``evaluations_curve[k]`` the run's evaluations.
+    Returns (run, search end in CLOCK_MONOTONIC ns): run 0 = draw the next start, 1 = solved
+    (every per-axis error <= epsilon), 2 = ``deadline_ns`` passed, 3 = attempts used up, -1 =
+    the box [lower, upper] is not finite with lower < upper (k = 0 only; nothing done). When the
+    run ends (1-3), state[4:] gets best_q's six measures
+    (:func:`ikbench.kinematics.measure_kernels.pose_measures`, ``PoseProblem.measures``;
+    state[4] NaN if they are undefined), after the search's end is read."""
+    n = q0.shape[0]
+    best, measures = state[:4], state[4:]
+    if k == 0:
+        for i in range(n):
+            if not (math.isfinite(lower[i]) and math.isfinite(upper[i]) and lower[i] < upper[i]):
+                return -1, monotonic_ns()
+        best_q[:] = q0
+        best[0], best[1], best[2], best[3] = np.inf, np.inf, np.inf, 0.0
+    q, work = q0.copy(), np.empty(work_size)  # kernels.workspace_size(n)
+    used = compiled_lm(q, codes, axes, origins, tip, p_target, R_target, tolerance,
+                       max_iterations)  # fmt: skip
     into_limits_inplace(q, lower, upper)
     fitness, f_pose = np.empty(1), np.empty(1)
     chain_kernels.evaluate_population(q.reshape((1, n)), codes, axes, origins, tip, p_target,
@@ -170,13 +203,35 @@ def checked_lm(
             T_d[i, j] = R_target[3 * i + j]
     T_d[3, 3] = 1.0
     position, orientation = _restarts._axis_errors(q, codes, axes, origins, tip, T_d, T, J)
-    values[0] = max(position, orientation)
-    values[1] = fitness[0]
-    values[2] = f_pose[0]
-    measure_kernels.pose_measures(q, codes, axes, origins, tip, p_target, R_target, penalty_code,
-                                  eta, eps, residual_code, length_scale, root_form,
-                                  values[3:])  # fmt: skip
-    return evaluations + 1
+    error = max(position, orientation)
+    best[3] += used + 1  # the LM's FK + Jacobian calls and the problem's evaluation
+    improved = error < best[0]
+    if improved:
+        best_q[:] = q
+        best[0], best[1], best[2] = error, fitness[0], f_pose[0]
+    curves[0, k] = best[1]
+    curves[1, k] = best[2]
+    evaluations_curve[k] = np.int64(best[3])
+    run = 0
+    if error <= epsilon:
+        run = 1
+    elif monotonic_ns() >= deadline_ns:
+        run = 2
+    elif k + 1 >= max_attempts:
+        run = 3
+    ended = monotonic_ns()
+    if run == 0:
+        return run, ended
+    if improved:  # T, J are best_q's (fk_jacobian in _axis_errors)
+        measure_kernels.frame_measures(T, J, p_target, R_target, penalty_code, eta, eps,
+                                       residual_code, length_scale, root_form,
+                                       measures)  # fmt: skip
+    elif not measure_kernels.pose_measures(
+        best_q, codes, axes, origins, tip, p_target, R_target, penalty_code, eta, eps,
+        residual_code, length_scale, root_form, measures,
+    ):  # fmt: skip
+        measures[0] = np.nan
+    return run, ended
 
 
 def _target_args(robot, target) -> tuple:
@@ -287,25 +342,58 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
 
         return attempt
 
-    def step(self, problem, hp, bounds=None):
-        """The whole checked attempt compiled (:func:`checked_lm`) for a PoseProblem; any other
-        problem gets the Python composition of :meth:`attempt`."""
-        if not hasattr(problem, "kernel_args"):
-            return super().step(problem, hp, bounds)
-        lower, upper = problem_bounds(problem) if bounds is None else bounds
-        root = problem.residual.form == "root"
-        work = np.empty(kernels.workspace_size(lower.shape[0]))
-        args = (lower, upper, *problem.kernel_args, *problem.kernel_params, root,
-                float(hp["solver_tolerance"]), int(hp["max_iterations"]), work)  # fmt: skip
-        values = np.empty(9)
-
-        def step(q0):
-            q = np.empty_like(q0)
-            evaluations = checked_lm(q0, *args, q, values)
-            error, fitness, f_pose, *measures = values.tolist()
-            return q, evaluations, error, fitness, f_pose, PoseMeasures(*measures)
-
-        return step
+    def solve(self, problem, hyperparameters=None, budget=None, rng=None, *, initial_points=None):
+        """A PoseProblem's run in compiled attempts (:func:`restart_attempt`: one call per
+        attempt, the next start drawn here from ``rng`` as :func:`_restarts.restart_search`
+        does); any other problem takes the Python composition of :meth:`attempt`. The search
+        (``search_s``) runs from the first attempt's call to the end of the last attempt's
+        check; the answer's measures, computed after it in the same call, are not search."""
+        if not isinstance(problem, PoseProblem):
+            return super().solve(problem, hyperparameters, budget, rng,
+                                 initial_points=initial_points)  # fmt: skip
+        hp = self.resolve(hyperparameters)
+        rng = as_generator(rng)
+        lower, upper = problem.lower, problem.upper  # float64 (n,) arrays of the problem's own
+        q0 = _restarts.start_point(hp["q0"], problem, rng, initial_points, budget, (lower, upper))
+        attempts = hp["max_attempts"]
+        best_q, state = np.empty(lower.shape[0]), np.empty(10)
+        work_size = kernels.workspace_size(lower.shape[0])
+        curves, evaluations_curve = _restarts.curve_buffers(min(attempts, _CURVE_CAPACITY))
+        args = (lower, upper, *problem.kernel_args, *problem.kernel_params,
+                problem.residual.form == "root", float(hp["solver_tolerance"]),
+                int(hp["max_iterations"]), float(hp["epsilon"]), attempts)  # fmt: skip
+        limit = None if budget is None else budget.time_limit
+        started = time.perf_counter_ns()  # CLOCK_MONOTONIC, the kernel's clock
+        deadline = _NEVER if limit is None else started + round(limit * 1e9)
+        run, ended = restart_attempt(q0, *args, deadline, 0, work_size, best_q, state, curves,
+                                     evaluations_curve)  # fmt: skip
+        k = 1
+        while run == 0:
+            if k == curves.shape[1]:
+                curves, evaluations_curve = _restarts.grown(curves, evaluations_curve)
+            q0 = initial_population(rng, 1, lower, upper)[0]
+            run, ended = restart_attempt(q0, *args, deadline, k, work_size, best_q, state, curves,
+                                         evaluations_curve)  # fmt: skip
+            k += 1
+        if run < 0:
+            problem_bounds(problem)  # raises the bounds' ValueError
+        _, fitness, f_pose, evaluations, *values = state.tolist()
+        measures = PoseMeasures(*values) if math.isfinite(values[0]) else problem.measures(best_q)
+        return SolverResult(
+            q=best_q,
+            fitness=fitness,
+            f_pose=f_pose,
+            measures=measures,
+            best_fitness=curves[0, :k],
+            best_f_pose=curves[1, :k],
+            evaluations_curve=evaluations_curve[:k],
+            evaluations=int(evaluations),
+            iterations=k - 1,
+            stop_reason=_STOP_REASONS[run],
+            search_s=1e-9 * (ended - started),
+            solver=self.name,
+            info={"attempts": k},
+        )
 
     @staticmethod
     def warm_up() -> None:
@@ -313,6 +401,8 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
         compiled_lm(np.zeros(2), *_tiny_args(2), 1e-10, 3)
         n = 2
         tiny = _tiny_args(n)
-        checked_lm(np.zeros(n), -np.ones(n), np.ones(n), *tiny, 1, 1000.0, 1e-4, 0, 0.25, False,
-                   1e-10, 3, np.empty(kernels.workspace_size(n)), np.empty(n),
-                   np.empty(9))  # fmt: skip
+        curves, evaluations_curve = _restarts.curve_buffers(1)
+        restart_attempt(np.zeros(n), -np.ones(n), np.ones(n), *tiny, 1, 1000.0, 1e-4, 0, 0.25,
+                        False, 1e-10, 3, 1e-5, 1, _NEVER, 0, kernels.workspace_size(n), np.empty(n),
+                        np.empty(10), curves,
+                        evaluations_curve)  # fmt: skip
