@@ -316,6 +316,16 @@ def _alternating_rounds(ctx, n_rounds: int, run_round) -> dict[str, list[dict]]:
     return rounds
 
 
+def _child_json(script: str, *args) -> dict:
+    """The JSON object a child script prints last, run as ``python -c script *args`` (a fresh
+    process: the tree named in args is the code it imports)."""
+    import subprocess
+
+    command = [sys.executable, "-c", script, *map(str, args)]
+    out = subprocess.run(command, check=True, capture_output=True, text=True).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
 def _tree(ref: str, into: Path) -> Path:
     """The src/, benchmarks/ and config/ of git ref ``ref`` of this repository, under ``into``."""
     import subprocess
@@ -329,11 +339,7 @@ def _tree(ref: str, into: Path) -> Path:
 def _timing_round(tree: Path, repeats: int) -> dict[str, list[float]]:
     """{solver: [median wall ms, median CPU ms]} of ``repeats`` full-budget runs per solver (a
     clock around each solve call), run on ``tree``'s code in a fresh process."""
-    import subprocess
-
-    command = [sys.executable, "-c", _TIMING_CHILD, str(tree), str(repeats), ",".join(FULL_BUDGET)]
-    out = subprocess.run(command, check=True, capture_output=True, text=True).stdout
-    return json.loads(out.strip().splitlines()[-1])
+    return _child_json(_TIMING_CHILD, tree, repeats, ",".join(FULL_BUDGET))
 
 
 @section("fullbudget")
@@ -437,55 +443,179 @@ def league_problems(ctx: Context, count: int) -> tuple[list[PoseProblem], list[s
     return problems, names
 
 
+LEAGUE_ROUNDS = 3
+LEAGUE_WORKERS = (1, 2)  # solve_batch's workers in the league section
+
+_LEAGUE_CHILD = """
+import gc, json, statistics, sys, time
+sys.path[:0] = [sys.argv[1] + "/src"]
+import numpy as np
+from ikbench.kinematics.objective import PoseProblem
+from ikbench.kinematics.pose import Pose
+from ikbench.kinematics.robot import DHRobot
+from ikbench.runs import seeding
+from ikbench.runs.warmup import warm_up_all
+from ikbench.solvers import Budget, get_solver
+spec = json.loads(open(sys.argv[2]).read())
+robot, transforms = DHRobot.from_config(spec["robot"]), np.load(spec["transforms"])
+names = [f"r{i:05d}" for i in range(spec["queries"])]
+problems = [PoseProblem.from_config(robot, Pose.from_transform(n, T), spec["objective"])
+            for n, T in zip(names, transforms)]
+warm_up_all(problems[0])
+budget, start = Budget(time_limit=spec["time_limit"]), 0.5 * (robot.lower + robot.upper)
+found = {}
+for name, (hp, count) in spec["solvers"].items():
+    try:
+        solver = get_solver(name)
+        if "epsilon" in solver.defaults:
+            hp.setdefault("epsilon", spec["epsilon"])
+        hp = solver.resolve(hp)
+        solver.solve(problems[0], hp, budget, 0, initial_points=start[None])
+    except (ImportError, KeyError, ValueError):  # not in this tree, or its package missing
+        continue
+    walls, calls, searches = [], [], []
+    gc.collect()
+    for n, problem in zip(names[:count], problems):
+        rng = seeding.run_generator(spec["seed"], f"league:{n}", 0)
+        gc.disable()
+        wall = time.perf_counter()
+        result = solver.solve(problem, hp, budget, rng, initial_points=start[None])
+        walls.append(time.perf_counter() - wall)
+        gc.enable()
+        calls.append(result.time_s)
+        searches.append(getattr(result, "search_s", None))
+    found[name] = {"wall": statistics.median(walls), "time_s": statistics.median(calls),
+                   "search_s": None if None in searches else statistics.median(searches),
+                   "qps": count / sum(walls), "queries": count}
+try:
+    from ikbench.solvers import batch
+except ImportError:
+    batch = None
+for workers in spec["workers"] if batch else ():
+    batch.warm_up()
+    out = batch.solve_batch(np.load(spec["batch_transforms"]), robot, epsilon=spec["epsilon"],
+                            seed=spec["seed"], workers=workers)
+    found[f"solve_batch, {workers} worker(s)"] = {"qps": out.throughput, "queries": len(out),
+                                                  "success": float(out.success.mean())}
+print(json.dumps(found))
+"""
+
+
+def _league_spec(ctx: Context, folder: Path) -> Path:
+    """The league section's child spec (JSON in ``folder``): robot, objective, time limit,
+    epsilon, seed, per solver (hyperparameters, queries), the league's first random queries
+    and :data:`BATCH_QUERIES` of them for solve_batch (.npy), written once so that every tree
+    solves the same targets."""
+    from ikbench.runs.league_queries import random_configuration
+
+    league = ctx.config["league"]
+    seed = int(ctx.config["protocol"]["master_seed"])
+    qs = np.array([random_configuration(ctx.robot, seed, i) for i in range(BATCH_QUERIES)])
+    transforms = ctx.robot.fk(qs)
+    np.save(folder / "batch.npy", transforms)
+    np.save(folder / "league.npy", transforms[: LEAGUE_QUERIES["fast"]])
+    solvers = {}
+    for name, entry in league["solvers"].items():  # a tenth of a subset solver's queries
+        entry = dict(entry or {})
+        subset = entry.pop("queries", None)
+        count = LEAGUE_QUERIES["fast"] if subset is None else min(LEAGUE_QUERIES["slow"],
+                                                                  subset // 10)  # fmt: skip
+        solvers[name] = (entry, count)
+    spec = {"robot": ctx.config["robot"], "objective": ctx.config["objective"], "seed": seed,
+            "time_limit": float(league["time_limit_s"]), "epsilon": float(league["epsilon"]),
+            "solvers": solvers, "queries": LEAGUE_QUERIES["fast"], "workers": LEAGUE_WORKERS,
+            "transforms": str(folder / "league.npy"),
+            "batch_transforms": str(folder / "batch.npy")}  # fmt: skip
+    path = folder / "league.json"
+    path.write_text(json.dumps(spec))
+    return path
+
+
+def _league_round(tree: Path, spec: Path) -> dict[str, dict]:
+    """{solver: {wall, time_s, search_s (None where the tree has none), qps, queries} and
+    {"solve_batch, W worker(s)": {qps, queries, success}}: one round of every league solver one
+    call at a time (medians over its queries) and solve_batch, on ``tree``'s code in a fresh
+    process."""
+    return _child_json(_LEAGUE_CHILD, tree, spec)
+
+
+def _round_medians(found: list[dict]) -> dict[str, dict]:
+    """Per solver, the median over rounds of each of its numbers (None stays None)."""
+    medians = {}
+    for solver, first in found[0].items():
+        medians[solver] = {k: None if v is None else statistics.median(r[solver][k] for r in found)
+                           for k, v in first.items()}  # fmt: skip
+    return medians
+
+
+def _call_s(numbers: dict) -> float:
+    """One solver's median call (s) on one tree: its ``time_s``; where the tree has no
+    ``search_s`` (time_s was the search then), the clock around the call; for solve_batch the
+    wall time per query."""
+    if "wall" not in numbers:
+        return 1 / numbers["qps"]
+    return numbers["time_s"] if numbers["search_s"] is not None else numbers["wall"]
+
+
+def _league_cells(numbers: dict | None) -> list[str]:
+    """Markdown cells call, search (us), overhead (%), queries/s of one solver on one tree;
+    "—" where the tree has no such solver or no search_s."""
+    if numbers is None:
+        return ["—"] * 4
+    qps = f"{numbers['qps']:,.0f}"
+    if "wall" not in numbers:  # solve_batch: throughput only
+        return ["—", "—", "—", qps]
+    call, search = _call_s(numbers), numbers["search_s"]
+    if search is None:
+        return [f"{call * 1e6:.1f}", "—", "—", qps]
+    return [f"{call * 1e6:.1f}", f"{search * 1e6:.1f}", f"{100 * (call - search) / call:.0f} %",
+            qps]  # fmt: skip
+
+
+def league_markdown(medians: dict[str, dict[str, dict]], baseline: str | None) -> str:
+    """The before/after table: per solver (and solve_batch) call (median time_s), search
+    (median search_s), overhead ((call - search) / call) and queries per second, for
+    ``baseline`` and this tree, and this tree's call / the baseline's."""
+    labels = [label for label in ("old", "new") if label in medians]
+    heads = {"old": baseline, "new": "this tree"}
+    metrics = ("call us", "search us", "overhead", "queries/s")
+    columns = [f"{m} ({heads[label]})" for m in metrics for label in labels]
+    lines = ["| solver | queries | " + " | ".join(columns) + " | call new / old |"]  # per query
+    lines.append("|" + "---|" * (len(columns) + 3))
+    for solver, numbers in medians["new"].items():
+        cells = {label: _league_cells(medians[label].get(solver)) for label in labels}
+        row = [cells[label][i] for i in range(len(metrics)) for label in labels]
+        old = medians.get("old", {}).get(solver)
+        ratio = "—" if old is None else f"{_call_s(numbers) / _call_s(old):.2f}"
+        lines.append(f"| {solver} | {numbers['queries']} | " + " | ".join(row) + f" | {ratio} |")
+    return "\n".join(lines)
+
+
 @section("league")
 def bench_league(ctx: Context) -> list[Row]:
-    """Every league solver on the league's protocol (random queries, nominal start, epsilon and
-    time limit of the config's league section), as runs.league_shard calls it: per solver the
-    median wall time of the solve call measured here (a clock around it), the reported
-    ``time_s`` (the call) and ``search_s`` (the search), the overhead (call - search) as a share
-    of the call, and the one-at-a-time throughput (queries / s of call time, one core)."""
-    import gc
+    """Every league solver on the league's protocol (the UR3's random queries, nominal start,
+    epsilon and time limit of the config's league section, one call at a time as
+    runs.league_shard calls it; subset solvers on a tenth of their league queries, at most
+    40): per solver the median call (``time_s``), median search (``search_s``), the overhead
+    (call - search) as a share of the call and the queries per second; and solve_batch's
+    throughput on 1 and 2 workers. Rounds of one fresh process per tree; with ``--baseline
+    REF`` git ref REF's code too, alternating, in the same run. Prints a markdown table of
+    the medians over rounds (old and new side by side)."""
+    import tempfile
 
-    from ikbench.runs import seeding
-    from ikbench.runs.warmup import warm_up_all
-    from ikbench.solvers import Budget, get_solver
-
-    spec = ctx.config["league"]
-    seed = int(ctx.config["protocol"]["master_seed"])
-    budget = Budget(time_limit=float(spec["time_limit_s"]))
-    start = (0.5 * (ctx.robot.lower + ctx.robot.upper))[None, :]
-    problems, names = league_problems(ctx, LEAGUE_QUERIES["fast"])
-    warm_up_all(problems[0])
+    with tempfile.TemporaryDirectory() as tmp:
+        spec = _league_spec(ctx, Path(tmp))
+        rounds = _alternating_rounds(ctx, LEAGUE_ROUNDS, lambda tree: _league_round(tree, spec))
+    medians = {label: _round_medians(found) for label, found in rounds.items()}
+    print(league_markdown(medians, ctx.baseline), end="\n\n")
     rows = []
-    for name, entry in spec["solvers"].items():
-        solver = get_solver(name)
-        hp = {k: v for k, v in (entry or {}).items() if k != "queries"}
-        if "epsilon" in solver.defaults:
-            hp.setdefault("epsilon", float(spec["epsilon"]))
-        hp = solver.resolve(hp)
-        count = LEAGUE_QUERIES["fast" if "queries" not in (entry or {}) else "slow"]
-        try:
-            solver.solve(problems[0], hp, budget, 0, initial_points=start)
-        except ImportError as exc:
-            rows.append(Row("league", name, float("nan"), "query", 0, f"skipped: {exc}"))
-            continue
-        wall, call, search, solved = [], [], [], 0
-        gc.collect()
-        for problem, pose in zip(problems[:count], names, strict=False):
-            rng = seeding.run_generator(seed, f"league:{pose}", 0)
-            gc.disable()
-            started = time.perf_counter()
-            result = solver.solve(problem, hp, budget, rng, initial_points=start)
-            wall.append(time.perf_counter() - started)
-            gc.enable()
-            call.append(result.time_s)
-            search.append(getattr(result, "search_s", result.time_s))  # before: time_s = search
-            solved += result.stop_reason == "tolerance"
-        w, c, s = (float(np.median(x)) for x in (wall, call, search))
-        note = (f"reported call {c * 1e6:.1f} us, search {s * 1e6:.1f} us, overhead "
-                f"{100 * (c - s) / c:.0f} % of the call; {1 / np.mean(wall):,.0f} queries/s "
-                f"one at a time; {solved}/{count} stop 'tolerance'")  # fmt: skip
-        rows.append(Row("league", name, w * 1e6, "query", count, note))
+    for solver, numbers in medians["new"].items():
+        call, search, overhead, qps = _league_cells(numbers)
+        note = f"search {search} us, overhead {overhead}, {qps} queries/s"
+        if "old" in medians:
+            note += f"; {ctx.baseline}: " + ", ".join(_league_cells(medians["old"].get(solver)))
+        rows.append(Row("league", solver, _call_s(numbers) * 1e6, "query",
+                        numbers["queries"] * LEAGUE_ROUNDS, note))  # fmt: skip
     return rows
 
 
@@ -522,12 +652,7 @@ print(json.dumps(found))
 def _shard_round(tree: Path) -> dict[str, list[float]]:
     """{solver: [wall ms per query, harness ms per query]} of one league shard of
     :data:`SHARD_QUERIES` UR3 queries per solver, run on ``tree``'s code in a fresh process."""
-    import subprocess
-
-    command = [sys.executable, "-c", _SHARD_CHILD, str(tree), str(SHARD_QUERIES),
-               ",".join(SHARD_SOLVERS)]  # fmt: skip
-    out = subprocess.run(command, check=True, capture_output=True, text=True).stdout
-    return json.loads(out.strip().splitlines()[-1])
+    return _child_json(_SHARD_CHILD, tree, SHARD_QUERIES, ",".join(SHARD_SOLVERS))
 
 
 @section("league_shard")
@@ -920,8 +1045,8 @@ def parse_args(argv=None) -> argparse.Namespace:
     parser.add_argument("--config", type=Path, default=REPO / "config" / "config.yaml")
     parser.add_argument("--seed", type=int, default=12345)
     parser.add_argument("--json", type=Path, help="write the rows and machine info here")
-    parser.add_argument("--baseline", metavar="REF", help="git ref the fullbudget section also "
-                        "times, in the same run (old vs new)")  # fmt: skip
+    parser.add_argument("--baseline", metavar="REF", help="git ref the fullbudget, league and "
+                        "league_shard sections also time in the same run (old vs new)")  # fmt: skip
     args = parser.parse_args(argv)
     if args.repeats < 40:
         parser.error("--repeats must be at least 40")
