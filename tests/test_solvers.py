@@ -562,3 +562,19 @@ def test_stream_draws():
     counts, low, high = _draws(new_stream(np.random.default_rng(5)), 70_000, 7)
     assert counts.sum() == 70_000 and np.all(np.abs(counts - 10_000) < 500)  # ~5 sigma
     assert 0.0 <= low < 1e-3 and 1 - 1e-3 < high < 1.0
+
+
+def test_resolve_memo_returns_fresh_dicts_and_keeps_the_type_checks():
+    """Solver.resolve memoises hashable calls: a repeated call gives an equal, fresh dict;
+    values equal but of another type (True == 1) are checked anew, not served from the memo;
+    an unhashable value is checked on every call."""
+    solver = type(get_solver("LSQ-LM-jit"))()  # a fresh instance: an empty memo
+    first = solver.resolve({"max_attempts": 1})
+    first["max_attempts"] = 99
+    again = solver.resolve({"max_attempts": 1})
+    assert again["max_attempts"] == 1 and again is not first
+    with pytest.raises(ValueError, match="'max_attempts' must be an integer"):
+        solver.resolve({"max_attempts": True})
+    for _ in range(2):
+        with pytest.raises(ValueError, match="'q0' must be one of"):
+            solver.resolve({"q0": ["home"]})

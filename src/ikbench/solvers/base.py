@@ -312,14 +312,6 @@ def _timed_call(solve: Callable) -> Callable:
     return timed_solve
 
 
-def _hashable(value) -> bool:
-    try:
-        hash(value)
-    except TypeError:
-        return False
-    return True
-
-
 class Solver:
     """A named solver with paper-default hyperparameters.
 
@@ -349,12 +341,15 @@ class Solver:
         elif type(hyperparameters) is dict:
             values = tuple(hyperparameters.values())
             key = (tuple(hyperparameters), values, tuple(map(type, values)))
-            key = key if _hashable(key) else None
         else:
             key = None
         cache = self.__dict__.setdefault("_resolved", {})
-        if key is not None and key in cache:
+        try:  # one hash of the key (an unhashable value: no memo)
             return dict(cache[key])
+        except KeyError:
+            pass
+        except TypeError:
+            key = None
         hp = self._resolve(hyperparameters)
         if key is not None:
             cache[key] = dict(hp)
