@@ -290,6 +290,15 @@ def test_time_limit_is_respected(ur3, solver):
         assert result.info["search_stop_reason"] == "time_limit"
 
 
+def test_lsq_lm_jit_takes_a_time_limit_beyond_the_clocks_range(ur3, paper_poses):
+    """A time limit of 1e12 s (more ns than an int64 holds) is a run without a deadline."""
+    problem = PoseProblem(ur3, paper_poses["home"])
+    solver = get_solver("LSQ-LM-jit")
+    result = solver.solve(problem, None, Budget(time_limit=1e12), 0)
+    np.testing.assert_array_equal(result.q, solver.solve(problem, None, None, 0).q)
+    assert result.stop_reason == "tolerance"
+
+
 def test_tracik_timeout_is_the_time_limit(ur3):
     pytest.importorskip("pytracik")
     limit = 0.01

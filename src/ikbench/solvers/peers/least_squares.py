@@ -364,7 +364,7 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
                 int(hp["max_iterations"]), float(hp["epsilon"]), attempts)  # fmt: skip
         limit = None if budget is None else budget.time_limit
         started = time.perf_counter_ns()  # CLOCK_MONOTONIC, the kernel's clock
-        deadline = _NEVER if limit is None else started + round(limit * 1e9)
+        deadline = _NEVER if limit is None else min(_NEVER, started + round(limit * 1e9))
         run, ended = restart_attempt(q0, *args, deadline, 0, work_size, best_q, state, curves,
                                      evaluations_curve)  # fmt: skip
         k = 1
