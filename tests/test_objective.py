@@ -234,6 +234,34 @@ def test_barrier_fires_exactly_when_sigma_min_below_eps():
     assert evaluate(barrier, above)[0][0] == evaluate(free, above)[0][0]
 
 
+def test_rows_the_certificate_cannot_settle_get_the_row_by_row_bits():
+    """The DH kernel settles the barrier of rows whose Cholesky certificate fails after its
+    loop: rows with sigma_min within 1e-14 above eps (certificate fails, Jacobi says no
+    penalty) and below it (penalty) give the bits of the chain kernel's row-by-row step."""
+    from ikbench.kinematics import chain_kernels, kernels
+
+    pop = np.random.default_rng(12).uniform(-np.pi, np.pi, (20, 6))
+    smin = UR3.sigma_min(pop)
+    eps = float(smin[3]) * (1.0 - 1e-14)  # row 3 just above eps, and a rival just below it
+    nudged = [np.r_[pop[3, :4], pop[3, 4] * (1.0 + f), pop[3, 5]] for f in (1e-9, -1e-9)]
+    pop[7] = min(nudged, key=lambda q: UR3.sigma_min(q[None, :])[0])
+    assert UR3.sigma_min(pop[7:8])[0] < eps < smin[3]
+    problem = PoseProblem(UR3, TARGETS["home"], Penalty("barrier", eta=50.0, eps=eps))
+    G = np.empty((6, 6))
+    J = np.empty((6, 6))
+    kernels.fk_jacobian(pop[3].copy(), *kernels.dh_arrays(UR3), np.empty((4, 4)), J)
+    assert not kernels._sigma_min_exceeds(J, G, eps)  # the certificate cannot settle row 3
+    dh = evaluate(problem, pop)
+    chain = np.empty(20), np.empty(20)
+    chain_kernels.evaluate_population(pop, *problem.kernel_args, *problem.kernel_params, *chain,
+                                      np.empty(kernels.workspace_size(6)))  # fmt: skip
+    assert dh[0].tobytes() == chain[0].tobytes() and dh[1].tobytes() == chain[1].tobytes()
+    free = evaluate(PoseProblem(UR3, TARGETS["home"], Penalty("none")), pop)
+    penalised = np.flatnonzero(dh[0] != free[0])
+    assert 7 in penalised and 3 not in penalised
+    np.testing.assert_array_equal(dh[1], free[1])  # f_pose unmarked
+
+
 @pytest.mark.parametrize("arm_name", sorted(ARMS))
 def test_f_pose_is_zero_at_the_fk_of_a_random_q(arm_name):
     arm = ARMS[arm_name]

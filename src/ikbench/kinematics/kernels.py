@@ -98,13 +98,14 @@ def _split_work(work, n):
 
 
 # --------------------------------------------------------------------------- forward kinematics
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _chain(q, a, ca, sa, d, T, J, want_jacobian):
     """Flange transform T (4, 4) of q (n,); if want_jacobian, also the Jacobian J (6, n).
 
     Column k of J is [z_{k-1} x (o_n - o_{k-1}); z_{k-1}] (geometric Jacobian, base frame).
     Frame k is R_k = R_{k-1} Rz(q_k) Rx(alpha_k), o_k = o_{k-1} + a_k x_k + d_k z_{k-1}.
-    Only ever called with C-contiguous float64 arrays (one compiled signature).
+    Inlined into every caller (numba IR), so that each call site is compiled for its own
+    ``want_jacobian`` and the population loop keeps T and J in registers where it can.
     """
     x0, x1, x2 = 1.0, 0.0, 0.0
     y0, y1, y2 = 0.0, 1.0, 0.0
@@ -452,24 +453,29 @@ def sigma_min(J) -> float:
 
 
 # --------------------------------------------------------------------------- residuals
-@njit(cache=True)
-def _pose_residuals(T, p_target, R_target):
-    """(||e_p||^2, ||e_R||^2, geodesic angle in rad) of flange T (4, 4) vs the target.
-
-    The angle of M = R_d^T R is atan2(||vee(M - M^T)|| / 2, (tr M - 1) / 2).
-    """
+@njit(cache=True, inline="always")
+def _squared_errors(T, p_target, R_target):
+    """(||e_p||^2, ||e_R||^2) of flange T (4, 4) vs the target (p_target (3,), R_target (9,))."""
     ep2 = 0.0
     for i in range(3):
         e = p_target[i] - T[i, 3]
         ep2 += e * e
     eR2 = 0.0
+    for i in range(3):
+        for j in range(3):
+            e = R_target[3 * i + j] - T[i, j]
+            eR2 += e * e
+    return ep2, eR2
+
+
+@njit(cache=True, inline="always")
+def _geodesic_angle(T, R_target):
+    """Geodesic angle (rad) between R_d (R_target (9,)) and the rotation of T (4, 4): the angle
+    of M = R_d^T R is atan2(||vee(M - M^T)|| / 2, (tr M - 1) / 2)."""
     trace = 0.0
     for i in range(3):
         for j in range(3):
-            rd = R_target[3 * i + j]
-            e = rd - T[i, j]
-            eR2 += e * e
-            trace += rd * T[i, j]
+            trace += R_target[3 * i + j] * T[i, j]
     m21 = m12 = m02 = m20 = m10 = m01 = 0.0
     for k in range(3):
         m21 += R_target[3 * k + 2] * T[k, 1]
@@ -479,8 +485,14 @@ def _pose_residuals(T, p_target, R_target):
         m10 += R_target[3 * k + 1] * T[k, 0]
         m01 += R_target[3 * k + 0] * T[k, 1]
     sin_part = 0.5 * math.sqrt((m21 - m12) ** 2 + (m02 - m20) ** 2 + (m10 - m01) ** 2)
-    angle = math.atan2(sin_part, 0.5 * (trace - 1.0))
-    return ep2, eR2, angle
+    return math.atan2(sin_part, 0.5 * (trace - 1.0))
+
+
+@njit(cache=True)
+def _pose_residuals(T, p_target, R_target):
+    """(||e_p||^2, ||e_R||^2, geodesic angle in rad) of flange T (4, 4) vs the target."""
+    ep2, eR2 = _squared_errors(T, p_target, R_target)
+    return ep2, eR2, _geodesic_angle(T, R_target)
 
 
 @njit(cache=True)
@@ -517,21 +529,43 @@ def _penalty(J, W, scratch, G, penalty_code, eta, eps):
 
 
 @njit(cache=True, inline="always")
+def _residual(T, p_target, R_target, residual_code, length_scale):
+    """(residual, f_pose) of flange pose T (4, 4): the matrix residual ||e_p||^2 + ||e_R||^2
+    or the physical ||e_p||^2 + (length_scale angle)^2 (the angle's atan2 only for this one),
+    and f_pose = sqrt(||e_p||^2 + ||e_R||^2)."""
+    ep2, eR2 = _squared_errors(T, p_target, R_target)
+    if residual_code == RESIDUAL_PHYSICAL:
+        residual = ep2 + (length_scale * _geodesic_angle(T, R_target)) ** 2
+    else:
+        residual = ep2 + eR2
+    return residual, math.sqrt(ep2 + eR2)
+
+
+@njit(cache=True, inline="always")
 def row_fitness(T, J, W, scratch, G, p_target, R_target, penalty_code, eta, eps, residual_code,
                 length_scale, need_jacobian):  # fmt: skip
     """(search fitness, f_pose) of one candidate from its flange pose T (4, 4) and Jacobian J
     (6, n) (read only when ``need_jacobian``; W, scratch, G: the penalty's scratch): the
     residual (matrix ||e_p||^2 + ||e_R||^2, or physical ||e_p||^2 + (length_scale angle)^2)
-    plus the penalty, and sqrt(||e_p||^2 + ||e_R||^2). The one per-row step of the DH and the
-    chain population kernels."""
-    ep2, eR2, angle = _pose_residuals(T, p_target, R_target)
-    if residual_code == RESIDUAL_PHYSICAL:
-        fitness = ep2 + (length_scale * angle) ** 2
-    else:
-        fitness = ep2 + eR2
+    plus the penalty, and sqrt(||e_p||^2 + ||e_R||^2). The per-row step of the chain
+    population kernel and of the DH kernel's smooth penalty."""
+    fitness, f_pose = _residual(T, p_target, R_target, residual_code, length_scale)
     if need_jacobian:
         fitness += _penalty(J, W, scratch, G, penalty_code, eta, eps)
-    return fitness, math.sqrt(ep2 + eR2)
+    return fitness, f_pose
+
+
+@njit(cache=True)
+def _settle_barrier_rows(pop, a, ca, sa, d, eta, eps, fitness_out, f_pose_out, T, J, W, scratch):
+    """The barrier penalty of the rows whose certificate failed (f_pose_out marked negative by
+    :func:`evaluate_population`): unmark f_pose, recompute J (the same bits) and add eta where
+    sigma_min (Jacobi) < eps, 0.0 otherwise, as :func:`row_fitness` does."""
+    for r in range(pop.shape[0]):
+        if math.copysign(1.0, f_pose_out[r]) < 0.0:
+            f_pose_out[r] = -f_pose_out[r]
+            _chain(pop[r], a, ca, sa, d, T, J, True)
+            smallest = sigma_min_rows_inplace(_jacobi_vectors(J, W), scratch)
+            fitness_out[r] += eta if smallest < eps else 0.0
 
 
 @njit(cache=True)
@@ -571,12 +605,31 @@ def evaluate_population(
     """
     _check_population(pop, a, ca, sa, d, p_target, R_target, fitness_out, f_pose_out)
     T, J, W, scratch, G = _split_work(work, a.shape[0])
-    need_jacobian = penalty_code != PENALTY_NONE
+    if penalty_code == PENALTY_SMOOTH:  # sigma_min of every row
+        for r in range(pop.shape[0]):
+            _chain(pop[r], a, ca, sa, d, T, J, True)
+            fitness_out[r], f_pose_out[r] = row_fitness(T, J, W, scratch, G, p_target, R_target,
+                                                        penalty_code, eta, eps, residual_code,
+                                                        length_scale, True)  # fmt: skip
+        return
+    # Barrier (or none): the loop keeps only the Cholesky certificate; a row it cannot settle
+    # is marked by a negative f_pose (f_pose >= 0, -0.0 included) and settled after the loop,
+    # keeping the rare Jacobi SVD out of the hot loop. A settled row's fitness is the residual
+    # (+ 0.0 would not change it: the residual is >= +0.0), an unsettled one gets + eta or
+    # + 0.0 there, so every bit equals the row-by-row row_fitness.
+    barrier = penalty_code == PENALTY_BARRIER
+    unsettled = False
     for r in range(pop.shape[0]):
-        _chain(pop[r], a, ca, sa, d, T, J, need_jacobian)
-        fitness_out[r], f_pose_out[r] = row_fitness(T, J, W, scratch, G, p_target, R_target,
-                                                    penalty_code, eta, eps, residual_code,
-                                                    length_scale, need_jacobian)  # fmt: skip
+        _chain(pop[r], a, ca, sa, d, T, J, barrier)
+        fitness, f_pose = _residual(T, p_target, R_target, residual_code, length_scale)
+        if barrier and not _sigma_min_exceeds(J, G, eps):
+            f_pose = -f_pose
+            unsettled = True
+        fitness_out[r] = fitness
+        f_pose_out[r] = f_pose
+    if unsettled:
+        _settle_barrier_rows(pop, a, ca, sa, d, eta, eps, fitness_out, f_pose_out, T, J, W,
+                             scratch)  # fmt: skip
 
 
 @njit(cache=True, inline="always")
