@@ -14,8 +14,8 @@ from ikbench.runs.seeding import initial_population, run_generator
 from ikbench.solvers import Budget, FunctionProblem, get_solver, solver_names
 from ikbench.solvers import levenberg_marquardt as lm
 from ikbench.solvers._random import below, new_stream, next_u64, uniform
-from ikbench.solvers._walks import WALK_TABLES, walk_summary
-from ikbench.solvers.alo import _walk_coordinate, elite_pool_size, shrink_ratio
+from ikbench.solvers._walks import WALK_TABLES, walk_summaries
+from ikbench.solvers.alo import _trap_value, elite_pool_size, shrink_ratio
 from ikbench.solvers.jade import pbest_count
 
 METAHEURISTICS = ["PSO", "GWO", "GA", "JADE", "ALO"]
@@ -485,26 +485,41 @@ def _words(state, n):
     return out
 
 
-def test_walk_summary_is_exact():
-    """Byte tables give the min, max and X_t of the step-by-step walk on the same bits."""
+def _step_walks(words: np.ndarray, n_walks: int, n_steps: int) -> list[np.ndarray]:
+    """The walks X_0..X_T stepped one by one from the bits of each walk's own words."""
+    per_walk = (n_steps + 63) // 64
+    walks = []
+    for i in range(n_walks):
+        own = words[i * per_walk : (i + 1) * per_walk]
+        bits = np.unpackbits(own.view(np.uint8), bitorder="little")[:n_steps]
+        walks.append(np.concatenate([[0], np.cumsum(2 * bits.astype(np.int64) - 1)]))
+    return walks
+
+
+def test_walk_summaries_are_exact():
+    """Byte tables and popcounts give the min, max and X_t of the step-by-step walks on the
+    same bits, for consecutive walks drawn in one call."""
     rng = np.random.default_rng(1)
     for _ in range(300):
         n_steps = int(rng.integers(1, 600))
         t = int(rng.integers(0, n_steps + 1))
+        n_walks = int(rng.integers(1, 4))
         state = new_stream(rng)
-        words = _words(state.copy(), (n_steps + 63) // 64)
-        bits = np.unpackbits(words.view(np.uint8), bitorder="little")[:n_steps]
-        walk = np.concatenate([[0], np.cumsum(2 * bits.astype(np.int64) - 1)])
-        got = walk_summary(state, n_steps, t, *WALK_TABLES)
-        assert got == (walk.min(), walk.max(), walk[t])
+        drawn = state.copy()  # advanced by exactly the words the walks consume
+        words = _words(drawn, n_walks * ((n_steps + 63) // 64))
+        got = np.empty((n_walks, 3), dtype=np.int64)
+        walk_summaries(state, n_steps, t, WALK_TABLES, got)
+        want = [(w.min(), w.max(), w[t]) for w in _step_walks(words, n_walks, n_steps)]
+        assert [tuple(row) for row in got] == want
+        assert np.array_equal(state, drawn)
     for n_steps in (*range(1, 40), 63, 64, 65, 127, 128, 129, 500):  # every chunk boundary
         state = new_stream(rng)
-        words = _words(state.copy(), (n_steps + 63) // 64)
-        bits = np.unpackbits(words.view(np.uint8), bitorder="little")[:n_steps]
-        walk = np.concatenate([[0], np.cumsum(2 * bits.astype(np.int64) - 1)])
+        words = _words(state.copy(), 2 * ((n_steps + 63) // 64))
+        walks = _step_walks(words, 2, n_steps)
         for t in range(n_steps + 1):
-            got = walk_summary(state.copy(), n_steps, t, *WALK_TABLES)
-            assert got == (walk.min(), walk.max(), walk[t]), (n_steps, t)
+            got = np.empty((2, 3), dtype=np.int64)
+            walk_summaries(state.copy(), n_steps, t, WALK_TABLES, got)
+            assert [tuple(row) for row in got] == [(w.min(), w.max(), w[t]) for w in walks]
 
 
 def test_alo_shrink_ratio_sequential_ifs():
@@ -520,15 +535,11 @@ def test_alo_shrink_ratio_sequential_ifs():
 def test_alo_sign_quirk_collapses_the_trap():
     """With symmetric bounds, coins (keep c, flip d) give c = d: the walk is the point A - u/I."""
     state = new_stream(np.random.default_rng(0))
-    collapsed = {
-        _walk_coordinate(0.3, -np.pi, np.pi, 2.0, False, True, 100, 40, WALK_TABLES, state)
-        for _ in range(20)
-    }
+    walks = np.empty((20, 3), dtype=np.int64)
+    walk_summaries(state, 100, 40, WALK_TABLES, walks)
+    collapsed = {_trap_value(0.3, -np.pi, np.pi, 2.0, False, True, *walk) for walk in walks}
     assert collapsed == {0.3 - np.pi / 2.0}
-    spread = {
-        _walk_coordinate(0.3, -np.pi, np.pi, 2.0, False, False, 100, 40, WALK_TABLES, state)
-        for _ in range(20)
-    }
+    spread = {_trap_value(0.3, -np.pi, np.pi, 2.0, False, False, *walk) for walk in walks}
     assert len(spread) > 5 and all(0.3 - np.pi / 2 <= v <= 0.3 + np.pi / 2 for v in spread)
 
 

@@ -48,7 +48,7 @@ import numpy as np
 from numba import njit
 
 from ikbench.solvers._random import below, uniform
-from ikbench.solvers._walks import WALK_TABLES, walk_summary
+from ikbench.solvers._walks import WALK_TABLES, walk_summaries
 from ikbench.solvers.base import Metaheuristic
 
 __all__ = ["ALO", "shrink_ratio", "elite_pool_size"]
@@ -79,15 +79,13 @@ def _roulette(cumulative, s):
 
 
 @njit(cache=True, inline="always")
-def _walk_coordinate(centre, lo_j, hi_j, ratio, flip_c, flip_d, n_steps, t, tables, s):
-    """One coordinate of a walk around ``centre``: the trap [c, d] and the scaled walk value."""
+def _trap_value(centre, lo_j, hi_j, ratio, flip_c, flip_d, w_lo, w_hi, w_t):
+    """One coordinate of a walk around ``centre``: the trap [c, d] and the walk (min w_lo, max
+    w_hi, value w_t at index t; int64) min-max scaled into it."""
     c = lo_j / ratio
     d = hi_j / ratio
     c = -c + centre if flip_c else c + centre
     d = -d + centre if flip_d else d + centre
-    w_lo, w_hi, w_t = walk_summary(
-        s, n_steps, t, tables[0], tables[1], tables[2], tables[3], tables[4], tables[5]
-    )
     return ((w_t - w_lo) * (d - c)) / (w_hi - w_lo) + c
 
 
@@ -97,6 +95,7 @@ def _ants(
     fitness,
     ants,
     cumulative,
+    summary,
     t,
     n_steps,
     ratio,
@@ -108,7 +107,8 @@ def _ants(
     tables,
     s,
 ):
-    """Fill ants (N, n) from the sorted antlions (N, n) and their fitness (N,)."""
+    """Fill ants (N, n) from the sorted antlions (N, n) and their fitness (N,); summary (n, 3)
+    int64 scratch (one walk per coordinate, :func:`walk_summaries`)."""
     n_pop, n_dims = antlions.shape
     shift = min(fitness[0], 0.0)
     total = 0.0
@@ -126,19 +126,11 @@ def _ants(
             u1 = uniform(s)
             flip_c = not u1 < 0.5
             flip_d = flip_c if fix else not uniform(s) >= 0.5
+            walk_summaries(s, n_steps, t, tables, summary)
             for k in range(n_dims):
-                value = _walk_coordinate(
-                    antlions[centre, k],
-                    lower[k],
-                    upper[k],
-                    ratio,
-                    flip_c,
-                    flip_d,
-                    n_steps,
-                    t,
-                    tables,
-                    s,
-                )
+                w_lo, w_hi, w_t = summary[k, 0], summary[k, 1], summary[k, 2]
+                value = _trap_value(antlions[centre, k], lower[k], upper[k], ratio, flip_c,
+                                    flip_d, w_lo, w_hi, w_t)  # fmt: skip
                 ants[i, k] = value if walk == 0 else 0.5 * (ants[i, k] + value)
         for k in range(n_dims):
             ants[i, k] = min(max(ants[i, k], lower[k]), upper[k])
@@ -165,6 +157,7 @@ class _State:
     fitness: np.ndarray
     f_pose: np.ndarray
     cumulative: np.ndarray
+    summary: np.ndarray  # (n, 3) int64: the walks of one ant (_ants' scratch)
     lower: np.ndarray
     upper: np.ndarray
     stream: np.ndarray
@@ -205,6 +198,7 @@ class ALO(Metaheuristic):
             fitness=fitness[order],
             f_pose=f_pose[order],
             cumulative=np.empty(n_pop),
+            summary=np.empty((population.shape[1], 3), dtype=np.int64),
             lower=lower,
             upper=upper,
             stream=stream,
@@ -220,6 +214,7 @@ class ALO(Metaheuristic):
             state.fitness,
             state.candidates,
             state.cumulative,
+            state.summary,
             t,
             state.t_max,
             shrink_ratio(t + 1, state.t_max),
