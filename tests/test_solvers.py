@@ -15,7 +15,7 @@ from ikbench.solvers import Budget, FunctionProblem, get_solver, solver_names
 from ikbench.solvers import levenberg_marquardt as lm
 from ikbench.solvers._random import below, new_stream, next_u64, uniform
 from ikbench.solvers._walks import WALK_TABLES, walk_summaries
-from ikbench.solvers.alo import _trap_value, elite_pool_size, shrink_ratio
+from ikbench.solvers.alo import _merge, _trap_value, elite_pool_size, shrink_ratio
 from ikbench.solvers.jade import pbest_count
 
 METAHEURISTICS = ["PSO", "GWO", "GA", "JADE", "ALO"]
@@ -541,6 +541,31 @@ def test_alo_sign_quirk_collapses_the_trap():
     assert collapsed == {0.3 - np.pi / 2.0}
     spread = {_trap_value(0.3, -np.pi, np.pi, 2.0, False, False, *walk) for walk in walks}
     assert len(spread) > 5 and all(0.3 - np.pi / 2 <= v <= 0.3 + np.pi / 2 for v in spread)
+
+
+def test_alo_merge_is_the_stable_sort_of_antlions_then_ants():
+    """_merge keeps what np.argsort(kind="mergesort") of [antlions, ants] picks first: ties and
+    NaN (last) included, the antlions sorted as ALO keeps them."""
+    rng = np.random.default_rng(4)
+    for trial in range(200):
+        n_pop, n_ants = 7, int(rng.integers(1, 9))
+        values = rng.integers(0, 5, n_pop + n_ants).astype(float)  # many ties
+        values[rng.random(values.size) < 0.15] = np.nan
+        if trial % 3 == 0:
+            values[rng.random(values.size) < 0.2] = np.inf
+        fitness = np.sort(values[:n_pop], kind="stable")
+        ant_fitness = values[n_pop:].copy()
+        antlions = rng.random((n_pop, 2))
+        ants = rng.random((n_ants, 2))
+        f_pose, ant_f_pose = rng.random(n_pop), rng.random(n_ants)
+        order = np.argsort(np.concatenate([fitness, ant_fitness]), kind="mergesort")[:n_pop]
+        want = [np.concatenate(pair)[order] for pair in
+                ((antlions, ants), (fitness, ant_fitness), (f_pose, ant_f_pose))]  # fmt: skip
+        _merge(antlions, fitness, f_pose, ants, ant_fitness, ant_f_pose,
+               np.empty(n_ants, dtype=np.int64), np.empty((n_pop, 2)), np.empty(n_pop),
+               np.empty(n_pop))  # fmt: skip
+        for got, expected in zip((antlions, fitness, f_pose), want, strict=True):
+            assert got.tobytes() == expected.tobytes()
 
 
 def test_fixing_the_sign_quirk_changes_alo():

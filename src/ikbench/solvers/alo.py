@@ -136,18 +136,45 @@ def _ants(
             ants[i, k] = min(max(ants[i, k], lower[k]), upper[k])
 
 
+@njit(cache=True, inline="always")
+def _before(a, b):
+    """a sorts strictly before b in numpy's (and numba's) float order, NaN last."""
+    return a < b or (math.isnan(b) and not math.isnan(a))
+
+
 @njit(cache=True)
-def _merge(antlions, fitness, f_pose, ants, ant_fitness, ant_f_pose):
-    """Antlions <- the best N of antlions followed by ants (stable sort), in place."""
+def _merge(antlions, fitness, f_pose, ants, ant_fitness, ant_f_pose, order, kept_x, kept_f,
+           kept_p):  # fmt: skip
+    """Antlions <- the best N of antlions followed by ants (a stable sort), in place.
+
+    The antlions are sorted (start() sorts them, every merge keeps them so), so the stable
+    sort of the concatenation is the merge of the antlions with the ants' stable order, ties
+    to the antlion: what ``np.argsort(concatenation, kind="mergesort")[:N]`` picks, without
+    its allocations. order (m,) int64 and kept_x (N, n), kept_f, kept_p (N,) are scratch."""
     n_pop = antlions.shape[0]
-    all_f = np.concatenate((fitness, ant_fitness))
-    order = np.argsort(all_f, kind="mergesort")[:n_pop]
-    all_x = np.concatenate((antlions, ants))
-    all_p = np.concatenate((f_pose, ant_f_pose))
+    n_ants = ants.shape[0]
+    for i in range(n_ants):  # stable insertion sort of the ants
+        k = i
+        while k > 0 and _before(ant_fitness[i], ant_fitness[order[k - 1]]):
+            order[k] = order[k - 1]
+            k -= 1
+        order[k] = i
+    kept_x[:] = antlions
+    kept_f[:] = fitness
+    kept_p[:] = f_pose
+    a = 0
+    b = 0
     for r in range(n_pop):
-        antlions[r] = all_x[order[r]]
-        fitness[r] = all_f[order[r]]
-        f_pose[r] = all_p[order[r]]
+        if b < n_ants and (a >= n_pop or _before(ant_fitness[order[b]], kept_f[a])):
+            antlions[r] = ants[order[b]]
+            fitness[r] = ant_fitness[order[b]]
+            f_pose[r] = ant_f_pose[order[b]]
+            b += 1
+        else:
+            antlions[r] = kept_x[a]
+            fitness[r] = kept_f[a]
+            f_pose[r] = kept_p[a]
+            a += 1
 
 
 @dataclass
@@ -158,6 +185,10 @@ class _State:
     f_pose: np.ndarray
     cumulative: np.ndarray
     summary: np.ndarray  # (n, 3) int64: the walks of one ant (_ants' scratch)
+    order: np.ndarray  # (N,) int64, and the kept_* copies: _merge's scratch
+    kept_x: np.ndarray
+    kept_f: np.ndarray
+    kept_p: np.ndarray
     lower: np.ndarray
     upper: np.ndarray
     stream: np.ndarray
@@ -199,6 +230,10 @@ class ALO(Metaheuristic):
             f_pose=f_pose[order],
             cumulative=np.empty(n_pop),
             summary=np.empty((population.shape[1], 3), dtype=np.int64),
+            order=np.empty(n_pop, dtype=np.int64),
+            kept_x=np.empty_like(population),
+            kept_f=np.empty(n_pop),
+            kept_p=np.empty(n_pop),
             lower=lower,
             upper=upper,
             stream=stream,
@@ -229,7 +264,8 @@ class ALO(Metaheuristic):
         return state.candidates
 
     def accept(self, state, t, fitness, f_pose):
-        _merge(state.antlions, state.fitness, state.f_pose, state.candidates, fitness, f_pose)
+        _merge(state.antlions, state.fitness, state.f_pose, state.candidates, fitness, f_pose,
+               state.order, state.kept_x, state.kept_f, state.kept_p)  # fmt: skip
 
     def members(self, state):
         return state.antlions, state.fitness
