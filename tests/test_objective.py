@@ -262,6 +262,30 @@ def test_rows_the_certificate_cannot_settle_get_the_row_by_row_bits():
     np.testing.assert_array_equal(dh[1], free[1])  # f_pose unmarked
 
 
+def test_below_threshold_proof_holds_only_far_below_eps():
+    """_sigma_min_below_certain claims sigma_min < eps only with a vector proving sigma_min <=
+    eps / 2: never for a row above eps / 2 (numpy's SVD), always for the exactly singular
+    rows (wrist q5 = 0, elbow q3 = 0) the barrier meets most."""
+    from ikbench.kinematics import kernels
+
+    rng = np.random.default_rng(13)
+    pop = rng.uniform(-np.pi, np.pi, (3000, 6))
+    pop[:1000, 4] = rng.normal(0.0, 3e-4, 1000)  # sigma_min spread around eps = 1e-4
+    pop[1000:2000, 2] = rng.normal(0.0, 3e-4, 1000)
+    pop[2000:2100, 4] = 0.0
+    pop[2100:2200, 2] = 0.0
+    dh = kernels.dh_arrays(UR3)
+    T, J, G, w = np.empty((4, 4)), np.empty((6, 6)), np.empty((6, 6)), np.empty(6)
+    proven = np.zeros(len(pop), dtype=bool)
+    for r, q in enumerate(pop):
+        kernels.fk_jacobian(q.copy(), *dh, T, J)
+        proven[r] = kernels._sigma_min_below_certain(J, G, w, 1e-4)
+    smin = UR3.sigma_min(pop)
+    assert np.all(smin[proven] <= 0.5e-4 * (1 + 1e-9))
+    assert proven[2000:2200].all()
+    assert proven[:2000].sum() >= 0.9 * np.sum(smin[:2000] <= 0.5e-4)  # and it finds them
+
+
 @pytest.mark.parametrize("arm_name", sorted(ARMS))
 def test_f_pose_is_zero_at_the_fk_of_a_random_q(arm_name):
     arm = ARMS[arm_name]

@@ -437,6 +437,72 @@ def _sigma_min_exceeds(J, G, threshold):
 
 
 @njit(cache=True)
+def _sigma_min_below_certain(J, G, w, threshold):
+    """True only if a Jacobi sigma_min of J (6, n), n <= 6, is certain to be < threshold, by a
+    vector v with ||J v|| <= (threshold / 2) ||v|| (so sigma_min <= threshold / 2); G (6, 6) and
+    w (>= 6,) scratch. False means "not proven" (compute sigma_min instead).
+
+    v comes from the breakdown of the Cholesky factorisation of J^T J - (threshold / 2)^2 I at
+    column j: v = [-L^-T l; 1; 0] (L the factor so far, l row j of it), for which v^T (J^T J -
+    s I) v is the non-positive pivot; but nothing rests on that: the bound is checked directly
+    on J v, with the rounding error of J v (16 u sum |J| |v|) and the Jacobi SVD's own absolute
+    error (taken as 1000 u ||J||_F, :func:`sigma_min_rows_inplace` gives a few u ||J||) each
+    required below threshold / 4. Exactly singular candidates (sigma_min ~ 1e-17, most of the
+    rows the barrier's certificate cannot settle) are settled this way, without the SVD.
+    """
+    rows, n = J.shape
+    if n > rows:
+        return False
+    trace = _lower_gram(J, G)
+    quarter = 0.25 * threshold
+    if not 1000.0 * _DBL_EPS * math.sqrt(trace) <= quarter:
+        return False
+    shift = 4.0 * quarter * quarter
+    broken = -1
+    for j in range(n):
+        pivot = G[j, j] - shift
+        for k in range(j):
+            pivot -= G[j, k] * G[j, k]
+        if not pivot > 0.0:
+            broken = j
+            break
+        root = math.sqrt(pivot)
+        G[j, j] = root
+        for i in range(j + 1, n):
+            acc = G[i, j]
+            for k in range(j):
+                acc -= G[i, k] * G[j, k]
+            G[i, j] = acc / root
+    if broken < 0:
+        return False
+    j = broken
+    for k in range(j - 1, -1, -1):  # L^T w = l: v = [-w; 1]
+        acc = G[j, k]
+        for i in range(k + 1, j):
+            acc -= G[i, k] * w[i]
+        w[k] = acc / G[k, k]
+    vv = 1.0
+    for k in range(j):
+        vv += w[k] * w[k]
+    rr = 0.0
+    aa = 0.0
+    for i in range(rows):
+        r = J[i, j]
+        a = abs(J[i, j])
+        for k in range(j):
+            r -= J[i, k] * w[k]
+            a += abs(J[i, k] * w[k])
+        rr += r * r
+        aa += a * a
+    if not (math.isfinite(rr) and math.isfinite(aa) and math.isfinite(vv)):
+        return False
+    norm_v = math.sqrt(vv)
+    return math.sqrt(rr) <= 2.0 * quarter * norm_v and 16.0 * _DBL_EPS * math.sqrt(aa) <= (
+        quarter * norm_v
+    )
+
+
+@njit(cache=True)
 def _sigma_min_copy(J):
     rows, cols = J.shape
     V = J.T.copy() if cols <= rows else J.copy()  # always a private C-contiguous copy
@@ -556,14 +622,19 @@ def row_fitness(T, J, W, scratch, G, p_target, R_target, penalty_code, eta, eps,
 
 
 @njit(cache=True)
-def _settle_barrier_rows(pop, a, ca, sa, d, eta, eps, fitness_out, f_pose_out, T, J, W, scratch):
+def _settle_barrier_rows(pop, a, ca, sa, d, eta, eps, fitness_out, f_pose_out, T, J, W, scratch,
+                         G):  # fmt: skip
     """The barrier penalty of the rows whose certificate failed (f_pose_out marked negative by
     :func:`evaluate_population`): unmark f_pose, recompute J (the same bits) and add eta where
-    sigma_min (Jacobi) < eps, 0.0 otherwise, as :func:`row_fitness` does."""
+    sigma_min (Jacobi) < eps, 0.0 otherwise, as :func:`row_fitness` does; a row proven far
+    below eps (:func:`_sigma_min_below_certain`) gets eta without the SVD (the same outcome)."""
     for r in range(pop.shape[0]):
         if math.copysign(1.0, f_pose_out[r]) < 0.0:
             f_pose_out[r] = -f_pose_out[r]
             _chain(pop[r], a, ca, sa, d, T, J, True)
+            if _sigma_min_below_certain(J, G, W, eps):
+                fitness_out[r] += eta
+                continue
             smallest = sigma_min_rows_inplace(_jacobi_vectors(J, W), scratch)
             fitness_out[r] += eta if smallest < eps else 0.0
 
@@ -629,7 +700,7 @@ def evaluate_population(
         f_pose_out[r] = f_pose
     if unsettled:
         _settle_barrier_rows(pop, a, ca, sa, d, eta, eps, fitness_out, f_pose_out, T, J, W,
-                             scratch)  # fmt: skip
+                             scratch, G)  # fmt: skip
 
 
 @njit(cache=True, inline="always")
