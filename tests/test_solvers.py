@@ -13,6 +13,7 @@ from ikbench.kinematics.pose import Pose
 from ikbench.runs.seeding import initial_population, run_generator
 from ikbench.solvers import Budget, FunctionProblem, get_solver, solver_names
 from ikbench.solvers import levenberg_marquardt as lm
+from ikbench.solvers._order import smallest_stable
 from ikbench.solvers._random import below, new_stream, next_u64, uniform
 from ikbench.solvers._walks import WALK_TABLES, walk_summaries
 from ikbench.solvers.alo import _merge, _trap_value, elite_pool_size, shrink_ratio
@@ -541,6 +542,21 @@ def test_alo_sign_quirk_collapses_the_trap():
     assert collapsed == {0.3 - np.pi / 2.0}
     spread = {_trap_value(0.3, -np.pi, np.pi, 2.0, False, False, *walk) for walk in walks}
     assert len(spread) > 5 and all(0.3 - np.pi / 2 <= v <= 0.3 + np.pi / 2 for v in spread)
+
+
+def test_smallest_stable_is_the_head_of_numpys_stable_argsort():
+    """Ties by index, NaN last, +-inf: the k first of np.argsort(kind="stable"), every k."""
+    rng = np.random.default_rng(3)
+    for _ in range(2000):
+        m = int(rng.integers(1, 35))
+        k = int(rng.integers(0, m + 1))
+        values = rng.integers(0, 6, m).astype(float)
+        values[rng.random(m) < 0.15] = np.nan
+        values[rng.random(m) < 0.1] = np.inf
+        values[rng.random(m) < 0.1] = -np.inf
+        order = np.empty(k, dtype=np.int64)
+        smallest_stable(values, order)
+        np.testing.assert_array_equal(order, np.argsort(values, kind="stable")[:k])
 
 
 def test_alo_merge_is_the_stable_sort_of_antlions_then_ants():

@@ -47,6 +47,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from ikbench.solvers._order import before, smallest_stable
 from ikbench.solvers._random import below, uniform
 from ikbench.solvers._walks import WALK_TABLES, walk_summaries
 from ikbench.solvers.base import Metaheuristic
@@ -136,12 +137,6 @@ def _ants(
             ants[i, k] = min(max(ants[i, k], lower[k]), upper[k])
 
 
-@njit(cache=True, inline="always")
-def _before(a, b):
-    """a sorts strictly before b in numpy's (and numba's) float order, NaN last."""
-    return a < b or (math.isnan(b) and not math.isnan(a))
-
-
 @njit(cache=True)
 def _merge(antlions, fitness, f_pose, ants, ant_fitness, ant_f_pose, order, kept_x, kept_f,
            kept_p):  # fmt: skip
@@ -149,23 +144,19 @@ def _merge(antlions, fitness, f_pose, ants, ant_fitness, ant_f_pose, order, kept
 
     The antlions are sorted (start() sorts them, every merge keeps them so), so the stable
     sort of the concatenation is the merge of the antlions with the ants' stable order, ties
-    to the antlion: what ``np.argsort(concatenation, kind="mergesort")[:N]`` picks, without
-    its allocations. order (m,) int64 and kept_x (N, n), kept_f, kept_p (N,) are scratch."""
+    to the antlion, in numpy's float order (NaN last): what ``np.argsort(concatenation,
+    kind="mergesort")[:N]`` picks, without its allocations. order (m,) int64 and kept_x (N, n),
+    kept_f, kept_p (N,) are scratch."""
     n_pop = antlions.shape[0]
     n_ants = ants.shape[0]
-    for i in range(n_ants):  # stable insertion sort of the ants
-        k = i
-        while k > 0 and _before(ant_fitness[i], ant_fitness[order[k - 1]]):
-            order[k] = order[k - 1]
-            k -= 1
-        order[k] = i
+    smallest_stable(ant_fitness, order)  # the ants' stable order
     kept_x[:] = antlions
     kept_f[:] = fitness
     kept_p[:] = f_pose
     a = 0
     b = 0
     for r in range(n_pop):
-        if b < n_ants and (a >= n_pop or _before(ant_fitness[order[b]], kept_f[a])):
+        if b < n_ants and (a >= n_pop or before(ant_fitness[order[b]], kept_f[a])):
             antlions[r] = ants[order[b]]
             fitness[r] = ant_fitness[order[b]]
             f_pose[r] = ant_f_pose[order[b]]

@@ -35,6 +35,7 @@ from numba import njit
 
 from ikbench.solvers._bounds import BOUNDARY_MODES, apply_bound, boundary_code
 from ikbench.solvers._ga_matlab import breed_matlab_adaptive, new_step
+from ikbench.solvers._order import smallest_stable
 from ikbench.solvers._random import below, normal, uniform
 from ikbench.solvers.base import Metaheuristic
 
@@ -82,12 +83,17 @@ def _breed(pop, fitness, children, pc, pm, size, alpha, sigma, lower, upper, mod
 
 
 @njit(cache=True)
-def _replace(pop, fitness, f_pose, children, child_fitness, child_f_pose, n_elites):
-    """Next generation in place: the n_elites best of pop, then the children."""
-    order = np.argsort(fitness, kind="mergesort")[:n_elites]
-    elite_x = pop[order].copy()
-    elite_f = fitness[order].copy()
-    elite_p = f_pose[order].copy()
+def _replace(pop, fitness, f_pose, children, child_fitness, child_f_pose, order, elite_x,
+             elite_f, elite_p):  # fmt: skip
+    """Next generation in place: the n_elites best of pop (stable order, :func:`smallest_stable`
+    into order (n_elites,) int64), then the children; elite_x (n_elites, n), elite_f, elite_p
+    (n_elites,) are scratch."""
+    n_elites = order.shape[0]
+    smallest_stable(fitness, order)
+    for e in range(n_elites):
+        elite_x[e] = pop[order[e]]
+        elite_f[e] = fitness[order[e]]
+        elite_p[e] = f_pose[order[e]]
     pop[:n_elites] = elite_x
     fitness[:n_elites] = elite_f
     f_pose[:n_elites] = elite_p
@@ -115,6 +121,10 @@ class _State:
     scheme: str
     n_crossover: int  # matlab scheme: round(pc m) crossover children
     step: np.ndarray  # matlab scheme: mutationadaptfeasible's step state (_ga_matlab.new_step)
+    order: np.ndarray  # (elites,) int64 and the elite_* copies: _replace's scratch
+    elite_x: np.ndarray
+    elite_f: np.ndarray
+    elite_p: np.ndarray
 
 
 class GA(Metaheuristic):
@@ -181,6 +191,10 @@ class GA(Metaheuristic):
             scheme=hp["scheme"],
             n_crossover=int(np.floor(hp["pc"] * m + 0.5)),  # MATLAB round: half away
             step=new_step(),
+            order=np.empty(hp["elites"], dtype=np.int64),
+            elite_x=np.empty((hp["elites"], lower.shape[0])),
+            elite_f=np.empty(hp["elites"]),
+            elite_p=np.empty(hp["elites"]),
         )
 
     def propose(self, state, t):
@@ -213,7 +227,10 @@ class GA(Metaheuristic):
             state.candidates,
             fitness,
             f_pose,
-            state.elites,
+            state.order,
+            state.elite_x,
+            state.elite_f,
+            state.elite_p,
         )
 
     def members(self, state):

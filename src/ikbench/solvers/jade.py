@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from ikbench.solvers._order import smallest_stable
 from ikbench.solvers._random import below, cauchy, normal, uniform
 from ikbench.solvers.base import Metaheuristic
 
@@ -42,10 +43,12 @@ def pbest_count(p: float, n_pop: int) -> int:
 
 
 @njit(cache=True)
-def _mutate(pop, fitness, archive, n_archive, mu, cr, f, trial, n_best, lower, upper, s):
-    """Draw CR_i, F_i into cr, f (N,) and fill trial (N, n); archive rows [0, n_archive) used."""
+def _mutate(pop, fitness, archive, n_archive, mu, cr, f, trial, order, lower, upper, s):
+    """Draw CR_i, F_i into cr, f (N,) and fill trial (N, n); archive rows [0, n_archive) used.
+    order (n_best,) int64 receives the p-best pool, the n_best first of the stable order."""
     n_pop, n_dims = pop.shape
-    order = np.argsort(fitness, kind="mergesort")
+    n_best = order.shape[0]
+    smallest_stable(fitness, order)
     for i in range(n_pop):
         cr_i = min(max(mu[0] + 0.1 * normal(s), 0.0), 1.0)
         f_i = cauchy(s, mu[1], 0.1)
@@ -121,7 +124,7 @@ class _State:
     lower: np.ndarray
     upper: np.ndarray
     stream: np.ndarray
-    n_best: int
+    order: np.ndarray  # (n_best,) int64: the p-best pool (_mutate's scratch)
     c: float
     use_archive: bool
 
@@ -164,7 +167,7 @@ class JADE(Metaheuristic):
             lower=lower,
             upper=upper,
             stream=stream,
-            n_best=pbest_count(hp["p"], n_pop),
+            order=np.empty(pbest_count(hp["p"], n_pop), dtype=np.int64),
             c=hp["c"],
             use_archive=hp["archive"],
         )
@@ -179,7 +182,7 @@ class JADE(Metaheuristic):
             state.cr,
             state.f,
             state.candidates,
-            state.n_best,
+            state.order,
             state.lower,
             state.upper,
             state.stream,
