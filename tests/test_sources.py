@@ -88,7 +88,8 @@ def test_job_sources_are_exactly_the_files_it_runs(job, solvers):
 def test_a_solver_job_depends_on_its_solver_alone():
     ga = _rel(iksrc.job_sources("montecarlo", ["GA"]))
     pso = _rel(iksrc.job_sources("montecarlo", ["PSO"]))
-    assert ga ^ pso == {"solvers/ga.py", "solvers/_ga_matlab.py", "solvers/pso.py"}
+    assert ga ^ pso == {"solvers/ga.py", "solvers/_ga_matlab.py", "solvers/_order.py",
+                        "solvers/pso.py"}  # fmt: skip
     hybrid = _rel(iksrc.job_sources("montecarlo", ["PSO+LM"]))
     assert hybrid - pso == {"solvers/hybrid.py", "solvers/lm.py", "solvers/levenberg_marquardt.py"}
     assert {"solvers/lm.py", "solvers/levenberg_marquardt.py"} <= _rel(
