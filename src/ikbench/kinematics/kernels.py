@@ -398,12 +398,18 @@ def _gram_lower(J, G):
 @njit(cache=True)
 def _lower_gram(A, G):
     """Lower triangle of A^T A (A (L, m)) into G[:m, :m]; returns its trace."""
-    rows, cols = A.shape
+    return _gram_into(A, G, A.shape[1], A.shape[0])
+
+
+@njit(cache=True, inline="always")
+def _gram_into(A, G, m, L):
+    """:func:`_lower_gram` for A (L, m) with m and L given (literals in the 6 x 6 case, so
+    that the loops are unrolled and the 21 sums kept in registers)."""
     trace = 0.0
-    for i in range(cols):
+    for i in range(m):
         for j in range(i + 1):
             acc = 0.0
-            for k in range(rows):
+            for k in range(L):
                 acc += A[k, i] * A[k, j]
             G[i, j] = acc
         trace += G[i, i]
@@ -419,7 +425,15 @@ def _sigma_min_exceeds(J, G, threshold):
     (so success proves lambda_min > threshold^2, i.e. sigma_min > threshold). False means "not
     proven" (sigma_min <= threshold within about 1e-12 relative): compute sigma_min instead.
     """
+    if J.shape[0] == 6 and J.shape[1] == 6:  # six joints: the same steps with literal sizes
+        return _cholesky_certifies(G, 6, 6, _gram_into(J, G, 6, 6), threshold)
     m, L, trace = _gram_lower(J, G)
+    return _cholesky_certifies(G, m, L, trace, threshold)
+
+
+@njit(cache=True, inline="always")
+def _cholesky_certifies(G, m, L, trace, threshold):
+    """The Cholesky test of :func:`_sigma_min_exceeds` on the Gram matrix in G[:m, :m]."""
     shift = threshold * threshold + 4.0 * (m + 1) * (m + L) * _DBL_EPS * trace
     for j in range(m):
         pivot = G[j, j] - shift

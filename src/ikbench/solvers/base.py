@@ -528,28 +528,32 @@ class Metaheuristic(Solver):
         window = _stall_window(budget, n_cand)
         cand_fitness, cand_f_pose = np.empty(n_cand), np.empty(n_cand)
         stop_reason, stalled, t = "max_iterations", 0, 0
-        for t in range(1, t_max + 1):
-            candidates = self.propose(state, t)
+        propose, accept, tolerance = self.propose, self.accept, budget.tolerance
+        timed = budget.time_limit is not None
+        for t in range(1, t_max + 1):  # ~15 us per iteration: keep Python work out of it
+            candidates = propose(state, t)
             evaluate(candidates, cand_fitness, cand_f_pose)
-            self.accept(state, t, cand_fitness, cand_f_pose)
-            improved = _track_best(
+            accept(state, t, cand_fitness, cand_f_pose)
+            if _track_best(
                 candidates, cand_fitness, cand_f_pose, best_q, best, curve_fitness, curve_f_pose, t
-            )
-            evaluations += n_cand
-            curve_evals[t] = evaluations
-            stalled = 0 if improved else stalled + 1
+            ):
+                stalled = 0
+            else:
+                stalled += 1
             if stalled >= window:
                 stop_reason = "stagnation"
                 break
-            if budget.tolerance > 0.0 and t >= window:
+            if tolerance > 0.0 and t >= window:
                 before = curve_fitness[t - window]
-                if before - curve_fitness[t] <= budget.tolerance * abs(before):
+                if before - curve_fitness[t] <= tolerance * abs(before):
                     stop_reason = "tolerance"
                     break
-            if time.perf_counter() >= deadline:
+            if timed and time.perf_counter() >= deadline:
                 stop_reason = "time_limit"
                 break
         elapsed = time.perf_counter() - started
+        evaluations += t * n_cand  # N + t m after iteration t (module docstring)
+        curve_evals[1 : t + 1] = n_pop + n_cand * np.arange(1, t + 1)
 
         measures = problem.measures(best_q.copy()) if hasattr(problem, "measures") else None
         points, points_fitness = self.members(state)
