@@ -98,13 +98,14 @@ def _split_work(work, n):
 
 
 # --------------------------------------------------------------------------- forward kinematics
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _chain(q, a, ca, sa, d, T, J, want_jacobian):
     """Flange transform T (4, 4) of q (n,); if want_jacobian, also the Jacobian J (6, n).
 
     Column k of J is [z_{k-1} x (o_n - o_{k-1}); z_{k-1}] (geometric Jacobian, base frame).
     Frame k is R_k = R_{k-1} Rz(q_k) Rx(alpha_k), o_k = o_{k-1} + a_k x_k + d_k z_{k-1}.
-    Only ever called with C-contiguous float64 arrays (one compiled signature).
+    Inlined into every caller (numba IR), so that each call site is compiled for its own
+    ``want_jacobian`` and the population loop keeps T and J in registers where it can.
     """
     x0, x1, x2 = 1.0, 0.0, 0.0
     y0, y1, y2 = 0.0, 1.0, 0.0
@@ -397,12 +398,18 @@ def _gram_lower(J, G):
 @njit(cache=True)
 def _lower_gram(A, G):
     """Lower triangle of A^T A (A (L, m)) into G[:m, :m]; returns its trace."""
-    rows, cols = A.shape
+    return _gram_into(A, G, A.shape[1], A.shape[0])
+
+
+@njit(cache=True, inline="always")
+def _gram_into(A, G, m, L):
+    """:func:`_lower_gram` for A (L, m) with m and L given (literals in the 6 x 6 case, so
+    that the loops are unrolled and the 21 sums kept in registers)."""
     trace = 0.0
-    for i in range(cols):
+    for i in range(m):
         for j in range(i + 1):
             acc = 0.0
-            for k in range(rows):
+            for k in range(L):
                 acc += A[k, i] * A[k, j]
             G[i, j] = acc
         trace += G[i, i]
@@ -418,7 +425,15 @@ def _sigma_min_exceeds(J, G, threshold):
     (so success proves lambda_min > threshold^2, i.e. sigma_min > threshold). False means "not
     proven" (sigma_min <= threshold within about 1e-12 relative): compute sigma_min instead.
     """
+    if J.shape[0] == 6 and J.shape[1] == 6:  # six joints: the same steps with literal sizes
+        return _cholesky_certifies(G, 6, 6, _gram_into(J, G, 6, 6), threshold)
     m, L, trace = _gram_lower(J, G)
+    return _cholesky_certifies(G, m, L, trace, threshold)
+
+
+@njit(cache=True, inline="always")
+def _cholesky_certifies(G, m, L, trace, threshold):
+    """The Cholesky test of :func:`_sigma_min_exceeds` on the Gram matrix in G[:m, :m]."""
     shift = threshold * threshold + 4.0 * (m + 1) * (m + L) * _DBL_EPS * trace
     for j in range(m):
         pivot = G[j, j] - shift
@@ -433,6 +448,72 @@ def _sigma_min_exceeds(J, G, threshold):
                 acc -= G[i, k] * G[j, k]
             G[i, j] = acc * inverse_root
     return True
+
+
+@njit(cache=True)
+def _sigma_min_below_certain(J, G, w, threshold):
+    """True only if a Jacobi sigma_min of J (6, n), n <= 6, is certain to be < threshold, by a
+    vector v with ||J v|| <= (threshold / 2) ||v|| (so sigma_min <= threshold / 2); G (6, 6) and
+    w (>= 6,) scratch. False means "not proven" (compute sigma_min instead).
+
+    v comes from the breakdown of the Cholesky factorisation of J^T J - (threshold / 2)^2 I at
+    column j: v = [-L^-T l; 1; 0] (L the factor so far, l row j of it), for which v^T (J^T J -
+    s I) v is the non-positive pivot; but nothing rests on that: the bound is checked directly
+    on J v, with the rounding error of J v (16 u sum |J| |v|) and the Jacobi SVD's own absolute
+    error (taken as 1000 u ||J||_F, :func:`sigma_min_rows_inplace` gives a few u ||J||) each
+    required below threshold / 4. Exactly singular candidates (sigma_min ~ 1e-17, most of the
+    rows the barrier's certificate cannot settle) are settled this way, without the SVD.
+    """
+    rows, n = J.shape
+    if n > rows:
+        return False
+    trace = _lower_gram(J, G)
+    quarter = 0.25 * threshold
+    if not 1000.0 * _DBL_EPS * math.sqrt(trace) <= quarter:
+        return False
+    shift = 4.0 * quarter * quarter
+    broken = -1
+    for j in range(n):
+        pivot = G[j, j] - shift
+        for k in range(j):
+            pivot -= G[j, k] * G[j, k]
+        if not pivot > 0.0:
+            broken = j
+            break
+        root = math.sqrt(pivot)
+        G[j, j] = root
+        for i in range(j + 1, n):
+            acc = G[i, j]
+            for k in range(j):
+                acc -= G[i, k] * G[j, k]
+            G[i, j] = acc / root
+    if broken < 0:
+        return False
+    j = broken
+    for k in range(j - 1, -1, -1):  # L^T w = l: v = [-w; 1]
+        acc = G[j, k]
+        for i in range(k + 1, j):
+            acc -= G[i, k] * w[i]
+        w[k] = acc / G[k, k]
+    vv = 1.0
+    for k in range(j):
+        vv += w[k] * w[k]
+    rr = 0.0
+    aa = 0.0
+    for i in range(rows):
+        r = J[i, j]
+        a = abs(J[i, j])
+        for k in range(j):
+            r -= J[i, k] * w[k]
+            a += abs(J[i, k] * w[k])
+        rr += r * r
+        aa += a * a
+    if not (math.isfinite(rr) and math.isfinite(aa) and math.isfinite(vv)):
+        return False
+    norm_v = math.sqrt(vv)
+    return math.sqrt(rr) <= 2.0 * quarter * norm_v and 16.0 * _DBL_EPS * math.sqrt(aa) <= (
+        quarter * norm_v
+    )
 
 
 @njit(cache=True)
@@ -452,24 +533,29 @@ def sigma_min(J) -> float:
 
 
 # --------------------------------------------------------------------------- residuals
-@njit(cache=True)
-def _pose_residuals(T, p_target, R_target):
-    """(||e_p||^2, ||e_R||^2, geodesic angle in rad) of flange T (4, 4) vs the target.
-
-    The angle of M = R_d^T R is atan2(||vee(M - M^T)|| / 2, (tr M - 1) / 2).
-    """
+@njit(cache=True, inline="always")
+def _squared_errors(T, p_target, R_target):
+    """(||e_p||^2, ||e_R||^2) of flange T (4, 4) vs the target (p_target (3,), R_target (9,))."""
     ep2 = 0.0
     for i in range(3):
         e = p_target[i] - T[i, 3]
         ep2 += e * e
     eR2 = 0.0
+    for i in range(3):
+        for j in range(3):
+            e = R_target[3 * i + j] - T[i, j]
+            eR2 += e * e
+    return ep2, eR2
+
+
+@njit(cache=True, inline="always")
+def _geodesic_angle(T, R_target):
+    """Geodesic angle (rad) between R_d (R_target (9,)) and the rotation of T (4, 4): the angle
+    of M = R_d^T R is atan2(||vee(M - M^T)|| / 2, (tr M - 1) / 2)."""
     trace = 0.0
     for i in range(3):
         for j in range(3):
-            rd = R_target[3 * i + j]
-            e = rd - T[i, j]
-            eR2 += e * e
-            trace += rd * T[i, j]
+            trace += R_target[3 * i + j] * T[i, j]
     m21 = m12 = m02 = m20 = m10 = m01 = 0.0
     for k in range(3):
         m21 += R_target[3 * k + 2] * T[k, 1]
@@ -479,8 +565,14 @@ def _pose_residuals(T, p_target, R_target):
         m10 += R_target[3 * k + 1] * T[k, 0]
         m01 += R_target[3 * k + 0] * T[k, 1]
     sin_part = 0.5 * math.sqrt((m21 - m12) ** 2 + (m02 - m20) ** 2 + (m10 - m01) ** 2)
-    angle = math.atan2(sin_part, 0.5 * (trace - 1.0))
-    return ep2, eR2, angle
+    return math.atan2(sin_part, 0.5 * (trace - 1.0))
+
+
+@njit(cache=True)
+def _pose_residuals(T, p_target, R_target):
+    """(||e_p||^2, ||e_R||^2, geodesic angle in rad) of flange T (4, 4) vs the target."""
+    ep2, eR2 = _squared_errors(T, p_target, R_target)
+    return ep2, eR2, _geodesic_angle(T, R_target)
 
 
 @njit(cache=True)
@@ -517,21 +609,48 @@ def _penalty(J, W, scratch, G, penalty_code, eta, eps):
 
 
 @njit(cache=True, inline="always")
+def _residual(T, p_target, R_target, residual_code, length_scale):
+    """(residual, f_pose) of flange pose T (4, 4): the matrix residual ||e_p||^2 + ||e_R||^2
+    or the physical ||e_p||^2 + (length_scale angle)^2 (the angle's atan2 only for this one),
+    and f_pose = sqrt(||e_p||^2 + ||e_R||^2)."""
+    ep2, eR2 = _squared_errors(T, p_target, R_target)
+    if residual_code == RESIDUAL_PHYSICAL:
+        residual = ep2 + (length_scale * _geodesic_angle(T, R_target)) ** 2
+    else:
+        residual = ep2 + eR2
+    return residual, math.sqrt(ep2 + eR2)
+
+
+@njit(cache=True, inline="always")
 def row_fitness(T, J, W, scratch, G, p_target, R_target, penalty_code, eta, eps, residual_code,
                 length_scale, need_jacobian):  # fmt: skip
     """(search fitness, f_pose) of one candidate from its flange pose T (4, 4) and Jacobian J
     (6, n) (read only when ``need_jacobian``; W, scratch, G: the penalty's scratch): the
     residual (matrix ||e_p||^2 + ||e_R||^2, or physical ||e_p||^2 + (length_scale angle)^2)
-    plus the penalty, and sqrt(||e_p||^2 + ||e_R||^2). The one per-row step of the DH and the
-    chain population kernels."""
-    ep2, eR2, angle = _pose_residuals(T, p_target, R_target)
-    if residual_code == RESIDUAL_PHYSICAL:
-        fitness = ep2 + (length_scale * angle) ** 2
-    else:
-        fitness = ep2 + eR2
+    plus the penalty, and sqrt(||e_p||^2 + ||e_R||^2). The per-row step of the chain
+    population kernel and of the DH kernel's smooth penalty."""
+    fitness, f_pose = _residual(T, p_target, R_target, residual_code, length_scale)
     if need_jacobian:
         fitness += _penalty(J, W, scratch, G, penalty_code, eta, eps)
-    return fitness, math.sqrt(ep2 + eR2)
+    return fitness, f_pose
+
+
+@njit(cache=True)
+def _settle_barrier_rows(pop, a, ca, sa, d, eta, eps, fitness_out, f_pose_out, T, J, W, scratch,
+                         G):  # fmt: skip
+    """The barrier penalty of the rows whose certificate failed (f_pose_out marked negative by
+    :func:`evaluate_population`): unmark f_pose, recompute J (the same bits) and add eta where
+    sigma_min (Jacobi) < eps, 0.0 otherwise, as :func:`row_fitness` does; a row proven far
+    below eps (:func:`_sigma_min_below_certain`) gets eta without the SVD (the same outcome)."""
+    for r in range(pop.shape[0]):
+        if math.copysign(1.0, f_pose_out[r]) < 0.0:
+            f_pose_out[r] = -f_pose_out[r]
+            _chain(pop[r], a, ca, sa, d, T, J, True)
+            if _sigma_min_below_certain(J, G, W, eps):
+                fitness_out[r] += eta
+                continue
+            smallest = sigma_min_rows_inplace(_jacobi_vectors(J, W), scratch)
+            fitness_out[r] += eta if smallest < eps else 0.0
 
 
 @njit(cache=True)
@@ -571,12 +690,31 @@ def evaluate_population(
     """
     _check_population(pop, a, ca, sa, d, p_target, R_target, fitness_out, f_pose_out)
     T, J, W, scratch, G = _split_work(work, a.shape[0])
-    need_jacobian = penalty_code != PENALTY_NONE
+    if penalty_code == PENALTY_SMOOTH:  # sigma_min of every row
+        for r in range(pop.shape[0]):
+            _chain(pop[r], a, ca, sa, d, T, J, True)
+            fitness_out[r], f_pose_out[r] = row_fitness(T, J, W, scratch, G, p_target, R_target,
+                                                        penalty_code, eta, eps, residual_code,
+                                                        length_scale, True)  # fmt: skip
+        return
+    # Barrier (or none): the loop keeps only the Cholesky certificate; a row it cannot settle
+    # is marked by a negative f_pose (f_pose >= 0, -0.0 included) and settled after the loop,
+    # keeping the rare Jacobi SVD out of the hot loop. A settled row's fitness is the residual
+    # (+ 0.0 would not change it: the residual is >= +0.0), an unsettled one gets + eta or
+    # + 0.0 there, so every bit equals the row-by-row row_fitness.
+    barrier = penalty_code == PENALTY_BARRIER
+    unsettled = False
     for r in range(pop.shape[0]):
-        _chain(pop[r], a, ca, sa, d, T, J, need_jacobian)
-        fitness_out[r], f_pose_out[r] = row_fitness(T, J, W, scratch, G, p_target, R_target,
-                                                    penalty_code, eta, eps, residual_code,
-                                                    length_scale, need_jacobian)  # fmt: skip
+        _chain(pop[r], a, ca, sa, d, T, J, barrier)
+        fitness, f_pose = _residual(T, p_target, R_target, residual_code, length_scale)
+        if barrier and not _sigma_min_exceeds(J, G, eps):
+            f_pose = -f_pose
+            unsettled = True
+        fitness_out[r] = fitness
+        f_pose_out[r] = f_pose
+    if unsettled:
+        _settle_barrier_rows(pop, a, ca, sa, d, eta, eps, fitness_out, f_pose_out, T, J, W,
+                             scratch, G)  # fmt: skip
 
 
 @njit(cache=True, inline="always")

@@ -47,8 +47,9 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from ikbench.solvers._order import before, smallest_stable
 from ikbench.solvers._random import below, uniform
-from ikbench.solvers._walks import WALK_TABLES, walk_summary
+from ikbench.solvers._walks import WALK_TABLES, walk_summaries
 from ikbench.solvers.base import Metaheuristic
 
 __all__ = ["ALO", "shrink_ratio", "elite_pool_size"]
@@ -79,15 +80,13 @@ def _roulette(cumulative, s):
 
 
 @njit(cache=True, inline="always")
-def _walk_coordinate(centre, lo_j, hi_j, ratio, flip_c, flip_d, n_steps, t, tables, s):
-    """One coordinate of a walk around ``centre``: the trap [c, d] and the scaled walk value."""
+def _trap_value(centre, lo_j, hi_j, ratio, flip_c, flip_d, w_lo, w_hi, w_t):
+    """One coordinate of a walk around ``centre``: the trap [c, d] and the walk (min w_lo, max
+    w_hi, value w_t at index t; int64) min-max scaled into it."""
     c = lo_j / ratio
     d = hi_j / ratio
     c = -c + centre if flip_c else c + centre
     d = -d + centre if flip_d else d + centre
-    w_lo, w_hi, w_t = walk_summary(
-        s, n_steps, t, tables[0], tables[1], tables[2], tables[3], tables[4], tables[5]
-    )
     return ((w_t - w_lo) * (d - c)) / (w_hi - w_lo) + c
 
 
@@ -97,6 +96,7 @@ def _ants(
     fitness,
     ants,
     cumulative,
+    summary,
     t,
     n_steps,
     ratio,
@@ -108,7 +108,8 @@ def _ants(
     tables,
     s,
 ):
-    """Fill ants (N, n) from the sorted antlions (N, n) and their fitness (N,)."""
+    """Fill ants (N, n) from the sorted antlions (N, n) and their fitness (N,); summary (n, 3)
+    int64 scratch (one walk per coordinate, :func:`walk_summaries`)."""
     n_pop, n_dims = antlions.shape
     shift = min(fitness[0], 0.0)
     total = 0.0
@@ -126,36 +127,45 @@ def _ants(
             u1 = uniform(s)
             flip_c = not u1 < 0.5
             flip_d = flip_c if fix else not uniform(s) >= 0.5
+            walk_summaries(s, n_steps, t, tables, summary)
             for k in range(n_dims):
-                value = _walk_coordinate(
-                    antlions[centre, k],
-                    lower[k],
-                    upper[k],
-                    ratio,
-                    flip_c,
-                    flip_d,
-                    n_steps,
-                    t,
-                    tables,
-                    s,
-                )
+                w_lo, w_hi, w_t = summary[k, 0], summary[k, 1], summary[k, 2]
+                value = _trap_value(antlions[centre, k], lower[k], upper[k], ratio, flip_c,
+                                    flip_d, w_lo, w_hi, w_t)  # fmt: skip
                 ants[i, k] = value if walk == 0 else 0.5 * (ants[i, k] + value)
         for k in range(n_dims):
             ants[i, k] = min(max(ants[i, k], lower[k]), upper[k])
 
 
 @njit(cache=True)
-def _merge(antlions, fitness, f_pose, ants, ant_fitness, ant_f_pose):
-    """Antlions <- the best N of antlions followed by ants (stable sort), in place."""
+def _merge(antlions, fitness, f_pose, ants, ant_fitness, ant_f_pose, order, kept_x, kept_f,
+           kept_p):  # fmt: skip
+    """Antlions <- the best N of antlions followed by ants (a stable sort), in place.
+
+    The antlions are sorted (start() sorts them, every merge keeps them so), so the stable
+    sort of the concatenation is the merge of the antlions with the ants' stable order, ties
+    to the antlion, in numpy's float order (NaN last): what ``np.argsort(concatenation,
+    kind="mergesort")[:N]`` picks, without its allocations. order (m,) int64 and kept_x (N, n),
+    kept_f, kept_p (N,) are scratch."""
     n_pop = antlions.shape[0]
-    all_f = np.concatenate((fitness, ant_fitness))
-    order = np.argsort(all_f, kind="mergesort")[:n_pop]
-    all_x = np.concatenate((antlions, ants))
-    all_p = np.concatenate((f_pose, ant_f_pose))
+    n_ants = ants.shape[0]
+    smallest_stable(ant_fitness, order)  # the ants' stable order
+    kept_x[:] = antlions
+    kept_f[:] = fitness
+    kept_p[:] = f_pose
+    a = 0
+    b = 0
     for r in range(n_pop):
-        antlions[r] = all_x[order[r]]
-        fitness[r] = all_f[order[r]]
-        f_pose[r] = all_p[order[r]]
+        if b < n_ants and (a >= n_pop or before(ant_fitness[order[b]], kept_f[a])):
+            antlions[r] = ants[order[b]]
+            fitness[r] = ant_fitness[order[b]]
+            f_pose[r] = ant_f_pose[order[b]]
+            b += 1
+        else:
+            antlions[r] = kept_x[a]
+            fitness[r] = kept_f[a]
+            f_pose[r] = kept_p[a]
+            a += 1
 
 
 @dataclass
@@ -165,6 +175,11 @@ class _State:
     fitness: np.ndarray
     f_pose: np.ndarray
     cumulative: np.ndarray
+    summary: np.ndarray  # (n, 3) int64: the walks of one ant (_ants' scratch)
+    order: np.ndarray  # (N,) int64, and the kept_* copies: _merge's scratch
+    kept_x: np.ndarray
+    kept_f: np.ndarray
+    kept_p: np.ndarray
     lower: np.ndarray
     upper: np.ndarray
     stream: np.ndarray
@@ -205,6 +220,11 @@ class ALO(Metaheuristic):
             fitness=fitness[order],
             f_pose=f_pose[order],
             cumulative=np.empty(n_pop),
+            summary=np.empty((population.shape[1], 3), dtype=np.int64),
+            order=np.empty(n_pop, dtype=np.int64),
+            kept_x=np.empty_like(population),
+            kept_f=np.empty(n_pop),
+            kept_p=np.empty(n_pop),
             lower=lower,
             upper=upper,
             stream=stream,
@@ -220,6 +240,7 @@ class ALO(Metaheuristic):
             state.fitness,
             state.candidates,
             state.cumulative,
+            state.summary,
             t,
             state.t_max,
             shrink_ratio(t + 1, state.t_max),
@@ -234,7 +255,8 @@ class ALO(Metaheuristic):
         return state.candidates
 
     def accept(self, state, t, fitness, f_pose):
-        _merge(state.antlions, state.fitness, state.f_pose, state.candidates, fitness, f_pose)
+        _merge(state.antlions, state.fitness, state.f_pose, state.candidates, fitness, f_pose,
+               state.order, state.kept_x, state.kept_f, state.kept_p)  # fmt: skip
 
     def members(self, state):
         return state.antlions, state.fitness
