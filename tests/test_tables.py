@@ -399,3 +399,34 @@ def test_exponent_aligned_column_in_html_and_latex():
     assert "<td>1.0</td>" in html  # a column without powers of ten has no slot
     assert f"0.25\\makebox[{1.8 + 3 * 0.42:.2f}em][l]{{}}" in to_latex(table)  # '−16'
     assert latex_escape("f_pose ≤ 1 & 50%") == r"f\_pose $\le$ 1 \& 50\%"
+
+
+def test_interval_and_wrapped_columns_render_exactly():
+    """The discrepancy section's kinds of column: a wrapped label with a detail line under it
+    and an estimate with its interval, as HTML and LaTeX cells; a wrapped column counts its set
+    width, and a table of few rows can be made a longtable."""
+    from ikbench.analysis.tables.render import TABCOLSEP_EM, estimated_width_em
+
+    frame = pd.DataFrame({"name": ["A long label", "B"], "where": ["Eq. 20", None],
+                          "v": [-0.0491, float("nan")], "lo": [-0.0704, 0.1],
+                          "hi": [2.5e-4, 0.9]})  # fmt: skip
+    columns = [Column("name", "variant", "key", wrap_em=10, detail="where"),
+               Column("v", "Δ", fmt="n3", interval=("lo", "hi"))]  # fmt: skip
+    table = Table("D9", "t", frame, columns)
+    html = to_html(table)
+    wrap = '<td class="key wrap" style="min-width:10em">'
+    assert (f"{wrap}A long label<br><small>Eq. 20</small></td>"
+            "<td>−0.0491 [−0.0704, 2.50×10<sup>−4</sup>]</td>") in html  # fmt: skip
+    assert f"{wrap}B</td><td>—</td>" in html  # no detail, no value: the dash, no interval
+    latex = to_latex(table)
+    assert r"\begin{tabular}{>{\raggedright\arraybackslash}p{10em}r}" in latex
+    assert (r"A long label\newline{\footnotesize Eq. 20} & "
+            r"$-$0.0491 [$-$0.0704, 2.50$\times10^{-4}$] \\") in latex  # fmt: skip
+    assert "\nB & --- \\\\\n" in latex and "longtable" not in latex
+    text = "-0.0491 [-0.0704, 2.5010-4]"  # the widest LaTeX cell without its markup
+    assert estimated_width_em(table) == pytest.approx(
+        10 + 0.5 * len(text) + 2 * 2 * TABCOLSEP_EM)  # fmt: skip
+    long = to_latex(Table("D9", "t", frame, columns, long_table=True))
+    assert r"\begin{longtable}{>{\raggedright\arraybackslash}p{10em}r}" in long
+    with pytest.raises(ValueError, match="'name': a detail line needs a wrapped column"):
+        Column("name", "variant", "key", detail="where")

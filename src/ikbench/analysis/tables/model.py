@@ -53,12 +53,30 @@ class Column:
     name). role: KEY, OURS, PAPER or DIFF. fmt: number format understood by
     :func:`ikbench.analysis.formatting.format_value` ("n3", "g4", "p", "d", "pct", "vec4", "s",
     ...).
+
+    Two further kinds of cell, for tables whose rows are long labels or estimates with
+    intervals: ``interval`` (keys of the low and high ends) shows the value as
+    "v [low, high]", all three in ``fmt`` (a missing value: the dash alone); ``wrap_em`` > 0
+    makes a text column of that width (em of the table's font) whose text wraps (LaTeX
+    ``p{}``, ragged right; HTML a wrapping cell at least that wide), and ``detail`` names a
+    column shown as a second line in smaller type under the cell's text (wrapped columns only).
     """
 
     key: str
     header: str
     role: str = OURS
     fmt: str = "s"
+    interval: tuple[str, str] | None = None
+    wrap_em: float = 0.0
+    detail: str = ""
+
+    def __post_init__(self):
+        if self.detail and not self.wrap_em:
+            raise ValueError(f"column {self.key!r}: a detail line needs a wrapped column "
+                             "(wrap_em > 0)")  # fmt: skip
+        if self.interval is not None and len(self.interval) != 2:
+            raise ValueError(f"column {self.key!r}: interval names the low and high keys, got "
+                             f"{self.interval!r}")  # fmt: skip
 
     @property
     def sub_header(self) -> str:
@@ -75,6 +93,8 @@ class Table:
     vectors where a wide table would not fit. parts [(label, [group header, ...]), ...] splits
     the metric groups into several printed tables under one number (each repeats the key
     columns), for tables too wide for a page; every metric group goes into exactly one part.
+    long_table: set in LaTeX as a longtable (breaking across pages) whatever its row count, for
+    a table of few rows made tall by wrapped text.
     """
 
     number: str
@@ -88,6 +108,7 @@ class Table:
     part_label: str = ""  # the fields below are set on the tables split_parts returns
     part_index: int = 0
     missing_note: bool | None = None  # None: whether this table's own cells miss a value
+    long_table: bool = False
 
     @property
     def id(self) -> str:

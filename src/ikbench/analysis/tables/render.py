@@ -19,9 +19,10 @@ from ikbench.analysis.formatting import (
     exponent_chars,
     format_value,
     fraction_chars,
+    is_missing,
     latex_escape,
 )
-from ikbench.analysis.tables.model import DIFF, OURS, PAPER, ROLE_LABELS, Table
+from ikbench.analysis.tables.model import DIFF, KEY, OURS, PAPER, ROLE_LABELS, Column, Table
 from ikbench.runs.atomic import write_text_atomic
 
 __all__ = ["to_csv", "to_html", "to_latex", "write_table_files", "estimated_width_em",
@@ -82,11 +83,30 @@ def _display_rows(table: Table, target: str) -> tuple[list[list[str]], list[str]
         return rows, sources
     slots = [_group_aligned(table, [c]) for c in table.columns]
     for _, record in table.frame.iterrows():
-        rows.append([format_value(record.get(c.key), c.fmt, target, exp_slot=slot[0],
-                                  frac_slot=slot[1])
+        rows.append([_cell(record, c, target, slot)
                      for c, slot in zip(table.columns, slots, strict=True)])  # fmt: skip
         sources.append("")
     return rows, sources
+
+
+def _cell(record, column: Column, target: str, slot: tuple[int, int]) -> str:
+    """One body cell of a wide table: the value (with its interval "v [low, high]"), then the
+    detail line of a wrapped column."""
+    value = record.get(column.key)
+    if column.interval is None:
+        text = format_value(value, column.fmt, target, exp_slot=slot[0], frac_slot=slot[1])
+    elif is_missing(value):
+        text = format_value(value, column.fmt, target)
+    else:
+        low, high = (format_value(record.get(k), column.fmt, target) for k in column.interval)
+        text = f"{format_value(value, column.fmt, target)} [{low}, {high}]"
+    detail = record.get(column.detail) if column.detail else None
+    if is_missing(detail):
+        return text
+    shown = format_value(detail, "s", target)
+    if target == "html":
+        return f"{text}<br><small>{shown}</small>"
+    return f"{text}\\newline{{\\footnotesize {shown}}}"
 
 
 def _group_aligned(table: Table, columns) -> tuple[int, int]:
@@ -95,7 +115,7 @@ def _group_aligned(table: Table, columns) -> tuple[int, int]:
     ((0, 0) for a column without one: its right-aligned cells keep their significant digits
     flush; padding those too widened the joint-angle Tables 7, 9 and 13 by ~36 pt, onto a
     landscape page)."""
-    present = [c for c in columns if c.key in table.frame.columns]
+    present = [c for c in columns if c.key in table.frame.columns and c.interval is None]
     exp = max([exponent_chars(table.frame[c.key], c.fmt) for c in present] + [0])
     frac = max([fraction_chars(table.frame[c.key], c.fmt) for c in present] + [0])
     return exp, frac if exp else 0
@@ -165,8 +185,12 @@ def _html_part(table: Table) -> str:
         for j, cell in enumerate(row):
             role = roles[j] if not source and j < len(roles) else ""
             role = "key" if j < n_left else role
-            klass = f' class="{role}"' if role in (PAPER, DIFF, "key") else ""
-            tds.append(f"<td{klass}>{cell}</td>")
+            wrap = table.columns[j].wrap_em if not source and j < len(roles) else 0.0
+            classes = [role] if role in (PAPER, DIFF, "key") else []
+            klass = " ".join(classes + (["wrap"] if wrap else []))
+            attrs = f' class="{klass}"' if klass else ""
+            attrs += f' style="min-width:{wrap:g}em"' if wrap else ""
+            tds.append(f"<td{attrs}>{cell}</td>")
         lines.append(f"<tr{css}>" + "".join(tds) + "</tr>")
     lines.append("</tbody>")
     notes = table.all_notes()
@@ -186,7 +210,10 @@ def _latex_tabular(table: Table) -> tuple[str, list[str], list[str], list[str]]:
     rows, _ = _display_rows(table, "latex")
     n_cols = sum(span for _, span in top)
     n_keys = len(table.key_columns()) + (1 if table.layout == "stacked" else 0)
-    spec = "l" * n_keys + "r" * (n_cols - n_keys)
+    if table.layout == "stacked":
+        spec = "l" * n_keys + "r" * (n_cols - n_keys)
+    else:
+        spec = "".join(_latex_align(c) for c in table.columns)  # the body's column order
     header = []
     if two_rows:
         cells, rules, start = [], [], 1
@@ -207,6 +234,13 @@ def _latex_tabular(table: Table) -> tuple[str, list[str], list[str], list[str]]:
         header.append(" & ".join(_latex_head(text) for text, _ in top) + r" \\")
     body = [" & ".join(row) + r" \\" for row in rows]
     return spec, header, body, [r for row in rows for r in row]
+
+
+def _latex_align(column: Column) -> str:
+    """A column's LaTeX alignment: l for keys, r for values, a ragged-right p{} when wrapped."""
+    if column.wrap_em:
+        return f">{{\\raggedright\\arraybackslash}}p{{{column.wrap_em:g}em}}"
+    return "l" if column.role == KEY else "r"
 
 
 def _head_lines(text: str) -> list[str]:
@@ -243,9 +277,12 @@ def estimated_width_em(table: Table) -> float:
         heads = [c.header for c in table.key_columns()] + heads[len(table.key_columns()) :]
     for j, head in enumerate(heads[:n_cols]):
         widths[j] = 0.5 * max(len(line) for line in _head_lines(head))
+    wrapped = [c.wrap_em for c in table.columns] if table.layout != "stacked" else []
     for row in rows:
         for j, cell in enumerate(row[:n_cols]):
             widths[j] = max(widths[j], _visible_em(cell))
+    for j, width in enumerate(wrapped):
+        widths[j] = width or widths[j]  # a wrapped column is as wide as it is set
     return sum(widths) + n_cols * 2 * TABCOLSEP_EM
 
 
@@ -273,7 +310,8 @@ def to_latex(table: Table) -> str:
     )
     notes = " ".join(latex_escape(n) for n in parts[-1].all_notes())
     note_par = f"\\par\\smallskip{{\\footnotesize {notes}\\par}}" if notes else ""
-    if len(parts) == 1 and len(_display_rows(table, "latex")[0]) > LONG_TABLE_ROWS:
+    long = table.long_table or len(_display_rows(table, "latex")[0]) > LONG_TABLE_ROWS
+    if len(parts) == 1 and long:
         spec, header, body, _ = _latex_tabular(table)
         lines = [r"{\small", TABCOLSEP, number, f"\\begin{{longtable}}{{{spec}}}", caption + r" \\"]
         lines += [r"\toprule", *header, r"\midrule", r"\endfirsthead"]
