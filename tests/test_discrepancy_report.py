@@ -9,6 +9,7 @@ import pandas as pd
 import pytest
 import yaml
 
+from ikbench.analysis.formatting import format_value
 from ikbench.analysis.report.render import write_report
 from ikbench.jobs import discrepancy_figure, discrepancy_heldout, discrepancy_score
 from synthetic_results import shared_bundle
@@ -111,9 +112,21 @@ def test_report_section_why_differ(stage):
     findings = html[html.index('id="key-findings"') : html.index('id="comparison"')]
     assert 'href="#why-differ"' in findings and "held out" in findings
     assert "\\label{why-differ}" in tex and "\\ref{why-differ}" in tex
-    table = html[html.index('id="table-why-differ"') :]
+    # Tables D1 and D2 come from the report's table renderer too (wrapped labels, intervals)
+    table = html[html.index('id="table-D1"') :]
     table = table[: table.index("</table>")]
-    assert table.count("<tr") == 5 + 1 and table.count("<small>(fitted)</small>") == 4
+    assert table.count("<tr") == 1 + 5 + 1 and table.count(" (fitted)</td>") == 4  # + notes
+    heldout = pd.read_csv(stage["out"] / "heldout.csv").set_index("family")
+    std, low, high = (format_value(heldout.loc["per_solver", f"heldout_std{e}"], "n3", "html")
+                      for e in ("", "_low", "_high"))  # fmt: skip
+    assert f"<td>{std} [{low}, {high}]</td>" in table
+    d2 = html[html.index('id="table-D2"') :]
+    d2 = d2[: d2.index("</table>")]
+    assert d2.count("<tr") == 1 + 4  # the protocol and three variants
+    assert "Wrapped bounds<br><small>Eq. 20</small></td>" in d2
+    for name in ("D1", "D2"):
+        assert f"\\renewcommand{{\\thetable}}{{{name}}}" in tex
+    assert tex.count("\\begin{landscape}") >= 2 and "p{17em}" in tex
     power = pd.read_csv(stage["out"] / "power.csv")
     wrong = power[power["kind"] == "wrong solver"]["explained"].mean()
     printed = re.search(r"cell comes out explained in ([0-9.]+) % of 60 cases", html)
@@ -209,3 +222,32 @@ def test_combinations_are_checked_against_the_rule():
     assert (row["best_single"], row["best_single_delta"]) == ("S", -0.4)
     rows.loc[3, "combines"] = "s + w"
     assert not _combinations(rows)["rows"][0]["follows"]
+
+
+def test_sweep_wording_follows_from_the_sweep_rows():
+    """Issue 17, item 5: an unsupported variant is "not supported at this setting" unless its
+    sweep covers a range (two settings or more beside the protocol's) and none of them is
+    supported: then it is rejected over the swept range."""
+    from ikbench.analysis.report.discrepancy import (
+        NOT_SUPPORTED,
+        REJECTED,
+        _sweeps,
+        verdict_records,
+    )
+
+    rows = pd.DataFrame({
+        "variant": ["protocol", "a", "b", "c", "d", "e"],
+        "title": ["P", "A", "B", "C", "D", "E"],
+        "sweep": ["", "window", "window", "tol", "unit", "unit"],
+        "supported": [False, False, False, False, True, False],
+        "delta": [0.0, 0.1, 0.2, 0.05, -0.3, 0.01],
+        "delta_low": [0.0, 0.0, 0.1, -0.01, -0.4, -0.02],
+        "delta_high": [0.0, 0.2, 0.3, 0.1, -0.2, 0.03]})  # fmt: skip
+    sweeps = _sweeps(rows[rows["variant"] != "protocol"])
+    assert [(x["name"], x["rejected"]) for x in sweeps] == [("unit", False), ("window", True)]
+    verdicts = {r["variant"]: r["verdict"] for r in verdict_records(rows, sweeps)}
+    # c: its sweep has one setting, no range; e: its sweep has a supported setting (d)
+    assert verdicts == {"protocol": "baseline", "a": REJECTED, "b": REJECTED,
+                        "c": NOT_SUPPORTED, "d": "supported", "e": NOT_SUPPORTED}  # fmt: skip
+    (window,) = [x for x in sweeps if x["name"] == "window"]
+    assert [(r["title"], r["delta_high"]) for r in window["settings"]] == [("A", 0.2), ("B", 0.3)]

@@ -5,9 +5,14 @@ outputs (results/discrepancy/) as the render context of templates/discrepancy.*.
 means, judged on std, best and the rank statistics), its per-cell table, the power check and
 the paired table of the run variants, and derives what the verdict sentences need. Every claim
 the sentences make comes from held-out outcomes; a fitted family is labelled "fitted" wherever
-it appears. The section numbers its own tables and figure (Table D1 ..., Figure D1); Tables D3
-and D4 go through the report's table renderer, D1 and D2 are set in the templates (their long
-row labels need wrapped columns and their cells are intervals, which the renderer has not).
+it appears. The section numbers its own tables and figure (Table D1 ..., Figure D1); every
+table goes through the report's table renderer (D1 and D2 with wrapped label columns and
+interval cells, on a landscape page in the PDF).
+
+Sweep wording (issue 17, item 5): a variant that is not supported is "not supported at this
+setting", unless it is one setting of a sweep that covers a range (at least
+SWEEP_MIN_SETTINGS settings of that sweep beside the protocol's) with no supported setting:
+then the mechanism is "rejected over the swept range" (:func:`variant_verdict`).
 """
 
 from __future__ import annotations
@@ -28,7 +33,7 @@ from ikbench.analysis.tables.model import KEY, Column, Table
 from ikbench.analysis.tables.render import to_html as table_html
 from ikbench.analysis.tables.render import to_latex as table_latex
 
-__all__ = ["FILES", "discrepancy_context", "power_verdict"]
+__all__ = ["FILES", "discrepancy_context", "power_verdict", "variant_verdict", "verdict_records"]
 
 FILES = {
     "heldout": "heldout.csv", "cells": "heldout_cells.csv", "power": "power.csv",
@@ -36,6 +41,10 @@ FILES = {
     "pdf": "budget.pdf",
 }  # fmt: skip
 BASELINE = "protocol"
+SWEEP_MIN_SETTINGS = 2  # settings of one sweep (the protocol's aside) that cover a range
+SUPPORTED = "supported"
+NOT_SUPPORTED = "not supported at this setting"
+REJECTED = "rejected over the swept range"
 
 
 def _records(frame: pd.DataFrame) -> list[dict]:
@@ -75,17 +84,19 @@ def _solver_budgets(cells: pd.DataFrame) -> list[dict]:
 
 
 def _sweeps(variants: pd.DataFrame) -> list[dict]:
-    """Per sweep of at least two settings: its name, the titles of its settings, those supported,
-    the setting of the most negative paired difference (best, with its interval) and whether
-    any is supported (rejected = none is; the protocol is a further setting of every sweep)."""
+    """Per sweep of at least SWEEP_MIN_SETTINGS settings: its name, the titles of its settings
+    and each one's paired difference with its interval (settings), those supported, the
+    setting of the most negative paired difference (best, with its interval) and whether any
+    is supported (rejected = none is; the protocol is a further setting of every sweep)."""
     out = []
     swept = (variants[variants["sweep"].astype(object).fillna("") != ""] if "sweep" in variants
              else variants[:0])  # fmt: skip
     for name, rows in swept.groupby("sweep", sort=True):
-        if len(rows) < 2:
+        if len(rows) < SWEEP_MIN_SETTINGS:
             continue
         best = rows.loc[rows["delta"].idxmin()]
-        out.append({"name": name, "titles": list(rows["title"]),
+        settings = _records(rows[["title", "delta", "delta_low", "delta_high"]])
+        out.append({"name": name, "titles": list(rows["title"]), "settings": settings,
                     "supported": list(rows.loc[rows["supported"].astype(bool), "title"]),
                     "best": str(best["title"]), "best_delta": float(best["delta"]),
                     "best_delta_low": float(best["delta_low"]),
@@ -94,15 +105,94 @@ def _sweeps(variants: pd.DataFrame) -> list[dict]:
     return out
 
 
+def variant_verdict(row, rejected: set[str]) -> str:
+    """The verdict of one row of the paired table: "baseline", SUPPORTED, REJECTED (a setting
+    of a sweep in ``rejected``, the sweeps covering a range with no supported setting) or
+    NOT_SUPPORTED."""
+    if row["variant"] == BASELINE:
+        return "baseline"
+    if bool(row["supported"]):
+        return SUPPORTED
+    return REJECTED if (row.get("sweep") or "") in rejected else NOT_SUPPORTED
+
+
+def verdict_records(paired: pd.DataFrame, sweeps: list[dict]) -> list[dict]:
+    """The paired table's rows as records, each with its ``verdict`` (variant_verdict, the
+    rejected sweeps taken from ``sweeps``, the output of _sweeps)."""
+    rejected = {x["name"] for x in sweeps if x["rejected"]}
+    return [{**r, "verdict": variant_verdict(r, rejected)} for r in _records(paired)]
+
+
 def _split(text, sep: str) -> list[str]:
     return [x for x in str(text or "").split(sep) if x] if isinstance(text, str) else []
 
 
-def _rendered(number: str, title: str, records: list[dict], columns: list[Column]) -> dict:
-    """A table of the section through the report's table renderer: {"html", "latex"}."""
-    frame = pd.DataFrame(records, columns=[c.key for c in columns])
-    table = Table(number, title, frame, columns)
+def _rendered(number: str, title: str, records: list[dict], columns: list[Column],
+              **options) -> dict:  # fmt: skip
+    """A table of the section through the report's table renderer: {"html", "latex"}.
+    options: further Table fields (notes, long_table, missing_note)."""
+    keys = [k for c in columns for k in (c.key, *(c.interval or ()), c.detail) if k]
+    frame = pd.DataFrame(records, columns=list(dict.fromkeys(keys)))
+    table = Table(number, title, frame, columns, **options)
     return {"html": table_html(table), "latex": table_latex(table)}
+
+
+def _of(count, total) -> str:
+    return f"{int(count)} / {int(total)}"
+
+
+def _family_table(families: list[dict]) -> dict:
+    """Table D1: the budget families, fitted on the means and judged held out."""
+    records = [{**r, "label": r["title"] + (" (fitted)" if r["fitted"] else ""),
+                "delta": r["delta_std"] if r["fitted"] else None,
+                "both": _of(r["explained"], r["cells"]),
+                "t5": _of(r["normality_equal"], r["normality_compared"]),
+                "order": _of(r["order_equal"], r["poses"]),
+                "pairs": _of(r["wilcoxon_equal"], r["wilcoxon_pairs"]),
+                "verdict": ("baseline" if not r["fitted"] else
+                            "kept (held out)" if r["kept"] else "not supported held out")}
+               for r in families]  # fmt: skip
+    return _rendered(
+        "D1", "Budget families: fitted on the means (in-sample |ln| mean ratio, χ², AIC), "
+        "judged held out (|ln| mean ratio at a pose left out of the fit; |ln| std ratio with its "
+        "interval and its paired difference to the protocol; cells whose std, best and both "
+        "agree; Table 5 verdicts, Friedman orders and Holm-significant Wilcoxon pairs equal "
+        "to the paper's).", records,
+        [Column("label", "family", KEY, wrap_em=11),
+         Column("k", "k", fmt="d"), Column("in_sample", "in-sample (fitted)", fmt="n3"),
+         Column("chi2", "χ²", fmt="n3"), Column("aic", "AIC", fmt="n3"),
+         Column("lopo", "left-out pose", fmt="n3"),
+         Column("heldout_std", "held-out std", fmt="n3",
+                interval=("heldout_std_low", "heldout_std_high")),
+         Column("delta", "Δ vs protocol", fmt="n3",
+                interval=("delta_std_low", "delta_std_high")),
+         Column("std_explained", "std", fmt="d"), Column("best_consistent", "best", fmt="d"),
+         Column("both", "both"), Column("t5", "Table 5"), Column("order", "order"),
+         Column("pairs", "pairs"), Column("verdict", "verdict", wrap_em=5.5)],
+        notes=["—: no value (a budget per cell says nothing about a pose left out of its "
+               "fit; the protocol has no paired difference to itself)."],
+        missing_note=False)  # fmt: skip
+
+
+def _variant_table(paired: list[dict]) -> dict:
+    """Table D2: the run variants (verdict_records) beside the protocol on the same run
+    indices, paired."""
+    records = [{**r, "all": _of(r["explained"], r["cells"]),
+                "t5": _of(r["normality_equal"], r["normality_compared"])}
+               for r in paired]  # fmt: skip
+    return _rendered(
+        "D2", "Run variants beside the protocol on the same run indices: score (mean over "
+        "cells of (|ln mean ratio| + |ln std ratio|) / 2) with its interval, paired difference "
+        "to the protocol, cells whose mean, std, best and all three agree, Table 5 verdicts "
+        "equal to the paper's.", records,
+        [Column("title", "variant", KEY, wrap_em=17, detail="where"),
+         Column("n", "runs per cell", fmt="d"),
+         Column("score", "score", fmt="n3", interval=("score_low", "score_high")),
+         Column("delta", "Δ vs protocol", fmt="n3", interval=("delta_low", "delta_high")),
+         Column("mean_inside", "mean", fmt="d"), Column("std_explained", "std", fmt="d"),
+         Column("best_consistent", "best", fmt="d"), Column("all", "all three"),
+         Column("t5", "Table 5"), Column("verdict", "verdict", wrap_em=6.5)],
+        long_table=True)  # fmt: skip
 
 
 def _power_table(power: dict) -> dict:
@@ -172,19 +262,23 @@ def discrepancy_context(folder: str | os.PathLike | None, tex_dir: str | os.Path
     unexplained = cells[(cells["family"] == BASELINE) & ~cells["explained"]]
     power = power_verdict(pd.read_csv(paths["power"]), alpha)
     budgets = _solver_budgets(cells)
+    sweeps = _sweeps(variants)
+    rows = verdict_records(paired, sweeps)
     return {
         "families": _records(heldout),
+        "family_table": _family_table(_records(heldout)),
+        "variant_table": _variant_table(rows),
         "protocol": _records(protocol.to_frame().T)[0],
         "kept": _records(fitted[fitted["kept"]]),
         "not_kept": _records(fitted[~fitted["kept"]]),
         "aic_best": _records(aic_best.to_frame().T)[0],
         "power": power,
         "power_table": _power_table(power),
-        "paired": _records(paired),
+        "paired": rows,
         "paired_protocol": _records(paired[paired["variant"] == BASELINE])[0],
-        "supported": _records(variants[variants["supported"]]),
-        "not_supported": _records(variants[~variants["supported"]]),
-        "sweeps": _sweeps(variants),
+        "supported": [r for r in rows if r["verdict"] == SUPPORTED],
+        "not_supported": [r for r in rows if r["verdict"] == NOT_SUPPORTED],
+        "sweeps": sweeps,
         "combinations": _combinations(variants),
         "unexplained": [
             f"{s} ({pose_label(p)})"
