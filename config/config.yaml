@@ -318,7 +318,11 @@ discrepancy:
   hypotheses:
     # The stagnation window swept in evaluations (100 .. 3000, about 3 .. 100 iterations at
     # m = 30 candidates per iteration; the protocol's 300 iterations are about 9000) and in
-    # iterations (30 and the protocol's 300), so that "not supported" can be said of a range.
+    # iterations (15, 30, 60 and the protocol's 300), so that "not supported" can be said of a
+    # range. A window of S evaluations is ceil(S / m) iterations: 10 and 100 iterations would
+    # rerun the 300- and 3000-evaluation windows bit for bit for PSO, GWO, JADE and ALO (m = 30;
+    # GA has m = 28), so the iteration sweep takes settings between theirs (150 iterations was
+    # tried: -0.003 [-0.004, -0.002], the protocol's score for twice the CPU of a short window).
     stagnation_evaluations_100:
       title: "Stagnation window of 100 evaluations"
       where: "Section 4.2: T_no-improv = 300 'consecutive iterations without improvement'"
@@ -342,11 +346,21 @@ discrepancy:
       sweep: stagnation window in evaluations
       stagnation: 3000
       stagnation_unit: evaluations
+    stagnation_15:
+      title: "Stagnation window of 15 iterations"
+      where: "Section 4.2: T_no-improv = 300"
+      sweep: stagnation window in iterations
+      stagnation: 15
     stagnation_30:
       title: "Stagnation window of 30 iterations"
       where: "Section 4.2: T_no-improv = 300"
       sweep: stagnation window in iterations
       stagnation: 30
+    stagnation_60:
+      title: "Stagnation window of 60 iterations"
+      where: "Section 4.2: T_no-improv = 300"
+      sweep: stagnation window in iterations
+      stagnation: 60
     # A relative tolerance whose window is counted in iterations (300) or evaluations (300, so
     # that it can act early).
     relative_tolerance:
@@ -388,9 +402,13 @@ discrepancy:
     # The best single mechanisms combined, chosen by the rule of analysis/discrepancy/
     # combination.py on the full run's held-out paired differences of the singles (supported
     # ones, most negative first, one setting per part of the protocol): relative tolerance over
-    # 300 evaluations (stop rule, -0.390), MATLAB's GA (GA.scheme, -0.038), the smooth penalty
-    # (objective.penalty / eta, -0.033). The report checks the choice against this run's singles.
+    # 300 evaluations (stop rule, -0.390 [-0.433, -0.363]; the best stagnation window,
+    # 300 evaluations, -0.377) and the smooth penalty (objective.penalty / eta, -0.033
+    # [-0.070, -0.006]). MATLAB's GA (+0.001 [-0.006, +0.009]) and the root fitness
+    # (+0.006 [-0.007, +0.019]) are not supported, so no part of the GA or the residual form
+    # is combined. Combined they score -0.381 [-0.426, -0.355], not below the tolerance alone.
+    # The report checks the choice against this run's singles.
     combined_best:
-      title: "Combined: relative tolerance over 300 evaluations + MATLAB GA + smooth penalty"
+      title: "Combined: relative tolerance over 300 evaluations + smooth penalty"
       where: "Issue 17, item 5: combinations of the best single mechanisms"
-      combines: [relative_tolerance_evaluations, ga_matlab, smooth_rescaled]
+      combines: [relative_tolerance_evaluations, smooth_rescaled]

@@ -198,6 +198,14 @@ discrepancy:
       where: "Section 4.2"
       sweep: stagnation window in evaluations
       stagnation_unit: evaluations
+    # a second setting of the sweep (PSO only, to stay small): the report's sweep sentence
+    stagnation_evaluations_100:
+      title: "Stagnation window of 100 evaluations"
+      where: "Section 4.2"
+      sweep: stagnation window in evaluations
+      stagnation: 100
+      stagnation_unit: evaluations
+      solvers: [PSO]
     wrap_bounds:
       title: "Joint bounds by wrapping"
       where: "Eq. 20"

@@ -224,12 +224,13 @@ def test_combination_merges_the_run_keys_of_its_singles(raw):
     assert combined.budget() == {"population": 30, "max_iterations": 500, "stagnation": 300,
                                  "stagnation_unit": "evaluations", "tolerance": 0.01}  # fmt: skip
     assert combined.objective["penalty"] == "smooth" and combined.objective["eta"] == 1e-3
-    assert combined.hyperparameter_overrides == {"GA": {"scheme": "matlab"}}
+    assert combined.hyperparameter_overrides == {}
     spec = ikspec.montecarlo_spec(cfg, "discrepancy/combined_best", "GA", "home-near_singular",
                                   "0000")  # fmt: skip
-    assert spec["hyperparameters"]["scheme"] == "matlab"
+    paper = ikspec.montecarlo_spec(cfg, "paper", "GA", "home", "0000")
+    assert spec["hyperparameters"] == paper["hyperparameters"]  # the configured GA
     assert dh.stage_spec(cfg)["combines"] == {
-        "combined_best": ["relative_tolerance_evaluations", "ga_matlab", "smooth_rescaled"]
+        "combined_best": ["relative_tolerance_evaluations", "smooth_rescaled"]
     }
     # only the singles GA runs in: a combination of two GA-only singles runs GA only
     entry = {"combines": ["ga_matlab", "wrap_bounds"]}
@@ -288,3 +289,49 @@ def test_the_combination_rule_by_hand():
     # one supported part only: no combination
     rows["supported"] = [False, True, True, False, False, False, True]
     assert rule_choice(rows, parts, combines) == [] and not follows_rule(["s100"], [])
+
+
+# The last full run's held-out paired differences of config.yaml's singles to the protocol
+# (delta, low, high; results/discrepancy/paired.csv, n = 200; the config's comments quote them).
+FULL_RUN_DELTAS = {
+    "stagnation_evaluations_100": (-0.1709, -0.2070, -0.1456),
+    "stagnation_evaluations": (-0.3775, -0.4180, -0.3521),
+    "stagnation_evaluations_1000": (-0.1708, -0.1889, -0.1535),
+    "stagnation_evaluations_3000": (-0.0102, -0.0129, -0.0076),
+    "stagnation_15": (-0.3663, -0.3988, -0.3420),
+    "stagnation_30": (-0.2063, -0.2260, -0.1836),
+    "stagnation_60": (-0.0374, -0.0431, -0.0321),
+    "relative_tolerance": (0.0002, -0.0001, 0.0006),
+    "relative_tolerance_evaluations": (-0.3895, -0.4332, -0.3629),
+    "smooth_rescaled": (-0.0328, -0.0700, -0.0062),
+    "root_fitness": (0.0064, -0.0065, 0.0194),
+    "ga_matlab": (0.0012, -0.0064, 0.0085),
+    "wrap_bounds": (0.0734, 0.0544, 0.0926),
+    "physical_residual": (0.4642, 0.4102, 0.5558),
+}
+
+
+def _paired_rows(deltas) -> pd.DataFrame:
+    return pd.DataFrame([{"variant": v, "delta": d, "delta_low": low, "delta_high": high,
+                          "supported": high < 0}
+                         for v, (d, low, high) in deltas.items()])  # fmt: skip
+
+
+def test_the_configured_combination_is_the_rules_pick(raw):
+    """config.yaml's combined_best is what the rule picks from its singles' differences on the
+    last full run (every single has one), with the parts the config gives each single; a
+    single that loses its support changes the pick, and the configured one no longer follows."""
+    from ikbench.analysis.discrepancy.combination import follows_rule, rule_choice
+
+    spec = dh.stage_spec(ikc.validate_config(copy.deepcopy(raw)))
+    singles = [h for h in spec["hypotheses"] if h not in spec["combines"]]
+    assert sorted(FULL_RUN_DELTAS) == sorted(singles)
+    configured = spec["combines"]["combined_best"]
+    choice = rule_choice(_paired_rows(FULL_RUN_DELTAS), spec["parts"], spec["combines"])
+    assert choice == ["relative_tolerance_evaluations", "smooth_rescaled"]
+    assert follows_rule(configured, choice)
+    # MATLAB's GA supported (as with the Gaussian stand-in, -0.038): the rule would add it
+    supported_ga = {**FULL_RUN_DELTAS, "ga_matlab": (-0.038, -0.05, -0.02)}
+    choice = rule_choice(_paired_rows(supported_ga), spec["parts"], spec["combines"])
+    assert choice == ["relative_tolerance_evaluations", "ga_matlab", "smooth_rescaled"]
+    assert not follows_rule(configured, choice)

@@ -435,8 +435,8 @@ def test_tuned_hyperparameters_make_the_monte_carlo_wait_for_tuning(complete):
     shards = [j for j in jobs if j["rule"] == "montecarlo"]
     paper = [j for j in shards if "root=results," in j["wildcards"]]
     assert len(paper) == len(SOLVERS) * 2  # the hyperparameter source changed: all rerun
-    # the hypotheses inherit the protocol's source: their shards (5 + 1 PSO) rerun and wait too
-    assert len(shards) - len(paper) == len(SOLVERS) + 1
+    # the hypotheses inherit the protocol's source: their shards (5 + 2 PSO) rerun and wait too
+    assert len(shards) - len(paper) == len(SOLVERS) + 2
     for job in shards:
         solver = re.search(r"solver=(\w+)", job["wildcards"]).group(1)
         assert f"results/tuning/{solver}.yaml" in job["input"]
@@ -448,7 +448,8 @@ def test_tuned_hyperparameters_make_the_monte_carlo_wait_for_tuning(complete):
 def test_discrepancy_stage_runs_its_hypotheses(complete):
     results = complete / "results" / "discrepancy"
     scores = pd.read_csv(results / "paired.csv")
-    assert set(scores["variant"]) == {"protocol", "stagnation_evaluations", "wrap_bounds"}
+    assert set(scores["variant"]) == {"protocol", "stagnation_evaluations",
+                                      "stagnation_evaluations_100", "wrap_bounds"}  # fmt: skip
     assert (scores["n"] == 4).all()  # the protocol on the hypotheses' 4 runs per cell
     heldout = pd.read_csv(results / "heldout.csv")
     assert heldout["k"].tolist()[:4] == [0, 1, 5, 15]
@@ -470,6 +471,15 @@ def test_discrepancy_stage_runs_its_hypotheses(complete):
     assert (results / "budget.png").is_file() and (results / "power.csv").is_file()
     html = (complete / "report" / "report.html").read_text(encoding="utf-8")
     assert 'id="why-differ"' in html and 'href="#why-differ"' in html
+    # the two settings of the evaluation sweep make a range: the report states its outcome
+    sweep = scores[scores["sweep"] == "stagnation window in evaluations"]
+    opening = "Over the swept stagnation window in evaluations (Stagnation window of 30"
+    assert len(sweep) == 2 and opening in html
+    if sweep["supported"].any():
+        assert f"{int(sweep['supported'].sum())} of 2 settings are supported" in html
+    else:
+        assert "the mechanism is rejected over the swept range" in html
+        assert html.count("rejected over the swept range</td>") == 2
 
 
 def test_bad_config_key_fails_fast(tmp_path):
