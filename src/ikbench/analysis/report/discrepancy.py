@@ -158,7 +158,7 @@ def _family_table(families: list[dict]) -> dict:
         "interval and its paired difference to the protocol; cells whose std, best and both "
         "agree; Table 5 verdicts, Friedman orders and Holm-significant Wilcoxon pairs equal "
         "to the paper's).", records,
-        [Column("label", "family", KEY, wrap_em=11),
+        [Column("label", "family", KEY, wrap_em=10),
          Column("k", "k", fmt="d"), Column("in_sample", "in-sample (fitted)", fmt="n3"),
          Column("chi2", "χ²", fmt="n3"), Column("aic", "AIC", fmt="n3"),
          Column("lopo", "left-out pose", fmt="n3"),
@@ -168,7 +168,7 @@ def _family_table(families: list[dict]) -> dict:
                 interval=("delta_std_low", "delta_std_high")),
          Column("std_explained", "std", fmt="d"), Column("best_consistent", "best", fmt="d"),
          Column("both", "both"), Column("t5", "Table 5"), Column("order", "order"),
-         Column("pairs", "pairs"), Column("verdict", "verdict", wrap_em=5.5)],
+         Column("pairs", "pairs"), Column("verdict", "verdict", wrap_em=5)],
         notes=["—: no value (a budget per cell says nothing about a pose left out of its "
                "fit; the protocol has no paired difference to itself)."],
         missing_note=False)  # fmt: skip

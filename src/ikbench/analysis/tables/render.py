@@ -166,10 +166,13 @@ def _html_part(table: Table) -> str:
     )
     lines.append("<thead>")
     cells = []
+    heads = table.key_columns() + [cols[0] for _, cols in table.metric_groups()]
     for i, (text, span) in enumerate(top):
         attrs = f' colspan="{span}"' if span > 1 else ""
         if two_rows and i < n_keys:
             attrs += ' rowspan="2"'
+        if table.layout != "stacked" and span == 1 and heads[i].wrap_em:
+            attrs += ' class="wrap"'  # over its left-aligned text
         cells.append(f"<th{attrs}>{escape(text)}</th>")
     lines.append("<tr>" + "".join(cells) + "</tr>")
     if two_rows:
