@@ -113,6 +113,8 @@ def test_rotation_vector_rows_are_the_same_targets(ur3, targets):
         ({"epsilon": -1.0}, "epsilon"),
         ({"workers": 0}, "workers"),
         ({"start": [0.0] * 5}, "start"),
+        ({"limit_weight": -1.0}, "limit_weight"),
+        ({"stall_steps": -1}, "stall_steps"),
     ],
 )
 def test_bad_arguments_name_the_argument(ur3, targets, kwargs, fragment):

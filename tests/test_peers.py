@@ -18,12 +18,19 @@ from ikbench.kinematics import chain_kernels, kernels, pose_error
 from ikbench.kinematics.analytic import analytic_solutions
 from ikbench.kinematics.objective import PoseProblem, Residual
 from ikbench.kinematics.pose import Pose
+from ikbench.kinematics.robot import DHRobot
 from ikbench.kinematics.urdf import BASE_LINK, TIP_LINK, robot_urdf
 from ikbench.runs.warmup import warm_up_all
 from ikbench.solvers import Budget, get_solver, solver_names
 from ikbench.solvers.batch import solve_batch
 from ikbench.solvers.peers import _restarts, tracik
-from ikbench.solvers.peers.least_squares import compiled_lm, residual_jacobian
+from ikbench.solvers.peers.least_squares import (
+    LIMIT_WEIGHT,
+    STALL_STEPS,
+    compiled_lm,
+    limit_residual,
+    residual_jacobian,
+)
 
 PEERS = ["TRAC-IK", "LSQ-LM", "LSQ-LM-jit", "LM-restarts", "ikpy", "Analytic"]
 EPS = 1e-5
@@ -137,7 +144,8 @@ def direct_attempt(solver, robot, target, q0):
     q = np.array(q0, dtype=np.float64)
     args = (*chain_kernels.chain_arrays(robot), kernels.kernel_array(target.position),
             kernels.kernel_array(target.rotation, (9,)))  # fmt: skip
-    compiled_lm(q, *args, 1e-10, 100)
+    compiled_lm(q, *args, 1e-10, 100, np.asarray(robot.lower), np.asarray(robot.upper),
+                LIMIT_WEIGHT, STALL_STEPS)  # fmt: skip
     return q
 
 
@@ -163,6 +171,12 @@ def test_restart_peers_name_a_bad_hyperparameter(solver, key):
         get_solver(solver).resolve({key: 0})
 
 
+@pytest.mark.parametrize("key", ["limit_weight", "stall_steps"])
+def test_lsq_lm_jit_names_a_negative_limit_weight_or_stall_window(key):
+    with pytest.raises(ValueError, match=f"^LSQ-LM-jit hyperparameter '{key}' must be >= 0"):
+        get_solver("LSQ-LM-jit").resolve({key: -1})
+
+
 def test_compiled_lm_takes_gauss_newton_like_steps(ur3, paper_poses):
     """Near a solution the damped step converges in a handful of iterations (quadratic rate):
     a broken gain ratio or damping update fails this."""
@@ -175,24 +189,125 @@ def test_compiled_lm_takes_gauss_newton_like_steps(ur3, paper_poses):
     assert solved(ur3, target, result.q)
 
 
-def test_lsq_lm_jit_restarts_after_max_iterations_steps(ur3):
-    """An attempt ends after max_iterations steps (default 50), one FK + Jacobian each plus the
-    start's: on a target 5 m out of reach every step is taken, so the capped LM counts cap + 1
-    evaluations, and three attempts of the solver and of solve_batch 3 x (50 + 1 + the check)."""
+def _far_target(ur3) -> tuple[Pose, tuple]:
+    """A target 5 m out of the UR3's reach and the kernels' arguments for it."""
     far = np.eye(4)
     far[0, 3] = 5.0
     target = Pose.from_transform("far", far)
-    q = np.array(ur3.home, dtype=np.float64)
     args = (*chain_kernels.chain_arrays(ur3), kernels.kernel_array(target.position),
             kernels.kernel_array(target.rotation, (9,)))  # fmt: skip
-    assert [compiled_lm(q.copy(), *args, 1e-10, cap) for cap in (1, 7, 50)] == [2, 8, 51]
+    return target, args
+
+
+def test_lsq_lm_jit_restarts_after_max_iterations_steps(ur3):
+    """An attempt ends after max_iterations steps (default 50), one FK + Jacobian each plus the
+    start's: on a target 5 m out of reach every step is taken, so the capped LM (no stall stop)
+    counts cap + 1 evaluations, and three attempts of the solver and of solve_batch 3 x (50 + 1
+    + the check)."""
+    target, args = _far_target(ur3)
+    q = np.array(ur3.home, dtype=np.float64)
+    limits = (np.asarray(ur3.lower), np.asarray(ur3.upper), LIMIT_WEIGHT, 0)
+    assert [compiled_lm(q.copy(), *args, 1e-10, cap, *limits) for cap in (1, 7, 50)] == [2, 8, 51]
     solver = get_solver("LSQ-LM-jit")
     assert solver.defaults["max_iterations"] == 50
-    result = solver.solve(PoseProblem(ur3, target), {"max_attempts": 3}, None, 0)
+    hp = {"max_attempts": 3, "stall_steps": 0}
+    result = solver.solve(PoseProblem(ur3, target), hp, None, 0)
     assert result.stop_reason == "max_iterations" and result.info["attempts"] == 3
     assert result.evaluations == 3 * 52
-    batch = solve_batch(target.matrix[None], ur3, max_attempts=3)
+    batch = solve_batch(target.matrix[None], ur3, max_attempts=3, stall_steps=0)
     assert batch.attempts[0] == 3 and batch.evaluations[0] == 3 * 52
+
+
+def test_limit_rows_are_the_signed_distance_into_the_limits():
+    """r[12 + i] = weight * the signed distance from q_i to the nearest angle kept unclipped
+    by a move into [lower, upper] by whole turns: 0 inside (and on a joint spanning a turn),
+    q - upper past the upper limit, q - lower - 2 pi where the lower limit is nearer the other
+    way round; the returned share of the cost is half their sum of squares."""
+    lower, upper = np.array([-1.0, -1.0, -1.0, -1.0, -math.pi]), np.array([0.5] * 4 + [math.pi])
+    q = np.array([0.2, 0.7, -1.5, 0.6 + 2 * math.pi, 5.0])
+    r = np.full(12 + 5, np.nan)
+    half = limit_residual(q, lower, upper, 3.0, r)
+    # q2 is 0.2 past 0.5; q3 = -1.5 is 0.5 below -1 (its turn-shifted 4.78 is 4.28 past 0.5);
+    # q4 = 0.6 + 2 pi is 0.1 past 0.5 after a whole turn; q5's joint spans a turn
+    expected = 3.0 * np.array([0.0, 0.2, -0.5, 0.1, 0.0])
+    np.testing.assert_allclose(r[12:], expected, rtol=0, atol=1e-12)
+    assert half == pytest.approx(0.5 * float(expected @ expected), abs=1e-12)
+    assert limit_residual(q, lower, upper, 0.0, r) == 0.0 and not r[12:].any()
+    h = 1e-7  # the rows' derivative is the weight wherever they are not zero
+    for i in (1, 2, 3):
+        shifted, plus = q.copy(), np.empty(17)
+        shifted[i] += h
+        limit_residual(shifted, lower, upper, 3.0, plus)
+        assert (plus[12 + i] - expected[i]) / h == pytest.approx(3.0, rel=1e-6)
+
+
+def test_limit_rows_slide_a_redundant_arm_into_its_limits():
+    """A planar 4R arm (links 0.3 m, joint 1 in [-0.5, 0.5]) started at a solution with q1 =
+    0.8: without the rows the LM stops at once (1 evaluation, q unchanged, beyond the limit);
+    with them it follows the arm's self-motion to a solution on the limit (within the solver
+    tolerance): FK of the answer moved into the limits equals the target and, the arm being
+    planar, its joint angles still sum to the target's 1.0 rad."""
+    n = 4
+    robot = DHRobot(a=[0.3] * n, alpha=[0.0] * n, d=[0.0] * n, lower=[-0.5] + [-math.pi] * 3,
+                    upper=[0.5] + [math.pi] * 3, home=[0.0] * n, name="planar-4R")  # fmt: skip
+    lower, upper = np.asarray(robot.lower), np.asarray(robot.upper)
+    q_beyond = np.array([0.8, 1.0, -1.2, 0.4])
+    T = robot.fk(q_beyond)
+    args = (*chain_kernels.chain_arrays(robot), kernels.kernel_array(T[:3, 3]),
+            kernels.kernel_array(T[:3, :3], (9,)))  # fmt: skip
+    q = q_beyond.copy()
+    assert compiled_lm(q, *args, 1e-10, 50, lower, upper, 0.0, 0) == 1
+    assert q.tobytes() == q_beyond.tobytes()
+    q = q_beyond.copy()
+    compiled_lm(q, *args, 1e-10, 50, lower, upper, LIMIT_WEIGHT, STALL_STEPS)
+    slack = 1e-10 / LIMIT_WEIGHT  # converged: every row, the limit rows too, within 1e-10
+    assert np.all(q >= lower - slack) and np.all(q <= upper + slack) and q[0] > 0.5 - 1e-3
+    answer = _restarts.into_limits(q, lower, upper)
+    np.testing.assert_allclose(robot.fk(answer), T, rtol=0, atol=1e-9)
+    assert float(answer.sum()) == pytest.approx(1.0, abs=1e-9)
+
+
+def _cost(ur3, target, q) -> float:
+    """F = 0.5 ||r||^2 of the 12 pose rows (the UR3's joints span a turn: no limit rows)."""
+    r, _ = residual_jacobian(ur3, target, q)
+    return 0.5 * float(r @ r)
+
+
+@pytest.mark.parametrize("stall_steps", [3, STALL_STEPS])
+def test_lsq_lm_jit_stops_a_stalled_attempt(ur3, stall_steps):
+    """An attempt stops at the first step whose cost has not halved over the last stall_steps
+    accepted steps (cost > 1e-6): the stop is found here from capped attempts without a stall
+    stop (step j accepted iff q changed, F from the residual), and the stalled attempt counts
+    the evaluations of the attempt capped there; the solver and solve_batch count the same."""
+    target, args = _far_target(ur3)
+    start = np.array(ur3.home, dtype=np.float64)
+    limits = (np.asarray(ur3.lower), np.asarray(ur3.upper), LIMIT_WEIGHT)
+
+    def capped(cap):
+        q = start.copy()
+        return q, compiled_lm(q, *args, 1e-10, cap, *limits, 0)
+
+    costs, previous, stop = [_cost(ur3, target, start)], start, None
+    for j in range(1, 51):
+        q, _ = capped(j)
+        if not np.array_equal(q, previous):
+            costs.append(_cost(ur3, target, q))
+        previous = q
+        a = len(costs) - 1
+        if a >= stall_steps and costs[-1] > 1e-6 and costs[-1] > 0.5 * costs[a - stall_steps]:
+            stop = j
+            break
+    assert stop is not None and stop < 50  # the far target stalls well before the cap
+    q = start.copy()
+    expected = capped(stop)
+    assert compiled_lm(q, *args, 1e-10, 50, *limits, stall_steps) == expected[1]
+    assert q.tobytes() == expected[0].tobytes()
+    hp = {"max_attempts": 1, "stall_steps": stall_steps}
+    result = get_solver("LSQ-LM-jit").solve(PoseProblem(ur3, target), hp, None, 0)
+    assert result.evaluations == expected[1] + 1
+    batch = solve_batch(target.matrix[None], ur3, max_attempts=1, start="home",
+                        stall_steps=stall_steps)  # fmt: skip
+    assert batch.evaluations[0] == expected[1] + 1
 
 
 def test_lm_restarts_rescue_the_paper_lm(ur3):

@@ -5,12 +5,13 @@
     result.q[result.success]                  # (k, n) joint vectors, rad
 
 Each query runs LSQ-LM-jit's method (:mod:`ikbench.solvers.peers.least_squares`: the compiled
-Levenberg-Marquardt on the 12-residual, its answer moved into the joint limits by whole turns,
-success = both per-axis errors <= ``epsilon``) with random restarts, entirely in compiled code:
-attempt 0 starts at ``start`` (default: the nominal configuration midway between the joint
-limits, TRAC-IK's protocol), every later attempt at a uniform draw within the limits, until a
-success or ``max_attempts`` attempts (no time limit: a query's answer never depends on the
-machine's speed or load). The answer is the attempt with the smallest largest per-axis error.
+Levenberg-Marquardt on the 12-residual and the joint-limit rows, a stalled attempt cut short,
+its answer moved into the joint limits by whole turns, success = both per-axis errors <=
+``epsilon``) with random restarts, entirely in compiled code: attempt 0 starts at ``start``
+(default: the nominal configuration midway between the joint limits, TRAC-IK's protocol),
+every later attempt at a uniform draw within the limits, until a success or ``max_attempts``
+attempts (no time limit: a query's answer never depends on the machine's speed or load). The
+answer is the attempt with the smallest largest per-axis error.
 
 Seeds and cores. Query k of a call has index ``first_index + k``; its restarts draw from a
 xoshiro256** stream (:mod:`ikbench.solvers._random`) seeded by splitmix64 from (``seed``,
@@ -45,7 +46,12 @@ from ikbench.kinematics.robot import DHRobot
 from ikbench.solvers import _random
 from ikbench.solvers._clock import monotonic_ns
 from ikbench.solvers.peers import _restarts
-from ikbench.solvers.peers.least_squares import compiled_lm, into_limits_inplace
+from ikbench.solvers.peers.least_squares import (
+    LIMIT_WEIGHT,
+    STALL_STEPS,
+    compiled_lm,
+    into_limits_inplace,
+)
 
 __all__ = ["BatchResult", "solve_batch", "as_transforms", "target_problems", "warm_up", "STATUS"]
 
@@ -207,7 +213,7 @@ def seed_stream(seed, index, state):
 @njit(cache=True)
 def _solve_query(
     p_target, R_target, q_start, lower, upper, codes, axes, origins, tip, tolerance,
-    max_iterations, epsilon, max_attempts, seed, index, q_best,
+    max_iterations, limit_weight, stall_steps, epsilon, max_attempts, seed, index, q_best,
 ):  # fmt: skip
     """One query (module docstring) into q_best (n,); returns (attempts, evaluations,
     position error m, orientation error rad) of the answer."""
@@ -230,7 +236,8 @@ def _solve_query(
             for i in range(n):
                 q[i] = lower[i] + (upper[i] - lower[i]) * _random.uniform(state)
         evaluations += compiled_lm(q, codes, axes, origins, tip, p_target, R_target, tolerance,
-                                   max_iterations)  # fmt: skip
+                                   max_iterations, lower, upper, limit_weight,
+                                   stall_steps)  # fmt: skip
         into_limits_inplace(q, lower, upper)
         position, orientation = _restarts._axis_errors(q, codes, axes, origins, tip, T_d, T, J)
         evaluations += 1
@@ -246,8 +253,9 @@ def _solve_query(
 
 @njit(cache=True, parallel=True)
 def _solve_all(
-    T, valid, q_start, lower, upper, codes, axes, origins, tip, tolerance, max_iterations, epsilon,
-    max_attempts, seed, first_index, q_out, errors_out, counts_out, seconds_out,
+    T, valid, q_start, lower, upper, codes, axes, origins, tip, tolerance, max_iterations,
+    limit_weight, stall_steps, epsilon, max_attempts, seed, first_index, q_out, errors_out,
+    counts_out, seconds_out,
 ):  # fmt: skip
     """Every valid query i of the targets T (M, 4, 4), in parallel; q_out (M, n), errors_out
     (M, 2) = [position m, orientation rad], counts_out (M, 2) = [attempts, evaluations],
@@ -263,7 +271,8 @@ def _solve_all(
                 R_target[3 * r + c] = T[i, r, c]
         attempts, evaluations, position, orientation = _solve_query(
             p_target, R_target, q_start, lower, upper, codes, axes, origins, tip, tolerance,
-            max_iterations, epsilon, max_attempts, seed, np.uint64(first_index + i), q_out[i],
+            max_iterations, limit_weight, stall_steps, epsilon, max_attempts, seed,
+            np.uint64(first_index + i), q_out[i],
         )  # fmt: skip
         errors_out[i, 0] = position
         errors_out[i, 1] = orientation
@@ -313,6 +322,8 @@ def solve_batch(
     max_attempts: int = 100,
     solver_tolerance: float = 1e-10,
     max_iterations: int = 50,
+    limit_weight: float = LIMIT_WEIGHT,
+    stall_steps: int = STALL_STEPS,
     workers: int | None = None,
     first_index: int = 0,
 ) -> BatchResult:
@@ -326,7 +337,9 @@ def solve_batch(
             "home", or n joint values (rad, clipped into the limits).
         seed, first_index: the restart streams' seed and the first query's index (uint64).
         max_attempts: attempts per query (1 = no restarts).
-        solver_tolerance, max_iterations: one LM attempt's stop (LSQ-LM-jit's defaults).
+        solver_tolerance, max_iterations, limit_weight, stall_steps: one LM attempt's
+            settings (LSQ-LM-jit's, with its defaults: the joint-limit rows' weight, 0 = none,
+            and the stall window in accepted steps, 0 = never).
         workers: cores (numba threads; default all of numba's).
     """
     called = time.perf_counter()
@@ -337,6 +350,10 @@ def solve_batch(
         raise ValueError(f"solver_tolerance must be a finite number > 0, got {solver_tolerance!r}")
     max_attempts = _positive_int("max_attempts", max_attempts)
     max_iterations = _positive_int("max_iterations", max_iterations)
+    if not (isinstance(limit_weight, int | float) and 0 <= limit_weight < math.inf):
+        raise ValueError(f"limit_weight must be a finite number >= 0, got {limit_weight!r}")
+    if isinstance(stall_steps, bool) or int(stall_steps) != stall_steps or stall_steps < 0:
+        raise ValueError(f"stall_steps must be an integer >= 0, got {stall_steps!r}")
     workers = numba.config.NUMBA_NUM_THREADS if workers is None else workers
     workers = min(_positive_int("workers", workers), numba.config.NUMBA_NUM_THREADS)
     if (
@@ -361,7 +378,8 @@ def solve_batch(
         with numba.parallel_chunksize(CHUNK):
             _solve_all(T, valid, _start(robot, start), lower, upper,
                        *chain_kernels.chain_arrays(robot), float(solver_tolerance), max_iterations,
-                       float(epsilon), max_attempts, np.uint64(seed), np.uint64(first_index),
+                       float(limit_weight), int(stall_steps), float(epsilon), max_attempts,
+                       np.uint64(seed), np.uint64(first_index),
                        q_out, errors, counts, seconds)  # fmt: skip
     finally:
         numba.set_num_threads(previous)

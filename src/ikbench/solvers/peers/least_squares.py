@@ -12,15 +12,25 @@ reflective method. Evaluations = FK + Jacobian calls (residual and Jacobian at o
 r and Jacobian, compiled: ``(J^T J + mu I) h = -J^T r`` by Cholesky, gain ratio
 ``rho = (F(q) - F(q + h)) / (0.5 h^T (mu h - J^T r))`` with F = 0.5 ||r||^2, accept iff rho > 0,
 then ``mu *= max(1/3, 1 - (2 rho - 1)^3)``, ``nu = 2``, else ``mu *= nu``, ``nu *= 2``; ``mu0 =
-tau * max diag(J^T J)`` (tau 1e-3). An attempt stops when ``max |r_i| <= solver_tolerance``,
-when a step no longer changes q, or after ``max_iterations`` steps (default 50: an attempt that
-has not converged by then seldom does, and a fresh start is cheaper; on the league's queries
-this cuts the Panda's 99th percentile of evaluations to success from ~780 to ~560, the other
-shipped arms' within noise); evaluations = the FK + Jacobian calls. The steps are not projected
-onto the joint limits: on the league's queries, projecting (clipping each iterate, as TRAC-IK's
-KDL solver does) lengthened the tail of evaluations on the Panda, iiwa14, IRB 140 and KR 16
-(the clipped LM stalls on a limit when the solution it heads for lies beyond it), so a restart
-is the cheaper way out.
+tau * max diag(J^T J)`` (tau 1e-3), the pose rows' diagonal. The joint limits enter as n more
+residual rows, ``limit_weight * d_i`` (:func:`limit_residual`: d_i the signed distance in rad
+from q_i to the nearest angle that moving into the limits by whole turns keeps unclipped; zero
+inside the limits and on joints with a range of a turn or more), so on a redundant arm the LM
+slides along the self-motion of a pose into the limits instead of converging beyond them
+(clipping every iterate onto the limits instead, as TRAC-IK's KDL solver does, was tried and
+lengthened the tail: the clipped LM stalls on a limit that its solution lies beyond). On
+the league's Panda queries 88 % of the failed attempts had converged to a solution beyond a
+limit (clipped into it, a miss); with the rows (weight 3) the 99.9th percentile of evaluations
+to success falls from ~1,730 to ~620. Inside the limits the rows are zero and the steps are
+the 12-row LM's bit for bit. An attempt stops when ``max |r_i| <= solver_tolerance`` (the limit
+rows included), when a step no longer changes q, after ``max_iterations`` steps (default 50),
+or when it *stalls*: the cost F has not halved over the last ``stall_steps`` accepted steps
+(default 5; 0 = never) while F > 1e-6 (||r|| > ~1.4e-3: a slowly converging attempt near its
+solution is let run). A stalled attempt is heading for a local minimum or a compromise between
+pose and limits (a non-redundant arm whose nearest solution is beyond a limit), and a fresh
+start is cheaper. With both, on the league's 10,000 queries per arm, the 99.9th percentile of
+evaluations to success is 361 on the Panda (was 1,731) and 203-510 on the other shipped arms
+(was 328-858; no time limit, nominal start); evaluations = the FK + Jacobian calls.
 Python's per-call cost is what separates it from "LSQ-LM": same model, same restarts. The
 restarts, the success test (per-axis error <= ``epsilon``) and the time limit of both are those
 of :mod:`ikbench.solvers.peers._restarts`.
@@ -41,7 +51,16 @@ from ikbench.solvers.levenberg_marquardt import solve_damped
 from ikbench.solvers.peers import _restarts
 from ikbench.solvers.peers._restarts import RESTART_DEFAULTS, SEEDS, RestartSolver
 
-__all__ = ["LeastSquaresLM", "CompiledLeastSquaresLM", "residual_jacobian", "compiled_lm"]
+__all__ = [
+    "LeastSquaresLM", "CompiledLeastSquaresLM", "residual_jacobian", "compiled_lm",
+    "limit_residual", "LIMIT_WEIGHT", "STALL_STEPS",
+]  # fmt: skip
+
+LIMIT_WEIGHT = 3.0  # weight of the joint-limit rows (1/rad, against the pose rows)
+STALL_STEPS = 5  # an attempt whose cost has not halved over this many accepted steps stops
+_STALL_FACTOR = 0.5
+_STALL_FLOOR = 1e-6  # cost F below which an attempt is never stopped as stalled
+_TURN = 2.0 * math.pi
 
 
 @njit(cache=True)
@@ -73,17 +92,51 @@ def _max_abs(r):
 
 
 @njit(cache=True)
-def compiled_lm(q, codes, axes, origins, tip, p_target, R_target, tolerance, max_iterations):
-    """One LSQ-LM-jit attempt from q (n,), in place (module docstring); returns the number of
-    FK + Jacobian evaluations."""
+def limit_residual(q, lower, upper, weight, r):
+    """The joint-limit rows of the residual, in place: r[12 + i] = weight * d_i, d_i the signed
+    distance (rad) from q_i to the nearest angle that :func:`into_limits_inplace` keeps
+    unclipped (0 inside, q_i - upper_i past the upper limit, q_i - lower_i - 2 pi (< 0) when the
+    lower limit is nearer by whole turns; its derivative is 1 wherever d_i != 0); only joints
+    whose range is shorter than a turn can miss (d_i = 0 otherwise, and for weight 0). Returns
+    0.5 * sum of the rows squared (their share of the cost F)."""
+    half_square = 0.0
+    for i in range(q.shape[0]):
+        d = 0.0
+        if weight > 0.0 and upper[i] - lower[i] < _TURN:
+            shifted = lower[i] + (q[i] - lower[i]) % _TURN
+            if shifted > upper[i]:
+                over, under = shifted - upper[i], lower[i] + _TURN - shifted
+                d = over if over <= under else -under
+        r[12 + i] = weight * d
+        half_square += 0.5 * r[12 + i] * r[12 + i]
+    return half_square
+
+
+@njit(cache=True)
+def _limit_jacobian(r, weight, Jr):
+    """The diagonal of the joint-limit rows of Jr (12 + n, n): weight where r[12 + i] != 0."""
+    n = Jr.shape[1]
+    for i in range(n):
+        Jr[12 + i, i] = weight if r[12 + i] != 0.0 else 0.0
+
+
+@njit(cache=True)
+def compiled_lm(
+    q, codes, axes, origins, tip, p_target, R_target, tolerance, max_iterations, lower, upper,
+    limit_weight, stall_steps,
+):  # fmt: skip
+    """One LSQ-LM-jit attempt from q (n,), in place (module docstring; ``lower``, ``upper``
+    (n,) rad the joint limits); returns the number of FK + Jacobian evaluations."""
     n = q.shape[0]
     T, J = np.empty((4, 4)), np.empty((6, n))
-    r, Jr = np.empty(12), np.empty((12, n))
-    r_new, Jr_new = np.empty(12), np.empty((12, n))
+    r, Jr = np.zeros(12 + n), np.zeros((12 + n, n))  # pose rows, then joint-limit rows
+    r_new, Jr_new = np.zeros(12 + n), np.zeros((12 + n, n))
     L, h, q_new = np.empty((n, n)), np.empty(n), np.empty(n)
-    _residual_jacobian(q, codes, axes, origins, tip, p_target, R_target, T, J, r, Jr)
+    accepted_costs = np.empty(max_iterations + 1)
+    _residual_jacobian(q, codes, axes, origins, tip, p_target, R_target, T, J, r[:12], Jr[:12])
     evaluations = 1
-    cost = 0.5 * np.dot(r, r)
+    cost = 0.5 * np.dot(r[:12], r[:12]) + limit_residual(q, lower, upper, limit_weight, r)
+    _limit_jacobian(r, limit_weight, Jr)
     mu = 0.0
     for i in range(n):
         s = 0.0
@@ -92,10 +145,18 @@ def compiled_lm(q, codes, axes, origins, tip, p_target, R_target, tolerance, max
         mu = max(mu, s)
     mu = 1e-3 * max(mu, 1e-12)
     nu = 2.0
+    accepted_costs[0] = cost
+    accepted = 0
     for _ in range(max_iterations):
         if _max_abs(r) <= tolerance:
             break
-        if not solve_damped(Jr, r, mu, L, h):  # h = (Jr^T Jr + mu I)^-1 Jr^T r: step -h
+        if (stall_steps > 0 and accepted >= stall_steps and cost > _STALL_FLOOR
+                and cost > _STALL_FACTOR * accepted_costs[accepted - stall_steps]):  # fmt: skip
+            break
+        limited = _max_abs(r[12:]) > 0.0  # the limit rows take part only when one is active
+        system = solve_damped(Jr, r, mu, L, h) if limited else solve_damped(Jr[:12], r[:12], mu,
+                                                                            L, h)  # fmt: skip
+        if not system:  # h = (Jr^T Jr + mu I)^-1 Jr^T r: step -h
             mu *= nu
             nu *= 2.0
             continue
@@ -106,24 +167,29 @@ def compiled_lm(q, codes, axes, origins, tip, p_target, R_target, tolerance, max
         if not moved:
             break
         _residual_jacobian(
-            q_new, codes, axes, origins, tip, p_target, R_target, T, J, r_new, Jr_new
+            q_new, codes, axes, origins, tip, p_target, R_target, T, J, r_new[:12], Jr_new[:12]
         )
         evaluations += 1
-        cost_new = 0.5 * np.dot(r_new, r_new)
+        cost_new = 0.5 * np.dot(r_new[:12], r_new[:12])
+        cost_new += limit_residual(q_new, lower, upper, limit_weight, r_new)
         predicted = 0.0
         for i in range(n):  # 0.5 s^T (mu s - g) of the step s = -h, g = J^T r
             g_i = 0.0
             for k in range(12):
                 g_i += Jr[k, i] * r[k]
+            g_i += Jr[12 + i, i] * r[12 + i]
             predicted += 0.5 * h[i] * (mu * h[i] + g_i)
         rho = (cost - cost_new) / predicted if predicted > 0.0 else -1.0
         if rho > 0.0 and math.isfinite(cost_new):
             q[:] = q_new
             r[:] = r_new
-            Jr[:, :] = Jr_new
+            Jr[:12, :] = Jr_new[:12, :]
+            _limit_jacobian(r, limit_weight, Jr)
             cost = cost_new
             mu *= max(1.0 / 3.0, 1.0 - (2.0 * rho - 1.0) ** 3)
             nu = 2.0
+            accepted += 1
+            accepted_costs[accepted] = cost
         else:
             mu *= nu
             nu *= 2.0
@@ -144,7 +210,8 @@ def into_limits_inplace(q, lower, upper):
 @njit(cache=True)
 def checked_lm(
     q0, lower, upper, codes, axes, origins, tip, p_target, R_target, penalty_code, eta, eps,
-    residual_code, length_scale, root_form, tolerance, max_iterations, work, q, values,
+    residual_code, length_scale, root_form, tolerance, max_iterations, limit_weight, stall_steps,
+    work, q, values,
 ):  # fmt: skip
     """One checked LSQ-LM-jit attempt in one call: q (n,) = LM from q0, moved into the limits;
     values (9,) = [per-axis error, fitness, f_pose] of q (the problem's evaluation, the root form
@@ -155,7 +222,7 @@ def checked_lm(
     n = q.shape[0]
     q[:] = q0
     evaluations = compiled_lm(q, codes, axes, origins, tip, p_target, R_target, tolerance,
-                              max_iterations)  # fmt: skip
+                              max_iterations, lower, upper, limit_weight, stall_steps)  # fmt: skip
     into_limits_inplace(q, lower, upper)
     fitness, f_pose = np.empty(1), np.empty(1)
     chain_kernels.evaluate_population(q.reshape((1, n)), codes, axes, origins, tip, p_target,
@@ -273,17 +340,35 @@ class LeastSquaresLM(_LeastSquaresPeer):
 
 class CompiledLeastSquaresLM(_LeastSquaresPeer):
     name = "LSQ-LM-jit"
-    defaults = {**RESTART_DEFAULTS, "solver_tolerance": 1e-10, "max_iterations": 50}
+    defaults = {
+        **RESTART_DEFAULTS,
+        "solver_tolerance": 1e-10,
+        "max_iterations": 50,
+        "limit_weight": LIMIT_WEIGHT,
+        "stall_steps": STALL_STEPS,
+    }
     choices = {"q0": SEEDS}
     iteration_key = "max_iterations"
 
+    def check(self, hp):
+        super().check(hp)
+        self.require(hp["limit_weight"] >= 0, "limit_weight", "must be >= 0", hp)
+        self.require(hp["stall_steps"] >= 0, "stall_steps", "must be >= 0", hp)
+
+    @staticmethod
+    def method_args(hp: dict) -> tuple:
+        """An attempt's settings after the limits, as :func:`compiled_lm` takes them."""
+        return float(hp["limit_weight"]), int(hp["stall_steps"])
+
     def attempt(self, problem, hp):
         args = _target_args(problem.robot, problem.target)
+        lower, upper = problem_bounds(problem)
         tol, cap = float(hp["solver_tolerance"]), int(hp["max_iterations"])
+        method = (lower, upper, *self.method_args(hp))
 
         def attempt(q0):
             q = np.array(q0, dtype=np.float64, order="C")
-            return q, compiled_lm(q, *args, tol, cap)
+            return q, compiled_lm(q, *args, tol, cap, *method)
 
         return attempt
 
@@ -296,7 +381,8 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
         root = problem.residual.form == "root"
         work = np.empty(kernels.workspace_size(lower.shape[0]))
         args = (lower, upper, *problem.kernel_args, *problem.kernel_params, root,
-                float(hp["solver_tolerance"]), int(hp["max_iterations"]), work)  # fmt: skip
+                float(hp["solver_tolerance"]), int(hp["max_iterations"]),
+                *self.method_args(hp), work)  # fmt: skip
         values = np.empty(9)
 
         def step(q0):
@@ -310,9 +396,9 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
     @staticmethod
     def warm_up() -> None:
         LeastSquaresLM.warm_up()
-        compiled_lm(np.zeros(2), *_tiny_args(2), 1e-10, 3)
         n = 2
-        tiny = _tiny_args(n)
-        checked_lm(np.zeros(n), -np.ones(n), np.ones(n), *tiny, 1, 1000.0, 1e-4, 0, 0.25, False,
-                   1e-10, 3, np.empty(kernels.workspace_size(n)), np.empty(n),
+        tiny, lower, upper = _tiny_args(n), -np.ones(n), np.ones(n)
+        compiled_lm(np.zeros(n), *tiny, 1e-10, 3, lower, upper, LIMIT_WEIGHT, STALL_STEPS)
+        checked_lm(np.zeros(n), lower, upper, *tiny, 1, 1000.0, 1e-4, 0, 0.25, False, 1e-10, 3,
+                   LIMIT_WEIGHT, STALL_STEPS, np.empty(kernels.workspace_size(n)), np.empty(n),
                    np.empty(9))  # fmt: skip
