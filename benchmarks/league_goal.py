@@ -1,0 +1,103 @@
+"""Issue 18's goal per robot, outside the workflow: success, median and p99 time of LSQ-LM-jit
+(before and after a change of its attempt) and TRAC-IK on the league's own queries.
+
+    python benchmarks/league_goal.py [--queries 10000] [--tracik 2000] [--robots panda UR3]
+
+For every robot of ``league.robots`` in config/config.yaml: the robot's random league queries
+(:func:`ikbench.runs.league_queries.build_queries`, the first ``--queries``), each solved by
+:func:`ikbench.runs.league_shard.solve_queries` exactly as a league shard solves them (nominal
+start, the league's 5 ms time limit and 1e-5 per axis, paired generators; success judged by the
+shard). Rows: LSQ-LM-jit "before" (``--before`` hyperparameters, default limit_weight 0 and
+stall_steps 0: the attempt without joint-limit rows and stall stop, bit for bit the method as it
+was), LSQ-LM-jit "after" (its defaults), both on every query and run alternately per robot, and
+TRAC-IK on the first ``--tracik`` queries. Columns: success %, median and p99 of ``time_s`` (the
+whole call, ms), the 99.9th percentile of evaluations (FK + Jacobian calls; load-independent),
+and the 1-minute load average when the robot's rows began (``uptime``'s first number; times
+depend on it). The goal holds on a robot when "after" reaches >= 99.9 % at a median <=
+TRAC-IK's.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+
+import numpy as np
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO / "src"))
+
+from ikbench.runs.league_queries import RANDOM, build_queries  # noqa: E402
+from ikbench.runs.league_shard import solve_queries  # noqa: E402
+from ikbench.setup import league_spec  # noqa: E402
+from ikbench.setup.config import load_config  # noqa: E402
+from ikbench.setup.studies import shard_name  # noqa: E402
+
+BEFORE = {"limit_weight": 0.0, "stall_steps": 0}
+
+
+def robot_rows(cfg, robot: str, count: int, tracik: int, before: dict) -> list[dict]:
+    """The three rows of one robot (module docstring)."""
+    spec = league_spec.queries_spec(cfg, robot)
+    spec["random_queries"] = count
+    queries = build_queries(spec)
+    queries = queries[queries["set"] == RANDOM].reset_index(drop=True)
+    load = os.getloadavg()[0]
+    runs = [("LSQ-LM-jit", "before", before, count), ("LSQ-LM-jit", "after", {}, count),
+            ("TRAC-IK", "", {}, tracik)]  # fmt: skip
+    rows = []
+    for solver, label, hp, n in runs:
+        shard = league_spec.shard_spec(cfg, robot, solver, shard_name(0))
+        shard.update(queries=[0, n], random_queries=n)
+        shard["hyperparameters"] = {**shard["hyperparameters"], **hp}
+        frame = solve_queries(shard, queries.iloc[:n])
+        ms = 1e3 * frame["time_s"].to_numpy()
+        evaluations = frame["evaluations"].to_numpy(dtype=float)
+        rows.append({
+            "robot": robot, "solver": f"{solver} {label}".strip(), "queries": n,
+            "success_pct": 100.0 * float(frame["success"].mean()),
+            "median_ms": float(np.median(ms)), "p99_ms": float(np.percentile(ms, 99)),
+            "evaluations_p999": float(np.nanpercentile(evaluations, 99.9))
+            if np.isfinite(evaluations).any() else float("nan"),
+            "load_1min": load,
+        })  # fmt: skip
+    return rows
+
+
+def print_rows(rows: list[dict]) -> None:
+    print("| robot | solver | queries | success % | median ms | p99 ms | evals p99.9 | load |")
+    print("|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['robot']} | {r['solver']} | {r['queries']} | {r['success_pct']:.2f} | "
+              f"{r['median_ms']:.3f} | {r['p99_ms']:.3f} | {r['evaluations_p999']:.0f} | "
+              f"{r['load_1min']:.2f} |")  # fmt: skip
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--queries", type=int, default=10000)
+    parser.add_argument("--tracik", type=int, default=2000)
+    parser.add_argument("--robots", nargs="*", default=None, help="default: league.robots")
+    parser.add_argument("--before", type=json.loads, default=BEFORE,
+                        help="LSQ-LM-jit hyperparameters of the 'before' row (JSON)")  # fmt: skip
+    parser.add_argument("--json", type=Path, default=None, help="also write the rows here")
+    args = parser.parse_args(argv)
+    cfg = load_config(str(REPO / "config" / "config.yaml"))
+    robots = args.robots or league_spec.league_robots(cfg)
+    print(f"uptime load average at start: {os.getloadavg()}", flush=True)
+    rows = []
+    for robot in robots:
+        rows += robot_rows(cfg, robot, args.queries, args.tracik, args.before)
+        print(f"{robot} done, load {os.getloadavg()}", file=sys.stderr, flush=True)
+    print(f"uptime load average at end: {os.getloadavg()}")
+    print_rows(rows)
+    if args.json is not None:
+        args.json.write_text(json.dumps(rows, indent=1) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
