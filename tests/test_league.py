@@ -30,6 +30,7 @@ def league_config(config):
         "time_limit_s": 0.005, "epsilon": 1e-5, "start": "nominal", "poses": ["home"],
         "workspace_study": None, "pose_runs": 2, "random_queries": 6, "queries_per_shard": 4,
         "robots": ["UR3"], "solvers": {"LSQ-LM-jit": {}, "Analytic": {}, "GWO": {"queries": 2}},
+        "exclusive_solvers": ["TRAC-IK", "LSQ-LM-jit"],
     }  # fmt: skip
     return cfg
 
@@ -43,6 +44,14 @@ def test_query_lists_and_shards(league_config):
     assert gwo["budget"]["time_limit"] == 0.005 and gwo["hyperparameters"]["a_initial"] == 2.0
 
 
+def test_exclusive_solvers_claim_every_core_and_the_others_one(league_config):
+    assert league_config["league"]["exclusive_solvers"] == ["TRAC-IK", "LSQ-LM-jit"]
+    threads = {s: spec.shard_threads(league_config, s, 2) for s in ("LSQ-LM-jit", "GWO", "TRAC-IK")}
+    assert threads == {"LSQ-LM-jit": 2, "GWO": 1, "TRAC-IK": 2}
+    league_config["league"]["exclusive_solvers"] = []
+    assert spec.shard_threads(league_config, "LSQ-LM-jit", 2) == 1
+
+
 @pytest.mark.parametrize(
     "change, key",
     [
@@ -52,6 +61,10 @@ def test_query_lists_and_shards(league_config):
         ({"solvers": {"NOPE": {}}}, "league.solvers.NOPE"),
         ({"robots": ["UR3", "R2D2"]}, "league.robots: unknown robot 'R2D2'"),
         ({"robots": ["iiwa14"]}, "league.solvers.Analytic: no league robot has a closed form"),
+        (
+            {"exclusive_solvers": ["TRAC-IK", "TRACIK"]},
+            "league.exclusive_solvers: unknown solver 'TRACIK'",
+        ),
     ],
 )
 def test_bad_league_entries_name_the_key(league_config, change, key):

@@ -143,10 +143,14 @@ def trajectory_parts(wildcards):
 LEAGUE = league_spec.ROOT
 LEAGUE_ROBOTS = league_spec.league_robots(config)
 LEAGUE_SOLVERS = league_spec.league_solvers(config)
-# Every league job claims two cores (capped by -c): the timed solvers never share the machine
-# with another league job (TRAC-IK runs two threads per query, KDL and SQP, itself), and the
-# idle core absorbs other load. The jobs then run one after another.
-LEAGUE_THREADS = 2
+# A shard job of an exclusive solver (league.exclusive_solvers: TRAC-IK, which runs two threads
+# per query, and LSQ-LM-jit, the goal's solver) claims both cores (capped by -c), so no other
+# league job runs beside it; every other shard job claims one, two side by side on two cores.
+LEAGUE_CORES = 2
+
+
+def league_shard_threads(wildcards):
+    return league_spec.shard_threads(config, wildcards.league_solver, LEAGUE_CORES)
 
 
 def league_shards(wildcards):

@@ -38,7 +38,7 @@ rule league_shard:
     wildcard_constraints:
         robot=ikspec.name_regex(LEAGUE_ROBOTS),
         league_solver=ikspec.name_regex(LEAGUE_SOLVERS),
-    threads: LEAGUE_THREADS
+    threads: league_shard_threads
     params:
         spec=job_spec("league_shard"),
     script:

@@ -617,6 +617,12 @@ properties:
       pose_runs: {type: integer, minimum: 1, default: 1, description: "Runs (seeds) per configured and workspace pose."}
       random_queries: {type: integer, minimum: 0, default: 10000, description: "Random configurations solved by each solver unless its entry sets `queries`."}
       queries_per_shard: {type: integer, minimum: 1, default: 5000, description: "Queries of one job (a shard never changes a number; only the timing)."}
+      exclusive_solvers:
+        description: "Solvers whose shard jobs have the machine to themselves (threads = every core Snakemake is given: TRAC-IK runs two threads per query, and the goal's comparison is timed without a neighbour); every other solver's shard job claims one core, so on two cores two of them run side by side."
+        type: array
+        items: {type: string}
+        uniqueItems: true
+        default: [TRAC-IK, LSQ-LM-jit]
       throughput:
         description: "Throughput per robot in the same run (rule league_throughput; needs TRAC-IK among the solvers): TRAC-IK one call at a time and with one process per core, and ikbench.solve_batch on the same cores, on the robot's first `queries` random queries; null: not measured."
         type: ["object", "null"]

@@ -48,7 +48,7 @@ from ikbench.setup.studies import (
     study,
     study_names,
 )
-from ikbench.solvers.registry import LM, base_solver, is_hybrid
+from ikbench.solvers.registry import LM, base_solver, is_hybrid, solver_names
 
 __all__ = [
     "check_files",
@@ -468,6 +468,10 @@ def check_league(cfg: Mapping) -> None:
             get_solver(solver).resolve(league_hyperparameters(cfg, solver))
         except ValueError as exc:
             raise ConfigError(f"config key league.solvers.{solver}: {exc}") from None
+    known = solver_names()
+    for solver in section["exclusive_solvers"]:
+        if solver not in known:
+            raise ConfigError(f"config key league.exclusive_solvers: unknown solver {solver!r}")
     registry = cfg.get("robots") or {}
     for robot in section["robots"] or []:
         if robot not in registry:

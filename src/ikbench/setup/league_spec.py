@@ -108,6 +108,12 @@ def league_solvers(cfg: Mapping) -> list[str]:
     return list(league_section(cfg)["solvers"])
 
 
+def shard_threads(cfg: Mapping, solver: str, cores: int) -> int:
+    """Cores one shard job of ``solver`` claims: all ``cores`` for an entry of
+    ``league.exclusive_solvers`` (no other league job runs beside it), else one."""
+    return cores if solver in league_section(cfg)["exclusive_solvers"] else 1
+
+
 def robot_solvers(cfg: Mapping, robot: str) -> list[str]:
     """The solvers that run on ``robot``: every league solver, the floor only with a closed
     form."""
