@@ -283,8 +283,9 @@ league:
   # paper and workspace queries) fits in one shard, so no job pays the ~5 s start-up twice.
   queries_per_shard: 10500
   # Per solver: `queries` random queries (default random_queries) and hyperparameter overrides.
-  # The 5 ms-bound metaheuristics and hybrids get 1,000 random queries so that the whole league
-  # stays within ~5 min on 2 cores; the paired tests use the queries common to the solvers.
+  # The 5 ms-bound metaheuristics and hybrids get 500 random queries (they are context, not the
+  # goal's comparison) so that the ten robots' league stays within ~15 min on 2 cores; the
+  # paired tests use the queries common to the solvers.
   solvers:
     TRAC-IK: {}
     LSQ-LM-jit: {}
@@ -293,16 +294,16 @@ league:
     LM: {}
     Analytic: {}
     ikpy: {queries: 200}  # ~100 ms per query: a subset
-    PSO: {queries: 1000}
-    GWO: {queries: 1000}
-    GA: {queries: 1000}
-    JADE: {queries: 1000}
-    ALO: {queries: 1000}
-    PSO+LM: {queries: 1000}
-    GWO+LM: {queries: 1000}
-    GA+LM: {queries: 1000}
-    JADE+LM: {queries: 1000}
-    ALO+LM: {queries: 1000}
+    PSO: {queries: 500}
+    GWO: {queries: 500}
+    GA: {queries: 500}
+    JADE: {queries: 500}
+    ALO: {queries: 500}
+    PSO+LM: {queries: 500}
+    GWO+LM: {queries: 500}
+    GA+LM: {queries: 500}
+    JADE+LM: {queries: 500}
+    ALO+LM: {queries: 500}
 
 # Why our numbers differ from the paper's (report section "Why the numbers differ"): budgets cut
 # on the curves above, fitted on the means and judged on held-out statistics, and hypotheses about
