@@ -234,10 +234,27 @@ def test_barrier_fires_exactly_when_sigma_min_below_eps():
     assert evaluate(barrier, above)[0][0] == evaluate(free, above)[0][0]
 
 
+def _row_by_row(problem, pop):
+    """(fitness, f_pose) of each row by the per-row step (chain FK + Jacobian, row_fitness)."""
+    from ikbench.kinematics import chain_kernels, kernels
+
+    codes, axes, origins, tip, p_target, R_target = problem.kernel_args
+    work = np.empty(kernels.workspace_size(pop.shape[1]))
+    T, J, W, scratch, G = kernels._split_work(work, pop.shape[1])
+    penalty_code, eta, eps, residual_code, length_scale = problem.kernel_params
+    rows = []
+    for q in pop:
+        chain_kernels.fk_jacobian(q.copy(), codes, axes, origins, tip, T, J)
+        rows.append(kernels.row_fitness(T, J, W, scratch, G, p_target, R_target, penalty_code,
+                                        eta, eps, residual_code, length_scale, True))  # fmt: skip
+    return np.array([r[0] for r in rows]), np.array([r[1] for r in rows])
+
+
 def test_rows_the_certificate_cannot_settle_get_the_row_by_row_bits():
-    """The DH kernel settles the barrier of rows whose Cholesky certificate fails after its
-    loop: rows with sigma_min within 1e-14 above eps (certificate fails, Jacobi says no
-    penalty) and below it (penalty) give the bits of the chain kernel's row-by-row step."""
+    """Both population kernels (DH and chain) settle the barrier of rows whose Cholesky
+    certificate fails after their loop: rows with sigma_min within 1e-14 above eps
+    (certificate fails, Jacobi says no penalty) and below it (penalty) give the bits of the
+    row-by-row step (chain FK + Jacobian, then row_fitness)."""
     from ikbench.kinematics import chain_kernels, kernels
 
     pop = np.random.default_rng(12).uniform(-np.pi, np.pi, (20, 6))
@@ -256,6 +273,8 @@ def test_rows_the_certificate_cannot_settle_get_the_row_by_row_bits():
     chain_kernels.evaluate_population(pop, *problem.kernel_args, *problem.kernel_params, *chain,
                                       np.empty(kernels.workspace_size(6)))  # fmt: skip
     assert dh[0].tobytes() == chain[0].tobytes() and dh[1].tobytes() == chain[1].tobytes()
+    reference = _row_by_row(problem, pop)
+    assert dh[0].tobytes() == reference[0].tobytes() and dh[1].tobytes() == reference[1].tobytes()
     free = evaluate(PoseProblem(UR3, TARGETS["home"], Penalty("none")), pop)
     penalised = np.flatnonzero(dh[0] != free[0])
     assert 7 in penalised and 3 not in penalised

@@ -25,11 +25,15 @@ from numba import njit
 
 from ikbench.kinematics import kernels
 from ikbench.kinematics.kernels import (
-    PENALTY_NONE,
+    PENALTY_BARRIER,
+    PENALTY_SMOOTH,
+    _residual,
+    _sigma_min_exceeds,
     _split_work,
     kernel_array,
     pose_error_vector,
     row_fitness,
+    settled_barrier,
     workspace_size,
 )
 
@@ -126,7 +130,7 @@ def _fixed(o, x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2):
     return x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _frames(q, codes, axes, origins, tip, T, J, want_jacobian):
     """Tip transform T (4, 4) of q (n,); if want_jacobian, also the Jacobian J (6, n).
 
@@ -301,12 +305,32 @@ def evaluate_population(
             if not math.isfinite(pop[r, k]):
                 raise ValueError("population contains NaN or inf joint values")
     T, J, W, scratch, G = _split_work(work, n)
-    need_jacobian = penalty_code != PENALTY_NONE
+    if penalty_code == PENALTY_SMOOTH:  # sigma_min of every row
+        for r in range(pop.shape[0]):
+            _frames(pop[r], codes, axes, origins, tip, T, J, True)
+            fitness_out[r], f_pose_out[r] = row_fitness(T, J, W, scratch, G, p_target, R_target,
+                                                        penalty_code, eta, eps, residual_code,
+                                                        length_scale, True)  # fmt: skip
+        return
+    # Barrier (or none): as the DH kernel, the loop keeps only the Cholesky certificate; a row
+    # it cannot settle is marked by a negative f_pose and settled in a second pass, so every
+    # bit equals the row-by-row row_fitness.
+    barrier = penalty_code == PENALTY_BARRIER
+    unsettled = False
     for r in range(pop.shape[0]):
-        _frames(pop[r], codes, axes, origins, tip, T, J, need_jacobian)
-        fitness_out[r], f_pose_out[r] = row_fitness(T, J, W, scratch, G, p_target, R_target,
-                                                    penalty_code, eta, eps, residual_code,
-                                                    length_scale, need_jacobian)  # fmt: skip
+        _frames(pop[r], codes, axes, origins, tip, T, J, barrier)
+        fitness, f_pose = _residual(T, p_target, R_target, residual_code, length_scale)
+        if barrier and not _sigma_min_exceeds(J, G, eps):
+            f_pose = -f_pose
+            unsettled = True
+        fitness_out[r] = fitness
+        f_pose_out[r] = f_pose
+    if unsettled:
+        for r in range(pop.shape[0]):
+            if math.copysign(1.0, f_pose_out[r]) < 0.0:
+                f_pose_out[r] = -f_pose_out[r]
+                _frames(pop[r], codes, axes, origins, tip, T, J, True)
+                fitness_out[r] += settled_barrier(J, G, W, scratch, eta, eps)
 
 
 @njit(cache=True)

@@ -636,21 +636,27 @@ def row_fitness(T, J, W, scratch, G, p_target, R_target, penalty_code, eta, eps,
 
 
 @njit(cache=True)
+def settled_barrier(J, G, W, scratch, eta, eps):
+    """The barrier penalty (eta or 0.0) of a Jacobian J (6, n) whose Cholesky certificate
+    failed: eta where sigma_min (Jacobi) < eps, as :func:`row_fitness` decides; a J proven far
+    below eps (:func:`_sigma_min_below_certain`) gets eta without the SVD (the same outcome).
+    The second pass of both population kernels (DH and chain)."""
+    if _sigma_min_below_certain(J, G, W, eps):
+        return eta
+    return eta if sigma_min_rows_inplace(_jacobi_vectors(J, W), scratch) < eps else 0.0
+
+
+@njit(cache=True)
 def _settle_barrier_rows(pop, a, ca, sa, d, eta, eps, fitness_out, f_pose_out, T, J, W, scratch,
                          G):  # fmt: skip
     """The barrier penalty of the rows whose certificate failed (f_pose_out marked negative by
-    :func:`evaluate_population`): unmark f_pose, recompute J (the same bits) and add eta where
-    sigma_min (Jacobi) < eps, 0.0 otherwise, as :func:`row_fitness` does; a row proven far
-    below eps (:func:`_sigma_min_below_certain`) gets eta without the SVD (the same outcome)."""
+    :func:`evaluate_population`): unmark f_pose, recompute J (the same bits) and add
+    :func:`settled_barrier`."""
     for r in range(pop.shape[0]):
         if math.copysign(1.0, f_pose_out[r]) < 0.0:
             f_pose_out[r] = -f_pose_out[r]
             _chain(pop[r], a, ca, sa, d, T, J, True)
-            if _sigma_min_below_certain(J, G, W, eps):
-                fitness_out[r] += eta
-                continue
-            smallest = sigma_min_rows_inplace(_jacobi_vectors(J, W), scratch)
-            fitness_out[r] += eta if smallest < eps else 0.0
+            fitness_out[r] += settled_barrier(J, G, W, scratch, eta, eps)
 
 
 @njit(cache=True)
