@@ -97,8 +97,11 @@ def chain_arrays(robot) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 
 
 @njit(cache=True, inline="always")
-def _fixed(o, x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2):
-    """Frame (x, y, z, p) times the fixed transform row ``o`` (13,) (:func:`fixed_row`)."""
+def _fixed(F, k, x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2):
+    """Frame (x, y, z, p) times the fixed transform row ``F[k]`` (13,) (:func:`fixed_row`),
+    read element by element (a row view per joint would cost a reference count each)."""
+    o = (F[k, 0], F[k, 1], F[k, 2], F[k, 3], F[k, 4], F[k, 5], F[k, 6], F[k, 7], F[k, 8],
+         F[k, 9], F[k, 10], F[k, 11], F[k, 12])  # fmt: skip
     # O: p += R t, then R <- R R_O (column j of R R_O = sum_i R_O[i, j] column_i);
     # R_O = I and R_O = Rx (a DH link's twist) skip the products with exact 0 and 1.
     p0 += o[3] * x0 + o[7] * y0 + o[11] * z0
@@ -143,7 +146,7 @@ def _frames(q, codes, axes, origins, tip, T, J, want_jacobian):
     n = q.shape[0]
     for k in range(n):
         x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2 = _fixed(
-            origins[k], x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2
+            origins, k, x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2
         )
         code = codes[k]
         if code == 0.0:
@@ -216,7 +219,7 @@ def _frames(q, codes, axes, origins, tip, T, J, want_jacobian):
                 m02 * x2 + m12 * y2 + m22 * z2,
             )
     x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2 = _fixed(
-        tip, x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2
+        tip.reshape((1, tip.shape[0])), 0, x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2
     )
     T[0, 0], T[1, 0], T[2, 0], T[3, 0] = x0, x1, x2, 0.0
     T[0, 1], T[1, 1], T[2, 1], T[3, 1] = y0, y1, y2, 0.0
