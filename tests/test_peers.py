@@ -479,22 +479,25 @@ def _python_composition(solver, problem, hp, budget, rng, initial_points):
 @pytest.mark.parametrize("residual", [Residual(), Residual(form="root"), Residual("physical")])
 @pytest.mark.parametrize(
     ("settings", "warm"),
-    [({"epsilon": EPS}, True), ({"q0": "random", "max_iterations": 2, "max_attempts": 5}, False),
-     ({"q0": "home", "max_iterations": 1, "max_attempts": 40}, False)],
+    [({"epsilon": EPS}, "inside"), ({"epsilon": EPS}, "outside"),
+     ({"q0": "random", "max_iterations": 2, "max_attempts": 5}, None),
+     ({"q0": "home", "max_iterations": 1, "max_attempts": 40}, None)],
 )  # fmt: skip
 def test_compiled_lsq_lm_run_equals_the_python_composition(ur3, residual, settings, warm):
     """LSQ-LM-jit's compiled run (one compiled call per attempt, restarts drawn from the run's
     generator) returns, bit for bit, what the Python composition of its attempt does: answer,
     fitness, f_pose, measures, the three curves, counts, stop reason; with solved first
-    attempts, with restarts (capped LMs fail) and with more attempts than the compiled run's
-    first curve buffers hold (40 > 16)."""
+    attempts from initial points inside the limits and beyond them (clipped by the compiled
+    call, by check_initial_points in the composition), with restarts (capped LMs fail) and
+    with more attempts than the compiled run's first curve buffers hold (40 > 16)."""
     solver = get_solver("LSQ-LM-jit")
     solver.warm_up()
     hp = solver.resolve(settings)
     starts = random_joints(ur3, 6, seed=13)
     for i, q_true in enumerate(random_joints(ur3, 6, seed=12)):
         problem = PoseProblem(ur3, Pose.from_transform("t", ur3.fk(q_true)), residual=residual)
-        points = starts[i : i + 1] if warm else None
+        beyond = starts[i : i + 1] + 2.0 * (ur3.upper - ur3.lower)  # past every upper limit
+        points = {"inside": starts[i : i + 1], "outside": beyond, None: None}[warm]
         got = solver.solve(problem, hp, None, np.random.default_rng(i), initial_points=points)
         want = _python_composition(solver, problem, hp, None, np.random.default_rng(i), points)
         assert got.q.tobytes() == want.q.tobytes()

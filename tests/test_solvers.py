@@ -330,12 +330,13 @@ def test_lm_and_hybrids_use_initial_points(known_problem):
     assert hybrid.info["search_f_pose"] <= f_known and hybrid.f_pose <= f_known
 
 
-@pytest.mark.parametrize("name", ["PSO", "ALO", "LM", "GA+LM"])
+@pytest.mark.parametrize("name", ["PSO", "ALO", "LM", "GA+LM", "LSQ-LM-jit"])
 @pytest.mark.parametrize(
     "points",
-    [np.zeros((11, D)), np.zeros((1, D + 1)), np.zeros(D), [[np.nan] * D], "home"],
-    ids=["k>N", "n+1", "1-D", "nan", "text"],
-)
+    [np.zeros((11, D)), np.zeros((1, D + 1)), np.zeros(D), [[np.nan] * D], "home",
+     np.array([[0.0] * D, [np.inf] + [0.0] * (D - 1)])],
+    ids=["k>N", "n+1", "1-D", "nan", "text", "inf-in-row-1"],
+)  # fmt: skip
 def test_bad_initial_points_name_the_argument(name, points, known_problem):
     problem, _ = known_problem
     with pytest.raises(ValueError, match="initial_points"):

@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass, field
-from typing import ClassVar
+from dataclasses import dataclass, field
+from typing import ClassVar, NamedTuple
 
 import numpy as np
 
@@ -165,9 +165,9 @@ class Residual:
         return np.sqrt(squared) if self.form == "root" else squared
 
 
-@dataclass(frozen=True)
-class PoseMeasures:
-    """How good one joint vector is for its target.
+class PoseMeasures(NamedTuple):
+    """How good one joint vector is for its target (a named tuple: immutable, and built in a
+    fraction of a frozen dataclass's time, which a fast solver's call pays once).
 
     f_pose: sqrt(||e_p||^2 + ||e_R||^2); fitness: residual + penalty (search objective);
     position_mm: ||e_p|| in mm; rotation_deg: geodesic angle in deg; mse: eq. (27);
@@ -182,7 +182,7 @@ class PoseMeasures:
     sigma_min: float
 
     def as_dict(self) -> dict[str, float]:
-        return asdict(self)
+        return self._asdict()
 
 
 @dataclass(frozen=True, eq=False)
@@ -203,6 +203,7 @@ class PoseProblem:
     n_dims: int = field(init=False)
     _args: tuple = field(init=False, repr=False)
     _params: tuple = field(init=False, repr=False)
+    _run_args: tuple = field(init=False, repr=False)
     _work: np.ndarray = field(init=False, repr=False)
     _population_kernel: tuple = field(init=False, repr=False)
 
@@ -228,6 +229,8 @@ class PoseProblem:
                 float(self.residual.length_scale),
             ),
         )
+        root = self.residual.form == "root"
+        set_(self, "_run_args", (self.lower, self.upper, *self._args, *self._params, root))
         set_(self, "_work", np.empty(kernels.workspace_size(n)))
         set_(self, "_population_kernel", self._choose_population_kernel())
 
@@ -287,6 +290,13 @@ class PoseProblem:
         """The objective's kernel parameters ``(penalty_code, eta, eps, residual_code,
         length_scale)`` (:func:`ikbench.kinematics.chain_kernels.evaluate_population`)."""
         return self._params
+
+    @property
+    def run_args(self) -> tuple:
+        """A compiled run's arguments: ``(lower (n,), upper (n,), *kernel_args, *kernel_params,
+        root_form)`` (the box in rad, the chain and target, the objective's parameters and
+        whether the residual is in root form), built once (do not modify)."""
+        return self._run_args
 
     def measures(self, q) -> PoseMeasures:
         """Report joint vector q (n,) rad (one compiled call, module docstring); ValueError for

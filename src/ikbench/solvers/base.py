@@ -141,9 +141,10 @@ class Budget:
             raise ValueError(f"Budget.time_limit must be None or > 0 s, got {self.time_limit}")
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class SolverResult:
-    """The outcome of one run.
+    """The outcome of one run (a plain record: the frozen dataclass's per-field
+    ``object.__setattr__`` cost ~2 us per result, 5 % of an LSQ-LM-jit call).
 
     Attributes:
         q: best point found, shape (n,).
@@ -305,7 +306,7 @@ def _timed_call(solve: Callable) -> Callable:
     def timed_solve(self, *args, **kwargs):
         started = time.perf_counter()
         result = solve(self, *args, **kwargs)
-        object.__setattr__(result, "time_s", time.perf_counter() - started)
+        result.time_s = time.perf_counter() - started
         return result
 
     timed_solve.__wrapped_solve__ = solve
@@ -568,5 +569,5 @@ class Metaheuristic(Solver):
             info=self.info(state),
         )
         points, points_fitness = points.copy(), points_fitness.copy()
-        object.__setattr__(result, "time_s", time.perf_counter() - called)
+        result.time_s = time.perf_counter() - called
         return result, points, points_fitness

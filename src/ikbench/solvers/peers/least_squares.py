@@ -53,7 +53,13 @@ from ikbench.kinematics import chain_kernels, kernels, measure_kernels
 from ikbench.kinematics.objective import PoseMeasures, PoseProblem
 from ikbench.runs.seeding import initial_population
 from ikbench.solvers._clock import monotonic_ns
-from ikbench.solvers.base import SolverResult, as_generator, problem_bounds
+from ikbench.solvers.base import (
+    Budget,
+    SolverResult,
+    as_generator,
+    check_initial_points,
+    problem_bounds,
+)
 from ikbench.solvers.levenberg_marquardt import solve_damped
 from ikbench.solvers.peers import _restarts
 from ikbench.solvers.peers._restarts import RESTART_DEFAULTS, SEEDS, RestartSolver
@@ -218,14 +224,30 @@ def into_limits_inplace(q, lower, upper):
 
 
 @njit(cache=True)
+def _seed_rows_ok(starts, population, n):
+    """Whether the seed points ``starts`` are 1 to ``population`` rows of n finite values."""
+    if not 1 <= starts.shape[0] <= population or starts.shape[1] != n:
+        return False
+    for r in range(starts.shape[0]):
+        for i in range(n):
+            if not math.isfinite(starts[r, i]):
+                return False
+    return True
+
+
+@njit(cache=True)
 def restart_attempt(
-    q0, lower, upper, codes, axes, origins, tip, p_target, R_target, penalty_code, eta, eps,
+    starts, lower, upper, codes, axes, origins, tip, p_target, R_target, penalty_code, eta, eps,
     residual_code, length_scale, root_form, tolerance, max_iterations, limit_weight, stall_steps,
-    epsilon, max_attempts, deadline_ns, k, work_size, best_q, state, curves, evaluations_curve,
+    epsilon, max_attempts, deadline_ns, k, seeded, population, work_size, best_q, state, curves,
+    evaluations_curve,
 ):  # fmt: skip
     """Attempt k (0-based) of an LSQ-LM-jit run, folded into the run's state, in one call.
 
-    LM from q0 (n,), the answer q (n,) moved into the limits, evaluated by the problem's kernel
+    LM from starts[0] (starts (m, n) rad; attempt 0 with ``seeded``: the caller's initial
+    points, checked as :func:`ikbench.solvers.base.check_initial_points` checks them, at most
+    ``population`` finite rows, row 0 clipped into the box), the answer q (n,) moved into the
+    limits, evaluated by the problem's kernel
     (fitness and f_pose, the root form included, as ``PoseProblem.evaluate``) and checked (largest
     per-axis error): the same numbers as :func:`ikbench.solvers.peers._restarts.checked` of the
     Python attempt. The best-so-far (smallest error; ties keep the older) is best_q (n,) and
@@ -233,19 +255,26 @@ def restart_attempt(
     (2, > k) gets its fitness and f_pose, ``evaluations_curve[k]`` the run's evaluations.
     Returns (run, search end in CLOCK_MONOTONIC ns): run 0 = draw the next start, 1 = solved
     (every per-axis error <= epsilon), 2 = ``deadline_ns`` passed, 3 = attempts used up, -1 =
-    the box [lower, upper] is not finite with lower < upper (k = 0 only; nothing done). When the
+    the box [lower, upper] is not finite with lower < upper, -2 = the seed points are not (m <=
+    population, n) finite rows (k = 0 only; nothing done, the caller raises). When the
     run ends (1-3), state[4:] gets best_q's six measures
     (:func:`ikbench.kinematics.measure_kernels.pose_measures`, ``PoseProblem.measures``;
     state[4] NaN if they are undefined), after the search's end is read."""
-    n = q0.shape[0]
+    n = lower.shape[0]
     best, measures = state[:4], state[4:]
     if k == 0:
         for i in range(n):
             if not (math.isfinite(lower[i]) and math.isfinite(upper[i]) and lower[i] < upper[i]):
                 return -1, monotonic_ns()
-        best_q[:] = q0
+        if not _seed_rows_ok(starts, population if seeded else 1, n):
+            return -2, monotonic_ns()
+    q, work = starts[0].copy(), np.empty(work_size)  # kernels.workspace_size(n)
+    if k == 0:
+        if seeded:  # numpy's clip: min(max(x, lower), upper)
+            for i in range(n):
+                q[i] = min(max(q[i], lower[i]), upper[i])
+        best_q[:] = q
         best[0], best[1], best[2], best[3] = np.inf, np.inf, np.inf, 0.0
-    q, work = q0.copy(), np.empty(work_size)  # kernels.workspace_size(n)
     used = compiled_lm(q, codes, axes, origins, tip, p_target, R_target, tolerance,
                        max_iterations, lower, upper, limit_weight, stall_steps)  # fmt: skip
     into_limits_inplace(q, lower, upper)
@@ -337,6 +366,25 @@ def residual_jacobian(robot, target, q) -> tuple[np.ndarray, np.ndarray]:
     return model.residual(np.asarray(q, dtype=np.float64)), model.jacobian(q)
 
 
+_POPULATION = Budget().population  # the bound on initial points' rows without a budget
+_FLOAT64 = np.dtype(np.float64)
+
+
+def _is_seed_array(points) -> bool:
+    """Whether initial points can go to :func:`restart_attempt` as they are: a C-contiguous
+    float64 ndarray of k >= 1 rows (its shape and values are checked there)."""
+    return (type(points) is np.ndarray and points.ndim == 2 and points.dtype is _FLOAT64
+            and points.shape[0] > 0 and points.flags.c_contiguous)  # fmt: skip
+
+
+def _raise_bad_start(problem, initial_points, population: int) -> None:
+    """Raise the ValueError of a run whose first compiled call refused its box or seed
+    points: the one :func:`check_initial_points` or :func:`problem_bounds` gives."""
+    check_initial_points(initial_points, population, problem.lower, problem.upper)  # the points
+    problem_bounds(problem)  # the box
+    raise ValueError("LSQ-LM-jit: the start point is not n finite joint values (rad)")
+
+
 class _LeastSquaresPeer(RestartSolver):
     """The two peers' common checks; ``iteration_key`` names the cap of one attempt."""
 
@@ -419,42 +467,60 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
 
         return attempt
 
+    def _settings(self, hyperparameters) -> tuple[dict, tuple]:
+        """(hp, the settings :func:`restart_attempt` takes after the problem's arguments) of
+        ``hyperparameters``; the last call's pair again when given the same mapping unchanged
+        (a league or shard passes one dict to every call: no resolve work per call)."""
+        last = self.__dict__.get("_last_settings")
+        if last is not None and last[0] is hyperparameters and last[1] == hyperparameters:
+            return last[2]
+        hp = self.resolve(hyperparameters)
+        settings = (float(hp["solver_tolerance"]), int(hp["max_iterations"]),
+                    *self.method_args(hp), float(hp["epsilon"]), hp["max_attempts"])  # fmt: skip
+        found = (hp, settings)
+        copy = None if hyperparameters is None else dict(hyperparameters)
+        self._last_settings = (hyperparameters, copy, found)
+        return found
+
     def solve(self, problem, hyperparameters=None, budget=None, rng=None, *, initial_points=None):
         """A PoseProblem's run in compiled attempts (:func:`restart_attempt`: one call per
         attempt, the next start drawn here from ``rng`` as :func:`_restarts.restart_search`
         does); any other problem takes the Python composition of :meth:`attempt`. The search
         (``search_s``) runs from the first attempt's call to the end of the last attempt's
-        check; the answer's measures, computed after it in the same call, are not search."""
+        check; the answer's measures, computed after it in the same call, are not search.
+        Initial points given as a C-contiguous float64 (k >= 1, n) array are checked and
+        clipped by the first compiled call; anything else as :func:`check_initial_points`."""
         if not isinstance(problem, PoseProblem):
             return super().solve(problem, hyperparameters, budget, rng,
                                  initial_points=initial_points)  # fmt: skip
-        hp = self.resolve(hyperparameters)
+        hp, settings = self._settings(hyperparameters)
         rng = as_generator(rng)
-        lower, upper = problem.lower, problem.upper  # float64 (n,) arrays of the problem's own
-        q0 = _restarts.start_point(hp["q0"], problem, rng, initial_points, budget, (lower, upper))
-        attempts = hp["max_attempts"]
-        best_q, state = np.empty(lower.shape[0]), np.empty(10)
-        work_size = kernels.workspace_size(lower.shape[0])
+        population = _POPULATION if budget is None else budget.population
+        seeded = _is_seed_array(initial_points)
+        starts = initial_points if seeded else _restarts.start_point(
+            hp["q0"], problem, rng, initial_points, budget, (problem.lower, problem.upper)
+        )[None]  # fmt: skip
+        n, attempts = problem.n_dims, settings[-1]
+        best_q, state = np.empty(n), np.empty(10)
         curves, evaluations_curve = _restarts.curve_buffers(min(attempts, _CURVE_CAPACITY))
-        args = (lower, upper, *problem.kernel_args, *problem.kernel_params,
-                problem.residual.form == "root", float(hp["solver_tolerance"]),
-                int(hp["max_iterations"]), *self.method_args(hp), float(hp["epsilon"]),
-                attempts)  # fmt: skip
+        args = (*problem.run_args, *settings)
         limit = None if budget is None else budget.time_limit
         started = time.perf_counter_ns()  # CLOCK_MONOTONIC, the kernel's clock
         deadline = _NEVER if limit is None else min(_NEVER, started + round(limit * 1e9))
-        run, ended = restart_attempt(q0, *args, deadline, 0, work_size, best_q, state, curves,
+        run, ended = restart_attempt(starts, *args, deadline, 0, seeded, population,
+                                     kernels.workspace_size(n), best_q, state, curves,
                                      evaluations_curve)  # fmt: skip
         k = 1
         while run == 0:
             if k == curves.shape[1]:
                 curves, evaluations_curve = _restarts.grown(curves, evaluations_curve)
-            q0 = initial_population(rng, 1, lower, upper)[0]
-            run, ended = restart_attempt(q0, *args, deadline, k, work_size, best_q, state, curves,
+            starts = initial_population(rng, 1, problem.lower, problem.upper)
+            run, ended = restart_attempt(starts, *args, deadline, k, False, 1,
+                                         kernels.workspace_size(n), best_q, state, curves,
                                          evaluations_curve)  # fmt: skip
             k += 1
         if run < 0:
-            problem_bounds(problem)  # raises the bounds' ValueError
+            _raise_bad_start(problem, initial_points, population)
         _, fitness, f_pose, evaluations, *values = state.tolist()
         measures = PoseMeasures(*values) if math.isfinite(values[0]) else problem.measures(best_q)
         return SolverResult(
@@ -480,7 +546,7 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
         tiny, lower, upper = _tiny_args(n), -np.ones(n), np.ones(n)
         compiled_lm(np.zeros(n), *tiny, 1e-10, 3, lower, upper, LIMIT_WEIGHT, STALL_STEPS)
         curves, evaluations_curve = _restarts.curve_buffers(1)
-        restart_attempt(np.zeros(n), lower, upper, *tiny, 1, 1000.0, 1e-4, 0, 0.25, False, 1e-10,
-                        3, LIMIT_WEIGHT, STALL_STEPS, 1e-5, 1, _NEVER, 0,
+        restart_attempt(np.zeros((1, n)), lower, upper, *tiny, 1, 1000.0, 1e-4, 0, 0.25, False,
+                        1e-10, 3, LIMIT_WEIGHT, STALL_STEPS, 1e-5, 1, _NEVER, 0, True, 30,
                         kernels.workspace_size(n), np.empty(n), np.empty(10), curves,
                         evaluations_curve)  # fmt: skip
