@@ -619,6 +619,90 @@ def bench_league(ctx: Context) -> list[Row]:
     return rows
 
 
+# ----------------------------------------------------------------------------- call floor
+CALL_FLOOR_ROUNDS = 5
+
+
+def _answered_solver(result):
+    """A Solver whose solve returns ``result`` at once: what any solve call costs before a
+    solver does anything (the timed wrapper, the call and its arguments)."""
+    from ikbench.solvers.base import Solver
+
+    class Answered(Solver):
+        name = "answered"
+
+        def solve(self, problem, hyperparameters=None, budget=None, rng=None, *,
+                  initial_points=None):  # fmt: skip
+            return result
+
+    return Answered()
+
+
+@section("call_floor")
+def bench_call_floor(ctx: Context) -> list[Row]:
+    """Where an LSQ-LM-jit call on the league protocol goes beyond its search: on the league's
+    first random queries (nominal start, the league's epsilon and time limit), per query and
+    round, the call (``time_s``), its search (``search_s``), the answer's report alone
+    (``measure_kernels.pose_measures``: FK, J, the errors and sigma_min's Jacobi SVD; the call
+    reuses the last check's FK and J), one SolverResult record, and a bare call (a Solver
+    returning a finished result: the floor of any solve call); medians over queries and
+    rounds, one process."""
+    from ikbench.kinematics import measure_kernels
+    from ikbench.runs import seeding
+    from ikbench.runs.warmup import warm_up_all
+    from ikbench.solvers import Budget, get_solver
+    from ikbench.solvers.base import SolverResult
+
+    league = ctx.config["league"]
+    problems, names = league_problems(ctx, LEAGUE_QUERIES["fast"])
+    warm_up_all(problems[0])
+    solver = get_solver("LSQ-LM-jit")
+    hp = solver.resolve({"epsilon": float(league["epsilon"])})
+    budget = Budget(time_limit=float(league["time_limit_s"]))
+    start = (0.5 * (ctx.robot.lower + ctx.robot.upper))[None]
+    seed = int(ctx.config["protocol"]["master_seed"])
+    samples = {key: [] for key in ("call", "search", "report", "record", "bare")}
+    clock = time.perf_counter
+    for _ in range(CALL_FLOOR_ROUNDS):
+        for name, problem in zip(names, problems, strict=True):
+            rng = seeding.run_generator(seed, f"league:{name}", 0)
+            result = solver.solve(problem, hp, budget, rng, initial_points=start)
+            samples["call"].append(result.time_s)
+            samples["search"].append(result.search_s)
+            q, out = result.q, np.empty(6)
+            args = (*problem.kernel_args, *problem.kernel_params, False, out)
+            began = clock()
+            measure_kernels.pose_measures(q, *args)
+            samples["report"].append(clock() - began)
+            began = clock()
+            SolverResult(q=q, fitness=result.fitness, f_pose=result.f_pose,
+                         measures=result.measures, best_fitness=result.best_fitness,
+                         best_f_pose=result.best_f_pose, evaluations_curve=result.evaluations_curve,
+                         evaluations=result.evaluations, iterations=result.iterations,
+                         stop_reason=result.stop_reason, search_s=result.search_s,
+                         solver=result.solver, info=result.info)  # fmt: skip
+            samples["record"].append(clock() - began)
+            bare = _answered_solver(result)
+            began = clock()
+            bare.solve(problem, hp, budget, rng, initial_points=start)
+            samples["bare"].append(clock() - began)
+    med = {key: 1e6 * statistics.median(values) for key, values in samples.items()}
+    count = len(samples["call"])
+    overhead = med["call"] - med["search"]
+    share = 100 * overhead / med["call"]
+    notes = {
+        "call": f"overhead (call - search) {overhead:.1f} us = {share:.0f} %",
+        "search": "search_s: the attempts, draws and checks",
+        "report": "the answer's measures alone (sigma_min's SVD)",
+        "record": "one SolverResult",
+        "bare": "a solve that returns at once: the floor of a call",
+    }  # fmt: skip
+    labels = {"call": "LSQ-LM-jit call (time_s)", "search": "LSQ-LM-jit search (search_s)",
+              "report": "answer's report (pose_measures)", "record": "SolverResult record",
+              "bare": "bare solve call"}  # fmt: skip
+    return [Row("call_floor", labels[key], med[key], "query", count, notes[key]) for key in med]
+
+
 # ----------------------------------------------------------------------------- league shard
 SHARD_SOLVERS = ("LSQ-LM-jit", "TRAC-IK", "Analytic")
 SHARD_QUERIES, SHARD_ROUNDS = 1000, 3
