@@ -36,8 +36,10 @@ restarts, the success test (per-axis error <= ``epsilon``) and the time limit of
 of :mod:`ikbench.solvers.peers._restarts`; on a PoseProblem LSQ-LM-jit runs that loop with each
 attempt, its check, the best-so-far, the curves, the clock and the answer's measures in one
 compiled call (:func:`restart_attempt`), only the restarts' draws from the run's generator in
-Python, so that a call is little more than its search (the numbers are the Python loop's, bit
-for bit).
+Python (the numbers are the Python loop's, bit for bit). What a call adds to its search is the
+floor of a Python call (the timed call itself, one result record, the answer's sigma_min by a
+Jacobi SVD) and a few memoised lookups: about 10 us around a ~25 us search on the league
+protocol (``benchmarks/bench.py --only call_floor`` itemises it).
 """
 
 from __future__ import annotations
