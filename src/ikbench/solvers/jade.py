@@ -43,10 +43,11 @@ def pbest_count(p: float, n_pop: int) -> int:
 
 
 @njit(cache=True)
-def _mutate(pop, fitness, archive, n_archive, mu, cr, f, trial, order, lower, upper, s):
-    """Draw CR_i, F_i into cr, f (N,) and fill trial (N, n); archive rows [0, n_archive) used.
-    order (n_best,) int64 receives the p-best pool, the n_best first of the stable order."""
-    n_pop, n_dims = pop.shape
+def _mutate(union, fitness, n_archive, mu, cr, f, trial, order, lower, upper, s):
+    """Draw CR_i, F_i into cr, f (N,) and fill trial (N, n) from union (3N, n): the population
+    in rows [0, N), the archive in rows [N, N + n_archive). order (n_best,) int64 receives the
+    p-best pool, the n_best first of the stable order of fitness (N,). mu = [mu_CR, mu_F]."""
+    n_pop, n_dims = trial.shape
     n_best = order.shape[0]
     smallest_stable(fitness, order)
     for i in range(n_pop):
@@ -61,14 +62,13 @@ def _mutate(pop, fitness, archive, n_archive, mu, cr, f, trial, order, lower, up
         r1 = below(s, n_pop)
         while r1 == i:
             r1 = below(s, n_pop)
-        r2 = below(s, n_pop + n_archive)
+        r2 = below(s, n_pop + n_archive)  # a row of P u A
         while r2 == i or r2 == r1:
             r2 = below(s, n_pop + n_archive)
         j_rand = below(s, n_dims)
         for j in range(n_dims):
-            x = pop[i, j]
-            x2 = pop[r2, j] if r2 < n_pop else archive[r2 - n_pop, j]
-            v = x + f_i * (pop[pb, j] - x) + f_i * (pop[r1, j] - x2)
+            x = union[i, j]
+            v = x + f_i * (union[pb, j] - x) + f_i * (union[r1, j] - union[r2, j])
             if v < lower[j]:
                 v = 0.5 * (lower[j] + x)
             elif v > upper[j]:
@@ -77,12 +77,13 @@ def _mutate(pop, fitness, archive, n_archive, mu, cr, f, trial, order, lower, up
 
 
 @njit(cache=True)
-def _select(pop, fitness, f_pose, trial, t_fit, t_pose, archive, n_arch, mu, cr, f, c, use_a, s):
+def _select(union, fitness, trial, t_fit, n_arch, mu, cr, f, c, use_a, s):
     """Greedy one-to-one selection, archive update and mu_CR / mu_F adaptation (all in place).
 
-    archive (2N, n) with n_arch[0] live rows, kept <= N. mu = [mu_CR, mu_F].
+    union (3N, n): the population in rows [0, N), the archive in rows [N, N + n_arch[0]), kept
+    <= N rows. trial (N, n) with fitness t_fit (N,). mu = [mu_CR, mu_F].
     """
-    n_pop = pop.shape[0]
+    n_pop = fitness.shape[0]
     count = 0
     sum_cr = 0.0
     sum_f = 0.0
@@ -91,18 +92,17 @@ def _select(pop, fitness, f_pose, trial, t_fit, t_pose, archive, n_arch, mu, cr,
     for i in range(n_pop):
         if t_fit[i] < fitness[i]:
             if use_a:
-                archive[size] = pop[i]
+                union[n_pop + size] = union[i]
                 size += 1
             count += 1
             sum_cr += cr[i]
             sum_f += f[i]
             sum_f2 += f[i] * f[i]
-            pop[i] = trial[i]
+            union[i] = trial[i]
             fitness[i] = t_fit[i]
-            f_pose[i] = t_pose[i]
     while size > n_pop:
         k = below(s, size)
-        archive[k] = archive[size - 1]
+        union[n_pop + k] = union[n_pop + size - 1]
         size -= 1
     n_arch[0] = size
     if count > 0:
@@ -110,13 +110,24 @@ def _select(pop, fitness, f_pose, trial, t_fit, t_pose, archive, n_arch, mu, cr,
         mu[1] = (1.0 - c) * mu[1] + c * sum_f2 / sum_f
 
 
+@njit(cache=True)
+def _generation(union, fitness, trial, t_fit, n_arch, mu, cr, f, c, use_a, spare, order, lower,
+                upper, s):  # fmt: skip
+    """_select of the evaluated trial (N, n), then the next generation's trial vectors into
+    spare (N, n) by _mutate: one kernel call per generation (see JADE.accept)."""
+    _select(union, fitness, trial, t_fit, n_arch, mu, cr, f, c, use_a, s)
+    _mutate(union, fitness, n_arch[0], mu, cr, f, spare, order, lower, upper, s)
+
+
 @dataclass
 class _State:
-    candidates: np.ndarray  # trial vectors (N, n)
-    population: np.ndarray
+    candidates: np.ndarray  # the trial vectors (N, n) proposed (being evaluated)
+    spare: np.ndarray  # (N, n): where accept draws the next generation's trial vectors
+    drawn: bool  # candidates already hold the next generation's trial vectors (accept drew them)
+    union: np.ndarray  # (3N, n): population rows [0, N), archive rows [N, N + n_archive)
+    population: np.ndarray  # union[:N], a view
+    archive: np.ndarray  # union[N:] (2N, n), a view
     fitness: np.ndarray
-    f_pose: np.ndarray
-    archive: np.ndarray  # (2N, n)
     n_archive: np.ndarray  # int64 (1,)
     mu: np.ndarray  # [mu_CR, mu_F]
     cr: np.ndarray
@@ -154,12 +165,16 @@ class JADE(Metaheuristic):
 
     def start(self, hp, budget, lower, upper, population, fitness, f_pose, stream):
         n_pop, n_dims = population.shape
+        union = np.empty((3 * n_pop, n_dims))
+        union[:n_pop] = population
         return _State(
             candidates=np.empty_like(population),
-            population=population,
+            spare=np.empty_like(population),
+            drawn=False,
+            union=union,
+            population=union[:n_pop],
+            archive=union[n_pop:],
             fitness=fitness.copy(),
-            f_pose=f_pose.copy(),
-            archive=np.empty((2 * n_pop, n_dims)),
             n_archive=np.zeros(1, dtype=np.int64),
             mu=np.array([hp["mu_CR0"], hp["mu_F0"]]),
             cr=np.empty(n_pop),
@@ -173,39 +188,49 @@ class JADE(Metaheuristic):
         )
 
     def propose(self, state, t):
-        _mutate(
-            state.population,
-            state.fitness,
-            state.archive,
-            state.n_archive[0],
-            state.mu,
-            state.cr,
-            state.f,
-            state.candidates,
-            state.order,
-            state.lower,
-            state.upper,
-            state.stream,
-        )
+        """Generation t's trial vectors: drawn here for the first, by accept for the others."""
+        if not state.drawn:
+            _mutate(
+                state.union,
+                state.fitness,
+                state.n_archive[0],
+                state.mu,
+                state.cr,
+                state.f,
+                state.candidates,
+                state.order,
+                state.lower,
+                state.upper,
+                state.stream,
+            )
+        state.drawn = False
         return state.candidates
 
     def accept(self, state, t, fitness, f_pose):
-        _select(
-            state.population,
+        """Selection of generation t, then generation t + 1's trial vectors, drawn in the same
+        kernel call (the draws in the same order as a separate propose would make them: each
+        array argument of a numba call costs ~80 ns to unbox, two calls per generation cost
+        ~2 us of a ~15 us generation). They go to the spare buffer, which becomes the candidates:
+        the loop still reads generation t's. JADE keeps no f_pose (members returns fitness)."""
+        trial, spare = state.candidates, state.spare
+        _generation(
+            state.union,
             state.fitness,
-            state.f_pose,
-            state.candidates,
+            trial,
             fitness,
-            f_pose,
-            state.archive,
             state.n_archive,
             state.mu,
             state.cr,
             state.f,
             state.c,
             state.use_archive,
+            spare,
+            state.order,
+            state.lower,
+            state.upper,
             state.stream,
         )
+        state.candidates, state.spare, state.drawn = spare, trial, True
 
     def members(self, state):
         return state.population, state.fitness
