@@ -43,12 +43,15 @@ def pbest_count(p: float, n_pop: int) -> int:
 
 
 @njit(cache=True)
-def _mutate(union, fitness, n_archive, mu, cr, f, trial, order, lower, upper, s):
-    """Draw CR_i, F_i into cr, f (N,) and fill trial (N, n) from union (3N, n): the population
-    in rows [0, N), the archive in rows [N, N + n_archive). order (n_best,) int64 receives the
-    p-best pool, the n_best first of the stable order of fitness (N,). mu = [mu_CR, mu_F]."""
+def _mutate(union, fitness, n_archive, mu, rates, trial, order, box, s):
+    """Draw CR_i, F_i into rates (2, N) = [CR; F] and fill trial (N, n) from union (3N, n): the
+    population in rows [0, N), the archive in rows [N, N + n_archive). order (n_best,) int64
+    receives the p-best pool, the n_best first of the stable order of fitness (N,).
+    mu = [mu_CR, mu_F]; box (2, n) = [lower; upper]."""
     n_pop, n_dims = trial.shape
     n_best = order.shape[0]
+    cr, f = rates[0], rates[1]
+    lower, upper = box[0], box[1]
     smallest_stable(fitness, order)
     for i in range(n_pop):
         cr_i = min(max(mu[0] + 0.1 * normal(s), 0.0), 1.0)
@@ -77,13 +80,14 @@ def _mutate(union, fitness, n_archive, mu, cr, f, trial, order, lower, upper, s)
 
 
 @njit(cache=True)
-def _select(union, fitness, trial, t_fit, n_arch, mu, cr, f, c, use_a, s):
+def _select(union, fitness, trial, t_fit, n_arch, mu, rates, c, use_a, s):
     """Greedy one-to-one selection, archive update and mu_CR / mu_F adaptation (all in place).
 
     union (3N, n): the population in rows [0, N), the archive in rows [N, N + n_arch[0]), kept
-    <= N rows. trial (N, n) with fitness t_fit (N,). mu = [mu_CR, mu_F].
+    <= N rows. trial (N, n) with fitness t_fit (N,). mu = [mu_CR, mu_F]; rates (2, N) = [CR; F].
     """
     n_pop = fitness.shape[0]
+    cr, f = rates[0], rates[1]
     count = 0
     sum_cr = 0.0
     sum_f = 0.0
@@ -111,12 +115,12 @@ def _select(union, fitness, trial, t_fit, n_arch, mu, cr, f, c, use_a, s):
 
 
 @njit(cache=True)
-def _generation(union, fitness, trial, t_fit, n_arch, mu, cr, f, c, use_a, spare, order, lower,
-                upper, s):  # fmt: skip
-    """_select of the evaluated trial (N, n), then the next generation's trial vectors into
-    spare (N, n) by _mutate: one kernel call per generation (see JADE.accept)."""
-    _select(union, fitness, trial, t_fit, n_arch, mu, cr, f, c, use_a, s)
-    _mutate(union, fitness, n_arch[0], mu, cr, f, spare, order, lower, upper, s)
+def _generation(union, fitness, trial, t_fit, n_arch, mu, rates, c, use_a, spare, order, box, s):
+    """_select of the evaluated trial (N, n) with fitness t_fit (N,), then _mutate: the next
+    generation's CR, F and trial vectors into rates and spare (N, n). One kernel call per
+    generation (JADE.accept says why)."""
+    _select(union, fitness, trial, t_fit, n_arch, mu, rates, c, use_a, s)
+    _mutate(union, fitness, n_arch[0], mu, rates, spare, order, box, s)
 
 
 @dataclass
@@ -130,10 +134,10 @@ class _State:
     fitness: np.ndarray
     n_archive: np.ndarray  # int64 (1,)
     mu: np.ndarray  # [mu_CR, mu_F]
-    cr: np.ndarray
-    f: np.ndarray
-    lower: np.ndarray
-    upper: np.ndarray
+    rates: np.ndarray  # (2, N): CR_i, F_i of the generation
+    cr: np.ndarray  # rates[0], a view
+    f: np.ndarray  # rates[1], a view
+    box: np.ndarray  # (2, n): lower, upper
     stream: np.ndarray
     order: np.ndarray  # (n_best,) int64: the p-best pool (_mutate's scratch)
     c: float
@@ -167,6 +171,7 @@ class JADE(Metaheuristic):
         n_pop, n_dims = population.shape
         union = np.empty((3 * n_pop, n_dims))
         union[:n_pop] = population
+        rates = np.empty((2, n_pop))
         return _State(
             candidates=np.empty_like(population),
             spare=np.empty_like(population),
@@ -177,10 +182,10 @@ class JADE(Metaheuristic):
             fitness=fitness.copy(),
             n_archive=np.zeros(1, dtype=np.int64),
             mu=np.array([hp["mu_CR0"], hp["mu_F0"]]),
-            cr=np.empty(n_pop),
-            f=np.empty(n_pop),
-            lower=lower,
-            upper=upper,
+            rates=rates,
+            cr=rates[0],
+            f=rates[1],
+            box=np.stack([lower, upper]),
             stream=stream,
             order=np.empty(pbest_count(hp["p"], n_pop), dtype=np.int64),
             c=hp["c"],
@@ -195,23 +200,22 @@ class JADE(Metaheuristic):
                 state.fitness,
                 state.n_archive[0],
                 state.mu,
-                state.cr,
-                state.f,
+                state.rates,
                 state.candidates,
                 state.order,
-                state.lower,
-                state.upper,
+                state.box,
                 state.stream,
             )
         state.drawn = False
         return state.candidates
 
     def accept(self, state, t, fitness, f_pose):
-        """Selection of generation t, then generation t + 1's trial vectors, drawn in the same
-        kernel call (the draws in the same order as a separate propose would make them: each
-        array argument of a numba call costs ~80 ns to unbox, two calls per generation cost
-        ~2 us of a ~15 us generation). They go to the spare buffer, which becomes the candidates:
-        the loop still reads generation t's. JADE keeps no f_pose (members returns fitness)."""
+        """Selection of generation t, then generation t + 1's trial vectors in the same kernel
+        call, with the draws a separate propose would make, in the same order. Why one call:
+        numba unboxes every array argument of a call (~65 ns each); two calls per generation
+        with 23 arrays cost ~2 us of a ~15 us generation. The new trial vectors go to the spare
+        buffer, which becomes the candidates (the loop still reads generation t's after accept).
+        JADE keeps no f_pose: members returns the search fitness only."""
         trial, spare = state.candidates, state.spare
         _generation(
             state.union,
@@ -220,14 +224,12 @@ class JADE(Metaheuristic):
             fitness,
             state.n_archive,
             state.mu,
-            state.cr,
-            state.f,
+            state.rates,
             state.c,
             state.use_archive,
             spare,
             state.order,
-            state.lower,
-            state.upper,
+            state.box,
             state.stream,
         )
         state.candidates, state.spare, state.drawn = spare, trial, True
