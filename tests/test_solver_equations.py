@@ -493,6 +493,31 @@ def test_jade_archive_cut_is_uniformly_random_removal():
     np.testing.assert_array_equal(state.archive[:12], np.array(grown))
 
 
+def test_jade_next_generation_is_drawn_from_the_selected_population():
+    """accept also draws generation t + 1 (one kernel call per generation): its trial vectors,
+    CR and F are the reference step from the population, archive and means after the
+    selection, and generation t's candidates, which the loop reads after accept, stay intact."""
+    solver = JADE()
+    state, lower, upper = jade_state(archive_rows=4)
+    first = solver.propose(state, 1)
+    evaluated = first.copy()
+    win = np.zeros(12, dtype=bool)
+    win[[0, 2, 5, 7, 9]] = True
+    draws = Draws(state.stream)  # 4 + 5 archive rows <= N: the selection itself draws nothing
+    trial_fitness = np.where(win, state.fitness - 1.0, state.fitness + 1.0)
+    solver.accept(state, 1, trial_fitness, trial_fitness)
+    np.testing.assert_array_equal(first, evaluated)
+    assert state.n_archive[0] == 9 and tuple(state.mu) != (0.6, 0.7)
+    trial, cr, f = jade_reference(
+        state.population.copy(), state.fitness.copy(), state.archive[:9].copy(), *state.mu,
+        2, lower, upper, draws,
+    )  # fmt: skip
+    second = solver.propose(state, 2)
+    np.testing.assert_allclose(state.cr, cr, rtol=RTOL)
+    np.testing.assert_allclose(state.f, f, rtol=RTOL)
+    np.testing.assert_allclose(second, trial, rtol=RTOL, atol=1e-15)
+
+
 # ============================================================================ ALO
 def alo_ratio(current_iter, t_max):
     """Mirjalili 2015: I = 1 + 10^w current_iter / T, w = 2, 3, 4, 5, 6 beyond 10, 50, 75, 90
