@@ -79,6 +79,14 @@ def _mutate(union, fitness, n_archive, mu, rates, trial, order, box, s):
             trial[i, j] = v if (j == j_rand or uniform(s) <= cr_i) else x
 
 
+@njit(cache=True, inline="always")
+def _copy_row(dst, i, src, k):
+    """dst[i] = src[k] for (., n) arrays, element by element: cheaper in numba than a row-slice
+    assignment, which builds two views and a generic loop for every row (up to 3N a generation)."""
+    for j in range(dst.shape[1]):
+        dst[i, j] = src[k, j]
+
+
 @njit(cache=True)
 def _select(union, fitness, trial, t_fit, n_arch, mu, rates, c, use_a, s):
     """Greedy one-to-one selection, archive update and mu_CR / mu_F adaptation (all in place).
@@ -96,17 +104,17 @@ def _select(union, fitness, trial, t_fit, n_arch, mu, rates, c, use_a, s):
     for i in range(n_pop):
         if t_fit[i] < fitness[i]:
             if use_a:
-                union[n_pop + size] = union[i]
+                _copy_row(union, n_pop + size, union, i)
                 size += 1
             count += 1
             sum_cr += cr[i]
             sum_f += f[i]
             sum_f2 += f[i] * f[i]
-            union[i] = trial[i]
+            _copy_row(union, i, trial, i)
             fitness[i] = t_fit[i]
     while size > n_pop:
         k = below(s, size)
-        union[n_pop + k] = union[n_pop + size - 1]
+        _copy_row(union, n_pop + k, union, n_pop + size - 1)
         size -= 1
     n_arch[0] = size
     if count > 0:
@@ -212,10 +220,10 @@ class JADE(Metaheuristic):
     def accept(self, state, t, fitness, f_pose):
         """Selection of generation t, then generation t + 1's trial vectors in the same kernel
         call, with the draws a separate propose would make, in the same order. Why one call:
-        numba unboxes every array argument of a call (~65 ns each); two calls per generation
-        with 23 arrays cost ~2 us of a ~15 us generation. The new trial vectors go to the spare
-        buffer, which becomes the candidates (the loop still reads generation t's after accept).
-        JADE keeps no f_pose: members returns the search fitness only."""
+        numba unboxes every array argument on every call (tens of ns each), and one call with
+        11 arrays replaces two with 23 (benchmarks/bench.py --only fullbudget). The new trial
+        vectors go to the spare buffer, which becomes the candidates (the loop still reads
+        generation t's after accept). JADE keeps no f_pose: members returns the fitness only."""
         trial, spare = state.candidates, state.spare
         _generation(
             state.union,
