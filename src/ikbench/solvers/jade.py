@@ -43,11 +43,15 @@ def pbest_count(p: float, n_pop: int) -> int:
 
 
 @njit(cache=True)
-def _mutate(pop, fitness, archive, n_archive, mu, cr, f, trial, order, lower, upper, s):
-    """Draw CR_i, F_i into cr, f (N,) and fill trial (N, n); archive rows [0, n_archive) used.
-    order (n_best,) int64 receives the p-best pool, the n_best first of the stable order."""
-    n_pop, n_dims = pop.shape
+def _mutate(union, fitness, n_archive, mu, rates, trial, order, box, s):
+    """Draw CR_i, F_i into rates (2, N) = [CR; F] and fill trial (N, n) from union (3N, n): the
+    population in rows [0, N), the archive in rows [N, N + n_archive). order (n_best,) int64
+    receives the p-best pool, the n_best first of the stable order of fitness (N,).
+    mu = [mu_CR, mu_F]; box (2, n) = [lower; upper]."""
+    n_pop, n_dims = trial.shape
     n_best = order.shape[0]
+    cr, f = rates[0], rates[1]
+    lower, upper = box[0], box[1]
     smallest_stable(fitness, order)
     for i in range(n_pop):
         cr_i = min(max(mu[0] + 0.1 * normal(s), 0.0), 1.0)
@@ -61,14 +65,13 @@ def _mutate(pop, fitness, archive, n_archive, mu, cr, f, trial, order, lower, up
         r1 = below(s, n_pop)
         while r1 == i:
             r1 = below(s, n_pop)
-        r2 = below(s, n_pop + n_archive)
+        r2 = below(s, n_pop + n_archive)  # a row of P u A
         while r2 == i or r2 == r1:
             r2 = below(s, n_pop + n_archive)
         j_rand = below(s, n_dims)
         for j in range(n_dims):
-            x = pop[i, j]
-            x2 = pop[r2, j] if r2 < n_pop else archive[r2 - n_pop, j]
-            v = x + f_i * (pop[pb, j] - x) + f_i * (pop[r1, j] - x2)
+            x = union[i, j]
+            v = x + f_i * (union[pb, j] - x) + f_i * (union[r1, j] - union[r2, j])
             if v < lower[j]:
                 v = 0.5 * (lower[j] + x)
             elif v > upper[j]:
@@ -76,13 +79,23 @@ def _mutate(pop, fitness, archive, n_archive, mu, cr, f, trial, order, lower, up
             trial[i, j] = v if (j == j_rand or uniform(s) <= cr_i) else x
 
 
+@njit(cache=True, inline="always")
+def _copy_row(dst, i, src, k):
+    """dst[i] = src[k] for (., n) arrays, element by element: cheaper in numba than a row-slice
+    assignment, which builds two views and a generic loop for every row (up to 3N a generation)."""
+    for j in range(dst.shape[1]):
+        dst[i, j] = src[k, j]
+
+
 @njit(cache=True)
-def _select(pop, fitness, f_pose, trial, t_fit, t_pose, archive, n_arch, mu, cr, f, c, use_a, s):
+def _select(union, fitness, trial, t_fit, n_arch, mu, rates, c, use_a, s):
     """Greedy one-to-one selection, archive update and mu_CR / mu_F adaptation (all in place).
 
-    archive (2N, n) with n_arch[0] live rows, kept <= N. mu = [mu_CR, mu_F].
+    union (3N, n): the population in rows [0, N), the archive in rows [N, N + n_arch[0]), kept
+    <= N rows. trial (N, n) with fitness t_fit (N,). mu = [mu_CR, mu_F]; rates (2, N) = [CR; F].
     """
-    n_pop = pop.shape[0]
+    n_pop = fitness.shape[0]
+    cr, f = rates[0], rates[1]
     count = 0
     sum_cr = 0.0
     sum_f = 0.0
@@ -91,18 +104,17 @@ def _select(pop, fitness, f_pose, trial, t_fit, t_pose, archive, n_arch, mu, cr,
     for i in range(n_pop):
         if t_fit[i] < fitness[i]:
             if use_a:
-                archive[size] = pop[i]
+                _copy_row(union, n_pop + size, union, i)
                 size += 1
             count += 1
             sum_cr += cr[i]
             sum_f += f[i]
             sum_f2 += f[i] * f[i]
-            pop[i] = trial[i]
+            _copy_row(union, i, trial, i)
             fitness[i] = t_fit[i]
-            f_pose[i] = t_pose[i]
     while size > n_pop:
         k = below(s, size)
-        archive[k] = archive[size - 1]
+        _copy_row(union, n_pop + k, union, n_pop + size - 1)
         size -= 1
     n_arch[0] = size
     if count > 0:
@@ -110,19 +122,30 @@ def _select(pop, fitness, f_pose, trial, t_fit, t_pose, archive, n_arch, mu, cr,
         mu[1] = (1.0 - c) * mu[1] + c * sum_f2 / sum_f
 
 
+@njit(cache=True)
+def _generation(union, fitness, trial, t_fit, n_arch, mu, rates, c, use_a, spare, order, box, s):
+    """_select of the evaluated trial (N, n) with fitness t_fit (N,), then _mutate: the next
+    generation's CR, F and trial vectors into rates and spare (N, n). One kernel call per
+    generation (JADE.accept says why)."""
+    _select(union, fitness, trial, t_fit, n_arch, mu, rates, c, use_a, s)
+    _mutate(union, fitness, n_arch[0], mu, rates, spare, order, box, s)
+
+
 @dataclass
 class _State:
-    candidates: np.ndarray  # trial vectors (N, n)
-    population: np.ndarray
+    candidates: np.ndarray  # the trial vectors (N, n) proposed (being evaluated)
+    spare: np.ndarray  # (N, n): where accept draws the next generation's trial vectors
+    drawn: bool  # candidates already hold the next generation's trial vectors (accept drew them)
+    union: np.ndarray  # (3N, n): population rows [0, N), archive rows [N, N + n_archive)
+    population: np.ndarray  # union[:N], a view
+    archive: np.ndarray  # union[N:] (2N, n), a view
     fitness: np.ndarray
-    f_pose: np.ndarray
-    archive: np.ndarray  # (2N, n)
     n_archive: np.ndarray  # int64 (1,)
     mu: np.ndarray  # [mu_CR, mu_F]
-    cr: np.ndarray
-    f: np.ndarray
-    lower: np.ndarray
-    upper: np.ndarray
+    rates: np.ndarray  # (2, N): CR_i, F_i of the generation
+    cr: np.ndarray  # rates[0], a view
+    f: np.ndarray  # rates[1], a view
+    box: np.ndarray  # (2, n): lower, upper
     stream: np.ndarray
     order: np.ndarray  # (n_best,) int64: the p-best pool (_mutate's scratch)
     c: float
@@ -154,18 +177,23 @@ class JADE(Metaheuristic):
 
     def start(self, hp, budget, lower, upper, population, fitness, f_pose, stream):
         n_pop, n_dims = population.shape
+        union = np.empty((3 * n_pop, n_dims))
+        union[:n_pop] = population
+        rates = np.empty((2, n_pop))
         return _State(
             candidates=np.empty_like(population),
-            population=population,
+            spare=np.empty_like(population),
+            drawn=False,
+            union=union,
+            population=union[:n_pop],
+            archive=union[n_pop:],
             fitness=fitness.copy(),
-            f_pose=f_pose.copy(),
-            archive=np.empty((2 * n_pop, n_dims)),
             n_archive=np.zeros(1, dtype=np.int64),
             mu=np.array([hp["mu_CR0"], hp["mu_F0"]]),
-            cr=np.empty(n_pop),
-            f=np.empty(n_pop),
-            lower=lower,
-            upper=upper,
+            rates=rates,
+            cr=rates[0],
+            f=rates[1],
+            box=np.stack([lower, upper]),
             stream=stream,
             order=np.empty(pbest_count(hp["p"], n_pop), dtype=np.int64),
             c=hp["c"],
@@ -173,39 +201,46 @@ class JADE(Metaheuristic):
         )
 
     def propose(self, state, t):
-        _mutate(
-            state.population,
-            state.fitness,
-            state.archive,
-            state.n_archive[0],
-            state.mu,
-            state.cr,
-            state.f,
-            state.candidates,
-            state.order,
-            state.lower,
-            state.upper,
-            state.stream,
-        )
+        """Generation t's trial vectors: drawn here for the first, by accept for the others."""
+        if not state.drawn:
+            _mutate(
+                state.union,
+                state.fitness,
+                state.n_archive[0],
+                state.mu,
+                state.rates,
+                state.candidates,
+                state.order,
+                state.box,
+                state.stream,
+            )
+        state.drawn = False
         return state.candidates
 
     def accept(self, state, t, fitness, f_pose):
-        _select(
-            state.population,
+        """Selection of generation t, then generation t + 1's trial vectors in the same kernel
+        call, with the draws a separate propose would make, in the same order. Why one call:
+        numba unboxes every array argument on every call (tens of ns each), and one call with
+        11 arrays replaces two with 23 (benchmarks/bench.py --only fullbudget). The new trial
+        vectors go to the spare buffer, which becomes the candidates (the loop still reads
+        generation t's after accept). JADE keeps no f_pose: members returns the fitness only."""
+        trial, spare = state.candidates, state.spare
+        _generation(
+            state.union,
             state.fitness,
-            state.f_pose,
-            state.candidates,
+            trial,
             fitness,
-            f_pose,
-            state.archive,
             state.n_archive,
             state.mu,
-            state.cr,
-            state.f,
+            state.rates,
             state.c,
             state.use_archive,
+            spare,
+            state.order,
+            state.box,
             state.stream,
         )
+        state.candidates, state.spare, state.drawn = spare, trial, True
 
     def members(self, state):
         return state.population, state.fitness
