@@ -115,20 +115,6 @@ def point_result(
     )
 
 
-def curve_buffers(capacity: int) -> tuple[np.ndarray, np.ndarray]:
-    """Empty curve buffers of a compiled run for ``capacity`` attempts: (best fitness and
-    f_pose (2, capacity), evaluations (capacity,) int64)."""
-    return np.empty((2, capacity)), np.empty(capacity, dtype=np.int64)
-
-
-def grown(curves: np.ndarray, evaluations: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`curve_buffers` of twice the capacity holding the given buffers' entries."""
-    bigger, more = curve_buffers(2 * evaluations.shape[0])
-    bigger[:, : curves.shape[1]] = curves
-    more[: evaluations.shape[0]] = evaluations
-    return bigger, more
-
-
 @njit(cache=True)
 def _axis_errors(q, codes, axes, origins, tip, T_d, T, J):
     """Largest per-axis position (m) and rotation-vector (rad) error of FK(q) against T_d

@@ -324,6 +324,20 @@ def restart_attempt(
     return run, ended
 
 
+def _curve_buffers(capacity: int) -> tuple[np.ndarray, np.ndarray]:
+    """Empty curve buffers of a compiled LSQ-LM-jit run for ``capacity`` attempts: (best fitness and
+    f_pose (2, capacity), evaluations (capacity,) int64)."""
+    return np.empty((2, capacity)), np.empty(capacity, dtype=np.int64)
+
+
+def _grown(curves: np.ndarray, evaluations: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_curve_buffers` of twice the capacity holding the given buffers' entries."""
+    bigger, more = _curve_buffers(2 * evaluations.shape[0])
+    bigger[:, : curves.shape[1]] = curves
+    more[: evaluations.shape[0]] = evaluations
+    return bigger, more
+
+
 def _target_args(robot, target) -> tuple:
     """The kernels' arguments after q: the chain arrays (chain_kernels.chain_arrays) of
     ``robot``, then the target's position p_d (3,) m and row-major rotation R_d (9,)."""
@@ -504,7 +518,7 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
         )[None]  # fmt: skip
         n, attempts = problem.n_dims, settings[-1]
         best_q, state = np.empty(n), np.empty(10)
-        curves, evaluations_curve = _restarts.curve_buffers(min(attempts, _CURVE_CAPACITY))
+        curves, evaluations_curve = _curve_buffers(min(attempts, _CURVE_CAPACITY))
         args = (*problem.run_args, *settings)
         limit = None if budget is None else budget.time_limit
         started = time.perf_counter_ns()  # CLOCK_MONOTONIC, the kernel's clock
@@ -515,7 +529,7 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
         k = 1
         while run == 0:
             if k == curves.shape[1]:
-                curves, evaluations_curve = _restarts.grown(curves, evaluations_curve)
+                curves, evaluations_curve = _grown(curves, evaluations_curve)
             starts = initial_population(rng, 1, problem.lower, problem.upper)
             run, ended = restart_attempt(starts, *args, deadline, k, False, 1,
                                          kernels.workspace_size(n), best_q, state, curves,
@@ -547,7 +561,7 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
         n = 2
         tiny, lower, upper = _tiny_args(n), -np.ones(n), np.ones(n)
         compiled_lm(np.zeros(n), *tiny, 1e-10, 3, lower, upper, LIMIT_WEIGHT, STALL_STEPS)
-        curves, evaluations_curve = _restarts.curve_buffers(1)
+        curves, evaluations_curve = _curve_buffers(1)
         restart_attempt(np.zeros((1, n)), lower, upper, *tiny, 1, 1000.0, 1e-4, 0, 0.25, False,
                         1e-10, 3, LIMIT_WEIGHT, STALL_STEPS, 1e-5, 1, _NEVER, 0, True, 30,
                         kernels.workspace_size(n), np.empty(n), np.empty(10), curves,
