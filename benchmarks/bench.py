@@ -623,17 +623,18 @@ def bench_league(ctx: Context) -> list[Row]:
 CALL_FLOOR_ROUNDS = 5
 
 
-def _answered_solver(result):
-    """A Solver whose solve returns ``result`` at once: what any solve call costs before a
-    solver does anything (the timed wrapper, the call and its arguments)."""
+def _answered_solver():
+    """A Solver whose solve returns its ``answer`` attribute at once: what any solve call costs
+    before a solver does anything (the timed wrapper, the call and its arguments)."""
     from ikbench.solvers.base import Solver
 
     class Answered(Solver):
         name = "answered"
+        answer = None
 
         def solve(self, problem, hyperparameters=None, budget=None, rng=None, *,
                   initial_points=None):  # fmt: skip
-            return result
+            return self.answer
 
     return Answered()
 
@@ -662,7 +663,7 @@ def bench_call_floor(ctx: Context) -> list[Row]:
     start = (0.5 * (ctx.robot.lower + ctx.robot.upper))[None]
     seed = int(ctx.config["protocol"]["master_seed"])
     samples = {key: [] for key in ("call", "search", "report", "record", "bare")}
-    clock = time.perf_counter
+    clock, bare = time.perf_counter, _answered_solver()
     for _ in range(CALL_FLOOR_ROUNDS):
         for name, problem in zip(names, problems, strict=True):
             rng = seeding.run_generator(seed, f"league:{name}", 0)
@@ -682,7 +683,7 @@ def bench_call_floor(ctx: Context) -> list[Row]:
                          stop_reason=result.stop_reason, search_s=result.search_s,
                          solver=result.solver, info=result.info)  # fmt: skip
             samples["record"].append(clock() - began)
-            bare = _answered_solver(result)
+            bare.answer = result
             began = clock()
             bare.solve(problem, hp, budget, rng, initial_points=start)
             samples["bare"].append(clock() - began)
