@@ -220,12 +220,8 @@ def _solve_query(
     n = q_start.shape[0]
     state = np.empty(4, dtype=np.uint64)
     seed_stream(seed, index, state)
-    q, T, J, T_d = np.empty(n), np.empty((4, 4)), np.empty((6, n)), np.zeros((4, 4))
-    for i in range(3):
-        T_d[i, 3] = p_target[i]
-        for j in range(3):
-            T_d[i, j] = R_target[3 * i + j]
-    T_d[3, 3] = 1.0
+    q, T, J = np.empty(n), np.empty((4, 4)), np.empty((6, n))
+    T_d = _restarts.target_frame(p_target, R_target)
     best, best_position, best_orientation = np.inf, np.inf, np.inf
     evaluations, attempts = 0, 0
     q_best[:] = q_start

@@ -47,6 +47,7 @@ __all__ = [
     "SEEDS",
     "RESTART_DEFAULTS",
     "into_limits",
+    "target_frame",
     "start_point",
     "point_result",
     "checked",
@@ -113,6 +114,19 @@ def point_result(
         solver=name,
         info=info,
     )
+
+
+@njit(cache=True)
+def target_frame(p_target, R_target):
+    """The target as a homogeneous transform T_d (4, 4) from its position p_target (3,) m and
+    row-major rotation R_target (9,): what :func:`_axis_errors` compares against."""
+    T_d = np.zeros((4, 4))
+    for i in range(3):
+        T_d[i, 3] = p_target[i]
+        for j in range(3):
+            T_d[i, j] = R_target[3 * i + j]
+    T_d[3, 3] = 1.0
+    return T_d
 
 
 @njit(cache=True)

@@ -286,12 +286,7 @@ def restart_attempt(
                                       length_scale, fitness, f_pose, work)  # fmt: skip
     if root_form:  # as PoseProblem.evaluate: the matrix residual f_pose^2 swapped for f_pose
         fitness[0] += f_pose[0] - f_pose[0] * f_pose[0]
-    T_d, T, J = np.zeros((4, 4)), np.empty((4, 4)), np.empty((6, n))
-    for i in range(3):
-        T_d[i, 3] = p_target[i]
-        for j in range(3):
-            T_d[i, j] = R_target[3 * i + j]
-    T_d[3, 3] = 1.0
+    T_d, T, J = _restarts.target_frame(p_target, R_target), np.empty((4, 4)), np.empty((6, n))
     position, orientation = _restarts._axis_errors(q, codes, axes, origins, tip, T_d, T, J)
     error = max(position, orientation)
     best[3] += used + 1  # the LM's FK + Jacobian calls and the problem's evaluation
