@@ -217,6 +217,7 @@ def test_html_and_latex_fragments(tables_dir):
         assert all(rule in tex for rule in (r"\toprule", r"\midrule", r"\bottomrule"))
         assert f"\\label{{table-{number}}}" in tex
         assert not any(ord(ch) > 127 for ch in tex), stem  # pdflatex-safe
+        assert "?" not in tex, stem  # no symbol folded away (10⁻³⁰⁰ once set as 10?300)
 
 
 def test_missing_solver_two_runs_and_zero_variance_render(tmp_path, config):
@@ -399,6 +400,9 @@ def test_exponent_aligned_column_in_html_and_latex():
     assert "<td>1.0</td>" in html  # a column without powers of ten has no slot
     assert f"0.25\\makebox[{1.8 + 3 * 0.42:.2f}em][l]{{}}" in to_latex(table)  # '−16'
     assert latex_escape("f_pose ≤ 1 & 50%") == r"f\_pose $\le$ 1 \& 50\%"
+    assert (
+        latex_escape("p < 10⁻³⁰⁰, χ² 2·10³") == r"p $<$ 10$^{-300}$, $\chi$$^{2}$ 2$\cdot$10$^{3}$"
+    )
 
 
 def test_interval_and_wrapped_columns_render_exactly():

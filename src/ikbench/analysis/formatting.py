@@ -25,6 +25,7 @@ accepted as n<k+1>. A missing value (None, NaN, empty) is an em dash.
 from __future__ import annotations
 
 import math
+import re
 import unicodedata
 from collections.abc import Iterable, Sequence
 from html import escape as html_escape
@@ -47,6 +48,8 @@ SCIENTIFIC_DIGITS = 3  # at most this many significant digits in scientific nota
 EXP_EM = {"latex": (1.8, 0.42), "html": (2.2, 0.5)}
 TARGETS = ("text", "html", "latex", "mpl")
 _TO_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+FROM_SUPERSCRIPT = str.maketrans("⁻⁰¹²³⁴⁵⁶⁷⁸⁹", "-0123456789")
+SUPERSCRIPT_RUN = re.compile("([⁻⁰¹²³⁴⁵⁶⁷⁸⁹]+)")  # one group: re.split keeps the runs
 
 _LATEX_SPECIAL = {
     "\\": r"\textbackslash{}", "&": r"\&", "%": r"\%", "$": r"\$", "#": r"\#", "_": r"\_",
@@ -61,9 +64,15 @@ _LATEX_SPECIAL = {
 
 
 def latex_escape(text: str) -> str:
-    """Escape LaTeX specials and map the few non-ASCII symbols the report uses to LaTeX; any
-    other non-ASCII character is folded to ASCII (pdflatex without extra fonts cannot set it)."""
-    return "".join(_LATEX_SPECIAL.get(ch, ch if ord(ch) < 128 else _fold(ch)) for ch in str(text))
+    """Escape LaTeX specials and map the few non-ASCII symbols the report uses to LaTeX; a run
+    of Unicode superscripts (10⁻³⁰⁰) becomes one math superscript (10$^{-300}$); any other
+    non-ASCII character is folded to ASCII (pdflatex without extra fonts cannot set it)."""
+    pieces = SUPERSCRIPT_RUN.split(str(text))  # plain, run, plain, ..., plain
+    for i, piece in enumerate(pieces):
+        pieces[i] = (f"$^{{{piece.translate(FROM_SUPERSCRIPT)}}}$" if i % 2 else
+                     "".join(_LATEX_SPECIAL.get(ch, ch if ord(ch) < 128 else _fold(ch))
+                             for ch in piece))  # fmt: skip
+    return "".join(pieces)
 
 
 def _fold(ch: str) -> str:

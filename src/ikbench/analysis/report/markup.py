@@ -14,12 +14,10 @@ import re
 import unicodedata
 from html import escape
 
-from ikbench.analysis.formatting import latex_escape
+from ikbench.analysis.formatting import FROM_SUPERSCRIPT, SUPERSCRIPT_RUN, latex_escape
 
-__all__ = ["to_html", "to_latex", "blocks", "SUPERSCRIPTS"]
+__all__ = ["to_html", "to_latex", "blocks"]
 
-SUPERSCRIPTS = str.maketrans("⁻⁰¹²³⁴⁵⁶⁷⁸⁹", "-0123456789")
-_SUP_RUN = re.compile("[⁻⁰¹²³⁴⁵⁶⁷⁸⁹]+")
 _LINK = re.compile(r"\[([^\]]+)\]\(#([A-Za-z0-9_-]+)\)")
 
 
@@ -92,8 +90,8 @@ def _html_inline(text: str) -> str:
 
 def _html_plain(text: str) -> str:
     escaped = escape(text)
-    return _SUP_RUN.sub(
-        lambda m: f"<sup>{m.group(0).translate(SUPERSCRIPTS).replace('-', '−')}</sup>", escaped
+    return SUPERSCRIPT_RUN.sub(
+        lambda m: f"<sup>{m.group(0).translate(FROM_SUPERSCRIPT).replace('-', '−')}</sup>", escaped
     )
 
 
@@ -141,17 +139,7 @@ def _latex_table(rows: list[list[str]]) -> str:
 
 
 def _latex_inline(text: str) -> str:
-    return _with_links(text, _latex_plain, lambda label, anchor: f"\\hyperref[{anchor}]{{{label}}}")
-
-
-def _latex_plain(text: str) -> str:
-    pieces, last = [], 0
-    for match in _SUP_RUN.finditer(text):
-        pieces.append(latex_escape(text[last : match.start()]))
-        pieces.append(f"$^{{{match.group(0).translate(SUPERSCRIPTS)}}}$")
-        last = match.end()
-    pieces.append(latex_escape(text[last:]))
-    return "".join(pieces)
+    return _with_links(text, latex_escape, lambda label, anchor: f"\\hyperref[{anchor}]{{{label}}}")
 
 
 def _ascii(text: str) -> str:
