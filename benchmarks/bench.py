@@ -621,6 +621,20 @@ def bench_league(ctx: Context) -> list[Row]:
 
 # ----------------------------------------------------------------------------- call floor
 CALL_FLOOR_ROUNDS = 5
+REPORT_REPEATS = 20  # frame_measures runs per timing, inside one compiled loop
+
+
+def _repeated(kernel):
+    """A compiled ``loop(repeats, *args)`` running ``kernel(*args)`` that many times: a kernel's
+    own time as a compiled caller pays it, without numba's per-call dispatch from Python."""
+    from numba import njit
+
+    @njit
+    def loop(repeats, *args):
+        for _ in range(repeats):
+            kernel(*args)
+
+    return loop
 
 
 def _answered_solver():
@@ -643,12 +657,14 @@ def _answered_solver():
 def bench_call_floor(ctx: Context) -> list[Row]:
     """Where an LSQ-LM-jit call on the league protocol goes beyond its search: on the league's
     first random queries (nominal start, the league's epsilon and time limit), per query and
-    round, the call (``time_s``), its search (``search_s``), the answer's report alone
-    (``measure_kernels.pose_measures``: FK, J, the errors and sigma_min's Jacobi SVD; the call
-    reuses the last check's FK and J), one SolverResult record, and a bare call (a Solver
-    returning a finished result: the floor of any solve call); medians over queries and
-    rounds, one process."""
-    from ikbench.kinematics import measure_kernels
+    round, the call (``time_s``), its search (``search_s``), the answer's report as the call
+    computes it (``measure_kernels.frame_measures`` from the last check's FK and J: the errors
+    and sigma_min's Jacobi SVD; inside the compiled attempt, so timed in a compiled loop
+    without Python's dispatch), one SolverResult record, and a bare call (a Solver returning
+    a finished result: the floor of any solve call); medians over queries and rounds, one
+    process. The floor row adds the last three: what a call that returns the answer with its
+    measures costs beyond its search at least, and its share of search + floor."""
+    from ikbench.kinematics import chain_kernels, measure_kernels
     from ikbench.runs import seeding
     from ikbench.runs.warmup import warm_up_all
     from ikbench.solvers import Budget, get_solver
@@ -664,6 +680,7 @@ def bench_call_floor(ctx: Context) -> list[Row]:
     seed = int(ctx.config["protocol"]["master_seed"])
     samples = {key: [] for key in ("call", "search", "report", "record", "bare")}
     clock, bare = time.perf_counter, _answered_solver()
+    report = _repeated(measure_kernels.frame_measures)
     for _ in range(CALL_FLOOR_ROUNDS):
         for name, problem in zip(names, problems, strict=True):
             rng = seeding.run_generator(seed, f"league:{name}", 0)
@@ -671,10 +688,12 @@ def bench_call_floor(ctx: Context) -> list[Row]:
             samples["call"].append(result.time_s)
             samples["search"].append(result.search_s)
             q, out = result.q, np.empty(6)
-            args = (*problem.kernel_args, *problem.kernel_params, False, out)
+            T, J = np.empty((4, 4)), np.empty((6, q.shape[0]))
+            chain_kernels.fk_jacobian(q, *problem.kernel_args[:4], T, J)
+            args = (T, J, *problem.kernel_args[4:], *problem.kernel_params, False, out)
             began = clock()
-            measure_kernels.pose_measures(q, *args)
-            samples["report"].append(clock() - began)
+            report(REPORT_REPEATS, *args)
+            samples["report"].append((clock() - began) / REPORT_REPEATS)
             began = clock()
             SolverResult(q=q, fitness=result.fitness, f_pose=result.f_pose,
                          measures=result.measures, best_fitness=result.best_fitness,
@@ -688,19 +707,21 @@ def bench_call_floor(ctx: Context) -> list[Row]:
             bare.solve(problem, hp, budget, rng, initial_points=start)
             samples["bare"].append(clock() - began)
     med = {key: 1e6 * statistics.median(values) for key, values in samples.items()}
+    med["floor"] = med["report"] + med["record"] + med["bare"]
     count = len(samples["call"])
     overhead = med["call"] - med["search"]
-    share = 100 * overhead / med["call"]
+    share, least = 100 * overhead / med["call"], 100 * med["floor"] / (med["search"] + med["floor"])
     notes = {
         "call": f"overhead (call - search) {overhead:.1f} us = {share:.0f} %",
         "search": "search_s: the attempts, draws and checks",
-        "report": "the answer's measures alone (sigma_min's SVD)",
+        "report": "the answer's measures from the check's FK and J (sigma_min's SVD)",
         "record": "one SolverResult",
         "bare": "a solve that returns at once: the floor of a call",
+        "floor": f"report + record + bare call = {least:.0f} % of search + floor",
     }  # fmt: skip
     labels = {"call": "LSQ-LM-jit call (time_s)", "search": "LSQ-LM-jit search (search_s)",
-              "report": "answer's report (pose_measures)", "record": "SolverResult record",
-              "bare": "bare solve call"}  # fmt: skip
+              "report": "answer's report (frame_measures)", "record": "SolverResult record",
+              "bare": "bare solve call", "floor": "least overhead of a call"}  # fmt: skip
     return [Row("call_floor", labels[key], med[key], "query", count, notes[key]) for key in med]
 
 
