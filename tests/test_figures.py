@@ -197,3 +197,21 @@ def test_decade_axis_spans_whole_decades_and_labels_only_them():
     assert [t.text for t in drawn_texts(fig)] == [f"$\\mathdefault{{10^{{{e}}}}}$"
                                                   for e in range(-16, 1, 4)]  # fmt: skip
     plt.close(fig)
+
+
+def test_a_histogram_row_has_one_kind_of_x_axis():
+    """Figure 3's rule, one per solver row: log x in every panel when f_pose is positive in every
+    pose and spans more than three decades in one (A: only in "home", so "far" is log too); B
+    spans no decades: linear; C spans them in "home" but has a zero in "far": linear."""
+    from ikbench.analysis.figures.distributions import histograms, log_x_solvers
+
+    values = {("A", "home"): [1e-16, 1e-9, 0.3], ("A", "far"): [0.1, 0.2, 0.4],
+              ("B", "home"): [0.1, 0.2, 0.3], ("B", "far"): [0.2, 0.3, 0.5],
+              ("C", "home"): [1e-16, 1e-9, 0.3], ("C", "far"): [0.0, 0.2, 0.4]}  # fmt: skip
+    runs = pd.DataFrame([{"solver": s, "pose": p, "f_pose": v}
+                         for (s, p), vs in values.items() for v in vs])  # fmt: skip
+    assert log_x_solvers(runs, ["A", "B", "C"], ["home", "far"]) == {"A"}
+    fig = histograms(runs, ["A", "B", "C"], ["home", "far"])
+    scales = [[ax.get_xscale() for ax in fig.axes[2 * i : 2 * i + 2]] for i in range(3)]
+    assert scales == [["log", "log"], ["linear", "linear"], ["linear", "linear"]]
+    plt.close(fig)

@@ -36,7 +36,9 @@ class FigureSpec:
 
 CATALOG = [
     FigureSpec("fig-03-histograms", "3", "Histograms of f_pose per solver (rows) and pose "
-               "(columns)."),
+               "(columns). A solver's row has log x axes in all its panels when its f_pose is "
+               "positive in every pose and spans more than three decades in at least one; the "
+               "other rows are linear."),
     FigureSpec("fig-04-qq", "4", "Normal Q-Q plots of f_pose per solver and pose."),
     FigureSpec("fig-05-arm-lm", "5", "The arm at the Levenberg-Marquardt solution of each pose "
                "(kinematic render; dashed triad: target frame)."),

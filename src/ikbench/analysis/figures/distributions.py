@@ -9,7 +9,7 @@ from scipy import stats
 from ikbench.analysis.figures.style import empty_panel, plt, print_size, solver_color
 from ikbench.analysis.paper import pose_label
 
-__all__ = ["histograms", "qq_plots", "box_plots", "box_stats", "spans_decades"]
+__all__ = ["histograms", "qq_plots", "box_plots", "box_stats", "spans_decades", "log_x_solvers"]
 
 
 def _values(runs: pd.DataFrame, pose: str, solver: str, metric: str = "f_pose") -> np.ndarray:
@@ -58,13 +58,26 @@ def spans_decades(values: np.ndarray, decades: float = 3.0) -> bool:
     return bool(values.size and values.min() > 0 and values.max() / values.min() > 10**decades)
 
 
-def _histogram(ax, values: np.ndarray, solver: str) -> None:
+def log_x_solvers(runs: pd.DataFrame, solvers: list[str], poses: list[str]) -> set[str]:
+    """The solvers whose histogram row (Figure 3) has log x axes in every panel: f_pose positive
+    in every pose and spanning more than three decades (:func:`spans_decades`) in at least one.
+    One rule per row, so a solver's panels share their kind of axis and compare."""
+    out = set()
+    for solver in solvers:
+        values = [v for pose in poses if (v := _values(runs, pose, solver)).size]
+        if values and all(v.min() > 0 for v in values) and any(map(spans_decades, values)):
+            out.add(solver)
+    return out
+
+
+def _histogram(ax, values: np.ndarray, solver: str, log_x: bool) -> None:
     n_bins = int(np.clip(np.sqrt(values.size), 5, 40))
-    if spans_decades(values):
-        bins = np.geomspace(values.min(), values.max(), n_bins + 1)
+    bins = n_bins
+    if log_x:
+        low, high = values.min(), values.max()
+        low, high = (low, high) if high > low else (low / 2, high * 2)
+        bins = np.geomspace(low, high, n_bins + 1)
         ax.set_xscale("log")
-    else:
-        bins = n_bins
     ax.hist(values, bins=bins, color=solver_color(solver), alpha=0.85)
 
 
@@ -78,8 +91,14 @@ def _qq(ax, values: np.ndarray, solver: str) -> str | None:
 
 
 def histograms(runs: pd.DataFrame, solvers: list[str], poses: list[str]):
-    """Figure 3: one histogram of f_pose per (solver, pose)."""
-    return _panel_grid(runs, solvers, poses, _histogram, "count", "f_pose")
+    """Figure 3: one histogram of f_pose per (solver, pose); log x axes on the rows of
+    :func:`log_x_solvers`."""
+    log_x = log_x_solvers(runs, solvers, poses)
+
+    def draw(ax, values, solver):
+        _histogram(ax, values, solver, solver in log_x)
+
+    return _panel_grid(runs, solvers, poses, draw, "count", "f_pose")
 
 
 def qq_plots(runs: pd.DataFrame, solvers: list[str], poses: list[str]):
