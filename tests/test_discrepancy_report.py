@@ -182,6 +182,26 @@ def test_band_figure_prints_at_the_column_width_with_readable_fonts(stage):
     plt.close(fig)
 
 
+def test_band_figure_rows_name_their_pose_and_quantity(stage):
+    """The y axis of each row's first panel says what it shows: the pose and f_pose."""
+    import matplotlib.pyplot as plt
+
+    from ikbench.analysis.discrepancy.figure import band_figure
+    from ikbench.analysis.discrepancy.verdict_tables import paper_frame
+
+    bands = pd.read_csv(stage["out"] / "bands.csv")
+    cells = pd.read_csv(stage["out"] / "heldout_cells.csv")
+    fig = band_figure(bands, cells[cells["family"] == "per_solver"],
+                      paper_frame(sorted(bands["pose"].unique())))  # fmt: skip
+    n_solvers = bands["solver"].nunique()
+    labels = [ax.get_ylabel() for ax in fig.axes[::n_solvers]]
+    expected = {"home": "Home", "industrial_painting": "Industrial painting",
+                "near_singular": "Near-singularity"}  # fmt: skip
+    order = [p for p in expected if p in set(bands["pose"])]
+    assert labels == [f"{expected[p]}\nf_pose" for p in order]
+    plt.close(fig)
+
+
 def test_a_sweep_with_no_supported_setting_is_rejected_over_its_range():
     from ikbench.analysis.report.discrepancy import _sweeps
 

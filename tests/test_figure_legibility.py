@@ -8,7 +8,7 @@ import pytest
 
 from figure_catalog import REPO, every_figure
 from ikbench.analysis.figures.catalog import figure_stems
-from ikbench.analysis.figures.legibility import drawn_texts, problems
+from ikbench.analysis.figures.legibility import drawn_texts, overlong_axis_labels, problems
 from ikbench.analysis.figures.style import plt
 
 
@@ -17,7 +17,9 @@ def found(tmp_path_factory) -> dict[str, list[str]]:
     """{figure name: its problems as sentences} of every figure made for config/config.yaml."""
     out = {}
     for name, fig in every_figure(REPO / "config" / "config.yaml", tmp_path_factory.mktemp("f")):
-        out[name] = [str(p) for p in problems(fig)]
+        out[name] = [str(p) for p in problems(fig)] + [
+            f"{label} is longer than its panel" for label in overlong_axis_labels(fig)
+        ]
         plt.close(fig)
     return out
 
@@ -32,6 +34,19 @@ def test_every_figure_is_checked(found):
 def test_no_text_overlaps_another_or_the_figure_edge(found):
     bad = {name: problems[:5] for name, problems in found.items() if problems}
     assert not bad, "\n".join(f"{name}: {'; '.join(p)}" for name, p in bad.items())
+
+
+def test_an_axis_label_longer_than_its_panel_is_named():
+    """A 0.8-inch-high panel (57.6 pt) with a 9-pt y label 71 pt long: named; on two lines
+    (36 pt) it fits. The x label of the 2.4-inch-wide panel fits."""
+    fig = _figure(4.0, 2.0)
+    ax = fig.add_axes((0.3, 0.3, 0.6, 0.4))
+    ax.set_ylabel("fraction of runs", fontsize=9)
+    ax.set_xlabel("evaluations", fontsize=9)
+    assert overlong_axis_labels(fig) == ["'fraction of runs' (axes 0)"]
+    ax.set_ylabel("fraction\nof runs", fontsize=9)
+    assert overlong_axis_labels(fig) == []
+    plt.close(fig)
 
 
 def _figure(width=4.0, height=3.0):

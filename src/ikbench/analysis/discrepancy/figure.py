@@ -54,8 +54,8 @@ def band_figure(bands: pd.DataFrame, fitted: pd.DataFrame, paper: pd.DataFrame):
             if i == 0:
                 ax.set_title(solver)
             if j == 0:
-                ax.set_ylabel(pose_label(pose).replace(" configuration", ""),
-                              fontsize=MIN_FONT_PT)  # fmt: skip
+                pose_name = pose_label(pose).replace(" configuration", "")
+                ax.set_ylabel(f"{pose_name}\nf_pose", fontsize=MIN_FONT_PT)
             ax.grid(True, which="major", lw=0.3, alpha=0.5)
     axes[-1][len(solvers) // 2].set_xlabel("evaluations", fontsize=MIN_FONT_PT)
     handles, labels = axes[0][0].get_legend_handles_labels()

@@ -91,8 +91,8 @@ def convergence_curves(curves: pd.DataFrame, solvers: list[str], poses: list[str
             if i == 1:
                 ax.set_xscale("log")
         axes[0, j].set_title(pose_label(pose), fontsize=9)
-    axes[0, 0].set_ylabel("best-so-far f_pose")
-    axes[1, 0].set_ylabel("best-so-far f_pose")
+    for ax in axes[:, 0]:
+        ax.set_ylabel("best-so-far\nf_pose")  # on one line it is taller than the panel
     handles, labels = axes[0, 0].get_legend_handles_labels()
     if handles:
         fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8)
@@ -154,9 +154,9 @@ def ecdf_figure(curves: pd.DataFrame, solvers: list[str], poses: list[str], targ
             else "all targets pooled"
         )
         axes[i, 0].text(0.03, 0.93, label, transform=axes[i, 0].transAxes, va="top", fontsize=8)
-        axes[i, 0].set_ylabel("fraction of runs")
+    fig.supylabel("fraction of runs")  # one label: per row it is taller than the row
     handles, labels = axes[-1, 0].get_legend_handles_labels()
     if handles:
         fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8)
-    fig.tight_layout(rect=(0, 0.04, 1, 1))
+    fig.tight_layout(rect=(0.02, 0.04, 1, 1))
     return fig

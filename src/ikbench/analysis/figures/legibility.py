@@ -8,6 +8,8 @@ figure's lower-left corner, as the reader sees it: a rotated text is the rotated
 larger axis-aligned box around it. :func:`problems` lists each pair of texts printed over each
 other (the rectangles intersect by more than ``tolerance_pt``; matplotlib's
 ``Path.intersects_path`` tests the shrunk rectangles) and each text the figure edge cuts.
+:func:`overlong_axis_labels` lists the axis labels longer than the side of the panel they name
+(a label that runs past its panel reads as its neighbour's).
 
 Hand-written only in collecting the texts: matplotlib draws tick labels of ticks outside the
 view, invisible artists and empty strings nowhere, and only the draw knows which it drew, so
@@ -26,7 +28,14 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.path import Path
 from matplotlib.text import Text
 
-__all__ = ["DrawnText", "Problem", "drawn_texts", "problems", "TOLERANCE_PT"]
+__all__ = [
+    "DrawnText",
+    "Problem",
+    "drawn_texts",
+    "problems",
+    "overlong_axis_labels",
+    "TOLERANCE_PT",
+]
 
 TOLERANCE_PT = 0.5  # boxes may touch or overlap by less than this (glyph boxes carry padding)
 
@@ -157,4 +166,23 @@ def problems(fig, tolerance_pt: float = TOLERANCE_PT) -> list[Problem]:
                 continue  # the axis-aligned boxes are apart: so are the rectangles
             if paths[i].intersects_path(paths[j], filled=True):
                 found.append(Problem(texts[i], texts[j]))
+    return found
+
+
+def overlong_axis_labels(fig, tolerance_pt: float = TOLERANCE_PT) -> list[str]:
+    """'<label> (axes <i>)' of each drawn x label wider than its axes and y label taller than
+    its axes (points, as drawn at the figure's size)."""
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    renderer = canvas.get_renderer()
+    found = []
+    for index, axes in enumerate(fig.axes):
+        box = axes.get_window_extent(renderer)
+        for label, side, room in ((axes.xaxis.label, "width", box.width),
+                                  (axes.yaxis.label, "height", box.height)):  # fmt: skip
+            if not (label.get_visible() and label.get_text().strip()):
+                continue
+            extent = getattr(label.get_window_extent(renderer), side)
+            if extent > room + tolerance_pt * fig.dpi / 72.0:
+                found.append(f"{label.get_text()!r} (axes {index})")
     return found
