@@ -64,6 +64,21 @@ def test_two_texts_at_one_place_are_one_overlap_naming_both():
     plt.close(fig)
 
 
+def test_a_negative_tolerance_is_a_gap_required_between_texts():
+    """Two texts 3 pt apart: no overlap; with a 6-pt gap required they are too close, with a
+    2-pt gap not."""
+    fig = _figure()
+    first = fig.text(0.3, 0.5, "alpha", fontsize=10)
+    right = drawn_texts(fig)[0].corners[:, 0].max() / 72.0 / 4.0  # figure fraction
+    fig.text(right + 3.0 / 72.0 / 4.0, 0.5, "beta", fontsize=10)
+    assert first is fig.texts[0] and problems(fig) == []
+    assert [str(p) for p in problems(fig, tolerance_pt=-6.0)] == [
+        "'alpha' (figure) overlaps 'beta' (figure)"
+    ]
+    assert problems(fig, tolerance_pt=-2.0) == []
+    plt.close(fig)
+
+
 def test_rotated_texts_are_their_rotated_rectangles():
     """Two 45-degree labels side by side: their axis-aligned boxes overlap, the rotated
     rectangles (what the reader sees) do not; moved closer, they do."""

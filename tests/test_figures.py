@@ -215,3 +215,72 @@ def test_a_histogram_row_has_one_kind_of_x_axis():
     scales = [[ax.get_xscale() for ax in fig.axes[2 * i : 2 * i + 2]] for i in range(3)]
     assert scales == [["log", "log"], ["linear", "linear"], ["linear", "linear"]]
     plt.close(fig)
+
+
+@pytest.mark.parametrize(("ranks", "gap", "expected"), [
+    ([1.0, 3.0], 0.5, [1.0, 3.0]),  # already apart: unmoved
+    ([2.0, 2.0], 0.4, [1.8, 2.2]),  # a tie: spread evenly about it
+    ([1.2, 1.0, 1.1], 0.5, [1.6, 0.6, 1.1]),  # about their mean, in rank order
+    ([1.0, 3.0, 3.1], 0.3, [1.0, 2.9, 3.2]),  # only the close pair moves
+])  # fmt: skip
+def test_fanned_positions_are_a_gap_apart_and_nearest_the_ranks(ranks, gap, expected):
+    from ikbench.analysis.figures.cd_diagram import fanned_positions
+
+    assert fanned_positions(np.array(ranks), gap) == pytest.approx(expected)
+
+
+# The mean ranks and CD of the full paper run's Figure S3 (3 poses x objective, time).
+S3_PANELS = [
+    ("Home configuration, objective",
+     {"ALO": 3.759, "GA": 3.457, "GWO": 3.425, "JADE": 1.42, "PSO": 2.939}),
+    ("Industrial painting, objective",
+     {"ALO": 3.951, "GA": 3.426, "GWO": 3.513, "JADE": 1.276, "PSO": 2.834}),
+    ("Near-singularity, objective",
+     {"ALO": 3.79, "GA": 3.269, "GWO": 3.238, "JADE": 1.5355, "PSO": 3.1675}),
+    ("Home configuration, time",
+     {"ALO": 4.963, "GA": 1.706, "GWO": 2.302, "JADE": 3.334, "PSO": 2.695}),
+    ("Industrial painting, time",
+     {"ALO": 4.695, "GA": 1.576, "GWO": 2.417, "JADE": 3.582, "PSO": 2.73}),
+    ("Near-singularity, time",
+     {"ALO": 4.828, "GA": 1.459, "GWO": 2.648, "JADE": 3.213, "PSO": 2.852}),
+]  # fmt: skip
+
+
+def test_cd_panels_keep_their_labels_apart_and_close_ranks_apart():
+    """Figure S3 on the full run's ranks: no text of one panel within PANEL_GAP_PT of another
+    panel's (legibility.problems with the boxes grown by that gap; the labels "(3.33) JADE" and
+    "GWO (2.42)" used to touch); in every panel the markers are at least FAN_GAP_PT apart (GWO
+    3.425 and GA 3.457 used to cover each other) and each line still meets the axis at its
+    solver's exact mean rank."""
+    from ikbench.analysis.figures.cd_diagram import FAN_GAP_PT, PANEL_GAP_PT, cd_figure
+    from ikbench.analysis.figures.legibility import problems
+
+    fig = cd_figure([(title, ranks, 0.1929) for title, ranks in S3_PANELS], 3)
+    crowded = [str(p) for p in problems(fig, tolerance_pt=-PANEL_GAP_PT)
+               if p.other is not None and p.first.owner != p.other.owner]  # fmt: skip
+    assert crowded == []
+    for ax, (_, ranks) in zip(fig.axes, S3_PANELS, strict=True):
+        centres = np.vstack([ax.transData.transform(c.get_offsets()) for c in ax.collections])
+        centres = centres * 72.0 / fig.dpi
+        apart = np.linalg.norm(centres[:, None] - centres[None, :], axis=-1)
+        np.fill_diagonal(apart, np.inf)
+        assert apart.min() >= FAN_GAP_PT - 1e-6, ax.get_title()
+        elbows = [line for line in ax.lines if len(line.get_xdata()) == 4]  # label to axis
+        meets = sorted(line.get_xdata()[-1] for line in elbows if line.get_ydata()[-1] == 0)
+        assert meets == pytest.approx(sorted(ranks.values()))
+    plt.close(fig)
+
+
+def test_a_crossbar_over_tied_ranks_joins_every_fanned_line():
+    """Two solvers tied at 2.0 and a third at 2.05 (CD 1): the three lines fan out and the one
+    crossbar runs from the leftmost line to the rightmost."""
+    from ikbench.analysis.figures.cd_diagram import cd_figure
+
+    fig = cd_figure([("tie", {"A": 2.0, "B": 2.0, "C": 2.05, "D": 4.0}, 1.0)], 1)
+    ax = fig.axes[0]
+    lines = {float(line.get_xdata()[1]) for line in ax.lines if len(line.get_xdata()) == 4}
+    (bar,) = [line for line in ax.lines if line.get_ydata()[0] == -1]
+    fanned = sorted(lines)[:3]
+    assert len(lines) == 4 and fanned[0] < 2.0 < fanned[2]
+    assert (min(bar.get_xdata()), max(bar.get_xdata())) == pytest.approx((fanned[0], fanned[2]))
+    plt.close(fig)

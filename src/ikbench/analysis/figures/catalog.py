@@ -52,7 +52,8 @@ CATALOG = [
                "imply).", "S2"),
     FigureSpec("fig-cd", "", "Critical-difference diagrams (Nemenyi) of the mean Friedman ranks; "
                "bars join solvers whose mean ranks differ by less than CD (drawn with "
-               "scikit-posthocs).", "S3"),
+               "scikit-posthocs). Markers of close ranks are spread apart below the axis, each "
+               "joined by a slanted line to its exact mean rank on the axis.", "S3"),
     FigureSpec("fig-07-arm-best", "7", "The arm at each solver's best solution (kinematic render; "
                "dashed triad: target frame; the axes and grid lines of Figure 5, unlabelled)."),
     FigureSpec("fig-08-trajectory", "8", "The arm along the trajectory task: the paper solver's "

@@ -148,7 +148,8 @@ def drawn_texts(fig) -> list[DrawnText]:
 
 
 def problems(fig, tolerance_pt: float = TOLERANCE_PT) -> list[Problem]:
-    """Each pair of drawn texts printed over each other and each text the figure edge cuts."""
+    """Each pair of drawn texts printed over each other and each text the figure edge cuts. A
+    negative tolerance_pt is a gap required instead: texts closer than -tolerance_pt count."""
     texts = drawn_texts(fig)
     width, height = (float(x) * 72.0 for x in fig.get_size_inches())
     found = []
@@ -159,10 +160,11 @@ def problems(fig, tolerance_pt: float = TOLERANCE_PT) -> list[Problem]:
             found.append(Problem(t))
     paths = [t.shrunk(tolerance_pt / 2) for t in texts]
     boxes = [(t.corners.min(axis=0), t.corners.max(axis=0)) for t in texts]
+    slack = max(-tolerance_pt, 0.0)
     for i in range(len(texts)):
         for j in range(i + 1, len(texts)):
             (lo_i, hi_i), (lo_j, hi_j) = boxes[i], boxes[j]
-            if (lo_i > hi_j).any() or (lo_j > hi_i).any():
+            if (lo_i - hi_j > slack).any() or (lo_j - hi_i > slack).any():
                 continue  # the axis-aligned boxes are apart: so are the rectangles
             if paths[i].intersects_path(paths[j], filled=True):
                 found.append(Problem(texts[i], texts[j]))
