@@ -284,3 +284,29 @@ def test_a_crossbar_over_tied_ranks_joins_every_fanned_line():
     assert len(lines) == 4 and fanned[0] < 2.0 < fanned[2]
     assert (min(bar.get_xdata()), max(bar.get_xdata())) == pytest.approx((fanned[0], fanned[2]))
     plt.close(fig)
+
+
+def test_convergence_zoom_row_separates_the_bunched_medians():
+    """Figure S1's middle row: log y from ZOOM_FLOOR, the per-iteration medians alone (no
+    bands), equal to numpy's median of the runs' traces; each solver has its own dash
+    pattern, the same in every row."""
+    from ikbench.analysis.figures.convergence import ZOOM_FLOOR, convergence_curves
+    from ikbench.analysis.figures.style import solver_linestyle
+
+    solvers = ["GWO", "GA", "JADE", "ALO", "PSO"]
+    rng = np.random.default_rng(4)
+    traces = {s: np.minimum.accumulate(rng.uniform(0.05, 1.0, (5, 30)), axis=1) for s in solvers}
+    curves = pd.DataFrame([{"pose": "home", "solver": s, "run": r, "best_f_pose": t[r],
+                            "evaluations": np.arange(1, 31) * 10}
+                           for s, t in traces.items() for r in range(5)])  # fmt: skip
+    fig = convergence_curves(curves, solvers, ["home"])
+    top, zoom, bottom = fig.axes
+    assert zoom.get_yscale() == "log" and zoom.get_ylim()[0] == ZOOM_FLOOR
+    assert not zoom.collections and len(top.collections) == len(bottom.collections) == 5
+    for line, solver in zip(zoom.lines, solvers, strict=True):
+        assert line.get_ydata() == pytest.approx(np.median(traces[solver], axis=0))
+    # get_linestyle() says '--' for every dash pattern; the (offset, dashes) pattern drawn:
+    styles = [[str(line._unscaled_dash_pattern) for line in ax.lines] for ax in fig.axes]
+    assert styles[0] == styles[1] == styles[2] and len(set(styles[0])) == 4  # GWO, JADE solid
+    assert [solver_linestyle(s) == "-" for s in solvers] == [True, False, True, False, False]
+    plt.close(fig)

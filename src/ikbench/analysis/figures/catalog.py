@@ -45,7 +45,10 @@ CATALOG = [
     FigureSpec("fig-06-boxplots", "6", "f_pose per solver and pose: box = IQR, line = median, "
                "red triangle = mean, whiskers = minimum and maximum."),
     FigureSpec("fig-convergence", "", "Convergence: median (line) and interquartile range (band) "
-               "of the best-so-far f_pose against iteration and against evaluations.", "S1"),
+               "of the best-so-far f_pose against iteration (top row) and against evaluations "
+               "(bottom row); the middle row zooms on the medians against iteration for "
+               "f_pose ≥ 0.01, where the top row's curves bunch. One dash pattern per solver: "
+               "where two curves coincide, the dashes show both.", "S1"),
     FigureSpec("fig-ecdf", "", "Runtime to target (COCO style): fraction of runs whose "
                "best-so-far f_pose reached each target, against evaluations (targets: config "
                "report.ecdf_targets: position and rotation tolerances, as the f_pose they "

@@ -19,6 +19,7 @@ from ikbench.analysis.figures.style import (
     plt,
     print_size,
     solver_color,
+    solver_linestyle,
 )
 from ikbench.analysis.figures.targets import Target
 from ikbench.analysis.formatting import format_value
@@ -56,18 +57,32 @@ def _on_evaluation_grid(rows: pd.DataFrame, grid: np.ndarray) -> np.ndarray:
     return out
 
 
-def _band(ax, x, traces, color, label) -> None:
+def _quartiles(traces: np.ndarray) -> np.ndarray:
+    """(3, n_points): the 25th, 50th and 75th percentiles of the traces at each point."""
     with np.errstate(all="ignore"), warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
-        q1, median, q3 = np.nanpercentile(traces, [25, 50, 75], axis=0)
-    ax.plot(x, median, color=color, lw=1.3, label=label)
-    ax.fill_between(x, q1, q3, color=color, alpha=0.2, lw=0)
+        return np.nanpercentile(traces, [25, 50, 75], axis=0)
+
+
+def _band(ax, x, quartiles, solver, band: bool = True) -> None:
+    q1, median, q3 = quartiles
+    color = solver_color(solver)
+    ax.plot(x, median, color=color, ls=solver_linestyle(solver), lw=1.3, label=solver)
+    if band:
+        ax.fill_between(x, q1, q3, color=color, alpha=0.2, lw=0)
+
+
+ROWS = (("iteration", "log"), ("iteration", "zoom"), ("evaluations", "log"))
+ZOOM_FLOOR = 1e-2  # zoom row's bottom; the default loosest target (10 mm & 1°) is f_pose 0.027
 
 
 def convergence_curves(curves: pd.DataFrame, solvers: list[str], poses: list[str]):
-    """Median and IQR of best-so-far f_pose against iteration (top) and evaluations (bottom)."""
+    """Median and IQR of best-so-far f_pose against iteration (top, log y), the medians alone
+    on a log y axis from ZOOM_FLOOR up (middle: the curves bunched at the top of the first
+    row's 16 decades, apart) and against evaluations (bottom). One dash pattern per solver."""
     n = max(len(poses), 1)
-    fig, axes = plt.subplots(2, n, figsize=print_size(n, 2, 0.85), squeeze=False)
+    fig, axes = plt.subplots(len(ROWS), n, figsize=print_size(n, len(ROWS), 0.62),
+                             squeeze=False)  # fmt: skip
     for j, pose in enumerate(poses):
         drawn = False
         for solver in solvers:
@@ -76,27 +91,36 @@ def convergence_curves(curves: pd.DataFrame, solvers: list[str], poses: list[str
             if traces.size == 0:
                 continue
             drawn = True
-            _band(axes[0, j], np.arange(traces.shape[1]), traces, solver_color(solver), solver)
+            per_iteration = _quartiles(traces)
+            iterations = np.arange(traces.shape[1])
+            _band(axes[0, j], iterations, per_iteration, solver)
+            _band(axes[1, j], iterations, per_iteration, solver, band=False)
             top = max(int(np.max(np.concatenate([np.asarray(e) for e in rows["evaluations"]]))), 1)
             grid = np.unique(np.geomspace(1, top, 200).astype(int))
-            _band(axes[1, j], grid, _on_evaluation_grid(rows, grid), solver_color(solver), solver)
-        for i, xlabel in enumerate(("iteration", "evaluations")):
+            _band(axes[2, j], grid, _quartiles(_on_evaluation_grid(rows, grid)), solver)
+        for i, (xlabel, y_scale) in enumerate(ROWS):
             ax = axes[i, j]
             if not drawn:
                 empty_panel(ax)
                 continue
-            decade_axis(ax)
+            if y_scale == "log":
+                decade_axis(ax)
+            else:  # the zoom: f_pose from ZOOM_FLOOR up, log
+                decade_axis(ax, [ZOOM_FLOOR, ax.dataLim.y1])
+                ax.set_ylim(ZOOM_FLOOR, ax.dataLim.y1 * 1.3)
             ax.set_xlabel(xlabel, fontsize=8)
             ax.tick_params(labelsize=8)
-            if i == 1:
+            if xlabel == "evaluations":
                 ax.set_xscale("log")
         axes[0, j].set_title(pose_label(pose), fontsize=9)
-    for ax in axes[:, 0]:
-        ax.set_ylabel("best-so-far\nf_pose")  # on one line it is taller than the panel
+    for ax, (_, y_scale) in zip(axes[:, 0], ROWS, strict=True):
+        # on one line it is taller than the panel
+        ax.set_ylabel("best-so-far\nf_pose" + (" (zoom)" if y_scale == "zoom" else ""))
     handles, labels = axes[0, 0].get_legend_handles_labels()
     if handles:
-        fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8)
-    fig.tight_layout(rect=(0, 0.05, 1, 1))
+        fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8,
+                   handlelength=3.0)  # fmt: skip
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
     return fig
 
 

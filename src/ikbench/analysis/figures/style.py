@@ -15,7 +15,7 @@ from matplotlib.ticker import LogLocator, NullFormatter
 from ikbench.analysis.paper import paper_solvers
 from ikbench.runs.atomic import atomic_output
 
-__all__ = ["solver_color", "save_figure", "plt", "empty_panel", "PNG_DPI",
+__all__ = ["solver_color", "solver_linestyle", "save_figure", "plt", "empty_panel", "PNG_DPI",
            "TEXT_WIDTH_IN", "MIN_FONT_PT", "print_size", "decade_axis"]  # fmt: skip
 
 PNG_DPI = 150
@@ -47,6 +47,18 @@ def solver_color(solver: str):
         return _PALETTE[order.index(solver)]
     index = _EXTRA.setdefault(solver, len(order) + len(_EXTRA))
     return _PALETTE[index % len(_PALETTE)]
+
+
+# GWO, GA, JADE, ALO, PSO: JADE, whose curves run apart from the others, keeps a solid line
+_DASHES = ["-", (0, (4.0, 1.5)), "-", (0, (5.0, 1.5, 1.0, 1.5)), (0, (1.0, 1.2))]
+
+
+def solver_linestyle(solver: str):
+    """A stable dash pattern per solver (same order as :func:`solver_color`), so that curves
+    drawn on top of each other still show which are there."""
+    order = paper_solvers()
+    index = order.index(solver) if solver in order else _EXTRA.get(solver, len(order))
+    return _DASHES[index % len(_DASHES)]
 
 
 def save_figure(fig, outdir: str | Path, stem: str) -> list[Path]:
