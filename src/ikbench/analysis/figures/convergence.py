@@ -113,14 +113,12 @@ def convergence_curves(curves: pd.DataFrame, solvers: list[str], poses: list[str
             if xlabel == "evaluations":
                 ax.set_xscale("log")
         axes[0, j].set_title(pose_label(pose), fontsize=9)
-    for ax, (_, y_scale) in zip(axes[:, 0], ROWS, strict=True):
-        # on one line it is taller than the panel
-        ax.set_ylabel("best-so-far\nf_pose" + (" (zoom)" if y_scale == "zoom" else ""))
+    fig.supylabel("best-so-far f_pose")  # one label: per row it is taller than the row
     handles, labels = axes[0, 0].get_legend_handles_labels()
     if handles:
         fig.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8,
                    handlelength=3.0)  # fmt: skip
-    fig.tight_layout(rect=(0, 0.04, 1, 1))
+    fig.tight_layout(rect=(0.02, 0.04, 1, 1))
     return fig
 
 
