@@ -8,7 +8,7 @@ import pytest
 
 from figure_catalog import REPO, every_figure
 from ikbench.analysis.figures.catalog import figure_stems
-from ikbench.analysis.figures.legibility import drawn_texts, problems
+from ikbench.analysis.figures.legibility import drawn_texts, overlong_axis_labels, problems
 from ikbench.analysis.figures.style import plt
 
 
@@ -17,7 +17,9 @@ def found(tmp_path_factory) -> dict[str, list[str]]:
     """{figure name: its problems as sentences} of every figure made for config/config.yaml."""
     out = {}
     for name, fig in every_figure(REPO / "config" / "config.yaml", tmp_path_factory.mktemp("f")):
-        out[name] = [str(p) for p in problems(fig)]
+        out[name] = [str(p) for p in problems(fig)] + [
+            f"{label} is longer than its panel" for label in overlong_axis_labels(fig)
+        ]
         plt.close(fig)
     return out
 
@@ -34,6 +36,19 @@ def test_no_text_overlaps_another_or_the_figure_edge(found):
     assert not bad, "\n".join(f"{name}: {'; '.join(p)}" for name, p in bad.items())
 
 
+def test_an_axis_label_longer_than_its_panel_is_named():
+    """A 0.8-inch-high panel (57.6 pt) with a 9-pt y label 71 pt long: named; on two lines
+    (36 pt) it fits. The x label of the 2.4-inch-wide panel fits."""
+    fig = _figure(4.0, 2.0)
+    ax = fig.add_axes((0.3, 0.3, 0.6, 0.4))
+    ax.set_ylabel("fraction of runs", fontsize=9)
+    ax.set_xlabel("evaluations", fontsize=9)
+    assert overlong_axis_labels(fig) == ["'fraction of runs' (axes 0)"]
+    ax.set_ylabel("fraction\nof runs", fontsize=9)
+    assert overlong_axis_labels(fig) == []
+    plt.close(fig)
+
+
 def _figure(width=4.0, height=3.0):
     fig = plt.figure(figsize=(width, height), dpi=100)
     return fig
@@ -46,6 +61,21 @@ def test_two_texts_at_one_place_are_one_overlap_naming_both():
     fig.text(0.1, 0.1, "apart", fontsize=10)
     found = problems(fig)
     assert [str(p) for p in found] == ["'alpha' (figure) overlaps 'beta' (figure)"]
+    plt.close(fig)
+
+
+def test_a_negative_tolerance_is_a_gap_required_between_texts():
+    """Two texts 3 pt apart: no overlap; with a 6-pt gap required they are too close, with a
+    2-pt gap not."""
+    fig = _figure()
+    first = fig.text(0.3, 0.5, "alpha", fontsize=10)
+    right = drawn_texts(fig)[0].corners[:, 0].max() / 72.0 / 4.0  # figure fraction
+    fig.text(right + 3.0 / 72.0 / 4.0, 0.5, "beta", fontsize=10)
+    assert first is fig.texts[0] and problems(fig) == []
+    assert [str(p) for p in problems(fig, tolerance_pt=-6.0)] == [
+        "'alpha' (figure) overlaps 'beta' (figure)"
+    ]
+    assert problems(fig, tolerance_pt=-2.0) == []
     plt.close(fig)
 
 

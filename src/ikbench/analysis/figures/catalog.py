@@ -36,21 +36,27 @@ class FigureSpec:
 
 CATALOG = [
     FigureSpec("fig-03-histograms", "3", "Histograms of f_pose per solver (rows) and pose "
-               "(columns)."),
+               "(columns). A solver's row has log x axes in all its panels when its f_pose is "
+               "positive in every pose and spans more than three decades in at least one; the "
+               "other rows are linear."),
     FigureSpec("fig-04-qq", "4", "Normal Q-Q plots of f_pose per solver and pose."),
     FigureSpec("fig-05-arm-lm", "5", "The arm at the Levenberg-Marquardt solution of each pose "
                "(kinematic render; dashed triad: target frame)."),
     FigureSpec("fig-06-boxplots", "6", "f_pose per solver and pose: box = IQR, line = median, "
                "red triangle = mean, whiskers = minimum and maximum."),
     FigureSpec("fig-convergence", "", "Convergence: median (line) and interquartile range (band) "
-               "of the best-so-far f_pose against iteration and against evaluations.", "S1"),
+               "of the best-so-far f_pose against iteration (top row) and against evaluations "
+               "(bottom row); the middle row zooms on the medians against iteration for "
+               "f_pose ≥ 0.01, where the top row's curves bunch. One dash pattern per solver: "
+               "where two curves coincide, the dashes show both.", "S1"),
     FigureSpec("fig-ecdf", "", "Runtime to target (COCO style): fraction of runs whose "
                "best-so-far f_pose reached each target, against evaluations (targets: config "
                "report.ecdf_targets: position and rotation tolerances, as the f_pose they "
                "imply).", "S2"),
     FigureSpec("fig-cd", "", "Critical-difference diagrams (Nemenyi) of the mean Friedman ranks; "
                "bars join solvers whose mean ranks differ by less than CD (drawn with "
-               "scikit-posthocs).", "S3"),
+               "scikit-posthocs). Markers of close ranks are spread apart below the axis, each "
+               "joined by a slanted line to its exact mean rank on the axis.", "S3"),
     FigureSpec("fig-07-arm-best", "7", "The arm at each solver's best solution (kinematic render; "
                "dashed triad: target frame; the axes and grid lines of Figure 5, unlabelled)."),
     FigureSpec("fig-08-trajectory", "8", "The arm along the trajectory task: the paper solver's "
