@@ -6,7 +6,6 @@ Built from a synthetic results set (tests/synthetic_results.py) in the pipeline'
 from __future__ import annotations
 
 import math
-import re
 
 import numpy as np
 import pandas as pd
@@ -347,38 +346,44 @@ def test_format_number_targets_and_exponent_slot():
 def test_fraction_slot_pads_to_one_decimal_point():
     """With frac_slot k a number has k characters after its decimal point (invisible digits
     added: figure spaces in HTML, \\phantom in LaTeX; a punctuation space or phantom point for
-    a number without one), the power-of-ten box after them."""
+    a number without one), set after the power-of-ten box so that a mantissa keeps its ×10ᵏ."""
     assert fraction_chars([1.4e-3, 0.796, 12.3, float("nan"), "x"], "n3") == 5  # '0.00140'
     assert fraction_chars([2.5e-7, 12.3], "n3") == 2  # the mantissa '2.50'
     assert fraction_chars([100.0, 0.0, 1e6], "n3") == 2  # '1.00×10⁶': its mantissa
     box = '<span class="x10" style="min-width:3.20em">'
     assert format_number(12.0, 3, "html", exp_slot=2, frac_slot=4) == (
-        f"12.0\u2007\u2007\u2007{box}</span>"
+        f"12.0{box}</span>\u2007\u2007\u2007"
     )
     assert format_number(3e-5, 3, "html", exp_slot=2, frac_slot=4) == (
-        f"3.00\u2007\u2007{box}×10<sup>−5</sup></span>"
+        f"3.00{box}×10<sup>−5</sup></span>\u2007\u2007"
     )
     assert format_number(0.0, 3, "html", frac_slot=2) == "0\u2008\u2007\u2007"
     assert format_number(100.0, 3, "latex", frac_slot=2) == r"100\phantom{.00}"
+    assert format_number(-2.48e-4, 3, "latex", exp_slot=1, frac_slot=5) == (
+        r"$-$2.48\makebox[2.22em][l]{$\times10^{-4}$}\phantom{000}"
+    )
     assert format_number(0.0625, 3, "latex", frac_slot=4) == "0.0625"  # nothing missing
     assert format_number(0.25, 3, "text", frac_slot=4) == "0.250"  # text is never padded
 
 
 def test_a_column_with_a_power_of_ten_lines_up_on_the_decimal_point():
     """Plain and scientific cells of one column: the same number of characters after the
-    point (digits or invisible ones) before the same-width power-of-ten box; a column without
-    a power of ten is left as it was."""
+    point (digits, the same-width power-of-ten box, then invisible digits): the power of ten
+    follows its mantissa; a column without a power of ten is left as it was."""
     frame = pd.DataFrame({"s": ["A", "B", "C", "D"], "x": [8.83e-4, 0.796, 32.3, 0.00140],
                           "y": [0.796, 32.3, 0.0014, 1.0]})  # fmt: skip
     table = Table("99", "t", frame, [Column("s", "S", "key"), Column("x", "x", "ours", "n3"),
                                      Column("y", "y", "ours", "n3")])  # fmt: skip
     html = to_html(table)
-    cells = re.findall(r'<td>([^<]*)<span class="x10"', html)
-    assert [c.replace("\u2007", "0") for c in cells] == ["8.83000", "0.79600", "32.30000",
-                                                         "0.00140"]  # fmt: skip
+    box = '<span class="x10" style="min-width:3.20em">'
+    assert f"<td>8.83{box}×10<sup>−4</sup></span>\u2007\u2007\u2007</td>" in html
+    assert f"<td>0.796{box}</span>\u2007\u2007</td>" in html
+    assert f"<td>32.3{box}</span>\u2007\u2007\u2007\u2007</td>" in html
+    assert f"<td>0.00140{box}</span></td>" in html
     assert "<td>0.796</td>" in html and "<td>32.3</td>" in html  # column y: no power of ten
     latex = to_latex(table)
-    assert r"32.3\phantom{0000}\makebox" in latex and r"8.83\phantom{000}\makebox" in latex
+    assert r"& 8.83\makebox[2.64em][l]{$\times10^{-4}$}\phantom{000} &" in latex
+    assert r"& 32.3\makebox[2.64em][l]{}\phantom{0000} &" in latex
 
 
 def test_vector_and_scientific_detection():
@@ -395,7 +400,7 @@ def test_exponent_aligned_column_in_html_and_latex():
                    Column("y", "y", "ours", "n2")])  # fmt: skip
     html = to_html(table)
     box = f'<span class="x10" style="min-width:{2.2 + 3 * 0.5:.2f}em">'
-    assert f"<td>1.0\u2007{box}×10<sup>−16</sup></span></td>" in html  # on 0.25's point
+    assert f"<td>1.0{box}×10<sup>−16</sup></span>\u2007</td>" in html  # on 0.25's point
     assert f"<td>0.25{box}</span></td>" in html
     assert "<td>1.0</td>" in html  # a column without powers of ten has no slot
     assert f"0.25\\makebox[{1.8 + 3 * 0.42:.2f}em][l]{{}}" in to_latex(table)  # '−16'

@@ -10,9 +10,10 @@ wide enough for an exponent of ``exp_slot`` characters (an empty box for a numbe
 :func:`exponent_chars` gives what a column needs), so that right-aligned numbers of one column
 line up on the exponent. With ``frac_slot`` a number with fewer than ``frac_slot`` digits after
 its decimal point (of the mantissa, for a power of ten) is padded with invisible digits (HTML:
-figure spaces U+2007, and a punctuation space U+2008 for a missing point; LaTeX: a phantom), so
-that with both slots a right-aligned column lines up on the decimal point whether a number is
-printed plain or as m × 10^e (:func:`fraction_chars` gives the column's slot).
+figure spaces U+2007, and a punctuation space U+2008 for a missing point; LaTeX: a phantom) set
+after the power-of-ten box, so that with both slots a right-aligned column lines up on the
+decimal point whether a number is printed plain or as m × 10^e, and a mantissa keeps its
+"×10^e" next to it (:func:`fraction_chars` gives the column's slot).
 
 Format codes of :func:`format_value`: "s" (string), "d" (integer), "n<k>" (k significant digits,
 default 3), "g<k>" (the same with trailing zeros dropped, for constants such as α = 0.05), "p"
@@ -154,22 +155,22 @@ def format_number(number: float, digits: int = 3, target: str = "text", strip: b
             return r"$-\infty$" if number < 0 else r"$\infty$"
         return (MINUS if number < 0 else "") + "∞"
     if number == 0.0:
-        return "0" + _fraction_pad("0", target, frac_slot) + _slot("", target, exp_slot)
+        return "0" + _slot("", target, exp_slot) + _fraction_pad("0", target, frac_slot)
     body, exponent = _parts(number, digits, strip)
-    body += _fraction_pad(body, target, frac_slot)
+    pad = _fraction_pad(body, target, frac_slot)  # after the power of ten: m×10ᵏ stays one
     negative = number < 0
     if exponent is None:
         sign = {"latex": "$-$"}.get(target, MINUS) if negative else ""
-        return sign + body + _slot("", target, exp_slot)
+        return sign + body + _slot("", target, exp_slot) + pad
     if target == "latex":
         power = f"$\\times10^{{{exponent}}}$"
-        return ("$-$" if negative else "") + body + _slot(power, target, exp_slot)
+        return ("$-$" if negative else "") + body + _slot(power, target, exp_slot) + pad
     if target == "mpl":
         return f"${'-' if negative else ''}{body}\\times10^{{{exponent}}}$"
     sign = MINUS if negative else ""
     exp_text = (MINUS if exponent < 0 else "") + str(abs(exponent))
     if target == "html":
-        return sign + body + _slot(f"×10<sup>{exp_text}</sup>", target, exp_slot)
+        return sign + body + _slot(f"×10<sup>{exp_text}</sup>", target, exp_slot) + pad
     return f"{sign}{body}×10{str(exponent).translate(_TO_SUPERSCRIPT)}"
 
 

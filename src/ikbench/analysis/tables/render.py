@@ -34,6 +34,7 @@ TABCOLSEP_PT = 4.0  # \tabcolsep of the report's tables (LaTeX's default: 6 pt)
 TABCOLSEP_EM = TABCOLSEP_PT / 9.0
 TABCOLSEP = f"\\setlength{{\\tabcolsep}}{{{TABCOLSEP_PT:g}pt}}"
 HEAD_CHARS = 14  # longer LaTeX headers are stacked on several lines
+POWER_BOX = re.compile(r"\\makebox\[([0-9.]+)em\]\[l\]\{(?:\$\\times10\^\{-?\d+\}\$)?\}")
 
 
 def to_csv(table: Table) -> str:
@@ -290,8 +291,8 @@ def estimated_width_em(table: Table) -> float:
 
 
 def _visible_em(cell: str) -> float:
-    box = re.search(r"\\makebox\[([0-9.]+)em\]\[l\]\{.*?\}$", cell)
-    text = cell[: box.start()] if box else cell
+    box = POWER_BOX.search(cell)  # the padding of the point may follow it
+    text = cell[: box.start()] + cell[box.end() :] if box else cell
     text = re.sub(r"\\[a-zA-Z]+|\\(?=_)", "", text)
     text = re.sub(r"[{}$^]", "", text)
     return 0.5 * len(text) + (float(box.group(1)) if box else 0.0)
