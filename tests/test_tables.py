@@ -5,6 +5,7 @@ Built from a synthetic results set (tests/synthetic_results.py) in the pipeline'
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -199,6 +200,27 @@ def test_setup_tables(tables_dir):
     hyper = _csv(tables_dir, "table-03")
     pso = hyper[(hyper.solver == "PSO") & (hyper.parameter == "c1")].iloc[0]
     assert pso.used_paper == pytest.approx(1.8) and pso.used_diff == pytest.approx(0.0)
+
+
+def test_hyperparameter_cells_show_flags_words_and_powers_as_printed(built):
+    """Table 3 mixes parameters: a flag prints True/False (as its CSV), a word and a number
+    stand flush right in one column (no decimal-point padding that words would stick out
+    past), and 1e-12 prints as one piece, 1×10⁻¹²."""
+    from ikbench.analysis.tables.setup import hyperparameter_table
+
+    tuning = {"GA": {"boundary": "clip", "pc": 0.922}, "JADE": {"archive": True},
+              "ALO": {"fix_sign_quirk": False, "roulette_eps": 1e-12}}  # fmt: skip
+    table = hyperparameter_table(dataclasses.replace(built[1], tuning=tuning), "3")
+    latex, html = to_latex(table), to_html(table)
+    for row in (r"GA & boundary & clip & ", r"GA & pc & 0.922 & 0.85 & 0.85 & 0 \\",
+                r"JADE & archive & True & ", r"ALO & fix\_sign\_quirk & False & ",
+                r"ALO & roulette\_eps & 1$\times10^{-12}$ & "):  # fmt: skip
+        assert row in latex
+    assert "makebox" not in latex and "phantom" not in latex
+    assert '<td class="key">archive</td><td>True</td>' in html
+    assert '<td class="key">roulette_eps</td><td>1×10<sup>−12</sup></td>' in html
+    assert '<td class="key">boundary</td><td>clip</td>' in html
+    assert format_value(np.bool_(False), "n3") == "False" and format_value(True, "bool") == "yes"
 
 
 def test_second_forward_kinematics_is_independent_and_agrees(ur3, config):

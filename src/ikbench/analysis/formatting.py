@@ -19,7 +19,8 @@ Format codes of :func:`format_value`: "s" (string), "d" (integer), "n<k>" (k sig
 default 3), "g<k>" (the same with trailing zeros dropped, for constants such as α = 0.05), "p"
 (p-value: n3, "< 10⁻³⁰⁰" for an underflowed 0), "pct" (fraction as a percentage, n3),
 "vec<k>" (a sequence, each element with k decimals; an element that would print as zero
-without being zero prints in scientific notation), "bool" (yes/no). "f<k>" and "e<k>" are
+without being zero prints in scientific notation), "bool" (yes/no); a bool under any other
+code prints True/False (as the CSV writes it), not as a number. "f<k>" and "e<k>" are
 accepted as n<k+1>. A missing value (None, NaN, empty) is an em dash.
 """
 
@@ -241,6 +242,8 @@ def format_value(value, fmt: str = "s", target: str = "text", exp_slot: int = 0,
         return _format_vector(value, int(fmt[3:] or 4), target)
     if fmt == "bool":
         return "yes" if bool(value) else "no"
+    if isinstance(value, bool | np.bool_):  # a flag in a number column: as the CSV has it
+        return str(bool(value))
     if fmt == "s" or isinstance(value, str):
         return _escape(str(value), target)
     number = float(value)

@@ -115,11 +115,20 @@ def _group_aligned(table: Table, columns) -> tuple[int, int]:
     holding a power of ten lines up on the decimal point, plain and scientific cells alike
     ((0, 0) for a column without one: its right-aligned cells keep their significant digits
     flush; padding those too widened the joint-angle Tables 7, 9 and 13 by ~36 pt, onto a
-    landscape page)."""
+    landscape page). A column that also holds text or True/False (Table 3's values of
+    different parameters) is not aligned either: its right-aligned cells stay flush, numbers and
+    words alike, rather than words standing out past the padded numbers."""
     present = [c for c in columns if c.key in table.frame.columns and c.interval is None]
+    if any(table.frame[c.key].map(_is_word).any() for c in present):
+        return 0, 0
     exp = max([exponent_chars(table.frame[c.key], c.fmt) for c in present] + [0])
     frac = max([fraction_chars(table.frame[c.key], c.fmt) for c in present] + [0])
     return exp, frac if exp else 0
+
+
+def _is_word(value) -> bool:
+    """A cell value shown as a word rather than a number: a non-empty string or a bool."""
+    return isinstance(value, bool | np.bool_) or (isinstance(value, str) and value != "")
 
 
 def _header_cells(table: Table) -> tuple[list[tuple[str, int]], list[str], bool]:
