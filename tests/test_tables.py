@@ -432,6 +432,14 @@ def test_exponent_aligned_column_in_html_and_latex():
     )
 
 
+def test_latex_escape_sets_straight_quotes_as_opening_and_closing():
+    """pdflatex sets a straight " or ' as a closing quote on both sides (”paper”): an opening
+    one (after a space, a bracket or at the start) becomes `` or `, an apostrophe stays '."""
+    assert latex_escape('the "paper" ("wilcox")') == "the ``paper'' (``wilcox'')"
+    assert latex_escape("'yes' or 'ok'; it's") == "`yes' or `ok'; it's"
+    assert latex_escape('10⁻³ "x"') == "10$^{-3}$ ``x''"
+
+
 def test_interval_and_wrapped_columns_render_exactly():
     """The discrepancy section's kinds of column: a wrapped label with a detail line under it
     and an estimate with its interval, as HTML and LaTeX cells; a wrapped column counts its set

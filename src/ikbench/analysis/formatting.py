@@ -67,14 +67,30 @@ _LATEX_SPECIAL = {
 
 def latex_escape(text: str) -> str:
     """Escape LaTeX specials and map the few non-ASCII symbols the report uses to LaTeX; a run
-    of Unicode superscripts (10⁻³⁰⁰) becomes one math superscript (10$^{-300}$); any other
-    non-ASCII character is folded to ASCII (pdflatex without extra fonts cannot set it)."""
+    of Unicode superscripts (10⁻³⁰⁰) becomes one math superscript (10$^{-300}$); straight
+    quotes become TeX's curly ones ("x" -> ``x'', an opening 'x' -> `x', an apostrophe stays
+    '); any other non-ASCII character is folded to ASCII (pdflatex without extra fonts cannot
+    set it)."""
     pieces = SUPERSCRIPT_RUN.split(str(text))  # plain, run, plain, ..., plain
+    out, before = [], " "  # the character before (the start counts as a space): a quote's side
     for i, piece in enumerate(pieces):
-        pieces[i] = (f"$^{{{piece.translate(FROM_SUPERSCRIPT)}}}$" if i % 2 else
-                     "".join(_LATEX_SPECIAL.get(ch, ch if ord(ch) < 128 else _fold(ch))
-                             for ch in piece))  # fmt: skip
-    return "".join(pieces)
+        if i % 2:
+            out.append(f"$^{{{piece.translate(FROM_SUPERSCRIPT)}}}$")
+        else:
+            previous = (before + piece)[:-1]
+            out.extend(_latex_char(ch, p) for ch, p in zip(piece, previous, strict=True))
+        before = piece[-1:] or before
+    return "".join(out)
+
+
+def _latex_char(ch: str, before: str) -> str:
+    """One character for LaTeX; a straight quote opens after a space or an opening bracket."""
+    if ch in "\"'":
+        opening = before.isspace() or before in "([{"
+        if ch == '"':
+            return "``" if opening else "''"
+        return "`" if opening else "'"
+    return _LATEX_SPECIAL.get(ch, ch if ord(ch) < 128 else _fold(ch))
 
 
 def _fold(ch: str) -> str:
