@@ -20,7 +20,7 @@ from ikbench.analysis.formatting import (
     is_scientific,
     latex_escape,
 )
-from ikbench.analysis.paper import load_paper, paper_poses, paper_solvers
+from ikbench.analysis.paper import load_paper, paper_poses, paper_solvers, pose_label
 from ikbench.analysis.report.render import OUTLINE, check_outline
 from ikbench.analysis.stats import compute_all, write_all
 from ikbench.analysis.study_results import load_inputs
@@ -221,6 +221,33 @@ def test_hyperparameter_cells_show_flags_words_and_powers_as_printed(built):
     assert '<td class="key">roulette_eps</td><td>1×10<sup>−12</sup></td>' in html
     assert '<td class="key">boundary</td><td>clip</td>' in html
     assert format_value(np.bool_(False), "n3") == "False" and format_value(True, "bool") == "yes"
+
+
+POSE_KEYED = ("table-04", "table-05", "table-06", "table-07", "table-15", "table-15b",
+              "table-15c", "table-16", "table-17")  # fmt: skip
+
+
+@pytest.mark.parametrize("stem", POSE_KEYED)
+def test_pose_keys_show_their_display_labels(tables_dir, stem):
+    """Tables keyed by pose show the labels of the text, figures and Tables 8-14's titles
+    (pose_label); the CSV keeps the config's keys."""
+    assert set(_csv(tables_dir, stem)["pose"]) >= {"home", "industrial_painting", "near_singular"}
+    html = (tables_dir / f"{stem}.html").read_text()
+    tex = (tables_dir / f"{stem}.tex").read_text()
+    for key in ("home", "industrial_painting", "near_singular"):
+        label = pose_label(key)
+        assert f'<td class="key">{label}</td>' in html
+        assert f"\n{latex_escape(label)} & " in tex
+    assert "industrial_painting" not in html and "industrial\\_painting" not in tex
+    assert "near_singular" not in html and "near\\_singular" not in tex
+
+
+def test_wilcoxon_note_names_the_pose_and_prints_p_as_the_tables_do(tables_dir):
+    """The paper's smallest post-hoc result ("near_singular objective, ... p_Holm = 2.07e-3")
+    in the note of Table 15c: the pose's label and p in the report's number format."""
+    html = (tables_dir / "table-15c.html").read_text()
+    assert "its smallest post-hoc result: Near-singularity objective, JADE vs PSO, " in html
+    assert "p_Holm = 0.00207." in html and "2.07e-3" not in html
 
 
 def test_second_forward_kinematics_is_independent_and_agrees(ur3, config):

@@ -13,18 +13,26 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from ikbench.analysis.paper import pose_label
 from ikbench.analysis.tables.model import DIFF, KEY, OURS, PAPER, Column
 
-__all__ = ["Key", "Metric", "compare", "wrap_deg", "order_frame"]
+__all__ = ["Key", "Metric", "POSE", "compare", "wrap_deg", "order_frame"]
 
 
 @dataclass(frozen=True)
 class Key:
-    """A key column: name in the frames, header, format."""
+    """A key column: name in the frames, header, format, and the labels it is shown with
+    (see :class:`~ikbench.analysis.tables.model.Column`)."""
 
     key: str
     header: str
     fmt: str = "s"
+    labels: Callable[[str], str] | None = None
+
+
+# the pose key of every table: shown with the display label the text, figures and the per-pose
+# tables' titles use ("Industrial painting"), stored as the config's key (the CSV's)
+POSE = Key("pose", "Pose", labels=pose_label)
 
 
 @dataclass(frozen=True)
@@ -139,7 +147,7 @@ def compare(
     paper = paper[key_names + [m.key for m in paper_metrics if m.key in paper.columns]]
     paper = paper.rename(columns={m.key: f"{m.key}_paper" for m in paper_metrics})
     frame = _outer_join(ours, paper, key_names)
-    columns = [Column(k.key, k.header, KEY, k.fmt) for k in keys]
+    columns = [Column(k.key, k.header, KEY, k.fmt, labels=k.labels) for k in keys]
     for metric in metrics:
         columns.append(Column(metric.key, metric.header, OURS, metric.fmt))
         if not metric.paper:

@@ -7,7 +7,7 @@ import pandas as pd
 from ikbench.analysis.formatting import format_value
 from ikbench.analysis.paper import caption, load_paper, paper_number
 from ikbench.analysis.study_results import Inputs
-from ikbench.analysis.tables.compare import Key, Metric, compare
+from ikbench.analysis.tables.compare import POSE, Key, Metric, compare
 from ikbench.analysis.tables.model import Table
 
 __all__ = ["normality_table", "levene_table"]
@@ -37,7 +37,7 @@ def normality_table(inputs: Inputs, number: str) -> Table:
         Metric("verdict", "Normality", "s", diff="same"),
         Metric("flag", "flag", "s", paper=False),
     ]
-    keys = [Key("pose", "Pose"), Key("solver", "Solver")]
+    keys = [POSE, Key("solver", "Solver")]
     orders = {"pose": inputs.pose_rows(), "solver": inputs.solver_rows()}
     frame, cols = compare(ours, paper, keys, metrics, orders)
     notes = [
@@ -84,7 +84,7 @@ def levene_table(inputs: Inputs, number: str) -> Table:
         Metric("verdict", "Equal variances", "s", diff="same"),
         Metric("flag", "flag", "s", paper=False),
     ]
-    frame, cols = compare(ours, paper, [Key("pose", "Pose")], metrics, {"pose": inputs.pose_rows()})
+    frame, cols = compare(ours, paper, [POSE], metrics, {"pose": inputs.pose_rows()})
     return Table(
         number,
         "Levene's test (median centre, Brown-Forsythe) of equal variances of f_pose across "

@@ -17,7 +17,7 @@ from scipy.spatial.transform import Rotation
 
 from ikbench.analysis.paper import caption, load_paper
 from ikbench.analysis.study_results import Inputs
-from ikbench.analysis.tables.compare import Key, Metric, compare
+from ikbench.analysis.tables.compare import POSE, Metric, compare
 from ikbench.analysis.tables.joints import no_branch_reason
 from ikbench.analysis.tables.model import Table, not_applicable
 from ikbench.analysis.tables.performance import best_runs
@@ -120,9 +120,7 @@ def fk_check_table(inputs: Inputs, number: str) -> Table:
         Metric("gap_deg", "gap (deg)", "n3", diff=None),
         Metric("paper_q_mm", "second FK of the paper's q vs its p1 (mm)", "n3", paper=False),
     ]
-    frame, columns = compare(
-        ours, paper, [Key("pose", "Pose")], metrics, {"pose": inputs.pose_rows()}
-    )
+    frame, columns = compare(ours, paper, [POSE], metrics, {"pose": inputs.pose_rows()})
     return Table(
         number,
         f"{solver}'s best solution per pose: our DH-chain pose against an independent second "

@@ -6,7 +6,7 @@ import pandas as pd
 
 from ikbench.analysis.paper import caption, load_paper
 from ikbench.analysis.study_results import Inputs
-from ikbench.analysis.tables.compare import Key, Metric, compare
+from ikbench.analysis.tables.compare import POSE, Metric, compare
 from ikbench.analysis.tables.joints import (
     branch_of_paper_q,
     expand_q_deg,
@@ -46,9 +46,7 @@ def lm_table(inputs: Inputs, number: str) -> Table:
         Metric("time_s", "time (s)", "n3"),
         Metric("branch", "branch", "s", diff="same"),
     ]
-    frame, columns = compare(
-        ours, paper, [Key("pose", "Pose")], metrics, {"pose": inputs.pose_rows()}
-    )
+    frame, columns = compare(ours, paper, [POSE], metrics, {"pose": inputs.pose_rows()})
     return Table(
         number,
         "Levenberg-Marquardt solution per pose: joint vector (deg), iterations, final residual "

@@ -9,6 +9,7 @@ Missing values (NaN, None) are shown as an em dash and the table gets a footnote
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import pandas as pd
@@ -60,6 +61,8 @@ class Column:
     makes a text column of that width (em of the table's font) whose text wraps (LaTeX
     ``p{}``, ragged right; HTML a wrapping cell at least that wide), and ``detail`` names a
     column shown as a second line in smaller type under the cell's text (wrapped columns only).
+    ``labels`` maps a stored value to the text shown for it (a pose key to its display label,
+    ``industrial_painting`` -> "Industrial painting"); the frame and the CSV keep the value.
     """
 
     key: str
@@ -69,6 +72,11 @@ class Column:
     interval: tuple[str, str] | None = None
     wrap_em: float = 0.0
     detail: str = ""
+    labels: Callable[[str], str] | None = None
+
+    def shown(self, value):
+        """The value as displayed: its label when the column has labels and it is a string."""
+        return self.labels(value) if self.labels and isinstance(value, str) and value else value
 
     def __post_init__(self):
         if self.detail and not self.wrap_em:

@@ -9,7 +9,7 @@ import pandas as pd
 from ikbench.analysis.formatting import format_value
 from ikbench.analysis.paper import caption, load_paper, paper_summary, pose_label
 from ikbench.analysis.study_results import Inputs
-from ikbench.analysis.tables.compare import Key, Metric, compare
+from ikbench.analysis.tables.compare import POSE, Key, Metric, compare
 from ikbench.analysis.tables.joints import (
     branch_of_paper_q,
     expand_q_deg,
@@ -184,7 +184,7 @@ def execution_error_table(inputs: Inputs, number: str) -> Table:
         Metric("position_mm", "Translation error (mm)", "n3"),
         Metric("rotation_deg", "Rotation error (deg)", "n3"),
     ]
-    keys = [Key("pose", "Pose"), Key("solver", "Solver")]
+    keys = [POSE, Key("solver", "Solver")]
     orders = {"pose": inputs.pose_rows(), "solver": inputs.solver_rows()}
     frame, cols = compare(ours, paper, keys, metrics, orders)
     return Table(

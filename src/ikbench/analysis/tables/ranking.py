@@ -6,9 +6,9 @@ import numpy as np
 import pandas as pd
 
 from ikbench.analysis.formatting import format_value
-from ikbench.analysis.paper import caption, load_paper
+from ikbench.analysis.paper import caption, load_paper, pose_label
 from ikbench.analysis.study_results import Inputs
-from ikbench.analysis.tables.compare import Key, Metric, compare
+from ikbench.analysis.tables.compare import POSE, Key, Metric, compare
 from ikbench.analysis.tables.model import Table
 
 __all__ = ["friedman_table", "mean_rank_table", "wilcoxon_table", "rank_order", "METRICS"]
@@ -87,7 +87,7 @@ def friedman_table(inputs: Inputs, number: str) -> Table:
         Metric("order_names", "same order", "s", paper=True, diff="same"),
         Metric("significant_pairs", "significant pairs", "d"),
     ]
-    keys = [Key("pose", "Pose"), Key("metric", "Metric")]
+    keys = [POSE, Key("metric", "Metric")]
     orders = {"pose": inputs.pose_rows(), "metric": list(METRICS)}
     frame, columns = compare(ours, _paper_friedman(), keys, metrics, orders)
     # the order itself is shown by Table 15b; here only whether it agrees
@@ -135,7 +135,7 @@ def mean_rank_table(inputs: Inputs, number: str) -> Table:
          for pose, metrics in load_paper()["friedman"].items() if pose != "smallest_posthoc"
          for metric, values in metrics.items() for solver, rank in values["ranks"].items()]
     )  # fmt: skip
-    keys = [Key("pose", "Pose"), Key("metric", "Metric"), Key("solver", "Solver")]
+    keys = [POSE, Key("metric", "Metric"), Key("solver", "Solver")]
     orders = {"pose": inputs.pose_rows(), "metric": list(METRICS), "solver": inputs.solver_rows()}
     frame, columns = compare(ours, paper, keys, [Metric("mean_rank", "Mean rank", "n3")], orders)
     return Table(
@@ -145,6 +145,17 @@ def mean_rank_table(inputs: Inputs, number: str) -> Table:
         columns,
         paper_caption=caption("table", 15),
     )
+
+
+def _smallest_posthoc(text: str) -> str:
+    """The paper's "near_singular objective, JADE vs PSO, p_Holm = 2.07e-3" as the tables
+    print it: the pose's label and the p-value in the report's number format."""
+    if not text:
+        return ""
+    where, pair, p = (part.strip() for part in text.split(",", 2))
+    pose, metric = where.split(" ", 1)
+    name, value = (part.strip() for part in p.split("=", 1))
+    return f"{pose_label(pose)} {metric}, {pair}, {name} = {format_value(float(value), 'p')}"
 
 
 def wilcoxon_table(inputs: Inputs, number: str) -> Table:
@@ -157,7 +168,7 @@ def wilcoxon_table(inputs: Inputs, number: str) -> Table:
         ours = ours[columns]
     else:
         ours = pd.DataFrame(columns=columns)
-    smallest = load_paper()["friedman"].get("smallest_posthoc", "")
+    smallest = _smallest_posthoc(load_paper()["friedman"].get("smallest_posthoc", ""))
     metrics = [
         Metric("median_diff", "median difference", "n3", paper=False),
         Metric("p_raw", "p", "p", paper=False),
@@ -165,7 +176,7 @@ def wilcoxon_table(inputs: Inputs, number: str) -> Table:
         Metric("significant", "significant", "s", paper=False),
         Metric("flag", "flag", "s", paper=False),
     ]
-    keys = [Key("pose", "Pose"), Key("metric", "Metric"), Key("pair", "Pair")]
+    keys = [POSE, Key("metric", "Metric"), Key("pair", "Pair")]
     orders = {"pose": inputs.pose_rows(), "metric": list(METRICS)}
     frame, cols = compare(ours, None, keys, metrics, orders)
     zero = inputs.stat("wilcoxon_objective")

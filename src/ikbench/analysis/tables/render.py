@@ -62,7 +62,7 @@ def _display_rows(table: Table, target: str) -> tuple[list[list[str]], list[str]
         for _, record in table.frame.iterrows():
             for i, role in enumerate(roles):
                 keys = [
-                    format_value(record.get(c.key), c.fmt, target) if i == 0 else ""
+                    format_value(c.shown(record.get(c.key)), c.fmt, target) if i == 0 else ""
                     for c in table.key_columns()
                 ]
                 values = []
@@ -93,7 +93,7 @@ def _display_rows(table: Table, target: str) -> tuple[list[list[str]], list[str]
 def _cell(record, column: Column, target: str, slot: tuple[int, int]) -> str:
     """One body cell of a wide table: the value (with its interval "v [low, high]"), then the
     detail line of a wrapped column."""
-    value = record.get(column.key)
+    value = column.shown(record.get(column.key))
     if column.interval is None:
         text = format_value(value, column.fmt, target, exp_slot=slot[0], frac_slot=slot[1])
     elif is_missing(value):

@@ -11,7 +11,7 @@ from scipy.spatial.transform import Rotation
 from ikbench.analysis.formatting import format_value
 from ikbench.analysis.paper import caption, load_paper, pose_label
 from ikbench.analysis.study_results import Inputs
-from ikbench.analysis.tables.compare import Key, Metric, compare
+from ikbench.analysis.tables.compare import POSE, Key, Metric, compare
 from ikbench.analysis.tables.model import Table
 from ikbench.kinematics.pose import poses_from_config
 
@@ -208,9 +208,7 @@ def poses_table(inputs: Inputs, number: str) -> Table:
         Metric("R", "R_d (rows)", "s", diff="same"),
         Metric("rotvec", "axis-angle (deg)", "vec2", diff=rotvec_angle_deg, diff_fmt="n3"),
     ]
-    frame, columns = compare(
-        ours, theirs, [Key("pose", "Pose")], metrics, {"pose": inputs.pose_rows()}
-    )
+    frame, columns = compare(ours, theirs, [POSE], metrics, {"pose": inputs.pose_rows()})
     return Table(
         number,
         "Target end-effector poses: position, rotation matrix and axis-angle vector.",
