@@ -19,6 +19,7 @@ from ikbench.analysis.formatting import (
     fraction_chars,
     is_scientific,
     latex_escape,
+    numbers_in_text,
 )
 from ikbench.analysis.paper import load_paper, paper_poses, paper_solvers, pose_label
 from ikbench.analysis.report.render import OUTLINE, check_outline
@@ -248,6 +249,16 @@ def test_wilcoxon_note_names_the_pose_and_prints_p_as_the_tables_do(tables_dir):
     html = (tables_dir / "table-15c.html").read_text()
     assert "its smallest post-hoc result: Near-singularity objective, JADE vs PSO, " in html
     assert "p_Holm = 0.00207." in html and "2.07e-3" not in html
+
+
+def test_numbers_in_text_write_e_notation_as_the_tables_do():
+    assert numbers_in_text("gives 5.0e-4 instead; p = 2.07e-3.") == (
+        "gives 5.0×10⁻⁴ instead; p = 0.00207."
+    )
+    assert numbers_in_text("tol 1e-08 (1.5E+6), not v2.0e-3 or 1e-3.5") == (
+        "tol 1×10⁻⁸ (1.5×10⁶), not v2.0e-3 or 1e-3.5"
+    )
+    assert numbers_in_text("3e-4", "latex") == r"3$\times10^{-4}$"
 
 
 def test_second_forward_kinematics_is_independent_and_agrees(ur3, config):

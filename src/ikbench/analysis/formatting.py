@@ -37,7 +37,7 @@ import pandas as pd
 
 __all__ = [
     "DASH", "format_number", "format_value", "is_scientific", "latex_escape", "is_missing",
-    "exponent_chars", "exponent_slot_em", "fraction_chars",
+    "exponent_chars", "exponent_slot_em", "fraction_chars", "numbers_in_text",
 ]  # fmt: skip
 
 DASH = "—"
@@ -189,6 +189,22 @@ def format_number(number: float, digits: int = 3, target: str = "text", strip: b
     if target == "html":
         return sign + body + _slot(f"×10<sup>{exp_text}</sup>", target, exp_slot) + pad
     return f"{sign}{body}×10{str(exponent).translate(_TO_SUPERSCRIPT)}"
+
+
+_E_NUMBER = re.compile(r"(?<![\w.])(\d+(?:\.\d+)?)[eE]([-+]?\d+)(?!\w|\.\d)")
+
+
+def numbers_in_text(text: str, target: str = "text") -> str:
+    """A prose text (a note, a config description) with its e-notation numbers ("5.0e-4",
+    "1e-08") written as every other number of the report (format_number with the digits the
+    mantissa has: 5.0×10⁻⁴, 1×10⁻⁸, 0.00207), the rest of the text untouched."""
+
+    def number(match: re.Match) -> str:
+        mantissa = match.group(1)
+        digits = len(mantissa.replace(".", "").lstrip("0")) or 1
+        return format_number(float(match.group(0)), digits, target)
+
+    return _E_NUMBER.sub(number, text)
 
 
 def _fraction_digits(body: str) -> int:
