@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from html import unescape
 
 import numpy as np
 import pandas as pd
@@ -249,6 +250,27 @@ def test_wilcoxon_note_names_the_pose_and_prints_p_as_the_tables_do(tables_dir):
     html = (tables_dir / "table-15c.html").read_text()
     assert "its smallest post-hoc result: Near-singularity objective, JADE vs PSO, " in html
     assert "p_Holm = 0.00207." in html and "2.07e-3" not in html
+
+
+def test_trajectory_notes_hold_for_both_columns(tables_dir):
+    """Table 19's note on the first MSE is the paper column's (ours comes from other runs than
+    Table 14's), Table 18's says what its yes/no means; both read as capitalised sentences with
+    the report's numbers."""
+    notes19 = unescape((tables_dir / "table-19.html").read_text()).split('class="notes"><div>')[1]
+    assert notes19.startswith(
+        "Paper column: Table 19's first MSE equals Table 14's GWO home value; FK of Table 20's "
+        "first joint vector gives 5.0×10⁻⁴ instead. The other three rows agree with FK of "
+        "Table 20 to within rounding. Ours: the representative run's MSE at each waypoint; its "
+        "first row comes from the trajectory runs, not from the home-pose runs of Table 14, so "
+        "it need not equal Table 14's GWO home value.<"
+    )
+    notes18 = unescape((tables_dir / "table-18.html").read_text()).split('class="notes"><div>')[1]
+    assert notes18.startswith(
+        "Δ of p_d: distance in mm. Δ of R_d: yes when the two matrices agree at the printed "
+        "precision (ours are the printed matrices projected onto the nearest rotation). The "
+        "paper prints the (3,2) entry of waypoint 3 as 1; -0.9959 makes the matrix a rotation.<"
+    )
+    assert "gives 5.0$\\times$10$^{-4}$ instead" in (tables_dir / "table-19.tex").read_text()
 
 
 def test_numbers_in_text_write_e_notation_as_the_tables_do():

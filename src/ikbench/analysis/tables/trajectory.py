@@ -10,6 +10,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from ikbench.analysis.formatting import numbers_in_text
 from ikbench.analysis.paper import caption, load_paper
 from ikbench.analysis.study_results import Inputs
 from ikbench.analysis.tables.compare import Key, Metric, compare
@@ -80,13 +81,22 @@ def waypoints_table(inputs: Inputs, number: str) -> Table:
         frame,
         columns,
         notes=[
-            "Δ of p_d in mm. Our rotations are the printed matrices projected onto the nearest "
-            "rotation, so 'same' compares them at the printed precision. "
-            + load_paper()["trajectory"].get("note_R3", "")
+            "Δ of p_d: distance in mm. Δ of R_d: yes when the two matrices agree at the printed "
+            "precision (ours are the printed matrices projected onto the nearest rotation). "
+            + _sentence(load_paper()["trajectory"].get("note_R3", ""))
         ],
         paper_caption=caption("table", number),
         layout="stacked",
     )
+
+
+def _sentence(text: str) -> str:
+    """A note from paper.yaml as a sentence: capitalised, ending in a full stop, its numbers
+    in the report's format (see :func:`~ikbench.analysis.formatting.numbers_in_text`)."""
+    text = numbers_in_text(" ".join(text.split()))
+    if not text:
+        return ""
+    return text[0].upper() + text[1:] + ("" if text.endswith(".") else ".")
 
 
 def trajectory_mse_table(inputs: Inputs, number: str) -> Table:
@@ -120,7 +130,13 @@ def trajectory_mse_table(inputs: Inputs, number: str) -> Table:
         f"f_pose of its {runs} runs) beside the paper's single run, and each solver's median.",
         frame,
         columns,
-        notes=[load_paper()["trajectory"].get("note_mse_pose1", "").strip()],
+        notes=[
+            "Paper column: "
+            + _sentence(load_paper()["trajectory"].get("note_mse_pose1", ""))
+            + f" Ours: the representative run's MSE at each waypoint; its first row comes from "
+            f"the trajectory runs, not from the home-pose runs of Table 14, so it need not equal "
+            f"Table 14's {solver} home value."
+        ],
         paper_caption=caption("table", number),
         parts=[
             (
