@@ -241,7 +241,7 @@ studies:
     runs_per_shard: 100
   residual_physical:
     group: penalty_ablation
-    title: "Physical residual: ||e_p||^2 + (0.25 m x angle)^2, barrier penalty"
+    title: "Physical residual: ‖e_p‖² + (0.25 m × angle)², barrier penalty"
     objective: {penalty: barrier, residual: {kind: physical, length_scale: 0.25}}
     solvers: *ablation_solvers
     runs: 100
@@ -377,7 +377,7 @@ discrepancy:
       tolerance: 0.01
       stagnation_unit: evaluations
     smooth_rescaled:
-      title: "Smooth penalty of eq. 16-17 with eta = 1e-3 (1e-6 x the printed 1000)"
+      title: "Smooth penalty of eq. 16–17 with η = 10⁻³ (10⁻⁶ × the printed 1000)"
       where: "Abstract and Section 3.8: 'a smooth Jacobian-conditioning penalty'; eq. 16-17"
       objective: {penalty: smooth, eta: 1.0e-3}
     root_fitness:
@@ -394,11 +394,11 @@ discrepancy:
       hyperparameters: {GA: {scheme: matlab}}
     wrap_bounds:
       title: "Joint bounds by wrapping (periodic) instead of clipping"
-      where: "Eq. 20 and Tables 9, 11, 13: PSO's and GWO's best joints sit exactly at +-180 deg"
+      where: "Eq. 20 and Tables 9, 11, 13: PSO's and GWO's best joints sit exactly at ±180°"
       solvers: [PSO, GA]
       hyperparameters: {PSO: {boundary: wrap}, GA: {boundary: wrap}}
     physical_residual:
-      title: "Physically scaled residual: ||e_p||^2 + (0.25 m x angle)^2"
+      title: "Physically scaled residual: ‖e_p‖² + (0.25 m × angle)²"
       where: "Abstract: 'a physically scaled residual combining Cartesian position and orientation errors'"
       objective: {residual: {kind: physical, length_scale: 0.25}}
     # The best single mechanisms combined, chosen by the rule of analysis/discrepancy/

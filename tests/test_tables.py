@@ -223,6 +223,7 @@ def test_hyperparameter_cells_show_flags_words_and_powers_as_printed(built):
     assert '<td class="key">roulette_eps</td><td>1×10<sup>−12</sup></td>' in html
     assert '<td class="key">boundary</td><td>clip</td>' in html
     assert format_value(np.bool_(False), "n3") == "False" and format_value(True, "bool") == "yes"
+    assert "GWO: a linear 2 → 0;" in table.notes[0]  # the paper's "2 -> 0", as the text writes it
 
 
 POSE_KEYED = ("table-04", "table-05", "table-06", "table-07", "table-15", "table-15b",

@@ -135,6 +135,11 @@ def _scalar(value):
     return value
 
 
+def _arrows(value) -> str:
+    """A transcribed value with its ASCII arrow as the report's: "linear 2 -> 0" -> "... 2 → 0"."""
+    return str(value).replace("->", "→")
+
+
 def hyperparameter_table(inputs: Inputs, number: str) -> Table:
     """Table 3: hyperparameters per solver: the paper's, our tuned values, those the runs used."""
     paper = load_paper()["report"]["hyperparameters_as_ours"]
@@ -142,7 +147,7 @@ def hyperparameter_table(inputs: Inputs, number: str) -> Table:
     used = _used_hyperparameters(inputs.runs)
     notes = [
         "Paper column: the paper's Table 3 in our parameter names ("
-        + "; ".join(f"{s}: " + ", ".join(f"{k} {v}" for k, v in p.items() if k != "note")
+        + "; ".join(f"{s}: " + ", ".join(f"{k} {_arrows(v)}" for k, v in p.items() if k != "note")
                     for s, p in wording.items())
         + " as printed)."
     ]  # fmt: skip

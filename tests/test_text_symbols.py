@@ -1,0 +1,31 @@
+"""Report text from the config is written with the symbols
+latex_escape sets (‖ ² × ± → −), not ASCII stand-ins ("||e_p||^2", "x", "+-", "->")."""
+
+from __future__ import annotations
+
+import re
+
+from ikbench.analysis.formatting import latex_escape
+
+ASCII_MATHS = re.compile(r"\|\||\^2|\d \+- ?\d|\+-\d| x |->")
+
+
+def _texts(config) -> dict[str, str]:
+    """Every title / where / sweep text of the studies and the discrepancy hypotheses."""
+    entries = {**config["studies"], **config["discrepancy"]["hypotheses"]}
+    return {f"{name}.{key}": str(entry[key]) for name, entry in entries.items()
+            for key in ("title", "where", "sweep") if key in (entry or {})}  # fmt: skip
+
+
+def test_config_texts_use_the_report_symbols(config):
+    texts = _texts(config)
+    assert len(texts) > 20
+    assert {k: t for k, t in texts.items() if ASCII_MATHS.search(t)} == {}
+    assert latex_escape(texts["residual_physical.title"]) == (
+        r"Physical residual: $\|$e\_p$\|$$^{2}$ + (0.25 m $\times$ angle)$^{2}$, barrier penalty"
+    )
+    assert latex_escape(texts["smooth_rescaled.title"]) == (
+        r"Smooth penalty of eq. 16--17 with $\eta$ = 10$^{-3}$ (10$^{-6}$ $\times$ the printed "
+        "1000)"
+    )
+    assert texts["wrap_bounds.where"].endswith("best joints sit exactly at ±180°")
