@@ -1,4 +1,4 @@
-"""Report text from the config is written with the symbols
+"""Report text from the config and the solvers' design choices is written with the symbols
 latex_escape sets (‖ ² × ± → −), not ASCII stand-ins ("||e_p||^2", "x", "+-", "->")."""
 
 from __future__ import annotations
@@ -6,6 +6,7 @@ from __future__ import annotations
 import re
 
 from ikbench.analysis.formatting import latex_escape
+from ikbench.solvers.gwo import GWO
 
 ASCII_MATHS = re.compile(r"\|\||\^2|\d \+- ?\d|\+-\d| x |->")
 
@@ -29,3 +30,11 @@ def test_config_texts_use_the_report_symbols(config):
         "1000)"
     )
     assert texts["wrap_bounds.where"].endswith("best joints sit exactly at ±180°")
+
+
+def test_gwo_design_choice_prints_gwo_m_update_of_a():
+    """The '*' of GWO.m's a = 2 - l*(2/Max_iter) had been lost from the text (not by the
+    markup nor by latex_escape, which keep '*': it was missing from the string)."""
+    why = dict((c, w) for c, _, w in GWO.DESIGN_CHOICES)["a_initial, a_final"]
+    assert "(GWO.m: a = 2 − l × 2 / Max_iter)" in why
+    assert "“linear 2 → 0”" in why

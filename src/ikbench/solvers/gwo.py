@@ -100,7 +100,7 @@ class GWO(Metaheuristic):
                "authors' GWO.m.")  # fmt: skip
     DESIGN_CHOICES = (
         ("a_initial, a_final", "2.0, 0.0", "The paper's “linear 2 → 0”, over T_max iterations "
-         "whatever iteration a run stops at (GWO.m: a = 2 - l 2 / Max_iter)."),
+         "whatever iteration a run stops at (GWO.m: a = 2 − l × 2 / Max_iter)."),
         ("cascade", "False", "GWO.m's leader update: a new alpha does not push the old one down "
          "to beta; True gives EvoloPy's alpha → beta → delta shift."),
         ("initial leaders", "box centre, score +inf", "GWO.m starts them at the zero vector, the "
