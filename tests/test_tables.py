@@ -5,8 +5,9 @@ Built from a synthetic results set (tests/synthetic_results.py) in the pipeline'
 
 from __future__ import annotations
 
+import dataclasses
 import math
-import re
+from html import unescape
 
 import numpy as np
 import pandas as pd
@@ -19,8 +20,9 @@ from ikbench.analysis.formatting import (
     fraction_chars,
     is_scientific,
     latex_escape,
+    numbers_in_text,
 )
-from ikbench.analysis.paper import load_paper, paper_poses, paper_solvers
+from ikbench.analysis.paper import load_paper, paper_poses, paper_solvers, pose_label
 from ikbench.analysis.report.render import OUTLINE, check_outline
 from ikbench.analysis.stats import compute_all, write_all
 from ikbench.analysis.study_results import load_inputs
@@ -202,6 +204,86 @@ def test_setup_tables(tables_dir):
     assert pso.used_paper == pytest.approx(1.8) and pso.used_diff == pytest.approx(0.0)
 
 
+def test_hyperparameter_cells_show_flags_words_and_powers_as_printed(built):
+    """Table 3 mixes parameters: a flag prints True/False (as its CSV), a word and a number
+    stand flush right in one column (no decimal-point padding that words would stick out
+    past), and 1e-12 prints as one piece, 1×10⁻¹²."""
+    from ikbench.analysis.tables.setup import hyperparameter_table
+
+    tuning = {"GA": {"boundary": "clip", "pc": 0.922}, "JADE": {"archive": True},
+              "ALO": {"fix_sign_quirk": False, "roulette_eps": 1e-12}}  # fmt: skip
+    table = hyperparameter_table(dataclasses.replace(built[1], tuning=tuning), "3")
+    latex, html = to_latex(table), to_html(table)
+    for row in (r"GA & boundary & clip & ", r"GA & pc & 0.922 & 0.85 & 0.85 & 0 \\",
+                r"JADE & archive & True & ", r"ALO & fix\_sign\_quirk & False & ",
+                r"ALO & roulette\_eps & 1$\times10^{-12}$ & "):  # fmt: skip
+        assert row in latex
+    assert "makebox" not in latex and "phantom" not in latex
+    assert '<td class="key">archive</td><td>True</td>' in html
+    assert '<td class="key">roulette_eps</td><td>1×10<sup>−12</sup></td>' in html
+    assert '<td class="key">boundary</td><td>clip</td>' in html
+    assert format_value(np.bool_(False), "n3") == "False" and format_value(True, "bool") == "yes"
+    assert "GWO: a linear 2 → 0;" in table.notes[0]  # the paper's "2 -> 0", as the text writes it
+
+
+POSE_KEYED = ("table-04", "table-05", "table-06", "table-07", "table-15", "table-15b",
+              "table-15c", "table-16", "table-17")  # fmt: skip
+
+
+@pytest.mark.parametrize("stem", POSE_KEYED)
+def test_pose_keys_show_their_display_labels(tables_dir, stem):
+    """Tables keyed by pose show the labels of the text, figures and Tables 8-14's titles
+    (pose_label); the CSV keeps the config's keys."""
+    assert set(_csv(tables_dir, stem)["pose"]) >= {"home", "industrial_painting", "near_singular"}
+    html = (tables_dir / f"{stem}.html").read_text()
+    tex = (tables_dir / f"{stem}.tex").read_text()
+    for key in ("home", "industrial_painting", "near_singular"):
+        label = pose_label(key)
+        assert f'<td class="key">{label}</td>' in html
+        assert f"\n{latex_escape(label)} & " in tex
+    assert "industrial_painting" not in html and "industrial\\_painting" not in tex
+    assert "near_singular" not in html and "near\\_singular" not in tex
+
+
+def test_wilcoxon_note_names_the_pose_and_prints_p_as_the_tables_do(tables_dir):
+    """The paper's smallest post-hoc result ("near_singular objective, ... p_Holm = 2.07e-3")
+    in the note of Table 15c: the pose's label and p in the report's number format."""
+    html = (tables_dir / "table-15c.html").read_text()
+    assert "its smallest post-hoc result: Near-singularity objective, JADE vs PSO, " in html
+    assert "p_Holm = 0.00207." in html and "2.07e-3" not in html
+
+
+def test_trajectory_notes_hold_for_both_columns(tables_dir):
+    """Table 19's note on the first MSE is the paper column's (ours comes from other runs than
+    Table 14's), Table 18's says what its yes/no means; both read as capitalised sentences with
+    the report's numbers."""
+    notes19 = unescape((tables_dir / "table-19.html").read_text()).split('class="notes"><div>')[1]
+    assert notes19.startswith(
+        "Paper column: Table 19's first MSE equals Table 14's GWO home value; FK of Table 20's "
+        "first joint vector gives 5.0×10⁻⁴ instead. The other three rows agree with FK of "
+        "Table 20 to within rounding. Ours: the representative run's MSE at each waypoint; its "
+        "first row comes from the trajectory runs, not from the home-pose runs of Table 14, so "
+        "it need not equal Table 14's GWO home value.<"
+    )
+    notes18 = unescape((tables_dir / "table-18.html").read_text()).split('class="notes"><div>')[1]
+    assert notes18.startswith(
+        "Δ of p_d: distance in mm. Δ of R_d: yes when the two matrices agree at the printed "
+        "precision (ours are the printed matrices projected onto the nearest rotation). The "
+        "paper prints the (3,2) entry of waypoint 3 as 1; -0.9959 makes the matrix a rotation.<"
+    )
+    assert "gives 5.0$\\times$10$^{-4}$ instead" in (tables_dir / "table-19.tex").read_text()
+
+
+def test_numbers_in_text_write_e_notation_as_the_tables_do():
+    assert numbers_in_text("gives 5.0e-4 instead; p = 2.07e-3.") == (
+        "gives 5.0×10⁻⁴ instead; p = 0.00207."
+    )
+    assert numbers_in_text("tol 1e-08 (1.5E+6), not v2.0e-3 or 1e-3.5") == (
+        "tol 1×10⁻⁸ (1.5×10⁶), not v2.0e-3 or 1e-3.5"
+    )
+    assert numbers_in_text("3e-4", "latex") == r"3$\times10^{-4}$"
+
+
 def test_second_forward_kinematics_is_independent_and_agrees(ur3, config):
     rng = np.random.default_rng(3)
     for q in rng.uniform(-np.pi, np.pi, (20, 6)):
@@ -347,38 +429,44 @@ def test_format_number_targets_and_exponent_slot():
 def test_fraction_slot_pads_to_one_decimal_point():
     """With frac_slot k a number has k characters after its decimal point (invisible digits
     added: figure spaces in HTML, \\phantom in LaTeX; a punctuation space or phantom point for
-    a number without one), the power-of-ten box after them."""
+    a number without one), set after the power-of-ten box so that a mantissa keeps its ×10ᵏ."""
     assert fraction_chars([1.4e-3, 0.796, 12.3, float("nan"), "x"], "n3") == 5  # '0.00140'
     assert fraction_chars([2.5e-7, 12.3], "n3") == 2  # the mantissa '2.50'
     assert fraction_chars([100.0, 0.0, 1e6], "n3") == 2  # '1.00×10⁶': its mantissa
     box = '<span class="x10" style="min-width:3.20em">'
     assert format_number(12.0, 3, "html", exp_slot=2, frac_slot=4) == (
-        f"12.0\u2007\u2007\u2007{box}</span>"
+        f"12.0{box}</span>\u2007\u2007\u2007"
     )
     assert format_number(3e-5, 3, "html", exp_slot=2, frac_slot=4) == (
-        f"3.00\u2007\u2007{box}×10<sup>−5</sup></span>"
+        f"3.00{box}×10<sup>−5</sup></span>\u2007\u2007"
     )
     assert format_number(0.0, 3, "html", frac_slot=2) == "0\u2008\u2007\u2007"
     assert format_number(100.0, 3, "latex", frac_slot=2) == r"100\phantom{.00}"
+    assert format_number(-2.48e-4, 3, "latex", exp_slot=1, frac_slot=5) == (
+        r"$-$2.48\makebox[2.22em][l]{$\times10^{-4}$}\phantom{000}"
+    )
     assert format_number(0.0625, 3, "latex", frac_slot=4) == "0.0625"  # nothing missing
     assert format_number(0.25, 3, "text", frac_slot=4) == "0.250"  # text is never padded
 
 
 def test_a_column_with_a_power_of_ten_lines_up_on_the_decimal_point():
     """Plain and scientific cells of one column: the same number of characters after the
-    point (digits or invisible ones) before the same-width power-of-ten box; a column without
-    a power of ten is left as it was."""
+    point (digits, the same-width power-of-ten box, then invisible digits): the power of ten
+    follows its mantissa; a column without a power of ten is left as it was."""
     frame = pd.DataFrame({"s": ["A", "B", "C", "D"], "x": [8.83e-4, 0.796, 32.3, 0.00140],
                           "y": [0.796, 32.3, 0.0014, 1.0]})  # fmt: skip
     table = Table("99", "t", frame, [Column("s", "S", "key"), Column("x", "x", "ours", "n3"),
                                      Column("y", "y", "ours", "n3")])  # fmt: skip
     html = to_html(table)
-    cells = re.findall(r'<td>([^<]*)<span class="x10"', html)
-    assert [c.replace("\u2007", "0") for c in cells] == ["8.83000", "0.79600", "32.30000",
-                                                         "0.00140"]  # fmt: skip
+    box = '<span class="x10" style="min-width:3.20em">'
+    assert f"<td>8.83{box}×10<sup>−4</sup></span>\u2007\u2007\u2007</td>" in html
+    assert f"<td>0.796{box}</span>\u2007\u2007</td>" in html
+    assert f"<td>32.3{box}</span>\u2007\u2007\u2007\u2007</td>" in html
+    assert f"<td>0.00140{box}</span></td>" in html
     assert "<td>0.796</td>" in html and "<td>32.3</td>" in html  # column y: no power of ten
     latex = to_latex(table)
-    assert r"32.3\phantom{0000}\makebox" in latex and r"8.83\phantom{000}\makebox" in latex
+    assert r"& 8.83\makebox[2.64em][l]{$\times10^{-4}$}\phantom{000} &" in latex
+    assert r"& 32.3\makebox[2.64em][l]{}\phantom{0000} &" in latex
 
 
 def test_vector_and_scientific_detection():
@@ -395,7 +483,7 @@ def test_exponent_aligned_column_in_html_and_latex():
                    Column("y", "y", "ours", "n2")])  # fmt: skip
     html = to_html(table)
     box = f'<span class="x10" style="min-width:{2.2 + 3 * 0.5:.2f}em">'
-    assert f"<td>1.0\u2007{box}×10<sup>−16</sup></span></td>" in html  # on 0.25's point
+    assert f"<td>1.0{box}×10<sup>−16</sup></span>\u2007</td>" in html  # on 0.25's point
     assert f"<td>0.25{box}</span></td>" in html
     assert "<td>1.0</td>" in html  # a column without powers of ten has no slot
     assert f"0.25\\makebox[{1.8 + 3 * 0.42:.2f}em][l]{{}}" in to_latex(table)  # '−16'
@@ -403,6 +491,14 @@ def test_exponent_aligned_column_in_html_and_latex():
     assert (
         latex_escape("p < 10⁻³⁰⁰, χ² 2·10³") == r"p $<$ 10$^{-300}$, $\chi$$^{2}$ 2$\cdot$10$^{3}$"
     )
+
+
+def test_latex_escape_sets_straight_quotes_as_opening_and_closing():
+    """pdflatex sets a straight " or ' as a closing quote on both sides (”paper”): an opening
+    one (after a space, a bracket or at the start) becomes `` or `, an apostrophe stays '."""
+    assert latex_escape('the "paper" ("wilcox")') == "the ``paper'' (``wilcox'')"
+    assert latex_escape("'yes' or 'ok'; it's") == "`yes' or `ok'; it's"
+    assert latex_escape('10⁻³ "x"') == "10$^{-3}$ ``x''"
 
 
 def test_interval_and_wrapped_columns_render_exactly():

@@ -10,15 +10,17 @@ wide enough for an exponent of ``exp_slot`` characters (an empty box for a numbe
 :func:`exponent_chars` gives what a column needs), so that right-aligned numbers of one column
 line up on the exponent. With ``frac_slot`` a number with fewer than ``frac_slot`` digits after
 its decimal point (of the mantissa, for a power of ten) is padded with invisible digits (HTML:
-figure spaces U+2007, and a punctuation space U+2008 for a missing point; LaTeX: a phantom), so
-that with both slots a right-aligned column lines up on the decimal point whether a number is
-printed plain or as m × 10^e (:func:`fraction_chars` gives the column's slot).
+figure spaces U+2007, and a punctuation space U+2008 for a missing point; LaTeX: a phantom) set
+after the power-of-ten box, so that with both slots a right-aligned column lines up on the
+decimal point whether a number is printed plain or as m × 10^e, and a mantissa keeps its
+"×10^e" next to it (:func:`fraction_chars` gives the column's slot).
 
 Format codes of :func:`format_value`: "s" (string), "d" (integer), "n<k>" (k significant digits,
 default 3), "g<k>" (the same with trailing zeros dropped, for constants such as α = 0.05), "p"
 (p-value: n3, "< 10⁻³⁰⁰" for an underflowed 0), "pct" (fraction as a percentage, n3),
 "vec<k>" (a sequence, each element with k decimals; an element that would print as zero
-without being zero prints in scientific notation), "bool" (yes/no). "f<k>" and "e<k>" are
+without being zero prints in scientific notation), "bool" (yes/no); a bool under any other
+code prints True/False (as the CSV writes it), not as a number. "f<k>" and "e<k>" are
 accepted as n<k+1>. A missing value (None, NaN, empty) is an em dash.
 """
 
@@ -35,7 +37,7 @@ import pandas as pd
 
 __all__ = [
     "DASH", "format_number", "format_value", "is_scientific", "latex_escape", "is_missing",
-    "exponent_chars", "exponent_slot_em", "fraction_chars",
+    "exponent_chars", "exponent_slot_em", "fraction_chars", "numbers_in_text",
 ]  # fmt: skip
 
 DASH = "—"
@@ -65,14 +67,30 @@ _LATEX_SPECIAL = {
 
 def latex_escape(text: str) -> str:
     """Escape LaTeX specials and map the few non-ASCII symbols the report uses to LaTeX; a run
-    of Unicode superscripts (10⁻³⁰⁰) becomes one math superscript (10$^{-300}$); any other
-    non-ASCII character is folded to ASCII (pdflatex without extra fonts cannot set it)."""
+    of Unicode superscripts (10⁻³⁰⁰) becomes one math superscript (10$^{-300}$); straight
+    quotes become TeX's curly ones ("x" -> ``x'', an opening 'x' -> `x', an apostrophe stays
+    '); any other non-ASCII character is folded to ASCII (pdflatex without extra fonts cannot
+    set it)."""
     pieces = SUPERSCRIPT_RUN.split(str(text))  # plain, run, plain, ..., plain
+    out, before = [], " "  # the character before (the start counts as a space): a quote's side
     for i, piece in enumerate(pieces):
-        pieces[i] = (f"$^{{{piece.translate(FROM_SUPERSCRIPT)}}}$" if i % 2 else
-                     "".join(_LATEX_SPECIAL.get(ch, ch if ord(ch) < 128 else _fold(ch))
-                             for ch in piece))  # fmt: skip
-    return "".join(pieces)
+        if i % 2:
+            out.append(f"$^{{{piece.translate(FROM_SUPERSCRIPT)}}}$")
+        else:
+            previous = (before + piece)[:-1]
+            out.extend(_latex_char(ch, p) for ch, p in zip(piece, previous, strict=True))
+        before = piece[-1:] or before
+    return "".join(out)
+
+
+def _latex_char(ch: str, before: str) -> str:
+    """One character for LaTeX; a straight quote opens after a space or an opening bracket."""
+    if ch in "\"'":
+        opening = before.isspace() or before in "([{"
+        if ch == '"':
+            return "``" if opening else "''"
+        return "`" if opening else "'"
+    return _LATEX_SPECIAL.get(ch, ch if ord(ch) < 128 else _fold(ch))
 
 
 def _fold(ch: str) -> str:
@@ -154,23 +172,39 @@ def format_number(number: float, digits: int = 3, target: str = "text", strip: b
             return r"$-\infty$" if number < 0 else r"$\infty$"
         return (MINUS if number < 0 else "") + "∞"
     if number == 0.0:
-        return "0" + _fraction_pad("0", target, frac_slot) + _slot("", target, exp_slot)
+        return "0" + _slot("", target, exp_slot) + _fraction_pad("0", target, frac_slot)
     body, exponent = _parts(number, digits, strip)
-    body += _fraction_pad(body, target, frac_slot)
+    pad = _fraction_pad(body, target, frac_slot)  # after the power of ten: m×10ᵏ stays one
     negative = number < 0
     if exponent is None:
         sign = {"latex": "$-$"}.get(target, MINUS) if negative else ""
-        return sign + body + _slot("", target, exp_slot)
+        return sign + body + _slot("", target, exp_slot) + pad
     if target == "latex":
         power = f"$\\times10^{{{exponent}}}$"
-        return ("$-$" if negative else "") + body + _slot(power, target, exp_slot)
+        return ("$-$" if negative else "") + body + _slot(power, target, exp_slot) + pad
     if target == "mpl":
         return f"${'-' if negative else ''}{body}\\times10^{{{exponent}}}$"
     sign = MINUS if negative else ""
     exp_text = (MINUS if exponent < 0 else "") + str(abs(exponent))
     if target == "html":
-        return sign + body + _slot(f"×10<sup>{exp_text}</sup>", target, exp_slot)
+        return sign + body + _slot(f"×10<sup>{exp_text}</sup>", target, exp_slot) + pad
     return f"{sign}{body}×10{str(exponent).translate(_TO_SUPERSCRIPT)}"
+
+
+_E_NUMBER = re.compile(r"(?<![\w.])(\d+(?:\.\d+)?)[eE]([-+]?\d+)(?!\w|\.\d)")
+
+
+def numbers_in_text(text: str, target: str = "text") -> str:
+    """A prose text (a note, a config description) with its e-notation numbers ("5.0e-4",
+    "1e-08") written as every other number of the report (format_number with the digits the
+    mantissa has: 5.0×10⁻⁴, 1×10⁻⁸, 0.00207), the rest of the text untouched."""
+
+    def number(match: re.Match) -> str:
+        mantissa = match.group(1)
+        digits = len(mantissa.replace(".", "").lstrip("0")) or 1
+        return format_number(float(match.group(0)), digits, target)
+
+    return _E_NUMBER.sub(number, text)
 
 
 def _fraction_digits(body: str) -> int:
@@ -240,6 +274,8 @@ def format_value(value, fmt: str = "s", target: str = "text", exp_slot: int = 0,
         return _format_vector(value, int(fmt[3:] or 4), target)
     if fmt == "bool":
         return "yes" if bool(value) else "no"
+    if isinstance(value, bool | np.bool_):  # a flag in a number column: as the CSV has it
+        return str(bool(value))
     if fmt == "s" or isinstance(value, str):
         return _escape(str(value), target)
     number = float(value)

@@ -34,6 +34,7 @@ TABCOLSEP_PT = 4.0  # \tabcolsep of the report's tables (LaTeX's default: 6 pt)
 TABCOLSEP_EM = TABCOLSEP_PT / 9.0
 TABCOLSEP = f"\\setlength{{\\tabcolsep}}{{{TABCOLSEP_PT:g}pt}}"
 HEAD_CHARS = 14  # longer LaTeX headers are stacked on several lines
+POWER_BOX = re.compile(r"\\makebox\[([0-9.]+)em\]\[l\]\{(?:\$\\times10\^\{-?\d+\}\$)?\}")
 
 
 def to_csv(table: Table) -> str:
@@ -61,7 +62,7 @@ def _display_rows(table: Table, target: str) -> tuple[list[list[str]], list[str]
         for _, record in table.frame.iterrows():
             for i, role in enumerate(roles):
                 keys = [
-                    format_value(record.get(c.key), c.fmt, target) if i == 0 else ""
+                    format_value(c.shown(record.get(c.key)), c.fmt, target) if i == 0 else ""
                     for c in table.key_columns()
                 ]
                 values = []
@@ -92,7 +93,7 @@ def _display_rows(table: Table, target: str) -> tuple[list[list[str]], list[str]
 def _cell(record, column: Column, target: str, slot: tuple[int, int]) -> str:
     """One body cell of a wide table: the value (with its interval "v [low, high]"), then the
     detail line of a wrapped column."""
-    value = record.get(column.key)
+    value = column.shown(record.get(column.key))
     if column.interval is None:
         text = format_value(value, column.fmt, target, exp_slot=slot[0], frac_slot=slot[1])
     elif is_missing(value):
@@ -114,11 +115,20 @@ def _group_aligned(table: Table, columns) -> tuple[int, int]:
     holding a power of ten lines up on the decimal point, plain and scientific cells alike
     ((0, 0) for a column without one: its right-aligned cells keep their significant digits
     flush; padding those too widened the joint-angle Tables 7, 9 and 13 by ~36 pt, onto a
-    landscape page)."""
+    landscape page). A column that also holds text or True/False (Table 3's values of
+    different parameters) is not aligned either: its right-aligned cells stay flush, numbers and
+    words alike, rather than words standing out past the padded numbers."""
     present = [c for c in columns if c.key in table.frame.columns and c.interval is None]
+    if any(table.frame[c.key].map(_is_word).any() for c in present):
+        return 0, 0
     exp = max([exponent_chars(table.frame[c.key], c.fmt) for c in present] + [0])
     frac = max([fraction_chars(table.frame[c.key], c.fmt) for c in present] + [0])
     return exp, frac if exp else 0
+
+
+def _is_word(value) -> bool:
+    """A cell value shown as a word rather than a number: a non-empty string or a bool."""
+    return isinstance(value, bool | np.bool_) or (isinstance(value, str) and value != "")
 
 
 def _header_cells(table: Table) -> tuple[list[tuple[str, int]], list[str], bool]:
@@ -290,8 +300,8 @@ def estimated_width_em(table: Table) -> float:
 
 
 def _visible_em(cell: str) -> float:
-    box = re.search(r"\\makebox\[([0-9.]+)em\]\[l\]\{.*?\}$", cell)
-    text = cell[: box.start()] if box else cell
+    box = POWER_BOX.search(cell)  # the padding of the point may follow it
+    text = cell[: box.start()] + cell[box.end() :] if box else cell
     text = re.sub(r"\\[a-zA-Z]+|\\(?=_)", "", text)
     text = re.sub(r"[{}$^]", "", text)
     return 0.5 * len(text) + (float(box.group(1)) if box else 0.0)

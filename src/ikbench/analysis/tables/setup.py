@@ -11,7 +11,7 @@ from scipy.spatial.transform import Rotation
 from ikbench.analysis.formatting import format_value
 from ikbench.analysis.paper import caption, load_paper, pose_label
 from ikbench.analysis.study_results import Inputs
-from ikbench.analysis.tables.compare import Key, Metric, compare
+from ikbench.analysis.tables.compare import POSE, Key, Metric, compare
 from ikbench.analysis.tables.model import Table
 from ikbench.kinematics.pose import poses_from_config
 
@@ -135,6 +135,11 @@ def _scalar(value):
     return value
 
 
+def _arrows(value) -> str:
+    """A transcribed value with its ASCII arrow as the report's: "linear 2 -> 0" -> "... 2 → 0"."""
+    return str(value).replace("->", "→")
+
+
 def hyperparameter_table(inputs: Inputs, number: str) -> Table:
     """Table 3: hyperparameters per solver: the paper's, our tuned values, those the runs used."""
     paper = load_paper()["report"]["hyperparameters_as_ours"]
@@ -142,7 +147,7 @@ def hyperparameter_table(inputs: Inputs, number: str) -> Table:
     used = _used_hyperparameters(inputs.runs)
     notes = [
         "Paper column: the paper's Table 3 in our parameter names ("
-        + "; ".join(f"{s}: " + ", ".join(f"{k} {v}" for k, v in p.items() if k != "note")
+        + "; ".join(f"{s}: " + ", ".join(f"{k} {_arrows(v)}" for k, v in p.items() if k != "note")
                     for s, p in wording.items())
         + " as printed)."
     ]  # fmt: skip
@@ -208,9 +213,7 @@ def poses_table(inputs: Inputs, number: str) -> Table:
         Metric("R", "R_d (rows)", "s", diff="same"),
         Metric("rotvec", "axis-angle (deg)", "vec2", diff=rotvec_angle_deg, diff_fmt="n3"),
     ]
-    frame, columns = compare(
-        ours, theirs, [Key("pose", "Pose")], metrics, {"pose": inputs.pose_rows()}
-    )
+    frame, columns = compare(ours, theirs, [POSE], metrics, {"pose": inputs.pose_rows()})
     return Table(
         number,
         "Target end-effector poses: position, rotation matrix and axis-angle vector.",
