@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import copy
 import math
+import os
 import re
 import shutil
 from importlib import resources
@@ -18,7 +19,7 @@ from ikbench.analysis.figures.registry import FIGURES
 from ikbench.analysis.formatting import format_value
 from ikbench.analysis.paper import load_paper
 from ikbench.analysis.report.comparison import comparison_context, kendall_tau
-from ikbench.analysis.report.latex import compile_pdf
+from ikbench.analysis.report.latex import compile_pdf, needs_rerun
 from ikbench.analysis.report.markup import to_html, to_latex
 from ikbench.analysis.report.provenance import config_hash, rule_times
 from ikbench.analysis.report.render import text_env, write_report
@@ -243,7 +244,7 @@ def test_a_declared_figure_that_is_absent_stops_the_report_naming_it(tmp_path, c
 @pytest.mark.skipif(shutil.which("pdflatex") is None, reason="pdflatex not installed "
                     "(apt-get install texlive-latex-base texlive-latex-recommended)")  # fmt: skip
 def test_latex_compiles(bundle):
-    pdf = compile_pdf(bundle["root"] / "report" / "report.tex", runs=1)
+    pdf = compile_pdf(bundle["root"] / "report" / "report.tex", max_runs=1)
     assert pdf is not None and pdf.read_bytes()[:5] == b"%PDF-"
 
 
@@ -298,7 +299,7 @@ def test_studies_report_has_a_section_per_group(tmp_path, config):
     assert format_value(distances[closest], "n3", "text") in text
     assert "3 poses (1 ill-conditioned" in text
     if shutil.which("pdflatex"):
-        assert compile_pdf(written[1], runs=1) is not None
+        assert compile_pdf(written[1], max_runs=1) is not None
 
 
 def test_pdf_job_fails_naming_the_tex_without_pdflatex(tmp_path, monkeypatch):
@@ -311,3 +312,46 @@ def test_pdf_job_fails_naming_the_tex_without_pdflatex(tmp_path, monkeypatch):
     with pytest.raises(SystemExit, match=r"pdflatex not found: .*report\.tex not compiled"):
         pdf.run({}, {"tex": str(tex)}, {"pdf": str(tex.with_suffix(".pdf"))})
     assert not tex.with_suffix(".pdf").exists()
+
+
+def _fake_pdflatex(folder, stale_passes: int):
+    """A pdflatex on PATH (in ``folder``/bin) that counts its passes in passes.txt and logs
+    LaTeX's rerun request for its first ``stale_passes`` passes (as when the TOC moves pages)."""
+    bin_dir = folder / "bin"
+    bin_dir.mkdir()
+    script = bin_dir / "pdflatex"
+    script.write_text(
+        "#!/bin/sh\n"
+        'stem=$(basename "$3" .tex)\n'
+        "n=$(($(cat passes.txt 2>/dev/null || echo 0) + 1)); echo $n > passes.txt\n"
+        f'if [ $n -le {stale_passes} ]; then\n'
+        '  echo "LaTeX Warning: Label(s) may have changed. Rerun to get cross-references'
+        ' right." > "$stem.log"\n'
+        'else echo "Output written on $stem.pdf (1 page)." > "$stem.log"; fi\n'
+        'printf "%%PDF-1.5" > "$stem.pdf"; touch "$stem.aux" "$stem.toc"\n'
+    )  # fmt: skip
+    script.chmod(0o755)
+    return bin_dir
+
+
+@pytest.mark.parametrize(("stale", "max_runs", "passes"), [(0, 5, 1), (2, 5, 3), (9, 4, 4)])
+def test_pdflatex_reruns_until_the_log_stops_asking(tmp_path, monkeypatch, stale, max_runs,
+                                                    passes):  # fmt: skip
+    """One pass more after each log asking for a rerun, at most max_runs; aux files removed."""
+    monkeypatch.setenv("PATH", f"{_fake_pdflatex(tmp_path, stale)}:{os.environ['PATH']}")
+    tex = tmp_path / "report.tex"
+    tex.write_text("\\documentclass{article}\\begin{document}x\\end{document}\n")
+    assert compile_pdf(tex, max_runs=max_runs) == tmp_path / "report.pdf"
+    assert int((tmp_path / "passes.txt").read_text()) == passes
+    assert not (tmp_path / "report.aux").exists() and not (tmp_path / "report.log").exists()
+
+
+@pytest.mark.parametrize(("log", "rerun"), [
+    ("LaTeX Warning: Label(s) may have changed. Rerun to get cross-references right.", True),
+    ("Package rerunfilecheck Warning: File `r.out' has changed.\n"
+     "(rerunfilecheck)                Rerun to get outlines right", True),
+    ("Package longtable Warning: Table widths have changed. Rerun LaTeX.", True),
+    ("Output written on report.pdf (42 pages, 1234 bytes).", False),
+])  # fmt: skip
+def test_needs_rerun_reads_latex_hyperref_and_longtable_requests(log, rerun):
+    assert needs_rerun(log) is rerun

@@ -89,7 +89,7 @@ def test_pdf_page_count_is_sensible(report, tmp_path):
     source = re.sub(r"\{([^{}]*figures/)(fig-[^{}]+\.pdf)\}",
                     lambda m: "{" + str(figures / m.group(2)) + "}", source)  # fmt: skip
     tex.write_text(source, encoding="utf-8")
-    pdf = compile_pdf(tex, runs=1)
+    pdf = compile_pdf(tex, max_runs=1)
     assert pdf is not None
     info = subprocess.run(["pdfinfo", str(pdf)], capture_output=True, text=True)
     pages = (
