@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import html
 import re
 
 import pandas as pd
@@ -145,6 +146,33 @@ def test_report_section_why_differ(stage):
     # supported here, so the rule combines nothing)
     assert "“Both” (Wrapped bounds + Changes no run:" in html
     assert "the rule picks no combination: fewer than two parts have a supported setting" in html
+
+
+def test_key_finding_counts_the_kept_budgets_cells_of_table_d1(stage):
+    """The Key finding on the stage names the families Table D1 keeps (lower-case mid-sentence)
+    with the cells they explain, and the protocol's count apart (review 42, item 5)."""
+    heldout = pd.read_csv(stage["out"] / "heldout.csv").set_index("family")
+    kept = heldout[heldout["kept"].astype(bool)]
+    protocol = heldout.loc["protocol"]
+    names = [t[0].lower() + t[1:] for t in kept["title"]]
+    counts = [int(n) for n in kept["explained"]]
+    cells = int(protocol["cells"])
+    if len(names) > 1:
+        said = (f"{', '.join(names[:-1])} and {names[-1]} predict the paper's std better than "
+                "our protocol as printed and explain "
+                + (f"{counts[0]} of the {cells} cells each" if len(set(counts)) == 1 else
+                   f"{', '.join(map(str, counts[:-1]))} and {counts[-1]} of the {cells} cells "
+                   "respectively") + f" (the protocol: {int(protocol['explained'])})")  # fmt: skip
+    elif names:
+        said = (f"{names[0]} predicts the paper's std better than our protocol as printed and "
+                f"explains {counts[0]} of the {cells} cells "
+                f"(the protocol: {int(protocol['explained'])})")  # fmt: skip
+    else:
+        said = ("no budget predicts the paper's std better than our protocol as printed, which "
+                f"explains {int(protocol['explained'])} of the {cells} cells")  # fmt: skip
+    findings = html.unescape(stage["html"][: stage["html"].index('id="comparison"')])
+    assert ("Why the numbers differ: fitted on the means and judged held out (on statistics no "
+            f"budget was fitted to), {said}") in findings  # fmt: skip
 
 
 def test_report_without_the_stage_has_no_section(repo_root, tmp_path):

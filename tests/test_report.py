@@ -22,7 +22,7 @@ from ikbench.analysis.report.comparison import comparison_context, kendall_tau
 from ikbench.analysis.report.latex import compile_pdf, needs_rerun
 from ikbench.analysis.report.markup import to_html, to_latex
 from ikbench.analysis.report.provenance import config_hash, rule_times
-from ikbench.analysis.report.render import text_env, write_report
+from ikbench.analysis.report.render import mid_sentence, text_env, write_report
 from ikbench.analysis.report.studies import write_studies_report
 from ikbench.analysis.study_results import load_inputs
 from ikbench.analysis.tables.registry import table_stems
@@ -355,3 +355,12 @@ def test_pdflatex_reruns_until_the_log_stops_asking(tmp_path, monkeypatch, stale
 ])  # fmt: skip
 def test_needs_rerun_reads_latex_hyperref_and_longtable_requests(log, rerun):
     assert needs_rerun(log) is rerun
+
+
+@pytest.mark.parametrize(("title", "inside"), [
+    ("One budget per solver", "one budget per solver"),
+    ("GA with MATLAB ga's default operators", "GA with MATLAB ga's default operators"),
+    ("Fitness = f_pose", "fitness = f_pose"), ("eta = 1e-3", "eta = 1e-3"),
+])  # fmt: skip
+def test_titles_lose_their_capital_mid_sentence_but_not_an_acronym(title, inside):
+    assert mid_sentence(title) == inside

@@ -181,12 +181,22 @@ def _base64(path: Path) -> str:
     return base64.b64encode(_bytes(path)).decode("ascii")
 
 
+def mid_sentence(title: str) -> str:
+    """A title as it reads inside a sentence: its capital initial lowered, unless the title
+    starts with an acronym or a symbol ("One budget per solver" -> "one budget per solver",
+    "GA with MATLAB ga's operators" unchanged)."""
+    return title[0].lower() + title[1:] if title[:1].isupper() and title[1:2].islower() else title
+
+
 def _why_differ_finding(discrepancy: dict | None) -> dict | None:
-    """The facts of the Key findings' sentence on the discrepancy stage (None without it)."""
+    """The facts of the Key findings' sentence on the discrepancy stage (None without it):
+    the budget families kept held out (label: the title as it reads mid-sentence; explained:
+    their cells explained held out, Table D1's "both"), the protocol's count of the same."""
     if not discrepancy:
         return None
     kept = discrepancy["kept"]
-    return {"kept": [r["title"] for r in kept],
+    return {"kept": [{"label": mid_sentence(r["title"]), "explained": int(r["explained"])}
+                     for r in kept],
             "explained": discrepancy["protocol"]["explained"],
             "cells": discrepancy["cells_total"],
             "informative": discrepancy["power"]["informative"]}  # fmt: skip
