@@ -357,6 +357,13 @@ def test_needs_rerun_reads_latex_hyperref_and_longtable_requests(log, rerun):
     assert needs_rerun(log) is rerun
 
 
+def test_latex_intro_keeps_the_citations_parentheses(bundle):
+    """report.tex.j2's ((( ))) markers once swallowed the literal parentheses (review 42, 6)."""
+    tex = (bundle["root"] / "report" / "report.tex").read_text(encoding="utf-8")
+    citation = load_paper()["report"]["citation"]
+    assert f"inverse kinematics by metaheuristics ({citation}). Each table" in tex
+
+
 @pytest.mark.parametrize(("title", "inside"), [
     ("One budget per solver", "one budget per solver"),
     ("GA with MATLAB ga's default operators", "GA with MATLAB ga's default operators"),
