@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import html
 import re
+import shutil
+import subprocess
 
 import pandas as pd
 import pytest
@@ -173,6 +175,31 @@ def test_key_finding_counts_the_kept_budgets_cells_of_table_d1(stage):
     findings = html.unescape(stage["html"][: stage["html"].index('id="comparison"')])
     assert ("Why the numbers differ: fitted on the means and judged held out (on statistics no "
             f"budget was fitted to), {said}") in findings  # fmt: skip
+
+
+def test_every_latex_link_target_is_a_label(stage):
+    """Every \\hyperref/\\ref target of the .tex is a \\label of it (a table part's HTML anchor,
+    table-8-2, links its table's float in LaTeX)."""
+    tex = stage["tex"]
+    targets = set(re.findall(r"\\hyperref\[([^\]]+)\]", tex)) | set(
+        re.findall(r"\\ref\{([^}]+)\}", tex)
+    )
+    labels = set(re.findall(r"\\label\{([^}]+)\}", tex))
+    assert {"table-8", "why-differ", "table-15b"} <= targets
+    assert targets - labels == set()
+
+
+@pytest.mark.skipif(shutil.which("pdflatex") is None, reason="pdflatex not installed")
+def test_d_numbered_floats_have_their_own_pdf_destinations(stage):
+    """hyperref names D1-D4 and Figure D1 table.D1 ..., not table.1 again (review 42, item 7):
+    one pdflatex pass logs no duplicate destination."""
+    folder = stage["out"] / "report"
+    done = subprocess.run(["pdflatex", "-interaction=nonstopmode", "-draftmode", "report.tex"],
+                          cwd=folder, capture_output=True, text=True, timeout=300)  # fmt: skip
+    log = (folder / "report.log").read_text(encoding="utf-8", errors="replace")
+    assert done.returncode == 0, log[-2000:]
+    assert "destination with the same identifier" not in log
+    assert "\\renewcommand{\\theHtable}{D\\arabic{table}}" in stage["tex"]
 
 
 def test_report_without_the_stage_has_no_section(repo_root, tmp_path):

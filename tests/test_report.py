@@ -364,6 +364,15 @@ def test_latex_intro_keeps_the_citations_parentheses(bundle):
     assert f"inverse kinematics by metaheuristics ({citation}). Each table" in tex
 
 
+def test_latex_links_to_a_table_part_go_to_its_table():
+    """HTML numbers a table's later parts table-8-2, ...; LaTeX keeps them in one float
+    labelled table-8 (review 42, item 7: \\hyperref[table-8-2] was dead)."""
+    assert to_latex("[Tables 8, 10](#table-8-2)") == r"\hyperref[table-8]{Tables 8, 10}"
+    assert to_latex("[b](#table-15b) [c](#table-D1-3) [w](#why-differ)") == (
+        r"\hyperref[table-15b]{b} \hyperref[table-D1]{c} \hyperref[why-differ]{w}")  # fmt: skip
+    assert to_html("[x](#table-8-2)") == '<p><a href="#table-8-2">x</a></p>'
+
+
 @pytest.mark.parametrize(("title", "inside"), [
     ("One budget per solver", "one budget per solver"),
     ("GA with MATLAB ga's default operators", "GA with MATLAB ga's default operators"),

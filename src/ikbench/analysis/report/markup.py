@@ -16,7 +16,7 @@ from html import escape
 
 from ikbench.analysis.formatting import FROM_SUPERSCRIPT, SUPERSCRIPT_RUN, latex_escape
 
-__all__ = ["to_html", "to_latex", "blocks"]
+__all__ = ["to_html", "to_latex", "blocks", "latex_anchor"]
 
 _LINK = re.compile(r"\[([^\]]+)\]\(#([A-Za-z0-9_-]+)\)")
 
@@ -138,8 +138,20 @@ def _latex_table(rows: list[list[str]]) -> str:
     )
 
 
+# The anchor of a table's later part in HTML ("table-8-2", tables/render.py to_html); in LaTeX
+# every part of a table sits in the one float labelled with the table's id ("table-8").
+_TABLE_PART = re.compile(r"^(table-[A-Za-z0-9]+)-[0-9]+$")
+
+
+def latex_anchor(anchor: str) -> str:
+    """The LaTeX label a markup link's ``anchor`` points to: a table part's is its table's."""
+    return _TABLE_PART.sub(r"\1", anchor)
+
+
 def _latex_inline(text: str) -> str:
-    return _with_links(text, latex_escape, lambda label, anchor: f"\\hyperref[{anchor}]{{{label}}}")
+    return _with_links(
+        text, latex_escape, lambda label, anchor: f"\\hyperref[{latex_anchor(anchor)}]{{{label}}}"
+    )
 
 
 def _ascii(text: str) -> str:
