@@ -13,11 +13,12 @@ import pytest
 import yaml
 
 from browser import CHROMIUM, table_widths
-from ikbench.analysis.formatting import format_value
+from ikbench.analysis.formatting import format_value, latex_escape
 from ikbench.analysis.report.latex import compile_pdf
 from ikbench.analysis.report.markup import to_html, to_latex
-from ikbench.analysis.report.render import write_report
+from ikbench.analysis.report.render import OUTLINE, write_report
 from ikbench.analysis.study_results import load_inputs
+from ikbench.analysis.tables.registry import table_spec
 from synthetic_results import shared_bundle
 
 WINDOW_PX = 1280
@@ -81,16 +82,22 @@ def test_latex_tables_unscaled_with_their_paper_caption(report):
     assert "[htbp]" not in tex
 
 
-@pytest.mark.skipif(shutil.which("pdflatex") is None, reason="pdflatex not installed")
-def test_pdf_page_count_is_sensible(report, tmp_path):
-    tex = tmp_path / "report.tex"
+def _compiled(report, folder, max_runs: int = 1):
+    """The report's PDF compiled in ``folder`` (its figure paths made absolute)."""
+    tex = folder / "report.tex"
     source = report["tex"].read_text(encoding="utf-8")
     figures = report["bundle"]["figures"]
     source = re.sub(r"\{([^{}]*figures/)(fig-[^{}]+\.pdf)\}",
                     lambda m: "{" + str(figures / m.group(2)) + "}", source)  # fmt: skip
     tex.write_text(source, encoding="utf-8")
-    pdf = compile_pdf(tex, max_runs=1)
+    pdf = compile_pdf(tex, max_runs=max_runs)
     assert pdf is not None
+    return pdf
+
+
+@pytest.mark.skipif(shutil.which("pdflatex") is None, reason="pdflatex not installed")
+def test_pdf_page_count_is_sensible(report, tmp_path):
+    pdf = _compiled(report, tmp_path)
     info = subprocess.run(["pdfinfo", str(pdf)], capture_output=True, text=True)
     pages = (
         int(re.search(r"Pages:\s+(\d+)", info.stdout).group(1))
@@ -98,6 +105,28 @@ def test_pdf_page_count_is_sensible(report, tmp_path):
         else (len(re.findall(rb"/Type\s*/Page[^s]", pdf.read_bytes())))
     )
     assert 10 <= pages <= MAX_PAGES
+
+
+@pytest.mark.skipif(shutil.which("pdftotext") is None or shutil.which("pdflatex") is None,
+                    reason="pdflatex or pdftotext (poppler-utils) not installed")  # fmt: skip
+def test_a_section_opening_with_a_landscape_table_has_its_heading_on_that_page(report, tmp_path):
+    """pdflscape starts a new page: a \\section before \\begin{landscape} would stand alone on
+    the page before its table (review 42, item 2). The heading opens the landscape page."""
+    tex = report["tex"].read_text(encoding="utf-8")
+    assert not re.search(r"\\section\{[^}]*\}\n\\begin\{landscape\}", tex)
+    opened = re.findall(r"\\begin\{landscape\}\n\\section\{([^}]*)\}", tex)
+    tables = report["bundle"]["tables"]
+    landscape_first = [
+        latex_escape(title) for title, entries in OUTLINE if entries[0].startswith("t:")
+        and (tables / f"{table_spec(entries[0][2:]).stem}.tex").read_text(encoding="utf-8")
+        .startswith("\\begin{landscape}")
+    ]  # fmt: skip
+    assert opened == landscape_first and "Pose error" in opened and len(opened) >= 3
+    pdf = _compiled(report, tmp_path, max_runs=3)
+    pages = subprocess.run(["pdftotext", str(pdf), "-"], capture_output=True, text=True,
+                           check=True).stdout.split("\f")[:-1]  # fmt: skip
+    alone = [i + 1 for i, page in enumerate(pages) if len(re.sub(r"\s+", " ", page)) < 80]
+    assert alone == []
 
 
 def test_key_findings_come_first_and_link_their_tables(report):

@@ -148,8 +148,23 @@ def _items(tables_dir: Path, figures_dir: Path, tex_dir: Path) -> list[dict]:
                     "pdf": os.path.relpath(_existing(pdf), tex_dir),
                     "width": latex_figure_width(pdf),
                 })  # fmt: skip
-        sections.append({"title": title, "items": items})
+        sections.append({"title": title, "items": items,
+                         "landscape_heading": _open_heading_in_landscape(items)})  # fmt: skip
     return sections
+
+
+LANDSCAPE_OPEN = "\\begin{landscape}\n"  # how tables/render.py to_latex opens a landscape page
+
+
+def _open_heading_in_landscape(items: list[dict]) -> bool:
+    """Whether a section opens with a landscape table; if so that table's opening line is cut
+    from its LaTeX (report.tex.j2 opens the landscape page before the \\section, so the
+    heading prints on the table's page instead of alone on the page pdflscape leaves)."""
+    first = items[0] if items else {}
+    if first.get("kind") != "table" or not first["latex"].startswith(LANDSCAPE_OPEN):
+        return False
+    first["latex"] = first["latex"][len(LANDSCAPE_OPEN) :]
+    return True
 
 
 def latex_figure_width(pdf: Path) -> str:
