@@ -125,7 +125,7 @@ def test_report_section_why_differ(stage):
     assert f"<td>{std} [{low}, {high}]</td>" in table
     d2 = html[html.index('id="table-D2"') :]
     d2 = d2[: d2.index("</table>")]
-    assert d2.count("<tr") == 1 + 4  # the protocol and three variants
+    assert d2.count("<tr") == 1 + 4 + 1  # the protocol and three variants, + notes
     assert "Wrapped bounds<br><small>Eq. 20</small></td>" in d2
     for name in ("D1", "D2"):
         assert f"\\renewcommand{{\\thetable}}{{{name}}}" in tex
@@ -175,6 +175,15 @@ def test_key_finding_counts_the_kept_budgets_cells_of_table_d1(stage):
     findings = html.unescape(stage["html"][: stage["html"].index('id="comparison"')])
     assert ("Why the numbers differ: fitted on the means and judged held out (on statistics no "
             f"budget was fitted to), {said}") in findings  # fmt: skip
+
+
+def test_table_d2_protocol_row_has_no_paired_difference(stage):
+    """Table D2's protocol row shows "—" for its paired difference, as D1 does, with D1's note."""
+    d2 = stage["html"][stage["html"].index('id="table-D2"') :]
+    d2 = d2[: d2.index("</table>")]
+    protocol = next(r for r in d2.split("<tr") if "The protocol" in r or ">protocol<" in r)
+    assert "0 [0, 0]" not in protocol and "—" in protocol
+    assert "—: no value (the protocol has no paired difference to itself)." in d2
 
 
 def test_every_latex_link_target_is_a_label(stage):

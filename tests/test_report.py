@@ -364,6 +364,23 @@ def test_latex_intro_keeps_the_citations_parentheses(bundle):
     assert f"inverse kinematics by metaheuristics ({citation}). Each table" in tex
 
 
+@pytest.mark.parametrize(("runs", "sentence"), [
+    (1000, "A test statistic such as χ² grows with the number of paired runs and its p-value "
+           "shrinks; with the paper's number of runs they compare in size as well as by verdict "
+           "and by order."),
+    (8, "A test statistic such as χ² grows with the number of paired runs and its p-value "
+        "shrinks, so with a different number of runs they are compared by verdict and by order, "
+        "not by size."),
+])  # fmt: skip
+def test_comparison_says_how_statistics_compare_at_its_run_counts(inputs, runs, sentence):
+    """Section 2 speaks of a different number of runs only when the counts differ (review 42,
+    item 14: both were 1000)."""
+    facts = {**comparison_context(inputs), "runs_min": runs, "runs_max": runs}
+    assert load_paper()["protocol"]["runs_per_solver_and_pose"] == 1000
+    text = text_env().get_template("comparison.txt.j2").render(c=facts)
+    assert text.startswith(f"Our runs: {runs} per solver and pose; the paper's: 1000. {sentence}")
+
+
 def test_latex_links_to_a_table_part_go_to_its_table():
     """HTML numbers a table's later parts table-8-2, ...; LaTeX keeps them in one float
     labelled table-8 (review 42, item 7: \\hyperref[table-8-2] was dead)."""

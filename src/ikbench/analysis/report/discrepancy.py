@@ -45,6 +45,7 @@ SWEEP_MIN_SETTINGS = 2  # settings of one sweep (the protocol's aside) that cove
 SUPPORTED = "supported"
 NOT_SUPPORTED = "not supported at this setting"
 REJECTED = "rejected over the swept range"
+NO_SELF_DIFFERENCE = "the protocol has no paired difference to itself"
 
 
 def _records(frame: pd.DataFrame) -> list[dict]:
@@ -170,15 +171,17 @@ def _family_table(families: list[dict]) -> dict:
          Column("both", "both"), Column("t5", "Table 5"), Column("order", "order"),
          Column("pairs", "pairs"), Column("verdict", "verdict", wrap_em=5)],
         notes=["—: no value (a budget per cell says nothing about a pose left out of its "
-               "fit; the protocol has no paired difference to itself)."],
+               f"fit; {NO_SELF_DIFFERENCE})."],
         missing_note=False)  # fmt: skip
 
 
 def _variant_table(paired: list[dict]) -> dict:
     """Table D2: the run variants (verdict_records) beside the protocol on the same run
-    indices, paired."""
+    indices, paired; the protocol's own row has no paired difference ("—", as in D1)."""
     records = [{**r, "all": _of(r["explained"], r["cells"]),
-                "t5": _of(r["normality_equal"], r["normality_compared"])}
+                "t5": _of(r["normality_equal"], r["normality_compared"]),
+                **({"delta": None, "delta_low": None, "delta_high": None}
+                   if r["variant"] == BASELINE else {})}
                for r in paired]  # fmt: skip
     return _rendered(
         "D2", "Run variants beside the protocol on the same run indices: score (mean over "
@@ -192,6 +195,7 @@ def _variant_table(paired: list[dict]) -> dict:
          Column("mean_inside", "mean", fmt="d"), Column("std_explained", "std", fmt="d"),
          Column("best_consistent", "best", fmt="d"), Column("all", "all three"),
          Column("t5", "Table 5"), Column("verdict", "verdict", wrap_em=6.5)],
+        notes=[f"—: no value ({NO_SELF_DIFFERENCE})."], missing_note=False,
         long_table=True)  # fmt: skip
 
 
