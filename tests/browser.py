@@ -12,6 +12,7 @@ import re
 import shutil
 import subprocess
 import tempfile
+from html import unescape as html_unescape
 from pathlib import Path
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
@@ -49,12 +50,43 @@ def table_widths(html: str | Path, window_px: int = 1280) -> dict:
     """{"page", "window", "tables": [{id, scroll, width, natural, container, font_px}]} of an
     HTML file rendered at window_px wide (CSS px): scroll is the table's scrollWidth, natural
     its width laid out as a plain table, container the content width of its parent."""
+    return _measure(html, _SCRIPT, window_px)
+
+
+_ALIGN_SCRIPT = """<script>
+window.addEventListener("load", () => {
+  const cells = (row) => row ? [...row.cells].map((c) => ({
+    text: c.textContent.trim(), cls: c.className, span: c.colSpan,
+    align: getComputedStyle(c).textAlign})) : [];
+  const rows = [...document.querySelectorAll("table")].map((t) => ({
+    id: t.id, cls: t.className,
+    head: cells(t.tHead ? t.tHead.rows[0] : t.rows[0]),
+    body: cells(t.tBodies.length && t.tBodies[0].rows.length > (t.tHead ? 0 : 1)
+                ? t.tBodies[0].rows[t.tHead ? 0 : 1] : null),
+  }));
+  const out = document.createElement("pre");
+  out.id = "ikbench-measure";
+  out.textContent = JSON.stringify({tables: rows});
+  document.body.appendChild(out);
+});
+</script>"""
+
+
+def cell_alignments(html: str | Path) -> list[dict]:
+    """Per table of an HTML file: {id, cls, head, body}, head the cells of its first header row
+    and body those of its first body row, each {text, cls, span, align} with align the
+    computed CSS text-align (a table without <thead>: its first row is the head)."""
+    return _measure(html, _ALIGN_SCRIPT, 1280)["tables"]
+
+
+def _measure(html: str | Path, script: str, window_px: int) -> dict:
+    """The JSON ``script`` writes into <pre id="ikbench-measure"> of the page at window_px."""
     if CHROMIUM is None:
         raise RuntimeError("chromium is not installed (apt-get install chromium)")
     text = Path(html).read_text(encoding="utf-8")
     with tempfile.TemporaryDirectory() as tmp:
         page = Path(tmp) / "page.html"
-        page.write_text(text.replace("</body>", _SCRIPT + "</body>"), encoding="utf-8")
+        page.write_text(text.replace("</body>", script + "</body>"), encoding="utf-8")
         done = subprocess.run(
             [CHROMIUM, *FLAGS, f"--user-data-dir={tmp}/profile", f"--window-size={window_px},900",
              "--dump-dom", page.as_uri()],
@@ -63,4 +95,4 @@ def table_widths(html: str | Path, window_px: int = 1280) -> dict:
     match = re.search(r'<pre id="ikbench-measure">(.*?)</pre>', done.stdout, re.S)
     if match is None:
         raise RuntimeError(f"chromium printed no measurements: {done.stderr[-2000:]}")
-    return json.loads(match.group(1).replace("&quot;", '"').replace("&amp;", "&"))
+    return json.loads(html_unescape(match.group(1)))

@@ -15,6 +15,7 @@ import pandas as pd
 import pytest
 import yaml
 
+from browser import CHROMIUM, cell_alignments
 from ikbench.analysis.figures.registry import FIGURES
 from ikbench.analysis.formatting import format_value
 from ikbench.analysis.paper import load_paper
@@ -355,6 +356,35 @@ def test_pdflatex_reruns_until_the_log_stops_asking(tmp_path, monkeypatch, stale
 ])  # fmt: skip
 def test_needs_rerun_reads_latex_hyperref_and_longtable_requests(log, rerun):
     assert needs_rerun(log) is rerun
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="chromium not installed (apt-get install chromium)")
+def test_html_headers_align_with_their_columns(bundle):
+    """A key (text) column's header is left-aligned over its left-aligned values (Table 3's
+    "Parameter", 15b's "Metric", 15c's "Pair"); the provenance wall times are right-aligned
+    (review 42, item 16)."""
+    tables = {t["id"] or t["cls"]: t for t in cell_alignments(
+        bundle["root"] / "report" / "report.html")}  # fmt: skip
+    checked = []
+    for t in tables.values():
+        if "report-table" not in t["cls"]:
+            continue
+        keys = [c for c in t["body"] if c["cls"] == "key"]
+        assert all(c["align"] == "left" for c in keys), t["id"]
+        for head in t["head"][: len(keys)]:
+            assert head["align"] == "left", (t["id"], head["text"])
+            checked.append((t["id"], head["text"]))
+        if len(t["head"]) > len(keys):  # the first value column's header stays right-aligned
+            assert t["head"][len(keys)]["align"] == "right", t["id"]
+    assert {("table-3", "Parameter"), ("table-15b", "Metric"), ("table-15c", "Pair")} <= set(
+        checked)  # fmt: skip
+    times = tables["prov prov-times"]
+    assert [c["align"] for c in times["head"]] == ["left"] + ["right"] * 4
+    assert [c["text"] for c in times["body"]][:2] == [
+        "montecarlo",
+        "2",
+    ]  # 2 shards; most wall time first
+    assert [c["align"] for c in times["body"]] == ["left"] + ["right"] * 4
 
 
 def test_latex_intro_keeps_the_citations_parentheses(bundle):
