@@ -146,8 +146,9 @@ def test_report_section_why_differ(stage):
     assert "rejected" not in html[html.index('id="why-differ"') :].split("Table 5")[0]
     # the combination, named with its singles and checked against the rule (neither single is
     # supported here, so the rule combines nothing)
-    assert "“Both” (Wrapped bounds + Changes no run:" in html
-    assert "the rule picks no combination: fewer than two parts have a supported setting" in html
+    assert "“Both” (Wrapped bounds + Changes no run; " in html
+    assert ("is not the rule's choice: fewer than two parts have a supported setting, so the rule "
+            "picks no combination.") in html.replace("&#x27;", "'")  # fmt: skip
 
 
 def test_key_finding_counts_the_kept_budgets_cells_of_table_d1(stage):
@@ -175,6 +176,33 @@ def test_key_finding_counts_the_kept_budgets_cells_of_table_d1(stage):
     findings = html.unescape(stage["html"][: stage["html"].index('id="comparison"')])
     assert ("Why the numbers differ: fitted on the means and judged held out (on statistics no "
             f"budget was fitted to), {said}") in findings  # fmt: skip
+
+
+def test_run_variants_paragraph_sums_up_table_d2(stage):
+    """The "Run variants" paragraph counts Table D2's verdicts and names the closest supported
+    variant, instead of restating every row's numbers (review 42, item 17)."""
+    paired = pd.read_csv(stage["out"] / "paired.csv").set_index("variant")
+    q, variants = paired.loc["protocol"], paired.drop(index="protocol")
+    supported = variants[variants["supported"].astype(bool)].sort_values("delta", kind="stable")
+    best = supported.iloc[0]
+
+    def n3(v):
+        return format_value(v, "n3", "text")
+
+    expected = (
+        f"Run variants (Table D2: {q['n']} runs per cell, the protocol restricted to the same run "
+        "indices; score = mean over cells of (|ln mean ratio| + |ln std ratio|) / 2, protocol "
+        f"{n3(q['score'])} [{n3(q['score_low'])}, {n3(q['score_high'])}]): {len(supported)} of "
+        f"the {len(variants)} variants are supported by a paired difference below 0, the "
+        f"closest to the paper “{best['title']}” ({n3(best['delta'])} [{n3(best['delta_low'])}, "
+        f"{n3(best['delta_high'])}]); 1 is not supported at its setting. Combinations"
+    )  # fmt: skip
+    assert (len(supported), len(variants)) == (2, 3)
+    text = html.unescape(stage["html"])
+    paragraph = text[text.index("Run variants (") :]
+    paragraph = paragraph[: paragraph.index("</p>")]
+    assert paragraph.startswith(expected)
+    assert "Changes no run" not in paragraph.split("Combinations")[0]  # a D2 row, not restated
 
 
 def test_table_d2_protocol_row_has_no_paired_difference(stage):

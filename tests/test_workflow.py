@@ -473,12 +473,15 @@ def test_discrepancy_stage_runs_its_hypotheses(complete):
     assert 'id="why-differ"' in html and 'href="#why-differ"' in html
     # the two settings of the evaluation sweep make a range: the report states its outcome
     sweep = scores[scores["sweep"] == "stagnation window in evaluations"]
-    opening = "Over the swept stagnation window in evaluations (Stagnation window of 30"
-    assert len(sweep) == 2 and opening in html
-    if sweep["supported"].any():
-        assert f"{int(sweep['supported'].sum())} of 2 settings are supported" in html
+    opening = "Over the swept stagnation window in evaluations, "
+    assert len(sweep) == 2
+    supported = int(sweep["supported"].sum())
+    if supported:
+        verb = "is" if supported == 1 else "are"
+        assert f"{opening}{supported} of 2 settings {verb} supported" in html
     else:
-        assert "the mechanism is rejected over the swept range" in html
+        assert (f"{opening}none of the 2 settings is supported: the mechanism is rejected over "
+                "the swept range.") in html  # fmt: skip
         assert html.count("rejected over the swept range</td>") == 2
 
 
