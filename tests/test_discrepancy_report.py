@@ -3,7 +3,10 @@
 
 from __future__ import annotations
 
+import html
 import re
+import shutil
+import subprocess
 
 import pandas as pd
 import pytest
@@ -122,7 +125,7 @@ def test_report_section_why_differ(stage):
     assert f"<td>{std} [{low}, {high}]</td>" in table
     d2 = html[html.index('id="table-D2"') :]
     d2 = d2[: d2.index("</table>")]
-    assert d2.count("<tr") == 1 + 4  # the protocol and three variants
+    assert d2.count("<tr") == 1 + 4 + 1  # the protocol and three variants, + notes
     assert "Wrapped bounds<br><small>Eq. 20</small></td>" in d2
     for name in ("D1", "D2"):
         assert f"\\renewcommand{{\\thetable}}{{{name}}}" in tex
@@ -143,8 +146,97 @@ def test_report_section_why_differ(stage):
     assert "rejected" not in html[html.index('id="why-differ"') :].split("Table 5")[0]
     # the combination, named with its singles and checked against the rule (neither single is
     # supported here, so the rule combines nothing)
-    assert "“Both” (Wrapped bounds + Changes no run:" in html
-    assert "the rule picks no combination: fewer than two parts have a supported setting" in html
+    assert "“Both” (Wrapped bounds + Changes no run; " in html
+    assert ("is not the rule's choice: fewer than two parts have a supported setting, so the rule "
+            "picks no combination.") in html.replace("&#x27;", "'")  # fmt: skip
+
+
+def test_key_finding_counts_the_kept_budgets_cells_of_table_d1(stage):
+    """The Key finding on the stage names the families Table D1 keeps (lower-case mid-sentence)
+    with the cells they explain, and the protocol's count apart (review 42, item 5)."""
+    heldout = pd.read_csv(stage["out"] / "heldout.csv").set_index("family")
+    kept = heldout[heldout["kept"].astype(bool)]
+    protocol = heldout.loc["protocol"]
+    names = [t[0].lower() + t[1:] for t in kept["title"]]
+    counts = [int(n) for n in kept["explained"]]
+    cells = int(protocol["cells"])
+    if len(names) > 1:
+        said = (f"{', '.join(names[:-1])} and {names[-1]} predict the paper's std better than "
+                "our protocol as printed and explain "
+                + (f"{counts[0]} of the {cells} cells each" if len(set(counts)) == 1 else
+                   f"{', '.join(map(str, counts[:-1]))} and {counts[-1]} of the {cells} cells "
+                   "respectively") + f" (the protocol: {int(protocol['explained'])})")  # fmt: skip
+    elif names:
+        said = (f"{names[0]} predicts the paper's std better than our protocol as printed and "
+                f"explains {counts[0]} of the {cells} cells "
+                f"(the protocol: {int(protocol['explained'])})")  # fmt: skip
+    else:
+        said = ("no budget predicts the paper's std better than our protocol as printed, which "
+                f"explains {int(protocol['explained'])} of the {cells} cells")  # fmt: skip
+    findings = html.unescape(stage["html"][: stage["html"].index('id="comparison"')])
+    assert ("Why the numbers differ: fitted on the means and judged held out (on statistics no "
+            f"budget was fitted to), {said}") in findings  # fmt: skip
+
+
+def test_run_variants_paragraph_sums_up_table_d2(stage):
+    """The "Run variants" paragraph counts Table D2's verdicts and names the closest supported
+    variant, instead of restating every row's numbers (review 42, item 17)."""
+    paired = pd.read_csv(stage["out"] / "paired.csv").set_index("variant")
+    q, variants = paired.loc["protocol"], paired.drop(index="protocol")
+    supported = variants[variants["supported"].astype(bool)].sort_values("delta", kind="stable")
+    best = supported.iloc[0]
+
+    def n3(v):
+        return format_value(v, "n3", "text")
+
+    expected = (
+        f"Run variants (Table D2: {q['n']} runs per cell, the protocol restricted to the same run "
+        "indices; score = mean over cells of (|ln mean ratio| + |ln std ratio|) / 2, protocol "
+        f"{n3(q['score'])} [{n3(q['score_low'])}, {n3(q['score_high'])}]): {len(supported)} of "
+        f"the {len(variants)} variants are supported by a paired difference below 0, the "
+        f"closest to the paper “{best['title']}” ({n3(best['delta'])} [{n3(best['delta_low'])}, "
+        f"{n3(best['delta_high'])}]); 1 is not supported at its setting. Combinations"
+    )  # fmt: skip
+    assert (len(supported), len(variants)) == (2, 3)
+    text = html.unescape(stage["html"])
+    paragraph = text[text.index("Run variants (") :]
+    paragraph = paragraph[: paragraph.index("</p>")]
+    assert paragraph.startswith(expected)
+    assert "Changes no run" not in paragraph.split("Combinations")[0]  # a D2 row, not restated
+
+
+def test_table_d2_protocol_row_has_no_paired_difference(stage):
+    """Table D2's protocol row shows "—" for its paired difference, as D1 does, with D1's note."""
+    d2 = stage["html"][stage["html"].index('id="table-D2"') :]
+    d2 = d2[: d2.index("</table>")]
+    protocol = next(r for r in d2.split("<tr") if "The protocol" in r or ">protocol<" in r)
+    assert "0 [0, 0]" not in protocol and "—" in protocol
+    assert "—: no value (the protocol has no paired difference to itself)." in d2
+
+
+def test_every_latex_link_target_is_a_label(stage):
+    """Every \\hyperref/\\ref target of the .tex is a \\label of it (a table part's HTML anchor,
+    table-8-2, links its table's float in LaTeX)."""
+    tex = stage["tex"]
+    targets = set(re.findall(r"\\hyperref\[([^\]]+)\]", tex)) | set(
+        re.findall(r"\\ref\{([^}]+)\}", tex)
+    )
+    labels = set(re.findall(r"\\label\{([^}]+)\}", tex))
+    assert {"table-8", "why-differ", "table-15b"} <= targets
+    assert targets - labels == set()
+
+
+@pytest.mark.skipif(shutil.which("pdflatex") is None, reason="pdflatex not installed")
+def test_d_numbered_floats_have_their_own_pdf_destinations(stage):
+    """hyperref names D1-D4 and Figure D1 table.D1 ..., not table.1 again (review 42, item 7):
+    one pdflatex pass logs no duplicate destination."""
+    folder = stage["out"] / "report"
+    done = subprocess.run(["pdflatex", "-interaction=nonstopmode", "-draftmode", "report.tex"],
+                          cwd=folder, capture_output=True, text=True, timeout=300)  # fmt: skip
+    log = (folder / "report.log").read_text(encoding="utf-8", errors="replace")
+    assert done.returncode == 0, log[-2000:]
+    assert "destination with the same identifier" not in log
+    assert "\\renewcommand{\\theHtable}{D\\arabic{table}}" in stage["tex"]
 
 
 def test_report_without_the_stage_has_no_section(repo_root, tmp_path):

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import copy
 import math
+import os
 import re
 import shutil
 from importlib import resources
@@ -14,14 +15,15 @@ import pandas as pd
 import pytest
 import yaml
 
+from browser import CHROMIUM, cell_alignments
 from ikbench.analysis.figures.registry import FIGURES
 from ikbench.analysis.formatting import format_value
 from ikbench.analysis.paper import load_paper
 from ikbench.analysis.report.comparison import comparison_context, kendall_tau
-from ikbench.analysis.report.latex import compile_pdf
+from ikbench.analysis.report.latex import compile_pdf, needs_rerun
 from ikbench.analysis.report.markup import to_html, to_latex
 from ikbench.analysis.report.provenance import config_hash, rule_times
-from ikbench.analysis.report.render import text_env, write_report
+from ikbench.analysis.report.render import mid_sentence, text_env, write_report
 from ikbench.analysis.report.studies import write_studies_report
 from ikbench.analysis.study_results import load_inputs
 from ikbench.analysis.tables.registry import table_stems
@@ -243,7 +245,7 @@ def test_a_declared_figure_that_is_absent_stops_the_report_naming_it(tmp_path, c
 @pytest.mark.skipif(shutil.which("pdflatex") is None, reason="pdflatex not installed "
                     "(apt-get install texlive-latex-base texlive-latex-recommended)")  # fmt: skip
 def test_latex_compiles(bundle):
-    pdf = compile_pdf(bundle["root"] / "report" / "report.tex", runs=1)
+    pdf = compile_pdf(bundle["root"] / "report" / "report.tex", max_runs=1)
     assert pdf is not None and pdf.read_bytes()[:5] == b"%PDF-"
 
 
@@ -298,7 +300,7 @@ def test_studies_report_has_a_section_per_group(tmp_path, config):
     assert format_value(distances[closest], "n3", "text") in text
     assert "3 poses (1 ill-conditioned" in text
     if shutil.which("pdflatex"):
-        assert compile_pdf(written[1], runs=1) is not None
+        assert compile_pdf(written[1], max_runs=1) is not None
 
 
 def test_pdf_job_fails_naming_the_tex_without_pdflatex(tmp_path, monkeypatch):
@@ -311,3 +313,117 @@ def test_pdf_job_fails_naming_the_tex_without_pdflatex(tmp_path, monkeypatch):
     with pytest.raises(SystemExit, match=r"pdflatex not found: .*report\.tex not compiled"):
         pdf.run({}, {"tex": str(tex)}, {"pdf": str(tex.with_suffix(".pdf"))})
     assert not tex.with_suffix(".pdf").exists()
+
+
+def _fake_pdflatex(folder, stale_passes: int):
+    """A pdflatex on PATH (in ``folder``/bin) that counts its passes in passes.txt and logs
+    LaTeX's rerun request for its first ``stale_passes`` passes (as when the TOC moves pages)."""
+    bin_dir = folder / "bin"
+    bin_dir.mkdir()
+    script = bin_dir / "pdflatex"
+    script.write_text(
+        "#!/bin/sh\n"
+        'stem=$(basename "$3" .tex)\n'
+        "n=$(($(cat passes.txt 2>/dev/null || echo 0) + 1)); echo $n > passes.txt\n"
+        f'if [ $n -le {stale_passes} ]; then\n'
+        '  echo "LaTeX Warning: Label(s) may have changed. Rerun to get cross-references'
+        ' right." > "$stem.log"\n'
+        'else echo "Output written on $stem.pdf (1 page)." > "$stem.log"; fi\n'
+        'printf "%%PDF-1.5" > "$stem.pdf"; touch "$stem.aux" "$stem.toc"\n'
+    )  # fmt: skip
+    script.chmod(0o755)
+    return bin_dir
+
+
+@pytest.mark.parametrize(("stale", "max_runs", "passes"), [(0, 5, 1), (2, 5, 3), (9, 4, 4)])
+def test_pdflatex_reruns_until_the_log_stops_asking(tmp_path, monkeypatch, stale, max_runs,
+                                                    passes):  # fmt: skip
+    """One pass more after each log asking for a rerun, at most max_runs; aux files removed."""
+    monkeypatch.setenv("PATH", f"{_fake_pdflatex(tmp_path, stale)}:{os.environ['PATH']}")
+    tex = tmp_path / "report.tex"
+    tex.write_text("\\documentclass{article}\\begin{document}x\\end{document}\n")
+    assert compile_pdf(tex, max_runs=max_runs) == tmp_path / "report.pdf"
+    assert int((tmp_path / "passes.txt").read_text()) == passes
+    assert not (tmp_path / "report.aux").exists() and not (tmp_path / "report.log").exists()
+
+
+@pytest.mark.parametrize(("log", "rerun"), [
+    ("LaTeX Warning: Label(s) may have changed. Rerun to get cross-references right.", True),
+    ("Package rerunfilecheck Warning: File `r.out' has changed.\n"
+     "(rerunfilecheck)                Rerun to get outlines right", True),
+    ("Package longtable Warning: Table widths have changed. Rerun LaTeX.", True),
+    ("Output written on report.pdf (42 pages, 1234 bytes).", False),
+])  # fmt: skip
+def test_needs_rerun_reads_latex_hyperref_and_longtable_requests(log, rerun):
+    assert needs_rerun(log) is rerun
+
+
+@pytest.mark.skipif(CHROMIUM is None, reason="chromium not installed (apt-get install chromium)")
+def test_html_headers_align_with_their_columns(bundle):
+    """A key (text) column's header is left-aligned over its left-aligned values (Table 3's
+    "Parameter", 15b's "Metric", 15c's "Pair"); the provenance wall times are right-aligned
+    (review 42, item 16)."""
+    tables = {t["id"] or t["cls"]: t for t in cell_alignments(
+        bundle["root"] / "report" / "report.html")}  # fmt: skip
+    checked = []
+    for t in tables.values():
+        if "report-table" not in t["cls"]:
+            continue
+        keys = [c for c in t["body"] if c["cls"] == "key"]
+        assert all(c["align"] == "left" for c in keys), t["id"]
+        for head in t["head"][: len(keys)]:
+            assert head["align"] == "left", (t["id"], head["text"])
+            checked.append((t["id"], head["text"]))
+        if len(t["head"]) > len(keys):  # the first value column's header stays right-aligned
+            assert t["head"][len(keys)]["align"] == "right", t["id"]
+    assert {("table-3", "Parameter"), ("table-15b", "Metric"), ("table-15c", "Pair")} <= set(
+        checked)  # fmt: skip
+    times = tables["prov prov-times"]
+    assert [c["align"] for c in times["head"]] == ["left"] + ["right"] * 4
+    assert [c["text"] for c in times["body"]][:2] == [
+        "montecarlo",
+        "2",
+    ]  # 2 shards; most wall time first
+    assert [c["align"] for c in times["body"]] == ["left"] + ["right"] * 4
+
+
+def test_latex_intro_keeps_the_citations_parentheses(bundle):
+    """report.tex.j2's ((( ))) markers once swallowed the literal parentheses (review 42, 6)."""
+    tex = (bundle["root"] / "report" / "report.tex").read_text(encoding="utf-8")
+    citation = load_paper()["report"]["citation"]
+    assert f"inverse kinematics by metaheuristics ({citation}). Each table" in tex
+
+
+@pytest.mark.parametrize(("runs", "sentence"), [
+    (1000, "A test statistic such as χ² grows with the number of paired runs and its p-value "
+           "shrinks; with the paper's number of runs they compare in size as well as by verdict "
+           "and by order."),
+    (8, "A test statistic such as χ² grows with the number of paired runs and its p-value "
+        "shrinks, so with a different number of runs they are compared by verdict and by order, "
+        "not by size."),
+])  # fmt: skip
+def test_comparison_says_how_statistics_compare_at_its_run_counts(inputs, runs, sentence):
+    """Section 2 speaks of a different number of runs only when the counts differ (review 42,
+    item 14: both were 1000)."""
+    facts = {**comparison_context(inputs), "runs_min": runs, "runs_max": runs}
+    assert load_paper()["protocol"]["runs_per_solver_and_pose"] == 1000
+    text = text_env().get_template("comparison.txt.j2").render(c=facts)
+    assert text.startswith(f"Our runs: {runs} per solver and pose; the paper's: 1000. {sentence}")
+
+
+def test_latex_links_to_a_table_part_go_to_its_table():
+    """HTML numbers a table's later parts table-8-2, ...; LaTeX keeps them in one float
+    labelled table-8 (review 42, item 7: \\hyperref[table-8-2] was dead)."""
+    assert to_latex("[Tables 8, 10](#table-8-2)") == r"\hyperref[table-8]{Tables 8, 10}"
+    assert to_latex("[b](#table-15b) [c](#table-D1-3) [w](#why-differ)") == (
+        r"\hyperref[table-15b]{b} \hyperref[table-D1]{c} \hyperref[why-differ]{w}")  # fmt: skip
+    assert to_html("[x](#table-8-2)") == '<p><a href="#table-8-2">x</a></p>'
+
+
+@pytest.mark.parametrize(("title", "inside"), [
+    ("One budget per solver", "one budget per solver"),
+    ("GA with MATLAB ga's default operators", "GA with MATLAB ga's default operators"),
+    ("Fitness = f_pose", "fitness = f_pose"), ("eta = 1e-3", "eta = 1e-3"),
+])  # fmt: skip
+def test_titles_lose_their_capital_mid_sentence_but_not_an_acronym(title, inside):
+    assert mid_sentence(title) == inside
