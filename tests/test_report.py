@@ -17,7 +17,7 @@ import yaml
 
 from browser import CHROMIUM, cell_alignments
 from ikbench.analysis.figures.registry import FIGURES
-from ikbench.analysis.formatting import format_value
+from ikbench.analysis.formatting import format_value, numbers_in_text
 from ikbench.analysis.paper import load_paper
 from ikbench.analysis.report.comparison import comparison_context, kendall_tau
 from ikbench.analysis.report.latex import compile_pdf, needs_rerun
@@ -147,7 +147,8 @@ def test_methods_come_from_the_config(html, config):
     for solver in config["protocol"]["solvers"]:
         assert f"<h4>{solver}</h4>" in html
         for key, value in config["solvers"][solver]["hyperparameters"].items():
-            assert f"{key} = {value}" in html
+            shown = numbers_in_text(str(value), "html")  # 1e-12 as 1×10<sup>−12</sup>
+            assert f"{key} = {shown}" in html
     assert f"ran {config['protocol']['runs']} independent runs per pose" in html
     assert f"singularity penalty &quot;{config['objective']['penalty']}&quot;" in html
 

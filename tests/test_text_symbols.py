@@ -38,3 +38,17 @@ def test_gwo_design_choice_prints_gwo_m_update_of_a():
     why = dict((c, w) for c, _, w in GWO.DESIGN_CHOICES)["a_initial, a_final"]
     assert "(GWO.m: a = 2 − l × 2 / Max_iter)" in why
     assert "“linear 2 → 0”" in why
+
+
+def test_methods_text_writes_numbers_and_norms_as_the_tables_do(config):
+    """The Methods paragraph: LM's tolerance 1e-8 and sigma_min bound 1e-4 and ALO's
+    roulette_eps 1e-12 as powers of ten (not '1e-08'), the norms with ‖ and no stray '_F'."""
+    from ikbench.analysis.report.methods import methods_context
+    from ikbench.analysis.report.render import text_env
+
+    text = text_env().get_template("methods.txt.j2").render(m=methods_context(config))
+    assert "tolerance 1×10⁻⁸ on the error norm" in text
+    assert "below σ_min = 1×10⁻⁴" in text
+    assert "roulette_eps = 1×10⁻¹²" in text
+    assert "f_pose = √(‖e_p‖² + ‖R_d − R(q)‖²)" in text
+    assert re.search(r"\d[eE][-+]?\d", text) is None and "||" not in text and "²_F" not in text

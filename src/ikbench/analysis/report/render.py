@@ -18,7 +18,7 @@ from pathlib import Path
 import jinja2
 
 from ikbench.analysis.figures.catalog import CATALOG
-from ikbench.analysis.formatting import format_value, latex_escape
+from ikbench.analysis.formatting import format_value, latex_escape, numbers_in_text
 from ikbench.analysis.paper import caption, load_paper, not_paper_robot_reason
 from ikbench.analysis.report.comparison import comparison_context
 from ikbench.analysis.report.discrepancy import discrepancy_context
@@ -95,9 +95,11 @@ def _environment(**options) -> jinja2.Environment:
 
 
 def text_env() -> jinja2.Environment:
-    """Environment of the markup templates (*.txt.j2): plain text, `num` filter."""
+    """Environment of the markup templates (*.txt.j2): plain text; filters `num` (a number as
+    the tables print it), `numbers` (a value's text with its e-notation so written), `peq`."""
     env = _environment(autoescape=False, keep_trailing_newline=True)
     env.filters["num"] = _num
+    env.filters["numbers"] = lambda value: numbers_in_text(str(value))
     env.filters["peq"] = _p_equals
     return env
 
