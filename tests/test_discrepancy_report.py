@@ -363,3 +363,15 @@ def test_sweep_wording_follows_from_the_sweep_rows():
                         "c": NOT_SUPPORTED, "d": "supported", "e": NOT_SUPPORTED}  # fmt: skip
     (window,) = [x for x in sweeps if x["name"] == "window"]
     assert [(r["title"], r["delta_high"]) for r in window["settings"]] == [("A", 0.2), ("B", 0.3)]
+
+
+def test_budget_table_prints_the_papers_times_to_three_digits():
+    """Table D4's paper times keep three significant digits: GA's 31.0 s beside ALO's 28.6 s
+    (a g-format printed "31"), JADE's 0.0867 s as it is."""
+    from ikbench.analysis.report.discrepancy import _budget_table
+
+    rows = [{"solver": s, "evaluations": e, "paper_time_s": t, "time_family": f}
+            for s, e, t, f in (("ALO", 420, 28.6, 15030), ("GA", 2046, 31.0, 14030),
+                               ("JADE", 540, 0.0867, 300))]  # fmt: skip
+    cells = re.findall(r"<td[^>]*>(.*?)</td>", _budget_table(rows)["html"])
+    assert cells[2::4] == ["28.6", "31.0", "0.0867"]  # the paper's time column

@@ -215,7 +215,7 @@ def _budget_table(budgets: list[dict]) -> dict:
                      "factor on the paper's times (fitted, k = 1).", budgets,
                      [Column("solver", "solver", KEY),
                       Column("evaluations", "per solver (fitted)", fmt="d"),
-                      Column("paper_time_s", "paper's time per run (s)", fmt="g3"),
+                      Column("paper_time_s", "paper's time per run (s)", fmt="n3"),
                       Column("time_family", "from the paper's times (fitted)",
                              fmt="d")])  # fmt: skip
 
