@@ -29,6 +29,7 @@ from ikbench.analysis.report.methods import methods_context
 from ikbench.analysis.report.provenance import provenance
 from ikbench.analysis.study_results import Inputs, load_inputs
 from ikbench.analysis.tables.registry import TABLES, table_spec
+from ikbench.analysis.tables.render import LANDSCAPE_BEGIN
 from ikbench.runs.atomic import write_text_atomic
 
 # The templates this module renders (their includes follow; ikbench.setup.code_inputs).
@@ -151,17 +152,18 @@ def _items(tables_dir: Path, figures_dir: Path, tex_dir: Path) -> list[dict]:
                     "width": latex_figure_width(pdf),
                 })  # fmt: skip
         sections.append({"title": title, "items": items,
-                         "landscape_heading": _open_heading_in_landscape(items)})  # fmt: skip
+                         "landscape_heading": _lift_landscape_opening(items)})  # fmt: skip
     return sections
 
 
-LANDSCAPE_OPEN = "\\begin{landscape}\n"  # how tables/render.py to_latex opens a landscape page
+LANDSCAPE_OPEN = LANDSCAPE_BEGIN + "\n"  # how tables/render.py to_latex opens a landscape page
 
 
-def _open_heading_in_landscape(items: list[dict]) -> bool:
-    """Whether a section opens with a landscape table; if so that table's opening line is cut
-    from its LaTeX (report.tex.j2 opens the landscape page before the \\section, so the
-    heading prints on the table's page instead of alone on the page pdflscape leaves)."""
+def _lift_landscape_opening(items: list[dict]) -> bool:
+    """Cut the opening line of a section's first table when tables/render.py set it on a
+    landscape page, and say whether it did: report.tex.j2 then opens the landscape page before
+    the \\section, so the heading prints on the table's page instead of alone on the page
+    pdflscape leaves."""
     first = items[0] if items else {}
     if first.get("kind") != "table" or not first["latex"].startswith(LANDSCAPE_OPEN):
         return False

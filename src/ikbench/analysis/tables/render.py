@@ -34,6 +34,7 @@ TABCOLSEP_PT = 4.0  # \tabcolsep of the report's tables (LaTeX's default: 6 pt)
 TABCOLSEP_EM = TABCOLSEP_PT / 9.0
 TABCOLSEP = f"\\setlength{{\\tabcolsep}}{{{TABCOLSEP_PT:g}pt}}"
 HEAD_CHARS = 14  # longer LaTeX headers are stacked on several lines
+LANDSCAPE_BEGIN = r"\begin{landscape}"  # the first line of a table set on a landscape page
 POWER_BOX = re.compile(r"\\makebox\[([0-9.]+)em\]\[l\]\{(?:\$\\times10\^\{-?\d+\}\$)?\}")
 
 
@@ -341,7 +342,7 @@ def to_latex(table: Table) -> str:
             lines += [r"\bottomrule", r"\end{tabular}"]
         lines += [x for x in (note_par, paper) if x] + [r"\end{table}"]
     if landscape:
-        lines = [r"\begin{landscape}", *lines, r"\end{landscape}"]
+        lines = [LANDSCAPE_BEGIN, *lines, r"\end{landscape}"]
     return "\n".join(lines) + "\n"
 
 
