@@ -518,7 +518,7 @@ def test_interval_and_wrapped_columns_render_exactly():
     assert (f"{wrap}A long label<br><small>Eq. 20</small></td>"
             "<td>−0.0491 [−0.0704, 2.50×10<sup>−4</sup>]</td>") in html  # fmt: skip
     assert f"{wrap}B</td><td>—</td>" in html  # no detail, no value: the dash, no interval
-    assert '<tr><th class="wrap">variant</th><th>Δ</th></tr>' in html
+    assert '<tr><th class="key wrap">variant</th><th>Δ</th></tr>' in html
     latex = to_latex(table)
     assert r"\begin{tabular}{>{\raggedright\arraybackslash}p{10em}r}" in latex
     assert (r"A long label\newline{\footnotesize Eq. 20} & "

@@ -176,14 +176,17 @@ def _html_part(table: Table) -> str:
         f"{_part_caption(table, 'html')}</caption>"
     )
     lines.append("<thead>")
+    n_left = n_keys + (1 if table.layout == "stacked" else 0)  # key cells, then a role cell
     cells = []
     heads = table.key_columns() + [cols[0] for _, cols in table.metric_groups()]
     for i, (text, span) in enumerate(top):
         attrs = f' colspan="{span}"' if span > 1 else ""
         if two_rows and i < n_keys:
             attrs += ' rowspan="2"'
+        classes = ["key"] if i < n_left else []  # over its left-aligned key (and role) values
         if table.layout != "stacked" and span == 1 and heads[i].wrap_em:
-            attrs += ' class="wrap"'  # over its left-aligned text
+            classes.append("wrap")  # over its left-aligned text
+        attrs += f' class="{" ".join(classes)}"' if classes else ""
         cells.append(f"<th{attrs}>{escape(text)}</th>")
     lines.append("<tr>" + "".join(cells) + "</tr>")
     if two_rows:
@@ -192,7 +195,6 @@ def _html_part(table: Table) -> str:
     lines.append("<tbody>")
     rows, sources = _display_rows(table, "html")
     roles = [c.role for c in table.columns]
-    n_left = n_keys + (1 if table.layout == "stacked" else 0)
     for row, source in zip(rows, sources, strict=True):
         css = f' class="row-{source}"' if source else ""
         tds = []
