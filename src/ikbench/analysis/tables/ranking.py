@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ikbench.analysis.formatting import format_value
+from ikbench.analysis.formatting import format_value, numbers_in_text
 from ikbench.analysis.paper import caption, load_paper, pose_label
 from ikbench.analysis.study_results import Inputs
 from ikbench.analysis.tables.compare import POSE, Key, Metric, compare
@@ -150,12 +150,8 @@ def mean_rank_table(inputs: Inputs, number: str) -> Table:
 def _smallest_posthoc(text: str) -> str:
     """The paper's "near_singular objective, JADE vs PSO, p_Holm = 2.07e-3" as the tables
     print it: the pose's label and the p-value in the report's number format."""
-    if not text:
-        return ""
-    where, pair, p = (part.strip() for part in text.split(",", 2))
-    pose, metric = where.split(" ", 1)
-    name, value = (part.strip() for part in p.split("=", 1))
-    return f"{pose_label(pose)} {metric}, {pair}, {name} = {format_value(float(value), 'p')}"
+    pose, _, rest = text.partition(" ")
+    return f"{pose_label(pose)} {numbers_in_text(rest)}" if text else ""
 
 
 def wilcoxon_table(inputs: Inputs, number: str) -> Table:
