@@ -428,3 +428,11 @@ def test_latex_links_to_a_table_part_go_to_its_table():
 ])  # fmt: skip
 def test_titles_lose_their_capital_mid_sentence_but_not_an_acronym(title, inside):
     assert mid_sentence(title) == inside
+
+
+def test_series_lists_items_as_a_sentence_does():
+    from ikbench.analysis.report.render import series
+
+    assert [series(x) for x in ([], ["a"], ["a", "b"], [3, 3, 1])] == ["", "a", "a and b",
+                                                                      "3, 3 and 1"]  # fmt: skip
+    assert series(["x", "y", "z"], quoted=True) == "“x”, “y” and “z”"

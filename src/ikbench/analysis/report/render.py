@@ -84,6 +84,13 @@ def _num(value, fmt: str = "g3") -> str:
     return format_value(value, fmt, "text")
 
 
+def series(items, quoted: bool = False) -> str:
+    """Items as a sentence lists them: "a", "a and b", "a, b and c" (each in curly quotes
+    with ``quoted``)."""
+    words = [f"“{item}”" if quoted else str(item) for item in items]
+    return " and ".join(filter(None, [", ".join(words[:-1]), *words[-1:]]))
+
+
 def _p_equals(value) -> str:
     """'= 0.0123' or '< 10⁻³⁰⁰' (an underflowed p) for 'p {{ x | peq }}' in a sentence."""
     text = format_value(value, "p", "text")
@@ -101,6 +108,7 @@ def text_env() -> jinja2.Environment:
     env = _environment(autoescape=False, keep_trailing_newline=True)
     env.filters["num"] = _num
     env.filters["numbers"] = lambda value: numbers_in_text(str(value))
+    env.filters["series"] = series
     env.filters["peq"] = _p_equals
     return env
 
