@@ -40,13 +40,17 @@ _PALETTE = plt.get_cmap("tab10").colors
 _EXTRA: dict[str, int] = {}
 
 
-def solver_color(solver: str):
-    """A stable colour per solver: the paper's five first, others after them."""
+def _solver_index(solver: str) -> int:
+    """A solver's stable place: the paper's five first, others after them in order of use."""
     order = paper_solvers()
     if solver in order:
-        return _PALETTE[order.index(solver)]
-    index = _EXTRA.setdefault(solver, len(order) + len(_EXTRA))
-    return _PALETTE[index % len(_PALETTE)]
+        return order.index(solver)
+    return _EXTRA.setdefault(solver, len(order) + len(_EXTRA))
+
+
+def solver_color(solver: str):
+    """A stable colour per solver: the paper's five first, others after them."""
+    return _PALETTE[_solver_index(solver) % len(_PALETTE)]
 
 
 # GWO, GA, JADE, ALO, PSO: JADE, whose curves run apart from the others, keeps a solid line
@@ -56,9 +60,7 @@ _DASHES = ["-", (0, (4.0, 1.5)), "-", (0, (5.0, 1.5, 1.0, 1.5)), (0, (1.0, 1.2))
 def solver_linestyle(solver: str):
     """A stable dash pattern per solver (same order as :func:`solver_color`), so that curves
     drawn on top of each other still show which are there."""
-    order = paper_solvers()
-    index = order.index(solver) if solver in order else _EXTRA.get(solver, len(order))
-    return _DASHES[index % len(_DASHES)]
+    return _DASHES[_solver_index(solver) % len(_DASHES)]
 
 
 def save_figure(fig, outdir: str | Path, stem: str) -> list[Path]:
