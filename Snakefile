@@ -12,7 +12,7 @@ import sys
 from snakemake.exceptions import WorkflowError
 
 try:
-    from ikbench.setup import checks as configcheck
+    from ikbench.pipeline import checks as configcheck
 except ImportError as exc:  # jobs run `python -m ikbench...`: the package must be installed
     raise WorkflowError(
         f"ikbench cannot be imported by {sys.executable} ({exc}); run `make setup` and use "

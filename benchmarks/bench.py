@@ -152,7 +152,7 @@ def _chain_robots(ctx: Context, tmp: Path) -> list[tuple[str, object]]:
     """(label, robot): the UR3 from DH, from the URDF written from it, and every 7-joint arm of
     the registry (skipped when the robots extra is missing)."""
     from ikbench.kinematics.robots import load_robot, registry_robot
-    from ikbench.kinematics.urdf import robot_urdf
+    from ikbench.kinematics.urdf_write import robot_urdf
 
     path = tmp / "ur3.urdf"
     path.write_text(robot_urdf(ctx.robot))
@@ -280,8 +280,8 @@ _TIMING_CHILD = """
 import json, statistics, sys, time
 sys.path[:0] = [sys.argv[1] + "/src", sys.argv[1] + "/benchmarks"]
 import solver_timing
-from ikbench.runs.seeding import run_generator
-from ikbench.runs.warmup import warm_up_all
+from ikbench.solvers.seeding import run_generator
+from ikbench.solvers.warmup import warm_up_all
 from ikbench.solvers import Budget, get_solver
 problem = solver_timing.home_problem()
 warm_up_all(problem)
@@ -391,8 +391,8 @@ def bench_analytic(ctx: Context) -> list[Row]:
 def bench_peers(ctx: Context) -> list[Row]:
     """The league's peers from the nominal start on random reachable targets (one solve each,
     no time limit; TRAC-IK with its 5 ms timeout, skipped without pytracik)."""
-    from ikbench.runs.warmup import warm_up_all as warm_up
     from ikbench.solvers import get_solver
+    from ikbench.solvers.warmup import warm_up_all as warm_up
 
     rng = np.random.default_rng(ctx.seed)
     qs = rng.uniform(ctx.robot.lower, ctx.robot.upper, size=(64, ctx.robot.n_joints))
@@ -430,7 +430,7 @@ LEAGUE_QUERIES = {"fast": 400, "slow": 40}  # random queries per solver: peers /
 def league_problems(ctx: Context, count: int) -> tuple[list[PoseProblem], list[str]]:
     """The league's first ``count`` random queries (TRAC-IK's protocol: FK of uniform
     configurations) as problems with the config's objective, and their pose names."""
-    from ikbench.runs.league_queries import random_configuration
+    from ikbench.league.queries import random_configuration
 
     seed = int(ctx.config["protocol"]["master_seed"])
     objective = ctx.config["objective"]
@@ -453,8 +453,8 @@ import numpy as np
 from ikbench.kinematics.objective import PoseProblem
 from ikbench.kinematics.pose import Pose
 from ikbench.kinematics.robot import DHRobot
-from ikbench.runs import seeding
-from ikbench.runs.warmup import warm_up_all
+from ikbench.solvers import seeding
+from ikbench.solvers.warmup import warm_up_all
 from ikbench.solvers import Budget, get_solver
 spec = json.loads(open(sys.argv[2]).read())
 robot, transforms = DHRobot.from_config(spec["robot"]), np.load(spec["transforms"])
@@ -506,7 +506,7 @@ def _league_spec(ctx: Context, folder: Path) -> Path:
     epsilon, seed, per solver (hyperparameters, queries), the league's first random queries
     and :data:`BATCH_QUERIES` of them for solve_batch (.npy), written once so that every tree
     solves the same targets."""
-    from ikbench.runs.league_queries import random_configuration
+    from ikbench.league.queries import random_configuration
 
     league = ctx.config["league"]
     seed = int(ctx.config["protocol"]["master_seed"])
@@ -665,10 +665,9 @@ def bench_call_floor(ctx: Context) -> list[Row]:
     process. The floor row adds the last three: what a call that returns the answer with its
     measures costs beyond its search at least, and its share of search + floor."""
     from ikbench.kinematics import chain_kernels, measure_kernels
-    from ikbench.runs import seeding
-    from ikbench.runs.warmup import warm_up_all
-    from ikbench.solvers import Budget, get_solver
+    from ikbench.solvers import Budget, get_solver, seeding
     from ikbench.solvers.base import SolverResult
+    from ikbench.solvers.warmup import warm_up_all
 
     league = ctx.config["league"]
     problems, names = league_problems(ctx, LEAGUE_QUERIES["fast"])
@@ -732,9 +731,10 @@ SHARD_QUERIES, SHARD_ROUNDS = 1000, 3
 _SHARD_CHILD = """
 import copy, json, sys, time
 sys.path[:0] = [sys.argv[1] + "/src"]
-from ikbench.runs import league_queries, league_shard
-from ikbench.setup import league_spec
-from ikbench.setup.config import load_config
+from ikbench.league import queries as league_queries
+from ikbench.league import query_shard as league_shard
+from ikbench.league import settings as league_spec
+from ikbench.config import load_config
 cfg = copy.deepcopy(load_config(sys.argv[1] + "/config/config.yaml"))
 n = int(sys.argv[2])
 cfg["league"].update(random_queries=n, queries_per_shard=n, workspace_study=None, poses=[],
@@ -818,13 +818,12 @@ def bench_batch(ctx: Context) -> list[Row]:
     import os
     from concurrent.futures import ProcessPoolExecutor
 
-    from ikbench.runs import seeding
-    from ikbench.solvers import Budget, batch, get_solver
+    from ikbench.solvers import Budget, batch, get_solver, seeding
 
     spec = ctx.config["league"]
     epsilon, time_limit = float(spec["epsilon"]), float(spec["time_limit_s"])
     seed = int(ctx.config["protocol"]["master_seed"])
-    from ikbench.runs.league_queries import random_configuration
+    from ikbench.league.queries import random_configuration
 
     qs = np.array([random_configuration(ctx.robot, seed, i) for i in range(BATCH_QUERIES)])
     transforms = ctx.robot.fk(qs)
@@ -969,8 +968,8 @@ def _paper_job_lookups(config: dict) -> list[tuple[str, tuple[str, ...]]]:
     shard, tune and trajectory job, and one per single job (as common.smk asks)."""
     import copy
 
-    from ikbench.setup import studies
-    from ikbench.setup.config import validate_config
+    from ikbench.config import validate_config
+    from ikbench.paper import studies
 
     cfg = validate_config(copy.deepcopy(config))  # specs need the schema's defaults
     paper = studies.study(cfg, studies.PAPER)
@@ -987,7 +986,7 @@ def _paper_job_lookups(config: dict) -> list[tuple[str, tuple[str, ...]]]:
 def bench_sources(ctx: Context) -> list[Row]:
     """sources.job_sources for every lookup of the paper DAG: cold (a fresh process: each
     module parsed once) and warm (memoised), per lookup."""
-    from ikbench.setup import code_inputs as sources
+    from ikbench.pipeline import code_inputs as sources
 
     lookups = _paper_job_lookups(ctx.config)
     caches = [getattr(sources, n) for n in ("_read", "_imports", "_closure", "_named",
@@ -1021,7 +1020,7 @@ def _synthetic_shard(shard, rng: np.random.Generator, iterations: int, distinct:
     entries, 142 distinct levels, 0.93 MB for 250 runs), random measures and joint vectors."""
     import pandas as pd
 
-    from ikbench.runs import records
+    from ikbench.storage import records
 
     n = shard.rows
     length = iterations + 1
@@ -1062,11 +1061,11 @@ def bench_integrity(ctx: Context) -> list[Row]:
     import pyarrow as pa
     import pyarrow.parquet as pq
 
-    from ikbench.runs import digests, shards
-    from ikbench.runs.atomic import write_arrow
-    from ikbench.setup import studies
-    from ikbench.setup.config import validate_config
-    from ikbench.setup.hypotheses import hypothesis_studies
+    from ikbench.config import validate_config
+    from ikbench.discrepancy.hypotheses import hypothesis_studies
+    from ikbench.paper import shards, studies
+    from ikbench.storage import digests
+    from ikbench.storage.atomic import write_arrow
 
     cfg = validate_config(copy.deepcopy(ctx.config))
     chosen = {"paper": studies.study(cfg, studies.PAPER), **hypothesis_studies(cfg)}

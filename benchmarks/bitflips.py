@@ -24,7 +24,8 @@ import pyarrow.parquet as pq
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
-from ikbench.runs import records, shards  # noqa: E402
+from ikbench.paper import shards  # noqa: E402
+from ikbench.storage import records
 
 ROWS = 4
 FLOATS = ("f_pose", "fitness", "position_mm", "rotation_deg", "mse", "sigma_min", "time_s",

@@ -4,8 +4,8 @@
     python benchmarks/league_goal.py [--queries 10000] [--tracik 2000] [--robots panda UR3]
 
 For every robot of ``league.robots`` in config/config.yaml: the robot's random league queries
-(:func:`ikbench.runs.league_queries.build_queries`, the first ``--queries``), each solved by
-:func:`ikbench.runs.league_shard.solve_queries` exactly as a league shard solves them (nominal
+(:func:`ikbench.league.queries.build_queries`, the first ``--queries``), each solved by
+:func:`ikbench.league.query_shard.solve_queries` exactly as a league shard solves them (nominal
 start, the league's 5 ms time limit and 1e-5 per axis, paired generators; success judged by the
 shard). Rows: LSQ-LM-jit "before" (``--before`` hyperparameters, default limit_weight 0 and
 stall_steps 0: the attempt without joint-limit rows and stall stop, bit for bit the method as it
@@ -30,11 +30,11 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
-from ikbench.runs.league_queries import RANDOM, build_queries  # noqa: E402
-from ikbench.runs.league_shard import solve_queries  # noqa: E402
-from ikbench.setup import league_spec  # noqa: E402
-from ikbench.setup.config import load_config  # noqa: E402
-from ikbench.setup.studies import shard_name  # noqa: E402
+from ikbench.config import load_config  # noqa: E402
+from ikbench.league import settings as league_spec  # noqa: E402
+from ikbench.league.queries import RANDOM, build_queries  # noqa: E402
+from ikbench.league.query_shard import solve_queries  # noqa: E402
+from ikbench.paper.studies import shard_name  # noqa: E402
 
 BEFORE = {"limit_weight": 0.0, "stall_steps": 0}
 

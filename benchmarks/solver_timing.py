@@ -35,9 +35,9 @@ sys.path.insert(0, str(REPO / "src"))
 from ikbench.kinematics.objective import PoseProblem  # noqa: E402
 from ikbench.kinematics.pose import poses_from_config  # noqa: E402
 from ikbench.kinematics.robot import DHRobot  # noqa: E402
-from ikbench.runs.seeding import run_generator  # noqa: E402
-from ikbench.runs.warmup import warm_up_all as warm_up  # noqa: E402
 from ikbench.solvers import Budget, get_solver  # noqa: E402
+from ikbench.solvers.seeding import run_generator  # noqa: E402
+from ikbench.solvers.warmup import warm_up_all as warm_up  # noqa: E402
 
 SOLVERS = ("PSO", "GWO", "GA", "JADE", "ALO", "JADE+LM")
 POSE = "home"

@@ -9,7 +9,7 @@
 # kinematics of the joint vectors in the comments (reachable by construction), in the paper's
 # three roles (a home pose, an industrial-painting pose, a near-singular pose: elbow almost
 # stretched, q4 = -4 deg) and a four-waypoint trajectory. No ill-conditioned generated poses:
-# they need the closed form (ikbench.setup.checks).
+# they need the closed form (ikbench.pipeline.checks).
 
 robot:
   name: iiwa14

@@ -20,7 +20,7 @@ def repo_root() -> Path:
 
 @pytest.fixture(scope="session")
 def config() -> dict:
-    from ikbench.setup.config import load_config
+    from ikbench.config import load_config
 
     return load_config(REPO / "config" / "config.yaml")
 
@@ -37,7 +37,7 @@ def paper_poses(config):
 
 def config_error(check, cfg: dict, *fragments: str) -> str:
     """The ConfigError message of ``check(cfg)``; each fragment must be in it."""
-    from ikbench.setup.config import ConfigError
+    from ikbench.config import ConfigError
 
     with pytest.raises(ConfigError) as info:
         check(cfg)

@@ -1,5 +1,5 @@
 """Every figure the workflow makes, built from synthetic results: the paper report's figures
-(ikbench.analysis.figures.registry), the studies report's (captured as the report saves them),
+(ikbench.report.figures.figure_registry), the studies report's (captured as the report saves them),
 the league page's ECDF and the discrepancy section's budget figure.
 
 :func:`every_figure` yields (name, matplotlib Figure); the caller closes each. Used by
@@ -19,7 +19,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from ikbench.setup.config import load_config
+from ikbench.config import load_config
 from synthetic_results import shared_bundle, write_synthetic_results
 
 REPO = Path(__file__).resolve().parents[1]
@@ -29,8 +29,8 @@ DISCREPANCY = {"best_of": 1000, "replicates": 20, "grid_points": 16, "seed": 5, 
 
 
 def paper_figures(config_path: Path) -> Iterator[tuple[str, object]]:
-    from ikbench.analysis.figures.build import build_figures
-    from ikbench.analysis.study_results import load_inputs
+    from ikbench.report.figures.build_figures import build_figures
+    from ikbench.report.inputs import load_inputs
 
     built = shared_bundle(str(config_path))
     config = load_config(config_path)
@@ -42,7 +42,7 @@ def paper_figures(config_path: Path) -> Iterator[tuple[str, object]]:
 def studies_figures(config: dict, folder: Path) -> Iterator[tuple[str, object]]:
     """The studies report of every study in config (synthetic runs, 4 per cell), its figures
     captured where the report saves them."""
-    from ikbench.analysis.report import studies
+    from ikbench.studies import studies_report as studies
 
     roots = {}
     for seed, (name, study) in enumerate(config["studies"].items()):
@@ -78,8 +78,8 @@ def studies_figures(config: dict, folder: Path) -> Iterator[tuple[str, object]]:
 def write_batch_ik(config: dict, name: str, settings: dict, path: Path) -> None:
     """A study's batch-IK table (runs.batch_ik), solved for real on the configured poses."""
     from ikbench.kinematics.pose import poses_from_config
-    from ikbench.runs.atomic import write_frame
-    from ikbench.runs.batch_ik import batch_ik_runs
+    from ikbench.storage.atomic import write_frame
+    from ikbench.studies.batch_ik import batch_ik_runs
 
     spec = {"study": name, "robot": config["robot"], "poses": list(config["poses"]),
             "batch_ik": settings, "master_seed": config["protocol"]["master_seed"]}  # fmt: skip
@@ -111,7 +111,7 @@ def league_runs(solvers: list[str], queries: int = 40, seed: int = 3,
 
 def league_figure(config: dict) -> Iterator[tuple[str, object]]:
     """The page's figure: one ECDF panel per robot of the configured registry."""
-    from ikbench.analysis.league.page import league_ecdf_grid
+    from ikbench.league.page import league_ecdf_grid
 
     league = config["league"]
     solvers = list(league["solvers"])
@@ -124,8 +124,8 @@ def league_figure(config: dict) -> Iterator[tuple[str, object]]:
 def _band_figure(curves: pd.DataFrame, runs: pd.DataFrame):
     """The discrepancy section's figure as its jobs build it (held-out fit, bands, per-solver
     budgets) from a study's curves and runs."""
-    from ikbench.analysis.discrepancy.figure import band_figure
-    from ikbench.analysis.discrepancy.verdict_tables import band_table, heldout_tables, paper_frame
+    from ikbench.discrepancy.budget_figure import band_figure
+    from ikbench.discrepancy.verdict_tables import band_table, heldout_tables, paper_frame
 
     _, cells, _, prepared = heldout_tables(curves, runs, DISCREPANCY)
     bands = band_table(prepared, DISCREPANCY["alpha"])
@@ -142,8 +142,8 @@ def discrepancy_figure(config_path: Path) -> Iterator[tuple[str, object]]:
 def workflow_figures(config_path: Path, results: Path) -> Iterator[tuple[str, object]]:
     """The paper report's and the discrepancy section's figures rebuilt from a workflow's
     results directory (what the figures and discrepancy_figure rules drew)."""
-    from ikbench.analysis.figures.build import build_figures
-    from ikbench.analysis.study_results import load_inputs
+    from ikbench.report.figures.build_figures import build_figures
+    from ikbench.report.inputs import load_inputs
 
     config = load_config(config_path)
     inputs = load_inputs(config, results / "runs.parquet", curves=results / "curves.parquet",
@@ -167,8 +167,8 @@ def main(argv: list[str]) -> int:
     """Print the overlapping and cut texts of every figure: argv [config [results]] (default
     config/config.yaml on synthetic results; with a results directory, the figures rebuilt
     from that workflow run's results)."""
-    from ikbench.analysis.figures.legibility import problems
-    from ikbench.analysis.figures.style import plt
+    from ikbench.rendering.figure_style import plt
+    from ikbench.rendering.legibility import problems
 
     config_path = Path(argv[0]) if argv else REPO / "config" / "config.yaml"
     total = 0

@@ -24,8 +24,8 @@ import yaml
 from ikbench.kinematics import pose_error
 from ikbench.kinematics.pose import poses_from_config
 from ikbench.kinematics.robot import DHRobot
-from ikbench.runs.records import CURVES_SCHEMA, RUNS_SCHEMA, write_table
-from ikbench.runs.redundancy import solution_distances
+from ikbench.paper.redundancy import solution_distances
+from ikbench.storage.records import CURVES_SCHEMA, RUNS_SCHEMA, write_table
 
 __all__ = ["write_synthetic_results", "build_bundle", "shared_bundle", "SPREAD_DEG"]
 
@@ -168,7 +168,7 @@ def build_bundle(root: str | Path, config: dict, n_runs: int = 8, figures: bool 
 
     runs_frame replaces the synthetic run table (to test degenerate data). Returns the paths.
     """
-    from ikbench.analysis.stats import compute_all, write_all
+    from ikbench.statistics import compute_all, write_all
 
     root = Path(root)
     results = root / "results"
@@ -179,16 +179,16 @@ def build_bundle(root: str | Path, config: dict, n_runs: int = 8, figures: bool 
     stats_paths = write_all(compute_all(runs), results / "stats")
     stats_parquet = [p for p in stats_paths if p.suffix == ".parquet"]
     tuning = sorted((results / "tuning").glob("*.yaml"))
-    from ikbench.analysis.tables.build import write_tables
+    from ikbench.report.tables.build_tables import write_tables
 
     write_tables(config, results / "tables", paths["runs"], paths["lm"], paths["trajectory"],
                  stats_parquet, tuning)  # fmt: skip
     if figures:
-        from ikbench.analysis.figures.build import write_figures
+        from ikbench.report.figures.build_figures import write_figures
 
         write_figures(config, results / "figures", paths["runs"], paths["curves"], paths["lm"],
                       paths["trajectory"], stats_parquet)  # fmt: skip
-    from ikbench.analysis.report.render import write_report
+    from ikbench.report.paper_report import write_report
 
     bench = results / "benchmarks"
     report = write_report(

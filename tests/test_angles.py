@@ -53,7 +53,7 @@ def test_arrays_keep_shape_and_angle():
 
 def test_every_module_uses_the_one_helper():
     from ikbench.kinematics import analytic
-    from ikbench.runs import trajectory
+    from ikbench.paper import trajectory
     from ikbench.solvers import hybrid
     from ikbench.solvers import levenberg_marquardt as lm
     from ikbench.solvers.peers import analytic_floor

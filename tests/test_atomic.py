@@ -11,7 +11,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
-from ikbench.runs.atomic import write_arrow, write_csv, write_frame
+from ikbench.storage.atomic import write_arrow, write_csv, write_frame
 
 FRAME = pd.DataFrame({"solver": ["PSO", "GWO"], "time_s": [0.25, 1.5]}, index=[7, 9])
 

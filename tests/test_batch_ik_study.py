@@ -12,14 +12,14 @@ import pytest
 import yaml
 
 from conftest import config_error
-from ikbench.analysis.report.study_facts import batch_ik_facts
+from ikbench.config import ConfigError
 from ikbench.kinematics.pose import Pose
-from ikbench.runs import seeding
-from ikbench.runs.batch_ik import COLUMNS, batch_ik_runs, batch_seed
-from ikbench.setup import checks
-from ikbench.setup.config import ConfigError
-from ikbench.setup.jobspecs import batch_ik_spec
+from ikbench.paper.specs import batch_ik_spec
+from ikbench.pipeline import checks
+from ikbench.solvers import seeding
 from ikbench.solvers.batch import solve_batch
+from ikbench.studies.batch_ik import COLUMNS, batch_ik_runs, batch_seed
+from ikbench.studies.study_facts import batch_ik_facts
 
 REPO = Path(__file__).resolve().parents[1]
 

@@ -10,9 +10,9 @@ import pytest
 
 from ikbench.kinematics.objective import PoseProblem
 from ikbench.kinematics.pose import Pose
-from ikbench.runs.warmup import warm_up_all
 from ikbench.solvers import Budget, FunctionProblem, get_solver
 from ikbench.solvers.peers.tracik import tracik_module
+from ikbench.solvers.warmup import warm_up_all
 
 SOLVERS = ["PSO", "GWO", "GA", "JADE", "ALO", "LM", "PSO+LM", "JADE+LM", "LSQ-LM", "LSQ-LM-jit",
            "LM-restarts", "Analytic", "TRAC-IK"]  # fmt: skip

@@ -11,11 +11,10 @@ import sys
 import numpy as np
 import pytest
 import yaml
+from ikbench.cli.solve import main
 from scipy.spatial.transform import Rotation
 
-from ikbench.cli import main
-from ikbench.runs import seeding
-from ikbench.solvers import solver_names
+from ikbench.solvers import seeding, solver_names
 
 REQUIRED_KEYS = {
     "q_deg",
@@ -370,7 +369,7 @@ def test_absurd_rotation_vector_is_a_clear_error(solve_fails, recwarn):
 def test_stream_prints_each_record_as_it_arrives_and_stops_on_ctrl_c():
     import io
 
-    from ikbench.cli import Interrupted, stream_records
+    from ikbench.cli.solve import Interrupted, stream_records
 
     out = io.StringIO()
     seen = []

@@ -1,6 +1,6 @@
-"""ikbench.setup.config (the packaged schema, its defaults, validation errors naming the key),
-ikbench.setup.studies (resolved studies), ikbench.setup.jobspecs (what Snakemake records as params),
-the cross checks of ikbench.setup.checks."""
+"""ikbench.config (the packaged schema, its defaults, validation errors naming the key),
+ikbench.paper.studies (resolved studies), ikbench.paper.specs (what Snakemake records as params),
+the cross checks of ikbench.pipeline.checks."""
 
 from __future__ import annotations
 
@@ -11,11 +11,11 @@ import pytest
 import yaml
 
 from conftest import config_error
-from ikbench.runs.pose_sets import generated_pose_names
-from ikbench.setup import config as ikc
-from ikbench.setup import jobspecs as ikspec
-from ikbench.setup import studies as ikstudy
-from ikbench.setup.checks import check_config
+from ikbench import config as ikc
+from ikbench.paper import specs as ikspec
+from ikbench.paper import studies as ikstudy
+from ikbench.paper.pose_sets import generated_pose_names
+from ikbench.pipeline.checks import check_config
 from ikbench.solvers import metaheuristic_names
 
 REPO = Path(__file__).resolve().parents[1]
@@ -69,7 +69,7 @@ def test_defaults_fill_missing_sections(raw):
 
 
 def test_defaults_match_snakemake_validate(raw, tmp_path):
-    """ikbench.setup.config fills the same defaults as snakemake.utils.validate (the
+    """ikbench.config fills the same defaults as snakemake.utils.validate (the
     Snakefile's)."""
     from snakemake.utils import validate
 
@@ -332,9 +332,9 @@ def _stripped_test_config() -> dict:
 
 
 def test_every_former_code_default_is_the_schemas():
-    from ikbench.analysis.report.study_facts import near_singular_threshold
-    from ikbench.setup import league_spec as league
-    from ikbench.setup.hypotheses import heldout_spec, hypothesis_study, stage_spec
+    from ikbench.discrepancy.hypotheses import heldout_spec, hypothesis_study, stage_spec
+    from ikbench.league import settings as league
+    from ikbench.studies.study_facts import near_singular_threshold
 
     cfg = _stripped_test_config()
     check_config(cfg)
@@ -381,7 +381,7 @@ def test_stats_job_takes_every_setting_from_its_spec():
     """The stats job has no defaults of its own: each value comes from the config, through
     the rule's spec (a spec without them is a KeyError naming the key)."""
     from ikbench.jobs import stats
-    from ikbench.setup.rule_spec import job_spec
+    from ikbench.pipeline.rules import job_spec
 
     cfg = ikc.load_config(REPO / "config" / "config.yaml")
     assert job_spec(cfg, "stats") == {"alpha": 0.05, "zero_method": "wilcox",

@@ -1,4 +1,4 @@
-"""ikbench.setup.checks: every check the config alone allows, each failing with one short
+"""ikbench.pipeline.checks: every check the config alone allows, each failing with one short
 message that names the key and the value (the workflow runs them before building its DAG)."""
 
 from __future__ import annotations
@@ -12,9 +12,9 @@ import pytest
 import yaml
 
 from conftest import config_error
+from ikbench import config as ikc
 from ikbench.kinematics.robot import DHRobot
-from ikbench.setup import checks as cc
-from ikbench.setup import config as ikc
+from ikbench.pipeline import checks as cc
 
 REPO = Path(__file__).resolve().parents[1]
 TEST_CONFIG = REPO / "config" / "test.yaml"

@@ -11,14 +11,14 @@ import pandas as pd
 import pytest
 import yaml
 
-from ikbench.analysis.discrepancy import budget as db
-from ikbench.analysis.discrepancy import rank_checks as ds
-from ikbench.analysis.discrepancy import variants as dv
-from ikbench.setup import config as ikc
-from ikbench.setup import hypotheses as dh
-from ikbench.setup import jobspecs as ikspec
-from ikbench.setup import studies as ikstudy
-from ikbench.setup.checks import check_config
+from ikbench import config as ikc
+from ikbench.discrepancy import budget as db
+from ikbench.discrepancy import hypotheses as dh
+from ikbench.discrepancy import rank_checks as ds
+from ikbench.discrepancy import variants as dv
+from ikbench.paper import specs as ikspec
+from ikbench.paper import studies as ikstudy
+from ikbench.pipeline.checks import check_config
 from ikbench.solvers import Budget, FunctionProblem, get_solver
 
 REPO = Path(__file__).resolve().parents[1]
@@ -99,9 +99,9 @@ def test_budget_option_errors():
 # ---------------------------------------------------------------------------- root fitness
 @pytest.fixture(scope="module")
 def home_problem():
+    from ikbench import config as ikc
     from ikbench.kinematics.pose import poses_from_config
     from ikbench.kinematics.robot import DHRobot
-    from ikbench.setup import config as ikc
 
     cfg = ikc.load_config(REPO / "config" / "config.yaml")
     robot = DHRobot.from_config(cfg["robot"])
@@ -269,7 +269,7 @@ def test_mechanism_parts():
 
 
 def test_the_combination_rule_by_hand():
-    from ikbench.analysis.discrepancy.combination import follows_rule, rule_choice
+    from ikbench.discrepancy.combination import follows_rule, rule_choice
 
     rows = pd.DataFrame({
         "variant": ["protocol", "s300", "s100", "ga", "smooth", "wrap", "combo"],
@@ -321,7 +321,7 @@ def test_the_configured_combination_is_the_rules_pick(raw):
     """config.yaml's combined_best is what the rule picks from its singles' differences on the
     last full run (every single has one), with the parts the config gives each single; a
     single that loses its support changes the pick, and the configured one no longer follows."""
-    from ikbench.analysis.discrepancy.combination import follows_rule, rule_choice
+    from ikbench.discrepancy.combination import follows_rule, rule_choice
 
     spec = dh.stage_spec(ikc.validate_config(copy.deepcopy(raw)))
     singles = [h for h in spec["hypotheses"] if h not in spec["combines"]]

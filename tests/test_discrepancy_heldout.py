@@ -11,11 +11,11 @@ import pandas as pd
 import pytest
 from scipy.special import comb
 
-from ikbench.analysis.discrepancy import heldout as dh
-from ikbench.analysis.discrepancy import order_stats as dos
-from ikbench.analysis.discrepancy import resampling as dr
-from ikbench.analysis.discrepancy.paired import paired_table
-from ikbench.analysis.discrepancy.power import power_check, power_rates
+from ikbench.discrepancy import heldout as dh
+from ikbench.discrepancy import order_stats as dos
+from ikbench.discrepancy import resampling as dr
+from ikbench.discrepancy.paired import paired_table
+from ikbench.discrepancy.power import power_check, power_rates
 
 
 # ------------------------------------------------------------------------ order statistics

@@ -17,13 +17,12 @@ import math
 import numpy as np
 import pytest
 
-from ikbench.analysis.discrepancy import heldout as dh
-from ikbench.analysis.discrepancy.power import power_check, power_rates
+from ikbench.discrepancy import heldout as dh
+from ikbench.discrepancy.power import power_check, power_rates
 from ikbench.kinematics.objective import PoseProblem
 from ikbench.kinematics.pose import poses_from_config
 from ikbench.kinematics.robot import DHRobot
-from ikbench.runs import seeding
-from ikbench.solvers import Budget, get_solver
+from ikbench.solvers import Budget, get_solver, seeding
 
 POSE, RUNS, ITERATIONS, POPULATION = "home", 1000, 40, 30
 OURS_SEED, FRESH_SEED = 20260140, 777  # the paper config's master seed; fresh seeds

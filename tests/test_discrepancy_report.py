@@ -12,9 +12,9 @@ import pandas as pd
 import pytest
 import yaml
 
-from ikbench.analysis.formatting import format_value
-from ikbench.analysis.report.render import write_report
 from ikbench.jobs import discrepancy_figure, discrepancy_heldout, discrepancy_score
+from ikbench.rendering.formatting import format_value
+from ikbench.report.paper_report import write_report
 from synthetic_results import shared_bundle
 
 SPEC = {"best_of": 1000, "alpha": 0.05, "zero_method": "wilcox", "replicates": 40, "seed": 5,
@@ -260,9 +260,9 @@ def test_band_figure_prints_at_the_column_width_with_readable_fonts(stage):
     below MIN_FONT_PT."""
     import matplotlib.pyplot as plt
 
-    from ikbench.analysis.discrepancy.figure import band_figure
-    from ikbench.analysis.discrepancy.verdict_tables import paper_frame
-    from ikbench.analysis.figures.style import MIN_FONT_PT, TEXT_WIDTH_IN
+    from ikbench.discrepancy.budget_figure import band_figure
+    from ikbench.discrepancy.verdict_tables import paper_frame
+    from ikbench.rendering.figure_style import MIN_FONT_PT, TEXT_WIDTH_IN
 
     bands = pd.read_csv(stage["out"] / "bands.csv")
     cells = pd.read_csv(stage["out"] / "heldout_cells.csv")
@@ -278,8 +278,8 @@ def test_band_figure_rows_name_their_pose_and_quantity(stage):
     """The y axis of each row's first panel says what it shows: the pose and f_pose."""
     import matplotlib.pyplot as plt
 
-    from ikbench.analysis.discrepancy.figure import band_figure
-    from ikbench.analysis.discrepancy.verdict_tables import paper_frame
+    from ikbench.discrepancy.budget_figure import band_figure
+    from ikbench.discrepancy.verdict_tables import paper_frame
 
     bands = pd.read_csv(stage["out"] / "bands.csv")
     cells = pd.read_csv(stage["out"] / "heldout_cells.csv")
@@ -295,7 +295,7 @@ def test_band_figure_rows_name_their_pose_and_quantity(stage):
 
 
 def test_a_sweep_with_no_supported_setting_is_rejected_over_its_range():
-    from ikbench.analysis.report.discrepancy import _sweeps
+    from ikbench.discrepancy.section import _sweeps
 
     rows = pd.DataFrame(
         {
@@ -319,7 +319,7 @@ def test_a_sweep_with_no_supported_setting_is_rejected_over_its_range():
 
 
 def test_combinations_are_checked_against_the_rule():
-    from ikbench.analysis.report.discrepancy import _combinations
+    from ikbench.discrepancy.section import _combinations
 
     rows = pd.DataFrame({
         "variant": ["s", "g", "w", "sg"], "title": ["S", "G", "W", "S+G"],
@@ -340,12 +340,7 @@ def test_sweep_wording_follows_from_the_sweep_rows():
     """Issue 17, item 5: an unsupported variant is "not supported at this setting" unless its
     sweep covers a range (two settings or more beside the protocol's) and none of them is
     supported: then it is rejected over the swept range."""
-    from ikbench.analysis.report.discrepancy import (
-        NOT_SUPPORTED,
-        REJECTED,
-        _sweeps,
-        verdict_records,
-    )
+    from ikbench.discrepancy.section import NOT_SUPPORTED, REJECTED, _sweeps, verdict_records
 
     rows = pd.DataFrame({
         "variant": ["protocol", "a", "b", "c", "d", "e"],
@@ -368,7 +363,7 @@ def test_sweep_wording_follows_from_the_sweep_rows():
 def test_budget_table_prints_the_papers_times_to_three_digits():
     """Table D4's paper times keep three significant digits: GA's 31.0 s beside ALO's 28.6 s
     (a g-format printed "31"), JADE's 0.0867 s as it is."""
-    from ikbench.analysis.report.discrepancy import _budget_table
+    from ikbench.discrepancy.section import _budget_table
 
     rows = [{"solver": s, "evaluations": e, "paper_time_s": t, "time_family": f}
             for s, e, t, f in (("ALO", 420, 28.6, 15030), ("GA", 2046, 31.0, 14030),

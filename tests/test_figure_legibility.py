@@ -1,15 +1,15 @@
 """No text printed over text and none cut by the figure edge, in every figure the workflow makes
 (paper report, studies report, league page, discrepancy section), at its print size; and the
-geometry of ikbench.analysis.figures.legibility on hand-placed texts."""
+geometry of ikbench.rendering.legibility on hand-placed texts."""
 
 from __future__ import annotations
 
 import pytest
 
 from figure_catalog import REPO, every_figure
-from ikbench.analysis.figures.catalog import figure_stems
-from ikbench.analysis.figures.legibility import drawn_texts, overlong_axis_labels, problems
-from ikbench.analysis.figures.style import plt
+from ikbench.rendering.figure_style import plt
+from ikbench.rendering.legibility import drawn_texts, overlong_axis_labels, problems
+from ikbench.report.figures.figure_catalog import figure_stems
 
 
 @pytest.fixture(scope="module")
@@ -128,7 +128,7 @@ def test_a_short_log_panel_over_many_decades_keeps_its_labels_apart(decades):
     no two labels overlap; at most six are drawn."""
     import numpy as np
 
-    from ikbench.analysis.figures.style import TEXT_WIDTH_IN, decade_axis
+    from ikbench.rendering.figure_style import TEXT_WIDTH_IN, decade_axis
 
     fig, ax = plt.subplots(figsize=(TEXT_WIDTH_IN / 3, 1.3))
     ax.plot(np.arange(10), np.logspace(0, -decades, 10))

@@ -7,16 +7,16 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from ikbench.analysis.figures.build import build_figures
-from ikbench.analysis.figures.catalog import figure_stems
-from ikbench.analysis.figures.cd_diagram import draw_cd, nemenyi_significance
-from ikbench.analysis.figures.convergence import evaluations_to_target, padded_traces
-from ikbench.analysis.figures.distributions import box_stats
-from ikbench.analysis.figures.registry import FIGURES
-from ikbench.analysis.figures.style import plt
-from ikbench.analysis.stats import compute_all, write_all
-from ikbench.analysis.study_results import load_inputs
-from ikbench.runs.atomic import write_frame
+from ikbench.rendering.figure_style import plt
+from ikbench.report.figures.build_figures import build_figures
+from ikbench.report.figures.cd_diagram import draw_cd, nemenyi_significance
+from ikbench.report.figures.convergence import evaluations_to_target, padded_traces
+from ikbench.report.figures.distributions import box_stats
+from ikbench.report.figures.figure_catalog import figure_stems
+from ikbench.report.figures.figure_registry import FIGURES
+from ikbench.report.inputs import load_inputs
+from ikbench.statistics import compute_all, write_all
+from ikbench.storage.atomic import write_frame
 from synthetic_results import shared_bundle, write_synthetic_results
 
 
@@ -100,8 +100,8 @@ def test_ecdf_target_is_the_f_pose_of_that_pose_error(ur3, mm, deg):
     ikbench.kinematics.pose_error.f_pose)."""
     from scipy.spatial.transform import Rotation
 
-    from ikbench.analysis.figures.targets import f_pose_of_error
     from ikbench.kinematics.pose_error import f_pose
+    from ikbench.report.figures.ecdf_targets import f_pose_of_error
 
     T_d = ur3.fk(np.radians([10.0, -80.0, -95.0, -60.0, 85.0, 20.0]))
     rng = np.random.default_rng(7)
@@ -116,7 +116,7 @@ def test_ecdf_target_is_the_f_pose_of_that_pose_error(ur3, mm, deg):
 
 
 def test_ecdf_targets_from_the_config_and_the_schema_default():
-    from ikbench.analysis.figures.targets import ecdf_targets
+    from ikbench.report.figures.ecdf_targets import ecdf_targets
 
     targets = ecdf_targets(None)  # the schema's default
     assert [(t.position_mm, t.rotation_deg) for t in targets] == [
@@ -137,7 +137,7 @@ def test_ecdf_targets_from_the_config_and_the_schema_default():
 def test_figures_print_at_the_column_width_with_readable_fonts(figures_dir, config):
     """Every figure is made at the text-column width (so it prints at scale 1) and no text
     in it is smaller than MIN_FONT_PT."""
-    from ikbench.analysis.figures.style import MIN_FONT_PT, TEXT_WIDTH_IN
+    from ikbench.rendering.figure_style import MIN_FONT_PT, TEXT_WIDTH_IN
 
     inputs = load_inputs(config, None)
     for stem, fig in build_figures(inputs).items():
@@ -148,13 +148,13 @@ def test_figures_print_at_the_column_width_with_readable_fonts(figures_dir, conf
 
 
 def test_log_axis_when_f_pose_spans_decades():
-    from ikbench.analysis.figures.distributions import spans_decades
+    from ikbench.report.figures.distributions import spans_decades
 
     assert spans_decades(np.array([1e-16, 2e-16, 0.3, 0.5]))
     assert not spans_decades(np.array([0.01, 0.2, 0.5]))
     assert not spans_decades(np.array([0.0, 1e-16, 0.5]))  # a zero cannot go on a log axis
     runs = pd.DataFrame({"pose": "home", "solver": "JADE", "f_pose": [1e-16] * 9 + [0.4] * 3})
-    from ikbench.analysis.figures.distributions import histograms
+    from ikbench.report.figures.distributions import histograms
 
     fig = histograms(runs, ["JADE"], ["home"])
     assert fig.axes[0].get_xscale() == "log"
@@ -165,7 +165,7 @@ def test_saving_a_figure_twice_gives_the_same_bytes(tmp_path):
     """No creation date in the PDF: figures regenerated from the same runs are identical."""
     import time
 
-    from ikbench.analysis.figures.style import save_figure
+    from ikbench.rendering.figure_style import save_figure
 
     def draw():
         fig, ax = plt.subplots()
@@ -182,8 +182,8 @@ def test_decade_axis_spans_whole_decades_and_labels_only_them():
     """Data within one decade: the axis runs from the decade below to the one above, labelled
     at those two only (matplotlib would label 3x10^-1, 4x10^-1 ... on top of each other);
     more than 6 decades: every ceil(span / 5) decades (16 decades: every fourth)."""
-    from ikbench.analysis.figures.legibility import drawn_texts
-    from ikbench.analysis.figures.style import decade_axis
+    from ikbench.rendering.figure_style import decade_axis
+    from ikbench.rendering.legibility import drawn_texts
 
     fig, ax = plt.subplots(figsize=(2.0, 1.2))
     ax.plot([0, 1], [0.3, 0.45])
@@ -203,7 +203,7 @@ def test_a_histogram_row_has_one_kind_of_x_axis():
     """Figure 3's rule, one per solver row: log x in every panel when f_pose is positive in every
     pose and spans more than three decades in one (A: only in "home", so "far" is log too); B
     spans no decades: linear; C spans them in "home" but has a zero in "far": linear."""
-    from ikbench.analysis.figures.distributions import histograms, log_x_solvers
+    from ikbench.report.figures.distributions import histograms, log_x_solvers
 
     values = {("A", "home"): [1e-16, 1e-9, 0.3], ("A", "far"): [0.1, 0.2, 0.4],
               ("B", "home"): [0.1, 0.2, 0.3], ("B", "far"): [0.2, 0.3, 0.5],
@@ -224,7 +224,7 @@ def test_a_histogram_row_has_one_kind_of_x_axis():
     ([1.0, 3.0, 3.1], 0.3, [1.0, 2.9, 3.2]),  # only the close pair moves
 ])  # fmt: skip
 def test_fanned_positions_are_a_gap_apart_and_nearest_the_ranks(ranks, gap, expected):
-    from ikbench.analysis.figures.cd_diagram import fanned_positions
+    from ikbench.report.figures.cd_diagram import fanned_positions
 
     assert fanned_positions(np.array(ranks), gap) == pytest.approx(expected)
 
@@ -252,8 +252,8 @@ def test_cd_panels_keep_their_labels_apart_and_close_ranks_apart():
     "GWO (2.42)" used to touch); in every panel the markers are at least FAN_GAP_PT apart (GWO
     3.425 and GA 3.457 used to cover each other) and each line still meets the axis at its
     solver's exact mean rank."""
-    from ikbench.analysis.figures.cd_diagram import FAN_GAP_PT, PANEL_GAP_PT, cd_figure
-    from ikbench.analysis.figures.legibility import problems
+    from ikbench.rendering.legibility import problems
+    from ikbench.report.figures.cd_diagram import FAN_GAP_PT, PANEL_GAP_PT, cd_figure
 
     fig = cd_figure([(title, ranks, 0.1929) for title, ranks in S3_PANELS], 3)
     crowded = [str(p) for p in problems(fig, tolerance_pt=-PANEL_GAP_PT)
@@ -274,7 +274,7 @@ def test_cd_panels_keep_their_labels_apart_and_close_ranks_apart():
 def test_a_crossbar_over_tied_ranks_joins_every_fanned_line():
     """Two solvers tied at 2.0 and a third at 2.05 (CD 1): the three lines fan out and the one
     crossbar runs from the leftmost line to the rightmost."""
-    from ikbench.analysis.figures.cd_diagram import cd_figure
+    from ikbench.report.figures.cd_diagram import cd_figure
 
     fig = cd_figure([("tie", {"A": 2.0, "B": 2.0, "C": 2.05, "D": 4.0}, 1.0)], 1)
     ax = fig.axes[0]
@@ -290,8 +290,8 @@ def test_convergence_zoom_row_separates_the_bunched_medians():
     """Figure S1's middle row: log y from ZOOM_FLOOR, the per-iteration medians alone (no
     bands), equal to numpy's median of the runs' traces; each solver has its own dash
     pattern, the same in every row."""
-    from ikbench.analysis.figures.convergence import ZOOM_FLOOR, convergence_curves
-    from ikbench.analysis.figures.style import solver_linestyle
+    from ikbench.rendering.figure_style import solver_linestyle
+    from ikbench.report.figures.convergence import ZOOM_FLOOR, convergence_curves
 
     solvers = ["GWO", "GA", "JADE", "ALO", "PSO"]
     rng = np.random.default_rng(4)

@@ -1,6 +1,6 @@
 """Results that cannot rot silently: every Parquet file the package writes carries page
-checksums and a SHA-256 record (ikbench.runs.atomic, ikbench.runs.digests); the DAG-build check
-(ikbench.runs.shards) finds every single-bit flip, the one reader (ikbench.runs.parquet_read)
+checksums and a SHA-256 record (ikbench.storage.atomic, ikbench.storage.digests); the DAG-build check
+(ikbench.paper.shards) finds every single-bit flip, the one reader (ikbench.storage.parquet_read)
 never returns the numbers of a flipped file, a shard set aside is rebuilt to the same numbers,
 and ``ikbench verify`` lists what is damaged or missing."""
 
@@ -17,14 +17,15 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 
-from ikbench import cli
+from ikbench import config as ikc
+from ikbench.cli import solve as cli
 from ikbench.jobs import montecarlo as montecarlo_job
-from ikbench.runs import digests, records, shards
-from ikbench.runs import pose_sets as study_poses
-from ikbench.runs.atomic import write_frame
-from ikbench.runs.parquet_read import DamagedFileError, read_arrow, read_parquet
-from ikbench.setup import config as ikc
-from ikbench.setup import jobspecs as ikspec
+from ikbench.paper import pose_sets as study_poses
+from ikbench.paper import shards
+from ikbench.paper import specs as ikspec
+from ikbench.storage import digests, records
+from ikbench.storage.atomic import write_frame
+from ikbench.storage.parquet_read import DamagedFileError, read_arrow, read_parquet
 
 REPO = Path(__file__).resolve().parents[1]
 ROWS = 4

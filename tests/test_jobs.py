@@ -10,8 +10,8 @@ from types import SimpleNamespace
 
 import pytest
 
-from ikbench.jobs import entry
-from ikbench.setup import rule_spec
+from ikbench.pipeline import entry
+from ikbench.pipeline import rules as rule_spec
 
 
 class _Named(dict):

@@ -8,18 +8,18 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from ikbench.analysis.league import page, summary
-from ikbench.analysis.league import robots as by_robot
+from ikbench.config import ConfigError
 from ikbench.kinematics.pose import Pose
 from ikbench.kinematics.robots import load_robot
-from ikbench.runs import league_gather as gather
-from ikbench.runs import league_queries as queries
-from ikbench.runs import league_shard as run
-from ikbench.runs import seeding
-from ikbench.setup import checks
-from ikbench.setup import league_spec as spec
-from ikbench.setup.code_inputs import robot_files
-from ikbench.setup.config import ConfigError
+from ikbench.league import collect as gather
+from ikbench.league import league_stats as summary
+from ikbench.league import page, queries
+from ikbench.league import per_robot as by_robot
+from ikbench.league import query_shard as run
+from ikbench.league import settings as spec
+from ikbench.pipeline import checks
+from ikbench.pipeline.code_inputs import robot_files
+from ikbench.solvers import seeding
 from ikbench.solvers.peers.analytic_floor import AnalyticFloor
 
 
@@ -153,7 +153,7 @@ def _reference_rows(shard: dict, table: pd.DataFrame) -> pd.DataFrame:
     and the two distances, each by its own numpy reference."""
     from ikbench.kinematics import pose_error
     from ikbench.kinematics.objective import PoseProblem
-    from ikbench.runs.redundancy import solution_distances
+    from ikbench.paper.redundancy import solution_distances
     from ikbench.solvers import Budget, get_solver
 
     robot = load_robot(shard["robot"])
@@ -427,7 +427,7 @@ def test_published_numbers_join_our_robots():
 # ---------------------------------------------------------------------------- throughput
 def test_throughput_rows_on_the_robots_random_queries(league_config):
     pytest.importorskip("pytracik")
-    from ikbench.runs import league_throughput
+    from ikbench.league import throughput as league_throughput
     from ikbench.solvers.batch import solve_batch
 
     league_config["league"]["solvers"] = {"TRAC-IK": {}, "LSQ-LM-jit": {}}

@@ -15,7 +15,7 @@ import pytest
 import yaml
 
 import paper_data
-from ikbench.analysis.paper import load_paper
+from ikbench.paper.numbers import load_paper
 
 REFERENCE = Path(__file__).parent / "data" / "paper_reference.yaml"
 

@@ -19,8 +19,7 @@ from ikbench.kinematics.analytic import analytic_solutions
 from ikbench.kinematics.objective import PoseProblem, Residual
 from ikbench.kinematics.pose import Pose
 from ikbench.kinematics.robot import DHRobot
-from ikbench.kinematics.urdf import BASE_LINK, TIP_LINK, robot_urdf
-from ikbench.runs.warmup import warm_up_all
+from ikbench.kinematics.urdf_write import BASE_LINK, TIP_LINK, robot_urdf
 from ikbench.solvers import Budget, get_solver, solver_names
 from ikbench.solvers.batch import solve_batch
 from ikbench.solvers.peers import _restarts, tracik
@@ -31,6 +30,7 @@ from ikbench.solvers.peers.least_squares import (
     limit_residual,
     residual_jacobian,
 )
+from ikbench.solvers.warmup import warm_up_all
 
 PEERS = ["TRAC-IK", "LSQ-LM", "LSQ-LM-jit", "LM-restarts", "ikpy", "Analytic"]
 EPS = 1e-5
@@ -452,7 +452,7 @@ def test_missing_pytracik_is_a_clear_error_and_breaks_nothing(ur3, paper_poses, 
 
 
 def test_missing_pytracik_on_the_command_line(monkeypatch, capsys, repo_root):
-    from ikbench.cli import main
+    from ikbench.cli.solve import main
 
     monkeypatch.setitem(sys.modules, "pytracik", None)
     with pytest.raises(SystemExit) as exc:

@@ -16,18 +16,18 @@ import pytest
 import yaml
 
 from browser import CHROMIUM, cell_alignments
-from ikbench.analysis.figures.registry import FIGURES
-from ikbench.analysis.formatting import format_value, numbers_in_text
-from ikbench.analysis.paper import load_paper
-from ikbench.analysis.report.comparison import comparison_context, kendall_tau
-from ikbench.analysis.report.latex import compile_pdf, needs_rerun
-from ikbench.analysis.report.markup import to_html, to_latex
-from ikbench.analysis.report.provenance import config_hash, rule_times
-from ikbench.analysis.report.render import mid_sentence, text_env, write_report
-from ikbench.analysis.report.studies import write_studies_report
-from ikbench.analysis.study_results import load_inputs
-from ikbench.analysis.tables.registry import table_stems
-from ikbench.setup.config import load_config, validate_config
+from ikbench.config import load_config, validate_config
+from ikbench.paper.numbers import load_paper
+from ikbench.rendering.formatting import format_value, numbers_in_text
+from ikbench.rendering.latex import compile_pdf, needs_rerun
+from ikbench.rendering.markup import to_html, to_latex
+from ikbench.report.comparison import comparison_context, kendall_tau
+from ikbench.report.figures.figure_registry import FIGURES
+from ikbench.report.inputs import load_inputs
+from ikbench.report.paper_report import mid_sentence, text_env, write_report
+from ikbench.report.provenance import config_hash, rule_times
+from ikbench.report.tables.table_registry import table_stems
+from ikbench.studies.studies_report import write_studies_report
 from synthetic_results import build_bundle, shared_bundle, write_synthetic_results
 
 
@@ -117,7 +117,7 @@ def test_wilcoxon_pair_counts_keep_their_own_denominators(inputs):
     paper's (5 solvers: 10 pairs, all significant)."""
     from dataclasses import replace
 
-    from ikbench.analysis.stats import compute_all
+    from ikbench.statistics import compute_all
 
     runs = inputs.runs[inputs.runs["solver"] != "ALO"]
     four = replace(inputs, runs=runs, stats=compute_all(runs))
@@ -132,9 +132,7 @@ def test_wilcoxon_pair_counts_keep_their_own_denominators(inputs):
 
 @pytest.mark.parametrize("name", ["comparison", "methods", "studies_variants", "studies_workspace"])
 def test_no_number_is_typed_into_a_sentence_template(name):
-    source = (
-        resources.files("ikbench.analysis.report").joinpath(f"templates/{name}.txt.j2").read_text()
-    )
+    source = resources.files("ikbench.report").joinpath(f"templates/{name}.txt.j2").read_text()
     literal = re.sub(r"\{\{.*?\}\}|\{%.*?%\}|\{#.*?#\}", "", source, flags=re.S)
     assert not re.findall(r"[0-9]", literal)
 
@@ -157,7 +155,7 @@ def test_methods_come_from_the_config(html, config):
 def test_solver_choices_are_declared_with_their_defaults(name):
     """Each paper solver declares (choice, value, why) strings; a choice naming one
     hyperparameter declares that hyperparameter's default."""
-    from ikbench.analysis.report.methods import solver_documentation
+    from ikbench.report.methods import solver_documentation
 
     doc = solver_documentation(name)
     assert doc["summary"] and len(doc["choices"]) >= 3
@@ -173,7 +171,7 @@ def test_methods_choices_are_a_table_of_the_studys_values(config, monkeypatch):
     solvers' docstrings are not read (editing one changes nothing)."""
 
     import ikbench.solvers.pso as pso_module
-    from ikbench.analysis.report.methods import methods_context
+    from ikbench.report.methods import methods_context
 
     cfg = copy.deepcopy(config)
     cfg["solvers"]["PSO"]["hyperparameters"].update(boundary="wrap", c1=1.5)
@@ -305,8 +303,8 @@ def test_studies_report_has_a_section_per_group(tmp_path, config):
 
 
 def test_pdf_job_fails_naming_the_tex_without_pdflatex(tmp_path, monkeypatch):
-    from ikbench.analysis.report import latex
     from ikbench.jobs import pdf
+    from ikbench.rendering import latex
 
     tex = tmp_path / "report.tex"
     tex.write_text("\\documentclass{article}\\begin{document}x\\end{document}\n")
@@ -431,7 +429,7 @@ def test_titles_lose_their_capital_mid_sentence_but_not_an_acronym(title, inside
 
 
 def test_series_lists_items_as_a_sentence_does():
-    from ikbench.analysis.report.render import series
+    from ikbench.report.paper_report import series
 
     assert [series(x) for x in ([], ["a"], ["a", "b"], [3, 3, 1])] == ["", "a", "a and b",
                                                                       "3, 3 and 1"]  # fmt: skip

@@ -13,12 +13,12 @@ import pytest
 import yaml
 
 from browser import CHROMIUM, table_widths
-from ikbench.analysis.formatting import format_value, latex_escape
-from ikbench.analysis.report.latex import compile_pdf
-from ikbench.analysis.report.markup import to_html, to_latex
-from ikbench.analysis.report.render import OUTLINE, write_report
-from ikbench.analysis.study_results import load_inputs
-from ikbench.analysis.tables.registry import table_spec
+from ikbench.rendering.formatting import format_value, latex_escape
+from ikbench.rendering.latex import compile_pdf
+from ikbench.rendering.markup import to_html, to_latex
+from ikbench.report.inputs import load_inputs
+from ikbench.report.paper_report import OUTLINE, write_report
+from ikbench.report.tables.table_registry import table_spec
 from synthetic_results import shared_bundle
 
 WINDOW_PX = 1280
@@ -155,7 +155,7 @@ def test_findings_link_why_differ_only_when_that_section_exists(report, tmp_path
     findings link to that section, in the HTML and the LaTeX."""
     import pandas as pd
 
-    from ikbench.analysis.report.render import render_report
+    from ikbench.report.paper_report import render_report
     from test_discrepancy_report import run_stage
 
     built, config = report["bundle"], report["config"]
@@ -183,7 +183,7 @@ def test_markup_links():
 
 @pytest.fixture(scope="module")
 def studies_html(tmp_path_factory, config):
-    from ikbench.analysis.report.studies import write_studies_report
+    from ikbench.studies.studies_report import write_studies_report
     from test_report import write_studies_inputs
 
     tmp = tmp_path_factory.mktemp("studies")
@@ -218,8 +218,8 @@ def test_studies_tables_fit_at_1280px(studies_html):
 def league_html(tmp_path_factory, repo_root):
     """The league page of config/test.yaml's tiny league on synthetic queries of every set."""
     from figure_catalog import league_runs
-    from ikbench.analysis.league.page import write_league
-    from ikbench.setup.config import load_config
+    from ikbench.config import load_config
+    from ikbench.league.page import write_league
 
     league = load_config(repo_root / "config" / "test.yaml")["league"]
     solvers = list(league["solvers"])

@@ -12,18 +12,20 @@ import pandas as pd
 import pyarrow.parquet as pq
 import pytest
 
+from ikbench import config as ikc
 from ikbench.jobs import montecarlo as montecarlo_job
 from ikbench.jobs import poses as poses_job
 from ikbench.kinematics.pose import waypoint_poses
 from ikbench.kinematics.robot import DHRobot
-from ikbench.runs import montecarlo as runner
-from ikbench.runs import pose_sets as study_poses
-from ikbench.runs import records, seeding, trajectory, tuning
-from ikbench.runs.gather import gather
-from ikbench.runs.lm_baseline import lm_baseline
-from ikbench.runs.warmup import warm_up_lock
-from ikbench.setup import config as ikc
-from ikbench.setup import jobspecs as ikspec
+from ikbench.paper import montecarlo as runner
+from ikbench.paper import pose_sets as study_poses
+from ikbench.paper import specs as ikspec
+from ikbench.paper import trajectory, tuning
+from ikbench.paper.gather import gather
+from ikbench.paper.lm_baseline import lm_baseline
+from ikbench.solvers import seeding
+from ikbench.solvers.warmup import warm_up_lock
+from ikbench.storage import records
 
 REPO = Path(__file__).resolve().parents[1]
 WALL = ["time_s", "search_s"]
@@ -175,7 +177,9 @@ def test_warm_up_lock_is_exclusive_across_processes_and_reentrant(tmp_path):
     import sys
 
     with warm_up_lock(), warm_up_lock():  # nesting does not deadlock
-        code = "from ikbench.runs.warmup import warm_up_lock\nwith warm_up_lock(): print('got it')"
+        code = (
+            "from ikbench.solvers.warmup import warm_up_lock\nwith warm_up_lock(): print('got it')"
+        )
         child = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
         with pytest.raises(subprocess.TimeoutExpired):
             child.wait(timeout=2)  # blocked while this process holds the lock

@@ -6,8 +6,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from ikbench.runs.records import CURVES_SCHEMA, write_table
-from ikbench.runs.seeding import initial_population, pose_key, run_generator, run_seed
+from ikbench.solvers.seeding import initial_population, pose_key, run_generator, run_seed
+from ikbench.storage.records import CURVES_SCHEMA, write_table
 
 
 def test_same_key_same_stream_and_distinct_keys_differ():

@@ -13,22 +13,22 @@ import pandas as pd
 import pytest
 
 from conftest import REPO, config_error
-from ikbench.analysis.paper import is_paper_robot
-from ikbench.analysis.study_results import Inputs
-from ikbench.analysis.tables.model import DIFF, PAPER
-from ikbench.analysis.tables.registry import table_spec
+from ikbench.config import load_config
 from ikbench.kinematics.robots import load_robot, registry_robot
-from ikbench.kinematics.urdf import robot_urdf
 from ikbench.kinematics.urdf_load import resolve_source
-from ikbench.runs import pose_sets
-from ikbench.runs.montecarlo import run_shard
-from ikbench.runs.redundancy import solution_distances
-from ikbench.setup import jobspecs
-from ikbench.setup.checks import check_workflow_config
-from ikbench.setup.code_fingerprints import job_inputs
-from ikbench.setup.code_inputs import robot_files
-from ikbench.setup.config import load_config
-from ikbench.setup.rule_spec import job_spec
+from ikbench.kinematics.urdf_write import robot_urdf
+from ikbench.paper import pose_sets
+from ikbench.paper import specs as jobspecs
+from ikbench.paper.montecarlo import run_shard
+from ikbench.paper.numbers import is_paper_robot
+from ikbench.paper.redundancy import solution_distances
+from ikbench.pipeline.checks import check_workflow_config
+from ikbench.pipeline.code_fingerprints import job_inputs
+from ikbench.pipeline.code_inputs import robot_files
+from ikbench.pipeline.rules import job_spec
+from ikbench.rendering.table_model import DIFF, PAPER
+from ikbench.report.inputs import Inputs
+from ikbench.report.tables.table_registry import table_spec
 
 pytest.importorskip("rtbdata")  # the robots extra (CI installs it)
 

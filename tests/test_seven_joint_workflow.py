@@ -19,8 +19,8 @@ import pandas as pd
 import pytest
 import yaml
 
-from ikbench.analysis.figures.catalog import figure_stems
-from ikbench.analysis.tables.registry import table_stems
+from ikbench.report.figures.figure_catalog import figure_stems
+from ikbench.report.tables.table_registry import table_stems
 from test_workflow import ENV, REPO, REPORT, dry_run, package_snapshot  # noqa: F401
 
 pytestmark = pytest.mark.workflow

@@ -1,4 +1,4 @@
-"""ikbench.runs.shards: the shard layout of a study and the content check that decides which shard
+"""ikbench.paper.shards: the shard layout of a study and the content check that decides which shard
 files the workflow rebuilds (damaged: unreadable, wrong schema, wrong row count; missing while
 the study's runs.parquet exists)."""
 
@@ -14,9 +14,10 @@ import pyarrow.parquet as pq
 import pytest
 import yaml
 
-from ikbench.runs import records, shards
-from ikbench.setup import config as ikc
-from ikbench.setup import studies as ikstudy
+from ikbench import config as ikc
+from ikbench.paper import shards
+from ikbench.paper import studies as ikstudy
+from ikbench.storage import records
 
 REPO = Path(__file__).resolve().parents[1]
 

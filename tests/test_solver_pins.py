@@ -82,10 +82,10 @@ def _scalar(value):
 
 
 def _problem(name: str):
+    from ikbench.config import load_config
     from ikbench.kinematics.objective import PoseProblem
     from ikbench.kinematics.pose import poses_from_config
     from ikbench.kinematics.robot import DHRobot
-    from ikbench.setup.config import load_config
 
     config = load_config(REPO / "config" / "config.yaml")
     robot = DHRobot.from_config(config["robot"])
@@ -95,9 +95,9 @@ def _problem(name: str):
 
 def outputs(case: tuple) -> dict:
     """The pinned fields of one case's run (module docstring)."""
-    from ikbench.runs.seeding import run_generator
     from ikbench.solvers import Budget, get_solver
     from ikbench.solvers.base import Metaheuristic
+    from ikbench.solvers.seeding import run_generator
 
     label, name, hp, budget, pose, warm = case
     problem = _problem(pose)

@@ -10,7 +10,6 @@ from numba import njit
 
 from ikbench.kinematics.objective import PoseProblem
 from ikbench.kinematics.pose import Pose
-from ikbench.runs.seeding import initial_population, run_generator
 from ikbench.solvers import Budget, FunctionProblem, get_solver, solver_names
 from ikbench.solvers import levenberg_marquardt as lm
 from ikbench.solvers._order import smallest_stable
@@ -18,6 +17,7 @@ from ikbench.solvers._random import below, new_stream, next_u64, uniform
 from ikbench.solvers._walks import WALK_TABLES, walk_summaries
 from ikbench.solvers.alo import _merge, _trap_value, elite_pool_size, shrink_ratio
 from ikbench.solvers.jade import pbest_count
+from ikbench.solvers.seeding import initial_population, run_generator
 
 METAHEURISTICS = ["PSO", "GWO", "GA", "JADE", "ALO"]
 MASTER = 2026

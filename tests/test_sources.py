@@ -1,4 +1,4 @@
-"""ikbench.setup.code_inputs: a job's code inputs are the import closure of its entry module (plus
+"""ikbench.pipeline.code_inputs: a job's code inputs are the import closure of its entry module (plus
 the modules of the solvers it names, and the templates and data its modules name), without skip
 lists, memoised."""
 
@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from ikbench.setup import code_inputs as iksrc
+from ikbench.pipeline import code_inputs as iksrc
 
 PACKAGE = iksrc.package_dir()
 PAPER_SOLVERS = ["PSO", "GWO", "GA", "JADE", "ALO"]
@@ -24,52 +24,52 @@ def _rel(paths, root: Path = PACKAGE) -> set[str]:
 
 
 # ---------------------------------------------------------------------------- real jobs
-JOB_ENTRY = {"__init__.py", "jobs/joblog.py", "jobs/__init__.py", "jobs/entry.py"}
+JOB_ENTRY = {"__init__.py", "pipeline/joblog.py", "jobs/__init__.py", "pipeline/entry.py"}
 EXPECTED = {
     ("gather", ()): JOB_ENTRY
     | {
         "runs/__init__.py",
-        "runs/atomic.py",
-        "runs/gather.py",
+        "storage/atomic.py",
+        "paper/gather.py",
         "jobs/gather.py",
-        "runs/records.py",
-        "runs/digests.py",
-        "runs/parquet_read.py",
+        "storage/records.py",
+        "storage/digests.py",
+        "storage/parquet_read.py",
     },
     ("pdf", ()): JOB_ENTRY
     | {
         "jobs/pdf.py",
         "analysis/__init__.py",
-        "analysis/report/__init__.py",
-        "analysis/report/latex.py",
+        "report/__init__.py",
+        "rendering/latex.py",
     },
     ("montecarlo", ("PSO",)): JOB_ENTRY
     | {
         "jobs/montecarlo.py",
         "kinematics/__init__.py",
         "runs/__init__.py",
-        "runs/montecarlo.py",
+        "paper/montecarlo.py",
         "kinematics/analytic.py",
         "kinematics/angles.py",
-        "runs/atomic.py",
-        "runs/digests.py",
-        "runs/parquet_read.py",
+        "storage/atomic.py",
+        "storage/digests.py",
+        "storage/parquet_read.py",
         "kinematics/chain.py",
         "kinematics/chain_kernels.py",
         "kinematics/kernels.py",
         "kinematics/measure_kernels.py",
         "kinematics/robots.py",
-        "kinematics/urdf.py",
+        "kinematics/urdf_write.py",
         "kinematics/urdf_load.py",
         "kinematics/objective.py",
         "kinematics/pose.py",
         "kinematics/pose_error.py",
-        "runs/records.py",
+        "storage/records.py",
         "kinematics/robot.py",
-        "runs/seeding.py",
-        "runs/pose_sets.py",
-        "runs/redundancy.py",
-        "runs/warmup.py",
+        "solvers/seeding.py",
+        "paper/pose_sets.py",
+        "paper/redundancy.py",
+        "solvers/warmup.py",
         "solvers/__init__.py",
         "solvers/base.py",
         "solvers/registry.py",
@@ -97,13 +97,13 @@ def test_a_solver_job_depends_on_its_solver_alone():
     )
     assert {"solvers/alo.py", "solvers/_walks.py"} <= _rel(iksrc.job_sources("montecarlo", ["ALO"]))
     tune = _rel(iksrc.job_sources("tune", ["GA"]))  # the wrapper PSO is imported statically
-    assert {"runs/tuning.py", "solvers/ga.py", "solvers/pso.py"} <= tune
+    assert {"paper/tuning.py", "solvers/ga.py", "solvers/pso.py"} <= tune
     assert (
         not {
             "solvers/gwo.py",
             "solvers/hybrid.py",
             "solvers/levenberg_marquardt.py",
-            "runs/montecarlo.py",
+            "paper/montecarlo.py",
         }
         & tune
     )
@@ -113,19 +113,19 @@ def test_report_depends_on_every_solver_it_documents_and_its_templates():
     report = _rel(iksrc.job_sources("report", PAPER_SOLVERS))
     assert {f"solvers/{s.lower()}.py" for s in PAPER_SOLVERS} <= report
     assert {
-        "analysis/report/methods.py",
-        "analysis/report/templates/report.html.j2",
+        "report/methods.py",
+        "rendering/templates/report.html.j2",
         "data/paper.yaml",
     } <= report
-    assert "analysis/report/templates/studies.html.j2" not in report
+    assert "rendering/templates/studies.html.j2" not in report
     templates = {"report.html.j2", "report.tex.j2", "discrepancy_link.html.j2",
                  "discrepancy_link.tex.j2", "methods.txt.j2", "findings.txt.j2"}  # fmt: skip
-    assert {f"analysis/report/templates/{t}" for t in templates} <= report
+    assert {f"rendering/templates/{t}" for t in templates} <= report
     tables = _rel(iksrc.job_sources("tables"))
     assert {
-        "analysis/tables/registry.py",
-        "analysis/tables/ranking.py",
-        "analysis/formatting.py",
+        "report/tables/table_registry.py",
+        "report/tables/ranking.py",
+        "rendering/formatting.py",
         "data/paper.yaml",
     } <= tables
     assert not {p for p in tables if p.startswith(("solvers/", "analysis/report/"))}
@@ -192,7 +192,7 @@ def _package(root: Path, files: dict[str, str]) -> Path:
 SYNTHETIC = {
     "__init__.py": "",
     "jobs/__init__.py": "",
-    "jobs/entry.py": "import logging\n",
+    "pipeline/entry.py": "import logging\n",
     "jobs/a.py": "from ikbench import b\n",
     "jobs/other.py": "from ikbench.c import helper\n",
     "b.py": "def f():\n    from ikbench.c import helper  # lazy: inside a function\n",
@@ -200,9 +200,9 @@ SYNTHETIC = {
     "DATA_FILES = ('values.yaml',)\nNOT_DECLARED = 'unused.html.j2'\ndef helper():\n    pass\n",
     "d.py": "import ikbench.b\n",  # imported by nobody
     "e.py": "import importlib\nimportlib.import_module('ikbench.d')  # not an import statement\n",
-    "analysis/report/templates/page.html.j2": "{% include 'part.html.j2' %}\n",
-    "analysis/report/templates/part.html.j2": "part\n",
-    "analysis/report/templates/unused.html.j2": "\n",
+    "rendering/templates/page.html.j2": "{% include 'part.html.j2' %}\n",
+    "rendering/templates/part.html.j2": "part\n",
+    "rendering/templates/unused.html.j2": "\n",
     "data/values.yaml": "x: 1\n",
     "data/other.yaml": "y: 2\n",
 }
@@ -211,9 +211,9 @@ SYNTHETIC = {
 def test_closure_follows_cycles_and_lazy_imports_of_a_synthetic_package(tmp_path):
     root = _package(tmp_path, SYNTHETIC)
     files = _rel(iksrc.job_sources("a", root=root), root)
-    assert files == {"__init__.py", "jobs/__init__.py", "jobs/entry.py", "jobs/a.py", "b.py",
-                     "c.py", "analysis/report/templates/page.html.j2",
-                     "analysis/report/templates/part.html.j2", "data/values.yaml"}  # fmt: skip
+    assert files == {"__init__.py", "jobs/__init__.py", "pipeline/entry.py", "jobs/a.py", "b.py",
+                     "c.py", "rendering/templates/page.html.j2",
+                     "rendering/templates/part.html.j2", "data/values.yaml"}  # fmt: skip
     assert _rel(iksrc.python_sources(["ikbench.e"], root), root) == {"__init__.py", "e.py"}
 
 
@@ -267,7 +267,7 @@ def test_a_fingerprint_changes_with_code_not_with_docstrings_or_comments(tmp_pat
     """A rule's code input for a module is its fingerprint: editing a docstring or a comment
     leaves the file (content and mtime) alone, a code edit rewrites it; a template's
     fingerprint follows its bytes."""
-    from ikbench.setup import code_fingerprints as fp
+    from ikbench.pipeline import code_fingerprints as fp
 
     root = _package(tmp_path / "pkg", {
         "m.py": '"""Module doc."""\n\ndef f(x):\n    """Doc."""\n    return x + 1  # one\n',
@@ -302,7 +302,7 @@ def test_a_fingerprint_changes_with_code_not_with_docstrings_or_comments(tmp_pat
 
 
 def test_job_inputs_are_the_fingerprints_of_the_job_sources(tmp_path, monkeypatch):
-    from ikbench.setup import code_fingerprints as fp
+    from ikbench.pipeline import code_fingerprints as fp
 
     monkeypatch.chdir(tmp_path)
     fp.fingerprint.cache_clear()

@@ -1,4 +1,4 @@
-"""Tests of ikbench.analysis.stats: hand-worked cases and direct scipy/statsmodels cross-checks."""
+"""Tests of ikbench.statistics: hand-worked cases and direct scipy/statsmodels cross-checks."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from scipy import stats
 from statsmodels.stats.diagnostic import normal_ad
 from statsmodels.stats.multitest import multipletests
 
-from ikbench.analysis.stats import (
+from ikbench.statistics import (
     STATS_TABLES,
     compute_all,
     ecdf_to_target,
@@ -25,10 +25,10 @@ from ikbench.analysis.stats import (
     normality_verdict,
     p_matrix,
     significant_pair_counts,
-    summary,
     wilcoxon_holm,
     write_all,
 )
+from ikbench.statistics import descriptive as summary
 
 pytestmark = pytest.mark.filterwarnings("error")  # no warning may escape the stats functions
 

@@ -13,7 +13,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from ikbench.analysis.formatting import (
+from ikbench.paper.numbers import load_paper, paper_poses, paper_solvers, pose_label
+from ikbench.rendering.formatting import (
     exponent_chars,
     format_number,
     format_value,
@@ -22,17 +23,16 @@ from ikbench.analysis.formatting import (
     latex_escape,
     numbers_in_text,
 )
-from ikbench.analysis.paper import load_paper, paper_poses, paper_solvers, pose_label
-from ikbench.analysis.report.render import OUTLINE, check_outline
-from ikbench.analysis.stats import compute_all, write_all
-from ikbench.analysis.study_results import load_inputs
-from ikbench.analysis.tables.build import build_tables, write_tables
-from ikbench.analysis.tables.compare import Key, Metric, compare, wrap_deg
-from ikbench.analysis.tables.fk_check import poe_fk
-from ikbench.analysis.tables.model import Column, Table
-from ikbench.analysis.tables.registry import TABLES, summary_numbers, table_spec, table_stems
-from ikbench.analysis.tables.render import to_html, to_latex
-from ikbench.runs.atomic import write_frame
+from ikbench.rendering.table_model import Column, Table
+from ikbench.rendering.table_output import to_html, to_latex
+from ikbench.report.inputs import load_inputs
+from ikbench.report.paper_report import OUTLINE, check_outline
+from ikbench.report.tables.build_tables import build_tables, write_tables
+from ikbench.report.tables.compare import Key, Metric, compare, wrap_deg
+from ikbench.report.tables.fk_check import poe_fk
+from ikbench.report.tables.table_registry import TABLES, summary_numbers, table_spec, table_stems
+from ikbench.statistics import compute_all, write_all
+from ikbench.storage.atomic import write_frame
 from synthetic_results import write_synthetic_results
 
 SOLVERS = ("GWO", "GA", "JADE", "ALO", "PSO")
@@ -208,7 +208,7 @@ def test_hyperparameter_cells_show_flags_words_and_powers_as_printed(built):
     """Table 3 mixes parameters: a flag prints True/False (as its CSV), a word and a number
     stand flush right in one column (no decimal-point padding that words would stick out
     past), and 1e-12 prints as one piece, 1×10⁻¹²."""
-    from ikbench.analysis.tables.setup import hyperparameter_table
+    from ikbench.report.tables.setup_tables import hyperparameter_table
 
     tuning = {"GA": {"boundary": "clip", "pc": 0.922}, "JADE": {"archive": True},
               "ALO": {"fix_sign_quirk": False, "roulette_eps": 1e-12}}  # fmt: skip
@@ -505,7 +505,7 @@ def test_interval_and_wrapped_columns_render_exactly():
     """The discrepancy section's kinds of column: a wrapped label with a detail line under it
     and an estimate with its interval, as HTML and LaTeX cells; a wrapped column counts its set
     width, and a table of few rows can be made a longtable."""
-    from ikbench.analysis.tables.render import TABCOLSEP_EM, estimated_width_em
+    from ikbench.rendering.table_output import TABCOLSEP_EM, estimated_width_em
 
     frame = pd.DataFrame({"name": ["A long label", "B"], "where": ["Eq. 20", None],
                           "v": [-0.0491, float("nan")], "lo": [-0.0704, 0.1],

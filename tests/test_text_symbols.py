@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import re
 
-from ikbench.analysis.formatting import latex_escape
+from ikbench.rendering.formatting import latex_escape
 from ikbench.solvers.gwo import GWO
 
 ASCII_MATHS = re.compile(r"\|\||\^2|\d \+- ?\d|\+-\d| x |->")
@@ -43,8 +43,8 @@ def test_gwo_design_choice_prints_gwo_m_update_of_a():
 def test_methods_text_writes_numbers_and_norms_as_the_tables_do(config):
     """The Methods paragraph: LM's tolerance 1e-8 and sigma_min bound 1e-4 and ALO's
     roulette_eps 1e-12 as powers of ten (not '1e-08'), the norms with ‖ and no stray '_F'."""
-    from ikbench.analysis.report.methods import methods_context
-    from ikbench.analysis.report.render import text_env
+    from ikbench.report.methods import methods_context
+    from ikbench.report.paper_report import text_env
 
     text = text_env().get_template("methods.txt.j2").render(m=methods_context(config))
     assert "tolerance 1×10⁻⁸ on the error norm" in text

@@ -14,9 +14,9 @@ from ikbench.kinematics.chain import ChainError
 from ikbench.kinematics.objective import PoseProblem
 from ikbench.kinematics.pose import Pose
 from ikbench.kinematics.robots import load_robot, registry_robot
-from ikbench.kinematics.urdf import robot_urdf
 from ikbench.kinematics.urdf_load import INSTALL_HINTS, load_urdf_chain
-from ikbench.setup.checks import check_league, check_workflow_config
+from ikbench.kinematics.urdf_write import robot_urdf
+from ikbench.pipeline.checks import check_league, check_workflow_config
 from ikbench.solvers.base import Budget
 from ikbench.solvers.peers._restarts import _Checker
 from ikbench.solvers.registry import get_solver
@@ -125,7 +125,7 @@ def test_ikpy_reads_every_shipped_robot_to_our_fk(robots):
 def test_solution_distances_of_the_league_rows():
     """start_distance is the Euclidean norm from the start; centre_distance the largest
     |q - c| / h: 0 at the joint-limit centre, 1 on a limit."""
-    from ikbench.runs.redundancy import solution_distances
+    from ikbench.paper.redundancy import solution_distances
 
     lower, upper = np.array([-1.0, 0.0, -2.0]), np.array([1.0, 2.0, 0.0])
     start, centre = solution_distances([0.5, 2.0, -1.0], [0.5, 1.0, 0.0], lower, upper)
@@ -333,7 +333,7 @@ def test_a_bad_urdf_stops_the_config_check_in_one_line(config, tmp_path, case):
 
 
 def test_the_analytic_floor_is_refused_for_a_robot_without_a_closed_form(config):
-    from ikbench.setup.league_spec import robot_solvers
+    from ikbench.league.settings import robot_solvers
 
     cfg = copy.deepcopy(config)
     cfg["league"]["robots"] = ["iiwa14"]

@@ -11,10 +11,10 @@ import pandas as pd
 import pytest
 import yaml
 
-from ikbench.analysis.figures.build import build_figures
-from ikbench.analysis.study_results import load_inputs
-from ikbench.analysis.tables.registry import table_spec
 from ikbench.kinematics.pose import Pose, PoseError, waypoint_poses
+from ikbench.report.figures.build_figures import build_figures
+from ikbench.report.inputs import load_inputs
+from ikbench.report.tables.table_registry import table_spec
 from synthetic_results import shared_bundle
 
 

@@ -318,16 +318,16 @@ def test_config_key_reruns_exactly_its_jobs(complete, key):
     assert _rerun_rules(complete, config=name) == expected
 
 
-# The discrepancy jobs read the paper's numbers through ikbench.analysis.paper and test with
-# ikbench.analysis.stats (not through the table builders); the budget figure draws with
-# ikbench.analysis.figures.style alone. Downstream jobs rerun too (their inputs change).
+# The discrepancy jobs read the paper's numbers through ikbench.paper.numbers and test with
+# ikbench.statistics (not through the table builders); the budget figure draws with
+# ikbench.rendering.figure_style alone. Downstream jobs rerun too (their inputs change).
 DISCREPANCY_JOBS = {"discrepancy_heldout", "discrepancy_score", "discrepancy_figure"}
 RERUNS_BY_FILE = {
-    "src/ikbench/analysis/report/templates/studies.html.j2": set(),  # the studies report only
-    "src/ikbench/analysis/report/templates/report.html.j2": {*REPORT, "all"},
-    "src/ikbench/analysis/figures/arm.py": {"figures", *REPORT, "all"},
-    "src/ikbench/analysis/formatting.py": {"tables", "figures", *REPORT, "all"},
-    "src/ikbench/analysis/stats/ranks.py": {"stats", "tables", "figures", *REPORT, "all"}
+    "src/ikbench/rendering/templates/studies.html.j2": set(),  # the studies report only
+    "src/ikbench/rendering/templates/report.html.j2": {*REPORT, "all"},
+    "src/ikbench/report/figures/arm.py": {"figures", *REPORT, "all"},
+    "src/ikbench/rendering/formatting.py": {"tables", "figures", *REPORT, "all"},
+    "src/ikbench/statistics/ranks.py": {"stats", "tables", "figures", *REPORT, "all"}
     | DISCREPANCY_JOBS,
 }
 
@@ -358,11 +358,11 @@ def _edit_prose(path: Path) -> None:
 
 
 def test_docstring_and_comment_edits_rerun_nothing(complete, tmp_path):
-    """Code inputs are fingerprints of the code (ikbench.setup.code_fingerprints): prose edits
+    """Code inputs are fingerprints of the code (ikbench.pipeline.code_fingerprints): prose edits
     in a solver module, in a module every job imports and in a report module rerun nothing."""
     workdir, env = copy_checkout(complete, tmp_path / "prose")
-    for path in ("src/ikbench/solvers/gwo.py", "src/ikbench/jobs/entry.py",
-                 "src/ikbench/analysis/report/methods.py"):  # fmt: skip
+    for path in ("src/ikbench/solvers/gwo.py", "src/ikbench/pipeline/entry.py",
+                 "src/ikbench/report/methods.py"):  # fmt: skip
         _edit_prose(workdir / path)
     assert _rerun_rules(workdir, env) == set()
 

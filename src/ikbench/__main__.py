@@ -1,8 +1,8 @@
-"""``python -m ikbench``: the command line (see :mod:`ikbench.cli`)."""
+"""``python -m ikbench``: the command line (see :mod:`ikbench.cli.solve`)."""
 
 import sys
 
-from ikbench.cli import main
+from ikbench.cli.solve import main
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -1,5 +1,5 @@
 # Helpers shared by all stages: paths, wildcard constraints, targets, params and source
-# inputs. All logic lives in the package (ikbench.setup.jobspecs builds every job spec); the functions
+# inputs. All logic lives in the package (ikbench.paper.specs builds every job spec); the functions
 # here only look things up for a job's wildcards. No rule is defined in this file. Every rule
 # runs its job the same way: script workflow/scripts/job.py -> ikbench.jobs.<rule>.run(spec,
 # inputs, outputs), with params.spec = job_spec(<rule>) where the job reads a spec.
@@ -21,15 +21,15 @@ from pathlib import Path
 
 from snakemake.logging import logger
 
-from ikbench.setup import jobspecs as ikspec
-from ikbench.setup import rule_spec as ikrule
-from ikbench.setup import studies as ikstudy
-from ikbench.setup import code_fingerprints as ikcode
-from ikbench.runs import shards as ikshards
+from ikbench.paper import specs as ikspec
+from ikbench.pipeline import rules as ikrule
+from ikbench.paper import studies as ikstudy
+from ikbench.pipeline import code_fingerprints as ikcode
+from ikbench.paper import shards as ikshards
 from ikbench.solvers.registry import base_solver
-from ikbench.setup import league_spec as league_spec
-from ikbench.setup.hypotheses import hypothesis_studies
-from ikbench.analysis.stats import STATS_TABLES
+from ikbench.league import settings as league_spec
+from ikbench.discrepancy.hypotheses import hypothesis_studies
+from ikbench.statistics import STATS_TABLES
 
 # The paper, the extra studies and the discrepancy stage's hypotheses (results/discrepancy/<h>).
 STUDIES = {**ikstudy.studies(config), **hypothesis_studies(config)}
@@ -88,9 +88,9 @@ def tuning_file(solver):
 
 # ------------------------------------------------------------------------------ inputs
 def code_inputs(job, solver_wildcard=None):
-    """The code inputs of a rule's jobs: the fingerprints (ikbench.setup.code_fingerprints;
+    """The code inputs of a rule's jobs: the fingerprints (ikbench.pipeline.code_fingerprints;
     changed by code, not by docstrings or comments) of the import closure of ikbench.jobs.<job>
-    (ikbench.setup.code_inputs), plus the modules of the solver named by the wildcard
+    (ikbench.pipeline.code_inputs), plus the modules of the solver named by the wildcard
     ``solver_wildcard`` (the registry imports a solver's module only when a job asks for it),
     plus the robot (URDF, xacro) files the job's spec names."""
 
@@ -108,7 +108,7 @@ SPEC_RULES = set(ikrule.rules_with_spec())
 
 
 def job_spec(rule):
-    """params.spec of a rule's jobs: the canonical JSON of ikbench.setup.rule_spec.job_spec
+    """params.spec of a rule's jobs: the canonical JSON of ikbench.pipeline.rules.job_spec
     (sorted keys). Snakemake records it, so changing any value a job uses reruns that job, and
     only the jobs using it."""
     return lambda wildcards: ikspec.to_json(ikrule.job_spec(config, rule, dict(wildcards.items())))
@@ -173,7 +173,7 @@ def league_throughputs(wildcards):
 
 # ------------------------------------------------------------------------------ integrity
 # Every existing Parquet file the workflow wrote is checked when the DAG is built
-# (ikbench.runs.shards): its SHA-256 against the digest recorded when it was written
+# (ikbench.paper.shards): its SHA-256 against the digest recorded when it was written
 # (<file>.sha256), its footer, and for a shard its schema and row count. A damaged file is named,
 # set aside as <file>.damaged and, like a missing shard of a study already gathered, becomes a
 # target of `all`, `studies` or `league`, so that only it and what reads it are rebuilt. Only the

@@ -1,5 +1,5 @@
 # The IK-solver league (config key `league`): `snakemake -c2 league` -> report/league.html.
-# Rules only wire files to the league's jobs; every spec comes from ikbench.setup.league_spec.
+# Rules only wire files to the league's jobs; every spec comes from ikbench.league.settings.
 #   results/league/{robot}/queries.parquet                 the robot's paired queries
 #   results/league/{robot}/shards/{solver}/{shard}.parquet one job: a solver on a range of them
 #   results/league/{robot}/throughput.parquet              TRAC-IK and solve_batch, queries/s

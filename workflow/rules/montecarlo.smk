@@ -5,7 +5,7 @@ rule compile:
     """Compile every numba kernel into the on-disk cache once, before the first jobs start in
     parallel. It has no code inputs on purpose: each consumer lists its own sources (so a code
     change reruns exactly the jobs that import the changed module), and a job whose kernels are
-    stale recompiles them under a file lock (ikbench.runs.warmup.warm_up_lock), one process at
+    stale recompiles them under a file lock (ikbench.solvers.warmup.warm_up_lock), one process at
     a time. (A compile rule with code inputs would rerun on every code change and rerun every
     consumer; ancient() avoids that but makes Snakemake 9.27 skip consumers whose outputs are
     missing whenever compile itself must run.)"""

@@ -4,12 +4,12 @@
 
 from pathlib import Path
 
-from ikbench.setup.hypotheses import hypothesis_names
-from ikbench.analysis.paper import is_paper_robot
+from ikbench.discrepancy.hypotheses import hypothesis_names
+from ikbench.paper.numbers import is_paper_robot
 from ikbench.kinematics.robots import load_robot
-from ikbench.analysis.figures.catalog import figure_stems
-from ikbench.analysis.stats import STATS_TABLES
-from ikbench.analysis.tables.registry import table_stems
+from ikbench.report.figures.figure_catalog import figure_stems
+from ikbench.statistics import STATS_TABLES
+from ikbench.report.tables.table_registry import table_stems
 
 TABLE_STEMS = table_stems()
 FIGURE_STEMS = figure_stems()

@@ -1,5 +1,5 @@
 # Statistics of every study's run table: normality, Levene, Friedman, mean ranks,
-# Wilcoxon-Holm, summaries -> {root}/stats/<name>.csv and .parquet (ikbench.analysis.stats).
+# Wilcoxon-Holm, summaries -> {root}/stats/<name>.csv and .parquet (ikbench.statistics).
 
 
 rule stats:

@@ -1,5 +1,5 @@
 # Every paper table (2-20, 15b, 15c) of the paper study as CSV, booktabs LaTeX and an HTML
-# fragment with the paper's values beside ours (ikbench.analysis.tables) -> results/tables/.
+# fragment with the paper's values beside ours (ikbench.report.tables) -> results/tables/.
 
 
 rule tables:

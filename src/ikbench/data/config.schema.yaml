@@ -4,8 +4,8 @@ description: >
   The whole protocol of an ikbench study: robot, poses, trajectory, objective, LM baseline,
   solvers (hyperparameters and tuning boxes), Monte Carlo protocol, tuning, statistics, report
   and extra studies. Validated at workflow start, before the DAG is built, by `ikbench solve`
-  and by ikbench.setup.config.load_config, which fill the defaults below as snakemake.utils.validate
-  does (the only place a default is written); ikbench.setup.checks then makes the checks a
+  and by ikbench.config.load_config, which fill the defaults below as snakemake.utils.validate
+  does (the only place a default is written); ikbench.pipeline.checks then makes the checks a
   schema cannot. Every object rejects unknown keys, so a misspelt key stops the workflow with a
   message naming it. Lengths in m, angles in rad unless a key ends in _deg.
 type: object
@@ -568,7 +568,7 @@ properties:
     properties:
       title: {type: string, default: "UR3 inverse kinematics by metaheuristics: a reproduction", description: "Report title."}
       ecdf_targets:
-        description: "Targets of the runtime-to-target ECDFs (figure S2 and the studies' pooled ECDFs), the same for every solver and pose: a run reaches a target when its f_pose falls to the f_pose of a pose off by position_mm (mm) and a rotation by rotation_deg (deg), sqrt((mm/1000)^2 + 8 sin^2(deg/2)) (ikbench.analysis.figures.targets)."
+        description: "Targets of the runtime-to-target ECDFs (figure S2 and the studies' pooled ECDFs), the same for every solver and pose: a run reaches a target when its f_pose falls to the f_pose of a pose off by position_mm (mm) and a rotation by rotation_deg (deg), sqrt((mm/1000)^2 + 8 sin^2(deg/2)) (ikbench.report.figures.ecdf_targets)."
         type: array
         minItems: 1
         items:

@@ -5,9 +5,9 @@ from __future__ import annotations
 import logging
 from collections.abc import Mapping
 
-from ikbench.runs.atomic import write_frame
-from ikbench.runs.batch_ik import batch_ik_runs
-from ikbench.runs.pose_sets import read_pose_set
+from ikbench.paper.pose_sets import read_pose_set
+from ikbench.storage.atomic import write_frame
+from ikbench.studies.batch_ik import batch_ik_runs
 
 __all__ = ["run"]
 

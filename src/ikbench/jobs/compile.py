@@ -8,8 +8,8 @@ from collections.abc import Mapping
 
 import numba
 
-from ikbench.runs.atomic import write_text_atomic
-from ikbench.runs.warmup import warm_up_all
+from ikbench.solvers.warmup import warm_up_all
+from ikbench.storage.atomic import write_text_atomic
 
 __all__ = ["run"]
 

@@ -9,9 +9,9 @@ from pathlib import Path
 
 import pandas as pd
 
-from ikbench.analysis.discrepancy.figure import band_figure
-from ikbench.analysis.discrepancy.verdict_tables import paper_frame
-from ikbench.analysis.figures.style import save_figure
+from ikbench.discrepancy.budget_figure import band_figure
+from ikbench.discrepancy.verdict_tables import paper_frame
+from ikbench.rendering.figure_style import save_figure
 
 __all__ = ["run"]
 

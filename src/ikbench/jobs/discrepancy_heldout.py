@@ -7,10 +7,10 @@ from __future__ import annotations
 import logging
 from collections.abc import Mapping
 
-from ikbench.analysis.discrepancy.power import power_rates
-from ikbench.analysis.discrepancy.verdict_tables import band_table, heldout_tables
-from ikbench.runs.atomic import write_csv
-from ikbench.runs.parquet_read import read_parquet
+from ikbench.discrepancy.power import power_rates
+from ikbench.discrepancy.verdict_tables import band_table, heldout_tables
+from ikbench.storage.atomic import write_csv
+from ikbench.storage.parquet_read import read_parquet
 
 __all__ = ["run"]
 

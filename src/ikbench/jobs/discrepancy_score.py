@@ -6,10 +6,10 @@ from __future__ import annotations
 import logging
 from collections.abc import Mapping
 
-from ikbench.analysis.discrepancy import variants
-from ikbench.analysis.discrepancy.verdict_tables import variant_tables
-from ikbench.runs.atomic import write_csv
-from ikbench.runs.parquet_read import read_parquet
+from ikbench.discrepancy import variants
+from ikbench.discrepancy.verdict_tables import variant_tables
+from ikbench.storage.atomic import write_csv
+from ikbench.storage.parquet_read import read_parquet
 
 __all__ = ["run"]
 

@@ -7,8 +7,8 @@ import logging
 from collections.abc import Mapping
 from pathlib import Path
 
-from ikbench.analysis.figures.build import write_figures
-from ikbench.jobs.entry import optional_file
+from ikbench.pipeline.entry import optional_file
+from ikbench.report.figures.build_figures import write_figures
 
 __all__ = ["run"]
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from ikbench.runs.gather import gather
+from ikbench.paper.gather import gather
 
 __all__ = ["run"]
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from ikbench.runs.atomic import write_frame
-from ikbench.runs.league_gather import gather
+from ikbench.league.collect import gather
+from ikbench.storage.atomic import write_frame
 
 __all__ = ["run"]
 

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pandas as pd
 
-from ikbench.analysis.league.page import write_league
-from ikbench.runs.parquet_read import read_parquet
+from ikbench.league.page import write_league
+from ikbench.storage.parquet_read import read_parquet
 
 __all__ = ["run"]
 

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from ikbench.runs.atomic import write_frame
-from ikbench.runs.league_shard import solve_queries
-from ikbench.runs.parquet_read import read_parquet
+from ikbench.league.query_shard import solve_queries
+from ikbench.storage.atomic import write_frame
+from ikbench.storage.parquet_read import read_parquet
 
 __all__ = ["run"]
 

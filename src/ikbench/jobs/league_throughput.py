@@ -5,9 +5,9 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from ikbench.runs.atomic import write_frame
-from ikbench.runs.league_throughput import measure
-from ikbench.runs.parquet_read import read_parquet
+from ikbench.league.throughput import measure
+from ikbench.storage.atomic import write_frame
+from ikbench.storage.parquet_read import read_parquet
 
 __all__ = ["run"]
 

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from ikbench.runs.atomic import write_frame
-from ikbench.runs.lm_baseline import lm_baseline
-from ikbench.runs.pose_sets import read_pose_set
+from ikbench.paper.lm_baseline import lm_baseline
+from ikbench.paper.pose_sets import read_pose_set
+from ikbench.storage.atomic import write_frame
 
 __all__ = ["run"]
 

@@ -7,10 +7,10 @@ import json
 import logging
 from collections.abc import Mapping
 
-from ikbench.jobs.entry import optional_file
-from ikbench.runs import records
-from ikbench.runs.montecarlo import resolve_hyperparameters, run_shard
-from ikbench.runs.pose_sets import read_pose_set
+from ikbench.paper.montecarlo import resolve_hyperparameters, run_shard
+from ikbench.paper.pose_sets import read_pose_set
+from ikbench.pipeline.entry import optional_file
+from ikbench.storage import records
 
 __all__ = ["run"]
 

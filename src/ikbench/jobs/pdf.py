@@ -5,7 +5,7 @@ from __future__ import annotations
 import logging
 from collections.abc import Mapping
 
-from ikbench.analysis.report.latex import compile_pdf
+from ikbench.rendering.latex import compile_pdf
 
 __all__ = ["run"]
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 import logging
 from collections.abc import Mapping
 
-from ikbench.runs.pose_sets import build_pose_set, write_pose_set
+from ikbench.paper.pose_sets import build_pose_set, write_pose_set
 
 __all__ = ["run"]
 

@@ -2,7 +2,7 @@
 compiles the PDF).
 
 The report documents every solver the study runs (defaults and choices of each solver,
-ikbench.analysis.report.methods), so its code inputs hold those solvers' modules too.
+ikbench.report.methods), so its code inputs hold those solvers' modules too.
 """
 
 from __future__ import annotations
@@ -11,8 +11,8 @@ import logging
 from collections.abc import Mapping
 from pathlib import Path
 
-from ikbench.analysis.report.render import write_report
-from ikbench.jobs.entry import optional_file
+from ikbench.pipeline.entry import optional_file
+from ikbench.report.paper_report import write_report
 
 __all__ = ["run"]
 

@@ -6,8 +6,9 @@ import logging
 from collections.abc import Mapping
 from pathlib import Path
 
-from ikbench.analysis.stats import compute_all, summary, write_all
-from ikbench.runs.parquet_read import read_parquet
+from ikbench.statistics import compute_all, write_all
+from ikbench.statistics import descriptive as summary
+from ikbench.storage.parquet_read import read_parquet
 
 __all__ = ["run"]
 
@@ -17,7 +18,7 @@ log = logging.getLogger("ikbench.jobs.stats")
 def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
     """spec: setup.jobspecs.stats_spec (alpha, zero_method, success_mm, success_deg);
     inputs["runs"]: the study's run table; outputs: parquet, csv (the files of
-    ikbench.analysis.stats.STATS_TABLES, written into their folder)."""
+    ikbench.statistics.STATS_TABLES, written into their folder)."""
     tests = {"alpha": spec["alpha"], "zero_method": spec["zero_method"]}
     success = {"success_mm": spec["success_mm"], "success_deg": spec["success_deg"]}
     table = read_parquet(inputs["runs"])

@@ -6,7 +6,7 @@ from __future__ import annotations
 import logging
 from collections.abc import Mapping
 
-from ikbench.analysis.report.studies import write_studies_report
+from ikbench.studies.studies_report import write_studies_report
 
 __all__ = ["run"]
 

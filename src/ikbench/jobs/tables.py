@@ -7,8 +7,8 @@ import logging
 from collections.abc import Mapping
 from pathlib import Path
 
-from ikbench.analysis.tables.build import write_tables
-from ikbench.jobs.entry import optional_file
+from ikbench.pipeline.entry import optional_file
+from ikbench.report.tables.build_tables import write_tables
 
 __all__ = ["run"]
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 import logging
 from collections.abc import Mapping
 
-from ikbench.jobs.entry import optional_file
-from ikbench.runs.atomic import write_frame
-from ikbench.runs.trajectory import run_trajectory
+from ikbench.paper.trajectory import run_trajectory
+from ikbench.pipeline.entry import optional_file
+from ikbench.storage.atomic import write_frame
 
 __all__ = ["run"]
 

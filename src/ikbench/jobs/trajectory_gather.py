@@ -7,8 +7,8 @@ from collections.abc import Mapping, Sequence
 
 import pandas as pd
 
-from ikbench.runs.atomic import write_frame
-from ikbench.runs.parquet_read import read_parquet
+from ikbench.storage.atomic import write_frame
+from ikbench.storage.parquet_read import read_parquet
 
 __all__ = ["gather_trajectories", "run"]
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import logging
 from collections.abc import Mapping
 
-from ikbench.runs.tuning import tune, write_tuning
+from ikbench.paper.tuning import tune, write_tuning
 
 __all__ = ["run"]
 

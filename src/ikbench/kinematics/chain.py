@@ -8,7 +8,7 @@ the tip link. A standard DH table is one way of writing such a chain (:func:`dh_
 I, O_{k+1} = E_k = Tz(d_k) Tx(a_k) Rx(alpha_k), w_k = z; a URDF file is another
 (:mod:`ikbench.kinematics.urdf_load`). Both build every fixed transform with
 :func:`origin_matrix` from an (xyz, rpy) pair, so a DH table and the URDF written from it
-(:mod:`ikbench.kinematics.urdf`, which writes exactly those pairs with exact float repr) give
+(:mod:`ikbench.kinematics.urdf_write`, which writes exactly those pairs with exact float repr) give
 bitwise the same chain, hence the same runs.
 
 Lengths in m, angles in rad. ``fk`` and ``jacobian`` (any leading batch axes) run the compiled
@@ -264,7 +264,7 @@ class Chain:
 def dh_chain(a, alpha, d, lower, upper, home, name: str = "robot", urdf_text=None) -> Chain:
     """The chain of a standard DH table (a, alpha, d (n,) in m, rad): O_1 = I, O_{k+1} =
     origin (a_k, 0, d_k), rpy (alpha_k, 0, 0) (= Tz(d_k) Tx(a_k) Rx(alpha_k)), E = that of the
-    last link, every axis z; the same (xyz, rpy) pairs :func:`ikbench.kinematics.urdf.robot_urdf`
+    last link, every axis z; the same (xyz, rpy) pairs :func:`ikbench.kinematics.urdf_write.robot_urdf`
     writes."""
     n = len(a)
     fixed = [origin_matrix((a[k], 0.0, d[k]), (alpha[k], 0.0, 0.0)) for k in range(n)]

@@ -120,7 +120,7 @@ class DHRobot:
     @cached_property
     def chain(self) -> Chain:
         """The general chain of this table (:func:`ikbench.kinematics.chain.dh_chain`)."""
-        from ikbench.kinematics.urdf import robot_urdf
+        from ikbench.kinematics.urdf_write import robot_urdf
 
         return dh_chain(
             self.a, self.alpha, self.d, self.lower, self.upper, self.home, self.name,

@@ -10,12 +10,7 @@ start (``initial_points``),
 """
 
 from ikbench.solvers.base import Budget, FunctionProblem, Metaheuristic, Solver, SolverResult
-from ikbench.solvers.registry import (
-    get_solver,
-    metaheuristic_names,
-    register,
-    solver_names,
-)
+from ikbench.solvers.registry import get_solver, metaheuristic_names, register, solver_names
 
 __all__ = [
     "Budget",

@@ -52,7 +52,7 @@ Iterations, evaluations and the stop rule (shared by PSO, GWO, GA, JADE and ALO)
   ``search_s <= time_s``, and ``time_s - search_s`` is the call's overhead. Each solver's numba
   kernels are compiled (or loaded from the cache) by a tiny warm-up run the first time the solver
   is used in a process, outside any timing; the problem's own kernels are warmed by
-  :func:`ikbench.runs.warmup.warm_up_solver`.
+  :func:`ikbench.solvers.warmup.warm_up_solver`.
 
 Warm start
 ----------
@@ -79,8 +79,8 @@ from typing import Any, ClassVar
 import numpy as np
 from numba import njit
 
-from ikbench.runs.seeding import initial_population
 from ikbench.solvers._random import new_stream
+from ikbench.solvers.seeding import initial_population
 
 __all__ = [
     "Budget",

@@ -91,7 +91,7 @@ class BatchResult:
         return len(self) / self.wall_s if self.wall_s > 0 else math.inf
 
     def to_frame(self) -> pd.DataFrame:
-        """One row per query (columns of :data:`ikbench.runs.records.BATCH_SCHEMA`)."""
+        """One row per query (columns of :data:`ikbench.storage.records.BATCH_SCHEMA`)."""
         return pd.DataFrame({
             "query": self.index.astype(np.int64), "status": self.status,
             "success": self.success, "q": list(self.q),
@@ -283,7 +283,7 @@ def packaged_robot() -> DHRobot:
     """The robot of the packaged paper config (the UR3)."""
     from importlib import resources
 
-    from ikbench.setup.config import load_config
+    from ikbench.config import load_config
 
     path = resources.files("ikbench").joinpath("data/config.yaml")
     return DHRobot.from_config(load_config(str(path))["robot"])

@@ -41,15 +41,8 @@ import time
 import numpy as np
 
 from ikbench.kinematics.angles import wrap_angles
-from ikbench.runs.seeding import initial_population
 from ikbench.solvers import levenberg_marquardt as lm
-from ikbench.solvers.base import (
-    Budget,
-    Metaheuristic,
-    Solver,
-    SolverResult,
-    as_generator,
-)
+from ikbench.solvers.base import Budget, Metaheuristic, Solver, SolverResult, as_generator
 from ikbench.solvers.lm import (
     LM_DEFAULTS,
     evaluate_points,
@@ -58,6 +51,7 @@ from ikbench.solvers.lm import (
     pose_parts,
     problem_measures,
 )
+from ikbench.solvers.seeding import initial_population
 
 __all__ = ["Hybrid"]
 

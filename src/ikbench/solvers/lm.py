@@ -25,7 +25,6 @@ import dataclasses
 
 import numpy as np
 
-from ikbench.runs.seeding import initial_population
 from ikbench.solvers import levenberg_marquardt as lm
 from ikbench.solvers.base import (
     Budget,
@@ -35,6 +34,7 @@ from ikbench.solvers.base import (
     check_initial_points,
     problem_bounds,
 )
+from ikbench.solvers.seeding import initial_population
 
 __all__ = [
     "LMSolver",

@@ -33,7 +33,6 @@ import numpy as np
 from numba import njit
 
 from ikbench.kinematics import chain_kernels, kernels
-from ikbench.runs.seeding import initial_population
 from ikbench.solvers.base import (
     Budget,
     Solver,
@@ -42,6 +41,7 @@ from ikbench.solvers.base import (
     check_initial_points,
     problem_bounds,
 )
+from ikbench.solvers.seeding import initial_population
 
 __all__ = [
     "SEEDS",

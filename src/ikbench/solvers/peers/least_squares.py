@@ -53,7 +53,6 @@ from scipy.optimize import least_squares
 
 from ikbench.kinematics import chain_kernels, kernels, measure_kernels
 from ikbench.kinematics.objective import PoseMeasures, PoseProblem
-from ikbench.runs.seeding import initial_population
 from ikbench.solvers._clock import monotonic_ns
 from ikbench.solvers.base import (
     Budget,
@@ -65,6 +64,7 @@ from ikbench.solvers.base import (
 from ikbench.solvers.levenberg_marquardt import solve_damped
 from ikbench.solvers.peers import _restarts
 from ikbench.solvers.peers._restarts import RESTART_DEFAULTS, SEEDS, RestartSolver
+from ikbench.solvers.seeding import initial_population
 
 __all__ = [
     "LeastSquaresLM", "CompiledLeastSquaresLM", "residual_jacobian", "compiled_lm",

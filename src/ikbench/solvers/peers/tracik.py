@@ -2,7 +2,7 @@
 ``pytracik`` (``pip install 'ikbench[peers]'``).
 
 The chain is the robot's URDF between its base and tip links: the file of a URDF robot, or what
-:func:`ikbench.kinematics.urdf.robot_urdf` writes from a DH robot and its joint limits, so any
+:func:`ikbench.kinematics.urdf_write.robot_urdf` writes from a DH robot and its joint limits, so any
 configured arm works; its joint limits are set to the robot's (those every solver has). One
 call of TRAC-IK's ``CartToJnt`` per run, from the seed (``initial_points[0]`` if given, else
 ``q0``: "home", "nominal" = midpoint of the limits, "random"; see

@@ -1,0 +1,126 @@
+"""The stage's tables from its inputs: the held-out table of the budget families, its per-cell
+table, the power check, and the paired table of the run variants (with rank checks per row).
+
+:func:`heldout_tables` cuts the paper study's curves (families of
+:mod:`~ikbench.discrepancy.heldout`); a family is *kept* when its held-out std score
+is below the protocol's beyond sampling noise (the paired bootstrap interval of the difference
+lies below 0) and it explains (std and best, held out) at least as many cells as the protocol.
+:func:`variant_tables` scores the run variants (:mod:`~ikbench.discrepancy.paired`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+import pandas as pd
+
+from ikbench.discrepancy import heldout
+from ikbench.discrepancy.budget import curve_cells
+from ikbench.discrepancy.paired import paired_table
+from ikbench.discrepancy.power import power_check
+from ikbench.discrepancy.rank_checks import rank_checks
+from ikbench.discrepancy.resampling import percentile_interval
+from ikbench.paper.numbers import paper_summary
+
+__all__ = ["paper_targets", "paper_frame", "paper_times", "seconds_per_evaluation",
+           "heldout_tables", "band_table", "variant_tables"]  # fmt: skip
+
+
+def paper_targets(poses) -> dict[tuple[str, str], dict[str, float]]:
+    """(solver, pose) -> the paper's {mean, std, best} (Tables 8/10/12)."""
+    out = {}
+    for pose in poses:
+        for row in paper_summary(pose).itertuples():
+            out[(str(row.solver), str(pose))] = {"mean": float(row.mean), "std": float(row.std),
+                                                 "best": float(row.best)}  # fmt: skip
+    return out
+
+
+def paper_frame(poses) -> pd.DataFrame:
+    """paper_targets as rows solver, pose, mean, std, best."""
+    return pd.DataFrame(
+        [{"solver": s, "pose": p, **v} for (s, p), v in paper_targets(poses).items()]
+    )
+
+
+def paper_times(poses) -> dict[tuple[str, str], float]:
+    """(solver, pose) -> the paper's mean time per run (s)."""
+    return {(str(r.solver), str(p)): float(r.time_mean) for p in poses
+            for r in paper_summary(p).itertuples()}  # fmt: skip
+
+
+def seconds_per_evaluation(runs: pd.DataFrame) -> dict[str, float]:
+    """Our median seconds per evaluation of each solver over its runs (all poses); {} when the
+    runs have no finite times."""
+    rate = runs["time_s"] / runs["evaluations"]
+    ok = np.isfinite(rate) & (rate > 0)
+    if not ok.any():
+        return {}
+    return {str(s): float(v) for s, v in rate[ok].groupby(runs.loc[ok, "solver"]).median().items()}
+
+
+def heldout_tables(curves: pd.DataFrame, runs: pd.DataFrame, spec: Mapping
+                   ) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame, dict]:  # fmt: skip
+    """(held-out table, cells, power check, prepared cells) of the paper study's curves.
+
+    spec: best_of (the paper's runs per cell), alpha, zero_method, replicates, seed,
+    grid_points."""
+    cells = curve_cells(curves)
+    targets = paper_targets(sorted(curves["pose"].unique()))
+    cells = {k: v for k, v in cells.items() if k in targets}
+    prepared = heldout.prepare(cells, int(spec["replicates"]), int(spec["seed"]))
+    grid = heldout.budget_grid(cells, int(spec["grid_points"]))
+    poses = sorted({p for _, p in cells})
+    families = heldout.budget_families(cells, grid, paper_times(poses),
+                                       seconds_per_evaluation(runs))  # fmt: skip
+    n_paper, alpha = int(spec["best_of"]), float(spec["alpha"])
+    fitted = {f.name: heldout.fit_family(f, prepared, targets, n_paper, alpha) for f in families}
+    baseline = fitted["protocol"]
+    rows = []
+    for family in families:
+        table = fitted[family.name]
+        checks = rank_checks(heldout.cut_runs(prepared, table), alpha, spec["zero_method"])
+        rows.append({"family": family.name, "title": family.title,
+                     **heldout.family_row(table, baseline, alpha), **checks})  # fmt: skip
+    summary = pd.DataFrame.from_records(rows)
+    protocol = summary.loc[summary["family"] == "protocol"].iloc[0]
+    summary["kept"] = (
+        (summary["k"] > 0)
+        & (summary["delta_std_high"] < 0)
+        & (summary["explained"] >= protocol["explained"])
+    )
+    per_cell = next(f for f in families if f.name == "per_cell")
+    power = power_check(per_cell, prepared, targets, n_paper, alpha)
+    for table in fitted.values():
+        table.attrs = {}
+    return summary, pd.concat(fitted.values(), ignore_index=True), power, prepared
+
+
+def band_table(prepared: Mapping, alpha: float) -> pd.DataFrame:
+    """Per cell and iteration: evaluations, our mean and std with bootstrap percentile
+    intervals at that fixed budget (the figure's bands)."""
+    frames = []
+    for (solver, pose), p in prepared.items():
+        frame = {"solver": solver, "pose": pose, "evaluations": p.evaluations}
+        for stat in ("mean", "std"):
+            logs = getattr(p, f"log_{stat}")
+            low, high = percentile_interval(logs, alpha)
+            frame.update({stat: np.exp(logs[0]), f"{stat}_low": np.exp(low),
+                          f"{stat}_high": np.exp(high)})  # fmt: skip
+        frames.append(pd.DataFrame(frame))
+    return pd.concat(frames, ignore_index=True)
+
+
+def variant_tables(variants: Mapping[str, pd.DataFrame], spec: Mapping
+                   ) -> tuple[pd.DataFrame, pd.DataFrame]:  # fmt: skip
+    """(rows, cells) of the paired table (paired.paired_table), each row with the rank checks
+    of its runs restricted to the common run indices."""
+    poses = sorted(variants["protocol"]["pose"].unique())
+    alpha = float(spec["alpha"])
+    rows, cells = paired_table(variants, paper_targets(poses), int(spec["replicates"]),
+                               int(spec["seed"]), int(spec["best_of"]), alpha)  # fmt: skip
+    n = int(rows["n"].min())
+    checks = [rank_checks(variants[v][variants[v]["run"] < n], alpha, spec["zero_method"])
+              for v in rows["variant"]]  # fmt: skip
+    return pd.concat([rows, pd.DataFrame.from_records(checks)], axis=1), cells

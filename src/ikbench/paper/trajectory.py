@@ -1,0 +1,85 @@
+"""The sequential trajectory task (paper Section 7, Tables 18-20) for any solver.
+
+Run r of solver S visits the configured waypoints in order. Waypoint k is warm-started from the
+solution of waypoint k - 1, the first from ``robot.home_deg`` (as the paper did), through the
+solvers' ``initial_points`` (ikbench.solvers.base, warm start): LM starts its iteration there; a
+metaheuristic (or hybrid) draws the run's common random initial population
+(``seeding.run_generator(master_seed, "trajectory:<waypoint>", r)``) and replaces member 0 by the
+previous solution, so the warm start is one member of the population, not a narrowed box.
+
+One row per (solver, run, waypoint) with the run-table measures plus the joint motion from the
+previous configuration (``joint_step_rad``: Euclidean norm of the wrapped per-joint difference;
+``max_joint_step_deg``: its largest joint).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+
+import numpy as np
+import pandas as pd
+
+from ikbench.kinematics.angles import wrap_angles
+from ikbench.kinematics.objective import PoseProblem
+from ikbench.kinematics.pose import waypoint_poses
+from ikbench.kinematics.robots import load_robot
+from ikbench.paper.montecarlo import budget_of, resolve_hyperparameters, result_columns
+from ikbench.solvers import get_solver, seeding
+from ikbench.solvers.warmup import warm_up_solver
+
+__all__ = ["run_trajectory", "TRAJECTORY_COLUMNS"]
+
+TRAJECTORY_COLUMNS = [
+    "study", "solver", "run", "waypoint_index", "waypoint", "seed", "q_start", "q", "f_pose",
+    "fitness", "position_mm", "rotation_deg", "mse", "sigma_min", "evaluations", "iterations",
+    "stop_reason", "time_s", "search_s", "branch", "ik_distance_rad", "joint_step_rad",
+    "max_joint_step_deg",
+]  # fmt: skip
+
+
+def run_trajectory(
+    spec: Mapping, tuned=None, progress: Callable[[str], None] | None = None
+) -> pd.DataFrame:
+    """All runs of the trajectory task for spec["solver"]
+    (ikbench.paper.specs.trajectory_spec)."""
+    say = progress or (lambda text: None)
+    name = spec["solver"]
+    robot = load_robot(spec["robot"])
+    solver = get_solver(name)
+    waypoints = waypoint_poses(spec)
+    master_seed = int(spec["master_seed"])
+    is_lm = name == "LM"
+    hp = dict(spec.get("lm") or {}) if is_lm else resolve_hyperparameters(spec, tuned)
+    budget = budget_of(spec)
+    problems = [PoseProblem.from_config(robot, p, spec["objective"]) for p in waypoints]
+    warm_up_solver(solver, problems[0])
+    rows = []
+    for run in range(int(spec["runs"])):
+        q_prev = np.array(robot.home, dtype=np.float64)
+        for k, (pose, problem) in enumerate(zip(waypoints, problems, strict=True)):
+            key = f"trajectory:{pose.name}"
+            rng = seeding.run_generator(master_seed, key, run)
+            result = solver.solve(problem, hp, budget, rng, initial_points=q_prev[None, :])
+            step = wrap_angles(np.asarray(result.q) - q_prev)
+            rows.append(
+                {
+                    "study": "paper",
+                    "solver": name,
+                    "run": run,
+                    "waypoint_index": k,
+                    "waypoint": pose.name,
+                    "seed": seeding.run_seed(master_seed, key, run),
+                    "q_start": q_prev.tolist(),
+                    **result_columns(result, robot, pose),
+                    "joint_step_rad": float(np.linalg.norm(step)),
+                    "max_joint_step_deg": float(np.degrees(np.max(np.abs(step)))),
+                }
+            )
+            q_prev = np.array(result.q, dtype=np.float64)
+        if (run + 1) % 5 == 0 or run == int(spec["runs"]) - 1:
+            last = rows[-len(waypoints) :]
+            say(f"{name}: trajectory run {run} done; f_pose " +
+                ", ".join(f"{r['f_pose']:.3g}" for r in last))  # fmt: skip
+    frame = pd.DataFrame(rows, columns=TRAJECTORY_COLUMNS)
+    frame["seed"] = frame["seed"].astype(np.uint64)
+    return frame

@@ -1,0 +1,253 @@
+"""Code inputs of the workflow's jobs: the package files (templates and data included) each job
+runs.
+
+Snakemake does not track imported modules, so every rule lists the files its job runs as
+inputs: editing one reruns exactly the jobs that run it. A job's files are
+
+* the static import closure of its entry module ``ikbench.jobs.<job>`` and of
+  ``ikbench.pipeline.entry`` (which every job's ``main`` or ``script:`` logs through): every
+  ``import`` statement, function-level ones included, and the parent packages' ``__init__``;
+* the modules of each solver the job looks up by name (``ikbench.solvers.registry`` imports
+  a solver's module only when it is asked for; :func:`ikbench.solvers.registry.solver_modules`);
+* the Jinja templates and package data files its modules *declare*: a module that renders a
+  template or reads a data file lists it in a module-level constant, ``TEMPLATES = ("a.j2",
+  ...)`` (under rendering/templates; what those include, import or extend follows) or
+  ``DATA_FILES = ("paper.yaml",)`` (under data/). The constants are read from the source, so a
+  template name built at run time cannot drop out of a job's inputs unseen; a declared file
+  that does not exist is an error.
+
+A job that loads a robot from a URDF or xacro file also runs that file: :func:`robot_files`
+names the files every robot section of its spec is read from (a package resource
+``MODULE:path``, e.g. rtb-data's, by the file it resolves to; a xacro file with the files it
+includes), so editing one reruns exactly the jobs whose spec names it.
+
+Each module is parsed once per process and each closure computed once (functools.cache): the
+Snakefile asks for the same jobs' files many times while it builds the DAG.
+"""
+
+from __future__ import annotations
+
+import ast
+import functools
+import importlib.util
+import os
+import re
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+
+from ikbench.solvers.registry import solver_modules
+
+__all__ = [
+    "package_dir",
+    "python_sources",
+    "declared_files",
+    "job_sources",
+    "robot_files",
+    "workdir_path",
+]
+
+JOBS = "ikbench.jobs"
+ENTRY = "ikbench.pipeline.entry"  # logging of every job: main() of a shell job, a script's log
+TEMPLATE_DIR = ("rendering", "templates")  # below the package directory
+DECLARATIONS = {"TEMPLATES": TEMPLATE_DIR, "DATA_FILES": ("data",)}
+_TEMPLATE_REFERENCE = re.compile(
+    r"""(?:\{%|\(\(\*)-?\s*(?:include|import|extends|from)\s+["']([^"']+\.j2)["']"""
+)
+
+
+def package_dir() -> Path:
+    """The directory of the installed ikbench package (what the jobs import)."""
+    return Path(__file__).resolve().parent.parent
+
+
+def _module_file(module: str, root: Path) -> Path | None:
+    parts = module.split(".")
+    if parts[0] != "ikbench":
+        return None
+    base = root.joinpath(*parts[1:]) if len(parts) > 1 else root
+    if (base / "__init__.py").is_file():
+        return base / "__init__.py"
+    if base.with_suffix(".py").is_file():
+        return base.with_suffix(".py")
+    return None
+
+
+@functools.cache
+def _read(path: Path) -> str:
+    return path.read_text(encoding="utf-8")
+
+
+@functools.cache
+def _tree(path: Path) -> ast.Module:
+    return ast.parse(_read(path), filename=str(path))
+
+
+@functools.cache
+def _imports(module: str, path: Path, root: Path) -> frozenset[str]:
+    """The ikbench modules named by the import statements of ``module`` (file ``path``)."""
+    tree = _tree(path)
+    package = module if path.name == "__init__.py" else module.rpartition(".")[0]
+    found: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            found.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                anchor = package.split(".")
+                anchor = anchor[: len(anchor) - (node.level - 1)]
+                base = ".".join(anchor + ([node.module] if node.module else []))
+            else:
+                base = node.module or ""
+            found.add(base)
+            for alias in node.names:  # "from ikbench import kernels" imports a module
+                if _module_file(f"{base}.{alias.name}", root) is not None:
+                    found.add(f"{base}.{alias.name}")
+    return frozenset(m for m in found if m == "ikbench" or m.startswith("ikbench."))
+
+
+@functools.cache
+def _closure(roots: tuple[str, ...], root: Path) -> tuple[Path, ...]:
+    seen: dict[str, Path] = {}
+    stack = list(roots)
+    while stack:
+        module = stack.pop()
+        if module in seen:
+            continue
+        path = _module_file(module, root)
+        if path is None:
+            continue
+        seen[module] = path
+        parts = module.split(".")
+        stack.extend(".".join(parts[:i]) for i in range(1, len(parts)))
+        stack.extend(_imports(module, path, root))
+    return tuple(sorted(set(seen.values())))
+
+
+def python_sources(roots: Iterable[str], root: Path | None = None) -> list[str]:
+    """Files of the ikbench modules ``roots`` import, transitively (static: every import
+    statement, function-level ones included, plus the parent packages' __init__ files).
+    ``root``: the package directory (default the installed package's)."""
+    files = _closure(tuple(sorted(set(roots))), (root or package_dir()).resolve())
+    return [workdir_path(p) for p in files]
+
+
+@functools.cache
+def declared_files(path: Path) -> dict[str, tuple[str, ...]]:
+    """The module-level declarations of a module file: {"TEMPLATES": names, "DATA_FILES":
+    names} (empty tuples where absent). ValueError naming the file for a declaration that is
+    not a literal tuple of strings."""
+    found = dict.fromkeys(DECLARATIONS, ())
+    for node in _tree(path).body:
+        targets = node.targets if isinstance(node, ast.Assign) else []
+        for target in targets:
+            if isinstance(target, ast.Name) and target.id in DECLARATIONS:
+                try:
+                    names = ast.literal_eval(node.value)
+                except ValueError:
+                    names = None
+                if not isinstance(names, tuple) or not all(isinstance(n, str) for n in names):
+                    raise ValueError(f"{path}: {target.id} must be a literal tuple of file names")
+                found[target.id] = names
+    return found
+
+
+@functools.cache
+def _named(python_files: tuple[Path, ...], root: Path) -> tuple[Path, ...]:
+    templates = root.joinpath(*TEMPLATE_DIR)
+    declared = {kind: set() for kind in DECLARATIONS}
+    for path in python_files:
+        for kind, names in declared_files(path).items():
+            missing = [n for n in names if not root.joinpath(*DECLARATIONS[kind], n).is_file()]
+            if missing:
+                raise ValueError(f"{path}: {kind} names files that do not exist: {missing}")
+            declared[kind].update(names)
+    stack = sorted(declared["TEMPLATES"])
+    seen: set[str] = set()
+    while stack:
+        name = stack.pop()
+        if name in seen or not (templates / name).is_file():
+            continue
+        seen.add(name)
+        stack.extend(_TEMPLATE_REFERENCE.findall(_read(templates / name)))
+    files = [templates / n for n in seen] + [root / "data" / n for n in declared["DATA_FILES"]]
+    return tuple(sorted(files))
+
+
+@functools.cache
+def _job_files(job: str, solvers: tuple[str, ...], root: Path) -> tuple[Path, ...]:
+    roots = [f"{JOBS}.{job}", ENTRY, *(m for s in solvers for m in solver_modules(s))]
+    if _module_file(roots[0], root) is None:
+        raise ValueError(f"no entry module {roots[0]} for job {job!r}")
+    python = _closure(tuple(sorted(set(roots))), root)
+    return python + _named(python, root)
+
+
+def job_sources(job: str, solvers: Iterable[str] = (), root: Path | None = None) -> list[str]:
+    """Code inputs of one job: the files of ``ikbench.jobs.<job>`` (and jobs.entry) and all
+    they import, of the modules of each solver in ``solvers`` (the solvers the job looks up by
+    name), and the templates and data files those name. ValueError for an unknown job or
+    solver."""
+    names = tuple(sorted(set(solvers)))
+    files = _job_files(job, names, (root or package_dir()).resolve())
+    return [workdir_path(p) for p in files]
+
+
+def workdir_path(path: str | os.PathLike) -> str:
+    """``path`` relative to the working directory (the workflow's) when it lies below it,
+    else absolute. Snakemake records a job's input paths: relative ones survive a moved or
+    copied checkout, so its results stay up to date there."""
+    path = os.path.abspath(path)
+    relative = os.path.relpath(path)
+    return path if relative == ".." or relative.startswith(".." + os.sep) else relative
+
+
+def _robot_sources(spec) -> list[str]:
+    """The ``urdf`` value of every robot section (a mapping with that key) anywhere in spec."""
+    if isinstance(spec, Mapping):
+        found = [str(spec["urdf"])] if isinstance(spec.get("urdf"), str) else []
+        return found + [s for value in spec.values() for s in _robot_sources(value)]
+    if isinstance(spec, list | tuple):
+        return [s for value in spec for s in _robot_sources(value)]
+    return []
+
+
+def _fingerprint_name(source: str, path: Path) -> str:
+    """A location-independent name of a robot file: its path below the working directory, or
+    below the installed module a ``MODULE:path`` source names ('MODULE/...'), else absolute."""
+    path = path.resolve()
+    roots = [(Path.cwd().resolve(), "")]
+    module, sep, _ = source.partition(":")
+    if sep and module.isidentifier():
+        spec = importlib.util.find_spec(module)
+        if spec is not None and spec.submodule_search_locations:
+            roots.insert(0, (Path(next(iter(spec.submodule_search_locations))).resolve(), module))
+    for root, prefix in roots:
+        if path.is_relative_to(root):
+            return str(Path(prefix) / path.relative_to(root))
+    return str(path).lstrip(os.sep)
+
+
+@functools.cache
+def _files_of(source: str) -> tuple[tuple[str, Path], ...]:
+    """(name, file) of each file of one robot source, found once per process (a xacro file is
+    expanded to find its includes; the Snakefile asks for every job of the DAG)."""
+    from ikbench.kinematics.chain import ChainError
+    from ikbench.kinematics.urdf_load import source_files
+
+    try:
+        files = source_files(source)
+    except ChainError:
+        return ()
+    return tuple((_fingerprint_name(source, path), path) for path in files)
+
+
+def robot_files(spec: Mapping) -> list[tuple[str, Path]]:
+    """(name, file) of every file the robots of a job spec are read from
+    (:func:`ikbench.kinematics.urdf_load.source_files`; name: see :func:`_fingerprint_name`).
+    A source that does not resolve (a module not installed) names none: its job fails with
+    the install hint."""
+    found: dict[str, Path] = {}
+    for source in dict.fromkeys(_robot_sources(spec)):
+        for name, path in _files_of(source):
+            found.setdefault(name, path)
+    return sorted(found.items())

@@ -1,0 +1,100 @@
+"""The one way a rule reaches its code: :func:`run_rule`, called by the workflow's single
+script (workflow/scripts/job.py), runs ``ikbench.jobs.<rule>.run(spec, inputs, outputs)``.
+
+* ``spec``: the rule's ``params.spec``, the job's canonical JSON spec
+  (:func:`ikbench.paper.specs.job_spec`), decoded; ``{}`` for a rule without one.
+* ``inputs`` / ``outputs``: the rule's *named* input and output files as a plain dict, a name
+  -> a path (str) or a list of paths; the code inputs (``src``) are left out.
+* the job's log file is the rule's first ``log:`` file (stdout, stderr, log lines and the
+  traceback of an error go there), ended by the job's wall time.
+
+Settings that only shape a log (``protocol.progress_every``) reach a job whose ``run`` takes a
+``progress_every`` keyword from the workflow config, not from its spec: changing them reruns
+nothing.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import importlib
+import inspect
+import json
+import logging
+import sys
+import time
+import traceback
+from collections.abc import Iterator, Mapping
+
+from ikbench.pipeline.joblog import setup_logging
+
+__all__ = ["run_rule", "named_files", "logged_to", "optional_file"]
+
+CODE_INPUT = "src"  # the name of every rule's code inputs (ikbench.pipeline.code_inputs)
+
+
+def named_files(files, drop: tuple[str, ...] = ()) -> dict[str, str | list[str]]:
+    """The named entries of a Snakemake input/output list as a dict: a name -> its path, or
+    its list of paths where the entry holds a list (an input function, a list of outputs)."""
+    named: dict[str, str | list[str]] = {}
+    for name, value in files.items():
+        if name in drop:
+            continue
+        named[name] = str(value) if isinstance(value, str) else [str(v) for v in value]
+    return named
+
+
+@contextlib.contextmanager
+def logged_to(path: str, job: str) -> Iterator[None]:
+    """Send stdout, stderr and the log lines of a job to its log file ``path`` (truncated),
+    with the traceback of an error, and log the job's wall time at its end."""
+    with open(path, "w", encoding="utf-8") as fh:
+        saved = sys.stdout, sys.stderr
+        sys.stdout = sys.stderr = fh
+        try:
+            setup_logging()
+            started = time.perf_counter()
+            yield
+            elapsed = time.perf_counter() - started
+            logging.getLogger(f"ikbench.jobs.{job}").info("done in %.1f s", elapsed)
+        except BaseException:
+            traceback.print_exc(file=fh)
+            raise
+        finally:
+            fh.flush()
+            sys.stdout, sys.stderr = saved
+            setup_logging()
+
+
+def run_job(job: str, spec: Mapping, inputs: Mapping, outputs: Mapping, log: str,
+            progress_every: int = 0) -> None:  # fmt: skip
+    """``ikbench.jobs.<job>.run(spec, inputs, outputs)`` inside :func:`logged_to` ``log`` (an
+    error importing the job's module is in the log too)."""
+    with logged_to(log, job):
+        module = importlib.import_module(f"ikbench.jobs.{job}")
+        options = {}
+        if "progress_every" in inspect.signature(module.run).parameters:
+            options["progress_every"] = int(progress_every)
+        module.run(dict(spec), dict(inputs), dict(outputs), **options)
+
+
+def run_rule(smk) -> None:
+    """Run the job of the Snakemake ``script:`` object ``smk``: the job module is named after
+    ``params.job`` where a rule sets it (two rules sharing one job), else after the rule."""
+    params = dict(smk.params.items())
+    spec = json.loads(params["spec"]) if "spec" in params else {}
+    run_job(
+        str(params.get("job", smk.rule)),
+        spec,
+        named_files(smk.input, drop=(CODE_INPUT,)),
+        named_files(smk.output),
+        smk.log[0],
+        progress_every=smk.config.get("protocol", {}).get("progress_every", 0),
+    )
+
+
+def optional_file(files) -> str | None:
+    """The one path of an input that is a file or nothing (an empty list): the path or None."""
+    files = [files] if isinstance(files, str) else list(files)
+    if len(files) > 1:
+        raise ValueError(f"expected at most one file, got {files}")
+    return str(files[0]) if files else None

@@ -1,0 +1,157 @@
+"""The run table and the curve table: explicit Parquet schemas with units, atomic writes.
+
+One row of the run table is one Monte Carlo run (solver x pose x run index) of one study; the
+curve table holds the same keys and the best-so-far trace of that run. Units live in the
+field metadata (key b"unit") so that a Parquet reader sees them without this package.
+"""
+
+from __future__ import annotations
+
+import os
+
+import pandas as pd
+import pyarrow as pa
+
+from ikbench.storage.atomic import write_arrow
+from ikbench.storage.parquet_read import read_arrow
+
+__all__ = ["RUNS_SCHEMA", "CURVES_SCHEMA", "BATCH_SCHEMA", "KEY_COLUMNS", "write_table",
+           "read_table"]  # fmt: skip
+
+KEY_COLUMNS = ("study", "solver", "pose", "run")
+
+
+def _field(name: str, type_: pa.DataType, unit: str, doc: str, nullable: bool = False):
+    return pa.field(
+        name, type_, nullable=nullable, metadata={b"unit": unit.encode(), b"doc": doc.encode()}
+    )
+
+
+_KEYS = [
+    _field("study", pa.string(), "", "study name (the paper reproduction is 'paper')"),
+    _field("solver", pa.string(), "", "registered solver name, e.g. PSO or JADE+LM"),
+    _field("pose", pa.string(), "", "configured pose name"),
+    _field("run", pa.int32(), "", "run index i; paired across solvers of a pose"),
+]
+
+RUNS_SCHEMA = pa.schema(
+    _KEYS
+    + [
+        _field(
+            "seed", pa.uint64(), "", "64-bit id of the run's SeedSequence (master seed, pose, run)"
+        ),
+        _field("hyperparameters", pa.string(), "", "JSON object of the hyperparameters used"),
+        _field(
+            "f_pose",
+            pa.float64(),
+            "1",
+            "sqrt(||e_p||^2 + ||R_d - R||_F^2) of the best q (e_p in m)",
+        ),
+        _field("fitness", pa.float64(), "1", "search fitness of the best q (penalty included)"),
+        _field("position_mm", pa.float64(), "mm", "||p_d - p(q)||"),
+        _field("rotation_deg", pa.float64(), "deg", "geodesic angle between R_d and R(q)"),
+        _field("mse", pa.float64(), "1", "mean of the 16 squared entries of T_d - T(q) (eq. 27)"),
+        _field("sigma_min", pa.float64(), "m/rad", "smallest singular value of J(q)"),
+        _field("q", pa.list_(pa.float64()), "rad", "best joint vector"),
+        _field(
+            "evaluations",
+            pa.int64(),
+            "1",
+            "objective evaluations used, initial population included",
+        ),
+        _field("iterations", pa.int32(), "1", "iterations run"),
+        _field("stop_reason", pa.string(), "", "max_iterations | stagnation | tolerance"),
+        _field("time_s", pa.float64(), "s", "wall time of the whole solve call"),
+        _field("search_s", pa.float64(), "s", "wall time of the search alone (within time_s)"),
+        _field("branch", pa.string(), "", "analytic-IK branch nearest to q ('' if none)"),
+        _field(
+            "ik_distance_rad",
+            pa.float64(),
+            "rad",
+            "joint distance to the nearest exact solution; null when there is none (the pose "
+            "is unreachable, or the arm has no UR closed form)",
+            nullable=True,
+        ),  # fmt: skip
+        _field(
+            "start_distance",
+            pa.float64(),
+            "rad",
+            "||q - home||, home = robot.home_deg (where LM and the trajectory start; "
+            "ikbench.paper.redundancy)",
+        ),
+        _field(
+            "centre_distance",
+            pa.float64(),
+            "1",
+            "max_i |q_i - c_i| / h_i, c the joint-limit centre, h the half range (1 = on a limit)",
+        ),
+    ]
+)
+
+CURVES_SCHEMA = pa.schema(
+    _KEYS
+    + [
+        _field(
+            "best_fitness", pa.list_(pa.float64()), "1", "best-so-far fitness after each iteration"
+        ),
+        _field(
+            "best_f_pose",
+            pa.list_(pa.float64()),
+            "1",
+            "f_pose of the best-so-far after each iteration",
+        ),
+        _field(
+            "evaluations", pa.list_(pa.int64()), "1", "cumulative evaluations after each iteration"
+        ),
+    ]
+)
+
+
+BATCH_SCHEMA = pa.schema(
+    [
+        _field("query", pa.int64(), "", "query index (row of the targets; seeds its restarts)"),
+        _field("status", pa.string(), "", "solved | unsolved | invalid"),
+        _field("success", pa.bool_(), "", "both per-axis errors <= epsilon"),
+        _field("q", pa.list_(pa.float64()), "rad", "answer (NaN for an invalid target)"),
+        _field(
+            "position_error_m",
+            pa.float64(),
+            "m",
+            "largest per-axis position error (null for an invalid target)",
+            nullable=True,
+        ),
+        _field(
+            "orientation_error_rad",
+            pa.float64(),
+            "rad",
+            "largest per-axis rotation error (null for an invalid target)",
+            nullable=True,
+        ),
+        _field("attempts", pa.int64(), "1", "LM attempts (1 + restarts)"),
+        _field("evaluations", pa.int64(), "1", "FK + Jacobian evaluations"),
+        _field("time_s", pa.float64(), "s", "the query's solve on its worker"),
+        _field("message", pa.string(), "", "why the target is invalid ('' otherwise)"),
+    ]
+)  # one row per query of ikbench.solve_batch (ikbench solve --targets)
+
+
+def write_table(frame: pd.DataFrame, path: str | os.PathLike, schema: pa.Schema) -> None:
+    """Write ``frame`` to Parquet with ``schema`` atomically (ikbench.storage.atomic).
+
+    Raises KeyError naming any missing column; a killed writer leaves no file at ``path``.
+    """
+    missing = [name for name in schema.names if name not in frame.columns]
+    if missing:
+        raise KeyError(f"table is missing column(s) {missing} required by the schema")
+    table = pa.Table.from_pandas(frame[schema.names], schema=schema, preserve_index=False)
+    write_arrow(table, path)
+
+
+def read_table(paths, schema: pa.Schema | None = None) -> pd.DataFrame:
+    """Read (checked: ikbench.storage.parquet_read) and concatenate Parquet files into one
+    DataFrame (keys sorted, index reset)."""
+    paths = [paths] if isinstance(paths, (str, os.PathLike)) else list(paths)
+    tables = [read_arrow(p, schema=schema) for p in paths]
+    frame = pa.concat_tables(tables).to_pandas() if tables else pd.DataFrame()
+    keys = [k for k in KEY_COLUMNS if k in frame.columns]
+    return frame.sort_values(keys, kind="stable").reset_index(drop=True) if keys else frame
