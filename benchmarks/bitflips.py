@@ -25,7 +25,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
 from ikbench.paper import shards  # noqa: E402
-from ikbench.storage import records
+from ikbench.storage import records  # noqa: E402
 
 ROWS = 4
 FLOATS = ("f_pose", "fitness", "position_mm", "rotation_deg", "mse", "sigma_min", "time_s",

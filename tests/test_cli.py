@@ -11,9 +11,9 @@ import sys
 import numpy as np
 import pytest
 import yaml
-from ikbench.cli.solve import main
 from scipy.spatial.transform import Rotation
 
+from ikbench.cli.solve import main
 from ikbench.solvers import seeding, solver_names
 
 REQUIRED_KEYS = {

@@ -381,6 +381,7 @@ def test_stats_job_takes_every_setting_from_its_spec():
     """The stats job has no defaults of its own: each value comes from the config, through
     the rule's spec (a spec without them is a KeyError naming the key)."""
     from ikbench.jobs import stats
+
     from ikbench.pipeline.rules import job_spec
 
     cfg = ikc.load_config(REPO / "config" / "config.yaml")

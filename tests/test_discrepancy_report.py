@@ -11,8 +11,8 @@ import subprocess
 import pandas as pd
 import pytest
 import yaml
-
 from ikbench.jobs import discrepancy_figure, discrepancy_heldout, discrepancy_score
+
 from ikbench.rendering.formatting import format_value
 from ikbench.report.paper_report import write_report
 from synthetic_results import shared_bundle

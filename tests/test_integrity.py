@@ -16,10 +16,10 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
+from ikbench.jobs import montecarlo as montecarlo_job
 
 from ikbench import config as ikc
 from ikbench.cli import solve as cli
-from ikbench.jobs import montecarlo as montecarlo_job
 from ikbench.paper import pose_sets as study_poses
 from ikbench.paper import shards
 from ikbench.paper import specs as ikspec

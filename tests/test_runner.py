@@ -11,10 +11,10 @@ import numpy as np
 import pandas as pd
 import pyarrow.parquet as pq
 import pytest
-
-from ikbench import config as ikc
 from ikbench.jobs import montecarlo as montecarlo_job
 from ikbench.jobs import poses as poses_job
+
+from ikbench import config as ikc
 from ikbench.kinematics.pose import waypoint_poses
 from ikbench.kinematics.robot import DHRobot
 from ikbench.paper import montecarlo as runner

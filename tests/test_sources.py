@@ -1,6 +1,6 @@
-"""ikbench.pipeline.code_inputs: a job's code inputs are the import closure of its entry module (plus
-the modules of the solvers it names, and the templates and data its modules name), without skip
-lists, memoised."""
+"""ikbench.pipeline.code_inputs: a job's code inputs are the import closure of the module of its
+rule's job (plus the modules of the solvers it names, and the templates and data its modules
+name), without skip lists, memoised."""
 
 from __future__ import annotations
 
@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 
 from ikbench.pipeline import code_inputs as iksrc
+from ikbench.pipeline.rules import RULES, Rule
 
 PACKAGE = iksrc.package_dir()
 PAPER_SOLVERS = ["PSO", "GWO", "GA", "JADE", "ALO"]
@@ -24,58 +25,42 @@ def _rel(paths, root: Path = PACKAGE) -> set[str]:
 
 
 # ---------------------------------------------------------------------------- real jobs
-JOB_ENTRY = {"__init__.py", "pipeline/joblog.py", "jobs/__init__.py", "pipeline/entry.py"}
+# every job runs through ikbench.pipeline.entry, which reads the rule table
+JOB_ENTRY = {"__init__.py", "pipeline/__init__.py", "pipeline/entry.py", "pipeline/rules.py"}
+STORAGE = {"storage/__init__.py", "storage/atomic.py", "storage/digests.py",
+           "storage/parquet_read.py", "storage/records.py"}  # fmt: skip
 EXPECTED = {
-    ("gather", ()): JOB_ENTRY
-    | {
-        "runs/__init__.py",
-        "storage/atomic.py",
-        "paper/gather.py",
-        "jobs/gather.py",
-        "storage/records.py",
-        "storage/digests.py",
-        "storage/parquet_read.py",
-    },
-    ("pdf", ()): JOB_ENTRY
-    | {
-        "jobs/pdf.py",
-        "analysis/__init__.py",
-        "report/__init__.py",
-        "rendering/latex.py",
-    },
+    ("gather", ()): JOB_ENTRY | STORAGE | {"paper/__init__.py", "paper/gather.py"},
+    ("report_pdf", ()): JOB_ENTRY | {"rendering/__init__.py", "rendering/latex.py"},
     ("montecarlo", ("PSO",)): JOB_ENTRY
+    | STORAGE
     | {
-        "jobs/montecarlo.py",
         "kinematics/__init__.py",
-        "runs/__init__.py",
-        "paper/montecarlo.py",
         "kinematics/analytic.py",
         "kinematics/angles.py",
-        "storage/atomic.py",
-        "storage/digests.py",
-        "storage/parquet_read.py",
         "kinematics/chain.py",
         "kinematics/chain_kernels.py",
         "kinematics/kernels.py",
         "kinematics/measure_kernels.py",
-        "kinematics/robots.py",
-        "kinematics/urdf_write.py",
-        "kinematics/urdf_load.py",
         "kinematics/objective.py",
         "kinematics/pose.py",
         "kinematics/pose_error.py",
-        "storage/records.py",
         "kinematics/robot.py",
-        "solvers/seeding.py",
+        "kinematics/robots.py",
+        "kinematics/urdf_load.py",
+        "kinematics/urdf_write.py",
+        "paper/__init__.py",
+        "paper/montecarlo.py",
         "paper/pose_sets.py",
         "paper/redundancy.py",
-        "solvers/warmup.py",
         "solvers/__init__.py",
-        "solvers/base.py",
-        "solvers/registry.py",
-        "solvers/_random.py",
         "solvers/_bounds.py",
+        "solvers/_random.py",
+        "solvers/base.py",
         "solvers/pso.py",
+        "solvers/registry.py",
+        "solvers/seeding.py",
+        "solvers/warmup.py",
     },  # fmt: skip
 }
 
@@ -128,37 +113,36 @@ def test_report_depends_on_every_solver_it_documents_and_its_templates():
         "rendering/formatting.py",
         "data/paper.yaml",
     } <= tables
-    assert not {p for p in tables if p.startswith(("solvers/", "analysis/report/"))}
+    assert not {p for p in tables if p.startswith(("solvers/", "discrepancy/", "league/"))}
 
 
 def test_discrepancy_jobs_do_not_depend_on_the_table_builders():
     for job in ("discrepancy_heldout", "discrepancy_score", "discrepancy_figure"):
         files = _rel(iksrc.job_sources(job))
         assert "data/paper.yaml" in files
-        assert not {p for p in files if p.startswith("analysis/tables/")}
+        assert not {p for p in files if p.startswith("report/tables/")}
 
 
-JOBS = sorted(p.stem for p in (PACKAGE / "jobs").glob("*.py") if p.stem not in ("__init__",))
 SOLVER_OF = {"montecarlo": "JADE+LM", "tune": "GA", "trajectory": "LM", "league_shard": "TRAC-IK",
              "league_throughput": "TRAC-IK"}  # fmt: skip
 
 
 def test_every_module_a_job_loads_is_in_its_sources():
     """Independently of the static analysis: the ikbench modules a fresh interpreter holds after
-    importing each entry module (and looking up its solver) are among the job's sources."""
+    importing the module of each rule's job (and looking up its solver) are among the job's
+    sources."""
     code = (
         "import importlib, json, sys\n"
+        "from ikbench.pipeline import entry\n"
         "job, solver = sys.argv[1], sys.argv[2]\n"
-        "importlib.import_module('ikbench.jobs.' + job)\n"
+        "entry.job_function(job)\n"
         "if solver:\n"
         "    from ikbench.solvers.registry import get_solver\n"
         "    get_solver(solver)\n"
         "print(json.dumps(sorted(getattr(m, '__file__', None) or '' for n, m in\n"
         "      list(sys.modules.items()) if n == 'ikbench' or n.startswith('ikbench.'))))\n"
     )
-    for job in JOBS:
-        if job == "entry":
-            continue
+    for job in sorted(RULES):
         solver = SOLVER_OF.get(job, "")
         out = subprocess.run([sys.executable, "-c", code, job, solver], capture_output=True,
                              text=True, check=True, timeout=300).stdout  # fmt: skip
@@ -174,7 +158,7 @@ def test_no_skip_lists():
 
 
 def test_unknown_job_or_solver_is_a_clear_error():
-    with pytest.raises(ValueError, match=r"no entry module ikbench\.jobs\.nope for job 'nope'"):
+    with pytest.raises(ValueError, match=r"rule 'nope' is not in the rule table"):
         iksrc.job_sources("nope")
     with pytest.raises(ValueError, match="unknown solver 'DE'"):
         iksrc.job_sources("montecarlo", ["DE"])
@@ -187,6 +171,14 @@ def _package(root: Path, files: dict[str, str]) -> Path:
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text(text, encoding="utf-8")
     return root / "ikbench"
+
+
+@pytest.fixture
+def synthetic_rules(monkeypatch):
+    """Rules "a" and "other" of the synthetic package, whose jobs live in jobs/a.py and
+    jobs/other.py."""
+    monkeypatch.setattr(iksrc, "RULES", {"a": Rule("ikbench.jobs.a:run"),
+                                         "other": Rule("ikbench.jobs.other:run")})  # fmt: skip
 
 
 SYNTHETIC = {
@@ -208,7 +200,7 @@ SYNTHETIC = {
 }
 
 
-def test_closure_follows_cycles_and_lazy_imports_of_a_synthetic_package(tmp_path):
+def test_closure_follows_cycles_and_lazy_imports_of_a_synthetic_package(tmp_path, synthetic_rules):
     root = _package(tmp_path, SYNTHETIC)
     files = _rel(iksrc.job_sources("a", root=root), root)
     assert files == {"__init__.py", "jobs/__init__.py", "pipeline/entry.py", "jobs/a.py", "b.py",
@@ -217,7 +209,7 @@ def test_closure_follows_cycles_and_lazy_imports_of_a_synthetic_package(tmp_path
     assert _rel(iksrc.python_sources(["ikbench.e"], root), root) == {"__init__.py", "e.py"}
 
 
-def test_a_declaration_must_be_a_literal_tuple_of_existing_files(tmp_path):
+def test_a_declaration_must_be_a_literal_tuple_of_existing_files(tmp_path, synthetic_rules):
     broken = {**SYNTHETIC, "c.py": "NAME = 'page.html.j2'\nTEMPLATES = (NAME,)\n"}
     root = _package(tmp_path / "literal", broken)
     with pytest.raises(ValueError, match=r"c\.py: TEMPLATES must be a literal tuple"):
@@ -242,7 +234,9 @@ def test_every_template_a_module_names_is_declared_by_that_module():
         assert named <= set(iksrc.declared_files(path)["TEMPLATES"]), path
 
 
-def test_each_module_is_parsed_once_and_each_job_computed_once(tmp_path, monkeypatch):
+def test_each_module_is_parsed_once_and_each_job_computed_once(
+    tmp_path, synthetic_rules, monkeypatch
+):
     root = _package(tmp_path, SYNTHETIC)
     parsed: list[str] = []
     real_parse = ast.parse

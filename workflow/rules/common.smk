@@ -1,8 +1,9 @@
 # Helpers shared by all stages: paths, wildcard constraints, targets, params and source
-# inputs. All logic lives in the package (ikbench.paper.specs builds every job spec); the functions
-# here only look things up for a job's wildcards. No rule is defined in this file. Every rule
-# runs its job the same way: script workflow/scripts/job.py -> ikbench.jobs.<rule>.run(spec,
-# inputs, outputs), with params.spec = job_spec(<rule>) where the job reads a spec.
+# inputs. All logic lives in the package (ikbench.pipeline.rule_specs builds every job spec);
+# the functions here only look things up for a job's wildcards. No rule is defined in this
+# file. Every rule runs its job the same way: script workflow/scripts/job.py -> the function
+# the rule table names (ikbench.pipeline.rules.RULES), called as function(spec, inputs,
+# outputs), with params.spec = job_spec(<rule>) where the job reads a spec.
 #
 # Layout (root = "results" for the paper reproduction, "results/<study>" for a study):
 #   {root}/poses.yaml                                   pose set of the study (rule poses)
@@ -21,8 +22,7 @@ from pathlib import Path
 
 from snakemake.logging import logger
 
-from ikbench.paper import specs as ikspec
-from ikbench.pipeline import rules as ikrule
+from ikbench.pipeline import rule_specs as ikrule
 from ikbench.paper import studies as ikstudy
 from ikbench.pipeline import code_fingerprints as ikcode
 from ikbench.paper import shards as ikshards
@@ -51,9 +51,9 @@ ALL_BLOCKS = sorted({b for st in STUDIES.values() for b in st.blocks()})
 
 
 wildcard_constraints:
-    root=ikspec.name_regex(ROOTS),
-    solver=ikspec.name_regex(ALL_SOLVERS),
-    block=ikspec.name_regex(ALL_BLOCKS),
+    root=ikrule.name_regex(ROOTS),
+    solver=ikrule.name_regex(ALL_SOLVERS),
+    block=ikrule.name_regex(ALL_BLOCKS),
     shard=rf"\d{{{ikstudy.SHARD_WIDTH}}}",
 
 
@@ -89,8 +89,8 @@ def tuning_file(solver):
 # ------------------------------------------------------------------------------ inputs
 def code_inputs(job, solver_wildcard=None):
     """The code inputs of a rule's jobs: the fingerprints (ikbench.pipeline.code_fingerprints;
-    changed by code, not by docstrings or comments) of the import closure of ikbench.jobs.<job>
-    (ikbench.pipeline.code_inputs), plus the modules of the solver named by the wildcard
+    changed by code, not by docstrings or comments) of the import closure of the module that
+    holds the job of rule ``job`` in the rule table (ikbench.pipeline.code_inputs), plus the modules of the solver named by the wildcard
     ``solver_wildcard`` (the registry imports a solver's module only when a job asks for it),
     plus the robot (URDF, xacro) files the job's spec names."""
 
@@ -108,10 +108,10 @@ SPEC_RULES = set(ikrule.rules_with_spec())
 
 
 def job_spec(rule):
-    """params.spec of a rule's jobs: the canonical JSON of ikbench.pipeline.rules.job_spec
+    """params.spec of a rule's jobs: the canonical JSON of ikbench.pipeline.rule_specs.job_spec
     (sorted keys). Snakemake records it, so changing any value a job uses reruns that job, and
     only the jobs using it."""
-    return lambda wildcards: ikspec.to_json(ikrule.job_spec(config, rule, dict(wildcards.items())))
+    return lambda wildcards: ikrule.to_json(ikrule.job_spec(config, rule, dict(wildcards.items())))
 
 
 def montecarlo_tuned(wildcards):

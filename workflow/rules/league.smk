@@ -16,7 +16,7 @@ rule league_queries:
     log:
         f"{LEAGUE}/logs/{{robot}}/queries.log",
     wildcard_constraints:
-        robot=ikspec.name_regex(LEAGUE_ROBOTS),
+        robot=ikrule.name_regex(LEAGUE_ROBOTS),
     params:
         spec=job_spec("league_queries"),
     script:
@@ -36,8 +36,8 @@ rule league_shard:
     benchmark:
         f"{LEAGUE}/benchmarks/{{robot}}/shards/{{league_solver}}/{{shard}}.tsv"
     wildcard_constraints:
-        robot=ikspec.name_regex(LEAGUE_ROBOTS),
-        league_solver=ikspec.name_regex(LEAGUE_SOLVERS),
+        robot=ikrule.name_regex(LEAGUE_ROBOTS),
+        league_solver=ikrule.name_regex(LEAGUE_SOLVERS),
     threads: league_shard_threads
     params:
         spec=job_spec("league_shard"),
@@ -58,7 +58,7 @@ rule league_throughput:
     benchmark:
         f"{LEAGUE}/benchmarks/{{robot}}/throughput.tsv"
     wildcard_constraints:
-        robot=ikspec.name_regex(LEAGUE_ROBOTS),
+        robot=ikrule.name_regex(LEAGUE_ROBOTS),
     threads: LEAGUE_THROUGHPUT_WORKERS
     params:
         spec=job_spec("league_throughput"),

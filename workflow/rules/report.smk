@@ -33,13 +33,11 @@ rule report_pdf:
     input:
         tex=rules.report.output.tex,
         figures=rules.figures.output.pdf,
-        src=code_inputs("pdf"),
+        src=code_inputs("report_pdf"),
     output:
         pdf="report/report.pdf",
     log:
         f"{PAPER_ROOT}/logs/report_pdf.log",
-    params:
-        job="pdf",
     script:
         "../scripts/job.py"
 
@@ -72,12 +70,10 @@ rule studies_pdf:
     input:
         tex=rules.studies_report.output.tex,
         figures=rules.studies_report.output.figures,
-        src=code_inputs("pdf"),
+        src=code_inputs("studies_pdf"),
     output:
         pdf="report/studies.pdf",
     log:
         "report/logs/studies_pdf.log",
-    params:
-        job="pdf",
     script:
         "../scripts/job.py"

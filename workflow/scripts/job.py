@@ -1,5 +1,6 @@
-"""Every rule's job: ikbench.jobs.<rule>.run(spec, inputs, outputs) with the rule's params.spec
-and its named input and output files, logged to the rule's log (ikbench.pipeline.entry)."""
+"""Every rule's job: the function the rule table names (ikbench.pipeline.rules.RULES), called
+with the rule's params.spec and its named input and output files, logged to the rule's log
+(ikbench.pipeline.entry.run_rule)."""
 
 from ikbench.pipeline.entry import run_rule
 

@@ -8,12 +8,19 @@ tick labels; one legend below the panels.
 
 from __future__ import annotations
 
+import logging
+from collections.abc import Mapping
+from pathlib import Path
+
 import pandas as pd
 
+from ikbench.discrepancy.verdict_tables import paper_frame
 from ikbench.paper.numbers import paper_solvers, pose_label
-from ikbench.rendering.figure_style import MIN_FONT_PT, plt, print_size
+from ikbench.rendering.figure_style import MIN_FONT_PT, plt, print_size, save_figure
 
-__all__ = ["band_figure"]
+__all__ = ["band_figure", "run"]
+
+log = logging.getLogger(__name__)
 
 MEAN_COLOR, STD_COLOR = "tab:blue", "tab:orange"
 
@@ -62,3 +69,16 @@ def band_figure(bands: pd.DataFrame, fitted: pd.DataFrame, paper: pd.DataFrame):
     fig.legend(handles, labels, loc="lower center", ncol=3, frameon=False)
     fig.tight_layout(rect=(0, 0.1, 1, 1), pad=0.3, w_pad=0.2, h_pad=0.4)
     return fig
+
+
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """Rule discrepancy_figure: our mean and std of f_pose with bootstrap bands along the
+    budget axis against the paper's values, and the budgets fitted per solver. inputs: bands,
+    cells (of discrepancy_heldout); outputs: png, pdf (:func:`band_figure`)."""
+    bands = pd.read_csv(inputs["bands"])
+    cells = pd.read_csv(inputs["cells"])
+    paper = paper_frame(sorted(bands["pose"].unique()))
+    fig = band_figure(bands, cells[cells["family"] == "per_solver"], paper)
+    png = Path(outputs["png"])
+    for path in save_figure(fig, png.parent, png.stem):
+        log.info("wrote %s", path)

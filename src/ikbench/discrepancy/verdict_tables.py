@@ -10,21 +10,27 @@ lies below 0) and it explains (std and best, held out) at least as many cells as
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Mapping
 
 import numpy as np
 import pandas as pd
 
-from ikbench.discrepancy import heldout
+from ikbench.discrepancy import heldout, variants
 from ikbench.discrepancy.budget import curve_cells
 from ikbench.discrepancy.paired import paired_table
-from ikbench.discrepancy.power import power_check
+from ikbench.discrepancy.power import power_check, power_rates
 from ikbench.discrepancy.rank_checks import rank_checks
 from ikbench.discrepancy.resampling import percentile_interval
 from ikbench.paper.numbers import paper_summary
+from ikbench.storage.atomic import write_csv
+from ikbench.storage.parquet_read import read_parquet
 
 __all__ = ["paper_targets", "paper_frame", "paper_times", "seconds_per_evaluation",
-           "heldout_tables", "band_table", "variant_tables"]  # fmt: skip
+           "heldout_tables", "band_table", "variant_tables", "run_heldout",
+           "run_scores"]  # fmt: skip
+
+log = logging.getLogger(__name__)
 
 
 def paper_targets(poses) -> dict[tuple[str, str], dict[str, float]]:
@@ -124,3 +130,48 @@ def variant_tables(variants: Mapping[str, pd.DataFrame], spec: Mapping
     checks = [rank_checks(variants[v][variants[v]["run"] < n], alpha, spec["zero_method"])
               for v in rows["variant"]]  # fmt: skip
     return pd.concat([rows, pd.DataFrame.from_records(checks)], axis=1), cells
+
+
+def run_heldout(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """Rule discrepancy_heldout: the budget families fitted on the paper study's curves (means
+    only) and judged held out, their per-cell table, the power check, and the bootstrap bands
+    of the figure. spec: ikbench.discrepancy.hypotheses.heldout_spec; inputs: curves, runs (the
+    paper study's); outputs: heldout, cells, power, bands (CSV)."""
+    curves = read_parquet(inputs["curves"], columns=["solver", "pose", "run", "best_f_pose",
+                                                        "evaluations"])  # fmt: skip
+    runs = read_parquet(inputs["runs"], columns=["solver", "pose", "run", "time_s",
+                                                    "evaluations"])  # fmt: skip
+    summary, cells, power, prepared = heldout_tables(curves, runs, spec)
+    write_csv(summary, outputs["heldout"])
+    write_csv(cells, outputs["cells"])
+    write_csv(power, outputs["power"])
+    write_csv(band_table(prepared, float(spec["alpha"])), outputs["bands"])
+    log.info("held-out table:\n%s", summary[["family", "k", "in_sample", "heldout_std",
+                                             "explained", "kept"]])  # fmt: skip
+    log.info("power check:\n%s", power_rates(power))
+
+
+def run_scores(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """Rule discrepancy_score: the run variants of config key discrepancy.hypotheses scored
+    beside the protocol on the same run indices, paired, with their per-cell table. spec:
+    ikbench.discrepancy.hypotheses.stage_spec (``hypotheses``: their names in the order of
+    inputs["hypotheses"], plus titles, where, sweeps, parts and combines keyed by name);
+    inputs: runs (the paper study's), hypotheses (their run tables); outputs: scores, cells."""
+    hypotheses = dict(zip(spec["hypotheses"], inputs["hypotheses"] or [], strict=True))
+    paper_runs = read_parquet(inputs["runs"])
+    by_variant = {"protocol": variants.baseline_runs(paper_runs)}
+    for name, path in hypotheses.items():
+        by_variant[name] = variants.hypothesis_runs(read_parquet(path), paper_runs, name)
+    rows, cells = variant_tables(by_variant, spec)
+    titles = {"protocol": "The protocol as printed", **spec.get("titles", {})}
+    rows.insert(1, "title", rows["variant"].map(titles).fillna(rows["variant"]))
+    for column, key in (("where", "where"), ("sweep", "sweeps")):
+        rows[column] = rows["variant"].map(lambda v, key=key: spec.get(key, {}).get(v, ""))
+    rows["parts"] = rows["variant"].map(lambda v: "; ".join(spec.get("parts", {}).get(v, [])))
+    rows["combines"] = rows["variant"].map(
+        lambda v: " + ".join(spec.get("combines", {}).get(v, []))
+    )
+    write_csv(rows, outputs["scores"])
+    write_csv(cells, outputs["cells"])
+    log.info("paired table:\n%s", rows[["variant", "n", "score", "delta", "delta_low",
+                                        "delta_high", "explained", "supported"]])  # fmt: skip

@@ -264,8 +264,8 @@ class Chain:
 def dh_chain(a, alpha, d, lower, upper, home, name: str = "robot", urdf_text=None) -> Chain:
     """The chain of a standard DH table (a, alpha, d (n,) in m, rad): O_1 = I, O_{k+1} =
     origin (a_k, 0, d_k), rpy (alpha_k, 0, 0) (= Tz(d_k) Tx(a_k) Rx(alpha_k)), E = that of the
-    last link, every axis z; the same (xyz, rpy) pairs :func:`ikbench.kinematics.urdf_write.robot_urdf`
-    writes."""
+    last link, every axis z; the same (xyz, rpy) pairs
+    :func:`ikbench.kinematics.urdf_write.robot_urdf` writes."""
     n = len(a)
     fixed = [origin_matrix((a[k], 0.0, d[k]), (alpha[k], 0.0, 0.0)) for k in range(n)]
     origins = [origin_matrix((0.0, 0.0, 0.0), (0.0, 0.0, 0.0)), *fixed[:-1]]

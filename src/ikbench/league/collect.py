@@ -7,9 +7,10 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import pandas as pd
 
+from ikbench.storage.atomic import write_frame
 from ikbench.storage.parquet_read import read_parquet
 
-__all__ = ["gather"]
+__all__ = ["gather", "run"]
 
 
 def gather(spec: Mapping, shards: Sequence[str]) -> pd.DataFrame:
@@ -35,3 +36,10 @@ def gather(spec: Mapping, shards: Sequence[str]) -> pd.DataFrame:
     runs = runs.assign(_order=runs["robot"].map(order))
     runs = runs.sort_values(["_order", "solver", "query"], kind="stable")
     return runs.drop(columns="_order").reset_index(drop=True)
+
+
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """Rule league_gather: every league shard, checked complete ->
+    results/league/runs.parquet. spec: ikbench.league.settings.gather_spec; inputs["shards"];
+    outputs["runs"]."""
+    write_frame(gather(spec, inputs["shards"]), outputs["runs"])

@@ -27,14 +27,14 @@ from ikbench.league import per_robot as by_robot
 from ikbench.league.throughput import BATCH
 from ikbench.rendering.formatting import format_value
 from ikbench.storage.atomic import atomic_output, write_csv, write_text_atomic
+from ikbench.storage.parquet_read import read_parquet
 
 # The template this module renders (its includes follow; ikbench.pipeline.code_inputs).
 TEMPLATES = ("league.html.j2",)
 
 __all__ = [
     "REFERENCE", "GOAL_RATE", "EXTERNAL", "contenders", "ecdf_figure", "league_ecdf",
-    "league_ecdf_grid", "write_league",
-]  # fmt: skip
+    "league_ecdf_grid", "write_league", "run"]  # fmt: skip
 
 REFERENCE = "TRAC-IK"
 FLOOR = "Analytic"  # the closed form: the floor, not a contender for the goal
@@ -396,3 +396,16 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str,
     env = jinja2.Environment(loader=jinja2.PackageLoader("ikbench.rendering", "templates"),
                              autoescape=jinja2.select_autoescape(["html"]))  # fmt: skip
     write_text_atomic(env.get_template("league.html.j2").render(**context), html)
+
+
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """Rule league_page: the league tables, goal check, paired tests, ECDF figure and
+    report/league.html. spec: ikbench.league.settings.summary_spec; inputs["runs"]:
+    results/league/runs.parquet, inputs["throughput"]: each robot's throughput.parquet (None:
+    not measured); outputs: html, table (its folder receives every table and the figure),
+    figure."""
+    out_dir = str(Path(outputs["table"]).parent)
+    paths = inputs.get("throughput") or []
+    paths = [paths] if isinstance(paths, str) else paths
+    throughput = pd.concat([read_parquet(p) for p in paths], ignore_index=True) if paths else None
+    write_league(spec, read_parquet(inputs["runs"]), out_dir, outputs["html"], throughput)

@@ -23,11 +23,11 @@ from ikbench.kinematics.pose import Pose, poses_from_config
 from ikbench.kinematics.robot import DHRobot
 from ikbench.kinematics.robots import load_robot
 from ikbench.solvers import seeding
+from ikbench.storage.atomic import write_frame
 
 __all__ = [
     "RANDOM", "PAPER_SET", "WORKSPACE_SET", "QUERY_COLUMNS", "random_key", "random_configuration",
-    "build_queries", "query_poses",
-]  # fmt: skip
+    "build_queries", "query_poses", "run"]  # fmt: skip
 
 RANDOM, PAPER_SET, WORKSPACE_SET = "random", "paper", "workspace"
 
@@ -82,3 +82,9 @@ def query_poses(queries: pd.DataFrame) -> list[Pose]:
         Pose.from_matrix(row.pose, np.asarray(row.position), np.asarray(row.rotation).reshape(3, 3))
         for row in queries.itertuples(index=False)
     ]
+
+
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """Rule league_queries: a robot's paired queries -> results/league/<robot>/queries.parquet.
+    spec: ikbench.league.settings.queries_spec; outputs["queries"]."""
+    write_frame(build_queries(spec), outputs["queries"])

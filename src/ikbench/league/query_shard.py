@@ -43,8 +43,10 @@ from ikbench.league.queries import RANDOM, query_poses
 from ikbench.paper.redundancy import solution_distances
 from ikbench.solvers import Budget, get_solver, seeding
 from ikbench.solvers.warmup import warm_up_solver
+from ikbench.storage.atomic import write_frame
+from ikbench.storage.parquet_read import read_parquet
 
-__all__ = ["RUN_COLUMNS", "solver_queries", "solve_queries"]
+__all__ = ["RUN_COLUMNS", "solver_queries", "solve_queries", "run"]
 
 log = logging.getLogger("ikbench.league")
 
@@ -142,3 +144,13 @@ def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0)
         "start_distance": [d[0] for d in distances], "centre_distance": [d[1] for d in distances],
     })  # fmt: skip
     return frame[RUN_COLUMNS]
+
+
+PROGRESS_EVERY = 1000  # queries between progress lines (a league shard is long and fast)
+
+
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """Rule league_shard: one solver on one range of a robot's queries. spec:
+    ikbench.league.settings.shard_spec; inputs["queries"]; outputs["shard"]."""
+    queries = read_parquet(inputs["queries"])
+    write_frame(solve_queries(spec, queries, PROGRESS_EVERY), outputs["shard"])

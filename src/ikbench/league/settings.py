@@ -174,7 +174,7 @@ def queries_spec(cfg: Mapping, robot: str) -> dict:
         "robot": robot_section(cfg, robot),
         "master_seed": _master_seed(cfg),
         "poses": {p: copy.deepcopy(cfg["poses"][p]) for p in poses},
-        "workspace": None if workspace is None else poses_spec(cfg, workspace),
+        "workspace": None if workspace is None else poses_spec(cfg, study(cfg, workspace)),
         "pose_runs": int(section["pose_runs"]),
         "random_queries": max(random_counts(cfg).values(), default=0),
     }

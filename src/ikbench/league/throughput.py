@@ -32,8 +32,10 @@ from ikbench.kinematics.robots import load_robot
 from ikbench.league.queries import RANDOM, query_poses
 from ikbench.solvers import Budget, get_solver, seeding
 from ikbench.solvers.warmup import warm_up_all
+from ikbench.storage.atomic import write_frame
+from ikbench.storage.parquet_read import read_parquet
 
-__all__ = ["THROUGHPUT_COLUMNS", "BATCH", "Queries", "measure"]
+__all__ = ["THROUGHPUT_COLUMNS", "BATCH", "Queries", "measure", "run"]
 
 THROUGHPUT_COLUMNS = ["robot", "method", "workers", "queries", "success_rate", "wall_s",
                       "queries_per_s"]  # fmt: skip
@@ -140,3 +142,10 @@ def measure(spec: Mapping, queries: pd.DataFrame) -> pd.DataFrame:
                          workers=workers)  # fmt: skip
     rows.append(_row(tracik, BATCH, result.workers, n, int(result.success.sum()), result.wall_s))
     return pd.DataFrame.from_records(rows, columns=THROUGHPUT_COLUMNS)
+
+
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """Rule league_throughput: TRAC-IK's and solve_batch's throughput on one robot ->
+    results/league/<robot>/throughput.parquet. spec: ikbench.league.settings.throughput_spec;
+    inputs["queries"]; outputs["throughput"]."""
+    write_frame(measure(spec, read_parquet(inputs["queries"])), outputs["throughput"])

@@ -17,7 +17,7 @@ from ikbench.storage import records
 from ikbench.storage.atomic import write_arrow
 from ikbench.storage.parquet_read import read_arrow
 
-__all__ = ["gather"]
+__all__ = ["gather", "run"]
 
 log = logging.getLogger("ikbench.paper.gather")
 
@@ -61,3 +61,10 @@ def gather(
         _check_complete(table, spec, f"{spec['study']} {what}")
         write_arrow(table.sort_by(order), out)
         log.info("%s: %d rows from %d shards -> %s", what, table.num_rows, len(tables), out)
+
+
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """Rule gather: all shards of a study -> {root}/runs.parquet and {root}/curves.parquet.
+    spec: ikbench.paper.specs.gather_spec; inputs: runs, curves (the shard files); outputs:
+    runs, curves."""
+    gather(spec, inputs["runs"], inputs["curves"], outputs["runs"], outputs["curves"])

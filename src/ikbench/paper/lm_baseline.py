@@ -12,10 +12,12 @@ from ikbench.kinematics import pose_error
 from ikbench.kinematics.analytic import branch_columns
 from ikbench.kinematics.pose import Pose
 from ikbench.kinematics.robots import load_robot
+from ikbench.paper.pose_sets import read_pose_set
 from ikbench.paper.redundancy import solution_distances
 from ikbench.solvers import levenberg_marquardt as lm
+from ikbench.storage.atomic import write_frame
 
-__all__ = ["LM_COLUMNS", "lm_baseline"]
+__all__ = ["LM_COLUMNS", "lm_baseline", "run"]
 
 log = logging.getLogger("ikbench.paper.lm_baseline")
 
@@ -71,3 +73,10 @@ def lm_baseline(spec: Mapping, poses: Mapping[str, Pose]) -> pd.DataFrame:
         log.info("LM %s: %s in %d iterations, residual %.3g", name, result.stop_reason,
                  result.iterations, result.residual)  # fmt: skip
     return pd.DataFrame(rows, columns=LM_COLUMNS)
+
+
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """Rule lm: the LM baseline (Table 7) on every pose of a study -> {root}/lm.parquet. spec:
+    ikbench.paper.specs.lm_spec; inputs["poses"]: the pose set; outputs["lm"]."""
+    poses = read_pose_set(inputs["poses"], spec["poses"])
+    write_frame(lm_baseline(spec, poses), outputs["lm"])

@@ -41,6 +41,7 @@ __all__ = [
     "result_columns",
     "run_shard",
     "montecarlo",
+    "run",
 ]
 
 log = logging.getLogger("ikbench.paper.montecarlo")
@@ -220,3 +221,20 @@ def montecarlo(
     records.write_table(curves, out_curves, records.CURVES_SCHEMA)
     records.write_table(runs, out_runs, records.RUNS_SCHEMA)
     log.info("wrote %d rows to %s", len(runs), out_runs)
+
+
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping, progress_every: int = 50) -> None:
+    """Rule montecarlo: one shard (:func:`run_shard`) -> its run and curve tables. spec:
+    ikbench.paper.specs.montecarlo_spec; inputs: poses (the study's pose set), tuned (the
+    tuning result, or None); outputs: runs, curves. A progress line every ``progress_every``
+    runs."""
+    poses = read_pose_set(inputs["poses"], spec["poses"])
+    hp = resolve_hyperparameters(spec, inputs.get("tuned"))
+    log.info("shard %s %s runs %s..%s poses %s", spec["study"], spec["solver"], spec["runs"][0],
+             spec["runs"][1] - 1, ", ".join(spec["poses"]))  # fmt: skip
+    log.info("hyperparameters %s", json.dumps(hp, sort_keys=True))
+    runs, curves = run_shard(spec, poses, hp, progress=log.info, every=progress_every)
+    # curves first: the run table is the shard's "done" marker for a reader
+    records.write_table(curves, outputs["curves"], records.CURVES_SCHEMA)
+    records.write_table(runs, outputs["runs"], records.RUNS_SCHEMA)
+    log.info("wrote %d rows to %s", len(runs), outputs["runs"])

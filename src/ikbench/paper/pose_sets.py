@@ -32,6 +32,7 @@ Pose-set files (``{root}/poses.yaml``) map each name to ``position``, ``rotation
 
 from __future__ import annotations
 
+import logging
 import math
 import os
 import zlib
@@ -59,7 +60,10 @@ __all__ = [
     "read_pose_records",
     "read_pose_set",
     "MAX_ATTEMPTS",
+    "run",
 ]
+
+log = logging.getLogger(__name__)
 
 CERTIFY_TOL = 1e-9
 ILL_Q3_SIGMA = 0.05
@@ -240,3 +244,12 @@ def read_pose_set(path: str | os.PathLike, names=None) -> dict[str, Pose]:
         entries = {n: entries[n] for n in names}
     plain = {n: {"position": e["position"], "rotation": e["rotation"]} for n, e in entries.items()}
     return poses_from_config(plain)
+
+
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """Rule poses: a study's pose set (configured poses with their analytic-IK certificate, or
+    a generated workspace set) -> {root}/poses.yaml. spec: ikbench.paper.specs.poses_spec."""
+    records = build_pose_set(spec)
+    write_pose_set(records, outputs["poses"], study=spec.get("study", ""))
+    ill = sum(r.ill_conditioned for r in records)
+    log.info("%d poses (%d ill-conditioned) -> %s", len(records), ill, outputs["poses"])

@@ -1,29 +1,23 @@
 """Job specs: the JSON-able description of each job, built from a validated config.
 
-The workflow passes a spec to each job (``ikbench.jobs.<rule>.run``) as the rule's
-``params.spec`` (:func:`to_json`; :func:`ikbench.pipeline.rules.job_spec` picks the builder
-of a rule), so that a changed setting reruns exactly the jobs that use it. A study name is
-``"paper"``, a key of ``studies`` (:mod:`ikbench.paper.studies`) or a hypothesis
-``discrepancy/<h>`` (:mod:`ikbench.discrepancy.hypotheses`).
+The workflow passes a spec to each job as the rule's ``params.spec``
+(:func:`ikbench.pipeline.rule_specs.job_spec` picks the builder of a rule), so that a changed
+setting reruns exactly the jobs that use it. A study is the paper, a key of ``studies``
+(:mod:`ikbench.paper.studies`) or a hypothesis of the discrepancy stage; the builders take the
+resolved :class:`~ikbench.paper.studies.Study`.
 """
 
 from __future__ import annotations
 
 import copy
-import json
-import re
 from collections.abc import Mapping
-from typing import Any
 
 from ikbench.config import ConfigError, schema_default
-from ikbench.discrepancy.hypotheses import hypothesis_study, is_hypothesis
-from ikbench.paper.studies import Study, config_hyperparameters, study, study_objective, tuning_box
+from ikbench.paper.studies import Study, config_hyperparameters, study_objective, tuning_box
 from ikbench.solvers.registry import LM
 
 __all__ = [
-    "to_json",
-    "name_regex",
-    "any_study",
+    "stats_spec",
     "block_poses",
     "poses_spec",
     "validation_spec",
@@ -36,23 +30,6 @@ __all__ = [
 ]
 
 BUDGET_KEYS = ("population", "max_iterations", "stagnation")
-
-
-def to_json(spec: Any) -> str:
-    """Canonical JSON of a spec (sorted keys): the form passed to and recorded by Snakemake."""
-    return json.dumps(spec, sort_keys=True, separators=(",", ":"))
-
-
-def name_regex(names) -> str:
-    """An alternation that matches exactly one of ``names`` (for wildcard_constraints)."""
-    names = sorted(set(names), key=lambda n: (-len(n), n))
-    return "|".join(re.escape(n) for n in names) if names else "(?!)"
-
-
-def any_study(cfg: Mapping, name: str) -> Study:
-    """The study ``name``: the paper, a configured study or a hypothesis of the discrepancy
-    stage (``discrepancy/<h>``)."""
-    return hypothesis_study(cfg, name) if is_hypothesis(name) else study(cfg, name)
 
 
 def _robot(cfg: Mapping) -> dict:
@@ -68,18 +45,17 @@ def _lm_settings(cfg: Mapping) -> dict:
     return {k: v for k, v in cfg["lm"].items() if k != "timing_repeats"}
 
 
-def poses_spec(cfg: Mapping, name: str) -> dict:
+def poses_spec(cfg: Mapping, s: Study) -> dict:
     """What builds the pose set of a study: configured entries (their ill-conditioning
     threshold: the schema's generator default), or the generator settings."""
-    s = any_study(cfg, name)
-    spec = {"study": name, "robot": _robot(cfg)}
+    spec = {"study": s.name, "robot": _robot(cfg)}
     if s.generate is None:
         spec["configured"] = {p: copy.deepcopy(cfg["poses"][p]) for p in s.poses}
         spec["sigma_threshold"] = schema_default("$defs", "generated_poses", "sigma_threshold")
     else:
         spec["generate"] = dict(s.generate)
         spec["master_seed"] = _master_seed(cfg)
-        spec["key"] = name
+        spec["key"] = s.name
     return spec
 
 
@@ -94,20 +70,19 @@ def validation_spec(cfg: Mapping) -> dict:
     }
 
 
-def block_poses(cfg: Mapping, name: str, block: str) -> tuple[str, ...]:
-    blocks = any_study(cfg, name).blocks()
+def block_poses(s: Study, block: str) -> tuple[str, ...]:
+    blocks = s.blocks()
     if block not in blocks:
-        raise ConfigError(f"study {name!r} has no pose block {block!r}")
+        raise ConfigError(f"study {s.name!r} has no pose block {block!r}")
     return blocks[block]
 
 
-def montecarlo_spec(cfg: Mapping, name: str, solver: str, block: str, shard: str) -> dict:
-    s = any_study(cfg, name)
+def montecarlo_spec(cfg: Mapping, s: Study, solver: str, block: str, shard: str) -> dict:
     start, stop = s.shard_runs(shard)
     return {
-        "study": name,
+        "study": s.name,
         "solver": solver,
-        "poses": list(block_poses(cfg, name, block)),
+        "poses": list(block_poses(s, block)),
         "runs": [start, stop],
         "master_seed": _master_seed(cfg),
         "robot": _robot(cfg),
@@ -121,23 +96,21 @@ def montecarlo_spec(cfg: Mapping, name: str, solver: str, block: str, shard: str
     }
 
 
-def gather_spec(cfg: Mapping, name: str) -> dict:
-    s = any_study(cfg, name)
-    return {"study": name, "solvers": list(s.solvers), "poses": list(s.poses), "runs": s.runs}
+def gather_spec(s: Study) -> dict:
+    return {"study": s.name, "solvers": list(s.solvers), "poses": list(s.poses), "runs": s.runs}
 
 
-def lm_spec(cfg: Mapping, name: str) -> dict:
-    return {"study": name, "robot": _robot(cfg), "lm": _lm_settings(cfg),
+def lm_spec(cfg: Mapping, s: Study) -> dict:
+    return {"study": s.name, "robot": _robot(cfg), "lm": _lm_settings(cfg),
             "timing_repeats": int(cfg["lm"]["timing_repeats"]),
-            "poses": list(any_study(cfg, name).poses)}  # fmt: skip
+            "poses": list(s.poses)}  # fmt: skip
 
 
-def batch_ik_spec(cfg: Mapping, name: str) -> dict:
+def batch_ik_spec(cfg: Mapping, s: Study) -> dict:
     """What the batch IK of a study depends on: robot, poses, its settings, the master seed."""
-    s = any_study(cfg, name)
     if s.batch_ik is None:
-        raise ConfigError(f"study {name!r} has no batch_ik section")
-    return {"study": name, "robot": _robot(cfg), "poses": list(s.poses),
+        raise ConfigError(f"study {s.name!r} has no batch_ik section")
+    return {"study": s.name, "robot": _robot(cfg), "poses": list(s.poses),
             "batch_ik": dict(s.batch_ik), "master_seed": _master_seed(cfg)}  # fmt: skip
 
 
@@ -172,4 +145,15 @@ def trajectory_spec(cfg: Mapping, solver: str) -> dict:
         "hyperparameter_source": protocol["hyperparameters"],
         "hyperparameters": config_hyperparameters(cfg, solver) if solver != LM else {},
         "lm": _lm_settings(cfg),
+    }
+
+
+def stats_spec(cfg: Mapping) -> dict:
+    """What the stats job reads: the tests' alpha and zero_method, the success limits."""
+    statistics = cfg["statistics"]
+    return {
+        "alpha": float(statistics["alpha"]),
+        "zero_method": str(statistics["zero_method"]),
+        "success_mm": float(statistics["success_position_mm"]),
+        "success_deg": float(statistics["success_rotation_deg"]),
     }

@@ -14,7 +14,8 @@ previous configuration (``joint_step_rad``: Euclidean norm of the wrapped per-jo
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+import logging
+from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 import pandas as pd
@@ -26,8 +27,12 @@ from ikbench.kinematics.robots import load_robot
 from ikbench.paper.montecarlo import budget_of, resolve_hyperparameters, result_columns
 from ikbench.solvers import get_solver, seeding
 from ikbench.solvers.warmup import warm_up_solver
+from ikbench.storage.atomic import write_frame
+from ikbench.storage.parquet_read import read_parquet
 
-__all__ = ["run_trajectory", "TRAJECTORY_COLUMNS"]
+__all__ = ["run_trajectory", "TRAJECTORY_COLUMNS", "gather_trajectories", "run", "run_gather"]
+
+log = logging.getLogger(__name__)
 
 TRAJECTORY_COLUMNS = [
     "study", "solver", "run", "waypoint_index", "waypoint", "seed", "q_start", "q", "f_pose",
@@ -83,3 +88,27 @@ def run_trajectory(
     frame = pd.DataFrame(rows, columns=TRAJECTORY_COLUMNS)
     frame["seed"] = frame["seed"].astype(np.uint64)
     return frame
+
+
+def gather_trajectories(parts: Sequence[str]) -> pd.DataFrame:
+    """The per-solver trajectory tables in one, sorted by (solver, run, waypoint_index)."""
+    frame = pd.concat([read_parquet(p) for p in parts], ignore_index=True)
+    frame = frame.sort_values(["solver", "run", "waypoint_index"], kind="stable")
+    return frame.reset_index(drop=True)
+
+
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """Rule trajectory: every run of the trajectory task (Table 18) for one solver. spec:
+    ikbench.paper.specs.trajectory_spec; inputs["tuned"]: the tuning result or None;
+    outputs["trajectory"]."""
+    frame = run_trajectory(spec, inputs.get("tuned"), progress=log.info)
+    write_frame(frame.reset_index(drop=True), outputs["trajectory"])
+    log.info("%d rows -> %s", len(frame), outputs["trajectory"])
+
+
+def run_gather(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """Rule trajectory_gather: the per-solver trajectory tables (inputs["parts"]) ->
+    results/trajectory.parquet (outputs["trajectory"])."""
+    frame = gather_trajectories(inputs["parts"])
+    write_frame(frame, outputs["trajectory"])
+    log.info("%d rows -> %s", len(frame), outputs["trajectory"])

@@ -7,8 +7,8 @@ registered PSO (with its built-in defaults, the paper's Table 3 values) minimise
 
 over the box, where the other hyperparameters of S keep their configured values. Integer
 hyperparameters are rounded. The validation poses are a generated pose set (names val000,
-val001, ...; :mod:`ikbench.paper.pose_sets`, drawn from the master seed with the key "tuning"), never
-the test poses. Inner run j on pose v uses ``seeding.run_generator(master_seed, v, j)`` for every
+val001, ...; :mod:`ikbench.paper.pose_sets`, drawn from the master seed with the key
+"tuning"), never the test poses. Inner run j on pose v uses ``seeding.run_generator(master_seed, v, j)`` for every
 candidate: common random numbers, so candidates differ by their hyperparameters only and J is a
 deterministic function of h. The wrapper's own generator derives from (master seed, "tuning",
 S). The wrapper runs ``particles`` x ``iterations`` (no early stop); every candidate it evaluates
@@ -19,6 +19,7 @@ comparison (``objective_paper``); the result is the wrapper's best candidate.
 from __future__ import annotations
 
 import json
+import logging
 import math
 import time
 import zlib
@@ -36,7 +37,9 @@ from ikbench.solvers.pso import PSO
 from ikbench.solvers.warmup import warm_up_solver
 from ikbench.storage.atomic import write_text_atomic
 
-__all__ = ["tune", "write_tuning", "candidate_hyperparameters", "wrapper_generator"]
+__all__ = ["tune", "write_tuning", "candidate_hyperparameters", "wrapper_generator", "run"]
+
+log = logging.getLogger(__name__)
 
 
 def wrapper_generator(master_seed: int, solver: str) -> np.random.Generator:
@@ -184,3 +187,14 @@ def write_tuning(document: dict, trace: pd.DataFrame, out_yaml, out_trace) -> No
     """Write the tuning result (YAML) and trace (CSV) atomically."""
     write_text_atomic(trace.to_csv(index=False), out_trace)
     write_text_atomic(yaml.safe_dump(document, sort_keys=False), out_yaml)
+
+
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """Rule tune: the wrapper PSO (Table 3) of one solver -> tuned hyperparameters and the
+    trace. spec: ikbench.paper.specs.tune_spec; outputs: yaml (tuned hyperparameters), trace
+    (every candidate evaluated, CSV)."""
+    document, trace = tune(spec, progress=log.info)
+    write_tuning(document, trace, outputs["yaml"], outputs["trace"])
+    log.info("tuned %s: %s (mean f_pose %.6g, paper values %.6g)", document["solver"],
+             document["tuned"], document["objective_tuned"],
+             document["objective_paper"])  # fmt: skip

@@ -35,6 +35,7 @@ import re
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 
+from ikbench.pipeline.rules import RULES
 from ikbench.solvers.registry import solver_modules
 
 __all__ = [
@@ -175,18 +176,21 @@ def _named(python_files: tuple[Path, ...], root: Path) -> tuple[Path, ...]:
 
 @functools.cache
 def _job_files(job: str, solvers: tuple[str, ...], root: Path) -> tuple[Path, ...]:
-    roots = [f"{JOBS}.{job}", ENTRY, *(m for s in solvers for m in solver_modules(s))]
-    if _module_file(roots[0], root) is None:
-        raise ValueError(f"no entry module {roots[0]} for job {job!r}")
+    if job not in RULES:
+        raise ValueError(f"rule {job!r} is not in the rule table ikbench.pipeline.rules.RULES")
+    module = RULES[job].job.partition(":")[0]
+    roots = [module, ENTRY, *(m for s in solvers for m in solver_modules(s))]
+    if _module_file(module, root) is None:
+        raise ValueError(f"no module {module} for rule {job!r}")
     python = _closure(tuple(sorted(set(roots))), root)
     return python + _named(python, root)
 
 
 def job_sources(job: str, solvers: Iterable[str] = (), root: Path | None = None) -> list[str]:
-    """Code inputs of one job: the files of ``ikbench.jobs.<job>`` (and jobs.entry) and all
-    they import, of the modules of each solver in ``solvers`` (the solvers the job looks up by
-    name), and the templates and data files those name. ValueError for an unknown job or
-    solver."""
+    """Code inputs of one job of rule ``job``: the files of the module of its job (the rule
+    table) and of ikbench.pipeline.entry and all they import, of the modules of each solver in
+    ``solvers`` (the solvers the job looks up by name), and the templates and data files those
+    name. ValueError for an unknown rule or solver."""
     names = tuple(sorted(set(solvers)))
     files = _job_files(job, names, (root or package_dir()).resolve())
     return [workdir_path(p) for p in files]

@@ -1,15 +1,17 @@
 """The one way a rule reaches its code: :func:`run_rule`, called by the workflow's single
-script (workflow/scripts/job.py), runs ``ikbench.jobs.<rule>.run(spec, inputs, outputs)``.
+script (workflow/scripts/job.py), looks the rule up in the rule table
+(:data:`ikbench.pipeline.rules.RULES`) and calls its job ``function(spec, inputs, outputs)``.
 
 * ``spec``: the rule's ``params.spec``, the job's canonical JSON spec
-  (:func:`ikbench.paper.specs.job_spec`), decoded; ``{}`` for a rule without one.
+  (:func:`ikbench.pipeline.rule_specs.job_spec`), decoded; ``{}`` for a rule without one.
 * ``inputs`` / ``outputs``: the rule's *named* input and output files as a plain dict, a name
-  -> a path (str) or a list of paths; the code inputs (``src``) are left out.
+  -> a path (str), a list of paths, or None where an input function gave no file; the code
+  inputs (``src``) are left out.
 * the job's log file is the rule's first ``log:`` file (stdout, stderr, log lines and the
   traceback of an error go there), ended by the job's wall time.
 
-Settings that only shape a log (``protocol.progress_every``) reach a job whose ``run`` takes a
-``progress_every`` keyword from the workflow config, not from its spec: changing them reruns
+Settings that only shape a log (``protocol.progress_every``) reach a job whose function takes
+a ``progress_every`` keyword from the workflow config, not from its spec: changing them reruns
 nothing.
 """
 
@@ -23,28 +25,47 @@ import logging
 import sys
 import time
 import traceback
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 
-from ikbench.pipeline.joblog import setup_logging
+from ikbench.pipeline.rules import RULES
 
-__all__ = ["run_rule", "named_files", "logged_to", "optional_file"]
+__all__ = ["run_rule", "run_job", "job_function", "named_files", "logged_to", "setup_logging"]
 
 CODE_INPUT = "src"  # the name of every rule's code inputs (ikbench.pipeline.code_inputs)
+LOG_FORMAT = "%(asctime)s %(name)s %(levelname)s %(message)s"
 
 
-def named_files(files, drop: tuple[str, ...] = ()) -> dict[str, str | list[str]]:
-    """The named entries of a Snakemake input/output list as a dict: a name -> its path, or
-    its list of paths where the entry holds a list (an input function, a list of outputs)."""
-    named: dict[str, str | list[str]] = {}
+def setup_logging() -> None:
+    """Log INFO lines with a timestamp and the logger's name to stdout (the rules redirect it
+    into the job's log file); replaces any handler set up before."""
+    logging.basicConfig(level=logging.INFO, format=LOG_FORMAT, stream=sys.stdout, force=True)
+
+
+def job_function(rule: str) -> Callable:
+    """The job function the rule table names for ``rule`` (``"module:function"``)."""
+    if rule not in RULES:
+        raise ValueError(f"rule {rule!r} is not in the rule table ikbench.pipeline.rules.RULES")
+    module, _, function = RULES[rule].job.partition(":")
+    return getattr(importlib.import_module(module), function)
+
+
+def named_files(files, drop: tuple[str, ...] = ()) -> dict[str, str | list[str] | None]:
+    """The named entries of a Snakemake input/output list as a dict: a name -> its path, its
+    list of paths where the entry holds a list (an input function, a list of outputs), or None
+    where an input function returned no file (an empty list)."""
+    named: dict[str, str | list[str] | None] = {}
     for name, value in files.items():
         if name in drop:
             continue
-        named[name] = str(value) if isinstance(value, str) else [str(v) for v in value]
+        if isinstance(value, str):
+            named[name] = str(value)
+        else:
+            named[name] = [str(v) for v in value] or None
     return named
 
 
 @contextlib.contextmanager
-def logged_to(path: str, job: str) -> Iterator[None]:
+def logged_to(path: str, rule: str) -> Iterator[None]:
     """Send stdout, stderr and the log lines of a job to its log file ``path`` (truncated),
     with the traceback of an error, and log the job's wall time at its end."""
     with open(path, "w", encoding="utf-8") as fh:
@@ -55,7 +76,7 @@ def logged_to(path: str, job: str) -> Iterator[None]:
             started = time.perf_counter()
             yield
             elapsed = time.perf_counter() - started
-            logging.getLogger(f"ikbench.jobs.{job}").info("done in %.1f s", elapsed)
+            logging.getLogger(f"ikbench.pipeline.{rule}").info("done in %.1f s", elapsed)
         except BaseException:
             traceback.print_exc(file=fh)
             raise
@@ -65,36 +86,28 @@ def logged_to(path: str, job: str) -> Iterator[None]:
             setup_logging()
 
 
-def run_job(job: str, spec: Mapping, inputs: Mapping, outputs: Mapping, log: str,
+def run_job(rule: str, spec: Mapping, inputs: Mapping, outputs: Mapping, log: str,
             progress_every: int = 0) -> None:  # fmt: skip
-    """``ikbench.jobs.<job>.run(spec, inputs, outputs)`` inside :func:`logged_to` ``log`` (an
-    error importing the job's module is in the log too)."""
-    with logged_to(log, job):
-        module = importlib.import_module(f"ikbench.jobs.{job}")
+    """The job of ``rule`` (:func:`job_function`) on ``spec``, ``inputs`` and ``outputs``
+    inside :func:`logged_to` ``log`` (an error importing the job's module is in the log too)."""
+    with logged_to(log, rule):
+        function = job_function(rule)
         options = {}
-        if "progress_every" in inspect.signature(module.run).parameters:
+        if "progress_every" in inspect.signature(function).parameters:
             options["progress_every"] = int(progress_every)
-        module.run(dict(spec), dict(inputs), dict(outputs), **options)
+        function(dict(spec), dict(inputs), dict(outputs), **options)
 
 
 def run_rule(smk) -> None:
-    """Run the job of the Snakemake ``script:`` object ``smk``: the job module is named after
-    ``params.job`` where a rule sets it (two rules sharing one job), else after the rule."""
+    """Run the job of the Snakemake ``script:`` object ``smk`` (its rule, params.spec, named
+    files and first log file)."""
     params = dict(smk.params.items())
     spec = json.loads(params["spec"]) if "spec" in params else {}
     run_job(
-        str(params.get("job", smk.rule)),
+        str(smk.rule),
         spec,
         named_files(smk.input, drop=(CODE_INPUT,)),
         named_files(smk.output),
         smk.log[0],
         progress_every=smk.config.get("protocol", {}).get("progress_every", 0),
     )
-
-
-def optional_file(files) -> str | None:
-    """The one path of an input that is a file or nothing (an empty list): the path or None."""
-    files = [files] if isinstance(files, str) else list(files)
-    if len(files) > 1:
-        raise ValueError(f"expected at most one file, got {files}")
-    return str(files[0]) if files else None

@@ -1,84 +1,57 @@
-"""Every rule's job spec from one function, :func:`job_spec` (config, rule, wildcards) -> spec.
+"""The rule table: every workflow rule's job, as ``"module:function"``, and its spec builder.
 
-The spec is the JSON-able description of one job (its ``params.spec``, canonical JSON: a
-changed value reruns exactly the jobs whose spec changed). Study jobs name their study by the
-``root`` wildcard (:func:`ikbench.paper.studies.study_of_root`). The report-side jobs get the
-config sections they read (:data:`REPORT_SECTIONS`); the studies section is left out of the
-paper's jobs, so adding a study does not rerun the paper's tables, figures or report.
+A rule of ``workflow/rules/*.smk`` runs ``workflow/scripts/job.py``, which calls
+:func:`ikbench.pipeline.entry.run_rule`: it looks the rule up here and calls
+``function(spec, inputs, outputs)`` of the module named. ``spec`` is the rule's
+``params.spec``, built by the rule's builder in :mod:`ikbench.pipeline.rule_specs` (named here
+too; a rule without one reads only its files). This module is data only, with no imports of the
+package, so a job process reads it without loading another job's code, and a job's code inputs
+(:mod:`ikbench.pipeline.code_inputs`) are the import closure of its own module.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from typing import NamedTuple
 
-from ikbench.config import config_view
-from ikbench.discrepancy.hypotheses import heldout_spec, stage_spec
-from ikbench.league import settings as league_spec
-from ikbench.paper import specs as jobspecs
-from ikbench.paper.studies import study_names, study_of_root, study_root
-
-__all__ = ["job_spec", "rules_with_spec", "REPORT_SECTIONS"]
-
-TABLES_SECTIONS = ("robot", "poses", "trajectory", "statistics")
-FIGURES_SECTIONS = ("robot", "poses", "trajectory")
-REPORT_SECTIONS = ("robot", "poses", "trajectory", "objective", "lm", "solvers", "protocol",
-                   "tuning", "statistics", "report")  # fmt: skip
+__all__ = ["Rule", "RULES"]
 
 
-def stats_spec(cfg: Mapping) -> dict:
-    """What the stats job reads: the tests' alpha and zero_method, the success limits."""
-    statistics = cfg["statistics"]
-    return {
-        "alpha": float(statistics["alpha"]),
-        "zero_method": str(statistics["zero_method"]),
-        "success_mm": float(statistics["success_position_mm"]),
-        "success_deg": float(statistics["success_rotation_deg"]),
-    }
+class Rule(NamedTuple):
+    """job: ``"module:function"`` called as ``function(spec, inputs, outputs)``; spec: the name
+    of the builder ``(config, wildcards) -> spec`` in ikbench.pipeline.rule_specs, or None."""
+
+    job: str
+    spec: str | None = None
 
 
-def _study(w: Mapping) -> str:
-    return study_of_root(w["root"])
-
-
-def _studies_report(cfg: Mapping) -> dict:
-    roots = {name: study_root(name) for name in study_names(cfg, include_paper=False)}
-    return {**config_view(cfg, REPORT_SECTIONS + ("studies",)), "roots": roots}
-
-
-_SPECS: dict[str, Callable[[Mapping, Mapping], dict]] = {
-    "poses": lambda cfg, w: jobspecs.poses_spec(cfg, _study(w)),
-    "montecarlo": lambda cfg, w: jobspecs.montecarlo_spec(cfg, _study(w), w["solver"],
-                                                          w["block"], w["shard"]),
-    "gather": lambda cfg, w: jobspecs.gather_spec(cfg, _study(w)),
-    "batch_ik": lambda cfg, w: jobspecs.batch_ik_spec(cfg, _study(w)),
-    "lm": lambda cfg, w: jobspecs.lm_spec(cfg, _study(w)),
-    "tune": lambda cfg, w: jobspecs.tune_spec(cfg, w["solver"]),
-    "trajectory": lambda cfg, w: jobspecs.trajectory_spec(cfg, w["solver"]),
-    "stats": lambda cfg, w: stats_spec(cfg),
-    "tables": lambda cfg, w: config_view(cfg, TABLES_SECTIONS),
-    "figures": lambda cfg, w: {**config_view(cfg, FIGURES_SECTIONS),
-                               "ecdf_targets": list(cfg["report"]["ecdf_targets"])},
-    "report": lambda cfg, w: config_view(cfg, REPORT_SECTIONS),
-    "studies_report": lambda cfg, w: _studies_report(cfg),
-    "discrepancy_heldout": lambda cfg, w: heldout_spec(cfg),
-    "discrepancy_score": lambda cfg, w: stage_spec(cfg),
-    "league_queries": lambda cfg, w: league_spec.queries_spec(cfg, w["robot"]),
-    "league_shard": lambda cfg, w: league_spec.shard_spec(cfg, w["robot"], w["league_solver"],
-                                                          w["shard"]),
-    "league_gather": lambda cfg, w: league_spec.gather_spec(cfg),
-    "league_throughput": lambda cfg, w: league_spec.throughput_spec(cfg, w["robot"]),
-    "league_page": lambda cfg, w: league_spec.summary_spec(cfg),
-}  # fmt: skip
-
-
-def rules_with_spec() -> list[str]:
-    """The rules whose job reads a spec (the others: compile, trajectory_gather, the figure of
-    the discrepancy stage and the PDF rules, read only their files)."""
-    return sorted(_SPECS)
-
-
-def job_spec(cfg: Mapping, rule: str, wildcards: Mapping[str, str] | None = None) -> dict:
-    """The spec of the job of ``rule`` with ``wildcards`` (a validated config)."""
-    if rule not in _SPECS:
-        raise ValueError(f"rule {rule!r} has no job spec (rules with one: {rules_with_spec()})")
-    return _SPECS[rule](cfg, dict(wildcards or {}))
+RULES: dict[str, Rule] = {
+    # the paper study, and every study built like it (results/<study>/)
+    "compile": Rule("ikbench.solvers.warmup:run"),
+    "poses": Rule("ikbench.paper.pose_sets:run", "poses"),
+    "tune": Rule("ikbench.paper.tuning:run", "tune"),
+    "montecarlo": Rule("ikbench.paper.montecarlo:run", "montecarlo"),
+    "gather": Rule("ikbench.paper.gather:run", "gather"),
+    "lm": Rule("ikbench.paper.lm_baseline:run", "lm"),
+    "trajectory": Rule("ikbench.paper.trajectory:run", "trajectory"),
+    "trajectory_gather": Rule("ikbench.paper.trajectory:run_gather"),
+    "stats": Rule("ikbench.statistics.study_tables:run", "stats"),
+    # the paper report
+    "tables": Rule("ikbench.report.tables.build_tables:run", "tables"),
+    "figures": Rule("ikbench.report.figures.build_figures:run", "figures"),
+    "report": Rule("ikbench.report.paper_report:run", "report"),
+    "report_pdf": Rule("ikbench.rendering.latex:run"),
+    # the studies beyond the paper
+    "batch_ik": Rule("ikbench.studies.batch_ik:run", "batch_ik"),
+    "studies_report": Rule("ikbench.studies.studies_report:run", "studies_report"),
+    "studies_pdf": Rule("ikbench.rendering.latex:run"),
+    # the discrepancy stage
+    "discrepancy_heldout": Rule("ikbench.discrepancy.verdict_tables:run_heldout", "heldout"),
+    "discrepancy_score": Rule("ikbench.discrepancy.verdict_tables:run_scores", "scores"),
+    "discrepancy_figure": Rule("ikbench.discrepancy.budget_figure:run"),
+    # the league
+    "league_queries": Rule("ikbench.league.queries:run", "league_queries"),
+    "league_shard": Rule("ikbench.league.query_shard:run", "league_shard"),
+    "league_throughput": Rule("ikbench.league.throughput:run", "league_throughput"),
+    "league_gather": Rule("ikbench.league.collect:run", "league_gather"),
+    "league_page": Rule("ikbench.league.page:run", "league_page"),
+}

@@ -8,9 +8,10 @@ import os
 import re
 import shutil
 import subprocess
+from collections.abc import Mapping
 from pathlib import Path
 
-__all__ = ["compile_pdf", "needs_rerun", "AUXILIARY", "MAX_RUNS"]
+__all__ = ["compile_pdf", "needs_rerun", "AUXILIARY", "MAX_RUNS", "run"]
 
 log = logging.getLogger("ikbench.report")
 
@@ -53,3 +54,11 @@ def compile_pdf(tex_path: str | os.PathLike, max_runs: int = MAX_RUNS) -> Path |
     for suffix in AUXILIARY:  # kept only when pdflatex fails (for the error)
         tex_path.with_suffix(suffix).unlink(missing_ok=True)
     return tex_path.with_suffix(".pdf")
+
+
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """Rules report_pdf and studies_pdf: pdflatex on a report's .tex (inputs["tex"], its
+    figures beside it) -> its .pdf (outputs["pdf"])."""
+    if compile_pdf(inputs["tex"]) is None:
+        raise SystemExit(f"pdflatex not found: {inputs['tex']} not compiled")
+    log.info("wrote %s", outputs["pdf"])

@@ -9,6 +9,8 @@ comparison from the statistics and the paper's values).
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import base64
 import logging
 import os
@@ -45,6 +47,7 @@ __all__ = [
     "write_report",
     "text_env",
     "latex_env",
+    "run",
 ]
 
 log = logging.getLogger("ikbench.report")
@@ -329,3 +332,26 @@ def write_report(
         if compiled is not None:
             written.append(compiled)
     return written
+
+
+def _folder(files) -> str:
+    return str(Path(files if isinstance(files, str) else files[0]).parent)
+
+
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """Rule report: report/report.html and report/report.tex of the paper study (rule
+    report_pdf compiles the PDF). spec: the config sections the report reads; inputs: tables,
+    figures (their files, read from their folders), runs, lm, trajectory (or None), stats,
+    discrepancy (None for a robot other than the paper's UR3: no such section), benchmarks
+    (the paper study's benchmark files, under <runs folder>/benchmarks); outputs: html, tex.
+    The report documents every solver the study runs (its defaults and choices), so its code
+    inputs hold those solvers' modules too."""
+    benchmark_root = str(Path(inputs["runs"]).parent / "benchmarks")
+    paths = write_report(dict(spec), outputs["html"], outputs["tex"], _folder(inputs["tables"]),
+                         _folder(inputs["figures"]), inputs["runs"], inputs["lm"],
+                         inputs["trajectory"], list(inputs["stats"]),
+                         list(inputs["benchmarks"]), benchmark_root, pdf=False,
+                         discrepancy_dir=_folder(inputs["discrepancy"]) if inputs["discrepancy"]
+                         else None)  # fmt: skip
+    for path in paths:
+        log.info("wrote %s", path)

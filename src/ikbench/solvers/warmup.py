@@ -10,15 +10,22 @@ from __future__ import annotations
 
 import contextlib
 import hashlib
+import logging
 import os
 import tempfile
+import time
+from collections.abc import Mapping
 from pathlib import Path
 
+import numba
 import numpy as np
 
 from ikbench.kinematics import chain_kernels, measure_kernels
+from ikbench.storage.atomic import write_text_atomic
 
-__all__ = ["warm_up_lock", "warm_up_solver", "warm_up_all", "evaluate_once"]
+__all__ = ["warm_up_lock", "warm_up_solver", "warm_up_all", "evaluate_once", "run"]
+
+log = logging.getLogger(__name__)
 
 _LOCK_DEPTH = [0]
 
@@ -104,3 +111,15 @@ def warm_up_all(problem=None) -> None:
                 solver.warm_up()
         if problem is not None:
             evaluate_once(problem)
+
+
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """Rule compile: compile (or load from numba's on-disk cache) every kernel of the
+    objective, LM and the solvers in this one process, so that jobs started in parallel
+    afterwards only read the cache; outputs["flag"]: a small text file with the numba version,
+    written when done."""
+    started = time.perf_counter()
+    warm_up_all()
+    text = f"numba {numba.__version__}; warm-up {time.perf_counter() - started:.2f} s\n"
+    log.info(text.strip())
+    write_text_atomic(text, outputs["flag"])

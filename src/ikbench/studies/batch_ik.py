@@ -9,6 +9,7 @@ the number of cores (solve_batch's guarantee). Rows: :data:`COLUMNS`, in pose-se
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Mapping
 
 import numpy as np
@@ -16,10 +17,14 @@ import pandas as pd
 
 from ikbench.kinematics.pose import Pose
 from ikbench.kinematics.robots import load_robot
+from ikbench.paper.pose_sets import read_pose_set
 from ikbench.solvers import seeding
 from ikbench.solvers.batch import solve_batch, warm_up
+from ikbench.storage.atomic import write_frame
 
-__all__ = ["COLUMNS", "batch_seed", "batch_ik_runs"]
+__all__ = ["COLUMNS", "batch_seed", "batch_ik_runs", "run"]
+
+log = logging.getLogger(__name__)
 
 COLUMNS = ("study", "pose", "index", "success", "status", "position_mm", "rotation_deg", "q",
            "attempts", "evaluations", "time_s", "wall_s", "workers", "message")  # fmt: skip
@@ -65,3 +70,13 @@ def batch_ik_runs(spec: Mapping, poses: Mapping[str, Pose], workers: int | None 
         },
         columns=list(COLUMNS),
     )
+
+
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """Rule batch_ik: a study's poses solved by batch IK -> {root}/batch_ik.parquet. spec:
+    ikbench.paper.specs.batch_ik_spec; inputs["poses"]: the pose set; outputs["batch"]."""
+    frame = batch_ik_runs(spec, read_pose_set(inputs["poses"], spec["poses"]))
+    write_frame(frame, outputs["batch"])
+    first = frame.iloc[0]
+    log.info("%d of %d poses solved in %.4f s on %d cores -> %s", int(frame["success"].sum()),
+             len(frame), first["wall_s"], first["workers"], outputs["batch"])  # fmt: skip

@@ -8,7 +8,10 @@ a study over a generated pose set is a *workspace* section. Figures go to
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import base64
+import logging
 import os
 from pathlib import Path
 
@@ -42,7 +45,9 @@ from ikbench.studies.study_figures import success_vs_conditioning, variant_boxes
 TEMPLATES = ("studies_variants.txt.j2", "studies_workspace.txt.j2", "studies_findings.txt.j2",
              "studies.html.j2", "studies.tex.j2")  # fmt: skip
 
-__all__ = ["write_studies_report", "group_studies", "FIGURE_DIR"]
+__all__ = ["write_studies_report", "group_studies", "FIGURE_DIR", "run"]
+
+log = logging.getLogger(__name__)
 
 FIGURE_DIR = "studies-figures"
 
@@ -219,3 +224,14 @@ def write_studies_report(config: dict, html_path, tex_path, roots: dict[str, str
     if pdf and (compiled := compile_pdf(tex_path)) is not None:
         written.append(compiled)
     return written
+
+
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
+    """Rule studies_report: report/studies.html and report/studies.tex, one section per study
+    group (rule studies_pdf compiles the PDF). spec: the report's config sections plus
+    ``studies`` and ``roots`` (study name -> results folder); inputs: every study's files (read
+    from the roots); outputs: html, tex."""
+    config = {k: v for k, v in spec.items() if k != "roots"}
+    for path in write_studies_report(config, outputs["html"], outputs["tex"],
+                                     dict(spec["roots"]), pdf=False):  # fmt: skip
+        log.info("wrote %s", path)
