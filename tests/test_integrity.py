@@ -1,8 +1,8 @@
 """Results that cannot rot silently: every Parquet file the package writes carries page
-checksums and a SHA-256 record (ikbench.storage.atomic, ikbench.storage.digests); the DAG-build check
-(ikbench.paper.shards) finds every single-bit flip, the one reader (ikbench.storage.parquet_read)
-never returns the numbers of a flipped file, a shard set aside is rebuilt to the same numbers,
-and ``ikbench verify`` lists what is damaged or missing."""
+checksums and a SHA-256 record (ikbench.storage.atomic, ikbench.storage.digests); the
+DAG-build check (ikbench.paper.shards) finds every single-bit flip, the one reader
+(ikbench.storage.parquet_read) never returns the numbers of a flipped file, a shard set aside is
+rebuilt to the same numbers, and ``ikbench verify`` lists what is damaged or missing."""
 
 from __future__ import annotations
 

@@ -40,8 +40,9 @@ def test_a_job_logs_into_its_log_file_with_the_traceback(tmp_path):
     assert re.search(r"ikbench\.pipeline\.demo INFO done in \d+\.\d s$", line)
 
 
-def test_run_rule_passes_spec_named_files_and_progress_to_the_rules_function(tmp_path,
-                                                                            monkeypatch):  # fmt: skip
+def test_run_rule_calls_the_function_of_the_table_with_spec_files_and_progress(
+    tmp_path, monkeypatch
+):
     """run_rule decodes params.spec, drops the code inputs, keeps single paths as str, lists
     as lists and an empty input as None, calls the function the rule table names, and hands
     protocol.progress_every only to a function that takes it."""

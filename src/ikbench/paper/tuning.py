@@ -8,12 +8,13 @@ registered PSO (with its built-in defaults, the paper's Table 3 values) minimise
 over the box, where the other hyperparameters of S keep their configured values. Integer
 hyperparameters are rounded. The validation poses are a generated pose set (names val000,
 val001, ...; :mod:`ikbench.paper.pose_sets`, drawn from the master seed with the key
-"tuning"), never the test poses. Inner run j on pose v uses ``seeding.run_generator(master_seed, v, j)`` for every
-candidate: common random numbers, so candidates differ by their hyperparameters only and J is a
-deterministic function of h. The wrapper's own generator derives from (master seed, "tuning",
-S). The wrapper runs ``particles`` x ``iterations`` (no early stop); every candidate it evaluates
-is one row of the trace. The configured (paper) values are scored with the same runs for
-comparison (``objective_paper``); the result is the wrapper's best candidate.
+"tuning"), never the test poses. Inner run j on pose v uses
+``seeding.run_generator(master_seed, v, j)`` for every candidate: common random numbers, so
+candidates differ by their hyperparameters only and J is a deterministic function of h. The
+wrapper's own generator derives from (master seed, "tuning", S). The wrapper runs ``particles`` x
+``iterations`` (no early stop); every candidate it evaluates is one row of the trace. The configured
+(paper) values are scored with the same runs for comparison (``objective_paper``); the result is the
+wrapper's best candidate.
 """
 
 from __future__ import annotations

@@ -9,12 +9,11 @@ comparison from the statistics and the paper's values).
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-
 import base64
 import logging
 import os
 import re
+from collections.abc import Mapping
 from pathlib import Path
 
 import jinja2

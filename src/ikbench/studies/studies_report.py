@@ -8,11 +8,10 @@ a study over a generated pose set is a *workspace* section. Figures go to
 
 from __future__ import annotations
 
-from collections.abc import Mapping
-
 import base64
 import logging
 import os
+from collections.abc import Mapping
 from pathlib import Path
 
 import pandas as pd

@@ -3,7 +3,8 @@
 Paper figures 3-8 plus three it does not have: convergence curves, runtime-to-target ECDFs and
 a critical-difference diagram. :mod:`ikbench.report.figures.figure_registry` lists them
 (`FIGURES`: stem, number, title, builder); :mod:`ikbench.report.figures.build_figures` builds
-and writes them all. This file imports nothing, so a module that uses one figure module does not depend on every builder.
+and writes them all. This file imports nothing, so a module that uses one figure module does
+not depend on every builder.
 
 Every figure the workflow makes (these, the studies report's, the league page's, the
 discrepancy section's) is built at its print size (:func:`~ikbench.rendering.figure_style.
