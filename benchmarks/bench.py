@@ -1064,7 +1064,7 @@ def bench_integrity(ctx: Context) -> list[Row]:
     from ikbench.config import validate_config
     from ikbench.discrepancy.hypotheses import hypothesis_studies
     from ikbench.paper import shards, studies
-    from ikbench.storage import digests
+    from ikbench.storage import digests, integrity
     from ikbench.storage.atomic import write_arrow
 
     cfg = validate_config(copy.deepcopy(ctx.config))
@@ -1106,7 +1106,7 @@ def bench_integrity(ctx: Context) -> list[Row]:
                 write_arrow(table, gathered[-1])
 
         def check_gathered() -> None:
-            assert not shards.plan_rebuild_files(gathered).targets
+            assert not integrity.plan_rebuild_files(gathered).targets
 
         def cpu_seconds() -> float:
             """CPU time of one check (all threads): what the machine's load does not change."""

@@ -5,7 +5,7 @@ check (digest) make of them. Counts, not times: deterministic.
 
 A run table of 4 runs (records.RUNS_SCHEMA, written by records.write_table: page checksums and
 SHA-256 record). (1) One bit of every byte of the file (bit = offset mod 8) through
-shards.content_problem, the DAG-build check. (2) All 8 bits of every byte of the f_pose column
+integrity.content_problem, the DAG-build check. (2) All 8 bits of every byte of the f_pose column
 chunk (the issue's experiment), each read by plain pyarrow, by pyarrow with
 page_checksum_verification, and checked by content_problem.
 """
@@ -24,8 +24,7 @@ import pyarrow.parquet as pq
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
-from ikbench.paper import shards  # noqa: E402
-from ikbench.storage import records  # noqa: E402
+from ikbench.storage import integrity, records  # noqa: E402
 
 ROWS = 4
 FLOATS = ("f_pose", "fitness", "position_mm", "rotation_deg", "mse", "sigma_min", "time_s",
@@ -68,7 +67,7 @@ def main() -> int:
         data = Path(path).read_bytes()
 
         def found(bad: bytes) -> bool:
-            return shards.content_problem(path, bad, records.RUNS_SCHEMA, ROWS) is not None
+            return integrity.content_problem(path, bad, records.RUNS_SCHEMA, ROWS) is not None
 
         every = sum(found(flip(data, p, p % 8)) for p in range(len(data)))
         print(f"whole file, one bit per byte: DAG-build check found {every} of {len(data)}")

@@ -23,7 +23,7 @@ from ikbench.cli import solve as cli
 from ikbench.paper import pose_sets as study_poses
 from ikbench.paper import shards
 from ikbench.paper import specs as ikspec
-from ikbench.storage import digests, records
+from ikbench.storage import digests, integrity, records
 from ikbench.storage.atomic import write_frame
 from ikbench.storage.parquet_read import DamagedFileError, read_arrow, read_parquet
 
@@ -107,11 +107,12 @@ def test_every_single_bit_flip_is_found_at_dag_build(shard, which):
     path = getattr(shard, which)
     schema = records.RUNS_SCHEMA if which == "runs" else records.CURVES_SCHEMA
     data = Path(path).read_bytes()
-    assert shards.content_problem(path, data, schema, ROWS) is None
+    assert integrity.content_problem(path, data, schema, ROWS) is None
     missed = [
         position
         for position in range(len(data))
-        if shards.content_problem(path, _flip(data, position, position % 8), schema, ROWS) is None
+        if integrity.content_problem(path, _flip(data, position, position % 8), schema, ROWS)
+        is None
     ]
     assert missed == []
 
@@ -135,7 +136,7 @@ def test_a_shard_without_its_digest_record_is_damaged(shard, tmp_path):
     assert plan.targets == [shard.curves]
     assert "no recorded digest (0000.curves.parquet.sha256 is missing)" in plan.messages[0]
     Path(shard.runs + ".sha256").write_text("not a digest\n")
-    assert shards.file_problem(shard.runs, records.RUNS_SCHEMA, ROWS) == (
+    assert integrity.file_problem(shard.runs, records.RUNS_SCHEMA, ROWS) == (
         f"digest record {shard.runs}.sha256 is not a sha256sum line"
     )
 
@@ -146,7 +147,7 @@ def test_gathered_files_are_checked_and_set_aside(tmp_path):
     write_frame(_runs_frame(), bad)
     data = bad.read_bytes()
     bad.write_bytes(_flip(data, _footer_start(data) + 5, 0))  # in the footer
-    plan = shards.plan_rebuild_files([good, bad, absent])
+    plan = integrity.plan_rebuild_files([good, bad, absent])
     assert plan.targets == [str(bad)] and good.exists() and not absent.exists()
     assert len(plan.messages) == 1 and plan.messages[0].startswith(f"{bad} is damaged (")
     assert plan.messages[0].endswith("set aside as runs.parquet.damaged, it will be recomputed")
@@ -210,7 +211,7 @@ def test_a_rebuilt_shard_equals_the_original(tmp_path):
     Path(shard.runs).write_bytes(_flip(data, len(data) // 3, 5))
     assert shards.plan_rebuild([shard], tmp_path / "runs.parquet").targets == [shard.runs]
     montecarlo_job.run(spec, inputs, outputs)
-    assert shards.file_problem(shard.runs, records.RUNS_SCHEMA, 12) is None
+    assert integrity.file_problem(shard.runs, records.RUNS_SCHEMA, 12) is None
     pd.testing.assert_frame_equal(
         read_parquet(shard.runs).drop(columns=["time_s", "search_s"]),
         runs.drop(columns=["time_s", "search_s"]),
@@ -247,7 +248,7 @@ def test_verify_lists_damaged_and_missing_files(shard, tmp_path):
     bad = _flip(data, data.index(struct.pack("<d", 0.9)) + 2, 0)
     crc.write_bytes(bad)
     Path(f"{crc}.sha256").write_text(digests.digest_line(crc, hashlib.sha256(bad).hexdigest()))
-    shards.set_aside(shard.curves)
+    integrity.set_aside(shard.curves)
     code, lines = _verify(tmp_path)
     assert code == 1
     assert (

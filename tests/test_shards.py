@@ -17,7 +17,7 @@ import yaml
 from ikbench import config as ikc
 from ikbench.paper import shards
 from ikbench.paper import studies as ikstudy
-from ikbench.storage import records
+from ikbench.storage import integrity, records
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -88,8 +88,8 @@ def test_shards_of_raised_runs_keep_the_old_names(test_cfg):
 def test_good_shard_passes(tmp_path):
     shard = shards.Shard(str(tmp_path / "a.parquet"), str(tmp_path / "a.curves.parquet"), 6)
     _write_shard(shard)
-    assert shards.file_problem(shard.runs, records.RUNS_SCHEMA, 6) is None
-    assert shards.file_problem(shard.curves, records.CURVES_SCHEMA, 6) is None
+    assert integrity.file_problem(shard.runs, records.RUNS_SCHEMA, 6) is None
+    assert integrity.file_problem(shard.curves, records.CURVES_SCHEMA, 6) is None
 
 
 def test_truncated_shard_is_unreadable(tmp_path):
@@ -97,21 +97,21 @@ def test_truncated_shard_is_unreadable(tmp_path):
     _write_shard(shard)
     data = Path(shard.runs).read_bytes()
     Path(shard.runs).write_bytes(data[: len(data) // 2])
-    problem = shards.file_problem(shard.runs, records.RUNS_SCHEMA, 6)
+    problem = integrity.file_problem(shard.runs, records.RUNS_SCHEMA, 6)
     assert problem.startswith("unreadable (ArrowInvalid")
 
 
 def test_wrong_row_count_and_schema(tmp_path):
     shard = shards.Shard(str(tmp_path / "a.parquet"), str(tmp_path / "a.curves.parquet"), 6)
     _write_shard(shard, rows=5)
-    assert shards.file_problem(shard.runs, records.RUNS_SCHEMA, 6) == "5 rows, 6 expected"
+    assert integrity.file_problem(shard.runs, records.RUNS_SCHEMA, 6) == "5 rows, 6 expected"
     # the curves file where the runs file should be
-    problem = shards.file_problem(shard.curves, records.RUNS_SCHEMA, 5)
+    problem = integrity.file_problem(shard.curves, records.RUNS_SCHEMA, 5)
     assert problem.startswith("wrong schema (missing [('branch', 'string')")
     # a column of another type
     table = pq.read_table(shard.runs).set_column(3, "run", pa.array(range(5), pa.int64()))
     pq.write_table(table, shard.runs)
-    assert "('run', 'int32')" in shards.file_problem(shard.runs, records.RUNS_SCHEMA, 5)
+    assert "('run', 'int32')" in integrity.file_problem(shard.runs, records.RUNS_SCHEMA, 5)
 
 
 # ---------------------------------------------------------------------------- plan
@@ -139,7 +139,7 @@ def test_plan_sets_damaged_files_aside(tmp_path):
 def test_plan_rebuilds_missing_shards_only_once_gathered(tmp_path):
     study = _study_shards(tmp_path)
     _write_shard(study[0])
-    assert shards.plan_rebuild(study, tmp_path / "runs.parquet") == shards.Rebuild([], [])
+    assert shards.plan_rebuild(study, tmp_path / "runs.parquet") == integrity.Rebuild([], [])
     (tmp_path / "runs.parquet").write_bytes(b"")
     plan = shards.plan_rebuild(study, tmp_path / "runs.parquet")
     assert plan.targets == [study[1].runs, study[1].curves, study[2].runs, study[2].curves]
@@ -152,5 +152,5 @@ def test_plan_on_good_shards_changes_nothing(tmp_path):
         _write_shard(shard)
     before = {p: p.stat().st_mtime_ns for p in tmp_path.iterdir()}
     (tmp_path / "runs.parquet").write_bytes(b"")
-    assert shards.plan_rebuild(study, tmp_path / "runs.parquet") == shards.Rebuild([], [])
+    assert shards.plan_rebuild(study, tmp_path / "runs.parquet") == integrity.Rebuild([], [])
     assert {p: p.stat().st_mtime_ns for p in before} == before

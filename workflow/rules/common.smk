@@ -26,6 +26,7 @@ from ikbench.pipeline import rule_specs as ikrule
 from ikbench.paper import studies as ikstudy
 from ikbench.pipeline import code_fingerprints as ikcode
 from ikbench.paper import shards as ikshards
+from ikbench.storage import integrity as ikintegrity
 from ikbench.solvers.registry import base_solver
 from ikbench.league import settings as league_spec
 from ikbench.discrepancy.hypotheses import hypothesis_studies
@@ -208,13 +209,13 @@ if workflow.is_main_process and not ANOTHER_RUN:
         _plans.append((rebuild_group(_name),
                        ikshards.plan_rebuild(_shards, f"{_study.root}/runs.parquet")))  # fmt: skip
         _computed = gathered_files(_study.root) + batch_ik_outputs(_name)
-        _plans.append((rebuild_group(_name), ikshards.plan_rebuild_files(_computed)))
+        _plans.append((rebuild_group(_name), ikintegrity.plan_rebuild_files(_computed)))
     _trajectory = [f"{PAPER_ROOT}/trajectory/{s}.parquet" for s in TRAJECTORY_SOLVERS]
-    _plans.append(("paper", ikshards.plan_rebuild_files(
+    _plans.append(("paper", ikintegrity.plan_rebuild_files(
         _trajectory + [f"{PAPER_ROOT}/trajectory.parquet"])))  # fmt: skip
     _league = [f"{LEAGUE}/{robot}/queries.parquet" for robot in LEAGUE_ROBOTS]
     _league += [*league_shards(None), f"{LEAGUE}/runs.parquet"]
-    _plans.append(("league", ikshards.plan_rebuild_files(_league)))
+    _plans.append(("league", ikintegrity.plan_rebuild_files(_league)))
     for _group, _plan in _plans:
         for _line in _plan.messages:
             logger.warning(_line)

@@ -11,11 +11,7 @@ robot's (rad).
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
 from xml.sax.saxutils import quoteattr
-
-if TYPE_CHECKING:  # robot.py imports this module
-    from ikbench.kinematics.robot import DHRobot
 
 __all__ = ["BASE_LINK", "TIP_LINK", "robot_urdf"]
 
@@ -27,8 +23,10 @@ def _origin(a: float, alpha: float, d: float) -> str:
     return f'<origin xyz="{float(a)!r} 0.0 {float(d)!r}" rpy="{float(alpha)!r} 0.0 0.0"/>'
 
 
-def robot_urdf(robot: DHRobot) -> str:
-    """The URDF document (str) of ``robot``: links base_link, link_1..link_n, flange."""
+def robot_urdf(robot) -> str:
+    """The URDF document (str) of ``robot`` (a :class:`ikbench.kinematics.robot.DHRobot`: its
+    name, n_joints, DH columns a, alpha, d and limits lower, upper): links base_link,
+    link_1..link_n, flange."""
     n = robot.n_joints
     links = [BASE_LINK, *(f"link_{i}" for i in range(1, n + 1)), TIP_LINK]
     parts = [f"<robot name={quoteattr(robot.name)}>"]

@@ -4,10 +4,10 @@ Layout: ``{root}/shards/{solver}/{block}/{shard}.parquet`` (the run table of one
 ``... {shard}.curves.parquet`` (its best-so-far curves), for every solver x pose block x shard
 of the study (:class:`ikbench.paper.studies.Study`).
 
-Content check. A shard file is good when its SHA-256 is the one recorded when it was written
-(``<file>.sha256``, :mod:`ikbench.storage.digests`), its Parquet footer reads, its columns and types
-are those of the schema (:data:`ikbench.storage.records.RUNS_SCHEMA` / ``CURVES_SCHEMA``) and it
-holds one row per (pose of the block, run of the shard). The digest finds any changed byte (a
+Content check (:mod:`ikbench.storage.integrity`). A shard file is good when its SHA-256 is the
+one recorded when it was written, its Parquet footer reads, its columns and types are those of
+the schema (:data:`ikbench.storage.records.RUNS_SCHEMA` / ``CURVES_SCHEMA``) and it holds one
+row per (pose of the block, run of the shard). The digest finds any changed byte (a
 flipped bit in a data page or in the footer, a truncation, a partial copy); the footer check
 says what is wrong when the file no longer parses. The 83 shards of the paper and discrepancy
 studies (~110 MB) cost ~0.2 s of CPU (benchmarks/bench.py section 'integrity'). The workflow runs
@@ -20,27 +20,13 @@ files (run and curve tables, LM, trajectory, statistics, league): digest and foo
 
 from __future__ import annotations
 
-import functools
 import os
 from collections.abc import Iterable
 from dataclasses import dataclass
-from pathlib import Path
 
-from ikbench.storage import digests
+from ikbench.storage.integrity import MISSING, Rebuild, damaged_message, file_problems
 
-__all__ = [
-    "Shard",
-    "shards_of",
-    "file_problem",
-    "content_problem",
-    "set_aside",
-    "Rebuild",
-    "plan_rebuild",
-    "plan_rebuild_files",
-    "DAMAGED_SUFFIX",
-]
-
-DAMAGED_SUFFIX = ".damaged"
+__all__ = ["Shard", "shards_of", "plan_rebuild"]
 
 
 @dataclass(frozen=True)
@@ -66,94 +52,6 @@ def shards_of(study) -> list[Shard]:
     return out
 
 
-def _type_name(type_) -> str:
-    """A column type's name, list types without their item's name (Parquet writes "element"
-    where pyarrow says "item")."""
-    import pyarrow as pa
-
-    if pa.types.is_list(type_):
-        return f"list<{_type_name(type_.value_type)}>"
-    return str(type_)
-
-
-def _columns(schema) -> list[tuple[str, str]]:
-    return [(field.name, _type_name(field.type)) for field in schema]
-
-
-@functools.lru_cache(maxsize=8)
-def _parquet_schema(schema):
-    """The Parquet schema a file written with the Arrow ``schema`` has (compared in well under
-    a microsecond; converting a file's schema to Arrow costs ~0.1 ms)."""
-    import io
-
-    import pyarrow as pa
-    import pyarrow.parquet as pq
-
-    buffer = io.BytesIO()
-    pq.write_table(schema.empty_table(), buffer)
-    return pq.read_metadata(pa.BufferReader(buffer.getvalue())).schema
-
-
-def file_problem(path: str | os.PathLike, schema=None, rows: int | None = None) -> str | None:
-    """Why the Parquet file at ``path`` is not the complete file written (unreadable footer,
-    other columns or types than ``schema``, not ``rows`` rows, a SHA-256 other than the one
-    recorded or none recorded), or None when it is. ``schema`` and ``rows`` None: not checked.
-    The file must exist; its footer is read, then the whole file is hashed in chunks."""
-    return _footer_problem(path, schema, rows) or digests.digest_problem(path)
-
-
-def content_problem(path: str | os.PathLike, data: bytes, schema=None, rows=None) -> str | None:
-    """:func:`file_problem` of the bytes ``data`` of the file at ``path`` (its digest record is
-    read from ``<path>.sha256``)."""
-    import pyarrow as pa
-
-    return _footer_problem(pa.BufferReader(data), schema, rows) or digests.digest_problem(
-        path, data
-    )
-
-
-def _footer_problem(source, schema, rows) -> str | None:
-    """The footer part of :func:`file_problem`; ``source`` a path or a pyarrow buffer."""
-    import pyarrow.parquet as pq
-
-    try:
-        metadata = pq.read_metadata(source)
-        same = schema is None or metadata.schema.equals(_parquet_schema(schema))
-        columns = None if same else _columns(metadata.schema.to_arrow_schema())
-    except Exception as exc:  # pyarrow raises many types: any reader error means a damaged file
-        return f"unreadable ({type(exc).__name__}: {exc})"
-    if not same:
-        expected = _columns(schema)
-        if columns != expected:
-            missing = sorted(set(expected) - set(columns))
-            extra = sorted(set(columns) - set(expected))
-            return f"wrong schema (missing {missing}, unexpected {extra})"
-    if rows is not None and metadata.num_rows != rows:
-        return f"{metadata.num_rows} rows, {rows} expected"
-    return None
-
-
-def set_aside(path: str | os.PathLike) -> Path:
-    """Rename ``path`` to ``<path>.damaged`` (replacing an older one); returns the new path.
-    Its digest record stays: the rebuild rewrites it."""
-    aside = Path(f"{os.fspath(path)}{DAMAGED_SUFFIX}")
-    os.replace(path, aside)
-    return aside
-
-
-def _damaged(path: str, problem: str) -> str:
-    aside = set_aside(path)
-    return f"{path} is damaged ({problem}): set aside as {aside.name}, it will be recomputed"
-
-
-@dataclass(frozen=True)
-class Rebuild:
-    """What :func:`plan_rebuild` found: files to rebuild (targets), and one line per problem."""
-
-    targets: list[str]
-    messages: list[str]
-
-
 def plan_rebuild(shards: Iterable[Shard], gathered: str | os.PathLike) -> Rebuild:
     """Check every existing shard file of one study; set damaged ones aside (renamed to
     ``<name>.damaged``). Targets: every file set aside, plus, while the study's gathered table
@@ -169,44 +67,12 @@ def plan_rebuild(shards: Iterable[Shard], gathered: str | os.PathLike) -> Rebuil
     ]
     targets: list[str] = []
     messages: list[str] = []
-    for (path, _, _), problem in zip(files, _problems(files), strict=True):
-        if problem is _MISSING:
+    for (path, _, _), problem in zip(files, file_problems(files), strict=True):
+        if problem is MISSING:
             if gathered_exists:
                 targets.append(path)
                 messages.append(f"shard {path} is missing: it will be recomputed")
         elif problem:
-            messages.append(f"shard {_damaged(path, problem)}")
-            targets.append(path)
-    return Rebuild(targets, messages)
-
-
-_MISSING = object()
-
-
-def _problems(files: list[tuple[str, object, int | None]]) -> list:
-    """:func:`file_problem` of each (path, schema, rows), or _MISSING, in order. Hashing is most
-    of the cost and hashlib releases the GIL, so a few threads share it (on 2 idle cores the
-    check takes about half the time)."""
-    from concurrent.futures import ThreadPoolExecutor
-
-    def problem(item):
-        path, schema, rows = item
-        return file_problem(path, schema, rows) if os.path.exists(path) else _MISSING
-
-    with ThreadPoolExecutor(max_workers=min(4, os.cpu_count() or 1)) as pool:
-        return list(pool.map(problem, files))
-
-
-def plan_rebuild_files(paths: Iterable[str | os.PathLike]) -> Rebuild:
-    """Check every existing file of ``paths`` (Parquet files some rule writes: gathered tables,
-    statistics, league files) against its digest record and footer; set damaged ones aside.
-    Targets: the files set aside (Snakemake would not rebuild a missing file whose consumers
-    are up to date). Missing files are left to Snakemake."""
-    files = [(os.fspath(path), None, None) for path in paths]
-    targets: list[str] = []
-    messages: list[str] = []
-    for (path, _, _), problem in zip(files, _problems(files), strict=True):
-        if problem and problem is not _MISSING:
-            messages.append(_damaged(path, problem))
+            messages.append(f"shard {damaged_message(path, problem)}")
             targets.append(path)
     return Rebuild(targets, messages)

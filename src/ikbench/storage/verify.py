@@ -14,8 +14,8 @@ import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ikbench.paper.shards import DAMAGED_SUFFIX
 from ikbench.storage import digests
+from ikbench.storage.integrity import DAMAGED_SUFFIX
 from ikbench.storage.parquet_read import DamagedFileError, read_arrow
 
 __all__ = ["Finding", "Report", "verify_folder", "report_lines"]
