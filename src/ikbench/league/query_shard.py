@@ -99,7 +99,7 @@ def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0)
     if "epsilon" in solver.defaults:
         hp.setdefault("epsilon", float(spec["epsilon"]))
     hp = solver.resolve(hp)
-    budget = Budget(**spec["budget"])
+    budget = Budget.from_mapping(spec["budget"])
     q_start = _start(spec, robot)[None, :]
     epsilon = float(spec["epsilon"])
     master_seed = int(spec["master_seed"])

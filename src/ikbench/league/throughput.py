@@ -52,7 +52,7 @@ class Queries:
         hp = {**spec["hyperparameters"]}
         hp.setdefault("epsilon", float(spec["epsilon"]))
         self.hp, self.epsilon = self.solver.resolve(hp), float(spec["epsilon"])
-        self.budget = Budget(**spec["budget"])
+        self.budget = Budget.from_mapping(spec["budget"])
         lower, upper = np.asarray(self.robot.lower), np.asarray(self.robot.upper)
         start = self.robot.home if spec["start"] == "home" else 0.5 * (lower + upper)
         self.q_start = np.array(start, dtype=np.float64)[None, :]

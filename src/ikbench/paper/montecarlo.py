@@ -1,9 +1,9 @@
 """The Monte Carlo: one shard of runs of one solver on a block of poses, and its tables.
 
-:func:`montecarlo` is the job of the workflow's montecarlo rule (entry point
-:mod:`ikbench.jobs.montecarlo`): it reads the study's pose set, resolves the hyperparameters
-(the config's, or the tuning result's) and writes the shard's run and curve tables
-(records.RUNS_SCHEMA, CURVES_SCHEMA). The trajectory task reuses its row builders.
+:func:`run` is the job of the workflow's montecarlo rule: it reads the study's pose set,
+resolves the hyperparameters (the config's, or the tuning result's), runs the shard
+(:func:`run_shard`) and writes its run and curve tables (records.RUNS_SCHEMA, CURVES_SCHEMA).
+The trajectory task reuses its row builders.
 
 Seeds. Run i on pose p draws from ``seeding.run_generator(master_seed, p, i)`` only, so shard
 sizes, job order, -c and the executor never change a number (only the time_s and search_s columns).
@@ -34,30 +34,15 @@ from ikbench.solvers.warmup import warm_up_solver
 from ikbench.storage import records
 
 __all__ = [
-    "budget_of",
     "read_tuned",
     "resolve_hyperparameters",
     "result_row",
     "result_columns",
     "run_shard",
-    "montecarlo",
     "run",
 ]
 
-log = logging.getLogger("ikbench.paper.montecarlo")
-
-
-def budget_of(spec: Mapping) -> Budget:
-    """The solver budget of a job spec's ``budget`` section."""
-    b = spec["budget"]
-    stagnation = b.get("stagnation")
-    return Budget(
-        population=int(b["population"]),
-        max_iterations=int(b["max_iterations"]),
-        stagnation=None if stagnation is None else int(stagnation),
-        stagnation_unit=str(b.get("stagnation_unit", "iterations")),
-        tolerance=float(b.get("tolerance", 0.0)),
-    )
+log = logging.getLogger(__name__)
 
 
 def read_tuned(path: str | os.PathLike) -> dict:
@@ -160,7 +145,7 @@ def run_shard(
     """
     robot = load_robot(spec["robot"])
     solver = get_solver(spec["solver"])
-    budget = budget_of(spec)
+    budget = Budget.from_mapping(spec["budget"])
     hp = (
         dict(spec.get("hyperparameters") or {})
         if hyperparameters is None
@@ -199,28 +184,6 @@ def run_shard(
     runs["seed"] = np.array([row["seed"] for row in rows], dtype=np.uint64)
     curves_frame = pd.DataFrame(curves, columns=records.CURVES_SCHEMA.names)
     return runs, curves_frame
-
-
-def montecarlo(
-    spec: Mapping,
-    poses_file: str | os.PathLike,
-    out_runs: str | os.PathLike,
-    out_curves: str | os.PathLike,
-    tuned: str | os.PathLike | None = None,
-    progress_every: int = 50,
-) -> None:
-    """One Monte Carlo job: read the pose set, run the shard, write both tables atomically;
-    a progress line is logged every ``progress_every`` runs."""
-    poses = read_pose_set(poses_file, spec["poses"])
-    hp = resolve_hyperparameters(spec, tuned)
-    log.info("shard %s %s runs %s..%s poses %s", spec["study"], spec["solver"], spec["runs"][0],
-             spec["runs"][1] - 1, ", ".join(spec["poses"]))  # fmt: skip
-    log.info("hyperparameters %s", json.dumps(hp, sort_keys=True))
-    runs, curves = run_shard(spec, poses, hp, progress=log.info, every=progress_every)
-    # curves first: the run table is the shard's "done" marker for a reader
-    records.write_table(curves, out_curves, records.CURVES_SCHEMA)
-    records.write_table(runs, out_runs, records.RUNS_SCHEMA)
-    log.info("wrote %d rows to %s", len(runs), out_runs)
 
 
 def run(spec: Mapping, inputs: Mapping, outputs: Mapping, progress_every: int = 50) -> None:

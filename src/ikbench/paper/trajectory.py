@@ -24,8 +24,8 @@ from ikbench.kinematics.angles import wrap_angles
 from ikbench.kinematics.objective import PoseProblem
 from ikbench.kinematics.pose import waypoint_poses
 from ikbench.kinematics.robots import load_robot
-from ikbench.paper.montecarlo import budget_of, resolve_hyperparameters, result_columns
-from ikbench.solvers import get_solver, seeding
+from ikbench.paper.montecarlo import resolve_hyperparameters, result_columns
+from ikbench.solvers import Budget, get_solver, seeding
 from ikbench.solvers.warmup import warm_up_solver
 from ikbench.storage.atomic import write_frame
 from ikbench.storage.parquet_read import read_parquet
@@ -55,7 +55,7 @@ def run_trajectory(
     master_seed = int(spec["master_seed"])
     is_lm = name == "LM"
     hp = dict(spec.get("lm") or {}) if is_lm else resolve_hyperparameters(spec, tuned)
-    budget = budget_of(spec)
+    budget = Budget.from_mapping(spec["budget"])
     problems = [PoseProblem.from_config(robot, p, spec["objective"]) for p in waypoints]
     warm_up_solver(solver, problems[0])
     rows = []

@@ -81,12 +81,7 @@ def tune(spec: Mapping, progress: Callable[[str], None] | None = None) -> tuple[
     keys = list(box)
     base_hp = dict(spec.get("hyperparameters") or {})
     master_seed = int(spec["master_seed"])
-    b = spec["budget"]
-    inner_budget = Budget(
-        population=int(b["population"]),
-        max_iterations=int(b["max_iterations"]),
-        stagnation=None if b.get("stagnation") is None else int(b["stagnation"]),
-    )
+    inner_budget = Budget.from_mapping(spec["budget"])
     runs_per_pose = int(spec["runs_per_pose"])
     records = build_pose_set(spec["validation"])
     problems = [
@@ -146,9 +141,8 @@ def tune(spec: Mapping, progress: Callable[[str], None] | None = None) -> tuple[
         # a degenerate box [v, v] is widened by a hair so the problem is valid; x is clipped
         upper = np.where(upper > lower, upper, lower + 1e-12)
         wrapper = PSO()
-        budget = Budget(
-            population=int(spec["particles"]),
-            max_iterations=int(spec["iterations"]),
+        budget = Budget.from_mapping(
+            {"population": spec["particles"], "max_iterations": spec["iterations"]},
             stagnation=None,
         )
         result = wrapper.solve(
@@ -177,7 +171,7 @@ def tune(spec: Mapping, progress: Callable[[str], None] | None = None) -> tuple[
         "particles": int(spec["particles"]),
         "iterations": int(spec["iterations"]),
         "candidates_evaluated": len(trace_rows),
-        "inner_budget": dict(b),
+        "inner_budget": dict(spec["budget"]),
         "master_seed": master_seed,
     }
     trace = pd.DataFrame(trace_rows, columns=["iteration", "candidate", *keys, "objective", "note"])

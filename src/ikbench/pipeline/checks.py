@@ -403,7 +403,7 @@ def check_budgets(cfg: Mapping) -> None:
                 continue
             values = config_hyperparameters(cfg, base_solver(name))
             try:
-                check(base.resolve(values), Budget(**budget))
+                check(base.resolve(values), Budget.from_mapping(budget))
             except ValueError as exc:
                 raise ConfigError(
                     f"config key solvers.{base_solver(name)}.hyperparameters: {exc} "

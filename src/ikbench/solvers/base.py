@@ -99,6 +99,10 @@ STOP_REASONS = ("max_iterations", "stagnation", "tolerance", "time_limit")
 STAGNATION_UNITS = ("iterations", "evaluations")
 
 
+_BUDGET_FIELDS = ("population", "max_iterations", "stagnation", "stagnation_unit",
+                  "tolerance", "time_limit")  # fmt: skip
+
+
 @dataclass(frozen=True)
 class Budget:
     """Population size N, iteration limit T_max, stagnation window S (None = no early stop) in
@@ -139,6 +143,21 @@ class Budget:
             isinstance(self.time_limit, int | float) and 0 < self.time_limit < math.inf
         ):
             raise ValueError(f"Budget.time_limit must be None or > 0 s, got {self.time_limit}")
+
+    @classmethod
+    def from_mapping(cls, values: Mapping, **overrides) -> Budget:
+        """The budget of a job spec's or config's budget keys (population, max_iterations,
+        stagnation, and optionally stagnation_unit, tolerance, time_limit; other keys are
+        ignored), with ``overrides`` replacing any of them. The one place a budget is built
+        from configuration."""
+        given = {name: values[name] for name in _BUDGET_FIELDS if name in values}
+        given.update(overrides)
+        for name in ("population", "max_iterations"):
+            if name in given:
+                given[name] = int(given[name])
+        if given.get("stagnation") is not None:
+            given["stagnation"] = int(given["stagnation"])
+        return cls(**given)
 
 
 @dataclass(slots=True)
