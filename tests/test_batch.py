@@ -130,7 +130,7 @@ def test_the_frame_has_one_row_per_query(ur3, targets):
 
 
 def test_cli_solves_a_targets_file_into_parquet(ur3, targets, tmp_path, capsys, repo_root):
-    from ikbench.cli import solve as cli
+    from ikbench.cli import dispatch as cli
 
     bad = targets[:6].copy()
     bad[2, :3, :3] *= 2.0
@@ -157,7 +157,7 @@ def test_cli_solves_a_targets_file_into_parquet(ur3, targets, tmp_path, capsys, 
     [([], "--out FILE.parquet"), (["--out", "x.parquet", "--solver", "PSO"], "LSQ-LM-jit")],
 )
 def test_cli_targets_errors_are_one_line(tmp_path, capsys, extra, fragment, targets):
-    from ikbench.cli import solve as cli
+    from ikbench.cli import dispatch as cli
 
     np.save(tmp_path / "t.npy", targets[:2])
     with pytest.raises(SystemExit) as stop:

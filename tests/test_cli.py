@@ -13,7 +13,7 @@ import pytest
 import yaml
 from scipy.spatial.transform import Rotation
 
-from ikbench.cli.solve import main
+from ikbench.cli import main
 from ikbench.solvers import seeding, solver_names
 
 REQUIRED_KEYS = {

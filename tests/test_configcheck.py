@@ -172,7 +172,7 @@ def test_far_pose_is_unreachable_with_its_distance(cfg):
     cfg["poses"]["home"]["position"] = [2.0, 0.0, 0.3]
     robot = cc.check_robot(cfg["robot"])
     distance = math.dist([2.0, 0.0, 0.3], [0.0, 0.0, 0.1519])
-    assert cc.shoulder_distance_m(robot, [2.0, 0.0, 0.3]) == pytest.approx(distance)
+    assert robot.shoulder_distance([2.0, 0.0, 0.3]) == pytest.approx(distance)
     _fails(cfg, "config key poses.home: position [2.0, 0.0, 0.3]", f"{distance:.4g} m",
            "reaches at most 0.7365 m")  # fmt: skip
 
@@ -180,13 +180,13 @@ def test_far_pose_is_unreachable_with_its_distance(cfg):
 def test_reach_bound_is_the_sum_of_link_lengths(cfg):
     robot = cc.check_robot(cfg["robot"])
     # UR3: |a2| + |a3| + d4 + d5 + d6 (a1 = d2 = d3 = 0; d1 is the shoulder height)
-    assert cc.reach_m(robot) == pytest.approx(0.24365 + 0.21325 + 0.11235 + 0.08535 + 0.0819)
+    assert robot.reach() == pytest.approx(0.24365 + 0.21325 + 0.11235 + 0.08535 + 0.0819)
     rng = np.random.default_rng(7)
     q = rng.uniform(-np.pi, np.pi, size=(2000, 6))
     flange = robot.fk(q)[:, :3, 3]
-    distances = [cc.shoulder_distance_m(robot, p) for p in flange]
-    assert max(distances) <= cc.reach_m(robot)
-    assert max(distances) > 0.75 * cc.reach_m(robot)  # a bound, but not a loose one
+    distances = [robot.shoulder_distance(p) for p in flange]
+    assert max(distances) <= robot.reach()
+    assert max(distances) > 0.75 * robot.reach()  # a bound, but not a loose one
 
 
 def test_within_the_bound_but_no_exact_solution(cfg):

@@ -19,7 +19,8 @@ import pytest
 from ikbench.jobs import montecarlo as montecarlo_job
 
 from ikbench import config as ikc
-from ikbench.cli import solve as cli
+from ikbench.cli import dispatch as cli
+from ikbench.cli.verify import verify_command
 from ikbench.paper import pose_sets as study_poses
 from ikbench.paper import shards
 from ikbench.paper import specs as ikspec
@@ -222,7 +223,7 @@ def test_a_rebuilt_shard_equals_the_original(tmp_path):
 # ---------------------------------------------------------------------------- ikbench verify
 def _verify(folder) -> tuple[int, list[str]]:
     out = io.StringIO()
-    code = cli.verify_command(cli.build_parser().parse_args(["verify", str(folder)]), out)
+    code = verify_command(cli.build_parser().parse_args(["verify", str(folder)]), out)
     return code, out.getvalue().splitlines()
 
 

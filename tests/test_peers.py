@@ -452,7 +452,7 @@ def test_missing_pytracik_is_a_clear_error_and_breaks_nothing(ur3, paper_poses, 
 
 
 def test_missing_pytracik_on_the_command_line(monkeypatch, capsys, repo_root):
-    from ikbench.cli.solve import main
+    from ikbench.cli import main
 
     monkeypatch.setitem(sys.modules, "pytracik", None)
     with pytest.raises(SystemExit) as exc:

@@ -1,8 +1,7 @@
-"""``python -m ikbench``: the command line (see :mod:`ikbench.cli.solve`)."""
+"""``python -m ikbench``: the command line (see :mod:`ikbench.cli`)."""
 
 import sys
 
-from ikbench.cli.solve import main
+from ikbench.cli import main
 
-if __name__ == "__main__":
-    sys.exit(main())
+sys.exit(main())

@@ -1,31 +1,19 @@
-"""Command line: ``ikbench solve`` and ``ikbench verify`` (also ``python -m ikbench ...``).
-
-Examples::
-
-    ikbench solve --pose home --solver LM
-    ikbench solve --pose-vector 0.2954 -0.1104 0.3131 2.2214 -2.2214 0 --solver LM --json
-    ikbench solve --pose near_singular --solver PSO --runs 5 --seed 1
-    ikbench solve --targets poses.npy --out answers.parquet    # many targets, every core
-    ikbench verify results/
-
-``verify`` checks every recorded digest and Parquet page checksum of a results folder
-(:mod:`ikbench.storage.verify`), prints one line per damaged or missing file and exits 1 if there
-is any (0 when all is good, 2 when the folder does not exist).
+"""``ikbench solve``: one solver on one pose, run after run, each printed as it finishes.
 
 A pose is either a configured one (``--pose NAME``, from the config's ``poses``) or any
 ``--pose-vector x y z rx ry rz`` (m and rotation vector in rad, UR's p[...] convention; its name
-for seeding is "custom"). Run i of a pose draws from
+for seeding is "custom"). The runs are built as the Monte Carlo builds them
+(:func:`ikbench.paper.specs.solver_spec`: the paper study's robot, objective, budget and
+hyperparameters, then the command line's overrides): run i of a pose draws from
 ``seeding.run_generator(master_seed, pose_name, i)``, the stream the workflow uses. Timings
 exclude numba compilation (kernels are warmed up first).
 
 Config: ``--config PATH``, else ./config/config.yaml where it exists, else the paper's UR3
-config shipped with the package (ikbench/data/config.yaml, the repository's config/config.yaml);
-the output names the one used. It is validated against the packaged schema (defaults filled); a
-wrong key stops with one line naming it. ``--time-limit S`` bounds each run's wall time
-(metaheuristics, hybrids, the restart peers and TRAC-IK's timeout; LM and Analytic are single
-solves without one); the result then depends on the machine's speed. A run whose pose error
-exceeds the config's success criterion (statistics.success_position_mm / success_rotation_deg)
-says so on its first line.
+config shipped with the package (:func:`ikbench.cli.dispatch.config_source`); the output names the
+one used. ``--time-limit S`` bounds each run's wall time (metaheuristics, hybrids, the restart
+peers and TRAC-IK's timeout; LM and Analytic are single solves without one); the result then
+depends on the machine's speed. A run whose pose error exceeds the config's success criterion
+(statistics.success_position_mm / success_rotation_deg) says so on its first line.
 """
 
 from __future__ import annotations
@@ -40,210 +28,28 @@ import statistics
 import sys
 from array import array
 from collections.abc import Iterable, Iterator, Mapping, Sequence
-from importlib import resources
-from pathlib import Path
 
 import numpy as np
 
-from ikbench import config as config_module
 from ikbench import solvers
+from ikbench.cli.dispatch import CliError, config_source, load_config
 from ikbench.config import success_limits
 from ikbench.kinematics import analytic
-from ikbench.kinematics.objective import Penalty, PoseProblem, Residual
+from ikbench.kinematics.objective import PoseProblem
 from ikbench.kinematics.pose import Pose, PoseError, poses_from_config
+from ikbench.kinematics.reach import unreachable_reason
 from ikbench.kinematics.robot import DHRobot, RobotConfigError
 from ikbench.kinematics.robots import load_robot
-from ikbench.paper.studies import config_hyperparameters
-from ikbench.solvers import SolverResult, seeding
+from ikbench.paper.specs import solver_spec
+from ikbench.paper.studies import PAPER, study
+from ikbench.solvers import Budget, SolverResult, seeding
 from ikbench.solvers import levenberg_marquardt as lm
 from ikbench.solvers.registry import LM
 from ikbench.solvers.warmup import warm_up_all
-from ikbench.storage import verify as verify_module
 
-__all__ = ["build_parser", "main"]
+__all__ = ["solve_records", "stream_records", "solve_command", "Interrupted"]
 
-DEFAULT_CONFIG = "config/config.yaml"
-PACKAGED_CONFIG = "data/config.yaml"
 CUSTOM_POSE = "custom"
-
-
-class CliError(Exception):
-    """A user error, reported through ``parser.error`` (exit status 2)."""
-
-
-# ---------------------------------------------------------------------------- arguments
-def _non_negative_int(text: str) -> int:
-    value = int(text)
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be >= 0, got {value}")
-    return value
-
-
-def _positive_int(text: str) -> int:
-    value = int(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
-    return value
-
-
-def _finite_float(text: str) -> float:
-    value = float(text)
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"must be a finite number, got {text.strip()!r}")
-    return value
-
-
-def _shield_negative_numbers(argv: Sequence[str]) -> list[str]:
-    """Prefix a space to every token that is a negative number (" -1e-3", " -inf").
-
-    argparse only recognises plain negative decimals ("-0.5") as values, so "-1e-3" or "-inf"
-    after ``--pose-vector`` would be taken for an option; float() and int() ignore the space.
-    """
-    return [" " + arg if arg.startswith("-") and _is_float(arg) else arg for arg in argv]
-
-
-def _positive_float(text: str) -> float:
-    value = _finite_float(text)
-    if value <= 0:
-        raise argparse.ArgumentTypeError(f"must be > 0, got {value}")
-    return value
-
-
-def _is_float(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
-
-
-# argparse reports a type error as "invalid <__name__> value"
-_non_negative_int.__name__ = "non-negative integer"
-_positive_int.__name__ = "positive integer"
-_finite_float.__name__ = "finite number"
-_positive_float.__name__ = "positive number"
-
-
-def build_parser() -> argparse.ArgumentParser:
-    """The ``ikbench`` argument parser (subcommands ``solve`` and ``verify``)."""
-    parser = argparse.ArgumentParser(
-        prog="ikbench", description="Inverse-kinematics benchmark of the UR3 paper reproduction."
-    )
-    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    solve = sub.add_parser(
-        "solve",
-        help="solve the IK of one pose with one solver",
-        description="Solve the inverse kinematics of one pose and report the solution.",
-    )
-    solve.set_defaults(subparser=solve)
-    target = solve.add_mutually_exclusive_group(required=True)
-    target.add_argument("--pose", metavar="NAME", help="a pose of the config's 'poses' section")
-    target.add_argument(
-        "--pose-vector",
-        nargs=6,
-        type=_finite_float,
-        metavar=("X", "Y", "Z", "RX", "RY", "RZ"),
-        help="position (m) and rotation vector (rad), UR's p[x, y, z, rx, ry, rz]",
-    )
-    target.add_argument(
-        "--targets",
-        metavar="FILE",
-        help="many targets in one batch call (.npy (M, 4, 4) or (M, 6) array, or Parquet); "
-        "needs --out",
-    )
-    solve.add_argument("--solver", help="solver name, e.g. LM, PSO, GWO+LM (not with --targets)")
-    solve.add_argument("--out", metavar="FILE.parquet", help="--targets: the answers' table")
-    solve.add_argument(
-        "--workers", type=_positive_int, help="--targets: cores to use (default: all)"
-    )
-    solve.add_argument(
-        "--max-attempts",
-        type=_positive_int,
-        default=100,
-        help="--targets: LM attempts per target, restarts included (default 100)",
-    )
-    solve.add_argument(
-        "--config",
-        help=f"config file (YAML; default: {DEFAULT_CONFIG} if it exists, else the packaged "
-        "paper config)",
-    )
-    solve.add_argument(
-        "--time-limit",
-        type=_positive_float,
-        metavar="SECONDS",
-        help="wall-time limit of each run (s; not LM or Analytic, single solves; results then "
-        "depend on the machine's speed)",
-    )
-    solve.add_argument("--json", action="store_true", help="one JSON object per run")
-    solve.add_argument(
-        "--seed",
-        type=_non_negative_int,
-        help="master seed (default: the config's protocol.master_seed)",
-    )
-    solve.add_argument("--runs", type=_positive_int, default=1, help="runs 0..N-1 (default 1)")
-    solve.add_argument("--population", type=_positive_int, help="population size override")
-    solve.add_argument(
-        "--iterations", type=_positive_int, help="iteration budget override (LM: its iteration cap)"
-    )
-    solve.add_argument(
-        "--stagnation",
-        type=_non_negative_int,
-        help="iterations without improvement before stopping (0: never stop early)",
-    )
-    solve.add_argument(
-        "--penalty",
-        choices=Penalty.KINDS,
-        help="singularity penalty of the search fitness (metaheuristics; LM always uses the "
-        "eq. 19 guard of the config's lm section)",
-    )
-    check = sub.add_parser(
-        "verify",
-        help="check the recorded digests and Parquet checksums of a results folder",
-        description="Check every recorded SHA-256 digest and Parquet page checksum under a "
-        "results folder; list damaged and missing files; exit 1 if there are any.",
-    )
-    check.set_defaults(subparser=check)
-    check.add_argument(
-        "folder", nargs="?", default="results", help="results folder (default: results)"
-    )
-    return parser
-
-
-def verify_command(args: argparse.Namespace, out=None) -> int:
-    """Print the verification of ``args.folder``; 0 when all is good, 1 otherwise."""
-    out = sys.stdout if out is None else out
-    try:
-        report = verify_module.verify_folder(args.folder)
-    except FileNotFoundError as exc:
-        raise CliError(str(exc)) from None
-    for line in verify_module.report_lines(args.folder, report):
-        print(line, file=out)
-    return 0 if report.ok else 1
-
-
-# ---------------------------------------------------------------------------- configuration
-def config_source(given: str | None) -> tuple[Path, str]:
-    """(path, description) of the config to use: ``given``, else ./config/config.yaml, else the
-    packaged paper config."""
-    if given is not None:
-        return Path(given), str(given)
-    if Path(DEFAULT_CONFIG).is_file():
-        return Path(DEFAULT_CONFIG), DEFAULT_CONFIG
-    packaged = resources.files("ikbench").joinpath(PACKAGED_CONFIG)
-    return Path(str(packaged)), f"packaged paper config ({packaged})"
-
-
-def load_config(path: str | Path) -> dict:
-    """The config at ``path``, validated against the schema with its defaults filled
-    (:func:`ikbench.config.load_config`); :class:`CliError` with the one-line message if it is
-    missing, malformed or invalid."""
-    path = Path(path)
-    if not path.is_file():
-        raise CliError(f"config file not found: {path}")
-    try:
-        return config_module.load_config(path)
-    except config_module.ConfigError as exc:
-        raise CliError(str(exc)) from None
 
 
 def resolve_target(args: argparse.Namespace, config: Mapping) -> tuple[str, Pose]:
@@ -267,30 +73,27 @@ def pick_solver(name: str) -> str:
     return by_lower[name.lower()]
 
 
-def hyperparameters(config: Mapping, solver: str, args: argparse.Namespace) -> dict:
-    """The configured hyperparameters of ``solver``; LM takes the config's ``lm`` section
-    (``--iterations`` replaces its max_iterations)."""
-    if solver != LM:
-        return config_hyperparameters(config, solver)
-    settings = lm.LMSettings.from_config(config["lm"])
-    if args.iterations is not None:
-        settings = dataclasses.replace(settings, max_iterations=args.iterations)
-    return dataclasses.asdict(settings)
-
-
-def budget(config: Mapping, args: argparse.Namespace) -> solvers.Budget:
-    """protocol's population / max_iterations / stagnation with the command-line overrides
-    (``--stagnation 0``: no early stop)."""
-    protocol = config["protocol"]
-    stagnation = protocol["stagnation"]
+def run_spec(config: Mapping, solver: str, args: argparse.Namespace) -> dict:
+    """The runs' spec: the paper study's :func:`ikbench.paper.specs.solver_spec` (the configured
+    hyperparameters, not a tuning result) with the command line's overrides: --seed,
+    --penalty, --population, --iterations, --stagnation (0: no early stop), --time-limit. LM
+    takes the config's ``lm`` section as its hyperparameters (--iterations: its max_iterations)."""
+    spec = solver_spec(config, study(config, PAPER), solver)
+    if args.seed is not None:
+        spec["master_seed"] = args.seed
+    if args.penalty is not None:
+        spec["objective"] = {**spec["objective"], "penalty": args.penalty}
+    overrides = {"population": args.population, "max_iterations": args.iterations,
+                 "time_limit": args.time_limit}  # fmt: skip
+    spec["budget"].update({k: v for k, v in overrides.items() if v is not None})
     if args.stagnation is not None:
-        stagnation = args.stagnation or None
-    return solvers.Budget(
-        population=args.population or protocol["population"],
-        max_iterations=args.iterations or protocol["max_iterations"],
-        stagnation=stagnation,
-        time_limit=args.time_limit,
-    )
+        spec["budget"]["stagnation"] = args.stagnation or None
+    if solver == LM:
+        settings = lm.LMSettings.from_config(config["lm"])
+        if args.iterations is not None:
+            settings = dataclasses.replace(settings, max_iterations=args.iterations)
+        spec["hyperparameters"] = dataclasses.asdict(settings)
+    return spec
 
 
 # ---------------------------------------------------------------------------- reporting
@@ -427,27 +230,9 @@ def format_run_line(record: Mapping) -> str:
 
 
 # ---------------------------------------------------------------------------- solve command
-def _problem(config: Mapping, args: argparse.Namespace, target: Pose) -> PoseProblem:
-    robot = load_robot(config["robot"])
-    objective = dict(config["objective"])
-    if args.penalty is not None:
-        objective["penalty"] = args.penalty
-    return PoseProblem(
-        robot, target, Penalty.from_config(objective), Residual.from_config(objective)
-    )
-
-
-def _master_seed(config: Mapping, args: argparse.Namespace) -> int:
-    if args.seed is not None:
-        return args.seed
-    return int(config["protocol"]["master_seed"])
-
-
 def check_reachable(robot: DHRobot, target: Pose) -> None:
     """CliError, with the distance, when the flange cannot reach ``target``: farther from the
     shoulder than the links reach, or (UR-type arm) no exact IK solution within the limits."""
-    from ikbench.pipeline.checks import unreachable_reason
-
     reason = unreachable_reason(robot, target)
     if reason:
         position = ", ".join(f"{v:.6g}" for v in target.position)
@@ -464,42 +249,25 @@ def solve_records(args: argparse.Namespace) -> Iterator[dict]:
     name = pick_solver(args.solver)
     try:
         pose_name, target = resolve_target(args, config)
-        problem = _problem(config, args, target)
+        spec = run_spec(config, name, args)
+        problem = PoseProblem.from_config(load_robot(spec["robot"]), target, spec["objective"])
         solver = solvers.get_solver(name)
-        hp = solver.resolve(hyperparameters(config, name, args))
-        run_budget = budget(config, args)
-        master_seed = _master_seed(config, args)
+        hp = solver.resolve(spec["hyperparameters"])
+        budget = Budget.from_mapping(spec["budget"])
     except (PoseError, RobotConfigError, ValueError) as exc:
         raise CliError(str(exc)) from None
     check_reachable(problem.robot, target)
     warm_up_all(problem)
+    master_seed = int(spec["master_seed"])
     for run in range(args.runs):
         rng = seeding.run_generator(master_seed, pose_name, run)
         try:
-            result = solver.solve(problem, hp, run_budget, rng)
+            result = solver.solve(problem, hp, budget, rng)
         except (ValueError, ImportError) as exc:  # budget checks (GA's elites < N), pytracik
             raise CliError(str(exc)) from None
         seed = seeding.run_seed(master_seed, pose_name, run)
         record = run_record(name, pose_name, run, seed, problem, result)
         yield mark_convergence(record, limits, used)
-
-
-def batch_command(args: argparse.Namespace) -> str:
-    """``--targets``: :func:`ikbench.cli.batch.run_batch` with the config and seed; CliError on
-    bad input."""
-    from ikbench.cli import batch as cli_batch
-
-    path, _ = config_source(args.config)
-    config = load_config(path)
-    try:
-        return cli_batch.run_batch(args, config, _master_seed(config, args))
-    except (ValueError, OSError) as exc:
-        raise CliError(str(exc)) from None
-
-
-def solve_command(args: argparse.Namespace) -> list[dict]:
-    """Every record of :func:`solve_records` as a list."""
-    return list(solve_records(args))
 
 
 @contextlib.contextmanager
@@ -571,31 +339,13 @@ def stream_records(records: Iterable[Mapping], as_json: bool, single: bool, out=
     return done
 
 
-def print_records(records: Sequence[Mapping], as_json: bool, out=None) -> None:
-    """JSON lines, a detailed block (one run) or run lines plus a summary line."""
-    stream_records(records, as_json, len(records) == 1, out)
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of ``ikbench``; returns the exit status (2 on usage errors, via SystemExit;
-    130 after Ctrl-C, with every run printed so far kept)."""
-    parser = build_parser()
-    argv = sys.argv[1:] if argv is None else argv
-    args = parser.parse_args(_shield_negative_numbers(argv))
-    if args.command == "verify":
-        try:
-            return verify_command(args)
-        except CliError as exc:
-            args.subparser.error(str(exc))
+def solve_command(args: argparse.Namespace) -> int:
+    """``ikbench solve`` without ``--targets``: every run printed as it finishes; the exit
+    status (0, or 130 after Ctrl-C)."""
+    if args.solver is None:
+        raise CliError("--solver is required (except with --targets)")
     try:
-        if args.targets is not None:
-            print(batch_command(args))
-            return 0
-        if args.solver is None:
-            raise CliError("--solver is required (except with --targets)")
         stream_records(solve_records(args), args.json, args.runs == 1)
-    except CliError as exc:
-        args.subparser.error(str(exc))
     except Interrupted as stop:
         print(f"ikbench solve: interrupted after {stop.done} of {args.runs} runs",
               file=sys.stderr)  # fmt: skip

@@ -21,6 +21,7 @@ __all__ = [
     "block_poses",
     "poses_spec",
     "validation_spec",
+    "solver_spec",
     "montecarlo_spec",
     "gather_spec",
     "batch_ik_spec",
@@ -77,13 +78,13 @@ def block_poses(s: Study, block: str) -> tuple[str, ...]:
     return blocks[block]
 
 
-def montecarlo_spec(cfg: Mapping, s: Study, solver: str, block: str, shard: str) -> dict:
-    start, stop = s.shard_runs(shard)
+def solver_spec(cfg: Mapping, s: Study, solver: str) -> dict:
+    """What every run of ``solver`` in study ``s`` depends on: the robot, the study's objective
+    and budget, the master seed and the hyperparameters (the config's, with the study's
+    overrides; ``hyperparameter_source`` "tuned" replaces them by the tuning result's). The
+    Monte Carlo's shards and ``ikbench solve`` build their runs from it."""
     return {
-        "study": s.name,
         "solver": solver,
-        "poses": list(block_poses(s, block)),
-        "runs": [start, stop],
         "master_seed": _master_seed(cfg),
         "robot": _robot(cfg),
         "objective": s.objective,
@@ -93,6 +94,18 @@ def montecarlo_spec(cfg: Mapping, s: Study, solver: str, block: str, shard: str)
             **config_hyperparameters(cfg, solver),
             **s.hyperparameter_overrides.get(solver, {}),
         },
+    }
+
+
+def montecarlo_spec(cfg: Mapping, s: Study, solver: str, block: str, shard: str) -> dict:
+    """One Monte Carlo job: runs [start, stop) of shard ``shard`` of ``solver`` on the poses of
+    ``block`` (:func:`solver_spec` plus the study, poses and runs)."""
+    start, stop = s.shard_runs(shard)
+    return {
+        "study": s.name,
+        "poses": list(block_poses(s, block)),
+        "runs": [start, stop],
+        **solver_spec(cfg, s, solver),
     }
 
 

@@ -31,6 +31,7 @@ from collections.abc import Iterable, Mapping
 
 from ikbench.config import ConfigError, load_yaml, validate_config
 from ikbench.discrepancy.hypotheses import PREFIX, hypothesis_names, hypothesis_study
+from ikbench.kinematics.reach import unreachable_reason
 from ikbench.league.settings import (
     FLOOR,
     has_closed_form,
@@ -55,8 +56,6 @@ __all__ = [
     "check_config",
     "check_robot",
     "check_robots",
-    "reach_m",
-    "shoulder_distance_m",
     "check_poses",
     "check_hyperparameters",
     "check_budgets",
@@ -223,38 +222,6 @@ def check_robots(cfg: Mapping) -> None:
 
 
 # ---------------------------------------------------------------------------- poses
-def shoulder_distance_m(robot, position) -> float:
-    """Distance (m) of ``position`` (3,) from the shoulder (the robot's ``shoulder_distance``:
-    d1 above the base for DH, the first joint's origin for a URDF chain)."""
-    return robot.shoulder_distance(position)
-
-
-def reach_m(robot) -> float:
-    """An upper bound (m) of the flange's distance from the shoulder over all q (the robot's
-    ``reach``)."""
-    return robot.reach()
-
-
-def unreachable_reason(robot, pose) -> str | None:
-    """Why the flange cannot reach ``pose`` (a :class:`~ikbench.kinematics.pose.Pose`), or None if
-    it may: outside the reach bound, or (UR-type arm) no exact IK solution within the limits."""
-    from ikbench.kinematics.analytic import NotAnalyticError, analytic_solutions
-
-    distance, reach = shoulder_distance_m(robot, pose.position), reach_m(robot)
-    if distance > reach:
-        return f"is {distance:.4g} m from the shoulder; the arm reaches at most {reach:.4g} m"
-    try:
-        solutions = analytic_solutions(robot, pose.matrix)
-    except NotAnalyticError:
-        return None
-    if not solutions:
-        return (
-            f"has no exact IK solution within the joint limits (analytic IK; {distance:.4g} m "
-            f"from the shoulder, reach {reach:.4g} m)"
-        )
-    return None
-
-
 def _pose(where: str, name: str, entry: Mapping, tolerance: float):
     from ikbench.kinematics.pose import PoseError, poses_from_config
 

@@ -19,11 +19,12 @@ from pathlib import Path
 import numpy as np
 import pyarrow.parquet as pq
 
+from ikbench.cli.dispatch import CliError, config_source, load_config
 from ikbench.kinematics.robot import DHRobot
 from ikbench.solvers import batch
 from ikbench.storage import records
 
-__all__ = ["BATCH_SOLVER", "read_targets", "batch_summary", "run_batch"]
+__all__ = ["BATCH_SOLVER", "read_targets", "batch_summary", "run_batch", "targets_command"]
 
 BATCH_SOLVER = "LSQ-LM-jit"
 ROTATION_VECTOR_COLUMNS = ("x", "y", "z", "rx", "ry", "rz")
@@ -91,3 +92,18 @@ def run_batch(args: argparse.Namespace, config: dict, master_seed: int) -> str:
     )  # fmt: skip
     records.write_table(result.to_frame(), args.out, records.BATCH_SCHEMA)
     return batch_summary(result, args.out)
+
+
+def _master_seed(config, args: argparse.Namespace) -> int:
+    return args.seed if args.seed is not None else int(config["protocol"]["master_seed"])
+
+
+def targets_command(args: argparse.Namespace) -> str:
+    """``--targets``: :func:`run_batch` with the config and the master seed (``--seed``, else
+    the config's); CliError on bad input."""
+    path, _ = config_source(args.config)
+    config = load_config(path)
+    try:
+        return run_batch(args, config, _master_seed(config, args))
+    except (ValueError, OSError) as exc:
+        raise CliError(str(exc)) from None
