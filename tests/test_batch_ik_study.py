@@ -16,6 +16,7 @@ from ikbench.config import ConfigError
 from ikbench.kinematics.pose import Pose
 from ikbench.paper.specs import batch_ik_spec
 from ikbench.pipeline import checks
+from ikbench.pipeline.rule_specs import any_study
 from ikbench.solvers import seeding
 from ikbench.solvers.batch import solve_batch
 from ikbench.studies.batch_ik import COLUMNS, batch_ik_runs, batch_seed
@@ -47,7 +48,7 @@ def spec_of(cfg, poses, **settings) -> dict:
 
 
 def test_spec_names_study_poses_settings_and_seed(cfg):
-    spec = batch_ik_spec(cfg, "tiny")
+    spec = batch_ik_spec(cfg, any_study(cfg, "tiny"))
     assert spec["poses"] == ["tw000", "tw001", "tw002", "tw003"]
     assert spec["batch_ik"] == {"epsilon": 1e-5, "max_attempts": 20}  # epsilon: schema default
     assert spec["master_seed"] == cfg["protocol"]["master_seed"] and spec["study"] == "tiny"
@@ -57,7 +58,7 @@ def test_a_study_without_batch_ik_has_no_spec(cfg):
     cfg = copy.deepcopy(cfg)
     del cfg["studies"]["tiny"]["batch_ik"]
     with pytest.raises(ConfigError, match="study 'tiny' has no batch_ik section"):
-        batch_ik_spec(cfg, "tiny")
+        batch_ik_spec(cfg, any_study(cfg, "tiny"))
 
 
 @pytest.mark.parametrize(

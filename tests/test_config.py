@@ -16,6 +16,7 @@ from ikbench.paper import specs as ikspec
 from ikbench.paper import studies as ikstudy
 from ikbench.paper.pose_sets import generated_pose_names
 from ikbench.pipeline.checks import check_config
+from ikbench.pipeline.rule_specs import any_study, name_regex, to_json
 from ikbench.solvers import metaheuristic_names
 
 REPO = Path(__file__).resolve().parents[1]
@@ -234,22 +235,28 @@ def test_generated_names():
 
 # ---------------------------------------------------------------------------- specs
 def test_montecarlo_spec_depends_on_its_solver_only(cfg):
-    before = ikspec.to_json(ikspec.montecarlo_spec(cfg, "paper", "GA", "home", "0000"))
+    before = to_json(ikspec.montecarlo_spec(cfg, any_study(cfg, "paper"), "GA", "home", "0000"))
     other = copy.deepcopy(cfg)
     other["solvers"]["PSO"]["hyperparameters"]["c1"] = 1.5
-    assert ikspec.to_json(ikspec.montecarlo_spec(other, "paper", "GA", "home", "0000")) == before
-    changed = ikspec.montecarlo_spec(other, "paper", "PSO", "home", "0000")
-    assert ikspec.to_json(changed) != ikspec.to_json(
-        ikspec.montecarlo_spec(cfg, "paper", "PSO", "home", "0000")
+    assert (
+        to_json(ikspec.montecarlo_spec(other, any_study(other, "paper"), "GA", "home", "0000"))
+        == before
+    )
+    changed = ikspec.montecarlo_spec(other, any_study(other, "paper"), "PSO", "home", "0000")
+    assert to_json(changed) != to_json(
+        ikspec.montecarlo_spec(cfg, any_study(cfg, "paper"), "PSO", "home", "0000")
     )
     assert ikspec.tune_spec(other, "GA") == ikspec.tune_spec(cfg, "GA")
 
 
 def test_raising_runs_keeps_existing_shards(cfg):
-    spec = ikspec.montecarlo_spec(cfg, "paper", "JADE", "near_singular", "0001")
+    spec = ikspec.montecarlo_spec(cfg, any_study(cfg, "paper"), "JADE", "near_singular", "0001")
     more = copy.deepcopy(cfg)
     more["protocol"]["runs"] = 2000
-    assert ikspec.montecarlo_spec(more, "paper", "JADE", "near_singular", "0001") == spec
+    assert (
+        ikspec.montecarlo_spec(more, any_study(more, "paper"), "JADE", "near_singular", "0001")
+        == spec
+    )
     assert ikstudy.study(more, "paper").n_shards == 2 * ikstudy.study(cfg, "paper").n_shards
 
 
@@ -262,7 +269,7 @@ def test_hybrid_hyperparameters(cfg):
 def test_name_regex():
     import re
 
-    pattern = re.compile(f"(?:{ikspec.name_regex(['JADE', 'JADE+LM', 'results/x'])})")
+    pattern = re.compile(f"(?:{name_regex(['JADE', 'JADE+LM', 'results/x'])})")
     assert pattern.fullmatch("JADE+LM") and pattern.fullmatch("JADE")
     assert not pattern.fullmatch("JADExLM") and pattern.fullmatch("results/x")
 
@@ -342,7 +349,7 @@ def test_every_former_code_default_is_the_schemas():
     paper = ikstudy.study(cfg, "paper")
     assert paper.objective == FORMER_CODE_DEFAULTS["objective"]
     assert ikstudy.study(cfg, "gen").generate == {"count": 2, **FORMER_CODE_DEFAULTS["generate"]}
-    assert ikspec.poses_spec(cfg, "paper")["sigma_threshold"] == 0.01
+    assert ikspec.poses_spec(cfg, any_study(cfg, "paper"))["sigma_threshold"] == 0.01
     assert near_singular_threshold() == 0.01
     assert ikspec.validation_spec(cfg)["generate"] == {
         "count": 3,
@@ -354,7 +361,7 @@ def test_every_former_code_default_is_the_schemas():
     tune = ikspec.tune_spec(cfg, "PSO")
     assert (tune["particles"], tune["iterations"], tune["runs_per_pose"]) == (8, 6, 4)
     assert tune["budget"] == {"population": 30, "max_iterations": 500, "stagnation": 300}
-    assert ikspec.lm_spec(cfg, "paper")["timing_repeats"] == 25
+    assert ikspec.lm_spec(cfg, any_study(cfg, "paper"))["timing_repeats"] == 25
     trajectory = ikspec.trajectory_spec(cfg, "GWO")
     assert (trajectory["rotation_tolerance"], trajectory["runs"]) == (1e-3, 20)
     assert trajectory["lm"] == {"mu0": 1e-3, "mu_decrease": 0.1, "mu_increase": 10.0,
@@ -380,9 +387,8 @@ def test_every_former_code_default_is_the_schemas():
 def test_stats_job_takes_every_setting_from_its_spec():
     """The stats job has no defaults of its own: each value comes from the config, through
     the rule's spec (a spec without them is a KeyError naming the key)."""
-    from ikbench.jobs import stats
-
-    from ikbench.pipeline.rules import job_spec
+    from ikbench.pipeline.rule_specs import job_spec
+    from ikbench.statistics import study_tables as stats
 
     cfg = ikc.load_config(REPO / "config" / "config.yaml")
     assert job_spec(cfg, "stats") == {"alpha": 0.05, "zero_method": "wilcox",

@@ -19,6 +19,7 @@ from ikbench.discrepancy import variants as dv
 from ikbench.paper import specs as ikspec
 from ikbench.paper import studies as ikstudy
 from ikbench.pipeline.checks import check_config
+from ikbench.pipeline.rule_specs import any_study
 from ikbench.solvers import Budget, FunctionProblem, get_solver
 
 REPO = Path(__file__).resolve().parents[1]
@@ -159,17 +160,19 @@ def _hypothesis_fails(raw, entry, *fragments):
 
 def test_hypotheses_resolve_as_studies(raw):
     cfg = ikc.validate_config(copy.deepcopy(raw))
-    s = ikspec.any_study(cfg, "discrepancy/stagnation_evaluations")
+    s = any_study(cfg, "discrepancy/stagnation_evaluations")
     assert s.root == "results/discrepancy/stagnation_evaluations"
     assert s.runs == 200 and s.blocks() == {"home-near_singular": tuple(cfg["protocol"]["poses"])}
     assert s.budget() == {"population": 30, "max_iterations": 500, "stagnation": 300,
                           "stagnation_unit": "evaluations"}  # fmt: skip
     block = "home-near_singular"
-    spec = ikspec.montecarlo_spec(cfg, "discrepancy/wrap_bounds", "PSO", block, "0000")
+    spec = ikspec.montecarlo_spec(
+        cfg, any_study(cfg, "discrepancy/wrap_bounds"), "PSO", block, "0000"
+    )
     assert spec["hyperparameters"]["boundary"] == "wrap"
     assert spec["study"] == "discrepancy/wrap_bounds"
     # the paper study's spec keeps its keys (its jobs are not rerun by the stage's options)
-    paper = ikspec.montecarlo_spec(cfg, "paper", "PSO", "home", "0000")
+    paper = ikspec.montecarlo_spec(cfg, any_study(cfg, "paper"), "PSO", "home", "0000")
     assert paper["budget"] == {"population": 30, "max_iterations": 500, "stagnation": 300}
     assert paper["hyperparameters"]["boundary"] == "clip"
     # hypotheses are not extra studies (`snakemake studies` does not run them)
@@ -219,15 +222,14 @@ def test_hypothesis_runs_take_the_other_solvers_from_the_paper_study():
 # ---------------------------------------------------------------------------- combinations
 def test_combination_merges_the_run_keys_of_its_singles(raw):
     cfg = ikc.validate_config(copy.deepcopy(raw))
-    combined = ikspec.any_study(cfg, "discrepancy/combined_best")
+    combined = any_study(cfg, "discrepancy/combined_best")
     assert combined.solvers == tuple(cfg["protocol"]["solvers"])  # smooth_rescaled runs all
     assert combined.budget() == {"population": 30, "max_iterations": 500, "stagnation": 300,
                                  "stagnation_unit": "evaluations", "tolerance": 0.01}  # fmt: skip
     assert combined.objective["penalty"] == "smooth" and combined.objective["eta"] == 1e-3
     assert combined.hyperparameter_overrides == {}
-    spec = ikspec.montecarlo_spec(cfg, "discrepancy/combined_best", "GA", "home-near_singular",
-                                  "0000")  # fmt: skip
-    paper = ikspec.montecarlo_spec(cfg, "paper", "GA", "home", "0000")
+    spec = ikspec.montecarlo_spec(cfg, combined, "GA", "home-near_singular", "0000")
+    paper = ikspec.montecarlo_spec(cfg, any_study(cfg, "paper"), "GA", "home", "0000")
     assert spec["hyperparameters"] == paper["hyperparameters"]  # the configured GA
     assert dh.stage_spec(cfg)["combines"] == {
         "combined_best": ["relative_tolerance_evaluations", "smooth_rescaled"]

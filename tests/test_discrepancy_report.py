@@ -11,8 +11,8 @@ import subprocess
 import pandas as pd
 import pytest
 import yaml
-from ikbench.jobs import discrepancy_figure, discrepancy_heldout, discrepancy_score
 
+from ikbench.discrepancy import budget_figure, verdict_tables
 from ikbench.rendering.formatting import format_value
 from ikbench.report.paper_report import write_report
 from synthetic_results import shared_bundle
@@ -34,13 +34,13 @@ def run_stage(built, out, hypothesis_runs, spec=SPEC):
     (``hypothesis_runs``: the run tables of the spec's hypotheses, in its order)."""
     names = {"heldout": "heldout.csv", "cells": "heldout_cells.csv", "power": "power.csv",
              "bands": "bands.csv"}  # fmt: skip
-    discrepancy_heldout.run(spec, {"curves": str(built["curves"]), "runs": str(built["runs"])},
+    verdict_tables.run_heldout(spec, {"curves": str(built["curves"]), "runs": str(built["runs"])},
                             {k: str(out / v) for k, v in names.items()})  # fmt: skip
-    discrepancy_score.run(spec, {"runs": str(built["runs"]),
+    verdict_tables.run_scores(spec, {"runs": str(built["runs"]),
                                  "hypotheses": [str(p) for p in hypothesis_runs]},
                           {"scores": str(out / "paired.csv"),
                            "cells": str(out / "paired_cells.csv")})  # fmt: skip
-    discrepancy_figure.run(
+    budget_figure.run(
         {},
         {"bands": str(out / "bands.csv"), "cells": str(out / "heldout_cells.csv")},
         {"png": str(out / "budget.png"), "pdf": str(out / "budget.pdf")},

@@ -16,14 +16,15 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
-from ikbench.jobs import montecarlo as montecarlo_job
 
 from ikbench import config as ikc
 from ikbench.cli import dispatch as cli
-from ikbench.cli.verify import verify_command
+from ikbench.cli.verify_command import verify_command
+from ikbench.paper import montecarlo as montecarlo_job
 from ikbench.paper import pose_sets as study_poses
 from ikbench.paper import shards
 from ikbench.paper import specs as ikspec
+from ikbench.pipeline.rule_specs import any_study
 from ikbench.storage import digests, integrity, records
 from ikbench.storage.atomic import write_frame
 from ikbench.storage.parquet_read import DamagedFileError, read_arrow, read_parquet
@@ -197,13 +198,13 @@ def test_a_rebuilt_shard_equals_the_original(tmp_path):
     """A real shard (test config, GWO), damaged, set aside and recomputed by the Monte Carlo
     job from the same spec: the same numbers (time_s aside) and a good digest."""
     cfg = ikc.load_config(REPO / "config" / "test.yaml")
-    spec = ikspec.montecarlo_spec(cfg, "paper", "GWO", "home-near_singular", "0000")
+    spec = ikspec.montecarlo_spec(cfg, any_study(cfg, "paper"), "GWO", "home-near_singular", "0000")
     poses = tmp_path / "poses.yaml"
-    study_poses.write_pose_set(study_poses.build_pose_set(ikspec.poses_spec(cfg, "paper")), poses,
-                               "paper")  # fmt: skip
+    pose_set = study_poses.build_pose_set(ikspec.poses_spec(cfg, any_study(cfg, "paper")))
+    study_poses.write_pose_set(pose_set, poses, "paper")
     shard = shards.Shard(str(tmp_path / "0000.parquet"), str(tmp_path / "0000.curves.parquet"), 12)
     inputs, outputs = (
-        {"poses": str(poses), "tuned": []},
+        {"poses": str(poses), "tuned": None},
         {"runs": shard.runs, "curves": shard.curves},
     )
     montecarlo_job.run(spec, inputs, outputs)

@@ -303,9 +303,8 @@ def test_studies_report_has_a_section_per_group(tmp_path, config):
 
 
 def test_pdf_job_fails_naming_the_tex_without_pdflatex(tmp_path, monkeypatch):
-    from ikbench.jobs import pdf
-
     from ikbench.rendering import latex
+    from ikbench.rendering import latex as pdf
 
     tex = tmp_path / "report.tex"
     tex.write_text("\\documentclass{article}\\begin{document}x\\end{document}\n")

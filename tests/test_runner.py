@@ -11,18 +11,19 @@ import numpy as np
 import pandas as pd
 import pyarrow.parquet as pq
 import pytest
-from ikbench.jobs import montecarlo as montecarlo_job
-from ikbench.jobs import poses as poses_job
 
 from ikbench import config as ikc
 from ikbench.kinematics.pose import waypoint_poses
 from ikbench.kinematics.robot import DHRobot
+from ikbench.paper import montecarlo as montecarlo_job
 from ikbench.paper import montecarlo as runner
+from ikbench.paper import pose_sets as poses_job
 from ikbench.paper import pose_sets as study_poses
 from ikbench.paper import specs as ikspec
 from ikbench.paper import trajectory, tuning
 from ikbench.paper.gather import gather
 from ikbench.paper.lm_baseline import lm_baseline
+from ikbench.pipeline.rule_specs import any_study
 from ikbench.solvers import seeding
 from ikbench.solvers.warmup import warm_up_lock
 from ikbench.storage import records
@@ -47,13 +48,13 @@ def robot(cfg) -> DHRobot:
 def paper_poses(cfg, tmp_path_factory):
     path = tmp_path_factory.mktemp("poses") / "poses.yaml"
     study_poses.write_pose_set(
-        study_poses.build_pose_set(ikspec.poses_spec(cfg, "paper")), path, "paper"
+        study_poses.build_pose_set(ikspec.poses_spec(cfg, any_study(cfg, "paper"))), path, "paper"
     )
     return path
 
 
 def _spec(cfg, solver="GWO", block="near_singular", runs=(0, 4)):
-    spec = ikspec.montecarlo_spec(cfg, "paper", solver, block, "0000")
+    spec = ikspec.montecarlo_spec(cfg, any_study(cfg, "paper"), solver, block, "0000")
     spec["runs"] = list(runs)
     return spec
 
@@ -102,7 +103,7 @@ def test_block_of_poses(cfg, paper_poses):
     grouped = copy.deepcopy(cfg)
     grouped["protocol"]["poses_per_shard"] = 3
     block = "home-near_singular"
-    spec = ikspec.montecarlo_spec(grouped, "paper", "GA", block, "0000")
+    spec = ikspec.montecarlo_spec(grouped, any_study(grouped, "paper"), "GA", block, "0000")
     spec["runs"] = [0, 2]
     runs, _ = runner.run_shard(spec, study_poses.read_pose_set(paper_poses, spec["poses"]))
     assert (
@@ -128,7 +129,7 @@ def test_montecarlo_and_gather_files(cfg, paper_poses, tmp_path):
             spec = _spec(cfg, solver=solver, block="home", runs=runs)
             out = tmp_path / f"{solver}-{k}.parquet"
             curves = tmp_path / f"{solver}-{k}.curves.parquet"
-            montecarlo_job.run(spec, {"poses": str(paper_poses), "tuned": []},
+            montecarlo_job.run(spec, {"poses": str(paper_poses), "tuned": None},
                                {"runs": str(out), "curves": str(curves)})  # fmt: skip
             paths.append((out, curves))
     gspec = {"study": "paper", "solvers": ["PSO", "GWO"], "poses": ["home"], "runs": 4}
@@ -163,7 +164,7 @@ def test_tuned_hyperparameters(cfg, tmp_path):
 
 
 def test_lm_baseline(cfg, paper_poses):
-    spec = ikspec.lm_spec(cfg, "paper")
+    spec = ikspec.lm_spec(cfg, any_study(cfg, "paper"))
     spec["timing_repeats"] = 2
     frame = lm_baseline(spec, study_poses.read_pose_set(paper_poses))
     assert frame["pose"].tolist() == ["home", "industrial_painting", "near_singular"]
@@ -247,13 +248,13 @@ def test_pose_set_file_round_trip(cfg, tmp_path):
     assert entries["val000"]["source"] == "generated" and entries["val000"]["n_solutions"] >= 1
     with pytest.raises(KeyError, match="nowhere"):
         study_poses.read_pose_set(path, ["nowhere"])
-    paper = study_poses.build_pose_set(ikspec.poses_spec(cfg, "paper"))
+    paper = study_poses.build_pose_set(ikspec.poses_spec(cfg, any_study(cfg, "paper")))
     assert [r.n_solutions for r in paper] == [8, 4, 4]
     assert all(r.source == "configured" for r in paper)
 
 
 def test_pose_set_cli(cfg, tmp_path):
-    spec = ikspec.poses_spec(cfg, "workspace")
+    spec = ikspec.poses_spec(cfg, any_study(cfg, "workspace"))
     spec["generate"]["count"] = 5
     out = tmp_path / "ws.yaml"
     poses_job.run(spec, {}, {"poses": str(out)})

@@ -25,7 +25,7 @@ from ikbench.paper.redundancy import solution_distances
 from ikbench.pipeline.checks import check_workflow_config
 from ikbench.pipeline.code_fingerprints import job_inputs
 from ikbench.pipeline.code_inputs import robot_files
-from ikbench.pipeline.rules import job_spec
+from ikbench.pipeline.rule_specs import any_study, job_spec
 from ikbench.rendering.table_model import DIFF, PAPER
 from ikbench.report.inputs import Inputs
 from ikbench.report.tables.table_registry import table_spec
@@ -100,7 +100,9 @@ def test_solution_distances_from_the_start_and_the_limit_centre():
 
 
 def test_monte_carlo_rows_record_the_distances_of_q(iiwa_config, iiwa):
-    spec = jobspecs.montecarlo_spec(iiwa_config, "paper", "GWO", "home-near_singular", "0000")
+    spec = jobspecs.montecarlo_spec(
+        iiwa_config, any_study(iiwa_config, "paper"), "GWO", "home-near_singular", "0000"
+    )
     spec = {**spec, "runs": [0, 2], "poses": ["home"], "max_iterations": 3}
     poses = pose_sets.configured_poses(iiwa, {"home": iiwa_config["poses"]["home"]}, 0.01)
     runs, _ = run_shard(spec, {r.name: r.pose for r in poses})

@@ -2,7 +2,7 @@
 
 Subcommands: ``solve`` (one solver on one pose, :mod:`ikbench.cli.solve`; many targets in one
 batch call with ``--targets``, :mod:`ikbench.cli.targets`) and ``verify`` (every recorded digest
-and Parquet page checksum of a results folder, :mod:`ikbench.cli.verify`). Examples::
+and Parquet page checksum of a results folder, :mod:`ikbench.cli.verify_command`). Examples::
 
     ikbench solve --pose home --solver LM
     ikbench solve --pose-vector 0.2954 -0.1104 0.3131 2.2214 -2.2214 0 --solver LM --json
@@ -20,20 +20,11 @@ import argparse
 import math
 import sys
 from collections.abc import Sequence
-from importlib import resources
-from pathlib import Path
 
-from ikbench import config as config_module
+from ikbench.cli.usage import DEFAULT_CONFIG, CliError
 from ikbench.kinematics.objective import Penalty
 
-__all__ = ["CliError", "build_parser", "config_source", "load_config", "main"]
-
-DEFAULT_CONFIG = "config/config.yaml"
-PACKAGED_CONFIG = "data/config.yaml"
-
-
-class CliError(Exception):
-    """A user error, reported through ``parser.error`` (exit status 2)."""
+__all__ = ["build_parser", "main"]
 
 
 # ---------------------------------------------------------------------------- arguments
@@ -174,43 +165,18 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-# ---------------------------------------------------------------------------- configuration
-def config_source(given: str | None) -> tuple[Path, str]:
-    """(path, description) of the config to use: ``given``, else ./config/config.yaml, else the
-    packaged paper config."""
-    if given is not None:
-        return Path(given), str(given)
-    if Path(DEFAULT_CONFIG).is_file():
-        return Path(DEFAULT_CONFIG), DEFAULT_CONFIG
-    packaged = resources.files("ikbench").joinpath(PACKAGED_CONFIG)
-    return Path(str(packaged)), f"packaged paper config ({packaged})"
-
-
-def load_config(path: str | Path) -> dict:
-    """The config at ``path``, validated against the schema with its defaults filled
-    (:func:`ikbench.config.load_config`); :class:`CliError` with the one-line message if it is
-    missing, malformed or invalid."""
-    path = Path(path)
-    if not path.is_file():
-        raise CliError(f"config file not found: {path}")
-    try:
-        return config_module.load_config(path)
-    except config_module.ConfigError as exc:
-        raise CliError(str(exc)) from None
-
-
 # ---------------------------------------------------------------------------- dispatch
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``ikbench``; returns the exit status (2 on usage errors, via SystemExit;
     130 after Ctrl-C, with every run printed so far kept)."""
-    from ikbench.cli import solve, targets, verify
+    from ikbench.cli import solve, targets, verify_command
 
     parser = build_parser()
     argv = sys.argv[1:] if argv is None else argv
     args = parser.parse_args(_shield_negative_numbers(argv))
     try:
         if args.command == "verify":
-            return verify.verify_command(args)
+            return verify_command.verify_command(args)
         if args.targets is not None:
             print(targets.targets_command(args))
             return 0

@@ -32,7 +32,7 @@ from collections.abc import Iterable, Iterator, Mapping, Sequence
 import numpy as np
 
 from ikbench import solvers
-from ikbench.cli.dispatch import CliError, config_source, load_config
+from ikbench.cli.usage import CliError, config_source, load_config
 from ikbench.config import success_limits
 from ikbench.kinematics import analytic
 from ikbench.kinematics.objective import PoseProblem

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import pyarrow.parquet as pq
 
-from ikbench.cli.dispatch import CliError, config_source, load_config
+from ikbench.cli.usage import CliError, config_source, load_config
 from ikbench.kinematics.robot import DHRobot
 from ikbench.solvers import batch
 from ikbench.storage import records

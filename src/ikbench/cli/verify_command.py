@@ -7,7 +7,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ikbench.cli.dispatch import CliError
+from ikbench.cli.usage import CliError
 from ikbench.storage import verify as verify_module
 
 __all__ = ["verify_command"]
