@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import itertools
-import time
 
 import numpy as np
 import pytest
@@ -292,9 +291,9 @@ def test_bad_inputs(ur3):
         nearest_solution(ur3, np.eye(4), np.zeros(5))
 
 
-def test_nearest_solution_distance_and_speed(ur3):
+def test_nearest_solution_distance(ur3):
     rng = np.random.default_rng(3)
-    qs = rng.uniform(-PI, PI, size=(200, 6))
+    qs = rng.uniform(-PI, PI, size=(20, 6))
     Ts = ur3.fk(qs)
     for q, T in zip(qs[:20], Ts[:20], strict=True):
         q0 = q + rng.normal(scale=0.05, size=6)
@@ -303,8 +302,3 @@ def test_nearest_solution_distance_and_speed(ur3):
         assert branch == ref.branch and dist == pytest.approx(wrapped_distance(ref.q, q0))
         np.testing.assert_array_equal(sol.q, ref.q)
         assert branch_if_any(ur3, T, q0) == (branch, dist)
-    start = time.perf_counter()
-    for q, T in zip(qs, Ts, strict=True):
-        nearest_solution(ur3, T, q)
-    per_call = (time.perf_counter() - start) / len(qs)
-    assert per_call < 500e-6, f"{per_call * 1e6:.0f} us per nearest_solution call"

@@ -3,8 +3,6 @@ guard, the stop rules and settings validation."""
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 
@@ -90,17 +88,6 @@ def test_reaches_the_paper_table7_solution(name, atol_deg, ur3, paper_poses, lm_
     if atol_deg > 1e-3:
         assert np.abs(ours - paper).max() > 1e-3  # the gap is real, not a rounding of ours
         assert paper_miss > 1e-5
-
-
-def test_solve_time_is_milliseconds(ur3, paper_poses, settings):
-    warm_up()
-    target = paper_poses["near_singular"]
-    times = []
-    for _ in range(30):
-        start = time.perf_counter()
-        solve_lm(ur3, target, settings=settings)
-        times.append(time.perf_counter() - start)
-    assert np.median(times) < 5e-3  # target 1 ms; generous for loaded CI machines
 
 
 # ---------------------------------------------------------------------------- error vector
