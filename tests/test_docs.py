@@ -42,7 +42,7 @@ def _ids(paths):
 
 @pytest.mark.parametrize("document", DOCUMENTS, ids=_ids(DOCUMENTS))
 def test_every_path_a_document_names_exists(document):
-    text = _text(document)
+    text = re.sub(r"<[^<>\n]*>", "", _text(document))  # placeholders: <small test config>
     missing = []
     for match in REPO_PATH.finditer(text):
         path = match.group(1).rstrip(".")
