@@ -595,7 +595,7 @@ def league_markdown(medians: dict[str, dict[str, dict]], baseline: str | None) -
 def bench_league(ctx: Context) -> list[Row]:
     """Every league solver on the league's protocol (the UR3's random queries, nominal start,
     epsilon and time limit of the config's league section, one call at a time as
-    runs.league_shard calls it; subset solvers on a tenth of their league queries, at most
+    league.query_shard calls it; subset solvers on a tenth of their league queries, at most
     40): per solver the median call (``time_s``), median search (``search_s``), the overhead
     (call - search) as a share of the call and the queries per second; and solve_batch's
     throughput on 1 and 2 workers. Rounds of one fresh process per tree; with ``--baseline
@@ -763,7 +763,7 @@ def _shard_round(tree: Path) -> dict[str, list[float]]:
 
 @section("league_shard")
 def bench_league_shard(ctx: Context) -> list[Row]:
-    """runs.league_shard.solve_queries on the UR3's first random queries: per solver the
+    """league.query_shard.solve_queries on the UR3's first random queries: per solver the
     median wall time per query of the whole shard (row) and its harness (the shard's wall time
     minus the reported solve calls, per query: problems, seeds, errors, the frame); with
     ``--baseline REF`` also git ref REF's code, alternating fresh processes, and new / old."""

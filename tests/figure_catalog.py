@@ -23,7 +23,7 @@ from ikbench.config import load_config
 from synthetic_results import shared_bundle, write_synthetic_results
 
 REPO = Path(__file__).resolve().parents[1]
-# The held-out job's spec (setup.hypotheses.heldout_spec), with few bootstrap replicates.
+# The held-out job's spec (discrepancy.hypotheses.heldout_spec), with few bootstrap replicates.
 DISCREPANCY = {"best_of": 1000, "replicates": 20, "grid_points": 16, "seed": 5, "alpha": 0.05,
                "zero_method": "wilcox"}  # fmt: skip
 
@@ -76,7 +76,7 @@ def studies_figures(config: dict, folder: Path) -> Iterator[tuple[str, object]]:
 
 
 def write_batch_ik(config: dict, name: str, settings: dict, path: Path) -> None:
-    """A study's batch-IK table (runs.batch_ik), solved for real on the configured poses."""
+    """A study's batch-IK table (studies.batch_ik), solved for real on the configured poses."""
     from ikbench.kinematics.pose import poses_from_config
     from ikbench.storage.atomic import write_frame
     from ikbench.studies.batch_ik import batch_ik_runs

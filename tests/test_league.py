@@ -149,7 +149,7 @@ def test_shards_solve_and_gather(league_config):
 
 def _reference_rows(shard: dict, table: pd.DataFrame) -> pd.DataFrame:
     """The shard's rows computed one query at a time from the definitions (module docstring of
-    runs.league_shard): a problem per query, the league's seed, the per-axis errors of FK(q)
+    league.query_shard): a problem per query, the league's seed, the per-axis errors of FK(q)
     and the two distances, each by its own numpy reference."""
     from ikbench.kinematics import pose_error
     from ikbench.kinematics.objective import PoseProblem
@@ -359,7 +359,7 @@ def test_robots_get_their_own_queries_and_solvers(league_config):
     league_config["league"]["robots"] = ["UR3", "iiwa14"]  # the order changes no query
     again = queries.build_queries(spec.queries_spec(league_config, "iiwa14"))
     pd.testing.assert_frame_equal(again, iiwa)
-    # the robot's URDF is a code input of its jobs (setup.code_inputs.robot_files)
+    # the robot's URDF is a code input of its jobs (pipeline.code_inputs.robot_files)
     assert robot_files(spec.queries_spec(league_config, "UR3")) == []
     ((name, path),) = robot_files(spec.queries_spec(league_config, "iiwa14"))
     assert name.endswith("lbr_iiwa_14_r820.urdf") and path.is_file()

@@ -50,7 +50,7 @@ def test_league_target(tmp_path):
         "0000.parquet.sha256",
         "0001.parquet",
         "0001.parquet.sha256",
-    ]  # each with its digest (runs.digests)
+    ]  # each with its digest (storage.digests)
     html = (tmp_path / "report" / "league.html").read_text()
     assert "Tiny IK-solver league" in html and "data:image/png;base64," in html
     table = pd.read_csv(tmp_path / "results" / "league" / "robots_table.csv")

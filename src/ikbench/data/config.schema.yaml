@@ -200,7 +200,7 @@ $defs:
       where: {type: string, description: "Where in the paper the hypothesis comes from (section, equation, table)."}
       sweep: {type: string, description: "Name of a sweep the hypothesis is one setting of (the protocol is another): when no setting of a sweep is supported, the report rejects the mechanism over the swept range instead of saying 'not supported at this setting'."}
       combines:
-        description: "Single hypotheses (by name) this one combines: their run keys merged (no other run key beside it; two of them setting one key differently is an error). The report checks the choice against the stated rule (analysis.discrepancy.combination) on the singles' held-out results."
+        description: "Single hypotheses (by name) this one combines: their run keys merged (no other run key beside it; two of them setting one key differently is an error). The report checks the choice against the stated rule (discrepancy.combination) on the singles' held-out results."
         type: array
         items: {$ref: "#/$defs/name"}
         minItems: 2

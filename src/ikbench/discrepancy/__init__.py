@@ -9,7 +9,8 @@ paper's row with both sides' sampling noise), :mod:`~.order_stats` (the best-of-
 the Wilcoxon pattern), :mod:`~.power` (wrong targets), :mod:`~.paired` (run variants on the same
 runs), :mod:`~.variants` (their run tables), :mod:`~.combination` (the rule choosing which
 single mechanisms to combine), :mod:`~.verdict_tables` (the stage's tables) and
-:mod:`~.figure`. Config-declared variants become studies in :mod:`ikbench.discrepancy.hypotheses`;
-the jobs are :mod:`ikbench.jobs.discrepancy_heldout`, ``discrepancy_score`` and
-``discrepancy_figure``.
+:mod:`~.budget_figure`; the report section is :mod:`~.section`. Config-declared variants
+become studies in :mod:`~.hypotheses`. The jobs are
+:func:`ikbench.discrepancy.verdict_tables.run_heldout`, ``run_scores`` and
+:func:`ikbench.discrepancy.budget_figure.run`.
 """

@@ -7,8 +7,7 @@ numbers beside ours, :mod:`ikbench.league.per_robot`), friedman.csv, ranks.csv,
 wilcoxon.csv; and league_ecdf.png (one panel per robot: success-versus-time ECDFs of the random
 queries, log time axis, the time limit marked). Then the HTML page (jinja2 template
 ``league.html.j2``) with the protocol, the caveat that times depend on the machine, the goal
-check against TRAC-IK per robot, the tables and the figure (rule league_page:
-:mod:`ikbench.jobs.league_page`).
+check against TRAC-IK per robot, the tables and the figure (rule league_page: :func:`run`).
 """
 
 from __future__ import annotations

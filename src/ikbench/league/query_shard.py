@@ -21,8 +21,8 @@ many solutions): start_distance (the Euclidean norm of q - q_start, rad; m for p
 joints) and centre_distance (the largest |q_i - c_i| / h_i over the joints, c the joint-limit
 centre and h the half range: 0 at the centre, 1 on a limit).
 
-The jobs: :mod:`ikbench.jobs.league_queries`, :mod:`ikbench.jobs.league_shard` and
-:mod:`ikbench.jobs.league_gather`.
+The jobs: :func:`ikbench.league.queries.run`, :func:`run` (rule league_shard) and
+:func:`ikbench.league.collect.run`.
 """
 
 from __future__ import annotations

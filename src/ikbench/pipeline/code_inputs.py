@@ -4,9 +4,10 @@ runs.
 Snakemake does not track imported modules, so every rule lists the files its job runs as
 inputs: editing one reruns exactly the jobs that run it. A job's files are
 
-* the static import closure of its entry module ``ikbench.jobs.<job>`` and of
-  ``ikbench.pipeline.entry`` (which every job's ``main`` or ``script:`` logs through): every
-  ``import`` statement, function-level ones included, and the parent packages' ``__init__``;
+* the static import closure of the module its rule's job lives in (the rule table,
+  :data:`ikbench.pipeline.rules.RULES`) and of ``ikbench.pipeline.entry`` (through which every
+  job runs): every ``import`` statement, function-level ones included, and the parent
+  packages' ``__init__``;
 * the modules of each solver the job looks up by name (``ikbench.solvers.registry`` imports
   a solver's module only when it is asked for; :func:`ikbench.solvers.registry.solver_modules`);
 * the Jinja templates and package data files its modules *declare*: a module that renders a
@@ -47,8 +48,7 @@ __all__ = [
     "workdir_path",
 ]
 
-JOBS = "ikbench.jobs"
-ENTRY = "ikbench.pipeline.entry"  # logging of every job: main() of a shell job, a script's log
+ENTRY = "ikbench.pipeline.entry"  # every job runs through it (the rule table, the job's log)
 TEMPLATE_DIR = ("rendering", "templates")  # below the package directory
 DECLARATIONS = {"TEMPLATES": TEMPLATE_DIR, "DATA_FILES": ("data",)}
 _TEMPLATE_REFERENCE = re.compile(

@@ -1,5 +1,4 @@
-"""The reports: the paper report (render), the studies report (studies), their facts
-(comparison, study_facts, methods, provenance), the shared markup, the workflow jobs (jobs) and a
-synthetic results set for tests and previews (synthetic). Templates:
-ikbench/rendering/templates/.
-"""
+"""The paper report: Tables 2-20 (:mod:`ikbench.report.tables`), Figures 3-8 and ours
+(:mod:`ikbench.report.figures`), the facts of its sections (comparison, findings, methods,
+provenance), the inputs every builder reads (:mod:`~ikbench.report.inputs`) and report.html /
+report.tex (:mod:`~ikbench.report.paper_report`)."""

@@ -193,7 +193,7 @@ def workspace_facts(study, runs: pd.DataFrame, poses: dict, config: dict, alpha:
 
 
 def batch_ik_facts(batch: pd.DataFrame, poses: dict, settings: dict) -> dict:
-    """Facts of a study's batch-IK table (runs.batch_ik.COLUMNS) for the workspace section:
+    """Facts of a study's batch-IK table (studies.batch_ik.COLUMNS) for the workspace section:
     success over all, well- and ill-conditioned poses (ill-conditioning from poses.yaml), the
     median per-query solve (ms) and attempts, the whole call (s), cores and poses per second;
     settings: the study's batch_ik section (epsilon, max_attempts)."""
