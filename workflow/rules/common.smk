@@ -1,7 +1,7 @@
 # Helpers shared by all stages: paths, wildcard constraints, targets, params and source
 # inputs. All logic lives in the package (ikbench.pipeline.rule_specs builds every job spec);
 # the functions here only look things up for a job's wildcards. No rule is defined in this
-# file. Every rule runs its job the same way: script workflow/scripts/job.py -> the function
+# file. Every rule runs its job the same way, script workflow/scripts/job.py -> the function
 # the rule table names (ikbench.pipeline.rules.RULES), called as function(spec, inputs,
 # outputs), with params.spec = job_spec(<rule>) where the job reads a spec.
 #
