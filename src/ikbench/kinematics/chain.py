@@ -33,8 +33,10 @@ __all__ = [
     "AXIS_Z",
     "PRISMATIC",
     "Chain",
+    "MAX_JOINT_LIMIT",
     "ChainError",
     "axis_code",
+    "limit_range_problem",
     "dh_chain",
     "origin_matrix",
 ]
@@ -48,8 +50,21 @@ AXIS_GENERAL = 3.0
 PRISMATIC = 4.0
 
 
+# Joint limits beyond this (rad or m) are no arm's, and the search's arithmetic on them (a
+# uniform draw between -1e308 and 1e308) overflows.
+MAX_JOINT_LIMIT = 1e4
+
+
 class ChainError(ValueError):
     """A robot description (DH table, URDF chain, limits, home) that cannot be used."""
+
+
+def limit_range_problem(lower: float, upper: float) -> str | None:
+    """Why one joint's limits (rad or m) are beyond +-MAX_JOINT_LIMIT, or None."""
+    for key, value in (("lower", lower), ("upper", upper)):
+        if not abs(value) <= MAX_JOINT_LIMIT:
+            return f"{key} limit {value:g} is beyond +-{MAX_JOINT_LIMIT:g} (rad or m)"
+    return None
 
 
 def origin_matrix(xyz, rpy) -> np.ndarray:
@@ -138,13 +153,17 @@ class Chain:
         if not np.allclose(np.linalg.norm(axes, axis=1), 1.0, rtol=0.0, atol=1e-9):
             raise ChainError(f"{self.source}: every joint axis must be a unit vector")
         set_(self, "axes", axes)
-        set_(self, "origins", _frozen(self.origins, (n, 4, 4), "origins"))
-        set_(self, "tip", _frozen(self.tip, (4, 4), "tip"))
+        set_(self, "origins", _frozen(self.origins, (n, 4, 4), f"{self.source}: origins"))
+        set_(self, "tip", _frozen(self.tip, (4, 4), f"{self.source}: tip"))
         for key in ("lower", "upper", "home"):
-            set_(self, key, _frozen(getattr(self, key), (n,), key))
+            set_(self, key, _frozen(getattr(self, key), (n,), f"{self.source}: {key}"))
         if np.any(self.lower >= self.upper):
             bad = [self.joint_names[i] for i in np.flatnonzero(self.lower >= self.upper)]
             raise ChainError(f"{self.source}: lower >= upper limit on joint(s) {bad}")
+        for name, lo, hi in zip(self.joint_names, self.lower, self.upper, strict=True):
+            problem = limit_range_problem(float(lo), float(hi))
+            if problem:
+                raise ChainError(f"{self.source}: joint {name!r}: {problem}")
         set_(self, "joint_names", tuple(str(j) for j in self.joint_names))
         set_(self, "prismatic", tuple(bool(p) for p in self.prismatic))
         codes = np.array([axis_code(w, p) for w, p in zip(axes, self.prismatic, strict=True)])

@@ -18,7 +18,7 @@ from functools import cached_property
 
 import numpy as np
 
-from ikbench.kinematics.chain import Chain, ChainError, dh_chain
+from ikbench.kinematics.chain import Chain, ChainError, dh_chain, limit_range_problem
 
 __all__ = ["DHRobot", "RobotConfigError"]
 
@@ -78,6 +78,10 @@ class DHRobot:
         if np.any(values["lower"] >= values["upper"]):
             bad = np.flatnonzero(values["lower"] >= values["upper"]).tolist()
             raise RobotConfigError(f"robot.joint_limits: lower >= upper for joint(s) {bad}")
+        for k, (lo, hi) in enumerate(zip(values["lower"], values["upper"], strict=True)):
+            problem = limit_range_problem(float(lo), float(hi))
+            if problem:
+                raise RobotConfigError(f"robot.joint_limits, joint {k}: {problem}")
         for key, arr in values.items():
             arr.setflags(write=False)
             object.__setattr__(self, key, arr)

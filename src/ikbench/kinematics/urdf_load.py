@@ -1,29 +1,33 @@
 """A :class:`~ikbench.kinematics.chain.Chain` from a URDF (or xacro) file, between two links.
 
-Parsing is yourdfpy's (a maintained, pure-Python URDF reader with a dataclass model of every
-element: links, joint types, axes, limits, mimic tags; urdf-parser-py, the alternative, has a
-PyPI release years behind its ROS sources). yourdfpy keeps each joint origin only as the matrix
-it composed, so the origin's ``xyz``/``rpy`` numbers are read from the same lxml tree and the
-transform is built with :func:`~ikbench.kinematics.chain.origin_matrix`, the function the DH
-path uses: a DH table and the URDF written from it give bitwise the same chain. A ``.xacro``
-file is expanded first with the ``xacro`` package; ``$(find PKG)`` resolves to the nearest
-directory named PKG beside the file or beside one of its ancestors (how ROS description
-packages lie in a data package such as ``rtb-data``).
+The document is read with bounds and indexed by :mod:`ikbench.kinematics.urdf_xml` (lxml; size
+and element limits, no entities, duplicate link or joint names refused, the child-to-joint map
+of every link), the path from ``base_link`` down to ``tip_link`` is walked in that index, and
+only the path's joints are parsed by yourdfpy (a maintained, pure-Python URDF reader with a
+dataclass model of every element: joint types, axes, limits, mimic tags; urdf-parser-py, the
+alternative, has a PyPI release years behind its ROS sources), so links off the chain cost
+nothing but an index entry. yourdfpy keeps each joint origin only as the matrix it composed, so
+the origin's ``xyz``/``rpy`` numbers are read from the lxml element and the transform is built
+with :func:`~ikbench.kinematics.chain.origin_matrix`, the function the DH path uses: a DH table
+and the URDF written from it give bitwise the same chain. A ``.xacro`` file is expanded first,
+in a child process with a time and a memory limit, its includes, ``load_yaml`` and ``$(find
+PKG)`` confined to the robot's package folder (:mod:`ikbench.kinematics.xacro_expand`).
 
 ``source`` is a file path or a package resource ``MODULE:relative/path`` (e.g.
 ``rtbdata:xacro/kuka_description/kuka_lbr_iiwa/urdf/lbr_iiwa_14_r820.urdf``, the file inside
-the installed module's directory). The chain is the path from ``base_link`` down to
-``tip_link``: fixed joints fold into the next transform; revolute, continuous (bounded by
-``continuous_range``) and prismatic joints move; limits come from the file. Mimic joints,
-floating and planar joints, closed chains, a tip not below the base, a chain without a movable
-joint and a revolute or prismatic joint without lower/upper limits raise
+the installed package's folder, which it may not leave). The chain is the path from
+``base_link`` down to ``tip_link``: fixed joints fold into the next transform; revolute,
+continuous (bounded by ``continuous_range``) and prismatic joints move; limits come from the
+file. Mimic joints, floating and planar joints, closed chains, a tip not below the base, a
+chain without a movable joint, a revolute or prismatic joint without lower/upper limits, a
+non-finite or out-of-range origin or limit (MAX_ORIGIN_M,
+:data:`~ikbench.kinematics.chain.MAX_JOINT_LIMIT`) raise
 :class:`~ikbench.kinematics.chain.ChainError` in one line naming the file, the element and the
 problem.
 """
 
 from __future__ import annotations
 
-import contextlib
 import functools
 import importlib.util
 import io
@@ -34,68 +38,76 @@ from pathlib import Path
 
 import numpy as np
 
-from ikbench.kinematics.chain import Chain, ChainError, origin_matrix
+from ikbench.kinematics import urdf_xml
+from ikbench.kinematics.chain import Chain, ChainError, limit_range_problem, origin_matrix
+from ikbench.kinematics.urdf_xml import UrdfIndex, chain_document, element, read_index
+from ikbench.untrusted import file_kind, is_within, read_bounded, shown
 
 __all__ = ["INSTALL_HINTS", "load_urdf_chain", "read_urdf_text", "resolve_source", "source_files"]
 
 # Modules that ship robot descriptions, and the extra that installs them.
 INSTALL_HINTS = {"rtbdata": "pip install 'ikbench[robots]' (the rtb-data package)"}
 MOVABLE = ("revolute", "continuous", "prismatic")
+# A joint origin farther than this from its parent frame is no arm's (m).
+MAX_ORIGIN_M = 1e4
+
+
+def _module_folder(source: str) -> Path | None:
+    """The folder of the installed package a ``MODULE:path`` source names (None for a path);
+    ChainError with the install hint when it is not installed or is not a package."""
+    module, sep, _ = source.partition(":")
+    if not (sep and module.isidentifier() and not Path(source).exists()):
+        return None
+    spec = importlib.util.find_spec(module)
+    if spec is None:
+        hint = INSTALL_HINTS.get(module, f"install the package that provides {module!r}")
+        raise ChainError(f"{source}: module {module!r} is not installed; {hint}")
+    if not spec.submodule_search_locations:
+        raise ChainError(
+            f"{source}: {module!r} is a module, not a package folder; MODULE:path names a "
+            "file inside an installed package's folder (e.g. rtbdata:xacro/...)"
+        )
+    return Path(next(iter(spec.submodule_search_locations)))
 
 
 def resolve_source(source: str) -> Path:
     """The file a ``source`` names: a path, or ``MODULE:relative/path`` inside an installed
-    module. ChainError (with the install hint) when the module or the file is missing."""
-    module, sep, relative = source.partition(":")
-    if sep and module.isidentifier() and not Path(source).exists():
-        spec = importlib.util.find_spec(module)
-        if spec is None or not spec.submodule_search_locations:
-            hint = INSTALL_HINTS.get(module, f"install the package that provides {module!r}")
-            raise ChainError(f"{source}: module {module!r} is not installed; {hint}")
-        path = Path(next(iter(spec.submodule_search_locations))) / relative
-    else:
+    package's folder (which it may not leave). ChainError (with the install hint) when the
+    module or the file is missing or the file is not a regular file."""
+    folder = _module_folder(source)
+    if folder is None:
         path = Path(source)
-    if not path.is_file():
+    else:
+        path = folder / source.partition(":")[2]
+        if not is_within(path, folder):
+            raise ChainError(f"{source}: the path leads outside the folder of package "
+                             f"{source.partition(':')[0]!r}")  # fmt: skip
+    if not path.exists():
         raise ChainError(f"{source}: no such file")
+    if not path.is_file():
+        raise ChainError(f"{source}: {file_kind(path.stat().st_mode)}, not a robot file")
     return path
 
 
-def _find_package(start: Path, package: str) -> str:
-    for folder in [start, *start.parents]:
-        for candidate in (folder / package, folder.parent / package):
-            if candidate.is_dir():
-                return str(candidate)
-    raise ChainError(f"{start}: $(find {package}) names no directory beside it or its parents")
+def _expansion(source: str):
+    """The xacro expansion of ``source`` (:func:`ikbench.kinematics.xacro_expand.expand`)."""
+    from ikbench.kinematics.xacro_expand import expand, package_folder
 
-
-@contextlib.contextmanager
-def _find_beside(path: Path):
-    """xacro's $(find PKG) resolved beside ``path`` (xacro asks ament otherwise, absent here)."""
-    import xacro.substitution_args as substitution
-
-    original = substitution._eval_find
-    substitution._eval_find = lambda package: _find_package(path.parent, package)
-    try:
-        yield
-    finally:
-        substitution._eval_find = original
+    path = resolve_source(source)
+    return path, expand(path, package_folder(path, _module_folder(source)))
 
 
 def read_urdf_text(source: str) -> tuple[Path, str]:
-    """(file, URDF document) of ``source``; a .xacro file is expanded with xacro."""
+    """(file, URDF document) of ``source``; a .xacro file is expanded (module docstring). The
+    file is read with bounds (MAX_URDF_BYTES, a regular file) and must be UTF-8."""
     path = resolve_source(source)
-    if not path.name.endswith(".xacro"):
-        return path, path.read_text()
-    import xacro
-
+    if path.name.endswith(".xacro"):
+        return path, _expansion(source)[1].document
+    data = read_bounded(path, urdf_xml.MAX_URDF_BYTES, ChainError, "robot file")
     try:
-        with _find_beside(path):
-            document = xacro.process_file(str(path))
-    except ChainError:
-        raise
-    except Exception as exc:  # xacro raises its own XacroException and XML errors
-        raise ChainError(f"{path}: xacro could not expand it: {exc}") from None
-    return path, document.toprettyxml(indent="  ")
+        return path, data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ChainError(f"{path}: not UTF-8 text (byte {exc.start})") from None
 
 
 def source_files(source: str) -> list[Path]:
@@ -104,11 +116,7 @@ def source_files(source: str) -> list[Path]:
     path = resolve_source(source)
     if not path.name.endswith(".xacro"):
         return [path]
-    import xacro
-
-    del xacro.all_includes[:]
-    read_urdf_text(source)
-    included = [Path(f).resolve() for f in dict.fromkeys(xacro.all_includes)]
+    included = _expansion(source)[1].includes
     return [path, *(f for f in included if f != path.resolve())]
 
 
@@ -122,80 +130,86 @@ def _origin(path: Path, joint) -> np.ndarray:
             values = [float(v) for v in text.split()]
         except ValueError:
             values = []
+        where = f"{path}: {element('joint', joint.get('name'), joint.sourceline)} <origin {key}>"
         if len(values) != 3:
-            raise ChainError(f"{path}: <joint name={joint.get('name')!r}> <origin {key}={text!r}> "
-                             "is not three numbers")  # fmt: skip
+            raise ChainError(f"{where} is not three numbers")
+        if not all(math.isfinite(v) for v in values):
+            raise ChainError(f"{where} holds a non-finite number")
+        if key == "xyz" and not all(abs(v) <= MAX_ORIGIN_M for v in values):
+            raise ChainError(f"{where} is farther than {MAX_ORIGIN_M:g} m")
         numbers.append(values)
     return origin_matrix(*numbers)
 
 
-def _parse(path: Path, text: str):
-    """(yourdfpy's model of ``text`` (no meshes, no scene graph), joint name -> origin (4, 4));
-    ChainError if it does not parse (checked strictly with lxml first: yourdfpy would
-    otherwise try to recover)."""
+def _parse(path: Path, text: str) -> UrdfIndex:
+    """The index of the document ``text`` (:func:`ikbench.kinematics.urdf_xml.read_index`)."""
+    return read_index(path, text.encode())
+
+
+def _yourdfpy_joints(path: Path, index: UrdfIndex, joints: list) -> dict:
+    """joint name -> yourdfpy's model of each of ``joints`` (lxml elements), parsed from a
+    document of those joints alone (no meshes, no scene graph)."""
     import yourdfpy
-    from lxml import etree
 
     try:
-        root = etree.fromstring(text.encode())
-    except etree.XMLSyntaxError as exc:
-        raise ChainError(f"{path}: does not parse as XML: {exc}") from None
-    if root.tag != "robot":
-        raise ChainError(f"{path}: the root element is <{root.tag}>, not <robot>")
-    origins = {element.get("name"): _origin(path, element) for element in root.findall("joint")}
-    try:
         model = yourdfpy.URDF.load(
-            io.BytesIO(text.encode()),
+            io.BytesIO(chain_document(index, joints)),
             build_scene_graph=False,
             build_collision_scene_graph=False,
             load_meshes=False,
             load_collision_meshes=False,
         ).robot
     except Exception as exc:  # yourdfpy reports malformed elements as whatever fails first
-        raise ChainError(f"{path}: does not parse as URDF: {type(exc).__name__}: {exc}") from None
-    return model, origins
+        raise ChainError(
+            f"{path}: the joints of the chain do not parse as URDF: {type(exc).__name__}: "
+            f"{shown(str(exc))}"
+        ) from None
+    return {joint.name: joint for joint in model.joints}
 
 
-def _path_joints(path: Path, robot, base_link: str, tip_link: str) -> list:
-    """The joints from base_link down to tip_link, base first."""
-    links = {link.name for link in robot.links}
+def _path_joints(path: Path, index: UrdfIndex, base_link: str, tip_link: str) -> list:
+    """The <joint> elements from base_link down to tip_link, base first."""
     for role, link in (("base_link", base_link), ("tip_link", tip_link)):
-        if link not in links:
-            raise ChainError(f"{path}: {role} {link!r} is not a <link> of robot {robot.name!r}")
-    parent_joint: dict[str, object] = {}
-    for joint in robot.joints:
-        if joint.child in parent_joint:
-            other = parent_joint[joint.child].name
-            raise ChainError(
-                f"{path}: <joint name={joint.name!r}>: link {joint.child!r} is already the child "
-                f"of joint {other!r} (a closed chain; only serial chains are supported)"
-            )
-        parent_joint[joint.child] = joint
-    chain, link = [], tip_link
+        if link not in index.links:
+            raise ChainError(f"{path}: {role} {shown(link)} is not a <link> of robot "
+                             f"{shown(index.name)}")  # fmt: skip
+    chain, link, seen = [], tip_link, {tip_link}
     while link != base_link:
-        joint = parent_joint.get(link)
+        joint = index.parent_joint(link)
         if joint is None:
             raise ChainError(
-                f"{path}: tip_link {tip_link!r} is not below base_link {base_link!r} "
-                f"(walking up from the tip reached the root {link!r})"
+                f"{path}: tip_link {shown(tip_link)} is not below base_link {shown(base_link)} "
+                f"(walking up from the tip reached the root {shown(link)})"
             )
         chain.append(joint)
-        link = joint.parent
-        if len(chain) > len(robot.joints):
-            raise ChainError(f"{path}: the joints above {tip_link!r} form a loop")
+        link = index.parent_link(joint)
+        if link in seen:
+            raise ChainError(f"{path}: the joints above {shown(tip_link)} form a loop")
+        seen.add(link)
     return chain[::-1]
 
 
+def _where(path: Path, joint) -> str:
+    """How a message names a yourdfpy joint: ``file: <joint name='j1' type='revolute'>``."""
+    return f"{path}: <joint name={shown(joint.name)} type={shown(joint.type)}>"
+
+
 def _limits(path: Path, joint, continuous_range: Sequence[float]) -> tuple[float, float]:
-    where = f"{path}: <joint name={joint.name!r} type={joint.type!r}>"
+    where = _where(path, joint)
     if joint.type == "continuous":
         return float(continuous_range[0]), float(continuous_range[1])
     limit = joint.limit
     if limit is None or limit.lower is None or limit.upper is None:
         raise ChainError(f"{where}: <limit> needs lower and upper (none given)")
     lower, upper = float(limit.lower), float(limit.upper)
+    for key, value in (("lower", lower), ("upper", upper)):
+        if not math.isfinite(value):
+            raise ChainError(f"{where}: <limit {key}> is not a finite number ({value})")
     if not lower < upper:
         raise ChainError(f"{where}: <limit> lower {lower} is not below upper {upper}")
+    problem = limit_range_problem(lower, upper)
+    if problem:
+        raise ChainError(f"{where}: <limit> {problem}")
     return lower, upper
 
 
@@ -220,44 +234,49 @@ def load_urdf_chain(
     return _load(source, path.stat().st_mtime_ns, base_link, tip_link, name, range_)
 
 
+def _axis(path: Path, joint) -> np.ndarray:
+    """The joint's unit axis; ChainError when its <axis xyz> is not a direction."""
+    axis = np.asarray(joint.axis, dtype=float)
+    norm = float(np.linalg.norm(axis))
+    if not norm > 0.0 or not np.all(np.isfinite(axis)):
+        raise ChainError(f"{_where(path, joint)}: <axis xyz> {axis.tolist()} is not a direction")
+    return axis if norm == 1.0 else axis / norm
+
+
 @functools.lru_cache(maxsize=64)
 def _load(source, mtime_ns, base_link, tip_link, name, continuous_range) -> Chain:
     path, text = read_urdf_text(source)
-    robot, joint_origins = _parse(path, text)
+    index = _parse(path, text)
+    elements = _path_joints(path, index, base_link, tip_link)
+    joint_origins = [_origin(path, node) for node in elements]  # checked before yourdfpy
+    parsed = _yourdfpy_joints(path, index, elements)
     names, prismatic, axes, origins, lower, upper = [], [], [], [], [], []
     accumulated = None
-    joints = _path_joints(path, robot, base_link, tip_link)
-    for joint in joints:
-        where = f"{path}: <joint name={joint.name!r} type={joint.type!r}>"
-        origin = joint_origins[joint.name]
+    for node, origin in zip(elements, joint_origins, strict=True):
+        joint = parsed[node.get("name")]
         if joint.type == "fixed":
             accumulated = _compose(accumulated, origin)
             continue
         if joint.type not in MOVABLE:
-            raise ChainError(
-                f"{where}: unsupported joint type (revolute, continuous, prismatic and fixed only)"
-            )
+            raise ChainError(f"{_where(path, joint)}: unsupported joint type (revolute, "
+                             "continuous, prismatic and fixed only)")  # fmt: skip
         if joint.mimic is not None:
             raise ChainError(
-                f"{where}: mimics joint {joint.mimic.joint!r}; mimic joints are not supported "
-                "(end the chain before it)"
+                f"{_where(path, joint)}: mimics joint {shown(joint.mimic.joint)}; mimic joints "
+                "are not supported (end the chain before it)"
             )
-        axis = np.asarray(joint.axis, dtype=float)
-        norm = float(np.linalg.norm(axis))
-        if not norm > 0.0 or not np.all(np.isfinite(axis)):
-            raise ChainError(f"{where}: <axis xyz> {axis.tolist()} is not a direction")
+        axis = _axis(path, joint)
         lo, hi = _limits(path, joint, continuous_range)
         names.append(joint.name)
         prismatic.append(joint.type == "prismatic")
-        axes.append(axis if norm == 1.0 else axis / norm)
+        axes.append(axis)
         origins.append(_compose(accumulated, origin))
         lower.append(lo)
         upper.append(hi)
         accumulated = None
     if not names:
-        raise ChainError(
-            f"{path}: the chain from {base_link!r} to {tip_link!r} has no movable joint"
-        )
+        raise ChainError(f"{path}: the chain from {shown(base_link)} to {shown(tip_link)} has no "
+                         "movable joint")  # fmt: skip
     lower_arr, upper_arr = np.array(lower), np.array(upper)
     home_arr = np.clip(np.zeros(len(names)), lower_arr, upper_arr)
     return Chain(
@@ -269,10 +288,11 @@ def _load(source, mtime_ns, base_link, tip_link, name, continuous_range) -> Chai
         lower=lower_arr,
         upper=upper_arr,
         home=home_arr,
-        name=name or robot.name,
+        name=name or index.name,
         source=os.fspath(path),
         urdf_text=text,
         base_link=base_link,
         tip_link=tip_link,
-        path=(base_link, *(x for joint in joints for x in (joint.name, joint.child))),
-    )
+        path=(base_link, *(x for node in elements
+                           for x in (node.get("name"), node.find("child").get("link")))),
+    )  # fmt: skip

@@ -1,0 +1,183 @@
+"""A URDF document from a stranger, read with bounds, and the index of its links and joints.
+
+:func:`read_index` parses the document strictly with lxml (never loading a DTD or anything over
+the network, no recovery) after refusing what a robot file has no use for: more than
+MAX_URDF_BYTES, an ``<!ENTITY>`` declaration (an external entity would read another file, an
+internal one can multiply the document), more than MAX_URDF_ELEMENTS elements. It then indexes
+the ``<link>`` and ``<joint>`` children of ``<robot>`` by name, refusing a name given twice
+(naming both elements by line: two joints of one name would otherwise share one origin), and
+finds the joint above a link with one XPath query (a link that is the child of two joints closes
+a loop). Nothing is built per link or joint in Python (XPath and lxml work in C), so a file of
+100,000 links off the chain costs about what parsing it costs; only the chain's own elements
+are handed to yourdfpy (:func:`chain_document`).
+
+Every message is one line naming the file, the element (by name, quoted with
+:func:`ikbench.untrusted.shown`, and line) and the problem; no content of the file is quoted
+beyond a bounded name.
+"""
+
+from __future__ import annotations
+
+import copy
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+from lxml import etree
+
+from ikbench.kinematics.chain import ChainError
+from ikbench.untrusted import shown, size_text
+
+__all__ = [
+    "MAX_URDF_BYTES",
+    "MAX_URDF_ELEMENTS",
+    "UrdfIndex",
+    "chain_document",
+    "check_document_size",
+    "element",
+    "read_index",
+]
+
+# A URDF with 100,000 links and their visuals is ~20 MB; the shipped ones are below 100 KB.
+MAX_URDF_BYTES = 64 * 2**20
+MAX_URDF_ELEMENTS = 2_000_000
+
+_NAMES = {tag: etree.XPath(f"{tag}/@name", smart_strings=False) for tag in ("link", "joint")}
+_JOINT_OF_CHILD = etree.XPath("joint[child/@link=$link]")
+_EXTERNAL_ENTITY = re.compile(rb"<!ENTITY\s+(?:%\s+)?\S+\s+(?:SYSTEM|PUBLIC)\b")
+_ENTITY = re.compile(rb"<!ENTITY\b")
+
+
+def element(tag: str, name, line=None) -> str:
+    """How a message names an element: ``<joint name='j1'> (line 7)``, the name bounded."""
+    where = f" (line {line})" if line is not None else ""
+    return f"<{tag} name={shown(name)}>{where}"
+
+
+@dataclass(frozen=True)
+class UrdfIndex:
+    """The parsed document of ``path`` and what the chain walk asks of it.
+
+    Attributes:
+        path: the file (for messages). root: the ``<robot>`` element (lxml). name: its name
+        attribute. links: the set of link names.
+    """
+
+    path: Path
+    root: object
+    name: str
+    links: frozenset
+
+    def parent_joint(self, link: str):
+        """The <joint> element whose child is ``link``, or None at the root; ChainError when
+        two joints have it as child (a closed chain)."""
+        found = _JOINT_OF_CHILD(self.root, link=link)
+        if len(found) > 1:
+            first, second = (node.get("name") for node in found[:2])
+            raise ChainError(
+                f"{self.path}: {element('joint', second)}: link {shown(link)} is already the "
+                f"child of joint {shown(first)} (a closed chain; only serial chains are "
+                "supported)"
+            )
+        if not found:
+            return None
+        _end_link(self.path, found[0], "child")
+        return found[0]
+
+    def parent_link(self, joint) -> str:
+        """The parent link of a <joint> element; ChainError when it names none."""
+        return _end_link(self.path, joint, "parent")
+
+
+def check_document_size(path: Path, size: int) -> None:
+    """ChainError when a document of ``size`` bytes exceeds MAX_URDF_BYTES."""
+    if size > MAX_URDF_BYTES:  # read at call time: a caller may change the limit
+        raise ChainError(
+            f"{path}: the robot description is larger than the limit of "
+            f"{size_text(MAX_URDF_BYTES)} (ikbench.kinematics.urdf_xml.MAX_URDF_BYTES)"
+        )
+
+
+def _parse_xml(path: Path, data: bytes):
+    check_document_size(path, len(data))
+    if _EXTERNAL_ENTITY.search(data):
+        raise ChainError(f"{path}: declares an external entity (<!ENTITY ... SYSTEM/PUBLIC>); "
+                         "a robot file may not read other files through entities")  # fmt: skip
+    if _ENTITY.search(data):
+        raise ChainError(f"{path}: declares an entity (<!ENTITY>); entities are not expanded "
+                         "in robot files")  # fmt: skip
+    parser = etree.XMLParser(
+        resolve_entities=False, load_dtd=False, no_network=True, huge_tree=False, recover=False
+    )
+    try:
+        root = etree.fromstring(data, parser)
+    except etree.XMLSyntaxError as exc:
+        raise ChainError(f"{path}: does not parse as XML: {_first_line(exc)}") from None
+    if root.tag != "robot":
+        raise ChainError(f"{path}: the root element is <{shown(root.tag)[1:-1]}>, not <robot>")
+    return root
+
+
+def _first_line(exc) -> str:
+    return shown(str(exc).splitlines()[0] if str(exc) else type(exc).__name__)[1:-1]
+
+
+def _check_names(path: Path, root, tag: str) -> list[str]:
+    """The names of the ``tag`` children of root (one XPath query, no Python loop over the
+    elements); ChainError on a missing or repeated name, naming both elements."""
+    names = _NAMES[tag](root)
+    if len(names) != int(root.xpath(f"count({tag})")) or "" in names:
+        node = next(n for n in root.iterchildren(tag) if not n.get("name"))
+        raise ChainError(f"{path}: a <{tag}> on line {node.sourceline} has no name")
+    if len(set(names)) != len(names):
+        seen: dict = {}
+        for node in root.iterchildren(tag):
+            name = node.get("name")
+            if name in seen:
+                raise ChainError(
+                    f"{path}: {element(tag, name, node.sourceline)} repeats the name of the "
+                    f"<{tag}> on line {seen[name]}; every {tag} needs its own name"
+                )
+            seen[name] = node.sourceline
+    return names
+
+
+def _end_link(path: Path, joint, end: str) -> str:
+    node = joint.find(end)
+    link = None if node is None else node.get("link")
+    if not link:
+        raise ChainError(
+            f"{path}: {element('joint', joint.get('name'), joint.sourceline)} has no "
+            f"<{end} link=...>"
+        )
+    return link
+
+
+def read_index(path: Path, data: bytes) -> UrdfIndex:
+    """The index of the URDF document ``data`` (bytes) of ``path`` (module docstring);
+    ChainError in one line on anything refused."""
+    root = _parse_xml(path, data)
+    count = int(root.xpath("count(//*)"))
+    if count > MAX_URDF_ELEMENTS:
+        raise ChainError(
+            f"{path}: {count:,} XML elements, more than the limit of {MAX_URDF_ELEMENTS:,} "
+            "(ikbench.kinematics.urdf_xml.MAX_URDF_ELEMENTS)"
+        )
+    links = _check_names(path, root, "link")
+    _check_names(path, root, "joint")
+    return UrdfIndex(path, root, root.get("name") or "robot", frozenset(links))
+
+
+def chain_document(index: UrdfIndex, joints) -> bytes:
+    """A URDF document (bytes) of only ``joints`` (lxml elements) and their links, bare: what
+    yourdfpy needs to read the chain's joint types, axes, limits and mimic tags."""
+    robot = etree.Element("robot", name=index.name)
+    names = dict.fromkeys(
+        link for joint in joints for link in (index.parent_link(joint),
+                                              _end_link(index.path, joint, "child"))
+    )  # fmt: skip
+    for link in names:
+        etree.SubElement(robot, "link", name=link)
+    for joint in joints:
+        robot.append(copy.deepcopy(joint))
+    return etree.tostring(robot)
