@@ -20,6 +20,10 @@ from pathlib import Path
 
 import yaml
 
+from ikbench import yaml_bounds
+from ikbench.untrusted import clipped, read_bounded, shown
+from ikbench.yaml_bounds import node_children, size_problem
+
 __all__ = [
     "ConfigError",
     "SCHEMA_RESOURCE",
@@ -88,7 +92,8 @@ def _key_path(error) -> str:
 
 def _schema_message(error) -> str:
     """One short line for a schema error: an unknown key is named with the keys allowed
-    there; other messages are cut to MESSAGE_LIMIT characters (they may quote a whole value)."""
+    there; a message longer than MESSAGE_LIMIT characters (jsonschema quotes the whole value)
+    is rebuilt from bounded views of the value and of the schema's rule."""
     where = _key_path(error)
     allowed = error.schema.get("properties") if isinstance(error.schema, dict) else None
     if error.validator == "additionalProperties" and isinstance(error.instance, dict) and allowed:
@@ -100,17 +105,26 @@ def _schema_message(error) -> str:
                 f"{', '.join(sorted(allowed))}"
             )
     message = error.message
-    if len(message) > MESSAGE_LIMIT:
-        message = message[: MESSAGE_LIMIT - 3] + "..."
+    if len(message) > MESSAGE_LIMIT:  # rebuilt from bounded views of the value and the rule
+        message = (
+            f"{shown(error.instance)} is not allowed by the schema's {error.validator} "
+            f"{shown(error.validator_value)}"
+        )
     return f"config key {where}: {message}"
 
 
 def validate_config(cfg: dict, schema: dict | None = None, set_defaults: bool = True) -> dict:
     """Validate ``cfg`` in place against the schema and fill its defaults. Returns ``cfg``;
-    raises :class:`ConfigError` naming the key. The checks beyond the schema:
+    raises :class:`ConfigError` naming the key. A value that would expand beyond
+    :data:`ikbench.yaml_bounds.MAX_YAML_VALUES` (YAML aliases) is refused first, naming its
+    key, before the schema walks it. The checks beyond the schema:
     :func:`ikbench.pipeline.checks.check_config`."""
     import jsonschema
     from jsonschema import Draft202012Validator, validators
+
+    problem = size_problem(cfg)
+    if problem:
+        raise ConfigError(problem)
 
     schema = copy.deepcopy(schema if schema is not None else load_schema())
     base = Draft202012Validator
@@ -160,29 +174,48 @@ def _display(path: str | os.PathLike) -> str:
     return path if relative.startswith("..") else relative
 
 
+def _read_text(path: str | os.PathLike, display: str) -> str:
+    """The UTF-8 text of a config file, read with bounds (a regular file of at most
+    MAX_YAML_BYTES); ConfigError naming the file otherwise."""
+    data = read_bounded(path, yaml_bounds.MAX_YAML_BYTES, ConfigError, "config file", name=display)
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ConfigError(
+            f"{display}: not UTF-8 text (byte 0x{data[exc.start]:02x} at offset {exc.start}); "
+            "a config file must be UTF-8"
+        ) from None
+
+
 def load_yaml(path: str | os.PathLike) -> dict:
     """The mapping of a YAML (or JSON) config file; ConfigError on a syntax error or a
-    duplicate key (``file:line``; plain YAML loaders keep the last of two equal keys), or
-    when the document is not a mapping."""
-    shown = _display(path)
-    with open(path, encoding="utf-8") as fh:
-        text = fh.read()
-    loader = _StrictLoader(text)
-    loader.name = shown
+    duplicate key (``file:line``; plain YAML loaders keep the last of two equal keys), when
+    the document is not a mapping, or when it is not a regular UTF-8 file within the bounds of
+    :mod:`ikbench.yaml_bounds` (size in bytes; size with every alias expanded, checked on the
+    parsed nodes before any value is built)."""
+    display = _display(path)
+    loader = _StrictLoader(_read_text(path, display))
+    loader.name = display
     try:
-        document = loader.get_single_data()
+        node = loader.get_single_node()
+        problem = None if node is None else size_problem(node, node_children)
+        if problem:
+            raise ConfigError(f"{display}: {problem}")
+        document = None if node is None else loader.construct_document(node)
     except yaml.MarkedYAMLError as exc:
         mark = exc.problem_mark or exc.context_mark
-        where = f"{shown}:{mark.line + 1}:{mark.column + 1}" if mark else shown
+        where = f"{display}:{mark.line + 1}:{mark.column + 1}" if mark else display
         problem = exc.problem or exc.context or "not valid YAML"
         raise ConfigError(f"{where}: not valid YAML: {problem}") from None
     except yaml.YAMLError as exc:
-        raise ConfigError(f"{shown}: not valid YAML ({exc})") from None
+        raise ConfigError(f"{display}: not valid YAML ({clipped(str(exc))})") from None
+    except RecursionError:
+        raise ConfigError(f"{display}: values nested too deeply") from None
     finally:
         loader.dispose()
     document = {} if document is None else document
     if not isinstance(document, dict):
-        raise ConfigError(f"{shown}: the config must be a mapping, got {type(document).__name__}")
+        raise ConfigError(f"{display}: the config must be a mapping, got {type(document).__name__}")
     return document
 
 
