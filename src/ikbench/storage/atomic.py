@@ -7,7 +7,8 @@ it into place only when the write finished without error.
 Parquet (:func:`write_arrow`, :func:`write_frame`) is written with Parquet's page checksums (a
 CRC-32 of every data page, which readers check with ``page_checksum_verification``: see
 :mod:`ikbench.storage.parquet_read`) and its SHA-256 recorded beside it (``<file>.sha256``,
-:mod:`ikbench.storage.digests`) before the rename: a complete file always has its digest.
+:mod:`ikbench.storage.digests`) before the rename: a complete file always has its digest, and
+a write that fails leaves no digest without its file.
 """
 
 from __future__ import annotations
@@ -52,14 +53,24 @@ def write_arrow(table, path: str | os.PathLike) -> None:
     """Write a pyarrow Table to Parquet atomically, with page checksums, and record its SHA-256
     in ``<path>.sha256`` (written before the file is renamed into place; a writer killed in
     between leaves a new digest beside an old or no file, which reads as damaged or missing,
-    never as good)."""
+    never as good). IsADirectoryError, before anything is written, when ``path`` is a
+    directory; when the file cannot be renamed into place the new digest is removed again, so
+    a failed write leaves no digest without its file."""
     import pyarrow.parquet as pq
 
-    with atomic_output(path) as tmp:
-        pq.write_table(table, tmp, write_page_checksum=True)
-        write_text_atomic(
-            digests.digest_line(path, digests.file_sha256(tmp)), digests.digest_path(path)
-        )
+    path, sidecar = Path(path), digests.digest_path(path)
+    if path.is_dir():
+        raise IsADirectoryError(f"{path}: is a directory, not a file to write")
+    placed = False
+    try:
+        with atomic_output(path) as tmp:
+            pq.write_table(table, tmp, write_page_checksum=True)
+            write_text_atomic(digests.digest_line(path, digests.file_sha256(tmp)), sidecar)
+            placed = True
+    except BaseException:
+        if placed:
+            sidecar.unlink(missing_ok=True)
+        raise
 
 
 def write_frame(frame, path: str | os.PathLike) -> None:

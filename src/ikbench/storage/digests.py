@@ -20,6 +20,8 @@ import os
 import re
 from pathlib import Path
 
+from ikbench.untrusted import open_regular, os_reason, read_bounded, shown
+
 __all__ = [
     "DIGEST_SUFFIX",
     "digest_path",
@@ -28,10 +30,13 @@ __all__ = [
     "digest_line",
     "recorded_digest",
     "digest_problem",
+    "MAX_SIDECAR_BYTES",
 ]
 
 DIGEST_SUFFIX = ".sha256"
 _LINE = re.compile(r"([0-9a-f]{64}) [ *](.+)\n?")
+# A sidecar is one line: 64 hex digits, two characters and a file name (at most 255 bytes).
+MAX_SIDECAR_BYTES = 4096
 
 
 def digest_path(path: str | os.PathLike) -> Path:
@@ -45,8 +50,10 @@ def sha256_hex(data: bytes) -> str:
 
 
 def file_sha256(path: str | os.PathLike) -> str:
-    """SHA-256 of the file at ``path`` (64 lowercase hex digits), read in chunks."""
-    with open(path, "rb") as handle:
+    """SHA-256 of the regular file at ``path`` (64 lowercase hex digits), read in chunks;
+    OSError, without blocking, when it is a FIFO, a device or another non-regular file
+    (:func:`ikbench.untrusted.open_regular`)."""
+    with os.fdopen(open_regular(path), "rb") as handle:
         return hashlib.file_digest(handle, "sha256").hexdigest()
 
 
@@ -57,17 +64,25 @@ def digest_line(path: str | os.PathLike, digest: str) -> str:
 
 def recorded_digest(path: str | os.PathLike) -> str | None:
     """The digest recorded for ``path`` (hex), or None when it has no sidecar. ValueError naming
-    the sidecar when it is not one ``sha256sum`` line."""
+    the sidecar when it is not one ``sha256sum`` line (read with bounds: a regular file of at
+    most MAX_SIDECAR_BYTES), or when its line names another file than ``path``'s own name
+    (``sha256sum -c`` would open that other path)."""
     sidecar = digest_path(path)
-    try:
-        text = sidecar.read_text(encoding="ascii")
-    except FileNotFoundError:
+    if not os.path.lexists(sidecar):
         return None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ValueError(f"digest record {sidecar} is unreadable ({exc})") from None
+    data = read_bounded(sidecar, MAX_SIDECAR_BYTES, ValueError, "digest record")
+    try:
+        text = data.decode("ascii")
+    except UnicodeDecodeError:
+        text = ""
     match = _LINE.fullmatch(text)
     if match is None:
         raise ValueError(f"digest record {sidecar} is not a sha256sum line")
+    if match.group(2) != Path(path).name:
+        raise ValueError(
+            f"digest record {sidecar} names the file {shown(match.group(2))}, not "
+            f"{Path(path).name!r} (a sidecar records its own file only)"
+        )
     return match.group(1)
 
 
@@ -81,7 +96,10 @@ def digest_problem(path: str | os.PathLike, data: bytes | None = None) -> str | 
         return str(exc)
     if recorded is None:
         return f"no recorded digest ({digest_path(path).name} is missing)"
-    actual = file_sha256(path) if data is None else sha256_hex(data)
+    try:
+        actual = file_sha256(path) if data is None else sha256_hex(data)
+    except OSError as exc:
+        return f"unreadable ({os_reason(exc)})"
     if actual != recorded:
         return (
             f"SHA-256 {actual[:12]}... differs from {recorded[:12]}... recorded in "

@@ -15,13 +15,13 @@ from __future__ import annotations
 
 import os
 from collections.abc import Sequence
-from pathlib import Path
 
 import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
 from ikbench.storage import digests
+from ikbench.untrusted import open_regular, os_reason
 
 __all__ = ["DamagedFileError", "read_arrow", "read_parquet"]
 
@@ -43,8 +43,14 @@ def read_arrow(
 ) -> pa.Table:
     """The Parquet file at ``path`` as a pyarrow Table (``columns`` only, if given; read as
     ``schema``, if given), after its digest and page checksums were checked."""
-    data = Path(path).read_bytes()
-    if digests.digest_path(path).exists():
+    try:
+        with os.fdopen(open_regular(path), "rb") as handle:
+            data = handle.read()
+    except OSError as exc:  # a FIFO or device is refused without blocking
+        if isinstance(exc, FileNotFoundError):
+            raise
+        raise DamagedFileError(path, f"unreadable ({os_reason(exc)})") from None
+    if os.path.lexists(digests.digest_path(path)):
         problem = digests.digest_problem(path, data)
         if problem is not None:
             raise DamagedFileError(path, problem)

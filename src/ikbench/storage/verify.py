@@ -6,17 +6,25 @@ record and decode with pyarrow's ``page_checksum_verification`` (every page's CR
 column, not only the footer the DAG-build check reads). Files set aside by the workflow
 (``*.damaged``) are listed apart: they are no longer results. Temporary files of a killed
 writer (``.<name>.XXXX.parquet``) are skipped.
+
+A results folder may come from a stranger, so only regular files inside it are opened: a
+symbolic link that leads out of the folder (to a file or a folder) is reported as damaged and
+not followed, a FIFO, device or socket among the recorded files as damaged and not opened, and
+a sidecar whose line names another file than its own (``../../etc/passwd``, which
+``sha256sum -c`` would open) as damaged (:func:`ikbench.storage.digests.recorded_digest`).
 """
 
 from __future__ import annotations
 
 import os
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from ikbench.paper.shards import DAMAGED_SUFFIX
 from ikbench.storage import digests
 from ikbench.storage.parquet_read import DamagedFileError, read_arrow
+from ikbench.untrusted import file_kind, is_within, os_reason
 
 __all__ = ["Finding", "Report", "verify_folder", "report_lines"]
 
@@ -45,14 +53,28 @@ class Report:
         return not self.findings
 
 
-def _files(folder: Path) -> list[Path]:
-    """Every file under folder, sorted, without the temporary files of atomic writes."""
-    return sorted(
-        Path(top) / name
-        for top, _, names in os.walk(folder)
-        for name in names
-        if not name.startswith(".")
-    )
+def _files(folder: Path) -> tuple[list[Path], list[Path]]:
+    """(every file under folder, sorted, without the temporary files of atomic writes; every
+    symbolic link to a folder, which os.walk lists but does not enter)."""
+    files, linked_folders = [], []
+    for top, folders, names in os.walk(folder):
+        files += [Path(top) / name for name in names if not name.startswith(".")]
+        linked_folders += [Path(top) / f for f in folders if os.path.islink(Path(top) / f)]
+    return sorted(files), sorted(linked_folders)
+
+
+def _entry_problem(path: Path, folder: Path) -> str | None:
+    """Why the entry ``path`` is not opened (a symbolic link out of ``folder``, not a regular
+    file), or None."""
+    if os.path.islink(path) and not is_within(path, folder):
+        return "a symbolic link out of the folder (not followed)"
+    try:
+        mode = path.stat().st_mode
+    except OSError as exc:
+        return f"unreadable ({os_reason(exc)})"
+    if not stat.S_ISREG(mode):
+        return f"{file_kind(mode)}, not a regular file (not opened)"
+    return None
 
 
 def verify_folder(folder: str | os.PathLike) -> Report:
@@ -62,12 +84,21 @@ def verify_folder(folder: str | os.PathLike) -> Report:
     if not folder.is_dir():
         raise FileNotFoundError(f"no results folder {folder}")
     report = Report()
-    files = _files(folder)
+    files, linked_folders = _files(folder)
     present = set(files)
+    for path in linked_folders:
+        if not is_within(path, folder):
+            report.findings.append(Finding("damaged", str(path), "a symbolic link to a folder "
+                                           "out of the folder (not followed)"))  # fmt: skip
     for path in files:
         name = path.name
         if name.endswith(DAMAGED_SUFFIX):
             report.set_aside.append(str(path))
+            continue
+        recorded = name.endswith(digests.DIGEST_SUFFIX) or path.suffix == ".parquet"
+        refused = _entry_problem(path, folder) if recorded else None
+        if refused:
+            report.findings.append(Finding("damaged", str(path), refused))
         elif name.endswith(digests.DIGEST_SUFFIX):
             report.digests += 1
             target = path.with_name(name.removesuffix(digests.DIGEST_SUFFIX))
@@ -76,21 +107,26 @@ def verify_folder(folder: str | os.PathLike) -> Report:
                     Finding("missing", str(target), f"its digest is recorded in {name}")
                 )
             elif target.suffix != ".parquet":
-                problem = digests.digest_problem(target)
+                problem = _entry_problem(target, folder) or digests.digest_problem(target)
                 if problem:
                     report.findings.append(Finding("damaged", str(target), problem))
         elif path.suffix == ".parquet":
             report.parquet += 1
-            problem = _parquet_problem(path)
+            problem = _parquet_problem(path, folder)
             if problem:
                 report.findings.append(Finding("damaged", str(path), problem))
     return report
 
 
-def _parquet_problem(path: Path) -> str | None:
-    """Digest record (required) and full decode with page checksums of one Parquet file."""
-    if not digests.digest_path(path).exists():
-        return f"no recorded digest ({digests.digest_path(path).name} is missing)"
+def _parquet_problem(path: Path, folder: Path) -> str | None:
+    """Digest record (required, inside the folder) and full decode with page checksums of one
+    Parquet file."""
+    sidecar = digests.digest_path(path)
+    if not os.path.lexists(sidecar):
+        return f"no recorded digest ({sidecar.name} is missing)"
+    refused = _entry_problem(sidecar, folder)
+    if refused:
+        return f"its digest record {sidecar.name} is not read: {refused}"
     try:
         read_arrow(path)
     except DamagedFileError as exc:
