@@ -3,7 +3,8 @@
 
 Targets: a ``.npy`` array of (M, 4, 4) transforms or (M, 6) rows [x, y, z, rx, ry, rz] (m, rad,
 UR's p[...]); or a Parquet table with list columns ``position`` (3,) and ``rotation`` (9,
-row-major; the league's query table) or with columns x, y, z, rx, ry, rz. The robot is the
+row-major; the league's query table) or with columns x, y, z, rx, ry, rz; read with bounds by
+:mod:`ikbench.cli.targets_file`. The robot is the
 config's; ``--seed`` (default the config's protocol.master_seed) seeds the restarts, epsilon is
 the config's league.epsilon and the start the nominal configuration (TRAC-IK's protocol). The
 answers go to a Parquet table (:data:`ikbench.storage.records.BATCH_SCHEMA`, written atomically),
@@ -16,9 +17,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-import numpy as np
-import pyarrow.parquet as pq
-
+from ikbench.cli.targets_file import read_targets
 from ikbench.kinematics.robot import DHRobot
 from ikbench.solvers import batch
 from ikbench.storage import records
@@ -26,44 +25,6 @@ from ikbench.storage import records
 __all__ = ["BATCH_SOLVER", "read_targets", "batch_summary", "run_batch"]
 
 BATCH_SOLVER = "LSQ-LM-jit"
-ROTATION_VECTOR_COLUMNS = ("x", "y", "z", "rx", "ry", "rz")
-
-
-def read_targets(path: str | Path) -> np.ndarray:
-    """(M, 4, 4) targets of a .npy or .parquet file (module docstring); ValueError naming the
-    file for anything else."""
-    path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"targets file not found: {path}")
-    if path.suffix == ".npy":
-        try:
-            array = np.load(path, allow_pickle=False)
-        except ValueError as exc:
-            raise ValueError(f"{path}: not a numeric .npy array ({exc})") from None
-    elif path.suffix == ".parquet":
-        table = pq.read_table(path)
-        names = set(table.column_names)
-        if {"position", "rotation"} <= names:
-            position = np.array(table.column("position").to_pylist(), dtype=np.float64)
-            rotation = np.array(table.column("rotation").to_pylist(), dtype=np.float64)
-            if position.ndim != 2 or position.shape[1:] != (3,) or rotation.shape[1:] != (9,):
-                raise ValueError(f"{path}: columns position and rotation must hold 3 and 9 "
-                                 "values per row")  # fmt: skip
-            array = np.zeros((len(position), 4, 4))
-            array[:, :3, :3] = rotation.reshape(-1, 3, 3)
-            array[:, :3, 3], array[:, 3, 3] = position, 1.0
-        elif set(ROTATION_VECTOR_COLUMNS) <= names:
-            array = np.column_stack([table.column(c).to_numpy() for c in ROTATION_VECTOR_COLUMNS])
-        else:
-            columns = ", ".join(ROTATION_VECTOR_COLUMNS)
-            raise ValueError(f"{path}: needs columns position and rotation, or {columns}; "
-                             f"has {sorted(names)}")  # fmt: skip
-    else:
-        raise ValueError(f"{path}: targets must be a .npy or .parquet file")
-    try:
-        return batch.as_transforms(array)
-    except ValueError as exc:
-        raise ValueError(f"{path}: {exc}") from None
 
 
 def batch_summary(result: batch.BatchResult, out: str | Path) -> str:
