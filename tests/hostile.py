@@ -98,6 +98,7 @@ def reference_fk(text: str, base: str, tip: str, q):
         axis_node = joint.find("axis")
         axis = np.array([1.0, 0, 0] if axis_node is None else
                         [float(v) for v in axis_node.get("xyz").split()])  # fmt: skip
+        axis = axis / np.max(np.abs(axis))  # scaled first: a component of 1e308 is a direction
         axis = axis / np.linalg.norm(axis)
         M, value = np.eye(4), next(values)
         if kind == "prismatic":

@@ -259,3 +259,16 @@ def test_without_a_package_xml_the_files_folder_is_the_package(tmp_path):
     (tmp_path / "loose" / "package.xml").write_text("<package/>")
     path.write_text(XACRO.format(name="arm2", body='<xacro:include filename="../common.xacro"/>'))
     assert load_urdf_chain(str(path), "base", "tip").joint_names == ("j1", "j2")
+
+
+def test_a_joint_with_two_children_or_two_axes_is_refused(tmp_path):
+    """Found by the fuzz test: a joint with a second <child> was taken as the parent of the
+    tip through it (the tip read by its second child, yourdfpy and others read the first)."""
+    second_child = _joint("j2", "l1", "x").replace("</joint>", '<child link="tip"/></joint>')
+    two_children = _robot(LINKS + '<link name="x"/>', _joint("j1", "base", "l1"), second_child)
+    one_line(_error(_write(tmp_path, two_children)), "<joint name='j2'> (line 1) needs exactly "
+             "one <parent> and one <child> (has 1 and 2)")  # fmt: skip
+    second_axis = _joint("j2", "l1", "tip").replace("</joint>", '<axis xyz="1 0 0"/></joint>')
+    two_axes = _robot(LINKS, _joint("j1", "base", "l1"), second_axis)
+    one_line(_error(_write(tmp_path, two_axes)), "<joint name='j2'> (line 1) has more than one "
+             "<axis>")  # fmt: skip

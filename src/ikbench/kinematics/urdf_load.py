@@ -40,7 +40,13 @@ import numpy as np
 
 from ikbench.kinematics import urdf_xml
 from ikbench.kinematics.chain import Chain, ChainError, limit_range_problem, origin_matrix
-from ikbench.kinematics.urdf_xml import UrdfIndex, chain_document, element, read_index
+from ikbench.kinematics.urdf_xml import (
+    UrdfIndex,
+    chain_document,
+    check_chain_joint,
+    element,
+    read_index,
+)
 from ikbench.untrusted import file_kind, is_within, read_bounded, shown
 
 __all__ = ["INSTALL_HINTS", "load_urdf_chain", "read_urdf_text", "resolve_source", "source_files"]
@@ -181,6 +187,7 @@ def _path_joints(path: Path, index: UrdfIndex, base_link: str, tip_link: str) ->
                 f"{path}: tip_link {shown(tip_link)} is not below base_link {shown(base_link)} "
                 f"(walking up from the tip reached the root {shown(link)})"
             )
+        check_chain_joint(path, joint)
         chain.append(joint)
         link = index.parent_link(joint)
         if link in seen:
@@ -237,8 +244,8 @@ def load_urdf_chain(
 def _axis(path: Path, joint) -> np.ndarray:
     """The joint's unit axis; ChainError when its <axis xyz> is not a direction."""
     axis = np.asarray(joint.axis, dtype=float)
-    norm = float(np.linalg.norm(axis))
-    if not norm > 0.0 or not np.all(np.isfinite(axis)):
+    norm = math.hypot(*axis) if axis.shape == (3,) else math.nan  # no overflow for 1e308
+    if not (0.0 < norm < math.inf) or not np.all(np.isfinite(axis)):
         raise ChainError(f"{_where(path, joint)}: <axis xyz> {axis.tolist()} is not a direction")
     return axis if norm == 1.0 else axis / norm
 

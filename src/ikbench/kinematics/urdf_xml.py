@@ -33,6 +33,7 @@ __all__ = [
     "MAX_URDF_ELEMENTS",
     "UrdfIndex",
     "chain_document",
+    "check_chain_joint",
     "check_document_size",
     "element",
     "read_index",
@@ -44,6 +45,10 @@ MAX_URDF_ELEMENTS = 2_000_000
 
 _NAMES = {tag: etree.XPath(f"{tag}/@name", smart_strings=False) for tag in ("link", "joint")}
 _JOINT_OF_CHILD = etree.XPath("joint[child/@link=$link]")
+_MALFORMED_JOINT = etree.XPath("joint[count(parent) != 1 or count(child) != 1][1]")
+# A chain joint's elements that URDF allows once: a second one would be read by some tools
+# and not by others.
+ONCE = ("origin", "axis", "limit", "mimic")
 _EXTERNAL_ENTITY = re.compile(rb"<!ENTITY\s+(?:%\s+)?\S+\s+(?:SYSTEM|PUBLIC)\b")
 _ENTITY = re.compile(rb"<!ENTITY\b")
 
@@ -165,7 +170,26 @@ def read_index(path: Path, data: bytes) -> UrdfIndex:
         )
     links = _check_names(path, root, "link")
     _check_names(path, root, "joint")
+    malformed = _MALFORMED_JOINT(root)
+    if malformed:
+        joint = malformed[0]
+        raise ChainError(
+            f"{path}: {element('joint', joint.get('name'), joint.sourceline)} needs exactly one "
+            f"<parent> and one <child> (has {len(joint.findall('parent'))} and "
+            f"{len(joint.findall('child'))})"
+        )
     return UrdfIndex(path, root, root.get("name") or "robot", frozenset(links))
+
+
+def check_chain_joint(path: Path, joint) -> None:
+    """ChainError when a joint of the chain has more than one of an element URDF allows once
+    (ONCE)."""
+    for tag in ONCE:
+        if len(joint.findall(tag)) > 1:
+            raise ChainError(
+                f"{path}: {element('joint', joint.get('name'), joint.sourceline)} has more than "
+                f"one <{tag}>"
+            )
 
 
 def chain_document(index: UrdfIndex, joints) -> bytes:
