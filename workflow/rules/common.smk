@@ -1,8 +1,9 @@
 # Helpers shared by all stages: paths, wildcard constraints, targets, params and source
-# inputs. All logic lives in the package (ikbench.paper.specs builds every job spec); the functions
-# here only look things up for a job's wildcards. No rule is defined in this file. Every rule
-# runs its job the same way: script workflow/scripts/job.py -> ikbench.jobs.<rule>.run(spec,
-# inputs, outputs), with params.spec = job_spec(<rule>) where the job reads a spec.
+# inputs. All logic lives in the package (ikbench.pipeline.rule_specs builds every job spec);
+# the functions here only look things up for a job's wildcards. No rule is defined in this
+# file. Every rule runs its job the same way: script workflow/scripts/job.py -> the function
+# the rule table names (ikbench.pipeline.rules.RULES), called as function(spec, inputs,
+# outputs), with params.spec = job_spec(<rule>) where the job reads a spec.
 #
 # Layout (root = "results" for the paper reproduction, "results/<study>" for a study):
 #   {root}/poses.yaml                                   pose set of the study (rule poses)
@@ -21,11 +22,11 @@ from pathlib import Path
 
 from snakemake.logging import logger
 
-from ikbench.paper import specs as ikspec
-from ikbench.pipeline import rules as ikrule
+from ikbench.pipeline import rule_specs as ikrule
 from ikbench.paper import studies as ikstudy
 from ikbench.pipeline import code_fingerprints as ikcode
 from ikbench.paper import shards as ikshards
+from ikbench.storage import integrity as ikintegrity
 from ikbench.solvers.registry import base_solver
 from ikbench.league import settings as league_spec
 from ikbench.discrepancy.hypotheses import hypothesis_studies
@@ -51,9 +52,9 @@ ALL_BLOCKS = sorted({b for st in STUDIES.values() for b in st.blocks()})
 
 
 wildcard_constraints:
-    root=ikspec.name_regex(ROOTS),
-    solver=ikspec.name_regex(ALL_SOLVERS),
-    block=ikspec.name_regex(ALL_BLOCKS),
+    root=ikrule.name_regex(ROOTS),
+    solver=ikrule.name_regex(ALL_SOLVERS),
+    block=ikrule.name_regex(ALL_BLOCKS),
     shard=rf"\d{{{ikstudy.SHARD_WIDTH}}}",
 
 
@@ -89,8 +90,8 @@ def tuning_file(solver):
 # ------------------------------------------------------------------------------ inputs
 def code_inputs(job, solver_wildcard=None):
     """The code inputs of a rule's jobs: the fingerprints (ikbench.pipeline.code_fingerprints;
-    changed by code, not by docstrings or comments) of the import closure of ikbench.jobs.<job>
-    (ikbench.pipeline.code_inputs), plus the modules of the solver named by the wildcard
+    changed by code, not by docstrings or comments) of the import closure of the module that
+    holds the job of rule ``job`` in the rule table (ikbench.pipeline.code_inputs), plus the modules of the solver named by the wildcard
     ``solver_wildcard`` (the registry imports a solver's module only when a job asks for it),
     plus the robot (URDF, xacro) files the job's spec names."""
 
@@ -108,10 +109,10 @@ SPEC_RULES = set(ikrule.rules_with_spec())
 
 
 def job_spec(rule):
-    """params.spec of a rule's jobs: the canonical JSON of ikbench.pipeline.rules.job_spec
+    """params.spec of a rule's jobs: the canonical JSON of ikbench.pipeline.rule_specs.job_spec
     (sorted keys). Snakemake records it, so changing any value a job uses reruns that job, and
     only the jobs using it."""
-    return lambda wildcards: ikspec.to_json(ikrule.job_spec(config, rule, dict(wildcards.items())))
+    return lambda wildcards: ikrule.to_json(ikrule.job_spec(config, rule, dict(wildcards.items())))
 
 
 def montecarlo_tuned(wildcards):
@@ -208,13 +209,13 @@ if workflow.is_main_process and not ANOTHER_RUN:
         _plans.append((rebuild_group(_name),
                        ikshards.plan_rebuild(_shards, f"{_study.root}/runs.parquet")))  # fmt: skip
         _computed = gathered_files(_study.root) + batch_ik_outputs(_name)
-        _plans.append((rebuild_group(_name), ikshards.plan_rebuild_files(_computed)))
+        _plans.append((rebuild_group(_name), ikintegrity.plan_rebuild_files(_computed)))
     _trajectory = [f"{PAPER_ROOT}/trajectory/{s}.parquet" for s in TRAJECTORY_SOLVERS]
-    _plans.append(("paper", ikshards.plan_rebuild_files(
+    _plans.append(("paper", ikintegrity.plan_rebuild_files(
         _trajectory + [f"{PAPER_ROOT}/trajectory.parquet"])))  # fmt: skip
     _league = [f"{LEAGUE}/{robot}/queries.parquet" for robot in LEAGUE_ROBOTS]
     _league += [*league_shards(None), f"{LEAGUE}/runs.parquet"]
-    _plans.append(("league", ikshards.plan_rebuild_files(_league)))
+    _plans.append(("league", ikintegrity.plan_rebuild_files(_league)))
     for _group, _plan in _plans:
         for _line in _plan.messages:
             logger.warning(_line)

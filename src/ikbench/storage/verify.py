@@ -21,8 +21,8 @@ import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ikbench.paper.shards import DAMAGED_SUFFIX
 from ikbench.storage import digests
+from ikbench.storage.integrity import DAMAGED_SUFFIX
 from ikbench.storage.parquet_read import DamagedFileError, read_arrow
 from ikbench.untrusted import file_kind, is_within, os_reason
 
