@@ -82,9 +82,9 @@ def test_two_links_of_one_name_are_refused(tmp_path):
         (_joint("j2", "l1", "tip", extra='<limit lower="nan" upper="1"/>'),
          "<limit lower> is not a finite number (nan)"),
         (_joint("j2", "l1", "tip", extra='<limit lower="-1e308" upper="1e308"/>'),
-         "<joint name='j2' type='revolute'>: <limit> lower limit -1e+308 is beyond +-10000"),
+         "<joint name='j2' type='revolute'>: <limit lower> -1e+308 is beyond +-10000"),
         (_joint("j2", "l1", "tip", kind="prismatic", extra='<limit lower="0" upper="2e4"/>'),
-         "<limit> upper limit 20000 is beyond +-10000 (rad or m)"),
+         "<limit upper> 20000 is beyond +-10000 (rad or m"),
     ],
 )  # fmt: skip
 def test_non_finite_and_absurd_numbers_name_the_file_and_joint(tmp_path, joint, fragment):

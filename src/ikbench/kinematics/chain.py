@@ -36,7 +36,8 @@ __all__ = [
     "MAX_JOINT_LIMIT",
     "ChainError",
     "axis_code",
-    "limit_range_problem",
+    "OUT_OF_RANGE",
+    "limit_out_of_range",
     "dh_chain",
     "origin_matrix",
 ]
@@ -59,12 +60,18 @@ class ChainError(ValueError):
     """A robot description (DH table, URDF chain, limits, home) that cannot be used."""
 
 
-def limit_range_problem(lower: float, upper: float) -> str | None:
-    """Why one joint's limits (rad or m) are beyond +-MAX_JOINT_LIMIT, or None."""
+def limit_out_of_range(lower: float, upper: float) -> tuple[str, float] | None:
+    """("lower" or "upper", the value) of one joint's limit (rad or m) beyond
+    +-MAX_JOINT_LIMIT (or not a number), or None; messages add OUT_OF_RANGE."""
     for key, value in (("lower", lower), ("upper", upper)):
         if not abs(value) <= MAX_JOINT_LIMIT:
-            return f"{key} limit {value:g} is beyond +-{MAX_JOINT_LIMIT:g} (rad or m)"
+            return key, value
     return None
+
+
+OUT_OF_RANGE = (
+    f"is beyond +-{MAX_JOINT_LIMIT:g} (rad or m; ikbench.kinematics.chain.MAX_JOINT_LIMIT)"
+)
 
 
 def origin_matrix(xyz, rpy) -> np.ndarray:
@@ -161,9 +168,10 @@ class Chain:
             bad = [self.joint_names[i] for i in np.flatnonzero(self.lower >= self.upper)]
             raise ChainError(f"{self.source}: lower >= upper limit on joint(s) {bad}")
         for name, lo, hi in zip(self.joint_names, self.lower, self.upper, strict=True):
-            problem = limit_range_problem(float(lo), float(hi))
-            if problem:
-                raise ChainError(f"{self.source}: joint {name!r}: {problem}")
+            beyond = limit_out_of_range(float(lo), float(hi))
+            if beyond:
+                raise ChainError(f"{self.source}: joint {name!r}: {beyond[0]} limit "
+                                 f"{beyond[1]:g} {OUT_OF_RANGE}")  # fmt: skip
         set_(self, "joint_names", tuple(str(j) for j in self.joint_names))
         set_(self, "prismatic", tuple(bool(p) for p in self.prismatic))
         codes = np.array([axis_code(w, p) for w, p in zip(axes, self.prismatic, strict=True)])

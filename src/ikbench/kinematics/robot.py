@@ -18,7 +18,7 @@ from functools import cached_property
 
 import numpy as np
 
-from ikbench.kinematics.chain import Chain, ChainError, dh_chain, limit_range_problem
+from ikbench.kinematics.chain import OUT_OF_RANGE, Chain, ChainError, dh_chain, limit_out_of_range
 
 __all__ = ["DHRobot", "RobotConfigError"]
 
@@ -79,9 +79,10 @@ class DHRobot:
             bad = np.flatnonzero(values["lower"] >= values["upper"]).tolist()
             raise RobotConfigError(f"robot.joint_limits: lower >= upper for joint(s) {bad}")
         for k, (lo, hi) in enumerate(zip(values["lower"], values["upper"], strict=True)):
-            problem = limit_range_problem(float(lo), float(hi))
-            if problem:
-                raise RobotConfigError(f"robot.joint_limits, joint {k}: {problem}")
+            beyond = limit_out_of_range(float(lo), float(hi))
+            if beyond:
+                raise RobotConfigError(f"robot.joint_limits.{beyond[0]}[{k}]: {beyond[1]:g} "
+                                       f"{OUT_OF_RANGE}")  # fmt: skip
         for key, arr in values.items():
             arr.setflags(write=False)
             object.__setattr__(self, key, arr)

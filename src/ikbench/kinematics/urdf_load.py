@@ -39,7 +39,13 @@ from pathlib import Path
 import numpy as np
 
 from ikbench.kinematics import urdf_xml
-from ikbench.kinematics.chain import Chain, ChainError, limit_range_problem, origin_matrix
+from ikbench.kinematics.chain import (
+    OUT_OF_RANGE,
+    Chain,
+    ChainError,
+    limit_out_of_range,
+    origin_matrix,
+)
 from ikbench.kinematics.urdf_xml import (
     UrdfIndex,
     chain_document,
@@ -214,9 +220,9 @@ def _limits(path: Path, joint, continuous_range: Sequence[float]) -> tuple[float
             raise ChainError(f"{where}: <limit {key}> is not a finite number ({value})")
     if not lower < upper:
         raise ChainError(f"{where}: <limit> lower {lower} is not below upper {upper}")
-    problem = limit_range_problem(lower, upper)
-    if problem:
-        raise ChainError(f"{where}: <limit> {problem}")
+    beyond = limit_out_of_range(lower, upper)
+    if beyond:
+        raise ChainError(f"{where}: <limit {beyond[0]}> {beyond[1]:g} {OUT_OF_RANGE}")
     return lower, upper
 
 
