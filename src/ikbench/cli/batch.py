@@ -4,8 +4,8 @@
 Targets: a ``.npy`` array of (M, 4, 4) transforms or (M, 6) rows [x, y, z, rx, ry, rz] (m, rad,
 UR's p[...]); or a Parquet table with list columns ``position`` (3,) and ``rotation`` (9,
 row-major; the league's query table) or with columns x, y, z, rx, ry, rz; read with bounds by
-:mod:`ikbench.cli.targets_file`. The robot is the
-config's; ``--seed`` (default the config's protocol.master_seed) seeds the restarts, epsilon is
+:mod:`ikbench.cli.targets_file`. The robot is the config's (a DH table or a URDF chain);
+``--seed`` (default the config's protocol.master_seed) seeds the restarts, epsilon is
 the config's league.epsilon and the start the nominal configuration (TRAC-IK's protocol). The
 answers go to a Parquet table (:data:`ikbench.storage.records.BATCH_SCHEMA`, written atomically),
 one row per target; a bad target is a row with status "invalid" and its reason. One summary
@@ -17,8 +17,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from ikbench.cli.bounds import out_problem
 from ikbench.cli.targets_file import read_targets
-from ikbench.kinematics.robot import DHRobot
+from ikbench.kinematics.robots import load_robot
 from ikbench.solvers import batch
 from ikbench.storage import records
 
@@ -43,8 +44,11 @@ def run_batch(args: argparse.Namespace, config: dict, master_seed: int) -> str:
                          f"got --solver {args.solver}")  # fmt: skip
     if args.out is None or Path(args.out).suffix != ".parquet":
         raise ValueError("--targets needs --out FILE.parquet (the answers' table)")
+    problem = out_problem(args.out)
+    if problem:
+        raise ValueError(problem)
     targets = read_targets(args.targets)
-    robot = DHRobot.from_config(config["robot"])
+    robot = load_robot(config["robot"])
     batch.warm_up()
     result = batch.solve_batch(
         targets, robot, epsilon=float(config["league"]["epsilon"]), seed=master_seed,

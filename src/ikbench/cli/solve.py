@@ -47,6 +47,8 @@ import numpy as np
 
 from ikbench import config as config_module
 from ikbench import solvers
+from ikbench.cli.bounds import population_argument, population_problem, seed_argument, seed_problem
+from ikbench.cli.joint_units import joint_fields, joint_text
 from ikbench.config import success_limits
 from ikbench.kinematics import analytic
 from ikbench.kinematics.objective import Penalty, PoseProblem, Residual
@@ -177,11 +179,11 @@ def build_parser() -> argparse.ArgumentParser:
     solve.add_argument("--json", action="store_true", help="one JSON object per run")
     solve.add_argument(
         "--seed",
-        type=_non_negative_int,
+        type=seed_argument,
         help="master seed (default: the config's protocol.master_seed)",
     )
     solve.add_argument("--runs", type=_positive_int, default=1, help="runs 0..N-1 (default 1)")
-    solve.add_argument("--population", type=_positive_int, help="population size override")
+    solve.add_argument("--population", type=population_argument, help="population size override")
     solve.add_argument(
         "--iterations", type=_positive_int, help="iteration budget override (LM: its iteration cap)"
     )
@@ -238,7 +240,7 @@ def load_config(path: str | Path) -> dict:
     (:func:`ikbench.config.load_config`); :class:`CliError` with the one-line message if it is
     missing, malformed or invalid."""
     path = Path(path)
-    if not path.is_file():
+    if not path.exists():
         raise CliError(f"config file not found: {path}")
     try:
         return config_module.load_config(path)
@@ -285,8 +287,12 @@ def budget(config: Mapping, args: argparse.Namespace) -> solvers.Budget:
     stagnation = protocol["stagnation"]
     if args.stagnation is not None:
         stagnation = args.stagnation or None
+    population = args.population or protocol["population"]
+    problem = population_problem(population)
+    if problem:
+        raise CliError(f"config key protocol.population: {problem}")
     return solvers.Budget(
-        population=args.population or protocol["population"],
+        population=population,
         max_iterations=args.iterations or protocol["max_iterations"],
         stagnation=stagnation,
         time_limit=args.time_limit,
@@ -305,7 +311,7 @@ def run_record(
     solver: str, pose: str, run: int, seed: int, problem: PoseProblem, result: SolverResult
 ) -> dict:
     """The JSON-ready description of one run (angles in deg, lengths in mm, time in s: time_s
-    the whole solve call, search_s the search alone)."""
+    the whole solve call, search_s the search alone; joints: :mod:`ikbench.cli.joint_units`)."""
     measures = problem.measures(result.q)
     branch, distance = _branch(problem.robot, problem.target, result.q)
     record = {
@@ -313,7 +319,7 @@ def run_record(
         "pose": pose,
         "run": run,
         "seed": seed,
-        "q_deg": np.degrees(result.q).tolist(),
+        **joint_fields(problem.robot.chain.prismatic, result.q),
         **measures.as_dict(),
         "branch": branch,
         "branch_distance_deg": distance,
@@ -383,13 +389,13 @@ def convergence_line(record: Mapping, limits: tuple[float, float]) -> str | None
 
 def format_record(record: Mapping) -> str:
     """Human-readable block for one run."""
-    q = ", ".join(f"{v:.4f}" for v in record["q_deg"])
+    q_label, q = joint_text(record)
     branch = record["branch"] or "n/a"
     if record["branch_distance_deg"] is not None:
         branch += f" (joint distance {record['branch_distance_deg']:.3g} deg)"
     lines = [
         f"{record['solver']} on pose {record['pose']}, run {record['run']} (seed {record['seed']})",
-        f"  q_deg        [{q}]",
+        f"  {q_label:<12} {q}",
         f"  f_pose       {_fmt(record['f_pose'], '.3e')}",
         f"  position     {_fmt(record['position_mm'], '.3e')} mm",
         f"  rotation     {_fmt(record['rotation_deg'], '.3e')} deg",
@@ -440,6 +446,9 @@ def _problem(config: Mapping, args: argparse.Namespace, target: Pose) -> PosePro
 def _master_seed(config: Mapping, args: argparse.Namespace) -> int:
     if args.seed is not None:
         return args.seed
+    problem = seed_problem(int(config["protocol"]["master_seed"]))
+    if problem:
+        raise CliError(f"config key protocol.master_seed: {problem}")
     return int(config["protocol"]["master_seed"])
 
 

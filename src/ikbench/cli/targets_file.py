@@ -75,8 +75,9 @@ def _npy_header(path: Path) -> tuple[tuple, np.dtype, int]:
             if version not in readers:
                 raise ValueError(f"format version {version} is not supported")
             shape, _, dtype = readers[version](handle)
-        except (ValueError, SyntaxError, OSError) as exc:
-            raise ValueError(f"{path}: not a .npy array ({clipped(str(exc))})") from None
+        except (ValueError, SyntaxError, OSError) as exc:  # numpy quotes the header: not shown
+            reason = clipped(str(exc).split(":")[0], 60)
+            raise ValueError(f"{path}: not a .npy array ({reason})") from None
         return shape, dtype, handle.tell()
 
 
