@@ -28,7 +28,7 @@ def _rel(paths, root: Path = PACKAGE) -> set[str]:
 # every job runs through ikbench.pipeline.entry, which reads the rule table
 JOB_ENTRY = {"__init__.py", "pipeline/__init__.py", "pipeline/entry.py", "pipeline/rules.py"}
 STORAGE = {"storage/__init__.py", "storage/atomic.py", "storage/digests.py",
-           "storage/parquet_read.py", "storage/records.py"}  # fmt: skip
+           "storage/parquet_read.py", "storage/records.py", "untrusted.py"}  # fmt: skip
 EXPECTED = {
     ("gather", ()): JOB_ENTRY | STORAGE | {"paper/__init__.py", "paper/gather.py"},
     ("report_pdf", ()): JOB_ENTRY | {"rendering/__init__.py", "rendering/latex.py"},
@@ -49,6 +49,9 @@ EXPECTED = {
         "kinematics/robots.py",
         "kinematics/urdf_load.py",
         "kinematics/urdf_write.py",
+        "kinematics/urdf_xml.py",
+        "kinematics/xacro_child.py",
+        "kinematics/xacro_expand.py",
         "paper/__init__.py",
         "paper/montecarlo.py",
         "paper/pose_sets.py",
