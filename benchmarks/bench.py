@@ -1130,6 +1130,91 @@ def bench_integrity(ctx: Context) -> list[Row]:
         ]  # fmt: skip
 
 
+# ----------------------------------------------------------------------------- robot files
+def big_urdf(links: int) -> str:
+    """A URDF document of a 2-joint chain base -> tip plus ``links`` links off it (each with
+    a box visual, hung from the base by a fixed joint): issue 33's 100,000-link file."""
+    chain = (
+        '<link name="base"/><link name="l1"/><link name="tip"/>'
+        '<joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>'
+        '<origin xyz="0 0 0.1"/><axis xyz="0 0 1"/><limit lower="-1" upper="1"/></joint>'
+        '<joint name="j2" type="revolute"><parent link="l1"/><child link="tip"/>'
+        '<origin xyz="0 0 0.5"/><axis xyz="0 1 0"/><limit lower="-1" upper="1"/></joint>'
+    )
+    off = "".join(
+        f'<link name="x{i}"><visual><geometry><box size="1 1 1"/></geometry></visual></link>'
+        f'<joint name="jx{i}" type="fixed"><parent link="base"/><child link="x{i}"/>'
+        f'<origin xyz="0 0 {i}"/></joint>'
+        for i in range(links)
+    )
+    return f'<robot name="big">{chain}{off}</robot>\n'
+
+
+def _alternate(calls: dict[str, Callable[[], object]], rounds: int) -> dict[str, float]:
+    """Median wall time (s) of each call, the calls alternating round by round."""
+    samples: dict[str, list[float]] = {name: [] for name in calls}
+    for _ in range(rounds):
+        for name, call in calls.items():
+            start = time.perf_counter()
+            call()
+            samples[name].append(time.perf_counter() - start)
+    return {name: statistics.median(values) for name, values in samples.items()}
+
+
+@section("robot_files")
+def bench_robot_files(ctx: Context) -> list[Row]:
+    """Reading robot files with bounds (issue 33), each against its floor in the same run:
+    load_urdf_chain of a 100,000-link file against lxml parsing its bytes; the Panda xacro
+    expanded in its limited child process against xacro in this process; load_yaml of the
+    config (alias bound, UTF-8, size) against yaml.safe_load."""
+    import tempfile
+
+    import xacro
+    from lxml import etree
+
+    from ikbench.config import load_yaml
+    from ikbench.kinematics import urdf_load, xacro_child, xacro_expand
+
+    rows = []
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "big.urdf"
+        path.write_text(big_urdf(100_000))
+        data = path.read_bytes()
+
+        def ours() -> None:
+            urdf_load._load.cache_clear()
+            urdf_load.load_urdf_chain(str(path), "base", "tip")
+
+        med = _alternate({"load": ours, "parse": lambda: etree.fromstring(data)}, 5)
+        note = f"{len(data) / 2**20:.1f} MB; {med['load'] / med['parse']:.2f}x the bare parse"
+        rows += [Row("robot_files", "URDF 100k links: load_urdf_chain", med["load"] * 1e6,
+                     "file", 5, note),
+                 Row("robot_files", "URDF 100k links: lxml parse alone", med["parse"] * 1e6,
+                     "file", 5, "the floor")]  # fmt: skip
+    source = ctx.config["robots"]["panda"]["urdf"]
+    panda = urdf_load.resolve_source(source)
+    folder = xacro_expand.package_folder(panda, urdf_load._module_folder(source))
+    xacro_child._confine(xacro, xacro_child.Confinement(str(panda), [str(folder)], 2**26))
+
+    def child() -> None:
+        xacro_expand._expand.cache_clear()
+        urdf_load.read_urdf_text(ctx.config["robots"]["panda"]["urdf"])
+
+    med = _alternate({"child": child, "inline": lambda: xacro.process_file(str(panda))}, 9)
+    rows += [Row("robot_files", "xacro Panda: limited child", med["child"] * 1e6, "file", 9,
+                 f"{med['child'] / med['inline']:.1f}x xacro in this process"),
+             Row("robot_files", "xacro Panda: in this process", med["inline"] * 1e6, "file", 9,
+                 "the same confinement, no process, no limits")]  # fmt: skip
+    config = REPO / "config" / "config.yaml"
+    med = _alternate({"bounded": lambda: load_yaml(config),
+                      "plain": lambda: yaml.safe_load(config.read_text())}, 21)  # fmt: skip
+    rows += [Row("robot_files", "config: load_yaml (bounded)", med["bounded"] * 1e6, "file", 21,
+                 f"{med['bounded'] / med['plain']:.2f}x yaml.safe_load"),
+             Row("robot_files", "config: yaml.safe_load", med["plain"] * 1e6, "file", 21,
+                 "no bounds, no duplicate-key check")]  # fmt: skip
+    return rows
+
+
 def print_table(rows: list[Row]) -> None:
     width = max(len(r.name) for r in rows)
     print(f"{'section':8}  {'benchmark':{width}}  {'median':>10}  {'per':10}  note")

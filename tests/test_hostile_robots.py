@@ -107,8 +107,9 @@ def test_entities_are_refused_by_what_they_are(tmp_path):
 def test_size_and_element_limits_are_named(tmp_path, monkeypatch):
     text = _robot(LINKS, _joint("j1", "base", "l1"), _joint("j2", "l1", "tip"))
     path = _write(tmp_path, text)
-    monkeypatch.setattr(urdf_xml, "MAX_URDF_ELEMENTS", 10)
-    one_line(_error(path), str(path), "more than the limit of 10", "MAX_URDF_ELEMENTS")
+    monkeypatch.setattr(urdf_xml, "MAX_URDF_ELEMENTS", 4)
+    one_line(_error(path), str(path), "5 elements in <robot>, more than the limit of 4",
+             "MAX_URDF_ELEMENTS")  # fmt: skip
     monkeypatch.setattr(urdf_xml, "MAX_URDF_BYTES", 100)
     one_line(_error(path), str(path), "larger than the limit of 100 bytes")
 

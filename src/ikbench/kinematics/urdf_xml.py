@@ -3,7 +3,7 @@
 :func:`read_index` parses the document strictly with lxml (never loading a DTD or anything over
 the network, no recovery) after refusing what a robot file has no use for: more than
 MAX_URDF_BYTES, an ``<!ENTITY>`` declaration (an external entity would read another file, an
-internal one can multiply the document), more than MAX_URDF_ELEMENTS elements. It then indexes
+internal one can multiply the document), more than MAX_URDF_ELEMENTS elements in ``<robot>``. It then indexes
 the ``<link>`` and ``<joint>`` children of ``<robot>`` by name, refusing a name given twice
 (naming both elements by line: two joints of one name would otherwise share one origin), and
 finds the joint above a link with one XPath query (a link that is the child of two joints closes
@@ -45,7 +45,6 @@ MAX_URDF_ELEMENTS = 2_000_000
 
 _NAMES = {tag: etree.XPath(f"{tag}/@name", smart_strings=False) for tag in ("link", "joint")}
 _JOINT_OF_CHILD = etree.XPath("joint[child/@link=$link]")
-_MALFORMED_JOINT = etree.XPath("joint[count(parent) != 1 or count(child) != 1][1]")
 # A chain joint's elements that URDF allows once: a second one would be read by some tools
 # and not by others.
 ONCE = ("origin", "axis", "limit", "mimic")
@@ -162,28 +161,26 @@ def read_index(path: Path, data: bytes) -> UrdfIndex:
     """The index of the URDF document ``data`` (bytes) of ``path`` (module docstring);
     ChainError in one line on anything refused."""
     root = _parse_xml(path, data)
-    count = int(root.xpath("count(//*)"))
+    count = len(root)  # the elements below <robot>; their contents are bounded by the size
     if count > MAX_URDF_ELEMENTS:
         raise ChainError(
-            f"{path}: {count:,} XML elements, more than the limit of {MAX_URDF_ELEMENTS:,} "
-            "(ikbench.kinematics.urdf_xml.MAX_URDF_ELEMENTS)"
+            f"{path}: {count:,} elements in <robot>, more than the limit of "
+            f"{MAX_URDF_ELEMENTS:,} (ikbench.kinematics.urdf_xml.MAX_URDF_ELEMENTS)"
         )
     links = _check_names(path, root, "link")
     _check_names(path, root, "joint")
-    malformed = _MALFORMED_JOINT(root)
-    if malformed:
-        joint = malformed[0]
-        raise ChainError(
-            f"{path}: {element('joint', joint.get('name'), joint.sourceline)} needs exactly one "
-            f"<parent> and one <child> (has {len(joint.findall('parent'))} and "
-            f"{len(joint.findall('child'))})"
-        )
     return UrdfIndex(path, root, root.get("name") or "robot", frozenset(links))
 
 
 def check_chain_joint(path: Path, joint) -> None:
-    """ChainError when a joint of the chain has more than one of an element URDF allows once
-    (ONCE)."""
+    """ChainError when a joint of the chain has not exactly one <parent> and one <child>, or
+    more than one of an element URDF allows once (ONCE)."""
+    ends = [len(joint.findall(end)) for end in ("parent", "child")]
+    if ends != [1, 1]:
+        raise ChainError(
+            f"{path}: {element('joint', joint.get('name'), joint.sourceline)} needs exactly one "
+            f"<parent> and one <child> (has {ends[0]} and {ends[1]})"
+        )
     for tag in ONCE:
         if len(joint.findall(tag)) > 1:
             raise ChainError(
