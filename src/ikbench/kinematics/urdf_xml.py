@@ -3,13 +3,15 @@
 :func:`read_index` parses the document strictly with lxml (never loading a DTD or anything over
 the network, no recovery) after refusing what a robot file has no use for: more than
 MAX_URDF_BYTES, an ``<!ENTITY>`` declaration (an external entity would read another file, an
-internal one can multiply the document), more than MAX_URDF_ELEMENTS elements in ``<robot>``. It then indexes
-the ``<link>`` and ``<joint>`` children of ``<robot>`` by name, refusing a name given twice
-(naming both elements by line: two joints of one name would otherwise share one origin), and
-finds the joint above a link with one XPath query (a link that is the child of two joints closes
-a loop). Nothing is built per link or joint in Python (XPath and lxml work in C), so a file of
-100,000 links off the chain costs about what parsing it costs; only the chain's own elements
-are handed to yourdfpy (:func:`chain_document`).
+internal one can multiply the document), more than MAX_URDF_ELEMENTS elements in ``<robot>``.
+It then indexes the ``<link>`` and ``<joint>`` children of ``<robot>`` by name, refusing a
+name given twice (naming both elements by line: two joints of one name would otherwise share
+one origin), and finds the joint above a link with one XPath query (a link that is the child
+of two joints closes a loop). Nothing is built per link or joint in Python (XPath and lxml
+work in C), so a file of 100,000 links off the chain costs about twice what parsing it costs
+(``benchmarks/bench.py --only robot_files``); only the chain's own joints are checked
+element by element (:func:`check_chain_joint`) and handed to yourdfpy
+(:func:`chain_document`).
 
 Every message is one line naming the file, the element (by name, quoted with
 :func:`ikbench.untrusted.shown`, and line) and the problem; no content of the file is quoted
