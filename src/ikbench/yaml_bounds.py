@@ -29,7 +29,7 @@ __all__ = [
     "value_children",
 ]
 
-# The paper config is ~40 KB and ~3,000 values.
+# The paper config is ~20 KB and ~1,100 values.
 MAX_YAML_BYTES = 16 * 2**20
 MAX_YAML_VALUES = 1_000_000
 

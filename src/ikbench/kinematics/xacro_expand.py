@@ -32,7 +32,7 @@ from ikbench.untrusted import clipped, size_text
 
 __all__ = ["XACRO_MEMORY_BYTES", "XACRO_TIME_S", "Expansion", "expand", "package_folder"]
 
-# Expanding the shipped Panda takes ~0.1 s and ~30 MB.
+# The shipped Panda expands in well under a second with ~110 MB resident.
 XACRO_TIME_S = 30.0
 XACRO_MEMORY_BYTES = 1 * 2**30
 _ANSWER_SLACK = 2**20  # JSON quoting around the document
