@@ -25,6 +25,7 @@ from hostile import deadline, reference_fk
 from ikbench.kinematics import xacro_expand
 from ikbench.kinematics.chain import ChainError
 from ikbench.kinematics.urdf_load import load_urdf_chain
+from test_urdf_chain import SYNTHETIC
 
 TOKENS = [
     "nan", "inf", "-inf", "1e308", "-1e308", "1e-320", "-0", "9" * 30, "", " ", "<", ">", "/>",
@@ -109,27 +110,7 @@ def _run(outcomes, case, text, refused_types, answer, seconds=20.0):
 
 
 # ---------------------------------------------------------------------------- URDF
-URDF = """<robot name="fuzz">
-  <link name="world"/><link name="base"/><link name="a"/><link name="b"/><link name="c"/>
-  <link name="d"/><link name="tool"/><link name="side"/>
-  <joint name="mount" type="fixed"><parent link="world"/><child link="base"/>
-    <origin xyz="0.1 -0.2 0.3" rpy="0.3 -0.2 0.1"/></joint>
-  <joint name="j1" type="revolute"><parent link="base"/><child link="a"/>
-    <origin xyz="0 0 0.2" rpy="0 0 0.4"/><axis xyz="0 0 -1"/>
-    <limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
-  <joint name="j2" type="prismatic"><parent link="a"/><child link="b"/>
-    <origin xyz="0.1 0 0" rpy="0 0.5 0"/><axis xyz="0 1 0"/>
-    <limit lower="-0.1" upper="0.4" effort="1" velocity="1"/></joint>
-  <joint name="j3" type="continuous"><parent link="b"/><child link="c"/>
-    <origin xyz="0 0.2 0.1" rpy="-0.7 0.2 1.1"/><axis xyz="0.6 0 0.8"/></joint>
-  <joint name="j4" type="revolute"><parent link="c"/><child link="d"/>
-    <origin xyz="0.3 0 0"/><axis xyz="1 0 0"/>
-    <limit lower="-1" upper="1.5" effort="1" velocity="1"/></joint>
-  <joint name="flange" type="fixed"><parent link="d"/><child link="tool"/>
-    <origin xyz="0 0 0.08" rpy="0 1.5707963267948966 0"/></joint>
-  <joint name="branch" type="fixed"><parent link="base"/><child link="side"/></joint>
-</robot>
-"""
+URDF = SYNTHETIC  # every joint kind, fixed joints before, between and after, a side branch
 
 
 def _urdf_answer(path, text, rng):

@@ -5,7 +5,6 @@ joints are printed in millimetres with the unit in the key; --targets takes a UR
 from __future__ import annotations
 
 import json
-import sys
 
 import numpy as np
 import pyarrow.parquet as pq
@@ -27,6 +26,10 @@ SLIDE = """<robot name="slide">
   <origin xyz="0 0 0.1"/><axis xyz="0 1 0"/><limit lower="-3" upper="3"/></joint>
 </robot>
 """
+
+
+SOLVE_PSO = ["--pose", "home", "--solver", "PSO"]
+TARGETS = ["--targets", "t.npy", "--out", "a.parquet"]
 
 
 @pytest.fixture
@@ -127,23 +130,13 @@ def _targets(folder, dtype=np.float64):
 def test_a_forged_npy_header_is_refused_before_any_allocation(folder, capsys, edit, fragment):
     path = _targets(folder)
     path.write_bytes(path.read_bytes().replace(*edit))
-    _fails(capsys, folder, "--targets", "t.npy", "--out", "a.parquet", "--config", "test.yaml",
-           fragments=("t.npy: ", fragment))  # fmt: skip
+    _fails(capsys, folder, *TARGETS, "--config", "test.yaml", fragments=("t.npy: ", fragment))
 
 
 def test_complex_targets_are_refused_not_cast(folder, capsys):
     _targets(folder, np.complex128)
-    _fails(
-        capsys,
-        folder,
-        "--targets",
-        "t.npy",
-        "--out",
-        "a.parquet",
-        "--config",
-        "test.yaml",
-        fragments=("t.npy: complex values (complex128); targets must be real numbers",),
-    )
+    fragment = "t.npy: complex values (complex128); targets must be real numbers"
+    _fails(capsys, folder, *TARGETS, "--config", "test.yaml", fragments=(fragment,))
 
 
 @pytest.mark.parametrize(
@@ -157,17 +150,8 @@ def test_out_naming_a_directory_writes_nothing_not_even_a_digest(folder, capsys,
     _targets(folder)
     (folder / "d.parquet").mkdir()
     (folder / "e.parquet.sha256").mkdir()
-    _fails(
-        capsys,
-        folder,
-        "--targets",
-        "t.npy",
-        "--out",
-        out,
-        "--config",
-        "test.yaml",
-        fragments=(fragment,),
-    )
+    argv = ["--targets", "t.npy", "--out", out, "--config", "test.yaml"]
+    _fails(capsys, folder, *argv, fragments=(fragment,))
     assert not (folder / "d.parquet.sha256").exists()
 
 
@@ -197,80 +181,33 @@ def test_absurd_numbers_on_the_command_line_are_refused(folder, capsys, argv, fr
     )
 
 
-def _config(folder, name, edit) -> str:
+def _huge_limits(cfg):
+    cfg["robot"]["joint_limits"] = {"lower": [-1e308] * 6, "upper": [1e308] * 6}
+
+
+@pytest.mark.parametrize(
+    "edit, argv, fragment",
+    [
+        (_huge_limits, SOLVE_PSO, "robot.joint_limits.lower[0]: -1e+308 is beyond +-10000 (rad"),
+        (lambda cfg: cfg["protocol"].update(master_seed=2**64), TARGETS,
+         "config key protocol.master_seed: must be a whole number from 0"),
+        (lambda cfg: cfg["protocol"].update(population=10**9), SOLVE_PSO,
+         "config key protocol.population: must be from 1 to 100,000"),
+    ],
+)  # fmt: skip
+def test_absurd_numbers_in_the_config_name_the_key(folder, capsys, edit, argv, fragment):
     cfg = yaml.safe_load((folder / "test.yaml").read_text())
     edit(cfg)
-    (folder / name).write_text(yaml.safe_dump(cfg))
-    return name
-
-
-def test_absurd_numbers_in_the_config_name_the_key(folder, capsys):
-    def huge_limits(cfg):
-        cfg["robot"]["joint_limits"] = {"lower": [-1e308] * 6, "upper": [1e308] * 6}
-
-    name = _config(folder, "huge.yaml", huge_limits)
-    _fails(
-        capsys,
-        folder,
-        "--pose",
-        "home",
-        "--solver",
-        "PSO",
-        "--config",
-        name,
-        fragments=("robot.joint_limits.lower[0]: -1e+308 is beyond +-10000 (rad or m",),
-    )
-    name = _config(folder, "seed.yaml", lambda cfg: cfg["protocol"].update(master_seed=2**64))
-    _fails(
-        capsys,
-        folder,
-        "--targets",
-        "t.npy",
-        "--out",
-        "a.parquet",
-        "--config",
-        name,
-        fragments=("config key protocol.master_seed: must be a whole number from 0",),
-    )
-    name = _config(folder, "big.yaml", lambda cfg: cfg["protocol"].update(population=10**9))
-    _fails(
-        capsys,
-        folder,
-        "--pose",
-        "home",
-        "--solver",
-        "PSO",
-        "--config",
-        name,
-        fragments=("config key protocol.population: must be from 1 to 100,000",),
-    )
+    (folder / "edited.yaml").write_text(yaml.safe_dump(cfg))
+    _fails(capsys, folder, *argv, "--config", "edited.yaml", fragments=(fragment,))
 
 
 def test_a_config_that_is_not_utf8_or_not_a_file_is_named(folder, capsys):
     (folder / "latin.yaml").write_bytes(b"robot:\n  name: caf\xe9\n")
-    _fails(
-        capsys,
-        folder,
-        "--pose",
-        "home",
-        "--solver",
-        "LM",
-        "--config",
-        "latin.yaml",
-        fragments=("latin.yaml: not UTF-8 text (byte 0xe9 at offset 18)",),
-    )
     (folder / "configs").mkdir()
-    _fails(
-        capsys,
-        folder,
-        "--pose",
-        "home",
-        "--solver",
-        "LM",
-        "--config",
-        "configs",
-        fragments=("configs: a directory, not a config file",),
-    )
+    for name, fragment in (("latin.yaml", "latin.yaml: not UTF-8 text (byte 0xe9 at offset 18)"),
+                           ("configs", "configs: a directory, not a config file")):  # fmt: skip
+        _fails(capsys, folder, *SOLVE_PSO, "--config", name, fragments=(fragment,))
 
 
 def test_a_robot_file_with_a_repeated_joint_name_stops_the_cli(folder, capsys):
@@ -282,7 +219,8 @@ def test_a_robot_file_with_a_repeated_joint_name_stops_the_cli(folder, capsys):
 
 
 def test_an_alias_bomb_config_stops_the_cli_in_one_line(folder):
-    """Run as ``python -m ikbench`` under a 1.5 GiB address space (numba needs ~1 GiB)."""
+    """The command line in a child process with a 1.5 GiB address space (numba needs ~1
+    GiB)."""
     from test_hostile_config import BOMB
 
     (folder / "bomb.yaml").write_text(BOMB)
@@ -296,4 +234,4 @@ def test_an_alias_bomb_config_stops_the_cli_in_one_line(folder):
     assert done.returncode == 2, done.stderr[-2000:]
     last = done.stderr.strip().splitlines()[-1]
     assert last.startswith("ikbench solve: error: ") and "config key l6: expands to more" in last
-    assert "Traceback" not in done.stderr and sys.executable
+    assert "Traceback" not in done.stderr

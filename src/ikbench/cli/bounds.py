@@ -46,29 +46,24 @@ def population_problem(value: int) -> str | None:
     return None
 
 
-def _whole(text: str) -> int:
-    try:
-        return int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a whole number: {text.strip()!r}") from None
+def _checked_argument(problem_of):
+    """An argparse type: a whole number for which ``problem_of`` finds no problem."""
+
+    def argument(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not a whole number: {text.strip()!r}") from None
+        problem = problem_of(value)
+        if problem:
+            raise argparse.ArgumentTypeError(problem)
+        return value
+
+    return argument
 
 
-def seed_argument(text: str) -> int:
-    """argparse type of ``--seed``."""
-    value = _whole(text)
-    problem = seed_problem(value)
-    if problem:
-        raise argparse.ArgumentTypeError(problem)
-    return value
-
-
-def population_argument(text: str) -> int:
-    """argparse type of ``--population``."""
-    value = _whole(text)
-    problem = population_problem(value)
-    if problem:
-        raise argparse.ArgumentTypeError(problem)
-    return value
+seed_argument = _checked_argument(seed_problem)  # argparse type of --seed
+population_argument = _checked_argument(population_problem)  # argparse type of --population
 
 
 def out_problem(out: str | os.PathLike) -> str | None:
