@@ -13,7 +13,7 @@ import yaml
 from scipy.spatial.transform import Rotation
 
 from hostile import SECRET, run_limited
-from ikbench.cli.solve import main
+from ikbench.cli.dispatch import main
 from ikbench.kinematics.urdf_load import load_urdf_chain
 
 SLIDE = """<robot name="slide">
@@ -228,7 +228,7 @@ def test_an_alias_bomb_config_stops_the_cli_in_one_line(folder):
         import sys
         sys.argv = ["ikbench", "solve", "--pose", "home", "--solver", "LM", "--config",
                     {str(folder / "bomb.yaml")!r}]
-        from ikbench.cli.solve import main
+        from ikbench.cli.dispatch import main
         sys.exit(main())
     """, memory_mb=1536, timeout=120)  # fmt: skip
     assert done.returncode == 2, done.stderr[-2000:]

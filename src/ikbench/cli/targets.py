@@ -17,13 +17,14 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from ikbench.cli.bounds import out_problem
+from ikbench.cli.bounds import out_problem, seed_problem
 from ikbench.cli.targets_file import read_targets
+from ikbench.cli.usage import CliError, config_source, load_config
 from ikbench.kinematics.robots import load_robot
 from ikbench.solvers import batch
 from ikbench.storage import records
 
-__all__ = ["BATCH_SOLVER", "read_targets", "batch_summary", "run_batch"]
+__all__ = ["BATCH_SOLVER", "read_targets", "batch_summary", "run_batch", "targets_command"]
 
 BATCH_SOLVER = "LSQ-LM-jit"
 
@@ -56,3 +57,24 @@ def run_batch(args: argparse.Namespace, config: dict, master_seed: int) -> str:
     )  # fmt: skip
     records.write_table(result.to_frame(), args.out, records.BATCH_SCHEMA)
     return batch_summary(result, args.out)
+
+
+def _master_seed(config, args: argparse.Namespace) -> int:
+    """--seed (checked by the parser), else the config's protocol.master_seed, checked here."""
+    if args.seed is not None:
+        return args.seed
+    problem = seed_problem(int(config["protocol"]["master_seed"]))
+    if problem:
+        raise ValueError(f"config key protocol.master_seed: {problem}")
+    return int(config["protocol"]["master_seed"])
+
+
+def targets_command(args: argparse.Namespace) -> str:
+    """``--targets``: :func:`run_batch` with the config and the master seed (``--seed``, else
+    the config's); CliError on bad input."""
+    path, _ = config_source(args.config)
+    config = load_config(path)
+    try:
+        return run_batch(args, config, _master_seed(config, args))
+    except (ValueError, OSError) as exc:
+        raise CliError(str(exc)) from None
