@@ -268,7 +268,11 @@ def test_a_joint_with_two_children_or_two_axes_is_refused(tmp_path):
     second_child = _joint("j2", "l1", "x").replace("</joint>", '<child link="tip"/></joint>')
     two_children = _robot(LINKS + '<link name="x"/>', _joint("j1", "base", "l1"), second_child)
     one_line(_error(_write(tmp_path, two_children)), "<joint name='j2'> (line 1) needs exactly "
-             "one <parent> and one <child> (has 1 and 2)")  # fmt: skip
+             "one <child link=...> (has 2 <child>)")  # fmt: skip
+    second_parent = _joint("j2", "l1", "tip").replace("</joint>", '<parent link="x"/></joint>')
+    two_parents = _robot(LINKS + '<link name="x"/>', _joint("j1", "base", "l1"), second_parent)
+    one_line(_error(_write(tmp_path, two_parents)), "<joint name='j2'> (line 1) needs exactly "
+             "one <parent> and one <child> (has 2 and 1)")  # fmt: skip
     second_axis = _joint("j2", "l1", "tip").replace("</joint>", '<axis xyz="1 0 0"/></joint>')
     two_axes = _robot(LINKS, _joint("j1", "base", "l1"), second_axis)
     one_line(_error(_write(tmp_path, two_axes)), "<joint name='j2'> (line 1) has more than one "

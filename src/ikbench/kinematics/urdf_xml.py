@@ -6,9 +6,10 @@ MAX_URDF_BYTES, an ``<!ENTITY>`` declaration (an external entity would read anot
 internal one can multiply the document), more than MAX_URDF_ELEMENTS elements in ``<robot>``.
 It then indexes the ``<link>`` and ``<joint>`` children of ``<robot>`` by name, refusing a
 name given twice (naming both elements by line: two joints of one name would otherwise share
-one origin), and finds the joint above a link with one XPath query (a link that is the child
-of two joints closes a loop). Nothing is built per link or joint in Python (XPath and lxml
-work in C), so a file of 100,000 links off the chain costs about twice what parsing it costs
+one origin), and maps every link to the joint whose child it is (one XPath query and a dict
+of names; a joint needs exactly one ``<child>``, and a link that is the child of two joints
+closes a loop). No element object is built per link or joint in Python (XPath and lxml work
+in C), so a file of 100,000 links off the chain costs about twice what parsing it costs
 (``benchmarks/bench.py --only robot_files``); only the chain's own joints are checked
 element by element (:func:`check_chain_joint`) and handed to yourdfpy
 (:func:`chain_document`).
@@ -46,7 +47,9 @@ MAX_URDF_BYTES = 64 * 2**20
 MAX_URDF_ELEMENTS = 2_000_000
 
 _NAMES = {tag: etree.XPath(f"{tag}/@name", smart_strings=False) for tag in ("link", "joint")}
-_JOINT_OF_CHILD = etree.XPath("joint[child/@link=$link]")
+_FIRST_CHILDREN = etree.XPath("joint/child[1]/@link", smart_strings=False)
+_JOINT_AT = etree.XPath("joint[$k]")
+_BAD_CHILD = etree.XPath("joint[count(child) != 1 or not(child/@link) or child/@link = ''][1]")
 # A chain joint's elements that URDF allows once: a second one would be read by some tools
 # and not by others.
 ONCE = ("origin", "axis", "limit", "mimic")
@@ -66,29 +69,20 @@ class UrdfIndex:
 
     Attributes:
         path: the file (for messages). root: the ``<robot>`` element (lxml). name: its name
-        attribute. links: the set of link names.
+        attribute. links: the set of link names. child_of: link name -> the position (0-based)
+        among the <joint> elements of the joint whose child it is.
     """
 
     path: Path
     root: object
     name: str
     links: frozenset
+    child_of: dict
 
     def parent_joint(self, link: str):
-        """The <joint> element whose child is ``link``, or None at the root; ChainError when
-        two joints have it as child (a closed chain)."""
-        found = _JOINT_OF_CHILD(self.root, link=link)
-        if len(found) > 1:
-            first, second = (node.get("name") for node in found[:2])
-            raise ChainError(
-                f"{self.path}: {element('joint', second)}: link {shown(link)} is already the "
-                f"child of joint {shown(first)} (a closed chain; only serial chains are "
-                "supported)"
-            )
-        if not found:
-            return None
-        _end_link(self.path, found[0], "child")
-        return found[0]
+        """The <joint> element whose child is ``link``, or None at the root."""
+        k = self.child_of.get(link)
+        return None if k is None else _JOINT_AT(self.root, k=k + 1)[0]
 
     def parent_link(self, joint) -> str:
         """The parent link of a <joint> element; ChainError when it names none."""
@@ -148,6 +142,30 @@ def _check_names(path: Path, root, tag: str) -> list[str]:
     return names
 
 
+def _child_map(path: Path, root, joint_names: list[str]) -> dict:
+    """child link -> position of its joint among the <joint> elements (one XPath query and a
+    dict); ChainError when a joint has not exactly one <child link=...>, or when a link is the
+    child of two joints (a closed chain)."""
+    children = _FIRST_CHILDREN(root)
+    n = len(joint_names)
+    if len(children) != n or int(root.xpath("count(joint/child)")) != n or "" in children:
+        joint = _BAD_CHILD(root)[0]
+        raise ChainError(
+            f"{path}: {element('joint', joint.get('name'), joint.sourceline)} needs exactly one "
+            f"<child link=...> (has {len(joint.findall('child'))} <child>)"
+        )
+    where: dict = {}
+    for k, link in enumerate(children):
+        if link in where:
+            raise ChainError(
+                f"{path}: {element('joint', joint_names[k])}: link {shown(link)} is already the "
+                f"child of joint {shown(joint_names[where[link]])} (a closed chain; only serial "
+                "chains are supported)"
+            )
+        where[link] = k
+    return where
+
+
 def _end_link(path: Path, joint, end: str) -> str:
     node = joint.find(end)
     link = None if node is None else node.get("link")
@@ -170,8 +188,9 @@ def read_index(path: Path, data: bytes) -> UrdfIndex:
             f"{MAX_URDF_ELEMENTS:,} (ikbench.kinematics.urdf_xml.MAX_URDF_ELEMENTS)"
         )
     links = _check_names(path, root, "link")
-    _check_names(path, root, "joint")
-    return UrdfIndex(path, root, root.get("name") or "robot", frozenset(links))
+    joints = _check_names(path, root, "joint")
+    child_of = _child_map(path, root, joints)
+    return UrdfIndex(path, root, root.get("name") or "robot", frozenset(links), child_of)
 
 
 def check_chain_joint(path: Path, joint) -> None:
