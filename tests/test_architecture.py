@@ -14,6 +14,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "src" / "ikbench"
 
 # Lowest first. A module of a layer imports only modules of its own or a lower layer.
 LAYERS = [
+    ("untrusted", "yaml_bounds"),
     ("config", "storage", "kinematics"),
     ("solvers", "statistics"),
     ("paper",),

@@ -21,6 +21,7 @@ import math
 import sys
 from collections.abc import Sequence
 
+from ikbench.cli.bounds import population_argument, seed_argument
 from ikbench.cli.usage import DEFAULT_CONFIG, CliError
 from ikbench.kinematics.objective import Penalty
 
@@ -133,11 +134,11 @@ def build_parser() -> argparse.ArgumentParser:
     solve.add_argument("--json", action="store_true", help="one JSON object per run")
     solve.add_argument(
         "--seed",
-        type=_non_negative_int,
+        type=seed_argument,
         help="master seed (default: the config's protocol.master_seed)",
     )
     solve.add_argument("--runs", type=_positive_int, default=1, help="runs 0..N-1 (default 1)")
-    solve.add_argument("--population", type=_positive_int, help="population size override")
+    solve.add_argument("--population", type=population_argument, help="population size override")
     solve.add_argument(
         "--iterations", type=_positive_int, help="iteration budget override (LM: its iteration cap)"
     )

@@ -32,6 +32,8 @@ from collections.abc import Iterable, Iterator, Mapping, Sequence
 import numpy as np
 
 from ikbench import solvers
+from ikbench.cli.bounds import population_problem, seed_problem
+from ikbench.cli.joint_units import joint_fields, joint_text
 from ikbench.cli.usage import CliError, config_source, load_config
 from ikbench.config import success_limits
 from ikbench.kinematics import analytic
@@ -86,6 +88,11 @@ def run_spec(config: Mapping, solver: str, args: argparse.Namespace) -> dict:
     overrides = {"population": args.population, "max_iterations": args.iterations,
                  "time_limit": args.time_limit}  # fmt: skip
     spec["budget"].update({k: v for k, v in overrides.items() if v is not None})
+    checks = {"master_seed": seed_problem(int(spec["master_seed"])),
+              "population": population_problem(int(spec["budget"]["population"]))}  # fmt: skip
+    for key, problem in checks.items():  # the parser checked the command line's: the config's
+        if problem:
+            raise CliError(f"config key protocol.{key}: {problem}")
     if args.stagnation is not None:
         spec["budget"]["stagnation"] = args.stagnation or None
     if solver == LM:
@@ -108,7 +115,7 @@ def run_record(
     solver: str, pose: str, run: int, seed: int, problem: PoseProblem, result: SolverResult
 ) -> dict:
     """The JSON-ready description of one run (angles in deg, lengths in mm, time in s: time_s
-    the whole solve call, search_s the search alone)."""
+    the whole solve call, search_s the search alone; joints: :mod:`ikbench.cli.joint_units`)."""
     measures = problem.measures(result.q)
     branch, distance = _branch(problem.robot, problem.target, result.q)
     record = {
@@ -116,7 +123,7 @@ def run_record(
         "pose": pose,
         "run": run,
         "seed": seed,
-        "q_deg": np.degrees(result.q).tolist(),
+        **joint_fields(problem.robot.chain.prismatic, result.q),
         **measures.as_dict(),
         "branch": branch,
         "branch_distance_deg": distance,
@@ -186,13 +193,13 @@ def convergence_line(record: Mapping, limits: tuple[float, float]) -> str | None
 
 def format_record(record: Mapping) -> str:
     """Human-readable block for one run."""
-    q = ", ".join(f"{v:.4f}" for v in record["q_deg"])
+    q_label, q = joint_text(record)
     branch = record["branch"] or "n/a"
     if record["branch_distance_deg"] is not None:
         branch += f" (joint distance {record['branch_distance_deg']:.3g} deg)"
     lines = [
         f"{record['solver']} on pose {record['pose']}, run {record['run']} (seed {record['seed']})",
-        f"  q_deg        [{q}]",
+        f"  {q_label:<12} {q}",
         f"  f_pose       {_fmt(record['f_pose'], '.3e')}",
         f"  position     {_fmt(record['position_mm'], '.3e')} mm",
         f"  rotation     {_fmt(record['rotation_deg'], '.3e')} deg",

@@ -3,8 +3,9 @@
 
 Targets: a ``.npy`` array of (M, 4, 4) transforms or (M, 6) rows [x, y, z, rx, ry, rz] (m, rad,
 UR's p[...]); or a Parquet table with list columns ``position`` (3,) and ``rotation`` (9,
-row-major; the league's query table) or with columns x, y, z, rx, ry, rz. The robot is the
-config's; ``--seed`` (default the config's protocol.master_seed) seeds the restarts, epsilon is
+row-major; the league's query table) or with columns x, y, z, rx, ry, rz; read with bounds by
+:mod:`ikbench.cli.targets_file`. The robot is the config's (a DH table or a URDF chain);
+``--seed`` (default the config's protocol.master_seed) seeds the restarts, epsilon is
 the config's league.epsilon and the start the nominal configuration (TRAC-IK's protocol). The
 answers go to a Parquet table (:data:`ikbench.storage.records.BATCH_SCHEMA`, written atomically),
 one row per target; a bad target is a row with status "invalid" and its reason. One summary
@@ -16,55 +17,16 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-import numpy as np
-import pyarrow.parquet as pq
-
+from ikbench.cli.bounds import out_problem, seed_problem
+from ikbench.cli.targets_file import read_targets
 from ikbench.cli.usage import CliError, config_source, load_config
-from ikbench.kinematics.robot import DHRobot
+from ikbench.kinematics.robots import load_robot
 from ikbench.solvers import batch
 from ikbench.storage import records
 
 __all__ = ["BATCH_SOLVER", "read_targets", "batch_summary", "run_batch", "targets_command"]
 
 BATCH_SOLVER = "LSQ-LM-jit"
-ROTATION_VECTOR_COLUMNS = ("x", "y", "z", "rx", "ry", "rz")
-
-
-def read_targets(path: str | Path) -> np.ndarray:
-    """(M, 4, 4) targets of a .npy or .parquet file (module docstring); ValueError naming the
-    file for anything else."""
-    path = Path(path)
-    if not path.is_file():
-        raise ValueError(f"targets file not found: {path}")
-    if path.suffix == ".npy":
-        try:
-            array = np.load(path, allow_pickle=False)
-        except ValueError as exc:
-            raise ValueError(f"{path}: not a numeric .npy array ({exc})") from None
-    elif path.suffix == ".parquet":
-        table = pq.read_table(path)
-        names = set(table.column_names)
-        if {"position", "rotation"} <= names:
-            position = np.array(table.column("position").to_pylist(), dtype=np.float64)
-            rotation = np.array(table.column("rotation").to_pylist(), dtype=np.float64)
-            if position.ndim != 2 or position.shape[1:] != (3,) or rotation.shape[1:] != (9,):
-                raise ValueError(f"{path}: columns position and rotation must hold 3 and 9 "
-                                 "values per row")  # fmt: skip
-            array = np.zeros((len(position), 4, 4))
-            array[:, :3, :3] = rotation.reshape(-1, 3, 3)
-            array[:, :3, 3], array[:, 3, 3] = position, 1.0
-        elif set(ROTATION_VECTOR_COLUMNS) <= names:
-            array = np.column_stack([table.column(c).to_numpy() for c in ROTATION_VECTOR_COLUMNS])
-        else:
-            columns = ", ".join(ROTATION_VECTOR_COLUMNS)
-            raise ValueError(f"{path}: needs columns position and rotation, or {columns}; "
-                             f"has {sorted(names)}")  # fmt: skip
-    else:
-        raise ValueError(f"{path}: targets must be a .npy or .parquet file")
-    try:
-        return batch.as_transforms(array)
-    except ValueError as exc:
-        raise ValueError(f"{path}: {exc}") from None
 
 
 def batch_summary(result: batch.BatchResult, out: str | Path) -> str:
@@ -83,8 +45,11 @@ def run_batch(args: argparse.Namespace, config: dict, master_seed: int) -> str:
                          f"got --solver {args.solver}")  # fmt: skip
     if args.out is None or Path(args.out).suffix != ".parquet":
         raise ValueError("--targets needs --out FILE.parquet (the answers' table)")
+    problem = out_problem(args.out)
+    if problem:
+        raise ValueError(problem)
     targets = read_targets(args.targets)
-    robot = DHRobot.from_config(config["robot"])
+    robot = load_robot(config["robot"])
     batch.warm_up()
     result = batch.solve_batch(
         targets, robot, epsilon=float(config["league"]["epsilon"]), seed=master_seed,
@@ -95,7 +60,13 @@ def run_batch(args: argparse.Namespace, config: dict, master_seed: int) -> str:
 
 
 def _master_seed(config, args: argparse.Namespace) -> int:
-    return args.seed if args.seed is not None else int(config["protocol"]["master_seed"])
+    """--seed (checked by the parser), else the config's protocol.master_seed, checked here."""
+    if args.seed is not None:
+        return args.seed
+    problem = seed_problem(int(config["protocol"]["master_seed"]))
+    if problem:
+        raise ValueError(f"config key protocol.master_seed: {problem}")
+    return int(config["protocol"]["master_seed"])
 
 
 def targets_command(args: argparse.Namespace) -> str:

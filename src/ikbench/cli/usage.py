@@ -32,9 +32,10 @@ def config_source(given: str | None) -> tuple[Path, str]:
 def load_config(path: str | Path) -> dict:
     """The config at ``path``, validated against the schema with its defaults filled
     (:func:`ikbench.config.load_config`); :class:`CliError` with the one-line message if it is
-    missing, malformed or invalid."""
+    missing, not a regular UTF-8 file within the bounds of :mod:`ikbench.yaml_bounds`,
+    malformed or invalid."""
     path = Path(path)
-    if not path.is_file():
+    if not path.exists():
         raise CliError(f"config file not found: {path}")
     try:
         return config_module.load_config(path)
