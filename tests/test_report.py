@@ -132,7 +132,7 @@ def test_wilcoxon_pair_counts_keep_their_own_denominators(inputs):
 
 @pytest.mark.parametrize("name", ["comparison", "methods", "studies_variants", "studies_workspace"])
 def test_no_number_is_typed_into_a_sentence_template(name):
-    source = resources.files("ikbench.report").joinpath(f"templates/{name}.txt.j2").read_text()
+    source = resources.files("ikbench.rendering").joinpath(f"templates/{name}.txt.j2").read_text()
     literal = re.sub(r"\{\{.*?\}\}|\{%.*?%\}|\{#.*?#\}", "", source, flags=re.S)
     assert not re.findall(r"[0-9]", literal)
 

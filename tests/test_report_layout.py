@@ -98,10 +98,14 @@ def _compiled(report, folder, max_runs: int = 1):
 @pytest.mark.skipif(shutil.which("pdflatex") is None, reason="pdflatex not installed")
 def test_pdf_page_count_is_sensible(report, tmp_path):
     pdf = _compiled(report, tmp_path)
-    info = subprocess.run(["pdfinfo", str(pdf)], capture_output=True, text=True)
+    info = (
+        subprocess.run(["pdfinfo", str(pdf)], capture_output=True, text=True)
+        if shutil.which("pdfinfo")
+        else None
+    )
     pages = (
         int(re.search(r"Pages:\s+(\d+)", info.stdout).group(1))
-        if info.returncode == 0
+        if info is not None and info.returncode == 0
         else (len(re.findall(rb"/Type\s*/Page[^s]", pdf.read_bytes())))
     )
     assert 10 <= pages <= MAX_PAGES

@@ -25,10 +25,10 @@ from ikbench.statistics import (
     normality_verdict,
     p_matrix,
     significant_pair_counts,
+    summary,
     wilcoxon_holm,
     write_all,
 )
-from ikbench.statistics import descriptive as summary
 
 pytestmark = pytest.mark.filterwarnings("error")  # no warning may escape the stats functions
 
