@@ -1,27 +1,91 @@
 """The closed-form UR inverse kinematics as a solver ("Analytic"): the league's floor.
 
-One run computes every exact solution within the joint limits
-(:func:`ikbench.kinematics.analytic.analytic_solutions`) and answers the one nearest to the seed
+One run computes every exact solution within the joint limits (the compiled closed form,
+:func:`ikbench.kinematics.analytic_kernels.ur_solutions`, without the labels; the same solutions as
+:func:`ikbench.kinematics.analytic.analytic_solutions`) and answers the one nearest to the seed
 (``initial_points[0]`` if given, else ``q0`` as in :mod:`ikbench.solvers.peers._restarts`) in
-wrapped joint distance; ``search_s`` is the time to all solutions plus that choice. stop_reason
-"tolerance" when a solution exists, "max_iterations" when the pose is unreachable (q is then
-the seed). ``evaluations`` is the number of candidate configurations checked by FK (the
-solutions found); ``info["solutions"]``. An arm without the UR structure raises ValueError
-(:class:`ikbench.kinematics.analytic.NotAnalyticError`). The Monte Carlo's solvers never call it.
+wrapped joint distance (the first of equals); ``search_s`` is the time to all solutions plus
+that choice. stop_reason "tolerance" when a solution exists, "max_iterations" when the pose is
+unreachable (q is then the seed). ``evaluations`` is the number of solutions found (each a
+candidate configuration); ``info["solutions"]`` the same. An arm without the UR structure
+raises ValueError (:class:`ikbench.kinematics.analytic.NotAnalyticError`); the problem must be
+a :class:`ikbench.kinematics.objective.PoseProblem`. The Monte Carlo's solvers never call it.
+
+The closed form, the choice, the answer's fitness and f_pose (the population kernel's per-row
+step, ``kernels.row_fitness``: ``PoseProblem.evaluate``'s bits) and its measures
+(``measure_kernels.frame_measures``: ``PoseProblem.measures``'s bits) run in one compiled call
+(:func:`floor_call`) on one FK and Jacobian of the answer, as LSQ-LM-jit's attempts do.
 """
 
 from __future__ import annotations
 
-import time
+import math
 
 import numpy as np
+from numba import njit
 
-from ikbench.kinematics import analytic
-from ikbench.kinematics.angles import wrap_angles
-from ikbench.solvers.base import Solver, as_generator
-from ikbench.solvers.peers._restarts import SEEDS, point_result, start_point
+from ikbench.kinematics import chain_kernels, kernels, measure_kernels
+from ikbench.kinematics.analytic_kernels import (
+    MAX_SOLUTIONS,
+    _nearest_row,
+    _unique_solutions,
+    ur_arrays,
+)
+from ikbench.kinematics.objective import PoseMeasures, PoseProblem
+from ikbench.solvers._clock import monotonic_ns
+from ikbench.solvers.base import Solver, SolverResult, as_generator
+from ikbench.solvers.peers import _restarts
+from ikbench.solvers.peers._restarts import SEEDS, start_point
+from ikbench.solvers.peers.least_squares import _is_seed_array, _raise_bad_start, _seed_rows_ok
 
-__all__ = ["AnalyticFloor"]
+__all__ = ["AnalyticFloor", "floor_call"]
+
+_POPULATION = 30  # Budget().population: the bound on initial points' rows without a budget
+
+
+@njit(cache=True)
+def floor_call(
+    starts, seeded, population, geometry, lower, upper, codes, axes, origins, tip, p_target,
+    R_target, penalty_code, eta, eps, residual_code, length_scale, root_form, work_size, q_out,
+    state,
+):  # fmt: skip
+    """One Analytic run (module docstring) in one call.
+
+    ``starts`` (m, 6): the seed in row 0 (with ``seeded``: the caller's initial points, checked
+    as :func:`ikbench.solvers.base.check_initial_points` checks them, at most ``population``
+    finite rows, row 0 clipped into the box); ``geometry`` (6,) of :func:`ur_arrays`, then
+    ``PoseProblem.run_args``. Writes the answer into q_out (6,) and state (8,) = [fitness,
+    f_pose, the six :data:`ikbench.kinematics.measure_kernels.MEASURES`]. Returns (solutions
+    found, search ns), or (-1, 0) when the box is not finite with lower < upper and (-2, 0) when
+    the seed points are bad (nothing done; the caller raises)."""
+    n = lower.shape[0]
+    for i in range(n):
+        if not (math.isfinite(lower[i]) and math.isfinite(upper[i]) and lower[i] < upper[i]):
+            return -1, 0
+    if not _seed_rows_ok(starts, population if seeded else 1, n):
+        return -2, 0
+    q0 = starts[0].copy()
+    if seeded:  # numpy's clip: min(max(x, lower), upper)
+        for i in range(n):
+            q0[i] = min(max(q0[i], lower[i]), upper[i])
+    started = monotonic_ns()
+    T = _restarts.target_frame(p_target, R_target)
+    Q = np.empty((MAX_SOLUTIONS, 6))
+    count = _unique_solutions(geometry, lower, upper, T, Q)
+    best, _ = _nearest_row(Q, count, q0)
+    q_out[:] = Q[best] if best >= 0 else q0
+    search = monotonic_ns() - started
+    T_q, J_q, W, scratch, G = kernels._split_work(np.empty(work_size), n)
+    chain_kernels.fk_jacobian(q_out, codes, axes, origins, tip, T_q, J_q)
+    fitness, f_pose = kernels.row_fitness(T_q, J_q, W, scratch, G, p_target, R_target,
+                                          penalty_code, eta, eps, residual_code, length_scale,
+                                          penalty_code != kernels.PENALTY_NONE)  # fmt: skip
+    if root_form:  # as PoseProblem.evaluate: the matrix residual f_pose^2 swapped for f_pose
+        fitness += f_pose - f_pose * f_pose
+    state[0], state[1] = fitness, f_pose
+    measure_kernels.frame_measures(T_q, J_q, p_target, R_target, penalty_code, eta, eps,
+                                   residual_code, length_scale, root_form, state[2:])  # fmt: skip
+    return count, search
 
 
 class AnalyticFloor(Solver):
@@ -30,17 +94,62 @@ class AnalyticFloor(Solver):
     choices = {"q0": SEEDS}
 
     def solve(self, problem, hyperparameters=None, budget=None, rng=None, *, initial_points=None):
+        """One run (module docstring). Initial points given as a C-contiguous float64 (k >= 1,
+        6) array are checked and clipped by the compiled call; anything else as
+        :func:`ikbench.solvers.base.check_initial_points`."""
+        if not isinstance(problem, PoseProblem):
+            raise ValueError(f"{self.name} needs a PoseProblem (a robot and a target pose), "
+                             f"got {type(problem).__name__}")  # fmt: skip
+        hp = self._settings(hyperparameters)
+        rng = as_generator(rng)
+        geometry = ur_arrays(problem.robot)[0]
+        population = _POPULATION if budget is None else budget.population
+        seeded = _is_seed_array(initial_points)
+        starts = initial_points if seeded else start_point(
+            hp["q0"], problem, rng, initial_points, budget, (problem.lower, problem.upper)
+        )[None]  # fmt: skip
+        q, state = np.empty(6), np.empty(8)
+        lower, upper, *args = problem.run_args
+        count, search = floor_call(starts, seeded, population, geometry, lower, upper, *args,
+                                   kernels.workspace_size(6), q, state)  # fmt: skip
+        if count < 0:
+            _raise_bad_start(problem, initial_points, population)
+        fitness, f_pose, *values = state.tolist()
+        return SolverResult(
+            q=q,
+            fitness=fitness,
+            f_pose=f_pose,
+            measures=PoseMeasures(*values),
+            best_fitness=state[0:1],  # views of this call's own state array
+            best_f_pose=state[1:2],
+            evaluations_curve=np.array([count], dtype=np.int64),
+            evaluations=int(count),
+            iterations=0,
+            stop_reason="tolerance" if count else "max_iterations",
+            search_s=1e-9 * search,
+            solver=self.name,
+            info={"solutions": int(count)},
+        )
+
+    def _settings(self, hyperparameters) -> dict:
+        """:meth:`resolve` of ``hyperparameters``, the last call's dict again when given the
+        same mapping unchanged (a league shard passes one dict to every call)."""
+        last = self.__dict__.get("_last_resolved")
+        if last is not None and last[0] is hyperparameters and last[1] == hyperparameters:
+            return last[2]
         hp = self.resolve(hyperparameters)
-        q0 = start_point(hp["q0"], problem, as_generator(rng), initial_points, budget)
-        started = time.perf_counter()
-        solutions = analytic.analytic_solutions(problem.robot, problem.target.matrix)
-        if solutions:
-            qs = np.array([s.q for s in solutions])
-            distance = np.linalg.norm(wrap_angles(qs - q0), axis=1)
-            q = qs[int(np.argmin(distance))].copy()
-        else:
-            q = q0.copy()
-        elapsed = time.perf_counter() - started
-        stop_reason = "tolerance" if solutions else "max_iterations"
-        info = {"solutions": len(solutions)}
-        return point_result(self.name, problem, q, stop_reason, elapsed, len(solutions), info)
+        copy = None if hyperparameters is None else dict(hyperparameters)
+        self._last_resolved = (hyperparameters, copy, hp)
+        return hp
+
+    @staticmethod
+    def warm_up() -> None:
+        """Compile (or load) the closed form and the run's kernel outside any timing."""
+        from ikbench.kinematics import analytic_kernels
+
+        analytic_kernels.warm_up()
+        geometry = kernels.kernel_array([0.15, -0.24, -0.21, 0.11, 0.085, 0.08])
+        lower, upper = np.full(6, -math.pi), np.full(6, math.pi)
+        floor_call(np.zeros((1, 6)), True, 30, geometry, lower, upper, *chain_kernels.tiny_chain(6),
+                   np.zeros(3), np.eye(3).ravel(), 1, 1000.0, 1e-4, 0, 0.25, False,
+                   kernels.workspace_size(6), np.empty(6), np.empty(8))  # fmt: skip
