@@ -322,6 +322,7 @@ def solve_batch(
     stall_steps: int = STALL_STEPS,
     workers: int | None = None,
     first_index: int = 0,
+    method: str = "lm",
 ) -> BatchResult:
     """Solve every target (module docstring) and report each query.
 
@@ -337,7 +338,17 @@ def solve_batch(
             settings (LSQ-LM-jit's, with its defaults: the joint-limit rows' weight, 0 = none,
             and the stall window in accepted steps, 0 = never).
         workers: cores (numba threads; default all of numba's).
+        method: "lm" (the module docstring) or "analytic": a UR-type arm's compiled closed form,
+            the exact solution nearest ``start`` (:mod:`ikbench.solvers.analytic_batch`; the
+            restart and LM settings then do not apply).
     """
+    if method == "analytic":
+        from ikbench.solvers.analytic_batch import solve_analytic
+
+        return solve_analytic(targets, robot, epsilon=epsilon, start=start, workers=workers,
+                              first_index=first_index)  # fmt: skip
+    if method != "lm":
+        raise ValueError(f"method must be 'lm' or 'analytic', got {method!r}")
     called = time.perf_counter()
     robot = packaged_robot() if robot is None else robot
     if not (isinstance(epsilon, int | float) and 0 < epsilon < math.inf):
