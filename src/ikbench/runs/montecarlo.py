@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 import yaml
 
-from ikbench.kinematics.analytic import branch_columns
+from ikbench.kinematics.analytic_kernels import branch_columns
 from ikbench.kinematics.objective import PoseProblem
 from ikbench.kinematics.pose import Pose
 from ikbench.kinematics.robots import load_robot
