@@ -368,22 +368,120 @@ def bench_fullbudget(ctx: Context) -> list[Row]:
 
 
 # ----------------------------------------------------------------------------- analytic
+ANALYTIC_ROUNDS = 5  # alternating rounds of the Python reference and the compiled closed form
+ANALYTIC_QUERIES = 10_000  # targets of one solve_batch(method="analytic") call
+
+
+def _alternating_medians(calls: dict[str, Callable[[], object]], repeats: int) -> dict:
+    """{label: median s} of each call over ANALYTIC_ROUNDS rounds, the calls alternating round
+    by round (the median of the rounds' medians: the same load for every call)."""
+    found: dict[str, list[float]] = {label: [] for label in calls}
+    for _ in range(ANALYTIC_ROUNDS):
+        for label, call in calls.items():
+            found[label].append(median_seconds(call, max(20, repeats // ANALYTIC_ROUNDS), 3))
+    return {label: statistics.median(values) for label, values in found.items()}
+
+
+def _floor_spec(ctx: Context, folder: Path) -> Path:
+    """The league child's spec (see :func:`_league_spec`) with the Analytic solver alone on the
+    league's first random queries, no solve_batch."""
+    path = _league_spec(ctx, folder)
+    spec = json.loads(path.read_text())
+    spec.update(solvers={"Analytic": [{}, LEAGUE_QUERIES["fast"]]}, workers=[])
+    path.write_text(json.dumps(spec))
+    return path
+
+
 @section("analytic")
 def bench_analytic(ctx: Context) -> list[Row]:
-    """analytic.nearest_solution (the per-run branch label of the workflow) on random poses."""
-    from ikbench.kinematics import analytic
+    """The closed-form UR IK on the UR3: the Monte Carlo's per-run label (the Python reference
+    analytic.branch_columns against the compiled analytic_kernels.branch_columns) and all
+    solutions of one pose (analytic.analytic_solutions against the compiled kernel called from
+    Python), alternating in one process on random configurations; solve_batch(method="analytic")
+    per query on ANALYTIC_QUERIES of the league's random targets on 1 and 2 workers; and the
+    league's "Analytic" call (its ``time_s``, league protocol, one fresh process per round, with
+    ``--baseline REF`` REF's code alternating in the same run) against the issue's goals."""
+    import tempfile
 
+    from ikbench.kinematics import analytic, analytic_kernels
+    from ikbench.solvers import analytic_batch
+    from ikbench.solvers.batch import solve_batch
+
+    robot = ctx.robot
+    analytic_kernels.warm_up()
     rng = np.random.default_rng(ctx.seed)
-    qs = rng.uniform(ctx.robot.lower, ctx.robot.upper, size=(64, ctx.robot.n_joints))
-    targets = ctx.robot.fk(qs)
+    qs = rng.uniform(robot.lower, robot.upper, size=(64, robot.n_joints))
+    targets = robot.fk(qs)
+    answers = qs + rng.normal(scale=0.05, size=qs.shape)  # a solver's answer near a solution
+    geometry, lower, upper = analytic_kernels.ur_arrays(robot)
+    Q, codes = np.empty((8, 6)), np.empty(8, dtype=np.int64)
+    kernel_targets = [kernels.kernel_array(T) for T in targets]
     calls = iter(range(10**9))
 
-    def one() -> None:
-        i = next(calls) % len(qs)
-        analytic.nearest_solution(ctx.robot, targets[i], qs[i])
+    def cycling(function):
+        def one() -> None:
+            i = next(calls) % len(qs)
+            function(i)
 
-    seconds = median_seconds(one, ctx.repeats // 4, 3)
-    return [Row("analytic", "nearest_solution", seconds * 1e6, "call", ctx.repeats // 4)]
+        return one
+
+    medians = _alternating_medians({
+        "labels Python": cycling(lambda i: analytic.branch_columns(robot, targets[i], answers[i])),
+        "labels compiled": cycling(lambda i: analytic_kernels.branch_columns(robot, targets[i],
+                                                                             answers[i])),
+        "all Python": cycling(lambda i: analytic.analytic_solutions(robot, targets[i])),
+        "all compiled": cycling(lambda i: analytic_kernels.ur_solutions(
+            geometry, lower, upper, kernel_targets[i], Q, codes)),
+    }, ctx.repeats)  # fmt: skip
+    us = {label: seconds * 1e6 for label, seconds in medians.items()}
+    repeats = ANALYTIC_ROUNDS * max(20, ctx.repeats // ANALYTIC_ROUNDS)
+    rows = [
+        Row("analytic", "branch_columns, Python reference", us["labels Python"], "call", repeats,
+            "analytic.branch_columns (nearest_solution): the Monte Carlo's labels before"),
+        Row("analytic", "branch_columns, compiled", us["labels compiled"], "call", repeats,
+            f"the Monte Carlo's labels now; {us['labels Python'] / us['labels compiled']:.1f}x "
+            "faster in the same run"),
+        Row("analytic", "analytic_solutions, Python reference", us["all Python"], "pose", repeats,
+            "every solution, labels and residuals"),
+        Row("analytic", "ur_solutions kernel, called from Python", us["all compiled"], "pose",
+            repeats, f"every solution and label; {us['all Python'] / us['all compiled']:.0f}x"),
+    ]  # fmt: skip
+    from ikbench.runs.league_queries import random_configuration
+
+    seed = int(ctx.config["protocol"]["master_seed"])
+    league_qs = [random_configuration(robot, seed, i) for i in range(ANALYTIC_QUERIES)]
+    league_targets = robot.fk(np.array(league_qs))
+    analytic_batch.warm_up()
+    found = {1: [], 2: []}  # workers -> per call (wall, CPU, median query) s per query
+    for _ in range(ANALYTIC_ROUNDS):
+        for workers, calls in found.items():
+            cpu = time.process_time()
+            result = solve_batch(league_targets, robot, method="analytic", workers=workers)
+            cpu = time.process_time() - cpu
+            M = len(result)
+            calls.append((result.wall_s / M, cpu / M, float(np.median(result.time_s)),
+                          float(result.success.mean())))  # fmt: skip
+    for workers, calls in found.items():
+        wall, cpu, query, success = (statistics.median(c[k] for c in calls) for k in range(4))
+        rows.append(Row("analytic", f"solve_batch(method='analytic'), {workers} worker(s)",
+                        wall * 1e6, "query", ANALYTIC_ROUNDS,
+                        f"{ANALYTIC_QUERIES} league targets per call, wall of the call / M "
+                        f"(median of the calls); CPU {cpu * 1e6:.2f} us per query, median "
+                        f"query on its worker {query * 1e6:.2f} us; success {100 * success:.2f} "
+                        "%; goal <= 5 us per query"))  # fmt: skip
+    with tempfile.TemporaryDirectory() as tmp:
+        spec = _floor_spec(ctx, Path(tmp))
+        rounds = _alternating_rounds(ctx, LEAGUE_ROUNDS, lambda tree: _league_round(tree, spec))
+    floor = {label: _round_medians(found).get("Analytic") for label, found in rounds.items()}
+    call, search, overhead, qps = _league_cells(floor["new"])
+    note = f"search {search} us, overhead {overhead}; goal <= 15 us"
+    if floor.get("old"):
+        old = _call_s(floor["old"])
+        note += (f"; {ctx.baseline}: {old * 1e6:.1f} us, new / old "
+                 f"{_call_s(floor['new']) / old:.3f}")  # fmt: skip
+    rows.append(Row("analytic", "Analytic league call", _call_s(floor["new"]) * 1e6, "query",
+                    LEAGUE_QUERIES["fast"] * LEAGUE_ROUNDS, note))  # fmt: skip
+    return rows
 
 
 # ----------------------------------------------------------------------------- peers
@@ -1151,8 +1249,9 @@ def parse_args(argv=None) -> argparse.Namespace:
     parser.add_argument("--config", type=Path, default=REPO / "config" / "config.yaml")
     parser.add_argument("--seed", type=int, default=12345)
     parser.add_argument("--json", type=Path, help="write the rows and machine info here")
-    parser.add_argument("--baseline", metavar="REF", help="git ref the fullbudget, league and "
-                        "league_shard sections also time in the same run (old vs new)")  # fmt: skip
+    parser.add_argument("--baseline", metavar="REF", help="git ref the fullbudget, league, "
+                        "league_shard and analytic sections also time in the same run (old vs "
+                        "new)")  # fmt: skip
     args = parser.parse_args(argv)
     if args.repeats < 40:
         parser.error("--repeats must be at least 40")
