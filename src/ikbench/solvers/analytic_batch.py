@@ -32,6 +32,7 @@ from ikbench.kinematics.analytic_kernels import (
     BRANCH_LABELS,
     MAX_SOLUTIONS,
     _nearest_row,
+    _unique_solutions,
     ur_arrays,
     ur_solutions,
 )
@@ -58,18 +59,22 @@ class AllSolutions:
 
 @njit(cache=True, parallel=True)
 def _solve_all(
-    T, valid, q_start, geometry, lower, upper, codes, axes, origins, tip, Q_out, branches_out,
-    counts_out, q_out, errors_out, seconds_out,
+    T, valid, q_start, geometry, lower, upper, codes, axes, origins, tip, labels, Q_out,
+    branches_out, counts_out, q_out, errors_out, seconds_out,
 ):  # fmt: skip
     """Every valid target i of T (M, 4, 4), in parallel: its solutions into Q_out (M, 8, 6)
-    and branches_out (M, 8), their number into counts_out (M,), the one nearest q_start (6,)
+    and, with ``labels``, their branch codes into branches_out (M, 8), their number into
+    counts_out (M,), the one nearest q_start (6,)
     into q_out (M, 6) with its [position m, orientation rad] per-axis errors into errors_out
     (M, 2) (left as they are for an unreachable target), the query's time into seconds_out."""
     for i in prange(T.shape[0]):
         if not valid[i]:
             continue
         started = monotonic_ns()
-        count = ur_solutions(geometry, lower, upper, T[i], Q_out[i], branches_out[i])
+        if labels:
+            count = ur_solutions(geometry, lower, upper, T[i], Q_out[i], branches_out[i])
+        else:
+            count = _unique_solutions(geometry, lower, upper, T[i], Q_out[i])
         counts_out[i] = count
         Q_out[i, count:, :] = np.nan  # rows past the count held candidates dropped as duplicates
         best, _ = _nearest_row(Q_out[i], count, q_start)
@@ -83,8 +88,9 @@ def _solve_all(
         seconds_out[i] = 1e-9 * (monotonic_ns() - started)
 
 
-def _run(T: np.ndarray, robot, q_start: np.ndarray, workers: int) -> dict:
-    """The kernel's outputs on the checked targets T (M, 4, 4) (kernel arrays) of ``robot``."""
+def _run(T: np.ndarray, robot, q_start: np.ndarray, workers: int, labels: bool) -> dict:
+    """The kernel's outputs on the checked targets T (M, 4, 4) (kernel arrays) of ``robot``
+    (the branch codes only with ``labels``)."""
     from ikbench.solvers.batch import check_targets
 
     geometry, lower, upper = ur_arrays(robot)
@@ -105,7 +111,7 @@ def _run(T: np.ndarray, robot, q_start: np.ndarray, workers: int) -> dict:
     numba.set_num_threads(workers)
     try:
         _solve_all(T, valid, q_start, geometry, lower, upper, *chain_kernels.chain_arrays(robot),
-                   out["Q"], out["branches"], out["count"], out["q"], out["errors"],
+                   labels, out["Q"], out["branches"], out["count"], out["q"], out["errors"],
                    out["seconds"])  # fmt: skip
     finally:
         numba.set_num_threads(previous)
@@ -127,7 +133,7 @@ def all_solutions(targets, robot=None, *, workers: int | None = None) -> AllSolu
 
     robot = packaged_robot() if robot is None else robot
     ur_arrays(robot)  # NotAnalyticError before any work
-    out = _run(as_transforms(targets), robot, np.zeros(6), _workers(workers))
+    out = _run(as_transforms(targets), robot, np.zeros(6), _workers(workers), True)
     labels = np.array(BRANCH_LABELS + ("",), dtype=object)
     return AllSolutions(q=out["Q"], count=out["count"], branch=labels[out["branches"]],
                         message=out["messages"])  # fmt: skip
@@ -149,7 +155,7 @@ def solve_analytic(
     if int(first_index) != first_index or not 0 <= first_index < 2**63:
         raise ValueError(f"first_index must be an integer >= 0, got {first_index!r}")
     workers = _workers(workers)
-    out = _run(as_transforms(targets), robot, _start(robot, start), workers)
+    out = _run(as_transforms(targets), robot, _start(robot, start), workers, False)
     valid, errors = out["valid"], out["errors"]
     reached = valid & (out["count"] > 0)
     success = reached & (errors[:, 0] <= epsilon) & (errors[:, 1] <= epsilon)
