@@ -50,6 +50,7 @@ EXPECTED = {
         "runs/__init__.py",
         "runs/montecarlo.py",
         "kinematics/analytic.py",
+        "kinematics/analytic_kernels.py",
         "kinematics/angles.py",
         "runs/atomic.py",
         "runs/digests.py",
