@@ -56,7 +56,8 @@ def test_every_module_uses_the_one_helper():
     from ikbench.runs import trajectory
     from ikbench.solvers import hybrid
     from ikbench.solvers import levenberg_marquardt as lm
-    from ikbench.solvers.peers import analytic_floor
 
-    for module in (analytic, lm, trajectory, hybrid, analytic_floor):
+    # the compiled closed form (analytic_kernels, which the Analytic floor runs) wraps in numba:
+    # its _wrap equals wrap_angles bit for bit (tests/test_analytic_kernels.py)
+    for module in (analytic, lm, trajectory, hybrid):
         assert module.wrap_angles is wrap_angles, module.__name__
