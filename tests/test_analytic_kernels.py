@@ -138,7 +138,7 @@ def test_branch_columns_are_the_reference_columns_bit_for_bit(ur3, arms):
     Python closed form, so the run tables and every table built on them do not change."""
     rng = np.random.default_rng(7)
     for robot in arms.values():
-        qs = rng.uniform(robot.lower, robot.upper, size=(150, 6))
+        qs = rng.uniform(robot.lower, robot.upper, size=(1500, 6))
         for q, T in zip(qs, robot.fk(qs), strict=True):
             seed = q + rng.normal(scale=0.4, size=6)  # a solver's answer near some solution
             assert ak.branch_columns(robot, T, seed) == analytic.branch_columns(robot, T, seed)

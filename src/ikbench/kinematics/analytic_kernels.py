@@ -198,16 +198,22 @@ def _distinct(qa, qb):
         d = abs(qa[i] - qb[i])
         if _FAR < d < _TAU - _FAR:
             return True
-    return _wrapped_distance(qa, qb) >= DEDUP_TOL
+    return _wrapped_distance(qa, qb, True) >= DEDUP_TOL
 
 
 @njit(cache=True, inline="always")
-def _wrapped_distance(qa, qb):
-    """analytic._wrapped_distance of two (6,) rows (rad), same summation order."""
+def _wrapped_distance(qa, qb, as_python):
+    """The wrapped joint distance (rad) of two (6,) rows: sqrt of the sum of the squared per-joint
+    differences wrapped into [-pi, pi), summed in joint order. With ``as_python`` the bits of
+    analytic._wrapped_distance, whose ``w ** 2`` is the C library's pow(w, 2.0) (it differs
+    from w * w in the last bit for ~0.1 % of w; LLVM turns a constant exponent into w * w, so
+    the exponent 2.0 is made from the data, 2.0 + 0.0 * qa[0] for a finite qa[0]); else w * w
+    (numpy's norm), faster."""
+    two = 2.0 + 0.0 * qa[0]
     s = 0.0
     for i in range(6):
         w = _wrap(qa[i] - qb[i])
-        s += w * w
+        s += w**two if as_python else w * w
     return math.sqrt(s)
 
 
@@ -316,13 +322,13 @@ def ur_solutions(geometry, lower, upper, T, Q, codes):
     return count
 
 
-@njit(cache=True)
-def _nearest_row(Q, k, q):
-    """(index, wrapped distance rad) of the first row of Q[:k] nearest to q (6,); (-1, inf)
-    if k = 0."""
+@njit(cache=True, inline="always")
+def _nearest_row(Q, k, q, as_python):
+    """(index, wrapped distance rad) of the first row of Q[:k] nearest to q (6,) (distance:
+    :func:`_wrapped_distance` with ``as_python``); (-1, inf) if k = 0."""
     best, distance = -1, math.inf
     for i in range(k):
-        d = _wrapped_distance(Q[i], q)
+        d = _wrapped_distance(Q[i], q, as_python)
         if d < distance:
             best, distance = i, d
     return best, distance
@@ -342,7 +348,7 @@ def ur_nearest(geometry, lower, upper, T, q, q_out):
         if not math.isfinite(q[i]):
             return -2, math.nan
     Q = np.empty((MAX_SOLUTIONS, 6))
-    best, distance = _nearest_row(Q, _candidates(geometry, lower, upper, T, Q), q)
+    best, distance = _nearest_row(Q, _candidates(geometry, lower, upper, T, Q), q, True)
     if best < 0:
         return -1, distance
     q_out[:] = Q[best]

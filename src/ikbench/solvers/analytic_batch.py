@@ -77,7 +77,7 @@ def _solve_all(
             count = _unique_solutions(geometry, lower, upper, T[i], Q_out[i])
         counts_out[i] = count
         Q_out[i, count:, :] = np.nan  # rows past the count held candidates dropped as duplicates
-        best, _ = _nearest_row(Q_out[i], count, q_start)
+        best, _ = _nearest_row(Q_out[i], count, q_start, False)
         if best >= 0:
             q_out[i, :] = Q_out[i, best]
             scratch_T, scratch_J = np.empty((4, 4)), np.empty((6, 6))

@@ -72,7 +72,7 @@ def floor_call(
     T = _restarts.target_frame(p_target, R_target)
     Q = np.empty((MAX_SOLUTIONS, 6))
     count = _unique_solutions(geometry, lower, upper, T, Q)
-    best, _ = _nearest_row(Q, count, q0)
+    best, _ = _nearest_row(Q, count, q0, False)
     q_out[:] = Q[best] if best >= 0 else q0
     search = monotonic_ns() - started
     T_q, J_q, W, scratch, G = kernels._split_work(np.empty(work_size), n)
