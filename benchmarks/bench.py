@@ -474,11 +474,12 @@ def bench_analytic(ctx: Context) -> list[Row]:
         rounds = _alternating_rounds(ctx, LEAGUE_ROUNDS, lambda tree: _league_round(tree, spec))
     floor = {label: _round_medians(found).get("Analytic") for label, found in rounds.items()}
     call, search, overhead, qps = _league_cells(floor["new"])
-    note = f"search {search} us, overhead {overhead}; goal <= 15 us"
+    note = (f"search {search} us, overhead {overhead}, process CPU time of a call (median) "
+            f"{floor['new']['cpu'] * 1e6:.1f} us; goal <= 15 us")  # fmt: skip
     if floor.get("old"):
         old = _call_s(floor["old"])
-        note += (f"; {ctx.baseline}: {old * 1e6:.1f} us, new / old "
-                 f"{_call_s(floor['new']) / old:.3f}")  # fmt: skip
+        note += (f"; {ctx.baseline}: {old * 1e6:.1f} us (CPU {floor['old']['cpu'] * 1e6:.1f} us),"
+                 f" new / old {_call_s(floor['new']) / old:.3f}")  # fmt: skip
     rows.append(Row("analytic", "Analytic league call", _call_s(floor["new"]) * 1e6, "query",
                     LEAGUE_QUERIES["fast"] * LEAGUE_ROUNDS, note))  # fmt: skip
     return rows
@@ -571,18 +572,20 @@ for name, (hp, count) in spec["solvers"].items():
         solver.solve(problems[0], hp, budget, 0, initial_points=start[None])
     except (ImportError, KeyError, ValueError):  # not in this tree, or its package missing
         continue
-    walls, calls, searches = [], [], []
+    walls, cpus, calls, searches = [], [], [], []
     gc.collect()
     for n, problem in zip(names[:count], problems):
         rng = seeding.run_generator(spec["seed"], f"league:{n}", 0)
         gc.disable()
-        wall = time.perf_counter()
+        cpu, wall = time.process_time(), time.perf_counter()
         result = solver.solve(problem, hp, budget, rng, initial_points=start[None])
         walls.append(time.perf_counter() - wall)
+        cpus.append(time.process_time() - cpu)
         gc.enable()
         calls.append(result.time_s)
         searches.append(getattr(result, "search_s", None))
-    found[name] = {"wall": statistics.median(walls), "time_s": statistics.median(calls),
+    found[name] = {"wall": statistics.median(walls), "cpu": statistics.median(cpus),
+                   "time_s": statistics.median(calls),
                    "search_s": None if None in searches else statistics.median(searches),
                    "qps": count / sum(walls), "queries": count}
 try:
