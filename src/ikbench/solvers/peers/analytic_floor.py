@@ -33,14 +33,14 @@ from ikbench.kinematics.analytic_kernels import (
 )
 from ikbench.kinematics.objective import PoseMeasures, PoseProblem
 from ikbench.solvers._clock import monotonic_ns
-from ikbench.solvers.base import Solver, SolverResult, as_generator
+from ikbench.solvers.base import Budget, Solver, SolverResult, as_generator
 from ikbench.solvers.peers import _restarts
 from ikbench.solvers.peers._restarts import SEEDS, start_point
 from ikbench.solvers.peers.least_squares import _is_seed_array, _raise_bad_start, _seed_rows_ok
 
 __all__ = ["AnalyticFloor", "floor_call"]
 
-_POPULATION = 30  # Budget().population: the bound on initial points' rows without a budget
+_POPULATION = Budget().population  # the bound on initial points' rows without a budget
 
 
 @njit(cache=True)
