@@ -474,7 +474,7 @@ def bench_analytic(ctx: Context) -> list[Row]:
         rounds = _alternating_rounds(ctx, LEAGUE_ROUNDS, lambda tree: _league_round(tree, spec))
     floor = {label: _round_medians(found).get("Analytic") for label, found in rounds.items()}
     call, search, overhead, qps = _league_cells(floor["new"])
-    note = (f"search {search} us, overhead {overhead}, process CPU time of a call (median) "
+    note = (f"search {search} us, overhead {overhead}, CPU time of the calling thread (median) "
             f"{floor['new']['cpu'] * 1e6:.1f} us; goal <= 15 us")  # fmt: skip
     if floor.get("old"):
         old = _call_s(floor["old"])
@@ -577,10 +577,10 @@ for name, (hp, count) in spec["solvers"].items():
     for n, problem in zip(names[:count], problems):
         rng = seeding.run_generator(spec["seed"], f"league:{n}", 0)
         gc.disable()
-        cpu, wall = time.process_time(), time.perf_counter()
+        cpu, wall = time.thread_time(), time.perf_counter()
         result = solver.solve(problem, hp, budget, rng, initial_points=start[None])
         walls.append(time.perf_counter() - wall)
-        cpus.append(time.process_time() - cpu)
+        cpus.append(time.thread_time() - cpu)
         gc.enable()
         calls.append(result.time_s)
         searches.append(getattr(result, "search_s", None))
