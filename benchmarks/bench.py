@@ -474,7 +474,7 @@ def bench_analytic(ctx: Context) -> list[Row]:
         rounds = _alternating_rounds(ctx, LEAGUE_ROUNDS, lambda tree: _league_round(tree, spec))
     floor = {label: _round_medians(found).get("Analytic") for label, found in rounds.items()}
     call, search, overhead, qps = _league_cells(floor["new"])
-    note = (f"search {search} us, overhead {overhead}, CPU time of the calling thread (median) "
+    note = (f"search {search} us, overhead {overhead}, mean CPU time of a call "
             f"{floor['new']['cpu'] * 1e6:.1f} us; goal <= 15 us")  # fmt: skip
     if floor.get("old"):
         old = _call_s(floor["old"])
@@ -572,19 +572,20 @@ for name, (hp, count) in spec["solvers"].items():
         solver.solve(problems[0], hp, budget, 0, initial_points=start[None])
     except (ImportError, KeyError, ValueError):  # not in this tree, or its package missing
         continue
-    walls, cpus, calls, searches = [], [], [], []
+    walls, calls, searches = [], [], []
     gc.collect()
-    for n, problem in zip(names[:count], problems):
-        rng = seeding.run_generator(spec["seed"], f"league:{n}", 0)
+    rngs = [seeding.run_generator(spec["seed"], f"league:{n}", 0) for n in names[:count]]
+    cpu = time.thread_time()  # this thread's CPU time over all the calls (numba's idle workers
+    for rng, problem in zip(rngs, problems):  # would count in the process's)
         gc.disable()
-        cpu, wall = time.thread_time(), time.perf_counter()
+        wall = time.perf_counter()
         result = solver.solve(problem, hp, budget, rng, initial_points=start[None])
         walls.append(time.perf_counter() - wall)
-        cpus.append(time.thread_time() - cpu)
         gc.enable()
         calls.append(result.time_s)
         searches.append(getattr(result, "search_s", None))
-    found[name] = {"wall": statistics.median(walls), "cpu": statistics.median(cpus),
+    cpu = (time.thread_time() - cpu) / count
+    found[name] = {"wall": statistics.median(walls), "cpu": cpu,
                    "time_s": statistics.median(calls),
                    "search_s": None if None in searches else statistics.median(searches),
                    "qps": count / sum(walls), "queries": count}
