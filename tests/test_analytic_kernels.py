@@ -312,8 +312,11 @@ def test_analytic_solver_is_the_python_composition(ur3, config):
         assert (result.fitness, result.f_pose) == (fitness[0], f_pose[0])
         assert result.measures == problem.measures(result.q)
         assert result.stop_reason == "tolerance" and result.iterations == 0
-        assert result.evaluations == len(analytic.analytic_solutions(ur3, T))
-        assert 0 < result.search_s <= result.time_s
+        count = len(analytic.analytic_solutions(ur3, T))
+        assert result.evaluations == result.info["solutions"] == count
+        assert list(result.evaluations_curve) == [count]
+        assert list(result.best_fitness) == [fitness[0]] and list(result.best_f_pose) == [f_pose[0]]
+        assert result.solver == "Analytic" and 0 < result.search_s <= result.time_s
 
 
 def test_analytic_solver_seeds_and_unreachable_target(ur3):

@@ -115,21 +115,16 @@ class AnalyticFloor(Solver):
         if count < 0:
             _raise_bad_start(problem, initial_points, population)
         fitness, f_pose, *values = state.tolist()
+        # positional, in SolverResult's field order: its keyword form costs ~1 us more, 10 % of
+        # this call (q, fitness, f_pose, measures, best_fitness, best_f_pose (views of this
+        # call's own state array), evaluations_curve, evaluations, iterations, stop_reason,
+        # time_s (set by the timed call), search_s, solver, info)
         return SolverResult(
-            q=q,
-            fitness=fitness,
-            f_pose=f_pose,
-            measures=PoseMeasures(*values),
-            best_fitness=state[0:1],  # views of this call's own state array
-            best_f_pose=state[1:2],
-            evaluations_curve=np.array([count], dtype=np.int64),
-            evaluations=int(count),
-            iterations=0,
-            stop_reason="tolerance" if count else "max_iterations",
-            search_s=1e-9 * search,
-            solver=self.name,
-            info={"solutions": int(count)},
-        )
+            q, fitness, f_pose, PoseMeasures(*values), state[0:1], state[1:2],
+            np.array([count], dtype=np.int64), int(count), 0,
+            "tolerance" if count else "max_iterations", math.nan, 1e-9 * search, self.name,
+            {"solutions": int(count)},
+        )  # fmt: skip
 
     def _settings(self, hyperparameters) -> dict:
         """:meth:`resolve` of ``hyperparameters``, the last call's dict again when given the
