@@ -23,7 +23,7 @@ from ikbench.solvers import Budget, get_solver
 from ikbench.solvers.analytic_batch import UNREACHABLE, all_solutions
 
 PI = np.pi
-TOLERANCE = 1e-12  # rad: the compiled solutions against the Python reference
+TOLERANCE = 1e-12  # rad: what the issue asks of the solutions; they are equal bit for bit
 
 
 def variant(ur3: DHRobot, name: str, lower, upper, home=None) -> DHRobot:
@@ -58,13 +58,14 @@ def compiled(robot: DHRobot, T) -> tuple[np.ndarray, list[str]]:
 
 
 def assert_same_solutions(robot: DHRobot, T) -> int:
-    """The compiled solutions of T equal the reference's (count, order, q to TOLERANCE, labels);
-    returns how many."""
+    """The compiled solutions of T equal the reference's (count, order, q bit for bit, so to
+    TOLERANCE, labels); returns how many."""
     reference = analytic.analytic_solutions(robot, T)
     Q, labels = compiled(robot, T)
     assert len(labels) == len(reference)
     if reference:
         np.testing.assert_allclose(Q, [s.q for s in reference], rtol=0, atol=TOLERANCE)
+        np.testing.assert_array_equal(Q, [s.q for s in reference])
     assert labels == [s.branch for s in reference]
     return len(labels)
 
