@@ -185,9 +185,12 @@ def test_wrapping_equals_pythons_modulo_at_the_edges():
     edges = [0.0, -0.0, PI, -PI, tau, -tau, 2 * tau, -2 * tau, 3 * PI, -3 * PI, 1e-300, -1e-300]
     edges += [np.nextafter(x, s) for x in (PI, -PI, tau, -tau, 3 * PI, -3 * PI) for s in (-9, 9)]
     values = edges + list(np.random.default_rng(3).uniform(-20, 20, 2000))
+    mod = njit(lambda y: ak._mod_tau(y))
     for x in values:
         assert wrap(x) == wrap_angles(float(x)), x
         assert top(x) == PI - (PI - float(x)) % tau, x
+        y = float(x)
+        assert math.copysign(1.0, mod(y)) == math.copysign(1.0, y % tau) and mod(y) == y % tau
 
 
 def test_duplicate_test_decides_as_the_wrapped_distance():

@@ -3,12 +3,13 @@ closed form and the Monte Carlo's per-run branch labels.
 
 The same closed form as :mod:`ikbench.kinematics.analytic` (its derivation, degenerate cases,
 tolerances, wrapping into the limits, solution order, de-duplication and branch labels, all
-taken from there), compiled so that a pose costs about a microsecond instead of ~70 us in
-Python. ``analytic`` stays the readable reference the tests compare this module against (all
-solutions to 1e-12, the same labels). Like that module it returns, per distinct configuration,
-the one representative ``analytic`` defines: each joint wrapped into [-pi, pi), then moved by
-one turn into the limits where the limits do not contain [-pi, pi); a configuration with a
-joint that fits no such representative is dropped.
+taken from there), compiled: all solutions of a pose in ~1.5 us instead of ~160 us in Python
+(``benchmarks/bench.py --only analytic``). ``analytic`` stays the readable reference the tests
+compare this module against (the same solutions bit for bit, the same labels). Like that
+module it returns, per distinct configuration, the one representative ``analytic`` defines:
+each joint wrapped into [-pi, pi), then moved by one turn into the limits where the limits do
+not contain [-pi, pi); a configuration with a joint that fits no such representative is
+dropped.
 
 Kernel conventions (:mod:`ikbench.kinematics.kernels`): ``@njit(cache=True)``, no fastmath,
 writable C-contiguous float64 inputs (through :func:`kernels.kernel_array`), one signature per
@@ -73,10 +74,11 @@ def ur_arrays(robot) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
 # ---------------------------------------------------------------------------- angle helpers
 @njit(cache=True, inline="always")
 def _mod_tau(y):
-    """Python's ``y % (2 pi)``, same bits, without the C library's fmod for |y| < 4 pi: fmod is
-    exact, so on [0, 2 pi) it is y, on [2 pi, 4 pi) y - 2 pi (exact by Sterbenz's lemma), and on
-    (-2 pi, 0) fmod gives y and Python's sign rule adds 2 pi, i.e. y + 2 pi rounded."""
-    if 0.0 <= y < _TAU:
+    """Python's ``y % (2 pi)``, same bits, without the C library's fmod for 0 < |y| < 4 pi:
+    fmod is exact, so on (0, 2 pi) it is y, on [2 pi, 4 pi) y - 2 pi (exact by Sterbenz's
+    lemma), and on (-2 pi, 0) fmod gives y and Python's sign rule adds 2 pi, i.e. y + 2 pi
+    rounded (y = +-0 and the rest: Python's modulo)."""
+    if 0.0 < y < _TAU:
         return y
     if _TAU <= y < 2.0 * _TAU:
         return y - _TAU
