@@ -37,6 +37,7 @@ EXPECTED = {
     | {
         "kinematics/__init__.py",
         "kinematics/analytic.py",
+        "kinematics/analytic_kernels.py",
         "kinematics/angles.py",
         "kinematics/chain.py",
         "kinematics/chain_kernels.py",

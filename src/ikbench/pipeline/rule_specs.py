@@ -17,7 +17,12 @@ from collections.abc import Mapping
 from typing import Any
 
 from ikbench.config import config_view
-from ikbench.discrepancy.hypotheses import heldout_spec, hypothesis_study, is_hypothesis, stage_spec
+from ikbench.discrepancy.hypotheses import (
+    heldout_spec,
+    hypothesis_study,
+    is_hypothesis,
+    stage_spec,
+)
 from ikbench.league import settings as league
 from ikbench.paper import specs as paper
 from ikbench.paper.studies import Study, study, study_names, study_of_root, study_root
