@@ -75,6 +75,28 @@ robots:
     urdf: rtbdata:xacro/unimation_puma560_description/urdf/puma560_robot.urdf
     base_link: link1
     tip_link: link7
+  # Arms the league was not developed on, from a second collection (example-robot-data, the
+  # robots extra; its files lie under the distribution's cmeel.prefix/share folder).
+  kinova:  # Kinova Jaco2 j2s6s200, 6 joints: joints 1, 4 and 6 continuous
+    urdf: example-robot-data:cmeel.prefix/share/example-robot-data/robots/kinova_description/robots/kinova.urdf
+    base_link: j2s6s200_link_base
+    tip_link: j2s6s200_end_effector
+  tiago:  # PAL TIAGo, a mobile manipulator: the prismatic torso lift, then its 7-joint arm
+    urdf: example-robot-data:cmeel.prefix/share/example-robot-data/robots/tiago_description/robots/tiago.urdf
+    base_link: base_footprint
+    tip_link: arm_tool_link
+  so100:  # SO-ARM100, 5 joints (the gripper joint left out)
+    urdf: example-robot-data:cmeel.prefix/share/example-robot-data/robots/so_arm_description/urdf/so100.urdf
+    base_link: base
+    tip_link: gripper
+  baxter_left:  # Rethink Baxter, a dual-arm tree: its left arm, 7 joints
+    urdf: example-robot-data:cmeel.prefix/share/example-robot-data/robots/baxter_description/urdf/baxter.urdf
+    base_link: torso
+    tip_link: left_gripper
+  z1:  # Unitree Z1, 6 joints, no spherical wrist (offsets between joints 4, 5 and 6)
+    urdf: example-robot-data:cmeel.prefix/share/example-robot-data/robots/z1_description/urdf/z1.urdf
+    base_link: link00
+    tip_link: link06
 
 # Table 4: the three test poses (position in m, rotation matrix row by row).
 poses:

@@ -36,8 +36,8 @@ def _pinocchio(robot):
     return (
         model,
         model.createData(),
-        model.getFrameId(robot.base_link),
-        model.getFrameId(robot.tip_link),
+        model.getFrameId(robot.base_link, pin.BODY),  # a link (so100: a joint has its name)
+        model.getFrameId(robot.tip_link, pin.BODY),
     )
 
 
@@ -72,8 +72,9 @@ def test_every_shipped_robot_has_the_files_joints_and_limits(robots):
     """Joint names, count and limits of every registry robot are those Pinocchio reads from the
     same document along the path from the tip's joint up to the base."""
     assert sorted(robots) == sorted(
-        ["UR3", "UR5", "UR10", "iiwa14", "panda", "irb140", "kr16", "kr120", "kr210", "puma560"]
-    )
+        ["UR3", "UR5", "UR10", "iiwa14", "panda", "irb140", "kr16", "kr120", "kr210", "puma560",
+         "kinova", "tiago", "so100", "baxter_left", "z1"]
+    )  # fmt: skip
     for name, robot in robots.items():
         model, _, base, tip = _pinocchio(robot)
         path, joint = [], model.frames[tip].parentJoint
@@ -81,11 +82,27 @@ def test_every_shipped_robot_has_the_files_joints_and_limits(robots):
             path.append(model.names[joint])
             joint = model.parents[joint]
         assert tuple(path[::-1]) == robot.chain.joint_names, name
-        ids = [model.joints[model.getJointId(j)].idx_q for j in robot.chain.joint_names]
-        np.testing.assert_array_equal(model.lowerPositionLimit[ids], robot.lower, err_msg=name)
-        np.testing.assert_array_equal(model.upperPositionLimit[ids], robot.upper, err_msg=name)
+        joints = [model.joints[model.getJointId(j)] for j in robot.chain.joint_names]
+        bounded = np.array([j.nq == 1 for j in joints])  # continuous: (cos, sin), no limits
+        ids = [j.idx_q for j, b in zip(joints, bounded, strict=True) if b]
+        np.testing.assert_array_equal(model.lowerPositionLimit[ids], robot.lower[bounded],
+                                      err_msg=name)  # fmt: skip
+        np.testing.assert_array_equal(model.upperPositionLimit[ids], robot.upper[bounded],
+                                      err_msg=name)  # fmt: skip
+        np.testing.assert_array_equal(robot.lower[~bounded], -np.pi)  # continuous_limits
+        np.testing.assert_array_equal(robot.upper[~bounded], np.pi)
     assert robots["iiwa14"].n_joints == robots["panda"].n_joints == 7
     assert robots["iiwa14"].upper[6] == pytest.approx(3.0541)  # joint_a7 in the file
+    # the arms of the second collection: what each was chosen for
+    kinova = pin.buildModelFromXML(robots["kinova"].urdf_text)
+    continuous = [kinova.joints[kinova.getJointId(j)].nq == 2
+                  for j in robots["kinova"].chain.joint_names]  # fmt: skip
+    assert continuous == [True, False, False, True, False, True]
+    assert robots["tiago"].chain.prismatic == (True,) + (False,) * 7
+    assert robots["tiago"].upper[0] == pytest.approx(0.35)  # m: the torso lift
+    assert robots["so100"].n_joints == 5
+    assert robots["baxter_left"].chain.joint_names[0] == "left_s0"  # one arm of the tree
+    assert robots["z1"].n_joints == 6
 
 
 def test_fk_and_jacobian_match_pinocchio_on_every_shipped_robot(robots):

@@ -12,7 +12,10 @@ packages lie in a data package such as ``rtb-data``).
 
 ``source`` is a file path or a package resource ``MODULE:relative/path`` (e.g.
 ``rtbdata:xacro/kuka_description/kuka_lbr_iiwa/urdf/lbr_iiwa_14_r820.urdf``, the file inside
-the installed module's directory). The chain is the path from ``base_link`` down to
+the installed module's directory) or ``DISTRIBUTION:relative/path`` for a package that ships
+its files outside any importable module (``example-robot-data:cmeel.prefix/share/...``: the file
+where that installed distribution put it, ``importlib.metadata``'s ``locate_file``; a name that
+is not a Python identifier, such as one with a hyphen, is read as a distribution). The chain is the path from ``base_link`` down to
 ``tip_link``: fixed joints fold into the next transform; revolute, continuous (bounded by
 ``continuous_range``) and prismatic joints move; limits come from the file. Mimic joints,
 floating and planar joints, closed chains, a tip not below the base, a chain without a movable
@@ -25,10 +28,12 @@ from __future__ import annotations
 
 import contextlib
 import functools
+import importlib.metadata
 import importlib.util
 import io
 import math
 import os
+import re
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -36,25 +41,73 @@ import numpy as np
 
 from ikbench.kinematics.chain import Chain, ChainError, origin_matrix
 
-__all__ = ["INSTALL_HINTS", "load_urdf_chain", "read_urdf_text", "resolve_source", "source_files"]
+__all__ = [
+    "INSTALL_HINTS", "load_urdf_chain", "read_urdf_text", "resolve_source", "source_files",
+    "source_installed",
+]  # fmt: skip
 
-# Modules that ship robot descriptions, and the extra that installs them.
-INSTALL_HINTS = {"rtbdata": "pip install 'ikbench[robots]' (the rtb-data package)"}
+# Modules and distributions that ship robot descriptions, and the extra that installs them.
+INSTALL_HINTS = {
+    "rtbdata": "pip install 'ikbench[robots]' (the rtb-data package)",
+    "example-robot-data": "pip install 'ikbench[robots]' (the example-robot-data package)",
+}
 MOVABLE = ("revolute", "continuous", "prismatic")
+_DISTRIBUTION = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]*\Z")  # a distribution's name
+
+
+def _resource(source: str) -> tuple[str, str, str] | None:
+    """(kind "module" or "distribution", name, relative path) of a package resource, None for
+    a plain path (module docstring)."""
+    name, sep, relative = source.partition(":")
+    if not sep or Path(source).exists():
+        return None
+    if name.isidentifier():
+        return "module", name, relative
+    if _DISTRIBUTION.match(name) and relative:
+        return "distribution", name, relative
+    return None
+
+
+def _distribution(name: str):
+    try:
+        return importlib.metadata.distribution(name)
+    except importlib.metadata.PackageNotFoundError:
+        return None
+
+
+def source_installed(source: str) -> bool:
+    """Whether the module or distribution a package resource names is installed (always True
+    for a plain path: whether that file exists is left to :func:`resolve_source`)."""
+    resource = _resource(source)
+    if resource is None:
+        return True
+    kind, name, _ = resource
+    if kind == "module":
+        return importlib.util.find_spec(name) is not None
+    return _distribution(name) is not None
 
 
 def resolve_source(source: str) -> Path:
-    """The file a ``source`` names: a path, or ``MODULE:relative/path`` inside an installed
-    module. ChainError (with the install hint) when the module or the file is missing."""
-    module, sep, relative = source.partition(":")
-    if sep and module.isidentifier() and not Path(source).exists():
+    """The file a ``source`` names: a path, ``MODULE:relative/path`` inside an installed module
+    or ``DISTRIBUTION:relative/path`` where an installed distribution put it. ChainError (with
+    the install hint) when the module, the distribution or the file is missing."""
+    resource = _resource(source)
+    if resource is None:
+        path = Path(source)
+    elif resource[0] == "module":
+        _, module, relative = resource
         spec = importlib.util.find_spec(module)
         if spec is None or not spec.submodule_search_locations:
             hint = INSTALL_HINTS.get(module, f"install the package that provides {module!r}")
             raise ChainError(f"{source}: module {module!r} is not installed; {hint}")
         path = Path(next(iter(spec.submodule_search_locations))) / relative
     else:
-        path = Path(source)
+        _, name, relative = resource
+        distribution = _distribution(name)
+        if distribution is None:
+            hint = INSTALL_HINTS.get(name, f"pip install {name}")
+            raise ChainError(f"{source}: distribution {name!r} is not installed; {hint}")
+        path = Path(distribution.locate_file(relative))
     if not path.is_file():
         raise ChainError(f"{source}: no such file")
     return path

@@ -210,14 +210,13 @@ def check_robot(robot: Mapping, where: str = "robot"):
 
 
 def check_robots(cfg: Mapping) -> None:
-    """Every entry of the ``robots`` registry loads (a URDF inside a module that is not
-    installed, e.g. rtbdata without the robots extra, is left to the job that uses it, which
-    names the extra to install)."""
-    import importlib.util
+    """Every entry of the ``robots`` registry loads (a URDF inside a module or distribution
+    that is not installed, e.g. rtbdata without the robots extra, is left to the job that uses
+    it, which names the extra to install)."""
+    from ikbench.kinematics.urdf_load import source_installed
 
     for name, entry in (cfg.get("robots") or {}).items():
-        module, sep, _ = str(entry.get("urdf", "")).partition(":")
-        if sep and module.isidentifier() and importlib.util.find_spec(module) is None:
+        if "urdf" in entry and not source_installed(str(entry["urdf"])):
             continue
         check_robot({**entry, "name": name}, f"robots.{name}")
 

@@ -18,7 +18,6 @@ queries_per_shard) of that list. The config must be validated (the schema's defa
 from __future__ import annotations
 
 import copy
-import importlib.util
 from collections.abc import Mapping
 
 from ikbench.setup.jobspecs import poses_spec
@@ -62,9 +61,11 @@ def league_section(cfg: Mapping) -> dict:
 
 
 def _available(entry: Mapping) -> bool:
-    """Whether a registry entry's file is at hand (a ``MODULE:path`` URDF needs its module)."""
-    module, sep, _ = str(entry.get("urdf", "")).partition(":")
-    return not (sep and module.isidentifier() and importlib.util.find_spec(module) is None)
+    """Whether a registry entry's file is at hand (a ``MODULE:path`` or ``DISTRIBUTION:path``
+    URDF needs its module or distribution)."""
+    from ikbench.kinematics.urdf_load import source_installed
+
+    return "urdf" not in entry or source_installed(str(entry["urdf"]))
 
 
 def league_robots(cfg: Mapping) -> list[str]:
