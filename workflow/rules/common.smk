@@ -143,6 +143,9 @@ def trajectory_parts(wildcards):
 LEAGUE = league_spec.ROOT
 LEAGUE_ROBOTS = league_spec.league_robots(config)
 LEAGUE_SOLVERS = league_spec.league_solvers(config)
+# A league solver whose optional package is missing is left out (and the page lists it).
+for _solver, _why in league_spec.left_out_solvers(config).items():
+    logger.warning(f"league: solver {_solver} left out: it {_why}")
 # A shard job of an exclusive solver (league.exclusive_solvers: TRAC-IK, which runs two threads
 # per query, and LSQ-LM-jit, the goal's solver) claims both cores (capped by -c), so no other
 # league job runs beside it; every other shard job claims one, two side by side on two cores.

@@ -15,9 +15,10 @@ packages lie in a data package such as ``rtb-data``).
 the installed module's directory) or ``DISTRIBUTION:relative/path`` for a package that ships
 its files outside any importable module (``example-robot-data:cmeel.prefix/share/...``: the file
 where that installed distribution put it, ``importlib.metadata``'s ``locate_file``; a name that
-is not a Python identifier, such as one with a hyphen, is read as a distribution). The chain is the path from ``base_link`` down to
-``tip_link``: fixed joints fold into the next transform; revolute, continuous (bounded by
-``continuous_range``) and prismatic joints move; limits come from the file. Mimic joints,
+is not a Python identifier, such as one with a hyphen, is read as a distribution). The chain
+is the path from ``base_link`` down to ``tip_link``: fixed joints fold into the next
+transform; revolute, continuous (bounded by ``continuous_range``) and prismatic joints move;
+limits come from the file. Mimic joints,
 floating and planar joints, closed chains, a tip not below the base, a chain without a movable
 joint and a revolute or prismatic joint without lower/upper limits raise
 :class:`~ikbench.kinematics.chain.ChainError` in one line naming the file, the element and the

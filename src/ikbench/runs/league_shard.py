@@ -9,7 +9,10 @@ every solver on that robot: paired queries, common random numbers). A solver wit
 ``epsilon`` unless its entry sets another. Python's garbage collector is paused during each
 solve (it runs between queries), so that a collection of the process's heap is never charged to
 a solver. Success is judged here, the same way for every solver: both per-axis errors
-(:func:`ikbench.kinematics.pose_error.axis_errors`) of the answer <= ``epsilon``.
+(:func:`ikbench.kinematics.pose_error.axis_errors`) of the answer <= ``epsilon``. A peer whose
+library cannot load the robot (:class:`~ikbench.solvers.peers._loading.CannotLoadError`, raised by
+the untimed first call) solves nothing: every row of its shard says ``cannot load: <reason>`` in
+stop_reason (:func:`unloaded_rows`), and the league page shows that reason instead of a rate.
 
 Row columns (:data:`RUN_COLUMNS`): robot (its registry name), solver, set, pose, run, query
 (index in the solver's list), success, time_s (wall time of the whole ``solver.solve`` call),
@@ -44,8 +47,9 @@ from ikbench.runs.league_queries import RANDOM, query_poses
 from ikbench.runs.redundancy import solution_distances
 from ikbench.runs.warmup import warm_up_solver
 from ikbench.solvers import Budget, get_solver
+from ikbench.solvers.peers._loading import CannotLoadError
 
-__all__ = ["RUN_COLUMNS", "solver_queries", "solve_queries"]
+__all__ = ["RUN_COLUMNS", "CANNOT_LOAD", "solver_queries", "solve_queries", "unloaded_rows"]
 
 log = logging.getLogger("ikbench.analysis.league")
 
@@ -54,6 +58,7 @@ RUN_COLUMNS = [
     "evaluations", "iterations", "stop_reason", "position_error_m", "orientation_error_rad",
     "f_pose", "load_1min", "start_distance", "centre_distance",
 ]  # fmt: skip
+CANNOT_LOAD = "cannot load: "  # stop_reason prefix of a solver that cannot load the robot
 
 
 def solver_queries(queries: pd.DataFrame, random_queries: int) -> pd.DataFrame:
@@ -84,6 +89,25 @@ def _targets(poses) -> np.ndarray:
     return T
 
 
+def unloaded_rows(robot: str, solver: str, chosen: pd.DataFrame, start: int, load: float,
+                  reason: str) -> pd.DataFrame:  # fmt: skip
+    """The rows of a solver that cannot load the robot: one per query, stop_reason
+    :data:`CANNOT_LOAD` + the reason, success False and every measured column NaN (no query was
+    solved: the league reports the reason, never a success rate)."""
+    m = len(chosen)
+    frame = pd.DataFrame({
+        "robot": robot, "solver": solver, "set": chosen["set"].to_numpy(dtype=object),
+        "pose": chosen["pose"].tolist(), "run": [int(r) for r in chosen["run"]],
+        "query": np.arange(start, start + m), "success": np.zeros(m, dtype=bool),
+        "iterations": np.zeros(m, dtype=np.int64), "stop_reason": CANNOT_LOAD + reason,
+        "load_1min": load,
+    })  # fmt: skip
+    for column in RUN_COLUMNS:
+        if column not in frame:
+            frame[column] = np.nan
+    return frame[RUN_COLUMNS]
+
+
 def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0) -> pd.DataFrame:
     """Rows of the shard spec's queries [start, stop) (module docstring).
 
@@ -112,8 +136,12 @@ def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0)
     for k, problem in enumerate(_problems(robot, poses, spec["objective"])):
         if k == 0:  # kernels, caches (TRAC-IK's chain) and first calls: outside any timing
             warm_up_solver(solver, problem)
-            solver.solve(problem, hp, budget, seeding.run_generator(0, "warm-up", 0),
-                         initial_points=q_start)  # fmt: skip
+            try:  # a peer's library loads its model of the robot here
+                solver.solve(problem, hp, budget, seeding.run_generator(0, "warm-up", 0),
+                             initial_points=q_start)  # fmt: skip
+            except CannotLoadError as exc:
+                log.warning("%s cannot load %s: %s", solver.name, robot.name, exc)
+                return unloaded_rows(robot.name, solver.name, chosen, start, load, str(exc))
             gc.collect()
             gc.freeze()  # the modules' objects: never scanned again
         rng = seeding.run_generator(master_seed, f"league:{robot.name}:{names[k]}", runs[k])

@@ -462,7 +462,7 @@ def check_league(cfg: Mapping) -> None:
         raise ConfigError(
             f"config key league.workspace_study: study {workspace!r} has no generated pose set"
         )
-    for solver in league_solvers(cfg):
+    for solver in section["solvers"]:  # those left out for a missing package too
         try:
             get_solver(solver).resolve(league_hyperparameters(cfg, solver))
         except ValueError as exc:

@@ -3,7 +3,10 @@
 Robots: ``league.robots`` names entries of the top-level ``robots:`` registry (null: every
 entry whose file is at hand, i.e. not inside a module that is not installed; registry order).
 Every robot runs every league solver except the closed-form floor (``Analytic``), which runs
-only on a robot written as a DH table of UR structure (:func:`has_closed_form`).
+only on a robot written as a DH table of UR structure (:func:`has_closed_form`). A solver whose
+optional package is not installed (its class's ``requires``: TRAC-IK, ikpy, the RTB peers,
+Pinocchio-CLIK) is left out of the league, with the install command (:func:`left_out_solvers`;
+the workflow prints it and the page lists it).
 
 Queries of one robot, in this order for every solver (so shard k of two solvers holds the same
 queries up to the shorter list): on the study robot only (the registry entry named like
@@ -18,6 +21,7 @@ queries_per_shard) of that list. The config must be validated (the schema's defa
 from __future__ import annotations
 
 import copy
+import importlib.util
 from collections.abc import Mapping
 
 from ikbench.setup.jobspecs import poses_spec
@@ -32,6 +36,8 @@ __all__ = [
     "robot_section",
     "has_closed_form",
     "league_solvers",
+    "left_out_solvers",
+    "missing_package",
     "robot_solvers",
     "league_hyperparameters",
     "random_counts",
@@ -104,9 +110,32 @@ def has_closed_form(cfg: Mapping, robot: str) -> bool:
     return True
 
 
+def missing_package(solver: str) -> str | None:
+    """Why ``solver`` cannot run on this machine: a module of its optional package (the solver
+    class's ``requires``) is not installed; the text names the install command. None when it
+    can run (or is unknown: the config check names that)."""
+    from ikbench.solvers import get_solver
+
+    try:
+        solver_class = type(get_solver(solver))
+    except ValueError:
+        return None
+    for module in getattr(solver_class, "requires", ()):
+        if importlib.util.find_spec(module) is None:
+            return f"needs {module}, which is not installed: {solver_class.install_hint}"
+    return None
+
+
+def left_out_solvers(cfg: Mapping) -> dict[str, str]:
+    """Configured league solvers left out because their package is missing -> why."""
+    reasons = {s: missing_package(s) for s in league_section(cfg)["solvers"]}
+    return {s: why for s, why in reasons.items() if why is not None}
+
+
 def league_solvers(cfg: Mapping) -> list[str]:
-    """Solver names in config order."""
-    return list(league_section(cfg)["solvers"])
+    """Solver names in config order, those of :func:`left_out_solvers` left out."""
+    left_out = left_out_solvers(cfg)
+    return [s for s in league_section(cfg)["solvers"] if s not in left_out]
 
 
 def shard_threads(cfg: Mapping, solver: str, cores: int) -> int:
@@ -219,9 +248,9 @@ def gather_spec(cfg: Mapping) -> dict:
 
 def throughput_robots(cfg: Mapping) -> list[str]:
     """The robots whose throughput is measured: every league robot, none when
-    ``league.throughput`` is null or TRAC-IK is not in the league."""
+    ``league.throughput`` is null or TRAC-IK is not in the league (or left out)."""
     section = league_section(cfg)
-    if section["throughput"] is None or REFERENCE not in section["solvers"]:
+    if section["throughput"] is None or REFERENCE not in league_solvers(cfg):
         return []
     return league_robots(cfg)
 
@@ -246,6 +275,7 @@ def summary_spec(cfg: Mapping) -> dict:
         "title": str(section["title"]),
         "robots": league_robots(cfg),
         "solvers": league_solvers(cfg),
+        "left_out": left_out_solvers(cfg),
         "random_counts": random_counts(cfg),
         "time_limit_s": float(section["time_limit_s"]),
         "epsilon": float(section["epsilon"]),

@@ -1,8 +1,9 @@
 """Solver look-up by name: PSO, GWO, GA, JADE, ALO, LM, hybrids "X+LM" and the league's peers.
 
-The peers (TRAC-IK, LSQ-LM, LSQ-LM-jit, LM-restarts, ikpy, Analytic) are local or closed-form
-methods with the same Solver interface; they have no hybrid. TRAC-IK and ikpy need their optional
-packages (pytracik, ikpy) only when they solve.
+The peers (TRAC-IK, LSQ-LM, LSQ-LM-jit, LM-restarts, ikpy, Analytic, RTB-LM, RTB-GN, RTB-NR,
+Pinocchio-CLIK) are local or closed-form methods with the same Solver interface; they have no
+hybrid. TRAC-IK, ikpy, the RTB peers and Pinocchio-CLIK need their optional packages (pytracik,
+ikpy, roboticstoolbox-python, pin) only when they solve.
 
 ``get_solver(name)`` is exact (case-sensitive) and returns a fresh solver; a name ending in
 "+LM" is parsed generically: "X+LM" is :class:`~ikbench.solvers.hybrid.Hybrid` of the registered
@@ -48,6 +49,10 @@ PEERS = {
     "LM-restarts": "peers.lm_restarts:LMRestarts",
     "ikpy": "peers.ikpy_peer:IKPy",
     "Analytic": "peers.analytic_floor:AnalyticFloor",
+    "RTB-LM": "peers.rtb:RtbLM",
+    "RTB-GN": "peers.rtb:RtbGN",
+    "RTB-NR": "peers.rtb:RtbNR",
+    "Pinocchio-CLIK": "peers.pinocchio_clik:PinocchioCLIK",
 }
 _BUILTIN = {**METAHEURISTICS, **LOCAL, **PEERS}
 _REGISTERED: dict[str, type] = {}  # metaheuristics added with register()

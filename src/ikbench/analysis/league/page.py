@@ -25,6 +25,8 @@ import pandas as pd
 from ikbench.analysis.formatting import format_value
 from ikbench.analysis.league import robots as by_robot
 from ikbench.analysis.league import summary
+from ikbench.analysis.league.fastest import GOAL_MEDIAN_RATIO, fastest_table
+from ikbench.analysis.league.unloaded import mark_unloaded, split_unloaded
 from ikbench.runs.atomic import atomic_output, write_csv, write_text_atomic
 from ikbench.runs.league_throughput import BATCH
 
@@ -38,7 +40,8 @@ __all__ = [
 
 REFERENCE = "TRAC-IK"
 FLOOR = "Analytic"  # the closed form: the floor, not a contender for the goal
-EXTERNAL = (REFERENCE, "ikpy")  # other libraries' solvers: not ikbench's contenders
+# other libraries' solvers (the peers of the "who is fastest" table): not ikbench's contenders
+EXTERNAL = (REFERENCE, "ikpy", "RTB-LM", "RTB-GN", "RTB-NR", "Pinocchio-CLIK")
 GOAL_RATE = 0.999
 LEGEND_COLUMNS = 6  # of the ECDF figure's shared legend
 
@@ -56,6 +59,9 @@ _TABLE_FORMATS = {
     "machine_ratio": "g3", "best_to_reference": "g3", "best": "s", "goal_met_by": "s",
     "tracik_per_s": "g3", "tracik_all_per_s": "g3", "tracik_success": "pct",
     "batch_per_s": "g3", "batch_success": "pct", "batch_to_tracik": "g3", "workers": "d",
+    "peer": "s", "peer_success": "pct", "peer_median_ms": "g3", "peer_p99_ms": "g3", "ours": "s",
+    "ours_success": "pct", "ours_median_ms": "g3", "ours_p99_ms": "g3", "median_ratio": "g3",
+    "p99_to_peer_median": "g3", "unloaded_peers": "s",
 }  # fmt: skip
 
 
@@ -191,6 +197,11 @@ LABELS = {
     "batch_success": "solve_batch success", "batch_to_tracik": f"solve_batch / {REFERENCE}",
     "workers": "cores",
     "pose": "query family", "solver_a": "solver", "solver_b": "against",
+    "peer": "fastest peer", "peer_success": "its success", "peer_median_ms": "its median ms",
+    "peer_p99_ms": "its p99 ms", "ours": "ikbench's best", "ours_success": "its success",
+    "ours_median_ms": "its median ms", "ours_p99_ms": "its p99 ms",
+    "median_ratio": "median / peer's", "p99_to_peer_median": "p99 / peer's median",
+    "unloaded_peers": "peers that cannot load it",
 }  # fmt: skip
 
 
@@ -264,11 +275,14 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str,
     every robot's throughput job, or None (not measured)."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    robots = [r for r in spec["robots"] if r in set(runs["robot"])]
+    runs, unloaded = split_unloaded(runs)
     present = set(runs["solver"])
     solvers = [s for s in spec["solvers"] if s in present]
-    robots = [r for r in spec["robots"] if r in set(runs["robot"])]
     table = by_robot.per_robot(runs, robots, lambda r: summary.league_table(r, solvers))
     random = by_robot.random_table(runs, robots, solvers)
+    peers = [s for s in spec["solvers"] if s in EXTERNAL]
+    fastest = fastest_table(random, robots, peers, contenders(solvers), GOAL_RATE, unloaded)
 
     def robot_goal(r):
         frame = summary.goal(r, REFERENCE, GOAL_RATE).set_index("solver")
@@ -282,7 +296,7 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str,
     published = by_robot.published_comparison(
         random, published_data["robots"], REFERENCE, contenders(solvers), GOAL_RATE
     )
-    frames = {"league_table": table, "robots_table": random, "goal": goal,
+    frames = {"fastest": fastest, "league_table": table, "robots_table": random, "goal": goal,
               "published": published, **tests}  # fmt: skip
     rates = None if throughput is None else throughput_table(throughput, robots)
     if rates is not None:
@@ -298,6 +312,11 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str,
     friedman_columns = ["robot", "pose", "k", "n_blocks", "chi2", "p", "kendall_w", "significant"]
     success = random.assign(success_pct=100.0 * random["success_rate"])
     goal_summary = _goal_summary(goal, robots, solvers)
+
+    def wide(frame, value):  # robots x solvers, a "cannot load" reason where one stands
+        marked = mark_unloaded(by_robot.pivot(frame, value, robots, solvers), unloaded)
+        return marked[["robot", *(s for s in spec["solvers"] if s in marked)]]
+
     throughput_html = None
     if rates is not None:
         throughput_html = _html_table(
@@ -315,7 +334,10 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str,
         "reference": REFERENCE,
         "goal_rate": GOAL_RATE,
         "robots": robots,
-        "met": goal_summary.dropna(subset=["goal_met_by"])["robot"].tolist(),
+        "met": fastest.loc[fastest["meets_goal"], "robot"].tolist(),
+        "median_ratio": GOAL_MEDIAN_RATIO,
+        "left_out": spec.get("left_out") or {},
+        "unloaded": bool(unloaded),
         "floor": FLOOR,
         "no_floor": _floor_note(spec, runs, robots),
         "external": [s for s in EXTERNAL if s in solvers and s != REFERENCE],
@@ -323,7 +345,7 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str,
         "published_source": published_data["source"],
         "robot_tables": [
             _html_table(
-                by_robot.pivot(success, "success_pct", robots, solvers),
+                wide(success, "success_pct"),
                 "Success (%) on the random queries, robots x solvers (a dash: the "
                 "solver does not run on that robot).",
                 LABELS,
@@ -331,7 +353,7 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str,
                 "f2",
             ),
             _html_table(
-                by_robot.pivot(random, "time_median_ms", robots, solvers),
+                wide(random, "time_median_ms"),
                 "Median call time (ms; time_s, the wall time of the whole solve call, a "
                 "miss at the time it used) on the random queries.",
                 LABELS,
@@ -339,18 +361,30 @@ def write_league(spec: Mapping, runs: pd.DataFrame, out_dir: str, html: str,
                 "g3",
             ),
             _html_table(
-                by_robot.pivot(random, "time_p99_ms", robots, solvers),
+                wide(random, "time_p99_ms"),
                 "99th percentile of the call time (ms) on the random queries.",
                 LABELS,
                 "p99",
                 "g3",
             ),
         ],  # fmt: skip
+        "fastest": _html_table(
+            fastest,
+            "Who is fastest, per robot on the random queries: the peer of another library with "
+            "the smallest median call time (whatever its success) beside ikbench's best solver "
+            f"(the fastest with success >= {format_value(GOAL_RATE, 'pct')}, else the most "
+            "successful); 'median / peer's' is the ratio of their median call times. The goal: "
+            f"success >= {format_value(GOAL_RATE, 'pct')}, median <= "
+            f"{format_value(GOAL_MEDIAN_RATIO, 'g3')} x the peer's median and p99 <= the "
+            "peer's median (fastest.csv).",
+            LABELS,
+            "fastest",
+        ),
         "goal": _html_table(
             goal_summary,
-            f"The goal per robot on the random queries: an ikbench solver with success >= "
-            f"{format_value(GOAL_RATE, 'pct')} and median call time <= {REFERENCE}'s median "
-            "call time in this run (every solver's row: goal.csv).",
+            f"Against {REFERENCE} per robot on the random queries: the ikbench solvers with "
+            f"success >= {format_value(GOAL_RATE, 'pct')} and median call time <= {REFERENCE}'s "
+            "median call time in this run (every solver's row: goal.csv).",
             LABELS,
             "goal",
         ),

@@ -75,6 +75,8 @@ def ikpy_chain(robot):
 
 class IKPy(RestartSolver):
     name = "ikpy"
+    requires = ("ikpy",)  # the league leaves the solver out without it
+    install_hint = INSTALL_HINT
     defaults = {**RESTART_DEFAULTS, "optimizer_budget": 200}
     choices = {"q0": SEEDS}
 

@@ -111,6 +111,8 @@ def quaternion_xyzw(R):
 
 class TracIK(Solver):
     name = "TRAC-IK"
+    requires = ("pytracik",)  # the league leaves the solver out without it
+    install_hint = INSTALL_HINT
     defaults = {"q0": "home", "solve_type": "Speed", "epsilon": 1e-5, "timeout": 0.005}
     choices = {"q0": SEEDS, "solve_type": SOLVE_TYPES}
 
