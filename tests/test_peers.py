@@ -110,9 +110,10 @@ def test_peers_solve_the_paper_poses(ur3, paper_poses, pose, solver):
 
 def test_peers_are_registered_after_the_paper_solvers():
     names = solver_names()
-    assert names[-len(PEERS) :] == PEERS
-    assert solver_names(peers=False) == names[: -len(PEERS)]
-    for name in PEERS:
+    registered = [*PEERS, "RTB-LM", "RTB-GN", "RTB-NR", "Pinocchio-CLIK"]  # test_library_peers
+    assert names[-len(registered) :] == registered
+    assert solver_names(peers=False) == names[: -len(registered)]
+    for name in registered:
         assert get_solver(name).name == name
 
 

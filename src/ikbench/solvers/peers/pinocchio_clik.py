@@ -14,11 +14,13 @@ at most ``max_iterations`` times per attempt. J is the chain's last joint and oM
 moved to it (base placement o_M_base, target, then the tip's fixed placement in the joint
 undone), so the loop runs on the joint frame as the documentation's does. The model is
 Pinocchio's own reading of the document the chain was loaded from (``buildModelFromXML`` of
-``robot.urdf_text``: the file's text, or its xacro expansion), every joint off the path from
-``base_link`` to ``tip_link`` locked at its neutral value (``buildReducedModel``); continuous
-joints are Pinocchio's (cos, sin) pairs, converted to and from the chain's angles. Its FK is
-checked against the chain's before any query (:func:`~._loading.check_model_fk`); a document it
-refuses or a model that differs raises :class:`~._loading.CannotLoadError`.
+``robot.urdf_text``: the file's text, or its xacro expansion); every joint off the path from
+``base_link`` to ``tip_link`` stays at its neutral value, the step moving the path's joints
+only (the Jacobian's columns of the path; Pinocchio's ``buildReducedModel``, which would do
+the same, refuses a model with a joint and a link of one name, as the SO-100's "gripper");
+continuous joints are Pinocchio's (cos, sin) pairs, converted to and from the chain's angles.
+Its FK is checked against the chain's before any query (:func:`~._loading.check_model_fk`); a
+document it refuses or a model that differs raises :class:`~._loading.CannotLoadError`.
 
 Settings: ``damp`` 1e-12 (the documentation's value); ``dt`` 1.0, where the documentation's
 example takes 0.1 (and eps 1e-4, IT_MAX 1000): with 0.1 the error shrinks by a factor 0.9 per
@@ -56,32 +58,34 @@ def _pinocchio(solver: str):
 
 
 class ClikModel:
-    """Pinocchio's reduced model of one robot's path and the maps between the chain's angles
-    q (n,) and Pinocchio's configuration (nq,)."""
+    """Pinocchio's model of one robot's file, the path's joints and the maps between the
+    chain's angles q (n,) and Pinocchio's configuration (nq,) (off-path joints neutral)."""
 
     def __init__(self, pin, robot) -> None:
-        full = pin.buildModelFromXML(robot.urdf_text)
+        model = pin.buildModelFromXML(robot.urdf_text)
         names = robot.chain.joint_names
-        on_path = {full.getJointId(name) for name in names}
-        locked = [i for i in range(1, full.njoints) if i not in on_path]
-        model = pin.buildReducedModel(full, locked, pin.neutral(full))
-        if list(model.names)[1:] != list(names):
-            raise CannotLoadError(f"Pinocchio's joints {list(model.names)[1:]} are not {names}")
-        self.pin, self.model, self.data = pin, model, model.createData()
+        ids = [model.getJointId(name) for name in names]
+        if any(i >= model.njoints for i in ids):  # getJointId's "not found" is njoints
+            raise CannotLoadError(f"Pinocchio's model has no joint of {list(names)}")
         base = model.getFrameId(robot.base_link, pin.BODY)
         tip = model.getFrameId(robot.tip_link, pin.BODY)
-        pin.framesForwardKinematics(model, self.data, pin.neutral(model))
-        self.base = self.data.oMf[base].copy()  # no path joint lies above the base
-        self.joint = int(model.frames[tip].parentJoint)
+        if int(model.frames[tip].parentJoint) != ids[-1]:
+            raise CannotLoadError(f"Pinocchio's {robot.tip_link!r} does not follow {names[-1]!r}")
+        self.pin, self.model, self.data = pin, model, model.createData()
+        self.neutral = pin.neutral(model)
+        pin.framesForwardKinematics(model, self.data, self.neutral)
+        self.base = self.data.oMf[base].copy()  # the path's joints all lie below the base
+        self.joint = ids[-1]
         self.tip_in_joint = model.frames[tip].placement.copy()
-        joints = [model.joints[i] for i in range(1, model.njoints)]
+        joints = [model.joints[i] for i in ids]
         self.index = np.array([j.idx_q for j in joints])
+        self.columns = np.array([j.idx_v for j in joints])
         self.pairs = np.array([j.nq == 2 for j in joints])
-        self.nq = int(model.nq)
+        self.nq, self.nv = int(model.nq), int(model.nv)
 
     def configuration(self, q: np.ndarray) -> np.ndarray:
         """Pinocchio's configuration (nq,) of the chain's q (n,): (cos, sin) where continuous."""
-        qp = np.empty(self.nq)
+        qp = self.neutral.copy()
         qp[self.index] = np.where(self.pairs, np.cos(q), q)
         qp[self.index[self.pairs] + 1] = np.sin(q[self.pairs])
         return qp
@@ -155,6 +159,7 @@ class PinocchioCLIK(RestartSolver):
         desired = clik.joint_target(np.asarray(problem.target.matrix, dtype=np.float64))
         dt, tolerance, steps = float(hp["dt"]), float(hp["tolerance"]), int(hp["max_iterations"])
         damping = float(hp["damp"]) * np.eye(6)
+        columns, velocity = clik.columns, np.zeros(clik.nv)  # the path's joints move, no other
 
         def attempt(q0):
             qp = clik.configuration(q0)
@@ -164,9 +169,10 @@ class PinocchioCLIK(RestartSolver):
                 err = pin.log(iMd).vector
                 if np.linalg.norm(err) < tolerance or used == steps:
                     break
-                J = -pin.Jlog6(iMd.inverse()) @ pin.computeJointJacobian(model, data, qp, joint)
-                v = -J.T @ np.linalg.solve(J @ J.T + damping, err)
-                qp = pin.integrate(model, qp, v * dt)
+                J = pin.computeJointJacobian(model, data, qp, joint)[:, columns]
+                J = -pin.Jlog6(iMd.inverse()) @ J
+                velocity[columns] = -J.T @ np.linalg.solve(J @ J.T + damping, err)
+                qp = pin.integrate(model, qp, velocity * dt)
             return clik.angles(qp), used
 
         return attempt

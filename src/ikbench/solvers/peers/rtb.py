@@ -10,7 +10,10 @@ Jacobian the solvers call. What it needed (and the league does): the directory o
 loader finds them and registered with ``xacrodoc.packages`` (the toolbox's xacro step resolves
 mesh paths even though IK never reads a mesh; a name found nowhere is a "cannot load"); the
 toolbox's ``ets(start=...)`` begins with the start link's own transform from its parent, which
-is taken off again (a start link whose own joint moves cannot be loaded); and the joint limits
+is taken off again (a start link whose own joint moves cannot be loaded); the path's joints
+renumbered 0..n-1 (on a branch of a tree, Baxter's left arm, the ETS keeps the tree's joint
+numbers 10-16, with which its C++ solvers read past the end of the 7 joint values and never
+converge, while its Python ``fkine`` is right); and the joint limits
 set to the robot's (those every solver has: the file's continuous joints carry whatever limits
 the file wrote). Its FK is checked against the chain's (:func:`~._loading.check_model_fk`)
 before any query. A file its loader refuses, a package it cannot find or a model that differs
@@ -33,6 +36,7 @@ Evaluations = the toolbox's reported iterations (an FK each, and a Jacobian on a
 
 from __future__ import annotations
 
+import copy
 import os
 import re
 import tempfile
@@ -93,6 +97,16 @@ def _source_file(robot) -> tuple[Path, bool]:
     return Path(name), True
 
 
+def _renumbered(toolbox, ets):
+    """The ETS with its joints numbered 0..n-1 along the path (a path cut from a tree keeps the
+    tree's joint numbers, with which the C++ solvers index past the end of a length-n q)."""
+    elements = [copy.deepcopy(et) for et in ets]
+    joints = [et for et in elements if et.isjoint]
+    for index, et in enumerate(joints):
+        et.jindex = index
+    return toolbox.ETS(elements)
+
+
 def _load_ets(solver: str, robot):
     """The toolbox's ETS of the robot's path (module docstring); CannotLoadError naming why
     not."""
@@ -117,6 +131,7 @@ def _load_ets(solver: str, robot):
         raise CannotLoadError(f"base_link {robot.base_link!r} is moved by its own joint")
     if len(base.ets) > 0:
         ets = base.ets.inv() * ets
+    ets = _renumbered(toolbox, ets)
     if ets.n != robot.n_joints:
         raise CannotLoadError(f"the toolbox's path has {ets.n} joints, the chain {robot.n_joints}")
     ets.qlim = np.vstack([robot.lower, robot.upper])
