@@ -80,3 +80,50 @@ def published_urdf() -> Path:
     from ikbench.kinematics.urdf_load import resolve_source
 
     return resolve_source("rtbdata:xacro/kuka_description/kuka_lbr_iiwa/urdf/lbr_iiwa_14_r820.urdf")
+
+
+def test_league_with_the_library_peers_on_two_robots(tmp_path, config):
+    """The league on a small config: the Kinova (continuous joints, from example-robot-data)
+    and the KUKA KR 16 (whose mesh packages the toolbox's loader cannot find) with the four
+    library peers beside LSQ-LM-jit: every robot runs, the toolbox's peers are "cannot load" on
+    the KR 16 (no rate), and the page names the fastest peer per robot."""
+    import yaml
+
+    from ikbench.kinematics.urdf_load import source_installed
+
+    pytest.importorskip("roboticstoolbox", reason="the peers extra is not installed")
+    pytest.importorskip("pinocchio", reason="the test extra is not installed")
+    robots = {name: config["robots"][name] for name in ("kinova", "kr16")}
+    if not all(source_installed(entry["urdf"]) for entry in robots.values()):
+        pytest.skip("the robots extra (rtb-data, example-robot-data) is not installed")
+    shutil.copy(REPO / "Snakefile", tmp_path / "Snakefile")
+    for folder in ("workflow", "config", "profiles"):
+        shutil.copytree(REPO / folder, tmp_path / folder)
+    src = tmp_path / "package"
+    shutil.copytree(REPO / "src" / "ikbench", src / "ikbench", copy_function=shutil.copy2)
+    cfg = yaml.safe_load((tmp_path / "config" / "test.yaml").read_text())
+    cfg["robots"] = robots
+    peers = ["RTB-LM", "RTB-GN", "RTB-NR", "Pinocchio-CLIK"]
+    cfg["league"].update({
+        "robots": list(robots), "poses": [], "workspace_study": None, "random_queries": 6,
+        "queries_per_shard": 6, "throughput": None,
+        "solvers": {"LSQ-LM-jit": {}, **{p: {} for p in peers}},
+    })  # fmt: skip
+    (tmp_path / "config" / "test.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+    done = snakemake(tmp_path, "league", env={**os.environ, "PYTHONPATH": str(src)})
+    assert done.returncode == 0, done.stderr[-3000:]
+    runs = pd.read_parquet(tmp_path / "results" / "league" / "runs.parquet")
+    assert runs.groupby(["robot", "solver"]).size().to_dict() == {
+        (robot, solver): 6 for robot in robots for solver in ["LSQ-LM-jit", *peers]
+    }
+    unloaded = runs["stop_reason"].str.startswith("cannot load: ")
+    assert set(map(tuple, runs.loc[unloaded, ["robot", "solver"]].drop_duplicates().values)) == {
+        ("kr16", s) for s in peers[:3]
+    }
+    assert runs.loc[~unloaded & (runs["solver"] == "LSQ-LM-jit"), "success"].all()
+    fastest = pd.read_csv(tmp_path / "results" / "league" / "fastest.csv").set_index("robot")
+    assert fastest.loc["kr16", "peer"] == "Pinocchio-CLIK"  # the only peer that loads it
+    assert fastest.loc["kinova", "peer"] in peers and fastest.loc["kinova", "ours"] == "LSQ-LM-jit"
+    assert fastest.loc["kr16", "unloaded_peers"] == "RTB-LM, RTB-GN, RTB-NR"
+    html = (tmp_path / "report" / "league.html").read_text()
+    assert "Who is fastest" in html and html.count("cannot load: URDFError") == 9
