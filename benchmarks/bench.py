@@ -390,7 +390,7 @@ def bench_analytic(ctx: Context) -> list[Row]:
 @section("peers")
 def bench_peers(ctx: Context) -> list[Row]:
     """The league's peers from the nominal start on random reachable targets (one solve each,
-    no time limit; TRAC-IK with its 5 ms timeout, skipped without pytracik)."""
+    no time limit; TRAC-IK with its 5 ms timeout; a peer whose package is missing is skipped)."""
     from ikbench.runs.warmup import warm_up_all as warm_up
     from ikbench.solvers import get_solver
 
@@ -401,7 +401,8 @@ def bench_peers(ctx: Context) -> list[Row]:
     warm_up(problems[0])
     start = (0.5 * (ctx.robot.lower + ctx.robot.upper))[None]
     rows = []
-    for name in ("LSQ-LM-jit", "LSQ-LM", "LM-restarts", "Analytic", "TRAC-IK"):
+    for name in ("LSQ-LM-jit", "LSQ-LM", "LM-restarts", "Analytic", "TRAC-IK", "RTB-LM", "RTB-GN",
+                 "RTB-NR", "Pinocchio-CLIK"):  # fmt: skip
         solver = get_solver(name)
         try:
             solver.solve(problems[0], None, None, 0, initial_points=start)

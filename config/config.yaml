@@ -304,6 +304,9 @@ league:
   # One job per robot and solver: the largest list (the UR3's 10,000 random queries + its 206
   # paper and workspace queries) fits in one shard, so no job pays the ~5 s start-up twice.
   queries_per_shard: 10500
+  # Timed with the machine to themselves: TRAC-IK (two threads per query), LSQ-LM-jit and the
+  # toolbox's LM (the goal's solver and, on most arms, the fastest peer).
+  exclusive_solvers: [TRAC-IK, LSQ-LM-jit, RTB-LM]
   # Per solver: `queries` random queries (default random_queries) and hyperparameter overrides.
   # The 5 ms-bound metaheuristics and hybrids get 500 random queries (they are context, not the
   # goal's comparison) so that the ten robots' league stays within ~15 min on 2 cores; the
@@ -316,6 +319,12 @@ league:
     LM: {}
     Analytic: {}
     ikpy: {queries: 200}  # ~100 ms per query: a subset
+    # The Robotics Toolbox's compiled solvers and Pinocchio's documented CLIK (docs/league.md);
+    # GN, NR and the CLIK take ~1-3 ms per query, far from the fastest: a subset.
+    RTB-LM: {}
+    RTB-GN: {queries: 2000}
+    RTB-NR: {queries: 2000}
+    Pinocchio-CLIK: {queries: 2000}
     PSO: {queries: 500}
     GWO: {queries: 500}
     GA: {queries: 500}
