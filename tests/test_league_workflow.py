@@ -23,14 +23,19 @@ def snakemake(workdir: Path, *args: str, env: dict) -> subprocess.CompletedProce
                           timeout=1200)  # fmt: skip
 
 
-def test_league_target(tmp_path):
-    pytest.importorskip("pytracik")
+def workflow_copy(tmp_path: Path) -> dict:
+    """The workflow and a copy of the package in tmp_path; the environment its jobs need."""
     shutil.copy(REPO / "Snakefile", tmp_path / "Snakefile")
     for folder in ("workflow", "config", "profiles"):
         shutil.copytree(REPO / folder, tmp_path / folder)
     src = tmp_path / "package"
     shutil.copytree(REPO / "src" / "ikbench", src / "ikbench", copy_function=shutil.copy2)
-    env = {**os.environ, "PYTHONPATH": str(src)}
+    return {**os.environ, "PYTHONPATH": str(src)}
+
+
+def test_league_target(tmp_path):
+    pytest.importorskip("pytracik")
+    env = workflow_copy(tmp_path)
     done = snakemake(tmp_path, "league", env=env)
     assert done.returncode == 0, done.stderr[-3000:]
     runs = pd.read_parquet(tmp_path / "results" / "league" / "runs.parquet")
@@ -96,11 +101,7 @@ def test_league_with_the_library_peers_on_two_robots(tmp_path, config):
     robots = {name: config["robots"][name] for name in ("kinova", "kr16")}
     if not all(source_installed(entry["urdf"]) for entry in robots.values()):
         pytest.skip("the robots extra (rtb-data, example-robot-data) is not installed")
-    shutil.copy(REPO / "Snakefile", tmp_path / "Snakefile")
-    for folder in ("workflow", "config", "profiles"):
-        shutil.copytree(REPO / folder, tmp_path / folder)
-    src = tmp_path / "package"
-    shutil.copytree(REPO / "src" / "ikbench", src / "ikbench", copy_function=shutil.copy2)
+    env = workflow_copy(tmp_path)
     cfg = yaml.safe_load((tmp_path / "config" / "test.yaml").read_text())
     cfg["robots"] = robots
     peers = ["RTB-LM", "RTB-GN", "RTB-NR", "Pinocchio-CLIK"]
@@ -110,7 +111,7 @@ def test_league_with_the_library_peers_on_two_robots(tmp_path, config):
         "solvers": {"LSQ-LM-jit": {}, **{p: {} for p in peers}},
     })  # fmt: skip
     (tmp_path / "config" / "test.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
-    done = snakemake(tmp_path, "league", env={**os.environ, "PYTHONPATH": str(src)})
+    done = snakemake(tmp_path, "league", env=env)
     assert done.returncode == 0, done.stderr[-3000:]
     runs = pd.read_parquet(tmp_path / "results" / "league" / "runs.parquet")
     assert runs.groupby(["robot", "solver"]).size().to_dict() == {

@@ -107,9 +107,10 @@ def test_the_toolbox_loads_what_it_can_and_names_why_not(robots):
 
     refused = {}
     for name, robot in robots.items():
-        chain = toolbox_chain("RTB-LM", robot)
-        if isinstance(chain, _loading.CannotLoadError):
-            refused[name] = str(chain)
+        try:
+            chain = toolbox_chain("RTB-LM", robot)
+        except _loading.CannotLoadError as exc:
+            refused[name] = str(exc)
             continue
         assert chain.n == robot.n_joints
         for q in np.random.default_rng(4).uniform(robot.lower, robot.upper, (3, robot.n_joints)):
@@ -254,10 +255,9 @@ def test_a_missing_package_is_a_clear_error(ur3, paper_poses, monkeypatch, solve
     from ikbench.solvers.peers import pinocchio_clik, rtb
 
     monkeypatch.setitem(__import__("sys").modules, module, None)  # import -> ImportError
-    monkeypatch.setattr(rtb, "_CHAINS", {})
-    monkeypatch.setattr(rtb, "_BY_ROBOT", {})
-    monkeypatch.setattr(pinocchio_clik, "_MODELS", {})
-    monkeypatch.setattr(pinocchio_clik, "_BY_ROBOT", {})
+    for cache in (rtb.toolbox_chain, pinocchio_clik.clik_model):  # nothing built yet
+        monkeypatch.setattr(cache, "models", {})
+        monkeypatch.setattr(cache, "by_robot", {})
     with pytest.raises(OptionalDependencyError, match=r"pip install 'ikbench\["):
         get_solver(solver).solve(PoseProblem(ur3, paper_poses["home"]), None, None, 0)
 

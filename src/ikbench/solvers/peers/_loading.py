@@ -11,19 +11,24 @@
   timed against targets it does not reach.
 * :func:`short_reason`: a library's error as one short line, without the file's folder (the
   page shows the reason, never a machine path or the file's contents).
+* :class:`ModelCache`: a library's model of each robot, built once per process (a refusal
+  too).
 """
 
 from __future__ import annotations
 
 import importlib
-from collections.abc import Callable
+from collections.abc import Callable, Hashable
 from pathlib import Path
 
 import numpy as np
 
 from ikbench.solvers.peers.tracik import OptionalDependencyError
 
-__all__ = ["CannotLoadError", "optional_module", "check_model_fk", "short_reason", "FK_TOLERANCE"]
+__all__ = [
+    "CannotLoadError", "ModelCache", "optional_module", "check_model_fk", "short_reason",
+    "FK_TOLERANCE",
+]  # fmt: skip
 
 FK_TOLERANCE = 1e-9  # largest |T_library(q) - T_chain(q)| entry (m; rotation entries 1)
 _CHECKED_CONFIGURATIONS = 5
@@ -67,3 +72,29 @@ def check_model_fk(library: str, robot, fk: Callable[[np.ndarray], np.ndarray]) 
             f"{library}'s model of the file is not the chain from {robot.base_link!r} to "
             f"{robot.tip_link!r} (FK differs by {worst:.2g})"
         )
+
+
+class ModelCache:
+    """``build(solver, robot)`` once per robot: looked up by the robot object first (no key
+    computed per call; the entry keeps the robot alive, so its id is never reused), then by
+    ``key(robot)``, what the model depends on, so equal robots built apart share one model. A
+    :class:`CannotLoadError` is the cached outcome too, raised again on every call."""
+
+    def __init__(self, build: Callable, key: Callable[[object], Hashable]) -> None:
+        self.build, self.key = build, key
+        self.models: dict = {}
+        self.by_robot: dict[int, tuple[object, object]] = {}
+
+    def __call__(self, solver: str, robot):
+        entry = self.by_robot.get(id(robot))
+        if entry is None or entry[0] is not robot:
+            key = self.key(robot)
+            if key not in self.models:
+                try:
+                    self.models[key] = self.build(solver, robot)
+                except CannotLoadError as exc:
+                    self.models[key] = exc
+            entry = self.by_robot[id(robot)] = (robot, self.models[key])
+        if isinstance(entry[1], CannotLoadError):
+            raise entry[1]
+        return entry[1]

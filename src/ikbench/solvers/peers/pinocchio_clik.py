@@ -40,6 +40,7 @@ import numpy as np
 from ikbench.solvers.peers import _restarts
 from ikbench.solvers.peers._loading import (
     CannotLoadError,
+    ModelCache,
     check_model_fk,
     optional_module,
     short_reason,
@@ -49,8 +50,6 @@ from ikbench.solvers.peers._restarts import RESTART_DEFAULTS, SEEDS, RestartSolv
 __all__ = ["PinocchioCLIK", "clik_model", "ClikModel", "INSTALL_HINT"]
 
 INSTALL_HINT = "pip install 'ikbench[test]' (or: pip install pin)"
-_MODELS: dict[tuple, object] = {}
-_BY_ROBOT: dict[int, tuple[object, object]] = {}
 
 
 def _pinocchio(solver: str):
@@ -120,20 +119,8 @@ def _load(solver: str, robot) -> ClikModel:
     return model
 
 
-def clik_model(solver: str, robot):
-    """The cached :class:`ClikModel` of ``robot`` (or its CannotLoadError)."""
-    entry = _BY_ROBOT.get(id(robot))
-    if entry is not None and entry[0] is robot:
-        return entry[1]
-    key = (robot.urdf_text, robot.base_link, robot.tip_link)
-    if key not in _MODELS:
-        try:
-            _MODELS[key] = _load(solver, robot)
-        except CannotLoadError as exc:
-            _MODELS[key] = exc
-    model = _MODELS[key]
-    _BY_ROBOT[id(robot)] = (robot, model)  # keeps the robot alive: its id is never reused
-    return model
+# clik_model(solver, robot): the ClikModel of the robot, built once (CannotLoadError if not)
+clik_model = ModelCache(_load, lambda robot: (robot.urdf_text, robot.base_link, robot.tip_link))
 
 
 class PinocchioCLIK(RestartSolver):
@@ -153,8 +140,6 @@ class PinocchioCLIK(RestartSolver):
 
     def attempt(self, problem, hp):
         clik = clik_model(self.name, problem.robot)
-        if isinstance(clik, CannotLoadError):
-            raise clik
         pin, model, data, joint = clik.pin, clik.model, clik.data, clik.joint
         desired = clik.joint_target(np.asarray(problem.target.matrix, dtype=np.float64))
         dt, tolerance, steps = float(hp["dt"]), float(hp["tolerance"]), int(hp["max_iterations"])

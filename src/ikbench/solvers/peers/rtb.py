@@ -48,6 +48,7 @@ import numpy as np
 from ikbench.solvers.peers import _restarts
 from ikbench.solvers.peers._loading import (
     CannotLoadError,
+    ModelCache,
     check_model_fk,
     optional_module,
     short_reason,
@@ -60,8 +61,6 @@ PACKAGE = "roboticstoolbox-python"
 INSTALL_HINT = "pip install 'ikbench[peers]' (or: pip install roboticstoolbox-python)"
 LM_METHODS = {"chan": 1.0, "wampler": 1e-4, "sugihara": 1e-4}  # method -> its default k
 _PACKAGE_NAMES = re.compile(r"package://([^/\"'\s]+)/|\$\(find ([^)\s]+)\)")
-_CHAINS: dict[tuple, object] = {}
-_BY_ROBOT: dict[int, tuple[object, object]] = {}
 
 
 def _toolbox(solver: str):
@@ -139,21 +138,13 @@ def _load_ets(solver: str, robot):
     return ets
 
 
-def toolbox_chain(solver: str, robot):
-    """The cached ETS of ``robot`` (by the robot object, then by its file, URDF and links)."""
-    entry = _BY_ROBOT.get(id(robot))
-    if entry is not None and entry[0] is robot:
-        return entry[1]
-    key = (getattr(robot, "source", None), robot.urdf_text, robot.base_link, robot.tip_link,
-           robot.lower.tobytes(), robot.upper.tobytes())  # fmt: skip
-    if key not in _CHAINS:
-        try:
-            _CHAINS[key] = _load_ets(solver, robot)
-        except CannotLoadError as exc:
-            _CHAINS[key] = exc
-    chain = _CHAINS[key]
-    _BY_ROBOT[id(robot)] = (robot, chain)  # keeps the robot alive: its id is never reused
-    return chain
+def _chain_key(robot) -> tuple:
+    return (getattr(robot, "source", None), robot.urdf_text, robot.base_link, robot.tip_link,
+            robot.lower.tobytes(), robot.upper.tobytes())  # fmt: skip
+
+
+# toolbox_chain(solver, robot): the ETS of the robot, built once (CannotLoadError if it cannot)
+toolbox_chain = ModelCache(_load_ets, _chain_key)
 
 
 class _ToolboxPeer(RestartSolver):
@@ -173,10 +164,7 @@ class _ToolboxPeer(RestartSolver):
         return {"ilimit": int(hp["ilimit"]), "slimit": 1, "tol": tol, "joint_limits": True}
 
     def attempt(self, problem, hp):
-        chain = toolbox_chain(self.name, problem.robot)
-        if isinstance(chain, CannotLoadError):
-            raise chain
-        call = getattr(chain, self.method_name)
+        call = getattr(toolbox_chain(self.name, problem.robot), self.method_name)
         target = np.array(problem.target.matrix, dtype=np.float64)
         settings = self.settings(hp)
 
