@@ -28,6 +28,7 @@ from ikbench.analysis.league import summary
 from ikbench.analysis.league.fastest import GOAL_MEDIAN_RATIO, fastest_table
 from ikbench.analysis.league.unloaded import mark_unloaded, split_unloaded
 from ikbench.runs.atomic import atomic_output, write_csv, write_text_atomic
+from ikbench.runs.league_shard import CANNOT_LOAD
 from ikbench.runs.league_throughput import BATCH
 
 # The template this module renders (its includes follow; ikbench.setup.code_inputs).
@@ -167,7 +168,10 @@ def _html_table(frame: pd.DataFrame, caption: str, labels: Mapping[str, str], na
     for row in frame.itertuples(index=False):
         cells = [format_value(v, values if values and c != "robot" else _format(c, v), "html")
                  for c, v in zip(frame.columns, row, strict=True)]  # fmt: skip
-        body.append("<tr>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
+        kinds = [' class="cannot-load"' if isinstance(v, str) and v.startswith(CANNOT_LOAD)
+                 else "" for v in row]  # fmt: skip
+        body.append("<tr>" + "".join(f"<td{k}>{c}</td>" for k, c in zip(kinds, cells, strict=True))
+                    + "</tr>")  # fmt: skip
     return (f'<table class="report-table" id="table-league-{name}"><caption>{caption}</caption>'
             f"<thead><tr>{head}</tr>"
             f"</thead><tbody>{''.join(body)}</tbody></table>")  # fmt: skip

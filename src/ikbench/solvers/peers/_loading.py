@@ -18,6 +18,7 @@
 from __future__ import annotations
 
 import importlib
+import re
 from collections.abc import Callable, Hashable
 from pathlib import Path
 
@@ -52,10 +53,12 @@ def optional_module(module: str, solver: str, package: str, hint: str):
 
 
 def short_reason(exc: BaseException, path: str | None = None) -> str:
-    """``exc`` as one line of at most 160 characters, the folder of ``path`` left out."""
+    """``exc``'s first sentence as one line of at most 160 characters, the folder of ``path``
+    left out."""
     text = " ".join(str(exc).split()) or type(exc).__name__
     if path:
         text = text.replace(str(Path(path).parent) + "/", "")
+    text = re.split(r"(?<=\.) (?=[A-Z])", text, maxsplit=1)[0]
     text = f"{type(exc).__name__}: {text}"
     return text if len(text) <= _REASON_CHARS else text[: _REASON_CHARS - 3] + "..."
 
