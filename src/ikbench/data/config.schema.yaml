@@ -38,7 +38,7 @@ $defs:
           alpha: {type: array, items: {type: number}, minItems: 1, description: "Link twists alpha_i, rad."}
           d: {type: array, items: {type: number}, minItems: 1, description: "Link offsets d_i, m."}
       urdf:
-        description: "A URDF or .xacro file: a path, or MODULE:relative/path inside an installed module (rtbdata:... needs the robots extra)."
+        description: "A URDF or .xacro file: a path, MODULE:relative/path inside an installed module (rtbdata:... needs the robots extra) or DISTRIBUTION:relative/path where an installed distribution put it (example-robot-data:cmeel.prefix/share/..., the robots extra)."
         type: string
         minLength: 1
       base_link: {type: string, minLength: 1, description: "The URDF link the chain starts at (the base frame)."}
@@ -633,7 +633,7 @@ properties:
           workers: {type: integer, minimum: 1, default: 2, description: "Processes (TRAC-IK) and numba threads (solve_batch) of the parallel rows: one per core."}
           max_attempts: {type: integer, minimum: 1, default: 100, description: "solve_batch's attempts per query (its restarts; it has no time limit)."}
       solvers:
-        description: "Solver name (any registered solver, a hybrid X+LM or a peer: TRAC-IK, LSQ-LM, LSQ-LM-jit, LM-restarts, Analytic) -> its league settings."
+        description: "Solver name (any registered solver, a hybrid X+LM or a peer: TRAC-IK, LSQ-LM, LSQ-LM-jit, LM-restarts, Analytic, ikpy, RTB-LM, RTB-GN, RTB-NR, Pinocchio-CLIK) -> its league settings. A solver whose optional package is not installed is left out of the league (the workflow prints the install command; docs/league.md)."
         type: object
         default: {}
         propertyNames: {type: string, pattern: "^[A-Za-z][A-Za-z0-9_-]*(\\+LM)?$"}
