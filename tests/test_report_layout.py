@@ -240,16 +240,7 @@ def test_league_tables_fit_at_1280px(league_html):
     measured = table_widths(league_html, WINDOW_PX)
     assert measured["page"] <= WINDOW_PX
     tables = {t["id"]: t for t in measured["tables"]}
-    names = (
-        "fastest",
-        "goal",
-        "success",
-        "median",
-        "p99",
-        "published",
-        "table",
-        "friedman",
-        "wilcoxon",
-    )
+    names = ("fastest", "goal", "success", "median", "p99", "published", "table", "friedman",
+             "wilcoxon")  # fmt: skip
     assert set(tables) == {f"table-league-{name}" for name in names}
     assert all(t["scroll"] <= t["container"] for t in tables.values()), tables
