@@ -75,6 +75,28 @@ robots:
     urdf: rtbdata:xacro/unimation_puma560_description/urdf/puma560_robot.urdf
     base_link: link1
     tip_link: link7
+  # Arms the league was not developed on, from a second collection (example-robot-data, the
+  # robots extra; its files lie under the distribution's cmeel.prefix/share folder).
+  kinova:  # Kinova Jaco2 j2s6s200, 6 joints: joints 1, 4 and 6 continuous
+    urdf: example-robot-data:cmeel.prefix/share/example-robot-data/robots/kinova_description/robots/kinova.urdf
+    base_link: j2s6s200_link_base
+    tip_link: j2s6s200_end_effector
+  tiago:  # PAL TIAGo, a mobile manipulator: the prismatic torso lift, then its 7-joint arm
+    urdf: example-robot-data:cmeel.prefix/share/example-robot-data/robots/tiago_description/robots/tiago.urdf
+    base_link: base_footprint
+    tip_link: arm_tool_link
+  so100:  # SO-ARM100, 5 joints (the gripper joint left out)
+    urdf: example-robot-data:cmeel.prefix/share/example-robot-data/robots/so_arm_description/urdf/so100.urdf
+    base_link: base
+    tip_link: gripper
+  baxter_left:  # Rethink Baxter, a dual-arm tree: its left arm, 7 joints
+    urdf: example-robot-data:cmeel.prefix/share/example-robot-data/robots/baxter_description/urdf/baxter.urdf
+    base_link: torso
+    tip_link: left_gripper
+  z1:  # Unitree Z1, 6 joints, no spherical wrist (offsets between joints 4, 5 and 6)
+    urdf: example-robot-data:cmeel.prefix/share/example-robot-data/robots/z1_description/urdf/z1.urdf
+    base_link: link00
+    tip_link: link06
 
 # Table 4: the three test poses (position in m, rotation matrix row by row).
 poses:
@@ -282,6 +304,9 @@ league:
   # One job per robot and solver: the largest list (the UR3's 10,000 random queries + its 206
   # paper and workspace queries) fits in one shard, so no job pays the ~5 s start-up twice.
   queries_per_shard: 10500
+  # Timed with the machine to themselves: TRAC-IK (two threads per query), LSQ-LM-jit and the
+  # toolbox's LM (the goal's solver and, on most arms, the fastest peer).
+  exclusive_solvers: [TRAC-IK, LSQ-LM-jit, RTB-LM]
   # Per solver: `queries` random queries (default random_queries) and hyperparameter overrides.
   # The 5 ms-bound metaheuristics and hybrids get 500 random queries (they are context, not the
   # goal's comparison) so that the ten robots' league stays within ~15 min on 2 cores; the
@@ -294,6 +319,12 @@ league:
     LM: {}
     Analytic: {}
     ikpy: {queries: 200}  # ~100 ms per query: a subset
+    # The Robotics Toolbox's compiled solvers and Pinocchio's documented CLIK (docs/league.md);
+    # GN, NR and the CLIK take ~1-3 ms per query, far from the fastest: a subset.
+    RTB-LM: {}
+    RTB-GN: {queries: 2000}
+    RTB-NR: {queries: 2000}
+    Pinocchio-CLIK: {queries: 2000}
     PSO: {queries: 500}
     GWO: {queries: 500}
     GA: {queries: 500}

@@ -15,13 +15,16 @@ PKG)`` confined to the robot's package folder (:mod:`ikbench.kinematics.xacro_ex
 
 ``source`` is a file path or a package resource ``MODULE:relative/path`` (e.g.
 ``rtbdata:xacro/kuka_description/kuka_lbr_iiwa/urdf/lbr_iiwa_14_r820.urdf``, the file inside
-the installed package's folder, which it may not leave). The chain is the path from
-``base_link`` down to ``tip_link``: fixed joints fold into the next transform; revolute,
-continuous (bounded by ``continuous_range``) and prismatic joints move; limits come from the
-file. Mimic joints, floating and planar joints, closed chains, a tip not below the base, a
-chain without a movable joint, a revolute or prismatic joint without lower/upper limits, a
-non-finite or out-of-range origin or limit (MAX_ORIGIN_M,
-:data:`~ikbench.kinematics.chain.MAX_JOINT_LIMIT`) raise
+the installed package's folder, which it may not leave) or ``DISTRIBUTION:relative/path``
+for a package that ships its files outside any importable module
+(``example-robot-data:cmeel.prefix/share/...``: the file where that installed distribution put
+it, ``importlib.metadata``'s ``locate_file``; a name that is not a Python identifier, such as
+one with a hyphen, is read as a distribution). The chain is the path from ``base_link`` down to
+``tip_link``: fixed joints fold into the next transform; revolute, continuous (bounded by
+``continuous_range``) and prismatic joints move; limits come from the file. Mimic joints,
+floating and planar joints, closed chains, a tip not below the base, a chain without a movable
+joint, a revolute or prismatic joint without lower/upper limits, a non-finite or out-of-range
+origin or limit (MAX_ORIGIN_M, :data:`~ikbench.kinematics.chain.MAX_JOINT_LIMIT`) raise
 :class:`~ikbench.kinematics.chain.ChainError` in one line naming the file, the element and the
 problem.
 """
@@ -29,10 +32,12 @@ problem.
 from __future__ import annotations
 
 import functools
+import importlib.metadata
 import importlib.util
 import io
 import math
 import os
+import re
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -55,37 +60,86 @@ from ikbench.kinematics.urdf_xml import (
 )
 from ikbench.untrusted import file_kind, is_within, read_bounded, shown
 
-__all__ = ["INSTALL_HINTS", "load_urdf_chain", "read_urdf_text", "resolve_source", "source_files"]
+__all__ = [
+    "INSTALL_HINTS", "load_urdf_chain", "read_urdf_text", "resolve_source", "source_files",
+    "source_installed",
+]  # fmt: skip
 
-# Modules that ship robot descriptions, and the extra that installs them.
-INSTALL_HINTS = {"rtbdata": "pip install 'ikbench[robots]' (the rtb-data package)"}
+# Modules and distributions that ship robot descriptions, and the extra that installs them.
+INSTALL_HINTS = {
+    "rtbdata": "pip install 'ikbench[robots]' (the rtb-data package)",
+    "example-robot-data": "pip install 'ikbench[robots]' (the example-robot-data package)",
+}
 MOVABLE = ("revolute", "continuous", "prismatic")
 # A joint origin farther than this from its parent frame is no arm's (m).
 MAX_ORIGIN_M = 1e4
+_DISTRIBUTION = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]*\Z")  # a distribution's name
+
+
+def _resource(source: str) -> tuple[str, str, str] | None:
+    """(kind "module" or "distribution", name, relative path) of a package resource, None for
+    a plain path (module docstring)."""
+    name, sep, relative = source.partition(":")
+    if not sep or Path(source).exists():
+        return None
+    if name.isidentifier():
+        return "module", name, relative
+    if _DISTRIBUTION.match(name) and relative:
+        return "distribution", name, relative
+    return None
+
+
+def _distribution(name: str):
+    try:
+        return importlib.metadata.distribution(name)
+    except importlib.metadata.PackageNotFoundError:
+        return None
+
+
+def source_installed(source: str) -> bool:
+    """Whether the module or distribution a package resource names is installed (always True
+    for a plain path: whether that file exists is left to :func:`resolve_source`)."""
+    resource = _resource(source)
+    if resource is None:
+        return True
+    kind, name, _ = resource
+    if kind == "module":
+        return importlib.util.find_spec(name) is not None
+    return _distribution(name) is not None
 
 
 def _module_folder(source: str) -> Path | None:
-    """The folder of the installed package a ``MODULE:path`` source names (None for a path);
-    ChainError with the install hint when it is not installed or is not a package."""
-    module, sep, _ = source.partition(":")
-    if not (sep and module.isidentifier() and not Path(source).exists()):
+    """The folder a package resource lives in and may not leave: the installed package's folder
+    for ``MODULE:path``, the distribution's install root for ``DISTRIBUTION:path`` (None for a
+    plain path); ChainError with the install hint when it is not installed, or when MODULE is a
+    module and not a package folder."""
+    resource = _resource(source)
+    if resource is None:
         return None
-    spec = importlib.util.find_spec(module)
+    kind, name, _ = resource
+    if kind == "distribution":
+        distribution = _distribution(name)
+        if distribution is None:
+            hint = INSTALL_HINTS.get(name, f"pip install {name}")
+            raise ChainError(f"{source}: distribution {name!r} is not installed; {hint}")
+        return Path(distribution.locate_file(""))
+    spec = importlib.util.find_spec(name)
     if spec is None:
-        hint = INSTALL_HINTS.get(module, f"install the package that provides {module!r}")
-        raise ChainError(f"{source}: module {module!r} is not installed; {hint}")
+        hint = INSTALL_HINTS.get(name, f"install the package that provides {name!r}")
+        raise ChainError(f"{source}: module {name!r} is not installed; {hint}")
     if not spec.submodule_search_locations:
         raise ChainError(
-            f"{source}: {module!r} is a module, not a package folder; MODULE:path names a "
+            f"{source}: {name!r} is a module, not a package folder; MODULE:path names a "
             "file inside an installed package's folder (e.g. rtbdata:xacro/...)"
         )
     return Path(next(iter(spec.submodule_search_locations)))
 
 
 def resolve_source(source: str) -> Path:
-    """The file a ``source`` names: a path, or ``MODULE:relative/path`` inside an installed
-    package's folder (which it may not leave). ChainError (with the install hint) when the
-    module or the file is missing or the file is not a regular file."""
+    """The file a ``source`` names: a path, ``MODULE:relative/path`` inside an installed
+    package's folder or ``DISTRIBUTION:relative/path`` where an installed distribution put it
+    (neither may leave its folder). ChainError (with the install hint) when the module, the
+    distribution or the file is missing or the file is not a regular file."""
     folder = _module_folder(source)
     if folder is None:
         path = Path(source)

@@ -209,14 +209,13 @@ def check_robot(robot: Mapping, where: str = "robot"):
 
 
 def check_robots(cfg: Mapping) -> None:
-    """Every entry of the ``robots`` registry loads (a URDF inside a module that is not
-    installed, e.g. rtbdata without the robots extra, is left to the job that uses it, which
-    names the extra to install)."""
-    import importlib.util
+    """Every entry of the ``robots`` registry loads (a URDF inside a module or distribution
+    that is not installed, e.g. rtbdata without the robots extra, is left to the job that uses
+    it, which names the extra to install)."""
+    from ikbench.kinematics.urdf_load import source_installed
 
     for name, entry in (cfg.get("robots") or {}).items():
-        module, sep, _ = str(entry.get("urdf", "")).partition(":")
-        if sep and module.isidentifier() and importlib.util.find_spec(module) is None:
+        if "urdf" in entry and not source_installed(str(entry["urdf"])):
             continue
         check_robot({**entry, "name": name}, f"robots.{name}")
 
@@ -430,7 +429,7 @@ def check_league(cfg: Mapping) -> None:
         raise ConfigError(
             f"config key league.workspace_study: study {workspace!r} has no generated pose set"
         )
-    for solver in league_solvers(cfg):
+    for solver in section["solvers"]:  # those left out for a missing package too
         try:
             get_solver(solver).resolve(league_hyperparameters(cfg, solver))
         except ValueError as exc:

@@ -37,6 +37,14 @@ from ikbench.kinematics.analytic_kernels import (
     ur_solutions,
 )
 from ikbench.solvers._clock import monotonic_ns
+from ikbench.solvers.batch_targets import (
+    BatchResult,
+    as_transforms,
+    check_targets,
+    packaged_robot,
+    positive_int,
+    start_configuration,
+)
 from ikbench.solvers.peers._restarts import _axis_errors
 
 __all__ = ["AllSolutions", "all_solutions", "solve_analytic", "warm_up"]
@@ -91,7 +99,6 @@ def _solve_all(
 def _run(T: np.ndarray, robot, q_start: np.ndarray, workers: int, labels: bool) -> dict:
     """The kernel's outputs on the checked targets T (M, 4, 4) (kernel arrays) of ``robot``
     (the branch codes only with ``labels``)."""
-    from ikbench.solvers.batch import check_targets
 
     geometry, lower, upper = ur_arrays(robot)
     messages = check_targets(T)
@@ -119,17 +126,15 @@ def _run(T: np.ndarray, robot, q_start: np.ndarray, workers: int, labels: bool) 
 
 
 def _workers(workers) -> int:
-    from ikbench.solvers.batch import _positive_int
 
     workers = numba.config.NUMBA_NUM_THREADS if workers is None else workers
-    return min(_positive_int("workers", workers), numba.config.NUMBA_NUM_THREADS)
+    return min(positive_int("workers", workers), numba.config.NUMBA_NUM_THREADS)
 
 
 def all_solutions(targets, robot=None, *, workers: int | None = None) -> AllSolutions:
     """Every exact solution (module docstring) of each target: (M, 4, 4) transforms or (M, 6)
     [x, y, z, rx, ry, rz] rows (m, rad); ``robot`` a UR-type arm (default the packaged UR3;
     NotAnalyticError, a ValueError, for any other arm); ``workers`` cores (default all)."""
-    from ikbench.solvers.batch import as_transforms, packaged_robot
 
     robot = packaged_robot() if robot is None else robot
     ur_arrays(robot)  # NotAnalyticError before any work
@@ -145,7 +150,6 @@ def solve_analytic(
 ):  # fmt: skip
     """``solve_batch(..., method="analytic")`` (module docstring): arguments as there (``start``
     "nominal" (default), "home" or 6 joint values, rad); a UR-type ``robot`` only."""
-    from ikbench.solvers.batch import BatchResult, _start, as_transforms, packaged_robot
 
     called = time.perf_counter()
     robot = packaged_robot() if robot is None else robot
@@ -155,7 +159,7 @@ def solve_analytic(
     if int(first_index) != first_index or not 0 <= first_index < 2**63:
         raise ValueError(f"first_index must be an integer >= 0, got {first_index!r}")
     workers = _workers(workers)
-    out = _run(as_transforms(targets), robot, _start(robot, start), workers, False)
+    out = _run(as_transforms(targets), robot, start_configuration(robot, start), workers, False)
     valid, errors = out["valid"], out["errors"]
     reached = valid & (out["count"] > 0)
     success = reached & (errors[:, 0] <= epsilon) & (errors[:, 1] <= epsilon)
@@ -174,6 +178,5 @@ def solve_analytic(
 
 def warm_up() -> None:
     """Compile (or load from numba's cache) the batch closed form outside any timing."""
-    from ikbench.solvers.batch import packaged_robot
 
     solve_analytic(np.eye(4)[None], packaged_robot(), workers=1)

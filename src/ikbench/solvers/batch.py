@@ -32,19 +32,24 @@ from __future__ import annotations
 import math
 import os
 import time
-from dataclasses import dataclass
-from functools import lru_cache
 
 import numba
 import numpy as np
-import pandas as pd
 from numba import njit, prange
 
 from ikbench.kinematics import chain_kernels, kernels
-from ikbench.kinematics.pose import ROTATION_TOLERANCE
 from ikbench.kinematics.robot import DHRobot
 from ikbench.solvers import _random
 from ikbench.solvers._clock import monotonic_ns
+from ikbench.solvers.batch_targets import (
+    STATUS,
+    BatchResult,
+    as_transforms,
+    check_targets,
+    packaged_robot,
+    positive_int,
+    start_configuration,
+)
 from ikbench.solvers.peers import _restarts
 from ikbench.solvers.peers.least_squares import (
     LIMIT_WEIGHT,
@@ -53,136 +58,13 @@ from ikbench.solvers.peers.least_squares import (
     into_limits_inplace,
 )
 
-__all__ = ["BatchResult", "solve_batch", "as_transforms", "target_problems", "warm_up", "STATUS"]
+__all__ = ["BatchResult", "solve_batch", "as_transforms", "warm_up", "STATUS"]
 
-STATUS = ("solved", "unsolved", "invalid")
 CHUNK = 16  # queries handed to a worker at a time
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 
 
-@dataclass(frozen=True)
-class BatchResult:
-    """Per query (M of them, in the order given): ``q`` (M, n) rad (NaN for an invalid target),
-    ``success`` (M,) bool, ``status`` (M,) str (:data:`STATUS`), ``position_error_m`` and
-    ``orientation_error_rad`` (M,) (largest per-axis errors; NaN when invalid), ``attempts`` and
-    ``evaluations`` (M,) int (FK + Jacobian calls), ``time_s`` (M,) (the query's own solve,
-    on its worker), ``message`` (M,) str ("" unless invalid); ``index`` (M,) int, the queries'
-    seed indices; ``wall_s`` the whole call and ``workers`` the cores used."""
-
-    q: np.ndarray
-    success: np.ndarray
-    status: np.ndarray
-    position_error_m: np.ndarray
-    orientation_error_rad: np.ndarray
-    attempts: np.ndarray
-    evaluations: np.ndarray
-    time_s: np.ndarray
-    message: np.ndarray
-    index: np.ndarray
-    wall_s: float
-    workers: int
-
-    def __len__(self) -> int:
-        return int(self.success.shape[0])
-
-    @property
-    def throughput(self) -> float:
-        """Queries per second of the whole call."""
-        return len(self) / self.wall_s if self.wall_s > 0 else math.inf
-
-    def to_frame(self) -> pd.DataFrame:
-        """One row per query (columns of :data:`ikbench.storage.records.BATCH_SCHEMA`)."""
-        return pd.DataFrame({
-            "query": self.index.astype(np.int64), "status": self.status,
-            "success": self.success, "q": list(self.q),
-            "position_error_m": self.position_error_m,
-            "orientation_error_rad": self.orientation_error_rad,
-            "attempts": self.attempts, "evaluations": self.evaluations,
-            "time_s": self.time_s, "message": self.message,
-        })  # fmt: skip
-
-
 # ---------------------------------------------------------------------------- targets
-def as_transforms(targets) -> np.ndarray:
-    """Targets as (M, 4, 4) float64: (M, 4, 4) transforms, or (M, 6) rows [x, y, z, rx, ry, rz]
-    (m, and a rotation vector in rad, UR's p[...]); ValueError naming the shape otherwise."""
-    from scipy.spatial.transform import Rotation
-
-    array = np.asarray(targets, dtype=np.float64)
-    if array.ndim == 3 and array.shape[1:] == (4, 4):
-        return np.array(array, order="C")  # a private, writable copy (one kernel signature)
-    if array.ndim == 2 and array.shape[1] == 6:
-        T = np.zeros((array.shape[0], 4, 4))
-        T[:, 3, 3] = 1.0
-        T[:, :3, 3] = array[:, :3]
-        finite = np.all(np.isfinite(array[:, 3:]), axis=1)
-        T[:, :3, :3] = np.nan
-        if finite.any():
-            T[finite, :3, :3] = Rotation.from_rotvec(array[finite, 3:]).as_matrix()
-        return T
-    raise ValueError(
-        f"targets must have shape (M, 4, 4) (transforms) or (M, 6) (x, y, z, rx, ry, rz), "
-        f"got {array.shape}"
-    )
-
-
-@njit(cache=True)
-def _target_codes(T, tolerance, codes, orthonormality):
-    """Per target of T (M, 4, 4): codes (M,) 0 = valid, 1 = NaN or inf, 2 = bottom row not
-    [0, 0, 0, 1], 3 = det R < 0, 4 = not orthonormal; orthonormality (M,) = max |R^T R - I|."""
-    for m in range(T.shape[0]):
-        finite = True
-        for i in range(4):
-            for j in range(4):
-                finite = finite and math.isfinite(T[m, i, j])
-        if not finite:
-            codes[m] = 1
-            continue
-        worst = 0.0
-        for i in range(3):
-            for j in range(3):
-                dot = T[m, 0, i] * T[m, 0, j] + T[m, 1, i] * T[m, 1, j] + T[m, 2, i] * T[m, 2, j]
-                worst = max(worst, abs(dot - (1.0 if i == j else 0.0)))
-        orthonormality[m] = worst
-        R = T[m]
-        det = (R[0, 0] * (R[1, 1] * R[2, 2] - R[1, 2] * R[2, 1])
-               - R[0, 1] * (R[1, 0] * R[2, 2] - R[1, 2] * R[2, 0])
-               + R[0, 2] * (R[1, 0] * R[2, 1] - R[1, 1] * R[2, 0]))  # fmt: skip
-        if T[m, 3, 0] != 0.0 or T[m, 3, 1] != 0.0 or T[m, 3, 2] != 0.0 or T[m, 3, 3] != 1.0:
-            codes[m] = 2
-        elif worst > tolerance:
-            codes[m] = 4
-        elif det < 0.0:
-            codes[m] = 3
-        else:
-            codes[m] = 0
-
-
-def check_targets(T: np.ndarray) -> np.ndarray:
-    """Per target of T (M, 4, 4) (float64, C order) "" or what makes it invalid (module
-    docstring), an object array (M,)."""
-    codes, orthonormality = np.zeros(T.shape[0], dtype=np.int64), np.zeros(T.shape[0])
-    _target_codes(T, ROTATION_TOLERANCE, codes, orthonormality)
-    messages = np.full(T.shape[0], "", dtype=object)
-    for m in np.flatnonzero(codes):
-        messages[m] = {
-            1: "target contains NaN or inf",
-            2: "bottom row is not [0, 0, 0, 1]",
-            3: "rotation has det < 0 (a reflection)",
-            4: f"not a rotation: max |R^T R - I| = {orthonormality[m]:.3g} > "
-            f"{ROTATION_TOLERANCE:g}",
-        }[int(codes[m])]
-    return messages
-
-
-def target_problems(robot: DHRobot, T: np.ndarray) -> list:
-    """PoseProblems of valid targets (M, 4, 4) (the one-at-a-time path; None where invalid)."""
-    from ikbench.kinematics.objective import PoseProblem
-    from ikbench.kinematics.pose import Pose
-
-    messages = check_targets(T)
-    return [None if messages[k] else PoseProblem(robot, Pose.from_transform(f"t{k}", T[k]))
-            for k in range(T.shape[0])]  # fmt: skip
 
 
 # ---------------------------------------------------------------------------- kernels
@@ -278,34 +160,6 @@ def _solve_all(
 
 
 # ---------------------------------------------------------------------------- the call
-@lru_cache(maxsize=1)
-def packaged_robot() -> DHRobot:
-    """The robot of the packaged paper config (the UR3)."""
-    from importlib import resources
-
-    from ikbench.config import load_config
-
-    path = resources.files("ikbench").joinpath("data/config.yaml")
-    return DHRobot.from_config(load_config(str(path))["robot"])
-
-
-def _start(robot: DHRobot, start) -> np.ndarray:
-    lower, upper = np.asarray(robot.lower, float), np.asarray(robot.upper, float)
-    if start is None or (isinstance(start, str) and start == "nominal"):
-        return kernels.kernel_array(0.5 * (lower + upper))
-    if isinstance(start, str) and start == "home":
-        return kernels.kernel_array(robot.home)
-    q = kernels.kernel_array(start)
-    if q.shape != lower.shape or not np.all(np.isfinite(q)):
-        raise ValueError(f"start must be 'nominal', 'home' or {lower.shape[0]} finite joint "
-                         f"values (rad), got {start!r}")  # fmt: skip
-    return np.clip(q, lower, upper)
-
-
-def _positive_int(name: str, value) -> int:
-    if isinstance(value, bool) or int(value) != value or value < 1:
-        raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
-    return int(value)
 
 
 def solve_batch(
@@ -355,14 +209,14 @@ def solve_batch(
         raise ValueError(f"epsilon must be a finite number > 0, got {epsilon!r}")
     if not (isinstance(solver_tolerance, int | float) and 0 < solver_tolerance < math.inf):
         raise ValueError(f"solver_tolerance must be a finite number > 0, got {solver_tolerance!r}")
-    max_attempts = _positive_int("max_attempts", max_attempts)
-    max_iterations = _positive_int("max_iterations", max_iterations)
+    max_attempts = positive_int("max_attempts", max_attempts)
+    max_iterations = positive_int("max_iterations", max_iterations)
     if not (isinstance(limit_weight, int | float) and 0 <= limit_weight < math.inf):
         raise ValueError(f"limit_weight must be a finite number >= 0, got {limit_weight!r}")
     if isinstance(stall_steps, bool) or int(stall_steps) != stall_steps or stall_steps < 0:
         raise ValueError(f"stall_steps must be an integer >= 0, got {stall_steps!r}")
     workers = numba.config.NUMBA_NUM_THREADS if workers is None else workers
-    workers = min(_positive_int("workers", workers), numba.config.NUMBA_NUM_THREADS)
+    workers = min(positive_int("workers", workers), numba.config.NUMBA_NUM_THREADS)
     if (
         int(seed) != seed
         or not 0 <= seed < 2**64
@@ -383,7 +237,7 @@ def solve_batch(
     numba.set_num_threads(workers)
     try:
         with numba.parallel_chunksize(CHUNK):
-            _solve_all(T, valid, _start(robot, start), lower, upper,
+            _solve_all(T, valid, start_configuration(robot, start), lower, upper,
                        *chain_kernels.chain_arrays(robot), float(solver_tolerance), max_iterations,
                        float(limit_weight), int(stall_steps), float(epsilon), max_attempts,
                        np.uint64(seed), np.uint64(first_index),
