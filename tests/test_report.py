@@ -154,18 +154,57 @@ def test_methods_come_from_the_config(html, config):
 
 
 @pytest.mark.parametrize("name", ["PSO", "GWO", "GA", "JADE", "ALO"])
-def test_solver_choices_are_declared_with_their_defaults(name):
-    """Each paper solver declares (choice, value, why) strings; a choice naming one
-    hyperparameter declares that hyperparameter's default."""
-    from ikbench.analysis.report.methods import solver_documentation
+def test_solver_choices_write_no_hyperparameter_value(name):
+    """Each paper solver declares its choices: (choice, why) for a choice naming declared
+    hyperparameters (their values are read from the study, written nowhere else), (choice,
+    value, why) for a convention that is no hyperparameter; every declared hyperparameter is
+    named by a choice, so the methods table shows each with its reason."""
+    from ikbench.analysis.report.methods import choice_rows, solver_documentation
 
     doc = solver_documentation(name)
-    assert doc["summary"] and len(doc["choices"]) >= 3
+    assert doc["summary"] and len(doc["choices"]) >= 3 and doc["origin"] == ""
+    named = set()
     for entry in doc["choices"]:
-        assert len(entry) == 3 and all(isinstance(x, str) and x.strip() for x in entry), entry
-        names = [n.strip() for n in entry[0].split(",")]
-        if all(n in doc["defaults"] for n in names):
-            assert entry[1] == ", ".join(str(doc["defaults"][n]) for n in names), (name, entry)
+        assert all(isinstance(x, str) and x.strip() for x in entry), entry
+        names = {n.strip() for n in entry[0].split(",")}
+        if len(entry) == 2:
+            assert names <= set(doc["defaults"]), (name, entry)
+            named |= names
+        else:
+            assert len(entry) == 3 and not names & set(doc["defaults"]), (name, entry)
+    assert named == set(doc["defaults"]), name
+    rows = choice_rows(doc["choices"], doc["defaults"], doc["declarations"])
+    assert len(rows) == len(doc["choices"])  # no hyperparameter left without its reason
+
+
+def test_a_choice_writing_a_hyperparameters_value_is_refused():
+    """A (choice, value, why) entry naming a declared hyperparameter would repeat its value:
+    the class is refused when it is created."""
+    from ikbench.solvers import Metaheuristic
+    from ikbench.solvers.hyperparameters import DeclarationError, Hyperparameter
+
+    with pytest.raises(DeclarationError, match="writes the value of a declared hyperparameter"):
+        type("Twice", (Metaheuristic,), {
+            "HYPERPARAMETERS": (Hyperparameter("F", 0.5, "Weight."),),
+            "DESIGN_CHOICES": (("F", "0.5", "Storn and Price."),),
+        })  # fmt: skip
+    with pytest.raises(DeclarationError, match=r"names no declared hyperparameter\(s\) \['G'\]"):
+        type("Unnamed", (Metaheuristic,), {
+            "HYPERPARAMETERS": (Hyperparameter("F", 0.5, "Weight."),),
+            "DESIGN_CHOICES": (("G", "Storn and Price."),),
+        })  # fmt: skip
+
+
+def test_a_declared_hyperparameter_without_a_choice_gets_its_meaning():
+    from ikbench.analysis.report.methods import choice_rows
+    from ikbench.solvers.hyperparameters import Hyperparameter
+
+    declarations = (Hyperparameter("F", 0.5, "Differential weight."),
+                    Hyperparameter("CR", 0.9, "Crossover rate."))  # fmt: skip
+    rows = choice_rows((("F", "Storn and Price."), ("init", "uniform", "Common draws.")),
+                       {"F": 0.7, "CR": 0.9}, declarations)  # fmt: skip
+    assert rows == [("F", "0.7", "Storn and Price."), ("init", "uniform", "Common draws."),
+                    ("CR", "0.9", "Crossover rate.")]  # fmt: skip
 
 
 def test_methods_choices_are_a_table_of_the_studys_values(config, monkeypatch):

@@ -35,7 +35,7 @@ def test_config_texts_use_the_report_symbols(config):
 def test_gwo_design_choice_prints_gwo_m_update_of_a():
     """The '*' of GWO.m's a = 2 - l*(2/Max_iter) had been lost from the text (not by the
     markup nor by latex_escape, which keep '*': it was missing from the string)."""
-    why = dict((c, w) for c, _, w in GWO.DESIGN_CHOICES)["a_initial, a_final"]
+    why = {entry[0]: entry[-1] for entry in GWO.DESIGN_CHOICES}["a_initial, a_final"]
     assert "(GWO.m: a = 2 − l × 2 / Max_iter)" in why
     assert "“linear 2 → 0”" in why
 

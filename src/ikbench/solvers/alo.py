@@ -51,6 +51,7 @@ from ikbench.solvers._order import before, smallest_stable
 from ikbench.solvers._random import below, uniform
 from ikbench.solvers._walks import WALK_TABLES, walk_summaries
 from ikbench.solvers.base import Metaheuristic
+from ikbench.solvers.hyperparameters import Hyperparameter
 
 __all__ = ["ALO", "shrink_ratio", "elite_pool_size"]
 
@@ -191,25 +192,28 @@ class _State:
 
 class ALO(Metaheuristic):
     name = "ALO"
-    defaults = {"elite_ratio": 0.1, "fix_sign_quirk": False, "roulette_eps": 1e-12}
+    HYPERPARAMETERS = (
+        Hyperparameter("elite_ratio", 0.1, "Size of the elite pool RE walks around, as a share of "
+                       "N (round(0.1 N) = 3).", minimum=0.0, maximum=1.0),
+        Hyperparameter("fix_sign_quirk", False, "Use one coin for both trap ends (false keeps "
+                       "ALO.m's collapsing traps)."),
+        Hyperparameter("roulette_eps", 1e-12, "eps of the roulette weights 1 / (f - min(f_min, "
+                       "0) + eps).", exclusive_minimum=0.0),
+    )  # fmt: skip
     SUMMARY = "Ant lion optimiser (Mirjalili 2015), following the author's ALO.m."
     DESIGN_CHOICES = (
-        ("elite_ratio", "0.1", "Table 3's “elite_ratio 0.1”, read as the size of the elite "
+        ("elite_ratio", "Table 3's “elite_ratio 0.1”, read as the size of the elite "
          "pool RE walks around: round(0.1 N) = 3 best antlions for N = 30 (ALO.m has a single "
          "elite and its merge already keeps the best N, so protected elites would change "
          "nothing)."),
-        ("fix_sign_quirk", "False", "ALO.m's two independent coins make c = d in half the walks "
+        ("fix_sign_quirk", "ALO.m's two independent coins make c = d in half the walks "
          "with symmetric bounds, collapsing the trap to a point; False keeps this original "
          "behaviour, True uses one coin for both ends."),
-        ("roulette_eps", "1e-12", "The wheel weights 1 / (f - min(f_min, 0) + eps): ALO.m's "
+        ("roulette_eps", "The wheel weights 1 / (f - min(f_min, 0) + eps): ALO.m's "
          "1 / f, finite at f = 0."),
         ("random walk length", "T_max", "The paper's “random walk length 500” is T_max: walks "
          "have T_max steps (ALO.m's Max_iter)."),
     )  # fmt: skip
-
-    def check(self, hp):
-        self.require(0.0 <= hp["elite_ratio"] <= 1.0, "elite_ratio", "must be in [0, 1]", hp)
-        self.require(hp["roulette_eps"] > 0.0, "roulette_eps", "must be > 0", hp)
 
     def start(self, hp, budget, lower, upper, population, fitness, f_pose, stream):
         order = np.argsort(fitness, kind="stable")

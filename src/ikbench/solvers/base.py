@@ -81,6 +81,12 @@ from numba import njit
 
 from ikbench.runs.seeding import initial_population
 from ikbench.solvers._random import new_stream
+from ikbench.solvers.hyperparameters import (
+    Hyperparameter,
+    declared,
+    design_choices,
+    from_defaults,
+)
 
 __all__ = [
     "Budget",
@@ -270,32 +276,6 @@ def as_generator(rng) -> np.random.Generator:
     return np.random.default_rng(rng)
 
 
-def _coerce(solver: str, key: str, value, default, choices):
-    """Check one hyperparameter value against the type of its default (and its choices)."""
-    where = f"{solver} hyperparameter {key!r}"
-    if choices is not None:
-        if value not in choices:
-            raise ValueError(f"{where} must be one of {list(choices)}, got {value!r}")
-        return value
-    if isinstance(default, bool):
-        if not isinstance(value, bool | np.bool_):
-            raise ValueError(f"{where} must be true or false, got {value!r}")
-        return bool(value)
-    if isinstance(default, int):
-        if isinstance(value, bool) or not isinstance(value, int | float | np.number):
-            raise ValueError(f"{where} must be an integer, got {value!r}")
-        if float(value) != int(value):
-            raise ValueError(f"{where} must be an integer, got {value!r}")
-        return int(value)
-    if isinstance(default, float):
-        if isinstance(value, bool) or not isinstance(value, int | float | np.number):
-            raise ValueError(f"{where} must be a number, got {value!r}")
-        if not math.isfinite(float(value)):
-            raise ValueError(f"{where} must be finite, got {value!r}")
-        return float(value)
-    return value
-
-
 def _timed_call(solve: Callable) -> Callable:
     """``solve`` with its result's ``time_s`` set to the wall time of the call (s).
 
@@ -314,15 +294,21 @@ def _timed_call(solve: Callable) -> Callable:
 
 
 class Solver:
-    """A named solver with paper-default hyperparameters.
+    """A named solver with declared hyperparameters (the protocol a plugin implements too).
 
-    Subclasses set ``name``, ``defaults`` (hyperparameter -> paper value) and, for string-valued
-    options, ``choices``; they override :meth:`check` for range checks and implement
-    :meth:`solve`. Every ``solve`` a subclass defines is timed as a whole (``time_s`` of its
-    result, the module docstring), so no solver can leave its own overhead out.
+    Subclasses set ``name`` and ``HYPERPARAMETERS``, a tuple of
+    :class:`~ikbench.solvers.hyperparameters.Hyperparameter` (name, default, one-line meaning,
+    bounds, choices); the class's ``defaults`` (name -> default) and ``choices`` (name ->
+    allowed strings) are derived from it when the class is created, and every value
+    :meth:`resolve` accepts passes its declaration's type and range check. (A class written
+    with a plain ``defaults`` dict, and ``choices``, gets undeclared entries from it.) They
+    override :meth:`check` for checks that involve several values and implement :meth:`solve`.
+    Every ``solve`` a subclass defines is timed as a whole (``time_s`` of its result, the module
+    docstring), so no solver can leave its own overhead out.
     """
 
     name: ClassVar[str] = ""
+    HYPERPARAMETERS: ClassVar[tuple[Hyperparameter, ...]] = ()
     defaults: ClassVar[Mapping[str, Any]] = {}
     choices: ClassVar[Mapping[str, tuple]] = {}
 
@@ -330,6 +316,16 @@ class Solver:
         super().__init_subclass__(**kwargs)
         if "solve" in cls.__dict__:
             cls.solve = _timed_call(cls.__dict__["solve"])
+        if "HYPERPARAMETERS" in cls.__dict__:
+            cls.HYPERPARAMETERS = declared(cls.__dict__["HYPERPARAMETERS"], cls.__qualname__)
+            cls.defaults = {h.name: h.default for h in cls.HYPERPARAMETERS}
+            cls.choices = {h.name: h.choices for h in cls.HYPERPARAMETERS if h.choices}
+        elif "defaults" in cls.__dict__ or "choices" in cls.__dict__:
+            cls.HYPERPARAMETERS = from_defaults(cls.defaults, cls.choices)
+        if "DESIGN_CHOICES" in cls.__dict__:
+            cls.DESIGN_CHOICES = design_choices(
+                cls.__dict__["DESIGN_CHOICES"], cls.HYPERPARAMETERS, cls.__qualname__
+            )
 
     def resolve(self, hyperparameters: Mapping | None = None) -> dict:
         """Defaults overridden by ``hyperparameters``; unknown keys or bad values -> ValueError.
@@ -358,15 +354,15 @@ class Solver:
 
     def _resolve(self, hyperparameters: Mapping | None) -> dict:
         given = dict(hyperparameters or {})
-        unknown = sorted(set(given) - set(self.defaults))
+        declarations = {h.name: h for h in self.HYPERPARAMETERS}
+        unknown = sorted(set(given) - set(declarations))
         if unknown:
             raise ValueError(
-                f"{self.name}: unknown hyperparameter(s) {unknown}; "
-                f"allowed: {sorted(self.defaults)}"
+                f"{self.name}: unknown hyperparameter(s) {unknown}; allowed: {sorted(declarations)}"
             )
-        hp = dict(self.defaults)
+        hp = {key: h.default for key, h in declarations.items()}
         for key, value in given.items():
-            hp[key] = _coerce(self.name, key, value, self.defaults[key], self.choices.get(key))
+            hp[key] = declarations[key].check(self.name, value)
         self.check(hp)
         return hp
 

@@ -38,6 +38,7 @@ from ikbench.solvers._ga_matlab import breed_matlab_adaptive, new_step
 from ikbench.solvers._order import smallest_stable
 from ikbench.solvers._random import below, normal, uniform
 from ikbench.solvers.base import Metaheuristic
+from ikbench.solvers.hyperparameters import Hyperparameter
 
 __all__ = ["GA", "SCHEMES"]
 
@@ -129,40 +130,35 @@ class _State:
 
 class GA(Metaheuristic):
     name = "GA"
-    defaults = {
-        "pc": 0.85,
-        "pm": 0.05,
-        "elites": 2,
-        "tournament_size": 2,
-        "blx_alpha": 0.5,
-        "mutation_scale": 0.1,
-        "boundary": "clip",
-        "scheme": "blx",
-    }
-    choices = {"boundary": BOUNDARY_MODES, "scheme": SCHEMES}
+    HYPERPARAMETERS = (
+        Hyperparameter("pc", 0.85, "Crossover probability per pair.", minimum=0.0, maximum=1.0),
+        Hyperparameter("pm", 0.05, "Mutation probability per gene.", minimum=0.0, maximum=1.0),
+        Hyperparameter("elites", 2, "Elites kept per generation (at most N - 2).", minimum=0),
+        Hyperparameter("tournament_size", 2, "Tournament size of parent selection.", minimum=1),
+        Hyperparameter("blx_alpha", 0.5, "BLX-alpha crossover extent.", minimum=0.0),
+        Hyperparameter("mutation_scale", 0.1, "Gaussian mutation sigma as a fraction of the "
+                       "joint range.", minimum=0.0),
+        Hyperparameter("boundary", "clip", "Boundary handling: clip (projection), wrap "
+                       "(periodic) or redraw (uniform in the box).", choices=BOUNDARY_MODES),
+        Hyperparameter("scheme", "blx", "blx: tournament, BLX-alpha, per-gene mutation; matlab: "
+                       "MATLAB ga's default operators with pc as the crossover fraction.",
+                       choices=SCHEMES),
+    )  # fmt: skip
     SUMMARY = ("Real-coded genetic algorithm: tournament selection, BLX-alpha crossover, "
                "Gaussian mutation, generational replacement with elitism.")  # fmt: skip
     DESIGN_CHOICES = (
-        ("pc, pm", "0.85, 0.05", "Table 3; pm per gene (the paper's “randomly selected subset "
+        ("pc, pm", "Table 3; pm per gene (the paper's “randomly selected subset "
          "of genes”)."),
-        ("elites", "2", "MATLAB ga's default ceil(0.05 N) for N = 30."),
-        ("tournament_size", "2", "Binary tournament, parents drawn with replacement."),
-        ("blx_alpha", "0.5", "BLX-alpha crossover (Eshelman and Schaffer 1993)."),
-        ("mutation_scale", "0.1", "Gaussian mutation, standard deviation 0.1 of the joint's "
+        ("elites", "MATLAB ga's default ceil(0.05 N) for N = 30."),
+        ("tournament_size", "Binary tournament, parents drawn with replacement."),
+        ("blx_alpha", "BLX-alpha crossover (Eshelman and Schaffer 1993)."),
+        ("mutation_scale", "Gaussian mutation, standard deviation 0.1 of the joint's "
          "range."),
-        ("boundary", "clip", "Children moved into the box by projection (“wrap” and "
+        ("boundary", "Children moved into the box by projection (“wrap” and "
          "“redraw” available)."),
-        ("scheme", "blx", "The operators above; “matlab” runs MATLAB ga's default operators "
+        ("scheme", "The operators above; “matlab” runs MATLAB ga's default operators "
          "instead (a discrepancy-stage hypothesis)."),
     )  # fmt: skip
-
-    def check(self, hp):
-        self.require(0.0 <= hp["pc"] <= 1.0, "pc", "must be in [0, 1]", hp)
-        self.require(0.0 <= hp["pm"] <= 1.0, "pm", "must be in [0, 1]", hp)
-        self.require(hp["elites"] >= 0, "elites", "must be >= 0", hp)
-        self.require(hp["tournament_size"] >= 1, "tournament_size", "must be >= 1", hp)
-        self.require(hp["blx_alpha"] >= 0.0, "blx_alpha", "must be >= 0", hp)
-        self.require(hp["mutation_scale"] >= 0.0, "mutation_scale", "must be >= 0", hp)
 
     def check_budget(self, hp, budget):
         if hp["elites"] > budget.population - 2:

@@ -33,6 +33,7 @@ from numba import njit
 
 from ikbench.solvers._random import uniform
 from ikbench.solvers.base import Metaheuristic
+from ikbench.solvers.hyperparameters import Hyperparameter
 
 __all__ = ["GWO"]
 
@@ -95,23 +96,25 @@ class _State:
 
 class GWO(Metaheuristic):
     name = "GWO"
-    defaults = {"a_initial": 2.0, "a_final": 0.0, "cascade": False}
+    HYPERPARAMETERS = (
+        Hyperparameter("a_initial", 2.0, "a at the first update (linear 2 -> 0 in the paper).",
+                       minimum=0.0),
+        Hyperparameter("a_final", 0.0, "a reached at T_max.", minimum=0.0),
+        Hyperparameter("cascade", False, "Demote alpha -> beta -> delta on a new leader "
+                       "(EvoloPy) instead of the original's no-cascade update."),
+    )  # fmt: skip
     SUMMARY = ("Grey wolf optimiser (Mirjalili, Mirjalili and Lewis 2014), following the "
                "authors' GWO.m.")  # fmt: skip
     DESIGN_CHOICES = (
-        ("a_initial, a_final", "2.0, 0.0", "The paper's “linear 2 → 0”, over T_max iterations "
+        ("a_initial, a_final", "The paper's “linear 2 → 0”, over T_max iterations "
          "whatever iteration a run stops at (GWO.m: a = 2 − l × 2 / Max_iter)."),
-        ("cascade", "False", "GWO.m's leader update: a new alpha does not push the old one down "
+        ("cascade", "GWO.m's leader update: a new alpha does not push the old one down "
          "to beta; True gives EvoloPy's alpha → beta → delta shift."),
         ("initial leaders", "box centre, score +inf", "GWO.m starts them at the zero vector, the "
          "centre of the paper's [-π, π] box."),
         ("boundary", "clip", "GWO.m's Flag4ub / Flag4lb; positions replace the old ones whatever "
          "their fitness (not greedy)."),
     )  # fmt: skip
-
-    def check(self, hp):
-        self.require(hp["a_initial"] >= 0.0, "a_initial", "must be >= 0", hp)
-        self.require(hp["a_final"] >= 0.0, "a_final", "must be >= 0", hp)
 
     def start(self, hp, budget, lower, upper, population, fitness, f_pose, stream):
         leaders = np.tile(0.5 * (lower + upper), (3, 1))

@@ -50,6 +50,7 @@ from ikbench.solvers.base import (
     SolverResult,
     as_generator,
 )
+from ikbench.solvers.hyperparameters import Hyperparameter, declared
 from ikbench.solvers.lm import (
     LM_DEFAULTS,
     evaluate_points,
@@ -101,19 +102,26 @@ def _joint_distance(points: np.ndarray, q: np.ndarray) -> np.ndarray:
 class Hybrid(Solver):
     """A metaheuristic followed by the LM polish; ``Hybrid(PSO())`` is registered as "PSO+LM"."""
 
-    polish_defaults = {
-        "polish_tolerance": 1e-12,
-        "polish_max_iterations": 100,
-        "polish_candidates": 3,
-        "polish_separation": 0.1,
-        "polish_restarts": 50,
-        "search_time_share": 0.5,
-    }
+    POLISH = declared((
+        Hyperparameter("polish_tolerance", 1e-12, "LM polish tolerance on ||e|| (tighter than "
+                       "the baseline's 1e-8).", exclusive_minimum=0.0),
+        Hyperparameter("polish_max_iterations", 100, "Cap on LM polish steps.", minimum=0),
+        Hyperparameter("polish_candidates", 3, "Distinct members of X's final population "
+                       "polished before any restart (the best first).", minimum=1),
+        Hyperparameter("polish_separation", 0.1, "Joint distance (rad) that makes two members "
+                       "distinct polish starts.", minimum=0.0),
+        Hyperparameter("polish_restarts", 50, "Fresh uniform starts from the run's generator "
+                       "tried if no member's polish converges.", minimum=0),
+        Hyperparameter("search_time_share", 0.5, "Share of a run's time limit given to X; the "
+                       "polishes get the rest (unused without a time limit).",
+                       exclusive_minimum=0.0, maximum=1.0),
+    ), "Hybrid")  # fmt: skip
 
     def __init__(self, base: Metaheuristic) -> None:
         self.base = base
         self.name = f"{base.name}+LM"
-        self.defaults = {**base.defaults, **self.polish_defaults}
+        self.HYPERPARAMETERS = (*base.HYPERPARAMETERS, *self.POLISH)
+        self.defaults = {h.name: h.default for h in self.HYPERPARAMETERS}
         self.choices = dict(base.choices)
 
     def warm_up(self) -> None:
@@ -125,11 +133,6 @@ class Hybrid(Solver):
         base_hp = {k: hp[k] for k in self.base.defaults}
         self.base.check(base_hp)
         self._polish_settings(hp)
-        self.require(hp["polish_candidates"] >= 1, "polish_candidates", "must be >= 1", hp)
-        self.require(hp["polish_separation"] >= 0.0, "polish_separation", "must be >= 0", hp)
-        self.require(hp["polish_restarts"] >= 0, "polish_restarts", "must be >= 0", hp)
-        share = hp["search_time_share"]
-        self.require(0 < share <= 1, "search_time_share", "must be in (0, 1]", hp)
 
     def _polish_settings(self, hp) -> lm.LMSettings:
         return lm_settings(

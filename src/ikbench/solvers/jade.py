@@ -33,6 +33,7 @@ from numba import njit
 from ikbench.solvers._order import smallest_stable
 from ikbench.solvers._random import below, cauchy, normal, uniform
 from ikbench.solvers.base import Metaheuristic
+from ikbench.solvers.hyperparameters import Hyperparameter
 
 __all__ = ["JADE", "pbest_count"]
 
@@ -154,26 +155,29 @@ class _State:
 
 class JADE(Metaheuristic):
     name = "JADE"
-    defaults = {"mu_F0": 0.5, "mu_CR0": 0.9, "p": 0.05, "c": 0.1, "archive": True}
+    HYPERPARAMETERS = (
+        Hyperparameter("mu_F0", 0.5, "Initial mean of F (the paper's F = 0.5).",
+                       exclusive_minimum=0.0, maximum=1.0),
+        Hyperparameter("mu_CR0", 0.9, "Initial mean of CR (the paper's Cr = 0.9).", minimum=0.0,
+                       maximum=1.0),
+        Hyperparameter("p", 0.05, "Share of the population from which pbest is drawn.",
+                       exclusive_minimum=0.0, maximum=1.0),
+        Hyperparameter("c", 0.1, "Adaptation rate of mu_F and mu_CR.", minimum=0.0, maximum=1.0),
+        Hyperparameter("archive", True, "Use the external archive of replaced parents."),
+    )  # fmt: skip
     SUMMARY = (
         "JADE: adaptive differential evolution with an optional archive (Zhang and "
         "Sanderson 2009), following Zhang's JADE.m (DE/current-to-pbest/1/bin)."
     )
     DESIGN_CHOICES = (
-        ("mu_F0, mu_CR0", "0.5, 0.9", "Table 3's “F = 0.5, Cr = 0.9” read as the initial means "
+        ("mu_F0, mu_CR0", "Table 3's “F = 0.5, Cr = 0.9” read as the initial means "
          "of JADE's adaptation (JADE has no fixed F or CR; Zhang's code starts both at 0.5)."),
-        ("p, c", "0.05, 0.1", "Zhang and Sanderson's values; p-best among the top "
+        ("p, c", "Zhang and Sanderson's values; p-best among the top "
          "max(round(p N), 2)."),
-        ("archive", "True", "JADE with archive (r2 drawn from population and archive)."),
+        ("archive", "JADE with archive (r2 drawn from population and archive)."),
         ("boundary", "midpoint", "A coordinate outside the box goes to the midpoint of the parent "
          "coordinate and the violated bound (JADE.m's boundConstraint)."),
     )  # fmt: skip
-
-    def check(self, hp):
-        self.require(0.0 < hp["mu_F0"] <= 1.0, "mu_F0", "must be in (0, 1]", hp)
-        self.require(0.0 <= hp["mu_CR0"] <= 1.0, "mu_CR0", "must be in [0, 1]", hp)
-        self.require(0.0 < hp["p"] <= 1.0, "p", "must be in (0, 1]", hp)
-        self.require(0.0 <= hp["c"] <= 1.0, "c", "must be in [0, 1]", hp)
 
     def start(self, hp, budget, lower, upper, population, fitness, f_pose, stream):
         n_pop, n_dims = population.shape

@@ -27,6 +27,7 @@ from numba import njit
 from ikbench.solvers._bounds import BOUNDARY_MODES, apply_bound, boundary_code
 from ikbench.solvers._random import uniform
 from ikbench.solvers.base import Metaheuristic
+from ikbench.solvers.hyperparameters import Hyperparameter
 
 __all__ = ["PSO"]
 
@@ -93,36 +94,34 @@ class _State:
 
 class PSO(Metaheuristic):
     name = "PSO"
-    defaults = {
-        "w_max": 0.9,
-        "w_min": 0.4,
-        "c1": 1.8,
-        "c2": 2.0,
-        "v_max_fraction": 0.5,
-        "boundary": "clip",
-        "v_init": "zero",
-    }
-    choices = {"boundary": BOUNDARY_MODES, "v_init": ("zero", "uniform")}
+    HYPERPARAMETERS = (
+        Hyperparameter("w_max", 0.9, "Inertia at the first update (at least w_min)."),
+        Hyperparameter("w_min", 0.4, "Inertia reached at T_max.", minimum=0.0),
+        Hyperparameter("c1", 1.8, "Cognitive coefficient.", minimum=0.0),
+        Hyperparameter("c2", 2.0, "Social coefficient.", minimum=0.0),
+        Hyperparameter("v_max_fraction", 0.5, "Velocity clamp as a fraction of the joint range.",
+                       exclusive_minimum=0.0),
+        Hyperparameter("boundary", "clip", "Boundary handling: clip (projection), wrap "
+                       "(periodic) or redraw (uniform in the box).", choices=BOUNDARY_MODES),
+        Hyperparameter("v_init", "zero", "Initial velocities: zero, or uniform in [-v_max, "
+                       "v_max].", choices=("zero", "uniform")),
+    )  # fmt: skip
     SUMMARY = (
         "Particle swarm optimisation with linearly decreasing inertia (Shi and Eberhart 1998)."
     )
     DESIGN_CHOICES = (
-        ("w_max, w_min, c1, c2", "0.9, 0.4, 1.8, 2.0", "Table 3 of the paper."),
-        ("v_max_fraction", "0.5", "v_max = half the range, i.e. V_max = X_max for [-X_max, X_max] "
+        ("w_max, w_min, c1, c2", "Table 3 of the paper."),
+        ("v_max_fraction", "v_max = half the range, i.e. V_max = X_max for [-X_max, X_max] "
          "(Shi and Eberhart's experiments; mealpy's 0.5 (ub - lb))."),
-        ("boundary", "clip", "Projection onto the box, velocity kept (the MATLAB-style original; "
+        ("boundary", "Projection onto the box, velocity kept (the MATLAB-style original; "
          "the paper's best PSO joint vectors sit exactly at ±180°, which clipping produces); "
          "“wrap” (periodic) and “redraw” (mealpy) are available."),
-        ("v_init", "zero", "Initial velocities 0 (Engelbrecht's recommendation: no first-step "
+        ("v_init", "Initial velocities 0 (Engelbrecht's recommendation: no first-step "
          "explosion); “uniform” draws U(-v_max, v_max)."),
     )  # fmt: skip
 
     def check(self, hp):
-        self.require(hp["w_min"] >= 0.0, "w_min", "must be >= 0", hp)
         self.require(hp["w_max"] >= hp["w_min"], "w_max", "must be >= w_min", hp)
-        self.require(hp["c1"] >= 0.0, "c1", "must be >= 0", hp)
-        self.require(hp["c2"] >= 0.0, "c2", "must be >= 0", hp)
-        self.require(hp["v_max_fraction"] > 0.0, "v_max_fraction", "must be > 0", hp)
 
     def start(self, hp, budget, lower, upper, population, fitness, f_pose, stream):
         v_max = hp["v_max_fraction"] * (upper - lower)

@@ -2,9 +2,12 @@
 
 Protocol, objective and penalty, LM settings and statistics come from the (validated) config;
 each solver's hyperparameters from config ``solvers.<name>.hyperparameters`` (the solver's
-defaults where the config has none), its one-line description from the class attribute
-``SUMMARY`` and its implementation choices from ``DESIGN_CHOICES``, a tuple of (choice, value,
-why) strings. Docstrings are not read: editing one changes nothing in the report.
+declared defaults where the config has none), its one-line description from the class attribute
+``SUMMARY`` and its implementation choices from ``DESIGN_CHOICES``: (choice, why) for a choice
+that names hyperparameters (their values are the study's), (choice, value, why) for one that
+is no hyperparameter; a declared hyperparameter no choice names gets its declared meaning. A
+solver from a plugin is documented the same way, with its package and version. Docstrings are
+not read: editing one changes nothing in the report.
 """
 
 from __future__ import annotations
@@ -15,30 +18,49 @@ __all__ = ["methods_context", "solver_documentation", "choice_rows"]
 
 
 def solver_documentation(name: str) -> dict:
-    """{'defaults': dict, 'choices': ((choice, value, why), ...), 'summary': str} of a
-    registered solver (empty if the solver package does not know it)."""
-    try:
-        from ikbench.solvers import get_solver
+    """{'defaults': dict, 'declarations': (Hyperparameter, ...), 'choices': the class's
+    DESIGN_CHOICES, 'summary': str, 'origin': '' for a built-in solver, else its plugin's
+    package and version} of a registered solver (empty if the registry does not know it)."""
+    from ikbench.solvers.registry import get_solver, plugin_for
 
+    try:
         solver = get_solver(name)
     except ValueError:  # a name the registry does not know: the section says nothing of it
-        return {"defaults": {}, "choices": (), "summary": ""}
-    kind = type(solver)
-    defaults = dict(getattr(solver, "defaults", {}) or {})
-    choices = tuple(tuple(entry) for entry in getattr(kind, "DESIGN_CHOICES", ()))
-    return {"defaults": defaults, "choices": choices, "summary": getattr(kind, "SUMMARY", "")}
+        return {"defaults": {}, "declarations": (), "choices": (), "summary": "", "origin": ""}
+    plugin = plugin_for(name)
+    return {
+        "defaults": dict(getattr(solver, "defaults", {}) or {}),
+        "declarations": tuple(getattr(solver, "HYPERPARAMETERS", ())),
+        "choices": tuple(tuple(entry) for entry in getattr(solver, "DESIGN_CHOICES", ())),
+        "summary": getattr(solver, "SUMMARY", ""),
+        "origin": "" if plugin is None else plugin.describe(),
+    }
 
 
-def choice_rows(choices, hyperparameters: dict) -> list[tuple[str, str, str]]:
-    """(choice, value, why) rows for the methods table: a choice that names hyperparameters
-    ("boundary", or "w_max, w_min") shows the study's values of them (configured or default),
-    the others their declared value."""
-    rows = []
-    for choice, value, why in choices:
-        names = [name.strip() for name in choice.split(",")]
-        if all(name in hyperparameters for name in names):
-            value = ", ".join(str(hyperparameters[name]) for name in names)
+def _named(choice: str) -> list[str]:
+    return [name.strip() for name in choice.split(",")]
+
+
+def choice_rows(choices, hyperparameters: dict, declarations=()) -> list[tuple[str, str, str]]:
+    """(choice, value, why) rows for the methods table. A (choice, why) pair names declared
+    hyperparameters ("boundary", or "w_max, w_min") and shows the study's values of them
+    (configured or declared default: the value is written nowhere else); a (choice, value, why)
+    triple is a choice that is no hyperparameter, with its value. Then each declared
+    hyperparameter no choice names: its value and its declared meaning."""
+    rows, named = [], set()
+    for entry in choices:
+        choice, why = entry[0], entry[-1]
+        names = _named(choice)
+        if len(entry) == 2:
+            value = ", ".join(str(hyperparameters.get(name, "—")) for name in names)
+            named.update(names)
+        else:
+            value = entry[1]
         rows.append((choice, value, why))
+    for declaration in declarations:
+        if declaration.name not in named:
+            value = hyperparameters.get(declaration.name, declaration.default)
+            rows.append((declaration.name, str(value), declaration.meaning))
     return rows
 
 
@@ -73,7 +95,8 @@ def methods_context(config: dict, study_name: str = "paper") -> dict:
         solvers.append({
             "name": name, "hyperparameters": hyperparameters,
             "tuning_box": (solver_cfg.get(name) or {}).get("tuning") or {},
-            "choices": choice_rows(doc["choices"], hyperparameters), "summary": doc["summary"],
+            "choices": choice_rows(doc["choices"], hyperparameters, doc["declarations"]),
+            "summary": doc["summary"], "origin": doc["origin"],
         })  # fmt: skip
     residual = objective.get("residual") or {}
     if isinstance(residual, str):
