@@ -136,30 +136,25 @@ lm:
   # identical solves (the first solve's result is the one reported).
   timing_repeats: 25
 
-# Table 3 and every choice the paper leaves open (see each solver's docstring in
-# src/ikbench/solvers/). `hyperparameters` are the values the Monte Carlo uses when
-# protocol.hyperparameters is "paper"; `tuning` is the box [lo, hi] the wrapper PSO searches for
-# each numeric key (the other keys stay at their configured values). A hybrid "X+LM" runs X with
-# X's hyperparameters, then polishes with LM; its own section holds the polish settings.
+# Table 3 and every choice the paper leaves open: each solver declares its hyperparameters with
+# their defaults, the paper's values (`ikbench solvers PSO` lists them, with their meanings and
+# ranges; src/ikbench/solvers/ holds the declarations and docs/solvers.md the protocol). A key
+# set under solvers.<name>.hyperparameters here replaces the default. The Monte Carlo uses them
+# when protocol.hyperparameters is "paper"; `tuning` is the box [lo, hi] the wrapper PSO
+# searches for each numeric key (the other keys stay at their configured values). A hybrid
+# "X+LM" runs X with X's hyperparameters, then polishes with LM; its own section (none here: the
+# declared defaults) holds the polish settings.
 solvers:
   PSO:
-    hyperparameters: {w_max: 0.9, w_min: 0.4, c1: 1.8, c2: 2.0, v_max_fraction: 0.5, boundary: clip, v_init: zero}
     tuning: {w_max: [0.6, 1.0], w_min: [0.1, 0.6], c1: [0.5, 2.5], c2: [0.5, 2.5]}
   GWO:
-    hyperparameters: {a_initial: 2.0, a_final: 0.0, cascade: false}
     tuning: {a_initial: [1.0, 3.0]}
   GA:
-    hyperparameters: {pc: 0.85, pm: 0.05, elites: 2, tournament_size: 2, blx_alpha: 0.5, mutation_scale: 0.1, boundary: clip}
     tuning: {pc: [0.5, 1.0], pm: [0.01, 0.3]}
   JADE:
-    hyperparameters: {mu_F0: 0.5, mu_CR0: 0.9, p: 0.05, c: 0.1, archive: true}
     tuning: {mu_F0: [0.1, 1.0], mu_CR0: [0.0, 1.0], p: [0.05, 0.3]}
   ALO:
-    hyperparameters: {elite_ratio: 0.1, fix_sign_quirk: false, roulette_eps: 1.0e-12}
     tuning: {elite_ratio: [0.0, 0.5]}
-  # The hybrid (studies): JADE, then the LM polish from JADE's best q.
-  JADE+LM:
-    hyperparameters: {polish_tolerance: 1.0e-12, polish_max_iterations: 100}
 
 # Sections 4.2 and 5: the paper's Monte Carlo protocol (the study "paper", written under
 # results/). Every study in `studies` starts from these values.

@@ -85,22 +85,15 @@ lm:
 
 solvers:
   PSO:
-    hyperparameters: {w_max: 0.9, w_min: 0.4, c1: 1.8, c2: 2.0, v_max_fraction: 0.5, boundary: clip, v_init: zero}
     tuning: {w_max: [0.6, 1.0], c1: [0.5, 2.5]}
   GWO:
-    hyperparameters: {a_initial: 2.0, a_final: 0.0, cascade: false}
     tuning: {a_initial: [1.0, 3.0]}
   GA:
-    hyperparameters: {pc: 0.85, pm: 0.05, elites: 2, tournament_size: 2, blx_alpha: 0.5, mutation_scale: 0.1, boundary: clip}
     tuning: {pc: [0.5, 1.0], pm: [0.01, 0.3]}
   JADE:
-    hyperparameters: {mu_F0: 0.5, mu_CR0: 0.9, p: 0.05, c: 0.1, archive: true}
     tuning: {mu_F0: [0.1, 1.0], p: [0.05, 0.3]}
   ALO:
-    hyperparameters: {elite_ratio: 0.1, fix_sign_quirk: false, roulette_eps: 1.0e-12}
     tuning: {elite_ratio: [0.0, 0.5]}
-  JADE+LM:
-    hyperparameters: {polish_tolerance: 1.0e-12, polish_max_iterations: 100}
 
 protocol:
   master_seed: 20260140

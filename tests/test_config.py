@@ -73,15 +73,23 @@ def test_defaults_match_snakemake_validate(raw, tmp_path):
     Snakefile's)."""
     from snakemake.utils import validate
 
+    from ikbench.setup.solver_schema import complete
+
     ours = ikc.validate_config(copy.deepcopy(raw))
     theirs = copy.deepcopy(raw)
-    validate(theirs, str(ikc.schema_path()))
+    schema = tmp_path / "schema.yaml"  # the packaged schema with the solvers' declared sections
+    schema.write_text(yaml.safe_dump(complete(ikc.load_schema(), raw)), encoding="utf-8")
+    validate(theirs, str(schema))
     assert ours == theirs
+    assert ours["solvers"]["GA"]["hyperparameters"]["scheme"] == "blx"  # a declared default
 
 
-def test_every_key_is_described():
-    """Every property of the schema has a description (directly or through its $ref)."""
-    schema = ikc.load_schema()
+def test_every_key_is_described(raw):
+    """Every property of the schema, the solver sections written from the declarations
+    included, has a description (directly or through its $ref)."""
+    from ikbench.setup.solver_schema import complete
+
+    schema = complete(ikc.load_schema(), raw)
     defs = schema["$defs"]
     missing = []
 
@@ -95,7 +103,7 @@ def test_every_key_is_described():
         if not isinstance(node, dict):
             return
         for name, sub in (node.get("properties") or {}).items():
-            if isinstance(sub, dict) and not described(sub) and name not in metaheuristic_names():
+            if isinstance(sub, dict) and not described(sub):
                 missing.append(f"{where}.{name}")
             walk(sub, f"{where}.{name}")
         for key in ("additionalProperties", "items"):
@@ -112,26 +120,41 @@ def test_every_key_is_described():
     assert not missing, missing
 
 
-def test_schema_hyperparameters_match_the_solvers():
-    """The schema lists exactly each solver's hyperparameter names (so a typo fails fast)."""
+def test_schema_solver_sections_are_the_declarations(raw):
+    """The schema's solver sections are written from the solvers' declarations: exactly each
+    metaheuristic's hyperparameter names, with its declared defaults, types and bounds, and
+    the hybrids' polish settings; the YAML file itself names none of them."""
+    from ikbench.setup.solver_schema import complete
     from ikbench.solvers import get_solver
+    from ikbench.solvers.hybrid import Hybrid
 
-    props = ikc.load_schema()["properties"]["solvers"]
+    assert ikc.load_schema()["properties"]["solvers"]["properties"] == {}
+    props = complete(ikc.load_schema(), raw)["properties"]["solvers"]
     for name in metaheuristic_names():
-        keys = set(props["properties"][name]["properties"]["hyperparameters"]["properties"])
-        assert keys == set(get_solver(name).defaults), name
+        keys = props["properties"][name]["properties"]["hyperparameters"]["properties"]
+        assert {k: v["default"] for k, v in keys.items()} == dict(get_solver(name).defaults)
+    c1 = props["properties"]["PSO"]["properties"]["hyperparameters"]["properties"]["c1"]
+    assert c1 == {"type": "number", "minimum": 0.0, "default": 1.8,
+                  "description": "Cognitive coefficient."}  # fmt: skip
     hybrid = next(iter(props["patternProperties"].values()))
-    keys = set(hybrid["properties"]["hyperparameters"]["properties"])
-    assert keys == set(get_solver("JADE+LM").defaults) - set(get_solver("JADE").defaults)
+    keys = hybrid["properties"]["hyperparameters"]["properties"]
+    assert set(keys) == set(get_solver("JADE+LM").defaults) - set(get_solver("JADE").defaults)
+    assert set(keys) == {h.name for h in Hybrid.POLISH}
+    assert keys["search_time_share"]["exclusiveMinimum"] == 0.0
 
 
-def test_config_hyperparameters_are_the_solver_defaults(cfg):
-    """config.yaml states every paper value; they equal the solvers' built-in defaults."""
+def test_config_restates_no_declared_default(raw, cfg):
+    """config.yaml writes no hyperparameter value (the declarations are the one source of
+    the defaults); validating it fills every declared default in."""
     from ikbench.solvers import get_solver
 
+    for name, section in raw["solvers"].items():
+        assert "hyperparameters" not in (section or {}), name
     for name in (*metaheuristic_names(), "JADE+LM"):
         solver = get_solver(name)
         assert solver.resolve(ikstudy.config_hyperparameters(cfg, name)) == dict(solver.defaults)
+    for name in metaheuristic_names():
+        assert cfg["solvers"][name]["hyperparameters"] == dict(get_solver(name).defaults)
 
 
 # ---------------------------------------------------------------------------- errors
@@ -254,8 +277,10 @@ def test_raising_runs_keeps_existing_shards(cfg):
 
 
 def test_hybrid_hyperparameters(cfg):
-    hp = ikstudy.config_hyperparameters(cfg, "JADE+LM")
-    assert hp["p"] == 0.05 and hp["polish_tolerance"] == 1e-12
+    cfg["solvers"]["JADE+LM"] = {"hyperparameters": {"polish_tolerance": 1e-11}}
+    hp = ikstudy.config_hyperparameters(ikc.validate_config(cfg), "JADE+LM")
+    assert hp["p"] == 0.05 and hp["polish_tolerance"] == 1e-11
+    assert hp["polish_max_iterations"] == 100  # the hybrid's declared default, filled in
     assert ikstudy.base_solver("JADE+LM") == "JADE" and ikstudy.base_solver("PSO") == "PSO"
 
 

@@ -217,13 +217,19 @@ def test_waypoint_rotation_uses_the_trajectory_tolerance(cfg):
 
 
 # ---------------------------------------------------------------------------- hyperparameters
+def _set_hyperparameter(cfg: dict, solver: str, key: str, value) -> None:
+    section = cfg["solvers"].setdefault(solver, {})
+    section.setdefault("hyperparameters", {})[key] = value
+
+
 def test_negative_pso_c1(cfg):
-    cfg["solvers"]["PSO"]["hyperparameters"]["c1"] = -5
-    _fails(cfg, "config key solvers.PSO.hyperparameters", "'c1' must be >= 0, got -5")
+    """The schema's PSO section (written from PSO's declarations) holds c1's bound."""
+    _set_hyperparameter(cfg, "PSO", "c1", -5)
+    _fails(cfg, "config key solvers.PSO.hyperparameters.c1", "-5 is less than the minimum of 0")
 
 
 def test_ga_elites_above_the_population(cfg):
-    cfg["solvers"]["GA"]["hyperparameters"]["elites"] = 50
+    _set_hyperparameter(cfg, "GA", "elites", 50)
     _fails(cfg, "config key solvers.GA.hyperparameters", "'elites' must be <= population - 2 (8)",
            "got 50", "population of protocol is 10")  # fmt: skip
 
@@ -232,7 +238,7 @@ def test_ga_elites_against_a_study_population(cfg):
     cfg["protocol"]["solvers"] = ["PSO"]
     cfg["tuning"]["solvers"] = ["PSO"]
     cfg["trajectory"]["solvers"] = ["PSO", "LM"]
-    cfg["solvers"]["GA"]["hyperparameters"]["elites"] = 7
+    _set_hyperparameter(cfg, "GA", "elites", 7)
     cfg["studies"]["tiny"]["solvers"] = ["GA+LM"]
     cc.check_workflow_config(copy.deepcopy(cfg))  # population 10: elites 7 <= 8
     cfg["studies"]["tiny"]["population"] = 8
@@ -245,5 +251,5 @@ def test_tuning_box_end_out_of_range(cfg):
 
 
 def test_hybrid_polish_settings(cfg):
-    cfg["solvers"]["JADE+LM"]["hyperparameters"]["polish_max_iterations"] = -1
+    _set_hyperparameter(cfg, "JADE+LM", "polish_max_iterations", -1)
     _fails(cfg, "config key solvers.JADE+LM.hyperparameters", "polish_max_iterations")

@@ -365,104 +365,16 @@ properties:
 
   solvers:
     description: >
-      Per solver: hyperparameters (paper values and the conventions the paper leaves open; a
-      missing key takes the solver's built-in default) and the wrapper-PSO tuning box. A hybrid
-      "X+LM" uses X's hyperparameters plus its own (the LM polish).
+      Per solver: hyperparameters (a missing key takes the solver's declared default) and the
+      wrapper-PSO tuning box. A hybrid "X+LM" uses X's hyperparameters plus its own (the LM
+      polish). The sections of the metaheuristics (built-in, and the plugins a config names)
+      and the hyperparameters of X+LM are written here from the solvers' own declarations
+      when a config is validated (ikbench.setup.solver_schema; `ikbench solvers NAME` lists
+      them), so they are not repeated in this file.
     type: object
     default: {}
     propertyNames: {$ref: "#/$defs/solver_name"}
-    properties:
-      PSO:
-        description: Particle swarm with linearly decreasing inertia.
-        type: object
-        additionalProperties: false
-        default: {}
-        properties:
-          hyperparameters:
-            description: Paper values (Table 3) and the conventions the paper leaves open.
-            type: object
-            additionalProperties: false
-            default: {}
-            properties:
-              w_max: {type: number, description: "Inertia at the first update."}
-              w_min: {type: number, description: "Inertia reached at T_max."}
-              c1: {type: number, description: "Cognitive coefficient."}
-              c2: {type: number, description: "Social coefficient."}
-              v_max_fraction: {type: number, description: "Velocity clamp as a fraction of the joint range."}
-              boundary: {$ref: "#/$defs/boundary"}
-              v_init: {type: string, enum: [zero, uniform], description: "Initial velocities."}
-          tuning: {$ref: "#/$defs/tuning_box"}
-      GWO:
-        description: Grey wolf optimiser.
-        type: object
-        additionalProperties: false
-        default: {}
-        properties:
-          hyperparameters:
-            description: Paper values (Table 3) and the conventions the paper leaves open.
-            type: object
-            additionalProperties: false
-            default: {}
-            properties:
-              a_initial: {type: number, description: "a at the first update (linear 2 -> 0 in the paper)."}
-              a_final: {type: number, description: "a reached at T_max."}
-              cascade: {type: boolean, description: "Demote alpha -> beta -> delta on a new leader (EvoloPy) instead of the original's no-cascade update."}
-          tuning: {$ref: "#/$defs/tuning_box"}
-      GA:
-        description: Real-coded genetic algorithm.
-        type: object
-        additionalProperties: false
-        default: {}
-        properties:
-          hyperparameters:
-            description: Paper values (Table 3) and the conventions the paper leaves open.
-            type: object
-            additionalProperties: false
-            default: {}
-            properties:
-              pc: {type: number, description: "Crossover probability per pair."}
-              pm: {type: number, description: "Mutation probability per gene."}
-              elites: {type: integer, description: "Elites kept per generation."}
-              tournament_size: {type: integer, description: "Tournament size of parent selection."}
-              blx_alpha: {type: number, description: "BLX-alpha crossover extent."}
-              mutation_scale: {type: number, description: "Gaussian mutation sigma as a fraction of the joint range."}
-              boundary: {$ref: "#/$defs/boundary"}
-              scheme: {type: string, enum: [blx, matlab], description: "blx: tournament, BLX-alpha, per-gene mutation (the steps of solvers/ga.py); matlab: MATLAB ga's default operators with pc as the crossover fraction (solvers/_ga_matlab.py)."}
-          tuning: {$ref: "#/$defs/tuning_box"}
-      JADE:
-        description: JADE (adaptive differential evolution with archive).
-        type: object
-        additionalProperties: false
-        default: {}
-        properties:
-          hyperparameters:
-            description: Paper values (Table 3) and the conventions the paper leaves open.
-            type: object
-            additionalProperties: false
-            default: {}
-            properties:
-              mu_F0: {type: number, description: "Initial mean of F (the paper's F = 0.5)."}
-              mu_CR0: {type: number, description: "Initial mean of CR (the paper's Cr = 0.9)."}
-              p: {type: number, description: "Share of the population from which pbest is drawn."}
-              c: {type: number, description: "Adaptation rate of mu_F and mu_CR."}
-              archive: {type: boolean, description: "Use the external archive of replaced parents."}
-          tuning: {$ref: "#/$defs/tuning_box"}
-      ALO:
-        description: Ant lion optimiser.
-        type: object
-        additionalProperties: false
-        default: {}
-        properties:
-          hyperparameters:
-            description: Paper values (Table 3) and the conventions the paper leaves open.
-            type: object
-            additionalProperties: false
-            default: {}
-            properties:
-              elite_ratio: {type: number, description: "Size of the elite pool RE walks around, as a share of N (round(0.1 N) = 3)."}
-              fix_sign_quirk: {type: boolean, description: "Use one coin for both trap ends (false keeps ALO.m's collapsing traps)."}
-              roulette_eps: {type: number, description: "eps of the roulette weights 1 / (f - min(f_min, 0) + eps)."}
-          tuning: {$ref: "#/$defs/tuning_box"}
+    properties: {}
     patternProperties:
       "\\+LM$":
         description: "A hybrid X+LM: X's hyperparameters (from solvers.X) plus the LM polish settings here."
@@ -471,17 +383,9 @@ properties:
         default: {}
         properties:
           hyperparameters:
-            description: The LM polish settings (X's hyperparameters come from solvers.X).
+            description: The LM polish settings (X's hyperparameters come from solvers.X); their properties are generated from the hybrid's declarations.
             type: object
-            additionalProperties: false
             default: {}
-            properties:
-              polish_tolerance: {type: number, exclusiveMinimum: 0, description: "LM polish tolerance on ||e|| (tighter than the baseline's 1e-8)."}
-              polish_max_iterations: {type: integer, minimum: 0, description: "Cap on LM polish steps."}
-              polish_candidates: {type: integer, minimum: 1, description: "Distinct members of X's final population polished before any restart (the best first)."}
-              polish_separation: {type: number, minimum: 0, description: "Joint distance (rad) that makes two members distinct polish starts."}
-              polish_restarts: {type: integer, minimum: 0, description: "Fresh uniform starts from the run's generator tried if no member's polish converges."}
-              search_time_share: {type: number, exclusiveMinimum: 0, maximum: 1, description: "Share of a run's time limit (Budget.time_limit, the league) given to X; the polishes get the rest. Unused without a time limit."}
     additionalProperties:
       description: Another registered metaheuristic (its keys are checked by the solver when a job starts).
       type: object

@@ -48,7 +48,14 @@ from ikbench.setup.studies import (
     study,
     study_names,
 )
-from ikbench.solvers.registry import LM, base_solver, is_hybrid, solver_names
+from ikbench.solvers.registry import (
+    LM,
+    base_solver,
+    is_hybrid,
+    is_metaheuristic,
+    plugin_for,
+    solver_names,
+)
 
 __all__ = [
     "check_files",
@@ -75,10 +82,20 @@ def check_files(paths: Iterable[str | os.PathLike]) -> None:
 
 # ---------------------------------------------------------------------------- cross checks
 def _known_solver(name: str) -> bool:
-    """A registered metaheuristic or its hybrid X+LM (LM itself runs in the lm rule)."""
-    from ikbench.solvers import metaheuristic_names
+    """A registered metaheuristic (built-in or from a plugin) or its hybrid X+LM (LM itself
+    runs in the lm rule)."""
+    return is_metaheuristic(base_solver(name))
 
-    return base_solver(name) in metaheuristic_names()
+
+def _unknown_solver(name: str) -> str:
+    """Why ``name`` cannot run in a study: unknown, or a plugin that is no metaheuristic."""
+    plugin = plugin_for(name)
+    if plugin is not None:
+        return (
+            f"{name!r} (solver plugin {plugin.describe()}) is not a metaheuristic: studies run "
+            "metaheuristics and their X+LM; a local solver runs in the league"
+        )
+    return f"unknown solver {name!r}"
 
 
 def _check_solver_sections(cfg: Mapping) -> None:
@@ -95,7 +112,7 @@ def _check_solver_sections(cfg: Mapping) -> None:
     ):
         for name in names:
             if name != LM and not _known_solver(name):
-                raise ConfigError(f"config key {where}: unknown solver {name!r}")
+                raise ConfigError(f"config key {where}: {_unknown_solver(name)}")
     for name in cfg["tuning"]["solvers"]:
         if name == LM or is_hybrid(name):
             raise ConfigError(
@@ -141,7 +158,7 @@ def _check_studies(cfg: Mapping) -> None:
         for solver in s.solvers:
             if not _known_solver(solver):
                 raise ConfigError(
-                    f"config key {where}.solvers: unknown solver {solver!r} "
+                    f"config key {where}.solvers: {_unknown_solver(solver)} "
                     "(LM runs in the lm rule)"
                 )
         if s.runs % s.runs_per_shard:
@@ -362,7 +379,10 @@ def check_hyperparameters(cfg: Mapping) -> None:
     from ikbench.solvers import get_solver
 
     for name in _configured_solvers(cfg):
-        solver = get_solver(name)
+        try:
+            solver = get_solver(name)
+        except ValueError as exc:
+            raise ConfigError(f"config key solvers.{name}: {exc}") from None
         values = config_hyperparameters(cfg, name)
         section = name if not is_hybrid(name) or name in (cfg.get("solvers") or {}) else None
         where = f"solvers.{section or base_solver(name)}.hyperparameters"
