@@ -20,9 +20,12 @@ def repo_root() -> Path:
 
 @pytest.fixture(scope="session")
 def config() -> dict:
-    from ikbench.setup.config import load_config
+    """config/config.yaml validated as the workflow validates it (every solver's declared
+    hyperparameters filled in: ikbench.setup.solver_schema.validate)."""
+    from ikbench.setup.config import load_yaml
+    from ikbench.setup.solver_schema import validate
 
-    return load_config(REPO / "config" / "config.yaml")
+    return validate(load_yaml(REPO / "config" / "config.yaml"))
 
 
 @pytest.fixture(scope="session")

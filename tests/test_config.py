@@ -35,7 +35,11 @@ def cfg(raw) -> dict:
 
 
 def _validate_and_check(cfg: dict) -> None:
-    check_config(ikc.validate_config(cfg))
+    """The workflow's validation (the schema with the solvers' declared sections), then the
+    cross checks."""
+    from ikbench.setup.solver_schema import validate
+
+    check_config(validate(cfg))
 
 
 def _fails(cfg: dict, *fragments: str) -> str:
@@ -73,12 +77,17 @@ def test_defaults_match_snakemake_validate(raw, tmp_path):
     Snakefile's)."""
     from snakemake.utils import validate
 
-    from ikbench.setup.solver_schema import complete
+    from ikbench.setup import solver_schema
 
     ours = ikc.validate_config(copy.deepcopy(raw))
     theirs = copy.deepcopy(raw)
-    schema = tmp_path / "schema.yaml"  # the packaged schema with the solvers' declared sections
-    schema.write_text(yaml.safe_dump(complete(ikc.load_schema(), raw)), encoding="utf-8")
+    validate(theirs, str(ikc.schema_path()))
+    assert ours == theirs
+    # the workflow's: the packaged schema with the solvers' declared sections
+    ours = solver_schema.validate(copy.deepcopy(raw))
+    theirs = copy.deepcopy(raw)
+    schema = tmp_path / "schema.yaml"
+    schema.write_text(yaml.safe_dump(solver_schema.complete(ikc.load_schema(), raw)))
     validate(theirs, str(schema))
     assert ours == theirs
     assert ours["solvers"]["GA"]["hyperparameters"]["scheme"] == "blx"  # a declared default
@@ -143,10 +152,13 @@ def test_schema_solver_sections_are_the_declarations(raw):
     assert keys["search_time_share"]["exclusiveMinimum"] == 0.0
 
 
-def test_config_restates_no_declared_default(raw, cfg):
+def test_config_restates_no_declared_default(raw):
     """config.yaml writes no hyperparameter value (the declarations are the one source of
-    the defaults); validating it fills every declared default in."""
+    the defaults); validating it as the workflow does fills every declared default in."""
+    from ikbench.setup.solver_schema import validate
     from ikbench.solvers import get_solver
+
+    cfg = validate(copy.deepcopy(raw))
 
     for name, section in raw["solvers"].items():
         assert "hyperparameters" not in (section or {}), name
@@ -277,8 +289,10 @@ def test_raising_runs_keeps_existing_shards(cfg):
 
 
 def test_hybrid_hyperparameters(cfg):
+    from ikbench.setup.solver_schema import validate
+
     cfg["solvers"]["JADE+LM"] = {"hyperparameters": {"polish_tolerance": 1e-11}}
-    hp = ikstudy.config_hyperparameters(ikc.validate_config(cfg), "JADE+LM")
+    hp = ikstudy.config_hyperparameters(validate(cfg), "JADE+LM")
     assert hp["p"] == 0.05 and hp["polish_tolerance"] == 1e-11
     assert hp["polish_max_iterations"] == 100  # the hybrid's declared default, filled in
     assert ikstudy.base_solver("JADE+LM") == "JADE" and ikstudy.base_solver("PSO") == "PSO"

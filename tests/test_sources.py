@@ -73,6 +73,8 @@ EXPECTED = {
         "solvers/__init__.py",
         "solvers/base.py",
         "solvers/registry.py",
+        "solvers/hyperparameters.py",
+        "solvers/plugins.py",
         "solvers/_random.py",
         "solvers/_bounds.py",
         "solvers/pso.py",
@@ -176,8 +178,8 @@ def test_no_skip_lists():
 def test_unknown_job_or_solver_is_a_clear_error():
     with pytest.raises(ValueError, match=r"no entry module ikbench\.jobs\.nope for job 'nope'"):
         iksrc.job_sources("nope")
-    with pytest.raises(ValueError, match="unknown solver 'DE'"):
-        iksrc.job_sources("montecarlo", ["DE"])
+    with pytest.raises(ValueError, match="unknown solver 'NOPE'"):
+        iksrc.job_sources("montecarlo", ["NOPE"])
 
 
 # ---------------------------------------------------------------------------- synthetic package

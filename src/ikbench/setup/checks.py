@@ -40,6 +40,7 @@ from ikbench.setup.league_spec import (
     league_section,
     league_solvers,
 )
+from ikbench.setup.solver_schema import validate
 from ikbench.setup.studies import (
     PAPER,
     RESERVED_NAMES,
@@ -511,9 +512,13 @@ def check_league(cfg: Mapping) -> None:
 
 # ---------------------------------------------------------------------------- all
 def check_workflow_config(cfg: dict, schema: dict | None = None) -> dict:
-    """Schema (``schema``, default the packaged one; defaults filled in place), cross checks,
+    """Schema (``schema``, default the packaged one with the solvers' declared sections:
+    :func:`ikbench.setup.solver_schema.validate`; defaults filled in place), cross checks,
     robot, poses and hyperparameters. Returns ``cfg``; the first problem raises ConfigError."""
-    validate_config(cfg, schema)
+    if schema is None:
+        validate(cfg)  # the packaged schema with the solvers' declared sections
+    else:
+        validate_config(cfg, schema)
     check_config(cfg)
     robot = check_robot(cfg["robot"])
     check_robots(cfg)

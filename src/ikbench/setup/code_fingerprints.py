@@ -26,7 +26,7 @@ import os
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 
-from ikbench.setup.code_inputs import job_sources, package_dir, robot_files
+from ikbench.setup.code_inputs import job_sources, package_dir, plugin_files, robot_files
 
 __all__ = ["FINGERPRINT_DIR", "behaviour_digest", "fingerprint", "robot_fingerprint", "job_inputs"]
 
@@ -77,6 +77,13 @@ def robot_fingerprint(path: str, workdir: str, name: str) -> str:
     return _fingerprint(path, workdir, Path(ROBOT_DIR) / name)
 
 
+@functools.cache
+def plugin_fingerprint(path: str, workdir: str, name: str) -> str:
+    """The fingerprint file of a plugin's file ``path``, named ``name`` (``plugins/...``,
+    :func:`ikbench.setup.code_inputs.plugin_files`); relative to ``workdir``."""
+    return _fingerprint(path, workdir, Path(name))
+
+
 def _fingerprint(path: str, workdir: str, name: Path) -> str:
     digest = behaviour_digest(path) + "\n"
     relative = FINGERPRINT_DIR / name
@@ -91,11 +98,14 @@ def _fingerprint(path: str, workdir: str, name: Path) -> str:
 
 def job_inputs(job: str, solvers: Iterable[str] = (), spec: Mapping | None = None) -> list[str]:
     """The code inputs a rule lists for ``job`` (running ``solvers``): the fingerprints of the
-    files of :func:`ikbench.setup.code_inputs.job_sources`, and of the robot files its
+    files of :func:`ikbench.setup.code_inputs.job_sources` (a plugin's named ``plugins/...``),
+    and of the robot files its
     ``spec`` names (:func:`ikbench.setup.code_inputs.robot_files`), relative to the working
     directory."""
     root, workdir = str(package_dir().resolve()), str(Path.cwd())
-    files = job_sources(job, solvers)
-    inputs = [fingerprint(str(Path(f).resolve()), workdir, root) for f in files]
+    plugin = {str(path): name for name, path in plugin_files(solvers)}
+    files = [str(Path(f).resolve()) for f in job_sources(job, solvers)]
+    inputs = [plugin_fingerprint(f, workdir, plugin[f]) if f in plugin
+              else fingerprint(f, workdir, root) for f in files]  # fmt: skip
     robots = robot_files(spec) if spec is not None else []
     return inputs + [robot_fingerprint(str(path), workdir, name) for name, path in robots]

@@ -9,6 +9,12 @@ inputs: editing one reruns exactly the jobs that run it. A job's files are
   ``import`` statement, function-level ones included, and the parent packages' ``__init__``;
 * the modules of each solver the job looks up by name (``ikbench.solvers.registry`` imports
   a solver's module only when it is asked for; :func:`ikbench.solvers.registry.solver_modules`);
+* for a solver from a plugin (another package's entry point, :mod:`ikbench.solvers.plugins`),
+  the plugin's own code: the static import closure of its module within its top-level package
+  (found with :func:`importlib.util.find_spec`, nothing imported), the ikbench modules those
+  files import, and its distribution's ``METADATA`` file (which holds its version), so editing
+  the plugin or installing another version reruns exactly the jobs that run it
+  (:func:`plugin_files` names each file location-independently: ``plugins/<package dir>/...``);
 * the Jinja templates and package data files its modules *declare*: a module that renders a
   template or reads a data file lists it in a module-level constant, ``TEMPLATES = ("a.j2",
   ...)`` (under analysis/report/templates; what those include, import or extend follows) or
@@ -35,13 +41,14 @@ import re
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 
-from ikbench.solvers.registry import solver_modules
+from ikbench.solvers.registry import plugin_for, solver_modules
 
 __all__ = [
     "package_dir",
     "python_sources",
     "declared_files",
     "job_sources",
+    "plugin_files",
     "robot_files",
     "workdir_path",
 ]
@@ -49,6 +56,7 @@ __all__ = [
 JOBS = "ikbench.jobs"
 ENTRY = "ikbench.jobs.entry"  # logging of every job: main() of a shell job, a script's log
 TEMPLATE_DIR = ("analysis", "report", "templates")  # below the package directory
+PLUGIN_DIR = "plugins"  # the first part of a plugin file's location-independent name
 DECLARATIONS = {"TEMPLATES": TEMPLATE_DIR, "DATA_FILES": ("data",)}
 _TEMPLATE_REFERENCE = re.compile(
     r"""(?:\{%|\(\(\*)-?\s*(?:include|import|extends|from)\s+["']([^"']+\.j2)["']"""
@@ -61,8 +69,10 @@ def package_dir() -> Path:
 
 
 def _module_file(module: str, root: Path) -> Path | None:
+    """The file of ``module`` in the package directory ``root`` (whose name is the package's,
+    e.g. .../ikbench), or None for a module of another package or none at all."""
     parts = module.split(".")
-    if parts[0] != "ikbench":
+    if parts[0] != root.name:
         return None
     base = root.joinpath(*parts[1:]) if len(parts) > 1 else root
     if (base / "__init__.py").is_file():
@@ -84,7 +94,8 @@ def _tree(path: Path) -> ast.Module:
 
 @functools.cache
 def _imports(module: str, path: Path, root: Path) -> frozenset[str]:
-    """The ikbench modules named by the import statements of ``module`` (file ``path``)."""
+    """The modules of the package at ``root`` (ikbench's, or a plugin's) named by the import
+    statements of ``module`` (file ``path``, of any package)."""
     tree = _tree(path)
     package = module if path.name == "__init__.py" else module.rpartition(".")[0]
     found: set[str] = set()
@@ -102,11 +113,18 @@ def _imports(module: str, path: Path, root: Path) -> frozenset[str]:
             for alias in node.names:  # "from ikbench import kernels" imports a module
                 if _module_file(f"{base}.{alias.name}", root) is not None:
                     found.add(f"{base}.{alias.name}")
-    return frozenset(m for m in found if m == "ikbench" or m.startswith("ikbench."))
+    top = root.name
+    return frozenset(m for m in found if m == top or m.startswith(f"{top}."))
 
 
 @functools.cache
 def _closure(roots: tuple[str, ...], root: Path) -> tuple[Path, ...]:
+    return tuple(sorted(set(_closure_modules(roots, root).values())))
+
+
+@functools.cache
+def _closure_modules(roots: tuple[str, ...], root: Path) -> dict[str, Path]:
+    """module -> file of the static import closure of ``roots`` within the package at root."""
     seen: dict[str, Path] = {}
     stack = list(roots)
     while stack:
@@ -120,7 +138,7 @@ def _closure(roots: tuple[str, ...], root: Path) -> tuple[Path, ...]:
         parts = module.split(".")
         stack.extend(".".join(parts[:i]) for i in range(1, len(parts)))
         stack.extend(_imports(module, path, root))
-    return tuple(sorted(set(seen.values())))
+    return seen
 
 
 def python_sources(roots: Iterable[str], root: Path | None = None) -> list[str]:
@@ -174,19 +192,75 @@ def _named(python_files: tuple[Path, ...], root: Path) -> tuple[Path, ...]:
 
 
 @functools.cache
+def _plugin_code(name: str, root: Path) -> tuple[tuple[tuple[str, Path], ...], frozenset[str]]:
+    """((location-independent name, file), ...) of the code of the plugin behind solver
+    ``name``, and the modules of the package at ``root`` (ikbench's) that code imports."""
+    plugin = plugin_for(name)
+    top = plugin.module.split(".")[0]
+    spec = importlib.util.find_spec(top)
+    if spec is None or spec.origin is None:
+        raise ValueError(f"solver plugin {name!r}: module {top} is not installed")
+    if spec.submodule_search_locations:
+        package = Path(next(iter(spec.submodule_search_locations))).resolve()
+        modules = _closure_modules((plugin.module,), package)
+        files = [(f"{PLUGIN_DIR}/{top}/{p.relative_to(package).as_posix()}", p)
+                 for p in modules.values()]  # fmt: skip
+    else:  # a single-file module
+        path = Path(spec.origin).resolve()
+        modules, files = {top: path}, [(f"{PLUGIN_DIR}/{path.name}", path)]
+    imported = frozenset(
+        m for module, path in modules.items() for m in _imports(module, path, root)
+    )
+    return tuple(sorted(files)) + _version_file(plugin), imported
+
+
+def _version_file(plugin) -> tuple[tuple[str, Path], ...]:
+    """(name, path) of the METADATA (or PKG-INFO) file of the plugin's distribution, which
+    states its version; none where the installer recorded no file list."""
+    from importlib import metadata
+
+    try:
+        listed = metadata.distribution(plugin.package).files or []
+    except metadata.PackageNotFoundError:
+        return ()
+    for entry in listed:
+        if entry.name in ("METADATA", "PKG-INFO") and entry.parent.name.endswith(
+            (".dist-info", ".egg-info")
+        ):
+            return ((f"{PLUGIN_DIR}/{entry.as_posix()}", Path(entry.locate()).resolve()),)
+    return ()
+
+
+def _plugin_names(solvers: Iterable[str]) -> list[str]:
+    return [s for s in dict.fromkeys(solvers) if plugin_for(s) is not None]
+
+
+@functools.cache
 def _job_files(job: str, solvers: tuple[str, ...], root: Path) -> tuple[Path, ...]:
     roots = [f"{JOBS}.{job}", ENTRY, *(m for s in solvers for m in solver_modules(s))]
     if _module_file(roots[0], root) is None:
         raise ValueError(f"no entry module {roots[0]} for job {job!r}")
+    plugins = [_plugin_code(s, root) for s in _plugin_names(solvers)]
+    roots += [m for _, imported in plugins for m in imported]
     python = _closure(tuple(sorted(set(roots))), root)
-    return python + _named(python, root)
+    own = tuple(sorted({path for files, _ in plugins for _, path in files}))
+    return python + _named(python, root) + own
+
+
+def plugin_files(solvers: Iterable[str], root: Path | None = None) -> list[tuple[str, Path]]:
+    """(name, file) of the plugin code among the code inputs of a job running ``solvers``
+    (for a plugin solver or its X+LM; none for a built-in one): name is location-independent,
+    ``plugins/<top-level package>/<path>`` or ``plugins/<dist-info>/METADATA``."""
+    root = (root or package_dir()).resolve()
+    found = {name: path for s in _plugin_names(solvers) for name, path in _plugin_code(s, root)[0]}
+    return sorted(found.items())
 
 
 def job_sources(job: str, solvers: Iterable[str] = (), root: Path | None = None) -> list[str]:
     """Code inputs of one job: the files of ``ikbench.jobs.<job>`` (and jobs.entry) and all
     they import, of the modules of each solver in ``solvers`` (the solvers the job looks up by
-    name), and the templates and data files those name. ValueError for an unknown job or
-    solver."""
+    name; a plugin's own files and version, :func:`plugin_files`), and the templates and data
+    files those name. ValueError for an unknown job or solver."""
     names = tuple(sorted(set(solvers)))
     files = _job_files(job, names, (root or package_dir()).resolve())
     return [workdir_path(p) for p in files]

@@ -107,19 +107,14 @@ def _schema_message(error) -> str:
 
 def validate_config(cfg: dict, schema: dict | None = None, set_defaults: bool = True) -> dict:
     """Validate ``cfg`` in place against the schema and fill its defaults. Returns ``cfg``;
-    raises :class:`ConfigError` naming the key. Without ``schema``: the packaged one, its
-    solver sections written from the solvers' declarations (the plugins ``cfg`` names are
-    loaded for it: :mod:`ikbench.setup.solver_schema`). The checks beyond the schema:
-    :func:`ikbench.setup.checks.check_config`."""
+    raises :class:`ConfigError` naming the key. The packaged schema leaves each solver's
+    hyperparameters to the solver; :func:`ikbench.setup.solver_schema.validate` validates with
+    its sections written from the solvers' declarations (what the workflow runs). The checks
+    beyond the schema: :func:`ikbench.setup.checks.check_config`."""
     import jsonschema
     from jsonschema import Draft202012Validator, validators
 
-    if schema is None:  # the packaged schema with the solvers' declared sections
-        from ikbench.setup.solver_schema import complete
-
-        schema = complete(load_schema(), cfg)
-    else:
-        schema = copy.deepcopy(schema)
+    schema = copy.deepcopy(schema if schema is not None else load_schema())
     base = Draft202012Validator
     if set_defaults:
         validate_properties = base.VALIDATORS["properties"]

@@ -6,11 +6,14 @@ the hyperparameters of a solver: those are declared once, by the solver class
 them into the schema's ``solvers`` section: ``solvers.<X>`` for every built-in metaheuristic
 and every metaheuristic plugin the config names, and the polish settings of any ``X+LM``
 (:attr:`ikbench.solvers.hybrid.Hybrid.POLISH`), each hyperparameter with its type, bounds,
-choices, default and meaning. :func:`ikbench.setup.config.validate_config` validates with the
-completed schema, so the Snakefile checks a plugin's hyperparameters exactly as a built-in's,
-before any job, and fills in every declared default (a job's spec holds every value it runs
-with). Generated rather than written in the YAML file, because a plugin's section cannot be
-written there, and a built-in's would repeat its class.
+choices, default and meaning. :func:`validate` validates with the completed schema (the
+workflow's config check, :func:`ikbench.setup.checks.check_workflow_config`), so the Snakefile
+checks a plugin's hyperparameters exactly as a built-in's, before any job, and fills in every
+declared default (a job's spec holds every value it runs with). Generated rather than written
+in the YAML file, because a plugin's section cannot be written there, and a built-in's would
+repeat its class. (Kept out of :mod:`ikbench.setup.config`, which the table and figure jobs
+import for its views: validating a config is no part of those jobs, so the solvers are no code
+input of theirs.)
 
 :func:`named_solvers` lists the solvers a (not yet validated) config names, with the key that
 names each; :func:`check_plugins` loads the plugins among them (ConfigError naming the key,
@@ -22,7 +25,7 @@ from __future__ import annotations
 import copy
 from collections.abc import Iterable, Mapping
 
-from ikbench.setup.config import ConfigError
+from ikbench.setup.config import ConfigError, load_schema, validate_config
 from ikbench.solvers.registry import (
     base_solver,
     is_hybrid,
@@ -31,7 +34,7 @@ from ikbench.solvers.registry import (
     plugin_for,
 )
 
-__all__ = ["named_solvers", "check_plugins", "solver_section", "complete"]
+__all__ = ["named_solvers", "check_plugins", "solver_section", "complete", "validate"]
 
 HYBRID_PATTERN = "\\+LM$"  # the schema's patternProperties key of every X+LM section
 
@@ -138,3 +141,10 @@ def complete(schema: dict, cfg: Mapping) -> dict:
         Hybrid.POLISH, "The LM polish settings (X's hyperparameters come from solvers.X)."
     )
     return schema
+
+
+def validate(cfg: dict) -> dict:
+    """:func:`ikbench.setup.config.validate_config` of ``cfg`` (in place) with the packaged
+    schema completed for it (:func:`complete`): every declared hyperparameter checked and
+    defaulted."""
+    return validate_config(cfg, complete(load_schema(), cfg))

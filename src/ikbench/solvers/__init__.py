@@ -6,10 +6,14 @@
 
 See :mod:`ikbench.solvers.base` for iterations, evaluation counts, the stop rule and the warm
 start (``initial_points``),
-:mod:`ikbench.solvers.lm` for LM and :mod:`ikbench.solvers.hybrid` for the polish.
+:mod:`ikbench.solvers.lm` for LM and :mod:`ikbench.solvers.hybrid` for the polish. A solver from
+another package (docs/solvers.md) declares each :class:`Hyperparameter` and is found by its
+entry point (:mod:`ikbench.solvers.plugins`).
 """
 
 from ikbench.solvers.base import Budget, FunctionProblem, Metaheuristic, Solver, SolverResult
+from ikbench.solvers.hyperparameters import Hyperparameter
+from ikbench.solvers.plugins import PluginError
 from ikbench.solvers.registry import (
     get_solver,
     metaheuristic_names,
@@ -20,7 +24,9 @@ from ikbench.solvers.registry import (
 __all__ = [
     "Budget",
     "FunctionProblem",
+    "Hyperparameter",
     "Metaheuristic",
+    "PluginError",
     "Solver",
     "SolverResult",
     "get_solver",
