@@ -10,10 +10,13 @@ export PATH := $(CURDIR)/$(BIN):$(PATH)
 
 .PHONY: setup reproduce studies league test test-fast bench lint constraints clean
 
-$(BIN)/ikbench: pyproject.toml constraints.txt
+# The example solver plugin (examples/ikbench-de, docs/solvers.md) is installed beside ikbench:
+# the plugin tests and config/plugin-test.yaml run it.
+$(BIN)/ikbench: pyproject.toml constraints.txt examples/ikbench-de/pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade 'pip>=24'
-	$(BIN)/pip install --quiet -c constraints.txt -e '.[test,slurm,peers,robots]'
+	$(BIN)/pip install --quiet -c constraints.txt -e '.[test,slurm,peers,robots]' \
+		-e examples/ikbench-de
 	touch $@
 
 setup: $(BIN)/ikbench

@@ -1,4 +1,5 @@
-"""Command line: ``ikbench solve`` and ``ikbench verify`` (also ``python -m ikbench ...``).
+"""Command line: ``ikbench solve``, ``ikbench verify`` and ``ikbench solvers`` (also
+``python -m ikbench ...``).
 
 Examples::
 
@@ -7,6 +8,8 @@ Examples::
     ikbench solve --pose near_singular --solver PSO --runs 5 --seed 1
     ikbench solve --targets poses.npy --out answers.parquet    # many targets, every core
     ikbench verify results/
+    ikbench solvers                  # every solver: kind, origin (built-in or plugin), summary
+    ikbench solvers PSO DE           # their declared hyperparameters
 
 ``verify`` checks every recorded digest and Parquet page checksum of a results folder
 (:mod:`ikbench.runs.verify`), prints one line per damaged or missing file and exits 1 if there
@@ -53,13 +56,13 @@ from ikbench.kinematics.robot import DHRobot, RobotConfigError
 from ikbench.kinematics.robots import load_robot
 from ikbench.runs import seeding
 from ikbench.runs import verify as verify_module
-from ikbench.runs.warmup import warm_up_all
+from ikbench.runs.warmup import warm_up_solver
 from ikbench.setup import config as config_module
 from ikbench.setup.config import success_limits
 from ikbench.setup.studies import config_hyperparameters
 from ikbench.solvers import SolverResult
 from ikbench.solvers import levenberg_marquardt as lm
-from ikbench.solvers.registry import LM
+from ikbench.solvers.registry import LM, POLISH_SUFFIX, is_metaheuristic
 
 __all__ = ["build_parser", "main"]
 
@@ -207,6 +210,15 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument(
         "folder", nargs="?", default="results", help="results folder (default: results)"
     )
+    listing = sub.add_parser(
+        "solvers",
+        help="list every solver (built-in or from a plugin) or the hyperparameters of some",
+        description="List every solver with its kind and origin (built-in, or a plugin's "
+        "package and version); with names, their declared hyperparameters. Exit 1 if an "
+        "installed plugin cannot be used.",
+    )
+    listing.set_defaults(subparser=listing)
+    listing.add_argument("names", nargs="*", metavar="NAME", help="solvers to describe")
     return parser
 
 
@@ -263,6 +275,13 @@ def pick_solver(name: str) -> str:
     """Registry name of ``name`` (matched case-insensitively); CliError listing the names."""
     names = solvers.solver_names()
     by_lower = {known.lower(): known for known in names}
+    hybrid = name.upper().endswith(POLISH_SUFFIX)
+    base = by_lower.get(name[: -len(POLISH_SUFFIX)].lower()) if hybrid else None
+    try:  # a plugin metaheuristic's X+LM (its kind is known once it is imported)
+        if name.lower() not in by_lower and base is not None and is_metaheuristic(base):
+            return f"{base}{POLISH_SUFFIX}"
+    except ValueError as exc:  # a plugin that cannot be used
+        raise CliError(str(exc)) from None
     if name.lower() not in by_lower:
         raise CliError(f"unknown solver {name!r}; registered solvers: {', '.join(names)}")
     return by_lower[name.lower()]
@@ -473,7 +492,7 @@ def solve_records(args: argparse.Namespace) -> Iterator[dict]:
     except (PoseError, RobotConfigError, ValueError) as exc:
         raise CliError(str(exc)) from None
     check_reachable(problem.robot, target)
-    warm_up_all(problem)
+    warm_up_solver(solver, problem)
     for run in range(args.runs):
         rng = seeding.run_generator(master_seed, pose_name, run)
         try:
@@ -588,6 +607,12 @@ def main(argv: Sequence[str] | None = None) -> int:
             return verify_command(args)
         except CliError as exc:
             args.subparser.error(str(exc))
+    if args.command == "solvers":
+        from ikbench.cli_solvers import solvers_text
+
+        text, status = solvers_text(args.names)
+        print(text)
+        return status
     try:
         if args.targets is not None:
             print(batch_command(args))

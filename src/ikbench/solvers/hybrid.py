@@ -123,6 +123,9 @@ class Hybrid(Solver):
         self.HYPERPARAMETERS = (*base.HYPERPARAMETERS, *self.POLISH)
         self.defaults = {h.name: h.default for h in self.HYPERPARAMETERS}
         self.choices = dict(base.choices)
+        self.DESIGN_CHOICES = tuple(getattr(base, "DESIGN_CHOICES", ()))
+        summary = getattr(base, "SUMMARY", "")
+        self.SUMMARY = f"{summary} Then the Levenberg-Marquardt polish ({self.name}).".strip()
 
     def warm_up(self) -> None:
         """Compile (or load) the metaheuristic's kernels, then LM's (the polish)."""

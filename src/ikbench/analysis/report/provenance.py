@@ -1,4 +1,5 @@
-"""Provenance of a report: git commit, config hash, package versions, wall time per rule."""
+"""Provenance of a report: git commit, config hash, package versions (the solver plugins the
+config names among them, each with its solver name), wall time per rule."""
 
 from __future__ import annotations
 
@@ -12,7 +13,14 @@ from pathlib import Path
 
 import pandas as pd
 
-__all__ = ["git_commit", "config_hash", "package_versions", "rule_times", "provenance"]
+__all__ = [
+    "git_commit",
+    "config_hash",
+    "package_versions",
+    "plugin_versions",
+    "rule_times",
+    "provenance",
+]
 
 PACKAGES = ("ikbench", "numpy", "scipy", "pandas", "pyarrow", "numba", "matplotlib",
             "statsmodels", "jinja2", "snakemake", "pyyaml")  # fmt: skip
@@ -50,6 +58,22 @@ def package_versions(packages=PACKAGES) -> list[dict]:
             version = ""
         rows.append({"package": name, "version": version})
     return rows
+
+
+def plugin_versions(config: dict) -> list[dict]:
+    """[{'package': '<package> (solver plugin <name>, entry point <module:Class>)', 'version'}]
+    of every solver plugin the config names (ikbench.setup.solver_schema.named_solvers), in
+    the config's order."""
+    from ikbench.setup.solver_schema import named_solvers
+    from ikbench.solvers.registry import plugin_for
+
+    found = {}
+    for _, name in named_solvers(config):
+        plugin = plugin_for(name)
+        if plugin is not None:
+            found.setdefault(plugin, None)
+    return [{"package": f"{p.package} (solver plugin {p.name}, entry point {p.value})",
+             "version": p.version} for p in found]  # fmt: skip
 
 
 def rule_times(paths, root: str | os.PathLike) -> pd.DataFrame:
@@ -91,7 +115,7 @@ def provenance(config: dict, benchmarks=(), benchmark_root="results/benchmarks",
     return {
         "git": git_commit(repo),
         "config_hash": config_hash(config),
-        "packages": package_versions(),
+        "packages": package_versions() + plugin_versions(config),
         "rule_times": times.to_dict("records"),
         "total_wall_s": float(times["wall_s"].sum()) if len(times) else float("nan"),
         "platform": f"{platform.system()} {platform.machine()}, {os.cpu_count()} CPUs",
