@@ -94,8 +94,13 @@ def dry_run(workdir: Path, *targets: str, config: str = TEST_CONFIG, env=None) -
     proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=300,
                           env=env or ENV)  # fmt: skip
     assert proc.returncode == 0, proc.stdout + proc.stderr
+    return parse_jobs(proc.stdout + proc.stderr)
+
+
+def parse_jobs(text: str) -> list[dict]:
+    """Every job of a dry run's output: {rule, wildcards, input, reason, ...} as printed."""
     jobs: list[dict] = []
-    for line in (proc.stdout + proc.stderr).splitlines():
+    for line in text.splitlines():
         match = re.match(r"^(?:local)?rule (\w+):$", line.strip())
         if match:
             jobs.append({"rule": match.group(1)})
