@@ -158,7 +158,9 @@ def _hypothesis_fails(raw, entry, *fragments):
 
 
 def test_hypotheses_resolve_as_studies(raw):
-    cfg = ikc.validate_config(copy.deepcopy(raw))
+    from ikbench.setup.solver_schema import validate
+
+    cfg = validate(copy.deepcopy(raw))  # as the workflow: declared hyperparameters filled in
     s = ikspec.any_study(cfg, "discrepancy/stagnation_evaluations")
     assert s.root == "results/discrepancy/stagnation_evaluations"
     assert s.runs == 200 and s.blocks() == {"home-near_singular": tuple(cfg["protocol"]["poses"])}

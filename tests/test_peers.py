@@ -109,9 +109,9 @@ def test_peers_solve_the_paper_poses(ur3, paper_poses, pose, solver):
 
 
 def test_peers_are_registered_after_the_paper_solvers():
-    names = solver_names()
+    names = solver_names(plugins=False)  # installed plugins come last (test_plugins.py)
     assert names[-len(PEERS) :] == PEERS
-    assert solver_names(peers=False) == names[: -len(PEERS)]
+    assert solver_names(peers=False, plugins=False) == names[: -len(PEERS)]
     for name in PEERS:
         assert get_solver(name).name == name
 

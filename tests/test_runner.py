@@ -149,6 +149,8 @@ def test_montecarlo_and_gather_files(cfg, paper_poses, tmp_path):
 
 
 def test_tuned_hyperparameters(cfg, tmp_path):
+    cfg = copy.deepcopy(cfg)
+    cfg["solvers"]["JADE+LM"] = {"hyperparameters": {"polish_tolerance": 1e-11}}
     spec = _spec(cfg, solver="JADE+LM")
     assert runner.resolve_hyperparameters(spec) == spec["hyperparameters"]
     spec["hyperparameter_source"] = "tuned"
@@ -157,7 +159,7 @@ def test_tuned_hyperparameters(cfg, tmp_path):
     tuned = tmp_path / "JADE.yaml"
     tuned.write_text("solver: JADE\nhyperparameters: {p: 0.2, mu_F0: 0.7}\n")
     hp = runner.resolve_hyperparameters(spec, tuned)
-    assert hp["p"] == 0.2 and hp["mu_F0"] == 0.7 and hp["polish_tolerance"] == 1e-12
+    assert hp["p"] == 0.2 and hp["mu_F0"] == 0.7 and hp["polish_tolerance"] == 1e-11
 
 
 def test_lm_baseline(cfg, paper_poses):

@@ -410,7 +410,7 @@ def test_second_invocation_has_nothing_to_do(complete):
 
 def test_hyperparameter_change_reruns_only_its_jobs(complete):
     cfg = yaml.safe_load((complete / TEST_CONFIG).read_text())
-    cfg["solvers"]["GA"]["hyperparameters"]["pm"] = 0.07
+    cfg["solvers"]["GA"].setdefault("hyperparameters", {})["pm"] = 0.07  # default 0.05
     (complete / "config" / "test_ga.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
     jobs = dry_run_jobs(complete, config="config/test_ga.yaml")
     by_rule: dict[str, list[str]] = {}

@@ -434,8 +434,15 @@ def check_budgets(cfg: Mapping) -> None:
 
 # ---------------------------------------------------------------------------- hypotheses
 def _run_settings(cfg: Mapping, s: Study, solver: str) -> tuple:
-    """Everything a run of ``solver`` in study ``s`` depends on (seeds aside)."""
+    """Everything a run of ``solver`` in study ``s`` depends on (seeds aside); hyperparameters
+    resolved (a value equal to its declared default changes nothing)."""
+    from ikbench.solvers import get_solver
+
     hp = {**config_hyperparameters(cfg, solver), **s.hyperparameter_overrides.get(solver, {})}
+    try:
+        hp = get_solver(solver).resolve(hp)
+    except ValueError:  # a bad value: check_hyperparameters names it
+        pass
     return (s.objective, s.budget(), hp)
 
 
