@@ -265,6 +265,16 @@ def test_the_config_check_names_the_key_and_ignores_plugins_it_does_not_use(inst
     assert message.endswith("cannot be imported: RuntimeError: no licence") and "\n" not in message
 
 
+def test_the_compile_job_imports_no_plugin(install):
+    """The compile job (every built-in kernel, no code inputs) never imports another package's
+    code: a broken plugin installed beside ikbench leaves it working."""
+    from ikbench.runs.warmup import warm_up_all
+
+    install("BROKEN", "raise RuntimeError('imported')\n")
+    warm_up_all()
+    assert "BROKEN" in registry.solver_names() and "BROKEN" not in registry.builtin_names()
+
+
 def test_ikbench_solvers_lists_a_plugin_that_cannot_be_used(install, capsys):
     from ikbench.cli import main
 

@@ -27,12 +27,12 @@ from ikbench.analysis.report.render import mid_sentence, text_env, write_report
 from ikbench.analysis.report.studies import write_studies_report
 from ikbench.analysis.study_results import load_inputs
 from ikbench.analysis.tables.registry import table_stems
-from ikbench.setup.config import load_config, validate_config
+from ikbench.setup.config import validate_config
 from synthetic_results import build_bundle, shared_bundle, write_synthetic_results
 
 
 @pytest.fixture(scope="module")
-def bundle(repo_root):
+def bundle(repo_root, config):
     """The shared synthetic bundle, its report rebuilt with benchmark files to read."""
     built = shared_bundle(str(repo_root / "config" / "config.yaml"))
     results = built["root"] / "results"
@@ -44,7 +44,6 @@ def bundle(repo_root):
         (bench / "montecarlo" / "PSO" / f"{shard}.tsv").write_text(
             header + f"{seconds}\t0:00:02\t50.0\t1\t1\t1\t0\t0\t0\t1\n"
         )
-    config = load_config(repo_root / "config" / "config.yaml")
     write_report(config, built["root"] / "report" / "report.html",
                  built["root"] / "report" / "report.tex", built["tables"], built["figures"],
                  built["runs"], built["lm"], built["trajectory"], built["stats"],

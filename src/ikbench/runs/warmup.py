@@ -91,14 +91,16 @@ def warm_up_solver(solver, problem) -> None:
 
 
 def warm_up_all(problem=None) -> None:
-    """Compile (or load) every registered solver's kernels, LM's and the objective's, under
-    :func:`warm_up_lock`; with ``problem`` also its own (:func:`evaluate_once`)."""
+    """Compile (or load) every built-in solver's kernels, LM's and the objective's, under
+    :func:`warm_up_lock`; with ``problem`` also its own (:func:`evaluate_once`). A plugin's
+    solver is warmed by the job that runs it (:func:`warm_up_solver`): the compile job imports
+    no other package's code."""
     from ikbench.solvers.registry import get_solver, solver_names
 
     with warm_up_lock():
         chain_kernels.warm_up()
         measure_kernels.warm_up()
-        for name in solver_names(hybrids=False):
+        for name in solver_names(hybrids=False, plugins=False):
             solver = get_solver(name)
             if hasattr(solver, "warm_up"):
                 solver.warm_up()
