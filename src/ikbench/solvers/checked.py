@@ -94,6 +94,8 @@ class CheckedSolver:
         self._solver, self._plugin = solver, plugin
 
     def __getattr__(self, key: str):
+        if key.startswith("__") or key in ("_solver", "_plugin"):  # copy, pickle: not set yet
+            raise AttributeError(key)
         return getattr(self._solver, key)
 
     def __repr__(self) -> str:
