@@ -465,6 +465,30 @@ def test_ikbench_solve_and_solvers_take_the_plugin_by_name(capsys):
 
 
 # ---------------------------------------------------------------------------- declarations
+def test_every_builtin_solver_declares_its_hyperparameters():
+    """The built-in solvers use the protocol a plugin must: every hyperparameter declared with
+    a meaning (none left to a plain `defaults` dict), the class's defaults derived from it."""
+    from ikbench.solvers.hyperparameters import UNDECLARED
+
+    for name in registry.builtin_names():
+        solver = get_solver(name)
+        undeclared = [h.name for h in solver.HYPERPARAMETERS if h.meaning == UNDECLARED]
+        assert not undeclared, f"{name}: declare {undeclared} in HYPERPARAMETERS"
+        assert solver.defaults == {h.name: h.default for h in solver.HYPERPARAMETERS}, name
+
+
+def test_a_class_written_with_defaults_inherits_its_parents_declarations():
+    from ikbench.solvers.peers._restarts import RESTART_DEFAULTS, RestartSolver
+
+    legacy = type("Legacy", (RestartSolver,), {"defaults": {**RESTART_DEFAULTS, "epsilon": 1e-6,
+                                                            "steps": 3}})  # fmt: skip
+    epsilon, steps = legacy.HYPERPARAMETERS[1], legacy.HYPERPARAMETERS[3]
+    assert epsilon.default == 1e-6 and epsilon.exclusive_minimum == 0.0 and epsilon.meaning
+    assert steps.kind == "integer" and steps.meaning == "(not declared)"
+    with pytest.raises(ValueError, match="'epsilon' must be > 0, got -1.0"):
+        legacy().resolve({"epsilon": -1.0})
+
+
 def test_a_declaration_checks_type_and_range_with_the_solver_named():
     weight = Hyperparameter("F", 0.5, "Weight.", exclusive_minimum=0.0, maximum=2.0)
     assert weight.check("DE", 1) == 1.0 and isinstance(weight.check("DE", 1), float)

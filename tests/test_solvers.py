@@ -68,15 +68,15 @@ def pose_problems(ur3, paper_poses):
 
 # ---------------------------------------------------------------------------- registry
 def test_registry_names_are_exact():
-    names = solver_names(peers=False)
+    names = solver_names(peers=False, plugins=False)  # plugins: test_plugins.py
     assert names[:6] == ["PSO", "GWO", "GA", "JADE", "ALO", "LM"]
     assert set(names[6:]) == {f"{m}+LM" for m in METAHEURISTICS}
     for name in names:
         assert get_solver(name).name == name
-    assert solver_names(hybrids=False, peers=False) == names[:6]
+    assert solver_names(hybrids=False, peers=False, plugins=False) == names[:6]
 
 
-@pytest.mark.parametrize("bad", ["pso", "Jade", "LM+LM", "FOO+LM", "+LM", "JADE+lm", "DE"])
+@pytest.mark.parametrize("bad", ["pso", "Jade", "LM+LM", "FOO+LM", "+LM", "JADE+lm", "SA"])
 def test_unknown_solver_is_a_clear_error(bad):
     with pytest.raises(ValueError, match="unknown solver") as err:
         get_solver(bad)

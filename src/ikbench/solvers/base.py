@@ -321,7 +321,10 @@ class Solver:
             cls.defaults = {h.name: h.default for h in cls.HYPERPARAMETERS}
             cls.choices = {h.name: h.choices for h in cls.HYPERPARAMETERS if h.choices}
         elif "defaults" in cls.__dict__ or "choices" in cls.__dict__:
-            cls.HYPERPARAMETERS = from_defaults(cls.defaults, cls.choices)
+            inherited = super(cls, cls).HYPERPARAMETERS
+            cls.HYPERPARAMETERS = declared(
+                from_defaults(cls.defaults, cls.choices, inherited), cls.__qualname__
+            )
         if "DESIGN_CHOICES" in cls.__dict__:
             cls.DESIGN_CHOICES = design_choices(
                 cls.__dict__["DESIGN_CHOICES"], cls.HYPERPARAMETERS, cls.__qualname__

@@ -24,6 +24,7 @@ a table row and an error message naming the solver and the key.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import re
 from collections.abc import Iterable, Mapping
@@ -227,12 +228,19 @@ def declared(declarations: Iterable[Hyperparameter], who: str) -> tuple[Hyperpar
     return found
 
 
-def from_defaults(defaults: Mapping[str, Any], choices: Mapping[str, tuple]) -> tuple:
-    """Declarations of a class written with a plain ``defaults`` dict (and ``choices``): kinds
-    from the defaults' types, no bounds (its ``check`` holds them), meaning :data:`UNDECLARED`.
-    Accepted for built-in classes written before declarations; a plugin must declare."""
+def from_defaults(
+    defaults: Mapping[str, Any], choices: Mapping[str, tuple], inherited: Iterable = ()
+) -> tuple:
+    """Declarations of a class written with a plain ``defaults`` dict (and ``choices``): a name
+    a parent class declared (``inherited``) keeps that declaration with the new default; any
+    other gets its kind from the default's type, no bounds (its ``check`` holds them) and the
+    meaning :data:`UNDECLARED`. Accepted for built-in classes written before declarations; a
+    plugin must declare."""
+    parent = {h.name: h for h in inherited}
     return tuple(
-        Hyperparameter(name, default, UNDECLARED, choices=choices.get(name))
+        dataclasses.replace(parent[name], default=default)
+        if name in parent
+        else Hyperparameter(name, default, UNDECLARED, choices=choices.get(name))
         for name, default in defaults.items()
     )
 

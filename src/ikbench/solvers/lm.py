@@ -35,10 +35,12 @@ from ikbench.solvers.base import (
     check_initial_points,
     problem_bounds,
 )
+from ikbench.solvers.hyperparameters import Hyperparameter
 
 __all__ = [
     "LMSolver",
     "LM_DEFAULTS",
+    "LM_HYPERPARAMETERS",
     "map_lm_stop",
     "evaluate_points",
     "problem_measures",
@@ -47,6 +49,17 @@ __all__ = [
 ]
 
 LM_DEFAULTS = {f.name: f.default for f in dataclasses.fields(lm.LMSettings)}
+_MEANINGS = {
+    "mu0": "Initial damping.",
+    "mu_decrease": "Factor on mu after an accepted step.",
+    "mu_increase": "Factor on mu after a rejected step.",
+    "tolerance": "Stop when ||e|| (6-vector) is below this.",
+    "max_iterations": "Cap on LM steps.",
+    "singular_penalty": "Omega of eq. 19.",
+    "singular_eps": "sigma_min threshold of the singular guard.",
+}
+# LMSettings' fields, with their defaults; their bounds are LMSettings' own checks
+LM_HYPERPARAMETERS = tuple(Hyperparameter(k, v, _MEANINGS[k]) for k, v in LM_DEFAULTS.items())
 
 
 def map_lm_stop(reason: str) -> str:
@@ -84,7 +97,11 @@ def problem_measures(problem, q):
 
 class LMSolver(Solver):
     name = "LM"
-    defaults = {"q0": None, **LM_DEFAULTS}
+    HYPERPARAMETERS = (
+        Hyperparameter("q0", None, "Start: None (robot.home), 'random' (the run's first draw) "
+                       "or n joint values (rad).", kind="any"),
+        *LM_HYPERPARAMETERS,
+    )  # fmt: skip
 
     @staticmethod
     def warm_up() -> None:

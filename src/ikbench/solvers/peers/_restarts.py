@@ -42,10 +42,12 @@ from ikbench.solvers.base import (
     check_initial_points,
     problem_bounds,
 )
+from ikbench.solvers.hyperparameters import Hyperparameter
 
 __all__ = [
     "SEEDS",
     "RESTART_DEFAULTS",
+    "RESTART_HYPERPARAMETERS",
     "into_limits",
     "target_frame",
     "start_point",
@@ -56,7 +58,17 @@ __all__ = [
 ]
 
 SEEDS = ("home", "nominal", "random")
-RESTART_DEFAULTS = {"q0": "home", "epsilon": 1e-5, "max_attempts": 1000}
+RESTART_HYPERPARAMETERS = (
+    Hyperparameter("q0", "home", "First start: home (robot.home), nominal (the joint-limit "
+                   "midpoint) or random (a uniform draw); initial_points replace it.",
+                   choices=SEEDS),
+    Hyperparameter("epsilon", 1e-5, "Success and stop: both per-axis errors (m, rad) within "
+                   "this.", exclusive_minimum=0.0),
+    Hyperparameter("max_attempts", 1000, "Attempts (the first and the restarts) at most.",
+                   minimum=1),
+)  # fmt: skip
+# for a subclass written with a plain `defaults` dict (it inherits the declarations above)
+RESTART_DEFAULTS = {h.name: h.default for h in RESTART_HYPERPARAMETERS}
 
 Attempt = Callable[[np.ndarray], tuple[np.ndarray, int]]
 Step = Callable[[np.ndarray], tuple[np.ndarray, int, float, float, float, object]]
@@ -239,11 +251,10 @@ def restart_search(
 
 class RestartSolver(Solver):
     """A local IK method under :func:`restart_search`; subclasses define :meth:`attempt` (or,
-    for a compiled path, the whole :meth:`step`)."""
+    for a compiled path, the whole :meth:`step`). Subclasses extend
+    :data:`RESTART_HYPERPARAMETERS` with their own."""
 
-    def check(self, hp):
-        self.require(hp["epsilon"] > 0, "epsilon", "must be > 0", hp)
-        self.require(hp["max_attempts"] >= 1, "max_attempts", "must be >= 1", hp)
+    HYPERPARAMETERS = RESTART_HYPERPARAMETERS
 
     def attempt(self, problem, hp: dict) -> Attempt:
         """The attempt function ``q0 (n,) -> (q (n,), evaluations)`` for this problem."""

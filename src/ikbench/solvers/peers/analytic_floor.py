@@ -19,15 +19,14 @@ import numpy as np
 from ikbench.kinematics import analytic
 from ikbench.kinematics.angles import wrap_angles
 from ikbench.solvers.base import Solver, as_generator
-from ikbench.solvers.peers._restarts import SEEDS, point_result, start_point
+from ikbench.solvers.peers._restarts import RESTART_HYPERPARAMETERS, point_result, start_point
 
 __all__ = ["AnalyticFloor"]
 
 
 class AnalyticFloor(Solver):
     name = "Analytic"
-    defaults = {"q0": "home"}
-    choices = {"q0": SEEDS}
+    HYPERPARAMETERS = RESTART_HYPERPARAMETERS[:1]  # q0: the start the nearest solution is to
 
     def solve(self, problem, hyperparameters=None, budget=None, rng=None, *, initial_points=None):
         hp = self.resolve(hyperparameters)

@@ -22,8 +22,9 @@ import warnings
 
 import numpy as np
 
+from ikbench.solvers.hyperparameters import Hyperparameter
 from ikbench.solvers.peers import _restarts
-from ikbench.solvers.peers._restarts import RESTART_DEFAULTS, SEEDS, RestartSolver
+from ikbench.solvers.peers._restarts import RESTART_HYPERPARAMETERS, RestartSolver
 from ikbench.solvers.peers.tracik import OptionalDependencyError
 
 __all__ = ["IKPy", "ikpy_chain"]
@@ -75,12 +76,11 @@ def ikpy_chain(robot):
 
 class IKPy(RestartSolver):
     name = "ikpy"
-    defaults = {**RESTART_DEFAULTS, "optimizer_budget": 200}
-    choices = {"q0": SEEDS}
-
-    def check(self, hp):
-        super().check(hp)
-        self.require(hp["optimizer_budget"] >= 1, "optimizer_budget", "must be >= 1", hp)
+    HYPERPARAMETERS = (
+        *RESTART_HYPERPARAMETERS,
+        Hyperparameter("optimizer_budget", 200, "Residual evaluations of ikpy's optimizer per "
+                       "attempt.", minimum=1),
+    )  # fmt: skip
 
     def attempt(self, problem, hp):
         chain, mask = ikpy_chain(problem.robot)

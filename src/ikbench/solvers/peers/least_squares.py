@@ -62,9 +62,10 @@ from ikbench.solvers.base import (
     check_initial_points,
     problem_bounds,
 )
+from ikbench.solvers.hyperparameters import Hyperparameter
 from ikbench.solvers.levenberg_marquardt import solve_damped
 from ikbench.solvers.peers import _restarts
-from ikbench.solvers.peers._restarts import RESTART_DEFAULTS, SEEDS, RestartSolver
+from ikbench.solvers.peers._restarts import RESTART_HYPERPARAMETERS, RestartSolver
 
 __all__ = [
     "LeastSquaresLM", "CompiledLeastSquaresLM", "residual_jacobian", "compiled_lm",
@@ -396,28 +397,20 @@ def _raise_bad_start(problem, initial_points, population: int) -> None:
     raise ValueError("LSQ-LM-jit: the start point is not n finite joint values (rad)")
 
 
-class _LeastSquaresPeer(RestartSolver):
-    """The two peers' common checks; ``iteration_key`` names the cap of one attempt."""
-
-    iteration_key = ""
-
-    def check(self, hp):
-        super().check(hp)
-        self.require(hp["solver_tolerance"] > 0, "solver_tolerance", "must be > 0", hp)
-        key = self.iteration_key
-        self.require(hp[key] >= 1, key, "must be >= 1", hp)
+def _tolerance(default: float) -> Hyperparameter:
+    return Hyperparameter("solver_tolerance", default, "The local solver's stop tolerance.",
+                          exclusive_minimum=0.0)  # fmt: skip
 
 
-class LeastSquaresLM(_LeastSquaresPeer):
+class LeastSquaresLM(RestartSolver):
     name = "LSQ-LM"
-    defaults = {
-        **RESTART_DEFAULTS,
-        "method": "lm",
-        "solver_tolerance": 1e-12,
-        "max_nfev": 100,
-    }
-    choices = {"q0": SEEDS, "method": ("lm", "trf")}
-    iteration_key = "max_nfev"
+    HYPERPARAMETERS = (
+        *RESTART_HYPERPARAMETERS,
+        Hyperparameter("method", "lm", "scipy.optimize.least_squares method: lm (MINPACK, no "
+                       "bounds) or trf (within the joint limits).", choices=("lm", "trf")),
+        _tolerance(1e-12),
+        Hyperparameter("max_nfev", 100, "Residual evaluations per attempt at most.", minimum=1),
+    )  # fmt: skip
 
     def attempt(self, problem, hp):
         model = _Model(problem.robot, problem.target)
@@ -444,22 +437,17 @@ class LeastSquaresLM(_LeastSquaresPeer):
                            np.empty(12), np.empty((12, n)))  # fmt: skip
 
 
-class CompiledLeastSquaresLM(_LeastSquaresPeer):
+class CompiledLeastSquaresLM(RestartSolver):
     name = "LSQ-LM-jit"
-    defaults = {
-        **RESTART_DEFAULTS,
-        "solver_tolerance": 1e-10,
-        "max_iterations": 50,
-        "limit_weight": LIMIT_WEIGHT,
-        "stall_steps": STALL_STEPS,
-    }
-    choices = {"q0": SEEDS}
-    iteration_key = "max_iterations"
-
-    def check(self, hp):
-        super().check(hp)
-        self.require(hp["limit_weight"] >= 0, "limit_weight", "must be >= 0", hp)
-        self.require(hp["stall_steps"] >= 0, "stall_steps", "must be >= 0", hp)
+    HYPERPARAMETERS = (
+        *RESTART_HYPERPARAMETERS,
+        _tolerance(1e-10),
+        Hyperparameter("max_iterations", 50, "LM steps per attempt at most.", minimum=1),
+        Hyperparameter("limit_weight", LIMIT_WEIGHT, "Weight of the joint-limit residual rows "
+                       "(0: none).", minimum=0.0),
+        Hyperparameter("stall_steps", STALL_STEPS, "An attempt stops once its cost has not "
+                       "halved over this many accepted steps (0: never).", minimum=0),
+    )  # fmt: skip
 
     @staticmethod
     def method_args(hp: dict) -> tuple:

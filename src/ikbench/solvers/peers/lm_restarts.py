@@ -9,21 +9,18 @@ limit are those of :mod:`ikbench.solvers.peers._restarts`.
 
 from __future__ import annotations
 
-import dataclasses
-
 from ikbench.solvers import levenberg_marquardt as lm
+from ikbench.solvers.lm import LM_DEFAULTS as _LM_DEFAULTS
+from ikbench.solvers.lm import LM_HYPERPARAMETERS
 from ikbench.solvers.peers import _restarts
-from ikbench.solvers.peers._restarts import RESTART_DEFAULTS, SEEDS, RestartSolver
+from ikbench.solvers.peers._restarts import RESTART_HYPERPARAMETERS, RestartSolver
 
 __all__ = ["LMRestarts"]
-
-_LM_DEFAULTS = {f.name: f.default for f in dataclasses.fields(lm.LMSettings)}
 
 
 class LMRestarts(RestartSolver):
     name = "LM-restarts"
-    defaults = {**RESTART_DEFAULTS, **_LM_DEFAULTS}
-    choices = {"q0": SEEDS}
+    HYPERPARAMETERS = (*RESTART_HYPERPARAMETERS, *LM_HYPERPARAMETERS)
 
     def check(self, hp):
         super().check(hp)

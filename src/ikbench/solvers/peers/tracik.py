@@ -27,7 +27,8 @@ from numba import njit
 
 from ikbench.kinematics.kernels import kernel_array
 from ikbench.solvers.base import Solver, as_generator
-from ikbench.solvers.peers._restarts import SEEDS, point_result, start_point
+from ikbench.solvers.hyperparameters import Hyperparameter
+from ikbench.solvers.peers._restarts import RESTART_HYPERPARAMETERS, point_result, start_point
 
 __all__ = ["TracIK", "OptionalDependencyError", "tracik_module", "INSTALL_HINT"]
 
@@ -111,12 +112,14 @@ def quaternion_xyzw(R):
 
 class TracIK(Solver):
     name = "TRAC-IK"
-    defaults = {"q0": "home", "solve_type": "Speed", "epsilon": 1e-5, "timeout": 0.005}
-    choices = {"q0": SEEDS, "solve_type": SOLVE_TYPES}
-
-    def check(self, hp):
-        self.require(hp["epsilon"] > 0, "epsilon", "must be > 0", hp)
-        self.require(hp["timeout"] > 0, "timeout", "must be > 0 s", hp)
+    HYPERPARAMETERS = (
+        RESTART_HYPERPARAMETERS[0],  # q0
+        Hyperparameter("solve_type", "Speed", "TRAC-IK's solve type.", choices=SOLVE_TYPES),
+        Hyperparameter("epsilon", 1e-5, "TRAC-IK's per-axis tolerance (m, rad).",
+                       exclusive_minimum=0.0),
+        Hyperparameter("timeout", 0.005, "TRAC-IK's time limit per query (s) where the budget "
+                       "sets none.", exclusive_minimum=0.0),
+    )  # fmt: skip
 
     @staticmethod
     def warm_up() -> None:
