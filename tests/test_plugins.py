@@ -477,6 +477,17 @@ def test_every_builtin_solver_declares_its_hyperparameters():
         assert solver.defaults == {h.name: h.default for h in solver.HYPERPARAMETERS}, name
 
 
+def test_lms_declarations_agree_with_the_lm_section_of_the_schema():
+    """LM's settings are also the config's lm section (not yet one source): its schema's
+    defaults and descriptions are LM's declared defaults (LMSettings') and meanings."""
+    from ikbench.solvers.lm import LM_HYPERPARAMETERS
+
+    section = ikc.load_schema()["properties"]["lm"]["properties"]
+    for h in LM_HYPERPARAMETERS:
+        assert (section[h.name]["default"], section[h.name]["description"]) == (
+            h.default, h.meaning), h.name  # fmt: skip
+
+
 def test_a_class_written_with_defaults_inherits_its_parents_declarations():
     from ikbench.solvers.peers._restarts import RESTART_DEFAULTS, RestartSolver
 
