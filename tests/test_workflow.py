@@ -504,8 +504,8 @@ def _set(path: str, value):
     def edit(cfg):
         *parents, last = path.split(".")
         node = cfg
-        for key in parents:
-            node = node[int(key)] if isinstance(node, list) else node[key]
+        for key in parents:  # a mapping the config leaves out (a declared default) is made
+            node = node[int(key)] if isinstance(node, list) else node.setdefault(key, {})
         node[int(last) if isinstance(node, list) else last] = value
 
     return edit
@@ -519,7 +519,7 @@ BAD_CONFIGS = {
     "reflection": (_set("poses.home.rotation", [[1, 0, 0], [0, 1, 0], [0, 0, -1]]),
                    "config key poses.home: pose 'home': rotation is not a rotation"),
     "pso_c1": (_set("solvers.PSO.hyperparameters.c1", -5),
-               "config key solvers.PSO.hyperparameters: PSO hyperparameter 'c1'"),
+               "config key solvers.PSO.hyperparameters.c1: -5 is less than the minimum of 0"),
     "ga_elites": (_set("solvers.GA.hyperparameters.elites", 50),
                   "'elites' must be <= population - 2 (8), got 50"),
     "unreachable": (_set("poses.home.position", [2.0, 0.0, 0.3]),
