@@ -109,10 +109,10 @@ def test_peers_solve_the_paper_poses(ur3, paper_poses, pose, solver):
 
 
 def test_peers_are_registered_after_the_paper_solvers():
-    names = solver_names()
+    names = solver_names(plugins=False)  # installed plugins come last (test_plugins.py)
     registered = [*PEERS, "RTB-LM", "RTB-GN", "RTB-NR", "Pinocchio-CLIK"]  # test_library_peers
     assert names[-len(registered) :] == registered
-    assert solver_names(peers=False) == names[: -len(registered)]
+    assert solver_names(peers=False, plugins=False) == names[: -len(registered)]
     for name in registered:
         assert get_solver(name).name == name
 

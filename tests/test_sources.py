@@ -58,11 +58,13 @@ EXPECTED = {
         "paper/pose_sets.py",
         "paper/redundancy.py",
         "solvers/__init__.py",
-        "solvers/_bounds.py",
-        "solvers/_random.py",
         "solvers/base.py",
-        "solvers/pso.py",
         "solvers/registry.py",
+        "solvers/hyperparameters.py",
+        "solvers/plugins.py",
+        "solvers/_random.py",
+        "solvers/_bounds.py",
+        "solvers/pso.py",
         "solvers/seeding.py",
         "solvers/warmup.py",
     },  # fmt: skip
@@ -164,8 +166,8 @@ def test_no_skip_lists():
 def test_unknown_job_or_solver_is_a_clear_error():
     with pytest.raises(ValueError, match=r"rule 'nope' is not in the rule table"):
         iksrc.job_sources("nope")
-    with pytest.raises(ValueError, match="unknown solver 'DE'"):
-        iksrc.job_sources("montecarlo", ["DE"])
+    with pytest.raises(ValueError, match="unknown solver 'NOPE'"):
+        iksrc.job_sources("montecarlo", ["NOPE"])
 
 
 # ---------------------------------------------------------------------------- synthetic package

@@ -94,8 +94,13 @@ def dry_run(workdir: Path, *targets: str, config: str = TEST_CONFIG, env=None) -
     proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=300,
                           env=env or ENV)  # fmt: skip
     assert proc.returncode == 0, proc.stdout + proc.stderr
+    return parse_jobs(proc.stdout + proc.stderr)
+
+
+def parse_jobs(text: str) -> list[dict]:
+    """Every job of a dry run's output: {rule, wildcards, input, reason, ...} as printed."""
     jobs: list[dict] = []
-    for line in (proc.stdout + proc.stderr).splitlines():
+    for line in text.splitlines():
         match = re.match(r"^(?:local)?rule (\w+):$", line.strip())
         if match:
             jobs.append({"rule": match.group(1)})
@@ -405,7 +410,7 @@ def test_second_invocation_has_nothing_to_do(complete):
 
 def test_hyperparameter_change_reruns_only_its_jobs(complete):
     cfg = yaml.safe_load((complete / TEST_CONFIG).read_text())
-    cfg["solvers"]["GA"]["hyperparameters"]["pm"] = 0.07
+    cfg["solvers"]["GA"].setdefault("hyperparameters", {})["pm"] = 0.07  # default 0.05
     (complete / "config" / "test_ga.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
     jobs = dry_run_jobs(complete, config="config/test_ga.yaml")
     by_rule: dict[str, list[str]] = {}
@@ -499,8 +504,8 @@ def _set(path: str, value):
     def edit(cfg):
         *parents, last = path.split(".")
         node = cfg
-        for key in parents:
-            node = node[int(key)] if isinstance(node, list) else node[key]
+        for key in parents:  # a mapping the config leaves out (a declared default) is made
+            node = node[int(key)] if isinstance(node, list) else node.setdefault(key, {})
         node[int(last) if isinstance(node, list) else last] = value
 
     return edit
@@ -514,7 +519,7 @@ BAD_CONFIGS = {
     "reflection": (_set("poses.home.rotation", [[1, 0, 0], [0, 1, 0], [0, 0, -1]]),
                    "config key poses.home: pose 'home': rotation is not a rotation"),
     "pso_c1": (_set("solvers.PSO.hyperparameters.c1", -5),
-               "config key solvers.PSO.hyperparameters: PSO hyperparameter 'c1'"),
+               "config key solvers.PSO.hyperparameters.c1: -5 is less than the minimum of 0"),
     "ga_elites": (_set("solvers.GA.hyperparameters.elites", 50),
                   "'elites' must be <= population - 2 (8), got 50"),
     "unreachable": (_set("poses.home.position", [2.0, 0.0, 0.3]),

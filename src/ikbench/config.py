@@ -117,8 +117,10 @@ def validate_config(cfg: dict, schema: dict | None = None, set_defaults: bool = 
     """Validate ``cfg`` in place against the schema and fill its defaults. Returns ``cfg``;
     raises :class:`ConfigError` naming the key. A value that would expand beyond
     :data:`ikbench.yaml_bounds.MAX_YAML_VALUES` (YAML aliases) is refused first, naming its
-    key, before the schema walks it. The checks beyond the schema:
-    :func:`ikbench.pipeline.checks.check_config`."""
+    key, before the schema walks it. The packaged schema leaves each solver's hyperparameters
+    to the solver; :func:`ikbench.solvers.solver_schema.validate` validates with its sections
+    written from the solvers' declarations (what the workflow runs). The checks beyond the
+    schema: :func:`ikbench.pipeline.checks.check_config`."""
     import jsonschema
     from jsonschema import Draft202012Validator, validators
 

@@ -163,6 +163,15 @@ def build_parser() -> argparse.ArgumentParser:
     check.add_argument(
         "folder", nargs="?", default="results", help="results folder (default: results)"
     )
+    listing = sub.add_parser(
+        "solvers",
+        help="list every solver (built-in or from a plugin) or the hyperparameters of some",
+        description="List every solver with its kind and origin (built-in, or a plugin's "
+        "package and version); with names, their declared hyperparameters. Exit 1 if an "
+        "installed plugin cannot be used.",
+    )
+    listing.set_defaults(subparser=listing)
+    listing.add_argument("names", nargs="*", metavar="NAME", help="solvers to describe")
     return parser
 
 
@@ -170,7 +179,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``ikbench``; returns the exit status (2 on usage errors, via SystemExit;
     130 after Ctrl-C, with every run printed so far kept)."""
-    from ikbench.cli import solve, targets, verify_command
+    from ikbench.cli import solve, solvers_command, targets, verify_command
 
     parser = build_parser()
     argv = sys.argv[1:] if argv is None else argv
@@ -178,6 +187,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         if args.command == "verify":
             return verify_command.verify_command(args)
+        if args.command == "solvers":
+            text, status = solvers_command.solvers_text(args.names)
+            print(text)
+            return status
         if args.targets is not None:
             print(targets.targets_command(args))
             return 0

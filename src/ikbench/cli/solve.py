@@ -46,8 +46,8 @@ from ikbench.paper.specs import solver_spec
 from ikbench.paper.studies import PAPER, study
 from ikbench.solvers import Budget, SolverResult, seeding
 from ikbench.solvers import levenberg_marquardt as lm
-from ikbench.solvers.registry import LM
-from ikbench.solvers.warmup import warm_up_all
+from ikbench.solvers.registry import LM, POLISH_SUFFIX, is_metaheuristic
+from ikbench.solvers.warmup import warm_up_solver
 
 __all__ = ["solve_records", "stream_records", "solve_command", "Interrupted"]
 
@@ -70,6 +70,13 @@ def pick_solver(name: str) -> str:
     """Registry name of ``name`` (matched case-insensitively); CliError listing the names."""
     names = solvers.solver_names()
     by_lower = {known.lower(): known for known in names}
+    hybrid = name.upper().endswith(POLISH_SUFFIX)
+    base = by_lower.get(name[: -len(POLISH_SUFFIX)].lower()) if hybrid else None
+    try:  # a plugin metaheuristic's X+LM (its kind is known once it is imported)
+        if name.lower() not in by_lower and base is not None and is_metaheuristic(base):
+            return f"{base}{POLISH_SUFFIX}"
+    except ValueError as exc:  # a plugin that cannot be used
+        raise CliError(str(exc)) from None
     if name.lower() not in by_lower:
         raise CliError(f"unknown solver {name!r}; registered solvers: {', '.join(names)}")
     return by_lower[name.lower()]
@@ -264,7 +271,7 @@ def solve_records(args: argparse.Namespace) -> Iterator[dict]:
     except (PoseError, RobotConfigError, ValueError) as exc:
         raise CliError(str(exc)) from None
     check_reachable(problem.robot, target)
-    warm_up_all(problem)
+    warm_up_solver(solver, problem)
     master_seed = int(spec["master_seed"])
     for run in range(args.runs):
         rng = seeding.run_generator(master_seed, pose_name, run)

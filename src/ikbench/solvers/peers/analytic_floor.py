@@ -35,7 +35,10 @@ from ikbench.kinematics.objective import PoseMeasures, PoseProblem
 from ikbench.solvers._clock import monotonic_ns
 from ikbench.solvers.base import Budget, Solver, SolverResult, as_generator
 from ikbench.solvers.peers import _restarts
-from ikbench.solvers.peers._restarts import SEEDS, start_point
+from ikbench.solvers.peers._restarts import (
+    RESTART_HYPERPARAMETERS,
+    start_point,
+)
 from ikbench.solvers.peers.least_squares import _is_seed_array, _raise_bad_start, _seed_rows_ok
 
 __all__ = ["AnalyticFloor", "floor_call"]
@@ -90,8 +93,7 @@ def floor_call(
 
 class AnalyticFloor(Solver):
     name = "Analytic"
-    defaults = {"q0": "home"}
-    choices = {"q0": SEEDS}
+    HYPERPARAMETERS = RESTART_HYPERPARAMETERS[:1]  # q0: the start the nearest solution is to
 
     def solve(self, problem, hyperparameters=None, budget=None, rng=None, *, initial_points=None):
         """One run (module docstring). Initial points given as a C-contiguous float64 (k >= 1,

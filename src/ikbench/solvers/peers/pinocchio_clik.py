@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ikbench.solvers.hyperparameters import Hyperparameter
 from ikbench.solvers.peers import _restarts
 from ikbench.solvers.peers._loading import (
     CannotLoadError,
@@ -45,7 +46,7 @@ from ikbench.solvers.peers._loading import (
     optional_module,
     short_reason,
 )
-from ikbench.solvers.peers._restarts import RESTART_DEFAULTS, SEEDS, RestartSolver
+from ikbench.solvers.peers._restarts import RESTART_HYPERPARAMETERS, RestartSolver
 
 __all__ = ["PinocchioCLIK", "clik_model", "ClikModel", "INSTALL_HINT"]
 
@@ -125,18 +126,18 @@ clik_model = ModelCache(_load, lambda robot: (robot.urdf_text, robot.base_link, 
 
 class PinocchioCLIK(RestartSolver):
     name = "Pinocchio-CLIK"
-    defaults = {**RESTART_DEFAULTS, "dt": 1.0, "damp": 1e-12, "tolerance": 1e-10,
-                "max_iterations": 50}  # fmt: skip
-    choices = {"q0": SEEDS}
+    HYPERPARAMETERS = (
+        *RESTART_HYPERPARAMETERS,
+        Hyperparameter("dt", 1.0, "Step of the integration q <- integrate(q, dt v) (the "
+                       "documentation's 0.1 is slower here).", exclusive_minimum=0.0, maximum=1.0),
+        Hyperparameter("damp", 1e-12, "Damping of the least squares J^T (J J^T + damp I)^-1.",
+                       minimum=0.0),
+        Hyperparameter("tolerance", 1e-10, "Stop an attempt when the SE(3) log error's norm is "
+                       "below this.", exclusive_minimum=0.0),
+        Hyperparameter("max_iterations", 50, "Iterations per attempt.", minimum=1),
+    )  # fmt: skip
     requires = ("pinocchio",)
     install_hint = INSTALL_HINT
-
-    def check(self, hp):
-        super().check(hp)
-        self.require(0 < hp["dt"] <= 1, "dt", "must be in (0, 1]", hp)
-        self.require(hp["damp"] >= 0, "damp", "must be >= 0", hp)
-        self.require(hp["tolerance"] > 0, "tolerance", "must be > 0", hp)
-        self.require(hp["max_iterations"] >= 1, "max_iterations", "must be >= 1", hp)
 
     def attempt(self, problem, hp):
         clik = clik_model(self.name, problem.robot)

@@ -45,6 +45,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ikbench.solvers.hyperparameters import Hyperparameter
 from ikbench.solvers.peers import _restarts
 from ikbench.solvers.peers._loading import (
     CannotLoadError,
@@ -53,7 +54,7 @@ from ikbench.solvers.peers._loading import (
     optional_module,
     short_reason,
 )
-from ikbench.solvers.peers._restarts import RESTART_DEFAULTS, SEEDS, RestartSolver
+from ikbench.solvers.peers._restarts import RESTART_HYPERPARAMETERS, RestartSolver
 
 __all__ = ["RtbLM", "RtbGN", "RtbNR", "toolbox_chain", "INSTALL_HINT", "LM_METHODS"]
 
@@ -154,16 +155,20 @@ def _chain_key(robot) -> tuple:
 toolbox_chain = ModelCache(_load_ets, _chain_key)
 
 
+ILIMIT = Hyperparameter(
+    "ilimit",
+    30,
+    "The toolbox's iterations per attempt (its ilimit; one attempt is one call with slimit 1).",
+    minimum=1,
+)
+
+
 class _ToolboxPeer(RestartSolver):
     """One toolbox solver under the shared restarts; subclasses name it and its settings."""
 
     method_name = ""
     requires = ("roboticstoolbox",)
     install_hint = INSTALL_HINT
-
-    def check(self, hp):
-        super().check(hp)
-        self.require(hp["ilimit"] >= 1, "ilimit", "must be >= 1", hp)
 
     def settings(self, hp: dict) -> dict:
         """The keyword arguments of the toolbox call after the target and start."""
@@ -189,12 +194,14 @@ class _ToolboxPeer(RestartSolver):
 class RtbLM(_ToolboxPeer):
     name = "RTB-LM"
     method_name = "ik_LM"
-    defaults = {**RESTART_DEFAULTS, "ilimit": 30, "method": "chan", "k": 0.0}
-    choices = {"q0": SEEDS, "method": tuple(LM_METHODS)}
-
-    def check(self, hp):
-        super().check(hp)
-        self.require(hp["k"] >= 0, "k", "must be >= 0 (0: the method's default)", hp)
+    HYPERPARAMETERS = (
+        *RESTART_HYPERPARAMETERS,
+        ILIMIT,
+        Hyperparameter("method", "chan", "The toolbox's damping: chan (k E), wampler (k) or "
+                       "sugihara (E + k).", choices=tuple(LM_METHODS)),
+        Hyperparameter("k", 0.0, "The damping's gain; 0 takes the method's default (chan 1.0, "
+                       "wampler and sugihara 1e-4).", minimum=0.0),
+    )  # fmt: skip
 
     def settings(self, hp):
         k = float(hp["k"]) or LM_METHODS[hp["method"]]
@@ -202,12 +209,14 @@ class RtbLM(_ToolboxPeer):
 
 
 class _PseudoInversePeer(_ToolboxPeer):
-    defaults = {**RESTART_DEFAULTS, "ilimit": 30, "pinv": True, "pinv_damping": 0.0}
-    choices = {"q0": SEEDS}
-
-    def check(self, hp):
-        super().check(hp)
-        self.require(hp["pinv_damping"] >= 0, "pinv_damping", "must be >= 0", hp)
+    HYPERPARAMETERS = (
+        *RESTART_HYPERPARAMETERS,
+        ILIMIT,
+        Hyperparameter("pinv", True, "The toolbox's step: the pseudo-inverse of J (true) or its "
+                       "transpose."),
+        Hyperparameter("pinv_damping", 0.0, "Damping added to the pseudo-inverse (0: none, the "
+                       "toolbox's default).", minimum=0.0),
+    )  # fmt: skip
 
     def settings(self, hp):
         extra = {"pinv": bool(hp["pinv"]), "pinv_damping": float(hp["pinv_damping"])}
