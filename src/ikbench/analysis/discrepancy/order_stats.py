@@ -11,7 +11,8 @@ ours would be, near 1 higher. Two estimators of S(b)^m from our n runs (k of the
 * :func:`min_survival_posterior` (any n): the posterior mean of S^m under the Jeffreys prior
   S ~ Beta(1/2, 1/2) with k of n successes, E[S^m] = B(a + m, c) / B(a, c), a = k + 1/2,
   c = n - k + 1/2: the posterior predictive probability that m fresh runs all end >= b. It is
-  smooth in k (never 0/1 at n = m), includes our own sampling noise, and is what the verdict uses.
+  smooth in k (never 0/1 at n = m) and includes our own sampling noise; the best test of
+  :mod:`~ikbench.analysis.discrepancy.tail` uses it where our runs reach the paper's best.
 
 Neither scipy nor statsmodels has either (scipy's hypergeom gives the ratio only as a pmf
 value at a corner, and the Beta-moment would need betaln anyway), so both are a few lines of
@@ -28,7 +29,6 @@ __all__ = [
     "count_at_least",
     "min_survival_unbiased",
     "min_survival_posterior",
-    "best_consistent",
 ]
 
 
@@ -73,10 +73,3 @@ def min_survival_posterior(values, threshold, m: int, n: int | None = None) -> n
         k = np.asarray(values, dtype=np.float64)
     a, c = k + 0.5, n - k + 0.5
     return np.exp(betaln(a + m, c) - betaln(a, c))
-
-
-def best_consistent(p_low, p_high, alpha: float) -> np.ndarray:
-    """Whether the paper's best is consistent with our runs: the survival probabilities at the
-    two ends of its rounding interval, p_low = P(min >= best + half unit) <= p_high =
-    P(min >= best - half unit), overlap [alpha / 2, 1 - alpha / 2]."""
-    return (np.asarray(p_low) <= 1 - alpha / 2) & (np.asarray(p_high) >= alpha / 2)
