@@ -24,7 +24,7 @@ from synthetic_results import shared_bundle, write_synthetic_results
 
 REPO = Path(__file__).resolve().parents[1]
 # The held-out job's spec (setup.hypotheses.heldout_spec), with few bootstrap replicates.
-DISCREPANCY = {"best_of": 1000, "replicates": 20, "grid_points": 16, "seed": 5, "alpha": 0.05,
+DISCREPANCY = {"best_of": 1000, "replicates": 20, "seed": 5, "alpha": 0.05,
                "zero_method": "wilcox"}  # fmt: skip
 
 
@@ -127,7 +127,7 @@ def _band_figure(curves: pd.DataFrame, runs: pd.DataFrame):
     from ikbench.analysis.discrepancy.figure import band_figure
     from ikbench.analysis.discrepancy.verdict_tables import band_table, heldout_tables, paper_frame
 
-    _, cells, _, prepared = heldout_tables(curves, runs, DISCREPANCY)
+    _, cells, prepared, _ = heldout_tables(curves, runs, DISCREPANCY)
     bands = band_table(prepared, DISCREPANCY["alpha"])
     paper = paper_frame(sorted(curves["pose"].unique()))
     return band_figure(bands, cells[cells["family"] == "per_solver"], paper)

@@ -363,7 +363,7 @@ def test_every_former_code_default_is_the_schemas():
     hypothesis = hypothesis_study(cfg, "discrepancy/wrap")
     assert (hypothesis.runs, hypothesis.runs_per_shard, hypothesis.poses_per_shard) == (200, 200, 3)
     spec = heldout_spec(cfg)
-    assert [spec[k] for k in ("best_of", "replicates", "grid_points")] == [1000, 200, 48]
+    assert [spec[k] for k in ("best_of", "replicates")] == [1000, 200]
     assert spec["seed"] == cfg["protocol"]["master_seed"]
     stage = stage_spec(cfg)
     assert [stage[k] for k in ("alpha", "zero_method")] == [0.05, "wilcox"]

@@ -1,5 +1,6 @@
 """Held-out discrepancy statistics: the best-of-m probability, bootstrap intervals, budget fits
-judged on held-out statistics, the power check and the paired same-n variant table."""
+judged on held-out statistics and the paired same-n variant table (the calibration of the
+decisions: tests/test_discrepancy_calibration.py)."""
 
 from __future__ import annotations
 
@@ -14,8 +15,7 @@ from scipy.special import comb
 from ikbench.analysis.discrepancy import heldout as dh
 from ikbench.analysis.discrepancy import order_stats as dos
 from ikbench.analysis.discrepancy import resampling as dr
-from ikbench.analysis.discrepancy.paired import paired_table
-from ikbench.analysis.discrepancy.power import power_check, power_rates
+from ikbench.analysis.discrepancy.paired import MATCHED, paired_table
 
 
 # ------------------------------------------------------------------------ order statistics
@@ -61,8 +61,6 @@ def test_posterior_is_smooth_where_the_unbiased_estimate_is_zero_or_one():
     assert dos.min_survival_unbiased(x, 1.0005, 1000) == 0.0
     p = dos.min_survival_posterior(x, np.array([0.5, 1.0005]), 1000)
     assert 0.4 < p[0] < 0.8 and 0.1 < p[1] < p[0]
-    assert dos.best_consistent(p[1], p[0], 0.05)
-    assert not dos.best_consistent(0.995, 0.999, 0.05)
 
 
 def test_min_survival_vectorised_over_columns():
@@ -129,55 +127,37 @@ def synthetic():
         fresh = _curves(np.random.default_rng(1000 + i), 1000, spread, rates)
         paper[(solver, pose)] = _table(fresh, t)
     prepared = dh.prepare(cells, replicates=200, seed=7)
-    grid = dh.budget_grid(cells, 48)
-    return {"truth": truth, "cells": cells, "paper": paper,
-            "prepared": prepared, "grid": grid}  # fmt: skip
+    return {"truth": truth, "cells": cells, "paper": paper, "prepared": prepared}
 
 
 def _family(synthetic, name):
-    return next(f for f in dh.budget_families(synthetic["cells"], synthetic["grid"])
-                if f.name == name)  # fmt: skip
+    return next(f for f in dh.budget_families(synthetic["cells"]) if f.name == name)
 
 
 @pytest.mark.parametrize("name", ["per_solver", "per_cell"])
 def test_recovery_on_synthetic_curves_with_two_poses(synthetic, name):
     # real solver runs: tests/test_discrepancy_recovery.py; here two poses for the LOPO check
-    fitted = fit = dh.fit_family(_family(synthetic, name), synthetic["prepared"],
-                                 synthetic["paper"], 1000, 0.05)  # fmt: skip
-    step = synthetic["grid"][1] / synthetic["grid"][0]
-    for row in fit.itertuples():
-        true = EVALUATIONS[synthetic["truth"][(row.solver, row.pose)]]
-        assert abs(math.log(row.evaluations / true)) <= math.log(step) + 1e-9
+    fitted = dh.fit_family(_family(synthetic, name), synthetic["prepared"], synthetic["paper"],
+                           1000, 0.05)  # fmt: skip
+    for row in fitted.itertuples():  # budgets at iteration resolution: within one iteration
+        assert abs(row.iteration - synthetic["truth"][(row.solver, row.pose)]) <= 1
     assert fitted["explained"].all()  # std and best, neither used in the fit
     assert fitted.attrs["k"] == (2 if name == "per_solver" else 4)
     if name == "per_solver":  # leave one pose out: the other pose predicts the mean
         assert fitted["lopo_log_mean"].abs().max() < 0.1
 
 
-def test_power_check_rates(synthetic):
-    targets = {**synthetic["paper"]}
-    check = power_check(_family(synthetic, "per_cell"), synthetic["prepared"], targets, 1000, 0.05)
-    assert len(check) == 4 * 4
-    rates = power_rates(check).set_index("kind")
-    assert rates.loc["right", "rate"] == 1.0
-    assert rates.loc["wrong solver", "rate"] == 0.0
-    assert rates.loc["wrong solver and pose", "rate"] == 0.0
-    # the two poses of one solver are the same distribution: a wrong pose is explained
-    assert rates.loc["wrong pose", "rate"] == 1.0
-
-
-def test_free_parameters_pay_by_the_information_criterion(synthetic):
+def test_nested_families_fit_the_means_no_worse(synthetic):
     rows = {}
-    for family in dh.budget_families(synthetic["cells"], synthetic["grid"]):
+    for family in dh.budget_families(synthetic["cells"]):
         fitted = dh.fit_family(family, synthetic["prepared"], synthetic["paper"], 1000, 0.05)
-        rows[family.name] = dh.family_row(fitted, None, 0.05)
+        rows[family.name] = dh.family_row(fitted, {}, 0.05)
     assert [rows[n]["k"] for n in ("protocol", "common", "per_solver", "per_cell")] == [0, 1, 2, 4]
-    # the in-sample chi2 can only fall as parameters are added (nested models) ...
-    chi2 = [rows[n]["chi2"] for n in ("protocol", "common", "per_solver", "per_cell")]
-    assert chi2 == sorted(chi2, reverse=True)
-    # ... but the truth has one budget per solver: AIC picks it over one per cell
-    aic = {n: r["aic"] for n, r in rows.items()}
-    assert min(aic, key=aic.get) == "per_solver"
+    # the maximised likelihood can only rise as parameters are added (nested models) ...
+    neg2ll = [rows[n]["neg2ll"] for n in ("protocol", "common", "per_solver", "per_cell")]
+    assert neg2ll == sorted(neg2ll, reverse=True)
+    # ... and AICc is undefined where the parameters leave no degree of freedom (4 cells)
+    assert math.isnan(rows["per_solver"]["aicc"]) and not math.isnan(rows["common"]["aicc"])
     assert rows["per_solver"]["explained"] == 4 and rows["protocol"]["explained"] == 0
 
 
@@ -187,19 +167,16 @@ def test_refitting_inside_the_bootstrap_widens_nothing_for_the_protocol(syntheti
     assert (fitted["iteration"] == T).all() and fitted.attrs["k"] == 0
     # protocol: the held-out LOPO "prediction" is the protocol itself
     np.testing.assert_allclose(fitted["lopo_log_mean"], fitted["log_mean"])
-    row = dh.family_row(fitted, fitted, 0.05)
+    row = dh.family_row(fitted, {"protocol": fitted}, 0.05)
     assert row["delta_std"] == row["delta_std_low"] == row["delta_std_high"] == 0.0
+    assert math.isnan(row["delta_std_matched"])  # no mean-matched baseline given
 
 
 def test_paper_times_family_has_one_shared_factor(synthetic):
     times = {("A", "p"): 0.6, ("A", "q"): 0.6, ("B", "p"): 0.3, ("B", "q"): 0.3}
-    family = next(
-        f
-        for f in dh.budget_families(
-            synthetic["cells"], synthetic["grid"], times, {"A": 1e-3, "B": 1e-3}
-        )
-        if f.name == "paper_times"
-    )
+    family = next(f for f in dh.budget_families(synthetic["cells"], times,
+                                                 {"A": 1e-3, "B": 1e-3})
+                  if f.name == "paper_times")  # fmt: skip
     fitted = dh.fit_family(family, synthetic["prepared"], synthetic["paper"], 1000, 0.05)
     assert fitted.attrs["k"] == 1
     budgets = fitted.set_index(["solver", "pose"])["evaluations"]
@@ -232,3 +209,19 @@ def test_same_n_identical_variant_scores_the_protocol_with_zero_width(synthetic)
     by = cells.set_index(["variant", "solver", "pose"])
     assert by.loc[("doubled", "A", "p"), "mean"] == pytest.approx(2 * by.loc[("same", "A", "p"),
                                                                               "mean"])  # fmt: skip
+    # the mean-matched protocol: every mean is the paper's; its std score is |ln cv ratio|
+    matched = rows.loc[MATCHED]
+    assert matched["mean_score"] == pytest.approx(0.0, abs=1e-12) and not matched["supported"]
+    cv_ratios = []
+    for key, (values, _) in synthetic["cells"].items():
+        column, paper = values[:200, -1], synthetic["paper"][key]
+        cv_ratios.append(abs(math.log(column.std(ddof=1) / column.mean()
+                                      / (paper["std"] / paper["mean"]))))  # fmt: skip
+    assert matched["score"] == pytest.approx(np.mean(cv_ratios))
+    # doubling every run doubles the std: its paired difference to the protocol is exact
+    doubled = rows.loc["doubled"]
+    protocol_std = [abs(math.log(v[0][:200, -1].std(ddof=1) / synthetic["paper"][k]["std"]))
+                    for k, v in synthetic["cells"].items()]  # fmt: skip
+    doubled_std = [abs(math.log(2 * v[0][:200, -1].std(ddof=1) / synthetic["paper"][k]["std"]))
+                   for k, v in synthetic["cells"].items()]  # fmt: skip
+    assert doubled["delta"] == pytest.approx(np.mean(doubled_std) - np.mean(protocol_std))

@@ -3,22 +3,19 @@
 Our cells are 1000 runs of two solvers on the UR3's home pose, seeded as the workflow seeds
 them; the "paper tables" are summaries (rounded to the paper's three decimals) of 1000 fresh
 runs of the same solvers (another master seed) cut at a known iteration. A budget fitted on the
-means must recover that iteration within one step of the budget grid and be explained held out
-(std and best); a table summarising the *other* solver must not be explained, though its mean
-is matched. At these budgets every one of our runs lies above the printed best, so the best
-is consistent for right and wrong tables alike (posterior about 0.71 at both ends): the power
-here comes from the std. Small on purpose (one pose, 40 iterations: about 10 s of runs).
+means must recover that iteration within one iteration (budgets at iteration resolution) and be
+explained held out (std and best); a table summarising the *other* solver must not be
+explained, though its mean is matched. Small on purpose (one pose, 40 iterations: about 10 s
+of runs). The rates of these decisions over many known truths: the calibration
+(tests/test_discrepancy_calibration.py).
 """
 
 from __future__ import annotations
-
-import math
 
 import numpy as np
 import pytest
 
 from ikbench.analysis.discrepancy import heldout as dh
-from ikbench.analysis.discrepancy.power import power_check, power_rates
 from ikbench.kinematics.objective import PoseProblem
 from ikbench.kinematics.pose import poses_from_config
 from ikbench.kinematics.robot import DHRobot
@@ -59,10 +56,9 @@ def real(config):
     for solver in TRUE_ITERATION:
         other = next(s for s in TRUE_ITERATION if s != solver)
         wrong[(solver, POSE)] = right[(other, POSE)]
-    grid = dh.budget_grid(cells, 48)
-    family = next(f for f in dh.budget_families(cells, grid) if f.name == "per_solver")
-    return {"cells": cells, "fresh": fresh, "right": right, "wrong": wrong, "grid": grid,
-            "family": family, "prepared": dh.prepare(cells, replicates=200, seed=11)}  # fmt: skip
+    family = next(f for f in dh.budget_families(cells) if f.name == "per_solver")
+    return {"cells": cells, "fresh": fresh, "right": right, "wrong": wrong, "family": family,
+            "prepared": dh.prepare(cells, replicates=200, seed=11)}  # fmt: skip
 
 
 def test_the_paper_tables_come_from_other_runs(real):
@@ -75,11 +71,8 @@ def test_the_paper_tables_come_from_other_runs(real):
 
 def test_recovery_of_a_known_budget_from_real_runs(real):
     fitted = dh.fit_family(real["family"], real["prepared"], real["right"], RUNS, 0.05)
-    step = math.log(real["grid"][1] / real["grid"][0])
     for row in fitted.itertuples():
-        evaluations = real["cells"][(row.solver, row.pose)][1]
-        true = evaluations[TRUE_ITERATION[row.solver]]
-        assert abs(math.log(row.evaluations / true)) <= step + 1e-9, (row.solver, row.evaluations)
+        assert abs(row.iteration - TRUE_ITERATION[row.solver]) <= 1, (row.solver, row.iteration)
     # explained held out: std and best, neither of which the fit saw
     assert fitted["std_explained"].all() and fitted["best_consistent"].all()
     assert fitted["explained"].all()
@@ -90,10 +83,3 @@ def test_power_the_other_solvers_table_is_not_explained(real):
     # the mean is matched (it is what is fitted) but the held-out statistics tell the solver
     assert fitted["log_mean"].abs().max() < 0.05
     assert not fitted["std_explained"].any() and not fitted["explained"].any()
-
-
-def test_power_check_rates_on_real_runs(real):
-    check = power_check(real["family"], real["prepared"], real["right"], RUNS, 0.05)
-    rates = power_rates(check).set_index("kind")
-    assert list(rates.index) == ["right", "wrong solver"]  # one pose: no wrong-pose targets
-    assert rates.loc["right", "rate"] == 1.0 and rates.loc["wrong solver", "rate"] == 0.0

@@ -7,6 +7,7 @@ import logging
 from collections.abc import Mapping
 
 from ikbench.analysis.discrepancy import variants
+from ikbench.analysis.discrepancy.paired import MATCHED
 from ikbench.analysis.discrepancy.verdict_tables import variant_tables
 from ikbench.runs.atomic import write_csv
 from ikbench.runs.parquet_read import read_parquet
@@ -27,7 +28,9 @@ def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
     for name, path in hypotheses.items():
         by_variant[name] = variants.hypothesis_runs(read_parquet(path), paper_runs, name)
     rows, cells = variant_tables(by_variant, spec)
-    titles = {"protocol": "The protocol as printed", **spec.get("titles", {})}
+    titles = {"protocol": "The protocol as printed",
+              MATCHED: "The protocol rescaled to the paper's means (one factor per cell, fitted)",
+              **spec.get("titles", {})}  # fmt: skip
     rows.insert(1, "title", rows["variant"].map(titles).fillna(rows["variant"]))
     for column, key in (("where", "where"), ("sweep", "sweeps")):
         rows[column] = rows["variant"].map(lambda v, key=key: spec.get(key, {}).get(v, ""))
@@ -37,5 +40,6 @@ def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
     )
     write_csv(rows, outputs["scores"])
     write_csv(cells, outputs["cells"])
-    log.info("paired table:\n%s", rows[["variant", "n", "score", "delta", "delta_low",
-                                        "delta_high", "explained", "supported"]])  # fmt: skip
+    log.info("paired table:\n%s", rows[["variant", "n", "score", "delta", "delta_high",
+                                        "delta_matched_high", "explained",
+                                        "supported"]])  # fmt: skip

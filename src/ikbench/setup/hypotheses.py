@@ -185,13 +185,12 @@ def hypothesis_studies(cfg: Mapping) -> dict[str, Study]:
 
 def heldout_spec(cfg: Mapping) -> dict:
     """What the held-out job reads: best_of (the paper's runs per cell), the bootstrap's
-    replicates and seed (the protocol's master seed), the budget grid's points, and the
-    statistics' alpha and zero_method."""
+    replicates and seed (the protocol's master seed), and the statistics' alpha and
+    zero_method."""
     section, statistics = cfg["discrepancy"], cfg["statistics"]
     return {
         "best_of": int(section["best_of"]),
         "replicates": int(section["replicates"]),
-        "grid_points": int(section["grid_points"]),
         "seed": int(cfg["protocol"]["master_seed"]),
         "alpha": float(statistics["alpha"]),
         "zero_method": str(statistics["zero_method"]),

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-__all__ = ["padded_curves", "curve_cells"]
+__all__ = ["padded_curves", "curve_cells", "last_iterations"]
 
 
 def padded_curves(
@@ -39,9 +39,20 @@ def padded_curves(
     return values, longest.copy()
 
 
-def curve_cells(curves: pd.DataFrame) -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray]]:
+def curve_cells(curves: pd.DataFrame, column: str = "best_f_pose"
+                ) -> dict[tuple[str, str], tuple[np.ndarray, np.ndarray]]:  # fmt: skip
     """(solver, pose) -> padded_curves of that cell, for every cell of a curve table."""
     return {
-        (str(solver), str(pose)): padded_curves(rows.sort_values("run"))
+        (str(solver), str(pose)): padded_curves(rows.sort_values("run"), column)
         for (solver, pose), rows in curves.groupby(["solver", "pose"], sort=True)
     }
+
+
+def last_iterations(curves: pd.DataFrame) -> dict[tuple[str, str], np.ndarray]:
+    """(solver, pose) -> each run's own last iteration (runs, in run order): where a run
+    stopped, before padded_curves extends it."""
+    return {
+        (str(solver), str(pose)): np.array([len(v) - 1 for v in rows.sort_values("run")[
+            "best_f_pose"]])
+        for (solver, pose), rows in curves.groupby(["solver", "pose"], sort=True)
+    }  # fmt: skip

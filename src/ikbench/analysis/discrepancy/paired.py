@@ -5,15 +5,22 @@ Every row is scored on the same run indices per cell: those every variant has (t
 one set of bootstrap counts shared by all rows, so a row's difference to the protocol is paired
 by run: a variant that changes no run has a difference of exactly 0 in every replicate.
 
-A row's score is the mean over cells of (|ln mean ratio| + |ln std ratio|) / 2; nothing is
-fitted, so every statistic is held out. A cell is explained when mean and std are inside our
-widened intervals and the best is consistent (:mod:`~ikbench.analysis.discrepancy.cell_stats`).
-A variant is *supported* when its paired score difference to the protocol has an interval
+A row's score is the stage's one criterion, the held-out std score: the mean over cells of
+|ln(our std / the paper's std)| (the budget families of
+:mod:`~ikbench.analysis.discrepancy.heldout` are scored the same way). Nothing of a variant is
+fitted, so its mean is held out too: its mean score (mean |ln mean ratio|) is reported beside
+it. Besides the protocol, every variant is compared with the *mean-matched protocol*: the
+protocol's runs of each cell rescaled by the paper's mean / our mean (refitted in every
+replicate), the obvious alternative that matches every mean and keeps our shape. A cell is
+explained when its std is inside our widened interval and its best passes the two-sided tail
+test (:mod:`~ikbench.analysis.discrepancy.cell_stats`). A variant is *supported* when its
+paired score difference to the protocol and to the mean-matched protocol both have intervals
 entirely below 0; otherwise it is "not supported at this setting" (one setting is no sweep).
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 
 import numpy as np
@@ -25,10 +32,12 @@ from ikbench.analysis.discrepancy.resampling import (
     percentile_interval,
     replicate_moments,
 )
+from ikbench.analysis.discrepancy.tail import fit_tail
 
-__all__ = ["BASELINE", "common_runs", "paired_table"]
+__all__ = ["BASELINE", "MATCHED", "common_runs", "paired_table"]
 
 BASELINE = "protocol"
+MATCHED = "protocol_matched"
 
 
 def common_runs(variants: Mapping[str, pd.DataFrame]) -> dict[tuple[str, str], np.ndarray]:
@@ -49,6 +58,11 @@ def _column(frame: pd.DataFrame, key, runs: np.ndarray) -> np.ndarray:
     return rows.set_index("run").loc[runs, "f_pose"].to_numpy(dtype=np.float64)
 
 
+def _interval(replicates: np.ndarray, alpha: float, name: str) -> dict:
+    low, high = percentile_interval(replicates, alpha)
+    return {name: float(replicates[0]), f"{name}_low": float(low), f"{name}_high": float(high)}
+
+
 def paired_table(
     variants: Mapping[str, pd.DataFrame],
     targets: Mapping[tuple[str, str], Mapping[str, float]],
@@ -56,47 +70,64 @@ def paired_table(
     seed: int,
     n_paper: int,
     alpha: float,
+    tails: dict | None = None,
 ) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """(rows, cells) of every variant (``variants`` must hold BASELINE): rows with n (runs per
-    cell), score and its interval, delta (score - the protocol's, paired) and its interval,
-    explained / std_explained / best_consistent / mean_inside counts, supported; cells with the
-    cell_statistics of each variant and cell."""
+    """(rows, cells) of every variant (``variants`` must hold BASELINE) and of MATCHED: rows
+    with n (runs per cell), score (std) and its interval, delta (score - the protocol's,
+    paired) and delta_matched (- the mean-matched protocol's) with intervals, mean_score and
+    delta_mean (to the protocol) with intervals, explained / std_explained / best_consistent /
+    mean_inside / best_below_all counts, supported; cells with the cell_statistics of each
+    variant and cell. ``tails``: a memo of lower-tail fits by (variant, solver, pose), for
+    callers that score the same runs against many tables."""
     if BASELINE not in variants:
         raise ValueError(f"paired_table needs the baseline variant {BASELINE!r}")
+    tails = {} if tails is None else tails
     runs = {k: r for k, r in common_runs(variants).items() if k in targets}
     streams = np.random.SeedSequence(seed).spawn(len(runs))
-    scores = {name: 0.0 for name in variants}
+    names = [*variants, MATCHED]
+    std_scores = {name: 0.0 for name in names}
+    mean_scores = {name: 0.0 for name in names}
     cells = []
+    tiny = np.finfo(np.float64).tiny
     for stream, (key, indices) in zip(streams, runs.items(), strict=True):
         counts = bootstrap_counts(np.random.default_rng(stream), replicates, len(indices))
         target = targets[key]
-        for name, frame in variants.items():
+        target_mean, target_std = math.log(target["mean"]), math.log(target["std"])
+        for name in names:
+            frame = variants[BASELINE if name == MATCHED else name]
             column = _column(frame, key, indices)
             mean, std = replicate_moments(counts, column[:, None])
-            tiny = np.finfo(np.float64).tiny
             log_mean = np.log(np.maximum(mean[:, 0], tiny))
             log_std = np.log(np.maximum(std[:, 0], tiny))
-            stats = cell_statistics(log_mean, log_mean, log_std, log_std, column, target,
+            memo = (BASELINE if name == MATCHED else name, *key)
+            if memo not in tails:
+                tails[memo] = fit_tail(column)
+            tail, shift = tails[memo], np.zeros_like(log_mean)
+            if name == MATCHED:  # every replicate rescaled to the paper's mean
+                shift = target_mean - log_mean
+                column = column * math.exp(shift[0])
+                tail = tail.scaled(shift[0])
+            log_mean, log_std = log_mean + shift, log_std + shift
+            stats = cell_statistics(log_mean, log_mean, log_std, log_std, column, tail, target,
                                     n_paper, alpha)  # fmt: skip
             cells.append({"variant": name, "solver": key[0], "pose": key[1], "n": len(indices),
                           **stats})  # fmt: skip
-            scores[name] = scores[name] + 0.5 * (
-                np.abs(log_mean - np.log(target["mean"])) + np.abs(log_std - np.log(target["std"]))
-            )
+            std_scores[name] = std_scores[name] + np.abs(log_std - target_std)
+            mean_scores[name] = mean_scores[name] + np.abs(log_mean - target_mean)
     cells = pd.DataFrame.from_records(cells)
     rows = []
-    for name in variants:
-        replicate = scores[name] / len(runs)
-        delta = replicate - scores[BASELINE] / len(runs)
-        low, high = percentile_interval(replicate, alpha)
-        d_low, d_high = percentile_interval(delta, alpha)
+    for name in names:
+        score, mean_score = std_scores[name] / len(runs), mean_scores[name] / len(runs)
         mine = cells[cells["variant"] == name]
-        rows.append({"variant": name, "n": int(mine["n"].min()), "score": float(replicate[0]),
-                     "score_low": float(low), "score_high": float(high),
-                     "delta": float(delta[0]), "delta_low": float(d_low),
-                     "delta_high": float(d_high),
-                     **{c: int(mine[c].sum()) for c in ("explained", "mean_inside",
-                                                        "std_explained", "best_consistent")},
-                     "cells": len(mine),
-                     "supported": bool(name != BASELINE and d_high < 0)})  # fmt: skip
+        row = {"variant": name, "n": int(mine["n"].min()), **_interval(score, alpha, "score"),
+               **_interval(score - std_scores[BASELINE] / len(runs), alpha, "delta"),
+               **_interval(score - std_scores[MATCHED] / len(runs), alpha, "delta_matched"),
+               **_interval(mean_score, alpha, "mean_score"),
+               **_interval(mean_score - mean_scores[BASELINE] / len(runs), alpha, "delta_mean"),
+               **{c: int(mine[c].sum()) for c in ("explained", "mean_inside", "std_explained",
+                                                  "best_consistent", "best_below_all")},
+               "cells": len(mine)}  # fmt: skip
+        row["supported"] = bool(name not in (BASELINE, MATCHED) and row["delta_high"] < 0
+                                and row["delta_matched_high"] < 0)  # fmt: skip
+        rows.append(row)
     return pd.DataFrame.from_records(rows), cells

@@ -1,11 +1,12 @@
-"""The stage's tables from its inputs: the held-out table of the budget families, its per-cell
-table, the power check, and the paired table of the run variants (with rank checks per row).
+"""The stage's tables from its inputs: the held-out table of the budget families and its
+per-cell table, and the paired table of the run variants (with rank checks per row).
 
 :func:`heldout_tables` cuts the paper study's curves (families of
-:mod:`~ikbench.analysis.discrepancy.heldout`); a family is *kept* when its held-out std score
-is below the protocol's beyond sampling noise (the paired bootstrap interval of the difference
-lies below 0) and it explains (std and best, held out) at least as many cells as the protocol.
-:func:`variant_tables` scores the run variants (:mod:`~ikbench.analysis.discrepancy.paired`).
+:mod:`~ikbench.analysis.discrepancy.heldout`) and takes the section's decisions on them
+(:mod:`~ikbench.analysis.discrepancy.decisions`); :func:`fitted_families` is the same fit and
+decisions on any table, which the calibration (:mod:`~ikbench.analysis.discrepancy.
+calibration`) runs on tables of known truth. :func:`variant_tables` scores the run variants
+(:mod:`~ikbench.analysis.discrepancy.paired`).
 """
 
 from __future__ import annotations
@@ -17,14 +18,15 @@ import pandas as pd
 
 from ikbench.analysis.discrepancy import heldout
 from ikbench.analysis.discrepancy.budget import curve_cells
+from ikbench.analysis.discrepancy.decisions import family_decisions
 from ikbench.analysis.discrepancy.paired import paired_table
-from ikbench.analysis.discrepancy.power import power_check
 from ikbench.analysis.discrepancy.rank_checks import rank_checks
 from ikbench.analysis.discrepancy.resampling import percentile_interval
 from ikbench.analysis.paper import paper_summary
 
 __all__ = ["paper_targets", "paper_frame", "paper_times", "seconds_per_evaluation",
-           "heldout_tables", "band_table", "variant_tables"]  # fmt: skip
+           "fitted_families", "heldout_tables", "stage_families", "band_table",
+           "variant_tables"]  # fmt: skip
 
 
 def paper_targets(poses) -> dict[tuple[str, str], dict[str, float]]:
@@ -60,41 +62,45 @@ def seconds_per_evaluation(runs: pd.DataFrame) -> dict[str, float]:
     return {str(s): float(v) for s, v in rate[ok].groupby(runs.loc[ok, "solver"]).median().items()}
 
 
-def heldout_tables(curves: pd.DataFrame, runs: pd.DataFrame, spec: Mapping
-                   ) -> tuple[pd.DataFrame, pd.DataFrame, pd.DataFrame, dict]:  # fmt: skip
-    """(held-out table, cells, power check, prepared cells) of the paper study's curves.
+def fitted_families(prepared: Mapping, targets: Mapping, families, n_paper: int,
+                    alpha: float) -> tuple[pd.DataFrame, dict[str, pd.DataFrame]]:  # fmt: skip
+    """(summary, family -> cells) of every family fitted to one table ``targets``: the
+    summary has one row per family (family, title, heldout.family_row against the
+    baselines) with the section's decisions (decisions.family_decisions)."""
+    fitted = {f.name: heldout.fit_family(f, prepared, targets, n_paper, alpha) for f in families}
+    baselines = {name: fitted[name] for name in heldout.BASELINES if name in fitted}
+    rows = [{"family": f.name, "title": f.title, **heldout.family_row(fitted[f.name], baselines,
+                                                                       alpha)}
+            for f in families]  # fmt: skip
+    return family_decisions(pd.DataFrame.from_records(rows)), fitted
 
-    spec: best_of (the paper's runs per cell), alpha, zero_method, replicates, seed,
-    grid_points."""
+
+def heldout_tables(curves: pd.DataFrame, runs: pd.DataFrame, spec: Mapping
+                   ) -> tuple[pd.DataFrame, pd.DataFrame, dict, list]:  # fmt: skip
+    """(held-out table, cells, prepared cells, families) of the paper study's curves: every
+    family fitted to the paper's Tables 8/10/12, with the rank checks of its cut runs.
+
+    spec: best_of (the paper's runs per cell), alpha, zero_method, replicates, seed."""
     cells = curve_cells(curves)
     targets = paper_targets(sorted(curves["pose"].unique()))
     cells = {k: v for k, v in cells.items() if k in targets}
     prepared = heldout.prepare(cells, int(spec["replicates"]), int(spec["seed"]))
-    grid = heldout.budget_grid(cells, int(spec["grid_points"]))
-    poses = sorted({p for _, p in cells})
-    families = heldout.budget_families(cells, grid, paper_times(poses),
-                                       seconds_per_evaluation(runs))  # fmt: skip
-    n_paper, alpha = int(spec["best_of"]), float(spec["alpha"])
-    fitted = {f.name: heldout.fit_family(f, prepared, targets, n_paper, alpha) for f in families}
-    baseline = fitted["protocol"]
-    rows = []
-    for family in families:
-        table = fitted[family.name]
-        checks = rank_checks(heldout.cut_runs(prepared, table), alpha, spec["zero_method"])
-        rows.append({"family": family.name, "title": family.title,
-                     **heldout.family_row(table, baseline, alpha), **checks})  # fmt: skip
-    summary = pd.DataFrame.from_records(rows)
-    protocol = summary.loc[summary["family"] == "protocol"].iloc[0]
-    summary["kept"] = (
-        (summary["k"] > 0)
-        & (summary["delta_std_high"] < 0)
-        & (summary["explained"] >= protocol["explained"])
-    )
-    per_cell = next(f for f in families if f.name == "per_cell")
-    power = power_check(per_cell, prepared, targets, n_paper, alpha)
+    families = stage_families(cells, runs)
+    summary, fitted = fitted_families(prepared, targets, families, int(spec["best_of"]),
+                                      float(spec["alpha"]))  # fmt: skip
+    checks = [rank_checks(heldout.cut_runs(prepared, fitted[f.name]), float(spec["alpha"]),
+                          spec["zero_method"]) for f in families]  # fmt: skip
+    summary = pd.concat([summary, pd.DataFrame.from_records(checks)], axis=1)
     for table in fitted.values():
         table.attrs = {}
-    return summary, pd.concat(fitted.values(), ignore_index=True), power, prepared
+    return summary, pd.concat(fitted.values(), ignore_index=True), prepared, families
+
+
+def stage_families(cells: Mapping, runs: pd.DataFrame) -> list:
+    """The stage's families on these cells (heldout.budget_families at iteration resolution,
+    with the paper's times and our seconds per evaluation)."""
+    poses = sorted({p for _, p in cells})
+    return heldout.budget_families(cells, paper_times(poses), seconds_per_evaluation(runs))
 
 
 def band_table(prepared: Mapping, alpha: float) -> pd.DataFrame:
@@ -115,12 +121,12 @@ def band_table(prepared: Mapping, alpha: float) -> pd.DataFrame:
 def variant_tables(variants: Mapping[str, pd.DataFrame], spec: Mapping
                    ) -> tuple[pd.DataFrame, pd.DataFrame]:  # fmt: skip
     """(rows, cells) of the paired table (paired.paired_table), each row with the rank checks
-    of its runs restricted to the common run indices."""
+    of its runs restricted to the common run indices (none for the mean-matched protocol)."""
     poses = sorted(variants["protocol"]["pose"].unique())
     alpha = float(spec["alpha"])
     rows, cells = paired_table(variants, paper_targets(poses), int(spec["replicates"]),
                                int(spec["seed"]), int(spec["best_of"]), alpha)  # fmt: skip
     n = int(rows["n"].min())
     checks = [rank_checks(variants[v][variants[v]["run"] < n], alpha, spec["zero_method"])
-              for v in rows["variant"]]  # fmt: skip
+              if v in variants else {} for v in rows["variant"]]  # fmt: skip
     return pd.concat([rows, pd.DataFrame.from_records(checks)], axis=1), cells
