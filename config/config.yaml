@@ -316,7 +316,15 @@ discrepancy:
   poses_per_shard: 3
   best_of: 1000           # the paper's best is a minimum of 1000 runs
   replicates: 200         # bootstrap replicates behind every interval (budgets refitted in each)
-  grid_points: 48         # log-spaced evaluation budgets the cut-point families choose among
+  # Known-truth calibration: the protocol run again under another seed (1000 runs per cell,
+  # the paper's n), summarised as the paper prints its tables at planted budgets and under
+  # wrong mechanisms; every decision of the section is run on those tables (docs/discrepancy.md).
+  calibration:
+    runs: 1000
+    runs_per_shard: 500
+    poses_per_shard: 1
+    tables: 5               # known-truth tables per family / wrong mechanism
+    budgets: [150, 4500]    # planted budgets (evaluations), log-uniform
   hypotheses:
     # The stagnation window swept in evaluations (100 .. 3000, about 3 .. 100 iterations at
     # m = 30 candidates per iteration; the protocol's 300 iterations are about 9000) and in

@@ -191,7 +191,12 @@ discrepancy:
   poses_per_shard: 3
   best_of: 1000
   replicates: 50
-  grid_points: 24
+  calibration:
+    runs: 8
+    runs_per_shard: 8
+    poses_per_shard: 3
+    tables: 2
+    budgets: [20, 300]
   hypotheses:
     stagnation_evaluations:
       title: "Stagnation window of 30 evaluations"

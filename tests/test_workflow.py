@@ -468,7 +468,12 @@ def test_discrepancy_stage_runs_its_hypotheses(complete):
             assert len(set(best[-window - 1 :])) == 1
             assert len(best) == window + 1 or best[-window - 2] > best[-window - 1]
     assert early > 0
-    assert (results / "budget.png").is_file() and (results / "power.csv").is_file()
+    assert (results / "budget.png").is_file() and (results / "calibration.csv").is_file()
+    # the calibration's held-aside runs are a study of their own, run by the same rules
+    aside = pd.read_parquet(results / "_heldaside" / "runs.parquet")
+    assert (aside["study"] == "discrepancy/_heldaside").all() and len(aside) == 5 * 3 * 8
+    ours = pd.read_parquet(complete / "results" / "runs.parquet")
+    assert not set(aside["seed"]) & set(ours["seed"])
     html = (complete / "report" / "report.html").read_text(encoding="utf-8")
     assert 'id="why-differ"' in html and 'href="#why-differ"' in html
     # the two settings of the evaluation sweep make a range: the report states its outcome

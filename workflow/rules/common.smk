@@ -29,10 +29,16 @@ from ikbench.runs import shards as ikshards
 from ikbench.solvers.registry import base_solver
 from ikbench.setup import league_spec as league_spec
 from ikbench.setup.hypotheses import hypothesis_studies
+from ikbench.setup.heldaside import HELDASIDE, heldaside_study
 from ikbench.analysis.stats import STATS_TABLES
 
-# The paper, the extra studies and the discrepancy stage's hypotheses (results/discrepancy/<h>).
-STUDIES = {**ikstudy.studies(config), **hypothesis_studies(config)}
+# The paper, the extra studies, the discrepancy stage's hypotheses (results/discrepancy/<h>)
+# and its calibration's held-aside runs (results/discrepancy/_heldaside).
+STUDIES = {
+    **ikstudy.studies(config),
+    **hypothesis_studies(config),
+    HELDASIDE: heldaside_study(config),
+}
 ROOTS = {s.root: name for name, s in STUDIES.items()}
 EXTRA_STUDIES = ikstudy.study_names(config, include_paper=False)
 PAPER_ROOT = ikstudy.study_root(ikstudy.PAPER)

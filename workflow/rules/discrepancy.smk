@@ -1,13 +1,15 @@
 # The discrepancy stage (report section "Why the numbers differ"): budget families cut on the
-# paper study's curves, fitted on the means and judged on held-out statistics, with a power
-# check; the hypotheses of config key discrepancy.hypotheses (each a study discrepancy/<h> run by
-# the Monte Carlo and gather rules under results/discrepancy/<h>/) scored paired beside the
-# protocol on the same runs; and the budget-band figure.
+# paper study's curves, fitted on the means and judged on held-out statistics; the hypotheses
+# of config key discrepancy.hypotheses (each a study discrepancy/<h> run by the Monte Carlo and
+# gather rules under results/discrepancy/<h>/) scored paired beside the protocol on the same
+# runs; the calibration of every decision on tables of known truth (held-aside runs, the study
+# discrepancy/_heldaside run by the same rules); and the budget-band figure.
 
 
 rule discrepancy_heldout:
-    """Budget families (k = 0, 1, 5, 15 and the paper's times) fitted on the means, judged on
-    std, best and the rank statistics, with bootstrap intervals and the power check."""
+    """Budget families (k = 0, 1, 5, 15 and the paper's times) and the mean-matched protocol
+    fitted on the means, judged on std, best and the rank statistics, with bootstrap
+    intervals."""
     input:
         curves=f"{PAPER_ROOT}/curves.parquet",
         runs=f"{PAPER_ROOT}/runs.parquet",
@@ -15,7 +17,6 @@ rule discrepancy_heldout:
     output:
         heldout=DISCREPANCY_OUT["heldout"],
         cells=DISCREPANCY_OUT["heldout_cells"],
-        power=DISCREPANCY_OUT["power"],
         bands=DISCREPANCY_OUT["bands"],
     log:
         f"{PAPER_ROOT}/logs/discrepancy/heldout.log",
@@ -42,6 +43,30 @@ rule discrepancy_score:
         f"{PAPER_ROOT}/benchmarks/discrepancy/score.tsv"
     params:
         spec=job_spec("discrepancy_score"),
+    script:
+        "../scripts/job.py"
+
+
+rule discrepancy_calibration:
+    """Every decision of the stage on known-truth tables from the held-aside runs: true- and
+    false-positive rates with intervals."""
+    input:
+        curves=f"{PAPER_ROOT}/curves.parquet",
+        runs=f"{PAPER_ROOT}/runs.parquet",
+        heldaside=f"{ikstudy.study_root(HELDASIDE)}/curves.parquet",
+        hypotheses=hypothesis_runs,
+        src=code_inputs("discrepancy_calibration"),
+    output:
+        rates=DISCREPANCY_OUT["calibration"],
+        cells=DISCREPANCY_OUT["calibration_cells"],
+        trials=DISCREPANCY_OUT["calibration_trials"],
+        truths=DISCREPANCY_OUT["calibration_truths"],
+    log:
+        f"{PAPER_ROOT}/logs/discrepancy/calibration.log",
+    benchmark:
+        f"{PAPER_ROOT}/benchmarks/discrepancy/calibration.tsv"
+    params:
+        spec=job_spec("discrepancy_calibration"),
     script:
         "../scripts/job.py"
 

@@ -69,10 +69,13 @@ HYPOTHESES = hypothesis_names(config)
 DISCREPANCY_OUT = {
     "heldout": f"{DISCREPANCY}/heldout.csv",
     "heldout_cells": f"{DISCREPANCY}/heldout_cells.csv",
-    "power": f"{DISCREPANCY}/power.csv",
     "bands": f"{DISCREPANCY}/bands.csv",
     "scores": f"{DISCREPANCY}/paired.csv",
     "score_cells": f"{DISCREPANCY}/paired_cells.csv",
+    "calibration": f"{DISCREPANCY}/calibration.csv",
+    "calibration_cells": f"{DISCREPANCY}/calibration_cells.csv",
+    "calibration_trials": f"{DISCREPANCY}/calibration_trials.csv",
+    "calibration_truths": f"{DISCREPANCY}/calibration_truths.csv",
     "png": f"{DISCREPANCY}/budget.png",
     "pdf": f"{DISCREPANCY}/budget.pdf",
 }

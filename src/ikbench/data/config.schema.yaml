@@ -667,7 +667,28 @@ properties:
       poses_per_shard: {type: integer, minimum: 1, default: 3, description: "Poses per Monte Carlo job of a hypothesis."}
       best_of: {type: integer, minimum: 1, default: 1000, description: "The paper's runs per cell: its best is judged by the probability that the minimum of this many of our runs is at least the paper's best; its sampling error widens our intervals."}
       replicates: {type: integer, minimum: 2, default: 200, description: "Bootstrap replicates (runs resampled within each cell, budgets refitted in each) behind every interval of the stage."}
-      grid_points: {type: integer, minimum: 2, default: 48, description: "Log-spaced evaluation budgets the cut-point families choose among."}
+      calibration:
+        description: >
+          Known-truth calibration of the stage's decisions: held-aside runs of the protocol
+          (another seed, the study discrepancy/_heldaside under results/discrepancy/_heldaside/)
+          summarised as the paper prints its tables, at known budgets and under wrong
+          mechanisms; every decision of the section is run on them and its true- and
+          false-positive rates reported (docs/discrepancy.md).
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          runs: {type: integer, minimum: 2, default: 1000, description: "Held-aside runs per solver and pose (the paper's n, best_of, so that every known-truth table is a paper-style table of as many runs)."}
+          runs_per_shard: {type: integer, minimum: 1, default: 500, description: "Held-aside runs per Monte Carlo job (runs must be a multiple)."}
+          poses_per_shard: {type: integer, minimum: 1, default: 1, description: "Poses per Monte Carlo job of the held-aside runs."}
+          tables: {type: integer, minimum: 1, default: 5, description: "Known-truth tables per budget family (each a planted budget or budget vector) and per wrong mechanism of a kind (another solver's runs, a rescaling)."}
+          budgets:
+            description: "Range [low, high] (evaluations) of the planted budgets, drawn log-uniform from the master seed."
+            type: array
+            items: {type: number, exclusiveMinimum: 0}
+            minItems: 2
+            maxItems: 2
+            default: [150, 4500]
       hypotheses:
         description: Hypothesis name -> variant of the protocol (see $defs/hypothesis).
         type: object

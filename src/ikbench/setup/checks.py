@@ -30,6 +30,7 @@ import os
 from collections.abc import Iterable, Mapping
 
 from ikbench.setup.config import ConfigError, load_yaml, validate_config
+from ikbench.setup.heldaside import check_heldaside
 from ikbench.setup.hypotheses import PREFIX, hypothesis_names, hypothesis_study
 from ikbench.setup.jobspecs import tune_spec
 from ikbench.setup.league_spec import (
@@ -166,6 +167,7 @@ def check_config(cfg: Mapping) -> None:
     _check_solver_sections(cfg)
     _check_studies(cfg)
     check_hypotheses(cfg)
+    check_heldaside(cfg)
 
 
 # ---------------------------------------------------------------------------- robot

@@ -3,8 +3,9 @@
 The workflow passes a spec to each job (``ikbench.jobs.<rule>.run``) as the rule's
 ``params.spec`` (:func:`to_json`; :func:`ikbench.setup.rule_spec.job_spec` picks the builder
 of a rule), so that a changed setting reruns exactly the jobs that use it. A study name is
-``"paper"``, a key of ``studies`` (:mod:`ikbench.setup.studies`) or a hypothesis
-``discrepancy/<h>`` (:mod:`ikbench.setup.hypotheses`).
+``"paper"``, a key of ``studies`` (:mod:`ikbench.setup.studies`), a hypothesis
+``discrepancy/<h>`` (:mod:`ikbench.setup.hypotheses`) or the calibration's held-aside runs
+``discrepancy/_heldaside`` (:mod:`ikbench.setup.heldaside`).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from ikbench.setup.config import ConfigError, schema_default
+from ikbench.setup.heldaside import HELDASIDE, heldaside_study
 from ikbench.setup.hypotheses import hypothesis_study, is_hypothesis
 from ikbench.setup.studies import (
     Study,
@@ -56,8 +58,10 @@ def name_regex(names) -> str:
 
 
 def any_study(cfg: Mapping, name: str) -> Study:
-    """The study ``name``: the paper, a configured study or a hypothesis of the discrepancy
-    stage (``discrepancy/<h>``)."""
+    """The study ``name``: the paper, a configured study, a hypothesis of the discrepancy
+    stage (``discrepancy/<h>``) or its held-aside runs."""
+    if name == HELDASIDE:
+        return heldaside_study(cfg)
     return hypothesis_study(cfg, name) if is_hypothesis(name) else study(cfg, name)
 
 
@@ -115,7 +119,7 @@ def montecarlo_spec(cfg: Mapping, name: str, solver: str, block: str, shard: str
         "solver": solver,
         "poses": list(block_poses(cfg, name, block)),
         "runs": [start, stop],
-        "master_seed": _master_seed(cfg),
+        "master_seed": _master_seed(cfg) if s.master_seed is None else s.master_seed,
         "robot": _robot(cfg),
         "objective": s.objective,
         "budget": s.budget(),

@@ -13,6 +13,7 @@ from collections.abc import Callable, Mapping
 
 from ikbench.setup import jobspecs, league_spec
 from ikbench.setup.config import config_view
+from ikbench.setup.heldaside import calibration_spec
 from ikbench.setup.hypotheses import heldout_spec, stage_spec
 from ikbench.setup.studies import study_names, study_of_root, study_root
 
@@ -61,6 +62,7 @@ _SPECS: dict[str, Callable[[Mapping, Mapping], dict]] = {
     "studies_report": lambda cfg, w: _studies_report(cfg),
     "discrepancy_heldout": lambda cfg, w: heldout_spec(cfg),
     "discrepancy_score": lambda cfg, w: stage_spec(cfg),
+    "discrepancy_calibration": lambda cfg, w: calibration_spec(cfg),
     "league_queries": lambda cfg, w: league_spec.queries_spec(cfg, w["robot"]),
     "league_shard": lambda cfg, w: league_spec.shard_spec(cfg, w["robot"], w["league_solver"],
                                                           w["shard"]),

@@ -100,6 +100,7 @@ class Study:
     tolerance: float = 0.0
     hyperparameter_overrides: dict = field(default_factory=dict)
     batch_ik: dict | None = None
+    master_seed: int | None = None  # None: the protocol's (held-aside runs have their own)
 
     @property
     def n_shards(self) -> int:
