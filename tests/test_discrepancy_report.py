@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import html
+import math
 import re
 import shutil
 import subprocess
@@ -14,32 +15,45 @@ import yaml
 
 from ikbench.analysis.formatting import format_value
 from ikbench.analysis.report.render import write_report
-from ikbench.jobs import discrepancy_figure, discrepancy_heldout, discrepancy_score
+from ikbench.jobs import (
+    discrepancy_calibration,
+    discrepancy_figure,
+    discrepancy_heldout,
+    discrepancy_score,
+)
 from synthetic_results import shared_bundle
 
 SPEC = {"best_of": 1000, "alpha": 0.05, "zero_method": "wilcox", "replicates": 40, "seed": 5,
-        "grid_points": 16, "titles": {"wrapped": "Wrapped bounds", "same": "Changes no run"},
+        "titles": {"wrapped": "Wrapped bounds", "same": "Changes no run"},
         "where": {"wrapped": "Eq. 20"}, "hypotheses": ["wrapped", "same"]}  # fmt: skip
-# The stage fixture adds a "combination" of the two.
+# The stage fixture adds a "combination" of the two, and the calibration's settings ("same"
+# replays as a stop rule: a relative tolerance of 0.5 over 2 iterations).
 COMBINED = {**SPEC, "titles": {**SPEC["titles"], "both": "Both"},
             "hypotheses": ["wrapped", "same", "both"],
             "parts": {"wrapped": ["PSO.boundary"], "same": ["stop rule"],
                       "both": ["PSO.boundary", "stop rule"]},
-            "combines": {"both": ["wrapped", "same"]}}  # fmt: skip
-OUTPUTS = ("heldout", "cells", "power", "bands")
+            "combines": {"both": ["wrapped", "same"]}, "tables": 2, "budgets": [20, 300],
+            "stop_rules": {"same": {"stagnation": 2, "stagnation_unit": "iterations",
+                                    "tolerance": 0.5, "solvers": ["PSO"]}}}  # fmt: skip
+CALIBRATION = {"rates": "calibration.csv", "cells": "calibration_cells.csv",
+               "trials": "calibration_trials.csv", "truths": "calibration_truths.csv"}  # fmt: skip
 
 
-def run_stage(built, out, hypothesis_runs, spec=SPEC):
-    """The stage's three jobs on a results bundle into ``out``, as the workflow runs them
-    (``hypothesis_runs``: the run tables of the spec's hypotheses, in its order)."""
-    names = {"heldout": "heldout.csv", "cells": "heldout_cells.csv", "power": "power.csv",
-             "bands": "bands.csv"}  # fmt: skip
+def run_stage(built, out, hypothesis_runs, spec=COMBINED):
+    """The stage's four jobs on a results bundle into ``out``, as the workflow runs them
+    (``hypothesis_runs``: the run tables of the spec's hypotheses, in its order); the bundle's
+    own curves stand in for the held-aside runs."""
+    names = {"heldout": "heldout.csv", "cells": "heldout_cells.csv", "bands": "bands.csv"}
     discrepancy_heldout.run(spec, {"curves": str(built["curves"]), "runs": str(built["runs"])},
                             {k: str(out / v) for k, v in names.items()})  # fmt: skip
-    discrepancy_score.run(spec, {"runs": str(built["runs"]),
-                                 "hypotheses": [str(p) for p in hypothesis_runs]},
+    hypotheses = [str(p) for p in hypothesis_runs]
+    discrepancy_score.run(spec, {"runs": str(built["runs"]), "hypotheses": hypotheses},
                           {"scores": str(out / "paired.csv"),
                            "cells": str(out / "paired_cells.csv")})  # fmt: skip
+    discrepancy_calibration.run(spec, {"curves": str(built["curves"]), "runs": str(built["runs"]),
+                                       "heldaside": str(built["curves"]),
+                                       "hypotheses": hypotheses},
+                                {k: str(out / v) for k, v in CALIBRATION.items()})  # fmt: skip
     discrepancy_figure.run(
         {},
         {"bands": str(out / "bands.csv"), "cells": str(out / "heldout_cells.csv")},
@@ -73,27 +87,50 @@ def stage(repo_root, tmp_path_factory):
 
 def test_heldout_table_rows(stage):
     table = pd.read_csv(stage["out"] / "heldout.csv").set_index("family")
-    assert list(table.index) == ["protocol", "common", "per_solver", "per_cell", "paper_times"]
-    assert table["k"].tolist() == [0, 1, 5, 15, 1]
-    assert (table["aic"] == table["chi2"] + 2 * table["k"]).all()
-    protocol = table.loc["protocol"]
+    assert list(table.index) == ["protocol", "common", "per_solver", "per_cell", "paper_times",
+                                 "matched_solver", "matched_cell"]  # fmt: skip
+    assert table["k"].tolist() == [0, 1, 5, 15, 1, 5, 15]
+    # AICc with k + 1 parameters (tau) on 15 means; undefined at 16
+    for _, row in table.iterrows():
+        k = row["k"] + 1
+        if k < 14:
+            assert row["aicc"] == pytest.approx(row["neg2ll"] + 2 * k + 2 * k * (k + 1) / (14 - k))
+        else:
+            assert math.isnan(row["aicc"])
+    assert table["chosen"].sum() == 1 and table.loc[table["aicc"].idxmin(), "chosen"]
+    protocol, matched = table.loc["protocol"], table.loc["matched_cell"]
     assert protocol["delta_std"] == protocol["delta_std_low"] == protocol["delta_std_high"] == 0
-    # kept only on held-out outcomes: the paired interval of the std score below 0
+    # kept only on held-out outcomes: the paired intervals of the std score below 0, to the
+    # protocol and to the mean-matched protocol
     for _, row in table.iterrows():
         assert row["kept"] == (row["k"] > 0 and row["delta_std_high"] < 0
-                               and row["explained"] >= protocol["explained"])  # fmt: skip
+                               and row["delta_std_matched_high"] < 0
+                               and row["explained"] >= max(protocol["explained"],
+                                                           matched["explained"]))  # fmt: skip
     cells = pd.read_csv(stage["out"] / "heldout_cells.csv")
-    assert len(cells) == 5 * 15
+    assert len(cells) == 7 * 15
     # the per-solver budget is one budget per solver, shared by its poses
     per_solver = cells[cells["family"] == "per_solver"]
     assert (per_solver.groupby("solver")["evaluations"].nunique() == 1).all()
 
 
-def test_power_check_covers_every_target(stage):
-    power = pd.read_csv(stage["out"] / "power.csv")
-    assert len(power) == 15 * 15
-    counts = power["kind"].value_counts()
-    assert counts["right"] == 15 and counts["wrong solver"] == 60 and counts["wrong pose"] == 30
+def test_calibration_covers_every_cell_and_family(stage):
+    trials = pd.read_csv(stage["out"] / "calibration_trials.csv", keep_default_na=False)
+    explained = trials[trials["decision"] == "explained"]
+    assert explained.groupby("family")[["solver", "pose"]].apply(
+        lambda f: len(f.drop_duplicates())).eq(15).all()  # fmt: skip
+    assert set(explained["family"]) == {
+        "protocol", "common", "per_solver", "per_cell", "paper_times", "matched_solver",
+        "matched_cell"}  # fmt: skip
+    truths = pd.read_csv(stage["out"] / "calibration_truths.csv", keep_default_na=False)
+    assert truths["kind"].value_counts().to_dict() == {
+        "protocol": 1, "common": 2, "per_solver": 2, "per_cell": 2, "paper_times": 2,
+        "rescaled": 2, "wrong solver": 2, "stop rule": 1}  # fmt: skip
+    rates = pd.read_csv(stage["out"] / "calibration.csv")
+    supported = trials[trials["decision"] == "supported"]
+    assert set(supported["family"]) <= {"wrapped", "same", "both"}
+    assert (supported.loc[supported["family"] == "same", "truth_class"] != "").all()
+    assert {"explained", "kept", "chosen", "supported"} <= set(rates["decision"])
 
 
 def test_paired_table_same_runs(stage):
@@ -105,6 +142,7 @@ def test_paired_table_same_runs(stage):
     cells = pd.read_csv(stage["out"] / "paired_cells.csv")
     pso = cells[cells["solver"] == "PSO"].pivot(index="pose", columns="variant", values="mean")
     assert (pso["wrapped"] / pso["protocol"]).tolist() == pytest.approx([2.0] * len(pso))
+    assert paired.loc["protocol_matched", "mean_score"] == pytest.approx(0.0, abs=1e-12)
 
 
 def test_report_section_why_differ(stage):
@@ -113,42 +151,48 @@ def test_report_section_why_differ(stage):
     comparison = html[html.index('id="comparison"') : html.index('id="why-differ"')]
     assert 'href="#why-differ"' in comparison
     findings = html[html.index('id="key-findings"') : html.index('id="comparison"')]
-    assert 'href="#why-differ"' in findings and "held out" in findings
+    assert 'href="#why-differ"' in findings and "what the fit did not see" in findings
     assert "\\label{why-differ}" in tex and "\\ref{why-differ}" in tex
     # Tables D1 and D2 come from the report's table renderer too (wrapped labels, intervals)
     table = html[html.index('id="table-D1"') :]
     table = table[: table.index("</table>")]
-    assert table.count("<tr") == 1 + 5 + 1 and table.count(" (fitted)</td>") == 4  # + notes
+    assert table.count("<tr") == 1 + 7 + 1 and table.count(" (fitted)</td>") == 6  # + notes
     heldout = pd.read_csv(stage["out"] / "heldout.csv").set_index("family")
     std, low, high = (format_value(heldout.loc["per_solver", f"heldout_std{e}"], "n3", "html")
                       for e in ("", "_low", "_high"))  # fmt: skip
     assert f"<td>{std} [{low}, {high}]</td>" in table
     d2 = html[html.index('id="table-D2"') :]
     d2 = d2[: d2.index("</table>")]
-    assert d2.count("<tr") == 1 + 4 + 1  # the protocol and three variants, + notes
+    assert d2.count("<tr") == 1 + 5 + 1  # the protocol, the mean-matched, 3 variants, + notes
     assert "Wrapped bounds<br><small>Eq. 20</small></td>" in d2
     for name in ("D1", "D2"):
         assert f"\\renewcommand{{\\thetable}}{{{name}}}" in tex
     assert tex.count("\\begin{landscape}") >= 2 and "p{17em}" in tex
-    power = pd.read_csv(stage["out"] / "power.csv")
-    wrong = power[power["kind"] == "wrong solver"]["explained"].mean()
-    printed = re.search(r"cell comes out explained in ([0-9.]+) % of 60 cases", html)
-    assert float(printed.group(1)) == pytest.approx(100 * wrong, rel=1e-2)
-    for n in range(1, 5):
+    # the protocol's "explained" is quoted with its calibrated rates (Table D3's first row)
+    rates = pd.read_csv(stage["out"] / "calibration.csv").set_index(["decision", "family"])
+    r = rates.loc[("explained", "protocol")]
+    quoted = (
+        f"“explained” on known truths: true positives {int(r['tp'])} of "
+        f"{int(r['tp_trials'])} ({format_value(r['tp_rate'], 'n2', 'text')} ["
+    )
+    assert quoted in html
+    for n in range(1, 6):
         assert html.count(f"Table D{n}.") == 1
     assert 'id="figure-why-differ"' in html and "Figure D1." in html
     assert "\\renewcommand{\\thetable}{D\\arabic{table}}" in tex
-    # Tables D3 and D4 come from the report's table renderer, numbered by the section
-    assert 'id="table-D3"' in html and 'id="table-D4"' in html
-    assert "\\renewcommand{\\thetable}{D3}" in tex and "\\renewcommand{\\thetable}{D4}" in tex
+    # Tables D3-D5 come from the report's table renderer, numbered by the section
+    for name in ("D3", "D4", "D5"):
+        assert f'id="table-{name}"' in html and f"\\renewcommand{{\\thetable}}{{{name}}}" in tex
     d3 = html[html.index('id="table-D3"') :]
-    assert d3[: d3.index("</table>")].count("<tr") == 1 + len(power["kind"].unique())
+    assert d3[: d3.index("</table>")].count("<tr") == 1 + 7 + 1  # a row per family, + notes
     assert "rejected" not in html[html.index('id="why-differ"') :].split("Table 5")[0]
     # the combination, named with its singles and checked against the rule (neither single is
     # supported here, so the rule combines nothing)
     assert "“Both” (Wrapped bounds + Changes no run; " in html
+    text = html.replace("&#x27;", "'")
+    assert "was chosen by hand after the singles' results of an earlier run were seen" in text
     assert ("is not the rule's choice: fewer than two parts have a supported setting, so the rule "
-            "picks no combination.") in html.replace("&#x27;", "'")  # fmt: skip
+            "picks no combination.") in text  # fmt: skip
 
 
 def test_key_finding_counts_the_kept_budgets_cells_of_table_d1(stage):
@@ -162,47 +206,57 @@ def test_key_finding_counts_the_kept_budgets_cells_of_table_d1(stage):
     cells = int(protocol["cells"])
     if len(names) > 1:
         said = (f"{', '.join(names[:-1])} and {names[-1]} predict the paper's std better than "
-                "our protocol as printed and explain "
+                "our protocol as printed and than the protocol rescaled to the paper's means, "
+                "and explain "
                 + (f"{counts[0]} of the {cells} cells each" if len(set(counts)) == 1 else
                    f"{', '.join(map(str, counts[:-1]))} and {counts[-1]} of the {cells} cells "
                    "respectively") + f" (the protocol: {int(protocol['explained'])})")  # fmt: skip
     elif names:
         said = (f"{names[0]} predicts the paper's std better than our protocol as printed and "
+                "than the protocol rescaled to the paper's means, and "
                 f"explains {counts[0]} of the {cells} cells "
                 f"(the protocol: {int(protocol['explained'])})")  # fmt: skip
     else:
-        said = ("no budget predicts the paper's std better than our protocol as printed, which "
-                f"explains {int(protocol['explained'])} of the {cells} cells")  # fmt: skip
+        said = ("no budget predicts the paper's std better than both our protocol as printed "
+                "and the protocol rescaled to the paper's means; the protocol explains "
+                f"{int(protocol['explained'])} of the {cells} cells")  # fmt: skip
     findings = html.unescape(stage["html"][: stage["html"].index('id="comparison"')])
-    assert ("Why the numbers differ: fitted on the means and judged held out (on statistics no "
-            f"budget was fitted to), {said}") in findings  # fmt: skip
+    assert ("Why the numbers differ: fitted on the paper's means alone (their likelihood under "
+            "our own sampling variance; the paper's std, best and ranks enter no fit) and judged "
+            f"on what the fit did not see, {said}") in findings  # fmt: skip
 
 
 def test_run_variants_paragraph_sums_up_table_d2(stage):
     """The "Run variants" paragraph counts Table D2's verdicts and names the closest supported
-    variant, instead of restating every row's numbers (review 42, item 17)."""
+    variant, instead of restating every row's numbers (review 42, item 17), by the section's
+    one criterion against both baselines."""
     paired = pd.read_csv(stage["out"] / "paired.csv").set_index("variant")
-    q, variants = paired.loc["protocol"], paired.drop(index="protocol")
+    q, m = paired.loc["protocol"], paired.loc["protocol_matched"]
+    variants = paired.drop(index=["protocol", "protocol_matched"])
     supported = variants[variants["supported"].astype(bool)].sort_values("delta", kind="stable")
-    best = supported.iloc[0]
+    assert (variants["supported"] == ((variants["delta_high"] < 0)
+                                      & (variants["delta_matched_high"] < 0))).all()  # fmt: skip
 
     def n3(v):
         return format_value(v, "n3", "text")
 
+    verb = "is" if len(supported) == 1 else "are"
     expected = (
         f"Run variants (Table D2: {q['n']} runs per cell, the protocol restricted to the same run "
-        "indices; score = mean over cells of (|ln mean ratio| + |ln std ratio|) / 2, protocol "
-        f"{n3(q['score'])} [{n3(q['score_low'])}, {n3(q['score_high'])}]): {len(supported)} of "
-        f"the {len(variants)} variants are supported by a paired difference below 0, the "
-        f"closest to the paper “{best['title']}” ({n3(best['delta'])} [{n3(best['delta_low'])}, "
-        f"{n3(best['delta_high'])}]); 1 is not supported at its setting. Combinations"
+        f"indices; the criterion: protocol {n3(q['score'])} [{n3(q['score_low'])}, "
+        f"{n3(q['score_high'])}], mean-matched protocol {n3(m['score'])} [{n3(m['score_low'])}, "
+        f"{n3(m['score_high'])}]): {len(supported)} of the {len(variants)} variants {verb} "
+        "supported by paired differences below 0 to both"
     )  # fmt: skip
-    assert (len(supported), len(variants)) == (2, 3)
+    if len(supported):
+        best = supported.iloc[0]
+        expected += (f", the closest to the paper “{best['title']}” ({n3(best['delta'])} "
+                     f"[{n3(best['delta_low'])}, {n3(best['delta_high'])}])")  # fmt: skip
     text = html.unescape(stage["html"])
     paragraph = text[text.index("Run variants (") :]
     paragraph = paragraph[: paragraph.index("</p>")]
     assert paragraph.startswith(expected)
-    assert "Changes no run" not in paragraph.split("Combinations")[0]  # a D2 row, not restated
+    assert "“supported” on known truths: true positives" in paragraph
 
 
 def test_table_d2_protocol_row_has_no_paired_difference(stage):
@@ -211,7 +265,7 @@ def test_table_d2_protocol_row_has_no_paired_difference(stage):
     d2 = d2[: d2.index("</table>")]
     protocol = next(r for r in d2.split("<tr") if "The protocol" in r or ">protocol<" in r)
     assert "0 [0, 0]" not in protocol and "—" in protocol
-    assert "—: no value (the protocol has no paired difference to itself)." in d2
+    assert "—: no value (the protocol has no paired difference to itself" in d2
 
 
 def test_every_latex_link_target_is_a_label(stage):
@@ -228,7 +282,7 @@ def test_every_latex_link_target_is_a_label(stage):
 
 @pytest.mark.skipif(shutil.which("pdflatex") is None, reason="pdflatex not installed")
 def test_d_numbered_floats_have_their_own_pdf_destinations(stage):
-    """hyperref names D1-D4 and Figure D1 table.D1 ..., not table.1 again (review 42, item 7):
+    """hyperref names D1-D5 and Figure D1 table.D1 ..., not table.1 again (review 42, item 7):
     one pdflatex pass logs no duplicate destination."""
     folder = stage["out"] / "report"
     done = subprocess.run(["pdflatex", "-interaction=nonstopmode", "-draftmode", "report.tex"],
@@ -366,7 +420,7 @@ def test_sweep_wording_follows_from_the_sweep_rows():
 
 
 def test_budget_table_prints_the_papers_times_to_three_digits():
-    """Table D4's paper times keep three significant digits: GA's 31.0 s beside ALO's 28.6 s
+    """Table D5's paper times keep three significant digits: GA's 31.0 s beside ALO's 28.6 s
     (a g-format printed "31"), JADE's 0.0867 s as it is."""
     from ikbench.analysis.report.discrepancy import _budget_table
 

@@ -1,12 +1,14 @@
 """The report section "Why the numbers differ" (anchor ``why-differ``): the discrepancy stage's
 outputs (results/discrepancy/) as the render context of templates/discrepancy.*.j2.
 
-:func:`discrepancy_context` reads the held-out table of the budget families (fitted on the
-means, judged on std, best and the rank statistics), its per-cell table, the power check and
-the paired table of the run variants, and derives what the verdict sentences need. Every claim
-the sentences make comes from held-out outcomes; a fitted family is labelled "fitted" wherever
-it appears. The section numbers its own tables and figure (Table D1 ..., Figure D1); every
-table goes through the report's table renderer (D1 and D2 with wrapped label columns and
+:func:`discrepancy_context` reads the held-out table of the budget families and the
+mean-matched protocol (fitted on the means, judged on std, best and the rank statistics), its
+per-cell table, the paired table of the run variants and the calibration on tables of known
+truth (:mod:`~ikbench.analysis.report.discrepancy_calibration`), and derives what the verdict
+sentences need. Every claim the sentences make comes from held-out outcomes, each count with
+its calibrated true- and false-positive rates beside it; a fitted family is labelled "fitted"
+wherever it appears. The section numbers its own tables and figure (Table D1 ..., Figure D1);
+every table goes through the report's table renderer (D1 and D2 with wrapped label columns and
 interval cells, on a landscape page in the PDF).
 
 Sweep wording (issue 17, item 5): a variant that is not supported is "not supported at this
@@ -22,25 +24,26 @@ import math
 import os
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
-from scipy import stats as sps
 
 from ikbench.analysis.discrepancy.combination import follows_rule, rule_choice
-from ikbench.analysis.discrepancy.power import power_rates
+from ikbench.analysis.discrepancy.paired import MATCHED
 from ikbench.analysis.discrepancy.verdict_tables import paper_times
 from ikbench.analysis.paper import pose_label
-from ikbench.analysis.tables.model import KEY, Column, Table
-from ikbench.analysis.tables.render import to_html as table_html
-from ikbench.analysis.tables.render import to_latex as table_latex
+from ikbench.analysis.report import discrepancy_calibration as calibration
+from ikbench.analysis.report.discrepancy_calibration import rendered
+from ikbench.analysis.tables.model import KEY, Column
 
-__all__ = ["FILES", "discrepancy_context", "power_verdict", "variant_verdict", "verdict_records"]
+__all__ = ["FILES", "discrepancy_context", "variant_verdict", "verdict_records"]
 
 FILES = {
-    "heldout": "heldout.csv", "cells": "heldout_cells.csv", "power": "power.csv",
-    "paired": "paired.csv", "paired_cells": "paired_cells.csv", "png": "budget.png",
-    "pdf": "budget.pdf",
+    "heldout": "heldout.csv", "cells": "heldout_cells.csv", "paired": "paired.csv",
+    "paired_cells": "paired_cells.csv", "png": "budget.png", "pdf": "budget.pdf",
+    **calibration.FILES,
 }  # fmt: skip
 BASELINE = "protocol"
+MATCHED_FAMILIES = ("matched_solver", "matched_cell")
 SWEEP_MIN_SETTINGS = 2  # settings of one sweep (the protocol's aside) that cover a range
 SUPPORTED = "supported"
 NOT_SUPPORTED = "not supported at this setting"
@@ -51,22 +54,6 @@ NO_SELF_DIFFERENCE = "the protocol has no paired difference to itself"
 def _records(frame: pd.DataFrame) -> list[dict]:
     return [{k: (None if isinstance(v, float) and math.isnan(v) else v) for k, v in r.items()}
             for r in frame.to_dict(orient="records")]  # fmt: skip
-
-
-def power_verdict(check: pd.DataFrame, alpha: float) -> dict:
-    """Rates of explained right and wrong-solver targets and Fisher's exact test (one-sided:
-    right targets explained more often). informative = p < alpha."""
-    rates = power_rates(check).set_index("kind")
-    right = rates.loc["right"] if "right" in rates.index else None
-    wrong = rates.loc["wrong solver"] if "wrong solver" in rates.index else None
-    if right is None or wrong is None:
-        return {"rates": _records(rates.reset_index()), "informative": False, "p": None}
-    table = [[int(right["explained"]), int(right["targets"] - right["explained"])],
-             [int(wrong["explained"]), int(wrong["targets"] - wrong["explained"])]]  # fmt: skip
-    p = float(sps.fisher_exact(table, alternative="greater").pvalue)
-    return {"rates": _records(rates.reset_index()), "right_rate": float(right["rate"]),
-            "wrong_rate": float(wrong["rate"]), "right_targets": int(right["targets"]),
-            "wrong_targets": int(wrong["targets"]), "p": p, "informative": p < alpha}  # fmt: skip
 
 
 def _solver_budgets(cells: pd.DataFrame) -> list[dict]:
@@ -107,10 +94,10 @@ def _sweeps(variants: pd.DataFrame) -> list[dict]:
 
 
 def variant_verdict(row, rejected: set[str]) -> str:
-    """The verdict of one row of the paired table: "baseline", SUPPORTED, REJECTED (a setting
-    of a sweep in ``rejected``, the sweeps covering a range with no supported setting) or
-    NOT_SUPPORTED."""
-    if row["variant"] == BASELINE:
+    """The verdict of one row of the paired table: "baseline" (the protocol and the
+    mean-matched protocol), SUPPORTED, REJECTED (a setting of a sweep in ``rejected``, the
+    sweeps covering a range with no supported setting) or NOT_SUPPORTED."""
+    if row["variant"] in (BASELINE, MATCHED):
         return "baseline"
     if bool(row["supported"]):
         return SUPPORTED
@@ -128,89 +115,97 @@ def _split(text, sep: str) -> list[str]:
     return [x for x in str(text or "").split(sep) if x] if isinstance(text, str) else []
 
 
-def _rendered(number: str, title: str, records: list[dict], columns: list[Column],
-              **options) -> dict:  # fmt: skip
-    """A table of the section through the report's table renderer: {"html", "latex"}.
-    options: further Table fields (notes, long_table, missing_note)."""
-    keys = [k for c in columns for k in (c.key, *(c.interval or ()), c.detail) if k]
-    frame = pd.DataFrame(records, columns=list(dict.fromkeys(keys)))
-    table = Table(number, title, frame, columns, **options)
-    return {"html": table_html(table), "latex": table_latex(table)}
-
-
 def _of(count, total) -> str:
     return f"{int(count)} / {int(total)}"
 
 
+def _family_verdict(r: dict) -> str:
+    if not r["fitted"]:
+        return "baseline"
+    words = ["kept (held out)" if r["kept"] else "not supported held out"]
+    if r.get("lopo_better"):
+        words.append("better at a left-out pose")
+    if r.get("chosen"):
+        words.append("AICc's choice")
+    return "; ".join(words)
+
+
 def _family_table(families: list[dict]) -> dict:
-    """Table D1: the budget families, fitted on the means and judged held out."""
+    """Table D1: the budget families and the mean-matched protocol, fitted on the means and
+    judged held out."""
     records = [{**r, "label": r["title"] + (" (fitted)" if r["fitted"] else ""),
                 "delta": r["delta_std"] if r["fitted"] else None,
+                "delta_matched": r["delta_std_matched"] if r["fitted"] else None,
                 "both": _of(r["explained"], r["cells"]),
                 "t5": _of(r["normality_equal"], r["normality_compared"]),
                 "order": _of(r["order_equal"], r["poses"]),
                 "pairs": _of(r["wilcoxon_equal"], r["wilcoxon_pairs"]),
-                "verdict": ("baseline" if not r["fitted"] else
-                            "kept (held out)" if r["kept"] else "not supported held out")}
+                "verdict": _family_verdict(r)}
                for r in families]  # fmt: skip
-    return _rendered(
-        "D1", "Budget families: fitted on the means (in-sample |ln| mean ratio, χ², AIC), "
-        "judged held out (|ln| mean ratio at a pose left out of the fit; |ln| std ratio with its "
-        "interval and its paired difference to the protocol; cells whose std, best and both "
-        "agree; Table 5 verdicts, Friedman orders and Holm-significant Wilcoxon pairs equal "
-        "to the paper's).", records,
+    return rendered(
+        "D1", "Budget families and the protocol rescaled to the paper's means: fitted on the "
+        "means (k parameters and the dispersion τ; −2 ln L of the means under our sampling "
+        "variance, AICc; in-sample |ln| mean ratio), judged held out (|ln| mean ratio at a pose "
+        "left out of the fit; the criterion, the |ln| std ratio, with its interval and its "
+        "paired differences to the protocol and to the per-cell mean-matched protocol; cells "
+        "whose std, best and both agree, and whose paper best lies below all our runs; Table 5 "
+        "verdicts, Friedman orders and Holm-significant Wilcoxon pairs equal to the paper's).",
+        records,
         [Column("label", "family", KEY, wrap_em=10),
-         Column("k", "k", fmt="d"), Column("in_sample", "in-sample (fitted)", fmt="n3"),
-         Column("chi2", "χ²", fmt="n3"), Column("aic", "AIC", fmt="n3"),
-         Column("lopo", "left-out pose", fmt="n3"),
+         Column("k", "k", fmt="d"), Column("tau", "τ", fmt="n3"),
+         Column("neg2ll", "−2 ln L", fmt="n1"), Column("aicc", "AICc", fmt="n1"),
+         Column("in_sample", "in-sample (fitted)", fmt="n3"),
+         Column("lopo", "left-out pose", fmt="n3", interval=("lopo_low", "lopo_high")),
          Column("heldout_std", "held-out std", fmt="n3",
                 interval=("heldout_std_low", "heldout_std_high")),
          Column("delta", "Δ vs protocol", fmt="n3",
                 interval=("delta_std_low", "delta_std_high")),
+         Column("delta_matched", "Δ vs mean-matched", fmt="n3",
+                interval=("delta_std_matched_low", "delta_std_matched_high")),
          Column("std_explained", "std", fmt="d"), Column("best_consistent", "best", fmt="d"),
-         Column("both", "both"), Column("t5", "Table 5"), Column("order", "order"),
-         Column("pairs", "pairs"), Column("verdict", "verdict", wrap_em=5)],
-        notes=["—: no value (a budget per cell says nothing about a pose left out of its "
-               f"fit; {NO_SELF_DIFFERENCE})."],
-        missing_note=False)  # fmt: skip
+         Column("both", "both"), Column("best_below_all", "best below all", fmt="d"),
+         Column("t5", "Table 5"), Column("order", "order"),
+         Column("pairs", "pairs"), Column("verdict", "verdict", wrap_em=6)],
+        notes=["—: no value (a budget or factor per cell says nothing about a pose left out of "
+               "its fit, and 16 parameters on 15 means leave AICc undefined; "
+               f"{NO_SELF_DIFFERENCE})."])  # fmt: skip
 
 
 def _variant_table(paired: list[dict]) -> dict:
-    """Table D2: the run variants (verdict_records) beside the protocol on the same run
-    indices, paired; the protocol's own row has no paired difference ("—", as in D1)."""
+    """Table D2: the run variants (verdict_records) beside the protocol and the mean-matched
+    protocol on the same run indices, paired; the baselines have no paired difference to
+    themselves ("—", as in D1)."""
     records = [{**r, "all": _of(r["explained"], r["cells"]),
-                "t5": _of(r["normality_equal"], r["normality_compared"]),
+                "t5": (_of(r["normality_equal"], r["normality_compared"])
+                       if r.get("normality_compared") else None),
                 **({"delta": None, "delta_low": None, "delta_high": None}
-                   if r["variant"] == BASELINE else {})}
+                   if r["variant"] == BASELINE else {}),
+                **({"delta_matched": None, "delta_matched_low": None,
+                    "delta_matched_high": None} if r["variant"] == MATCHED else {})}
                for r in paired]  # fmt: skip
-    return _rendered(
-        "D2", "Run variants beside the protocol on the same run indices: score (mean over "
-        "cells of (|ln mean ratio| + |ln std ratio|) / 2) with its interval, paired difference "
-        "to the protocol, cells whose mean, std, best and all three agree, Table 5 verdicts "
-        "equal to the paper's.", records,
+    return rendered(
+        "D2", "Run variants beside the protocol and the mean-matched protocol on the same run "
+        "indices: the criterion (mean over cells of |ln std ratio|) with its interval and its "
+        "paired differences, the held-out mean score (|ln mean ratio|), cells whose mean, std, "
+        "best and all three agree, Table 5 verdicts equal to the paper's.", records,
         [Column("title", "variant", KEY, wrap_em=17, detail="where"),
          Column("n", "runs per cell", fmt="d"),
-         Column("score", "score", fmt="n3", interval=("score_low", "score_high")),
+         Column("score", "held-out std", fmt="n3", interval=("score_low", "score_high")),
          Column("delta", "Δ vs protocol", fmt="n3", interval=("delta_low", "delta_high")),
+         Column("delta_matched", "Δ vs mean-matched", fmt="n3",
+                interval=("delta_matched_low", "delta_matched_high")),
+         Column("mean_score", "held-out mean", fmt="n3",
+                interval=("mean_score_low", "mean_score_high")),
          Column("mean_inside", "mean", fmt="d"), Column("std_explained", "std", fmt="d"),
          Column("best_consistent", "best", fmt="d"), Column("all", "all three"),
          Column("t5", "Table 5"), Column("verdict", "verdict", wrap_em=6.5)],
-        notes=[f"—: no value ({NO_SELF_DIFFERENCE})."], missing_note=False,
+        notes=[f"—: no value ({NO_SELF_DIFFERENCE}; rescaling changes no normality verdict)."],
         long_table=True)  # fmt: skip
-
-
-def _power_table(power: dict) -> dict:
-    """Table D3: the power check's rates per kind of target."""
-    return _rendered("D3", "Power check: one budget per cell fitted to each paper row in turn; "
-                     "how often the cell comes out explained held out.", power["rates"],
-                     [Column("kind", "target", KEY), Column("targets", "targets", fmt="d"),
-                      Column("explained", "explained", fmt="d"),
-                      Column("rate", "rate", fmt="n3")])  # fmt: skip
 
 
 def _budget_table(budgets: list[dict]) -> dict:
     """Table D4: the budgets fitted per solver beside the paper's time per run."""
-    return _rendered("D4", "Budgets (evaluations) fitted per solver on the means (fitted), "
+    return rendered("D5", "Budgets (evaluations) fitted per solver on the means (fitted), "
                      "beside the paper's mean time per run and the budgets of one machine-speed "
                      "factor on the paper's times (fitted, k = 1).", budgets,
                      [Column("solver", "solver", KEY),
@@ -244,6 +239,18 @@ def _combinations(variants: pd.DataFrame) -> dict:
     return {"choice": [titles[n] for n in choice], "rows": rows}
 
 
+def _ceiling(cells: pd.DataFrame) -> dict:
+    """Per family: the cells whose paper best lies below all our runs at the cut (the ceiling
+    of a best test without a tail model), and how many of those the tail test finds too low."""
+    out = {}
+    for family, rows in cells.groupby("family", sort=False):
+        below = rows[rows["best_below_all"].astype(bool)]
+        out[family] = {"below": len(below), "too_low": int(below["best_too_low"].sum()),
+                       "cells": [f"{s} ({pose_label(p)})" for s, p in
+                                 zip(below["solver"], below["pose"], strict=True)]}  # fmt: skip
+    return out
+
+
 def discrepancy_context(folder: str | os.PathLike | None, tex_dir: str | os.PathLike,
                         alpha: float = 0.05) -> dict:  # fmt: skip
     """The section's context, or {} without the stage (``folder`` None: no section then);
@@ -259,27 +266,30 @@ def discrepancy_context(folder: str | os.PathLike | None, tex_dir: str | os.Path
     cells = pd.read_csv(paths["cells"])
     paired = pd.read_csv(paths["paired"], keep_default_na=False, na_values=[""])
     heldout["fitted"] = heldout["k"] > 0
-    protocol = heldout[heldout["family"] == BASELINE].iloc[0]
+    by_family = {r["family"]: r for r in _records(heldout)}
     fitted = heldout[heldout["fitted"]]
-    aic_best = heldout.loc[heldout["aic"].idxmin()]
-    variants = paired[paired["variant"] != BASELINE]
+    variants = paired[~paired["variant"].isin([BASELINE, MATCHED])]
     unexplained = cells[(cells["family"] == BASELINE) & ~cells["explained"]]
-    power = power_verdict(pd.read_csv(paths["power"]), alpha)
     budgets = _solver_budgets(cells)
     sweeps = _sweeps(variants)
     rows = verdict_records(paired, sweeps)
+    titles = dict(zip(heldout["family"], heldout["title"], strict=True))
+    chosen = heldout[heldout["chosen"].astype(bool)]
     return {
         "families": _records(heldout),
         "family_table": _family_table(_records(heldout)),
         "variant_table": _variant_table(rows),
-        "protocol": _records(protocol.to_frame().T)[0],
+        "protocol": by_family[BASELINE],
+        "matched": {name: by_family[name] for name in MATCHED_FAMILIES if name in by_family},
         "kept": _records(fitted[fitted["kept"]]),
-        "not_kept": _records(fitted[~fitted["kept"]]),
-        "aic_best": _records(aic_best.to_frame().T)[0],
-        "power": power,
-        "power_table": _power_table(power),
+        "not_kept": _records(fitted[~fitted["kept"] & ~fitted["family"].isin(MATCHED_FAMILIES)]),
+        "chosen": _records(chosen)[0] if len(chosen) else None,
+        "lopo": _records(fitted[np.isfinite(fitted["lopo"])]),
+        "ceiling": _ceiling(cells),
+        "calibration": calibration.calibration_context(folder, titles, alpha),
         "paired": rows,
         "paired_protocol": _records(paired[paired["variant"] == BASELINE])[0],
+        "paired_matched": next(iter(_records(paired[paired["variant"] == MATCHED])), None),
         "supported": [r for r in rows if r["verdict"] == SUPPORTED],
         "not_supported": [r for r in rows if r["verdict"] == NOT_SUPPORTED],
         "sweeps": sweeps,
@@ -290,7 +300,7 @@ def discrepancy_context(folder: str | os.PathLike | None, tex_dir: str | os.Path
         ],  # fmt: skip
         "solver_budgets": budgets,
         "budget_table": _budget_table(budgets),
-        "cells_total": int(protocol["cells"]),
+        "cells_total": int(by_family[BASELINE]["cells"]),
         "alpha": alpha,
         "png": base64.b64encode(paths["png"].read_bytes()).decode("ascii"),
         "pdf": os.path.relpath(paths["pdf"], tex_dir),

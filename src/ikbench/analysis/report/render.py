@@ -218,15 +218,20 @@ def mid_sentence(title: str) -> str:
 def _why_differ_finding(discrepancy: dict | None) -> dict | None:
     """The facts of the Key findings' sentence on the discrepancy stage (None without it):
     the budget families kept held out (label: the title as it reads mid-sentence; explained:
-    their cells explained held out, Table D1's "both"), the protocol's count of the same."""
+    their cells explained held out, Table D1's "both"), the protocol's count of the same, and
+    the kept families whose "kept" does not separate right from wrong truths in the
+    calibration (uncalibrated)."""
     if not discrepancy:
         return None
     kept = discrepancy["kept"]
+    rates = discrepancy["calibration"]["rates"]
     return {"kept": [{"label": mid_sentence(r["title"]), "explained": int(r["explained"])}
                      for r in kept],
             "explained": discrepancy["protocol"]["explained"],
             "cells": discrepancy["cells_total"],
-            "informative": discrepancy["power"]["informative"]}  # fmt: skip
+            "uncalibrated": [
+                mid_sentence(r["title"]) for r in kept
+                if not (rates.get(f"kept/{r['family']}") or {}).get("separates")]}  # fmt: skip
 
 
 def _context(inputs: Inputs, tables_dir, figures_dir, tex_dir, benchmarks, benchmark_root,
