@@ -176,6 +176,11 @@ def test_report_section_why_differ(stage):
         f"{int(r['tp_trials'])} ({format_value(r['tp_rate'], 'n2', 'text')} ["
     )
     assert quoted in html
+    # a decision whose false-positive interval is not below its true-positive one is no evidence
+    rest = html[html.index(quoted) :]
+    end = rest.index("])", rest.index("false positives")) + 2
+    flagged = rest[end:].startswith(": the false-positive rate is not clearly below")
+    assert flagged == (not r["fp_high"] < r["tp_low"]), rest[: end + 80]
     for n in range(1, 6):
         assert html.count(f"Table D{n}.") == 1
     assert 'id="figure-why-differ"' in html and "Figure D1." in html

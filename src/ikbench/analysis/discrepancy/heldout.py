@@ -123,14 +123,13 @@ class Prepared:
         return self.values.shape[0]
 
     @cached_property
-    def cv2(self) -> np.ndarray:
-        """Squared coefficient of variation of every replicate and iteration (B, T + 1)."""
-        return np.exp(2.0 * (self.log_std - self.log_mean))
-
-    @cached_property
-    def inverse_mean2(self) -> np.ndarray:
-        """1 / mean^2 of every replicate and iteration (B, T + 1)."""
-        return np.exp(-2.0 * self.log_mean)
+    def fit_arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(ln mean, squared coefficient of variation, 1 / mean^2) of every replicate and
+        iteration (B, T + 1) in float32, what the fits' argmins read (half the memory
+        traffic of float64; the reported statistics use the float64 arrays)."""
+        return (self.log_mean.astype(np.float32),
+                np.exp(2.0 * (self.log_std - self.log_mean)).astype(np.float32),
+                np.exp(-2.0 * self.log_mean).astype(np.float32))  # fmt: skip
 
     def tail(self, iteration: int, log_scale: float = 0.0) -> Tail:
         """The lower-tail model of the runs at ``iteration`` scaled by e^log_scale."""
@@ -228,14 +227,21 @@ class _Fit:
                     self.cuts[k] = (self.cuts[k][0][near], self.cuts[k][1][near])
 
     def residuals(self, key: Key, rows=slice(None)) -> tuple[np.ndarray, np.ndarray]:
-        """(residual, variance) of a cell's candidates, (B, J) (or (J,) for one row)."""
+        """(residual, variance) of a cell's candidates, (B, J) (or (J,) for one row), float32."""
         p, (index, shift) = self.prepared[key], self.cuts[key]
-        residual = p.log_mean[rows][..., index] + (shift - math.log(self.targets[key]["mean"]))
-        inverse_mean2 = p.inverse_mean2[rows][..., index]
+        log_mean, cv2, inverse_mean2 = (a[rows][..., index] for a in p.fit_arrays)
+        offset = (shift - math.log(self.targets[key]["mean"])).astype(np.float32)
         if self.scaled:
-            inverse_mean2 = inverse_mean2 * np.exp(-2.0 * shift)
-        variance = log_mean_variance(p.cv2[rows][..., index], inverse_mean2, p.n, self.n_paper)
-        return residual, variance
+            inverse_mean2 = inverse_mean2 * np.exp(-2.0 * shift).astype(np.float32)
+        return log_mean + offset, log_mean_variance(cv2, inverse_mean2, p.n, self.n_paper)
+
+    def at(self, key: Key, index: int, shift: float) -> tuple[float, float]:
+        """(residual, variance) of the sample at one cut, in float64 (what the table reports)."""
+        p = self.prepared[key]
+        log_mean = float(p.log_mean[0, index]) + shift
+        cv2 = math.exp(2.0 * (float(p.log_std[0, index]) - float(p.log_mean[0, index])))
+        variance = log_mean_variance(cv2, math.exp(-2.0 * log_mean), p.n, self.n_paper)
+        return log_mean - math.log(self.targets[key]["mean"]), float(variance)
 
     def choose(self, members: dict[str, list[Key]]) -> tuple[float, dict[str, np.ndarray]]:
         """(tau^2, group -> chosen candidate per replicate (B,), row 0 the sample) of a fit
@@ -283,8 +289,7 @@ def fit_family(family: Family, prepared: Mapping[Key, Prepared],
         jb = boot[key]
         i, s = int(index[jb[0]]), float(shift[jb[0]])
         b = np.arange(p.log_mean.shape[0])
-        residual, variance = fit.residuals(key, 0)
-        r, v = float(residual[jb[0]]), float(variance[jb[0]])
+        r, v = fit.at(key, i, s)
         pearson += r * r / v
         log_std_boot = p.log_std[b, index[jb]] + shift[jb]
         row = {"solver": key[0], "pose": key[1], "family": family.name,

@@ -41,13 +41,15 @@ def log_mean_variance(cv2: np.ndarray, inverse_mean2: np.ndarray, n_ours: int,
                       n_paper: int) -> np.ndarray:  # fmt: skip
     """v (module docstring) from our squared coefficient of variation and 1 / mean^2 at the cut
     (same shapes)."""
-    return cv2 * (1.0 / n_ours + 1.0 / n_paper) + inverse_mean2 * (HALF_UNIT**2 / 3.0)
+    return cv2 * np.float32(1.0 / n_ours + 1.0 / n_paper) + inverse_mean2 * np.float32(
+        HALF_UNIT**2 / 3.0
+    )
 
 
 def neg2_terms(residual: np.ndarray, variance: np.ndarray, tau2: float) -> np.ndarray:
     """A cell's terms of -2 ln L (module docstring), elementwise."""
-    total = variance + tau2
-    return residual * residual / total + np.log(2.0 * math.pi * total)
+    total = variance + np.float32(tau2)
+    return residual * residual / total + np.log(np.float32(2.0 * math.pi) * total)
 
 
 def fit_dispersion(groups: Sequence[Sequence[tuple[np.ndarray, np.ndarray]]]) -> float:
