@@ -291,8 +291,9 @@ def test_the_combination_rule_by_hand():
     assert rule_choice(rows, parts, combines) == [] and not follows_rule(["s100"], [])
 
 
-# The last full run's held-out paired differences of config.yaml's singles to the protocol
-# (delta, low, high; results/discrepancy/paired.csv, n = 200; the config's comments quote them).
+# The held-out paired differences of config.yaml's singles to the protocol on the earlier full
+# run the combination was chosen on, by hand (delta, low, high; results/discrepancy/paired.csv,
+# n = 200, under the earlier mean + std score; issue 34 made the std score the criterion).
 FULL_RUN_DELTAS = {
     "stagnation_evaluations_100": (-0.1709, -0.2070, -0.1456),
     "stagnation_evaluations": (-0.3775, -0.4180, -0.3521),
@@ -319,8 +320,9 @@ def _paired_rows(deltas) -> pd.DataFrame:
 
 def test_the_configured_combination_is_the_rules_pick(raw):
     """config.yaml's combined_best is what the rule picks from its singles' differences on the
-    last full run (every single has one), with the parts the config gives each single; a
-    single that loses its support changes the pick, and the configured one no longer follows."""
+    earlier full run it was chosen on by hand (every single has one), with the parts the
+    config gives each single; a single that loses its support changes the pick, and the
+    configured one no longer follows (the report checks it on the current run's singles)."""
     from ikbench.analysis.discrepancy.combination import follows_rule, rule_choice
 
     spec = dh.stage_spec(ikc.validate_config(copy.deepcopy(raw)))

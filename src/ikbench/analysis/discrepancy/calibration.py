@@ -7,7 +7,9 @@ Each is handed to exactly the code that judges the paper's real table (fits, hel
 statistics and :mod:`~ikbench.analysis.discrepancy.decisions`; our side is the same prepared
 runs and bootstrap replicates as the section's), and every decision becomes a *trial*:
 
-* per cell and family: ``explained``, ``std_explained``, ``best_consistent``; the truth is
+* per cell and family: ``explained``, ``std_explained``, ``best_consistent``, and
+  ``ceiling_consistent`` (best consistent on the cells whose printed best lies below all our
+  runs, the ceiling of a test without a tail model: the tail test's own rates); the truth is
   *right* for a family that contains it (:data:`CONTAINS`: a budget family contains the
   protocol and every smaller budget family; the mean-matched baselines contain the protocol
   and the rescaled runs) and *wrong* where no parameter of the family can produce it (another
@@ -40,8 +42,9 @@ from ikbench.analysis.discrepancy.paired import BASELINE, MATCHED, paired_table
 from ikbench.analysis.discrepancy.truths import Truth
 from ikbench.analysis.discrepancy.verdict_tables import fitted_families
 
-__all__ = ["CONTAINS", "CELL_DECISIONS", "FAMILY_DECISIONS", "truth_class", "family_trials",
-           "variant_trials", "exact_interval", "rates", "cell_rates", "choices"]  # fmt: skip
+__all__ = ["CONTAINS", "CELL_DECISIONS", "CEILING_DECISION", "FAMILY_DECISIONS",
+           "truth_class", "family_trials", "variant_trials", "exact_interval", "rates",
+           "cell_rates", "choices"]  # fmt: skip
 
 CONTAINS = {
     "protocol": {"protocol"},
@@ -57,7 +60,8 @@ PLANTED_IN = {**{k: k for k in ("protocol", "common", "per_solver", "per_cell", 
               "rescaled": "matched_solver"}  # fmt: skip
 BUDGET_KINDS = frozenset({"common", "per_solver", "per_cell", "paper_times"})
 SCALE_FAMILIES = frozenset({"matched_solver", "matched_cell"})
-CELL_DECISIONS = ("explained", "std_explained", "best_consistent")
+CELL_DECISIONS = ("explained", "std_explained", "best_consistent")  # every cell
+CEILING_DECISION = "ceiling_consistent"  # best consistent, where it lies below all our runs
 TRIAL_COLUMNS = ["truth", "kind", "family", "solver", "pose", "decision", "truth_class",
                  "positive"]  # fmt: skip
 FAMILY_DECISIONS = ("kept", "lopo_better", "chosen")
@@ -82,6 +86,17 @@ def _family_class(kind: str, family: str) -> str | None:
     return truth_class(kind, family)
 
 
+def _cell_trials(base: dict, cells: pd.DataFrame) -> list[dict]:
+    """The cell decisions' trials of one family on one truth (``base``: its columns)."""
+    ceiling = cells[cells["best_below_all"].astype(bool)]
+    sets = [(d, cells, d) for d in CELL_DECISIONS]
+    sets.append((CEILING_DECISION, ceiling, "best_consistent"))
+    return [{**base, "solver": s, "pose": p, "decision": decision, "positive": bool(v)}
+            for decision, mine, column in sets
+            for s, p, v in zip(mine["solver"], mine["pose"], mine[column],
+                               strict=True)]  # fmt: skip
+
+
 def family_trials(truths: Sequence[Truth], prepared: Mapping, families, n_paper: int,
                   alpha: float) -> pd.DataFrame:  # fmt: skip
     """One row per trial of the cell and family decisions on every truth: truth, kind,
@@ -95,11 +110,7 @@ def family_trials(truths: Sequence[Truth], prepared: Mapping, families, n_paper:
             cells = fitted[family.name]
             cls = truth_class(truth.kind, family.name)
             if cls is not None:
-                for decision in CELL_DECISIONS:
-                    rows += [{**base, "family": family.name, "solver": s, "pose": p,
-                              "decision": decision, "truth_class": cls, "positive": bool(v)}
-                             for s, p, v in zip(cells["solver"], cells["pose"], cells[decision],
-                                                strict=True)]  # fmt: skip
+                rows += _cell_trials({**base, "family": family.name, "truth_class": cls}, cells)
             row = summary.loc[summary["family"] == family.name].iloc[0]
             cls = _family_class(truth.kind, family.name)
             for decision in ("kept", "lopo_better"):
@@ -182,7 +193,7 @@ def rates(trials: pd.DataFrame, alpha: float) -> pd.DataFrame:
 
 def cell_rates(trials: pd.DataFrame, alpha: float) -> pd.DataFrame:
     """rates() of the cell decisions per family and cell (solver, pose)."""
-    cells = trials[trials["decision"].isin(CELL_DECISIONS)]
+    cells = trials[trials["decision"].isin((*CELL_DECISIONS, CEILING_DECISION))]
     return _rates(cells, ["decision", "family", "solver", "pose"], alpha)
 
 

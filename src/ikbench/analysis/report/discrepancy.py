@@ -84,7 +84,8 @@ def _sweeps(variants: pd.DataFrame) -> list[dict]:
             continue
         best = rows.loc[rows["delta"].idxmin()]
         settings = _records(rows[["title", "delta", "delta_low", "delta_high"]])
-        out.append({"name": name, "titles": list(rows["title"]), "settings": settings,
+        out.append({"name": name, "variants": list(rows["variant"]),
+                    "titles": list(rows["title"]), "settings": settings,
                     "supported": list(rows.loc[rows["supported"].astype(bool), "title"]),
                     "best": str(best["title"]), "best_delta": float(best["delta"]),
                     "best_delta_low": float(best["delta_low"]),
@@ -180,8 +181,9 @@ def _variant_table(paired: list[dict]) -> dict:
                        if r.get("normality_compared") else None),
                 **({"delta": None, "delta_low": None, "delta_high": None}
                    if r["variant"] == BASELINE else {}),
-                **({"delta_matched": None, "delta_matched_low": None,
-                    "delta_matched_high": None} if r["variant"] == MATCHED else {})}
+                **({"delta_matched": None, "delta_matched_low": None, "delta_matched_high": None,
+                    "mean_score": None, "mean_score_low": None, "mean_score_high": None}
+                   if r["variant"] == MATCHED else {})}
                for r in paired]  # fmt: skip
     return rendered(
         "D2", "Run variants beside the protocol and the mean-matched protocol on the same run "
@@ -199,7 +201,8 @@ def _variant_table(paired: list[dict]) -> dict:
          Column("mean_inside", "mean", fmt="d"), Column("std_explained", "std", fmt="d"),
          Column("best_consistent", "best", fmt="d"), Column("all", "all three"),
          Column("t5", "Table 5"), Column("verdict", "verdict", wrap_em=6.5)],
-        notes=[f"—: no value ({NO_SELF_DIFFERENCE}; rescaling changes no normality verdict)."],
+        notes=[f"—: no value ({NO_SELF_DIFFERENCE}; the mean-matched protocol's means are "
+               "fitted, and rescaling changes no normality verdict)."],
         long_table=True)  # fmt: skip
 
 
@@ -275,24 +278,31 @@ def discrepancy_context(folder: str | os.PathLike | None, tex_dir: str | os.Path
     rows = verdict_records(paired, sweeps)
     titles = dict(zip(heldout["family"], heldout["title"], strict=True))
     chosen = heldout[heldout["chosen"].astype(bool)]
+    kept = fitted[fitted["kept"].astype(bool)]
+    ceiling = _ceiling(cells)
+    cal = calibration.calibration_context(folder, titles, alpha)
     return {
         "families": _records(heldout),
         "family_table": _family_table(_records(heldout)),
         "variant_table": _variant_table(rows),
         "protocol": by_family[BASELINE],
         "matched": {name: by_family[name] for name in MATCHED_FAMILIES if name in by_family},
-        "kept": _records(fitted[fitted["kept"]]),
+        "kept": _records(kept),
         "not_kept": _records(fitted[~fitted["kept"] & ~fitted["family"].isin(MATCHED_FAMILIES)]),
         "chosen": _records(chosen)[0] if len(chosen) else None,
         "lopo": _records(fitted[np.isfinite(fitted["lopo"])]),
-        "ceiling": _ceiling(cells),
-        "calibration": calibration.calibration_context(folder, titles, alpha),
+        "ceiling": [
+            {**by_family[f], **ceiling[f]}
+            for f in dict.fromkeys([BASELINE, *kept["family"], *chosen["family"]])
+            if f in ceiling
+        ],
+        "calibration": cal,
         "paired": rows,
         "paired_protocol": _records(paired[paired["variant"] == BASELINE])[0],
         "paired_matched": next(iter(_records(paired[paired["variant"] == MATCHED])), None),
         "supported": [r for r in rows if r["verdict"] == SUPPORTED],
         "not_supported": [r for r in rows if r["verdict"] == NOT_SUPPORTED],
-        "sweeps": sweeps,
+        "sweeps": [{**x, **calibration.own_truths(cal, x["variants"])} for x in sweeps],
         "combinations": _combinations(variants),
         "unexplained": [
             f"{s} ({pose_label(p)})"

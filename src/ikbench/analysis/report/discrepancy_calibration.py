@@ -21,7 +21,7 @@ from ikbench.analysis.tables.model import KEY, Column, Table
 from ikbench.analysis.tables.render import to_html as table_html
 from ikbench.analysis.tables.render import to_latex as table_latex
 
-__all__ = ["FILES", "VARIANTS", "calibration_context", "rate", "rendered"]
+__all__ = ["FILES", "VARIANTS", "calibration_context", "own_truths", "rate", "rendered"]
 
 FILES = {"calibration": "calibration.csv", "calibration_cells": "calibration_cells.csv",
          "calibration_truths": "calibration_truths.csv",
@@ -29,8 +29,9 @@ FILES = {"calibration": "calibration.csv", "calibration_cells": "calibration_cel
 VARIANTS = "run variants"
 CELL_DECISIONS = (("std_explained", "std inside"), ("best_consistent", "best consistent"),
                   ("explained", "explained"))  # fmt: skip
-FAMILY_DECISIONS = {"kept": "kept", "lopo_better": "better at a left-out pose",
-                    "chosen": "chosen by AICc", "supported": "supported"}  # fmt: skip
+FAMILY_DECISIONS = {"ceiling_consistent": "best consistent, below all our runs", "kept": "kept",
+                    "lopo_better": "better at a left-out pose", "chosen": "chosen by AICc",
+                    "supported": "supported"}  # fmt: skip
 
 
 def _clean(value):
@@ -48,6 +49,13 @@ def _pooled(trials: pd.DataFrame, alpha: float) -> pd.DataFrame:
 def _records(rates: pd.DataFrame) -> dict[str, dict]:
     return {f"{r['decision']}/{r['family']}": {k: _clean(v) for k, v in r.items()}
             for r in rates.to_dict(orient="records")}  # fmt: skip
+
+
+def own_truths(context: dict, variants) -> dict:
+    """Of the run variants ``variants``, how many were replayed as a known truth (replayed) and
+    in how many of those the variant came out supported (found)."""
+    own = {v: context["own"][v] for v in variants if v in context["own"]}
+    return {"replayed": len(own), "found": sum(own.values())}
 
 
 def rate(context: dict, decision: str, family: str) -> dict | None:
@@ -84,7 +92,8 @@ def _cell_table(rates: dict, titles: dict) -> dict:
 
 
 def _decision_table(rates: dict, titles: dict) -> dict:
-    """Table D4: the family decisions and "supported", one row each."""
+    """Table D4: the tail test at the ceiling, the family decisions and "supported", one row
+    each."""
     records = []
     for decision, label in FAMILY_DECISIONS.items():
         for family, title in {**titles, VARIANTS: "Run variants (pooled)"}.items():
@@ -98,8 +107,9 @@ def _decision_table(rates: dict, titles: dict) -> dict:
                             "fp_n": f"{r['fp']} / {r['fp_trials']}",
                             "separates": "yes" if r["separates"] else "no"})  # fmt: skip
     return rendered(
-        "D4", "Calibration of the family decisions and of the run variants' verdict on tables "
-        "of known truth: positives among right truths (true +) and among wrong ones (false +).",
+        "D4", "Calibration of the tail test at the ceiling, of the family decisions and of the "
+        "run variants' verdict on tables of known truth: positives among right truths (true +) "
+        "and among wrong ones (false +).",
         records,
         [Column("decision", "decision", KEY, wrap_em=7), Column("title", "family", KEY,
                                                                  wrap_em=12),
@@ -108,7 +118,10 @@ def _decision_table(rates: dict, titles: dict) -> dict:
          Column("fp_n", "false +"), Column("fp_rate", "rate ", fmt="n2",
                                            interval=("fp_low", "fp_high")),
          Column("separates", "separates")],
-        notes=["Kept, better at a left-out pose: right when the family contains the planted "
+        notes=["Best consistent, below all our runs: the tail test on the cells whose printed "
+               "best lies below every run of ours at the family's cut (right and wrong as in "
+               "Table D3; a wrong truth passed is a miss). "
+               "Kept, better at a left-out pose: right when the family contains the planted "
                "truth (not the protocol), wrong for the protocol and the wrong mechanisms. "
                "Chosen: right when the truth was planted in that family. Supported: right when "
                "the table replays the variant's own stop rule, wrong for the protocol as printed "
@@ -129,7 +142,8 @@ def rendered(number: str, title: str, records: list[dict], columns: list[Column]
 
 def calibration_context(folder: str | os.PathLike, titles: dict, alpha: float) -> dict:
     """The calibration's context: rates ("decision/family" -> record, with the pooled
-    "supported/run variants"), tables D3 and D4, the known-truth tables (count per kind,
+    "supported/run variants"), tables D3 and D4, own (run variant -> whether it came out
+    supported on the replay of its own stop rule), the known-truth tables (count per kind,
     held-aside runs per cell) and the range of each family's per-cell true-positive rate of
     "explained" (cell_range: family -> (lowest, highest))."""
     folder = Path(folder)
@@ -141,7 +155,10 @@ def calibration_context(folder: str | os.PathLike, titles: dict, alpha: float) -
     explained = cells[cells["decision"] == "explained"]
     cell_range = {f: (float(rows["tp_rate"].min()), float(rows["tp_rate"].max()))
                   for f, rows in explained.groupby("family")}  # fmt: skip
+    right = trials[(trials["decision"] == "supported") & (trials["truth_class"] == "right")]
     return {"rates": records, "cell_table": _cell_table(records, titles),
+            "own": {str(v): bool(p) for v, p in zip(right["family"], right["positive"],
+                                                    strict=True)},  # fmt: skip
             "decision_table": _decision_table(records, titles),
             "tables": len(truths), "kinds": truths["kind"].value_counts().to_dict(),
             "runs": int(truths["runs"].iloc[0]) if len(truths) else 0,
