@@ -409,15 +409,11 @@ discrepancy:
       title: "Physically scaled residual: ‖e_p‖² + (0.25 m × angle)²"
       where: "Abstract: 'a physically scaled residual combining Cartesian position and orientation errors'"
       objective: {residual: {kind: physical, length_scale: 0.25}}
-    # The best single mechanisms combined, chosen by the rule of analysis/discrepancy/
-    # combination.py on the full run's held-out paired differences of the singles (supported
-    # ones, most negative first, one setting per part of the protocol): relative tolerance over
-    # 300 evaluations (stop rule, -0.390 [-0.433, -0.363]; the best stagnation window,
-    # 300 evaluations, -0.377) and the smooth penalty (objective.penalty / eta, -0.033
-    # [-0.070, -0.006]). MATLAB's GA (+0.001 [-0.006, +0.009]) and the root fitness
-    # (+0.006 [-0.007, +0.019]) are not supported, so no part of the GA or the residual form
-    # is combined. Combined they score -0.381 [-0.426, -0.355], not below the tolerance alone.
-    # The report checks the choice against this run's singles.
+    # A combination chosen by hand after an earlier full run's singles had been seen (the
+    # rule of analysis/discrepancy/combination.py applied to that run's paired differences
+    # under the earlier mean + std score): relative tolerance over 300 evaluations (stop rule)
+    # and the smooth penalty (objective.penalty / eta). It was not declared before its runs;
+    # the report says so and checks it against the rule on the current run's singles.
     combined_best:
       title: "Combined: relative tolerance over 300 evaluations + smooth penalty"
       where: "Issue 17, item 5: combinations of the best single mechanisms"

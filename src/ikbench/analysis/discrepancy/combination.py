@@ -9,8 +9,10 @@ mechanism_parts`), since two settings of one part are alternatives, not a combin
 result is the best setting of every part that has a supported one. A combination of fewer
 than two is none.
 
-The configured combination (config key ``combines``) is declared before its runs exist, so it
-is checked against the rule applied to the same run's singles: :func:`follows_rule`.
+A configured combination (config key ``combines``) is a config edit like any hypothesis and
+may be chosen after some run's numbers were seen (config.yaml's was, by hand, on an earlier
+run); it is checked against the rule applied to the same run's singles (:func:`follows_rule`),
+and the report says it was not declared before its runs.
 """
 
 from __future__ import annotations
