@@ -17,6 +17,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from ikbench.analysis.paper import pose_label
 from ikbench.analysis.tables.model import KEY, Column, Table
 from ikbench.analysis.tables.render import to_html as table_html
 from ikbench.analysis.tables.render import to_latex as table_latex
@@ -144,8 +145,9 @@ def calibration_context(folder: str | os.PathLike, titles: dict, alpha: float) -
     """The calibration's context: rates ("decision/family" -> record, with the pooled
     "supported/run variants"), tables D3 and D4, own (run variant -> whether it came out
     supported on the replay of its own stop rule), the known-truth tables (count per kind,
-    held-aside runs per cell) and the range of each family's per-cell true-positive rate of
-    "explained" (cell_range: family -> (lowest, highest))."""
+    held-aside runs per cell) and, per family, the cells whose own "explained" rates separate
+    (per_cell: family -> {separates: count, cells, right / wrong: the fewest right / wrong
+    tables of a cell, not: the labels of the others})."""
     folder = Path(folder)
     rates = pd.read_csv(folder / FILES["calibration"])
     trials = pd.read_csv(folder / FILES["calibration_trials"], keep_default_na=False)
@@ -153,8 +155,12 @@ def calibration_context(folder: str | os.PathLike, titles: dict, alpha: float) -
     cells = pd.read_csv(folder / FILES["calibration_cells"])
     records = _records(pd.concat([rates, _pooled(trials, alpha)], ignore_index=True))
     explained = cells[cells["decision"] == "explained"]
-    cell_range = {f: (float(rows["tp_rate"].min()), float(rows["tp_rate"].max()))
-                  for f, rows in explained.groupby("family")}  # fmt: skip
+    per_cell = {f: {"separates": int(rows["separates"].sum()), "cells": len(rows),
+                    "right": int(rows["tp_trials"].min()), "wrong": int(rows["fp_trials"].min()),
+                    "not": [f"{s} ({pose_label(p)})" for s, p, ok in
+                            zip(rows["solver"], rows["pose"], rows["separates"], strict=True)
+                            if not ok]}
+                for f, rows in explained.groupby("family")}  # fmt: skip
     right = trials[(trials["decision"] == "supported") & (trials["truth_class"] == "right")]
     return {"rates": records, "cell_table": _cell_table(records, titles),
             "own": {str(v): bool(p) for v, p in zip(right["family"], right["positive"],
@@ -163,4 +169,4 @@ def calibration_context(folder: str | os.PathLike, titles: dict, alpha: float) -
             "tables": len(truths), "kinds": truths["kind"].value_counts().to_dict(),
             "runs": int(truths["runs"].iloc[0]) if len(truths) else 0,
             "cells": int(explained[["solver", "pose"]].drop_duplicates().shape[0]),
-            "cell_range": cell_range}  # fmt: skip
+            "per_cell": per_cell}  # fmt: skip
