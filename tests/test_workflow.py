@@ -448,7 +448,7 @@ def test_tuned_hyperparameters_make_the_monte_carlo_wait_for_tuning(complete):
 def test_discrepancy_stage_runs_its_hypotheses(complete):
     results = complete / "results" / "discrepancy"
     scores = pd.read_csv(results / "paired.csv")
-    assert set(scores["variant"]) == {"protocol", "stagnation_evaluations",
+    assert set(scores["variant"]) == {"protocol", "protocol_matched", "stagnation_evaluations",
                                       "stagnation_evaluations_100", "wrap_bounds"}  # fmt: skip
     assert (scores["n"] == 4).all()  # the protocol on the hypotheses' 4 runs per cell
     heldout = pd.read_csv(results / "heldout.csv")
@@ -486,7 +486,11 @@ def test_discrepancy_stage_runs_its_hypotheses(complete):
         assert f"{opening}{supported} of 2 settings {verb} supported" in html
     else:
         assert (f"{opening}none of the 2 settings is supported: the mechanism is rejected over "
-                "the swept range.") in html  # fmt: skip
+                "the swept range") in html  # fmt: skip
+        # with what the calibration says of such a rejection (both settings are stop rules)
+        assert re.search(
+            r"of its 2 settings comes? out supported when", html.split(opening)[1][:300]
+        )
         assert html.count("rejected over the swept range</td>") == 2
 
 
