@@ -653,11 +653,12 @@ properties:
 
   discrepancy:
     description: >
-      The discrepancy stage (section "Why the numbers differ" of the report): cut-point
-      families on the paper study's curves, fitted on the means and judged on held-out
-      statistics (std, best, Tables 5, 6, 15, Wilcoxon), and hypotheses about how the paper's
-      runs differed from its text, each run as a variant and scored beside the protocol on the
-      same runs, paired.
+      The discrepancy stage (section "Why the numbers differ" of the report; docs/discrepancy.md):
+      cut-point families and the mean-matched protocol on the paper study's curves, fitted on
+      the means and judged on held-out statistics (std, best, the means at a left-out pose,
+      Tables 5, 6, 15, Wilcoxon), and hypotheses about how the paper's runs differed from its
+      text, each run as a variant and scored beside the protocol on the same runs, paired;
+      every decision calibrated on tables of known truth (calibration).
     type: object
     additionalProperties: false
     default: {}
@@ -665,7 +666,7 @@ properties:
       runs: {type: integer, minimum: 2, default: 200, description: "Runs per solver and pose of every hypothesis (runs 0 .. runs-1, paired with the paper study's)."}
       runs_per_shard: {type: integer, minimum: 1, default: 200, description: "Runs per Monte Carlo job of a hypothesis (runs must be a multiple)."}
       poses_per_shard: {type: integer, minimum: 1, default: 3, description: "Poses per Monte Carlo job of a hypothesis."}
-      best_of: {type: integer, minimum: 1, default: 1000, description: "The paper's runs per cell: its best is judged by the probability that the minimum of this many of our runs is at least the paper's best; its sampling error widens our intervals."}
+      best_of: {type: integer, minimum: 1, default: 1000, description: "The paper's runs per cell: its best is judged as the minimum of this many runs (a two-sided test, with a model of our lower tail below all our runs); its sampling error widens our intervals."}
       replicates: {type: integer, minimum: 2, default: 200, description: "Bootstrap replicates (runs resampled within each cell, budgets refitted in each) behind every interval of the stage."}
       calibration:
         description: >
