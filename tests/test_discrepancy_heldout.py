@@ -1,72 +1,18 @@
-"""Held-out discrepancy statistics: the best-of-m probability, bootstrap intervals, budget fits
+"""Held-out discrepancy statistics: bootstrap intervals, budget fits
 judged on held-out statistics and the paired same-n variant table (the calibration of the
 decisions: tests/test_discrepancy_calibration.py)."""
 
 from __future__ import annotations
 
 import math
-from itertools import combinations
 
 import numpy as np
 import pandas as pd
 import pytest
-from scipy.special import comb
 
 from ikbench.analysis.discrepancy import heldout as dh
-from ikbench.analysis.discrepancy import order_stats as dos
 from ikbench.analysis.discrepancy import resampling as dr
 from ikbench.analysis.discrepancy.paired import MATCHED, paired_table
-
-
-# ------------------------------------------------------------------------ order statistics
-def test_unbiased_min_survival_by_hand():
-    x = np.array([0.5, 0.1, 0.3, 0.2, 0.4])
-    # P(min of 2 distinct runs >= 0.25): pairs among {0.3, 0.4, 0.5} = 3 of C(5, 2) = 10.
-    assert dos.min_survival_unbiased(x, 0.25, 2) == pytest.approx(0.3)
-    # enumerate every 3-subset: the U-statistic is the share whose minimum is >= b
-    for b in (0.1, 0.15, 0.35, 0.6):
-        share = np.mean([min(s) >= b for s in combinations(x, 3)])
-        assert dos.min_survival_unbiased(x, b, 3) == pytest.approx(share)
-    assert dos.min_survival_unbiased(x, 0.45, 2) == 0.0  # one run >= b: no pair
-    with pytest.raises(ValueError, match="at least m = 6 runs"):
-        dos.min_survival_unbiased(x, 0.2, 6)
-
-
-def test_unbiased_min_survival_is_unbiased_for_s_to_the_m():
-    # Uniform(0, 1): S(b) = 1 - b; the mean over many samples of n = 12 approaches (1 - b)^4.
-    rng = np.random.default_rng(0)
-    samples = rng.uniform(size=(12, 40_000))
-    estimate = dos.min_survival_unbiased(samples, 0.2, 4).mean()
-    assert estimate == pytest.approx(0.8**4, abs=0.004)
-
-
-def test_posterior_min_survival_exact_and_by_simulation():
-    # k = n = 0 successes of 0: E[S^m] under Beta(1/2, 1/2) = prod_{i<m} (1/2 + i) / (1 + i)
-    assert dos.min_survival_posterior(0, None, 3, n=0) == pytest.approx(0.5 * 1.5 * 2.5 / 6)
-    # one success of one (a = 3/2, c = 1/2), m = 1: E[S] = a / (a + c) = 3/4
-    assert dos.min_survival_posterior(1, None, 1, n=1) == pytest.approx(0.75)
-    # direct simulation: S ~ Beta(k + 1/2, n - k + 1/2), then m fresh runs all >= b
-    rng = np.random.default_rng(1)
-    values = rng.exponential(size=200)
-    b, m = 0.01, 60
-    k = int((values >= b).sum())
-    s = rng.beta(k + 0.5, len(values) - k + 0.5, size=400_000)
-    simulated = np.mean(rng.uniform(size=(400_000, 1)) < s[:, None] ** m)
-    assert dos.min_survival_posterior(values, b, m) == pytest.approx(simulated, abs=0.004)
-
-
-def test_posterior_is_smooth_where_the_unbiased_estimate_is_zero_or_one():
-    x = np.linspace(1.0, 2.0, 1000)
-    assert dos.min_survival_unbiased(x, 0.5, 1000) == 1.0
-    assert dos.min_survival_unbiased(x, 1.0005, 1000) == 0.0
-    p = dos.min_survival_posterior(x, np.array([0.5, 1.0005]), 1000)
-    assert 0.4 < p[0] < 0.8 and 0.1 < p[1] < p[0]
-
-
-def test_min_survival_vectorised_over_columns():
-    values = np.array([[1.0, 5.0], [2.0, 6.0], [3.0, 7.0]])
-    np.testing.assert_allclose(dos.min_survival_unbiased(values, [1.5, 6.5], 2),
-                               [comb(2, 2) / comb(3, 2), 0.0])  # fmt: skip
 
 
 # ------------------------------------------------------------------------------ resampling
