@@ -215,9 +215,9 @@ def test_classes_of_truth_by_family():
 def test_calibration_recovers_a_planted_budget(trials):
     rates = dc.rates(trials, ALPHA).set_index(["decision", "family"])
     # where the test has power (budgets inside the curves' decay): explained >= 0.9
-    for family in ("per_solver", "per_cell"):
+    for family in ("common", "per_solver", "per_cell"):
         assert rates.loc[("std_explained", family), "tp_rate"] >= 0.9
-        assert rates.loc[("explained", family), "tp_rate"] >= 0.8
+        assert rates.loc[("explained", family), "tp_rate"] >= 0.9
     assert rates.loc[("kept", "per_solver"), "tp_rate"] == 1.0
     # the counts are those of the trials
     mine = trials[(trials["decision"] == "explained") & (trials["family"] == "per_solver")]

@@ -299,6 +299,7 @@ RERUNS_BY_KEY = {
             "figures",
             "discrepancy_heldout",
             "discrepancy_score",
+            "discrepancy_calibration",
             "discrepancy_figure",
             *REPORT,
             "all",
@@ -321,7 +322,8 @@ def test_config_key_reruns_exactly_its_jobs(complete, key):
 # The discrepancy jobs read the paper's numbers through ikbench.analysis.paper and test with
 # ikbench.analysis.stats (not through the table builders); the budget figure draws with
 # ikbench.analysis.figures.style alone. Downstream jobs rerun too (their inputs change).
-DISCREPANCY_JOBS = {"discrepancy_heldout", "discrepancy_score", "discrepancy_figure"}
+DISCREPANCY_JOBS = {"discrepancy_heldout", "discrepancy_score", "discrepancy_calibration",
+                    "discrepancy_figure"}  # fmt: skip
 RERUNS_BY_FILE = {
     "src/ikbench/analysis/report/templates/studies.html.j2": set(),  # the studies report only
     "src/ikbench/analysis/report/templates/report.html.j2": {*REPORT, "all"},
@@ -415,7 +417,8 @@ def test_hyperparameter_change_reruns_only_its_jobs(complete):
     # configured hyperparameters (wrap_bounds runs PSO only)
     assert sorted(by_rule["montecarlo"]) == [
         f"root=results, solver=GA, block=home-near_singular, shard={k}" for k in ("0000", "0001")
-    ] + ["root=results/discrepancy/stagnation_evaluations, solver=GA, block=home-near_singular,"
+    ] + ["root=results/discrepancy/_heldaside, solver=GA, block=home-near_singular, shard=0000",
+         "root=results/discrepancy/stagnation_evaluations, solver=GA, block=home-near_singular,"
          " shard=0000"]  # fmt: skip
     assert by_rule["tune"] == ["solver=GA"] and by_rule["trajectory"] == ["solver=GA"]
     assert {"gather", "trajectory_gather", "all"} <= set(by_rule)
@@ -424,7 +427,7 @@ def test_hyperparameter_change_reruns_only_its_jobs(complete):
     assert set(by_rule) <= {"montecarlo", "tune", "trajectory", "gather", "trajectory_gather",
                             "stats", "tables", "figures", "report", "report_pdf", "all",
                             "discrepancy_heldout", "discrepancy_score",
-                            "discrepancy_figure"}  # fmt: skip
+                            "discrepancy_calibration", "discrepancy_figure"}  # fmt: skip
 
 
 def test_tuned_hyperparameters_make_the_monte_carlo_wait_for_tuning(complete):
