@@ -132,8 +132,9 @@ def test_report_depends_on_every_solver_it_documents_and_its_templates():
 
 
 def test_discrepancy_jobs_do_not_depend_on_the_table_builders():
-    for job in ("discrepancy_heldout", "discrepancy_score", "discrepancy_calibration",
-                "discrepancy_figure"):
+    jobs = ("discrepancy_heldout", "discrepancy_score", "discrepancy_calibration",
+            "discrepancy_figure")  # fmt: skip
+    for job in jobs:
         files = _rel(iksrc.job_sources(job))
         assert "data/paper.yaml" in files
         assert not {p for p in files if p.startswith("analysis/tables/")}
