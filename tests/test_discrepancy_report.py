@@ -23,23 +23,26 @@ from ikbench.jobs import (
 )
 from synthetic_results import shared_bundle
 
+# The specs of the stage's jobs (heldout_spec, stage_spec and calibration_spec in one), with
+# few bootstrap replicates and known-truth tables ("same" replays as a stop rule: a relative
+# tolerance of 0.5 over 2 iterations).
 SPEC = {"best_of": 1000, "alpha": 0.05, "zero_method": "wilcox", "replicates": 40, "seed": 5,
         "titles": {"wrapped": "Wrapped bounds", "same": "Changes no run"},
-        "where": {"wrapped": "Eq. 20"}, "hypotheses": ["wrapped", "same"]}  # fmt: skip
-# The stage fixture adds a "combination" of the two, and the calibration's settings ("same"
-# replays as a stop rule: a relative tolerance of 0.5 over 2 iterations).
+        "where": {"wrapped": "Eq. 20"}, "hypotheses": ["wrapped", "same"],
+        "parts": {"wrapped": ["PSO.boundary"], "same": ["stop rule"]}, "tables": 2,
+        "budgets": [20, 300],
+        "stop_rules": {"same": {"stagnation": 2, "stagnation_unit": "iterations",
+                                "tolerance": 0.5, "solvers": ["PSO"]}}}  # fmt: skip
+# The stage fixture adds a "combination" of the two.
 COMBINED = {**SPEC, "titles": {**SPEC["titles"], "both": "Both"},
             "hypotheses": ["wrapped", "same", "both"],
-            "parts": {"wrapped": ["PSO.boundary"], "same": ["stop rule"],
-                      "both": ["PSO.boundary", "stop rule"]},
-            "combines": {"both": ["wrapped", "same"]}, "tables": 2, "budgets": [20, 300],
-            "stop_rules": {"same": {"stagnation": 2, "stagnation_unit": "iterations",
-                                    "tolerance": 0.5, "solvers": ["PSO"]}}}  # fmt: skip
+            "parts": {**SPEC["parts"], "both": ["PSO.boundary", "stop rule"]},
+            "combines": {"both": ["wrapped", "same"]}}  # fmt: skip
 CALIBRATION = {"rates": "calibration.csv", "cells": "calibration_cells.csv",
                "trials": "calibration_trials.csv", "truths": "calibration_truths.csv"}  # fmt: skip
 
 
-def run_stage(built, out, hypothesis_runs, spec=COMBINED):
+def run_stage(built, out, hypothesis_runs, spec=SPEC):
     """The stage's four jobs on a results bundle into ``out``, as the workflow runs them
     (``hypothesis_runs``: the run tables of the spec's hypotheses, in its order); the bundle's
     own curves stand in for the held-aside runs."""
