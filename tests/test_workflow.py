@@ -304,6 +304,7 @@ RERUNS_BY_KEY = {
             "figures",
             "discrepancy_heldout",
             "discrepancy_score",
+            "discrepancy_calibration",
             "discrepancy_figure",
             *REPORT,
             "all",
@@ -326,7 +327,8 @@ def test_config_key_reruns_exactly_its_jobs(complete, key):
 # The discrepancy jobs read the paper's numbers through ikbench.paper.numbers and test with
 # ikbench.statistics (not through the table builders); the budget figure draws with
 # ikbench.rendering.figure_style alone. Downstream jobs rerun too (their inputs change).
-DISCREPANCY_JOBS = {"discrepancy_heldout", "discrepancy_score", "discrepancy_figure"}
+DISCREPANCY_JOBS = {"discrepancy_heldout", "discrepancy_score", "discrepancy_calibration",
+                    "discrepancy_figure"}  # fmt: skip
 RERUNS_BY_FILE = {
     "src/ikbench/rendering/templates/studies.html.j2": set(),  # the studies report only
     "src/ikbench/rendering/templates/report.html.j2": {*REPORT, "all"},
@@ -420,7 +422,8 @@ def test_hyperparameter_change_reruns_only_its_jobs(complete):
     # configured hyperparameters (wrap_bounds runs PSO only)
     assert sorted(by_rule["montecarlo"]) == [
         f"root=results, solver=GA, block=home-near_singular, shard={k}" for k in ("0000", "0001")
-    ] + ["root=results/discrepancy/stagnation_evaluations, solver=GA, block=home-near_singular,"
+    ] + ["root=results/discrepancy/_heldaside, solver=GA, block=home-near_singular, shard=0000",
+         "root=results/discrepancy/stagnation_evaluations, solver=GA, block=home-near_singular,"
          " shard=0000"]  # fmt: skip
     assert by_rule["tune"] == ["solver=GA"] and by_rule["trajectory"] == ["solver=GA"]
     assert {"gather", "trajectory_gather", "all"} <= set(by_rule)
@@ -429,7 +432,7 @@ def test_hyperparameter_change_reruns_only_its_jobs(complete):
     assert set(by_rule) <= {"montecarlo", "tune", "trajectory", "gather", "trajectory_gather",
                             "stats", "tables", "figures", "report", "report_pdf", "all",
                             "discrepancy_heldout", "discrepancy_score",
-                            "discrepancy_figure"}  # fmt: skip
+                            "discrepancy_calibration", "discrepancy_figure"}  # fmt: skip
 
 
 def test_tuned_hyperparameters_make_the_monte_carlo_wait_for_tuning(complete):
@@ -453,7 +456,7 @@ def test_tuned_hyperparameters_make_the_monte_carlo_wait_for_tuning(complete):
 def test_discrepancy_stage_runs_its_hypotheses(complete):
     results = complete / "results" / "discrepancy"
     scores = pd.read_csv(results / "paired.csv")
-    assert set(scores["variant"]) == {"protocol", "stagnation_evaluations",
+    assert set(scores["variant"]) == {"protocol", "protocol_matched", "stagnation_evaluations",
                                       "stagnation_evaluations_100", "wrap_bounds"}  # fmt: skip
     assert (scores["n"] == 4).all()  # the protocol on the hypotheses' 4 runs per cell
     heldout = pd.read_csv(results / "heldout.csv")
@@ -473,7 +476,12 @@ def test_discrepancy_stage_runs_its_hypotheses(complete):
             assert len(set(best[-window - 1 :])) == 1
             assert len(best) == window + 1 or best[-window - 2] > best[-window - 1]
     assert early > 0
-    assert (results / "budget.png").is_file() and (results / "power.csv").is_file()
+    assert (results / "budget.png").is_file() and (results / "calibration.csv").is_file()
+    # the calibration's held-aside runs are a study of their own, run by the same rules
+    aside = pd.read_parquet(results / "_heldaside" / "runs.parquet")
+    assert (aside["study"] == "discrepancy/_heldaside").all() and len(aside) == 5 * 3 * 8
+    ours = pd.read_parquet(complete / "results" / "runs.parquet")
+    assert not set(aside["seed"]) & set(ours["seed"])
     html = (complete / "report" / "report.html").read_text(encoding="utf-8")
     assert 'id="why-differ"' in html and 'href="#why-differ"' in html
     # the two settings of the evaluation sweep make a range: the report states its outcome
@@ -486,7 +494,11 @@ def test_discrepancy_stage_runs_its_hypotheses(complete):
         assert f"{opening}{supported} of 2 settings {verb} supported" in html
     else:
         assert (f"{opening}none of the 2 settings is supported: the mechanism is rejected over "
-                "the swept range.") in html  # fmt: skip
+                "the swept range") in html  # fmt: skip
+        # with what the calibration says of such a rejection (both settings are stop rules)
+        assert re.search(
+            r"of its 2 settings comes? out supported when", html.split(opening)[1][:300]
+        )
         assert html.count("rejected over the swept range</td>") == 2
 
 

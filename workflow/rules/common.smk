@@ -30,10 +30,16 @@ from ikbench.storage import integrity as ikintegrity
 from ikbench.solvers.registry import base_solver
 from ikbench.league import settings as league_spec
 from ikbench.discrepancy.hypotheses import hypothesis_studies
+from ikbench.discrepancy.heldaside import HELDASIDE, heldaside_study
 from ikbench.statistics import STATS_TABLES
 
-# The paper, the extra studies and the discrepancy stage's hypotheses (results/discrepancy/<h>).
-STUDIES = {**ikstudy.studies(config), **hypothesis_studies(config)}
+# The paper, the extra studies, the discrepancy stage's hypotheses (results/discrepancy/<h>)
+# and its calibration's held-aside runs (results/discrepancy/_heldaside).
+STUDIES = {
+    **ikstudy.studies(config),
+    **hypothesis_studies(config),
+    HELDASIDE: heldaside_study(config),
+}
 ROOTS = {s.root: name for name, s in STUDIES.items()}
 EXTRA_STUDIES = ikstudy.study_names(config, include_paper=False)
 PAPER_ROOT = ikstudy.study_root(ikstudy.PAPER)

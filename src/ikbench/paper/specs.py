@@ -85,7 +85,7 @@ def solver_spec(cfg: Mapping, s: Study, solver: str) -> dict:
     Monte Carlo's shards and ``ikbench solve`` build their runs from it."""
     return {
         "solver": solver,
-        "master_seed": _master_seed(cfg),
+        "master_seed": _master_seed(cfg) if s.master_seed is None else s.master_seed,
         "robot": _robot(cfg),
         "objective": s.objective,
         "budget": s.budget(),

@@ -30,6 +30,7 @@ import os
 from collections.abc import Iterable, Mapping
 
 from ikbench.config import ConfigError, load_yaml, validate_config
+from ikbench.discrepancy.heldaside import check_heldaside
 from ikbench.discrepancy.hypotheses import PREFIX, hypothesis_names, hypothesis_study
 from ikbench.kinematics.reach import unreachable_reason
 from ikbench.league.settings import (
@@ -183,6 +184,7 @@ def check_config(cfg: Mapping) -> None:
     _check_solver_sections(cfg)
     _check_studies(cfg)
     check_hypotheses(cfg)
+    check_heldaside(cfg)
 
 
 # ---------------------------------------------------------------------------- robot

@@ -17,6 +17,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from ikbench.config import config_view
+from ikbench.discrepancy.heldaside import HELDASIDE, calibration_spec, heldaside_study
 from ikbench.discrepancy.hypotheses import (
     heldout_spec,
     hypothesis_study,
@@ -48,8 +49,10 @@ def name_regex(names) -> str:
 
 
 def any_study(cfg: Mapping, name: str) -> Study:
-    """The study ``name``: the paper, a configured study or a hypothesis of the discrepancy
-    stage (``discrepancy/<h>``)."""
+    """The study ``name``: the paper, a configured study, a hypothesis of the discrepancy
+    stage (``discrepancy/<h>``) or its calibration's held-aside runs."""
+    if name == HELDASIDE:
+        return heldaside_study(cfg)
     return hypothesis_study(cfg, name) if is_hypothesis(name) else study(cfg, name)
 
 
@@ -80,6 +83,7 @@ _BUILDERS = {
     "studies_report": lambda cfg, w: _studies_report(cfg),
     "heldout": lambda cfg, w: heldout_spec(cfg),
     "scores": lambda cfg, w: stage_spec(cfg),
+    "calibration": lambda cfg, w: calibration_spec(cfg),
     "league_queries": lambda cfg, w: league.queries_spec(cfg, w["robot"]),
     "league_shard": lambda cfg, w: league.shard_spec(cfg, w["robot"], w["league_solver"],
                                                      w["shard"]),

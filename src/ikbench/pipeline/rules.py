@@ -47,6 +47,7 @@ RULES: dict[str, Rule] = {
     # the discrepancy stage
     "discrepancy_heldout": Rule("ikbench.discrepancy.verdict_tables:run_heldout", "heldout"),
     "discrepancy_score": Rule("ikbench.discrepancy.verdict_tables:run_scores", "scores"),
+    "discrepancy_calibration": Rule("ikbench.discrepancy.calibration:run", "calibration"),
     "discrepancy_figure": Rule("ikbench.discrepancy.budget_figure:run"),
     # the league
     "league_queries": Rule("ikbench.league.queries:run", "league_queries"),

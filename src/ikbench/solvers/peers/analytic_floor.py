@@ -35,10 +35,7 @@ from ikbench.kinematics.objective import PoseMeasures, PoseProblem
 from ikbench.solvers._clock import monotonic_ns
 from ikbench.solvers.base import Budget, Solver, SolverResult, as_generator
 from ikbench.solvers.peers import _restarts
-from ikbench.solvers.peers._restarts import (
-    RESTART_HYPERPARAMETERS,
-    start_point,
-)
+from ikbench.solvers.peers._restarts import RESTART_HYPERPARAMETERS, start_point
 from ikbench.solvers.peers.least_squares import _is_seed_array, _raise_bad_start, _seed_rows_ok
 
 __all__ = ["AnalyticFloor", "floor_call"]

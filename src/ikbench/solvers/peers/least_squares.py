@@ -64,10 +64,7 @@ from ikbench.solvers.base import (
 from ikbench.solvers.hyperparameters import Hyperparameter
 from ikbench.solvers.levenberg_marquardt import solve_damped
 from ikbench.solvers.peers import _restarts
-from ikbench.solvers.peers._restarts import (
-    RESTART_HYPERPARAMETERS,
-    RestartSolver,
-)
+from ikbench.solvers.peers._restarts import RESTART_HYPERPARAMETERS, RestartSolver
 from ikbench.solvers.seeding import initial_population
 
 __all__ = [
