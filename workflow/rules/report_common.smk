@@ -42,7 +42,8 @@ def paper_benchmarks(wildcards):
 
 
 def paper_trajectory(wildcards):
-    return [f"{PAPER_ROOT}/trajectory.parquet"] if TRAJECTORY_SOLVERS else []
+    """The trajectory table as one path (the jobs read one file), or no file."""
+    return f"{PAPER_ROOT}/trajectory.parquet" if TRAJECTORY_SOLVERS else []
 
 
 def paper_tuning(wildcards):
