@@ -50,14 +50,18 @@ $defs:
         minItems: 2
         maxItems: 2
       joint_limits:
-        description: Joint limits, rad (DH default [-pi, pi] on every joint; URDF default the file's).
+        description: Joint limits, rad (m for a prismatic joint; DH default [-pi, pi] on every joint; URDF default the file's).
         type: object
         additionalProperties: false
         properties:
-          lower: {type: array, items: {type: number}, description: "Lower limits, rad."}
-          upper: {type: array, items: {type: number}, description: "Upper limits, rad."}
+          lower: {type: array, items: {type: number}, description: "Lower limits, rad (m for a prismatic joint)."}
+          upper: {type: array, items: {type: number}, description: "Upper limits, rad (m for a prismatic joint)."}
       home_deg:
-        description: A well-conditioned configuration (deg); seeds LM and starts the trajectory task. Default all zeros (clipped into a URDF chain's limits).
+        description: "A well-conditioned configuration (deg, chain order, inside the joint limits); seeds LM and starts the trajectory task. Default all zeros (clipped into a URDF chain's limits). A chain with a prismatic joint takes home instead (a prismatic joint has no degrees)."
+        type: array
+        items: {type: number}
+      home:
+        description: "The same configuration in each joint's own unit (rad for a revolute joint, m for a prismatic one; chain order, inside the joint limits). Give home or home_deg, not both."
         type: array
         items: {type: number}
 

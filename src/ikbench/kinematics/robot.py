@@ -11,6 +11,7 @@ the population hot path lives in :mod:`ikbench.kinematics.kernels`.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -19,6 +20,7 @@ from functools import cached_property
 import numpy as np
 
 from ikbench.kinematics.chain import OUT_OF_RANGE, Chain, ChainError, dh_chain, limit_out_of_range
+from ikbench.kinematics.units import configured_home
 
 __all__ = ["DHRobot", "RobotConfigError"]
 
@@ -93,7 +95,8 @@ class DHRobot:
     @classmethod
     def from_config(cls, robot: Mapping) -> DHRobot:
         """Build from the ``robot`` mapping of config.yaml (keys dh.a/alpha/d, joint_limits,
-        home_deg, name). Missing keys raise :class:`RobotConfigError` naming them."""
+        home_deg or home (:func:`ikbench.kinematics.units.configured_home`; default all zeros),
+        name). Missing keys raise :class:`RobotConfigError` naming them."""
         try:
             dh = robot["dh"]
             a, alpha, d = dh["a"], dh["alpha"], dh["d"]
@@ -103,16 +106,10 @@ class DHRobot:
         limits = robot.get("joint_limits", {})
         lower = limits.get("lower", [-np.pi] * n)
         upper = limits.get("upper", [np.pi] * n)
-        home_deg = robot.get("home_deg", [0.0] * n)
-        return cls(
-            a=a,
-            alpha=alpha,
-            d=d,
-            lower=lower,
-            upper=upper,
-            home=np.radians(_as_vector("home_deg", home_deg, n)),
-            name=str(robot.get("name", "robot")),
-        )
+        built = cls(a=a, alpha=alpha, d=d, lower=lower, upper=upper, home=np.zeros(len(a)),
+                    name=str(robot.get("name", "robot")))  # fmt: skip
+        home = configured_home(robot, built.chain)
+        return built if home is None else dataclasses.replace(built, home=home)
 
     @property
     def n_joints(self) -> int:

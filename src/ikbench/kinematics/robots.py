@@ -1,9 +1,10 @@
 """The robot of a config section, in either form: a DH table or a URDF chain.
 
-``{dh: {a, alpha, d}, joint_limits, home_deg, name}`` gives a
+``{dh: {a, alpha, d}, joint_limits, home_deg or home, name}`` gives a
 :class:`~ikbench.kinematics.robot.DHRobot`; ``{urdf: PATH or MODULE:path, base_link,
-tip_link, continuous_limits, joint_limits, home_deg, name}`` a
-:class:`~ikbench.kinematics.chain.Chain` (:mod:`ikbench.kinematics.urdf_load`). Both expose
+tip_link, continuous_limits, joint_limits, home_deg or home, name}`` a
+:class:`~ikbench.kinematics.chain.Chain` (:mod:`ikbench.kinematics.urdf_load`); the home in
+either unit is read by :func:`ikbench.kinematics.units.configured_home`. Both expose
 the same model (``chain``, ``n_joints``, ``lower``, ``upper``, ``home``, ``fk``, ``jacobian``,
 ``sigma_min``, ``urdf_text``, ``base_link``, ``tip_link``), so every objective, solver and
 run takes either. The config's ``robots:`` registry names robots in the same forms.
@@ -19,6 +20,7 @@ import numpy as np
 
 from ikbench.kinematics.chain import Chain, ChainError
 from ikbench.kinematics.robot import DHRobot
+from ikbench.kinematics.units import configured_home
 
 __all__ = ["load_robot", "registry_robot"]
 
@@ -38,19 +40,18 @@ def _urdf_robot(section: Mapping) -> Chain:
         continuous_range=continuous,
     )
     limits = section.get("joint_limits") or {}
-    home_deg = section.get("home_deg")
-    if not limits and home_deg is None:
-        return chain
-    n = chain.n_joints
-    lower = np.asarray(limits.get("lower", chain.lower), dtype=float)
-    upper = np.asarray(limits.get("upper", chain.upper), dtype=float)
-    for key, values in (("joint_limits.lower", lower), ("joint_limits.upper", upper)):
-        if values.shape != (n,):
-            raise ChainError(f"robot.{key} has {values.size} entries; the chain has {n} joints")
-    home = chain.home if home_deg is None else np.radians(np.asarray(home_deg, dtype=float))
-    if home.shape != (n,):
-        raise ChainError(f"robot.home_deg has {home.size} entries; the chain has {n} joints")
-    return dataclasses.replace(chain, lower=lower, upper=upper, home=home)
+    if limits:
+        n = chain.n_joints
+        lower = np.asarray(limits.get("lower", chain.lower), dtype=float)
+        upper = np.asarray(limits.get("upper", chain.upper), dtype=float)
+        for key, values in (("joint_limits.lower", lower), ("joint_limits.upper", upper)):
+            if values.shape != (n,):
+                raise ChainError(f"robot.{key} has {values.size} entries; the chain has {n} "
+                                 "joints")  # fmt: skip
+        home = np.clip(np.zeros(n), lower, upper)  # the file's default, in these limits
+        chain = dataclasses.replace(chain, lower=lower, upper=upper, home=home)
+    home = configured_home(section, chain)
+    return chain if home is None else dataclasses.replace(chain, home=home)
 
 
 def load_robot(section: Mapping) -> DHRobot | Chain:
