@@ -7,9 +7,10 @@ row-major; the league's query table) or with columns x, y, z, rx, ry, rz; read w
 :mod:`ikbench.cli.targets_file`. The robot is the config's (a DH table or a URDF chain);
 ``--seed`` (default the config's protocol.master_seed) seeds the restarts, epsilon is
 the config's league.epsilon and the start the nominal configuration (TRAC-IK's protocol). The
-answers go to a Parquet table (:data:`ikbench.storage.records.BATCH_SCHEMA`, written atomically),
-one row per target; a bad target is a row with status "invalid" and its reason. One summary
-line goes to stdout.
+answers go to a Parquet table (:data:`ikbench.storage.records.BATCH_SCHEMA`, written atomically;
+q's unit in it is that of each joint: :func:`ikbench.storage.records.with_joint_units`), one row
+per target; a bad target is a row with status "invalid" and its reason. One summary line goes
+to stdout.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ from ikbench.cli.bounds import out_problem, seed_problem
 from ikbench.cli.targets_file import read_targets
 from ikbench.cli.usage import CliError, config_source, load_config
 from ikbench.kinematics.robots import load_robot
+from ikbench.kinematics.units import si_units
 from ikbench.solvers import batch
 from ikbench.storage import records
 
@@ -55,7 +57,8 @@ def run_batch(args: argparse.Namespace, config: dict, master_seed: int) -> str:
         targets, robot, epsilon=float(config["league"]["epsilon"]), seed=master_seed,
         max_attempts=args.max_attempts, workers=args.workers,
     )  # fmt: skip
-    records.write_table(result.to_frame(), args.out, records.BATCH_SCHEMA)
+    schema = records.with_joint_units(records.BATCH_SCHEMA, si_units(robot.chain.prismatic))
+    records.write_table(result.to_frame(), args.out, schema)
     return batch_summary(result, args.out)
 
 

@@ -2,7 +2,8 @@
 
 :func:`gather` concatenates the shards' Parquet tables (records.RUNS_SCHEMA and CURVES_SCHEMA),
 checks that every (solver, pose, run) of the gather spec (ikbench.paper.specs.gather_spec)
-appears exactly once, sorts by the key columns and writes both tables atomically.
+appears exactly once, sorts by the key columns and writes both tables atomically, with the
+joint units the shards record (:func:`ikbench.storage.records.with_joint_units`).
 """
 
 from __future__ import annotations
@@ -56,6 +57,9 @@ def gather(
         (shard_curves, out_curves, records.CURVES_SCHEMA, "curves"),
         (shard_runs, out_runs, records.RUNS_SCHEMA, "runs"),
     ):  # each shard checked (digest, page checksums) as it is read
+        if paths and "q" in schema.names:  # the shards' joint units (one per joint, or rad)
+            first = read_arrow(paths[0], columns=["q"])
+            schema = records.with_joint_units(schema, records.joint_units(first.schema))
         tables = [read_arrow(p, schema=schema) for p in paths]
         table = pa.concat_tables(tables) if tables else schema.empty_table()
         _check_complete(table, spec, f"{spec['study']} {what}")

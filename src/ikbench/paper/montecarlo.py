@@ -27,6 +27,7 @@ from ikbench.kinematics.analytic_kernels import branch_columns
 from ikbench.kinematics.objective import PoseProblem
 from ikbench.kinematics.pose import Pose
 from ikbench.kinematics.robots import load_robot
+from ikbench.kinematics.units import si_units
 from ikbench.paper.pose_sets import read_pose_set
 from ikbench.paper.redundancy import solution_distances
 from ikbench.solvers import Budget, get_solver, seeding
@@ -199,5 +200,6 @@ def run(spec: Mapping, inputs: Mapping, outputs: Mapping, progress_every: int = 
     runs, curves = run_shard(spec, poses, hp, progress=log.info, every=progress_every)
     # curves first: the run table is the shard's "done" marker for a reader
     records.write_table(curves, outputs["curves"], records.CURVES_SCHEMA)
-    records.write_table(runs, outputs["runs"], records.RUNS_SCHEMA)
+    units = si_units(load_robot(spec["robot"]).chain.prismatic)
+    records.write_table(runs, outputs["runs"], records.with_joint_units(records.RUNS_SCHEMA, units))
     log.info("wrote %d rows to %s", len(runs), outputs["runs"])

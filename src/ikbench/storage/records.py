@@ -2,12 +2,17 @@
 
 One row of the run table is one Monte Carlo run (solver x pose x run index) of one study; the
 curve table holds the same keys and the best-so-far trace of that run. Units live in the
-field metadata (key b"unit") so that a Parquet reader sees them without this package.
+field metadata (key b"unit") so that a Parquet reader sees them without this package. A joint
+vector (``q``) is in rad on a chain of revolute joints; a file written for a chain with a
+prismatic joint carries its chain's units instead (:func:`with_joint_units`): one unit per
+element of ``q`` ("rad,m,rad", chain order), and "rad and m" for ``start_distance``, a norm
+over the joints.
 """
 
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 
 import pandas as pd
 import pyarrow as pa
@@ -15,10 +20,13 @@ import pyarrow as pa
 from ikbench.storage.atomic import write_arrow
 from ikbench.storage.parquet_read import read_arrow
 
-__all__ = ["RUNS_SCHEMA", "CURVES_SCHEMA", "BATCH_SCHEMA", "KEY_COLUMNS", "write_table",
+__all__ = ["RUNS_SCHEMA", "CURVES_SCHEMA", "BATCH_SCHEMA", "KEY_COLUMNS", "JOINT_VECTORS",
+           "JOINT_NORMS", "with_joint_units", "joint_units", "write_table",
            "read_table"]  # fmt: skip
 
 KEY_COLUMNS = ("study", "solver", "pose", "run")
+JOINT_VECTORS = ("q",)  # fields holding one value per joint, chain order
+JOINT_NORMS = ("start_distance",)  # fields holding a norm over the joints
 
 
 def _field(name: str, type_: pa.DataType, unit: str, doc: str, nullable: bool = False):
@@ -52,7 +60,13 @@ RUNS_SCHEMA = pa.schema(
         _field("rotation_deg", pa.float64(), "deg", "geodesic angle between R_d and R(q)"),
         _field("mse", pa.float64(), "1", "mean of the 16 squared entries of T_d - T(q) (eq. 27)"),
         _field("sigma_min", pa.float64(), "m/rad", "smallest singular value of J(q)"),
-        _field("q", pa.list_(pa.float64()), "rad", "best joint vector"),
+        _field(
+            "q",
+            pa.list_(pa.float64()),
+            "rad",
+            "best joint vector, chain order (a chain with a prismatic joint: one unit per "
+            "joint, m for the prismatic ones)",
+        ),
         _field(
             "evaluations",
             pa.int64(),
@@ -76,8 +90,8 @@ RUNS_SCHEMA = pa.schema(
             "start_distance",
             pa.float64(),
             "rad",
-            "||q - home||, home = robot.home_deg (where LM and the trajectory start; "
-            "ikbench.paper.redundancy)",
+            "||q - home||, home = robot.home or home_deg (where LM and the trajectory start; "
+            "ikbench.paper.redundancy); rad and m on a chain with a prismatic joint",
         ),
         _field(
             "centre_distance",
@@ -112,7 +126,13 @@ BATCH_SCHEMA = pa.schema(
         _field("query", pa.int64(), "", "query index (row of the targets; seeds its restarts)"),
         _field("status", pa.string(), "", "solved | unsolved | invalid"),
         _field("success", pa.bool_(), "", "both per-axis errors <= epsilon"),
-        _field("q", pa.list_(pa.float64()), "rad", "answer (NaN for an invalid target)"),
+        _field(
+            "q",
+            pa.list_(pa.float64()),
+            "rad",
+            "answer, chain order (NaN for an invalid target; a chain with a prismatic joint: "
+            "one unit per joint, m for the prismatic ones)",
+        ),
         _field(
             "position_error_m",
             pa.float64(),
@@ -133,6 +153,33 @@ BATCH_SCHEMA = pa.schema(
         _field("message", pa.string(), "", "why the target is invalid ('' otherwise)"),
     ]
 )  # one row per query of ikbench.solve_batch (ikbench solve --targets)
+
+
+def with_joint_units(schema: pa.Schema, units: Sequence[str]) -> pa.Schema:
+    """``schema`` for a chain whose joints have ``units`` (chain order; the model's units,
+    :func:`ikbench.kinematics.units.si_units`): unchanged when every joint has the schema's
+    unit of ``q`` (rad); else the unit of each :data:`JOINT_VECTORS` field is one unit per
+    joint, comma-separated ("rad,m,rad"), and that of each :data:`JOINT_NORMS` field names the
+    units it mixes ("rad and m")."""
+    recorded = joint_units(schema)
+    if "q" not in schema.names or (len(recorded) == 1 and set(units) <= set(recorded)):
+        return schema
+    mixed = " and ".join(sorted(set(units), reverse=True))  # "rad and m"
+    for names, unit in ((JOINT_VECTORS, ",".join(units)), (JOINT_NORMS, mixed)):
+        for name in (n for n in names if n in schema.names):
+            i = schema.get_field_index(name)
+            field = schema.field(i)
+            schema = schema.set(i, field.with_metadata({**field.metadata, b"unit": unit.encode()}))
+    return schema
+
+
+def joint_units(schema: pa.Schema) -> tuple[str, ...]:
+    """The units a schema records for ``q``: one per joint, as :func:`with_joint_units` wrote
+    them, or the one unit of every joint (("rad",) for the static schemas); () without q or
+    without a recorded unit. So ``with_joint_units(schema, joint_units(written))`` gives
+    ``written``'s units."""
+    unit = (schema.field("q").metadata or {}).get(b"unit") if "q" in schema.names else None
+    return tuple(unit.decode().split(",")) if unit else ()
 
 
 def write_table(frame: pd.DataFrame, path: str | os.PathLike, schema: pa.Schema) -> None:
