@@ -1,44 +1,71 @@
-"""Joint-vector helpers shared by Tables 7, 9, 11, 13 and 20: q in degrees, analytic branches."""
+"""Joint-vector helpers shared by Tables 7, 9, 11, 13 and 20: each joint in its unit (deg, or mm
+for a prismatic joint: :mod:`ikbench.kinematics.units`), the unit in the column header, and the
+analytic branches."""
 
 from __future__ import annotations
+
+from collections.abc import Sequence
 
 import numpy as np
 import pandas as pd
 
 from ikbench.kinematics.robot import DHRobot
+from ikbench.kinematics.units import DISPLAY_UNITS, display_units, to_display
 from ikbench.report.tables.compare import Metric
 
 __all__ = [
     "joint_metrics",
-    "expand_q_deg",
+    "expand_joints",
+    "joint_unit_words",
+    "joint_difference_words",
     "short_branch",
     "branch_of_paper_q",
     "no_branch_reason",
 ]
 
 
-def joint_metrics(n: int = 6, paper: bool = True) -> list[Metric]:
-    """q1..qn in degrees (6 significant digits), differences (3) wrapped to (-180, 180]."""
+def joint_metrics(prismatic: Sequence[bool], paper: bool = True) -> list[Metric]:
+    """q1..qn, each in its unit with the unit in its header ("q1 (deg)", "q3 (mm)"; 6
+    significant digits); differences (3): a revolute joint's wrapped to (-180, 180], a
+    prismatic joint's ours minus the paper's."""
     return [
-        Metric(f"q{i}", f"q{i} (deg)", "n6", paper=paper, diff="angle", diff_fmt="n3")
-        for i in range(1, n + 1)
-    ]
+        Metric(f"q{i}", f"q{i} ({unit})", "n6", paper=paper, diff="sub" if p else "angle",
+               diff_fmt="n3")
+        for i, (p, unit) in enumerate(zip(prismatic, display_units(prismatic), strict=True), 1)
+    ]  # fmt: skip
 
 
-def expand_q_deg(
-    frame: pd.DataFrame, column: str = "q", n: int = 6, radians: bool = True
+def expand_joints(
+    frame: pd.DataFrame, prismatic: Sequence[bool], column: str = "q"
 ) -> pd.DataFrame:
-    """Copy of frame with q1..qn (deg) columns from the vector column `column` (rad unless
-    radians=False). A missing or short vector gives NaN."""
+    """Copy of frame with columns q1..qn (deg, or mm for a prismatic joint) from the vector
+    column ``column`` (rad or m; n = len(prismatic)). A missing or short vector gives NaN."""
     frame = frame.copy()
-    vectors = [
-        np.asarray(v, dtype=float).ravel() if v is not None and np.size(v) else np.full(n, np.nan)
-        for v in (frame[column] if column in frame else [None] * len(frame))
-    ]
+    n = len(prismatic)
+    vectors = np.full((len(frame), n), np.nan)
+    for row, v in enumerate(frame[column] if column in frame else [None] * len(frame)):
+        v = np.asarray(v if v is not None else [], dtype=float).ravel()[:n]
+        vectors[row, : v.size] = v
+    shown = to_display(prismatic, vectors)
     for i in range(n):
-        values = [float(v[i]) if v.size > i else np.nan for v in vectors]
-        frame[f"q{i + 1}"] = np.degrees(values) if radians else values
+        frame[f"q{i + 1}"] = shown[:, i]
     return frame
+
+
+def joint_unit_words(prismatic: Sequence[bool]) -> str:
+    """The joints' units for a caption: "deg", "mm", or "deg; mm for a prismatic joint"."""
+    units = list(dict.fromkeys(display_units(prismatic)))
+    if len(units) == 1:
+        return units[0]
+    return f"{DISPLAY_UNITS[False]}; {DISPLAY_UNITS[True]} for a prismatic joint"
+
+
+def joint_difference_words(prismatic: Sequence[bool]) -> str:
+    """How a joint's Δ is taken, for a note: "(deg)" after "the shorter way round", plus the
+    prismatic joints' plain difference (mm) where the chain has one."""
+    if not any(prismatic):
+        return "the shorter way round (deg)"
+    return "the shorter way round for a revolute joint (deg), plain for a prismatic one (mm)"
 
 
 def short_branch(label) -> str:

@@ -11,8 +11,10 @@ from ikbench.report.inputs import Inputs
 from ikbench.report.tables.compare import POSE, Metric, compare
 from ikbench.report.tables.joints import (
     branch_of_paper_q,
-    expand_q_deg,
+    expand_joints,
+    joint_difference_words,
     joint_metrics,
+    joint_unit_words,
     no_branch_reason,
     short_branch,
 )
@@ -26,8 +28,8 @@ def lm_table(inputs: Inputs, number: str) -> Table:
     if lm.empty:
         lm = pd.DataFrame(columns=["pose", "q", "iterations", "residual", "time_s", "branch"])
     robot = inputs.robot()
-    n = robot.n_joints
-    ours = expand_q_deg(lm, n=n)
+    n, prismatic = robot.n_joints, robot.chain.prismatic
+    ours = expand_joints(lm, prismatic)
     ours["branch"] = [short_branch(b) for b in ours.get("branch", pd.Series([""] * len(ours)))]
     targets = poses_from_config(inputs.config.get("poses") or {})
     records = []
@@ -40,7 +42,7 @@ def lm_table(inputs: Inputs, number: str) -> Table:
             record["branch"] = branch_of_paper_q(robot, targets[pose].matrix, result["q_deg"])
         records.append(record)
     paper = pd.DataFrame(records) if records else None  # None: no paper values (another robot)
-    metrics = joint_metrics(n) + [
+    metrics = joint_metrics(prismatic) + [
         Metric("iterations", "iterations", "d"),
         Metric("residual", "residual", "n3", diff=None),
         Metric("time_s", "time (s)", "n3"),
@@ -49,14 +51,15 @@ def lm_table(inputs: Inputs, number: str) -> Table:
     frame, columns = compare(ours, paper, [POSE], metrics, {"pose": inputs.pose_rows()})
     return Table(
         number,
-        "Levenberg-Marquardt solution per pose: joint vector (deg), iterations, final residual "
-        "and time, with the analytic branch nearest to the solution.",
+        f"Levenberg-Marquardt solution per pose: joint vector ({joint_unit_words(prismatic)}), "
+        "iterations, final residual and time, with the analytic branch nearest to the solution.",
         frame,
         columns,
         notes=[
-            "Δ of a joint: ours minus the paper's, the shorter way round (deg). The paper's branch "
-            "is that of the exact solution nearest to its printed joint vector. Times come from "
-            f"different machines (the paper: {load_paper()['protocol']['hardware']})."
+            f"Δ of a joint: ours minus the paper's, {joint_difference_words(prismatic)}. The "
+            "paper's branch is that of the exact solution nearest to its printed joint vector. "
+            f"Times come from different machines (the paper: "
+            f"{load_paper()['protocol']['hardware']})."
         ]
         + [x for x in [no_branch_reason(robot)] if x],
         paper_caption=caption("table", number),

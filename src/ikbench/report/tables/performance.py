@@ -8,6 +8,7 @@ import pandas as pd
 
 from ikbench.config import success_limits
 from ikbench.kinematics.pose import poses_from_config
+from ikbench.kinematics.units import norm_unit
 from ikbench.paper.numbers import caption, load_paper, paper_summary, pose_label
 from ikbench.rendering.formatting import format_value
 from ikbench.rendering.table_model import Table
@@ -15,7 +16,8 @@ from ikbench.report.inputs import Inputs
 from ikbench.report.tables.compare import POSE, Key, Metric, compare
 from ikbench.report.tables.joints import (
     branch_of_paper_q,
-    expand_q_deg,
+    expand_joints,
+    joint_difference_words,
     joint_metrics,
     no_branch_reason,
     short_branch,
@@ -85,13 +87,13 @@ def summary_table(inputs: Inputs, number: str, pose: str) -> Table:
 
 
 def best_joints_table(inputs: Inputs, number: str, pose: str) -> Table:
-    """Tables 9, 11, 13: joint vector (deg) of each solver's best run, with its analytic branch
-    and f_pose (stacked: ours, paper, Δ)."""
+    """Tables 9, 11, 13: joint vector (deg; mm for a prismatic joint) of each solver's best run,
+    with its analytic branch and f_pose (stacked: ours, paper, Δ)."""
     best = best_runs(inputs.runs)
     ours = best[best["pose"] == pose] if not best.empty else pd.DataFrame(columns=["solver", "q"])
     robot = inputs.robot()
-    n = robot.n_joints
-    ours = expand_q_deg(ours, n=n)
+    prismatic = robot.chain.prismatic
+    ours = expand_joints(ours, prismatic)
     ours["branch"] = [short_branch(b) for b in ours.get("branch", pd.Series([""] * len(ours)))]
     targets = poses_from_config(inputs.config.get("poses") or {})
     summary = load_paper()["summary"].get(pose, {})
@@ -103,18 +105,18 @@ def best_joints_table(inputs: Inputs, number: str, pose: str) -> Table:
             record["branch"] = branch_of_paper_q(robot, targets[pose].matrix, q_deg)
         record["f_pose"] = summary.get(solver, [np.nan])[0]
         records.append(record)
-    metrics = joint_metrics(n) + [
+    metrics = joint_metrics(prismatic) + [
         Metric("branch", "branch", "s", diff="same"),
         Metric("f_pose", "f_pose", "n3"),
     ]
     notes = []
     if robot.is_redundant:  # a pose has infinitely many solutions: which one was found
         metrics += [
-            Metric("start_distance", "‖q − home‖ (rad)", "n3", paper=False),
+            Metric("start_distance", f"‖q − home‖ ({norm_unit(prismatic)})", "n3", paper=False),
             Metric("centre_distance", "limit use", "n3", paper=False),
         ]
         notes.append(
-            "‖q − home‖: the solution's distance from robot.home_deg; limit use: the largest "
+            "‖q − home‖: the solution's distance from the robot's home; limit use: the largest "
             "|q_i − c_i| / h_i over the joints, c the centre and h the half range of the joint "
             "limits (0 at the centre, 1 on a limit)."
         )
@@ -129,9 +131,9 @@ def best_joints_table(inputs: Inputs, number: str, pose: str) -> Table:
         frame,
         columns,
         notes=[
-            "Δ of a joint: ours minus the paper's, the shorter way round (deg); two vectors on "
-            "different branches are different solutions, so their Δ shows the branch, not an "
-            "error."
+            f"Δ of a joint: ours minus the paper's, {joint_difference_words(prismatic)}; two "
+            "vectors on different branches are different solutions, so their Δ shows the branch, "
+            "not an error."
         ]
         + [x for x in [no_branch_reason(robot)] if x]
         + notes,

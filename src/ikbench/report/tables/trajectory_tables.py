@@ -16,7 +16,12 @@ from ikbench.rendering.formatting import numbers_in_text
 from ikbench.rendering.table_model import Table
 from ikbench.report.inputs import Inputs
 from ikbench.report.tables.compare import Key, Metric, compare
-from ikbench.report.tables.joints import expand_q_deg, joint_metrics
+from ikbench.report.tables.joints import (
+    expand_joints,
+    joint_difference_words,
+    joint_metrics,
+    joint_unit_words,
+)
 from ikbench.report.tables.setup_tables import matrix_text
 
 __all__ = ["waypoints_table", "trajectory_mse_table", "trajectory_joints_table",
@@ -149,10 +154,12 @@ def trajectory_mse_table(inputs: Inputs, number: str) -> Table:
 
 
 def trajectory_joints_table(inputs: Inputs, number: str) -> Table:
-    """Table 20: joint vectors (deg) of the representative run per waypoint (stacked)."""
+    """Table 20: joint vectors (deg; mm for a prismatic joint) of the representative run per
+    waypoint (stacked)."""
     solver = load_paper()["report"]["trajectory_solver"]
-    n = inputs.robot().n_joints
-    ours = expand_q_deg(representative_run(inputs, solver), n=n)
+    prismatic = inputs.robot().chain.prismatic
+    n = len(prismatic)
+    ours = expand_joints(representative_run(inputs, solver), prismatic)
     if ours.empty:
         ours = pd.DataFrame(columns=["index"] + [f"q{i}" for i in range(1, n + 1)])
     paper_q = load_paper()["trajectory"]["q_deg"] if inputs.paper_robot() else []
@@ -160,13 +167,14 @@ def trajectory_joints_table(inputs: Inputs, number: str) -> Table:
         [{"index": i + 1, **{f"q{j + 1}": v for j, v in enumerate(q)}}
          for i, q in enumerate(paper_q)], columns=["index"] + [f"q{j}" for j in range(1, n + 1)],
     )  # fmt: skip
-    frame, columns = compare(ours, paper, [Key("index", "Pose", "d")], joint_metrics(n))
+    frame, columns = compare(ours, paper, [Key("index", "Pose", "d")], joint_metrics(prismatic))
     return Table(
         number,
-        f"Joint vectors of {solver}'s representative trajectory run per waypoint (deg).",
+        f"Joint vectors of {solver}'s representative trajectory run per waypoint "
+        f"({joint_unit_words(prismatic)}).",
         frame,
         columns,
-        notes=["Δ: ours minus the paper's, the shorter way round (deg)."],
+        notes=[f"Δ: ours minus the paper's, {joint_difference_words(prismatic)}."],
         paper_caption=caption("table", number),
         layout="stacked",
     )
