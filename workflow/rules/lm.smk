@@ -2,7 +2,7 @@
 
 
 rule lm:
-    """LM from robot.home_deg on each pose; time_s is the median of lm.timing_repeats solves."""
+    """LM from the robot's home on each pose; time_s is the median of lm.timing_repeats solves."""
     input:
         poses="{root}/poses.yaml",
         compiled=COMPILED,

@@ -604,7 +604,7 @@ properties:
         minItems: 1
         default: null
       start:
-        description: "Start configuration of every solver: nominal = midway between the joint limits (TRAC-IK's protocol), home = robot.home_deg."
+        description: "Start configuration of every solver: nominal = midway between the joint limits (TRAC-IK's protocol), home = the robot's home (robot.home_deg or robot.home)."
         type: string
         enum: [nominal, home]
         default: nominal

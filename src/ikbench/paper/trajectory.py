@@ -1,11 +1,12 @@
 """The sequential trajectory task (paper Section 7, Tables 18-20) for any solver.
 
 Run r of solver S visits the configured waypoints in order. Waypoint k is warm-started from the
-solution of waypoint k - 1, the first from ``robot.home_deg`` (as the paper did), through the
-solvers' ``initial_points`` (ikbench.solvers.base, warm start): LM starts its iteration there; a
-metaheuristic (or hybrid) draws the run's common random initial population
-(``seeding.run_generator(master_seed, "trajectory:<waypoint>", r)``) and replaces member 0 by the
-previous solution, so the warm start is one member of the population, not a narrowed box.
+solution of waypoint k - 1, the first from the robot's home (``robot.home_deg`` or ``home``; as
+the paper did), through the solvers' ``initial_points`` (ikbench.solvers.base, warm start): LM
+starts its iteration there; a metaheuristic (or hybrid) draws the run's common random initial
+population (``seeding.run_generator(master_seed, "trajectory:<waypoint>", r)``) and replaces
+member 0 by the previous solution, so the warm start is one member of the population, not a
+narrowed box.
 
 One row per (solver, run, waypoint) with the run-table measures plus the joint motion from the
 previous configuration (``joint_step_rad``: Euclidean norm of the wrapped per-joint difference;

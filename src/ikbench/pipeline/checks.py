@@ -9,8 +9,9 @@ and the value:
 - :func:`check_config`: names that refer to other sections (poses, solvers, tuning), runs that
   are a multiple of the shard size, reserved study names, the discrepancy hypotheses.
 - :func:`check_robot`: the DH table (``a``, ``alpha``, ``d`` of equal length; the odd one out
-  is named), ``home_deg`` and joint-limit lengths, finite values, lower < upper; or the URDF
-  chain (file, links, joint types, limits; :mod:`ikbench.kinematics.urdf_load`).
+  is named), ``home_deg`` / ``home`` (:func:`ikbench.kinematics.units.configured_home`) and
+  joint-limit lengths, finite values, lower < upper; or the URDF chain (file, links, joint
+  types, limits; :mod:`ikbench.kinematics.urdf_load`).
   :func:`check_robots`: every entry of the ``robots`` registry the same way.
 - :func:`check_poses`: every configured pose and trajectory waypoint is a finite position and
   a proper rotation (orthonormal, det +1), and lies within the arm's reach: the distance from
