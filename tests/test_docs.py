@@ -42,7 +42,8 @@ def _ids(paths):
 
 @pytest.mark.parametrize("document", DOCUMENTS, ids=_ids(DOCUMENTS))
 def test_every_path_a_document_names_exists(document):
-    text = re.sub(r"<[^<>\n]*>", "", _text(document))  # placeholders: <small test config>
+    # a prose placeholder (<small test config>) names no path; <name> in a path stops the match
+    text = re.sub(r"<[^<>\n]* [^<>\n]*>", "", _text(document))
     missing = []
     for match in REPO_PATH.finditer(text):
         path = match.group(1).rstrip(".")
