@@ -32,7 +32,7 @@ from ikbench.discrepancy.paired import MATCHED
 from ikbench.discrepancy.verdict_tables import paper_times
 from ikbench.paper.numbers import pose_label
 from ikbench.rendering.table_model import KEY, Column
-from ikbench.report import discrepancy_calibration as calibration
+from ikbench.discrepancy import calibration_section as calibration
 from ikbench.report.discrepancy_calibration import rendered
 
 __all__ = ["FILES", "discrepancy_context", "variant_verdict", "verdict_records"]
