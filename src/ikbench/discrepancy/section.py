@@ -4,7 +4,7 @@ outputs (results/discrepancy/) as the render context of templates/discrepancy.*.
 :func:`discrepancy_context` reads the held-out table of the budget families and the
 mean-matched protocol (fitted on the means, judged on std, best and the rank statistics), its
 per-cell table, the paired table of the run variants and the calibration on tables of known
-truth (:mod:`~ikbench.report.discrepancy_calibration`), and derives what the verdict
+truth (:mod:`~ikbench.discrepancy.calibration_section`), and derives what the verdict
 sentences need. Every claim the sentences make comes from held-out outcomes, each count with
 its calibrated true- and false-positive rates beside it; a fitted family is labelled "fitted"
 wherever it appears. The section numbers its own tables and figure (Table D1 ..., Figure D1);
@@ -27,13 +27,13 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from ikbench.discrepancy import calibration_section as calibration
+from ikbench.discrepancy.calibration_section import rendered
 from ikbench.discrepancy.combination import follows_rule, rule_choice
 from ikbench.discrepancy.paired import MATCHED
 from ikbench.discrepancy.verdict_tables import paper_times
 from ikbench.paper.numbers import pose_label
 from ikbench.rendering.table_model import KEY, Column
-from ikbench.discrepancy import calibration_section as calibration
-from ikbench.report.discrepancy_calibration import rendered
 
 __all__ = ["FILES", "discrepancy_context", "variant_verdict", "verdict_records"]
 
