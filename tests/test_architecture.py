@@ -100,3 +100,15 @@ def test_the_checks_see_a_planted_upward_import(tmp_path, monkeypatch):
     monkeypatch.setitem(MODULES, "ikbench.storage.planted", planted)
     assert _imports("ikbench.storage.planted") == {"ikbench.report.paper_report"}
     assert RANK[_place("ikbench.report.paper_report")] > RANK[_place("ikbench.storage.planted")]
+
+
+def test_every_module_imports():
+    """Every module of the package imports (a module run as a program, __main__ and the xacro
+    child, only parses): no import names a module or a name that is not there."""
+    import importlib
+
+    for module, path in MODULES.items():
+        if module.endswith(("__main__", "xacro_child")):
+            ast.parse(path.read_text(encoding="utf-8"))
+            continue
+        importlib.import_module(module)
