@@ -230,7 +230,7 @@ def test_combination_merges_the_run_keys_of_its_singles(raw):
                                  "stagnation_unit": "evaluations", "tolerance": 0.01}  # fmt: skip
     assert combined.objective["penalty"] == "smooth" and combined.objective["eta"] == 1e-3
     assert combined.hyperparameter_overrides == {}
-    spec = ikspec.montecarlo_spec(cfg, any_study(cfg, combined), "GA", "home-near_singular", "0000")
+    spec = ikspec.montecarlo_spec(cfg, combined, "GA", "home-near_singular", "0000")
     paper = ikspec.montecarlo_spec(cfg, any_study(cfg, "paper"), "GA", "home", "0000")
     assert spec["hyperparameters"] == paper["hyperparameters"]  # the configured GA
     assert dh.stage_spec(cfg)["combines"] == {

@@ -123,12 +123,13 @@ def _commands() -> list[str]:
     return list(dict.fromkeys(lines))
 
 
-SOLVE = [c for c in _commands() if c.startswith("ikbench solve") and "--targets" not in c]
+SOLVE = [c for c in _commands() if c.startswith("ikbench solve ") and "--targets" not in c]
+LISTINGS = [c for c in _commands() if c.startswith("ikbench solvers")]
 SNAKEMAKE = [c for c in _commands() if c.startswith("snakemake") and "--profile" not in c]
 
 
 def test_the_documents_show_commands():
-    assert SOLVE and SNAKEMAKE  # the selection below is not empty by accident
+    assert SOLVE and LISTINGS and SNAKEMAKE  # the selections below are not empty by accident
 
 
 @pytest.mark.parametrize("command", SOLVE)
@@ -136,6 +137,15 @@ def test_solve_commands_run(command):
     done = _run([str(BIN / "ikbench"), *shlex.split(command)[1:]])
     assert done.returncode == 0, done.stderr[-2000:]
     assert "config:" in done.stdout or done.stdout.lstrip().startswith("{")
+
+
+@pytest.mark.parametrize("command", LISTINGS)
+def test_solver_listings_run(command):
+    """``ikbench solvers [NAME]``: every solver named resolves; the listing names it."""
+    argv = shlex.split(command)
+    done = _run([str(BIN / "ikbench"), *argv[1:]])
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert all(name in done.stdout for name in argv[2:])
 
 
 @pytest.mark.parametrize("command", SNAKEMAKE)

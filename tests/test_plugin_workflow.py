@@ -98,6 +98,7 @@ def _dry_run(workdir: Path) -> list[dict]:
 
 # the rules that read what a solver's jobs write (and the aggregate targets)
 DOWNSTREAM = {"gather", "stats", "tables", "figures", "report", "report_pdf", "all",
+              "discrepancy_calibration",
               "trajectory_gather", "discrepancy_heldout", "discrepancy_score",
               "discrepancy_figure", "studies_report", "studies_pdf", "studies",
               "league_gather", "league_page", "league"}  # fmt: skip

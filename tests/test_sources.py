@@ -48,6 +48,7 @@ EXPECTED = {
         "kinematics/pose_error.py",
         "kinematics/robot.py",
         "kinematics/robots.py",
+        "kinematics/units.py",
         "kinematics/urdf_load.py",
         "kinematics/urdf_write.py",
         "kinematics/urdf_xml.py",
