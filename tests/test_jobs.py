@@ -37,8 +37,9 @@ def test_a_job_logs_into_its_log_file_with_the_traceback(tmp_path):
 
 
 def test_run_rule_passes_spec_named_files_and_progress_to_the_rule_module(tmp_path, monkeypatch):
-    """run_rule decodes params.spec, drops the code inputs, keeps single paths as str and
-    lists as lists, and hands protocol.progress_every only to a run() that takes it."""
+    """run_rule decodes params.spec, passes no other params (params.code is only Snakemake's
+    rerun trigger), keeps single paths as str and lists as lists, and hands
+    protocol.progress_every only to a run() that takes it."""
     seen = {}
 
     def fake_run(spec, inputs, outputs, progress_every=0):
@@ -49,8 +50,8 @@ def test_run_rule_passes_spec_named_files_and_progress_to_the_rule_module(tmp_pa
                         lambda name: seen.setdefault("module", name) and module)  # fmt: skip
     smk = SimpleNamespace(
         rule="montecarlo",
-        params=_Named(spec='{"a":1}'),
-        input=_Named(poses="p.yaml", tuned=[], src=["x.py", "y.py"]),
+        params=_Named(spec='{"a":1}', code="31 files sha256:0123"),
+        input=_Named(poses="p.yaml", tuned=[]),
         output=_Named(runs="r.parquet", curves="c.parquet"),
         log=[str(tmp_path / "job.log")],
         config={"protocol": {"progress_every": 7}},
@@ -63,8 +64,8 @@ def test_run_rule_passes_spec_named_files_and_progress_to_the_rule_module(tmp_pa
     # a shared job (params.job) and no spec: an empty spec, no progress keyword
     calls = []
     module.run = lambda spec, inputs, outputs: calls.append((spec, inputs, outputs))
-    smk.rule, smk.params = "report_pdf", _Named(job="pdf")
-    smk.input, smk.output = _Named(tex="r.tex", src=[]), _Named(pdf="r.pdf")
+    smk.rule, smk.params = "report_pdf", _Named(job="pdf", code="4 files sha256:4567")
+    smk.input, smk.output = _Named(tex="r.tex"), _Named(pdf="r.pdf")
     entry.run_rule(smk)
     assert seen["module"] == "ikbench.jobs.montecarlo" and calls == [
         ({}, {"tex": "r.tex"}, {"pdf": "r.pdf"})

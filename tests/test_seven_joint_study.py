@@ -25,7 +25,7 @@ from ikbench.runs.montecarlo import run_shard
 from ikbench.runs.redundancy import solution_distances
 from ikbench.setup import jobspecs
 from ikbench.setup.checks import check_workflow_config
-from ikbench.setup.code_fingerprints import job_inputs
+from ikbench.setup.code_fingerprints import job_code_files
 from ikbench.setup.code_inputs import robot_files
 from ikbench.setup.config import load_config
 from ikbench.setup.rule_spec import job_spec
@@ -157,10 +157,12 @@ def test_the_robot_files_of_a_spec_are_the_resolved_package_files(iiwa_config, c
                      "rtbdata/xacro/qut_frankie_description/robots/panda_arm.xacro"]  # fmt: skip
 
 
-def test_a_jobs_inputs_hold_the_fingerprint_of_its_robot_file(iiwa_config, tmp_path, monkeypatch):
-    monkeypatch.chdir(tmp_path)
-    fingerprint = ".snakemake/ikbench-code/robots/rtbdata/" + IIWA.partition(":")[2] + ".sha256"
-    assert fingerprint in job_inputs("tables", spec=job_spec(iiwa_config, "tables"))
+def test_a_jobs_code_digest_covers_its_robot_file(iiwa_config):
+    """The robot file a spec names is among the job's code files, by its bytes' SHA-256 and
+    a location-independent name; a job whose spec names no robot file has none."""
+    name = "robots/rtbdata/" + IIWA.partition(":")[2]
+    files = job_code_files("tables", spec=job_spec(iiwa_config, "tables"))
     digest = hashlib.sha256(resolve_source(IIWA).read_bytes()).hexdigest()
-    assert (tmp_path / fingerprint).read_text() == digest + "\n"
-    assert fingerprint not in job_inputs("stats", spec=job_spec(iiwa_config, "stats"))
+    assert files[name] == digest
+    assert not [n for n in job_code_files("stats", spec=job_spec(iiwa_config, "stats"))
+                if n.startswith("robots/")]  # fmt: skip

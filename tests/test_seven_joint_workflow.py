@@ -21,6 +21,9 @@ import yaml
 
 from ikbench.analysis.figures.catalog import figure_stems
 from ikbench.analysis.tables.registry import table_stems
+from ikbench.setup.code_inputs import robot_files
+from ikbench.setup.config import load_config
+from ikbench.setup.rule_spec import job_spec, rules_with_spec
 from test_workflow import ENV, REPO, REPORT, dry_run, package_snapshot  # noqa: F401
 
 pytestmark = pytest.mark.workflow
@@ -100,10 +103,10 @@ def test_what_has_no_meaning_says_why(iiwa_run):
     assert not (iiwa_run / "results" / "discrepancy").exists()
 
 
-def test_editing_the_urdf_reruns_exactly_the_jobs_that_load_it(iiwa_run, tmp_path):
-    """A joint limit of the URDF changed: every job whose spec names the robot lists its
-    fingerprint and reruns, and the jobs downstream of them (gather, stats: as consumers
-    only); compile, which does not load it, stays."""
+def test_editing_the_urdf_reruns_exactly_the_jobs_that_load_it(iiwa_run, tmp_path, monkeypatch):
+    """A joint limit of the URDF changed: every job whose spec names the robot has the file in
+    its code digest (params.code) and reruns, and the jobs downstream of them (gather, stats:
+    as consumers only); compile, which does not load it, stays."""
     workdir = tmp_path / "edited"
     shutil.copytree(iiwa_run, workdir, symlinks=True)
     urdf = workdir / URDF
@@ -114,9 +117,15 @@ def test_editing_the_urdf_reruns_exactly_the_jobs_that_load_it(iiwa_run, tmp_pat
     loading = {"poses", "montecarlo", "lm", "tune", "trajectory", "tables", "figures", "report"}
     consumers = {"gather", "trajectory_gather", "stats", "all"} | (REPORT - {"report"})
     assert {j["rule"] for j in jobs} == loading | consumers
-    fingerprint = ".snakemake/ikbench-code/robots/" + URDF + ".sha256"
-    for job in jobs:  # Snakemake names the fingerprint as the reason of the jobs at the top
-        inputs = job.get("input", "").split(", ")
-        assert (fingerprint in inputs) == (job["rule"] in loading), job
+    cfg = load_config(workdir / CONFIG)
+    monkeypatch.chdir(workdir)  # the config names the URDF relative to the workflow
+    for job in jobs:
+        assert ".snakemake" not in job.get("input", ""), job  # no code file is an input
+        if job["rule"] == "all":
+            continue
+        wildcards = dict(w.split("=", 1) for w in job.get("wildcards", "").split(", ") if w)
+        spec = job_spec(cfg, job["rule"], wildcards) if job["rule"] in rules_with_spec() else {}
+        names = [name for name, _ in robot_files(spec)]
+        assert (names == [URDF]) == (job["rule"] in loading), job
         if job["rule"] in ("poses", "tune"):  # (the others: "updated by another job")
-            assert f"Updated input files: {fingerprint}" in job["reason"], job
+            assert "Params have changed since last execution" in job["reason"], job

@@ -5,8 +5,11 @@ lists, memoised."""
 from __future__ import annotations
 
 import ast
+import hashlib
 import inspect
 import json
+import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -262,52 +265,64 @@ def test_each_module_is_parsed_once_and_each_job_computed_once(tmp_path, monkeyp
     assert parsed == ["other.py"]
 
 
-# ---------------------------------------------------------------------------- fingerprints
-def test_a_fingerprint_changes_with_code_not_with_docstrings_or_comments(tmp_path, monkeypatch):
-    """A rule's code input for a module is its fingerprint: editing a docstring or a comment
-    leaves the file (content and mtime) alone, a code edit rewrites it; a template's
-    fingerprint follows its bytes."""
+# ---------------------------------------------------------------------------- code digests
+def _code(job: str, root: Path) -> str:
+    """job_code of ``job`` in the package at ``root``, every file read afresh."""
     from ikbench.setup import code_fingerprints as fp
 
-    root = _package(tmp_path / "pkg", {
-        "m.py": '"""Module doc."""\n\ndef f(x):\n    """Doc."""\n    return x + 1  # one\n',
-        "t.html.j2": "<p>{{ x }}</p>\n",
-    })  # fmt: skip
-    work = tmp_path / "work"
-    work.mkdir()
-    module, template = root / "m.py", root / "t.html.j2"
+    fp._file_digest.cache_clear()
+    return fp.job_code(job, root=root)
 
-    def stamp(path):
-        fp.fingerprint.cache_clear()
-        relative = fp.fingerprint(str(path), str(work), str(root))
-        target = work / relative
-        return relative, target.read_text(), target.stat().st_mtime_ns
 
-    relative, digest, mtime = stamp(module)
-    assert relative == ".snakemake/ikbench-code/m.py.sha256"
-    assert digest == fp.behaviour_digest(module) + "\n"
-    module.write_text('"""Other words."""\n\ndef f(x):\n    """More."""\n\n    return x + 1\n')
-    assert stamp(module)[1:] == (digest, mtime)
-    module.write_text('"""Other words."""\n\ndef f(x):\n    return x + 2\n')
-    assert stamp(module)[1] != digest
-    first = stamp(template)[1]
-    template.write_text("<p>{{ x }}!</p>\n")
-    assert stamp(template)[1] != first
+def test_a_jobs_code_digest_changes_with_code_not_with_docstrings_or_comments(tmp_path):
+    """A rule's params.code: editing a docstring or a comment of a module in the job's closure
+    leaves it alone, a code edit in it changes it, as does an edit of a template it includes;
+    an edit outside the closure does not; a copy of the package elsewhere has the same."""
+    prose = {**SYNTHETIC, "b.py": '"""B."""\n\ndef f():\n    """Doc."""\n'
+             "    from ikbench.c import helper  # lazy\n    return helper\n"}  # fmt: skip
+    root = _package(tmp_path / "pkg", prose)
+    first = _code("a", root)
+    assert re.fullmatch(r"9 files sha256:[0-9a-f]{64}", first)
+    b = root / "b.py"
+    b.write_text(
+        '"""Other words."""\n\n\ndef f():\n    """More words."""\n'
+        "    from ikbench.c import helper  # another comment\n\n    return helper\n"
+    )
+    assert _code("a", root) == first
+    b.write_text(b.read_text().replace("return helper", "return None"))
+    edited = _code("a", root)
+    assert edited != first
+    part = root / "analysis" / "report" / "templates" / "part.html.j2"
+    part.write_text("part!\n")
+    assert _code("a", root) not in (first, edited)
+    included = _code("a", root)
+    for outside in ("d.py", "data/other.yaml", "analysis/report/templates/unused.html.j2"):
+        with open(root / outside, "a", encoding="utf-8") as fh:
+            fh.write("\nX = 1\n")
+    assert _code("a", root) == included
+    copy = tmp_path / "elsewhere" / "ikbench"
+    shutil.copytree(root, copy)
+    assert _code("a", copy) == included
     # a string that is not a docstring is code
-    a = tmp_path / "a.py"
+    a, c = tmp_path / "a.py", tmp_path / "c.py"
     a.write_text('X = "one"\n')
-    b = tmp_path / "b.py"
-    b.write_text('X = "two"\n')
-    assert fp.behaviour_digest(a) != fp.behaviour_digest(b)
+    c.write_text('X = "two"\n')
+    from ikbench.setup.code_fingerprints import behaviour_digest
+
+    assert behaviour_digest(a) != behaviour_digest(c)
 
 
-def test_job_inputs_are_the_fingerprints_of_the_job_sources(tmp_path, monkeypatch):
+def test_a_jobs_code_is_the_digest_of_its_sources_and_their_behaviour():
+    """job_code_files names exactly the files of job_sources (relative to the package), each
+    with its behaviour digest; job_code is the SHA-256 of their sorted "name digest" lines."""
     from ikbench.setup import code_fingerprints as fp
 
-    monkeypatch.chdir(tmp_path)
-    fp.fingerprint.cache_clear()
-    inputs = fp.job_inputs("gather")
-    sources = _rel(iksrc.job_sources("gather"))
-    assert {p.removeprefix(".snakemake/ikbench-code/").removesuffix(".sha256")
-            for p in inputs} == sources  # fmt: skip
-    assert all((tmp_path / p).is_file() for p in inputs)
+    files = fp.job_code_files("montecarlo", ["PSO"])
+    assert set(files) == EXPECTED[("montecarlo", ("PSO",))]
+    assert files["solvers/pso.py"] == fp.behaviour_digest(PACKAGE / "solvers" / "pso.py")
+    data = hashlib.sha256((PACKAGE / "data" / "paper.yaml").read_bytes()).hexdigest()
+    assert fp.job_code_files("tables")["data/paper.yaml"] == data
+    lines = "".join(f"{name} {files[name]}\n" for name in sorted(files))
+    expected = hashlib.sha256(lines.encode()).hexdigest()
+    assert fp.job_code("montecarlo", ["PSO"]) == f"{len(files)} files sha256:{expected}"
+    assert fp.job_code("montecarlo", ["GA"]) != fp.job_code("montecarlo", ["PSO"])

@@ -10,7 +10,9 @@ make Snakemake rerun jobs for code changes.
 
 from __future__ import annotations
 
+import base64
 import hashlib
+import json
 import math
 import os
 import re
@@ -162,14 +164,26 @@ def test_whole_dag_from_scratch(complete):
     assert "numba" in (results / "logs" / "compile.log").read_text()
 
 
+def snakemake_record(workdir: Path, output: str) -> dict:
+    """Snakemake's metadata record of one output file (.snakemake/metadata/<base64 of path>)."""
+    name = base64.urlsafe_b64encode(output.encode()).decode()
+    return json.loads((workdir / ".snakemake" / "metadata" / name).read_text())
+
+
 def test_jobs_depend_on_the_package_they_import(complete, package_snapshot):
-    """The shards list the fingerprints of the snapshot's solver sources as inputs, by paths
-    relative to the workflow directory (the fingerprints of the imported package's files)."""
+    """A shard records as a params value the digest of the snapshot's code it runs (the
+    imported package's, ikbench.setup.code_fingerprints.job_code) and lists no code file as
+    an input; no record and no log names a machine path."""
+    from ikbench.setup.code_fingerprints import job_code
+
+    record = snakemake_record(complete, "results/shards/ALO/home-near_singular/0000.parquet")
+    code = job_code("montecarlo", ["ALO"], root=package_snapshot / "ikbench")
+    assert repr(code) in record["params"]
+    assert sorted(record["input"]) == ["results/compile/numba.txt", "results/poses.yaml"]
     (log,) = (complete / ".snakemake" / "log").glob("*.log")
-    text = log.read_text()
-    assert ".snakemake/ikbench-code/solvers/alo.py.sha256" in text
-    assert (complete / ".snakemake" / "ikbench-code" / "solvers" / "alo.py.sha256").is_file()
-    assert str(package_snapshot) not in text and str(REPO / "src") not in text
+    records = (complete / ".snakemake" / "metadata").iterdir()
+    texts = [log.read_text()] + [record.read_text() for record in records]
+    assert not [text for text in texts if str(complete) in text or str(REPO) in text]
 
 
 def copy_checkout(workdir: Path, dest: Path) -> tuple[Path, dict]:
@@ -358,8 +372,9 @@ def _edit_prose(path: Path) -> None:
 
 
 def test_docstring_and_comment_edits_rerun_nothing(complete, tmp_path):
-    """Code inputs are fingerprints of the code (ikbench.setup.code_fingerprints): prose edits
-    in a solver module, in a module every job imports and in a report module rerun nothing."""
+    """A job's code digest covers its code, not its prose (ikbench.setup.code_fingerprints):
+    prose edits in a solver module, in a module every job imports and in a report module rerun
+    nothing."""
     workdir, env = copy_checkout(complete, tmp_path / "prose")
     for path in ("src/ikbench/solvers/gwo.py", "src/ikbench/jobs/entry.py",
                  "src/ikbench/analysis/report/methods.py"):  # fmt: skip
@@ -377,25 +392,36 @@ SOLVER_EDITS = {
 
 
 @pytest.mark.parametrize("path", sorted(SOLVER_EDITS))
-def test_solver_edit_reruns_that_solvers_jobs_and_the_report(complete, tmp_path, path):
-    """A solver's module (its fingerprint) is a code input of its own shards, trajectory and
+def test_solver_edit_reruns_that_solvers_jobs_and_the_report(complete, package_snapshot,
+                                                             tmp_path, path):  # fmt: skip
+    """A solver's module is in the code digest (params.code) of its own shards, trajectory and
     tuning jobs (not of another solver's) and of the report, which documents its defaults and
     design choices."""
+    from ikbench.setup.code_fingerprints import job_code, job_code_files
+
     expected = SOLVER_EDITS[path]
     workdir, env = copy_checkout(complete, tmp_path / "checkout")
     _append_code(workdir / path)
-    fingerprint = ".snakemake/ikbench-code/" + path.removeprefix("src/ikbench/") + ".sha256"
     jobs = dry_run(workdir, env=env)
+    roots = package_snapshot / "ikbench", workdir / "src" / "ikbench"  # before, after the edit
     for rule, solvers in expected.items():
         found = {re.search(r"solver=([^,]+)", j["wildcards"]).group(1)
                  for j in jobs if j["rule"] == rule}  # fmt: skip
         assert found == solvers, rule
-        for job in (j for j in jobs if j["rule"] == rule):
-            assert f"Updated input files: {fingerprint}" in job["reason"], job
-    (report,) = [job for job in jobs if job["rule"] == "report"]
-    inputs = report["input"].split(", ")
-    assert fingerprint in inputs
-    assert ".snakemake/ikbench-code/solvers/peers/tracik.py.sha256" not in inputs
+        for solver in solvers:  # the reason names the job's code digest, before and now
+            before, now = (repr(job_code(rule, [solver], root=root)) for root in roots)
+            reasons = [j["reason"] for j in jobs if j["rule"] == rule and f"solver={solver}" in
+                       j["wildcards"]]  # fmt: skip
+            assert reasons and before != now
+            for reason in reasons:
+                assert "Params have changed since last execution" in reason, reason
+                assert f"before: {before} now: {now}" in reason, reason
+    # the report documents every solver of the study: its code covers the module, no peer's
+    module = path.removeprefix("src/ikbench/")
+    files = job_code_files("report", SOLVERS, root=roots[1])
+    assert module in files and "solvers/peers/tracik.py" not in files
+    assert len({job_code("report", SOLVERS, root=root) for root in roots}) == 2
+    assert "report" in {j["rule"] for j in jobs}
 
 
 def test_second_invocation_has_nothing_to_do(complete):

@@ -1,5 +1,5 @@
-# Helpers shared by all stages: paths, wildcard constraints, targets, params and source
-# inputs. All logic lives in the package (ikbench.setup.jobspecs builds every job spec); the functions
+# Helpers shared by all stages: paths, wildcard constraints, targets, params and code digests.
+# All logic lives in the package (ikbench.setup.jobspecs builds every job spec); the functions
 # here only look things up for a job's wildcards. No rule is defined in this file. Every rule
 # runs its job the same way: script workflow/scripts/job.py -> ikbench.jobs.<rule>.run(spec,
 # inputs, outputs), with params.spec = job_spec(<rule>) where the job reads a spec.
@@ -87,21 +87,23 @@ def tuning_file(solver):
 
 
 # ------------------------------------------------------------------------------ inputs
-def code_inputs(job, solver_wildcard=None):
-    """The code inputs of a rule's jobs: the fingerprints (ikbench.setup.code_fingerprints;
-    changed by code, not by docstrings or comments) of the import closure of ikbench.jobs.<job>
-    (ikbench.setup.code_inputs), plus the modules of the solver named by the wildcard
-    ``solver_wildcard`` (the registry imports a solver's module only when a job asks for it),
-    plus the robot (URDF, xacro) files the job's spec names."""
+def code_params(job, solver_wildcard=None, solvers=()):
+    """params.code of a rule's jobs: the digest of the code each job runs
+    (ikbench.setup.code_fingerprints.job_code; changed by code, not by docstrings or comments):
+    the import closure of ikbench.jobs.<job> (ikbench.setup.code_inputs), plus the modules of
+    ``solvers`` and of the solver named by the wildcard ``solver_wildcard`` (the registry imports
+    a solver's module only when a job asks for it), plus the robot (URDF, xacro) files the job's
+    spec names. Snakemake's params trigger reruns a job when it changes; no code file is an
+    input, so the scheduler has none to check."""
 
-    def inputs(wildcards):
-        solvers = [wildcards[solver_wildcard]] if solver_wildcard else []
+    def code(wildcards):
+        names = [*solvers, *([wildcards[solver_wildcard]] if solver_wildcard else [])]
         spec = None
         if job in SPEC_RULES:
             spec = ikrule.job_spec(config, job, dict(wildcards.items()))
-        return ikcode.job_inputs(job, solvers, spec)
+        return ikcode.job_code(job, names, spec)
 
-    return inputs
+    return code
 
 
 SPEC_RULES = set(ikrule.rules_with_spec())

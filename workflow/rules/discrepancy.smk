@@ -11,7 +11,6 @@ rule discrepancy_heldout:
     input:
         curves=f"{PAPER_ROOT}/curves.parquet",
         runs=f"{PAPER_ROOT}/runs.parquet",
-        src=code_inputs("discrepancy_heldout"),
     output:
         heldout=DISCREPANCY_OUT["heldout"],
         cells=DISCREPANCY_OUT["heldout_cells"],
@@ -22,6 +21,7 @@ rule discrepancy_heldout:
     benchmark:
         f"{PAPER_ROOT}/benchmarks/discrepancy/heldout.tsv"
     params:
+        code=code_params("discrepancy_heldout"),
         spec=job_spec("discrepancy_heldout"),
     script:
         "../scripts/job.py"
@@ -32,7 +32,6 @@ rule discrepancy_score:
     input:
         runs=f"{PAPER_ROOT}/runs.parquet",
         hypotheses=hypothesis_runs,
-        src=code_inputs("discrepancy_score"),
     output:
         scores=DISCREPANCY_OUT["scores"],
         cells=DISCREPANCY_OUT["score_cells"],
@@ -41,6 +40,7 @@ rule discrepancy_score:
     benchmark:
         f"{PAPER_ROOT}/benchmarks/discrepancy/score.tsv"
     params:
+        code=code_params("discrepancy_score"),
         spec=job_spec("discrepancy_score"),
     script:
         "../scripts/job.py"
@@ -52,7 +52,6 @@ rule discrepancy_figure:
     input:
         bands=DISCREPANCY_OUT["bands"],
         cells=DISCREPANCY_OUT["heldout_cells"],
-        src=code_inputs("discrepancy_figure"),
     output:
         png=DISCREPANCY_OUT["png"],
         pdf=DISCREPANCY_OUT["pdf"],
@@ -60,5 +59,7 @@ rule discrepancy_figure:
         f"{PAPER_ROOT}/logs/discrepancy/figure.log",
     benchmark:
         f"{PAPER_ROOT}/benchmarks/discrepancy/figure.tsv"
+    params:
+        code=code_params("discrepancy_figure"),
     script:
         "../scripts/job.py"

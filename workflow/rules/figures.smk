@@ -10,7 +10,6 @@ rule figures:
         lm=f"{PAPER_ROOT}/lm.parquet",
         trajectory=paper_trajectory,
         stats=stats_files(PAPER_ROOT),
-        src=code_inputs("figures"),
     output:
         png=[
             report(
@@ -28,6 +27,7 @@ rule figures:
     benchmark:
         f"{PAPER_ROOT}/benchmarks/figures.tsv"
     params:
+        code=code_params("figures"),
         spec=job_spec("figures"),
     script:
         "../scripts/job.py"

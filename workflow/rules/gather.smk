@@ -7,7 +7,6 @@ rule gather:
     input:
         runs=gather_runs,
         curves=gather_curves,
-        src=code_inputs("gather"),
     output:
         runs="{root}/runs.parquet",
         curves="{root}/curves.parquet",
@@ -16,6 +15,7 @@ rule gather:
     benchmark:
         "{root}/benchmarks/gather.tsv"
     params:
+        code=code_params("gather"),
         spec=job_spec("gather"),
     script:
         "../scripts/job.py"

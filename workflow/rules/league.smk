@@ -9,8 +9,6 @@
 
 rule league_queries:
     """A robot's paired queries: paper poses, the workspace set (study robot), random ones."""
-    input:
-        src=code_inputs("league_queries"),
     output:
         queries=f"{LEAGUE}/{{robot}}/queries.parquet",
     log:
@@ -18,6 +16,7 @@ rule league_queries:
     wildcard_constraints:
         robot=ikspec.name_regex(LEAGUE_ROBOTS),
     params:
+        code=code_params("league_queries"),
         spec=job_spec("league_queries"),
     script:
         "../scripts/job.py"
@@ -28,7 +27,6 @@ rule league_shard:
     input:
         queries=f"{LEAGUE}/{{robot}}/queries.parquet",
         compiled=COMPILED,
-        src=code_inputs("league_shard", "league_solver"),
     output:
         shard=f"{LEAGUE}/{{robot}}/shards/{{league_solver}}/{{shard}}.parquet",
     log:
@@ -40,6 +38,7 @@ rule league_shard:
         league_solver=ikspec.name_regex(LEAGUE_SOLVERS),
     threads: league_shard_threads
     params:
+        code=code_params("league_shard", "league_solver"),
         spec=job_spec("league_shard"),
     script:
         "../scripts/job.py"
@@ -50,7 +49,6 @@ rule league_throughput:
     input:
         queries=f"{LEAGUE}/{{robot}}/queries.parquet",
         compiled=COMPILED,
-        src=ikcode.job_inputs("league_throughput", ["TRAC-IK"]),
     output:
         throughput=f"{LEAGUE}/{{robot}}/throughput.parquet",
     log:
@@ -61,6 +59,7 @@ rule league_throughput:
         robot=ikspec.name_regex(LEAGUE_ROBOTS),
     threads: LEAGUE_THROUGHPUT_WORKERS
     params:
+        code=code_params("league_throughput", solvers=["TRAC-IK"]),
         spec=job_spec("league_throughput"),
     script:
         "../scripts/job.py"
@@ -70,12 +69,12 @@ rule league_gather:
     """results/league/runs.parquet: every robot's shards, checked complete."""
     input:
         shards=league_shards,
-        src=code_inputs("league_gather"),
     output:
         runs=f"{LEAGUE}/runs.parquet",
     log:
         f"{LEAGUE}/logs/gather.log",
     params:
+        code=code_params("league_gather"),
         spec=job_spec("league_gather"),
     script:
         "../scripts/job.py"
@@ -86,7 +85,6 @@ rule league_page:
     input:
         runs=f"{LEAGUE}/runs.parquet",
         throughput=league_throughputs,
-        src=code_inputs("league_page"),
     output:
         html="report/league.html",
         table=f"{LEAGUE}/league_table.csv",
@@ -94,6 +92,7 @@ rule league_page:
     log:
         f"{LEAGUE}/logs/page.log",
     params:
+        code=code_params("league_page"),
         spec=job_spec("league_page"),
     script:
         "../scripts/job.py"

@@ -6,7 +6,6 @@ rule lm:
     input:
         poses="{root}/poses.yaml",
         compiled=COMPILED,
-        src=code_inputs("lm"),
     output:
         lm="{root}/lm.parquet",
     log:
@@ -14,6 +13,7 @@ rule lm:
     benchmark:
         "{root}/benchmarks/lm.tsv"
     params:
+        code=code_params("lm"),
         spec=job_spec("lm"),
     script:
         "../scripts/job.py"

@@ -20,13 +20,12 @@ rule compile:
 rule poses:
     """The study's pose set: configured poses with their analytic-IK certificate, or a
     generated workspace set (names known from the config)."""
-    input:
-        src=code_inputs("poses"),
     output:
         poses="{root}/poses.yaml",
     log:
         "{root}/logs/poses.log",
     params:
+        code=code_params("poses"),
         spec=job_spec("poses"),
     script:
         "../scripts/job.py"
@@ -38,7 +37,6 @@ rule montecarlo:
         poses="{root}/poses.yaml",
         compiled=COMPILED,
         tuned=montecarlo_tuned,
-        src=code_inputs("montecarlo", "solver"),
     output:
         runs="{root}/shards/{solver}/{block}/{shard}.parquet",
         curves="{root}/shards/{solver}/{block}/{shard}.curves.parquet",
@@ -47,6 +45,7 @@ rule montecarlo:
     benchmark:
         "{root}/benchmarks/montecarlo/{solver}/{block}/{shard}.tsv"
     params:
+        code=code_params("montecarlo", "solver"),
         spec=job_spec("montecarlo"),
     script:
         "../scripts/job.py"

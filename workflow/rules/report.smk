@@ -14,7 +14,6 @@ rule report:
         stats=stats_files(PAPER_ROOT),
         discrepancy=DISCREPANCY_TARGETS,
         benchmarks=paper_benchmarks,
-        src=REPORT_SRC,
     output:
         html=report("report/report.html", caption="../report/report.rst", category="Report"),
         tex="report/report.tex",
@@ -23,6 +22,7 @@ rule report:
     benchmark:
         f"{PAPER_ROOT}/benchmarks/report.tsv"
     params:
+        code=REPORT_CODE,
         spec=job_spec("report"),
     script:
         "../scripts/job.py"
@@ -33,12 +33,12 @@ rule report_pdf:
     input:
         tex=rules.report.output.tex,
         figures=rules.figures.output.pdf,
-        src=code_inputs("pdf"),
     output:
         pdf="report/report.pdf",
     log:
         f"{PAPER_ROOT}/logs/report_pdf.log",
     params:
+        code=code_params("pdf"),
         job="pdf",
     script:
         "../scripts/job.py"
@@ -52,7 +52,6 @@ rule studies_report:
     """report/studies.html and .tex: one section per study group."""
     input:
         results=studies_report_inputs,
-        src=code_inputs("studies_report"),
     output:
         html=report("report/studies.html", caption="../report/studies.rst", category="Studies"),
         tex="report/studies.tex",
@@ -62,6 +61,7 @@ rule studies_report:
     benchmark:
         "report/benchmarks/studies.tsv"
     params:
+        code=code_params("studies_report"),
         spec=job_spec("studies_report"),
     script:
         "../scripts/job.py"
@@ -72,12 +72,12 @@ rule studies_pdf:
     input:
         tex=rules.studies_report.output.tex,
         figures=rules.studies_report.output.figures,
-        src=code_inputs("pdf"),
     output:
         pdf="report/studies.pdf",
     log:
         "report/logs/studies_pdf.log",
     params:
+        code=code_params("pdf"),
         job="pdf",
     script:
         "../scripts/job.py"

@@ -1,5 +1,5 @@
 # Helpers of the analysis and report stages (stats, tables, figures, discrepancy, report):
-# file lists and source inputs. Included from the Snakefile after common.smk; no rule is
+# file lists and code digests. Included from the Snakefile after common.smk; no rule is
 # defined here.
 
 from pathlib import Path
@@ -14,8 +14,8 @@ from ikbench.analysis.tables.registry import table_stems
 TABLE_STEMS = table_stems()
 FIGURE_STEMS = figure_stems()
 # The report documents each solver the paper study runs (its defaults and choices): its code
-# inputs hold those solvers' modules (and the robot files it reads).
-REPORT_SRC = ikcode.job_inputs(
+# digest covers those solvers' modules (and the robot files it reads).
+REPORT_CODE = ikcode.job_code(
     "report", STUDIES[ikstudy.PAPER].solvers, ikrule.job_spec(config, "report")
 )
 

@@ -7,7 +7,6 @@ rule stats:
     thresholds."""
     input:
         runs="{root}/runs.parquet",
-        src=code_inputs("stats"),
     output:
         parquet=[f"{{root}}/stats/{name}.parquet" for name in STATS_TABLES],
         csv=[f"{{root}}/stats/{name}.csv" for name in STATS_TABLES],
@@ -16,6 +15,7 @@ rule stats:
     benchmark:
         "{root}/benchmarks/stats.tsv"
     params:
+        code=code_params("stats"),
         spec=job_spec("stats"),
     script:
         "../scripts/job.py"

@@ -9,7 +9,6 @@ rule batch_ik:
     input:
         poses="{root}/poses.yaml",
         compiled=COMPILED,
-        src=code_inputs("batch_ik"),
     output:
         batch="{root}/batch_ik.parquet",
     log:
@@ -18,6 +17,7 @@ rule batch_ik:
         "{root}/benchmarks/batch_ik.tsv"
     threads: 2
     params:
+        code=code_params("batch_ik"),
         spec=job_spec("batch_ik"),
     script:
         "../scripts/job.py"

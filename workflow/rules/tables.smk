@@ -10,7 +10,6 @@ rule tables:
         trajectory=paper_trajectory,
         tuning=paper_tuning,
         stats=stats_files(PAPER_ROOT),
-        src=code_inputs("tables"),
     output:
         csv=[f"{PAPER_ROOT}/tables/{s}.csv" for s in TABLE_STEMS],
         tex=[f"{PAPER_ROOT}/tables/{s}.tex" for s in TABLE_STEMS],
@@ -29,6 +28,7 @@ rule tables:
     benchmark:
         f"{PAPER_ROOT}/benchmarks/tables.tsv"
     params:
+        code=code_params("tables"),
         spec=job_spec("tables"),
     script:
         "../scripts/job.py"

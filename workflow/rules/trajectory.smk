@@ -6,7 +6,6 @@ rule trajectory:
     input:
         compiled=COMPILED,
         tuned=trajectory_tuned,
-        src=code_inputs("trajectory", "solver"),
     output:
         trajectory=f"{PAPER_ROOT}/trajectory/{{solver}}.parquet",
     log:
@@ -14,6 +13,7 @@ rule trajectory:
     benchmark:
         f"{PAPER_ROOT}/benchmarks/trajectory/{{solver}}.tsv"
     params:
+        code=code_params("trajectory", "solver"),
         spec=job_spec("trajectory"),
     script:
         "../scripts/job.py"
@@ -23,10 +23,11 @@ rule trajectory_gather:
     """results/trajectory.parquet: one row per solver x run x waypoint."""
     input:
         parts=trajectory_parts,
-        src=code_inputs("trajectory_gather"),
     output:
         trajectory=f"{PAPER_ROOT}/trajectory.parquet",
     log:
         f"{PAPER_ROOT}/logs/trajectory_gather.log",
+    params:
+        code=code_params("trajectory_gather"),
     script:
         "../scripts/job.py"

@@ -5,7 +5,6 @@ rule tune:
     """Tuned hyperparameters of one solver and the trace of every candidate evaluated."""
     input:
         compiled=COMPILED,
-        src=code_inputs("tune", "solver"),
     output:
         yaml=f"{PAPER_ROOT}/tuning/{{solver}}.yaml",
         trace=f"{PAPER_ROOT}/tuning/{{solver}}.trace.csv",
@@ -17,6 +16,7 @@ rule tune:
     # they run beside the Monte Carlo shards, not alone at the end.
     priority: 10
     params:
+        code=code_params("tune", "solver"),
         spec=job_spec("tune"),
     script:
         "../scripts/job.py"

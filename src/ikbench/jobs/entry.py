@@ -4,7 +4,8 @@ script (workflow/scripts/job.py), runs ``ikbench.jobs.<rule>.run(spec, inputs, o
 * ``spec``: the rule's ``params.spec``, the job's canonical JSON spec
   (:func:`ikbench.setup.jobspecs.job_spec`), decoded; ``{}`` for a rule without one.
 * ``inputs`` / ``outputs``: the rule's *named* input and output files as a plain dict, a name
-  -> a path (str) or a list of paths; the code inputs (``src``) are left out.
+  -> a path (str) or a list of paths (a job's code is not an input but ``params.code``,
+  :mod:`ikbench.setup.code_fingerprints`).
 * the job's log file is the rule's first ``log:`` file (stdout, stderr, log lines and the
   traceback of an error go there), ended by the job's wall time.
 
@@ -29,16 +30,12 @@ from ikbench.jobs.joblog import setup_logging
 
 __all__ = ["run_rule", "named_files", "logged_to", "optional_file"]
 
-CODE_INPUT = "src"  # the name of every rule's code inputs (ikbench.setup.code_inputs)
 
-
-def named_files(files, drop: tuple[str, ...] = ()) -> dict[str, str | list[str]]:
+def named_files(files) -> dict[str, str | list[str]]:
     """The named entries of a Snakemake input/output list as a dict: a name -> its path, or
     its list of paths where the entry holds a list (an input function, a list of outputs)."""
     named: dict[str, str | list[str]] = {}
     for name, value in files.items():
-        if name in drop:
-            continue
         named[name] = str(value) if isinstance(value, str) else [str(v) for v in value]
     return named
 
@@ -85,7 +82,7 @@ def run_rule(smk) -> None:
     run_job(
         str(params.get("job", smk.rule)),
         spec,
-        named_files(smk.input, drop=(CODE_INPUT,)),
+        named_files(smk.input),
         named_files(smk.output),
         smk.log[0],
         progress_every=smk.config.get("protocol", {}).get("progress_every", 0),

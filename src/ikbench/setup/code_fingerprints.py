@@ -1,20 +1,24 @@
-"""What a rule lists as its code inputs: one fingerprint file per package file a job runs, whose
-content changes only when the file's *behaviour* can change.
+"""What a rule records of the code its job runs: one digest per job, a ``params:`` value, that
+changes only when the *behaviour* of one of its files can change.
 
-Snakemake reruns a job when an input file is newer than its outputs, so listing the package's
-``.py`` files themselves (:func:`ikbench.setup.code_inputs.job_sources`) reruns a Monte Carlo
-study when a docstring or a comment is edited. Instead, each file ``ikbench/<path>`` is
-represented by ``.snakemake/ikbench-code/<path>.sha256`` holding the SHA-256 of
+Snakemake reruns a job when one of its ``params`` values differs from the one recorded with its
+outputs (the default ``params`` rerun trigger; ``snakemake --list-changes params`` lists such
+outputs). So every rule sets ``params: code=...``, the :func:`job_code` of its job: the SHA-256 of
+the sorted (name, behaviour digest) pairs of
 
-* for a module: its syntax tree with every docstring removed (``ast.dump``; comments and
-  formatting never reach the tree), so prose edits change nothing;
-* for a template or data file: its bytes (a template's text is output).
+* every package file of :func:`ikbench.setup.code_inputs.job_sources` (the job's import closure,
+  its solvers' modules, the templates and data files they declare), named by its path below the
+  package directory; a module's behaviour digest is the SHA-256 of its syntax tree with every
+  docstring removed (``ast.dump``: comments and formatting never reach the tree), so prose edits
+  change nothing; a template's or data file's is the SHA-256 of its bytes (its text is output);
+* every robot (URDF, xacro) file its spec names (:func:`ikbench.setup.code_inputs.robot_files`),
+  named location-independently, by its bytes.
 
-:func:`job_inputs` (re)writes a fingerprint only when its digest changes, so an unchanged
-file keeps its fingerprint's mtime and reruns nothing. The folder lives in the workflow's
-``.snakemake/`` (relative paths): a checkout moved or copied with it stays up to date.
-Hand-written because Snakemake's rerun triggers compare file times, params, software and the
-rule's own code, but know nothing of the modules a job imports.
+No name is a machine path, so a checkout moved or copied with its ``.snakemake/`` stays up to
+date. Nothing is written to disk and no job lists a code file as an input: the scheduler, which
+checks every input of every ready job at each scheduling round, has nothing to check (the files
+of the former design, one fingerprint per module, were ~39 inputs per Monte Carlo job).
+Hand-written because Snakemake's rerun triggers know nothing of the modules a job imports.
 """
 
 from __future__ import annotations
@@ -28,10 +32,9 @@ from pathlib import Path
 
 from ikbench.setup.code_inputs import job_sources, package_dir, robot_files
 
-__all__ = ["FINGERPRINT_DIR", "behaviour_digest", "fingerprint", "robot_fingerprint", "job_inputs"]
+__all__ = ["behaviour_digest", "job_code_files", "job_code"]
 
-FINGERPRINT_DIR = Path(".snakemake") / "ikbench-code"
-ROBOT_DIR = "robots"  # below FINGERPRINT_DIR: the robot (URDF, xacro) files' fingerprints
+ROBOT_PREFIX = "robots/"  # names of robot files among a job's code files
 _DOCUMENTED = (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)
 
 
@@ -62,40 +65,34 @@ def behaviour_digest(path: str | os.PathLike) -> str:
 
 
 @functools.cache
-def fingerprint(path: str, workdir: str, root: str) -> str:
-    """The fingerprint file of package file ``path`` (below ``root``, the package directory)
-    in ``workdir``, (re)written only when its digest changed; its path relative to
-    ``workdir``."""
-    return _fingerprint(path, workdir, Path(path).resolve().relative_to(root))
+def _file_digest(path: str, code: bool) -> str:
+    """behaviour_digest of a package file (``code``) or the bytes' SHA-256 of a robot file,
+    once per process (the Snakefile asks for every job of the DAG)."""
+    if code:
+        return behaviour_digest(path)
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
-@functools.cache
-def robot_fingerprint(path: str, workdir: str, name: str) -> str:
-    """The fingerprint file (its bytes' SHA-256) of robot file ``path``, named ``name``
-    (:func:`ikbench.setup.code_inputs.robot_files`), under ``robots/``; relative to
-    ``workdir``."""
-    return _fingerprint(path, workdir, Path(ROBOT_DIR) / name)
+def job_code_files(job: str, solvers: Iterable[str] = (), spec: Mapping | None = None,
+                   root: Path | None = None) -> dict[str, str]:  # fmt: skip
+    """{name: digest} of every file ``job`` runs (see the module docstring): package files by
+    their path below ``root`` (default the installed package), robot files as ``robots/<name>``
+    (:func:`ikbench.setup.code_inputs.robot_files`)."""
+    root = (root or package_dir()).resolve()
+    found = {}
+    for file in job_sources(job, solvers, root):
+        path = Path(file).resolve()
+        found[path.relative_to(root).as_posix()] = _file_digest(str(path), True)
+    for name, path in robot_files(spec) if spec is not None else []:
+        found[ROBOT_PREFIX + name] = _file_digest(str(path), False)
+    return found
 
 
-def _fingerprint(path: str, workdir: str, name: Path) -> str:
-    digest = behaviour_digest(path) + "\n"
-    relative = FINGERPRINT_DIR / name
-    target = Path(workdir) / relative.with_name(relative.name + ".sha256")
-    if not target.is_file() or target.read_text(encoding="utf-8") != digest:
-        target.parent.mkdir(parents=True, exist_ok=True)
-        temporary = target.with_name(f".{target.name}.{os.getpid()}.tmp")
-        temporary.write_text(digest, encoding="utf-8")
-        os.replace(temporary, target)
-    return relative.with_name(relative.name + ".sha256").as_posix()
-
-
-def job_inputs(job: str, solvers: Iterable[str] = (), spec: Mapping | None = None) -> list[str]:
-    """The code inputs a rule lists for ``job`` (running ``solvers``): the fingerprints of the
-    files of :func:`ikbench.setup.code_inputs.job_sources`, and of the robot files its
-    ``spec`` names (:func:`ikbench.setup.code_inputs.robot_files`), relative to the working
-    directory."""
-    root, workdir = str(package_dir().resolve()), str(Path.cwd())
-    files = job_sources(job, solvers)
-    inputs = [fingerprint(str(Path(f).resolve()), workdir, root) for f in files]
-    robots = robot_files(spec) if spec is not None else []
-    return inputs + [robot_fingerprint(str(path), workdir, name) for name, path in robots]
+def job_code(job: str, solvers: Iterable[str] = (), spec: Mapping | None = None,
+             root: Path | None = None) -> str:  # fmt: skip
+    """The ``params: code`` value of ``job`` (running ``solvers``, with job spec ``spec``):
+    ``"<n> files sha256:<hex>"``, the SHA-256 of the sorted ``name digest`` lines of
+    :func:`job_code_files`."""
+    files = job_code_files(job, solvers, spec, root)
+    lines = "".join(f"{name} {digest}\n" for name, digest in sorted(files.items()))
+    return f"{len(files)} files sha256:{hashlib.sha256(lines.encode()).hexdigest()}"
