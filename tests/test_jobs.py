@@ -39,7 +39,7 @@ def test_a_job_logs_into_its_log_file_with_the_traceback(tmp_path):
 def test_run_rule_passes_spec_named_files_and_progress_to_the_rule_module(tmp_path, monkeypatch):
     """run_rule decodes params.spec, passes no other params (params.code is only Snakemake's
     rerun trigger), keeps single paths as str and lists as lists, and hands
-    protocol.progress_every only to a run() that takes it."""
+    protocol.progress_every and the job's threads only to a run() that takes them."""
     seen = {}
 
     def fake_run(spec, inputs, outputs, progress_every=0):
@@ -70,6 +70,12 @@ def test_run_rule_passes_spec_named_files_and_progress_to_the_rule_module(tmp_pa
     assert seen["module"] == "ikbench.jobs.montecarlo" and calls == [
         ({}, {"tex": "r.tex"}, {"pdf": "r.pdf"})
     ]
+    # a run() that takes threads gets the cores Snakemake gave the job (the compile job)
+    module.run = lambda spec, inputs, outputs, threads=1: calls.append(threads)
+    smk.rule, smk.params, smk.threads = "compile", _Named(), 2
+    smk.input, smk.output = _Named(), _Named(flag="numba.txt")
+    entry.run_rule(smk)
+    assert calls[-1] == 2
 
 
 def test_every_rule_with_a_spec_has_a_job_module_with_run():

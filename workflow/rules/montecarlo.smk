@@ -2,17 +2,20 @@
 
 
 rule compile:
-    """Compile every numba kernel into the on-disk cache once, before the first jobs start in
-    parallel. It has no code inputs on purpose: each consumer lists its own sources (so a code
-    change reruns exactly the jobs that import the changed module), and a job whose kernels are
-    stale recompiles them under a file lock (ikbench.runs.warmup.warm_up_lock), one process at
-    a time. (A compile rule with code inputs would rerun on every code change and rerun every
-    consumer; ancient() avoids that but makes Snakemake 9.27 skip consumers whose outputs are
-    missing whenever compile itself must run.)"""
+    """Compile the kernels the jobs need (kinematics, LM, every metaheuristic; not the league's
+    peers) into the on-disk cache once, before the first jobs start in parallel: in two
+    processes on two cores (ikbench.runs.compile_groups), holding the warm-up lock. It has no
+    code digest on purpose: each consumer has its own (so a code change reruns exactly the
+    jobs that import the changed module), and a job whose kernels are stale or not compiled
+    here compiles them under a file lock (ikbench.runs.warmup.warm_up_lock), one process at a
+    time. (A compile rule rerun by every code change would rerun every consumer; ancient()
+    avoids that but makes Snakemake 9.27 skip consumers whose outputs are missing whenever
+    compile itself must run.)"""
     output:
         flag=COMPILED,
     log:
         f"{PAPER_ROOT}/logs/compile.log",
+    threads: 2
     script:
         "../scripts/job.py"
 

@@ -63,14 +63,18 @@ def logged_to(path: str, job: str) -> Iterator[None]:
 
 
 def run_job(job: str, spec: Mapping, inputs: Mapping, outputs: Mapping, log: str,
-            progress_every: int = 0) -> None:  # fmt: skip
+            progress_every: int = 0, threads: int = 1) -> None:  # fmt: skip
     """``ikbench.jobs.<job>.run(spec, inputs, outputs)`` inside :func:`logged_to` ``log`` (an
-    error importing the job's module is in the log too)."""
+    error importing the job's module is in the log too); ``progress_every`` and ``threads``
+    (the cores Snakemake gave the job) go to a ``run`` that takes them."""
     with logged_to(log, job):
         module = importlib.import_module(f"ikbench.jobs.{job}")
+        parameters = inspect.signature(module.run).parameters
         options = {}
-        if "progress_every" in inspect.signature(module.run).parameters:
+        if "progress_every" in parameters:
             options["progress_every"] = int(progress_every)
+        if "threads" in parameters:
+            options["threads"] = int(threads)
         module.run(dict(spec), dict(inputs), dict(outputs), **options)
 
 
@@ -86,6 +90,7 @@ def run_rule(smk) -> None:
         named_files(smk.output),
         smk.log[0],
         progress_every=smk.config.get("protocol", {}).get("progress_every", 0),
+        threads=getattr(smk, "threads", 1),
     )
 
 

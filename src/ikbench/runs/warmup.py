@@ -2,8 +2,9 @@
 kernels a job runs, one process at a time.
 
 :func:`warm_up_solver` loads one solver's kernels (a Monte Carlo, tuning or trajectory job);
-:func:`warm_up_all` every solver's, LM's and the objective's (the workflow's compile job, the
-league and the CLI). :func:`warm_up_lock` serialises compilation across processes.
+:func:`warm_up_all` every solver's, LM's and the objective's (the league and the CLI; the
+workflow's compile job compiles what its jobs need: :mod:`ikbench.runs.compile_groups`).
+:func:`warm_up_lock` serialises compilation across processes.
 """
 
 from __future__ import annotations

@@ -1,0 +1,156 @@
+"""The compile job's kernels in two groups that share no compiled function, compiled at once in
+two processes where two cores are free.
+
+* ``kinematics``: the DH kernels, the chain kernels (which call DH kernel helpers), the measure
+  kernels and LM's (which call chain kernels): what every objective, LM, the hybrids' polish and
+  every solution's measures run.
+* ``metaheuristics``: every registered metaheuristic's own kernels (solvers/ and its private
+  helpers); their warm-up searches a plain Python function, so no kinematics kernel is compiled.
+
+What the workflow's jobs need before they start: each Monte Carlo, tuning and trajectory job
+runs one metaheuristic (or LM) on an objective, with kinematics kernels. The league's peers and
+``solve_batch`` are not in either group: the league's and the batch-IK study's jobs compile
+theirs on first use (under :func:`ikbench.runs.warmup.warm_up_lock`), so ``make reproduce``
+does not wait for them.
+
+Safety. numba writes each function's cache entry (an index file and one data file per
+signature) from the process that compiled it; two processes compiling the same function could
+pair one's index entry with the other's data. The groups compile disjoint sets of functions
+(:func:`numba_functions` of :func:`group_modules`; tests/test_compile_groups.py checks it), so
+the two processes never write the same file, and the caller holds
+:func:`~ikbench.runs.warmup.warm_up_lock` so that no other process compiles meanwhile.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import multiprocessing
+import time
+import types
+from collections.abc import Callable
+
+from ikbench.kinematics import chain_kernels, measure_kernels
+
+__all__ = ["GROUPS", "warm_up_kinematics", "warm_up_metaheuristics", "compile_groups",
+           "numba_functions", "group_modules"]  # fmt: skip
+
+
+def warm_up_kinematics() -> None:
+    """Compile (or load) the kinematics group (module docstring)."""
+    from ikbench.solvers import levenberg_marquardt
+
+    chain_kernels.warm_up()  # the DH kernels first, then the chain kernels
+    measure_kernels.warm_up()
+    levenberg_marquardt.warm_up()
+
+
+def warm_up_metaheuristics() -> None:
+    """Compile (or load) every registered metaheuristic's own kernels (module docstring)."""
+    from ikbench.solvers.registry import get_solver, metaheuristic_names
+
+    for name in metaheuristic_names():
+        get_solver(name).warm_up()
+
+
+GROUPS: dict[str, Callable[[], None]] = {
+    "kinematics": warm_up_kinematics,
+    "metaheuristics": warm_up_metaheuristics,
+}
+
+
+def _timed(warm_up: Callable[[], None]) -> float:
+    """Seconds ``warm_up()`` takes, in this process."""
+    started = time.perf_counter()
+    warm_up()
+    return time.perf_counter() - started
+
+
+def compile_groups(workers: int = 1, groups: dict[str, Callable[[], None]] | None = None
+                   ) -> dict[str, float]:  # fmt: skip
+    """Compile (or load) every group of ``groups`` (default :data:`GROUPS`): with ``workers``
+    >= 2 the first here and the others at once in up to ``workers - 1`` spawned processes
+    (fresh interpreters; each warm-up must be a module-level function), else one after the
+    other here. {group: seconds}. The caller holds the warm-up lock."""
+    groups = dict(GROUPS if groups is None else groups)
+    (first, here), others = next(iter(groups.items())), list(groups.items())[1:]
+    if workers < 2 or not others:
+        return {name: _timed(warm_up) for name, warm_up in groups.items()}
+    context = multiprocessing.get_context("spawn")
+    with concurrent.futures.ProcessPoolExecutor(max_workers=min(workers - 1, len(others)),
+                                                mp_context=context) as pool:  # fmt: skip
+        futures = {name: pool.submit(_timed, warm_up) for name, warm_up in others}
+        seconds = {first: _timed(here)}
+        return seconds | {name: future.result() for name, future in futures.items()}
+
+
+def _code_names(code) -> set[str]:
+    """Every name a code object and the code objects nested in it load."""
+    names = set(code.co_names)
+    for const in code.co_consts:
+        if hasattr(const, "co_names"):
+            names |= _code_names(const)
+    return names
+
+
+def _referenced(names: set[str], namespace: dict) -> list:
+    """The numba functions ``names`` can reach in ``namespace``: a name bound to one, or an
+    attribute named in ``names`` of a module bound to a name."""
+    from numba.core.registry import CPUDispatcher
+
+    found = []
+    for name in names:
+        value = namespace.get(name)
+        if isinstance(value, CPUDispatcher):
+            found.append(value)
+        elif isinstance(value, types.ModuleType):
+            found.extend(a for a in (getattr(value, n, None) for n in names)
+                         if isinstance(a, CPUDispatcher))  # fmt: skip
+    return found
+
+
+def _module_roots(module) -> list:
+    """The numba functions a module's namespace holds or its own Python code can call."""
+    from numba.core.registry import CPUDispatcher
+
+    roots, codes = [], []
+    for value in vars(module).values():
+        if isinstance(value, CPUDispatcher):
+            roots.append(value)
+        elif isinstance(value, types.FunctionType) and value.__module__ == module.__name__:
+            codes.append(value.__code__)
+        elif isinstance(value, type) and value.__module__ == module.__name__:
+            codes += [f.__code__ for f in vars(value).values() if isinstance(f, types.FunctionType)]
+    for code in codes:
+        roots += _referenced(_code_names(code), vars(module))
+    return roots
+
+
+def numba_functions(modules) -> set[str]:
+    """'module.qualname' of every numba function that code of ``modules`` (module names) can
+    compile: those their namespaces hold or their Python functions and methods name, and every
+    numba function those can call, transitively (by a global name, or an attribute named in
+    the code of a module it names). An over-approximation: every name counts, called or not."""
+    import importlib
+
+    stack = [d for name in modules for d in _module_roots(importlib.import_module(name))]
+    seen: set[str] = set()
+    while stack:
+        dispatcher = stack.pop()
+        func = dispatcher.py_func
+        key = f"{func.__module__}.{func.__qualname__}"
+        if key not in seen:
+            seen.add(key)
+            stack += _referenced(_code_names(func.__code__), func.__globals__)
+    return seen
+
+
+def group_modules() -> dict[str, tuple[str, ...]]:
+    """{group: the modules whose numba functions its warm-up compiles}."""
+    from ikbench.solvers.registry import metaheuristic_names, solver_modules
+
+    meta = {m for name in metaheuristic_names() for m in solver_modules(name)}
+    return {
+        "kinematics": ("ikbench.kinematics.kernels", "ikbench.kinematics.chain_kernels",
+                       "ikbench.kinematics.measure_kernels", "ikbench.solvers.levenberg_marquardt"),
+        "metaheuristics": ("ikbench.solvers.base", *sorted(meta)),
+    }  # fmt: skip

@@ -1,0 +1,145 @@
+"""ikbench.runs.compile_groups: the compile job's two groups share no numba function (so two
+processes may compile them at once), the call graph that says so finds callees, and the job
+compiles both groups whatever its core count."""
+
+from __future__ import annotations
+
+import os
+import sys
+import textwrap
+
+from ikbench.runs import compile_groups as groups
+
+
+def test_the_two_groups_share_no_numba_function():
+    modules = groups.group_modules()
+    assert set(modules) == set(groups.GROUPS)
+    kinematics = groups.numba_functions(modules["kinematics"])
+    metaheuristics = groups.numba_functions(modules["metaheuristics"])
+    assert not kinematics & metaheuristics
+    # what each group's warm-up is for (and the helpers their kernels call)
+    assert {"ikbench.kinematics.kernels.evaluate_population",
+            "ikbench.kinematics.chain_kernels.evaluate_population",
+            "ikbench.kinematics.measure_kernels.pose_measures",
+            "ikbench.kinematics.kernels._residual",
+            "ikbench.solvers.levenberg_marquardt.solve_damped"} <= kinematics  # fmt: skip
+    assert {"ikbench.solvers.pso._move", "ikbench.solvers.alo._ants",
+            "ikbench.solvers._random.uniform", "ikbench.solvers._ga_matlab.breed_matlab_adaptive",
+            "ikbench.solvers.base._track_best"} <= metaheuristics  # fmt: skip
+
+
+def test_the_call_graph_follows_globals_module_attributes_and_python_code(tmp_path, monkeypatch):
+    """A kernel's callee named by a global or as a module attribute, and a kernel a module's
+    Python function calls, are found; a kernel nobody names is not."""
+    (tmp_path / "cg_leaf.py").write_text(
+        textwrap.dedent("""
+        from numba import njit
+
+        @njit
+        def leaf(x):
+            return x + 1.0
+
+        @njit
+        def unused(x):
+            return x
+    """)
+    )
+    (tmp_path / "cg_mid.py").write_text(
+        textwrap.dedent("""
+        from numba import njit
+        import cg_leaf
+
+        @njit
+        def mid(x):
+            return cg_leaf.leaf(x) * 2.0
+    """)
+    )
+    (tmp_path / "cg_top.py").write_text(
+        textwrap.dedent("""
+        from numba import njit
+        from cg_mid import mid
+        import cg_leaf
+
+        def python_caller(x):
+            return cg_leaf.unused(x)
+
+        class Holder:
+            def method(self, x):
+                return mid(x)
+    """)
+    )
+    monkeypatch.syspath_prepend(str(tmp_path))
+    for name in ("cg_leaf", "cg_mid", "cg_top"):
+        sys.modules.pop(name, None)
+    assert groups.numba_functions(["cg_top"]) == {"cg_mid.mid", "cg_leaf.leaf", "cg_leaf.unused"}
+    assert groups.numba_functions(["cg_mid"]) == {"cg_mid.mid", "cg_leaf.leaf"}
+
+
+def test_compile_groups_runs_every_group_once_in_order_or_at_once(tmp_path, monkeypatch):
+    """One worker: every group here, in order. Two: the first here and the second in another
+    process, at the same time: each announces its start and waits for the other's."""
+    (tmp_path / "cg_groups.py").write_text(
+        textwrap.dedent(f"""
+        import os, time
+        FOLDER = {str(tmp_path)!r}
+
+        def record(name, wait_for=None):
+            open(os.path.join(FOLDER, name + ".started"), "w").close()
+            other = os.path.join(FOLDER, str(wait_for) + ".started")
+            deadline = time.time() + 120
+            while wait_for and not os.path.exists(other) and time.time() < deadline:
+                time.sleep(0.05)
+            with open(os.path.join(FOLDER, name), "w") as fh:
+                fh.write(f"{{os.getpid()}} {{bool(wait_for) and os.path.exists(other)}}")
+
+        def alone_first():
+            record("alone_first")
+
+        def alone_second():
+            assert os.path.exists(os.path.join(FOLDER, "alone_first"))  # after the first
+            record("alone_second")
+
+        def first():
+            record("first", wait_for="second")
+
+        def second():
+            record("second", wait_for="first")
+    """)
+    )
+    monkeypatch.syspath_prepend(str(tmp_path))
+    import cg_groups
+
+    def read(name):
+        pid, saw = (tmp_path / name).read_text().split()
+        return int(pid), saw == "True"
+
+    alone = {"alone_first": cg_groups.alone_first, "alone_second": cg_groups.alone_second}
+    assert list(groups.compile_groups(1, alone)) == ["alone_first", "alone_second"]
+    assert read("alone_first")[0] == read("alone_second")[0] == os.getpid()
+    seconds = groups.compile_groups(2, {"first": cg_groups.first, "second": cg_groups.second})
+    assert set(seconds) == {"first", "second"}
+    (pid1, saw1), (pid2, saw2) = read("first"), read("second")
+    assert pid1 == os.getpid() != pid2 and saw1 and saw2  # two processes, running together
+
+
+def test_the_compile_job_holds_the_lock_and_passes_its_threads(tmp_path, monkeypatch):
+    """jobs.compile: the groups are compiled in as many processes as the job's threads, under
+    the warm-up lock, then the flag file names the numba version and each group's time."""
+    import numba
+
+    from ikbench.jobs import compile as job
+    from ikbench.runs import warmup
+
+    seen = []
+
+    def fake(workers):
+        seen.append((workers, warmup._LOCK_DEPTH[0]))
+        return {"kinematics": 1.5, "metaheuristics": 0.25}
+
+    monkeypatch.setattr(job, "compile_groups", fake)
+    flag = tmp_path / "numba.txt"
+    job.run({}, {}, {"flag": str(flag)}, threads=2)
+    assert seen == [(2, 1)]
+    text = flag.read_text()
+    assert text.startswith(f"numba {numba.__version__}; warm-up ")
+    assert "(kinematics 1.50 s, metaheuristics 0.25 s; 2 processes)" in text
