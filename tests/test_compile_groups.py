@@ -8,6 +8,8 @@ import os
 import sys
 import textwrap
 
+import pytest
+
 from ikbench.runs import compile_groups as groups
 
 
@@ -143,3 +145,14 @@ def test_the_compile_job_holds_the_lock_and_passes_its_threads(tmp_path, monkeyp
     text = flag.read_text()
     assert text.startswith(f"numba {numba.__version__}; warm-up ")
     assert "(kinematics 1.50 s, metaheuristics 0.25 s; 2 processes)" in text
+
+
+def test_a_failing_group_in_the_other_process_is_an_error_naming_it(tmp_path, monkeypatch):
+    (tmp_path / "cg_broken.py").write_text(
+        "def fine():\n    pass\n\n\ndef broken():\n    raise ValueError('planted failure')\n"
+    )
+    monkeypatch.syspath_prepend(str(tmp_path))
+    import cg_broken
+
+    with pytest.raises(RuntimeError, match=r"compiling group broken failed:(.|\n)*planted failure"):
+        groups.compile_groups(2, {"fine": cg_broken.fine, "broken": cg_broken.broken})

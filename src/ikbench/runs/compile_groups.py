@@ -23,8 +23,11 @@ the two processes never write the same file, and the caller holds
 
 from __future__ import annotations
 
-import concurrent.futures
-import multiprocessing
+import contextlib
+import os
+import subprocess
+import sys
+import tempfile
 import time
 import types
 from collections.abc import Callable
@@ -65,22 +68,46 @@ def _timed(warm_up: Callable[[], None]) -> float:
     return time.perf_counter() - started
 
 
+_CHILD = (
+    "import importlib, sys, time\n"
+    "module, name = sys.argv[1].split(':')\n"
+    "warm_up = getattr(importlib.import_module(module), name)\n"
+    "started = time.perf_counter()\n"
+    "warm_up()\n"
+    "print(time.perf_counter() - started)\n"
+)
+
+
 def compile_groups(workers: int = 1, groups: dict[str, Callable[[], None]] | None = None
                    ) -> dict[str, float]:  # fmt: skip
     """Compile (or load) every group of ``groups`` (default :data:`GROUPS`): with ``workers``
-    >= 2 the first here and the others at once in up to ``workers - 1`` spawned processes
-    (fresh interpreters; each warm-up must be a module-level function), else one after the
-    other here. {group: seconds}. The caller holds the warm-up lock."""
+    >= 2 the first here and each other one at once in its own Python process (a fresh
+    interpreter on this one's sys.path running the module-level warm-up function; not
+    multiprocessing, whose spawned children would rerun a Snakemake script's main module),
+    else one after the other here. {group: seconds}; RuntimeError with the child's error if a
+    child fails. The caller holds the warm-up lock."""
     groups = dict(GROUPS if groups is None else groups)
     (first, here), others = next(iter(groups.items())), list(groups.items())[1:]
     if workers < 2 or not others:
         return {name: _timed(warm_up) for name, warm_up in groups.items()}
-    context = multiprocessing.get_context("spawn")
-    with concurrent.futures.ProcessPoolExecutor(max_workers=min(workers - 1, len(others)),
-                                                mp_context=context) as pool:  # fmt: skip
-        futures = {name: pool.submit(_timed, warm_up) for name, warm_up in others}
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in sys.path if p)}
+    with contextlib.ExitStack() as stack:
+        children = {}
+        for name, warm_up in others:
+            out, err = (stack.enter_context(tempfile.TemporaryFile("w+")) for _ in range(2))
+            target = f"{warm_up.__module__}:{warm_up.__qualname__}"
+            child = subprocess.Popen([sys.executable, "-c", _CHILD, target], env=env,
+                                     stdout=out, stderr=err, text=True)  # fmt: skip
+            stack.callback(child.kill)  # a no-op once it has ended; ends it if we fail
+            children[name] = (child, out, err)
         seconds = {first: _timed(here)}
-        return seconds | {name: future.result() for name, future in futures.items()}
+        for name, (child, out, err) in children.items():
+            child.wait()
+            out.seek(0), err.seek(0)
+            if child.returncode != 0:
+                raise RuntimeError(f"compiling group {name} failed:\n{err.read()[-4000:]}")
+            seconds[name] = float(out.read().strip().splitlines()[-1])
+    return seconds
 
 
 def _code_names(code) -> set[str]:
