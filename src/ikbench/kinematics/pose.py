@@ -10,7 +10,6 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 __all__ = ["Pose", "PoseError", "poses_from_config", "waypoint_poses"]
 
@@ -64,6 +63,8 @@ class Pose:
         r = np.asarray(rotvec, dtype=np.float64)
         if r.shape != (3,) or not np.all(np.isfinite(r)):
             raise PoseError(f"pose {name!r}: rotation vector must be 3 finite numbers, got {r}")
+        from scipy.spatial.transform import Rotation  # on use: scipy.spatial costs a job ~0.2 s
+
         return cls.from_matrix(name, position, Rotation.from_rotvec(r).as_matrix())
 
     @classmethod
@@ -90,6 +91,8 @@ class Pose:
     @property
     def rotvec(self) -> np.ndarray:
         """Rotation vector (axis * angle, rad), shape (3,)."""
+        from scipy.spatial.transform import Rotation
+
         return Rotation.from_matrix(self.rotation).as_rotvec()
 
 
