@@ -28,6 +28,7 @@ import yaml
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
+sys.path.insert(0, str(REPO / "benchmarks"))  # the helper modules beside this script
 
 from ikbench.kinematics import chain_kernels, kernels  # noqa: E402
 from ikbench.kinematics.objective import Penalty, PoseProblem  # noqa: E402
@@ -1011,6 +1012,47 @@ def bench_sources(ctx: Context) -> list[Row]:
         Row("sources", "warm (memoised)", median_seconds(warm, repeats, 1) * 1e6 / n,
             "lookup", repeats, f"{n} lookups"),
     ]  # fmt: skip
+
+
+# ----------------------------------------------------------------------------- compile
+@section("compile")
+def bench_compile(ctx: Context) -> list[Row]:
+    """What a cold compile costs (benchmarks/compile_cost.py): each warm-up piece cold and warm
+    (one process, an empty numba cache of its own), and the compile job's work cold before
+    (warm_up_all, one process) and now (compile_groups, two processes), in one run."""
+    import compile_cost
+
+    found, jobs = compile_cost.pieces(), compile_cost.jobs(rounds=1)
+    rows = []
+    for name, (wall, cpu) in found["cold"].items():
+        warm_wall, warm_cpu = found["warm"][name]
+        note = f"cold CPU {cpu:.2f} s; warm (cache load) {warm_wall:.3f} s, CPU {warm_cpu:.3f} s"
+        rows.append(Row("compile", f"{name} cold", wall * 1e6, "piece", 1, note))
+    for name, ((wall, cpu),) in jobs.items():
+        rows.append(Row("compile", f"job cold: {name}", wall * 1e6, "job", 1, f"CPU {cpu:.1f} s"))
+    return rows
+
+
+# ----------------------------------------------------------------------------- shard job
+@section("shard_job")
+def bench_shard_job(ctx: Context) -> list[Row]:
+    """A 500-run PSO shard job on the home pose, as Snakemake runs it (benchmarks/shard_job.py):
+    the job's wall and CPU against the sum of its runs' search_s, in one run (3 rounds, medians),
+    and its phases in one fresh process (wall)."""
+    import shard_job
+
+    result = shard_job.measure("PSO", ("home",), 500, rounds=3)
+    m, marks = result["median"], result["phases"]["marks"]
+    note = (f"CPU {m['cpu_s']:.2f} s; sum search_s {m['search_s']:.2f} s, time_s "
+            f"{m['time_s']:.2f} s; wall / search {m['wall_s'] / m['search_s']:.3f}, CPU / "
+            f"search {m['cpu_s'] / m['search_s']:.3f}; load {m['load']:.2f}")  # fmt: skip
+    rows = [
+        Row("shard_job", "job wall (benchmark file)", m["wall_s"] * 1e6, "job", 3, note),
+        Row("shard_job", "interpreter start", result["interpreter_s"] * 1e6, "job", 5),
+    ]
+    for name, (wall, cpu) in marks.items():
+        rows.append(Row("shard_job", name, wall * 1e6, "job", 1, f"CPU {cpu:.3f} s"))
+    return rows
 
 
 # ----------------------------------------------------------------------------- integrity
