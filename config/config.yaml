@@ -173,10 +173,12 @@ protocol:
   runs: 1000
   # One Snakemake job computes runs [k * runs_per_shard, (k + 1) * runs_per_shard) of
   # poses_per_shard poses for one solver; runs must be a multiple of runs_per_shard. Shard sizes
-  # never change a number (seeds depend on master seed, pose and run index only). 500 runs take
-  # 5-25 s, so a job's ~2.5 s start-up (Python, imports, cached kernels) stays a small part.
-  runs_per_shard: 500
-  poses_per_shard: 1
+  # never change a number (seeds depend on master seed, pose and run index only). A job's fixed
+  # cost (interpreter, imports, cached kernels, tables: ~1.3 s of CPU, docs/costs.md) is 30-40 %
+  # of a 500-run job of the faster solvers; one job per solver (3 x 1000 runs, 20-60 s) makes it
+  # a few per cent.
+  runs_per_shard: 1000
+  poses_per_shard: 3
   # paper: the Monte Carlo uses solvers.<name>.hyperparameters; tuned: the wrapper-PSO result
   # results/tuning/<name>.yaml (the Monte Carlo then waits for the tuning).
   hyperparameters: paper

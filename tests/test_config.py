@@ -200,8 +200,13 @@ def test_paper_study(cfg):
     assert s.root == "results"
     assert s.poses == ("home", "industrial_painting", "near_singular")
     assert s.solvers == ("PSO", "GWO", "GA", "JADE", "ALO")
-    assert s.runs == 1000 and s.n_shards == 1000 // s.runs_per_shard
-    assert s.shard_runs("0001") == (s.runs_per_shard, 2 * s.runs_per_shard)
+    # one job per solver: its 3 poses x 1000 runs (docs/costs.md: a job's fixed cost)
+    assert s.runs == 1000 and (s.runs_per_shard, s.poses_per_shard) == (1000, 3)
+    assert s.n_shards == 1 and s.shard_runs("0000") == (0, 1000)
+    assert s.blocks() == {"home-near_singular": s.poses}
+    cfg["protocol"].update(runs_per_shard=250, poses_per_shard=1)
+    s = ikstudy.study(cfg, "paper")
+    assert s.n_shards == 4 and s.shard_runs("0001") == (250, 500)
     assert list(s.blocks()) == list(s.poses)
 
 
@@ -234,22 +239,27 @@ def test_generated_names():
 
 # ---------------------------------------------------------------------------- specs
 def test_montecarlo_spec_depends_on_its_solver_only(cfg):
-    before = ikspec.to_json(ikspec.montecarlo_spec(cfg, "paper", "GA", "home", "0000"))
+    before = ikspec.to_json(
+        ikspec.montecarlo_spec(cfg, "paper", "GA", "home-near_singular", "0000")
+    )
     other = copy.deepcopy(cfg)
     other["solvers"]["PSO"]["hyperparameters"]["c1"] = 1.5
-    assert ikspec.to_json(ikspec.montecarlo_spec(other, "paper", "GA", "home", "0000")) == before
-    changed = ikspec.montecarlo_spec(other, "paper", "PSO", "home", "0000")
+    assert (
+        ikspec.to_json(ikspec.montecarlo_spec(other, "paper", "GA", "home-near_singular", "0000"))
+        == before
+    )
+    changed = ikspec.montecarlo_spec(other, "paper", "PSO", "home-near_singular", "0000")
     assert ikspec.to_json(changed) != ikspec.to_json(
-        ikspec.montecarlo_spec(cfg, "paper", "PSO", "home", "0000")
+        ikspec.montecarlo_spec(cfg, "paper", "PSO", "home-near_singular", "0000")
     )
     assert ikspec.tune_spec(other, "GA") == ikspec.tune_spec(cfg, "GA")
 
 
 def test_raising_runs_keeps_existing_shards(cfg):
-    spec = ikspec.montecarlo_spec(cfg, "paper", "JADE", "near_singular", "0001")
+    spec = ikspec.montecarlo_spec(cfg, "paper", "JADE", "home-near_singular", "0000")
     more = copy.deepcopy(cfg)
     more["protocol"]["runs"] = 2000
-    assert ikspec.montecarlo_spec(more, "paper", "JADE", "near_singular", "0001") == spec
+    assert ikspec.montecarlo_spec(more, "paper", "JADE", "home-near_singular", "0000") == spec
     assert ikstudy.study(more, "paper").n_shards == 2 * ikstudy.study(cfg, "paper").n_shards
 
 

@@ -169,7 +169,7 @@ def test_hypotheses_resolve_as_studies(raw):
     assert spec["hyperparameters"]["boundary"] == "wrap"
     assert spec["study"] == "discrepancy/wrap_bounds"
     # the paper study's spec keeps its keys (its jobs are not rerun by the stage's options)
-    paper = ikspec.montecarlo_spec(cfg, "paper", "PSO", "home", "0000")
+    paper = ikspec.montecarlo_spec(cfg, "paper", "PSO", "home-near_singular", "0000")
     assert paper["budget"] == {"population": 30, "max_iterations": 500, "stagnation": 300}
     assert paper["hyperparameters"]["boundary"] == "clip"
     # hypotheses are not extra studies (`snakemake studies` does not run them)
@@ -227,7 +227,7 @@ def test_combination_merges_the_run_keys_of_its_singles(raw):
     assert combined.hyperparameter_overrides == {}
     spec = ikspec.montecarlo_spec(cfg, "discrepancy/combined_best", "GA", "home-near_singular",
                                   "0000")  # fmt: skip
-    paper = ikspec.montecarlo_spec(cfg, "paper", "GA", "home", "0000")
+    paper = ikspec.montecarlo_spec(cfg, "paper", "GA", "home-near_singular", "0000")
     assert spec["hyperparameters"] == paper["hyperparameters"]  # the configured GA
     assert dh.stage_spec(cfg)["combines"] == {
         "combined_best": ["relative_tolerance_evaluations", "smooth_rescaled"]

@@ -32,7 +32,8 @@ WALL = ["time_s", "search_s"]
 @pytest.fixture(scope="module")
 def cfg() -> dict:
     cfg = ikc.load_config(REPO / "config" / "config.yaml")
-    cfg["protocol"].update(population=10, max_iterations=30, stagnation=20)
+    # one pose per shard (the default config runs the three in one job): single-pose blocks
+    cfg["protocol"].update(population=10, max_iterations=30, stagnation=20, poses_per_shard=1)
     return cfg
 
 
