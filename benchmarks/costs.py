@@ -241,9 +241,9 @@ def run_workflow(args) -> list[Result]:
         for ref, tree in trees.items():
             env = {**os.environ, "PYTHONPATH": str(tree / "src")}
             warm = Step(
-                f"{ref} compile",
-                f"{snakemake} -c1 --configfile "
-                f"{shlex.quote(args.configfile)} results/compile/numba.txt",
+                f"{ref} compile",  # the target first: --configfile takes every word after it
+                f"{snakemake} -c2 results/compile/numba.txt --configfile "
+                f"{shlex.quote(args.configfile)} {args.snakemake_args}".strip(),
                 tree,
                 env=env,
             )

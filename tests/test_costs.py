@@ -113,3 +113,16 @@ def test_snakemake_command_lines_are_recognised():
     assert is_snakemake(["snakemake", "-n"]) and is_snakemake(["python", "-m", "snakemake"])
     assert not is_snakemake(["python", "/tmp/.snakemake/scripts/tmpab.job.py"])
     assert not is_snakemake(["make", "reproduce"]) and not is_snakemake([])
+
+
+def test_the_workflow_summary_gives_medians_and_shares_per_ref():
+    def row(step, wall, cpu, own):
+        return costs.Result(step, "snakemake -c2", wall, cpu, own, 0, "m", 1.0, 1.0, "d")
+
+    results = [row("HEAD round 1", 60.0, 100.0, 10.0), row("old round 1", 80.0, 120.0, 30.0),
+               row("old round 2", 70.0, 110.0, 26.0), row("HEAD round 2", 50.0, 90.0, 8.0),
+               row("old round 3", 90.0, 130.0, 40.0)]  # fmt: skip
+    lines = costs.summary(results).splitlines()
+    assert lines[0].startswith("| ref | rounds | median wall s |")
+    assert lines[2] == "| HEAD | 2 | 55.0 | 95.0 | 9.0 | 9.5 % |"
+    assert lines[3] == "| old | 3 | 80.0 | 120.0 | 30.0 | 25.0 % |"
