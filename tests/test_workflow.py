@@ -181,9 +181,10 @@ def test_jobs_depend_on_the_package_they_import(complete, package_snapshot):
     assert repr(code) in record["params"]
     assert sorted(record["input"]) == ["results/compile/numba.txt", "results/poses.yaml"]
     (log,) = (complete / ".snakemake" / "log").glob("*.log")
-    records = (complete / ".snakemake" / "metadata").iterdir()
-    texts = [log.read_text()] + [record.read_text() for record in records]
-    assert not [text for text in texts if str(complete) in text or str(REPO) in text]
+    text = log.read_text()  # (Snakemake's log names itself by its absolute path)
+    assert str(package_snapshot) not in text and str(REPO / "src") not in text
+    records = [record.read_text() for record in (complete / ".snakemake" / "metadata").iterdir()]
+    assert len(records) > 40 and not [r for r in records if str(complete) in r or str(REPO) in r]
 
 
 def copy_checkout(workdir: Path, dest: Path) -> tuple[Path, dict]:
