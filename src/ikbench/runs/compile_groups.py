@@ -4,8 +4,9 @@ two processes where two cores are free.
 * ``kinematics``: the DH kernels, the chain kernels (which call DH kernel helpers), the measure
   kernels and LM's (which call chain kernels): what every objective, LM, the hybrids' polish and
   every solution's measures run.
-* ``metaheuristics``: every registered metaheuristic's own kernels (solvers/ and its private
+* ``metaheuristics``: the built-in metaheuristics' own kernels (solvers/ and their private
   helpers); their warm-up searches a plain Python function, so no kinematics kernel is compiled.
+  (A metaheuristic registered from elsewhere compiles in its own jobs, like the peers.)
 
 What the workflow's jobs need before they start: each Monte Carlo, tuning and trajectory job
 runs one metaheuristic (or LM) on an objective, with kinematics kernels. The league's peers and
@@ -48,10 +49,10 @@ def warm_up_kinematics() -> None:
 
 
 def warm_up_metaheuristics() -> None:
-    """Compile (or load) every registered metaheuristic's own kernels (module docstring)."""
-    from ikbench.solvers.registry import get_solver, metaheuristic_names
+    """Compile (or load) the built-in metaheuristics' own kernels (module docstring)."""
+    from ikbench.solvers.registry import METAHEURISTICS, get_solver
 
-    for name in metaheuristic_names():
+    for name in METAHEURISTICS:
         get_solver(name).warm_up()
 
 
@@ -173,9 +174,9 @@ def numba_functions(modules) -> set[str]:
 
 def group_modules() -> dict[str, tuple[str, ...]]:
     """{group: the modules whose numba functions its warm-up compiles}."""
-    from ikbench.solvers.registry import metaheuristic_names, solver_modules
+    from ikbench.solvers.registry import METAHEURISTICS, solver_modules
 
-    meta = {m for name in metaheuristic_names() for m in solver_modules(name)}
+    meta = {m for name in METAHEURISTICS for m in solver_modules(name)}
     return {
         "kinematics": ("ikbench.kinematics.kernels", "ikbench.kinematics.chain_kernels",
                        "ikbench.kinematics.measure_kernels", "ikbench.solvers.levenberg_marquardt"),
