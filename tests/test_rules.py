@@ -43,9 +43,10 @@ def test_a_job_logs_into_its_log_file_with_the_traceback(tmp_path):
 def test_run_rule_calls_the_function_of_the_table_with_spec_files_and_progress(
     tmp_path, monkeypatch
 ):
-    """run_rule decodes params.spec, drops the code inputs, keeps single paths as str, lists
-    as lists and an empty input as None, calls the function the rule table names, and hands
-    protocol.progress_every only to a function that takes it."""
+    """run_rule decodes params.spec and passes no other params (params.code is only
+    Snakemake's rerun trigger), keeps single paths as str, lists as lists and an empty input as
+    None, calls the function the rule table names, and hands protocol.progress_every and the
+    job's threads only to a function that takes them."""
     seen = {}
 
     def fake_run(spec, inputs, outputs, progress_every=0):
@@ -56,8 +57,8 @@ def test_run_rule_calls_the_function_of_the_table_with_spec_files_and_progress(
                         lambda name: seen.setdefault("module", name) and module)  # fmt: skip
     smk = SimpleNamespace(
         rule="montecarlo",
-        params=_Named(spec='{"a":1}'),
-        input=_Named(poses="p.yaml", tuned=[], stats=["s1", "s2"], src=["x.py", "y.py"]),
+        params=_Named(spec='{"a":1}', code="31 files sha256:0123"),
+        input=_Named(poses="p.yaml", tuned=[], stats=["s1", "s2"]),
         output=_Named(runs="r.parquet", curves="c.parquet"),
         log=[str(tmp_path / "job.log")],
         config={"protocol": {"progress_every": 7}},
@@ -71,12 +72,18 @@ def test_run_rule_calls_the_function_of_the_table_with_spec_files_and_progress(
     calls = []
     module.run = lambda spec, inputs, outputs: calls.append((spec, inputs, outputs))
     seen.clear()
-    smk.rule, smk.params = "report_pdf", _Named()
-    smk.input, smk.output = _Named(tex="r.tex", src=[]), _Named(pdf="r.pdf")
+    smk.rule, smk.params = "report_pdf", _Named(code="4 files sha256:4567")
+    smk.input, smk.output = _Named(tex="r.tex"), _Named(pdf="r.pdf")
     entry.run_rule(smk)
     assert seen["module"] == "ikbench.rendering.latex" and calls == [
         ({}, {"tex": "r.tex"}, {"pdf": "r.pdf"})
     ]
+    # a function that takes threads gets the cores Snakemake gave the job (the compile job)
+    module.run = lambda spec, inputs, outputs, threads=1: calls.append(threads)
+    smk.rule, smk.params, smk.threads = "compile", _Named(), 2
+    smk.input, smk.output = _Named(), _Named(flag="numba.txt")
+    entry.run_rule(smk)
+    assert calls[-1] == 2
 
 
 def _workflow_rules() -> dict[str, str]:

@@ -13,7 +13,6 @@ rule discrepancy_heldout:
     input:
         curves=f"{PAPER_ROOT}/curves.parquet",
         runs=f"{PAPER_ROOT}/runs.parquet",
-        src=code_inputs("discrepancy_heldout"),
     output:
         heldout=DISCREPANCY_OUT["heldout"],
         cells=DISCREPANCY_OUT["heldout_cells"],
@@ -23,6 +22,7 @@ rule discrepancy_heldout:
     benchmark:
         f"{PAPER_ROOT}/benchmarks/discrepancy/heldout.tsv"
     params:
+        code=code_params("discrepancy_heldout"),
         spec=job_spec("discrepancy_heldout"),
     script:
         "../scripts/job.py"
@@ -33,7 +33,6 @@ rule discrepancy_score:
     input:
         runs=f"{PAPER_ROOT}/runs.parquet",
         hypotheses=hypothesis_runs,
-        src=code_inputs("discrepancy_score"),
     output:
         scores=DISCREPANCY_OUT["scores"],
         cells=DISCREPANCY_OUT["score_cells"],
@@ -42,6 +41,7 @@ rule discrepancy_score:
     benchmark:
         f"{PAPER_ROOT}/benchmarks/discrepancy/score.tsv"
     params:
+        code=code_params("discrepancy_score"),
         spec=job_spec("discrepancy_score"),
     script:
         "../scripts/job.py"
@@ -55,7 +55,6 @@ rule discrepancy_calibration:
         runs=f"{PAPER_ROOT}/runs.parquet",
         heldaside=f"{ikstudy.study_root(HELDASIDE)}/curves.parquet",
         hypotheses=hypothesis_runs,
-        src=code_inputs("discrepancy_calibration"),
     output:
         rates=DISCREPANCY_OUT["calibration"],
         cells=DISCREPANCY_OUT["calibration_cells"],
@@ -66,6 +65,7 @@ rule discrepancy_calibration:
     benchmark:
         f"{PAPER_ROOT}/benchmarks/discrepancy/calibration.tsv"
     params:
+        code=code_params("discrepancy_calibration"),
         spec=job_spec("discrepancy_calibration"),
     script:
         "../scripts/job.py"
@@ -77,7 +77,6 @@ rule discrepancy_figure:
     input:
         bands=DISCREPANCY_OUT["bands"],
         cells=DISCREPANCY_OUT["heldout_cells"],
-        src=code_inputs("discrepancy_figure"),
     output:
         png=DISCREPANCY_OUT["png"],
         pdf=DISCREPANCY_OUT["pdf"],
@@ -85,5 +84,7 @@ rule discrepancy_figure:
         f"{PAPER_ROOT}/logs/discrepancy/figure.log",
     benchmark:
         f"{PAPER_ROOT}/benchmarks/discrepancy/figure.tsv"
+    params:
+        code=code_params("discrepancy_figure"),
     script:
         "../scripts/job.py"

@@ -1,8 +1,9 @@
-"""Code inputs of the workflow's jobs: the package files (templates and data included) each job
+"""The code of the workflow's jobs: the package files (templates and data included) each job
 runs.
 
-Snakemake does not track imported modules, so every rule lists the files its job runs as
-inputs: editing one reruns exactly the jobs that run it. A job's files are
+Snakemake does not track imported modules, so every rule records a digest of the files its job
+runs (``params.code``, :mod:`ikbench.pipeline.code_fingerprints`): editing one reruns exactly
+the jobs that run it. A job's files are
 
 * the static import closure of the module its rule's job lives in (the rule table,
   :data:`ikbench.pipeline.rules.RULES`) and of ``ikbench.pipeline.entry`` (through which every

@@ -26,7 +26,7 @@ class Rule(NamedTuple):
 
 RULES: dict[str, Rule] = {
     # the paper study, and every study built like it (results/<study>/)
-    "compile": Rule("ikbench.solvers.warmup:run"),
+    "compile": Rule("ikbench.solvers.compile_groups:run"),
     "poses": Rule("ikbench.paper.pose_sets:run", "poses"),
     "tune": Rule("ikbench.paper.tuning:run", "tune"),
     "montecarlo": Rule("ikbench.paper.montecarlo:run", "montecarlo"),

@@ -2,8 +2,9 @@
 kernels a job runs, one process at a time.
 
 :func:`warm_up_solver` loads one solver's kernels (a Monte Carlo, tuning or trajectory job);
-:func:`warm_up_all` every solver's, LM's and the objective's (the workflow's compile job, the
-league and the CLI). :func:`warm_up_lock` serialises compilation across processes.
+:func:`warm_up_all` every solver's, LM's and the objective's (the league and the CLI; the
+workflow's compile job compiles what its jobs need: :mod:`ikbench.solvers.compile_groups`).
+:func:`warm_up_lock` serialises compilation across processes.
 """
 
 from __future__ import annotations
@@ -13,17 +14,13 @@ import hashlib
 import logging
 import os
 import tempfile
-import time
-from collections.abc import Mapping
 from pathlib import Path
 
-import numba
 import numpy as np
 
 from ikbench.kinematics import chain_kernels, measure_kernels
-from ikbench.storage.atomic import write_text_atomic
 
-__all__ = ["warm_up_lock", "warm_up_solver", "warm_up_all", "evaluate_once", "run"]
+__all__ = ["warm_up_lock", "warm_up_solver", "warm_up_all", "evaluate_once"]
 
 log = logging.getLogger(__name__)
 
@@ -113,15 +110,3 @@ def warm_up_all(problem=None) -> None:
                 solver.warm_up()
         if problem is not None:
             evaluate_once(problem)
-
-
-def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
-    """Rule compile: compile (or load from numba's on-disk cache) every kernel of the
-    objective, LM and the solvers in this one process, so that jobs started in parallel
-    afterwards only read the cache; outputs["flag"]: a small text file with the numba version,
-    written when done."""
-    started = time.perf_counter()
-    warm_up_all()
-    text = f"numba {numba.__version__}; warm-up {time.perf_counter() - started:.2f} s\n"
-    log.info(text.strip())
-    write_text_atomic(text, outputs["flag"])
