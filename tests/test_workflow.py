@@ -470,8 +470,11 @@ def test_tuned_hyperparameters_make_the_monte_carlo_wait_for_tuning(complete):
     shards = [j for j in jobs if j["rule"] == "montecarlo"]
     paper = [j for j in shards if "root=results," in j["wildcards"]]
     assert len(paper) == len(SOLVERS) * 2  # the hyperparameter source changed: all rerun
-    # the hypotheses inherit the protocol's source: their shards (5 + 2 PSO) rerun and wait too
-    assert len(shards) - len(paper) == len(SOLVERS) + 2
+    # the hypotheses and the held-aside runs inherit the protocol's source: their shards
+    # (hypotheses 5 + 2 PSO, held-aside 5) rerun and wait too
+    heldaside = [j for j in shards if "root=results/discrepancy/_heldaside," in j["wildcards"]]
+    assert len(heldaside) == len(SOLVERS)
+    assert len(shards) - len(paper) - len(heldaside) == len(SOLVERS) + 2
     for job in shards:
         solver = re.search(r"solver=(\w+)", job["wildcards"]).group(1)
         assert f"results/tuning/{solver}.yaml" in job["input"]
