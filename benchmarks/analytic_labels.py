@@ -28,6 +28,7 @@ from ikbench.kinematics.pose import poses_from_config  # noqa: E402
 from ikbench.kinematics.robots import load_robot  # noqa: E402
 from ikbench.paper import specs as jobspecs  # noqa: E402
 from ikbench.paper.montecarlo import run_shard  # noqa: E402
+from ikbench.pipeline.rule_specs import any_study  # noqa: E402
 
 SOLVERS = ("PSO", "GWO", "GA", "JADE", "ALO")
 
@@ -38,12 +39,12 @@ def main(argv=None) -> int:
     parser.add_argument("--config", type=Path, default=REPO / "config" / "config.yaml")
     args = parser.parse_args(argv)
     cfg = load_config(str(args.config))
-    study = jobspecs.any_study(cfg, "paper")
+    study = any_study(cfg, "paper")
     poses = poses_from_config(cfg["poses"])
     rows = same = 0
     for solver in SOLVERS:
         for block in study.blocks():
-            spec = jobspecs.montecarlo_spec(cfg, "paper", solver, block, study.shards()[0])
+            spec = jobspecs.montecarlo_spec(cfg, study, solver, block, study.shards()[0])
             spec["runs"] = [0, args.runs]
             robot = load_robot(spec["robot"])
             runs, _ = run_shard(spec, poses)

@@ -23,7 +23,6 @@ pytestmark = pytest.mark.workflow
 CONFIGS = ["config/test.yaml", "config/plugin-test.yaml"]
 TARGETS = ["all", "studies", "league"]
 PLUGIN = "plugin/ikbench_de/__init__.py"  # the snapshot of the plugin's module, in a checkout
-FINGERPRINT = ".snakemake/ikbench-code/plugins/ikbench_de/__init__.py.sha256"
 
 
 def _environment(root: Path) -> dict:
@@ -118,7 +117,7 @@ def test_editing_the_plugin_reruns_exactly_its_jobs(complete, tmp_path):
         if job["rule"] in SOLVER_JOBS:
             solver = re.search(r"(?:league_)?solver=([^,]+)", job["wildcards"]).group(1)
             solvers.setdefault(job["rule"], set()).add(solver)
-            assert f"Updated input files: {FINGERPRINT}" in job["reason"], job
+            assert "Params have changed since last execution" in job["reason"], job  # its code
     assert solvers == {"montecarlo": {"DE", "DE+LM"}, "tune": {"DE"}, "trajectory": {"DE"},
                        "league_shard": {"DE", "DE+LM"}}  # fmt: skip
     assert {job["rule"] for job in jobs} - SOLVER_JOBS <= DOWNSTREAM

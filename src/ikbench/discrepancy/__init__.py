@@ -14,6 +14,7 @@ choosing which single mechanisms to combine), :mod:`~.truths` (known-truth table
 aside runs), :mod:`~.calibration` (every decision on them: true- and false-positive rates),
 :mod:`~.verdict_tables` (the stage's tables) and :mod:`~.figure`. Config-declared variants
 become studies in :mod:`ikbench.discrepancy.hypotheses`, the held-aside runs in
-:mod:`ikbench.discrepancy.heldaside`; the jobs are :mod:`ikbench.jobs.discrepancy_heldout`,
-``discrepancy_score``, ``discrepancy_calibration`` and ``discrepancy_figure``.
+:mod:`ikbench.discrepancy.heldaside`; the rules ``discrepancy_heldout``, ``discrepancy_score``,
+``discrepancy_calibration`` and ``discrepancy_figure`` call the ``run`` functions the rule table
+names (:data:`ikbench.pipeline.rules.RULES`).
 """

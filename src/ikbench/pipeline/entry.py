@@ -5,14 +5,14 @@ script (workflow/scripts/job.py), looks the rule up in the rule table
 * ``spec``: the rule's ``params.spec``, the job's canonical JSON spec
   (:func:`ikbench.pipeline.rule_specs.job_spec`), decoded; ``{}`` for a rule without one.
 * ``inputs`` / ``outputs``: the rule's *named* input and output files as a plain dict, a name
-  -> a path (str), a list of paths, or None where an input function gave no file; the code
-  inputs (``src``) are left out.
+  -> a path (str), a list of paths, or None where an input function gave no file (a job's
+  code is not an input but ``params.code``, :mod:`ikbench.pipeline.code_fingerprints`).
 * the job's log file is the rule's first ``log:`` file (stdout, stderr, log lines and the
   traceback of an error go there), ended by the job's wall time.
 
 Settings that only shape a log (``protocol.progress_every``) reach a job whose function takes
 a ``progress_every`` keyword from the workflow config, not from its spec: changing them reruns
-nothing.
+nothing. A function that takes ``threads`` gets the cores Snakemake gave the job.
 """
 
 from __future__ import annotations
@@ -31,7 +31,6 @@ from ikbench.pipeline.rules import RULES
 
 __all__ = ["run_rule", "run_job", "job_function", "named_files", "logged_to", "setup_logging"]
 
-CODE_INPUT = "src"  # the name of every rule's code inputs (ikbench.pipeline.code_inputs)
 LOG_FORMAT = "%(asctime)s %(name)s %(levelname)s %(message)s"
 
 
@@ -49,14 +48,12 @@ def job_function(rule: str) -> Callable:
     return getattr(importlib.import_module(module), function)
 
 
-def named_files(files, drop: tuple[str, ...] = ()) -> dict[str, str | list[str] | None]:
+def named_files(files) -> dict[str, str | list[str] | None]:
     """The named entries of a Snakemake input/output list as a dict: a name -> its path, its
     list of paths where the entry holds a list (an input function, a list of outputs), or None
     where an input function returned no file (an empty list)."""
     named: dict[str, str | list[str] | None] = {}
     for name, value in files.items():
-        if name in drop:
-            continue
         if isinstance(value, str):
             named[name] = str(value)
         else:
@@ -87,14 +84,18 @@ def logged_to(path: str, rule: str) -> Iterator[None]:
 
 
 def run_job(rule: str, spec: Mapping, inputs: Mapping, outputs: Mapping, log: str,
-            progress_every: int = 0) -> None:  # fmt: skip
+            progress_every: int = 0, threads: int = 1) -> None:  # fmt: skip
     """The job of ``rule`` (:func:`job_function`) on ``spec``, ``inputs`` and ``outputs``
-    inside :func:`logged_to` ``log`` (an error importing the job's module is in the log too)."""
+    inside :func:`logged_to` ``log`` (an error importing the job's module is in the log too);
+    ``progress_every`` and ``threads`` go to a function that takes them."""
     with logged_to(log, rule):
         function = job_function(rule)
+        parameters = inspect.signature(function).parameters
         options = {}
-        if "progress_every" in inspect.signature(function).parameters:
+        if "progress_every" in parameters:
             options["progress_every"] = int(progress_every)
+        if "threads" in parameters:
+            options["threads"] = int(threads)
         function(dict(spec), dict(inputs), dict(outputs), **options)
 
 
@@ -106,8 +107,9 @@ def run_rule(smk) -> None:
     run_job(
         str(smk.rule),
         spec,
-        named_files(smk.input, drop=(CODE_INPUT,)),
+        named_files(smk.input),
         named_files(smk.output),
         smk.log[0],
         progress_every=smk.config.get("protocol", {}).get("progress_every", 0),
+        threads=getattr(smk, "threads", 1),
     )

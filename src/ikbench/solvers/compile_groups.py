@@ -1,0 +1,207 @@
+"""The compile job's kernels in two groups that share no compiled function, compiled at once in
+two processes where two cores are free.
+
+* ``kinematics``: the DH kernels, the chain kernels (which call DH kernel helpers), the measure
+  kernels and LM's (which call chain kernels): what every objective, LM, the hybrids' polish and
+  every solution's measures run.
+* ``metaheuristics``: the built-in metaheuristics' own kernels (solvers/ and their private
+  helpers); their warm-up searches a plain Python function, so no kinematics kernel is compiled.
+  (A metaheuristic registered from elsewhere compiles in its own jobs, like the peers.)
+
+What the workflow's jobs need before they start: each Monte Carlo, tuning and trajectory job
+runs one metaheuristic (or LM) on an objective, with kinematics kernels. The league's peers and
+``solve_batch`` are not in either group: the league's and the batch-IK study's jobs compile
+theirs on first use (under :func:`ikbench.solvers.warmup.warm_up_lock`), so ``make reproduce``
+does not wait for them.
+
+Safety. numba writes each function's cache entry (an index file and one data file per
+signature) from the process that compiled it; two processes compiling the same function could
+pair one's index entry with the other's data. The groups compile disjoint sets of functions
+(:func:`numba_functions` of :func:`group_modules`; tests/test_compile_groups.py checks it), so
+the two processes never write the same file, and the caller holds
+:func:`~ikbench.solvers.warmup.warm_up_lock` so that no other process compiles meanwhile.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+import subprocess
+import sys
+import tempfile
+import time
+import types
+from collections.abc import Callable, Mapping
+
+import numba
+
+from ikbench.kinematics import chain_kernels, measure_kernels
+from ikbench.solvers.warmup import warm_up_lock
+from ikbench.storage.atomic import write_text_atomic
+
+__all__ = ["GROUPS", "warm_up_kinematics", "warm_up_metaheuristics", "compile_groups", "run",
+           "numba_functions", "group_modules"]  # fmt: skip
+
+log = logging.getLogger(__name__)
+
+
+def warm_up_kinematics() -> None:
+    """Compile (or load) the kinematics group (module docstring)."""
+    from ikbench.solvers import levenberg_marquardt
+
+    chain_kernels.warm_up()  # the DH kernels first, then the chain kernels
+    measure_kernels.warm_up()
+    levenberg_marquardt.warm_up()
+
+
+def warm_up_metaheuristics() -> None:
+    """Compile (or load) the built-in metaheuristics' own kernels (module docstring)."""
+    from ikbench.solvers.registry import METAHEURISTICS, get_solver
+
+    for name in METAHEURISTICS:
+        get_solver(name).warm_up()
+
+
+GROUPS: dict[str, Callable[[], None]] = {
+    "kinematics": warm_up_kinematics,
+    "metaheuristics": warm_up_metaheuristics,
+}
+
+
+def _timed(warm_up: Callable[[], None]) -> float:
+    """Seconds ``warm_up()`` takes, in this process."""
+    started = time.perf_counter()
+    warm_up()
+    return time.perf_counter() - started
+
+
+_CHILD = (
+    "import importlib, sys, time\n"
+    "module, name = sys.argv[1].split(':')\n"
+    "warm_up = getattr(importlib.import_module(module), name)\n"
+    "started = time.perf_counter()\n"
+    "warm_up()\n"
+    "print(time.perf_counter() - started)\n"
+)
+
+
+def compile_groups(workers: int = 1, groups: dict[str, Callable[[], None]] | None = None
+                   ) -> dict[str, float]:  # fmt: skip
+    """Compile (or load) every group of ``groups`` (default :data:`GROUPS`): with ``workers``
+    >= 2 the first here and each other one at once in its own Python process (a fresh
+    interpreter on this one's sys.path running the module-level warm-up function; not
+    multiprocessing, whose spawned children would rerun a Snakemake script's main module),
+    else one after the other here. {group: seconds}; RuntimeError with the child's error if a
+    child fails. The caller holds the warm-up lock."""
+    groups = dict(GROUPS if groups is None else groups)
+    (first, here), others = next(iter(groups.items())), list(groups.items())[1:]
+    if workers < 2 or not others:
+        return {name: _timed(warm_up) for name, warm_up in groups.items()}
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(p for p in sys.path if p)}
+    with contextlib.ExitStack() as stack:
+        children = {}
+        for name, warm_up in others:
+            out, err = (stack.enter_context(tempfile.TemporaryFile("w+")) for _ in range(2))
+            target = f"{warm_up.__module__}:{warm_up.__qualname__}"
+            child = subprocess.Popen([sys.executable, "-c", _CHILD, target], env=env,
+                                     stdout=out, stderr=err, text=True)  # fmt: skip
+            stack.callback(child.kill)  # a no-op once it has ended; ends it if we fail
+            children[name] = (child, out, err)
+        seconds = {first: _timed(here)}
+        for name, (child, out, err) in children.items():
+            child.wait()
+            out.seek(0), err.seek(0)
+            if child.returncode != 0:
+                raise RuntimeError(f"compiling group {name} failed:\n{err.read()[-4000:]}")
+            seconds[name] = float(out.read().strip().splitlines()[-1])
+    return seconds
+
+
+def _code_names(code) -> set[str]:
+    """Every name a code object and the code objects nested in it load."""
+    names = set(code.co_names)
+    for const in code.co_consts:
+        if hasattr(const, "co_names"):
+            names |= _code_names(const)
+    return names
+
+
+def _referenced(names: set[str], namespace: dict) -> list:
+    """The numba functions ``names`` can reach in ``namespace``: a name bound to one, or an
+    attribute named in ``names`` of a module bound to a name."""
+    from numba.core.registry import CPUDispatcher
+
+    found = []
+    for name in names:
+        value = namespace.get(name)
+        if isinstance(value, CPUDispatcher):
+            found.append(value)
+        elif isinstance(value, types.ModuleType):
+            found.extend(a for a in (getattr(value, n, None) for n in names)
+                         if isinstance(a, CPUDispatcher))  # fmt: skip
+    return found
+
+
+def _module_roots(module) -> list:
+    """The numba functions a module's namespace holds or its own Python code can call."""
+    from numba.core.registry import CPUDispatcher
+
+    roots, codes = [], []
+    for value in vars(module).values():
+        if isinstance(value, CPUDispatcher):
+            roots.append(value)
+        elif isinstance(value, types.FunctionType) and value.__module__ == module.__name__:
+            codes.append(value.__code__)
+        elif isinstance(value, type) and value.__module__ == module.__name__:
+            codes += [f.__code__ for f in vars(value).values() if isinstance(f, types.FunctionType)]
+    for code in codes:
+        roots += _referenced(_code_names(code), vars(module))
+    return roots
+
+
+def numba_functions(modules) -> set[str]:
+    """'module.qualname' of every numba function that code of ``modules`` (module names) can
+    compile: those their namespaces hold or their Python functions and methods name, and every
+    numba function those can call, transitively (by a global name, or an attribute named in
+    the code of a module it names). An over-approximation: every name counts, called or not."""
+    import importlib
+
+    stack = [d for name in modules for d in _module_roots(importlib.import_module(name))]
+    seen: set[str] = set()
+    while stack:
+        dispatcher = stack.pop()
+        func = dispatcher.py_func
+        key = f"{func.__module__}.{func.__qualname__}"
+        if key not in seen:
+            seen.add(key)
+            stack += _referenced(_code_names(func.__code__), func.__globals__)
+    return seen
+
+
+def group_modules() -> dict[str, tuple[str, ...]]:
+    """{group: the modules whose numba functions its warm-up compiles}."""
+    from ikbench.solvers.registry import METAHEURISTICS, solver_modules
+
+    meta = {m for name in METAHEURISTICS for m in solver_modules(name)}
+    return {
+        "kinematics": ("ikbench.kinematics.kernels", "ikbench.kinematics.chain_kernels",
+                       "ikbench.kinematics.measure_kernels", "ikbench.solvers.levenberg_marquardt"),
+        "metaheuristics": ("ikbench.solvers.base", *sorted(meta)),
+    }  # fmt: skip
+
+
+def run(spec: Mapping, inputs: Mapping, outputs: Mapping, threads: int = 1) -> None:
+    """Rule compile: compile (or load from numba's on-disk cache) the kinematics kernels, LM's
+    and every built-in metaheuristic's in ``threads`` (1 or 2) processes
+    (:func:`compile_groups`), holding :func:`warm_up_lock`, so
+    that jobs started in parallel afterwards only read the cache; outputs["flag"]: a small text
+    file with the numba version and the groups' times, written when done."""
+    started = time.perf_counter()
+    with warm_up_lock():
+        seconds = compile_groups(workers=int(threads))
+    parts = ", ".join(f"{name} {s:.2f} s" for name, s in seconds.items())
+    text = f"numba {numba.__version__}; warm-up {time.perf_counter() - started:.2f} s ({parts}; "
+    text += f"{min(int(threads), 2)} processes)\n"
+    log.info(text.strip())
+    write_text_atomic(text, outputs["flag"])
