@@ -154,12 +154,14 @@ def test_cli_solves_a_targets_file_into_parquet(ur3, targets, tmp_path, capsys, 
 
 @pytest.mark.parametrize(
     "extra, fragment",
-    [([], "--out FILE.parquet"), (["--out", "x.parquet", "--solver", "PSO"], "LSQ-LM-jit")],
+    [([], "--out FILE.parquet"), (["--solver", "NOPE"], "unknown solver 'NOPE'")],
 )
 def test_cli_targets_errors_are_one_line(tmp_path, capsys, extra, fragment, targets):
     from ikbench.cli import dispatch as cli
 
     np.save(tmp_path / "t.npy", targets[:2])
+    out = ["--out", str(tmp_path / "x.parquet")] if extra else []
     with pytest.raises(SystemExit) as stop:
-        cli.main(["solve", "--targets", str(tmp_path / "t.npy"), *extra])
+        cli.main(["solve", "--targets", str(tmp_path / "t.npy"), *out, *extra])
     assert stop.value.code == 2 and fragment in capsys.readouterr().err
+    assert not (tmp_path / "x.parquet").exists()

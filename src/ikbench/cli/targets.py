@@ -1,5 +1,8 @@
 """``ikbench solve --targets FILE --out FILE.parquet``: many targets in one batch call
-(:func:`ikbench.solvers.batch.solve_batch`, LSQ-LM-jit's method on every core).
+(:func:`ikbench.solvers.batch.solve_batch`, LSQ-LM-jit's method on every core; with
+``--solver NAME`` any other registered solver, a plugin's too, one target at a time with the
+paper study's budget, hyperparameters and objective and the command line's overrides, as
+``ikbench solve --solver NAME`` runs it: :func:`ikbench.cli.solve.run_spec`).
 
 Targets: a ``.npy`` array of (M, 4, 4) transforms or (M, 6) rows [x, y, z, rx, ry, rz] (m, rad,
 UR's p[...]); or a Parquet table with list columns ``position`` (3,) and ``rotation`` (9,
@@ -19,6 +22,7 @@ import argparse
 from pathlib import Path
 
 from ikbench.cli.bounds import out_problem, seed_problem
+from ikbench.cli.solve import pick_solver, run_spec
 from ikbench.cli.targets_file import read_targets
 from ikbench.cli.usage import CliError, config_source, load_config
 from ikbench.kinematics.robots import load_robot
@@ -42,9 +46,12 @@ def batch_summary(result: batch.BatchResult, out: str | Path) -> str:
 def run_batch(args: argparse.Namespace, config: dict, master_seed: int) -> str:
     """Solve ``args.targets`` into ``args.out`` (module docstring); the summary line.
     ValueError with a one-line message on bad input (nothing written)."""
+    named = {}
     if args.solver not in (None, BATCH_SOLVER):
-        raise ValueError(f"--targets solves with {BATCH_SOLVER} (its compiled batch path); "
-                         f"got --solver {args.solver}")  # fmt: skip
+        name = pick_solver(args.solver)
+        spec = run_spec(config, name, args)
+        named = {"solver": name, "budget": spec["budget"], "objective": spec["objective"],
+                 "hyperparameters": spec["hyperparameters"]}  # fmt: skip
     if args.out is None or Path(args.out).suffix != ".parquet":
         raise ValueError("--targets needs --out FILE.parquet (the answers' table)")
     problem = out_problem(args.out)
@@ -52,10 +59,11 @@ def run_batch(args: argparse.Namespace, config: dict, master_seed: int) -> str:
         raise ValueError(problem)
     targets = read_targets(args.targets)
     robot = load_robot(config["robot"])
-    batch.warm_up()
+    if not named:
+        batch.warm_up()
     result = batch.solve_batch(
         targets, robot, epsilon=float(config["league"]["epsilon"]), seed=master_seed,
-        max_attempts=args.max_attempts, workers=args.workers,
+        max_attempts=args.max_attempts, workers=args.workers, **named,
     )  # fmt: skip
     schema = records.with_joint_units(records.BATCH_SCHEMA, si_units(robot.chain.prismatic))
     records.write_table(result.to_frame(), args.out, schema)

@@ -32,6 +32,7 @@ from __future__ import annotations
 import math
 import os
 import time
+from collections.abc import Mapping
 
 import numba
 import numpy as np
@@ -177,6 +178,10 @@ def solve_batch(
     workers: int | None = None,
     first_index: int = 0,
     method: str = "lm",
+    solver: str | None = None,
+    budget: Mapping | None = None,
+    hyperparameters: Mapping | None = None,
+    objective: Mapping | None = None,
 ) -> BatchResult:
     """Solve every target (module docstring) and report each query.
 
@@ -195,7 +200,13 @@ def solve_batch(
         method: "lm" (the module docstring) or "analytic": a UR-type arm's compiled closed form,
             the exact solution nearest ``start`` (:mod:`ikbench.solvers.analytic_batch`; the
             restart and LM settings then do not apply).
+        solver, budget, hyperparameters, objective: any registered solver (built-in or a
+            plugin's) instead, run on one target at a time with that budget, hyperparameters
+            and objective (:mod:`ikbench.solvers.batch_solver`; method, restarts, LM settings
+            and workers then do not apply).
     """
+    if solver is not None and method != "lm":
+        raise ValueError(f"give method or solver, not both (method {method!r}, solver {solver!r})")
     if method == "analytic":
         from ikbench.solvers.analytic_batch import solve_analytic
 
@@ -227,6 +238,12 @@ def solve_batch(
                          f"{first_index!r}")  # fmt: skip
     T = as_transforms(targets)
     messages = check_targets(T)
+    if solver is not None:
+        from ikbench.solvers.batch_solver import solve_each
+
+        return solve_each(T, messages, robot, solver, epsilon=float(epsilon), seed=int(seed),
+                          first_index=int(first_index), start=start, budget=budget,
+                          hyperparameters=hyperparameters, objective=objective)  # fmt: skip
     valid = messages == ""
     M, n = T.shape[0], robot.n_joints
     lower, upper = (kernels.kernel_array(x) for x in (robot.lower, robot.upper))
