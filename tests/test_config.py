@@ -18,6 +18,7 @@ from ikbench.paper.pose_sets import generated_pose_names
 from ikbench.pipeline.checks import check_config
 from ikbench.pipeline.rule_specs import any_study, name_regex, to_json
 from ikbench.solvers import metaheuristic_names
+from ikbench.solvers.solver_schema import validate
 
 REPO = Path(__file__).resolve().parents[1]
 CONFIG = REPO / "config" / "config.yaml"
@@ -66,7 +67,8 @@ def test_defaults_fill_missing_sections(raw):
         "penalty": "barrier", "eta": 1000.0, "eps": 1e-4,
         "residual": {"kind": "matrix", "length_scale": 0.25, "form": "squared"},
     }  # fmt: skip
-    assert cfg["lm"]["mu0"] == 1e-3 and cfg["lm"]["timing_repeats"] == 25
+    assert cfg["lm"] == {"timing_repeats": 25}  # the LM settings' defaults: LM_HYPERPARAMETERS
+    assert validate(copy.deepcopy(minimal))["lm"]["mu0"] == 1e-3  # the workflow's schema
     assert cfg["statistics"]["alpha"] == 0.05
     assert cfg["tuning"]["validation"]["count"] == 3
     assert cfg["studies"] == {}

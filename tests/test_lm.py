@@ -211,7 +211,7 @@ def test_singular_guard_rejects_steps_into_the_wrist_singularity(ur3):
     ],
 )
 def test_bad_settings_name_the_key(key, value):
-    with pytest.raises(LMSettingsError, match=rf"lm\.{key}"):
+    with pytest.raises(LMSettingsError, match=rf"lm\.{key} must"):
         LMSettings.from_config({key: value})
 
 

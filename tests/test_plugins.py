@@ -480,15 +480,28 @@ def test_every_builtin_solver_declares_its_hyperparameters():
         assert solver.defaults == {h.name: h.default for h in solver.HYPERPARAMETERS}, name
 
 
-def test_lms_declarations_agree_with_the_lm_section_of_the_schema():
-    """LM's settings are also the config's lm section (not yet one source): its schema's
-    defaults and descriptions are LM's declared defaults (LMSettings') and meanings."""
-    from ikbench.solvers.lm import LM_HYPERPARAMETERS
+def test_the_lm_section_of_the_schema_is_written_from_lms_declarations():
+    """LM's settings are declared once (LM_HYPERPARAMETERS): the packaged schema file names
+    none of them; the workflow's completed schema has each with its default, bounds and
+    meaning, refuses other keys, and LMSettings' defaults are the declared ones."""
+    from ikbench.solvers.levenberg_marquardt import LM_HYPERPARAMETERS, LMSettings
+    from ikbench.solvers.solver_schema import complete
 
-    section = ikc.load_schema()["properties"]["lm"]["properties"]
+    bare = ikc.load_schema()["properties"]["lm"]
+    assert set(bare["properties"]) == {"timing_repeats"}
+    section = complete(ikc.load_schema(), {})["properties"]["lm"]
+    assert section["additionalProperties"] is False
     for h in LM_HYPERPARAMETERS:
-        assert (section[h.name]["default"], section[h.name]["description"]) == (
-            h.default, h.meaning), h.name  # fmt: skip
+        assert section["properties"][h.name] == h.schema(), h.name
+        assert getattr(LMSettings(), h.name) == h.default, h.name
+    assert section["properties"]["mu_decrease"]["exclusiveMaximum"] == 1
+    cfg = ikc.load_yaml(REPO / "config" / "test.yaml")
+    cfg["lm"] = {"mu_decrease": 1.5}
+    with pytest.raises(ikc.ConfigError, match=r"lm.*mu_decrease"):
+        validate(cfg)
+    cfg["lm"] = {"mu_0": 1.0}
+    with pytest.raises(ikc.ConfigError, match="mu_0"):
+        validate(cfg)
 
 
 def test_a_class_written_with_defaults_inherits_its_parents_declarations():

@@ -353,18 +353,16 @@ properties:
           form: {$ref: "#/$defs/residual_form", default: squared}
 
   lm:
-    description: The Levenberg-Marquardt baseline (Sections 4.1 and 6).
+    description: >
+      The Levenberg-Marquardt baseline (Sections 4.1 and 6). Its settings (mu0, mu_decrease,
+      mu_increase, tolerance, max_iterations, singular_penalty, singular_eps) are declared once,
+      by LM (ikbench.solvers.levenberg_marquardt.LM_HYPERPARAMETERS), and written here with
+      their bounds and defaults when a config is validated for the workflow
+      (ikbench.solvers.solver_schema), which then refuses any other key; `ikbench solvers LM`
+      lists them.
     type: object
-    additionalProperties: false
     default: {}
     properties:
-      mu0: {type: number, exclusiveMinimum: 0, default: 1.0e-3, description: "Initial damping."}
-      mu_decrease: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.1, description: "Factor on mu after an accepted step."}
-      mu_increase: {type: number, exclusiveMinimum: 1, default: 10.0, description: "Factor on mu after a rejected step."}
-      tolerance: {type: number, exclusiveMinimum: 0, default: 1.0e-8, description: "Stop when ||e|| (6-vector) is below this."}
-      max_iterations: {type: integer, minimum: 0, default: 100, description: "Cap on LM steps."}
-      singular_penalty: {type: number, minimum: 0, default: 1000.0, description: "Omega of eq. 19."}
-      singular_eps: {type: number, minimum: 0, default: 1.0e-4, description: "sigma_min threshold of the singular guard."}
       timing_repeats: {type: integer, minimum: 1, default: 25, description: "The LM time reported is the median of this many identical solves."}
 
   solvers:

@@ -10,10 +10,12 @@ resolved :class:`~ikbench.paper.studies.Study`.
 from __future__ import annotations
 
 import copy
+import dataclasses
 from collections.abc import Mapping
 
 from ikbench.config import ConfigError, schema_default
 from ikbench.paper.studies import Study, config_hyperparameters, study_objective, tuning_box
+from ikbench.solvers.levenberg_marquardt import LMSettings
 from ikbench.solvers.registry import LM
 
 __all__ = [
@@ -42,8 +44,9 @@ def _master_seed(cfg: Mapping) -> int:
 
 
 def _lm_settings(cfg: Mapping) -> dict:
-    """The lm section without timing_repeats (which only the LM baseline job reads)."""
-    return {k: v for k, v in cfg["lm"].items() if k != "timing_repeats"}
+    """Every LM setting of the lm section, declared defaults filled (LMSettings; the section's
+    timing_repeats, which only the LM baseline job reads, left out)."""
+    return dataclasses.asdict(LMSettings.from_config(cfg.get("lm")))
 
 
 def poses_spec(cfg: Mapping, s: Study) -> dict:

@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, fields
 
 import numpy as np
@@ -41,8 +41,11 @@ from ikbench.kinematics import chain_kernels, kernels, pose_error
 from ikbench.kinematics.angles import wrap_angles
 from ikbench.kinematics.pose import Pose
 from ikbench.kinematics.robot import DHRobot
+from ikbench.solvers.hyperparameters import Hyperparameter
 
 __all__ = [
+    "LM_HYPERPARAMETERS",
+    "LM_DEFAULTS",
     "LMSettings",
     "LMSettingsError",
     "LMResult",
@@ -59,21 +62,27 @@ class LMSettingsError(ValueError):
 # Keys of the config's lm section that configure the workflow, not the solver.
 WORKFLOW_KEYS = ("timing_repeats",)
 
-# key -> (validity test, what the message says when it fails)
-_RULES: dict[str, tuple[Callable[[float], bool], str]] = {
-    "mu0": (lambda v: v > 0, "must be > 0"),
-    "mu_decrease": (lambda v: 0 < v < 1, "must be in (0, 1)"),
-    "mu_increase": (lambda v: v > 1, "must be > 1"),
-    "tolerance": (lambda v: v > 0, "must be > 0"),
-    "max_iterations": (lambda v: v >= 0, "must be >= 0"),
-    "singular_penalty": (lambda v: v >= 0, "must be >= 0"),
-    "singular_eps": (lambda v: v >= 0, "must be >= 0"),
-}
+# The LM settings, declared once: LMSettings' defaults and checks, the config schema's lm
+# section (ikbench.solvers.solver_schema), LM's hyperparameters and `ikbench solvers LM` read them.
+LM_HYPERPARAMETERS = (
+    Hyperparameter("mu0", 1.0e-3, "Initial damping.", exclusive_minimum=0),
+    Hyperparameter("mu_decrease", 0.1, "Factor on mu after an accepted step.",
+                   exclusive_minimum=0, exclusive_maximum=1),
+    Hyperparameter("mu_increase", 10.0, "Factor on mu after a rejected step.", exclusive_minimum=1),
+    Hyperparameter("tolerance", 1.0e-8, "Stop when ||e|| (6-vector) is below this.",
+                   exclusive_minimum=0),
+    Hyperparameter("max_iterations", 100, "Cap on LM steps.", minimum=0),
+    Hyperparameter("singular_penalty", 1000.0, "Omega of eq. 19.", minimum=0),
+    Hyperparameter("singular_eps", 1.0e-4, "sigma_min threshold of the singular guard.",
+                   minimum=0),
+)  # fmt: skip
+LM_DEFAULTS = {h.name: h.default for h in LM_HYPERPARAMETERS}
 
 
 @dataclass(frozen=True)
 class LMSettings:
-    """Parameters of the LM baseline (the ``lm`` section of config.yaml).
+    """Parameters of the LM baseline (the ``lm`` section of config.yaml; defaults, bounds and
+    meanings: :data:`LM_HYPERPARAMETERS`).
 
     Attributes:
         mu0: initial damping (> 0), added to the diagonal of J^T J.
@@ -85,21 +94,22 @@ class LMSettings:
         singular_eps: threshold on sigma_min(J), >= 0.
     """
 
-    mu0: float = 1.0e-3
-    mu_decrease: float = 0.1
-    mu_increase: float = 10.0
-    tolerance: float = 1.0e-8
-    max_iterations: int = 100
-    singular_penalty: float = 1000.0
-    singular_eps: float = 1.0e-4
+    mu0: float = LM_DEFAULTS["mu0"]
+    mu_decrease: float = LM_DEFAULTS["mu_decrease"]
+    mu_increase: float = LM_DEFAULTS["mu_increase"]
+    tolerance: float = LM_DEFAULTS["tolerance"]
+    max_iterations: int = LM_DEFAULTS["max_iterations"]
+    singular_penalty: float = LM_DEFAULTS["singular_penalty"]
+    singular_eps: float = LM_DEFAULTS["singular_eps"]
 
     def __post_init__(self) -> None:
-        for key, (ok, what) in _RULES.items():
-            value = getattr(self, key)
-            value = _checked_count(value) if key == "max_iterations" else _checked_float(key, value)
-            if not ok(value):
-                raise LMSettingsError(f"lm.{key} {what}, got {value!r}")
-            object.__setattr__(self, key, value)
+        for declaration in LM_HYPERPARAMETERS:
+            try:
+                value = declaration.check("lm", getattr(self, declaration.name))
+            except ValueError as exc:  # "lm hyperparameter 'mu0' must ..." -> "lm.mu0 must ..."
+                what = str(exc).removeprefix(f"lm hyperparameter {declaration.name!r} ")
+                raise LMSettingsError(f"lm.{declaration.name} {what}") from None
+            object.__setattr__(self, declaration.name, value)
 
     @classmethod
     def from_config(cls, section: Mapping | None) -> LMSettings:
@@ -115,22 +125,6 @@ class LMSettings:
         if unknown:
             raise LMSettingsError(f"lm: unknown key(s) {unknown}; expected some of {sorted(known)}")
         return cls(**{key: value for key, value in section.items() if key in known})
-
-
-def _checked_float(key: str, value) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise LMSettingsError(f"lm.{key} must be a number, got {value!r}")
-    value = float(value)
-    if not math.isfinite(value):
-        raise LMSettingsError(f"lm.{key} must be finite, got {value!r}")
-    return value
-
-
-def _checked_count(value) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        if not (isinstance(value, float) and value.is_integer()):
-            raise LMSettingsError(f"lm.max_iterations must be an integer, got {value!r}")
-    return int(value)
 
 
 @dataclass(frozen=True)

@@ -21,8 +21,6 @@ longer changes q) and "orientation_flip" (||e|| ~ 0 at a 180 deg flip) to "stagn
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 
 from ikbench.solvers import levenberg_marquardt as lm
@@ -48,18 +46,7 @@ __all__ = [
     "pose_parts",
 ]
 
-LM_DEFAULTS = {f.name: f.default for f in dataclasses.fields(lm.LMSettings)}
-_MEANINGS = {
-    "mu0": "Initial damping.",
-    "mu_decrease": "Factor on mu after an accepted step.",
-    "mu_increase": "Factor on mu after a rejected step.",
-    "tolerance": "Stop when ||e|| (6-vector) is below this.",
-    "max_iterations": "Cap on LM steps.",
-    "singular_penalty": "Omega of eq. 19.",
-    "singular_eps": "sigma_min threshold of the singular guard.",
-}
-# LMSettings' fields, with their defaults; their bounds are LMSettings' own checks
-LM_HYPERPARAMETERS = tuple(Hyperparameter(k, v, _MEANINGS[k]) for k, v in LM_DEFAULTS.items())
+LM_DEFAULTS, LM_HYPERPARAMETERS = lm.LM_DEFAULTS, lm.LM_HYPERPARAMETERS
 
 
 def map_lm_stop(reason: str) -> str:

@@ -1,19 +1,20 @@
 """The config schema's solver sections, generated from the solvers' own declarations.
 
-The packaged schema (``data/config.schema.yaml``) describes, types and defaults every key but
-the hyperparameters of a solver: those are declared once, by the solver class
-(``HYPERPARAMETERS``, :mod:`ikbench.solvers.hyperparameters`), and :func:`complete` writes
-them into the schema's ``solvers`` section: ``solvers.<X>`` for every built-in metaheuristic
-and every metaheuristic plugin the config names, and the polish settings of any ``X+LM``
-(:attr:`ikbench.solvers.hybrid.Hybrid.POLISH`), each hyperparameter with its type, bounds,
-choices, default and meaning. :func:`validate` validates with the completed schema (the
-workflow's config check, :func:`ikbench.pipeline.checks.check_workflow_config`), so the Snakefile
-checks a plugin's hyperparameters exactly as a built-in's, before any job, and fills in every
-declared default (a job's spec holds every value it runs with). Generated rather than written
-in the YAML file, because a plugin's section cannot be written there, and a built-in's would
-repeat its class. (Kept out of :mod:`ikbench.config`, which the table and figure jobs
-import for its views: validating a config is no part of those jobs, so the solvers are no code
-input of theirs.)
+The packaged schema (``data/config.schema.yaml``) describes, types and defaults every key but the
+hyperparameters of a solver: those are declared once, by the solver class (``HYPERPARAMETERS``,
+:mod:`ikbench.solvers.hyperparameters`), and :func:`complete` writes them into the schema's
+``solvers`` section: ``solvers.<X>`` for every built-in metaheuristic and every metaheuristic plugin
+the config names, and the polish settings of any ``X+LM``
+(:attr:`ikbench.solvers.hybrid.Hybrid.POLISH`), each hyperparameter with its type, bounds, choices,
+default and meaning; and the LM baseline's settings into the ``lm`` section
+(:data:`ikbench.solvers.levenberg_marquardt.LM_HYPERPARAMETERS`). :func:`validate` validates with
+the completed schema (the workflow's config check,
+:func:`ikbench.pipeline.checks.check_workflow_config`), so the Snakefile checks a plugin's
+hyperparameters exactly as a built-in's, before any job, and fills in every declared default (a
+job's spec holds every value it runs with). Generated rather than written in the YAML file, because
+a plugin's section cannot be written there, and a built-in's would repeat its class. (Kept out of
+:mod:`ikbench.config`, which the table and figure jobs import for its views: validating a config is
+no part of those jobs, so the solvers are no code input of theirs.)
 
 :func:`named_solvers` lists the solvers a (not yet validated) config names, with the key that
 names each; :func:`check_plugins` loads the plugins among them (ConfigError naming the key,
@@ -26,6 +27,7 @@ import copy
 from collections.abc import Iterable, Mapping
 
 from ikbench.config import ConfigError, load_schema, validate_config
+from ikbench.solvers.levenberg_marquardt import LM_HYPERPARAMETERS
 from ikbench.solvers.registry import (
     base_solver,
     is_hybrid,
@@ -127,7 +129,8 @@ def solver_section(solver) -> dict:
 
 def complete(schema: dict, cfg: Mapping) -> dict:
     """A copy of ``schema`` with the solver sections (module docstring) of the built-in
-    metaheuristics, of the metaheuristic plugins ``cfg`` names, and of every X+LM."""
+    metaheuristics, of the metaheuristic plugins ``cfg`` names and of every X+LM, and the LM
+    settings of the ``lm`` section."""
     from ikbench.solvers.hybrid import Hybrid
     from ikbench.solvers.registry import get_solver
 
@@ -136,6 +139,9 @@ def complete(schema: dict, cfg: Mapping) -> dict:
     properties = section.setdefault("properties", {})
     for name in [*metaheuristic_names(), *check_plugins(cfg)]:
         properties[name] = solver_section(get_solver(name))
+    lm_section = schema["properties"]["lm"]
+    lm_section["properties"].update({h.name: h.schema() for h in LM_HYPERPARAMETERS})
+    lm_section["additionalProperties"] = False
     hybrid = section.setdefault("patternProperties", {}).setdefault(HYBRID_PATTERN, {})
     hybrid.setdefault("properties", {})["hyperparameters"] = _hyperparameter_object(
         Hybrid.POLISH, "The LM polish settings (X's hyperparameters come from solvers.X)."
