@@ -4,7 +4,10 @@ An *attempt* is one local solve from a start point, ``attempt(q0 (n,)) -> (q (n,
 evaluations)``. The first start is the seed (``initial_points[0]`` if given, else the
 hyperparameter ``q0``: "home" = ``robot.home``, "nominal" = the midpoint of the joint limits,
 "random" = a uniform draw); every later start is a fresh uniform draw in the bounds from the
-run's generator (``seeding.initial_population(rng, 1, ...)``). After each attempt its answer is
+run's generator (``seeding.initial_population(rng, 1, ...)``), except that a solver may name
+*restart seeds*: a function giving m starts (m, n) for attempts 1..m, called once after the
+first attempt missed (LSQ-LM-jit's seed library, :mod:`ikbench.solvers.peers.seed_library`);
+the uniform draws follow them. After each attempt its answer is
 moved into the joint limits (by whole turns where possible, else clipped), evaluated once by the
 problem (counted) and checked: **success** = both per-axis Cartesian errors
 (:func:`ikbench.kinematics.pose_error.axis_errors`, compiled) <= ``epsilon``. The loop stops at the
@@ -60,6 +63,7 @@ RESTART_DEFAULTS = {"q0": "home", "epsilon": 1e-5, "max_attempts": 1000}
 
 Attempt = Callable[[np.ndarray], tuple[np.ndarray, int]]
 Step = Callable[[np.ndarray], tuple[np.ndarray, int, float, float, float, object]]
+Seeds = Callable[[], np.ndarray]  # the starts (m, n) of attempts 1..m
 
 
 def into_limits(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarray:
@@ -188,10 +192,12 @@ def checked(problem, attempt: Attempt, bounds=None) -> Step:
 
 
 def restart_search(
-    name: str, problem, hp: dict, budget: Budget | None, rng, initial_points, step, bounds=None
-) -> SolverResult:
-    """Run ``step`` (a :data:`Step`) from the seed, then from random restarts (module
-    docstring); ``bounds`` = (lower, upper) of :func:`problem_bounds` when known."""
+    name: str, problem, hp: dict, budget: Budget | None, rng, initial_points, step, bounds=None,
+    seeds: Seeds | None = None,
+) -> SolverResult:  # fmt: skip
+    """Run ``step`` (a :data:`Step`) from the seed, then from the restart ``seeds`` if given,
+    then from random restarts (module docstring); ``bounds`` = (lower, upper) of
+    :func:`problem_bounds` when known."""
     rng = as_generator(rng)
     lower, upper = problem_bounds(problem) if bounds is None else bounds
     time_limit = None if budget is None else budget.time_limit
@@ -201,9 +207,13 @@ def restart_search(
     evaluations, stop_reason = 0, "max_iterations"
     epsilon, attempts = hp["epsilon"], hp["max_attempts"]
     started = time.perf_counter()
+    library = None
     for k in range(attempts):
+        if k > 0 and library is None:
+            library = np.empty((0, len(lower))) if seeds is None else seeds()
         if k > 0:
-            q0 = initial_population(rng, 1, lower, upper)[0]
+            drawn = k > library.shape[0]
+            q0 = initial_population(rng, 1, lower, upper)[0] if drawn else library[k - 1]
         q, used, error, fitness, f_pose, measures = step(q0)
         evaluations += used
         if error < best_error:
@@ -249,6 +259,10 @@ class RestartSolver(Solver):
         """The attempt function ``q0 (n,) -> (q (n,), evaluations)`` for this problem."""
         raise NotImplementedError
 
+    def restart_seeds(self, problem, hp: dict) -> Seeds | None:
+        """The restart seeds of a run on ``problem`` (module docstring); None: uniform draws."""
+        return None
+
     def step(self, problem, hp: dict, bounds=None) -> Step:
         """The checked step ``q0 -> (q, evaluations, error, fitness, f_pose, measures or None)``
         (a compiled step may report q's measures itself); by default :func:`checked` of
@@ -259,4 +273,6 @@ class RestartSolver(Solver):
         hp = self.resolve(hyperparameters)
         bounds = problem_bounds(problem)
         step = self.step(problem, hp, bounds)
-        return restart_search(self.name, problem, hp, budget, rng, initial_points, step, bounds)
+        seeds = self.restart_seeds(problem, hp)
+        return restart_search(self.name, problem, hp, budget, rng, initial_points, step, bounds,
+                              seeds)  # fmt: skip
