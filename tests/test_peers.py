@@ -472,9 +472,12 @@ def test_tracik_hyperparameters_are_checked(bad):
 
 def _python_composition(solver, problem, hp, budget, rng, initial_points):
     """LSQ-LM-jit's run through the Python path: _restarts.restart_search of
-    _restarts.checked of its attempt (LM, into_limits, PoseProblem.evaluate, _Checker)."""
+    _restarts.checked of its attempt (LM, into_limits, PoseProblem.evaluate, _Checker), with
+    its restart seeds (the seed library's)."""
     step = _restarts.checked(problem, solver.attempt(problem, hp))
-    return _restarts.restart_search(solver.name, problem, hp, budget, rng, initial_points, step)
+    seeds = solver.restart_seeds(problem, hp)
+    return _restarts.restart_search(solver.name, problem, hp, budget, rng, initial_points, step,
+                                    seeds=seeds)  # fmt: skip
 
 
 @pytest.mark.parametrize("residual", [Residual(), Residual(form="root"), Residual("physical")])

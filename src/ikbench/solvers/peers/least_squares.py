@@ -62,8 +62,9 @@ from ikbench.solvers.base import (
     problem_bounds,
 )
 from ikbench.solvers.levenberg_marquardt import solve_damped
-from ikbench.solvers.peers import _restarts
+from ikbench.solvers.peers import _restarts, seed_library
 from ikbench.solvers.peers._restarts import RESTART_DEFAULTS, SEEDS, RestartSolver
+from ikbench.solvers.peers.seed_library import LIBRARY_SEEDS, library_for
 from ikbench.solvers.seeding import initial_population
 
 __all__ = [
@@ -378,6 +379,7 @@ def residual_jacobian(robot, target, q) -> tuple[np.ndarray, np.ndarray]:
 
 
 _POPULATION = Budget().population  # the bound on initial points' rows without a budget
+_NO_SEEDS = np.empty((0, 0))  # the restart seeds of a run without the library
 _FLOAT64 = np.dtype(np.float64)
 
 
@@ -452,6 +454,7 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
         "max_iterations": 50,
         "limit_weight": LIMIT_WEIGHT,
         "stall_steps": STALL_STEPS,
+        "library_seeds": LIBRARY_SEEDS,
     }
     choices = {"q0": SEEDS}
     iteration_key = "max_iterations"
@@ -460,6 +463,26 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
         super().check(hp)
         self.require(hp["limit_weight"] >= 0, "limit_weight", "must be >= 0", hp)
         self.require(hp["stall_steps"] >= 0, "stall_steps", "must be >= 0", hp)
+        self.require(hp["library_seeds"] >= 0, "library_seeds", "must be >= 0", hp)
+
+    def _library(self, robot):
+        """The seed library of ``robot`` (:func:`library_for`), remembered for its chain."""
+        chain = robot.chain
+        known = self.__dict__.get("_seed_library")
+        if known is None or known[0] is not chain:
+            known = self._seed_library = (chain, library_for(chain))
+        return known[1]
+
+    def restart_seeds(self, problem, hp):
+        """Attempts 1..``library_seeds`` start at the seed library's configurations nearest
+        the target (:mod:`ikbench.solvers.peers.seed_library`); 0 = uniform draws only."""
+        m = int(hp["library_seeds"])
+        if m == 0:
+            return None
+        library = self._library(problem.robot)
+        lower, upper = problem_bounds(problem)
+        target = problem.target
+        return lambda: library.seeds(target.position, target.rotation.ravel(), lower, upper, m)
 
     @staticmethod
     def method_args(hp: dict) -> tuple:
@@ -506,6 +529,8 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
                                  initial_points=initial_points)  # fmt: skip
         hp, settings = self._settings(hyperparameters)
         rng = as_generator(rng)
+        m = int(hp["library_seeds"])
+        library = self._library(problem.robot) if m else None  # built before any search
         population = _POPULATION if budget is None else budget.population
         seeded = _is_seed_array(initial_points)
         starts = initial_points if seeded else _restarts.start_point(
@@ -521,11 +546,17 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
         run, ended = restart_attempt(starts, *args, deadline, 0, seeded, population,
                                      kernels.workspace_size(n), best_q, state, curves,
                                      evaluations_curve)  # fmt: skip
-        k = 1
+        k, seeds = 1, None
         while run == 0:
             if k == curves.shape[1]:
                 curves, evaluations_curve = _grown(curves, evaluations_curve)
-            starts = initial_population(rng, 1, problem.lower, problem.upper)
+            if seeds is None:  # after a missed first attempt: the library's seeds, once
+                seeds = library.seeds(*problem.kernel_args[4:6], problem.lower, problem.upper,
+                                      m) if m else _NO_SEEDS  # fmt: skip
+            if k <= seeds.shape[0]:
+                starts = seeds[k - 1 : k]
+            else:
+                starts = initial_population(rng, 1, problem.lower, problem.upper)
             run, ended = restart_attempt(starts, *args, deadline, k, False, 1,
                                          kernels.workspace_size(n), best_q, state, curves,
                                          evaluations_curve)  # fmt: skip
@@ -553,6 +584,7 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
     @staticmethod
     def warm_up() -> None:
         LeastSquaresLM.warm_up()
+        seed_library.warm_up()
         n = 2
         tiny, lower, upper = _tiny_args(n), -np.ones(n), np.ones(n)
         compiled_lm(np.zeros(n), *tiny, 1e-10, 3, lower, upper, LIMIT_WEIGHT, STALL_STEPS)
