@@ -1,6 +1,6 @@
 """ikbench.solve_batch: M queries in one compiled call, answers independent of the cores used
-and of the other queries, equal to LSQ-LM-jit's where the first attempt solves, bad targets
-reported per query."""
+and of the other queries, equal to LSQ-LM-jit's where the first attempt or a seed library's
+attempt solves, bad targets reported per query."""
 
 from __future__ import annotations
 
@@ -14,6 +14,7 @@ from ikbench.kinematics import pose_error
 from ikbench.kinematics.objective import PoseProblem
 from ikbench.kinematics.pose import Pose
 from ikbench.solvers import batch, get_solver
+from ikbench.solvers.peers.seed_library import library_for
 
 EPS = 1e-5
 QUERIES = 80
@@ -46,9 +47,10 @@ def test_batch_equals_one_query_at_a_time_for_one_and_two_workers(ur3, targets):
     for k in range(QUERIES):
         single = ikbench.solve_batch(targets[k : k + 1], ur3, epsilon=EPS, seed=3, first_index=k)
         assert_same_queries(single, one, slice(k, k + 1))
-    other_seed = ikbench.solve_batch(targets, ur3, epsilon=EPS, seed=4, workers=1)
-    restarted = one.attempts > 1
-    assert not np.array_equal(other_seed.q[restarted], one.q[restarted])
+    uniform = [ikbench.solve_batch(targets, ur3, epsilon=EPS, seed=s, workers=1,
+                                   library_seeds=0) for s in (3, 4)]  # fmt: skip
+    restarted = uniform[0].attempts > 1  # the uniform draws follow the seed
+    assert not np.array_equal(uniform[1].q[restarted], uniform[0].q[restarted])
 
 
 def test_reported_errors_and_success_are_those_of_the_answer(ur3, targets):
@@ -61,17 +63,25 @@ def test_reported_errors_and_success_are_those_of_the_answer(ur3, targets):
     assert np.all(result.time_s > 0) and result.wall_s >= result.time_s.max()
 
 
-def test_first_attempt_answers_equal_the_lsq_lm_jit_solver(ur3, targets):
-    """A query solved by its first attempt (from the nominal start) has LSQ-LM-jit's answer."""
-    result = ikbench.solve_batch(targets, ur3, epsilon=EPS)
+def test_first_and_library_attempt_answers_equal_the_lsq_lm_jit_solver(ur3, targets):
+    """A query solved by its first attempt (from the nominal start) or by one of its seed
+    library's attempts has LSQ-LM-jit's answer, attempts and evaluations, whatever the seeds
+    of the uniform draws (the batch's and the solver's differ)."""
+    result = ikbench.solve_batch(targets, ur3, epsilon=EPS, seed=11)
     solver = get_solver("LSQ-LM-jit")
     start = (0.5 * (ur3.lower + ur3.upper))[None, :]
+    library = library_for(ur3)
     first = np.flatnonzero(result.attempts == 1)
     assert len(first) >= QUERIES // 2
-    for k in first:
+    seeded = [k for k in np.flatnonzero(result.success & (result.attempts > 1))
+              if result.attempts[k] - 1 <= len(library.seeds(targets[k, :3, 3],
+                                                             targets[k, :3, :3].ravel(),
+                                                             ur3.lower, ur3.upper))]  # fmt: skip
+    assert len(seeded) >= 5
+    for k in [*first, *seeded]:
         problem = PoseProblem(ur3, Pose.from_transform(f"t{k}", targets[k]))
         answer = solver.solve(problem, {"epsilon": EPS}, None, 0, initial_points=start)
-        assert answer.info["attempts"] == 1
+        assert answer.info["attempts"] == result.attempts[k]
         np.testing.assert_array_equal(answer.q, result.q[k])
         assert answer.evaluations == result.evaluations[k]
 

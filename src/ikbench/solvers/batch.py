@@ -7,11 +7,13 @@
 Each query runs LSQ-LM-jit's method (:mod:`ikbench.solvers.peers.least_squares`: the compiled
 Levenberg-Marquardt on the 12-residual and the joint-limit rows, a stalled attempt cut short,
 its answer moved into the joint limits by whole turns, success = both per-axis errors <=
-``epsilon``) with random restarts, entirely in compiled code: attempt 0 starts at ``start``
+``epsilon``) with restarts, entirely in compiled code: attempt 0 starts at ``start``
 (default: the nominal configuration midway between the joint limits, TRAC-IK's protocol),
-every later attempt at a uniform draw within the limits, until a success or ``max_attempts``
-attempts (no time limit: a query's answer never depends on the machine's speed or load). The
-answer is the attempt with the smallest largest per-axis error.
+attempts 1..``library_seeds`` at LSQ-LM-jit's restart seeds (the robot's seed library's
+configurations nearest the target, :mod:`ikbench.solvers.peers.seed_library`), every later
+attempt at a uniform draw within the limits, until a success or ``max_attempts`` attempts (no
+time limit: a query's answer never depends on the machine's speed or load). The answer is the
+attempt with the smallest largest per-axis error.
 
 Seeds and cores. Query k of a call has index ``first_index + k``; its restarts draw from a
 xoshiro256** stream (:mod:`ikbench.solvers._random`) seeded by splitmix64 from (``seed``,
@@ -19,7 +21,8 @@ index) alone, so a query's answer depends on its target, its index and the setti
 the other queries, the number of workers or the schedule (queries are handed to the workers in
 chunks, numba ``prange``). ``solve_batch(T[k:k + 1], first_index=k)`` gives row k of
 ``solve_batch(T)`` exactly. The first attempt is LSQ-LM-jit's own first attempt from the same
-start, so a query solved there has the solver's answer bit for bit.
+start, and the library attempts are its library attempts, so a query solved by one of them
+has the solver's answer bit for bit (only the uniform draws come from other streams).
 
 Bad targets are reported per query, the rest solved: a target with a NaN or inf, a rotation
 part that is not a rotation (max |R^T R - I| > 1e-6 or det R < 0) or a bottom row other than
@@ -57,6 +60,7 @@ from ikbench.solvers.peers.least_squares import (
     compiled_lm,
     into_limits_inplace,
 )
+from ikbench.solvers.peers.seed_library import DIVERSITY, LIBRARY_SEEDS, library_for, library_seeds
 
 __all__ = ["BatchResult", "solve_batch", "as_transforms", "warm_up", "STATUS"]
 
@@ -95,21 +99,28 @@ def seed_stream(seed, index, state):
 @njit(cache=True)
 def _solve_query(
     p_target, R_target, q_start, lower, upper, codes, axes, origins, tip, tolerance,
-    max_iterations, limit_weight, stall_steps, epsilon, max_attempts, seed, index, q_best,
+    max_iterations, limit_weight, stall_steps, epsilon, max_attempts, seed, index, library,
+    seeds, q_best,
 ):  # fmt: skip
-    """One query (module docstring) into q_best (n,); returns (attempts, evaluations,
-    position error m, orientation error rad) of the answer."""
+    """One query (module docstring) into q_best (n,); ``library`` is the seed library's
+    :meth:`~ikbench.solvers.peers.seed_library.SeedLibrary.lookup_args`, ``seeds`` (m, n)
+    scratch for its seeds (m = 0: none); returns (attempts, evaluations, position error m,
+    orientation error rad) of the answer."""
     n = q_start.shape[0]
     state = np.empty(4, dtype=np.uint64)
     seed_stream(seed, index, state)
     q, T, J = np.empty(n), np.empty((4, 4)), np.empty((6, n))
     T_d = _restarts.target_frame(p_target, R_target)
     best, best_position, best_orientation = np.inf, np.inf, np.inf
-    evaluations, attempts = 0, 0
+    evaluations, attempts, found = 0, 0, -1
     q_best[:] = q_start
     for k in range(max_attempts):
+        if k == 1 and seeds.shape[0] > 0:
+            found = library_seeds(p_target, R_target, *library, lower, upper, DIVERSITY, seeds)
         if k == 0:
             q[:] = q_start
+        elif k <= found:
+            q[:] = seeds[k - 1]
         else:
             for i in range(n):
                 q[i] = lower[i] + (upper[i] - lower[i]) * _random.uniform(state)
@@ -132,16 +143,18 @@ def _solve_query(
 @njit(cache=True, parallel=True)
 def _solve_all(
     T, valid, q_start, lower, upper, codes, axes, origins, tip, tolerance, max_iterations,
-    limit_weight, stall_steps, epsilon, max_attempts, seed, first_index, q_out, errors_out,
-    counts_out, seconds_out,
+    limit_weight, stall_steps, epsilon, max_attempts, seed, first_index, library, library_size,
+    q_out, errors_out, counts_out, seconds_out,
 ):  # fmt: skip
-    """Every valid query i of the targets T (M, 4, 4), in parallel; q_out (M, n), errors_out
-    (M, 2) = [position m, orientation rad], counts_out (M, 2) = [attempts, evaluations],
-    seconds_out (M,)."""
+    """Every valid query i of the targets T (M, 4, 4), in parallel; ``library`` as
+    :func:`_solve_query` takes it and ``library_size`` its seeds per query; q_out (M, n),
+    errors_out (M, 2) = [position m, orientation rad], counts_out (M, 2) = [attempts,
+    evaluations], seconds_out (M,)."""
     for i in prange(T.shape[0]):
         if not valid[i]:
             continue
         started = monotonic_ns()
+        seeds = np.empty((library_size, q_start.shape[0]))
         p_target, R_target = np.empty(3), np.empty(9)
         for r in range(3):
             p_target[r] = T[i, r, 3]
@@ -150,7 +163,7 @@ def _solve_all(
         attempts, evaluations, position, orientation = _solve_query(
             p_target, R_target, q_start, lower, upper, codes, axes, origins, tip, tolerance,
             max_iterations, limit_weight, stall_steps, epsilon, max_attempts, seed,
-            np.uint64(first_index + i), q_out[i],
+            np.uint64(first_index + i), library, seeds, q_out[i],
         )  # fmt: skip
         errors_out[i, 0] = position
         errors_out[i, 1] = orientation
@@ -174,6 +187,7 @@ def solve_batch(
     max_iterations: int = 50,
     limit_weight: float = LIMIT_WEIGHT,
     stall_steps: int = STALL_STEPS,
+    library_seeds: int = LIBRARY_SEEDS,
     workers: int | None = None,
     first_index: int = 0,
     method: str = "lm",
@@ -191,6 +205,8 @@ def solve_batch(
         solver_tolerance, max_iterations, limit_weight, stall_steps: one LM attempt's
             settings (LSQ-LM-jit's, with its defaults: the joint-limit rows' weight, 0 = none,
             and the stall window in accepted steps, 0 = never).
+        library_seeds: restarts from the seed library before the uniform draws (LSQ-LM-jit's
+            ``library_seeds``; 0 = uniform draws only).
         workers: cores (numba threads; default all of numba's).
         method: "lm" (the module docstring) or "analytic": a UR-type arm's compiled closed form,
             the exact solution nearest ``start`` (:mod:`ikbench.solvers.analytic_batch`; the
@@ -213,8 +229,9 @@ def solve_batch(
     max_iterations = positive_int("max_iterations", max_iterations)
     if not (isinstance(limit_weight, int | float) and 0 <= limit_weight < math.inf):
         raise ValueError(f"limit_weight must be a finite number >= 0, got {limit_weight!r}")
-    if isinstance(stall_steps, bool) or int(stall_steps) != stall_steps or stall_steps < 0:
-        raise ValueError(f"stall_steps must be an integer >= 0, got {stall_steps!r}")
+    for key, value in (("stall_steps", stall_steps), ("library_seeds", library_seeds)):
+        if isinstance(value, bool) or int(value) != value or value < 0:
+            raise ValueError(f"{key} must be an integer >= 0, got {value!r}")
     workers = numba.config.NUMBA_NUM_THREADS if workers is None else workers
     workers = min(positive_int("workers", workers), numba.config.NUMBA_NUM_THREADS)
     if (
@@ -233,6 +250,7 @@ def solve_batch(
     q_out = np.full((M, n), np.nan)
     errors, counts = np.full((M, 2), np.nan), np.zeros((M, 2), dtype=np.int64)
     seconds = np.zeros(M)
+    library = library_for(robot).lookup_args()
     previous = numba.get_num_threads()
     numba.set_num_threads(workers)
     try:
@@ -240,7 +258,7 @@ def solve_batch(
             _solve_all(T, valid, start_configuration(robot, start), lower, upper,
                        *chain_kernels.chain_arrays(robot), float(solver_tolerance), max_iterations,
                        float(limit_weight), int(stall_steps), float(epsilon), max_attempts,
-                       np.uint64(seed), np.uint64(first_index),
+                       np.uint64(seed), np.uint64(first_index), library, int(library_seeds),
                        q_out, errors, counts, seconds)  # fmt: skip
     finally:
         numba.set_num_threads(previous)
