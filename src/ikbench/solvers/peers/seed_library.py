@@ -56,7 +56,7 @@ LIBRARY_SIZE = 16384  # configurations (a power of two: a balanced Sobol sample)
 LIBRARY_SEEDS = 8  # library restarts after a missed first attempt, before uniform draws
 ORIENTATION_WEIGHT = 0.1  # W / reach: the orientation features' weight
 DIVERSITY = 0.25  # a seed within this share of every joint's range of an earlier one is dropped
-CELL_OCCUPANCY = 8  # configurations per grid cell, on average over the grid's box
+CELL_OCCUPANCY = 2  # configurations per grid cell, on average over the grid's box
 SOBOL_SEED = 0x1B5EED  # the scrambling's seed: fixed, so the library is the model's alone
 _TURN = 2.0 * math.pi
 FEATURES = 12
@@ -64,9 +64,13 @@ FEATURES = 12
 
 @njit(cache=True)
 def pose_features(p, R, A, b, symmetric, weight, out):
-    """The 12 features of the pose (p (3,) m, R (9,) row-major) into ``out`` (module
-    docstring); A (3, 3) and b (3,) map base coordinates into joint 1's frame in its axis
-    basis (x' = A x + b). Returns the azimuth phi (rad) of the turn, 0 without ``symmetric``."""
+    """The 12 features of the pose (p (3,) m, R (9,) row-major) into ``out``; A (3, 3) and
+    b (3,) map base coordinates into joint 1's frame in its axis basis: x = A p + b (m), M = A R.
+    Without ``symmetric``: [x; weight vec(M)] (M row by row). With it, M'' = Rz(-phi) M and x'' =
+    Rz(-phi) x = (rho, 0, z), phi = atan2(x_1, x_0): [rho, z, weight M''_22, weight times the
+    other 8 entries of M'' row by row, 0]. The first three index the grid. Returns phi (rad),
+    0 without ``symmetric``. Both orders are permutations of [x''; weight vec(M'')], so the
+    distance of two feature vectors is that of the two poses turned to one azimuth."""
     x = np.empty(3)
     M = np.empty((3, 3))
     for i in range(3):
@@ -83,7 +87,11 @@ def pose_features(p, R, A, b, symmetric, weight, out):
             m0, m1 = M[0, j], M[1, j]
             M[0, j] = c * m0 + s * m1
             M[1, j] = c * m1 - s * m0
-        x[2], x[1] = x[1], x[2]  # (rho, z, 0): the grid's first two axes carry the spread
+        out[0], out[1], out[2] = x[0], x[2], weight * M[2, 2]  # the grid's axes
+        for j in range(8):  # the other entries of M, row by row, then the zero of y
+            out[3 + j] = weight * M[j // 3, j % 3]
+        out[11] = 0.0
+        return phi
     for i in range(3):
         out[i] = x[i]
         for j in range(3):
@@ -131,29 +139,37 @@ def _insert(best_d, best_i, count, d, i):
 
 
 @njit(cache=True)
+def _turned(q1, phi, angle, lower, upper):
+    """Joint 1's seed value q1 + phi - angle moved into [lower, upper] by whole turns, or NaN
+    when no whole turn brings it there."""
+    shifted = lower + (q1 + phi - angle - lower) % _TURN
+    return shifted if shifted <= upper else np.nan
+
+
+@njit(cache=True)
 def library_seeds(
     p_target, R_target, configs, features, angles, A, b, symmetric, weight, low, step, shape,
     cell_start, lower, upper, diversity, seeds,
 ):  # fmt: skip
     """Up to ``seeds.shape[0]`` (m) restart seeds for the target (p (3,) m, R (9,)) into
-    ``seeds`` (m, n), nearest first (module docstring); returns how many were written."""
+    ``seeds`` (m, n), nearest first (module docstring); returns how many were written.
+
+    The candidates: the configurations of the target's grid cell and the 26 around it (more
+    rings while fewer than 2 m are found), those whose joint 1 cannot take the turn left out;
+    the 2 m nearest of them by the feature distance, nearest first (ties: the first found)."""
     m, n = seeds.shape
     target = np.empty(FEATURES)
     phi = pose_features(p_target, R_target, A, b, symmetric, weight, target)
     c0, c1, c2 = _cell(target, low, step, shape)
     pool = 2 * m
     best_d, best_i = np.empty(pool), np.empty(pool, dtype=np.int64)
-    count = 0
-    ring = 1
+    count, ring = 0, 1
     widest = max(shape[0], shape[1], shape[2])
-    scanned = 0
     while True:
         for i0 in range(max(c0 - ring, 0), min(c0 + ring, shape[0] - 1) + 1):
             for i1 in range(max(c1 - ring, 0), min(c1 + ring, shape[1] - 1) + 1):
                 for i2 in range(max(c2 - ring, 0), min(c2 + ring, shape[2] - 1) + 1):
-                    inner = (abs(i0 - c0) < ring and abs(i1 - c1) < ring
-                             and abs(i2 - c2) < ring)  # fmt: skip
-                    if ring > 1 and inner:
+                    if ring > 1 and max(abs(i0 - c0), abs(i1 - c1), abs(i2 - c2)) < ring:
                         continue  # scanned in an earlier ring
                     cell = (i0 * shape[1] + i1) * shape[2] + i2
                     for k in range(cell_start[cell], cell_start[cell + 1]):
@@ -164,10 +180,14 @@ def library_seeds(
                             d += e * e
                             if d >= worst:
                                 break
-                        if d < worst:
-                            count = _insert(best_d, best_i, count, d, k)
-                        scanned += 1
-        if scanned >= pool or ring >= widest:
+                        if d < worst and not (
+                            symmetric
+                            and math.isnan(
+                                _turned(configs[k, 0], phi, angles[k], lower[0], upper[0])
+                            )
+                        ):
+                            count = _insert(best_d, best_i, count, d, k)  # fmt: skip
+        if count == pool or ring >= widest:
             break
         ring += 1
     written = 0
@@ -176,11 +196,7 @@ def library_seeds(
         for i in range(n):
             seeds[written, i] = configs[k, i]
         if symmetric:
-            q1 = configs[k, 0] + phi - angles[k]
-            shifted = lower[0] + (q1 - lower[0]) % _TURN
-            if shifted > upper[0]:
-                continue  # joint 1 cannot take the turn
-            seeds[written, 0] = shifted
+            seeds[written, 0] = _turned(configs[k, 0], phi, angles[k], lower[0], upper[0])
         close = False
         for w in range(written):
             near = True
@@ -269,15 +285,14 @@ def _axis_frame(chain) -> tuple[np.ndarray, np.ndarray, bool]:
     )
 
 
-def _grid(features: np.ndarray, symmetric: bool) -> tuple:
+def _grid(features: np.ndarray) -> tuple:
     """A grid over the first three features of cells about CELL_OCCUPANCY configurations each
     over its box: ((low, step, shape, cell_start), order), ``order`` the rows sorted by cell."""
     K = features.shape[0]
-    dims = 2 if symmetric else 3
-    cells = max(1, round((K / CELL_OCCUPANCY) ** (1.0 / dims)))
+    cells = max(1, round((K / CELL_OCCUPANCY) ** (1.0 / 3.0)))
     low = features[:, :3].min(axis=0)
     span = features[:, :3].max(axis=0) - low
-    shape = np.array([cells if d < dims and span[d] > 0 else 1 for d in range(3)], np.int64)
+    shape = np.array([cells if span[d] > 0 else 1 for d in range(3)], np.int64)
     step = np.where(span > 0, span / shape, 1.0) * (1.0 + 1e-12)
     ids = np.empty(K, dtype=np.int64)
     _cell_ids(features, kernels.kernel_array(low), kernels.kernel_array(step), shape, ids)
@@ -301,7 +316,7 @@ def build_library(robot, size: int = LIBRARY_SIZE) -> SeedLibrary:
     weight = ORIENTATION_WEIGHT * float(np.linalg.norm(P, axis=1).max())
     features, angles = np.empty((size, FEATURES)), np.empty(size)
     _all_features(P, R, A, b, bool(symmetric), weight, features, angles)
-    grid, order = _grid(features, bool(symmetric))
+    grid, order = _grid(features)
     configs, features, angles = (
         kernels.kernel_array(x[order]) for x in (configs, features, angles)
     )
