@@ -285,11 +285,11 @@ def _axis_frame(chain) -> tuple[np.ndarray, np.ndarray, bool]:
     )
 
 
-def _grid(features: np.ndarray) -> tuple:
-    """A grid over the first three features of cells about CELL_OCCUPANCY configurations each
+def _grid(features: np.ndarray, occupancy: float) -> tuple:
+    """A grid over the first three features of cells about ``occupancy`` configurations each
     over its box: ((low, step, shape, cell_start), order), ``order`` the rows sorted by cell."""
     K = features.shape[0]
-    cells = max(1, round((K / CELL_OCCUPANCY) ** (1.0 / 3.0)))
+    cells = max(1, round((K / occupancy) ** (1.0 / 3.0)))
     low = features[:, :3].min(axis=0)
     span = features[:, :3].max(axis=0) - low
     shape = np.array([cells if span[d] > 0 else 1 for d in range(3)], np.int64)
@@ -301,8 +301,11 @@ def _grid(features: np.ndarray) -> tuple:
     return (kernels.kernel_array(low), kernels.kernel_array(step), shape, cell_start), order
 
 
-def build_library(robot, size: int = LIBRARY_SIZE) -> SeedLibrary:
-    """The seed library of ``robot`` (a Chain or DHRobot) with ``size`` configurations."""
+def build_library(
+    robot, size: int = LIBRARY_SIZE, occupancy: float = CELL_OCCUPANCY
+) -> SeedLibrary:
+    """The seed library of ``robot`` (a Chain or DHRobot) with ``size`` configurations, its
+    grid cells holding about ``occupancy`` each (>= size: one cell, an exhaustive lookup)."""
     started = time.perf_counter()
     chain = robot.chain
     lower, upper = np.asarray(chain.lower), np.asarray(chain.upper)
@@ -316,7 +319,7 @@ def build_library(robot, size: int = LIBRARY_SIZE) -> SeedLibrary:
     weight = ORIENTATION_WEIGHT * float(np.linalg.norm(P, axis=1).max())
     features, angles = np.empty((size, FEATURES)), np.empty(size)
     _all_features(P, R, A, b, bool(symmetric), weight, features, angles)
-    grid, order = _grid(features)
+    grid, order = _grid(features, occupancy)
     configs, features, angles = (
         kernels.kernel_array(x[order]) for x in (configs, features, angles)
     )
