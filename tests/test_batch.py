@@ -125,6 +125,8 @@ def test_rotation_vector_rows_are_the_same_targets(ur3, targets):
         ({"start": [0.0] * 5}, "start"),
         ({"limit_weight": -1.0}, "limit_weight"),
         ({"stall_steps": -1}, "stall_steps"),
+        ({"limit_stall_steps": -1}, "limit_stall_steps"),
+        ({"library_seeds": 1.5}, "library_seeds"),
     ],
 )
 def test_bad_arguments_name_the_argument(ur3, targets, kwargs, fragment):

@@ -24,6 +24,7 @@ from ikbench.solvers import Budget, get_solver, solver_names
 from ikbench.solvers.batch import solve_batch
 from ikbench.solvers.peers import _restarts, tracik
 from ikbench.solvers.peers.least_squares import (
+    LIMIT_STALL_STEPS,
     LIMIT_WEIGHT,
     STALL_STEPS,
     compiled_lm,
@@ -146,7 +147,7 @@ def direct_attempt(solver, robot, target, q0):
     args = (*chain_kernels.chain_arrays(robot), kernels.kernel_array(target.position),
             kernels.kernel_array(target.rotation, (9,)))  # fmt: skip
     compiled_lm(q, *args, 1e-10, 100, np.asarray(robot.lower), np.asarray(robot.upper),
-                LIMIT_WEIGHT, STALL_STEPS)  # fmt: skip
+                LIMIT_WEIGHT, STALL_STEPS, LIMIT_STALL_STEPS)  # fmt: skip
     return q
 
 
@@ -172,7 +173,9 @@ def test_restart_peers_name_a_bad_hyperparameter(solver, key):
         get_solver(solver).resolve({key: 0})
 
 
-@pytest.mark.parametrize("key", ["limit_weight", "stall_steps"])
+@pytest.mark.parametrize(
+    "key", ["limit_weight", "stall_steps", "limit_stall_steps", "library_seeds"]
+)
 def test_lsq_lm_jit_names_a_negative_limit_weight_or_stall_window(key):
     with pytest.raises(ValueError, match=f"^LSQ-LM-jit hyperparameter '{key}' must be >= 0"):
         get_solver("LSQ-LM-jit").resolve({key: -1})
@@ -207,7 +210,7 @@ def test_lsq_lm_jit_restarts_after_max_iterations_steps(ur3):
     + the check)."""
     target, args = _far_target(ur3)
     q = np.array(ur3.home, dtype=np.float64)
-    limits = (np.asarray(ur3.lower), np.asarray(ur3.upper), LIMIT_WEIGHT, 0)
+    limits = (np.asarray(ur3.lower), np.asarray(ur3.upper), LIMIT_WEIGHT, 0, 0)
     assert [compiled_lm(q.copy(), *args, 1e-10, cap, *limits) for cap in (1, 7, 50)] == [2, 8, 51]
     solver = get_solver("LSQ-LM-jit")
     assert solver.defaults["max_iterations"] == 50
@@ -257,10 +260,10 @@ def test_limit_rows_slide_a_redundant_arm_into_its_limits():
     args = (*chain_kernels.chain_arrays(robot), kernels.kernel_array(T[:3, 3]),
             kernels.kernel_array(T[:3, :3], (9,)))  # fmt: skip
     q = q_beyond.copy()
-    assert compiled_lm(q, *args, 1e-10, 50, lower, upper, 0.0, 0) == 1
+    assert compiled_lm(q, *args, 1e-10, 50, lower, upper, 0.0, 0, 0) == 1
     assert q.tobytes() == q_beyond.tobytes()
     q = q_beyond.copy()
-    compiled_lm(q, *args, 1e-10, 50, lower, upper, LIMIT_WEIGHT, STALL_STEPS)
+    compiled_lm(q, *args, 1e-10, 50, lower, upper, LIMIT_WEIGHT, STALL_STEPS, LIMIT_STALL_STEPS)
     slack = 1e-10 / LIMIT_WEIGHT  # converged: every row, the limit rows too, within 1e-10
     assert np.all(q >= lower - slack) and np.all(q <= upper + slack) and q[0] > 0.5 - 1e-3
     answer = _restarts.into_limits(q, lower, upper)
@@ -286,7 +289,7 @@ def test_lsq_lm_jit_stops_a_stalled_attempt(ur3, stall_steps):
 
     def capped(cap):
         q = start.copy()
-        return q, compiled_lm(q, *args, 1e-10, cap, *limits, 0)
+        return q, compiled_lm(q, *args, 1e-10, cap, *limits, 0, 0)
 
     costs, previous, stop = [_cost(ur3, target, start)], start, None
     for j in range(1, 51):
@@ -301,7 +304,7 @@ def test_lsq_lm_jit_stops_a_stalled_attempt(ur3, stall_steps):
     assert stop is not None and stop < 50  # the far target stalls well before the cap
     q = start.copy()
     expected = capped(stop)
-    assert compiled_lm(q, *args, 1e-10, 50, *limits, stall_steps) == expected[1]
+    assert compiled_lm(q, *args, 1e-10, 50, *limits, stall_steps, 0) == expected[1]
     assert q.tobytes() == expected[0].tobytes()
     hp = {"max_attempts": 1, "stall_steps": stall_steps}
     result = get_solver("LSQ-LM-jit").solve(PoseProblem(ur3, target), hp, None, 0)
@@ -309,6 +312,57 @@ def test_lsq_lm_jit_stops_a_stalled_attempt(ur3, stall_steps):
     batch = solve_batch(target.matrix[None], ur3, max_attempts=1, start="home",
                         stall_steps=stall_steps)  # fmt: skip
     assert batch.evaluations[0] == expected[1] + 1
+
+
+@pytest.mark.parametrize("target_q", [[0.8, 1.0, -1.2], [1.2, 0.5, 0.3], [-1.5, 0.4, 0.4]])
+def test_a_stall_against_a_limit_is_cut_after_limit_stall_steps(target_q):
+    """While a joint is beyond its limits (a limit row active) the stall window is
+    limit_stall_steps (2), else stall_steps (5): on a planar 3R arm whose targets need q1
+    beyond [-0.5, 0.5], the stop found here from capped attempts without a stall stop (cost
+    with the limit rows, the window chosen by the accepted iterate's rows) is where the
+    default attempt stops, earlier than with the window 5 everywhere; the solver's first
+    attempt and solve_batch's count the same."""
+    n = 3
+    robot = DHRobot(a=[0.3] * n, alpha=[0.0] * n, d=[0.0] * n, lower=[-0.5, -math.pi, -math.pi],
+                    upper=[0.5, math.pi, math.pi], home=[0.0] * n, name="planar-3R")  # fmt: skip
+    lower, upper = np.asarray(robot.lower), np.asarray(robot.upper)
+    target = Pose.from_transform("t", robot.fk(np.array(target_q)))
+    args = (*chain_kernels.chain_arrays(robot), kernels.kernel_array(target.position),
+            kernels.kernel_array(target.rotation, (9,)))  # fmt: skip
+    start = np.zeros(n)
+
+    def capped(cap, stall=0, limit_stall=0):
+        q = start.copy()
+        return q, compiled_lm(q, *args, 1e-10, cap, lower, upper, LIMIT_WEIGHT, stall,
+                              limit_stall)  # fmt: skip
+
+    def cost_and_limited(q):
+        rows = np.zeros(12 + n)
+        half = limit_residual(q, lower, upper, LIMIT_WEIGHT, rows)
+        r, _ = residual_jacobian(robot, target, q)
+        return 0.5 * float(r @ r) + half, bool(np.any(rows[12:] != 0.0))
+
+    costs, previous, stop = [cost_and_limited(start)[0]], start, None
+    for j in range(1, 51):
+        q, _ = capped(j)
+        if not np.array_equal(q, previous):
+            costs.append(cost_and_limited(q)[0])
+        previous = q
+        a = len(costs) - 1
+        window = LIMIT_STALL_STEPS if cost_and_limited(q)[1] else STALL_STEPS
+        if a >= window and costs[-1] > 1e-6 and costs[-1] > 0.5 * costs[a - window]:
+            stop = j
+            break
+    assert stop is not None and LIMIT_STALL_STEPS == 2
+    expected = capped(stop)[1]
+    assert capped(50, STALL_STEPS, LIMIT_STALL_STEPS)[1] == expected
+    assert capped(50, STALL_STEPS, 0)[1] > expected  # the window 5 everywhere runs longer
+    hp = {"max_attempts": 1}
+    result = get_solver("LSQ-LM-jit").solve(PoseProblem(robot, target), hp, None, 0,
+                                            initial_points=start[None])  # fmt: skip
+    assert result.evaluations == expected + 1
+    batch = solve_batch(target.matrix[None], robot, max_attempts=1, start=start)
+    assert batch.evaluations[0] == expected + 1
 
 
 def test_lm_restarts_rescue_the_paper_lm(ur3):

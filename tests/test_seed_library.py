@@ -16,7 +16,12 @@ from ikbench.kinematics.pose import Pose
 from ikbench.solvers import get_solver
 from ikbench.solvers.peers import seed_library as sl
 from ikbench.solvers.peers._restarts import into_limits
-from ikbench.solvers.peers.least_squares import LIMIT_WEIGHT, STALL_STEPS, compiled_lm
+from ikbench.solvers.peers.least_squares import (
+    LIMIT_STALL_STEPS,
+    LIMIT_WEIGHT,
+    STALL_STEPS,
+    compiled_lm,
+)
 
 AXIS_1 = np.array([0.2, -0.3, 0.9]) / np.linalg.norm([0.2, -0.3, 0.9])
 
@@ -234,7 +239,7 @@ def test_lsq_lm_jit_restarts_at_the_library_seeds_in_order(ur3):
         for k in range(result.info["attempts"] - 1):
             q = seeds[k].copy()
             used = compiled_lm(q, *problem.kernel_args, 1e-10, 50, lower.copy(), upper.copy(),
-                               LIMIT_WEIGHT, STALL_STEPS)  # fmt: skip
+                               LIMIT_WEIGHT, STALL_STEPS, LIMIT_STALL_STEPS)  # fmt: skip
             assert steps[k] == used + 1
         if result.stop_reason == "tolerance":
             np.testing.assert_array_equal(result.q, into_limits(q, lower, upper))

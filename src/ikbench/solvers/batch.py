@@ -55,6 +55,7 @@ from ikbench.solvers.batch_targets import (
 )
 from ikbench.solvers.peers import _restarts
 from ikbench.solvers.peers.least_squares import (
+    LIMIT_STALL_STEPS,
     LIMIT_WEIGHT,
     STALL_STEPS,
     compiled_lm,
@@ -99,8 +100,8 @@ def seed_stream(seed, index, state):
 @njit(cache=True)
 def _solve_query(
     p_target, R_target, q_start, lower, upper, codes, axes, origins, tip, tolerance,
-    max_iterations, limit_weight, stall_steps, epsilon, max_attempts, seed, index, library,
-    seeds, q_best,
+    max_iterations, limit_weight, stall_steps, limit_stall_steps, epsilon, max_attempts, seed,
+    index, library, seeds, q_best,
 ):  # fmt: skip
     """One query (module docstring) into q_best (n,); ``library`` is the seed library's
     :meth:`~ikbench.solvers.peers.seed_library.SeedLibrary.lookup_args`, ``seeds`` (m, n)
@@ -126,7 +127,7 @@ def _solve_query(
                 q[i] = lower[i] + (upper[i] - lower[i]) * _random.uniform(state)
         evaluations += compiled_lm(q, codes, axes, origins, tip, p_target, R_target, tolerance,
                                    max_iterations, lower, upper, limit_weight,
-                                   stall_steps)  # fmt: skip
+                                   stall_steps, limit_stall_steps)  # fmt: skip
         into_limits_inplace(q, lower, upper)
         position, orientation = _restarts._axis_errors(q, codes, axes, origins, tip, T_d, T, J)
         evaluations += 1
@@ -143,7 +144,8 @@ def _solve_query(
 @njit(cache=True, parallel=True)
 def _solve_all(
     T, valid, q_start, lower, upper, codes, axes, origins, tip, tolerance, max_iterations,
-    limit_weight, stall_steps, epsilon, max_attempts, seed, first_index, library, library_size,
+    limit_weight, stall_steps, limit_stall_steps, epsilon, max_attempts, seed, first_index,
+    library, library_size,
     q_out, errors_out, counts_out, seconds_out,
 ):  # fmt: skip
     """Every valid query i of the targets T (M, 4, 4), in parallel; ``library`` as
@@ -162,8 +164,8 @@ def _solve_all(
                 R_target[3 * r + c] = T[i, r, c]
         attempts, evaluations, position, orientation = _solve_query(
             p_target, R_target, q_start, lower, upper, codes, axes, origins, tip, tolerance,
-            max_iterations, limit_weight, stall_steps, epsilon, max_attempts, seed,
-            np.uint64(first_index + i), library, seeds, q_out[i],
+            max_iterations, limit_weight, stall_steps, limit_stall_steps, epsilon, max_attempts,
+            seed, np.uint64(first_index + i), library, seeds, q_out[i],
         )  # fmt: skip
         errors_out[i, 0] = position
         errors_out[i, 1] = orientation
@@ -187,6 +189,7 @@ def solve_batch(
     max_iterations: int = 50,
     limit_weight: float = LIMIT_WEIGHT,
     stall_steps: int = STALL_STEPS,
+    limit_stall_steps: int = LIMIT_STALL_STEPS,
     library_seeds: int = LIBRARY_SEEDS,
     workers: int | None = None,
     first_index: int = 0,
@@ -202,9 +205,10 @@ def solve_batch(
             "home", or n joint values (rad, clipped into the limits).
         seed, first_index: the restart streams' seed and the first query's index (uint64).
         max_attempts: attempts per query (1 = no restarts).
-        solver_tolerance, max_iterations, limit_weight, stall_steps: one LM attempt's
-            settings (LSQ-LM-jit's, with its defaults: the joint-limit rows' weight, 0 = none,
-            and the stall window in accepted steps, 0 = never).
+        solver_tolerance, max_iterations, limit_weight, stall_steps, limit_stall_steps: one LM
+            attempt's settings (LSQ-LM-jit's, with its defaults: the joint-limit rows' weight,
+            0 = none, the stall window in accepted steps, 0 = never, and the window while a
+            joint is beyond its limits, 0 = stall_steps).
         library_seeds: restarts from the seed library before the uniform draws (LSQ-LM-jit's
             ``library_seeds``; 0 = uniform draws only).
         workers: cores (numba threads; default all of numba's).
@@ -229,7 +233,8 @@ def solve_batch(
     max_iterations = positive_int("max_iterations", max_iterations)
     if not (isinstance(limit_weight, int | float) and 0 <= limit_weight < math.inf):
         raise ValueError(f"limit_weight must be a finite number >= 0, got {limit_weight!r}")
-    for key, value in (("stall_steps", stall_steps), ("library_seeds", library_seeds)):
+    for key, value in (("stall_steps", stall_steps), ("limit_stall_steps", limit_stall_steps),
+                       ("library_seeds", library_seeds)):  # fmt: skip
         if isinstance(value, bool) or int(value) != value or value < 0:
             raise ValueError(f"{key} must be an integer >= 0, got {value!r}")
     workers = numba.config.NUMBA_NUM_THREADS if workers is None else workers
@@ -257,7 +262,8 @@ def solve_batch(
         with numba.parallel_chunksize(CHUNK):
             _solve_all(T, valid, start_configuration(robot, start), lower, upper,
                        *chain_kernels.chain_arrays(robot), float(solver_tolerance), max_iterations,
-                       float(limit_weight), int(stall_steps), float(epsilon), max_attempts,
+                       float(limit_weight), int(stall_steps), int(limit_stall_steps),
+                       float(epsilon), max_attempts,
                        np.uint64(seed), np.uint64(first_index), library, int(library_seeds),
                        q_out, errors, counts, seconds)  # fmt: skip
     finally:

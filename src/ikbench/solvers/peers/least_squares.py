@@ -25,10 +25,12 @@ to success falls from ~1,730 to ~620. Inside the limits the rows are zero and th
 the 12-row LM's bit for bit. An attempt stops when ``max |r_i| <= solver_tolerance`` (the limit
 rows included), when a step no longer changes q, after ``max_iterations`` steps (default 50),
 or when it *stalls*: the cost F has not halved over the last ``stall_steps`` accepted steps
-(default 5; 0 = never) while F > 1e-6 (||r|| > ~1.4e-3: a slowly converging attempt near its
-solution is let run). A stalled attempt is heading for a local minimum or a compromise between
-pose and limits (a non-redundant arm whose nearest solution is beyond a limit), and a fresh
-start is cheaper. With both, on the league's 10,000 queries per arm, the 99.9th percentile of
+(default 5; 0 = never), or over the last ``limit_stall_steps`` (default 2; 0 = the same
+``stall_steps``) while a joint is beyond its limits (a limit row active), while F > 1e-6
+(||r|| > ~1.4e-3: a slowly converging attempt near its solution is let run). A stalled attempt
+is heading for a local minimum or a compromise between pose and limits (a non-redundant arm
+whose nearest solution is beyond a limit: most missed first attempts end so, against a
+limit), and a fresh start is cheaper, the more so from the seed library (below). With both, on the league's 10,000 queries per arm, the 99.9th percentile of
 evaluations to success is 361 on the Panda (was 1,731) and 203-510 on the other shipped arms
 (was 328-858; no time limit, nominal start); evaluations = the FK + Jacobian calls.
 Python's per-call cost is what separates it from "LSQ-LM": same model, same restarts. The
@@ -69,11 +71,12 @@ from ikbench.solvers.seeding import initial_population
 
 __all__ = [
     "LeastSquaresLM", "CompiledLeastSquaresLM", "residual_jacobian", "compiled_lm",
-    "restart_attempt", "limit_residual", "LIMIT_WEIGHT", "STALL_STEPS",
+    "restart_attempt", "limit_residual", "LIMIT_WEIGHT", "STALL_STEPS", "LIMIT_STALL_STEPS",
 ]  # fmt: skip
 
 LIMIT_WEIGHT = 3.0  # weight of the joint-limit rows (1/rad, against the pose rows)
 STALL_STEPS = 5  # an attempt whose cost has not halved over this many accepted steps stops
+LIMIT_STALL_STEPS = 2  # the same window while a joint is beyond its limits (a limit row active)
 _STALL_FACTOR = 0.5
 _STALL_FLOOR = 1e-6  # cost F below which an attempt is never stopped as stalled
 _TURN = 2.0 * math.pi
@@ -142,10 +145,12 @@ def _limit_jacobian(r, weight, Jr):
 @njit(cache=True)
 def compiled_lm(
     q, codes, axes, origins, tip, p_target, R_target, tolerance, max_iterations, lower, upper,
-    limit_weight, stall_steps,
+    limit_weight, stall_steps, limit_stall_steps,
 ):  # fmt: skip
     """One LSQ-LM-jit attempt from q (n,), in place (module docstring; ``lower``, ``upper``
-    (n,) rad the joint limits); returns the number of FK + Jacobian evaluations."""
+    (n,) rad the joint limits; the stall window is ``limit_stall_steps`` while a joint-limit
+    row is active, if > 0, else ``stall_steps``); returns the number of FK + Jacobian
+    evaluations."""
     n = q.shape[0]
     T, J = np.empty((4, 4)), np.empty((6, n))
     r, Jr = np.zeros(12 + n), np.zeros((12 + n, n))  # pose rows, then joint-limit rows
@@ -169,10 +174,11 @@ def compiled_lm(
     for _ in range(max_iterations):
         if _max_abs(r) <= tolerance:
             break
-        if (stall_steps > 0 and accepted >= stall_steps and cost > _STALL_FLOOR
-                and cost > _STALL_FACTOR * accepted_costs[accepted - stall_steps]):  # fmt: skip
-            break
         limited = _max_abs(r[12:]) > 0.0  # the limit rows take part only when one is active
+        window = limit_stall_steps if limited and limit_stall_steps > 0 else stall_steps
+        if (window > 0 and accepted >= window and cost > _STALL_FLOOR
+                and cost > _STALL_FACTOR * accepted_costs[accepted - window]):  # fmt: skip
+            break
         system = solve_damped(Jr, r, mu, L, h) if limited else solve_damped(Jr[:12], r[:12], mu,
                                                                             L, h)  # fmt: skip
         if not system:  # h = (Jr^T Jr + mu I)^-1 Jr^T r: step -h
@@ -242,6 +248,7 @@ def _seed_rows_ok(starts, population, n):
 def restart_attempt(
     starts, lower, upper, codes, axes, origins, tip, p_target, R_target, penalty_code, eta, eps,
     residual_code, length_scale, root_form, tolerance, max_iterations, limit_weight, stall_steps,
+    limit_stall_steps,
     epsilon, max_attempts, deadline_ns, k, seeded, population, work_size, best_q, state, curves,
     evaluations_curve,
 ):  # fmt: skip
@@ -279,7 +286,8 @@ def restart_attempt(
         best_q[:] = q
         best[0], best[1], best[2], best[3] = np.inf, np.inf, np.inf, 0.0
     used = compiled_lm(q, codes, axes, origins, tip, p_target, R_target, tolerance,
-                       max_iterations, lower, upper, limit_weight, stall_steps)  # fmt: skip
+                       max_iterations, lower, upper, limit_weight, stall_steps,
+                       limit_stall_steps)  # fmt: skip
     into_limits_inplace(q, lower, upper)
     fitness, f_pose = np.empty(1), np.empty(1)
     chain_kernels.evaluate_population(q.reshape((1, n)), codes, axes, origins, tip, p_target,
@@ -454,6 +462,7 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
         "max_iterations": 50,
         "limit_weight": LIMIT_WEIGHT,
         "stall_steps": STALL_STEPS,
+        "limit_stall_steps": LIMIT_STALL_STEPS,
         "library_seeds": LIBRARY_SEEDS,
     }
     choices = {"q0": SEEDS}
@@ -463,6 +472,7 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
         super().check(hp)
         self.require(hp["limit_weight"] >= 0, "limit_weight", "must be >= 0", hp)
         self.require(hp["stall_steps"] >= 0, "stall_steps", "must be >= 0", hp)
+        self.require(hp["limit_stall_steps"] >= 0, "limit_stall_steps", "must be >= 0", hp)
         self.require(hp["library_seeds"] >= 0, "library_seeds", "must be >= 0", hp)
 
     def _library(self, robot):
@@ -487,7 +497,7 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
     @staticmethod
     def method_args(hp: dict) -> tuple:
         """An attempt's settings after the limits, as :func:`compiled_lm` takes them."""
-        return float(hp["limit_weight"]), int(hp["stall_steps"])
+        return float(hp["limit_weight"]), int(hp["stall_steps"]), int(hp["limit_stall_steps"])
 
     def attempt(self, problem, hp):
         args = _target_args(problem.robot, problem.target)
@@ -587,9 +597,12 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
         seed_library.warm_up()
         n = 2
         tiny, lower, upper = _tiny_args(n), -np.ones(n), np.ones(n)
-        compiled_lm(np.zeros(n), *tiny, 1e-10, 3, lower, upper, LIMIT_WEIGHT, STALL_STEPS)
+        compiled_lm(
+            np.zeros(n), *tiny, 1e-10, 3, lower, upper, LIMIT_WEIGHT, STALL_STEPS, LIMIT_STALL_STEPS
+        )
         curves, evaluations_curve = _curve_buffers(1)
         restart_attempt(np.zeros((1, n)), lower, upper, *tiny, 1, 1000.0, 1e-4, 0, 0.25, False,
-                        1e-10, 3, LIMIT_WEIGHT, STALL_STEPS, 1e-5, 1, _NEVER, 0, True, 30,
+                        1e-10, 3, LIMIT_WEIGHT, STALL_STEPS, LIMIT_STALL_STEPS, 1e-5, 1, _NEVER, 0,
+                        True, 30,
                         kernels.workspace_size(n), np.empty(n), np.empty(10), curves,
                         evaluations_curve)  # fmt: skip
