@@ -1318,6 +1318,85 @@ def bench_robot_files(ctx: Context) -> list[Row]:
     return rows
 
 
+# ----------------------------------------------------------------------------- seed library
+SEED_LIBRARY_QUERIES = 2000  # the league's random UR3 queries whose restarts are timed
+
+
+@section("seed_library")
+def bench_seed_library(ctx: Context) -> list[Row]:
+    """LSQ-LM-jit's seed library on the UR3 (solvers/peers/seed_library.py): its build (once
+    per robot), one lookup of a target's seeds, the FK + Jacobian evaluation of an LM attempt
+    for scale (a first attempt's time / its evaluations), and LSQ-LM-jit's call on the league's
+    first random queries with the library (library_seeds 8, limit_stall_steps 2) and without
+    (both 0: the method before), alternating query by query in this run: median and p99 of
+    this thread's CPU time (a descheduled call does not accumulate it) and of the evaluations."""
+    from ikbench.kinematics import kernels as kern
+    from ikbench.solvers import Budget, get_solver, seeding
+    from ikbench.solvers.peers import seed_library
+    from ikbench.solvers.peers.least_squares import (
+        LIMIT_STALL_STEPS,
+        LIMIT_WEIGHT,
+        STALL_STEPS,
+        compiled_lm,
+    )
+
+    robot = ctx.robot
+    seed_library.warm_up()
+    get_solver("LSQ-LM-jit").warm_up()
+    builds = [seed_library.build_library(robot).build_s for _ in range(5)]
+    library = seed_library.library_for(robot)
+    problems, names = league_problems(ctx, SEED_LIBRARY_QUERIES)
+    lower, upper = (kern.kernel_array(x) for x in (robot.lower, robot.upper))
+    start = 0.5 * (lower + upper)
+    targets = [p.kernel_args[4:6] for p in problems]
+    chain = problems[0].kernel_args[:4]
+    settings = (1e-10, 50, lower, upper, LIMIT_WEIGHT, STALL_STEPS, LIMIT_STALL_STEPS)
+    lookups, attempts, used = [], [], []
+    for p_target, R_target in targets[: ctx.repeats]:
+        began = time.perf_counter_ns()
+        library.seeds(p_target, R_target, lower, upper)
+        lookups.append(time.perf_counter_ns() - began)
+        q = start.copy()
+        began = time.perf_counter_ns()
+        used.append(compiled_lm(q, *chain, p_target, R_target, *settings))
+        attempts.append(time.perf_counter_ns() - began)
+    per_evaluation = statistics.median(t / e for t, e in zip(attempts, used, strict=True))
+    lookup = statistics.median(lookups)
+    rows = [
+        Row("seed_library", "build (16,384 configurations)", 1e6 * statistics.median(builds),
+            "robot", 5, f"{library.configs.nbytes + library.features.nbytes >> 10} KiB"),
+        Row("seed_library", "lookup of 8 seeds", 1e-3 * lookup, "call", len(lookups),
+            f"~{lookup / per_evaluation:.1f} LM evaluations"),
+        Row("seed_library", "LM evaluation (an attempt / its evaluations)", 1e-3 * per_evaluation,
+            "evaluation", len(used), f"median attempt {statistics.median(used):.0f} evaluations"),
+    ]  # fmt: skip
+    variants = {"library": {}, "uniform": {"library_seeds": 0, "limit_stall_steps": 0}}
+    solvers = {label: get_solver("LSQ-LM-jit") for label in variants}
+    hps = {label: solvers[label].resolve(hp) for label, hp in variants.items()}
+    budget = Budget(time_limit=float(ctx.config["league"]["time_limit_s"]))
+    seed = int(ctx.config["protocol"]["master_seed"])
+    cpu = {label: [] for label in variants}
+    evaluations = {label: [] for label in variants}
+    for label, solver in solvers.items():
+        solver.warm_up()
+        solver.solve(problems[0], hps[label], budget, 0, initial_points=start[None])
+    for k, (problem, name) in enumerate(zip(problems, names, strict=True)):
+        for label in list(variants) if k % 2 else list(variants)[::-1]:
+            rng = seeding.run_generator(seed, f"league:{name}", 0)
+            began = time.thread_time_ns()
+            result = solvers[label].solve(problem, hps[label], budget, rng,
+                                          initial_points=start[None])  # fmt: skip
+            cpu[label].append(time.thread_time_ns() - began)
+            evaluations[label].append(result.evaluations)
+    for label in variants:
+        p50, p99 = (1e-3 * float(np.percentile(cpu[label], q)) for q in (50, 99))
+        e50, e99 = (float(np.percentile(evaluations[label], q)) for q in (50, 99))
+        rows.append(Row("seed_library", f"LSQ-LM-jit call, {label} restarts (CPU)", p50, "call",
+                        len(cpu[label]), f"p99 {p99:.1f} us ({p99 / p50:.1f}x); evaluations "
+                        f"p50 {e50:.0f}, p99 {e99:.0f}"))  # fmt: skip
+    return rows
+
+
 def print_table(rows: list[Row]) -> None:
     width = max(len(r.name) for r in rows)
     print(f"{'section':8}  {'benchmark':{width}}  {'median':>10}  {'per':10}  note")

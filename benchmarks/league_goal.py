@@ -1,30 +1,40 @@
-"""Issue 18's goal per robot, outside the workflow: success, median and p99 time of LSQ-LM-jit
-(before and after a change of its attempt) and TRAC-IK on the league's own queries.
+"""Issue 29's goal per robot, outside the workflow: success, median and p99 time of LSQ-LM-jit
+(before and after a change of its method) and the peers on the league's own queries.
 
     python benchmarks/league_goal.py [--queries 10000] [--tracik 2000] [--robots panda UR3]
-        [--peers TRAC-IK RTB-LM]
+        [--peers TRAC-IK RTB-LM] [--paired 2000]
 
 For every robot of ``league.robots`` in config/config.yaml: the robot's random league queries
 (:func:`ikbench.league.queries.build_queries`, the first ``--queries``), each solved by
 :func:`ikbench.league.query_shard.solve_queries` exactly as a league shard solves them (nominal
 start, the league's 5 ms time limit and 1e-5 per axis, paired generators; success judged by the
-shard). Rows: LSQ-LM-jit "before" (``--before`` hyperparameters, default limit_weight 0 and
-stall_steps 0: the attempt without joint-limit rows and stall stop, bit for bit the method as it
-was), LSQ-LM-jit "after" (its defaults), both on every query and run alternately per robot, and
-each of ``--peers`` (default TRAC-IK; e.g. RTB-LM, the toolbox's LM) on the first ``--tracik``
-queries. Columns: success %, median and p99 of ``time_s`` (the whole call, ms), the median, 99th
-and 99.9th percentiles of evaluations (FK + Jacobian calls; load-independent), the share solved
-by the first attempt, and the 1-minute load average when the robot's rows began (``uptime``'s
-first number; times depend on it). Issue 29's goal holds on a robot when "after" reaches
->= 99.9 % at a median <= 0.5x the fastest peer's and a p99 <= that median.
+shard). Rows: LSQ-LM-jit "before" (``--before`` hyperparameters, default library_seeds 0 and
+limit_stall_steps 0: uniform restarts and one stall window, bit for bit the method before the
+seed library), LSQ-LM-jit "after" (its defaults), both on every query and run one after the
+other per robot, and each of ``--peers`` (default TRAC-IK; e.g. RTB-LM, the toolbox's LM) on
+the first ``--tracik`` queries. Columns: success %, median and p99 of ``time_s`` (the whole
+call, ms), the median, 99th and 99.9th percentiles of evaluations (FK + Jacobian calls;
+load-independent), the share solved by the first attempt, and the 1-minute load average when
+the robot's rows began (``uptime``'s first number; times depend on it).
+
+On a loaded machine a wall-time p99 is the scheduler's (a call descheduled mid-way), so
+``--paired N`` adds a second table: the first N queries solved by before, after and the peers
+in turn (the order rotated from query to query, the shard's generators and harness: garbage
+collector off during a call), each call timed by this thread's CPU time
+(``time.thread_time``, which a descheduled call does not accumulate; TRAC-IK's second thread
+is not in it, so its CPU time is a lower bound) beside its wall time: medians, p99s and the
+after/before ratios of one run. Issue 29's goal holds on a robot when "after" reaches >= 99.9 %
+at a median <= 0.5x the fastest peer's and a p99 <= that median.
 """
 
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import os
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -33,30 +43,50 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 
 from ikbench.config import load_config  # noqa: E402
+from ikbench.kinematics import pose_error  # noqa: E402
+from ikbench.kinematics.objective import PoseProblem  # noqa: E402
+from ikbench.kinematics.robots import load_robot  # noqa: E402
 from ikbench.league import settings as league_spec  # noqa: E402
-from ikbench.league.queries import RANDOM, build_queries  # noqa: E402
+from ikbench.league.queries import RANDOM, build_queries, query_poses  # noqa: E402
 from ikbench.league.query_shard import solve_queries  # noqa: E402
 from ikbench.paper.studies import shard_name  # noqa: E402
+from ikbench.solvers import Budget, get_solver, seeding  # noqa: E402
+from ikbench.solvers.peers._loading import CannotLoadError  # noqa: E402
+from ikbench.solvers.warmup import warm_up_solver  # noqa: E402
 
-BEFORE = {"limit_weight": 0.0, "stall_steps": 0}
+BEFORE = {"library_seeds": 0, "limit_stall_steps": 0}
+
+
+def random_queries(cfg, robot: str, count: int):
+    """The robot's first ``count`` random league queries (a DataFrame)."""
+    spec = league_spec.queries_spec(cfg, robot)
+    spec["random_queries"] = count
+    queries = build_queries(spec)
+    return queries[queries["set"] == RANDOM].reset_index(drop=True)
+
+
+def runs_of(before: dict, count: int, tracik: int, peers) -> list[tuple]:
+    """(solver, label, hyperparameter overrides, queries) of every row of a robot."""
+    return [("LSQ-LM-jit", "before", before, count), ("LSQ-LM-jit", "after", {}, count),
+            *((peer, "", {}, tracik) for peer in peers)]  # fmt: skip
+
+
+def shard_of(cfg, robot: str, solver: str, hp: dict, count: int) -> dict:
+    """The league shard spec of ``solver`` on the first ``count`` queries, ``hp`` added."""
+    shard = league_spec.shard_spec(cfg, robot, solver, shard_name(0))
+    shard.update(queries=[0, count], random_queries=count)
+    shard["hyperparameters"] = {**shard["hyperparameters"], **hp}
+    return shard
 
 
 def robot_rows(cfg, robot: str, count: int, tracik: int, before: dict,
                peers=("TRAC-IK",)) -> list[dict]:  # fmt: skip
-    """The three rows of one robot (module docstring)."""
-    spec = league_spec.queries_spec(cfg, robot)
-    spec["random_queries"] = count
-    queries = build_queries(spec)
-    queries = queries[queries["set"] == RANDOM].reset_index(drop=True)
+    """The rows of one robot (module docstring)."""
+    queries = random_queries(cfg, robot, count)
     load = os.getloadavg()[0]
-    runs = [("LSQ-LM-jit", "before", before, count), ("LSQ-LM-jit", "after", {}, count),
-            *((peer, "", {}, tracik) for peer in peers)]  # fmt: skip
     rows = []
-    for solver, label, hp, n in runs:
-        shard = league_spec.shard_spec(cfg, robot, solver, shard_name(0))
-        shard.update(queries=[0, n], random_queries=n)
-        shard["hyperparameters"] = {**shard["hyperparameters"], **hp}
-        frame = solve_queries(shard, queries.iloc[:n])
+    for solver, label, hp, n in runs_of(before, count, tracik, peers):
+        frame = solve_queries(shard_of(cfg, robot, solver, hp, n), queries.iloc[:n])
         ms = 1e3 * frame["time_s"].to_numpy()
         evaluations = frame["evaluations"].to_numpy(dtype=float)
         rows.append({
@@ -70,6 +100,75 @@ def robot_rows(cfg, robot: str, count: int, tracik: int, before: dict,
             "load_1min": load,
         })  # fmt: skip
     return rows
+
+
+def paired_rows(cfg, robot: str, count: int, before: dict, peers) -> list[dict]:
+    """The paired CPU-time rows of one robot (module docstring, ``--paired``)."""
+    queries = random_queries(cfg, robot, count)
+    poses = query_poses(queries)
+    runs = []
+    for solver_name, label, hp, _ in runs_of(before, count, count, peers):
+        shard = shard_of(cfg, robot, solver_name, hp, count)
+        solver = get_solver(solver_name)
+        hp = dict(shard["hyperparameters"])
+        if "epsilon" in solver.defaults:
+            hp.setdefault("epsilon", float(shard["epsilon"]))
+        runs.append((f"{solver_name} {label}".strip(), solver, solver.resolve(hp), shard))
+    shard = runs[0][3]
+    model = load_robot(shard["robot"])
+    budget = Budget.from_mapping(shard["budget"])
+    start = (0.5 * (np.asarray(model.lower) + np.asarray(model.upper)))[None, :]
+    problems = [PoseProblem.from_config(model, pose, shard["objective"]) for pose in poses]
+    loaded = []
+    for run in runs:  # kernels, libraries, models: outside the timing
+        warm_up_solver(run[1], problems[0])
+        try:
+            run[1].solve(problems[0], run[2], budget, seeding.run_generator(0, "warm-up", 0),
+                         initial_points=start)  # fmt: skip
+        except CannotLoadError:  # its rows of the first table say why
+            continue
+        loaded.append(run)
+    runs = loaded
+    seed = int(shard["master_seed"])
+    cpu, wall = np.empty((len(runs), count)), np.empty((len(runs), count))
+    q = np.empty((len(runs), count, model.n_joints))
+    load = os.getloadavg()[0]
+    gc.collect()
+    for k, problem in enumerate(problems):
+        for j in np.roll(np.arange(len(runs)), k):
+            _, solver, hp, _ = runs[j]
+            rng = seeding.run_generator(seed, f"league:{model.name}:{problem.target.name}", 0)
+            gc.disable()
+            c0, w0 = time.thread_time_ns(), time.perf_counter_ns()
+            result = solver.solve(problem, hp, budget, rng, initial_points=start)
+            wall[j, k], cpu[j, k] = time.perf_counter_ns() - w0, time.thread_time_ns() - c0
+            gc.enable()
+            q[j, k] = result.q
+    targets = np.array([p.target.matrix for p in problems])
+    rows = []
+    for j, (label, *_rest) in enumerate(runs):
+        errors = pose_error.axis_errors(targets, model.fk(q[j])).reshape(count, 2)
+        rows.append({
+            "robot": robot, "solver": label, "queries": count,
+            "success_pct": 100.0 * float(np.mean(np.all(errors <= float(shard["epsilon"]), 1))),
+            **{f"{kind}_{name}_ms": 1e-6 * float(np.percentile(values[j], pct))
+               for kind, values in (("cpu", cpu), ("wall", wall))
+               for name, pct in (("median", 50), ("p99", 99))},
+            "load_1min": load,
+        })  # fmt: skip
+    return rows
+
+
+def print_paired(rows: list[dict]) -> None:
+    print(
+        "\n| robot | solver | queries | success % | CPU median ms | CPU p99 ms | wall median "
+        "ms | wall p99 ms | load |"
+    )
+    print("|---|---|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['robot']} | {r['solver']} | {r['queries']} | {r['success_pct']:.2f} | "
+              f"{r['cpu_median_ms']:.4f} | {r['cpu_p99_ms']:.4f} | {r['wall_median_ms']:.4f} | "
+              f"{r['wall_p99_ms']:.4f} | {r['load_1min']:.2f} |")  # fmt: skip
 
 
 def print_rows(rows: list[dict]) -> None:
@@ -94,19 +193,26 @@ def main(argv=None) -> int:
                         help="peers run on the first --tracik queries")  # fmt: skip
     parser.add_argument("--before", type=json.loads, default=BEFORE,
                         help="LSQ-LM-jit hyperparameters of the 'before' row (JSON)")  # fmt: skip
+    parser.add_argument("--paired", type=int, default=0,
+                        help="also time this many queries per robot by CPU time, solvers in "
+                             "turn (module docstring)")  # fmt: skip
     parser.add_argument("--json", type=Path, default=None, help="also write the rows here")
     args = parser.parse_args(argv)
     cfg = load_config(str(REPO / "config" / "config.yaml"))
     robots = args.robots or league_spec.league_robots(cfg)
     print(f"uptime load average at start: {os.getloadavg()}", flush=True)
-    rows = []
+    rows, paired = [], []
     for robot in robots:
         rows += robot_rows(cfg, robot, args.queries, args.tracik, args.before, args.peers)
+        if args.paired:
+            paired += paired_rows(cfg, robot, args.paired, args.before, args.peers)
         print(f"{robot} done, load {os.getloadavg()}", file=sys.stderr, flush=True)
     print(f"uptime load average at end: {os.getloadavg()}")
     print_rows(rows)
+    if paired:
+        print_paired(paired)
     if args.json is not None:
-        args.json.write_text(json.dumps(rows, indent=1) + "\n")
+        args.json.write_text(json.dumps({"rows": rows, "paired": paired}, indent=1) + "\n")
     return 0
 
 

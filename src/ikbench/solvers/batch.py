@@ -255,7 +255,7 @@ def solve_batch(
     q_out = np.full((M, n), np.nan)
     errors, counts = np.full((M, 2), np.nan), np.zeros((M, 2), dtype=np.int64)
     seconds = np.zeros(M)
-    library = library_for(robot).lookup_args()
+    library = library_for(robot).lookup_args
     previous = numba.get_num_threads()
     numba.set_num_threads(workers)
     try:

@@ -30,10 +30,16 @@ or when it *stalls*: the cost F has not halved over the last ``stall_steps`` acc
 (||r|| > ~1.4e-3: a slowly converging attempt near its solution is let run). A stalled attempt
 is heading for a local minimum or a compromise between pose and limits (a non-redundant arm
 whose nearest solution is beyond a limit: most missed first attempts end so, against a
-limit), and a fresh start is cheaper, the more so from the seed library (below). With both, on the league's 10,000 queries per arm, the 99.9th percentile of
-evaluations to success is 361 on the Panda (was 1,731) and 203-510 on the other shipped arms
-(was 328-858; no time limit, nominal start); evaluations = the FK + Jacobian calls.
-Python's per-call cost is what separates it from "LSQ-LM": same model, same restarts. The
+limit), and a fresh start is cheaper, the more so from the seed library (below). With the
+limit rows and the stall stop, on the league's 10,000 queries per arm, the 99.9th percentile of
+evaluations to success was 361 on the Panda (from 1,731) and 203-510 on the other shipped arms
+(from 328-858; no time limit, nominal start, uniform restarts); evaluations = the FK +
+Jacobian calls. Restarts: after a missed first attempt, attempts 1..``library_seeds`` (default
+8; 0 = none) start at the robot's seed library's configurations nearest the target
+(:mod:`ikbench.solvers.peers.seed_library`, built once per robot from its model), the later
+ones at uniform draws from the run's generator.
+Python's per-call cost is what separates it from "LSQ-LM": same model, same restarts (LSQ-LM's
+are uniform draws only). The
 restarts, the success test (per-axis error <= ``epsilon``) and the time limit of both are those
 of :mod:`ikbench.solvers.peers._restarts`; on a PoseProblem LSQ-LM-jit runs that loop with each
 attempt, its check, the best-so-far, the curves, the clock and the answer's measures in one
@@ -66,7 +72,7 @@ from ikbench.solvers.base import (
 from ikbench.solvers.levenberg_marquardt import solve_damped
 from ikbench.solvers.peers import _restarts, seed_library
 from ikbench.solvers.peers._restarts import RESTART_DEFAULTS, SEEDS, RestartSolver
-from ikbench.solvers.peers.seed_library import LIBRARY_SEEDS, library_for
+from ikbench.solvers.peers.seed_library import DIVERSITY, LIBRARY_SEEDS, library_for
 from ikbench.solvers.seeding import initial_population
 
 __all__ = [
@@ -406,6 +412,16 @@ def _raise_bad_start(problem, initial_points, population: int) -> None:
     raise ValueError("LSQ-LM-jit: the start point is not n finite joint values (rad)")
 
 
+def _library_seeds(library, problem: PoseProblem, m: int) -> np.ndarray:
+    """The seed library's m restart seeds (k <= m, n) of a PoseProblem's target, its kernel
+    arrays passed as they are (``SeedLibrary.seeds`` without its conversions)."""
+    seeds = np.empty((m, problem.n_dims))
+    p_target, R_target = problem.kernel_args[4:6]
+    found = seed_library.library_seeds(p_target, R_target, *library.lookup_args, problem.lower,
+                                       problem.upper, DIVERSITY, seeds)  # fmt: skip
+    return seeds[:found]
+
+
 class _LeastSquaresPeer(RestartSolver):
     """The two peers' common checks; ``iteration_key`` names the cap of one attempt."""
 
@@ -561,8 +577,7 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
             if k == curves.shape[1]:
                 curves, evaluations_curve = _grown(curves, evaluations_curve)
             if seeds is None:  # after a missed first attempt: the library's seeds, once
-                seeds = library.seeds(*problem.kernel_args[4:6], problem.lower, problem.upper,
-                                      m) if m else _NO_SEEDS  # fmt: skip
+                seeds = _library_seeds(library, problem, m) if m else _NO_SEEDS
             if k <= seeds.shape[0]:
                 starts = seeds[k - 1 : k]
             else:

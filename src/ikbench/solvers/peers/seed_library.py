@@ -37,7 +37,7 @@ from __future__ import annotations
 import math
 import time
 import weakref
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
@@ -229,6 +229,7 @@ class SeedLibrary:
             configurations are stored cell by cell, cell c's at rows cell_start[c] to
             cell_start[c + 1] (a cell's rows are read together: one pass over memory).
         build_s: the seconds its construction took.
+        lookup_args: :func:`library_seeds`'s arguments between the target and the limits.
     """
 
     configs: np.ndarray
@@ -239,11 +240,12 @@ class SeedLibrary:
     weight: float
     grid: tuple
     build_s: float
+    lookup_args: tuple = field(init=False, repr=False)
 
-    def lookup_args(self) -> tuple:
-        """:func:`library_seeds`'s arguments between the target and the limits."""
-        return (self.configs, self.features, self.angles, *self.frame, self.symmetric,
-                self.weight, *self.grid)  # fmt: skip
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "lookup_args", (
+            self.configs, self.features, self.angles, *self.frame, self.symmetric, self.weight,
+            *self.grid))  # fmt: skip
 
     def seeds(self, p_target, R_target, lower, upper, m: int = LIBRARY_SEEDS,
               diversity: float = DIVERSITY) -> np.ndarray:  # fmt: skip
@@ -254,7 +256,7 @@ class SeedLibrary:
             _kernel_input(x, shape)
             for x, shape in ((p_target, (3,)), (R_target, (9,)), (lower, None), (upper, None))
         )
-        k = library_seeds(p, R, *self.lookup_args(), lo, hi, float(diversity), out)
+        k = library_seeds(p, R, *self.lookup_args, lo, hi, float(diversity), out)
         return out[:k]
 
 
