@@ -22,6 +22,7 @@ from ikbench.solvers.peers.least_squares import (
     STALL_STEPS,
     compiled_lm,
 )
+from ikbench.solvers.warmup import warm_up_solver
 
 AXIS_1 = np.array([0.2, -0.3, 0.9]) / np.linalg.norm([0.2, -0.3, 0.9])
 
@@ -246,3 +247,14 @@ def test_lsq_lm_jit_restarts_at_the_library_seeds_in_order(ur3):
         uniform = solver.solve(problem, {**hp, "library_seeds": 0}, None, 0, initial_points=start)
         differs += not np.array_equal(uniform.evaluations_curve, result.evaluations_curve)
     assert differs >= 4
+
+
+def test_a_warm_up_builds_the_library_of_the_problems_robot():
+    """warm_up_solver (the league's, the Monte Carlo's) builds LSQ-LM-jit's library for the
+    problem's robot before any timed call; other solvers build none."""
+    chain = tilted_arm((-1.0, 1.0))  # a chain no library was built for
+    problem = PoseProblem(chain, Pose.from_transform("t", chain.fk(np.zeros(4))))
+    warm_up_solver(get_solver("LM-restarts"), problem)
+    assert chain not in sl._LIBRARIES
+    warm_up_solver(get_solver("LSQ-LM-jit"), problem)
+    assert chain in sl._LIBRARIES

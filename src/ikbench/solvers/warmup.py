@@ -88,18 +88,23 @@ def evaluate_once(problem) -> None:
 def warm_up_solver(solver, problem) -> None:
     """Compile or load what one solver and the problem run, outside any timing: the objective's
     kernels and the solver's own (``solver.warm_up()``: a hybrid's are its metaheuristic's and
-    LM's), under :func:`warm_up_lock`. Other solvers' kernels are not loaded."""
+    LM's), under :func:`warm_up_lock`, and what the solver builds once per robot
+    (``solver.prepare(problem)`` where it has one: LSQ-LM-jit's seed library). Other solvers'
+    kernels are not loaded."""
     with warm_up_lock():
         chain_kernels.warm_up()
         measure_kernels.warm_up()
         if hasattr(solver, "warm_up"):
             solver.warm_up()
         evaluate_once(problem)
+    if hasattr(solver, "prepare"):
+        solver.prepare(problem)
 
 
 def warm_up_all(problem=None) -> None:
     """Compile (or load) every registered solver's kernels, LM's and the objective's, under
-    :func:`warm_up_lock`; with ``problem`` also its own (:func:`evaluate_once`)."""
+    :func:`warm_up_lock`; with ``problem`` also its own (:func:`evaluate_once`) and what each
+    solver builds once per robot (``solver.prepare(problem)``)."""
     from ikbench.solvers.registry import get_solver, solver_names
 
     with warm_up_lock():
@@ -109,6 +114,8 @@ def warm_up_all(problem=None) -> None:
             solver = get_solver(name)
             if hasattr(solver, "warm_up"):
                 solver.warm_up()
+            if problem is not None and hasattr(solver, "prepare"):
+                solver.prepare(problem)
         if problem is not None:
             evaluate_once(problem)
 

@@ -499,6 +499,11 @@ class CompiledLeastSquaresLM(_LeastSquaresPeer):
             known = self._seed_library = (chain, library_for(chain))
         return known[1]
 
+    def prepare(self, problem) -> None:
+        """Build the seed library of ``problem``'s robot (kept per chain) outside any timing;
+        a solve builds it on its first call otherwise."""
+        self._library(problem.robot)
+
     def restart_seeds(self, problem, hp):
         """Attempts 1..``library_seeds`` start at the seed library's configurations nearest
         the target (:mod:`ikbench.solvers.peers.seed_library`); 0 = uniform draws only."""
