@@ -26,7 +26,7 @@ configurations).
 Lookup (:func:`library_seeds`, compiled). The features' first three (the position; rho, z, 0
 with the turn) index a grid of cells about :data:`CELL_OCCUPANCY` configurations each; the
 target's cell and its neighbours (more rings while fewer than the pool were found) are scanned,
-the ``4 m`` nearest kept, and the seeds taken from them nearest first, a seed dropped when every
+the ``2 m`` nearest kept, and the seeds taken from them nearest first, a seed dropped when every
 joint is within :data:`DIVERSITY` of its range from an earlier seed (the next seed then
 explores elsewhere). A compiled lookup because a Python-level ``scipy.spatial.cKDTree`` query
 of one point costs 40-150 us here, more than a whole solve; the grid scan costs a few us.
