@@ -2,7 +2,7 @@
 (before and after a change of its method) and the peers on the league's own queries.
 
     python benchmarks/league_goal.py [--queries 10000] [--tracik 2000] [--robots panda UR3]
-        [--peers TRAC-IK RTB-LM] [--paired 2000]
+        [--peers TRAC-IK RTB-LM] [--paired 2000] [--library]
 
 For every robot of ``league.robots`` in config/config.yaml: the robot's random league queries
 (:func:`ikbench.league.queries.build_queries`, the first ``--queries``), each solved by
@@ -11,20 +11,26 @@ start, the league's 5 ms time limit and 1e-5 per axis, paired generators; succes
 shard). Rows: LSQ-LM-jit "before" (``--before`` hyperparameters, default library_seeds 0 and
 limit_stall_steps 0: uniform restarts and one stall window, bit for bit the method before the
 seed library), LSQ-LM-jit "after" (its defaults), both on every query and run one after the
-other per robot, and each of ``--peers`` (default TRAC-IK; e.g. RTB-LM, the toolbox's LM) on
-the first ``--tracik`` queries. Columns: success %, median and p99 of ``time_s`` (the whole
-call, ms), the median, 99th and 99.9th percentiles of evaluations (FK + Jacobian calls;
-load-independent), the share solved by the first attempt, and the 1-minute load average when
-the robot's rows began (``uptime``'s first number; times depend on it).
+other per robot, and each of ``--peers`` (default TRAC-IK; e.g. RTB-LM, the toolbox's LM) on the
+first ``--tracik`` queries. Columns: success %, median and p99 of ``time_s`` (the whole call,
+ms), the median, 99th and 99.9th percentiles of evaluations (FK + Jacobian calls;
+load-independent), the share solved by the first attempt (``iterations`` 0: the restart index
+for LSQ-LM-jit and the shared loop's peers; a peer that reports none shows 100), and the
+1-minute load average when the robot's rows began (``uptime``'s first number; times depend on
+it). A peer that cannot load a robot has no row there (its reason is logged), never a 0 %
+success.
 
 On a loaded machine a wall-time p99 is the scheduler's (a call descheduled mid-way), so
-``--paired N`` adds a second table: the first N queries solved by before, after and the peers
-in turn (the order rotated from query to query, the shard's generators and harness: garbage
-collector off during a call), each call timed by this thread's CPU time
-(``time.thread_time``, which a descheduled call does not accumulate; TRAC-IK's second thread
-is not in it, so its CPU time is a lower bound) beside its wall time: medians, p99s and the
-after/before ratios of one run. Issue 29's goal holds on a robot when "after" reaches >= 99.9 %
-at a median <= 0.5x the fastest peer's and a p99 <= that median.
+``--paired N`` adds a second table: the first N queries solved by before, after and the peers in
+turn (the order rotated from query to query, the shard's generators and harness: garbage
+collector off during a call), each call timed by this thread's CPU time (``time.thread_time``,
+which a descheduled call does not accumulate; TRAC-IK's second thread is not in it, so its CPU
+time is a lower bound) beside its wall time: medians and p99s of one run, whose after/before
+ratios compare like with like. ``--library`` adds a third: per robot, the seed library's build
+(median of 3 builds, s), its stored arrays (MiB) and the peak Python-traced memory of one build
+(``tracemalloc``, MiB); it is built once per robot, outside the timed calls (a shard's warm-up,
+``solver.prepare``). Issue 29's goal holds on a robot when "after" reaches >= 99.9 % at a median
+<= 0.5x the fastest peer's and a p99 <= that median.
 """
 
 from __future__ import annotations
@@ -33,8 +39,10 @@ import argparse
 import gc
 import json
 import os
+import statistics
 import sys
 import time
+import tracemalloc
 from pathlib import Path
 
 import numpy as np
@@ -48,9 +56,10 @@ from ikbench.kinematics.objective import PoseProblem  # noqa: E402
 from ikbench.kinematics.robots import load_robot  # noqa: E402
 from ikbench.league import settings as league_spec  # noqa: E402
 from ikbench.league.queries import RANDOM, build_queries, query_poses  # noqa: E402
-from ikbench.league.query_shard import solve_queries  # noqa: E402
+from ikbench.league.query_shard import CANNOT_LOAD, solve_queries  # noqa: E402
 from ikbench.paper.studies import shard_name  # noqa: E402
 from ikbench.solvers import Budget, get_solver, seeding  # noqa: E402
+from ikbench.solvers.peers import seed_library  # noqa: E402
 from ikbench.solvers.peers._loading import CannotLoadError  # noqa: E402
 from ikbench.solvers.warmup import warm_up_solver  # noqa: E402
 
@@ -87,6 +96,8 @@ def robot_rows(cfg, robot: str, count: int, tracik: int, before: dict,
     rows = []
     for solver, label, hp, n in runs_of(before, count, tracik, peers):
         frame = solve_queries(shard_of(cfg, robot, solver, hp, n), queries.iloc[:n])
+        if frame["stop_reason"].str.startswith(CANNOT_LOAD).all():
+            continue  # stderr says why; never a 0 % success
         ms = 1e3 * frame["time_s"].to_numpy()
         evaluations = frame["evaluations"].to_numpy(dtype=float)
         rows.append({
@@ -159,6 +170,32 @@ def paired_rows(cfg, robot: str, count: int, before: dict, peers) -> list[dict]:
     return rows
 
 
+def library_row(cfg, robot: str) -> dict:
+    """The seed library's build cost on one robot (module docstring, ``--library``)."""
+    model = load_robot(shard_of(cfg, robot, "LSQ-LM-jit", {}, 1)["robot"])
+    seed_library.warm_up()
+    builds = [seed_library.build_library(model.chain) for _ in range(3)]
+    tracemalloc.start()
+    seed_library.build_library(model.chain)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    library = builds[0]
+    stored = sum(x.nbytes for x in (library.configs, library.features, library.angles))
+    stored += library.grid[3].nbytes
+    return {"robot": robot, "joints": model.n_joints, "configurations": len(library.configs),
+            "build_s": statistics.median(b.build_s for b in builds), "stored_mib": stored / 2**20,
+            "peak_mib": peak / 2**20, "load_1min": os.getloadavg()[0]}  # fmt: skip
+
+
+def print_library(rows: list[dict]) -> None:
+    print("\n| robot | joints | configurations | build ms | stored MiB | peak MiB | load |")
+    print("|---|---|---|---|---|---|---|")
+    for r in rows:
+        print(f"| {r['robot']} | {r['joints']} | {r['configurations']} | "
+              f"{1e3 * r['build_s']:.1f} | {r['stored_mib']:.2f} | {r['peak_mib']:.1f} | "
+              f"{r['load_1min']:.2f} |")  # fmt: skip
+
+
 def print_paired(rows: list[dict]) -> None:
     print(
         "\n| robot | solver | queries | success % | CPU median ms | CPU p99 ms | wall median "
@@ -186,7 +223,7 @@ def print_rows(rows: list[dict]) -> None:
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--queries", type=int, default=10000)
+    parser.add_argument("--queries", type=int, default=10000, help="0: no first table")
     parser.add_argument("--tracik", type=int, default=2000)
     parser.add_argument("--robots", nargs="*", default=None, help="default: league.robots")
     parser.add_argument("--peers", nargs="*", default=["TRAC-IK"],
@@ -196,23 +233,32 @@ def main(argv=None) -> int:
     parser.add_argument("--paired", type=int, default=0,
                         help="also time this many queries per robot by CPU time, solvers in "
                              "turn (module docstring)")  # fmt: skip
+    parser.add_argument("--library", action="store_true",
+                        help="also measure the seed library's build per robot")  # fmt: skip
     parser.add_argument("--json", type=Path, default=None, help="also write the rows here")
     args = parser.parse_args(argv)
     cfg = load_config(str(REPO / "config" / "config.yaml"))
     robots = args.robots or league_spec.league_robots(cfg)
     print(f"uptime load average at start: {os.getloadavg()}", flush=True)
-    rows, paired = [], []
+    rows, paired, libraries = [], [], []
     for robot in robots:
-        rows += robot_rows(cfg, robot, args.queries, args.tracik, args.before, args.peers)
+        if args.library:
+            libraries.append(library_row(cfg, robot))
+        if args.queries:
+            rows += robot_rows(cfg, robot, args.queries, args.tracik, args.before, args.peers)
         if args.paired:
             paired += paired_rows(cfg, robot, args.paired, args.before, args.peers)
         print(f"{robot} done, load {os.getloadavg()}", file=sys.stderr, flush=True)
     print(f"uptime load average at end: {os.getloadavg()}")
-    print_rows(rows)
+    if rows:
+        print_rows(rows)
     if paired:
         print_paired(paired)
+    if libraries:
+        print_library(libraries)
     if args.json is not None:
-        args.json.write_text(json.dumps({"rows": rows, "paired": paired}, indent=1) + "\n")
+        args.json.write_text(json.dumps({"rows": rows, "paired": paired, "library": libraries},
+                                        indent=1) + "\n")  # fmt: skip
     return 0
 
 
