@@ -8,8 +8,8 @@ The library (:func:`build_library`): ``size`` configurations of a scrambled Sobo
 (``scipy.stats.qmc.Sobol``, fixed seed :data:`SOBOL_SEED`) spread over the joint limits, and
 their poses by the chain's FK. Nothing of it comes from the queries, the config or the clock,
 so it is a function of the robot model; :func:`library_for` builds it once per chain object and
-keeps it (~16 ms and ~3 MB for 16,384 configurations of a 6-joint arm; `benchmarks/bench.py
---only seed_library` measures it).
+keeps it (14-23 ms and 2.3-2.7 MiB for 16,384 configurations of the league's 5- to 8-joint
+arms; `benchmarks/league_goal.py --queries 0 --library` measures it per robot).
 
 Pose distance. A pose (p, R) is compared by the 12 features [p; W vec(R)] (m), W =
 :data:`ORIENTATION_WEIGHT` x the library's reach (the largest |p| of its poses), so a full
