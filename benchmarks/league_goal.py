@@ -187,38 +187,36 @@ def library_row(cfg, robot: str) -> dict:
             "peak_mib": peak / 2**20, "load_1min": os.getloadavg()[0]}  # fmt: skip
 
 
-def print_library(rows: list[dict]) -> None:
-    print("\n| robot | joints | configurations | build ms | stored MiB | peak MiB | load |")
-    print("|---|---|---|---|---|---|---|")
+def print_table(rows: list[dict], columns: list[tuple]) -> None:
+    """A Markdown table of ``rows``: ``columns`` = [(header, row -> cell text)]."""
+    print("\n| " + " | ".join(header for header, _ in columns) + " |")
+    print("|" + "---|" * len(columns))
     for r in rows:
-        print(f"| {r['robot']} | {r['joints']} | {r['configurations']} | "
-              f"{1e3 * r['build_s']:.1f} | {r['stored_mib']:.2f} | {r['peak_mib']:.1f} | "
-              f"{r['load_1min']:.2f} |")  # fmt: skip
+        print("| " + " | ".join(cell(r) for _, cell in columns) + " |")
 
 
-def print_paired(rows: list[dict]) -> None:
-    print(
-        "\n| robot | solver | queries | success % | CPU median ms | CPU p99 ms | wall median "
-        "ms | wall p99 ms | load |"
-    )
-    print("|---|---|---|---|---|---|---|---|---|")
-    for r in rows:
-        print(f"| {r['robot']} | {r['solver']} | {r['queries']} | {r['success_pct']:.2f} | "
-              f"{r['cpu_median_ms']:.4f} | {r['cpu_p99_ms']:.4f} | {r['wall_median_ms']:.4f} | "
-              f"{r['wall_p99_ms']:.4f} | {r['load_1min']:.2f} |")  # fmt: skip
+def _number(key: str, spec: str):
+    """The cell of row[key] formatted by ``spec``."""
+    return lambda r: format(r[key], spec)
 
 
-def print_rows(rows: list[dict]) -> None:
-    print(
-        "| robot | solver | queries | success % | median ms | p99 ms | evals p50 / p99 / p99.9 "
-        "| first attempt % | load |"
-    )
-    print("|---|---|---|---|---|---|---|---|---|")
-    for r in rows:
-        print(f"| {r['robot']} | {r['solver']} | {r['queries']} | {r['success_pct']:.2f} | "
-              f"{r['median_ms']:.3f} | {r['p99_ms']:.3f} | {r['evaluations_p50']:.0f} / "
-              f"{r['evaluations_p99']:.0f} / {r['evaluations_p999']:.0f} | "
-              f"{r['first_attempt_pct']:.1f} | {r['load_1min']:.2f} |")  # fmt: skip
+ROBOT_SOLVER = [("robot", lambda r: r["robot"]), ("solver", lambda r: r["solver"]),
+                ("queries", _number("queries", "d")),
+                ("success %", _number("success_pct", ".2f"))]  # fmt: skip
+LOAD = ("load", _number("load_1min", ".2f"))
+ROWS = [*ROBOT_SOLVER, ("median ms", _number("median_ms", ".3f")),
+        ("p99 ms", _number("p99_ms", ".3f")),
+        ("evals p50 / p99 / p99.9", lambda r: " / ".join(
+            f"{r[f'evaluations_p{q}']:.0f}" for q in ("50", "99", "999"))),
+        ("first attempt %", _number("first_attempt_pct", ".1f")), LOAD]  # fmt: skip
+PAIRED = [*ROBOT_SOLVER, *((f"{kind} {name} ms", _number(f"{key}_{name}_ms", ".4f"))
+                           for kind, key in (("CPU", "cpu"), ("wall", "wall"))
+                           for name in ("median", "p99")), LOAD]  # fmt: skip
+LIBRARY = [("robot", lambda r: r["robot"]), ("joints", _number("joints", "d")),
+           ("configurations", _number("configurations", "d")),
+           ("build ms", lambda r: f"{1e3 * r['build_s']:.1f}"),
+           ("stored MiB", _number("stored_mib", ".2f")),
+           ("peak MiB", _number("peak_mib", ".1f")), LOAD]  # fmt: skip
 
 
 def main(argv=None) -> int:
@@ -250,12 +248,9 @@ def main(argv=None) -> int:
             paired += paired_rows(cfg, robot, args.paired, args.before, args.peers)
         print(f"{robot} done, load {os.getloadavg()}", file=sys.stderr, flush=True)
     print(f"uptime load average at end: {os.getloadavg()}")
-    if rows:
-        print_rows(rows)
-    if paired:
-        print_paired(paired)
-    if libraries:
-        print_library(libraries)
+    for table, columns in ((rows, ROWS), (paired, PAIRED), (libraries, LIBRARY)):
+        if table:
+            print_table(table, columns)
     if args.json is not None:
         args.json.write_text(json.dumps({"rows": rows, "paired": paired, "library": libraries},
                                         indent=1) + "\n")  # fmt: skip
