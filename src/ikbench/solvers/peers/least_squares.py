@@ -25,13 +25,21 @@ to success falls from ~1,730 to ~620. Inside the limits the rows are zero and th
 the 12-row LM's bit for bit. An attempt stops when ``max |r_i| <= solver_tolerance`` (the limit
 rows included), when a step no longer changes q, after ``max_iterations`` steps (default 50),
 or when it *stalls*: the cost F has not halved over the last ``stall_steps`` accepted steps
-(default 5; 0 = never) while F > 1e-6 (||r|| > ~1.4e-3: a slowly converging attempt near its
-solution is let run). A stalled attempt is heading for a local minimum or a compromise between
-pose and limits (a non-redundant arm whose nearest solution is beyond a limit), and a fresh
-start is cheaper. With both, on the league's 10,000 queries per arm, the 99.9th percentile of
-evaluations to success is 361 on the Panda (was 1,731) and 203-510 on the other shipped arms
-(was 328-858; no time limit, nominal start); evaluations = the FK + Jacobian calls.
-Python's per-call cost is what separates it from "LSQ-LM": same model, same restarts. The
+(default 5; 0 = never), or over the last ``limit_stall_steps`` (default 2; 0 = the same
+``stall_steps``) while a joint is beyond its limits (a limit row active), while F > 1e-6
+(||r|| > ~1.4e-3: a slowly converging attempt near its solution is let run). A stalled attempt
+is heading for a local minimum or a compromise between pose and limits (a non-redundant arm
+whose nearest solution is beyond a limit: most missed first attempts end so, against a
+limit), and a fresh start is cheaper, the more so from the seed library (below). With the
+limit rows and the stall stop, on the league's 10,000 queries per arm, the 99.9th percentile of
+evaluations to success was 361 on the Panda (from 1,731) and 203-510 on the other shipped arms
+(from 328-858; no time limit, nominal start, uniform restarts); evaluations = the FK +
+Jacobian calls. Restarts: after a missed first attempt, attempts 1..``library_seeds`` (default
+8; 0 = none) start at the robot's seed library's configurations nearest the target
+(:mod:`ikbench.solvers.peers.seed_library`, built once per robot from its model), the later
+ones at uniform draws from the run's generator.
+Python's per-call cost is what separates it from "LSQ-LM": same model, same restarts (LSQ-LM's
+are uniform draws only). The
 restarts, the success test (per-axis error <= ``epsilon``) and the time limit of both are those
 of :mod:`ikbench.solvers.peers._restarts`; on a PoseProblem LSQ-LM-jit runs that loop with each
 attempt, its check, the best-so-far, the curves, the clock and the answer's measures in one
@@ -63,17 +71,19 @@ from ikbench.solvers.base import (
 )
 from ikbench.solvers.hyperparameters import Hyperparameter
 from ikbench.solvers.levenberg_marquardt import solve_damped
-from ikbench.solvers.peers import _restarts
+from ikbench.solvers.peers import _restarts, seed_library
 from ikbench.solvers.peers._restarts import RESTART_HYPERPARAMETERS, RestartSolver
+from ikbench.solvers.peers.seed_library import DIVERSITY, LIBRARY_SEEDS, library_for
 from ikbench.solvers.seeding import initial_population
 
 __all__ = [
     "LeastSquaresLM", "CompiledLeastSquaresLM", "residual_jacobian", "compiled_lm",
-    "restart_attempt", "limit_residual", "LIMIT_WEIGHT", "STALL_STEPS",
+    "restart_attempt", "limit_residual", "LIMIT_WEIGHT", "STALL_STEPS", "LIMIT_STALL_STEPS",
 ]  # fmt: skip
 
 LIMIT_WEIGHT = 3.0  # weight of the joint-limit rows (1/rad, against the pose rows)
 STALL_STEPS = 5  # an attempt whose cost has not halved over this many accepted steps stops
+LIMIT_STALL_STEPS = 2  # the same window while a joint is beyond its limits (a limit row active)
 _STALL_FACTOR = 0.5
 _STALL_FLOOR = 1e-6  # cost F below which an attempt is never stopped as stalled
 _TURN = 2.0 * math.pi
@@ -142,10 +152,12 @@ def _limit_jacobian(r, weight, Jr):
 @njit(cache=True)
 def compiled_lm(
     q, codes, axes, origins, tip, p_target, R_target, tolerance, max_iterations, lower, upper,
-    limit_weight, stall_steps,
+    limit_weight, stall_steps, limit_stall_steps,
 ):  # fmt: skip
     """One LSQ-LM-jit attempt from q (n,), in place (module docstring; ``lower``, ``upper``
-    (n,) rad the joint limits); returns the number of FK + Jacobian evaluations."""
+    (n,) rad the joint limits; the stall window is ``limit_stall_steps`` while a joint-limit
+    row is active, if > 0, else ``stall_steps``); returns the number of FK + Jacobian
+    evaluations."""
     n = q.shape[0]
     T, J = np.empty((4, 4)), np.empty((6, n))
     r, Jr = np.zeros(12 + n), np.zeros((12 + n, n))  # pose rows, then joint-limit rows
@@ -169,10 +181,11 @@ def compiled_lm(
     for _ in range(max_iterations):
         if _max_abs(r) <= tolerance:
             break
-        if (stall_steps > 0 and accepted >= stall_steps and cost > _STALL_FLOOR
-                and cost > _STALL_FACTOR * accepted_costs[accepted - stall_steps]):  # fmt: skip
-            break
         limited = _max_abs(r[12:]) > 0.0  # the limit rows take part only when one is active
+        window = limit_stall_steps if limited and limit_stall_steps > 0 else stall_steps
+        if (window > 0 and accepted >= window and cost > _STALL_FLOOR
+                and cost > _STALL_FACTOR * accepted_costs[accepted - window]):  # fmt: skip
+            break
         system = solve_damped(Jr, r, mu, L, h) if limited else solve_damped(Jr[:12], r[:12], mu,
                                                                             L, h)  # fmt: skip
         if not system:  # h = (Jr^T Jr + mu I)^-1 Jr^T r: step -h
@@ -242,6 +255,7 @@ def _seed_rows_ok(starts, population, n):
 def restart_attempt(
     starts, lower, upper, codes, axes, origins, tip, p_target, R_target, penalty_code, eta, eps,
     residual_code, length_scale, root_form, tolerance, max_iterations, limit_weight, stall_steps,
+    limit_stall_steps,
     epsilon, max_attempts, deadline_ns, k, seeded, population, work_size, best_q, state, curves,
     evaluations_curve,
 ):  # fmt: skip
@@ -279,7 +293,8 @@ def restart_attempt(
         best_q[:] = q
         best[0], best[1], best[2], best[3] = np.inf, np.inf, np.inf, 0.0
     used = compiled_lm(q, codes, axes, origins, tip, p_target, R_target, tolerance,
-                       max_iterations, lower, upper, limit_weight, stall_steps)  # fmt: skip
+                       max_iterations, lower, upper, limit_weight, stall_steps,
+                       limit_stall_steps)  # fmt: skip
     into_limits_inplace(q, lower, upper)
     fitness, f_pose = np.empty(1), np.empty(1)
     chain_kernels.evaluate_population(q.reshape((1, n)), codes, axes, origins, tip, p_target,
@@ -379,6 +394,7 @@ def residual_jacobian(robot, target, q) -> tuple[np.ndarray, np.ndarray]:
 
 
 _POPULATION = Budget().population  # the bound on initial points' rows without a budget
+_NO_SEEDS = np.empty((0, 0))  # the restart seeds of a run without the library
 _FLOAT64 = np.dtype(np.float64)
 
 
@@ -400,6 +416,16 @@ def _raise_bad_start(problem, initial_points, population: int) -> None:
 def _tolerance(default: float) -> Hyperparameter:
     return Hyperparameter("solver_tolerance", default, "The local solver's stop tolerance.",
                           exclusive_minimum=0.0)  # fmt: skip
+
+
+def _library_seeds(library, problem: PoseProblem, m: int) -> np.ndarray:
+    """The seed library's m restart seeds (k <= m, n) of a PoseProblem's target, its kernel
+    arrays passed as they are (``SeedLibrary.seeds`` without its conversions)."""
+    seeds = np.empty((m, problem.n_dims))
+    p_target, R_target = problem.kernel_args[4:6]
+    found = seed_library.library_seeds(p_target, R_target, *library.lookup_args, problem.lower,
+                                       problem.upper, DIVERSITY, seeds)  # fmt: skip
+    return seeds[:found]
 
 
 class LeastSquaresLM(RestartSolver):
@@ -447,12 +473,41 @@ class CompiledLeastSquaresLM(RestartSolver):
                        "(0: none).", minimum=0.0),
         Hyperparameter("stall_steps", STALL_STEPS, "An attempt stops once its cost has not "
                        "halved over this many accepted steps (0: never).", minimum=0),
+        Hyperparameter("limit_stall_steps", LIMIT_STALL_STEPS, "The stall window while a joint "
+                       "is beyond its limits, in accepted steps (0: never).", minimum=0),
+        Hyperparameter("library_seeds", LIBRARY_SEEDS, "Restarts 1..m start at the seed "
+                       "library's configurations nearest the target (0: uniform draws only).",
+                       minimum=0),
     )  # fmt: skip
+
+    def _library(self, robot):
+        """The seed library of ``robot`` (:func:`library_for`), remembered for its chain."""
+        chain = robot.chain
+        known = self.__dict__.get("_seed_library")
+        if known is None or known[0] is not chain:
+            known = self._seed_library = (chain, library_for(chain))
+        return known[1]
+
+    def prepare(self, problem) -> None:
+        """Build the seed library of ``problem``'s robot (kept per chain) outside any timing;
+        a solve builds it on its first call otherwise."""
+        self._library(problem.robot)
+
+    def restart_seeds(self, problem, hp):
+        """Attempts 1..``library_seeds`` start at the seed library's configurations nearest
+        the target (:mod:`ikbench.solvers.peers.seed_library`); 0 = uniform draws only."""
+        m = int(hp["library_seeds"])
+        if m == 0:
+            return None
+        library = self._library(problem.robot)
+        lower, upper = problem_bounds(problem)
+        target = problem.target
+        return lambda: library.seeds(target.position, target.rotation.ravel(), lower, upper, m)
 
     @staticmethod
     def method_args(hp: dict) -> tuple:
         """An attempt's settings after the limits, as :func:`compiled_lm` takes them."""
-        return float(hp["limit_weight"]), int(hp["stall_steps"])
+        return float(hp["limit_weight"]), int(hp["stall_steps"]), int(hp["limit_stall_steps"])
 
     def attempt(self, problem, hp):
         args = _target_args(problem.robot, problem.target)
@@ -494,6 +549,8 @@ class CompiledLeastSquaresLM(RestartSolver):
                                  initial_points=initial_points)  # fmt: skip
         hp, settings = self._settings(hyperparameters)
         rng = as_generator(rng)
+        m = int(hp["library_seeds"])
+        library = self._library(problem.robot) if m else None  # built before any search
         population = _POPULATION if budget is None else budget.population
         seeded = _is_seed_array(initial_points)
         starts = initial_points if seeded else _restarts.start_point(
@@ -509,11 +566,16 @@ class CompiledLeastSquaresLM(RestartSolver):
         run, ended = restart_attempt(starts, *args, deadline, 0, seeded, population,
                                      kernels.workspace_size(n), best_q, state, curves,
                                      evaluations_curve)  # fmt: skip
-        k = 1
+        k, seeds = 1, None
         while run == 0:
             if k == curves.shape[1]:
                 curves, evaluations_curve = _grown(curves, evaluations_curve)
-            starts = initial_population(rng, 1, problem.lower, problem.upper)
+            if seeds is None:  # after a missed first attempt: the library's seeds, once
+                seeds = _library_seeds(library, problem, m) if m else _NO_SEEDS
+            if k <= seeds.shape[0]:
+                starts = seeds[k - 1 : k]
+            else:
+                starts = initial_population(rng, 1, problem.lower, problem.upper)
             run, ended = restart_attempt(starts, *args, deadline, k, False, 1,
                                          kernels.workspace_size(n), best_q, state, curves,
                                          evaluations_curve)  # fmt: skip
@@ -541,11 +603,15 @@ class CompiledLeastSquaresLM(RestartSolver):
     @staticmethod
     def warm_up() -> None:
         LeastSquaresLM.warm_up()
+        seed_library.warm_up()
         n = 2
         tiny, lower, upper = _tiny_args(n), -np.ones(n), np.ones(n)
-        compiled_lm(np.zeros(n), *tiny, 1e-10, 3, lower, upper, LIMIT_WEIGHT, STALL_STEPS)
+        compiled_lm(
+            np.zeros(n), *tiny, 1e-10, 3, lower, upper, LIMIT_WEIGHT, STALL_STEPS, LIMIT_STALL_STEPS
+        )
         curves, evaluations_curve = _curve_buffers(1)
         restart_attempt(np.zeros((1, n)), lower, upper, *tiny, 1, 1000.0, 1e-4, 0, 0.25, False,
-                        1e-10, 3, LIMIT_WEIGHT, STALL_STEPS, 1e-5, 1, _NEVER, 0, True, 30,
+                        1e-10, 3, LIMIT_WEIGHT, STALL_STEPS, LIMIT_STALL_STEPS, 1e-5, 1, _NEVER, 0,
+                        True, 30,
                         kernels.workspace_size(n), np.empty(n), np.empty(10), curves,
                         evaluations_curve)  # fmt: skip
