@@ -174,7 +174,8 @@ def _chain_robots(ctx: Context, tmp: Path) -> list[tuple[str, object]]:
 def bench_chain(ctx: Context) -> list[Row]:
     """Population fitness (barrier penalty, 30 candidates) per candidate: the DH kernel on the
     UR3's DH arrays, and the general chain kernel on the UR3 from DH, from its URDF and on the
-    7-joint arms. The issue's bar: UR3 from URDF within 1.3x of the DH kernel."""
+    7-joint arms. The DH kernel and the chain kernel on the UR3 from DH alternate call by call
+    (the ratio of one load). The issue's bar: UR3 from URDF within 1.3x of the DH kernel."""
     import tempfile
 
     rng = np.random.default_rng(ctx.seed)
@@ -185,11 +186,16 @@ def bench_chain(ctx: Context) -> list[Row]:
     dh_problem = PoseProblem(ctx.robot, target, Penalty("barrier"))
     pop = rng.uniform(ctx.robot.lower, ctx.robot.upper, (POPULATION, 6))
     dh_args = (pop, *kernels.dh_arrays(ctx.robot), *dh_problem._args[4:], *dh_problem._params)
-    dh = median_seconds(
-        lambda: kernels.evaluate_population(*dh_args, fitness, f_pose, work), ctx.repeats
-    )
-    per = 1e6 / POPULATION
+    calls = {"dh": lambda: kernels.evaluate_population(*dh_args, fitness, f_pose, work),
+             "chain": _kernel_call(dh_problem, pop, fitness, f_pose)}  # fmt: skip
+    for call in calls.values():  # warm
+        call()
+    alternated = _alternate(calls, ctx.repeats)  # the two kernels on the same UR3, alternating
+    dh, per = alternated["dh"], 1e6 / POPULATION
     rows.append(Row("chain", "DH kernel, UR3", dh * per, "candidate", ctx.repeats, "reference"))
+    rows.append(Row("chain", "chain kernel, UR3 from DH, alternating with the DH kernel",
+                    alternated["chain"] * per, "candidate", ctx.repeats,
+                    f"{alternated['chain'] / dh:.3f}x the DH kernel"))  # fmt: skip
     with tempfile.TemporaryDirectory() as tmp:
         robots = _chain_robots(ctx, Path(tmp))
     for label, robot in robots:
