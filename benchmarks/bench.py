@@ -30,7 +30,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 sys.path.insert(0, str(REPO / "benchmarks"))  # the helper modules beside this script
 
-from ikbench.kinematics import chain_kernels, kernels  # noqa: E402
+from ikbench.kinematics import chain_kernels, dh_kernels, linalg_kernels  # noqa: E402
 from ikbench.kinematics.objective import Penalty, PoseProblem  # noqa: E402
 from ikbench.kinematics.pose import Pose, poses_from_config  # noqa: E402
 from ikbench.kinematics.robot import DHRobot  # noqa: E402
@@ -180,13 +180,13 @@ def bench_chain(ctx: Context) -> list[Row]:
 
     rng = np.random.default_rng(ctx.seed)
     fitness, f_pose = np.empty(POPULATION), np.empty(POPULATION)
-    work = np.empty(kernels.workspace_size(7))
+    work = np.empty(linalg_kernels.workspace_size(7))
     rows = []
     target = ctx.poses["near_singular"]
     dh_problem = PoseProblem(ctx.robot, target, Penalty("barrier"))
     pop = rng.uniform(ctx.robot.lower, ctx.robot.upper, (POPULATION, 6))
-    dh_args = (pop, *kernels.dh_arrays(ctx.robot), *dh_problem._args[4:], *dh_problem._params)
-    calls = {"dh": lambda: kernels.evaluate_population(*dh_args, fitness, f_pose, work),
+    dh_args = (pop, *dh_kernels.dh_arrays(ctx.robot), *dh_problem._args[4:], *dh_problem._params)
+    calls = {"dh": lambda: dh_kernels.evaluate_population(*dh_args, fitness, f_pose, work),
              "chain": _kernel_call(dh_problem, pop, fitness, f_pose)}  # fmt: skip
     for call in calls.values():  # warm
         call()
@@ -422,7 +422,7 @@ def bench_analytic(ctx: Context) -> list[Row]:
     answers = qs + rng.normal(scale=0.05, size=qs.shape)  # a solver's answer near a solution
     geometry, lower, upper = analytic_kernels.ur_arrays(robot)
     Q, codes = np.empty((8, 6)), np.empty(8, dtype=np.int64)
-    kernel_targets = [kernels.kernel_array(T) for T in targets]
+    kernel_targets = [linalg_kernels.kernel_array(T) for T in targets]
     calls = iter(range(10**9))
 
     def cycling(function):

@@ -6,10 +6,10 @@
 
 The pieces. One fresh process with an empty numba cache (``NUMBA_CACHE_DIR``: a new temporary
 directory, so the checkout's own cache is neither used nor touched) compiles, in warm_up_all's
-order, the DH kernels, the chain kernels, the measure kernels, each registered solver's kernels
-(the metaheuristics, LM, the league's peers), then ``solve_batch``'s, and times each (wall and
-process CPU). A second fresh process with the cache now full loads the same pieces: what a job
-pays when the cache is warm.
+order, the chain kernels (with the shared linear algebra), the DH kernels, the measure kernels,
+each registered solver's kernels (the metaheuristics, LM, the league's peers), then
+``solve_batch``'s, and times each (wall and process CPU). A second fresh process with the cache
+now full loads the same pieces: what a job pays when the cache is warm.
 
 The job, cold. ``all, one process``: ``warm_up_all()``, what the compile job ran before (every
 registered solver, the peers included, in one process); ``groups, two processes``:
@@ -37,10 +37,10 @@ REPO = Path(__file__).resolve().parents[1]
 
 _PIECES_CHILD = r"""
 import json, time
-from ikbench.kinematics import chain_kernels, kernels, measure_kernels
+from ikbench.kinematics import chain_kernels, dh_kernels, measure_kernels
 from ikbench.solvers import batch
 from ikbench.solvers.registry import get_solver, solver_names
-pieces = [("DH kernels", kernels.warm_up), ("chain kernels", chain_kernels.warm_up),
+pieces = [("chain kernels", chain_kernels.warm_up), ("DH kernels", dh_kernels.warm_up),
           ("measure kernels", measure_kernels.warm_up)]
 pieces += [(name, get_solver(name).warm_up) for name in solver_names(hybrids=False)
            if hasattr(get_solver(name), "warm_up")]

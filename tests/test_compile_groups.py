@@ -20,10 +20,10 @@ def test_the_two_groups_share_no_numba_function():
     metaheuristics = groups.numba_functions(modules["metaheuristics"])
     assert not kinematics & metaheuristics
     # what each group's warm-up is for (and the helpers their kernels call)
-    assert {"ikbench.kinematics.kernels.evaluate_population",
+    assert {"ikbench.kinematics.dh_kernels.evaluate_population",
             "ikbench.kinematics.chain_kernels.evaluate_population",
             "ikbench.kinematics.measure_kernels.pose_measures",
-            "ikbench.kinematics.kernels._residual",
+            "ikbench.kinematics.linalg_kernels._residual",
             "ikbench.solvers.levenberg_marquardt.solve_damped"} <= kinematics  # fmt: skip
     assert {"ikbench.solvers.pso._move", "ikbench.solvers.alo._ants",
             "ikbench.solvers._random.uniform", "ikbench.solvers._ga_matlab.breed_matlab_adaptive",

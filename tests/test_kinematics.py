@@ -1,12 +1,13 @@
-"""Compiled kinematics (ikbench.kinematics.kernels) against the paper and the numpy reference
-(robot.py)."""
+"""Compiled kinematics (ikbench.kinematics: the chain kernels' FK, Jacobian and LM step data, the
+DH population kernel, the shared sigma_min and Gram kernels) against the paper and the numpy
+reference (robot.py)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from ikbench.kinematics import kernels, pose_error
+from ikbench.kinematics import chain_kernels, dh_kernels, linalg_kernels, pose_error
 from ikbench.kinematics.robot import DHRobot
 from paper_data import TABLE4, TABLE7_Q_DEG, UR3_DH
 
@@ -37,7 +38,7 @@ def arm(request) -> DHRobot:
 
 def kernel_fk_jacobian(robot: DHRobot, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     T, J = np.empty((4, 4)), np.empty((6, robot.n_joints))
-    kernels.fk_jacobian(q, *kernels.dh_arrays(robot), T, J)
+    chain_kernels.fk_jacobian(q, *chain_kernels.chain_arrays(robot), T, J)
     return T, J
 
 
@@ -95,7 +96,7 @@ def test_sigma_min_matches_numpy_svd(arm):
     Q = np.concatenate([random_q(arm.n_joints, 300, seed=3), near_singular_q(arm.n_joints, 4)])
     J = arm.jacobian(Q)
     reference = np.linalg.svd(J, compute_uv=False)
-    ours = np.array([kernels.sigma_min(j) for j in J])
+    ours = np.array([linalg_kernels.sigma_min(j) for j in J])
     tolerance = 1e-10 * reference[:, -1] + 1e-14 * reference[:, 0]
     assert np.all(np.abs(ours - reference[:, -1]) <= tolerance)
 
@@ -106,8 +107,8 @@ def test_ur3_singular_configurations_are_singular():
     for joint in (2, 4):
         q = home.copy()
         q[joint] = 0.0
-        assert kernels.sigma_min(UR3.jacobian(q)) < 1e-14
-    assert kernels.sigma_min(UR3.jacobian(home)) > 0.05
+        assert linalg_kernels.sigma_min(UR3.jacobian(q)) < 1e-14
+    assert linalg_kernels.sigma_min(UR3.jacobian(home)) > 0.05
 
 
 def test_jacobi_leaves_orthogonal_rows_with_every_singular_value():
@@ -115,8 +116,8 @@ def test_jacobi_leaves_orthogonal_rows_with_every_singular_value():
     whose norms are all singular values of J (not just the smallest)."""
     for J in UR3.jacobian(random_q(6, 20, seed=5)):
         reference = np.linalg.svd(J, compute_uv=False)
-        scratch = np.full(kernels.jacobi_scratch_size(6), np.nan)
-        smin = kernels.sigma_min_rows_inplace(J.T.copy(), scratch)
+        scratch = np.full(linalg_kernels.jacobi_scratch_size(6), np.nan)
+        smin = linalg_kernels.sigma_min_rows_inplace(J.T.copy(), scratch)
         R = scratch[:36].reshape(6, 6)
         gram = R @ R.T
         norms = np.sqrt(np.diag(gram))
@@ -130,8 +131,8 @@ def test_sigma_min_is_scale_invariant_far_from_one():
     J = UR3.jacobian(random_q(6, 1, seed=11)[0])
     reference = np.linalg.svd(J, compute_uv=False)[-1]
     for scale in (1e-200, 1e-70, 1e70, 1e200):
-        assert kernels.sigma_min(J * scale) == pytest.approx(reference * scale, rel=1e-12)
-    assert kernels.sigma_min(np.zeros((6, 6))) == 0.0
+        assert linalg_kernels.sigma_min(J * scale) == pytest.approx(reference * scale, rel=1e-12)
+    assert linalg_kernels.sigma_min(np.zeros((6, 6))) == 0.0
 
 
 @pytest.mark.parametrize("shape", [(6, 6), (6, 3), (6, 9)])
@@ -139,7 +140,7 @@ def test_sigma_min_leaves_its_input_alone(shape):
     for J in (np.random.default_rng(12).normal(size=shape), np.eye(6)[:, : shape[1]]):
         for view in (J, np.asfortranarray(J), J.T.copy().T):
             before = view.copy()
-            kernels.sigma_min(view)
+            linalg_kernels.sigma_min(view)
             np.testing.assert_array_equal(view, before)
 
 
@@ -148,7 +149,7 @@ def test_gram_kernel_is_the_smaller_gram_matrix(n):
     """The barrier's certificate factorises J^T J for n <= 6 joints and J J^T for more."""
     J = np.random.default_rng(n).normal(size=(6, n))
     G = np.zeros((6, 6))
-    m, L, trace = kernels._gram_lower(J, G)
+    m, L, trace = linalg_kernels._gram_lower(J, G)
     gram = J.T @ J if n <= 6 else J @ J.T
     assert (m, L) == (min(n, 6), max(n, 6))
     np.testing.assert_allclose(G[:m, :m], np.tril(gram), rtol=0, atol=1e-13)
@@ -162,7 +163,8 @@ def test_pose_error_jacobian_matches_errors_module(arm):
     p_d, R_d = target[:3, 3].copy(), np.ascontiguousarray(target[:3, :3])
     for q in rng.uniform(-np.pi, np.pi, (50, arm.n_joints)):
         T, J, e = np.empty((4, 4)), np.empty((6, arm.n_joints)), np.empty(6)
-        kernels.pose_error_jacobian(q, *kernels.dh_arrays(arm), p_d, R_d.reshape(9), T, J, e)
+        chain = chain_kernels.chain_arrays(arm)
+        chain_kernels.pose_error_jacobian(q, *chain, p_d, R_d.reshape(9), T, J, e)
         T_ref = arm.fk(q)
         np.testing.assert_allclose(T, T_ref, atol=1e-12)
         np.testing.assert_allclose(J, arm.jacobian(q), atol=1e-12)
@@ -177,17 +179,17 @@ def population_args(robot: DHRobot, pop, fitness=None, f_pose=None, work=None):
     N = pop.shape[0]
     return (
         pop,
-        *kernels.dh_arrays(robot),
+        *dh_kernels.dh_arrays(robot),
         np.zeros(3),
         np.eye(3).ravel(),
-        kernels.PENALTY_BARRIER,
+        linalg_kernels.PENALTY_BARRIER,
         1000.0,
         1e-4,
-        kernels.RESIDUAL_MATRIX,
+        linalg_kernels.RESIDUAL_MATRIX,
         0.25,
         np.empty(N) if fitness is None else fitness,
         np.empty(N) if f_pose is None else f_pose,
-        np.empty(kernels.workspace_size(robot.n_joints)) if work is None else work,
+        np.empty(linalg_kernels.workspace_size(robot.n_joints)) if work is None else work,
     )
 
 
@@ -196,27 +198,33 @@ def test_evaluate_population_rejects_bad_input():
     bad = pop.copy()
     bad[2, 3] = np.nan
     with pytest.raises(ValueError, match="NaN or inf"):
-        kernels.evaluate_population(*population_args(UR3, bad))
+        dh_kernels.evaluate_population(*population_args(UR3, bad))
     with pytest.raises(ValueError, match="shape"):
-        kernels.evaluate_population(*population_args(UR3, random_q(5, 4, seed=8)))
+        dh_kernels.evaluate_population(*population_args(UR3, random_q(5, 4, seed=8)))
     with pytest.raises(ValueError, match="shape"):
-        kernels.evaluate_population(*population_args(UR3, pop, fitness=np.empty(3)))
+        dh_kernels.evaluate_population(*population_args(UR3, pop, fitness=np.empty(3)))
     with pytest.raises(ValueError, match="work buffer"):
-        kernels.evaluate_population(*population_args(UR3, pop, work=np.empty(10)))
+        dh_kernels.evaluate_population(*population_args(UR3, pop, work=np.empty(10)))
     with pytest.raises(ValueError, match="2-D"):
-        kernels.sigma_min(np.ones(6))
+        linalg_kernels.sigma_min(np.ones(6))
 
 
 def test_single_configuration_kernels_check_buffer_shapes():
-    dh = kernels.dh_arrays(UR3)
+    chain = chain_kernels.chain_arrays(UR3)
     q = np.zeros(6)
     with pytest.raises(ValueError, match="J shape"):
-        kernels.fk_jacobian(q, *dh, np.empty((4, 4)), np.empty((6, 5)))
+        chain_kernels.fk_jacobian(q, *chain, np.empty((4, 4)), np.empty((6, 5)))
     with pytest.raises(ValueError, match="shape"):
-        kernels.fk_jacobian(np.zeros(5), *dh, np.empty((4, 4)), np.empty((6, 6)))
+        chain_kernels.fk_jacobian(np.zeros(5), *chain, np.empty((4, 4)), np.empty((6, 6)))
     with pytest.raises(ValueError, match="e \\(6,\\)"):
-        kernels.pose_error_jacobian(
-            q, *dh, np.zeros(3), np.eye(3).ravel(), np.empty((4, 4)), np.empty((6, 6)), np.empty(3)
+        chain_kernels.pose_error_jacobian(
+            q,
+            *chain,
+            np.zeros(3),
+            np.eye(3).ravel(),
+            np.empty((4, 4)),
+            np.empty((6, 6)),
+            np.empty(3),
         )
 
 
@@ -226,8 +234,8 @@ def test_workspace_covers_wide_arms():
     pop = random_q(9, 5, seed=10)
     fitness, f_pose = np.empty(5), np.empty(5)
     args = list(population_args(arm9, pop, fitness, f_pose))
-    args[7] = kernels.PENALTY_SMOOTH
-    kernels.evaluate_population(*args)
+    args[7] = linalg_kernels.PENALTY_SMOOTH
+    dh_kernels.evaluate_population(*args)
     smin = arm9.sigma_min(pop)
     residual = (f_pose**2).copy()
     np.testing.assert_allclose(fitness - residual, 1000.0 / (smin + 1e-4), rtol=1e-10)

@@ -236,17 +236,18 @@ def test_barrier_fires_exactly_when_sigma_min_below_eps():
 
 def _row_by_row(problem, pop):
     """(fitness, f_pose) of each row by the per-row step (chain FK + Jacobian, row_fitness)."""
-    from ikbench.kinematics import chain_kernels, kernels
+    from ikbench.kinematics import chain_kernels, linalg_kernels
 
     codes, axes, origins, tip, p_target, R_target = problem.kernel_args
-    work = np.empty(kernels.workspace_size(pop.shape[1]))
-    T, J, W, scratch, G = kernels._split_work(work, pop.shape[1])
+    work = np.empty(linalg_kernels.workspace_size(pop.shape[1]))
+    T, J, W, scratch, G = linalg_kernels._split_work(work, pop.shape[1])
     penalty_code, eta, eps, residual_code, length_scale = problem.kernel_params
     rows = []
     for q in pop:
         chain_kernels.fk_jacobian(q.copy(), codes, axes, origins, tip, T, J)
-        rows.append(kernels.row_fitness(T, J, W, scratch, G, p_target, R_target, penalty_code,
-                                        eta, eps, residual_code, length_scale, True))  # fmt: skip
+        rows.append(linalg_kernels.row_fitness(T, J, W, scratch, G, p_target, R_target,
+                                               penalty_code, eta, eps, residual_code,
+                                               length_scale, True))  # fmt: skip
     return np.array([r[0] for r in rows]), np.array([r[1] for r in rows])
 
 
@@ -255,7 +256,7 @@ def test_rows_the_certificate_cannot_settle_get_the_row_by_row_bits():
     certificate fails after their loop: rows with sigma_min within 1e-14 above eps
     (certificate fails, Jacobi says no penalty) and below it (penalty) give the bits of the
     row-by-row step (chain FK + Jacobian, then row_fitness)."""
-    from ikbench.kinematics import chain_kernels, kernels
+    from ikbench.kinematics import chain_kernels, linalg_kernels
 
     pop = np.random.default_rng(12).uniform(-np.pi, np.pi, (20, 6))
     smin = UR3.sigma_min(pop)
@@ -266,12 +267,12 @@ def test_rows_the_certificate_cannot_settle_get_the_row_by_row_bits():
     problem = PoseProblem(UR3, TARGETS["home"], Penalty("barrier", eta=50.0, eps=eps))
     G = np.empty((6, 6))
     J = np.empty((6, 6))
-    kernels.fk_jacobian(pop[3].copy(), *kernels.dh_arrays(UR3), np.empty((4, 4)), J)
-    assert not kernels._sigma_min_exceeds(J, G, eps)  # the certificate cannot settle row 3
+    chain_kernels.fk_jacobian(pop[3].copy(), *problem.kernel_args[:4], np.empty((4, 4)), J)
+    assert not linalg_kernels._sigma_min_exceeds(J, G, eps)  # the certificate cannot settle row 3
     dh = evaluate(problem, pop)
     chain = np.empty(20), np.empty(20)
     chain_kernels.evaluate_population(pop, *problem.kernel_args, *problem.kernel_params, *chain,
-                                      np.empty(kernels.workspace_size(6)))  # fmt: skip
+                                      np.empty(linalg_kernels.workspace_size(6)))  # fmt: skip
     assert dh[0].tobytes() == chain[0].tobytes() and dh[1].tobytes() == chain[1].tobytes()
     reference = _row_by_row(problem, pop)
     assert dh[0].tobytes() == reference[0].tobytes() and dh[1].tobytes() == reference[1].tobytes()
@@ -285,7 +286,7 @@ def test_below_threshold_proof_holds_only_far_below_eps():
     """_sigma_min_below_certain claims sigma_min < eps only with a vector proving sigma_min <=
     eps / 2: never for a row above eps / 2 (numpy's SVD), always for the exactly singular
     rows (wrist q5 = 0, elbow q3 = 0) the barrier meets most."""
-    from ikbench.kinematics import kernels
+    from ikbench.kinematics import chain_kernels, linalg_kernels
 
     rng = np.random.default_rng(13)
     pop = rng.uniform(-np.pi, np.pi, (3000, 6))
@@ -293,12 +294,12 @@ def test_below_threshold_proof_holds_only_far_below_eps():
     pop[1000:2000, 2] = rng.normal(0.0, 3e-4, 1000)
     pop[2000:2100, 4] = 0.0
     pop[2100:2200, 2] = 0.0
-    dh = kernels.dh_arrays(UR3)
+    chain = chain_kernels.chain_arrays(UR3)
     T, J, G, w = np.empty((4, 4)), np.empty((6, 6)), np.empty((6, 6)), np.empty(6)
     proven = np.zeros(len(pop), dtype=bool)
     for r, q in enumerate(pop):
-        kernels.fk_jacobian(q.copy(), *dh, T, J)
-        proven[r] = kernels._sigma_min_below_certain(J, G, w, 1e-4)
+        chain_kernels.fk_jacobian(q.copy(), *chain, T, J)
+        proven[r] = linalg_kernels._sigma_min_below_certain(J, G, w, 1e-4)
     smin = UR3.sigma_min(pop)
     assert np.all(smin[proven] <= 0.5e-4 * (1 + 1e-9))
     assert proven[2000:2200].all()
@@ -332,17 +333,17 @@ def test_evaluate_accepts_non_contiguous_populations():
 def test_evaluate_buffers_is_evaluate_and_the_chain_kernel_bit_for_bit(residual):
     """A DH robot's problem evaluates with the DH kernel: the same bits as the general chain
     kernel on its chain arrays (what a URDF robot's problem runs), unchecked or checked."""
-    from ikbench.kinematics import chain_kernels, kernels
+    from ikbench.kinematics import chain_kernels, dh_kernels, linalg_kernels
 
     problem = PoseProblem(UR3, TARGETS["near_singular"], Penalty("barrier"), residual)
-    assert problem._population_kernel[0] is kernels.evaluate_population
+    assert problem._population_kernel[0] is dh_kernels.evaluate_population
     pop = population_with_singular_rows(6, seed=11)
     checked = evaluate(problem, pop)
     unchecked = np.empty(40), np.empty(40)
     problem.evaluate_buffers(pop, *unchecked)
     chain = np.empty(40), np.empty(40)
     chain_kernels.evaluate_population(pop, *problem.kernel_args, *problem.kernel_params, *chain,
-                                      np.empty(kernels.workspace_size(6)))  # fmt: skip
+                                      np.empty(linalg_kernels.workspace_size(6)))  # fmt: skip
     if residual.form == "root":
         chain[0][:] += chain[1] - chain[1] * chain[1]
     for got in (unchecked, chain):

@@ -14,7 +14,7 @@ import pytest
 from scipy.optimize import least_squares
 from scipy.spatial.transform import Rotation
 
-from ikbench.kinematics import chain_kernels, kernels, pose_error
+from ikbench.kinematics import chain_kernels, linalg_kernels, pose_error
 from ikbench.kinematics.analytic import analytic_solutions
 from ikbench.kinematics.objective import PoseProblem, Residual
 from ikbench.kinematics.pose import Pose
@@ -143,8 +143,8 @@ def direct_attempt(solver, robot, target, q0):
             xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=100,
         ).x  # fmt: skip
     q = np.array(q0, dtype=np.float64)
-    args = (*chain_kernels.chain_arrays(robot), kernels.kernel_array(target.position),
-            kernels.kernel_array(target.rotation, (9,)))  # fmt: skip
+    args = (*chain_kernels.chain_arrays(robot), linalg_kernels.kernel_array(target.position),
+            linalg_kernels.kernel_array(target.rotation, (9,)))  # fmt: skip
     compiled_lm(q, *args, 1e-10, 100, np.asarray(robot.lower), np.asarray(robot.upper),
                 LIMIT_WEIGHT, STALL_STEPS)  # fmt: skip
     return q
@@ -195,8 +195,8 @@ def _far_target(ur3) -> tuple[Pose, tuple]:
     far = np.eye(4)
     far[0, 3] = 5.0
     target = Pose.from_transform("far", far)
-    args = (*chain_kernels.chain_arrays(ur3), kernels.kernel_array(target.position),
-            kernels.kernel_array(target.rotation, (9,)))  # fmt: skip
+    args = (*chain_kernels.chain_arrays(ur3), linalg_kernels.kernel_array(target.position),
+            linalg_kernels.kernel_array(target.rotation, (9,)))  # fmt: skip
     return target, args
 
 
@@ -254,8 +254,8 @@ def test_limit_rows_slide_a_redundant_arm_into_its_limits():
     lower, upper = np.asarray(robot.lower), np.asarray(robot.upper)
     q_beyond = np.array([0.8, 1.0, -1.2, 0.4])
     T = robot.fk(q_beyond)
-    args = (*chain_kernels.chain_arrays(robot), kernels.kernel_array(T[:3, 3]),
-            kernels.kernel_array(T[:3, :3], (9,)))  # fmt: skip
+    args = (*chain_kernels.chain_arrays(robot), linalg_kernels.kernel_array(T[:3, 3]),
+            linalg_kernels.kernel_array(T[:3, :3], (9,)))  # fmt: skip
     q = q_beyond.copy()
     assert compiled_lm(q, *args, 1e-10, 50, lower, upper, 0.0, 0) == 1
     assert q.tobytes() == q_beyond.tobytes()
@@ -521,7 +521,7 @@ def test_tracik_quaternion_equals_scipys():
     for R in np.concatenate([rotations.as_matrix(), half_turns.as_matrix(), [np.eye(3)]]):
         want = Rotation.from_matrix(R).as_quat()
         want = -want if want[3] < 0 else want
-        got = np.array(tracik.quaternion_xyzw(kernels.kernel_array(R)))
+        got = np.array(tracik.quaternion_xyzw(linalg_kernels.kernel_array(R)))
         if abs(want[3]) < 1e-12:  # a half turn: q and -q are the same rotation
             got = got if np.dot(got, want) >= 0 else -got
         np.testing.assert_allclose(got, want, atol=1e-12)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from conftest import config_error
-from ikbench.kinematics import chain_kernels, kernels
+from ikbench.kinematics import chain_kernels, dh_kernels, linalg_kernels
 from ikbench.kinematics.chain import ChainError
 from ikbench.kinematics.objective import PoseProblem
 from ikbench.kinematics.pose import Pose
@@ -217,23 +217,21 @@ def _ur3_pair(ur3, tmp_path):
 
 def test_dh_chain_kernels_equal_the_dh_kernels_bit_for_bit(ur3):
     """On a DH table's chain, every product with an exact 0 or 1 adds nothing: the general
-    kernels give the DH kernels' bits, so the paper's numbers do not move."""
-    dh, chain = kernels.dh_arrays(ur3), chain_kernels.chain_arrays(ur3)
+    population kernel gives the DH fast path's bits, so the paper's numbers do not move."""
+    dh, chain = dh_kernels.dh_arrays(ur3), chain_kernels.chain_arrays(ur3)
     rng = np.random.default_rng(0)
-    T1, J1, T2, J2, e1, e2 = (np.empty(s) for s in [(4, 4), (6, 6)] * 2 + [6, 6])
     p, R = rng.uniform(-0.3, 0.3, 3), np.eye(3).ravel().copy()
-    for q in rng.uniform(-np.pi, np.pi, (500, 6)):
-        kernels.pose_error_jacobian(q, *dh, p, R, T1, J1, e1)
-        chain_kernels.pose_error_jacobian(q, *chain, p, R, T2, J2, e2)
-        assert T1.tobytes() == T2.tobytes() and J1.tobytes() == J2.tobytes()
-        assert e1.tobytes() == e2.tobytes()
     pop = rng.uniform(-np.pi, np.pi, (64, 6))
-    work = np.empty(kernels.workspace_size(6))
-    for penalty in (kernels.PENALTY_NONE, kernels.PENALTY_BARRIER, kernels.PENALTY_SMOOTH):
-        for residual in (kernels.RESIDUAL_MATRIX, kernels.RESIDUAL_PHYSICAL):
+    work = np.empty(linalg_kernels.workspace_size(6))
+    for penalty in (
+        linalg_kernels.PENALTY_NONE,
+        linalg_kernels.PENALTY_BARRIER,
+        linalg_kernels.PENALTY_SMOOTH,
+    ):
+        for residual in (linalg_kernels.RESIDUAL_MATRIX, linalg_kernels.RESIDUAL_PHYSICAL):
             out = [np.empty(64) for _ in range(4)]
             args = (p, R, penalty, 1e3, 0.05, residual, 0.25)
-            kernels.evaluate_population(pop, *dh, *args, out[0], out[1], work)
+            dh_kernels.evaluate_population(pop, *dh, *args, out[0], out[1], work)
             chain_kernels.evaluate_population(pop, *chain, *args, out[2], out[3], work)
             assert out[0].tobytes() == out[2].tobytes() and out[1].tobytes() == out[3].tobytes()
 
@@ -392,7 +390,7 @@ def test_chain_arrays_are_fresh_copies_of_the_built_ones(ur3):
              chain_kernels.fixed_row(chain.tip)]  # fmt: skip
     first, second = chain_kernels.chain_arrays(ur3), chain_kernels.chain_arrays(ur3)
     for a, b, c in zip(first, second, again, strict=True):
-        assert a.tobytes() == b.tobytes() == kernels.kernel_array(c).tobytes()
+        assert a.tobytes() == b.tobytes() == linalg_kernels.kernel_array(c).tobytes()
         assert a.flags.writeable and a.flags.c_contiguous and a is not b
     first[2][0, 3] += 1.0
     assert chain_kernels.chain_arrays(ur3)[2].tobytes() == second[2].tobytes()

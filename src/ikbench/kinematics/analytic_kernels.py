@@ -11,12 +11,12 @@ each joint wrapped into [-pi, pi), then moved by one turn into the limits where 
 not contain [-pi, pi); a configuration with a joint that fits no such representative is
 dropped.
 
-Kernel conventions (:mod:`ikbench.kinematics.kernels`): ``@njit(cache=True)``, no fastmath,
-writable C-contiguous float64 inputs (through :func:`kernels.kernel_array`), one signature per
-kernel. ``geometry`` (6,) = [d1, a2, a3, d4, d5, d6] (m, :func:`ur_arrays`), ``lower``,
-``upper`` (6,) rad the joint limits, a pose T (4, 4) (m). Solutions go to Q (8, 6) rad, their
-branch codes to ``codes`` (8,) int64: 4 * right + 2 * down + flip (:data:`BRANCH_LABELS`
-spells them as ``analytic`` does).
+Kernel conventions (:mod:`ikbench.kinematics.linalg_kernels`): ``@njit(cache=True)``, no
+fastmath, writable C-contiguous float64 inputs (through :func:`linalg_kernels.kernel_array`),
+one signature per kernel. ``geometry`` (6,) = [d1, a2, a3, d4, d5, d6] (m, :func:`ur_arrays`),
+``lower``, ``upper`` (6,) rad the joint limits, a pose T (4, 4) (m). Solutions go to Q (8, 6)
+rad, their branch codes to ``codes`` (8,) int64: 4 * right + 2 * down + flip
+(:data:`BRANCH_LABELS` spells them as ``analytic`` does).
 """
 
 from __future__ import annotations
@@ -36,7 +36,7 @@ from ikbench.kinematics.analytic import (
     MERGE_TOL,
     WRIST_TOL,
 )
-from ikbench.kinematics.kernels import kernel_array
+from ikbench.kinematics.linalg_kernels import kernel_array
 
 __all__ = [
     "BRANCH_LABELS",

@@ -79,7 +79,7 @@ def origin_matrix(xyz, rpy) -> np.ndarray:
     R = Rz(yaw) Ry(pitch) Rx(roll) (rpy in rad, fixed axes), written out entry by entry.
 
     The one place a fixed transform is built, for the DH path and the URDF path alike, so the
-    same numbers give bitwise the same chain (numpy's cos/sin, as kernels.dh_arrays uses).
+    same numbers give bitwise the same chain (numpy's cos/sin, as dh_kernels.dh_arrays uses).
     """
     x, y, z = (float(v) for v in xyz)
     roll, pitch, yaw = (float(v) for v in rpy)

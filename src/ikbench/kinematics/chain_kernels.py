@@ -1,19 +1,19 @@
 """Compiled (numba) kernels of the general serial chain (:mod:`ikbench.kinematics.chain`).
 
-The same kernels as :mod:`ikbench.kinematics.kernels` (population fitness, FK + Jacobian, the
-LM step data), for any chain of revolute and prismatic joints: the chain is passed as the four
-arrays of :func:`chain_arrays` in place of the DH arrays, ``codes`` (n,) (joint codes of
-:mod:`~ikbench.kinematics.chain`), ``axes`` (n, 3), ``origins`` (n, 13) (the top three rows of
-each O_k, row-major, and the kind of its rotation, :func:`fixed_row`) and ``tip`` (13,) (the same
-of E). Same conventions: ``@njit(cache=True)``,
-no fastmath, one compiled signature per kernel (inputs through :func:`kernels.kernel_array`),
-no allocation in the population loop.
+Population fitness, FK + Jacobian and the LM step data, for any chain of revolute and prismatic
+joints: the chain is passed as the four arrays of :func:`chain_arrays`, ``codes`` (n,) (joint
+codes of :mod:`~ikbench.kinematics.chain`), ``axes`` (n, 3), ``origins`` (n, 13) (the top three
+rows of each O_k, row-major, and the kind of its rotation, :func:`fixed_row`) and ``tip`` (13,)
+(the same of E). Same conventions: ``@njit(cache=True)``, no fastmath, one compiled signature per
+kernel (inputs through :func:`linalg_kernels.kernel_array`), no allocation in the population
+loop; the residuals, penalty and sigma_min are :mod:`ikbench.kinematics.linalg_kernels`'.
 
-The step of joint k is the DH kernel's, in the same floating-point order: apply O_k (p += R t,
-R <- R R_O), record the joint's origin and world axis, then the motion (for a +z axis exactly
-R <- R Rz(q)). On the chain of a DH table (O_{k+1} = E_k has rotation [[1,0,0],[0,ca,-sa],
-[0,sa,ca]] and translation (a, 0, d)), every product with an exact 0 or 1 adds nothing, so the
-results equal the DH kernels' bit for bit (tested), and the paper's numbers do not move.
+The step of joint k is the DH fast path's (:mod:`ikbench.kinematics.dh_kernels`), in the same
+floating-point order: apply O_k (p += R t, R <- R R_O), record the joint's origin and world
+axis, then the motion (for a +z axis exactly R <- R Rz(q)). On the chain of a DH table (O_{k+1}
+= E_k has rotation [[1,0,0],[0,ca,-sa], [0,sa,ca]] and translation (a, 0, d)), every product
+with an exact 0 or 1 adds nothing, so the results equal the DH fast path's bit for bit (tested),
+and the paper's numbers do not move.
 """
 
 from __future__ import annotations
@@ -23,17 +23,16 @@ import math
 import numpy as np
 from numba import njit
 
-from ikbench.kinematics import kernels
-from ikbench.kinematics.kernels import (
-    PENALTY_BARRIER,
-    PENALTY_SMOOTH,
-    _residual,
-    _sigma_min_exceeds,
-    _split_work,
+from ikbench.kinematics import linalg_kernels
+from ikbench.kinematics.linalg_kernels import (
     kernel_array,
+    plane_rotation,
+    population_fitness,
     pose_error_vector,
-    row_fitness,
-    settled_barrier,
+    record_joint,
+    revolute_column,
+    store_pose,
+    warm_up_population,
     workspace_size,
 )
 
@@ -109,15 +108,7 @@ def _fixed(F, k, x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2):
     p2 += o[3] * x2 + o[7] * y2 + o[11] * z2
     kind = o[12]
     if kind == ROTATION_X:  # y' = c y + s z, z' = c z - s y
-        c, s = o[5], o[9]
-        y0, y1, y2, z0, z1, z2 = (
-            c * y0 + s * z0,
-            c * y1 + s * z1,
-            c * y2 + s * z2,
-            c * z0 - s * y0,
-            c * z1 - s * y1,
-            c * z2 - s * y2,
-        )
+        y0, y1, y2, z0, z1, z2 = plane_rotation(o[5], o[9], y0, y1, y2, z0, z1, z2)
     elif kind == ROTATION_GENERAL:
         x0, x1, x2, y0, y1, y2, z0, z1, z2 = (
             o[0] * x0 + o[4] * y0 + o[8] * z0,
@@ -161,12 +152,7 @@ def _frames(q, codes, axes, origins, tip, T, J, want_jacobian):
             w1 = a0 * x1 + a1 * y1 + a2 * z1
             w2 = a0 * x2 + a1 * y2 + a2 * z2
         if want_jacobian:  # origin and axis now; the cross product once the tip is known
-            J[0, k] = p0
-            J[1, k] = p1
-            J[2, k] = p2
-            J[3, k] = w0
-            J[4, k] = w1
-            J[5, k] = w2
+            record_joint(J, k, p0, p1, p2, w0, w1, w2)
         if code == 4.0:  # prismatic: p += q w
             p0 += q[k] * w0
             p1 += q[k] * w1
@@ -175,32 +161,11 @@ def _frames(q, codes, axes, origins, tip, T, J, want_jacobian):
         c = math.cos(q[k])
         s = math.sin(q[k])
         if code == 0.0:  # R Rz(q): x' = c x + s y, y' = c y - s x
-            x0, x1, x2, y0, y1, y2 = (
-                c * x0 + s * y0,
-                c * x1 + s * y1,
-                c * x2 + s * y2,
-                c * y0 - s * x0,
-                c * y1 - s * x1,
-                c * y2 - s * x2,
-            )
+            x0, x1, x2, y0, y1, y2 = plane_rotation(c, s, x0, x1, x2, y0, y1, y2)
         elif code == 1.0:  # R Rx(q): y' = c y + s z, z' = c z - s y
-            y0, y1, y2, z0, z1, z2 = (
-                c * y0 + s * z0,
-                c * y1 + s * z1,
-                c * y2 + s * z2,
-                c * z0 - s * y0,
-                c * z1 - s * y1,
-                c * z2 - s * y2,
-            )
-        elif code == 2.0:  # R Ry(q): x' = c x - s z, z' = c z + s x
-            x0, x1, x2, z0, z1, z2 = (
-                c * x0 - s * z0,
-                c * x1 - s * z1,
-                c * x2 - s * z2,
-                c * z0 + s * x0,
-                c * z1 + s * x1,
-                c * z2 + s * x2,
-            )
+            y0, y1, y2, z0, z1, z2 = plane_rotation(c, s, y0, y1, y2, z0, z1, z2)
+        elif code == 2.0:  # R Ry(q): z' = c z + s x, x' = c x - s z
+            z0, z1, z2, x0, x1, x2 = plane_rotation(c, s, z0, z1, z2, x0, x1, x2)
         else:  # R M, M = c I + s [a]x + (1 - c) a a^T (Rodrigues), a the local unit axis
             a0, a1, a2 = axes[k, 0], axes[k, 1], axes[k, 2]
             t = 1.0 - c
@@ -221,21 +186,14 @@ def _frames(q, codes, axes, origins, tip, T, J, want_jacobian):
     x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2 = _fixed(
         tip.reshape((1, tip.shape[0])), 0, x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2
     )
-    T[0, 0], T[1, 0], T[2, 0], T[3, 0] = x0, x1, x2, 0.0
-    T[0, 1], T[1, 1], T[2, 1], T[3, 1] = y0, y1, y2, 0.0
-    T[0, 2], T[1, 2], T[2, 2], T[3, 2] = z0, z1, z2, 0.0
-    T[0, 3], T[1, 3], T[2, 3], T[3, 3] = p0, p1, p2, 1.0
+    store_pose(T, x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2)
     if want_jacobian:
         for k in range(n):
-            w0, w1, w2 = J[3, k], J[4, k], J[5, k]
             if codes[k] == 4.0:
-                J[0, k], J[1, k], J[2, k] = w0, w1, w2
+                J[0, k], J[1, k], J[2, k] = J[3, k], J[4, k], J[5, k]
                 J[3, k] = J[4, k] = J[5, k] = 0.0
                 continue
-            r0, r1, r2 = p0 - J[0, k], p1 - J[1, k], p2 - J[2, k]
-            J[0, k] = w1 * r2 - w2 * r1
-            J[1, k] = w2 * r0 - w0 * r2
-            J[2, k] = w0 * r1 - w1 * r0
+            revolute_column(J, k, p0, p1, p2)
 
 
 @njit(cache=True)
@@ -266,8 +224,11 @@ def fk_jacobian(q, codes, axes, origins, tip, T, J):
 
 @njit(cache=True)
 def pose_error_jacobian(q, codes, axes, origins, tip, p_target, R_target, T, J, e):
-    """LM step data for one q (n,): T (4, 4), J (6, n) and e (6,) = [e_p; e_o] (eq. 14), as
-    :func:`ikbench.kinematics.kernels.pose_error_jacobian`."""
+    """LM step data for one q (n,): T (4, 4), J (6, n) and e (6,) = [e_p; e_o] (eq. 14).
+
+    e_p = p_d - p(q) in m; e_o = 0.5 (n x n_d + s x s_d + a x a_d), rad-like; all in-place.
+    p_target (3,) m and R_target (9,) row-major; ValueError on mismatched shapes.
+    """
     if p_target.shape[0] != 3 or R_target.shape[0] != 9 or e.shape[0] != 6:
         raise ValueError("pose_error_jacobian needs p_target (3,), R_target (9,) and e (6,)")
     _frames(q, codes, axes, origins, tip, T, J, _check_single(q, codes, axes, origins, tip, T, J))
@@ -295,45 +256,13 @@ def evaluate_population(
     """Search fitness and reported objective of every row of ``pop`` (N, n); no allocation.
 
     The arguments after the chain arrays are those of
-    :func:`ikbench.kinematics.kernels.evaluate_population` (same codes, same outputs).
+    :func:`ikbench.kinematics.dh_kernels.evaluate_population` (same codes, same outputs); the
+    loop is :func:`~ikbench.kinematics.linalg_kernels.population_fitness` with this FK.
     """
-    n = pop.shape[1]
-    _check_chain(n, codes, axes, origins, tip)
-    if p_target.shape[0] != 3 or R_target.shape[0] != 9:
-        raise ValueError("p_target must have shape (3,) and R_target (9,)")
-    if fitness_out.shape[0] != pop.shape[0] or f_pose_out.shape[0] != pop.shape[0]:
-        raise ValueError("fitness_out and f_pose_out must have shape (N,)")
-    for r in range(pop.shape[0]):
-        for k in range(n):
-            if not math.isfinite(pop[r, k]):
-                raise ValueError("population contains NaN or inf joint values")
-    T, J, W, scratch, G = _split_work(work, n)
-    if penalty_code == PENALTY_SMOOTH:  # sigma_min of every row
-        for r in range(pop.shape[0]):
-            _frames(pop[r], codes, axes, origins, tip, T, J, True)
-            fitness_out[r], f_pose_out[r] = row_fitness(T, J, W, scratch, G, p_target, R_target,
-                                                        penalty_code, eta, eps, residual_code,
-                                                        length_scale, True)  # fmt: skip
-        return
-    # Barrier (or none): as the DH kernel, the loop keeps only the Cholesky certificate; a row
-    # it cannot settle is marked by a negative f_pose and settled in a second pass, so every
-    # bit equals the row-by-row row_fitness.
-    barrier = penalty_code == PENALTY_BARRIER
-    unsettled = False
-    for r in range(pop.shape[0]):
-        _frames(pop[r], codes, axes, origins, tip, T, J, barrier)
-        fitness, f_pose = _residual(T, p_target, R_target, residual_code, length_scale)
-        if barrier and not _sigma_min_exceeds(J, G, eps):
-            f_pose = -f_pose
-            unsettled = True
-        fitness_out[r] = fitness
-        f_pose_out[r] = f_pose
-    if unsettled:
-        for r in range(pop.shape[0]):
-            if math.copysign(1.0, f_pose_out[r]) < 0.0:
-                f_pose_out[r] = -f_pose_out[r]
-                _frames(pop[r], codes, axes, origins, tip, T, J, True)
-                fitness_out[r] += settled_barrier(J, G, W, scratch, eta, eps)
+    _check_chain(pop.shape[1], codes, axes, origins, tip)
+    population_fitness(_frames, pop, codes, axes, origins, tip, p_target, R_target,
+                       penalty_code, eta, eps, residual_code, length_scale, fitness_out,
+                       f_pose_out, work)  # fmt: skip
 
 
 @njit(cache=True)
@@ -363,8 +292,8 @@ def jacobian_batch(qs, codes, axes, origins, tip, out):
 
 def warm_up() -> None:
     """Compile (or load from the cache) every chain kernel on tiny inputs (every joint code),
-    after :func:`ikbench.kinematics.kernels.warm_up` (which it calls first)."""
-    kernels.warm_up()
+    after :func:`ikbench.kinematics.linalg_kernels.warm_up` (which it calls first)."""
+    linalg_kernels.warm_up()
     n = 5
     rng = np.random.default_rng(0)
     codes = np.array([0.0, 1.0, 2.0, 3.0, 4.0])
@@ -383,12 +312,5 @@ def warm_up() -> None:
     for target in (p_target, R_target):  # ... and with a Pose's read-only target arrays
         target.setflags(write=False)
     pose_error_jacobian(q, codes, axes, origins, tip, p_target, R_target, T, J, e)
-    p_target, R_target = np.zeros(3), np.eye(3).ravel()
-    pop = rng.uniform(-1.0, 1.0, (2, n))
-    fitness, f_pose, work = np.empty(2), np.empty(2), np.empty(workspace_size(n))
-    for penalty in (kernels.PENALTY_NONE, kernels.PENALTY_BARRIER, kernels.PENALTY_SMOOTH):
-        for residual in (kernels.RESIDUAL_MATRIX, kernels.RESIDUAL_PHYSICAL):
-            evaluate_population(
-                pop, codes, axes, origins, tip, p_target, R_target, penalty, 1000.0, 1e-4,
-                residual, 0.25, fitness, f_pose, work,
-            )  # fmt: skip
+    warm_up_population(evaluate_population, rng.uniform(-1.0, 1.0, (2, n)),
+                       (codes, axes, origins, tip))  # fmt: skip

@@ -19,7 +19,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ikbench.kinematics import chain_kernels, kernels
+from ikbench.kinematics import chain_kernels, linalg_kernels
 
 __all__ = ["MEASURES", "pose_measures", "frame_measures", "warm_up"]
 
@@ -57,18 +57,18 @@ def frame_measures(
 ):  # fmt: skip
     """:func:`pose_measures` from q's flange pose T (4, 4) and Jacobian J (6, n)
     (``chain_kernels.fk_jacobian`` of q), for a caller that has them already: the same bits."""
-    ep2, eR2, angle = kernels._pose_residuals(T, p_target, R_target)
-    smin = kernels._sigma_min_copy(J)
+    ep2, eR2, angle = linalg_kernels._pose_residuals(T, p_target, R_target)
+    smin = linalg_kernels._sigma_min_copy(J)
     squared = ep2 + eR2
-    if residual_code == kernels.RESIDUAL_PHYSICAL:
+    if residual_code == linalg_kernels.RESIDUAL_PHYSICAL:
         fitness = ep2 + (length_scale * angle) ** 2
     elif root_form:
         fitness = math.sqrt(squared)
     else:
         fitness = squared
-    if penalty_code == kernels.PENALTY_BARRIER:
+    if penalty_code == linalg_kernels.PENALTY_BARRIER:
         fitness += eta if smin < eps else 0.0
-    elif penalty_code == kernels.PENALTY_SMOOTH:
+    elif penalty_code == linalg_kernels.PENALTY_SMOOTH:
         fitness += eta / (smin + eps)
     out[0] = math.sqrt(squared)
     out[1] = fitness

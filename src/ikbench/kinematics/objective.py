@@ -1,6 +1,7 @@
 """The IK search objective: a target pose, a residual and a singularity penalty (Sections 3.5-3.9).
 
-``PoseProblem.evaluate`` is the solvers' hot path (compiled, :mod:`ikbench.kinematics.kernels`);
+``PoseProblem.evaluate`` is the solvers' hot path (compiled:
+:mod:`ikbench.kinematics.chain_kernels`, :mod:`ikbench.kinematics.dh_kernels` for a DH table);
 ``PoseProblem.measures`` reports one solution in one compiled call
 (:func:`ikbench.kinematics.measure_kernels.pose_measures`, equal to the numpy references of
 :mod:`ikbench.kinematics.pose_error` and :meth:`DHRobot.sigma_min` to rounding).
@@ -19,7 +20,13 @@ from typing import ClassVar, NamedTuple
 
 import numpy as np
 
-from ikbench.kinematics import chain_kernels, kernels, measure_kernels, pose_error
+from ikbench.kinematics import (
+    chain_kernels,
+    dh_kernels,
+    linalg_kernels,
+    measure_kernels,
+    pose_error,
+)
 from ikbench.kinematics.pose import Pose
 from ikbench.kinematics.robot import DHRobot
 
@@ -66,9 +73,9 @@ class Penalty:
     eps: float = 1e-4
     KINDS: ClassVar[tuple[str, ...]] = ("none", "barrier", "smooth")
     _CODES: ClassVar[dict[str, int]] = {
-        "none": kernels.PENALTY_NONE,
-        "barrier": kernels.PENALTY_BARRIER,
-        "smooth": kernels.PENALTY_SMOOTH,
+        "none": linalg_kernels.PENALTY_NONE,
+        "barrier": linalg_kernels.PENALTY_BARRIER,
+        "smooth": linalg_kernels.PENALTY_SMOOTH,
     }
 
     def __post_init__(self) -> None:
@@ -88,7 +95,7 @@ class Penalty:
 
     @property
     def code(self) -> int:
-        """Kernel penalty code (kernels.PENALTY_*)."""
+        """Kernel penalty code (linalg_kernels.PENALTY_*)."""
         return self._CODES[self.kind]
 
     @property
@@ -121,8 +128,8 @@ class Residual:
     KINDS: ClassVar[tuple[str, ...]] = ("matrix", "physical")
     FORMS: ClassVar[tuple[str, ...]] = ("squared", "root")
     _CODES: ClassVar[dict[str, int]] = {
-        "matrix": kernels.RESIDUAL_MATRIX,
-        "physical": kernels.RESIDUAL_PHYSICAL,
+        "matrix": linalg_kernels.RESIDUAL_MATRIX,
+        "physical": linalg_kernels.RESIDUAL_PHYSICAL,
     }
 
     def __post_init__(self) -> None:
@@ -150,7 +157,7 @@ class Residual:
 
     @property
     def code(self) -> int:
-        """Kernel residual code (kernels.RESIDUAL_*)."""
+        """Kernel residual code (linalg_kernels.RESIDUAL_*)."""
         return self._CODES[self.kind]
 
     def value(self, T_d, T) -> np.ndarray:
@@ -215,8 +222,8 @@ class PoseProblem:
         set_(self, "lower", np.array(self.robot.lower, dtype=np.float64))
         set_(self, "upper", np.array(self.robot.upper, dtype=np.float64))
         set_(self, "n_dims", n)
-        p_target = kernels.kernel_array(self.target.position, (3,))
-        R_target = kernels.kernel_array(self.target.rotation, (9,))
+        p_target = linalg_kernels.kernel_array(self.target.position, (3,))
+        R_target = linalg_kernels.kernel_array(self.target.rotation, (9,))
         set_(self, "_args", (*chain_kernels.chain_arrays(self.robot), p_target, R_target))
         set_(
             self,
@@ -231,17 +238,18 @@ class PoseProblem:
         )
         root = self.residual.form == "root"
         set_(self, "_run_args", (self.lower, self.upper, *self._args, *self._params, root))
-        set_(self, "_work", np.empty(kernels.workspace_size(n)))
+        set_(self, "_work", np.empty(linalg_kernels.workspace_size(n)))
         set_(self, "_population_kernel", self._choose_population_kernel())
 
     def _choose_population_kernel(self) -> tuple:
         """(kernel, its arguments between the population and the outputs): the DH kernel on a
         DH table's arrays for a :class:`DHRobot`, else the general chain kernel. On a DH chain
         the two give the same bits (tests/test_urdf_chain.py); the DH kernel skips the chain
-        kernel's products with the DH link's exact zeros and ones (about 0.8x its time)."""
+        kernel's products with the DH link's exact zeros and ones (the chain kernel takes 1.10x
+        its time, docs/costs.md)."""
         targets_and_params = (*self._args[4:], *self._params)
         if isinstance(self.robot, DHRobot):
-            return kernels.evaluate_population, (*kernels.dh_arrays(self.robot),
+            return dh_kernels.evaluate_population, (*dh_kernels.dh_arrays(self.robot),
                                                  *targets_and_params)  # fmt: skip
         return chain_kernels.evaluate_population, (*self._args[:4], *targets_and_params)
 
@@ -258,7 +266,7 @@ class PoseProblem:
         ValueError for a wrong shape or a NaN/inf joint value.
         """
         if not _is_kernel_array(population):
-            population = kernels.kernel_array(population)
+            population = linalg_kernels.kernel_array(population)
         if population.ndim != 2:
             raise ValueError(
                 f"population must have shape (N, {self.n_dims}), got {population.shape}"

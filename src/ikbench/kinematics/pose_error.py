@@ -3,8 +3,8 @@
 Conventions: positions in m, rotations as (3, 3) matrices whose columns are [n s a], transforms
 as (4, 4) homogeneous matrices. Every function accepts arrays with any leading batch shape that
 broadcasts between the desired (``*_d``) and the actual argument; a desired pose of shape
-(4, 4) therefore compares against a batch (..., 4, 4) of transforms. The population hot path in
-:mod:`ikbench.kinematics.kernels` is tested against these functions.
+(4, 4) therefore compares against a batch (..., 4, 4) of transforms. The population hot paths in
+:mod:`ikbench.kinematics.chain_kernels` and ``dh_kernels`` are tested against these functions.
 """
 
 from __future__ import annotations

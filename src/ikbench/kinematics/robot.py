@@ -6,7 +6,8 @@ Lengths in metres, angles in radians. A DH table is one way of writing a general
 and ``sigma_min`` are the chain's (so a DH table and the URDF written from it give bitwise the
 same numbers); ``link_transforms`` (the DH frames T_0k, for drawing) is computed from the
 table. Every function here is vectorised over any leading batch shape and works in float64;
-the population hot path lives in :mod:`ikbench.kinematics.kernels`.
+the population hot path lives in :mod:`ikbench.kinematics.dh_kernels` (a DH table) and
+:mod:`ikbench.kinematics.chain_kernels`.
 """
 
 from __future__ import annotations

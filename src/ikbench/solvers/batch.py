@@ -37,7 +37,7 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from ikbench.kinematics import chain_kernels, kernels
+from ikbench.kinematics import chain_kernels, linalg_kernels
 from ikbench.kinematics.robot import DHRobot
 from ikbench.solvers import _random
 from ikbench.solvers._clock import monotonic_ns
@@ -229,7 +229,7 @@ def solve_batch(
     messages = check_targets(T)
     valid = messages == ""
     M, n = T.shape[0], robot.n_joints
-    lower, upper = (kernels.kernel_array(x) for x in (robot.lower, robot.upper))
+    lower, upper = (linalg_kernels.kernel_array(x) for x in (robot.lower, robot.upper))
     q_out = np.full((M, n), np.nan)
     errors, counts = np.full((M, 2), np.nan), np.zeros((M, 2), dtype=np.int64)
     seconds = np.zeros(M)

@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 from numba import njit
 
-from ikbench.kinematics import kernels
+from ikbench.kinematics import linalg_kernels
 from ikbench.kinematics.pose import ROTATION_TOLERANCE
 from ikbench.kinematics.robot import DHRobot
 
@@ -158,10 +158,10 @@ def packaged_robot() -> DHRobot:
 def start_configuration(robot: DHRobot, start) -> np.ndarray:
     lower, upper = np.asarray(robot.lower, float), np.asarray(robot.upper, float)
     if start is None or (isinstance(start, str) and start == "nominal"):
-        return kernels.kernel_array(0.5 * (lower + upper))
+        return linalg_kernels.kernel_array(0.5 * (lower + upper))
     if isinstance(start, str) and start == "home":
-        return kernels.kernel_array(robot.home)
-    q = kernels.kernel_array(start)
+        return linalg_kernels.kernel_array(robot.home)
+    q = linalg_kernels.kernel_array(start)
     if q.shape != lower.shape or not np.all(np.isfinite(q)):
         raise ValueError(f"start must be 'nominal', 'home' or {lower.shape[0]} finite joint "
                          f"values (rad), got {start!r}")  # fmt: skip

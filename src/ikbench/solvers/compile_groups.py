@@ -1,9 +1,9 @@
 """The compile job's kernels in two groups that share no compiled function, compiled at once in
 two processes where two cores are free.
 
-* ``kinematics``: the DH kernels, the chain kernels (which call DH kernel helpers), the measure
-  kernels and LM's (which call chain kernels): what every objective, LM, the hybrids' polish and
-  every solution's measures run.
+* ``kinematics``: the shared linear algebra and residuals, the chain kernels, the DH fast path
+  (both call the shared kernels), the measure kernels and LM's (which call chain kernels): what
+  every objective, LM, the hybrids' polish and every solution's measures run.
 * ``metaheuristics``: the built-in metaheuristics' own kernels (solvers/ and their private
   helpers); their warm-up searches a plain Python function, so no kinematics kernel is compiled.
   (A metaheuristic registered from elsewhere compiles in its own jobs, like the peers.)
@@ -36,7 +36,7 @@ from collections.abc import Callable, Mapping
 
 import numba
 
-from ikbench.kinematics import chain_kernels, measure_kernels
+from ikbench.kinematics import chain_kernels, dh_kernels, measure_kernels
 from ikbench.solvers.warmup import warm_up_lock
 from ikbench.storage.atomic import write_text_atomic
 
@@ -50,7 +50,8 @@ def warm_up_kinematics() -> None:
     """Compile (or load) the kinematics group (module docstring)."""
     from ikbench.solvers import levenberg_marquardt
 
-    chain_kernels.warm_up()  # the DH kernels first, then the chain kernels
+    chain_kernels.warm_up()  # the shared kernels first, then the chain kernels
+    dh_kernels.warm_up()
     measure_kernels.warm_up()
     levenberg_marquardt.warm_up()
 
@@ -185,8 +186,9 @@ def group_modules() -> dict[str, tuple[str, ...]]:
 
     meta = {m for name in METAHEURISTICS for m in solver_modules(name)}
     return {
-        "kinematics": ("ikbench.kinematics.kernels", "ikbench.kinematics.chain_kernels",
-                       "ikbench.kinematics.measure_kernels", "ikbench.solvers.levenberg_marquardt"),
+        "kinematics": ("ikbench.kinematics.linalg_kernels", "ikbench.kinematics.chain_kernels",
+                       "ikbench.kinematics.dh_kernels", "ikbench.kinematics.measure_kernels",
+                       "ikbench.solvers.levenberg_marquardt"),
         "metaheuristics": ("ikbench.solvers.base", *sorted(meta)),
     }  # fmt: skip
 

@@ -37,7 +37,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 from numba import njit
 
-from ikbench.kinematics import chain_kernels, kernels, pose_error
+from ikbench.kinematics import chain_kernels, linalg_kernels, pose_error
 from ikbench.kinematics.angles import wrap_angles
 from ikbench.kinematics.pose import Pose
 from ikbench.kinematics.robot import DHRobot
@@ -166,10 +166,11 @@ class LMResult:
 
 # ---------------------------------------------------------------------------- compiled backend
 class _Kinematics:
-    """Compiled FK + Jacobian + eq. (14) error of one target (:mod:`ikbench.kinematics.kernels`).
+    """Compiled FK + Jacobian + eq. (14) error of one target
+    (:mod:`ikbench.kinematics.chain_kernels`).
 
     Calling it with q (n,) rad fills T (4, 4), J (6, n) and e (6,) in place and returns
-    sigma_min(J) (one-sided Jacobi, :func:`ikbench.kinematics.kernels.sigma_min`).
+    sigma_min(J) (one-sided Jacobi, :func:`ikbench.kinematics.linalg_kernels.sigma_min`).
     """
 
     def __init__(self, robot: DHRobot, target: Pose) -> None:
@@ -180,7 +181,7 @@ class _Kinematics:
 
     def __call__(self, q: np.ndarray, T: np.ndarray, J: np.ndarray, e: np.ndarray) -> float:
         chain_kernels.pose_error_jacobian(q, *self.args, T, J, e)
-        return kernels.sigma_min(J)
+        return linalg_kernels.sigma_min(J)
 
 
 # ---------------------------------------------------------------------------- solver

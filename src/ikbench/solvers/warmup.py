@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ikbench.kinematics import chain_kernels, measure_kernels
+from ikbench.kinematics import chain_kernels, dh_kernels, measure_kernels
 
 __all__ = ["warm_up_lock", "warm_up_solver", "warm_up_all", "evaluate_once"]
 
@@ -88,6 +88,7 @@ def warm_up_solver(solver, problem) -> None:
     LM's), under :func:`warm_up_lock`. Other solvers' kernels are not loaded."""
     with warm_up_lock():
         chain_kernels.warm_up()
+        dh_kernels.warm_up()
         measure_kernels.warm_up()
         if hasattr(solver, "warm_up"):
             solver.warm_up()
@@ -103,6 +104,7 @@ def warm_up_all(problem=None) -> None:
 
     with warm_up_lock():
         chain_kernels.warm_up()
+        dh_kernels.warm_up()
         measure_kernels.warm_up()
         for name in solver_names(hybrids=False, plugins=False):
             solver = get_solver(name)

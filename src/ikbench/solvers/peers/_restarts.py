@@ -32,7 +32,7 @@ from collections.abc import Callable
 import numpy as np
 from numba import njit
 
-from ikbench.kinematics import chain_kernels, kernels
+from ikbench.kinematics import chain_kernels, linalg_kernels
 from ikbench.solvers.base import (
     Budget,
     Solver,
@@ -173,7 +173,7 @@ class _Checker:
         n = problem.robot.n_joints
         chain = problem.kernel_args[:4] if hasattr(problem, "kernel_args") else None
         chain = chain_kernels.chain_arrays(problem.robot) if chain is None else chain
-        self.args = (*chain, kernels.kernel_array(problem.target.matrix))
+        self.args = (*chain, linalg_kernels.kernel_array(problem.target.matrix))
         self.T, self.J, self.q = np.empty((4, 4)), np.empty((6, n)), np.empty(n)
 
     def __call__(self, q: np.ndarray) -> float:

@@ -12,7 +12,7 @@ raises ValueError (:class:`ikbench.kinematics.analytic.NotAnalyticError`); the p
 a :class:`ikbench.kinematics.objective.PoseProblem`. The Monte Carlo's solvers never call it.
 
 The closed form, the choice, the answer's fitness and f_pose (the population kernel's per-row
-step, ``kernels.row_fitness``: ``PoseProblem.evaluate``'s bits) and its measures
+step, ``linalg_kernels.row_fitness``: ``PoseProblem.evaluate``'s bits) and its measures
 (``measure_kernels.frame_measures``: ``PoseProblem.measures``'s bits) run in one compiled call
 (:func:`floor_call`) on one FK and Jacobian of the answer, as LSQ-LM-jit's attempts do.
 """
@@ -24,7 +24,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ikbench.kinematics import chain_kernels, kernels, measure_kernels
+from ikbench.kinematics import chain_kernels, linalg_kernels, measure_kernels
 from ikbench.kinematics.analytic_kernels import (
     MAX_SOLUTIONS,
     _nearest_row,
@@ -75,11 +75,11 @@ def floor_call(
     best, _ = _nearest_row(Q, count, q0, False)
     q_out[:] = Q[best] if best >= 0 else q0
     search = monotonic_ns() - started
-    T_q, J_q, W, scratch, G = kernels._split_work(np.empty(work_size), n)
+    T_q, J_q, W, scratch, G = linalg_kernels._split_work(np.empty(work_size), n)
     chain_kernels.fk_jacobian(q_out, codes, axes, origins, tip, T_q, J_q)
-    fitness, f_pose = kernels.row_fitness(T_q, J_q, W, scratch, G, p_target, R_target,
+    fitness, f_pose = linalg_kernels.row_fitness(T_q, J_q, W, scratch, G, p_target, R_target,
                                           penalty_code, eta, eps, residual_code, length_scale,
-                                          penalty_code != kernels.PENALTY_NONE)  # fmt: skip
+                                          penalty_code != linalg_kernels.PENALTY_NONE)  # fmt: skip
     if root_form:  # as PoseProblem.evaluate: the matrix residual f_pose^2 swapped for f_pose
         fitness += f_pose - f_pose * f_pose
     state[0], state[1] = fitness, f_pose
@@ -110,7 +110,7 @@ class AnalyticFloor(Solver):
         q, state = np.empty(6), np.empty(8)
         lower, upper, *args = problem.run_args
         count, search = floor_call(starts, seeded, population, geometry, lower, upper, *args,
-                                   kernels.workspace_size(6), q, state)  # fmt: skip
+                                   linalg_kernels.workspace_size(6), q, state)  # fmt: skip
         if count < 0:
             _raise_bad_start(problem, initial_points, population)
         fitness, f_pose, *values = state.tolist()
@@ -142,8 +142,8 @@ class AnalyticFloor(Solver):
         from ikbench.kinematics import analytic_kernels
 
         analytic_kernels.warm_up()
-        geometry = kernels.kernel_array([0.15, -0.24, -0.21, 0.11, 0.085, 0.08])
+        geometry = linalg_kernels.kernel_array([0.15, -0.24, -0.21, 0.11, 0.085, 0.08])
         lower, upper = np.full(6, -math.pi), np.full(6, math.pi)
         floor_call(np.zeros((1, 6)), True, 30, geometry, lower, upper, *chain_kernels.tiny_chain(6),
                    np.zeros(3), np.eye(3).ravel(), 1, 1000.0, 1e-4, 0, 0.25, False,
-                   kernels.workspace_size(6), np.empty(6), np.empty(8))  # fmt: skip
+                   linalg_kernels.workspace_size(6), np.empty(6), np.empty(8))  # fmt: skip

@@ -51,7 +51,7 @@ import numpy as np
 from numba import njit
 from scipy.optimize import least_squares
 
-from ikbench.kinematics import chain_kernels, kernels, measure_kernels
+from ikbench.kinematics import chain_kernels, linalg_kernels, measure_kernels
 from ikbench.kinematics.objective import PoseMeasures, PoseProblem
 from ikbench.solvers._clock import monotonic_ns
 from ikbench.solvers.base import (
@@ -271,7 +271,7 @@ def restart_attempt(
                 return -1, monotonic_ns()
         if not _seed_rows_ok(starts, population if seeded else 1, n):
             return -2, monotonic_ns()
-    q, work = starts[0].copy(), np.empty(work_size)  # kernels.workspace_size(n)
+    q, work = starts[0].copy(), np.empty(work_size)  # linalg_kernels.workspace_size(n)
     if k == 0:
         if seeded:  # numpy's clip: min(max(x, lower), upper)
             for i in range(n):
@@ -337,8 +337,8 @@ def _grown(curves: np.ndarray, evaluations: np.ndarray) -> tuple[np.ndarray, np.
 def _target_args(robot, target) -> tuple:
     """The kernels' arguments after q: the chain arrays (chain_kernels.chain_arrays) of
     ``robot``, then the target's position p_d (3,) m and row-major rotation R_d (9,)."""
-    return (*chain_kernels.chain_arrays(robot), kernels.kernel_array(target.position),
-            kernels.kernel_array(target.rotation, (9,)))  # fmt: skip
+    return (*chain_kernels.chain_arrays(robot), linalg_kernels.kernel_array(target.position),
+            linalg_kernels.kernel_array(target.rotation, (9,)))  # fmt: skip
 
 
 def _tiny_args(n: int = 2) -> list:
@@ -507,7 +507,7 @@ class CompiledLeastSquaresLM(RestartSolver):
         started = time.perf_counter_ns()  # CLOCK_MONOTONIC, the kernel's clock
         deadline = _NEVER if limit is None else min(_NEVER, started + round(limit * 1e9))
         run, ended = restart_attempt(starts, *args, deadline, 0, seeded, population,
-                                     kernels.workspace_size(n), best_q, state, curves,
+                                     linalg_kernels.workspace_size(n), best_q, state, curves,
                                      evaluations_curve)  # fmt: skip
         k = 1
         while run == 0:
@@ -515,7 +515,7 @@ class CompiledLeastSquaresLM(RestartSolver):
                 curves, evaluations_curve = _grown(curves, evaluations_curve)
             starts = initial_population(rng, 1, problem.lower, problem.upper)
             run, ended = restart_attempt(starts, *args, deadline, k, False, 1,
-                                         kernels.workspace_size(n), best_q, state, curves,
+                                         linalg_kernels.workspace_size(n), best_q, state, curves,
                                          evaluations_curve)  # fmt: skip
             k += 1
         if run < 0:
@@ -547,5 +547,5 @@ class CompiledLeastSquaresLM(RestartSolver):
         curves, evaluations_curve = _curve_buffers(1)
         restart_attempt(np.zeros((1, n)), lower, upper, *tiny, 1, 1000.0, 1e-4, 0, 0.25, False,
                         1e-10, 3, LIMIT_WEIGHT, STALL_STEPS, 1e-5, 1, _NEVER, 0, True, 30,
-                        kernels.workspace_size(n), np.empty(n), np.empty(10), curves,
+                        linalg_kernels.workspace_size(n), np.empty(n), np.empty(10), curves,
                         evaluations_curve)  # fmt: skip

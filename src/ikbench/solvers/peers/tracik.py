@@ -25,7 +25,7 @@ import time
 import numpy as np
 from numba import njit
 
-from ikbench.kinematics.kernels import kernel_array
+from ikbench.kinematics.linalg_kernels import kernel_array
 from ikbench.solvers.base import Solver, as_generator
 from ikbench.solvers.hyperparameters import Hyperparameter
 from ikbench.solvers.peers._restarts import RESTART_HYPERPARAMETERS, point_result, start_point

@@ -1,11 +1,18 @@
-"""Compiled (numba) kinematics and fitness kernels: the hot path of every solver.
+"""Compiled (numba) linear algebra and residuals shared by every kinematics kernel.
+
+What the chain kernels (:mod:`ikbench.kinematics.chain_kernels`), the DH fast path
+(:mod:`ikbench.kinematics.dh_kernels`), the measure kernels, LM and the league's compiled peers
+have in common: the kernels' array type (:func:`kernel_array`) and work buffer
+(:func:`workspace_size`), the smallest singular value (pivoted MGS, then one-sided Jacobi:
+:func:`sigma_min_rows_inplace`, :func:`sigma_min`), the Cholesky certificates that prove
+sigma_min above or below a threshold without it, the pose residuals (squared errors, geodesic
+angle) with the penalty and residual codes (``PENALTY_*``, ``RESIDUAL_*``), the per-row fitness
+(:func:`row_fitness`, :func:`settled_barrier`) and LM's error vector (:func:`pose_error_vector`).
+Flange poses T are (4, 4), Jacobians J (6, n), target positions (3,) m and row-major rotations
+(9,); lengths in m, angles in rad.
 
 All kernels are ``@njit(cache=True)``, without fastmath (bitwise-reproducible IEEE arithmetic)
-and without ``parallel`` (the workflow runs one job per core). Arrays are float64 and
-C-contiguous; lengths in m, angles in rad. The DH table is passed as four (n,) arrays
-``a, cos_alpha, sin_alpha, d`` (standard DH, A_i = Rz(q_i) Tz(d_i) Tx(a_i) Rx(alpha_i)); see
-:func:`dh_arrays`. The numpy references are :class:`ikbench.kinematics.robot.DHRobot` and
-:mod:`ikbench.kinematics.pose_error`.
+and without ``parallel`` (the workflow runs one job per core).
 
 Compilation cache. numba stores compiled kernels next to this file (``__pycache__``) or under
 ``$NUMBA_CACHE_DIR`` when that variable is set before numba is imported (use it when the package
@@ -18,10 +25,10 @@ signature write identical entries under the same name. The one unsafe interleavi
 processes on a cold cache compiling DIFFERENT signatures of one function at the same moment
 (both may pick data file number 1), is avoided by keeping every kernel at a single signature:
 inputs go through :func:`kernel_array` (writable, C-contiguous float64; read-only arrays are a
-distinct numba type) and internal calls never pass literals. The exception is
-``pose_error_jacobian``, which also gets a Pose's read-only target arrays; :func:`warm_up`
-compiles both variants in a fixed order. Call ``warm_up()`` once (e.g. in the workflow's first
-rule) before starting parallel jobs on a fresh cache.
+distinct numba type) and internal calls never pass literals. The exception is the chain
+kernels' ``pose_error_jacobian``, which also gets a Pose's read-only target arrays; their
+``warm_up`` compiles both variants in a fixed order. Call the warm-ups once (the workflow's
+compile job does) before starting parallel jobs on a fresh cache.
 """
 
 from __future__ import annotations
@@ -37,12 +44,12 @@ __all__ = [
     "PENALTY_SMOOTH",
     "RESIDUAL_MATRIX",
     "RESIDUAL_PHYSICAL",
-    "dh_arrays",
-    "evaluate_population",
-    "fk_jacobian",
     "jacobi_scratch_size",
     "kernel_array",
-    "pose_error_jacobian",
+    "population_fitness",
+    "pose_error_vector",
+    "row_fitness",
+    "settled_barrier",
     "sigma_min",
     "sigma_min_rows_inplace",
     "warm_up",
@@ -70,12 +77,6 @@ def kernel_array(values, shape: tuple[int, ...] | None = None) -> np.ndarray:
     return arr if shape is None else arr.reshape(shape)
 
 
-def dh_arrays(robot) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Writable C-contiguous float64 ``(a, cos_alpha, sin_alpha, d)``, each (n,), of a DHRobot."""
-    alpha = np.asarray(robot.alpha, dtype=np.float64)
-    return tuple(kernel_array(x) for x in (robot.a, np.cos(alpha), np.sin(alpha), robot.d))
-
-
 def workspace_size(n: int) -> int:
     """Length of the flat float64 ``work`` buffer :func:`evaluate_population` needs for n joints."""
     return 16 + 6 * n + 36 + _SCRATCH + 36
@@ -85,7 +86,7 @@ def workspace_size(n: int) -> int:
 def _split_work(work, n):
     """Views T (4, 4), J (6, n), W (36,), scratch (51,), G (6, 6) into ``work``."""
     if work.shape[0] < 16 + 6 * n + 36 + _SCRATCH + 36:
-        raise ValueError("work buffer too small: use kernels.workspace_size(n)")
+        raise ValueError("work buffer too small: use linalg_kernels.workspace_size(n)")
     T = work[:16].reshape((4, 4))
     start = 16
     J = work[start : start + 6 * n].reshape((6, n))
@@ -97,86 +98,47 @@ def _split_work(work, n):
     return T, J, W, scratch, G
 
 
-# --------------------------------------------------------------------------- forward kinematics
+# --------------------------------------------------------------------------- frames
 @njit(cache=True, inline="always")
-def _chain(q, a, ca, sa, d, T, J, want_jacobian):
-    """Flange transform T (4, 4) of q (n,); if want_jacobian, also the Jacobian J (6, n).
+def plane_rotation(c, s, u0, u1, u2, v0, v1, v2):
+    """(u', v') = (c u + s v, c v - s u), each (3,) as three floats: two axes of a frame turned
+    by the angle whose cosine and sine are c, s about the third (for R Rz: u = x, v = y; for
+    R Rx: u = y, v = z; for R Ry: u = z, v = x). The rotation step of the DH and chain FK."""
+    return (c * u0 + s * v0, c * u1 + s * v1, c * u2 + s * v2,
+            c * v0 - s * u0, c * v1 - s * u1, c * v2 - s * u2)  # fmt: skip
 
-    Column k of J is [z_{k-1} x (o_n - o_{k-1}); z_{k-1}] (geometric Jacobian, base frame).
-    Frame k is R_k = R_{k-1} Rz(q_k) Rx(alpha_k), o_k = o_{k-1} + a_k x_k + d_k z_{k-1}.
-    Inlined into every caller (numba IR), so that each call site is compiled for its own
-    ``want_jacobian`` and the population loop keeps T and J in registers where it can.
-    """
-    x0, x1, x2 = 1.0, 0.0, 0.0
-    y0, y1, y2 = 0.0, 1.0, 0.0
-    z0, z1, z2 = 0.0, 0.0, 1.0
-    p0, p1, p2 = 0.0, 0.0, 0.0
-    for k in range(q.shape[0]):
-        if want_jacobian:  # o_{k-1} now, replaced by the cross product below
-            J[0, k] = p0
-            J[1, k] = p1
-            J[2, k] = p2
-            J[3, k] = z0
-            J[4, k] = z1
-            J[5, k] = z2
-        c = math.cos(q[k])
-        s = math.sin(q[k])
-        # R_{k-1} Rz(q): x' = c x + s y, y' = c y - s x.
-        u0, u1, u2 = c * x0 + s * y0, c * x1 + s * y1, c * x2 + s * y2
-        v0, v1, v2 = c * y0 - s * x0, c * y1 - s * x1, c * y2 - s * x2
-        # origin: p += a x' + d z  (z unchanged by Rz)
-        p0 += a[k] * u0 + d[k] * z0
-        p1 += a[k] * u1 + d[k] * z1
-        p2 += a[k] * u2 + d[k] * z2
-        # ... Rx(alpha): y'' = ca y' + sa z, z'' = ca z - sa y'.
-        cak, sak = ca[k], sa[k]
-        x0, x1, x2 = u0, u1, u2
-        y0, y1, y2, z0, z1, z2 = (
-            cak * v0 + sak * z0,
-            cak * v1 + sak * z1,
-            cak * v2 + sak * z2,
-            cak * z0 - sak * v0,
-            cak * z1 - sak * v1,
-            cak * z2 - sak * v2,
-        )
+
+@njit(cache=True, inline="always")
+def record_joint(J, k, p0, p1, p2, w0, w1, w2):
+    """J[:, k] = [o; w]: joint k's origin o and world axis w, recorded during the FK (the cross
+    product of a revolute column follows once the tip is known: :func:`revolute_column`)."""
+    J[0, k] = p0
+    J[1, k] = p1
+    J[2, k] = p2
+    J[3, k] = w0
+    J[4, k] = w1
+    J[5, k] = w2
+
+
+@njit(cache=True, inline="always")
+def store_pose(T, x0, x1, x2, y0, y1, y2, z0, z1, z2, p0, p1, p2):
+    """T (4, 4) = [[x y z p]; [0 0 0 1]]: the last step of the DH and the chain FK."""
     T[0, 0], T[1, 0], T[2, 0], T[3, 0] = x0, x1, x2, 0.0
     T[0, 1], T[1, 1], T[2, 1], T[3, 1] = y0, y1, y2, 0.0
     T[0, 2], T[1, 2], T[2, 2], T[3, 2] = z0, z1, z2, 0.0
     T[0, 3], T[1, 3], T[2, 3], T[3, 3] = p0, p1, p2, 1.0
-    if want_jacobian:
-        for k in range(q.shape[0]):
-            r0, r1, r2 = p0 - J[0, k], p1 - J[1, k], p2 - J[2, k]
-            w0, w1, w2 = J[3, k], J[4, k], J[5, k]
-            J[0, k] = w1 * r2 - w2 * r1
-            J[1, k] = w2 * r0 - w0 * r2
-            J[2, k] = w0 * r1 - w1 * r0
 
 
-@njit(cache=True)
-def _check_single(q, a, ca, sa, d, T, J):
-    """Validate one-configuration buffers; returns True (a runtime value, so that _chain keeps
-    a single compiled signature instead of one for a literal True)."""
-    n = a.shape[0]
-    if q.shape[0] != n or ca.shape[0] != n or sa.shape[0] != n or d.shape[0] != n:
-        raise ValueError("q and the DH arrays must all have shape (n,)")
-    if T.shape[0] != 4 or T.shape[1] != 4 or J.shape[0] != 6 or J.shape[1] != n:
-        raise ValueError("T must have shape (4, 4) and J shape (6, n)")
-    return n >= 0
-
-
-@njit(cache=True)
-def fk_jacobian(q, a, ca, sa, d, T, J):
-    """Flange pose and geometric Jacobian of one configuration, into preallocated buffers.
-
-    Args:
-        q: (n,) joint angles, rad.
-        a, ca, sa, d: (n,) DH arrays (a, d in m; cos/sin of alpha).
-        T: (4, 4) output, homogeneous flange transform (m).
-        J: (6, n) output; rows 0-2 linear (m/rad), rows 3-5 angular (rad/rad), base frame.
-
-    Raises ValueError on mismatched shapes (the kernels do not bounds-check).
-    """
-    _chain(q, a, ca, sa, d, T, J, _check_single(q, a, ca, sa, d, T, J))
+@njit(cache=True, inline="always")
+def revolute_column(J, k, p0, p1, p2):
+    """Column k of the geometric Jacobian J (6, n) of a revolute joint, from the joint's origin
+    o (J[0:3, k]) and world axis w (J[3:6, k]) recorded during the FK and the tip p:
+    J[0:3, k] = w x (p - o)."""
+    r0, r1, r2 = p0 - J[0, k], p1 - J[1, k], p2 - J[2, k]
+    w0, w1, w2 = J[3, k], J[4, k], J[5, k]
+    J[0, k] = w1 * r2 - w2 * r1
+    J[1, k] = w2 * r0 - w0 * r2
+    J[2, k] = w0 * r1 - w1 * r0
 
 
 # --------------------------------------------------------------------------- singular values
@@ -576,23 +538,6 @@ def _pose_residuals(T, p_target, R_target):
 
 
 @njit(cache=True)
-def _check_population(pop, a, ca, sa, d, p_target, R_target, fitness_out, f_pose_out):
-    n = a.shape[0]
-    if pop.shape[1] != n:
-        raise ValueError("population must have shape (N, n_joints)")
-    if ca.shape[0] != n or sa.shape[0] != n or d.shape[0] != n:
-        raise ValueError("the DH arrays must all have shape (n,)")
-    if p_target.shape[0] != 3 or R_target.shape[0] != 9:
-        raise ValueError("p_target must have shape (3,) and R_target (9,)")
-    if fitness_out.shape[0] != pop.shape[0] or f_pose_out.shape[0] != pop.shape[0]:
-        raise ValueError("fitness_out and f_pose_out must have shape (N,)")
-    for r in range(pop.shape[0]):
-        for k in range(n):
-            if not math.isfinite(pop[r, k]):
-                raise ValueError("population contains NaN or inf joint values")
-
-
-@njit(cache=True)
 def _penalty(J, W, scratch, G, penalty_code, eta, eps):
     """Penalty of the Jacobian J (6, n) (W, scratch, G: work views).
 
@@ -647,58 +592,32 @@ def settled_barrier(J, G, W, scratch, eta, eps):
 
 
 @njit(cache=True)
-def _settle_barrier_rows(pop, a, ca, sa, d, eta, eps, fitness_out, f_pose_out, T, J, W, scratch,
-                         G):  # fmt: skip
-    """The barrier penalty of the rows whose certificate failed (f_pose_out marked negative by
-    :func:`evaluate_population`): unmark f_pose, recompute J (the same bits) and add
-    :func:`settled_barrier`."""
+def _check_rows(pop, p_target, R_target, fitness_out, f_pose_out):
+    """The population kernels' checks that do not depend on the robot: target and output
+    shapes, finite joint values."""
+    if p_target.shape[0] != 3 or R_target.shape[0] != 9:
+        raise ValueError("p_target must have shape (3,) and R_target (9,)")
+    if fitness_out.shape[0] != pop.shape[0] or f_pose_out.shape[0] != pop.shape[0]:
+        raise ValueError("fitness_out and f_pose_out must have shape (N,)")
     for r in range(pop.shape[0]):
-        if math.copysign(1.0, f_pose_out[r]) < 0.0:
-            f_pose_out[r] = -f_pose_out[r]
-            _chain(pop[r], a, ca, sa, d, T, J, True)
-            fitness_out[r] += settled_barrier(J, G, W, scratch, eta, eps)
+        for k in range(pop.shape[1]):
+            if not math.isfinite(pop[r, k]):
+                raise ValueError("population contains NaN or inf joint values")
 
 
-@njit(cache=True)
-def evaluate_population(
-    pop,
-    a,
-    ca,
-    sa,
-    d,
-    p_target,
-    R_target,
-    penalty_code,
-    eta,
-    eps,
-    residual_code,
-    length_scale,
-    fitness_out,
-    f_pose_out,
-    work,
-):
-    """Search fitness and reported objective of every row of a population; no allocation.
-
-    Args:
-        pop: (N, n) joint vectors, rad.
-        a, ca, sa, d: (n,) DH arrays.
-        p_target: (3,) target position, m. R_target: (9,) target rotation, row-major.
-        penalty_code: PENALTY_NONE, PENALTY_BARRIER (+eta if sigma_min < eps, eq. 15) or
-            PENALTY_SMOOTH (+eta / (sigma_min + eps), eq. 16-17). The Jacobian and its
-            sigma_min (6 x n geometric Jacobian) are only computed when the penalty needs them.
-        eta, eps: penalty weight and singularity threshold.
-        residual_code: RESIDUAL_MATRIX (||e_p||^2 + ||e_R||^2, m^2 + 1) or RESIDUAL_PHYSICAL
-            (||e_p||^2 + (length_scale * geodesic angle)^2, m^2).
-        length_scale: m per rad for the physical residual.
-        fitness_out: (N,) output, residual + penalty (squared form, the paper's F_search).
-        f_pose_out: (N,) output, sqrt(||e_p||^2 + ||e_R||^2) (the paper's reported objective).
-        work: (>= workspace_size(n),) float64 scratch.
-    """
-    _check_population(pop, a, ca, sa, d, p_target, R_target, fitness_out, f_pose_out)
-    T, J, W, scratch, G = _split_work(work, a.shape[0])
+@njit(cache=True, inline="always")
+def population_fitness(frames, pop, c0, c1, c2, c3, p_target, R_target, penalty_code, eta, eps,
+                       residual_code, length_scale, fitness_out, f_pose_out, work):  # fmt: skip
+    """The population loop of the DH and the chain kernels (arguments: theirs, after the FK
+    ``frames(q, c0, c1, c2, c3, T, J, want_jacobian)`` of their four robot arrays): fitness_out
+    (N,) and f_pose_out (N,) of every row of pop (N, n), every bit that of the row-by-row
+    :func:`row_fitness`. Inlined into both (numba IR), so each compiles its own FK into the loop
+    and keeps its single signature."""
+    _check_rows(pop, p_target, R_target, fitness_out, f_pose_out)
+    T, J, W, scratch, G = _split_work(work, pop.shape[1])
     if penalty_code == PENALTY_SMOOTH:  # sigma_min of every row
         for r in range(pop.shape[0]):
-            _chain(pop[r], a, ca, sa, d, T, J, True)
+            frames(pop[r], c0, c1, c2, c3, T, J, True)
             fitness_out[r], f_pose_out[r] = row_fitness(T, J, W, scratch, G, p_target, R_target,
                                                         penalty_code, eta, eps, residual_code,
                                                         length_scale, True)  # fmt: skip
@@ -711,16 +630,19 @@ def evaluate_population(
     barrier = penalty_code == PENALTY_BARRIER
     unsettled = False
     for r in range(pop.shape[0]):
-        _chain(pop[r], a, ca, sa, d, T, J, barrier)
+        frames(pop[r], c0, c1, c2, c3, T, J, barrier)
         fitness, f_pose = _residual(T, p_target, R_target, residual_code, length_scale)
         if barrier and not _sigma_min_exceeds(J, G, eps):
             f_pose = -f_pose
             unsettled = True
         fitness_out[r] = fitness
         f_pose_out[r] = f_pose
-    if unsettled:
-        _settle_barrier_rows(pop, a, ca, sa, d, eta, eps, fitness_out, f_pose_out, T, J, W,
-                             scratch, G)  # fmt: skip
+    if unsettled:  # unmark f_pose, recompute J (the same bits), add the settled barrier
+        for r in range(pop.shape[0]):
+            if math.copysign(1.0, f_pose_out[r]) < 0.0:
+                f_pose_out[r] = -f_pose_out[r]
+                frames(pop[r], c0, c1, c2, c3, T, J, True)
+                fitness_out[r] += settled_barrier(J, G, W, scratch, eta, eps)
 
 
 @njit(cache=True, inline="always")
@@ -739,55 +661,20 @@ def pose_error_vector(T, p_target, R_target, e):
         e[5] += 0.5 * (c0 * d1 - c1 * d0)
 
 
-@njit(cache=True)
-def pose_error_jacobian(q, a, ca, sa, d, p_target, R_target, T, J, e):
-    """LM step data for one q (n,): T (4, 4), J (6, n) and e (6,) = [e_p; e_o] (eq. 14).
-
-    e_p = p_d - p(q) in m; e_o = 0.5 (n x n_d + s x s_d + a x a_d), rad-like; all in-place.
-    p_target (3,) m and R_target (9,) row-major; ValueError on mismatched shapes.
-    """
-    if p_target.shape[0] != 3 or R_target.shape[0] != 9 or e.shape[0] != 6:
-        raise ValueError("pose_error_jacobian needs p_target (3,), R_target (9,) and e (6,)")
-    _chain(q, a, ca, sa, d, T, J, _check_single(q, a, ca, sa, d, T, J))
-    pose_error_vector(T, p_target, R_target, e)
-
-
 # --------------------------------------------------------------------------- warm-up
-def warm_up() -> None:
-    """Compile (or load from the cache) every kernel on tiny inputs, outside timed regions."""
-    n = 6
-    rng = np.random.default_rng(0)
-    a = rng.uniform(-0.3, 0.3, n)
-    alpha = rng.uniform(-np.pi, np.pi, n)
-    ca, sa, d = np.cos(alpha), np.sin(alpha), rng.uniform(-0.2, 0.2, n)
-    q = rng.uniform(-np.pi, np.pi, n)
-    T, J, e = np.empty((4, 4)), np.empty((6, n)), np.empty(6)
+def warm_up_population(kernel, pop, robot_arrays) -> None:
+    """Compile (or load) a population kernel (DH or chain) for its one signature, calling it on
+    pop (N, n) with its four robot arrays under every penalty and residual code."""
     p_target, R_target = np.zeros(3), np.eye(3).ravel()
-    fk_jacobian(q, a, ca, sa, d, T, J)
-    pose_error_jacobian(q, a, ca, sa, d, p_target, R_target, T, J, e)
-    for target in (p_target, R_target):  # ... and with a Pose's read-only target arrays
-        target.setflags(write=False)
-    pose_error_jacobian(q, a, ca, sa, d, p_target, R_target, T, J, e)
-    p_target, R_target = np.zeros(3), np.eye(3).ravel()
-    sigma_min(J)
-    pop = rng.uniform(-np.pi, np.pi, (2, n))
-    fitness, f_pose, work = np.empty(2), np.empty(2), np.empty(workspace_size(n))
+    N = pop.shape[0]
+    fitness, f_pose, work = np.empty(N), np.empty(N), np.empty(workspace_size(pop.shape[1]))
     for penalty in (PENALTY_NONE, PENALTY_BARRIER, PENALTY_SMOOTH):
         for residual in (RESIDUAL_MATRIX, RESIDUAL_PHYSICAL):
-            evaluate_population(
-                pop,
-                a,
-                ca,
-                sa,
-                d,
-                p_target,
-                R_target,
-                penalty,
-                1000.0,
-                1e-4,
-                residual,
-                0.25,
-                fitness,
-                f_pose,
-                work,
-            )
+            kernel(pop, *robot_arrays, p_target, R_target, penalty, 1000.0, 1e-4, residual, 0.25,
+                   fitness, f_pose, work)  # fmt: skip
+
+
+def warm_up() -> None:
+    """Compile (or load from the cache) the kernels Python calls directly (:func:`sigma_min`);
+    the others compile inside their callers."""
+    sigma_min(np.random.default_rng(0).uniform(-1.0, 1.0, (6, 6)))
