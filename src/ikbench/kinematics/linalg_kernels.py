@@ -435,6 +435,9 @@ def _sigma_min_below_certain(J, G, w, threshold):
         return False
     shift = 4.0 * quarter * quarter
     broken = -1
+    # The factorisation of _cholesky_certifies, but kept apart: this one stores the pivots'
+    # roots (its solve below needs them) and divides by them where that one multiplies by the
+    # inverse root, so one shared loop would change the bits of one certificate or the other.
     for j in range(n):
         pivot = G[j, j] - shift
         for k in range(j):
