@@ -30,7 +30,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "src"))
 sys.path.insert(0, str(REPO / "benchmarks"))  # the helper modules beside this script
 
-from ikbench.kinematics import chain_kernels, kernels  # noqa: E402
+from ikbench.kinematics import chain_kernels, dh_kernels, linalg_kernels  # noqa: E402
 from ikbench.kinematics.objective import Penalty, PoseProblem  # noqa: E402
 from ikbench.kinematics.pose import Pose, poses_from_config  # noqa: E402
 from ikbench.kinematics.robot import DHRobot  # noqa: E402
@@ -174,22 +174,28 @@ def _chain_robots(ctx: Context, tmp: Path) -> list[tuple[str, object]]:
 def bench_chain(ctx: Context) -> list[Row]:
     """Population fitness (barrier penalty, 30 candidates) per candidate: the DH kernel on the
     UR3's DH arrays, and the general chain kernel on the UR3 from DH, from its URDF and on the
-    7-joint arms. The issue's bar: UR3 from URDF within 1.3x of the DH kernel."""
+    7-joint arms. The DH kernel and the chain kernel on the UR3 from DH alternate call by call
+    (the ratio of one load). The issue's bar: UR3 from URDF within 1.3x of the DH kernel."""
     import tempfile
 
     rng = np.random.default_rng(ctx.seed)
     fitness, f_pose = np.empty(POPULATION), np.empty(POPULATION)
-    work = np.empty(kernels.workspace_size(7))
+    work = np.empty(linalg_kernels.workspace_size(7))
     rows = []
     target = ctx.poses["near_singular"]
     dh_problem = PoseProblem(ctx.robot, target, Penalty("barrier"))
     pop = rng.uniform(ctx.robot.lower, ctx.robot.upper, (POPULATION, 6))
-    dh_args = (pop, *kernels.dh_arrays(ctx.robot), *dh_problem._args[4:], *dh_problem._params)
-    dh = median_seconds(
-        lambda: kernels.evaluate_population(*dh_args, fitness, f_pose, work), ctx.repeats
-    )
-    per = 1e6 / POPULATION
+    dh_args = (pop, *dh_kernels.dh_arrays(ctx.robot), *dh_problem._args[4:], *dh_problem._params)
+    calls = {"dh": lambda: dh_kernels.evaluate_population(*dh_args, fitness, f_pose, work),
+             "chain": _kernel_call(dh_problem, pop, fitness, f_pose)}  # fmt: skip
+    for call in calls.values():  # warm
+        call()
+    alternated = _alternate(calls, ctx.repeats)  # the two kernels on the same UR3, alternating
+    dh, per = alternated["dh"], 1e6 / POPULATION
     rows.append(Row("chain", "DH kernel, UR3", dh * per, "candidate", ctx.repeats, "reference"))
+    rows.append(Row("chain", "chain kernel, UR3 from DH, alternating with the DH kernel",
+                    alternated["chain"] * per, "candidate", ctx.repeats,
+                    f"{alternated['chain'] / dh:.3f}x the DH kernel"))  # fmt: skip
     with tempfile.TemporaryDirectory() as tmp:
         robots = _chain_robots(ctx, Path(tmp))
     for label, robot in robots:
@@ -416,7 +422,7 @@ def bench_analytic(ctx: Context) -> list[Row]:
     answers = qs + rng.normal(scale=0.05, size=qs.shape)  # a solver's answer near a solution
     geometry, lower, upper = analytic_kernels.ur_arrays(robot)
     Q, codes = np.empty((8, 6)), np.empty(8, dtype=np.int64)
-    kernel_targets = [kernels.kernel_array(T) for T in targets]
+    kernel_targets = [linalg_kernels.kernel_array(T) for T in targets]
     calls = iter(range(10**9))
 
     def cycling(function):
@@ -1372,7 +1378,7 @@ def bench_seed_library(ctx: Context) -> list[Row]:
     first random queries with the library (library_seeds 8, limit_stall_steps 2) and without
     (both 0: the method before), alternating query by query in this run: median and p99 of
     this thread's CPU time (a descheduled call does not accumulate it) and of the evaluations."""
-    from ikbench.kinematics import kernels as kern
+    from ikbench.kinematics import linalg_kernels as kern
     from ikbench.solvers import Budget, get_solver, seeding
     from ikbench.solvers.peers import seed_library
     from ikbench.solvers.peers.least_squares import (

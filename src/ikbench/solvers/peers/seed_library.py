@@ -43,7 +43,7 @@ import numpy as np
 from numba import njit
 from scipy.stats import qmc
 
-from ikbench.kinematics import kernels
+from ikbench.kinematics import linalg_kernels
 from ikbench.kinematics.chain import PRISMATIC
 
 __all__ = [
@@ -262,11 +262,11 @@ class SeedLibrary:
 
 def _kernel_input(x, shape) -> np.ndarray:
     """x itself when it is a writable C-contiguous float64 array (of ``shape``), else
-    :func:`kernels.kernel_array` of it (a run's own arrays are passed without a copy)."""
+    :func:`linalg_kernels.kernel_array` of it (a run's own arrays are passed without a copy)."""
     if (type(x) is np.ndarray and x.dtype == np.float64 and x.flags.c_contiguous
             and x.flags.writeable and (shape is None or x.shape == shape)):  # fmt: skip
         return x
-    return kernels.kernel_array(x, shape)
+    return linalg_kernels.kernel_array(x, shape)
 
 
 def _axis_frame(chain) -> tuple[np.ndarray, np.ndarray, bool]:
@@ -281,8 +281,8 @@ def _axis_frame(chain) -> tuple[np.ndarray, np.ndarray, bool]:
     O1 = np.asarray(chain.origins[0], dtype=np.float64)
     A = B @ O1[:3, :3].T
     return (
-        kernels.kernel_array(A),
-        kernels.kernel_array(-A @ O1[:3, 3]),
+        linalg_kernels.kernel_array(A),
+        linalg_kernels.kernel_array(-A @ O1[:3, 3]),
         chain.codes[0] != PRISMATIC,
     )
 
@@ -297,10 +297,17 @@ def _grid(features: np.ndarray, occupancy: float) -> tuple:
     shape = np.array([cells if span[d] > 0 else 1 for d in range(3)], np.int64)
     step = np.where(span > 0, span / shape, 1.0) * (1.0 + 1e-12)
     ids = np.empty(K, dtype=np.int64)
-    _cell_ids(features, kernels.kernel_array(low), kernels.kernel_array(step), shape, ids)
+    _cell_ids(
+        features, linalg_kernels.kernel_array(low), linalg_kernels.kernel_array(step), shape, ids
+    )
     order = np.argsort(ids, kind="stable").astype(np.int64)
     cell_start = np.searchsorted(ids[order], np.arange(int(shape.prod()) + 1)).astype(np.int64)
-    return (kernels.kernel_array(low), kernels.kernel_array(step), shape, cell_start), order
+    return (
+        linalg_kernels.kernel_array(low),
+        linalg_kernels.kernel_array(step),
+        shape,
+        cell_start,
+    ), order
 
 
 def build_library(
@@ -313,17 +320,17 @@ def build_library(
     lower, upper = np.asarray(chain.lower), np.asarray(chain.upper)
     n = len(lower)
     sample = qmc.Sobol(n, scramble=True, seed=SOBOL_SEED).random(size)
-    configs = kernels.kernel_array(lower + (upper - lower) * sample)
+    configs = linalg_kernels.kernel_array(lower + (upper - lower) * sample)
     T = chain.fk(configs)
-    P = kernels.kernel_array(T[:, :3, 3])
-    R = kernels.kernel_array(T[:, :3, :3].reshape(size, 9))
+    P = linalg_kernels.kernel_array(T[:, :3, 3])
+    R = linalg_kernels.kernel_array(T[:, :3, :3].reshape(size, 9))
     A, b, symmetric = _axis_frame(chain)
     weight = ORIENTATION_WEIGHT * float(np.linalg.norm(P, axis=1).max())
     features, angles = np.empty((size, FEATURES)), np.empty(size)
     _all_features(P, R, A, b, bool(symmetric), weight, features, angles)
     grid, order = _grid(features, occupancy)
     configs, features, angles = (
-        kernels.kernel_array(x[order]) for x in (configs, features, angles)
+        linalg_kernels.kernel_array(x[order]) for x in (configs, features, angles)
     )
     return SeedLibrary(configs, features, angles, (A, b), bool(symmetric), weight, grid,
                        time.perf_counter() - started)  # fmt: skip
