@@ -53,11 +53,35 @@ def test_arrays_keep_shape_and_angle():
 
 def test_every_module_uses_the_one_helper():
     from ikbench.kinematics import analytic
+
+    # the compiled closed form (analytic_kernels, which the Analytic floor runs) wraps in numba:
+    # its _wrap equals wrap_angles bit for bit (tests/test_analytic_kernels.py)
+    from ikbench.kinematics.angles import wrap_revolute
     from ikbench.paper import trajectory
     from ikbench.solvers import hybrid
     from ikbench.solvers import levenberg_marquardt as lm
 
-    # the compiled closed form (analytic_kernels, which the Analytic floor runs) wraps in numba:
-    # its _wrap equals wrap_angles bit for bit (tests/test_analytic_kernels.py)
-    for module in (analytic, lm, trajectory, hybrid):
-        assert module.wrap_angles is wrap_angles, module.__name__
+    assert analytic.wrap_angles is wrap_angles
+    for module in (lm, trajectory, hybrid):  # their chains may have slides (never wrapped)
+        assert module.wrap_revolute is wrap_revolute, module.__name__
+
+
+def test_wrap_revolute_keeps_a_slides_value_and_wraps_the_rest():
+    from ikbench.kinematics.angles import prismatic_mask, wrap_revolute
+
+    q = np.array([4.0, 4.0, -7.0])  # rad, m, rad
+    slides = np.array([False, True, False])
+    np.testing.assert_array_equal(
+        wrap_revolute(q, slides), [4.0 - 2 * np.pi, 4.0, -7.0 + 2 * np.pi]
+    )
+    np.testing.assert_array_equal(wrap_revolute(q, None), wrap_angles(q))
+
+    class Chain:
+        prismatic = (False, True, False)
+
+    class Robot:
+        chain = Chain()
+
+    np.testing.assert_array_equal(prismatic_mask(Robot()), slides)
+    Chain.prismatic = (False, False, False)
+    assert prismatic_mask(Robot()) is None and prismatic_mask(None) is None

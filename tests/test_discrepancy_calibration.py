@@ -287,12 +287,13 @@ def test_held_aside_runs_are_the_protocol_under_a_seed_of_their_own(config):
     assert (aside.budget(), aside.objective, aside.solvers) == (paper.budget(), paper.objective,
                                                                paper.solvers)  # fmt: skip
     block = next(iter(aside.blocks()))
-    spec = jobspecs.montecarlo_spec(config, any_study(config, ha.HELDASIDE), "PSO", block, "0001")
-    assert spec["master_seed"] == aside.master_seed and spec["runs"] == [500, 1000]
+    last = aside.shards()[-1]  # the protocol's shard size: 1000 runs per job
+    spec = jobspecs.montecarlo_spec(config, any_study(config, ha.HELDASIDE), "PSO", block, last)
+    assert spec["master_seed"] == aside.master_seed and spec["runs"][1] == 1000
     assert (
-        jobspecs.montecarlo_spec(config, any_study(config, PAPER), "PSO", block, "0001")[
-            "master_seed"
-        ]
+        jobspecs.montecarlo_spec(
+            config, any_study(config, PAPER), "PSO", next(iter(paper.blocks())), paper.shards()[-1]
+        )["master_seed"]
         == seed
     )
 

@@ -157,7 +157,8 @@ def test_run_tables_carry_the_units_from_shard_to_gathered_file(torso, tmp_path)
     cfg["protocol"] = {**torso["protocol"], "population": 10, "max_iterations": 20}
     pose_file = tmp_path / "poses.yaml"
     pose_sets.write_pose_set(pose_sets.configured_poses(robot, cfg["poses"], 0.01), pose_file)
-    spec = jobspecs.montecarlo_spec(cfg, any_study(torso, "paper"), "PSO", "home", "0000")
+    spec = jobspecs.montecarlo_spec(cfg, any_study(torso, "paper"), "PSO", "home-near_singular",
+                                    "0000")  # fmt: skip
     spec.update(poses=["reach"], runs=[0, 2])
     shard, curves = tmp_path / "s.parquet", tmp_path / "s.curves.parquet"
     montecarlo.run(spec, {"poses": str(pose_file), "tuned": None},
@@ -225,3 +226,29 @@ def test_a_prismatic_joints_difference_is_not_wrapped():
     frame, _ = compare(ours, paper, [Key("k", "k")], joint_metrics((True, False)))
     assert frame.loc[0, "q1_diff"] == pytest.approx(250.0)
     assert frame.loc[0, "q2_diff"] == pytest.approx(-20.0)
+
+
+def _tall_torso(tmp_path, torso):
+    """The torso with a lift of up to 5 m (a slide's value beyond pi is not an angle)."""
+    path = tmp_path / "tall.urdf"
+    path.write_text(TORSO.replace('<limit lower="0" upper="0.4"/>', '<limit lower="0" upper="5"/>'))
+    return load_robot({**torso["robot"], "urdf": str(path), "home": [3.9, *HOME[1:]]})
+
+
+def test_lm_and_the_trajectory_step_keep_a_slide_beyond_pi(tmp_path, torso):
+    """LM returns the lift at 4.0 m, not wrapped to 4.0 - 2 pi; the hybrid's start distance
+    and the trajectory's step take the slide unwrapped and leave it out of the angle columns."""
+    from ikbench.kinematics.angles import prismatic_mask
+    from ikbench.kinematics.pose import Pose
+    from ikbench.solvers.hybrid import _joint_distance
+    from ikbench.solvers.levenberg_marquardt import solve_lm
+
+    robot = _tall_torso(tmp_path, torso)
+    q = np.array([4.0, 0.1, -0.4, 0.3, 0.8, -0.5, 0.6])
+    target = Pose.from_transform("t", robot.fk(q))
+    result = solve_lm(robot, target, q0=q + np.array([-0.05, 0.02, 0.02, -0.02, 0.02, 0.02, 0.0]))
+    assert result.converged and result.q[0] > np.pi  # the lift where it is (4.0 m, redundant)
+    np.testing.assert_allclose(robot.fk(result.q), robot.fk(q), atol=1e-7)
+    slides = prismatic_mask(robot)
+    distance = _joint_distance(np.array([[4.0 - 2 * np.pi, *q[1:]]]), q, slides)
+    assert distance[0] == pytest.approx(2 * np.pi)  # 2 pi m apart, not the same angle

@@ -9,8 +9,9 @@ member 0 by the previous solution, so the warm start is one member of the popula
 narrowed box.
 
 One row per (solver, run, waypoint) with the run-table measures plus the joint motion from the
-previous configuration (``joint_step_rad``: Euclidean norm of the wrapped per-joint difference;
-``max_joint_step_deg``: its largest joint).
+previous configuration over the revolute joints (``joint_step_rad``: Euclidean norm of the
+wrapped per-joint difference; ``max_joint_step_deg``: its largest joint; a prismatic joint's
+step, in m, is in neither).
 """
 
 from __future__ import annotations
@@ -21,7 +22,7 @@ from collections.abc import Callable, Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from ikbench.kinematics.angles import wrap_angles
+from ikbench.kinematics.angles import prismatic_mask, wrap_revolute
 from ikbench.kinematics.objective import PoseProblem
 from ikbench.kinematics.pose import waypoint_poses
 from ikbench.kinematics.robots import load_robot
@@ -60,13 +61,15 @@ def run_trajectory(
     problems = [PoseProblem.from_config(robot, p, spec["objective"]) for p in waypoints]
     warm_up_solver(solver, problems[0])
     rows = []
+    slides = prismatic_mask(robot)
+    revolute = slice(None) if slides is None else ~slides  # the columns' joints (rad)
     for run in range(int(spec["runs"])):
         q_prev = np.array(robot.home, dtype=np.float64)
         for k, (pose, problem) in enumerate(zip(waypoints, problems, strict=True)):
             key = f"trajectory:{pose.name}"
             rng = seeding.run_generator(master_seed, key, run)
             result = solver.solve(problem, hp, budget, rng, initial_points=q_prev[None, :])
-            step = wrap_angles(np.asarray(result.q) - q_prev)
+            step = wrap_revolute(np.asarray(result.q) - q_prev, slides)[revolute]
             rows.append(
                 {
                     "study": "paper",
@@ -78,7 +81,7 @@ def run_trajectory(
                     "q_start": q_prev.tolist(),
                     **result_columns(result, robot, pose),
                     "joint_step_rad": float(np.linalg.norm(step)),
-                    "max_joint_step_deg": float(np.degrees(np.max(np.abs(step)))),
+                    "max_joint_step_deg": float(np.degrees(np.max(np.abs(step), initial=0.0))),
                 }
             )
             q_prev = np.array(result.q, dtype=np.float64)

@@ -40,7 +40,7 @@ import time
 
 import numpy as np
 
-from ikbench.kinematics.angles import wrap_angles
+from ikbench.kinematics.angles import prismatic_mask, wrap_revolute
 from ikbench.solvers import levenberg_marquardt as lm
 from ikbench.solvers.base import Budget, Metaheuristic, Solver, SolverResult, as_generator
 from ikbench.solvers.hyperparameters import Hyperparameter, declared
@@ -88,9 +88,10 @@ class _Polish:
         return bool(res.converged)
 
 
-def _joint_distance(points: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """Euclidean norm (rad) of the per-joint differences wrapped into [-pi, pi), (m, n) -> (m,)."""
-    return np.linalg.norm(wrap_angles(points - q), axis=-1)
+def _joint_distance(points: np.ndarray, q: np.ndarray, prismatic=None) -> np.ndarray:
+    """Euclidean norm of the per-joint differences, (m, n) -> (m,): a revolute joint's wrapped
+    into [-pi, pi) (rad), a prismatic one's (``prismatic`` (n,) bool) as it is (m)."""
+    return np.linalg.norm(wrap_revolute(points - q, prismatic), axis=-1)
 
 
 class Hybrid(Solver):
@@ -149,10 +150,12 @@ class Hybrid(Solver):
         uniform draws from ``rng``."""
         starts = [first.q]
         yield False, first.q
+        prismatic = prismatic_mask(getattr(problem, "robot", None))
         for k in np.argsort(fitness, kind="stable"):
             if len(starts) >= hp["polish_candidates"]:
                 break
-            if np.all(_joint_distance(np.array(starts), points[k]) > hp["polish_separation"]):
+            distances = _joint_distance(np.array(starts), points[k], prismatic)
+            if np.all(distances > hp["polish_separation"]):
                 starts.append(points[k])
                 yield False, points[k]
         for _ in range(hp["polish_restarts"]):

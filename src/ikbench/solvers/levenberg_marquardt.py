@@ -38,7 +38,7 @@ import numpy as np
 from numba import njit
 
 from ikbench.kinematics import chain_kernels, linalg_kernels, pose_error
-from ikbench.kinematics.angles import wrap_angles
+from ikbench.kinematics.angles import prismatic_mask, wrap_angles, wrap_revolute
 from ikbench.kinematics.pose import Pose
 from ikbench.kinematics.robot import DHRobot
 from ikbench.solvers.hyperparameters import Hyperparameter
@@ -311,7 +311,7 @@ def solve_lm(
         history[iterations] = current.norm
     elapsed = time.perf_counter() - start
     return LMResult(
-        q=wrap_angles(current.q),
+        q=wrap_revolute(current.q, prismatic_mask(robot)),
         iterations=iterations,
         residual=current.norm,
         converged=stop_reason == "tolerance",
