@@ -72,13 +72,9 @@ objective:
 
 # Section 4.1 / 6: the Levenberg-Marquardt baseline.
 lm:
-  mu0: 1.0e-3
-  mu_decrease: 0.1
-  mu_increase: 10.0
-  tolerance: 1.0e-8
-  max_iterations: 100
-  singular_penalty: 1000.0
-  singular_eps: 1.0e-4
+  # Its settings (mu0, mu_decrease, mu_increase, tolerance, max_iterations, singular_penalty,
+  # singular_eps) default to the paper's, declared once by LM: `ikbench solvers LM` lists them;
+  # set one here to change it.
   # Seconds of LM timing are tiny (~0.1 ms): the reported time is the median of this many
   # identical solves (the first solve's result is the one reported).
   timing_repeats: 3
