@@ -208,8 +208,11 @@ def run_fresh(args) -> list[Result]:
     results = []
     with open(work / "costs.log", "a", encoding="utf-8") as log:
         for step in steps:
+            config = step.cwd / "config" / "config.yaml"
             if step.label.startswith("rerun after statistics.alpha"):
-                set_alpha(step.cwd / "config" / "config.yaml", ALPHA_TO)
+                set_alpha(config, ALPHA_TO)
+            elif step.label == "make test":  # the tests read the committed config
+                set_alpha(config, ALPHA_FROM)
             results.append(run_step(step, log, host))
             if results[-1].exit != 0:
                 print(f"[costs] {step.label} failed: see {work / 'costs.log'}", file=sys.stderr)

@@ -96,9 +96,13 @@ def test_rows_do_not_depend_on_the_cores_but_on_the_study(cfg, poses):
     one, two = batch_ik_runs(spec, poses, workers=1), batch_ik_runs(spec, poses, workers=2)
     solved = ["q", "success", "status", "position_mm", "rotation_deg", "attempts", "evaluations"]
     pd.testing.assert_frame_equal(one[solved], two[solved])
-    other = batch_ik_runs({**spec, "study": "other"}, poses, workers=1)
-    # a new seed changes the restarts only: the unreachable pose's restart draws differ
-    assert not np.array_equal(np.stack(other["q"])[-1], np.stack(one["q"])[-1])
+    # a new seed changes the uniform restarts only (attempts 1..8 start at the seed library's
+    # configurations, the same for any seed): past them, the unreachable pose's draws differ
+    longer = spec_of(cfg, poses, max_attempts=20)
+    mine = batch_ik_runs(longer, poses, workers=1)
+    other = batch_ik_runs({**longer, "study": "other"}, poses, workers=1)
+    assert (mine["attempts"].iloc[-1], other["attempts"].iloc[-1]) == (20, 20)
+    assert not np.array_equal(np.stack(other["q"])[-1], np.stack(mine["q"])[-1])
 
 
 def test_facts_count_poses_by_conditioning():

@@ -106,6 +106,31 @@ def test_the_rerun_step_changes_statistics_alpha_alone(tmp_path):
         costs.set_alpha(tmp_path / "none.yaml", "0.01")
 
 
+def test_the_session_reruns_with_the_new_alpha_and_tests_the_committed_one(tmp_path, monkeypatch):
+    """The rerun step sees statistics.alpha 0.01; make test runs on the committed 0.05 (the
+    tests read config/config.yaml)."""
+    import dataclasses
+    import shutil
+
+    seen = {}
+
+    def fake_step(step, log, host):
+        if step.label == "clone":
+            (step.cwd / "ikbench" / "config").mkdir(parents=True)
+            shutil.copy(REPO / "config" / "config.yaml", step.cwd / "ikbench" / "config")
+        else:
+            config = yaml.safe_load((step.cwd / "config" / "config.yaml").read_text())
+            seen[step.label] = config["statistics"]["alpha"]
+        return dataclasses.replace(costs.planned(step, host), exit=0)
+
+    monkeypatch.setattr(costs, "run_step", fake_step)
+    args = costs.parse_args(["fresh", "--dir", str(tmp_path / "work")])
+    costs.run_fresh(args)
+    assert seen == {"make setup (fresh venv)": 0.05, "make reproduce (cold caches)": 0.05,
+                    "rerun after statistics.alpha 0.05 -> 0.01": 0.01,
+                    "make test": 0.05}  # fmt: skip
+
+
 def test_snakemake_command_lines_are_recognised():
     from process_cpu import is_snakemake
 
