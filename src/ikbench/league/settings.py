@@ -24,7 +24,7 @@ import copy
 import importlib.util
 from collections.abc import Mapping
 
-from ikbench.paper.specs import poses_spec
+from ikbench.paper.specs import lm_settings, poses_spec
 from ikbench.paper.studies import PAPER, config_hyperparameters, shard_name, study
 from ikbench.solvers.registry import LM
 
@@ -214,7 +214,7 @@ def league_hyperparameters(cfg: Mapping, solver: str) -> dict:
     """The paper's hyperparameters of a metaheuristic or hybrid (the lm section for LM; a peer
     has no solvers section, so none), then the league's own overrides."""
     if solver == LM:
-        base = {k: v for k, v in cfg["lm"].items() if k != "timing_repeats"}
+        base = lm_settings(cfg)
     else:
         base = config_hyperparameters(cfg, solver)
     entry = league_section(cfg)["solvers"].get(solver) or {}

@@ -28,6 +28,7 @@ __all__ = [
     "gather_spec",
     "batch_ik_spec",
     "lm_spec",
+    "lm_settings",
     "tune_spec",
     "trajectory_spec",
 ]
@@ -43,7 +44,7 @@ def _master_seed(cfg: Mapping) -> int:
     return int(cfg["protocol"]["master_seed"])
 
 
-def _lm_settings(cfg: Mapping) -> dict:
+def lm_settings(cfg: Mapping) -> dict:
     """Every LM setting of the lm section, declared defaults filled (LMSettings; the section's
     timing_repeats, which only the LM baseline job reads, left out)."""
     return dataclasses.asdict(LMSettings.from_config(cfg.get("lm")))
@@ -117,7 +118,7 @@ def gather_spec(s: Study) -> dict:
 
 
 def lm_spec(cfg: Mapping, s: Study) -> dict:
-    return {"study": s.name, "robot": _robot(cfg), "lm": _lm_settings(cfg),
+    return {"study": s.name, "robot": _robot(cfg), "lm": lm_settings(cfg),
             "timing_repeats": int(cfg["lm"]["timing_repeats"]),
             "poses": list(s.poses)}  # fmt: skip
 
@@ -160,7 +161,7 @@ def trajectory_spec(cfg: Mapping, solver: str) -> dict:
         "budget": {k: protocol[k] for k in BUDGET_KEYS},
         "hyperparameter_source": protocol["hyperparameters"],
         "hyperparameters": config_hyperparameters(cfg, solver) if solver != LM else {},
-        "lm": _lm_settings(cfg),
+        "lm": lm_settings(cfg),
     }
 
 

@@ -13,6 +13,7 @@ not read: editing one changes nothing in the report.
 from __future__ import annotations
 
 from ikbench.paper.numbers import load_paper
+from ikbench.paper.specs import lm_settings
 
 __all__ = ["methods_context", "solver_documentation", "choice_rows"]
 
@@ -107,7 +108,7 @@ def methods_context(config: dict, study_name: str = "paper") -> dict:
         "protocol": protocol,
         "objective": objective,
         "residual": residual,
-        "lm": dict(config.get("lm") or {}),
+        "lm": {**lm_settings(config), **dict(config.get("lm") or {})},
         "statistics": dict(config.get("statistics") or {}),
         "trajectory": {
             k: v for k, v in (config.get("trajectory") or {}).items() if k != "waypoints"
