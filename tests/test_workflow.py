@@ -622,7 +622,9 @@ def test_a_configfile_replaces_the_default_config(tmp_path):
     alone = [sys.executable, "-m", "snakemake", "-n", "--config", "report={title: Changed}"]
     proc = subprocess.run(alone, cwd=workdir, capture_output=True, text=True, timeout=300, env=ENV)
     output = proc.stdout + proc.stderr
-    assert proc.returncode == 0 and "results/shards/PSO/home/0001.parquet" in output, output
+    assert (
+        proc.returncode == 0 and "results/shards/PSO/home-near_singular/0000.parquet" in output
+    ), output
 
 
 def test_syntax_error_in_the_default_config_names_file_and_line(tmp_path):
