@@ -108,7 +108,10 @@ def methods_context(config: dict, study_name: str = "paper") -> dict:
         "protocol": protocol,
         "objective": objective,
         "residual": residual,
-        "lm": {**lm_settings(config), **dict(config.get("lm") or {})},
+        "lm": {
+            **lm_settings(config),
+            "timing_repeats": (config.get("lm") or {}).get("timing_repeats"),
+        },
         "statistics": dict(config.get("statistics") or {}),
         "trajectory": {
             k: v for k, v in (config.get("trajectory") or {}).items() if k != "waypoints"

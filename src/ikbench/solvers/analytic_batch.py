@@ -38,8 +38,8 @@ from ikbench.kinematics.analytic_kernels import (
 )
 from ikbench.solvers._clock import monotonic_ns
 from ikbench.solvers.batch_targets import (
-    BatchResult,
     as_transforms,
+    batch_result,
     check_targets,
     packaged_robot,
     positive_int,
@@ -162,18 +162,12 @@ def solve_analytic(
     out = _run(as_transforms(targets), robot, start_configuration(robot, start), workers, False)
     valid, errors = out["valid"], out["errors"]
     reached = valid & (out["count"] > 0)
-    success = reached & (errors[:, 0] <= epsilon) & (errors[:, 1] <= epsilon)
-    status = np.where(success, "solved", np.where(valid, "unsolved", "invalid"))
     messages = out["messages"]
     messages[valid & ~reached] = UNREACHABLE
-    M = len(valid)
-    return BatchResult(
-        q=out["q"], success=success, status=status.astype(object),
-        position_error_m=errors[:, 0], orientation_error_rad=errors[:, 1],
-        attempts=valid.astype(np.int64), evaluations=out["count"], time_s=out["seconds"],
-        message=messages, index=np.arange(first_index, first_index + M, dtype=np.int64),
-        wall_s=time.perf_counter() - called, workers=int(workers),
-    )  # fmt: skip
+    return batch_result(out["q"], errors, valid, epsilon, attempts=valid.astype(np.int64),
+                        evaluations=out["count"], seconds=out["seconds"], messages=messages,
+                        first_index=first_index, called=called, workers=workers,
+                        answered=reached)  # fmt: skip
 
 
 def warm_up() -> None:

@@ -49,6 +49,7 @@ from ikbench.solvers.batch_targets import (
     STATUS,
     BatchResult,
     as_transforms,
+    batch_result,
     check_targets,
     packaged_robot,
     positive_int,
@@ -285,15 +286,9 @@ def solve_batch(
                        q_out, errors, counts, seconds)  # fmt: skip
     finally:
         numba.set_num_threads(previous)
-    success = valid & (errors[:, 0] <= epsilon) & (errors[:, 1] <= epsilon)
-    status = np.where(success, "solved", np.where(valid, "unsolved", "invalid"))
-    return BatchResult(
-        q=q_out, success=success, status=status.astype(object),
-        position_error_m=errors[:, 0], orientation_error_rad=errors[:, 1],
-        attempts=counts[:, 0], evaluations=counts[:, 1], time_s=seconds,
-        message=messages, index=np.arange(first_index, first_index + M, dtype=np.int64),
-        wall_s=time.perf_counter() - called, workers=int(workers),
-    )  # fmt: skip
+    return batch_result(q_out, errors, valid, epsilon, attempts=counts[:, 0],
+                        evaluations=counts[:, 1], seconds=seconds, messages=messages,
+                        first_index=first_index, called=called, workers=workers)  # fmt: skip
 
 
 def warm_up() -> None:

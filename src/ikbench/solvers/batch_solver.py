@@ -26,7 +26,7 @@ from ikbench.kinematics.objective import PoseProblem
 from ikbench.kinematics.pose import Pose
 from ikbench.solvers import seeding
 from ikbench.solvers.base import Budget
-from ikbench.solvers.batch_targets import BatchResult, start_configuration
+from ikbench.solvers.batch_targets import BatchResult, batch_result, start_configuration
 from ikbench.solvers.registry import get_solver
 from ikbench.solvers.warmup import warm_up_solver
 
@@ -74,12 +74,6 @@ def solve_each(T: np.ndarray, messages: np.ndarray, robot, solver_name: str, *, 
     if valid.any():
         rows = np.flatnonzero(valid)
         errors[rows] = pose_error.axis_errors(T[rows], robot.fk(q[rows])).reshape(-1, 2)
-    success = valid & (errors[:, 0] <= epsilon) & (errors[:, 1] <= epsilon)
-    status = np.where(success, "solved", np.where(valid, "unsolved", "invalid"))
-    return BatchResult(
-        q=q, success=success, status=status.astype(object),
-        position_error_m=errors[:, 0], orientation_error_rad=errors[:, 1],
-        attempts=valid.astype(np.int64), evaluations=evaluations, time_s=seconds,
-        message=messages, index=np.arange(first_index, first_index + M, dtype=np.int64),
-        wall_s=time.perf_counter() - called, workers=1,
-    )  # fmt: skip
+    return batch_result(q, errors, valid, epsilon, attempts=valid.astype(np.int64),
+                        evaluations=evaluations, seconds=seconds, messages=messages,
+                        first_index=first_index, called=called, workers=1)  # fmt: skip

@@ -6,6 +6,7 @@ method) and :mod:`ikbench.solvers.analytic_batch` (the closed form) share them."
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -20,6 +21,7 @@ from ikbench.kinematics.robot import DHRobot
 __all__ = [
     "STATUS",
     "BatchResult",
+    "batch_result",
     "as_transforms",
     "check_targets",
     "packaged_robot",
@@ -70,6 +72,26 @@ class BatchResult:
             "attempts": self.attempts, "evaluations": self.evaluations,
             "time_s": self.time_s, "message": self.message,
         })  # fmt: skip
+
+
+def batch_result(q, errors, valid, epsilon: float, *, attempts, evaluations, seconds, messages,
+                 first_index: int, called: float, workers: int,
+                 answered=None) -> BatchResult:  # fmt: skip
+    """The :class:`BatchResult` of one call of any batch path: q (M, n), errors (M, 2) (largest
+    per-axis position m, orientation rad), ``valid`` (M,) bool (the others are "invalid");
+    success = answered (default valid) with both errors <= epsilon; ``called`` the call's
+    ``time.perf_counter()`` at its start."""
+    answered = valid if answered is None else answered
+    success = answered & (errors[:, 0] <= epsilon) & (errors[:, 1] <= epsilon)
+    status = np.where(success, "solved", np.where(valid, "unsolved", "invalid"))
+    M = len(valid)
+    return BatchResult(
+        q=q, success=success, status=status.astype(object),
+        position_error_m=errors[:, 0], orientation_error_rad=errors[:, 1],
+        attempts=attempts, evaluations=evaluations, time_s=seconds, message=messages,
+        index=np.arange(first_index, first_index + M, dtype=np.int64),
+        wall_s=time.perf_counter() - called, workers=int(workers),
+    )  # fmt: skip
 
 
 def as_transforms(targets) -> np.ndarray:
