@@ -137,10 +137,11 @@ class Hyperparameter:
             raise DeclarationError(f"{where}: its default fails its own check ({exc})") from None
 
     # ------------------------------------------------------------------ values
-    def check(self, who: str, value):
+    def check(self, who: str, value, where: str | None = None):
         """``value`` coerced to the kind (an integral float to int, an int to float); ValueError
-        "<who> hyperparameter '<name>' must be ..., got <value>" otherwise."""
-        where = f"{who} hyperparameter {self.name!r}"
+        "<who> hyperparameter '<name>' must be ..., got <value>" otherwise (``where`` replaces
+        the part before "must", e.g. a config key "lm.mu0")."""
+        where = where or f"{who} hyperparameter {self.name!r}"
         if self.kind == "any":
             return value
         if self.kind == "choice":

@@ -104,11 +104,11 @@ class LMSettings:
 
     def __post_init__(self) -> None:
         for declaration in LM_HYPERPARAMETERS:
+            key = f"lm.{declaration.name}"
             try:
-                value = declaration.check("lm", getattr(self, declaration.name))
-            except ValueError as exc:  # "lm hyperparameter 'mu0' must ..." -> "lm.mu0 must ..."
-                what = str(exc).removeprefix(f"lm hyperparameter {declaration.name!r} ")
-                raise LMSettingsError(f"lm.{declaration.name} {what}") from None
+                value = declaration.check("lm", getattr(self, declaration.name), where=key)
+            except ValueError as exc:
+                raise LMSettingsError(str(exc)) from None
             object.__setattr__(self, declaration.name, value)
 
     @classmethod
