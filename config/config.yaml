@@ -345,8 +345,8 @@ discrepancy:
   # wrong mechanisms; every decision of the section is run on those tables (docs/discrepancy.md).
   calibration:
     runs: 1000
-    runs_per_shard: 500
-    poses_per_shard: 1
+    runs_per_shard: 1000    # one job per solver, as the paper study (a job's start-up is paid once)
+    poses_per_shard: 3
     tables: 5               # known-truth tables per family / wrong mechanism
     budgets: [150, 4500]    # planted budgets (evaluations), log-uniform
   hypotheses:

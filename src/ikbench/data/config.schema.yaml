@@ -586,8 +586,8 @@ properties:
         default: {}
         properties:
           runs: {type: integer, minimum: 2, default: 1000, description: "Held-aside runs per solver and pose (the paper's n, best_of, so that every known-truth table is a paper-style table of as many runs)."}
-          runs_per_shard: {type: integer, minimum: 1, default: 500, description: "Held-aside runs per Monte Carlo job (runs must be a multiple)."}
-          poses_per_shard: {type: integer, minimum: 1, default: 1, description: "Poses per Monte Carlo job of the held-aside runs."}
+          runs_per_shard: {type: integer, minimum: 1, default: 1000, description: "Held-aside runs per Monte Carlo job (runs must be a multiple)."}
+          poses_per_shard: {type: integer, minimum: 1, default: 3, description: "Poses per Monte Carlo job of the held-aside runs."}
           tables: {type: integer, minimum: 1, default: 5, description: "Known-truth tables per budget family (each a planted budget or budget vector) and per wrong mechanism of a kind (another solver's runs, a rescaling)."}
           budgets:
             description: "Range [low, high] (evaluations) of the planted budgets, drawn log-uniform from the master seed."
