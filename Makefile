@@ -30,11 +30,13 @@ studies: setup
 league: setup
 	$(BIN)/snakemake -c$(CORES) league
 
+# Two workers (pytest-xdist), each taking whole test files, so that a module's shared workflow
+# run is made once; tests/conftest.py hands out the end-to-end modules first.
 test: setup
-	$(BIN)/pytest -q
+	$(BIN)/pytest -q -n $(CORES) --dist loadfile
 
 test-fast: setup
-	$(BIN)/pytest -q -m "not workflow and not slurm"
+	$(BIN)/pytest -q -n $(CORES) --dist loadfile -m "not workflow and not slurm"
 
 bench: setup
 	$(BIN)/python benchmarks/bench.py

@@ -12,6 +12,18 @@ from ikbench.kinematics.robot import DHRobot
 
 REPO = Path(__file__).resolve().parents[1]
 
+# The end-to-end modules, longest first (minutes each; the rest take seconds). Under
+# pytest-xdist's --dist loadfile (make test) a worker takes whole files in collection order, so
+# these start first instead of one of them ending the run alone.
+LONG_MODULES = ("test_workflow.py", "test_plugin_workflow.py", "test_slurm.py",
+                "test_league_workflow.py", "test_seven_joint_workflow.py")  # fmt: skip
+
+
+def pytest_collection_modifyitems(config, items):
+    """Collect LONG_MODULES first, in that order (a stable sort: each file keeps its order)."""
+    rank = {name: k for k, name in enumerate(LONG_MODULES)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))
+
 
 @pytest.fixture(scope="session")
 def repo_root() -> Path:

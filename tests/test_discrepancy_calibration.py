@@ -321,4 +321,4 @@ def test_held_aside_runs_come_in_whole_shards(config):
     cfg = copy.deepcopy(config)
     cfg["discrepancy"]["calibration"]["runs"] = 700
     config_error(check_config, cfg, "config key discrepancy.calibration.runs: 700",
-                 "multiple of runs_per_shard (500)")  # fmt: skip
+                 "multiple of runs_per_shard (1000)")  # fmt: skip

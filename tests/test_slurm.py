@@ -5,10 +5,11 @@ is killed mid-run, once the workflow is rerun as the README says (docs/slurm.md)
 
 Without IKBENCH_SLURM=1 the cluster tests are skipped. With IKBENCH_SLURM=1 (CI sets it after
 starting the cluster) a cluster must answer: no ``sinfo``, a failing probe or no idle node is a
-test failure naming the cause, never a skip. Each SLURM job costs ~15 s of submission and
-polling, so the tests build results/runs.parquet of config/test.yaml only (compile, 10 Monte
-Carlo shards, gather); the local run they compare with is made once per module. The fault test
-needs root (it kills and restarts slurmd, through .ci/slurm-up).
+test failure naming the cause, never a skip. Each SLURM job costs a Snakemake start-up inside
+the job and ~20 s of the executor's polling, so both tests build results/runs.parquet of
+config/test.yaml with protocol.runs 4 (one shard per solver: poses, compile, 5 Monte Carlo
+shards, gather) and compare with one local run of that config, made once per module. The fault
+test needs root (it kills and restarts slurmd, through .ci/slurm-up).
 """
 
 from __future__ import annotations
@@ -92,6 +93,9 @@ def workflow_copy(path: Path, runs: int | None = None) -> Path:
     return path
 
 
+RUNS = 4  # protocol.runs of both SLURM tests: one shard per solver (config/test.yaml: 4 per shard)
+
+
 def snakemake(workdir: Path, *args: str, timeout: float) -> None:
     env = dict(os.environ)
     # SLURM jobs inherit PATH (sbatch --export=ALL): the venv's python must come first
@@ -109,17 +113,16 @@ def snakemake(workdir: Path, *args: str, timeout: float) -> None:
 
 @pytest.fixture(scope="module")
 def local_runs(tmp_path_factory):
-    """A function of protocol.runs (None: config/test.yaml's) returning the run table of a local
-    run (time aside), made on first call: the tests call it after require_cluster(), so no
-    local run is made without a cluster."""
-    made: dict[int | None, pd.DataFrame] = {}
+    """The run table (time aside) of a local run with protocol.runs = RUNS, made on first call:
+    the tests call it after require_cluster(), so no local run is made without a cluster."""
+    made: list[pd.DataFrame] = []
 
-    def table(runs: int | None = None) -> pd.DataFrame:
-        if runs not in made:
-            local = workflow_copy(tmp_path_factory.mktemp("slurm") / "local", runs)
+    def table() -> pd.DataFrame:
+        if not made:
+            local = workflow_copy(tmp_path_factory.mktemp("slurm") / "local", RUNS)
             snakemake(local, "-c2", "--scheduler", "greedy", timeout=600)
-            made[runs] = pd.read_parquet(local / TARGET).drop(columns=WALL_TIME_COLUMNS)
-        return made[runs]
+            made.append(pd.read_parquet(local / TARGET).drop(columns=WALL_TIME_COLUMNS))
+        return made[0]
 
     return table
 
@@ -135,12 +138,13 @@ def submitted_rules(workdir: Path) -> list[list[str]]:
 @pytest.mark.workflow
 def test_slurm_run_table_equals_the_local_one(tmp_path, local_runs):
     require_cluster()
-    cluster = workflow_copy(tmp_path / "slurm")
+    cluster = workflow_copy(tmp_path / "slurm", RUNS)
     snakemake(cluster, "--profile", str(REPO / "profiles" / "slurm"), timeout=900)
     (submitted,) = submitted_rules(cluster)  # one Snakemake run
-    assert submitted.count("montecarlo") == 5 * 2, submitted  # every shard ran as a SLURM job
+    assert submitted.count("montecarlo") == 5, submitted  # every shard ran as a SLURM job
+    assert {"compile", "poses", "gather"} <= set(submitted), submitted
     slurm_runs = pd.read_parquet(cluster / TARGET).drop(columns=WALL_TIME_COLUMNS)
-    assert len(slurm_runs) == 5 * 3 * 8
+    assert len(slurm_runs) == 5 * 3 * RUNS
     pd.testing.assert_frame_equal(slurm_runs, local_runs())
 
 
@@ -187,7 +191,7 @@ def test_cancelled_job_and_killed_node_daemon_leave_the_tables_unchanged(tmp_pat
     require_cluster()
     if os.geteuid() != 0:
         pytest.fail("the fault test kills and restarts slurmd: run it as root", pytrace=False)
-    cluster = workflow_copy(tmp_path / "slurm", runs=4)
+    cluster = workflow_copy(tmp_path / "slurm", RUNS)
     env = dict(os.environ)
     env["PATH"] = os.pathsep.join([str(Path(sys.executable).parent), env.get("PATH", "")])
     cmd = ["timeout", "-k", "10", "900", sys.executable, "-m", "snakemake", "--configfile",
@@ -211,5 +215,5 @@ def test_cancelled_job_and_killed_node_daemon_leave_the_tables_unchanged(tmp_pat
     shards = sum(run.count("montecarlo") for run in runs)
     assert shards >= 5 + 1, runs  # every shard, and the cancelled one again
     slurm_runs = pd.read_parquet(cluster / TARGET).drop(columns=WALL_TIME_COLUMNS)
-    assert len(slurm_runs) == 5 * 3 * 4
-    pd.testing.assert_frame_equal(slurm_runs, local_runs(4))
+    assert len(slurm_runs) == 5 * 3 * RUNS
+    pd.testing.assert_frame_equal(slurm_runs, local_runs())
