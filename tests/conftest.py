@@ -12,10 +12,11 @@ from ikbench.kinematics.robot import DHRobot
 
 REPO = Path(__file__).resolve().parents[1]
 
-# The end-to-end modules, longest first (minutes each; the rest take seconds). Under
-# pytest-xdist's --dist loadfile (make test) a worker takes whole files in collection order, so
-# these start first instead of one of them ending the run alone.
-LONG_MODULES = ("test_workflow.py", "test_plugin_workflow.py", "test_slurm.py",
+# The end-to-end modules (minutes each; the rest take seconds). Under pytest-xdist's --dist
+# loadfile (make test) a worker takes whole files in collection order, so these start first
+# instead of one of them ending the run alone: the SLURM tests first (~7 min, mostly waiting on
+# the cluster's polling, so the other worker's work fills the cores), then the longest first.
+LONG_MODULES = ("test_slurm.py", "test_workflow.py", "test_plugin_workflow.py",
                 "test_league_workflow.py", "test_seven_joint_workflow.py")  # fmt: skip
 
 
