@@ -79,21 +79,20 @@ def test_requested_cluster_that_does_not_answer_is_a_failure(tmp_path, monkeypat
     assert cluster_problem() is None
 
 
-def workflow_copy(path: Path, runs: int | None = None) -> Path:
-    """A copy of the workflow in path; ``runs``: config/test.yaml's protocol.runs changed."""
+RUNS = 4  # protocol.runs of both SLURM tests: one shard per solver (config/test.yaml: 4 per shard)
+
+
+def workflow_copy(path: Path) -> Path:
+    """A copy of the workflow in path, config/test.yaml's protocol.runs set to RUNS."""
     path.mkdir(parents=True)
     shutil.copy(REPO / "Snakefile", path / "Snakefile")
     for folder in ("workflow", "config", "profiles"):
         shutil.copytree(REPO / folder, path / folder)
-    if runs is not None:
-        config = path / "config" / "test.yaml"
-        cfg = yaml.safe_load(config.read_text())
-        cfg["protocol"]["runs"] = runs
-        config.write_text(yaml.safe_dump(cfg, sort_keys=False))
+    config = path / "config" / "test.yaml"
+    cfg = yaml.safe_load(config.read_text())
+    cfg["protocol"]["runs"] = RUNS
+    config.write_text(yaml.safe_dump(cfg, sort_keys=False))
     return path
-
-
-RUNS = 4  # protocol.runs of both SLURM tests: one shard per solver (config/test.yaml: 4 per shard)
 
 
 def snakemake(workdir: Path, *args: str, timeout: float) -> None:
@@ -112,19 +111,13 @@ def snakemake(workdir: Path, *args: str, timeout: float) -> None:
 
 
 @pytest.fixture(scope="module")
-def local_runs(tmp_path_factory):
-    """The run table (time aside) of a local run with protocol.runs = RUNS, made on first call:
-    the tests call it after require_cluster(), so no local run is made without a cluster."""
-    made: list[pd.DataFrame] = []
-
-    def table() -> pd.DataFrame:
-        if not made:
-            local = workflow_copy(tmp_path_factory.mktemp("slurm") / "local", RUNS)
-            snakemake(local, "-c2", "--scheduler", "greedy", timeout=600)
-            made.append(pd.read_parquet(local / TARGET).drop(columns=WALL_TIME_COLUMNS))
-        return made[0]
-
-    return table
+def local_runs(tmp_path_factory) -> pd.DataFrame:
+    """The run table (time aside) of one local run of the tests' workflow copy; made only where
+    a cluster answers (require_cluster first), so no local run is made without one."""
+    require_cluster()
+    local = workflow_copy(tmp_path_factory.mktemp("slurm") / "local")
+    snakemake(local, "-c2", "--scheduler", "greedy", timeout=600)
+    return pd.read_parquet(local / TARGET).drop(columns=WALL_TIME_COLUMNS)
 
 
 def submitted_rules(workdir: Path) -> list[list[str]]:
@@ -138,14 +131,14 @@ def submitted_rules(workdir: Path) -> list[list[str]]:
 @pytest.mark.workflow
 def test_slurm_run_table_equals_the_local_one(tmp_path, local_runs):
     require_cluster()
-    cluster = workflow_copy(tmp_path / "slurm", RUNS)
+    cluster = workflow_copy(tmp_path / "slurm")
     snakemake(cluster, "--profile", str(REPO / "profiles" / "slurm"), timeout=900)
     (submitted,) = submitted_rules(cluster)  # one Snakemake run
     assert submitted.count("montecarlo") == 5, submitted  # every shard ran as a SLURM job
     assert {"compile", "poses", "gather"} <= set(submitted), submitted
     slurm_runs = pd.read_parquet(cluster / TARGET).drop(columns=WALL_TIME_COLUMNS)
     assert len(slurm_runs) == 5 * 3 * RUNS
-    pd.testing.assert_frame_equal(slurm_runs, local_runs())
+    pd.testing.assert_frame_equal(slurm_runs, local_runs)
 
 
 # ---------------------------------------------------------------------------- faults
@@ -191,7 +184,7 @@ def test_cancelled_job_and_killed_node_daemon_leave_the_tables_unchanged(tmp_pat
     require_cluster()
     if os.geteuid() != 0:
         pytest.fail("the fault test kills and restarts slurmd: run it as root", pytrace=False)
-    cluster = workflow_copy(tmp_path / "slurm", RUNS)
+    cluster = workflow_copy(tmp_path / "slurm")
     env = dict(os.environ)
     env["PATH"] = os.pathsep.join([str(Path(sys.executable).parent), env.get("PATH", "")])
     cmd = ["timeout", "-k", "10", "900", sys.executable, "-m", "snakemake", "--configfile",
@@ -216,4 +209,4 @@ def test_cancelled_job_and_killed_node_daemon_leave_the_tables_unchanged(tmp_pat
     assert shards >= 5 + 1, runs  # every shard, and the cancelled one again
     slurm_runs = pd.read_parquet(cluster / TARGET).drop(columns=WALL_TIME_COLUMNS)
     assert len(slurm_runs) == 5 * 3 * RUNS
-    pd.testing.assert_frame_equal(slurm_runs, local_runs())
+    pd.testing.assert_frame_equal(slurm_runs, local_runs)
