@@ -10,7 +10,8 @@ the sorted (name, behaviour digest) pairs of
   its solvers' modules, the templates and data files they declare), named by its path below the
   package directory; a module's behaviour digest is the SHA-256 of its syntax tree with every
   docstring removed (``ast.dump``: comments and formatting never reach the tree), so prose edits
-  change nothing; a template's or data file's is the SHA-256 of its bytes (its text is output);
+  change nothing; a template's or data file's is the SHA-256 of its bytes (its text is output)
+  (:func:`ikbench.pipeline.source_facts.behaviour_digest`, memoised by file content);
 * every robot (URDF, xacro) file its spec names (:func:`ikbench.pipeline.code_inputs.robot_files`),
   named location-independently, by its bytes;
 * every file of a plugin solver the job runs (:func:`ikbench.pipeline.code_inputs.plugin_files`:
@@ -26,45 +27,17 @@ Hand-written because Snakemake's rerun triggers know nothing of the modules a jo
 
 from __future__ import annotations
 
-import ast
 import functools
 import hashlib
-import os
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 
 from ikbench.pipeline.code_inputs import job_sources, package_dir, plugin_files, robot_files
+from ikbench.pipeline.source_facts import behaviour_digest
 
 __all__ = ["behaviour_digest", "job_code_files", "job_code"]
 
 ROBOT_PREFIX = "robots/"  # names of robot files among a job's code files
-_DOCUMENTED = (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)
-
-
-def _without_docstrings(tree: ast.Module) -> ast.Module:
-    """``tree`` with the docstring of every module, class and function removed (in place)."""
-    for node in ast.walk(tree):
-        body = getattr(node, "body", None)
-        if (
-            isinstance(node, _DOCUMENTED)
-            and body
-            and isinstance(body[0], ast.Expr)
-            and isinstance(body[0].value, ast.Constant)
-            and isinstance(body[0].value.value, str)
-        ):
-            node.body = body[1:] or [ast.Pass()]
-    return tree
-
-
-def behaviour_digest(path: str | os.PathLike) -> str:
-    """SHA-256 (hex) of what ``path`` contributes to a job's results: a module's syntax tree
-    without docstrings, or a template's or data file's bytes."""
-    path = Path(path)
-    data = path.read_bytes()
-    if path.suffix == ".py":
-        tree = ast.parse(data, filename=str(path))
-        data = ast.dump(_without_docstrings(tree), include_attributes=False).encode()
-    return hashlib.sha256(data).hexdigest()
 
 
 @functools.cache

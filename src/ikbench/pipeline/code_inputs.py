@@ -29,13 +29,14 @@ names the files every robot section of its spec is read from (a package resource
 ``MODULE:path``, e.g. rtb-data's, by the file it resolves to; a xacro file with the files it
 includes), so editing one reruns exactly the jobs whose spec names it.
 
-Each module is parsed once per process and each closure computed once (functools.cache): the
-Snakefile asks for the same jobs' files many times while it builds the DAG.
+A module's import statements and declarations are read from its syntax tree once per file
+content (:mod:`ikbench.pipeline.source_facts`) and each closure is computed once per process
+(functools.cache): the Snakefile asks for the same jobs' files many times while it builds the
+DAG.
 """
 
 from __future__ import annotations
 
-import ast
 import functools
 import importlib.util
 import os
@@ -44,6 +45,7 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 
 from ikbench.pipeline.rules import RULES
+from ikbench.pipeline.source_facts import DECLARED, source_facts
 from ikbench.solvers.registry import plugin_for, solver_modules
 
 __all__ = [
@@ -59,7 +61,7 @@ __all__ = [
 ENTRY = "ikbench.pipeline.entry"  # every job runs through it (the rule table, the job's log)
 TEMPLATE_DIR = ("rendering", "templates")  # below the package directory
 PLUGIN_DIR = "plugins"  # the first part of a plugin file's location-independent name
-DECLARATIONS = {"TEMPLATES": TEMPLATE_DIR, "DATA_FILES": ("data",)}
+DECLARATIONS = dict(zip(DECLARED, (TEMPLATE_DIR, ("data",)), strict=True))  # name -> directory
 _TEMPLATE_REFERENCE = re.compile(
     r"""(?:\{%|\(\(\*)-?\s*(?:include|import|extends|from)\s+["']([^"']+\.j2)["']"""
 )
@@ -90,31 +92,25 @@ def _read(path: Path) -> str:
 
 
 @functools.cache
-def _tree(path: Path) -> ast.Module:
-    return ast.parse(_read(path), filename=str(path))
-
-
-@functools.cache
 def _imports(module: str, path: Path, root: Path) -> frozenset[str]:
     """The modules of the package at ``root`` (ikbench's, or a plugin's) named by the import
     statements of ``module`` (file ``path``, of any package)."""
-    tree = _tree(path)
     package = module if path.name == "__init__.py" else module.rpartition(".")[0]
     found: set[str] = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            found.update(alias.name for alias in node.names)
-        elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                anchor = package.split(".")
-                anchor = anchor[: len(anchor) - (node.level - 1)]
-                base = ".".join(anchor + ([node.module] if node.module else []))
-            else:
-                base = node.module or ""
-            found.add(base)
-            for alias in node.names:  # "from ikbench import kernels" imports a module
-                if _module_file(f"{base}.{alias.name}", root) is not None:
-                    found.add(f"{base}.{alias.name}")
+    for level, name, names in source_facts(path).imports:
+        if level < 0:  # import a, b.c
+            found.update(names)
+            continue
+        if level:
+            anchor = package.split(".")
+            anchor = anchor[: len(anchor) - (level - 1)]
+            base = ".".join(anchor + ([name] if name else []))
+        else:
+            base = name
+        found.add(base)
+        for alias in names:  # "from ikbench import kernels" imports a module
+            if _module_file(f"{base}.{alias}", root) is not None:
+                found.add(f"{base}.{alias}")
     top = root.name
     return frozenset(m for m in found if m == top or m.startswith(f"{top}."))
 
@@ -157,17 +153,10 @@ def declared_files(path: Path) -> dict[str, tuple[str, ...]]:
     names} (empty tuples where absent). ValueError naming the file for a declaration that is
     not a literal tuple of strings."""
     found = dict.fromkeys(DECLARATIONS, ())
-    for node in _tree(path).body:
-        targets = node.targets if isinstance(node, ast.Assign) else []
-        for target in targets:
-            if isinstance(target, ast.Name) and target.id in DECLARATIONS:
-                try:
-                    names = ast.literal_eval(node.value)
-                except ValueError:
-                    names = None
-                if not isinstance(names, tuple) or not all(isinstance(n, str) for n in names):
-                    raise ValueError(f"{path}: {target.id} must be a literal tuple of file names")
-                found[target.id] = names
+    for name, names in source_facts(path).declarations.items():
+        if names is None:
+            raise ValueError(f"{path}: {name} must be a literal tuple of file names")
+        found[name] = names
     return found
 
 
