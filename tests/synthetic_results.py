@@ -168,7 +168,7 @@ def build_bundle(root: str | Path, config: dict, n_runs: int = 8, figures: bool 
 
     runs_frame replaces the synthetic run table (to test degenerate data). Returns the paths.
     """
-    from ikbench.statistics import compute_all, write_all
+    from ikbench.statistics.study_tables import compute_all, write_all
 
     root = Path(root)
     results = root / "results"

@@ -15,7 +15,7 @@ from ikbench.report.figures.distributions import box_stats
 from ikbench.report.figures.figure_catalog import figure_stems
 from ikbench.report.figures.figure_registry import FIGURES
 from ikbench.report.inputs import load_inputs
-from ikbench.statistics import compute_all, write_all
+from ikbench.statistics.study_tables import compute_all, write_all
 from ikbench.storage.atomic import write_frame
 from synthetic_results import shared_bundle, write_synthetic_results
 

@@ -116,7 +116,7 @@ def test_wilcoxon_pair_counts_keep_their_own_denominators(inputs):
     paper's (5 solvers: 10 pairs, all significant)."""
     from dataclasses import replace
 
-    from ikbench.statistics import compute_all
+    from ikbench.statistics.study_tables import compute_all
 
     runs = inputs.runs[inputs.runs["solver"] != "ALO"]
     four = replace(inputs, runs=runs, stats=compute_all(runs))

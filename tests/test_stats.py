@@ -11,24 +11,20 @@ from scipy import stats
 from statsmodels.stats.diagnostic import normal_ad
 from statsmodels.stats.multitest import multipletests
 
-from ikbench.statistics import (
-    STATS_TABLES,
-    compute_all,
-    ecdf_to_target,
+from ikbench.statistics.descriptive import ecdf_to_target, summary
+from ikbench.statistics.diagnostics import levene, normality, normality_verdict
+from ikbench.statistics.ranks import (
     friedman,
     friedman_statistic,
     holm,
-    levene,
     mean_ranks,
     nemenyi_cd,
-    normality,
-    normality_verdict,
     p_matrix,
     significant_pair_counts,
-    summary,
     wilcoxon_holm,
-    write_all,
 )
+from ikbench.statistics.study_tables import compute_all, write_all
+from ikbench.statistics.table_names import STATS_TABLES
 
 pytestmark = pytest.mark.filterwarnings("error")  # no warning may escape the stats functions
 

@@ -31,7 +31,7 @@ from ikbench.report.tables.build_tables import build_tables, write_tables
 from ikbench.report.tables.compare import Key, Metric, compare, wrap_deg
 from ikbench.report.tables.fk_check import poe_fk
 from ikbench.report.tables.table_registry import TABLES, summary_numbers, table_spec, table_stems
-from ikbench.statistics import compute_all, write_all
+from ikbench.statistics.study_tables import compute_all, write_all
 from ikbench.storage.atomic import write_frame
 from synthetic_results import write_synthetic_results
 

@@ -14,8 +14,9 @@ import numpy as np
 import pandas as pd
 from scipy import stats as sps
 
-from ikbench import statistics as stats
 from ikbench.paper.numbers import load_paper
+from ikbench.statistics import diagnostics
+from ikbench.statistics import ranks as rank_tests
 
 __all__ = ["rank_agreement", "rank_checks"]
 
@@ -35,13 +36,13 @@ def rank_checks(runs: pd.DataFrame, alpha: float, zero_method: str) -> dict:
     equals the paper's: significant)."""
     paper = load_paper()
     poses = sorted(runs["pose"].unique())
-    normality = stats.normality(runs, "f_pose", alpha)
+    normality = diagnostics.normality(runs, "f_pose", alpha)
     ours = {(r.solver, r.pose): r.verdict for r in normality.itertuples()}
     theirs = {(s, p): v[2] for p in poses for s, v in paper["normality"].get(p, {}).items()}
     common = sorted(set(ours) & set(theirs))
-    levene = stats.levene(runs, "f_pose", alpha).set_index("pose")
-    ranks = stats.mean_ranks(runs, "f_pose")
-    pairs = stats.wilcoxon_holm(runs, "f_pose", alpha, zero_method)
+    levene = diagnostics.levene(runs, "f_pose", alpha).set_index("pose")
+    ranks = rank_tests.mean_ranks(runs, "f_pose")
+    pairs = rank_tests.wilcoxon_holm(runs, "f_pose", alpha, zero_method)
     levene_equal = order_equal = 0
     taus = []
     for pose in poses:

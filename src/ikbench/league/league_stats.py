@@ -25,8 +25,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ikbench import statistics as stats
 from ikbench.league.queries import RANDOM
+from ikbench.statistics import ranks as rank_tests
 
 __all__ = ["FAILED_TIME", "league_table", "success_ecdf", "paired_frame", "paired_tests", "goal"]
 
@@ -109,9 +109,9 @@ def paired_tests(runs: pd.DataFrame, alpha: float, zero_method: str) -> dict[str
     paired = paired_frame(runs)
     metric = "time_to_success_s"
     return {
-        "friedman": stats.friedman(paired, metric, alpha),
-        "ranks": stats.mean_ranks(paired, metric),
-        "wilcoxon": stats.wilcoxon_holm(paired, metric, alpha, zero_method),
+        "friedman": rank_tests.friedman(paired, metric, alpha),
+        "ranks": rank_tests.mean_ranks(paired, metric),
+        "wilcoxon": rank_tests.wilcoxon_holm(paired, metric, alpha, zero_method),
     }
 
 

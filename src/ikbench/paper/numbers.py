@@ -8,10 +8,13 @@ from __future__ import annotations
 
 from functools import lru_cache
 from importlib import resources
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 import yaml
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 # Package data this module reads (a code input of every job that imports it).
 DATA_FILES = ("paper.yaml",)
@@ -56,6 +59,8 @@ def paper_number(value) -> float:
 def paper_summary(pose: str) -> pd.DataFrame:
     """Tables 8/10/12 for one pose: a row per solver with the named columns of
     report.summary_columns (best, mean, std of f_pose; mean, std of time in s)."""
+    import pandas as pd  # here: the workflow's config check reads this module, not tables
+
     paper = load_paper()
     keys = list(paper["report"]["summary_columns"])
     rows = paper["summary"].get(pose, {})

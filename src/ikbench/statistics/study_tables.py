@@ -13,6 +13,7 @@ import pandas as pd
 from ikbench.statistics.descriptive import summary
 from ikbench.statistics.diagnostics import levene, normality
 from ikbench.statistics.ranks import friedman, mean_ranks, wilcoxon_holm
+from ikbench.statistics.table_names import STATS_TABLES
 from ikbench.storage.atomic import write_csv, write_frame
 from ikbench.storage.parquet_read import read_parquet
 
@@ -24,19 +25,24 @@ OBJECTIVE = "f_pose"
 TIME = "time_s"
 
 
-# name -> builder(runs, alpha, zero_method) of every statistics table, in file order.
-_BUILDERS = {
-    "normality": lambda runs, alpha, zm: normality(runs, OBJECTIVE, alpha),
-    "levene": lambda runs, alpha, zm: levene(runs, OBJECTIVE, alpha),
-    "friedman_objective": lambda runs, alpha, zm: friedman(runs, OBJECTIVE, alpha),
-    "friedman_time": lambda runs, alpha, zm: friedman(runs, TIME, alpha),
-    "ranks_objective": lambda runs, alpha, zm: mean_ranks(runs, OBJECTIVE),
-    "ranks_time": lambda runs, alpha, zm: mean_ranks(runs, TIME),
-    "wilcoxon_objective": lambda runs, alpha, zm: wilcoxon_holm(runs, OBJECTIVE, alpha, zm),
-    "wilcoxon_time": lambda runs, alpha, zm: wilcoxon_holm(runs, TIME, alpha, zm),
-    "summary": lambda runs, alpha, zm: summary(runs),
-}
-STATS_TABLES = tuple(_BUILDERS)  # the file stems of results/stats/
+# builder(runs, alpha, zero_method) of every statistics table, by name (STATS_TABLES' order).
+_BUILDERS = dict(
+    zip(
+        STATS_TABLES,
+        (
+            lambda runs, alpha, zm: normality(runs, OBJECTIVE, alpha),
+            lambda runs, alpha, zm: levene(runs, OBJECTIVE, alpha),
+            lambda runs, alpha, zm: friedman(runs, OBJECTIVE, alpha),
+            lambda runs, alpha, zm: friedman(runs, TIME, alpha),
+            lambda runs, alpha, zm: mean_ranks(runs, OBJECTIVE),
+            lambda runs, alpha, zm: mean_ranks(runs, TIME),
+            lambda runs, alpha, zm: wilcoxon_holm(runs, OBJECTIVE, alpha, zm),
+            lambda runs, alpha, zm: wilcoxon_holm(runs, TIME, alpha, zm),
+            lambda runs, alpha, zm: summary(runs),
+        ),
+        strict=True,
+    )
+)
 
 
 def compute_all(

@@ -23,7 +23,7 @@ import pandas as pd
 from ikbench.config import schema_default, success_limits
 from ikbench.paper.numbers import load_paper, paper_poses, paper_summary
 from ikbench.report.comparison import kendall_tau
-from ikbench.statistics import friedman, mean_ranks
+from ikbench.statistics.ranks import friedman, mean_ranks
 
 __all__ = [
     "near_singular_threshold",

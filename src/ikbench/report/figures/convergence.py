@@ -24,7 +24,7 @@ from ikbench.rendering.figure_style import (
 )
 from ikbench.rendering.formatting import format_value
 from ikbench.report.figures.ecdf_targets import Target
-from ikbench.statistics import ecdf_to_target
+from ikbench.statistics.descriptive import ecdf_to_target
 
 __all__ = ["convergence_curves", "ecdf_figure", "evaluations_to_target", "padded_traces"]
 

@@ -41,7 +41,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
-from scipy.stats import qmc
 
 from ikbench.kinematics import linalg_kernels
 from ikbench.kinematics.chain import PRISMATIC
@@ -315,6 +314,8 @@ def build_library(
 ) -> SeedLibrary:
     """The seed library of ``robot`` (a Chain or DHRobot) with ``size`` configurations, its
     grid cells holding about ``occupancy`` each (>= size: one cell, an exhaustive lookup)."""
+    from scipy.stats import qmc  # here: scipy.stats costs ~0.3 s at every Snakemake start
+
     started = time.perf_counter()
     chain = robot.chain
     lower, upper = np.asarray(chain.lower), np.asarray(chain.upper)
