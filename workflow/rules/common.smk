@@ -31,7 +31,7 @@ from ikbench.solvers.registry import base_solver
 from ikbench.league import settings as league_spec
 from ikbench.discrepancy.hypotheses import hypothesis_studies
 from ikbench.discrepancy.heldaside import HELDASIDE, heldaside_study
-from ikbench.statistics import STATS_TABLES
+from ikbench.statistics.table_names import STATS_TABLES
 
 # The paper, the extra studies, the discrepancy stage's hypotheses (results/discrepancy/<h>)
 # and its calibration's held-aside runs (results/discrepancy/_heldaside).
@@ -166,13 +166,14 @@ def league_shard_threads(wildcards):
     return league_spec.shard_threads(config, wildcards.league_solver, LEAGUE_CORES)
 
 
+LEAGUE_SHARDS = [
+    f"{LEAGUE}/{robot}/shards/{solver}/{shard}.parquet"
+    for robot, solver, shard in league_spec.shard_keys(config)
+]
+
+
 def league_shards(wildcards):
-    return [
-        f"{LEAGUE}/{robot}/shards/{solver}/{shard}.parquet"
-        for robot in LEAGUE_ROBOTS
-        for solver in league_spec.robot_solvers(config, robot)
-        for shard in league_spec.shard_names(config, robot, solver)
-    ]
+    return LEAGUE_SHARDS
 
 
 LEAGUE_THROUGHPUT_ROBOTS = league_spec.throughput_robots(config)

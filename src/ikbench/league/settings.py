@@ -43,6 +43,7 @@ __all__ = [
     "random_counts",
     "query_counts",
     "shard_names",
+    "shard_keys",
     "robot_root",
     "queries_spec",
     "shard_spec",
@@ -183,10 +184,23 @@ def query_counts(cfg: Mapping, robot: str) -> dict[str, int]:
     return {name: fixed + counts[name] for name in robot_solvers(cfg, robot)}
 
 
-def shard_names(cfg: Mapping, robot: str, solver: str) -> list[str]:
+def _shards_of(cfg: Mapping, queries: int) -> list[str]:
     size = int(league_section(cfg)["queries_per_shard"])
-    n = query_counts(cfg, robot)[solver]
-    return [shard_name(k) for k in range(-(-n // size))]
+    return [shard_name(k) for k in range(-(-queries // size))]
+
+
+def shard_names(cfg: Mapping, robot: str, solver: str) -> list[str]:
+    """The shards of ``solver``'s queries on ``robot``."""
+    return _shards_of(cfg, query_counts(cfg, robot)[solver])
+
+
+def shard_keys(cfg: Mapping) -> list[tuple[str, str, str]]:
+    """(robot, solver, shard) of every league shard job: robots and their solvers in config
+    order (each robot's solvers looked up once: the workflow lists them at every start)."""
+    return [(robot, solver, shard)
+            for robot in league_robots(cfg)
+            for solver, queries in query_counts(cfg, robot).items()
+            for shard in _shards_of(cfg, queries)]  # fmt: skip
 
 
 def robot_root(robot: str) -> str:
