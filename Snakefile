@@ -40,9 +40,11 @@ if not GIVEN_CONFIGS:
 
 
 # The schema (every key described, typed and defaulted; defaults filled here), then every
-# check the config alone allows: one short message naming the key, before any job runs.
+# check the config alone allows: one short message naming the key, before any job runs. A
+# process Snakemake starts to run one job (a SLURM job) fills the defaults only: its main
+# process checked the same config.
 try:
-    configcheck.check_workflow_config(config)
+    configcheck.check_workflow_config(config, cross_checks=workflow.is_main_process)
 except configcheck.ConfigError as exc:
     raise WorkflowError(str(exc)) from None
 

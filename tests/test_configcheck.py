@@ -197,6 +197,19 @@ def test_within_the_bound_but_no_exact_solution(cfg):
     _fails(cfg, "config key poses.home", "no exact IK solution within the joint limits")
 
 
+def test_without_cross_checks_only_the_schema_is_applied(cfg):
+    """What a SLURM job's Snakemake does: the schema fills the defaults and refuses a wrong
+    type; the cross checks (an unreachable waypoint here) are its main process's."""
+    cfg["trajectory"]["waypoints"][1]["position"] = [0.0, 1.5, 0.3]
+    del cfg["statistics"]["alpha"]
+    checked = cc.check_workflow_config(copy.deepcopy(cfg), cross_checks=False)
+    assert checked["statistics"]["alpha"] == 0.05
+    _fails(cfg, "config key trajectory.waypoints[1] (intermediate_1)", "from the shoulder")
+    cfg["statistics"]["alpha"] = "often"
+    with pytest.raises(cc.ConfigError, match="statistics.alpha"):
+        cc.check_workflow_config(cfg, cross_checks=False)
+
+
 def test_unused_pose_is_checked_for_validity_only(cfg):
     cfg["poses"]["spare"] = {"position": [2.0, 0.0, 0.3], "rotation": np.eye(3).tolist()}
     cc.check_workflow_config(cfg)

@@ -487,14 +487,19 @@ def check_league(cfg: Mapping) -> None:
 
 
 # ---------------------------------------------------------------------------- all
-def check_workflow_config(cfg: dict, schema: dict | None = None) -> dict:
+def check_workflow_config(cfg: dict, schema: dict | None = None, cross_checks: bool = True) -> dict:
     """Schema (``schema``, default the packaged one with the solvers' declared sections:
-    :func:`ikbench.solvers.solver_schema.validate`; defaults filled in place), cross checks,
-    robot, poses and hyperparameters. Returns ``cfg``; the first problem raises ConfigError."""
+    :func:`ikbench.solvers.solver_schema.validate`; defaults filled in place), then (if
+    ``cross_checks``) cross checks, robots, poses, hyperparameters, budgets and the league.
+    Returns ``cfg``; the first problem raises ConfigError. ``cross_checks=False`` serves a
+    process that Snakemake starts to run one job (a SLURM job): its main process checked the
+    same config, and the checks cost ~1.5 s (loading every robot of the registry)."""
     if schema is None:
         validate(cfg)  # the packaged schema with the solvers' declared sections
     else:
         validate_config(cfg, schema)
+    if not cross_checks:
+        return cfg
     check_config(cfg)
     robot = check_robot(cfg["robot"])
     check_robots(cfg)
