@@ -61,3 +61,19 @@ def config_error(check, cfg: dict, *fragments: str) -> str:
     for fragment in fragments:
         assert fragment in message, message
     return message
+
+
+@pytest.fixture
+def parsed_files(monkeypatch) -> list[str]:
+    """The file names ``ast.parse`` is called with from now on in this test, in order."""
+    import ast
+
+    parsed: list[str] = []
+    real_parse = ast.parse
+
+    def counting_parse(source, filename="<unknown>", *args, **kwargs):
+        parsed.append(Path(filename).name)
+        return real_parse(source, filename, *args, **kwargs)
+
+    monkeypatch.setattr(ast, "parse", counting_parse)
+    return parsed

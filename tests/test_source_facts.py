@@ -48,18 +48,6 @@ def _write_memos() -> None:
         memo.write()
 
 
-def _counting_parse(monkeypatch) -> list[str]:
-    parsed: list[str] = []
-    real_parse = ast.parse
-
-    def counting(source, filename="<unknown>", *args, **kwargs):
-        parsed.append(Path(filename).name)
-        return real_parse(source, filename, *args, **kwargs)
-
-    monkeypatch.setattr(ast, "parse", counting)
-    return parsed
-
-
 def test_the_facts_are_what_the_syntax_tree_says(tmp_path, monkeypatch):
     """Imports (level -1 for a plain import), literal-tuple declarations (None otherwise) and
     the digest of the tree's dump without docstrings, computed independently here."""
@@ -84,7 +72,9 @@ def test_the_facts_are_what_the_syntax_tree_says(tmp_path, monkeypatch):
     assert sf.behaviour_digest(data) == hashlib.sha256(b"a: 1\n").hexdigest()
 
 
-def test_a_warm_memo_gives_every_jobs_code_unchanged_without_parsing(tmp_path, monkeypatch):
+def test_a_warm_memo_gives_every_jobs_code_unchanged_without_parsing(
+    tmp_path, monkeypatch, request
+):
     """Every rule's job_code is the same with no memo, a cold one and a warm one, and a new
     process with the warm memo parses no file at all."""
     jobs = [(job, ("PSO", "GA") if job in ("montecarlo", "tune") else ()) for job in RULES]
@@ -100,7 +90,7 @@ def test_a_warm_memo_gives_every_jobs_code_unchanged_without_parsing(tmp_path, m
     python = {hashlib.sha256(f.read_bytes()).hexdigest() for f in files if f.suffix == ".py"}
     assert set(stored["entries"]) == python
     _new_process(monkeypatch, memo)
-    parsed = _counting_parse(monkeypatch)
+    parsed = request.getfixturevalue("parsed_files")  # counting from here on
     assert {job: fp.job_code(job, solvers) for job, solvers in jobs} == without
     assert parsed == []
 

@@ -248,29 +248,22 @@ def test_every_template_a_module_names_is_declared_by_that_module():
 
 
 def test_each_module_is_parsed_once_and_each_job_computed_once(
-    tmp_path, synthetic_rules, monkeypatch
+    tmp_path, synthetic_rules, monkeypatch, parsed_files
 ):
     """Within one process, with a memo that knows none of the files (a warm memo parses
     nothing: tests/test_source_facts.py)."""
     monkeypatch.setenv("IKBENCH_SOURCE_MEMO", str(tmp_path / "memo.json"))
     root = _package(tmp_path / "pkg", SYNTHETIC)
-    parsed: list[str] = []
-    real_parse = ast.parse
-
-    def counting_parse(source, filename="<unknown>", *args, **kwargs):
-        parsed.append(Path(filename).name)
-        return real_parse(source, filename, *args, **kwargs)
-
-    monkeypatch.setattr(ast, "parse", counting_parse)
     first = iksrc.job_sources("a", root=root)
     # the two empty __init__.py files have the same bytes, so one parse serves both
-    assert sorted(parsed) == ["__init__.py", "a.py", "b.py", "c.py", "entry.py"]
+    assert sorted(parsed_files) == ["__init__.py", "a.py", "b.py", "c.py", "entry.py"]
     with monkeypatch.context() as no_reads:
-        no_reads.setattr(Path, "read_text", lambda *a, **k: pytest.fail("a file was read again"))
+        for read in ("read_text", "read_bytes"):
+            no_reads.setattr(Path, read, lambda *a, **k: pytest.fail("a file was read again"))
         assert iksrc.job_sources("a", root=root) == first
-    parsed.clear()
+    parsed_files.clear()
     iksrc.job_sources("other", root=root)  # shares b, c and the package files with "a"
-    assert parsed == ["other.py"]
+    assert parsed_files == ["other.py"]
 
 
 # ---------------------------------------------------------------------------- code digests
