@@ -473,6 +473,12 @@ class Metaheuristic(Solver):
     def check_budget(self, hp: dict, budget: Budget) -> None:
         """Checks that need the budget too (e.g. GA's elites < N); raise ValueError."""
 
+    def candidates_per_iteration(self, hp: dict, budget: Budget) -> int:
+        """m, the candidates each iteration t >= 1 proposes and evaluates (``hp`` resolved):
+        N, unless the solver carries members over unevaluated (GA's elites). A stagnation
+        window in evaluations is ceil(S / m) iterations."""
+        return budget.population
+
     def warm_up(self) -> None:
         """Compile (or load from numba's cache) this solver's kernels with a tiny run."""
         if type(self)._warmed:

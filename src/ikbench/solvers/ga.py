@@ -167,8 +167,11 @@ class GA(Metaheuristic):
                 f" got {hp['elites']}"
             )
 
+    def candidates_per_iteration(self, hp, budget):
+        return budget.population - hp["elites"]
+
     def start(self, hp, budget, lower, upper, population, fitness, f_pose, stream):
-        m = budget.population - hp["elites"]
+        m = self.candidates_per_iteration(hp, budget)
         return _State(
             candidates=np.empty((m, lower.shape[0])),
             population=population,
