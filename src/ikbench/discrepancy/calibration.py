@@ -247,7 +247,8 @@ def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
     trials = family_trials(truths, prepared, families, n_paper, alpha)
     by_variant = {"protocol": variants.baseline_runs(runs)}
     for name, path in zip(spec["hypotheses"], inputs["hypotheses"], strict=True):
-        by_variant[name] = variants.hypothesis_runs(read_parquet(path), runs, name)
+        own = read_parquet(path, columns=variants.RUN_COLUMNS[1:])
+        by_variant[name] = variants.hypothesis_runs(own, runs, name)
     supported = variant_trials(truths, by_variant, spec["parts"], replicates, seed,
                                            n_paper, alpha)  # fmt: skip
     trials = pd.concat([trials, supported], ignore_index=True)

@@ -18,7 +18,8 @@ from collections.abc import Mapping
 import numpy as np
 
 from ikbench.config import ConfigError
-from ikbench.discrepancy.hypotheses import PREFIX, hypothesis_study, resolved_entry, stage_spec
+from ikbench.discrepancy.hypotheses import PREFIX, hypothesis_study, stage_spec
+from ikbench.discrepancy.replayable import stop_rule_replayable
 from ikbench.paper.studies import PAPER, Study, study, study_root
 
 __all__ = ["HELDASIDE", "heldaside_seed", "heldaside_study", "calibration_spec",
@@ -63,20 +64,15 @@ def calibration_spec(cfg: Mapping) -> dict:
     """What the calibration job reads: the score job's spec (setup.hypotheses.stage_spec:
     heldout_spec, titles, parts, combines, hypotheses), the calibration section (tables,
     budgets) and each hypothesis' stop rule (stagnation, stagnation_unit, tolerance; only for
-    the hypotheses that change nothing but the stop rule, whose runs the calibration can
-    replay from curves)."""
+    the hypotheses whose runs can be replayed from curves,
+    :func:`ikbench.discrepancy.replayable.stop_rule_replayable`)."""
     section = cfg["discrepancy"]["calibration"]
     spec = {**stage_spec(cfg), "tables": int(section["tables"]),
             "budgets": [float(x) for x in section["budgets"]]}  # fmt: skip
-    paper = study(cfg, PAPER)
     stop_rules = {}
     for name in spec["hypotheses"]:
-        entry = resolved_entry(cfg, name)
-        s = hypothesis_study(cfg, PREFIX + name)
-        replayable = set(entry) - {"title", "where", "sweep", "combines", "solvers"} <= {
-            "stagnation", "stagnation_unit", "tolerance"}  # fmt: skip
-        same_loop = (s.population, s.max_iterations) == (paper.population, paper.max_iterations)
-        if replayable and same_loop:
+        if stop_rule_replayable(cfg, PREFIX + name):
+            s = hypothesis_study(cfg, PREFIX + name)
             stop_rules[name] = {"stagnation": s.stagnation, "stagnation_unit": s.stagnation_unit,
                                 "tolerance": s.tolerance, "solvers": list(s.solvers)}  # fmt: skip
     spec["stop_rules"] = stop_rules

@@ -1,5 +1,6 @@
 """The runs each hypothesis is scored on, as run tables (columns study, solver, pose, run,
-f_pose, time_s, evaluations).
+f_pose, evaluations: :data:`RUN_COLUMNS`, all a hypothesis' table must hold; a replayed one,
+:mod:`ikbench.discrepancy.replay`, has no wall times).
 
 * :func:`baseline_runs`: the paper study as run (the protocol as printed).
 * :func:`hypothesis_runs`: a hypothesis' own runs, plus the paper study's runs 0 .. runs-1 of the
@@ -12,7 +13,7 @@ import pandas as pd
 
 __all__ = ["RUN_COLUMNS", "baseline_runs", "hypothesis_runs"]
 
-RUN_COLUMNS = ["study", "solver", "pose", "run", "f_pose", "time_s", "evaluations"]
+RUN_COLUMNS = ["study", "solver", "pose", "run", "f_pose", "evaluations"]
 
 
 def baseline_runs(paper_runs: pd.DataFrame, name: str = "protocol") -> pd.DataFrame:

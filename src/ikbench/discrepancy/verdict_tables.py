@@ -165,7 +165,8 @@ def run_scores(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
     paper_runs = read_parquet(inputs["runs"])
     by_variant = {"protocol": variants.baseline_runs(paper_runs)}
     for name, path in hypotheses.items():
-        by_variant[name] = variants.hypothesis_runs(read_parquet(path), paper_runs, name)
+        own = read_parquet(path, columns=variants.RUN_COLUMNS[1:])
+        by_variant[name] = variants.hypothesis_runs(own, paper_runs, name)
     rows, cells = variant_tables(by_variant, spec)
     titles = {"protocol": "The protocol as printed",
               MATCHED: "The protocol rescaled to the paper's means (one factor per cell, fitted)",

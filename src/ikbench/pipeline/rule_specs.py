@@ -24,6 +24,7 @@ from ikbench.discrepancy.hypotheses import (
     is_hypothesis,
     stage_spec,
 )
+from ikbench.discrepancy.replayable import replay_spec
 from ikbench.league import settings as league
 from ikbench.paper import specs as paper
 from ikbench.paper.studies import Study, study, study_names, study_of_root, study_root
@@ -82,6 +83,7 @@ _BUILDERS = {
     "report": lambda cfg, w: config_view(cfg, REPORT_SECTIONS),
     "studies_report": lambda cfg, w: _studies_report(cfg),
     "heldout": lambda cfg, w: heldout_spec(cfg),
+    "replay": lambda cfg, w: replay_spec(cfg, study_of_root(w["replayed"])),
     "scores": lambda cfg, w: stage_spec(cfg),
     "calibration": lambda cfg, w: calibration_spec(cfg),
     "league_queries": lambda cfg, w: league.queries_spec(cfg, w["robot"]),

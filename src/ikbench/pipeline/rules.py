@@ -46,6 +46,7 @@ RULES: dict[str, Rule] = {
     "studies_pdf": Rule("ikbench.rendering.latex:run"),
     # the discrepancy stage
     "discrepancy_heldout": Rule("ikbench.discrepancy.verdict_tables:run_heldout", "heldout"),
+    "discrepancy_replay": Rule("ikbench.discrepancy.replay:run", "replay"),
     "discrepancy_score": Rule("ikbench.discrepancy.verdict_tables:run_scores", "scores"),
     "discrepancy_calibration": Rule("ikbench.discrepancy.calibration:run", "calibration"),
     "discrepancy_figure": Rule("ikbench.discrepancy.budget_figure:run"),
