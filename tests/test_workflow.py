@@ -326,6 +326,11 @@ RERUNS_BY_KEY = {
         },
     ),  # fmt: skip
     "lm.timing_repeats": (2, {"lm", "tables", "figures", *REPORT, "all"}),
+    # a replayed hypothesis' window: its replay and what reads it, no Monte Carlo
+    "discrepancy.hypotheses.stagnation_evaluations.stagnation": (
+        20,
+        {"discrepancy_replay", "discrepancy_score", "discrepancy_calibration", *REPORT, "all"},
+    ),
 }
 
 
@@ -445,12 +450,11 @@ def test_hyperparameter_change_reruns_only_its_jobs(complete):
     by_rule: dict[str, list[str]] = {}
     for rule, wildcards in jobs:
         by_rule.setdefault(rule, []).append(wildcards)
-    # the paper's GA shards, and the GA shard of the hypothesis that runs GA with the
-    # configured hyperparameters (wrap_bounds runs PSO only)
+    # the paper's GA shards and the held-aside runs' (wrap_bounds runs PSO only; the stop-rule
+    # hypotheses are replayed from the paper's curves)
     assert sorted(by_rule["montecarlo"]) == [
         f"root=results, solver=GA, block=home-near_singular, shard={k}" for k in ("0000", "0001")
-    ] + ["root=results/discrepancy/_heldaside, solver=GA, block=home-near_singular, shard=0000",
-         "root=results/discrepancy/stagnation_evaluations, solver=GA, block=home-near_singular,"
+    ] + ["root=results/discrepancy/_heldaside, solver=GA, block=home-near_singular,"
          " shard=0000"]  # fmt: skip
     assert by_rule["tune"] == ["solver=GA"] and by_rule["trajectory"] == ["solver=GA"]
     assert {"gather", "trajectory_gather", "all"} <= set(by_rule)
@@ -458,7 +462,7 @@ def test_hyperparameter_change_reruns_only_its_jobs(complete):
     # every other job is downstream of the GA jobs (statistics, tables, figures, report)
     assert set(by_rule) <= {"montecarlo", "tune", "trajectory", "gather", "trajectory_gather",
                             "stats", "tables", "figures", "report", "report_pdf", "all",
-                            "discrepancy_heldout", "discrepancy_score",
+                            "discrepancy_heldout", "discrepancy_replay", "discrepancy_score",
                             "discrepancy_calibration", "discrepancy_figure"}  # fmt: skip
 
 
@@ -471,10 +475,10 @@ def test_tuned_hyperparameters_make_the_monte_carlo_wait_for_tuning(complete):
     paper = [j for j in shards if "root=results," in j["wildcards"]]
     assert len(paper) == len(SOLVERS) * 2  # the hyperparameter source changed: all rerun
     # the hypotheses and the held-aside runs inherit the protocol's source: their shards
-    # (hypotheses 5 + 2 PSO, held-aside 5) rerun and wait too
+    # (wrap_bounds' PSO shard, held-aside 5; the stop-rule hypotheses have none) rerun and wait
     heldaside = [j for j in shards if "root=results/discrepancy/_heldaside," in j["wildcards"]]
     assert len(heldaside) == len(SOLVERS)
-    assert len(shards) - len(paper) - len(heldaside) == len(SOLVERS) + 2
+    assert len(shards) - len(paper) - len(heldaside) == 1
     for job in shards:
         solver = re.search(r"solver=(\w+)", job["wildcards"]).group(1)
         assert f"results/tuning/{solver}.yaml" in job["input"]
@@ -495,13 +499,24 @@ def test_discrepancy_stage_runs_its_hypotheses(complete):
     assert set(wrapped["solver"]) == {"PSO"} and len(wrapped) == 3 * 4
     assert (wrapped["study"] == "discrepancy/wrap_bounds").all()
     assert '"boundary": "wrap"' in wrapped["hyperparameters"].iloc[0]
-    # a window of 30 evaluations is ceil(30 / m) iterations (m candidates per iteration): a run
-    # that stops before T_max = 40 has not improved during exactly that many last iterations
-    curves = pd.read_parquet(results / "stagnation_evaluations" / "curves.parquet")
+    # the stop-rule hypotheses are replayed from the paper study's curves, no shard of theirs:
+    # a window of 30 evaluations is ceil(30 / m) iterations (m candidates per iteration), so a
+    # replayed run that stops before T_max = 40 has not improved during exactly that many last
+    # iterations of the paper run's curve, and its f_pose is the curve's there
+    assert not (results / "stagnation_evaluations" / "shards").exists()
+    replayed = pd.read_parquet(results / "stagnation_evaluations" / "replayed.parquet")
+    assert len(replayed) == len(SOLVERS) * len(POSES) * 4
+    assert (replayed["study"] == "discrepancy/stagnation_evaluations").all()
+    curves = pd.read_parquet(complete / "results" / "curves.parquet").set_index(
+        ["solver", "pose", "run"])  # fmt: skip
     early = 0
-    for best, evaluations in zip(curves["best_fitness"], curves["evaluations"], strict=True):
+    for row in replayed.itertuples():
+        paper = curves.loc[(row.solver, row.pose, row.run)]
+        best, evaluations = paper["best_fitness"][: row.iterations + 1], paper["evaluations"]
         window = math.ceil(30 / (evaluations[1] - evaluations[0]))
-        if len(best) - 1 < 40:
+        assert row.f_pose == paper["best_f_pose"][row.iterations]
+        assert row.evaluations == evaluations[row.iterations]
+        if row.iterations < 40:
             early += 1
             assert len(set(best[-window - 1 :])) == 1
             assert len(best) == window + 1 or best[-window - 2] > best[-window - 1]

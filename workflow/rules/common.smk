@@ -31,13 +31,17 @@ from ikbench.solvers.registry import base_solver
 from ikbench.league import settings as league_spec
 from ikbench.discrepancy.hypotheses import hypothesis_studies
 from ikbench.discrepancy.heldaside import HELDASIDE, heldaside_study
+from ikbench.discrepancy.replayable import replayed_hypotheses
 from ikbench.statistics import STATS_TABLES
 
-# The paper, the extra studies, the discrepancy stage's hypotheses (results/discrepancy/<h>)
-# and its calibration's held-aside runs (results/discrepancy/_heldaside).
+# The hypotheses that change nothing but the stop rule are replayed from the paper study's
+# curves (rule discrepancy_replay, results/discrepancy/<h>/replayed.parquet): no study of theirs
+# runs. The studies: the paper, the extra studies, the other hypotheses (results/discrepancy/<h>)
+# and the calibration's held-aside runs (results/discrepancy/_heldaside).
+REPLAYED = replayed_hypotheses(config)
 STUDIES = {
     **ikstudy.studies(config),
-    **hypothesis_studies(config),
+    **{name: s for name, s in hypothesis_studies(config).items() if name not in REPLAYED},
     HELDASIDE: heldaside_study(config),
 }
 ROOTS = {s.root: name for name, s in STUDIES.items()}
@@ -223,8 +227,9 @@ if workflow.is_main_process and not ANOTHER_RUN:
         _computed = gathered_files(_study.root) + batch_ik_outputs(_name)
         _plans.append((rebuild_group(_name), ikintegrity.plan_rebuild_files(_computed)))
     _trajectory = [f"{PAPER_ROOT}/trajectory/{s}.parquet" for s in TRAJECTORY_SOLVERS]
+    _replayed = [f"{ikstudy.study_root(name)}/replayed.parquet" for name in REPLAYED]
     _plans.append(("paper", ikintegrity.plan_rebuild_files(
-        _trajectory + [f"{PAPER_ROOT}/trajectory.parquet"])))  # fmt: skip
+        _trajectory + [f"{PAPER_ROOT}/trajectory.parquet"] + _replayed)))  # fmt: skip
     _league = [f"{LEAGUE}/{robot}/queries.parquet" for robot in LEAGUE_ROBOTS]
     _league += [*league_shards(None), f"{LEAGUE}/runs.parquet"]
     _plans.append(("league", ikintegrity.plan_rebuild_files(_league)))

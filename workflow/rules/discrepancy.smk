@@ -1,7 +1,8 @@
 # The discrepancy stage (report section "Why the numbers differ"): budget families cut on the
 # paper study's curves, fitted on the means and judged on held-out statistics; the hypotheses
 # of config key discrepancy.hypotheses (each a study discrepancy/<h> run by the Monte Carlo and
-# gather rules under results/discrepancy/<h>/) scored paired beside the protocol on the same
+# gather rules under results/discrepancy/<h>/, or, if it changes nothing but the stop rule,
+# replayed from the paper study's curves) scored paired beside the protocol on the same
 # runs; the calibration of every decision on tables of known truth (held-aside runs, the study
 # discrepancy/_heldaside run by the same rules); and the budget-band figure.
 
@@ -24,6 +25,26 @@ rule discrepancy_heldout:
     params:
         code=code_params("discrepancy_heldout"),
         spec=job_spec("discrepancy_heldout"),
+    script:
+        "../scripts/job.py"
+
+
+rule discrepancy_replay:
+    """A stop-rule hypothesis' runs: the paper study's runs stopped by its rule, from their
+    curves (ikbench.discrepancy.replay; which hypotheses: ikbench.discrepancy.replayable)."""
+    input:
+        curves=f"{PAPER_ROOT}/curves.parquet",
+    output:
+        runs="{replayed}/replayed.parquet",
+    log:
+        "{replayed}/logs/replay.log",
+    benchmark:
+        "{replayed}/benchmarks/replay.tsv"
+    wildcard_constraints:
+        replayed=ikrule.name_regex(ikstudy.study_root(name) for name in REPLAYED),
+    params:
+        code=code_params("discrepancy_replay"),
+        spec=job_spec("discrepancy_replay"),
     script:
         "../scripts/job.py"
 

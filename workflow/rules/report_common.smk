@@ -87,4 +87,6 @@ DISCREPANCY_TARGETS = list(DISCREPANCY_OUT.values()) if PAPER_ROBOT else []
 
 
 def hypothesis_runs(wildcards):
-    return [f"{ikstudy.study_root(name)}/runs.parquet" for name in HYPOTHESES]
+    """Each hypothesis' run table: replayed (rule discrepancy_replay) or gathered."""
+    return [f"{ikstudy.study_root(name)}/{'replayed' if name in REPLAYED else 'runs'}.parquet"
+            for name in HYPOTHESES]  # fmt: skip
