@@ -35,9 +35,9 @@ from ikbench.discrepancy.replayable import replayed_hypotheses
 from ikbench.statistics import STATS_TABLES
 
 # The hypotheses that change nothing but the stop rule are replayed from the paper study's
-# curves (rule discrepancy_replay, results/discrepancy/<h>/replayed.parquet): no study of theirs
-# runs. The studies: the paper, the extra studies, the other hypotheses (results/discrepancy/<h>)
-# and the calibration's held-aside runs (results/discrepancy/_heldaside).
+# curves (discrepancy.smk, discrepancy_replay: results/discrepancy/<h>/replayed.parquet); no
+# study of theirs runs. The studies: the paper, the extra studies, the other hypotheses
+# (results/discrepancy/<h>) and the calibration's held-aside runs (results/discrepancy/_heldaside).
 REPLAYED = replayed_hypotheses(config)
 STUDIES = {
     **ikstudy.studies(config),
