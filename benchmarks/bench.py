@@ -1122,6 +1122,75 @@ def bench_sources(ctx: Context) -> list[Row]:
     ]  # fmt: skip
 
 
+# ----------------------------------------------------------------------------- replay
+REPLAY_JOB = """
+import resource, sys, time
+started = time.perf_counter()
+import json
+from ikbench.discrepancy import replay
+spec, curves, out = json.loads(sys.argv[1]), sys.argv[2], sys.argv[3]
+replay.run(spec, {"curves": curves}, {"runs": out})
+usage = resource.getrusage(resource.RUSAGE_SELF)
+print(json.dumps({"wall": time.perf_counter() - started,
+                  "cpu": usage.ru_utime + usage.ru_stime}))
+"""
+
+
+@section("replay")
+def bench_replay(ctx: Context) -> list[Row]:
+    """A stop-rule hypothesis replayed from the paper study's curves (rule discrepancy_replay,
+    ikbench.discrepancy.replay.run) in a fresh process, as its job runs it minus Snakemake's
+    script preamble: paper-sized curves (the config's solvers x poses x protocol runs, every
+    run to T_max, 142 best-so-far levels each, see _synthetic_shard), the config's hypothesis
+    stagnation_15 (or the first replayed one); wall and CPU of the process (imports included),
+    3 rounds, medians."""
+    import copy
+    import subprocess
+    import tempfile
+
+    import pandas as pd
+
+    from ikbench.config import validate_config
+    from ikbench.discrepancy.replayable import replay_spec, replayed_hypotheses
+    from ikbench.paper import studies
+    from ikbench.storage import records
+
+    cfg = validate_config(copy.deepcopy(ctx.config))
+    names = replayed_hypotheses(cfg)
+    if not names:
+        return []
+    name = "discrepancy/stagnation_15" if "discrepancy/stagnation_15" in names else names[0]
+    spec = replay_spec(cfg, name)
+    paper = studies.study(cfg, studies.PAPER)
+    rng = np.random.default_rng(ctx.seed)
+    length = paper.max_iterations + 1
+    cells = [(s, p) for s in paper.solvers for p in paper.poses]
+    n = paper.runs * len(cells)
+    curves = pd.DataFrame({
+        "study": "paper", "solver": np.repeat([s for s, _ in cells], paper.runs),
+        "pose": np.repeat([p for _, p in cells], paper.runs),
+        "run": np.tile(np.arange(paper.runs, dtype=np.int32), len(cells)),
+        "best_fitness": [_synthetic_curve(rng, length, 142) for _ in range(n)],
+        "best_f_pose": [_synthetic_curve(rng, length, 142) for _ in range(n)],
+        "evaluations": [paper.population * np.arange(1, length + 1)] * n})  # fmt: skip
+    samples = []
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "curves.parquet"
+        records.write_table(curves, path, records.CURVES_SCHEMA)
+        megabytes = path.stat().st_size / 1e6
+        for _ in range(3):
+            proc = subprocess.run(
+                [sys.executable, "-c", REPLAY_JOB, json.dumps(spec), str(path),
+                 str(Path(tmp) / "replayed.parquet")],
+                capture_output=True, text=True, check=True)  # fmt: skip
+            samples.append(json.loads(proc.stdout.splitlines()[-1]))
+    wall = statistics.median(s["wall"] for s in samples)
+    cpu = statistics.median(s["cpu"] for s in samples)
+    note = (f"{name}: {len(spec['solvers']) * len(spec['poses']) * spec['runs']} runs replayed "
+            f"from {n} curves ({megabytes:.0f} MB); CPU {cpu:.2f} s")  # fmt: skip
+    return [Row("replay", "replay job (fresh process)", wall * 1e6, "job", 3, note)]
+
+
 # ----------------------------------------------------------------------------- compile
 @section("compile")
 def bench_compile(ctx: Context) -> list[Row]:
@@ -1164,6 +1233,13 @@ def bench_shard_job(ctx: Context) -> list[Row]:
 
 
 # ----------------------------------------------------------------------------- integrity
+def _synthetic_curve(rng: np.random.Generator, length: int, distinct: int) -> np.ndarray:
+    """A best-so-far curve of ``length`` entries holding ``distinct`` decreasing levels."""
+    changes = np.sort(rng.choice(np.arange(1, length), distinct - 1, replace=False))
+    levels = np.sort(rng.random(distinct))[::-1]
+    return levels[np.searchsorted(changes, np.arange(length), side="right")]
+
+
 def _synthetic_shard(shard, rng: np.random.Generator, iterations: int, distinct: int) -> None:
     """Write one shard of ``shard.rows`` runs as the Monte Carlo job does (records.write_table:
     page checksums, SHA-256 record) with paper-sized content: curves of ``iterations`` + 1
@@ -1177,9 +1253,7 @@ def _synthetic_shard(shard, rng: np.random.Generator, iterations: int, distinct:
     length = iterations + 1
 
     def curve() -> np.ndarray:
-        changes = np.sort(rng.choice(np.arange(1, length), distinct - 1, replace=False))
-        levels = np.sort(rng.random(distinct))[::-1]
-        return levels[np.searchsorted(changes, np.arange(length), side="right")]
+        return _synthetic_curve(rng, length, distinct)
 
     keys = {"study": ["paper"] * n, "solver": ["PSO"] * n, "pose": ["home"] * n,
             "run": np.arange(n, dtype=np.int32)}  # fmt: skip
