@@ -334,6 +334,8 @@ league:
 # how the paper's runs differed from its text. Each hypothesis is a variant of the protocol run as
 # the study discrepancy/<name> (results/discrepancy/<name>/, `runs` runs per solver and pose,
 # paired with the paper study's runs 0 .. runs-1) and scored beside the protocol on those runs.
+# One that changes nothing but the stop rule is replayed from the paper study's curves instead
+# (the same runs, bit for bit; docs/discrepancy.md).
 discrepancy:
   runs: 200
   runs_per_shard: 200
