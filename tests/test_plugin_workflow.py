@@ -97,7 +97,7 @@ def _dry_run(workdir: Path) -> list[dict]:
 
 # the rules that read what a solver's jobs write (and the aggregate targets)
 DOWNSTREAM = {"gather", "stats", "tables", "figures", "report", "report_pdf", "all",
-              "discrepancy_calibration",
+              "discrepancy_calibration", "discrepancy_replay",
               "trajectory_gather", "discrepancy_heldout", "discrepancy_score",
               "discrepancy_figure", "studies_report", "studies_pdf", "studies",
               "league_gather", "league_page", "league"}  # fmt: skip
@@ -105,9 +105,10 @@ SOLVER_JOBS = {"montecarlo", "tune", "trajectory", "league_shard"}
 
 
 def test_editing_the_plugin_reruns_exactly_its_jobs(complete, tmp_path):
-    """A code edit of the plugin's module reruns its Monte Carlo shards (paper, study and
-    hypothesis), its tuning, trajectory and league shards (DE and DE+LM) and what reads them,
-    no built-in solver's job; a docstring edit reruns nothing."""
+    """A code edit of the plugin's module reruns its Monte Carlo shards (paper and study; the
+    stop-rule hypothesis that runs DE is replayed from the paper's curves), its tuning,
+    trajectory and league shards (DE and DE+LM) and what reads them, no built-in solver's job;
+    a docstring edit reruns nothing."""
     workdir = _copy(complete, tmp_path / "code")
     with open(workdir / PLUGIN, "a", encoding="utf-8") as fh:
         fh.write("\n_EDITED = True\n")
