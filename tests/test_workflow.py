@@ -474,17 +474,26 @@ def test_tuned_hyperparameters_make_the_monte_carlo_wait_for_tuning(complete):
     shards = [j for j in jobs if j["rule"] == "montecarlo"]
     paper = [j for j in shards if "root=results," in j["wildcards"]]
     assert len(paper) == len(SOLVERS) * 2  # the hyperparameter source changed: all rerun
-    # the hypotheses and the held-aside runs inherit the protocol's source: their shards
-    # (wrap_bounds' PSO shard, held-aside 5; the stop-rule hypotheses have none) rerun and wait
+    # the hypotheses and the held-aside runs inherit the protocol's source: their shards rerun
+    # and wait too (held-aside 5, wrap_bounds' PSO shard, and stagnation_evaluations_100's: with
+    # tuned hyperparameters, m unknown, its 100 evaluations bound a window of up to 100 > 30
+    # iterations, so it is run; stagnation_evaluations' 30 evaluations are still replayed)
     heldaside = [j for j in shards if "root=results/discrepancy/_heldaside," in j["wildcards"]]
     assert len(heldaside) == len(SOLVERS)
-    assert len(shards) - len(paper) - len(heldaside) == 1
+    hypotheses = sorted(j["wildcards"] for j in shards if j not in paper and j not in heldaside)
+    assert hypotheses == [
+        f"root=results/discrepancy/{h}, solver=PSO, block=home-near_singular, shard=0000"
+        for h in ("stagnation_evaluations_100", "wrap_bounds")
+    ]
     for job in shards:
         solver = re.search(r"solver=(\w+)", job["wildcards"]).group(1)
         assert f"results/tuning/{solver}.yaml" in job["input"]
     tuned_paths = [j for j in jobs if j["rule"] == "trajectory" and "tuning/" in j["input"]]
     assert len(tuned_paths) == len(SOLVERS)  # LM's trajectory has no tuning input
-    assert not [j for j in jobs if j["rule"] in ("tune", "compile", "poses", "lm")]
+    assert not [j for j in jobs if j["rule"] in ("tune", "compile", "lm")]
+    # the one new study's pose set (it was replayed, so it had none)
+    poses = [j["output"] for j in jobs if j["rule"] == "poses"]
+    assert poses == ["results/discrepancy/stagnation_evaluations_100/poses.yaml"]
 
 
 def test_discrepancy_stage_runs_its_hypotheses(complete):
