@@ -31,12 +31,16 @@ league: setup
 	$(BIN)/snakemake -c$(CORES) league
 
 # Two workers (pytest-xdist), each taking whole test files, so that a module's shared workflow
-# run is made once; tests/conftest.py hands out the end-to-end modules first.
+# run is made once; tests/conftest.py puts the end-to-end modules first, and
+# --no-loadscope-reorder keeps that order (xdist otherwise sorts the files by their number of
+# tests, which sent the three-test SLURM module and the plugin workflow last).
+XDIST := -n $(CORES) --dist loadfile --no-loadscope-reorder
+
 test: setup
-	$(BIN)/pytest -q -n $(CORES) --dist loadfile
+	$(BIN)/pytest -q $(XDIST)
 
 test-fast: setup
-	$(BIN)/pytest -q -n $(CORES) --dist loadfile -m "not workflow and not slurm"
+	$(BIN)/pytest -q $(XDIST) -m "not workflow and not slurm"
 
 bench: setup
 	$(BIN)/python benchmarks/bench.py
