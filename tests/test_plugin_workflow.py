@@ -96,7 +96,8 @@ def _dry_run(workdir: Path) -> list[dict]:
 
 
 # the rules that read what a solver's jobs write (and the aggregate targets)
-DOWNSTREAM = {"gather", "stats", "tables", "figures", "report", "report_pdf", "all",
+DOWNSTREAM = {"gather", "stats", "tables", "figures", "figures_stats", "report", "report_pdf",
+              "all",
               "discrepancy_calibration", "discrepancy_replay",
               "trajectory_gather", "discrepancy_heldout", "discrepancy_score",
               "discrepancy_figure", "studies_report", "studies_pdf", "studies",

@@ -316,7 +316,7 @@ RERUNS_BY_KEY = {
         {
             "stats",
             "tables",
-            "figures",
+            "figures_stats",  # the CD diagrams; the other figures read no statistics
             "discrepancy_heldout",
             "discrepancy_score",
             "discrepancy_calibration",
@@ -352,9 +352,10 @@ DISCREPANCY_JOBS = {"discrepancy_heldout", "discrepancy_score", "discrepancy_cal
 RERUNS_BY_FILE = {
     "src/ikbench/rendering/templates/studies.html.j2": set(),  # the studies report only
     "src/ikbench/rendering/templates/report.html.j2": {*REPORT, "all"},
-    "src/ikbench/report/figures/arm.py": {"figures", *REPORT, "all"},
-    "src/ikbench/rendering/formatting.py": {"tables", "figures", *REPORT, "all"},
-    "src/ikbench/statistics/ranks.py": {"stats", "tables", "figures", *REPORT, "all"}
+    # both figure rules run one job module (report.figures.build_figures), so its code is theirs
+    "src/ikbench/report/figures/arm.py": {"figures", "figures_stats", *REPORT, "all"},
+    "src/ikbench/rendering/formatting.py": {"tables", "figures", "figures_stats", *REPORT, "all"},
+    "src/ikbench/statistics/ranks.py": {"stats", "tables", "figures_stats", *REPORT, "all"}
     | DISCREPANCY_JOBS,
 }
 
@@ -461,7 +462,8 @@ def test_hyperparameter_change_reruns_only_its_jobs(complete):
     assert not {"compile", "poses", "lm"} & set(by_rule)
     # every other job is downstream of the GA jobs (statistics, tables, figures, report)
     assert set(by_rule) <= {"montecarlo", "tune", "trajectory", "gather", "trajectory_gather",
-                            "stats", "tables", "figures", "report", "report_pdf", "all",
+                            "stats", "tables", "figures", "figures_stats", "report",
+                            "report_pdf", "all",
                             "discrepancy_heldout", "discrepancy_replay", "discrepancy_score",
                             "discrepancy_calibration", "discrepancy_figure"}  # fmt: skip
 

@@ -1,27 +1,37 @@
 # Every report figure of the paper study as PNG (HTML report) and PDF (LaTeX report):
 # paper figures 3-8, convergence, runtime-to-target ECDFs, CD diagram -> results/figures/.
+# Rule figures draws those that read no statistics table, rule figures_stats those that do
+# (report.figures.figure_catalog, FigureSpec.stats), so a statistics setting redraws these only.
+
+
+def figure_png(stem):
+    """A figure's PNG, with its caption in Snakemake's report (report/<stem>.rst)."""
+    return report(
+        f"{PAPER_ROOT}/figures/{stem}.png",
+        caption=f"../report/{stem}.rst",
+        category="Figures",
+        labels={"figure": stem},
+    )
+
+
+def figure_outputs(stems):
+    """The PNG and PDF outputs of the figures ``stems``."""
+    return {
+        "png": [figure_png(s) for s in stems],
+        "pdf": [f"{PAPER_ROOT}/figures/{s}.pdf" for s in stems],
+    }
 
 
 rule figures:
-    """Figures of the paper study (Agg backend, in a process of its own)."""
+    """Figures of the paper study drawn from its runs, curves, LM baseline and trajectory
+    (Agg backend, in a process of its own)."""
     input:
         runs=f"{PAPER_ROOT}/runs.parquet",
         curves=f"{PAPER_ROOT}/curves.parquet",
         lm=f"{PAPER_ROOT}/lm.parquet",
         trajectory=paper_trajectory,
-        stats=stats_files(PAPER_ROOT),
     output:
-        png=[
-            report(
-                f"{PAPER_ROOT}/figures/{s}.png",
-                caption=f"../report/{s}.rst",
-                category="Figures",
-                labels={"figure": s},
-            )
-            for s in FIGURE_STEMS
-        ],
-        # fmt: skip
-        pdf=[f"{PAPER_ROOT}/figures/{s}.pdf" for s in FIGURE_STEMS],
+        **figure_outputs(FIGURE_STEMS_RUNS),
     log:
         f"{PAPER_ROOT}/logs/figures.log",
     benchmark:
@@ -29,5 +39,23 @@ rule figures:
     params:
         code=code_params("figures"),
         spec=job_spec("figures"),
+    script:
+        "../scripts/job.py"
+
+
+rule figures_stats:
+    """Figures of the paper study drawn from its statistics tables (the CD diagrams)."""
+    input:
+        runs=f"{PAPER_ROOT}/runs.parquet",
+        stats=stats_files(PAPER_ROOT),
+    output:
+        **figure_outputs(FIGURE_STEMS_STATS),
+    log:
+        f"{PAPER_ROOT}/logs/figures_stats.log",
+    benchmark:
+        f"{PAPER_ROOT}/benchmarks/figures_stats.tsv"
+    params:
+        code=code_params("figures_stats"),
+        spec=job_spec("figures_stats"),
     script:
         "../scripts/job.py"

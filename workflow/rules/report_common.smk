@@ -13,6 +13,8 @@ from ikbench.report.tables.table_registry import table_stems
 
 TABLE_STEMS = table_stems()
 FIGURE_STEMS = figure_stems()
+FIGURE_STEMS_RUNS = figure_stems(stats=False)  # rule figures
+FIGURE_STEMS_STATS = figure_stems(stats=True)  # rule figures_stats
 # The report documents each solver the paper study runs (its defaults and choices): its code
 # digest covers those solvers' modules (and the robot files it reads).
 REPORT_CODE = ikcode.job_code(

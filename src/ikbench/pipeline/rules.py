@@ -38,6 +38,7 @@ RULES: dict[str, Rule] = {
     # the paper report
     "tables": Rule("ikbench.report.tables.build_tables:run", "tables"),
     "figures": Rule("ikbench.report.figures.build_figures:run", "figures"),
+    "figures_stats": Rule("ikbench.report.figures.build_figures:run", "figures"),
     "report": Rule("ikbench.report.paper_report:run", "report"),
     "report_pdf": Rule("ikbench.rendering.latex:run"),
     # the studies beyond the paper

@@ -18,11 +18,13 @@ __all__ = ["build_figures", "write_figures", "run"]
 log = logging.getLogger(__name__)
 
 
-def build_figures(inputs: Inputs, targets=None) -> dict[str, object]:
-    """{stem: matplotlib Figure} for every figure, in the registry's order. targets:
-    report.ecdf_targets entries (None: the config's, else the schema's default)."""
+def build_figures(inputs: Inputs, targets=None, stems=None) -> dict[str, object]:
+    """{stem: matplotlib Figure} for every figure (of ``stems`` only, when given), in the
+    registry's order. targets: report.ecdf_targets entries (None: the config's, else the
+    schema's default)."""
     context = figure_context(inputs, targets)
-    return {figure.stem: figure.build(inputs, context) for figure in FIGURES}
+    return {figure.stem: figure.build(inputs, context) for figure in FIGURES
+            if stems is None or figure.stem in stems}  # fmt: skip
 
 
 def write_figures(
@@ -35,24 +37,30 @@ def write_figures(
     stats=(),
     targets=None,
     study: str = "paper",
+    stems=None,
 ) -> list[Path]:
-    """Load one study's results and write every figure as outdir/<stem>.png and .pdf."""
+    """Load one study's results and write every figure (of ``stems``, when given) as
+    outdir/<stem>.png and .pdf."""
     inputs = load_inputs(config, runs, curves=curves, lm=lm, trajectory=trajectory, stats=stats,
                          study=study)  # fmt: skip
     paths: list[Path] = []
-    for stem, fig in build_figures(inputs, targets).items():
+    for stem, fig in build_figures(inputs, targets, stems).items():
         paths += save_figure(fig, outdir, stem)
     return paths
 
 
 def run(spec: Mapping, inputs: Mapping, outputs: Mapping) -> None:
-    """Rule figures: every report figure of the paper study as PNG and PDF ->
-    results/figures/ (Agg backend, in a process of its own: pyplot is not thread-safe). spec:
-    the config sections the figures read plus ``ecdf_targets``; inputs: runs, curves, lm,
+    """Rules figures and figures_stats: the report figures of the paper study named by the
+    outputs, as PNG and PDF -> results/figures/ (Agg backend, in a process of its own: pyplot
+    is not thread-safe). figures draws those that read no statistics table, figures_stats
+    those that do (figure_catalog.FigureSpec.stats). spec: the config sections the figures
+    read plus ``ecdf_targets``; inputs: runs and, where the rule has them, curves, lm,
     trajectory (or None), stats; outputs: png, pdf (written into their folder)."""
     config = {k: v for k, v in spec.items() if k != "ecdf_targets"}
     outdir = Path(outputs["png"][0]).parent
-    for path in write_figures(config, outdir, inputs["runs"], inputs["curves"], inputs["lm"],
-                              inputs["trajectory"], list(inputs["stats"]),
-                              list(spec["ecdf_targets"])):  # fmt: skip
+    stems = [Path(path).stem for path in outputs["png"]]
+    for path in write_figures(config, outdir, inputs["runs"], inputs.get("curves"),
+                              inputs.get("lm"), inputs.get("trajectory"),
+                              list(inputs.get("stats") or ()), list(spec["ecdf_targets"]),
+                              stems=stems):  # fmt: skip
         log.info("wrote %s", path)

@@ -22,6 +22,9 @@ class FigureSpec:
     number: str
     title: str
     label: str = ""  # the displayed number of a figure the paper lacks ("S1", ...)
+    # drawn from the study's statistics tables: rule figures_stats draws these, so a statistics
+    # setting (statistics.alpha) redraws them alone
+    stats: bool = False
 
     @property
     def display_number(self) -> str:
@@ -56,7 +59,7 @@ CATALOG = [
     FigureSpec("fig-cd", "", "Critical-difference diagrams (Nemenyi) of the mean Friedman ranks; "
                "bars join solvers whose mean ranks differ by less than CD (drawn with "
                "scikit-posthocs). Markers of close ranks are spread apart below the axis, each "
-               "joined by a slanted line to its exact mean rank on the axis.", "S3"),
+               "joined by a slanted line to its exact mean rank on the axis.", "S3", stats=True),
     FigureSpec("fig-07-arm-best", "7", "The arm at each solver's best solution (kinematic render; "
                "dashed triad: target frame; the axes and grid lines of Figure 5, unlabelled)."),
     FigureSpec("fig-08-trajectory", "8", "The arm along the trajectory task: the paper solver's "
@@ -64,6 +67,7 @@ CATALOG = [
 ]  # fmt: skip
 
 
-def figure_stems() -> list[str]:
-    """File stems of every figure (each has .png and .pdf), in the report's order."""
-    return [spec.stem for spec in CATALOG]
+def figure_stems(stats: bool | None = None) -> list[str]:
+    """File stems of every figure (each has .png and .pdf), in the report's order; with
+    ``stats`` True or False, of those that are (are not) drawn from the statistics tables."""
+    return [spec.stem for spec in CATALOG if stats is None or spec.stats == stats]
