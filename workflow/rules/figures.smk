@@ -4,24 +4,6 @@
 # (report.figures.figure_catalog, FigureSpec.stats), so a statistics setting redraws these only.
 
 
-def figure_png(stem):
-    """A figure's PNG, with its caption in Snakemake's report (report/<stem>.rst)."""
-    return report(
-        f"{PAPER_ROOT}/figures/{stem}.png",
-        caption=f"../report/{stem}.rst",
-        category="Figures",
-        labels={"figure": stem},
-    )
-
-
-def figure_outputs(stems):
-    """The PNG and PDF outputs of the figures ``stems``."""
-    return {
-        "png": [figure_png(s) for s in stems],
-        "pdf": [f"{PAPER_ROOT}/figures/{s}.pdf" for s in stems],
-    }
-
-
 rule figures:
     """Figures of the paper study drawn from its runs, curves, LM baseline and trajectory
     (Agg backend, in a process of its own)."""

@@ -15,6 +15,26 @@ TABLE_STEMS = table_stems()
 FIGURE_STEMS = figure_stems()
 FIGURE_STEMS_RUNS = figure_stems(stats=False)  # rule figures
 FIGURE_STEMS_STATS = figure_stems(stats=True)  # rule figures_stats
+
+
+def figure_png(stem):
+    """A figure's PNG, with its caption in Snakemake's report (report/<stem>.rst)."""
+    return report(
+        f"{PAPER_ROOT}/figures/{stem}.png",
+        caption=f"../report/{stem}.rst",
+        category="Figures",
+        labels={"figure": stem},
+    )
+
+
+def figure_outputs(stems):
+    """The PNG and PDF outputs of the figures ``stems``."""
+    return {
+        "png": [figure_png(s) for s in stems],
+        "pdf": [f"{PAPER_ROOT}/figures/{s}.pdf" for s in stems],
+    }
+
+
 # The report documents each solver the paper study runs (its defaults and choices): its code
 # digest covers those solvers' modules (and the robot files it reads).
 REPORT_CODE = ikcode.job_code(
