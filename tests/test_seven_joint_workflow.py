@@ -114,7 +114,8 @@ def test_editing_the_urdf_reruns_exactly_the_jobs_that_load_it(iiwa_run, tmp_pat
     assert text.count('upper="3.0541"') == 1  # joint_a7's upper limit
     urdf.write_text(text.replace('upper="3.0541"', 'upper="3.05"'))
     jobs = dry_run(workdir, config=CONFIG)
-    loading = {"poses", "montecarlo", "lm", "tune", "trajectory", "tables", "figures", "report"}
+    loading = {"poses", "montecarlo", "lm", "tune", "trajectory", "tables", "figures",
+               "figures_stats", "report"}  # fmt: skip
     consumers = {"gather", "trajectory_gather", "stats", "all"} | (REPORT - {"report"})
     assert {j["rule"] for j in jobs} == loading | consumers
     cfg = load_config(workdir / CONFIG)
