@@ -29,7 +29,7 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.compute as pc
 
-from ikbench.discrepancy.truths import stop_iterations
+from ikbench.discrepancy.truths import stop_conditions, stop_iterations
 from ikbench.storage import records
 from ikbench.storage.parquet_read import read_arrow
 
@@ -84,16 +84,9 @@ def replayed_cell(rows: pd.DataFrame, spec: Mapping, where: str) -> pd.DataFrame
                          f"{int(stop[r])}, after the paper run's own stop at {int(own[r])}: "
                          "its stop rule cannot be replayed from the paper's curves")  # fmt: skip
     index = np.arange(len(stop))
-    t = np.arange(t_max + 1)
-    improved = np.zeros_like(fitness, dtype=bool)
-    improved[:, 1:] = fitness[:, 1:] < fitness[:, :-1]
-    last = np.maximum.accumulate(np.where(improved, t, 0), axis=1)[index, stop]
-    before = fitness[index, np.maximum(stop - window, 0)]
-    with np.errstate(invalid="ignore"):
-        tolerated = (tolerance > 0.0) & (stop >= window) & (
-            before - fitness[index, stop] <= tolerance * np.abs(before))  # fmt: skip
-    reason = np.where(stop - last >= window, "stagnation",
-                      np.where(tolerated, "tolerance", "max_iterations"))  # fmt: skip
+    stagnated, tolerated = stop_conditions(fitness, window, tolerance)
+    reason = np.where(stagnated[index, stop], "stagnation",
+                      np.where(tolerated[index, stop], "tolerance", "max_iterations"))  # fmt: skip
     return pd.DataFrame({
         "solver": rows["solver"].to_numpy(), "pose": rows["pose"].to_numpy(),
         "run": rows["run"].to_numpy(), "f_pose": f_pose[index, stop],

@@ -31,7 +31,7 @@ import numpy as np
 
 from ikbench.discrepancy.heldout import Key, iteration_at
 
-__all__ = ["KINDS", "Truth", "printed", "stop_iterations", "known_truths"]
+__all__ = ["KINDS", "Truth", "printed", "stop_conditions", "stop_iterations", "known_truths"]
 
 KINDS = ("protocol", "common", "per_solver", "per_cell", "paper_times", "rescaled",
          "wrong solver", "stop rule")  # fmt: skip
@@ -59,25 +59,35 @@ def printed(column: np.ndarray) -> dict[str, float]:
             "best": round(float(column.min()), 3)}  # fmt: skip
 
 
-def stop_iterations(fitness: np.ndarray, window: int, tolerance: float = 0.0) -> np.ndarray:
-    """The iteration (n,) at which each run of the best-so-far fitness curves (n, T + 1) stops
-    under the stop rule of :mod:`ikbench.solvers.base` with a window of ``window`` iterations:
-    the first t whose last ``window`` iterations saw no strict improvement, or (tolerance > 0)
-    the first t >= window with best[t - window] - best[t] <= tolerance |best[t - window]|;
-    else T. Exact for runs whose own stop rule could not have acted before (a longer window).
-    """
+def stop_conditions(fitness: np.ndarray, window: int,
+                    tolerance: float = 0.0) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """Where the stop rule of :mod:`ikbench.solvers.base` holds on best-so-far fitness curves
+    (n, T + 1), as two boolean (n, T + 1) arrays: ``stagnated`` (the last ``window`` iterations
+    saw no strict improvement) and ``tolerated`` (tolerance > 0 and t >= window with
+    best[t - window] - best[t] <= tolerance |best[t - window]|)."""
     fitness = np.asarray(fitness, dtype=np.float64)
-    n, length = fitness.shape
-    t = np.arange(length)
+    t = np.arange(fitness.shape[1])
     improved = np.zeros_like(fitness, dtype=bool)
     improved[:, 1:] = fitness[:, 1:] < fitness[:, :-1]
     last = np.maximum.accumulate(np.where(improved, t, 0), axis=1)
-    stop = (t - last) >= window
+    stagnated = (t - last) >= window
+    tolerated = np.zeros_like(stagnated)
     if tolerance > 0.0:
         before = np.full_like(fitness, np.nan)
         before[:, window:] = fitness[:, :-window]
         with np.errstate(invalid="ignore"):
-            stop |= (before - fitness) <= tolerance * np.abs(before)
+            tolerated = (before - fitness) <= tolerance * np.abs(before)
+    return stagnated, tolerated
+
+
+def stop_iterations(fitness: np.ndarray, window: int, tolerance: float = 0.0) -> np.ndarray:
+    """The iteration (n,) at which each run of the best-so-far fitness curves (n, T + 1) stops
+    under the stop rule of :mod:`ikbench.solvers.base` with a window of ``window`` iterations:
+    the first t (> 0) where :func:`stop_conditions` holds, else T. Exact for runs whose own
+    stop rule could not have acted before (a longer window).
+    """
+    stagnated, tolerated = stop_conditions(fitness, window, tolerance)
+    stop = stagnated | tolerated
     stop[:, 0] = False
     stop[:, -1] = True
     return np.argmax(stop, axis=1)
