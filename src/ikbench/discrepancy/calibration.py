@@ -41,7 +41,7 @@ from scipy import stats as sps
 
 from ikbench.discrepancy import heldout, variants
 from ikbench.discrepancy.budget import curve_cells, last_iterations
-from ikbench.discrepancy.paired import BASELINE, MATCHED, paired_table
+from ikbench.discrepancy.paired import BASELINE, MATCHED, resample_variants, score_variants
 from ikbench.discrepancy.truths import Truth, known_truths
 from ikbench.discrepancy.verdict_tables import (
     fitted_families,
@@ -147,11 +147,14 @@ def variant_trials(truths: Sequence[Truth], variants: Mapping[str, pd.DataFrame]
     """The trials of "supported" (module docstring) on the protocol and stop-rule truths:
     variants (the paired table's inputs), parts (variant -> the parts of the protocol it
     changes). Same columns as :func:`family_trials` (family = the variant)."""
-    rows, tails = [], {}
+    rows, resampled = [], {}  # the same runs judged against every table: resampled once
     for truth in truths:
         if truth.kind not in ("protocol", "stop rule"):
             continue
-        table, _ = paired_table(variants, truth.table, replicates, seed, n_paper, alpha, tails)
+        keys = tuple(sorted(truth.table))
+        if keys not in resampled:
+            resampled[keys] = resample_variants(variants, keys, replicates, seed)
+        table, _ = score_variants(resampled[keys], truth.table, n_paper, alpha)
         truth_parts = set(parts.get(truth.variant, ())) if truth.variant else set()
         for row in table.itertuples(index=False):
             if row.variant in (BASELINE, MATCHED):

@@ -216,15 +216,27 @@ class _Fit:
                 near = (shift >= min(own) - SCALE_MARGIN) & (shift <= max(own) + SCALE_MARGIN)
                 for k in cells:
                     self.cuts[k] = (self.cuts[k][0][near], self.cuts[k][1][near])
+        # memos: the leave-one-pose-out refits reuse every cell's (B, J) arrays
+        self._residuals: dict[Key, tuple[np.ndarray, np.ndarray]] = {}
+        self._loss: dict[tuple[Key, float], np.ndarray] = {}
 
-    def residuals(self, key: Key, rows=slice(None)) -> tuple[np.ndarray, np.ndarray]:
-        """(residual, variance) of a cell's candidates, (B, J) (or (J,) for one row), float32."""
-        p, (index, shift) = self.prepared[key], self.cuts[key]
-        log_mean, cv2, inverse_mean2 = (a[rows][..., index] for a in p.fit_arrays)
-        offset = (shift - math.log(self.targets[key]["mean"])).astype(np.float32)
-        if self.scaled:
-            inverse_mean2 = inverse_mean2 * np.exp(-2.0 * shift).astype(np.float32)
-        return log_mean + offset, log_mean_variance(cv2, inverse_mean2, p.n, self.n_paper)
+    def residuals(self, key: Key) -> tuple[np.ndarray, np.ndarray]:
+        """(residual, variance) of a cell's candidates in every replicate, (B, J), float32."""
+        if key not in self._residuals:
+            p, (index, shift) = self.prepared[key], self.cuts[key]
+            log_mean, cv2, inverse_mean2 = (a[:, index] for a in p.fit_arrays)
+            offset = (shift - math.log(self.targets[key]["mean"])).astype(np.float32)
+            if self.scaled:
+                inverse_mean2 = inverse_mean2 * np.exp(-2.0 * shift).astype(np.float32)
+            variance = log_mean_variance(cv2, inverse_mean2, p.n, self.n_paper)
+            self._residuals[key] = (log_mean + offset, variance)
+        return self._residuals[key]
+
+    def loss(self, key: Key, tau2: float) -> np.ndarray:
+        """A cell's -2 ln L terms (B, J) at overdispersion tau2."""
+        if (key, tau2) not in self._loss:
+            self._loss[(key, tau2)] = neg2_terms(*self.residuals(key), tau2)
+        return self._loss[(key, tau2)]
 
     def at(self, key: Key, index: int, shift: float) -> tuple[float, float]:
         """(residual, variance) of the sample at one cut, in float64 (what the table reports)."""
@@ -237,12 +249,11 @@ class _Fit:
     def choose(self, members: dict[str, list[Key]]) -> tuple[float, dict[str, np.ndarray]]:
         """(tau^2, group -> chosen candidate per replicate (B,), row 0 the sample) of a fit
         on the cells ``members`` (group -> its cells)."""
-        tau2 = fit_dispersion([[self.residuals(k, 0) for k in cells]
+        tau2 = fit_dispersion([[tuple(a[0] for a in self.residuals(k)) for k in cells]
                                for cells in members.values()])  # fmt: skip
         choice = {}
         for group, cells in members.items():
-            loss = sum(neg2_terms(*self.residuals(k), tau2) for k in cells)
-            choice[group] = np.argmin(loss, axis=1)
+            choice[group] = np.argmin(sum(self.loss(k, tau2) for k in cells), axis=1)
         return tau2, choice
 
 
