@@ -41,7 +41,9 @@ __all__ = [
     "tiny_chain",
     "evaluate_population",
     "fk_batch",
+    "check_fk_jacobian",
     "fk_jacobian",
+    "fk_jacobian_unchecked",
     "jacobian_batch",
     "pose_error_jacobian",
     "warm_up",
@@ -220,6 +222,21 @@ def fk_jacobian(q, codes, axes, origins, tip, T, J):
     rows 3-5 rad/rad) of one configuration q (n,), into preallocated buffers. ValueError on
     mismatched shapes."""
     _frames(q, codes, axes, origins, tip, T, J, _check_single(q, codes, axes, origins, tip, T, J))
+
+
+@njit(cache=True)
+def check_fk_jacobian(q, codes, axes, origins, tip, T, J):
+    """:func:`fk_jacobian`'s shape checks alone (ValueError on mismatched shapes): once before
+    a loop of :func:`fk_jacobian_unchecked` calls on the same buffers."""
+    _check_single(q, codes, axes, origins, tip, T, J)
+
+
+@njit(cache=True, inline="always")
+def fk_jacobian_unchecked(q, codes, axes, origins, tip, T, J):
+    """:func:`fk_jacobian` (the same bits) inlined into the calling kernel, without its shape
+    checks (the caller ran :func:`check_fk_jacobian` on these buffers): an LM's hot loop saves
+    the call and the checks, ~0.1 us of a ~1.2 us LSQ-LM-jit evaluation."""
+    _frames(q, codes, axes, origins, tip, T, J, True)
 
 
 @njit(cache=True)

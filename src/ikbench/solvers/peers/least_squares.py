@@ -92,11 +92,11 @@ _CURVE_CAPACITY = 16  # attempts the curve buffers hold before they grow
 _STOP_REASONS = {1: "tolerance", 2: "time_limit", 3: "max_iterations"}  # restart_attempt's state
 
 
-@njit(cache=True)
-def _residual_jacobian(q, codes, axes, origins, tip, p_target, R_target, T, J, r, Jr):
-    """r (12,) and its Jacobian Jr (12, n) at q (n,) (module docstring); T, J are scratch."""
-    chain_kernels.fk_jacobian(q, codes, axes, origins, tip, T, J)
-    n = q.shape[0]
+@njit(cache=True, inline="always")
+def _residual_rows(T, J, p_target, R_target, r, Jr):
+    """r (12,) and its Jacobian Jr (12, n) from q's flange pose T (4, 4) and geometric
+    Jacobian J (6, n) (module docstring)."""
+    n = J.shape[1]
     for i in range(3):
         r[i] = T[i, 3] - p_target[i]
         for j in range(3):
@@ -110,6 +110,21 @@ def _residual_jacobian(q, codes, axes, origins, tip, p_target, R_target, T, J, r
             Jr[3 + j, k] = w1 * c2 - w2 * c1
             Jr[6 + j, k] = w2 * c0 - w0 * c2
             Jr[9 + j, k] = w0 * c1 - w1 * c0
+
+
+@njit(cache=True)
+def _residual_jacobian(q, codes, axes, origins, tip, p_target, R_target, T, J, r, Jr):
+    """r (12,) and its Jacobian Jr (12, n) at q (n,) (module docstring); T, J are scratch."""
+    chain_kernels.fk_jacobian(q, codes, axes, origins, tip, T, J)
+    _residual_rows(T, J, p_target, R_target, r, Jr)
+
+
+@njit(cache=True, inline="always")
+def _lm_evaluation(q, codes, axes, origins, tip, p_target, R_target, T, J, r, Jr):
+    """:func:`_residual_jacobian` inlined into :func:`compiled_lm`'s loop, without the shape
+    checks (run once per attempt there): the same bits."""
+    chain_kernels.fk_jacobian_unchecked(q, codes, axes, origins, tip, T, J)
+    _residual_rows(T, J, p_target, R_target, r, Jr)
 
 
 @njit(cache=True)
@@ -157,14 +172,18 @@ def compiled_lm(
     """One LSQ-LM-jit attempt from q (n,), in place (module docstring; ``lower``, ``upper``
     (n,) rad the joint limits; the stall window is ``limit_stall_steps`` while a joint-limit
     row is active, if > 0, else ``stall_steps``); returns the number of FK + Jacobian
-    evaluations."""
+    evaluations. An accepted step swaps the current and candidate buffers (q, r, Jr) instead of
+    copying them (the candidate's limit rows of Jr are rewritten at once, its pose rows were
+    written by the evaluation); q ends in the caller's array."""
     n = q.shape[0]
     T, J = np.empty((4, 4)), np.empty((6, n))
     r, Jr = np.zeros(12 + n), np.zeros((12 + n, n))  # pose rows, then joint-limit rows
     r_new, Jr_new = np.zeros(12 + n), np.zeros((12 + n, n))
     L, h, q_new = np.empty((n, n)), np.empty(n), np.empty(n)
     accepted_costs = np.empty(max_iterations + 1)
-    _residual_jacobian(q, codes, axes, origins, tip, p_target, R_target, T, J, r[:12], Jr[:12])
+    answer, in_answer = q, True  # the caller's array; q and q_new swap on every accepted step
+    chain_kernels.check_fk_jacobian(q, codes, axes, origins, tip, T, J)
+    _lm_evaluation(q, codes, axes, origins, tip, p_target, R_target, T, J, r[:12], Jr[:12])
     evaluations = 1
     cost = 0.5 * np.dot(r[:12], r[:12]) + limit_residual(q, lower, upper, limit_weight, r)
     _limit_jacobian(r, limit_weight, Jr)
@@ -198,7 +217,7 @@ def compiled_lm(
             moved = moved or q_new[i] != q[i]
         if not moved:
             break
-        _residual_jacobian(
+        _lm_evaluation(
             q_new, codes, axes, origins, tip, p_target, R_target, T, J, r_new[:12], Jr_new[:12]
         )
         evaluations += 1
@@ -213,9 +232,10 @@ def compiled_lm(
             predicted += 0.5 * h[i] * (mu * h[i] + g_i)
         rho = (cost - cost_new) / predicted if predicted > 0.0 else -1.0
         if rho > 0.0 and math.isfinite(cost_new):
-            q[:] = q_new
-            r[:] = r_new
-            Jr[:12, :] = Jr_new[:12, :]
+            q, q_new = q_new, q
+            r, r_new = r_new, r
+            Jr, Jr_new = Jr_new, Jr
+            in_answer = not in_answer
             _limit_jacobian(r, limit_weight, Jr)
             cost = cost_new
             mu *= max(1.0 / 3.0, 1.0 - (2.0 * rho - 1.0) ** 3)
@@ -225,6 +245,8 @@ def compiled_lm(
         else:
             mu *= nu
             nu *= 2.0
+    if not in_answer:
+        answer[:] = q
     return evaluations
 
 
