@@ -213,18 +213,43 @@ def solve_damped(J, e, mu, L, g):
 
     J (m, n), e (m,), mu > 0; L (n, n) is scratch, g (n,) the output. Returns False when the
     factorisation breaks down (a non-positive pivot). Shared by the paper's LM (m = 6) and the
-    least-squares peer (m = 12); numpy.linalg would allocate per call in the hot loop.
+    least-squares peer (m = 12); numpy.linalg would allocate per call in the hot loop. The
+    sums (:func:`normal_equations`, into L and g) and the factorisation of the damped matrix
+    (:func:`solve_normal_inplace`) are apart, so that a caller re-solving the same J and e with
+    another mu (an LM step after a rejected one) keeps the sums: the same bits.
     """
+    normal_equations(J, e, L, g)
+    return solve_normal_inplace(L, g, mu)
+
+
+@njit(cache=True, inline="always")
+def normal_equations(J, e, G, b):
+    """The lower triangle of J^T J into G (n, n) and J^T e into b (n,): each entry one sum over
+    the rows r = 0..m-1 of J (m, n) and e (m,), from 0.0."""
     m, n = J.shape
     for i in range(n):
         s = 0.0
         for r in range(m):
             s += J[r, i] * e[r]
-        g[i] = s
+        b[i] = s
         for j in range(i + 1):
             s = 0.0
             for r in range(m):
                 s += J[r, i] * J[r, j]
+            G[i, j] = s
+    return n
+
+
+@njit(cache=True, inline="always")
+def solve_normal_inplace(L, g, mu):
+    """g <- (G + mu I)^-1 g, G the lower triangle of L (n, n) (:func:`normal_equations`),
+    which becomes the Cholesky factor of G + mu I (row by row, in place: entry (i, j) is read
+    before it is overwritten); False at a non-positive pivot (L and g are then partly
+    overwritten)."""
+    n = g.shape[0]
+    for i in range(n):
+        for j in range(i + 1):
+            s = L[i, j]
             if i == j:
                 s += mu
             for k in range(j):  # L[i, j] of A = L L^T

@@ -70,7 +70,7 @@ from ikbench.solvers.base import (
     problem_bounds,
 )
 from ikbench.solvers.hyperparameters import Hyperparameter
-from ikbench.solvers.levenberg_marquardt import solve_damped
+from ikbench.solvers.levenberg_marquardt import normal_equations, solve_normal_inplace
 from ikbench.solvers.peers import _restarts, seed_library
 from ikbench.solvers.peers._restarts import RESTART_HYPERPARAMETERS, RestartSolver
 from ikbench.solvers.peers.seed_library import DIVERSITY, LIBRARY_SEEDS, library_for
@@ -174,12 +174,15 @@ def compiled_lm(
     row is active, if > 0, else ``stall_steps``); returns the number of FK + Jacobian
     evaluations. An accepted step swaps the current and candidate buffers (q, r, Jr) instead of
     copying them (the candidate's limit rows of Jr are rewritten at once, its pose rows were
-    written by the evaluation); q ends in the caller's array."""
+    written by the evaluation); q ends in the caller's array. The normal equations' sums
+    (Jr^T Jr, Jr^T r) are kept while steps are rejected (18-25 % of the solves on the league's
+    UR5 and Panda queries): only the damped factorisation is redone for the new mu."""
     n = q.shape[0]
     T, J = np.empty((4, 4)), np.empty((6, n))
     r, Jr = np.zeros(12 + n), np.zeros((12 + n, n))  # pose rows, then joint-limit rows
     r_new, Jr_new = np.zeros(12 + n), np.zeros((12 + n, n))
     L, h, q_new = np.empty((n, n)), np.empty(n), np.empty(n)
+    G, b, summed = np.empty((n, n)), np.empty(n), False  # the normal equations' sums
     accepted_costs = np.empty(max_iterations + 1)
     answer, in_answer = q, True  # the caller's array; q and q_new swap on every accepted step
     chain_kernels.check_fk_jacobian(q, codes, axes, origins, tip, T, J)
@@ -205,9 +208,17 @@ def compiled_lm(
         if (window > 0 and accepted >= window and cost > _STALL_FLOOR
                 and cost > _STALL_FACTOR * accepted_costs[accepted - window]):  # fmt: skip
             break
-        system = solve_damped(Jr, r, mu, L, h) if limited else solve_damped(Jr[:12], r[:12], mu,
-                                                                            L, h)  # fmt: skip
-        if not system:  # h = (Jr^T Jr + mu I)^-1 Jr^T r: step -h
+        if not summed:  # Jr^T Jr and Jr^T r of this point, kept while the steps are rejected
+            if limited:
+                normal_equations(Jr, r, G, b)
+            else:
+                normal_equations(Jr[:12], r[:12], G, b)
+            summed = True
+        for i in range(n):  # solve_damped(Jr, r, mu, L, h) from the kept sums
+            h[i] = b[i]
+            for j in range(i + 1):
+                L[i, j] = G[i, j]
+        if not solve_normal_inplace(L, h, mu):  # h = (Jr^T Jr + mu I)^-1 Jr^T r: step -h
             mu *= nu
             nu *= 2.0
             continue
@@ -235,7 +246,7 @@ def compiled_lm(
             q, q_new = q_new, q
             r, r_new = r_new, r
             Jr, Jr_new = Jr_new, Jr
-            in_answer = not in_answer
+            in_answer, summed = not in_answer, False
             _limit_jacobian(r, limit_weight, Jr)
             cost = cost_new
             mu *= max(1.0 / 3.0, 1.0 - (2.0 * rho - 1.0) ** 3)
