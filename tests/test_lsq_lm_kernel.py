@@ -75,13 +75,9 @@ def _reference_lm(q, args, lower, upper, weight, stall, limit_stall):
         evaluations += 1
         cost_new = _half_square(r_new[:12])
         cost_new += limit_residual(q_new, lower, upper, weight, r_new)
-        predicted = 0.0
-        for i in range(n):
-            g_i = 0.0
-            for k in range(12):
-                g_i += Jr[k, i] * r[k]
-            g_i += Jr[12 + i, i] * r[12 + i]
-            predicted += 0.5 * h[i] * (mu * h[i] + g_i)
+        # the model's decrease 0.5 s^T (mu s - g), s = -h, g = Jr^T r (its sums in the same order)
+        g = [sum(Jr[k, i] * r[k] for k in range(12)) + Jr[12 + i, i] * r[12 + i] for i in range(n)]
+        predicted = sum(0.5 * h[i] * (mu * h[i] + g[i]) for i in range(n))
         rho = (cost - cost_new) / predicted if predicted > 0.0 else -1.0
         if rho > 0.0 and math.isfinite(cost_new):
             q, r[:] = q_new, r_new

@@ -47,7 +47,10 @@ compiled call (:func:`restart_attempt`), only the restarts' draws from the run's
 Python (the numbers are the Python loop's, bit for bit). What a call adds to its search is the
 floor of a Python call (the timed call itself, one result record, the answer's sigma_min by a
 Jacobi SVD) and a few memoised lookups: about 10 us around a ~25 us search on the league
-protocol (``benchmarks/bench.py --only call_floor`` itemises it).
+protocol on an idle machine (``benchmarks/bench.py --only call_floor`` itemises it), 18-20 us at
+a load average of ~4 on two cores (``benchmarks/call_overhead.py``). An evaluation inside the
+search (FK + Jacobian, residual, damped step) costs 1.0-1.3 us on the league's 6- and 7-joint
+arms at that load.
 """
 
 from __future__ import annotations
