@@ -47,7 +47,10 @@ compiled call (:func:`restart_attempt`), only the restarts' draws from the run's
 Python (the numbers are the Python loop's, bit for bit). What a call adds to its search is the
 floor of a Python call (the timed call itself, one result record, the answer's sigma_min by a
 Jacobi SVD) and a few memoised lookups: about 10 us around a ~25 us search on the league
-protocol (``benchmarks/bench.py --only call_floor`` itemises it).
+protocol on an idle machine (``benchmarks/bench.py --only call_floor`` itemises it), 18-20 us at
+a load average of ~4 on two cores (``benchmarks/call_overhead.py``). An evaluation inside the
+search (FK + Jacobian, residual, damped step) costs 1.0-1.3 us on the league's 6- and 7-joint
+arms at that load.
 """
 
 from __future__ import annotations
@@ -70,7 +73,7 @@ from ikbench.solvers.base import (
     problem_bounds,
 )
 from ikbench.solvers.hyperparameters import Hyperparameter
-from ikbench.solvers.levenberg_marquardt import solve_damped
+from ikbench.solvers.levenberg_marquardt import normal_equations, solve_normal_inplace
 from ikbench.solvers.peers import _restarts, seed_library
 from ikbench.solvers.peers._restarts import RESTART_HYPERPARAMETERS, RestartSolver
 from ikbench.solvers.peers.seed_library import DIVERSITY, LIBRARY_SEEDS, library_for
@@ -92,11 +95,11 @@ _CURVE_CAPACITY = 16  # attempts the curve buffers hold before they grow
 _STOP_REASONS = {1: "tolerance", 2: "time_limit", 3: "max_iterations"}  # restart_attempt's state
 
 
-@njit(cache=True)
-def _residual_jacobian(q, codes, axes, origins, tip, p_target, R_target, T, J, r, Jr):
-    """r (12,) and its Jacobian Jr (12, n) at q (n,) (module docstring); T, J are scratch."""
-    chain_kernels.fk_jacobian(q, codes, axes, origins, tip, T, J)
-    n = q.shape[0]
+@njit(cache=True, inline="always")
+def _residual_rows(T, J, p_target, R_target, r, Jr):
+    """r (12,) and its Jacobian Jr (12, n) from q's flange pose T (4, 4) and geometric
+    Jacobian J (6, n) (module docstring)."""
+    n = J.shape[1]
     for i in range(3):
         r[i] = T[i, 3] - p_target[i]
         for j in range(3):
@@ -110,6 +113,21 @@ def _residual_jacobian(q, codes, axes, origins, tip, p_target, R_target, T, J, r
             Jr[3 + j, k] = w1 * c2 - w2 * c1
             Jr[6 + j, k] = w2 * c0 - w0 * c2
             Jr[9 + j, k] = w0 * c1 - w1 * c0
+
+
+@njit(cache=True)
+def _residual_jacobian(q, codes, axes, origins, tip, p_target, R_target, T, J, r, Jr):
+    """r (12,) and its Jacobian Jr (12, n) at q (n,) (module docstring); T, J are scratch."""
+    chain_kernels.fk_jacobian(q, codes, axes, origins, tip, T, J)
+    _residual_rows(T, J, p_target, R_target, r, Jr)
+
+
+@njit(cache=True, inline="always")
+def _lm_evaluation(q, codes, axes, origins, tip, p_target, R_target, T, J, r, Jr):
+    """:func:`_residual_jacobian` inlined into :func:`compiled_lm`'s loop, without the shape
+    checks (run once per attempt there): the same bits."""
+    chain_kernels.fk_jacobian_unchecked(q, codes, axes, origins, tip, T, J)
+    _residual_rows(T, J, p_target, R_target, r, Jr)
 
 
 @njit(cache=True)
@@ -157,14 +175,21 @@ def compiled_lm(
     """One LSQ-LM-jit attempt from q (n,), in place (module docstring; ``lower``, ``upper``
     (n,) rad the joint limits; the stall window is ``limit_stall_steps`` while a joint-limit
     row is active, if > 0, else ``stall_steps``); returns the number of FK + Jacobian
-    evaluations."""
+    evaluations. An accepted step swaps the current and candidate buffers (q, r, Jr) instead of
+    copying them (the candidate's limit rows of Jr are rewritten at once, its pose rows were
+    written by the evaluation); q ends in the caller's array. The normal equations' sums
+    (Jr^T Jr, Jr^T r) are kept while steps are rejected (18-25 % of the solves on the league's
+    UR5 and Panda queries): only the damped factorisation is redone for the new mu."""
     n = q.shape[0]
     T, J = np.empty((4, 4)), np.empty((6, n))
     r, Jr = np.zeros(12 + n), np.zeros((12 + n, n))  # pose rows, then joint-limit rows
     r_new, Jr_new = np.zeros(12 + n), np.zeros((12 + n, n))
     L, h, q_new = np.empty((n, n)), np.empty(n), np.empty(n)
+    G, b, summed = np.empty((n, n)), np.empty(n), False  # the normal equations' sums
     accepted_costs = np.empty(max_iterations + 1)
-    _residual_jacobian(q, codes, axes, origins, tip, p_target, R_target, T, J, r[:12], Jr[:12])
+    answer, in_answer = q, True  # the caller's array; q and q_new swap on every accepted step
+    chain_kernels.check_fk_jacobian(q, codes, axes, origins, tip, T, J)
+    _lm_evaluation(q, codes, axes, origins, tip, p_target, R_target, T, J, r[:12], Jr[:12])
     evaluations = 1
     cost = 0.5 * np.dot(r[:12], r[:12]) + limit_residual(q, lower, upper, limit_weight, r)
     _limit_jacobian(r, limit_weight, Jr)
@@ -186,9 +211,17 @@ def compiled_lm(
         if (window > 0 and accepted >= window and cost > _STALL_FLOOR
                 and cost > _STALL_FACTOR * accepted_costs[accepted - window]):  # fmt: skip
             break
-        system = solve_damped(Jr, r, mu, L, h) if limited else solve_damped(Jr[:12], r[:12], mu,
-                                                                            L, h)  # fmt: skip
-        if not system:  # h = (Jr^T Jr + mu I)^-1 Jr^T r: step -h
+        if not summed:  # Jr^T Jr and Jr^T r of this point, kept while the steps are rejected
+            if limited:
+                normal_equations(Jr, r, G, b)
+            else:
+                normal_equations(Jr[:12], r[:12], G, b)
+            summed = True
+        for i in range(n):  # solve_damped(Jr, r, mu, L, h) from the kept sums
+            h[i] = b[i]
+            for j in range(i + 1):
+                L[i, j] = G[i, j]
+        if not solve_normal_inplace(L, h, mu):  # h = (Jr^T Jr + mu I)^-1 Jr^T r: step -h
             mu *= nu
             nu *= 2.0
             continue
@@ -198,7 +231,7 @@ def compiled_lm(
             moved = moved or q_new[i] != q[i]
         if not moved:
             break
-        _residual_jacobian(
+        _lm_evaluation(
             q_new, codes, axes, origins, tip, p_target, R_target, T, J, r_new[:12], Jr_new[:12]
         )
         evaluations += 1
@@ -213,9 +246,10 @@ def compiled_lm(
             predicted += 0.5 * h[i] * (mu * h[i] + g_i)
         rho = (cost - cost_new) / predicted if predicted > 0.0 else -1.0
         if rho > 0.0 and math.isfinite(cost_new):
-            q[:] = q_new
-            r[:] = r_new
-            Jr[:12, :] = Jr_new[:12, :]
+            q, q_new = q_new, q
+            r, r_new = r_new, r
+            Jr, Jr_new = Jr_new, Jr
+            in_answer, summed = not in_answer, False
             _limit_jacobian(r, limit_weight, Jr)
             cost = cost_new
             mu *= max(1.0 / 3.0, 1.0 - (2.0 * rho - 1.0) ** 3)
@@ -225,6 +259,8 @@ def compiled_lm(
         else:
             mu *= nu
             nu *= 2.0
+    if not in_answer:
+        answer[:] = q
     return evaluations
 
 
