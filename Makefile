@@ -30,11 +30,13 @@ studies: setup
 league: setup
 	$(BIN)/snakemake -c$(CORES) league
 
-# Two workers (pytest-xdist), each taking whole test files, so that a module's shared workflow
-# run is made once; tests/conftest.py puts the end-to-end modules first, and
+# pytest-xdist workers, each taking whole test files, so that a module's shared workflow run is
+# made once: one per core and one more for the SLURM module, which mostly waits on the
+# cluster's polling. tests/conftest.py puts the end-to-end modules first, and
 # --no-loadscope-reorder keeps that order (xdist otherwise sorts the files by their number of
 # tests, which sent the three-test SLURM module and the plugin workflow last).
-XDIST := -n $(CORES) --dist loadfile --no-loadscope-reorder
+TEST_WORKERS ?= $(shell echo $$(( $(CORES) + 1 )))
+XDIST := -n $(TEST_WORKERS) --dist loadfile --no-loadscope-reorder
 
 test: setup
 	$(BIN)/pytest -q $(XDIST)

@@ -6,7 +6,8 @@ is killed mid-run, once the workflow is rerun as the README says (docs/slurm.md)
 Without IKBENCH_SLURM=1 the cluster tests are skipped. With IKBENCH_SLURM=1 (CI sets it after
 starting the cluster) a cluster must answer: no ``sinfo``, a failing probe or no idle node is a
 test failure naming the cause, never a skip. Each SLURM job costs a Snakemake start-up inside
-the job and ~20 s of the executor's polling, so both tests build results/runs.parquet of
+the job and up to tens of seconds of the executor's polling (:data:`ON_SLURM` starts it at 1 s
+instead of the profile's 5 s), so both tests build results/runs.parquet of
 config/test.yaml with protocol.runs 4 (one shard per solver: poses, compile, 5 Monte Carlo
 shards, gather) and compare with one local run of that config, made once per module. The fault
 test needs root (it kills and restarts slurmd, through .ci/slurm-up).
@@ -80,6 +81,12 @@ def test_requested_cluster_that_does_not_answer_is_a_failure(tmp_path, monkeypat
 
 
 RUNS = 4  # protocol.runs of both SLURM tests: one shard per solver (config/test.yaml: 4 per shard)
+# The executor checks on its jobs this many seconds after a submission or a finished job, then
+# 10 s later each time, plus 10 s after every check that finds nothing finished (the plugin's
+# back-off). The profile's 5 s suits a real cluster; on the loopback cluster 1 s saves ~4 s a
+# check, and the tests wait on ~20 checks (squeue stays valid: MinJobAge 600 >= 3 x 1 s).
+ON_SLURM = ["--profile", str(REPO / "profiles" / "slurm"),
+            "--slurm-init-seconds-before-status-checks", "1"]  # fmt: skip
 
 
 def workflow_copy(path: Path) -> Path:
@@ -132,7 +139,7 @@ def submitted_rules(workdir: Path) -> list[list[str]]:
 def test_slurm_run_table_equals_the_local_one(tmp_path, local_runs):
     require_cluster()
     cluster = workflow_copy(tmp_path / "slurm")
-    snakemake(cluster, "--profile", str(REPO / "profiles" / "slurm"), timeout=900)
+    snakemake(cluster, *ON_SLURM, timeout=900)
     (submitted,) = submitted_rules(cluster)  # one Snakemake run
     assert submitted.count("montecarlo") == 5, submitted  # every shard ran as a SLURM job
     assert {"compile", "poses", "gather"} <= set(submitted), submitted
@@ -188,7 +195,7 @@ def test_cancelled_job_and_killed_node_daemon_leave_the_tables_unchanged(tmp_pat
     env = dict(os.environ)
     env["PATH"] = os.pathsep.join([str(Path(sys.executable).parent), env.get("PATH", "")])
     cmd = ["timeout", "-k", "10", "900", sys.executable, "-m", "snakemake", "--configfile",
-           "config/test.yaml", "--profile", str(REPO / "profiles" / "slurm"), TARGET]  # fmt: skip
+           "config/test.yaml", *ON_SLURM, TARGET]  # fmt: skip
     with open(tmp_path / "first.log", "w") as log:
         first = subprocess.Popen(cmd, cwd=cluster, stdout=log, stderr=subprocess.STDOUT, env=env)
     try:
@@ -203,7 +210,7 @@ def test_cancelled_job_and_killed_node_daemon_leave_the_tables_unchanged(tmp_pat
     output = (tmp_path / "first.log").read_text()
     assert f"SLURM-job '{cancelled}' failed, SLURM status is: 'CANCELLED'" in output, output[-3000:]
     # the rerun as the README says: the same command (rerun-incomplete is in the profile)
-    snakemake(cluster, "--profile", str(REPO / "profiles" / "slurm"), timeout=900)
+    snakemake(cluster, *ON_SLURM, timeout=900)
     runs = submitted_rules(cluster)
     shards = sum(run.count("montecarlo") for run in runs)
     assert shards >= 5 + 1, runs  # every shard, and the cancelled one again

@@ -1,5 +1,5 @@
 """The suite's own scheduling (tests/conftest.py): the end-to-end modules are collected first,
-so that `make test`'s two workers start them at once."""
+so that `make test`'s workers start them at once."""
 
 from __future__ import annotations
 
@@ -31,32 +31,33 @@ def test_long_modules_come_first_and_every_file_keeps_its_order():
 
 
 def _make_variable(name: str) -> list[str]:
-    """The words of a `NAME := ...` line of the Makefile, $(CORES) as 2."""
+    """The words of a `NAME := ...` line of the Makefile."""
     for line in (TESTS.parent / "Makefile").read_text(encoding="utf-8").splitlines():
         if line.startswith(f"{name} :="):
-            return line.split(":=", 1)[1].replace("$(CORES)", "2").split()
+            return line.split(":=", 1)[1].split()
     raise AssertionError(f"Makefile has no {name} variable")
 
 
 def test_make_tests_workers_take_the_files_in_collection_order(tmp_path):
-    """With make test's xdist options, the first file collected goes to the first worker and
-    the second to the second, whatever their number of tests (xdist's default reorder would
-    hand out the file with the most tests first)."""
+    """With make test's xdist options (on one worker, where the order files are handed out is
+    the order they run in), the files run in collection order whatever their number of tests
+    (xdist's default reorder hands out the file with the most tests first)."""
     import subprocess
     import sys
 
     record = tmp_path / "started.txt"
-    probe = ("import os\n\n\ndef test_{i}():\n    with open({record!r}, 'a') as out:\n"
-             "        worker = os.environ['PYTEST_XDIST_WORKER']\n"
-             "        out.write('{name} ' + worker + '\\n')\n")  # fmt: skip
-    for name, tests in (("test_first.py", 1), ("test_second.py", 6)):
+    probe = ("def test_{i}():\n    with open({record!r}, 'a') as out:\n"
+             "        out.write('{name}\\n')\n\n\n")  # fmt: skip
+    files = (("test_first.py", 1), ("test_second.py", 6), ("test_third.py", 3))
+    for name, tests in files:
         body = "".join(probe.format(i=i, record=str(record), name=name) for i in range(tests))
         (tmp_path / name).write_text(body)
     options = _make_variable("XDIST")
-    assert "--dist" in options and "loadfile" in options
+    assert "--dist" in options and "loadfile" in options and "-n" in options
+    options[options.index("-n") + 1] = "1"
     proc = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider",
-                           *options, "test_first.py", "test_second.py"],
+                           *options, *(name for name, _ in files)],
                           cwd=tmp_path, capture_output=True, text=True, timeout=120)  # fmt: skip
     assert proc.returncode == 0, proc.stdout[-2000:]
-    workers = dict(line.split() for line in record.read_text().splitlines())
-    assert workers == {"test_first.py": "gw0", "test_second.py": "gw1"}
+    order = list(dict.fromkeys(record.read_text().split()))
+    assert order == [name for name, _ in files]
