@@ -31,7 +31,7 @@ from ikbench.discrepancy.cell_stats import cell_statistics
 from ikbench.discrepancy.resampling import bootstrap_counts, percentile_interval, replicate_moments
 from ikbench.discrepancy.tail import Tail, fit_tail
 
-__all__ = ["BASELINE", "MATCHED", "PairedCell", "common_runs", "resample_variants", "paired_table",
+__all__ = ["BASELINE", "MATCHED", "PairedCell", "resample_variants", "paired_table",
            "score_variants"]  # fmt: skip
 
 BASELINE = "protocol"
@@ -44,12 +44,9 @@ def _by_cell(frame: pd.DataFrame) -> dict[tuple[str, str], pd.Series]:
             for (s, p), rows in frame.groupby(["solver", "pose"], sort=True)}  # fmt: skip
 
 
-def common_runs(variants: Mapping[str, pd.DataFrame]) -> dict[tuple[str, str], np.ndarray]:
-    """Per (solver, pose) of the baseline: the sorted run indices every variant has there."""
-    return _common_runs({name: _by_cell(frame) for name, frame in variants.items()})
-
-
 def _common_runs(cells: Mapping[str, Mapping]) -> dict[tuple[str, str], np.ndarray]:
+    """Per (solver, pose) of the baseline: the sorted run indices every variant has there
+    (``cells``: variant -> :func:`_by_cell` of its runs)."""
     out = {}
     for key, column in cells[BASELINE].items():
         runs = set(column.index)

@@ -237,7 +237,20 @@ def normal_equations(J, e, G, b):
             for r in range(m):
                 s += J[r, i] * J[r, j]
             G[i, j] = s
-    return n
+
+
+@njit(cache=True, inline="always")
+def solve_from_sums(G, b, mu, L, g):
+    """g <- (G + mu I)^-1 b from sums kept by :func:`normal_equations` (G (n, n), lower
+    triangle, and b (n,) are left as they are; L (n, n) is scratch): what :func:`solve_damped`
+    computes, for a caller re-solving one J and e at another mu. False at a non-positive
+    pivot."""
+    n = b.shape[0]
+    for i in range(n):
+        g[i] = b[i]
+        for j in range(i + 1):
+            L[i, j] = G[i, j]
+    return solve_normal_inplace(L, g, mu)
 
 
 @njit(cache=True, inline="always")

@@ -73,7 +73,7 @@ from ikbench.solvers.base import (
     problem_bounds,
 )
 from ikbench.solvers.hyperparameters import Hyperparameter
-from ikbench.solvers.levenberg_marquardt import normal_equations, solve_normal_inplace
+from ikbench.solvers.levenberg_marquardt import normal_equations, solve_from_sums
 from ikbench.solvers.peers import _restarts, seed_library
 from ikbench.solvers.peers._restarts import RESTART_HYPERPARAMETERS, RestartSolver
 from ikbench.solvers.peers.seed_library import DIVERSITY, LIBRARY_SEEDS, library_for
@@ -217,11 +217,7 @@ def compiled_lm(
             else:
                 normal_equations(Jr[:12], r[:12], G, b)
             summed = True
-        for i in range(n):  # solve_damped(Jr, r, mu, L, h) from the kept sums
-            h[i] = b[i]
-            for j in range(i + 1):
-                L[i, j] = G[i, j]
-        if not solve_normal_inplace(L, h, mu):  # h = (Jr^T Jr + mu I)^-1 Jr^T r: step -h
+        if not solve_from_sums(G, b, mu, L, h):  # h = (Jr^T Jr + mu I)^-1 Jr^T r: step -h
             mu *= nu
             nu *= 2.0
             continue
