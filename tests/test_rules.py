@@ -123,3 +123,24 @@ def test_an_unknown_rule_is_named():
         rule_specs.job_spec({}, "nope")
     with pytest.raises(ValueError, match="rule 'nope' is not in the rule table"):
         entry.job_function("nope")
+
+
+def test_building_the_dag_imports_no_table_statistics_or_plotting_library():
+    """Every ikbench module the Snakefile and workflow/rules/*.smk import (read from their
+    import lines) loads without pandas, pyarrow, scipy.stats, statsmodels or matplotlib: each
+    Snakemake start (every dry run, every SLURM job) pays for what the DAG build imports."""
+    import subprocess
+
+    root = Path(__file__).resolve().parents[1]
+    sources = [root / "Snakefile", *sorted((root / "workflow" / "rules").glob("*.smk"))]
+    found = re.findall(r"^\s*from (ikbench[\w.]*) import (\w+)|^\s*import (ikbench[\w.]*)",
+                       "\n".join(path.read_text() for path in sources), re.M)  # fmt: skip
+    modules = sorted({f"{pkg}.{name}" if pkg else plain for pkg, name, plain in found})
+    assert "ikbench.pipeline.checks" in modules and len(modules) > 10, modules
+    heavy = ("pandas", "pyarrow", "scipy.stats", "statsmodels", "matplotlib")
+    code = (f"import importlib, sys\nfor m in {modules!r}:\n"
+            "    try: importlib.import_module(m)\n"
+            "    except ModuleNotFoundError: importlib.import_module(m.rpartition('.')[0])\n"
+            f"print(sorted(m for m in {heavy!r} if m in sys.modules))")  # fmt: skip
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]", out.stdout

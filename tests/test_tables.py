@@ -531,3 +531,19 @@ def test_interval_and_wrapped_columns_render_exactly():
     assert r"\begin{longtable}{>{\raggedright\arraybackslash}p{10em}r}" in long
     with pytest.raises(ValueError, match="'name': a detail line needs a wrapped column"):
         Column("name", "variant", "key", detail="where")
+
+
+def test_every_builder_serves_a_catalog_entry_and_every_entry_has_one():
+    """The registry's builders are keyed by the catalog's numbers (per-pose tables by kind):
+    none left over, none missing, and the per-pose tables count from 8 and 9 by two."""
+    from ikbench.report.tables.table_catalog import CATALOG
+    from ikbench.report.tables.table_registry import BUILDERS
+
+    assert {e.kind or e.number for e in CATALOG} == set(BUILDERS)
+    assert [(s.number, s.pose, s.builder) for s in TABLES] == [
+        (e.number, e.pose, BUILDERS[e.kind or e.number]) for e in CATALOG
+    ]
+    per_pose = [(e.number, e.kind) for e in CATALOG if e.pose]
+    assert per_pose == [("8", "summary"), ("9", "best_joints"), ("10", "summary"),
+                        ("11", "best_joints"), ("12", "summary"),
+                        ("13", "best_joints")]  # fmt: skip

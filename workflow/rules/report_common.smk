@@ -9,7 +9,7 @@ from ikbench.paper.numbers import is_paper_robot
 from ikbench.kinematics.robots import load_robot
 from ikbench.report.figures.figure_catalog import figure_stems
 from ikbench.statistics.table_names import STATS_TABLES
-from ikbench.report.tables.table_registry import table_stems
+from ikbench.report.tables.table_catalog import table_stems
 
 TABLE_STEMS = table_stems()
 FIGURE_STEMS = figure_stems()

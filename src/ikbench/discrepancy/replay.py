@@ -21,7 +21,6 @@ error: its replay would not be exact.
 from __future__ import annotations
 
 import logging
-import math
 from collections.abc import Mapping
 
 import numpy as np
@@ -30,10 +29,11 @@ import pyarrow as pa
 import pyarrow.compute as pc
 
 from ikbench.discrepancy.truths import stop_conditions, stop_iterations
+from ikbench.solvers.base import stall_window
 from ikbench.storage import records
 from ikbench.storage.parquet_read import read_arrow
 
-__all__ = ["COLUMNS", "SCHEMA", "window_iterations", "replayed_cell", "replayed_runs", "run"]
+__all__ = ["COLUMNS", "SCHEMA", "replayed_cell", "replayed_runs", "run"]
 
 log = logging.getLogger(__name__)
 
@@ -41,18 +41,6 @@ COLUMNS = ["study", "solver", "pose", "run", "f_pose", "fitness", "evaluations",
            "stop_reason"]  # fmt: skip
 SCHEMA = pa.schema([records.RUNS_SCHEMA.field(name) for name in COLUMNS])
 CURVE_COLUMNS = ["solver", "pose", "run", "best_fitness", "best_f_pose", "evaluations"]
-
-
-def window_iterations(stagnation: int | None, unit: str, max_iterations: int,
-                      per_iteration: int) -> int:  # fmt: skip
-    """The stagnation window in iterations of a solver proposing ``per_iteration`` candidates
-    per iteration, as :mod:`ikbench.solvers.base` counts it: ceil(S / m) for a window in
-    evaluations, S in iterations, T_max + 1 for none (never stops early)."""
-    if stagnation is None:
-        return int(max_iterations) + 1
-    if unit == "evaluations":
-        return max(1, math.ceil(int(stagnation) / int(per_iteration)))
-    return int(stagnation)
 
 
 def _padded(curves: list, length: int) -> np.ndarray:
@@ -74,7 +62,7 @@ def replayed_cell(rows: pd.DataFrame, spec: Mapping, where: str) -> pd.DataFrame
     own = np.array([len(c) - 1 for c in rows["best_fitness"]])
     longest = max(rows["evaluations"], key=len)
     per_iteration = int(longest[1] - longest[0]) if len(longest) > 1 else 1
-    window = window_iterations(spec["stagnation"], spec["stagnation_unit"], t_max, per_iteration)
+    window = stall_window(spec["stagnation"], spec["stagnation_unit"], t_max, per_iteration)
     tolerance = float(spec["tolerance"])
     stop = stop_iterations(fitness, window, tolerance)
     late = np.flatnonzero(stop > own)

@@ -8,7 +8,7 @@ runs the paper's run i on pose p until its own stop. Its stop can be replayed fr
 study's curve only if it comes no later than the paper run's own stop. That holds for every run
 when, for each of the hypothesis' solvers, its window is no longer than the protocol's (windows
 in iterations with the solver's m candidates per iteration,
-:func:`ikbench.discrepancy.replay.window_iterations`), whatever its tolerance: the protocol
+:func:`ikbench.solvers.base.stall_window`), whatever its tolerance: the protocol
 (whose tolerance is 0; the config has no protocol.tolerance) stops at t only when
 t - last improvement >= its window >= the hypothesis'.
 
@@ -26,8 +26,8 @@ import dataclasses
 from collections.abc import Mapping
 
 from ikbench.discrepancy.hypotheses import PREFIX, hypothesis_names, hypothesis_study
-from ikbench.discrepancy.replay import window_iterations
 from ikbench.paper.studies import PAPER, Study, config_hyperparameters, study
+from ikbench.solvers.base import stall_window
 
 __all__ = ["STOP_FIELDS", "stop_rule_replayable", "replayable", "replayed_hypotheses",
            "replay_spec"]  # fmt: skip
@@ -55,7 +55,7 @@ def _per_iteration(cfg: Mapping, s: Study, solver: str) -> int:
 
 
 def _window(s: Study, per_iteration: int) -> int:
-    return window_iterations(s.stagnation, s.stagnation_unit, s.max_iterations, per_iteration)
+    return stall_window(s.stagnation, s.stagnation_unit, s.max_iterations, per_iteration)
 
 
 def _stops_no_later(cfg: Mapping, h: Study, paper: Study, solver: str) -> bool:

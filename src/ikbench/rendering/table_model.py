@@ -14,6 +14,8 @@ from dataclasses import dataclass, field
 
 import pandas as pd
 
+from ikbench.rendering.table_files import table_stem
+
 __all__ = [
     "Column",
     "Table",
@@ -37,13 +39,6 @@ MISSING_NOTE = (
 
 
 NOT_APPLICABLE = "Not applicable"
-
-
-def table_stem(number: str) -> str:
-    """File stem with a zero-padded number so files sort in paper order: '8' -> 'table-08',
-    '15b' -> 'table-15b'."""
-    digits = "".join(ch for ch in number if ch.isdigit())
-    return f"table-{int(digits):02d}{number[len(digits) :]}"
 
 
 @dataclass(frozen=True)

@@ -94,6 +94,7 @@ __all__ = [
     "as_generator",
     "STOP_REASONS",
     "STAGNATION_UNITS",
+    "stall_window",
 ]
 
 STOP_REASONS = ("max_iterations", "stagnation", "tolerance", "time_limit")
@@ -407,13 +408,17 @@ class Solver:
         return f"<solver {self.name}>"
 
 
-def _stall_window(budget: Budget, per_iteration: int) -> int:
-    """The stagnation window in iterations (T_max + 1 = never when stagnation is None)."""
-    if budget.stagnation is None:
-        return budget.max_iterations + 1
-    if budget.stagnation_unit == "evaluations":
-        return max(1, math.ceil(budget.stagnation / per_iteration))
-    return budget.stagnation
+def stall_window(stagnation: int | None, unit: str, max_iterations: int,
+                 per_iteration: int) -> int:  # fmt: skip
+    """The stagnation window in iterations of a solver proposing ``per_iteration`` candidates
+    per iteration (the module docstring's stop rule): ceil(S / m) for a window of S
+    evaluations, S for one in iterations, T_max + 1 (never stops early) for none. The replay
+    of stop rules (:mod:`ikbench.discrepancy.replay`) counts with it too."""
+    if stagnation is None:
+        return int(max_iterations) + 1
+    if unit == "evaluations":
+        return max(1, math.ceil(int(stagnation) / int(per_iteration)))
+    return int(stagnation)
 
 
 @njit(cache=True)
@@ -540,7 +545,9 @@ class Metaheuristic(Solver):
         curve_evals[0] = n_pop
         state = self.start(hp, budget, lower, upper, population, fitness, f_pose, stream)
         n_cand = state.candidates.shape[0]
-        window = _stall_window(budget, n_cand)
+        window = stall_window(
+            budget.stagnation, budget.stagnation_unit, budget.max_iterations, n_cand
+        )
         cand_fitness, cand_f_pose = np.empty(n_cand), np.empty(n_cand)
         stop_reason, stalled, t = "max_iterations", 0, 0
         propose, accept, tolerance = self.propose, self.accept, budget.tolerance

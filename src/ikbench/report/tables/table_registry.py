@@ -1,7 +1,9 @@
-"""The one list of report tables: each table's number, file stem and builder, in the paper's order.
+"""The report tables with their builders: :data:`TABLES` is the catalog
+(:mod:`ikbench.report.tables.table_catalog`: number and pose, in the paper's order) with each
+table's builder from :data:`BUILDERS` (keyed by number; the per-pose tables by kind).
 
-Everything that names tables (build_tables, the workflow's outputs, the report outline, the
-findings' table references) derives from :data:`TABLES`.
+Everything that builds or cites tables (build_tables, the report outline, the findings' table
+references) reads :data:`TABLES`; the workflow's outputs come from the catalog alone.
 """
 
 from __future__ import annotations
@@ -9,8 +11,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 
-from ikbench.paper.numbers import not_paper_robot_reason, paper_poses
-from ikbench.rendering.table_model import NOT_APPLICABLE, Table, ours_only, table_stem
+from ikbench.paper.numbers import not_paper_robot_reason
+from ikbench.rendering.table_model import NOT_APPLICABLE, Table, ours_only
 from ikbench.report.inputs import Inputs
 from ikbench.report.tables.diagnostic_tables import levene_table, normality_table
 from ikbench.report.tables.fk_check import fk_check_table
@@ -23,27 +25,21 @@ from ikbench.report.tables.performance import (
 )
 from ikbench.report.tables.ranking import friedman_table, mean_rank_table, wilcoxon_table
 from ikbench.report.tables.setup_tables import dh_table, hyperparameter_table, poses_table
+from ikbench.report.tables.table_catalog import CATALOG, TableEntry, table_stems
 from ikbench.report.tables.trajectory_tables import (
     trajectory_joints_table,
     trajectory_mse_table,
     waypoints_table,
 )
 
-__all__ = ["TableSpec", "TABLES", "table_spec", "table_stems", "summary_numbers"]
+__all__ = ["TableSpec", "TABLES", "BUILDERS", "table_spec", "table_stems", "summary_numbers"]
 
 
 @dataclass(frozen=True)
-class TableSpec:
-    """One table: number ('8', '15b'), builder(inputs, number[, pose]) and, for the per-pose
-    tables, the paper pose it shows."""
+class TableSpec(TableEntry):
+    """A catalog entry (number, pose, kind) and its builder(inputs, number[, pose])."""
 
-    number: str
-    builder: Callable[..., Table]
-    pose: str | None = None
-
-    @property
-    def stem(self) -> str:
-        return table_stem(self.number)
+    builder: Callable[..., Table] | None = None
 
     def build(self, inputs: Inputs) -> Table:
         """The table; for a robot other than the paper's UR3 without the paper's columns (its
@@ -62,22 +58,18 @@ def paper_not_applicable(inputs: Inputs) -> str:
     return f"The paper's columns are left out: {not_paper_robot_reason(inputs.robot())}"
 
 
-def _tables() -> list[TableSpec]:
-    specs = [TableSpec("2", dh_table), TableSpec("3", hyperparameter_table),
-             TableSpec("4", poses_table), TableSpec("5", normality_table),
-             TableSpec("6", levene_table), TableSpec("7", lm_table)]  # fmt: skip
-    for i, pose in enumerate(paper_poses()):
-        specs += [TableSpec(str(8 + 2 * i), summary_table, pose),
-                  TableSpec(str(9 + 2 * i), best_joints_table, pose)]  # fmt: skip
-    specs += [TableSpec("14", mse_table), TableSpec("15", friedman_table),
-              TableSpec("15b", mean_rank_table), TableSpec("15c", wilcoxon_table),
-              TableSpec("16", execution_error_table), TableSpec("17", fk_check_table),
-              TableSpec("18", waypoints_table), TableSpec("19", trajectory_mse_table),
-              TableSpec("20", trajectory_joints_table)]  # fmt: skip
-    return specs
+# number (per-pose tables: kind) -> builder; the keys are the catalog's (tested)
+BUILDERS: dict[str, Callable[..., Table]] = {
+    "2": dh_table, "3": hyperparameter_table, "4": poses_table, "5": normality_table,
+    "6": levene_table, "7": lm_table, "summary": summary_table, "best_joints": best_joints_table,
+    "14": mse_table, "15": friedman_table, "15b": mean_rank_table, "15c": wilcoxon_table,
+    "16": execution_error_table, "17": fk_check_table, "18": waypoints_table,
+    "19": trajectory_mse_table, "20": trajectory_joints_table,
+}  # fmt: skip
 
-
-TABLES = _tables()
+TABLES = [
+    TableSpec(e.number, e.pose, e.kind, builder=BUILDERS[e.kind or e.number]) for e in CATALOG
+]
 
 
 def table_spec(number: str) -> TableSpec:
@@ -88,11 +80,6 @@ def table_spec(number: str) -> TableSpec:
     raise KeyError(f"no table {number!r} (tables: {[s.number for s in TABLES]})")
 
 
-def table_stems() -> list[str]:
-    """File stems of every table, in the paper's order (the workflow's outputs)."""
-    return [spec.stem for spec in TABLES]
-
-
 def summary_numbers() -> dict[str, str]:
     """{paper pose: number of its performance-summary table}, e.g. {'pose1': '8', ...}."""
-    return {s.pose: s.number for s in TABLES if s.builder is summary_table}
+    return {s.pose: s.number for s in TABLES if s.kind == "summary"}
