@@ -8,6 +8,7 @@
 # package: see workflow/rules/.
 
 import sys
+from pathlib import Path
 
 from snakemake.exceptions import WorkflowError
 
@@ -39,12 +40,18 @@ if not GIVEN_CONFIGS:
     configfile: DEFAULT_CONFIG
 
 
+# The registry robots that loaded before, one marker each (ikbench.pipeline.checks.check_robots):
+# a URDF robot is loaded again only when its entry, its files or the loader's code change.
+ROBOTS_CHECKED = Path(".snakemake", "ikbench-robots-checked")
+
 # The schema (every key described, typed and defaulted; defaults filled here), then every
 # check the config alone allows: one short message naming the key, before any job runs. A
 # process Snakemake starts to run one job (a SLURM job) fills the defaults only: its main
 # process checked the same config.
 try:
-    configcheck.check_workflow_config(config, cross_checks=workflow.is_main_process)
+    configcheck.check_workflow_config(
+        config, cross_checks=workflow.is_main_process, checked=ROBOTS_CHECKED
+    )
 except configcheck.ConfigError as exc:
     raise WorkflowError(str(exc)) from None
 

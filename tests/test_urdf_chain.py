@@ -16,7 +16,7 @@ from ikbench.kinematics.pose import Pose
 from ikbench.kinematics.robots import load_robot, registry_robot
 from ikbench.kinematics.urdf_load import INSTALL_HINTS, load_urdf_chain
 from ikbench.kinematics.urdf_write import robot_urdf
-from ikbench.pipeline.checks import check_league, check_workflow_config
+from ikbench.pipeline.checks import check_league, check_robots, check_workflow_config
 from ikbench.solvers.base import Budget
 from ikbench.solvers.peers._restarts import _Checker
 from ikbench.solvers.registry import get_solver
@@ -364,6 +364,40 @@ def test_a_bad_registry_robot_is_named_by_its_key(config, synthetic):
     cfg = copy.deepcopy(config)
     cfg["robots"]["broken"] = {"urdf": str(synthetic), "base_link": "tool", "tip_link": "world"}
     config_error(check_workflow_config, cfg, "config key robots.broken:", "is not below")
+
+
+def test_a_registry_robot_that_loaded_is_not_loaded_again_until_it_changes(
+    config, synthetic, tmp_path, monkeypatch
+):
+    """check_robots with a markers folder loads a URDF entry once: again only when its
+    settings or its file change; a URDF that fails leaves no marker and fails every time."""
+    import ikbench.kinematics.robots as robots
+    from ikbench.pipeline import code_fingerprints
+
+    loaded = []
+    real = robots.load_robot
+
+    def counted(entry):
+        loaded.extend([entry] if entry.get("name") == "arm" else [])
+        return real(entry)
+
+    monkeypatch.setattr(robots, "load_robot", counted)
+    checked = tmp_path / "checked"
+    cfg = {"robots": {"arm": {"urdf": str(synthetic), "base_link": "world", "tip_link": "tool"}}}
+    for _ in range(2):
+        check_robots(cfg, checked)
+    assert len(loaded) == 1 and len(list(checked.iterdir())) == 1
+    cfg["robots"]["arm"]["tip_link"] = "e"  # another setting: another key
+    check_robots(cfg, checked)
+    assert len(loaded) == 2
+    synthetic.write_text(SYNTHETIC + "\n<!-- edited -->\n")  # the file's bytes changed
+    code_fingerprints._file_digest.cache_clear()  # digests are read once per process (a run)
+    check_robots(cfg, checked)
+    assert len(loaded) == 3 and len(list(checked.iterdir())) == 3
+    cfg["robots"]["arm"]["tip_link"] = "nope"
+    for _ in range(2):
+        config_error(check_workflow_config, {**copy.deepcopy(config), **cfg}, "robots.arm")
+    assert len(loaded) == 5 and len(list(checked.iterdir())) == 3
 
 
 def test_a_missing_robot_package_names_the_extra_to_install(monkeypatch):

@@ -27,8 +27,12 @@ defaults filled) and all of the above but :func:`check_files`.
 
 from __future__ import annotations
 
+import contextlib
+import hashlib
+import json
 import os
 from collections.abc import Iterable, Mapping
+from pathlib import Path
 
 from ikbench.config import ConfigError, load_yaml, validate_config
 from ikbench.discrepancy.heldaside import check_heldaside
@@ -229,16 +233,38 @@ def check_robot(robot: Mapping, where: str = "robot"):
         raise ConfigError(f"config key {exc}") from None
 
 
-def check_robots(cfg: Mapping) -> None:
+def check_robots(cfg: Mapping, checked: Path | None = None) -> None:
     """Every entry of the ``robots`` registry loads (a URDF inside a module or distribution
     that is not installed, e.g. rtbdata without the robots extra, is left to the job that uses
-    it, which names the extra to install)."""
+    it, which names the extra to install). ``checked``: a folder of markers of the URDF entries
+    that loaded before, each named by :func:`robot_check_key`; such an entry is not loaded
+    again (loading a URDF imports yourdfpy and trimesh, ~0.8 s of every DAG build), and one that
+    loads now gets its marker (a folder that cannot be written keeps none)."""
     from ikbench.kinematics.urdf_load import source_installed
 
     for name, entry in (cfg.get("robots") or {}).items():
         if "urdf" in entry and not source_installed(str(entry["urdf"])):
             continue
+        marker = checked / robot_check_key(name, entry) if checked and "urdf" in entry else None
+        if marker is not None and marker.is_file():
+            continue
         check_robot({**entry, "name": name}, f"robots.{name}")
+        if marker is not None:
+            with contextlib.suppress(OSError):
+                marker.parent.mkdir(parents=True, exist_ok=True)
+                marker.touch()
+
+
+def robot_check_key(name: str, entry: Mapping) -> str:
+    """The SHA-256 of a registry entry (its name and settings) and of the ``params: code`` of
+    the job that loads it (:func:`ikbench.pipeline.code_fingerprints.job_code` of rule
+    league_queries: the loader's code and the entry's URDF or xacro files, by content): a
+    marker of an entry that loaded stands for as long as none of these changes."""
+    from ikbench.pipeline.code_fingerprints import job_code
+
+    settings = json.dumps({"name": name, **entry}, sort_keys=True, default=str)
+    code = job_code("league_queries", spec={"robot": dict(entry)})
+    return hashlib.sha256(f"{settings}\n{code}".encode()).hexdigest()
 
 
 # ---------------------------------------------------------------------------- poses
@@ -487,13 +513,15 @@ def check_league(cfg: Mapping) -> None:
 
 
 # ---------------------------------------------------------------------------- all
-def check_workflow_config(cfg: dict, schema: dict | None = None, cross_checks: bool = True) -> dict:
+def check_workflow_config(cfg: dict, schema: dict | None = None, cross_checks: bool = True,
+                          checked: Path | None = None) -> dict:  # fmt: skip
     """Schema (``schema``, default the packaged one with the solvers' declared sections:
     :func:`ikbench.solvers.solver_schema.validate`; defaults filled in place), then (if
     ``cross_checks``) cross checks, robots, poses, hyperparameters, budgets and the league.
     Returns ``cfg``; the first problem raises ConfigError. ``cross_checks=False`` serves a
     process that Snakemake starts to run one job (a SLURM job): its main process checked the
-    same config, and the checks cost ~1.5 s (loading every robot of the registry)."""
+    same config, and the checks cost ~1.5 s (loading every robot of the registry).
+    ``checked``: the markers of registry robots that loaded before (:func:`check_robots`)."""
     if schema is None:
         validate(cfg)  # the packaged schema with the solvers' declared sections
     else:
@@ -502,7 +530,7 @@ def check_workflow_config(cfg: dict, schema: dict | None = None, cross_checks: b
         return cfg
     check_config(cfg)
     robot = check_robot(cfg["robot"])
-    check_robots(cfg)
+    check_robots(cfg, checked)
     check_poses(cfg, robot)
     check_robot_specific(cfg, robot)
     check_hyperparameters(cfg)
