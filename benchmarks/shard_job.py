@@ -64,7 +64,7 @@ mark("Snakemake script preamble (imports)")
 import ikbench.paper.montecarlo
 mark("import ikbench.paper.montecarlo")
 spec, poses_file, out = json.loads(sys.argv[1]), sys.argv[2], sys.argv[3]
-from ikbench.kinematics.analytic import branch_columns
+from ikbench.kinematics.analytic_kernels import branch_columns
 from ikbench.kinematics.robots import load_robot
 from ikbench.storage import records
 from ikbench.kinematics.objective import PoseProblem
