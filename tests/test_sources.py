@@ -140,26 +140,50 @@ SOLVER_OF = {"montecarlo": "JADE+LM", "tune": "GA", "trajectory": "LM", "league_
              "league_throughput": "TRAC-IK"}  # fmt: skip
 
 
+# One interpreter imports the libraries the jobs share (no ikbench module), then forks a child
+# per job: each child starts from that state, so the ikbench modules it holds after importing
+# the job's module are exactly those the job loads (~8x cheaper than a fresh interpreter each).
+_FORKING_PROBE = """
+import json, os, sys
+import numpy, pandas, pyarrow.parquet, scipy.stats, numba, yaml, jinja2
+assert not [n for n in sys.modules if n == 'ikbench' or n.startswith('ikbench.')]
+for job, solver in json.loads(sys.argv[1]):
+    read, write = os.pipe()
+    pid = os.fork()
+    if pid == 0:
+        os.close(read)
+        from ikbench.pipeline import entry
+        entry.job_function(job)
+        if solver:
+            from ikbench.solvers.registry import get_solver
+            get_solver(solver)
+        files = sorted(getattr(m, '__file__', None) or '' for n, m in list(sys.modules.items())
+                       if n == 'ikbench' or n.startswith('ikbench.'))
+        with os.fdopen(write, 'w') as out:
+            json.dump(files, out)
+        os._exit(0)
+    os.close(write)
+    with os.fdopen(read) as got:
+        text = got.read()
+    _, status = os.waitpid(pid, 0)
+    if status != 0 or not text:
+        sys.exit(f'the probe of job {job} failed (status {status})')
+    print(json.dumps([job, json.loads(text)]))
+"""
+
+
 def test_every_module_a_job_loads_is_in_its_sources():
-    """Independently of the static analysis: the ikbench modules a fresh interpreter holds after
+    """Independently of the static analysis: the ikbench modules an interpreter holds after
     importing the module of each rule's job (and looking up its solver) are among the job's
-    sources."""
-    code = (
-        "import importlib, json, sys\n"
-        "from ikbench.pipeline import entry\n"
-        "job, solver = sys.argv[1], sys.argv[2]\n"
-        "entry.job_function(job)\n"
-        "if solver:\n"
-        "    from ikbench.solvers.registry import get_solver\n"
-        "    get_solver(solver)\n"
-        "print(json.dumps(sorted(getattr(m, '__file__', None) or '' for n, m in\n"
-        "      list(sys.modules.items()) if n == 'ikbench' or n.startswith('ikbench.'))))\n"
-    )
-    for job in sorted(RULES):
-        solver = SOLVER_OF.get(job, "")
-        out = subprocess.run([sys.executable, "-c", code, job, solver], capture_output=True,
-                             text=True, check=True, timeout=300).stdout  # fmt: skip
-        loaded = _rel(f for f in json.loads(out) if f)
+    sources (one forked child per job of an interpreter that has imported no ikbench module)."""
+    jobs = [(job, SOLVER_OF.get(job, "")) for job in sorted(RULES)]
+    probe = [sys.executable, "-c", _FORKING_PROBE, json.dumps(jobs)]
+    out = subprocess.run(probe, capture_output=True, text=True, check=True, timeout=600).stdout
+    probed = dict(json.loads(line) for line in out.splitlines())
+    assert sorted(probed) == sorted(RULES)
+    for job, solver in jobs:
+        loaded = _rel(f for f in probed[job] if f)
+        assert "pipeline/entry.py" in loaded and len(loaded) > 3, (job, loaded)
         sources = _rel(iksrc.job_sources(job, [solver] if solver else []))
         assert loaded <= sources, (job, loaded - sources)
 
