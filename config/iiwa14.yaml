@@ -90,8 +90,9 @@ protocol:
   max_iterations: 40
   stagnation: 30
   runs: 8
-  runs_per_shard: 4
-  # the three poses in one job (block "home-near_singular"): fewer, longer jobs for the tests
+  # the 8 runs and the three poses in one job per solver (shard 0000 of block
+  # "home-near_singular"): fewer jobs for the tests (config/test.yaml exercises the shards)
+  runs_per_shard: 8
   poses_per_shard: 3
   hyperparameters: paper
   progress_every: 2
