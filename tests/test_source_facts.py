@@ -15,6 +15,7 @@ from ikbench.pipeline import code_fingerprints as fp
 from ikbench.pipeline import code_inputs as iksrc
 from ikbench.pipeline import source_facts as sf
 from ikbench.pipeline.rules import RULES
+from ikbench.storage import content_memo
 
 PACKAGE = Path(sf.__file__).resolve().parent.parent
 SOURCE = '''"""Doc."""
@@ -36,7 +37,7 @@ def f():
 def _new_process(monkeypatch, memo: Path | str) -> None:
     """What a new process sees: no memo loaded yet, no file's facts remembered in memory."""
     monkeypatch.setenv(sf.MEMO_VARIABLE, str(memo))
-    monkeypatch.setattr(sf, "_MEMOS", {})
+    monkeypatch.setattr(content_memo, "_MEMOS", {})
     fp._file_digest.cache_clear()
     for cached in (iksrc._imports, iksrc._closure, iksrc._closure_modules, iksrc.declared_files,
                    iksrc._named, iksrc._job_files):  # fmt: skip
@@ -44,7 +45,7 @@ def _new_process(monkeypatch, memo: Path | str) -> None:
 
 
 def _write_memos() -> None:
-    for memo in sf._MEMOS.values():
+    for memo in content_memo._MEMOS.values():
         memo.write()
 
 

@@ -5,7 +5,8 @@ and element limits, no entities, duplicate link or joint names refused, the chil
 of every link), the path from ``base_link`` down to ``tip_link`` is walked in that index, and
 only the path's joints are parsed by yourdfpy (a maintained, pure-Python URDF reader with a
 dataclass model of every element: joint types, axes, limits, mimic tags; urdf-parser-py, the
-alternative, has a PyPI release years behind its ROS sources), so links off the chain cost
+alternative, has a PyPI release years behind its ROS sources; what it reads is remembered by
+the chain document's bytes, :mod:`ikbench.kinematics.urdf_joints`), so links off the chain cost
 nothing but an index entry. yourdfpy keeps each joint origin only as the matrix it composed, so
 the origin's ``xyz``/``rpy`` numbers are read from the lxml element and the transform is built
 with :func:`~ikbench.kinematics.chain.origin_matrix`, the function the DH path uses: a DH table
@@ -34,7 +35,6 @@ from __future__ import annotations
 import functools
 import importlib.metadata
 import importlib.util
-import io
 import math
 import os
 import re
@@ -51,6 +51,7 @@ from ikbench.kinematics.chain import (
     limit_out_of_range,
     origin_matrix,
 )
+from ikbench.kinematics.urdf_joints import JointFacts, chain_joint_facts
 from ikbench.kinematics.urdf_xml import (
     UrdfIndex,
     chain_document,
@@ -212,27 +213,6 @@ def _parse(path: Path, text: str) -> UrdfIndex:
     return read_index(path, text.encode())
 
 
-def _yourdfpy_joints(path: Path, index: UrdfIndex, joints: list) -> dict:
-    """joint name -> yourdfpy's model of each of ``joints`` (lxml elements), parsed from a
-    document of those joints alone (no meshes, no scene graph)."""
-    import yourdfpy
-
-    try:
-        model = yourdfpy.URDF.load(
-            io.BytesIO(chain_document(index, joints)),
-            build_scene_graph=False,
-            build_collision_scene_graph=False,
-            load_meshes=False,
-            load_collision_meshes=False,
-        ).robot
-    except Exception as exc:  # yourdfpy reports malformed elements as whatever fails first
-        raise ChainError(
-            f"{path}: the joints of the chain do not parse as URDF: {type(exc).__name__}: "
-            f"{shown(str(exc))}"
-        ) from None
-    return {joint.name: joint for joint in model.joints}
-
-
 def _path_joints(path: Path, index: UrdfIndex, base_link: str, tip_link: str) -> list:
     """The <joint> elements from base_link down to tip_link, base first."""
     for role, link in (("base_link", base_link), ("tip_link", tip_link)):
@@ -256,19 +236,19 @@ def _path_joints(path: Path, index: UrdfIndex, base_link: str, tip_link: str) ->
     return chain[::-1]
 
 
-def _where(path: Path, joint) -> str:
-    """How a message names a yourdfpy joint: ``file: <joint name='j1' type='revolute'>``."""
+def _where(path: Path, joint: JointFacts) -> str:
+    """How a message names a joint: ``file: <joint name='j1' type='revolute'>``."""
     return f"{path}: <joint name={shown(joint.name)} type={shown(joint.type)}>"
 
 
-def _limits(path: Path, joint, continuous_range: Sequence[float]) -> tuple[float, float]:
+def _limits(path: Path, joint: JointFacts,
+            continuous_range: Sequence[float]) -> tuple[float, float]:  # fmt: skip
     where = _where(path, joint)
     if joint.type == "continuous":
         return float(continuous_range[0]), float(continuous_range[1])
-    limit = joint.limit
-    if limit is None or limit.lower is None or limit.upper is None:
+    if joint.lower is None or joint.upper is None:
         raise ChainError(f"{where}: <limit> needs lower and upper (none given)")
-    lower, upper = float(limit.lower), float(limit.upper)
+    lower, upper = joint.lower, joint.upper
     for key, value in (("lower", lower), ("upper", upper)):
         if not math.isfinite(value):
             raise ChainError(f"{where}: <limit {key}> is not a finite number ({value})")
@@ -301,7 +281,7 @@ def load_urdf_chain(
     return _load(source, path.stat().st_mtime_ns, base_link, tip_link, name, range_)
 
 
-def _axis(path: Path, joint) -> np.ndarray:
+def _axis(path: Path, joint: JointFacts) -> np.ndarray:
     """The joint's unit axis; ChainError when its <axis xyz> is not a direction."""
     axis = np.asarray(joint.axis, dtype=float)
     norm = math.hypot(*axis) if axis.shape == (3,) else math.nan  # no overflow for 1e308
@@ -316,7 +296,7 @@ def _load(source, mtime_ns, base_link, tip_link, name, continuous_range) -> Chai
     index = _parse(path, text)
     elements = _path_joints(path, index, base_link, tip_link)
     joint_origins = [_origin(path, node) for node in elements]  # checked before yourdfpy
-    parsed = _yourdfpy_joints(path, index, elements)
+    parsed = chain_joint_facts(path, chain_document(index, elements))
     names, prismatic, axes, origins, lower, upper = [], [], [], [], [], []
     accumulated = None
     for node, origin in zip(elements, joint_origins, strict=True):
@@ -329,7 +309,7 @@ def _load(source, mtime_ns, base_link, tip_link, name, continuous_range) -> Chai
                              "continuous, prismatic and fixed only)")  # fmt: skip
         if joint.mimic is not None:
             raise ChainError(
-                f"{_where(path, joint)}: mimics joint {shown(joint.mimic.joint)}; mimic joints "
+                f"{_where(path, joint)}: mimics joint {shown(joint.mimic)}; mimic joints "
                 "are not supported (end the chain before it)"
             )
         axis = _axis(path, joint)

@@ -238,8 +238,9 @@ def check_robots(cfg: Mapping, checked: Path | None = None) -> None:
     that is not installed, e.g. rtbdata without the robots extra, is left to the job that uses
     it, which names the extra to install). ``checked``: a folder of markers of the URDF entries
     that loaded before, each named by :func:`robot_check_key`; such an entry is not loaded
-    again (loading a URDF imports yourdfpy and trimesh, ~0.8 s of every DAG build), and one that
-    loads now gets its marker (a folder that cannot be written keeps none)."""
+    again (reading, indexing and, for a xacro, expanding the registry's twelve URDF robots cost
+    ~0.3 s of every DAG build of config/config.yaml), and one that loads now gets its marker (a
+    folder that cannot be written keeps none)."""
     from ikbench.kinematics.urdf_load import source_installed
 
     for name, entry in (cfg.get("robots") or {}).items():

@@ -13,23 +13,19 @@ is used). Its header holds the SHA-256 of this module's source and the interpret
 (``ast.dump`` differs between Python versions): a memo written by other extraction code is
 ignored. A memo that is missing, larger than :data:`MAX_MEMO_BYTES`, unreadable or malformed
 is ignored; one that cannot be written (a read-only installation) is not written. New entries
-are written once, when the process exits, atomically (a temporary file renamed over the memo).
-
-Hand-written: functools.cache and joblib's Memory key by argument, not by file content, and
-one small JSON file read once serves every file of a Snakemake start.
+are written once, when the process exits, atomically (:mod:`ikbench.storage.content_memo`).
 """
 
 from __future__ import annotations
 
 import ast
-import atexit
 import dataclasses
 import hashlib
-import json
 import os
 import sys
-import tempfile
 from pathlib import Path
+
+from ikbench.storage.content_memo import memo_at
 
 __all__ = ["DECLARED", "SourceFacts", "source_facts", "behaviour_digest", "memo_path"]
 
@@ -128,69 +124,23 @@ def _version() -> str:
     return f"{own} {sys.implementation.cache_tag}"
 
 
-class _Memo:
-    """The entries of one memo file: loaded on first use, new ones written at exit."""
-
-    def __init__(self, path: Path):
-        self.path = path
-        self.entries: dict[str, list] = {}
-        self.used: set[str] = set()
-        self.dirty = False
-        self.version = _version()
-        try:
-            with path.open("rb") as stream:
-                data = stream.read(MAX_MEMO_BYTES + 1)
-            stored = json.loads(data) if len(data) <= MAX_MEMO_BYTES else None
-        except (OSError, ValueError):
-            stored = None
-        if isinstance(stored, dict) and stored.get("version") == self.version:
-            entries = stored.get("entries")
-            self.entries = entries if isinstance(entries, dict) else {}
-        atexit.register(self.write)
-
-    def facts(self, key: str, data: bytes, filename: str) -> SourceFacts:
-        self.used.add(key)
-        entry = self.entries.get(key)
-        if entry is not None:
-            try:
-                return SourceFacts.decoded(entry)
-            except (TypeError, ValueError):
-                pass  # a damaged entry: extract afresh and overwrite it
-        facts = _extracted(data, filename)
-        self.entries[key] = facts.encoded()
-        self.dirty = True
-        return facts
-
-    def write(self) -> None:
-        """Write the entries (only those used, when there are too many) if any is new."""
-        if not self.dirty:
-            return
-        entries = self.entries
-        if len(entries) > MAX_ENTRIES:
-            entries = {k: v for k, v in entries.items() if k in self.used}
-        try:
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-            fd, temporary = tempfile.mkstemp(dir=self.path.parent, suffix=".tmp")
-            os.chmod(temporary, 0o644)  # readable like the bytecode beside it
-            with os.fdopen(fd, "w", encoding="utf-8") as out:
-                json.dump({"version": self.version, "entries": entries}, out)
-            os.replace(temporary, self.path)
-            self.dirty = False
-        except OSError:
-            pass  # not writable here: the next process extracts again
-
-
-_MEMOS: dict[Path, _Memo] = {}
-
-
 def source_facts(path: str | os.PathLike) -> SourceFacts:
     """The facts of the Python source file ``path``, from the memo when its bytes are known."""
     data = Path(path).read_bytes()
     where = memo_path()
     if where is None:
         return _extracted(data, str(path))
-    memo = _MEMOS.get(where) or _MEMOS.setdefault(where, _Memo(where))
-    return memo.facts(hashlib.sha256(data).hexdigest(), data, str(path))
+    memo = memo_at(where, _version(), MAX_MEMO_BYTES, MAX_ENTRIES)
+    key = hashlib.sha256(data).hexdigest()
+    entry = memo.get(key)
+    if entry is not None:
+        try:
+            return SourceFacts.decoded(entry)
+        except (TypeError, ValueError):
+            pass  # a damaged entry: extract afresh and overwrite it
+    facts = _extracted(data, str(path))
+    memo.put(key, facts.encoded())
+    return facts
 
 
 def behaviour_digest(path: str | os.PathLike) -> str:
