@@ -14,7 +14,10 @@ a :class:`ikbench.kinematics.objective.PoseProblem`. The Monte Carlo's solvers n
 The closed form, the choice, the answer's fitness and f_pose (the population kernel's per-row
 step, ``linalg_kernels.row_fitness``: ``PoseProblem.evaluate``'s bits) and its measures
 (``measure_kernels.frame_measures``: ``PoseProblem.measures``'s bits) run in one compiled call
-(:func:`floor_call`) on one FK and Jacobian of the answer, as LSQ-LM-jit's attempts do.
+(:func:`floor_call`) on one FK and Jacobian of the answer, as LSQ-LM-jit's attempts do. The
+robot's constants (closed-form geometry, limits, chain) reach that call as one array built once
+per robot (:func:`floor_constants`): numba's dispatch checks and unboxes every argument of every
+call, ~45 ns each, and the call took 21 of them.
 """
 
 from __future__ import annotations
@@ -29,35 +32,38 @@ from ikbench.kinematics.analytic_kernels import (
     MAX_SOLUTIONS,
     _nearest_row,
     _unique_solutions,
-    ur_arrays,
 )
 from ikbench.kinematics.objective import PoseMeasures, PoseProblem
 from ikbench.solvers._clock import monotonic_ns
 from ikbench.solvers.base import Budget, Solver, SolverResult, as_generator
 from ikbench.solvers.peers import _restarts
 from ikbench.solvers.peers._restarts import RESTART_HYPERPARAMETERS, start_point
+from ikbench.solvers.peers.floor_constants import floor_constants, pack_constants, robot_arrays
 from ikbench.solvers.peers.least_squares import _is_seed_array, _raise_bad_start, _seed_rows_ok
 
 __all__ = ["AnalyticFloor", "floor_call"]
 
 _POPULATION = Budget().population  # the bound on initial points' rows without a budget
+_TARGET_ARGS = 6  # PoseProblem.run_args: lower, upper, 4 chain arrays, then p_target, R_target, ...
+_WORK_SIZE = linalg_kernels.workspace_size(6)  # the answer's FK, Jacobian and penalty scratch
 
 
 @njit(cache=True)
 def floor_call(
-    starts, seeded, population, geometry, lower, upper, codes, axes, origins, tip, p_target,
-    R_target, penalty_code, eta, eps, residual_code, length_scale, root_form, work_size, q_out,
-    state,
+    starts, seeded, population, constants, p_target, R_target, penalty_code, eta, eps,
+    residual_code, length_scale, root_form, q_out, state,
 ):  # fmt: skip
     """One Analytic run (module docstring) in one call.
 
     ``starts`` (m, 6): the seed in row 0 (with ``seeded``: the caller's initial points, checked
     as :func:`ikbench.solvers.base.check_initial_points` checks them, at most ``population``
-    finite rows, row 0 clipped into the box); ``geometry`` (6,) of :func:`ur_arrays`, then
-    ``PoseProblem.run_args``. Writes the answer into q_out (6,) and state (8,) = [fitness,
+    finite rows, row 0 clipped into the box); ``constants`` (133,) the robot's
+    :func:`floor_constants`; then ``PoseProblem.run_args`` after the chain (the target and the
+    objective's parameters). Writes the answer into q_out (6,) and state (8,) = [fitness,
     f_pose, the six :data:`ikbench.kinematics.measure_kernels.MEASURES`]. Returns (solutions
     found, search ns), or (-1, 0) when the box is not finite with lower < upper and (-2, 0) when
     the seed points are bad (nothing done; the caller raises)."""
+    geometry, lower, upper, codes, axes, origins, tip = robot_arrays(constants)
     n = lower.shape[0]
     for i in range(n):
         if not (math.isfinite(lower[i]) and math.isfinite(upper[i]) and lower[i] < upper[i]):
@@ -75,7 +81,7 @@ def floor_call(
     best, _ = _nearest_row(Q, count, q0, False)
     q_out[:] = Q[best] if best >= 0 else q0
     search = monotonic_ns() - started
-    T_q, J_q, W, scratch, G = linalg_kernels._split_work(np.empty(work_size), n)
+    T_q, J_q, W, scratch, G = linalg_kernels._split_work(np.empty(_WORK_SIZE), n)
     chain_kernels.fk_jacobian(q_out, codes, axes, origins, tip, T_q, J_q)
     fitness, f_pose = linalg_kernels.row_fitness(T_q, J_q, W, scratch, G, p_target, R_target,
                                           penalty_code, eta, eps, residual_code, length_scale,
@@ -101,16 +107,15 @@ class AnalyticFloor(Solver):
                              f"got {type(problem).__name__}")  # fmt: skip
         hp = self._settings(hyperparameters)
         rng = as_generator(rng)
-        geometry = ur_arrays(problem.robot)[0]
+        constants = floor_constants(problem.robot)
         population = _POPULATION if budget is None else budget.population
         seeded = _is_seed_array(initial_points)
         starts = initial_points if seeded else start_point(
             hp["q0"], problem, rng, initial_points, budget, (problem.lower, problem.upper)
         )[None]  # fmt: skip
         q, state = np.empty(6), np.empty(8)
-        lower, upper, *args = problem.run_args
-        count, search = floor_call(starts, seeded, population, geometry, lower, upper, *args,
-                                   linalg_kernels.workspace_size(6), q, state)  # fmt: skip
+        count, search = floor_call(starts, seeded, population, constants,
+                                   *problem.run_args[_TARGET_ARGS:], q, state)  # fmt: skip
         if count < 0:
             _raise_bad_start(problem, initial_points, population)
         fitness, f_pose, *values = state.tolist()
@@ -144,6 +149,6 @@ class AnalyticFloor(Solver):
         analytic_kernels.warm_up()
         geometry = linalg_kernels.kernel_array([0.15, -0.24, -0.21, 0.11, 0.085, 0.08])
         lower, upper = np.full(6, -math.pi), np.full(6, math.pi)
-        floor_call(np.zeros((1, 6)), True, 30, geometry, lower, upper, *chain_kernels.tiny_chain(6),
-                   np.zeros(3), np.eye(3).ravel(), 1, 1000.0, 1e-4, 0, 0.25, False,
-                   linalg_kernels.workspace_size(6), np.empty(6), np.empty(8))  # fmt: skip
+        constants = pack_constants(geometry, lower, upper, *chain_kernels.tiny_chain(6))
+        floor_call(np.zeros((1, 6)), True, 30, constants, np.zeros(3), np.eye(3).ravel(), 1,
+                   1000.0, 1e-4, 0, 0.25, False, np.empty(6), np.empty(8))  # fmt: skip
