@@ -46,6 +46,8 @@ __all__ = ["AnalyticFloor", "floor_call"]
 _POPULATION = Budget().population  # the bound on initial points' rows without a budget
 _TARGET_ARGS = 6  # PoseProblem.run_args: lower, upper, 4 chain arrays, then p_target, R_target, ...
 _WORK_SIZE = linalg_kernels.workspace_size(6)  # the answer's FK, Jacobian and penalty scratch
+_COUNTS = tuple(np.array([k], dtype=np.int64) for k in range(MAX_SOLUTIONS + 1))  # copied per run
+_new_tuple = tuple.__new__
 
 
 @njit(cache=True)
@@ -118,14 +120,15 @@ class AnalyticFloor(Solver):
                                    *problem.run_args[_TARGET_ARGS:], q, state)  # fmt: skip
         if count < 0:
             _raise_bad_start(problem, initial_points, population)
-        fitness, f_pose, *values = state.tolist()
+        values = state.tolist()
         # positional, in SolverResult's field order: its keyword form costs ~1 us more, 10 % of
         # this call (q, fitness, f_pose, measures, best_fitness, best_f_pose (views of this
         # call's own state array), evaluations_curve, evaluations, iterations, stop_reason,
         # time_s (set by the timed call), search_s, solver, info)
+        # PoseMeasures by tuple.__new__ (a NamedTuple's own __new__ costs 0.2 us more)
         return SolverResult(
-            q, fitness, f_pose, PoseMeasures(*values), state[0:1], state[1:2],
-            np.array([count], dtype=np.int64), int(count), 0,
+            q, values[0], values[1], _new_tuple(PoseMeasures, values[2:]), state[0:1],
+            state[1:2], _COUNTS[count].copy(), int(count), 0,
             "tolerance" if count else "max_iterations", math.nan, 1e-9 * search, self.name,
             {"solutions": int(count)},
         )  # fmt: skip
