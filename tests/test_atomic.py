@@ -34,6 +34,26 @@ def test_parquet_of_a_frame_and_of_a_table_are_the_plain_writers_bytes(tmp_path)
     ]  # fmt: skip
 
 
+def test_only_flat_columns_are_dictionary_encoded(tmp_path):
+    """Strings, counts and floats are dictionary-encoded (pyarrow's default); nested lists
+    (curves, q) are not, and every value reads back."""
+    from ikbench.storage.atomic import dictionary_columns
+    from ikbench.storage.records import CURVES_SCHEMA, RUNS_SCHEMA
+
+    assert dictionary_columns(CURVES_SCHEMA) == ["study", "solver", "pose", "run"]
+    assert dictionary_columns(RUNS_SCHEMA) == [name for name in RUNS_SCHEMA.names if name != "q"]
+    table = pa.table({"solver": ["PSO", "GWO", "PSO"], "run": [0, 1, 2],
+                      "f_pose": [0.5, 0.25, 0.125],
+                      "curve": [[1.0, 0.5], [2.0], [0.25, 0.125, 0.0]]})  # fmt: skip
+    write_arrow(table, tmp_path / "t.parquet")
+    column = pq.ParquetFile(tmp_path / "t.parquet").metadata.row_group(0).column
+    encodings = {column(i).path_in_schema: column(i).encodings for i in range(4)}
+    assert "RLE_DICTIONARY" in encodings["solver"] and "RLE_DICTIONARY" in encodings["run"]
+    assert "RLE_DICTIONARY" in encodings["f_pose"]
+    assert "RLE_DICTIONARY" not in encodings["curve.list.element"]
+    assert pq.read_table(tmp_path / "t.parquet").equals(table)
+
+
 def test_csv_has_no_index_column(tmp_path):
     write_csv(FRAME, tmp_path / "sub" / "f.csv")
     assert (tmp_path / "sub" / "f.csv").read_text() == "solver,time_s\nPSO,0.25\nGWO,1.5\n"
