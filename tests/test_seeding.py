@@ -6,7 +6,13 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from ikbench.solvers.seeding import initial_population, pose_key, run_generator, run_seed
+from ikbench.solvers.seeding import (
+    initial_population,
+    pose_key,
+    run_generator,
+    run_seed,
+    run_stream,
+)
 from ikbench.storage.records import CURVES_SCHEMA, write_table
 
 
@@ -23,6 +29,18 @@ def test_pose_key_is_crc32_and_run_seed_is_stable():
     assert pose_key("home") == 1909853392  # CRC-32 of b"home": stable across processes
     assert run_seed(7, "home", 3) == run_seed(7, "home", 3)
     assert run_seed(7, "home", 3) != run_seed(7, "home", 2)
+
+
+def test_run_stream_is_the_runs_seed_and_generator():
+    """One SeedSequence for both: numpy's own SeedSequence state and PCG64 stream, computed
+    here independently."""
+    for master, pose, run in ((7, "home", 3), (0, "trajectory:w1", 0), (2**40, "near", 999)):
+        seed, rng = run_stream(master, pose, run)
+        sequence = np.random.SeedSequence(entropy=master, spawn_key=(pose_key(pose), run))
+        assert seed == run_seed(master, pose, run) == int(sequence.generate_state(1, np.uint64)[0])
+        reference = np.random.Generator(np.random.PCG64(sequence))
+        assert np.array_equal(rng.random(7), reference.random(7))
+        assert np.array_equal(rng.random(3), run_generator(master, pose, run).random(10)[7:])
 
 
 def test_initial_population_in_bounds_and_first_draw():

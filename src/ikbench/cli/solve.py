@@ -274,12 +274,11 @@ def solve_records(args: argparse.Namespace) -> Iterator[dict]:
     warm_up_solver(solver, problem)
     master_seed = int(spec["master_seed"])
     for run in range(args.runs):
-        rng = seeding.run_generator(master_seed, pose_name, run)
+        seed, rng = seeding.run_stream(master_seed, pose_name, run)
         try:
             result = solver.solve(problem, hp, budget, rng)
         except (ValueError, ImportError) as exc:  # budget checks (GA's elites < N), pytracik
             raise CliError(str(exc)) from None
-        seed = seeding.run_seed(master_seed, pose_name, run)
         record = run_record(name, pose_name, run, seed, problem, result)
         yield mark_convergence(record, limits, used)
 

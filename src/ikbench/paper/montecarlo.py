@@ -166,9 +166,8 @@ def run_shard(
         warm_up_solver(solver, problem)  # compile or load kernels outside any timed region
         f_values = []
         for run in range(start, stop):
-            rng = seeding.run_generator(master_seed, pose_name, run)
+            seed, rng = seeding.run_stream(master_seed, pose_name, run)
             result = solver.solve(problem, hp, budget, rng)
-            seed = seeding.run_seed(master_seed, pose_name, run)
             rows.append(result_row(spec["study"], spec["solver"], pose, run, seed, hp_json,
                                    result, robot))  # fmt: skip
             curves.append(curve_row(spec["study"], spec["solver"], pose_name, run, result))

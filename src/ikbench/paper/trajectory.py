@@ -67,7 +67,7 @@ def run_trajectory(
         q_prev = np.array(robot.home, dtype=np.float64)
         for k, (pose, problem) in enumerate(zip(waypoints, problems, strict=True)):
             key = f"trajectory:{pose.name}"
-            rng = seeding.run_generator(master_seed, key, run)
+            seed, rng = seeding.run_stream(master_seed, key, run)
             result = solver.solve(problem, hp, budget, rng, initial_points=q_prev[None, :])
             step = wrap_revolute(np.asarray(result.q) - q_prev, slides)[revolute]
             rows.append(
@@ -77,7 +77,7 @@ def run_trajectory(
                     "run": run,
                     "waypoint_index": k,
                     "waypoint": pose.name,
-                    "seed": seeding.run_seed(master_seed, key, run),
+                    "seed": seed,
                     "q_start": q_prev.tolist(),
                     **result_columns(result, robot, pose),
                     "joint_step_rad": float(np.linalg.norm(step)),

@@ -25,12 +25,13 @@ from numba import njit
 __all__ = ["new_stream", "next_u64", "uniform", "below", "normal", "cauchy"]
 
 _MASK32 = np.uint64(0xFFFFFFFF)
+_U64_MAX = int(np.iinfo(np.uint64).max)
 _TWO_POW_32 = np.uint64(1) << np.uint64(32)
 
 
 def new_stream(rng: np.random.Generator) -> np.ndarray:
     """Seed a stream from ``rng`` (consumes 4 draws of 64 bits): state, uint64 shape (4,)."""
-    state = rng.integers(0, np.iinfo(np.uint64).max, size=4, dtype=np.uint64, endpoint=True)
+    state = rng.integers(0, _U64_MAX, size=4, dtype=np.uint64, endpoint=True)
     if not state.any():  # the one forbidden state (probability 2^-256)
         state[0] = 1
     return state

@@ -13,7 +13,8 @@ import zlib
 
 import numpy as np
 
-__all__ = ["pose_key", "run_seed_sequence", "run_generator", "run_seed", "initial_population"]
+__all__ = ["pose_key", "run_seed_sequence", "run_generator", "run_seed", "run_stream",
+           "initial_population"]  # fmt: skip
 
 
 def pose_key(pose: str) -> int:
@@ -28,14 +29,25 @@ def run_seed_sequence(master_seed: int, pose: str, run: int) -> np.random.SeedSe
     return np.random.SeedSequence(entropy=int(master_seed), spawn_key=(pose_key(pose), int(run)))
 
 
+def _seed_of(sequence: np.random.SeedSequence) -> int:
+    return int(sequence.generate_state(1, dtype=np.uint64)[0])
+
+
 def run_seed(master_seed: int, pose: str, run: int) -> int:
     """A 64-bit integer that identifies the run's stream (stored in the run table)."""
-    return int(run_seed_sequence(master_seed, pose, run).generate_state(1, dtype=np.uint64)[0])
+    return _seed_of(run_seed_sequence(master_seed, pose, run))
 
 
 def run_generator(master_seed: int, pose: str, run: int) -> np.random.Generator:
     """A fresh PCG64 generator for (master seed, pose, run)."""
     return np.random.Generator(np.random.PCG64(run_seed_sequence(master_seed, pose, run)))
+
+
+def run_stream(master_seed: int, pose: str, run: int) -> tuple[int, np.random.Generator]:
+    """(:func:`run_seed`, :func:`run_generator`) of the run from one SeedSequence (deriving it
+    costs ~14 us, a third of a Monte Carlo run's bookkeeping besides its search)."""
+    sequence = run_seed_sequence(master_seed, pose, run)
+    return _seed_of(sequence), np.random.Generator(np.random.PCG64(sequence))
 
 
 def initial_population(
