@@ -29,6 +29,14 @@ distinct numba type) and internal calls never pass literals. The exception is th
 kernels' ``pose_error_jacobian``, which also gets a Pose's read-only target arrays; their
 ``warm_up`` compiles both variants in a fixed order. Call the warm-ups once (the workflow's
 compile job does) before starting parallel jobs on a fresh cache.
+
+What numba does not notice: a cached kernel is keyed by the content of the file that defines
+it, and the compiled kernels it calls are compiled into it, so a kernel that calls one of
+another file (a chain kernel calling this file's, the floor calling ``robot_arrays``) keeps the
+old machine code of its callee when only the callee's file is edited. The workflow's code
+digests do rerun the jobs; their kernels would come from the stale cache. After editing a
+kernel that others call, delete the package's numba cache (``find src -name '*.nbi' -delete``,
+or a fresh ``NUMBA_CACHE_DIR``) before running anything.
 """
 
 from __future__ import annotations
