@@ -32,6 +32,16 @@ def repo_root() -> Path:
 
 
 @pytest.fixture(scope="session")
+def shared_run(tmp_path_factory):
+    """The end-to-end modules' one workflow run on config/test.yaml (`all`, `studies`,
+    `league`), built once per session across xdist's workers: tests/shared_checkout.py. Read
+    it or copy it (shared_checkout.copy_checkout); never change it."""
+    from shared_checkout import shared_run as build
+
+    return build(tmp_path_factory)
+
+
+@pytest.fixture(scope="session")
 def config() -> dict:
     """config/config.yaml validated as the workflow validates it (every solver's declared
     hyperparameters filled in: ikbench.solvers.solver_schema.validate)."""
