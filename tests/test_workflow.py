@@ -1,17 +1,18 @@
 """End to end: the Snakemake workflow on config/test.yaml, run as a subprocess in temporary
 copies of the workflow (Snakefile, workflow/, config/; the jobs import the installed package).
 
-One complete run (the paper DAG, then the extra study) is shared by the module; the other
-checks use dry runs or partial runs (target results/runs.parquet) in their own directories.
-The jobs import a snapshot of the package (src/ikbench copied once per session, numba cache
-included, first on PYTHONPATH), so that edits to the working tree during the session do not
-make Snakemake rerun jobs for code changes.
+The complete run (the paper DAG, then the extra study, then the league) is the session's
+shared run (tests/shared_checkout.py, built once for this module and the plugin and league
+modules); the module works in its own copy of it (`complete`). The other checks use dry runs
+or partial runs (target results/runs.parquet) in their own directories. The jobs import a
+snapshot of the package (src/ikbench copied once per session, numba cache included, first on
+PYTHONPATH), so that edits to the working tree during the session do not make Snakemake rerun
+jobs for code changes.
 """
 
 from __future__ import annotations
 
 import base64
-import hashlib
 import json
 import math
 import os
@@ -27,10 +28,18 @@ import pandas as pd
 import pytest
 import yaml
 
+from shared_checkout import (
+    REPO,
+    TEST_CONFIG,
+    copy_checkout,
+    copy_workflow,
+    digest_tree,
+    jobs_environment,
+)
+from shared_checkout import package_snapshot as session_package
+
 pytestmark = pytest.mark.workflow
 
-REPO = Path(__file__).resolve().parents[1]
-TEST_CONFIG = "config/test.yaml"
 SOLVERS = ["PSO", "GWO", "GA", "JADE", "ALO"]
 POSES = ["home", "industrial_painting", "near_singular"]
 WALL = ["time_s", "search_s"]
@@ -41,15 +50,13 @@ ENV: dict[str, str] = {}
 
 @pytest.fixture(scope="module", autouse=True)
 def package_snapshot(tmp_path_factory):
-    """Copy src/ikbench (with its __pycache__: numba's cache stays valid, mtimes are kept) and
-    put the copy first on PYTHONPATH of every snakemake subprocess. The copy lies in the
-    complete run's directory, as src/ does in a checkout (its jobs record relative paths)."""
-    src = tmp_path_factory.mktemp("complete") / "src"
-    shutil.copytree(REPO / "src" / "ikbench", src / "ikbench", copy_function=shutil.copy2,
-                    ignore=shutil.ignore_patterns("*.tmp"))  # fmt: skip
+    """The session's snapshot of src/ikbench (with its __pycache__: numba's cache stays valid,
+    mtimes are kept; shared_checkout.package_snapshot), first on PYTHONPATH of every snakemake
+    subprocess. The shared run's checkout holds a copy of the same snapshot in its src/ (its
+    jobs record relative paths)."""
+    src = session_package(tmp_path_factory)
     ENV.clear()
-    ENV.update(os.environ)
-    ENV["PYTHONPATH"] = os.pathsep.join([str(src), *filter(None, [os.environ.get("PYTHONPATH")])])
+    ENV.update(jobs_environment(src))
     yield src
     ENV.clear()
 
@@ -57,10 +64,7 @@ def package_snapshot(tmp_path_factory):
 def make_workdir(path: Path, edit=None) -> Path:
     """A copy of the workflow in ``path`` (with the workflow profile, which makes a --configfile
     replace config/config.yaml); ``edit(config_dict)`` changes config/test.yaml."""
-    path.mkdir(parents=True, exist_ok=True)
-    shutil.copy(REPO / "Snakefile", path / "Snakefile")
-    for folder in ("workflow", "config", "profiles"):
-        shutil.copytree(REPO / folder, path / folder, dirs_exist_ok=True)
+    copy_workflow(path)
     if edit is not None:
         cfg_path = path / TEST_CONFIG
         cfg = yaml.safe_load(cfg_path.read_text())
@@ -116,31 +120,20 @@ def read_runs(path: Path) -> pd.DataFrame:
     return pd.read_parquet(path).drop(columns=WALL)
 
 
-def digest_tree(root: Path, skip: str) -> dict[str, tuple]:
-    """path -> (mtime_ns, sha256) of every file under root except the subtree ``skip``."""
-    out = {}
-    for path in sorted(root.rglob("*")):
-        if path.is_file() and skip not in path.relative_to(root).parts:
-            out[str(path.relative_to(root))] = (
-                path.stat().st_mtime_ns,
-                hashlib.sha256(path.read_bytes()).hexdigest(),
-            )
-    return out
-
-
 @pytest.fixture(scope="module")
-def complete(package_snapshot) -> Path:
-    """The whole default DAG of config/test.yaml from scratch (-c2), in the directory that
-    holds the package snapshot (src/)."""
-    workdir = make_workdir(package_snapshot.parent)
-    started = time.perf_counter()
-    snakemake(workdir, "-c2")
-    (workdir / "wall_s.txt").write_text(f"{time.perf_counter() - started:.1f}\n")
+def complete(shared_run, tmp_path_factory) -> Path:
+    """The module's copy of the shared run (tests/shared_checkout.py): the whole default DAG
+    of config/test.yaml from scratch (-c2), then `studies`, then `league`, with its package
+    snapshot in src/. Tests here may write config files into it; what runs jobs copies it."""
+    workdir, _ = copy_checkout(shared_run.checkout, tmp_path_factory.mktemp("complete") / "ikbench")
     return workdir
 
 
 # ---------------------------------------------------------------------------- complete run
-def test_whole_dag_from_scratch(complete):
+def test_whole_dag_from_scratch(complete, shared_run):
+    # the first step ran every job of the DAG, the compile included, in an empty checkout
+    log = shared_run.log("all")
+    assert "rule compile:" in log and re.search(r"\b(\d+) of \1 steps \(100%\) done", log), log
     results = complete / "results"
     runs = pd.read_parquet(results / "runs.parquet")
     assert len(runs) == len(SOLVERS) * len(POSES) * 8
@@ -175,28 +168,28 @@ def snakemake_record(workdir: Path, output: str) -> dict:
     return json.loads((workdir / ".snakemake" / "metadata" / name).read_text())
 
 
-def test_jobs_depend_on_the_package_they_import(complete, package_snapshot):
+def test_jobs_depend_on_the_package_they_import(complete, package_snapshot, shared_run):
     """A shard records as a params value the digest of the snapshot's code it runs (the
     imported package's, ikbench.pipeline.code_fingerprints.job_code) and lists no code file as
-    an input; no record and no log names a machine path."""
+    an input; no record and no log (of each of the shared run's steps) names a machine path."""
     from ikbench.pipeline.code_fingerprints import job_code
 
     record = snakemake_record(complete, "results/shards/ALO/home-near_singular/0000.parquet")
     code = job_code("montecarlo", ["ALO"], root=package_snapshot / "ikbench")
     assert repr(code) in record["params"]
     assert sorted(record["input"]) == ["results/compile/numba.txt", "results/poses.yaml"]
-    (log,) = (complete / ".snakemake" / "log").glob("*.log")
-    text = log.read_text()  # (Snakemake's log names itself by its absolute path)
-    assert str(package_snapshot) not in text and str(REPO / "src") not in text
+    logs = sorted((complete / ".snakemake" / "log").glob("*.log"))
+    assert [log.name for log in logs] == sorted(
+        Path(shared_run.step(step)["log"]).name for step in ("all", "studies", "league")
+    )
+    base_src = shared_run.checkout / "src"
+    for log in logs:  # (Snakemake's log names itself by its absolute path)
+        text = log.read_text()
+        assert str(base_src) not in text and str(package_snapshot) not in text, log.name
+        assert str(REPO / "src") not in text, log.name
     records = [record.read_text() for record in (complete / ".snakemake" / "metadata").iterdir()]
-    assert len(records) > 40 and not [r for r in records if str(complete) in r or str(REPO) in r]
-
-
-def copy_checkout(workdir: Path, dest: Path) -> tuple[Path, dict]:
-    """A copy of a finished checkout (mtimes kept, as cp -a or rsync -a do: results, src/ and
-    the .snakemake records) and the environment whose jobs import the copy's src/."""
-    shutil.copytree(workdir, dest, symlinks=True)
-    return dest, {**ENV, "PYTHONPATH": str(dest / "src")}
+    machine = (str(complete), str(shared_run.checkout), str(REPO))
+    assert len(records) > 40 and not [r for r in records if any(m in r for m in machine)]
 
 
 def test_moved_checkout_has_nothing_to_do(complete, tmp_path):
@@ -663,9 +656,11 @@ def test_syntax_error_in_the_default_config_names_file_and_line(tmp_path):
     assert "config/config.yaml:3:6: not valid YAML" in output, output
 
 
-def test_extra_study_runs_and_leaves_the_paper_untouched(complete):
-    before = digest_tree(complete / "results", skip="tiny")
-    snakemake(complete, "-c2", "studies")
+def test_extra_study_runs_and_leaves_the_paper_untouched(complete, shared_run):
+    """The shared run's `studies` step, after `all`: the study's results, and no file of the
+    paper's results/ changed by it (digests recorded between the steps) nor by the `league`
+    step after it (the copy keeps the mtimes)."""
+    before = shared_run.results_digest("all")
     study = complete / "results" / "tiny"
     runs = pd.read_parquet(study / "runs.parquet")
     assert set(runs["solver"]) == {"GWO", "JADE+LM"} and (runs["study"] == "tiny").all()
@@ -683,9 +678,9 @@ def test_extra_study_runs_and_leaves_the_paper_untouched(complete):
     assert "Batch IK (ikbench.solve_batch: LSQ-LM" in html and "4 of 4 poses solved" in html
     again = snakemake(complete, "-n", "studies")
     assert "Nothing to be done" in again.stdout + again.stderr
-    after = digest_tree(complete / "results", skip="tiny")
-    changed = sorted(k for k in before if before[k] != after.get(k))
-    assert not changed, changed
+    for after in (shared_run.results_digest("studies"), digest_tree(complete / "results", "tiny")):
+        changed = sorted(k for k in before if before[k] != after.get(k))
+        assert not changed, changed
     paper = snakemake(complete, "-n")
     assert "Nothing to be done" in paper.stdout + paper.stderr
 
