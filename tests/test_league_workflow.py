@@ -1,5 +1,6 @@
 """End to end: `snakemake -c2 league --configfile config/test.yaml` in a temporary copy of the
-workflow (the jobs import a copy of the package)."""
+workflow (the jobs import a copy of the package). The league target's run is the session's
+shared run's last step (tests/shared_checkout.py); what edits or reruns works in a copy of it."""
 
 from __future__ import annotations
 
@@ -11,6 +12,9 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+
+from shared_checkout import copy_checkout
+from test_workflow import parse_jobs
 
 pytestmark = pytest.mark.workflow
 
@@ -33,12 +37,17 @@ def workflow_copy(tmp_path: Path) -> dict:
     return {**os.environ, "PYTHONPATH": str(src)}
 
 
-def test_league_target(tmp_path):
+def test_league_target(tmp_path, shared_run):
+    """The shared run's league step (after `all` and `studies`), read in a copy of its checkout:
+    the league's tables and page; the copy is up to date; a URDF repointed and edited there
+    reruns that robot's jobs alone."""
     pytest.importorskip("pytracik")
-    env = workflow_copy(tmp_path)
-    done = snakemake(tmp_path, "league", env=env)
-    assert done.returncode == 0, done.stderr[-3000:]
-    runs = pd.read_parquet(tmp_path / "results" / "league" / "runs.parquet")
+    # after `all` and `studies`, the league step ran the league's jobs and nothing else
+    ran = {job["rule"] for job in parse_jobs(shared_run.output("league"))}
+    assert ran == {"league_queries", "league_shard", "league_throughput", "league_gather",
+                   "league_page", "league"}  # fmt: skip
+    workdir, env = copy_checkout(shared_run.checkout, tmp_path / "ikbench")
+    runs = pd.read_parquet(workdir / "results" / "league" / "runs.parquet")
     # UR3 (the study robot): 1 paper pose + 4 workspace poses + 12 (peers) or 4 random queries;
     # iiwa14: random queries only, no closed form (no Analytic)
     counts = runs.groupby(["robot", "solver"]).size().to_dict()
@@ -49,33 +58,33 @@ def test_league_target(tmp_path):
         ("iiwa14", "GWO"): 4, ("iiwa14", "JADE+LM"): 4,
     }  # fmt: skip
     assert runs.loc[runs["solver"] == "Analytic", "success"].all()
-    shards = sorted(p.name for p in (tmp_path / "results/league/UR3/shards/LSQ-LM-jit").iterdir())
+    shards = sorted(p.name for p in (workdir / "results/league/UR3/shards/LSQ-LM-jit").iterdir())
     assert shards == [
         "0000.parquet",
         "0000.parquet.sha256",
         "0001.parquet",
         "0001.parquet.sha256",
     ]  # each with its digest (storage.digests)
-    html = (tmp_path / "report" / "league.html").read_text()
+    html = (workdir / "report" / "league.html").read_text()
     assert "Tiny IK-solver league" in html and "data:image/png;base64," in html
-    table = pd.read_csv(tmp_path / "results" / "league" / "robots_table.csv")
+    table = pd.read_csv(workdir / "results" / "league" / "robots_table.csv")
     assert set(table["robot"]) == {"UR3", "iiwa14"}
-    published = pd.read_csv(tmp_path / "results" / "league" / "published.csv")
+    published = pd.read_csv(workdir / "results" / "league" / "published.csv")
     assert list(published["robot"]) == ["UR3", "iiwa14"]  # both in TRAC-IK's evaluation
-    again = snakemake(tmp_path, "league", "-n", env=env)
+    again = snakemake(workdir, "league", "-n", env=env)
     assert again.returncode == 0 and "Nothing to be done" in again.stdout + again.stderr
     # editing the iiwa's URDF reruns its queries and shards, not the UR3's
-    urdf = tmp_path / "iiwa14.urdf"
+    urdf = workdir / "iiwa14.urdf"
     shutil.copy(published_urdf(), urdf)
-    config = (tmp_path / "config" / "test.yaml").read_text()
-    (tmp_path / "config" / "test.yaml").write_text(
+    config = (workdir / "config" / "test.yaml").read_text()
+    (workdir / "config" / "test.yaml").write_text(
         config.replace(
             "rtbdata:xacro/kuka_description/kuka_lbr_iiwa/urdf/lbr_iiwa_14_r820.urdf", str(urdf)
         )
     )
-    assert snakemake(tmp_path, "league", env=env).returncode == 0
+    assert snakemake(workdir, "league", env=env).returncode == 0
     urdf.write_text(urdf.read_text() + "\n<!-- edited -->\n")
-    plan = snakemake(tmp_path, "league", "-n", env=env)
+    plan = snakemake(workdir, "league", "-n", env=env)
     planned = plan.stdout + plan.stderr
     assert "results/league/iiwa14/queries.parquet" in planned
     assert "results/league/UR3/queries.parquet" not in planned

@@ -1,8 +1,10 @@
 """End to end with the example solver plugin DE (examples/ikbench-de): config/test.yaml plus
 config/plugin-test.yaml through Snakemake (the paper DAG, the studies and the league) in a
-temporary copy of the workflow. The jobs import snapshots of src/ikbench and of the plugin's
-package, first on PYTHONPATH, so that editing a snapshot is editing the plugin (its entry point
-stays the installed one)."""
+temporary copy of the workflow. The module's run starts from a copy of the session's shared run
+on config/test.yaml alone (tests/shared_checkout.py), so it runs the DE jobs and what reads
+them. The jobs import snapshots of src/ikbench and of the plugin's package, first on
+PYTHONPATH, so that editing a snapshot is editing the plugin (its entry point stays the
+installed one)."""
 
 from __future__ import annotations
 
@@ -16,6 +18,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
+from shared_checkout import copy_checkout
 from test_workflow import REPO, WALL, parse_jobs
 
 pytestmark = pytest.mark.workflow
@@ -47,22 +50,40 @@ def make_checkout(root: Path) -> Path:
     shutil.copy(REPO / "Snakefile", root / "Snakefile")
     for folder in ("workflow", "config", "profiles"):
         shutil.copytree(REPO / folder, root / folder, dirs_exist_ok=True)
-    ignore = shutil.ignore_patterns("*.tmp", "*.egg-info")
-    shutil.copytree(REPO / "src" / "ikbench", root / "src" / "ikbench", ignore=ignore)
-    shutil.copytree(REPO / "examples" / "ikbench-de" / "src" / "ikbench_de",
-                    root / "plugin" / "ikbench_de", ignore=ignore)  # fmt: skip
+    shutil.copytree(REPO / "src" / "ikbench", root / "src" / "ikbench", ignore=IGNORE)
+    copy_plugin(root)
     return root
 
 
+IGNORE = shutil.ignore_patterns("*.tmp", "*.egg-info")
+
+
+def copy_plugin(root: Path) -> None:
+    """The plugin's package copied into root/plugin (mtimes kept)."""
+    shutil.copytree(REPO / "examples" / "ikbench-de" / "src" / "ikbench_de",
+                    root / "plugin" / "ikbench_de", ignore=IGNORE)  # fmt: skip
+
+
 @pytest.fixture(scope="module")
-def complete(tmp_path_factory) -> Path:
-    """The paper DAG, the studies and the league of the plugin test config, from scratch."""
-    workdir = make_checkout(tmp_path_factory.mktemp("plugin") / "ikbench")
-    snakemake(workdir, "-c2", *TARGETS)
+def complete(shared_run, tmp_path_factory) -> Path:
+    """The paper DAG, the studies and the league of the plugin test config, run in a copy of
+    the shared run on config/test.yaml (which has all three), with the plugin added; what the
+    run printed is beside the checkout (run.out)."""
+    root = tmp_path_factory.mktemp("plugin")
+    workdir, _ = copy_checkout(shared_run.checkout, root / "ikbench")
+    copy_plugin(workdir)
+    proc = snakemake(workdir, "-c2", *TARGETS)
+    (root / "run.out").write_text(proc.stdout + proc.stderr)
     return workdir
 
 
 def test_the_plugin_runs_beside_the_builtin_solvers(complete):
+    """DE in the paper's runs, tables, trajectory and report, DE+LM in the studies and the
+    league (from the shared run: only the plugin's solver jobs ran)."""
+    ran = parse_jobs((complete.parent / "run.out").read_text())
+    for job in ran:
+        if job["rule"] in SOLVER_JOBS:
+            assert re.search(r"solver=DE(\+LM)?(,|$)", job["wildcards"]), job
     runs = pd.read_parquet(complete / "results" / "runs.parquet")
     de = runs[runs["solver"] == "DE"]
     assert len(de) == 8 * 3 and set(de["pose"]) == {"home", "industrial_painting", "near_singular"}
