@@ -14,10 +14,15 @@ REPO = Path(__file__).resolve().parents[1]
 
 # The end-to-end modules (minutes each; the rest take seconds). Under pytest-xdist's --dist
 # loadfile (make test) a worker takes whole files in collection order, so these start first
-# instead of one of them ending the run alone: the SLURM tests first (~7 min, mostly waiting on
-# the cluster's polling, so the other worker's work fills the cores), then the longest first.
-LONG_MODULES = ("test_slurm.py", "test_workflow.py", "test_plugin_workflow.py",
-                "test_league_workflow.py", "test_seven_joint_workflow.py")  # fmt: skip
+# instead of one of them ending the run alone. The first three are make test's three workers'
+# first files, and only one of them needs the session's shared workflow run (the `shared_run`
+# fixture: a worker that needs it while another builds it waits idle on its lock): the SLURM
+# tests (~7 min, mostly waiting on the cluster's polling), test_workflow (its first test builds
+# the shared run, -c2) and the 7-joint study (its own -c2 run, independent of it), which keep
+# both cores busy; then the plugin and league modules, which copy the shared run (xdist hands a
+# worker its next file once at most two tests of its current one are left).
+LONG_MODULES = ("test_slurm.py", "test_workflow.py", "test_seven_joint_workflow.py",
+                "test_plugin_workflow.py", "test_league_workflow.py")  # fmt: skip
 
 
 def pytest_collection_modifyitems(config, items):

@@ -30,9 +30,24 @@ def test_long_modules_come_first_and_every_file_keeps_its_order():
     ]  # fmt: skip
 
 
+def test_only_one_of_the_workers_first_files_waits_for_the_shared_run():
+    """make test's workers (CORES + 1) start with the first LONG_MODULES; one of those builds
+    the session's shared workflow run (tests/shared_checkout.py), and no other waits for it
+    (a worker waiting on its lock is an idle core)."""
+    (cores,) = (line.split("?=")[1].split() for line in _makefile() if line.startswith("CORES "))
+    workers = int(cores[0]) + 1
+    users = [name for name in LONG_MODULES if "shared_run" in (TESTS / name).read_text()]
+    assert users == ["test_workflow.py", "test_plugin_workflow.py", "test_league_workflow.py"]
+    assert len(set(users) & set(LONG_MODULES[:workers])) == 1
+
+
+def _makefile() -> list[str]:
+    return (TESTS.parent / "Makefile").read_text(encoding="utf-8").splitlines()
+
+
 def _make_variable(name: str) -> list[str]:
     """The words of a `NAME := ...` line of the Makefile."""
-    for line in (TESTS.parent / "Makefile").read_text(encoding="utf-8").splitlines():
+    for line in _makefile():
         if line.startswith(f"{name} :="):
             return line.split(":=", 1)[1].split()
     raise AssertionError(f"Makefile has no {name} variable")
