@@ -117,6 +117,9 @@ def test_league_with_the_library_peers_on_two_robots(tmp_path, config):
     cfg["league"].update({
         "robots": list(robots), "poses": [], "workspace_study": None, "random_queries": 6,
         "queries_per_shard": 6, "throughput": None,
+        # 50 ms a query instead of 5: every query is solved whatever the machine's load (under
+        # load ~9 one of LSQ-LM-jit's twelve once ran out of 5 ms); the speeds are not asserted
+        "time_limit_s": 0.05,
         "solvers": {"LSQ-LM-jit": {}, **{p: {} for p in peers}},
     })  # fmt: skip
     (tmp_path / "config" / "test.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
