@@ -19,10 +19,12 @@ REPO = Path(__file__).resolve().parents[1]
 # fixture: a worker that needs it while another builds it waits idle on its lock): the SLURM
 # tests (~7 min, mostly waiting on the cluster's polling), test_workflow (its first test builds
 # the shared run, -c2) and the 7-joint study (its own -c2 run, independent of it), which keep
-# both cores busy; then the plugin and league modules, which copy the shared run (xdist hands a
-# worker its next file once at most two tests of its current one are left).
+# both cores busy; then test_workflow_recovery (test_workflow's longest runs, split off so that
+# they go on beside its other tests), the plugin and league modules, which copy the shared run
+# (xdist hands a worker its next file once at most two tests of its current one are left).
 LONG_MODULES = ("test_slurm.py", "test_workflow.py", "test_seven_joint_workflow.py",
-                "test_plugin_workflow.py", "test_league_workflow.py")  # fmt: skip
+                "test_workflow_recovery.py", "test_plugin_workflow.py",
+                "test_league_workflow.py")  # fmt: skip
 
 
 def pytest_collection_modifyitems(config, items):
@@ -44,6 +46,17 @@ def shared_run(tmp_path_factory):
     from shared_checkout import shared_run as build
 
     return build(tmp_path_factory)
+
+
+@pytest.fixture(scope="module")
+def complete(shared_run, tmp_path_factory) -> Path:
+    """A module's own copy of the shared run (tests/shared_checkout.py): the whole default DAG
+    of config/test.yaml from scratch (-c2), then `studies`, then `league`, with its package
+    snapshot in src/. Tests may write config files into it; what runs jobs copies it."""
+    from shared_checkout import copy_checkout
+
+    workdir, _ = copy_checkout(shared_run.checkout, tmp_path_factory.mktemp("complete") / "ikbench")
+    return workdir
 
 
 @pytest.fixture(scope="session")

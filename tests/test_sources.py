@@ -53,6 +53,7 @@ EXPECTED = {
         "kinematics/robot.py",
         "kinematics/robots.py",
         "kinematics/units.py",
+        "kinematics/urdf_joints.py",
         "kinematics/urdf_load.py",
         "kinematics/urdf_write.py",
         "kinematics/urdf_xml.py",
@@ -72,6 +73,7 @@ EXPECTED = {
         "solvers/pso.py",
         "solvers/seeding.py",
         "solvers/warmup.py",
+        "storage/content_memo.py",
     },  # fmt: skip
 }
 
