@@ -24,7 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ikbench.kinematics.chain import ChainError
-from ikbench.storage.content_memo import memo_at
+from ikbench.storage.content_memo import code_version, memo_at
 from ikbench.untrusted import shown
 
 __all__ = ["JointFacts", "chain_joint_facts", "memo_path"]
@@ -70,8 +70,7 @@ def memo_path() -> Path | None:
 
 
 def _version() -> str:
-    own = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()
-    return f"{own} yourdfpy {importlib.metadata.version('yourdfpy')}"
+    return code_version(__file__, "yourdfpy", importlib.metadata.version("yourdfpy"))
 
 
 def _number(value) -> float | None:

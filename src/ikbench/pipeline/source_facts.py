@@ -25,7 +25,7 @@ import os
 import sys
 from pathlib import Path
 
-from ikbench.storage.content_memo import memo_at
+from ikbench.storage.content_memo import code_version, memo_at
 
 __all__ = ["DECLARED", "SourceFacts", "source_facts", "behaviour_digest", "memo_path"]
 
@@ -120,8 +120,7 @@ def memo_path() -> Path | None:
 
 def _version() -> str:
     """What a memo must have been written by: this module's source and the interpreter."""
-    own = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()
-    return f"{own} {sys.implementation.cache_tag}"
+    return code_version(__file__, sys.implementation.cache_tag)
 
 
 def source_facts(path: str | os.PathLike) -> SourceFacts:

@@ -20,12 +20,14 @@ small JSON file read once serves a whole Snakemake start.
 from __future__ import annotations
 
 import atexit
+import functools
+import hashlib
 import json
 import os
 import tempfile
 from pathlib import Path
 
-__all__ = ["ContentMemo", "memo_at"]
+__all__ = ["ContentMemo", "memo_at", "code_version"]
 
 
 class ContentMemo:
@@ -86,3 +88,11 @@ def memo_at(path: Path, version: str, max_bytes: int, max_entries: int) -> Conte
     if memo is None:
         memo = _MEMOS[path] = ContentMemo(path, version, max_bytes, max_entries)
     return memo
+
+
+@functools.cache
+def code_version(module_file: str, *extra: str) -> str:
+    """A memo's version: the SHA-256 of the source of the module that computes its entries and
+    ``extra`` (e.g. the interpreter's cache tag, a library's version), once per process."""
+    own = hashlib.sha256(Path(module_file).read_bytes()).hexdigest()
+    return " ".join((own, *extra))
