@@ -14,6 +14,10 @@ __pycache__, so numba's cache stays valid: mtimes are kept) first on PYTHONPATH,
 to the working tree during the session make Snakemake rerun nothing. Every snapshot of a session
 is a copy of one pristine copy that no job imports: the same code wherever a module runs.
 
+Before the snapshot is taken, every kernel of src/ikbench is compiled into numba's cache once
+(:func:`compile_package`), so that no workflow run or test process of the session compiles:
+each copy of the package (the snapshot, every checkout's src/) loads the cache.
+
 Between its steps the builder records what "from scratch" tests need (:class:`SharedRun`): each
 step's Snakemake output, its .snakemake log and wall time, and the digests of results/ after
 `all` and after `studies`.
@@ -91,7 +95,29 @@ def copy_package(source: Path, dest: Path) -> Path:
     return dest
 
 
+COMPILE_TIMEOUT_S = 1800
+
+
+def compile_package(src: Path, record: Path) -> None:
+    """Compile every kernel of the package under ``src`` (the folder holding ikbench/) into
+    numba's cache beside its sources, in a fresh interpreter
+    (ikbench.solvers.compile_groups.compile_everything, two processes), and write its times
+    to ``record``. Every copy of the package made afterwards with its mtimes loads them: the
+    session's workflow runs and its test processes compile nothing, where each would
+    otherwise compile the same kernels (three at once when make test starts)."""
+    code = "from ikbench.solvers.compile_groups import compile_everything as c; print(c(2))"
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(
+        [str(src), *filter(None, [os.environ.get("PYTHONPATH")])])}  # fmt: skip
+    started = time.perf_counter()
+    proc = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                          timeout=COMPILE_TIMEOUT_S)  # fmt: skip
+    if proc.returncode != 0:
+        raise AssertionError(f"compiling the package failed:\n{proc.stderr[-4000:]}")
+    record.write_text(f"{time.perf_counter() - started:.1f} s: {proc.stdout.strip()}\n")
+
+
 def _snapshot(folder: Path) -> None:
+    compile_package(REPO / "src", folder / "compile.txt")
     pristine = copy_package(REPO / "src" / "ikbench", folder / "pristine")
     copy_package(pristine / "ikbench", folder / "src")
 

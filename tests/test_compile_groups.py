@@ -1,6 +1,7 @@
 """ikbench.solvers.compile_groups: the compile job's two groups share no numba function (so two
-processes may compile them at once), the call graph that says so finds callees, and the job
-compiles both groups whatever its core count."""
+processes may compile them at once), the call graph that says so finds callees, the job
+compiles both groups whatever its core count, and the test session's one compile
+(compile_everything) leaves every kernel it warms in numba's cache."""
 
 from __future__ import annotations
 
@@ -156,3 +157,38 @@ def test_a_failing_group_in_the_other_process_is_an_error_naming_it(tmp_path, mo
 
     with pytest.raises(RuntimeError, match=r"compiling group broken failed:(.|\n)*planted failure"):
         groups.compile_groups(2, {"fine": cg_broken.fine, "broken": cg_broken.broken})
+
+
+_CACHED_CHILD = """
+import json, sys
+from numba.core.registry import CPUDispatcher
+from ikbench.solvers.compile_groups import compile_everything
+compile_everything(1)
+kernels = {f"{m.__name__}.{name}": d for m in list(sys.modules.values())
+           if getattr(m, "__name__", "").startswith("ikbench.")
+           for name, d in vars(m).items() if isinstance(d, CPUDispatcher)}
+print(json.dumps({"hits": sorted(k for k, d in kernels.items() if d.stats.cache_hits),
+                  "misses": sorted(k for k, d in kernels.items() if d.stats.cache_misses)}))
+"""
+
+
+def test_the_test_sessions_compile_leaves_every_warmed_kernel_in_the_cache(tmp_path_factory):
+    """tests/shared_checkout.compile_package compiles the package once per session before its
+    snapshot is copied: warming every kernel again from the snapshot (compile_everything,
+    groups and league) in a fresh interpreter loads each one and compiles none."""
+    import json
+    import subprocess
+
+    from shared_checkout import jobs_environment, package_snapshot
+
+    src = package_snapshot(tmp_path_factory)
+    proc = subprocess.run([sys.executable, "-c", _CACHED_CHILD], env=jobs_environment(src),
+                          capture_output=True, text=True, timeout=600)  # fmt: skip
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    kernels = json.loads(proc.stdout.strip().splitlines()[-1])
+    assert kernels["misses"] == []
+    expected = {"ikbench.solvers.peers.least_squares.restart_attempt",
+                "ikbench.solvers.peers.analytic_floor.floor_call",
+                "ikbench.solvers.batch._solve_all", "ikbench.solvers.pso._move",
+                "ikbench.kinematics.chain_kernels.evaluate_population"}  # fmt: skip
+    assert expected <= set(kernels["hits"])

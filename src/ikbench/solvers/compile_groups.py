@@ -40,8 +40,9 @@ from ikbench.kinematics import chain_kernels, dh_kernels, measure_kernels
 from ikbench.solvers.warmup import warm_up_lock
 from ikbench.storage.atomic import write_text_atomic
 
-__all__ = ["GROUPS", "warm_up_kinematics", "warm_up_metaheuristics", "compile_groups", "run",
-           "numba_functions", "group_modules"]  # fmt: skip
+__all__ = ["GROUPS", "warm_up_kinematics", "warm_up_metaheuristics", "warm_up_league",
+           "compile_groups", "compile_everything", "run", "numba_functions",
+           "group_modules"]  # fmt: skip
 
 log = logging.getLogger(__name__)
 
@@ -62,6 +63,21 @@ def warm_up_metaheuristics() -> None:
 
     for name in METAHEURISTICS:
         get_solver(name).warm_up()
+
+
+def warm_up_league() -> None:
+    """Compile (or load) what no group holds: the league's peers' kernels (LSQ-LM-jit's and
+    LSQ-LM's with the seed library and the restarts' check, the Analytic floor's, TRAC-IK's
+    quaternion) and ``solve_batch``'s, compiled and closed form. They call the kinematics
+    group's kernels, so they compile after it, never beside it."""
+    from ikbench.solvers import analytic_batch, batch
+    from ikbench.solvers.peers.analytic_floor import AnalyticFloor
+    from ikbench.solvers.peers.least_squares import CompiledLeastSquaresLM
+    from ikbench.solvers.peers.tracik import TracIK
+
+    for warm_up in (CompiledLeastSquaresLM.warm_up, AnalyticFloor.warm_up, TracIK.warm_up,
+                    batch.warm_up, analytic_batch.warm_up):  # fmt: skip
+        warm_up()
 
 
 GROUPS: dict[str, Callable[[], None]] = {
@@ -116,6 +132,18 @@ def compile_groups(workers: int = 1, groups: dict[str, Callable[[], None]] | Non
             if child.returncode != 0:
                 raise RuntimeError(f"compiling group {name} failed:\n{err.read()[-4000:]}")
             seconds[name] = float(out.read().strip().splitlines()[-1])
+    return seconds
+
+
+def compile_everything(workers: int = 1) -> dict[str, float]:
+    """Compile (or load) every kernel of the package into numba's cache, holding the warm-up
+    lock: the groups (:func:`compile_groups` with ``workers``), then :func:`warm_up_league`.
+    {part: seconds}. What a session that runs every kind of job calls once before it starts
+    them (the test suite: tests/shared_checkout.py), so that no two processes compile one
+    kernel; the workflow's compile rule compiles the groups only."""
+    with warm_up_lock():
+        seconds = compile_groups(workers)
+        seconds["league"] = _timed(warm_up_league)
     return seconds
 
 
