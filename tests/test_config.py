@@ -459,3 +459,15 @@ def test_merged_replaces_non_mappings_and_copies():
     assert out == {"a": {"b": [3], "c": 1}, "d": {"e": 2}}
     out["a"]["b"].append(4)
     assert base == {"a": {"b": [1, 2], "c": 1}, "d": 1}
+
+
+@pytest.mark.parametrize("resource", ["data/config.schema.yaml", "data/paper.yaml",
+                                      "data/tracik_published.yaml"])  # fmt: skip
+def test_package_yaml_gives_what_safe_load_gives(resource):
+    """The package's own YAML files parse (with libyaml where PyYAML has it) to the values
+    yaml.safe_load gives, types included."""
+    path = REPO / "src" / "ikbench" / resource
+    expected = yaml.safe_load(path.read_text(encoding="utf-8"))
+    parsed = ikc.package_yaml(resource)
+    assert parsed == expected
+    assert repr(parsed) == repr(expected)

@@ -55,12 +55,23 @@ def schema_path() -> Path:
     return Path(str(resources.files("ikbench").joinpath(SCHEMA_RESOURCE)))
 
 
+# libyaml's parser where PyYAML has it (its wheels do): the same values as yaml.safe_load,
+# ~7x faster on the packaged schema (0.17 s -> 0.025 s, paid by every Snakemake start).
+_FAST_SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+def package_yaml(resource: str):
+    """The parsed YAML file ``resource`` of the package's own data ("data/paper.yaml"): trusted
+    files shipped with ikbench, so read without the bounds a user's config gets."""
+    text = resources.files("ikbench").joinpath(resource).read_text(encoding="utf-8")
+    return yaml.load(text, Loader=_FAST_SAFE_LOADER)
+
+
 @functools.cache
 def _packaged_schema() -> dict:
-    """The packaged schema parsed once per process (parsing it takes ~0.2 s, and building the
-    DAG asks for it once per job spec); callers get deep copies."""
-    text = resources.files("ikbench").joinpath(SCHEMA_RESOURCE).read_text(encoding="utf-8")
-    return yaml.safe_load(text)
+    """The packaged schema parsed once per process (building the DAG asks for it once per job
+    spec); callers get deep copies."""
+    return package_yaml(SCHEMA_RESOURCE)
 
 
 def load_schema(path: str | Path | None = None) -> dict:

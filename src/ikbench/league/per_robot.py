@@ -21,12 +21,11 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping, Sequence
 from functools import lru_cache
-from importlib import resources
 
 import numpy as np
 import pandas as pd
-import yaml
 
+from ikbench.config import package_yaml
 from ikbench.league.queries import RANDOM
 
 # The package data this module reads (ikbench.pipeline.code_inputs).
@@ -92,8 +91,7 @@ def per_robot(runs: pd.DataFrame, robots: Sequence[str], build: Callable[[pd.Dat
 def load_published() -> dict:
     """The parsed tracik_published.yaml: ``source``, ``version`` and ``robots`` (robot ->
     chain, dofs, success (fraction), mean_ms). Cached; do not mutate."""
-    text = resources.files("ikbench").joinpath("data", DATA_FILES[0]).read_text(encoding="utf-8")
-    return yaml.safe_load(text)
+    return package_yaml(f"data/{DATA_FILES[0]}")
 
 
 def best_solver(rows: pd.DataFrame, rate: float) -> pd.Series | None:

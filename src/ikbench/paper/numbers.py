@@ -7,11 +7,11 @@ The report never reads ../shared at run time: every paper value comes from this 
 from __future__ import annotations
 
 from functools import lru_cache
-from importlib import resources
 from typing import TYPE_CHECKING
 
 import numpy as np
-import yaml
+
+from ikbench.config import package_yaml
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -40,8 +40,7 @@ _PROBE_Q = np.array(
 @lru_cache(maxsize=1)
 def load_paper() -> dict:
     """The parsed paper.yaml (cached; do not mutate)."""
-    text = resources.files("ikbench").joinpath("data", DATA_FILES[0]).read_text(encoding="utf-8")
-    return yaml.safe_load(text)
+    return package_yaml(f"data/{DATA_FILES[0]}")
 
 
 def paper_number(value) -> float:
