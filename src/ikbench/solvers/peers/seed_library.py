@@ -44,6 +44,7 @@ from numba import njit
 
 from ikbench.kinematics import linalg_kernels
 from ikbench.kinematics.chain import PRISMATIC
+from ikbench.solvers.peers import library_pack
 
 __all__ = [
     "LIBRARY_SIZE", "LIBRARY_SEEDS", "ORIENTATION_WEIGHT", "DIVERSITY", "CELL_OCCUPANCY",
@@ -58,7 +59,7 @@ DIVERSITY = 0.25  # a seed within this share of every joint's range of an earlie
 CELL_OCCUPANCY = 2  # configurations per grid cell, on average over the grid's box
 SOBOL_SEED = 0x1B5EED  # the scrambling's seed: fixed, so the library is the model's alone
 _TURN = 2.0 * math.pi
-FEATURES = 12
+FEATURES = library_pack.FEATURES  # pose features per configuration
 
 
 @njit(cache=True)
@@ -229,6 +230,9 @@ class SeedLibrary:
             cell_start[c + 1] (a cell's rows are read together: one pass over memory).
         build_s: the seconds its construction took.
         lookup_args: :func:`library_seeds`'s arguments between the target and the limits.
+        packed: (floats, ints), ``lookup_args`` packed for a compiled call
+            (:mod:`ikbench.solvers.peers.library_pack`); configs, features and angles are
+            views of its floats.
     """
 
     configs: np.ndarray
@@ -240,8 +244,15 @@ class SeedLibrary:
     grid: tuple
     build_s: float
     lookup_args: tuple = field(init=False, repr=False)
+    packed: tuple = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
+        packed = library_pack.pack(self.configs, self.features, self.angles, *self.frame,
+                                   self.symmetric, self.weight, *self.grid)  # fmt: skip
+        object.__setattr__(self, "packed", packed)
+        for name, view in zip(("configs", "features", "angles"), library_pack.unpacked(*packed),
+                              strict=True):  # fmt: skip
+            object.__setattr__(self, name, view)
         object.__setattr__(self, "lookup_args", (
             self.configs, self.features, self.angles, *self.frame, self.symmetric, self.weight,
             *self.grid))  # fmt: skip
