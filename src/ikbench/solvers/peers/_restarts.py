@@ -19,8 +19,9 @@ after ``max_attempts`` attempts ("max_iterations"). The answer is the attempt wi
 largest per-axis error, with its measures (``problem.measures``, once, after the search).
 Curves: one entry per attempt (best so far), so ``iterations`` = the restarts run (attempts -
 1); ``search_s`` covers the attempts, the draws and the checks, not the answer's measures
-(``time_s``, as for every solver, the whole call). LSQ-LM-jit runs this loop with compiled
-attempts (:func:`ikbench.solvers.peers.least_squares.restart_attempt`), the same numbers.
+(``time_s``, as for every solver, the whole call). LSQ-LM-jit runs this loop compiled
+(:func:`ikbench.solvers.peers.least_squares.restart_run`: the first attempt and the library's
+in one call), the same numbers.
 
 A peer is a :class:`RestartSolver`: it names its attempt (:meth:`RestartSolver.attempt`) and
 inherits the checks of ``epsilon`` and ``max_attempts`` and the solve path above.

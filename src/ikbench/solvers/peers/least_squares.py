@@ -41,10 +41,12 @@ ones at uniform draws from the run's generator.
 Python's per-call cost is what separates it from "LSQ-LM": same model, same restarts (LSQ-LM's
 are uniform draws only). The
 restarts, the success test (per-axis error <= ``epsilon``) and the time limit of both are those
-of :mod:`ikbench.solvers.peers._restarts`; on a PoseProblem LSQ-LM-jit runs that loop with each
-attempt, its check, the best-so-far, the curves, the clock and the answer's measures in one
-compiled call (:func:`restart_attempt`), only the restarts' draws from the run's generator in
-Python (the numbers are the Python loop's, bit for bit). What a call adds to its search is the
+of :mod:`ikbench.solvers.peers._restarts`; on a PoseProblem LSQ-LM-jit runs that loop compiled:
+each attempt with its check, the best-so-far, the curves, the clock and the answer's measures
+is :func:`restart_attempt`, and one call (:func:`restart_run`) runs attempt 0, the seed
+library's lookup and the library's attempts; only the uniform restarts after those (drawn from
+the run's generator in Python, one compiled call each) leave it (the numbers are the Python
+loop's, bit for bit). What a call adds to its search is the
 floor of a Python call (the timed call itself, one result record, the answer's sigma_min by a
 Jacobi SVD) and a few memoised lookups: about 10 us around a ~25 us search on the league
 protocol on an idle machine (``benchmarks/bench.py --only call_floor`` itemises it), 18-20 us at
@@ -74,14 +76,15 @@ from ikbench.solvers.base import (
 )
 from ikbench.solvers.hyperparameters import Hyperparameter
 from ikbench.solvers.levenberg_marquardt import normal_equations, solve_from_sums
-from ikbench.solvers.peers import _restarts, seed_library
+from ikbench.solvers.peers import _restarts, library_pack, seed_library
 from ikbench.solvers.peers._restarts import RESTART_HYPERPARAMETERS, RestartSolver
 from ikbench.solvers.peers.seed_library import DIVERSITY, LIBRARY_SEEDS, library_for
 from ikbench.solvers.seeding import initial_population
 
 __all__ = [
     "LeastSquaresLM", "CompiledLeastSquaresLM", "residual_jacobian", "compiled_lm",
-    "restart_attempt", "limit_residual", "LIMIT_WEIGHT", "STALL_STEPS", "LIMIT_STALL_STEPS",
+    "restart_attempt", "restart_run", "limit_residual", "LIMIT_WEIGHT", "STALL_STEPS",
+    "LIMIT_STALL_STEPS",
 ]  # fmt: skip
 
 LIMIT_WEIGHT = 3.0  # weight of the joint-limit rows (1/rad, against the pose rows)
@@ -367,6 +370,49 @@ def restart_attempt(
     return run, ended
 
 
+@njit(cache=True)
+def restart_run(
+    starts, lower, upper, codes, axes, origins, tip, p_target, R_target, penalty_code, eta, eps,
+    residual_code, length_scale, root_form, tolerance, max_iterations, limit_weight, stall_steps,
+    limit_stall_steps,
+    epsilon, max_attempts, deadline_ns, seeded, population, work_size, best_q, state, curves,
+    evaluations_curve, library_floats, library_ints, m, diversity,
+):  # fmt: skip
+    """Attempt 0 of an LSQ-LM-jit run and, if it missed, its library attempts, in one call.
+
+    The arguments up to ``evaluations_curve`` are :func:`restart_attempt`'s (without k and
+    with curves (2, > m) wide enough); then the robot's packed seed library
+    (``SeedLibrary.packed``), m >= 0 (the ``library_seeds`` setting) and the lookup's
+    ``diversity``. Runs :func:`restart_attempt` for attempt 0; while the run goes on (run 0)
+    and m > 0, looks up the library's k <= m seeds of the target once
+    (:func:`seed_library.library_seeds`) and runs attempts 1..k from them in order, the calls
+    that :meth:`CompiledLeastSquaresLM.solve` made from Python one at a time before (so the same
+    bits). Returns (run, search end ns, the next attempt's index): when run is 0 the caller goes
+    on with uniform draws from that attempt on (nothing here draws from a generator)."""
+    run, ended = restart_attempt(
+        starts, lower, upper, codes, axes, origins, tip, p_target, R_target, penalty_code, eta,
+        eps, residual_code, length_scale, root_form, tolerance, max_iterations, limit_weight,
+        stall_steps, limit_stall_steps, epsilon, max_attempts, deadline_ns, 0, seeded, population,
+        work_size, best_q, state, curves, evaluations_curve,
+    )  # fmt: skip
+    k = 1
+    if run != 0 or m == 0:
+        return run, ended, k
+    seeds = np.empty((m, lower.shape[0]))
+    found = seed_library.library_seeds(p_target, R_target,
+                                       *library_pack.lookup_args(library_floats, library_ints),
+                                       lower, upper, diversity, seeds)  # fmt: skip
+    while run == 0 and k <= found:
+        run, ended = restart_attempt(
+            seeds[k - 1 : k], lower, upper, codes, axes, origins, tip, p_target, R_target,
+            penalty_code, eta, eps, residual_code, length_scale, root_form, tolerance,
+            max_iterations, limit_weight, stall_steps, limit_stall_steps, epsilon, max_attempts,
+            deadline_ns, k, False, 1, work_size, best_q, state, curves, evaluations_curve,
+        )  # fmt: skip
+        k += 1
+    return run, ended, k
+
+
 def _curve_buffers(capacity: int) -> tuple[np.ndarray, np.ndarray]:
     """Empty curve buffers of a compiled LSQ-LM-jit run for ``capacity`` attempts: (best fitness and
     f_pose (2, capacity), evaluations (capacity,) int64)."""
@@ -426,7 +472,7 @@ def residual_jacobian(robot, target, q) -> tuple[np.ndarray, np.ndarray]:
 
 
 _POPULATION = Budget().population  # the bound on initial points' rows without a budget
-_NO_SEEDS = np.empty((0, 0))  # the restart seeds of a run without the library
+_NO_LIBRARY = (np.empty(0), np.zeros(7, dtype=np.int64))  # packed arrays of a run without one
 _FLOAT64 = np.dtype(np.float64)
 
 
@@ -448,16 +494,6 @@ def _raise_bad_start(problem, initial_points, population: int) -> None:
 def _tolerance(default: float) -> Hyperparameter:
     return Hyperparameter("solver_tolerance", default, "The local solver's stop tolerance.",
                           exclusive_minimum=0.0)  # fmt: skip
-
-
-def _library_seeds(library, problem: PoseProblem, m: int) -> np.ndarray:
-    """The seed library's m restart seeds (k <= m, n) of a PoseProblem's target, its kernel
-    arrays passed as they are (``SeedLibrary.seeds`` without its conversions)."""
-    seeds = np.empty((m, problem.n_dims))
-    p_target, R_target = problem.kernel_args[4:6]
-    found = seed_library.library_seeds(p_target, R_target, *library.lookup_args, problem.lower,
-                                       problem.upper, DIVERSITY, seeds)  # fmt: skip
-    return seeds[:found]
 
 
 class LeastSquaresLM(RestartSolver):
@@ -569,9 +605,10 @@ class CompiledLeastSquaresLM(RestartSolver):
         return found
 
     def solve(self, problem, hyperparameters=None, budget=None, rng=None, *, initial_points=None):
-        """A PoseProblem's run in compiled attempts (:func:`restart_attempt`: one call per
-        attempt, the next start drawn here from ``rng`` as :func:`_restarts.restart_search`
-        does); any other problem takes the Python composition of :meth:`attempt`. The search
+        """A PoseProblem's run in compiled calls: attempt 0 and the seed library's attempts in
+        one (:func:`restart_run`), then one :func:`restart_attempt` per uniform restart, its
+        start drawn here from ``rng`` as :func:`_restarts.restart_search` draws it; any other
+        problem takes the Python composition of :meth:`attempt`. The search
         (``search_s``) runs from the first attempt's call to the end of the last attempt's
         check; the answer's measures, computed after it in the same call, are not search.
         Initial points given as a C-contiguous float64 (k >= 1, n) array are checked and
@@ -590,27 +627,22 @@ class CompiledLeastSquaresLM(RestartSolver):
         )[None]  # fmt: skip
         n, attempts = problem.n_dims, settings[-1]
         best_q, state = np.empty(n), np.empty(10)
-        curves, evaluations_curve = _curve_buffers(min(attempts, _CURVE_CAPACITY))
+        curves, evaluations_curve = _curve_buffers(min(attempts, max(_CURVE_CAPACITY, m + 1)))
         args = (*problem.run_args, *settings)
+        floats, ints = _NO_LIBRARY if library is None else library.packed
+        work_size = linalg_kernels.workspace_size(n)
         limit = None if budget is None else budget.time_limit
         started = time.perf_counter_ns()  # CLOCK_MONOTONIC, the kernel's clock
         deadline = _NEVER if limit is None else min(_NEVER, started + round(limit * 1e9))
-        run, ended = restart_attempt(starts, *args, deadline, 0, seeded, population,
-                                     linalg_kernels.workspace_size(n), best_q, state, curves,
-                                     evaluations_curve)  # fmt: skip
-        k, seeds = 1, None
-        while run == 0:
+        run, ended, k = restart_run(starts, *args, deadline, seeded, population, work_size,
+                                    best_q, state, curves, evaluations_curve, floats, ints, m,
+                                    DIVERSITY)  # fmt: skip
+        while run == 0:  # the library's seeds are used up: uniform draws, one call each
             if k == curves.shape[1]:
                 curves, evaluations_curve = _grown(curves, evaluations_curve)
-            if seeds is None:  # after a missed first attempt: the library's seeds, once
-                seeds = _library_seeds(library, problem, m) if m else _NO_SEEDS
-            if k <= seeds.shape[0]:
-                starts = seeds[k - 1 : k]
-            else:
-                starts = initial_population(rng, 1, problem.lower, problem.upper)
-            run, ended = restart_attempt(starts, *args, deadline, k, False, 1,
-                                         linalg_kernels.workspace_size(n), best_q, state, curves,
-                                         evaluations_curve)  # fmt: skip
+            starts = initial_population(rng, 1, problem.lower, problem.upper)
+            run, ended = restart_attempt(starts, *args, deadline, k, False, 1, work_size, best_q,
+                                         state, curves, evaluations_curve)  # fmt: skip
             k += 1
         if run < 0:
             _raise_bad_start(problem, initial_points, population)
@@ -642,8 +674,10 @@ class CompiledLeastSquaresLM(RestartSolver):
             np.zeros(n), *tiny, 1e-10, 3, lower, upper, LIMIT_WEIGHT, STALL_STEPS, LIMIT_STALL_STEPS
         )
         curves, evaluations_curve = _curve_buffers(1)
-        restart_attempt(np.zeros((1, n)), lower, upper, *tiny, 1, 1000.0, 1e-4, 0, 0.25, False,
-                        1e-10, 3, LIMIT_WEIGHT, STALL_STEPS, LIMIT_STALL_STEPS, 1e-5, 1, _NEVER, 0,
-                        True, 30,
-                        linalg_kernels.workspace_size(n), np.empty(n), np.empty(10), curves,
-                        evaluations_curve)  # fmt: skip
+        settings = (1, 1000.0, 1e-4, 0, 0.25, False, 1e-10, 3, LIMIT_WEIGHT, STALL_STEPS,
+                    LIMIT_STALL_STEPS, 1e-5, 1, _NEVER)  # fmt: skip
+        work = (linalg_kernels.workspace_size(n), np.empty(n), np.empty(10), curves,
+                evaluations_curve)  # fmt: skip
+        restart_attempt(np.zeros((1, n)), lower, upper, *tiny, *settings, 0, True, 30, *work)
+        restart_run(np.zeros((1, n)), lower, upper, *tiny, *settings, True, 30, *work,
+                    *_NO_LIBRARY, 0, DIVERSITY)  # fmt: skip
