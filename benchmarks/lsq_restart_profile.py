@@ -17,6 +17,16 @@ it: LM, checks, curves, measures). "Rest" is the call's time (``perf_counter_ns`
 the timers' own cost (two clock reads per timed piece, ~0.1 us). Rows: the calls that made >= 2
 attempts, and those at or above the robot's 99th percentile of call time (all calls): medians
 per call of each part (us), the median attempts and compiled calls per call, and the load.
+
+``--paired N`` adds a second table where the present code runs against its Python loop in one
+process: the first N queries, each solved in turn (the order alternating from query to query)
+by ``solve`` as it is and by ``solve`` with ``restart_run`` replaced by :func:`python_loop`
+(the loop ``solve`` ran before ``restart_run``: one compiled ``restart_attempt`` call per
+attempt, the library lookup called from Python; the same answers, checked per query), each
+call timed by this thread's CPU time (``time.thread_time_ns``) and by the wall clock: medians
+and 99th percentiles over all N, over the calls of one attempt (where the two variants make
+the same compiled call but for the stand-in's own Python and restart_run's three more
+arguments) and over the calls with >= 2 attempts.
 """
 
 from __future__ import annotations
@@ -41,7 +51,7 @@ from ikbench.kinematics.objective import PoseProblem  # noqa: E402
 from ikbench.kinematics.robots import load_robot  # noqa: E402
 from ikbench.league.queries import query_poses  # noqa: E402
 from ikbench.solvers import Budget, get_solver, seeding  # noqa: E402
-from ikbench.solvers.peers import least_squares  # noqa: E402
+from ikbench.solvers.peers import least_squares, seed_library  # noqa: E402
 from ikbench.solvers.warmup import warm_up_solver  # noqa: E402
 
 ROBOTS = ("baxter_left", "panda", "puma560")
@@ -117,8 +127,10 @@ def refused(args: tuple, lower_index: int = 1) -> tuple:
     return tuple(args)
 
 
-def robot_rows(cfg, robot: str, count: int) -> list[dict]:
-    """The profile rows of one robot (module docstring)."""
+def league_calls(cfg, robot: str, count: int) -> tuple:
+    """(solver, hp, budget, start, problems, rng_of): LSQ-LM-jit's league calls on the robot's
+    first ``count`` random queries, its kernels and library warmed up; ``rng_of(problem)`` is
+    the query's generator (a league shard's)."""
     shard = shard_of(cfg, robot, "LSQ-LM-jit", {}, count)
     solver = get_solver("LSQ-LM-jit")
     hp = solver.resolve({**shard["hyperparameters"], "epsilon": float(shard["epsilon"])})
@@ -132,6 +144,12 @@ def robot_rows(cfg, robot: str, count: int) -> list[dict]:
     def rng_of(problem):
         return seeding.run_generator(seed, f"league:{model.name}:{problem.target.name}", 0)
 
+    return solver, hp, budget, start, problems, rng_of
+
+
+def robot_rows(cfg, robot: str, count: int) -> list[dict]:
+    """The profile rows of one robot (module docstring)."""
+    solver, hp, budget, start, problems, rng_of = league_calls(cfg, robot, count)
     recorder = Recorder()
     kernels = [name for name in KERNELS if hasattr(least_squares, name)]
     for name in kernels:
@@ -192,6 +210,78 @@ def robot_rows(cfg, robot: str, count: int) -> list[dict]:
     return rows
 
 
+def python_loop(library):
+    """A stand-in for ``least_squares.restart_run`` (same arguments and result) that runs its
+    attempts as ``solve``'s Python loop did before it: one ``restart_attempt`` call each, the
+    lookup (``seed_library.library_seeds`` on ``library.lookup_args``) called from Python."""
+    restart_attempt = least_squares.restart_attempt
+
+    def run(starts, *args):
+        head, (deadline, seeded, population, *tail) = args[:21], args[21:29]
+        m, diversity = args[31], args[32]
+        ran, ended = restart_attempt(starts, *head, deadline, 0, seeded, population, *tail)
+        k = 1
+        if ran != 0 or m == 0:
+            return ran, ended, k
+        lower, upper, p_target, R_target = head[0], head[1], head[6], head[7]
+        seeds = np.empty((m, lower.shape[0]))
+        found = seed_library.library_seeds(p_target, R_target, *library.lookup_args, lower,
+                                           upper, diversity, seeds)  # fmt: skip
+        seeds = seeds[:found]
+        while ran == 0 and k <= seeds.shape[0]:
+            ran, ended = restart_attempt(seeds[k - 1 : k], *head, deadline, k, False, 1, *tail)
+            k += 1
+        return ran, ended, k
+
+    return run
+
+
+def paired_rows(cfg, robot: str, count: int) -> list[dict]:
+    """The paired rows of one robot (module docstring, ``--paired``)."""
+    solver, hp, budget, start, problems, rng_of = league_calls(cfg, robot, count)
+    compiled = least_squares.restart_run
+    variants = {"python loop": python_loop(seed_library.library_for(problems[0].robot)),
+                "restart_run": compiled}  # fmt: skip
+    cpu, wall = np.empty((2, count)), np.empty((2, count))
+    attempts = np.empty(count)
+    load = os.getloadavg()[0]
+    gc.collect()
+    try:
+        for k, problem in enumerate(problems):
+            answers = []
+            for j in (0, 1) if k % 2 == 0 else (1, 0):
+                least_squares.restart_run = list(variants.values())[j]
+                rng = rng_of(problem)
+                gc.disable()
+                c0, w0 = time.thread_time_ns(), time.perf_counter_ns()
+                result = solver.solve(problem, hp, budget, rng, initial_points=start)
+                wall[j, k], cpu[j, k] = time.perf_counter_ns() - w0, time.thread_time_ns() - c0
+                gc.enable()
+                answers.append((result.q.tobytes(), result.evaluations, result.stop_reason))
+            if answers[0] != answers[1] and "time_limit" not in (answers[0][2], answers[1][2]):
+                raise AssertionError(f"{robot} query {k}: the two variants differ")
+            attempts[k] = result.info["attempts"]
+    finally:
+        least_squares.restart_run = compiled
+    rows = []
+    for label, chosen in (("all", attempts >= 1), ("attempts 1", attempts == 1),
+                          ("attempts >= 2", attempts >= 2)):  # fmt: skip
+        for j, variant in enumerate(variants):
+            rows.append({
+                "robot": robot, "calls": label, "variant": variant, "count": int(chosen.sum()),
+                **{f"{kind}_{name}_us": 1e-3 * float(np.percentile(values[j, chosen], pct))
+                   for kind, values in (("cpu", cpu), ("wall", wall))
+                   for name, pct in (("median", 50), ("p99", 99))},
+                "load_1min": load,
+            })  # fmt: skip
+    return rows
+
+
+PAIRED = [("robot", lambda r: r["robot"]), ("calls", lambda r: r["calls"]),
+          ("variant", lambda r: r["variant"]), ("count", lambda r: f"{r['count']}"),
+          *((f"{kind} {name} us", lambda r, key=f"{key}_{name}_us": f"{r[key]:.1f}")
+            for kind, key in (("CPU", "cpu"), ("wall", "wall")) for name in ("median", "p99")),
+          ("load", lambda r: f"{r['load_1min']:.2f}")]  # fmt: skip
 COLUMNS = [("robot", lambda r: r["robot"]), ("calls", lambda r: r["calls"]),
            ("count", lambda r: f"{r['count']}"), ("call us", lambda r: f"{r['total_us']:.1f}"),
            *((f"{p} us", lambda r, p=p: f"{r[f'{p}_us']:.1f}") for p in PARTS),
@@ -203,14 +293,22 @@ COLUMNS = [("robot", lambda r: r["robot"]), ("calls", lambda r: r["calls"]),
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--queries", type=int, default=2000)
+    parser.add_argument("--queries", type=int, default=2000, help="0: no profile table")
     parser.add_argument("--robots", nargs="*", default=list(ROBOTS))
+    parser.add_argument("--paired", type=int, default=0,
+                        help="also this many queries, both variants (docstring)")  # fmt: skip
     args = parser.parse_args(argv)
     cfg = load_config(str(REPO / "config" / "config.yaml"))
     print(f"uptime load average at start: {os.getloadavg()}", flush=True)
-    rows = [row for robot in args.robots for row in robot_rows(cfg, robot, args.queries)]
+    rows, paired = [], []
+    for robot in args.robots:
+        rows += robot_rows(cfg, robot, args.queries) if args.queries else []
+        paired += paired_rows(cfg, robot, args.paired) if args.paired else []
+        print(f"{robot} done, load {os.getloadavg()}", file=sys.stderr, flush=True)
     print(f"uptime load average at end: {os.getloadavg()}")
-    print_table(rows, COLUMNS)
+    for table, columns in ((rows, COLUMNS), (paired, PAIRED)):
+        if table:
+            print_table(table, columns)
     return 0
 
 
