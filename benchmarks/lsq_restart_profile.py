@@ -104,10 +104,10 @@ class Recorder:
     """Records the arguments of the first compiled calls, to time their refused copies."""
 
     def __init__(self) -> None:
-        self.args = {}
+        self.args, self.inner = {}, {}
 
     def wrap(self, name: str) -> None:
-        inner = getattr(least_squares, name)
+        inner = self.inner[name] = getattr(least_squares, name)
 
         def recorded(*args):
             self.args.setdefault(name, tuple(a.copy() if isinstance(a, np.ndarray) else a
@@ -115,7 +115,6 @@ class Recorder:
             return inner(*args)
 
         setattr(least_squares, name, recorded)
-        self.inner = getattr(self, "inner", {}) | {name: inner}
 
 
 def refused(args: tuple, lower_index: int = 1) -> tuple:
