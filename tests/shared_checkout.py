@@ -106,11 +106,9 @@ def compile_package(src: Path, record: Path) -> None:
     session's workflow runs and its test processes compile nothing, where each would
     otherwise compile the same kernels (three at once when make test starts)."""
     code = "from ikbench.solvers.compile_groups import compile_everything as c; print(c(2))"
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join(
-        [str(src), *filter(None, [os.environ.get("PYTHONPATH")])])}  # fmt: skip
     started = time.perf_counter()
-    proc = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
-                          timeout=COMPILE_TIMEOUT_S)  # fmt: skip
+    proc = subprocess.run([sys.executable, "-c", code], env=jobs_environment(src),
+                          capture_output=True, text=True, timeout=COMPILE_TIMEOUT_S)  # fmt: skip
     if proc.returncode != 0:
         raise AssertionError(f"compiling the package failed:\n{proc.stderr[-4000:]}")
     record.write_text(f"{time.perf_counter() - started:.1f} s: {proc.stdout.strip()}\n")
