@@ -43,6 +43,34 @@ def test_repository_configs_pass():
         assert cfg["protocol"]["master_seed"] == 20260140
 
 
+# Run in a fresh interpreter: the ikbench modules whose compiled kernels were called (loaded
+# from numba's cache or compiled), and whether scipy.optimize was imported.
+_KERNELS_LOADED = """
+import sys
+from ikbench.pipeline.checks import check_workflow_config, load_yaml
+for path in sys.argv[1:]:
+    check_workflow_config(load_yaml(path))
+from numba.core.registry import CPUDispatcher
+called = sorted(f"{name}.{attr}" for name, module in list(sys.modules.items())
+                if name.startswith("ikbench") for attr, value in vars(module).items()
+                if isinstance(value, CPUDispatcher) and value.overloads)
+print(called, "scipy.optimize" in sys.modules)
+"""
+
+
+def test_the_config_check_calls_no_compiled_kernel():
+    """Snakemake's own process runs the check at every start (~150 times in the test suite):
+    it must not load a kernel from numba's cache (~0.6 s of CPU: numba's registries, BLAS)
+    nor import scipy.optimize (~0.2 s), which only the jobs need."""
+    import subprocess
+    import sys
+
+    configs = [str(REPO / "config" / name) for name in ("config.yaml", "test.yaml", "iiwa14.yaml")]
+    proc = subprocess.run([sys.executable, "-c", _KERNELS_LOADED, *configs], cwd=REPO,
+                          capture_output=True, text=True, timeout=300, check=True)  # fmt: skip
+    assert proc.stdout.split() == ["[]", "False"], proc.stdout
+
+
 # ---------------------------------------------------------------------------- YAML files
 def test_duplicate_key_names_file_and_both_lines(tmp_path):
     path = tmp_path / "dup.yaml"

@@ -31,7 +31,7 @@ from ikbench.paper import montecarlo as runner
 from ikbench.paper import pose_sets
 from ikbench.paper import specs as ikspec
 from ikbench.pipeline import checks as cc
-from ikbench.pipeline import code_inputs
+from ikbench.pipeline import code_fingerprints, code_inputs
 from ikbench.pipeline.rule_specs import any_study
 from ikbench.solvers import Budget, PluginError, Solver, get_solver, plugins, registry, seeding
 from ikbench.solvers.hybrid import Hybrid
@@ -49,6 +49,7 @@ def _clear_caches() -> None:
     plugins.load.cache_clear()
     code_inputs._plugin_code.cache_clear()
     code_inputs._job_files.cache_clear()
+    code_fingerprints.forget_digests()
 
 
 @pytest.fixture(scope="module")

@@ -38,7 +38,7 @@ def _new_process(monkeypatch, memo: Path | str) -> None:
     """What a new process sees: no memo loaded yet, no file's facts remembered in memory."""
     monkeypatch.setenv(sf.MEMO_VARIABLE, str(memo))
     monkeypatch.setattr(content_memo, "_MEMOS", {})
-    fp._file_digest.cache_clear()
+    fp.forget_digests()
     for cached in (iksrc._imports, iksrc._closure, iksrc._closure_modules, iksrc.declared_files,
                    iksrc._named, iksrc._job_files):  # fmt: skip
         cached.cache_clear()

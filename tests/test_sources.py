@@ -297,7 +297,7 @@ def _code(job: str, root: Path) -> str:
     """job_code of ``job`` in the package at ``root``, every file read afresh."""
     from ikbench.pipeline import code_fingerprints as fp
 
-    fp._file_digest.cache_clear()
+    fp.forget_digests()
     return fp.job_code(job, root=root)
 
 

@@ -391,7 +391,7 @@ def test_a_registry_robot_that_loaded_is_not_loaded_again_until_it_changes(
     check_robots(cfg, checked)
     assert len(loaded) == 2
     synthetic.write_text(SYNTHETIC + "\n<!-- edited -->\n")  # the file's bytes changed
-    code_fingerprints._file_digest.cache_clear()  # digests are read once per process (a run)
+    code_fingerprints.forget_digests()  # digests are read once per process (a run)
     check_robots(cfg, checked)
     assert len(loaded) == 3 and len(list(checked.iterdir())) == 3
     cfg["robots"]["arm"]["tip_link"] = "nope"

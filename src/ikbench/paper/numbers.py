@@ -99,7 +99,11 @@ def is_paper_robot(robot) -> bool:
     lower, upper = paper["joint_limits_rad"]
     ur3 = dh_chain(paper["a_m"], paper["alpha_rad"], paper["d_m"], [lower] * 6, [upper] * 6,
                    [0.0] * 6)  # fmt: skip
-    return bool(np.allclose(robot.fk(_PROBE_Q), ur3.fk(_PROBE_Q), rtol=0.0, atol=1e-9))
+    # the plain numpy FK (Chain.reference_fk): the config check asks this in Snakemake's own
+    # process, which then loads no compiled kernel
+    chain = robot.chain  # a DHRobot's chain, or the Chain itself
+    return bool(np.allclose(chain.reference_fk(_PROBE_Q), ur3.reference_fk(_PROBE_Q), rtol=0.0,
+                            atol=1e-9))  # fmt: skip
 
 
 def not_paper_robot_reason(robot) -> str:

@@ -35,7 +35,7 @@ from pathlib import Path
 from ikbench.pipeline.code_inputs import job_sources, package_dir, plugin_files, robot_files
 from ikbench.pipeline.source_facts import behaviour_digest
 
-__all__ = ["behaviour_digest", "job_code_files", "job_code"]
+__all__ = ["behaviour_digest", "job_code_files", "job_code", "forget_digests"]
 
 ROBOT_PREFIX = "robots/"  # names of robot files among a job's code files
 
@@ -49,6 +49,19 @@ def _file_digest(path: str, code: bool) -> str:
     return hashlib.sha256(Path(path).read_bytes()).hexdigest()
 
 
+@functools.cache
+def _package_file_digests(job: str, solvers: tuple[str, ...], root: Path) -> tuple:
+    """((name, digest), ...) of the package and plugin files of ``job`` running ``solvers``,
+    once per process and (job, solvers): the DAG has many jobs of each."""
+    plugin = {path.resolve(): name for name, path in plugin_files(solvers, root)}
+    found = []
+    for file in job_sources(job, solvers, root):
+        path = Path(file).resolve()
+        name = plugin.get(path) or path.relative_to(root).as_posix()
+        found.append((name, _file_digest(str(path), True)))
+    return tuple(found)
+
+
 def job_code_files(job: str, solvers: Iterable[str] = (), spec: Mapping | None = None,
                    root: Path | None = None) -> dict[str, str]:  # fmt: skip
     """{name: digest} of every file ``job`` runs (see the module docstring): package files by
@@ -56,12 +69,7 @@ def job_code_files(job: str, solvers: Iterable[str] = (), spec: Mapping | None =
     (:func:`ikbench.pipeline.code_inputs.plugin_files`), robot files as ``robots/<name>``
     (:func:`ikbench.pipeline.code_inputs.robot_files`)."""
     root = (root or package_dir()).resolve()
-    plugin = {path.resolve(): name for name, path in plugin_files(solvers, root)}
-    found = {}
-    for file in job_sources(job, solvers, root):
-        path = Path(file).resolve()
-        name = plugin.get(path) or path.relative_to(root).as_posix()
-        found[name] = _file_digest(str(path), True)
+    found = dict(_package_file_digests(job, tuple(sorted(set(solvers))), root))
     for name, path in robot_files(spec) if spec is not None else []:
         found[ROBOT_PREFIX + name] = _file_digest(str(path), False)
     return found
@@ -75,3 +83,10 @@ def job_code(job: str, solvers: Iterable[str] = (), spec: Mapping | None = None,
     files = job_code_files(job, solvers, spec, root)
     lines = "".join(f"{name} {digest}\n" for name, digest in sorted(files.items()))
     return f"{len(files)} files sha256:{hashlib.sha256(lines.encode()).hexdigest()}"
+
+
+def forget_digests() -> None:
+    """Forget the digests read in this process, as a new process would (for a caller that
+    edits files between two calls: a run reads each file once)."""
+    _file_digest.cache_clear()
+    _package_file_digests.cache_clear()

@@ -62,7 +62,6 @@ import time
 
 import numpy as np
 from numba import njit
-from scipy.optimize import least_squares
 
 from ikbench.kinematics import chain_kernels, linalg_kernels, measure_kernels
 from ikbench.kinematics.objective import PoseMeasures, PoseProblem
@@ -507,6 +506,10 @@ class LeastSquaresLM(RestartSolver):
     )  # fmt: skip
 
     def attempt(self, problem, hp):
+        # imported here: the workflow's config check imports this module in Snakemake's own
+        # process (to resolve the peers' hyperparameters), which never solves
+        from scipy.optimize import least_squares
+
         model = _Model(problem.robot, problem.target)
         lower, upper = problem_bounds(problem)
         tol = hp["solver_tolerance"]
