@@ -70,7 +70,9 @@ def test_rotvec_waypoints_through_table_18_and_figure_8(inputs):
     assert len(table.frame) == len(names)
     pd.testing.assert_frame_equal(table.frame, reference.frame)
     targets = [{"position_mm": 10.0, "rotation_deg": 1.0}]
-    figure = build_figures(rotvec_inputs, targets=targets)["fig-08-trajectory"]
+    figure = build_figures(rotvec_inputs, targets=targets, stems={"fig-08-trajectory"})[
+        "fig-08-trajectory"
+    ]
     titles = [ax.get_title() for ax in figure.axes if ax.get_title()]
     assert titles == [
         f"({chr(97 + j)}) {w['name'].replace('_', ' ')}"
