@@ -49,6 +49,7 @@ def _clear_caches() -> None:
     plugins.load.cache_clear()
     code_inputs._plugin_code.cache_clear()
     code_inputs._job_files.cache_clear()
+    code_inputs._module_file.cache_clear()
     code_fingerprints.forget_digests()
 
 

@@ -6,7 +6,7 @@ outputs (the default ``params`` rerun trigger; ``snakemake --list-changes params
 outputs). So every rule sets ``params: code=...``, the :func:`job_code` of its job: the SHA-256 of
 the sorted (name, behaviour digest) pairs of
 
-* every package file of :func:`ikbench.pipeline.code_inputs.job_sources` (the job's import closure,
+* every package file of :func:`ikbench.pipeline.code_inputs.job_files` (the job's import closure,
   its solvers' modules, the templates and data files they declare), named by its path below the
   package directory; a module's behaviour digest is the SHA-256 of its syntax tree with every
   docstring removed (``ast.dump``: comments and formatting never reach the tree), so prose edits
@@ -32,7 +32,7 @@ import hashlib
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 
-from ikbench.pipeline.code_inputs import job_sources, package_dir, plugin_files, robot_files
+from ikbench.pipeline.code_inputs import job_files, package_dir, plugin_files, robot_files
 from ikbench.pipeline.source_facts import behaviour_digest
 
 __all__ = ["behaviour_digest", "job_code_files", "job_code", "forget_digests"]
@@ -55,10 +55,9 @@ def _package_file_digests(job: str, solvers: tuple[str, ...], root: Path) -> tup
     once per process and (job, solvers): the DAG has many jobs of each."""
     plugin = {path.resolve(): name for name, path in plugin_files(solvers, root)}
     found = []
-    for file in job_sources(job, solvers, root):
-        path = Path(file).resolve()
-        name = plugin.get(path) or path.relative_to(root).as_posix()
-        found.append((name, _file_digest(str(path), True)))
+    for path in job_files(job, solvers, root):
+        name = plugin.get(path.resolve()) if plugin else None
+        found.append((name or path.relative_to(root).as_posix(), _file_digest(str(path), True)))
     return tuple(found)
 
 

@@ -52,6 +52,7 @@ __all__ = [
     "package_dir",
     "python_sources",
     "declared_files",
+    "job_files",
     "job_sources",
     "plugin_files",
     "robot_files",
@@ -72,9 +73,11 @@ def package_dir() -> Path:
     return Path(__file__).resolve().parent.parent
 
 
+@functools.cache
 def _module_file(module: str, root: Path) -> Path | None:
     """The file of ``module`` in the package directory ``root`` (whose name is the package's,
-    e.g. .../ikbench), or None for a module of another package or none at all."""
+    e.g. .../ikbench), or None for a module of another package or none at all (looked up once
+    per process: the closures of a DAG's jobs visit each module many times)."""
     parts = module.split(".")
     if parts[0] != root.name:
         return None
@@ -250,15 +253,19 @@ def plugin_files(solvers: Iterable[str], root: Path | None = None) -> list[tuple
     return sorted(found.items())
 
 
+def job_files(job: str, solvers: Iterable[str] = (), root: Path | None = None) -> tuple[Path, ...]:
+    """Code inputs of one job of rule ``job``, as absolute paths: the files of the module of its
+    job (the rule table) and of ikbench.pipeline.entry and all they import, of the modules of
+    each solver in ``solvers`` (the solvers the job looks up by name; a plugin's own files and
+    version, :func:`plugin_files`), and the templates and data files those name. ValueError
+    for an unknown rule or solver."""
+    return _job_files(job, tuple(sorted(set(solvers))), (root or package_dir()).resolve())
+
+
 def job_sources(job: str, solvers: Iterable[str] = (), root: Path | None = None) -> list[str]:
-    """Code inputs of one job of rule ``job``: the files of the module of its job (the rule
-    table) and of ikbench.pipeline.entry and all they import, of the modules of each solver in
-    ``solvers`` (the solvers the job looks up by name; a plugin's own files and version,
-    :func:`plugin_files`), and the templates and data files those name. ValueError for an
-    unknown rule or solver."""
-    names = tuple(sorted(set(solvers)))
-    files = _job_files(job, names, (root or package_dir()).resolve())
-    return [workdir_path(p) for p in files]
+    """:func:`job_files` relative to the working directory where they lie below it
+    (:func:`workdir_path`)."""
+    return [workdir_path(p) for p in job_files(job, solvers, root)]
 
 
 def workdir_path(path: str | os.PathLike) -> str:
