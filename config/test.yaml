@@ -165,6 +165,9 @@ league:
   pose_runs: 1
   random_queries: 12
   queries_per_shard: 10
+  # no shard claims both cores: the tests time nothing, and two shards side by side keep the
+  # second core busy (the league step of the tests' shared run: ~41 s -> ~33 s at -c2)
+  exclusive_solvers: []
   solvers:
     TRAC-IK: {}
     LSQ-LM-jit: {}
