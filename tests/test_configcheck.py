@@ -59,7 +59,7 @@ print(called, "scipy.optimize" in sys.modules)
 
 
 def test_the_config_check_calls_no_compiled_kernel():
-    """Snakemake's own process runs the check at every start (~150 times in the test suite):
+    """Snakemake's own process runs the check at every start (~110 times in the test suite):
     it must not load a kernel from numba's cache (~0.6 s of CPU: numba's registries, BLAS)
     nor import scipy.optimize (~0.2 s), which only the jobs need."""
     import subprocess

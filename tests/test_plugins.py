@@ -47,9 +47,6 @@ def _clear_caches() -> None:
     importlib.invalidate_caches()
     plugins.entries.cache_clear()
     plugins.load.cache_clear()
-    code_inputs._plugin_code.cache_clear()
-    code_inputs._job_files.cache_clear()
-    code_inputs._module_file.cache_clear()
     code_fingerprints.forget_digests()
 
 

@@ -39,9 +39,6 @@ def _new_process(monkeypatch, memo: Path | str) -> None:
     monkeypatch.setenv(sf.MEMO_VARIABLE, str(memo))
     monkeypatch.setattr(content_memo, "_MEMOS", {})
     fp.forget_digests()
-    for cached in (iksrc._imports, iksrc._closure, iksrc._closure_modules, iksrc.declared_files,
-                   iksrc._named, iksrc._job_files, iksrc._module_file):  # fmt: skip
-        cached.cache_clear()
 
 
 def _write_memos() -> None:

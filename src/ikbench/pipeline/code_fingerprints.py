@@ -32,7 +32,13 @@ import hashlib
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 
-from ikbench.pipeline.code_inputs import job_files, package_dir, plugin_files, robot_files
+from ikbench.pipeline.code_inputs import (
+    forget_files,
+    job_files,
+    package_dir,
+    plugin_files,
+    robot_files,
+)
 from ikbench.pipeline.source_facts import behaviour_digest
 
 __all__ = ["behaviour_digest", "job_code_files", "job_code", "forget_digests"]
@@ -85,7 +91,9 @@ def job_code(job: str, solvers: Iterable[str] = (), spec: Mapping | None = None,
 
 
 def forget_digests() -> None:
-    """Forget the digests read in this process, as a new process would (for a caller that
-    edits files between two calls: a run reads each file once)."""
+    """Forget the digests, files and closures read in this process, as a new process would (for
+    a caller that edits files between two calls: a run reads each file once;
+    :func:`ikbench.pipeline.code_inputs.forget_files`)."""
     _file_digest.cache_clear()
     _package_file_digests.cache_clear()
+    forget_files()

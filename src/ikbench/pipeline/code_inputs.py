@@ -52,6 +52,7 @@ __all__ = [
     "package_dir",
     "python_sources",
     "declared_files",
+    "forget_files",
     "job_files",
     "job_sources",
     "plugin_files",
@@ -327,3 +328,11 @@ def robot_files(spec: Mapping) -> list[tuple[str, Path]]:
         for name, path in _files_of(source):
             found.setdefault(name, path)
     return sorted(found.items())
+
+
+def forget_files() -> None:
+    """Forget every file, import and closure read in this process, as a new process would (for
+    a caller that edits or adds files between two calls: a run reads each once)."""
+    for cached in (_module_file, _read, _imports, _closure, _closure_modules, declared_files,
+                   _named, _plugin_code, _job_files, _files_of):  # fmt: skip
+        cached.cache_clear()
