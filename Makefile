@@ -11,12 +11,16 @@ export PATH := $(CURDIR)/$(BIN):$(PATH)
 .PHONY: setup reproduce studies league test test-fast bench lint constraints clean
 
 # The example solver plugin (examples/ikbench-de, docs/solvers.md) is installed beside ikbench:
-# the plugin tests and config/plugin-test.yaml run it.
+# the plugin tests and config/plugin-test.yaml run it. The packages are installed by uv (itself
+# pinned in constraints.txt, installed by the venv's pip): the same versions as pip would take,
+# in ~40 s instead of ~90 s on two cores (docs/costs.md, "Setting up"). --compile-bytecode
+# writes every .pyc at install time, as pip does, so that no process compiles a library's
+# sources again (where PYTHONDONTWRITEBYTECODE is set, none would be written later).
 $(BIN)/ikbench: pyproject.toml constraints.txt examples/ikbench-de/pyproject.toml
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/pip install --quiet --upgrade 'pip>=24'
-	$(BIN)/pip install --quiet -c constraints.txt -e '.[test,slurm,peers,robots]' \
-		-e examples/ikbench-de
+	$(BIN)/pip install --quiet -c constraints.txt uv
+	$(BIN)/uv pip install --python $(BIN)/python --quiet --compile-bytecode -c constraints.txt \
+		-e '.[test,slurm,peers,robots]' -e examples/ikbench-de
 	touch $@
 
 setup: $(BIN)/ikbench
@@ -57,7 +61,8 @@ lint: setup
 
 # Re-pin constraints.txt to what the current venv holds (after a deliberate upgrade).
 constraints: setup
-	{ sed -n '1,2p' constraints.txt; $(BIN)/pip freeze --exclude-editable | grep -v '^ikbench'; } > constraints.txt.new
+	{ sed -n '1,2p' constraints.txt; $(BIN)/uv pip freeze --python $(BIN)/python --exclude-editable \
+		| grep -v '^ikbench'; } > constraints.txt.new
 	mv constraints.txt.new constraints.txt
 
 clean:

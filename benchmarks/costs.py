@@ -11,13 +11,13 @@
     python benchmarks/costs.py commands -- 'CMD' 'CMD'   # any shell commands, measured alike
 
 ``fresh`` clones this repository (``--source``, ``--ref``; committed files only) into a new
-directory and runs there, with empty user caches (pip's, matplotlib's, numba's: ``XDG_CACHE_HOME``
-and ``MPLCONFIGDIR`` inside the work directory; ``--warm-pip`` keeps pip's): ``make setup``,
-``make reproduce`` (the numba cache starts empty: it lives in the clone), ``statistics.alpha``
-changed in the config and ``make reproduce`` again, ``make test``. ``--configfile`` copies a
-config over the clone's config/config.yaml first (so ``make reproduce`` runs that study) and
-``--pytest-args`` restricts ``make test`` (``PYTEST_ADDOPTS``): trials only, the figures of
-docs/costs.md come from the defaults.
+directory and runs there, with empty user caches (pip's, uv's, matplotlib's, numba's:
+``XDG_CACHE_HOME`` and ``MPLCONFIGDIR`` inside the work directory; ``--warm-pip`` keeps pip's
+and uv's): ``make setup``, ``make reproduce`` (the numba cache starts empty: it lives in the
+clone), ``statistics.alpha`` changed in the config and ``make reproduce`` again, ``make test``.
+``--configfile`` copies a config over the clone's config/config.yaml first (so ``make
+reproduce`` runs that study) and ``--pytest-args`` restricts ``make test``
+(``PYTEST_ADDOPTS``): trials only, the figures of docs/costs.md come from the defaults.
 
 Every step prints one row of one Markdown table (:data:`COLUMNS`): the step, its command, wall
 and CPU seconds (the command and all it waited for), the CPU seconds of its Snakemake process
@@ -155,17 +155,23 @@ def set_alpha(config: Path, value: str) -> None:
 
 
 # ----------------------------------------------------------------------------- fresh
+def _user_cache() -> Path:
+    """The caller's user cache folder (XDG_CACHE_HOME, else ~/.cache)."""
+    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+
+
 def fresh_environment(work: Path, warm_pip: bool) -> dict:
-    """The environment of every step: empty user caches inside ``work`` (pip's too unless
-    ``warm_pip``), no NUMBA_CACHE_DIR or PYTHONPATH from the caller."""
+    """The environment of every step: empty user caches inside ``work`` (pip's and uv's too
+    unless ``warm_pip``), no NUMBA_CACHE_DIR or PYTHONPATH from the caller."""
     env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR", "PYTHONPATH")}
     if warm_pip:
         cache = subprocess.run([sys.executable, "-m", "pip", "cache", "dir"], text=True,
                                capture_output=True).stdout.strip()  # fmt: skip
         if cache:
             env["PIP_CACHE_DIR"] = cache
+        env["UV_CACHE_DIR"] = os.environ.get("UV_CACHE_DIR") or str(_user_cache() / "uv")
     else:
-        env["PIP_NO_CACHE_DIR"] = "1"
+        env["PIP_NO_CACHE_DIR"] = env["UV_NO_CACHE"] = "1"
     env["XDG_CACHE_HOME"] = str(work / "cache")
     env["MPLCONFIGDIR"] = str(work / "mplconfig")
     return env
@@ -299,7 +305,7 @@ def parse_args(argv=None) -> argparse.Namespace:
     fresh.add_argument("--dir", help="work directory (default: a new temporary one)")
     fresh.add_argument("--configfile", help="copied over config/config.yaml (a trial)")
     fresh.add_argument("--pytest-args", help="PYTEST_ADDOPTS of make test (a trial)")
-    fresh.add_argument("--warm-pip", action="store_true", help="keep pip's download cache")
+    fresh.add_argument("--warm-pip", action="store_true", help="keep pip's and uv's caches")
     fresh.add_argument("--dry-run", action="store_true", help="print the steps, run nothing")
     flow = sub.add_parser("workflow", help="snakemake from scratch, per ref, alternating")
     flow.add_argument("--configfile", default="config/test.yaml")

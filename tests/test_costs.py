@@ -151,3 +151,18 @@ def test_the_workflow_summary_gives_medians_and_shares_per_ref():
     assert lines[0].startswith("| ref | rounds | median wall s |")
     assert lines[2] == "| HEAD | 2 | 55.0 | 95.0 | 9.0 | 9.5 % |"
     assert lines[3] == "| old | 3 | 80.0 | 120.0 | 30.0 | 25.0 % |"
+
+
+def test_the_fresh_environment_empties_pip_and_uv_caches_unless_warm(tmp_path, monkeypatch):
+    """Cold: no pip or uv cache and the user caches inside the work directory; --warm-pip:
+    the caller's pip and uv caches kept (uv's under XDG_CACHE_HOME), the rest still inside."""
+    monkeypatch.setenv("XDG_CACHE_HOME", "/elsewhere/cache")
+    monkeypatch.delenv("UV_CACHE_DIR", raising=False)
+    monkeypatch.setenv("NUMBA_CACHE_DIR", "/elsewhere/numba")
+    cold = costs.fresh_environment(tmp_path, warm_pip=False)
+    assert cold["PIP_NO_CACHE_DIR"] == cold["UV_NO_CACHE"] == "1"
+    assert cold["XDG_CACHE_HOME"] == str(tmp_path / "cache") and "NUMBA_CACHE_DIR" not in cold
+    warm = costs.fresh_environment(tmp_path, warm_pip=True)
+    assert "UV_NO_CACHE" not in warm and "PIP_NO_CACHE_DIR" not in warm
+    assert warm["UV_CACHE_DIR"] == "/elsewhere/cache/uv"
+    assert warm["XDG_CACHE_HOME"] == str(tmp_path / "cache")
