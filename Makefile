@@ -62,7 +62,7 @@ lint: setup
 # Re-pin constraints.txt to what the current venv holds (after a deliberate upgrade).
 constraints: setup
 	{ sed -n '1,2p' constraints.txt; $(BIN)/uv pip freeze --python $(BIN)/python --exclude-editable \
-		| grep -v '^ikbench'; } > constraints.txt.new
+		| grep -Ev '^(ikbench|pip|setuptools)=='; } > constraints.txt.new
 	mv constraints.txt.new constraints.txt
 
 clean:
