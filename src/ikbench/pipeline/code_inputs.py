@@ -333,6 +333,6 @@ def robot_files(spec: Mapping) -> list[tuple[str, Path]]:
 def forget_files() -> None:
     """Forget every file, import and closure read in this process, as a new process would (for
     a caller that edits or adds files between two calls: a run reads each once)."""
-    for cached in (_module_file, _read, _imports, _closure, _closure_modules, declared_files,
-                   _named, _plugin_code, _job_files, _files_of):  # fmt: skip
-        cached.cache_clear()
+    for value in list(globals().values()):
+        if callable(getattr(value, "cache_clear", None)) and value.__module__ == __name__:
+            value.cache_clear()  # every functools.cache of this module, a new one included
