@@ -387,14 +387,19 @@ def restart_run(
     (:func:`seed_library.library_seeds`) and runs attempts 1..k from them in order, the calls
     that :meth:`CompiledLeastSquaresLM.solve` made from Python one at a time before (so the same
     bits). Returns (run, search end ns, the next attempt's index): when run is 0 the caller goes
-    on with uniform draws from that attempt on (nothing here draws from a generator)."""
+    on with uniform draws from that attempt on (nothing here draws from a generator).
+
+    The constants passed to :func:`restart_attempt` are typed values (np.int64, np.bool_):
+    numba compiles a callee once per literal argument (Literal[int](0) is a type of its own),
+    and three such copies of the attempt (each inlining the LM) were 13 s of the league's
+    compile."""
     run, ended = restart_attempt(
         starts, lower, upper, codes, axes, origins, tip, p_target, R_target, penalty_code, eta,
         eps, residual_code, length_scale, root_form, tolerance, max_iterations, limit_weight,
-        stall_steps, limit_stall_steps, epsilon, max_attempts, deadline_ns, 0, seeded, population,
-        work_size, best_q, state, curves, evaluations_curve,
+        stall_steps, limit_stall_steps, epsilon, max_attempts, deadline_ns, np.int64(0), seeded,
+        population, work_size, best_q, state, curves, evaluations_curve,
     )  # fmt: skip
-    k = 1
+    k = np.int64(1)
     if run != 0 or m == 0:
         return run, ended, k
     seeds = np.empty((m, lower.shape[0]))
@@ -406,7 +411,8 @@ def restart_run(
             seeds[k - 1 : k], lower, upper, codes, axes, origins, tip, p_target, R_target,
             penalty_code, eta, eps, residual_code, length_scale, root_form, tolerance,
             max_iterations, limit_weight, stall_steps, limit_stall_steps, epsilon, max_attempts,
-            deadline_ns, k, False, 1, work_size, best_q, state, curves, evaluations_curve,
+            deadline_ns, k, np.bool_(False), np.int64(1), work_size, best_q, state, curves,
+            evaluations_curve,
         )  # fmt: skip
         k += 1
     return run, ended, k
