@@ -25,6 +25,7 @@ from ikbench.solvers.peers.least_squares import (
     compiled_lm,
     limit_residual,
 )
+from kernel_args import kernel_limits
 
 TOLERANCE, CAP = 1e-10, 50
 
@@ -107,7 +108,7 @@ def test_compiled_lm_is_the_copying_loop_bit_for_bit(ur3, arm):
     active in some attempts (the swapped buffers' limit rows are then read)."""
     robot = ur3 if arm == "ur3" else _seven_joint_arm()
     rng = np.random.default_rng(29)
-    lower, upper = np.asarray(robot.lower, dtype=float), np.asarray(robot.upper, dtype=float)
+    lower, upper = kernel_limits(robot)
     chain = chain_kernels.chain_arrays(robot)
     limited, steps = 0, 0
     for _ in range(60):

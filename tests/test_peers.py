@@ -32,6 +32,7 @@ from ikbench.solvers.peers.least_squares import (
     residual_jacobian,
 )
 from ikbench.solvers.warmup import warm_up_all
+from kernel_args import kernel_limits
 
 PEERS = ["TRAC-IK", "LSQ-LM", "LSQ-LM-jit", "LM-restarts", "ikpy", "Analytic"]
 EPS = 1e-5
@@ -146,8 +147,8 @@ def direct_attempt(solver, robot, target, q0):
     q = np.array(q0, dtype=np.float64)
     args = (*chain_kernels.chain_arrays(robot), linalg_kernels.kernel_array(target.position),
             linalg_kernels.kernel_array(target.rotation, (9,)))  # fmt: skip
-    compiled_lm(q, *args, 1e-10, 100, np.asarray(robot.lower), np.asarray(robot.upper),
-                LIMIT_WEIGHT, STALL_STEPS, LIMIT_STALL_STEPS)  # fmt: skip
+    compiled_lm(q, *args, 1e-10, 100, *kernel_limits(robot), LIMIT_WEIGHT, STALL_STEPS,
+                LIMIT_STALL_STEPS)  # fmt: skip
     return q
 
 
@@ -210,7 +211,7 @@ def test_lsq_lm_jit_restarts_after_max_iterations_steps(ur3):
     + the check)."""
     target, args = _far_target(ur3)
     q = np.array(ur3.home, dtype=np.float64)
-    limits = (np.asarray(ur3.lower), np.asarray(ur3.upper), LIMIT_WEIGHT, 0, 0)
+    limits = (*kernel_limits(ur3), LIMIT_WEIGHT, 0, 0)
     assert [compiled_lm(q.copy(), *args, 1e-10, cap, *limits) for cap in (1, 7, 50)] == [2, 8, 51]
     solver = get_solver("LSQ-LM-jit")
     assert solver.defaults["max_iterations"] == 50
@@ -254,7 +255,7 @@ def test_limit_rows_slide_a_redundant_arm_into_its_limits():
     n = 4
     robot = DHRobot(a=[0.3] * n, alpha=[0.0] * n, d=[0.0] * n, lower=[-0.5] + [-math.pi] * 3,
                     upper=[0.5] + [math.pi] * 3, home=[0.0] * n, name="planar-4R")  # fmt: skip
-    lower, upper = np.asarray(robot.lower), np.asarray(robot.upper)
+    lower, upper = kernel_limits(robot)
     q_beyond = np.array([0.8, 1.0, -1.2, 0.4])
     T = robot.fk(q_beyond)
     args = (*chain_kernels.chain_arrays(robot), linalg_kernels.kernel_array(T[:3, 3]),
@@ -285,7 +286,7 @@ def test_lsq_lm_jit_stops_a_stalled_attempt(ur3, stall_steps):
     the evaluations of the attempt capped there; the solver and solve_batch count the same."""
     target, args = _far_target(ur3)
     start = np.array(ur3.home, dtype=np.float64)
-    limits = (np.asarray(ur3.lower), np.asarray(ur3.upper), LIMIT_WEIGHT)
+    limits = (*kernel_limits(ur3), LIMIT_WEIGHT)
 
     def capped(cap):
         q = start.copy()
@@ -325,7 +326,7 @@ def test_a_stall_against_a_limit_is_cut_after_limit_stall_steps(target_q):
     n = 3
     robot = DHRobot(a=[0.3] * n, alpha=[0.0] * n, d=[0.0] * n, lower=[-0.5, -math.pi, -math.pi],
                     upper=[0.5, math.pi, math.pi], home=[0.0] * n, name="planar-3R")  # fmt: skip
-    lower, upper = np.asarray(robot.lower), np.asarray(robot.upper)
+    lower, upper = kernel_limits(robot)
     target = Pose.from_transform("t", robot.fk(np.array(target_q)))
     args = (*chain_kernels.chain_arrays(robot), linalg_kernels.kernel_array(target.position),
             linalg_kernels.kernel_array(target.rotation, (9,)))  # fmt: skip
