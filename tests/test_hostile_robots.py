@@ -155,6 +155,7 @@ def test_100000_links_off_the_chain_are_indexed_not_built(tmp_path, monkeypatch)
         return original(handle, **kwargs)
 
     monkeypatch.setattr(yourdfpy.URDF, "load", spy)
+    monkeypatch.setenv("IKBENCH_URDF_MEMO", "")  # no memo: an earlier session's would answer
     chain = load_urdf_chain(str(_write(tmp_path, text)), "base", "tip")
     assert len(seen) == 1 and seen[0].count(b"<link") == 3 and seen[0].count(b"<joint") == 2
     q = [0.4, -1.1]
