@@ -79,3 +79,68 @@ def test_write_table_is_atomic_and_checks_columns(tmp_path):
 
     schema = pq.read_schema(path)
     assert schema.field("evaluations").metadata[b"unit"] == b"1"
+
+
+def _curve_rows():
+    evaluations = [np.array([30, 60], dtype=np.int64), np.array([], dtype=np.int64),
+                   np.array([30], dtype=np.int64)]  # fmt: skip
+    return [
+        {"study": "s", "solver": "PSO", "pose": "home", "run": k, "best_fitness": e * 0.5,
+         "best_f_pose": e * 0.25, "evaluations": e}
+        for k, e in enumerate(evaluations)
+    ]  # fmt: skip
+
+
+def test_write_rows_writes_the_table_write_table_writes(tmp_path):
+    """The pandas-free writer of a Monte Carlo job: the same Arrow table, field by field, as
+    the frame writer's (lists of every length, an empty one included; non-ASCII strings;
+    64-bit seeds above 2^63; a null in the nullable field); a missing field is a KeyError
+    naming it, and nothing is written."""
+    import pyarrow.parquet as pq
+
+    from ikbench.storage.records import RUNS_SCHEMA, write_rows
+
+    curves = _curve_rows()
+    with pytest.raises(KeyError, match="best_f_pose"):
+        write_rows([{"study": "s"}], tmp_path / "x.parquet", CURVES_SCHEMA)
+    assert list(tmp_path.iterdir()) == []
+    write_rows(curves, tmp_path / "rows.parquet", CURVES_SCHEMA)
+    write_table(pd.DataFrame(curves), tmp_path / "frame.parquet", CURVES_SCHEMA)
+    assert pq.read_table(tmp_path / "rows.parquet").equals(
+        pq.read_table(tmp_path / "frame.parquet")
+    )
+
+    run = dict(study="s", solver="PSO", pose="pose é", run=0, seed=2**64 - 5, hyperparameters="{}",
+               f_pose=0.5, fitness=0.5, position_mm=1.0, rotation_deg=2.0, mse=0.1,
+               sigma_min=0.2, q=[0.1, -0.2], evaluations=15030, iterations=500,
+               stop_reason="max_iterations", time_s=0.01, search_s=0.009, branch="",
+               ik_distance_rad=None, start_distance=1.0, centre_distance=2.0)  # fmt: skip
+    rows = [run, {**run, "run": 1, "ik_distance_rad": 0.25, "branch": "s+e-w+"}]
+    frame = pd.DataFrame(rows)
+    frame["seed"] = np.array([r["seed"] for r in rows], dtype=np.uint64)
+    write_rows(rows, tmp_path / "runs.parquet", RUNS_SCHEMA)
+    write_table(frame, tmp_path / "runs-frame.parquet", RUNS_SCHEMA)
+    table = pq.read_table(tmp_path / "runs.parquet")
+    assert table.equals(pq.read_table(tmp_path / "runs-frame.parquet"))
+    assert table["seed"].to_pylist() == [2**64 - 5] * 2
+    assert table["ik_distance_rad"].to_pylist() == [None, 0.25]
+
+
+def test_a_monte_carlo_job_writes_its_tables_without_importing_pandas(tmp_path):
+    """pandas' import is ~0.4 s of a job's ~2 s fixed cost: the job's modules and its writer
+    must not import it (pyarrow's own converters would: records.write_rows avoids them)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, numpy as np\n"
+        "import ikbench.pipeline.entry, ikbench.paper.montecarlo\n"
+        "from ikbench.storage.records import CURVES_SCHEMA, write_rows\n"
+        "e = np.array([30], dtype=np.int64)\n"
+        "write_rows([dict(study='s', solver='PSO', pose='home', run=0, best_fitness=e * 1.0,\n"
+        "                 best_f_pose=e * 1.0, evaluations=e)], sys.argv[1], CURVES_SCHEMA)\n"
+        "print(sorted(m for m in sys.modules if m.split('.')[0] == 'pandas'))\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code, str(tmp_path / "c.parquet")],
+                         capture_output=True, text=True, check=True)  # fmt: skip
+    assert out.stdout.strip() == "[]"

@@ -18,9 +18,9 @@ import os
 import statistics
 import time
 from collections.abc import Callable, Mapping
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 import yaml
 
 from ikbench.kinematics.analytic_kernels import branch_columns
@@ -34,11 +34,15 @@ from ikbench.solvers import Budget, get_solver, seeding
 from ikbench.solvers.warmup import warm_up_solver
 from ikbench.storage import records
 
+if TYPE_CHECKING:  # the job writes its rows without pandas (records.write_rows)
+    import pandas as pd
+
 __all__ = [
     "read_tuned",
     "resolve_hyperparameters",
     "result_row",
     "result_columns",
+    "shard_rows",
     "run_shard",
     "run",
 ]
@@ -132,17 +136,17 @@ def curve_row(study, solver_name, pose_name, run, result) -> dict:
 
 
 # ---------------------------------------------------------------------------- Monte Carlo
-def run_shard(
+def shard_rows(
     spec: Mapping,
     poses: Mapping[str, Pose],
     hyperparameters: Mapping | None = None,
     progress: Callable[[str], None] | None = None,
     every: int = 50,
-) -> tuple[pd.DataFrame, pd.DataFrame]:
+) -> tuple[list[dict], list[dict]]:
     """Runs spec["runs"] = [start, stop) of spec["solver"] on every pose of spec["poses"].
 
-    Returns (runs, curves) frames with the columns of RUNS_SCHEMA and CURVES_SCHEMA, one row
-    per (pose, run), in pose order then run order. ``hyperparameters`` defaults to the spec's.
+    Returns (runs, curves): one row per (pose, run) each, in pose order then run order, with
+    the fields of RUNS_SCHEMA and CURVES_SCHEMA. ``hyperparameters`` defaults to the spec's.
     """
     robot = load_robot(spec["robot"])
     solver = get_solver(spec["solver"])
@@ -164,26 +168,43 @@ def run_shard(
         pose = poses[pose_name]
         problem = _problem(robot, pose, spec["objective"])
         warm_up_solver(solver, problem)  # compile or load kernels outside any timed region
-        f_values = []
-        for run in range(start, stop):
-            seed, rng = seeding.run_stream(master_seed, pose_name, run)
-            result = solver.solve(problem, hp, budget, rng)
-            rows.append(result_row(spec["study"], spec["solver"], pose, run, seed, hp_json,
-                                   result, robot))  # fmt: skip
-            curves.append(curve_row(spec["study"], spec["solver"], pose_name, run, result))
-            f_values.append(result.f_pose)
+        # Seeds before the runs and rows after them: Python work between two searches runs
+        # with cold caches (~5x its cost in a loop of its own; docs/costs.md, "A Monte Carlo
+        # job"), so the loop holds the searches alone.
+        streams = [seeding.run_stream(master_seed, pose_name, run) for run in range(start, stop)]
+        results = []
+        for run, (_, rng) in zip(range(start, stop), streams, strict=True):
+            results.append(solver.solve(problem, hp, budget, rng))
             done += 1
             if done % every == 0 or run == stop - 1:
                 say(
                     f"{spec['solver']} {pose_name}: run {run} done ({done}/{total} of the shard, "
                     f"{time.perf_counter() - started:.1f} s); median f_pose so far "
-                    f"{statistics.median(f_values):.4g}"
+                    f"{statistics.median(r.f_pose for r in results):.4g}"
                 )
+        for run, (seed, _), result in zip(range(start, stop), streams, results, strict=True):
+            rows.append(result_row(spec["study"], spec["solver"], pose, run, seed, hp_json,
+                                   result, robot))  # fmt: skip
+            curves.append(curve_row(spec["study"], spec["solver"], pose_name, run, result))
+    return rows, curves
+
+
+def run_shard(
+    spec: Mapping,
+    poses: Mapping[str, Pose],
+    hyperparameters: Mapping | None = None,
+    progress: Callable[[str], None] | None = None,
+    every: int = 50,
+) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """:func:`shard_rows` as (runs, curves) frames with the columns of RUNS_SCHEMA and
+    CURVES_SCHEMA."""
+    import pandas as pd
+
+    rows, curves = shard_rows(spec, poses, hyperparameters, progress, every)
     runs = pd.DataFrame(rows, columns=records.RUNS_SCHEMA.names)
     # 64-bit seeds: build the column as uint64 (pandas would infer int64, or float64 for a mix)
     runs["seed"] = np.array([row["seed"] for row in rows], dtype=np.uint64)
-    curves_frame = pd.DataFrame(curves, columns=records.CURVES_SCHEMA.names)
-    return runs, curves_frame
+    return runs, pd.DataFrame(curves, columns=records.CURVES_SCHEMA.names)
 
 
 def run(spec: Mapping, inputs: Mapping, outputs: Mapping, progress_every: int = 50) -> None:
@@ -196,9 +217,9 @@ def run(spec: Mapping, inputs: Mapping, outputs: Mapping, progress_every: int = 
     log.info("shard %s %s runs %s..%s poses %s", spec["study"], spec["solver"], spec["runs"][0],
              spec["runs"][1] - 1, ", ".join(spec["poses"]))  # fmt: skip
     log.info("hyperparameters %s", json.dumps(hp, sort_keys=True))
-    runs, curves = run_shard(spec, poses, hp, progress=log.info, every=progress_every)
+    runs, curves = shard_rows(spec, poses, hp, progress=log.info, every=progress_every)
     # curves first: the run table is the shard's "done" marker for a reader
-    records.write_table(curves, outputs["curves"], records.CURVES_SCHEMA)
+    records.write_rows(curves, outputs["curves"], records.CURVES_SCHEMA)
     units = si_units(load_robot(spec["robot"]).chain.prismatic)
-    records.write_table(runs, outputs["runs"], records.with_joint_units(records.RUNS_SCHEMA, units))
+    records.write_rows(runs, outputs["runs"], records.with_joint_units(records.RUNS_SCHEMA, units))
     log.info("wrote %d rows to %s", len(runs), outputs["runs"])

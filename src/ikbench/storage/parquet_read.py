@@ -15,13 +15,16 @@ from __future__ import annotations
 
 import os
 from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
-import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
 from ikbench.storage import digests
 from ikbench.untrusted import open_regular, os_reason
+
+if TYPE_CHECKING:  # no pandas for a reader of Arrow tables (a Monte Carlo job reads none)
+    import pandas as pd
 
 __all__ = ["DamagedFileError", "read_arrow", "read_parquet"]
 

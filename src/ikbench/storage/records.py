@@ -12,17 +12,20 @@ over the joints.
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
 
-import pandas as pd
 import pyarrow as pa
 
 from ikbench.storage.atomic import write_arrow
 from ikbench.storage.parquet_read import read_arrow
 
+if TYPE_CHECKING:  # pandas is imported where a frame is read: a Monte Carlo job writes rows
+    import pandas as pd
+
 __all__ = ["RUNS_SCHEMA", "CURVES_SCHEMA", "BATCH_SCHEMA", "KEY_COLUMNS", "JOINT_VECTORS",
            "JOINT_NORMS", "with_joint_units", "joint_units", "write_table",
-           "read_table"]  # fmt: skip
+           "write_rows", "read_table"]  # fmt: skip
 
 KEY_COLUMNS = ("study", "solver", "pose", "run")
 JOINT_VECTORS = ("q",)  # fields holding one value per joint, chain order
@@ -194,9 +197,66 @@ def write_table(frame: pd.DataFrame, path: str | os.PathLike, schema: pa.Schema)
     write_arrow(table, path)
 
 
+def write_rows(rows: Sequence[Mapping], path: str | os.PathLike, schema: pa.Schema) -> None:
+    """Write ``rows`` (one mapping per row, holding every field of ``schema``) to Parquet with
+    ``schema`` atomically, without pandas: what a Monte Carlo job writes (pandas' import is a
+    fifth of the job's fixed cost; :func:`_column`). Raises KeyError naming any missing field;
+    a killed writer leaves no file at ``path``."""
+    missing = sorted({name for row in rows[:1] for name in schema.names if name not in row})
+    if missing:
+        raise KeyError(f"rows are missing field(s) {missing} required by the schema")
+    columns = [_column([row[field.name] for row in rows], field.type) for field in schema]
+    write_arrow(pa.Table.from_arrays(columns, schema=schema), path)
+
+
+_NUMPY_TYPES = {pa.int32(): "int32", pa.int64(): "int64", pa.uint64(): "uint64",
+                pa.float64(): "float64"}  # fmt: skip
+
+
+def _column(values: list, type_: pa.DataType) -> pa.Array:
+    """One field's values (None for a null) as an Arrow array of ``type_`` (a type of
+    :data:`_NUMPY_TYPES`, a string, or a list of one of those), built from its buffers.
+
+    Hand-built because pyarrow's own conversion (``pa.array``, ``Table.from_pylist``) imports
+    pandas whenever it is installed, even for a numpy array; ``Array.from_buffers`` does not.
+    A list field is also ~20x faster so (one concatenation instead of a conversion per row)."""
+    import numpy as np
+
+    if pa.types.is_list(type_):
+        lengths = np.fromiter((len(v) for v in values), dtype=np.int32, count=len(values))
+        flat = np.concatenate(values) if values else np.empty(0)
+        child = np.ascontiguousarray(flat, dtype=_NUMPY_TYPES[type_.value_type])
+        child = pa.Array.from_buffers(type_.value_type, len(child), [None, pa.py_buffer(child)])
+        return pa.Array.from_buffers(type_, len(values), [None, pa.py_buffer(_offsets(lengths))],
+                                     children=[child])  # fmt: skip
+    null = np.fromiter((v is None for v in values), dtype=bool, count=len(values))
+    validity = pa.py_buffer(np.packbits(~null, bitorder="little")) if null.any() else None
+    if pa.types.is_string(type_):
+        encoded = [b"" if v is None else v.encode("utf-8") for v in values]
+        lengths = np.fromiter(map(len, encoded), dtype=np.int32, count=len(encoded))
+        return pa.StringArray.from_buffers(len(encoded), pa.py_buffer(_offsets(lengths)),
+                                           pa.py_buffer(b"".join(encoded)), validity,
+                                           int(null.sum()))  # fmt: skip
+    filled = [0 if v is None else v for v in values] if validity is not None else values
+    data = np.ascontiguousarray(filled, dtype=_NUMPY_TYPES[type_])
+    return pa.Array.from_buffers(type_, len(data), [validity, pa.py_buffer(data)],
+                                 int(null.sum()))  # fmt: skip
+
+
+def _offsets(lengths):
+    """Arrow offsets (n + 1,) int32 of n values' lengths."""
+    import numpy as np
+
+    offsets = np.zeros(lengths.shape[0] + 1, dtype=np.int32)
+    np.cumsum(lengths, out=offsets[1:])
+    return offsets
+
+
 def read_table(paths, schema: pa.Schema | None = None) -> pd.DataFrame:
     """Read (checked: ikbench.storage.parquet_read) and concatenate Parquet files into one
     DataFrame (keys sorted, index reset)."""
+    import pandas as pd
+
     paths = [paths] if isinstance(paths, (str, os.PathLike)) else list(paths)
     tables = [read_arrow(p, schema=schema) for p in paths]
     frame = pa.concat_tables(tables).to_pandas() if tables else pd.DataFrame()
