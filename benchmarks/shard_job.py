@@ -19,7 +19,7 @@ checkout's package (``PYTHONPATH=src``; its numba cache is used, warm after the 
 The phases. One fresh process runs the job's steps one by one with the same functions
 (paper/montecarlo.py's order) and times each (wall and process CPU): the Snakemake script
 preamble's imports, ``import ikbench.paper.montecarlo``, the pose set, robot and problem, the numba
-cache load (``warm_up_solver``), the runs (``run_shard``: sum of ``search_s``, sum of ``time_s``
+cache load (``warm_up_solver``), the runs (``shard_rows``: sum of ``search_s``, sum of ``time_s``
 minus ``search_s`` = the solve calls around their search, and the rest = seeds, analytic labels,
 rows), the two tables written; then the analytic labels alone (``branch_columns`` on the
 shard's 500 solutions, which the runs include). The interpreter's start is timed apart
@@ -68,7 +68,7 @@ from ikbench.kinematics.analytic_kernels import branch_columns
 from ikbench.kinematics.robots import load_robot
 from ikbench.storage import records
 from ikbench.kinematics.objective import PoseProblem
-from ikbench.paper.montecarlo import resolve_hyperparameters, run_shard
+from ikbench.paper.montecarlo import resolve_hyperparameters, shard_rows
 from ikbench.paper.pose_sets import read_pose_set
 from ikbench.solvers.warmup import warm_up_solver
 from ikbench.solvers import get_solver
@@ -81,17 +81,19 @@ mark("pose set, robot, problems")
 for problem in problems:
     warm_up_solver(solver, problem)
 mark("numba cache load (warm_up_solver)")
-runs, curves = run_shard(spec, poses, hp)
-mark("runs (run_shard)")
-records.write_table(curves, out + ".curves.parquet", records.CURVES_SCHEMA)
-records.write_table(runs, out + ".parquet", records.RUNS_SCHEMA)
+runs, curves = shard_rows(spec, poses, hp)
+mark("runs (shard_rows)")
+records.write_rows(curves, out + ".curves.parquet", records.CURVES_SCHEMA)
+records.write_rows(runs, out + ".parquet", records.RUNS_SCHEMA)
 mark("write the two tables")
+pandas = "pandas" in sys.modules
 t = time.perf_counter()
-for pose, q in zip(runs["pose"], runs["q"]):
-    branch_columns(robot, poses[pose].matrix, q)
+for row in runs:
+    branch_columns(robot, poses[row["pose"]].matrix, row["q"])
 labels = time.perf_counter() - t
-print(json.dumps({"marks": marks, "search_s": float(runs["search_s"].sum()),
-                  "time_s": float(runs["time_s"].sum()), "labels_s": labels, "rows": len(runs)}))
+print(json.dumps({"marks": marks, "search_s": sum(r["search_s"] for r in runs),
+                  "time_s": sum(r["time_s"] for r in runs), "labels_s": labels,
+                  "rows": len(runs), "pandas_imported": pandas}))
 """
 
 
@@ -197,8 +199,8 @@ def report(result: dict) -> str:
     """The measurement as text: the job against its search, then the phases."""
     m, ph = result["median"], result["phases"]
     marks = ph["marks"]
-    runs_wall = marks["runs (run_shard)"][0]
-    fixed = sum(w for name, (w, _) in marks.items() if name != "runs (run_shard)")
+    runs_wall = marks["runs (shard_rows)"][0]
+    fixed = sum(w for name, (w, _) in marks.items() if name != "runs (shard_rows)")
     lines = [
         f"shard job: {result['solver']} on {', '.join(result['poses'])}, {result['runs']} runs "
         f"per pose ({len(result['rounds'])} rounds through Snakemake, medians; load "
@@ -216,7 +218,7 @@ def report(result: dict) -> str:
     rest = runs_wall - ph["time_s"]
     lines += [
         f"    of the runs: search {ph['search_s']:.3f}, solve call around it {inside:.3f}, "
-        f"the rest of run_shard {rest:.3f} (analytic labels alone {ph['labels_s']:.3f})",
+        f"the rest of shard_rows {rest:.3f} (analytic labels alone {ph['labels_s']:.3f})",
         f"  fixed cost (all but the runs, interpreter included): "
         f"{fixed + result['interpreter_s']:.2f} s wall",
     ]
