@@ -31,6 +31,32 @@ def test_the_two_groups_share_no_numba_function():
             "ikbench.solvers.base._track_best"} <= metaheuristics  # fmt: skip
 
 
+def test_the_league_groups_share_no_numba_function_beyond_what_compiles_before_them():
+    """compile_everything compiles the two league groups at once after the groups and the
+    peer helpers: what each can compile besides those is disjoint, and holds its kernels."""
+    before = set()
+    for modules in groups.group_modules().values():
+        before |= groups.numba_functions(modules)
+    league = groups.league_modules()
+    assert set(league) == {"peer helpers", *groups.LEAGUE_GROUPS}
+    before |= groups.numba_functions(league["peer helpers"])
+    squares = groups.numba_functions(league["least squares"]) - before
+    closed = groups.numba_functions(league["closed forms"]) - before
+    assert not squares & closed, sorted(squares & closed)
+    peers = "ikbench.solvers.peers"
+    assert {f"{peers}._restarts.seed_rows_ok", f"{peers}._restarts.target_frame",
+            "ikbench.solvers.batch_targets._target_codes"} <= before  # fmt: skip
+    assert {
+        f"{peers}.least_squares.compiled_lm",
+        f"{peers}.least_squares.restart_run",
+        f"{peers}.seed_library.library_seeds",
+        "ikbench.solvers.batch._solve_all",
+    } <= squares
+    assert {f"{peers}.analytic_floor.floor_call", "ikbench.solvers.analytic_batch._solve_all",
+            "ikbench.kinematics.analytic_kernels.ur_solutions",
+            f"{peers}.tracik.quaternion_xyzw"} <= closed  # fmt: skip
+
+
 def test_the_call_graph_follows_globals_module_attributes_and_python_code(tmp_path, monkeypatch):
     """A kernel's callee named by a global or as a module attribute, and a kernel a module's
     Python function calls, are found; a kernel nobody names is not."""

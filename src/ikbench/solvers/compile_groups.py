@@ -12,7 +12,9 @@ What the workflow's jobs need before they start: each Monte Carlo, tuning and tr
 runs one metaheuristic (or LM) on an objective, with kinematics kernels. The league's peers and
 ``solve_batch`` are not in either group: the league's and the batch-IK study's jobs compile
 theirs on first use (under :func:`ikbench.solvers.warmup.warm_up_lock`), so ``make reproduce``
-does not wait for them.
+does not wait for them. :func:`compile_everything` (a session that runs every kind of job: the
+test suite) compiles them too, after the groups: the peer helpers both call, then
+:data:`LEAGUE_GROUPS` (least squares; closed forms), again two disjoint groups at once.
 
 Safety. numba writes each function's cache entry (an index file and one data file per
 signature) from the process that compiled it; two processes compiling the same function could
@@ -35,14 +37,16 @@ import types
 from collections.abc import Callable, Mapping
 
 import numba
+import numpy as np
 
 from ikbench.kinematics import chain_kernels, dh_kernels, measure_kernels
 from ikbench.solvers.warmup import warm_up_lock
 from ikbench.storage.atomic import write_text_atomic
 
-__all__ = ["GROUPS", "warm_up_kinematics", "warm_up_metaheuristics", "warm_up_league",
-           "compile_groups", "compile_everything", "run", "numba_functions",
-           "group_modules"]  # fmt: skip
+__all__ = ["GROUPS", "LEAGUE_GROUPS", "warm_up_kinematics", "warm_up_metaheuristics",
+           "warm_up_peer_helpers", "warm_up_least_squares", "warm_up_closed_forms",
+           "warm_up_league", "compile_groups", "compile_everything", "run", "numba_functions",
+           "group_modules", "league_modules"]  # fmt: skip
 
 log = logging.getLogger(__name__)
 
@@ -65,18 +69,55 @@ def warm_up_metaheuristics() -> None:
         get_solver(name).warm_up()
 
 
-def warm_up_league() -> None:
-    """Compile (or load) what no group holds: the league's peers' kernels (LSQ-LM-jit's and
-    LSQ-LM's with the seed library and the restarts' check, the Analytic floor's, TRAC-IK's
-    quaternion) and ``solve_batch``'s, compiled and closed form. They call the kinematics
-    group's kernels, so they compile after it, never beside it."""
-    from ikbench.solvers import analytic_batch, batch
-    from ikbench.solvers.peers.analytic_floor import AnalyticFloor
+def warm_up_peer_helpers() -> None:
+    """Compile (or load) the kernels both league groups call (:data:`LEAGUE_GROUPS`): the
+    restarts' checks and errors (:mod:`ikbench.solvers.peers._restarts`) and the batch
+    targets' check (:mod:`ikbench.solvers.batch_targets`). After the kinematics group (they
+    call its kernels), before the league groups."""
+    from ikbench.solvers import batch_targets
+    from ikbench.solvers.peers import _restarts
+
+    _restarts.warm_up()
+    batch_targets.check_targets(np.eye(4)[None])
+
+
+def warm_up_least_squares() -> None:
+    """Compile (or load) LSQ-LM-jit's kernels (with LSQ-LM's, the seed library and the
+    restarts' check) and ``solve_batch``'s, which runs them."""
+    from ikbench.solvers import batch
     from ikbench.solvers.peers.least_squares import CompiledLeastSquaresLM
+
+    CompiledLeastSquaresLM.warm_up()
+    batch.warm_up()
+
+
+def warm_up_closed_forms() -> None:
+    """Compile (or load) the Analytic floor's kernels (the closed form), the batch closed form
+    and TRAC-IK's quaternion."""
+    from ikbench.solvers import analytic_batch
+    from ikbench.solvers.peers.analytic_floor import AnalyticFloor
     from ikbench.solvers.peers.tracik import TracIK
 
-    for warm_up in (CompiledLeastSquaresLM.warm_up, AnalyticFloor.warm_up, TracIK.warm_up,
-                    batch.warm_up, analytic_batch.warm_up):  # fmt: skip
+    AnalyticFloor.warm_up()
+    analytic_batch.warm_up()
+    TracIK.warm_up()
+
+
+# The league's peers' and the batch solvers' kernels: no group of GROUPS holds them (the
+# league's and the batch-IK study's jobs compile theirs on first use, so make reproduce does
+# not wait for them). They call the kinematics group's kernels and the peer helpers', so they
+# compile after those; they share no other compiled function (tests/test_compile_groups.py).
+LEAGUE_GROUPS: dict[str, Callable[[], None]] = {
+    "least squares": warm_up_least_squares,
+    "closed forms": warm_up_closed_forms,
+}
+
+
+def warm_up_league() -> None:
+    """Compile (or load) what no group of :data:`GROUPS` holds, in this process: the peer
+    helpers, then :data:`LEAGUE_GROUPS`."""
+    warm_up_peer_helpers()
+    for warm_up in LEAGUE_GROUPS.values():
         warm_up()
 
 
@@ -137,13 +178,15 @@ def compile_groups(workers: int = 1, groups: dict[str, Callable[[], None]] | Non
 
 def compile_everything(workers: int = 1) -> dict[str, float]:
     """Compile (or load) every kernel of the package into numba's cache, holding the warm-up
-    lock: the groups (:func:`compile_groups` with ``workers``), then :func:`warm_up_league`.
-    {part: seconds}. What a session that runs every kind of job calls once before it starts
-    them (the test suite: tests/shared_checkout.py), so that no two processes compile one
-    kernel; the workflow's compile rule compiles the groups only."""
+    lock: the groups (:func:`compile_groups` with ``workers``), the peer helpers, then the
+    league groups (:data:`LEAGUE_GROUPS`, the same way). {part: seconds}. What a session that
+    runs every kind of job calls once before it starts them (the test suite:
+    tests/shared_checkout.py), so that no two processes compile one kernel; the workflow's
+    compile rule compiles the groups only."""
     with warm_up_lock():
         seconds = compile_groups(workers)
-        seconds["league"] = _timed(warm_up_league)
+        seconds["peer helpers"] = _timed(warm_up_peer_helpers)
+        seconds.update(compile_groups(workers, LEAGUE_GROUPS))
     return seconds
 
 
@@ -167,7 +210,7 @@ def _referenced(names: set[str], namespace: dict) -> list:
         if isinstance(value, CPUDispatcher):
             found.append(value)
         elif isinstance(value, types.ModuleType):
-            found.extend(a for a in (getattr(value, n, None) for n in names)
+            found.extend(a for a in (vars(value).get(n) for n in names)
                          if isinstance(a, CPUDispatcher))  # fmt: skip
     return found
 
@@ -218,6 +261,20 @@ def group_modules() -> dict[str, tuple[str, ...]]:
                        "ikbench.kinematics.dh_kernels", "ikbench.kinematics.measure_kernels",
                        "ikbench.solvers.levenberg_marquardt"),
         "metaheuristics": ("ikbench.solvers.base", *sorted(meta)),
+    }  # fmt: skip
+
+
+def league_modules() -> dict[str, tuple[str, ...]]:
+    """{"peer helpers" or a league group: the modules whose numba functions its warm-up
+    compiles} (batch_targets in each: its kernel is reached through its Python code)."""
+    targets = "ikbench.solvers.batch_targets"
+    return {
+        "peer helpers": ("ikbench.solvers.peers._restarts", targets),
+        "least squares": ("ikbench.solvers.peers.least_squares",
+                          "ikbench.solvers.peers.seed_library", "ikbench.solvers.batch", targets),
+        "closed forms": ("ikbench.solvers.peers.analytic_floor", "ikbench.solvers.analytic_batch",
+                         "ikbench.solvers.peers.tracik", "ikbench.kinematics.analytic_kernels",
+                         targets),
     }  # fmt: skip
 
 

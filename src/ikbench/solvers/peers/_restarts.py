@@ -87,9 +87,25 @@ def into_limits(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.ndarr
 
 
 def warm_up() -> None:
-    """Compile (or load) the error kernel outside any timing."""
+    """Compile (or load) the error kernel, the target frame and the seed-row check outside any
+    timing."""
     T = np.eye(4)
     _axis_errors(np.zeros(1), *chain_kernels.tiny_chain(1), T, np.empty((4, 4)), np.empty((6, 1)))
+    target_frame(np.zeros(3), np.eye(3).ravel())
+    seed_rows_ok(np.zeros((1, 2)), 1, 2)
+
+
+@njit(cache=True)
+def seed_rows_ok(starts, population, n):
+    """Whether the seed points ``starts`` are 1 to ``population`` rows of n finite values (the
+    compiled runs' check of their caller's initial points: LSQ-LM-jit's and the floor's)."""
+    if not 1 <= starts.shape[0] <= population or starts.shape[1] != n:
+        return False
+    for r in range(starts.shape[0]):
+        for i in range(n):
+            if not math.isfinite(starts[r, i]):
+                return False
+    return True
 
 
 def start_point(

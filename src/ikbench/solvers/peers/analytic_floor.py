@@ -37,9 +37,9 @@ from ikbench.kinematics.objective import PoseMeasures, PoseProblem
 from ikbench.solvers._clock import monotonic_ns
 from ikbench.solvers.base import Budget, Solver, SolverResult, as_generator
 from ikbench.solvers.peers import _restarts
-from ikbench.solvers.peers._restarts import RESTART_HYPERPARAMETERS, start_point
+from ikbench.solvers.peers._restarts import RESTART_HYPERPARAMETERS, seed_rows_ok, start_point
 from ikbench.solvers.peers.floor_constants import floor_constants, pack_constants, robot_arrays
-from ikbench.solvers.peers.least_squares import _is_seed_array, _raise_bad_start, _seed_rows_ok
+from ikbench.solvers.peers.least_squares import _is_seed_array, _raise_bad_start
 
 __all__ = ["AnalyticFloor", "floor_call"]
 
@@ -70,7 +70,7 @@ def floor_call(
     for i in range(n):
         if not (math.isfinite(lower[i]) and math.isfinite(upper[i]) and lower[i] < upper[i]):
             return -1, 0
-    if not _seed_rows_ok(starts, population if seeded else 1, n):
+    if not seed_rows_ok(starts, population if seeded else 1, n):
         return -2, 0
     q0 = starts[0].copy()
     if seeded:  # numpy's clip: min(max(x, lower), upper)

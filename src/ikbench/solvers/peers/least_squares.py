@@ -274,18 +274,6 @@ def into_limits_inplace(q, lower, upper):
 
 
 @njit(cache=True)
-def _seed_rows_ok(starts, population, n):
-    """Whether the seed points ``starts`` are 1 to ``population`` rows of n finite values."""
-    if not 1 <= starts.shape[0] <= population or starts.shape[1] != n:
-        return False
-    for r in range(starts.shape[0]):
-        for i in range(n):
-            if not math.isfinite(starts[r, i]):
-                return False
-    return True
-
-
-@njit(cache=True)
 def restart_attempt(
     starts, lower, upper, codes, axes, origins, tip, p_target, R_target, penalty_code, eta, eps,
     residual_code, length_scale, root_form, tolerance, max_iterations, limit_weight, stall_steps,
@@ -317,7 +305,7 @@ def restart_attempt(
         for i in range(n):
             if not (math.isfinite(lower[i]) and math.isfinite(upper[i]) and lower[i] < upper[i]):
                 return -1, monotonic_ns()
-        if not _seed_rows_ok(starts, population if seeded else 1, n):
+        if not _restarts.seed_rows_ok(starts, population if seeded else 1, n):
             return -2, monotonic_ns()
     q, work = starts[0].copy(), np.empty(work_size)  # linalg_kernels.workspace_size(n)
     if k == 0:
