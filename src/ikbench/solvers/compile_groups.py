@@ -45,7 +45,7 @@ from ikbench.storage.atomic import write_text_atomic
 
 __all__ = ["GROUPS", "LEAGUE_GROUPS", "warm_up_kinematics", "warm_up_metaheuristics",
            "warm_up_peer_helpers", "warm_up_least_squares", "warm_up_closed_forms",
-           "warm_up_league", "compile_groups", "compile_everything", "run", "numba_functions",
+           "compile_groups", "compile_everything", "run", "numba_functions",
            "group_modules", "league_modules"]  # fmt: skip
 
 log = logging.getLogger(__name__)
@@ -111,14 +111,6 @@ LEAGUE_GROUPS: dict[str, Callable[[], None]] = {
     "least squares": warm_up_least_squares,
     "closed forms": warm_up_closed_forms,
 }
-
-
-def warm_up_league() -> None:
-    """Compile (or load) what no group of :data:`GROUPS` holds, in this process: the peer
-    helpers, then :data:`LEAGUE_GROUPS`."""
-    warm_up_peer_helpers()
-    for warm_up in LEAGUE_GROUPS.values():
-        warm_up()
 
 
 GROUPS: dict[str, Callable[[], None]] = {
