@@ -15,6 +15,7 @@ import os
 from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING
 
+import numpy as np
 import pyarrow as pa
 
 from ikbench.storage.atomic import write_arrow
@@ -220,8 +221,6 @@ def _column(values: list, type_: pa.DataType) -> pa.Array:
     Hand-built because pyarrow's own conversion (``pa.array``, ``Table.from_pylist``) imports
     pandas whenever it is installed, even for a numpy array; ``Array.from_buffers`` does not.
     A list field is also ~20x faster so (one concatenation instead of a conversion per row)."""
-    import numpy as np
-
     if pa.types.is_list(type_):
         lengths = np.fromiter((len(v) for v in values), dtype=np.int32, count=len(values))
         flat = np.concatenate(values) if values else np.empty(0)
@@ -245,8 +244,6 @@ def _column(values: list, type_: pa.DataType) -> pa.Array:
 
 def _offsets(lengths):
     """Arrow offsets (n + 1,) int32 of n values' lengths."""
-    import numpy as np
-
     offsets = np.zeros(lengths.shape[0] + 1, dtype=np.int32)
     np.cumsum(lengths, out=offsets[1:])
     return offsets
