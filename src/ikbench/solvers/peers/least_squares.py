@@ -379,8 +379,7 @@ def restart_run(
 
     The constants passed to :func:`restart_attempt` are typed values (np.int64, np.bool_):
     numba compiles a callee once per literal argument (Literal[int](0) is a type of its own),
-    and three such copies of the attempt (each inlining the LM) were 13 s of the league's
-    compile."""
+    and three such copies of the attempt (each inlining the LM) took 5-7 s of compile each."""
     run, ended = restart_attempt(
         starts, lower, upper, codes, axes, origins, tip, p_target, R_target, penalty_code, eta,
         eps, residual_code, length_scale, root_form, tolerance, max_iterations, limit_weight,
