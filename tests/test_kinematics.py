@@ -239,3 +239,24 @@ def test_workspace_covers_wide_arms():
     smin = arm9.sigma_min(pop)
     residual = (f_pose**2).copy()
     np.testing.assert_allclose(fitness - residual, 1000.0 / (smin + 1e-4), rtol=1e-10)
+
+
+def test_fk_and_jacobian_of_a_read_only_q_run_the_writable_kernels(ur3):
+    """A robot's home is read-only; FK and the Jacobian of it (and of a read-only batch) give the
+    same numbers as of a writable copy and add no read-only version of either kernel (numba
+    compiles one per argument type: a second compile in every process that passed one)."""
+    import numba
+
+    robot = ur3
+    q = np.asarray(robot.home)
+    batch = np.stack([q, q + 0.1])
+    batch.setflags(write=False)
+    assert not q.flags.writeable
+    for kernel_call in (robot.fk, robot.jacobian):
+        assert np.array_equal(kernel_call(q), kernel_call(q.copy()))
+        assert np.array_equal(kernel_call(batch), kernel_call(batch.copy()))
+    for kernel in (chain_kernels.fk_batch, chain_kernels.jacobian_batch):
+        q_types = [sig[0] for sig in kernel.signatures]
+        assert q_types and all(isinstance(t, numba.types.Array) and t.mutable for t in q_types), (
+            q_types
+        )
