@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import copy
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -58,16 +59,25 @@ print(called, "scipy.optimize" in sys.modules)
 """
 
 
-def test_the_config_check_calls_no_compiled_kernel():
+def test_the_config_check_calls_no_compiled_kernel(tmp_path):
     """Snakemake's own process runs the check at every start (~110 times in the test suite):
     it must not load a kernel from numba's cache (~0.6 s of CPU: numba's registries, BLAS)
-    nor import scipy.optimize (~0.2 s), which only the jobs need."""
+    nor import scipy.optimize (~0.2 s), which only the jobs need. The first check of a URDF
+    robot in a checkout parses it with yourdfpy (which imports trimesh, and trimesh
+    scipy.optimize) and fills the URDF memo; every start after it reads the memo. So the check
+    runs twice on a memo of its own (the suite's other processes fill the package's memo at
+    times of their own): the first fills it, the second is measured."""
     import subprocess
     import sys
 
     configs = [str(REPO / "config" / name) for name in ("config.yaml", "test.yaml", "iiwa14.yaml")]
-    proc = subprocess.run([sys.executable, "-c", _KERNELS_LOADED, *configs], cwd=REPO,
-                          capture_output=True, text=True, timeout=300, check=True)  # fmt: skip
+    memo = tmp_path / "urdf-joints.json"
+    env = {**os.environ, "IKBENCH_URDF_MEMO": str(memo)}
+    for _ in range(2):
+        proc = subprocess.run([sys.executable, "-c", _KERNELS_LOADED, *configs], cwd=REPO,
+                              env=env, capture_output=True, text=True, timeout=300,
+                              check=True)  # fmt: skip
+        assert memo.is_file()
     assert proc.stdout.split() == ["[]", "False"], proc.stdout
 
 
