@@ -238,3 +238,20 @@ def test_bad_seed_is_rejected(ur3, paper_poses):
         solve_lm(ur3, paper_poses["home"], q0=[0.0, 1.0])
     with pytest.raises(ValueError, match="NaN"):
         solve_lm(ur3, paper_poses["home"], q0=[np.nan] * 6)
+
+
+def test_lm_hands_the_chain_kernel_writable_targets(ur3, paper_poses, settings):
+    """A Pose's position and rotation are read-only, a distinct numba type: LM passes writable
+    copies, so pose_error_jacobian keeps the one signature the compile job warms (a read-only
+    variant would compile again, ~3 s, in every job that solved a pose)."""
+    import numba
+
+    from ikbench.kinematics import chain_kernels
+
+    pose = paper_poses["home"]
+    assert not pose.position.flags.writeable
+    solve_lm(ur3, pose, np.asarray(ur3.home), settings)
+    signatures = chain_kernels.pose_error_jacobian.signatures
+    assert signatures
+    for signature in signatures:
+        assert all(isinstance(t, numba.types.Array) and t.mutable for t in signature), signature

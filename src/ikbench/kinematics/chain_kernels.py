@@ -326,8 +326,5 @@ def warm_up() -> None:
     fk_batch(q.reshape(1, n), codes, axes, origins, tip, np.empty((1, 4, 4)))
     jacobian_batch(q.reshape(1, n), codes, axes, origins, tip, np.empty((1, 6, n)))
     pose_error_jacobian(q, codes, axes, origins, tip, p_target, R_target, T, J, e)
-    for target in (p_target, R_target):  # ... and with a Pose's read-only target arrays
-        target.setflags(write=False)
-    pose_error_jacobian(q, codes, axes, origins, tip, p_target, R_target, T, J, e)
     warm_up_population(evaluate_population, rng.uniform(-1.0, 1.0, (2, n)),
                        (codes, axes, origins, tip))  # fmt: skip

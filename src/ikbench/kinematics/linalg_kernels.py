@@ -25,10 +25,9 @@ signature write identical entries under the same name. The one unsafe interleavi
 processes on a cold cache compiling DIFFERENT signatures of one function at the same moment
 (both may pick data file number 1), is avoided by keeping every kernel at a single signature:
 inputs go through :func:`kernel_array` (writable, C-contiguous float64; read-only arrays are a
-distinct numba type) and internal calls never pass literals. The exception is the chain
-kernels' ``pose_error_jacobian``, which also gets a Pose's read-only target arrays; their
-``warm_up`` compiles both variants in a fixed order. Call the warm-ups once (the workflow's
-compile job does) before starting parallel jobs on a fresh cache.
+distinct numba type) and internal calls never pass literals (LM's ``_Kinematics`` hands
+``pose_error_jacobian`` writable copies of a Pose's target arrays). Call the warm-ups once (the
+workflow's compile job does) before starting parallel jobs on a fresh cache.
 
 What numba does not notice: a cached kernel is keyed by the content of the file that defines
 it, and the compiled kernels it calls are compiled into it, so a kernel that calls one of
