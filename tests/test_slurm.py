@@ -15,6 +15,7 @@ test needs root (it kills and restarts slurmd, through .ci/slurm-up).
 
 from __future__ import annotations
 
+import contextlib
 import os
 import re
 import shutil
@@ -152,6 +153,13 @@ def test_slurm_run_table_equals_the_local_one(tmp_path, local_runs):
 SLURMD_PID = Path("/run/slurm/slurmd.pid")
 
 
+def squeue_running() -> list[str]:
+    """SLURM ids of every RUNNING job."""
+    out = subprocess.run(["squeue", "-h", "-t", "RUNNING", "-o", "%i"], capture_output=True,
+                         text=True, timeout=30).stdout  # fmt: skip
+    return out.split()
+
+
 def running_jobs(rule: str) -> list[str]:
     """SLURM ids of the RUNNING jobs of ``rule`` (the plugin's comment is rule_<rule>_...)."""
     out = subprocess.run(["squeue", "-h", "-t", "RUNNING", "-o", "%i %k"], capture_output=True,
@@ -170,6 +178,39 @@ def wait_for_running(rule: str, skip: set[str], proc: subprocess.Popen, timeout:
         assert proc.poll() is None, "snakemake ended before a job could be interrupted"
         time.sleep(0.5)
     raise AssertionError(f"no running {rule} job within {timeout:g} s")
+
+
+PARTITION = "debug"  # .ci/slurm-up's one partition
+
+
+def launched(job: str) -> bool:
+    """Whether this node's slurmd runs SLURM job ``job`` (``scontrol listpids`` finds it)."""
+    proc = subprocess.run(["scontrol", "listpids", job], capture_output=True, timeout=30)
+    return proc.returncode == 0
+
+
+def set_partition(state: str) -> None:
+    subprocess.run(["scontrol", "update", f"PartitionName={PARTITION}", f"State={state}"],
+                   check=True, capture_output=True, timeout=30)  # fmt: skip
+
+
+@contextlib.contextmanager
+def no_launch_in_flight(timeout: float = 60.0):
+    """The partition DOWN for the block (running jobs go on, no job starts) once every RUNNING
+    job has been launched on the node. Killing slurmd while slurmctld's launch of a job is in
+    flight loses that launch, and SLURM 22.05 then reports the job RUNNING until its time limit:
+    the restarted slurmd registers within the batch-start grace and not again (a CI run,
+    2026-12-25: job 250 allocated 0.1 s before the kill, RUNNING for 15 min, the test's 900 s
+    timeout hit). That is SLURM's fault, not the one this test plants."""
+    set_partition("DOWN")
+    try:
+        deadline = time.monotonic() + timeout
+        while not all(launched(job) for job in squeue_running()):
+            assert time.monotonic() < deadline, f"a RUNNING job was not launched in {timeout:g} s"
+            time.sleep(0.2)
+        yield
+    finally:
+        set_partition("UP")
 
 
 def restart_slurmd() -> None:
@@ -202,8 +243,10 @@ def test_cancelled_job_and_killed_node_daemon_leave_the_tables_unchanged(tmp_pat
         cancelled = wait_for_running("montecarlo", set(), first, timeout=300)
         subprocess.run(["scancel", cancelled], check=True, timeout=30)
         wait_for_running("montecarlo", {cancelled}, first, timeout=300)
-        os.kill(int(SLURMD_PID.read_text().strip()), signal.SIGKILL)
-        time.sleep(5)
+        with no_launch_in_flight():
+            os.kill(int(SLURMD_PID.read_text().strip()), signal.SIGKILL)
+            time.sleep(5)
+            restart_slurmd()
     finally:
         restart_slurmd()
     first.wait(timeout=960)
