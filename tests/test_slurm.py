@@ -153,19 +153,13 @@ def test_slurm_run_table_equals_the_local_one(tmp_path, local_runs):
 SLURMD_PID = Path("/run/slurm/slurmd.pid")
 
 
-def squeue_running() -> list[str]:
-    """SLURM ids of every RUNNING job."""
-    out = subprocess.run(["squeue", "-h", "-t", "RUNNING", "-o", "%i"], capture_output=True,
-                         text=True, timeout=30).stdout  # fmt: skip
-    return out.split()
-
-
-def running_jobs(rule: str) -> list[str]:
-    """SLURM ids of the RUNNING jobs of ``rule`` (the plugin's comment is rule_<rule>_...)."""
+def running_jobs(rule: str = "") -> list[str]:
+    """SLURM ids of the RUNNING jobs of ``rule`` (the plugin's comment is rule_<rule>_...),
+    of every rule by default."""
     out = subprocess.run(["squeue", "-h", "-t", "RUNNING", "-o", "%i %k"], capture_output=True,
                          text=True, timeout=30).stdout  # fmt: skip
     return [job for job, comment in (line.split(maxsplit=1) for line in out.splitlines())
-            if comment.startswith(f"rule_{rule}_")]  # fmt: skip
+            if comment.startswith(f"rule_{rule}_" if rule else "rule_")]  # fmt: skip
 
 
 def wait_for_running(rule: str, skip: set[str], proc: subprocess.Popen, timeout: float) -> str:
@@ -205,7 +199,7 @@ def no_launch_in_flight(timeout: float = 60.0):
     set_partition("DOWN")
     try:
         deadline = time.monotonic() + timeout
-        while not all(launched(job) for job in squeue_running()):
+        while not all(launched(job) for job in running_jobs()):
             assert time.monotonic() < deadline, f"a RUNNING job was not launched in {timeout:g} s"
             time.sleep(0.2)
         yield
@@ -243,7 +237,7 @@ def test_cancelled_job_and_killed_node_daemon_leave_the_tables_unchanged(tmp_pat
         cancelled = wait_for_running("montecarlo", set(), first, timeout=300)
         subprocess.run(["scancel", cancelled], check=True, timeout=30)
         wait_for_running("montecarlo", {cancelled}, first, timeout=300)
-        with no_launch_in_flight():
+        with no_launch_in_flight():  # slurmd is back before the partition is UP again
             os.kill(int(SLURMD_PID.read_text().strip()), signal.SIGKILL)
             time.sleep(5)
             restart_slurmd()

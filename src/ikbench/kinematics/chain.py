@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ikbench.kinematics import chain_kernels
+from ikbench.kinematics import chain_kernels, linalg_kernels
 
 __all__ = [
     "AXIS_GENERAL",
@@ -231,16 +231,10 @@ class Chain:
         frames[..., -1, :, :] = T @ self.tip
         return frames
 
-    def _kernel_rows(self, q: np.ndarray) -> np.ndarray:
-        """q (..., n) as the kernels' rows (M, n): C-ordered and writable, copied only if not.
-        numba types a read-only array (a robot's home, a Pose's arrays) apart, so passing one
-        would compile a second version of each kernel in the caller's process."""
-        return np.require(q.reshape(-1, self.n_joints), np.float64, ("C", "W"))
-
     def fk(self, q) -> np.ndarray:
         """Tip pose T(q): q (..., n) -> (..., 4, 4), translation in m (compiled)."""
         q = self.check_joints(q)
-        rows = self._kernel_rows(q)
+        rows = linalg_kernels.kernel_input(q.reshape(-1, self.n_joints))
         out = np.empty((rows.shape[0], 4, 4))
         chain_kernels.fk_batch(rows, *self._arrays, out)
         return out.reshape(q.shape[:-1] + (4, 4))
@@ -249,7 +243,7 @@ class Chain:
         """Geometric Jacobian at the tip in the base frame: q (..., n) -> (..., 6, n) (compiled;
         columns as :meth:`reference_jacobian`)."""
         q = self.check_joints(q)
-        rows = self._kernel_rows(q)
+        rows = linalg_kernels.kernel_input(q.reshape(-1, self.n_joints))
         out = np.empty((rows.shape[0], 6, self.n_joints))
         chain_kernels.jacobian_batch(rows, *self._arrays, out)
         return out.reshape(q.shape[:-1] + (6, self.n_joints))

@@ -84,6 +84,16 @@ def kernel_array(values, shape: tuple[int, ...] | None = None) -> np.ndarray:
     return arr if shape is None else arr.reshape(shape)
 
 
+def kernel_input(values, shape: tuple[int, ...] | None = None) -> np.ndarray:
+    """``values`` itself when it is a writable C-contiguous float64 array (of ``shape``), else
+    :func:`kernel_array` of it: a kernel input copied only when its type would give the kernel a
+    second signature (a caller's own buffers are passed without a copy)."""
+    if (type(values) is np.ndarray and values.dtype == np.float64 and values.flags.c_contiguous
+            and values.flags.writeable and (shape is None or values.shape == shape)):  # fmt: skip
+        return values
+    return kernel_array(values, shape)
+
+
 def workspace_size(n: int) -> int:
     """Length of the flat float64 ``work`` buffer :func:`evaluate_population` needs for n joints."""
     return 16 + 6 * n + 36 + _SCRATCH + 36

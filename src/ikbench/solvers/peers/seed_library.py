@@ -263,20 +263,11 @@ class SeedLibrary:
         limits ``lower``, ``upper`` (n,)."""
         out = np.empty((m, self.configs.shape[1]))
         p, R, lo, hi = (
-            _kernel_input(x, shape)
+            linalg_kernels.kernel_input(x, shape)
             for x, shape in ((p_target, (3,)), (R_target, (9,)), (lower, None), (upper, None))
         )
         k = library_seeds(p, R, *self.lookup_args, lo, hi, float(diversity), out)
         return out[:k]
-
-
-def _kernel_input(x, shape) -> np.ndarray:
-    """x itself when it is a writable C-contiguous float64 array (of ``shape``), else
-    :func:`linalg_kernels.kernel_array` of it (a run's own arrays are passed without a copy)."""
-    if (type(x) is np.ndarray and x.dtype == np.float64 and x.flags.c_contiguous
-            and x.flags.writeable and (shape is None or x.shape == shape)):  # fmt: skip
-        return x
-    return linalg_kernels.kernel_array(x, shape)
 
 
 def _axis_frame(chain) -> tuple[np.ndarray, np.ndarray, bool]:
