@@ -73,9 +73,14 @@ def test_lsq_lm_jit_search_clock_is_its_time_limit_clock(ur3):
     solver = get_solver("LSQ-LM-jit")
     solver.solve(problem, None, None, 0, initial_points=None)  # first calls: caches
     limit = 0.003
+    attempts = []
     for run in range(3):
         before = time.perf_counter()
         result = solver.solve(problem, None, Budget(time_limit=limit), run)
         after = time.perf_counter()
-        assert result.stop_reason == "time_limit" and result.info["attempts"] > 1
+        assert result.stop_reason == "time_limit"
         assert limit <= result.search_s <= result.time_s <= after - before
+        attempts.append(result.info["attempts"])
+    # One attempt takes ~0.2 ms; a preempted one can outlast the 3 ms limit by itself (a CI
+    # run under load saw that once), so restarts are required of some run, not of each.
+    assert max(attempts) > 1
