@@ -165,15 +165,19 @@ def test_cli_solves_a_targets_file_into_parquet(ur3, targets, tmp_path, capsys, 
 
 
 @pytest.mark.parametrize(
-    "extra, fragment",
-    [([], "--out FILE.parquet"), (["--solver", "NOPE"], "unknown solver 'NOPE'")],
+    "out, extra, fragment",
+    [
+        (None, [], "--targets needs --out FILE.parquet"),
+        ("x.csv", [], "x.csv: the answers' table is Parquet; give a name ending in .parquet"),
+        ("x.parquet", ["--solver", "NOPE"], "unknown solver 'NOPE'"),
+    ],
 )
-def test_cli_targets_errors_are_one_line(tmp_path, capsys, extra, fragment, targets):
+def test_cli_targets_errors_are_one_line(tmp_path, capsys, out, extra, fragment, targets):
     from ikbench.cli import dispatch as cli
 
     np.save(tmp_path / "t.npy", targets[:2])
-    out = ["--out", str(tmp_path / "x.parquet")] if extra else []
+    named = ["--out", str(tmp_path / out)] if out else []
     with pytest.raises(SystemExit) as stop:
-        cli.main(["solve", "--targets", str(tmp_path / "t.npy"), *out, *extra])
-    assert stop.value.code == 2 and fragment in capsys.readouterr().err
-    assert not (tmp_path / "x.parquet").exists()
+        cli.main(["solve", "--targets", str(tmp_path / "t.npy"), *named, *extra])
+    assert stop.value.code == 2 and fragment in capsys.readouterr().err.splitlines()[-1]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["t.npy"]  # nothing written

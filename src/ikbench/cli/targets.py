@@ -52,8 +52,11 @@ def run_batch(args: argparse.Namespace, config: dict, master_seed: int) -> str:
         spec = run_spec(config, name, args)
         named = {"solver": name, "budget": spec["budget"], "objective": spec["objective"],
                  "hyperparameters": spec["hyperparameters"]}  # fmt: skip
-    if args.out is None or Path(args.out).suffix != ".parquet":
+    if args.out is None:
         raise ValueError("--targets needs --out FILE.parquet (the answers' table)")
+    if Path(args.out).suffix != ".parquet":
+        raise ValueError(f"--out {args.out}: the answers' table is Parquet; give a name ending "
+                         "in .parquet")  # fmt: skip
     problem = out_problem(args.out)
     if problem:
         raise ValueError(problem)
