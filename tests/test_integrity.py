@@ -268,3 +268,15 @@ def test_verify_lists_damaged_and_missing_files(shard, tmp_path):
     with pytest.raises(SystemExit) as stop:
         cli.main(["verify", str(tmp_path / "nowhere")])
     assert stop.value.code == 2
+
+
+def test_verify_refuses_a_folder_with_nothing_to_check(tmp_path, capsys):
+    """A wrong folder (empty, or only files the workflow does not record) is not "all good"."""
+    (tmp_path / "notes.txt").write_text("not a result")
+    (tmp_path / "sub").mkdir()
+    with pytest.raises(SystemExit) as stop:
+        cli.main(["verify", str(tmp_path)])
+    err = capsys.readouterr().err.splitlines()[-1]
+    assert stop.value.code == 2
+    assert f"{tmp_path}: no digest record or Parquet file in it, so nothing to verify" in err
+    assert "all good" not in err

@@ -52,6 +52,12 @@ class Report:
     def ok(self) -> bool:
         return not self.findings
 
+    @property
+    def empty(self) -> bool:
+        """Nothing was found to check: no digest record, Parquet file, problem or file set
+        aside (not a results folder)."""
+        return not (self.digests or self.parquet or self.findings or self.set_aside)
+
 
 def _files(folder: Path) -> tuple[list[Path], list[Path]]:
     """(every file under folder, sorted, without the temporary files of atomic writes; every
