@@ -60,7 +60,7 @@ def test_the_outermost_solve_sets_the_call_time(problem):
             return result
 
     result = Slow().solve(problem, None, None, 0)
-    assert result.time_s >= 0.01 > result.search_s
+    assert result.time_s >= result.search_s + 0.01  # the inner call's time would lack the sleep
 
 
 def test_lsq_lm_jit_search_clock_is_its_time_limit_clock(ur3):
