@@ -418,6 +418,24 @@ def test_holm_hand_computation_and_not_holm_sidak():
     np.testing.assert_array_equal(clipped, [1.0, 1.0, 1.0])
 
 
+@pytest.mark.parametrize("seed", range(6))
+def test_holm_gives_statsmodels_bits(seed):
+    """ranks.holm is statsmodels' multipletests(method='holm') without its gc.collect(): the
+    same adjusted p-values and decisions, bit for bit, on families with ties, ones, values on
+    both sides of alpha / (m - i) and p-values at the boundary itself."""
+    rng = np.random.default_rng(seed)
+    m = int(rng.integers(1, 40))
+    p = rng.choice([rng.uniform(0, 0.2, m), rng.uniform(0, 1, m), 10.0 ** -rng.uniform(1, 8, m)])
+    p[rng.integers(0, m, m // 3)] = p[0]  # ties
+    p[rng.integers(0, m, m // 5)] = 1.0
+    p[rng.integers(0, m)] = 0.05 / m  # on the first step's boundary
+    for alpha in (0.05, 0.01, 0.2):
+        want_reject, want_adjusted, _, _ = multipletests(p, alpha=alpha, method="holm")
+        adjusted, reject = holm(p, alpha=alpha)
+        np.testing.assert_array_equal(adjusted, want_adjusted)
+        np.testing.assert_array_equal(reject, want_reject)
+
+
 def test_holm_leaves_nan_out_of_the_family():
     adjusted, reject = holm(np.array([0.01, np.nan, 0.02]), alpha=0.05)
     np.testing.assert_allclose(adjusted[[0, 2]], hand_holm([0.01, 0.02]), rtol=1e-12)

@@ -17,7 +17,6 @@ from itertools import combinations
 import numpy as np
 import pandas as pd
 from scipy import stats
-from statsmodels.stats.multitest import multipletests
 
 from ikbench.statistics.descriptive import (
     FLAG_OK,
@@ -183,19 +182,27 @@ def _average_ranks(values: np.ndarray) -> np.ndarray:
 
 
 def holm(p_values: np.ndarray, alpha: float = 0.05) -> tuple[np.ndarray, np.ndarray]:
-    """Holm step-down adjustment (statsmodels multipletests method='holm', not its default
-    Holm-Sidak). NaN p-values stay NaN and are not counted in the family size m.
+    """Holm step-down adjustment (Holm 1979; statsmodels ``multipletests(method='holm')``, not
+    its default Holm-Sidak). NaN p-values stay NaN and are not counted in the family size m.
 
-    Returns (p_adjusted, reject), both shaped like p_values; reject is p_adjusted <= alpha.
+    Returns (p_adjusted, reject), both shaped like p_values: the sorted p-values times m, m-1,
+    ..., 1, their running maximum, clipped at 1; reject from the smallest p up to the first with
+    p > alpha / (m - i). Written here with statsmodels' own arithmetic (the same bits; a test
+    compares them) because statsmodels 0.15's Holm branch calls ``gc.collect()`` on every call:
+    ~0.1 s in a job holding scipy, pandas and statsmodels, once per family (statsmodels pull
+    request 8671, closed without a merge).
     """
     p_values = np.asarray(p_values, dtype=np.float64)
     adjusted = np.full(p_values.shape, np.nan)
     reject = np.zeros(p_values.shape, dtype=bool)
-    tested = ~np.isnan(p_values)
-    if tested.any():
-        reject[tested], adjusted[tested], _, _ = multipletests(
-            p_values[tested], alpha=alpha, method="holm"
-        )
+    tested = np.flatnonzero(~np.isnan(p_values))
+    if tested.size:
+        order = tested[np.argsort(p_values[tested])]
+        ordered = p_values[order]
+        factors = np.arange(ordered.size, 0, -1)
+        kept = np.flatnonzero(ordered > alpha / factors)
+        reject[order[: kept[0] if kept.size else ordered.size]] = True
+        adjusted[order] = np.minimum(np.maximum.accumulate(ordered * factors), 1.0)
     return adjusted, reject
 
 
