@@ -162,8 +162,10 @@ def _user_cache() -> Path:
 
 def fresh_environment(work: Path, warm_pip: bool) -> dict:
     """The environment of every step: empty user caches inside ``work`` (pip's and uv's too
-    unless ``warm_pip``), no NUMBA_CACHE_DIR or PYTHONPATH from the caller."""
-    env = {k: v for k, v in os.environ.items() if k not in ("NUMBA_CACHE_DIR", "PYTHONPATH")}
+    unless ``warm_pip``), no NUMBA_CACHE_DIR or PYTHONPATH from the caller, and none of its
+    switches that turn pip's or uv's cache off (a warm run inside a cold one stays warm)."""
+    dropped = ("NUMBA_CACHE_DIR", "PYTHONPATH", "PIP_NO_CACHE_DIR", "UV_NO_CACHE")
+    env = {k: v for k, v in os.environ.items() if k not in dropped}
     if warm_pip:
         cache = subprocess.run([sys.executable, "-m", "pip", "cache", "dir"], text=True,
                                capture_output=True).stdout.strip()  # fmt: skip

@@ -155,10 +155,13 @@ def test_the_workflow_summary_gives_medians_and_shares_per_ref():
 
 def test_the_fresh_environment_empties_pip_and_uv_caches_unless_warm(tmp_path, monkeypatch):
     """Cold: no pip or uv cache and the user caches inside the work directory; --warm-pip:
-    the caller's pip and uv caches kept (uv's under XDG_CACHE_HOME), the rest still inside."""
+    the caller's pip and uv caches kept (uv's under XDG_CACHE_HOME), the rest still inside,
+    even where the caller's environment turned those caches off."""
     monkeypatch.setenv("XDG_CACHE_HOME", "/elsewhere/cache")
     monkeypatch.delenv("UV_CACHE_DIR", raising=False)
     monkeypatch.setenv("NUMBA_CACHE_DIR", "/elsewhere/numba")
+    for switch in ("UV_NO_CACHE", "PIP_NO_CACHE_DIR"):  # as inside `costs.py fresh`'s make test
+        monkeypatch.setenv(switch, "1")
     cold = costs.fresh_environment(tmp_path, warm_pip=False)
     assert cold["PIP_NO_CACHE_DIR"] == cold["UV_NO_CACHE"] == "1"
     assert cold["XDG_CACHE_HOME"] == str(tmp_path / "cache") and "NUMBA_CACHE_DIR" not in cold
