@@ -56,7 +56,7 @@ from ikbench.kinematics.objective import PoseProblem  # noqa: E402
 from ikbench.kinematics.robots import load_robot  # noqa: E402
 from ikbench.league import settings as league_spec  # noqa: E402
 from ikbench.league.queries import RANDOM, build_queries, query_poses  # noqa: E402
-from ikbench.league.query_shard import CANNOT_LOAD, solve_queries  # noqa: E402
+from ikbench.league.query_shard import CANNOT_LOAD, league_start, solve_queries  # noqa: E402
 from ikbench.paper.studies import shard_name  # noqa: E402
 from ikbench.solvers import Budget, get_solver, seeding  # noqa: E402
 from ikbench.solvers.peers import seed_library  # noqa: E402
@@ -128,7 +128,7 @@ def paired_rows(cfg, robot: str, count: int, before: dict, peers) -> list[dict]:
     shard = runs[0][3]
     model = load_robot(shard["robot"])
     budget = Budget.from_mapping(shard["budget"])
-    start = (0.5 * (np.asarray(model.lower) + np.asarray(model.upper)))[None, :]
+    start = league_start(shard, model)[None, :]
     problems = [PoseProblem.from_config(model, pose, shard["objective"]) for pose in poses]
     loaded = []
     for run in runs:  # kernels, libraries, models: outside the timing

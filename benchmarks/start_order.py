@@ -42,7 +42,9 @@ from ikbench.config import load_config  # noqa: E402
 from ikbench.kinematics.objective import PoseProblem  # noqa: E402
 from ikbench.kinematics.robots import load_robot  # noqa: E402
 from ikbench.league.queries import query_poses  # noqa: E402
+from ikbench.league.query_shard import league_start  # noqa: E402
 from ikbench.solvers import Budget, get_solver, seeding  # noqa: E402
+from ikbench.solvers.peers import seed_library  # noqa: E402
 
 SOLVER = "LSQ-LM-jit"
 
@@ -57,8 +59,8 @@ def robot_evaluations(cfg, robot: str, count: int) -> dict[str, np.ndarray]:
     # no time limit: a run cut by the clock on a loaded machine would not be today's method
     budget = dataclasses.replace(Budget.from_mapping(shard["budget"]), time_limit=None)
     model = load_robot(shard["robot"])
-    start = (0.5 * (np.asarray(model.lower) + np.asarray(model.upper)))[None, :]
-    library, m = solver._library(model), int(hp["library_seeds"])
+    start = league_start(shard, model)[None, :]
+    library, m = seed_library.library_for(model), int(hp["library_seeds"])  # the solver's
     found = {key: np.empty(count) for key in ("shipped", "reordered")}
     firsts = {key: np.empty(count, dtype=bool) for key in ("shipped_first", "reordered_first")}
     for k, pose in enumerate(query_poses(random_queries(cfg, robot, count))):

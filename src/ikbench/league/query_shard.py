@@ -50,7 +50,8 @@ from ikbench.solvers.warmup import warm_up_solver
 from ikbench.storage.atomic import write_frame
 from ikbench.storage.parquet_read import read_parquet
 
-__all__ = ["RUN_COLUMNS", "CANNOT_LOAD", "solver_queries", "solve_queries", "unloaded_rows", "run"]
+__all__ = ["RUN_COLUMNS", "CANNOT_LOAD", "league_start", "solver_queries", "solve_queries",
+           "unloaded_rows", "run"]  # fmt: skip
 
 log = logging.getLogger("ikbench.league")
 
@@ -69,7 +70,9 @@ def solver_queries(queries: pd.DataFrame, random_queries: int) -> pd.DataFrame:
     return pd.concat([chosen, queries[random.to_numpy()].iloc[:random_queries]], ignore_index=True)
 
 
-def _start(spec: Mapping, robot) -> np.ndarray:
+def league_start(spec: Mapping, robot) -> np.ndarray:
+    """The start (n,) rad of every query of a shard spec: the robot's home (``start: home``)
+    or the middle of its joint limits (``start: nominal``)."""
     if spec["start"] == "home":
         return np.array(robot.home, dtype=np.float64)
     return 0.5 * (np.asarray(robot.lower) + np.asarray(robot.upper))
@@ -124,7 +127,7 @@ def solve_queries(spec: Mapping, queries: pd.DataFrame, progress_every: int = 0)
         hp.setdefault("epsilon", float(spec["epsilon"]))
     hp = solver.resolve(hp)
     budget = Budget.from_mapping(spec["budget"])
-    q_start = _start(spec, robot)[None, :]
+    q_start = league_start(spec, robot)[None, :]
     epsilon = float(spec["epsilon"])
     master_seed = int(spec["master_seed"])
     poses = query_poses(chosen)
