@@ -5,10 +5,11 @@
 
 One fresh process with an empty numba cache of its own (``NUMBA_CACHE_DIR``: a new temporary
 directory, so the checkout's cache is neither used nor touched) runs the warm-ups of
-``ikbench.solvers.compile_groups`` in the order ``compile_everything`` runs them, one after the
-other. For each group it prints the group's wall time and, from numba's own compile events
-(``numba.core.event``, "numba:compile"), each function's *exclusive* compile time (its compile
-minus the compiles of the functions it called that were compiled inside it) and how many
+``ikbench.solvers.compile_groups`` in the order ``compile_everything`` runs them (its
+``WARM_UPS``), one after the other. For each group it prints the group's wall time and, from
+numba's own compile events (``numba.core.event``, "numba:compile"), each function's
+*exclusive* compile time (its compile minus the compiles of the functions it called that were
+compiled inside it) and how many
 signatures were compiled: a count above 1 is a second version of one function (a read-only or
 literal argument), the usual waste. The times are of one process on one core; the machine's
 load moves them (quote it).
@@ -24,18 +25,19 @@ import subprocess
 import sys
 import tempfile
 
-ORDER = ("kinematics", "metaheuristics", "peer helpers", "least squares", "closed forms")
+from ikbench.solvers.compile_groups import WARM_UPS  # importing compiles nothing
+
+ORDER = tuple(WARM_UPS)
 
 _CHILD = r"""
 import json, sys, time
 from numba.core import event
 from ikbench.solvers import compile_groups as cg
-warm_ups = {**cg.GROUPS, "peer helpers": cg.warm_up_peer_helpers, **cg.LEAGUE_GROUPS}
 out = {}
 for group in sys.argv[1:]:
     started = time.perf_counter()
     with event.install_recorder("numba:compile") as recorder:
-        warm_ups[group]()
+        cg.WARM_UPS[group]()
     wall = time.perf_counter() - started
     stack, exclusive = [], {}
     for stamp, ev in recorder.buffer:

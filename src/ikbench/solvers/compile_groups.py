@@ -43,7 +43,8 @@ from ikbench.kinematics import chain_kernels, dh_kernels, measure_kernels
 from ikbench.solvers.warmup import warm_up_lock
 from ikbench.storage.atomic import write_text_atomic
 
-__all__ = ["GROUPS", "LEAGUE_GROUPS", "warm_up_kinematics", "warm_up_metaheuristics",
+__all__ = ["GROUPS", "LEAGUE_GROUPS", "PEER_HELPERS", "WARM_UPS", "warm_up_kinematics",
+           "warm_up_metaheuristics",
            "warm_up_peer_helpers", "warm_up_least_squares", "warm_up_closed_forms",
            "compile_groups", "compile_everything", "run", "numba_functions",
            "group_modules", "league_modules"]  # fmt: skip
@@ -117,6 +118,13 @@ GROUPS: dict[str, Callable[[], None]] = {
     "kinematics": warm_up_kinematics,
     "metaheuristics": warm_up_metaheuristics,
 }
+PEER_HELPERS = "peer helpers"
+# Every warm-up in the order compile_everything runs them (the pairs of a group dict at once).
+WARM_UPS: dict[str, Callable[[], None]] = {
+    **GROUPS,
+    PEER_HELPERS: warm_up_peer_helpers,
+    **LEAGUE_GROUPS,
+}
 
 
 def _timed(warm_up: Callable[[], None]) -> float:
@@ -177,7 +185,7 @@ def compile_everything(workers: int = 1) -> dict[str, float]:
     compile rule compiles the groups only."""
     with warm_up_lock():
         seconds = compile_groups(workers)
-        seconds["peer helpers"] = _timed(warm_up_peer_helpers)
+        seconds[PEER_HELPERS] = _timed(warm_up_peer_helpers)
         seconds.update(compile_groups(workers, LEAGUE_GROUPS))
     return seconds
 
@@ -261,7 +269,7 @@ def league_modules() -> dict[str, tuple[str, ...]]:
     compiles} (batch_targets in each: its kernel is reached through its Python code)."""
     targets = "ikbench.solvers.batch_targets"
     return {
-        "peer helpers": ("ikbench.solvers.peers._restarts", targets),
+        PEER_HELPERS: ("ikbench.solvers.peers._restarts", targets),
         "least squares": ("ikbench.solvers.peers.least_squares",
                           "ikbench.solvers.peers.seed_library", "ikbench.solvers.batch", targets),
         "closed forms": ("ikbench.solvers.peers.analytic_floor", "ikbench.solvers.analytic_batch",
