@@ -241,8 +241,9 @@ def test_cancelled_job_and_killed_node_daemon_leave_the_tables_unchanged(tmp_pat
             os.kill(int(SLURMD_PID.read_text().strip()), signal.SIGKILL)
             time.sleep(5)
             restart_slurmd()
-    finally:
-        restart_slurmd()
+    except BaseException:
+        restart_slurmd()  # whatever failed, the node serves the tests after this one
+        raise
     first.wait(timeout=960)
     output = (tmp_path / "first.log").read_text()
     assert f"SLURM-job '{cancelled}' failed, SLURM status is: 'CANCELLED'" in output, output[-3000:]
