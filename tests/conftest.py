@@ -17,12 +17,16 @@ REPO = Path(__file__).resolve().parents[1]
 # instead of one of them ending the run alone. The first three are make test's three workers'
 # first files, and only one of them needs the session's shared workflow run (the `shared_run`
 # fixture: a worker that needs it while another builds it waits idle on its lock): the SLURM
-# tests (~7 min, mostly waiting on the cluster's polling), test_workflow (its first test builds
+# tests (~6 min, mostly waiting on the cluster's polling), test_workflow (its first test builds
 # the shared run, -c2) and the 7-joint study (its own -c2 run, independent of it), which keep
-# both cores busy; then test_workflow_recovery (test_workflow's longest runs, split off so that
-# they go on beside its other tests), the plugin and league modules, which copy the shared run
-# (xdist hands a worker its next file once at most two tests of its current one are left).
+# both cores busy. xdist hands a worker its next file once at most two tests of its current one
+# are left: the SLURM worker gets the fourth file at once, the 7-joint worker the fifth when
+# its study is done, and so on. So next: the minimal reruns and the recovery module, which read
+# the shared run as it was after `all` (`paper_complete`, ready minutes before the whole run),
+# with the refused configs (no shared run) between them; then the plugin and league modules,
+# which copy the whole run.
 LONG_MODULES = ("test_slurm.py", "test_workflow.py", "test_seven_joint_workflow.py",
+                "test_workflow_reruns.py", "test_workflow_config.py",
                 "test_workflow_recovery.py", "test_plugin_workflow.py",
                 "test_league_workflow.py")  # fmt: skip
 
@@ -56,6 +60,18 @@ def complete(shared_run, tmp_path_factory) -> Path:
     from shared_checkout import copy_checkout
 
     workdir, _ = copy_checkout(shared_run.checkout, tmp_path_factory.mktemp("complete") / "ikbench")
+    return workdir
+
+
+@pytest.fixture(scope="module")
+def paper_complete(tmp_path_factory) -> Path:
+    """A module's own copy of the shared run as it was after its `all` step
+    (shared_checkout.paper_run: the paper DAG of config/test.yaml complete, no `studies` or
+    `league`), ready before the whole run is: for modules that read the paper DAG alone."""
+    from shared_checkout import copy_checkout, paper_run
+
+    root = tmp_path_factory.mktemp("paper")
+    workdir, _ = copy_checkout(paper_run(tmp_path_factory), root / "ikbench")
     return workdir
 
 

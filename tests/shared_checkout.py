@@ -20,7 +20,9 @@ each copy of the package (the snapshot, every checkout's src/) loads the cache.
 
 Between its steps the builder records what "from scratch" tests need (:class:`SharedRun`): each
 step's Snakemake output, its .snakemake log and wall time, and the digests of results/ after
-`all` and after `studies`.
+`all` and after `studies`. After `all` it also publishes a copy of the checkout as it is then
+(:func:`paper_run`): the modules that read the paper DAG alone start from it while the builder
+goes on with `studies` and `league` (minutes earlier than the whole run is ready).
 """
 
 from __future__ import annotations
@@ -43,6 +45,7 @@ TEST_CONFIG = "config/test.yaml"
 # (step name, Snakemake targets) in the order they run; the digest of results/ is recorded
 # after each step but the last
 STEPS = (("all", ()), ("studies", ("studies",)), ("league", ("league",)))
+PAPER_STEP = "all"  # after it the paper DAG is complete: paper_run's copy is taken then
 STEP_TIMEOUT_S = 1800
 
 
@@ -226,6 +229,55 @@ def _build(folder: Path, pristine: Path) -> None:
         if k < len(STEPS) - 1:
             digest = digest_tree(checkout / "results", skip="tiny")
             (records / f"{name}.results.json").write_text(json.dumps(digest))
+        if name == PAPER_STEP:
+            _publish_paper(checkout, folder.with_name("paper"))
+
+
+def _publish_paper(checkout: Path, paper: Path) -> None:
+    """Copy ``checkout`` to ``paper``/ikbench, then mark it done; once per session (a rebuild
+    after a killed build keeps the copy a reader may already hold)."""
+    done = paper.with_name(f"{paper.name}.done")
+    if done.exists():
+        return
+    shutil.rmtree(paper, ignore_errors=True)  # a copy killed half-way
+    copy_checkout(checkout, paper / "ikbench")
+    done.touch()
+
+
+def _held(lock: Path) -> bool:
+    """Whether another open file holds an flock on ``lock`` (a build is under way)."""
+    if not lock.exists():
+        return False
+    with open(lock, "a") as handle:
+        try:
+            fcntl.flock(handle.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            return True
+        fcntl.flock(handle.fileno(), fcntl.LOCK_UN)
+    return False
+
+
+def paper_run(tmp_path_factory, poll_s: float = 1.0) -> Path:
+    """The shared run's checkout as it was after its `all` step (the paper DAG complete, no
+    `studies` or `league`), never to be changed: waits while a process of the session builds
+    the shared run (or compiles the package before it), builds it here when none does, and
+    fails at once with the builder's message if its build failed before the copy."""
+    session = session_directory(tmp_path_factory)
+    done = session / "paper.done"
+    deadline = time.monotonic() + COMPILE_TIMEOUT_S + len(STEPS) * STEP_TIMEOUT_S
+    while not done.exists():
+        failed = session / "base.failed"
+        if failed.exists():
+            raise AssertionError(f"building the shared base failed:\n{failed.read_text()}")
+        if not any(_held(session / f"{name}.lock") for name in ("package", "base")):
+            shared_run(tmp_path_factory)  # nobody builds it: build it (or find it built)
+            if not done.exists():
+                raise AssertionError("the shared run was built without its paper copy")
+        elif time.monotonic() > deadline:
+            raise AssertionError("timed out waiting for the shared run's `all` step")
+        else:
+            time.sleep(poll_s)
+    return session / "paper" / "ikbench"
 
 
 def shared_run(tmp_path_factory) -> SharedRun:

@@ -32,13 +32,18 @@ def test_long_modules_come_first_and_every_file_keeps_its_order():
 
 def test_only_one_of_the_workers_first_files_waits_for_the_shared_run():
     """make test's workers (CORES + 1) start with the first LONG_MODULES; one of those builds
-    the session's shared workflow run (tests/shared_checkout.py), and no other waits for it
-    (a worker waiting on its lock is an idle core)."""
+    the session's shared workflow run (tests/shared_checkout.py), and no other waits for it or
+    for its copy after `all` (a worker waiting on its lock is an idle core). The modules that
+    read that copy come before those that need the whole run."""
     (cores,) = (line.split("?=")[1].split() for line in _makefile() if line.startswith("CORES "))
     workers = int(cores[0]) + 1
-    users = [name for name in LONG_MODULES if "shared_run" in (TESTS / name).read_text()]
+    texts = {name: (TESTS / name).read_text() for name in LONG_MODULES}
+    users = [name for name in LONG_MODULES if "shared_run" in texts[name]]
+    paper = [name for name in LONG_MODULES if "paper_complete" in texts[name]]
     assert users == ["test_workflow.py", "test_plugin_workflow.py", "test_league_workflow.py"]
-    assert len(set(users) & set(LONG_MODULES[:workers])) == 1
+    assert paper == ["test_workflow_reruns.py", "test_workflow_recovery.py"]
+    assert len(set(users + paper) & set(LONG_MODULES[:workers])) == 1
+    assert max(map(LONG_MODULES.index, paper)) < LONG_MODULES.index(users[1])
 
 
 def _makefile() -> list[str]:

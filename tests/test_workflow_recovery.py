@@ -1,9 +1,10 @@
 """End to end, what a damaged or interrupted checkout does: damaged and missing shards and
 gathered tables rebuilt alone with the same numbers, a killed run resumed to the same table,
-and the numbers independent of cores and shard size. In copies of the session's shared run
-(`complete`, tests/conftest.py) or fresh partial runs; a module of its own so that
-these runs, the longest after the shared run, go on beside test_workflow's (make test gives
-each module to one worker)."""
+and the numbers independent of cores and shard size. In copies of the session's shared run as
+it was after its `all` step (`paper_complete`, tests/conftest.py: these tests read the paper
+DAG alone, and that copy is ready before the whole run) or fresh partial runs; a module of its
+own so that these runs, the longest after the shared run, go on beside test_workflow's (make
+test gives each module to one worker)."""
 
 from __future__ import annotations
 
@@ -30,6 +31,12 @@ from test_workflow import (  # noqa: F401 (package_snapshot: the module's autous
 )
 
 pytestmark = pytest.mark.workflow
+
+
+@pytest.fixture(scope="module")
+def complete(paper_complete):
+    """This module's copy of the shared run after its `all` step (no `studies`, no `league`)."""
+    return paper_complete
 
 
 def flip_bit(path: Path, offset: int, bit: int = 0) -> None:
