@@ -1,7 +1,7 @@
 """Which numba functions a cold compile spends its time on, per compile group.
 
     python benchmarks/compile_events.py                      # every group, in compile order
-    python benchmarks/compile_events.py --groups kinematics --top 8
+    python benchmarks/compile_events.py --groups "chain population" --top 8
 
 One fresh process with an empty numba cache of its own (``NUMBA_CACHE_DIR``: a new temporary
 directory, so the checkout's cache is neither used nor touched) runs the warm-ups of

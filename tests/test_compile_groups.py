@@ -1,6 +1,8 @@
-"""ikbench.solvers.compile_groups: the compile job's two groups share no numba function (so two
-processes may compile them at once), the call graph that says so finds callees, the job
-compiles both groups whatever its core count, and the test session's one compile
+"""ikbench.solvers.compile_groups: units that may compile at once share no numba function
+beyond what their `after` units compiled before them (so two processes never write one cache
+entry), the call graph that says so finds callees, the schedule runs each unit once, at once
+where it may and after what it calls, and fails naming a function two units compiled at once,
+the job compiles its units whatever its core count, and the test session's one compile
 (compile_everything) leaves every kernel it warms in numba's cache."""
 
 from __future__ import annotations
@@ -14,47 +16,60 @@ import pytest
 from ikbench.solvers import compile_groups as groups
 
 
-def test_the_two_groups_share_no_numba_function():
-    modules = groups.group_modules()
-    assert set(modules) == set(groups.GROUPS)
-    kinematics = groups.numba_functions(modules["kinematics"])
-    metaheuristics = groups.numba_functions(modules["metaheuristics"])
-    assert not kinematics & metaheuristics
-    # what each group's warm-up is for (and the helpers their kernels call)
-    assert {"ikbench.kinematics.dh_kernels.evaluate_population",
-            "ikbench.kinematics.chain_kernels.evaluate_population",
-            "ikbench.kinematics.measure_kernels.pose_measures",
-            "ikbench.kinematics.linalg_kernels._residual",
-            "ikbench.solvers.levenberg_marquardt.solve_damped"} <= kinematics  # fmt: skip
+def _ancestors(name: str) -> set[str]:
+    seen, stack = set(), list(groups.UNITS[name].after)
+    while stack:
+        unit = stack.pop()
+        if unit not in seen:
+            seen.add(unit)
+            stack += groups.UNITS[unit].after
+    return seen
+
+
+def test_units_that_may_run_at_once_share_no_function_beyond_what_compiles_before_them():
+    names = list(groups.UNITS)
+    assert set(groups.GROUPS) | set(groups.LEAGUE_GROUPS) == set(names)
+    for k, name in enumerate(names):  # UNITS order starts each unit after what it names
+        assert set(groups.UNITS[name].after) <= set(names[:k]), name
+    reach = {name: groups.unit_functions(name) for name in names}
+    own = {name: reach[name].difference(*(reach[a] for a in _ancestors(name))) for name in names}
+    for k, a in enumerate(names):
+        for b in names[k + 1 :]:
+            if a in _ancestors(b) or b in _ancestors(a):
+                continue
+            assert not own[a] & own[b], (a, b, sorted(own[a] & own[b]))
+    kin, peers = "ikbench.kinematics", "ikbench.solvers.peers"
+    # what each unit is for (and the helpers their kernels call)
+    assert {f"{kin}.dh_kernels.evaluate_population", f"{kin}.linalg_kernels._penalty",
+            f"{kin}.linalg_kernels._residual",
+            f"{kin}.chain_kernels._check_chain"} <= own["shared kernels"]  # fmt: skip
+    assert own["chain population"] == {f"{kin}.chain_kernels.evaluate_population"} | {
+        f for f in own["chain population"] if f.startswith(f"{kin}.linalg_kernels.")
+    }  # fmt: skip
+    lm = "ikbench.solvers.levenberg_marquardt"
+    chain = reach["chain kernels"]
+    assert {f"{kin}.chain_kernels.fk_jacobian", f"{kin}.measure_kernels.pose_measures",
+            f"{lm}.solve_damped"} <= chain  # fmt: skip
     assert {"ikbench.solvers.pso._move", "ikbench.solvers.alo._ants",
             "ikbench.solvers._random.uniform", "ikbench.solvers._ga_matlab.breed_matlab_adaptive",
-            "ikbench.solvers.base._track_best"} <= metaheuristics  # fmt: skip
-
-
-def test_the_league_groups_share_no_numba_function_beyond_what_compiles_before_them():
-    """compile_everything compiles the two league groups at once after the groups and the
-    peer helpers: what each can compile besides those is disjoint, and holds its kernels."""
-    before = set()
-    for modules in groups.group_modules().values():
-        before |= groups.numba_functions(modules)
-    league = groups.league_modules()
-    assert set(league) == {"peer helpers", *groups.LEAGUE_GROUPS}
-    before |= groups.numba_functions(league["peer helpers"])
-    squares = groups.numba_functions(league["least squares"]) - before
-    closed = groups.numba_functions(league["closed forms"]) - before
-    assert not squares & closed, sorted(squares & closed)
-    peers = "ikbench.solvers.peers"
+            "ikbench.solvers.base._track_best"} <= own["metaheuristics"]  # fmt: skip
     assert {f"{peers}._restarts.seed_rows_ok", f"{peers}._restarts.target_frame",
-            "ikbench.solvers.batch_targets._target_codes"} <= before  # fmt: skip
-    assert {
-        f"{peers}.least_squares.compiled_lm",
-        f"{peers}.least_squares.restart_run",
-        f"{peers}.seed_library.library_seeds",
-        "ikbench.solvers.batch._solve_all",
-    } <= squares
+            "ikbench.solvers.batch_targets._target_codes"} <= own[groups.PEER_HELPERS]  # fmt: skip
+    assert {f"{peers}.least_squares.compiled_lm", f"{peers}.least_squares.restart_run",
+            f"{peers}.seed_library.library_seeds",
+            "ikbench.solvers.batch._solve_all"} <= own["least squares"]  # fmt: skip
     assert {f"{peers}.analytic_floor.floor_call", "ikbench.solvers.analytic_batch._solve_all",
-            "ikbench.kinematics.analytic_kernels.ur_solutions",
-            f"{peers}.tracik.quaternion_xyzw"} <= closed  # fmt: skip
+            f"{kin}.analytic_kernels.ur_solutions",
+            f"{peers}.tracik.quaternion_xyzw"} <= own["closed forms"]  # fmt: skip
+
+
+def test_a_unit_that_calls_another_units_kernel_without_naming_it_is_found():
+    """The check above is not vacuous: the chain population's kernel calls the chain checks
+    and the linear algebra of the shared kernels; without its `after` the two share them."""
+    population = groups.unit_functions("chain population")
+    shared = groups.unit_functions("shared kernels")
+    assert {"ikbench.kinematics.chain_kernels._check_chain",
+            "ikbench.kinematics.linalg_kernels._penalty"} <= population & shared  # fmt: skip
 
 
 def test_the_call_graph_follows_globals_module_attributes_and_python_code(tmp_path, monkeypatch):
@@ -104,20 +119,26 @@ def test_the_call_graph_follows_globals_module_attributes_and_python_code(tmp_pa
     assert groups.numba_functions(["cg_mid"]) == {"cg_mid.mid", "cg_leaf.leaf"}
 
 
-def test_compile_groups_runs_every_group_once_in_order_or_at_once(tmp_path, monkeypatch):
-    """One worker: every group here, in order. Two: the first here and the second in another
-    process, at the same time: each announces its start and waits for the other's."""
-    (tmp_path / "cg_groups.py").write_text(
+def test_compile_groups_runs_every_unit_once_in_order_or_at_once_after_what_it_calls(
+    tmp_path, monkeypatch
+):
+    """One worker: every unit here, in order. Two: the first two (independent) in two other
+    processes at the same time (each announces its start and waits for the other's), the third
+    (after the first) only once the first has finished."""
+    (tmp_path / "cg_units.py").write_text(
         textwrap.dedent(f"""
         import os, time
         FOLDER = {str(tmp_path)!r}
 
-        def record(name, wait_for=None):
+        def record(name, wait_for=None, after=None):
+            if after:
+                assert os.path.exists(os.path.join(FOLDER, after)), after + " not finished"
             open(os.path.join(FOLDER, name + ".started"), "w").close()
             other = os.path.join(FOLDER, str(wait_for) + ".started")
             deadline = time.time() + 120
             while wait_for and not os.path.exists(other) and time.time() < deadline:
                 time.sleep(0.05)
+            time.sleep(0.3)
             with open(os.path.join(FOLDER, name), "w") as fh:
                 fh.write(f"{{os.getpid()}} {{bool(wait_for) and os.path.exists(other)}}")
 
@@ -125,30 +146,73 @@ def test_compile_groups_runs_every_group_once_in_order_or_at_once(tmp_path, monk
             record("alone_first")
 
         def alone_second():
-            assert os.path.exists(os.path.join(FOLDER, "alone_first"))  # after the first
-            record("alone_second")
+            record("alone_second", after="alone_first")
 
         def first():
             record("first", wait_for="second")
 
         def second():
             record("second", wait_for="first")
+
+        def third():
+            record("third", after="first")
     """)
     )
     monkeypatch.syspath_prepend(str(tmp_path))
-    import cg_groups
+    import cg_units
 
     def read(name):
         pid, saw = (tmp_path / name).read_text().split()
         return int(pid), saw == "True"
 
-    alone = {"alone_first": cg_groups.alone_first, "alone_second": cg_groups.alone_second}
+    Unit = groups.Unit
+    alone = {"alone_first": Unit(cg_units.alone_first),
+             "alone_second": Unit(cg_units.alone_second)}  # fmt: skip
     assert list(groups.compile_groups(1, alone)) == ["alone_first", "alone_second"]
     assert read("alone_first")[0] == read("alone_second")[0] == os.getpid()
-    seconds = groups.compile_groups(2, {"first": cg_groups.first, "second": cg_groups.second})
-    assert set(seconds) == {"first", "second"}
-    (pid1, saw1), (pid2, saw2) = read("first"), read("second")
-    assert pid1 == os.getpid() != pid2 and saw1 and saw2  # two processes, running together
+    units = {"first": Unit(cg_units.first), "second": Unit(cg_units.second),
+             "third": Unit(cg_units.third, after=("first",))}  # fmt: skip
+    seconds = groups.compile_groups(2, units)
+    assert set(seconds) == {"first", "second", "third"} and list(seconds)[-1] == "third"
+    (pid1, saw1), (pid2, saw2), (pid3, _) = read("first"), read("second"), read("third")
+    assert saw1 and saw2 and len({os.getpid(), pid1, pid2, pid3}) == 4
+
+
+def test_two_units_compiling_one_function_at_once_is_an_error_naming_it(tmp_path, monkeypatch):
+    """Two units that compile the same cached numba function at the same time (the hazard the
+    safety check rules out) fail the schedule, naming the units and the function."""
+    (tmp_path / "cg_shared_kernel.py").write_text(
+        "from numba import njit\n\n\n@njit(cache=True)\ndef twice(x):\n    return x + 1.0\n"
+    )
+    (tmp_path / "cg_clash.py").write_text(
+        textwrap.dedent(f"""
+        import os, time
+        FOLDER = {str(tmp_path)!r}
+
+        def _both(name, other):
+            open(os.path.join(FOLDER, name), "w").close()
+            deadline = time.time() + 120
+            while not os.path.exists(os.path.join(FOLDER, other)) and time.time() < deadline:
+                time.sleep(0.05)
+            import cg_shared_kernel
+            cg_shared_kernel.twice(1.0)
+            time.sleep(0.3)
+
+        def one():
+            _both("one", "two")
+
+        def two():
+            _both("two", "one")
+    """)
+    )
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "cache"))
+    import cg_clash
+
+    units = {"one": groups.Unit(cg_clash.one), "two": groups.Unit(cg_clash.two)}
+    with pytest.raises(RuntimeError, match=r"units 'one' and 'two' both compiled "
+                       r"\['cg_shared_kernel.twice'\] at once"):  # fmt: skip
+        groups.compile_groups(2, units)
 
 
 def test_the_compile_job_holds_the_lock_and_passes_its_threads(tmp_path, monkeypatch):
@@ -163,7 +227,7 @@ def test_the_compile_job_holds_the_lock_and_passes_its_threads(tmp_path, monkeyp
 
     def fake(workers):
         seen.append((workers, warmup._LOCK_DEPTH[0]))
-        return {"kinematics": 1.5, "metaheuristics": 0.25}
+        return {"shared kernels": 1.5, "metaheuristics": 0.25}
 
     monkeypatch.setattr(compile_groups, "compile_groups", fake)
     flag = tmp_path / "numba.txt"
@@ -171,7 +235,7 @@ def test_the_compile_job_holds_the_lock_and_passes_its_threads(tmp_path, monkeyp
     assert seen == [(2, 1)]
     text = flag.read_text()
     assert text.startswith(f"numba {numba.__version__}; warm-up ")
-    assert "(kinematics 1.50 s, metaheuristics 0.25 s; 2 processes)" in text
+    assert "(shared kernels 1.50 s, metaheuristics 0.25 s; 2 at once)" in text
 
 
 def test_a_failing_group_in_the_other_process_is_an_error_naming_it(tmp_path, monkeypatch):
@@ -182,7 +246,9 @@ def test_a_failing_group_in_the_other_process_is_an_error_naming_it(tmp_path, mo
     import cg_broken
 
     with pytest.raises(RuntimeError, match=r"compiling group broken failed:(.|\n)*planted failure"):
-        groups.compile_groups(2, {"fine": cg_broken.fine, "broken": cg_broken.broken})
+        groups.compile_groups(
+            2, {"fine": groups.Unit(cg_broken.fine), "broken": groups.Unit(cg_broken.broken)}
+        )
 
 
 _CACHED_CHILD = """

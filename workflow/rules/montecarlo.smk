@@ -3,8 +3,9 @@
 
 rule compile:
     """Compile the kernels the jobs need (kinematics, LM, every metaheuristic; not the league's
-    peers) into the on-disk cache once, before the first jobs start in parallel: in two
-    processes on two cores (ikbench.solvers.compile_groups), holding the warm-up lock. It has no
+    peers) into the on-disk cache once, before the first jobs start in parallel: its units in
+    as many processes at once as it has threads, each once the units whose kernels it calls
+    are done (ikbench.solvers.compile_groups), holding the warm-up lock. It has no
     code digest on purpose: each consumer has its own (so a code change reruns exactly the
     jobs that import the changed module), and a job whose kernels are stale or not compiled
     here compiles them under a file lock (ikbench.solvers.warmup.warm_up_lock), one process at a

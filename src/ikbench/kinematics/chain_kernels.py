@@ -307,10 +307,9 @@ def jacobian_batch(qs, codes, axes, origins, tip, out):
         _frames(qs[r], codes, axes, origins, tip, T, out[r], True)
 
 
-def warm_up() -> None:
-    """Compile (or load from the cache) every chain kernel on tiny inputs (every joint code),
-    after :func:`ikbench.kinematics.linalg_kernels.warm_up` (which it calls first)."""
-    linalg_kernels.warm_up()
+def _tiny_inputs():
+    """(q (5,), codes, axes, origins, tip, rng): a 5-joint chain with every joint code and
+    origin rotation kind, for the warm-ups."""
     n = 5
     rng = np.random.default_rng(0)
     codes = np.array([0.0, 1.0, 2.0, 3.0, 4.0])
@@ -319,12 +318,39 @@ def warm_up() -> None:
     origins[:, 12] = [ROTATION_GENERAL, ROTATION_IDENTITY, ROTATION_X, 0.0, 0.0]
     tip = rng.uniform(-0.2, 0.2, 13)
     tip[12] = ROTATION_GENERAL
-    q = rng.uniform(-1.0, 1.0, n)
+    return rng.uniform(-1.0, 1.0, n), codes, axes, origins, tip, rng
+
+
+def warm_up_checks() -> None:
+    """Compile (or load) the chain's argument checks, which every chain kernel calls, through
+    the cheapest of them (:func:`fk_batch`)."""
+    q, codes, axes, origins, tip, _ = _tiny_inputs()
+    fk_batch(q.reshape(1, -1), codes, axes, origins, tip, np.empty((1, 4, 4)))
+
+
+def warm_up_fk() -> None:
+    """Compile (or load) the FK and Jacobian kernels (every chain kernel but the population
+    fitness) on tiny inputs."""
+    q, codes, axes, origins, tip, _ = _tiny_inputs()
+    n = q.shape[0]
     T, J, e = np.empty((4, 4)), np.empty((6, n)), np.empty(6)
     p_target, R_target = np.zeros(3), np.eye(3).ravel()
     fk_jacobian(q, codes, axes, origins, tip, T, J)
     fk_batch(q.reshape(1, n), codes, axes, origins, tip, np.empty((1, 4, 4)))
     jacobian_batch(q.reshape(1, n), codes, axes, origins, tip, np.empty((1, 6, n)))
     pose_error_jacobian(q, codes, axes, origins, tip, p_target, R_target, T, J, e)
-    warm_up_population(evaluate_population, rng.uniform(-1.0, 1.0, (2, n)),
+
+
+def warm_up_population_kernel() -> None:
+    """Compile (or load) :func:`evaluate_population` (every penalty and residual code)."""
+    _, codes, axes, origins, tip, rng = _tiny_inputs()
+    warm_up_population(evaluate_population, rng.uniform(-1.0, 1.0, (2, codes.shape[0])),
                        (codes, axes, origins, tip))  # fmt: skip
+
+
+def warm_up() -> None:
+    """Compile (or load from the cache) every chain kernel on tiny inputs (every joint code),
+    after :func:`ikbench.kinematics.linalg_kernels.warm_up` (which it calls first)."""
+    linalg_kernels.warm_up()
+    warm_up_fk()
+    warm_up_population_kernel()

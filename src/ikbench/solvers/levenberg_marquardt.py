@@ -365,8 +365,10 @@ def solve_lm(
 
 def warm_up() -> None:
     """Compile (or load from numba's cache) everything a solve runs, by one solve of a small
-    3-joint arm; call it before timing."""
-    chain_kernels.warm_up()
+    3-joint arm; call it before timing. (Not the chain's population kernel, which LM does not
+    run: the compile job compiles it beside this.)"""
+    linalg_kernels.warm_up()
+    chain_kernels.warm_up_fk()
     arm = DHRobot(
         a=[0.3, 0.2, 0.0],
         alpha=[0.5 * np.pi, 0.0, 0.0],
