@@ -40,6 +40,8 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
+import pytest
+
 REPO = Path(__file__).resolve().parents[1]
 TEST_CONFIG = "config/test.yaml"
 # (step name, Snakemake targets) in the order they run; the digest of results/ is recorded
@@ -231,6 +233,13 @@ def _build(folder: Path, pristine: Path) -> None:
             (records / f"{name}.results.json").write_text(json.dumps(digest))
         if name == PAPER_STEP:
             _publish_paper(checkout, folder.with_name("paper"))
+
+
+@pytest.fixture(scope="module", name="complete")
+def complete_after_all(paper_complete):
+    """``complete`` for a module that imports this: its copy of the shared run after the
+    `all` step (conftest's ``paper_complete``: no `studies`, no `league`)."""
+    return paper_complete
 
 
 def _publish_paper(checkout: Path, paper: Path) -> None:

@@ -18,7 +18,11 @@ from pathlib import Path
 import pandas as pd
 import pytest
 
-from shared_checkout import TEST_CONFIG, copy_checkout
+from shared_checkout import (
+    TEST_CONFIG,
+    complete_after_all,  # noqa: F401 (`complete`: the copy after `all`)
+    copy_checkout,
+)
 from test_workflow import (  # noqa: F401 (package_snapshot: the module's autouse fixture)
     ENV,
     POSES,
@@ -31,12 +35,6 @@ from test_workflow import (  # noqa: F401 (package_snapshot: the module's autous
 )
 
 pytestmark = pytest.mark.workflow
-
-
-@pytest.fixture(scope="module")
-def complete(paper_complete):
-    """This module's copy of the shared run after its `all` step (no `studies`, no `league`)."""
-    return paper_complete
 
 
 def flip_bit(path: Path, offset: int, bit: int = 0) -> None:

@@ -20,7 +20,11 @@ import pandas as pd
 import pytest
 import yaml
 
-from shared_checkout import TEST_CONFIG, copy_checkout
+from shared_checkout import (
+    TEST_CONFIG,
+    complete_after_all,  # noqa: F401 (`complete`: the copy after `all`)
+    copy_checkout,
+)
 from test_workflow import (  # noqa: F401 (package_snapshot: the module's autouse fixture)
     POSES,
     REPORT,
@@ -33,12 +37,6 @@ from test_workflow import (  # noqa: F401 (package_snapshot: the module's autous
 )
 
 pytestmark = pytest.mark.workflow
-
-
-@pytest.fixture(scope="module")
-def complete(paper_complete):
-    """This module's copy of the shared run after its `all` step (no `studies`, no `league`)."""
-    return paper_complete
 
 
 def test_moved_checkout_has_nothing_to_do(complete, tmp_path):
