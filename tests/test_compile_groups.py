@@ -179,24 +179,27 @@ def test_compile_groups_runs_every_unit_once_in_order_or_at_once_after_what_it_c
 
 
 def test_two_units_compiling_one_function_at_once_is_an_error_naming_it(tmp_path, monkeypatch):
-    """Two units that compile the same cached numba function at the same time (the hazard the
-    safety check rules out) fail the schedule, naming the units and the function."""
+    """Two units that compile the same cached numba function while both run (the hazard the
+    safety check rules out) fail the schedule, naming the units and the function. Each has a
+    cache directory of its own, so that both compile it whichever comes first, and each waits
+    for the other's compile before it ends, so that their runs overlap."""
     (tmp_path / "cg_shared_kernel.py").write_text(
         "from numba import njit\n\n\n@njit(cache=True)\ndef twice(x):\n    return x + 1.0\n"
     )
     (tmp_path / "cg_clash.py").write_text(
         textwrap.dedent(f"""
         import os, time
+        import numba
         FOLDER = {str(tmp_path)!r}
 
         def _both(name, other):
+            numba.config.CACHE_DIR = os.path.join(FOLDER, "cache-" + name)
+            import cg_shared_kernel
+            cg_shared_kernel.twice(1.0)
             open(os.path.join(FOLDER, name), "w").close()
             deadline = time.time() + 120
             while not os.path.exists(os.path.join(FOLDER, other)) and time.time() < deadline:
                 time.sleep(0.05)
-            import cg_shared_kernel
-            cg_shared_kernel.twice(1.0)
-            time.sleep(0.3)
 
         def one():
             _both("one", "two")
@@ -206,13 +209,39 @@ def test_two_units_compiling_one_function_at_once_is_an_error_naming_it(tmp_path
     """)
     )
     monkeypatch.syspath_prepend(str(tmp_path))
-    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "cache"))
     import cg_clash
 
     units = {"one": groups.Unit(cg_clash.one), "two": groups.Unit(cg_clash.two)}
     with pytest.raises(RuntimeError, match=r"units 'one' and 'two' both compiled "
                        r"\['cg_shared_kernel.twice'\] at once"):  # fmt: skip
         groups.compile_groups(2, units)
+    # one after the other (the second `after` the first), the same two compiles are no clash
+    for marker in ("one", "two"):
+        (tmp_path / marker).unlink()
+    (tmp_path / "cg_apart.py").write_text(
+        textwrap.dedent(f"""
+        import os
+        import numba
+        FOLDER = {str(tmp_path)!r}
+
+        def _alone(name):
+            numba.config.CACHE_DIR = os.path.join(FOLDER, "apart-" + name)
+            import cg_shared_kernel
+            cg_shared_kernel.twice(1.0)
+
+        def first():
+            _alone("first")
+
+        def second():
+            _alone("second")
+    """)
+    )
+    import cg_apart
+
+    apart = {"first": groups.Unit(cg_apart.first),
+             "second": groups.Unit(cg_apart.second, after=("first",))}  # fmt: skip
+    assert set(groups.compile_groups(2, apart)) == {"first", "second"}
+    assert (tmp_path / "apart-first").is_dir() and (tmp_path / "apart-second").is_dir()
 
 
 def test_the_compile_job_holds_the_lock_and_passes_its_threads(tmp_path, monkeypatch):

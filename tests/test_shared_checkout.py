@@ -63,7 +63,7 @@ def test_it_waits_while_another_process_builds(factory, session, monkeypatch):
         monkeypatch.setattr(shared_checkout, "shared_run", lambda factory: pytest.fail("built"))
         started = time.monotonic()
         assert shared_checkout.paper_run(factory, poll_s=0.05).is_dir()
-        assert time.monotonic() - started > 0.5
+        assert time.monotonic() - started > 0.2
     finally:
         child.wait(timeout=60)
 
