@@ -68,12 +68,18 @@ def _exclusive(lock: Path) -> Iterator[None]:
         yield
 
 
+def _marker(folder: Path, end: str) -> Path:
+    """The file beside ``folder`` that says it is being built (``lock``), ``done`` or
+    ``failed``."""
+    return folder.with_name(f"{folder.name}.{end}")
+
+
 def built_once(folder: Path, build: Callable[[Path], None]) -> Path:
     """``folder``, made by ``build(folder)`` by the first process of the session that asks
     (the others wait for it); a marker beside it says it is complete, another that it failed
     (then every later caller fails at once with the first one's message)."""
-    done, failed = (folder.with_name(f"{folder.name}.{end}") for end in ("done", "failed"))
-    with _exclusive(folder.with_name(f"{folder.name}.lock")):
+    done, failed = _marker(folder, "done"), _marker(folder, "failed")
+    with _exclusive(_marker(folder, "lock")):
         if failed.exists():
             raise AssertionError(
                 f"building the shared {folder.name} failed before in this "
@@ -245,7 +251,7 @@ def complete_after_all(paper_complete):
 def _publish_paper(checkout: Path, paper: Path) -> None:
     """Copy ``checkout`` to ``paper``/ikbench, then mark it done; once per session (a rebuild
     after a killed build keeps the copy a reader may already hold)."""
-    done = paper.with_name(f"{paper.name}.done")
+    done = _marker(paper, "done")
     if done.exists():
         return
     shutil.rmtree(paper, ignore_errors=True)  # a copy killed half-way
@@ -272,13 +278,12 @@ def paper_run(tmp_path_factory, poll_s: float = 1.0) -> Path:
     the shared run (or compiles the package before it), builds it here when none does, and
     fails at once with the builder's message if its build failed before the copy."""
     session = session_directory(tmp_path_factory)
-    done = session / "paper.done"
+    done, failed = _marker(session / "paper", "done"), _marker(session / "base", "failed")
     deadline = time.monotonic() + COMPILE_TIMEOUT_S + len(STEPS) * STEP_TIMEOUT_S
     while not done.exists():
-        failed = session / "base.failed"
         if failed.exists():
             raise AssertionError(f"building the shared base failed:\n{failed.read_text()}")
-        if not any(_held(session / f"{name}.lock") for name in ("package", "base")):
+        if not any(_held(_marker(session / name, "lock")) for name in ("package", "base")):
             shared_run(tmp_path_factory)  # nobody builds it: build it (or find it built)
             if not done.exists():
                 raise AssertionError("the shared run was built without its paper copy")

@@ -323,9 +323,8 @@ def _tiny_inputs():
 
 def warm_up_checks() -> None:
     """Compile (or load) the chain's argument checks, which every chain kernel calls, through
-    the cheapest of them (:func:`fk_batch`)."""
-    q, codes, axes, origins, tip, _ = _tiny_inputs()
-    fk_batch(q.reshape(1, -1), codes, axes, origins, tip, np.empty((1, 4, 4)))
+    the cheapest of them (:func:`fk_batch`, on :func:`tiny_chain`)."""
+    fk_batch(np.zeros((1, 1)), *tiny_chain(1), np.empty((1, 4, 4)))
 
 
 def warm_up_fk() -> None:
