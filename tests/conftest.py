@@ -3,6 +3,7 @@ filled as every entry point does, and the UR3 built from it."""
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import pytest
@@ -40,6 +41,24 @@ def pytest_collection_modifyitems(config, items):
 @pytest.fixture(scope="session")
 def repo_root() -> Path:
     return REPO
+
+
+@pytest.fixture(scope="session", autouse=True)
+def shared_bundles(tmp_path_factory):
+    """The folder where this session's processes share the synthetic bundles
+    (tests/synthetic_results.py: shared_bundle), named to them in $IKBENCH_TEST_BUNDLES: one
+    build per session instead of one per xdist worker."""
+    from shared_checkout import session_directory
+    from synthetic_results import SHARED_BUNDLES
+
+    folder = session_directory(tmp_path_factory) / "bundles"
+    before = os.environ.get(SHARED_BUNDLES)
+    os.environ[SHARED_BUNDLES] = str(folder)
+    yield folder
+    if before is None:
+        os.environ.pop(SHARED_BUNDLES, None)
+    else:
+        os.environ[SHARED_BUNDLES] = before
 
 
 @pytest.fixture(scope="session")

@@ -11,7 +11,9 @@ result: it only exercises the report.
 from __future__ import annotations
 
 import atexit
+import hashlib
 import json
+import os
 import shutil
 import tempfile
 from functools import lru_cache
@@ -27,7 +29,7 @@ from ikbench.kinematics.robot import DHRobot
 from ikbench.paper.redundancy import solution_distances
 from ikbench.storage.records import CURVES_SCHEMA, RUNS_SCHEMA, write_table
 
-__all__ = ["write_synthetic_results", "build_bundle", "shared_bundle", "SPREAD_DEG"]
+__all__ = ["write_synthetic_results", "build_bundle", "shared_bundle", "copy_bundle", "SPREAD_DEG"]
 
 SPREAD_DEG = {"GWO": 1.5, "GA": 1.0, "JADE": 2.5, "ALO": 3.0, "PSO": 2.0}
 TIME_S = {"GWO": 0.8, "GA": 30.0, "JADE": 0.08, "ALO": 28.0, "PSO": 0.6}
@@ -203,12 +205,61 @@ def build_bundle(root: str | Path, config: dict, n_runs: int = 8, figures: bool 
     return out
 
 
+# The folder where one test session's processes share their bundles (tests/conftest.py sets it
+# for the session; unset, each process builds its own).
+SHARED_BUNDLES = "IKBENCH_TEST_BUNDLES"
+
+
 @lru_cache(maxsize=4)
 def shared_bundle(config_path: str, n_runs: int = 6) -> dict:
-    """build_bundle of the config at config_path in a temporary directory, once per process
-    (test modules share it; the directory is removed at exit)."""
-    with open(config_path, encoding="utf-8") as fh:
-        config = yaml.safe_load(fh)
-    root = Path(tempfile.mkdtemp(prefix="ikbench-synthetic-"))
-    atexit.register(shutil.rmtree, root, True)
-    return build_bundle(root, config, n_runs=n_runs)
+    """build_bundle of the config at config_path, read-only by contract (a test that writes
+    beside its files works in a copy: :func:`copy_bundle`). Built once per test session in the
+    folder $IKBENCH_TEST_BUNDLES names, by the first process that asks (every pytest-xdist
+    worker then reads that one; shared_checkout.built_once), or, with the variable unset, once
+    per process in a temporary directory removed at exit."""
+    text = Path(config_path).read_text(encoding="utf-8")
+    config = yaml.safe_load(text)
+    shared = os.environ.get(SHARED_BUNDLES)
+    if not shared:
+        root = Path(tempfile.mkdtemp(prefix="ikbench-synthetic-"))
+        atexit.register(shutil.rmtree, root, True)
+        return build_bundle(root, config, n_runs=n_runs)
+    from shared_checkout import built_once
+
+    key = hashlib.sha256(f"{n_runs}\n{text}".encode()).hexdigest()[:16]
+    folder = built_once(
+        Path(shared) / f"bundle-{key}",
+        lambda into: _write_manifest(build_bundle(into, config, n_runs=n_runs)),
+    )
+    return _read_manifest(folder)
+
+
+MANIFEST = "bundle.json"
+
+
+def _relative(built: dict) -> dict:
+    """The bundle's paths (a path or a list of paths per key) relative to its root, as str."""
+    root = built["root"]
+    return {key: [str(p.relative_to(root)) for p in value] if isinstance(value, list)
+            else str(value.relative_to(root)) for key, value in built.items()}  # fmt: skip
+
+
+def _under(root: Path, relative: dict) -> dict:
+    """The bundle dict of :func:`_relative`'s paths placed under ``root``."""
+    return {key: [root / p for p in value] if isinstance(value, list) else root / value
+            for key, value in relative.items()}  # fmt: skip
+
+
+def _write_manifest(built: dict) -> None:
+    (built["root"] / MANIFEST).write_text(json.dumps(_relative(built), indent=1), encoding="utf-8")
+
+
+def _read_manifest(root: Path) -> dict:
+    return _under(root, json.loads((root / MANIFEST).read_text(encoding="utf-8")))
+
+
+def copy_bundle(built: dict, dest: Path) -> dict:
+    """A writable copy of the bundle ``built`` in the new folder ``dest``: the same dict, its
+    paths under dest."""
+    shutil.copytree(built["root"], dest)
+    return _under(dest, _relative(built))

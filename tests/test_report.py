@@ -28,13 +28,14 @@ from ikbench.report.paper_report import mid_sentence, text_env, write_report
 from ikbench.report.provenance import config_hash, rule_times
 from ikbench.report.tables.table_registry import table_stems
 from ikbench.studies.studies_report import write_studies_report
-from synthetic_results import build_bundle, shared_bundle, write_synthetic_results
+from synthetic_results import build_bundle, copy_bundle, shared_bundle, write_synthetic_results
 
 
 @pytest.fixture(scope="module")
-def bundle(repo_root, config):
-    """The shared synthetic bundle, its report rebuilt with benchmark files to read."""
-    built = shared_bundle(str(repo_root / "config" / "config.yaml"))
+def bundle(repo_root, config, tmp_path_factory):
+    """A copy of the shared synthetic bundle, its report rebuilt with benchmark files to read."""
+    built = copy_bundle(shared_bundle(str(repo_root / "config" / "config.yaml")),
+                        tmp_path_factory.mktemp("report") / "bundle")  # fmt: skip
     results = built["root"] / "results"
     bench = results / "benchmarks"
     (bench / "montecarlo" / "PSO").mkdir(parents=True, exist_ok=True)

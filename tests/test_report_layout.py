@@ -27,12 +27,12 @@ MAX_PAGES = 45  # the synthetic bundle's PDF has ~30 pages; a float pile-up or a
 
 
 @pytest.fixture(scope="module")
-def report(repo_root):
+def report(repo_root, tmp_path_factory):
     """report.html and report.tex of the shared synthetic bundle, with the full config."""
     built = shared_bundle(str(repo_root / "config" / "config.yaml"))
     with open(repo_root / "config" / "config.yaml", encoding="utf-8") as fh:
         config = yaml.safe_load(fh)
-    out = built["root"] / "layout"
+    out = tmp_path_factory.mktemp("layout")
     write_report(config, out / "report.html", out / "report.tex", built["tables"],
                  built["figures"], built["runs"], built["lm"], built["trajectory"],
                  built["stats"], pdf=False)  # fmt: skip
