@@ -42,6 +42,8 @@ from pathlib import Path
 
 import pytest
 
+import snakemake_runs
+
 REPO = Path(__file__).resolve().parents[1]
 TEST_CONFIG = "config/test.yaml"
 # (step name, Snakemake targets) in the order they run; the digest of results/ is recorded
@@ -207,11 +209,9 @@ def _run_step(checkout: Path, records: Path, name: str, targets: tuple[str, ...]
     logs = checkout / ".snakemake" / "log"
     known = set(logs.glob("*.log")) if logs.is_dir() else set()
     options = ["--configfile", TEST_CONFIG, "--scheduler", "greedy", "-c2", *targets]
-    cmd = [sys.executable, "-m", "snakemake", *options]
     started = time.perf_counter()
     env = jobs_environment(checkout / "src")
-    proc = subprocess.run(cmd, cwd=checkout, capture_output=True, text=True, env=env,
-                          timeout=STEP_TIMEOUT_S)  # fmt: skip
+    proc = snakemake_runs.run(options, cwd=checkout, env=env, timeout=STEP_TIMEOUT_S)
     wall = time.perf_counter() - started
     (records / f"{name}.out").write_text(proc.stdout + proc.stderr)
     if proc.returncode != 0:

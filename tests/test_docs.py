@@ -14,6 +14,8 @@ from pathlib import Path
 
 import pytest
 
+import snakemake_runs
+
 REPO = Path(__file__).resolve().parents[1]
 PACKAGE = REPO / "src" / "ikbench"
 DOCUMENTS = [REPO / "README.md", *sorted((REPO / "docs").glob("*.md"))]
@@ -97,10 +99,13 @@ def _blocks(kind: str) -> list[tuple[str, str]]:
     return found
 
 
+def _environment() -> dict:
+    return {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}"}
+
+
 def _run(argv, timeout=600, **kwargs):
-    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}"}
     return subprocess.run(argv, cwd=REPO, capture_output=True, text=True, timeout=timeout,
-                          env=env, **kwargs)  # fmt: skip
+                          env=_environment(), **kwargs)  # fmt: skip
 
 
 PYTHON = _blocks("python")
@@ -152,5 +157,6 @@ def test_solver_listings_run(command):
 def test_snakemake_commands_build_their_dag(command):
     """A dry run: the target exists and the DAG builds (nothing is run)."""
     argv = shlex.split(command)
-    done = _run([str(BIN / "snakemake"), "-n", "--quiet", "rules", *argv[1:]])
+    done = snakemake_runs.run(["-n", "--quiet", "rules", *argv[1:]], cwd=REPO,
+                              env=_environment(), timeout=600)  # fmt: skip
     assert done.returncode == 0, done.stderr[-2000:]

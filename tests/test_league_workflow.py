@@ -7,12 +7,12 @@ from __future__ import annotations
 import os
 import shutil
 import subprocess
-import sys
 from pathlib import Path
 
 import pandas as pd
 import pytest
 
+import snakemake_runs
 from shared_checkout import copy_checkout
 from test_workflow import parse_jobs
 
@@ -22,9 +22,8 @@ REPO = Path(__file__).resolve().parents[1]
 
 
 def snakemake(workdir: Path, *args: str, env: dict) -> subprocess.CompletedProcess:
-    command = [sys.executable, "-m", "snakemake", "-c2", *args, "--configfile", "config/test.yaml"]
-    return subprocess.run(command, cwd=workdir, env=env, capture_output=True, text=True,
-                          timeout=1200)  # fmt: skip
+    return snakemake_runs.run(["-c2", *args, "--configfile", "config/test.yaml"], cwd=workdir,
+                              env=env, timeout=1200)  # fmt: skip
 
 
 def workflow_copy(tmp_path: Path) -> dict:

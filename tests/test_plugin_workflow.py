@@ -11,13 +11,12 @@ from __future__ import annotations
 import os
 import re
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import pandas as pd
 import pytest
 
+import snakemake_runs
 from shared_checkout import copy_checkout
 from test_workflow import REPO, WALL, parse_jobs
 
@@ -36,10 +35,8 @@ def _environment(root: Path) -> dict:
 def snakemake(workdir: Path, *args: str, configs=CONFIGS, timeout: float = 1800):
     """snakemake ARGS --configfile CONFIGS in workdir (the configfiles last: the option takes
     every word after it); AssertionError with the output's tail when it fails."""
-    cmd = [sys.executable, "-m", "snakemake", "--scheduler", "greedy", *args,
-           "--configfile", *configs]  # fmt: skip
-    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout,
-                          env=_environment(workdir))  # fmt: skip
+    proc = snakemake_runs.run(["--scheduler", "greedy", *args, "--configfile", *configs],
+                              cwd=workdir, timeout=timeout, env=_environment(workdir))  # fmt: skip
     assert proc.returncode == 0, f"{proc.stdout[-4000:]}\n{proc.stderr[-6000:]}"
     return proc
 

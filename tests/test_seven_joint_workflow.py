@@ -10,8 +10,6 @@ from __future__ import annotations
 
 import re
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +17,7 @@ import pandas as pd
 import pytest
 import yaml
 
+import snakemake_runs
 from ikbench.config import load_config
 from ikbench.pipeline.code_inputs import robot_files
 from ikbench.pipeline.rule_specs import job_spec, rules_with_spec
@@ -48,9 +47,8 @@ def iiwa_run(tmp_path_factory) -> Path:
     shutil.copy(resolve_source(cfg["robot"]["urdf"]), workdir / URDF)
     cfg["robot"]["urdf"] = URDF
     (workdir / CONFIG).write_text(yaml.safe_dump(cfg, sort_keys=False))
-    cmd = [sys.executable, "-m", "snakemake", "-c2", "--configfile", CONFIG, "--scheduler",
-           "greedy"]  # fmt: skip
-    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=1500, env=ENV)
+    proc = snakemake_runs.run(["-c2", "--configfile", CONFIG, "--scheduler", "greedy"],
+                              cwd=workdir, timeout=1500, env=ENV)  # fmt: skip
     assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-6000:]
     return workdir
 

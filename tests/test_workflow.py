@@ -18,14 +18,13 @@ import base64
 import json
 import re
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import pandas as pd
 import pytest
 import yaml
 
+import snakemake_runs
 from shared_checkout import (
     REPO,
     TEST_CONFIG,
@@ -71,11 +70,8 @@ def make_workdir(path: Path, edit=None) -> Path:
 
 
 def snakemake(workdir: Path, *args: str, check: bool = True, timeout: float = 900, env=None):
-    cmd = [sys.executable, "-m", "snakemake", "--configfile", TEST_CONFIG, "--scheduler",
-           "greedy", *args]  # fmt: skip
-    proc = subprocess.run(
-        cmd, cwd=workdir, capture_output=True, text=True, timeout=timeout, env=env or ENV
-    )
+    proc = snakemake_runs.run(["--configfile", TEST_CONFIG, "--scheduler", "greedy", *args],
+                              cwd=workdir, timeout=timeout, env=env or ENV)  # fmt: skip
     if check and proc.returncode != 0:
         raise AssertionError(
             f"snakemake {' '.join(args)} failed ({proc.returncode}):\n{proc.stdout[-4000:]}\n"
@@ -93,9 +89,8 @@ def dry_run_jobs(workdir: Path, *targets: str, config: str = TEST_CONFIG) -> lis
 
 def dry_run(workdir: Path, *targets: str, config: str = TEST_CONFIG, env=None) -> list[dict]:
     """Every job a dry run would execute: {rule, wildcards, input, ...} as printed."""
-    cmd = [sys.executable, "-m", "snakemake", "-n", "--configfile", config, *targets]
-    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=300,
-                          env=env or ENV)  # fmt: skip
+    proc = snakemake_runs.run(["-n", "--configfile", config, *targets], cwd=workdir,
+                              timeout=300, env=env or ENV)  # fmt: skip
     assert proc.returncode == 0, proc.stdout + proc.stderr
     return parse_jobs(proc.stdout + proc.stderr)
 

@@ -6,12 +6,11 @@ the workflow (no shared run). Helpers are test_workflow's.
 
 from __future__ import annotations
 
-import subprocess
-import sys
 import time
 
 import pytest
 
+import snakemake_runs
 from shared_checkout import TEST_CONFIG
 from test_workflow import (  # noqa: F401 (package_snapshot: the module's autouse fixture)
     ENV,
@@ -90,18 +89,18 @@ def test_a_configfile_replaces_the_default_config(tmp_path):
     """config/config.yaml's studies are not merged into config/test.yaml's, with or without
     the workflow profile; a --config value changes only its key."""
     workdir = make_workdir(tmp_path)
-    cmd = [sys.executable, "-m", "snakemake", "-n", "studies", "--configfile", TEST_CONFIG]
-    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=300, env=ENV)
+    args = ["-n", "studies", "--configfile", TEST_CONFIG]
+    proc = snakemake_runs.run(args, cwd=workdir, timeout=300, env=ENV)
     output = proc.stdout + proc.stderr
     assert proc.returncode == 0, output
     assert "results/tiny/runs.parquet" in output and "penalty_none" not in output, output
-    cmd[3:3] = ["--workflow-profile", "none"]
-    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=300, env=ENV)
+    args[2:2] = ["--workflow-profile", "none"]
+    proc = snakemake_runs.run(args, cwd=workdir, timeout=300, env=ENV)
     output = proc.stdout + proc.stderr
     assert proc.returncode == 0, output
     assert "results/tiny/runs.parquet" in output and "penalty_none" not in output, output
-    alone = [sys.executable, "-m", "snakemake", "-n", "--config", "report={title: Changed}"]
-    proc = subprocess.run(alone, cwd=workdir, capture_output=True, text=True, timeout=300, env=ENV)
+    alone = ["-n", "--config", "report={title: Changed}"]
+    proc = snakemake_runs.run(alone, cwd=workdir, timeout=300, env=ENV)
     output = proc.stdout + proc.stderr
     assert (
         proc.returncode == 0 and "results/shards/PSO/home-near_singular/0000.parquet" in output
@@ -111,8 +110,7 @@ def test_a_configfile_replaces_the_default_config(tmp_path):
 def test_syntax_error_in_the_default_config_names_file_and_line(tmp_path):
     workdir = make_workdir(tmp_path)
     (workdir / "config" / "config.yaml").write_text("robot:\n  name: [UR3\nposes: {}\n")
-    cmd = [sys.executable, "-m", "snakemake", "-n"]
-    proc = subprocess.run(cmd, cwd=workdir, capture_output=True, text=True, timeout=120, env=ENV)
+    proc = snakemake_runs.run(["-n"], cwd=workdir, timeout=120, env=ENV)
     assert proc.returncode != 0
     output = proc.stdout + proc.stderr
     assert "config/config.yaml:3:6: not valid YAML" in output, output

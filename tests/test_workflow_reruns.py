@@ -12,14 +12,13 @@ from __future__ import annotations
 
 import math
 import re
-import subprocess
-import sys
 from pathlib import Path
 
 import pandas as pd
 import pytest
 import yaml
 
+import snakemake_runs
 from shared_checkout import (
     TEST_CONFIG,
     complete_after_all,  # noqa: F401 (`complete`: the copy after `all`)
@@ -42,8 +41,8 @@ pytestmark = pytest.mark.workflow
 def test_moved_checkout_has_nothing_to_do(complete, tmp_path):
     """A finished checkout copied elsewhere is up to date there: no recorded path is absolute."""
     moved, env = copy_checkout(complete, tmp_path / "elsewhere" / "ikbench")
-    cmd = [sys.executable, "-m", "snakemake", "-n", "--configfile", TEST_CONFIG]
-    proc = subprocess.run(cmd, cwd=moved, capture_output=True, text=True, timeout=300, env=env)
+    proc = snakemake_runs.run(["-n", "--configfile", TEST_CONFIG], cwd=moved, timeout=300,
+                              env=env)  # fmt: skip
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "Nothing to be done" in proc.stdout + proc.stderr, proc.stdout + proc.stderr
 
