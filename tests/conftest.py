@@ -38,6 +38,14 @@ def pytest_collection_modifyitems(config, items):
     items.sort(key=lambda item: rank.get(item.path.name, len(rank)))
 
 
+def pytest_unconfigure(config):
+    """End this process's Snakemake fork server (tests/snakemake_runs.py) and reap it, so that
+    its runs' CPU counts in the session's."""
+    import snakemake_runs
+
+    snakemake_runs.shutdown()
+
+
 @pytest.fixture(scope="session")
 def repo_root() -> Path:
     return REPO

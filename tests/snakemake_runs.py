@@ -21,7 +21,8 @@ anyway, do not use this. ``IKBENCH_TEST_SNAKEMAKE=subprocess`` makes :func:`run`
 interpreter instead (to rule the fork out when a test fails).
 
 Per-test CPU accounting (benchmarks/suite_cpu.py) counts a forked run under the server's
-children, reaped when the server exits, not under the test that waited for it.
+children, reaped when the server ends (:func:`shutdown`, at the session's end), not under the
+test that waited for it.
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ import tempfile
 import threading
 from pathlib import Path
 
-__all__ = ["run", "OPT_OUT"]
+__all__ = ["run", "shutdown", "OPT_OUT"]
 
 OPT_OUT = "IKBENCH_TEST_SNAKEMAKE"  # "subprocess": a fresh interpreter per run
 
@@ -135,8 +136,19 @@ def _the_server() -> _Server:
     global _server
     if _server is None or _server.process.poll() is not None:
         _server = _Server()
-        atexit.register(_server.close)
     return _server
+
+
+@atexit.register
+def shutdown() -> None:
+    """End this process's server and reap it, so that its CPU and that of the runs it forked
+    count in this process's children (tests/conftest.py calls it at the session's end: an
+    xdist worker may leave without running atexit)."""
+    global _server
+    with _lock:
+        if _server is not None:
+            _server.close()
+            _server = None
 
 
 def run(args, *, cwd, env=None, timeout: float | None = None) -> subprocess.CompletedProcess:
