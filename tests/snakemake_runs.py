@@ -52,6 +52,17 @@ import runpy
 import snakemake.cli  # Snakemake, its executor plugins (pandas), its report and logging
 import snakemake.workflow
 import numba  # what every Snakefile of this workflow imports through ikbench
+# What a run imports later, none of it ikbench's or the workflow's: Snakemake's lazy imports
+# (its report, profiles, storage) and the libraries they and the Snakefile load (a dry run of
+# config/test.yaml: 0.63 s of CPU forked with them, 0.87-0.92 s without)
+import importlib
+for name in ("snakemake.report.html_reporter", "snakemake.profiles", "snakemake.storage",
+             "snakemake.assets", "requests", "smart_open", "nbformat", "jsonschema", "yte",
+             "dpath", "pyarrow", "platformdirs", "argparse_dataclass"):
+    try:
+        importlib.import_module(name)
+    except ImportError:  # a run that needs it fails there as a fresh one would
+        pass
 BASE_PATH = sys.path[1:]  # the interpreter's own entries (sys.path[0] is this -c script's)
 
 def child(request):
