@@ -3,7 +3,6 @@ filled as every entry point does, and the UR3 built from it."""
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 import pytest
@@ -60,13 +59,9 @@ def shared_bundles(tmp_path_factory):
     from synthetic_results import SHARED_BUNDLES
 
     folder = session_directory(tmp_path_factory) / "bundles"
-    before = os.environ.get(SHARED_BUNDLES)
-    os.environ[SHARED_BUNDLES] = str(folder)
-    yield folder
-    if before is None:
-        os.environ.pop(SHARED_BUNDLES, None)
-    else:
-        os.environ[SHARED_BUNDLES] = before
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv(SHARED_BUNDLES, str(folder))
+        yield folder
 
 
 @pytest.fixture(scope="session")
